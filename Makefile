@@ -1,0 +1,56 @@
+# The front door: every target installs what it needs first (scripts/install-deps).
+#   make demo    run the whiteboard example
+#   make test    configure, build and run the whole suite
+#   make bench   build optimised and run the benchmarks
+#   make fuzz    run the libFuzzer targets for a bounded time (FUZZ_SECONDS)
+#   make format  clang-format every C++ file
+PRESET ?= dev
+FUZZ_SECONDS ?= 60
+BUILD_DIR := build/$(PRESET)
+
+.PHONY: all deps configure build test demo bench fuzz format golden clean
+
+all: build
+
+deps:
+	@scripts/install-deps
+
+configure: deps
+	cmake --preset $(PRESET)
+
+build: configure
+	cmake --build --preset $(PRESET)
+
+test: build
+	ctest --preset $(PRESET)
+
+# Regenerate the golden files after a deliberate change, then review `git diff`.
+golden: build
+	RTLPLAN_UPDATE_GOLDEN=1 ctest --preset $(PRESET) -L golden
+
+demo: build
+	@echo "== The paper's whiteboard spec (examples/specs/whiteboard_paper.ltl), as parsed:"
+	@$(BUILD_DIR)/apps/cli/rtlplan ltl print -F examples/specs/whiteboard_paper.ltl --syntax unicode
+	@echo "== Simplified (size before -> after):"
+	@$(BUILD_DIR)/apps/cli/rtlplan ltl simplify -F examples/specs/whiteboard_paper.ltl --stats
+	@echo "== Evaluated on a run: eraser held, left chosen, robot wipes left forever:"
+	@$(BUILD_DIR)/apps/cli/rtlplan ltl eval -F examples/specs/whiteboard_paper.ltl \
+	  --word 'cycle{eraser & left & wleft}'
+
+bench: deps
+	cmake --preset release
+	cmake --build --preset release
+	@for b in build/release/benchmarks/*_benchmark; do echo "== $$b"; $$b; done
+
+fuzz: deps
+	cmake --preset fuzz
+	cmake --build --preset fuzz
+	@mkdir -p fuzz/corpus-work/ltl_parse
+	build/fuzz/fuzz/ltl_parse_fuzzer -max_total_time=$(FUZZ_SECONDS) -max_len=4096 \
+	  -timeout=10 fuzz/corpus-work/ltl_parse fuzz/corpus/ltl_parse
+
+format:
+	@git ls-files '*.h' '*.cc' | xargs clang-format -i
+
+clean:
+	rm -rf build

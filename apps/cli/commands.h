@@ -1,0 +1,24 @@
+#pragma once
+// The verbs of the `rtlplan` program. Each adds its subcommand to the app and
+// runs it when selected; a verb returns the process exit code.
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <iosfwd>
+
+namespace rtlplan::cli {
+
+/// Where a verb writes: normal output and diagnostics.
+struct Streams {
+  std::ostream& out;
+  std::ostream& err;
+};
+
+/// A verb, once its options are parsed.
+using Runner = std::function<int(Streams&)>;
+
+/// `rtlplan ltl print|simplify|random|eval`.
+void AddLtlCommand(CLI::App& app, Runner& runner);
+
+}  // namespace rtlplan::cli

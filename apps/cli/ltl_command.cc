@@ -1,0 +1,177 @@
+// `rtlplan ltl`: parse, print, simplify, generate and evaluate LTL formulas.
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "commands.h"
+#include "rtlplan/logic/parser.h"
+#include "rtlplan/logic/printer.h"
+#include "rtlplan/logic/random.h"
+#include "rtlplan/logic/simplify.h"
+#include "rtlplan/logic/word.h"
+
+namespace rtlplan::cli {
+namespace {
+
+struct LtlOptions {
+  std::vector<std::string> formulas;
+  std::vector<std::string> files;
+  std::string syntax = "spot";
+  bool stats = false;
+  // random
+  std::vector<std::string> aps;
+  int num_aps = 3;
+  int size = 15;
+  int count = 10;
+  std::uint64_t seed = 1;
+  bool simplify = false;
+  bool no_x = false;
+  // eval
+  std::string word;
+};
+
+// The formulas named on the command line or in -F FILE; diagnostics go to `err`.
+bool ReadFormulas(const LtlOptions& o, Streams& s, std::vector<logic::Formula>& out) {
+  bool ok = true;
+  for (std::size_t i = 0; i < o.formulas.size(); ++i) {
+    const std::string name =
+        o.formulas.size() == 1 ? "<formula>" : "<formula " + std::to_string(i + 1) + ">";
+    logic::ParseResult r = logic::Parse(o.formulas[i], {.source_name = name});
+    s.err << Render(r.diagnostics, r.input);
+    if (r.ok()) {
+      out.push_back(r.formula);
+    } else {
+      ok = false;
+    }
+  }
+  for (const std::string& file : o.files) {
+    std::string text;
+    if (file == "-") {
+      std::ostringstream ss;
+      ss << std::cin.rdbuf();
+      text = ss.str();
+    } else {
+      std::ifstream in(file, std::ios::binary);
+      if (!in) {
+        s.err << file << ": error: cannot open the file\n";
+        ok = false;
+        continue;
+      }
+      std::ostringstream ss;
+      ss << in.rdbuf();
+      text = ss.str();
+    }
+    logic::ParseLinesResult r = logic::ParseLines(text, file == "-" ? "<stdin>" : file);
+    s.err << Render(r.diagnostics, text);
+    if (!r.ok()) ok = false;
+    for (auto& f : r.formulas) out.push_back(f);
+  }
+  if (out.empty() && ok && o.files.empty()) {
+    s.err << "rtlplan ltl: error: no formula given (pass one, or -F FILE)\n";
+    return false;
+  }
+  return ok;
+}
+
+bool SyntaxOf(const LtlOptions& o, Streams& s, logic::Syntax& syntax) {
+  if (logic::ParseSyntaxName(o.syntax, syntax)) return true;
+  s.err << "rtlplan ltl: error: unknown syntax '" << o.syntax << "' (spot, spin or unicode)\n";
+  return false;
+}
+
+int RunPrint(const LtlOptions& o, Streams& s, bool simplify) {
+  logic::Syntax syntax;
+  if (!SyntaxOf(o, s, syntax)) return 1;
+  std::vector<logic::Formula> formulas;
+  const bool ok = ReadFormulas(o, s, formulas);
+  for (const logic::Formula& f : formulas) {
+    const logic::Formula g = simplify ? logic::Simplify(f) : f;
+    s.out << logic::ToString(g, syntax);
+    if (o.stats) {
+      s.out << "\t# size " << f.tree_size();
+      if (simplify) s.out << " -> " << g.tree_size();
+      s.out << ", " << logic::AtomicPropositions(g).size() << " propositions";
+    }
+    s.out << "\n";
+  }
+  return ok ? 0 : 1;
+}
+
+int RunRandom(const LtlOptions& o, Streams& s) {
+  logic::Syntax syntax;
+  if (!SyntaxOf(o, s, syntax)) return 1;
+  if (o.size < 1 || o.count < 0 || o.num_aps < 1) {
+    s.err << "rtlplan ltl random: error: --size and --num-aps must be >= 1, -n >= 0\n";
+    return 1;
+  }
+  logic::RandomFormulaOptions ro;
+  ro.aps = o.aps.empty() ? logic::NumberedAps(o.num_aps) : o.aps;
+  ro.tree_size = o.size;
+  if (o.no_x) ro.WithoutX();
+  std::mt19937_64 rng(o.seed);
+  for (int i = 0; i < o.count; ++i) {
+    logic::Formula f = logic::RandomFormula(ro, rng);
+    if (o.simplify) f = logic::Simplify(f);
+    s.out << logic::ToString(f, syntax) << "\n";
+  }
+  return 0;
+}
+
+int RunEval(const LtlOptions& o, Streams& s) {
+  std::vector<logic::Formula> formulas;
+  if (!ReadFormulas(o, s, formulas)) return 1;
+  Result<logic::LassoWord> w = logic::ParseWord(o.word, logic::AtomicPropositions(formulas));
+  s.err << Render(w.diagnostics(), o.word);
+  if (!w.ok()) return 1;
+  for (const logic::Formula& f : formulas) {
+    s.out << (logic::Evaluate(f, w.value()) ? "true" : "false") << "\n";
+  }
+  return 0;
+}
+
+void AddFormulaInputs(CLI::App* cmd, LtlOptions& o) {
+  cmd->add_option("formula", o.formulas, "LTL formulas in Spot's syntax");
+  cmd->add_option("-F,--file", o.files, "read formulas from FILE, one a line ('-' for stdin)")
+      ->allow_extra_args(false);
+}
+
+}  // namespace
+
+void AddLtlCommand(CLI::App& app, Runner& runner) {
+  auto o = std::make_shared<LtlOptions>();
+  CLI::App* ltl = app.add_subcommand("ltl", "parse, print, simplify, generate and evaluate LTL");
+  ltl->require_subcommand(1);
+
+  CLI::App* print = ltl->add_subcommand("print", "parse formulas and print them again");
+  AddFormulaInputs(print, *o);
+  print->add_option("-s,--syntax", o->syntax, "output syntax: spot, spin or unicode");
+  print->add_flag("--stats", o->stats, "append the size of each formula");
+  print->callback([o, &runner] { runner = [o](Streams& s) { return RunPrint(*o, s, false); }; });
+
+  CLI::App* simplify = ltl->add_subcommand("simplify", "rewrite formulas to a smaller equivalent");
+  AddFormulaInputs(simplify, *o);
+  simplify->add_option("-s,--syntax", o->syntax, "output syntax: spot, spin or unicode");
+  simplify->add_flag("--stats", o->stats, "append the size before and after");
+  simplify->callback([o, &runner] { runner = [o](Streams& s) { return RunPrint(*o, s, true); }; });
+
+  CLI::App* random = ltl->add_subcommand("random", "generate random formulas (like randltl)");
+  random->add_option("--aps", o->aps, "propositions to use (default p0, p1, ...)")->delimiter(',');
+  random->add_option("--num-aps", o->num_aps, "number of propositions p0..p{N-1}");
+  random->add_option("--size", o->size, "tree size of each formula");
+  random->add_option("-n,--count", o->count, "how many formulas");
+  random->add_option("--seed", o->seed, "random seed");
+  random->add_flag("--simplify", o->simplify, "simplify each formula");
+  random->add_flag("--no-x", o->no_x, "do not use X (for spin)");
+  random->add_option("-s,--syntax", o->syntax, "output syntax: spot, spin or unicode");
+  random->callback([o, &runner] { runner = [o](Streams& s) { return RunRandom(*o, s); }; });
+
+  CLI::App* eval = ltl->add_subcommand(
+      "eval", "evaluate formulas on an ultimately periodic word, e.g. 'a & !b; cycle{b; {}}'");
+  AddFormulaInputs(eval, *o);
+  eval->add_option("-w,--word", o->word, "the word u;cycle{v}; unmentioned propositions are false")
+      ->required();
+  eval->callback([o, &runner] { runner = [o](Streams& s) { return RunEval(*o, s); }; });
+}
+
+}  // namespace rtlplan::cli

@@ -1,0 +1,10 @@
+# Numbered single-file programs, each showing one idea; CI runs every one.
+foreach(example 01_parse_formula)
+  add_executable(${example} ${example}.cc)
+  target_link_libraries(${example} PRIVATE rtlplan::logic)
+  rtlplan_set_warnings(${example})
+  if(RTLPLAN_BUILD_TESTS)
+    add_test(NAME example.${example} COMMAND ${example})
+    set_tests_properties(example.${example} PROPERTIES LABELS integration)
+  endif()
+endforeach()

@@ -1,0 +1,50 @@
+// libFuzzer target for the LTL parser: any input must parse or fail with
+// diagnostics, never crash or hang; whatever parses must print and parse back
+// to the same formula, and simplify to an equivalent one on a few lasso words.
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string_view>
+
+#include "rtlplan/logic/parser.h"
+#include "rtlplan/logic/printer.h"
+#include "rtlplan/logic/simplify.h"
+#include "rtlplan/logic/word.h"
+
+namespace {
+
+[[noreturn]] void Fail(const char* what, std::string_view input) {
+  std::fprintf(stderr, "ltl_parse_fuzzer: %s for input: %.*s\n", what,
+               static_cast<int>(input.size()), input.data());
+  std::abort();
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace rtlplan::logic;
+  if (size > 4096) return 0;  // longer inputs only repeat what shorter ones exercise
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  const ParseResult r = Parse(text);
+  (void)rtlplan::Render(r.diagnostics, r.input);
+  if (!r.ok()) {
+    if (r.diagnostics.empty()) Fail("failure without a diagnostic", text);
+    return 0;
+  }
+  const std::string printed = ToString(r.formula);
+  const ParseResult again = Parse(printed);
+  if (!again.ok() || !(again.formula == r.formula)) Fail("print/parse round trip failed", text);
+  (void)ToString(r.formula, Syntax::kSpin);
+  (void)ToString(r.formula, Syntax::kUnicode);
+  if (r.formula.tree_size() > 2000) return 0;
+  const Formula s = Simplify(r.formula);
+  std::vector<std::string> aps = AtomicPropositions(r.formula);
+  if (aps.size() > 64) return 0;
+  std::mt19937_64 rng(size);
+  for (int k = 0; k < 4; ++k) {
+    const LassoWord w = RandomWord(aps, 2, 3, rng);
+    if (Evaluate(s, w) != Evaluate(r.formula, w)) Fail("Simplify changed the meaning", text);
+  }
+  return 0;
+}

@@ -1,0 +1,7 @@
+rtlplan_add_module(NAME core
+  SOURCES src/diagnostic.cc
+  DEPS Eigen3::Eigen)
+
+rtlplan_add_test(NAME core_unit_tests LABEL unit
+  SOURCES test/diagnostic_test.cc test/fixed_vector_test.cc test/error_test.cc
+  DEPS rtlplan::core)

@@ -1,0 +1,62 @@
+#pragma once
+/// @file
+/// Diagnostics for text that comes from outside (specs, formulas, scenario
+/// files, dashboard requests): every problem found, each with its place.
+///
+/// Parsers never throw and never print. They return a list of `Diagnostic`s,
+/// and the caller renders them, for example with `Render`, which prints the
+/// offending source line with a caret under the column (STYLE §5):
+///
+///     <spec>:1:37: error: expected ')' to close the '(' at column 21
+///       G (hot -> stir) & G (!hot -> F press
+///                           ~               ^
+///
+/// Lines and columns are 1-based; columns count bytes of the line.
+/// Allocates: yes (strings).  Throws: no, except std::bad_alloc.
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace rtlplan {
+
+enum class Severity : std::uint8_t { kNote, kWarning, kError };
+
+/// A 1-based place in a source text; line 0 means "no place".
+struct SourceLocation {
+  int line = 0;    ///< 1-based line, 0 if unknown
+  int column = 0;  ///< 1-based byte column, 0 if unknown
+  friend bool operator==(const SourceLocation&, const SourceLocation&) = default;
+};
+
+/// One problem found in a text from outside.
+struct Diagnostic {
+  std::string source;       ///< file name or a tag such as "<formula>"
+  SourceLocation location;  ///< where the problem is
+  int length = 1;           ///< bytes to underline from `location` (>= 1)
+  Severity severity = Severity::kError;
+  std::string message;     ///< one sentence, lower case, no final period
+  SourceLocation related;  ///< optional second place (e.g. the unclosed '('), marked '~'
+};
+
+/// True when any diagnostic is an error (warnings and notes are not).
+bool HasErrors(const std::vector<Diagnostic>& diagnostics) noexcept;
+
+/// "error", "warning" or "note".
+std::string_view SeverityName(Severity severity) noexcept;
+
+/// Renders one diagnostic as "source:line:col: severity: message", followed,
+/// when `text` holds the source, by the offending line and a caret line.
+std::string Render(const Diagnostic& diagnostic, std::string_view text);
+
+/// Renders every diagnostic in order, each ending with a newline.
+std::string Render(const std::vector<Diagnostic>& diagnostics, std::string_view text);
+
+/// Returns the 1-based line `line` of `text` without its newline ("" if absent).
+std::string_view SourceLine(std::string_view text, int line) noexcept;
+
+/// Converts a byte offset in `text` to a 1-based line and column.
+SourceLocation LocationOf(std::string_view text, std::size_t offset) noexcept;
+
+}  // namespace rtlplan

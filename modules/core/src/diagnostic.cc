@@ -1,0 +1,111 @@
+#include "rtlplan/core/diagnostic.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+
+#include "rtlplan/core/error.h"
+
+namespace rtlplan {
+
+bool HasErrors(const std::vector<Diagnostic>& diagnostics) noexcept {
+  return std::any_of(diagnostics.begin(), diagnostics.end(),
+                     [](const Diagnostic& d) { return d.severity == Severity::kError; });
+}
+
+std::string_view SeverityName(Severity severity) noexcept {
+  switch (severity) {
+    case Severity::kNote:
+      return "note";
+    case Severity::kWarning:
+      return "warning";
+    case Severity::kError:
+      return "error";
+  }
+  return "error";
+}
+
+std::string_view SourceLine(std::string_view text, int line) noexcept {
+  if (line < 1) return {};
+  std::size_t begin = 0;
+  for (int l = 1; l < line; ++l) {
+    const std::size_t nl = text.find('\n', begin);
+    if (nl == std::string_view::npos) return {};
+    begin = nl + 1;
+  }
+  std::size_t end = text.find('\n', begin);
+  if (end == std::string_view::npos) end = text.size();
+  std::string_view result = text.substr(begin, end - begin);
+  if (!result.empty() && result.back() == '\r') result.remove_suffix(1);
+  return result;
+}
+
+SourceLocation LocationOf(std::string_view text, std::size_t offset) noexcept {
+  SourceLocation loc{1, 1};
+  offset = std::min(offset, text.size());
+  for (std::size_t i = 0; i < offset; ++i) {
+    if (text[i] == '\n') {
+      ++loc.line;
+      loc.column = 1;
+    } else {
+      ++loc.column;
+    }
+  }
+  return loc;
+}
+
+std::string Render(const Diagnostic& d, std::string_view text) {
+  std::string out = d.source.empty() ? std::string("<input>") : d.source;
+  if (d.location.line > 0) {
+    out += ':' + std::to_string(d.location.line);
+    if (d.location.column > 0) out += ':' + std::to_string(d.location.column);
+  }
+  out += ": ";
+  out += SeverityName(d.severity);
+  out += ": ";
+  out += d.message;
+  out += '\n';
+
+  // The source line, with tabs kept so that the caret line lines up.
+  const std::string_view line = SourceLine(text, d.location.line);
+  if (d.location.line < 1 || d.location.column < 1) return out;
+  if (line.empty() && text.empty()) return out;
+  out += "  ";
+  out += line;
+  out += '\n';
+  const std::size_t width = std::max<std::size_t>(line.size() + 1, d.location.column);
+  std::string marks(width, ' ');
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    if (line[i] == '\t') marks[i] = '\t';
+  }
+  if (d.related.line == d.location.line && d.related.column >= 1 &&
+      static_cast<std::size_t>(d.related.column) <= width) {
+    marks[d.related.column - 1] = '~';
+  }
+  const std::size_t first = d.location.column - 1;
+  const std::size_t length = std::max(1, d.length);
+  for (std::size_t i = first; i < first + length && i < width; ++i) {
+    marks[i] = i == first ? '^' : '~';
+  }
+  while (!marks.empty() && (marks.back() == ' ' || marks.back() == '\t')) marks.pop_back();
+  out += "  ";
+  out += marks;
+  out += '\n';
+  return out;
+}
+
+std::string Render(const std::vector<Diagnostic>& diagnostics, std::string_view text) {
+  std::string out;
+  for (const Diagnostic& d : diagnostics) out += Render(d, text);
+  return out;
+}
+
+namespace detail {
+
+void DemandFailed(const char* condition, const char* file, int line) noexcept {
+  std::fprintf(stderr, "rtlplan: invariant '%s' violated at %s:%d\n", condition, file, line);
+  std::abort();
+}
+
+}  // namespace detail
+}  // namespace rtlplan

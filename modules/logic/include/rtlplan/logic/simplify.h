@@ -1,0 +1,43 @@
+#pragma once
+/// @file
+/// Meaning-preserving rewriting of LTL formulas: the first stage of the
+/// translator (what Spot calls "basic rewriting").
+///
+/// `ToNnf` pushes negations down to the propositions and removes `->`, `<->`
+/// and `xor`, leaving `& | X F G U R W M` over literals. `Simplify` does that
+/// and then applies, bottom-up until nothing changes:
+///
+/// - constants: `X 1 = 1`, `a U 0 = 0`, `0 U a = a`, `1 U a = F a`, `0 R a = G a`, ...
+/// - idempotence and absorption: `a U a = a`, `a & (a | b) = a`, `p & !p = 0`, `p | !p = 1`
+/// - `F F a = F a`, `G G a = G a`, `G F G a = F G a`, `F G F a = G F a`, and in general
+///   `F e = e` for purely eventual e, `G u = u` for purely universal u, `X s = s`
+///   when s is both, `a U e = e`, `a R u = u`, `a M b = a & b` when a, b are eventual
+/// - `F(a U b) = F b`, `F(a M b) = F(a & b)`, `G(a R b) = G b`, `G(a W b) = G(a | b)`,
+///   `a U (a U b) = a U b`, `(a U b) U b = a U b` (and the duals)
+/// - `X` pushed up through `F`, `G`, `U`, `R`, `W`, `M`: `F X a = X F a`, `X a U X b = X(a U b)`
+/// - merging over conjunctions and disjunctions where it shrinks the formula:
+///   `G a & G b = G(a & b)`, `F a | F b = F(a | b)`, `X a & X b = X(a & b)`,
+///   `F G a & F G b = F G(a & b)`, `G F a | G F b = G F(a | b)`,
+///   `(a U c) & (b U c) = (a & b) U c`, `(a U b) | (a U c) = a U (b | c)`,
+///   `(a R b) & (a R c) = a R (b & c)`, `(a R c) | (b R c) = (a | b) R c`, and likewise
+///   for `W` (as `U`) and `M` (as `R`).
+///
+/// Every rule preserves meaning; the property tests check it against the exact
+/// evaluator on random lasso words.
+///
+/// Allocates: yes.  Throws: only std::bad_alloc.
+
+#include "rtlplan/logic/formula.h"
+
+namespace rtlplan::logic {
+
+/// Negation normal form: `!` only on propositions; no `->`, `<->`, `xor`.
+Formula ToNnf(const Formula& f);
+
+/// The NNF of `!f`.
+Formula NegateNnf(const Formula& f);
+
+/// Negation normal form, then the rewrites listed above.
+Formula Simplify(const Formula& f);
+
+}  // namespace rtlplan::logic

@@ -1,0 +1,314 @@
+#include "rtlplan/logic/simplify.h"
+
+#include <map>
+#include <unordered_map>
+#include <unordered_set>
+#include <utility>
+#include <vector>
+
+namespace rtlplan::logic {
+namespace {
+
+using F = Formula;
+using FormulaSet = std::unordered_set<Formula, FormulaHash>;
+
+// Negation normal form, memoised on (formula, polarity).
+class NnfBuilder {
+ public:
+  Formula Run(const Formula& f, bool negated) {
+    auto& memo = negated ? negative_ : positive_;
+    if (auto it = memo.find(f); it != memo.end()) return it->second;
+    Formula r = Build(f, negated);
+    memo.emplace(f, r);
+    return r;
+  }
+
+ private:
+  std::vector<Formula> Children(const Formula& f, bool negated) {
+    std::vector<Formula> out;
+    out.reserve(f.num_children());
+    for (std::size_t i = 0; i < f.num_children(); ++i) out.push_back(Run(f.child(i), negated));
+    return out;
+  }
+
+  Formula Build(const Formula& f, bool neg) {
+    switch (f.op()) {
+      case Op::kTrue:
+      case Op::kFalse:
+        return F::Constant(f.is_true() != neg);
+      case Op::kAp:
+        return neg ? F::Not(f) : f;
+      case Op::kNot:
+        return Run(f.child(0), !neg);
+      case Op::kX:
+        return F::X(Run(f.child(0), neg));
+      case Op::kF:
+        return neg ? F::G(Run(f.child(0), true)) : F::F(Run(f.child(0), false));
+      case Op::kG:
+        return neg ? F::F(Run(f.child(0), true)) : F::G(Run(f.child(0), false));
+      case Op::kAnd:
+        return neg ? F::Or(Children(f, true)) : F::And(Children(f, false));
+      case Op::kOr:
+        return neg ? F::And(Children(f, true)) : F::Or(Children(f, false));
+      case Op::kImplies:  // a -> b = !a | b;  !(a -> b) = a & !b
+        return neg ? F::And(Run(f.child(0), false), Run(f.child(1), true))
+                   : F::Or(Run(f.child(0), true), Run(f.child(1), false));
+      case Op::kEquiv:
+      case Op::kXor: {
+        // a <-> b = (a & b) | (!a & !b);  a xor b = !(a <-> b) = (a & !b) | (!a & b)
+        const bool equiv = (f.op() == Op::kEquiv) != neg;
+        const Formula a = Run(f.child(0), false), na = Run(f.child(0), true);
+        const Formula b = Run(f.child(1), false), nb = Run(f.child(1), true);
+        return equiv ? F::Or(F::And(a, b), F::And(na, nb)) : F::Or(F::And(a, nb), F::And(na, b));
+      }
+      case Op::kU:  // !(a U b) = !a R !b
+        return neg ? F::R(Run(f.child(0), true), Run(f.child(1), true))
+                   : F::U(Run(f.child(0), false), Run(f.child(1), false));
+      case Op::kR:
+        return neg ? F::U(Run(f.child(0), true), Run(f.child(1), true))
+                   : F::R(Run(f.child(0), false), Run(f.child(1), false));
+      case Op::kW:  // !(a W b) = !a M !b
+        return neg ? F::M(Run(f.child(0), true), Run(f.child(1), true))
+                   : F::W(Run(f.child(0), false), Run(f.child(1), false));
+      case Op::kM:
+        return neg ? F::W(Run(f.child(0), true), Run(f.child(1), true))
+                   : F::M(Run(f.child(0), false), Run(f.child(1), false));
+    }
+    return f;
+  }
+
+  std::unordered_map<Formula, Formula, FormulaHash> positive_, negative_;
+};
+
+class Simplifier {
+ public:
+  Formula Run(const Formula& f) { return Simp(nnf_.Run(f, false)); }
+
+ private:
+  // Simplifies an NNF formula: children first, then rewrites at the top until stable.
+  Formula Simp(const Formula& f) {
+    if (f.num_children() == 0) return f;
+    if (auto it = memo_.find(f); it != memo_.end()) return it->second;
+    std::vector<Formula> kids;
+    kids.reserve(f.num_children());
+    for (std::size_t i = 0; i < f.num_children(); ++i) kids.push_back(Simp(f.child(i)));
+    Formula g = f.op() == Op::kNot ? f : F::Make(f.op(), std::move(kids));
+    Formula h = RewriteTop(g);
+    if (!(h == g)) {
+      // The rewrite may have built new subformulas: simplify the result too.
+      if (++active_ < kMaxNesting)
+        g = Simp(h);
+      else
+        g = h;
+      --active_;
+    }
+    memo_.emplace(f, g);
+    return g;
+  }
+
+  static constexpr int kMaxNesting = 256;
+
+  Formula RewriteTop(const Formula& g) {
+    switch (g.op()) {
+      case Op::kX:
+        return RewriteX(g);
+      case Op::kF:
+        return RewriteF(g);
+      case Op::kG:
+        return RewriteG(g);
+      case Op::kU:
+        return RewriteU(g);
+      case Op::kR:
+        return RewriteR(g);
+      case Op::kW:
+        return RewriteW(g);
+      case Op::kM:
+        return RewriteM(g);
+      case Op::kAnd:
+      case Op::kOr:
+        return RewriteNary(g);
+      default:
+        return g;
+    }
+  }
+
+  static Formula RewriteX(const Formula& g) {
+    const Formula& a = g.child(0);
+    if (a.is_constant()) return a;
+    if (a.is_eventual() && a.is_universal()) return a;  // X s = s for suspendable s
+    return g;
+  }
+
+  static Formula RewriteF(const Formula& g) {
+    const Formula& a = g.child(0);
+    if (a.is_eventual()) return a;  // covers constants, F F a, F G F a
+    switch (a.op()) {
+      case Op::kU:
+        return F::F(a.child(1));  // F(a U b) = F b
+      case Op::kM:
+        return F::F(F::And(a.child(0), a.child(1)));  // F(a M b) = F(a & b)
+      case Op::kX:
+        return F::X(F::F(a.child(0)));  // F X a = X F a
+      default:
+        return g;
+    }
+  }
+
+  static Formula RewriteG(const Formula& g) {
+    const Formula& a = g.child(0);
+    if (a.is_universal()) return a;  // covers constants, G G a, G F G a
+    switch (a.op()) {
+      case Op::kR:
+        return F::G(a.child(1));  // G(a R b) = G b
+      case Op::kW:
+        return F::G(F::Or(a.child(0), a.child(1)));  // G(a W b) = G(a | b)
+      case Op::kX:
+        return F::X(F::G(a.child(0)));  // G X a = X G a
+      default:
+        return g;
+    }
+  }
+
+  static Formula RewriteU(const Formula& g) {
+    const Formula& a = g.child(0);
+    const Formula& b = g.child(1);
+    if (b.is_constant()) return b;
+    if (a.is_true()) return F::F(b);
+    if (a.is_false() || a == b || b.is_eventual()) return b;
+    if (b.op() == Op::kU && b.child(0) == a) return b;  // a U (a U b) = a U b
+    if (a.op() == Op::kU && a.child(1) == b) return a;  // (a U b) U b = a U b
+    if (a.op() == Op::kX && b.op() == Op::kX) return F::X(F::U(a.child(0), b.child(0)));
+    return g;
+  }
+
+  static Formula RewriteR(const Formula& g) {
+    const Formula& a = g.child(0);
+    const Formula& b = g.child(1);
+    if (b.is_constant()) return b;
+    if (a.is_false()) return F::G(b);
+    if (a.is_true() || a == b || b.is_universal()) return b;
+    if (b.op() == Op::kR && b.child(0) == a) return b;  // a R (a R b) = a R b
+    if (a.op() == Op::kR && a.child(1) == b) return a;  // (a R b) R b = a R b
+    if (a.op() == Op::kX && b.op() == Op::kX) return F::X(F::R(a.child(0), b.child(0)));
+    return g;
+  }
+
+  static Formula RewriteW(const Formula& g) {
+    const Formula& a = g.child(0);
+    const Formula& b = g.child(1);
+    if (b.is_true() || a.is_true()) return F::True();
+    if (b.is_false()) return F::G(a);
+    if (a.is_false() || a == b) return b;
+    if (b.op() == Op::kW && b.child(0) == a) return b;  // a W (a W b) = a W b
+    if (a.op() == Op::kW && a.child(1) == b) return a;  // (a W b) W b = a W b
+    if (a.op() == Op::kX && b.op() == Op::kX) return F::X(F::W(a.child(0), b.child(0)));
+    return g;
+  }
+
+  static Formula RewriteM(const Formula& g) {
+    const Formula& a = g.child(0);
+    const Formula& b = g.child(1);
+    if (b.is_false() || a.is_false()) return F::False();
+    if (b.is_true()) return F::F(a);
+    if (a.is_true() || a == b) return b;
+    if (a.is_eventual() && b.is_eventual()) return F::And(a, b);
+    if (b.op() == Op::kM && b.child(0) == a) return b;  // a M (a M b) = a M b
+    if (a.op() == Op::kM && a.child(1) == b) return a;  // (a M b) M b = a M b
+    if (a.op() == Op::kX && b.op() == Op::kX) return F::X(F::M(a.child(0), b.child(0)));
+    return g;
+  }
+
+  // Rules for `&` (and, dually, `|`): complements, absorption, merging.
+  Formula RewriteNary(const Formula& g) {
+    const bool is_and = g.op() == Op::kAnd;
+    const Op dual = is_and ? Op::kOr : Op::kAnd;
+    const std::vector<Formula>& kids = g.children();
+    const FormulaSet present(kids.begin(), kids.end());
+
+    // p & !p = 0 (and any f with its NNF negation); p | !p = 1.
+    for (const Formula& k : kids) {
+      const Formula negated = k.op() == Op::kNot ? k.child(0) : nnf_.Run(k, true);
+      if (present.count(negated) != 0) return F::Constant(!is_and);
+    }
+
+    // Absorption: a & (a | b) = a;  a | (a & b) = a.
+    std::vector<Formula> kept;
+    kept.reserve(kids.size());
+    bool changed = false;
+    for (const Formula& k : kids) {
+      bool absorbed = false;
+      if (k.op() == dual) {
+        for (std::size_t i = 0; i < k.num_children() && !absorbed; ++i) {
+          absorbed = present.count(k.child(i)) != 0;
+        }
+      }
+      if (absorbed) {
+        changed = true;
+      } else {
+        kept.push_back(k);
+      }
+    }
+
+    // Merging. For `&`: G, X, F G children merge; U and W by their right operand,
+    // R and M by their left. For `|`: F, X, G F; U and W by left, R and M by right.
+    const Op unary_merge = is_and ? Op::kG : Op::kF;
+    const Op inner_merge = is_and ? Op::kF : Op::kG;  // F G a & F G b, G F a | G F b
+    std::vector<Formula> unary_args, x_args, nested_args, rest;
+    std::map<std::pair<Op, std::uint32_t>, std::vector<Formula>> groups;  // (op, shared id)
+    std::map<std::pair<Op, std::uint32_t>, Formula> shared;
+    for (const Formula& k : kept) {
+      const Op op = k.op();
+      if (op == unary_merge) {
+        unary_args.push_back(k.child(0));
+      } else if (op == Op::kX) {
+        x_args.push_back(k.child(0));
+      } else if (op == inner_merge && k.child(0).op() == unary_merge) {
+        nested_args.push_back(k.child(0).child(0));
+      } else if (op == Op::kU || op == Op::kW || op == Op::kR || op == Op::kM) {
+        // Which operand is shared for this operator under this connective.
+        const bool share_right = (op == Op::kU || op == Op::kW) == is_and;
+        const Formula common = share_right ? k.child(1) : k.child(0);
+        const auto key = std::make_pair(op, common.id());
+        groups[key].push_back(share_right ? k.child(0) : k.child(1));
+        shared.emplace(key, common);
+      } else {
+        rest.push_back(k);
+      }
+    }
+    auto combine = [&](std::vector<Formula> args) {
+      return is_and ? F::And(std::move(args)) : F::Or(std::move(args));
+    };
+    std::vector<Formula> out = rest;
+    auto emit = [&](std::vector<Formula>& args, auto make) {
+      if (args.empty()) return;
+      if (args.size() > 1) changed = true;
+      out.push_back(args.size() == 1 ? make(args[0]) : make(combine(args)));
+    };
+    emit(unary_args, [&](const Formula& a) { return F::Make(unary_merge, {a}); });
+    emit(x_args, [](const Formula& a) { return F::X(a); });
+    emit(nested_args,
+         [&](const Formula& a) { return F::Make(inner_merge, {F::Make(unary_merge, {a})}); });
+    for (auto& [key, args] : groups) {
+      const Op op = key.first;
+      const Formula& common = shared.at(key);
+      const bool share_right = (op == Op::kU || op == Op::kW) == is_and;
+      emit(args, [&](const Formula& a) {
+        return share_right ? F::Make(op, {a, common}) : F::Make(op, {common, a});
+      });
+    }
+    if (!changed) return g;
+    return combine(std::move(out));
+  }
+
+  NnfBuilder nnf_;
+  std::unordered_map<Formula, Formula, FormulaHash> memo_;
+  int active_ = 0;
+};
+
+}  // namespace
+
+Formula ToNnf(const Formula& f) { return NnfBuilder().Run(f, false); }
+Formula NegateNnf(const Formula& f) { return NnfBuilder().Run(f, true); }
+Formula Simplify(const Formula& f) { return Simplifier().Run(f); }
+
+}  // namespace rtlplan::logic

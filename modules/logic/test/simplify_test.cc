@@ -1,0 +1,88 @@
+#include "rtlplan/logic/simplify.h"
+
+#include <gtest/gtest.h>
+
+#include "rtlplan/logic/parser.h"
+#include "rtlplan/logic/printer.h"
+
+namespace rtlplan::logic {
+namespace {
+
+std::string S(std::string_view text) { return ToString(Simplify(ParseOrThrow(text))); }
+std::string N(std::string_view text) { return ToString(ToNnf(ParseOrThrow(text))); }
+
+TEST(Nnf, PushesNegationsToPropositions) {
+  EXPECT_EQ(N("!(a U b)"), "!a R !b");
+  EXPECT_EQ(N("!(a W b)"), "!a M !b");
+  EXPECT_EQ(N("!G F a"), "FG!a");
+  EXPECT_EQ(N("!X(a & b)"), "X(!a | !b)");
+  EXPECT_EQ(N("a -> b"), "!a | b");
+  EXPECT_EQ(N("!(a -> b)"), "a & !b");
+  EXPECT_EQ(N("a <-> b"), "a & b | !a & !b");
+  EXPECT_EQ(N("a xor b"), "a & !b | !a & b");
+  EXPECT_EQ(N("!(a xor b)"), "a & b | !a & !b");
+  EXPECT_EQ(ToString(NegateNnf(ParseOrThrow("G(a -> F b)"))), "F(a & G!b)");
+}
+
+TEST(Simplify, Constants) {
+  EXPECT_EQ(S("X true"), "1");
+  EXPECT_EQ(S("a U false"), "0");
+  EXPECT_EQ(S("true U a"), "Fa");
+  EXPECT_EQ(S("false R a"), "Ga");
+  EXPECT_EQ(S("a W false"), "Ga");
+  EXPECT_EQ(S("a M true"), "Fa");
+  EXPECT_EQ(S("G false | a"), "a");
+  EXPECT_EQ(S("F(a & false)"), "0");
+}
+
+TEST(Simplify, IdempotenceAndAbsorption) {
+  EXPECT_EQ(S("a U a"), "a");
+  EXPECT_EQ(S("a & (a | b)"), "a");
+  EXPECT_EQ(S("a | (a & b)"), "a");
+  EXPECT_EQ(S("a & !a"), "0");
+  EXPECT_EQ(S("Fa | !Fa"), "1");
+  EXPECT_EQ(S("G a & F !a"), "0");
+}
+
+TEST(Simplify, NestedTemporalOperators) {
+  EXPECT_EQ(S("F F a"), "Fa");
+  EXPECT_EQ(S("G G a"), "Ga");
+  EXPECT_EQ(S("G F G a"), "FGa");
+  EXPECT_EQ(S("F G F a"), "GFa");
+  EXPECT_EQ(S("X G F a"), "GFa");
+  EXPECT_EQ(S("b U F a"), "Fa");
+  EXPECT_EQ(S("b R G a"), "Ga");
+  EXPECT_EQ(S("F(a U b)"), "Fb");
+  EXPECT_EQ(S("G(a R b)"), "Gb");
+  EXPECT_EQ(S("G(a W b)"), "G(a | b)");
+  EXPECT_EQ(S("a U (a U b)"), "a U b");
+  EXPECT_EQ(S("(a U b) U b"), "a U b");
+  EXPECT_EQ(S("F X a"), "XFa");
+  EXPECT_EQ(S("X a U X b"), "X(a U b)");
+}
+
+TEST(Simplify, MergesOverConjunctionsAndDisjunctions) {
+  EXPECT_EQ(S("G a & G b"), "G(a & b)");
+  EXPECT_EQ(S("F a | F b"), "F(a | b)");
+  EXPECT_EQ(S("X a & X b & c"), "c & X(a & b)");
+  EXPECT_EQ(S("F G a & F G b"), "FG(a & b)");
+  EXPECT_EQ(S("G F a | G F b"), "GF(a | b)");
+  EXPECT_EQ(S("(a U c) & (b U c)"), "(a & b) U c");
+  EXPECT_EQ(S("(a U b) | (a U c)"), "a U (b | c)");
+  EXPECT_EQ(S("(a R b) & (a R c)"), "a R (b & c)");
+  EXPECT_EQ(S("(a R c) | (b R c)"), "(a | b) R c");
+}
+
+TEST(Simplify, ThePapersFig3Formula) {
+  EXPECT_EQ(S("G(h -> s) & G(!h -> F p)"), "G((h | Fp) & (!h | s))");
+}
+
+TEST(Simplify, IsIdempotent) {
+  for (const char* text : {"G(a -> X(b U c)) & F G !d", "(a W b) M (X c R d)", "!(a <-> F b)"}) {
+    const Formula once = Simplify(ParseOrThrow(text));
+    EXPECT_EQ(Simplify(once), once) << text;
+  }
+}
+
+}  // namespace
+}  // namespace rtlplan::logic

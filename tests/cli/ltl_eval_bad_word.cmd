@@ -1,0 +1,1 @@
+ltl eval "G a" --word "a; cycle{a & !a}"

@@ -1,0 +1,1 @@
+ltl print -F no/such/file.ltl

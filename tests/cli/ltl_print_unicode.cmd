@@ -1,0 +1,1 @@
+ltl print --syntax unicode -F examples/specs/whiteboard_paper.ltl

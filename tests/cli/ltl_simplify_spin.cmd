@@ -1,0 +1,1 @@
+ltl simplify "G(h -> s) & G(!h -> F p)" --syntax spin

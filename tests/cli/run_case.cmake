@@ -1,0 +1,27 @@
+# Runs one CLI case: CASE is a .cmd file whose first line holds the arguments
+# (after `rtlplan`); stdout, stderr and the exit code are compared with the
+# .expected file beside it. RTLPLAN_UPDATE_GOLDEN=1 rewrites it instead.
+cmake_policy(VERSION 3.25)
+file(STRINGS "${CASE}" lines)
+list(GET lines 0 args_line)
+separate_arguments(args UNIX_COMMAND "${args_line}")
+execute_process(COMMAND "${RTLPLAN}" ${args}
+  WORKING_DIRECTORY "${SOURCE_DIR}"
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+set(actual "$ rtlplan ${args_line}\n${out}")
+if(NOT err STREQUAL "")
+  string(APPEND actual "[stderr]\n${err}")
+endif()
+string(APPEND actual "[exit ${rc}]\n")
+string(REGEX REPLACE "\\.cmd$" ".expected" expected_file "${CASE}")
+if("$ENV{RTLPLAN_UPDATE_GOLDEN}" STREQUAL "1")
+  file(WRITE "${expected_file}" "${actual}")
+  return()
+endif()
+if(NOT EXISTS "${expected_file}")
+  message(FATAL_ERROR "missing ${expected_file}; create it with RTLPLAN_UPDATE_GOLDEN=1\n${actual}")
+endif()
+file(READ "${expected_file}" expected)
+if(NOT expected STREQUAL actual)
+  message(FATAL_ERROR "CLI output differs from ${expected_file}\n--- expected\n${expected}--- actual\n${actual}")
+endif()
