@@ -24,6 +24,8 @@ add_test(NAME packaging.consumer_builds_against_install
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/packaging_work
     -DGENERATOR=${CMAKE_GENERATOR}
     -DCXX=${CMAKE_CXX_COMPILER}
+    "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
+    "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/packaging/run.cmake)
 set_tests_properties(packaging.consumer_builds_against_install PROPERTIES LABELS integration
   TIMEOUT 300)

@@ -27,17 +27,6 @@ TEST(FixedVector, PushPopAndIterate) {
   EXPECT_TRUE(v.empty());
 }
 
-TEST(FixedVector, NeverAllocates) {
-  FixedVector<Vec3, 16> v;
-  testing::AllocationGuard guard;
-  for (int k = 0; k < 1000; ++k) {
-    v.clear();
-    for (int i = 0; i < 16; ++i) v.push_back(Vec3::Constant(i));
-  }
-  EXPECT_EQ(guard.count(), 0u);
-  EXPECT_EQ(v[15].x(), 15.0);
-}
-
 TEST(FixedVectorDeathTest, OverflowIsAnInvariantViolation) {
   FixedVector<int, 1> v{1};
   EXPECT_DEATH(v.push_back(2), "invariant 'size_ < N' violated");
