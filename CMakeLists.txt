@@ -29,6 +29,7 @@ endif()
 
 add_subdirectory(modules/core)
 add_subdirectory(modules/logic)
+add_subdirectory(modules/automata)
 
 if(RTLPLAN_BUILD_APPS)
   add_subdirectory(apps/cli)

@@ -21,4 +21,7 @@ using Runner = std::function<int(Streams&)>;
 /// `rtlplan ltl print|simplify|random|eval`.
 void AddLtlCommand(CLI::App& app, Runner& runner);
 
+/// `rtlplan translate` and `rtlplan hoa`.
+void AddTranslateCommand(CLI::App& app, Runner& runner);
+
 }  // namespace rtlplan::cli

@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   rtlplan::cli::Runner runner;
   rtlplan::cli::AddLtlCommand(app, runner);
+  rtlplan::cli::AddTranslateCommand(app, runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

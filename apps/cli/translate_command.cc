@@ -1,0 +1,149 @@
+// `rtlplan translate`: LTL to Büchi automata, printed as HOA, DOT or statistics;
+// `rtlplan hoa FILE`: read an automaton (e.g. from Spot) and report on it.
+#include <chrono>
+#include <fstream>
+#include <iomanip>
+#include <memory>
+#include <sstream>
+
+#include "commands.h"
+#include "rtlplan/automata/io.h"
+#include "rtlplan/automata/translate.h"
+#include "rtlplan/logic/parser.h"
+#include "rtlplan/logic/printer.h"
+
+namespace rtlplan::cli {
+namespace {
+
+struct TranslateCliOptions {
+  std::vector<std::string> formulas;
+  std::vector<std::string> files;
+  bool dot = false, stats = false, hoa = false, tgba = false;
+  bool no_simplify = false, no_simulation = false;
+  std::string hoa_file;
+};
+
+bool ReadText(const std::string& file, Streams& s, std::string& text) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    s.err << file << ": error: cannot open the file\n";
+    return false;
+  }
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  text = ss.str();
+  return true;
+}
+
+int RunTranslate(const TranslateCliOptions& o, Streams& s) {
+  std::vector<logic::Formula> formulas;
+  std::vector<std::string> texts;
+  bool ok = true;
+  for (std::size_t i = 0; i < o.formulas.size(); ++i) {
+    logic::ParseResult r = logic::Parse(o.formulas[i], {.source_name = "<formula>"});
+    s.err << Render(r.diagnostics, r.input);
+    if (r.ok()) {
+      formulas.push_back(r.formula);
+      texts.push_back(o.formulas[i]);
+    } else {
+      ok = false;
+    }
+  }
+  for (const std::string& file : o.files) {
+    std::string text;
+    if (!ReadText(file, s, text)) {
+      ok = false;
+      continue;
+    }
+    logic::ParseLinesResult r = logic::ParseLines(text, file);
+    s.err << Render(r.diagnostics, text);
+    if (!r.ok()) ok = false;
+    for (std::size_t i = 0; i < r.formulas.size(); ++i) {
+      formulas.push_back(r.formulas[i]);
+      texts.push_back(std::string(SourceLine(text, r.lines[i])));
+    }
+  }
+  if (formulas.empty()) {
+    if (ok) s.err << "rtlplan translate: error: no formula given (pass one, or -F FILE)\n";
+    return 1;
+  }
+  automata::TranslateOptions to;
+  to.state_based = !o.tgba;
+  to.simplify = !o.no_simplify;
+  to.simulation = !o.no_simulation;
+  std::size_t total_states = 0, total_edges = 0;
+  double total_ms = 0, worst_ms = 0;
+  for (std::size_t i = 0; i < formulas.size(); ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const automata::Automaton a = automata::Translate(formulas[i], to);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    total_states += a.num_states();
+    total_edges += a.num_edges();
+    total_ms += ms;
+    worst_ms = std::max(worst_ms, ms);
+    if (o.stats) {
+      s.out << a.num_states() << " states, " << a.num_edges() << " edges, " << std::fixed
+            << std::setprecision(3) << ms << " ms";
+      if (!a.state_based()) s.out << ", " << a.num_acc_sets() << " acceptance sets";
+      if (a.IsDeterministic()) s.out << ", deterministic";
+      s.out << "\t" << logic::ToString(formulas[i]) << "\n";
+    } else if (o.dot) {
+      s.out << automata::ToDot(a, logic::ToString(formulas[i], logic::Syntax::kUnicode));
+    } else {
+      s.out << automata::ToHoa(a, {.name = logic::ToString(formulas[i])});
+    }
+  }
+  if (o.stats && formulas.size() > 1) {
+    s.out << "total: " << formulas.size() << " formulas, " << total_states << " states, "
+          << total_edges << " edges, " << std::fixed << std::setprecision(1) << total_ms
+          << " ms (slowest " << std::setprecision(3) << worst_ms << " ms)\n";
+  }
+  return ok ? 0 : 1;
+}
+
+int RunHoa(const TranslateCliOptions& o, Streams& s) {
+  std::string text;
+  if (!ReadText(o.hoa_file, s, text)) return 1;
+  Result<automata::Automaton> r =
+      automata::ReadHoa(text, {.source_name = o.hoa_file, .state_based = !o.tgba});
+  s.err << Render(r.diagnostics(), text);
+  if (!r.ok()) return 1;
+  const automata::Automaton& a = r.value();
+  if (o.dot) {
+    s.out << automata::ToDot(a, o.hoa_file);
+  } else if (o.hoa) {
+    s.out << automata::ToHoa(a);
+  } else {
+    s.out << a.num_states() << " states, " << a.num_edges() << " edges, " << a.aps().size()
+          << " propositions, " << (a.state_based() ? "state-based Büchi" : "generalized Büchi")
+          << (a.IsDeterministic() ? ", deterministic" : "") << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+void AddTranslateCommand(CLI::App& app, Runner& runner) {
+  auto o = std::make_shared<TranslateCliOptions>();
+  CLI::App* tr = app.add_subcommand("translate", "translate LTL formulas to Büchi automata");
+  tr->add_option("formula", o->formulas, "LTL formulas in Spot's syntax");
+  tr->add_option("-F,--file", o->files, "read formulas from FILE, one a line");
+  tr->add_flag("--hoa", o->hoa, "print HOA v1 (the default)");
+  tr->add_flag("--dot", o->dot, "print Graphviz DOT");
+  tr->add_flag("--stats", o->stats, "print states, edges and time per formula");
+  tr->add_flag("--tgba", o->tgba, "transition-based generalized Büchi instead of state-based");
+  tr->add_flag("--no-simplify", o->no_simplify, "skip formula simplification");
+  tr->add_flag("--no-simulation", o->no_simulation, "skip simulation-based reductions");
+  tr->callback([o, &runner] { runner = [o](Streams& s) { return RunTranslate(*o, s); }; });
+
+  CLI::App* hoa = app.add_subcommand("hoa", "read a HOA automaton and report on it");
+  hoa->add_option("file", o->hoa_file, "the HOA file")->required();
+  hoa->add_flag("--stats", o->stats, "print its size (the default)");
+  hoa->add_flag("--dot", o->dot, "print Graphviz DOT");
+  hoa->add_flag("--hoa", o->hoa, "print it again as HOA (after degeneralization)");
+  hoa->add_flag("--tgba", o->tgba, "keep generalized acceptance");
+  hoa->callback([o, &runner] { runner = [o](Streams& s) { return RunHoa(*o, s); }; });
+}
+
+}  // namespace rtlplan::cli

@@ -1,0 +1,10 @@
+rtlplan_add_module(NAME automata
+  SOURCES src/bdd.cc src/automaton.cc src/postprocess.cc src/translate.cc src/hoa_write.cc src/hoa_read.cc
+  DEPS rtlplan::logic rtlplan::core)
+
+rtlplan_add_test(NAME automata_unit_tests LABEL unit
+  SOURCES test/bdd_test.cc test/translate_test.cc
+  DEPS rtlplan::automata)
+rtlplan_add_test(NAME automata_property_tests LABEL property
+  SOURCES test/translate_property_test.cc
+  DEPS rtlplan::automata)

@@ -1,0 +1,89 @@
+#pragma once
+/// @file
+/// A small reduced ordered binary decision diagram package: the Boolean
+/// engine of the translator (edge labels, simulation signatures) and of the
+/// HOA reader.
+///
+/// Nodes live in one `BddManager` and are named by 32-bit indices (`Bdd`);
+/// 0 is false and 1 is true. Variables are ordered by index. Nodes are never
+/// freed before the manager: a manager serves one translation or one file.
+/// Every operation is memoised in direct-mapped caches.
+///
+/// Allocates: when it creates nodes.  Throws: std::length_error past 2^31 nodes.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace rtlplan::automata {
+
+using Bdd = std::uint32_t;
+inline constexpr Bdd kBddFalse = 0;
+inline constexpr Bdd kBddTrue = 1;
+
+/// A conjunction of literals over variables 0..63: variable v is in the cube
+/// when bit v of `care` is set, positive when bit v of `value` is set too.
+struct Cube {
+  std::uint64_t care = 0;   ///< which variables appear
+  std::uint64_t value = 0;  ///< their polarity (subset of care)
+  friend bool operator==(const Cube&, const Cube&) = default;
+};
+
+class BddManager {
+ public:
+  BddManager();
+
+  /// The variable v (a positive literal) and its negation.
+  Bdd Var(int v);
+  Bdd NotVar(int v);
+
+  Bdd Not(Bdd a);
+  Bdd And(Bdd a, Bdd b);
+  Bdd Or(Bdd a, Bdd b);
+  /// a & !b
+  Bdd Diff(Bdd a, Bdd b) { return And(a, Not(b)); }
+  Bdd Ite(Bdd c, Bdd t, Bdd e) { return Or(And(c, t), And(Not(c), e)); }
+  bool Implies(Bdd a, Bdd b) { return Diff(a, b) == kBddFalse; }
+
+  /// Existential quantification of the variables at or above `first_var`.
+  Bdd ExistsFrom(Bdd a, int first_var);
+
+  /// The BDD of a cube (variables < 64).
+  Bdd FromCube(const Cube& c);
+
+  /// An irredundant sum of products of `a` (Minato–Morreale), over variables < 64.
+  std::vector<Cube> Isop(Bdd a);
+
+  /// Value of `a` under an assignment of variables 0..63 (bit v = variable v).
+  bool Evaluate(Bdd a, std::uint64_t assignment) const;
+
+  /// One satisfying cube of `a` (empty cube for true); `a` must not be false.
+  Cube SatOne(Bdd a) const;
+
+  int var(Bdd a) const { return static_cast<int>(nodes_[a].var); }
+  Bdd low(Bdd a) const { return nodes_[a].lo; }
+  Bdd high(Bdd a) const { return nodes_[a].hi; }
+  std::size_t num_nodes() const { return nodes_.size(); }
+
+ private:
+  struct Node {
+    std::uint32_t var;
+    Bdd lo, hi;
+  };
+  struct CacheEntry {
+    std::uint32_t op = 0xffffffffu;
+    Bdd a = 0, b = 0, result = 0;
+  };
+  static constexpr std::uint32_t kTerminal = 0xffffffffu;
+
+  Bdd Make(std::uint32_t var, Bdd lo, Bdd hi);
+  void GrowUnique();
+  CacheEntry& Slot(std::uint32_t op, Bdd a, Bdd b);
+  Bdd IsopRec(Bdd lower, Bdd upper, std::vector<Cube>& out, Cube prefix, Bdd& cover);
+
+  std::vector<Node> nodes_;
+  std::vector<Bdd> unique_;  // open addressing, 0 = empty slot
+  std::vector<CacheEntry> cache_;
+};
+
+}  // namespace rtlplan::automata

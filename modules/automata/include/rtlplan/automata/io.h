@@ -1,0 +1,43 @@
+#pragma once
+/// @file
+/// Reading and writing automata: HOA v1 (the Hanoi Omega-Automata format, as
+/// Spot's `ltl2tgba -H` writes and `autfilt` reads) and DOT for people.
+///
+/// The HOA reader accepts state- and transition-based (generalized) Büchi
+/// acceptance (`Inf(0)&Inf(1)&...`, `t` for "all runs"), explicit labels over
+/// AP indices and `@aliases`, and implicit labels (`properties: implicit-labels`);
+/// several start states are joined by a fresh initial state. Generalized or
+/// transition-based acceptance is degeneralized on load when
+/// `HoaReadOptions::state_based` asks for the planner's form. Every problem is a
+/// Diagnostic with line and column; the reader never throws on bad text.
+///
+/// Allocates: yes.  Throws: only std::bad_alloc.
+
+#include <string>
+#include <string_view>
+
+#include "rtlplan/automata/automaton.h"
+#include "rtlplan/core/result.h"
+
+namespace rtlplan::automata {
+
+struct HoaWriteOptions {
+  std::string name;  ///< the `name:` header line, e.g. the formula; none when empty
+};
+
+/// Writes HOA v1.
+std::string ToHoa(const Automaton& a, const HoaWriteOptions& options = {});
+
+struct HoaReadOptions {
+  std::string source_name = "<hoa>";  ///< used in diagnostics
+  bool state_based = true;            ///< degeneralize to state-based Büchi on load
+};
+
+/// Reads one HOA v1 automaton.
+Result<Automaton> ReadHoa(std::string_view text, const HoaReadOptions& options = {});
+
+/// Writes Graphviz DOT: accepting states double-circled (or accepting edges
+/// annotated with their sets), labels in readable Spot syntax.
+std::string ToDot(const Automaton& a, std::string_view title = {});
+
+}  // namespace rtlplan::automata

@@ -1,0 +1,39 @@
+#pragma once
+/// @file
+/// LTL → Büchi automata, our own translator (the paper uses Spot 2.0, §IV-A).
+///
+/// Pipeline, after Spot's: formula simplification (logic::Simplify); a tableau
+/// translation to a transition-based generalized Büchi automaton in which a
+/// state is the conjunction of the obligations still to be met (Couvreur's
+/// construction: each state formula is expanded into "label now ∧ X next",
+/// with one acceptance set per eventuality `a U b`, `F b`, `a M b`, which an
+/// edge belongs to unless it postpones that eventuality); removal of useless
+/// states; direct-simulation reduction (merging mutually simulating states,
+/// trimming edges covered by a bigger brother); then, for state-based output,
+/// SCC-aware degeneralization with level skipping and a level cache, followed by
+/// a second simulation pass.
+///
+/// Allocates: yes.  Throws: std::length_error when the formula has more than 32
+/// eventualities or more than 64 propositions, or the automaton exceeds
+/// `max_states`.
+
+#include <cstdint>
+
+#include "rtlplan/automata/automaton.h"
+#include "rtlplan/logic/formula.h"
+
+namespace rtlplan::automata {
+
+struct TranslateOptions {
+  bool state_based = true;    ///< state-based Büchi (the planner's input) or TGBA
+  bool simplify = true;       ///< run logic::Simplify first
+  bool simulation = true;     ///< simulation-based reductions
+  std::uint32_t max_states = 200000;  ///< refuse larger tableaux
+};
+
+/// Translates `f`; the automaton's propositions are those of `f`, sorted by name,
+/// unless `aps` lists them (a superset, in the order wanted).
+Automaton Translate(const logic::Formula& f, const TranslateOptions& options = {},
+                    const std::vector<std::string>& aps = {});
+
+}  // namespace rtlplan::automata

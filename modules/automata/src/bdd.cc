@@ -1,0 +1,209 @@
+#include "rtlplan/automata/bdd.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace rtlplan::automata {
+namespace {
+
+std::uint64_t Hash3(std::uint64_t a, std::uint64_t b, std::uint64_t c) {
+  std::uint64_t h = a * 0x9e3779b97f4a7c15ULL;
+  h ^= b + 0x7f4a7c159e3779b9ULL + (h << 6) + (h >> 2);
+  h ^= c * 0xbf58476d1ce4e5b9ULL + (h << 6) + (h >> 2);
+  h ^= h >> 31;
+  return h;
+}
+
+enum : std::uint32_t { kOpAnd = 1, kOpNot = 2, kOpOr = 3, kOpExists = 4 };
+
+}  // namespace
+
+BddManager::BddManager() : unique_(1 << 12, 0), cache_(1 << 14) {
+  nodes_.push_back({kTerminal, 0, 0});  // false
+  nodes_.push_back({kTerminal, 1, 1});  // true
+}
+
+void BddManager::GrowUnique() {
+  std::vector<Bdd> bigger(unique_.size() * 2, 0);
+  const std::size_t mask = bigger.size() - 1;
+  for (Bdd n : unique_) {
+    if (n == 0) continue;
+    const Node& x = nodes_[n];
+    for (std::size_t i = Hash3(x.var, x.lo, x.hi) & mask;; i = (i + 1) & mask) {
+      if (bigger[i] == 0) {
+        bigger[i] = n;
+        break;
+      }
+    }
+  }
+  unique_.swap(bigger);
+  // The operation cache grows with the table, up to 4M entries.
+  if (cache_.size() < (1u << 22) && cache_.size() < unique_.size() * 2) {
+    cache_.assign(unique_.size() * 2, CacheEntry{});
+  }
+}
+
+Bdd BddManager::Make(std::uint32_t var, Bdd lo, Bdd hi) {
+  if (lo == hi) return lo;
+  if ((nodes_.size() + 1) * 2 > unique_.size()) GrowUnique();
+  const std::size_t mask = unique_.size() - 1;
+  for (std::size_t i = Hash3(var, lo, hi) & mask;; i = (i + 1) & mask) {
+    const Bdd n = unique_[i];
+    if (n == 0) {
+      if (nodes_.size() >= 0x7fffffffu) throw std::length_error("BddManager: too many nodes");
+      const Bdd id = static_cast<Bdd>(nodes_.size());
+      nodes_.push_back({var, lo, hi});
+      unique_[i] = id;
+      return id;
+    }
+    const Node& x = nodes_[n];
+    if (x.var == var && x.lo == lo && x.hi == hi) return n;
+  }
+}
+
+BddManager::CacheEntry& BddManager::Slot(std::uint32_t op, Bdd a, Bdd b) {
+  return cache_[Hash3(op, a, b) & (cache_.size() - 1)];
+}
+
+Bdd BddManager::Var(int v) { return Make(static_cast<std::uint32_t>(v), kBddFalse, kBddTrue); }
+Bdd BddManager::NotVar(int v) { return Make(static_cast<std::uint32_t>(v), kBddTrue, kBddFalse); }
+
+Bdd BddManager::Not(Bdd a) {
+  if (a <= 1) return 1 - a;
+  CacheEntry& e = Slot(kOpNot, a, 0);
+  if (e.op == kOpNot && e.a == a) return e.result;
+  const Node n = nodes_[a];
+  const Bdd lo = Not(n.lo);
+  const Bdd hi = Not(n.hi);
+  const Bdd r = Make(n.var, lo, hi);
+  CacheEntry& slot = Slot(kOpNot, a, 0);  // the cache may have been resized
+  slot = {kOpNot, a, 0, r};
+  return r;
+}
+
+Bdd BddManager::And(Bdd a, Bdd b) {
+  if (a == kBddFalse || b == kBddFalse) return kBddFalse;
+  if (a == kBddTrue) return b;
+  if (b == kBddTrue || a == b) return a;
+  if (a > b) std::swap(a, b);
+  {
+    const CacheEntry& e = Slot(kOpAnd, a, b);
+    if (e.op == kOpAnd && e.a == a && e.b == b) return e.result;
+  }
+  const Node na = nodes_[a], nb = nodes_[b];
+  const std::uint32_t v = std::min(na.var, nb.var);
+  const Bdd lo = And(na.var == v ? na.lo : a, nb.var == v ? nb.lo : b);
+  const Bdd hi = And(na.var == v ? na.hi : a, nb.var == v ? nb.hi : b);
+  const Bdd r = Make(v, lo, hi);
+  Slot(kOpAnd, a, b) = {kOpAnd, a, b, r};
+  return r;
+}
+
+Bdd BddManager::Or(Bdd a, Bdd b) {
+  if (a == kBddTrue || b == kBddTrue) return kBddTrue;
+  if (a == kBddFalse) return b;
+  if (b == kBddFalse || a == b) return a;
+  if (a > b) std::swap(a, b);
+  {
+    const CacheEntry& e = Slot(kOpOr, a, b);
+    if (e.op == kOpOr && e.a == a && e.b == b) return e.result;
+  }
+  const Node na = nodes_[a], nb = nodes_[b];
+  const std::uint32_t v = std::min(na.var, nb.var);
+  const Bdd lo = Or(na.var == v ? na.lo : a, nb.var == v ? nb.lo : b);
+  const Bdd hi = Or(na.var == v ? na.hi : a, nb.var == v ? nb.hi : b);
+  const Bdd r = Make(v, lo, hi);
+  Slot(kOpOr, a, b) = {kOpOr, a, b, r};
+  return r;
+}
+
+Bdd BddManager::ExistsFrom(Bdd a, int first_var) {
+  if (a <= 1) return a;
+  const Node n = nodes_[a];
+  if (n.var < static_cast<std::uint32_t>(first_var)) {
+    const std::uint32_t key = kOpExists + (static_cast<std::uint32_t>(first_var) << 3);
+    {
+      const CacheEntry& e = Slot(key, a, 0);
+      if (e.op == key && e.a == a) return e.result;
+    }
+    const Bdd lo = ExistsFrom(n.lo, first_var);
+    const Bdd hi = ExistsFrom(n.hi, first_var);
+    const Bdd r = Make(n.var, lo, hi);
+    Slot(key, a, 0) = {key, a, 0, r};
+    return r;
+  }
+  // Every variable below is quantified: the result is true unless a is false.
+  return kBddTrue;
+}
+
+Bdd BddManager::FromCube(const Cube& c) {
+  Bdd r = kBddTrue;
+  for (int v = 63; v >= 0; --v) {
+    if ((c.care >> v) & 1) r = And(((c.value >> v) & 1) ? Var(v) : NotVar(v), r);
+  }
+  return r;
+}
+
+bool BddManager::Evaluate(Bdd a, std::uint64_t assignment) const {
+  while (a > 1) {
+    const Node& n = nodes_[a];
+    a = ((assignment >> n.var) & 1) ? n.hi : n.lo;
+  }
+  return a == kBddTrue;
+}
+
+Cube BddManager::SatOne(Bdd a) const {
+  Cube c;
+  while (a > 1) {
+    const Node& n = nodes_[a];
+    const std::uint64_t bit = std::uint64_t{1} << n.var;
+    c.care |= bit;
+    if (n.lo != kBddFalse) {
+      a = n.lo;
+    } else {
+      c.value |= bit;
+      a = n.hi;
+    }
+  }
+  return c;
+}
+
+// Minato–Morreale: an irredundant cover C with lower <= C <= upper; returns C.
+Bdd BddManager::IsopRec(Bdd lower, Bdd upper, std::vector<Cube>& out, Cube prefix, Bdd& cover) {
+  if (lower == kBddFalse) {
+    cover = kBddFalse;
+    return kBddFalse;
+  }
+  if (upper == kBddTrue) {
+    out.push_back(prefix);
+    cover = kBddTrue;
+    return kBddTrue;
+  }
+  const std::uint32_t vl = lower <= 1 ? kTerminal : nodes_[lower].var;
+  const std::uint32_t vu = upper <= 1 ? kTerminal : nodes_[upper].var;
+  const std::uint32_t v = std::min(vl, vu);
+  const Bdd l0 = vl == v ? nodes_[lower].lo : lower, l1 = vl == v ? nodes_[lower].hi : lower;
+  const Bdd u0 = vu == v ? nodes_[upper].lo : upper, u1 = vu == v ? nodes_[upper].hi : upper;
+  const std::uint64_t bit = std::uint64_t{1} << v;
+  // Cubes that need !v, cubes that need v, then cubes free of v.
+  Cube c0 = prefix, c1 = prefix;
+  c0.care |= bit;
+  c1.care |= bit;
+  c1.value |= bit;
+  Bdd r0, r1, rd;
+  IsopRec(Diff(l0, u1), u0, out, c0, r0);
+  IsopRec(Diff(l1, u0), u1, out, c1, r1);
+  const Bdd lower_d = Or(Diff(l0, r0), Diff(l1, r1));
+  IsopRec(lower_d, And(u0, u1), out, prefix, rd);
+  cover = Or(Or(And(NotVar(static_cast<int>(v)), r0), And(Var(static_cast<int>(v)), r1)), rd);
+  return cover;
+}
+
+std::vector<Cube> BddManager::Isop(Bdd a) {
+  std::vector<Cube> out;
+  Bdd cover;
+  IsopRec(a, a, out, Cube{}, cover);
+  return out;
+}
+
+}  // namespace rtlplan::automata

@@ -1,0 +1,62 @@
+#pragma once
+// The translator's working form of an automaton: BDD edge labels in one
+// manager, so that Boolean reasoning (merging, simulation) is cheap. Private
+// to the automata module.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "rtlplan/automata/automaton.h"
+#include "rtlplan/automata/bdd.h"
+
+namespace rtlplan::automata::detail {
+
+struct BEdge {
+  std::uint32_t dst = 0;
+  Bdd label = kBddTrue;
+  AccMarks acc = 0;
+};
+
+struct BddAutomaton {
+  BddManager* m = nullptr;
+  std::vector<std::string> aps;
+  int num_acc = 0;           // transition-based generalized Büchi sets
+  bool state_based = false;  // then `accepting` holds the acceptance
+  std::uint32_t initial = 0;
+  std::vector<std::vector<BEdge>> out;
+  std::vector<bool> accepting;
+
+  std::uint32_t num_states() const { return static_cast<std::uint32_t>(out.size()); }
+  std::size_t num_edges() const {
+    std::size_t n = 0;
+    for (const auto& o : out) n += o.size();
+    return n;
+  }
+  AccMarks all_marks() const {
+    return num_acc >= 32 ? ~AccMarks{0} : ((AccMarks{1} << num_acc) - 1);
+  }
+};
+
+/// Merges edges with the same destination (and marks), dropping false labels.
+void MergeParallelEdges(BddAutomaton& a);
+
+/// Removes states that are unreachable or cannot reach an accepting cycle, and
+/// clears acceptance that cannot matter (on edges between SCCs, in rejecting SCCs).
+void PruneUseless(BddAutomaton& a);
+
+/// Direct-simulation reduction: merges states that simulate each other and
+/// trims edges whose letters a "bigger brother" edge already covers. Repeats
+/// with PruneUseless until the automaton stops shrinking.
+void SimulationReduce(BddAutomaton& a);
+
+/// Transition-based generalized Büchi to state-based Büchi: SCC-aware, with
+/// level skipping and reuse of the level an SCC was first entered with.
+BddAutomaton Degeneralize(const BddAutomaton& a);
+
+/// Converts to the public form: labels as irredundant sums of products.
+Automaton ToAutomaton(const BddAutomaton& a);
+
+/// Converts from the public form, labels as BDDs in `m`.
+BddAutomaton FromAutomaton(const Automaton& a, BddManager& m);
+
+}  // namespace rtlplan::automata::detail

@@ -1,0 +1,548 @@
+// HOA v1 reader: lexer, header, body; labels to BDDs, then to cubes.
+#include <cctype>
+#include <map>
+#include <optional>
+
+#include "bdd_automaton.h"
+#include "rtlplan/automata/io.h"
+
+namespace rtlplan::automata {
+namespace {
+
+enum class T { kEnd, kHeader, kIdent, kInt, kString, kAlias, kPunct, kBody, kEndMark, kAbort, kBad };
+
+struct Token {
+  T kind = T::kEnd;
+  std::string text;
+  std::size_t offset = 0;
+  long long value = 0;
+};
+
+class HoaParser {
+ public:
+  HoaParser(std::string_view text, const HoaReadOptions& o) : text_(text), o_(o) {}
+
+  Result<Automaton> Run() {
+    Lex();
+    if (!ParseHeader() || !ParseBody()) return Result<Automaton>::Failure(std::move(diags_));
+    return Build();
+  }
+
+ private:
+  // --- Diagnostics and lexer ----------------------------------------------------------------
+  void Error(std::size_t offset, std::string message, std::size_t length = 1) {
+    Diagnostic d;
+    d.source = o_.source_name;
+    d.location = LocationOf(text_, offset);
+    d.length = static_cast<int>(length);
+    d.message = std::move(message);
+    diags_.push_back(std::move(d));
+  }
+
+  void Lex() {
+    std::size_t i = 0;
+    const std::size_t n = text_.size();
+    while (i < n) {
+      const char c = text_[i];
+      if (std::isspace(static_cast<unsigned char>(c))) {
+        ++i;
+        continue;
+      }
+      if (c == '/' && i + 1 < n && text_[i + 1] == '*') {
+        const std::size_t end = text_.find("*/", i + 2);
+        if (end == std::string_view::npos) {
+          Error(i, "unterminated comment", 2);
+          break;
+        }
+        i = end + 2;
+        continue;
+      }
+      const std::size_t start = i;
+      if (text_.substr(i, 8) == "--BODY--") {
+        tokens_.push_back({T::kBody, "--BODY--", start});
+        i += 8;
+      } else if (text_.substr(i, 7) == "--END--") {
+        tokens_.push_back({T::kEndMark, "--END--", start});
+        i += 7;
+      } else if (text_.substr(i, 9) == "--ABORT--") {
+        tokens_.push_back({T::kAbort, "--ABORT--", start});
+        i += 9;
+      } else if (c == '"') {
+        std::string s;
+        ++i;
+        while (i < n && text_[i] != '"') {
+          if (text_[i] == '\\' && i + 1 < n) ++i;
+          s += text_[i++];
+        }
+        if (i >= n) Error(start, "unterminated string");
+        else ++i;
+        tokens_.push_back({T::kString, s, start});
+      } else if (std::isdigit(static_cast<unsigned char>(c))) {
+        while (i < n && std::isdigit(static_cast<unsigned char>(text_[i]))) ++i;
+        Token t{T::kInt, std::string(text_.substr(start, i - start)), start};
+        t.value = t.text.size() > 9 ? -1 : std::stoll(t.text);
+        tokens_.push_back(t);
+      } else if (c == '@' || std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
+        ++i;
+        while (i < n && (std::isalnum(static_cast<unsigned char>(text_[i])) || text_[i] == '_' ||
+                         text_[i] == '-')) {
+          ++i;
+        }
+        std::string word(text_.substr(start, i - start));
+        if (c == '@') {
+          tokens_.push_back({T::kAlias, word, start});
+        } else if (i < n && text_[i] == ':') {
+          ++i;
+          tokens_.push_back({T::kHeader, word + ":", start});
+        } else {
+          tokens_.push_back({T::kIdent, word, start});
+        }
+      } else if (std::string_view("[]{}()!&|").find(c) != std::string_view::npos) {
+        tokens_.push_back({T::kPunct, std::string(1, c), start});
+        ++i;
+      } else {
+        Error(start, std::string("unexpected character '") + c + "'");
+        ++i;
+      }
+    }
+    tokens_.push_back({T::kEnd, "", n});
+  }
+
+  const Token& Peek() const { return tokens_[pos_]; }
+  const Token& Next() {
+    const Token& t = tokens_[pos_];
+    if (t.kind != T::kEnd) ++pos_;
+    return t;
+  }
+  bool IsPunct(const char* p) const { return Peek().kind == T::kPunct && Peek().text == p; }
+  bool Expect(const char* p) {
+    if (IsPunct(p)) {
+      Next();
+      return true;
+    }
+    Error(Peek().offset, std::string("expected '") + p + "', found " + Describe(Peek()));
+    return false;
+  }
+  static std::string Describe(const Token& t) {
+    return t.kind == T::kEnd ? std::string("the end of the file") : "'" + t.text + "'";
+  }
+
+  // --- Header --------------------------------------------------------------------------------
+  bool ParseHeader() {
+    if (Peek().kind != T::kHeader || Peek().text != "HOA:") {
+      Error(Peek().offset, "expected 'HOA: v1' at the start of the automaton");
+      return false;
+    }
+    Next();
+    if (Peek().kind != T::kIdent || Peek().text != "v1") {
+      Error(Peek().offset, "only HOA version v1 is supported, found " + Describe(Peek()));
+      return false;
+    }
+    Next();
+    while (Peek().kind == T::kHeader) {
+      const Token h = Next();
+      if (h.text == "States:") {
+        if (Peek().kind != T::kInt || Peek().value < 0) {
+          Error(Peek().offset, "expected the number of states after 'States:'");
+          return false;
+        }
+        num_states_ = Next().value;
+      } else if (h.text == "Start:") {
+        if (Peek().kind != T::kInt) {
+          Error(Peek().offset, "expected a state number after 'Start:'");
+          return false;
+        }
+        starts_.push_back({Next().value, h.offset});
+        if (IsPunct("&")) {
+          Error(Peek().offset, "alternating automata (conjunctions of start states) are not supported");
+          return false;
+        }
+      } else if (h.text == "AP:") {
+        if (Peek().kind != T::kInt) {
+          Error(Peek().offset, "expected the number of propositions after 'AP:'");
+          return false;
+        }
+        const Token count = Next();
+        while (Peek().kind == T::kString) aps_.push_back(Next().text);
+        if (static_cast<long long>(aps_.size()) != count.value) {
+          Error(count.offset, "'AP:' announces " + count.text + " propositions but lists " +
+                                  std::to_string(aps_.size()));
+          return false;
+        }
+        if (aps_.size() > 64) {
+          Error(count.offset, "at most 64 propositions are supported");
+          return false;
+        }
+      } else if (h.text == "Alias:") {
+        if (Peek().kind != T::kAlias) {
+          Error(Peek().offset, "expected an @alias name after 'Alias:'");
+          return false;
+        }
+        const std::string name = Next().text;
+        std::optional<Bdd> b = ParseLabelExpr();
+        if (!b) return false;
+        aliases_[name] = *b;
+      } else if (h.text == "Acceptance:") {
+        if (!ParseAcceptance()) return false;
+      } else if (h.text == "properties:") {
+        while (Peek().kind == T::kIdent) {
+          if (Peek().text == "implicit-labels") implicit_labels_ = true;
+          Next();
+        }
+      } else {
+        // acc-name:, name:, tool:, and any other header item: skip its values.
+        while (Peek().kind == T::kIdent || Peek().kind == T::kInt || Peek().kind == T::kString) {
+          Next();
+        }
+      }
+    }
+    if (Peek().kind != T::kBody) {
+      Error(Peek().offset, "expected a header item or '--BODY--', found " + Describe(Peek()));
+      return false;
+    }
+    Next();
+    if (!have_acceptance_) {
+      Error(0, "missing 'Acceptance:' header line");
+      return false;
+    }
+    return true;
+  }
+
+  // Acceptance: a conjunction of Inf(i) (generalized Büchi), `t` or `f`.
+  bool ParseAcceptance() {
+    if (Peek().kind != T::kInt) {
+      Error(Peek().offset, "expected the number of acceptance sets after 'Acceptance:'");
+      return false;
+    }
+    const Token count = Next();
+    num_sets_ = static_cast<int>(count.value);
+    if (num_sets_ > 32 || num_sets_ < 0) {
+      Error(count.offset, "at most 32 acceptance sets are supported");
+      return false;
+    }
+    have_acceptance_ = true;
+    const std::size_t start = Peek().offset;
+    if (Peek().kind == T::kIdent && (Peek().text == "t" || Peek().text == "f")) {
+      reject_all_ = Next().text == "f";
+      required_ = 0;
+      return true;
+    }
+    while (true) {
+      while (IsPunct("(")) Next();
+      if (Peek().kind != T::kIdent || Peek().text != "Inf") {
+        Error(start, "unsupported acceptance condition: only Büchi and generalized Büchi "
+                     "(Inf(0)&Inf(1)&...) are read");
+        return false;
+      }
+      Next();
+      if (!Expect("(")) return false;
+      if (IsPunct("!") || Peek().kind != T::kInt || Peek().value >= num_sets_) {
+        Error(Peek().offset, "expected an acceptance set number below " + count.text);
+        return false;
+      }
+      required_ |= AccMarks{1} << Next().value;
+      if (!Expect(")")) return false;
+      while (IsPunct(")")) Next();
+      if (IsPunct("&")) {
+        Next();
+        continue;
+      }
+      if (IsPunct("|")) {
+        Error(start, "unsupported acceptance condition: disjunctions (Rabin, Streett, parity) are "
+                     "not read; use Büchi or generalized Büchi");
+        return false;
+      }
+      return true;
+    }
+  }
+
+  // label-expr with | < & < !, over AP indices, t, f and @aliases.
+  std::optional<Bdd> ParseLabelExpr() {
+    std::optional<Bdd> l = ParseLabelAnd();
+    while (l && IsPunct("|")) {
+      Next();
+      std::optional<Bdd> r = ParseLabelAnd();
+      if (!r) return std::nullopt;
+      l = m_.Or(*l, *r);
+    }
+    return l;
+  }
+  std::optional<Bdd> ParseLabelAnd() {
+    std::optional<Bdd> l = ParseLabelAtom();
+    while (l && IsPunct("&")) {
+      Next();
+      std::optional<Bdd> r = ParseLabelAtom();
+      if (!r) return std::nullopt;
+      l = m_.And(*l, *r);
+    }
+    return l;
+  }
+  std::optional<Bdd> ParseLabelAtom() {
+    if (++depth_ > 500) {
+      Error(Peek().offset, "label nested too deeply");
+      return std::nullopt;
+    }
+    std::optional<Bdd> r;
+    const Token& t = Peek();
+    if (IsPunct("!")) {
+      Next();
+      std::optional<Bdd> a = ParseLabelAtom();
+      if (a) r = m_.Not(*a);
+    } else if (IsPunct("(")) {
+      Next();
+      r = ParseLabelExpr();
+      if (r && !Expect(")")) r.reset();
+    } else if (t.kind == T::kIdent && (t.text == "t" || t.text == "f")) {
+      r = t.text == "t" ? kBddTrue : kBddFalse;
+      Next();
+    } else if (t.kind == T::kInt) {
+      if (t.value < 0 || t.value >= static_cast<long long>(aps_.size())) {
+        Error(t.offset, "proposition " + t.text + " is not declared (AP: has " +
+                            std::to_string(aps_.size()) + ")", t.text.size());
+      } else {
+        r = m_.Var(static_cast<int>(t.value));
+      }
+      Next();
+    } else if (t.kind == T::kAlias) {
+      auto it = aliases_.find(t.text);
+      if (it == aliases_.end()) {
+        Error(t.offset, "unknown alias " + t.text, t.text.size());
+      } else {
+        r = it->second;
+      }
+      Next();
+    } else {
+      Error(t.offset, "expected a label expression, found " + Describe(t));
+    }
+    --depth_;
+    return r;
+  }
+
+  std::optional<AccMarks> ParseAccSig() {
+    AccMarks marks = 0;
+    Next();  // '{'
+    while (Peek().kind == T::kInt) {
+      const Token t = Next();
+      if (t.value < 0 || t.value >= num_sets_) {
+        Error(t.offset, "acceptance set " + t.text + " is out of range (" +
+                            std::to_string(num_sets_) + " sets)", t.text.size());
+        return std::nullopt;
+      }
+      marks |= AccMarks{1} << t.value;
+    }
+    if (!Expect("}")) return std::nullopt;
+    return marks;
+  }
+
+  // --- Body ----------------------------------------------------------------------------------
+  struct RawEdge {
+    long long dst;
+    std::optional<Bdd> label;
+    AccMarks acc;
+    std::size_t offset;
+  };
+  struct RawState {
+    bool defined = false;
+    std::optional<Bdd> label;
+    AccMarks acc = 0;
+    std::string name;
+    std::vector<RawEdge> edges;
+  };
+
+  bool ParseBody() {
+    while (Peek().kind == T::kHeader && Peek().text == "State:") {
+      const Token st = Next();
+      std::optional<Bdd> state_label;
+      if (IsPunct("[")) {
+        Next();
+        state_label = ParseLabelExpr();
+        if (!state_label || !Expect("]")) return false;
+      }
+      if (Peek().kind != T::kInt || Peek().value < 0) {
+        Error(Peek().offset, "expected a state number after 'State:'");
+        return false;
+      }
+      const Token id = Next();
+      if (num_states_ >= 0 && id.value >= num_states_) {
+        Error(id.offset, "state " + id.text + " is out of range ('States: " +
+                             std::to_string(num_states_) + "')", id.text.size());
+        return false;
+      }
+      if (id.value > 10'000'000) {
+        Error(id.offset, "state number too large", id.text.size());
+        return false;
+      }
+      if (states_.size() <= static_cast<std::size_t>(id.value)) states_.resize(id.value + 1);
+      RawState& s = states_[id.value];
+      if (s.defined) {
+        Error(st.offset, "state " + id.text + " is defined twice", 6);
+        return false;
+      }
+      s.defined = true;
+      s.label = state_label;
+      if (Peek().kind == T::kString) s.name = Next().text;
+      if (IsPunct("{")) {
+        std::optional<AccMarks> m = ParseAccSig();
+        if (!m) return false;
+        s.acc = *m;
+      }
+      // Edges until the next state or the end.
+      while (IsPunct("[") || Peek().kind == T::kInt) {
+        RawEdge e{0, std::nullopt, 0, Peek().offset};
+        if (IsPunct("[")) {
+          Next();
+          e.label = ParseLabelExpr();
+          if (!e.label || !Expect("]")) return false;
+        }
+        if (Peek().kind != T::kInt) {
+          Error(Peek().offset, "expected a destination state, found " + Describe(Peek()));
+          return false;
+        }
+        e.dst = Next().value;
+        if (IsPunct("&")) {
+          Error(Peek().offset, "alternating automata (conjunctions of states) are not supported");
+          return false;
+        }
+        if (IsPunct("{")) {
+          std::optional<AccMarks> m = ParseAccSig();
+          if (!m) return false;
+          e.acc = *m;
+        }
+        states_[id.value].edges.push_back(e);
+      }
+    }
+    if (Peek().kind == T::kAbort) {
+      Error(Peek().offset, "the automaton was aborted (--ABORT--)", 9);
+      return false;
+    }
+    if (Peek().kind != T::kEndMark) {
+      Error(Peek().offset, "expected 'State:' or '--END--', found " + Describe(Peek()));
+      return false;
+    }
+    Next();
+    return diags_.empty();
+  }
+
+  Result<Automaton> Build() {
+    const std::size_t n = num_states_ >= 0 ? static_cast<std::size_t>(num_states_) : states_.size();
+    states_.resize(std::max(n, states_.size()));
+    detail::BddAutomaton b;
+    b.m = &m_;
+    b.aps = aps_;
+    b.num_acc = num_sets_;
+    b.state_based = false;
+    b.out.resize(states_.size());
+    bool state_acc_only = true;
+    for (std::size_t q = 0; q < states_.size(); ++q) {
+      const RawState& s = states_[q];
+      std::uint64_t k = 0;
+      for (const RawEdge& e : s.edges) {
+        if (e.dst < 0 || static_cast<std::size_t>(e.dst) >= states_.size()) {
+          Error(e.offset, "destination state " + std::to_string(e.dst) + " is out of range");
+          continue;
+        }
+        Bdd label;
+        if (e.label) {
+          label = *e.label;
+        } else if (s.label) {
+          label = *s.label;
+        } else if (implicit_labels_) {
+          // The k-th edge takes the k-th valuation, proposition 0 the lowest bit.
+          label = m_.FromCube(Cube{aps_.size() >= 64 ? ~0ULL : ((1ULL << aps_.size()) - 1), k});
+        } else {
+          Error(e.offset, "edge without a label (and no 'implicit-labels' property)");
+          continue;
+        }
+        if (e.acc != 0) state_acc_only = false;
+        b.out[q].push_back({static_cast<std::uint32_t>(e.dst), label, e.acc | s.acc});
+        ++k;
+      }
+    }
+    if (!diags_.empty()) return Result<Automaton>::Failure(std::move(diags_));
+    // Start states: none means no state (empty language); several get a fresh initial state.
+    if (starts_.empty() || states_.empty()) {
+      Automaton empty(aps_);
+      empty.AddState();
+      return Result<Automaton>(std::move(empty));
+    }
+    for (const auto& [s, offset] : starts_) {
+      if (s < 0 || static_cast<std::size_t>(s) >= states_.size()) {
+        Error(offset, "start state " + std::to_string(s) + " is out of range");
+        return Result<Automaton>::Failure(std::move(diags_));
+      }
+    }
+    if (starts_.size() == 1) {
+      b.initial = static_cast<std::uint32_t>(starts_[0].first);
+    } else {
+      b.initial = b.num_states();
+      b.out.emplace_back();
+      for (const auto& [s, offset] : starts_) {
+        for (const detail::BEdge& e : b.out[s]) b.out[b.initial].push_back(e);
+      }
+    }
+    if (reject_all_) {
+      Automaton empty(aps_, o_.state_based, o_.state_based ? 1 : 0);
+      empty.AddState();
+      return Result<Automaton>(std::move(empty));
+    }
+    // Sets that the condition does not require play no role.
+    for (auto& edges : b.out) {
+      for (detail::BEdge& e : edges) e.acc &= required_;
+    }
+    if (!o_.state_based) return Result<Automaton>(detail::ToAutomaton(b));
+    // Plain Büchi with marks on states only: keep the automaton as it is.
+    bool all_states_uniform = state_acc_only && num_sets_ == 1 && required_ == 1 && starts_.size() == 1;
+    if (all_states_uniform) {
+      detail::BddAutomaton sba = b;
+      sba.state_based = true;
+      sba.accepting.assign(sba.num_states(), false);
+      for (std::size_t q = 0; q < states_.size(); ++q) sba.accepting[q] = (states_[q].acc & 1) != 0;
+      for (auto& edges : sba.out) {
+        for (detail::BEdge& e : edges) e.acc = 0;
+      }
+      return Result<Automaton>(detail::ToAutomaton(sba));
+    }
+    // Renumber the required sets densely, then degeneralize.
+    std::vector<int> dense(32, -1);
+    int k = 0;
+    for (int i = 0; i < 32; ++i) {
+      if ((required_ >> i) & 1) dense[i] = k++;
+    }
+    for (auto& edges : b.out) {
+      for (detail::BEdge& e : edges) {
+        AccMarks m = 0;
+        for (int i = 0; i < 32; ++i) {
+          if (((e.acc >> i) & 1) && dense[i] >= 0) m |= AccMarks{1} << dense[i];
+        }
+        e.acc = m;
+      }
+    }
+    b.num_acc = k;
+    detail::BddAutomaton sba = detail::Degeneralize(b);
+    return Result<Automaton>(detail::ToAutomaton(sba));
+  }
+
+  std::string_view text_;
+  const HoaReadOptions& o_;
+  std::vector<Token> tokens_;
+  std::size_t pos_ = 0;
+  int depth_ = 0;
+  std::vector<Diagnostic> diags_;
+  BddManager m_;
+  long long num_states_ = -1;
+  std::vector<std::pair<long long, std::size_t>> starts_;
+  std::vector<std::string> aps_;
+  std::map<std::string, Bdd> aliases_;
+  int num_sets_ = 0;
+  AccMarks required_ = 0;
+  bool have_acceptance_ = false, reject_all_ = false, implicit_labels_ = false;
+  std::vector<RawState> states_;
+};
+
+}  // namespace
+
+Result<Automaton> ReadHoa(std::string_view text, const HoaReadOptions& options) {
+  return HoaParser(text, options).Run();
+}
+
+}  // namespace rtlplan::automata

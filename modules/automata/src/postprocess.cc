@@ -1,0 +1,354 @@
+// Postprocessing passes on the BDD-labelled form (see bdd_automaton.h).
+#include <algorithm>
+#include <map>
+#include <unordered_map>
+
+#include "bdd_automaton.h"
+#include "scc.h"
+
+namespace rtlplan::automata::detail {
+namespace {
+
+SccResult Sccs(const BddAutomaton& a) {
+  return ComputeSccs(a.num_states(), [&](std::uint32_t v, auto&& visit) {
+    for (const BEdge& e : a.out[v]) visit(e.dst);
+  });
+}
+
+// Whether each SCC holds an accepting cycle.
+std::vector<char> AcceptingSccs(const BddAutomaton& a, const SccResult& s) {
+  std::vector<AccMarks> marks(s.count, 0);
+  std::vector<char> cyclic(s.count, 0), has_acc_state(s.count, 0);
+  for (std::uint32_t q = 0; q < a.num_states(); ++q) {
+    const std::uint32_t c = s.component[q];
+    if (a.state_based && a.accepting[q]) has_acc_state[c] = 1;
+    for (const BEdge& e : a.out[q]) {
+      if (s.component[e.dst] == c) {
+        cyclic[c] = 1;
+        marks[c] |= e.acc;
+      }
+    }
+  }
+  std::vector<char> acc(s.count, 0);
+  for (std::uint32_t c = 0; c < s.count; ++c) {
+    acc[c] = cyclic[c] && (a.state_based ? has_acc_state[c] != 0
+                                          : (marks[c] & a.all_marks()) == a.all_marks());
+  }
+  return acc;
+}
+
+// Keeps the states flagged in `keep` (renumbered in order), dropping edges to others.
+void KeepStates(BddAutomaton& a, const std::vector<char>& keep) {
+  std::vector<std::uint32_t> renumber(a.num_states(), 0xffffffffu);
+  std::uint32_t n = 0;
+  for (std::uint32_t q = 0; q < a.num_states(); ++q) {
+    if (keep[q]) renumber[q] = n++;
+  }
+  std::vector<std::vector<BEdge>> out(n);
+  std::vector<bool> accepting(n, false);
+  for (std::uint32_t q = 0; q < a.num_states(); ++q) {
+    if (!keep[q]) continue;
+    for (const BEdge& e : a.out[q]) {
+      if (keep[e.dst]) out[renumber[q]].push_back({renumber[e.dst], e.label, e.acc});
+    }
+    if (a.state_based) accepting[renumber[q]] = a.accepting[q];
+  }
+  a.out = std::move(out);
+  a.accepting = std::move(accepting);
+  a.initial = renumber[a.initial];
+}
+
+}  // namespace
+
+void MergeParallelEdges(BddAutomaton& a) {
+  for (auto& edges : a.out) {
+    std::vector<BEdge> merged;
+    for (const BEdge& e : edges) {
+      if (e.label == kBddFalse) continue;
+      const AccMarks acc = a.state_based ? 0 : e.acc;
+      auto it = std::find_if(merged.begin(), merged.end(), [&](const BEdge& m) {
+        return m.dst == e.dst && m.acc == acc;
+      });
+      if (it == merged.end()) {
+        merged.push_back({e.dst, e.label, acc});
+      } else {
+        it->label = a.m->Or(it->label, e.label);
+      }
+    }
+    edges = std::move(merged);
+  }
+}
+
+void PruneUseless(BddAutomaton& a) {
+  if (a.num_states() == 0) return;
+  MergeParallelEdges(a);
+  // Reachable states.
+  std::vector<char> reach(a.num_states(), 0);
+  std::vector<std::uint32_t> stack{a.initial};
+  reach[a.initial] = 1;
+  while (!stack.empty()) {
+    const std::uint32_t q = stack.back();
+    stack.pop_back();
+    for (const BEdge& e : a.out[q]) {
+      if (!reach[e.dst]) {
+        reach[e.dst] = 1;
+        stack.push_back(e.dst);
+      }
+    }
+  }
+  KeepStates(a, reach);
+
+  // States that can reach an accepting SCC (components come in reverse topological order).
+  const SccResult s = Sccs(a);
+  const std::vector<char> acc = AcceptingSccs(a, s);
+  std::vector<std::vector<std::uint32_t>> members(s.count);
+  for (std::uint32_t q = 0; q < a.num_states(); ++q) members[s.component[q]].push_back(q);
+  std::vector<char> useful_scc(s.count, 0);
+  for (std::uint32_t c = 0; c < s.count; ++c) {
+    useful_scc[c] = acc[c];
+    for (std::uint32_t q : members[c]) {
+      for (const BEdge& e : a.out[q]) {
+        if (s.component[e.dst] != c && useful_scc[s.component[e.dst]]) useful_scc[c] = 1;
+      }
+    }
+  }
+  if (!useful_scc[s.component[a.initial]]) {
+    // Empty language: one state, no edges.
+    a.out.assign(1, {});
+    a.accepting.assign(1, false);
+    a.initial = 0;
+    return;
+  }
+  std::vector<char> keep(a.num_states(), 0);
+  for (std::uint32_t q = 0; q < a.num_states(); ++q) keep[q] = useful_scc[s.component[q]];
+
+  // Acceptance that cannot matter: edges between SCCs take every mark, edges of
+  // rejecting SCCs none; states outside accepting cycles are not accepting.
+  for (std::uint32_t q = 0; q < a.num_states(); ++q) {
+    const std::uint32_t c = s.component[q];
+    for (BEdge& e : a.out[q]) {
+      if (s.component[e.dst] != c) {
+        e.acc = a.all_marks();
+      } else if (!acc[c]) {
+        e.acc = 0;
+      }
+    }
+    if (a.state_based && !acc[c]) a.accepting[q] = false;
+  }
+  KeepStates(a, keep);
+  MergeParallelEdges(a);
+}
+
+namespace {
+
+// One round of direct simulation; returns true if it changed the automaton.
+bool SimulationRound(BddAutomaton& a) {
+  const std::uint32_t n = a.num_states();
+  if (n <= 1) return false;
+  BddManager& m = *a.m;
+  // sim[i][j]: j simulates i.
+  std::vector<std::vector<char>> sim(n, std::vector<char>(n, 1));
+  if (a.state_based) {
+    for (std::uint32_t i = 0; i < n; ++i) {
+      for (std::uint32_t j = 0; j < n; ++j) sim[i][j] = !a.accepting[i] || a.accepting[j];
+    }
+  }
+  bool changed = true;
+  while (changed) {
+    changed = false;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      for (std::uint32_t j = 0; j < n; ++j) {
+        if (i == j || !sim[i][j]) continue;
+        bool ok = true;
+        for (const BEdge& e : a.out[i]) {
+          Bdd cover = kBddFalse;
+          for (const BEdge& f : a.out[j]) {
+            if (!sim[e.dst][f.dst]) continue;
+            if (!a.state_based && (e.acc & ~f.acc) != 0) continue;
+            cover = m.Or(cover, f.label);
+          }
+          if (!m.Implies(e.label, cover)) {
+            ok = false;
+            break;
+          }
+        }
+        if (!ok) {
+          sim[i][j] = 0;
+          changed = true;
+        }
+      }
+    }
+  }
+
+  // Quotient by mutual simulation: each state maps to the first of its class.
+  std::vector<std::uint32_t> rep(n);
+  bool merged = false;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    rep[i] = i;
+    for (std::uint32_t j = 0; j < i; ++j) {
+      if (rep[j] == j && sim[i][j] && sim[j][i]) {
+        rep[i] = j;
+        merged = true;
+        break;
+      }
+    }
+  }
+  std::size_t edges_before = a.num_edges();
+  std::vector<char> keep(n, 0);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    keep[i] = rep[i] == i;
+    for (BEdge& e : a.out[i]) e.dst = rep[e.dst];
+  }
+  a.initial = rep[a.initial];
+  MergeParallelEdges(a);
+
+  // Little brothers: a letter need not lead to a state that a sibling edge's
+  // destination simulates (with at least the same marks).
+  bool trimmed = false;
+  for (std::uint32_t q = 0; q < n; ++q) {
+    if (!keep[q]) continue;
+    auto& edges = a.out[q];
+    for (std::size_t x = 0; x < edges.size(); ++x) {
+      for (std::size_t y = 0; y < edges.size(); ++y) {
+        if (x == y) continue;
+        const BEdge& big = edges[y];
+        BEdge& small = edges[x];
+        if (small.label == kBddFalse || big.label == kBddFalse) continue;
+        const bool marks_ok = a.state_based || (small.acc & ~big.acc) == 0;
+        if (!marks_ok) continue;
+        const bool strictly = small.dst != big.dst
+                                  ? sim[small.dst][big.dst] != 0
+                                  : (!a.state_based && small.acc != big.acc);
+        if (!strictly) continue;
+        const Bdd reduced = m.Diff(small.label, big.label);
+        if (reduced != small.label) {
+          small.label = reduced;
+          trimmed = true;
+        }
+      }
+    }
+  }
+  if (merged || trimmed) {
+    // Drop the merged-away states.
+    std::vector<char> reach(n, 0);
+    for (std::uint32_t i = 0; i < n; ++i) reach[i] = keep[i];
+    // KeepStates is in the anonymous namespace above; reuse via PruneUseless after renumbering.
+    std::vector<std::uint32_t> renumber(n, 0);
+    std::uint32_t k = 0;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      if (reach[i]) renumber[i] = k++;
+    }
+    std::vector<std::vector<BEdge>> out(k);
+    std::vector<bool> accepting(k, false);
+    for (std::uint32_t i = 0; i < n; ++i) {
+      if (!reach[i]) continue;
+      for (const BEdge& e : a.out[i]) out[renumber[i]].push_back({renumber[e.dst], e.label, e.acc});
+      if (a.state_based) accepting[renumber[i]] = a.accepting[i];
+    }
+    a.out = std::move(out);
+    a.accepting = std::move(accepting);
+    a.initial = renumber[a.initial];
+    MergeParallelEdges(a);
+  }
+  return merged || trimmed || a.num_edges() != edges_before;
+}
+
+}  // namespace
+
+void SimulationReduce(BddAutomaton& a) {
+  PruneUseless(a);
+  for (int round = 0; round < 8; ++round) {
+    if (!SimulationRound(a)) break;
+    PruneUseless(a);
+  }
+}
+
+BddAutomaton Degeneralize(const BddAutomaton& a) {
+  BddAutomaton out;
+  out.m = a.m;
+  out.aps = a.aps;
+  out.state_based = true;
+  out.num_acc = 1;
+  const int k = a.num_acc;
+  const SccResult s = Sccs(a);
+  const std::vector<char> acc_scc = AcceptingSccs(a, s);
+
+  // New states are (q, level); level k marks the accepting copy.
+  std::map<std::pair<std::uint32_t, int>, std::uint32_t> ids;
+  std::vector<std::pair<std::uint32_t, int>> keys;
+  std::vector<int> first_level(a.num_states(), -1);  // the level cache
+  auto get = [&](std::uint32_t q, int level) {
+    auto [it, fresh] = ids.emplace(std::make_pair(q, level), static_cast<std::uint32_t>(keys.size()));
+    if (fresh) {
+      keys.emplace_back(q, level);
+      out.out.emplace_back();
+      out.accepting.push_back(acc_scc[s.component[q]] && (k == 0 || level == k));
+      if (first_level[q] < 0) first_level[q] = level;
+    }
+    return it->second;
+  };
+  // Entering an accepting SCC: the level that state was first made with, else the
+  // accepting copy (a finite number of extra accepting visits changes nothing).
+  auto entry_level = [&](std::uint32_t q) {
+    if (!acc_scc[s.component[q]]) return 0;
+    if (k == 0) return 0;
+    return first_level[q] >= 0 ? first_level[q] : k;
+  };
+  out.initial = get(a.initial, entry_level(a.initial));
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const auto [q, level] = keys[i];
+    const std::uint32_t c = s.component[q];
+    for (const BEdge& e : a.out[q]) {
+      int target;
+      if (s.component[e.dst] != c || !acc_scc[c]) {
+        target = entry_level(e.dst);
+      } else if (k == 0) {
+        target = 0;
+      } else {
+        int j = level == k ? 0 : level;
+        while (j < k && ((e.acc >> j) & 1)) ++j;
+        target = j;
+      }
+      const std::uint32_t d = get(e.dst, target);
+      out.out[i].push_back({d, e.label, 0});
+    }
+  }
+  MergeParallelEdges(out);
+  return out;
+}
+
+Automaton ToAutomaton(const BddAutomaton& a) {
+  Automaton out(a.aps, a.state_based, a.state_based ? 1 : a.num_acc);
+  for (std::uint32_t q = 0; q < a.num_states(); ++q) out.AddState();
+  if (a.num_states() > 0) out.SetInitial(a.initial);
+  for (std::uint32_t q = 0; q < a.num_states(); ++q) {
+    if (a.state_based && a.accepting[q]) out.SetAccepting(q);
+    for (const BEdge& e : a.out[q]) {
+      if (e.label == kBddFalse) continue;
+      out.AddEdge(q, e.dst, a.m->Isop(e.label), a.state_based ? 0 : e.acc);
+    }
+  }
+  return out;
+}
+
+BddAutomaton FromAutomaton(const Automaton& a, BddManager& m) {
+  BddAutomaton out;
+  out.m = &m;
+  out.aps = a.aps();
+  out.state_based = a.state_based();
+  out.num_acc = a.state_based() ? 1 : a.num_acc_sets();
+  out.initial = a.initial();
+  out.out.resize(a.num_states());
+  out.accepting.resize(a.num_states(), false);
+  for (std::uint32_t q = 0; q < a.num_states(); ++q) {
+    if (a.state_based()) out.accepting[q] = a.is_accepting(q);
+    for (const Edge& e : a.out(q)) {
+      Bdd l = kBddFalse;
+      for (const Cube& c : e.label) l = m.Or(l, m.FromCube(c));
+      out.out[q].push_back({e.dst, l, e.acc});
+    }
+  }
+  return out;
+}
+
+}  // namespace rtlplan::automata::detail

@@ -1,0 +1,251 @@
+#include "rtlplan/automata/translate.h"
+
+#include <algorithm>
+#include <deque>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "bdd_automaton.h"
+#include "rtlplan/logic/simplify.h"
+
+namespace rtlplan::automata {
+namespace {
+
+using logic::Formula;
+using logic::Op;
+
+// One disjunct of a state's expansion: `label` now, `next` from the next step on,
+// and the eventualities this choice postpones.
+struct Term {
+  Bdd label = kBddTrue;
+  Formula next;  // conjunction of obligations; `true` when none
+  AccMarks pending = 0;
+};
+
+struct TermKey {
+  std::uint64_t hash;
+  const Formula* next;
+  AccMarks pending;
+};
+
+// Builds a list of terms, merging those with the same (next, pending) by
+// disjunction of their labels, in order of first appearance.
+class TermList {
+ public:
+  explicit TermList(BddManager& m) : m_(&m) {}
+  void Add(Bdd label, const Formula& next, AccMarks pending) {
+    if (label == kBddFalse || next.is_false()) return;
+    for (Term& t : terms_) {
+      if (t.pending == pending && t.next == next) {
+        t.label = m_->Or(t.label, label);
+        return;
+      }
+    }
+    terms_.push_back({label, next, pending});
+  }
+  std::vector<Term> Take() { return std::move(terms_); }
+
+ private:
+  BddManager* m_;
+  std::vector<Term> terms_;
+};
+
+class Translator {
+ public:
+  Translator(const TranslateOptions& o, std::vector<std::string> aps) : options_(o) {
+    a_.m = &m_;
+    a_.aps = std::move(aps);
+    for (std::size_t i = 0; i < a_.aps.size(); ++i) ap_index_.emplace(a_.aps[i], static_cast<int>(i));
+  }
+
+  Automaton Run(const Formula& input) {
+    const Formula f = options_.simplify ? logic::Simplify(input) : logic::ToNnf(input);
+    BuildTableau(f);
+    a_.num_acc = static_cast<int>(promises_.size());
+    // Edges carry the sets of the eventualities they do not postpone.
+    const AccMarks all = a_.all_marks();
+    for (auto& edges : a_.out) {
+      for (detail::BEdge& e : edges) e.acc = all & ~e.acc;
+    }
+    a_.accepting.assign(a_.num_states(), false);
+    detail::PruneUseless(a_);
+    if (options_.simulation) detail::SimulationReduce(a_);
+    if (!options_.state_based) return detail::ToAutomaton(a_);
+    detail::BddAutomaton sba = detail::Degeneralize(a_);
+    detail::PruneUseless(sba);
+    if (options_.simulation) detail::SimulationReduce(sba);
+    return detail::ToAutomaton(sba);
+  }
+
+ private:
+  // Index of the acceptance set of an eventuality, assigned on first sight.
+  AccMarks PromiseBit(const Formula& f) {
+    auto it = promises_.find(f);
+    if (it == promises_.end()) {
+      if (promises_.size() >= 32) {
+        throw std::length_error("Translate: more than 32 eventualities (U, F, M) in the formula");
+      }
+      it = promises_.emplace(f, static_cast<int>(promises_.size())).first;
+    }
+    return AccMarks{1} << it->second;
+  }
+
+  std::vector<Term> Product(const std::vector<Term>& x, const std::vector<Term>& y) {
+    TermList out(m_);
+    for (const Term& a : x) {
+      for (const Term& b : y) {
+        const Bdd l = m_.And(a.label, b.label);
+        if (l == kBddFalse) continue;
+        out.Add(l, Formula::And(a.next, b.next), a.pending | b.pending);
+      }
+    }
+    return out.Take();
+  }
+
+  std::vector<Term> Union(const std::vector<Term>& x, const std::vector<Term>& y) {
+    TermList out(m_);
+    for (const Term& t : x) out.Add(t.label, t.next, t.pending);
+    for (const Term& t : y) out.Add(t.label, t.next, t.pending);
+    return out.Take();
+  }
+
+  std::vector<Term> Single(Bdd label, const Formula& next, AccMarks pending = 0) {
+    return {Term{label, next, pending}};
+  }
+
+  // Expansion of an NNF formula into "label ∧ X next" terms (memoised).
+  const std::vector<Term>& Expand(const Formula& f) {
+    if (auto it = memo_.find(f); it != memo_.end()) return it->second;
+    std::vector<Term> r = Compute(f);
+    return memo_.emplace(f, std::move(r)).first->second;
+  }
+
+  Bdd ApBdd(const Formula& ap, bool positive) {
+    auto it = ap_index_.find(ap.ap_name());
+    if (it == ap_index_.end()) {
+      throw std::invalid_argument("Translate: proposition '" + ap.ap_name() +
+                                  "' is not in the given proposition list");
+    }
+    return positive ? m_.Var(it->second) : m_.NotVar(it->second);
+  }
+
+  std::vector<Term> Compute(const Formula& f) {
+    const Formula T = Formula::True();
+    switch (f.op()) {
+      case Op::kTrue:
+        return Single(kBddTrue, T);
+      case Op::kFalse:
+        return {};
+      case Op::kAp:
+        return Single(ApBdd(f, true), T);
+      case Op::kNot:
+        return Single(ApBdd(f.child(0), false), T);
+      case Op::kX:
+        return Single(kBddTrue, f.child(0));
+      case Op::kAnd: {
+        // Boolean children first: they prune the product early.
+        std::vector<Formula> kids = f.children();
+        std::stable_sort(kids.begin(), kids.end(), [](const Formula& a, const Formula& b) {
+          return a.is_boolean() > b.is_boolean();
+        });
+        std::vector<Term> acc = Single(kBddTrue, T);
+        for (const Formula& k : kids) {
+          acc = Product(acc, Expand(k));
+          if (acc.empty()) break;
+        }
+        return acc;
+      }
+      case Op::kOr: {
+        std::vector<Term> acc;
+        for (const Formula& k : f.children()) acc = Union(acc, Expand(k));
+        return acc;
+      }
+      case Op::kU: {  // b | (a & X(a U b)), postponing the eventuality
+        const AccMarks p = PromiseBit(f);
+        return Union(Expand(f.child(1)), Product(Expand(f.child(0)), Single(kBddTrue, f, p)));
+      }
+      case Op::kF: {  // b | X F b
+        const AccMarks p = PromiseBit(f);
+        return Union(Expand(f.child(0)), Single(kBddTrue, f, p));
+      }
+      case Op::kM: {  // (a & b) | (b & X(a M b))
+        const AccMarks p = PromiseBit(f);
+        const std::vector<Term> both = Product(Expand(f.child(0)), Expand(f.child(1)));
+        return Union(both, Product(Expand(f.child(1)), Single(kBddTrue, f, p)));
+      }
+      case Op::kR: {  // b & (a | X(a R b))
+        return Product(Expand(f.child(1)), Union(Expand(f.child(0)), Single(kBddTrue, f)));
+      }
+      case Op::kW: {  // b | (a & X(a W b))
+        return Union(Expand(f.child(1)), Product(Expand(f.child(0)), Single(kBddTrue, f)));
+      }
+      case Op::kG:  // b & X G b
+        return Product(Expand(f.child(0)), Single(kBddTrue, f));
+      default:
+        throw std::logic_error("Translate: formula not in negation normal form");
+    }
+  }
+
+  std::uint32_t StateOf(const Formula& f) {
+    auto [it, fresh] = state_ids_.emplace(f, a_.num_states());
+    if (fresh) {
+      if (a_.num_states() >= options_.max_states) {
+        throw std::length_error("Translate: more than " + std::to_string(options_.max_states) +
+                                " tableau states");
+      }
+      a_.out.emplace_back();
+      queue_.push_back(f);
+    }
+    return it->second;
+  }
+
+  void BuildTableau(const Formula& f) {
+    a_.initial = StateOf(f);
+    std::uint32_t q = 0;
+    while (!queue_.empty()) {
+      const Formula state = queue_.front();
+      queue_.pop_front();
+      std::vector<Term> terms = Expand(state);
+      // A term postponing more than another with the same successor only keeps the
+      // letters the better one lacks.
+      for (Term& t : terms) {
+        for (const Term& u : terms) {
+          if (&t == &u || !(t.next == u.next)) continue;
+          if ((u.pending & ~t.pending) == 0 && u.pending != t.pending) {
+            t.label = m_.Diff(t.label, u.label);
+          }
+        }
+      }
+      for (const Term& t : terms) {
+        if (t.label == kBddFalse) continue;
+        const std::uint32_t dst = StateOf(t.next);
+        // Marks are stored as "pending" for now; Run() complements them.
+        a_.out[q].push_back({dst, t.label, t.pending});
+      }
+      ++q;
+    }
+  }
+
+  const TranslateOptions& options_;
+  BddManager m_;
+  detail::BddAutomaton a_;
+  std::unordered_map<std::string, int> ap_index_;
+  std::unordered_map<Formula, int, logic::FormulaHash> promises_;
+  std::unordered_map<Formula, std::vector<Term>, logic::FormulaHash> memo_;
+  std::unordered_map<Formula, std::uint32_t, logic::FormulaHash> state_ids_;
+  std::deque<Formula> queue_;
+};
+
+}  // namespace
+
+Automaton Translate(const logic::Formula& f, const TranslateOptions& options,
+                    const std::vector<std::string>& aps) {
+  std::vector<std::string> names = aps.empty() ? logic::AtomicPropositions(f) : aps;
+  if (names.size() > 64) {
+    throw std::length_error("Translate: more than 64 propositions (" +
+                            std::to_string(names.size()) + ")");
+  }
+  return Translator(options, std::move(names)).Run(f);
+}
+
+}  // namespace rtlplan::automata
