@@ -1,5 +1,5 @@
 rtlplan_add_module(NAME automata
-  SOURCES src/bdd.cc src/automaton.cc src/postprocess.cc src/translate.cc src/hoa_write.cc src/hoa_read.cc
+  SOURCES src/bdd.cc src/automaton.cc src/postprocess.cc src/translate.cc src/hoa_write.cc src/hoa_read.cc src/product.cc src/wdba.cc
   DEPS rtlplan::logic rtlplan::core)
 
 rtlplan_add_test(NAME automata_unit_tests LABEL unit

@@ -51,7 +51,11 @@ void SimulationReduce(BddAutomaton& a);
 
 /// Transition-based generalized Büchi to state-based Büchi: SCC-aware, with
 /// level skipping and reuse of the level an SCC was first entered with.
-BddAutomaton Degeneralize(const BddAutomaton& a);
+struct DegeneralizeOptions {
+  bool propagate_marks = false;  ///< copy marks shared by all in/out edges of a state
+  std::vector<int> order;        ///< order in which the levels wait for the sets (empty: 0..k-1)
+};
+BddAutomaton Degeneralize(const BddAutomaton& a, const DegeneralizeOptions& options = {});
 
 /// Converts to the public form: labels as irredundant sums of products.
 Automaton ToAutomaton(const BddAutomaton& a);

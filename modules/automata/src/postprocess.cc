@@ -263,7 +263,58 @@ void SimulationReduce(BddAutomaton& a) {
   }
 }
 
-BddAutomaton Degeneralize(const BddAutomaton& a) {
+namespace {
+
+// Within an SCC, a mark on every edge leaving a state may be put on every edge
+// entering it, and conversely: a run that cycles through the state infinitely often
+// takes both kinds of edge infinitely often. More marks mean more level skipping.
+void PropagateMarks(BddAutomaton& a, const SccResult& s) {
+  const std::uint32_t n = a.num_states();
+  bool changed = true;
+  while (changed) {
+    changed = false;
+    std::vector<AccMarks> common_out(n, ~AccMarks{0}), common_in(n, ~AccMarks{0});
+    std::vector<char> has_out(n, 0), has_in(n, 0);
+    for (std::uint32_t q = 0; q < n; ++q) {
+      for (const BEdge& e : a.out[q]) {
+        if (s.component[e.dst] != s.component[q]) continue;
+        common_out[q] &= e.acc;
+        common_in[e.dst] &= e.acc;
+        has_out[q] = has_in[e.dst] = 1;
+      }
+    }
+    for (std::uint32_t q = 0; q < n; ++q) {
+      for (BEdge& e : a.out[q]) {
+        if (s.component[e.dst] != s.component[q]) continue;
+        AccMarks m = e.acc;
+        if (has_out[e.dst]) m |= common_out[e.dst];
+        if (has_in[q]) m |= common_in[q];
+        if (m != e.acc) {
+          e.acc = m;
+          changed = true;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+BddAutomaton Degeneralize(const BddAutomaton& input, const DegeneralizeOptions& options) {
+  BddAutomaton a = input;
+  if (options.propagate_marks) PropagateMarks(a, Sccs(a));
+  if (!options.order.empty()) {
+    // Renumber the sets: level i waits for set order[i].
+    for (auto& edges : a.out) {
+      for (BEdge& e : edges) {
+        AccMarks m = 0;
+        for (std::size_t i = 0; i < options.order.size(); ++i) {
+          if ((e.acc >> options.order[i]) & 1) m |= AccMarks{1} << i;
+        }
+        e.acc = m;
+      }
+    }
+  }
   BddAutomaton out;
   out.m = a.m;
   out.aps = a.aps;

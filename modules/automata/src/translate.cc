@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <deque>
+#include <optional>
 #include <stdexcept>
 #include <unordered_map>
 
 #include "bdd_automaton.h"
+#include "wdba.h"
 #include "rtlplan/logic/simplify.h"
 
 namespace rtlplan::automata {
@@ -71,10 +73,57 @@ class Translator {
     detail::PruneUseless(a_);
     if (options_.simulation) detail::SimulationReduce(a_);
     if (!options_.state_based) return detail::ToAutomaton(a_);
-    detail::BddAutomaton sba = detail::Degeneralize(a_);
-    detail::PruneUseless(sba);
-    if (options_.simulation) detail::SimulationReduce(sba);
-    return detail::ToAutomaton(sba);
+    // Degeneralization is a heuristic: try a few variants, keep the smallest.
+    // Every order of the sets when there are at most 3, else rotations and their
+    // reversals; each with and without mark propagation.
+    std::vector<detail::DegeneralizeOptions> variants(1);
+    if (options_.simulation && a_.num_acc > 1) {
+      const int k = a_.num_acc;
+      std::vector<std::vector<int>> orders;
+      std::vector<int> order(k);
+      for (int i = 0; i < k; ++i) order[i] = i;
+      if (k <= 3) {
+        do orders.push_back(order);
+        while (std::next_permutation(order.begin(), order.end()));
+      } else {
+        for (int r = 0; r < k && r < 4; ++r) {
+          std::vector<int> rot(k);
+          for (int i = 0; i < k; ++i) rot[i] = (i + r) % k;
+          orders.push_back(rot);
+          std::reverse(rot.begin(), rot.end());
+          orders.push_back(rot);
+        }
+      }
+      variants.clear();
+      for (const auto& o : orders) {
+        variants.push_back({false, o});
+        variants.push_back({true, o});
+      }
+    }
+    std::optional<detail::BddAutomaton> best;
+    for (const detail::DegeneralizeOptions& v : variants) {
+      detail::BddAutomaton sba = detail::Degeneralize(a_, v);
+      detail::PruneUseless(sba);
+      if (options_.simulation) detail::SimulationReduce(sba);
+      if (!best || std::pair(sba.num_states(), sba.num_edges()) <
+                       std::pair(best->num_states(), best->num_edges())) {
+        best = std::move(sba);
+      }
+    }
+    Automaton result = detail::ToAutomaton(*best);
+    // Obligations: the minimal weak deterministic automaton, when it is no larger.
+    if (options_.wdba && result.num_states() > 1) {
+      TranslateOptions inner = options_;
+      inner.wdba = false;
+      const Automaton negated = Translate(Formula::Not(input), inner, a_.aps);
+      if (std::optional<Automaton> w = detail::MinimizeObligation(result, negated)) {
+        if (std::pair(w->num_states(), w->num_edges()) <=
+            std::pair(result.num_states(), result.num_edges())) {
+          result = std::move(*w);
+        }
+      }
+    }
+    return result;
   }
 
  private:
