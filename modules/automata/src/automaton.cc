@@ -32,8 +32,8 @@ void Automaton::AddEdge(std::uint32_t src, std::uint32_t dst, std::vector<Cube> 
                         AccMarks acc) {
   if (src >= out_.size() || dst >= out_.size()) {
     throw std::invalid_argument("Automaton::AddEdge: state out of range (" + std::to_string(src) +
-                                " -> " + std::to_string(dst) + ", " +
-                                std::to_string(out_.size()) + " states)");
+                                " -> " + std::to_string(dst) + ", " + std::to_string(out_.size()) +
+                                " states)");
   }
   out_[src].push_back(Edge{dst, std::move(label), acc});
 }
@@ -76,7 +76,8 @@ bool Automaton::IsDeterministic() const {
 }
 
 bool Accepts(const Automaton& a, const logic::LassoWord& word) {
-  if (word.cycle.empty()) throw std::invalid_argument("Accepts: the word's cycle must not be empty");
+  if (word.cycle.empty())
+    throw std::invalid_argument("Accepts: the word's cycle must not be empty");
   if (a.num_states() == 0) return false;
   // Letters of the word re-indexed to the automaton's propositions.
   std::vector<int> map(word.aps.size(), -1);
@@ -118,10 +119,10 @@ bool Accepts(const Automaton& a, const logic::LassoWord& word) {
   }
   const AccMarks all =
       a.num_acc_sets() >= 32 ? ~AccMarks{0} : ((AccMarks{1} << a.num_acc_sets()) - 1);
-  const SccResult sccs = ComputeSccs(static_cast<std::uint32_t>(succ.size()),
-                                     [&](std::uint32_t v, auto&& visit) {
-                                       for (const auto& [w, acc] : succ[v]) visit(w);
-                                     });
+  const SccResult sccs =
+      ComputeSccs(static_cast<std::uint32_t>(succ.size()), [&](std::uint32_t v, auto&& visit) {
+        for (const auto& [w, acc] : succ[v]) visit(w);
+      });
   std::vector<AccMarks> marks(sccs.count, 0);
   std::vector<char> cyclic(sccs.count, 0);
   for (std::uint32_t v = 0; v < succ.size(); ++v) {

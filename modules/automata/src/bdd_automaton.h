@@ -54,6 +54,8 @@ void SimulationReduce(BddAutomaton& a);
 struct DegeneralizeOptions {
   bool propagate_marks = false;  ///< copy marks shared by all in/out edges of a state
   std::vector<int> order;        ///< order in which the levels wait for the sets (empty: 0..k-1)
+  bool enter_accepting = true;   ///< enter an SCC in its accepting copy (else at level 0)
+  bool use_level_cache = true;   ///< re-enter a state at the level it was first made with
 };
 BddAutomaton Degeneralize(const BddAutomaton& a, const DegeneralizeOptions& options = {});
 

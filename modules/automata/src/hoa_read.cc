@@ -9,7 +9,19 @@
 namespace rtlplan::automata {
 namespace {
 
-enum class T { kEnd, kHeader, kIdent, kInt, kString, kAlias, kPunct, kBody, kEndMark, kAbort, kBad };
+enum class T {
+  kEnd,
+  kHeader,
+  kIdent,
+  kInt,
+  kString,
+  kAlias,
+  kPunct,
+  kBody,
+  kEndMark,
+  kAbort,
+  kBad
+};
 
 struct Token {
   T kind = T::kEnd;
@@ -74,8 +86,10 @@ class HoaParser {
           if (text_[i] == '\\' && i + 1 < n) ++i;
           s += text_[i++];
         }
-        if (i >= n) Error(start, "unterminated string");
-        else ++i;
+        if (i >= n)
+          Error(start, "unterminated string");
+        else
+          ++i;
         tokens_.push_back({T::kString, s, start});
       } else if (std::isdigit(static_cast<unsigned char>(c))) {
         while (i < n && std::isdigit(static_cast<unsigned char>(text_[i]))) ++i;
@@ -154,7 +168,8 @@ class HoaParser {
         }
         starts_.push_back({Next().value, h.offset});
         if (IsPunct("&")) {
-          Error(Peek().offset, "alternating automata (conjunctions of start states) are not supported");
+          Error(Peek().offset,
+                "alternating automata (conjunctions of start states) are not supported");
           return false;
         }
       } else if (h.text == "AP:") {
@@ -230,8 +245,9 @@ class HoaParser {
     while (true) {
       while (IsPunct("(")) Next();
       if (Peek().kind != T::kIdent || Peek().text != "Inf") {
-        Error(start, "unsupported acceptance condition: only Büchi and generalized Büchi "
-                     "(Inf(0)&Inf(1)&...) are read");
+        Error(start,
+              "unsupported acceptance condition: only Büchi and generalized Büchi "
+              "(Inf(0)&Inf(1)&...) are read");
         return false;
       }
       Next();
@@ -248,8 +264,9 @@ class HoaParser {
         continue;
       }
       if (IsPunct("|")) {
-        Error(start, "unsupported acceptance condition: disjunctions (Rabin, Streett, parity) are "
-                     "not read; use Büchi or generalized Büchi");
+        Error(start,
+              "unsupported acceptance condition: disjunctions (Rabin, Streett, parity) are "
+              "not read; use Büchi or generalized Büchi");
         return false;
       }
       return true;
@@ -297,8 +314,10 @@ class HoaParser {
       Next();
     } else if (t.kind == T::kInt) {
       if (t.value < 0 || t.value >= static_cast<long long>(aps_.size())) {
-        Error(t.offset, "proposition " + t.text + " is not declared (AP: has " +
-                            std::to_string(aps_.size()) + ")", t.text.size());
+        Error(t.offset,
+              "proposition " + t.text + " is not declared (AP: has " + std::to_string(aps_.size()) +
+                  ")",
+              t.text.size());
       } else {
         r = m_.Var(static_cast<int>(t.value));
       }
@@ -324,8 +343,10 @@ class HoaParser {
     while (Peek().kind == T::kInt) {
       const Token t = Next();
       if (t.value < 0 || t.value >= num_sets_) {
-        Error(t.offset, "acceptance set " + t.text + " is out of range (" +
-                            std::to_string(num_sets_) + " sets)", t.text.size());
+        Error(t.offset,
+              "acceptance set " + t.text + " is out of range (" + std::to_string(num_sets_) +
+                  " sets)",
+              t.text.size());
         return std::nullopt;
       }
       marks |= AccMarks{1} << t.value;
@@ -364,8 +385,10 @@ class HoaParser {
       }
       const Token id = Next();
       if (num_states_ >= 0 && id.value >= num_states_) {
-        Error(id.offset, "state " + id.text + " is out of range ('States: " +
-                             std::to_string(num_states_) + "')", id.text.size());
+        Error(
+            id.offset,
+            "state " + id.text + " is out of range ('States: " + std::to_string(num_states_) + "')",
+            id.text.size());
         return false;
       }
       if (id.value > 10'000'000) {
@@ -491,7 +514,8 @@ class HoaParser {
     }
     if (!o_.state_based) return Result<Automaton>(detail::ToAutomaton(b));
     // Plain Büchi with marks on states only: keep the automaton as it is.
-    bool all_states_uniform = state_acc_only && num_sets_ == 1 && required_ == 1 && starts_.size() == 1;
+    bool all_states_uniform =
+        state_acc_only && num_sets_ == 1 && required_ == 1 && starts_.size() == 1;
     if (all_states_uniform) {
       detail::BddAutomaton sba = b;
       sba.state_based = true;

@@ -68,7 +68,8 @@ std::string ToHoa(const Automaton& a, const HoaWriteOptions& options) {
     for (int i = 0; i < sets; ++i) out << (i == 0 ? " " : "&") << "Inf(" << i << ")";
     out << "\n";
   }
-  out << "properties: trans-labels explicit-labels " << (a.state_based() ? "state-acc" : "trans-acc");
+  out << "properties: trans-labels explicit-labels "
+      << (a.state_based() ? "state-acc" : "trans-acc");
   if (a.IsDeterministic()) out << " deterministic";
   out << "\n--BODY--\n";
   for (std::uint32_t q = 0; q < a.num_states(); ++q) {

@@ -31,8 +31,8 @@ std::vector<char> AcceptingSccs(const BddAutomaton& a, const SccResult& s) {
   }
   std::vector<char> acc(s.count, 0);
   for (std::uint32_t c = 0; c < s.count; ++c) {
-    acc[c] = cyclic[c] && (a.state_based ? has_acc_state[c] != 0
-                                          : (marks[c] & a.all_marks()) == a.all_marks());
+    acc[c] = cyclic[c] &&
+             (a.state_based ? has_acc_state[c] != 0 : (marks[c] & a.all_marks()) == a.all_marks());
   }
   return acc;
 }
@@ -66,9 +66,8 @@ void MergeParallelEdges(BddAutomaton& a) {
     for (const BEdge& e : edges) {
       if (e.label == kBddFalse) continue;
       const AccMarks acc = a.state_based ? 0 : e.acc;
-      auto it = std::find_if(merged.begin(), merged.end(), [&](const BEdge& m) {
-        return m.dst == e.dst && m.acc == acc;
-      });
+      auto it = std::find_if(merged.begin(), merged.end(),
+                             [&](const BEdge& m) { return m.dst == e.dst && m.acc == acc; });
       if (it == merged.end()) {
         merged.push_back({e.dst, e.label, acc});
       } else {
@@ -216,9 +215,8 @@ bool SimulationRound(BddAutomaton& a) {
         if (small.label == kBddFalse || big.label == kBddFalse) continue;
         const bool marks_ok = a.state_based || (small.acc & ~big.acc) == 0;
         if (!marks_ok) continue;
-        const bool strictly = small.dst != big.dst
-                                  ? sim[small.dst][big.dst] != 0
-                                  : (!a.state_based && small.acc != big.acc);
+        const bool strictly = small.dst != big.dst ? sim[small.dst][big.dst] != 0
+                                                   : (!a.state_based && small.acc != big.acc);
         if (!strictly) continue;
         const Bdd reduced = m.Diff(small.label, big.label);
         if (reduced != small.label) {
@@ -300,8 +298,45 @@ void PropagateMarks(BddAutomaton& a, const SccResult& s) {
 
 }  // namespace
 
+namespace {
+
+// Within an SCC, a set whose edges include every edge of another set is implied
+// by it (visiting the smaller infinitely often visits the larger): put it on all
+// of the SCC's edges so that degeneralization never waits for it.
+void DropImpliedSets(BddAutomaton& a, const SccResult& s) {
+  const int k = a.num_acc;
+  if (k < 2) return;
+  std::vector<std::vector<std::pair<std::uint32_t, std::size_t>>> edges(s.count);
+  for (std::uint32_t q = 0; q < a.num_states(); ++q) {
+    for (std::size_t i = 0; i < a.out[q].size(); ++i) {
+      if (s.component[a.out[q][i].dst] == s.component[q]) edges[s.component[q]].emplace_back(q, i);
+    }
+  }
+  for (std::uint32_t c = 0; c < s.count; ++c) {
+    for (int j = 0; j < k; ++j) {
+      for (int i = 0; i < k; ++i) {
+        if (i == j) continue;
+        bool used = false, implied = true;
+        for (const auto& [q, x] : edges[c]) {
+          const AccMarks m = a.out[q][x].acc;
+          if ((m >> i) & 1) {
+            used = true;
+            if (((m >> j) & 1) == 0) implied = false;
+          }
+        }
+        if (!used || !implied) continue;
+        for (const auto& [q, x] : edges[c]) a.out[q][x].acc |= AccMarks{1} << j;
+        break;
+      }
+    }
+  }
+}
+
+}  // namespace
+
 BddAutomaton Degeneralize(const BddAutomaton& input, const DegeneralizeOptions& options) {
   BddAutomaton a = input;
+  DropImpliedSets(a, Sccs(a));
   if (options.propagate_marks) PropagateMarks(a, Sccs(a));
   if (!options.order.empty()) {
     // Renumber the sets: level i waits for set order[i].
@@ -329,7 +364,8 @@ BddAutomaton Degeneralize(const BddAutomaton& input, const DegeneralizeOptions& 
   std::vector<std::pair<std::uint32_t, int>> keys;
   std::vector<int> first_level(a.num_states(), -1);  // the level cache
   auto get = [&](std::uint32_t q, int level) {
-    auto [it, fresh] = ids.emplace(std::make_pair(q, level), static_cast<std::uint32_t>(keys.size()));
+    auto [it, fresh] =
+        ids.emplace(std::make_pair(q, level), static_cast<std::uint32_t>(keys.size()));
     if (fresh) {
       keys.emplace_back(q, level);
       out.out.emplace_back();
@@ -343,7 +379,8 @@ BddAutomaton Degeneralize(const BddAutomaton& input, const DegeneralizeOptions& 
   auto entry_level = [&](std::uint32_t q) {
     if (!acc_scc[s.component[q]]) return 0;
     if (k == 0) return 0;
-    return first_level[q] >= 0 ? first_level[q] : k;
+    if (options.use_level_cache && first_level[q] >= 0) return first_level[q];
+    return options.enter_accepting ? k : 0;
   };
   out.initial = get(a.initial, entry_level(a.initial));
   for (std::size_t i = 0; i < keys.size(); ++i) {

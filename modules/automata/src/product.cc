@@ -99,9 +99,9 @@ logic::LassoWord AcceptingRun::Word(const std::vector<std::string>& aps) const {
 std::optional<AcceptingRun> FindAcceptingRun(const Automaton& a) {
   const std::uint32_t n = a.num_states();
   if (n == 0) return std::nullopt;
-  const AccMarks all = a.state_based() ? 1u
+  const AccMarks all = a.state_based()          ? 1u
                        : a.num_acc_sets() >= 32 ? ~AccMarks{0}
-                                               : ((AccMarks{1} << a.num_acc_sets()) - 1);
+                                                : ((AccMarks{1} << a.num_acc_sets()) - 1);
   auto live = [&](const Edge& e) { return !e.label.empty(); };
   const SccResult s = ComputeSccs(n, [&](std::uint32_t v, auto&& visit) {
     for (const Edge& e : a.out(v)) {

@@ -7,8 +7,8 @@
 #include <unordered_map>
 
 #include "bdd_automaton.h"
-#include "wdba.h"
 #include "rtlplan/logic/simplify.h"
+#include "wdba.h"
 
 namespace rtlplan::automata {
 namespace {
@@ -57,7 +57,8 @@ class Translator {
   Translator(const TranslateOptions& o, std::vector<std::string> aps) : options_(o) {
     a_.m = &m_;
     a_.aps = std::move(aps);
-    for (std::size_t i = 0; i < a_.aps.size(); ++i) ap_index_.emplace(a_.aps[i], static_cast<int>(i));
+    for (std::size_t i = 0; i < a_.aps.size(); ++i)
+      ap_index_.emplace(a_.aps[i], static_cast<int>(i));
   }
 
   Automaton Run(const Formula& input) {
@@ -98,6 +99,16 @@ class Translator {
       for (const auto& o : orders) {
         variants.push_back({false, o});
         variants.push_back({true, o});
+      }
+    }
+    if (options_.simulation) {
+      const std::size_t base = variants.size();
+      for (std::size_t i = 0; i < base; ++i) {
+        detail::DegeneralizeOptions v = variants[i];
+        v.enter_accepting = false;
+        variants.push_back(v);
+        v.use_level_cache = false;
+        variants.push_back(v);
       }
     }
     std::optional<detail::BddAutomaton> best;
@@ -235,6 +246,18 @@ class Translator {
     }
   }
 
+  // Successor obligations, simplified so that equivalent conjunctions meet in
+  // one state and contradictory ones vanish (sound: a state's language is that
+  // of its formula, and the marks come from the source state's expansion).
+  Formula Canonical(const Formula& f) {
+    if (!options_.simplify) return f;
+    auto it = canonical_.find(f);
+    if (it != canonical_.end()) return it->second;
+    Formula s = logic::Simplify(f);
+    canonical_.emplace(f, s);
+    return s;
+  }
+
   std::uint32_t StateOf(const Formula& f) {
     auto [it, fresh] = state_ids_.emplace(f, a_.num_states());
     if (fresh) {
@@ -267,7 +290,9 @@ class Translator {
       }
       for (const Term& t : terms) {
         if (t.label == kBddFalse) continue;
-        const std::uint32_t dst = StateOf(t.next);
+        const Formula next = Canonical(t.next);
+        if (next.is_false()) continue;
+        const std::uint32_t dst = StateOf(next);
         // Marks are stored as "pending" for now; Run() complements them.
         a_.out[q].push_back({dst, t.label, t.pending});
       }
@@ -282,6 +307,7 @@ class Translator {
   std::unordered_map<Formula, int, logic::FormulaHash> promises_;
   std::unordered_map<Formula, std::vector<Term>, logic::FormulaHash> memo_;
   std::unordered_map<Formula, std::uint32_t, logic::FormulaHash> state_ids_;
+  std::unordered_map<Formula, Formula, logic::FormulaHash> canonical_;
   std::deque<Formula> queue_;
 };
 

@@ -117,10 +117,10 @@ std::optional<Automaton> MinimizeObligation(const Automaton& sba, const Automato
         }
       }
     }
-    const SccResult ps = ComputeSccs(static_cast<std::uint32_t>(pairs.size()),
-                                     [&](std::uint32_t k, auto&& visit) {
-                                       for (std::uint32_t w : succ[k]) visit(w);
-                                     });
+    const SccResult ps =
+        ComputeSccs(static_cast<std::uint32_t>(pairs.size()), [&](std::uint32_t k, auto&& visit) {
+          for (std::uint32_t w : succ[k]) visit(w);
+        });
     for (std::uint32_t k = 0; k < pairs.size() && !accepting[c]; ++k) {
       if (!a.accepting[pairs[k].first]) continue;
       for (std::uint32_t w : succ[k]) {
@@ -158,7 +158,8 @@ std::optional<Automaton> MinimizeObligation(const Automaton& sba, const Automato
   for (std::uint32_t v = 0; v < n; ++v) cls[v] = final_state[v] ? 1 : 0;
   std::uint32_t num_classes = 0;
   while (true) {
-    std::map<std::pair<std::uint32_t, std::vector<std::pair<std::uint32_t, Bdd>>>, std::uint32_t> sig;
+    std::map<std::pair<std::uint32_t, std::vector<std::pair<std::uint32_t, Bdd>>>, std::uint32_t>
+        sig;
     std::vector<std::uint32_t> next(n);
     for (std::uint32_t v = 0; v < n; ++v) {
       std::map<std::uint32_t, Bdd> by_class;

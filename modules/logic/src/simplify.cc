@@ -1,5 +1,6 @@
 #include "rtlplan/logic/simplify.h"
 
+#include <algorithm>
 #include <map>
 #include <unordered_map>
 #include <unordered_set>
@@ -231,6 +232,41 @@ class Simplifier {
       if (present.count(negated) != 0) return F::Constant(!is_and);
     }
 
+    // Syntactic implication (Somenzi & Bloem): in a conjunction a child implied by
+    // another goes, and a child implying another's negation makes it false; dually
+    // for disjunctions.
+    if (kids.size() <= kMaxImplicationChildren) {
+      for (std::size_t i = 0; i < kids.size(); ++i) {
+        for (std::size_t j = 0; j < kids.size(); ++j) {
+          if (i == j) continue;
+          if (is_and ? Implies(kids[i], nnf_.Run(kids[j], true))
+                     : Implies(nnf_.Run(kids[i], true), kids[j])) {
+            return F::Constant(!is_and);
+          }
+        }
+      }
+      std::vector<Formula> kept_impl;
+      bool dropped = false;
+      for (std::size_t i = 0; i < kids.size(); ++i) {
+        bool redundant = false;
+        for (std::size_t j = 0; j < kids.size() && !redundant; ++j) {
+          if (i == j) continue;
+          // In `&`, kids[i] goes when another implies it; in `|`, when it implies
+          // another. Equal strength: keep the first.
+          const bool covered = is_and ? Implies(kids[j], kids[i]) : Implies(kids[i], kids[j]);
+          if (!covered) continue;
+          const bool mutual = is_and ? Implies(kids[i], kids[j]) : Implies(kids[j], kids[i]);
+          redundant = !mutual || j < i;
+        }
+        if (redundant) {
+          dropped = true;
+        } else {
+          kept_impl.push_back(kids[i]);
+        }
+      }
+      if (dropped) return is_and ? F::And(std::move(kept_impl)) : F::Or(std::move(kept_impl));
+    }
+
     // Absorption: a & (a | b) = a;  a | (a & b) = a.
     std::vector<Formula> kept;
     kept.reserve(kids.size());
@@ -260,7 +296,7 @@ class Simplifier {
       const Op op = k.op();
       if (op == unary_merge) {
         unary_args.push_back(k.child(0));
-      } else if (op == Op::kX) {
+      } else if (op == Op::kX && is_and) {
         x_args.push_back(k.child(0));
       } else if (op == inner_merge && k.child(0).op() == unary_merge) {
         nested_args.push_back(k.child(0).child(0));
@@ -300,8 +336,117 @@ class Simplifier {
     return combine(std::move(out));
   }
 
+  static constexpr std::size_t kMaxImplicationChildren = 16;
+
+  // f => g, decided syntactically (sound, incomplete), on NNF formulas; memoised.
+  bool Implies(const Formula& f, const Formula& g) {
+    if (f == g || f.is_false() || g.is_true()) return true;
+    if (f.is_true() || g.is_false()) return false;
+    const auto key = std::make_pair(f.id(), g.id());
+    if (auto it = implies_memo_.find(key); it != implies_memo_.end()) return it->second;
+    if (++implies_depth_ > 64) {
+      --implies_depth_;
+      return false;
+    }
+    const bool r = ImpliesUncached(f, g);
+    --implies_depth_;
+    implies_memo_.emplace(key, r);
+    return r;
+  }
+
+  bool ImpliesUncached(const Formula& f, const Formula& g) {
+    // Structure of g first.
+    switch (g.op()) {
+      case Op::kAnd:
+        if (std::all_of(g.children().begin(), g.children().end(),
+                        [&](const Formula& k) { return Implies(f, k); })) {
+          return true;
+        }
+        break;
+      case Op::kOr:
+        for (const Formula& k : g.children()) {
+          if (Implies(f, k)) return true;
+        }
+        break;
+      case Op::kF:  // f => g1 => F g1
+        if (Implies(f, g.child(0))) return true;
+        if (f.op() == Op::kF && Implies(f.child(0), g.child(0))) return true;
+        if (f.op() == Op::kU && Implies(f.child(1), g.child(0))) return true;
+        if (f.op() == Op::kM && Implies(f.child(0), g.child(0)) &&
+            Implies(f.child(1), g.child(0))) {
+          return true;
+        }
+        break;
+      case Op::kG:
+        if (f.op() == Op::kG && Implies(f.child(0), g.child(0))) return true;
+        if (f.op() == Op::kR && f.child(0).is_false() && Implies(f.child(1), g.child(0)))
+          return true;
+        break;
+      case Op::kU:  // f => b implies f => a U b
+        if (Implies(f, g.child(1))) return true;
+        if (f.op() == Op::kU && Implies(f.child(0), g.child(0)) &&
+            Implies(f.child(1), g.child(1))) {
+          return true;
+        }
+        break;
+      case Op::kW:
+        if (Implies(f, g.child(1))) return true;
+        if ((f.op() == Op::kU || f.op() == Op::kW) && Implies(f.child(0), g.child(0)) &&
+            Implies(f.child(1), g.child(1))) {
+          return true;
+        }
+        if (f.op() == Op::kG && Implies(f.child(0), g.child(0))) return true;
+        break;
+      case Op::kR:  // a & b => a R b
+        if (Implies(f, g.child(0)) && Implies(f, g.child(1))) return true;
+        if ((f.op() == Op::kR || f.op() == Op::kM) && Implies(f.child(0), g.child(0)) &&
+            Implies(f.child(1), g.child(1))) {
+          return true;
+        }
+        if (f.op() == Op::kG && Implies(f.child(0), g.child(1))) return true;
+        break;
+      case Op::kM:
+        if (Implies(f, g.child(0)) && Implies(f, g.child(1))) return true;
+        if (f.op() == Op::kM && Implies(f.child(0), g.child(0)) &&
+            Implies(f.child(1), g.child(1))) {
+          return true;
+        }
+        break;
+      case Op::kX:
+        if (f.op() == Op::kX && Implies(f.child(0), g.child(0))) return true;
+        if (f.op() == Op::kG && Implies(f, g.child(0))) return true;  // G a => X G a
+        break;
+      default:
+        break;
+    }
+    // Then structure of f.
+    switch (f.op()) {
+      case Op::kAnd:
+        for (const Formula& k : f.children()) {
+          if (Implies(k, g)) return true;
+        }
+        return false;
+      case Op::kOr:
+        return std::all_of(f.children().begin(), f.children().end(),
+                           [&](const Formula& k) { return Implies(k, g); });
+      case Op::kG:  // G a => a
+        return Implies(f.child(0), g);
+      case Op::kU:  // a U b => a | b
+      case Op::kW:
+        return Implies(f.child(0), g) && Implies(f.child(1), g);
+      case Op::kR:  // a R b => b
+        return Implies(f.child(1), g);
+      case Op::kM:  // a M b => b
+        return Implies(f.child(1), g);
+      default:
+        return false;
+    }
+  }
+
   NnfBuilder nnf_;
   std::unordered_map<Formula, Formula, FormulaHash> memo_;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, bool> implies_memo_;
+  int implies_depth_ = 0;
   int active_ = 0;
 };
 

@@ -65,12 +65,22 @@ TEST(Simplify, MergesOverConjunctionsAndDisjunctions) {
   EXPECT_EQ(S("G a & G b"), "G(a & b)");
   EXPECT_EQ(S("F a | F b"), "F(a | b)");
   EXPECT_EQ(S("X a & X b & c"), "c & X(a & b)");
+  EXPECT_EQ(S("X a | X b"), "Xa | Xb");
   EXPECT_EQ(S("F G a & F G b"), "FG(a & b)");
   EXPECT_EQ(S("G F a | G F b"), "GF(a | b)");
   EXPECT_EQ(S("(a U c) & (b U c)"), "(a & b) U c");
   EXPECT_EQ(S("(a U b) | (a U c)"), "a U (b | c)");
   EXPECT_EQ(S("(a R b) & (a R c)"), "a R (b & c)");
   EXPECT_EQ(S("(a R c) | (b R c)"), "(a | b) R c");
+}
+
+TEST(Simplify, SyntacticImplication) {
+  EXPECT_EQ(S("G a & a"), "Ga");
+  EXPECT_EQ(S("G a | a"), "a");
+  EXPECT_EQ(S("(a U b) & (a | b)"), "a U b");
+  EXPECT_EQ(S("G !b & (a U b)"), "0");
+  EXPECT_EQ(S("F b | (a U b)"), "Fb");
+  EXPECT_EQ(S("G(a & b) & G a"), "G(a & b)");
 }
 
 TEST(Simplify, ThePapersFig3Formula) {

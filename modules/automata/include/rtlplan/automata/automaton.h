@@ -39,9 +39,9 @@ inline bool Matches(std::span<const Cube> cubes, Letter letter) noexcept {
 }
 
 struct Edge {
-  std::uint32_t dst = 0;     ///< destination state
-  std::vector<Cube> label;   ///< sum of products over aps(); {Cube{}} is `true`
-  AccMarks acc = 0;          ///< acceptance sets (transition-based automata only)
+  std::uint32_t dst = 0;    ///< destination state
+  std::vector<Cube> label;  ///< sum of products over aps(); {Cube{}} is `true`
+  AccMarks acc = 0;         ///< acceptance sets (transition-based automata only)
 };
 
 class Automaton {

@@ -25,10 +25,10 @@
 namespace rtlplan::automata {
 
 struct TranslateOptions {
-  bool state_based = true;    ///< state-based Büchi (the planner's input) or TGBA
-  bool simplify = true;       ///< run logic::Simplify first
-  bool simulation = true;     ///< simulation-based reductions
-  bool wdba = true;           ///< minimal weak deterministic automaton for obligations
+  bool state_based = true;            ///< state-based Büchi (the planner's input) or TGBA
+  bool simplify = true;               ///< run logic::Simplify first
+  bool simulation = true;             ///< simulation-based reductions
+  bool wdba = true;                   ///< minimal weak deterministic automaton for obligations
   std::uint32_t max_states = 200000;  ///< refuse larger tableaux
 };
 

@@ -16,11 +16,16 @@
 ///   `a U (a U b) = a U b`, `(a U b) U b = a U b` (and the duals)
 /// - `X` pushed up through `F`, `G`, `U`, `R`, `W`, `M`: `F X a = X F a`, `X a U X b = X(a U b)`
 /// - merging over conjunctions and disjunctions where it shrinks the formula:
-///   `G a & G b = G(a & b)`, `F a | F b = F(a | b)`, `X a & X b = X(a & b)`,
+///   `G a & G b = G(a & b)`, `F a | F b = F(a | b)`, `X a & X b = X(a & b)` (but not
+///   `X a | X b`: kept apart, the two successors translate to smaller automata),
 ///   `F G a & F G b = F G(a & b)`, `G F a | G F b = G F(a | b)`,
 ///   `(a U c) & (b U c) = (a & b) U c`, `(a U b) | (a U c) = a U (b | c)`,
 ///   `(a R b) & (a R c) = a R (b & c)`, `(a R c) | (b R c) = (a | b) R c`, and likewise
 ///   for `W` (as `U`) and `M` (as `R`).
+///
+/// - syntactic implication (Somenzi & Bloem 2000): in `a & b` with a ⇒ b, b goes; with
+///   a ⇒ !b the conjunction is 0; dually for `|`. The implication test is sound and
+///   incomplete (structural rules, e.g. `G a ⇒ a`, `a U b ⇒ a | b`, `b ⇒ a U b`).
 ///
 /// Every rule preserves meaning; the property tests check it against the exact
 /// evaluator on random lasso words.
