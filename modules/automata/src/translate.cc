@@ -52,6 +52,20 @@ class TermList {
   std::vector<Term> terms_;
 };
 
+bool SameAutomaton(const detail::BddAutomaton& x, const detail::BddAutomaton& y) {
+  if (x.num_states() != y.num_states() || x.initial != y.initial || x.accepting != y.accepting) {
+    return false;
+  }
+  for (std::uint32_t q = 0; q < x.num_states(); ++q) {
+    if (x.out[q].size() != y.out[q].size()) return false;
+    for (std::size_t i = 0; i < x.out[q].size(); ++i) {
+      const detail::BEdge &a = x.out[q][i], &b = y.out[q][i];
+      if (a.dst != b.dst || a.label != b.label || a.acc != b.acc) return false;
+    }
+  }
+  return true;
+}
+
 class Translator {
  public:
   Translator(const TranslateOptions& o, std::vector<std::string> aps) : options_(o) {
@@ -62,7 +76,7 @@ class Translator {
   }
 
   Automaton Run(const Formula& input) {
-    const Formula f = options_.simplify ? logic::Simplify(input) : logic::ToNnf(input);
+    const Formula f = options_.simplify ? simplifier_.Simplify(input) : logic::ToNnf(input);
     BuildTableau(f);
     a_.num_acc = static_cast<int>(promises_.size());
     // Edges carry the sets of the eventualities they do not postpone.
@@ -111,10 +125,26 @@ class Translator {
         variants.push_back(v);
       }
     }
-    std::optional<detail::BddAutomaton> best;
+    if (!options_.try_variants) variants.resize(1);
+    // Degeneralize every variant, then reduce only the few smallest.
+    std::vector<detail::BddAutomaton> candidates;
     for (const detail::DegeneralizeOptions& v : variants) {
-      detail::BddAutomaton sba = detail::Degeneralize(a_, v);
-      detail::PruneUseless(sba);
+      candidates.push_back(detail::Degeneralize(a_, v));
+      detail::PruneUseless(candidates.back());
+    }
+    std::stable_sort(candidates.begin(), candidates.end(), [](const auto& x, const auto& y) {
+      return std::pair(x.num_states(), x.num_edges()) < std::pair(y.num_states(), y.num_edges());
+    });
+    // Many variants build the same automaton: reduce each distinct one once.
+    std::vector<detail::BddAutomaton> distinct;
+    for (detail::BddAutomaton& c : candidates) {
+      bool seen = false;
+      for (const detail::BddAutomaton& d : distinct) seen = seen || SameAutomaton(c, d);
+      if (!seen) distinct.push_back(std::move(c));
+    }
+    candidates = std::move(distinct);
+    std::optional<detail::BddAutomaton> best;
+    for (detail::BddAutomaton& sba : candidates) {
       if (options_.simulation) detail::SimulationReduce(sba);
       if (!best || std::pair(sba.num_states(), sba.num_edges()) <
                        std::pair(best->num_states(), best->num_edges())) {
@@ -126,6 +156,7 @@ class Translator {
     if (options_.wdba && result.num_states() > 1) {
       TranslateOptions inner = options_;
       inner.wdba = false;
+      inner.try_variants = false;  // only its language matters
       const Automaton negated = Translate(Formula::Not(input), inner, a_.aps);
       if (std::optional<Automaton> w = detail::MinimizeObligation(result, negated)) {
         if (std::pair(w->num_states(), w->num_edges()) <=
@@ -253,7 +284,7 @@ class Translator {
     if (!options_.simplify) return f;
     auto it = canonical_.find(f);
     if (it != canonical_.end()) return it->second;
-    Formula s = logic::Simplify(f);
+    Formula s = simplifier_.Simplify(f);
     canonical_.emplace(f, s);
     return s;
   }
@@ -308,6 +339,7 @@ class Translator {
   std::unordered_map<Formula, std::vector<Term>, logic::FormulaHash> memo_;
   std::unordered_map<Formula, std::uint32_t, logic::FormulaHash> state_ids_;
   std::unordered_map<Formula, Formula, logic::FormulaHash> canonical_;
+  logic::FormulaSimplifier simplifier_;
   std::deque<Formula> queue_;
 };
 

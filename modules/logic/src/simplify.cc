@@ -456,4 +456,11 @@ Formula ToNnf(const Formula& f) { return NnfBuilder().Run(f, false); }
 Formula NegateNnf(const Formula& f) { return NnfBuilder().Run(f, true); }
 Formula Simplify(const Formula& f) { return Simplifier().Run(f); }
 
+struct FormulaSimplifier::Impl {
+  Simplifier simplifier;
+};
+FormulaSimplifier::FormulaSimplifier() : impl_(new Impl()) {}
+FormulaSimplifier::~FormulaSimplifier() { delete impl_; }
+Formula FormulaSimplifier::Simplify(const Formula& f) { return impl_->simplifier.Run(f); }
+
 }  // namespace rtlplan::logic

@@ -29,6 +29,7 @@ struct TranslateOptions {
   bool simplify = true;               ///< run logic::Simplify first
   bool simulation = true;             ///< simulation-based reductions
   bool wdba = true;                   ///< minimal weak deterministic automaton for obligations
+  bool try_variants = true;           ///< try several degeneralization orders, keep the smallest
   std::uint32_t max_states = 200000;  ///< refuse larger tableaux
 };
 

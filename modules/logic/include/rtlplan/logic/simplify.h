@@ -45,4 +45,19 @@ Formula NegateNnf(const Formula& f);
 /// Negation normal form, then the rewrites listed above.
 Formula Simplify(const Formula& f);
 
+/// The same, keeping its memo tables across calls: for simplifying many related
+/// formulas (the translator simplifies every successor state). Not thread-safe.
+class FormulaSimplifier {
+ public:
+  FormulaSimplifier();
+  ~FormulaSimplifier();
+  FormulaSimplifier(const FormulaSimplifier&) = delete;
+  FormulaSimplifier& operator=(const FormulaSimplifier&) = delete;
+  Formula Simplify(const Formula& f);
+
+ private:
+  struct Impl;
+  Impl* impl_;
+};
+
 }  // namespace rtlplan::logic
