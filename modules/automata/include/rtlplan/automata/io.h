@@ -36,6 +36,12 @@ struct HoaReadOptions {
 /// Reads one HOA v1 automaton.
 Result<Automaton> ReadHoa(std::string_view text, const HoaReadOptions& options = {});
 
+/// Reads a spin never claim (what `spin -f 'formula'` prints) as a state-based
+/// Büchi automaton: states are labels (stacked labels name one state), a state is
+/// accepting when a label starts with `accept`, `skip` and
+/// `atomic { (c) -> assert(...) }` lead to an accepting all-letters sink.
+Result<Automaton> ReadNeverClaim(std::string_view text, std::string_view source_name = "<never>");
+
 /// Writes Graphviz DOT: accepting states double-circled (or accepting edges
 /// annotated with their sets), labels in readable Spot syntax.
 std::string ToDot(const Automaton& a, std::string_view title = {});

@@ -1,0 +1,154 @@
+#include <gtest/gtest.h>
+
+#include "rtlplan/automata/io.h"
+#include "rtlplan/automata/translate.h"
+#include "rtlplan/logic/parser.h"
+#include "rtlplan/logic/random.h"
+#include "rtlplan/testing/testing.h"
+
+namespace rtlplan::automata {
+namespace {
+
+// As Spot's `ltl2tgba -B -H 'G(a -> F b)'` writes it.
+constexpr const char* kSpotSba = R"hoa(HOA: v1
+name: "G(a -> Fb)"
+States: 2
+Start: 0
+AP: 2 "a" "b"
+acc-name: Buchi
+Acceptance: 1 Inf(0)
+properties: trans-labels explicit-labels state-acc complete
+properties: stutter-invariant
+--BODY--
+State: 0 {0}
+[!0 | 1] 0
+[0&!1] 1
+State: 1
+[1] 0
+[!1] 1
+--END--
+)hoa";
+
+// As Spot's `ltl2tgba -H 'GFa & GFb'` writes it (transition-based, generalized).
+constexpr const char* kSpotTgba = R"hoa(HOA: v1
+name: "GFa & GFb"
+States: 1
+Start: 0
+AP: 2 "a" "b"
+acc-name: generalized-Buchi 2
+Acceptance: 2 Inf(0)&Inf(1)
+properties: trans-labels explicit-labels trans-acc complete
+properties: deterministic stutter-invariant
+--BODY--
+State: 0
+[!0&!1] 0
+[0&!1] 0 {0}
+[!0&1] 0 {1}
+[0&1] 0 {0 1}
+--END--
+)hoa";
+
+bool Acc(const Automaton& a, std::string_view w) {
+  return Accepts(a, logic::ParseWord(w).value());
+}
+
+TEST(Hoa, ReadsSpotsStateBasedOutput) {
+  Result<Automaton> r = ReadHoa(kSpotSba);
+  ASSERT_TRUE(r.ok()) << Render(r.diagnostics(), kSpotSba);
+  const Automaton& a = r.value();
+  EXPECT_EQ(a.num_states(), 2u);
+  EXPECT_TRUE(a.is_accepting(0));
+  EXPECT_TRUE(Acc(a, "a; b; cycle{{}}"));
+  EXPECT_FALSE(Acc(a, "a; cycle{{}}"));
+}
+
+TEST(Hoa, DegeneralizesGeneralizedTransitionAcceptanceOnLoad) {
+  Result<Automaton> r = ReadHoa(kSpotTgba);
+  ASSERT_TRUE(r.ok()) << Render(r.diagnostics(), kSpotTgba);
+  EXPECT_TRUE(r.value().state_based());
+  EXPECT_TRUE(Acc(r.value(), "cycle{a; b}"));
+  EXPECT_FALSE(Acc(r.value(), "cycle{a}"));
+  Result<Automaton> g = ReadHoa(kSpotTgba, {.state_based = false});
+  ASSERT_TRUE(g.ok());
+  EXPECT_EQ(g.value().num_acc_sets(), 2);
+  EXPECT_EQ(g.value().num_states(), 1u);
+}
+
+TEST(Hoa, AliasesImplicitLabelsAndSeveralStartStates) {
+  const char* text = R"hoa(HOA: v1
+States: 3
+Start: 0
+Start: 1
+AP: 1 "p"
+Alias: @p 0
+Acceptance: 1 Inf(0)
+properties: implicit-labels
+--BODY--
+State: 0 /* a comment */ {0}
+1 0
+State: 1
+2 2
+State: 2 {0}
+2 2
+--END--)hoa";
+  Result<Automaton> r = ReadHoa(text);
+  ASSERT_TRUE(r.ok()) << Render(r.diagnostics(), text);
+  // From 0: !p -> 1, p -> 0 (implicit labels: valuation k for the k-th edge).
+  EXPECT_TRUE(Acc(r.value(), "cycle{p}"));
+  EXPECT_TRUE(Acc(r.value(), "{}; cycle{{}}"));  // via start state 1
+  const char* aliased = "HOA: v1\nStates: 1\nStart: 0\nAP: 1 \"p\"\nAlias: @p 0\n"
+                        "Acceptance: 1 Inf(0)\n--BODY--\nState: 0 {0}\n[@p] 0\n--END--\n";
+  Result<Automaton> ra = ReadHoa(aliased);
+  ASSERT_TRUE(ra.ok()) << Render(ra.diagnostics(), aliased);
+  EXPECT_TRUE(Acc(ra.value(), "cycle{p}"));
+  EXPECT_FALSE(Acc(ra.value(), "cycle{{}}"));
+}
+
+TEST(Hoa, ErrorsHaveLineAndColumn) {
+  const char* bad = "HOA: v1\nStates: 1\nStart: 0\nAP: 1 \"p\"\nAcceptance: 1 Inf(0)\n"
+                    "--BODY--\nState: 0\n[0 & 3] 0\n--END--\n";
+  Result<Automaton> r = ReadHoa(bad, {.source_name = "x.hoa"});
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(Render(r.diagnostics(), bad),
+            "x.hoa:8:6: error: proposition 3 is not declared (AP: has 1)\n  [0 & 3] 0\n       ^\n");
+  EXPECT_FALSE(ReadHoa("HOA: v1\nAcceptance: 2 Inf(0) | Fin(1)\n--BODY--\n--END--").ok());
+  EXPECT_FALSE(ReadHoa("").ok());
+  EXPECT_FALSE(ReadHoa("HOA: v1\nStates: 1\nStart: 0\nAcceptance: 1 Inf(0)\n--BODY--\n"
+                       "State: 0\n[t] 0 & 0\n--END--").ok());
+  EXPECT_EQ(ReadHoa("HOA: v1\nStates: 1\nAcceptance: 1 Inf(0)\n--BODY--\nState: 0\n[t] 5\n--END--")
+                .diagnostics()
+                .at(0)
+                .message,
+            "destination state 5 is out of range");
+}
+
+TEST(HoaProperty, WriteThenReadIsTheSameAutomaton) {
+  const testing::PropertyRun run(300);
+  for (int i = 0; i < run.count(); ++i) {
+    auto rng = run.rng(i);
+    logic::RandomFormulaOptions o;
+    o.aps = logic::NumberedAps(3);
+    o.tree_size = 3 + static_cast<int>(rng() % 15);
+    const logic::Formula f = logic::RandomFormula(o, rng);
+    for (bool sb : {true, false}) {
+      TranslateOptions to;
+      to.state_based = sb;
+      const Automaton a = Translate(f, to, o.aps);
+      const std::string text = ToHoa(a);
+      Result<Automaton> back = ReadHoa(text, {.state_based = sb});
+      ASSERT_TRUE(back.ok()) << run.Reproduce(i) << "\n" << Render(back.diagnostics(), text);
+      ASSERT_EQ(ToHoa(back.value()), text) << run.Reproduce(i);
+    }
+  }
+}
+
+TEST(Dot, DoubleCirclesAcceptingStatesAndPrintsLabels) {
+  const Automaton a = Translate(logic::ParseOrThrow("a U b"));
+  const std::string dot = ToDot(a, "a U b");
+  EXPECT_NE(dot.find("doublecircle"), std::string::npos);
+  EXPECT_NE(dot.find("label=\"a & !b\""), std::string::npos) << dot;
+  EXPECT_NE(dot.find("init ->"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace rtlplan::automata

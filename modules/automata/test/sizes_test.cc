@@ -1,0 +1,90 @@
+// Size regression test of the translator on the benchmark sets in
+// benchmarks/ltl/: never worse than what we reached (rtlplan-sizes.tsv), and
+// within the targets relative to Spot's sizes (spot-sizes.tsv).
+// Regenerate the record after an improvement: RTLPLAN_UPDATE_GOLDEN=1 ctest -L golden.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "rtlplan/automata/translate.h"
+#include "rtlplan/logic/parser.h"
+#include "rtlplan/testing/testing.h"
+
+namespace rtlplan::automata {
+namespace {
+
+struct Sizes {
+  std::size_t formulas = 0, states = 0, edges = 0;
+};
+
+std::map<std::string, Sizes> ReadTable(const std::string& text) {
+  std::map<std::string, Sizes> out;
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    std::string file;
+    Sizes s;
+    if (row >> file >> s.formulas >> s.states >> s.edges) out[file] = s;
+  }
+  return out;
+}
+
+Sizes Measure(const std::string& file) {
+  const std::string text =
+      testing::ReadFile(testing::SourceDir() / "benchmarks/ltl" / file);
+  const logic::ParseLinesResult r = logic::ParseLines(text, file);
+  EXPECT_TRUE(r.ok()) << Render(r.diagnostics, text);
+  Sizes s;
+  for (const logic::Formula& f : r.formulas) {
+    const Automaton a = Translate(f);
+    ++s.formulas;
+    s.states += a.num_states();
+    s.edges += a.num_edges();
+  }
+  return s;
+}
+
+TEST(TranslatorSizes, WithinTargetsAndNoRegression) {
+  const auto spot =
+      ReadTable(testing::ReadFile(testing::SourceDir() / "benchmarks/ltl/spot-sizes.tsv"));
+  const std::vector<std::string> files = {
+      "authors_whiteboard.ltl", "authors_mannequin.ltl", "paper_whiteboard_printed.ltl",
+      "paper_mannequin_printed.ltl", "dac55.ltl", "rand300.ltl"};
+  std::string table = "file\tformulas\tstates\tedges\n";
+  std::map<std::string, Sizes> ours;
+  for (const std::string& f : files) {
+    ours[f] = Measure(f);
+    table += f + "\t" + std::to_string(ours[f].formulas) + "\t" + std::to_string(ours[f].states) +
+             "\t" + std::to_string(ours[f].edges) + "\n";
+  }
+  // The targets: no more than Spot on the robot formulas; within 10 % and
+  // 15 % of Spot's total states on dac55 and rand300.
+  for (const char* f : {"authors_whiteboard.ltl", "authors_mannequin.ltl",
+                        "paper_whiteboard_printed.ltl", "paper_mannequin_printed.ltl"}) {
+    EXPECT_LE(ours[f].states, spot.at(f).states) << f;
+    EXPECT_LE(ours[f].edges, spot.at(f).edges) << f;
+  }
+  EXPECT_LE(ours["dac55.ltl"].states * 100, spot.at("dac55.ltl").states * 110);
+  EXPECT_LE(ours["rand300.ltl"].states * 100, spot.at("rand300.ltl").states * 115);
+
+  // No regression against the recorded sizes.
+  const std::string record = "benchmarks/ltl/rtlplan-sizes.tsv";
+  if (const char* u = std::getenv("RTLPLAN_UPDATE_GOLDEN"); u && *u == '1') {
+    testing::ExpectMatchesGolden(record, table);
+    return;
+  }
+  const auto before = ReadTable(testing::ReadFile(testing::SourceDir() / record));
+  for (const std::string& f : files) {
+    ASSERT_TRUE(before.count(f)) << f << " missing from " << record;
+    EXPECT_LE(ours[f].states, before.at(f).states) << f << ": more states than recorded";
+    EXPECT_LE(ours[f].edges, before.at(f).edges) << f << ": more edges than recorded";
+  }
+  std::cout << table;
+}
+
+}  // namespace
+}  // namespace rtlplan::automata
