@@ -11,3 +11,4 @@ function(rtlplan_add_benchmark name)
 endfunction()
 
 rtlplan_add_benchmark(ltl_benchmark ltl_benchmark.cc DEPS rtlplan::logic)
+rtlplan_add_benchmark(translate_benchmark translate_benchmark.cc DEPS rtlplan::automata)

@@ -48,9 +48,7 @@ State: 0
 --END--
 )hoa";
 
-bool Acc(const Automaton& a, std::string_view w) {
-  return Accepts(a, logic::ParseWord(w).value());
-}
+bool Acc(const Automaton& a, std::string_view w) { return Accepts(a, logic::ParseWord(w).value()); }
 
 TEST(Hoa, ReadsSpotsStateBasedOutput) {
   Result<Automaton> r = ReadHoa(kSpotSba);
@@ -96,8 +94,9 @@ State: 2 {0}
   // From 0: !p -> 1, p -> 0 (implicit labels: valuation k for the k-th edge).
   EXPECT_TRUE(Acc(r.value(), "cycle{p}"));
   EXPECT_TRUE(Acc(r.value(), "{}; cycle{{}}"));  // via start state 1
-  const char* aliased = "HOA: v1\nStates: 1\nStart: 0\nAP: 1 \"p\"\nAlias: @p 0\n"
-                        "Acceptance: 1 Inf(0)\n--BODY--\nState: 0 {0}\n[@p] 0\n--END--\n";
+  const char* aliased =
+      "HOA: v1\nStates: 1\nStart: 0\nAP: 1 \"p\"\nAlias: @p 0\n"
+      "Acceptance: 1 Inf(0)\n--BODY--\nState: 0 {0}\n[@p] 0\n--END--\n";
   Result<Automaton> ra = ReadHoa(aliased);
   ASSERT_TRUE(ra.ok()) << Render(ra.diagnostics(), aliased);
   EXPECT_TRUE(Acc(ra.value(), "cycle{p}"));
@@ -105,8 +104,9 @@ State: 2 {0}
 }
 
 TEST(Hoa, ErrorsHaveLineAndColumn) {
-  const char* bad = "HOA: v1\nStates: 1\nStart: 0\nAP: 1 \"p\"\nAcceptance: 1 Inf(0)\n"
-                    "--BODY--\nState: 0\n[0 & 3] 0\n--END--\n";
+  const char* bad =
+      "HOA: v1\nStates: 1\nStart: 0\nAP: 1 \"p\"\nAcceptance: 1 Inf(0)\n"
+      "--BODY--\nState: 0\n[0 & 3] 0\n--END--\n";
   Result<Automaton> r = ReadHoa(bad, {.source_name = "x.hoa"});
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(Render(r.diagnostics(), bad),
@@ -114,7 +114,8 @@ TEST(Hoa, ErrorsHaveLineAndColumn) {
   EXPECT_FALSE(ReadHoa("HOA: v1\nAcceptance: 2 Inf(0) | Fin(1)\n--BODY--\n--END--").ok());
   EXPECT_FALSE(ReadHoa("").ok());
   EXPECT_FALSE(ReadHoa("HOA: v1\nStates: 1\nStart: 0\nAcceptance: 1 Inf(0)\n--BODY--\n"
-                       "State: 0\n[t] 0 & 0\n--END--").ok());
+                       "State: 0\n[t] 0 & 0\n--END--")
+                   .ok());
   EXPECT_EQ(ReadHoa("HOA: v1\nStates: 1\nAcceptance: 1 Inf(0)\n--BODY--\nState: 0\n[t] 5\n--END--")
                 .diagnostics()
                 .at(0)

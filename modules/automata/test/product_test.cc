@@ -49,8 +49,9 @@ TEST(EmptinessProperty, WitnessesSatisfyTheFormula) {
       const Automaton a = Translate(f, to, o.aps);
       const std::optional<AcceptingRun> w = FindAcceptingRun(a);
       if (!w) continue;
-      ASSERT_TRUE(logic::Evaluate(f, w->Word(a.aps())))
-          << run.Reproduce(i) << "\n" << logic::ToString(f) << "\n" << logic::ToString(w->Word(a.aps()));
+      ASSERT_TRUE(logic::Evaluate(f, w->Word(a.aps()))) << run.Reproduce(i) << "\n"
+                                                        << logic::ToString(f) << "\n"
+                                                        << logic::ToString(w->Word(a.aps()));
     }
   }
 }

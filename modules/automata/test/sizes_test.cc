@@ -34,8 +34,7 @@ std::map<std::string, Sizes> ReadTable(const std::string& text) {
 }
 
 Sizes Measure(const std::string& file) {
-  const std::string text =
-      testing::ReadFile(testing::SourceDir() / "benchmarks/ltl" / file);
+  const std::string text = testing::ReadFile(testing::SourceDir() / "benchmarks/ltl" / file);
   const logic::ParseLinesResult r = logic::ParseLines(text, file);
   EXPECT_TRUE(r.ok()) << Render(r.diagnostics, text);
   Sizes s;
@@ -51,9 +50,12 @@ Sizes Measure(const std::string& file) {
 TEST(TranslatorSizes, WithinTargetsAndNoRegression) {
   const auto spot =
       ReadTable(testing::ReadFile(testing::SourceDir() / "benchmarks/ltl/spot-sizes.tsv"));
-  const std::vector<std::string> files = {
-      "authors_whiteboard.ltl", "authors_mannequin.ltl", "paper_whiteboard_printed.ltl",
-      "paper_mannequin_printed.ltl", "dac55.ltl", "rand300.ltl"};
+  const std::vector<std::string> files = {"authors_whiteboard.ltl",
+                                          "authors_mannequin.ltl",
+                                          "paper_whiteboard_printed.ltl",
+                                          "paper_mannequin_printed.ltl",
+                                          "dac55.ltl",
+                                          "rand300.ltl"};
   std::string table = "file\tformulas\tstates\tedges\n";
   std::map<std::string, Sizes> ours;
   for (const std::string& f : files) {

@@ -36,7 +36,8 @@ std::optional<Automaton> Spin(const logic::Formula& f) {
   Result<Automaton> r = ReadNeverClaim(text, "spin");
   if (!r.ok()) {
     ADD_FAILURE() << "cannot read spin's claim for " << logic::ToString(f, logic::Syntax::kSpin)
-                  << ":\n" << Render(r.diagnostics(), text) << text;
+                  << ":\n"
+                  << Render(r.diagnostics(), text) << text;
   }
   return r.ok() ? r.value() : Automaton();
 }
@@ -46,18 +47,20 @@ int g_skipped = 0;
 TEST(SpinCrossCheck, SpinIsInstalledAndReadable) {
   const std::optional<Automaton> maybe =
       Spin(logic::Formula::G(logic::Formula::F(logic::Formula::Ap("p"))));
-  ASSERT_TRUE(maybe.has_value()) << "spin -f failed: is Debian's spin installed (scripts/install-deps)?";
+  ASSERT_TRUE(maybe.has_value())
+      << "spin -f failed: is Debian's spin installed (scripts/install-deps)?";
   const Automaton& a = *maybe;
   ASSERT_GE(a.num_states(), 1u);
-  Result<logic::LassoWord> yes = logic::ParseWord("cycle{p; {}}"), no = logic::ParseWord("p; cycle{{}}");
+  Result<logic::LassoWord> yes = logic::ParseWord("cycle{p; {}}"),
+                           no = logic::ParseWord("p; cycle{{}}");
   EXPECT_TRUE(Accepts(a, yes.value()));
   EXPECT_FALSE(Accepts(a, no.value()));
   // The products see contradictions: spin(G F p) x ours(F G !p) is empty, x ours(G F p) is not.
-  const Automaton fg_not = Translate(logic::Formula::F(logic::Formula::G(
-      logic::Formula::Not(logic::Formula::Ap("p")))));
+  const Automaton fg_not =
+      Translate(logic::Formula::F(logic::Formula::G(logic::Formula::Not(logic::Formula::Ap("p")))));
   EXPECT_TRUE(IsEmpty(Product(a, fg_not)));
-  EXPECT_FALSE(IsEmpty(Product(a, Translate(logic::Formula::G(logic::Formula::F(
-                                      logic::Formula::Ap("p")))))));
+  EXPECT_FALSE(IsEmpty(
+      Product(a, Translate(logic::Formula::G(logic::Formula::F(logic::Formula::Ap("p")))))));
 }
 
 TEST(SpinCrossCheck, ProductsWithTheNegationAreEmpty) {
@@ -78,16 +81,15 @@ TEST(SpinCrossCheck, ProductsWithTheNegationAreEmpty) {
       continue;
     }
     const Automaton &spin = *spin_f, &spin_neg = *spin_nf;
-    for (const auto& [x, y, what] :
-         {std::tuple{&ours, &spin_neg, "ours(f) x spin(!f)"},
-          std::tuple{&spin, &ours_neg, "spin(f) x ours(!f)"}}) {
+    for (const auto& [x, y, what] : {std::tuple{&ours, &spin_neg, "ours(f) x spin(!f)"},
+                                     std::tuple{&spin, &ours_neg, "spin(f) x ours(!f)"}}) {
       const std::optional<AcceptingRun> run_w = FindAcceptingRun(Product(*x, *y));
       if (!run_w) continue;
       const Automaton p = Product(*x, *y);
       const logic::LassoWord w = run_w->Word(p.aps());
-      ADD_FAILURE() << run.Reproduce(i) << "\n" << what << " is not empty for "
-                    << logic::ToString(f) << "\nwitness " << logic::ToString(w)
-                    << " satisfies f: " << logic::Evaluate(f, w);
+      ADD_FAILURE() << run.Reproduce(i) << "\n"
+                    << what << " is not empty for " << logic::ToString(f) << "\nwitness "
+                    << logic::ToString(w) << " satisfies f: " << logic::Evaluate(f, w);
       return;
     }
   }

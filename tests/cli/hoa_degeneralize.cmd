@@ -1,0 +1,1 @@
+hoa --hoa tests/cli/data/spot_tgba.hoa

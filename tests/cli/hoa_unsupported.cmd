@@ -1,0 +1,1 @@
+hoa tests/cli/data/unsupported.hoa

@@ -1,0 +1,1 @@
+translate --dot "a U b"

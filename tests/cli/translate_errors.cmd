@@ -1,0 +1,1 @@
+translate "G (a -> F b" "X"

@@ -1,0 +1,1 @@
+translate "G(hot -> stir) & G(!hot -> F press)"
