@@ -36,6 +36,9 @@ demo: build
 	@echo "== Evaluated on a run: eraser held, left chosen, robot wipes left forever:"
 	@$(BUILD_DIR)/apps/cli/rtlplan ltl eval -F examples/specs/whiteboard_paper.ltl \
 	  --word 'cycle{eraser & left & wleft}'
+	@echo "== Its Büchi automaton (HOA), and the authors' whiteboard formula's size:"
+	@$(BUILD_DIR)/apps/cli/rtlplan translate -F examples/specs/whiteboard_paper.ltl
+	@$(BUILD_DIR)/apps/cli/rtlplan translate --stats -F examples/specs/whiteboard_authors.ltl | cut -c1-60
 
 bench: deps
 	cmake --preset release
