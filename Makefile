@@ -48,9 +48,12 @@ bench: deps
 fuzz: deps
 	cmake --preset fuzz
 	cmake --build --preset fuzz
-	@mkdir -p fuzz/corpus-work/ltl_parse
-	build/fuzz/fuzz/ltl_parse_fuzzer -max_total_time=$(FUZZ_SECONDS) -max_len=4096 \
-	  -timeout=10 fuzz/corpus-work/ltl_parse fuzz/corpus/ltl_parse
+	@for t in ltl_parse hoa_read; do \
+	  mkdir -p fuzz/corpus-work/$$t; \
+	  echo "== $${t}_fuzzer for $(FUZZ_SECONDS) s"; \
+	  build/fuzz/fuzz/$${t}_fuzzer -max_total_time=$(FUZZ_SECONDS) -max_len=8192 -timeout=10 \
+	    fuzz/corpus-work/$$t fuzz/corpus/$$t || exit 1; \
+	done
 
 format:
 	@git ls-files '*.h' '*.cc' | xargs clang-format -i

@@ -41,13 +41,17 @@ void BM_TranslateSet(benchmark::State& state, const std::string& file, double bu
   state.counters["formulas"] = static_cast<double>(formulas.size());
 }
 
-BENCHMARK_CAPTURE(BM_TranslateFormula, whiteboard_paper, std::string("examples/specs/whiteboard_paper.ltl"), 10e3)
+BENCHMARK_CAPTURE(BM_TranslateFormula, whiteboard_paper,
+                  std::string("examples/specs/whiteboard_paper.ltl"), 10e3)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_TranslateFormula, mannequin_paper, std::string("examples/specs/mannequin_paper.ltl"), 10e3)
+BENCHMARK_CAPTURE(BM_TranslateFormula, mannequin_paper,
+                  std::string("examples/specs/mannequin_paper.ltl"), 10e3)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_TranslateFormula, whiteboard_authors, std::string("examples/specs/whiteboard_authors.ltl"), 50e3)
+BENCHMARK_CAPTURE(BM_TranslateFormula, whiteboard_authors,
+                  std::string("examples/specs/whiteboard_authors.ltl"), 50e3)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_TranslateFormula, mannequin_authors, std::string("examples/specs/mannequin_authors.ltl"), 50e3)
+BENCHMARK_CAPTURE(BM_TranslateFormula, mannequin_authors,
+                  std::string("examples/specs/mannequin_authors.ltl"), 50e3)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_TranslateSet, dac55, std::string("benchmarks/ltl/dac55.ltl"), 1e6)
     ->Unit(benchmark::kMillisecond)

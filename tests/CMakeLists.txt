@@ -42,7 +42,7 @@ if(RTLPLAN_BUILD_APPS)
   endforeach()
 endif()
 
-# The fuzz target's entry point, replayed on its seed corpus in every build.
+# The fuzz targets' entry points, replayed on their seed corpora in every build.
 add_executable(ltl_parse_fuzz_replay ${PROJECT_SOURCE_DIR}/fuzz/ltl_parse_fuzzer.cc
   ${PROJECT_SOURCE_DIR}/fuzz/replay_main.cc)
 target_link_libraries(ltl_parse_fuzz_replay PRIVATE rtlplan::logic)
@@ -52,3 +52,11 @@ add_test(NAME fuzz.ltl_parse_corpus_replay
           ${PROJECT_SOURCE_DIR}/modules/logic/test/golden/malformed.ltl
           ${PROJECT_SOURCE_DIR}/examples/specs)
 set_tests_properties(fuzz.ltl_parse_corpus_replay PROPERTIES LABELS property)
+add_executable(hoa_read_fuzz_replay ${PROJECT_SOURCE_DIR}/fuzz/hoa_read_fuzzer.cc
+  ${PROJECT_SOURCE_DIR}/fuzz/replay_main.cc)
+target_link_libraries(hoa_read_fuzz_replay PRIVATE rtlplan::automata)
+rtlplan_set_warnings(hoa_read_fuzz_replay)
+add_test(NAME fuzz.hoa_read_corpus_replay
+  COMMAND hoa_read_fuzz_replay ${PROJECT_SOURCE_DIR}/fuzz/corpus/hoa_read
+          ${PROJECT_SOURCE_DIR}/tests/cli/data)
+set_tests_properties(fuzz.hoa_read_corpus_replay PROPERTIES LABELS property)

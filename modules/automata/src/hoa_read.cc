@@ -484,7 +484,7 @@ class HoaParser {
     if (!diags_.empty()) return Result<Automaton>::Failure(std::move(diags_));
     // Start states: none means no state (empty language); several get a fresh initial state.
     if (starts_.empty() || states_.empty()) {
-      Automaton empty(aps_);
+      Automaton empty(aps_, o_.state_based, 1);
       empty.AddState();
       return Result<Automaton>(std::move(empty));
     }
@@ -504,7 +504,7 @@ class HoaParser {
       }
     }
     if (reject_all_) {
-      Automaton empty(aps_, o_.state_based, o_.state_based ? 1 : 0);
+      Automaton empty(aps_, o_.state_based, 1);
       empty.AddState();
       return Result<Automaton>(std::move(empty));
     }
