@@ -30,6 +30,7 @@ endif()
 add_subdirectory(modules/core)
 add_subdirectory(modules/logic)
 add_subdirectory(modules/automata)
+add_subdirectory(modules/spec)
 add_subdirectory(modules/task)
 
 if(RTLPLAN_BUILD_APPS)

@@ -12,3 +12,4 @@ endfunction()
 
 rtlplan_add_benchmark(ltl_benchmark ltl_benchmark.cc DEPS rtlplan::logic)
 rtlplan_add_benchmark(translate_benchmark translate_benchmark.cc DEPS rtlplan::automata)
+rtlplan_add_benchmark(planner_benchmark planner_benchmark.cc DEPS rtlplan::task)

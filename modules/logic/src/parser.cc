@@ -107,6 +107,7 @@ class Parser {
                               std::pair(b.location.line, b.location.column);
                      });
     result.diagnostics = std::move(diagnostics_);
+    result.aps = std::move(aps_);
     return result;
   }
 
@@ -419,6 +420,7 @@ class Parser {
     switch (t.kind) {
       case Tok::kAp: {
         Formula f = Formula::Ap(t.text);
+        aps_.push_back({t.text, Where(t.offset), static_cast<int>(t.length)});
         Advance();
         return f;
       }
@@ -484,6 +486,7 @@ class Parser {
   int depth_ = 0;
   bool too_deep_ = false;
   std::vector<Diagnostic> diagnostics_;
+  std::vector<ParseResult::ApOccurrence> aps_;
 };
 
 }  // namespace

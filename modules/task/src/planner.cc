@@ -13,9 +13,9 @@ constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 
 // Per-σu tables, sized once; Compute() fills them without allocating.
 struct Planner::Tables {
-  std::vector<std::uint64_t> options;      // per edge: behaviours allowed (bit b)
-  std::vector<std::uint32_t> distance;     // per state: >= 1 step to a target, kInf if none
-  std::vector<std::uint8_t> target;        // per state: accepting and on a cycle
+  std::vector<std::uint64_t> options;   // per edge: behaviours allowed (bit b)
+  std::vector<std::uint32_t> distance;  // per state: >= 1 step to a target, kInf if none
+  std::vector<std::uint8_t> target;     // per state: accepting and on a cycle
   // Scratch for the cycle test (iterative Tarjan) and the BFS.
   std::vector<std::uint32_t> index, low, comp, stack, call, cursor;
   std::vector<std::uint8_t> on_stack;
@@ -23,8 +23,16 @@ struct Planner::Tables {
   bool valid = false;
 
   Tables(std::size_t states, std::size_t edges)
-      : options(edges), distance(states), target(states), index(states), low(states),
-        comp(states), stack(states), call(states), cursor(states), on_stack(states),
+      : options(edges),
+        distance(states),
+        target(states),
+        index(states),
+        low(states),
+        comp(states),
+        stack(states),
+        call(states),
+        cursor(states),
+        on_stack(states),
         comp_size(states) {}
 };
 
@@ -49,8 +57,8 @@ Planner::Planner(PlannerConfig config) : config_(std::move(config)) {
   }
   for (const int v : config_.uncontrollable) {
     if (v < 0 || static_cast<std::size_t>(v) >= a.aps().size() || seen[v]++) {
-      throw std::invalid_argument("Planner: uncontrollable proposition index " +
-                                  std::to_string(v) + " is out of range or listed twice");
+      throw std::invalid_argument("Planner: uncontrollable proposition index " + std::to_string(v) +
+                                  " is out of range or listed twice");
     }
   }
   config_.durative.resize(config_.controllable.size(), false);
@@ -255,8 +263,7 @@ Decision Planner::Tick(Valuation sigma_u, bool behaviour_complete) noexcept {
     }
     // Step the automaton with the letter of the period that ended: (σu then, behaviour then).
     if (current_behaviour_ >= 0) {
-      automata::Letter letter =
-          automata::Letter{1} << config_.controllable[current_behaviour_];
+      automata::Letter letter = automata::Letter{1} << config_.controllable[current_behaviour_];
       for (std::size_t i = 0; i < k; ++i) {
         if ((last_sigma_u_ >> i) & 1) letter |= automata::Letter{1} << config_.uncontrollable[i];
       }
@@ -320,7 +327,8 @@ Decision Planner::Tick(Valuation sigma_u, bool behaviour_complete) noexcept {
     for (std::uint32_t e = first_edge_[committed_]; e < first_edge_[committed_ + 1]; ++e) {
       if (t.options[e] == 0) continue;
       const std::uint32_t w = edge_dst_[e];
-      const std::uint32_t cost = t.target[w] ? 1 : (t.distance[w] == kInf ? kInf : t.distance[w] + 1);
+      const std::uint32_t cost =
+          t.target[w] ? 1 : (t.distance[w] == kInf ? kInf : t.distance[w] + 1);
       if (cost != d.distance) continue;
       if (chosen == kNone) chosen = e;
       if (current_behaviour_ >= 0 && ((t.options[e] >> current_behaviour_) & 1)) {
@@ -386,7 +394,8 @@ Explanation Planner::Explain() const {
     for (std::uint32_t e = first_edge_[q]; e < first_edge_[q + 1]; ++e) {
       if (t.options[e] == 0) continue;
       const std::uint32_t w = edge_dst_[e];
-      const std::uint32_t cost = t.target[w] ? 1 : (t.distance[w] == kInf ? kInf : t.distance[w] + 1);
+      const std::uint32_t cost =
+          t.target[w] ? 1 : (t.distance[w] == kInf ? kInf : t.distance[w] + 1);
       if (cost == t.distance[q]) {
         next = w;
         break;

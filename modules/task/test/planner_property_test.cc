@@ -51,7 +51,8 @@ std::vector<std::uint32_t> BruteDistances(const Planner& p, Valuation v,
     for (std::uint32_t q = 0; q < n; ++q) {
       for (const auto& e : a.out(q)) {
         if (!enabled(q, e)) continue;
-        const std::uint32_t via = target[e.dst] ? 1 : (dist[e.dst] == kInf ? kInf : dist[e.dst] + 1);
+        const std::uint32_t via =
+            target[e.dst] ? 1 : (dist[e.dst] == kInf ? kInf : dist[e.dst] + 1);
         dist[q] = std::min(dist[q], via);
       }
     }
@@ -93,7 +94,8 @@ TEST(PlannerProperty, TablesMatchBruteForceAndDecisionsFollowShortestLassos) {
       const std::vector<std::uint32_t> brute = BruteDistances(p, v);
       for (std::uint32_t q = 0; q < p.num_states(); ++q) {
         ASSERT_EQ(p.DistanceToTarget(v, q), brute[q])
-            << run.Reproduce(i) << "\n" << logic::ToString(f) << "\nstate " << q << " sigma_u " << v;
+            << run.Reproduce(i) << "\n"
+            << logic::ToString(f) << "\nstate " << q << " sigma_u " << v;
       }
     }
     // Random observations: every decision is defined, and an Ok decision's edge allows
@@ -108,8 +110,9 @@ TEST(PlannerProperty, TablesMatchBruteForceAndDecisionsFollowShortestLassos) {
       std::vector<char> target;
       BruteDistances(p, v, &target);
       ASSERT_TRUE(d.distance == 1 ? target[d.next_state] != 0 : after + 1 == d.distance)
-          << run.Reproduce(i) << "\n" << logic::ToString(f) << "\nstate " << d.state
-          << " -> " << d.next_state << " distance " << d.distance << " then " << after;
+          << run.Reproduce(i) << "\n"
+          << logic::ToString(f) << "\nstate " << d.state << " -> " << d.next_state << " distance "
+          << d.distance << " then " << after;
     }
   }
 }

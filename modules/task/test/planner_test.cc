@@ -101,8 +101,8 @@ TEST(Planner, ReportsARunThatViolatesTheSpec) {
 
 // Durative behaviours are held, without stepping the automaton, until complete.
 TEST(Planner, HoldsADurativeBehaviourUntilItCompletes) {
-  Planner p(Config("G(stain -> reach) & G(!stain -> idle)", {"reach", "idle"}, {"stain"},
-                   {true, false}));
+  Planner p(
+      Config("G(stain -> reach) & G(!stain -> idle)", {"reach", "idle"}, {"stain"}, {true, false}));
   EXPECT_EQ(p.Tick(0).behaviour, 1);
   Decision d = p.Tick(1);
   EXPECT_EQ(d.behaviour, 0);

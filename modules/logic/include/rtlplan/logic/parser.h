@@ -57,6 +57,13 @@ struct ParseResult {
   Formula formula;                      ///< the formula; a best-effort guess when !ok()
   std::vector<Diagnostic> diagnostics;  ///< in source order
   std::string input;                    ///< the text parsed, for Render()
+  /// Every occurrence of an atomic proposition: its name, place and length (bytes).
+  struct ApOccurrence {
+    std::string name;
+    SourceLocation location;
+    int length = 1;
+  };
+  std::vector<ApOccurrence> aps;
   bool ok() const noexcept { return !HasErrors(diagnostics); }
 };
 

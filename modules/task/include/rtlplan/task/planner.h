@@ -43,31 +43,31 @@ namespace rtlplan::task {
 using Valuation = std::uint64_t;  ///< σu: bit i = uncontrollable proposition i
 
 struct PlannerConfig {
-  automata::Automaton automaton;     ///< state-based Büchi automaton of the spec
-  std::vector<int> controllable;     ///< AP index of each behaviour's proposition
-  std::vector<int> uncontrollable;   ///< AP index of each observation
-  std::vector<bool> durative;        ///< per behaviour: held until complete (STL reach)
-  int fallback = -1;                 ///< behaviour on deadlock; -1 = hold still
+  automata::Automaton automaton;       ///< state-based Büchi automaton of the spec
+  std::vector<int> controllable;       ///< AP index of each behaviour's proposition
+  std::vector<int> uncontrollable;     ///< AP index of each observation
+  std::vector<bool> durative;          ///< per behaviour: held until complete (STL reach)
+  int fallback = -1;                   ///< behaviour on deadlock; -1 = hold still
   std::size_t max_precomputed = 4096;  ///< σu tables built up front (at most)
   std::size_t cache_slots = 64;        ///< tables kept for other σu (computed on demand)
 };
 
 enum class PlanStatus : std::uint8_t {
-  kOk,          ///< following a plan to an accepting lasso
-  kHolding,     ///< a durative behaviour continues; the automaton did not step
-  kDeadlock,    ///< no accepting lasso is reachable: fallback behaviour
-  kRejected,    ///< the observed letters left every automaton state: fallback
+  kOk,        ///< following a plan to an accepting lasso
+  kHolding,   ///< a durative behaviour continues; the automaton did not step
+  kDeadlock,  ///< no accepting lasso is reachable: fallback behaviour
+  kRejected,  ///< the observed letters left every automaton state: fallback
 };
 
 /// What the planner decided this tick, and why.
 struct Decision {
-  int behaviour = -1;              ///< index into PlannerConfig::controllable; -1 = hold still
+  int behaviour = -1;  ///< index into PlannerConfig::controllable; -1 = hold still
   PlanStatus status = PlanStatus::kOk;
-  bool replanned = false;          ///< σu changed or the committed state was lost
-  std::uint32_t state = 0;         ///< the committed automaton state
-  std::uint32_t next_state = 0;    ///< where the chosen edge leads
-  std::uint32_t edge = 0;          ///< the chosen edge: index in automaton.out(state)
-  std::uint32_t distance = 0;      ///< steps to the next target along the plan
+  bool replanned = false;               ///< σu changed or the committed state was lost
+  std::uint32_t state = 0;              ///< the committed automaton state
+  std::uint32_t next_state = 0;         ///< where the chosen edge leads
+  std::uint32_t edge = 0;               ///< the chosen edge: index in automaton.out(state)
+  std::uint32_t distance = 0;           ///< steps to the next target along the plan
   std::uint32_t num_states_in_set = 0;  ///< size of the consistent state set
 };
 
@@ -125,7 +125,7 @@ class Planner {
   mutable std::vector<Valuation> cache_key_;
   mutable std::vector<std::uint64_t> cache_use_;
   mutable std::uint64_t clock_ = 0;
-  mutable std::vector<std::uint32_t> queue_;          // BFS scratch
+  mutable std::vector<std::uint32_t> queue_;  // BFS scratch
   // Run state.
   std::vector<std::uint64_t> set_, next_set_;  // bitsets over automaton states
   bool started_ = false;

@@ -1,0 +1,54 @@
+// Task planner tick (DESIGN §4: <= 1 µs median per tick, replan included; the
+// authors' Python takes 9-23 ms per replan).
+#include "bench_util.h"
+#include "rtlplan/automata/translate.h"
+#include "rtlplan/logic/parser.h"
+#include "rtlplan/task/planner.h"
+
+namespace rtlplan::bench {
+namespace {
+
+// The authors' formulas: a-e behaviours, w-z observations.
+task::PlannerConfig AuthorsConfig(const std::string& file) {
+  const std::string text = ReadSource(file);
+  const logic::Formula f = logic::ParseLines(text, file).formulas.at(0);
+  task::PlannerConfig c;
+  c.automaton = automata::Translate(f);
+  for (const char* b : {"a", "b", "c", "d", "e"}) c.controllable.push_back(c.automaton.ap_index(b));
+  for (const char* o : {"w", "x", "y", "z"}) c.uncontrollable.push_back(c.automaton.ap_index(o));
+  return c;
+}
+
+// σu changes every `period` ticks (period 1: every tick replans).
+void BM_PlannerTick(benchmark::State& state, const std::string& file) {
+  task::Planner p(AuthorsConfig(file));
+  const int period = static_cast<int>(state.range(0));
+  std::uint64_t k = 0;
+  // The observations a session sees: eraser held (y), left or right, stains now and then.
+  auto sigma = [&](std::uint64_t t) -> task::Valuation {
+    const std::uint64_t phase = (t / period) % 6;
+    static const task::Valuation seq[6] = {0b0101, 0b0110, 0b1101, 0b0101, 0b0100, 0b0110};
+    return seq[phase];
+  };
+  std::uint64_t deadlocks = 0;
+  TimePerCall(
+      state,
+      [&] {
+        const task::Decision d = p.Tick(sigma(k++));
+        deadlocks += d.status == task::PlanStatus::kDeadlock;
+        benchmark::DoNotOptimize(d);
+      },
+      1.0);
+  state.counters["states"] = p.num_states();
+  state.counters["deadlock_ticks"] = static_cast<double>(deadlocks);
+}
+
+BENCHMARK_CAPTURE(BM_PlannerTick, whiteboard, std::string("examples/specs/whiteboard_authors.ltl"))
+    ->Arg(1)->Arg(200);
+BENCHMARK_CAPTURE(BM_PlannerTick, mannequin, std::string("examples/specs/mannequin_authors.ltl"))
+    ->Arg(1)->Arg(200);
+
+}  // namespace
+}  // namespace rtlplan::bench
+
+BENCHMARK_MAIN();

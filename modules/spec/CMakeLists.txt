@@ -1,0 +1,10 @@
+find_package(yaml-cpp REQUIRED)
+
+rtlplan_add_module(NAME spec
+  SOURCES src/spec.cc
+  DEPS rtlplan::logic rtlplan::automata rtlplan::core
+  PRIVATE_DEPS yaml-cpp)
+
+rtlplan_add_test(NAME spec_unit_tests LABEL unit
+  SOURCES test/spec_test.cc
+  DEPS rtlplan::spec)

@@ -1,0 +1,102 @@
+#pragma once
+/// @file
+/// Reactive Temporal Logic specs (paper §III): which propositions are
+/// observations (uncontrollable) and which are behaviours (controllable, bound by
+/// name to a nominal motion or an STL reach task), and the LTL formula.
+///
+/// The YAML form:
+///
+///     task: hot pan                       # a name
+///     uncontrollable:                     # observations, with a description
+///       hot: the pan is hot
+///     controllable:                       # behaviours, each bound to something
+///       stir: {motion: stir}              # a nominal (DS) motion, by name
+///       press: {reach: button, epsilon: 0.02, speed: 0.2}   # F[0,t*] |x - target| <= eps
+///     formula: G(hot -> stir) & G(!hot -> F press)
+///     fallback: hold                      # or a behaviour's name; default hold
+///
+/// A reach task names its target (a position the world provides) or gives it as
+/// `[x, y, z]` in metres, its ε (m), and either `speed` v_u (m/s, t* = |x(0) - x*| / v_u)
+/// or `deadline` t* (s). The one-behaviour-at-a-time constraint is added by the
+/// loader (`Spec::full_formula`), not written by the user.
+///
+/// Every problem in the file comes as a Diagnostic with line and column (YAML
+/// syntax, unknown keys, a proposition of the formula that is not declared, a name
+/// declared twice, a behaviour bound to nothing); nothing throws.
+///
+/// Allocates: yes.  Throws: only std::bad_alloc.
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rtlplan/core/math.h"
+#include "rtlplan/core/result.h"
+#include "rtlplan/logic/formula.h"
+
+namespace rtlplan::spec {
+
+/// STL reach task F[0,t*] ‖x − x*‖ ≤ ε.
+struct ReachTask {
+  std::string target;                  ///< named target, resolved by the world
+  std::optional<Vec3> target_position; ///< or a fixed position, m
+  double epsilon = 0.05;               ///< ε, m
+  double speed = 0.2;                  ///< v_u, m/s (used when deadline == 0)
+  double deadline = 0.0;               ///< t*, s; 0: from speed
+};
+
+enum class BehaviourKind { kMotion, kReach };
+
+struct Behaviour {
+  std::string name;        ///< the controllable proposition
+  BehaviourKind kind = BehaviourKind::kMotion;
+  std::string motion;      ///< kMotion: the nominal motion's name
+  ReachTask reach;         ///< kReach
+  SourceLocation where;    ///< its declaration
+  bool durative() const noexcept { return kind == BehaviourKind::kReach; }
+};
+
+struct Observation {
+  std::string name;         ///< the uncontrollable proposition
+  std::string description;  ///< for people and the dashboard
+  SourceLocation where;
+};
+
+struct Spec {
+  std::string source;                     ///< file name
+  std::string task;                       ///< the task's name
+  std::vector<Observation> observations;  ///< σu, in declaration order
+  std::vector<Behaviour> behaviours;      ///< in declaration order
+  std::string formula_text;               ///< as written
+  logic::Formula formula;                 ///< as written
+  logic::Formula full_formula;            ///< with the one-behaviour-at-a-time conjunct
+  int fallback = -1;                      ///< behaviour index on deadlock; -1: hold still
+
+  /// Every proposition: behaviours first, then observations (the automaton's order).
+  std::vector<std::string> Propositions() const;
+  int BehaviourIndex(std::string_view name) const noexcept;
+  int ObservationIndex(std::string_view name) const noexcept;
+};
+
+/// Loads a spec from YAML text.
+Result<Spec> LoadSpec(std::string_view yaml, std::string_view source_name = "<spec>");
+
+/// Reads and loads a spec file (a missing file is a diagnostic too).
+Result<Spec> LoadSpecFile(const std::string& path);
+
+/// Whether each top-level conjunct lies in the paper's grammar (6):
+/// Ψ ::= ψ | G(φ ⇒ Ψ) | G(ψ ⇒ Ψ) | Ψ ∧ Ψ, with ψ over behaviours only and φ over
+/// observations only. Outside the fragment is a warning, not a refusal.
+struct GrammarReport {
+  struct Conjunct {
+    std::string text;     ///< the conjunct, Spot syntax
+    bool in_fragment = false;
+    std::string reason;   ///< why not, when not
+  };
+  std::vector<Conjunct> conjuncts;
+  bool all_in_fragment() const noexcept;
+};
+GrammarReport CheckGrammar(const Spec& spec);
+
+}  // namespace rtlplan::spec

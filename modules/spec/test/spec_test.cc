@@ -1,0 +1,102 @@
+#include "rtlplan/spec/spec.h"
+
+#include <gtest/gtest.h>
+
+#include "rtlplan/logic/printer.h"
+#include "rtlplan/testing/testing.h"
+
+namespace rtlplan::spec {
+namespace {
+
+TEST(Spec, LoadsTheHotPanExample) {
+  Result<Spec> r = LoadSpecFile((testing::SourceDir() / "examples/hot_pan/hot_pan.yaml").string());
+  ASSERT_TRUE(r.ok()) << Render(r.diagnostics(), "");
+  const Spec& s = r.value();
+  EXPECT_EQ(s.task, "hot pan");
+  ASSERT_EQ(s.observations.size(), 1u);
+  EXPECT_EQ(s.observations[0].description, "the pan is hot");
+  ASSERT_EQ(s.behaviours.size(), 2u);
+  EXPECT_EQ(s.behaviours[0].motion, "stir");
+  EXPECT_TRUE(s.behaviours[1].durative());
+  EXPECT_EQ(s.behaviours[1].reach.target, "button");
+  EXPECT_DOUBLE_EQ(s.behaviours[1].reach.epsilon, 0.02);
+  EXPECT_EQ(s.fallback, -1);
+  EXPECT_EQ(logic::ToString(s.full_formula),
+            "G(hot -> stir) & G(!hot -> Fpress) & G(press & !stir | !press & stir)");
+  EXPECT_TRUE(CheckGrammar(s).all_in_fragment());
+}
+
+TEST(Spec, ErrorsPointIntoTheFile) {
+  const std::string text =
+      "task: t\n"
+      "uncontrollable:\n"
+      "  hot: warm\n"
+      "controllable:\n"
+      "  stir: {motion: stir}\n"
+      "  hot: {motion: x}\n"
+      "  idle: {}\n"
+      "formula: |\n"
+      "  G(hot -> stir) &\n"
+      "    G(!hot -> F press)\n";
+  Result<Spec> r = LoadSpec(text, "pan.yaml");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(Render(r.diagnostics(), text),
+            "pan.yaml:6:3: error: 'hot' is declared twice\n"
+            "    hot: {motion: x}\n"
+            "    ^\n"
+            "pan.yaml:7:9: error: behaviour 'idle' is bound to nothing: give {motion: NAME} or "
+            "{reach: TARGET}\n"
+            "    idle: {}\n"
+            "          ^\n"
+            "pan.yaml:10:17: error: proposition 'press' is not declared (add it under "
+            "'controllable' or 'uncontrollable')\n"
+            "      G(!hot -> F press)\n"
+            "                  ^~~~~\n"
+            "pan.yaml:8:10: warning: proposition 'idle' is declared but not used in the formula\n"
+            "  formula: |\n"
+            "           ^\n");
+}
+
+TEST(Spec, FormulaErrorsKeepTheirColumnOnTheKeyLine) {
+  const std::string text = "controllable:\n  a: {motion: m}\nformula: G (a -> F a\n";
+  Result<Spec> r = LoadSpec(text, "s.yaml");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.diagnostics().at(0).location, (SourceLocation{3, 21}));
+}
+
+TEST(Spec, YamlSyntaxErrorsHaveAPlace) {
+  Result<Spec> r = LoadSpec("controllable: [a, b\nformula: x", "bad.yaml");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.diagnostics().at(0).location.line, 2);
+  EXPECT_NE(r.diagnostics().at(0).message.find("YAML syntax"), std::string::npos);
+  EXPECT_FALSE(LoadSpecFile("/no/such/spec.yaml").ok());
+}
+
+TEST(Spec, ReachTasksAndFallback) {
+  Result<Spec> r = LoadSpec(
+      "controllable:\n  go: {reach: [0.5, 0, 0.1], deadline: 5}\n  wait: {motion: hold}\n"
+      "uncontrollable: {obs: ''}\nformula: G(obs -> go) & G(!obs -> wait)\nfallback: wait\n");
+  ASSERT_TRUE(r.ok()) << Render(r.diagnostics(), "");
+  EXPECT_EQ(r.value().fallback, 1);
+  ASSERT_TRUE(r.value().behaviours[0].reach.target_position.has_value());
+  EXPECT_DOUBLE_EQ(r.value().behaviours[0].reach.target_position->x(), 0.5);
+  EXPECT_DOUBLE_EQ(r.value().behaviours[0].reach.deadline, 5.0);
+  EXPECT_FALSE(LoadSpec("controllable:\n  go: {reach: t, speed: -1}\nformula: G go\n").ok());
+  EXPECT_FALSE(LoadSpec("controllable:\n  go: {motion: m}\nformula: G go\nfallback: fly\n").ok());
+}
+
+TEST(Spec, GrammarReportFlagsConjunctsOutsideTheFragment) {
+  Result<Spec> r = LoadSpec(
+      "uncontrollable: {e: '', s: ''}\ncontrollable: {a: {motion: m}, b: {motion: n}}\n"
+      "formula: G(e -> a) & (e -> b) & G((e & a) -> b) & F b\n");
+  ASSERT_TRUE(r.ok()) << Render(r.diagnostics(), "");
+  const GrammarReport g = CheckGrammar(r.value());
+  ASSERT_EQ(g.conjuncts.size(), 4u);
+  EXPECT_FALSE(g.all_in_fragment());
+  int outside = 0;
+  for (const auto& c : g.conjuncts) outside += !c.in_fragment;
+  EXPECT_EQ(outside, 2) << g.conjuncts[0].text;
+}
+
+}  // namespace
+}  // namespace rtlplan::spec
