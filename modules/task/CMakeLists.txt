@@ -1,9 +1,9 @@
 rtlplan_add_module(NAME task
-  SOURCES src/planner.cc
-  DEPS rtlplan::automata rtlplan::core)
+  SOURCES src/planner.cc src/analysis.cc
+  DEPS rtlplan::spec rtlplan::automata rtlplan::core)
 
 rtlplan_add_test(NAME task_unit_tests LABEL unit
-  SOURCES test/planner_test.cc
+  SOURCES test/planner_test.cc test/analysis_test.cc
   DEPS rtlplan::task)
 rtlplan_add_test(NAME task_property_tests LABEL property
   SOURCES test/planner_property_test.cc

@@ -322,26 +322,10 @@ Decision Planner::Tick(Valuation sigma_u, bool behaviour_complete) noexcept {
     d.behaviour = config_.fallback;
     d.next_state = committed_;
   } else {
-    // The edge that keeps the distance, preferring one that allows the current behaviour.
-    std::uint32_t chosen = kNone;
-    for (std::uint32_t e = first_edge_[committed_]; e < first_edge_[committed_ + 1]; ++e) {
-      if (t.options[e] == 0) continue;
-      const std::uint32_t w = edge_dst_[e];
-      const std::uint32_t cost =
-          t.target[w] ? 1 : (t.distance[w] == kInf ? kInf : t.distance[w] + 1);
-      if (cost != d.distance) continue;
-      if (chosen == kNone) chosen = e;
-      if (current_behaviour_ >= 0 && ((t.options[e] >> current_behaviour_) & 1)) {
-        chosen = e;  // no needless switch of behaviour
-        break;
-      }
-    }
-    const std::uint64_t opts = t.options[chosen];
-    d.behaviour = current_behaviour_ >= 0 && ((opts >> current_behaviour_) & 1)
-                      ? current_behaviour_
-                      : std::countr_zero(opts);
-    d.edge = chosen - first_edge_[committed_];
-    d.next_state = edge_dst_[chosen];
+    const Choice c = ChooseIn(t, committed_, current_behaviour_);
+    d.behaviour = c.behaviour;
+    d.edge = c.edge;
+    d.next_state = c.next_state;
     d.status = PlanStatus::kOk;
   }
   last_sigma_u_ = sigma_u;
@@ -350,6 +334,40 @@ Decision Planner::Tick(Valuation sigma_u, bool behaviour_complete) noexcept {
   current_behaviour_ = d.behaviour;
   last_ = d;
   return d;
+}
+
+// The edge that keeps the distance from `state` (which must be finite), preferring one
+// that allows `current` (no needless switch of behaviour), else the lowest edge and
+// behaviour.
+Planner::Choice Planner::ChooseIn(const Tables& t, std::uint32_t state, int current) const noexcept {
+  const std::uint32_t want = t.distance[state];
+  std::uint32_t chosen = kNone;
+  for (std::uint32_t e = first_edge_[state]; e < first_edge_[state + 1]; ++e) {
+    if (t.options[e] == 0) continue;
+    const std::uint32_t w = edge_dst_[e];
+    const std::uint32_t cost = t.target[w] ? 1 : (t.distance[w] == kInf ? kInf : t.distance[w] + 1);
+    if (cost != want) continue;
+    if (chosen == kNone) chosen = e;
+    if (current >= 0 && ((t.options[e] >> current) & 1)) {
+      chosen = e;
+      break;
+    }
+  }
+  Choice c;
+  if (chosen == kNone) return c;
+  const std::uint64_t opts = t.options[chosen];
+  c.behaviour = current >= 0 && ((opts >> current) & 1) ? current : std::countr_zero(opts);
+  c.edge = chosen - first_edge_[state];
+  c.next_state = edge_dst_[chosen];
+  c.distance = want;
+  return c;
+}
+
+Planner::Choice Planner::Choose(Valuation sigma_u, std::uint32_t state, int current) const {
+  if (state >= num_states()) throw std::invalid_argument("Choose: state out of range");
+  const Tables& t = TablesFor(sigma_u);
+  if (t.distance[state] == kInf) return Choice{};
+  return ChooseIn(t, state, current);
 }
 
 std::uint32_t Planner::DistanceToTarget(Valuation sigma_u, std::uint32_t state) const {

@@ -100,6 +100,15 @@ class Planner {
   /// The last decision, explained. Allocates.
   Explanation Explain() const;
 
+  /// What the plan does from `state` under σu with `current` behaviour running
+  /// (-1: none): behaviour -1 when no accepting lasso is reachable. Pure.
+  struct Choice {
+    int behaviour = -1;
+    std::uint32_t edge = 0, next_state = 0;
+    std::uint32_t distance = UINT32_MAX;
+  };
+  Choice Choose(Valuation sigma_u, std::uint32_t state, int current = -1) const;
+
   /// Distance from `state` to a target under σu (∞ as UINT32_MAX). For tests
   /// and the static analysis.
   std::uint32_t DistanceToTarget(Valuation sigma_u, std::uint32_t state) const;
@@ -112,6 +121,7 @@ class Planner {
  private:
   struct Tables;
   const Tables& TablesFor(Valuation sigma_u) const noexcept;
+  Choice ChooseIn(const Tables& t, std::uint32_t state, int current) const noexcept;
   void Compute(Valuation sigma_u, Tables& t) const noexcept;
 
   PlannerConfig config_;
