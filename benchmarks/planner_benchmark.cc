@@ -44,9 +44,11 @@ void BM_PlannerTick(benchmark::State& state, const std::string& file) {
 }
 
 BENCHMARK_CAPTURE(BM_PlannerTick, whiteboard, std::string("examples/specs/whiteboard_authors.ltl"))
-    ->Arg(1)->Arg(200);
+    ->Arg(1)
+    ->Arg(200);
 BENCHMARK_CAPTURE(BM_PlannerTick, mannequin, std::string("examples/specs/mannequin_authors.ltl"))
-    ->Arg(1)->Arg(200);
+    ->Arg(1)
+    ->Arg(200);
 
 }  // namespace
 }  // namespace rtlplan::bench

@@ -1,7 +1,8 @@
 # Numbered single-file programs, each showing one idea; CI runs every one.
-foreach(example 01_parse_formula)
+foreach(example 01_parse_formula 02_task_planner)
   add_executable(${example} ${example}.cc)
-  target_link_libraries(${example} PRIVATE rtlplan::logic)
+  target_link_libraries(${example} PRIVATE rtlplan::task rtlplan::logic)
+  target_compile_definitions(${example} PRIVATE RTLPLAN_EXAMPLES_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   rtlplan_set_warnings(${example})
   if(RTLPLAN_BUILD_TESTS)
     add_test(NAME example.${example} COMMAND ${example})

@@ -1,6 +1,9 @@
 find_package(CLI11 REQUIRED)
 
-add_executable(rtlplan main.cc ltl_command.cc translate_command.cc)
-target_link_libraries(rtlplan PRIVATE rtlplan::automata rtlplan::logic CLI11::CLI11)
+find_package(nlohmann_json REQUIRED)
+
+add_executable(rtlplan main.cc ltl_command.cc translate_command.cc spec_command.cc)
+target_link_libraries(rtlplan PRIVATE rtlplan::task rtlplan::spec rtlplan::automata rtlplan::logic
+                      CLI11::CLI11 nlohmann_json::nlohmann_json)
 rtlplan_set_warnings(rtlplan)
 install(TARGETS rtlplan EXPORT rtlplanTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

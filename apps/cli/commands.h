@@ -24,4 +24,7 @@ void AddLtlCommand(CLI::App& app, Runner& runner);
 /// `rtlplan translate` and `rtlplan hoa`.
 void AddTranslateCommand(CLI::App& app, Runner& runner);
 
+/// `rtlplan check` and `rtlplan plan`.
+void AddSpecCommands(CLI::App& app, Runner& runner);
+
 }  // namespace rtlplan::cli

@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   rtlplan::cli::Runner runner;
   rtlplan::cli::AddLtlCommand(app, runner);
   rtlplan::cli::AddTranslateCommand(app, runner);
+  rtlplan::cli::AddSpecCommands(app, runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,7 +1,7 @@
 find_package(yaml-cpp REQUIRED)
 
 rtlplan_add_module(NAME spec
-  SOURCES src/spec.cc
+  SOURCES src/spec.cc src/timeline.cc
   DEPS rtlplan::logic rtlplan::automata rtlplan::core
   PRIVATE_DEPS yaml-cpp)
 

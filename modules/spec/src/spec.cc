@@ -27,8 +27,9 @@ class Loader {
       return Result<Spec>::Failure(std::move(diags_));
     }
     if (!root.IsMap()) {
-      Error(root.Mark(), "a spec is a YAML mapping with task, uncontrollable, controllable and "
-                         "formula");
+      Error(root.Mark(),
+            "a spec is a YAML mapping with task, uncontrollable, controllable and "
+            "formula");
       return Result<Spec>::Failure(std::move(diags_));
     }
     YAML::Node formula_node;
@@ -53,7 +54,8 @@ class Loader {
                                      "fallback)");
       }
     }
-    if (spec_.behaviours.empty()) Error(root.Mark(), "no controllable proposition (behaviour) declared");
+    if (spec_.behaviours.empty())
+      Error(root.Mark(), "no controllable proposition (behaviour) declared");
     if (!formula_node) {
       Error(root.Mark(), "missing 'formula'");
     } else {
@@ -94,7 +96,9 @@ class Loader {
     d.message = std::move(message);
     diags_.push_back(std::move(d));
   }
-  void Error(const YAML::Mark& m, std::string message) { Add(m, Severity::kError, std::move(message)); }
+  void Error(const YAML::Mark& m, std::string message) {
+    Add(m, Severity::kError, std::move(message));
+  }
   void Warning(const YAML::Mark& m, std::string message) {
     Add(m, Severity::kWarning, std::move(message));
   }
@@ -165,7 +169,8 @@ class Loader {
 
   void ReadBehaviours(const YAML::Node& n) {
     if (!n.IsMap()) {
-      Error(n.Mark(), "'controllable' maps each behaviour to {motion: NAME} or {reach: TARGET, ...}");
+      Error(n.Mark(),
+            "'controllable' maps each behaviour to {motion: NAME} or {reach: TARGET, ...}");
       return;
     }
     for (const auto& kv : n) {
@@ -176,8 +181,9 @@ class Loader {
       b.where = Where(kv.first.Mark());
       const YAML::Node& v = kv.second;
       if (!v.IsMap() || (!v["motion"] && !v["reach"])) {
-        Error(v.IsNull() ? kv.first.Mark() : v.Mark(),
-              "behaviour '" + name + "' is bound to nothing: give {motion: NAME} or {reach: TARGET}");
+        Error(
+            v.IsNull() ? kv.first.Mark() : v.Mark(),
+            "behaviour '" + name + "' is bound to nothing: give {motion: NAME} or {reach: TARGET}");
         continue;
       }
       if (v["motion"] && v["reach"]) {
@@ -186,9 +192,10 @@ class Loader {
       }
       for (const auto& field : v) {
         const std::string f = field.first.as<std::string>("");
-        static const std::set<std::string> known = {"motion", "reach", "epsilon", "speed",
-                                                    "deadline", "description"};
-        if (!known.count(f)) Warning(field.first.Mark(), "unknown key '" + f + "' in behaviour '" + name + "'");
+        static const std::set<std::string> known = {"motion", "reach",    "epsilon",
+                                                    "speed",  "deadline", "description"};
+        if (!known.count(f))
+          Warning(field.first.Mark(), "unknown key '" + f + "' in behaviour '" + name + "'");
       }
       if (v["motion"]) {
         b.kind = BehaviourKind::kMotion;

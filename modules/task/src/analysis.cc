@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <deque>
-#include <tuple>
 #include <map>
 #include <stdexcept>
+#include <tuple>
 
 namespace rtlplan::task {
 namespace {
@@ -20,7 +20,8 @@ logic::Letter LetterOf(const PlannerConfig& c, Valuation v, int behaviour) {
 
 }  // namespace
 
-PlannerConfig PlannerConfigFromSpec(const spec::Spec& s, const automata::TranslateOptions& options) {
+PlannerConfig PlannerConfigFromSpec(const spec::Spec& s,
+                                    const automata::TranslateOptions& options) {
   PlannerConfig c;
   const std::vector<std::string> aps = s.Propositions();
   c.automaton = automata::Translate(s.full_formula, options, aps);

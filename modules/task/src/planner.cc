@@ -249,11 +249,13 @@ Decision Planner::Tick(Valuation sigma_u, bool behaviour_complete) noexcept {
   } else {
     const bool changed = sigma_u != last_sigma_u_;
     // A durative behaviour continues until complete or until σu changes.
+    const bool following = last_.status == PlanStatus::kOk || last_.status == PlanStatus::kHolding;
     if (current_behaviour_ >= 0 && config_.durative[current_behaviour_] && !behaviour_complete &&
-        !changed && last_.status == PlanStatus::kOk) {
+        !changed && following) {
       d = last_;
       d.status = PlanStatus::kHolding;
       d.replanned = false;
+      last_ = d;
       return d;
     }
     if (last_.status == PlanStatus::kRejected) {
@@ -276,7 +278,7 @@ Decision Planner::Tick(Valuation sigma_u, bool behaviour_complete) noexcept {
           if (!automata::Matches(edge_label_[e], letter)) continue;
           const std::uint32_t w = edge_dst_[e];
           next_set_[w / 64] |= std::uint64_t{1} << (w % 64);
-          if (e == committed_edge && last_.status == PlanStatus::kOk) committed_kept = true;
+          if (e == committed_edge && following) committed_kept = true;
         }
       }
       set_.swap(next_set_);
@@ -339,7 +341,8 @@ Decision Planner::Tick(Valuation sigma_u, bool behaviour_complete) noexcept {
 // The edge that keeps the distance from `state` (which must be finite), preferring one
 // that allows `current` (no needless switch of behaviour), else the lowest edge and
 // behaviour.
-Planner::Choice Planner::ChooseIn(const Tables& t, std::uint32_t state, int current) const noexcept {
+Planner::Choice Planner::ChooseIn(const Tables& t, std::uint32_t state,
+                                  int current) const noexcept {
   const std::uint32_t want = t.distance[state];
   std::uint32_t chosen = kNone;
   for (std::uint32_t e = first_edge_[state]; e < first_edge_[state + 1]; ++e) {

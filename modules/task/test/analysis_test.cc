@@ -60,7 +60,7 @@ TEST(TraceMonitor, JudgesLassosOfARun) {
   m.Step(0, press);
   m.Step(1, stir);
   EXPECT_FALSE(m.violated());
-  EXPECT_TRUE(m.LassoAccepted(1));   // (cold, press)(hot, stir) forever
+  EXPECT_TRUE(m.LassoAccepted(1));  // (cold, press)(hot, stir) forever
   m.Step(0, stir);
   EXPECT_FALSE(m.LassoAccepted(3));  // cold forever but stirring: press is owed
   m.Step(1, press);                  // hot, yet not stirring

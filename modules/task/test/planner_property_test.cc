@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include "rtlplan/automata/translate.h"
+#include "rtlplan/logic/parser.h"
 #include "rtlplan/logic/printer.h"
 #include "rtlplan/logic/random.h"
+#include "rtlplan/task/analysis.h"
 #include "rtlplan/task/planner.h"
 #include "rtlplan/testing/testing.h"
 
@@ -113,6 +115,65 @@ TEST(PlannerProperty, TablesMatchBruteForceAndDecisionsFollowShortestLassos) {
           << run.Reproduce(i) << "\n"
           << logic::ToString(f) << "\nstate " << d.state << " -> " << d.next_state << " distance "
           << d.distance << " then " << after;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace rtlplan::task
+
+namespace rtlplan::task {
+namespace {
+
+// Every (state, σu) pair of the example automata: a defined choice, and where there is
+// a behaviour it starts a shortest accepting lasso (checked against the brute force).
+void CheckEveryPair(const Planner& p, const std::string& what) {
+  const Valuation values = Valuation{1} << p.config().uncontrollable.size();
+  for (Valuation v = 0; v < values; ++v) {
+    std::vector<char> target;
+    const std::vector<std::uint32_t> brute = BruteDistances(p, v, &target);
+    for (std::uint32_t q = 0; q < p.num_states(); ++q) {
+      const Planner::Choice c = p.Choose(v, q);
+      ASSERT_EQ(c.distance, brute[q]) << what << " state " << q << " sigma_u " << v;
+      if (brute[q] == kInf) {
+        ASSERT_EQ(c.behaviour, -1) << what;
+        continue;
+      }
+      ASSERT_GE(c.behaviour, 0) << what;
+      ASSERT_TRUE((p.EdgeOptions(v, q, c.edge) >> c.behaviour) & 1) << what;
+      const std::uint32_t after = target[c.next_state] ? 0 : brute[c.next_state];
+      ASSERT_EQ(after + 1, brute[q]) << what << " state " << q << " sigma_u " << v;
+    }
+  }
+}
+
+TEST(PlannerExamples, EveryStateAndObservationOfTheExampleSpecs) {
+  for (const char* file : {"examples/hot_pan/hot_pan.yaml", "examples/whiteboard/whiteboard.yaml",
+                           "examples/whiteboard/printed.yaml", "examples/mannequin/mannequin.yaml",
+                           "examples/mannequin/printed.yaml", "examples/deadlock/deadlock.yaml"}) {
+    Result<spec::Spec> s = spec::LoadSpecFile((testing::SourceDir() / file).string());
+    ASSERT_TRUE(s.ok()) << file << "\n" << Render(s.diagnostics(), "");
+    Planner p(PlannerConfigFromSpec(s.value()));
+    CheckEveryPair(p, file);
+  }
+}
+
+TEST(PlannerExamples, EveryStateAndObservationOfTheAuthorsAutomata) {
+  for (const char* file :
+       {"examples/specs/whiteboard_authors.ltl", "examples/specs/mannequin_authors.ltl"}) {
+    const std::string text = testing::ReadFile(testing::SourceDir() / file);
+    PlannerConfig c;
+    c.automaton = automata::Translate(logic::ParseLines(text, file).formulas.at(0));
+    for (const char* b : {"a", "b", "c", "d", "e"})
+      c.controllable.push_back(c.automaton.ap_index(b));
+    for (const char* o : {"w", "x", "y", "z"}) c.uncontrollable.push_back(c.automaton.ap_index(o));
+    Planner p(std::move(c));
+    CheckEveryPair(p, file);
+    // And a long random run never crashes or leaves the automaton.
+    std::mt19937_64 rng(3);
+    for (int k = 0; k < 5000; ++k) {
+      const Decision d = p.Tick(rng() % 16);
+      ASSERT_NE(d.status, PlanStatus::kRejected) << file << " tick " << k;
     }
   }
 }

@@ -39,21 +39,21 @@ namespace rtlplan::spec {
 
 /// STL reach task F[0,t*] ‖x − x*‖ ≤ ε.
 struct ReachTask {
-  std::string target;                  ///< named target, resolved by the world
-  std::optional<Vec3> target_position; ///< or a fixed position, m
-  double epsilon = 0.05;               ///< ε, m
-  double speed = 0.2;                  ///< v_u, m/s (used when deadline == 0)
-  double deadline = 0.0;               ///< t*, s; 0: from speed
+  std::string target;                   ///< named target, resolved by the world
+  std::optional<Vec3> target_position;  ///< or a fixed position, m
+  double epsilon = 0.05;                ///< ε, m
+  double speed = 0.2;                   ///< v_u, m/s (used when deadline == 0)
+  double deadline = 0.0;                ///< t*, s; 0: from speed
 };
 
 enum class BehaviourKind { kMotion, kReach };
 
 struct Behaviour {
-  std::string name;        ///< the controllable proposition
+  std::string name;  ///< the controllable proposition
   BehaviourKind kind = BehaviourKind::kMotion;
-  std::string motion;      ///< kMotion: the nominal motion's name
-  ReachTask reach;         ///< kReach
-  SourceLocation where;    ///< its declaration
+  std::string motion;    ///< kMotion: the nominal motion's name
+  ReachTask reach;       ///< kReach
+  SourceLocation where;  ///< its declaration
   bool durative() const noexcept { return kind == BehaviourKind::kReach; }
 };
 
@@ -90,13 +90,40 @@ Result<Spec> LoadSpecFile(const std::string& path);
 /// observations only. Outside the fragment is a warning, not a refusal.
 struct GrammarReport {
   struct Conjunct {
-    std::string text;     ///< the conjunct, Spot syntax
+    std::string text;  ///< the conjunct, Spot syntax
     bool in_fragment = false;
-    std::string reason;   ///< why not, when not
+    std::string reason;  ///< why not, when not
   };
   std::vector<Conjunct> conjuncts;
   bool all_in_fragment() const noexcept;
 };
 GrammarReport CheckGrammar(const Spec& spec);
+
+}  // namespace rtlplan::spec
+
+namespace rtlplan::spec {
+
+/// A timeline of observation changes for discrete replays (`rtlplan plan`):
+///
+///     rate: 200                 # planner ticks per second (default 200)
+///     duration: 6               # seconds (default: 1 s after the last event)
+///     reach_time: {press: 0.5}  # seconds a reach behaviour takes (default 1)
+///     events:
+///       - {t: 0, hot: true}     # observations that change at t (others keep their value)
+///       - {t: 2.5, hot: false}
+struct Timeline {
+  double rate = 200.0;
+  double duration = 0.0;
+  std::vector<double> reach_time;  ///< per behaviour, s
+  struct Event {
+    double t = 0.0;
+    std::vector<std::pair<int, bool>> set;  ///< (observation index, value)
+  };
+  std::vector<Event> events;  ///< sorted by time
+};
+
+/// Loads a timeline for `spec` (observation and behaviour names are checked).
+Result<Timeline> LoadTimeline(std::string_view yaml, const Spec& spec,
+                              std::string_view source_name = "<events>");
 
 }  // namespace rtlplan::spec

@@ -1,0 +1,1 @@
+check tests/cli/data/bad_spec.yaml

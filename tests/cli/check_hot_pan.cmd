@@ -1,0 +1,1 @@
+check examples/hot_pan/hot_pan.yaml

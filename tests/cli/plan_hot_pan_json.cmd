@@ -1,0 +1,1 @@
+plan examples/hot_pan/hot_pan.yaml --events examples/hot_pan/events.yaml --json

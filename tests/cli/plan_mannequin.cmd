@@ -1,0 +1,1 @@
+plan examples/mannequin/mannequin.yaml --events examples/mannequin/events.yaml

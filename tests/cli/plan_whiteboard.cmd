@@ -1,0 +1,1 @@
+plan examples/whiteboard/whiteboard.yaml --events examples/whiteboard/events.yaml
