@@ -29,7 +29,12 @@ golden: build
 	RTLPLAN_UPDATE_GOLDEN=1 ctest --preset $(PRESET) -L golden
 
 demo: build
-	@echo "== The paper's whiteboard spec (examples/specs/whiteboard_paper.ltl), as parsed:"
+	@echo "== The whiteboard spec (examples/whiteboard/whiteboard.yaml), checked:"
+	@$(BUILD_DIR)/apps/cli/rtlplan check examples/whiteboard/whiteboard.yaml | grep -v '^  eraser'
+	@echo "== The paper's Fig. 4, replayed with the planner in the loop:"
+	@$(BUILD_DIR)/apps/cli/rtlplan plan examples/whiteboard/whiteboard.yaml \
+	  --events examples/whiteboard/events.yaml | cut -c1-100
+	@echo "== The formula printed in the paper (examples/specs/whiteboard_paper.ltl), as parsed:"
 	@$(BUILD_DIR)/apps/cli/rtlplan ltl print -F examples/specs/whiteboard_paper.ltl --syntax unicode
 	@echo "== Simplified (size before -> after):"
 	@$(BUILD_DIR)/apps/cli/rtlplan ltl simplify -F examples/specs/whiteboard_paper.ltl --stats

@@ -22,7 +22,8 @@
 ///   far (nondeterministic automata), commits to one of them (the plan's state),
 ///   and replans when σu changes or the committed state leaves the set.
 /// - Durative behaviours (STL reach tasks) are held, without stepping the
-///   automaton, until the caller reports them complete or σu changes.
+///   automaton, until the caller reports them complete (reached, or their
+///   deadline t* passed) or σu changes.
 /// - When no target is reachable from any current state, the status is
 ///   `kDeadlock` and the behaviour is the declared fallback.
 ///
