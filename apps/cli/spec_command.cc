@@ -82,7 +82,8 @@ int RunCheck(const SpecCliOptions& o, Streams& s) {
   const task::DeadlockReport r = task::AnalyzeDeadlocks(planner);
   s.out << "reachable automaton states: " << r.reachable_states << "\n";
   for (const auto& pv : r.per_valuation) {
-    s.out << "  " << Valuation(*sp, pv.sigma_u) << ": " << pv.live.size() << " with an accepting lasso";
+    s.out << "  " << Valuation(*sp, pv.sigma_u) << ": " << pv.live.size()
+          << " with an accepting lasso";
     if (!pv.dead.empty()) {
       s.out << ", " << pv.dead.size() << " without {";
       for (std::size_t i = 0; i < pv.dead.size(); ++i) s.out << (i ? " " : "") << pv.dead[i];
@@ -103,7 +104,8 @@ int RunCheck(const SpecCliOptions& o, Streams& s) {
     if (i + 1 < r.witness.size()) {
       s.out << ", planner runs " << BehaviourName(*sp, r.witness[i + 1].behaviour);
     } else {
-      s.out << ": no accepting lasso; the planner falls back to " << BehaviourName(*sp, sp->fallback);
+      s.out << ": no accepting lasso; the planner falls back to "
+            << BehaviourName(*sp, sp->fallback);
     }
     s.out << "\n";
   }
@@ -151,7 +153,8 @@ int RunPlan(const SpecCliOptions& o, Streams& s) {
     const double now = static_cast<double>(k) / t.rate;
     while (next_event < t.events.size() && t.events[next_event].t <= now + 1e-9) {
       for (const auto& [obs, value] : t.events[next_event].set) {
-        sigma = value ? (sigma | (task::Valuation{1} << obs)) : (sigma & ~(task::Valuation{1} << obs));
+        sigma =
+            value ? (sigma | (task::Valuation{1} << obs)) : (sigma & ~(task::Valuation{1} << obs));
       }
       ++next_event;
     }
@@ -185,7 +188,8 @@ int RunPlan(const SpecCliOptions& o, Streams& s) {
         s.out << "t=" << std::fixed << std::setprecision(3) << now << "  " << Valuation(*sp, sigma)
               << "  -> " << BehaviourName(*sp, d.behaviour) << " [" << StatusName(d.status)
               << "]  states {";
-        for (std::size_t i = 0; i < x.state_set.size(); ++i) s.out << (i ? " " : "") << x.state_set[i];
+        for (std::size_t i = 0; i < x.state_set.size(); ++i)
+          s.out << (i ? " " : "") << x.state_set[i];
         s.out << "}  " << x.reason << "\n";
       }
     }
@@ -197,9 +201,9 @@ int RunPlan(const SpecCliOptions& o, Streams& s) {
     last_sigma = sigma;
   }
   if (!o.json) {
-    s.out << (monitor.violated() ? "verdict: the run violates the spec\n"
-                                 : "verdict: no violation in " + std::to_string(ticks + 1) +
-                                       " ticks\n");
+    s.out << (monitor.violated()
+                  ? "verdict: the run violates the spec\n"
+                  : "verdict: no violation in " + std::to_string(ticks + 1) + " ticks\n");
   }
   return monitor.violated() ? 1 : exit_code;
 }

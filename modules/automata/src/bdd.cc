@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 namespace rtlplan::automata {
 namespace {
@@ -50,7 +51,10 @@ Bdd BddManager::Make(std::uint32_t var, Bdd lo, Bdd hi) {
   for (std::size_t i = Hash3(var, lo, hi) & mask;; i = (i + 1) & mask) {
     const Bdd n = unique_[i];
     if (n == 0) {
-      if (nodes_.size() >= 0x7fffffffu) throw std::length_error("BddManager: too many nodes");
+      if (nodes_.size() >= node_limit_ || nodes_.size() >= 0x7fffffffu) {
+        throw std::length_error("BddManager: more than " + std::to_string(node_limit_) +
+                                " nodes (Boolean expressions too complex)");
+      }
       const Bdd id = static_cast<Bdd>(nodes_.size());
       nodes_.push_back({var, lo, hi});
       unique_[i] = id;

@@ -32,7 +32,9 @@ struct Token {
 
 class HoaParser {
  public:
-  HoaParser(std::string_view text, const HoaReadOptions& o) : text_(text), o_(o) {}
+  HoaParser(std::string_view text, const HoaReadOptions& o) : text_(text), o_(o) {
+    m_.set_node_limit(std::size_t{1} << 20);  // labels of outside text: about 12 MB of BDD
+  }
 
   Result<Automaton> Run() {
     Lex();
@@ -161,6 +163,11 @@ class HoaParser {
           return false;
         }
         num_states_ = Next().value;
+        if (num_states_ > kMaxStates) {
+          Error(tokens_[pos_ - 1].offset,
+                "at most " + std::to_string(kMaxStates) + " states are supported");
+          return false;
+        }
       } else if (h.text == "Start:") {
         if (Peek().kind != T::kInt) {
           Error(Peek().offset, "expected a state number after 'Start:'");
@@ -252,7 +259,7 @@ class HoaParser {
       }
       Next();
       if (!Expect("(")) return false;
-      if (IsPunct("!") || Peek().kind != T::kInt || Peek().value >= num_sets_) {
+      if (IsPunct("!") || Peek().kind != T::kInt || Peek().value < 0 || Peek().value >= num_sets_) {
         Error(Peek().offset, "expected an acceptance set number below " + count.text);
         return false;
       }
@@ -391,7 +398,7 @@ class HoaParser {
             id.text.size());
         return false;
       }
-      if (id.value > 10'000'000) {
+      if (id.value >= kMaxStates) {
         Error(id.offset, "state number too large", id.text.size());
         return false;
       }
@@ -447,8 +454,21 @@ class HoaParser {
   }
 
   Result<Automaton> Build() {
-    const std::size_t n = num_states_ >= 0 ? static_cast<std::size_t>(num_states_) : states_.size();
-    states_.resize(std::max(n, states_.size()));
+    // Tables cover the states that are defined or referenced, not merely declared.
+    std::size_t n = states_.size();
+    for (const RawState& s : states_) {
+      for (const RawEdge& e : s.edges) {
+        if (e.dst >= 0 && e.dst < (num_states_ >= 0 ? num_states_ : kMaxStates)) {
+          n = std::max(n, static_cast<std::size_t>(e.dst) + 1);
+        }
+      }
+    }
+    for (const auto& [st, offset] : starts_) {
+      if (st >= 0 && st < (num_states_ >= 0 ? num_states_ : kMaxStates)) {
+        n = std::max(n, static_cast<std::size_t>(st) + 1);
+      }
+    }
+    states_.resize(n);
     detail::BddAutomaton b;
     b.m = &m_;
     b.aps = aps_;
@@ -459,8 +479,16 @@ class HoaParser {
     for (std::size_t q = 0; q < states_.size(); ++q) {
       const RawState& s = states_[q];
       std::uint64_t k = 0;
+      if (implicit_labels_ && !s.label && !s.edges.empty() && !s.edges[0].label &&
+          aps_.size() < 20 && s.edges.size() != (std::size_t{1} << aps_.size())) {
+        Error(s.edges[0].offset, "with implicit labels a state has 2^" +
+                                     std::to_string(aps_.size()) + " edges, this one has " +
+                                     std::to_string(s.edges.size()));
+        continue;
+      }
       for (const RawEdge& e : s.edges) {
-        if (e.dst < 0 || static_cast<std::size_t>(e.dst) >= states_.size()) {
+        if (e.dst < 0 || static_cast<std::size_t>(e.dst) >= states_.size() ||
+            (num_states_ >= 0 && e.dst >= num_states_)) {
           Error(e.offset, "destination state " + std::to_string(e.dst) + " is out of range");
           continue;
         }
@@ -489,7 +517,8 @@ class HoaParser {
       return Result<Automaton>(std::move(empty));
     }
     for (const auto& [s, offset] : starts_) {
-      if (s < 0 || static_cast<std::size_t>(s) >= states_.size()) {
+      if (s < 0 || static_cast<std::size_t>(s) >= states_.size() ||
+          (num_states_ >= 0 && s >= num_states_)) {
         Error(offset, "start state " + std::to_string(s) + " is out of range");
         return Result<Automaton>::Failure(std::move(diags_));
       }
@@ -512,21 +541,7 @@ class HoaParser {
     for (auto& edges : b.out) {
       for (detail::BEdge& e : edges) e.acc &= required_;
     }
-    if (!o_.state_based) return Result<Automaton>(detail::ToAutomaton(b));
-    // Plain Büchi with marks on states only: keep the automaton as it is.
-    bool all_states_uniform =
-        state_acc_only && num_sets_ == 1 && required_ == 1 && starts_.size() == 1;
-    if (all_states_uniform) {
-      detail::BddAutomaton sba = b;
-      sba.state_based = true;
-      sba.accepting.assign(sba.num_states(), false);
-      for (std::size_t q = 0; q < states_.size(); ++q) sba.accepting[q] = (states_[q].acc & 1) != 0;
-      for (auto& edges : sba.out) {
-        for (detail::BEdge& e : edges) e.acc = 0;
-      }
-      return Result<Automaton>(detail::ToAutomaton(sba));
-    }
-    // Renumber the required sets densely, then degeneralize.
+    // Renumber the required sets densely (sets the condition ignores are dropped).
     std::vector<int> dense(32, -1);
     int k = 0;
     for (int i = 0; i < 32; ++i) {
@@ -542,10 +557,26 @@ class HoaParser {
       }
     }
     b.num_acc = k;
+    if (!o_.state_based) return Result<Automaton>(detail::ToAutomaton(b));
+    // Plain Büchi with marks on states only: keep the automaton as it is.
+    bool all_states_uniform = state_acc_only && k == 1 && starts_.size() == 1;
+    if (all_states_uniform) {
+      detail::BddAutomaton sba = b;
+      sba.state_based = true;
+      sba.accepting.assign(sba.num_states(), false);
+      for (std::size_t q = 0; q < states_.size(); ++q) {
+        sba.accepting[q] = (states_[q].acc & required_) != 0;
+      }
+      for (auto& edges : sba.out) {
+        for (detail::BEdge& e : edges) e.acc = 0;
+      }
+      return Result<Automaton>(detail::ToAutomaton(sba));
+    }
     detail::BddAutomaton sba = detail::Degeneralize(b);
     return Result<Automaton>(detail::ToAutomaton(sba));
   }
 
+  static constexpr long long kMaxStates = 1'000'000;
   std::string_view text_;
   const HoaReadOptions& o_;
   std::vector<Token> tokens_;
@@ -566,7 +597,14 @@ class HoaParser {
 }  // namespace
 
 Result<Automaton> ReadHoa(std::string_view text, const HoaReadOptions& options) {
-  return HoaParser(text, options).Run();
+  try {
+    return HoaParser(text, options).Run();
+  } catch (const std::exception& e) {  // a label too complex for the BDD budget, or memory
+    Diagnostic d;
+    d.source = options.source_name;
+    d.message = std::string("cannot read the automaton: ") + e.what();
+    return Result<Automaton>::Failure({d});
+  }
 }
 
 }  // namespace rtlplan::automata

@@ -10,7 +10,9 @@ namespace {
 
 class NeverParser {
  public:
-  NeverParser(std::string_view text, std::string_view source) : text_(text), source_(source) {}
+  NeverParser(std::string_view text, std::string_view source) : text_(text), source_(source) {
+    m_.set_node_limit(std::size_t{1} << 20);
+  }
 
   Result<Automaton> Run() {
     // Split into lines; comments /* */ removed.
@@ -18,7 +20,10 @@ class NeverParser {
     for (std::size_t i = 0; i < text_.size(); ++i) {
       if (text_.substr(i, 2) == "/*") {
         const std::size_t end = text_.find("*/", i + 2);
-        if (end == std::string_view::npos) break;
+        if (end == std::string_view::npos) {
+          return Fail(static_cast<std::size_t>(LocationOf(text_, i).line - 1),
+                      "unterminated comment");
+        }
         for (std::size_t k = i; k < end + 2; ++k) clean += text_[k] == '\n' ? '\n' : ' ';
         i = end + 1;
         continue;
@@ -296,7 +301,14 @@ class NeverParser {
 }  // namespace
 
 Result<Automaton> ReadNeverClaim(std::string_view text, std::string_view source_name) {
-  return NeverParser(text, source_name).Run();
+  try {
+    return NeverParser(text, source_name).Run();
+  } catch (const std::exception& e) {  // a condition too complex for the BDD budget, or memory
+    Diagnostic d;
+    d.source = std::string(source_name);
+    d.message = std::string("cannot read the never claim: ") + e.what();
+    return Result<Automaton>::Failure({d});
+  }
 }
 
 }  // namespace rtlplan::automata

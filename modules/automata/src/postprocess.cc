@@ -140,10 +140,14 @@ void PruneUseless(BddAutomaton& a) {
 
 namespace {
 
+constexpr std::uint32_t kMaxSimulationStates = 3000;
+
 // One round of direct simulation; returns true if it changed the automaton.
 bool SimulationRound(BddAutomaton& a) {
   const std::uint32_t n = a.num_states();
-  if (n <= 1) return false;
+  // The relation is n x n and a round costs O(n^2 deg^2): beyond a few thousand states
+  // the reduction is skipped (the automaton stays correct, only larger).
+  if (n <= 1 || n > kMaxSimulationStates) return false;
   BddManager& m = *a.m;
   // sim[i][j]: j simulates i.
   std::vector<std::vector<char>> sim(n, std::vector<char>(n, 1));

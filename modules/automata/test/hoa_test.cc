@@ -153,3 +153,63 @@ TEST(Dot, DoubleCirclesAcceptingStatesAndPrintsLabels) {
 
 }  // namespace
 }  // namespace rtlplan::automata
+
+namespace rtlplan::automata {
+namespace {
+
+// Regressions from a review of the readers (text from outside).
+TEST(HoaRegression, HugeNumbersAreErrorsNotUndefinedBehaviour) {
+  EXPECT_FALSE(
+      ReadHoa("HOA: v1\nStates: 1\nAcceptance: 1 Inf(9999999999)\n--BODY--\n--END--\n").ok());
+  const Result<Automaton> big = ReadHoa(
+      "HOA: v1\nStates: 999999999\nStart: 0\nAP: 1 \"a\"\nAcceptance: 1 Inf(0)\n--BODY--\n"
+      "State: 0\n[0] 0 {0}\n--END--\n");
+  ASSERT_FALSE(big.ok());
+  EXPECT_EQ(big.diagnostics().at(0).message, "at most 1000000 states are supported");
+}
+
+TEST(HoaRegression, SetsTheConditionIgnoresAreDropped) {
+  const char* text =
+      "HOA: v1\nStates: 1\nStart: 0\nAP: 1 \"a\"\nAcceptance: 2 Inf(1)\n--BODY--\n"
+      "State: 0\n[0] 0 {1}\n--END--\n";
+  for (const bool sb : {true, false}) {
+    Result<Automaton> r = ReadHoa(text, {.state_based = sb});
+    ASSERT_TRUE(r.ok()) << Render(r.diagnostics(), text);
+    EXPECT_TRUE(Accepts(r.value(), logic::ParseWord("cycle{a}").value())) << sb;
+  }
+  Result<Automaton> all = ReadHoa(
+      "HOA: v1\nStates: 1\nStart: 0\nAP: 1 \"a\"\nAcceptance: 1 t\n--BODY--\nState: 0\n[t] "
+      "0\n--END--\n",
+      {.state_based = false});
+  ASSERT_TRUE(all.ok());
+  EXPECT_TRUE(Accepts(all.value(), logic::ParseWord("cycle{{}}").value()));
+}
+
+TEST(HoaRegression, ImplicitLabelsNeedOneEdgePerValuation) {
+  EXPECT_FALSE(ReadHoa("HOA: v1\nStates: 1\nStart: 0\nAP: 1 \"a\"\nAcceptance: 1 Inf(0)\n"
+                       "properties: implicit-labels\n--BODY--\nState: 0 {0}\n0 0 0\n--END--\n")
+                   .ok());
+}
+
+TEST(HoaRegression, LabelsTooComplexForTheBddBudgetAreDiagnosed) {
+  std::string text = "HOA: v1\nStates: 1\nStart: 0\nAP: 64";
+  for (int i = 0; i < 64; ++i) text += " \"p" + std::to_string(i) + "\"";
+  text += "\nAcceptance: 1 Inf(0)\n--BODY--\nState: 0 {0}\n[";
+  for (int i = 0; i < 32; ++i)
+    text += (i ? " | " : "") + std::to_string(i) + "&" + std::to_string(i + 32);
+  text += "] 0\n--END--\n";
+  const Result<Automaton> r = ReadHoa(text);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.diagnostics().at(0).message.find("too complex"), std::string::npos);
+}
+
+TEST(NeverClaimRegression, UnterminatedCommentIsAnError) {
+  const Result<Automaton> r =
+      ReadNeverClaim("never {\nT0_init:\n if\n :: (p) -> goto T0_init /* x\n fi;\n}");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.diagnostics().at(0).message, "unterminated comment");
+  EXPECT_EQ(r.diagnostics().at(0).location.line, 4);
+}
+
+}  // namespace
+}  // namespace rtlplan::automata

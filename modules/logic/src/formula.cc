@@ -31,6 +31,7 @@ struct Node {
   std::uint64_t hash = 0;
   std::uint64_t tree_size = 1;
   std::vector<Formula> kids;  // each holds one reference
+  Node* next_dead = nullptr;  // chains nodes waiting to be freed (no allocation)
   std::string name;           // atomic propositions only
 
   static Formula Adopt(Node* n) noexcept { return Formula(n); }
@@ -194,20 +195,22 @@ bool ReleaseLast(Node* n) noexcept {
 // Drops one reference; frees the node (and, iteratively, its children) at zero.
 void Release(Node* n) noexcept {
   if (ReleaseShared(n) || !ReleaseLast(n)) return;
-  // Nodes whose count reached zero wait here; reused across calls (never reentered).
-  thread_local std::vector<Node*> pending;
-  pending.clear();
-  Node* current = n;
-  while (true) {
+  // Dead nodes wait in a list chained through the nodes themselves: no allocation and
+  // no thread-local state, so releasing works during static destruction too.
+  Node* pending = n;
+  n->next_dead = nullptr;
+  while (pending != nullptr) {
+    Node* current = pending;
+    pending = current->next_dead;
     for (Formula& k : current->kids) {
       Node* kid = Node::Steal(k);
-      if (!ReleaseShared(kid) && ReleaseLast(kid)) pending.push_back(kid);
+      if (!ReleaseShared(kid) && ReleaseLast(kid)) {
+        kid->next_dead = pending;
+        pending = kid;
+      }
     }
     current->kids.clear();
     delete current;
-    if (pending.empty()) return;
-    current = pending.back();
-    pending.pop_back();
   }
 }
 

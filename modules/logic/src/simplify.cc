@@ -246,11 +246,13 @@ class Simplifier {
         }
       }
       std::vector<Formula> kept_impl;
+      std::vector<char> gone(kids.size(), 0);
       bool dropped = false;
       for (std::size_t i = 0; i < kids.size(); ++i) {
         bool redundant = false;
         for (std::size_t j = 0; j < kids.size() && !redundant; ++j) {
-          if (i == j) continue;
+          // Only a child still kept may cover another: a cycle of covers keeps one.
+          if (i == j || gone[j]) continue;
           // In `&`, kids[i] goes when another implies it; in `|`, when it implies
           // another. Equal strength: keep the first.
           const bool covered = is_and ? Implies(kids[j], kids[i]) : Implies(kids[i], kids[j]);
@@ -260,6 +262,7 @@ class Simplifier {
         }
         if (redundant) {
           dropped = true;
+          gone[i] = 1;
         } else {
           kept_impl.push_back(kids[i]);
         }

@@ -136,3 +136,18 @@ TEST(Formula, AtomicPropositionsAreSortedAndUnique) {
 
 }  // namespace
 }  // namespace rtlplan::logic
+
+namespace rtlplan::logic {
+namespace {
+
+// Regression: a formula with children held by a static is released during static
+// destruction, after thread-local objects are gone (run under the asan preset).
+Formula g_static_formula;
+
+TEST(Formula, StaticFormulasAreReleasedSafelyAtExit) {
+  g_static_formula = ParseOrThrow("G(static_a -> F(static_b & static_c))");
+  EXPECT_EQ(g_static_formula.depth(), 5u);
+}
+
+}  // namespace
+}  // namespace rtlplan::logic

@@ -89,7 +89,8 @@ Result<Timeline> LoadTimeline(std::string_view yaml, const Spec& spec, std::stri
         tl.events.push_back(std::move(e));
       }
     } else {
-      error(kv.first.Mark(), "unknown key '" + key + "' (expected rate, duration, reach_time, events)");
+      error(kv.first.Mark(),
+            "unknown key '" + key + "' (expected rate, duration, reach_time, events)");
     }
   }
   std::stable_sort(tl.events.begin(), tl.events.end(),

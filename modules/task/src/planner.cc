@@ -393,6 +393,10 @@ Explanation Planner::Explain() const {
   }
   const automata::Automaton& a = config_.automaton;
   const Decision& d = last_;
+  if (!started_) {
+    x.reason = "no decision yet";
+    return x;
+  }
   if (d.behaviour >= 0) x.behaviour = a.aps()[config_.controllable[d.behaviour]];
   switch (d.status) {
     case PlanStatus::kRejected:
@@ -427,7 +431,9 @@ Explanation Planner::Explain() const {
     x.plan.push_back(q);
     if (t.target[q]) ++targets_seen;
   }
-  x.edge_label = automata::LabelToString(edge_label_[first_edge_[d.state] + d.edge], a.aps());
+  if (first_edge_[d.state] + d.edge < first_edge_[d.state + 1]) {
+    x.edge_label = automata::LabelToString(edge_label_[first_edge_[d.state] + d.edge], a.aps());
+  }
   x.reason = std::string(d.status == PlanStatus::kHolding ? "holding " : "") + "behaviour " +
              x.behaviour + " takes edge " + std::to_string(d.state) + " -> " +
              std::to_string(d.next_state) + " [" + x.edge_label + "], " +

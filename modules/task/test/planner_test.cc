@@ -158,6 +158,18 @@ State: 2 {0}
   EXPECT_EQ(p.DistanceToTarget(0, 1), UINT32_MAX);  // the first branch is a dead end
 }
 
+// Regression: Explain() before the first tick, on an automaton without edges.
+TEST(Planner, ExplainsBeforeTheFirstTick) {
+  PlannerConfig c;
+  c.automaton = automata::Translate(logic::ParseOrThrow("G a & F !a"), {}, {"a"});
+  ASSERT_EQ(c.automaton.num_edges(), 0u);
+  c.controllable = {0};
+  Planner p(std::move(c));
+  EXPECT_EQ(p.Explain().reason, "no decision yet");
+  EXPECT_EQ(p.Tick(0).status, PlanStatus::kDeadlock);
+  EXPECT_NE(p.Explain().reason.find("no accepting lasso"), std::string::npos);
+}
+
 TEST(Planner, RejectsBadConfigurationsWithAMessage) {
   PlannerConfig c = Config("G a", {"a"}, {});
   c.fallback = 3;

@@ -9,7 +9,8 @@
 /// freed before the manager: a manager serves one translation or one file.
 /// Every operation is memoised in direct-mapped caches.
 ///
-/// Allocates: when it creates nodes.  Throws: std::length_error past 2^31 nodes.
+/// Allocates: when it creates nodes.  Throws: std::length_error past `node_limit()`
+/// nodes (default 2^24, about 200 MB), so hostile labels cannot exhaust memory.
 
 #include <cstdint>
 #include <string>
@@ -64,6 +65,8 @@ class BddManager {
   Bdd low(Bdd a) const { return nodes_[a].lo; }
   Bdd high(Bdd a) const { return nodes_[a].hi; }
   std::size_t num_nodes() const { return nodes_.size(); }
+  std::size_t node_limit() const { return node_limit_; }
+  void set_node_limit(std::size_t n) { node_limit_ = n; }
 
  private:
   struct Node {
@@ -84,6 +87,7 @@ class BddManager {
   std::vector<Node> nodes_;
   std::vector<Bdd> unique_;  // open addressing, 0 = empty slot
   std::vector<CacheEntry> cache_;
+  std::size_t node_limit_ = std::size_t{1} << 24;
 };
 
 }  // namespace rtlplan::automata
