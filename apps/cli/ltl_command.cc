@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "inputs.h"
 #include "rtlplan/logic/parser.h"
 #include "rtlplan/logic/printer.h"
 #include "rtlplan/logic/random.h"
@@ -33,40 +34,7 @@ struct LtlOptions {
 
 // The formulas named on the command line or in -F FILE; diagnostics go to `err`.
 bool ReadFormulas(const LtlOptions& o, Streams& s, std::vector<logic::Formula>& out) {
-  bool ok = true;
-  for (std::size_t i = 0; i < o.formulas.size(); ++i) {
-    const std::string name =
-        o.formulas.size() == 1 ? "<formula>" : "<formula " + std::to_string(i + 1) + ">";
-    logic::ParseResult r = logic::Parse(o.formulas[i], {.source_name = name});
-    s.err << Render(r.diagnostics, r.input);
-    if (r.ok()) {
-      out.push_back(r.formula);
-    } else {
-      ok = false;
-    }
-  }
-  for (const std::string& file : o.files) {
-    std::string text;
-    if (file == "-") {
-      std::ostringstream ss;
-      ss << std::cin.rdbuf();
-      text = ss.str();
-    } else {
-      std::ifstream in(file, std::ios::binary);
-      if (!in) {
-        s.err << file << ": error: cannot open the file\n";
-        ok = false;
-        continue;
-      }
-      std::ostringstream ss;
-      ss << in.rdbuf();
-      text = ss.str();
-    }
-    logic::ParseLinesResult r = logic::ParseLines(text, file == "-" ? "<stdin>" : file);
-    s.err << Render(r.diagnostics, text);
-    if (!r.ok()) ok = false;
-    for (auto& f : r.formulas) out.push_back(f);
-  }
+  const bool ok = ReadFormulaInputs(o.formulas, o.files, s, out);
   if (out.empty() && ok && o.files.empty()) {
     s.err << "rtlplan ltl: error: no formula given (pass one, or -F FILE)\n";
     return false;

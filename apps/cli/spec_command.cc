@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "inputs.h"
 #include "rtlplan/logic/printer.h"
 #include "rtlplan/task/analysis.h"
 
@@ -21,22 +22,10 @@ struct SpecCliOptions {
   bool json = false;
 };
 
-std::string ReadAll(const std::string& path, bool& ok) {
-  std::ifstream in(path, std::ios::binary);
-  ok = static_cast<bool>(in);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // Loads and reports a spec; nullopt (diagnostics printed) on errors.
 std::optional<spec::Spec> Load(const std::string& path, Streams& s) {
-  bool ok = false;
-  const std::string text = ReadAll(path, ok);
-  if (!ok) {
-    s.err << path << ": error: cannot open the spec file\n";
-    return std::nullopt;
-  }
+  std::string text;
+  if (!ReadFileText(path, s, text)) return std::nullopt;
   Result<spec::Spec> r = spec::LoadSpec(text, path);
   s.err << Render(r.diagnostics(), text);
   if (!r.ok()) return std::nullopt;
@@ -129,12 +118,8 @@ const char* StatusName(task::PlanStatus st) {
 int RunPlan(const SpecCliOptions& o, Streams& s) {
   const std::optional<spec::Spec> sp = Load(o.spec, s);
   if (!sp) return 2;
-  bool ok = false;
-  const std::string text = ReadAll(o.events, ok);
-  if (!ok) {
-    s.err << o.events << ": error: cannot open the events file\n";
-    return 2;
-  }
+  std::string text;
+  if (!ReadFileText(o.events, s, text)) return 2;
   Result<spec::Timeline> tl = spec::LoadTimeline(text, *sp, o.events);
   s.err << Render(tl.diagnostics(), text);
   if (!tl.ok()) return 2;

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "inputs.h"
 #include "rtlplan/automata/io.h"
 #include "rtlplan/automata/translate.h"
 #include "rtlplan/logic/parser.h"
@@ -23,46 +24,10 @@ struct TranslateCliOptions {
   std::string hoa_file;
 };
 
-bool ReadText(const std::string& file, Streams& s, std::string& text) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    s.err << file << ": error: cannot open the file\n";
-    return false;
-  }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  text = ss.str();
-  return true;
-}
-
 int RunTranslate(const TranslateCliOptions& o, Streams& s) {
   std::vector<logic::Formula> formulas;
   std::vector<std::string> texts;
-  bool ok = true;
-  for (std::size_t i = 0; i < o.formulas.size(); ++i) {
-    logic::ParseResult r = logic::Parse(o.formulas[i], {.source_name = "<formula>"});
-    s.err << Render(r.diagnostics, r.input);
-    if (r.ok()) {
-      formulas.push_back(r.formula);
-      texts.push_back(o.formulas[i]);
-    } else {
-      ok = false;
-    }
-  }
-  for (const std::string& file : o.files) {
-    std::string text;
-    if (!ReadText(file, s, text)) {
-      ok = false;
-      continue;
-    }
-    logic::ParseLinesResult r = logic::ParseLines(text, file);
-    s.err << Render(r.diagnostics, text);
-    if (!r.ok()) ok = false;
-    for (std::size_t i = 0; i < r.formulas.size(); ++i) {
-      formulas.push_back(r.formulas[i]);
-      texts.push_back(std::string(SourceLine(text, r.lines[i])));
-    }
-  }
+  const bool ok = ReadFormulaInputs(o.formulas, o.files, s, formulas, &texts);
   if (formulas.empty()) {
     if (ok) s.err << "rtlplan translate: error: no formula given (pass one, or -F FILE)\n";
     return 1;
@@ -104,7 +69,7 @@ int RunTranslate(const TranslateCliOptions& o, Streams& s) {
 
 int RunHoa(const TranslateCliOptions& o, Streams& s) {
   std::string text;
-  if (!ReadText(o.hoa_file, s, text)) return 1;
+  if (!ReadFileText(o.hoa_file, s, text)) return 1;
   Result<automata::Automaton> r =
       automata::ReadHoa(text, {.source_name = o.hoa_file, .state_based = !o.tgba});
   s.err << Render(r.diagnostics(), text);

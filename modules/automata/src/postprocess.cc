@@ -231,25 +231,7 @@ bool SimulationRound(BddAutomaton& a) {
     }
   }
   if (merged || trimmed) {
-    // Drop the merged-away states.
-    std::vector<char> reach(n, 0);
-    for (std::uint32_t i = 0; i < n; ++i) reach[i] = keep[i];
-    // KeepStates is in the anonymous namespace above; reuse via PruneUseless after renumbering.
-    std::vector<std::uint32_t> renumber(n, 0);
-    std::uint32_t k = 0;
-    for (std::uint32_t i = 0; i < n; ++i) {
-      if (reach[i]) renumber[i] = k++;
-    }
-    std::vector<std::vector<BEdge>> out(k);
-    std::vector<bool> accepting(k, false);
-    for (std::uint32_t i = 0; i < n; ++i) {
-      if (!reach[i]) continue;
-      for (const BEdge& e : a.out[i]) out[renumber[i]].push_back({renumber[e.dst], e.label, e.acc});
-      if (a.state_based) accepting[renumber[i]] = a.accepting[i];
-    }
-    a.out = std::move(out);
-    a.accepting = std::move(accepting);
-    a.initial = renumber[a.initial];
+    KeepStates(a, keep);  // drop the merged-away states
     MergeParallelEdges(a);
   }
   return merged || trimmed || a.num_edges() != edges_before;
