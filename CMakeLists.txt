@@ -32,6 +32,7 @@ add_subdirectory(modules/logic)
 add_subdirectory(modules/automata)
 add_subdirectory(modules/spec)
 add_subdirectory(modules/task)
+add_subdirectory(modules/qp)
 
 if(RTLPLAN_BUILD_APPS)
   add_subdirectory(apps/cli)
