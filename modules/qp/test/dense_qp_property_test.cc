@@ -42,7 +42,8 @@ void Randomize(Qp& q, std::mt19937_64& rng) {
       for (int j = 0; j < n; ++j) q.a(i, j) = u(rng);
       if (well_apart(i)) break;
     }
-    if (i > 0 && rng() % 8 == 0) q.a.row(i) = q.a.row(i - 1) * (rng() % 2 ? 1.0 : -2.0);  // degenerate
+    if (i > 0 && rng() % 8 == 0)
+      q.a.row(i) = q.a.row(i - 1) * (rng() % 2 ? 1.0 : -2.0);  // degenerate
     const double c = u(rng);
     switch (rng() % 3) {
       case 0:
@@ -89,7 +90,8 @@ TEST(DenseQpProperty, AgreesWithKktAndBruteForce) {
     // ill-conditioned (nearly dependent active rows, multipliers in the thousands).
     const double scale = test::Magnitude(q);
     ASSERT_LE((q.x.head(q.num_vars()) - *brute).cwiseAbs().maxCoeff(), 1e-9 * scale)
-        << run.Reproduce(i) << "\n" << test::Describe(q);
+        << run.Reproduce(i) << "\n"
+        << test::Describe(q);
     ASSERT_LE(test::KktResidual(q), 1e-9 * scale) << run.Reproduce(i) << "\n" << test::Describe(q);
     degenerate_active += q.num_active() >= 2;
   }

@@ -17,7 +17,7 @@ TEST(DenseQp, OneRowIsTheProjection) {
   EXPECT_NEAR(q.x[1], 2.0 / 3, 1e-15);
   EXPECT_EQ(q.num_active(), 1);
   EXPECT_NEAR(q.row_multiplier(0), 1.0 / 3, 1e-15);  // x = mu a
-  q.lo[0] = -1;  // satisfied by 0: nothing active
+  q.lo[0] = -1;                                      // satisfied by 0: nothing active
   ASSERT_EQ(q.Solve(), SolveStatus::kSolved);
   EXPECT_EQ(q.x.norm(), 0.0);
   EXPECT_EQ(q.num_active(), 0);
@@ -28,7 +28,7 @@ TEST(DenseQp, ClfRelaxationYieldsToTheBarrier) {
   DenseQp<4, 2> q(4, 2);
   const double lambda = 10;
   q.h << 2, 2, 2, 2 * lambda;
-  q.a.row(0) << 1, 0, 0, 0;   // CBF: v_x >= 0.5
+  q.a.row(0) << 1, 0, 0, 0;  // CBF: v_x >= 0.5
   q.lo[0] = 0.5;
   q.a.row(1) << 1, 0, 0, -1;  // CLF: v_x - η <= -0.2
   q.hi[1] = -0.2;
@@ -60,7 +60,8 @@ TEST(DenseQp, RejectsSizesBeyondCapacity) {
     DenseQp<3, 2> q(4, 1);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "Resize: condition 'n >= 1 && n <= kMaxVars' failed (n = 4, kMaxVars = 3)");
+    EXPECT_STREQ(e.what(),
+                 "Resize: condition 'n >= 1 && n <= kMaxVars' failed (n = 4, kMaxVars = 3)");
   }
 }
 

@@ -3,9 +3,9 @@
 // enumeration of active sets on small problems.
 #include <Eigen/Dense>
 #include <optional>
+#include <random>
 #include <sstream>
 #include <string>
-#include <random>
 #include <vector>
 
 #include "rtlplan/qp/dense_qp.h"

@@ -36,6 +36,7 @@ class DenseQp {
  public:
   /// One-sided constraints after splitting rows and bounds: at most this many.
   static constexpr int kMaxConstraints = 2 * kMaxRows + 2 * kMaxVars;
+  static_assert(kMaxConstraints <= 64, "the working set is tracked in a 64-bit mask");
   using Vec = Eigen::Matrix<double, kMaxVars, 1>;
 
   /// @throws std::invalid_argument when n or m exceed the capacity or are negative.
@@ -59,11 +60,11 @@ class DenseQp {
   }
 
   // --- Data, updated in place every tick ------------------------------------------
-  Vec h;                                                     ///< Hessian diagonal, > 0
-  Vec g;                                                     ///< linear term
-  Eigen::Matrix<double, kMaxRows, kMaxVars> a;               ///< constraint rows
-  Eigen::Matrix<double, kMaxRows, 1> lo, hi;                 ///< row bounds
-  Vec lb, ub;                                                ///< variable bounds
+  Vec h;                                        ///< Hessian diagonal, > 0
+  Vec g;                                        ///< linear term
+  Eigen::Matrix<double, kMaxRows, kMaxVars> a;  ///< constraint rows
+  Eigen::Matrix<double, kMaxRows, 1> lo, hi;    ///< row bounds
+  Vec lb, ub;                                   ///< variable bounds
 
   // --- Results -----------------------------------------------------------------------
   Vec x;  ///< the minimiser (valid when Solve returned kSolved)
@@ -89,7 +90,7 @@ class DenseQp {
   static constexpr int kC = kMaxConstraints;
 
   void Build() noexcept;
-  bool Factor() noexcept;  // Gram matrix of the active normals
+  bool Factor(int from) noexcept;  // Gram matrix of the active normals, rows from..k-1
   void SolveGram(const double* rhs, double* out) const noexcept;
   SolveStatus SolveClosedForm() noexcept;
   SolveStatus SolveActiveSet() noexcept;

@@ -48,11 +48,12 @@ void DenseQp<N, M>::Build() noexcept {
   }
 }
 
-// Cholesky of the Gram matrix of the active normals; false if (numerically) singular.
+// Cholesky of the Gram matrix of the active normals from row `from` on (rows before
+// it are kept); false if (numerically) singular.
 template <int N, int M>
-bool DenseQp<N, M>::Factor() noexcept {
+bool DenseQp<N, M>::Factor(int from) noexcept {
   const int k = active_count_;
-  for (int i = 0; i < k; ++i) {
+  for (int i = from; i < k; ++i) {
     for (int j = 0; j <= i; ++j) {
       double s = normal_.col(active_[i]).head(n_).dot(normal_.col(active_[j]).head(n_));
       for (int l = 0; l < j; ++l) s -= chol_(i, l) * chol_(j, l);
@@ -101,7 +102,9 @@ SolveStatus DenseQp<N, M>::SolveClosedForm() noexcept {
   // count_ == 2
   const auto n0 = normal_.col(0).head(n_), n1 = normal_.col(1).head(n_);
   const double b0 = rhs_[0], b1 = rhs_[1], c = n0.dot(n1);
-  auto ok = [&](const Vec& u, int j) { return normal_.col(j).head(n_).dot(u.head(n_)) >= rhs_[j] - detail::kFeasTol; };
+  auto ok = [&](const Vec& u, int j) {
+    return normal_.col(j).head(n_).dot(u.head(n_)) >= rhs_[j] - detail::kFeasTol;
+  };
   if (b0 <= detail::kFeasTol && b1 <= detail::kFeasTol) return SolveStatus::kSolved;
   Vec u0 = Vec::Zero(), u1 = Vec::Zero();
   u0.head(n_) = b0 * n0;
@@ -143,12 +146,12 @@ SolveStatus DenseQp<N, M>::SolveActiveSet() noexcept {
         const int id = constraint_source_[c] * 2 + (sign_[c] > 0 ? 0 : 1);
         if (id != previous_[k]) continue;
         active_[active_count_++] = c;
-        if (!Factor()) --active_count_;
+        if (!Factor(active_count_ - 1)) --active_count_;
         break;
       }
     }
     while (active_count_ > 0) {
-      if (!Factor()) {
+      if (!Factor(0)) {
         active_count_ = 0;
         break;
       }
@@ -164,17 +167,18 @@ SolveStatus DenseQp<N, M>::SolveActiveSet() noexcept {
       --active_count_;
     }
     u_.setZero();
-    for (int i = 0; i < active_count_; ++i) u_.head(n_) += lambda_[i] * normal_.col(active_[i]).head(n_);
+    for (int i = 0; i < active_count_; ++i)
+      u_.head(n_) += lambda_[i] * normal_.col(active_[i]).head(n_);
   }
   iterations_ = 0;
   while (true) {
     // The most violated constraint.
     int p = -1;
     double worst = -detail::kFeasTol;
+    std::uint64_t in_set = 0;
+    for (int i = 0; i < active_count_; ++i) in_set |= std::uint64_t{1} << active_[i];
     for (int c = 0; c < count_; ++c) {
-      bool in = false;
-      for (int i = 0; i < active_count_; ++i) in = in || active_[i] == c;
-      if (in) continue;
+      if ((in_set >> c) & 1) continue;
       const double s = normal_.col(c).head(n_).dot(u_.head(n_)) - rhs_[c];
       if (s < worst) {
         worst = s;
@@ -187,7 +191,8 @@ SolveStatus DenseQp<N, M>::SolveActiveSet() noexcept {
       if (++iterations_ > max_iterations) return SolveStatus::kIterationLimit;
       const int k = active_count_;
       double v[N], r[N];
-      for (int i = 0; i < k; ++i) v[i] = normal_.col(active_[i]).head(n_).dot(normal_.col(p).head(n_));
+      for (int i = 0; i < k; ++i)
+        v[i] = normal_.col(active_[i]).head(n_).dot(normal_.col(p).head(n_));
       if (k > 0) SolveGram(v, r);
       Vec z = Vec::Zero();
       z.head(n_) = normal_.col(p).head(n_);
@@ -217,7 +222,7 @@ SolveStatus DenseQp<N, M>::SolveActiveSet() noexcept {
         active_[active_count_] = p;
         lambda_[active_count_] = lambda_p;
         ++active_count_;
-        if (!Factor()) {  // numerically dependent: undo and call it infeasible
+        if (!Factor(active_count_ - 1)) {  // numerically dependent: undo, call it infeasible
           --active_count_;
           return SolveStatus::kInfeasible;
         }
@@ -228,7 +233,7 @@ SolveStatus DenseQp<N, M>::SolveActiveSet() noexcept {
         lambda_[i] = lambda_[i + 1];
       }
       --active_count_;
-      Factor();
+      Factor(drop);  // rows before the dropped one keep their factor
     }
   }
 }
