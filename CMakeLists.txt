@@ -33,6 +33,7 @@ add_subdirectory(modules/automata)
 add_subdirectory(modules/spec)
 add_subdirectory(modules/task)
 add_subdirectory(modules/qp)
+add_subdirectory(modules/ds)
 
 if(RTLPLAN_BUILD_APPS)
   add_subdirectory(apps/cli)

@@ -1,0 +1,95 @@
+#pragma once
+/// @file
+/// Nominal motions: the dynamical systems f̂(x) the motion planner tracks
+/// (paper §III-C, (7): ẋ = f̂_n(t)(x) + u), with the sampled reference x*(s) that
+/// target selection walks along (the prior work's Algorithm 1).
+///
+/// Two primitives need no learning:
+/// - `LinearAttractor`: f̂(x) = −K (x − x_goal), saturated at a speed, for
+///   discrete motions (reach, pick up);
+/// - `FourierCurve`: a closed curve x_d(φ) = a_0 + Σ_k a_k cos kφ + b_k sin kφ with
+///   a phase φ uniform in time (period T), fitted by least squares to a closed path
+///   or a demonstration, and the field f̂(x) = ω x_d'(φ(x)) + k (x_d(φ(x)) − x),
+///   φ(x) the phase of the closest point: a stable limit cycle by construction
+///   (reference/learn.md §6). The learned models of the learning issue implement
+///   the same interface.
+///
+/// Positions in m, velocities in m/s, times in s.
+/// Allocates: at construction and fitting.  `Velocity` is real-time safe: no
+/// allocation, no exception.
+
+#include <span>
+#include <vector>
+
+#include "rtlplan/core/math.h"
+
+namespace rtlplan::ds {
+
+/// The reference x*(s) of a motion, sampled: what target selection searches.
+struct Reference {
+  std::vector<Vec3> position;  ///< x*(s_j), m
+  std::vector<Vec3> velocity;  ///< ẋ*(s_j), m/s
+  bool periodic = false;       ///< wrap around at the end (else hold the last sample)
+  double period = 0.0;         ///< s, for periodic references
+  int look_ahead = 0;          ///< samples ahead of the closest one (reference/learn.md §2.4)
+};
+
+class NominalMotion {
+ public:
+  virtual ~NominalMotion() = default;
+  /// f̂(x), m/s. Real-time safe.
+  virtual Vec3 Velocity(const Vec3& x) const noexcept = 0;
+  virtual const Reference& reference() const noexcept = 0;
+};
+
+/// f̂(x) = −K (x − goal), its norm capped at `max_speed`.
+class LinearAttractor final : public NominalMotion {
+ public:
+  /// @throws std::invalid_argument unless gain > 0 and max_speed > 0.
+  LinearAttractor(const Vec3& goal, double gain, double max_speed);
+  Vec3 Velocity(const Vec3& x) const noexcept override;
+  const Reference& reference() const noexcept override { return reference_; }
+  const Vec3& goal() const noexcept { return goal_; }
+
+ private:
+  Vec3 goal_;
+  double gain_, max_speed_;
+  Reference reference_;
+};
+
+/// A closed curve with a phase, and its limit-cycle field.
+class FourierCurve final : public NominalMotion {
+ public:
+  struct Options {
+    int harmonics = 20;        ///< H
+    double gain = 20.0;        ///< k, 1/s: pull towards the curve
+    int reference_samples = 200;
+    int search_samples = 256;  ///< grid for the closest-phase search
+    int look_ahead = 0;
+  };
+
+  /// Fits the curve to points of one period, uniform in time, of duration `period`.
+  /// @throws std::invalid_argument with fewer than 2H+1 points or period <= 0.
+  static FourierCurve Fit(std::span<const Vec3> points, double period, const Options& options);
+  /// A curve from its coefficients: a[0] the mean, a[k], b[k] for k = 1..H.
+  FourierCurve(std::vector<Vec3> a, std::vector<Vec3> b, double period, const Options& options);
+
+  Vec3 Velocity(const Vec3& x) const noexcept override;
+  const Reference& reference() const noexcept override { return reference_; }
+
+  Vec3 Position(double phase) const noexcept;    ///< x_d(φ)
+  Vec3 Derivative(double phase) const noexcept;  ///< dx_d/dφ
+  /// Phase of the closest point of the curve (grid search, then Newton steps).
+  double ClosestPhase(const Vec3& x) const noexcept;
+  double period() const noexcept { return period_; }
+  int harmonics() const noexcept { return static_cast<int>(b_.size()) - 1; }
+
+ private:
+  std::vector<Vec3> a_, b_;  // index 0..H (b_[0] unused)
+  double period_, omega_;
+  Options options_;
+  std::vector<Vec3> grid_;  // x_d at search_samples phases
+  Reference reference_;
+};
+
+}  // namespace rtlplan::ds

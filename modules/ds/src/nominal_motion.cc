@@ -1,0 +1,121 @@
+#include "rtlplan/ds/nominal_motion.h"
+
+#include <Eigen/QR>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "rtlplan/core/error.h"
+
+namespace rtlplan::ds {
+
+LinearAttractor::LinearAttractor(const Vec3& goal, double gain, double max_speed)
+    : goal_(goal), gain_(gain), max_speed_(max_speed) {
+  RTLPLAN_THROW_UNLESS(gain > 0.0, gain);
+  RTLPLAN_THROW_UNLESS(max_speed > 0.0, max_speed);
+  reference_.position = {goal};
+  reference_.velocity = {Vec3::Zero()};
+}
+
+Vec3 LinearAttractor::Velocity(const Vec3& x) const noexcept {
+  return ClampNorm(-gain_ * (x - goal_), max_speed_);
+}
+
+FourierCurve::FourierCurve(std::vector<Vec3> a, std::vector<Vec3> b, double period,
+                           const Options& options)
+    : a_(std::move(a)), b_(std::move(b)), period_(period), options_(options) {
+  RTLPLAN_THROW_UNLESS(period > 0.0, period);
+  RTLPLAN_THROW_UNLESS(!a_.empty() && a_.size() == b_.size(), a_.size(), b_.size());
+  RTLPLAN_THROW_UNLESS(options.search_samples >= 8, options.search_samples);
+  RTLPLAN_THROW_UNLESS(options.reference_samples >= 2, options.reference_samples);
+  omega_ = 2.0 * std::numbers::pi / period;
+  grid_.resize(options.search_samples);
+  for (int i = 0; i < options.search_samples; ++i) {
+    grid_[i] = Position(2.0 * std::numbers::pi * i / options.search_samples);
+  }
+  reference_.periodic = true;
+  reference_.period = period;
+  reference_.look_ahead = options.look_ahead;
+  for (int i = 0; i < options.reference_samples; ++i) {
+    const double phi = 2.0 * std::numbers::pi * i / options.reference_samples;
+    reference_.position.push_back(Position(phi));
+    reference_.velocity.push_back(omega_ * Derivative(phi));
+  }
+}
+
+FourierCurve FourierCurve::Fit(std::span<const Vec3> points, double period, const Options& options) {
+  const int h = options.harmonics;
+  const int n = static_cast<int>(points.size());
+  RTLPLAN_THROW_UNLESS(h >= 1, h);
+  RTLPLAN_THROW_UNLESS(n >= 2 * h + 1, n, h);
+  // Least squares on [1, cos φ, sin φ, ..., cos Hφ, sin Hφ], φ uniform over one period.
+  Eigen::MatrixXd basis(n, 2 * h + 1);
+  Eigen::MatrixXd target(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const double phi = 2.0 * std::numbers::pi * i / n;
+    basis(i, 0) = 1.0;
+    for (int k = 1; k <= h; ++k) {
+      basis(i, 2 * k - 1) = std::cos(k * phi);
+      basis(i, 2 * k) = std::sin(k * phi);
+    }
+    target.row(i) = points[i].transpose();
+  }
+  const Eigen::MatrixXd coef = basis.colPivHouseholderQr().solve(target);
+  std::vector<Vec3> a(h + 1), b(h + 1, Vec3::Zero());
+  a[0] = coef.row(0).transpose();
+  for (int k = 1; k <= h; ++k) {
+    a[k] = coef.row(2 * k - 1).transpose();
+    b[k] = coef.row(2 * k).transpose();
+  }
+  return FourierCurve(std::move(a), std::move(b), period, options);
+}
+
+Vec3 FourierCurve::Position(double phase) const noexcept {
+  Vec3 p = a_[0];
+  for (std::size_t k = 1; k < a_.size(); ++k) {
+    p += a_[k] * std::cos(k * phase) + b_[k] * std::sin(k * phase);
+  }
+  return p;
+}
+
+Vec3 FourierCurve::Derivative(double phase) const noexcept {
+  Vec3 d = Vec3::Zero();
+  for (std::size_t k = 1; k < a_.size(); ++k) {
+    const double kk = static_cast<double>(k);
+    d += kk * (-a_[k] * std::sin(k * phase) + b_[k] * std::cos(k * phase));
+  }
+  return d;
+}
+
+double FourierCurve::ClosestPhase(const Vec3& x) const noexcept {
+  // Coarse: the nearest grid point; fine: Newton on g(φ) = (x_d(φ) − x)·x_d'(φ).
+  std::size_t best = 0;
+  double best_d = (grid_[0] - x).squaredNorm();
+  for (std::size_t i = 1; i < grid_.size(); ++i) {
+    const double d = (grid_[i] - x).squaredNorm();
+    if (d < best_d) {
+      best_d = d;
+      best = i;
+    }
+  }
+  const double step = 2.0 * std::numbers::pi / static_cast<double>(grid_.size());
+  double phi = step * static_cast<double>(best);
+  for (int it = 0; it < 3; ++it) {
+    const Vec3 p = Position(phi), d1 = Derivative(phi);
+    // Second derivative by a central difference of the first.
+    const Vec3 d2 = (Derivative(phi + 1e-4) - Derivative(phi - 1e-4)) / 2e-4;
+    const double g = (p - x).dot(d1);
+    const double dg = d1.squaredNorm() + (p - x).dot(d2);
+    if (!(dg > 0.0)) break;
+    const double delta = std::clamp(g / dg, -step, step);
+    phi -= delta;
+  }
+  return phi;
+}
+
+Vec3 FourierCurve::Velocity(const Vec3& x) const noexcept {
+  const double phi = ClosestPhase(x);
+  return omega_ * Derivative(phi) + options_.gain * (Position(phi) - x);
+}
+
+}  // namespace rtlplan::ds

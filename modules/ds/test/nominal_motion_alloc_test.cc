@@ -1,0 +1,30 @@
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "rtlplan/ds/nominal_motion.h"
+#include "rtlplan/testing/testing.h"
+
+namespace rtlplan::ds {
+namespace {
+
+TEST(NominalMotion, VelocityDoesNotAllocate) {
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 100; ++i) {
+    const double phi = 2 * std::numbers::pi * i / 100;
+    pts.emplace_back(0.5 + 0.1 * std::cos(phi), 0.1 * std::sin(phi), 0.3);
+  }
+  const FourierCurve c = FourierCurve::Fit(pts, 8.0, {.harmonics = 5});
+  const LinearAttractor a(Vec3(0.4, 0, 0.3), 1.0, 0.2);
+  const NominalMotion* motions[] = {&c, &a};
+  Vec3 x(0.55, 0.02, 0.31), acc = Vec3::Zero();
+  testing::AllocationGuard guard;
+  for (int k = 0; k < 1000; ++k) {
+    for (const NominalMotion* m : motions) acc += m->Velocity(x + 1e-4 * k * Vec3::UnitX());
+  }
+  EXPECT_EQ(guard.count(), 0u);
+  EXPECT_TRUE(acc.allFinite());
+}
+
+}  // namespace
+}  // namespace rtlplan::ds

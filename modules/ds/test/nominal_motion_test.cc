@@ -1,0 +1,103 @@
+#include "rtlplan/ds/nominal_motion.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+namespace rtlplan::ds {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// A wiping-like closed path: an ellipse with a third harmonic, on the board plane z = 0.3.
+Vec3 Path(double phi) {
+  return {0.5 + 0.12 * std::cos(phi) + 0.02 * std::cos(3 * phi),
+          0.1 * std::sin(phi) + 0.015 * std::sin(2 * phi), 0.3};
+}
+
+std::vector<Vec3> Samples(int n, double noise, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> d(0, noise);
+  std::vector<Vec3> out;
+  for (int i = 0; i < n; ++i) out.push_back(Path(2 * kPi * i / n) + Vec3(d(rng), d(rng), d(rng)));
+  return out;
+}
+
+TEST(LinearAttractor, PointsAtTheGoalAndSaturates) {
+  const LinearAttractor a(Vec3(0.5, 0, 0.2), 2.0, 0.25);
+  EXPECT_TRUE(a.Velocity(Vec3(0.5, 0, 0.2)).isZero());
+  const Vec3 near = a.Velocity(Vec3(0.45, 0, 0.2));
+  EXPECT_NEAR(near.x(), 0.1, 1e-12);
+  EXPECT_NEAR(a.Velocity(Vec3(-1, 0, 0.2)).norm(), 0.25, 1e-12);
+  EXPECT_FALSE(a.reference().periodic);
+  EXPECT_THROW(LinearAttractor(Vec3::Zero(), -1, 1), std::invalid_argument);
+}
+
+TEST(FourierCurve, FitsAClosedPathExactlyWithEnoughHarmonics) {
+  FourierCurve::Options o;
+  o.harmonics = 4;
+  const std::vector<Vec3> pts = Samples(200, 0.0, 1);
+  const FourierCurve c = FourierCurve::Fit(pts, 10.0, o);
+  double worst = 0;
+  for (int i = 0; i < 50; ++i) {
+    const double phi = 2 * kPi * i / 50.0 + 0.01;
+    worst = std::max(worst, (c.Position(phi) - Path(phi)).norm());
+  }
+  EXPECT_LT(worst, 1e-12);
+  // The derivative against central differences.
+  const double phi = 1.3, h = 1e-6;
+  EXPECT_LT((c.Derivative(phi) - (c.Position(phi + h) - c.Position(phi - h)) / (2 * h)).norm(), 1e-8);
+}
+
+TEST(FourierCurve, FitsANoisyDemonstration) {
+  FourierCurve::Options o;
+  o.harmonics = 10;
+  const FourierCurve c = FourierCurve::Fit(Samples(400, 0.002, 2), 14.8, o);
+  double sq = 0;
+  for (int i = 0; i < 400; ++i) sq += (c.Position(2 * kPi * i / 400) - Path(2 * kPi * i / 400)).squaredNorm();
+  EXPECT_LT(std::sqrt(sq / 400), 0.0015);  // the fit averages the 2 mm noise out
+  EXPECT_EQ(c.harmonics(), 10);
+  EXPECT_TRUE(c.reference().periodic);
+  EXPECT_EQ(c.reference().position.size(), 200u);
+}
+
+TEST(FourierCurve, OnTheCurveTheFieldIsTheTangentAtTheDemoSpeed) {
+  FourierCurve::Options o;
+  o.harmonics = 4;
+  const FourierCurve c = FourierCurve::Fit(Samples(200, 0.0, 3), 10.0, o);
+  for (double phi : {0.2, 1.7, 4.0}) {
+    const Vec3 v = c.Velocity(c.Position(phi));
+    EXPECT_LT((v - (2 * kPi / 10.0) * c.Derivative(phi)).norm(), 1e-6) << phi;
+  }
+}
+
+// A stable limit cycle: pushed starts return to the curve, and the phase advances once
+// per period.
+TEST(FourierCurve, PerturbedStartsReturnToTheCurve) {
+  FourierCurve::Options o;
+  o.harmonics = 4;
+  o.gain = 20;
+  const FourierCurve c = FourierCurve::Fit(Samples(200, 0.0, 4), 5.0, o);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-0.03, 0.03);
+  for (int trial = 0; trial < 8; ++trial) {
+    Vec3 x = c.Position(0.7 * trial) + Vec3(u(rng), u(rng), u(rng));
+    const double dt = 1e-3;
+    const double start = c.ClosestPhase(x);
+    double unwrapped = start, last = start;
+    for (int k = 0; k < 5000; ++k) {  // one period
+      x += dt * c.Velocity(x);
+      const double phi = c.ClosestPhase(x);
+      double d = std::remainder(phi - last, 2 * kPi);
+      unwrapped += d;
+      last = phi;
+    }
+    EXPECT_LT((x - c.Position(c.ClosestPhase(x))).norm(), 2e-4) << trial;
+    EXPECT_NEAR(unwrapped - start, 2 * kPi, 0.25) << trial;  // one lap per period
+  }
+}
+
+}  // namespace
+}  // namespace rtlplan::ds
