@@ -34,6 +34,7 @@ add_subdirectory(modules/spec)
 add_subdirectory(modules/task)
 add_subdirectory(modules/qp)
 add_subdirectory(modules/ds)
+add_subdirectory(modules/motion)
 
 if(RTLPLAN_BUILD_APPS)
   add_subdirectory(apps/cli)

@@ -43,7 +43,8 @@ FourierCurve::FourierCurve(std::vector<Vec3> a, std::vector<Vec3> b, double peri
   }
 }
 
-FourierCurve FourierCurve::Fit(std::span<const Vec3> points, double period, const Options& options) {
+FourierCurve FourierCurve::Fit(std::span<const Vec3> points, double period,
+                               const Options& options) {
   const int h = options.harmonics;
   const int n = static_cast<int>(points.size());
   RTLPLAN_THROW_UNLESS(h >= 1, h);

@@ -48,7 +48,8 @@ TEST(FourierCurve, FitsAClosedPathExactlyWithEnoughHarmonics) {
   EXPECT_LT(worst, 1e-12);
   // The derivative against central differences.
   const double phi = 1.3, h = 1e-6;
-  EXPECT_LT((c.Derivative(phi) - (c.Position(phi + h) - c.Position(phi - h)) / (2 * h)).norm(), 1e-8);
+  EXPECT_LT((c.Derivative(phi) - (c.Position(phi + h) - c.Position(phi - h)) / (2 * h)).norm(),
+            1e-8);
 }
 
 TEST(FourierCurve, FitsANoisyDemonstration) {
@@ -56,7 +57,8 @@ TEST(FourierCurve, FitsANoisyDemonstration) {
   o.harmonics = 10;
   const FourierCurve c = FourierCurve::Fit(Samples(400, 0.002, 2), 14.8, o);
   double sq = 0;
-  for (int i = 0; i < 400; ++i) sq += (c.Position(2 * kPi * i / 400) - Path(2 * kPi * i / 400)).squaredNorm();
+  for (int i = 0; i < 400; ++i)
+    sq += (c.Position(2 * kPi * i / 400) - Path(2 * kPi * i / 400)).squaredNorm();
   EXPECT_LT(std::sqrt(sq / 400), 0.0015);  // the fit averages the 2 mm noise out
   EXPECT_EQ(c.harmonics(), 10);
   EXPECT_TRUE(c.reference().periodic);

@@ -61,8 +61,8 @@ class LinearAttractor final : public NominalMotion {
 class FourierCurve final : public NominalMotion {
  public:
   struct Options {
-    int harmonics = 20;        ///< H
-    double gain = 20.0;        ///< k, 1/s: pull towards the curve
+    int harmonics = 20;  ///< H
+    double gain = 20.0;  ///< k, 1/s: pull towards the curve
     int reference_samples = 200;
     int search_samples = 256;  ///< grid for the closest-phase search
     int look_ahead = 0;

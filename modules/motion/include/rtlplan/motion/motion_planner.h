@@ -1,0 +1,145 @@
+#pragma once
+/// @file
+/// The motion planner (paper §IV-B): at 1 kHz, turns the behaviour the task
+/// planner chose into a safe, stable reference velocity ẋ_ref.
+///
+/// - Nominal motions, QP (8): track the motion's reference with a CLF on
+///   e = x − x*, V = ‖e‖², relaxed by η ≥ 0 weighted by λ, while every safety CBF
+///   holds as a hard constraint (safety over stability):
+///       min ‖v‖² + λη²  s.t.  2eᵀ(f̂(x) − ẋ* + v) ≤ −αV + η,
+///                             ∇B_i·(f̂(x) + v) ≥ −γ B_i,   |f̂ + v|_∞ ≤ v_max.
+///   ẋ_ref = f̂(x) + v. The target x* is the prior work's Algorithm 1: the closest
+///   reference sample, searched in a window around the previous index (so a loop
+///   that crosses itself does not make x* jump), plus a look-ahead of L samples,
+///   wrapping around for periodic references and holding the end otherwise.
+/// - STL reach tasks F[0,t*] ‖x − p‖ ≤ ε, QP (9): the time-varying CBF
+///   B(x, t) = (ε + γ(t))² − ‖x − p‖² with γ(t) = k (e^{−t/τ} − e^{−t*/τ}) / (1 − e^{−t*/τ})
+///   for t < t* (0 after), k = ‖p − x(0)‖ − ε + margin, and t* = ‖x(0) − p‖ / v_u
+///   unless a deadline is given:  min ‖v‖²  s.t.  ∂B/∂x·v + ∂B/∂t ≥ −γ_B B, safety, speed.
+/// - Mixing (§IV-B.3): on a switch, ẋ_ref blends from the command at the switch to
+///   the new behaviour's over Δt, once per switch; the blend is projected onto the
+///   safety constraints, so the CBFs hold during it too.
+///
+/// Safety CBFs: half-spaces n·x ≥ d (B = n·x − d) and keep-out spheres
+/// (B = ‖x − c‖² − r²). Units: m, m/s, s.
+///
+/// A reach task within ε of its target is satisfied (`reached`), and the planner settles
+/// there. Where the shrinking tube outruns the speed limit, the STL row cannot hold: the
+/// command then heads for the target at the speed limit, safety kept, status kRelaxed.
+///
+/// Allocates: in the constructor and in the Set* calls.  `Step` allocates nothing and
+/// never throws; an infeasible safety QP yields ẋ_ref = 0 (hold still) and a counter.
+
+#include <cstdint>
+#include <vector>
+
+#include "rtlplan/core/fixed_vector.h"
+#include "rtlplan/core/math.h"
+#include "rtlplan/ds/nominal_motion.h"
+#include "rtlplan/qp/dense_qp.h"
+
+namespace rtlplan::motion {
+
+inline constexpr int kMaxBarriers = 8;
+
+struct HalfSpace {
+  Vec3 normal = Vec3::UnitZ();  ///< unit normal pointing into the safe side
+  double offset = 0.0;          ///< safe set: normal·x >= offset, m
+};
+
+struct Sphere {
+  Vec3 center = Vec3::Zero();  ///< m
+  double radius = 0.0;         ///< keep-out radius, m
+};
+
+struct MotionConfig {
+  double alpha = 20.0;           ///< CLF rate α, 1/s
+  double lambda = 10.0;          ///< weight λ of the relaxation η
+  double barrier_gain = 5.0;     ///< γ of the safety and STL CBFs, 1/s
+  double max_speed = 0.5;        ///< |ẋ_ref|_∞, m/s
+  double mixing_duration = 0.67; ///< Δt of the blend on a switch, s
+  std::vector<HalfSpace> half_spaces;
+  std::vector<Sphere> spheres;
+};
+
+/// An STL reach task F[0,t*] ‖x − target‖ ≤ ε.
+struct ReachTask {
+  Vec3 target = Vec3::Zero();
+  double epsilon = 0.05;   ///< m
+  double speed = 0.2;      ///< v_u, m/s (t* = ‖x(0) − target‖ / v_u)
+  double deadline = 0.0;   ///< t*, s; 0: from speed
+  double margin = 0.05;    ///< added to γ(0), m
+  double time_constant = 1.0;  ///< τ of the exponential γ, s
+};
+
+enum class StepStatus : std::uint8_t { kOk, kRelaxed, kFallback };
+
+struct MotionOutput {
+  Vec3 x_ref_dot = Vec3::Zero();  ///< commanded velocity, m/s
+  double eta = 0.0;               ///< CLF relaxation used, >= 0
+  double lyapunov = 0.0;          ///< V(e) (nominal motions)
+  double barrier = 0.0;           ///< smallest safety B_i(x) (+inf with none)
+  double stl_barrier = 0.0;       ///< B(x, t) of the reach task
+  double deadline = 0.0;          ///< t* of the reach task, s
+  Vec3 target = Vec3::Zero();     ///< x* this tick
+  int target_index = 0;           ///< sample of the reference
+  int active = 0;                 ///< constraints at their bound
+  bool blending = false;          ///< inside a switch's Δt
+  bool reached = false;           ///< reach task: within ε of the target (satisfied)
+  qp::SolveStatus qp_status = qp::SolveStatus::kSolved;
+};
+
+struct MotionCounters {
+  std::uint64_t steps = 0, relaxed = 0, infeasible = 0, iteration_limit = 0;
+};
+
+class MotionPlanner {
+ public:
+  /// @throws std::invalid_argument on non-positive gains or more than kMaxBarriers barriers.
+  explicit MotionPlanner(MotionConfig config);
+
+  /// Follow a nominal motion from time t (the motion must outlive its use).
+  void SetNominal(const ds::NominalMotion* motion, double t);
+  /// Run a reach task from time t, starting at x.
+  void SetReach(const ReachTask& task, const Vec3& x, double t);
+  /// Hold still (zero nominal velocity, safety kept).
+  void SetHold(double t);
+
+  /// One 1 kHz step at state x and time t. Real-time safe.
+  StepStatus Step(const Vec3& x, double t, MotionOutput& out) noexcept;
+
+  /// The reach task's γ(t) and its derivative (t from the task's start).
+  double Gamma(double t) const noexcept;
+  double GammaDot(double t) const noexcept;
+  const MotionCounters& counters() const noexcept { return counters_; }
+  const MotionConfig& config() const noexcept { return config_; }
+
+ private:
+  enum class Mode { kHold, kNominal, kReach };
+  void BeginSwitch(double t);
+  int SelectTarget(const Vec3& x) noexcept;
+  // Adds the safety rows ∇B·w >= rhs - ∇B·base (w = the QP's velocity variable).
+  template <class Qp>
+  void AddSafetyRows(Qp& q, int first_row, const Vec3& x, const Vec3& base) noexcept;
+  StepStatus Command(const Vec3& x, double t, Vec3& cmd, MotionOutput& out) noexcept;
+
+  MotionConfig config_;
+  Mode mode_ = Mode::kHold;
+  const ds::NominalMotion* motion_ = nullptr;
+  ReachTask reach_;
+  double reach_start_ = 0.0, reach_deadline_ = 0.0, reach_k_ = 0.0;
+  int last_index_ = -1;
+  // Mixing.
+  bool blending_ = false;
+  double switch_time_ = 0.0;
+  Vec3 switch_command_ = Vec3::Zero();
+  Vec3 last_command_ = Vec3::Zero();
+  bool relax_to_projection_ = false;  // this tick's command is only a wish: project it
+  // QPs, set up once.
+  qp::DenseQp<4, 1 + kMaxBarriers> clf_qp_;
+  qp::DenseQp<3, 1 + kMaxBarriers> stl_qp_;
+  qp::DenseQp<3, kMaxBarriers> projection_qp_;
+  MotionCounters counters_;
+};
+
+}  // namespace rtlplan::motion
