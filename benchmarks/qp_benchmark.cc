@@ -2,6 +2,7 @@
 // (8)/(9) <= 0.3 µs median, <= 1 µs p99). Instances come from a seeded generator
 // in the same shapes: 50 episodes of 200 correlated ticks per class (geometry
 // drifting slowly, as a controller's QPs do), so warm starts mean something.
+#include <algorithm>
 #include <random>
 
 #include "bench_util.h"
@@ -45,17 +46,25 @@ std::vector<Instance> Generate(char cls, std::uint64_t seed) {
     }
     const int clf = (n == 4 || n == 7) ? 1 : -1;  // the CLF row: ... - η <= c
     if (clf >= 0) base.a(clf, n - 1) = -1.0;
+    // A point every tick's constraints admit (the reference sets drop infeasible
+    // episodes; these are feasible by construction), drifting too.
+    Eigen::Matrix<double, 7, 1> feasible = Eigen::Matrix<double, 7, 1>::Zero();
+    for (int j = 0; j < n; ++j) feasible[j] = 0.08 * u(rng);
+    if (n == 4 || n == 7) feasible[n - 1] = 0.0;
     for (int tick = 0; tick < 200; ++tick) {
       Instance x = base;
+      for (int j = 0; j < n; ++j)
+        feasible[j] = std::clamp(feasible[j] + 0.2 * drift(rng), -0.1, 0.1);
       for (int i = 0; i < m; ++i) {
-        for (int j = 0; j < n; ++j) {
-          if (!(i == clf && j == n - 1)) base.a(i, j) += drift(rng);
-        }
+        const int velocity_columns = clf >= 0 ? n - 1 : n;  // η appears in the CLF row only
+        for (int j = 0; j < velocity_columns; ++j) base.a(i, j) += drift(rng);
         x.a.row(i) = base.a.row(i);
         if (i == clf) {
           x.hi[i] = -0.2 + 0.1 * std::sin(0.05 * tick);  // the CLF wants progress
         } else {
-          x.lo[i] = 0.1 * std::sin(0.03 * tick + i) + 0.05 * u(rng);  // barriers push back
+          // Barriers push back: tight at the feasible point or a little loose.
+          x.lo[i] =
+              x.a.row(i).head(n).dot(feasible.head(n)) - 0.03 * (1 + std::sin(0.03 * tick + i));
         }
       }
       if (cls == 'a') {

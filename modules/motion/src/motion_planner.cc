@@ -204,7 +204,8 @@ StepStatus MotionPlanner::Step(const Vec3& x, double t, MotionOutput& out) noexc
   out.blending = false;
   out.qp_status = qp::SolveStatus::kSolved;
   out.barrier = std::numeric_limits<double>::infinity();
-  for (const HalfSpace& h : config_.half_spaces) out.barrier = std::min(out.barrier, h.normal.dot(x) - h.offset);
+  for (const HalfSpace& h : config_.half_spaces)
+    out.barrier = std::min(out.barrier, h.normal.dot(x) - h.offset);
   for (const Sphere& s : config_.spheres) {
     out.barrier = std::min(out.barrier, (x - s.center).squaredNorm() - s.radius * s.radius);
   }

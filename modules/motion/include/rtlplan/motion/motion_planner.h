@@ -53,11 +53,11 @@ struct Sphere {
 };
 
 struct MotionConfig {
-  double alpha = 20.0;           ///< CLF rate α, 1/s
-  double lambda = 10.0;          ///< weight λ of the relaxation η
-  double barrier_gain = 5.0;     ///< γ of the safety and STL CBFs, 1/s
-  double max_speed = 0.5;        ///< |ẋ_ref|_∞, m/s
-  double mixing_duration = 0.67; ///< Δt of the blend on a switch, s
+  double alpha = 20.0;            ///< CLF rate α, 1/s
+  double lambda = 10.0;           ///< weight λ of the relaxation η
+  double barrier_gain = 5.0;      ///< γ of the safety and STL CBFs, 1/s
+  double max_speed = 0.5;         ///< |ẋ_ref|_∞, m/s
+  double mixing_duration = 0.67;  ///< Δt of the blend on a switch, s
   std::vector<HalfSpace> half_spaces;
   std::vector<Sphere> spheres;
 };
@@ -65,10 +65,10 @@ struct MotionConfig {
 /// An STL reach task F[0,t*] ‖x − target‖ ≤ ε.
 struct ReachTask {
   Vec3 target = Vec3::Zero();
-  double epsilon = 0.05;   ///< m
-  double speed = 0.2;      ///< v_u, m/s (t* = ‖x(0) − target‖ / v_u)
-  double deadline = 0.0;   ///< t*, s; 0: from speed
-  double margin = 0.05;    ///< added to γ(0), m
+  double epsilon = 0.05;       ///< m
+  double speed = 0.2;          ///< v_u, m/s (t* = ‖x(0) − target‖ / v_u)
+  double deadline = 0.0;       ///< t*, s; 0: from speed
+  double margin = 0.05;        ///< added to γ(0), m
   double time_constant = 1.0;  ///< τ of the exponential γ, s
 };
 

@@ -1,0 +1,49 @@
+// One motion step: f̂(x), target selection, the QP, mixing (DESIGN §4: <= 3 µs median,
+// zero allocations).
+#include <numbers>
+
+#include "bench_util.h"
+#include "rtlplan/motion/motion_planner.h"
+
+namespace rtlplan::bench {
+namespace {
+
+ds::FourierCurve Wipe(int harmonics) {
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 400; ++i) {
+    const double phi = 2 * std::numbers::pi * i / 400;
+    pts.emplace_back(0.5 + 0.12 * std::cos(phi) + 0.02 * std::cos(3 * phi),
+                     0.1 * std::sin(phi), 0.3);
+  }
+  return ds::FourierCurve::Fit(pts, 8.0, {.harmonics = harmonics, .look_ahead = 1});
+}
+
+void BM_MotionStep(benchmark::State& state) {
+  const ds::FourierCurve wipe = Wipe(static_cast<int>(state.range(0)));
+  motion::MotionConfig c;
+  c.half_spaces.push_back({Vec3::UnitZ(), 0.29});
+  for (int i = 0; i < static_cast<int>(state.range(1)); ++i) {
+    c.spheres.push_back({Vec3(0.62, 0.02 * i, 0.3), 0.02});
+  }
+  motion::MotionPlanner p(c);
+  p.SetNominal(&wipe, 0.0);
+  Vec3 x = wipe.Position(0.0) + Vec3(0.01, 0, 0.01);
+  motion::MotionOutput out;
+  std::uint64_t k = 0;
+  TimePerCall(
+      state,
+      [&] {
+        const double t = static_cast<double>(k++) * 1e-3;
+        if (k % 4000 == 0) p.SetNominal(&wipe, t);  // a switch now and then: mixing
+        p.Step(x, t, out);
+        x += 1e-3 * out.x_ref_dot;
+      },
+      3.0);
+}
+
+BENCHMARK(BM_MotionStep)->Args({20, 0})->Args({20, 2})->Args({5, 2});
+
+}  // namespace
+}  // namespace rtlplan::bench
+
+BENCHMARK_MAIN();
