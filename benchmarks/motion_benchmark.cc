@@ -12,8 +12,8 @@ ds::FourierCurve Wipe(int harmonics) {
   std::vector<Vec3> pts;
   for (int i = 0; i < 400; ++i) {
     const double phi = 2 * std::numbers::pi * i / 400;
-    pts.emplace_back(0.5 + 0.12 * std::cos(phi) + 0.02 * std::cos(3 * phi),
-                     0.1 * std::sin(phi), 0.3);
+    pts.emplace_back(0.5 + 0.12 * std::cos(phi) + 0.02 * std::cos(3 * phi), 0.1 * std::sin(phi),
+                     0.3);
   }
   return ds::FourierCurve::Fit(pts, 8.0, {.harmonics = harmonics, .look_ahead = 1});
 }

@@ -49,7 +49,8 @@ void MotionPlanner::SetReach(const ReachTask& task, const Vec3& x, double t) {
   reach_start_ = t;
   const double d = (x - task.target).norm();
   reach_deadline_ = task.deadline > 0.0 ? task.deadline : std::max(1e-3, d / task.speed);
-  reach_k_ = std::max(0.0, d - task.epsilon + task.margin);
+  RTLPLAN_THROW_UNLESS(task.tightening > 0.0 && task.tightening <= 1.0, task.tightening);
+  reach_k_ = std::max(0.0, d - task.tightening * task.epsilon + task.margin);
 }
 
 void MotionPlanner::SetHold(double t) {
@@ -59,6 +60,7 @@ void MotionPlanner::SetHold(double t) {
 
 double MotionPlanner::Gamma(double t) const noexcept {
   if (t >= reach_deadline_) return 0.0;
+  if (reach_.linear) return reach_k_ * (1.0 - t / reach_deadline_);
   const double tau = reach_.time_constant;
   const double end = std::exp(-reach_deadline_ / tau);
   return std::max(0.0, reach_k_ * (std::exp(-t / tau) - end) / (1.0 - end));
@@ -66,6 +68,7 @@ double MotionPlanner::Gamma(double t) const noexcept {
 
 double MotionPlanner::GammaDot(double t) const noexcept {
   if (t >= reach_deadline_) return 0.0;
+  if (reach_.linear) return -reach_k_ / reach_deadline_;
   const double tau = reach_.time_constant;
   const double end = std::exp(-reach_deadline_ / tau);
   return -reach_k_ * std::exp(-t / tau) / (tau * (1.0 - end));
@@ -104,6 +107,34 @@ int MotionPlanner::SelectTarget(const Vec3& x) noexcept {
   last_index_ = best;
   const int j = best + ref.look_ahead;
   return ref.periodic ? j % n : std::min(j, n - 1);
+}
+
+namespace {
+// Which safety rows (from `first` on) are at their bound in the QP's solution.
+template <class Qp>
+std::uint32_t ActiveBarriers(const Qp& q, int first) noexcept {
+  std::uint32_t mask = 0;
+  for (int k = 0; k < q.num_active(); ++k) {
+    const int src = q.active(k);
+    if (src >= first && src < q.num_rows()) mask |= std::uint32_t{1} << (src - first);
+  }
+  return mask;
+}
+}  // namespace
+
+int MotionPlanner::Barriers(const Vec3& x, FixedVector<double, kMaxBarriers>& b,
+                            FixedVector<Vec3, kMaxBarriers>& grad) const noexcept {
+  b.clear();
+  grad.clear();
+  for (const HalfSpace& h : config_.half_spaces) {
+    b.push_back(h.normal.dot(x) - h.offset);
+    grad.push_back(h.normal);
+  }
+  for (const Sphere& s : config_.spheres) {
+    b.push_back((x - s.center).squaredNorm() - s.radius * s.radius);
+    grad.push_back(2.0 * (x - s.center));
+  }
+  return static_cast<int>(b.size());
 }
 
 template <class Qp>
@@ -155,13 +186,14 @@ StepStatus MotionPlanner::Command(const Vec3& x, double t, Vec3& cmd, MotionOutp
     cmd = f + q.x.head<3>();
     out.eta = q.x[3];
     out.active = q.num_active();
+    out.active_barriers = ActiveBarriers(q, first_safety);
     return out.eta > 1e-9 ? StepStatus::kRelaxed : StepStatus::kOk;
   }
   if (mode_ == Mode::kReach) {
     const double tau = t - reach_start_;
     const double g = Gamma(tau), gd = GammaDot(tau);
     const Vec3 d = x - reach_.target;
-    const double radius = reach_.epsilon + g;
+    const double radius = reach_.tightening * reach_.epsilon + g;
     const double b = radius * radius - d.squaredNorm();
     out.stl_barrier = b;
     out.deadline = reach_deadline_;
@@ -185,6 +217,7 @@ StepStatus MotionPlanner::Command(const Vec3& x, double t, Vec3& cmd, MotionOutp
     if (out.qp_status == qp::SolveStatus::kSolved) {
       cmd = q.x.head<3>();
       out.active = q.num_active();
+      out.active_barriers = ActiveBarriers(q, first_safety);
       return StepStatus::kOk;
     }
     // The tube shrinks faster than the speed limit allows: head for the target as fast
@@ -201,6 +234,7 @@ StepStatus MotionPlanner::Step(const Vec3& x, double t, MotionOutput& out) noexc
   ++counters_.steps;
   out.eta = 0.0;
   out.active = 0;
+  out.active_barriers = 0;
   out.blending = false;
   out.qp_status = qp::SolveStatus::kSolved;
   out.barrier = std::numeric_limits<double>::infinity();

@@ -78,7 +78,10 @@ TEST(MotionPlannerProperty, ReachTasksMeetTheirDeadlines) {
           << run.Reproduce(i) << " k=" << k << " x0=" << x0.transpose()
           << " target=" << task.target.transpose() << " speed=" << task.speed
           << " B=" << out.stl_barrier;
-      min_b = std::min(min_b, out.stl_barrier);
+      // The tube of the spec, (ε + γ(t)) around the target, is never left (the
+      // barrier's own tube, tightened to ε/2, may be grazed when the speed limit binds).
+      const double r = task.epsilon + p.Gamma(k * kDt);
+      min_b = std::min(min_b, r * r - (x - task.target).squaredNorm());
       x += kDt * out.x_ref_dot;
       best = std::min(best, (x - task.target).norm());
     }
@@ -144,8 +147,57 @@ TEST(MotionPlanner, GammaDerivativeMatchesFiniteDifferences) {
     const double h = 1e-6;
     EXPECT_NEAR(p.GammaDot(t), (p.Gamma(t + h) - p.Gamma(t - h)) / (2 * h), 1e-6) << t;
   }
-  EXPECT_NEAR(p.Gamma(0.0), 0.3 - 0.05 + 0.05, 1e-12);
+  EXPECT_NEAR(p.Gamma(0.0), 0.3 - 0.5 * 0.05 + 0.05, 1e-12);
   EXPECT_EQ(p.Gamma(2.0), 0.0);  // t* = 0.3 / 0.2 = 1.5 s
+}
+
+TEST(MotionPlanner, BarrierGradientsMatchFiniteDifferences) {
+  MotionConfig c;
+  c.half_spaces.push_back({Vec3(0.2, -0.3, 1.0), 0.29});
+  c.spheres.push_back({Vec3(0.6, 0.1, 0.3), 0.05});
+  MotionPlanner p(c);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  FixedVector<double, kMaxBarriers> b, bp, bm;
+  FixedVector<Vec3, kMaxBarriers> g, gp, gm;
+  for (int trial = 0; trial < 20; ++trial) {
+    const Vec3 x(0.5 + u(rng), u(rng), 0.3 + u(rng));
+    ASSERT_EQ(p.Barriers(x, b, g), 2);
+    for (int axis = 0; axis < 3; ++axis) {
+      const double h = 1e-6;
+      p.Barriers(x + h * Vec3::Unit(axis), bp, gp);
+      p.Barriers(x - h * Vec3::Unit(axis), bm, gm);
+      for (int i = 0; i < 2; ++i) EXPECT_NEAR(g[i][axis], (bp[i] - bm[i]) / (2 * h), 1e-7);
+    }
+  }
+}
+
+// With a linear γ too, and random pushes during a reach: the deadline is met.
+TEST(MotionPlannerProperty, ReachWithLinearGammaAndPushes) {
+  const testing::PropertyRun run(40);
+  for (int i = 0; i < run.count(); ++i) {
+    auto rng = run.rng(i);
+    std::uniform_real_distribution<double> u(-0.2, 0.2);
+    const Vec3 x0(0.5 + u(rng), u(rng), 0.35 + 0.25 * u(rng));
+    ReachTask task;
+    task.target = x0 + Vec3(0.25, 0.1 * u(rng), 0.05 * u(rng));
+    task.epsilon = 0.02;
+    task.speed = 0.15;
+    task.linear = true;
+    MotionPlanner p(MotionConfig{});
+    p.SetReach(task, x0, 0.0);
+    Vec3 x = x0;
+    MotionOutput out;
+    const double t_star = (x0 - task.target).norm() / task.speed;
+    double best = 1e9;
+    for (int k = 0; k * kDt <= t_star + 1e-9; ++k) {
+      if (k == 400) x += Vec3(u(rng), u(rng), u(rng)) * 0.1;  // a push of up to 3.5 cm
+      p.Step(x, k * kDt, out);
+      x += kDt * out.x_ref_dot;
+      best = std::min(best, (x - task.target).norm());
+    }
+    EXPECT_LE(best, task.epsilon + 1e-6) << run.Reproduce(i);
+  }
 }
 
 TEST(MotionPlanner, RejectsBadConfigurations) {

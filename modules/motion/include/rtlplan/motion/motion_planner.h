@@ -13,8 +13,10 @@
 ///   that crosses itself does not make x* jump), plus a look-ahead of L samples,
 ///   wrapping around for periodic references and holding the end otherwise.
 /// - STL reach tasks F[0,t*] ‖x − p‖ ≤ ε, QP (9): the time-varying CBF
-///   B(x, t) = (ε + γ(t))² − ‖x − p‖² with γ(t) = k (e^{−t/τ} − e^{−t*/τ}) / (1 − e^{−t*/τ})
-///   for t < t* (0 after), k = ‖p − x(0)‖ − ε + margin, and t* = ‖x(0) − p‖ / v_u
+///   B(x, t) = (ε' + γ(t))² − ‖x − p‖² (ε' = tightening·ε ≤ ε, so that a push does
+///   not cost the deadline) with γ(t) = k (e^{−t/τ} − e^{−t*/τ}) / (1 − e^{−t*/τ})
+///   for t < t* (0 after) — or the linear γ(t) = k (1 − t/t*) of [19] —,
+///   k = ‖p − x(0)‖ − ε' + margin, and t* = ‖x(0) − p‖ / v_u
 ///   unless a deadline is given:  min ‖v‖²  s.t.  ∂B/∂x·v + ∂B/∂t ≥ −γ_B B, safety, speed.
 /// - Mixing (§IV-B.3): on a switch, ẋ_ref blends from the command at the switch to
 ///   the new behaviour's over Δt, once per switch; the blend is projected onto the
@@ -70,22 +72,26 @@ struct ReachTask {
   double deadline = 0.0;       ///< t*, s; 0: from speed
   double margin = 0.05;        ///< added to γ(0), m
   double time_constant = 1.0;  ///< τ of the exponential γ, s
+  bool linear = false;         ///< γ(t) = k (1 − t/t*) (Lindemann & Dimarogonas [19]) instead
+  /// The barrier's tube ends at tightening·ε, not at ε: room for disturbances.
+  double tightening = 0.5;
 };
 
 enum class StepStatus : std::uint8_t { kOk, kRelaxed, kFallback };
 
 struct MotionOutput {
-  Vec3 x_ref_dot = Vec3::Zero();  ///< commanded velocity, m/s
-  double eta = 0.0;               ///< CLF relaxation used, >= 0
-  double lyapunov = 0.0;          ///< V(e) (nominal motions)
-  double barrier = 0.0;           ///< smallest safety B_i(x) (+inf with none)
-  double stl_barrier = 0.0;       ///< B(x, t) of the reach task
-  double deadline = 0.0;          ///< t* of the reach task, s
-  Vec3 target = Vec3::Zero();     ///< x* this tick
-  int target_index = 0;           ///< sample of the reference
-  int active = 0;                 ///< constraints at their bound
-  bool blending = false;          ///< inside a switch's Δt
-  bool reached = false;           ///< reach task: within ε of the target (satisfied)
+  Vec3 x_ref_dot = Vec3::Zero();      ///< commanded velocity, m/s
+  double eta = 0.0;                   ///< CLF relaxation used, >= 0
+  double lyapunov = 0.0;              ///< V(e) (nominal motions)
+  double barrier = 0.0;               ///< smallest safety B_i(x) (+inf with none)
+  double stl_barrier = 0.0;           ///< B(x, t) of the reach task
+  double deadline = 0.0;              ///< t* of the reach task, s
+  Vec3 target = Vec3::Zero();         ///< x* this tick
+  int target_index = 0;               ///< sample of the reference
+  int active = 0;                     ///< constraints at their bound
+  std::uint32_t active_barriers = 0;  ///< bit i: safety barrier i at its bound
+  bool blending = false;              ///< inside a switch's Δt
+  bool reached = false;               ///< reach task: within ε of the target (satisfied)
   qp::SolveStatus qp_status = qp::SolveStatus::kSolved;
 };
 
@@ -111,6 +117,11 @@ class MotionPlanner {
   /// The reach task's γ(t) and its derivative (t from the task's start).
   double Gamma(double t) const noexcept;
   double GammaDot(double t) const noexcept;
+
+  /// The safety barriers at x: values B_i and gradients ∂B_i/∂x (half-spaces first,
+  /// then spheres), for reports and tests. Returns how many there are.
+  int Barriers(const Vec3& x, FixedVector<double, kMaxBarriers>& b,
+               FixedVector<Vec3, kMaxBarriers>& grad) const noexcept;
   const MotionCounters& counters() const noexcept { return counters_; }
   const MotionConfig& config() const noexcept { return config_; }
 
