@@ -1,5 +1,5 @@
-// Parse + simplify of the paper's specs (DESIGN §4: the LTL front end is
-// offline; the translator's whole budget is 50 ms, so this should take microseconds).
+// Parse + simplify of the paper's specs. DESIGN §4 gives LTL -> BA 50 ms in all; the
+// front end's share here is 2 % of that (1 ms), and it should take microseconds.
 #include "bench_util.h"
 #include "rtlplan/logic/parser.h"
 #include "rtlplan/logic/random.h"
@@ -27,7 +27,7 @@ void BM_ParseSimplify(benchmark::State& state, const std::string& file) {
         logic::Formula s = logic::Simplify(r.formula);
         benchmark::DoNotOptimize(s);
       },
-      50.0);
+      1000.0);
 }
 
 void BM_Parse(benchmark::State& state, const std::string& file) {

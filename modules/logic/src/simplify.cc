@@ -345,7 +345,12 @@ class Simplifier {
   bool Implies(const Formula& f, const Formula& g) {
     if (f == g || f.is_false() || g.is_true()) return true;
     if (f.is_true() || g.is_false()) return false;
-    const auto key = std::make_pair(f.id(), g.id());
+    if (f.is_literal() && g.is_literal()) return false;  // distinct literals: no memo needed
+    if (g.is_literal() && f.op() != Op::kAnd && f.op() != Op::kOr && f.op() != Op::kG &&
+        f.op() != Op::kR && f.op() != Op::kM && f.op() != Op::kU && f.op() != Op::kW) {
+      return false;  // only these can imply a literal other than itself
+    }
+    const std::uint64_t key = (std::uint64_t{f.id()} << 32) | g.id();
     if (auto it = implies_memo_.find(key); it != implies_memo_.end()) return it->second;
     if (++implies_depth_ > 64) {
       --implies_depth_;
@@ -448,7 +453,7 @@ class Simplifier {
 
   NnfBuilder nnf_;
   std::unordered_map<Formula, Formula, FormulaHash> memo_;
-  std::map<std::pair<std::uint32_t, std::uint32_t>, bool> implies_memo_;
+  std::unordered_map<std::uint64_t, bool> implies_memo_;
   int implies_depth_ = 0;
   int active_ = 0;
 };
