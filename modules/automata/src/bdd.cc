@@ -85,41 +85,29 @@ Bdd BddManager::Not(Bdd a) {
   return r;
 }
 
-Bdd BddManager::And(Bdd a, Bdd b) {
-  if (a == kBddFalse || b == kBddFalse) return kBddFalse;
-  if (a == kBddTrue) return b;
-  if (b == kBddTrue || a == b) return a;
+// And and Or share one recursion; they differ only in which constant absorbs.
+Bdd BddManager::Apply(std::uint32_t op, Bdd a, Bdd b) {
+  const Bdd absorbing = op == kOpAnd ? kBddFalse : kBddTrue;
+  const Bdd neutral = op == kOpAnd ? kBddTrue : kBddFalse;
+  if (a == absorbing || b == absorbing) return absorbing;
+  if (a == neutral) return b;
+  if (b == neutral || a == b) return a;
   if (a > b) std::swap(a, b);
   {
-    const CacheEntry& e = Slot(kOpAnd, a, b);
-    if (e.op == kOpAnd && e.a == a && e.b == b) return e.result;
+    const CacheEntry& e = Slot(op, a, b);
+    if (e.op == op && e.a == a && e.b == b) return e.result;
   }
   const Node na = nodes_[a], nb = nodes_[b];
   const std::uint32_t v = std::min(na.var, nb.var);
-  const Bdd lo = And(na.var == v ? na.lo : a, nb.var == v ? nb.lo : b);
-  const Bdd hi = And(na.var == v ? na.hi : a, nb.var == v ? nb.hi : b);
+  const Bdd lo = Apply(op, na.var == v ? na.lo : a, nb.var == v ? nb.lo : b);
+  const Bdd hi = Apply(op, na.var == v ? na.hi : a, nb.var == v ? nb.hi : b);
   const Bdd r = Make(v, lo, hi);
-  Slot(kOpAnd, a, b) = {kOpAnd, a, b, r};
+  Slot(op, a, b) = {op, a, b, r};  // the cache may have been resized: index afresh
   return r;
 }
 
-Bdd BddManager::Or(Bdd a, Bdd b) {
-  if (a == kBddTrue || b == kBddTrue) return kBddTrue;
-  if (a == kBddFalse) return b;
-  if (b == kBddFalse || a == b) return a;
-  if (a > b) std::swap(a, b);
-  {
-    const CacheEntry& e = Slot(kOpOr, a, b);
-    if (e.op == kOpOr && e.a == a && e.b == b) return e.result;
-  }
-  const Node na = nodes_[a], nb = nodes_[b];
-  const std::uint32_t v = std::min(na.var, nb.var);
-  const Bdd lo = Or(na.var == v ? na.lo : a, nb.var == v ? nb.lo : b);
-  const Bdd hi = Or(na.var == v ? na.hi : a, nb.var == v ? nb.hi : b);
-  const Bdd r = Make(v, lo, hi);
-  Slot(kOpOr, a, b) = {kOpOr, a, b, r};
-  return r;
-}
+Bdd BddManager::And(Bdd a, Bdd b) { return Apply(kOpAnd, a, b); }
+Bdd BddManager::Or(Bdd a, Bdd b) { return Apply(kOpOr, a, b); }
 
 Bdd BddManager::ExistsFrom(Bdd a, int first_var) {
   if (a <= 1) return a;

@@ -80,6 +80,7 @@ class BddManager {
   static constexpr std::uint32_t kTerminal = 0xffffffffu;
 
   Bdd Make(std::uint32_t var, Bdd lo, Bdd hi);
+  Bdd Apply(std::uint32_t op, Bdd a, Bdd b);
   void GrowUnique();
   CacheEntry& Slot(std::uint32_t op, Bdd a, Bdd b);
   Bdd IsopRec(Bdd lower, Bdd upper, std::vector<Cube>& out, Cube prefix, Bdd& cover);
