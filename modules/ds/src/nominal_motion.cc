@@ -71,21 +71,34 @@ FourierCurve FourierCurve::Fit(std::span<const Vec3> points, double period,
   return FourierCurve(std::move(a), std::move(b), period, options);
 }
 
-Vec3 FourierCurve::Position(double phase) const noexcept {
-  Vec3 p = a_[0];
+void FourierCurve::Evaluate(double phase, Vec3& p, Vec3& d1, Vec3& d2) const noexcept {
+  const double c1 = std::cos(phase), s1 = std::sin(phase);
+  double c = 1.0, s = 0.0;
+  p = a_[0];
+  d1.setZero();
+  d2.setZero();
   for (std::size_t k = 1; k < a_.size(); ++k) {
-    p += a_[k] * std::cos(k * phase) + b_[k] * std::sin(k * phase);
+    const double ck = c * c1 - s * s1;  // cos kφ, sin kφ from (k−1)φ
+    s = s * c1 + c * s1;
+    c = ck;
+    const double kk = static_cast<double>(k);
+    const Vec3 even = a_[k] * c + b_[k] * s;
+    p += even;
+    d1 += kk * (b_[k] * c - a_[k] * s);
+    d2 -= (kk * kk) * even;
   }
+}
+
+Vec3 FourierCurve::Position(double phase) const noexcept {
+  Vec3 p, d1, d2;
+  Evaluate(phase, p, d1, d2);
   return p;
 }
 
 Vec3 FourierCurve::Derivative(double phase) const noexcept {
-  Vec3 d = Vec3::Zero();
-  for (std::size_t k = 1; k < a_.size(); ++k) {
-    const double kk = static_cast<double>(k);
-    d += kk * (-a_[k] * std::sin(k * phase) + b_[k] * std::cos(k * phase));
-  }
-  return d;
+  Vec3 p, d1, d2;
+  Evaluate(phase, p, d1, d2);
+  return d1;
 }
 
 double FourierCurve::ClosestPhase(const Vec3& x) const noexcept {
@@ -102,9 +115,8 @@ double FourierCurve::ClosestPhase(const Vec3& x) const noexcept {
   const double step = 2.0 * std::numbers::pi / static_cast<double>(grid_.size());
   double phi = step * static_cast<double>(best);
   for (int it = 0; it < 3; ++it) {
-    const Vec3 p = Position(phi), d1 = Derivative(phi);
-    // Second derivative by a central difference of the first.
-    const Vec3 d2 = (Derivative(phi + 1e-4) - Derivative(phi - 1e-4)) / 2e-4;
+    Vec3 p, d1, d2;
+    Evaluate(phi, p, d1, d2);
     const double g = (p - x).dot(d1);
     const double dg = d1.squaredNorm() + (p - x).dot(d2);
     if (!(dg > 0.0)) break;
@@ -116,7 +128,9 @@ double FourierCurve::ClosestPhase(const Vec3& x) const noexcept {
 
 Vec3 FourierCurve::Velocity(const Vec3& x) const noexcept {
   const double phi = ClosestPhase(x);
-  return omega_ * Derivative(phi) + options_.gain * (Position(phi) - x);
+  Vec3 p, d1, d2;
+  Evaluate(phi, p, d1, d2);
+  return omega_ * d1 + options_.gain * (p - x);
 }
 
 }  // namespace rtlplan::ds

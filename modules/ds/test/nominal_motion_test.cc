@@ -52,6 +52,29 @@ TEST(FourierCurve, FitsAClosedPathExactlyWithEnoughHarmonics) {
             1e-8);
 }
 
+// Many harmonics: the angle-addition recurrence stays accurate (against direct
+// sin/cos of each harmonic), and the derivative matches central differences.
+TEST(FourierCurve, HighHarmonicsAgreeWithDirectEvaluation) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-0.01, 0.01);
+  const int h = 40;
+  std::vector<Vec3> a(h + 1), b(h + 1, Vec3::Zero());
+  for (int k = 0; k <= h; ++k) {
+    a[k] = Vec3(u(rng), u(rng), u(rng));
+    if (k > 0) b[k] = Vec3(u(rng), u(rng), u(rng));
+  }
+  const FourierCurve c(a, b, 8.0, FourierCurve::Options{});
+  for (int i = 0; i < 64; ++i) {
+    const double phi = 2 * kPi * i / 64.0 + 0.3;
+    Vec3 direct = a[0];
+    for (int k = 1; k <= h; ++k) direct += a[k] * std::cos(k * phi) + b[k] * std::sin(k * phi);
+    EXPECT_LT((c.Position(phi) - direct).norm(), 1e-13) << phi;
+    const double step = 1e-6;
+    const Vec3 fd = (c.Position(phi + step) - c.Position(phi - step)) / (2 * step);
+    EXPECT_LT((c.Derivative(phi) - fd).norm(), 1e-7) << phi;
+  }
+}
+
 TEST(FourierCurve, FitsANoisyDemonstration) {
   FourierCurve::Options o;
   o.harmonics = 10;

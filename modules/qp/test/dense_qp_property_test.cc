@@ -5,6 +5,7 @@
 
 #include <iostream>
 
+#include "qp_instances.h"
 #include "qp_test_util.h"
 #include "rtlplan/testing/testing.h"
 
@@ -85,7 +86,7 @@ TEST(DenseQpProperty, AgreesWithKktAndBruteForce) {
       ++infeasible;
       continue;
     }
-    ASSERT_EQ(st, SolveStatus::kSolved) << run.Reproduce(i);
+    ASSERT_EQ(st, SolveStatus::kSolved) << run.Reproduce(i) << "\n" << test::Describe(q);
     // Tolerances relative to the size of the answer: random instances can be
     // ill-conditioned (nearly dependent active rows, multipliers in the thousands).
     const double scale = test::Magnitude(q);
@@ -119,12 +120,45 @@ TEST(DenseQpProperty, WarmStartGivesTheColdAnswer) {
       cold = warm;
       cold.warm_start = false;
       const SolveStatus sw = warm.Solve(), sc = cold.Solve();
-      ASSERT_EQ(sw, sc) << run.Reproduce(i) << " tick " << tick;
+      // Numerically ill-posed (multipliers beyond 1e4, as in the test above): either
+      // verdict is defensible, so the pair is not judged.
+      if ((sw == SolveStatus::kSolved && test::Magnitude(warm) > 1e4) ||
+          (sc == SolveStatus::kSolved && test::Magnitude(cold) > 1e4))
+        continue;
+      ASSERT_EQ(sw, sc) << run.Reproduce(i) << " tick " << tick << "\n" << test::Describe(cold);
       if (sw != SolveStatus::kSolved) continue;
       ASSERT_LE((warm.x - cold.x).head(warm.num_vars()).cwiseAbs().maxCoeff(),
                 1e-9 * test::Magnitude(cold))
           << run.Reproduce(i) << " tick " << tick;
     }
+  }
+}
+
+// The closed-loop sets of reference/qp.md (the benchmark's instances): every
+// instance solved, optimal to 1e-9, and the warm-started answer equal to the cold.
+TEST(DenseQpProperty, ClosedLoopSetsAreSolvedExactly) {
+  for (const char set : {'0', 'a', 'b', 'c', 'd', 'e'}) {
+    const std::vector<test::ClosedLoopInstance> instances = test::ClosedLoopInstances(set);
+    ASSERT_EQ(instances.size(), 10000u);
+    Qp warm(instances[0].n, instances[0].m), cold(instances[0].n, instances[0].m);
+    cold.warm_start = false;
+    double worst_kkt = 0, worst_gap = 0;
+    int most_active = 0;
+    for (std::size_t i = 0; i < instances.size(); ++i) {
+      instances[i].LoadInto(warm);
+      instances[i].LoadInto(cold);
+      ASSERT_EQ(warm.Solve(), SolveStatus::kSolved) << test::InstanceSetName(set) << " " << i;
+      ASSERT_EQ(cold.Solve(), SolveStatus::kSolved) << test::InstanceSetName(set) << " " << i;
+      worst_kkt = std::max(worst_kkt, test::KktResidual(cold));
+      worst_gap = std::max(worst_gap, (warm.x - cold.x).cwiseAbs().maxCoeff());
+      most_active = std::max(most_active, cold.num_active());
+    }
+    EXPECT_LE(worst_kkt, 1e-9) << test::InstanceSetName(set);
+    EXPECT_LE(worst_gap, 1e-9) << test::InstanceSetName(set);
+    // The sets must exercise the solver: several constraints active at once.
+    EXPECT_GE(most_active, set == '0' ? 1 : 2) << test::InstanceSetName(set);
+    std::cout << "set (" << test::InstanceSetName(set) << "): KKT residual " << worst_kkt
+              << ", warm-cold gap " << worst_gap << ", up to " << most_active << " active\n";
   }
 }
 

@@ -85,6 +85,10 @@ class FourierCurve final : public NominalMotion {
   int harmonics() const noexcept { return static_cast<int>(b_.size()) - 1; }
 
  private:
+  // x_d and its first two phase derivatives at once: one sin/cos, then the
+  // angle-addition recurrence for the harmonics.
+  void Evaluate(double phase, Vec3& p, Vec3& d1, Vec3& d2) const noexcept;
+
   std::vector<Vec3> a_, b_;  // index 0..H (b_[0] unused)
   double period_, omega_;
   Options options_;

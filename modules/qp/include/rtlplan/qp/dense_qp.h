@@ -10,8 +10,9 @@
 ///
 /// Method: the problem is mapped to least-distance form (u = H^½ x + H^-½ g,
 /// rows Mu ≥ d) and solved by Goldfarb and Idnani's dual active-set method,
-/// warm-started from the previous working set; one row (the projection), and two
-/// rows (four active sets) have closed forms. Status kInfeasible when the
+/// warm-started from the previous working set. Closed forms: one constraint (the
+/// projection), two constraints (four active sets), and one row with any bounds
+/// (a breakpoint search on the row's multiplier). Status kInfeasible when the
 /// constraints admit no point, kIterationLimit past `max_iterations` changes of
 /// the working set (the result then is not to be used).
 ///
@@ -56,15 +57,19 @@ class DenseQp {
     lb.fill(-kInf);
     ub.fill(kInf);
     active_count_ = 0;
+    previous_count_ = 0;
+    cached_h_.setZero();  // forces the scaling to be recomputed
     x.setZero();
   }
 
   // --- Data, updated in place every tick ------------------------------------------
-  Vec h;                                        ///< Hessian diagonal, > 0
-  Vec g;                                        ///< linear term
-  Eigen::Matrix<double, kMaxRows, kMaxVars> a;  ///< constraint rows
-  Eigen::Matrix<double, kMaxRows, 1> lo, hi;    ///< row bounds
-  Vec lb, ub;                                   ///< variable bounds
+  Vec h;  ///< Hessian diagonal, > 0
+  Vec g;  ///< linear term
+  /// Constraint rows. Entries past num_vars() or num_rows() must stay finite (Resize
+  /// sets them to 0): the solver works on whole fixed-size blocks.
+  Eigen::Matrix<double, kMaxRows, kMaxVars> a;
+  Eigen::Matrix<double, kMaxRows, 1> lo, hi;  ///< row bounds
+  Vec lb, ub;                                 ///< variable bounds
 
   // --- Results -----------------------------------------------------------------------
   Vec x;  ///< the minimiser (valid when Solve returned kSolved)
@@ -93,6 +98,7 @@ class DenseQp {
   bool Factor(int from) noexcept;  // Gram matrix of the active normals, rows from..k-1
   void SolveGram(const double* rhs, double* out) const noexcept;
   SolveStatus SolveClosedForm() noexcept;
+  SolveStatus SolveRowAndBox() noexcept;
   SolveStatus SolveActiveSet() noexcept;
   void Finish() noexcept;
 
@@ -103,7 +109,12 @@ class DenseQp {
   std::array<int, kC> constraint_source_{};  // row i or m + bound j
   std::array<double, kC> sign_{};            // +1 lower side, -1 upper side
   int count_ = 0;
-  Vec scale_, shift_;  // x = scale ⊙ u - shift
+  int row_count_ = 0;                          // constraints from rows come first, then bounds
+  bool impossible_ = false;                    // a row with a zero normal and rhs > 0
+  std::array<int, 2 * kMaxVars> bound_var_{};  // the variable of bound constraint c - row_count_
+  std::array<std::array<int, 2>, kMaxVars> bound_index_{};  // bound j's lower/upper, or -1
+  Vec scale_, shift_;                                       // x = scale ⊙ u - shift
+  Vec cached_h_ = Vec::Zero(), cached_g_ = Vec::Zero();     // the h and g scale_ was made for
   Vec u_;
   // Working set.
   std::array<int, kMaxVars> active_{};
