@@ -45,21 +45,31 @@ FourierCurve::FourierCurve(std::vector<Vec3> a, std::vector<Vec3> b, double peri
 
 FourierCurve FourierCurve::Fit(std::span<const Vec3> points, double period,
                                const Options& options) {
+  std::vector<double> phases(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i)
+    phases[i] =
+        2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(points.size());
+  return FitPhased(phases, points, period, options);
+}
+
+FourierCurve FourierCurve::FitPhased(std::span<const double> phases, std::span<const Vec3> points,
+                                     double period, const Options& options) {
   const int h = options.harmonics;
   const int n = static_cast<int>(points.size());
   RTLPLAN_THROW_UNLESS(h >= 1, h);
+  RTLPLAN_THROW_UNLESS(phases.size() == points.size(), phases.size(), points.size());
   RTLPLAN_THROW_UNLESS(n >= 2 * h + 1, n, h);
-  // Least squares on [1, cos φ, sin φ, ..., cos Hφ, sin Hφ], φ uniform over one period.
+  // Least squares on [1, cos φ, sin φ, ..., cos Hφ, sin Hφ].
   Eigen::MatrixXd basis(n, 2 * h + 1);
   Eigen::MatrixXd target(n, 3);
   for (int i = 0; i < n; ++i) {
-    const double phi = 2.0 * std::numbers::pi * i / n;
+    const double phi = phases[static_cast<std::size_t>(i)];
     basis(i, 0) = 1.0;
     for (int k = 1; k <= h; ++k) {
       basis(i, 2 * k - 1) = std::cos(k * phi);
       basis(i, 2 * k) = std::sin(k * phi);
     }
-    target.row(i) = points[i].transpose();
+    target.row(i) = points[static_cast<std::size_t>(i)].transpose();
   }
   const Eigen::MatrixXd coef = basis.colPivHouseholderQr().solve(target);
   std::vector<Vec3> a(h + 1), b(h + 1, Vec3::Zero());

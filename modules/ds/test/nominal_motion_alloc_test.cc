@@ -2,6 +2,8 @@
 
 #include <numbers>
 
+#include "ds_test_util.h"
+#include "rtlplan/ds/motion_model.h"
 #include "rtlplan/ds/nominal_motion.h"
 #include "rtlplan/testing/testing.h"
 
@@ -21,6 +23,26 @@ TEST(NominalMotion, VelocityDoesNotAllocate) {
   testing::AllocationGuard guard;
   for (int k = 0; k < 1000; ++k) {
     for (const NominalMotion* m : motions) acc += m->Velocity(x + 1e-4 * k * Vec3::UnitX());
+  }
+  EXPECT_EQ(guard.count(), 0u);
+  EXPECT_TRUE(acc.allFinite());
+}
+
+}  // namespace
+}  // namespace rtlplan::ds
+
+namespace rtlplan::ds {
+namespace {
+
+TEST(Mlp, EvaluateDoesNotAllocate) {
+  const Mlp fixed = test::RandomMlp({3, 64, 64, 64, 3}, 1);
+  const Mlp general = test::RandomMlp({3, 32, 32, 3}, 2);
+  const LearnedMotion motion(fixed, 10.0, Vec3(0.5, 0.0, 0.2), {});
+  Vec3 acc = Vec3::Zero();
+  testing::AllocationGuard guard;
+  for (int k = 0; k < 1000; ++k) {
+    const Vec3 x(0.5 + 1e-4 * k, 0.01, 0.2);
+    acc += fixed.Evaluate3(x) + general.Evaluate3(x) + motion.Velocity(x);
   }
   EXPECT_EQ(guard.count(), 0u);
   EXPECT_TRUE(acc.allFinite());

@@ -110,8 +110,7 @@ inline bool ReachEpisode(bool box, std::mt19937_64& rng, std::vector<ClosedLoopI
   auto tick = [&](double t, double dt, bool record) {
     V3 f = -k * (x - wipe);
     if (f.norm() > 0.5) f *= 0.5 / f.norm();
-    const double gamma =
-        t < t_star ? d0 * d0 * (std::exp(-t) - std::exp(-t_star)) / decay : 0.0;
+    const double gamma = t < t_star ? d0 * d0 * (std::exp(-t) - std::exp(-t_star)) / decay : 0.0;
     const double gamma_dot = t < t_star ? -d0 * d0 * std::exp(-t) / decay : 0.0;
     const V3 grad = -2.0 * (x - goal);
     const double b = eps * eps - (x - goal).squaredNorm() + gamma;
@@ -161,7 +160,8 @@ inline bool TrackEpisode(char set, std::mt19937_64& rng, std::vector<ClosedLoopI
     phase_o[i] = Uniform(rng, 0.0, 2 * M_PI);
   }
   auto target = [&](double t) {
-    return V3(center + radius * (std::cos(omega * t + phase) * e1 + std::sin(omega * t + phase) * e2));
+    return V3(center +
+              radius * (std::cos(omega * t + phase) * e1 + std::sin(omega * t + phase) * e2));
   };
   auto target_dot = [&](double t) {
     return V3(radius * omega *

@@ -71,6 +71,10 @@ class FourierCurve final : public NominalMotion {
   /// Fits the curve to points of one period, uniform in time, of duration `period`.
   /// @throws std::invalid_argument with fewer than 2H+1 points or period <= 0.
   static FourierCurve Fit(std::span<const Vec3> points, double period, const Options& options);
+  /// Fits to points at given phases (radians), e.g. several demonstrations at once.
+  /// @throws std::invalid_argument with fewer than 2H+1 points or mismatched sizes.
+  static FourierCurve FitPhased(std::span<const double> phases, std::span<const Vec3> points,
+                                double period, const Options& options);
   /// A curve from its coefficients: a[0] the mean, a[k], b[k] for k = 1..H.
   FourierCurve(std::vector<Vec3> a, std::vector<Vec3> b, double period, const Options& options);
 
@@ -83,6 +87,9 @@ class FourierCurve final : public NominalMotion {
   double ClosestPhase(const Vec3& x) const noexcept;
   double period() const noexcept { return period_; }
   int harmonics() const noexcept { return static_cast<int>(b_.size()) - 1; }
+  const std::vector<Vec3>& cosine_coefficients() const noexcept { return a_; }  ///< a_0..a_H
+  const std::vector<Vec3>& sine_coefficients() const noexcept { return b_; }    ///< b_0 (0)..b_H
+  const Options& options() const noexcept { return options_; }
 
  private:
   // x_d and its first two phase derivatives at once: one sin/cos, then the

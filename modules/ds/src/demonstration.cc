@@ -1,0 +1,426 @@
+#include "rtlplan/ds/demonstration.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "rtlplan/core/error.h"
+#include "rtlplan/ds/npy.h"
+
+namespace rtlplan::ds {
+
+namespace {
+
+using Demos = Result<std::vector<Demonstration>>;
+
+Diagnostic Error(std::string_view source, int line, int column, std::string message, int length = 1) {
+  Diagnostic d;
+  d.source = std::string(source);
+  d.location = {line, column};
+  d.length = std::max(1, length);
+  d.message = std::move(message);
+  return d;
+}
+
+bool ReadText(const std::string& path, std::string& text) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  text = ss.str();
+  return true;
+}
+
+// Lines of a text with their 1-based numbers, '\r' stripped.
+struct Line {
+  std::string_view text;
+  int number;
+};
+std::vector<Line> Lines(std::string_view text) {
+  std::vector<Line> out;
+  int number = 1;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view line = text.substr(start, end - start);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    out.push_back({line, number++});
+    if (end == text.size()) break;
+    start = end + 1;
+  }
+  return out;
+}
+
+std::string_view Trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+bool ParseNumber(std::string_view s, double& v) {
+  s = Trim(s);
+  if (s.empty()) return false;
+  if (s.front() == '+') s.remove_prefix(1);
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  return ec == std::errc() && end == s.data() + s.size() && std::isfinite(v);
+}
+
+// Keeps quaternion signs continuous: each sample in the hemisphere of the previous.
+void AlignHemispheres(std::vector<Eigen::Vector4d>& q) {
+  for (std::size_t i = 1; i < q.size(); ++i) {
+    if (q[i].dot(q[i - 1]) < 0.0) q[i] = -q[i];
+  }
+}
+
+Demos Finish(std::vector<Demonstration> demos, const DemoOptions& options) {
+  if (options.samples > 0) {
+    for (Demonstration& d : demos) d = Resample(d, options.samples);
+  }
+  return demos;
+}
+
+// The authors' npy pair (reference/formats.md §2).
+Demos LoadAuthorsNpy(const std::string& path, const DemoOptions& options) {
+  Result<std::vector<NpyArray>> read = ReadNpyFile(path);
+  if (!read.ok()) return Demos::Failure(read.diagnostics());
+  const std::vector<NpyArray>& arrays = read.value();
+  const std::string name = std::filesystem::path(path).filename().string();
+  const bool orig = name.size() > 9 && name.ends_with("_orig.npy");
+  auto fail = [&](const std::string& where, const std::string& what) {
+    return Demos::Failure({Error(path, 0, 0, where + ": " + what)});
+  };
+  // Poses: record 0, (D, S, N, 7) (or (D, S, N, >= 3): positions only).
+  const NpyArray& poses = arrays[0];
+  if (poses.shape.size() != 4 || poses.shape[3] < 3 || poses.shape[2] < 2 || poses.shape[0] < 1 ||
+      poses.shape[1] < 1)
+    return fail("record 0 at byte 0",
+                "expected poses of shape (D, 1, N, 7), got " + poses.ShapeString());
+  const auto d_count = poses.shape[0] * poses.shape[1];
+  const auto n = poses.shape[2], width = poses.shape[3];
+  // Durations: 1/T in record 3 of the standard file (this one, or the companion).
+  std::vector<NpyArray> companion_store;
+  const std::vector<NpyArray>* standard = &arrays;
+  std::string standard_name = path;
+  if (orig) {
+    standard_name = path.substr(0, path.size() - 9) + ".npy";
+    Result<std::vector<NpyArray>> c = ReadNpyFile(standard_name);
+    if (!c.ok()) {
+      return Demos::Failure({Error(path, 0, 0,
+                                   "the durations T are in the companion file " + standard_name +
+                                       ", which could not be read: " +
+                                       (c.diagnostics().empty() ? "" : c.diagnostics()[0].message))});
+    }
+    companion_store = std::move(c).value();
+    standard = &companion_store;
+  }
+  if (standard->size() < 4)
+    return Demos::Failure({Error(standard_name, 0, 0,
+                                 "expected 5 records (poses, velocities, times, 1/T, box), found " +
+                                     std::to_string(standard->size()))});
+  const NpyArray& scaler = (*standard)[3];
+  if (scaler.size() != d_count)
+    return Demos::Failure({Error(standard_name, 0, 0,
+                                 "record 3 at byte " + std::to_string(scaler.offset) +
+                                     ": expected one 1/T per demo (" + std::to_string(d_count) +
+                                     "), got shape " + scaler.ShapeString())});
+  const NpyArray* box = nullptr;
+  if (!orig) {
+    if (arrays.size() < 5 || arrays[4].shape != std::vector<std::int64_t>{3, 2})
+      return fail("record 4", "expected the (3, 2) min-max box of the normalised positions");
+    box = &arrays[4];
+  }
+  std::vector<Demonstration> demos;
+  for (std::int64_t d = 0; d < d_count; ++d) {
+    Demonstration demo;
+    demo.source = path + "#" + std::to_string(d);
+    const double inv_t = scaler.data[static_cast<std::size_t>(d)];
+    if (!(inv_t > 0.0) || !std::isfinite(inv_t))
+      return Demos::Failure({Error(standard_name, 0, 0,
+                                   "record 3 at byte " + std::to_string(scaler.offset) + ": demo " +
+                                       std::to_string(d) + " has 1/T = " + std::to_string(inv_t) +
+                                       ", expected a positive number")});
+    demo.duration = 1.0 / inv_t;
+    for (std::int64_t i = 0; i < n; ++i) {
+      const double* row = poses.data.data() + (d * n + i) * width;
+      for (std::int64_t k = 0; k < width && k < 7; ++k) {
+        if (!std::isfinite(row[k]))
+          return fail("record 0 at byte 0", "demo " + std::to_string(d) + " sample " +
+                                                std::to_string(i) + " is not finite");
+      }
+      Vec3 p(row[0], row[1], row[2]);
+      if (box) {
+        for (int a = 0; a < 3; ++a) {
+          const double lo = box->data[static_cast<std::size_t>(2 * a)],
+                       hi = box->data[static_cast<std::size_t>(2 * a + 1)];
+          p[a] = lo + p[a] * (hi - lo);
+        }
+      }
+      demo.position.push_back(p);
+      if (width >= 7) demo.orientation.emplace_back(row[3], row[4], row[5], row[6]);
+    }
+    AlignHemispheres(demo.orientation);
+    demos.push_back(std::move(demo));
+  }
+  return Finish(std::move(demos), options);
+}
+
+}  // namespace
+
+Demonstration Resample(const Demonstration& demo, int n) {
+  const int m = static_cast<int>(demo.position.size());
+  RTLPLAN_THROW_UNLESS(n >= 2 && m >= 2, n, m);
+  if (n == m) return demo;
+  Demonstration out;
+  out.source = demo.source;
+  out.duration = demo.duration;
+  const bool quats = demo.orientation.size() == demo.position.size();
+  for (int i = 0; i < n; ++i) {
+    const double s = static_cast<double>(i) * (m - 1) / (n - 1);
+    const int k = std::min(static_cast<int>(s), m - 2);
+    const double w = s - k;
+    out.position.push_back((1 - w) * demo.position[k] + w * demo.position[k + 1]);
+    if (quats) {
+      Eigen::Vector4d b = demo.orientation[k + 1];
+      if (b.dot(demo.orientation[k]) < 0) b = -b;
+      out.orientation.push_back(((1 - w) * demo.orientation[k] + w * b).normalized());
+    }
+  }
+  AlignHemispheres(out.orientation);
+  return out;
+}
+
+Result<std::vector<Demonstration>> ParseCsvDemonstration(std::string_view text,
+                                                         std::string_view source,
+                                                         const DemoOptions& options) {
+  std::vector<Diagnostic> errors;
+  const std::vector<Line> lines = Lines(text);
+  // Header: the first line that is neither empty nor a comment.
+  std::size_t at = 0;
+  while (at < lines.size() && (Trim(lines[at].text).empty() || Trim(lines[at].text)[0] == '#')) ++at;
+  if (at == lines.size())
+    return Demos::Failure({Error(source, 1, 1, "empty file: expected a header 't,x,y,z'")});
+  const Line& header = lines[at];
+  const char* names[] = {"t", "x", "y", "z", "qw", "qx", "qy", "qz"};
+  int column_of[8] = {-1, -1, -1, -1, -1, -1, -1, -1};
+  int columns = 0;
+  {
+    std::size_t start = 0;
+    while (true) {
+      const std::size_t comma = header.text.find(',', start);
+      const std::string_view field =
+          Trim(header.text.substr(start, comma == std::string_view::npos ? std::string_view::npos
+                                                                          : comma - start));
+      for (int k = 0; k < 8; ++k) {
+        if (field == names[k]) {
+          if (column_of[k] >= 0) {
+            errors.push_back(Error(source, header.number, static_cast<int>(start) + 1,
+                                   "column '" + std::string(field) + "' appears twice",
+                                   static_cast<int>(field.size())));
+          }
+          column_of[k] = columns;
+        }
+      }
+      ++columns;
+      if (comma == std::string_view::npos) break;
+      start = comma + 1;
+    }
+  }
+  for (int k = 0; k < 4; ++k) {
+    if (column_of[k] < 0)
+      errors.push_back(Error(source, header.number, 1,
+                             std::string("the header has no column '") + names[k] +
+                                 "' (expected t,x,y,z[,qw,qx,qy,qz])",
+                             static_cast<int>(header.text.size())));
+  }
+  const int quat_columns = (column_of[4] >= 0) + (column_of[5] >= 0) + (column_of[6] >= 0) +
+                           (column_of[7] >= 0);
+  if (quat_columns != 0 && quat_columns != 4)
+    errors.push_back(Error(source, header.number, 1,
+                           "the header names some of qw,qx,qy,qz but not all four",
+                           static_cast<int>(header.text.size())));
+  if (!errors.empty()) return Demos::Failure(errors);
+  // Rows.
+  Demonstration demo;
+  demo.source = std::string(source);
+  std::vector<double> times;
+  for (std::size_t li = at + 1; li < lines.size(); ++li) {
+    const Line& line = lines[li];
+    if (Trim(line.text).empty() || Trim(line.text)[0] == '#') continue;
+    double values[8] = {0, 0, 0, 0, 1, 0, 0, 0};
+    int col = 0;
+    std::size_t start = 0;
+    bool bad = false;
+    while (true) {
+      const std::size_t comma = line.text.find(',', start);
+      const std::string_view field = line.text.substr(
+          start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
+      for (int k = 0; k < 8; ++k) {
+        if (column_of[k] != col) continue;
+        if (!ParseNumber(field, values[k])) {
+          errors.push_back(Error(source, line.number, static_cast<int>(start) + 1,
+                                 "expected a finite number for '" + std::string(names[k]) +
+                                     "', got '" + std::string(Trim(field)) + "'",
+                                 static_cast<int>(field.size())));
+          bad = true;
+        }
+      }
+      ++col;
+      if (comma == std::string_view::npos) break;
+      start = comma + 1;
+    }
+    if (col != columns) {
+      errors.push_back(Error(source, line.number, 1,
+                             "expected " + std::to_string(columns) + " fields as in the header, got " +
+                                 std::to_string(col),
+                             static_cast<int>(line.text.size())));
+      bad = true;
+    }
+    if (bad) continue;
+    if (!times.empty() && !(values[0] > times.back())) {
+      errors.push_back(Error(source, line.number, 1,
+                             "time must increase: " + std::to_string(values[0]) + " after " +
+                                 std::to_string(times.back())));
+      continue;
+    }
+    times.push_back(values[0]);
+    demo.position.emplace_back(values[1], values[2], values[3]);
+    if (quat_columns == 4) {
+      Eigen::Vector4d q(values[4], values[5], values[6], values[7]);
+      if (!(q.norm() > 1e-6)) {
+        errors.push_back(Error(source, line.number, 1, "the quaternion is zero"));
+        continue;
+      }
+      demo.orientation.push_back(q.normalized());
+    }
+  }
+  if (!errors.empty()) return Demos::Failure(errors);
+  if (times.size() < 2)
+    return Demos::Failure({Error(source, header.number, 1,
+                                 "a demonstration needs at least 2 samples, found " +
+                                     std::to_string(times.size()))});
+  demo.duration = times.back() - times.front();
+  // Non-uniform samples: interpolate onto a uniform time grid first.
+  Demonstration uniform;
+  uniform.source = demo.source;
+  uniform.duration = demo.duration;
+  const int m = static_cast<int>(times.size());
+  const int n = options.samples > 0 ? options.samples : m;
+  std::size_t k = 0;
+  for (int i = 0; i < n; ++i) {
+    const double t = times.front() + demo.duration * i / (n - 1);
+    while (k + 2 < times.size() && times[k + 1] < t) ++k;
+    const double w = std::clamp((t - times[k]) / (times[k + 1] - times[k]), 0.0, 1.0);
+    uniform.position.push_back((1 - w) * demo.position[k] + w * demo.position[k + 1]);
+    if (!demo.orientation.empty()) {
+      Eigen::Vector4d b = demo.orientation[k + 1];
+      if (b.dot(demo.orientation[k]) < 0) b = -b;
+      uniform.orientation.push_back(((1 - w) * demo.orientation[k] + w * b).normalized());
+    }
+  }
+  AlignHemispheres(uniform.orientation);
+  return std::vector<Demonstration>{std::move(uniform)};
+}
+
+Result<std::vector<Demonstration>> ParseDrawing(std::string_view text, std::string_view source,
+                                                const DemoOptions& options) {
+  std::vector<Diagnostic> errors;
+  std::vector<std::vector<Eigen::Vector2d>> strokes;
+  int stroke_line = 0;
+  for (const Line& line : Lines(text)) {
+    const std::string_view t = Trim(line.text);
+    if (t.empty() || t[0] == '#') continue;
+    if (t == "New trajectory") {
+      strokes.emplace_back();
+      stroke_line = line.number;
+      continue;
+    }
+    // "u v": two numbers separated by blanks (or a comma).
+    const std::size_t split = t.find_first_of(" \t,");
+    double u = 0, v = 0;
+    const int column = static_cast<int>(t.data() - line.text.data()) + 1;
+    std::string_view rest = split == std::string_view::npos ? "" : Trim(t.substr(split + 1));
+    if (!rest.empty() && rest.front() == ',') rest = Trim(rest.substr(1));
+    if (split == std::string_view::npos || !ParseNumber(t.substr(0, split), u) ||
+        !ParseNumber(rest, v)) {
+      errors.push_back(Error(source, line.number, column,
+                             "expected 'New trajectory' or two numbers 'u v', got '" +
+                                 std::string(t) + "'",
+                             static_cast<int>(t.size())));
+      continue;
+    }
+    if (strokes.empty()) {
+      strokes.emplace_back();  // points before any header: one implicit demo
+      stroke_line = line.number;
+    }
+    strokes.back().emplace_back(u, v);
+  }
+  if (!errors.empty()) return Demos::Failure(errors);
+  std::erase_if(strokes, [](const auto& s) { return s.empty(); });
+  if (strokes.empty())
+    return Demos::Failure({Error(source, 1, 1, "no trajectory found (expected 'u v' lines)")});
+  for (const auto& s : strokes) {
+    if (s.size() < 2)
+      return Demos::Failure({Error(source, stroke_line, 1,
+                                   "a trajectory needs at least 2 points, found " +
+                                       std::to_string(s.size()))});
+  }
+  // Centre on the mean of all points; screen v grows downwards in the prior work's
+  // files (negative values), which the plane keeps as is.
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  std::size_t count = 0;
+  for (const auto& s : strokes) {
+    for (const auto& p : s) mean += p;
+    count += s.size();
+  }
+  mean /= static_cast<double>(count);
+  std::vector<Demonstration> demos;
+  for (std::size_t k = 0; k < strokes.size(); ++k) {
+    Demonstration d;
+    d.source = std::string(source) + "#" + std::to_string(k);
+    d.duration = options.drawing_sample_time * static_cast<double>(strokes[k].size() - 1);
+    for (const auto& p : strokes[k]) {
+      const Eigen::Vector2d q = (p - mean) * options.drawing_scale;
+      d.position.push_back(options.drawing_origin + Vec3(q.x(), q.y(), 0.0));
+    }
+    demos.push_back(std::move(d));
+  }
+  return Finish(std::move(demos), options);
+}
+
+Result<std::vector<Demonstration>> LoadDemonstrations(const std::string& path,
+                                                      const DemoOptions& options) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".npy" || ext == ".eqx") return LoadAuthorsNpy(path, options);
+  std::string text;
+  if (!ReadText(path, text)) return Demos::Failure({Error(path, 0, 0, "cannot open file")});
+  if (ext == ".csv") return ParseCsvDemonstration(text, path, options);
+  if (ext == ".txt") return ParseDrawing(text, path, options);
+  return Demos::Failure({Error(path, 0, 0,
+                               "unknown demonstration format '" + ext +
+                                   "' (expected .npy, .csv or .txt)")});
+}
+
+std::string ToCsv(const Demonstration& demo) {
+  std::ostringstream out;
+  out.precision(9);
+  const bool q = demo.orientation.size() == demo.position.size() && !demo.orientation.empty();
+  out << "t,x,y,z" << (q ? ",qw,qx,qy,qz" : "") << "\n";
+  const std::size_t n = demo.position.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = n > 1 ? demo.duration * static_cast<double>(i) / static_cast<double>(n - 1) : 0;
+    const Vec3& p = demo.position[i];
+    out << t << "," << p.x() << "," << p.y() << "," << p.z();
+    if (q) {
+      const Eigen::Vector4d& r = demo.orientation[i];
+      out << "," << r[0] << "," << r[1] << "," << r[2] << "," << r[3];
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace rtlplan::ds

@@ -1,0 +1,254 @@
+#include "rtlplan/ds/motion_model.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "rtlplan/core/diagnostic.h"
+#include "rtlplan/core/error.h"
+
+namespace rtlplan::ds {
+
+namespace {
+
+using Json = nlohmann::json;
+namespace fs = std::filesystem;
+
+}  // namespace
+
+LearnedMotion::LearnedMotion(Mlp mlp, double duration, const Vec3& start,
+                             const LearnedMotionOptions& options)
+    : mlp_(std::move(mlp)), duration_(duration), options_(options) {
+  RTLPLAN_THROW_UNLESS(mlp_.input_size() == 3 && mlp_.output_size() == 3, mlp_.input_size(),
+                       mlp_.output_size());
+  RTLPLAN_THROW_UNLESS(duration > 0.0 && std::isfinite(duration), duration);
+  RTLPLAN_THROW_UNLESS(options.reference_samples >= 2, options.reference_samples);
+  RTLPLAN_THROW_UNLESS(options.rk4_substeps >= 1, options.rk4_substeps);
+  // One period in normalised time: a periodic reference of N samples spans N steps
+  // of 1/N (the last step closes the loop), an open one N − 1 steps of 1/(N − 1).
+  const int n = options.reference_samples;
+  const int intervals = options.periodic ? n : n - 1;
+  const double h = 1.0 / (intervals * options.rk4_substeps);
+  const std::vector<Vec3> path = Rollout(
+      [&](const Vec3& x) { return NormalisedVelocity(x); }, start, h, (n - 1) * options.rk4_substeps);
+  for (int i = 0; i < n; ++i) reference_.position.push_back(path[static_cast<std::size_t>(i * options.rk4_substeps)]);
+  FillVelocities();
+}
+
+LearnedMotion::LearnedMotion(Mlp mlp, double duration, std::vector<Vec3> reference,
+                             const LearnedMotionOptions& options)
+    : mlp_(std::move(mlp)), duration_(duration), options_(options) {
+  RTLPLAN_THROW_UNLESS(mlp_.input_size() == 3 && mlp_.output_size() == 3, mlp_.input_size(),
+                       mlp_.output_size());
+  RTLPLAN_THROW_UNLESS(duration > 0.0 && std::isfinite(duration), duration);
+  RTLPLAN_THROW_UNLESS(reference.size() >= 2, reference.size());
+  reference_.position = std::move(reference);
+  FillVelocities();
+}
+
+void LearnedMotion::FillVelocities() {
+  reference_.velocity.clear();
+  for (const Vec3& p : reference_.position) reference_.velocity.push_back(Velocity(p));
+  reference_.periodic = options_.periodic;
+  reference_.period = duration_;
+  reference_.look_ahead = options_.look_ahead;
+}
+
+Vec3 LearnedMotion::Velocity(const Vec3& x) const noexcept {
+  return mlp_.Evaluate3(x) / duration_;
+}
+
+namespace {
+
+// Where a key first appears in the text, for diagnostics on well-formed JSON.
+SourceLocation KeyLocation(std::string_view text, std::string_view key) {
+  const std::string quoted = "\"" + std::string(key) + "\"";
+  const std::size_t at = text.find(quoted);
+  return at == std::string_view::npos ? SourceLocation{1, 1} : LocationOf(text, at);
+}
+
+struct SidecarError {
+  std::string key;
+  std::string message;
+};
+
+std::vector<Vec3> ReadPoints(const Json& j, const char* key) {
+  if (!j.is_array()) throw SidecarError{key, std::string("'") + key + "' must be a list of [x, y, z]"};
+  std::vector<Vec3> out;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    const Json& p = j[i];
+    if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() ||
+        !p[2].is_number())
+      throw SidecarError{key, std::string("'") + key + "[" + std::to_string(i) +
+                                  "]' must be three numbers [x, y, z]"};
+    const Vec3 v(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+    if (!v.allFinite())
+      throw SidecarError{key, std::string("'") + key + "[" + std::to_string(i) + "]' is not finite"};
+    out.push_back(v);
+  }
+  return out;
+}
+
+double ReadNumber(const Json& j, const char* key) {
+  if (!j.contains(key) || !j[key].is_number())
+    throw SidecarError{key, std::string("expected a number for '") + key + "'"};
+  const double v = j[key].get<double>();
+  if (!std::isfinite(v)) throw SidecarError{key, std::string("'") + key + "' is not finite"};
+  return v;
+}
+
+Result<MotionModel> Failure(const std::string& source, SourceLocation where, std::string message) {
+  Diagnostic d;
+  d.source = source;
+  d.location = where;
+  d.message = std::move(message);
+  return Result<MotionModel>::Failure({d});
+}
+
+}  // namespace
+
+Result<MotionModel> LoadMotionModel(const std::string& path) {
+  fs::path json_path(path);
+  if (json_path.extension() != ".json") json_path.replace_extension(".json");
+  std::ifstream in(json_path, std::ios::binary);
+  if (!in) {
+    return Failure(json_path.string(), {},
+                   "cannot open the model sidecar" +
+                       (json_path.string() != path ? " for " + path : std::string()) +
+                       " (a model is <name>.json next to <name>.npy)");
+  }
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  const std::string source = json_path.string();
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    const std::size_t at = e.byte > 0 ? e.byte - 1 : 0;
+    std::string what = e.what();
+    const std::size_t colon = what.rfind(": ");
+    if (colon != std::string::npos) what = what.substr(colon + 2);
+    return Failure(source, LocationOf(text, std::min(at, text.size())), "invalid JSON: " + what);
+  }
+  try {
+    if (!j.is_object()) throw SidecarError{"", "the model file must be a JSON object"};
+    if (!j.contains("format") || j["format"] != "rtlplan-motion")
+      throw SidecarError{"format", "expected \"format\": \"rtlplan-motion\""};
+    if (!j.contains("version") || j["version"] != 1)
+      throw SidecarError{"version", "unsupported model version (this build reads version 1)"};
+    MotionModel model;
+    model.method = j.value("method", std::string("node"));
+    if (j.contains("training")) model.training_json = j["training"].dump();
+    const double duration = ReadNumber(j, "duration");
+    if (!(duration > 0.0)) throw SidecarError{"duration", "'duration' must be positive (seconds)"};
+    const Json& ref = j.contains("reference") ? j["reference"] : Json::object();
+    LearnedMotionOptions options;
+    options.periodic = ref.value("periodic", true);
+    options.look_ahead = ref.value("look_ahead", 0);
+    options.loop_index = ref.value("loop_index", 0);
+    if (options.look_ahead < 0) throw SidecarError{"look_ahead", "'look_ahead' must be >= 0"};
+    if (model.method == "fourier") {
+      if (!j.contains("fourier") || !j["fourier"].is_object())
+        throw SidecarError{"fourier", "method \"fourier\" needs a \"fourier\" object"};
+      const Json& f = j["fourier"];
+      std::vector<Vec3> a = ReadPoints(f.value("a", Json::array()), "a");
+      std::vector<Vec3> b = ReadPoints(f.value("b", Json::array()), "b");
+      if (a.empty() || a.size() != b.size())
+        throw SidecarError{"a", "'a' and 'b' must hold H + 1 coefficients each"};
+      FourierCurve::Options fo;
+      fo.harmonics = static_cast<int>(a.size()) - 1;
+      fo.gain = f.value("gain", fo.gain);
+      fo.look_ahead = options.look_ahead;
+      model.motion = std::make_shared<FourierCurve>(std::move(a), std::move(b), duration, fo);
+      return model;
+    }
+    if (model.method != "node")
+      throw SidecarError{"method", "unknown method '" + model.method + "' (expected node or fourier)"};
+    if (j.value("activation", std::string("tanh")) != "tanh")
+      throw SidecarError{"activation", "only the tanh activation is supported"};
+    if (j.contains("input_normalisation") && !j["input_normalisation"].is_null())
+      throw SidecarError{"input_normalisation",
+                         "input normalisation must be folded into the weights (null)"};
+    const std::string weights_name = j.value("weights", json_path.stem().string() + ".npy");
+    const fs::path weights = json_path.parent_path() / weights_name;
+    Result<std::vector<NpyArray>> arrays = ReadNpyFile(weights.string());
+    if (!arrays.ok()) return Result<MotionModel>::Failure(arrays.diagnostics());
+    Result<Mlp> mlp = Mlp::FromArrays(arrays.value(), weights.string());
+    if (!mlp.ok()) return Result<MotionModel>::Failure(mlp.diagnostics());
+    if (j.contains("layers")) {
+      const std::vector<int> sizes = mlp.value().sizes();
+      if (!j["layers"].is_array() || j["layers"].get<std::vector<int>>() != sizes)
+        throw SidecarError{"layers", "'layers' does not match the weights in " + weights.string()};
+    }
+    if (mlp.value().input_size() != 3 || mlp.value().output_size() != 3)
+      throw SidecarError{"layers", "a position field needs 3 inputs and 3 outputs"};
+    if (!ref.contains("position"))
+      throw SidecarError{"reference", "the model needs \"reference\": {\"position\": [...]}"};
+    std::vector<Vec3> points = ReadPoints(ref["position"], "position");
+    if (points.size() < 2) throw SidecarError{"position", "the reference needs at least 2 points"};
+    model.motion = std::make_shared<LearnedMotion>(std::move(mlp).value(), duration,
+                                                   std::move(points), options);
+    return model;
+  } catch (const SidecarError& e) {
+    return Failure(source, e.key.empty() ? SourceLocation{1, 1} : KeyLocation(text, e.key), e.message);
+  } catch (const Json::exception& e) {
+    return Failure(source, {1, 1}, std::string("unexpected value: ") + e.what());
+  } catch (const std::invalid_argument& e) {
+    return Failure(source, {1, 1}, e.what());
+  }
+}
+
+void SaveMotionModel(const std::string& path, const NominalMotion& motion,
+                     const std::string& training_json) {
+  fs::path stem(path);
+  if (stem.extension() == ".json" || stem.extension() == ".npy") stem.replace_extension();
+  Json j;
+  j["format"] = "rtlplan-motion";
+  j["version"] = 1;
+  const Reference& r = motion.reference();
+  Json ref;
+  ref["periodic"] = r.periodic;
+  ref["look_ahead"] = r.look_ahead;
+  ref["loop_index"] = 0;
+  auto points = [](const std::vector<Vec3>& v) {
+    Json a = Json::array();
+    for (const Vec3& p : v) a.push_back({p.x(), p.y(), p.z()});
+    return a;
+  };
+  ref["position"] = points(r.position);
+  ref["velocity"] = points(r.velocity);
+  if (const auto* learned = dynamic_cast<const LearnedMotion*>(&motion)) {
+    const fs::path weights = fs::path(stem.string() + ".npy");
+    std::string error;
+    if (!WriteNpyFile(weights.string(), learned->mlp().ToArrays(), &error))
+      throw std::runtime_error(error);
+    j["method"] = "node";
+    j["duration"] = learned->duration();
+    j["activation"] = "tanh";
+    j["layers"] = learned->mlp().sizes();
+    j["weights"] = weights.filename().string();
+    j["input_normalisation"] = nullptr;
+    ref["loop_index"] = learned->options().loop_index;
+  } else if (const auto* fourier = dynamic_cast<const FourierCurve*>(&motion)) {
+    j["method"] = "fourier";
+    j["duration"] = fourier->period();
+    Json f;
+    f["harmonics"] = fourier->harmonics();
+    f["gain"] = fourier->options().gain;
+    f["a"] = points(fourier->cosine_coefficients());
+    f["b"] = points(fourier->sine_coefficients());
+    j["fourier"] = f;
+  } else {
+    throw std::invalid_argument("SaveMotionModel: only learned and Fourier motions have a file form");
+  }
+  j["reference"] = ref;
+  if (!training_json.empty()) j["training"] = Json::parse(training_json);
+  std::ofstream out(stem.string() + ".json", std::ios::trunc);
+  out << j.dump(1) << "\n";
+  if (!out) throw std::runtime_error(stem.string() + ".json: cannot write file");
+}
+
+}  // namespace rtlplan::ds
