@@ -35,6 +35,7 @@ add_subdirectory(modules/task)
 add_subdirectory(modules/qp)
 add_subdirectory(modules/ds)
 add_subdirectory(modules/motion)
+add_subdirectory(modules/learn)
 
 if(RTLPLAN_BUILD_APPS)
   add_subdirectory(apps/cli)

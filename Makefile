@@ -4,11 +4,12 @@
 #   make bench   build optimised and run the benchmarks
 #   make fuzz    run the libFuzzer targets for a bounded time (FUZZ_SECONDS)
 #   make format  clang-format every C++ file
+#   make models  regenerate examples/demos (synthetic demonstrations) and examples/models
 PRESET ?= dev
 FUZZ_SECONDS ?= 60
 BUILD_DIR := build/$(PRESET)
 
-.PHONY: all deps configure build test demo bench fuzz format golden clean
+.PHONY: all deps configure build test demo bench fuzz format golden models clean
 
 all: build
 
@@ -58,6 +59,19 @@ fuzz: deps
 	  echo "== $${t}_fuzzer for $(FUZZ_SECONDS) s"; \
 	  build/fuzz/fuzz/$${t}_fuzzer -max_total_time=$(FUZZ_SECONDS) -max_len=8192 -timeout=10 \
 	    fuzz/corpus-work/$$t fuzz/corpus/$$t || exit 1; \
+	done
+
+# The example motions: synthetic demonstrations, and the models learned from them
+# with the Neural-ODE recipe (about 1.5 min of one core each; libtorch needed).
+MOTIONS := wipe_left wipe_right wipe_stain legs hands back
+models: deps
+	cmake --preset release
+	cmake --build --preset release --target rtlplan
+	build/release/apps/cli/rtlplan demos all -o examples/demos -n 3 --seed 1
+	@for m in $(MOTIONS); do \
+	  echo "== $$m"; \
+	  build/release/apps/cli/rtlplan learn examples/demos/$${m}_*.csv -o examples/models/$$m \
+	    --method node --seed 0 --quiet || exit 1; \
 	done
 
 format:

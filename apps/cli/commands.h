@@ -27,4 +27,7 @@ void AddTranslateCommand(CLI::App& app, Runner& runner);
 /// `rtlplan check` and `rtlplan plan`.
 void AddSpecCommands(CLI::App& app, Runner& runner);
 
+/// `rtlplan learn` and `rtlplan demos`.
+void AddLearnCommands(CLI::App& app, Runner& runner);
+
 }  // namespace rtlplan::cli

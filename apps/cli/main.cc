@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   rtlplan::cli::AddLtlCommand(app, runner);
   rtlplan::cli::AddTranslateCommand(app, runner);
   rtlplan::cli::AddSpecCommands(app, runner);
+  rtlplan::cli::AddLearnCommands(app, runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -16,13 +16,20 @@ namespace {
 
 using Demos = Result<std::vector<Demonstration>>;
 
-Diagnostic Error(std::string_view source, int line, int column, std::string message, int length = 1) {
+Diagnostic Error(std::string_view source, int line, int column, std::string message,
+                 int length = 1) {
   Diagnostic d;
   d.source = std::string(source);
   d.location = {line, column};
   d.length = std::max(1, length);
   d.message = std::move(message);
   return d;
+}
+
+std::string Number(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
 }
 
 bool ReadText(const std::string& path, std::string& text) {
@@ -109,10 +116,11 @@ Demos LoadAuthorsNpy(const std::string& path, const DemoOptions& options) {
     standard_name = path.substr(0, path.size() - 9) + ".npy";
     Result<std::vector<NpyArray>> c = ReadNpyFile(standard_name);
     if (!c.ok()) {
-      return Demos::Failure({Error(path, 0, 0,
-                                   "the durations T are in the companion file " + standard_name +
-                                       ", which could not be read: " +
-                                       (c.diagnostics().empty() ? "" : c.diagnostics()[0].message))});
+      return Demos::Failure(
+          {Error(path, 0, 0,
+                 "the durations T are in the companion file " + standard_name +
+                     ", which could not be read: " +
+                     (c.diagnostics().empty() ? "" : c.diagnostics()[0].message))});
     }
     companion_store = std::move(c).value();
     standard = &companion_store;
@@ -141,7 +149,7 @@ Demos LoadAuthorsNpy(const std::string& path, const DemoOptions& options) {
     if (!(inv_t > 0.0) || !std::isfinite(inv_t))
       return Demos::Failure({Error(standard_name, 0, 0,
                                    "record 3 at byte " + std::to_string(scaler.offset) + ": demo " +
-                                       std::to_string(d) + " has 1/T = " + std::to_string(inv_t) +
+                                       std::to_string(d) + " has 1/T = " + Number(inv_t) +
                                        ", expected a positive number")});
     demo.duration = 1.0 / inv_t;
     for (std::int64_t i = 0; i < n; ++i) {
@@ -200,7 +208,8 @@ Result<std::vector<Demonstration>> ParseCsvDemonstration(std::string_view text,
   const std::vector<Line> lines = Lines(text);
   // Header: the first line that is neither empty nor a comment.
   std::size_t at = 0;
-  while (at < lines.size() && (Trim(lines[at].text).empty() || Trim(lines[at].text)[0] == '#')) ++at;
+  while (at < lines.size() && (Trim(lines[at].text).empty() || Trim(lines[at].text)[0] == '#'))
+    ++at;
   if (at == lines.size())
     return Demos::Failure({Error(source, 1, 1, "empty file: expected a header 't,x,y,z'")});
   const Line& header = lines[at];
@@ -211,9 +220,8 @@ Result<std::vector<Demonstration>> ParseCsvDemonstration(std::string_view text,
     std::size_t start = 0;
     while (true) {
       const std::size_t comma = header.text.find(',', start);
-      const std::string_view field =
-          Trim(header.text.substr(start, comma == std::string_view::npos ? std::string_view::npos
-                                                                          : comma - start));
+      const std::string_view field = Trim(header.text.substr(
+          start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
       for (int k = 0; k < 8; ++k) {
         if (field == names[k]) {
           if (column_of[k] >= 0) {
@@ -236,8 +244,8 @@ Result<std::vector<Demonstration>> ParseCsvDemonstration(std::string_view text,
                                  "' (expected t,x,y,z[,qw,qx,qy,qz])",
                              static_cast<int>(header.text.size())));
   }
-  const int quat_columns = (column_of[4] >= 0) + (column_of[5] >= 0) + (column_of[6] >= 0) +
-                           (column_of[7] >= 0);
+  const int quat_columns =
+      (column_of[4] >= 0) + (column_of[5] >= 0) + (column_of[6] >= 0) + (column_of[7] >= 0);
   if (quat_columns != 0 && quat_columns != 4)
     errors.push_back(Error(source, header.number, 1,
                            "the header names some of qw,qx,qy,qz but not all four",
@@ -274,16 +282,16 @@ Result<std::vector<Demonstration>> ParseCsvDemonstration(std::string_view text,
     }
     if (col != columns) {
       errors.push_back(Error(source, line.number, 1,
-                             "expected " + std::to_string(columns) + " fields as in the header, got " +
-                                 std::to_string(col),
+                             "expected " + std::to_string(columns) +
+                                 " fields as in the header, got " + std::to_string(col),
                              static_cast<int>(line.text.size())));
       bad = true;
     }
     if (bad) continue;
     if (!times.empty() && !(values[0] > times.back())) {
-      errors.push_back(Error(source, line.number, 1,
-                             "time must increase: " + std::to_string(values[0]) + " after " +
-                                 std::to_string(times.back())));
+      errors.push_back(
+          Error(source, line.number, 1,
+                "time must increase: " + Number(values[0]) + " after " + Number(times.back())));
       continue;
     }
     times.push_back(values[0]);
@@ -299,9 +307,9 @@ Result<std::vector<Demonstration>> ParseCsvDemonstration(std::string_view text,
   }
   if (!errors.empty()) return Demos::Failure(errors);
   if (times.size() < 2)
-    return Demos::Failure({Error(source, header.number, 1,
-                                 "a demonstration needs at least 2 samples, found " +
-                                     std::to_string(times.size()))});
+    return Demos::Failure(
+        {Error(source, header.number, 1,
+               "a demonstration needs at least 2 samples, found " + std::to_string(times.size()))});
   demo.duration = times.back() - times.front();
   // Non-uniform samples: interpolate onto a uniform time grid first.
   Demonstration uniform;
@@ -346,10 +354,10 @@ Result<std::vector<Demonstration>> ParseDrawing(std::string_view text, std::stri
     if (!rest.empty() && rest.front() == ',') rest = Trim(rest.substr(1));
     if (split == std::string_view::npos || !ParseNumber(t.substr(0, split), u) ||
         !ParseNumber(rest, v)) {
-      errors.push_back(Error(source, line.number, column,
-                             "expected 'New trajectory' or two numbers 'u v', got '" +
-                                 std::string(t) + "'",
-                             static_cast<int>(t.size())));
+      errors.push_back(
+          Error(source, line.number, column,
+                "expected 'New trajectory' or two numbers 'u v', got '" + std::string(t) + "'",
+                static_cast<int>(t.size())));
       continue;
     }
     if (strokes.empty()) {
@@ -364,9 +372,9 @@ Result<std::vector<Demonstration>> ParseDrawing(std::string_view text, std::stri
     return Demos::Failure({Error(source, 1, 1, "no trajectory found (expected 'u v' lines)")});
   for (const auto& s : strokes) {
     if (s.size() < 2)
-      return Demos::Failure({Error(source, stroke_line, 1,
-                                   "a trajectory needs at least 2 points, found " +
-                                       std::to_string(s.size()))});
+      return Demos::Failure(
+          {Error(source, stroke_line, 1,
+                 "a trajectory needs at least 2 points, found " + std::to_string(s.size()))});
   }
   // Centre on the mean of all points; screen v grows downwards in the prior work's
   // files (negative values), which the plane keeps as is.
@@ -399,9 +407,8 @@ Result<std::vector<Demonstration>> LoadDemonstrations(const std::string& path,
   if (!ReadText(path, text)) return Demos::Failure({Error(path, 0, 0, "cannot open file")});
   if (ext == ".csv") return ParseCsvDemonstration(text, path, options);
   if (ext == ".txt") return ParseDrawing(text, path, options);
-  return Demos::Failure({Error(path, 0, 0,
-                               "unknown demonstration format '" + ext +
-                                   "' (expected .npy, .csv or .txt)")});
+  return Demos::Failure({Error(
+      path, 0, 0, "unknown demonstration format '" + ext + "' (expected .npy, .csv or .txt)")});
 }
 
 std::string ToCsv(const Demonstration& demo) {
@@ -411,7 +418,8 @@ std::string ToCsv(const Demonstration& demo) {
   out << "t,x,y,z" << (q ? ",qw,qx,qy,qz" : "") << "\n";
   const std::size_t n = demo.position.size();
   for (std::size_t i = 0; i < n; ++i) {
-    const double t = n > 1 ? demo.duration * static_cast<double>(i) / static_cast<double>(n - 1) : 0;
+    const double t =
+        n > 1 ? demo.duration * static_cast<double>(i) / static_cast<double>(n - 1) : 0;
     const Vec3& p = demo.position[i];
     out << t << "," << p.x() << "," << p.y() << "," << p.z();
     if (q) {

@@ -62,9 +62,10 @@ Result<Mlp> Mlp::FromArrays(const std::vector<NpyArray>& arrays, std::string_vie
   auto fail = [&](std::size_t record, const std::string& what) {
     Diagnostic d;
     d.source = std::string(source);
-    d.message = "record " + std::to_string(record) +
-                (record < arrays.size() ? " at byte " + std::to_string(arrays[record].offset) : "") +
-                ": " + what;
+    d.message =
+        "record " + std::to_string(record) +
+        (record < arrays.size() ? " at byte " + std::to_string(arrays[record].offset) : "") + ": " +
+        what;
     return Result<Mlp>::Failure({d});
   };
   if (arrays.size() < 2 || arrays.size() % 2 != 0)
@@ -82,7 +83,8 @@ Result<Mlp> Mlp::FromArrays(const std::vector<NpyArray>& arrays, std::string_vie
       return fail(k + 1, "expected a bias of shape (" + std::to_string(w.shape[0]) + ",), got " +
                              b.ShapeString());
     if (!layers.empty() && w.shape[1] != layers.back().weight.rows())
-      return fail(k, "input size " + std::to_string(w.shape[1]) + " does not match the previous layer's output " +
+      return fail(k, "input size " + std::to_string(w.shape[1]) +
+                         " does not match the previous layer's output " +
                          std::to_string(layers.back().weight.rows()));
     Layer l;
     l.weight.resize(w.shape[0], w.shape[1]);
@@ -90,7 +92,9 @@ Result<Mlp> Mlp::FromArrays(const std::vector<NpyArray>& arrays, std::string_vie
     for (std::int64_t r = 0; r < w.shape[0]; ++r) {
       for (std::int64_t c = 0; c < w.shape[1]; ++c) {
         const double v = w.data[static_cast<std::size_t>(r * w.shape[1] + c)];
-        if (!std::isfinite(v)) return fail(k, "weight (" + std::to_string(r) + ", " + std::to_string(c) + ") is not finite");
+        if (!std::isfinite(v))
+          return fail(
+              k, "weight (" + std::to_string(r) + ", " + std::to_string(c) + ") is not finite");
         l.weight(r, c) = static_cast<float>(v);
       }
     }
@@ -148,7 +152,8 @@ void Mlp::Evaluate(const float* x, float* y) const noexcept {
 }
 
 Eigen::Vector3d Mlp::Evaluate3(const Eigen::Vector3d& x) const noexcept {
-  const float in[3] = {static_cast<float>(x[0]), static_cast<float>(x[1]), static_cast<float>(x[2])};
+  const float in[3] = {static_cast<float>(x[0]), static_cast<float>(x[1]),
+                       static_cast<float>(x[2])};
   float out[kMaxWidth];
   Evaluate(in, out);
   return {out[0], out[1], out[2]};

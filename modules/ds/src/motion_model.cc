@@ -31,9 +31,10 @@ LearnedMotion::LearnedMotion(Mlp mlp, double duration, const Vec3& start,
   const int n = options.reference_samples;
   const int intervals = options.periodic ? n : n - 1;
   const double h = 1.0 / (intervals * options.rk4_substeps);
-  const std::vector<Vec3> path = Rollout(
-      [&](const Vec3& x) { return NormalisedVelocity(x); }, start, h, (n - 1) * options.rk4_substeps);
-  for (int i = 0; i < n; ++i) reference_.position.push_back(path[static_cast<std::size_t>(i * options.rk4_substeps)]);
+  const std::vector<Vec3> path = Rollout([&](const Vec3& x) { return NormalisedVelocity(x); },
+                                         start, h, (n - 1) * options.rk4_substeps);
+  for (int i = 0; i < n; ++i)
+    reference_.position.push_back(path[static_cast<std::size_t>(i * options.rk4_substeps)]);
   FillVelocities();
 }
 
@@ -56,9 +57,7 @@ void LearnedMotion::FillVelocities() {
   reference_.look_ahead = options_.look_ahead;
 }
 
-Vec3 LearnedMotion::Velocity(const Vec3& x) const noexcept {
-  return mlp_.Evaluate3(x) / duration_;
-}
+Vec3 LearnedMotion::Velocity(const Vec3& x) const noexcept { return mlp_.Evaluate3(x) / duration_; }
 
 namespace {
 
@@ -75,7 +74,8 @@ struct SidecarError {
 };
 
 std::vector<Vec3> ReadPoints(const Json& j, const char* key) {
-  if (!j.is_array()) throw SidecarError{key, std::string("'") + key + "' must be a list of [x, y, z]"};
+  if (!j.is_array())
+    throw SidecarError{key, std::string("'") + key + "' must be a list of [x, y, z]"};
   std::vector<Vec3> out;
   for (std::size_t i = 0; i < j.size(); ++i) {
     const Json& p = j[i];
@@ -85,7 +85,8 @@ std::vector<Vec3> ReadPoints(const Json& j, const char* key) {
                                   "]' must be three numbers [x, y, z]"};
     const Vec3 v(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
     if (!v.allFinite())
-      throw SidecarError{key, std::string("'") + key + "[" + std::to_string(i) + "]' is not finite"};
+      throw SidecarError{key,
+                         std::string("'") + key + "[" + std::to_string(i) + "]' is not finite"};
     out.push_back(v);
   }
   return out;
@@ -166,7 +167,8 @@ Result<MotionModel> LoadMotionModel(const std::string& path) {
       return model;
     }
     if (model.method != "node")
-      throw SidecarError{"method", "unknown method '" + model.method + "' (expected node or fourier)"};
+      throw SidecarError{"method",
+                         "unknown method '" + model.method + "' (expected node or fourier)"};
     if (j.value("activation", std::string("tanh")) != "tanh")
       throw SidecarError{"activation", "only the tanh activation is supported"};
     if (j.contains("input_normalisation") && !j["input_normalisation"].is_null())
@@ -193,7 +195,8 @@ Result<MotionModel> LoadMotionModel(const std::string& path) {
                                                    std::move(points), options);
     return model;
   } catch (const SidecarError& e) {
-    return Failure(source, e.key.empty() ? SourceLocation{1, 1} : KeyLocation(text, e.key), e.message);
+    return Failure(source, e.key.empty() ? SourceLocation{1, 1} : KeyLocation(text, e.key),
+                   e.message);
   } catch (const Json::exception& e) {
     return Failure(source, {1, 1}, std::string("unexpected value: ") + e.what());
   } catch (const std::invalid_argument& e) {
@@ -242,7 +245,8 @@ void SaveMotionModel(const std::string& path, const NominalMotion& motion,
     f["b"] = points(fourier->sine_coefficients());
     j["fourier"] = f;
   } else {
-    throw std::invalid_argument("SaveMotionModel: only learned and Fourier motions have a file form");
+    throw std::invalid_argument(
+        "SaveMotionModel: only learned and Fourier motions have a file form");
   }
   j["reference"] = ref;
   if (!training_json.empty()) j["training"] = Json::parse(training_json);

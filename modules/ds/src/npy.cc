@@ -90,8 +90,9 @@ Result<std::vector<NpyArray>> ParseNpyStream(std::string_view bytes, std::string
   std::size_t pos = 0;
   int record = 0;
   auto fail = [&](const std::string& what) {
-    return Result<std::vector<NpyArray>>::Failure({Error(
-        source, "record " + std::to_string(record) + " at byte " + std::to_string(pos) + ": " + what)});
+    return Result<std::vector<NpyArray>>::Failure(
+        {Error(source, "record " + std::to_string(record) + " at byte " + std::to_string(pos) +
+                           ": " + what)});
   };
   if (bytes.empty()) return fail("empty file: expected at least one .npy record");
   while (pos < bytes.size()) {

@@ -65,8 +65,8 @@ void WriteAuthorsPair(const std::filesystem::path& dir, const std::string& task,
     box.data.push_back(lo[c]);
     box.data.push_back(hi[c]);
   }
-  ASSERT_TRUE(WriteNpyFile((dir / ("trajectory_data_" + task + "_orig.npy")).string(),
-                           {poses, vel}));
+  ASSERT_TRUE(
+      WriteNpyFile((dir / ("trajectory_data_" + task + "_orig.npy")).string(), {poses, vel}));
   ASSERT_TRUE(WriteNpyFile((dir / ("trajectory_data_" + task + ".npy")).string(),
                            {standard, vel, ts, scaler, box}));
 }

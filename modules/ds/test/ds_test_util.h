@@ -13,9 +13,9 @@ namespace rtlplan::ds::test {
 // A fresh directory under the system temp dir, named after the running test.
 inline std::filesystem::path ScratchDir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    (std::string("rtlplan_") + info->test_suite_name() + "_" +
-                                     info->name());
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      (std::string("rtlplan_") + info->test_suite_name() + "_" + info->name());
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

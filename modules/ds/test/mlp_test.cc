@@ -45,7 +45,8 @@ TEST(Mlp, SpecialisedNetworkAgreesWithDoubleEvaluation) {
 }
 
 TEST(Mlp, OtherShapesUseTheGeneralPath) {
-  for (const auto& sizes : std::vector<std::vector<int>>{{3, 32, 32, 3}, {7, 64, 64, 64, 6}, {2, 128, 2}}) {
+  for (const auto& sizes :
+       std::vector<std::vector<int>>{{3, 32, 32, 3}, {7, 64, 64, 64, 6}, {2, 128, 2}}) {
     const Mlp mlp = test::RandomMlp(sizes, 7);
     EXPECT_FALSE(mlp.specialised());
     EXPECT_EQ(mlp.sizes(), sizes);
@@ -63,12 +64,14 @@ TEST(Mlp, ArraysRoundTripAndBadArraysAreRefused) {
   EXPECT_EQ(WriteNpyStream(arrays).size(), 36108u);
   const auto back = Mlp::FromArrays(arrays, "m.npy");
   ASSERT_TRUE(back.ok());
-  for (std::size_t k = 0; k < 4; ++k) EXPECT_EQ(back.value().layers()[k].weight, mlp.layers()[k].weight);
+  for (std::size_t k = 0; k < 4; ++k)
+    EXPECT_EQ(back.value().layers()[k].weight, mlp.layers()[k].weight);
 
   auto expect_error = [&](std::vector<NpyArray> a, const std::string& what) {
     const auto r = Mlp::FromArrays(a, "bad.npy");
     ASSERT_FALSE(r.ok()) << what;
-    EXPECT_NE(r.diagnostics()[0].message.find(what), std::string::npos) << r.diagnostics()[0].message;
+    EXPECT_NE(r.diagnostics()[0].message.find(what), std::string::npos)
+        << r.diagnostics()[0].message;
   };
   std::vector<NpyArray> odd = arrays;
   odd.pop_back();

@@ -31,7 +31,8 @@ TEST(LearnedMotion, ReferenceIsTheRk4RolloutOfTheField) {
   // A finer independent rollout agrees at the samples.
   const auto fine = Rollout([&](const Vec3& x) { return m.NormalisedVelocity(x); }, start,
                             1.0 / (49 * 64), 49 * 64);
-  for (int i = 0; i < 50; ++i) EXPECT_LT((r.position[i] - fine[static_cast<std::size_t>(i * 64)]).norm(), 1e-6);
+  for (int i = 0; i < 50; ++i)
+    EXPECT_LT((r.position[i] - fine[static_cast<std::size_t>(i * 64)]).norm(), 1e-6);
   // Velocities in m/s: dx/ds / T.
   EXPECT_LT((r.velocity[3] - m.NormalisedVelocity(r.position[3]) / 10.0).norm(), 1e-12);
   EXPECT_LT((m.Velocity(start) * 10.0 - mlp.Evaluate3(start)).norm(), 1e-12);
@@ -66,7 +67,8 @@ TEST(MotionModel, FourierModelRoundTrips) {
   std::vector<Vec3> pts;
   for (int i = 0; i < 100; ++i) {
     const double phi = 2 * kPi * i / 100;
-    pts.emplace_back(0.5 + 0.1 * std::cos(phi), 0.08 * std::sin(phi) + 0.01 * std::sin(2 * phi), 0.02);
+    pts.emplace_back(0.5 + 0.1 * std::cos(phi), 0.08 * std::sin(phi) + 0.01 * std::sin(2 * phi),
+                     0.02);
   }
   const FourierCurve c = FourierCurve::Fit(pts, 9.0, {.harmonics = 6, .gain = 15.0});
   SaveMotionModel((dir / "loop.json").string(), c);

@@ -13,7 +13,8 @@ NpyArray Make(std::vector<std::int64_t> shape, bool float64, double start) {
   NpyArray a;
   a.shape = std::move(shape);
   a.float64 = float64;
-  for (std::int64_t i = 0; i < a.size(); ++i) a.data.push_back(start + 0.25 * static_cast<double>(i));
+  for (std::int64_t i = 0; i < a.size(); ++i)
+    a.data.push_back(start + 0.25 * static_cast<double>(i));
   return a;
 }
 
@@ -34,8 +35,9 @@ TEST(Npy, RoundTripsAStreamOfRecordsWithTheAuthorsShapes) {
   EXPECT_EQ(back.value()[1].ShapeString(), "(5,)");
   EXPECT_EQ(back.value()[0].ShapeString(), "(2, 1, 5, 7)");
   // Headers end at a 64-byte boundary of the record, as NumPy writes them.
-  const std::size_t header_len = static_cast<unsigned char>(bytes[8]) +
-                                 256 * static_cast<std::size_t>(static_cast<unsigned char>(bytes[9]));
+  const std::size_t header_len =
+      static_cast<unsigned char>(bytes[8]) +
+      256 * static_cast<std::size_t>(static_cast<unsigned char>(bytes[9]));
   EXPECT_EQ((10 + header_len) % 64, 0u);
 }
 
@@ -96,7 +98,8 @@ TEST(Npy, RandomBytesNeverCrashTheReader) {
     if (rng() % 3 == 0) b.resize(rng() % b.size());
     const auto r = ParseNpyStream(b, "fuzz.npy");
     if (r.ok()) {
-      for (const NpyArray& a : r.value()) EXPECT_EQ(static_cast<std::int64_t>(a.data.size()), a.size());
+      for (const NpyArray& a : r.value())
+        EXPECT_EQ(static_cast<std::int64_t>(a.data.size()), a.size());
     }
   }
 }

@@ -36,10 +36,10 @@ struct Demonstration {
 };
 
 struct DemoOptions {
-  int samples = 200;                              ///< N after resampling (0: keep as read)
-  double drawing_scale = 1e-3;                    ///< m per pixel for 2-D drawings
-  Vec3 drawing_origin = Vec3(0.45, 0.0, 0.02);    ///< where a drawing's centre goes, m
-  double drawing_sample_time = 0.01;              ///< s between drawing samples
+  int samples = 200;                            ///< N after resampling (0: keep as read)
+  double drawing_scale = 1e-3;                  ///< m per pixel for 2-D drawings
+  Vec3 drawing_origin = Vec3(0.45, 0.0, 0.02);  ///< where a drawing's centre goes, m
+  double drawing_sample_time = 0.01;            ///< s between drawing samples
 };
 
 /// Loads every demonstration of a file; the format follows the extension

@@ -1,0 +1,232 @@
+// `rtlplan learn DEMOS... -o MODEL` and `rtlplan demos KIND -o DIR`.
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "commands.h"
+#include "rtlplan/core/diagnostic.h"
+#include "rtlplan/ds/demonstration.h"
+#include "rtlplan/ds/motion_model.h"
+#include "rtlplan/learn/evaluate.h"
+#include "rtlplan/learn/node_trainer.h"
+#include "rtlplan/learn/synthetic.h"
+
+namespace rtlplan::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct LearnOptions {
+  std::vector<std::string> demos;
+  std::string output;
+  std::string method = "node";
+  int samples = 200;
+  int harmonics = 20;
+  double gain = 20.0;
+  int look_ahead = 0;
+  int iterations = 0;  // 0: the recipe's
+  double max_seconds = 0;
+  std::uint64_t seed = 0;
+  int batch = 200;
+  double push_sigma = 0.01;
+  bool quiet = false;
+  bool no_plot = false;
+};
+
+// "[#####.....]  42%  loss 1.2e-05  best 4.1 mm  0:31 left"
+void ProgressBar(std::ostream& err, const learn::NodeProgress& p) {
+  const int width = 30;
+  const double f = static_cast<double>(p.iteration) / std::max(1, p.total);
+  const int filled = static_cast<int>(f * width);
+  const double left = p.iteration > 0 ? p.elapsed / p.iteration * (p.total - p.iteration) : 0;
+  std::ostringstream line;
+  line << "\r[" << std::string(static_cast<std::size_t>(filled), '#')
+       << std::string(static_cast<std::size_t>(width - filled), '.') << "] " << std::setw(3)
+       << static_cast<int>(100 * f) << "%  loss " << std::scientific << std::setprecision(2)
+       << p.loss << std::fixed;
+  if (p.best_rmse > 0) line << "  best " << std::setprecision(1) << p.best_rmse * 1e3 << " mm";
+  line << "  " << static_cast<int>(left) / 60 << ":" << std::setw(2) << std::setfill('0')
+       << static_cast<int>(left) % 60 << " left  ";
+  err << line.str() << std::flush;
+}
+
+int RunLearn(const LearnOptions& o, Streams& s) {
+  // Demonstrations, all resampled to the same N.
+  std::vector<ds::Demonstration> demos;
+  ds::DemoOptions demo_options;
+  demo_options.samples = o.samples;
+  bool ok = true;
+  for (const std::string& path : o.demos) {
+    auto r = ds::LoadDemonstrations(path, demo_options);
+    if (!r.ok()) {
+      std::string text;
+      std::ifstream in(path, std::ios::binary);
+      if (in && !path.ends_with(".npy")) text.assign(std::istreambuf_iterator<char>(in), {});
+      s.err << Render(r.diagnostics(), text);
+      ok = false;
+      continue;
+    }
+    for (auto& d : std::move(r).value()) demos.push_back(std::move(d));
+  }
+  if (!ok) return 1;
+  double duration = 0;
+  for (const auto& d : demos) duration += d.duration / static_cast<double>(demos.size());
+  if (!o.quiet)
+    s.err << "rtlplan learn: " << demos.size() << " demonstration(s) of " << o.samples
+          << " samples, mean duration " << std::fixed << std::setprecision(2) << duration << " s\n";
+
+  nlohmann::json training;
+  training["method"] = o.method;
+  training["demos"] = o.demos;
+  training["samples"] = o.samples;
+  std::shared_ptr<ds::NominalMotion> motion;
+  const auto start = std::chrono::steady_clock::now();
+  if (o.method == "fourier") {
+    learn::FourierLearnOptions f;
+    f.harmonics = o.harmonics;
+    f.gain = o.gain;
+    f.look_ahead = o.look_ahead;
+    motion = std::make_shared<ds::FourierCurve>(learn::LearnFourier(demos, f));
+    training["harmonics"] = o.harmonics;
+    training["gain"] = o.gain;
+  } else if (o.method == "node") {
+    learn::NodeTrainOptions n;
+    n.seed = o.seed;
+    n.max_seconds = o.max_seconds;
+    n.batch = o.batch;
+    n.push_sigma = o.push_sigma;
+    if (o.iterations > 0) {
+      // Scale the two phases of the recipe to the requested total.
+      const int first = std::max(1, o.iterations * 2 / 3);
+      n.phases = {{8, first, 3e-3}, {30, std::max(1, o.iterations - first), 2e-3}};
+    }
+    auto r = learn::TrainNode(demos, n, [&](const learn::NodeProgress& p) {
+      if (!o.quiet && (p.iteration % 5 == 0 || p.iteration == p.total)) ProgressBar(s.err, p);
+    });
+    if (!o.quiet) s.err << "\n";
+    if (!r.ok()) {
+      s.err << Render(r.diagnostics(), "");
+      return 1;
+    }
+    const learn::NodeTrainResult& t = r.value();
+    motion = std::make_shared<ds::LearnedMotion>(
+        t.mlp, duration, demos[0].position[0],
+        ds::LearnedMotionOptions{.periodic = true, .look_ahead = o.look_ahead});
+    training["iterations"] = t.iterations;
+    training["best_iteration"] = t.best_iteration;
+    training["seed"] = o.seed;
+    training["batch"] = o.batch;
+    training["push_sigma_m"] = o.push_sigma;
+    training["recipe"] = "RK4 windows K=8 then K=30, pushes lambda 20, Adam, best checkpoint";
+  } else {
+    s.err << "rtlplan learn: error: unknown method '" << o.method << "' (expected node or fourier)\n";
+    return 2;
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  training["seconds"] = seconds;
+
+  // The report: rollouts against the demos and from pushed starts.
+  const learn::MotionReport report = learn::EvaluateMotion(*motion, demos);
+  nlohmann::json rmse = nlohmann::json::array();
+  for (const double e : report.rmse) rmse.push_back(e);
+  training["rmse_m"] = rmse;
+  training["pushed_path_distance_mean_m"] = report.path_distance_mean;
+  training["pushed_path_distance_max_m"] = report.path_distance_max;
+  training["period_s"] = report.period;
+  if (fs::path(o.output).has_parent_path()) fs::create_directories(fs::path(o.output).parent_path());
+  ds::SaveMotionModel(o.output, *motion, training.dump());
+  fs::path stem(o.output);
+  if (stem.extension() == ".json" || stem.extension() == ".npy") stem.replace_extension();
+  if (!o.quiet)
+    s.err << "trained " << o.method << " model in " << std::fixed << std::setprecision(1)
+          << seconds << " s\n";
+  s.out << learn::FormatReport(report);
+  s.out << "wrote " << stem.string() << ".json";
+  if (o.method == "node") s.out << " and " << stem.string() << ".npy";
+  if (!o.no_plot) {
+    const std::string svg = learn::PlotSvg(*motion, demos, report, stem.filename().string() + " (" + o.method + ")");
+    std::ofstream(stem.string() + ".svg") << svg;
+    s.out << ", plot " << stem.string() << ".svg";
+  }
+  s.out << "\n";
+  return 0;
+}
+
+struct DemosOptions {
+  std::string kind;
+  std::string output = ".";
+  int count = 3;
+  int samples = 200;
+  std::uint64_t seed = 1;
+};
+
+int RunDemos(const DemosOptions& o, Streams& s) {
+  std::vector<learn::MotionKind> kinds;
+  if (o.kind == "all") {
+    kinds = learn::AllMotionKinds();
+  } else {
+    kinds = {learn::ParseMotionKind(o.kind)};
+  }
+  fs::create_directories(o.output);
+  for (const learn::MotionKind kind : kinds) {
+    const auto demos = learn::GenerateDemonstrations(kind, o.count, o.seed, o.samples);
+    for (std::size_t d = 0; d < demos.size(); ++d) {
+      const fs::path path = fs::path(o.output) / (std::string(learn::MotionKindName(kind)) + "_" +
+                                                  std::to_string(d + 1) + ".csv");
+      std::ofstream out(path);
+      out << ds::ToCsv(demos[d]);
+      if (!out) {
+        s.err << "rtlplan demos: error: cannot write " << path.string() << "\n";
+        return 1;
+      }
+      s.out << path.string() << "\n";
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+void AddLearnCommands(CLI::App& app, Runner& runner) {
+  auto o = std::make_shared<LearnOptions>();
+  CLI::App* learn = app.add_subcommand(
+      "learn", "learn a nominal motion from demonstrations (.npy, .csv, .txt drawings)");
+  learn->add_option("demos", o->demos, "demonstration files")->required()->check(CLI::ExistingFile);
+  learn->add_option("-o,--output", o->output, "the model: writes MODEL.json (+ MODEL.npy, MODEL.svg)")
+      ->required();
+  learn->add_option("--method", o->method, "node (Neural ODE, needs libtorch) or fourier")
+      ->capture_default_str();
+  learn->add_option("--samples", o->samples, "resample each demo to N points")->capture_default_str();
+  learn->add_option("--harmonics", o->harmonics, "fourier: harmonics H")->capture_default_str();
+  learn->add_option("--gain", o->gain, "fourier: pull towards the curve, 1/s")->capture_default_str();
+  learn->add_option("--look-ahead", o->look_ahead, "target look-ahead L, samples")->capture_default_str();
+  learn->add_option("--iterations", o->iterations, "node: total iterations (default: the recipe's 1500)");
+  learn->add_option("--max-seconds", o->max_seconds, "node: stop training after this long");
+  learn->add_option("--seed", o->seed, "node: random seed")->capture_default_str();
+  learn->add_option("--batch", o->batch, "node: window starts per iteration")->capture_default_str();
+  learn->add_option("--push-sigma", o->push_sigma, "node: push off the path for the windows, m")
+      ->capture_default_str();
+  learn->add_flag("-q,--quiet", o->quiet, "no progress bar");
+  learn->add_flag("--no-plot", o->no_plot, "do not write MODEL.svg");
+  learn->callback([o, &runner] { runner = [o](Streams& s) { return RunLearn(*o, s); }; });
+
+  auto d = std::make_shared<DemosOptions>();
+  CLI::App* demos = app.add_subcommand(
+      "demos", "write synthetic human-like demonstrations as CSV (wipe_left, wipe_right, "
+               "wipe_stain, legs, hands, back, or all)");
+  demos->add_option("kind", d->kind, "the motion, or all")->required();
+  demos->add_option("-o,--output", d->output, "directory")->capture_default_str();
+  demos->add_option("-n,--count", d->count, "demos per motion")->capture_default_str();
+  demos->add_option("--samples", d->samples, "samples per demo")->capture_default_str();
+  demos->add_option("--seed", d->seed, "random seed")->capture_default_str();
+  demos->callback([d, &runner] { runner = [d](Streams& s) { return RunDemos(*d, s); }; });
+}
+
+}  // namespace rtlplan::cli

@@ -1,0 +1,74 @@
+#pragma once
+/// @file
+/// Learning a periodic nominal motion without a network (reference/learn.md §6: a
+/// Fourier curve with a phase), and judging any learned motion against its
+/// demonstrations the way reference/learn.md §2.3 does:
+///
+/// - RMSE of a one-period rollout of the field from each demo's first point against
+///   that demo, time-aligned (sample i at t = i/(N−1)·T of the model);
+/// - the distance to the demo path (the closed polylines of the demos) over the last
+///   of several periods rolled out from starts pushed off the path at random phases:
+///   the test of an attracting cycle; its mean and worst over the starts;
+/// - the period of the rolled-out cycle, from returns to the start point's
+///   neighbourhood.
+/// An SVG shows the demos, the rollouts and a slice of the vector field.
+/// Allocates: yes.  Throws: std::invalid_argument on empty demos or bad options.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "rtlplan/ds/demonstration.h"
+#include "rtlplan/ds/nominal_motion.h"
+
+namespace rtlplan::learn {
+
+struct FourierLearnOptions {
+  int harmonics = 20;  ///< H (reference/learn.md §6: 1.15 mm fit on wiping_left at 20)
+  double gain = 20.0;  ///< k, 1/s
+  int look_ahead = 0;  ///< samples, for target selection
+};
+
+/// One curve through all demos (each one period, phases uniform in its own time),
+/// with period the mean of their durations.
+/// @throws std::invalid_argument with no demos or too few samples for H.
+ds::FourierCurve LearnFourier(const std::vector<ds::Demonstration>& demos,
+                              const FourierLearnOptions& options = {});
+
+struct EvaluateOptions {
+  double perturbation = 0.03;  ///< m, push off the path for the cycle test
+  int starts = 12;             ///< pushed starts, at random phases
+  int periods = 5;             ///< periods rolled out from each
+  int steps_per_sample = 4;    ///< RK4 steps per demo sample interval
+  std::uint64_t seed = 1;
+};
+
+struct MotionReport {
+  std::vector<double> rmse;        ///< m, per demo
+  double path_distance_mean = 0;   ///< m, mean over starts of the last period's worst distance
+  double path_distance_max = 0;    ///< m, worst over starts
+  int diverged = 0;                ///< starts that ended more than 10 cm from the path
+  double period = 0;               ///< s, of the rolled-out cycle (0 if not found)
+  double demo_period = 0;          ///< s, the demos' mean duration
+  // For the plot:
+  std::vector<std::vector<Vec3>> one_period;  ///< rollout from each demo's start
+  std::vector<std::vector<Vec3>> perturbed;   ///< last period of each pushed start
+};
+
+/// Rolls the field out (RK4, real time) and measures it against the demos.
+MotionReport EvaluateMotion(const ds::NominalMotion& motion,
+                            const std::vector<ds::Demonstration>& demos,
+                            const EvaluateOptions& options = {});
+
+/// Distance from x to the closed polylines of the demos, m.
+double DistanceToDemos(const Vec3& x, const std::vector<ds::Demonstration>& demos) noexcept;
+
+/// Demos (grey), one-period rollouts (blue), the pushed starts' last periods
+/// (orange), and field arrows on a slice through the path's mean, projected on the
+/// plane of the two axes along which the demos spread most.
+std::string PlotSvg(const ds::NominalMotion& motion, const std::vector<ds::Demonstration>& demos,
+                    const MotionReport& report, const std::string& title);
+
+/// The report as a few lines of text (mm, s).
+std::string FormatReport(const MotionReport& report);
+
+}  // namespace rtlplan::learn

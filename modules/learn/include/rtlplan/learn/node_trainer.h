@@ -1,0 +1,83 @@
+#pragma once
+/// @file
+/// Neural-ODE training of a nominal motion (paper §IV-B.1, its ref. [24]), with the
+/// recipe of reference/learn.md §2.2 rather than the authors' single shooting:
+///
+/// - model: the authors' MLP (3 → 64 → 64 → 64 → 3, tanh, orthogonal weights)
+///   wrapped as f(x) = s_out ⊙ g((x − μ) ⊘ s_in), μ and s_in the mean and spread of
+///   the demo positions, s_out that of their velocities; all folded into the first
+///   and last layers on export, so the exported MLP takes metres;
+/// - time normalised, dx/ds = f(x), one RK4 step per demo sample (h = 1/M, M the
+///   samples of one closed period: the last demo sample, equal to the first, is
+///   dropped and the window wraps around);
+/// - loss: multiple shooting over windows of K steps from a minibatch of start
+///   samples of all demos, plus as many windows started off the path by a normal
+///   push δ⊥ ~ N(0, σ²) (σ = 1 cm) whose targets decay back as e^{−λkh} δ⊥ (an attracting
+///   cycle, not just a fit);
+/// - Adam with per-phase cosine decay to 0.1·lr and gradient-norm clipping; phases
+///   K = 8 for 1000 iterations at 3e-3, then K = 30 for 500 at 2e-3; the best
+///   checkpoint by one-period rollout RMSE (checked every 25 iterations) is kept;
+/// - one thread (torch and OpenBLAS).
+///
+/// Needs libtorch (an optional build: `NodeTrainerAvailable()` says whether this
+/// build has it). The runtime never links it: the result is a plain `ds::Mlp`.
+/// Allocates: yes.  Throws: no; failures come back as diagnostics.
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "rtlplan/core/result.h"
+#include "rtlplan/ds/demonstration.h"
+#include "rtlplan/ds/mlp.h"
+
+namespace rtlplan::learn {
+
+struct NodePhase {
+  int window = 8;           ///< K, RK4 steps per window
+  int iterations = 1000;
+  double learning_rate = 3e-3;
+};
+
+struct NodeTrainOptions {
+  int width = 64;                  ///< hidden units per layer
+  int hidden_layers = 3;           ///< tanh layers
+  std::vector<NodePhase> phases = {{8, 1000, 3e-3}, {30, 500, 2e-3}};
+  int batch = 200;                 ///< start samples per iteration (plus as many pushed)
+  double push_sigma = 0.01;        ///< σ, m (learn.md used 2 cm on one demo; 1 cm fits 3 demos closer)
+  double push_decay = 20.0;        ///< λ, per normalised time
+  double gradient_clip = 1.0;
+  int check_every = 25;            ///< iterations between checkpoint rollouts
+  std::uint64_t seed = 0;
+  double max_seconds = 0.0;        ///< stop early after this long (0: no limit)
+};
+
+struct NodeProgress {
+  int iteration = 0, total = 0;
+  double loss = 0;       ///< m² per coordinate, this iteration
+  double best_rmse = 0;  ///< m, best checkpoint so far
+  double elapsed = 0;    ///< s
+};
+
+struct NodeTrainResult {
+  ds::Mlp mlp;                    ///< best checkpoint, normalisation folded in
+  double best_rmse = 0;           ///< m, mean over demos of the one-period rollout RMSE
+  int best_iteration = 0;
+  int iterations = 0;             ///< run (fewer than planned after max_seconds)
+  double seconds = 0;             ///< wall time of training
+  double first_loss = 0, last_loss = 0;  ///< mean loss of the first and last 25 iterations
+};
+
+/// True when this build has libtorch.
+bool NodeTrainerAvailable() noexcept;
+
+/// Trains on the demos (each one closed period, uniform in normalised time).
+/// `progress` is called after every iteration (may be empty).
+Result<NodeTrainResult> TrainNode(const std::vector<ds::Demonstration>& demos,
+                                  const NodeTrainOptions& options,
+                                  const std::function<void(const NodeProgress&)>& progress = {});
+
+/// One-period RK4 rollout RMSE of dx/ds = mlp(x) from a demo's first point, in
+/// normalised time (m). Shared by the trainer's checkpoints and its tests.
+double RolloutRmse(const ds::Mlp& mlp, const ds::Demonstration& demo, int steps_per_sample = 1);
+
+}  // namespace rtlplan::learn

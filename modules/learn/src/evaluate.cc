@@ -1,0 +1,269 @@
+#include "rtlplan/learn/evaluate.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <sstream>
+
+#include "rtlplan/core/error.h"
+#include "rtlplan/ds/motion_model.h"
+
+namespace rtlplan::learn {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+double MeanDuration(const std::vector<ds::Demonstration>& demos) {
+  double t = 0;
+  for (const auto& d : demos) t += d.duration;
+  return t / static_cast<double>(demos.size());
+}
+
+std::string XmlEscape(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+double SegmentDistance(const Vec3& x, const Vec3& a, const Vec3& b) noexcept {
+  const Vec3 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((x - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (x - (a + t * ab)).norm();
+}
+
+}  // namespace
+
+ds::FourierCurve LearnFourier(const std::vector<ds::Demonstration>& demos,
+                              const FourierLearnOptions& options) {
+  RTLPLAN_THROW_UNLESS(!demos.empty(), demos.size());
+  std::vector<double> phases;
+  std::vector<Vec3> points;
+  for (const ds::Demonstration& d : demos) {
+    const std::size_t n = d.position.size();
+    RTLPLAN_THROW_UNLESS(n >= 3, n);
+    // One closed period: the last sample coincides with the first, so it is dropped.
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+      phases.push_back(2 * kPi * static_cast<double>(i) / static_cast<double>(n - 1));
+      points.push_back(d.position[i]);
+    }
+  }
+  ds::FourierCurve::Options o;
+  o.harmonics = options.harmonics;
+  o.gain = options.gain;
+  o.look_ahead = options.look_ahead;
+  return ds::FourierCurve::FitPhased(phases, points, MeanDuration(demos), o);
+}
+
+double DistanceToDemos(const Vec3& x, const std::vector<ds::Demonstration>& demos) noexcept {
+  double best = 1e300;
+  for (const ds::Demonstration& d : demos) {
+    const std::size_t n = d.position.size();
+    for (std::size_t i = 0; i < n; ++i)
+      best = std::min(best, SegmentDistance(x, d.position[i], d.position[(i + 1) % n]));
+  }
+  return best;
+}
+
+MotionReport EvaluateMotion(const ds::NominalMotion& motion,
+                            const std::vector<ds::Demonstration>& demos,
+                            const EvaluateOptions& options) {
+  RTLPLAN_THROW_UNLESS(!demos.empty(), demos.size());
+  RTLPLAN_THROW_UNLESS(options.periods >= 1 && options.steps_per_sample >= 1, options.periods,
+                       options.steps_per_sample);
+  MotionReport r;
+  r.demo_period = MeanDuration(demos);
+  const double period = motion.reference().period > 0 ? motion.reference().period : r.demo_period;
+  auto field = [&](const Vec3& x) { return motion.Velocity(x); };
+  // One period from each demo's start, time-aligned with the demo's samples.
+  for (const ds::Demonstration& d : demos) {
+    const int n = static_cast<int>(d.position.size());
+    const int k = options.steps_per_sample;
+    const double h = period / ((n - 1) * k);
+    const std::vector<Vec3> path = ds::Rollout(field, d.position[0], h, (n - 1) * k);
+    double sum = 0;
+    std::vector<Vec3> samples;
+    for (int i = 0; i < n; ++i) {
+      const Vec3& p = path[static_cast<std::size_t>(i * k)];
+      sum += (p - d.position[static_cast<std::size_t>(i)]).squaredNorm();
+      samples.push_back(p);
+    }
+    r.rmse.push_back(std::sqrt(sum / n));
+    r.one_period.push_back(std::move(samples));
+  }
+  // Pushed starts: several periods, then the worst distance over the last one.
+  std::mt19937_64 rng(options.seed);
+  std::normal_distribution<double> normal(0, 1);
+  const ds::Demonstration& base = demos[0];
+  const int n = static_cast<int>(base.position.size());
+  const int k = options.steps_per_sample;
+  const double h = period / ((n - 1) * k);
+  const int steps = options.periods * (n - 1) * k;
+  double sum = 0;
+  for (int s = 0; s < options.starts; ++s) {
+    Vec3 dir(normal(rng), normal(rng), normal(rng));
+    dir.normalize();
+    const Vec3 start = base.position[rng() % static_cast<std::size_t>(n)] + options.perturbation * dir;
+    const std::vector<Vec3> path = ds::Rollout(field, start, h, steps);
+    double worst = 0;
+    std::vector<Vec3> last;
+    for (int i = steps - (n - 1) * k; i <= steps; ++i) {
+      const Vec3& p = path[static_cast<std::size_t>(i)];
+      worst = std::max(worst, p.allFinite() ? DistanceToDemos(p, demos) : 1e300);
+      if ((i - steps) % k == 0) last.push_back(p);
+    }
+    if (worst > 0.1) ++r.diverged;
+    sum += std::min(worst, 1.0);
+    r.path_distance_max = std::max(r.path_distance_max, worst);
+    r.perturbed.push_back(std::move(last));
+  }
+  r.path_distance_mean = options.starts > 0 ? sum / options.starts : 0;
+  // The period of the cycle: from the first demo's start, the times of closest
+  // returns to the start point after the first half period.
+  {
+    const int per_period = (n - 1) * k;
+    const std::vector<Vec3> path = ds::Rollout(field, base.position[0], h, 3 * per_period);
+    const Vec3 anchor = path[static_cast<std::size_t>(per_period)];  // on the cycle by now
+    double best = 1e300;
+    int at = -1;
+    for (int i = per_period + per_period / 2; i <= 3 * per_period - per_period / 4; ++i) {
+      const double dist = (path[static_cast<std::size_t>(i)] - anchor).norm();
+      if (dist < best) {
+        best = dist;
+        at = i;
+      }
+    }
+    if (at > 0 && best < 0.02) r.period = (at - per_period) * h;
+  }
+  return r;
+}
+
+std::string FormatReport(const MotionReport& r) {
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(2);
+  out << "one-period RMSE against each demo:";
+  for (const double e : r.rmse) out << " " << e * 1e3 << " mm";
+  out << "\n";
+  out << "pushed " << r.perturbed.size() << " starts: last-period distance to the demo path "
+      << r.path_distance_mean * 1e3 << " mm mean, " << r.path_distance_max * 1e3 << " mm max";
+  if (r.diverged > 0) out << " — " << r.diverged << " diverged";
+  out << "\n";
+  out.precision(3);
+  out << "period " << r.period << " s (demos " << r.demo_period << " s)\n";
+  return out.str();
+}
+
+std::string PlotSvg(const ds::NominalMotion& motion, const std::vector<ds::Demonstration>& demos,
+                    const MotionReport& report, const std::string& title) {
+  // The plane: the two principal axes of the demo points.
+  Vec3 mean = Vec3::Zero();
+  std::size_t count = 0;
+  for (const auto& d : demos) {
+    for (const Vec3& p : d.position) mean += p;
+    count += d.position.size();
+  }
+  mean /= static_cast<double>(count);
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& d : demos)
+    for (const Vec3& p : d.position) cov += (p - mean) * (p - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  const Vec3 u = eig.eigenvectors().col(2), v = eig.eigenvectors().col(1);
+  double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300;
+  for (const auto& d : demos) {
+    for (const Vec3& p : d.position) {
+      umin = std::min(umin, (p - mean).dot(u));
+      umax = std::max(umax, (p - mean).dot(u));
+      vmin = std::min(vmin, (p - mean).dot(v));
+      vmax = std::max(vmax, (p - mean).dot(v));
+    }
+  }
+  const double margin = 0.15 * std::max(umax - umin, vmax - vmin) + 0.01;
+  umin -= margin;
+  umax += margin;
+  vmin -= margin;
+  vmax += margin;
+  const double width = 640, height = std::clamp(640 * (vmax - vmin) / (umax - umin), 240.0, 900.0);
+  auto px = [&](const Vec3& p) {
+    const double a = (p - mean).dot(u), b = (p - mean).dot(v);
+    return std::pair<double, double>{(a - umin) / (umax - umin) * width,
+                                     height - (b - vmin) / (vmax - vmin) * height};
+  };
+  std::ostringstream svg;
+  svg.setf(std::ios::fixed);
+  svg.precision(1);
+  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\""
+      << height + 40 << "\" viewBox=\"0 0 " << width << " " << height + 40 << "\">\n";
+  svg << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  // Field arrows on a grid in the plane through the mean.
+  const int grid = 18;
+  double fmax = 1e-9;
+  std::vector<std::pair<Vec3, Vec3>> arrows;
+  for (int i = 0; i < grid; ++i) {
+    for (int j = 0; j < grid; ++j) {
+      const Vec3 p = mean + (umin + (i + 0.5) * (umax - umin) / grid) * u +
+                     (vmin + (j + 0.5) * (vmax - vmin) / grid) * v;
+      const Vec3 f = motion.Velocity(p);
+      const Vec3 fp = f.dot(u) * u + f.dot(v) * v;
+      if (!fp.allFinite()) continue;
+      fmax = std::max(fmax, fp.norm());
+      arrows.emplace_back(p, fp);
+    }
+  }
+  const double cell = 0.8 * std::min(umax - umin, vmax - vmin) / grid;
+  for (const auto& [p, f] : arrows) {
+    const Vec3 q = p + f / fmax * cell;
+    const auto [x0, y0] = px(p);
+    const auto [x1, y1] = px(q);
+    svg << "<line x1=\"" << x0 << "\" y1=\"" << y0 << "\" x2=\"" << x1 << "\" y2=\"" << y1
+        << "\" stroke=\"#bbb\" stroke-width=\"1\"/><circle cx=\"" << x1 << "\" cy=\"" << y1
+        << "\" r=\"1.5\" fill=\"#999\"/>\n";
+  }
+  auto polyline = [&](const std::vector<Vec3>& pts, const char* colour, double w) {
+    svg << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"" << w
+        << "\" points=\"";
+    for (const Vec3& p : pts) {
+      if (!p.allFinite()) continue;
+      const auto [x, y] = px(p);
+      svg << x << "," << y << " ";
+    }
+    svg << "\"/>\n";
+  };
+  for (const auto& d : demos) polyline(d.position, "#444", 2.5);
+  for (const auto& p : report.perturbed) polyline(p, "#e08020", 1.0);
+  for (const auto& p : report.one_period) polyline(p, "#2060d0", 1.5);
+  svg << "<text x=\"8\" y=\"" << height + 16 << "\" font-family=\"sans-serif\" font-size=\"13\">"
+      << XmlEscape(title) << "</text>\n";
+  std::ostringstream figures;
+  figures.setf(std::ios::fixed);
+  figures.precision(2);
+  double worst_rmse = 0;
+  for (const double e : report.rmse) worst_rmse = std::max(worst_rmse, e);
+  figures << "demos (grey), one-period rollouts (blue), pushed starts' last period (orange); RMSE &lt;= "
+          << worst_rmse * 1e3 << " mm, path distance &lt;= " << report.path_distance_max * 1e3 << " mm";
+  svg << "<text x=\"8\" y=\"" << height + 33 << "\" font-family=\"sans-serif\" font-size=\"11\">"
+      << figures.str() << "</text>\n</svg>\n";
+  return svg.str();
+}
+
+}  // namespace rtlplan::learn

@@ -1,0 +1,230 @@
+// The libtorch Neural-ODE trainer (built only when libtorch is found).
+#include <dlfcn.h>
+#include <torch/torch.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "rtlplan/learn/node_trainer.h"
+
+namespace rtlplan::learn {
+
+namespace {
+
+// One thread for OpenBLAS too, whichever BLAS libtorch picked up: through dlsym, so
+// that no BLAS is linked by us (reference/learn.md §2.1: 2 threads on 2 cores made
+// an iteration 12× slower).
+void SingleThreaded() {
+  torch::set_num_threads(1);
+  for (const char* name : {"openblas_set_num_threads", "goto_set_num_threads"}) {
+    if (void* f = dlsym(RTLD_DEFAULT, name)) reinterpret_cast<void (*)(int)>(f)(1);
+  }
+}
+
+struct FieldNetImpl : torch::nn::Module {
+  FieldNetImpl(int width, int hidden_layers) {
+    int in = 3;
+    for (int k = 0; k <= hidden_layers; ++k) {
+      const int out = k == hidden_layers ? 3 : width;
+      auto layer = register_module("l" + std::to_string(k),
+                                   torch::nn::Linear(torch::nn::LinearOptions(in, out)));
+      torch::nn::init::orthogonal_(layer->weight);
+      layers.push_back(layer);
+      in = out;
+    }
+  }
+  torch::Tensor forward(torch::Tensor z) {
+    for (std::size_t k = 0; k < layers.size(); ++k) {
+      z = layers[k]->forward(z);
+      if (k + 1 < layers.size()) z = torch::tanh(z);
+    }
+    return z;
+  }
+  std::vector<torch::nn::Linear> layers;
+};
+TORCH_MODULE(FieldNet);
+
+// The exported MLP: normalisation folded into the first and last layers.
+ds::Mlp Export(FieldNet& net, const torch::Tensor& mu, const torch::Tensor& s_in,
+               const torch::Tensor& s_out) {
+  torch::NoGradGuard no_grad;
+  std::vector<ds::Mlp::Layer> layers;
+  const std::size_t last = net->layers.size() - 1;
+  for (std::size_t k = 0; k < net->layers.size(); ++k) {
+    torch::Tensor w = net->layers[k]->weight.detach().clone();
+    torch::Tensor b = net->layers[k]->bias.detach().clone();
+    if (k == 0) {  // g((x − μ)/s): W' = W diag(1/s), b' = b − W (μ/s)
+      b = b - torch::matmul(w, mu / s_in);
+      w = w / s_in.unsqueeze(0);
+    }
+    if (k == last) {  // s_out ⊙ (W h + b)
+      w = w * s_out.unsqueeze(1);
+      b = b * s_out;
+    }
+    w = w.contiguous().to(torch::kFloat32);
+    b = b.contiguous().to(torch::kFloat32);
+    ds::Mlp::Layer l;
+    l.weight.resize(w.size(0), w.size(1));
+    l.bias.resize(b.size(0));
+    const float* wp = w.data_ptr<float>();
+    const float* bp = b.data_ptr<float>();
+    for (int r = 0; r < w.size(0); ++r) {
+      for (int c = 0; c < w.size(1); ++c) l.weight(r, c) = wp[r * w.size(1) + c];
+      l.bias[r] = bp[r];
+    }
+    layers.push_back(std::move(l));
+  }
+  return ds::Mlp(std::move(layers));
+}
+
+}  // namespace
+
+bool NodeTrainerAvailable() noexcept { return true; }
+
+namespace {
+
+Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
+                              const NodeTrainOptions& options,
+                              const std::function<void(const NodeProgress&)>& progress) {
+  auto fail = [](const std::string& message) {
+    Diagnostic d;
+    d.source = "rtlplan learn";
+    d.message = message;
+    return Result<NodeTrainResult>::Failure({d});
+  };
+  if (demos.empty()) return fail("no demonstrations");
+  if (options.phases.empty() || options.batch < 1 || options.width < 1 || options.hidden_layers < 1)
+    return fail("bad training options (phases, batch, width and layers must be positive)");
+  const int m = static_cast<int>(demos[0].position.size()) - 1;  // samples of one period
+  for (const auto& d : demos) {
+    if (static_cast<int>(d.position.size()) - 1 != m || m < 8)
+      return fail("every demonstration must have the same number of samples (>= 9); resample them");
+  }
+  SingleThreaded();
+  torch::manual_seed(options.seed);
+  const auto start_time = std::chrono::steady_clock::now();
+  auto seconds = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+  };
+  // Data: the points of every demo's period, their tangents, and their ids.
+  const int count = static_cast<int>(demos.size()) * m;
+  torch::Tensor points = torch::empty({count, 3}, torch::kFloat32);
+  {
+    auto a = points.accessor<float, 2>();
+    for (std::size_t d = 0; d < demos.size(); ++d) {
+      for (int i = 0; i < m; ++i) {
+        for (int c = 0; c < 3; ++c)
+          a[static_cast<int>(d) * m + i][c] = static_cast<float>(demos[d].position[static_cast<std::size_t>(i)][c]);
+      }
+    }
+  }
+  const double h = 1.0 / m;
+  // Index of sample (i + k) mod m of the same demo, for every global index and k.
+  auto shifted = [&](const torch::Tensor& idx, int k) {
+    torch::Tensor demo = torch::div(idx, m, "floor");
+    return demo * m + torch::remainder(idx - demo * m + k, m);
+  };
+  const torch::Tensor all = torch::arange(count, torch::kLong);
+  const torch::Tensor next = points.index_select(0, shifted(all, 1));
+  const torch::Tensor prev = points.index_select(0, shifted(all, -1));
+  torch::Tensor tangents = next - prev;
+  tangents = tangents / tangents.norm(2, 1, true).clamp_min(1e-9);
+  const torch::Tensor velocity = (next - points) / h;
+  const torch::Tensor mu = points.mean(0);
+  const torch::Tensor s_in = points.std(0).clamp_min(1e-3);
+  const torch::Tensor s_out = velocity.std(0).clamp_min(1e-3);
+
+  FieldNet net(options.width, options.hidden_layers);
+  auto field = [&](const torch::Tensor& x) { return s_out * net->forward((x - mu) / s_in); };
+  auto rk4 = [&](const torch::Tensor& x) {
+    const torch::Tensor k1 = field(x);
+    const torch::Tensor k2 = field(x + 0.5 * h * k1);
+    const torch::Tensor k3 = field(x + 0.5 * h * k2);
+    const torch::Tensor k4 = field(x + h * k3);
+    return x + (h / 6.0) * (k1 + 2 * k2 + 2 * k3 + k4);
+  };
+  torch::optim::Adam optimiser(net->parameters(), torch::optim::AdamOptions(options.phases[0].learning_rate));
+
+  int total = 0;
+  for (const NodePhase& p : options.phases) total += p.iterations;
+  std::optional<ds::Mlp> best;
+  double best_rmse = 1e300;
+  int best_iteration = 0, iteration = 0;
+  double first_loss = 0, last_loss = 0;
+  int first_n = 0;
+  std::vector<double> recent;
+  auto checkpoint = [&] {
+    ds::Mlp candidate = Export(net, mu, s_in, s_out);
+    double rmse = 0;
+    for (const auto& d : demos) rmse += RolloutRmse(candidate, d) / static_cast<double>(demos.size());
+    if (rmse < best_rmse) {
+      best_rmse = rmse;
+      best_iteration = iteration;
+      best = std::move(candidate);
+    }
+  };
+  bool out_of_time = false;
+  for (const NodePhase& phase : options.phases) {
+    for (int it = 0; it < phase.iterations && !out_of_time; ++it, ++iteration) {
+      // Cosine decay from lr to 0.1 lr over the phase.
+      const double lr = phase.learning_rate *
+                        (0.1 + 0.45 * (1 + std::cos(M_PI * it / std::max(1, phase.iterations - 1))));
+      for (auto& group : optimiser.param_groups())
+        static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+      // A minibatch of starts, clean and pushed off the path.
+      const int b = std::min(options.batch, count);
+      const torch::Tensor starts = torch::randint(count, {b}, torch::kLong);
+      const torch::Tensor x0 = points.index_select(0, starts);
+      const torch::Tensor t0 = tangents.index_select(0, starts);
+      torch::Tensor push = options.push_sigma * torch::randn({b, 3});
+      push = push - (push * t0).sum(1, true) * t0;
+      torch::Tensor x = torch::cat({x0, x0 + push});
+      torch::Tensor loss = torch::zeros({}, torch::kFloat32);
+      for (int k = 1; k <= phase.window; ++k) {
+        x = rk4(x);
+        const torch::Tensor target = points.index_select(0, shifted(starts, k));
+        const torch::Tensor pushed_target = target + std::exp(-options.push_decay * k * h) * push;
+        loss = loss + (x - torch::cat({target, pushed_target})).pow(2).mean();
+      }
+      loss = loss / phase.window;
+      optimiser.zero_grad();
+      loss.backward();
+      torch::nn::utils::clip_grad_norm_(net->parameters(), options.gradient_clip);
+      optimiser.step();
+      const double value = loss.item<double>();
+      if (!std::isfinite(value)) return fail("training diverged (loss is not finite) at iteration " + std::to_string(iteration));
+      if (first_n < 25) {
+        first_loss += value / 25;
+        ++first_n;
+      }
+      recent.push_back(value);
+      if (recent.size() > 25) recent.erase(recent.begin());
+      if ((iteration + 1) % options.check_every == 0) checkpoint();
+      if (progress) progress({iteration + 1, total, value, best ? best_rmse : 0.0, seconds()});
+      if (options.max_seconds > 0 && seconds() > options.max_seconds) out_of_time = true;
+    }
+  }
+  checkpoint();
+  for (const double v : recent) last_loss += v / static_cast<double>(recent.size());
+  if (first_n > 0 && first_n < 25) first_loss *= 25.0 / first_n;
+  NodeTrainResult result{std::move(*best), best_rmse, best_iteration, iteration, seconds(), first_loss, last_loss};
+  return result;
+}
+
+}  // namespace
+
+Result<NodeTrainResult> TrainNode(const std::vector<ds::Demonstration>& demos,
+                                  const NodeTrainOptions& options,
+                                  const std::function<void(const NodeProgress&)>& progress) {
+  try {
+    return Train(demos, options, progress);
+  } catch (const std::exception& e) {  // libtorch reports its errors as exceptions
+    Diagnostic d;
+    d.source = "rtlplan learn";
+    std::string what = e.what();
+    d.message = "training failed: " + what.substr(0, what.find('\n'));
+    return Result<NodeTrainResult>::Failure({d});
+  }
+}
+
+}  // namespace rtlplan::learn
