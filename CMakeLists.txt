@@ -36,6 +36,7 @@ add_subdirectory(modules/qp)
 add_subdirectory(modules/ds)
 add_subdirectory(modules/motion)
 add_subdirectory(modules/learn)
+add_subdirectory(modules/control)
 
 if(RTLPLAN_BUILD_APPS)
   add_subdirectory(apps/cli)
