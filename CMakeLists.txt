@@ -37,6 +37,7 @@ add_subdirectory(modules/ds)
 add_subdirectory(modules/motion)
 add_subdirectory(modules/learn)
 add_subdirectory(modules/control)
+add_subdirectory(modules/sim)
 
 if(RTLPLAN_BUILD_APPS)
   add_subdirectory(apps/cli)

@@ -37,9 +37,9 @@ Vec3 Path(MotionKind kind, double phi) {
       const double theta = 0.9 * std::sin(4 * phi), r = 0.035 + 0.06 * Lift(phi);
       return {0.4 - 0.12 * std::cos(phi), 0.38 + r * std::sin(theta), 0.3 + r * std::cos(theta)};
     }
-    case MotionKind::kBack: {  // strokes along x on z = 0.38 − 1.2 (y − 0.46)², back lifted
-      const double y = 0.46 + 0.08 * std::sin(2 * phi);
-      return {0.375 - 0.15 * std::cos(phi), y, 0.38 - 1.2 * (y - 0.46) * (y - 0.46) + 0.08 * Lift(phi)};
+    case MotionKind::kBack: {  // strokes along x on z = 0.25 − 1.5 (y − 0.12)², back lifted
+      const double y = 0.12 + 0.06 * std::sin(2 * phi);
+      return {0.45 - 0.15 * std::cos(phi), y, 0.25 - 1.5 * (y - 0.12) * (y - 0.12) + 0.08 * Lift(phi)};
     }
   }
   return Vec3::Zero();

@@ -1,0 +1,384 @@
+#include "rtlplan/sim/world.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+namespace rtlplan::sim {
+
+namespace {
+
+struct Push {
+  double start, end;
+  Vec3 force;
+};
+
+// Pushes shared by both worlds (capacity reserved: Apply stays allocation-free).
+class Pushes {
+ public:
+  Pushes() { pushes_.reserve(256); }
+  void Add(const WorldEvent& e) {
+    if (pushes_.size() < pushes_.capacity()) pushes_.push_back({e.t, e.t + e.duration, e.force});
+  }
+  Vec3 At(double t) const noexcept {
+    Vec3 f = Vec3::Zero();
+    for (const Push& p : pushes_)
+      if (t >= p.start && t < p.end) f += p.force;
+    return f;
+  }
+
+ private:
+  std::vector<Push> pushes_;
+};
+
+// ---------------------------------------------------------------------------------
+class Whiteboard final : public World {
+ public:
+  static constexpr double kX0 = 0.25, kX1 = 0.65, kY0 = -0.5, kY1 = 0.5, kZ = 0.02;
+  static constexpr double kCell = 0.005, kPadRadius = 0.03, kLatency = 0.3;
+  static constexpr double kDropForce = 25.0, kNear = 0.05;
+
+  Whiteboard()
+      : nx_(static_cast<int>(std::lround((kX1 - kX0) / kCell))),
+        ny_(static_cast<int>(std::lround((kY1 - kY0) / kCell))),
+        dirty_(static_cast<std::size_t>(nx_ * ny_), 0) {
+    stains_.reserve(256);
+  }
+
+  const char* name() const noexcept override { return "whiteboard"; }
+  std::vector<std::string> observation_names() const override {
+    return {"eraser", "left", "stain", "at_stain"};
+  }
+  std::vector<std::string> target_names() const override { return {"stain", "eraser"}; }
+
+  bool Observe(int index) const noexcept override {
+    switch (index) {
+      case 0:
+        return eraser_held_;
+      case 1:
+        return left_;
+      case 2:
+        return SeenStain() >= 0;
+      case 3: {
+        const int s = SeenStain();
+        return s >= 0 && in_contact_ &&
+               (x_.head<2>() - stains_[static_cast<std::size_t>(s)].centre.head<2>()).norm() <= kNear;
+      }
+      default:
+        return false;
+    }
+  }
+
+  bool Target(std::string_view name, Vec3& p) const noexcept override {
+    if (name == "stain") {
+      int s = SeenStain();
+      if (s < 0) s = LatestStain();
+      if (s < 0) return false;
+      p = stains_[static_cast<std::size_t>(s)].centre;
+      p.z() = kZ;
+      return true;
+    }
+    if (name == "eraser") {
+      p = eraser_;
+      return true;
+    }
+    return false;
+  }
+
+  std::vector<Surface> Surfaces() const override {
+    Surface board;
+    board.distance = [](const Vec3& x) {
+      const bool over = x.x() >= kX0 && x.x() <= kX1 && x.y() >= kY0 && x.y() <= kY1;
+      return over ? x.z() - kZ : 1.0;
+    };
+    board.normal = [](const Vec3&) { return Vec3(Vec3::UnitZ()); };
+    return {board};
+  }
+  // Never deeper than 1 cm into the board: the CBF also bounds the pressing force.
+  std::vector<WorldBarrier> Barriers() const override { return {{Vec3::UnitZ(), kZ - 0.01}}; }
+
+  bool Accepts(const WorldEvent& e, std::string& why) const override {
+    switch (e.kind) {
+      case WorldEvent::Kind::kChoose:
+        if (e.value == "left" || e.value == "right") return true;
+        why = "the whiteboard's choice is left or right";
+        return false;
+      case WorldEvent::Kind::kStain:
+        if (e.position.x() - e.radius >= kX0 && e.position.x() + e.radius <= kX1 &&
+            e.position.y() - e.radius >= kY0 && e.position.y() + e.radius <= kY1 && e.radius > 0)
+          return true;
+        why = "a stain must lie on the board (x 0.25..0.65 m, y -0.5..0.5 m)";
+        return false;
+      case WorldEvent::Kind::kDropEraser:
+      case WorldEvent::Kind::kPush:
+        return true;
+      default:
+        why = "the whiteboard has stains, an eraser, a choice and pushes";
+        return false;
+    }
+  }
+
+  void Apply(const WorldEvent& e) override {
+    switch (e.kind) {
+      case WorldEvent::Kind::kChoose:
+        left_ = e.value == "left";
+        break;
+      case WorldEvent::Kind::kStain:
+        AddStain(e);
+        break;
+      case WorldEvent::Kind::kDropEraser:
+        Drop();
+        break;
+      case WorldEvent::Kind::kPush:
+        pushes_.Add(e);
+        break;
+      default:
+        break;
+    }
+  }
+
+  void Update(const PlantState& s, double t, double dt) noexcept override {
+    t_ = t;
+    x_ = s.x;
+    in_contact_ = s.contact_surface == 0 && s.contact_force.norm() > 1.0;
+    if (in_contact_) stats_.contact_time += dt;
+    if (eraser_held_) {
+      eraser_ = s.x;
+      if (PushForce(t).norm() > kDropForce) Drop();
+    }
+    if (!in_contact_) return;
+    // Sweep the cells under the pad; a stain is gone when < 5 % of it is left.
+    const int r = static_cast<int>(std::ceil(kPadRadius / kCell));
+    const int ci = static_cast<int>((s.x.x() - kX0) / kCell), cj = static_cast<int>((s.x.y() - kY0) / kCell);
+    for (int i = std::max(0, ci - r); i <= std::min(nx_ - 1, ci + r); ++i) {
+      for (int j = std::max(0, cj - r); j <= std::min(ny_ - 1, cj + r); ++j) {
+        const double cx = kX0 + (i + 0.5) * kCell, cy = kY0 + (j + 0.5) * kCell;
+        if (std::hypot(cx - s.x.x(), cy - s.x.y()) > kPadRadius) continue;
+        std::uint8_t& cell = dirty_[static_cast<std::size_t>(i * ny_ + j)];
+        if (cell == 0) continue;
+        cell = 0;
+        for (Stain& st : stains_) {
+          if (st.removed < 0 && std::hypot(cx - st.centre.x(), cy - st.centre.y()) <= st.radius) {
+            if (--st.dirty < 0.05 * st.cells) {
+              st.removed = t;
+              ++stats_.stains_removed;
+            }
+          }
+        }
+      }
+    }
+  }
+
+  void OnReached(std::string_view target, double) override {
+    if (target == "eraser" && !eraser_held_) {
+      eraser_held_ = true;  // the gripper closes on it
+      ++stats_.pickups;
+    }
+  }
+  Vec3 PushForce(double t) const noexcept override { return pushes_.At(t); }
+  const WorldStats& stats() const noexcept override { return stats_; }
+
+ private:
+  struct Stain {
+    Vec3 centre;
+    double radius, appeared, removed = -1.0;
+    int cells = 0, dirty = 0;
+  };
+
+  void AddStain(const WorldEvent& e) {
+    if (stains_.size() >= stains_.capacity()) return;
+    Stain st{e.position, e.radius, e.t};
+    for (int i = 0; i < nx_; ++i) {
+      for (int j = 0; j < ny_; ++j) {
+        const double cx = kX0 + (i + 0.5) * kCell, cy = kY0 + (j + 0.5) * kCell;
+        if (std::hypot(cx - e.position.x(), cy - e.position.y()) <= e.radius) {
+          dirty_[static_cast<std::size_t>(i * ny_ + j)] = 1;
+          ++st.cells;
+        }
+      }
+    }
+    st.dirty = st.cells;
+    stains_.push_back(st);
+    ++stats_.stains;
+  }
+
+  void Drop() {
+    if (!eraser_held_) return;
+    eraser_held_ = false;
+    ++stats_.drops;
+    eraser_ = Vec3(std::clamp(x_.x(), kX0 + 0.02, kX1 - 0.02), std::clamp(x_.y(), kY0 + 0.02, kY1 - 0.02), kZ);
+  }
+
+  // The stain the camera currently reports: appeared at least a latency ago, and its
+  // removal not yet seen.
+  int SeenStain() const noexcept {
+    for (std::size_t i = 0; i < stains_.size(); ++i) {
+      const Stain& s = stains_[i];
+      if (t_ - s.appeared >= kLatency && (s.removed < 0 || t_ - s.removed < kLatency))
+        return static_cast<int>(i);
+    }
+    return -1;
+  }
+  int LatestStain() const noexcept {
+    for (std::size_t i = stains_.size(); i-- > 0;)
+      if (stains_[i].removed < 0) return static_cast<int>(i);
+    return -1;
+  }
+
+  int nx_, ny_;
+  std::vector<std::uint8_t> dirty_;
+  std::vector<Stain> stains_;
+  Pushes pushes_;
+  WorldStats stats_;
+  double t_ = 0.0;
+  Vec3 x_ = Vec3::Zero(), eraser_ = Vec3::Zero();
+  bool eraser_held_ = true, left_ = true, in_contact_ = false;
+};
+
+// ---------------------------------------------------------------------------------
+class Mannequin final : public World {
+ public:
+  static constexpr double kDryAfter = 30.0, kSqueeze = 2.0;
+
+  const char* name() const noexcept override { return "mannequin"; }
+  std::vector<std::string> observation_names() const override { return {"wet", "leg", "back", "human"}; }
+  std::vector<std::string> target_names() const override { return {"dip", "bowl"}; }
+  int plot_plane() const noexcept override { return 0; }
+
+  bool Observe(int index) const noexcept override {
+    switch (index) {
+      case 0:
+        return wet_;
+      case 1:
+        return legs_;
+      case 2:
+        return back_;
+      case 3:
+        return human_;
+      default:
+        return false;
+    }
+  }
+  bool Target(std::string_view name, Vec3& p) const noexcept override {
+    if (name == "dip") {
+      p = Vec3(0.62, -0.02, 0.1);
+      return true;
+    }
+    if (name == "bowl") {
+      p = Vec3(0.62, -0.02, 0.25);
+      return true;
+    }
+    return false;
+  }
+
+  // Legs: a cylinder along y (axis x 0.42, z 0.15, r 7 cm); hands: along x (axis
+  // y 0.38, z 0.3, r 3.5 cm); back: z = 0.25 − 1.5 (y − 0.12)² over x 0.28..0.62,
+  // y 0.04..0.22. The bowl stands clear of all three, at (0.62, −0.02).
+  std::vector<Surface> Surfaces() const override {
+    Surface legs, hands, back;
+    legs.distance = [](const Vec3& x) {
+      if (x.y() < -0.55 || x.y() > -0.05) return 1.0;
+      return std::hypot(x.x() - 0.42, x.z() - 0.15) - 0.07;
+    };
+    legs.normal = [](const Vec3& x) { return Vec3(Vec3(x.x() - 0.42, 0, x.z() - 0.15).normalized()); };
+    hands.distance = [](const Vec3& x) {
+      if (x.x() < 0.25 || x.x() > 0.55) return 1.0;
+      return std::hypot(x.y() - 0.38, x.z() - 0.3) - 0.035;
+    };
+    hands.normal = [](const Vec3& x) { return Vec3(Vec3(0, x.y() - 0.38, x.z() - 0.3).normalized()); };
+    back.distance = [](const Vec3& x) {
+      if (x.x() < 0.28 || x.x() > 0.62 || x.y() < 0.04 || x.y() > 0.22) return 1.0;
+      const double dy = x.y() - 0.12, slope = -3.0 * dy;
+      return (x.z() - (0.25 - 1.5 * dy * dy)) / std::sqrt(1 + slope * slope);
+    };
+    back.normal = [](const Vec3& x) {
+      const double slope = -3.0 * (x.y() - 0.12);
+      return Vec3(Vec3(0, -slope, 1).normalized());
+    };
+    return {legs, hands, back};
+  }
+  std::vector<WorldBarrier> Barriers() const override { return {{Vec3::UnitZ(), 0.03}}; }
+
+  bool Accepts(const WorldEvent& e, std::string& why) const override {
+    switch (e.kind) {
+      case WorldEvent::Kind::kChoose:
+        if (e.value == "legs" || e.value == "hands") return true;
+        why = "the mannequin's choice is legs or hands";
+        return false;
+      case WorldEvent::Kind::kGesture:
+        if (e.value == "back" || e.value == "none") return true;
+        why = "a gesture is back or none";
+        return false;
+      case WorldEvent::Kind::kPerson:
+        if (e.value == "enter" || e.value == "leave") return true;
+        why = "a person does enter or leave";
+        return false;
+      case WorldEvent::Kind::kDryTowel:
+      case WorldEvent::Kind::kPush:
+        return true;
+      default:
+        why = "the mannequin has a choice, gestures, a person, a towel and pushes";
+        return false;
+    }
+  }
+  void Apply(const WorldEvent& e) override {
+    switch (e.kind) {
+      case WorldEvent::Kind::kChoose:
+        legs_ = e.value == "legs";
+        break;
+      case WorldEvent::Kind::kGesture:
+        back_ = e.value == "back";
+        break;
+      case WorldEvent::Kind::kPerson:
+        human_ = e.value == "enter";
+        squeeze_end_ = -1;
+        break;
+      case WorldEvent::Kind::kDryTowel:
+        wet_ = false;
+        break;
+      case WorldEvent::Kind::kPush:
+        pushes_.Add(e);
+        break;
+      default:
+        break;
+    }
+  }
+  void Update(const PlantState& s, double t, double dt) noexcept override {
+    if (s.contact_surface >= 0 && s.contact_force.norm() > 1.0) stats_.contact_time += dt;
+    if (wet_ && t - last_dip_ >= kDryAfter) wet_ = false;
+    if (squeeze_end_ >= 0 && t >= squeeze_end_) {
+      human_ = false;
+      squeeze_end_ = -1;
+      ++stats_.squeezes;
+    }
+  }
+  void OnReached(std::string_view target, double t) override {
+    if (target == "dip") {
+      wet_ = true;
+      last_dip_ = t;
+      ++stats_.dips;
+    } else if (target == "bowl" && human_ && squeeze_end_ < 0) {
+      squeeze_end_ = t + kSqueeze;
+    }
+  }
+  Vec3 PushForce(double t) const noexcept override { return pushes_.At(t); }
+  const WorldStats& stats() const noexcept override { return stats_; }
+
+ private:
+  Pushes pushes_;
+  WorldStats stats_;
+  bool wet_ = true, legs_ = true, back_ = false, human_ = false;
+  double last_dip_ = 0.0, squeeze_end_ = -1.0;
+};
+
+}  // namespace
+
+std::unique_ptr<World> MakeWorld(std::string_view name) {
+  if (name == "whiteboard") return std::make_unique<Whiteboard>();
+  if (name == "mannequin") return std::make_unique<Mannequin>();
+  return nullptr;
+}
+
+std::vector<std::string> WorldNames() { return {"whiteboard", "mannequin"}; }
+
+}  // namespace rtlplan::sim
