@@ -38,6 +38,7 @@ add_subdirectory(modules/motion)
 add_subdirectory(modules/learn)
 add_subdirectory(modules/control)
 add_subdirectory(modules/sim)
+add_subdirectory(modules/runtime)
 
 if(RTLPLAN_BUILD_APPS)
   add_subdirectory(apps/cli)

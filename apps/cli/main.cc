@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   rtlplan::cli::AddTranslateCommand(app, runner);
   rtlplan::cli::AddSpecCommands(app, runner);
   rtlplan::cli::AddLearnCommands(app, runner);
+  rtlplan::cli::AddRunCommand(app, runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

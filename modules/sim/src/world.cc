@@ -36,7 +36,7 @@ class Whiteboard final : public World {
  public:
   static constexpr double kX0 = 0.25, kX1 = 0.65, kY0 = -0.5, kY1 = 0.5, kZ = 0.02;
   static constexpr double kCell = 0.005, kPadRadius = 0.03, kLatency = 0.3;
-  static constexpr double kDropForce = 25.0, kNear = 0.05;
+  static constexpr double kDropForce = 25.0, kNear = 0.05, kGripperClose = 0.3;
 
   Whiteboard()
       : nx_(static_cast<int>(std::lround((kX1 - kX0) / kCell))),
@@ -60,9 +60,12 @@ class Whiteboard final : public World {
       case 2:
         return SeenStain() >= 0;
       case 3: {
+        // near(x, stain): within the reach's ε (5 cm) of the stain's centre on the board.
         const int s = SeenStain();
-        return s >= 0 && in_contact_ &&
-               (x_.head<2>() - stains_[static_cast<std::size_t>(s)].centre.head<2>()).norm() <= kNear;
+        if (s < 0) return false;
+        Vec3 c = stains_[static_cast<std::size_t>(s)].centre;
+        c.z() = kZ;
+        return (x_ - c).norm() <= kNear;
       }
       default:
         return false;
@@ -127,7 +130,7 @@ class Whiteboard final : public World {
         AddStain(e);
         break;
       case WorldEvent::Kind::kDropEraser:
-        Drop();
+        Drop(Vec3::Zero());
         break;
       case WorldEvent::Kind::kPush:
         pushes_.Add(e);
@@ -142,9 +145,19 @@ class Whiteboard final : public World {
     x_ = s.x;
     in_contact_ = s.contact_surface == 0 && s.contact_force.norm() > 1.0;
     if (in_contact_) stats_.contact_time += dt;
+    // A push over the threshold knocks the eraser out (once per push: on its rising edge).
+    const Vec3 push = PushForce(t);
+    const bool hard = push.norm() > kDropForce;
     if (eraser_held_) {
       eraser_ = s.x;
-      if (PushForce(t).norm() > kDropForce) Drop();
+      if (hard && !was_hard_) Drop(push);
+    }
+    was_hard_ = hard;
+    // The gripper closes on the eraser a moment after the reach completed.
+    if (closing_ >= 0 && t >= closing_) {
+      closing_ = -1;
+      eraser_held_ = true;
+      ++stats_.pickups;
     }
     if (!in_contact_) return;
     // Sweep the cells under the pad; a stain is gone when < 5 % of it is left.
@@ -169,11 +182,8 @@ class Whiteboard final : public World {
     }
   }
 
-  void OnReached(std::string_view target, double) override {
-    if (target == "eraser" && !eraser_held_) {
-      eraser_held_ = true;  // the gripper closes on it
-      ++stats_.pickups;
-    }
+  void OnReached(std::string_view target, double t) override {
+    if (target == "eraser" && !eraser_held_ && closing_ < 0) closing_ = t + kGripperClose;
   }
   Vec3 PushForce(double t) const noexcept override { return pushes_.At(t); }
   const WorldStats& stats() const noexcept override { return stats_; }
@@ -202,11 +212,16 @@ class Whiteboard final : public World {
     ++stats_.stains;
   }
 
-  void Drop() {
+  // The eraser falls onto the board, thrown 12 cm along a push (straight down otherwise).
+  void Drop(const Vec3& push) {
     if (!eraser_held_) return;
     eraser_held_ = false;
+    closing_ = -1;
     ++stats_.drops;
-    eraser_ = Vec3(std::clamp(x_.x(), kX0 + 0.02, kX1 - 0.02), std::clamp(x_.y(), kY0 + 0.02, kY1 - 0.02), kZ);
+    Vec3 at = x_;
+    const Vec3 flat(push.x(), push.y(), 0.0);
+    if (flat.norm() > 1e-9) at += 0.12 * flat.normalized();
+    eraser_ = Vec3(std::clamp(at.x(), kX0 + 0.02, kX1 - 0.02), std::clamp(at.y(), kY0 + 0.02, kY1 - 0.02), kZ);
   }
 
   // The stain the camera currently reports: appeared at least a latency ago, and its
@@ -232,7 +247,8 @@ class Whiteboard final : public World {
   WorldStats stats_;
   double t_ = 0.0;
   Vec3 x_ = Vec3::Zero(), eraser_ = Vec3::Zero();
-  bool eraser_held_ = true, left_ = true, in_contact_ = false;
+  bool eraser_held_ = true, left_ = true, in_contact_ = false, was_hard_ = false;
+  double closing_ = -1.0;  // when the gripper will have closed on the eraser
 };
 
 // ---------------------------------------------------------------------------------

@@ -44,8 +44,7 @@ TEST(Whiteboard, StainsGoOnlyWhenSweptInContact) {
   for (int k = 0; k < 2000; ++k, t += 1e-3) w->Update(OnBoard(Vec3(0.45, 0.2, 0), false), t, 1e-3);
   EXPECT_EQ(w->stats().stains_removed, 0);
   // Wiping circles over it in contact does.
-  w->Update(OnBoard(Vec3(0.45, 0.2, 0), true), t, 1e-3);
-  EXPECT_TRUE(w->Observe(3));
+  EXPECT_TRUE(w->Observe(3));  // near the stain
   for (int k = 0; k < 4000 && w->stats().stains_removed == 0; ++k, t += 1e-3) {
     const double phi = 2 * std::numbers::pi * k / 1000.0;
     w->Update(OnBoard(Vec3(0.45 + 0.02 * std::cos(phi), 0.2 + 0.02 * std::sin(phi), 0), true), t, 1e-3);
@@ -74,8 +73,11 @@ TEST(Whiteboard, AHardPushDropsTheEraserAndAReachPicksItUp) {
   EXPECT_FALSE(w->Observe(0));
   Vec3 eraser;
   ASSERT_TRUE(w->Target("eraser", eraser));
-  EXPECT_LT((eraser - Vec3(0.5, 0.1, 0.02)).norm(), 1e-12);  // under the tool, on the board
+  EXPECT_LT((eraser - Vec3(0.5, 0.22, 0.02)).norm(), 1e-12);  // thrown 12 cm along the push
   w->OnReached("eraser", 4.0);
+  w->Update(OnBoard(Vec3(0.5, 0.22, 0), false), 4.1, 1e-3);
+  EXPECT_FALSE(w->Observe(0));  // the gripper is closing
+  w->Update(OnBoard(Vec3(0.5, 0.22, 0), false), 4.31, 1e-3);
   EXPECT_TRUE(w->Observe(0));
   EXPECT_EQ(w->stats().drops, 1);
   EXPECT_EQ(w->stats().pickups, 1);

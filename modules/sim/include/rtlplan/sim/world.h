@@ -9,10 +9,10 @@
 /// removed when less than 5 % of their cells are still dirty). A camera reports a
 /// stain after a detection latency (0.3 s), and its removal after the same. The
 /// gripper holds an eraser; it drops when the tool is pushed harder than 25 N or
-/// when a script says so, lands on the board under the tool, and is picked up when
-/// the reach to it completes and the gripper closes. The user chooses the left or
-/// the right half. Observations: `eraser`, `left`, `stain`, `at_stain` (the pad on
-/// the stain: within 5 cm of its centre, in contact). Reach targets: `stain`, `eraser`.
+/// when a script says so (once per push), lands on the board 12 cm along the push,
+/// and is picked up when the reach to it completes and the gripper has closed (0.3 s). The user chooses the left or
+/// the right half. Observations: `eraser`, `left`, `stain`, `at_stain` (near(x, stain):
+/// within 5 cm of its centre on the board, the reach's ε). Reach targets: `stain`, `eraser`.
 ///
 /// Mannequin (`mannequin`): legs and hands as cylinders and the back as a curved
 /// surface the pad follows; a towel that dries 30 s after it was dipped; a bowl to

@@ -98,6 +98,9 @@ class Planner {
   /// Back to the initial state, no behaviour yet.
   void Reset() noexcept;
 
+  /// The last tick's decision.
+  const Decision& last_decision() const noexcept { return last_; }
+
   /// The last decision, explained. Allocates.
   Explanation Explain() const;
 

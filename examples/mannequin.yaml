@@ -1,0 +1,22 @@
+# The mannequin task of the paper's Fig. 5, closed loop: `rtlplan run examples/mannequin.yaml`.
+# Wipe the legs or the hands as the user chose, the back when the person gestures
+# at it; dip the towel when it has dried (30 s after a dip); bring it to the bowl
+# when the person comes to squeeze it.
+name: mannequin (Fig. 5)
+spec: mannequin/mannequin.yaml
+world: mannequin
+plant: kinematic
+duration: 60
+start: ready
+motions:
+  wipe_legs: models/legs.json
+  wipe_hands: models/hands.json
+  wipe_back: models/back.json
+press: 0.03
+events:
+  - {t: 0, choose: legs}
+  - {t: 10, gesture: back}
+  - {t: 18, gesture: none}
+  - {t: 22, choose: hands}
+  - {t: 44, person: enter}
+  - {t: 52, push: [0, 15, 0], duration: 0.3}

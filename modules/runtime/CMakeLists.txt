@@ -1,0 +1,14 @@
+find_package(yaml-cpp REQUIRED)
+
+rtlplan_add_module(NAME runtime
+  SOURCES src/scenario.cc src/runner.cc src/report.cc
+  DEPS rtlplan::core rtlplan::spec rtlplan::task rtlplan::motion rtlplan::ds rtlplan::control
+       rtlplan::sim
+  PRIVATE_DEPS yaml-cpp)
+
+rtlplan_add_test(NAME runtime_unit_tests LABEL unit
+  SOURCES test/scenario_test.cc
+  DEPS rtlplan::runtime)
+rtlplan_add_test(NAME runtime_integration_tests LABEL integration
+  SOURCES test/closed_loop_test.cc
+  DEPS rtlplan::runtime)

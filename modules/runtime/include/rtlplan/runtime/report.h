@@ -1,0 +1,28 @@
+#pragma once
+/// @file
+/// What a run leaves behind: the log (CSV or JSON Lines, one row per log period:
+/// time, q, x, ẋ_ref, behaviour, automaton state and state-set size, σu, barrier
+/// and Lyapunov values, η, contact force) and a report — a Markdown summary with
+/// SVG plots (the tool path on the board or body, the behaviour timeline against
+/// the events, B, V and η over time, the contact force) and verdicts: the trace
+/// satisfies the spec (trace monitor), every STL deadline met and by how much, the
+/// smallest safety-barrier value, what the world says (stains removed, …), pushes
+/// recovered, and loop timing.
+/// Allocates: yes.  Throws: std::runtime_error when a file cannot be written.
+#include <string>
+
+#include "rtlplan/runtime/runner.h"
+
+namespace rtlplan::runtime {
+
+enum class LogFormat { kCsv, kJsonLines };
+
+void WriteLog(const RunResult& result, const std::string& path, LogFormat format);
+
+/// Writes `dir`/report.md and its plots; returns the report's path.
+std::string WriteReport(const RunResult& result, const std::string& dir);
+
+/// A few lines for the terminal: verdicts and figures.
+std::string Summary(const RunResult& result);
+
+}  // namespace rtlplan::runtime

@@ -1,0 +1,391 @@
+#include "rtlplan/runtime/runner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "rtlplan/control/controller.h"
+#include "rtlplan/ds/motion_model.h"
+#include "rtlplan/motion/motion_planner.h"
+#include "rtlplan/sim/kinematic_sim.h"
+#include "rtlplan/spec/spec.h"
+#include "rtlplan/task/analysis.h"
+#include "rtlplan/task/planner.h"
+
+namespace rtlplan::runtime {
+
+bool RunResult::deadlines_met() const noexcept {
+  for (const ReachEpisode& r : reaches) {
+    if (!r.interrupted && (r.reached_at < 0 || r.reached_at > r.start + r.deadline + 1e-9)) return false;
+  }
+  return true;
+}
+
+int RunResult::reaches_met() const noexcept {
+  int n = 0;
+  for (const ReachEpisode& r : reaches)
+    n += !r.interrupted && r.reached_at >= 0 && r.reached_at <= r.start + r.deadline + 1e-9;
+  return n;
+}
+
+namespace {
+
+constexpr double kDt = 1e-3;
+constexpr int kPlannerEvery = 5;  // 200 Hz
+
+// A nominal motion moved onto a world target (its reference's centroid, in x and y),
+// the offset rewritten in place at each start: no allocation.
+class ShiftedMotion final : public ds::NominalMotion {
+ public:
+  explicit ShiftedMotion(std::shared_ptr<ds::NominalMotion> inner)
+      : inner_(std::move(inner)), reference_(inner_->reference()) {
+    for (const Vec3& p : reference_.position) centroid_ += p / static_cast<double>(reference_.position.size());
+  }
+  void MoveTo(const Vec3& target) noexcept {
+    offset_ = Vec3(target.x() - centroid_.x(), target.y() - centroid_.y(), 0.0);
+    const auto& src = inner_->reference().position;
+    for (std::size_t i = 0; i < src.size(); ++i) reference_.position[i] = src[i] + offset_;
+  }
+  Vec3 Velocity(const Vec3& x) const noexcept override { return inner_->Velocity(x - offset_); }
+  const ds::Reference& reference() const noexcept override { return reference_; }
+
+ private:
+  std::shared_ptr<ds::NominalMotion> inner_;
+  ds::Reference reference_;
+  Vec3 centroid_ = Vec3::Zero(), offset_ = Vec3::Zero();
+};
+
+// Wiping presses: near a surface, the nominal velocity gets `press` m/s into it (the
+// authors shift their reference 2 cm into the board for the same effect). The
+// board's barrier bounds how deep that can go.
+class PressingMotion final : public ds::NominalMotion {
+ public:
+  PressingMotion(ds::NominalMotion* inner, const std::vector<sim::Surface>* surfaces, double press)
+      : inner_(inner), surfaces_(surfaces), press_(press) {}
+  Vec3 Velocity(const Vec3& x) const noexcept override {
+    Vec3 v = inner_->Velocity(x);
+    for (const sim::Surface& s : *surfaces_) {
+      if (s.distance(x) < 0.015) {
+        v -= press_ * s.normal(x);
+        break;
+      }
+    }
+    return v;
+  }
+  const ds::Reference& reference() const noexcept override { return inner_->reference(); }
+
+ private:
+  ds::NominalMotion* inner_;
+  const std::vector<sim::Surface>* surfaces_;
+  double press_;
+};
+
+Diagnostic Problem(const std::string& source, std::string message) {
+  Diagnostic d;
+  d.source = source;
+  d.message = std::move(message);
+  return d;
+}
+
+}  // namespace
+
+struct Runner::Impl {
+  Scenario scenario;
+  spec::Spec spec;
+  std::unique_ptr<task::Planner> planner;
+  std::unique_ptr<sim::World> world;
+  std::unique_ptr<sim::Plant> plant;
+  std::vector<sim::Surface> surfaces;
+  motion::MotionConfig motion_config;
+  std::vector<int> observation_index;  // spec observation i -> world observation
+  // Per behaviour: its nominal motion (pressing wrapper) or its reach task.
+  std::vector<std::shared_ptr<ds::NominalMotion>> loaded;
+  std::vector<std::unique_ptr<ShiftedMotion>> shifted;
+  std::vector<std::unique_ptr<PressingMotion>> pressing;
+  std::vector<std::string> anchors;
+};
+
+Runner::Runner(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Runner::~Runner() = default;
+
+Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
+  using R = Result<std::unique_ptr<Runner>>;
+  auto impl = std::make_unique<Impl>();
+  impl->scenario = sc;
+  Result<spec::Spec> spec = spec::LoadSpecFile(sc.spec);
+  if (!spec.ok()) return R::Failure(spec.diagnostics());
+  impl->spec = std::move(spec).value();
+  const spec::Spec& sp = impl->spec;
+  std::vector<Diagnostic> problems;
+  impl->world = sim::MakeWorld(sc.world);
+  if (!impl->world) return R::Failure({Problem(sc.source, "unknown world '" + sc.world + "'")});
+  // Observations: every one the spec reads must come from the world.
+  const std::vector<std::string> provided = impl->world->observation_names();
+  for (const spec::Observation& o : sp.observations) {
+    const auto it = std::find(provided.begin(), provided.end(), o.name);
+    if (it == provided.end()) {
+      std::string list;
+      for (const auto& p : provided) list += (list.empty() ? "" : ", ") + p;
+      problems.push_back(Problem(sc.source, "the spec observes '" + o.name + "', which the " + sc.world +
+                                                " world does not provide (it provides " + list + ")"));
+      continue;
+    }
+    impl->observation_index.push_back(static_cast<int>(it - provided.begin()));
+  }
+  // Plant and world surfaces.
+  if (sc.plant == "kinematic") {
+    impl->plant = std::make_unique<sim::KinematicSim>();
+  } else {
+    problems.push_back(Problem(sc.source, "plant '" + sc.plant +
+                                              "' is not available in this build (use plant: kinematic)"));
+  }
+  impl->surfaces = impl->world->Surfaces();
+  // Behaviours: motions loaded (and moved or pressing), reach targets checked.
+  const std::vector<std::string> targets = impl->world->target_names();
+  impl->loaded.resize(sp.behaviours.size());
+  impl->shifted.resize(sp.behaviours.size());
+  impl->pressing.resize(sp.behaviours.size());
+  impl->anchors.resize(sp.behaviours.size());
+  for (std::size_t b = 0; b < sp.behaviours.size(); ++b) {
+    const spec::Behaviour& beh = sp.behaviours[b];
+    if (beh.kind == spec::BehaviourKind::kReach) {
+      if (!beh.reach.target_position &&
+          std::find(targets.begin(), targets.end(), beh.reach.target) == targets.end())
+        problems.push_back(Problem(sc.source, "behaviour '" + beh.name + "' reaches '" + beh.reach.target +
+                                                  "', which is not a target of the " + sc.world + " world"));
+      continue;
+    }
+    const auto it = sc.motions.find(beh.motion);
+    if (it == sc.motions.end()) {
+      problems.push_back(Problem(sc.source, "behaviour '" + beh.name + "' runs motion '" + beh.motion +
+                                                "': add it to the scenario's 'motions'"));
+      continue;
+    }
+    Result<ds::MotionModel> model = ds::LoadMotionModel(it->second.model);
+    if (!model.ok()) {
+      for (const auto& d : model.diagnostics()) problems.push_back(d);
+      continue;
+    }
+    impl->loaded[b] = model.value().motion;
+    ds::NominalMotion* base = impl->loaded[b].get();
+    if (!it->second.anchor.empty()) {
+      if (std::find(targets.begin(), targets.end(), it->second.anchor) == targets.end()) {
+        problems.push_back(Problem(sc.source, "motion '" + beh.motion + "' is moved onto '" + it->second.anchor +
+                                                  "', which is not a target of the " + sc.world + " world"));
+        continue;
+      }
+      impl->shifted[b] = std::make_unique<ShiftedMotion>(impl->loaded[b]);
+      impl->anchors[b] = it->second.anchor;
+      base = impl->shifted[b].get();
+    }
+    impl->pressing[b] = std::make_unique<PressingMotion>(base, &impl->surfaces, sc.press);
+  }
+  if (HasErrors(problems)) return R::Failure(std::move(problems));
+  // The task planner and the motion planner's safety set: the world's barriers and
+  // the workspace box.
+  impl->planner = std::make_unique<task::Planner>(task::PlannerConfigFromSpec(sp));
+  for (const sim::WorldBarrier& w : impl->world->Barriers())
+    impl->motion_config.half_spaces.push_back({w.normal, w.offset});
+  impl->motion_config.half_spaces.push_back({Vec3::UnitX(), 0.15});
+  impl->motion_config.half_spaces.push_back({-Vec3::UnitX(), -0.80});
+  impl->motion_config.half_spaces.push_back({Vec3::UnitY(), -0.70});
+  impl->motion_config.half_spaces.push_back({-Vec3::UnitY(), -0.70});
+  impl->motion_config.half_spaces.push_back({-Vec3::UnitZ(), -0.80});
+  return std::unique_ptr<Runner>(new Runner(std::move(impl)));
+}
+
+RunResult Runner::Run(const RunOptions& options) {
+  Impl& m = *impl_;
+  const Scenario& sc = m.scenario;
+  const spec::Spec& sp = m.spec;
+  RunResult r;
+  r.duration = options.duration > 0 ? options.duration : sc.duration;
+  r.plant = m.plant->name();
+  r.world_name = sc.world;
+  r.scenario_name = sc.name;
+  for (const auto& b : sp.behaviours) r.behaviours.push_back(b.name);
+  for (const auto& o : sp.observations) r.observations.push_back(o.name);
+  r.events = sc.events;
+
+  // Fresh state for the episode (the world is rebuilt: Run can be called again).
+  m.world = sim::MakeWorld(sc.world);
+  m.plant->Reset(sc.start);
+  m.plant->SetSurfaces(m.surfaces);
+  m.planner->Reset();
+  motion::MotionPlanner mp(m.motion_config);
+  control::CommandShaper shaper;
+  const long ticks = std::lround(r.duration / kDt);
+  const long log_every = std::max(1L, std::lround(options.log_every / kDt));
+  // Everything the loop writes, sized up front.
+  r.log.reserve(static_cast<std::size_t>(ticks / log_every + 2));
+  r.letter_sigma.reserve(static_cast<std::size_t>(ticks / kPlannerEvery + 2));
+  r.letter_behaviour.reserve(static_cast<std::size_t>(ticks / kPlannerEvery + 2));
+  r.reaches.reserve(1024);
+  r.switches.reserve(4096);
+  r.pushes.reserve(sc.events.size() + 1);
+  for (const auto& e : sc.events) {
+    if (e.kind == sim::WorldEvent::Kind::kPush) r.pushes.push_back({e.t, e.t + e.duration, e.force.norm(), -1});
+  }
+  std::vector<float> tick_us(static_cast<std::size_t>(ticks), 0.0f);
+
+  std::size_t next_event = 0;
+  int current = -2;  // nothing yet
+  bool reach_done = false;
+  task::Valuation sigma = 0;
+  motion::MotionOutput out;
+  const auto wall0 = std::chrono::steady_clock::now();
+  for (long k = 0; k < ticks; ++k) {
+    const double t = static_cast<double>(k) * kDt;
+    const sim::PlantState& s = m.plant->state();
+    // Events due.
+    while (next_event < sc.events.size() && sc.events[next_event].t <= t + 1e-12) {
+      m.world->Apply(sc.events[next_event]);
+      ++next_event;
+    }
+    const auto c0 = std::chrono::steady_clock::now();
+    // 200 Hz: the task planner.
+    if (k % kPlannerEvery == 0) {
+      task::Valuation now = 0;
+      for (std::size_t i = 0; i < m.observation_index.size(); ++i)
+        if (m.world->Observe(m.observation_index[i])) now |= task::Valuation{1} << i;
+      ReachEpisode* reach = current >= 0 && sp.behaviours[static_cast<std::size_t>(current)].durative() && !r.reaches.empty()
+                                ? &r.reaches.back()
+                                : nullptr;
+      bool complete = true;
+      if (reach && !reach_done) {
+        // ‖x − x*‖ ≤ ε now (or the motion planner saw it this period): satisfied.
+        const bool within = out.reached || (s.x - reach->position).norm() <= reach->epsilon;
+        complete = within || t - reach->start >= reach->deadline;
+        if (within && reach->reached_at < 0) {
+          reach->reached_at = t;
+          m.world->OnReached(reach->target, t);
+          // The world may have changed at once (the gripper closed): read it again.
+          now = 0;
+          for (std::size_t i = 0; i < m.observation_index.size(); ++i)
+            if (m.world->Observe(m.observation_index[i])) now |= task::Valuation{1} << i;
+        }
+        if (complete) reach_done = true;
+        if (!complete && now != sigma) reach->interrupted = true;
+      }
+      sigma = now;
+      const task::Decision d = m.planner->Tick(sigma, complete);
+      if (d.status == task::PlanStatus::kDeadlock) ++r.deadlock_ticks;
+      if (d.status == task::PlanStatus::kRejected) ++r.rejected_ticks;
+      const bool restart = d.behaviour == current && current >= 0 &&
+                           sp.behaviours[static_cast<std::size_t>(current)].durative() && reach_done &&
+                           d.status != task::PlanStatus::kHolding;
+      // A reach chosen again right after it completed, still within its ε (the
+      // world has not caught up yet, e.g. the gripper is closing): it goes on as is.
+      bool already_there = false;
+      if (restart) {
+        const spec::Behaviour& beh = sp.behaviours[static_cast<std::size_t>(current)];
+        Vec3 target = beh.reach.target_position.value_or(Vec3::Zero());
+        if (!beh.reach.target_position) m.world->Target(beh.reach.target, target);
+        already_there = (s.x - target).norm() <= beh.reach.epsilon;
+      }
+      if (d.behaviour != current || (restart && !already_there)) {
+        if (reach && !reach_done) reach->interrupted = true;
+        if (d.behaviour != current && r.switches.size() < r.switches.capacity())
+          r.switches.emplace_back(t, d.behaviour);
+        current = d.behaviour;
+        if (current < 0) {
+          mp.SetHold(t);
+        } else {
+          const spec::Behaviour& beh = sp.behaviours[static_cast<std::size_t>(current)];
+          if (beh.durative()) {
+            motion::ReachTask task;
+            Vec3 target = beh.reach.target_position.value_or(Vec3::Zero());
+            if (!beh.reach.target_position) m.world->Target(beh.reach.target, target);
+            task.target = target;
+            task.epsilon = beh.reach.epsilon;
+            task.speed = beh.reach.speed;
+            task.deadline = beh.reach.deadline;
+            mp.SetReach(task, s.x, t);
+            reach_done = false;
+            if (r.reaches.size() < r.reaches.capacity()) {
+              ReachEpisode e;
+              e.behaviour = current;
+              e.target = beh.reach.target;  // short names: no allocation beyond SSO
+              e.position = target;
+              e.start = t;
+              e.epsilon = task.epsilon;
+              e.deadline = task.deadline > 0 ? task.deadline : std::max(1e-3, (s.x - target).norm() / task.speed);
+              r.reaches.push_back(std::move(e));
+            }
+          } else {
+            const auto b = static_cast<std::size_t>(current);
+            if (m.shifted[b]) {
+              Vec3 anchor;
+              if (m.world->Target(m.anchors[b], anchor)) m.shifted[b]->MoveTo(anchor);
+            }
+            mp.SetNominal(m.pressing[b].get(), t);
+          }
+        }
+      }
+      r.letter_sigma.push_back(sigma);
+      r.letter_behaviour.push_back(current);
+    }
+    // 1 kHz: the motion planner and the output stage.
+    const motion::StepStatus st = mp.Step(s.x, t, out);
+    if (st == motion::StepStatus::kRelaxed) ++r.qp_relaxed;
+    shaper.Command(out.x_ref_dot, t);
+    const Vec3 v = shaper.Shape(t, kDt);
+    tick_us[static_cast<std::size_t>(k)] =
+        std::chrono::duration<float, std::micro>(std::chrono::steady_clock::now() - c0).count();
+    r.min_barrier = std::min(r.min_barrier, out.barrier);
+    if (!r.reaches.empty() && !reach_done && current == r.reaches.back().behaviour)
+      r.reaches.back().min_distance = std::min(r.reaches.back().min_distance, (s.x - out.target).norm());
+    // The plant and the world.
+    const Vec3 push = m.world->PushForce(t);
+    m.plant->Step({v, push}, kDt);
+    m.world->Update(m.plant->state(), t + kDt, kDt);
+    // Recovery from pushes: back within 1 cm of a nominal motion's reference.
+    for (PushRecovery& p : r.pushes) {
+      if (p.recovered_at < 0 && t >= p.end && current >= 0 &&
+          !sp.behaviours[static_cast<std::size_t>(current)].durative() && std::sqrt(out.lyapunov) < 0.01)
+        p.recovered_at = t;
+    }
+    if (k % log_every == 0) {
+      LogRecord rec;
+      rec.t = t;
+      rec.q = s.q;
+      rec.x = s.x;
+      rec.x_ref_dot = v;
+      rec.target = out.target;
+      rec.behaviour = current;
+      const task::Decision& last = m.planner->last_decision();
+      rec.state = last.state;
+      rec.state_set = last.num_states_in_set;
+      rec.plan_status = static_cast<std::uint8_t>(last.status);
+      rec.sigma_u = sigma;
+      rec.barrier = out.barrier;
+      rec.stl_barrier = out.stl_barrier;
+      rec.lyapunov = out.lyapunov;
+      rec.eta = out.eta;
+      rec.contact_force = m.plant->state().contact_force.norm();
+      rec.qp_status = static_cast<std::uint8_t>(out.qp_status);
+      rec.blending = out.blending;
+      r.log.push_back(rec);
+    }
+  }
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  r.qp_infeasible = mp.counters().infeasible;
+  r.watchdog_trips = shaper.watchdog_trips();
+  r.world = m.world->stats();
+  // Loop timing.
+  std::sort(tick_us.begin(), tick_us.end());
+  if (!tick_us.empty()) {
+    r.tick_p50_us = tick_us[tick_us.size() / 2];
+    r.tick_p99_us = tick_us[std::min(tick_us.size() - 1, tick_us.size() * 99 / 100)];
+    r.tick_max_us = tick_us.back();
+  }
+  // The trace against the spec: no prefix rejected, and the run's last letter,
+  // repeated, accepted.
+  task::TraceMonitor monitor(m.planner->config());
+  for (std::size_t i = 0; i < r.letter_sigma.size(); ++i) monitor.Step(r.letter_sigma[i], r.letter_behaviour[i]);
+  r.trace_violated = monitor.violated();
+  r.final_lasso_accepted = !monitor.violated() && monitor.length() > 0 && monitor.LassoAccepted(monitor.length() - 1);
+  return r;
+}
+
+}  // namespace rtlplan::runtime
