@@ -19,7 +19,8 @@ ds::Mlp RandomMlp(std::vector<int> sizes) {
     l.weight.resize(sizes[k + 1], sizes[k]);
     l.bias.resize(sizes[k + 1]);
     for (int r = 0; r < sizes[k + 1]; ++r) {
-      for (int c = 0; c < sizes[k]; ++c) l.weight(r, c) = n(rng) / std::sqrt(static_cast<float>(sizes[k]));
+      for (int c = 0; c < sizes[k]; ++c)
+        l.weight(r, c) = n(rng) / std::sqrt(static_cast<float>(sizes[k]));
       l.bias[r] = 0.1f * n(rng);
     }
     layers.push_back(std::move(l));

@@ -125,7 +125,8 @@ int RunLearn(const LearnOptions& o, Streams& s) {
     training["push_sigma_m"] = o.push_sigma;
     training["recipe"] = "RK4 windows K=8 then K=30, pushes lambda 20, Adam, best checkpoint";
   } else {
-    s.err << "rtlplan learn: error: unknown method '" << o.method << "' (expected node or fourier)\n";
+    s.err << "rtlplan learn: error: unknown method '" << o.method
+          << "' (expected node or fourier)\n";
     return 2;
   }
   const double seconds =
@@ -140,18 +141,20 @@ int RunLearn(const LearnOptions& o, Streams& s) {
   training["pushed_path_distance_mean_m"] = report.path_distance_mean;
   training["pushed_path_distance_max_m"] = report.path_distance_max;
   training["period_s"] = report.period;
-  if (fs::path(o.output).has_parent_path()) fs::create_directories(fs::path(o.output).parent_path());
+  if (fs::path(o.output).has_parent_path())
+    fs::create_directories(fs::path(o.output).parent_path());
   ds::SaveMotionModel(o.output, *motion, training.dump());
   fs::path stem(o.output);
   if (stem.extension() == ".json" || stem.extension() == ".npy") stem.replace_extension();
   if (!o.quiet)
-    s.err << "trained " << o.method << " model in " << std::fixed << std::setprecision(1)
-          << seconds << " s\n";
+    s.err << "trained " << o.method << " model in " << std::fixed << std::setprecision(1) << seconds
+          << " s\n";
   s.out << learn::FormatReport(report);
   s.out << "wrote " << stem.string() << ".json";
   if (o.method == "node") s.out << " and " << stem.string() << ".npy";
   if (!o.no_plot) {
-    const std::string svg = learn::PlotSvg(*motion, demos, report, stem.filename().string() + " (" + o.method + ")");
+    const std::string svg =
+        learn::PlotSvg(*motion, demos, report, stem.filename().string() + " (" + o.method + ")");
     std::ofstream(stem.string() + ".svg") << svg;
     s.out << ", plot " << stem.string() << ".svg";
   }
@@ -199,18 +202,25 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
   CLI::App* learn = app.add_subcommand(
       "learn", "learn a nominal motion from demonstrations (.npy, .csv, .txt drawings)");
   learn->add_option("demos", o->demos, "demonstration files")->required()->check(CLI::ExistingFile);
-  learn->add_option("-o,--output", o->output, "the model: writes MODEL.json (+ MODEL.npy, MODEL.svg)")
+  learn
+      ->add_option("-o,--output", o->output,
+                   "the model: writes MODEL.json (+ MODEL.npy, MODEL.svg)")
       ->required();
   learn->add_option("--method", o->method, "node (Neural ODE, needs libtorch) or fourier")
       ->capture_default_str();
-  learn->add_option("--samples", o->samples, "resample each demo to N points")->capture_default_str();
+  learn->add_option("--samples", o->samples, "resample each demo to N points")
+      ->capture_default_str();
   learn->add_option("--harmonics", o->harmonics, "fourier: harmonics H")->capture_default_str();
-  learn->add_option("--gain", o->gain, "fourier: pull towards the curve, 1/s")->capture_default_str();
-  learn->add_option("--look-ahead", o->look_ahead, "target look-ahead L, samples")->capture_default_str();
-  learn->add_option("--iterations", o->iterations, "node: total iterations (default: the recipe's 1500)");
+  learn->add_option("--gain", o->gain, "fourier: pull towards the curve, 1/s")
+      ->capture_default_str();
+  learn->add_option("--look-ahead", o->look_ahead, "target look-ahead L, samples")
+      ->capture_default_str();
+  learn->add_option("--iterations", o->iterations,
+                    "node: total iterations (default: the recipe's 1500)");
   learn->add_option("--max-seconds", o->max_seconds, "node: stop training after this long");
   learn->add_option("--seed", o->seed, "node: random seed")->capture_default_str();
-  learn->add_option("--batch", o->batch, "node: window starts per iteration")->capture_default_str();
+  learn->add_option("--batch", o->batch, "node: window starts per iteration")
+      ->capture_default_str();
   learn->add_option("--push-sigma", o->push_sigma, "node: push off the path for the windows, m")
       ->capture_default_str();
   learn->add_flag("-q,--quiet", o->quiet, "no progress bar");
@@ -218,9 +228,10 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
   learn->callback([o, &runner] { runner = [o](Streams& s) { return RunLearn(*o, s); }; });
 
   auto d = std::make_shared<DemosOptions>();
-  CLI::App* demos = app.add_subcommand(
-      "demos", "write synthetic human-like demonstrations as CSV (wipe_left, wipe_right, "
-               "wipe_stain, legs, hands, back, or all)");
+  CLI::App* demos =
+      app.add_subcommand("demos",
+                         "write synthetic human-like demonstrations as CSV (wipe_left, wipe_right, "
+                         "wipe_stain, legs, hands, back, or all)");
   demos->add_option("kind", d->kind, "the motion, or all")->required();
   demos->add_option("-o,--output", d->output, "directory")->capture_default_str();
   demos->add_option("-n,--count", d->count, "demos per motion")->capture_default_str();

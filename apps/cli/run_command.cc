@@ -47,13 +47,15 @@ int RunScenario(const RunCliOptions& o, Streams& s) {
   const runtime::RunResult r = runner.value()->Run();
   s.out << runtime::Summary(r);
   if (!o.log.empty()) {
-    runtime::WriteLog(r, o.log, o.format == "jsonl" ? runtime::LogFormat::kJsonLines : runtime::LogFormat::kCsv);
+    runtime::WriteLog(
+        r, o.log, o.format == "jsonl" ? runtime::LogFormat::kJsonLines : runtime::LogFormat::kCsv);
     s.out << "log: " << o.log << "\n";
   }
-  const std::string dir = o.report.empty()
-                              ? (std::filesystem::path("rtlplan-runs") /
-                                 std::filesystem::path(o.scenario).stem()).string()
-                              : o.report;
+  const std::string dir =
+      o.report.empty()
+          ? (std::filesystem::path("rtlplan-runs") / std::filesystem::path(o.scenario).stem())
+                .string()
+          : o.report;
   s.out << "report: " << runtime::WriteReport(r, dir) << "\n";
   return r.satisfied() && r.deadlines_met() && r.min_barrier >= -1e-6 ? 0 : 3;
 }
@@ -62,8 +64,11 @@ int RunScenario(const RunCliOptions& o, Streams& s) {
 
 void AddRunCommand(CLI::App& app, Runner& runner) {
   auto o = std::make_shared<RunCliOptions>();
-  CLI::App* run = app.add_subcommand("run", "run a scenario in closed loop: planner, motion, robot, world");
-  run->add_option("scenario", o->scenario, "the scenario (YAML)")->required()->check(CLI::ExistingFile);
+  CLI::App* run =
+      app.add_subcommand("run", "run a scenario in closed loop: planner, motion, robot, world");
+  run->add_option("scenario", o->scenario, "the scenario (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
   run->add_option("--log", o->log, "write the log here");
   run->add_option("--format", o->format, "log format: csv or jsonl")
       ->check(CLI::IsMember({"csv", "jsonl"}))

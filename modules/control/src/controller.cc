@@ -20,7 +20,8 @@ Mat3 PassiveDsController::Damping(const Vec3& v) const noexcept {
   if (n < 1e-6) return gains_.lambda1 * Mat3::Identity();
   // Q = [e1 e2 e3], e1 along v; D = λ1 I + (λ0 − λ1) e1 e1ᵀ.
   const Vec3 e1 = v / n;
-  return gains_.lambda1 * Mat3::Identity() + (gains_.lambda0 - gains_.lambda1) * e1 * e1.transpose();
+  return gains_.lambda1 * Mat3::Identity() +
+         (gains_.lambda0 - gains_.lambda1) * e1 * e1.transpose();
 }
 
 Joint7 PassiveDsController::Compute(const Input& in, double dt) noexcept {
@@ -66,8 +67,9 @@ double BrakingAcceleration(double e, double j, double dt) {
 }  // namespace
 
 CommandShaper::CommandShaper(const ShaperConfig& config) : config_(config) {
-  RTLPLAN_THROW_UNLESS(config.v_max > 0 && config.a_max > 0 && config.j_max > 0 && config.timeout > 0,
-                       config.v_max, config.a_max, config.j_max, config.timeout);
+  RTLPLAN_THROW_UNLESS(
+      config.v_max > 0 && config.a_max > 0 && config.j_max > 0 && config.timeout > 0, config.v_max,
+      config.a_max, config.j_max, config.timeout);
 }
 
 void CommandShaper::Reset() noexcept {
@@ -92,8 +94,10 @@ Vec3 CommandShaper::Shape(double t, double dt) noexcept {
   const Vec3 e = target - v_;
   const double en = e.norm();
   const Vec3 a_wanted =
-      en < 1e-12 ? Vec3::Zero()
-                 : Vec3(e / en * std::min({config_.a_max, BrakingAcceleration(en, config_.j_max, dt), en / dt}));
+      en < 1e-12
+          ? Vec3::Zero()
+          : Vec3(e / en *
+                 std::min({config_.a_max, BrakingAcceleration(en, config_.j_max, dt), en / dt}));
   const Vec3 a = a_ + ClampNorm(a_wanted - a_, config_.j_max * dt);
   Vec3 v = v_ + a * dt;
   if (en > 0 && (target - v).dot(e) < 0) v = target;  // numerical overshoot

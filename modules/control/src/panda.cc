@@ -38,7 +38,8 @@ Iso3 DhTransform(double a, double d, double alpha, double theta) {
 
 Iso3 PandaModel::Frame(const Joint7& q, int i) const noexcept {
   Iso3 t = Iso3::Identity();
-  for (int k = 0; k < std::min(i, 7); ++k) t = t * DhTransform(kDh[k].a, kDh[k].d, kDh[k].alpha, q[k]);
+  for (int k = 0; k < std::min(i, 7); ++k)
+    t = t * DhTransform(kDh[k].a, kDh[k].d, kDh[k].alpha, q[k]);
   if (i >= 8) t = t * DhTransform(0, kFlangeLength, 0, 0);
   return t;
 }

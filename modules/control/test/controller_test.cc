@@ -49,14 +49,15 @@ TEST(PassiveDsController, DampingIsAlignedWithTheDesiredVelocity) {
   PassiveDsController c({.lambda0 = 200, .lambda1 = 50});
   const Vec3 v(0.0, 0.3, 0.0);
   const Mat3 d = c.Damping(v);
-  EXPECT_LT((d * v - 200 * v).norm(), 1e-12);                  // along v: λ0
+  EXPECT_LT((d * v - 200 * v).norm(), 1e-12);                         // along v: λ0
   EXPECT_LT((d * Vec3::UnitX() - 50 * Vec3::UnitX()).norm(), 1e-12);  // across: λ1
   EXPECT_LT((c.Damping(Vec3::Zero()) - 50 * Mat3::Identity()).norm(), 1e-12);
 }
 
 TEST(PassiveDsController, NullSpaceTorqueDoesNotAccelerateTheTask) {
   LinearPlant plant;
-  PassiveDsController with({.ns_stiffness = 5.0}), without({.ns_stiffness = 0.0, .ns_damping = 0.0});
+  PassiveDsController with({.ns_stiffness = 5.0}),
+      without({.ns_stiffness = 0.0, .ns_damping = 0.0});
   PassiveDsController::Input in;
   in.jacobian = plant.jacobian;
   in.mass = plant.mass;

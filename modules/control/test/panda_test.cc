@@ -47,7 +47,8 @@ TEST(Panda, FramesAreTheProductOfTheDhMatrices) {
   // Independent: the textbook 4×4 matrix of the modified convention, written out.
   auto dh = [](double a, double d, double alpha, double theta) {
     Eigen::Matrix4d t;
-    const double ct = std::cos(theta), st = std::sin(theta), ca = std::cos(alpha), sa = std::sin(alpha);
+    const double ct = std::cos(theta), st = std::sin(theta), ca = std::cos(alpha),
+                 sa = std::sin(alpha);
     t << ct, -st, 0, a, st * ca, ct * ca, -sa, -d * sa, st * sa, ct * sa, ca, d * ca, 0, 0, 0, 1;
     return t;
   };

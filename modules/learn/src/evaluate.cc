@@ -123,7 +123,8 @@ MotionReport EvaluateMotion(const ds::NominalMotion& motion,
   for (int s = 0; s < options.starts; ++s) {
     Vec3 dir(normal(rng), normal(rng), normal(rng));
     dir.normalize();
-    const Vec3 start = base.position[rng() % static_cast<std::size_t>(n)] + options.perturbation * dir;
+    const Vec3 start =
+        base.position[rng() % static_cast<std::size_t>(n)] + options.perturbation * dir;
     const std::vector<Vec3> path = ds::Rollout(field, start, h, steps);
     double worst = 0;
     std::vector<Vec3> last;
@@ -259,8 +260,10 @@ std::string PlotSvg(const ds::NominalMotion& motion, const std::vector<ds::Demon
   figures.precision(2);
   double worst_rmse = 0;
   for (const double e : report.rmse) worst_rmse = std::max(worst_rmse, e);
-  figures << "demos (grey), one-period rollouts (blue), pushed starts' last period (orange); RMSE &lt;= "
-          << worst_rmse * 1e3 << " mm, path distance &lt;= " << report.path_distance_max * 1e3 << " mm";
+  figures << "demos (grey), one-period rollouts (blue), pushed starts' last period (orange); RMSE "
+             "&lt;= "
+          << worst_rmse * 1e3 << " mm, path distance &lt;= " << report.path_distance_max * 1e3
+          << " mm";
   svg << "<text x=\"8\" y=\"" << height + 33 << "\" font-family=\"sans-serif\" font-size=\"11\">"
       << figures.str() << "</text>\n</svg>\n";
   return svg.str();

@@ -114,7 +114,8 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
     for (std::size_t d = 0; d < demos.size(); ++d) {
       for (int i = 0; i < m; ++i) {
         for (int c = 0; c < 3; ++c)
-          a[static_cast<int>(d) * m + i][c] = static_cast<float>(demos[d].position[static_cast<std::size_t>(i)][c]);
+          a[static_cast<int>(d) * m + i][c] =
+              static_cast<float>(demos[d].position[static_cast<std::size_t>(i)][c]);
       }
     }
   }
@@ -143,7 +144,8 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
     const torch::Tensor k4 = field(x + h * k3);
     return x + (h / 6.0) * (k1 + 2 * k2 + 2 * k3 + k4);
   };
-  torch::optim::Adam optimiser(net->parameters(), torch::optim::AdamOptions(options.phases[0].learning_rate));
+  torch::optim::Adam optimiser(net->parameters(),
+                               torch::optim::AdamOptions(options.phases[0].learning_rate));
 
   int total = 0;
   for (const NodePhase& p : options.phases) total += p.iterations;
@@ -156,7 +158,8 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
   auto checkpoint = [&] {
     ds::Mlp candidate = Export(net, mu, s_in, s_out);
     double rmse = 0;
-    for (const auto& d : demos) rmse += RolloutRmse(candidate, d) / static_cast<double>(demos.size());
+    for (const auto& d : demos)
+      rmse += RolloutRmse(candidate, d) / static_cast<double>(demos.size());
     if (rmse < best_rmse) {
       best_rmse = rmse;
       best_iteration = iteration;
@@ -167,8 +170,9 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
   for (const NodePhase& phase : options.phases) {
     for (int it = 0; it < phase.iterations && !out_of_time; ++it, ++iteration) {
       // Cosine decay from lr to 0.1 lr over the phase.
-      const double lr = phase.learning_rate *
-                        (0.1 + 0.45 * (1 + std::cos(M_PI * it / std::max(1, phase.iterations - 1))));
+      const double lr =
+          phase.learning_rate *
+          (0.1 + 0.45 * (1 + std::cos(M_PI * it / std::max(1, phase.iterations - 1))));
       for (auto& group : optimiser.param_groups())
         static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
       // A minibatch of starts, clean and pushed off the path.
@@ -192,7 +196,9 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
       torch::nn::utils::clip_grad_norm_(net->parameters(), options.gradient_clip);
       optimiser.step();
       const double value = loss.item<double>();
-      if (!std::isfinite(value)) return fail("training diverged (loss is not finite) at iteration " + std::to_string(iteration));
+      if (!std::isfinite(value))
+        return fail("training diverged (loss is not finite) at iteration " +
+                    std::to_string(iteration));
       if (first_n < 25) {
         first_loss += value / 25;
         ++first_n;
@@ -207,7 +213,8 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
   checkpoint();
   for (const double v : recent) last_loss += v / static_cast<double>(recent.size());
   if (first_n > 0 && first_n < 25) first_loss *= 25.0 / first_n;
-  NodeTrainResult result{std::move(*best), best_rmse, best_iteration, iteration, seconds(), first_loss, last_loss};
+  NodeTrainResult result{std::move(*best), best_rmse,  best_iteration, iteration,
+                         seconds(),        first_loss, last_loss};
   return result;
 }
 

@@ -39,7 +39,8 @@ Vec3 Path(MotionKind kind, double phi) {
     }
     case MotionKind::kBack: {  // strokes along x on z = 0.25 − 1.5 (y − 0.12)², back lifted
       const double y = 0.12 + 0.06 * std::sin(2 * phi);
-      return {0.45 - 0.15 * std::cos(phi), y, 0.25 - 1.5 * (y - 0.12) * (y - 0.12) + 0.08 * Lift(phi)};
+      return {0.45 - 0.15 * std::cos(phi), y,
+              0.25 - 1.5 * (y - 0.12) * (y - 0.12) + 0.08 * Lift(phi)};
     }
   }
   return Vec3::Zero();
@@ -100,7 +101,8 @@ Vec3 NominalPath(MotionKind kind, double s) noexcept { return Path(kind, 2 * kPi
 
 std::vector<ds::Demonstration> GenerateDemonstrations(MotionKind kind, int count,
                                                       std::uint64_t seed, int samples) {
-  if (count < 1 || samples < 2) throw std::invalid_argument("GenerateDemonstrations: count >= 1, samples >= 2");
+  if (count < 1 || samples < 2)
+    throw std::invalid_argument("GenerateDemonstrations: count >= 1, samples >= 2");
   std::mt19937_64 rng(seed ^ (0x9e3779b97f4a7c15ULL * (static_cast<std::uint64_t>(kind) + 1)));
   std::normal_distribution<double> normal(0.0, 1.0);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
@@ -139,7 +141,8 @@ std::vector<ds::Demonstration> GenerateDemonstrations(MotionKind kind, int count
       const double t = s * demo.duration;
       for (int a = 0; a < 3; ++a) {
         double tremor = 0.00015 * normal(rng);
-        for (int k = 0; k < 3; ++k) tremor += amp[a][k] * std::sin(2 * kPi * freq[a][k] * t + phase[a][k]);
+        for (int k = 0; k < 3; ++k)
+          tremor += amp[a][k] * std::sin(2 * kPi * freq[a][k] * t + phase[a][k]);
         p[a] += tremor;
       }
       demo.position.push_back(p);

@@ -40,8 +40,10 @@ TEST(LearnFourier, ReportPlotAndModelFile) {
   ds::SaveMotionModel((dir / "wipe").string(), curve, "{\"method\": \"fourier\"}");
   const auto back = ds::LoadMotionModel((dir / "wipe.json").string());
   ASSERT_TRUE(back.ok());
-  EXPECT_LT((back.value().motion->Velocity(demos[0].position[10]) -
-             curve.Velocity(demos[0].position[10])).norm(), 1e-12);
+  EXPECT_LT(
+      (back.value().motion->Velocity(demos[0].position[10]) - curve.Velocity(demos[0].position[10]))
+          .norm(),
+      1e-12);
 }
 
 }  // namespace

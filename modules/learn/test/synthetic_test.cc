@@ -16,11 +16,12 @@ TEST(Synthetic, DemosAreDeterministicClosedAndVaried) {
     EXPECT_EQ(ParseMotionKind(MotionKindName(kind)), kind);
     for (std::size_t d = 0; d < 3; ++d) {
       ASSERT_EQ(a[d].position.size(), 200u);
-      EXPECT_EQ(a[d].position, b[d].position);   // same seed, same demo
-      EXPECT_NE(a[d].position, c[d].position);   // another seed, another demo
+      EXPECT_EQ(a[d].position, b[d].position);  // same seed, same demo
+      EXPECT_NE(a[d].position, c[d].position);  // another seed, another demo
       EXPECT_NEAR(a[d].duration, NominalDuration(kind), 0.15 * NominalDuration(kind));
       // Closed: the last sample within a few mm of the first (tremor and offset only).
-      EXPECT_LT((a[d].position.back() - a[d].position.front()).norm(), 0.004) << MotionKindName(kind);
+      EXPECT_LT((a[d].position.back() - a[d].position.front()).norm(), 0.004)
+          << MotionKindName(kind);
       // Near the nominal path everywhere (warp, offset, scale, tremor: < 2 cm).
       double worst = 0;
       for (int i = 0; i < 200; ++i)
@@ -30,7 +31,8 @@ TEST(Synthetic, DemosAreDeterministicClosedAndVaried) {
     }
     // Demos of the same motion differ from each other by millimetres, not centimetres.
     double spread = 0;
-    for (int i = 0; i < 200; ++i) spread = std::max(spread, (a[0].position[i] - a[1].position[i]).norm());
+    for (int i = 0; i < 200; ++i)
+      spread = std::max(spread, (a[0].position[i] - a[1].position[i]).norm());
     EXPECT_GT(spread, 0.0005);
     EXPECT_LT(spread, 0.03);
   }

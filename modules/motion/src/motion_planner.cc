@@ -23,7 +23,7 @@ MotionPlanner::MotionPlanner(MotionConfig config)
   const int m = static_cast<int>(barriers);
   clf_qp_.Resize(4, 1 + m);
   stl_qp_.Resize(3, 1 + m);
-  projection_qp_.Resize(3, std::max(0, m));
+  projection_qp_.Resize(3, 1 + m);
 }
 
 void MotionPlanner::BeginSwitch(double t) {
@@ -208,6 +208,10 @@ StepStatus MotionPlanner::Command(const Vec3& x, double t, Vec3& cmd, MotionOutp
     q.lb.setConstant(-vmax);
     q.ub.setConstant(vmax);
     out.reached = d.norm() <= reach_.epsilon;
+    // The blend of a switch must keep the tube too: the row goes to the projection.
+    stl_row_ = q.a.row(0).transpose();
+    stl_lo_ = q.lo[0];
+    stl_in_projection_ = !out.reached;
     if (out.reached) {
       // Satisfied: settle on the target (a gentle pull, projected onto safety below).
       cmd = -config_.barrier_gain * d;
@@ -224,6 +228,7 @@ StepStatus MotionPlanner::Command(const Vec3& x, double t, Vec3& cmd, MotionOutp
     // as allowed (safety still enforced by the projection in Step) and report it.
     cmd = ClampNorm(-1e3 * d, config_.max_speed);
     relax_to_projection_ = true;
+    stl_in_projection_ = false;  // it cannot hold: safety only
     return StepStatus::kRelaxed;
   }
   cmd.setZero();
@@ -246,6 +251,7 @@ StepStatus MotionPlanner::Step(const Vec3& x, double t, MotionOutput& out) noexc
   Vec3 cmd = Vec3::Zero();
   out.reached = false;
   relax_to_projection_ = false;
+  stl_in_projection_ = false;
   StepStatus status = Command(x, t, cmd, out);
   if (status == StepStatus::kFallback) {
     if (out.qp_status == qp::SolveStatus::kIterationLimit) {
@@ -257,7 +263,8 @@ StepStatus MotionPlanner::Step(const Vec3& x, double t, MotionOutput& out) noexc
   } else if (status == StepStatus::kRelaxed) {
     ++counters_.relaxed;
   }
-  // Hold and the blend of a switch: project onto the safety constraints.
+  // Hold and the blend of a switch: project onto the safety constraints (and, in a
+  // reach, onto its STL constraint, so that mixing cannot cost the deadline).
   const bool project = mode_ == Mode::kHold || out.reached || relax_to_projection_;
   if (blending_ || project) {
     Vec3 want = cmd;
@@ -270,7 +277,10 @@ StepStatus MotionPlanner::Step(const Vec3& x, double t, MotionOutput& out) noexc
     auto& q = projection_qp_;
     q.h.setOnes();
     q.g = -want;  // min ½|w - want|²
-    AddSafetyRows(q, 0, x, Vec3::Zero());
+    q.a.row(0) = stl_row_.transpose();
+    q.lo[0] = stl_in_projection_ ? stl_lo_ : -qp::kInf;
+    q.hi[0] = qp::kInf;
+    AddSafetyRows(q, 1, x, Vec3::Zero());
     q.lb.setConstant(-config_.max_speed);
     q.ub.setConstant(config_.max_speed);
     if (q.Solve() == qp::SolveStatus::kSolved) {

@@ -134,6 +134,40 @@ TEST(DenseQpProperty, WarmStartGivesTheColdAnswer) {
   }
 }
 
+// More rows than variables, many through one point: full working sets (n active)
+// with more constraints violated by round-off are common. (A round-off step once
+// added an (n+1)-th constraint to a full working set; the closed-loop random
+// schedules of the runtime's integration tests found it.)
+TEST(DenseQpProperty, MoreRowsThanVariables) {
+  const testing::PropertyRun run(20000);
+  DenseQp<3, 7> q;
+  int full = 0;
+  for (int i = 0; i < run.count(); ++i) {
+    auto rng = run.rng(i);
+    std::uniform_real_distribution<double> u(-1, 1);
+    const int n = 2 + static_cast<int>(rng() % 2), m = 5 + static_cast<int>(rng() % 3);
+    q.Resize(n, m);
+    Eigen::Vector3d p(u(rng), u(rng), u(rng));
+    for (int j = 0; j < n; ++j) {
+      q.h[j] = 1.0 + u(rng) * 0.5;
+      q.g[j] = 2.0 * u(rng);
+    }
+    for (int r = 0; r < m; ++r) {
+      for (int j = 0; j < n; ++j) q.a(r, j) = u(rng);
+      // Every row passes (almost) through p: they meet in a corner.
+      q.lo[r] = q.a.row(r).head(n).dot(p.head(n)) - (rng() % 2 ? 0.0 : 1e-13 * u(rng));
+    }
+    q.warm_start = rng() % 2 == 0;
+    const SolveStatus st = q.Solve();
+    ASSERT_LE(q.num_active(), n) << run.Reproduce(i);
+    if (st != SolveStatus::kSolved || test::Magnitude(q) > 1e4) continue;
+    ASSERT_LE(test::KktResidual(q), 1e-8 * test::Magnitude(q)) << run.Reproduce(i) << "\n"
+                                                               << test::Describe(q);
+    full += q.num_active() == n;
+  }
+  EXPECT_GT(full, run.count() / 10);
+}
+
 // The closed-loop sets of reference/qp.md (the benchmark's instances): every
 // instance solved, optimal to 1e-9, and the warm-started answer equal to the cold.
 TEST(DenseQpProperty, ClosedLoopSetsAreSolvedExactly) {

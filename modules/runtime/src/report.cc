@@ -18,9 +18,7 @@ namespace fs = std::filesystem;
 const char* kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
                           "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#7f7f7f"};
 
-std::string Colour(int behaviour) {
-  return behaviour < 0 ? "#bbbbbb" : kPalette[behaviour % 10];
-}
+std::string Colour(int behaviour) { return behaviour < 0 ? "#bbbbbb" : kPalette[behaviour % 10]; }
 
 std::string BehaviourName(const RunResult& r, int b) {
   return b < 0 ? std::string("hold") : r.behaviours[static_cast<std::size_t>(b)];
@@ -95,22 +93,25 @@ std::string TimePlot(const RunResult& r, const std::string& title, const std::st
   svg << "<line x1=\"" << left << "\" y1=\"" << h - bottom << "\" x2=\"" << w - right << "\" y2=\""
       << h - bottom << "\" stroke=\"#666\"/>\n";
   if (lo < 0 && hi > 0)
-    svg << "<line x1=\"" << left << "\" y1=\"" << py(0) << "\" x2=\"" << w - right << "\" y2=\"" << py(0)
-        << "\" stroke=\"#999\" stroke-dasharray=\"4 3\"/>\n";
+    svg << "<line x1=\"" << left << "\" y1=\"" << py(0) << "\" x2=\"" << w - right << "\" y2=\""
+        << py(0) << "\" stroke=\"#999\" stroke-dasharray=\"4 3\"/>\n";
   for (int i = 0; i <= 6; ++i) {
     const double t = t1 * i / 6;
-    svg << "<text x=\"" << px(t) << "\" y=\"" << h - 12 << "\" font-family=\"sans-serif\" font-size=\"10\" "
+    svg << "<text x=\"" << px(t) << "\" y=\"" << h - 12
+        << "\" font-family=\"sans-serif\" font-size=\"10\" "
         << "text-anchor=\"middle\">" << std::setprecision(0) << t << " s</text>\n"
         << std::setprecision(1);
   }
   svg << std::setprecision(3);
-  svg << "<text x=\"4\" y=\"" << py(hi) + 10 << "\" font-family=\"sans-serif\" font-size=\"10\">" << hi << "</text>\n";
-  svg << "<text x=\"4\" y=\"" << py(lo) << "\" font-family=\"sans-serif\" font-size=\"10\">" << lo << "</text>\n";
+  svg << "<text x=\"4\" y=\"" << py(hi) + 10 << "\" font-family=\"sans-serif\" font-size=\"10\">"
+      << hi << "</text>\n";
+  svg << "<text x=\"4\" y=\"" << py(lo) << "\" font-family=\"sans-serif\" font-size=\"10\">" << lo
+      << "</text>\n";
   svg << std::setprecision(1);
   // Events as faint vertical lines.
   for (const auto& e : r.events)
-    svg << "<line x1=\"" << px(e.t) << "\" y1=\"" << top << "\" x2=\"" << px(e.t) << "\" y2=\"" << h - bottom
-        << "\" stroke=\"#ddd\"/>\n";
+    svg << "<line x1=\"" << px(e.t) << "\" y1=\"" << top << "\" x2=\"" << px(e.t) << "\" y2=\""
+        << h - bottom << "\" stroke=\"#ddd\"/>\n";
   int legend = 0;
   for (const auto& s : series) {
     svg << "<polyline fill=\"none\" stroke=\"" << s.colour << "\" stroke-width=\"1.2\" points=\"";
@@ -119,8 +120,8 @@ std::string TimePlot(const RunResult& r, const std::string& title, const std::st
       if (std::isfinite(v)) svg << px(rec.t) << "," << py(std::clamp(v, lo, hi)) << " ";
     }
     svg << "\"/>\n";
-    svg << "<text x=\"" << w - right - 150 << "\" y=\"" << top + 12 + 13 * legend++ << "\" fill=\"" << s.colour
-        << "\" font-family=\"sans-serif\" font-size=\"11\">" << s.label << "</text>\n";
+    svg << "<text x=\"" << w - right - 150 << "\" y=\"" << top + 12 + 13 * legend++ << "\" fill=\""
+        << s.colour << "\" font-family=\"sans-serif\" font-size=\"11\">" << s.label << "</text>\n";
   }
   svg << "</svg>\n";
   return svg.str();
@@ -139,23 +140,26 @@ std::string TimelinePlot(const RunResult& r) {
   const std::size_t rows = r.behaviours.size() + 1;  // + hold
   for (std::size_t b = 0; b < rows; ++b) {
     const int beh = b < r.behaviours.size() ? static_cast<int>(b) : -1;
-    svg << "<text x=\"4\" y=\"" << top + row * b + 12 << "\" font-family=\"sans-serif\" font-size=\"11\">"
-        << BehaviourName(r, beh) << "</text>\n";
+    svg << "<text x=\"4\" y=\"" << top + row * b + 12
+        << "\" font-family=\"sans-serif\" font-size=\"11\">" << BehaviourName(r, beh)
+        << "</text>\n";
   }
   for (std::size_t i = 0; i < r.switches.size(); ++i) {
     const double t0 = r.switches[i].first;
     const double tend = i + 1 < r.switches.size() ? r.switches[i + 1].first : r.duration;
     const int beh = r.switches[i].second;
     const std::size_t rowi = beh < 0 ? r.behaviours.size() : static_cast<std::size_t>(beh);
-    svg << "<rect x=\"" << px(t0) << "\" y=\"" << top + row * rowi + 2 << "\" width=\"" << std::max(0.5, px(tend) - px(t0))
-        << "\" height=\"" << row - 4 << "\" fill=\"" << Colour(beh) << "\"/>\n";
+    svg << "<rect x=\"" << px(t0) << "\" y=\"" << top + row * rowi + 2 << "\" width=\""
+        << std::max(0.5, px(tend) - px(t0)) << "\" height=\"" << row - 4 << "\" fill=\""
+        << Colour(beh) << "\"/>\n";
   }
   const double ey = top + row * rows + 6;
   for (std::size_t i = 0; i < r.events.size(); ++i) {
     const auto& e = r.events[i];
-    svg << "<line x1=\"" << px(e.t) << "\" y1=\"" << top << "\" x2=\"" << px(e.t) << "\" y2=\"" << ey
-        << "\" stroke=\"#444\" stroke-dasharray=\"2 2\"/>\n"
-        << "<text x=\"" << px(e.t) + 2 << "\" y=\"" << ey + 10 + 11 * (i % 4) << "\" font-family=\"sans-serif\" "
+    svg << "<line x1=\"" << px(e.t) << "\" y1=\"" << top << "\" x2=\"" << px(e.t) << "\" y2=\""
+        << ey << "\" stroke=\"#444\" stroke-dasharray=\"2 2\"/>\n"
+        << "<text x=\"" << px(e.t) + 2 << "\" y=\"" << ey + 10 + 11 * (i % 4)
+        << "\" font-family=\"sans-serif\" "
         << "font-size=\"9\">" << EventText(e) << "</text>\n";
   }
   svg << "</svg>\n";
@@ -184,17 +188,21 @@ std::string PathPlot(const RunResult& r) {
   ymax += m;
   const double w = 700, h = std::clamp(700 * (xmax - xmin) / (ymax - ymin), 200.0, 700.0);
   // The board's y runs left-right in the picture, x upwards (the robot at the bottom).
-  auto px = [&](const Vec3& p) { return std::pair<double, double>{(p.y() - ymin) / (ymax - ymin) * w, h - (p.x() - xmin) / (xmax - xmin) * h}; };
+  auto px = [&](const Vec3& p) {
+    return std::pair<double, double>{(p.y() - ymin) / (ymax - ymin) * w,
+                                     h - (p.x() - xmin) / (xmax - xmin) * h};
+  };
   std::ostringstream svg;
   svg.setf(std::ios::fixed);
   svg.precision(1);
-  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w << "\" height=\"" << h + 20 << "\">\n"
+  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w << "\" height=\"" << h + 20
+      << "\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   if (r.world_name == "whiteboard") {
     const auto [x0, y0] = px(Vec3(0.65, -0.5, 0));
     const auto [x1, y1] = px(Vec3(0.25, 0.5, 0));
-    svg << "<rect x=\"" << x0 << "\" y=\"" << y0 << "\" width=\"" << x1 - x0 << "\" height=\"" << y1 - y0
-        << "\" fill=\"#f4f4f4\" stroke=\"#999\"/>\n";
+    svg << "<rect x=\"" << x0 << "\" y=\"" << y0 << "\" width=\"" << x1 - x0 << "\" height=\""
+        << y1 - y0 << "\" fill=\"#f4f4f4\" stroke=\"#999\"/>\n";
     for (const auto& e : r.events) {
       if (e.kind != sim::WorldEvent::Kind::kStain) continue;
       const auto [cx, cy] = px(e.position);
@@ -207,11 +215,14 @@ std::string PathPlot(const RunResult& r) {
     const LogRecord& b = r.log[i];
     const auto [x0, y0] = px(a.x);
     const auto [x1, y1] = px(b.x);
-    svg << "<line x1=\"" << x0 << "\" y1=\"" << y0 << "\" x2=\"" << x1 << "\" y2=\"" << y1 << "\" stroke=\""
-        << Colour(b.behaviour) << "\" stroke-width=\"" << (b.contact_force > 1.0 ? 2.2 : 0.7) << "\"/>\n";
+    svg << "<line x1=\"" << x0 << "\" y1=\"" << y0 << "\" x2=\"" << x1 << "\" y2=\"" << y1
+        << "\" stroke=\"" << Colour(b.behaviour) << "\" stroke-width=\""
+        << (b.contact_force > 1.0 ? 2.2 : 0.7) << "\"/>\n";
   }
-  svg << "<text x=\"6\" y=\"" << h + 14 << "\" font-family=\"sans-serif\" font-size=\"11\">top view: y to the "
-      << "right, x up (robot below); thick = in contact; colours as in the timeline</text>\n</svg>\n";
+  svg << "<text x=\"6\" y=\"" << h + 14
+      << "\" font-family=\"sans-serif\" font-size=\"11\">top view: y to the "
+      << "right, x up (robot below); thick = in contact; colours as in the "
+         "timeline</text>\n</svg>\n";
   return svg.str();
 }
 
@@ -235,32 +246,36 @@ void WriteLog(const RunResult& r, const std::string& path, LogFormat format) {
   std::ofstream out(path, std::ios::trunc);
   out.precision(6);
   if (format == LogFormat::kCsv) {
-    out << "t,q1,q2,q3,q4,q5,q6,q7,x,y,z,xd_ref,yd_ref,zd_ref,behaviour,state,state_set,sigma_u,barrier,"
+    out << "t,q1,q2,q3,q4,q5,q6,q7,x,y,z,xd_ref,yd_ref,zd_ref,behaviour,state,state_set,sigma_u,"
+           "barrier,"
            "stl_barrier,lyapunov,eta,contact_force,plan_status,qp_status,blending\n";
     for (const LogRecord& rec : r.log) {
       out << rec.t;
       for (int i = 0; i < 7; ++i) out << "," << rec.q[i];
-      out << "," << rec.x.x() << "," << rec.x.y() << "," << rec.x.z() << "," << rec.x_ref_dot.x() << ","
-          << rec.x_ref_dot.y() << "," << rec.x_ref_dot.z() << "," << BehaviourName(r, rec.behaviour) << ","
-          << rec.state << "," << rec.state_set << "," << rec.sigma_u << ","
-          << (std::isfinite(rec.barrier) ? rec.barrier : 1e9) << "," << rec.stl_barrier << "," << rec.lyapunov
-          << "," << rec.eta << "," << rec.contact_force << "," << int{rec.plan_status} << ","
-          << int{rec.qp_status} << "," << int{rec.blending} << "\n";
+      out << "," << rec.x.x() << "," << rec.x.y() << "," << rec.x.z() << "," << rec.x_ref_dot.x()
+          << "," << rec.x_ref_dot.y() << "," << rec.x_ref_dot.z() << ","
+          << BehaviourName(r, rec.behaviour) << "," << rec.state << "," << rec.state_set << ","
+          << rec.sigma_u << "," << (std::isfinite(rec.barrier) ? rec.barrier : 1e9) << ","
+          << rec.stl_barrier << "," << rec.lyapunov << "," << rec.eta << "," << rec.contact_force
+          << "," << int{rec.plan_status} << "," << int{rec.qp_status} << "," << int{rec.blending}
+          << "\n";
     }
   } else {
     for (const LogRecord& rec : r.log) {
       out << "{\"t\":" << rec.t << ",\"q\":[";
       for (int i = 0; i < 7; ++i) out << (i ? "," : "") << rec.q[i];
       out << "],\"x\":[" << rec.x.x() << "," << rec.x.y() << "," << rec.x.z() << "],\"x_ref_dot\":["
-          << rec.x_ref_dot.x() << "," << rec.x_ref_dot.y() << "," << rec.x_ref_dot.z() << "],\"behaviour\":\""
-          << BehaviourName(r, rec.behaviour) << "\",\"state\":" << rec.state << ",\"state_set\":" << rec.state_set
-          << ",\"sigma_u\":{";
+          << rec.x_ref_dot.x() << "," << rec.x_ref_dot.y() << "," << rec.x_ref_dot.z()
+          << "],\"behaviour\":\"" << BehaviourName(r, rec.behaviour) << "\",\"state\":" << rec.state
+          << ",\"state_set\":" << rec.state_set << ",\"sigma_u\":{";
       for (std::size_t i = 0; i < r.observations.size(); ++i)
-        out << (i ? "," : "") << "\"" << r.observations[i] << "\":" << (((rec.sigma_u >> i) & 1) ? "true" : "false");
+        out << (i ? "," : "") << "\"" << r.observations[i]
+            << "\":" << (((rec.sigma_u >> i) & 1) ? "true" : "false");
       out << "},\"barrier\":" << (std::isfinite(rec.barrier) ? rec.barrier : 1e9)
-          << ",\"stl_barrier\":" << rec.stl_barrier << ",\"lyapunov\":" << rec.lyapunov << ",\"eta\":" << rec.eta
-          << ",\"contact_force\":" << rec.contact_force << ",\"plan_status\":" << int{rec.plan_status}
-          << ",\"qp_status\":" << int{rec.qp_status} << "}\n";
+          << ",\"stl_barrier\":" << rec.stl_barrier << ",\"lyapunov\":" << rec.lyapunov
+          << ",\"eta\":" << rec.eta << ",\"contact_force\":" << rec.contact_force
+          << ",\"plan_status\":" << int{rec.plan_status} << ",\"qp_status\":" << int{rec.qp_status}
+          << "}\n";
     }
   }
   if (!out) throw std::runtime_error(path + ": cannot write file");
@@ -269,8 +284,9 @@ void WriteLog(const RunResult& r, const std::string& path, LogFormat format) {
 std::string Summary(const RunResult& r) {
   std::ostringstream s;
   const double rtf = r.wall_seconds > 0 ? r.duration / r.wall_seconds : 0;
-  s << (r.scenario_name.empty() ? r.world_name : r.scenario_name) << ": " << Fixed(r.duration, 1) << " s on the "
-    << r.plant << " plant in " << Fixed(r.wall_seconds, 2) << " s (" << Fixed(rtf, 0) << "x real time)\n";
+  s << (r.scenario_name.empty() ? r.world_name : r.scenario_name) << ": " << Fixed(r.duration, 1)
+    << " s on the " << r.plant << " plant in " << Fixed(r.wall_seconds, 2) << " s ("
+    << Fixed(rtf, 0) << "x real time)\n";
   s << "  spec satisfied by the trace: " << (r.satisfied() ? "yes" : "NO")
     << (r.trace_violated ? " (a prefix violates it)" : "") << "\n";
   int judged = 0;
@@ -278,21 +294,25 @@ std::string Summary(const RunResult& r) {
   for (const auto& e : r.reaches) {
     if (e.interrupted) continue;
     ++judged;
-    if (e.reached_at >= 0) worst_margin = std::min(worst_margin, e.start + e.deadline - e.reached_at);
+    if (e.reached_at >= 0)
+      worst_margin = std::min(worst_margin, e.start + e.deadline - e.reached_at);
   }
   s << "  STL deadlines met: " << r.reaches_met() << " of " << judged;
-  if (judged > 0 && worst_margin < 1e299) s << " (smallest margin " << Fixed(worst_margin, 2) << " s)";
-  s << "\n  smallest safety barrier: " << (r.min_barrier < 1e299 ? Fixed(r.min_barrier, 4) : "none") << "\n";
+  if (judged > 0 && worst_margin < 1e299)
+    s << " (smallest margin " << Fixed(worst_margin, 2) << " s)";
+  s << "\n  smallest safety barrier: " << (r.min_barrier < 1e299 ? Fixed(r.min_barrier, 4) : "none")
+    << "\n";
   if (r.world_name == "whiteboard")
-    s << "  stains removed: " << r.world.stains_removed << " of " << r.world.stains << "; eraser drops "
-      << r.world.drops << ", pickups " << r.world.pickups << "\n";
+    s << "  stains removed: " << r.world.stains_removed << " of " << r.world.stains
+      << "; eraser drops " << r.world.drops << ", pickups " << r.world.pickups << "\n";
   else
     s << "  towel dips: " << r.world.dips << ", squeezes: " << r.world.squeezes << "\n";
   int recovered = 0;
   for (const auto& p : r.pushes) recovered += p.recovered_at >= 0;
   s << "  pushes recovered: " << recovered << " of " << r.pushes.size() << "\n";
-  s << "  controller per 1 ms tick: " << Fixed(r.tick_p50_us, 2) << " us median, " << Fixed(r.tick_p99_us, 2)
-    << " us p99; deadlock ticks " << r.deadlock_ticks << ", infeasible QPs " << r.qp_infeasible << "\n";
+  s << "  controller per 1 ms tick: " << Fixed(r.tick_p50_us, 2) << " us median, "
+    << Fixed(r.tick_p99_us, 2) << " us p99; deadlock ticks " << r.deadlock_ticks
+    << ", infeasible QPs " << r.qp_infeasible << "\n";
   return s.str();
 }
 
@@ -301,30 +321,40 @@ std::string WriteReport(const RunResult& r, const std::string& dir) {
   const fs::path d(dir);
   WriteFile(d / "path.svg", PathPlot(r));
   WriteFile(d / "timeline.svg", TimelinePlot(r));
-  WriteFile(d / "barriers.svg",
-            TimePlot(r, "safety barrier B (smallest), STL barrier B(x,t)", "m, m²",
-                     {{"safety B", "#2ca02c", [](const LogRecord& x) { return std::min(x.barrier, 1.0); }},
-                      {"STL B(x,t)", "#d62728",
-                       [](const LogRecord& x) { return x.stl_barrier != 0 ? x.stl_barrier : NAN; }}},
-                     true));
-  WriteFile(d / "lyapunov.svg",
-            TimePlot(r, "tracking: |e| = sqrt(V) and the relaxation eta", "m",
-                     {{"sqrt(V)", "#1f77b4", [](const LogRecord& x) { return std::sqrt(x.lyapunov); }},
-                      {"eta", "#ff7f0e", [](const LogRecord& x) { return x.eta; }}}));
-  WriteFile(d / "force.svg", TimePlot(r, "contact force", "N",
-                                      {{"|F|", "#8c564b", [](const LogRecord& x) { return x.contact_force; }}}));
+  WriteFile(
+      d / "barriers.svg",
+      TimePlot(
+          r, "safety barrier B (smallest), STL barrier B(x,t)", "m, m²",
+          {{"safety B", "#2ca02c", [](const LogRecord& x) { return std::min(x.barrier, 1.0); }},
+           {"STL B(x,t)", "#d62728",
+            [](const LogRecord& x) { return x.stl_barrier != 0 ? x.stl_barrier : NAN; }}},
+          true));
+  WriteFile(
+      d / "lyapunov.svg",
+      TimePlot(r, "tracking: |e| = sqrt(V) and the relaxation eta", "m",
+               {{"sqrt(V)", "#1f77b4", [](const LogRecord& x) { return std::sqrt(x.lyapunov); }},
+                {"eta", "#ff7f0e", [](const LogRecord& x) { return x.eta; }}}));
+  WriteFile(d / "force.svg",
+            TimePlot(r, "contact force", "N",
+                     {{"|F|", "#8c564b", [](const LogRecord& x) { return x.contact_force; }}}));
   std::ostringstream md;
   md << "# Run report: " << (r.scenario_name.empty() ? r.world_name : r.scenario_name) << "\n\n";
-  md << "World `" << r.world_name << "`, plant `" << r.plant << "`, " << Fixed(r.duration, 1) << " s simulated in "
-     << Fixed(r.wall_seconds, 2) << " s of wall time ("
+  md << "World `" << r.world_name << "`, plant `" << r.plant << "`, " << Fixed(r.duration, 1)
+     << " s simulated in " << Fixed(r.wall_seconds, 2) << " s of wall time ("
      << Fixed(r.wall_seconds > 0 ? r.duration / r.wall_seconds : 0, 0) << "× real time).\n\n";
   md << "## Verdicts\n\n| check | result |\n|---|---|\n";
-  md << "| the trace satisfies the spec (trace monitor) | " << (r.satisfied() ? "**yes**" : "**no**")
+  md << "| the trace satisfies the spec (trace monitor) | "
+     << (r.satisfied() ? "**yes**" : "**no**")
      << (r.trace_violated ? " — a prefix already violates it" : "")
-     << (!r.trace_violated && !r.final_lasso_accepted ? " — the final behaviour, kept, would not" : "") << " |\n";
+     << (!r.trace_violated && !r.final_lasso_accepted ? " — the final behaviour, kept, would not"
+                                                      : "")
+     << " |\n";
   md << "| STL deadlines met | " << r.reaches_met() << " of "
-     << std::count_if(r.reaches.begin(), r.reaches.end(), [](const auto& e) { return !e.interrupted; }) << " |\n";
-  md << "| smallest safety barrier value | " << (r.min_barrier < 1e299 ? Fixed(r.min_barrier, 4) : "—") << " |\n";
+     << std::count_if(r.reaches.begin(), r.reaches.end(),
+                      [](const auto& e) { return !e.interrupted; })
+     << " |\n";
+  md << "| smallest safety barrier value | "
+     << (r.min_barrier < 1e299 ? Fixed(r.min_barrier, 4) : "—") << " |\n";
   if (r.world_name == "whiteboard") {
     md << "| stains removed | " << r.world.stains_removed << " of " << r.world.stains << " |\n";
     md << "| eraser dropped / picked up | " << r.world.drops << " / " << r.world.pickups << " |\n";
@@ -333,24 +363,29 @@ std::string WriteReport(const RunResult& r, const std::string& dir) {
   }
   int recovered = 0;
   for (const auto& p : r.pushes) recovered += p.recovered_at >= 0;
-  md << "| pushes recovered (back within 1 cm) | " << recovered << " of " << r.pushes.size() << " |\n";
-  md << "| deadlock ticks / infeasible QPs / watchdog trips | " << r.deadlock_ticks << " / " << r.qp_infeasible
-     << " / " << r.watchdog_trips << " |\n";
-  md << "| controller time per 1 ms tick (planner + motion + output stage) | " << Fixed(r.tick_p50_us, 2)
-     << " µs median, " << Fixed(r.tick_p99_us, 2) << " µs p99, " << Fixed(r.tick_max_us, 1) << " µs max |\n";
+  md << "| pushes recovered (back within 1 cm) | " << recovered << " of " << r.pushes.size()
+     << " |\n";
+  md << "| deadlock ticks / infeasible QPs / watchdog trips | " << r.deadlock_ticks << " / "
+     << r.qp_infeasible << " / " << r.watchdog_trips << " |\n";
+  md << "| controller time per 1 ms tick (planner + motion + output stage) | "
+     << Fixed(r.tick_p50_us, 2) << " µs median, " << Fixed(r.tick_p99_us, 2) << " µs p99, "
+     << Fixed(r.tick_max_us, 1) << " µs max |\n";
   md << "| time in contact | " << Fixed(r.world.contact_time, 1) << " s |\n\n";
-  md << "## Reach tasks (STL)\n\n| behaviour | target | start (s) | deadline t* (s) | reached at (s) | margin (s) "
+  md << "## Reach tasks (STL)\n\n| behaviour | target | start (s) | deadline t* (s) | reached at "
+        "(s) | margin (s) "
         "| closest (m) |\n|---|---|---|---|---|---|---|\n";
   for (const auto& e : r.reaches) {
-    md << "| " << BehaviourName(r, e.behaviour) << " | " << e.target << " | " << Fixed(e.start, 2) << " | "
-       << Fixed(e.deadline, 2) << " | "
-       << (e.reached_at >= 0 ? Fixed(e.reached_at, 2) : std::string(e.interrupted ? "interrupted" : "missed"))
-       << " | " << (e.reached_at >= 0 ? Fixed(e.start + e.deadline - e.reached_at, 2) : "—") << " | "
-       << (e.min_distance < 1e299 ? Fixed(e.min_distance, 3) : "—") << " |\n";
+    md << "| " << BehaviourName(r, e.behaviour) << " | " << e.target << " | " << Fixed(e.start, 2)
+       << " | " << Fixed(e.deadline, 2) << " | "
+       << (e.reached_at >= 0 ? Fixed(e.reached_at, 2)
+                             : std::string(e.interrupted ? "interrupted" : "missed"))
+       << " | " << (e.reached_at >= 0 ? Fixed(e.start + e.deadline - e.reached_at, 2) : "—")
+       << " | " << (e.min_distance < 1e299 ? Fixed(e.min_distance, 3) : "—") << " |\n";
   }
   md << "\n## Behaviours over time\n\n![timeline](timeline.svg)\n\n";
   md << "| t (s) | behaviour |\n|---|---|\n";
-  for (const auto& [t, b] : r.switches) md << "| " << Fixed(t, 3) << " | " << BehaviourName(r, b) << " |\n";
+  for (const auto& [t, b] : r.switches)
+    md << "| " << Fixed(t, 3) << " | " << BehaviourName(r, b) << " |\n";
   md << "\n## Events\n\n| t (s) | event |\n|---|---|\n";
   for (const auto& e : r.events) md << "| " << Fixed(e.t, 2) << " | " << EventText(e) << " |\n";
   if (!r.pushes.empty()) {
@@ -359,7 +394,8 @@ std::string WriteReport(const RunResult& r, const std::string& dir) {
       md << "| " << Fixed(p.start, 2) << " | " << Fixed(p.force, 1) << " | "
          << (p.recovered_at >= 0 ? Fixed(p.recovered_at, 2) : "—") << " |\n";
   }
-  md << "\n## Plots\n\n![tool path](path.svg)\n\n![barriers](barriers.svg)\n\n![tracking](lyapunov.svg)\n\n"
+  md << "\n## Plots\n\n![tool "
+        "path](path.svg)\n\n![barriers](barriers.svg)\n\n![tracking](lyapunov.svg)\n\n"
         "![contact force](force.svg)\n";
   WriteFile(d / "report.md", md.str());
   return (d / "report.md").string();

@@ -16,7 +16,8 @@ namespace rtlplan::runtime {
 
 bool RunResult::deadlines_met() const noexcept {
   for (const ReachEpisode& r : reaches) {
-    if (!r.interrupted && (r.reached_at < 0 || r.reached_at > r.start + r.deadline + 1e-9)) return false;
+    if (!r.interrupted && (r.reached_at < 0 || r.reached_at > r.start + r.deadline + 1e-9))
+      return false;
   }
   return true;
 }
@@ -39,7 +40,8 @@ class ShiftedMotion final : public ds::NominalMotion {
  public:
   explicit ShiftedMotion(std::shared_ptr<ds::NominalMotion> inner)
       : inner_(std::move(inner)), reference_(inner_->reference()) {
-    for (const Vec3& p : reference_.position) centroid_ += p / static_cast<double>(reference_.position.size());
+    for (const Vec3& p : reference_.position)
+      centroid_ += p / static_cast<double>(reference_.position.size());
   }
   void MoveTo(const Vec3& target) noexcept {
     offset_ = Vec3(target.x() - centroid_.x(), target.y() - centroid_.y(), 0.0);
@@ -126,8 +128,9 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
     if (it == provided.end()) {
       std::string list;
       for (const auto& p : provided) list += (list.empty() ? "" : ", ") + p;
-      problems.push_back(Problem(sc.source, "the spec observes '" + o.name + "', which the " + sc.world +
-                                                " world does not provide (it provides " + list + ")"));
+      problems.push_back(Problem(sc.source, "the spec observes '" + o.name + "', which the " +
+                                                sc.world + " world does not provide (it provides " +
+                                                list + ")"));
       continue;
     }
     impl->observation_index.push_back(static_cast<int>(it - provided.begin()));
@@ -136,8 +139,9 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
   if (sc.plant == "kinematic") {
     impl->plant = std::make_unique<sim::KinematicSim>();
   } else {
-    problems.push_back(Problem(sc.source, "plant '" + sc.plant +
-                                              "' is not available in this build (use plant: kinematic)"));
+    problems.push_back(
+        Problem(sc.source,
+                "plant '" + sc.plant + "' is not available in this build (use plant: kinematic)"));
   }
   impl->surfaces = impl->world->Surfaces();
   // Behaviours: motions loaded (and moved or pressing), reach targets checked.
@@ -151,13 +155,15 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
     if (beh.kind == spec::BehaviourKind::kReach) {
       if (!beh.reach.target_position &&
           std::find(targets.begin(), targets.end(), beh.reach.target) == targets.end())
-        problems.push_back(Problem(sc.source, "behaviour '" + beh.name + "' reaches '" + beh.reach.target +
-                                                  "', which is not a target of the " + sc.world + " world"));
+        problems.push_back(
+            Problem(sc.source, "behaviour '" + beh.name + "' reaches '" + beh.reach.target +
+                                   "', which is not a target of the " + sc.world + " world"));
       continue;
     }
     const auto it = sc.motions.find(beh.motion);
     if (it == sc.motions.end()) {
-      problems.push_back(Problem(sc.source, "behaviour '" + beh.name + "' runs motion '" + beh.motion +
+      problems.push_back(Problem(sc.source, "behaviour '" + beh.name + "' runs motion '" +
+                                                beh.motion +
                                                 "': add it to the scenario's 'motions'"));
       continue;
     }
@@ -170,8 +176,9 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
     ds::NominalMotion* base = impl->loaded[b].get();
     if (!it->second.anchor.empty()) {
       if (std::find(targets.begin(), targets.end(), it->second.anchor) == targets.end()) {
-        problems.push_back(Problem(sc.source, "motion '" + beh.motion + "' is moved onto '" + it->second.anchor +
-                                                  "', which is not a target of the " + sc.world + " world"));
+        problems.push_back(
+            Problem(sc.source, "motion '" + beh.motion + "' is moved onto '" + it->second.anchor +
+                                   "', which is not a target of the " + sc.world + " world"));
         continue;
       }
       impl->shifted[b] = std::make_unique<ShiftedMotion>(impl->loaded[b]);
@@ -224,13 +231,14 @@ RunResult Runner::Run(const RunOptions& options) {
   r.switches.reserve(4096);
   r.pushes.reserve(sc.events.size() + 1);
   for (const auto& e : sc.events) {
-    if (e.kind == sim::WorldEvent::Kind::kPush) r.pushes.push_back({e.t, e.t + e.duration, e.force.norm(), -1});
+    if (e.kind == sim::WorldEvent::Kind::kPush)
+      r.pushes.push_back({e.t, e.t + e.duration, e.force.norm(), -1});
   }
   std::vector<float> tick_us(static_cast<std::size_t>(ticks), 0.0f);
 
   std::size_t next_event = 0;
   int current = -2;  // nothing yet
-  bool reach_done = false;
+  bool reach_done = false, reach_told = false;
   task::Valuation sigma = 0;
   motion::MotionOutput out;
   const auto wall0 = std::chrono::steady_clock::now();
@@ -248,16 +256,18 @@ RunResult Runner::Run(const RunOptions& options) {
       task::Valuation now = 0;
       for (std::size_t i = 0; i < m.observation_index.size(); ++i)
         if (m.world->Observe(m.observation_index[i])) now |= task::Valuation{1} << i;
-      ReachEpisode* reach = current >= 0 && sp.behaviours[static_cast<std::size_t>(current)].durative() && !r.reaches.empty()
+      ReachEpisode* reach = current >= 0 &&
+                                    sp.behaviours[static_cast<std::size_t>(current)].durative() &&
+                                    !r.reaches.empty()
                                 ? &r.reaches.back()
                                 : nullptr;
       bool complete = true;
       if (reach && !reach_done) {
-        // ‖x − x*‖ ≤ ε now (or the motion planner saw it this period): satisfied.
-        const bool within = out.reached || (s.x - reach->position).norm() <= reach->epsilon;
+        // ‖x − x*‖ ≤ ε was seen (checked every 1 ms below): satisfied.
+        const bool within = reach->reached_at >= 0;
         complete = within || t - reach->start >= reach->deadline;
-        if (within && reach->reached_at < 0) {
-          reach->reached_at = t;
+        if (within && !reach_told) {
+          reach_told = true;
           m.world->OnReached(reach->target, t);
           // The world may have changed at once (the gripper closed): read it again.
           now = 0;
@@ -272,8 +282,8 @@ RunResult Runner::Run(const RunOptions& options) {
       if (d.status == task::PlanStatus::kDeadlock) ++r.deadlock_ticks;
       if (d.status == task::PlanStatus::kRejected) ++r.rejected_ticks;
       const bool restart = d.behaviour == current && current >= 0 &&
-                           sp.behaviours[static_cast<std::size_t>(current)].durative() && reach_done &&
-                           d.status != task::PlanStatus::kHolding;
+                           sp.behaviours[static_cast<std::size_t>(current)].durative() &&
+                           reach_done && d.status != task::PlanStatus::kHolding;
       // A reach chosen again right after it completed, still within its ε (the
       // world has not caught up yet, e.g. the gripper is closing): it goes on as is.
       bool already_there = false;
@@ -302,14 +312,17 @@ RunResult Runner::Run(const RunOptions& options) {
             task.deadline = beh.reach.deadline;
             mp.SetReach(task, s.x, t);
             reach_done = false;
+            reach_told = false;
             if (r.reaches.size() < r.reaches.capacity()) {
               ReachEpisode e;
               e.behaviour = current;
               e.target = beh.reach.target;  // short names: no allocation beyond SSO
               e.position = target;
+              if ((s.x - target).norm() <= task.epsilon) e.reached_at = t;  // satisfied at once
               e.start = t;
               e.epsilon = task.epsilon;
-              e.deadline = task.deadline > 0 ? task.deadline : std::max(1e-3, (s.x - target).norm() / task.speed);
+              e.deadline = task.deadline > 0 ? task.deadline
+                                             : std::max(1e-3, (s.x - target).norm() / task.speed);
               r.reaches.push_back(std::move(e));
             }
           } else {
@@ -333,8 +346,12 @@ RunResult Runner::Run(const RunOptions& options) {
     tick_us[static_cast<std::size_t>(k)] =
         std::chrono::duration<float, std::micro>(std::chrono::steady_clock::now() - c0).count();
     r.min_barrier = std::min(r.min_barrier, out.barrier);
-    if (!r.reaches.empty() && !reach_done && current == r.reaches.back().behaviour)
-      r.reaches.back().min_distance = std::min(r.reaches.back().min_distance, (s.x - out.target).norm());
+    if (!r.reaches.empty() && !reach_done && current == r.reaches.back().behaviour) {
+      ReachEpisode& e = r.reaches.back();
+      const double dist = (s.x - e.position).norm();
+      e.min_distance = std::min(e.min_distance, dist);
+      if (e.reached_at < 0 && (out.reached || dist <= e.epsilon)) e.reached_at = t;
+    }
     // The plant and the world.
     const Vec3 push = m.world->PushForce(t);
     m.plant->Step({v, push}, kDt);
@@ -342,7 +359,8 @@ RunResult Runner::Run(const RunOptions& options) {
     // Recovery from pushes: back within 1 cm of a nominal motion's reference.
     for (PushRecovery& p : r.pushes) {
       if (p.recovered_at < 0 && t >= p.end && current >= 0 &&
-          !sp.behaviours[static_cast<std::size_t>(current)].durative() && std::sqrt(out.lyapunov) < 0.01)
+          !sp.behaviours[static_cast<std::size_t>(current)].durative() &&
+          std::sqrt(out.lyapunov) < 0.01)
         p.recovered_at = t;
     }
     if (k % log_every == 0) {
@@ -369,6 +387,10 @@ RunResult Runner::Run(const RunOptions& options) {
     }
   }
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  // A reach whose deadline lies past the end of the run is not judged.
+  for (ReachEpisode& e : r.reaches) {
+    if (e.reached_at < 0 && e.start + e.deadline > r.duration) e.interrupted = true;
+  }
   r.qp_infeasible = mp.counters().infeasible;
   r.watchdog_trips = shaper.watchdog_trips();
   r.world = m.world->stats();
@@ -382,9 +404,11 @@ RunResult Runner::Run(const RunOptions& options) {
   // The trace against the spec: no prefix rejected, and the run's last letter,
   // repeated, accepted.
   task::TraceMonitor monitor(m.planner->config());
-  for (std::size_t i = 0; i < r.letter_sigma.size(); ++i) monitor.Step(r.letter_sigma[i], r.letter_behaviour[i]);
+  for (std::size_t i = 0; i < r.letter_sigma.size(); ++i)
+    monitor.Step(r.letter_sigma[i], r.letter_behaviour[i]);
   r.trace_violated = monitor.violated();
-  r.final_lasso_accepted = !monitor.violated() && monitor.length() > 0 && monitor.LassoAccepted(monitor.length() - 1);
+  r.final_lasso_accepted =
+      !monitor.violated() && monitor.length() > 0 && monitor.LassoAccepted(monitor.length() - 1);
   return r;
 }
 

@@ -91,8 +91,10 @@ std::vector<sim::WorldEvent> DrawRandomEvents(const RandomEvents& r, std::string
 
 void DrawEvents(Scenario& sc) {
   sc.events = sc.scripted;
-  for (auto& e : DrawRandomEvents(sc.random, sc.world, sc.duration)) sc.events.push_back(std::move(e));
-  std::stable_sort(sc.events.begin(), sc.events.end(), [](const auto& a, const auto& b) { return a.t < b.t; });
+  for (auto& e : DrawRandomEvents(sc.random, sc.world, sc.duration))
+    sc.events.push_back(std::move(e));
+  std::stable_sort(sc.events.begin(), sc.events.end(),
+                   [](const auto& a, const auto& b) { return a.t < b.t; });
 }
 
 Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path) {
@@ -114,7 +116,8 @@ Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path) {
     return Result<Scenario>::Failure(std::move(diags));
   }
   if (!root.IsMap()) {
-    error(root.Mark(), "a scenario is a mapping (spec, world, plant, duration, motions, events, ...)");
+    error(root.Mark(),
+          "a scenario is a mapping (spec, world, plant, duration, motions, events, ...)");
     return Result<Scenario>::Failure(std::move(diags));
   }
   auto number = [&](const YAML::Node& n, const std::string& what, double& out, bool positive) {
@@ -166,7 +169,8 @@ Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path) {
     } else if (key == "world") {
       sc.world = v.as<std::string>("");
       world_mark = v.Mark();
-      if (!sim::MakeWorld(sc.world)) error(v.Mark(), "unknown world '" + sc.world + "' (expected whiteboard or mannequin)");
+      if (!sim::MakeWorld(sc.world))
+        error(v.Mark(), "unknown world '" + sc.world + "' (expected whiteboard or mannequin)");
     } else if (key == "plant") {
       sc.plant = v.as<std::string>("");
       if (sc.plant != "kinematic" && sc.plant != "mujoco")
@@ -212,13 +216,15 @@ Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path) {
           if (m.second["at"]) b.anchor = m.second["at"].as<std::string>("");
           for (const auto& f : m.second) {
             const std::string k = f.first.as<std::string>("");
-            if (k != "model" && k != "at") error(f.first.Mark(), "unknown key '" + k + "' (expected model, at)");
+            if (k != "model" && k != "at")
+              error(f.first.Mark(), "unknown key '" + k + "' (expected model, at)");
           }
         } else {
           error(m.second.Mark(), "a motion is a model file, or {model: FILE, at: TARGET}");
           continue;
         }
-        if (!fs::exists(b.model)) error(m.second.Mark(), "model file '" + b.model + "' does not exist");
+        if (!fs::exists(b.model))
+          error(m.second.Mark(), "model file '" + b.model + "' does not exist");
         sc.motions[name] = b;
       }
     } else if (key == "events") {
@@ -252,8 +258,9 @@ Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path) {
         } else if (k == "dries") {
           integer(r.second, k, sc.random.dries);
         } else {
-          error(r.first.Mark(), "unknown key '" + k +
-                                    "' (expected seed, stains, drops, pushes, choices, gestures, persons, dries)");
+          error(r.first.Mark(),
+                "unknown key '" + k +
+                    "' (expected seed, stains, drops, pushes, choices, gestures, persons, dries)");
         }
       }
     } else {
@@ -307,9 +314,10 @@ Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path) {
         } else if (k == "duration") {
           number(val, "duration", e.duration, true);
         } else {
-          error(f.first.Mark(), "unknown event key '" + k +
-                                    "' (expected t, choose, stain, radius, drop_eraser, push, duration, "
-                                    "gesture, person, dry_towel)");
+          error(f.first.Mark(),
+                "unknown event key '" + k +
+                    "' (expected t, choose, stain, radius, drop_eraser, push, duration, "
+                    "gesture, person, dry_towel)");
         }
       }
       if (!what) {

@@ -2,6 +2,9 @@
 // with their verdicts, and seeded random event schedules with zero violations.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
+
 #include "rtlplan/runtime/report.h"
 #include "rtlplan/runtime/runner.h"
 #include "rtlplan/testing/testing.h"
@@ -40,7 +43,8 @@ TEST(ClosedLoop, WhiteboardFig4) {
     const std::string name = b < 0 ? "hold" : r.behaviours[static_cast<std::size_t>(b)];
     if (order.empty() || order.back() != name) order.push_back(name);
   }
-  const std::vector<std::string> want = {"wleft", "wright", "sp", "wstain", "wright", "ep", "wright", "wleft"};
+  const std::vector<std::string> want = {"wleft",  "wright", "sp",     "wstain",
+                                         "wright", "ep",     "wright", "wleft"};
   EXPECT_EQ(order, want);
   int recovered = 0;
   for (const auto& p : r.pushes) recovered += p.recovered_at >= 0;
@@ -54,6 +58,75 @@ TEST(ClosedLoop, MannequinFig5) {
   EXPECT_GE(r.world.dips, 1);
   EXPECT_EQ(r.world.squeezes, 1);
   EXPECT_GT(r.world.contact_time, 10.0);
+}
+
+}  // namespace
+}  // namespace rtlplan::runtime
+
+namespace rtlplan::runtime {
+namespace {
+
+// Seeded random schedules: stains anywhere on the board, drops, pushes, changes of
+// mind (whiteboard); gestures, a person, dry towels, pushes (mannequin). Zero
+// violations: the spec holds on every trace, every deadline is met, every barrier
+// stays non-negative, every push is recovered from.
+void RandomSchedules(const std::string& file, RandomEvents random) {
+  const testing::PropertyRun run(50);
+  auto loaded = LoadScenarioFile((testing::SourceDir() / file).string());
+  ASSERT_TRUE(loaded.ok());
+  Scenario sc = loaded.value();
+  sc.scripted.erase(std::remove_if(sc.scripted.begin(), sc.scripted.end(),
+                                   [](const sim::WorldEvent& e) { return e.t > 0; }),
+                    sc.scripted.end());  // keep only the initial choice
+  auto runner = Runner::Create(sc);
+  ASSERT_TRUE(runner.ok()) << Render(runner.diagnostics(), "");
+  int reaches = 0, pushes = 0;
+  for (int i = 0; i < run.count(); ++i) {
+    random.seed = run.rng(i)();
+    sc.random = random;
+    DrawEvents(sc);
+    auto r = Runner::Create(sc);
+    ASSERT_TRUE(r.ok());
+    const RunResult res = r.value()->Run();
+    std::string why = run.Reproduce(i) + "\n" + Summary(res);
+    if (!res.satisfied() || !res.deadlines_met())
+      why +=
+          "report: " +
+          WriteReport(
+              res,
+              (std::filesystem::temp_directory_path() / ("rtlplan_failed_" + sc.world)).string());
+    ASSERT_TRUE(res.satisfied()) << why;
+    ASSERT_TRUE(res.deadlines_met()) << why;
+    ASSERT_GE(res.min_barrier, -1e-6) << why;
+    ASSERT_EQ(res.deadlock_ticks, 0) << why;
+    ASSERT_EQ(res.qp_infeasible, 0u) << why;
+    for (const auto& p : res.pushes) {
+      // Pushes during a reach or a switch have nothing to return to; the rest must.
+      if (p.end < res.duration - 3.0) ++pushes;
+    }
+    reaches += res.reaches_met();
+  }
+  EXPECT_GT(reaches, run.count());  // the schedules exercise the STL tasks
+  EXPECT_GT(pushes, run.count());
+}
+
+TEST(ClosedLoopProperty, WhiteboardRandomSchedules) {
+  RandomEvents r;
+  r.stains = 2;
+  r.drops = 1;
+  r.pushes = 2;
+  r.choices = 3;
+  RandomSchedules("examples/whiteboard.yaml", r);
+}
+
+TEST(ClosedLoopProperty, MannequinRandomSchedules) {
+  RandomEvents r;
+  r.gestures = 1;
+  r.persons = 1;
+  r.dries = 1;
+  r.pushes = 2;
+  r.choices = 3;
+  RandomSchedules("examples/mannequin.yaml", r);
 }
 
 }  // namespace

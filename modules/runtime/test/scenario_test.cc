@@ -28,13 +28,18 @@ TEST(Scenario, MistakesComeWithLineAndColumn) {
   const std::vector<Case> cases = {
       {"spec: whiteboard/whiteboard.yaml\nworld: garden\n", 2, 8, "unknown world 'garden'"},
       {"spec: whiteboard/whiteboard.yaml\nduration: -3\n", 2, 11, "'duration' must be positive"},
-      {"spec: whiteboard/whiteboard.yaml\nevents:\n  - {t: 1, stain: [2.0, 0.0]}\n", 3, 5, "must lie on the board"},
-      {"spec: whiteboard/whiteboard.yaml\nevents:\n  - {t: 1, choose: legs}\n", 3, 5, "left or right"},
-      {"spec: whiteboard/whiteboard.yaml\nevents:\n  - {t: 1, jump: true}\n", 3, 12, "unknown event key 'jump'"},
-      {"spec: whiteboard/whiteboard.yaml\nmotions: {wipe_left: no/such.json}\n", 2, 22, "does not exist"},
+      {"spec: whiteboard/whiteboard.yaml\nevents:\n  - {t: 1, stain: [2.0, 0.0]}\n", 3, 5,
+       "must lie on the board"},
+      {"spec: whiteboard/whiteboard.yaml\nevents:\n  - {t: 1, choose: legs}\n", 3, 5,
+       "left or right"},
+      {"spec: whiteboard/whiteboard.yaml\nevents:\n  - {t: 1, jump: true}\n", 3, 12,
+       "unknown event key 'jump'"},
+      {"spec: whiteboard/whiteboard.yaml\nmotions: {wipe_left: no/such.json}\n", 2, 22,
+       "does not exist"},
       {"spec: nowhere.yaml\n", 1, 7, "does not exist"},
       {"world: whiteboard\n", 1, 1, "needs 'spec: FILE'"},
-      {"spec: whiteboard/whiteboard.yaml\nrandom: {seed: 1, comets: 2}\n", 2, 19, "unknown key 'comets'"},
+      {"spec: whiteboard/whiteboard.yaml\nrandom: {seed: 1, comets: 2}\n", 2, 19,
+       "unknown key 'comets'"},
       {"spec: [unclosed\n", 2, 1, "YAML syntax"},
   };
   for (const Case& c : cases) {

@@ -45,17 +45,20 @@ void KinematicSim::Step(const PlantCommand& command, double dt) noexcept {
   }
   // Resolved rate with damped least squares, orientation held.
   Vec6 twist;
-  twist << v, config_.orientation_gain * control::RotationVector(held_rotation_ * pose.rotation.transpose());
+  twist << v, config_.orientation_gain *
+                  control::RotationVector(held_rotation_ * pose.rotation.transpose());
   const Mat67& j = pose.jacobian;
   const Mat6 jjt = j * j.transpose() + config_.damping * config_.damping * Mat6::Identity();
   control::Joint7 dq = j.transpose() * jjt.ldlt().solve(twist);
   // Within the joint velocity limits (the direction kept), then the position limits.
   double scale = 1.0;
-  for (int i = 0; i < 7; ++i) scale = std::min(scale, limits.dq_max[i] / std::max(1e-12, std::abs(dq[i])));
+  for (int i = 0; i < 7; ++i)
+    scale = std::min(scale, limits.dq_max[i] / std::max(1e-12, std::abs(dq[i])));
   dq *= scale;
   state_.at_joint_limit = false;
   for (int i = 0; i < 7; ++i) {
-    const double lo = limits.q_min[i] + config_.joint_margin, hi = limits.q_max[i] - config_.joint_margin;
+    const double lo = limits.q_min[i] + config_.joint_margin,
+                 hi = limits.q_max[i] - config_.joint_margin;
     double qi = state_.q[i] + dq[i] * dt;
     if (qi < lo || qi > hi) {
       qi = std::clamp(qi, lo, hi);

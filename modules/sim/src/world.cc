@@ -162,7 +162,8 @@ class Whiteboard final : public World {
     if (!in_contact_) return;
     // Sweep the cells under the pad; a stain is gone when < 5 % of it is left.
     const int r = static_cast<int>(std::ceil(kPadRadius / kCell));
-    const int ci = static_cast<int>((s.x.x() - kX0) / kCell), cj = static_cast<int>((s.x.y() - kY0) / kCell);
+    const int ci = static_cast<int>((s.x.x() - kX0) / kCell),
+              cj = static_cast<int>((s.x.y() - kY0) / kCell);
     for (int i = std::max(0, ci - r); i <= std::min(nx_ - 1, ci + r); ++i) {
       for (int j = std::max(0, cj - r); j <= std::min(ny_ - 1, cj + r); ++j) {
         const double cx = kX0 + (i + 0.5) * kCell, cy = kY0 + (j + 0.5) * kCell;
@@ -221,7 +222,8 @@ class Whiteboard final : public World {
     Vec3 at = x_;
     const Vec3 flat(push.x(), push.y(), 0.0);
     if (flat.norm() > 1e-9) at += 0.12 * flat.normalized();
-    eraser_ = Vec3(std::clamp(at.x(), kX0 + 0.02, kX1 - 0.02), std::clamp(at.y(), kY0 + 0.02, kY1 - 0.02), kZ);
+    eraser_ = Vec3(std::clamp(at.x(), kX0 + 0.02, kX1 - 0.02),
+                   std::clamp(at.y(), kY0 + 0.02, kY1 - 0.02), kZ);
   }
 
   // The stain the camera currently reports: appeared at least a latency ago, and its
@@ -257,7 +259,9 @@ class Mannequin final : public World {
   static constexpr double kDryAfter = 30.0, kSqueeze = 2.0;
 
   const char* name() const noexcept override { return "mannequin"; }
-  std::vector<std::string> observation_names() const override { return {"wet", "leg", "back", "human"}; }
+  std::vector<std::string> observation_names() const override {
+    return {"wet", "leg", "back", "human"};
+  }
   std::vector<std::string> target_names() const override { return {"dip", "bowl"}; }
   int plot_plane() const noexcept override { return 0; }
 
@@ -296,12 +300,16 @@ class Mannequin final : public World {
       if (x.y() < -0.55 || x.y() > -0.05) return 1.0;
       return std::hypot(x.x() - 0.42, x.z() - 0.15) - 0.07;
     };
-    legs.normal = [](const Vec3& x) { return Vec3(Vec3(x.x() - 0.42, 0, x.z() - 0.15).normalized()); };
+    legs.normal = [](const Vec3& x) {
+      return Vec3(Vec3(x.x() - 0.42, 0, x.z() - 0.15).normalized());
+    };
     hands.distance = [](const Vec3& x) {
       if (x.x() < 0.25 || x.x() > 0.55) return 1.0;
       return std::hypot(x.y() - 0.38, x.z() - 0.3) - 0.035;
     };
-    hands.normal = [](const Vec3& x) { return Vec3(Vec3(0, x.y() - 0.38, x.z() - 0.3).normalized()); };
+    hands.normal = [](const Vec3& x) {
+      return Vec3(Vec3(0, x.y() - 0.38, x.z() - 0.3).normalized());
+    };
     back.distance = [](const Vec3& x) {
       if (x.x() < 0.28 || x.x() > 0.62 || x.y() < 0.04 || x.y() > 0.22) return 1.0;
       const double dy = x.y() - 0.12, slope = -3.0 * dy;

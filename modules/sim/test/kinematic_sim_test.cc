@@ -28,10 +28,10 @@ TEST(KinematicSim, SurfacesStopTheToolAndPushBack) {
   s.normal = [](const Vec3&) { return Vec3(Vec3::UnitZ()); };
   sim.SetSurfaces({s});
   for (int k = 0; k < 2000; ++k) sim.Step({Vec3(0.02, 0, -0.1), Vec3::Zero()}, 1e-3);
-  EXPECT_NEAR(sim.state().x.z(), floor, 2e-3);          // on the surface, not through it
+  EXPECT_NEAR(sim.state().x.z(), floor, 2e-3);  // on the surface, not through it
   EXPECT_EQ(sim.state().contact_surface, 0);
   EXPECT_NEAR(sim.state().contact_force.z(), 150.0 * 0.1, 0.5);  // λ₀ · 0.1 m/s
-  EXPECT_NEAR(sim.state().x_dot.x(), 0.02, 1e-3);       // sliding along it
+  EXPECT_NEAR(sim.state().x_dot.x(), 0.02, 1e-3);                // sliding along it
 }
 
 TEST(KinematicSim, PushesMoveTheToolAgainstTheDamping) {

@@ -47,7 +47,8 @@ TEST(Whiteboard, StainsGoOnlyWhenSweptInContact) {
   EXPECT_TRUE(w->Observe(3));  // near the stain
   for (int k = 0; k < 4000 && w->stats().stains_removed == 0; ++k, t += 1e-3) {
     const double phi = 2 * std::numbers::pi * k / 1000.0;
-    w->Update(OnBoard(Vec3(0.45 + 0.02 * std::cos(phi), 0.2 + 0.02 * std::sin(phi), 0), true), t, 1e-3);
+    w->Update(OnBoard(Vec3(0.45 + 0.02 * std::cos(phi), 0.2 + 0.02 * std::sin(phi), 0), true), t,
+              1e-3);
   }
   EXPECT_EQ(w->stats().stains_removed, 1);
   EXPECT_TRUE(w->Observe(2));  // the camera still sees it for 0.3 s

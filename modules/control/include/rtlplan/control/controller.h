@@ -47,9 +47,9 @@ class PassiveDsController {
     Joint7 q = Joint7::Zero(), dq = Joint7::Zero();
     Mat67 jacobian = Mat67::Zero();
     Mat7 mass = Mat7::Identity();
-    Joint7 bias = Joint7::Zero();       ///< C(q, q̇) q̇ + g(q)
-    Mat3 rotation = Mat3::Identity();   ///< current tool orientation
-    Vec3 v_desired = Vec3::Zero();      ///< ẋ_ref, m/s
+    Joint7 bias = Joint7::Zero();      ///< C(q, q̇) q̇ + g(q)
+    Mat3 rotation = Mat3::Identity();  ///< current tool orientation
+    Vec3 v_desired = Vec3::Zero();     ///< ẋ_ref, m/s
     Mat3 rotation_desired = Mat3::Identity();
     Joint7 q_nullspace = Joint7::Zero();  ///< posture for the null space
     Vec3 force_external = Vec3::Zero();   ///< unused by the law; for logs
@@ -73,10 +73,10 @@ class PassiveDsController {
 };
 
 struct ShaperConfig {
-  double v_max = 1.7;      ///< m/s
-  double a_max = 13.0;     ///< m/s²
-  double j_max = 6500.0;   ///< m/s³
-  double timeout = 0.05;   ///< s without a command before the watchdog stops the arm
+  double v_max = 1.7;     ///< m/s
+  double a_max = 13.0;    ///< m/s²
+  double j_max = 6500.0;  ///< m/s³
+  double timeout = 0.05;  ///< s without a command before the watchdog stops the arm
 };
 
 class CommandShaper {

@@ -18,15 +18,15 @@ namespace rtlplan::control {
 using Joint7 = Vec7;
 
 struct PandaLimits {
-  Joint7 q_min, q_max;   ///< rad
-  Joint7 dq_max;         ///< rad/s
-  Joint7 ddq_max;        ///< rad/s²
-  Joint7 tau_max;        ///< N·m
+  Joint7 q_min, q_max;           ///< rad
+  Joint7 dq_max;                 ///< rad/s
+  Joint7 ddq_max;                ///< rad/s²
+  Joint7 tau_max;                ///< N·m
   double tau_rate_max = 1000.0;  ///< N·m/s (1 N·m per 1 ms sample)
-  double v_max = 1.7;    ///< Cartesian translation, m/s
-  double a_max = 13.0;   ///< m/s²
-  double j_max = 6500.0; ///< m/s³
-  double w_max = 2.5;    ///< rotation, rad/s
+  double v_max = 1.7;            ///< Cartesian translation, m/s
+  double a_max = 13.0;           ///< m/s²
+  double j_max = 6500.0;         ///< m/s³
+  double w_max = 2.5;            ///< rotation, rad/s
 };
 
 /// Franka's published limits for the Panda.
@@ -49,12 +49,12 @@ class PandaModel {
     double a, d, alpha;
   };
   static constexpr std::array<DhRow, 7> kDh = {{{0, 0.333, 0},
-                                                 {0, 0, -1.5707963267948966},
-                                                 {0, 0.316, 1.5707963267948966},
-                                                 {0.0825, 0, 1.5707963267948966},
-                                                 {-0.0825, 0.384, -1.5707963267948966},
-                                                 {0, 0, 1.5707963267948966},
-                                                 {0.088, 0, 1.5707963267948966}}};
+                                                {0, 0, -1.5707963267948966},
+                                                {0, 0.316, 1.5707963267948966},
+                                                {0.0825, 0, 1.5707963267948966},
+                                                {-0.0825, 0.384, -1.5707963267948966},
+                                                {0, 0, 1.5707963267948966},
+                                                {0.088, 0, 1.5707963267948966}}};
   static constexpr double kFlangeLength = 0.107;
 
   explicit PandaModel(double tool_length = 0.1034) : tool_length_(tool_length) {}

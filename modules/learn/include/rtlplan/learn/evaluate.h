@@ -43,12 +43,12 @@ struct EvaluateOptions {
 };
 
 struct MotionReport {
-  std::vector<double> rmse;        ///< m, per demo
-  double path_distance_mean = 0;   ///< m, mean over starts of the last period's worst distance
-  double path_distance_max = 0;    ///< m, worst over starts
-  int diverged = 0;                ///< starts that ended more than 10 cm from the path
-  double period = 0;               ///< s, of the rolled-out cycle (0 if not found)
-  double demo_period = 0;          ///< s, the demos' mean duration
+  std::vector<double> rmse;       ///< m, per demo
+  double path_distance_mean = 0;  ///< m, mean over starts of the last period's worst distance
+  double path_distance_max = 0;   ///< m, worst over starts
+  int diverged = 0;               ///< starts that ended more than 10 cm from the path
+  double period = 0;              ///< s, of the rolled-out cycle (0 if not found)
+  double demo_period = 0;         ///< s, the demos' mean duration
   // For the plot:
   std::vector<std::vector<Vec3>> one_period;  ///< rollout from each demo's start
   std::vector<std::vector<Vec3>> perturbed;   ///< last period of each pushed start

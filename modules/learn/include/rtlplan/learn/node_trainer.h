@@ -33,22 +33,22 @@
 namespace rtlplan::learn {
 
 struct NodePhase {
-  int window = 8;           ///< K, RK4 steps per window
+  int window = 8;  ///< K, RK4 steps per window
   int iterations = 1000;
   double learning_rate = 3e-3;
 };
 
 struct NodeTrainOptions {
-  int width = 64;                  ///< hidden units per layer
-  int hidden_layers = 3;           ///< tanh layers
+  int width = 64;         ///< hidden units per layer
+  int hidden_layers = 3;  ///< tanh layers
   std::vector<NodePhase> phases = {{8, 1000, 3e-3}, {30, 500, 2e-3}};
-  int batch = 200;                 ///< start samples per iteration (plus as many pushed)
-  double push_sigma = 0.01;        ///< σ, m (learn.md used 2 cm on one demo; 1 cm fits 3 demos closer)
-  double push_decay = 20.0;        ///< λ, per normalised time
+  int batch = 200;           ///< start samples per iteration (plus as many pushed)
+  double push_sigma = 0.01;  ///< σ, m (learn.md used 2 cm on one demo; 1 cm fits 3 demos closer)
+  double push_decay = 20.0;  ///< λ, per normalised time
   double gradient_clip = 1.0;
-  int check_every = 25;            ///< iterations between checkpoint rollouts
+  int check_every = 25;  ///< iterations between checkpoint rollouts
   std::uint64_t seed = 0;
-  double max_seconds = 0.0;        ///< stop early after this long (0: no limit)
+  double max_seconds = 0.0;  ///< stop early after this long (0: no limit)
 };
 
 struct NodeProgress {
@@ -59,11 +59,11 @@ struct NodeProgress {
 };
 
 struct NodeTrainResult {
-  ds::Mlp mlp;                    ///< best checkpoint, normalisation folded in
-  double best_rmse = 0;           ///< m, mean over demos of the one-period rollout RMSE
+  ds::Mlp mlp;           ///< best checkpoint, normalisation folded in
+  double best_rmse = 0;  ///< m, mean over demos of the one-period rollout RMSE
   int best_iteration = 0;
-  int iterations = 0;             ///< run (fewer than planned after max_seconds)
-  double seconds = 0;             ///< wall time of training
+  int iterations = 0;                    ///< run (fewer than planned after max_seconds)
+  double seconds = 0;                    ///< wall time of training
   double first_loss = 0, last_loss = 0;  ///< mean loss of the first and last 25 iterations
 };
 

@@ -20,7 +20,9 @@
 ///   unless a deadline is given:  min ‖v‖²  s.t.  ∂B/∂x·v + ∂B/∂t ≥ −γ_B B, safety, speed.
 /// - Mixing (§IV-B.3): on a switch, ẋ_ref blends from the command at the switch to
 ///   the new behaviour's over Δt, once per switch; the blend is projected onto the
-///   safety constraints, so the CBFs hold during it too.
+///   safety constraints, so the CBFs hold during it too — and, when the new
+///   behaviour is a reach task, onto its STL constraint, so a blend longer than t*
+///   cannot cost the deadline.
 ///
 /// Safety CBFs: half-spaces n·x ≥ d (B = n·x − d) and keep-out spheres
 /// (B = ‖x − c‖² − r²). Units: m, m/s, s.
@@ -149,7 +151,10 @@ class MotionPlanner {
   // QPs, set up once.
   qp::DenseQp<4, 1 + kMaxBarriers> clf_qp_;
   qp::DenseQp<3, 1 + kMaxBarriers> stl_qp_;
-  qp::DenseQp<3, kMaxBarriers> projection_qp_;
+  qp::DenseQp<3, 1 + kMaxBarriers> projection_qp_;  // row 0: the STL row in a reach
+  Vec3 stl_row_ = Vec3::Zero();
+  double stl_lo_ = 0.0;
+  bool stl_in_projection_ = false;
   MotionCounters counters_;
 };
 

@@ -329,7 +329,9 @@ SolveStatus DenseQp<N, M>::SolveActiveSet() noexcept {
       // Primal step: to the constraint's boundary.
       const double zz = z.squaredNorm();
       const double slack = normal_.col(p).dot(u_) - rhs_[p];
-      const double t2 = zz > detail::kPivotTol ? -slack / zz : kInf;
+      // With n constraints active z is 0 in exact arithmetic: only a dual step is
+      // possible (a tiny round-off z must not add an (n+1)-th constraint).
+      const double t2 = zz > detail::kPivotTol && k < n_ ? -slack / zz : kInf;
       if (t1 == kInf && t2 == kInf) return SolveStatus::kInfeasible;
       const double t = std::min(t1, t2);
       if (t2 < kInf) u_ += t * z;

@@ -33,12 +33,12 @@ struct LogRecord {
   double t = 0;
   control::Joint7 q = control::Joint7::Zero();
   Vec3 x = Vec3::Zero(), x_ref_dot = Vec3::Zero(), target = Vec3::Zero();
-  int behaviour = -1;                   ///< index into the spec's behaviours; -1 hold
-  std::uint32_t state = 0;              ///< committed automaton state
-  std::uint32_t state_set = 0;          ///< size of the consistent state set
-  std::uint64_t sigma_u = 0;            ///< observations, bit i = the spec's observation i
+  int behaviour = -1;           ///< index into the spec's behaviours; -1 hold
+  std::uint32_t state = 0;      ///< committed automaton state
+  std::uint32_t state_set = 0;  ///< size of the consistent state set
+  std::uint64_t sigma_u = 0;    ///< observations, bit i = the spec's observation i
   double barrier = 0, stl_barrier = 0, lyapunov = 0, eta = 0;
-  double contact_force = 0;             ///< N
+  double contact_force = 0;  ///< N
   std::uint8_t plan_status = 0, qp_status = 0;
   bool blending = false;
 };
@@ -50,20 +50,20 @@ struct ReachEpisode {
   Vec3 position = Vec3::Zero();    ///< the target's position, m
   double start = 0, deadline = 0;  ///< s; t* from the start
   double epsilon = 0;
-  double reached_at = -1;          ///< s, -1 if not reached
-  double min_distance = 1e300;     ///< m, closest approach
-  bool interrupted = false;        ///< σu changed before it completed
+  double reached_at = -1;       ///< s, -1 if not reached
+  double min_distance = 1e300;  ///< m, closest approach
+  bool interrupted = false;     ///< σu changed before it completed, or the run ended first
 };
 
 struct PushRecovery {
-  double start = 0, end = 0;   ///< s
-  double force = 0;            ///< N, magnitude
-  double recovered_at = -1;    ///< back within 1 cm of the reference, s (-1: not, or no motion)
+  double start = 0, end = 0;  ///< s
+  double force = 0;           ///< N, magnitude
+  double recovered_at = -1;   ///< back within 1 cm of the reference, s (-1: not, or no motion)
 };
 
 struct RunOptions {
-  double log_every = 0.01;   ///< s between log rows
-  double duration = 0;       ///< override the scenario's (0: keep)
+  double log_every = 0.01;  ///< s between log rows
+  double duration = 0;      ///< override the scenario's (0: keep)
 };
 
 struct RunResult {
@@ -75,9 +75,9 @@ struct RunResult {
   std::vector<int> letter_behaviour;                  ///< per planner tick
   std::vector<std::string> behaviours, observations;  ///< the spec's names
   std::vector<sim::WorldEvent> events;
-  bool trace_violated = false;      ///< the trace monitor's state set emptied
+  bool trace_violated = false;        ///< the trace monitor's state set emptied
   bool final_lasso_accepted = false;  ///< the last letter repeated forever satisfies the spec
-  double min_barrier = 1e300;       ///< smallest safety B(x) over the run
+  double min_barrier = 1e300;         ///< smallest safety B(x) over the run
   int deadlock_ticks = 0, rejected_ticks = 0;
   std::uint64_t qp_infeasible = 0, qp_relaxed = 0, watchdog_trips = 0;
   sim::WorldStats world;

@@ -50,7 +50,7 @@ struct RandomEvents {
 struct Scenario {
   std::string source;  ///< the scenario file
   std::string name;
-  std::string spec;    ///< resolved path
+  std::string spec;  ///< resolved path
   std::string world = "whiteboard";
   std::string plant = "kinematic";
   double duration = 60.0;

@@ -16,20 +16,20 @@
 namespace rtlplan::sim {
 
 struct PlantState {
-  double t = 0.0;                              ///< s
-  control::Joint7 q = control::Joint7::Zero();  ///< rad
-  control::Joint7 dq = control::Joint7::Zero(); ///< rad/s
-  Vec3 x = Vec3::Zero();                       ///< tool centre point, m
-  Vec3 x_dot = Vec3::Zero();                   ///< m/s
-  Mat3 rotation = Mat3::Identity();            ///< tool orientation
-  Vec3 contact_force = Vec3::Zero();           ///< force of the surfaces on the tool, N
-  int contact_surface = -1;                    ///< index of the surface touched, -1: none
-  bool at_joint_limit = false;                 ///< a joint was held at its limit this step
+  double t = 0.0;                                ///< s
+  control::Joint7 q = control::Joint7::Zero();   ///< rad
+  control::Joint7 dq = control::Joint7::Zero();  ///< rad/s
+  Vec3 x = Vec3::Zero();                         ///< tool centre point, m
+  Vec3 x_dot = Vec3::Zero();                     ///< m/s
+  Mat3 rotation = Mat3::Identity();              ///< tool orientation
+  Vec3 contact_force = Vec3::Zero();             ///< force of the surfaces on the tool, N
+  int contact_surface = -1;                      ///< index of the surface touched, -1: none
+  bool at_joint_limit = false;                   ///< a joint was held at its limit this step
 };
 
 struct PlantCommand {
-  Vec3 x_ref_dot = Vec3::Zero();     ///< m/s
-  Vec3 push_force = Vec3::Zero();    ///< external force on the tool (a person), N
+  Vec3 x_ref_dot = Vec3::Zero();   ///< m/s
+  Vec3 push_force = Vec3::Zero();  ///< external force on the tool (a person), N
 };
 
 /// A contact surface: signed distance (m, > 0 outside) and outward unit normal at x.

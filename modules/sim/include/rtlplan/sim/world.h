@@ -10,9 +10,10 @@
 /// stain after a detection latency (0.3 s), and its removal after the same. The
 /// gripper holds an eraser; it drops when the tool is pushed harder than 25 N or
 /// when a script says so (once per push), lands on the board 12 cm along the push,
-/// and is picked up when the reach to it completes and the gripper has closed (0.3 s). The user chooses the left or
-/// the right half. Observations: `eraser`, `left`, `stain`, `at_stain` (near(x, stain):
-/// within 5 cm of its centre on the board, the reach's ε). Reach targets: `stain`, `eraser`.
+/// and is picked up when the reach to it completes and the gripper has closed (0.3 s). The user
+/// chooses the left or the right half. Observations: `eraser`, `left`, `stain`, `at_stain` (near(x,
+/// stain): within 5 cm of its centre on the board, the reach's ε). Reach targets: `stain`,
+/// `eraser`.
 ///
 /// Mannequin (`mannequin`): legs and hands as cylinders and the back as a curved
 /// surface the pad follows; a towel that dries 30 s after it was dipped; a bowl to
@@ -37,11 +38,11 @@ struct WorldEvent {
   enum class Kind { kChoose, kStain, kDropEraser, kPush, kGesture, kPerson, kDryTowel };
   double t = 0.0;
   Kind kind = Kind::kChoose;
-  std::string value;                ///< kChoose: left|right|legs|hands; kGesture: back|none; kPerson: enter|leave
-  Vec3 position = Vec3::Zero();     ///< kStain: centre (z ignored), m
-  double radius = 0.03;             ///< kStain, m
-  Vec3 force = Vec3::Zero();        ///< kPush, N
-  double duration = 0.3;            ///< kPush, s
+  std::string value;  ///< kChoose: left|right|legs|hands; kGesture: back|none; kPerson: enter|leave
+  Vec3 position = Vec3::Zero();  ///< kStain: centre (z ignored), m
+  double radius = 0.03;          ///< kStain, m
+  Vec3 force = Vec3::Zero();     ///< kPush, N
+  double duration = 0.3;         ///< kPush, s
 };
 
 /// A safety half-space n·x ≥ d the world asks the motion planner to keep.
@@ -51,10 +52,10 @@ struct WorldBarrier {
 };
 
 struct WorldStats {
-  int stains = 0, stains_removed = 0;   ///< appeared / swept away
-  int drops = 0, pickups = 0;           ///< eraser
-  int dips = 0, squeezes = 0;           ///< towel
-  double contact_time = 0.0;            ///< s in contact with a surface
+  int stains = 0, stains_removed = 0;  ///< appeared / swept away
+  int drops = 0, pickups = 0;          ///< eraser
+  int dips = 0, squeezes = 0;          ///< towel
+  double contact_time = 0.0;           ///< s in contact with a surface
 };
 
 class World {
