@@ -30,21 +30,14 @@ golden: build
 	RTLPLAN_UPDATE_GOLDEN=1 ctest --preset $(PRESET) -L golden
 
 demo: build
+	@mkdir -p build/demo/whiteboard
 	@echo "== The whiteboard spec (examples/whiteboard/whiteboard.yaml), checked:"
 	@$(BUILD_DIR)/apps/cli/rtlplan check examples/whiteboard/whiteboard.yaml | grep -v '^  eraser'
-	@echo "== The paper's Fig. 4, replayed with the planner in the loop:"
-	@$(BUILD_DIR)/apps/cli/rtlplan plan examples/whiteboard/whiteboard.yaml \
-	  --events examples/whiteboard/events.yaml | cut -c1-100
-	@echo "== The formula printed in the paper (examples/specs/whiteboard_paper.ltl), as parsed:"
-	@$(BUILD_DIR)/apps/cli/rtlplan ltl print -F examples/specs/whiteboard_paper.ltl --syntax unicode
-	@echo "== Simplified (size before -> after):"
-	@$(BUILD_DIR)/apps/cli/rtlplan ltl simplify -F examples/specs/whiteboard_paper.ltl --stats
-	@echo "== Evaluated on a run: eraser held, left chosen, robot wipes left forever:"
-	@$(BUILD_DIR)/apps/cli/rtlplan ltl eval -F examples/specs/whiteboard_paper.ltl \
-	  --word 'cycle{eraser & left & wleft}'
-	@echo "== Its Büchi automaton (HOA), and the authors' whiteboard formula's size:"
-	@$(BUILD_DIR)/apps/cli/rtlplan translate -F examples/specs/whiteboard_paper.ltl
-	@$(BUILD_DIR)/apps/cli/rtlplan translate --stats -F examples/specs/whiteboard_authors.ltl | cut -c1-60
+	@echo "== The whiteboard task of the paper's Fig. 4, closed loop (examples/whiteboard.yaml):"
+	@echo "   planner 200 Hz, motion 1 kHz, kinematic Panda, stains, an eraser knocked out by a push"
+	@$(BUILD_DIR)/apps/cli/rtlplan run examples/whiteboard.yaml --report build/demo/whiteboard \
+	  --log build/demo/whiteboard/log.csv
+	@echo "== Open build/demo/whiteboard/report.md for the verdicts and the plots."
 
 bench: deps
 	cmake --preset release

@@ -12,3 +12,6 @@ rtlplan_add_test(NAME runtime_unit_tests LABEL unit
 rtlplan_add_test(NAME runtime_integration_tests LABEL integration
   SOURCES test/closed_loop_test.cc
   DEPS rtlplan::runtime)
+rtlplan_add_test(NAME runtime_alloc_tests LABEL alloc
+  SOURCES test/runner_alloc_test.cc
+  DEPS rtlplan::runtime)

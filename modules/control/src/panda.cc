@@ -45,22 +45,39 @@ Iso3 PandaModel::Frame(const Joint7& q, int i) const noexcept {
 }
 
 PandaPose PandaModel::Kinematics(const Joint7& q) const noexcept {
-  // Joint axes z_i and origins o_i, from the chain of DH transforms.
+  // Joint axes z_i and origins o_i along the chain: R ← R·Rx(α)·Rz(θ),
+  // p ← p + R·Rx(α)·(a, 0, 0) + d·z_i (the constant Rx(α) parts precomputed).
+  struct Fixed {
+    Mat3 rx[7];
+  };
+  static const Fixed fixed = [] {
+    Fixed f;
+    for (int k = 0; k < 7; ++k)
+      f.rx[k] = Eigen::AngleAxisd(kDh[k].alpha, Vec3::UnitX()).toRotationMatrix();
+    return f;
+  }();
   std::array<Vec3, 7> axis, origin;
-  Iso3 t = Iso3::Identity();
+  Mat3 r = Mat3::Identity();
+  Vec3 p = Vec3::Zero();
   for (int k = 0; k < 7; ++k) {
-    t = t * DhTransform(kDh[k].a, kDh[k].d, kDh[k].alpha, q[k]);
-    axis[k] = t.linear().col(2);
-    origin[k] = t.translation();
+    const Mat3 ra = r * fixed.rx[k];
+    p += ra.col(0) * kDh[k].a;
+    const double c = std::cos(q[k]), s = std::sin(q[k]);
+    Mat3 rz;
+    rz << c, -s, 0, s, c, 0, 0, 0, 1;
+    r = ra * rz;
+    axis[k] = r.col(2);
+    origin[k] = p;
+    p += kDh[k].d * axis[k];
   }
-  t = t * DhTransform(0, kFlangeLength, 0, 0);
   PandaPose pose;
-  pose.flange = t.translation();
+  pose.flange = p + kFlangeLength * r.col(2);
   // The tool: −π/4 about the flange z, TCP tool_length along it.
-  t.rotate(Eigen::AngleAxisd(-std::numbers::pi / 4, Vec3::UnitZ()));
-  t.translate(Vec3(0, 0, tool_length_));
-  pose.position = t.translation();
-  pose.rotation = t.linear();
+  const double c = std::cos(-std::numbers::pi / 4), s = std::sin(-std::numbers::pi / 4);
+  Mat3 tool;
+  tool << c, -s, 0, s, c, 0, 0, 0, 1;
+  pose.rotation = r * tool;
+  pose.position = pose.flange + tool_length_ * r.col(2);
   for (int k = 0; k < 7; ++k) {
     pose.jacobian.block<3, 1>(0, k) = axis[k].cross(pose.position - origin[k]);
     pose.jacobian.block<3, 1>(3, k) = axis[k];

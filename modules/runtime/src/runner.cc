@@ -241,6 +241,7 @@ RunResult Runner::Run(const RunOptions& options) {
   bool reach_done = false, reach_told = false;
   task::Valuation sigma = 0;
   motion::MotionOutput out;
+  if (options.loop_hook) options.loop_hook(true);
   const auto wall0 = std::chrono::steady_clock::now();
   for (long k = 0; k < ticks; ++k) {
     const double t = static_cast<double>(k) * kDt;
@@ -387,6 +388,7 @@ RunResult Runner::Run(const RunOptions& options) {
     }
   }
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (options.loop_hook) options.loop_hook(false);
   // A reach whose deadline lies past the end of the run is not judged.
   for (ReachEpisode& e : r.reaches) {
     if (e.reached_at < 0 && e.start + e.deadline > r.duration) e.interrupted = true;

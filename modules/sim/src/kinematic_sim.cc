@@ -17,15 +17,15 @@ KinematicSim::KinematicSim(const KinematicSimConfig& config)
 void KinematicSim::Reset(const control::Joint7& q) {
   state_ = PlantState{};
   state_.q = q;
-  const control::PandaPose pose = panda_.Kinematics(q);
-  state_.x = pose.position;
-  state_.rotation = pose.rotation;
-  held_rotation_ = pose.rotation;
+  pose_ = panda_.Kinematics(q);
+  state_.x = pose_.position;
+  state_.rotation = pose_.rotation;
+  held_rotation_ = pose_.rotation;
 }
 
 void KinematicSim::Step(const PlantCommand& command, double dt) noexcept {
   const control::PandaLimits& limits = panda_.limits();
-  const control::PandaPose pose = panda_.Kinematics(state_.q);
+  const control::PandaPose& pose = pose_;  // at the current q (kept from the last step)
   // The tool's velocity: the command, plus what a push does against the damping.
   Vec3 v = command.x_ref_dot + command.push_force / config_.push_damping;
   // Surfaces stop it; the blocked speed becomes the contact force.
@@ -68,10 +68,11 @@ void KinematicSim::Step(const PlantCommand& command, double dt) noexcept {
     state_.q[i] = qi;
   }
   state_.dq = dq;
-  const control::PandaPose next = panda_.Kinematics(state_.q);
-  state_.x_dot = (next.position - pose.position) / dt;
-  state_.x = next.position;
-  state_.rotation = next.rotation;
+  const Vec3 before = pose_.position;
+  pose_ = panda_.Kinematics(state_.q);
+  state_.x_dot = (pose_.position - before) / dt;
+  state_.x = pose_.position;
+  state_.rotation = pose_.rotation;
   state_.t += dt;
 }
 

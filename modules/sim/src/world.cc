@@ -164,15 +164,18 @@ class Whiteboard final : public World {
     const int r = static_cast<int>(std::ceil(kPadRadius / kCell));
     const int ci = static_cast<int>((s.x.x() - kX0) / kCell),
               cj = static_cast<int>((s.x.y() - kY0) / kCell);
+    const double pad2 = kPadRadius * kPadRadius;
     for (int i = std::max(0, ci - r); i <= std::min(nx_ - 1, ci + r); ++i) {
       for (int j = std::max(0, cj - r); j <= std::min(ny_ - 1, cj + r); ++j) {
-        const double cx = kX0 + (i + 0.5) * kCell, cy = kY0 + (j + 0.5) * kCell;
-        if (std::hypot(cx - s.x.x(), cy - s.x.y()) > kPadRadius) continue;
         std::uint8_t& cell = dirty_[static_cast<std::size_t>(i * ny_ + j)];
         if (cell == 0) continue;
+        const double cx = kX0 + (i + 0.5) * kCell, cy = kY0 + (j + 0.5) * kCell;
+        const double dx = cx - s.x.x(), dy = cy - s.x.y();
+        if (dx * dx + dy * dy > pad2) continue;
         cell = 0;
         for (Stain& st : stains_) {
-          if (st.removed < 0 && std::hypot(cx - st.centre.x(), cy - st.centre.y()) <= st.radius) {
+          const double ex = cx - st.centre.x(), ey = cy - st.centre.y();
+          if (st.removed < 0 && ex * ex + ey * ey <= st.radius * st.radius) {
             if (--st.dirty < 0.05 * st.cells) {
               st.removed = t;
               ++stats_.stains_removed;

@@ -18,6 +18,7 @@
 ///
 /// Allocates: in Create and before the loop.  Throws: no (setup problems are diagnostics).
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -64,6 +65,9 @@ struct PushRecovery {
 struct RunOptions {
   double log_every = 0.01;  ///< s between log rows
   double duration = 0;      ///< override the scenario's (0: keep)
+  /// Called with true just before the first tick and with false just after the last
+  /// (instrumentation: the allocation test counts what happens in between).
+  std::function<void(bool)> loop_hook;
 };
 
 struct RunResult {

@@ -42,6 +42,7 @@ class KinematicSim final : public Plant {
   KinematicSimConfig config_;
   control::PandaModel panda_;
   PlantState state_;
+  control::PandaPose pose_;  // kinematics at state_.q
   Mat3 held_rotation_ = Mat3::Identity();
   std::vector<Surface> surfaces_;
 };
