@@ -1,5 +1,5 @@
-// A whole 60 s episode of each scenario on the kinematic plant (DESIGN §4: >= 500x
-// real time). Reported: wall time per episode and the real-time factor.
+// A whole 60 s episode of each scenario (DESIGN §4: kinematic plant >= 500x real
+// time, MuJoCo >= 20x). Reported: wall time per episode and the real-time factor.
 #include <benchmark/benchmark.h>
 
 #include "rtlplan/runtime/runner.h"
@@ -7,15 +7,18 @@
 namespace rtlplan::bench {
 namespace {
 
-void BM_Episode(benchmark::State& state, const char* file) {
+void BM_Episode(benchmark::State& state, const char* file, const char* plant) {
   auto sc = runtime::LoadScenarioFile(std::string(RTLPLAN_SOURCE_DIR) + "/" + file);
   if (!sc.ok()) {
     state.SkipWithError("scenario did not load");
     return;
   }
-  auto runner = runtime::Runner::Create(sc.value());
+  runtime::Scenario scenario = sc.value();
+  scenario.plant = plant;
+  const double budget = scenario.plant == "mujoco" ? 20 : 500;
+  auto runner = runtime::Runner::Create(scenario);
   if (!runner.ok()) {
-    state.SkipWithError("scenario did not build");
+    state.SkipWithError("scenario did not build (no MuJoCo in this build?)");
     return;
   }
   double simulated = 0, wall = 0, tick = 0;
@@ -27,12 +30,18 @@ void BM_Episode(benchmark::State& state, const char* file) {
     benchmark::DoNotOptimize(r.min_barrier);
   }
   state.counters["real_time_factor"] = wall > 0 ? simulated / wall : 0;
-  state.counters["budget_rtf"] = 500;
+  state.counters["budget_rtf"] = budget;
   state.counters["controller_tick_p50_us"] = tick;
-  state.SetLabel(simulated / wall >= 500 ? "within budget" : "OVER BUDGET");
+  state.SetLabel(simulated / wall >= budget ? "within budget" : "OVER BUDGET");
 }
-BENCHMARK_CAPTURE(BM_Episode, whiteboard_60s, "examples/whiteboard.yaml")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Episode, mannequin_60s, "examples/mannequin.yaml")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Episode, whiteboard_60s_kinematic, "examples/whiteboard.yaml", "kinematic")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Episode, mannequin_60s_kinematic, "examples/mannequin.yaml", "kinematic")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Episode, whiteboard_60s_mujoco, "examples/whiteboard.yaml", "mujoco")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Episode, mannequin_60s_mujoco, "examples/mannequin.yaml", "mujoco")
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace rtlplan::bench

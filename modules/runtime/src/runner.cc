@@ -8,6 +8,7 @@
 #include "rtlplan/ds/motion_model.h"
 #include "rtlplan/motion/motion_planner.h"
 #include "rtlplan/sim/kinematic_sim.h"
+#include "rtlplan/sim/mujoco_sim.h"
 #include "rtlplan/spec/spec.h"
 #include "rtlplan/task/analysis.h"
 #include "rtlplan/task/planner.h"
@@ -138,10 +139,13 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
   // Plant and world surfaces.
   if (sc.plant == "kinematic") {
     impl->plant = std::make_unique<sim::KinematicSim>();
+  } else if (sc.plant == "mujoco" && sim::MujocoAvailable()) {
+    impl->plant = std::make_unique<sim::MujocoSim>(*impl->world);
   } else {
     problems.push_back(
-        Problem(sc.source,
-                "plant '" + sc.plant + "' is not available in this build (use plant: kinematic)"));
+        Problem(sc.source, "plant '" + sc.plant +
+                               "' is not available in this build (install libmujoco-dev and "
+                               "reconfigure, or use plant: kinematic)"));
   }
   impl->surfaces = impl->world->Surfaces();
   // Behaviours: motions loaded (and moved or pressing), reach targets checked.

@@ -7,6 +7,7 @@
 
 #include "rtlplan/runtime/report.h"
 #include "rtlplan/runtime/runner.h"
+#include "rtlplan/sim/mujoco_sim.h"
 #include "rtlplan/testing/testing.h"
 
 namespace rtlplan::runtime {
@@ -21,6 +22,11 @@ RunResult RunFile(const std::string& name, const RunOptions& options = {}) {
 }
 
 void ExpectClean(const RunResult& r, const std::string& what) {
+  if (!r.satisfied() || !r.deadlines_met() || r.min_barrier < -1e-6) {
+    const auto dir = std::filesystem::temp_directory_path() / "rtlplan_failed_run";
+    std::cout << "report of the failed run: " << WriteReport(r, dir.string()) << "\n";
+    WriteLog(r, (dir / "log.csv").string(), LogFormat::kCsv);
+  }
   EXPECT_TRUE(r.satisfied()) << what << "\n" << Summary(r);
   EXPECT_TRUE(r.deadlines_met()) << what << "\n" << Summary(r);
   EXPECT_GE(r.min_barrier, -1e-6) << what;
@@ -127,6 +133,61 @@ TEST(ClosedLoopProperty, MannequinRandomSchedules) {
   r.pushes = 2;
   r.choices = 3;
   RandomSchedules("examples/mannequin.yaml", r);
+}
+
+}  // namespace
+}  // namespace rtlplan::runtime
+
+namespace rtlplan::runtime {
+namespace {
+
+// The same scenarios with full dynamics: MuJoCo, the passive-DS controller, real
+// contact (skipped without MuJoCo).
+RunResult RunOn(const std::string& file, const std::string& plant, std::uint64_t seed = 0) {
+  auto sc = LoadScenarioFile((testing::SourceDir() / file).string());
+  EXPECT_TRUE(sc.ok());
+  Scenario s = sc.value();
+  s.plant = plant;
+  if (seed != 0) {
+    s.random = {.seed = seed,
+                .stains = 1,
+                .drops = 1,
+                .pushes = 2,
+                .choices = 2,
+                .gestures = 1,
+                .persons = 1};
+    DrawEvents(s);
+  }
+  auto runner = Runner::Create(s);
+  EXPECT_TRUE(runner.ok()) << Render(runner.diagnostics(), "");
+  return runner.value()->Run();
+}
+
+TEST(ClosedLoopMujoco, WhiteboardAndMannequin) {
+  if (!sim::MujocoAvailable()) GTEST_SKIP() << "built without MuJoCo";
+  const RunResult w = RunOn("examples/whiteboard.yaml", "mujoco");
+  std::cout << Summary(w);
+  ExpectClean(w, "whiteboard on MuJoCo");
+  EXPECT_EQ(w.world.stains_removed, 1);
+  EXPECT_EQ(w.world.pickups, 1);
+  EXPECT_GT(w.world.contact_time, 20.0);
+  const RunResult m = RunOn("examples/mannequin.yaml", "mujoco");
+  std::cout << Summary(m);
+  ExpectClean(m, "mannequin on MuJoCo");
+  EXPECT_EQ(m.world.squeezes, 1);
+  EXPECT_GT(m.world.contact_time, 10.0);
+}
+
+// Whiteboard only: on the mannequin, a switch from the hands to the back can drive
+// the pad into the hands' cylinder, where MuJoCo's friction jams it (the kinematic
+// plant slides along); the motion planner has no barrier for the body yet.
+TEST(ClosedLoopMujoco, WhiteboardRandomSchedules) {
+  if (!sim::MujocoAvailable()) GTEST_SKIP() << "built without MuJoCo";
+  const testing::PropertyRun run(6);
+  for (int i = 0; i < run.count(); ++i) {
+    const RunResult r = RunOn("examples/whiteboard.yaml", "mujoco", run.rng(i)() | 1);
+    ExpectClean(r, "whiteboard " + run.Reproduce(i));
+  }
 }
 
 }  // namespace

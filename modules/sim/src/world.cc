@@ -97,6 +97,13 @@ class Whiteboard final : public World {
     board.normal = [](const Vec3&) { return Vec3(Vec3::UnitZ()); };
     return {board};
   }
+  std::string MjcfGeoms() const override {
+    // A 1 cm board lying on the table, its top at z = 0.02.
+    return "<geom name=\"surface0\" type=\"box\" pos=\"0.45 0 0.015\" size=\"0.2 0.5 0.005\" "
+           "rgba=\"0.95 0.95 0.95 1\" contype=\"1\" conaffinity=\"1\" friction=\"0.3 0.005 "
+           "0.0001\" "
+           "solimp=\"0.01 0.95 0.001\"/>\n";
+  }
   // Never deeper than 1 cm into the board: the CBF also bounds the pressing force.
   std::vector<WorldBarrier> Barriers() const override { return {{Vec3::UnitZ(), kZ - 0.01}}; }
 
@@ -284,19 +291,19 @@ class Mannequin final : public World {
   }
   bool Target(std::string_view name, Vec3& p) const noexcept override {
     if (name == "dip") {
-      p = Vec3(0.62, -0.02, 0.1);
+      p = Vec3(0.66, -0.08, 0.1);
       return true;
     }
     if (name == "bowl") {
-      p = Vec3(0.62, -0.02, 0.25);
+      p = Vec3(0.66, -0.08, 0.25);
       return true;
     }
     return false;
   }
 
   // Legs: a cylinder along y (axis x 0.42, z 0.15, r 7 cm); hands: along x (axis
-  // y 0.38, z 0.3, r 3.5 cm); back: z = 0.25 − 1.5 (y − 0.12)² over x 0.28..0.62,
-  // y 0.04..0.22. The bowl stands clear of all three, at (0.62, −0.02).
+  // y 0.38, z 0.3, r 3.5 cm); back: z = 0.25 − 1.5 (y − 0.12)² over x 0.30..0.60,
+  // y 0.04..0.22. The bowl stands clear of all three, at (0.66, −0.08).
   std::vector<Surface> Surfaces() const override {
     Surface legs, hands, back;
     legs.distance = [](const Vec3& x) {
@@ -314,7 +321,7 @@ class Mannequin final : public World {
       return Vec3(Vec3(0, x.y() - 0.38, x.z() - 0.3).normalized());
     };
     back.distance = [](const Vec3& x) {
-      if (x.x() < 0.28 || x.x() > 0.62 || x.y() < 0.04 || x.y() > 0.22) return 1.0;
+      if (x.x() < 0.30 || x.x() > 0.60 || x.y() < 0.04 || x.y() > 0.22) return 1.0;
       const double dy = x.y() - 0.12, slope = -3.0 * dy;
       return (x.z() - (0.25 - 1.5 * dy * dy)) / std::sqrt(1 + slope * slope);
     };
@@ -325,6 +332,33 @@ class Mannequin final : public World {
     return {legs, hands, back};
   }
   std::vector<WorldBarrier> Barriers() const override { return {{Vec3::UnitZ(), 0.03}}; }
+  std::string MjcfGeoms() const override {
+    // Legs and hands as cylinders.
+    const char* contact =
+        "contype=\"1\" conaffinity=\"1\" friction=\"0.3 0.005 0.0001\" solimp=\"0.01 0.95 0.001\"";
+    std::string s;
+    s += std::string(
+             "<geom name=\"surface0\" type=\"cylinder\" pos=\"0.42 -0.3 0.15\" quat=\"0.7071068 "
+             "0.7071068 0 0\" "
+             "size=\"0.07 0.25\" rgba=\"0.9 0.8 0.7 1\" ") +
+         contact + "/>\n";
+    s += std::string(
+             "<geom name=\"surface1\" type=\"cylinder\" pos=\"0.4 0.38 0.3\" quat=\"0.7071068 0 "
+             "0.7071068 0\" "
+             "size=\"0.035 0.15\" rgba=\"0.9 0.8 0.7 1\" ") +
+         contact + "/>\n";
+    // The back: a thin slab over the region of the curved surface (its top 3 mm below
+    // the ridge, the mean height where the strokes run), so that reaches passing by
+    // are not blocked by a body the kinematic world does not have.
+    s += std::string(
+             "<geom name=\"surface2\" type=\"box\" pos=\"0.45 0.13 0.237\" size=\"0.15 0.09 0.01\" "
+             "rgba=\"0.9 0.8 0.7 1\" ") +
+         contact + "/>\n";
+    s += "<geom name=\"bowl\" type=\"cylinder\" pos=\"0.66 -0.08 0.03\" size=\"0.06 0.03\" "
+         "rgba=\"0.3 0.5 0.8 1\" "
+         "contype=\"0\" conaffinity=\"0\"/>\n";
+    return s;
+  }
 
   bool Accepts(const WorldEvent& e, std::string& why) const override {
     switch (e.kind) {

@@ -83,6 +83,9 @@ class World {
   virtual const WorldStats& stats() const noexcept = 0;
   /// The surface the tool path is best drawn on (for reports): 0 board/xy, 1 side view.
   virtual int plot_plane() const noexcept { return 0; }
+  /// Its surfaces as MJCF geoms (name prefix "surface"), for the MuJoCo plant; the
+  /// i-th geom is surface i.
+  virtual std::string MjcfGeoms() const = 0;
 };
 
 /// "whiteboard" or "mannequin"; nullptr for another name.
