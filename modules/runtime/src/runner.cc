@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <mutex>
 
 #include "rtlplan/control/controller.h"
 #include "rtlplan/ds/motion_model.h"
@@ -92,7 +93,7 @@ Diagnostic Problem(const std::string& source, std::string message) {
 
 }  // namespace
 
-struct Runner::Impl {
+struct RunnerImpl {
   Scenario scenario;
   spec::Spec spec;
   std::unique_ptr<task::Planner> planner;
@@ -205,11 +206,34 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
   return std::unique_ptr<Runner>(new Runner(std::move(impl)));
 }
 
-RunResult Runner::Run(const RunOptions& options) {
-  Impl& m = *impl_;
+// The loop's state between ticks: what Run kept in locals, so that a live session
+// (the dashboard) can tick it one millisecond at a time.
+struct Session::State {
+  RunnerImpl& m;
+  RunResult r;
+  motion::MotionPlanner mp;
+  control::CommandShaper shaper;
+  long ticks = 0, log_every = 10, k = 0;
+  std::vector<float> tick_us;
+  std::size_t next_event = 0;
+  int current = -2;  // nothing yet
+  bool reach_done = false, reach_told = false;
+  task::Valuation sigma = 0;
+  motion::MotionOutput out;
+  Vec3 v = Vec3::Zero();
+  // Live commands, queued by other threads and applied at the start of a tick.
+  std::mutex queue_mutex;
+  std::vector<LiveCommand> queue, draining;
+  task::Valuation override_mask = 0, override_value = 0;
+  std::chrono::steady_clock::time_point wall0;
+  State(RunnerImpl& impl) : m(impl), mp(impl.motion_config) {}
+};
+
+Session::Session(RunnerImpl& m, const RunOptions& options) : state_(std::make_unique<State>(m)) {
+  State& st = *state_;
   const Scenario& sc = m.scenario;
   const spec::Spec& sp = m.spec;
-  RunResult r;
+  RunResult& r = st.r;
   r.duration = options.duration > 0 ? options.duration : sc.duration;
   r.plant = m.plant->name();
   r.world_name = sc.world;
@@ -217,182 +241,275 @@ RunResult Runner::Run(const RunOptions& options) {
   for (const auto& b : sp.behaviours) r.behaviours.push_back(b.name);
   for (const auto& o : sp.observations) r.observations.push_back(o.name);
   r.events = sc.events;
-
-  // Fresh state for the episode (the world is rebuilt: Run can be called again).
+  r.events.reserve(sc.events.size() + 1024);  // room for live events
+  // Fresh state for the episode (the world is rebuilt: a runner can run again).
   m.world = sim::MakeWorld(sc.world);
   m.plant->Reset(sc.start);
   m.plant->SetSurfaces(m.surfaces);
   m.planner->Reset();
-  motion::MotionPlanner mp(m.motion_config);
-  control::CommandShaper shaper;
-  const long ticks = std::lround(r.duration / kDt);
-  const long log_every = std::max(1L, std::lround(options.log_every / kDt));
+  st.ticks = std::lround(r.duration / kDt);
+  st.log_every = std::max(1L, std::lround(options.log_every / kDt));
   // Everything the loop writes, sized up front.
-  r.log.reserve(static_cast<std::size_t>(ticks / log_every + 2));
-  r.letter_sigma.reserve(static_cast<std::size_t>(ticks / kPlannerEvery + 2));
-  r.letter_behaviour.reserve(static_cast<std::size_t>(ticks / kPlannerEvery + 2));
+  r.log.reserve(static_cast<std::size_t>(st.ticks / st.log_every + 2));
+  r.letter_sigma.reserve(static_cast<std::size_t>(st.ticks / kPlannerEvery + 2));
+  r.letter_behaviour.reserve(static_cast<std::size_t>(st.ticks / kPlannerEvery + 2));
   r.reaches.reserve(1024);
   r.switches.reserve(4096);
-  r.pushes.reserve(sc.events.size() + 1);
+  r.pushes.reserve(sc.events.size() + 1024);
   for (const auto& e : sc.events) {
     if (e.kind == sim::WorldEvent::Kind::kPush)
       r.pushes.push_back({e.t, e.t + e.duration, e.force.norm(), -1});
   }
-  std::vector<float> tick_us(static_cast<std::size_t>(ticks), 0.0f);
+  st.tick_us.assign(static_cast<std::size_t>(st.ticks), 0.0f);
+  st.queue.reserve(256);
+  st.draining.reserve(256);
+  st.wall0 = std::chrono::steady_clock::now();
+}
 
-  std::size_t next_event = 0;
-  int current = -2;  // nothing yet
-  bool reach_done = false, reach_told = false;
-  task::Valuation sigma = 0;
-  motion::MotionOutput out;
-  if (options.loop_hook) options.loop_hook(true);
-  const auto wall0 = std::chrono::steady_clock::now();
-  for (long k = 0; k < ticks; ++k) {
-    const double t = static_cast<double>(k) * kDt;
-    const sim::PlantState& s = m.plant->state();
-    // Events due.
-    while (next_event < sc.events.size() && sc.events[next_event].t <= t + 1e-12) {
-      m.world->Apply(sc.events[next_event]);
-      ++next_event;
-    }
-    const auto c0 = std::chrono::steady_clock::now();
-    // 200 Hz: the task planner.
-    if (k % kPlannerEvery == 0) {
-      task::Valuation now = 0;
-      for (std::size_t i = 0; i < m.observation_index.size(); ++i)
-        if (m.world->Observe(m.observation_index[i])) now |= task::Valuation{1} << i;
-      ReachEpisode* reach = current >= 0 &&
-                                    sp.behaviours[static_cast<std::size_t>(current)].durative() &&
-                                    !r.reaches.empty()
-                                ? &r.reaches.back()
-                                : nullptr;
-      bool complete = true;
-      if (reach && !reach_done) {
-        // ‖x − x*‖ ≤ ε was seen (checked every 1 ms below): satisfied.
-        const bool within = reach->reached_at >= 0;
-        complete = within || t - reach->start >= reach->deadline;
-        if (within && !reach_told) {
-          reach_told = true;
-          m.world->OnReached(reach->target, t);
-          // The world may have changed at once (the gripper closed): read it again.
-          now = 0;
-          for (std::size_t i = 0; i < m.observation_index.size(); ++i)
-            if (m.world->Observe(m.observation_index[i])) now |= task::Valuation{1} << i;
-        }
-        if (complete) reach_done = true;
-        if (!complete && now != sigma) reach->interrupted = true;
-      }
-      sigma = now;
-      const task::Decision d = m.planner->Tick(sigma, complete);
-      if (d.status == task::PlanStatus::kDeadlock) ++r.deadlock_ticks;
-      if (d.status == task::PlanStatus::kRejected) ++r.rejected_ticks;
-      const bool restart = d.behaviour == current && current >= 0 &&
-                           sp.behaviours[static_cast<std::size_t>(current)].durative() &&
-                           reach_done && d.status != task::PlanStatus::kHolding;
-      // A reach chosen again right after it completed, still within its ε (the
-      // world has not caught up yet, e.g. the gripper is closing): it goes on as is.
-      bool already_there = false;
-      if (restart) {
-        const spec::Behaviour& beh = sp.behaviours[static_cast<std::size_t>(current)];
-        Vec3 target = beh.reach.target_position.value_or(Vec3::Zero());
-        if (!beh.reach.target_position) m.world->Target(beh.reach.target, target);
-        already_there = (s.x - target).norm() <= beh.reach.epsilon;
-      }
-      if (d.behaviour != current || (restart && !already_there)) {
-        if (reach && !reach_done) reach->interrupted = true;
-        if (d.behaviour != current && r.switches.size() < r.switches.capacity())
-          r.switches.emplace_back(t, d.behaviour);
-        current = d.behaviour;
-        if (current < 0) {
-          mp.SetHold(t);
-        } else {
-          const spec::Behaviour& beh = sp.behaviours[static_cast<std::size_t>(current)];
-          if (beh.durative()) {
-            motion::ReachTask task;
-            Vec3 target = beh.reach.target_position.value_or(Vec3::Zero());
-            if (!beh.reach.target_position) m.world->Target(beh.reach.target, target);
-            task.target = target;
-            task.epsilon = beh.reach.epsilon;
-            task.speed = beh.reach.speed;
-            task.deadline = beh.reach.deadline;
-            mp.SetReach(task, s.x, t);
-            reach_done = false;
-            reach_told = false;
-            if (r.reaches.size() < r.reaches.capacity()) {
-              ReachEpisode e;
-              e.behaviour = current;
-              e.target = beh.reach.target;  // short names: no allocation beyond SSO
-              e.position = target;
-              if ((s.x - target).norm() <= task.epsilon) e.reached_at = t;  // satisfied at once
-              e.start = t;
-              e.epsilon = task.epsilon;
-              e.deadline = task.deadline > 0 ? task.deadline
-                                             : std::max(1e-3, (s.x - target).norm() / task.speed);
-              r.reaches.push_back(std::move(e));
-            }
-          } else {
-            const auto b = static_cast<std::size_t>(current);
-            if (m.shifted[b]) {
-              Vec3 anchor;
-              if (m.world->Target(m.anchors[b], anchor)) m.shifted[b]->MoveTo(anchor);
-            }
-            mp.SetNominal(m.pressing[b].get(), t);
-          }
-        }
-      }
-      r.letter_sigma.push_back(sigma);
-      r.letter_behaviour.push_back(current);
-    }
-    // 1 kHz: the motion planner and the output stage.
-    const motion::StepStatus st = mp.Step(s.x, t, out);
-    if (st == motion::StepStatus::kRelaxed) ++r.qp_relaxed;
-    shaper.Command(out.x_ref_dot, t);
-    const Vec3 v = shaper.Shape(t, kDt);
-    tick_us[static_cast<std::size_t>(k)] =
-        std::chrono::duration<float, std::micro>(std::chrono::steady_clock::now() - c0).count();
-    r.min_barrier = std::min(r.min_barrier, out.barrier);
-    if (!r.reaches.empty() && !reach_done && current == r.reaches.back().behaviour) {
-      ReachEpisode& e = r.reaches.back();
-      const double dist = (s.x - e.position).norm();
-      e.min_distance = std::min(e.min_distance, dist);
-      if (e.reached_at < 0 && (out.reached || dist <= e.epsilon)) e.reached_at = t;
-    }
-    // The plant and the world.
-    const Vec3 push = m.world->PushForce(t);
-    m.plant->Step({v, push}, kDt);
-    m.world->Update(m.plant->state(), t + kDt, kDt);
-    // Recovery from pushes: back within 1 cm of a nominal motion's reference.
-    for (PushRecovery& p : r.pushes) {
-      if (p.recovered_at < 0 && t >= p.end && current >= 0 &&
-          !sp.behaviours[static_cast<std::size_t>(current)].durative() &&
-          std::sqrt(out.lyapunov) < 0.01)
-        p.recovered_at = t;
-    }
-    if (k % log_every == 0) {
-      LogRecord rec;
-      rec.t = t;
-      rec.q = s.q;
-      rec.x = s.x;
-      rec.x_ref_dot = v;
-      rec.target = out.target;
-      rec.behaviour = current;
-      const task::Decision& last = m.planner->last_decision();
-      rec.state = last.state;
-      rec.state_set = last.num_states_in_set;
-      rec.plan_status = static_cast<std::uint8_t>(last.status);
-      rec.sigma_u = sigma;
-      rec.barrier = out.barrier;
-      rec.stl_barrier = out.stl_barrier;
-      rec.lyapunov = out.lyapunov;
-      rec.eta = out.eta;
-      rec.contact_force = m.plant->state().contact_force.norm();
-      rec.qp_status = static_cast<std::uint8_t>(out.qp_status);
-      rec.blending = out.blending;
-      r.log.push_back(rec);
-    }
+Session::~Session() = default;
+
+bool Session::finished() const noexcept { return state_->k >= state_->ticks; }
+double Session::time() const noexcept { return static_cast<double>(state_->k) * kDt; }
+const RunResult& Session::result() const noexcept { return state_->r; }
+
+bool Session::Push(const LiveCommand& c) {
+  State& st = *state_;
+  std::lock_guard<std::mutex> lock(st.queue_mutex);
+  if (st.queue.size() >= st.queue.capacity()) return false;
+  st.queue.push_back(c);
+  return true;
+}
+
+void Session::Tick() noexcept {
+  State& st = *state_;
+  if (st.k >= st.ticks) return;
+  RunnerImpl& m = st.m;
+  const Scenario& sc = m.scenario;
+  const spec::Spec& sp = m.spec;
+  RunResult& r = st.r;
+  motion::MotionPlanner& mp = st.mp;
+  control::CommandShaper& shaper = st.shaper;
+  motion::MotionOutput& out = st.out;
+  const long k = st.k;
+  auto& next_event = st.next_event;
+  auto& current = st.current;
+  auto& reach_done = st.reach_done;
+  auto& reach_told = st.reach_told;
+  auto& sigma = st.sigma;
+  auto& tick_us = st.tick_us;
+  const long log_every = st.log_every;
+  // Live commands: world events now, observation overrides.
+  {
+    std::unique_lock<std::mutex> lock(st.queue_mutex, std::try_to_lock);
+    if (lock.owns_lock() && !st.queue.empty()) st.draining.swap(st.queue);
   }
-  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  if (options.loop_hook) options.loop_hook(false);
+  for (LiveCommand& c : st.draining) {
+    if (c.kind == LiveCommand::Kind::kOverride) {
+      const task::Valuation bit = task::Valuation{1} << c.observation;
+      if (c.value < 0) {
+        st.override_mask &= ~bit;
+      } else {
+        st.override_mask |= bit;
+        st.override_value = c.value ? (st.override_value | bit) : (st.override_value & ~bit);
+      }
+      continue;
+    }
+    c.event.t = static_cast<double>(k) * kDt;
+    m.world->Apply(c.event);
+    if (r.events.size() < r.events.capacity()) r.events.push_back(c.event);
+    if (c.event.kind == sim::WorldEvent::Kind::kPush && r.pushes.size() < r.pushes.capacity())
+      r.pushes.push_back({c.event.t, c.event.t + c.event.duration, c.event.force.norm(), -1});
+  }
+  st.draining.clear();
+  const double t = static_cast<double>(k) * kDt;
+  const sim::PlantState& s = m.plant->state();
+  // Events due.
+  while (next_event < sc.events.size() && sc.events[next_event].t <= t + 1e-12) {
+    m.world->Apply(sc.events[next_event]);
+    ++next_event;
+  }
+  const auto c0 = std::chrono::steady_clock::now();
+  // 200 Hz: the task planner.
+  if (k % kPlannerEvery == 0) {
+    task::Valuation now = Observations();
+    ReachEpisode* reach = current >= 0 &&
+                                  sp.behaviours[static_cast<std::size_t>(current)].durative() &&
+                                  !r.reaches.empty()
+                              ? &r.reaches.back()
+                              : nullptr;
+    bool complete = true;
+    if (reach && !reach_done) {
+      // ‖x − x*‖ ≤ ε was seen (checked every 1 ms below): satisfied.
+      const bool within = reach->reached_at >= 0;
+      complete = within || t - reach->start >= reach->deadline;
+      if (within && !reach_told) {
+        reach_told = true;
+        m.world->OnReached(reach->target, t);
+        // The world may have changed at once (the gripper closed): read it again.
+        now = Observations();
+      }
+      if (complete) reach_done = true;
+      if (!complete && now != sigma) reach->interrupted = true;
+    }
+    sigma = now;
+    const task::Decision d = m.planner->Tick(sigma, complete);
+    if (d.status == task::PlanStatus::kDeadlock) ++r.deadlock_ticks;
+    if (d.status == task::PlanStatus::kRejected) ++r.rejected_ticks;
+    const bool restart = d.behaviour == current && current >= 0 &&
+                         sp.behaviours[static_cast<std::size_t>(current)].durative() &&
+                         reach_done && d.status != task::PlanStatus::kHolding;
+    // A reach chosen again right after it completed, still within its ε (the
+    // world has not caught up yet, e.g. the gripper is closing): it goes on as is.
+    bool already_there = false;
+    if (restart) {
+      const spec::Behaviour& beh = sp.behaviours[static_cast<std::size_t>(current)];
+      Vec3 target = beh.reach.target_position.value_or(Vec3::Zero());
+      if (!beh.reach.target_position) m.world->Target(beh.reach.target, target);
+      already_there = (s.x - target).norm() <= beh.reach.epsilon;
+    }
+    if (d.behaviour != current || (restart && !already_there)) {
+      if (reach && !reach_done) reach->interrupted = true;
+      if (d.behaviour != current && r.switches.size() < r.switches.capacity())
+        r.switches.emplace_back(t, d.behaviour);
+      current = d.behaviour;
+      if (current < 0) {
+        mp.SetHold(t);
+      } else {
+        const spec::Behaviour& beh = sp.behaviours[static_cast<std::size_t>(current)];
+        if (beh.durative()) {
+          motion::ReachTask task;
+          Vec3 target = beh.reach.target_position.value_or(Vec3::Zero());
+          if (!beh.reach.target_position) m.world->Target(beh.reach.target, target);
+          task.target = target;
+          task.epsilon = beh.reach.epsilon;
+          task.speed = beh.reach.speed;
+          task.deadline = beh.reach.deadline;
+          mp.SetReach(task, s.x, t);
+          reach_done = false;
+          reach_told = false;
+          if (r.reaches.size() < r.reaches.capacity()) {
+            ReachEpisode e;
+            e.behaviour = current;
+            e.target = beh.reach.target;  // short names: no allocation beyond SSO
+            e.position = target;
+            if ((s.x - target).norm() <= task.epsilon) e.reached_at = t;  // satisfied at once
+            e.start = t;
+            e.epsilon = task.epsilon;
+            e.deadline = task.deadline > 0 ? task.deadline
+                                           : std::max(1e-3, (s.x - target).norm() / task.speed);
+            r.reaches.push_back(std::move(e));
+          }
+        } else {
+          const auto b = static_cast<std::size_t>(current);
+          if (m.shifted[b]) {
+            Vec3 anchor;
+            if (m.world->Target(m.anchors[b], anchor)) m.shifted[b]->MoveTo(anchor);
+          }
+          mp.SetNominal(m.pressing[b].get(), t);
+        }
+      }
+    }
+    r.letter_sigma.push_back(sigma);
+    r.letter_behaviour.push_back(current);
+  }
+  // 1 kHz: the motion planner and the output stage.
+  const motion::StepStatus step_status = mp.Step(s.x, t, out);
+  if (step_status == motion::StepStatus::kRelaxed) ++r.qp_relaxed;
+  shaper.Command(out.x_ref_dot, t);
+  st.v = shaper.Shape(t, kDt);
+  const Vec3& v = st.v;
+  tick_us[static_cast<std::size_t>(k)] =
+      std::chrono::duration<float, std::micro>(std::chrono::steady_clock::now() - c0).count();
+  r.min_barrier = std::min(r.min_barrier, out.barrier);
+  if (!r.reaches.empty() && !reach_done && current == r.reaches.back().behaviour) {
+    ReachEpisode& e = r.reaches.back();
+    const double dist = (s.x - e.position).norm();
+    e.min_distance = std::min(e.min_distance, dist);
+    if (e.reached_at < 0 && (out.reached || dist <= e.epsilon)) e.reached_at = t;
+  }
+  // The plant and the world.
+  const Vec3 push = m.world->PushForce(t);
+  m.plant->Step({v, push}, kDt);
+  m.world->Update(m.plant->state(), t + kDt, kDt);
+  // Recovery from pushes: back within 1 cm of a nominal motion's reference.
+  for (PushRecovery& p : r.pushes) {
+    if (p.recovered_at < 0 && t >= p.end && current >= 0 &&
+        !sp.behaviours[static_cast<std::size_t>(current)].durative() &&
+        std::sqrt(out.lyapunov) < 0.01)
+      p.recovered_at = t;
+  }
+  if (k % log_every == 0) {
+    LogRecord rec;
+    rec.t = t;
+    rec.q = s.q;
+    rec.x = s.x;
+    rec.x_ref_dot = v;
+    rec.target = out.target;
+    rec.behaviour = current;
+    const task::Decision& last = m.planner->last_decision();
+    rec.state = last.state;
+    rec.state_set = last.num_states_in_set;
+    rec.plan_status = static_cast<std::uint8_t>(last.status);
+    rec.sigma_u = sigma;
+    rec.barrier = out.barrier;
+    rec.stl_barrier = out.stl_barrier;
+    rec.lyapunov = out.lyapunov;
+    rec.eta = out.eta;
+    rec.contact_force = m.plant->state().contact_force.norm();
+    rec.qp_status = static_cast<std::uint8_t>(out.qp_status);
+    rec.blending = out.blending;
+    r.log.push_back(rec);
+  }
+  ++st.k;
+}
+
+task::Valuation Session::Observations() const noexcept {
+  const State& st = *state_;
+  task::Valuation now = 0;
+  for (std::size_t i = 0; i < st.m.observation_index.size(); ++i)
+    if (st.m.world->Observe(st.m.observation_index[i])) now |= task::Valuation{1} << i;
+  return (now & ~st.override_mask) | (st.override_value & st.override_mask);
+}
+
+Snapshot Session::Look() const noexcept {
+  const State& st = *state_;
+  const sim::PlantState& s = st.m.plant->state();
+  Snapshot snap;
+  snap.t = static_cast<double>(st.k) * kDt;
+  snap.q = s.q;
+  snap.x = s.x;
+  snap.x_ref_dot = st.v;
+  snap.target = st.out.target;
+  snap.behaviour = st.current;
+  const task::Decision& d = st.m.planner->last_decision();
+  snap.state = d.state;
+  snap.next_state = d.next_state;
+  snap.distance = d.distance;
+  snap.state_set = d.num_states_in_set;
+  snap.plan_status = static_cast<int>(d.status);
+  snap.sigma_u = st.sigma;
+  snap.override_mask = st.override_mask;
+  snap.barrier = st.out.barrier;
+  snap.stl_barrier = st.out.stl_barrier;
+  snap.lyapunov = st.out.lyapunov;
+  snap.eta = st.out.eta;
+  snap.speed = s.x_dot.norm();
+  snap.contact_force = s.contact_force.norm();
+  snap.visuals = st.m.world->Visuals(snap.visual.data(), static_cast<int>(snap.visual.size()));
+  return snap;
+}
+
+RunResult Session::Finish() {
+  State& st = *state_;
+  RunnerImpl& m = st.m;
+  RunResult& r = st.r;
+  motion::MotionPlanner& mp = st.mp;
+  control::CommandShaper& shaper = st.shaper;
+  auto& tick_us = st.tick_us;
+  r.duration = static_cast<double>(st.k) * kDt;
+  tick_us.resize(static_cast<std::size_t>(st.k));
+  r.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - st.wall0).count();
   // A reach whose deadline lies past the end of the run is not judged.
   for (ReachEpisode& e : r.reaches) {
     if (e.reached_at < 0 && e.start + e.deadline > r.duration) e.interrupted = true;
@@ -415,7 +532,25 @@ RunResult Runner::Run(const RunOptions& options) {
   r.trace_violated = monitor.violated();
   r.final_lasso_accepted =
       !monitor.violated() && monitor.length() > 0 && monitor.LassoAccepted(monitor.length() - 1);
-  return r;
+  return std::move(r);
+}
+
+const spec::Spec& Runner::spec() const noexcept { return impl_->spec; }
+const Scenario& Runner::scenario() const noexcept { return impl_->scenario; }
+const task::PlannerConfig& Runner::planner_config() const noexcept {
+  return impl_->planner->config();
+}
+
+std::unique_ptr<Session> Runner::Start(const RunOptions& options) {
+  return std::unique_ptr<Session>(new Session(*impl_, options));
+}
+
+RunResult Runner::Run(const RunOptions& options) {
+  Session session(*impl_, options);
+  if (options.loop_hook) options.loop_hook(true);
+  while (!session.finished()) session.Tick();
+  if (options.loop_hook) options.loop_hook(false);
+  return session.Finish();
 }
 
 }  // namespace rtlplan::runtime

@@ -42,7 +42,8 @@ MujocoSim::MujocoSim(const World& world, const MujocoSimConfig& config)
   char error[1000] = "";
   impl_->model = mj_loadXML("rtlplan.xml", vfs.get(), error, sizeof(error));
   mj_deleteVFS(vfs.get());
-  if (!impl_->model) throw std::runtime_error(std::string("MuJoCo could not load our MJCF: ") + error);
+  if (!impl_->model)
+    throw std::runtime_error(std::string("MuJoCo could not load our MJCF: ") + error);
   impl_->data = mj_makeData(impl_->model);
   impl_->site = mj_name2id(impl_->model, mjOBJ_SITE, "tcp");
   impl_->tool_body = mj_name2id(impl_->model, mjOBJ_BODY, "tool");
@@ -135,7 +136,8 @@ void MujocoSim::Step(const PlantCommand& command, double dt) noexcept {
   for (int r = 0; r < 3; ++r) {
     state_.x[r] = d->site_xpos[3 * s.site + r];
     for (int c = 0; c < 3; ++c) state_.rotation(r, c) = d->site_xmat[9 * s.site + 3 * r + c];
-    for (int c = 0; c < 7; ++c) state_.x_dot[r] += s.jacp[static_cast<std::size_t>(r * nv + c)] * d->qvel[c];
+    for (int c = 0; c < 7; ++c)
+      state_.x_dot[r] += s.jacp[static_cast<std::size_t>(r * nv + c)] * d->qvel[c];
   }
   // Contact: the pad's contacts, in the world frame.
   state_.contact_force.setZero();

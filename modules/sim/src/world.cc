@@ -3,10 +3,25 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 
 namespace rtlplan::sim {
 
 namespace {
+
+WorldVisual Visual(WorldVisual::Shape shape, const char* name, const Vec3& at, const Vec3& size,
+                   float r, float g, float b, float a = 1.0f) {
+  WorldVisual v;
+  v.shape = shape;
+  std::snprintf(v.name, sizeof(v.name), "%s", name);
+  v.position = at;
+  v.size = size;
+  v.rgba[0] = r;
+  v.rgba[1] = g;
+  v.rgba[2] = b;
+  v.rgba[3] = a;
+  return v;
+}
 
 struct Push {
   double start, end;
@@ -97,6 +112,25 @@ class Whiteboard final : public World {
     board.normal = [](const Vec3&) { return Vec3(Vec3::UnitZ()); };
     return {board};
   }
+  int Visuals(WorldVisual* out, int capacity) const noexcept override {
+    int n = 0;
+    auto add = [&](const WorldVisual& v) {
+      if (n < capacity) out[n++] = v;
+    };
+    add(Visual(WorldVisual::Shape::kBox, "board", Vec3(0.45, 0, 0.015), Vec3(0.2, 0.5, 0.005),
+               0.95f, 0.95f, 0.95f));
+    for (const Stain& st : stains_) {
+      if (st.removed >= 0) continue;
+      const float left =
+          static_cast<float>(st.cells > 0 ? static_cast<double>(st.dirty) / st.cells : 0);
+      add(Visual(WorldVisual::Shape::kDisc, "stain", Vec3(st.centre.x(), st.centre.y(), kZ + 0.001),
+                 Vec3(st.radius, 0, 0), 0.55f, 0.35f, 0.15f, 0.3f + 0.7f * left));
+    }
+    add(Visual(WorldVisual::Shape::kBox, eraser_held_ ? "eraser_held" : "eraser", eraser_,
+               Vec3(0.03, 0.015, 0.01), 0.2f, 0.2f, 0.7f));
+    return n;
+  }
+
   std::string MjcfGeoms() const override {
     // A 1 cm board lying on the table, its top at z = 0.02.
     return "<geom name=\"surface0\" type=\"box\" pos=\"0.45 0 0.015\" size=\"0.2 0.5 0.005\" "
@@ -332,6 +366,31 @@ class Mannequin final : public World {
     return {legs, hands, back};
   }
   std::vector<WorldBarrier> Barriers() const override { return {{Vec3::UnitZ(), 0.03}}; }
+  int Visuals(WorldVisual* out, int capacity) const noexcept override {
+    int n = 0;
+    auto add = [&](const WorldVisual& v) {
+      if (n < capacity) out[n++] = v;
+    };
+    WorldVisual legs = Visual(WorldVisual::Shape::kCylinder, "legs", Vec3(0.42, -0.3, 0.15),
+                              Vec3(0.07, 0.25, 0), 0.9f, 0.8f, 0.7f);
+    legs.axis = Vec3::UnitY();
+    add(legs);
+    WorldVisual hands = Visual(WorldVisual::Shape::kCylinder, "hands", Vec3(0.4, 0.38, 0.3),
+                               Vec3(0.035, 0.15, 0), 0.9f, 0.8f, 0.7f);
+    hands.axis = Vec3::UnitX();
+    add(hands);
+    add(Visual(WorldVisual::Shape::kBox, "back", Vec3(0.45, 0.13, 0.237), Vec3(0.15, 0.09, 0.01),
+               0.9f, 0.8f, 0.7f));
+    add(Visual(WorldVisual::Shape::kDisc, "bowl", Vec3(0.66, -0.08, 0.06), Vec3(0.06, 0, 0), 0.3f,
+               0.5f, 0.8f));
+    add(Visual(WorldVisual::Shape::kSphere, wet_ ? "towel_wet" : "towel_dry", Vec3(0.0, 0.0, -1.0),
+               Vec3(0.02, 0, 0), wet_ ? 0.2f : 0.9f, wet_ ? 0.4f : 0.8f, 0.9f));
+    if (human_)
+      add(Visual(WorldVisual::Shape::kSphere, "person", Vec3(0.8, -0.1, 0.3), Vec3(0.12, 0, 0),
+                 0.9f, 0.6f, 0.5f));
+    return n;
+  }
+
   std::string MjcfGeoms() const override {
     // Legs and hands as cylinders.
     const char* contact =

@@ -17,6 +17,7 @@
 /// dashboard.
 ///
 /// Allocates: in Create and before the loop.  Throws: no (setup problems are diagnostics).
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -26,6 +27,8 @@
 #include "rtlplan/core/result.h"
 #include "rtlplan/runtime/scenario.h"
 #include "rtlplan/sim/world.h"
+#include "rtlplan/spec/spec.h"
+#include "rtlplan/task/planner.h"
 
 namespace rtlplan::runtime {
 
@@ -94,6 +97,60 @@ struct RunResult {
   bool satisfied() const noexcept { return !trace_violated && final_lasso_accepted; }
 };
 
+/// A command from outside the loop (the dashboard): a world event, applied at the
+/// start of the next tick with that tick's time, or an override of one of the
+/// spec's observations (value 1 or 0; −1 gives it back to the world).
+struct LiveCommand {
+  enum class Kind { kEvent, kOverride };
+  Kind kind = Kind::kEvent;
+  sim::WorldEvent event;
+  int observation = -1;
+  int value = -1;
+};
+
+/// What a watcher sees at one instant (plain data, copied out of the loop).
+struct Snapshot {
+  double t = 0;
+  control::Joint7 q = control::Joint7::Zero();
+  Vec3 x = Vec3::Zero(), x_ref_dot = Vec3::Zero(), target = Vec3::Zero();
+  int behaviour = -1;
+  std::uint32_t state = 0, next_state = 0, distance = 0, state_set = 0;
+  int plan_status = 0;
+  std::uint64_t sigma_u = 0, override_mask = 0;
+  double barrier = 0, stl_barrier = 0, lyapunov = 0, eta = 0, speed = 0, contact_force = 0;
+  std::array<sim::WorldVisual, 32> visual{};  ///< stains, eraser, bowl, person, ...
+  int visuals = 0;
+};
+
+class Runner;
+struct RunnerImpl;
+
+/// One episode, ticked by its owner one millisecond at a time (`Runner::Run` ticks
+/// it to the end; the dashboard paces it to real time). `Tick` is real-time safe;
+/// `Push` may be called from any thread.
+class Session {
+ public:
+  ~Session();
+  void Tick() noexcept;
+  bool finished() const noexcept;
+  double time() const noexcept;
+  /// Queues a command for the next tick; false when the queue is full.
+  bool Push(const LiveCommand& command);
+  /// The current state, for watchers (call from the ticking thread).
+  Snapshot Look() const noexcept;
+  /// σu as the planner sees it now (the world's, with the overrides).
+  std::uint64_t Observations() const noexcept;
+  const RunResult& result() const noexcept;
+  /// Post-processing (trace monitor, timings) of what ran so far.
+  RunResult Finish();
+
+ private:
+  friend class Runner;
+  struct State;
+  Session(RunnerImpl& impl, const RunOptions& options);
+  std::unique_ptr<State> state_;
+};
+
 class Runner {
  public:
   /// Loads the spec, the motion models, the world and the plant of the scenario.
@@ -102,9 +159,15 @@ class Runner {
 
   /// Runs the whole episode.
   RunResult Run(const RunOptions& options = {});
+  /// An episode to tick by hand (one at a time per runner).
+  std::unique_ptr<Session> Start(const RunOptions& options = {});
+
+  const spec::Spec& spec() const noexcept;
+  const Scenario& scenario() const noexcept;
+  const task::PlannerConfig& planner_config() const noexcept;
 
  private:
-  struct Impl;
+  using Impl = RunnerImpl;
   explicit Runner(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };

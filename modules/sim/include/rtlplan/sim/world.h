@@ -24,6 +24,7 @@
 ///
 /// Events (`WorldEvent`) come from the scenario's timeline or its random schedule.
 /// Units: m, s, N. Allocates: at construction and in Apply.  `Update` is real-time safe.
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -49,6 +50,19 @@ struct WorldEvent {
 struct WorldBarrier {
   Vec3 normal = Vec3::UnitZ();
   double offset = 0.0;
+};
+
+/// Something to draw (the dashboard): a box, a disc on a surface, a cylinder along
+/// an axis, or a sphere.
+struct WorldVisual {
+  enum class Shape : std::uint8_t { kBox, kDisc, kCylinder, kSphere };
+  Shape shape = Shape::kBox;
+  char name[12] = {};            ///< "board", "stain", "eraser", "legs", "bowl", "person", ...
+  Vec3 position = Vec3::Zero();  ///< centre, m
+  Vec3 size =
+      Vec3::Zero();  ///< box: half-extents; disc/sphere: radius in x; cylinder: radius, half-length
+  Vec3 axis = Vec3::UnitZ();  ///< cylinder axis
+  float rgba[4] = {0.8f, 0.8f, 0.8f, 1.0f};
 };
 
 struct WorldStats {
@@ -83,6 +97,8 @@ class World {
   virtual const WorldStats& stats() const noexcept = 0;
   /// The surface the tool path is best drawn on (for reports): 0 board/xy, 1 side view.
   virtual int plot_plane() const noexcept { return 0; }
+  /// What to draw now, into `out` (at most `capacity`); returns how many. Real-time safe.
+  virtual int Visuals(WorldVisual* out, int capacity) const noexcept = 0;
   /// Its surfaces as MJCF geoms (name prefix "surface"), for the MuJoCo plant; the
   /// i-th geom is surface i.
   virtual std::string MjcfGeoms() const = 0;
