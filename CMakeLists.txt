@@ -41,6 +41,7 @@ add_subdirectory(modules/sim)
 add_subdirectory(modules/runtime)
 
 if(RTLPLAN_BUILD_APPS)
+  add_subdirectory(apps/dashboard)
   add_subdirectory(apps/cli)
 endif()
 if(RTLPLAN_BUILD_EXAMPLES)

@@ -27,6 +27,9 @@ void AddTranslateCommand(CLI::App& app, Runner& runner);
 /// `rtlplan check` and `rtlplan plan`.
 void AddSpecCommands(CLI::App& app, Runner& runner);
 
+/// `rtlplan serve`.
+void AddServeCommand(CLI::App& app, Runner& runner);
+
 /// `rtlplan run`.
 void AddRunCommand(CLI::App& app, Runner& runner);
 

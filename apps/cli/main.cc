@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   rtlplan::cli::AddSpecCommands(app, runner);
   rtlplan::cli::AddLearnCommands(app, runner);
   rtlplan::cli::AddRunCommand(app, runner);
+  rtlplan::cli::AddServeCommand(app, runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,56 @@
+# The live dashboard: an HTTP server (cpp-httplib) for the page built with npm from
+# its lockfile. Only this target includes the HTTP library (DESIGN.md §2).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(nlohmann_json REQUIRED)
+find_program(NPM_EXECUTABLE npm REQUIRED)
+
+set(web_src ${CMAKE_CURRENT_SOURCE_DIR}/web)
+set(web_out ${CMAKE_CURRENT_BINARY_DIR}/web)
+set(web_files index.html app.js style.css)
+set(web_outputs ${web_out}/three.module.js ${web_out}/three.core.js)
+foreach(f ${web_files})
+  list(APPEND web_outputs ${web_out}/${f})
+endforeach()
+add_custom_command(
+  OUTPUT ${web_outputs}
+  COMMAND ${NPM_EXECUTABLE} ci --no-audit --no-fund --loglevel=error
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${web_out}
+  COMMAND ${CMAKE_COMMAND} -E copy ${web_src}/node_modules/three/build/three.module.js
+          ${web_src}/node_modules/three/build/three.core.js ${web_out}/
+  COMMAND ${CMAKE_COMMAND} -E copy ${web_files} ${web_out}/
+  WORKING_DIRECTORY ${web_src}
+  DEPENDS ${web_src}/package.json ${web_src}/package-lock.json ${web_src}/index.html ${web_src}/app.js
+          ${web_src}/style.css
+  COMMENT "Building the dashboard's page (npm ci)")
+add_custom_target(dashboard_web ALL DEPENDS ${web_outputs})
+
+add_library(rtlplan_dashboard STATIC src/dashboard.cc)
+target_include_directories(rtlplan_dashboard PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_definitions(rtlplan_dashboard PRIVATE RTLPLAN_DASHBOARD_WEB_DIR="${web_out}")
+target_link_libraries(rtlplan_dashboard PUBLIC rtlplan::runtime
+                      PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
+add_dependencies(rtlplan_dashboard dashboard_web)
+rtlplan_set_warnings(rtlplan_dashboard)
+
+if(RTLPLAN_BUILD_TESTS)
+  add_executable(dashboard_tests test/dashboard_test.cc)
+  target_link_libraries(dashboard_tests PRIVATE rtlplan_dashboard PkgConfig::HTTPLIB rtlplan::testing
+                        GTest::gtest GTest::gtest_main)
+  rtlplan_set_warnings(dashboard_tests)
+  gtest_discover_tests(dashboard_tests PROPERTIES LABELS integration
+                       ENVIRONMENT "RTLPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR}" DISCOVERY_MODE PRE_TEST)
+  # End to end in headless Chromium (Debian's chromium, driven by playwright-core).
+  find_program(CHROMIUM_EXECUTABLE chromium)
+  find_program(NODE_EXECUTABLE node)
+  if(CHROMIUM_EXECUTABLE AND NODE_EXECUTABLE)
+    add_test(NAME dashboard.e2e_stain_in_chromium
+             COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/e2e.mjs $<TARGET_FILE:rtlplan>
+                     ${PROJECT_SOURCE_DIR}/examples/whiteboard.yaml ${CHROMIUM_EXECUTABLE}
+                     ${CMAKE_CURRENT_BINARY_DIR}/dashboard.png
+             WORKING_DIRECTORY ${web_src})
+    set_tests_properties(dashboard.e2e_stain_in_chromium PROPERTIES LABELS integration TIMEOUT 180)
+  else()
+    message(STATUS "rtlplan: chromium or node missing, the dashboard's end-to-end test is not registered")
+  endif()
+endif()

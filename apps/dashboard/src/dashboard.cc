@@ -1,0 +1,440 @@
+#include "rtlplan/dashboard/dashboard.h"
+
+#include <httplib.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <fstream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "rtlplan/automata/automaton.h"
+#include "rtlplan/control/panda.h"
+
+namespace rtlplan::dashboard {
+
+namespace {
+
+using Json = nlohmann::json;
+constexpr std::size_t kMaxBody = 4096;
+
+CommandReply Reply(int status, const std::string& message) {
+  Json j;
+  j["ok"] = status == 200;
+  j["message"] = message;
+  return {status, j.dump()};
+}
+
+const char* StatusName(int s) {
+  switch (s) {
+    case 0:
+      return "ok";
+    case 1:
+      return "holding";
+    case 2:
+      return "deadlock";
+    default:
+      return "rejected";
+  }
+}
+
+const char* ShapeName(sim::WorldVisual::Shape s) {
+  switch (s) {
+    case sim::WorldVisual::Shape::kBox:
+      return "box";
+    case sim::WorldVisual::Shape::kDisc:
+      return "disc";
+    case sim::WorldVisual::Shape::kCylinder:
+      return "cylinder";
+    default:
+      return "sphere";
+  }
+}
+
+Json Vec(const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
+
+// A number in [lo, hi] from j[key]; false (and a message) otherwise.
+bool Number(const Json& j, const char* key, double lo, double hi, double& out, std::string& why,
+            bool required = true) {
+  if (!j.contains(key)) {
+    if (!required) return true;
+    why = std::string("'") + key + "' is required";
+    return false;
+  }
+  if (!j[key].is_number()) {
+    why = std::string("'") + key + "' must be a number";
+    return false;
+  }
+  out = j[key].get<double>();
+  if (!std::isfinite(out) || out < lo || out > hi) {
+    std::ostringstream s;
+    s << "'" << key << "' must lie in [" << lo << ", " << hi << "], got " << j[key].dump();
+    why = s.str();
+    return false;
+  }
+  return true;
+}
+
+bool Vector(const Json& j, const char* key, int n, double bound, Eigen::VectorXd& out, std::string& why) {
+  if (!j.contains(key) || !j[key].is_array() || static_cast<int>(j[key].size()) != n) {
+    why = std::string("'") + key + "' must be a list of " + std::to_string(n) + " numbers";
+    return false;
+  }
+  out.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const Json& v = j[key][static_cast<std::size_t>(i)];
+    if (!v.is_number() || !std::isfinite(v.get<double>()) || std::abs(v.get<double>()) > bound) {
+      why = std::string("'") + key + "' must hold numbers within ±" + std::to_string(static_cast<int>(bound));
+      return false;
+    }
+    out[i] = v.get<double>();
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string DefaultWebDir() { return RTLPLAN_DASHBOARD_WEB_DIR; }
+
+struct Dashboard::Impl {
+  std::unique_ptr<runtime::Runner> runner;
+  ServeOptions options;
+  std::unique_ptr<sim::World> checker;  // validates events without touching the loop's world
+  std::unique_ptr<task::Planner> planner;  // pure queries for the page (edges, plans)
+  // The loop thread's session, and what it shares.
+  std::unique_ptr<runtime::Session> session;
+  std::mutex session_mutex;  // the pointer changes on reset; Push comes from HTTP threads
+  std::thread loop;
+  std::atomic<bool> stop{false}, paused{false}, reset{false};
+  std::atomic<double> speed{1.0}, step_budget{0.0};
+  mutable std::mutex state_mutex;
+  std::condition_variable state_changed;
+  std::string state_text = "{}";
+  std::uint64_t state_seq = 0;
+  httplib::Server server;
+  std::thread http;
+  int bound_port = -1;
+  std::string info_text;
+
+  void Loop();
+  std::string MakeState(const runtime::Snapshot& s);
+  std::string MakeInfo();
+};
+
+Dashboard::Dashboard(std::unique_ptr<runtime::Runner> runner, const ServeOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->runner = std::move(runner);
+  impl_->options = options;
+  impl_->speed = options.speed;
+  impl_->checker = sim::MakeWorld(impl_->runner->scenario().world);
+  impl_->planner = std::make_unique<task::Planner>(impl_->runner->planner_config());
+  impl_->info_text = impl_->MakeInfo();
+  if (impl_->options.web_dir.empty()) impl_->options.web_dir = DefaultWebDir();
+}
+
+Dashboard::~Dashboard() { Stop(); }
+
+std::string Dashboard::Impl::MakeInfo() {
+  const spec::Spec& sp = runner->spec();
+  const automata::Automaton& a = runner->planner_config().automaton;
+  Json j;
+  j["scenario"] = runner->scenario().name;
+  j["world"] = runner->scenario().world;
+  j["plant"] = runner->scenario().plant;
+  j["formula"] = sp.formula_text;
+  for (const auto& o : sp.observations) j["observations"].push_back({{"name", o.name}, {"description", o.description}});
+  for (const auto& b : sp.behaviours)
+    j["behaviours"].push_back({{"name", b.name}, {"kind", b.durative() ? "reach" : "motion"}});
+  Json aut;
+  aut["states"] = a.num_states();
+  aut["initial"] = a.initial();
+  for (std::uint32_t s = 0; s < a.num_states(); ++s) {
+    aut["accepting"].push_back(a.is_accepting(s));
+    for (const auto& e : a.out(s))
+      aut["edges"].push_back({{"from", s}, {"to", e.dst}, {"label", automata::LabelToString(e.label, a.aps())}});
+  }
+  j["automaton"] = aut;
+  return j.dump();
+}
+
+std::string Dashboard::Impl::MakeState(const runtime::Snapshot& s) {
+  const spec::Spec& sp = runner->spec();
+  Json j;
+  j["t"] = s.t;
+  j["behaviour"] = s.behaviour < 0 ? "hold" : sp.behaviours[static_cast<std::size_t>(s.behaviour)].name;
+  j["state"] = s.state;
+  j["next_state"] = s.next_state;
+  j["distance"] = s.distance;
+  j["state_set"] = s.state_set;
+  j["status"] = StatusName(s.plan_status);
+  for (std::size_t i = 0; i < sp.observations.size(); ++i) {
+    j["sigma"][sp.observations[i].name] = ((s.sigma_u >> i) & 1) != 0;
+    if ((s.override_mask >> i) & 1) j["overrides"][sp.observations[i].name] = ((s.sigma_u >> i) & 1) != 0;
+  }
+  if (!j.contains("overrides")) j["overrides"] = Json::object();
+  j["x"] = Vec(s.x);
+  j["target"] = Vec(s.target);
+  // The arm as joint positions along the chain, and the tool.
+  const control::PandaModel panda(0.12);
+  Json joints = Json::array();
+  for (int i = 0; i <= 8; ++i) joints.push_back(Vec(panda.Frame(s.q, i).translation()));
+  joints.push_back(Vec(s.x));
+  j["joints"] = joints;
+  j["barrier"] = std::isfinite(s.barrier) ? s.barrier : 1.0;
+  j["stl_barrier"] = s.stl_barrier;
+  j["V"] = s.lyapunov;
+  j["eta"] = s.eta;
+  j["speed"] = s.speed;
+  j["force"] = s.contact_force;
+  Json vis = Json::array();
+  for (int i = 0; i < s.visuals; ++i) {
+    const sim::WorldVisual& v = s.visual[static_cast<std::size_t>(i)];
+    vis.push_back({{"shape", ShapeName(v.shape)},
+                   {"name", v.name},
+                   {"p", Vec(v.position)},
+                   {"s", Vec(v.size)},
+                   {"axis", Vec(v.axis)},
+                   {"c", {v.rgba[0], v.rgba[1], v.rgba[2], v.rgba[3]}}});
+  }
+  j["visuals"] = vis;
+  // The plan from the committed state under σu (the lasso), and the edges enabled.
+  Json plan = Json::array({s.state});
+  std::uint32_t at = s.state;
+  int current = s.behaviour;
+  for (int k = 0; k < 32; ++k) {
+    const task::Planner::Choice c = planner->Choose(s.sigma_u, at, current);
+    if (c.behaviour < 0) break;
+    at = c.next_state;
+    current = c.behaviour;
+    plan.push_back(at);
+    if (std::count(plan.begin(), plan.end(), Json(at)) > 1) break;
+  }
+  j["plan"] = plan;
+  Json enabled = Json::array();
+  const automata::Automaton& a = runner->planner_config().automaton;
+  for (std::uint32_t st = 0; st < a.num_states(); ++st)
+    for (std::uint32_t e = 0; e < a.out(st).size(); ++e)
+      if (planner->EdgeOptions(s.sigma_u, st, e) != 0) enabled.push_back({st, a.out(st)[e].dst});
+  j["enabled"] = enabled;
+  j["paused"] = paused.load();
+  j["speed_factor"] = speed.load();
+  j["finished"] = session && session->finished();
+  return j.dump();
+}
+
+void Dashboard::Impl::Loop() {
+  using Clock = std::chrono::steady_clock;
+  runtime::RunOptions run;
+  run.duration = std::max(runner->scenario().duration, 600.0);
+  {
+    std::lock_guard<std::mutex> lock(session_mutex);
+    session = runner->Start(run);
+  }
+  auto wall = Clock::now();
+  double sim_at_wall = 0.0;
+  auto next_frame = Clock::now();
+  while (!stop) {
+    if (reset.exchange(false)) {
+      std::lock_guard<std::mutex> lock(session_mutex);
+      session.reset();
+      session = runner->Start(run);
+      wall = Clock::now();
+      sim_at_wall = 0.0;
+    }
+    const auto now = Clock::now();
+    if (paused) {
+      // Stepping while paused: run the requested simulated time at once.
+      double budget = step_budget.exchange(0.0);
+      while (budget > 0 && !session->finished()) {
+        session->Tick();
+        budget -= 1e-3;
+      }
+      wall = now;
+      sim_at_wall = session->time();
+    } else {
+      // Paced: simulated time follows the wall clock times the speed factor.
+      const double target = sim_at_wall + std::chrono::duration<double>(now - wall).count() * speed.load();
+      int ticks = 0;
+      while (session->time() < target && !session->finished() && ticks < 2000) {
+        session->Tick();
+        ++ticks;
+      }
+      if (ticks == 2000) {  // fell behind: do not try to catch up forever
+        wall = now;
+        sim_at_wall = session->time();
+      }
+    }
+    if (now >= next_frame) {
+      next_frame = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / options.frame_rate));
+      std::string text = MakeState(session->Look());
+      {
+        std::lock_guard<std::mutex> lock(state_mutex);
+        state_text = std::move(text);
+        ++state_seq;
+      }
+      state_changed.notify_all();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+}
+
+CommandReply Dashboard::Command(const std::string& body) {
+  Impl& m = *impl_;
+  if (body.size() > kMaxBody) return Reply(413, "a command is at most 4096 bytes");
+  Json j;
+  try {
+    j = Json::parse(body);
+  } catch (const Json::parse_error& e) {
+    return Reply(400, std::string("invalid JSON: ") + e.what());
+  }
+  if (!j.is_object() || !j.contains("type") || !j["type"].is_string())
+    return Reply(400, "a command is a JSON object with a string 'type'");
+  const std::string type = j["type"].get<std::string>();
+  std::string why;
+  runtime::LiveCommand c;
+  sim::WorldEvent& e = c.event;
+  if (type == "pause" || type == "resume") {
+    m.paused = type == "pause";
+    return Reply(200, type == "pause" ? "paused" : "running");
+  }
+  if (type == "reset") {
+    m.reset = true;
+    return Reply(200, "reset");
+  }
+  if (type == "speed") {
+    double v = 1;
+    if (!Number(j, "value", 0.05, 20.0, v, why)) return Reply(422, why);
+    m.speed = v;
+    return Reply(200, "speed set");
+  }
+  if (type == "step") {
+    double v = 0.1;
+    if (!Number(j, "seconds", 0.001, 10.0, v, why, false)) return Reply(422, why);
+    m.paused = true;
+    m.step_budget = m.step_budget.load() + v;
+    return Reply(200, "stepping");
+  }
+  if (type == "set") {
+    if (!j.contains("name") || !j["name"].is_string()) return Reply(422, "'name' must be an observation's name");
+    const int index = m.runner->spec().ObservationIndex(j["name"].get<std::string>());
+    if (index < 0) return Reply(422, "'" + j["name"].get<std::string>() + "' is not an observation of the spec");
+    if (!j.contains("value") || !(j["value"].is_boolean() || j["value"].is_null()))
+      return Reply(422, "'value' must be true, false or null (back to the world)");
+    c.kind = runtime::LiveCommand::Kind::kOverride;
+    c.observation = index;
+    c.value = j["value"].is_null() ? -1 : (j["value"].get<bool>() ? 1 : 0);
+  } else if (type == "stain") {
+    Eigen::VectorXd at;
+    if (!Vector(j, "at", 2, 10.0, at, why)) return Reply(422, why);
+    e.kind = sim::WorldEvent::Kind::kStain;
+    e.position = Vec3(at[0], at[1], 0);
+    if (!Number(j, "radius", 0.005, 0.1, e.radius, why, false)) return Reply(422, why);
+  } else if (type == "push") {
+    Eigen::VectorXd f;
+    if (!Vector(j, "force", 3, 100.0, f, why)) return Reply(422, why);
+    e.kind = sim::WorldEvent::Kind::kPush;
+    e.force = f;
+    if (!Number(j, "duration", 0.01, 5.0, e.duration, why, false)) return Reply(422, why);
+  } else if (type == "drop_eraser") {
+    e.kind = sim::WorldEvent::Kind::kDropEraser;
+  } else if (type == "dry_towel") {
+    e.kind = sim::WorldEvent::Kind::kDryTowel;
+  } else if (type == "choose" || type == "gesture" || type == "person") {
+    if (!j.contains("value") || !j["value"].is_string() || j["value"].get<std::string>().size() > 8)
+      return Reply(422, "'value' must be a short string");
+    e.kind = type == "choose"    ? sim::WorldEvent::Kind::kChoose
+             : type == "gesture" ? sim::WorldEvent::Kind::kGesture
+                                 : sim::WorldEvent::Kind::kPerson;
+    e.value = j["value"].get<std::string>();
+  } else {
+    return Reply(400, "unknown command type '" + type +
+                          "' (expected set, stain, push, drop_eraser, choose, gesture, person, dry_towel, "
+                          "pause, resume, step, speed, reset)");
+  }
+  if (c.kind == runtime::LiveCommand::Kind::kEvent && !m.checker->Accepts(e, why)) return Reply(422, why);
+  std::lock_guard<std::mutex> lock(m.session_mutex);
+  if (!m.session || !m.session->Push(c)) return Reply(503, "the loop is busy: try again");
+  return Reply(200, "queued");
+}
+
+std::string Dashboard::Info() const { return impl_->info_text; }
+
+std::string Dashboard::State() const {
+  std::lock_guard<std::mutex> lock(impl_->state_mutex);
+  return impl_->state_text;
+}
+
+bool Dashboard::Start(std::string* error) {
+  Impl& m = *impl_;
+  httplib::Server& s = m.server;
+  s.set_payload_max_length(kMaxBody * 4);
+  if (!s.set_mount_point("/", m.options.web_dir)) {
+    if (error) *error = "the page is missing: no folder " + m.options.web_dir + " (was the front end built?)";
+    return false;
+  }
+  s.set_file_extension_and_mimetype_mapping("js", "text/javascript");
+  s.set_file_extension_and_mimetype_mapping("mjs", "text/javascript");
+  s.Get("/api/info", [this](const httplib::Request&, httplib::Response& res) {
+    res.set_content(Info(), "application/json");
+  });
+  s.Post("/api/command", [this](const httplib::Request& req, httplib::Response& res) {
+    CommandReply r;
+    try {
+      r = Command(req.body);
+    } catch (const std::exception& e) {  // nothing a client sends may take the server down
+      r = Reply(400, std::string("bad command: ") + e.what());
+    }
+    res.status = r.status;
+    res.set_content(r.message, "application/json");
+  });
+  s.Get("/api/stream", [this](const httplib::Request&, httplib::Response& res) {
+    res.set_header("Cache-Control", "no-cache");
+    auto last = std::make_shared<std::uint64_t>(0);
+    res.set_chunked_content_provider("text/event-stream", [this, last](std::size_t, httplib::DataSink& sink) {
+      Impl& im = *impl_;
+      std::unique_lock<std::mutex> lock(im.state_mutex);
+      im.state_changed.wait_for(lock, std::chrono::milliseconds(500),
+                                [&] { return im.state_seq != *last || im.stop; });
+      if (im.stop) return false;
+      *last = im.state_seq;
+      const std::string msg = "data: " + im.state_text + "\n\n";
+      lock.unlock();
+      return sink.write(msg.data(), msg.size());
+    });
+  });
+  s.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
+    res.status = 500;
+    res.set_content("{\"ok\": false, \"message\": \"internal error\"}", "application/json");
+  });
+  m.bound_port = m.options.port == 0 ? s.bind_to_any_port(m.options.host) : (s.bind_to_port(m.options.host, m.options.port) ? m.options.port : -1);
+  if (m.bound_port < 0) {
+    if (error) *error = "cannot listen on " + m.options.host + ":" + std::to_string(m.options.port);
+    return false;
+  }
+  m.loop = std::thread([&m] { m.Loop(); });
+  m.http = std::thread([&s] { s.listen_after_bind(); });
+  // Wait for the first state, so that a client that connects at once sees one.
+  for (int i = 0; i < 200 && State() == "{}"; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  return true;
+}
+
+int Dashboard::port() const noexcept { return impl_->bound_port; }
+
+void Dashboard::Wait() {
+  if (impl_->http.joinable()) impl_->http.join();
+}
+
+void Dashboard::Stop() {
+  Impl& m = *impl_;
+  m.stop = true;
+  m.state_changed.notify_all();
+  m.server.stop();
+  if (m.http.joinable()) m.http.join();
+  if (m.loop.joinable()) m.loop.join();
+}
+
+}  // namespace rtlplan::dashboard
