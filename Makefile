@@ -7,6 +7,7 @@
 #   make models  regenerate examples/demos (synthetic demonstrations) and examples/models
 PRESET ?= dev
 FUZZ_SECONDS ?= 60
+DEMO_PORT ?= 8080
 BUILD_DIR := build/$(PRESET)
 
 .PHONY: all deps configure build test demo bench fuzz format golden models clean
@@ -38,6 +39,8 @@ demo: build
 	@$(BUILD_DIR)/apps/cli/rtlplan run examples/whiteboard.yaml --report build/demo/whiteboard \
 	  --log build/demo/whiteboard/log.csv
 	@echo "== Open build/demo/whiteboard/report.md for the verdicts and the plots."
+	@echo "== Now live, with the dashboard (Ctrl-C to stop): click the board to drop a stain."
+	@$(BUILD_DIR)/apps/cli/rtlplan serve examples/whiteboard.yaml --port $(DEMO_PORT)
 
 bench: deps
 	cmake --preset release

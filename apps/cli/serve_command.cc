@@ -1,7 +1,10 @@
 // `rtlplan serve SCENARIO`: the closed loop live, with the dashboard.
+#include <atomic>
+#include <chrono>
 #include <csignal>
 #include <fstream>
 #include <memory>
+#include <thread>
 
 #include "commands.h"
 #include "rtlplan/core/diagnostic.h"
@@ -20,7 +23,7 @@ struct ServeCliOptions {
   std::string plant;
 };
 
-dashboard::Dashboard* g_serving = nullptr;
+std::atomic<bool> g_stop{false};
 
 int Serve(const ServeCliOptions& o, Streams& s) {
   auto loaded = runtime::LoadScenarioFile(o.scenario);
@@ -46,17 +49,13 @@ int Serve(const ServeCliOptions& o, Streams& s) {
     s.err << "rtlplan serve: error: " << error << "\n";
     return 1;
   }
-  s.out << "rtlplan serve: " << (sc.name.empty() ? sc.world : sc.name) << " on http://" << o.host << ":"
-        << d.port() << "/ (Ctrl-C to stop)" << std::endl;
-  g_serving = &d;
-  std::signal(SIGINT, [](int) {
-    if (g_serving) g_serving->Stop();
-  });
-  std::signal(SIGTERM, [](int) {
-    if (g_serving) g_serving->Stop();
-  });
-  d.Wait();
-  g_serving = nullptr;
+  s.out << "rtlplan serve: " << (sc.name.empty() ? sc.world : sc.name) << " on http://" << o.host
+        << ":" << d.port() << "/ (Ctrl-C to stop)" << std::endl;
+  // The signal handlers only raise a flag (async-signal-safe); this thread stops.
+  std::signal(SIGINT, [](int) { g_stop = true; });
+  std::signal(SIGTERM, [](int) { g_stop = true; });
+  while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  d.Stop();
   return 0;
 }
 
@@ -65,7 +64,9 @@ int Serve(const ServeCliOptions& o, Streams& s) {
 void AddServeCommand(CLI::App& app, Runner& runner) {
   auto o = std::make_shared<ServeCliOptions>();
   CLI::App* serve = app.add_subcommand("serve", "run a scenario live with the web dashboard");
-  serve->add_option("scenario", o->scenario, "the scenario (YAML)")->required()->check(CLI::ExistingFile);
+  serve->add_option("scenario", o->scenario, "the scenario (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
   serve->add_option("--host", o->host, "address to listen on")->capture_default_str();
   serve->add_option("--port", o->port, "port (0: any free one)")->capture_default_str();
   serve->add_option("--speed", o->speed, "simulated seconds per second")->capture_default_str();

@@ -45,7 +45,7 @@ if(RTLPLAN_BUILD_TESTS)
   find_program(NODE_EXECUTABLE node)
   if(CHROMIUM_EXECUTABLE AND NODE_EXECUTABLE)
     add_test(NAME dashboard.e2e_stain_in_chromium
-             COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/e2e.mjs $<TARGET_FILE:rtlplan>
+             COMMAND ${NODE_EXECUTABLE} ${web_src}/e2e.test.mjs $<TARGET_FILE:rtlplan>
                      ${PROJECT_SOURCE_DIR}/examples/whiteboard.yaml ${CHROMIUM_EXECUTABLE}
                      ${CMAKE_CURRENT_BINARY_DIR}/dashboard.png
              WORKING_DIRECTORY ${web_src})

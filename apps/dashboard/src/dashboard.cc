@@ -79,7 +79,8 @@ bool Number(const Json& j, const char* key, double lo, double hi, double& out, s
   return true;
 }
 
-bool Vector(const Json& j, const char* key, int n, double bound, Eigen::VectorXd& out, std::string& why) {
+bool Vector(const Json& j, const char* key, int n, double bound, Eigen::VectorXd& out,
+            std::string& why) {
   if (!j.contains(key) || !j[key].is_array() || static_cast<int>(j[key].size()) != n) {
     why = std::string("'") + key + "' must be a list of " + std::to_string(n) + " numbers";
     return false;
@@ -88,7 +89,8 @@ bool Vector(const Json& j, const char* key, int n, double bound, Eigen::VectorXd
   for (int i = 0; i < n; ++i) {
     const Json& v = j[key][static_cast<std::size_t>(i)];
     if (!v.is_number() || !std::isfinite(v.get<double>()) || std::abs(v.get<double>()) > bound) {
-      why = std::string("'") + key + "' must hold numbers within ±" + std::to_string(static_cast<int>(bound));
+      why = std::string("'") + key + "' must hold numbers within ±" +
+            std::to_string(static_cast<int>(bound));
       return false;
     }
     out[i] = v.get<double>();
@@ -103,7 +105,7 @@ std::string DefaultWebDir() { return RTLPLAN_DASHBOARD_WEB_DIR; }
 struct Dashboard::Impl {
   std::unique_ptr<runtime::Runner> runner;
   ServeOptions options;
-  std::unique_ptr<sim::World> checker;  // validates events without touching the loop's world
+  std::unique_ptr<sim::World> checker;     // validates events without touching the loop's world
   std::unique_ptr<task::Planner> planner;  // pure queries for the page (edges, plans)
   // The loop thread's session, and what it shares.
   std::unique_ptr<runtime::Session> session;
@@ -146,7 +148,8 @@ std::string Dashboard::Impl::MakeInfo() {
   j["world"] = runner->scenario().world;
   j["plant"] = runner->scenario().plant;
   j["formula"] = sp.formula_text;
-  for (const auto& o : sp.observations) j["observations"].push_back({{"name", o.name}, {"description", o.description}});
+  for (const auto& o : sp.observations)
+    j["observations"].push_back({{"name", o.name}, {"description", o.description}});
   for (const auto& b : sp.behaviours)
     j["behaviours"].push_back({{"name", b.name}, {"kind", b.durative() ? "reach" : "motion"}});
   Json aut;
@@ -155,7 +158,8 @@ std::string Dashboard::Impl::MakeInfo() {
   for (std::uint32_t s = 0; s < a.num_states(); ++s) {
     aut["accepting"].push_back(a.is_accepting(s));
     for (const auto& e : a.out(s))
-      aut["edges"].push_back({{"from", s}, {"to", e.dst}, {"label", automata::LabelToString(e.label, a.aps())}});
+      aut["edges"].push_back(
+          {{"from", s}, {"to", e.dst}, {"label", automata::LabelToString(e.label, a.aps())}});
   }
   j["automaton"] = aut;
   return j.dump();
@@ -165,7 +169,8 @@ std::string Dashboard::Impl::MakeState(const runtime::Snapshot& s) {
   const spec::Spec& sp = runner->spec();
   Json j;
   j["t"] = s.t;
-  j["behaviour"] = s.behaviour < 0 ? "hold" : sp.behaviours[static_cast<std::size_t>(s.behaviour)].name;
+  j["behaviour"] =
+      s.behaviour < 0 ? "hold" : sp.behaviours[static_cast<std::size_t>(s.behaviour)].name;
   j["state"] = s.state;
   j["next_state"] = s.next_state;
   j["distance"] = s.distance;
@@ -173,7 +178,8 @@ std::string Dashboard::Impl::MakeState(const runtime::Snapshot& s) {
   j["status"] = StatusName(s.plan_status);
   for (std::size_t i = 0; i < sp.observations.size(); ++i) {
     j["sigma"][sp.observations[i].name] = ((s.sigma_u >> i) & 1) != 0;
-    if ((s.override_mask >> i) & 1) j["overrides"][sp.observations[i].name] = ((s.sigma_u >> i) & 1) != 0;
+    if ((s.override_mask >> i) & 1)
+      j["overrides"][sp.observations[i].name] = ((s.sigma_u >> i) & 1) != 0;
   }
   if (!j.contains("overrides")) j["overrides"] = Json::object();
   j["x"] = Vec(s.x);
@@ -257,7 +263,8 @@ void Dashboard::Impl::Loop() {
       sim_at_wall = session->time();
     } else {
       // Paced: simulated time follows the wall clock times the speed factor.
-      const double target = sim_at_wall + std::chrono::duration<double>(now - wall).count() * speed.load();
+      const double target =
+          sim_at_wall + std::chrono::duration<double>(now - wall).count() * speed.load();
       int ticks = 0;
       while (session->time() < target && !session->finished() && ticks < 2000) {
         session->Tick();
@@ -269,7 +276,8 @@ void Dashboard::Impl::Loop() {
       }
     }
     if (now >= next_frame) {
-      next_frame = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / options.frame_rate));
+      next_frame = now + std::chrono::duration_cast<Clock::duration>(
+                             std::chrono::duration<double>(1.0 / options.frame_rate));
       std::string text = MakeState(session->Look());
       {
         std::lock_guard<std::mutex> lock(state_mutex);
@@ -319,9 +327,11 @@ CommandReply Dashboard::Command(const std::string& body) {
     return Reply(200, "stepping");
   }
   if (type == "set") {
-    if (!j.contains("name") || !j["name"].is_string()) return Reply(422, "'name' must be an observation's name");
+    if (!j.contains("name") || !j["name"].is_string())
+      return Reply(422, "'name' must be an observation's name");
     const int index = m.runner->spec().ObservationIndex(j["name"].get<std::string>());
-    if (index < 0) return Reply(422, "'" + j["name"].get<std::string>() + "' is not an observation of the spec");
+    if (index < 0)
+      return Reply(422, "'" + j["name"].get<std::string>() + "' is not an observation of the spec");
     if (!j.contains("value") || !(j["value"].is_boolean() || j["value"].is_null()))
       return Reply(422, "'value' must be true, false or null (back to the world)");
     c.kind = runtime::LiveCommand::Kind::kOverride;
@@ -351,11 +361,13 @@ CommandReply Dashboard::Command(const std::string& body) {
                                  : sim::WorldEvent::Kind::kPerson;
     e.value = j["value"].get<std::string>();
   } else {
-    return Reply(400, "unknown command type '" + type +
-                          "' (expected set, stain, push, drop_eraser, choose, gesture, person, dry_towel, "
-                          "pause, resume, step, speed, reset)");
+    return Reply(
+        400, "unknown command type '" + type +
+                 "' (expected set, stain, push, drop_eraser, choose, gesture, person, dry_towel, "
+                 "pause, resume, step, speed, reset)");
   }
-  if (c.kind == runtime::LiveCommand::Kind::kEvent && !m.checker->Accepts(e, why)) return Reply(422, why);
+  if (c.kind == runtime::LiveCommand::Kind::kEvent && !m.checker->Accepts(e, why))
+    return Reply(422, why);
   std::lock_guard<std::mutex> lock(m.session_mutex);
   if (!m.session || !m.session->Push(c)) return Reply(503, "the loop is busy: try again");
   return Reply(200, "queued");
@@ -373,7 +385,9 @@ bool Dashboard::Start(std::string* error) {
   httplib::Server& s = m.server;
   s.set_payload_max_length(kMaxBody * 4);
   if (!s.set_mount_point("/", m.options.web_dir)) {
-    if (error) *error = "the page is missing: no folder " + m.options.web_dir + " (was the front end built?)";
+    if (error)
+      *error =
+          "the page is missing: no folder " + m.options.web_dir + " (was the front end built?)";
     return false;
   }
   s.set_file_extension_and_mimetype_mapping("js", "text/javascript");
@@ -394,23 +408,26 @@ bool Dashboard::Start(std::string* error) {
   s.Get("/api/stream", [this](const httplib::Request&, httplib::Response& res) {
     res.set_header("Cache-Control", "no-cache");
     auto last = std::make_shared<std::uint64_t>(0);
-    res.set_chunked_content_provider("text/event-stream", [this, last](std::size_t, httplib::DataSink& sink) {
-      Impl& im = *impl_;
-      std::unique_lock<std::mutex> lock(im.state_mutex);
-      im.state_changed.wait_for(lock, std::chrono::milliseconds(500),
-                                [&] { return im.state_seq != *last || im.stop; });
-      if (im.stop) return false;
-      *last = im.state_seq;
-      const std::string msg = "data: " + im.state_text + "\n\n";
-      lock.unlock();
-      return sink.write(msg.data(), msg.size());
-    });
+    res.set_chunked_content_provider(
+        "text/event-stream", [this, last](std::size_t, httplib::DataSink& sink) {
+          Impl& im = *impl_;
+          std::unique_lock<std::mutex> lock(im.state_mutex);
+          im.state_changed.wait_for(lock, std::chrono::milliseconds(500),
+                                    [&] { return im.state_seq != *last || im.stop; });
+          if (im.stop) return false;
+          *last = im.state_seq;
+          const std::string msg = "data: " + im.state_text + "\n\n";
+          lock.unlock();
+          return sink.write(msg.data(), msg.size());
+        });
   });
   s.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
     res.status = 500;
     res.set_content("{\"ok\": false, \"message\": \"internal error\"}", "application/json");
   });
-  m.bound_port = m.options.port == 0 ? s.bind_to_any_port(m.options.host) : (s.bind_to_port(m.options.host, m.options.port) ? m.options.port : -1);
+  m.bound_port = m.options.port == 0
+                     ? s.bind_to_any_port(m.options.host)
+                     : (s.bind_to_port(m.options.host, m.options.port) ? m.options.port : -1);
   if (m.bound_port < 0) {
     if (error) *error = "cannot listen on " + m.options.host + ":" + std::to_string(m.options.port);
     return false;
@@ -418,7 +435,8 @@ bool Dashboard::Start(std::string* error) {
   m.loop = std::thread([&m] { m.Loop(); });
   m.http = std::thread([&s] { s.listen_after_bind(); });
   // Wait for the first state, so that a client that connects at once sees one.
-  for (int i = 0; i < 200 && State() == "{}"; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  for (int i = 0; i < 200 && State() == "{}"; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   return true;
 }
 

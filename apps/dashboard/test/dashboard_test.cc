@@ -90,7 +90,8 @@ TEST(Dashboard, ServesThePageTheInfoAndTheStreamOverHttp) {
   const auto bad = client.Post("/api/command", "{\"type\": 3}", "application/json");
   ASSERT_TRUE(bad);
   EXPECT_EQ(bad->status, 400);
-  const auto good = client.Post("/api/command", R"({"type": "push", "force": [0, 10, 0]})", "application/json");
+  const auto good =
+      client.Post("/api/command", R"({"type": "push", "force": [0, 10, 0]})", "application/json");
   ASSERT_TRUE(good);
   EXPECT_EQ(good->status, 200);
   // The stream: read until two messages came.

@@ -1,0 +1,68 @@
+// End to end in headless Chromium: serve the whiteboard scenario, load the page,
+// click the board to add a stain, and watch the robot reach it, wipe it, and go
+// back to the nominal wiping; the 3-D view must be rendered (not blank).
+//   node e2e.test.mjs RTLPLAN SCENARIO CHROMIUM SCREENSHOT
+import { spawn } from 'node:child_process';
+import { chromium } from 'playwright-core';
+
+const [rtlplan, scenario, browserPath, screenshot] = process.argv.slice(2);
+const fail = (why) => { console.error(`e2e: FAILED: ${why}`); process.exitCode = 1; };
+
+// The server, on a free port it reports.
+const server = spawn(rtlplan, ['serve', scenario, '--port', '0', '--speed', '2'], { stdio: ['ignore', 'pipe', 'inherit'] });
+const url = await new Promise((resolve, reject) => {
+  let out = '';
+  server.stdout.on('data', (d) => {
+    out += d;
+    const m = out.match(/http:\/\/[0-9.]+:\d+\//);
+    if (m) resolve(m[0]);
+  });
+  server.on('exit', (code) => reject(new Error(`rtlplan serve exited with ${code}`)));
+  setTimeout(() => reject(new Error('rtlplan serve did not start')), 20000);
+});
+console.log(`e2e: serving at ${url}`);
+
+const browser = await chromium.launch({
+  executablePath: browserPath,
+  args: ['--no-sandbox', '--disable-dev-shm-usage', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
+});
+try {
+  const page = await browser.newPage({ viewport: { width: 1400, height: 1000 } });
+  page.on('pageerror', (e) => fail(`page error: ${e.message}`));
+  await page.goto(url);
+  await page.waitForFunction(() => document.getElementById('connection').textContent === 'connected', null, { timeout: 20000 });
+  // Wait for the robot to wipe first (the scenario starts on the left half).
+  await page.waitForFunction(() => ['wleft', 'wright'].includes(document.getElementById('behaviour').textContent), null, { timeout: 20000 });
+  const before = await page.evaluate(() => document.getElementById('behaviour').textContent);
+  console.log(`e2e: wiping (${before})`);
+  // Click the board: a stain on the other side of the board from the tool.
+  const at = await page.evaluate(() => window.rtlplan.project(0.45, 0.3, 0.02));
+  await page.mouse.click(at.x, at.y);
+  console.log(`e2e: clicked the board at (${Math.round(at.x)}, ${Math.round(at.y)})`);
+  // Reach the stain, wipe it, go back to wiping.
+  await page.waitForFunction(() => window.rtlplan.behaviours.includes('sp'), null, { timeout: 30000 });
+  console.log('e2e: reaching the stain (sp)');
+  await page.waitForFunction(() => window.rtlplan.behaviours.includes('wstain'), null, { timeout: 30000 });
+  console.log('e2e: wiping the stain (wstain)');
+  await page.waitForFunction(() => {
+    const b = window.rtlplan.behaviours;
+    const i = b.lastIndexOf('wstain');
+    return i >= 0 && b.slice(i + 1).some((x) => x === 'wleft' || x === 'wright');
+  }, null, { timeout: 60000 });
+  console.log('e2e: back to the nominal wiping');
+  const colours = await page.evaluate(() => window.rtlplan.colours());
+  console.log(`e2e: the 3-D view shows ${colours} distinct colours`);
+  if (colours < 8) fail(`the 3-D view looks blank (${colours} colours)`);
+  const log = await page.evaluate(() => document.getElementById('log').children.length);
+  if (log < 3) fail('the event log is empty');
+  await page.screenshot({ path: screenshot });
+  console.log(`e2e: screenshot ${screenshot}`);
+} catch (e) {
+  fail(e.message);
+} finally {
+  await Promise.race([browser.close(), new Promise((r) => setTimeout(r, 5000))]);
+  server.kill('SIGTERM');
+  const stopped = await Promise.race([new Promise((r) => server.on('exit', () => r(true))), new Promise((r) => setTimeout(() => r(false), 5000))]);
+  if (!stopped) { fail('rtlplan serve did not stop on SIGTERM'); server.kill('SIGKILL'); }
+  process.exit(process.exitCode ?? 0);
+}
