@@ -442,10 +442,6 @@ bool Dashboard::Start(std::string* error) {
 
 int Dashboard::port() const noexcept { return impl_->bound_port; }
 
-void Dashboard::Wait() {
-  if (impl_->http.joinable()) impl_->http.join();
-}
-
 void Dashboard::Stop() {
   Impl& m = *impl_;
   m.stop = true;

@@ -206,6 +206,17 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
   return std::unique_ptr<Runner>(new Runner(std::move(impl)));
 }
 
+namespace {
+
+// Where a reach behaviour goes now: its fixed position, or the world's named target.
+Vec3 ReachTarget(const RunnerImpl& m, const spec::Behaviour& beh) noexcept {
+  Vec3 target = beh.reach.target_position.value_or(Vec3::Zero());
+  if (!beh.reach.target_position) m.world->Target(beh.reach.target, target);
+  return target;
+}
+
+}  // namespace
+
 // The loop's state between ticks: what Run kept in locals, so that a live session
 // (the dashboard) can tick it one millisecond at a time.
 struct Session::State {
@@ -363,9 +374,7 @@ void Session::Tick() noexcept {
     bool already_there = false;
     if (restart) {
       const spec::Behaviour& beh = sp.behaviours[static_cast<std::size_t>(current)];
-      Vec3 target = beh.reach.target_position.value_or(Vec3::Zero());
-      if (!beh.reach.target_position) m.world->Target(beh.reach.target, target);
-      already_there = (s.x - target).norm() <= beh.reach.epsilon;
+      already_there = (s.x - ReachTarget(m, beh)).norm() <= beh.reach.epsilon;
     }
     if (d.behaviour != current || (restart && !already_there)) {
       if (reach && !reach_done) reach->interrupted = true;
@@ -378,8 +387,7 @@ void Session::Tick() noexcept {
         const spec::Behaviour& beh = sp.behaviours[static_cast<std::size_t>(current)];
         if (beh.durative()) {
           motion::ReachTask task;
-          Vec3 target = beh.reach.target_position.value_or(Vec3::Zero());
-          if (!beh.reach.target_position) m.world->Target(beh.reach.target, target);
+          const Vec3 target = ReachTarget(m, beh);
           task.target = target;
           task.epsilon = beh.reach.epsilon;
           task.speed = beh.reach.speed;

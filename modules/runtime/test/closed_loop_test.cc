@@ -84,15 +84,13 @@ void RandomSchedules(const std::string& file, RandomEvents random) {
   sc.scripted.erase(std::remove_if(sc.scripted.begin(), sc.scripted.end(),
                                    [](const sim::WorldEvent& e) { return e.t > 0; }),
                     sc.scripted.end());  // keep only the initial choice
-  auto runner = Runner::Create(sc);
-  ASSERT_TRUE(runner.ok()) << Render(runner.diagnostics(), "");
   int reaches = 0, pushes = 0;
   for (int i = 0; i < run.count(); ++i) {
     random.seed = run.rng(i)();
     sc.random = random;
     DrawEvents(sc);
     auto r = Runner::Create(sc);
-    ASSERT_TRUE(r.ok());
+    ASSERT_TRUE(r.ok()) << Render(r.diagnostics(), "");
     const RunResult res = r.value()->Run();
     std::string why = run.Reproduce(i) + "\n" + Summary(res);
     if (!res.satisfied() || !res.deadlines_met())

@@ -307,7 +307,6 @@ class Mannequin final : public World {
     return {"wet", "leg", "back", "human"};
   }
   std::vector<std::string> target_names() const override { return {"dip", "bowl"}; }
-  int plot_plane() const noexcept override { return 0; }
 
   bool Observe(int index) const noexcept override {
     switch (index) {

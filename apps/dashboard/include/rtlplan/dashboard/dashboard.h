@@ -50,8 +50,6 @@ class Dashboard {
   bool Start(std::string* error = nullptr);
   /// The port actually bound.
   int port() const noexcept;
-  /// Serves until Stop (for `rtlplan serve`).
-  void Wait();
   void Stop();
 
   /// Checks a command body and, if good, queues it. Thread-safe (the HTTP handler).

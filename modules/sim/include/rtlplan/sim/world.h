@@ -95,8 +95,6 @@ class World {
   /// The push a person applies to the tool at time t, N.
   virtual Vec3 PushForce(double t) const noexcept = 0;
   virtual const WorldStats& stats() const noexcept = 0;
-  /// The surface the tool path is best drawn on (for reports): 0 board/xy, 1 side view.
-  virtual int plot_plane() const noexcept { return 0; }
   /// What to draw now, into `out` (at most `capacity`); returns how many. Real-time safe.
   virtual int Visuals(WorldVisual* out, int capacity) const noexcept = 0;
   /// Its surfaces as MJCF geoms (name prefix "surface"), for the MuJoCo plant; the
