@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
   task::Planner planner(task::PlannerConfigFromSpec(spec));
   const task::DeadlockReport report = task::AnalyzeDeadlocks(planner);
   std::cout << spec.task << ": " << planner.num_states() << " automaton states, "
-            << (report.deadlock_free ? "deadlock-free" : "can deadlock") << "\n";
+            << (report.deadlock_free() ? "deadlock-free" : "can deadlock") << "\n";
 
   // The loop: read the observations, tick, run the behaviour. Here the pan is hot for
   // 3 ticks, then cools for 3, then is hot again.

@@ -57,7 +57,7 @@ int RunScenario(const RunCliOptions& o, Streams& s) {
                 .string()
           : o.report;
   s.out << "report: " << runtime::WriteReport(r, dir) << "\n";
-  return r.satisfied() && r.deadlines_met() && r.min_barrier >= -1e-6 ? 0 : 3;
+  return r.all_hold() ? 0 : 3;
 }
 
 }  // namespace

@@ -10,5 +10,5 @@ rtlplan_add_test(NAME logic_golden_tests LABEL golden
   SOURCES test/diagnostics_golden_test.cc
   DEPS rtlplan::logic)
 rtlplan_add_test(NAME logic_property_tests LABEL property
-  SOURCES test/logic_property_test.cc
+  SOURCES test/logic_property_test.cc test/spot_lexer_test.cc
   DEPS rtlplan::logic)

@@ -1,9 +1,8 @@
 find_package(yaml-cpp REQUIRED)
 
 rtlplan_add_module(NAME spec
-  SOURCES src/spec.cc src/timeline.cc
-  DEPS rtlplan::logic rtlplan::automata rtlplan::core
-  PRIVATE_DEPS yaml-cpp)
+  SOURCES src/spec.cc src/timeline.cc src/yaml.cc
+  DEPS rtlplan::logic rtlplan::automata rtlplan::core yaml-cpp)
 
 rtlplan_add_test(NAME spec_unit_tests LABEL unit
   SOURCES test/spec_test.cc

@@ -1,5 +1,5 @@
 rtlplan_add_module(NAME task
-  SOURCES src/planner.cc src/analysis.cc
+  SOURCES src/planner.cc src/analysis.cc src/replay.cc
   DEPS rtlplan::spec rtlplan::automata rtlplan::core)
 
 rtlplan_add_test(NAME task_unit_tests LABEL unit

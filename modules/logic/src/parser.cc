@@ -8,39 +8,8 @@
 namespace rtlplan::logic {
 namespace {
 
-enum class Tok {
-  kEnd,
-  kLParen,
-  kRParen,
-  kTrue,
-  kFalse,
-  kAp,
-  kNot,
-  kX,
-  kF,
-  kG,
-  kAnd,
-  kOr,
-  kImplies,
-  kEquiv,
-  kXor,
-  kU,
-  kR,
-  kW,
-  kM,
-};
-
-struct Token {
-  Tok kind = Tok::kEnd;
-  std::size_t offset = 0;  // byte offset in the text
-  std::size_t length = 0;  // bytes
-  std::string text;        // the proposition's name for kAp; the spelling otherwise
-};
-
-bool IsIdentStart(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
-bool IsIdentChar(char c) {
-  return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.';
-}
+using Tok = Lexeme::Kind;
+using Token = Lexeme;
 
 // Binding level of a binary token, 0 if not binary.
 int Level(Tok t) {
@@ -92,6 +61,245 @@ Op BinaryOp(Tok t) {
   }
 }
 
+// --- The lexer: Spot's lexical rules (parser.h) ------------------------------
+
+struct LexError {
+  std::size_t offset = 0, length = 1;
+  std::string message;
+  bool operand = false;  // the bytes stand where a proposition would: the parser reads one
+};
+
+bool IsNameChar(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.';
+}
+bool IsAsciiLetter(char c) { return std::isalpha(static_cast<unsigned char>(c)) != 0; }
+// Letters a name may start with where an operand is expected: all but F, G, X.
+bool StartsName(char c) { return (IsAsciiLetter(c) || c == '_' || c == '.') && c != 'F' && c != 'G' && c != 'X'; }
+// Right after a proposition or ')': M, R, U, V, W cannot start one either.
+bool StartsNameAfterOperand(char c) {
+  return StartsName(c) && c != 'M' && c != 'R' && c != 'U' && c != 'V' && c != 'W';
+}
+bool NameTailAfterOperand(char c) { return IsNameChar(c) && c != 'F' && c != 'G' && c != 'X'; }
+
+bool EqualsNoCase(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (std::tolower(static_cast<unsigned char>(a[i])) != b[i]) return false;
+  }
+  return true;
+}
+
+void LexText(std::string_view text, std::vector<Token>& tokens, std::vector<LexError>& errors) {
+  struct Spelling {
+    std::string_view text;
+    Tok tok;
+  };
+  // Operators, longest spellings first where one is a prefix of another.
+  static const Spelling kSpellings[] = {
+      {"<-->", Tok::kEquiv}, {"<->", Tok::kEquiv}, {"<=>", Tok::kEquiv}, {"\u2194", Tok::kEquiv},
+      {"\u21d4", Tok::kEquiv}, {"-->", Tok::kImplies}, {"->", Tok::kImplies},
+      {"=>", Tok::kImplies}, {"\u2192", Tok::kImplies}, {"\u27f6", Tok::kImplies},
+      {"\u21d2", Tok::kImplies}, {"\u27f9", Tok::kImplies}, {"&&", Tok::kAnd},
+      {"/\\", Tok::kAnd}, {"\u2227", Tok::kAnd}, {"\u2229", Tok::kAnd}, {"&", Tok::kAnd},
+      {"||", Tok::kOr}, {"\\/", Tok::kOr}, {"\u2228", Tok::kOr}, {"\u222a", Tok::kOr},
+      {"|", Tok::kOr}, {"+", Tok::kOr}, {"^", Tok::kXor}, {"\u2295", Tok::kXor},
+      {"[]", Tok::kG}, {"\u25a1", Tok::kG}, {"\u2b1c", Tok::kG}, {"\u25fb", Tok::kG},
+      {"<>", Tok::kF}, {"\u25c7", Tok::kF}, {"\u22c4", Tok::kF}, {"\u2662", Tok::kF},
+      {"()", Tok::kX}, {"\u25cb", Tok::kX}, {"\u25ef", Tok::kX}, {"!", Tok::kNot},
+      {"~", Tok::kNot}, {"\u00ac", Tok::kNot}, {"\u22a4", Tok::kTrue}, {"\u22a5", Tok::kFalse},
+      {"(", Tok::kLParen}, {")", Tok::kRParen},
+  };
+  std::size_t i = 0;
+  const std::size_t n = text.size();
+  bool after_operand = false;  // Spot's not_prop start condition
+  auto push = [&](Tok kind, std::size_t offset, std::size_t length, std::string t) {
+    tokens.push_back(Token{kind, offset, length, std::move(t)});
+    after_operand = kind == Tok::kAp || kind == Tok::kRParen;
+  };
+  auto error = [&](std::size_t offset, std::size_t length, std::string message,
+                   bool operand = false) {
+    errors.push_back({offset, length, std::move(message), operand});
+    tokens.push_back(Token{Tok::kError, offset, length, std::string(text.substr(offset, length))});
+  };
+  while (i < n) {
+    const char c = text[i];
+    if (c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v') {
+      ++i;
+      continue;
+    }
+    // Comments, which nest.
+    if (text.substr(i, 2) == "/*") {
+      const std::size_t open = i;
+      int level = 0;
+      while (i < n) {
+        if (text.substr(i, 2) == "/*") {
+          ++level;
+          i += 2;
+        } else if (text.substr(i, 2) == "*/") {
+          i += 2;
+          if (--level == 0) break;
+        } else {
+          ++i;
+        }
+      }
+      if (level > 0) error(open, 2, "unclosed comment (missing '*/')");
+      continue;
+    }
+    if (c == '"') {
+      // A quoted proposition: a backslash takes the next byte as it is.
+      const std::size_t open = i++;
+      std::string name;
+      while (i < n && text[i] != '"') {
+        if (text[i] == '\\' && i + 1 < n) ++i;
+        name += text[i++];
+      }
+      if (i >= n) {
+        error(open, i - open, "unterminated quoted atomic proposition (missing closing '\"')",
+              true);
+        continue;
+      }
+      ++i;
+      if (name.empty()) {
+        error(open, i - open, "empty atomic proposition name \"\"", true);
+        continue;
+      }
+      push(Tok::kAp, open, i - open, std::move(name));
+      continue;
+    }
+    // Names: a proposition, a constant or a word operator; the longest reading wins.
+    if (IsNameChar(c)) {
+      std::size_t name_end = i;  // end of the longest proposition reading (i: none)
+      if (!after_operand) {
+        if (StartsName(c)) {
+          name_end = i + 1;
+          while (name_end < n && IsNameChar(text[name_end])) ++name_end;
+        } else if ((c == 'F' || c == 'G' || c == 'X') && i + 1 < n &&
+                   std::isdigit(static_cast<unsigned char>(text[i + 1]))) {
+          name_end = i + 2;
+          while (name_end < n && IsNameChar(text[name_end])) ++name_end;
+        }
+      } else if (StartsNameAfterOperand(c)) {
+        // Spot's two rules: the rest without F, G, X; or a second character without
+        // them and then anything.
+        std::size_t a = i + 1;
+        while (a < n && NameTailAfterOperand(text[a])) ++a;
+        std::size_t b = i;
+        if (i + 1 < n && NameTailAfterOperand(text[i + 1])) {
+          b = i + 2;
+          while (b < n && IsNameChar(text[b])) ++b;
+        }
+        name_end = std::max(a, b);
+      }
+      // Fixed words and one-letter operators (rules listed before the names: a tie
+      // goes to them).
+      Tok word = Tok::kError;
+      std::size_t word_len = 0;
+      std::size_t run = i;
+      while (run < n && IsAsciiLetter(text[run])) ++run;
+      const std::string_view letters = text.substr(i, run - i);
+      if (letters.size() >= 4 && EqualsNoCase(letters.substr(0, 4), "true")) {
+        word = Tok::kTrue, word_len = 4;
+      }
+      if (letters.size() >= 5 && EqualsNoCase(letters.substr(0, 5), "false")) {
+        word = Tok::kFalse, word_len = 5;
+      }
+      if (word == Tok::kError && letters.substr(0, 3) == "xor") word = Tok::kXor, word_len = 3;
+      if (word == Tok::kError && c == '1') word = Tok::kTrue, word_len = 1;
+      if (word == Tok::kError && c == '0') word = Tok::kFalse, word_len = 1;
+      if (word == Tok::kError) {
+        switch (c) {
+          case 'F': word = Tok::kF; break;
+          case 'G': word = Tok::kG; break;
+          case 'X': word = Tok::kX; break;
+          case 'U': word = Tok::kU; break;
+          case 'R':
+          case 'V': word = Tok::kR; break;
+          case 'W': word = Tok::kW; break;
+          case 'M': word = Tok::kM; break;
+          default: break;
+        }
+        if (word != Tok::kError) word_len = 1;
+      }
+      const std::size_t name_len = name_end - i;
+      if (name_len > word_len) {
+        push(Tok::kAp, i, name_len, std::string(text.substr(i, name_len)));
+        i = name_end;
+        continue;
+      }
+      if (word != Tok::kError) {
+        // X[...], F[...], G[...] (bounded operators) are not LTL.
+        if (word_len == 1 && (c == 'X' || c == 'F' || c == 'G')) {
+          std::size_t j = i + 1;
+          while (j < n && (text[j] == ' ' || text[j] == '\t' || text[j] == '\n' || text[j] == '\r')) ++j;
+          if (j < n && text[j] == '[' && !(j + 1 < n && text[j + 1] == ']')) {
+            error(i, j + 1 - i,
+                  std::string("'") + c + "[...]' (bounded operators) is not supported; use LTL");
+            i = j + 1;
+            continue;
+          }
+        }
+        push(word, i, word_len, std::string(text.substr(i, word_len)));
+        i += word_len;
+        continue;
+      }
+      // Digits with more name characters: no proposition starts with a digit.
+      std::size_t j = i;
+      while (j < n && IsNameChar(text[j])) ++j;
+      if (std::isdigit(static_cast<unsigned char>(c))) {
+        error(i, j - i,
+              "'" + std::string(text.substr(i, j - i)) +
+                  "' is not a valid atomic proposition (a name starts with a letter, '_' or "
+                  "'.'); quote it as \"" +
+                  std::string(text.substr(i, j - i)) + "\"",
+              true);
+      } else {
+        error(i, j - i, "a proposition cannot start right after another operand here: '" +
+                            std::string(text.substr(i, j - i)) + "'");
+      }
+      i = j;
+      continue;
+    }
+    bool matched = false;
+    for (const Spelling& s : kSpellings) {
+      if (text.substr(i, s.text.size()) == s.text) {
+        push(s.tok, i, s.text.size(), std::string(s.text));
+        i += s.text.size();
+        matched = true;
+        break;
+      }
+    }
+    if (matched) continue;
+    // Nothing valid starts here: say what was probably meant, then skip.
+    std::string message;
+    std::size_t len = 1;
+    if (text.substr(i, 2) == "<=") {
+      message = "unexpected '<='; did you mean '<=>' or '->'?";
+      len = 2;
+    } else if (c == '=') {
+      message = "unexpected '='; did you mean '->' or '<->'?";
+    } else if (c == '-') {
+      message = "unexpected '-'; did you mean '->'?";
+    } else if (c == '<') {
+      message = "unexpected '<'; did you mean '<->' or '<>'?";
+    } else if (c == '{' || c == '}' || c == '[' || c == ']' || c == ';' || c == ':' ||
+               c == '*' || c == '#') {
+      message = std::string("unexpected '") + c +
+                "' (SERE and PSL operators are not supported; use LTL)";
+    } else if (static_cast<unsigned char>(c) >= 0x80) {
+      while (i + len < n && (static_cast<unsigned char>(text[i + len]) & 0xC0) == 0x80) ++len;
+      message = "unexpected non-ASCII character; quote propositions with such names";
+    } else if (std::isprint(static_cast<unsigned char>(c))) {
+      message = std::string("unexpected character '") + c + "'";
+    } else {
+      message = "unexpected control character (byte " +
+                std::to_string(static_cast<unsigned char>(c)) + ")";
+    }
+    error(i, len, message);
+    i += len;
+  }
+  tokens.push_back(Token{Tok::kEnd, n, 0, ""});
+}
+
 class Parser {
  public:
   Parser(std::string_view text, const ParseOptions& options) : text_(text), options_(options) {}
@@ -114,8 +322,22 @@ class Parser {
  private:
   // --- Diagnostics ---------------------------------------------------------
 
+  // Linear in the number of calls: line starts are found once.
   SourceLocation Where(std::size_t offset) const {
-    SourceLocation loc = LocationOf(text_, offset);
+    offset = std::min(offset, text_.size());
+    if (options_.source_map != nullptr && offset < options_.source_map->size()) {
+      return (*options_.source_map)[offset];
+    }
+    if (line_starts_.empty()) {
+      line_starts_.push_back(0);
+      for (std::size_t i = 0; i < text_.size(); ++i) {
+        if (text_[i] == '\n') line_starts_.push_back(i + 1);
+      }
+    }
+    const auto it = std::upper_bound(line_starts_.begin(), line_starts_.end(), offset);
+    const std::size_t line = static_cast<std::size_t>(it - line_starts_.begin());
+    SourceLocation loc{static_cast<int>(line),
+                       static_cast<int>(offset - line_starts_[line - 1] + 1)};
     if (loc.line == 1) loc.column += options_.first_column - 1;
     loc.line += options_.first_line - 1;
     return loc;
@@ -146,159 +368,25 @@ class Parser {
 
   // --- Lexer -----------------------------------------------------------------
 
-  void Push(Tok kind, std::size_t offset, std::size_t length, std::string text) {
-    tokens_.push_back(Token{kind, offset, length, std::move(text)});
-  }
-
-  // Classifies an identifier (possibly the tail of a split F/G/X prefix).
-  void PushWord(std::string_view word, std::size_t offset) {
-    static const std::pair<std::string_view, Tok> kKeywords[] = {
-        {"true", Tok::kTrue}, {"false", Tok::kFalse}, {"xor", Tok::kXor}, {"U", Tok::kU},
-        {"R", Tok::kR},       {"V", Tok::kR},         {"W", Tok::kW},     {"M", Tok::kM},
-    };
-    for (const auto& [k, tok] : kKeywords) {
-      if (word == k) return Push(tok, offset, word.size(), std::string(word));
-    }
-    // Leading F, G, X letters are operators applied to the rest ("GFa" = G F a).
-    std::size_t ops = 0;
-    while (ops < word.size() && (word[ops] == 'F' || word[ops] == 'G' || word[ops] == 'X')) ++ops;
-    if (ops > 0) {
-      for (std::size_t i = 0; i < ops; ++i) {
-        const Tok t = word[i] == 'F' ? Tok::kF : word[i] == 'G' ? Tok::kG : Tok::kX;
-        Push(t, offset + i, 1, std::string(1, word[i]));
-      }
-      if (ops < word.size()) {
-        const std::string_view rest = word.substr(ops);
-        if (std::isdigit(static_cast<unsigned char>(rest[0]))) {
-          PushNumber(rest, offset + ops);
-        } else {
-          PushWord(rest, offset + ops);
-        }
-      }
-      return;
-    }
-    Push(Tok::kAp, offset, word.size(), std::string(word));
-  }
-
-  void PushNumber(std::string_view word, std::size_t offset) {
-    if (word == "1") return Push(Tok::kTrue, offset, 1, "1");
-    if (word == "0") return Push(Tok::kFalse, offset, 1, "0");
-    Error(offset, word.size(),
-          "'" + std::string(word) +
-              "' is not a valid atomic proposition (a name starts with a letter or '_'); "
-              "quote it as \"" +
-              std::string(word) + "\"");
-    Push(Tok::kAp, offset, word.size(), std::string(word));
-  }
-
   void Lex() {
-    std::size_t i = 0;
-    const std::size_t n = text_.size();
-    auto starts = [&](std::string_view s) { return text_.substr(i, s.size()) == s; };
-    while (i < n) {
-      const char c = text_[i];
-      if (c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v') {
-        ++i;
-        continue;
+    std::vector<LexError> errors;
+    LexText(text_, tokens_, errors);
+    // Bytes where a proposition would stand are read as one (so that one mistake
+    // gives one message); the grammar never sees the others.
+    std::size_t next_error = 0;
+    for (Token& t : tokens_) {
+      if (t.kind != Tok::kError) continue;
+      while (next_error < errors.size() && errors[next_error].offset < t.offset) ++next_error;
+      if (next_error < errors.size() && errors[next_error].offset == t.offset &&
+          errors[next_error].operand) {
+        t.kind = Tok::kAp;
+        t.text = "\x01";  // a name no declaration has: never reported as undeclared
       }
-      // Longest spellings first.
-      struct Spelling {
-        std::string_view text;
-        Tok tok;
-      };
-      static const Spelling kSpellings[] = {
-          {"<-->", Tok::kEquiv},  {"<->", Tok::kEquiv},  {"<=>", Tok::kEquiv},
-          {"-->", Tok::kImplies}, {"->", Tok::kImplies}, {"=>", Tok::kImplies},
-          {"&&", Tok::kAnd},      {"/\\", Tok::kAnd},    {"||", Tok::kOr},
-          {"\\/", Tok::kOr},      {"[]", Tok::kG},       {"<>", Tok::kF},
-          {"&", Tok::kAnd},       {"|", Tok::kOr},       {"^", Tok::kXor},
-          {"!", Tok::kNot},       {"~", Tok::kNot},      {"(", Tok::kLParen},
-          {")", Tok::kRParen},
-      };
-      bool matched = false;
-      for (const Spelling& s : kSpellings) {
-        if (s.text[0] == c && starts(s.text)) {
-          Push(s.tok, i, s.text.size(), std::string(s.text));
-          i += s.text.size();
-          matched = true;
-          break;
-        }
-      }
-      if (matched) continue;
-      if (IsIdentStart(c)) {
-        std::size_t j = i + 1;
-        while (j < n && IsIdentChar(text_[j])) ++j;
-        PushWord(text_.substr(i, j - i), i);
-        i = j;
-        continue;
-      }
-      if (std::isdigit(static_cast<unsigned char>(c))) {
-        std::size_t j = i + 1;
-        while (j < n && IsIdentChar(text_[j])) ++j;
-        PushNumber(text_.substr(i, j - i), i);
-        i = j;
-        continue;
-      }
-      if (c == '"') {
-        LexQuoted(i);
-        continue;
-      }
-      // Nothing valid starts here: say what was probably meant, then skip the byte.
-      std::string message;
-      if (starts("<=")) {
-        Error(i, 2, "unexpected '<='; did you mean '<=>' or '->'?");
-        i += 2;
-        continue;
-      }
-      if (c == '=') {
-        message = "unexpected '='; did you mean '->' or '<->'?";
-      } else if (c == '-') {
-        message = "unexpected '-'; did you mean '->'?";
-      } else if (c == '<') {
-        message = "unexpected '<'; did you mean '<->' or '<>'?";
-      } else if (c == '{' || c == '}' || c == '[' || c == ']' || c == ';' || c == ':' || c == '*') {
-        message = std::string("unexpected '") + c +
-                  "' (SERE and PSL operators are not supported; use LTL)";
-      } else if (static_cast<unsigned char>(c) >= 0x80) {
-        message = "unexpected non-ASCII character; quote propositions with such names";
-      } else if (std::isprint(static_cast<unsigned char>(c))) {
-        message = std::string("unexpected character '") + c + "'";
-      } else {
-        message = "unexpected control character (byte " +
-                  std::to_string(static_cast<unsigned char>(c)) + ")";
-      }
-      std::size_t len = 1;
-      if (static_cast<unsigned char>(c) >= 0x80) {
-        while (i + len < n && (static_cast<unsigned char>(text_[i + len]) & 0xC0) == 0x80) ++len;
-      }
-      Error(i, len, message);
-      i += len;
     }
-    Push(Tok::kEnd, n, 0, "");
-  }
-
-  void LexQuoted(std::size_t& i) {
-    const std::size_t open = i;
-    std::string name;
-    ++i;
-    while (i < text_.size() && text_[i] != '"') {
-      if (text_[i] == '\\' && i + 1 < text_.size() &&
-          (text_[i + 1] == '"' || text_[i + 1] == '\\')) {
-        ++i;
-      }
-      name += text_[i];
-      ++i;
-    }
-    if (i >= text_.size()) {
-      Error(open, 1, "unterminated quoted atomic proposition (missing closing '\"')");
-    } else {
-      ++i;  // closing quote
-    }
-    if (name.empty()) {
-      Error(open, i - open, "empty atomic proposition name \"\"");
-      name = "\"\"";
-    }
-    Push(Tok::kAp, open, i - open, std::move(name));
+    for (LexError& e : errors) Error(e.offset, e.length, std::move(e.message));
+    tokens_.erase(std::remove_if(tokens_.begin(), tokens_.end(),
+                                 [](const Token& t) { return t.kind == Tok::kError; }),
+                  tokens_.end());
   }
 
   // --- Grammar -------------------------------------------------------------------
@@ -367,7 +455,18 @@ class Parser {
           left = op.kind == Tok::kAnd ? Formula::And(std::move(operands))
                                       : Formula::Or(std::move(operands));
         } else {
-          Formula right = ParseBinary(RightAssociative(op.kind) ? level : level + 1, &op);
+          // A right operand at the same level recurses once per operator of the chain:
+          // count it as nesting before recursing.
+          const bool nests = RightAssociative(op.kind);
+          if (nests) {
+            ++depth_;
+            if (TooDeep(op.offset)) {
+              --depth_;
+              return left;
+            }
+          }
+          Formula right = ParseBinary(nests ? level : level + 1, &op);
+          if (nests) --depth_;
           left = Formula::Make(BinaryOp(op.kind), {std::move(left), std::move(right)});
         }
         if (static_cast<int>(left.depth()) > options_.max_depth + 1) {
@@ -420,7 +519,7 @@ class Parser {
     switch (t.kind) {
       case Tok::kAp: {
         Formula f = Formula::Ap(t.text);
-        aps_.push_back({t.text, Where(t.offset), static_cast<int>(t.length)});
+        if (t.text != "\x01") aps_.push_back({t.text, Where(t.offset), static_cast<int>(t.length)});
         Advance();
         return f;
       }
@@ -487,9 +586,17 @@ class Parser {
   bool too_deep_ = false;
   std::vector<Diagnostic> diagnostics_;
   std::vector<ParseResult::ApOccurrence> aps_;
+  mutable std::vector<std::size_t> line_starts_;
 };
 
 }  // namespace
+
+std::vector<Lexeme> Lex(std::string_view text) {
+  std::vector<Lexeme> tokens;
+  std::vector<LexError> errors;
+  LexText(text, tokens, errors);
+  return tokens;
+}
 
 ParseResult Parse(std::string_view text, const ParseOptions& options) {
   return Parser(text, options).Run();

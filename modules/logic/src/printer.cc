@@ -1,5 +1,7 @@
 #include "rtlplan/logic/printer.h"
 
+#include "rtlplan/logic/parser.h"
+
 #include <cctype>
 
 namespace rtlplan::logic {
@@ -113,6 +115,10 @@ void PrintInfix(const Formula& f, const Spelling& s, bool unicode, std::string& 
              : f.op() == Op::kX ? s.op_x
              : f.op() == Op::kF ? s.op_f
                                 : s.op_g;
+      // "X0" and "F1" are propositions in Spot's syntax: a constant after an operator
+      // letter gets a space.
+      const Op k = f.child(0).op();
+      if (!unicode && f.op() != Op::kNot && (k == Op::kTrue || k == Op::kFalse)) out += ' ';
       PrintOperand(f.child(0), kLevelUnary, s, unicode, out);
       return;
     }
@@ -163,9 +169,10 @@ void PrintSpin(const Formula& f, std::string& out) {
       out += "!";
       PrintSpin(f.child(0), out);
       return;
-    case Op::kX:
-      out += "X";
+    case Op::kX:  // spin reads "Xp" as one name
+      out += "X(";
       PrintSpin(f.child(0), out);
+      out += ')';
       return;
     case Op::kF:
       out += "<>";
@@ -217,23 +224,15 @@ void PrintSpin(const Formula& f, std::string& out) {
   }
 }
 
-bool IsKeyword(std::string_view name) {
-  static const std::string_view kKeywords[] = {"true", "false", "xor", "U", "R", "V", "W", "M"};
-  for (std::string_view k : kKeywords) {
-    if (name == k) return true;
-  }
-  return false;
-}
-
 }  // namespace
 
+// Plain when Spot's lexer reads the name back, where an operand is expected, as
+// this one proposition.
 std::string QuoteApName(std::string_view name) {
-  bool plain = !name.empty() &&
-               (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_') &&
-               name[0] != 'F' && name[0] != 'G' && name[0] != 'X' && !IsKeyword(name);
-  for (const char c : name) {
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.')) plain = false;
-  }
+  const std::vector<Lexeme> tokens = Lex(name);
+  const bool plain = tokens.size() == 2 && tokens[0].kind == Lexeme::Kind::kAp &&
+                     tokens[0].offset == 0 && tokens[0].length == name.size() &&
+                     !name.empty() && name[0] != '"';
   if (plain) return std::string(name);
   std::string out = "\"";
   for (const char c : name) {

@@ -63,8 +63,30 @@ TEST(Parser, GluedTemporalLettersAreOperators) {
   EXPECT_EQ(P("FGp3"), F::F(F::G(F::Ap("p3"))));
   EXPECT_EQ(P("FX(a)"), F::F(F::X(a)));
   EXPECT_EQ(P("G!a"), F::G(F::Not(a)));
-  EXPECT_EQ(P("X1"), F::X(F::True()));
   EXPECT_EQ(P("aUb"), F::Ap("aUb"));  // only whole words are binary operators
+}
+
+// Issue 12: as in Spot, F, G or X followed by a digit starts a proposition ("X0" is
+// not X false), and the printer never writes such a glued constant.
+TEST(Parser, OperatorLetterAndDigitIsAPropositionAsInSpot) {
+  EXPECT_EQ(P("X1"), F::Ap("X1"));
+  EXPECT_EQ(P("F0a"), F::Ap("F0a"));
+  EXPECT_EQ(P("G1 & X 0"), F::And(F::Ap("G1"), F::X(F::False())));
+  EXPECT_EQ(P("X 1"), F::X(F::True()));
+  EXPECT_EQ(P("XF 0"), F::X(F::F(F::False())));
+  // Right after an operand a name cannot start with U, R, V, W or M: Spot's reading.
+  EXPECT_EQ(P("a Ub"), F::U(a, F::Ap("b")));
+  EXPECT_EQ(P("True | FALSE"), F::True());
+  EXPECT_EQ(P("trueish"), F::Ap("trueish"));
+  EXPECT_EQ(P("a + b"), F::Or(a, F::Ap("b")));
+  EXPECT_EQ(P("() a"), F::X(a));
+  EXPECT_EQ(P("/* a comment /* nested */ */ a"), a);
+  EXPECT_EQ(P("\"a\\nb\""), F::Ap("anb"));  // a backslash takes the next byte
+  for (const char* text : {"X 0", "F 1", "G 0 | a", "X(X 0)", "!X 1"}) {
+    const Formula f = P(text);
+    EXPECT_EQ(ToString(f).find("X0"), std::string::npos) << ToString(f);
+    EXPECT_EQ(P(ToString(f)), f) << text << " printed as " << ToString(f);
+  }
 }
 
 TEST(Parser, QuotedAndDottedNames) {
@@ -120,7 +142,8 @@ TEST(Parser, EmptyAndBlankInput) {
     ASSERT_EQ(r.diagnostics.size(), 1u);
     EXPECT_EQ(r.diagnostics[0].message, "empty formula");
   }
-  EXPECT_EQ(Parse("()").diagnostics.at(0).message, "empty parentheses");
+  EXPECT_EQ(Parse("( )").diagnostics.at(0).message, "empty parentheses");
+  EXPECT_EQ(Parse("()").diagnostics.at(0).message, "missing operand for '()'");  // () is X
 }
 
 TEST(Parser, RefusesNestingDeeperThanTheLimit) {
@@ -150,7 +173,8 @@ TEST(Parser, LongConjunctionChainsAreLinear) {
 
 TEST(Parser, BadNamesAndCharacters) {
   EXPECT_EQ(Parse("2a U b").diagnostics.at(0).message,
-            "'2a' is not a valid atomic proposition (a name starts with a letter or '_'); quote it "
+            "'2a' is not a valid atomic proposition (a name starts with a letter, '_' or '.'); quote "
+            "it "
             "as \"2a\"");
   EXPECT_EQ(Parse("a = b").diagnostics.at(0).message,
             "unexpected '='; did you mean '->' or '<->'?");
@@ -178,6 +202,35 @@ TEST(Parser, ParsesThePapersSpecs) {
       "((eraser & stain) -> sp) & (!eraser -> ep) & G((eraser & stain) -> (sp U wstain))");
   ASSERT_TRUE(r.ok()) << Render(r.diagnostics, r.input);
   EXPECT_EQ(AtomicPropositions(r.formula).size(), 9u);
+}
+
+}  // namespace
+}  // namespace rtlplan::logic
+
+namespace rtlplan::logic {
+namespace {
+
+// Issue 13: long chains of right-associative operators are refused before they
+// recurse (they used to overflow the stack), and long n-ary chains parse in
+// linear time.
+TEST(Parser, LongOperatorChainsAreBoundedOrLinear) {
+  for (const char* op : {" U ", " R ", " W ", " M ", " -> ", " <-> "}) {
+    std::string text = "a";
+    for (int i = 0; i < 20000; ++i) text += std::string(op) + "a";
+    const ParseResult r = Parse(text);
+    ASSERT_FALSE(r.ok()) << op;
+    EXPECT_NE(r.diagnostics.at(0).message.find("nested too deeply"), std::string::npos)
+        << r.diagnostics.at(0).message;
+  }
+  for (const char* op : {" & ", " | "}) {
+    std::string text = "p0";
+    for (int i = 1; i < 100000; ++i) text += std::string(op) + "p" + std::to_string(i);
+    const ParseResult r = Parse(text);
+    ASSERT_TRUE(r.ok()) << op;
+    EXPECT_EQ(r.formula.num_children(), 100000u);
+    EXPECT_EQ(r.aps.size(), 100000u);
+    EXPECT_EQ(r.aps.back().location.column, static_cast<int>(text.size() - std::string("p99999").size()) + 1);
+  }
 }
 
 }  // namespace

@@ -287,32 +287,14 @@ std::string Summary(const RunResult& r) {
   s << (r.scenario_name.empty() ? r.world_name : r.scenario_name) << ": " << Fixed(r.duration, 1)
     << " s on the " << r.plant << " plant in " << Fixed(r.wall_seconds, 2) << " s ("
     << Fixed(rtf, 0) << "x real time)\n";
-  s << "  spec satisfied by the trace: " << (r.satisfied() ? "yes" : "NO")
-    << (r.trace_violated ? " (a prefix violates it)" : "") << "\n";
-  int judged = 0;
-  double worst_margin = 1e300;
-  for (const auto& e : r.reaches) {
-    if (e.interrupted) continue;
-    ++judged;
-    if (e.reached_at >= 0)
-      worst_margin = std::min(worst_margin, e.start + e.deadline - e.reached_at);
+  bool all = true;
+  for (const Verdict& v : r.Verdicts()) {
+    s << "  " << (v.holds ? "ok    " : "FAILS ") << v.name << ": " << v.detail << "\n";
+    all = all && v.holds;
   }
-  s << "  STL deadlines met: " << r.reaches_met() << " of " << judged;
-  if (judged > 0 && worst_margin < 1e299)
-    s << " (smallest margin " << Fixed(worst_margin, 2) << " s)";
-  s << "\n  smallest safety barrier: " << (r.min_barrier < 1e299 ? Fixed(r.min_barrier, 4) : "none")
-    << "\n";
-  if (r.world_name == "whiteboard")
-    s << "  stains removed: " << r.world.stains_removed << " of " << r.world.stains
-      << "; eraser drops " << r.world.drops << ", pickups " << r.world.pickups << "\n";
-  else
-    s << "  towel dips: " << r.world.dips << ", squeezes: " << r.world.squeezes << "\n";
-  int recovered = 0;
-  for (const auto& p : r.pushes) recovered += p.recovered_at >= 0;
-  s << "  pushes recovered: " << recovered << " of " << r.pushes.size() << "\n";
   s << "  controller per 1 ms tick: " << Fixed(r.tick_p50_us, 2) << " us median, "
-    << Fixed(r.tick_p99_us, 2) << " us p99; deadlock ticks " << r.deadlock_ticks
-    << ", infeasible QPs " << r.qp_infeasible << "\n";
+    << Fixed(r.tick_p99_us, 2) << " us p99\n";
+  s << (all ? "every verdict holds\n" : "some verdicts FAIL\n");
   return s.str();
 }
 
@@ -342,43 +324,29 @@ std::string WriteReport(const RunResult& r, const std::string& dir) {
   md << "World `" << r.world_name << "`, plant `" << r.plant << "`, " << Fixed(r.duration, 1)
      << " s simulated in " << Fixed(r.wall_seconds, 2) << " s of wall time ("
      << Fixed(r.wall_seconds > 0 ? r.duration / r.wall_seconds : 0, 0) << "× real time).\n\n";
-  md << "## Verdicts\n\n| check | result |\n|---|---|\n";
-  md << "| the trace satisfies the spec (trace monitor) | "
-     << (r.satisfied() ? "**yes**" : "**no**")
-     << (r.trace_violated ? " — a prefix already violates it" : "")
-     << (!r.trace_violated && !r.final_lasso_accepted ? " — the final behaviour, kept, would not"
-                                                      : "")
-     << " |\n";
-  md << "| STL deadlines met | " << r.reaches_met() << " of "
-     << std::count_if(r.reaches.begin(), r.reaches.end(),
-                      [](const auto& e) { return !e.interrupted; })
-     << " |\n";
-  md << "| smallest safety barrier value | "
-     << (r.min_barrier < 1e299 ? Fixed(r.min_barrier, 4) : "—") << " |\n";
-  if (r.world_name == "whiteboard") {
-    md << "| stains removed | " << r.world.stains_removed << " of " << r.world.stains << " |\n";
-    md << "| eraser dropped / picked up | " << r.world.drops << " / " << r.world.pickups << " |\n";
-  } else {
-    md << "| towel dipped / squeezed | " << r.world.dips << " / " << r.world.squeezes << " |\n";
+  md << "## Verdicts\n\n| check | holds | figures |\n|---|---|---|\n";
+  for (const Verdict& v : r.Verdicts()) {
+    md << "| " << v.name << " | " << (v.holds ? "**yes**" : "**no**") << " | " << v.detail
+       << " |\n";
   }
-  int recovered = 0;
-  for (const auto& p : r.pushes) recovered += p.recovered_at >= 0;
-  md << "| pushes recovered (back within 1 cm) | " << recovered << " of " << r.pushes.size()
-     << " |\n";
-  md << "| deadlock ticks / infeasible QPs / watchdog trips | " << r.deadlock_ticks << " / "
-     << r.qp_infeasible << " / " << r.watchdog_trips << " |\n";
-  md << "| controller time per 1 ms tick (planner + motion + output stage) | "
+  md << "| controller time per 1 ms tick (planner + motion + output stage) | | "
      << Fixed(r.tick_p50_us, 2) << " µs median, " << Fixed(r.tick_p99_us, 2) << " µs p99, "
      << Fixed(r.tick_max_us, 1) << " µs max |\n";
-  md << "| time in contact | " << Fixed(r.world.contact_time, 1) << " s |\n\n";
+  md << "| time in contact | | " << Fixed(r.world.contact_time, 1) << " s |\n\n";
   md << "## Reach tasks (STL)\n\n| behaviour | target | start (s) | deadline t* (s) | reached at "
         "(s) | margin (s) "
         "| closest (m) |\n|---|---|---|---|---|---|---|\n";
   for (const auto& e : r.reaches) {
     md << "| " << BehaviourName(r, e.behaviour) << " | " << e.target << " | " << Fixed(e.start, 2)
        << " | " << Fixed(e.deadline, 2) << " | "
-       << (e.reached_at >= 0 ? Fixed(e.reached_at, 2)
-                             : std::string(e.interrupted ? "interrupted" : "missed"))
+       << (e.interrupted  ? std::string("ended by a switch (not judged)")
+           : e.unfinished ? std::string("unfinished at the end (not judged)")
+           : e.met()      ? Fixed(e.reached_at, 2) + (e.repeats > 0 ? " (chosen again " +
+                                                                      std::to_string(e.repeats) +
+                                                                      "x while there)"
+                                                                : std::string())
+           : e.reached_at >= 0 ? Fixed(e.reached_at, 2) + " — missed"
+                               : std::string("missed"))
        << " | " << (e.reached_at >= 0 ? Fixed(e.start + e.deadline - e.reached_at, 2) : "—")
        << " | " << (e.min_distance < 1e299 ? Fixed(e.min_distance, 3) : "—") << " |\n";
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <mutex>
 
@@ -18,17 +19,109 @@ namespace rtlplan::runtime {
 
 bool RunResult::deadlines_met() const noexcept {
   for (const ReachEpisode& r : reaches) {
-    if (!r.interrupted && (r.reached_at < 0 || r.reached_at > r.start + r.deadline + 1e-9))
-      return false;
+    if (r.judged() && !r.met()) return false;
   }
   return true;
 }
 
 int RunResult::reaches_met() const noexcept {
   int n = 0;
-  for (const ReachEpisode& r : reaches)
-    n += !r.interrupted && r.reached_at >= 0 && r.reached_at <= r.start + r.deadline + 1e-9;
+  for (const ReachEpisode& r : reaches) n += r.judged() && r.met();
   return n;
+}
+
+int RunResult::reaches_judged() const noexcept {
+  int n = 0;
+  for (const ReachEpisode& r : reaches) n += r.judged();
+  return n;
+}
+
+int RunResult::pushes_recovered() const noexcept {
+  int n = 0;
+  for (const PushRecovery& p : pushes) n += p.recovered_at >= 0;
+  return n;
+}
+
+namespace {
+
+std::string Fixed(double v, int digits) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", digits, v);
+  return buffer;
+}
+
+}  // namespace
+
+std::vector<Verdict> RunResult::Verdicts() const {
+  std::vector<Verdict> out;
+  // The spec, on the run's word and its planned continuation.
+  {
+    Verdict v{"spec", word.satisfied(), ""};
+    const std::string n = std::to_string(letters.size());
+    if (word.violated) {
+      v.detail = "violated: letter " + std::to_string(word.violated_at + 1) + " of the run (t = " +
+                 Fixed(violated_at, 3) + " s) leaves every automaton state";
+    } else if (word.deadlocked) {
+      v.detail = "the run's " + n +
+                 " letters violate nothing, but it ends in a deadlock: no continuation satisfies "
+                 "the spec under the last observations";
+    } else if (!word.continuation) {
+      v.detail = "the run's " + n +
+                 " letters violate nothing, but their continuation as planned is not accepted";
+    } else {
+      v.detail = "the run's " + n +
+                 " letters violate nothing, and continued as planned under the last "
+                 "observations they satisfy it";
+    }
+    out.push_back(std::move(v));
+  }
+  if (!assumptions.empty()) {
+    Verdict v{"environment assumptions", assumption_broken_at < 0, ""};
+    v.detail = v.holds ? "all " + std::to_string(assumptions.size()) + " held"
+                       : "broken at t = " + Fixed(assumption_broken_at, 3) +
+                             " s: " + assumption_broken + " (the planner's guarantees assume it)";
+    out.push_back(std::move(v));
+  }
+  {
+    int interrupted = 0, unfinished = 0;
+    double margin = 1e300;
+    for (const ReachEpisode& e : reaches) {
+      interrupted += e.interrupted;
+      unfinished += e.unfinished;
+      if (e.judged() && e.met()) margin = std::min(margin, e.start + e.deadline - e.reached_at);
+    }
+    Verdict v{"STL deadlines", deadlines_met(), ""};
+    v.detail = std::to_string(reaches_met()) + " of " + std::to_string(reaches_judged()) + " met";
+    if (margin < 1e299) v.detail += ", smallest margin " + Fixed(margin, 2) + " s";
+    if (interrupted > 0) v.detail += "; " + std::to_string(interrupted) + " ended by a switch";
+    if (unfinished > 0) v.detail += "; " + std::to_string(unfinished) + " unfinished at the end";
+    out.push_back(std::move(v));
+  }
+  out.push_back({"safety barriers", min_barrier >= -1e-6,
+                 min_barrier < 1e299 ? "smallest B(x) = " + Fixed(min_barrier, 4) : "none"});
+  out.push_back({"planner", deadlock_ticks == 0 && rejected_ticks == 0,
+                 std::to_string(deadlock_ticks) + " deadlock ticks, " +
+                     std::to_string(rejected_ticks) + " rejected ticks"});
+  out.push_back({"motion QPs", qp_infeasible == 0,
+                 std::to_string(qp_infeasible) + " infeasible, " + std::to_string(qp_relaxed) +
+                     " with the CLF relaxed"});
+  out.push_back({"output stage", watchdog_trips == 0,
+                 std::to_string(watchdog_trips) + " watchdog trips"});
+  for (const sim::WorldGoal& g : goals) {
+    out.push_back({g.what, g.achieved == g.total,
+                   std::to_string(g.achieved) + " of " + std::to_string(g.total)});
+  }
+  out.push_back({"pushes recovered", pushes_recovered() == static_cast<int>(pushes.size()),
+                 std::to_string(pushes_recovered()) + " of " + std::to_string(pushes.size()) +
+                     " (back within 1 cm of a nominal motion)"});
+  return out;
+}
+
+bool RunResult::all_hold() const {
+  for (const Verdict& v : Verdicts()) {
+    if (!v.holds) return false;
+  }
+  return true;
 }
 
 namespace {
@@ -97,6 +190,7 @@ struct RunnerImpl {
   Scenario scenario;
   spec::Spec spec;
   std::unique_ptr<task::Planner> planner;
+  task::Assumptions assumptions;
   std::unique_ptr<sim::World> world;
   std::unique_ptr<sim::Plant> plant;
   std::vector<sim::Surface> surfaces;
@@ -196,6 +290,7 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
   // The task planner and the motion planner's safety set: the world's barriers and
   // the workspace box.
   impl->planner = std::make_unique<task::Planner>(task::PlannerConfigFromSpec(sp));
+  impl->assumptions = task::Assumptions(sp);
   for (const sim::WorldBarrier& w : impl->world->Barriers())
     impl->motion_config.half_spaces.push_back({w.normal, w.offset});
   impl->motion_config.half_spaces.push_back({Vec3::UnitX(), 0.15});
@@ -262,8 +357,9 @@ Session::Session(RunnerImpl& m, const RunOptions& options) : state_(std::make_un
   st.log_every = std::max(1L, std::lround(options.log_every / kDt));
   // Everything the loop writes, sized up front.
   r.log.reserve(static_cast<std::size_t>(st.ticks / st.log_every + 2));
-  r.letter_sigma.reserve(static_cast<std::size_t>(st.ticks / kPlannerEvery + 2));
-  r.letter_behaviour.reserve(static_cast<std::size_t>(st.ticks / kPlannerEvery + 2));
+  r.letters.reserve(static_cast<std::size_t>(st.ticks / kPlannerEvery + 2));
+  r.letter_times.reserve(static_cast<std::size_t>(st.ticks / kPlannerEvery + 2));
+  for (const spec::Assumption& a : sp.assumptions) r.assumptions.push_back(a.text);
   r.reaches.reserve(1024);
   r.switches.reserve(4096);
   r.pushes.reserve(sc.events.size() + 1024);
@@ -343,14 +439,13 @@ void Session::Tick() noexcept {
   // 200 Hz: the task planner.
   if (k % kPlannerEvery == 0) {
     task::Valuation now = Observations();
-    ReachEpisode* reach = current >= 0 &&
-                                  sp.behaviours[static_cast<std::size_t>(current)].durative() &&
-                                  !r.reaches.empty()
-                              ? &r.reaches.back()
-                              : nullptr;
+    const bool durative =
+        current >= 0 && sp.behaviours[static_cast<std::size_t>(current)].durative();
+    ReachEpisode* reach = durative && !r.reaches.empty() ? &r.reaches.back() : nullptr;
+    // A reach is complete once within ε of its target (judged at 1 kHz below) or past
+    // its deadline t*.
     bool complete = true;
     if (reach && !reach_done) {
-      // ‖x − x*‖ ≤ ε was seen (checked every 1 ms below): satisfied.
       const bool within = reach->reached_at >= 0;
       complete = within || t - reach->start >= reach->deadline;
       if (within && !reach_told) {
@@ -360,26 +455,22 @@ void Session::Tick() noexcept {
         now = Observations();
       }
       if (complete) reach_done = true;
-      if (!complete && now != sigma) reach->interrupted = true;
     }
     sigma = now;
     const task::Decision d = m.planner->Tick(sigma, complete);
     if (d.status == task::PlanStatus::kDeadlock) ++r.deadlock_ticks;
     if (d.status == task::PlanStatus::kRejected) ++r.rejected_ticks;
-    const bool restart = d.behaviour == current && current >= 0 &&
-                         sp.behaviours[static_cast<std::size_t>(current)].durative() &&
-                         reach_done && d.status != task::PlanStatus::kHolding;
-    // A reach chosen again right after it completed, still within its ε (the
-    // world has not caught up yet, e.g. the gripper is closing): it goes on as is.
-    bool already_there = false;
-    if (restart) {
-      const spec::Behaviour& beh = sp.behaviours[static_cast<std::size_t>(current)];
-      already_there = (s.x - ReachTarget(m, beh)).norm() <= beh.reach.epsilon;
+    // The run's word: the letter of the period that ended, as the planner read it.
+    if (d.stepped && r.letters.size() < r.letters.capacity()) {
+      r.letters.emplace_back(d.letter_sigma_u, d.letter_behaviour);
+      r.letter_times.push_back(t);
     }
-    if (d.behaviour != current || (restart && !already_there)) {
-      if (reach && !reach_done) reach->interrupted = true;
+    if (d.new_instance || d.behaviour != current) {
+      // A switch before the reach was met or missed interrupts it.
+      if (reach && !reach_done && d.behaviour != current) reach->interrupted = true;
       if (d.behaviour != current && r.switches.size() < r.switches.capacity())
         r.switches.emplace_back(t, d.behaviour);
+      const int previous = current;
       current = d.behaviour;
       if (current < 0) {
         mp.SetHold(t);
@@ -388,24 +479,33 @@ void Session::Tick() noexcept {
         if (beh.durative()) {
           motion::ReachTask task;
           const Vec3 target = ReachTarget(m, beh);
-          task.target = target;
-          task.epsilon = beh.reach.epsilon;
-          task.speed = beh.reach.speed;
-          task.deadline = beh.reach.deadline;
-          mp.SetReach(task, s.x, t);
-          reach_done = false;
-          reach_told = false;
-          if (r.reaches.size() < r.reaches.capacity()) {
-            ReachEpisode e;
-            e.behaviour = current;
-            e.target = beh.reach.target;  // short names: no allocation beyond SSO
-            e.position = target;
-            if ((s.x - target).norm() <= task.epsilon) e.reached_at = t;  // satisfied at once
-            e.start = t;
-            e.epsilon = task.epsilon;
-            e.deadline = task.deadline > 0 ? task.deadline
-                                           : std::max(1e-3, (s.x - target).norm() / task.speed);
-            r.reaches.push_back(std::move(e));
+          // Chosen again right after it was met, still within its ε (the world has not
+          // caught up yet, e.g. the gripper is closing): the same episode goes on.
+          const bool again = previous == current && reach && reach->reached_at >= 0 &&
+                             (s.x - target).norm() <= beh.reach.epsilon;
+          if (again) {
+            ++reach->repeats;
+          } else {
+            task.target = target;
+            task.epsilon = beh.reach.epsilon;
+            task.speed = beh.reach.speed;
+            task.deadline = beh.reach.deadline;
+            mp.SetReach(task, s.x, t);
+            reach_done = false;
+            reach_told = false;
+            if (r.reaches.size() < r.reaches.capacity()) {
+              ReachEpisode e;
+              e.behaviour = current;
+              e.target = beh.reach.target;  // short names: no allocation beyond SSO
+              e.position = target;
+              e.start = t;
+              e.epsilon = task.epsilon;
+              e.deadline = task.deadline > 0 ? task.deadline
+                                             : std::max(1e-3, (s.x - target).norm() / task.speed);
+              e.min_distance = (s.x - target).norm();
+              if (e.min_distance <= task.epsilon) e.reached_at = t;  // satisfied at once
+              r.reaches.push_back(std::move(e));
+            }
           }
         } else {
           const auto b = static_cast<std::size_t>(current);
@@ -417,8 +517,6 @@ void Session::Tick() noexcept {
         }
       }
     }
-    r.letter_sigma.push_back(sigma);
-    r.letter_behaviour.push_back(current);
   }
   // 1 kHz: the motion planner and the output stage.
   const motion::StepStatus step_status = mp.Step(s.x, t, out);
@@ -429,16 +527,17 @@ void Session::Tick() noexcept {
   tick_us[static_cast<std::size_t>(k)] =
       std::chrono::duration<float, std::micro>(std::chrono::steady_clock::now() - c0).count();
   r.min_barrier = std::min(r.min_barrier, out.barrier);
-  if (!r.reaches.empty() && !reach_done && current == r.reaches.back().behaviour) {
-    ReachEpisode& e = r.reaches.back();
-    const double dist = (s.x - e.position).norm();
-    e.min_distance = std::min(e.min_distance, dist);
-    if (e.reached_at < 0 && (out.reached || dist <= e.epsilon)) e.reached_at = t;
-  }
   // The plant and the world.
   const Vec3 push = m.world->PushForce(t);
   m.plant->Step({v, push}, kDt);
   m.world->Update(m.plant->state(), t + kDt, kDt);
+  // The reach, judged on the state the world sees: within ε of its target.
+  if (!r.reaches.empty() && !reach_done && current == r.reaches.back().behaviour) {
+    ReachEpisode& e = r.reaches.back();
+    const double dist = (m.plant->state().x - e.position).norm();
+    e.min_distance = std::min(e.min_distance, dist);
+    if (e.reached_at < 0 && dist <= e.epsilon) e.reached_at = t + kDt;
+  }
   // Recovery from pushes: back within 1 cm of a nominal motion's reference.
   for (PushRecovery& p : r.pushes) {
     if (p.recovered_at < 0 && t >= p.end && current >= 0 &&
@@ -518,9 +617,9 @@ RunResult Session::Finish() {
   tick_us.resize(static_cast<std::size_t>(st.k));
   r.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - st.wall0).count();
-  // A reach whose deadline lies past the end of the run is not judged.
+  // A reach neither met nor past its deadline when the run ended is unfinished.
   for (ReachEpisode& e : r.reaches) {
-    if (e.reached_at < 0 && e.start + e.deadline > r.duration) e.interrupted = true;
+    if (!e.interrupted && e.reached_at < 0 && e.start + e.deadline > r.duration) e.unfinished = true;
   }
   r.qp_infeasible = mp.counters().infeasible;
   r.watchdog_trips = shaper.watchdog_trips();
@@ -532,14 +631,31 @@ RunResult Session::Finish() {
     r.tick_p99_us = tick_us[std::min(tick_us.size() - 1, tick_us.size() * 99 / 100)];
     r.tick_max_us = tick_us.back();
   }
-  // The trace against the spec: no prefix rejected, and the run's last letter,
-  // repeated, accepted.
-  task::TraceMonitor monitor(m.planner->config());
-  for (std::size_t i = 0; i < r.letter_sigma.size(); ++i)
-    monitor.Step(r.letter_sigma[i], r.letter_behaviour[i]);
-  r.trace_violated = monitor.violated();
-  r.final_lasso_accepted =
-      !monitor.violated() && monitor.length() > 0 && monitor.LassoAccepted(monitor.length() - 1);
+  // The spec on the run's word and the planner's continuation from where it ended.
+  r.word = task::JudgeWord(*m.planner, r.letters, m.planner->state());
+  if (r.word.violated) {
+    r.violated_at = r.word.violated_at < r.letter_times.size() ? r.letter_times[r.word.violated_at]
+                                                               : r.duration;
+  }
+  // The environment assumptions on the same word; the running period's observations
+  // follow the last letter.
+  for (std::size_t i = 0; i < r.letters.size() && !m.assumptions.empty(); ++i) {
+    const task::Valuation next =
+        i + 1 < r.letters.size() ? r.letters[i + 1].first : m.planner->state().sigma_u;
+    std::size_t broken = 0;
+    if (!m.assumptions.Allows(i, r.letters[i].first, r.letters[i].second, next, &broken)) {
+      r.assumption_broken_at = r.letter_times[i];
+      r.assumption_broken = m.assumptions.text(broken);
+      break;
+    }
+  }
+  // The running period's observations, which no letter holds yet, against the invariants.
+  if (r.assumption_broken_at < 0 && !m.assumptions.empty() && m.planner->state().started &&
+      !m.assumptions.Possible(m.planner->state().sigma_u)) {
+    r.assumption_broken_at = r.duration;
+    r.assumption_broken = "an invariant, by the observations at the end of the run";
+  }
+  r.goals = m.world->Goals();
   return std::move(r);
 }
 

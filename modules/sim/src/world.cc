@@ -231,6 +231,10 @@ class Whiteboard final : public World {
     if (target == "eraser" && !eraser_held_ && closing_ < 0) closing_ = t + kGripperClose;
   }
   Vec3 PushForce(double t) const noexcept override { return pushes_.At(t); }
+  std::vector<WorldGoal> Goals() const override {
+    return {{"stains removed", stats_.stains_removed, stats_.stains},
+            {"eraser picked up after each drop", stats_.pickups, stats_.drops}};
+  }
   const WorldStats& stats() const noexcept override { return stats_; }
 
  private:
@@ -449,6 +453,7 @@ class Mannequin final : public World {
         back_ = e.value == "back";
         break;
       case WorldEvent::Kind::kPerson:
+        if (e.value == "enter" && !human_) ++stats_.visits;
         human_ = e.value == "enter";
         squeeze_end_ = -1;
         break;
@@ -481,6 +486,9 @@ class Mannequin final : public World {
     }
   }
   Vec3 PushForce(double t) const noexcept override { return pushes_.At(t); }
+  std::vector<WorldGoal> Goals() const override {
+    return {{"towel brought to each person who came", stats_.squeezes, stats_.visits}};
+  }
   const WorldStats& stats() const noexcept override { return stats_; }
 
  private:

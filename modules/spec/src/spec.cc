@@ -8,66 +8,64 @@
 
 #include "rtlplan/logic/parser.h"
 #include "rtlplan/logic/printer.h"
+#include "rtlplan/spec/yaml.h"
 
 namespace rtlplan::spec {
 namespace {
 
 class Loader {
  public:
-  Loader(std::string_view text, std::string_view source) : text_(text), source_(source) {
+  Loader(std::string_view text, std::string_view source) : y_(text, source) {
     spec_.source = std::string(source);
   }
 
   Result<Spec> Run() {
-    YAML::Node root;
-    try {
-      root = YAML::Load(std::string(text_));
-    } catch (const YAML::Exception& e) {
-      Error(e.mark, "YAML syntax: " + e.msg);
-      return Result<Spec>::Failure(std::move(diags_));
-    }
+    const std::optional<YAML::Node> loaded = y_.Load();
+    if (!loaded) return Result<Spec>::Failure(y_.TakeDiagnostics());
+    const YAML::Node& root = *loaded;
     if (!root.IsMap()) {
-      Error(root.Mark(),
-            "a spec is a YAML mapping with task, uncontrollable, controllable and "
-            "formula");
-      return Result<Spec>::Failure(std::move(diags_));
+      y_.Error(root.Mark(),
+               "a spec is a YAML mapping with task, uncontrollable, controllable and formula");
+      return Result<Spec>::Failure(y_.TakeDiagnostics());
     }
-    YAML::Node formula_node;
+    YAML::Node formula_node, assume_node;
     std::string fallback;
     YAML::Mark fallback_mark;
     for (const auto& kv : root) {
-      const std::string key = kv.first.as<std::string>("");
+      const std::string key = y_.Key(kv.first);
       if (key == "task") {
-        spec_.task = Scalar(kv.second, "task");
+        spec_.task = y_.String(kv.second, "task").value_or("");
       } else if (key == "uncontrollable") {
         ReadObservations(kv.second);
       } else if (key == "controllable") {
         ReadBehaviours(kv.second);
       } else if (key == "formula") {
         formula_node = kv.second;
+      } else if (key == "assume") {
+        assume_node = kv.second;
       } else if (key == "fallback") {
-        fallback = Scalar(kv.second, "fallback");
+        fallback = y_.String(kv.second, "fallback").value_or("");
         fallback_mark = kv.second.Mark();
-      } else {
-        Warning(kv.first.Mark(), "unknown key '" + key +
-                                     "' (expected task, uncontrollable, controllable, formula, "
-                                     "fallback)");
       }
     }
+    y_.CheckKeys(root, {"task", "uncontrollable", "controllable", "formula", "assume", "fallback"},
+                 "the spec", Severity::kWarning);
     if (spec_.behaviours.empty())
-      Error(root.Mark(), "no controllable proposition (behaviour) declared");
+      y_.Error(root.Mark(), "no controllable proposition (behaviour) declared");
     if (!formula_node) {
-      Error(root.Mark(), "missing 'formula'");
+      y_.Error(root.Mark(), "missing 'formula'");
     } else {
       ReadFormula(formula_node);
     }
+    if (assume_node) ReadAssumptions(assume_node);
     if (!fallback.empty() && fallback != "hold") {
       spec_.fallback = spec_.BehaviourIndex(fallback);
       if (spec_.fallback < 0) {
-        Error(fallback_mark, "fallback '" + fallback + "' is not a declared behaviour (or 'hold')");
+        y_.Error(fallback_mark,
+                 "fallback '" + fallback + "' is not a declared behaviour (or 'hold')");
       }
     }
-    if (HasErrors(diags_)) return Result<Spec>::Failure(std::move(diags_));
+    if (y_.has_errors()) return Result<Spec>::Failure(y_.TakeDiagnostics());
     // The one-behaviour-at-a-time constraint: G(exactly one behaviour).
     std::vector<logic::Formula> choices;
     for (std::size_t b = 0; b < spec_.behaviours.size(); ++b) {
@@ -80,88 +78,51 @@ class Loader {
     }
     spec_.full_formula =
         logic::Formula::And(spec_.formula, logic::Formula::G(logic::Formula::Or(choices)));
-    return Result<Spec>(std::move(spec_), std::move(diags_));
+    return Result<Spec>(std::move(spec_), y_.TakeDiagnostics());
   }
 
  private:
-  SourceLocation Where(const YAML::Mark& m) const {
-    if (m.line < 0) return {};
-    return {m.line + 1, m.column + 1};
-  }
-  void Add(const YAML::Mark& m, Severity s, std::string message) {
-    Diagnostic d;
-    d.source = std::string(source_);
-    d.location = Where(m);
-    d.severity = s;
-    d.message = std::move(message);
-    diags_.push_back(std::move(d));
-  }
-  void Error(const YAML::Mark& m, std::string message) {
-    Add(m, Severity::kError, std::move(message));
-  }
-  void Warning(const YAML::Mark& m, std::string message) {
-    Add(m, Severity::kWarning, std::move(message));
-  }
-
-  std::string Scalar(const YAML::Node& n, const std::string& what) {
-    if (!n.IsScalar()) {
-      Error(n.Mark(), "'" + what + "' must be a single value");
-      return {};
-    }
-    return n.as<std::string>();
-  }
-
-  std::optional<double> Number(const YAML::Node& n, const std::string& what, bool positive) {
-    double v = 0;
-    try {
-      if (!n.IsScalar()) throw YAML::Exception(n.Mark(), "");
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      Error(n.Mark(), "'" + what + "' must be a number");
-      return std::nullopt;
-    }
-    if (positive && !(v > 0)) {
-      Error(n.Mark(), "'" + what + "' must be positive (got " + n.as<std::string>() + ")");
-      return std::nullopt;
-    }
-    return v;
-  }
-
   // A name must be a proposition the LTL lexer reads back as one atom.
   bool CheckName(const std::string& name, const YAML::Mark& m) {
     if (name.empty()) {
-      Error(m, "empty proposition name");
+      y_.Error(m, "empty proposition name");
+      return false;
+    }
+    if (name.size() > 128) {
+      y_.Error(m, "a proposition name has at most 128 bytes");
       return false;
     }
     if (declared_.count(name)) {
-      Error(m, "'" + name + "' is declared twice");
+      y_.Error(m, "'" + name + "' is declared twice");
       return false;
     }
     declared_.insert(name);
     if (logic::QuoteApName(name) != name) {
-      Warning(m, "'" + name + "' must be written " + logic::QuoteApName(name) +
-                     " in the formula (it is not a plain identifier, or starts with F, G or X)");
+      y_.Warning(m, "'" + name + "' must be written " + logic::QuoteApName(name) +
+                        " in the formula (Spot's syntax would not read it as one name)");
     }
     return true;
   }
 
   void ReadObservations(const YAML::Node& n) {
     if (!n.IsMap()) {
-      if (!n.IsNull()) Error(n.Mark(), "'uncontrollable' maps each observation to a description");
+      if (!n.IsNull())
+        y_.Error(n.Mark(), "'uncontrollable' maps each observation to a description");
       return;
     }
     for (const auto& kv : n) {
-      const std::string name = kv.first.as<std::string>("");
+      const std::string name = y_.Key(kv.first);
       if (!CheckName(name, kv.first.Mark())) continue;
       Observation o;
       o.name = name;
-      o.where = Where(kv.first.Mark());
+      o.where = y_.Where(kv.first.Mark());
       if (kv.second.IsScalar()) {
-        o.description = kv.second.as<std::string>();
+        o.description = kv.second.Scalar();
       } else if (kv.second.IsMap() && kv.second["description"]) {
-        o.description = Scalar(kv.second["description"], "description");
+        y_.CheckKeys(kv.second, {"description"}, "observation '" + name + "'");
+        o.description = y_.String(kv.second["description"], "description").value_or("");
       } else if (!kv.second.IsNull()) {
-        Error(kv.second.Mark(), "an observation's value is its description");
+        y_.Error(kv.second.Mark(), "an observation's value is its description");
       }
       spec_.observations.push_back(std::move(o));
     }
@@ -169,142 +130,216 @@ class Loader {
 
   void ReadBehaviours(const YAML::Node& n) {
     if (!n.IsMap()) {
-      Error(n.Mark(),
-            "'controllable' maps each behaviour to {motion: NAME} or {reach: TARGET, ...}");
+      y_.Error(n.Mark(),
+               "'controllable' maps each behaviour to {motion: NAME} or {reach: TARGET, ...}");
       return;
     }
     for (const auto& kv : n) {
-      const std::string name = kv.first.as<std::string>("");
+      const std::string name = y_.Key(kv.first);
       if (!CheckName(name, kv.first.Mark())) continue;
       Behaviour b;
       b.name = name;
-      b.where = Where(kv.first.Mark());
+      b.where = y_.Where(kv.first.Mark());
       const YAML::Node& v = kv.second;
       if (!v.IsMap() || (!v["motion"] && !v["reach"])) {
-        Error(
+        y_.Error(
             v.IsNull() ? kv.first.Mark() : v.Mark(),
             "behaviour '" + name + "' is bound to nothing: give {motion: NAME} or {reach: TARGET}");
         continue;
       }
       if (v["motion"] && v["reach"]) {
-        Error(v.Mark(), "behaviour '" + name + "' is bound to both a motion and a reach task");
+        y_.Error(v.Mark(), "behaviour '" + name + "' is bound to both a motion and a reach task");
         continue;
       }
-      for (const auto& field : v) {
-        const std::string f = field.first.as<std::string>("");
-        static const std::set<std::string> known = {"motion", "reach",    "epsilon",
-                                                    "speed",  "deadline", "description"};
-        if (!known.count(f))
-          Warning(field.first.Mark(), "unknown key '" + f + "' in behaviour '" + name + "'");
-      }
       if (v["motion"]) {
+        y_.CheckKeys(v, {"motion", "description"}, "behaviour '" + name + "'", Severity::kWarning);
         b.kind = BehaviourKind::kMotion;
-        b.motion = Scalar(v["motion"], "motion");
+        b.motion = y_.String(v["motion"], "motion").value_or("");
       } else {
+        y_.CheckKeys(v, {"reach", "epsilon", "speed", "deadline", "description"},
+                     "behaviour '" + name + "'", Severity::kWarning);
         b.kind = BehaviourKind::kReach;
         const YAML::Node& t = v["reach"];
-        if (t.IsSequence() && t.size() == 3) {
-          Vec3 p;
-          for (int i = 0; i < 3; ++i) {
-            const std::optional<double> c = Number(t[i], "reach", false);
-            p[i] = c.value_or(0.0);
-          }
-          b.reach.target_position = p;
+        if (t.IsSequence()) {
+          const auto p = y_.Numbers(t, "reach", 3, -100.0, 100.0);
+          if (p) b.reach.target_position = Vec3((*p)[0], (*p)[1], (*p)[2]);
         } else if (t.IsScalar()) {
-          b.reach.target = t.as<std::string>();
+          b.reach.target = t.Scalar();
         } else {
-          Error(t.Mark(), "'reach' is a target's name or a position [x, y, z] in metres");
+          y_.Error(t.Mark(), "'reach' is a target's name or a position [x, y, z] in metres");
         }
-        if (v["epsilon"]) b.reach.epsilon = Number(v["epsilon"], "epsilon", true).value_or(0.05);
+        if (v["epsilon"]) b.reach.epsilon = Positive(v["epsilon"], "epsilon", 10.0, 0.05);
         if (v["speed"] && v["deadline"]) {
-          Error(v["deadline"].Mark(), "give either 'speed' or 'deadline', not both");
+          y_.Error(v["deadline"].Mark(), "give either 'speed' or 'deadline', not both");
         }
-        if (v["speed"]) b.reach.speed = Number(v["speed"], "speed", true).value_or(0.2);
-        if (v["deadline"]) b.reach.deadline = Number(v["deadline"], "deadline", true).value_or(0.0);
+        if (v["speed"]) b.reach.speed = Positive(v["speed"], "speed", 10.0, 0.2);
+        if (v["deadline"]) b.reach.deadline = Positive(v["deadline"], "deadline", 3600.0, 0.0);
       }
       spec_.behaviours.push_back(std::move(b));
     }
   }
 
-  // Parses the formula from the raw file text, so that diagnostics point into the file.
-  void ReadFormula(const YAML::Node& n) {
+  // A number in (0, hi]; `otherwise` (after an error) when it is not.
+  double Positive(const YAML::Node& n, const char* what, double hi, double otherwise) {
+    const std::optional<double> v = y_.Number(n, what, 0.0, hi);
+    if (v && *v <= 0) {
+      y_.Error(n.Mark(), std::string("'") + what + "' must be positive (got " + n.Scalar() + ")");
+      return otherwise;
+    }
+    return v.value_or(otherwise);
+  }
+
+  // Parses a formula written as a YAML scalar, with diagnostics placed in the file.
+  std::optional<logic::ParseResult> ParseScalar(const YAML::Node& n, const char* what) {
     if (!n.IsScalar()) {
-      Error(n.Mark(), "'formula' must be LTL text");
-      return;
+      y_.Error(n.Mark(), std::string("'") + what + "' must be LTL text");
+      return std::nullopt;
     }
-    const std::string value = n.as<std::string>();
-    spec_.formula_text = value;
-    const YAML::Mark m = n.Mark();
+    const YamlReader::LocatedText located = y_.Located(n);
     logic::ParseOptions o;
-    o.source_name = std::string(source_);
-    std::string text = value;
-    if (m.pos >= 0 && static_cast<std::size_t>(m.pos) < text_.size()) {
-      const char c = text_[m.pos];
-      if (c == '|' || c == '>') {
-        // Block scalar: the raw lines after the indicator, indentation and all.
-        const std::size_t start = text_.find('\n', m.pos);
-        if (start != std::string_view::npos) {
-          std::size_t end = start + 1;
-          std::size_t indent = 0;
-          while (start + 1 + indent < text_.size() && text_[start + 1 + indent] == ' ') ++indent;
-          // Lines more indented than the key belong to the scalar.
-          while (end < text_.size()) {
-            std::size_t nl = text_.find('\n', end);
-            if (nl == std::string_view::npos) nl = text_.size();
-            const std::string_view line = text_.substr(end, nl - end);
-            std::size_t lead = 0;
-            while (lead < line.size() && line[lead] == ' ') ++lead;
-            if (lead < indent && lead < line.size()) break;
-            end = nl + 1;
-          }
-          text = std::string(text_.substr(start + 1, std::min(end, text_.size()) - start - 1));
-          o.first_line = m.line + 2;
-          o.first_column = 1;
-        }
-      } else if (c == '"' || c == '\'') {
-        o.first_line = m.line + 1;
-        o.first_column = m.column + 2;
-      } else {
-        o.first_line = m.line + 1;
-        o.first_column = m.column + 1;
-      }
-    }
-    logic::ParseResult r = logic::Parse(text, o);
-    for (Diagnostic& d : r.diagnostics) diags_.push_back(std::move(d));
-    if (!r.ok()) return;
-    spec_.formula = r.formula;
-    // Every proposition of the formula must be declared.
+    o.source_name = y_.source();
+    o.source_map = &located.map;
+    logic::ParseResult r = logic::Parse(located.text, o);
+    for (Diagnostic& d : r.diagnostics) y_.diagnostics().push_back(std::move(d));
+    if (!r.ok()) return std::nullopt;
+    return r;
+  }
+
+  // Every proposition of a formula must be declared.
+  void CheckDeclared(const logic::ParseResult& r) {
     std::set<std::string> reported;
     for (const auto& occ : r.aps) {
       if (declared_.count(occ.name) || reported.count(occ.name)) continue;
       reported.insert(occ.name);
-      Diagnostic d;
-      d.source = std::string(source_);
-      d.location = occ.location;
-      d.length = occ.length;
-      d.message = "proposition '" + occ.name +
-                  "' is not declared (add it under 'controllable' or 'uncontrollable')";
-      diags_.push_back(std::move(d));
+      y_.Add(occ.location, Severity::kError,
+             "proposition '" + occ.name +
+                 "' is not declared (add it under 'controllable' or 'uncontrollable')",
+             occ.length);
     }
+  }
+
+  void ReadFormula(const YAML::Node& n) {
+    std::optional<logic::ParseResult> r = ParseScalar(n, "formula");
+    if (!r) return;
+    spec_.formula_text = n.Scalar();
+    spec_.formula = r->formula;
+    CheckDeclared(*r);
     // Declared but unused: a warning.
     for (const std::string& name : declared_) {
       bool used = false;
-      for (const auto& occ : r.aps) used = used || occ.name == name;
+      for (const auto& occ : r->aps) used = used || occ.name == name;
       if (!used) {
-        Diagnostic d;
-        d.source = std::string(source_);
-        d.location = Where(m);
-        d.severity = Severity::kWarning;
-        d.message = "proposition '" + name + "' is declared but not used in the formula";
-        diags_.push_back(std::move(d));
+        y_.Warning(n.Mark(), "proposition '" + name + "' is declared but not used in the formula");
       }
     }
   }
 
-  std::string_view text_, source_;
+  // assume: a formula or a list of them; each top-level conjunct is one assumption.
+  void ReadAssumptions(const YAML::Node& n) {
+    std::vector<YAML::Node> items;
+    if (n.IsSequence()) {
+      for (const auto& k : n) items.push_back(k);
+    } else if (n.IsScalar()) {
+      items.push_back(n);
+    } else if (!n.IsNull()) {
+      y_.Error(n.Mark(), "'assume' is a formula or a list of formulas over the observations");
+      return;
+    }
+    for (const YAML::Node& item : items) {
+      std::optional<logic::ParseResult> r = ParseScalar(item, "assume");
+      if (!r) continue;
+      CheckDeclared(*r);
+      const SourceLocation where = y_.Where(item.Mark());
+      std::vector<logic::Formula> parts;
+      if (r->formula.op() == logic::Op::kAnd) {
+        parts = r->formula.children();
+      } else {
+        parts.push_back(r->formula);
+      }
+      for (const logic::Formula& part : parts) {
+        Assumption a;
+        a.text = logic::ToString(part);
+        a.formula = part;
+        a.where = where;
+        std::string why;
+        if (!ClassifyAssumption(part, a.kind, why)) {
+          y_.Add(where, Severity::kError, "assumption '" + a.text + "': " + why);
+          continue;
+        }
+        spec_.assumptions.push_back(std::move(a));
+      }
+    }
+  }
+
+  // Which observations and behaviours a Boolean-with-X formula reads now and next;
+  // false (and why) when it uses another temporal operator or X twice.
+  bool Reads(const logic::Formula& f, bool next, bool& obs_now, bool& beh_now, bool& obs_next,
+             std::string& why) {
+    using logic::Op;
+    switch (f.op()) {
+      case Op::kTrue:
+      case Op::kFalse:
+        return true;
+      case Op::kAp:
+        if (spec_.ObservationIndex(f.ap_name()) >= 0) {
+          (next ? obs_next : obs_now) = true;
+          return true;
+        }
+        if (spec_.BehaviourIndex(f.ap_name()) >= 0) {
+          if (next) {
+            why = "'X " + f.ap_name() +
+                  "' reads the robot's next behaviour; an assumption constrains the environment";
+            return false;
+          }
+          beh_now = true;
+        }
+        return true;
+      case Op::kX:
+        if (next) {
+          why = "X inside X is not supported (transition constraints relate one letter to the next)";
+          return false;
+        }
+        return Reads(f.child(0), true, obs_now, beh_now, obs_next, why);
+      case Op::kNot:
+      case Op::kAnd:
+      case Op::kOr:
+      case Op::kImplies:
+      case Op::kEquiv:
+      case Op::kXor:
+        for (const logic::Formula& k : f.children()) {
+          if (!Reads(k, next, obs_now, beh_now, obs_next, why)) return false;
+        }
+        return true;
+      default:
+        why = "'" + std::string(logic::OpName(f.op())) +
+              "' is not supported: assumptions are safety constraints (G of a Boolean formula, "
+              "with X over observations)";
+        return false;
+    }
+  }
+
+  bool ClassifyAssumption(const logic::Formula& f, AssumptionKind& kind, std::string& why) {
+    const bool always = f.op() == logic::Op::kG;
+    const logic::Formula& body = always ? f.child(0) : f;
+    bool obs_now = false, beh_now = false, obs_next = false;
+    if (!Reads(body, false, obs_now, beh_now, obs_next, why)) return false;
+    if (!obs_now && !obs_next) {
+      why = "it reads no observation; an assumption says what the environment does";
+      return false;
+    }
+    if (beh_now && !obs_next) {
+      why = "without X it would constrain the robot's behaviour, not the environment";
+      return false;
+    }
+    kind = !always ? AssumptionKind::kInitial
+           : obs_next ? AssumptionKind::kTransition
+                      : AssumptionKind::kInvariant;
+    return true;
+  }
+
+  YamlReader y_;
   Spec spec_;
   std::set<std::string> declared_;
-  std::vector<Diagnostic> diags_;
 };
 
 // Which kinds of propositions a formula mentions.
@@ -376,16 +411,10 @@ Result<Spec> LoadSpec(std::string_view yaml, std::string_view source_name) {
 }
 
 Result<Spec> LoadSpecFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    Diagnostic d;
-    d.source = path;
-    d.message = "cannot open the spec file";
-    return Result<Spec>::Failure({d});
-  }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return LoadSpec(ss.str(), path);
+  std::string text;
+  std::vector<Diagnostic> diags;
+  if (!ReadTextFile(path, text, diags)) return Result<Spec>::Failure(std::move(diags));
+  return LoadSpec(text, path);
 }
 
 bool GrammarReport::all_in_fragment() const noexcept {
@@ -408,6 +437,11 @@ GrammarReport CheckGrammar(const Spec& spec) {
     c.text = logic::ToString(p);
     c.in_fragment = InFragment(p, spec, c.reason);
     r.conjuncts.push_back(std::move(c));
+  }
+  for (const Assumption& a : spec.assumptions) {
+    r.assumptions.push_back({a.text, a.kind == AssumptionKind::kInitial     ? "initial condition"
+                                     : a.kind == AssumptionKind::kInvariant ? "invariant"
+                                                                            : "transition constraint"});
   }
   return r;
 }

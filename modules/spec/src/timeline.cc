@@ -1,103 +1,93 @@
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
+#include <cmath>
 
 #include "rtlplan/spec/spec.h"
+#include "rtlplan/spec/yaml.h"
 
 namespace rtlplan::spec {
 
 Result<Timeline> LoadTimeline(std::string_view yaml, const Spec& spec, std::string_view source) {
-  std::vector<Diagnostic> diags;
-  auto error = [&](const YAML::Mark& m, std::string message) {
-    Diagnostic d;
-    d.source = std::string(source);
-    if (m.line >= 0) d.location = {m.line + 1, m.column + 1};
-    d.message = std::move(message);
-    diags.push_back(std::move(d));
-  };
+  YamlReader y(yaml, source);
   Timeline tl;
   tl.reach_time.assign(spec.behaviours.size(), 1.0);
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(yaml));
-  } catch (const YAML::Exception& e) {
-    error(e.mark, "YAML syntax: " + e.msg);
-    return Result<Timeline>::Failure(std::move(diags));
-  }
+  const std::optional<YAML::Node> loaded = y.Load();
+  if (!loaded) return Result<Timeline>::Failure(y.TakeDiagnostics());
+  const YAML::Node& root = *loaded;
   if (!root.IsMap()) {
-    error(root.Mark(), "a timeline is a mapping with rate, duration, reach_time and events");
-    return Result<Timeline>::Failure(std::move(diags));
+    y.Error(root.Mark(), "a timeline is a mapping with rate, duration, reach_time and events");
+    return Result<Timeline>::Failure(y.TakeDiagnostics());
   }
-  auto number = [&](const YAML::Node& n, const char* what, double& out) {
-    try {
-      if (!n.IsScalar()) throw YAML::Exception(n.Mark(), "");
-      out = n.as<double>();
-      if (!(out >= 0)) error(n.Mark(), std::string("'") + what + "' must not be negative");
-    } catch (const YAML::Exception&) {
-      error(n.Mark(), std::string("'") + what + "' must be a number");
-    }
-  };
+  y.CheckKeys(root, {"rate", "duration", "reach_time", "events"}, "the timeline");
+  YAML::Mark duration_mark = root.Mark(), rate_mark = root.Mark();
   for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>("");
+    const std::string key = y.Key(kv.first);
     if (key == "rate") {
-      number(kv.second, "rate", tl.rate);
-      if (tl.rate <= 0) error(kv.second.Mark(), "'rate' must be positive");
+      rate_mark = kv.second.Mark();
+      tl.rate = y.Number(kv.second, "rate", 1e-3, Timeline::kMaxRate).value_or(tl.rate);
     } else if (key == "duration") {
-      number(kv.second, "duration", tl.duration);
+      duration_mark = kv.second.Mark();
+      tl.duration =
+          y.Number(kv.second, "duration", 1e-3, Timeline::kMaxDuration).value_or(tl.duration);
     } else if (key == "reach_time") {
       if (!kv.second.IsMap()) {
-        error(kv.second.Mark(), "'reach_time' maps reach behaviours to seconds");
+        y.Error(kv.second.Mark(), "'reach_time' maps reach behaviours to seconds");
         continue;
       }
       for (const auto& r : kv.second) {
-        const std::string name = r.first.as<std::string>("");
+        const std::string name = y.Key(r.first);
         const int b = spec.BehaviourIndex(name);
         if (b < 0) {
-          error(r.first.Mark(), "'" + name + "' is not a behaviour of the spec");
+          y.Error(r.first.Mark(), "'" + name + "' is not a behaviour of the spec");
           continue;
         }
-        number(r.second, "reach_time", tl.reach_time[b]);
+        if (!spec.behaviours[b].durative()) {
+          y.Warning(r.first.Mark(), "'" + name +
+                                        "' is a motion: it runs until the planner switches, "
+                                        "its reach time is not used");
+        }
+        tl.reach_time[b] =
+            y.Number(r.second, "reach_time", 0.0, Timeline::kMaxDuration).value_or(1.0);
       }
     } else if (key == "events") {
       if (!kv.second.IsSequence()) {
-        error(kv.second.Mark(), "'events' is a list of {t: SECONDS, observation: true|false}");
+        y.Error(kv.second.Mark(), "'events' is a list of {t: SECONDS, observation: true|false}");
         continue;
       }
       for (const auto& ev : kv.second) {
         if (!ev.IsMap() || !ev["t"]) {
-          error(ev.Mark(), "an event needs 't' (seconds) and observations to set");
+          y.Error(ev.Mark(), "an event needs 't' (seconds) and observations to set");
           continue;
         }
         Timeline::Event e;
         for (const auto& f : ev) {
-          const std::string name = f.first.as<std::string>("");
+          const std::string name = y.Key(f.first);
           if (name == "t") {
-            number(f.second, "t", e.t);
+            e.t = y.Number(f.second, "t", 0.0, Timeline::kMaxDuration).value_or(0.0);
             continue;
           }
           const int o = spec.ObservationIndex(name);
           if (o < 0) {
-            error(f.first.Mark(), "'" + name + "' is not an observation of the spec");
+            y.Error(f.first.Mark(), "'" + name + "' is not an observation of the spec");
             continue;
           }
-          try {
-            e.set.emplace_back(o, f.second.as<bool>());
-          } catch (const YAML::Exception&) {
-            error(f.second.Mark(), "'" + name + "' must be true or false");
-          }
+          if (const std::optional<bool> v = y.Bool(f.second, name)) e.set.emplace_back(o, *v);
         }
         tl.events.push_back(std::move(e));
       }
-    } else {
-      error(kv.first.Mark(),
-            "unknown key '" + key + "' (expected rate, duration, reach_time, events)");
     }
   }
   std::stable_sort(tl.events.begin(), tl.events.end(),
                    [](const Timeline::Event& a, const Timeline::Event& b) { return a.t < b.t; });
   if (tl.duration <= 0) tl.duration = (tl.events.empty() ? 0.0 : tl.events.back().t) + 1.0;
-  if (HasErrors(diags)) return Result<Timeline>::Failure(std::move(diags));
-  return Result<Timeline>(std::move(tl), std::move(diags));
+  // The replay ticks rate × duration times: bounded.
+  const double ticks = std::floor(tl.rate * tl.duration);
+  if (!y.has_errors() && ticks > static_cast<double>(Timeline::kMaxTicks)) {
+    y.Error(root["duration"] ? duration_mark : rate_mark,
+            "the replay would take " + std::to_string(static_cast<long long>(ticks)) +
+                " ticks (rate × duration); at most " + std::to_string(Timeline::kMaxTicks));
+  }
+  if (y.has_errors()) return Result<Timeline>::Failure(y.TakeDiagnostics());
+  return Result<Timeline>(std::move(tl), y.TakeDiagnostics());
 }
 
 }  // namespace rtlplan::spec

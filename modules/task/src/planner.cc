@@ -4,36 +4,50 @@
 #include <bit>
 #include <limits>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace rtlplan::task {
 namespace {
 constexpr std::uint32_t kInf = std::numeric_limits<std::uint32_t>::max();
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+
+bool InSet(const std::vector<std::uint64_t>& set, std::uint32_t q) noexcept {
+  return ((set[q / 64] >> (q % 64)) & 1) != 0;
+}
 }  // namespace
 
-// Per-σu tables, sized once; Compute() fills them without allocating.
+const char* PlanStatusName(PlanStatus status) noexcept {
+  switch (status) {
+    case PlanStatus::kOk:
+      return "ok";
+    case PlanStatus::kHolding:
+      return "holding";
+    case PlanStatus::kDeadlock:
+      return "deadlock";
+    case PlanStatus::kRejected:
+      return "rejected";
+  }
+  return "?";
+}
+
+// Per-class tables, sized once; Compute() fills them without allocating.
 struct Planner::Tables {
   std::vector<std::uint64_t> options;   // per edge: behaviours allowed (bit b)
   std::vector<std::uint32_t> distance;  // per state: >= 1 step to a target, kInf if none
   std::vector<std::uint8_t> target;     // per state: accepting and on a cycle
-  // Scratch for the cycle test (iterative Tarjan) and the BFS.
-  std::vector<std::uint32_t> index, low, comp, stack, call, cursor;
-  std::vector<std::uint8_t> on_stack;
-  std::vector<std::uint32_t> comp_size;
   bool valid = false;
 
   Tables(std::size_t states, std::size_t edges)
-      : options(edges),
-        distance(states),
-        target(states),
-        index(states),
-        low(states),
-        comp(states),
-        stack(states),
-        call(states),
-        cursor(states),
-        on_stack(states),
-        comp_size(states) {}
+      : options(edges), distance(states), target(states) {}
+};
+
+// Scratch for the cycle test (iterative Tarjan) and the backward BFS.
+struct Planner::Scratch {
+  std::vector<std::uint32_t> index, low, comp, stack, call, cursor, comp_size, queue;
+  std::vector<std::uint8_t> on_stack;
+  explicit Scratch(std::size_t n)
+      : index(n), low(n), comp(n), stack(n), call(n), cursor(n), comp_size(n), queue(n),
+        on_stack(n) {}
 };
 
 Planner::Planner(PlannerConfig config) : config_(std::move(config)) {
@@ -46,7 +60,8 @@ Planner::Planner(PlannerConfig config) : config_(std::move(config)) {
                                 std::to_string(config_.controllable.size()) + ")");
   }
   if (config_.uncontrollable.size() > 63) {
-    throw std::invalid_argument("Planner: at most 63 observations");
+    throw std::invalid_argument("Planner: at most 63 observations (got " +
+                                std::to_string(config_.uncontrollable.size()) + ")");
   }
   std::vector<int> seen(a.aps().size(), 0);
   for (const int v : config_.controllable) {
@@ -67,11 +82,14 @@ Planner::Planner(PlannerConfig config) : config_(std::move(config)) {
                                 " is out of range");
   }
   if (a.num_states() == 0) throw std::invalid_argument("Planner: the automaton has no state");
+  const std::size_t k = config_.uncontrollable.size();
+  mask_ = k == 0 ? 0 : (~Valuation{0} >> (64 - k));
 
-  // Flatten the edges.
+  // Flatten the edges; note which observations occur on them.
   const std::uint32_t n = a.num_states();
   first_edge_.assign(n + 1, 0);
   in_edges_.assign(n, {});
+  std::uint64_t care = 0;
   for (std::uint32_t q = 0; q < n; ++q) {
     first_edge_[q] = static_cast<std::uint32_t>(edge_src_.size());
     for (const automata::Edge& e : a.out(q)) {
@@ -79,61 +97,162 @@ Planner::Planner(PlannerConfig config) : config_(std::move(config)) {
       edge_src_.push_back(q);
       edge_dst_.push_back(e.dst);
       edge_label_.push_back(e.label);
+      for (const automata::Cube& c : e.label) care |= c.care;
     }
   }
   first_edge_[n] = static_cast<std::uint32_t>(edge_src_.size());
-  queue_.resize(n);
-  set_.assign((n + 63) / 64, 0);
+  for (std::size_t i = 0; i < k; ++i) {
+    if ((care >> config_.uncontrollable[i]) & 1) {
+      relevant_ |= Valuation{1} << i;
+      relevant_bits_.push_back(static_cast<int>(i));
+    }
+  }
+  scratch_ = new Scratch(n);
   next_set_.assign((n + 63) / 64, 0);
 
-  // Every σu up front when there are few enough; a cache of slots otherwise.
-  const std::size_t k = config_.uncontrollable.size();
-  const bool all = k < 63 && (std::uint64_t{1} << k) <= config_.max_precomputed;
-  if (all) {
-    tables_.resize(std::size_t{1} << k);
-    for (std::size_t v = 0; v < tables_.size(); ++v) {
-      tables_[v] = new Tables(n, edge_src_.size());
-      Compute(v, *tables_[v]);
+  // Classes and their tables up front when they are few enough; a cache otherwise.
+  if (relevant_bits_.size() <= static_cast<std::size_t>(kMaxClassObservations)) BuildClasses();
+  const std::size_t slots = std::max<std::size_t>(1, config_.cache_slots);
+  if (has_classes() && num_classes_ <= config_.max_precomputed) {
+    tables_.resize(num_classes_);
+    for (std::uint32_t c = 0; c < num_classes_; ++c) {
+      tables_[c] = new Tables(n, edge_src_.size());
+      Compute(class_rep_[c], *tables_[c]);
     }
   } else {
-    const std::size_t slots = std::max<std::size_t>(1, config_.cache_slots);
     for (std::size_t i = 0; i < slots; ++i) cache_.push_back(new Tables(n, edge_src_.size()));
     cache_key_.assign(slots, 0);
     cache_use_.assign(slots, 0);
   }
-  Reset();
+  run_ = InitialState();
 }
 
 Planner::~Planner() {
   for (Tables* t : tables_) delete t;
   for (Tables* t : cache_) delete t;
+  delete scratch_;
+}
+
+// Valuations of the relevant observations are grouped by the options they give
+// every edge. The options come from the distinct observation cubes of the labels:
+// for each (edge, behaviour), the cubes of the label that the behaviour's one-hot
+// letter can match, restricted to the observations.
+void Planner::BuildClasses() {
+  const std::size_t r = relevant_bits_.size();
+  const std::size_t count = std::size_t{1} << r;
+  const std::size_t m = edge_src_.size();
+  const std::size_t nb = config_.controllable.size();
+  // Behaviour letters: b true, the other behaviours false.
+  automata::Letter beh_mask = 0;
+  for (const int v : config_.controllable) beh_mask |= automata::Letter{1} << v;
+  automata::Letter obs_mask = 0;
+  for (const int v : config_.uncontrollable) obs_mask |= automata::Letter{1} << v;
+  // Observation cubes, deduplicated, and for each (edge, behaviour) the list of them.
+  std::vector<automata::Cube> cubes;
+  std::vector<std::vector<std::uint32_t>> uses(m * nb);
+  for (std::size_t e = 0; e < m; ++e) {
+    for (std::size_t b = 0; b < nb; ++b) {
+      const automata::Letter beh = automata::Letter{1} << config_.controllable[b];
+      for (const automata::Cube& c : edge_label_[e]) {
+        // The behaviour part must agree with the one-hot letter of b.
+        if (((beh ^ c.value) & c.care & beh_mask) != 0) continue;
+        // Propositions that are neither behaviours nor observations are false in letters.
+        const std::uint64_t other = c.care & ~beh_mask & ~obs_mask;
+        if ((c.value & other) != 0) continue;
+        const automata::Cube oc{c.care & obs_mask, c.value & obs_mask};
+        std::uint32_t id = 0;
+        while (id < cubes.size() && !(cubes[id] == oc)) ++id;
+        if (id == cubes.size()) cubes.push_back(oc);
+        uses[e * nb + b].push_back(id);
+      }
+    }
+  }
+  // Each valuation's signature: the options of every edge.
+  class_of_.assign(count, 0);
+  std::unordered_map<std::string, std::uint32_t> ids;
+  std::vector<char> cube_true(cubes.size());
+  std::string signature(m * 8, '\0');
+  for (std::size_t i = 0; i < count; ++i) {
+    Valuation sigma = 0;
+    for (std::size_t j = 0; j < r; ++j) {
+      if ((i >> j) & 1) sigma |= Valuation{1} << relevant_bits_[j];
+    }
+    const automata::Letter letter = LetterOf(sigma, -1);
+    for (std::size_t c = 0; c < cubes.size(); ++c) {
+      cube_true[c] = ((letter ^ cubes[c].value) & cubes[c].care) == 0;
+    }
+    for (std::size_t e = 0; e < m; ++e) {
+      std::uint64_t opts = 0;
+      for (std::size_t b = 0; b < nb; ++b) {
+        for (const std::uint32_t c : uses[e * nb + b]) {
+          if (cube_true[c]) {
+            opts |= std::uint64_t{1} << b;
+            break;
+          }
+        }
+      }
+      for (int byte = 0; byte < 8; ++byte) signature[e * 8 + byte] = static_cast<char>(opts >> (8 * byte));
+    }
+    const auto [it, fresh] = ids.emplace(signature, static_cast<std::uint32_t>(ids.size()));
+    if (fresh) class_rep_.push_back(sigma);
+    class_of_[i] = it->second;
+  }
+  num_classes_ = static_cast<std::uint32_t>(class_rep_.size());
+}
+
+std::uint32_t Planner::ClassOf(Valuation sigma_u) const noexcept {
+  std::size_t index = 0;
+  for (std::size_t j = 0; j < relevant_bits_.size(); ++j) {
+    index |= static_cast<std::size_t>((sigma_u >> relevant_bits_[j]) & 1) << j;
+  }
+  return class_of_[index];
+}
+
+automata::Letter Planner::LetterOf(Valuation sigma_u, int behaviour) const noexcept {
+  automata::Letter letter = 0;
+  for (std::size_t i = 0; i < config_.uncontrollable.size(); ++i) {
+    if ((sigma_u >> i) & 1) letter |= automata::Letter{1} << config_.uncontrollable[i];
+  }
+  if (behaviour >= 0) letter |= automata::Letter{1} << config_.controllable[behaviour];
+  return letter;
+}
+
+PlannerState Planner::InitialState() const {
+  PlannerState s;
+  s.set.assign((num_states() + 63) / 64, 0);
+  s.committed = config_.automaton.initial();
+  return s;
 }
 
 void Planner::Reset() noexcept {
-  std::fill(set_.begin(), set_.end(), 0);
-  started_ = false;
-  current_behaviour_ = -1;
-  committed_ = config_.automaton.initial();
-  last_ = Decision{};
+  std::fill(run_.set.begin(), run_.set.end(), 0);
+  run_.sigma_u = 0;
+  run_.behaviour = -1;
+  run_.committed = config_.automaton.initial();
+  run_.started = false;
+  run_.last = Decision{};
 }
 
-// The tables of σu: precomputed, else the cache (least recently used slot refilled).
+// The tables of σu: precomputed for its class, else the cache (least recently used
+// slot refilled), keyed by class or, without classes, by the relevant bits of σu.
 const Planner::Tables& Planner::TablesFor(Valuation sigma_u) const noexcept {
-  const std::size_t k = config_.uncontrollable.size();
-  const Valuation mask = k >= 64 ? ~Valuation{0} : ((Valuation{1} << k) - 1);
-  sigma_u &= mask;
-  if (!tables_.empty()) return *tables_[sigma_u];
+  sigma_u &= mask_;
+  Valuation key = sigma_u & relevant_;
+  if (has_classes()) {
+    key = ClassOf(sigma_u);
+    if (!tables_.empty()) return *tables_[key];
+  }
   ++clock_;
   std::size_t victim = 0;
   for (std::size_t i = 0; i < cache_.size(); ++i) {
-    if (cache_[i]->valid && cache_key_[i] == sigma_u) {
+    if (cache_[i]->valid && cache_key_[i] == key) {
       cache_use_[i] = clock_;
       return *cache_[i];
     }
     if (cache_use_[i] < cache_use_[victim]) victim = i;
   }
   Compute(sigma_u, *cache_[victim]);
-  cache_key_[victim] = sigma_u;
+  cache_key_[victim] = key;
   cache_use_[victim] = clock_;
   return *cache_[victim];
 }
@@ -141,12 +260,9 @@ const Planner::Tables& Planner::TablesFor(Valuation sigma_u) const noexcept {
 void Planner::Compute(Valuation sigma_u, Tables& t) const noexcept {
   const std::uint32_t n = num_states();
   const std::size_t m = edge_src_.size();
-  // The letter bits of σu.
-  automata::Letter base = 0;
-  for (std::size_t i = 0; i < config_.uncontrollable.size(); ++i) {
-    if ((sigma_u >> i) & 1) base |= automata::Letter{1} << config_.uncontrollable[i];
-  }
+  Scratch& s = *scratch_;
   // Options of every edge: the one-hot behaviours its label admits with σu.
+  const automata::Letter base = LetterOf(sigma_u, -1);
   for (std::size_t e = 0; e < m; ++e) {
     std::uint64_t opts = 0;
     for (std::size_t b = 0; b < config_.controllable.size(); ++b) {
@@ -157,53 +273,53 @@ void Planner::Compute(Valuation sigma_u, Tables& t) const noexcept {
   }
   // SCCs of the restricted graph (iterative Tarjan) to find accepting states on cycles.
   constexpr std::uint32_t kUnvisited = kNone;
-  std::fill(t.index.begin(), t.index.end(), kUnvisited);
-  std::fill(t.on_stack.begin(), t.on_stack.end(), 0);
+  std::fill(s.index.begin(), s.index.end(), kUnvisited);
+  std::fill(s.on_stack.begin(), s.on_stack.end(), 0);
   std::uint32_t next_index = 0, sp = 0, cp = 0, ncomp = 0;
   for (std::uint32_t root = 0; root < n; ++root) {
-    if (t.index[root] != kUnvisited) continue;
-    t.index[root] = t.low[root] = next_index++;
-    t.stack[sp++] = root;
-    t.on_stack[root] = 1;
-    t.call[cp++] = root;
-    t.cursor[root] = first_edge_[root];
+    if (s.index[root] != kUnvisited) continue;
+    s.index[root] = s.low[root] = next_index++;
+    s.stack[sp++] = root;
+    s.on_stack[root] = 1;
+    s.call[cp++] = root;
+    s.cursor[root] = first_edge_[root];
     while (cp > 0) {
-      const std::uint32_t v = t.call[cp - 1];
-      if (t.cursor[v] < first_edge_[v + 1]) {
-        const std::uint32_t e = t.cursor[v]++;
+      const std::uint32_t v = s.call[cp - 1];
+      if (s.cursor[v] < first_edge_[v + 1]) {
+        const std::uint32_t e = s.cursor[v]++;
         if (t.options[e] == 0) continue;
         const std::uint32_t w = edge_dst_[e];
-        if (t.index[w] == kUnvisited) {
-          t.index[w] = t.low[w] = next_index++;
-          t.stack[sp++] = w;
-          t.on_stack[w] = 1;
-          t.call[cp++] = w;
-          t.cursor[w] = first_edge_[w];
-        } else if (t.on_stack[w]) {
-          t.low[v] = std::min(t.low[v], t.index[w]);
+        if (s.index[w] == kUnvisited) {
+          s.index[w] = s.low[w] = next_index++;
+          s.stack[sp++] = w;
+          s.on_stack[w] = 1;
+          s.call[cp++] = w;
+          s.cursor[w] = first_edge_[w];
+        } else if (s.on_stack[w]) {
+          s.low[v] = std::min(s.low[v], s.index[w]);
         }
         continue;
       }
-      if (t.low[v] == t.index[v]) {
+      if (s.low[v] == s.index[v]) {
         std::uint32_t size = 0;
         while (true) {
-          const std::uint32_t w = t.stack[--sp];
-          t.on_stack[w] = 0;
-          t.comp[w] = ncomp;
+          const std::uint32_t w = s.stack[--sp];
+          s.on_stack[w] = 0;
+          s.comp[w] = ncomp;
           ++size;
           if (w == v) break;
         }
-        t.comp_size[ncomp++] = size;
+        s.comp_size[ncomp++] = size;
       }
       --cp;
       if (cp > 0) {
-        const std::uint32_t u = t.call[cp - 1];
-        t.low[u] = std::min(t.low[u], t.low[v]);
+        const std::uint32_t u = s.call[cp - 1];
+        s.low[u] = std::min(s.low[u], s.low[v]);
       }
     }
   }
   for (std::uint32_t q = 0; q < n; ++q) {
-    bool cyclic = t.comp_size[t.comp[q]] > 1;
+    bool cyclic = s.comp_size[s.comp[q]] > 1;
     for (std::uint32_t e = first_edge_[q]; e < first_edge_[q + 1] && !cyclic; ++e) {
       cyclic = t.options[e] != 0 && edge_dst_[e] == q;
     }
@@ -215,21 +331,21 @@ void Planner::Compute(Valuation sigma_u, Tables& t) const noexcept {
   for (std::uint32_t u = 0; u < n; ++u) {
     if (!t.target[u]) continue;
     for (const std::uint32_t e : in_edges_[u]) {
-      const std::uint32_t s = edge_src_[e];
-      if (t.options[e] != 0 && t.distance[s] == kInf) {
-        t.distance[s] = 1;
-        queue_[tail++] = s;
+      const std::uint32_t src = edge_src_[e];
+      if (t.options[e] != 0 && t.distance[src] == kInf) {
+        t.distance[src] = 1;
+        s.queue[tail++] = src;
       }
     }
   }
   while (head < tail) {
-    const std::uint32_t u = queue_[head++];
+    const std::uint32_t u = s.queue[head++];
     if (t.target[u]) continue;  // entering a target costs nothing more
     for (const std::uint32_t e : in_edges_[u]) {
-      const std::uint32_t s = edge_src_[e];
-      if (t.options[e] != 0 && t.distance[s] == kInf) {
-        t.distance[s] = t.distance[u] + 1;
-        queue_[tail++] = s;
+      const std::uint32_t src = edge_src_[e];
+      if (t.options[e] != 0 && t.distance[src] == kInf) {
+        t.distance[src] = t.distance[u] + 1;
+        s.queue[tail++] = src;
       }
     }
   }
@@ -237,43 +353,52 @@ void Planner::Compute(Valuation sigma_u, Tables& t) const noexcept {
 }
 
 Decision Planner::Tick(Valuation sigma_u, bool behaviour_complete) noexcept {
-  const std::size_t k = config_.uncontrollable.size();
-  sigma_u &= k >= 64 ? ~Valuation{0} : ((Valuation{1} << k) - 1);
+  return Step(run_, sigma_u, behaviour_complete);
+}
+
+Decision Planner::Step(PlannerState& st, Valuation sigma_u, bool behaviour_complete) const noexcept {
+  sigma_u &= mask_;
   const std::uint32_t n = num_states();
   Decision d;
   bool replan = false;
-  if (!started_) {
-    set_[committed_ / 64] |= std::uint64_t{1} << (committed_ % 64);
-    started_ = true;
+  const int previous = st.behaviour;
+  if (!st.started) {
+    std::fill(st.set.begin(), st.set.end(), 0);
+    st.set[st.committed / 64] |= std::uint64_t{1} << (st.committed % 64);
+    st.started = true;
     replan = true;
   } else {
-    const bool changed = sigma_u != last_sigma_u_;
+    const bool changed = sigma_u != st.sigma_u;
     // A durative behaviour continues until complete or until σu changes.
-    const bool following = last_.status == PlanStatus::kOk || last_.status == PlanStatus::kHolding;
-    if (current_behaviour_ >= 0 && config_.durative[current_behaviour_] && !behaviour_complete &&
-        !changed && following) {
-      d = last_;
+    const bool following =
+        st.last.status == PlanStatus::kOk || st.last.status == PlanStatus::kHolding;
+    if (previous >= 0 && config_.durative[previous] && !behaviour_complete && !changed &&
+        following) {
+      d = st.last;
       d.status = PlanStatus::kHolding;
       d.replanned = false;
-      last_ = d;
+      d.stepped = false;
+      d.new_instance = false;
+      st.last = d;
       return d;
     }
-    if (last_.status == PlanStatus::kRejected) {
-      d = last_;
+    if (st.last.status == PlanStatus::kRejected) {
+      d = st.last;
       d.replanned = false;
+      d.stepped = false;
+      d.new_instance = false;
+      st.last = d;
       return d;
     }
-    // Step the automaton with the letter of the period that ended: (σu then, behaviour then).
-    if (current_behaviour_ >= 0) {
-      automata::Letter letter = automata::Letter{1} << config_.controllable[current_behaviour_];
-      for (std::size_t i = 0; i < k; ++i) {
-        if ((last_sigma_u_ >> i) & 1) letter |= automata::Letter{1} << config_.uncontrollable[i];
-      }
+    // Step the automaton with the letter of the period that ended: (σu then, behaviour
+    // then). Holding still is no letter.
+    if (previous >= 0) {
+      const automata::Letter letter = LetterOf(st.sigma_u, previous);
       std::fill(next_set_.begin(), next_set_.end(), 0);
       bool committed_kept = false;
-      const std::uint32_t committed_edge = first_edge_[committed_] + last_.edge;
+      const std::uint32_t committed_edge = first_edge_[st.committed] + st.last.edge;
       for (std::uint32_t q = 0; q < n; ++q) {
-        if (((set_[q / 64] >> (q % 64)) & 1) == 0) continue;
+        if (!InSet(st.set, q)) continue;
         for (std::uint32_t e = first_edge_[q]; e < first_edge_[q + 1]; ++e) {
           if (!automata::Matches(edge_label_[e], letter)) continue;
           const std::uint32_t w = edge_dst_[e];
@@ -281,9 +406,12 @@ Decision Planner::Tick(Valuation sigma_u, bool behaviour_complete) noexcept {
           if (e == committed_edge && following) committed_kept = true;
         }
       }
-      set_.swap(next_set_);
+      std::copy(next_set_.begin(), next_set_.end(), st.set.begin());
+      d.stepped = true;
+      d.letter_sigma_u = st.sigma_u;
+      d.letter_behaviour = previous;
       if (committed_kept) {
-        committed_ = edge_dst_[committed_edge];
+        st.committed = edge_dst_[committed_edge];
       } else {
         replan = true;
       }
@@ -291,50 +419,54 @@ Decision Planner::Tick(Valuation sigma_u, bool behaviour_complete) noexcept {
     if (changed) replan = true;
   }
   d.num_states_in_set = 0;
-  for (const std::uint64_t w : set_) d.num_states_in_set += std::popcount(w);
+  for (const std::uint64_t w : st.set) d.num_states_in_set += std::popcount(w);
   if (d.num_states_in_set == 0) {
     d.status = PlanStatus::kRejected;
     d.behaviour = config_.fallback;
     d.replanned = true;
-    last_sigma_u_ = sigma_u;
-    current_behaviour_ = -1;
-    last_ = d;
+    d.new_instance = d.behaviour >= 0;
+    st.sigma_u = sigma_u;
+    st.behaviour = -1;
+    st.last = d;
     return d;
   }
   const Tables& t = TablesFor(sigma_u);
   // Commit to the state of the set with the shortest way to a target (ties: lowest id).
-  if (replan || t.distance[committed_] == kInf ||
-      ((set_[committed_ / 64] >> (committed_ % 64)) & 1) == 0) {
+  if (replan || t.distance[st.committed] == kInf || !InSet(st.set, st.committed)) {
     std::uint32_t best = kNone, best_d = kInf;
     for (std::uint32_t q = 0; q < n; ++q) {
-      if (((set_[q / 64] >> (q % 64)) & 1) == 0) continue;
+      if (!InSet(st.set, q)) continue;
       if (best == kNone || t.distance[q] < best_d) {
         best = q;
         best_d = t.distance[q];
       }
     }
-    committed_ = best;
+    st.committed = best;
     replan = true;
   }
   d.replanned = replan;
-  d.state = committed_;
-  d.distance = t.distance[committed_];
+  d.state = st.committed;
+  d.distance = t.distance[st.committed];
   if (d.distance == kInf) {
     d.status = PlanStatus::kDeadlock;
     d.behaviour = config_.fallback;
-    d.next_state = committed_;
+    d.next_state = st.committed;
   } else {
-    const Choice c = ChooseIn(t, committed_, current_behaviour_);
+    const Choice c = ChooseIn(t, st.committed, previous);
     d.behaviour = c.behaviour;
     d.edge = c.edge;
     d.next_state = c.next_state;
     d.status = PlanStatus::kOk;
   }
-  last_sigma_u_ = sigma_u;
+  // A new instance: another behaviour, or a durative one chosen again after it completed.
+  d.new_instance =
+      d.behaviour >= 0 && (d.behaviour != previous ||
+                           (config_.durative[d.behaviour] && behaviour_complete && d.stepped));
+  st.sigma_u = sigma_u;
   // The behaviour that runs now is the next letter's controllable part (the fallback
   // on deadlock; none when holding still).
-  current_behaviour_ = d.behaviour;
-  last_ = d;
+  st.behaviour = d.behaviour;
+  st.last = d;
   return d;
 }
 
@@ -386,14 +518,61 @@ std::uint64_t Planner::EdgeOptions(Valuation sigma_u, std::uint32_t state,
   return TablesFor(sigma_u).options[first_edge_[state] + edge];
 }
 
+automata::Cube Planner::MatchedCube(Valuation sigma_u, int behaviour, std::uint32_t state,
+                                    std::uint32_t edge) const {
+  if (state >= num_states() || first_edge_[state] + edge >= first_edge_[state + 1]) {
+    throw std::invalid_argument("MatchedCube: state or edge out of range");
+  }
+  const automata::Letter letter = LetterOf(sigma_u & mask_, behaviour);
+  for (const automata::Cube& c : edge_label_[first_edge_[state] + edge]) {
+    if (((letter ^ c.value) & c.care) == 0) return c;
+  }
+  return automata::Cube{};
+}
+
+// The plan under a fixed σu, as Step follows it: from (state, current), the chosen
+// edge and behaviour, until a (state, behaviour) pair comes back.
+PlanWalk Planner::Walk(Valuation sigma_u, std::uint32_t state, int current) const {
+  if (state >= num_states()) throw std::invalid_argument("Walk: state out of range");
+  PlanWalk w;
+  const Tables& t = TablesFor(sigma_u);
+  const std::size_t nb = config_.controllable.size() + 1;
+  std::vector<std::uint32_t> seen(static_cast<std::size_t>(num_states()) * nb, kNone);
+  std::uint32_t q = state;
+  int cur = current;
+  while (t.distance[q] != kInf) {
+    const std::size_t key = static_cast<std::size_t>(q) * nb + static_cast<std::size_t>(cur + 1);
+    if (seen[key] != kNone) {
+      w.loop_start = seen[key];
+      return w;
+    }
+    seen[key] = static_cast<std::uint32_t>(w.steps.size());
+    const Choice c = ChooseIn(t, q, cur);
+    PlanStep step;
+    step.state = q;
+    step.edge = c.edge;
+    step.next_state = c.next_state;
+    step.behaviour = c.behaviour;
+    step.cube = MatchedCube(sigma_u, c.behaviour, q, c.edge);
+    w.steps.push_back(step);
+    q = c.next_state;
+    cur = c.behaviour;
+  }
+  // Unreachable while the tables are consistent: a min-distance edge keeps the
+  // distance finite. An empty walk says "no lasso".
+  w.steps.clear();
+  w.loop_start = 0;
+  return w;
+}
+
 Explanation Planner::Explain() const {
   Explanation x;
   for (std::uint32_t q = 0; q < num_states(); ++q) {
-    if ((set_[q / 64] >> (q % 64)) & 1) x.state_set.push_back(q);
+    if (InSet(run_.set, q)) x.state_set.push_back(q);
   }
   const automata::Automaton& a = config_.automaton;
-  const Decision& d = last_;
-  if (!started_) {
+  const Decision& d = run_.last;
+  if (!run_.started) {
     x.reason = "no decision yet";
     return x;
   }
@@ -409,30 +588,16 @@ Explanation Planner::Explain() const {
     default:
       break;
   }
-  // Follow the plan: best edges to a target, then around to a target again.
-  const Tables& t = TablesFor(last_sigma_u_);
-  std::uint32_t q = d.state;
-  x.plan.push_back(q);
-  int targets_seen = 0;
-  for (std::uint32_t step = 0; step < 2 * num_states() + 2 && targets_seen < 2; ++step) {
-    std::uint32_t next = kNone;
-    for (std::uint32_t e = first_edge_[q]; e < first_edge_[q + 1]; ++e) {
-      if (t.options[e] == 0) continue;
-      const std::uint32_t w = edge_dst_[e];
-      const std::uint32_t cost =
-          t.target[w] ? 1 : (t.distance[w] == kInf ? kInf : t.distance[w] + 1);
-      if (cost == t.distance[q]) {
-        next = w;
-        break;
-      }
-    }
-    if (next == kNone) break;
-    q = next;
-    x.plan.push_back(q);
-    if (t.target[q]) ++targets_seen;
-  }
-  if (first_edge_[d.state] + d.edge < first_edge_[d.state + 1]) {
-    x.edge_label = automata::LabelToString(edge_label_[first_edge_[d.state] + d.edge], a.aps());
+  // The plan: the walk Step follows from the committed state. Walking with the chosen
+  // behaviour as the running one reproduces this decision as its first step (the
+  // first edge of least cost that allows it is the chosen edge).
+  const PlanWalk walk = Walk(run_.sigma_u, d.state, d.behaviour);
+  for (const PlanStep& s : walk.steps) x.plan.push_back(s.state);
+  if (!walk.steps.empty()) x.plan.push_back(walk.steps.back().next_state);
+  x.plan_loop_start = walk.loop_start;
+  if (first_edge_[d.state] + d.edge < first_edge_[d.state + 1] && d.behaviour >= 0) {
+    const automata::Cube c = MatchedCube(run_.sigma_u, d.behaviour, d.state, d.edge);
+    x.edge_label = automata::LabelToString(std::vector<automata::Cube>{c}, a.aps());
   }
   x.reason = std::string(d.status == PlanStatus::kHolding ? "holding " : "") + "behaviour " +
              x.behaviour + " takes edge " + std::to_string(d.state) + " -> " +

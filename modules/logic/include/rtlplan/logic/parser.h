@@ -2,17 +2,9 @@
 /// @file
 /// Parser for LTL in Spot's syntax, which users of this field already write.
 ///
-/// Lexemes:
-///   constants            `true` `false` `1` `0`
-///   atomic propositions  identifiers `[a-zA-Z_][a-zA-Z0-9_.]*` that are not keywords,
-///                        or any text in double quotes (`"wipe left"`, `\"` and `\\` escape)
-///   unary                `!` `~` (not), `X`, `F` `<>`, `G` `[]`
-///   binary               `&` `&&` `/\`, `|` `||` `\/`, `->` `=>` `-->`,
-///                        `<->` `<=>` `<-->`, `xor` `^`, `U`, `R` `V`, `W`, `M`
-///
-/// As in Spot, an identifier that starts with the letters F, G or X is read as
-/// those operators applied to the rest: `GFa` is `G(F(a))`, `Fp0` is `F(p0)`,
-/// `FX` alone is `F X`. Quote a proposition whose name starts with F, G or X
+/// Tokens follow Spot's lexical rules exactly (see `Lex` below): `GFa` is
+/// `G(F(a))` and `Fp0` is `F(p0)`, but `X0` and `F1` are propositions (write
+/// `X 0` for X false); quote a proposition whose name starts with F, G or X
 /// (`"Fetch"`).
 ///
 /// Precedence, from loosest to tightest binding (as in Spot):
@@ -32,11 +24,13 @@
 /// Errors never throw: every problem found is returned as a Diagnostic with its
 /// line and column; the parser recovers (inserting a missing operand, a missing
 /// operator or a missing parenthesis) to report several errors in one pass.
-/// Nesting deeper than `max_depth` is refused with an error, so hostile input
-/// cannot exhaust the stack.
+/// Nesting deeper than `max_depth` (parentheses, unary operators, chains of
+/// right-associative operators) is refused with an error before it recurses, so
+/// hostile input cannot exhaust the stack; the work is linear in the text.
 ///
 /// Allocates: yes.  Throws: only std::bad_alloc.
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -51,7 +45,40 @@ struct ParseOptions {
   int first_line = 1;    ///< line of the text's first byte in its file (formulas inside specs)
   int first_column = 1;  ///< column of the text's first byte on that line
   int max_depth = 1000;  ///< deepest nesting accepted
+  /// When set: the file place of each byte of the text and of its end (size + 1
+  /// entries), for formulas decoded from a quoted or multi-line YAML scalar;
+  /// first_line and first_column are then ignored.
+  const std::vector<SourceLocation>* source_map = nullptr;
 };
+
+/// One token as the parser reads it (Spot's lexical rules, see below).
+struct Lexeme {
+  enum class Kind : std::uint8_t {
+    kEnd, kLParen, kRParen, kTrue, kFalse, kAp, kNot, kX, kF, kG, kAnd, kOr, kImplies, kEquiv,
+    kXor, kU, kR, kW, kM,
+    kError,  ///< a byte sequence no rule reads (reported as a diagnostic by Parse)
+  };
+  Kind kind = Kind::kEnd;
+  std::size_t offset = 0;  ///< byte offset in the text
+  std::size_t length = 0;  ///< bytes
+  std::string text;        ///< the proposition's name for kAp; the spelling otherwise
+};
+
+/// The tokens of `text`, ending with kEnd, read with Spot's lexical rules:
+/// - an atomic proposition is `[a-zA-EH-WYZ_.][a-zA-Z0-9_.]*`, or F, G or X
+///   followed by a digit and more name characters (`X0`, `F1a` are propositions,
+///   `X 0` is X false), or any text in double quotes (a backslash takes the next
+///   byte literally); right after a proposition or ')', a name cannot start with
+///   M, R, U, V or W, nor continue with F, G or X as its second character (so
+///   `a Ub` is `a U b`);
+/// - `1`, `0` and true/false in any case are the constants; `xor`, `U`, `R`, `V`,
+///   `W`, `M` are operators when they stand alone; a longer name wins (`trueish`);
+/// - F, G, X not followed by a digit are operators, so `GFa` is G F a;
+/// - the spellings `! ~ ¬`, `& && /\ ∧ ∩`, `| || \/ + ∨ ∪`, `^ xor ⊕`,
+///   `-> --> => → ⟶ ⇒ ⟹`, `<-> <--> <=> ↔ ⇔`, `[] □ ◻ ⬜` (G), `<> ◇ ⋄ ♢` (F),
+///   `() ○ ◯` (X); ⊤ and ⊥ (what `--syntax unicode` prints) are read as 1 and 0;
+/// - white space separates tokens; `/* ... */` comments nest.
+std::vector<Lexeme> Lex(std::string_view text);
 
 struct ParseResult {
   Formula formula;                      ///< the formula; a best-effort guess when !ok()

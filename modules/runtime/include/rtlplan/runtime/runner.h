@@ -28,6 +28,7 @@
 #include "rtlplan/runtime/scenario.h"
 #include "rtlplan/sim/world.h"
 #include "rtlplan/spec/spec.h"
+#include "rtlplan/task/analysis.h"
 #include "rtlplan/task/planner.h"
 
 namespace rtlplan::runtime {
@@ -47,7 +48,10 @@ struct LogRecord {
   bool blending = false;
 };
 
-/// One reach behaviour from its start to completion (or interruption).
+/// One reach behaviour instance (planner.h) from its start: judged by its own ε and
+/// t* — met when the tool came within ε of the target by start + t*, whatever
+/// observation changed meanwhile. Only a switch to another behaviour before that
+/// interrupts it; a run that ends first leaves it unfinished. Neither is judged.
 struct ReachEpisode {
   int behaviour = -1;
   std::string target;
@@ -56,13 +60,24 @@ struct ReachEpisode {
   double epsilon = 0;
   double reached_at = -1;       ///< s, -1 if not reached
   double min_distance = 1e300;  ///< m, closest approach
-  bool interrupted = false;     ///< σu changed before it completed, or the run ended first
+  bool interrupted = false;     ///< the planner switched behaviour before it was met or missed
+  bool unfinished = false;      ///< the run ended before it was met and before its deadline
+  int repeats = 0;  ///< times the planner chose it again, already met, while the world caught up
+  bool judged() const noexcept { return !interrupted && !unfinished; }
+  bool met() const noexcept { return reached_at >= 0 && reached_at <= start + deadline + 1e-9; }
 };
 
 struct PushRecovery {
   double start = 0, end = 0;  ///< s
   double force = 0;           ///< N, magnitude
   double recovered_at = -1;   ///< back within 1 cm of the reference, s (-1: not, or no motion)
+};
+
+/// One verdict on a run: what is judged, whether it holds, and the figures.
+struct Verdict {
+  std::string name;    ///< e.g. "spec", "STL deadlines", "stains removed"
+  bool holds = true;
+  std::string detail;  ///< e.g. "3 of 3 met, smallest margin 1.20 s"
 };
 
 struct RunOptions {
@@ -77,24 +92,37 @@ struct RunResult {
   std::vector<LogRecord> log;
   std::vector<ReachEpisode> reaches;
   std::vector<PushRecovery> pushes;
-  std::vector<std::pair<double, int>> switches;       ///< (t, behaviour) at every change
-  std::vector<std::uint64_t> letter_sigma;            ///< per planner tick
-  std::vector<int> letter_behaviour;                  ///< per planner tick
+  std::vector<std::pair<double, int>> switches;  ///< (t, behaviour) at every change
+  /// The run's word (planner.h): one letter (σu, behaviour) per period, with the time
+  /// the period ended.
+  std::vector<std::pair<std::uint64_t, int>> letters;
+  std::vector<double> letter_times;
   std::vector<std::string> behaviours, observations;  ///< the spec's names
   std::vector<sim::WorldEvent> events;
-  bool trace_violated = false;        ///< the trace monitor's state set emptied
-  bool final_lasso_accepted = false;  ///< the last letter repeated forever satisfies the spec
-  double min_barrier = 1e300;         ///< smallest safety B(x) over the run
+  task::WordVerdict word;       ///< the spec on the run's word and its planned continuation
+  double violated_at = -1;      ///< s, when a prefix violated the spec
+  std::vector<std::string> assumptions;  ///< the spec's environment assumptions
+  double assumption_broken_at = -1;      ///< s, -1 if every assumption held
+  std::string assumption_broken;         ///< the one that broke first
+  double min_barrier = 1e300;            ///< smallest safety B(x) over the run
   int deadlock_ticks = 0, rejected_ticks = 0;
   std::uint64_t qp_infeasible = 0, qp_relaxed = 0, watchdog_trips = 0;
   sim::WorldStats world;
+  std::vector<sim::WorldGoal> goals;  ///< what the world counts as done, and of how many
   double duration = 0, wall_seconds = 0;
   double tick_p50_us = 0, tick_p99_us = 0, tick_max_us = 0;  ///< controller compute per 1 ms tick
   std::string plant, world_name, scenario_name;
 
   bool deadlines_met() const noexcept;
   int reaches_met() const noexcept;
-  bool satisfied() const noexcept { return !trace_violated && final_lasso_accepted; }
+  int reaches_judged() const noexcept;
+  int pushes_recovered() const noexcept;
+  bool satisfied() const noexcept { return word.satisfied(); }
+  /// Every verdict on the run, in the order reports print them (one place: the CLI's
+  /// exit status, the summary, the report and the tests read this list).
+  std::vector<Verdict> Verdicts() const;
+  /// Whether every verdict holds.
+  bool all_hold() const;
 };
 
 /// A command from outside the loop (the dashboard): a world event, applied at the

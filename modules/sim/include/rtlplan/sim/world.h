@@ -69,7 +69,15 @@ struct WorldStats {
   int stains = 0, stains_removed = 0;  ///< appeared / swept away
   int drops = 0, pickups = 0;          ///< eraser
   int dips = 0, squeezes = 0;          ///< towel
+  int visits = 0;                      ///< a person came to the bowl
   double contact_time = 0.0;           ///< s in contact with a surface
+};
+
+/// Something the task is for, counted by the world: done `achieved` of `total`
+/// times (the run's verdict holds when they are equal).
+struct WorldGoal {
+  std::string what;  ///< e.g. "stains removed"
+  int achieved = 0, total = 0;
 };
 
 class World {
@@ -95,6 +103,8 @@ class World {
   /// The push a person applies to the tool at time t, N.
   virtual Vec3 PushForce(double t) const noexcept = 0;
   virtual const WorldStats& stats() const noexcept = 0;
+  /// The task's goals as this world counts them so far.
+  virtual std::vector<WorldGoal> Goals() const = 0;
   /// What to draw now, into `out` (at most `capacity`); returns how many. Real-time safe.
   virtual int Visuals(WorldVisual* out, int capacity) const noexcept = 0;
   /// Its surfaces as MJCF geoms (name prefix "surface"), for the MuJoCo plant; the

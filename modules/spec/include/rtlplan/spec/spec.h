@@ -14,15 +14,27 @@
 ///       press: {reach: button, epsilon: 0.02, speed: 0.2}   # F[0,t*] |x - target| <= eps
 ///     formula: G(hot -> stir) & G(!hot -> F press)
 ///     fallback: hold                      # or a behaviour's name; default hold
+///     assume:                             # optional: what the environment guarantees
+///       - G !(hot & cold)                 # an invariant over observations
+///       - G(hot & !stir -> X hot)         # a transition constraint (X over observations)
 ///
 /// A reach task names its target (a position the world provides) or gives it as
 /// `[x, y, z]` in metres, its ε (m), and either `speed` v_u (m/s, t* = |x(0) - x*| / v_u)
 /// or `deadline` t* (s). The one-behaviour-at-a-time constraint is added by the
 /// loader (`Spec::full_formula`), not written by the user.
 ///
+/// Assumptions are safety constraints on the observations: a conjunct without G
+/// holds on the first letter; G(φ) with φ over observations holds on every letter;
+/// G(ψ) where ψ reads observations and behaviours now and observations next (X,
+/// applied to observations only) relates each letter to the next. Anything else
+/// (F, U, nested X, a behaviour under X, a G(...) that constrains only the robot)
+/// is refused with its place.
+///
 /// Every problem in the file comes as a Diagnostic with line and column (YAML
-/// syntax, unknown keys, a proposition of the formula that is not declared, a name
-/// declared twice, a behaviour bound to nothing); nothing throws.
+/// syntax, a key given twice, unknown keys, a proposition of the formula that is
+/// not declared, a name declared twice, a behaviour bound to nothing, a number that
+/// is not finite or out of range); nothing throws. Numbers: ε in (0, 10] m, speed
+/// in (0, 10] m/s, deadline in (0, 3600] s, target coordinates within ±100 m.
 ///
 /// Allocates: yes.  Throws: only std::bad_alloc.
 
@@ -63,6 +75,19 @@ struct Observation {
   SourceLocation where;
 };
 
+/// How an environment assumption constrains the schedule of observations (see
+/// task/analysis.h): on the first letter only, on every letter, or between a letter
+/// (its observations and behaviour) and the next letter's observations (X).
+enum class AssumptionKind { kInitial, kInvariant, kTransition };
+
+/// One conjunct of the spec's `assume:` section.
+struct Assumption {
+  std::string text;         ///< the conjunct, Spot syntax
+  logic::Formula formula;   ///< G(ψ) for invariants and transition constraints; φ otherwise
+  AssumptionKind kind = AssumptionKind::kInvariant;
+  SourceLocation where;
+};
+
 struct Spec {
   std::string source;                     ///< file name
   std::string task;                       ///< the task's name
@@ -72,6 +97,7 @@ struct Spec {
   logic::Formula formula;                 ///< as written
   logic::Formula full_formula;            ///< with the one-behaviour-at-a-time conjunct
   int fallback = -1;                      ///< behaviour index on deadlock; -1: hold still
+  std::vector<Assumption> assumptions;    ///< what the environment guarantees (`assume:`)
 
   /// Every proposition: behaviours first, then observations (the automaton's order).
   std::vector<std::string> Propositions() const;
@@ -95,6 +121,13 @@ struct GrammarReport {
     std::string reason;  ///< why not, when not
   };
   std::vector<Conjunct> conjuncts;
+  /// The assumptions, each with its kind ("initial condition", "invariant",
+  /// "transition constraint"); the loader has refused any it cannot use.
+  struct AssumptionEntry {
+    std::string text;
+    std::string kind;
+  };
+  std::vector<AssumptionEntry> assumptions;
   bool all_in_fragment() const noexcept;
 };
 GrammarReport CheckGrammar(const Spec& spec);
@@ -111,7 +144,13 @@ namespace rtlplan::spec {
 ///     events:
 ///       - {t: 0, hot: true}     # observations that change at t (others keep their value)
 ///       - {t: 2.5, hot: false}
+///
+/// Bounds: rate in [0.001, 10000] ticks/s, times and durations in [0, 86400] s,
+/// at most 10,000,000 ticks in all.
 struct Timeline {
+  static constexpr double kMaxRate = 10000.0;
+  static constexpr double kMaxDuration = 86400.0;
+  static constexpr long long kMaxTicks = 10000000;
   double rate = 200.0;
   double duration = 0.0;
   std::vector<double> reach_time;  ///< per behaviour, s

@@ -1,0 +1,458 @@
+#include "rtlplan/spec/yaml.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace rtlplan::spec {
+namespace {
+
+bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
+
+std::string Quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
+
+// A decimal number as YAML writes one: [+-]digits[.digits][e[+-]digits] (or .5).
+bool IsDecimal(std::string_view s) {
+  std::size_t i = 0;
+  if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+  std::size_t digits = 0;
+  while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i]))) ++i, ++digits;
+  if (i < s.size() && s[i] == '.') {
+    ++i;
+    while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i]))) ++i, ++digits;
+  }
+  if (digits == 0) return false;
+  if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
+    ++i;
+    if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+    std::size_t exp = 0;
+    while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i]))) ++i, ++exp;
+    if (exp == 0) return false;
+  }
+  return i == s.size();
+}
+
+std::string Shown(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// Bytes of the UTF-8 encoding of code point cp.
+int Utf8Length(unsigned long cp) { return cp < 0x80 ? 1 : cp < 0x800 ? 2 : cp < 0x10000 ? 3 : 4; }
+
+}  // namespace
+
+YamlReader::YamlReader(std::string_view text, std::string_view source)
+    : text_(text), source_(source) {
+  line_starts_.push_back(0);
+  for (std::size_t i = 0; i < text_.size(); ++i) {
+    if (text_[i] == '\n') line_starts_.push_back(i + 1);
+  }
+}
+
+SourceLocation YamlReader::At(std::size_t offset) const noexcept {
+  offset = std::min(offset, text_.size());
+  const auto it = std::upper_bound(line_starts_.begin(), line_starts_.end(), offset);
+  const std::size_t line = static_cast<std::size_t>(it - line_starts_.begin());
+  return {static_cast<int>(line), static_cast<int>(offset - line_starts_[line - 1] + 1)};
+}
+
+SourceLocation YamlReader::Where(const YAML::Mark& m) const noexcept {
+  if (m.pos >= 0 && static_cast<std::size_t>(m.pos) <= text_.size()) {
+    return At(static_cast<std::size_t>(m.pos));
+  }
+  if (m.line < 0) return {};
+  return {m.line + 1, m.column + 1};
+}
+
+void YamlReader::Add(SourceLocation where, Severity severity, std::string message, int length) {
+  Diagnostic d;
+  d.source = source_;
+  d.location = where;
+  d.severity = severity;
+  d.length = std::max(1, length);
+  d.message = std::move(message);
+  diagnostics_.push_back(std::move(d));
+}
+
+void YamlReader::Add(const YAML::Mark& m, Severity severity, std::string message, int length) {
+  Add(Where(m), severity, std::move(message), length);
+}
+void YamlReader::Error(const YAML::Mark& m, std::string message) {
+  Add(m, Severity::kError, std::move(message));
+}
+void YamlReader::Warning(const YAML::Mark& m, std::string message) {
+  Add(m, Severity::kWarning, std::move(message));
+}
+
+// Size, control characters and nesting depth, before yaml-cpp's recursive parser
+// sees the text.
+bool YamlReader::Prescan() {
+  if (text_.size() > kMaxBytes) {
+    Add(SourceLocation{1, 1}, Severity::kError,
+        "the file has " + std::to_string(text_.size()) + " bytes; at most " +
+            std::to_string(kMaxBytes) + " are read");
+    return false;
+  }
+  int flow = 0;
+  std::vector<std::size_t> indents;
+  bool line_start = true;
+  std::size_t indent = 0;
+  char quote = 0;
+  char previous = '\n';  // last non-space character outside quotes
+  for (std::size_t i = 0; i < text_.size(); ++i) {
+    const char c = text_[i];
+    const unsigned char u = static_cast<unsigned char>(c);
+    if ((u < 0x20 && c != '\t' && c != '\n' && c != '\r') || u == 0x7f) {
+      Add(At(i), Severity::kError,
+          "control character (byte " + std::to_string(u) + ") in a YAML file");
+      return false;
+    }
+    if (quote != 0) {
+      if (quote == '"' && c == '\\') {
+        ++i;
+      } else if (c == quote) {
+        if (quote == '\'' && i + 1 < text_.size() && text_[i + 1] == '\'') {
+          ++i;
+        } else {
+          quote = 0;
+          previous = c;
+        }
+      }
+      if (c == '\n') line_start = true, indent = 0;
+      continue;
+    }
+    if (c == '\n') {
+      line_start = true;
+      indent = 0;
+      previous = '\n';
+      continue;
+    }
+    if (line_start) {
+      if (c == ' ') {
+        ++indent;
+        continue;
+      }
+      line_start = false;
+      if (c == '#' || c == '\r') continue;
+      // Block nesting: a stack of indentation widths, plus "- " entries on the line.
+      if (flow == 0) {
+        while (!indents.empty() && indents.back() > indent) indents.pop_back();
+        if (indents.empty() || indents.back() < indent) indents.push_back(indent);
+        std::size_t dashes = 0;
+        for (std::size_t j = i; j + 1 < text_.size() && text_[j] == '-' && text_[j + 1] == ' ';) {
+          ++dashes;
+          j += 2;
+          while (j < text_.size() && text_[j] == ' ') ++j;
+        }
+        if (indents.size() + dashes > static_cast<std::size_t>(kMaxDepth)) {
+          Add(At(i), Severity::kError,
+              "nested more than " + std::to_string(kMaxDepth) + " levels deep");
+          return false;
+        }
+      }
+    }
+    if (c == '#' && (i == 0 || IsSpace(text_[i - 1]))) {
+      while (i + 1 < text_.size() && text_[i + 1] != '\n') ++i;
+      continue;
+    }
+    if ((c == '"' || c == '\'') && (previous == ':' || previous == '-' || previous == '[' ||
+                                    previous == '{' || previous == ',' || previous == '?' ||
+                                    previous == '\n' || previous == '!' || previous == '&')) {
+      quote = c;
+      continue;
+    }
+    if (c == '[' || c == '{') {
+      if (++flow > kMaxDepth) {
+        Add(At(i), Severity::kError,
+            "nested more than " + std::to_string(kMaxDepth) + " levels deep");
+        return false;
+      }
+    } else if ((c == ']' || c == '}') && flow > 0) {
+      --flow;
+    }
+    if (c != ' ' && c != '\t') previous = c;
+  }
+  return true;
+}
+
+// Counts the nodes and checks every mapping for keys given twice.
+bool YamlReader::Walk(const YAML::Node& n, std::size_t& count) {
+  if (++count > kMaxNodes) {
+    Error(n.Mark(), "more than " + std::to_string(kMaxNodes) +
+                        " YAML nodes (aliases that expand?); this file is too big to read");
+    return false;
+  }
+  if (n.IsMap()) {
+    std::map<std::string, YAML::Mark> seen;
+    for (const auto& kv : n) {
+      if (!kv.first.IsScalar()) {
+        Error(kv.first.Mark(), "a key must be a name, not a list or a mapping");
+        continue;
+      }
+      const std::string key = kv.first.Scalar();
+      const auto [it, fresh] = seen.emplace(key, kv.first.Mark());
+      if (!fresh) {
+        Add(kv.first.Mark(), Severity::kError,
+            "key " + Quoted(key) + " is given twice in this mapping (first at line " +
+                std::to_string(Where(it->second).line) + "); only one may be",
+            static_cast<int>(key.size()));
+      }
+      if (!Walk(kv.second, count)) return false;
+    }
+  } else if (n.IsSequence()) {
+    for (const auto& k : n) {
+      if (!Walk(k, count)) return false;
+    }
+  }
+  return true;
+}
+
+std::optional<YAML::Node> YamlReader::Load() {
+  if (!Prescan()) return std::nullopt;
+  std::vector<YAML::Node> docs;
+  try {
+    docs = YAML::LoadAll(std::string(text_));
+  } catch (const YAML::Exception& e) {
+    Error(e.mark, "YAML syntax: " + e.msg);
+    return std::nullopt;
+  }
+  if (docs.size() > 1) {
+    // yaml-cpp does not mark an empty document; find its '---' then.
+    YAML::Mark m = docs[1].Mark();
+    if (m.pos < 0) {
+      std::size_t at = text_.find("\n---");
+      if (at == std::string_view::npos) at = text_.find("\n...");
+      m.pos = at == std::string_view::npos ? 0 : static_cast<int>(at + 1);
+    }
+    Error(m, "a second YAML document: one file holds one (remove the '---' or split the file)");
+    return std::nullopt;
+  }
+  if (docs.empty()) return YAML::Node();
+  std::size_t count = 0;
+  if (!Walk(docs[0], count) || has_errors()) return std::nullopt;
+  return docs[0];
+}
+
+std::optional<std::string> YamlReader::String(const YAML::Node& n, std::string_view what) {
+  if (!n.IsScalar()) {
+    Error(n.Mark(), Quoted(what) + " must be a single value, not a list or a mapping");
+    return std::nullopt;
+  }
+  return n.Scalar();
+}
+
+std::optional<double> YamlReader::Number(const YAML::Node& n, std::string_view what, double lo,
+                                         double hi) {
+  if (!n.IsScalar() || !IsDecimal(n.Scalar())) {
+    Error(n.Mark(), Quoted(what) + " must be a number" +
+                        (n.IsScalar() ? " (got " + Quoted(n.Scalar()) + ")" : std::string()));
+    return std::nullopt;
+  }
+  const double v = std::strtod(n.Scalar().c_str(), nullptr);
+  if (!std::isfinite(v) || v < lo || v > hi) {
+    Error(n.Mark(), Quoted(what) + " must lie in [" + Shown(lo) + ", " + Shown(hi) + "] (got " +
+                        n.Scalar() + ")");
+    return std::nullopt;
+  }
+  return v;
+}
+
+std::optional<std::int64_t> YamlReader::Integer(const YAML::Node& n, std::string_view what,
+                                                std::int64_t lo, std::int64_t hi) {
+  std::int64_t v = 0;
+  if (n.IsScalar()) {
+    const std::string& s = n.Scalar();
+    const char* begin = s.data() + (!s.empty() && s[0] == '+' ? 1 : 0);
+    const auto [end, ec] = std::from_chars(begin, s.data() + s.size(), v);
+    if (ec == std::errc() && end == s.data() + s.size() && begin != end) {
+      if (v >= lo && v <= hi) return v;
+      Error(n.Mark(), Quoted(what) + " must lie in [" + std::to_string(lo) + ", " +
+                          std::to_string(hi) + "] (got " + s + ")");
+      return std::nullopt;
+    }
+    if (ec == std::errc::result_out_of_range) {
+      Error(n.Mark(), Quoted(what) + " must lie in [" + std::to_string(lo) + ", " +
+                          std::to_string(hi) + "] (got " + s + ")");
+      return std::nullopt;
+    }
+  }
+  Error(n.Mark(), Quoted(what) + " must be a whole number" +
+                      (n.IsScalar() ? " (got " + Quoted(n.Scalar()) + ")" : std::string()));
+  return std::nullopt;
+}
+
+std::optional<bool> YamlReader::Bool(const YAML::Node& n, std::string_view what) {
+  bool v = false;
+  if (n.IsScalar() && YAML::convert<bool>::decode(n, v)) return v;
+  Error(n.Mark(), Quoted(what) + " must be true or false" +
+                      (n.IsScalar() ? " (got " + Quoted(n.Scalar()) + ")" : std::string()));
+  return std::nullopt;
+}
+
+std::optional<std::vector<double>> YamlReader::Numbers(const YAML::Node& n, std::string_view what,
+                                                       std::size_t size, double lo, double hi) {
+  if (!n.IsSequence() || n.size() != size) {
+    Error(n.Mark(), Quoted(what) + " must be a list of " + std::to_string(size) + " numbers");
+    return std::nullopt;
+  }
+  std::vector<double> out;
+  bool ok = true;
+  for (const auto& k : n) {
+    const std::optional<double> v = Number(k, what, lo, hi);
+    ok = ok && v.has_value();
+    out.push_back(v.value_or(0.0));
+  }
+  if (!ok) return std::nullopt;
+  return out;
+}
+
+std::string YamlReader::Key(const YAML::Node& key) {
+  if (!key.IsScalar()) return {};
+  return key.Scalar();
+}
+
+void YamlReader::CheckKeys(const YAML::Node& map, std::initializer_list<std::string_view> known,
+                           std::string_view context, Severity severity) {
+  if (!map.IsMap()) return;
+  for (const auto& kv : map) {
+    const std::string key = Key(kv.first);
+    if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+    std::string list;
+    for (const std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+    Add(kv.first.Mark(), severity,
+        "unknown key " + Quoted(key) + " in " + std::string(context) + " (expected " + list + ")",
+        static_cast<int>(std::max<std::size_t>(1, key.size())));
+  }
+}
+
+// Aligns the value with the raw text from the scalar's mark: every non-space byte
+// of the value is found in the text (directly, or as the escape or doubled quote
+// that stands for it); spaces of the value sit where the text is.
+YamlReader::LocatedText YamlReader::Located(const YAML::Node& n) const {
+  LocatedText out;
+  out.text = n.IsScalar() ? n.Scalar() : std::string();
+  const SourceLocation fallback = Where(n.Mark());
+  out.map.assign(out.text.size() + 1, fallback);
+  const YAML::Mark m = n.Mark();
+  if (m.pos < 0 || static_cast<std::size_t>(m.pos) >= text_.size()) return out;
+  std::size_t i = static_cast<std::size_t>(m.pos);
+  const std::size_t size = text_.size();
+  // Skip properties: a tag (!!str) and an anchor (&a).
+  while (i < size && (text_[i] == '!' || text_[i] == '&')) {
+    while (i < size && !IsSpace(text_[i])) ++i;
+    while (i < size && (text_[i] == ' ' || text_[i] == '\t')) ++i;
+  }
+  char quote = 0;
+  if (i < size && (text_[i] == '"' || text_[i] == '\'')) {
+    quote = text_[i++];
+  } else if (i < size && (text_[i] == '|' || text_[i] == '>')) {
+    while (i < size && text_[i] != '\n') ++i;  // the indicator line (and a comment)
+  }
+  std::vector<SourceLocation> map(out.text.size() + 1, fallback);
+  for (std::size_t j = 0; j < out.text.size(); ++j) {
+    const char c = out.text[j];
+    if (IsSpace(c)) {
+      if (quote == '"' && i + 1 < size && text_[i] == '\\' &&
+          (text_[i + 1] == 't' || text_[i + 1] == 'n' || text_[i + 1] == 'r')) {
+        map[j] = At(i);
+        i += 2;
+      } else {
+        map[j] = At(i);
+      }
+      continue;
+    }
+    // Skip what stands for no byte here: spaces, line breaks, line continuations.
+    while (i < size) {
+      if (IsSpace(text_[i])) {
+        ++i;
+      } else if (quote == '"' && text_[i] == '\\' && i + 1 < size &&
+                 (text_[i + 1] == '\n' || text_[i + 1] == '\r' || text_[i + 1] == 't' ||
+                  text_[i + 1] == 'n' || text_[i + 1] == 'r')) {
+        i += 2;
+      } else {
+        break;
+      }
+    }
+    if (i >= size) return out;
+    if (quote == '"' && text_[i] == '\\' && i + 1 < size) {
+      // An escape: one byte of the value, or the UTF-8 bytes of a code point.
+      const char x = text_[i + 1];
+      std::size_t raw = 2;
+      int bytes = 1;
+      if (x == 'x' || x == 'u' || x == 'U') {
+        const std::size_t hex = x == 'x' ? 2 : x == 'u' ? 4 : 8;
+        if (i + 2 + hex > size) return out;
+        const unsigned long cp =
+            std::strtoul(std::string(text_.substr(i + 2, hex)).c_str(), nullptr, 16);
+        raw += hex;
+        bytes = Utf8Length(cp);
+      } else if (x == 'N' || x == '_') {
+        bytes = 2;
+      } else if (x == 'L' || x == 'P') {
+        bytes = 3;
+      } else if (x != c) {
+        const bool simple = (x == '0' && c == '\0') || (x == 'a' && c == '\a') ||
+                            (x == 'b' && c == '\b') || (x == 'e' && c == '\x1b') ||
+                            (x == 'f' && c == '\f') || (x == 'v' && c == '\v');
+        if (!simple) return out;
+      }
+      for (int b = 0; b < bytes && j < out.text.size(); ++b, ++j) map[j] = At(i);
+      --j;
+      i += raw;
+      continue;
+    }
+    if (quote == '\'' && c == '\'') {
+      if (i + 1 < size && text_[i] == '\'' && text_[i + 1] == '\'') {
+        map[j] = At(i);
+        i += 2;
+        continue;
+      }
+      return out;
+    }
+    if (text_[i] != c) return out;
+    map[j] = At(i);
+    ++i;
+  }
+  map[out.text.size()] = At(i);
+  out.map = std::move(map);
+  return out;
+}
+
+bool ReadTextFile(const std::string& path, std::string& text, std::vector<Diagnostic>& diagnostics,
+                  std::size_t max_bytes) {
+  auto fail = [&](std::string message) {
+    Diagnostic d;
+    d.source = path;
+    d.message = std::move(message);
+    diagnostics.push_back(std::move(d));
+    return false;
+  };
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(st)) return fail("cannot open the file (it does not exist)");
+  if (std::filesystem::is_directory(st)) return fail("is a directory, not a file");
+  if (!std::filesystem::is_regular_file(st)) {
+    return fail("is not a regular file (a device or a pipe is not read)");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return fail("cannot open the file");
+  text.clear();
+  char buffer[65536];
+  while (in) {
+    in.read(buffer, sizeof buffer);
+    text.append(buffer, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > max_bytes) {
+      return fail("has more than " + std::to_string(max_bytes) + " bytes; this is not read");
+    }
+  }
+  return true;
+}
+
+}  // namespace rtlplan::spec
