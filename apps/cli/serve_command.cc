@@ -5,6 +5,7 @@
 #include <fstream>
 #include <memory>
 #include <thread>
+#include <vector>
 
 #include "commands.h"
 #include "rtlplan/core/diagnostic.h"
@@ -21,11 +22,22 @@ struct ServeCliOptions {
   int port = 8080;
   double speed = 1.0;
   std::string plant;
+  std::vector<std::string> allowed_hosts;
 };
 
 std::atomic<bool> g_stop{false};
 
 int Serve(const ServeCliOptions& o, Streams& s) {
+  // The options first, by the dashboard's own rules (it checks them again).
+  dashboard::ServeOptions so;
+  so.host = o.host;
+  so.port = o.port;
+  so.speed = o.speed;
+  so.allowed_hosts = o.allowed_hosts;
+  if (const std::string problem = dashboard::CheckServeOptions(so); !problem.empty()) {
+    s.err << "rtlplan serve: error: " << problem << "\n";
+    return 2;
+  }
   auto loaded = runtime::LoadScenarioFile(o.scenario);
   if (!loaded.ok()) {
     std::ifstream in(o.scenario, std::ios::binary);
@@ -39,17 +51,18 @@ int Serve(const ServeCliOptions& o, Streams& s) {
     s.err << Render(runner.diagnostics(), "");
     return 1;
   }
-  dashboard::ServeOptions so;
-  so.host = o.host;
-  so.port = o.port;
-  so.speed = o.speed;
   dashboard::Dashboard d(std::move(runner).value(), so);
   std::string error;
   if (!d.Start(&error)) {
     s.err << "rtlplan serve: error: " << error << "\n";
     return 1;
   }
-  s.out << "rtlplan serve: " << (sc.name.empty() ? sc.world : sc.name) << " on http://" << o.host
+  // An address the page answers under: a wildcard's is the loopback one, IPv6 in brackets.
+  const bool wildcard = o.host == "0.0.0.0" || o.host == "::";
+  const std::string shown = wildcard                                ? std::string("127.0.0.1")
+                            : o.host.find(':') != std::string::npos ? "[" + o.host + "]"
+                                                                    : o.host;
+  s.out << "rtlplan serve: " << (sc.name.empty() ? sc.world : sc.name) << " on http://" << shown
         << ":" << d.port() << "/ (Ctrl-C to stop)" << std::endl;
   // The signal handlers only raise a flag (async-signal-safe); this thread stops.
   std::signal(SIGINT, [](int) { g_stop = true; });
@@ -68,8 +81,12 @@ void AddServeCommand(CLI::App& app, Runner& runner) {
       ->required()
       ->check(CLI::ExistingFile);
   serve->add_option("--host", o->host, "address to listen on")->capture_default_str();
-  serve->add_option("--port", o->port, "port (0: any free one)")->capture_default_str();
-  serve->add_option("--speed", o->speed, "simulated seconds per second")->capture_default_str();
+  serve->add_option("--port", o->port, "port, 1 to 65535 (0: any free one)")->capture_default_str();
+  serve->add_option("--speed", o->speed, "simulated seconds per second, 0.05 to 20")
+      ->capture_default_str();
+  serve->add_option("--allow-host", o->allowed_hosts,
+                    "another host name the page may be opened under (repeatable); by default "
+                    "only 127.0.0.1, localhost, [::1] and --host");
   serve->add_option("--plant", o->plant, "kinematic (default) or mujoco");
   serve->callback([o, &runner] { runner = [o](Streams& s) { return Serve(*o, s); }; });
 }

@@ -1,17 +1,22 @@
 #include "rtlplan/dashboard/dashboard.h"
 
-#include <httplib.h>
-
+#include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <cstring>
 #include <fstream>
+#include <iterator>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
+#include <string_view>
 #include <thread>
 
+#include "http_server.h"
 #include "rtlplan/automata/automaton.h"
 #include "rtlplan/control/panda.h"
 
@@ -20,13 +25,49 @@ namespace rtlplan::dashboard {
 namespace {
 
 using Json = nlohmann::json;
-constexpr std::size_t kMaxBody = 4096;
+
+// The page's files, as served: path, file in the web folder, MIME type. Nothing else is.
+struct WebFile {
+  const char* path;
+  const char* file;
+  const char* mime;
+};
+constexpr WebFile kWebFiles[] = {
+    {"/", "index.html", "text/html; charset=utf-8"},
+    {"/index.html", "index.html", "text/html; charset=utf-8"},
+    {"/app.js", "app.js", "text/javascript; charset=utf-8"},
+    {"/style.css", "style.css", "text/css; charset=utf-8"},
+    {"/three.module.js", "three.module.js", "text/javascript; charset=utf-8"},
+    {"/three.core.js", "three.core.js", "text/javascript; charset=utf-8"},
+};
+// Where index.html receives the server's token.
+constexpr const char* kTokenSlot = "<meta name=\"rtlplan-token\" content=\"\">";
 
 CommandReply Reply(int status, const std::string& message) {
   Json j;
   j["ok"] = status == 200;
   j["message"] = message;
-  return {status, j.dump()};
+  return {status, j.dump(-1, ' ', false, Json::error_handler_t::replace)};
+}
+
+bool ReadFile(const std::string& path, std::string& out) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  out.assign(std::istreambuf_iterator<char>(in), {});
+  return !in.bad();
+}
+
+std::string OutOf(const char* what, double value, double lo, double hi) {
+  std::ostringstream s;
+  s << what << " must lie in [" << lo << ", " << hi << "], got " << value;
+  return s.str();
+}
+
+bool IsHostName(const std::string& h) {
+  return !h.empty() && h.size() <= 255 && std::all_of(h.begin(), h.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_' ||
+           c == ':' || c == '[' || c == ']';
+  });
 }
 
 const char* StatusName(int s) {
@@ -102,6 +143,26 @@ bool Vector(const Json& j, const char* key, int n, double bound, Eigen::VectorXd
 
 std::string DefaultWebDir() { return RTLPLAN_DASHBOARD_WEB_DIR; }
 
+std::string CheckServeOptions(const ServeOptions& o) {
+  if (!IsHostName(o.host)) return "host must be an address or a host name, got '" + o.host + "'";
+  if (o.port < 0 || o.port > 65535) return OutOf("port", o.port, 0, 65535) + " (0: any free port)";
+  if (!(std::isfinite(o.speed) && o.speed >= kMinSpeed && o.speed <= kMaxSpeed))
+    return OutOf("speed", o.speed, kMinSpeed, kMaxSpeed) + " (simulated seconds per second)";
+  if (!(std::isfinite(o.frame_rate) && o.frame_rate >= 1 && o.frame_rate <= 120))
+    return OutOf("frame_rate", o.frame_rate, 1, 120);
+  for (const std::string& h : o.allowed_hosts)
+    if (!IsHostName(h)) return "allowed host must be an address or a host name, got '" + h + "'";
+  if (o.max_connections < 1 || o.max_connections > 1024)
+    return OutOf("max_connections", o.max_connections, 1, 1024);
+  if (o.max_streams < 1 || o.max_streams > 1024)
+    return OutOf("max_streams", o.max_streams, 1, 1024);
+  if (o.request_timeout_ms < 100 || o.request_timeout_ms > 600000)
+    return OutOf("request_timeout_ms", o.request_timeout_ms, 100, 600000);
+  if (o.idle_timeout_ms < 100 || o.idle_timeout_ms > 600000)
+    return OutOf("idle_timeout_ms", o.idle_timeout_ms, 100, 600000);
+  return "";
+}
+
 struct Dashboard::Impl {
   std::unique_ptr<runtime::Runner> runner;
   ServeOptions options;
@@ -117,8 +178,7 @@ struct Dashboard::Impl {
   std::condition_variable state_changed;
   std::string state_text = "{}";
   std::uint64_t state_seq = 0;
-  httplib::Server server;
-  std::thread http;
+  std::unique_ptr<detail::HttpServer> http;
   int bound_port = -1;
   std::string info_text;
 
@@ -129,6 +189,8 @@ struct Dashboard::Impl {
 
 Dashboard::Dashboard(std::unique_ptr<runtime::Runner> runner, const ServeOptions& options)
     : impl_(std::make_unique<Impl>()) {
+  if (const std::string problem = CheckServeOptions(options); !problem.empty())
+    throw std::invalid_argument("Dashboard: " + problem);
   impl_->runner = std::move(runner);
   impl_->options = options;
   impl_->speed = options.speed;
@@ -292,11 +354,12 @@ void Dashboard::Impl::Loop() {
 
 CommandReply Dashboard::Command(const std::string& body) {
   Impl& m = *impl_;
-  if (body.size() > kMaxBody) return Reply(413, "a command is at most 4096 bytes");
+  if (body.size() > kMaxCommandBytes)
+    return Reply(413, "a command is at most " + std::to_string(kMaxCommandBytes) + " bytes");
   Json j;
   try {
     j = Json::parse(body);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {  // malformed, or a number out of range (1e999)
     return Reply(400, std::string("invalid JSON: ") + e.what());
   }
   if (!j.is_object() || !j.contains("type") || !j["type"].is_string())
@@ -315,7 +378,7 @@ CommandReply Dashboard::Command(const std::string& body) {
   }
   if (type == "speed") {
     double v = 1;
-    if (!Number(j, "value", 0.05, 20.0, v, why)) return Reply(422, why);
+    if (!Number(j, "value", kMinSpeed, kMaxSpeed, v, why)) return Reply(422, why);
     m.speed = v;
     return Reply(200, "speed set");
   }
@@ -382,58 +445,62 @@ std::string Dashboard::State() const {
 
 bool Dashboard::Start(std::string* error) {
   Impl& m = *impl_;
-  httplib::Server& s = m.server;
-  s.set_payload_max_length(kMaxBody * 4);
-  if (!s.set_mount_point("/", m.options.web_dir)) {
-    if (error)
-      *error =
-          "the page is missing: no folder " + m.options.web_dir + " (was the front end built?)";
+  if (m.http) {
+    if (error) *error = "the dashboard was started already";
     return false;
   }
-  s.set_file_extension_and_mimetype_mapping("js", "text/javascript");
-  s.set_file_extension_and_mimetype_mapping("mjs", "text/javascript");
-  s.Get("/api/info", [this](const httplib::Request&, httplib::Response& res) {
-    res.set_content(Info(), "application/json");
-  });
-  s.Post("/api/command", [this](const httplib::Request& req, httplib::Response& res) {
+  detail::HttpConfig config;
+  config.host = m.options.host;
+  config.port = m.options.port;
+  config.allowed_hosts = m.options.allowed_hosts;
+  config.max_connections = m.options.max_connections;
+  config.max_streams = m.options.max_streams;
+  config.request_timeout_ms = m.options.request_timeout_ms;
+  config.idle_timeout_ms = m.options.idle_timeout_ms;
+  config.max_body = kMaxCommandBytes;
+  m.http = std::make_unique<detail::HttpServer>(config);
+  detail::HttpServer& s = *m.http;
+  // The page's files, read once; index.html gets the token the commands must carry.
+  for (const WebFile& f : kWebFiles) {
+    std::string body;
+    const std::string file = m.options.web_dir + "/" + f.file;
+    if (!ReadFile(file, body)) {
+      if (error) *error = "the page is missing: no file " + file + " (was the front end built?)";
+      return false;
+    }
+    if (std::string_view(f.file) == "index.html") {
+      const std::size_t at = body.find(kTokenSlot);
+      if (at == std::string::npos) {
+        if (error) *error = file + " has no " + kTokenSlot + " for the token";
+        return false;
+      }
+      body.replace(at, std::strlen(kTokenSlot),
+                   "<meta name=\"rtlplan-token\" content=\"" + s.token() + "\">");
+    }
+    s.AddFile(f.path, std::move(body), f.mime);
+  }
+  s.AddJson("/api/info", [this] { return Info(); });
+  s.AddCommand("/api/command", [this](const std::string& body) {
     CommandReply r;
     try {
-      r = Command(req.body);
+      r = Command(body);
     } catch (const std::exception& e) {  // nothing a client sends may take the server down
       r = Reply(400, std::string("bad command: ") + e.what());
     }
-    res.status = r.status;
-    res.set_content(r.message, "application/json");
+    return detail::HttpReply{r.status, r.message};
   });
-  s.Get("/api/stream", [this](const httplib::Request&, httplib::Response& res) {
-    res.set_header("Cache-Control", "no-cache");
-    auto last = std::make_shared<std::uint64_t>(0);
-    res.set_chunked_content_provider(
-        "text/event-stream", [this, last](std::size_t, httplib::DataSink& sink) {
-          Impl& im = *impl_;
-          std::unique_lock<std::mutex> lock(im.state_mutex);
-          im.state_changed.wait_for(lock, std::chrono::milliseconds(500),
-                                    [&] { return im.state_seq != *last || im.stop; });
-          if (im.stop) return false;
-          *last = im.state_seq;
-          const std::string msg = "data: " + im.state_text + "\n\n";
-          lock.unlock();
-          return sink.write(msg.data(), msg.size());
-        });
+  s.AddEventStream("/api/stream", [&m](std::uint64_t& seq, std::string& text) {
+    std::unique_lock<std::mutex> lock(m.state_mutex);
+    m.state_changed.wait_for(lock, std::chrono::milliseconds(100),
+                             [&] { return m.state_seq != seq || m.stop; });
+    if (m.state_seq == seq || m.state_text == "{}") return false;
+    seq = m.state_seq;
+    text = m.state_text;
+    return true;
   });
-  s.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
-    res.status = 500;
-    res.set_content("{\"ok\": false, \"message\": \"internal error\"}", "application/json");
-  });
-  m.bound_port = m.options.port == 0
-                     ? s.bind_to_any_port(m.options.host)
-                     : (s.bind_to_port(m.options.host, m.options.port) ? m.options.port : -1);
-  if (m.bound_port < 0) {
-    if (error) *error = "cannot listen on " + m.options.host + ":" + std::to_string(m.options.port);
-    return false;
-  }
+  if (!s.Start(error)) return false;
+  m.bound_port = s.port();
   m.loop = std::thread([&m] { m.Loop(); });
-  m.http = std::thread([&s] { s.listen_after_bind(); });
   // Wait for the first state, so that a client that connects at once sees one.
   for (int i = 0; i < 200 && State() == "{}"; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -446,8 +513,7 @@ void Dashboard::Stop() {
   Impl& m = *impl_;
   m.stop = true;
   m.state_changed.notify_all();
-  m.server.stop();
-  if (m.http.joinable()) m.http.join();
+  if (m.http) m.http->Stop();
   if (m.loop.joinable()) m.loop.join();
 }
 

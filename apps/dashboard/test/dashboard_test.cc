@@ -1,32 +1,37 @@
 // The dashboard's server: the page and its data are served, commands are checked
 // (malformed, oversized, unknown, out of range: 4xx with a message, and the loop
-// goes on), a good command reaches the world, and the stream streams.
+// goes on), a good command reaches the world, the stream streams, and bad serve
+// options are refused before anything runs. The hostile clients are in
+// hostile_client_test.cc.
 #include "rtlplan/dashboard/dashboard.h"
 
 #include <gtest/gtest.h>
 #include <httplib.h>
 
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <thread>
 
-#include "rtlplan/testing/testing.h"
+#include "test_server.h"
 
 namespace rtlplan::dashboard {
 namespace {
 
-std::unique_ptr<Dashboard> Serve() {
-  auto sc = runtime::LoadScenarioFile((testing::SourceDir() / "examples/whiteboard.yaml").string());
-  EXPECT_TRUE(sc.ok());
-  auto runner = runtime::Runner::Create(sc.value());
-  EXPECT_TRUE(runner.ok());
-  ServeOptions o;
-  o.port = 0;
-  o.speed = 5.0;
-  auto d = std::make_unique<Dashboard>(std::move(runner).value(), o);
-  std::string error;
-  EXPECT_TRUE(d->Start(&error)) << error;
-  return d;
+using test::Serve;
+
+// Stains drawn within 1 cm of (x, y) in the latest state.
+int StainsAt(const Dashboard& d, double x, double y) {
+  const auto s = nlohmann::json::parse(d.State(), nullptr, false);
+  int n = 0;
+  if (!s.is_object() || !s.contains("visuals")) return 0;
+  for (const auto& v : s["visuals"])
+    if (v["name"] == "stain" &&
+        std::hypot(v["p"][0].get<double>() - x, v["p"][1].get<double>() - y) < 0.01)
+      ++n;
+  return n;
 }
 
 TEST(Dashboard, ChecksEveryCommand) {
@@ -40,7 +45,7 @@ TEST(Dashboard, ChecksEveryCommand) {
       {"{not json", 400, "invalid JSON"},
       {"[1, 2]", 400, "'type'"},
       {R"({"type": "teleport"})", 400, "unknown command type 'teleport'"},
-      {std::string(5000, ' ') + "{}", 413, "at most 4096 bytes"},
+      {std::string(17000, ' ') + "{}", 413, "at most 16384 bytes"},
       {R"({"type": "stain", "at": [3.0, 0.0]})", 422, "on the board"},
       {R"({"type": "stain", "at": [0.4]})", 422, "list of 2 numbers"},
       {R"({"type": "stain", "at": [0.4, 0.1], "radius": 7})", 422, "'radius' must lie in"},
@@ -48,6 +53,11 @@ TEST(Dashboard, ChecksEveryCommand) {
       {R"({"type": "set", "name": "weather", "value": true})", 422, "not an observation"},
       {R"({"type": "set", "name": "left", "value": "yes"})", 422, "true, false or null"},
       {R"({"type": "speed", "value": 1000})", 422, "must lie in"},
+      {R"({"type": "speed", "value": 0})", 422, "must lie in [0.05, 20]"},
+      {R"({"type": "speed", "value": -1})", 422, "must lie in [0.05, 20]"},
+      {R"({"type": "speed", "value": 1e999})", 400, "number overflow"},
+      {R"({"type": "speed", "value": "fast"})", 422, "must be a number"},
+      {R"({"type": "speed"})", 422, "is required"},
       {R"({"type": "choose", "value": "sideways"})", 422, "left or right"},
   };
   for (const Case& c : cases) {
@@ -55,12 +65,14 @@ TEST(Dashboard, ChecksEveryCommand) {
     EXPECT_EQ(r.status, c.status) << c.body.substr(0, 60) << " -> " << r.message;
     EXPECT_NE(r.message.find(c.says), std::string::npos) << r.message;
   }
-  // Still alive and well: a good command goes through and reaches the world.
+  // Still alive and well: a good command goes through and reaches the world: a
+  // stain is drawn where it was dropped (the scenario has none there).
+  EXPECT_EQ(StainsAt(*d, 0.45, -0.2), 0);
   EXPECT_EQ(d->Command(R"({"type": "stain", "at": [0.45, -0.2], "radius": 0.03})").status, 200);
   bool seen = false;
   for (int i = 0; i < 200 && !seen; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    seen = d->State().find("\"stain\"") != std::string::npos;
+    seen = StainsAt(*d, 0.45, -0.2) == 1;
   }
   EXPECT_TRUE(seen);
   EXPECT_EQ(d->Command(R"({"type": "set", "name": "left", "value": false})").status, 200);
@@ -86,18 +98,32 @@ TEST(Dashboard, ServesThePageTheInfoAndTheStreamOverHttp) {
   const auto j = nlohmann::json::parse(info->body);
   EXPECT_EQ(j["observations"].size(), 4u);
   EXPECT_GT(j["automaton"]["states"].get<int>(), 0);
-  // Over HTTP, a bad command is a 4xx, a good one 200.
-  const auto bad = client.Post("/api/command", "{\"type\": 3}", "application/json");
+  // Over HTTP, with the page's token, a bad command is a 4xx, a good one 200; the
+  // speed is range-checked there too.
+  const std::string token = test::PageToken(d->port());
+  ASSERT_EQ(token.size(), 32u);
+  const httplib::Headers with_token = {{"X-Rtlplan-Token", token}};
+  const auto bad = client.Post("/api/command", with_token, "{\"type\": 3}", "application/json");
   ASSERT_TRUE(bad);
   EXPECT_EQ(bad->status, 400);
-  const auto good =
-      client.Post("/api/command", R"({"type": "push", "force": [0, 10, 0]})", "application/json");
+  const std::vector<std::pair<std::string, int>> speeds = {
+      {R"({"type": "speed", "value": 0})", 422},
+      {R"({"type": "speed", "value": -2})", 422},
+      {R"({"type": "speed", "value": 1e400})", 400},  // no JSON double holds it
+  };
+  for (const auto& [speed, status] : speeds) {
+    const auto r = client.Post("/api/command", with_token, speed, "application/json");
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, status) << speed << " -> " << r->body;
+  }
+  const auto good = client.Post("/api/command", with_token,
+                                R"({"type": "push", "force": [0, 10, 0]})", "application/json");
   ASSERT_TRUE(good);
   EXPECT_EQ(good->status, 200);
   // The stream: read until two messages came.
   int messages = 0;
   std::string buffer;
-  client.Get("/api/stream", [&](const char* data, std::size_t n) {
+  client.Get("/api/stream?token=" + token, [&](const char* data, std::size_t n) {
     buffer.append(data, n);
     std::size_t at;
     while ((at = buffer.find("\n\n")) != std::string::npos) {
@@ -114,6 +140,61 @@ TEST(Dashboard, ServesThePageTheInfoAndTheStreamOverHttp) {
   });
   EXPECT_GE(messages, 2);
   d->Stop();
+}
+
+TEST(Dashboard, RefusesServeOptionsThatWouldFreezeOrMislead) {
+  // Issue 13: --speed 0, negative or NaN froze the loop; --port 99999 printed 99999
+  // and listened elsewhere.
+  struct Case {
+    ServeOptions options;
+    std::string says;
+  };
+  const auto with = [](auto change) {
+    ServeOptions o = test::TestOptions();
+    change(o);
+    return o;
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::vector<Case> cases = {
+      {with([](ServeOptions& o) { o.speed = 0; }), "speed must lie in [0.05, 20], got 0"},
+      {with([](ServeOptions& o) { o.speed = -1; }), "speed must lie in [0.05, 20], got -1"},
+      {with([&](ServeOptions& o) { o.speed = nan; }), "speed must lie in [0.05, 20], got nan"},
+      {with([&](ServeOptions& o) { o.speed = inf; }), "speed must lie in [0.05, 20], got inf"},
+      {with([](ServeOptions& o) { o.speed = 21; }), "speed must lie in [0.05, 20], got 21"},
+      {with([](ServeOptions& o) { o.port = 99999; }), "port must lie in [0, 65535], got 99999"},
+      {with([](ServeOptions& o) { o.port = -1; }), "port must lie in [0, 65535], got -1"},
+      {with([](ServeOptions& o) { o.host = ""; }), "host must be an address"},
+      {with([](ServeOptions& o) { o.host = "127.0.0.1 evil"; }), "host must be an address"},
+      {with([](ServeOptions& o) { o.allowed_hosts = {"a\r\nb"}; }), "allowed host"},
+      {with([](ServeOptions& o) { o.frame_rate = 0; }), "frame_rate must lie in [1, 120]"},
+      {with([](ServeOptions& o) { o.max_streams = 0; }), "max_streams must lie in [1, 1024]"},
+      {with([](ServeOptions& o) { o.max_connections = 0; }), "max_connections must lie"},
+      {with([](ServeOptions& o) { o.request_timeout_ms = 0; }), "request_timeout_ms must lie"},
+      {with([](ServeOptions& o) { o.idle_timeout_ms = -5; }), "idle_timeout_ms must lie"},
+  };
+  for (const Case& c : cases) {
+    EXPECT_NE(CheckServeOptions(c.options).find(c.says), std::string::npos)
+        << CheckServeOptions(c.options);
+    // The second front end is protected too: the dashboard itself refuses them.
+    try {
+      Dashboard d(test::WhiteboardRunner(), c.options);
+      ADD_FAILURE() << "accepted: " << c.says;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("Dashboard: " + c.says), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(CheckServeOptions(test::TestOptions()), "");
+  EXPECT_EQ(CheckServeOptions(ServeOptions{}), "");
+}
+
+TEST(Dashboard, StartFailsWithAMessageWhenThePageIsMissing) {
+  ServeOptions o = test::TestOptions();
+  o.web_dir = (testing::SourceDir() / "no-such-folder").string();
+  Dashboard d(test::WhiteboardRunner(), o);
+  std::string error;
+  EXPECT_FALSE(d.Start(&error));
+  EXPECT_NE(error.find("the page is missing"), std::string::npos) << error;
 }
 
 }  // namespace

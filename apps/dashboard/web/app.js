@@ -1,15 +1,20 @@
 // The rtlplan dashboard: a three.js view of the arm and its world, controls for
 // every observation of the spec, the automaton with the plan, live plots and the
-// event log. State arrives by server-sent events; commands go out as JSON POSTs.
-import * as THREE from 'three';
+// event log. State arrives by server-sent events; commands go out as JSON POSTs,
+// each with the token the server put in this page. Text from the spec goes into
+// the page as text (textContent, or escaped in SVG markup), never as markup.
+// No inline script (the Content-Security-Policy allows only this origin's files).
+import * as THREE from './three.module.js';
 
 const $ = (id) => document.getElementById(id);
+const token = document.querySelector('meta[name="rtlplan-token"]').content;
+const escapeXml = (s) => String(s).replace(/[&<>"']/g, (c) => `&#${c.charCodeAt(0)};`);
 const info = await (await fetch('api/info')).json();
 $('scenario').textContent = `${info.scenario || info.world} — ${info.plant}`;
 
 // --- Commands ------------------------------------------------------------------
 async function command(body) {
-  const r = await fetch('api/command', { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body) });
+  const r = await fetch('api/command', { method: 'POST', headers: { 'Content-Type': 'application/json', 'X-Rtlplan-Token': token }, body: JSON.stringify(body) });
   const reply = await r.json();
   if (!r.ok) addLog(`command refused (${r.status}): ${reply.message}`);
   return reply;
@@ -21,7 +26,12 @@ for (const o of info.observations) {
   const row = document.createElement('div');
   row.className = 'obs';
   row.title = o.description;
-  row.innerHTML = `<span>${o.name}</span><span class="value">?</span>`;
+  const name = document.createElement('span');
+  name.textContent = o.name;
+  const value = document.createElement('span');
+  value.className = 'value';
+  value.textContent = '?';
+  row.append(name, value);
   const buttons = document.createElement('span');
   for (const [label, value] of [['auto', null], ['true', true], ['false', false]]) {
     const b = document.createElement('button');
@@ -180,8 +190,8 @@ function drawAutomaton(state) {
     if (restricted && !enabled.has(key)) continue;
     const [x1, y1] = pos(e.from), [x2, y2] = pos(e.to);
     const colour = onPlan.has(key) ? '#d02020' : enabled.has(key) ? '#888' : '#ddd';
-    if (e.from === e.to) out += `<circle cx="${x1 * 1.12}" cy="${y1 * 1.12}" r="7" fill="none" stroke="${colour}"><title>${e.label}</title></circle>`;
-    else out += `<line x1="${x1}" y1="${y1}" x2="${x2}" y2="${y2}" stroke="${colour}" stroke-width="${onPlan.has(key) ? 2 : 0.7}"><title>${e.label}</title></line>`;
+    if (e.from === e.to) out += `<circle cx="${x1 * 1.12}" cy="${y1 * 1.12}" r="7" fill="none" stroke="${colour}"><title>${escapeXml(e.label)}</title></circle>`;
+    else out += `<line x1="${x1}" y1="${y1}" x2="${x2}" y2="${y2}" stroke="${colour}" stroke-width="${onPlan.has(key) ? 2 : 0.7}"><title>${escapeXml(e.label)}</title></line>`;
   }
   for (let s = 0; s < n; ++s) {
     const [x, y] = pos(s);
@@ -224,7 +234,7 @@ function addLog(text) {
 
 // --- The stream -------------------------------------------------------------------
 let last = null, drawnVisuals = '';
-const events = new EventSource('api/stream');
+const events = new EventSource(`api/stream?token=${encodeURIComponent(token)}`);
 events.onopen = () => { $('connection').textContent = 'connected'; $('connection').className = 'good'; };
 events.onerror = () => { $('connection').textContent = 'disconnected'; $('connection').className = 'bad'; };
 events.onmessage = (msg) => {

@@ -4,35 +4,70 @@
 /// (pause, step, slower, faster, reset) in its own thread, and an HTTP server for
 /// the page and its data.
 ///
-///     GET  /                 the page (and its scripts, three.js among them)
-///     GET  /api/info         the scenario: observations, behaviours, the automaton
-///     GET  /api/stream       server-sent events: the state, about 30 times a second
-///     POST /api/command      one JSON command, e.g. {"type": "stain", "at": [0.45, 0.2]}
+///     GET  /                    the page, with the server's token in it (and its
+///                               scripts: app.js, three.module.js, three.core.js; style.css)
+///     GET  /api/info            the scenario: observations, behaviours, the automaton
+///     GET  /api/stream?token=T  server-sent events: the state, about 30 times a second
+///     POST /api/command         one JSON command, e.g. {"type": "stain", "at": [0.45, 0.2]}
 ///
 /// Commands: `set` {name, value: true|false|null} overrides an observation of the
 /// spec (null hands it back to the world); `stain` {at: [x, y], radius}; `push`
 /// {force: [fx, fy, fz], duration}; `drop_eraser`; `choose` / `gesture` / `person`
 /// {value}; `dry_towel`; `pause`; `resume`; `step` {seconds}; `speed` {value}; `reset`.
-/// Every request is checked: a body over 4 KiB is 413, malformed JSON or an unknown
-/// type 400, a value out of range or one the world refuses 422 — each with a
-/// message; nothing a client sends reaches the loop unchecked. The loop and the
-/// server share only the command queue and the latest state text.
+/// Every command is checked: a body over kMaxCommandBytes (16 KiB) is 413, however
+/// it is sent (chunked too: it is never read past the cap); malformed JSON or an
+/// unknown type 400, a value out of range or one the world refuses 422 — each with
+/// a JSON message; nothing a client sends reaches the loop unchecked. The loop and
+/// the server share only the command queue and the latest state text.
+///
+/// Over HTTP, only the page itself may drive the loop: a request must name one of
+/// the server's hosts (127.0.0.1, localhost, [::1], the host it listens on, or
+/// ServeOptions::allowed_hosts, with the port) or it is 421 (DNS rebinding); an
+/// Origin or Sec-Fetch-Site from another site is 403; a command must be
+/// `Content-Type: application/json` (else 415) and carry the per-server random
+/// token the page is served with, in `X-Rtlplan-Token` (else 403); a bad
+/// Content-Length or Transfer-Encoding is 400. Only the page's files are served,
+/// each with its MIME type (anything else is 404), with X-Frame-Options: DENY, a
+/// strict Content-Security-Policy, X-Content-Type-Options: nosniff and
+/// Referrer-Policy: no-referrer. Event streams do not hold the request threads:
+/// at most max_streams at once (beyond, 503 with a message), and at most
+/// max_connections request connections (beyond, 503), each request read whole
+/// within request_timeout_ms (else 408, and the connection is dropped). See
+/// src/http_server.h for the design.
+///
 /// Listens on 127.0.0.1 unless told otherwise.
-/// Allocates: yes (the server side).  Throws: std::runtime_error when it cannot bind.
+/// Allocates: yes (the server side).  Throws: see the constructor and Start.
+#include <cstddef>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "rtlplan/runtime/runner.h"
 
 namespace rtlplan::dashboard {
 
+/// Bounds of ServeOptions::speed and of the `speed` command: simulated s per wall s.
+inline constexpr double kMinSpeed = 0.05;
+inline constexpr double kMaxSpeed = 20.0;
+/// The largest command body accepted, bytes (16 KiB).
+inline constexpr std::size_t kMaxCommandBytes = 16384;
+
 struct ServeOptions {
-  std::string host = "127.0.0.1";
-  int port = 8080;           ///< 0: any free port
-  std::string web_dir;       ///< the built page; empty: the one this build made
-  double speed = 1.0;        ///< simulated seconds per wall second
-  double frame_rate = 30.0;  ///< state messages per second
+  std::string host = "127.0.0.1";  ///< address to listen on
+  int port = 8080;                 ///< 0: any free port; else 1..65535
+  std::string web_dir;             ///< the built page; empty: the one this build made
+  double speed = 1.0;              ///< simulated seconds per wall second, [kMinSpeed, kMaxSpeed]
+  double frame_rate = 30.0;        ///< state messages per second, [1, 120]
+  std::vector<std::string> allowed_hosts;  ///< more names to answer to (Host), e.g. "myhost"
+  int max_connections = 64;                ///< request connections at once, [1, 1024]; beyond: 503
+  int max_streams = 32;                    ///< event streams at once, [1, 1024]; beyond: 503
+  int request_timeout_ms = 5000;           ///< a request must arrive whole within, [100, 600000]
+  int idle_timeout_ms = 5000;              ///< keep-alive: the next request must start within, same
 };
+
+/// The first thing wrong with `options`, e.g. "speed must lie in [0.05, 20], got 0";
+/// empty if nothing is. Allocates.  Throws: no.
+std::string CheckServeOptions(const ServeOptions& options);
 
 /// The outcome of checking one command.
 struct CommandReply {
@@ -42,11 +77,13 @@ struct CommandReply {
 
 class Dashboard {
  public:
-  /// @throws std::runtime_error if the runner's scenario cannot start.
+  /// @throws std::invalid_argument if CheckServeOptions(options) finds a problem (its
+  /// message, after "Dashboard: "); std::runtime_error if the scenario cannot start.
   Dashboard(std::unique_ptr<runtime::Runner> runner, const ServeOptions& options);
   ~Dashboard();
 
-  /// Binds and starts serving in background threads; false (and why) if it cannot bind.
+  /// Loads the page, binds and starts serving in background threads; false (and why)
+  /// if the page is missing or it cannot bind. Call once.
   bool Start(std::string* error = nullptr);
   /// The port actually bound.
   int port() const noexcept;
