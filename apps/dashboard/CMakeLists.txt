@@ -53,4 +53,23 @@ if(RTLPLAN_BUILD_TESTS)
   else()
     message(STATUS "rtlplan: chromium or node missing, the dashboard's end-to-end test is not registered")
   endif()
+  # `rtlplan serve` refuses options that would freeze the loop or mislead (issue 13).
+  # Each case: name|argument|the message expected (a regular expression).
+  set(serve_rejects
+      "speed_zero|--speed=0|speed must lie in \\[0.05, 20\\], got 0"
+      "speed_negative|--speed=-1|speed must lie in \\[0.05, 20\\], got -1"
+      "speed_nan|--speed=nan|speed must lie in \\[0.05, 20\\], got nan"
+      "port_too_large|--port=99999|port must lie in \\[0, 65535\\], got 99999"
+      "bad_allowed_host|--allow-host=a b|allowed host must be")
+  foreach(case IN LISTS serve_rejects)
+    string(REPLACE "|" ";" parts "${case}")
+    list(GET parts 0 name)
+    list(GET parts 1 arg)
+    list(GET parts 2 expect)
+    add_test(NAME dashboard.serve_rejects_${name}
+             COMMAND ${CMAKE_COMMAND} -DRTLPLAN=$<TARGET_FILE:rtlplan>
+                     -DSCENARIO=${PROJECT_SOURCE_DIR}/examples/whiteboard.yaml "-DARGS=${arg}"
+                     "-DEXPECT=${expect}" -P ${CMAKE_CURRENT_SOURCE_DIR}/test/serve_rejects.cmake)
+    set_tests_properties(dashboard.serve_rejects_${name} PROPERTIES LABELS golden TIMEOUT 60)
+  endforeach()
 endif()

@@ -1,8 +1,11 @@
 // End to end in headless Chromium: serve the whiteboard scenario, load the page,
 // click the board to add a stain, and watch the robot reach it, wipe it, and go
-// back to the nominal wiping; the 3-D view must be rendered (not blank).
+// back to the nominal wiping; the 3-D view must be rendered (not blank). The page
+// runs under the server's Content-Security-Policy without a violation, and a page
+// of another origin in the same browser cannot drive the loop.
 //   node e2e.test.mjs RTLPLAN SCENARIO CHROMIUM SCREENSHOT
 import { spawn } from 'node:child_process';
+import { createServer } from 'node:http';
 import { chromium } from 'playwright-core';
 
 const [rtlplan, scenario, browserPath, screenshot] = process.argv.slice(2);
@@ -29,7 +32,10 @@ const browser = await chromium.launch({
 try {
   const page = await browser.newPage({ viewport: { width: 1400, height: 1000 } });
   page.on('pageerror', (e) => fail(`page error: ${e.message}`));
-  await page.goto(url);
+  page.on('console', (m) => { if (/Content.Security.Policy/i.test(m.text())) fail(`CSP violation: ${m.text()}`); });
+  const served = await page.goto(url);
+  const csp = served.headers()['content-security-policy'] || '';
+  if (!csp.includes("script-src 'self'") || served.headers()['x-frame-options'] !== 'DENY') fail(`the page lacks its security headers (CSP: ${csp})`);
   await page.waitForFunction(() => document.getElementById('connection').textContent === 'connected', null, { timeout: 20000 });
   // Wait for the robot to wipe first (the scenario starts on the left half).
   await page.waitForFunction(() => ['wleft', 'wright'].includes(document.getElementById('behaviour').textContent), null, { timeout: 20000 });
@@ -50,6 +56,25 @@ try {
     return i >= 0 && b.slice(i + 1).some((x) => x === 'wleft' || x === 'wright');
   }, null, { timeout: 60000 });
   console.log('e2e: back to the nominal wiping');
+  // Another site's page (served here on another loopback port, so that the browser
+  // sends its requests) posts commands: the server refuses them, the loop runs on.
+  const site = createServer((req, res) => { res.writeHead(200, { 'Content-Type': 'text/html' }); res.end('<!doctype html><title>another site</title>'); });
+  await new Promise((r) => site.listen(0, '127.0.0.1', r));
+  const other = await browser.newPage();
+  await other.goto(`http://127.0.0.1:${site.address().port}/`);
+  const tried = await other.evaluate(async (target) => {
+    const pause = '{"type": "pause"}';
+    const results = await Promise.allSettled([
+      fetch(`${target}api/command`, { method: 'POST', mode: 'no-cors', headers: { 'Content-Type': 'text/plain' }, body: pause }),
+      fetch(`${target}api/command`, { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: pause }),
+    ]);
+    return results.map((r) => (r.status === 'fulfilled' ? `${r.value.type} response` : 'rejected')).join(', ');
+  }, url);
+  await other.close();
+  site.close();
+  await new Promise((r) => setTimeout(r, 1000));
+  if (await page.evaluate(() => document.getElementById('pause').textContent) !== 'pause') fail('a page of another origin paused the loop');
+  console.log(`e2e: commands from another origin had no effect (what that page saw: ${tried})`);
   const colours = await page.evaluate(() => window.rtlplan.colours());
   console.log(`e2e: the 3-D view shows ${colours} distinct colours`);
   if (colours < 8) fail(`the 3-D view looks blank (${colours} colours)`);
