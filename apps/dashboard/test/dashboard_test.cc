@@ -46,6 +46,8 @@ TEST(Dashboard, ChecksEveryCommand) {
       {"[1, 2]", 400, "'type'"},
       {R"({"type": "teleport"})", 400, "unknown command type 'teleport'"},
       {std::string(17000, ' ') + "{}", 413, "at most 16384 bytes"},
+      {std::string(16000, '['), 400, "invalid JSON"},     // deep, within the cap
+      {"{\"type\": \"\xff\xfe\"}", 400, "invalid JSON"},  // not UTF-8, and quoted back
       {R"({"type": "stain", "at": [3.0, 0.0]})", 422, "on the board"},
       {R"({"type": "stain", "at": [0.4]})", 422, "list of 2 numbers"},
       {R"({"type": "stain", "at": [0.4, 0.1], "radius": 7})", 422, "'radius' must lie in"},
@@ -64,6 +66,7 @@ TEST(Dashboard, ChecksEveryCommand) {
     const CommandReply r = d->Command(c.body);
     EXPECT_EQ(r.status, c.status) << c.body.substr(0, 60) << " -> " << r.message;
     EXPECT_NE(r.message.find(c.says), std::string::npos) << r.message;
+    EXPECT_FALSE(nlohmann::json::parse(r.message, nullptr, false).is_discarded()) << r.message;
   }
   // Still alive and well: a good command goes through and reaches the world: a
   // stain is drawn where it was dropped (the scenario has none there).
