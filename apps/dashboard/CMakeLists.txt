@@ -48,6 +48,7 @@ if(RTLPLAN_BUILD_TESTS)
              COMMAND ${NODE_EXECUTABLE} ${web_src}/e2e.test.mjs $<TARGET_FILE:rtlplan>
                      ${PROJECT_SOURCE_DIR}/examples/whiteboard.yaml ${CHROMIUM_EXECUTABLE}
                      ${CMAKE_CURRENT_BINARY_DIR}/dashboard.png
+                     ${CMAKE_CURRENT_SOURCE_DIR}/test/data/hostile_names.yaml
              WORKING_DIRECTORY ${web_src})
     set_tests_properties(dashboard.e2e_stain_in_chromium PROPERTIES LABELS integration TIMEOUT 180)
   else()

@@ -2,27 +2,42 @@
 // click the board to add a stain, and watch the robot reach it, wipe it, and go
 // back to the nominal wiping; the 3-D view must be rendered (not blank). The page
 // runs under the server's Content-Security-Policy without a violation, and a page
-// of another origin in the same browser cannot drive the loop.
-//   node e2e.test.mjs RTLPLAN SCENARIO CHROMIUM SCREENSHOT
+// of another origin in the same browser cannot drive the loop. Then, served a spec
+// whose behaviour is named like markup, the page shows the name as text.
+//   node e2e.test.mjs RTLPLAN SCENARIO CHROMIUM SCREENSHOT [HOSTILE_NAMES_SCENARIO]
 import { spawn } from 'node:child_process';
 import { createServer } from 'node:http';
 import { chromium } from 'playwright-core';
 
-const [rtlplan, scenario, browserPath, screenshot] = process.argv.slice(2);
+const [rtlplan, scenario, browserPath, screenshot, hostileNames] = process.argv.slice(2);
 const fail = (why) => { console.error(`e2e: FAILED: ${why}`); process.exitCode = 1; };
 
-// The server, on a free port it reports.
-const server = spawn(rtlplan, ['serve', scenario, '--port', '0', '--speed', '2'], { stdio: ['ignore', 'pipe', 'inherit'] });
-const url = await new Promise((resolve, reject) => {
-  let out = '';
-  server.stdout.on('data', (d) => {
-    out += d;
-    const m = out.match(/http:\/\/[0-9.]+:\d+\//);
-    if (m) resolve(m[0]);
+// A server for `file`, on a free port it reports.
+async function serve(file) {
+  const child = spawn(rtlplan, ['serve', file, '--port', '0', '--speed', '2'], { stdio: ['ignore', 'pipe', 'inherit'] });
+  const at = await new Promise((resolve, reject) => {
+    let out = '';
+    child.stdout.on('data', (d) => {
+      out += d;
+      const m = out.match(/http:\/\/[0-9.]+:\d+\//);
+      if (m) resolve(m[0]);
+    });
+    child.on('exit', (code) => reject(new Error(`rtlplan serve exited with ${code}`)));
+    setTimeout(() => reject(new Error('rtlplan serve did not start')), 20000);
   });
-  server.on('exit', (code) => reject(new Error(`rtlplan serve exited with ${code}`)));
-  setTimeout(() => reject(new Error('rtlplan serve did not start')), 20000);
-});
+  return { child, at };
+}
+// Stops a server with SIGTERM, as Ctrl-C would.
+async function stop(child) {
+  const stopped = new Promise((r) => child.on('exit', () => r(true)));
+  child.kill('SIGTERM');
+  if (!await Promise.race([stopped, new Promise((r) => setTimeout(() => r(false), 5000))])) {
+    fail('rtlplan serve did not stop on SIGTERM');
+    child.kill('SIGKILL');
+  }
+}
+
+const { child: server, at: url } = await serve(scenario);
 console.log(`e2e: serving at ${url}`);
 
 const browser = await chromium.launch({
@@ -82,12 +97,31 @@ try {
   if (log < 3) fail('the event log is empty');
   await page.screenshot({ path: screenshot });
   console.log(`e2e: screenshot ${screenshot}`);
+  // A behaviour named "<img id=injected src=x>": in the labels as text, no element made of it.
+  if (hostileNames) {
+    const { child: other, at } = await serve(hostileNames);
+    try {
+      const names = await browser.newPage();
+      names.on('pageerror', (e) => fail(`page error: ${e.message}`));
+      await names.goto(at);
+      // The first state drawn: its handler writes the behaviour, then draws the automaton.
+      await names.waitForFunction(() => document.getElementById('behaviour').textContent !== '—', null, { timeout: 20000 });
+      await new Promise((r) => setTimeout(r, 500));
+      const seen = await names.evaluate(() => ({
+        injected: document.querySelectorAll('#injected, img').length,
+        shown: [...document.querySelectorAll('#automaton title')].some((t) => t.textContent.includes('<img id=injected src=x>')),
+      }));
+      if (seen.injected !== 0) fail('a name from the spec became markup in the page');
+      if (!seen.shown) fail('the markup-like name is not shown as text in the automaton');
+      console.log('e2e: a markup-like name from the spec is shown as text');
+    } finally {
+      await stop(other);
+    }
+  }
 } catch (e) {
   fail(e.message);
 } finally {
   await Promise.race([browser.close(), new Promise((r) => setTimeout(r, 5000))]);
-  server.kill('SIGTERM');
-  const stopped = await Promise.race([new Promise((r) => server.on('exit', () => r(true))), new Promise((r) => setTimeout(() => r(false), 5000))]);
-  if (!stopped) { fail('rtlplan serve did not stop on SIGTERM'); server.kill('SIGKILL'); }
+  await stop(server);
   process.exit(process.exitCode ?? 0);
 }
