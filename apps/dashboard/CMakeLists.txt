@@ -71,6 +71,6 @@ if(RTLPLAN_BUILD_TESTS)
              COMMAND ${CMAKE_COMMAND} -DRTLPLAN=$<TARGET_FILE:rtlplan>
                      -DSCENARIO=${PROJECT_SOURCE_DIR}/examples/whiteboard.yaml "-DARGS=${arg}"
                      "-DEXPECT=${expect}" -P ${CMAKE_CURRENT_SOURCE_DIR}/test/serve_rejects.cmake)
-    set_tests_properties(dashboard.serve_rejects_${name} PROPERTIES LABELS golden TIMEOUT 60)
+    set_tests_properties(dashboard.serve_rejects_${name} PROPERTIES LABELS unit TIMEOUT 60)
   endforeach()
 endif()

@@ -58,7 +58,7 @@ int OpenStream(int port, const std::string& token, RawReply* reply = nullptr) {
   return fd;
 }
 
-TEST(HostileClient, RefusesCommandsFromAnotherSite) {
+TEST(DashboardHostileClient, RefusesCommandsFromAnotherSite) {
   auto d = test::Serve();
   const int port = d->port();
   const std::string token = test::PageToken(port);
@@ -92,7 +92,7 @@ TEST(HostileClient, RefusesCommandsFromAnotherSite) {
   d->Stop();
 }
 
-TEST(HostileClient, RefusesHostNamesItWasNotStartedFor) {
+TEST(DashboardHostileClient, RefusesHostNamesItWasNotStartedFor) {
   ServeOptions o = test::TestOptions();
   o.allowed_hosts = {"robot.lab"};
   auto d = test::Serve(o);
@@ -123,7 +123,7 @@ TEST(HostileClient, RefusesHostNamesItWasNotStartedFor) {
   d->Stop();
 }
 
-TEST(HostileClient, RefusesCommandsThatAreNotJson) {
+TEST(DashboardHostileClient, RefusesCommandsThatAreNotJson) {
   auto d = test::Serve();
   const int port = d->port();
   const std::string token = test::PageToken(port);
@@ -142,7 +142,7 @@ TEST(HostileClient, RefusesCommandsThatAreNotJson) {
   d->Stop();
 }
 
-TEST(HostileClient, RefusesCommandsAndStreamsWithoutThePageToken) {
+TEST(DashboardHostileClient, RefusesCommandsAndStreamsWithoutThePageToken) {
   auto d = test::Serve();
   const int port = d->port();
   const std::string token = test::PageToken(port);
@@ -172,7 +172,7 @@ TEST(HostileClient, RefusesCommandsAndStreamsWithoutThePageToken) {
   d->Stop();
 }
 
-TEST(HostileClient, HeldEventStreamsLeaveTheServerFree) {
+TEST(DashboardHostileClient, HeldEventStreamsLeaveTheServerFree) {
   ServeOptions o = test::TestOptions();
   o.max_streams = 24;
   auto d = test::Serve(o);
@@ -216,7 +216,7 @@ TEST(HostileClient, HeldEventStreamsLeaveTheServerFree) {
   d->Stop();
 }
 
-TEST(HostileClient, SlowClientsDoNotStallTheServerAndAreDropped) {
+TEST(DashboardHostileClient, SlowClientsDoNotStallTheServerAndAreDropped) {
   ServeOptions o = test::TestOptions();
   o.request_timeout_ms = 1000;
   o.idle_timeout_ms = 1000;
@@ -270,7 +270,7 @@ TEST(HostileClient, SlowClientsDoNotStallTheServerAndAreDropped) {
   d->Stop();
 }
 
-TEST(HostileClient, RefusesConnectionsBeyondTheLimitAndRecovers) {
+TEST(DashboardHostileClient, RefusesConnectionsBeyondTheLimitAndRecovers) {
   ServeOptions o = test::TestOptions();
   o.max_connections = 4;
   auto d = test::Serve(o);
@@ -291,7 +291,7 @@ TEST(HostileClient, RefusesConnectionsBeyondTheLimitAndRecovers) {
   d->Stop();
 }
 
-TEST(HostileClient, RefusesAnOversizedBodyHoweverSentWithoutReadingItAll) {
+TEST(DashboardHostileClient, RefusesAnOversizedBodyHoweverSentWithoutReadingItAll) {
   auto d = test::Serve();
   const int port = d->port();
   const std::string token = test::PageToken(port);
@@ -345,7 +345,7 @@ TEST(HostileClient, RefusesAnOversizedBodyHoweverSentWithoutReadingItAll) {
   d->Stop();
 }
 
-TEST(HostileClient, RefusesAmbiguousFramingWith400) {
+TEST(DashboardHostileClient, RefusesAmbiguousFramingWith400) {
   auto d = test::Serve();
   const int port = d->port();
   const std::string token = test::PageToken(port);
@@ -399,7 +399,7 @@ TEST(HostileClient, RefusesAmbiguousFramingWith400) {
   d->Stop();
 }
 
-TEST(HostileClient, ServesOnlyThePagesFilesWithTheirTypes) {
+TEST(DashboardHostileClient, ServesOnlyThePagesFilesWithTheirTypes) {
   auto d = test::Serve();
   const int port = d->port();
   const std::string host = HostOf(port);
