@@ -25,7 +25,7 @@ add_custom_command(
   COMMENT "Building the dashboard's page (npm ci)")
 add_custom_target(dashboard_web ALL DEPENDS ${web_outputs})
 
-add_library(rtlplan_dashboard STATIC src/dashboard.cc)
+add_library(rtlplan_dashboard STATIC src/dashboard.cc src/http_server.cc)
 target_include_directories(rtlplan_dashboard PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(rtlplan_dashboard PRIVATE RTLPLAN_DASHBOARD_WEB_DIR="${web_out}")
 target_link_libraries(rtlplan_dashboard PUBLIC rtlplan::runtime
@@ -34,7 +34,7 @@ add_dependencies(rtlplan_dashboard dashboard_web)
 rtlplan_set_warnings(rtlplan_dashboard)
 
 if(RTLPLAN_BUILD_TESTS)
-  add_executable(dashboard_tests test/dashboard_test.cc)
+  add_executable(dashboard_tests test/dashboard_test.cc test/hostile_client_test.cc)
   target_link_libraries(dashboard_tests PRIVATE rtlplan_dashboard PkgConfig::HTTPLIB rtlplan::testing
                         GTest::gtest GTest::gtest_main)
   rtlplan_set_warnings(dashboard_tests)
@@ -48,9 +48,29 @@ if(RTLPLAN_BUILD_TESTS)
              COMMAND ${NODE_EXECUTABLE} ${web_src}/e2e.test.mjs $<TARGET_FILE:rtlplan>
                      ${PROJECT_SOURCE_DIR}/examples/whiteboard.yaml ${CHROMIUM_EXECUTABLE}
                      ${CMAKE_CURRENT_BINARY_DIR}/dashboard.png
+                     ${CMAKE_CURRENT_SOURCE_DIR}/test/data/hostile_names.yaml
              WORKING_DIRECTORY ${web_src})
     set_tests_properties(dashboard.e2e_stain_in_chromium PROPERTIES LABELS integration TIMEOUT 180)
   else()
     message(STATUS "rtlplan: chromium or node missing, the dashboard's end-to-end test is not registered")
   endif()
+  # `rtlplan serve` refuses options that would freeze the loop or mislead (issue 13).
+  # Each case: name|argument|the message expected (a regular expression).
+  set(serve_rejects
+      "speed_zero|--speed=0|speed must lie in \\[0.05, 20\\], got 0"
+      "speed_negative|--speed=-1|speed must lie in \\[0.05, 20\\], got -1"
+      "speed_nan|--speed=nan|speed must lie in \\[0.05, 20\\], got nan"
+      "port_too_large|--port=99999|port must lie in \\[0, 65535\\], got 99999"
+      "bad_allowed_host|--allow-host=a b|allowed host must be")
+  foreach(case IN LISTS serve_rejects)
+    string(REPLACE "|" ";" parts "${case}")
+    list(GET parts 0 name)
+    list(GET parts 1 arg)
+    list(GET parts 2 expect)
+    add_test(NAME dashboard.serve_rejects_${name}
+             COMMAND ${CMAKE_COMMAND} -DRTLPLAN=$<TARGET_FILE:rtlplan>
+                     -DSCENARIO=${PROJECT_SOURCE_DIR}/examples/whiteboard.yaml "-DARGS=${arg}"
+                     "-DEXPECT=${expect}" -P ${CMAKE_CURRENT_SOURCE_DIR}/test/serve_rejects.cmake)
+    set_tests_properties(dashboard.serve_rejects_${name} PROPERTIES LABELS unit TIMEOUT 60)
+  endforeach()
 endif()
