@@ -50,7 +50,9 @@ if(RTLPLAN_BUILD_TESTS)
                      ${CMAKE_CURRENT_BINARY_DIR}/dashboard.png
                      ${CMAKE_CURRENT_SOURCE_DIR}/test/data/hostile_names.yaml
              WORKING_DIRECTORY ${web_src})
-    set_tests_properties(dashboard.e2e_stain_in_chromium PROPERTIES LABELS integration TIMEOUT 180)
+    # Paced in real time: run alone, so that other tests do not load the machine meanwhile.
+    set_tests_properties(dashboard.e2e_stain_in_chromium PROPERTIES LABELS integration TIMEOUT 300
+                         RUN_SERIAL TRUE)
   else()
     message(STATUS "rtlplan: chromium or node missing, the dashboard's end-to-end test is not registered")
   endif()

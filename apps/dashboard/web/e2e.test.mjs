@@ -51,9 +51,9 @@ try {
   const served = await page.goto(url);
   const csp = served.headers()['content-security-policy'] || '';
   if (!csp.includes("script-src 'self'") || served.headers()['x-frame-options'] !== 'DENY') fail(`the page lacks its security headers (CSP: ${csp})`);
-  await page.waitForFunction(() => document.getElementById('connection').textContent === 'connected', null, { timeout: 20000 });
+  await page.waitForFunction(() => document.getElementById('connection').textContent === 'connected', null, { timeout: 120000 });
   // Wait for the robot to wipe first (the scenario starts on the left half).
-  await page.waitForFunction(() => ['wleft', 'wright'].includes(document.getElementById('behaviour').textContent), null, { timeout: 20000 });
+  await page.waitForFunction(() => ['wleft', 'wright'].includes(document.getElementById('behaviour').textContent), null, { timeout: 120000 });
   const before = await page.evaluate(() => document.getElementById('behaviour').textContent);
   console.log(`e2e: wiping (${before})`);
   // Click the board: a stain on the other side of the board from the tool.
@@ -61,15 +61,15 @@ try {
   await page.mouse.click(at.x, at.y);
   console.log(`e2e: clicked the board at (${Math.round(at.x)}, ${Math.round(at.y)})`);
   // Reach the stain, wipe it, go back to wiping.
-  await page.waitForFunction(() => window.rtlplan.behaviours.includes('sp'), null, { timeout: 30000 });
+  await page.waitForFunction(() => window.rtlplan.behaviours.includes('sp'), null, { timeout: 90000 });
   console.log('e2e: reaching the stain (sp)');
-  await page.waitForFunction(() => window.rtlplan.behaviours.includes('wstain'), null, { timeout: 30000 });
+  await page.waitForFunction(() => window.rtlplan.behaviours.includes('wstain'), null, { timeout: 90000 });
   console.log('e2e: wiping the stain (wstain)');
   await page.waitForFunction(() => {
     const b = window.rtlplan.behaviours;
     const i = b.lastIndexOf('wstain');
     return i >= 0 && b.slice(i + 1).some((x) => x === 'wleft' || x === 'wright');
-  }, null, { timeout: 60000 });
+  }, null, { timeout: 120000 });
   console.log('e2e: back to the nominal wiping');
   // Another site's page (served here on another loopback port, so that the browser
   // sends its requests) posts commands: the server refuses them, the loop runs on.
@@ -105,7 +105,7 @@ try {
       names.on('pageerror', (e) => fail(`page error: ${e.message}`));
       await names.goto(at);
       // The first state drawn: its handler writes the behaviour, then draws the automaton.
-      await names.waitForFunction(() => document.getElementById('behaviour').textContent !== '—', null, { timeout: 20000 });
+      await names.waitForFunction(() => document.getElementById('behaviour').textContent !== '—', null, { timeout: 120000 });
       await new Promise((r) => setTimeout(r, 500));
       const seen = await names.evaluate(() => ({
         injected: document.querySelectorAll('#injected, img').length,

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "rtlplan/testing/testing.h"
+
 namespace rtlplan {
 namespace {
 
@@ -28,7 +30,7 @@ TEST(ThrowUnless, MessageNamesFunctionConditionAndValues) {
 
 TEST(ThrowUnless, WithoutValues) {
   auto f = [] { RTLPLAN_THROW_UNLESS(1 + 1 == 3); };
-  EXPECT_THROW(f(), std::invalid_argument);
+  RTLPLAN_EXPECT_THROW_MESSAGE(f(), std::invalid_argument, "condition '1 + 1 == 3' failed");
 }
 
 TEST(DemandDeathTest, AbortsWithTheCondition) {

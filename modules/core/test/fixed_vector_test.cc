@@ -55,7 +55,7 @@ TEST(Result, OkNeedsAValueAndNoErrors) {
   EXPECT_TRUE(Result<int>(3, {warning}).ok());
   Result<int> bad = Result<int>::Failure({Diagnostic{}});
   EXPECT_FALSE(bad.ok());
-  EXPECT_THROW((void)bad.value(), std::logic_error);
+  RTLPLAN_EXPECT_THROW_MESSAGE((void)bad.value(), std::logic_error, "Result: no value");
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "rtlplan/testing/testing.h"
+
 #include <cmath>
 
 #include "ds_test_util.h"
@@ -87,7 +89,7 @@ TEST(Mlp, ArraysRoundTripAndBadArraysAreRefused) {
   chain[2].shape = {64, 32};
   chain[2].data.resize(64 * 32);
   expect_error(chain, "does not match the previous layer");
-  EXPECT_THROW(Mlp(std::vector<Mlp::Layer>{}), std::invalid_argument);
+  RTLPLAN_EXPECT_THROW_MESSAGE(Mlp(std::vector<Mlp::Layer>{}), std::invalid_argument, "condition '!layers_.empty()' failed");
 }
 
 }  // namespace

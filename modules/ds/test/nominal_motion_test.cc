@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "rtlplan/testing/testing.h"
+
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -32,7 +34,7 @@ TEST(LinearAttractor, PointsAtTheGoalAndSaturates) {
   EXPECT_NEAR(near.x(), 0.1, 1e-12);
   EXPECT_NEAR(a.Velocity(Vec3(-1, 0, 0.2)).norm(), 0.25, 1e-12);
   EXPECT_FALSE(a.reference().periodic);
-  EXPECT_THROW(LinearAttractor(Vec3::Zero(), -1, 1), std::invalid_argument);
+  RTLPLAN_EXPECT_THROW_MESSAGE(LinearAttractor(Vec3::Zero(), -1, 1), std::invalid_argument, "condition 'gain > 0.0' failed (gain = -1)");
 }
 
 TEST(FourierCurve, FitsAClosedPathExactlyWithEnoughHarmonics) {

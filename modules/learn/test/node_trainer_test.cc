@@ -19,7 +19,7 @@ TEST(NodeTrainer, ShortTrainingLowersTheLossAndTracksTheDemo) {
   NodeTrainOptions o;
   o.phases = {{8, 150, 3e-3}};
   o.check_every = 25;
-  o.max_seconds = 8.0;
+  o.max_seconds = 0.0;  // bounded by the 150 iterations, never by the clock (issue 12)
   int calls = 0;
   const auto r = TrainNode(demos, o, [&](const NodeProgress& p) {
     ++calls;
@@ -32,6 +32,7 @@ TEST(NodeTrainer, ShortTrainingLowersTheLossAndTracksTheDemo) {
   }
   ASSERT_TRUE(r.ok()) << r.diagnostics()[0].message;
   EXPECT_EQ(calls, r.value().iterations);
+  EXPECT_EQ(r.value().iterations, 150);
   EXPECT_LT(r.value().last_loss, 0.5 * r.value().first_loss);
   // Loose: a few seconds of training follow the 1.9 m loop to within 5 % of its length
   // (an untrained network's rollout wanders off by tens of centimetres).

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "rtlplan/testing/testing.h"
+
 namespace rtlplan::learn {
 namespace {
 
@@ -36,7 +38,7 @@ TEST(Synthetic, DemosAreDeterministicClosedAndVaried) {
     EXPECT_GT(spread, 0.0005);
     EXPECT_LT(spread, 0.03);
   }
-  EXPECT_THROW(ParseMotionKind("juggle"), std::invalid_argument);
+  RTLPLAN_EXPECT_THROW_MESSAGE(ParseMotionKind("juggle"), std::invalid_argument, "unknown motion 'juggle' (known:");
 }
 
 TEST(Synthetic, BoardWipingIsInContactThenLifted) {

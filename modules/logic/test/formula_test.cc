@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "rtlplan/testing/testing.h"
+
 #include <thread>
 
 #include "rtlplan/logic/parser.h"
@@ -119,13 +121,13 @@ TEST(Formula, ThreadsBuildTheSameNodes) {
 }
 
 TEST(Formula, MakeChecksArity) {
-  EXPECT_THROW(F::Make(Op::kU, {F::Ap("a")}), std::invalid_argument);
+  RTLPLAN_EXPECT_THROW_MESSAGE(F::Make(Op::kU, {F::Ap("a")}), std::invalid_argument, "operator 'U' takes 2 operands, got 1");
   try {
     F::Make(Op::kG, {});
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "Formula::Make: operator 'G' takes 1 operands, got 0");
   }
-  EXPECT_THROW(F::Ap(""), std::invalid_argument);
+  RTLPLAN_EXPECT_THROW_MESSAGE(F::Ap(""), std::invalid_argument, "the name must not be empty");
   EXPECT_EQ(F::Make(Op::kAnd, {F::Ap("a"), F::Ap("b")}), F::And(F::Ap("a"), F::Ap("b")));
 }
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "rtlplan/testing/testing.h"
+
 #include "rtlplan/logic/parser.h"
 
 namespace rtlplan::logic {
@@ -52,7 +54,7 @@ TEST(Evaluate, AllPositions) {
 
 TEST(Evaluate, RejectsAnEmptyCycle) {
   LassoWord w;
-  EXPECT_THROW(Evaluate(Formula::True(), w), std::invalid_argument);
+  RTLPLAN_EXPECT_THROW_MESSAGE(Evaluate(Formula::True(), w), std::invalid_argument, "the word's cycle must not be empty");
 }
 
 TEST(Word, ParseAndPrintRoundTrip) {

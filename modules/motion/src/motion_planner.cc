@@ -50,6 +50,8 @@ void MotionPlanner::SetReach(const ReachTask& task, const Vec3& x, double t) {
   const double d = (x - task.target).norm();
   reach_deadline_ = task.deadline > 0.0 ? task.deadline : std::max(1e-3, d / task.speed);
   RTLPLAN_THROW_UNLESS(task.tightening > 0.0 && task.tightening <= 1.0, task.tightening);
+  RTLPLAN_THROW_UNLESS(task.disturbance >= 0.0 && task.disturbance < config_.max_speed,
+                       task.disturbance, config_.max_speed);
   reach_k_ = std::max(0.0, d - task.tightening * task.epsilon + task.margin);
 }
 
@@ -202,7 +204,7 @@ StepStatus MotionPlanner::Command(const Vec3& x, double t, Vec3& cmd, MotionOutp
     q.h.setConstant(2.0);
     q.g.setZero();
     q.a.row(0) = (-2.0 * d).transpose();  // ∂B/∂x · v + ∂B/∂t >= -γ B
-    q.lo[0] = -config_.barrier_gain * b - 2.0 * radius * gd;
+    q.lo[0] = -config_.barrier_gain * b - 2.0 * radius * gd + 2.0 * d.norm() * reach_.disturbance;
     q.hi[0] = qp::kInf;
     AddSafetyRows(q, first_safety, x, Vec3::Zero());
     q.lb.setConstant(-vmax);

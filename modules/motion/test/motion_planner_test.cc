@@ -203,10 +203,10 @@ TEST(MotionPlannerProperty, ReachWithLinearGammaAndPushes) {
 TEST(MotionPlanner, RejectsBadConfigurations) {
   MotionConfig c;
   c.alpha = 0;
-  EXPECT_THROW(MotionPlanner{c}, std::invalid_argument);
+  RTLPLAN_EXPECT_THROW_MESSAGE(MotionPlanner{c}, std::invalid_argument, "condition 'config_.alpha > 0.0' failed (config_.alpha = 0)");
   MotionConfig many;
   many.spheres.resize(kMaxBarriers + 1);
-  EXPECT_THROW(MotionPlanner{many}, std::invalid_argument);
+  RTLPLAN_EXPECT_THROW_MESSAGE(MotionPlanner{many}, std::invalid_argument, "(barriers = 9, kMaxBarriers = 8)");
 }
 
 }  // namespace

@@ -243,12 +243,16 @@ std::string Fixed(double v, int digits) {
 }  // namespace
 
 void WriteLog(const RunResult& r, const std::string& path, LogFormat format) {
+  const fs::path parent = fs::path(path).parent_path();
+  std::error_code ec;
+  if (!parent.empty()) fs::create_directories(parent, ec);
   std::ofstream out(path, std::ios::trunc);
   out.precision(6);
   if (format == LogFormat::kCsv) {
     out << "t,q1,q2,q3,q4,q5,q6,q7,x,y,z,xd_ref,yd_ref,zd_ref,behaviour,state,state_set,sigma_u,"
            "barrier,"
-           "stl_barrier,lyapunov,eta,contact_force,plan_status,qp_status,blending\n";
+           "stl_barrier,lyapunov,eta,contact_force,plan_status,qp_status,blending,x_star,y_star,"
+           "z_star\n";
     for (const LogRecord& rec : r.log) {
       out << rec.t;
       for (int i = 0; i < 7; ++i) out << "," << rec.q[i];
@@ -258,7 +262,7 @@ void WriteLog(const RunResult& r, const std::string& path, LogFormat format) {
           << rec.sigma_u << "," << (std::isfinite(rec.barrier) ? rec.barrier : 1e9) << ","
           << rec.stl_barrier << "," << rec.lyapunov << "," << rec.eta << "," << rec.contact_force
           << "," << int{rec.plan_status} << "," << int{rec.qp_status} << "," << int{rec.blending}
-          << "\n";
+          << "," << rec.target.x() << "," << rec.target.y() << "," << rec.target.z() << "\n";
     }
   } else {
     for (const LogRecord& rec : r.log) {
@@ -275,7 +279,8 @@ void WriteLog(const RunResult& r, const std::string& path, LogFormat format) {
           << ",\"stl_barrier\":" << rec.stl_barrier << ",\"lyapunov\":" << rec.lyapunov
           << ",\"eta\":" << rec.eta << ",\"contact_force\":" << rec.contact_force
           << ",\"plan_status\":" << int{rec.plan_status} << ",\"qp_status\":" << int{rec.qp_status}
-          << "}\n";
+          << ",\"blending\":" << (rec.blending ? "true" : "false") << ",\"target\":["
+          << rec.target.x() << "," << rec.target.y() << "," << rec.target.z() << "]}\n";
     }
   }
   if (!out) throw std::runtime_error(path + ": cannot write file");

@@ -27,15 +27,16 @@ std::vector<sim::WorldEvent> DrawRandomEvents(const RandomEvents& r, std::string
   std::mt19937_64 rng(r.seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<sim::WorldEvent> out;
-  // Times leave the first and last 5 % of the episode alone.
-  auto time = [&] { return duration * (0.05 + 0.9 * u(rng)); };
+  // Times leave the first 5 % and the last 25 % of the episode alone, so that what
+  // happens can be dealt with before the end (the verdicts judge the whole run).
+  auto time = [&] { return duration * (0.05 + 0.7 * u(rng)); };
   auto add = [&](sim::WorldEvent e) { out.push_back(std::move(e)); };
   const bool board = world == "whiteboard";
   for (int i = 0; i < r.stains && board; ++i) {
     sim::WorldEvent e;
     e.kind = sim::WorldEvent::Kind::kStain;
     e.t = time();
-    e.radius = 0.02 + 0.02 * u(rng);
+    e.radius = 0.02 + 0.01 * u(rng);  // what the wiping motion of the example covers
     e.position = Vec3(0.32 + 0.26 * u(rng), -0.4 + 0.8 * u(rng), 0.0);
     add(e);
   }

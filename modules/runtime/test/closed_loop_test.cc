@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <sstream>
 
 #include "rtlplan/runtime/report.h"
 #include "rtlplan/runtime/runner.h"
@@ -21,17 +22,49 @@ RunResult RunFile(const std::string& name, const RunOptions& options = {}) {
   return runner.value()->Run(options);
 }
 
+// Every verdict of the run holds; the failing ones are named, with the report.
 void ExpectClean(const RunResult& r, const std::string& what) {
-  if (!r.satisfied() || !r.deadlines_met() || r.min_barrier < -1e-6) {
+  if (!r.all_hold()) {
     const auto dir = std::filesystem::temp_directory_path() / "rtlplan_failed_run";
     std::cout << "report of the failed run: " << WriteReport(r, dir.string()) << "\n";
     WriteLog(r, (dir / "log.csv").string(), LogFormat::kCsv);
   }
-  EXPECT_TRUE(r.satisfied()) << what << "\n" << Summary(r);
-  EXPECT_TRUE(r.deadlines_met()) << what << "\n" << Summary(r);
-  EXPECT_GE(r.min_barrier, -1e-6) << what;
-  EXPECT_EQ(r.deadlock_ticks, 0) << what;
-  EXPECT_EQ(r.qp_infeasible, 0u) << what;
+  for (const Verdict& v : r.Verdicts()) EXPECT_TRUE(v.holds) << what << ": " << v.name << ": " << v.detail;
+}
+
+// The report's verdict figures agree with its own tables (issue 12: "STL deadlines
+// met: 1 of 1" printed above a table that said "interrupted").
+void ExpectReportConsistent(const RunResult& r, const std::string& what) {
+  const auto dir = std::filesystem::temp_directory_path() / "rtlplan_report_check";
+  const std::string md = testing::ReadFile(WriteReport(r, dir.string()));
+  // Rows of the reach table: met ones show a time and a margin.
+  const std::size_t table = md.find("## Reach tasks (STL)");
+  ASSERT_NE(table, std::string::npos);
+  const std::size_t end = md.find("\n## ", table + 1);
+  std::istringstream rows(md.substr(table, end - table));
+  std::string line;
+  int met = 0, judged = 0, rows_seen = 0;
+  while (std::getline(rows, line)) {
+    if (line.rfind("| ", 0) != 0 || line.find("| behaviour |") == 0) continue;
+    ++rows_seen;
+    if (line.find("not judged") != std::string::npos) continue;
+    ++judged;
+    if (line.find("missed") == std::string::npos) ++met;
+  }
+  EXPECT_EQ(rows_seen, static_cast<int>(r.reaches.size())) << what;
+  EXPECT_EQ(met, r.reaches_met()) << what;
+  EXPECT_EQ(judged, r.reaches_judged()) << what;
+  const std::string figures =
+      "| STL deadlines | " + std::string(r.deadlines_met() ? "**yes**" : "**no**") + " | " +
+      std::to_string(met) + " of " + std::to_string(judged) + " met";
+  EXPECT_NE(md.find(figures), std::string::npos) << what << ": " << figures;
+  // Pushes: the table's recovered rows and the verdict's count.
+  int recovered = 0;
+  for (const PushRecovery& p : r.pushes) recovered += p.recovered_at >= 0;
+  EXPECT_NE(md.find("| pushes recovered | " + std::string(recovered == static_cast<int>(r.pushes.size()) ? "**yes**" : "**no**") + " | " +
+                    std::to_string(recovered) + " of " + std::to_string(r.pushes.size())),
+            std::string::npos)
+      << what;
 }
 
 TEST(ClosedLoop, WhiteboardFig4) {
@@ -74,8 +107,9 @@ namespace {
 
 // Seeded random schedules: stains anywhere on the board, drops, pushes, changes of
 // mind (whiteboard); gestures, a person, dry towels, pushes (mannequin). Zero
-// violations: the spec holds on every trace, every deadline is met, every barrier
-// stays non-negative, every push is recovered from.
+// violations: every verdict of every run holds (the spec on the run's word, every
+// deadline met, every barrier non-negative, the world's goals, every push recovered
+// from), and each report's figures agree with its tables.
 void RandomSchedules(const std::string& file, RandomEvents random) {
   const testing::PropertyRun run(50);
   auto loaded = LoadScenarioFile((testing::SourceDir() / file).string());
@@ -93,21 +127,16 @@ void RandomSchedules(const std::string& file, RandomEvents random) {
     ASSERT_TRUE(r.ok()) << Render(r.diagnostics(), "");
     const RunResult res = r.value()->Run();
     std::string why = run.Reproduce(i) + "\n" + Summary(res);
-    if (!res.satisfied() || !res.deadlines_met())
-      why +=
-          "report: " +
-          WriteReport(
-              res,
-              (std::filesystem::temp_directory_path() / ("rtlplan_failed_" + sc.world)).string());
-    ASSERT_TRUE(res.satisfied()) << why;
-    ASSERT_TRUE(res.deadlines_met()) << why;
-    ASSERT_GE(res.min_barrier, -1e-6) << why;
-    ASSERT_EQ(res.deadlock_ticks, 0) << why;
-    ASSERT_EQ(res.qp_infeasible, 0u) << why;
-    for (const auto& p : res.pushes) {
-      // Pushes during a reach or a switch have nothing to return to; the rest must.
-      if (p.end < res.duration - 3.0) ++pushes;
+    if (!res.all_hold()) {
+      const auto dir = std::filesystem::temp_directory_path() / ("rtlplan_failed_" + sc.world);
+      why += "report: " + WriteReport(res, dir.string());
+      WriteLog(res, (dir / "log.csv").string(), LogFormat::kCsv);
     }
+    // Every verdict: the spec, deadlines, barriers, the planner, the QPs, the world's
+    // goals and every push recovered from.
+    for (const Verdict& v : res.Verdicts()) ASSERT_TRUE(v.holds) << v.name << ": " << v.detail << "\n" << why;
+    ExpectReportConsistent(res, why);
+    pushes += static_cast<int>(res.pushes.size());
     reaches += res.reaches_met();
   }
   EXPECT_GT(reaches, run.count());  // the schedules exercise the STL tasks

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "rtlplan/testing/testing.h"
+
 #include <random>
 
 #include "rtlplan/sim/kinematic_sim.h"
@@ -18,7 +20,7 @@ TEST(MujocoSim, MjcfKinematicsAgreeWithTheDhModel) {
   EXPECT_NE(xml.find("cone=\"elliptic\""), std::string::npos);
   EXPECT_NE(xml.find("solimp=\"0.01 0.95 0.001\""), std::string::npos);
   if (!MujocoAvailable()) {
-    EXPECT_THROW(MujocoSim{*world}, std::runtime_error);
+    RTLPLAN_EXPECT_THROW_MESSAGE(MujocoSim{*world}, std::runtime_error, "this build has no MuJoCo backend");
     GTEST_SKIP() << "built without MuJoCo";
   }
   MujocoSim sim(*world);

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "rtlplan/testing/testing.h"
+
 #include "rtlplan/automata/io.h"
 #include "rtlplan/automata/translate.h"
 #include "rtlplan/logic/parser.h"
@@ -181,7 +183,7 @@ TEST(Planner, RejectsBadConfigurationsWithAMessage) {
   }
   PlannerConfig twice = Config("G a", {"a"}, {});
   twice.uncontrollable = {twice.controllable[0]};
-  EXPECT_THROW(Planner{std::move(twice)}, std::invalid_argument);
+  RTLPLAN_EXPECT_THROW_MESSAGE(Planner{std::move(twice)}, std::invalid_argument, "uncontrollable proposition index 0 is out of range or listed twice");
 }
 
 TEST(Planner, ManyObservationsUseTheLazyCache) {

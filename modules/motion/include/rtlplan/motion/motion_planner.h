@@ -17,7 +17,8 @@
 ///   not cost the deadline) with γ(t) = k (e^{−t/τ} − e^{−t*/τ}) / (1 − e^{−t*/τ})
 ///   for t < t* (0 after) — or the linear γ(t) = k (1 − t/t*) of [19] —,
 ///   k = ‖p − x(0)‖ − ε' + margin, and t* = ‖x(0) − p‖ / v_u
-///   unless a deadline is given:  min ‖v‖²  s.t.  ∂B/∂x·v + ∂B/∂t ≥ −γ_B B, safety, speed.
+///   unless a deadline is given:  min ‖v‖²  s.t.  ∂B/∂x·v + ∂B/∂t ≥ −γ_B B + ‖∂B/∂x‖ δ,
+///   safety, speed (δ: the disturbance speed the reach withstands, see ReachTask).
 /// - Mixing (§IV-B.3): on a switch, ẋ_ref blends from the command at the switch to
 ///   the new behaviour's over Δt, once per switch; the blend is projected onto the
 ///   safety constraints, so the CBFs hold during it too — and, when the new
@@ -58,7 +59,7 @@ struct Sphere {
 
 struct MotionConfig {
   double alpha = 20.0;            ///< CLF rate α, 1/s
-  double lambda = 10.0;           ///< weight λ of the relaxation η
+  double lambda = 1000.0;         ///< weight λ of the relaxation η
   double barrier_gain = 5.0;      ///< γ of the safety and STL CBFs, 1/s
   double max_speed = 0.5;         ///< |ẋ_ref|_∞, m/s
   double mixing_duration = 0.67;  ///< Δt of the blend on a switch, s
@@ -77,6 +78,11 @@ struct ReachTask {
   bool linear = false;         ///< γ(t) = k (1 − t/t*) (Lindemann & Dimarogonas [19]) instead
   /// The barrier's tube ends at tightening·ε, not at ε: room for disturbances.
   double tightening = 0.5;
+  /// δ: the speed at which a disturbance (a push) may move the tool, m/s. The STL row
+  /// is made robust to it: ∂B/∂x·v + ∂B/∂t ≥ −γ_B B + ‖∂B/∂x‖ δ, so that B keeps
+  /// rising while something pushes the tool at up to δ (a 20 N push against the
+  /// impedance's 150 N·s/m moves it at 0.13 m/s).
+  double disturbance = 0.15;
 };
 
 enum class StepStatus : std::uint8_t { kOk, kRelaxed, kFallback };

@@ -21,8 +21,9 @@
 ///       - {t: 50, person: enter}             # mannequin: gesture: back|none, dry_towel: true
 ///     random: {seed: 1, stains: 2, drops: 1, pushes: 2, choices: 2, gestures: 1, persons: 1}
 ///
-/// Random events are drawn from the seed at load time (uniform times over the
-/// episode, places on the board), so a scenario and a seed are one fixed schedule.
+/// Random events are drawn from the seed at load time (uniform times between 5 % and
+/// 75 % of the episode, so that each can be dealt with before the end; places on the
+/// board), so a scenario and a seed are one fixed schedule.
 /// Every problem comes back as a Diagnostic with line and column.
 /// Allocates: yes.  Throws: only std::bad_alloc.
 #include <cstdint>

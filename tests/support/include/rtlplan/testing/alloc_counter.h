@@ -3,8 +3,12 @@
 /// Counts heap allocations made by the calling thread, for `alloc` tests and
 /// the allocations-per-call column of benchmarks (STYLE §7).
 ///
-/// Linking `rtlplan::testing` or `rtlplan::alloc_counter` replaces the global
-/// operator new/delete with counting versions that forward to malloc/free.
+/// Linking `rtlplan::testing` or `rtlplan::alloc_counter` replaces the C
+/// allocator's entry points (malloc, calloc, realloc, posix_memalign,
+/// aligned_alloc, memalign, valloc) with counting versions over glibc's, and the
+/// global operator new/delete with versions that forward to them: Eigen's
+/// temporaries, containers and C code are all counted. (Under a sanitizer, which
+/// owns malloc, only operator new is counted.)
 ///
 ///     AllocationGuard guard;              // starts counting at zero
 ///     for (...) Step(...);
@@ -13,6 +17,8 @@
 /// Allocates: never.  Throws: never.
 
 #include <cstdint>
+#include <string>
+#include <string_view>
 
 namespace rtlplan::testing {
 

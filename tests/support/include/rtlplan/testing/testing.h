@@ -43,6 +43,19 @@ class PropertyRun {
   std::uint64_t seed_;
 };
 
+/// Runs `f` and expects it to throw `E` with `fragment` in its message (STYLE §7:
+/// check the message, not only that something was thrown).
+#define RTLPLAN_EXPECT_THROW_MESSAGE(statement, E, fragment)                           \
+  do {                                                                                 \
+    try {                                                                              \
+      statement;                                                                       \
+      ADD_FAILURE() << "expected " #E " from: " #statement;                            \
+    } catch (const E& rtlplan_e_) {                                                    \
+      EXPECT_NE(std::string(rtlplan_e_.what()).find(fragment), std::string::npos)      \
+          << "the message of " #statement " was: " << rtlplan_e_.what();              \
+    }                                                                                  \
+  } while (false)
+
 /// Reads a whole file; fails the current test (and returns "") when it cannot.
 std::string ReadFile(const std::filesystem::path& path);
 
