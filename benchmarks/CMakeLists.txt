@@ -18,3 +18,4 @@ target_include_directories(qp_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/modules/qp
 rtlplan_add_benchmark(motion_benchmark motion_benchmark.cc DEPS rtlplan::motion)
 rtlplan_add_benchmark(mlp_benchmark mlp_benchmark.cc DEPS rtlplan::ds rtlplan::motion)
 rtlplan_add_benchmark(runtime_benchmark runtime_benchmark.cc DEPS rtlplan::runtime)
+rtlplan_add_benchmark(check_benchmark check_benchmark.cc DEPS rtlplan::task)

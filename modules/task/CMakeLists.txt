@@ -6,7 +6,7 @@ rtlplan_add_test(NAME task_unit_tests LABEL unit
   SOURCES test/planner_test.cc test/analysis_test.cc
   DEPS rtlplan::task)
 rtlplan_add_test(NAME task_property_tests LABEL property
-  SOURCES test/planner_property_test.cc
+  SOURCES test/planner_property_test.cc test/analysis_property_test.cc
   DEPS rtlplan::task)
 rtlplan_add_test(NAME task_alloc_tests LABEL alloc
   SOURCES test/planner_alloc_test.cc

@@ -135,67 +135,94 @@ Planner::~Planner() {
 
 // Valuations of the relevant observations are grouped by the options they give
 // every edge. The options come from the distinct observation cubes of the labels:
-// for each (edge, behaviour), the cubes of the label that the behaviour's one-hot
-// letter can match, restricted to the observations.
+// for each (edge, behaviour), the set of cubes of the label that the behaviour's
+// one-hot letter can match, restricted to the observations; the distinct such sets
+// ("uses") decide everything, so a valuation's signature is which uses it meets.
 void Planner::BuildClasses() {
   const std::size_t r = relevant_bits_.size();
   const std::size_t count = std::size_t{1} << r;
   const std::size_t m = edge_src_.size();
   const std::size_t nb = config_.controllable.size();
-  // Behaviour letters: b true, the other behaviours false.
   automata::Letter beh_mask = 0;
   for (const int v : config_.controllable) beh_mask |= automata::Letter{1} << v;
   automata::Letter obs_mask = 0;
   for (const int v : config_.uncontrollable) obs_mask |= automata::Letter{1} << v;
-  // Observation cubes, deduplicated, and for each (edge, behaviour) the list of them.
+  // Observation cubes, deduplicated, and each (edge, behaviour)'s set of them.
   std::vector<automata::Cube> cubes;
-  std::vector<std::vector<std::uint32_t>> uses(m * nb);
+  std::vector<std::vector<std::uint32_t>> uses_of(m * nb);
   for (std::size_t e = 0; e < m; ++e) {
     for (std::size_t b = 0; b < nb; ++b) {
       const automata::Letter beh = automata::Letter{1} << config_.controllable[b];
       for (const automata::Cube& c : edge_label_[e]) {
-        // The behaviour part must agree with the one-hot letter of b.
+        // The behaviour part must agree with the one-hot letter of b; propositions that
+        // are neither behaviours nor observations are false in letters.
         if (((beh ^ c.value) & c.care & beh_mask) != 0) continue;
-        // Propositions that are neither behaviours nor observations are false in letters.
         const std::uint64_t other = c.care & ~beh_mask & ~obs_mask;
         if ((c.value & other) != 0) continue;
         const automata::Cube oc{c.care & obs_mask, c.value & obs_mask};
         std::uint32_t id = 0;
         while (id < cubes.size() && !(cubes[id] == oc)) ++id;
         if (id == cubes.size()) cubes.push_back(oc);
-        uses[e * nb + b].push_back(id);
+        uses_of[e * nb + b].push_back(id);
       }
     }
   }
-  // Each valuation's signature: the options of every edge.
+  // The distinct uses, as bitsets over the cubes.
+  const std::size_t words = (cubes.size() + 63) / 64;
+  std::vector<std::uint64_t> uses;  // uses × words
+  {
+    std::vector<std::uint64_t> mask(words);
+    for (const auto& u : uses_of) {
+      if (u.empty()) continue;
+      std::fill(mask.begin(), mask.end(), 0);
+      for (const std::uint32_t c : u) mask[c / 64] |= std::uint64_t{1} << (c % 64);
+      bool known = false;
+      for (std::size_t k = 0; k + words <= uses.size() && !known; k += words) {
+        known = std::equal(mask.begin(), mask.end(), uses.begin() + static_cast<std::ptrdiff_t>(k));
+      }
+      if (!known) uses.insert(uses.end(), mask.begin(), mask.end());
+    }
+  }
+  const std::size_t num_uses = words == 0 ? 0 : uses.size() / words;
+  const std::size_t sig_words = (num_uses + 63) / 64;
+  // Each valuation's signature: which uses it meets; classes by signature.
   class_of_.assign(count, 0);
-  std::unordered_map<std::string, std::uint32_t> ids;
-  std::vector<char> cube_true(cubes.size());
-  std::string signature(m * 8, '\0');
+  std::vector<std::uint64_t> truth(words), signature(sig_words), signatures;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> by_hash;
   for (std::size_t i = 0; i < count; ++i) {
     Valuation sigma = 0;
     for (std::size_t j = 0; j < r; ++j) {
       if ((i >> j) & 1) sigma |= Valuation{1} << relevant_bits_[j];
     }
     const automata::Letter letter = LetterOf(sigma, -1);
+    std::fill(truth.begin(), truth.end(), 0);
     for (std::size_t c = 0; c < cubes.size(); ++c) {
-      cube_true[c] = ((letter ^ cubes[c].value) & cubes[c].care) == 0;
+      if (((letter ^ cubes[c].value) & cubes[c].care) == 0) truth[c / 64] |= std::uint64_t{1} << (c % 64);
     }
-    for (std::size_t e = 0; e < m; ++e) {
-      std::uint64_t opts = 0;
-      for (std::size_t b = 0; b < nb; ++b) {
-        for (const std::uint32_t c : uses[e * nb + b]) {
-          if (cube_true[c]) {
-            opts |= std::uint64_t{1} << b;
-            break;
-          }
-        }
+    std::fill(signature.begin(), signature.end(), 0);
+    std::uint64_t hash = 1469598103934665603ull;
+    for (std::size_t u = 0; u < num_uses; ++u) {
+      bool meets = false;
+      for (std::size_t w = 0; w < words && !meets; ++w) meets = (truth[w] & uses[u * words + w]) != 0;
+      if (meets) signature[u / 64] |= std::uint64_t{1} << (u % 64);
+    }
+    for (const std::uint64_t w : signature) hash = (hash ^ w) * 1099511628211ull;
+    std::vector<std::uint32_t>& bucket = by_hash[hash];
+    std::uint32_t id = UINT32_MAX;
+    for (const std::uint32_t c : bucket) {
+      if (std::equal(signature.begin(), signature.end(),
+                     signatures.begin() + static_cast<std::ptrdiff_t>(c * sig_words))) {
+        id = c;
+        break;
       }
-      for (int byte = 0; byte < 8; ++byte) signature[e * 8 + byte] = static_cast<char>(opts >> (8 * byte));
     }
-    const auto [it, fresh] = ids.emplace(signature, static_cast<std::uint32_t>(ids.size()));
-    if (fresh) class_rep_.push_back(sigma);
-    class_of_[i] = it->second;
+    if (id == UINT32_MAX) {
+      id = static_cast<std::uint32_t>(class_rep_.size());
+      class_rep_.push_back(sigma);
+      signatures.insert(signatures.end(), signature.begin(), signature.end());
+      bucket.push_back(id);
+    }
+    class_of_[i] = id;
   }
   num_classes_ = static_cast<std::uint32_t>(class_rep_.size());
 }
