@@ -1,27 +1,55 @@
 #include "inputs.h"
 
+#include <cmath>
+
 #include <fstream>
 #include <iostream>
 #include <sstream>
 
+#include "rtlplan/core/file.h"
 #include "rtlplan/logic/parser.h"
 
 namespace rtlplan::cli {
 
 bool ReadFileText(const std::string& path, Streams& s, std::string& text) {
-  std::ostringstream ss;
+  constexpr std::size_t kMax = std::size_t{64} << 20;
   if (path == "-") {
-    ss << std::cin.rdbuf();
-  } else {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-      s.err << path << ": error: cannot open the file\n";
-      return false;
+    text.clear();
+    char buffer[65536];
+    while (std::cin) {
+      std::cin.read(buffer, sizeof buffer);
+      text.append(buffer, static_cast<std::size_t>(std::cin.gcount()));
+      if (text.size() > kMax) {
+        s.err << "<stdin>: error: more than " << kMax << " bytes; not read\n";
+        return false;
+      }
     }
-    ss << in.rdbuf();
+    return true;
   }
-  text = ss.str();
+  std::vector<Diagnostic> diags;
+  if (!ReadFileBounded(path, kMax, text, diags)) {
+    s.err << Render(diags, "");
+    return false;
+  }
   return true;
+}
+
+CLI::Validator FiniteIn(double lo, double hi) {
+  std::ostringstream name;
+  name << "FINITE in [" << lo << ", " << hi << "]";
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        double v = 0;
+        std::istringstream in(text);
+        in >> v;
+        if (in.fail() || !in.eof() || !std::isfinite(v) || v < lo || v > hi) {
+          std::ostringstream m;
+          m << "must be a finite number in [" << lo << ", " << hi << "], got " << text;
+          return m.str();
+        }
+        return std::string();
+      },
+      name.str());
 }
 
 bool ReadFormulaInputs(const std::vector<std::string>& formulas,

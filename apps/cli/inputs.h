@@ -10,7 +10,8 @@
 
 namespace rtlplan::cli {
 
-/// Reads a whole file ('-' is standard input).
+/// Reads a whole file ('-' is standard input), at most 64 MiB; a directory or a
+/// device is refused with a message naming it.
 bool ReadFileText(const std::string& path, Streams& s, std::string& text);
 
 /// Parses `formulas` and every formula line of `files`; `texts`, if given,
@@ -18,5 +19,8 @@ bool ReadFileText(const std::string& path, Streams& s, std::string& text);
 bool ReadFormulaInputs(const std::vector<std::string>& formulas,
                        const std::vector<std::string>& files, Streams& s,
                        std::vector<logic::Formula>& out, std::vector<std::string>* texts = nullptr);
+
+/// A CLI11 check: a finite number in [lo, hi] (CLI11's Range lets NaN through).
+CLI::Validator FiniteIn(double lo, double hi);
 
 }  // namespace rtlplan::cli

@@ -3,7 +3,11 @@
 #include <fstream>
 #include <memory>
 
+#include <limits>
+#include <optional>
+
 #include "commands.h"
+#include "inputs.h"
 #include "rtlplan/core/diagnostic.h"
 #include "rtlplan/runtime/report.h"
 #include "rtlplan/runtime/runner.h"
@@ -18,32 +22,23 @@ struct RunCliOptions {
   std::string log;
   std::string format = "csv";
   std::string report;
-  double duration = 0;
-  std::int64_t seed = -1;
+  std::optional<double> duration;
+  std::optional<std::int64_t> seed;
   std::string plant;
 };
 
-std::string FileText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return in ? std::string(std::istreambuf_iterator<char>(in), {}) : std::string();
-}
-
 int RunScenario(const RunCliOptions& o, Streams& s) {
   auto loaded = runtime::LoadScenarioFile(o.scenario);
-  if (!loaded.ok()) {
-    s.err << Render(loaded.diagnostics(), FileText(o.scenario));
-    return 1;
-  }
+  s.err << RenderFromFiles(loaded.diagnostics());
+  if (!loaded.ok()) return 2;
   runtime::Scenario sc = std::move(loaded).value();
   if (!o.plant.empty()) sc.plant = o.plant;
-  if (o.duration > 0) sc.duration = o.duration;
-  if (o.seed >= 0) sc.random.seed = static_cast<std::uint64_t>(o.seed);
-  if (o.seed >= 0 || o.duration > 0) runtime::DrawEvents(sc);  // redraw the random events
+  if (o.duration) sc.duration = *o.duration;
+  if (o.seed) sc.random.seed = static_cast<std::uint64_t>(*o.seed);
+  if (o.seed || o.duration) runtime::DrawEvents(sc);  // redraw the random events
   auto runner = runtime::Runner::Create(sc);
-  if (!runner.ok()) {
-    s.err << Render(runner.diagnostics(), "");
-    return 1;
-  }
+  s.err << RenderFromFiles(runner.diagnostics());
+  if (!runner.ok()) return 2;
   const runtime::RunResult r = runner.value()->Run();
   s.out << runtime::Summary(r);
   if (!o.log.empty()) {
@@ -74,9 +69,12 @@ void AddRunCommand(CLI::App& app, Runner& runner) {
       ->check(CLI::IsMember({"csv", "jsonl"}))
       ->capture_default_str();
   run->add_option("--report", o->report, "report folder (default rtlplan-runs/<scenario>)");
-  run->add_option("--duration", o->duration, "seconds (default: the scenario's)");
-  run->add_option("--seed", o->seed, "redraw the scenario's random events with this seed");
-  run->add_option("--plant", o->plant, "kinematic (default) or mujoco");
+  run->add_option("--duration", o->duration, "seconds, at most 3600 (default: the scenario's)")
+      ->check(FiniteIn(1e-3, runtime::Scenario::kMaxDuration));
+  run->add_option("--seed", o->seed, "redraw the scenario's random events with this seed (>= 0)")
+      ->check(CLI::Range(std::int64_t{0}, std::numeric_limits<std::int64_t>::max()));
+  run->add_option("--plant", o->plant, "kinematic (default) or mujoco")
+      ->check(CLI::IsMember({"kinematic", "mujoco"}));
   run->callback([o, &runner] { runner = [o](Streams& s) { return RunScenario(*o, s); }; });
 }
 

@@ -39,18 +39,13 @@ int Serve(const ServeCliOptions& o, Streams& s) {
     return 2;
   }
   auto loaded = runtime::LoadScenarioFile(o.scenario);
-  if (!loaded.ok()) {
-    std::ifstream in(o.scenario, std::ios::binary);
-    s.err << Render(loaded.diagnostics(), std::string(std::istreambuf_iterator<char>(in), {}));
-    return 1;
-  }
+  s.err << RenderFromFiles(loaded.diagnostics());
+  if (!loaded.ok()) return 2;
   runtime::Scenario sc = std::move(loaded).value();
   if (!o.plant.empty()) sc.plant = o.plant;
   auto runner = runtime::Runner::Create(sc);
-  if (!runner.ok()) {
-    s.err << Render(runner.diagnostics(), "");
-    return 1;
-  }
+  s.err << RenderFromFiles(runner.diagnostics());
+  if (!runner.ok()) return 2;
   dashboard::Dashboard d(std::move(runner).value(), so);
   std::string error;
   if (!d.Start(&error)) {

@@ -1,5 +1,5 @@
 rtlplan_add_module(NAME core
-  SOURCES src/diagnostic.cc
+  SOURCES src/diagnostic.cc src/file.cc
   DEPS Eigen3::Eigen)
 
 rtlplan_add_test(NAME core_unit_tests LABEL unit

@@ -1,5 +1,9 @@
 #include "rtlplan/core/diagnostic.h"
 
+#include <map>
+
+#include "rtlplan/core/file.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -108,4 +112,22 @@ void DemandFailed(const char* condition, const char* file, int line) noexcept {
 }
 
 }  // namespace detail
+std::string RenderFromFiles(const std::vector<Diagnostic>& diagnostics) {
+  std::map<std::string, std::string> texts;
+  std::string out;
+  for (const Diagnostic& d : diagnostics) {
+    auto it = texts.find(d.source);
+    if (it == texts.end()) {
+      std::string text;
+      std::vector<Diagnostic> ignored;
+      if (d.location.line <= 0 || !ReadFileBounded(d.source, std::size_t{4} << 20, text, ignored)) {
+        text.clear();
+      }
+      it = texts.emplace(d.source, std::move(text)).first;
+    }
+    out += Render(d, it->second);
+  }
+  return out;
+}
+
 }  // namespace rtlplan

@@ -8,6 +8,7 @@
 
 #include "rtlplan/core/diagnostic.h"
 #include "rtlplan/core/error.h"
+#include "rtlplan/core/file.h"
 
 namespace rtlplan::ds {
 
@@ -73,9 +74,16 @@ struct SidecarError {
   std::string message;
 };
 
-std::vector<Vec3> ReadPoints(const Json& j, const char* key) {
+constexpr std::size_t kMaxSidecarBytes = std::size_t{16} << 20;
+constexpr int kMaxJsonDepth = 64;
+constexpr std::size_t kMaxReferencePoints = 1000000;
+
+std::vector<Vec3> ReadPoints(const Json& j, const char* key, double bound) {
   if (!j.is_array())
     throw SidecarError{key, std::string("'") + key + "' must be a list of [x, y, z]"};
+  if (j.size() > kMaxReferencePoints)
+    throw SidecarError{key, std::string("'") + key + "' has more than " +
+                                std::to_string(kMaxReferencePoints) + " points"};
   std::vector<Vec3> out;
   for (std::size_t i = 0; i < j.size(); ++i) {
     const Json& p = j[i];
@@ -84,20 +92,52 @@ std::vector<Vec3> ReadPoints(const Json& j, const char* key) {
       throw SidecarError{key, std::string("'") + key + "[" + std::to_string(i) +
                                   "]' must be three numbers [x, y, z]"};
     const Vec3 v(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
-    if (!v.allFinite())
-      throw SidecarError{key,
-                         std::string("'") + key + "[" + std::to_string(i) + "]' is not finite"};
+    if (!v.allFinite() || v.cwiseAbs().maxCoeff() > bound)
+      throw SidecarError{key, std::string("'") + key + "[" + std::to_string(i) +
+                                  "]' is not finite or beyond ±" + std::to_string(static_cast<int>(bound))};
     out.push_back(v);
   }
   return out;
 }
 
-double ReadNumber(const Json& j, const char* key) {
-  if (!j.contains(key) || !j[key].is_number())
+double ReadNumber(const Json& j, const char* key, double lo, double hi) {
+  if (!j.is_object() || !j.contains(key) || !j[key].is_number())
     throw SidecarError{key, std::string("expected a number for '") + key + "'"};
   const double v = j[key].get<double>();
-  if (!std::isfinite(v)) throw SidecarError{key, std::string("'") + key + "' is not finite"};
+  if (!std::isfinite(v) || v < lo || v > hi) {
+    std::ostringstream m;
+    m << "'" << key << "' must be a finite number in [" << lo << ", " << hi << "] (got " << v
+      << ")";
+    throw SidecarError{key, m.str()};
+  }
   return v;
+}
+
+// Optional typed fields: absent gives `otherwise`; present but of another type or out
+// of range is an error naming the key.
+double OptNumber(const Json& j, const char* key, double otherwise, double lo, double hi) {
+  if (!j.is_object() || !j.contains(key)) return otherwise;
+  return ReadNumber(j, key, lo, hi);
+}
+int OptInt(const Json& j, const char* key, int otherwise, int lo, int hi) {
+  if (!j.is_object() || !j.contains(key)) return otherwise;
+  if (!j[key].is_number_integer())
+    throw SidecarError{key, std::string("'") + key + "' must be a whole number"};
+  const auto v = j[key].get<long long>();
+  if (v < lo || v > hi)
+    throw SidecarError{key, std::string("'") + key + "' must lie in [" + std::to_string(lo) +
+                                ", " + std::to_string(hi) + "] (got " + std::to_string(v) + ")"};
+  return static_cast<int>(v);
+}
+bool OptBool(const Json& j, const char* key, bool otherwise) {
+  if (!j.is_object() || !j.contains(key)) return otherwise;
+  if (!j[key].is_boolean()) throw SidecarError{key, std::string("'") + key + "' must be true or false"};
+  return j[key].get<bool>();
+}
+std::string OptString(const Json& j, const char* key, const std::string& otherwise) {
+  if (!j.is_object() || !j.contains(key)) return otherwise;
+  if (!j[key].is_string()) throw SidecarError{key, std::string("'") + key + "' must be a string"};
+  return j[key].get<std::string>();
 }
 
 Result<MotionModel> Failure(const std::string& source, SourceLocation where, std::string message) {
@@ -108,22 +148,54 @@ Result<MotionModel> Failure(const std::string& source, SourceLocation where, std
   return Result<MotionModel>::Failure({d});
 }
 
+// Nesting of [ and { outside strings, before the JSON library's recursive parser.
+bool NestingWithin(std::string_view text, int limit, std::size_t& where) {
+  int depth = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') {
+        ++i;
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > limit) {
+        where = i;
+        return false;
+      }
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 Result<MotionModel> LoadMotionModel(const std::string& path) {
   fs::path json_path(path);
   if (json_path.extension() != ".json") json_path.replace_extension(".json");
-  std::ifstream in(json_path, std::ios::binary);
-  if (!in) {
-    return Failure(json_path.string(), {},
+  const std::string source = json_path.string();
+  std::string text;
+  std::vector<Diagnostic> diags;
+  if (!fs::exists(json_path)) {
+    return Failure(source, {},
                    "cannot open the model sidecar" +
                        (json_path.string() != path ? " for " + path : std::string()) +
                        " (a model is <name>.json next to <name>.npy)");
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
-  const std::string source = json_path.string();
+  if (!ReadFileBounded(source, kMaxSidecarBytes, text, diags, "the model sidecar")) {
+    return Result<MotionModel>::Failure(std::move(diags));
+  }
+  std::size_t deep = 0;
+  if (!NestingWithin(text, kMaxJsonDepth, deep)) {
+    return Failure(source, LocationOf(text, deep),
+                   "nested more than " + std::to_string(kMaxJsonDepth) + " levels deep");
+  }
   Json j;
   try {
     j = Json::parse(text);
@@ -133,6 +205,19 @@ Result<MotionModel> LoadMotionModel(const std::string& path) {
     const std::size_t colon = what.rfind(": ");
     if (colon != std::string::npos) what = what.substr(colon + 2);
     return Failure(source, LocationOf(text, std::min(at, text.size())), "invalid JSON: " + what);
+  } catch (const Json::exception& e) {
+    // A number too large for a double: placed at the number the message quotes.
+    std::string what = e.what();
+    SourceLocation where{1, 1};
+    const std::size_t open = what.find('\'');
+    const std::size_t close = open == std::string::npos ? open : what.find('\'', open + 1);
+    if (close != std::string::npos) {
+      const std::size_t at = text.find(what.substr(open + 1, close - open - 1));
+      if (at != std::string::npos) where = LocationOf(text, at);
+    }
+    const std::size_t bracket = what.find("] ");
+    if (bracket != std::string::npos) what = what.substr(bracket + 2);
+    return Failure(source, where, "invalid JSON: " + what);
   }
   try {
     if (!j.is_object()) throw SidecarError{"", "the model file must be a JSON object"};
@@ -141,27 +226,27 @@ Result<MotionModel> LoadMotionModel(const std::string& path) {
     if (!j.contains("version") || j["version"] != 1)
       throw SidecarError{"version", "unsupported model version (this build reads version 1)"};
     MotionModel model;
-    model.method = j.value("method", std::string("node"));
+    model.method = OptString(j, "method", "node");
     if (j.contains("training")) model.training_json = j["training"].dump();
-    const double duration = ReadNumber(j, "duration");
-    if (!(duration > 0.0)) throw SidecarError{"duration", "'duration' must be positive (seconds)"};
+    const double duration = ReadNumber(j, "duration", 1e-3, 3600.0);
+    if (j.contains("reference") && !j["reference"].is_object())
+      throw SidecarError{"reference", "'reference' must be an object"};
     const Json& ref = j.contains("reference") ? j["reference"] : Json::object();
     LearnedMotionOptions options;
-    options.periodic = ref.value("periodic", true);
-    options.look_ahead = ref.value("look_ahead", 0);
-    options.loop_index = ref.value("loop_index", 0);
-    if (options.look_ahead < 0) throw SidecarError{"look_ahead", "'look_ahead' must be >= 0"};
+    options.periodic = OptBool(ref, "periodic", true);
+    options.look_ahead = OptInt(ref, "look_ahead", 0, 0, 100000);
+    options.loop_index = OptInt(ref, "loop_index", 0, 0, 1000000);
     if (model.method == "fourier") {
       if (!j.contains("fourier") || !j["fourier"].is_object())
         throw SidecarError{"fourier", "method \"fourier\" needs a \"fourier\" object"};
       const Json& f = j["fourier"];
-      std::vector<Vec3> a = ReadPoints(f.value("a", Json::array()), "a");
-      std::vector<Vec3> b = ReadPoints(f.value("b", Json::array()), "b");
-      if (a.empty() || a.size() != b.size())
-        throw SidecarError{"a", "'a' and 'b' must hold H + 1 coefficients each"};
+      std::vector<Vec3> a = ReadPoints(f.contains("a") ? f["a"] : Json::array(), "a", 100.0);
+      std::vector<Vec3> b = ReadPoints(f.contains("b") ? f["b"] : Json::array(), "b", 100.0);
+      if (a.empty() || a.size() != b.size() || a.size() > 1001)
+        throw SidecarError{"a", "'a' and 'b' must hold H + 1 coefficients each (H <= 1000)"};
       FourierCurve::Options fo;
       fo.harmonics = static_cast<int>(a.size()) - 1;
-      fo.gain = f.value("gain", fo.gain);
+      fo.gain = OptNumber(f, "gain", fo.gain, 1e-6, 1e4);
       fo.look_ahead = options.look_ahead;
       model.motion = std::make_shared<FourierCurve>(std::move(a), std::move(b), duration, fo);
       return model;
@@ -169,12 +254,14 @@ Result<MotionModel> LoadMotionModel(const std::string& path) {
     if (model.method != "node")
       throw SidecarError{"method",
                          "unknown method '" + model.method + "' (expected node or fourier)"};
-    if (j.value("activation", std::string("tanh")) != "tanh")
+    if (OptString(j, "activation", "tanh") != "tanh")
       throw SidecarError{"activation", "only the tanh activation is supported"};
     if (j.contains("input_normalisation") && !j["input_normalisation"].is_null())
       throw SidecarError{"input_normalisation",
                          "input normalisation must be folded into the weights (null)"};
-    const std::string weights_name = j.value("weights", json_path.stem().string() + ".npy");
+    const std::string weights_name = OptString(j, "weights", json_path.stem().string() + ".npy");
+    if (weights_name.empty() || fs::path(weights_name).has_parent_path())
+      throw SidecarError{"weights", "'weights' names a file next to the sidecar"};
     const fs::path weights = json_path.parent_path() / weights_name;
     Result<std::vector<NpyArray>> arrays = ReadNpyFile(weights.string());
     if (!arrays.ok()) return Result<MotionModel>::Failure(arrays.diagnostics());
@@ -182,15 +269,21 @@ Result<MotionModel> LoadMotionModel(const std::string& path) {
     if (!mlp.ok()) return Result<MotionModel>::Failure(mlp.diagnostics());
     if (j.contains("layers")) {
       const std::vector<int> sizes = mlp.value().sizes();
-      if (!j["layers"].is_array() || j["layers"].get<std::vector<int>>() != sizes)
+      bool same = j["layers"].is_array() && j["layers"].size() == sizes.size();
+      for (std::size_t i = 0; same && i < sizes.size(); ++i) {
+        same = j["layers"][i].is_number_integer() && j["layers"][i].get<long long>() == sizes[i];
+      }
+      if (!same)
         throw SidecarError{"layers", "'layers' does not match the weights in " + weights.string()};
     }
     if (mlp.value().input_size() != 3 || mlp.value().output_size() != 3)
       throw SidecarError{"layers", "a position field needs 3 inputs and 3 outputs"};
     if (!ref.contains("position"))
       throw SidecarError{"reference", "the model needs \"reference\": {\"position\": [...]}"};
-    std::vector<Vec3> points = ReadPoints(ref["position"], "position");
+    std::vector<Vec3> points = ReadPoints(ref["position"], "position", 100.0);
     if (points.size() < 2) throw SidecarError{"position", "the reference needs at least 2 points"};
+    if (options.look_ahead >= static_cast<int>(points.size()))
+      throw SidecarError{"look_ahead", "'look_ahead' must be smaller than the reference"};
     model.motion = std::make_shared<LearnedMotion>(std::move(mlp).value(), duration,
                                                    std::move(points), options);
     return model;
@@ -198,7 +291,7 @@ Result<MotionModel> LoadMotionModel(const std::string& path) {
     return Failure(source, e.key.empty() ? SourceLocation{1, 1} : KeyLocation(text, e.key),
                    e.message);
   } catch (const Json::exception& e) {
-    return Failure(source, {1, 1}, std::string("unexpected value: ") + e.what());
+    return Failure(source, {1, 1}, "a value of an unexpected type in the model file");
   } catch (const std::invalid_argument& e) {
     return Failure(source, {1, 1}, e.what());
   }

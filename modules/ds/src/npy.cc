@@ -1,5 +1,7 @@
 #include "rtlplan/ds/npy.h"
 
+#include "rtlplan/core/file.h"
+
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -13,7 +15,8 @@ namespace {
 static_assert(std::endian::native == std::endian::little, "the .npy reader assumes little-endian");
 
 constexpr std::string_view kMagic = "\x93NUMPY";
-constexpr std::int64_t kMaxElements = std::int64_t{1} << 31;
+constexpr std::int64_t kMaxDimension = std::int64_t{1} << 40;
+constexpr int kMaxRank = 32;
 
 Diagnostic Error(std::string_view source, std::string message) {
   Diagnostic d;
@@ -54,13 +57,14 @@ bool ParseShape(std::string_view text, std::vector<std::int64_t>& shape) {
     std::size_t digits = 0;
     while (i < inner.size() && inner[i] >= '0' && inner[i] <= '9') {
       v = v * 10 + (inner[i] - '0');
-      if (v > kMaxElements) return false;
+      if (v > kMaxDimension) return false;
       ++i;
       ++digits;
     }
     if (i < inner.size() && inner[i] == 'L') ++i;  // Python 2 longs
     if (digits == 0) return false;
     shape.push_back(v);
+    if (shape.size() > static_cast<std::size_t>(kMaxRank)) return false;
     while (i < inner.size() && inner[i] == ' ') ++i;
     if (i < inner.size() && inner[i] != ',') return false;
   }
@@ -130,14 +134,24 @@ Result<std::vector<NpyArray>> ParseNpyStream(std::string_view bytes, std::string
       return fail("Fortran-order arrays are not supported");
     if (!FindValue(header, "shape", shape_text) || !ParseShape(shape_text, a.shape))
       return fail("header has no readable 'shape'");
-    const std::int64_t n = a.size();
-    if (n > kMaxElements) return fail("array too large (" + a.ShapeString() + ")");
+    // The element count, multiplied without overflow and checked against the bytes
+    // that follow before anything is allocated.
     const std::size_t item = a.float64 ? 8 : 4;
     const std::size_t data_at = pos + prefix + header_len;
-    const std::size_t nbytes = static_cast<std::size_t>(n) * item;
-    if (bytes.size() - data_at < nbytes)
-      return fail("data truncated: shape " + a.ShapeString() + " needs " + std::to_string(nbytes) +
-                  " bytes, " + std::to_string(bytes.size() - data_at) + " left");
+    const std::size_t left = bytes.size() - data_at;
+    std::size_t n = 1;
+    bool fits = true;
+    for (const std::int64_t d : a.shape) {
+      const auto du = static_cast<std::size_t>(d);
+      if (du != 0 && n > left / item / du) fits = false;
+      n = fits ? n * du : 0;
+      if (!fits) break;
+    }
+    if (!fits) {
+      return fail("data truncated: shape " + a.ShapeString() + " needs more bytes than the " +
+                  std::to_string(left) + " left");
+    }
+    const std::size_t nbytes = n * item;
     a.data.resize(static_cast<std::size_t>(n));
     for (std::size_t i = 0; i < a.data.size(); ++i) {
       if (a.float64) {
@@ -158,11 +172,12 @@ Result<std::vector<NpyArray>> ParseNpyStream(std::string_view bytes, std::string
 }
 
 Result<std::vector<NpyArray>> ReadNpyFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Result<std::vector<NpyArray>>::Failure({Error(path, "cannot open file")});
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ParseNpyStream(ss.str(), path);
+  std::string bytes;
+  std::vector<Diagnostic> diags;
+  if (!ReadFileBounded(path, kMaxNpyBytes, bytes, diags, "the .npy file")) {
+    return Result<std::vector<NpyArray>>::Failure(std::move(diags));
+  }
+  return ParseNpyStream(bytes, path);
 }
 
 std::string WriteNpyStream(const std::vector<NpyArray>& arrays) {

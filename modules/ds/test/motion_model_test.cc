@@ -103,7 +103,9 @@ TEST(MotionModel, BrokenModelFilesGiveDiagnostics) {
     t.replace(t.find("\"duration\": 5"), 13, "\"duration\": -5");
     const auto r = load_with(t);
     ASSERT_FALSE(r.ok());
-    EXPECT_NE(r.diagnostics()[0].message.find("'duration' must be positive"), std::string::npos);
+    EXPECT_NE(r.diagnostics()[0].message.find("'duration' must be a finite number in [0.001, 3600]"),
+              std::string::npos)
+        << r.diagnostics()[0].message;
     EXPECT_GT(r.diagnostics()[0].location.line, 1);
   }
   {
@@ -121,6 +123,50 @@ TEST(MotionModel, BrokenModelFilesGiveDiagnostics) {
     EXPECT_NE(r.diagnostics()[0].source.find("good.npy"), std::string::npos);
   }
   EXPECT_FALSE(LoadMotionModel((dir / "absent.json").string()).ok());
+}
+
+// Issue 13: 100,000 nested '[' crashed the JSON library's recursion; values of the
+// wrong type came back as the library's own message; out-of-range values got in.
+TEST(MotionModel, HostileSidecarsGiveLocatedMessages) {
+  const auto dir = test::ScratchDir();
+  const LearnedMotion m(CycleLikeMlp(), 5.0, Vec3(0.5, 0.1, 0.2), {});
+  SaveMotionModel((dir / "good").string(), m);
+  std::ifstream in(dir / "good.json");
+  const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto load_with = [&](const std::string& text) {
+    std::ofstream(dir / "m.json") << text;
+    std::filesystem::copy_file(dir / "good.npy", dir / "m.npy",
+                               std::filesystem::copy_options::overwrite_existing);
+    return LoadMotionModel((dir / "m.json").string());
+  };
+  struct Case {
+    std::string from, to, says;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"\"duration\": 5", "\"duration\": 1e999", "invalid JSON"},
+           {"\"look_ahead\": 0", "\"look_ahead\": -1", "'look_ahead' must lie in [0, 100000]"},
+           {"\"periodic\": true", "\"periodic\": \"yes\"", "'periodic' must be true or false"},
+           {"\"activation\": \"tanh\"", "\"activation\": 3", "'activation' must be a string"},
+           {"\"weights\": \"good.npy\"", "\"weights\": \"../../etc/passwd\"",
+            "'weights' names a file next to the sidecar"},
+       }) {
+    std::string t = good;
+    const std::size_t at = t.find(c.from);
+    ASSERT_NE(at, std::string::npos) << c.from;
+    t.replace(at, c.from.size(), c.to);
+    const auto r = load_with(t);
+    ASSERT_FALSE(r.ok()) << c.to;
+    EXPECT_NE(r.diagnostics()[0].message.find(c.says), std::string::npos)
+        << c.to << ": " << r.diagnostics()[0].message;
+    EXPECT_GE(r.diagnostics()[0].location.line, 1) << c.to;
+    EXPECT_NE(r.diagnostics()[0].source.find("m.json"), std::string::npos);
+  }
+  {
+    const auto r = load_with(std::string(100000, '[') + std::string(100000, ']'));
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.diagnostics()[0].message.find("nested more than 64 levels"), std::string::npos);
+    EXPECT_EQ(r.diagnostics()[0].location.column, 65);
+  }
 }
 
 }  // namespace

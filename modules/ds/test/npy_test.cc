@@ -106,3 +106,58 @@ TEST(Npy, RandomBytesNeverCrashTheReader) {
 
 }  // namespace
 }  // namespace rtlplan::ds
+
+namespace rtlplan::ds {
+namespace {
+
+// A record whose header declares `shape`, followed by `data_bytes` bytes.
+std::string Record(const std::string& shape, std::size_t data_bytes) {
+  std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': " + shape + ", }";
+  header.append((64 - (10 + header.size() + 1) % 64) % 64, ' ');
+  header += '\n';
+  std::string out = "\x93NUMPY";
+  out += '\x01';
+  out += '\x00';
+  out += static_cast<char>(header.size() & 0xff);
+  out += static_cast<char>(header.size() >> 8);
+  out += header;
+  out.append(data_bytes, '\0');
+  return out;
+}
+
+// Issue 13: a declared shape whose element count overflows wrapped to 0 and the reader
+// read past the end (SIGSEGV); a huge shape died in vector::resize with no file name.
+TEST(Npy, DeclaredShapesAreCheckedAgainstTheBytesWithoutOverflow) {
+  for (const std::string& shape :
+       {std::string("(4294967296, 4294967296, 4294967296)"),
+        std::string("(1099511627776, 1099511627776)"), std::string("(3037000500, 3037000500)"),
+        std::string("(2147483648, 8)"), std::string("(16,)")}) {
+    const Result<std::vector<NpyArray>> r = ParseNpyStream(Record(shape, 64), "big.npy");
+    ASSERT_FALSE(r.ok()) << shape;
+    EXPECT_EQ(r.diagnostics()[0].source, "big.npy");
+    EXPECT_NE(r.diagnostics()[0].message.find("data truncated"), std::string::npos)
+        << r.diagnostics()[0].message;
+  }
+  // Exactly enough bytes: read; a zero dimension: an empty array.
+  EXPECT_TRUE(ParseNpyStream(Record("(8,)", 64), "ok.npy").ok());
+  const auto empty = ParseNpyStream(Record("(0, 1099511627776)", 0), "empty.npy");
+  ASSERT_TRUE(empty.ok());
+  EXPECT_TRUE(empty.value()[0].data.empty());
+  // More than 32 dimensions is refused.
+  std::string deep = "(1";
+  for (int i = 1; i < 40; ++i) deep += ", 1";
+  EXPECT_FALSE(ParseNpyStream(Record(deep + ")", 8), "r.npy").ok());
+}
+
+TEST(Npy, FilesThatAreNotRegularAreRefusedByName) {
+  const Result<std::vector<NpyArray>> dir = ReadNpyFile("/tmp");
+  ASSERT_FALSE(dir.ok());
+  EXPECT_EQ(dir.diagnostics()[0].source, "/tmp");
+  EXPECT_NE(dir.diagnostics()[0].message.find("is a directory"), std::string::npos);
+  const Result<std::vector<NpyArray>> zero = ReadNpyFile("/dev/zero");
+  ASSERT_FALSE(zero.ok());
+  EXPECT_NE(zero.diagnostics()[0].message.find("not a regular file"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace rtlplan::ds

@@ -177,9 +177,12 @@ class PressingMotion final : public ds::NominalMotion {
   double press_;
 };
 
-Diagnostic Problem(const std::string& source, std::string message) {
+Diagnostic Problem(const std::string& source, std::string message, SourceLocation where = {},
+                   Severity severity = Severity::kError) {
   Diagnostic d;
   d.source = source;
+  d.location = where;
+  d.severity = severity;
   d.message = std::move(message);
   return d;
 }
@@ -212,9 +215,9 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
   impl->scenario = sc;
   Result<spec::Spec> spec = spec::LoadSpecFile(sc.spec);
   if (!spec.ok()) return R::Failure(spec.diagnostics());
+  std::vector<Diagnostic> problems = spec.diagnostics();  // warnings
   impl->spec = std::move(spec).value();
   const spec::Spec& sp = impl->spec;
-  std::vector<Diagnostic> problems;
   impl->world = sim::MakeWorld(sc.world);
   if (!impl->world) return R::Failure({Problem(sc.source, "unknown world '" + sc.world + "'")});
   // Observations: every one the spec reads must come from the world.
@@ -224,9 +227,10 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
     if (it == provided.end()) {
       std::string list;
       for (const auto& p : provided) list += (list.empty() ? "" : ", ") + p;
-      problems.push_back(Problem(sc.source, "the spec observes '" + o.name + "', which the " +
+      problems.push_back(Problem(sp.source, "the spec observes '" + o.name + "', which the " +
                                                 sc.world + " world does not provide (it provides " +
-                                                list + ")"));
+                                                list + ")",
+                                 o.where));
       continue;
     }
     impl->observation_index.push_back(static_cast<int>(it - provided.begin()));
@@ -240,7 +244,8 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
     problems.push_back(
         Problem(sc.source, "plant '" + sc.plant +
                                "' is not available in this build (install libmujoco-dev and "
-                               "reconfigure, or use plant: kinematic)"));
+                               "reconfigure, or use plant: kinematic)",
+                sc.plant_where));
   }
   impl->surfaces = impl->world->Surfaces();
   // Behaviours: motions loaded (and moved or pressing), reach targets checked.
@@ -255,15 +260,18 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
       if (!beh.reach.target_position &&
           std::find(targets.begin(), targets.end(), beh.reach.target) == targets.end())
         problems.push_back(
-            Problem(sc.source, "behaviour '" + beh.name + "' reaches '" + beh.reach.target +
-                                   "', which is not a target of the " + sc.world + " world"));
+            Problem(sp.source, "behaviour '" + beh.name + "' reaches '" + beh.reach.target +
+                                   "', which is not a target of the " + sc.world + " world",
+                    beh.where));
       continue;
     }
     const auto it = sc.motions.find(beh.motion);
     if (it == sc.motions.end()) {
-      problems.push_back(Problem(sc.source, "behaviour '" + beh.name + "' runs motion '" +
-                                                beh.motion +
-                                                "': add it to the scenario's 'motions'"));
+      problems.push_back(Problem(sp.source,
+                                 "behaviour '" + beh.name + "' runs motion '" + beh.motion +
+                                     "', which the scenario " + sc.source +
+                                     " does not bind: add it to its 'motions'",
+                                 beh.where));
       continue;
     }
     Result<ds::MotionModel> model = ds::LoadMotionModel(it->second.model);
@@ -277,7 +285,8 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
       if (std::find(targets.begin(), targets.end(), it->second.anchor) == targets.end()) {
         problems.push_back(
             Problem(sc.source, "motion '" + beh.motion + "' is moved onto '" + it->second.anchor +
-                                   "', which is not a target of the " + sc.world + " world"));
+                                   "', which is not a target of the " + sc.world + " world",
+                    it->second.where));
         continue;
       }
       impl->shifted[b] = std::make_unique<ShiftedMotion>(impl->loaded[b]);
@@ -285,6 +294,17 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
       base = impl->shifted[b].get();
     }
     impl->pressing[b] = std::make_unique<PressingMotion>(base, &impl->surfaces, sc.press);
+  }
+  // A binding no behaviour uses: a mistake in a name, most likely.
+  for (const auto& [name, binding] : sc.motions) {
+    bool used = false;
+    for (const spec::Behaviour& beh : sp.behaviours) used = used || beh.motion == name;
+    if (!used) {
+      problems.push_back(Problem(sc.source,
+                                 "motion '" + name + "' is bound but no behaviour of the spec " +
+                                     sp.source + " runs it",
+                                 binding.where, Severity::kWarning));
+    }
   }
   if (HasErrors(problems)) return R::Failure(std::move(problems));
   // The task planner and the motion planner's safety set: the world's barriers and
@@ -298,7 +318,7 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
   impl->motion_config.half_spaces.push_back({Vec3::UnitY(), -0.70});
   impl->motion_config.half_spaces.push_back({-Vec3::UnitY(), -0.70});
   impl->motion_config.half_spaces.push_back({-Vec3::UnitZ(), -0.80});
-  return std::unique_ptr<Runner>(new Runner(std::move(impl)));
+  return R(std::unique_ptr<Runner>(new Runner(std::move(impl))), std::move(problems));
 }
 
 namespace {

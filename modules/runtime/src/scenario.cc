@@ -2,11 +2,15 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <limits>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
+
+#include "rtlplan/spec/yaml.h"
 
 namespace rtlplan::runtime {
 
@@ -99,257 +103,222 @@ void DrawEvents(Scenario& sc) {
 }
 
 Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path) {
-  std::vector<Diagnostic> diags;
-  auto error = [&](const YAML::Mark& m, std::string message) {
-    Diagnostic d;
-    d.source = path;
-    if (m.line >= 0) d.location = {m.line + 1, m.column + 1};
-    d.message = std::move(message);
-    diags.push_back(std::move(d));
-  };
+  spec::YamlReader y(yaml, path);
   Scenario sc;
   sc.source = path;
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(yaml));
-  } catch (const YAML::Exception& e) {
-    error(e.mark, "YAML syntax: " + e.msg);
-    return Result<Scenario>::Failure(std::move(diags));
-  }
+  const std::optional<YAML::Node> loaded = y.Load();
+  if (!loaded) return Result<Scenario>::Failure(y.TakeDiagnostics());
+  const YAML::Node& root = *loaded;
   if (!root.IsMap()) {
-    error(root.Mark(),
-          "a scenario is a mapping (spec, world, plant, duration, motions, events, ...)");
-    return Result<Scenario>::Failure(std::move(diags));
+    y.Error(root.Mark(),
+            "a scenario is a mapping (spec, world, plant, duration, motions, events, ...)");
+    return Result<Scenario>::Failure(y.TakeDiagnostics());
   }
-  auto number = [&](const YAML::Node& n, const std::string& what, double& out, bool positive) {
-    try {
-      if (!n.IsScalar()) throw YAML::Exception(n.Mark(), "");
-      out = n.as<double>();
-      if (!std::isfinite(out) || (positive ? !(out > 0) : !(out >= 0)))
-        error(n.Mark(), "'" + what + "' must be " + (positive ? "positive" : "non-negative"));
-    } catch (const YAML::Exception&) {
-      error(n.Mark(), "'" + what + "' must be a number");
-    }
-  };
-  auto integer = [&](const YAML::Node& n, const std::string& what, int& out) {
-    try {
-      out = n.as<int>();
-      if (out < 0) error(n.Mark(), "'" + what + "' must not be negative");
-    } catch (const YAML::Exception&) {
-      error(n.Mark(), "'" + what + "' must be a whole number");
-    }
-  };
-  auto vec = [&](const YAML::Node& n, const std::string& what, int size, Eigen::VectorXd& out) {
-    if (!n.IsSequence() || static_cast<int>(n.size()) != size) {
-      error(n.Mark(), "'" + what + "' must be a list of " + std::to_string(size) + " numbers");
-      return false;
-    }
-    out.resize(size);
-    for (int i = 0; i < size; ++i) {
-      try {
-        out[i] = n[static_cast<std::size_t>(i)].as<double>();
-      } catch (const YAML::Exception&) {
-        error(n[static_cast<std::size_t>(i)].Mark(), "'" + what + "' must hold numbers");
-        return false;
-      }
-    }
-    return true;
-  };
-  YAML::Mark world_mark, events_mark;
+  y.CheckKeys(root,
+              {"name", "spec", "world", "plant", "duration", "start", "motions", "press", "reach",
+               "events", "random"},
+              "the scenario");
   YAML::Node events;
+  bool have_events = false;
   bool have_spec = false;
+  const control::PandaLimits limits = control::PandaDefaultLimits();
   for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>("");
+    const std::string key = y.Key(kv.first);
     const YAML::Node& v = kv.second;
     if (key == "name") {
-      sc.name = v.as<std::string>("");
+      sc.name = y.String(v, "name").value_or("");
     } else if (key == "spec") {
-      sc.spec = Resolve(path, v.as<std::string>(""));
+      const std::optional<std::string> file = y.String(v, "spec");
+      if (!file) continue;
+      sc.spec = Resolve(path, *file);
+      sc.spec_where = y.Where(v.Mark());
       have_spec = true;
-      if (!fs::exists(sc.spec)) error(v.Mark(), "spec file '" + sc.spec + "' does not exist");
+      std::error_code ec;
+      if (!fs::is_regular_file(sc.spec, ec))
+        y.Error(v.Mark(), "spec file '" + sc.spec + "' does not exist (or is not a file)");
     } else if (key == "world") {
-      sc.world = v.as<std::string>("");
-      world_mark = v.Mark();
+      sc.world = y.String(v, "world").value_or("");
+      sc.world_where = y.Where(v.Mark());
       if (!sim::MakeWorld(sc.world))
-        error(v.Mark(), "unknown world '" + sc.world + "' (expected whiteboard or mannequin)");
+        y.Error(v.Mark(), "unknown world '" + sc.world + "' (expected whiteboard or mannequin)");
     } else if (key == "plant") {
-      sc.plant = v.as<std::string>("");
+      sc.plant = y.String(v, "plant").value_or("");
+      sc.plant_where = y.Where(v.Mark());
       if (sc.plant != "kinematic" && sc.plant != "mujoco")
-        error(v.Mark(), "unknown plant '" + sc.plant + "' (expected kinematic or mujoco)");
+        y.Error(v.Mark(), "unknown plant '" + sc.plant + "' (expected kinematic or mujoco)");
     } else if (key == "duration") {
-      number(v, "duration", sc.duration, true);
+      if (const auto d = y.Number(v, "duration", 0.0, Scenario::kMaxDuration)) {
+        if (*d <= 0) {
+          y.Error(v.Mark(), "'duration' must be positive (got " + v.Scalar() + ")");
+        } else {
+          sc.duration = *d;
+        }
+      }
     } else if (key == "press") {
-      number(v, "press", sc.press, false);
+      sc.press = y.Number(v, "press", 0.0, 0.2).value_or(sc.press);
     } else if (key == "start") {
-      if (v.IsScalar() && v.as<std::string>("") == "ready") {
+      if (v.IsScalar() && v.Scalar() == "ready") {
         sc.start = control::PandaReadyPose();
-      } else {
-        Eigen::VectorXd q;
-        if (vec(v, "start", 7, q)) sc.start = q;
+      } else if (const auto q = y.Numbers(v, "start", 7, -4.0, 4.0)) {
+        for (int i = 0; i < 7; ++i) {
+          if ((*q)[i] < limits.q_min[i] || (*q)[i] > limits.q_max[i]) {
+            y.Error(v[static_cast<std::size_t>(i)].Mark(),
+                    "joint " + std::to_string(i + 1) + " of 'start' is outside the Panda's limits [" +
+                        std::to_string(limits.q_min[i]) + ", " + std::to_string(limits.q_max[i]) +
+                        "] rad");
+          }
+          sc.start[i] = (*q)[i];
+        }
       }
     } else if (key == "reach") {
       if (!v.IsMap()) {
-        error(v.Mark(), "'reach' is {epsilon: M, speed: M/S}");
+        y.Error(v.Mark(), "'reach' is {epsilon: M, speed: M/S}");
         continue;
       }
-      for (const auto& r : v) {
-        const std::string k = r.first.as<std::string>("");
-        if (k == "epsilon") {
-          number(r.second, "epsilon", sc.reach_epsilon, true);
-        } else if (k == "speed") {
-          number(r.second, "speed", sc.reach_speed, true);
-        } else {
-          error(r.first.Mark(), "unknown key '" + k + "' (expected epsilon, speed)");
-        }
-      }
+      y.CheckKeys(v, {"epsilon", "speed"}, "'reach'");
+      if (v["epsilon"]) sc.reach_epsilon = y.Number(v["epsilon"], "epsilon", 1e-4, 1.0).value_or(sc.reach_epsilon);
+      if (v["speed"]) sc.reach_speed = y.Number(v["speed"], "speed", 1e-3, 2.0).value_or(sc.reach_speed);
     } else if (key == "motions") {
       if (!v.IsMap()) {
-        error(v.Mark(), "'motions' maps the spec's motion names to model files");
+        y.Error(v.Mark(), "'motions' maps the spec's motion names to model files");
         continue;
       }
       for (const auto& m : v) {
         MotionBinding b;
-        const std::string name = m.first.as<std::string>("");
+        const std::string name = y.Key(m.first);
+        b.where = y.Where(m.first.Mark());
         if (m.second.IsScalar()) {
-          b.model = Resolve(path, m.second.as<std::string>(""));
+          b.model = Resolve(path, m.second.Scalar());
         } else if (m.second.IsMap() && m.second["model"]) {
-          b.model = Resolve(path, m.second["model"].as<std::string>(""));
-          if (m.second["at"]) b.anchor = m.second["at"].as<std::string>("");
-          for (const auto& f : m.second) {
-            const std::string k = f.first.as<std::string>("");
-            if (k != "model" && k != "at")
-              error(f.first.Mark(), "unknown key '" + k + "' (expected model, at)");
-          }
+          y.CheckKeys(m.second, {"model", "at"}, "motion '" + name + "'");
+          b.model = Resolve(path, y.String(m.second["model"], "model").value_or(""));
+          if (m.second["at"]) b.anchor = y.String(m.second["at"], "at").value_or("");
         } else {
-          error(m.second.Mark(), "a motion is a model file, or {model: FILE, at: TARGET}");
+          y.Error(m.second.Mark(), "a motion is a model file, or {model: FILE, at: TARGET}");
           continue;
         }
-        if (!fs::exists(b.model))
-          error(m.second.Mark(), "model file '" + b.model + "' does not exist");
+        fs::path json(b.model);
+        if (json.extension() != ".json") json.replace_extension(".json");
+        std::error_code ec;
+        if (!fs::is_regular_file(json, ec))
+          y.Error(m.second.Mark(), "model file '" + json.string() + "' does not exist");
         sc.motions[name] = b;
       }
     } else if (key == "events") {
       events = v;
-      events_mark = v.Mark();
+      have_events = !v.IsNull();
     } else if (key == "random") {
       if (!v.IsMap()) {
-        error(v.Mark(), "'random' is {seed: N, stains: N, drops: N, pushes: N, choices: N, ...}");
+        y.Error(v.Mark(), "'random' is {seed: N, stains: N, drops: N, pushes: N, choices: N, ...}");
         continue;
       }
+      y.CheckKeys(v, {"seed", "stains", "drops", "pushes", "choices", "gestures", "persons", "dries"},
+                  "'random'");
       for (const auto& r : v) {
-        const std::string k = r.first.as<std::string>("");
+        const std::string k = y.Key(r.first);
         if (k == "seed") {
-          try {
-            sc.random.seed = r.second.as<std::uint64_t>();
-          } catch (const YAML::Exception&) {
-            error(r.second.Mark(), "'seed' must be a whole number");
-          }
-        } else if (k == "stains") {
-          integer(r.second, k, sc.random.stains);
-        } else if (k == "drops") {
-          integer(r.second, k, sc.random.drops);
-        } else if (k == "pushes") {
-          integer(r.second, k, sc.random.pushes);
-        } else if (k == "choices") {
-          integer(r.second, k, sc.random.choices);
-        } else if (k == "gestures") {
-          integer(r.second, k, sc.random.gestures);
-        } else if (k == "persons") {
-          integer(r.second, k, sc.random.persons);
-        } else if (k == "dries") {
-          integer(r.second, k, sc.random.dries);
-        } else {
-          error(r.first.Mark(),
-                "unknown key '" + k +
-                    "' (expected seed, stains, drops, pushes, choices, gestures, persons, dries)");
+          if (const auto seed = y.Integer(r.second, "seed", 0, std::numeric_limits<std::int64_t>::max()))
+            sc.random.seed = static_cast<std::uint64_t>(*seed);
+          continue;
         }
+        int* count = k == "stains"     ? &sc.random.stains
+                     : k == "drops"    ? &sc.random.drops
+                     : k == "pushes"   ? &sc.random.pushes
+                     : k == "choices"  ? &sc.random.choices
+                     : k == "gestures" ? &sc.random.gestures
+                     : k == "persons"  ? &sc.random.persons
+                     : k == "dries"    ? &sc.random.dries
+                                       : nullptr;
+        if (count == nullptr) continue;  // reported by CheckKeys
+        if (const auto n = y.Integer(r.second, k, 0, RandomEvents::kMaxCount)) *count = static_cast<int>(*n);
       }
-    } else {
-      error(kv.first.Mark(), "unknown key '" + key +
-                                 "' (expected name, spec, world, plant, duration, start, motions, "
-                                 "press, reach, events, random)");
     }
   }
-  if (!have_spec) error(root.Mark(), "a scenario needs 'spec: FILE'");
+  if (!have_spec) y.Error(root.Mark(), "a scenario needs 'spec: FILE'");
   // Events, checked against the world.
   const auto world = sim::MakeWorld(sc.world);
-  if (events && !events.IsSequence()) {
-    error(events_mark, "'events' is a list of {t: SECONDS, ...}");
-  } else if (events) {
+  if (have_events && !events.IsSequence()) {
+    y.Error(events.Mark(), "'events' is a list of {t: SECONDS, ...}");
+  } else if (have_events && events.size() > Scenario::kMaxEvents) {
+    y.Error(events.Mark(), "more than " + std::to_string(Scenario::kMaxEvents) + " events");
+  } else if (have_events) {
     for (const auto& ev : events) {
       if (!ev.IsMap() || !ev["t"]) {
-        error(ev.Mark(), "an event needs 't' (seconds) and what happens");
+        y.Error(ev.Mark(), "an event needs 't' (seconds) and what happens");
         continue;
       }
       sim::WorldEvent e;
-      bool what = false;
+      std::string what;  // the key that says what happens
+      bool bad = false;
       for (const auto& f : ev) {
-        const std::string k = f.first.as<std::string>("");
+        const std::string k = y.Key(f.first);
         const YAML::Node& val = f.second;
+        const bool kind = k == "choose" || k == "gesture" || k == "person" || k == "stain" ||
+                          k == "drop_eraser" || k == "dry_towel" || k == "push";
+        if (kind && !what.empty()) {
+          y.Error(f.first.Mark(), "an event does one thing: it has '" + what + "' already, and '" +
+                                      k + "' (write two events)");
+          bad = true;
+          continue;
+        }
+        if (kind) what = k;
         if (k == "t") {
-          number(val, "t", e.t, false);
+          e.t = y.Number(val, "t", 0.0, Scenario::kMaxDuration).value_or(0.0);
         } else if (k == "choose" || k == "gesture" || k == "person") {
           e.kind = k == "choose"    ? sim::WorldEvent::Kind::kChoose
                    : k == "gesture" ? sim::WorldEvent::Kind::kGesture
                                     : sim::WorldEvent::Kind::kPerson;
-          e.value = val.as<std::string>("");
-          what = true;
+          e.value = y.String(val, k).value_or("");
         } else if (k == "stain") {
           e.kind = sim::WorldEvent::Kind::kStain;
-          Eigen::VectorXd p;
-          if (vec(val, "stain", 2, p)) e.position = Vec3(p[0], p[1], 0.0);
-          what = true;
+          if (const auto p = y.Numbers(val, "stain", 2, -10.0, 10.0)) e.position = Vec3((*p)[0], (*p)[1], 0.0);
         } else if (k == "radius") {
-          number(val, "radius", e.radius, true);
-        } else if (k == "drop_eraser") {
-          e.kind = sim::WorldEvent::Kind::kDropEraser;
-          what = true;
-        } else if (k == "dry_towel") {
-          e.kind = sim::WorldEvent::Kind::kDryTowel;
-          what = true;
+          e.radius = y.Number(val, "radius", 1e-3, 0.2).value_or(e.radius);
+        } else if (k == "drop_eraser" || k == "dry_towel") {
+          e.kind = k == "drop_eraser" ? sim::WorldEvent::Kind::kDropEraser
+                                      : sim::WorldEvent::Kind::kDryTowel;
+          const std::optional<bool> on = y.Bool(val, k);
+          if (on && !*on) {
+            y.Error(val.Mark(), "'" + k + ": false' says nothing happens; leave the event out");
+            bad = true;
+          }
         } else if (k == "push") {
           e.kind = sim::WorldEvent::Kind::kPush;
-          Eigen::VectorXd f3;
-          if (vec(val, "push", 3, f3)) e.force = f3;
-          what = true;
+          if (const auto f3 = y.Numbers(val, "push", 3, -200.0, 200.0)) e.force = Vec3((*f3)[0], (*f3)[1], (*f3)[2]);
         } else if (k == "duration") {
-          number(val, "duration", e.duration, true);
+          e.duration = y.Number(val, "duration", 1e-3, 10.0).value_or(e.duration);
         } else {
-          error(f.first.Mark(),
-                "unknown event key '" + k +
-                    "' (expected t, choose, stain, radius, drop_eraser, push, duration, "
-                    "gesture, person, dry_towel)");
+          y.Error(f.first.Mark(),
+                  "unknown event key '" + k +
+                      "' (expected t, choose, stain, radius, drop_eraser, push, duration, "
+                      "gesture, person, dry_towel)");
+          bad = true;
         }
       }
-      if (!what) {
-        error(ev.Mark(), "the event says nothing happens (choose, stain, drop_eraser, push, ...)");
+      if (bad) continue;
+      if (what.empty()) {
+        y.Error(ev.Mark(), "the event says nothing happens (choose, stain, drop_eraser, push, ...)");
         continue;
       }
       std::string why;
       if (world && !world->Accepts(e, why)) {
-        error(ev.Mark(), why);
+        y.Error(ev.Mark(), why);
         continue;
       }
-      if (e.t > sc.duration) error(ev.Mark(), "the event comes after the end of the episode");
+      if (e.t > sc.duration) y.Error(ev.Mark(), "the event comes after the end of the episode");
       sc.scripted.push_back(std::move(e));
     }
   }
+  if (y.has_errors()) return Result<Scenario>::Failure(y.TakeDiagnostics());
   DrawEvents(sc);
-  if (HasErrors(diags)) return Result<Scenario>::Failure(std::move(diags));
-  return Result<Scenario>(std::move(sc), std::move(diags));
+  return Result<Scenario>(std::move(sc), y.TakeDiagnostics());
 }
 
 Result<Scenario> LoadScenarioFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    Diagnostic d;
-    d.source = path;
-    d.message = "cannot open the scenario file";
-    return Result<Scenario>::Failure({d});
-  }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return LoadScenario(ss.str(), path);
+  std::string text;
+  std::vector<Diagnostic> diags;
+  if (!spec::ReadTextFile(path, text, diags)) return Result<Scenario>::Failure(std::move(diags));
+  return LoadScenario(text, path);
 }
 
 }  // namespace rtlplan::runtime

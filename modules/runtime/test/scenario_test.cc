@@ -27,7 +27,24 @@ TEST(Scenario, MistakesComeWithLineAndColumn) {
   };
   const std::vector<Case> cases = {
       {"spec: whiteboard/whiteboard.yaml\nworld: garden\n", 2, 8, "unknown world 'garden'"},
-      {"spec: whiteboard/whiteboard.yaml\nduration: -3\n", 2, 11, "'duration' must be positive"},
+      {"spec: whiteboard/whiteboard.yaml\nduration: -3\n", 2, 11, "'duration' must lie in [0, 3600]"},
+      {"spec: whiteboard/whiteboard.yaml\nduration: .nan\n", 2, 11, "'duration' must be a number"},
+      {"spec: whiteboard/whiteboard.yaml\nduration: 100000\n", 2, 11, "must lie in [0, 3600]"},
+      {"spec: whiteboard/whiteboard.yaml\nstart: [0, .nan, 0, -2, 0, 2, 0.8]\n", 2, 12,
+       "'start' must be a number"},
+      {"spec: whiteboard/whiteboard.yaml\nstart: [0, 0, 0, 0, 0, 2, 0.8]\n", 2, 18,
+       "joint 4 of 'start' is outside the Panda's limits"},
+      {"spec: whiteboard/whiteboard.yaml\nevents:\n  - {t: 1, push: [0, .inf, 0]}\n", 3, 22,
+       "'push' must be a number"},
+      {"spec: whiteboard/whiteboard.yaml\nevents:\n  - {t: 1, stain: [0.4, 0.1], push: [0, 9, 0]}\n",
+       3, 31, "an event does one thing"},
+      {"spec: whiteboard/whiteboard.yaml\nrandom: {stains: 1000000000}\n", 2, 18,
+       "'stains' must lie in [0, 1000]"},
+      {"spec: whiteboard/whiteboard.yaml\nrandom: {seed: -2}\n", 2, 16, "'seed' must lie in"},
+      {"spec: whiteboard/whiteboard.yaml\nworld: whiteboard\nworld: mannequin\n", 3, 1,
+       "key 'world' is given twice"},
+      {"spec: whiteboard/whiteboard.yaml\n---\nworld: whiteboard\n", 3, 1, "a second YAML document"},
+      {"spec: /dev/zero\n", 1, 7, "does not exist (or is not a file)"},
       {"spec: whiteboard/whiteboard.yaml\nevents:\n  - {t: 1, stain: [2.0, 0.0]}\n", 3, 5,
        "must lie on the board"},
       {"spec: whiteboard/whiteboard.yaml\nevents:\n  - {t: 1, choose: legs}\n", 3, 5,
@@ -71,6 +88,62 @@ TEST(Scenario, RandomEventsFollowTheSeed) {
   }
   r.seed = 8;
   EXPECT_NE(DrawRandomEvents(r, "whiteboard", 60)[0].t, a[0].t);
+}
+
+}  // namespace
+}  // namespace rtlplan::runtime
+
+#include <filesystem>
+#include <fstream>
+
+#include "rtlplan/runtime/runner.h"
+
+namespace rtlplan::runtime {
+namespace {
+
+// Issue 13: problems found when a scenario meets its spec and world used to name the
+// scenario file with no line; an unused motion binding went unnoticed.
+TEST(Runner, ProblemsBetweenTheScenarioAndItsSpecArePlaced) {
+  const auto dir = std::filesystem::temp_directory_path() / "rtlplan_runner_places";
+  std::filesystem::create_directories(dir);
+  const std::string models = (testing::SourceDir() / "examples/models").string();
+  std::ofstream(dir / "spec.yaml") << "uncontrollable:\n"
+                                      "  smoke: not in the world\n"
+                                      "controllable:\n"
+                                      "  wl: {motion: wipe_left}\n"
+                                      "  go: {reach: nowhere}\n"
+                                      "formula: G(smoke -> go) & G(!smoke -> wl)\n";
+  std::ofstream(dir / "scenario.yaml") << "spec: spec.yaml\n"
+                                          "world: whiteboard\n"
+                                          "motions:\n"
+                                          "  wipe_left: " << models << "/wipe_left.json\n"
+                                          "  wipe_rihgt: " << models << "/wipe_right.json\n";
+  const auto sc = LoadScenarioFile((dir / "scenario.yaml").string());
+  ASSERT_TRUE(sc.ok()) << Render(sc.diagnostics(), "");
+  const auto r = Runner::Create(sc.value());
+  ASSERT_FALSE(r.ok());
+  const std::vector<Diagnostic>& d = r.diagnostics();
+  auto find = [&](const std::string& fragment) -> const Diagnostic* {
+    for (const Diagnostic& x : d) {
+      if (x.message.find(fragment) != std::string::npos) return &x;
+    }
+    return nullptr;
+  };
+  const Diagnostic* smoke = find("observes 'smoke'");
+  ASSERT_NE(smoke, nullptr);
+  EXPECT_EQ(smoke->location.line, 2);
+  EXPECT_NE(smoke->source.find("spec.yaml"), std::string::npos);
+  const Diagnostic* go = find("reaches 'nowhere'");
+  ASSERT_NE(go, nullptr);
+  EXPECT_EQ(go->location.line, 5);
+  const Diagnostic* unused = find("motion 'wipe_rihgt' is bound but no behaviour");
+  ASSERT_NE(unused, nullptr);
+  EXPECT_EQ(unused->severity, Severity::kWarning);
+  EXPECT_EQ(unused->location.line, 5);
+  EXPECT_NE(unused->source.find("scenario.yaml"), std::string::npos);
+  // The rendering reads each file for its caret line.
+  const std::string text = RenderFromFiles(d);
+  EXPECT_NE(text.find("  smoke: not in the world"), std::string::npos) << text;
 }
 
 }  // namespace

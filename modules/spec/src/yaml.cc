@@ -1,5 +1,7 @@
 #include "rtlplan/spec/yaml.h"
 
+#include "rtlplan/core/file.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -427,32 +429,7 @@ YamlReader::LocatedText YamlReader::Located(const YAML::Node& n) const {
 
 bool ReadTextFile(const std::string& path, std::string& text, std::vector<Diagnostic>& diagnostics,
                   std::size_t max_bytes) {
-  auto fail = [&](std::string message) {
-    Diagnostic d;
-    d.source = path;
-    d.message = std::move(message);
-    diagnostics.push_back(std::move(d));
-    return false;
-  };
-  std::error_code ec;
-  const std::filesystem::file_status st = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(st)) return fail("cannot open the file (it does not exist)");
-  if (std::filesystem::is_directory(st)) return fail("is a directory, not a file");
-  if (!std::filesystem::is_regular_file(st)) {
-    return fail("is not a regular file (a device or a pipe is not read)");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return fail("cannot open the file");
-  text.clear();
-  char buffer[65536];
-  while (in) {
-    in.read(buffer, sizeof buffer);
-    text.append(buffer, static_cast<std::size_t>(in.gcount()));
-    if (text.size() > max_bytes) {
-      return fail("has more than " + std::to_string(max_bytes) + " bytes; this is not read");
-    }
-  }
-  return true;
+  return ReadFileBounded(path, max_bytes, text, diagnostics);
 }
 
 }  // namespace rtlplan::spec

@@ -53,6 +53,11 @@ std::string Render(const Diagnostic& diagnostic, std::string_view text);
 /// Renders every diagnostic in order, each ending with a newline.
 std::string Render(const std::vector<Diagnostic>& diagnostics, std::string_view text);
 
+/// Renders every diagnostic, each with the offending line read from the file its
+/// `source` names (when that is a readable file of at most 4 MiB): for diagnostics
+/// that point into several files (a scenario and its spec).
+std::string RenderFromFiles(const std::vector<Diagnostic>& diagnostics);
+
 /// Returns the 1-based line `line` of `text` without its newline ("" if absent).
 std::string_view SourceLine(std::string_view text, int line) noexcept;
 

@@ -10,7 +10,9 @@
 /// end marker. Supported element types: `<f4` and `<f8` (what the files hold).
 ///
 /// Errors name the file, the record (0-based) and its byte offset; a malformed file
-/// never crashes the reader and never yields a partial array.
+/// never crashes the reader and never yields a partial array. Bounds: a file of at
+/// most `kMaxNpyBytes`, at most 32 dimensions; a record's element count is computed
+/// without overflow and must fit in the bytes that follow its header.
 /// Allocates: yes.  Throws: no (std::bad_alloc aside).
 #include <cstdint>
 #include <string>
@@ -20,6 +22,8 @@
 #include "rtlplan/core/result.h"
 
 namespace rtlplan::ds {
+
+inline constexpr std::size_t kMaxNpyBytes = std::size_t{256} << 20;  ///< 256 MiB
 
 /// One array of a stream; values widened to double.
 struct NpyArray {

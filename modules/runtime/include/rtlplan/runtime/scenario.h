@@ -41,15 +41,24 @@ namespace rtlplan::runtime {
 struct MotionBinding {
   std::string model;   ///< path of the model file (resolved against the scenario's folder)
   std::string anchor;  ///< named world target the motion is moved onto ("" = where learned)
+  SourceLocation where;  ///< the binding in the scenario file
 };
 
 struct RandomEvents {
+  static constexpr int kMaxCount = 1000;  ///< events of one kind, at most
   std::uint64_t seed = 1;
   int stains = 0, drops = 0, pushes = 0, choices = 0, gestures = 0, persons = 0, dries = 0;
 };
 
+/// Bounds (each checked with a located error): duration in (0, 3600] s, at most
+/// 10,000 scripted events and 1,000 random events of each kind, event times within
+/// the episode, pushes within ±200 N for at most 10 s, stain radii in [1 mm, 20 cm],
+/// the start pose within the Panda's joint limits, `press` in [0, 0.2] m/s.
 struct Scenario {
+  static constexpr double kMaxDuration = 3600.0;
+  static constexpr std::size_t kMaxEvents = 10000;
   std::string source;  ///< the scenario file
+  SourceLocation spec_where, world_where, plant_where;  ///< where the file says them
   std::string name;
   std::string spec;  ///< resolved path
   std::string world = "whiteboard";
