@@ -1,11 +1,30 @@
 find_package(CLI11 REQUIRED)
-
 find_package(nlohmann_json REQUIRED)
 
-add_executable(rtlplan main.cc inputs.cc ltl_command.cc translate_command.cc spec_command.cc
-               learn_command.cc run_command.cc
-               serve_command.cc)
-target_link_libraries(rtlplan PRIVATE rtlplan::task rtlplan::spec rtlplan::automata rtlplan::logic rtlplan::learn rtlplan::ds rtlplan::runtime rtlplan_dashboard
-                      CLI11::CLI11 nlohmann_json::nlohmann_json)
+# Three programs, one command: `rtlplan` runs the verbs on formulas, automata and
+# specs and links only the light libraries (it starts in milliseconds); it execs
+# `rtlplan-sim` for run and serve (the robot, MuJoCo, the dashboard) and
+# `rtlplan-learn` for learn and demos (libtorch), installed next to it.
+add_library(rtlplan_cli_common STATIC inputs.cc)
+target_link_libraries(rtlplan_cli_common PUBLIC rtlplan::logic rtlplan::core CLI11::CLI11)
+target_include_directories(rtlplan_cli_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+rtlplan_set_warnings(rtlplan_cli_common)
+
+add_executable(rtlplan main.cc ltl_command.cc translate_command.cc spec_command.cc)
+target_link_libraries(rtlplan PRIVATE rtlplan_cli_common rtlplan::task rtlplan::spec
+                      rtlplan::automata nlohmann_json::nlohmann_json)
 rtlplan_set_warnings(rtlplan)
-install(TARGETS rtlplan EXPORT rtlplanTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+add_executable(rtlplan-sim main_sim.cc run_command.cc serve_command.cc)
+target_link_libraries(rtlplan-sim PRIVATE rtlplan_cli_common rtlplan::runtime rtlplan_dashboard)
+rtlplan_set_warnings(rtlplan-sim)
+
+add_executable(rtlplan-learn main_learn.cc learn_command.cc)
+target_link_libraries(rtlplan-learn PRIVATE rtlplan_cli_common rtlplan::learn rtlplan::ds
+                      nlohmann_json::nlohmann_json)
+rtlplan_set_warnings(rtlplan-learn)
+
+# `rtlplan` needs its helpers beside it.
+add_dependencies(rtlplan rtlplan-sim rtlplan-learn)
+install(TARGETS rtlplan rtlplan-sim rtlplan-learn EXPORT rtlplanTargets
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -36,4 +36,8 @@ void AddRunCommand(CLI::App& app, Runner& runner);
 /// `rtlplan learn` and `rtlplan demos`.
 void AddLearnCommands(CLI::App& app, Runner& runner);
 
+/// Parses the command line and runs the selected verb: its exit code, 2 for a
+/// command line CLI11 refuses, 2 for an unexpected exception (printed).
+int Main(CLI::App& app, Runner& runner, int argc, char** argv);
+
 }  // namespace rtlplan::cli

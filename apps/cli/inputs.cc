@@ -34,6 +34,22 @@ bool ReadFileText(const std::string& path, Streams& s, std::string& text) {
   return true;
 }
 
+int Main(CLI::App& app, Runner& runner, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // CLI11 prints the message
+    return code == 0 ? 0 : 2;
+  }
+  Streams streams{std::cout, std::cerr};
+  try {
+    return runner ? runner(streams) : 0;
+  } catch (const std::exception& e) {
+    std::cerr << "rtlplan: error: " << e.what() << "\n";
+    return 2;
+  }
+}
+
 CLI::Validator FiniteIn(double lo, double hi) {
   std::ostringstream name;
   name << "FINITE in [" << lo << ", " << hi << "]";
@@ -54,7 +70,8 @@ CLI::Validator FiniteIn(double lo, double hi) {
 
 bool ReadFormulaInputs(const std::vector<std::string>& formulas,
                        const std::vector<std::string>& files, Streams& s,
-                       std::vector<logic::Formula>& out, std::vector<std::string>* texts) {
+                       std::vector<logic::Formula>& out, std::vector<std::string>* texts,
+                       std::vector<std::string>* places) {
   bool ok = true;
   for (std::size_t i = 0; i < formulas.size(); ++i) {
     const std::string name =
@@ -67,6 +84,7 @@ bool ReadFormulaInputs(const std::vector<std::string>& formulas,
     }
     out.push_back(r.formula);
     if (texts) texts->push_back(formulas[i]);
+    if (places) places->push_back(name);
   }
   for (const std::string& file : files) {
     std::string text;
@@ -80,6 +98,7 @@ bool ReadFormulaInputs(const std::vector<std::string>& formulas,
     for (std::size_t i = 0; i < r.formulas.size(); ++i) {
       out.push_back(r.formulas[i]);
       if (texts) texts->push_back(std::string(SourceLine(text, r.lines[i])));
+      if (places) places->push_back((file == "-" ? "<stdin>" : file) + ":" + std::to_string(r.lines[i]));
     }
   }
   return ok;

@@ -15,10 +15,12 @@ namespace rtlplan::cli {
 bool ReadFileText(const std::string& path, Streams& s, std::string& text);
 
 /// Parses `formulas` and every formula line of `files`; `texts`, if given,
-/// receives each formula's source text.
+/// receives each formula's source text, and `places` where it came from
+/// ("file.ltl:12", "<formula 2>") for messages about it.
 bool ReadFormulaInputs(const std::vector<std::string>& formulas,
                        const std::vector<std::string>& files, Streams& s,
-                       std::vector<logic::Formula>& out, std::vector<std::string>* texts = nullptr);
+                       std::vector<logic::Formula>& out, std::vector<std::string>* texts = nullptr,
+                       std::vector<std::string>* places = nullptr);
 
 /// A CLI11 check: a finite number in [lo, hi] (CLI11's Range lets NaN through).
 CLI::Validator FiniteIn(double lo, double hi);

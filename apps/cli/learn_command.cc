@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "inputs.h"
 #include "rtlplan/core/diagnostic.h"
 #include "rtlplan/ds/demonstration.h"
 #include "rtlplan/ds/motion_model.h"
@@ -208,21 +209,30 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
       ->required();
   learn->add_option("--method", o->method, "node (Neural ODE, needs libtorch) or fourier")
       ->capture_default_str();
-  learn->add_option("--samples", o->samples, "resample each demo to N points")
-      ->capture_default_str();
-  learn->add_option("--harmonics", o->harmonics, "fourier: harmonics H")->capture_default_str();
+  learn->add_option("--samples", o->samples, "resample each demo to N points (2 to 100000)")
+      ->capture_default_str()
+      ->check(CLI::Range(2, ds::kMaxDemoSamples));
+  learn->add_option("--harmonics", o->harmonics, "fourier: harmonics H (1 to 200)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 200));
   learn->add_option("--gain", o->gain, "fourier: pull towards the curve, 1/s")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(FiniteIn(1e-3, 1e4));
   learn->add_option("--look-ahead", o->look_ahead, "target look-ahead L, samples")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(0, 10000));
   learn->add_option("--iterations", o->iterations,
-                    "node: total iterations (default: the recipe's 1500)");
-  learn->add_option("--max-seconds", o->max_seconds, "node: stop training after this long");
+                    "node: total iterations (default: the recipe's 1500)")
+      ->check(CLI::Range(0, 1000000));
+  learn->add_option("--max-seconds", o->max_seconds, "node: stop training after this long")
+      ->check(FiniteIn(0.0, 86400.0));
   learn->add_option("--seed", o->seed, "node: random seed")->capture_default_str();
   learn->add_option("--batch", o->batch, "node: window starts per iteration")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
   learn->add_option("--push-sigma", o->push_sigma, "node: push off the path for the windows, m")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(FiniteIn(0.0, 1.0));
   learn->add_flag("-q,--quiet", o->quiet, "no progress bar");
   learn->add_flag("--no-plot", o->no_plot, "do not write MODEL.svg");
   learn->callback([o, &runner] { runner = [o](Streams& s) { return RunLearn(*o, s); }; });
@@ -234,8 +244,12 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
                          "wipe_stain, legs, hands, back, or all)");
   demos->add_option("kind", d->kind, "the motion, or all")->required();
   demos->add_option("-o,--output", d->output, "directory")->capture_default_str();
-  demos->add_option("-n,--count", d->count, "demos per motion")->capture_default_str();
-  demos->add_option("--samples", d->samples, "samples per demo")->capture_default_str();
+  demos->add_option("-n,--count", d->count, "demos per motion")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  demos->add_option("--samples", d->samples, "samples per demo")
+      ->capture_default_str()
+      ->check(CLI::Range(2, ds::kMaxDemoSamples));
   demos->add_option("--seed", d->seed, "random seed")->capture_default_str();
   demos->callback([d, &runner] { runner = [d](Streams& s) { return RunDemos(*d, s); }; });
 }

@@ -89,7 +89,8 @@ int RunRandom(const LtlOptions& o, Streams& s) {
 int RunEval(const LtlOptions& o, Streams& s) {
   std::vector<logic::Formula> formulas;
   if (!ReadFormulas(o, s, formulas)) return 1;
-  Result<logic::LassoWord> w = logic::ParseWord(o.word, logic::AtomicPropositions(formulas));
+  Result<logic::LassoWord> w =
+      logic::ParseWord(o.word, logic::AtomicPropositions(formulas), "<word>", true);
   s.err << Render(w.diagnostics(), o.word);
   if (!w.ok()) return 1;
   for (const logic::Formula& f : formulas) {

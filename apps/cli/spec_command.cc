@@ -99,7 +99,10 @@ std::string WitnessTimeline(const spec::Spec& sp, const task::DeadlockReport& r,
 int RunCheck(const SpecCliOptions& o, Streams& s) {
   const std::optional<spec::Spec> sp = Load(o.spec, s);
   if (!sp) return 2;
-  task::Planner planner(task::PlannerConfigFromSpec(*sp));
+  Result<task::PlannerConfig> config = task::BuildPlannerConfig(*sp);
+  s.err << RenderFromFiles(config.diagnostics());
+  if (!config.ok()) return 2;
+  task::Planner planner(std::move(config).value());
   const task::Assumptions assumptions(*sp);
   const automata::Automaton& a = planner.config().automaton;
   s.out << "spec " << o.spec << " (task \"" << sp->task << "\"): " << sp->behaviours.size()
@@ -203,7 +206,10 @@ int RunPlan(const SpecCliOptions& o, Streams& s) {
   Result<spec::Timeline> tl = spec::LoadTimeline(text, *sp, o.events);
   s.err << Render(tl.diagnostics(), text);
   if (!tl.ok()) return 2;
-  task::Planner planner(task::PlannerConfigFromSpec(*sp));
+  Result<task::PlannerConfig> config = task::BuildPlannerConfig(*sp);
+  s.err << RenderFromFiles(config.diagnostics());
+  if (!config.ok()) return 2;
+  task::Planner planner(std::move(config).value());
   const task::Assumptions assumptions(*sp);
   const task::ReplayResult r =
       task::Replay(planner, tl.value(), assumptions, [&](const task::ReplayEvent& e) {

@@ -21,13 +21,14 @@ struct TranslateCliOptions {
   std::vector<std::string> files;
   bool dot = false, stats = false, hoa = false, tgba = false;
   bool no_simplify = false, no_simulation = false;
+  std::uint32_t max_states = automata::TranslateOptions{}.max_states;
   std::string hoa_file;
 };
 
 int RunTranslate(const TranslateCliOptions& o, Streams& s) {
   std::vector<logic::Formula> formulas;
-  std::vector<std::string> texts;
-  const bool ok = ReadFormulaInputs(o.formulas, o.files, s, formulas, &texts);
+  std::vector<std::string> texts, places;
+  bool ok = ReadFormulaInputs(o.formulas, o.files, s, formulas, &texts, &places);
   if (formulas.empty()) {
     if (ok) s.err << "rtlplan translate: error: no formula given (pass one, or -F FILE)\n";
     return 1;
@@ -36,11 +37,21 @@ int RunTranslate(const TranslateCliOptions& o, Streams& s) {
   to.state_based = !o.tgba;
   to.simplify = !o.no_simplify;
   to.simulation = !o.no_simulation;
+  to.max_states = o.max_states;
   std::size_t total_states = 0, total_edges = 0;
   double total_ms = 0, worst_ms = 0;
   for (std::size_t i = 0; i < formulas.size(); ++i) {
     const auto t0 = std::chrono::steady_clock::now();
-    const automata::Automaton a = automata::Translate(formulas[i], to);
+    automata::Automaton a;
+    try {
+      a = automata::Translate(formulas[i], to);
+    } catch (const std::exception& e) {
+      // Too many propositions or eventualities, or over the state budget: say which.
+      s.err << places[i] << ": error: cannot translate " << logic::ToString(formulas[i]).substr(0, 80)
+            << (logic::ToString(formulas[i]).size() > 80 ? "..." : "") << ": " << e.what() << "\n";
+      ok = false;
+      continue;
+    }
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     total_states += a.num_states();
@@ -100,6 +111,10 @@ void AddTranslateCommand(CLI::App& app, Runner& runner) {
   tr->add_flag("--tgba", o->tgba, "transition-based generalized Büchi instead of state-based");
   tr->add_flag("--no-simplify", o->no_simplify, "skip formula simplification");
   tr->add_flag("--no-simulation", o->no_simulation, "skip simulation-based reductions");
+  tr->add_option("--max-states", o->max_states,
+                 "refuse formulas whose construction needs more states than this")
+      ->capture_default_str()
+      ->check(CLI::Range(1u, 10000000u));
   tr->callback([o, &runner] { runner = [o](Streams& s) { return RunTranslate(*o, s); }; });
 
   CLI::App* hoa = app.add_subcommand("hoa", "read a HOA automaton and report on it");

@@ -17,9 +17,9 @@ bool ReadFileBounded(const std::string& path, std::size_t max_bytes, std::string
   std::error_code ec;
   const std::filesystem::file_status st = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(st)) return fail("cannot open " + what + " (no such file)");
-  if (std::filesystem::is_directory(st)) return fail(what + " is a directory, not a file");
+  if (std::filesystem::is_directory(st)) return fail("cannot read " + what + ": it is a directory");
   if (!std::filesystem::is_regular_file(st)) {
-    return fail(what + " is not a regular file (a device or a pipe is not read)");
+    return fail("cannot read " + what + ": it is not a regular file (a device or a pipe)");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) return fail("cannot open " + what);

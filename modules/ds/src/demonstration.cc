@@ -1,5 +1,7 @@
 #include "rtlplan/ds/demonstration.h"
 
+#include "rtlplan/core/file.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -32,13 +34,8 @@ std::string Number(double v) {
   return out.str();
 }
 
-bool ReadText(const std::string& path, std::string& text) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  text = ss.str();
-  return true;
+bool ReadText(const std::string& path, std::string& text, std::vector<Diagnostic>& diags) {
+  return ReadFileBounded(path, std::size_t{64} << 20, text, diags, "the demonstration file");
 }
 
 // Lines of a text with their 1-based numbers, '\r' stripped.
@@ -83,7 +80,23 @@ void AlignHemispheres(std::vector<Eigen::Vector4d>& q) {
   }
 }
 
+// Resampled; a demonstration that does not move (or lasts no time) has nothing to
+// learn from and is refused by name.
 Demos Finish(std::vector<Demonstration> demos, const DemoOptions& options) {
+  std::vector<Diagnostic> problems;
+  for (const Demonstration& d : demos) {
+    double length = 0;
+    for (std::size_t i = 1; i < d.position.size(); ++i) length += (d.position[i] - d.position[i - 1]).norm();
+    if (!(d.duration > 1e-3) || !std::isfinite(d.duration)) {
+      problems.push_back(Error(d.source, 0, 0, "the demonstration lasts no time (" +
+                                                   std::to_string(d.duration) + " s)"));
+    } else if (!(length >= 1e-3)) {
+      problems.push_back(Error(d.source, 0, 0,
+                               "the demonstration does not move (its path is " +
+                                   std::to_string(length * 1e3) + " mm long): nothing to learn"));
+    }
+  }
+  if (!problems.empty()) return Demos::Failure(std::move(problems));
   if (options.samples > 0) {
     for (Demonstration& d : demos) d = Resample(d, options.samples);
   }
@@ -330,7 +343,9 @@ Result<std::vector<Demonstration>> ParseCsvDemonstration(std::string_view text,
     }
   }
   AlignHemispheres(uniform.orientation);
-  return std::vector<Demonstration>{std::move(uniform)};
+  DemoOptions keep = options;
+  keep.samples = 0;  // resampled above
+  return Finish(std::vector<Demonstration>{std::move(uniform)}, keep);
 }
 
 Result<std::vector<Demonstration>> ParseDrawing(std::string_view text, std::string_view source,
@@ -402,9 +417,15 @@ Result<std::vector<Demonstration>> ParseDrawing(std::string_view text, std::stri
 Result<std::vector<Demonstration>> LoadDemonstrations(const std::string& path,
                                                       const DemoOptions& options) {
   const std::string ext = std::filesystem::path(path).extension().string();
+  if (options.samples != 0 && (options.samples < 2 || options.samples > kMaxDemoSamples)) {
+    return Demos::Failure({Error(path, 0, 0,
+                                 "resampling to " + std::to_string(options.samples) +
+                                     " samples: use 2 to " + std::to_string(kMaxDemoSamples))});
+  }
   if (ext == ".npy" || ext == ".eqx") return LoadAuthorsNpy(path, options);
   std::string text;
-  if (!ReadText(path, text)) return Demos::Failure({Error(path, 0, 0, "cannot open file")});
+  std::vector<Diagnostic> read;
+  if (!ReadText(path, text, read)) return Demos::Failure(std::move(read));
   if (ext == ".csv") return ParseCsvDemonstration(text, path, options);
   if (ext == ".txt") return ParseDrawing(text, path, options);
   return Demos::Failure({Error(

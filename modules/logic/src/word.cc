@@ -145,9 +145,10 @@ bool Evaluate(const Formula& f, const LassoWord& word) {
 }
 
 Result<LassoWord> ParseWord(std::string_view text, std::vector<std::string> known_aps,
-                            std::string_view source_name) {
+                            std::string_view source_name, bool only_known) {
   LassoWord w;
   w.aps = std::move(known_aps);
+  const std::size_t known = w.aps.size();
   std::vector<Diagnostic> diags;
   auto error = [&](std::size_t offset, std::size_t length, std::string message) {
     Diagnostic d;
@@ -212,6 +213,11 @@ Result<LassoWord> ParseWord(std::string_view text, std::vector<std::string> know
         return;
       }
       const int bit = index_of(name);
+      if (only_known && static_cast<std::size_t>(bit) >= known) {
+        error(start, name.size(),
+              "'" + name + "' is not a proposition of the formula (it would only ever be false "
+                           "there; a typo?)");
+      }
       if (bit >= 64) {
         error(start, name.size(), "a word can name at most 64 propositions");
       } else {

@@ -309,7 +309,12 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
   if (HasErrors(problems)) return R::Failure(std::move(problems));
   // The task planner and the motion planner's safety set: the world's barriers and
   // the workspace box.
-  impl->planner = std::make_unique<task::Planner>(task::PlannerConfigFromSpec(sp));
+  Result<task::PlannerConfig> config = task::BuildPlannerConfig(sp);
+  if (!config.ok()) {
+    for (const Diagnostic& d : config.diagnostics()) problems.push_back(d);
+    return R::Failure(std::move(problems));
+  }
+  impl->planner = std::make_unique<task::Planner>(std::move(config).value());
   impl->assumptions = task::Assumptions(sp);
   for (const sim::WorldBarrier& w : impl->world->Barriers())
     impl->motion_config.half_spaces.push_back({w.normal, w.offset});

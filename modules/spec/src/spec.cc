@@ -222,6 +222,7 @@ class Loader {
     std::optional<logic::ParseResult> r = ParseScalar(n, "formula");
     if (!r) return;
     spec_.formula_text = n.Scalar();
+    spec_.formula_where = y_.Where(n.Mark());
     spec_.formula = r->formula;
     CheckDeclared(*r);
     // Declared but unused: a warning.

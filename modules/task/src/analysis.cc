@@ -38,6 +38,19 @@ PlannerConfig PlannerConfigFromSpec(const spec::Spec& s,
   return c;
 }
 
+Result<PlannerConfig> BuildPlannerConfig(const spec::Spec& s,
+                                         const automata::TranslateOptions& options) {
+  try {
+    return PlannerConfigFromSpec(s, options);
+  } catch (const std::exception& e) {
+    Diagnostic d;
+    d.source = s.source;
+    d.location = s.formula_where;
+    d.message = std::string("the formula's automaton cannot be built: ") + e.what();
+    return Result<PlannerConfig>::Failure({d});
+  }
+}
+
 // --- Assumptions -------------------------------------------------------------
 
 Assumptions::Assumptions(const spec::Spec& spec) {

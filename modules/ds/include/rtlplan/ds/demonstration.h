@@ -35,6 +35,9 @@ struct Demonstration {
   double duration = 0.0;                     ///< T, s
 };
 
+/// Resampling takes 2 to this many samples per demonstration.
+inline constexpr int kMaxDemoSamples = 100000;
+
 struct DemoOptions {
   int samples = 200;                            ///< N after resampling (0: keep as read)
   double drawing_scale = 1e-3;                  ///< m per pixel for 2-D drawings

@@ -44,9 +44,10 @@ bool Evaluate(const Formula& f, const LassoWord& word);
 std::vector<bool> EvaluateAllPositions(const Formula& f, const LassoWord& word);
 
 /// Parses the text form above. Propositions are collected in order of first
-/// appearance, after those listed in `known_aps`.
+/// appearance, after those listed in `known_aps`; with `only_known`, a name outside
+/// `known_aps` is an error (a word about a formula should not name others).
 Result<LassoWord> ParseWord(std::string_view text, std::vector<std::string> known_aps = {},
-                            std::string_view source_name = "<word>");
+                            std::string_view source_name = "<word>", bool only_known = false);
 
 /// Prints a word in the text form above.
 std::string ToString(const LassoWord& word);

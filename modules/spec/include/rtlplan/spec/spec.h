@@ -94,6 +94,7 @@ struct Spec {
   std::vector<Observation> observations;  ///< σu, in declaration order
   std::vector<Behaviour> behaviours;      ///< in declaration order
   std::string formula_text;               ///< as written
+  SourceLocation formula_where;           ///< where the formula starts in the file
   logic::Formula formula;                 ///< as written
   logic::Formula full_formula;            ///< with the one-behaviour-at-a-time conjunct
   int fallback = -1;                      ///< behaviour index on deadlock; -1: hold still

@@ -41,8 +41,14 @@ namespace rtlplan::task {
 
 /// The planner's configuration for a spec: its automaton over the behaviours and
 /// observations (in the spec's order), durative reach tasks, the fallback.
+/// @throws std::length_error (from automata::Translate) when the automaton cannot be
+/// built within the translator's limits; see BuildPlannerConfig for a diagnostic.
 PlannerConfig PlannerConfigFromSpec(const spec::Spec& s,
                                     const automata::TranslateOptions& options = {});
+
+/// The same, with a diagnostic placed at the spec's formula instead of an exception.
+Result<PlannerConfig> BuildPlannerConfig(const spec::Spec& s,
+                                         const automata::TranslateOptions& options = {});
 
 /// A spec's environment assumptions, compiled for evaluation on letters
 /// (observations and behaviours indexed as in the spec). Evaluating allocates
