@@ -1,6 +1,22 @@
 # libFuzzer targets; configure with the `fuzz` preset (clang) and run `make fuzz`.
-foreach(target ltl_parse_fuzzer hoa_read_fuzzer)
-  add_executable(${target} ${target}.cc)
-  target_link_libraries(${target} PRIVATE rtlplan::automata rtlplan::logic)
-  target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+# Each is also replayed on its corpus in every build (tests/CMakeLists.txt).
+set(RTLPLAN_FUZZ_TARGETS
+    "ltl_parse|rtlplan::automata rtlplan::logic"
+    "hoa_read|rtlplan::automata rtlplan::logic"
+    "spec_load|rtlplan::task rtlplan::spec"
+    "timeline_load|rtlplan::spec"
+    "scenario_load|rtlplan::runtime"
+    "npy_read|rtlplan::ds"
+    "model_sidecar|rtlplan::ds"
+    "dashboard_command|rtlplan_dashboard rtlplan::runtime nlohmann_json::nlohmann_json")
+find_package(nlohmann_json REQUIRED)
+foreach(entry ${RTLPLAN_FUZZ_TARGETS})
+  string(REPLACE "|" ";" parts "${entry}")
+  list(GET parts 0 name)
+  list(GET parts 1 deps)
+  separate_arguments(deps)
+  add_executable(${name}_fuzzer ${name}_fuzzer.cc)
+  target_link_libraries(${name}_fuzzer PRIVATE ${deps})
+  target_compile_definitions(${name}_fuzzer PRIVATE RTLPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_options(${name}_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
 endforeach()

@@ -24,7 +24,7 @@ namespace {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace rtlplan::logic;
-  if (size > 4096) return 0;  // longer inputs only repeat what shorter ones exercise
+  if (size > (1 << 18)) return 0;  // room for the long-chain regressions (issue 13)
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   const ParseResult r = Parse(text);
   (void)rtlplan::Render(r.diagnostics, r.input);

@@ -42,21 +42,36 @@ if(RTLPLAN_BUILD_APPS)
   endforeach()
 endif()
 
-# The fuzz targets' entry points, replayed on their seed corpora in every build.
-add_executable(ltl_parse_fuzz_replay ${PROJECT_SOURCE_DIR}/fuzz/ltl_parse_fuzzer.cc
-  ${PROJECT_SOURCE_DIR}/fuzz/replay_main.cc)
-target_link_libraries(ltl_parse_fuzz_replay PRIVATE rtlplan::logic)
-rtlplan_set_warnings(ltl_parse_fuzz_replay)
-add_test(NAME fuzz.ltl_parse_corpus_replay
-  COMMAND ltl_parse_fuzz_replay ${PROJECT_SOURCE_DIR}/fuzz/corpus/ltl_parse
-          ${PROJECT_SOURCE_DIR}/modules/logic/test/golden/malformed.ltl
-          ${PROJECT_SOURCE_DIR}/examples/specs)
-set_tests_properties(fuzz.ltl_parse_corpus_replay PROPERTIES LABELS property)
-add_executable(hoa_read_fuzz_replay ${PROJECT_SOURCE_DIR}/fuzz/hoa_read_fuzzer.cc
-  ${PROJECT_SOURCE_DIR}/fuzz/replay_main.cc)
-target_link_libraries(hoa_read_fuzz_replay PRIVATE rtlplan::automata)
-rtlplan_set_warnings(hoa_read_fuzz_replay)
-add_test(NAME fuzz.hoa_read_corpus_replay
-  COMMAND hoa_read_fuzz_replay ${PROJECT_SOURCE_DIR}/fuzz/corpus/hoa_read
-          ${PROJECT_SOURCE_DIR}/tests/cli/data)
-set_tests_properties(fuzz.hoa_read_corpus_replay PROPERTIES LABELS property)
+# The fuzz targets' entry points, replayed on their corpora in every build: the seeds
+# and a regression input for every crash, hang and silent acceptance found so far.
+# name|libraries|extra inputs (besides fuzz/corpus/<name>)
+set(fuzz_replays
+    "ltl_parse|rtlplan::logic|modules/logic/test/golden/malformed.ltl examples/specs"
+    "hoa_read|rtlplan::automata|tests/cli/data"
+    "spec_load|rtlplan::task rtlplan::spec|examples/hot_pan/hot_pan.yaml examples/whiteboard/whiteboard.yaml examples/mannequin/mannequin.yaml"
+    "timeline_load|rtlplan::spec|examples/hot_pan/events.yaml"
+    "scenario_load|rtlplan::runtime|examples/whiteboard.yaml examples/mannequin.yaml"
+    "npy_read|rtlplan::ds|examples/models/hands.npy"
+    "model_sidecar|rtlplan::ds|examples/models/hands.json"
+    "dashboard_command|rtlplan_dashboard rtlplan::runtime nlohmann_json::nlohmann_json|")
+find_package(nlohmann_json REQUIRED)
+foreach(entry ${fuzz_replays})
+  string(REPLACE "|" ";" parts "${entry}")
+  list(GET parts 0 name)
+  list(GET parts 1 deps)
+  list(GET parts 2 extra)
+  separate_arguments(deps)
+  separate_arguments(extra)
+  set(inputs ${PROJECT_SOURCE_DIR}/fuzz/corpus/${name})
+  foreach(e ${extra})
+    list(APPEND inputs ${PROJECT_SOURCE_DIR}/${e})
+  endforeach()
+  add_executable(${name}_fuzz_replay ${PROJECT_SOURCE_DIR}/fuzz/${name}_fuzzer.cc
+                 ${PROJECT_SOURCE_DIR}/fuzz/replay_main.cc)
+  target_include_directories(${name}_fuzz_replay PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+  target_link_libraries(${name}_fuzz_replay PRIVATE ${deps})
+  target_compile_definitions(${name}_fuzz_replay PRIVATE RTLPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  rtlplan_set_warnings(${name}_fuzz_replay)
+  add_test(NAME fuzz.${name}_corpus_replay COMMAND ${name}_fuzz_replay ${inputs})
+  set_tests_properties(fuzz.${name}_corpus_replay PROPERTIES LABELS property)
+endforeach()

@@ -1,0 +1,12 @@
+name: fuzz seed
+spec: whiteboard/whiteboard.yaml
+world: whiteboard
+duration: 20
+start: [0, .nan, 0, -2, 0, 2, 0.8]
+motions:
+  wipe_left: models/wipe_left.json
+events:
+  - {t: 0, choose: left}
+  - {t: 5, stain: [0.45, 0.25], radius: 0.03}
+  - {t: 8, push: [0, -35, 0], duration: 0.3}
+random: {seed: 3, stains: 1, pushes: 1}

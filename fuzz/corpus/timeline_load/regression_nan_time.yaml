@@ -1,0 +1,6 @@
+rate: 200
+duration: 6
+reach_time: {press: 0.5}
+events:
+  - {t: 0, hot: true}
+  - {t: .nan, hot: false, cold: true}
