@@ -7,8 +7,12 @@ set(RTLPLAN_FUZZ_TARGETS
     "timeline_load|rtlplan::spec"
     "scenario_load|rtlplan::runtime"
     "npy_read|rtlplan::ds"
-    "model_sidecar|rtlplan::ds"
-    "dashboard_command|rtlplan_dashboard rtlplan::runtime nlohmann_json::nlohmann_json")
+    "model_sidecar|rtlplan::ds")
+# The dashboard's command checker, when the apps are built.
+if(TARGET rtlplan_dashboard)
+  list(APPEND RTLPLAN_FUZZ_TARGETS
+       "dashboard_command|rtlplan_dashboard rtlplan::runtime nlohmann_json::nlohmann_json")
+endif()
 find_package(nlohmann_json REQUIRED)
 foreach(entry ${RTLPLAN_FUZZ_TARGETS})
   string(REPLACE "|" ";" parts "${entry}")
