@@ -100,3 +100,99 @@ TEST(Spec, GrammarReportFlagsConjunctsOutsideTheFragment) {
 
 }  // namespace
 }  // namespace rtlplan::spec
+
+namespace rtlplan::spec {
+namespace {
+
+// Issue 13: errors inside formulas written as multi-line plain or quoted YAML
+// scalars, with escapes, tags or CRLF line ends, were placed on the wrong line or
+// column. `undeclared` is the name to find; its place is given as (line, column).
+TEST(Spec, FormulaErrorsArePlacedInEveryScalarStyle) {
+  const std::string head =
+      "uncontrollable: {hot: ''}\n"
+      "controllable: {stir: {motion: stir}, press: {motion: press}}\n";
+  struct Case {
+    std::string formula;  // the text after "formula:"
+    int line, column;     // of 'oops' in the file
+  };
+  const std::vector<Case> cases = {
+      {" G(hot -> stir) & F oops\n", 3, 29},
+      {" G(hot -> stir) &\n  G(!hot -> F press) &\n  F oops\n", 5, 5},
+      {" \"G(hot ->\\tstir) & F oops\"\n", 3, 31},
+      {" \"G(hot -> stir) &\n  F oops\"\n", 4, 5},
+      {" 'G(hot -> stir) &\n  F oops'\n", 4, 5},
+      {" !!str G(hot -> stir) & F oops\n", 3, 35},
+      {" |\n  G(hot -> stir) &\n    F oops\n", 5, 7},
+      {" >\n  G(hot -> stir) &\n  F oops\n", 5, 5},
+      {" |\r\n  G(hot -> stir) &\r\n  F oops\r\n", 5, 5},
+      {" \"G(hot -> stir) & \\\n  F oops\"\n", 4, 5},
+  };
+  for (const Case& c : cases) {
+    std::string text = head + "formula:" + c.formula;
+    if (c.formula.find('\r') != std::string::npos) {
+      // CRLF throughout.
+      std::string crlf;
+      for (const char ch : head) {
+        if (ch == '\n') crlf += '\r';
+        crlf += ch;
+      }
+      text = crlf + "formula:" + c.formula;
+    }
+    const Result<Spec> r = LoadSpec(text, "t.yaml");
+    ASSERT_FALSE(r.ok()) << c.formula;
+    const Diagnostic* found = nullptr;
+    for (const Diagnostic& d : r.diagnostics()) {
+      if (d.message.find("'oops' is not declared") != std::string::npos) found = &d;
+    }
+    ASSERT_NE(found, nullptr) << c.formula << "\n" << Render(r.diagnostics(), text);
+    EXPECT_EQ(found->location.line, c.line) << c.formula;
+    EXPECT_EQ(found->location.column, c.column) << c.formula;
+    EXPECT_EQ(SourceLine(text, found->location.line).substr(static_cast<std::size_t>(found->location.column - 1), 4),
+              "oops")
+        << c.formula;
+  }
+}
+
+// Issue 13: a key given twice (the last one won), a second document, NaN and
+// out-of-range numbers were accepted without a word.
+TEST(Spec, RefusesWhatYamlWouldSilentlyAccept) {
+  const std::string good =
+      "uncontrollable: {hot: ''}\n"
+      "controllable:\n"
+      "  stir: {motion: stir}\n"
+      "  press: {reach: [0.4, 0, 0.1], epsilon: 0.02, speed: 0.2}\n"
+      "formula: G(hot -> stir) & G(!hot -> F press)\n";
+  ASSERT_TRUE(LoadSpec(good, "t.yaml").ok());
+  struct Case {
+    std::string text, says;
+    int line;
+  };
+  for (const Case& c : std::vector<Case>{
+           {good + "formula: G stir\n", "key 'formula' is given twice", 6},
+           {good + "---\ntask: other\n", "a second YAML document", 7},
+           {std::string(good).replace(good.find("0.02"), 4, ".nan"), "'epsilon' must be a number", 4},
+           {std::string(good).replace(good.find("0.02"), 4, "-1"), "'epsilon' must lie in", 4},
+           {std::string(good).replace(good.find("speed: 0.2"), 10, "deadline: .inf"),
+            "'deadline' must be a number", 4},
+           {std::string(good).replace(good.find("[0.4, 0, 0.1]"), 13, "[1e300, 0, 0.1]"),
+            "'reach' must lie in", 4},
+           {"task: " + std::string(5000, '[') + std::string(5000, ']') + "\n", "nested more than 64",
+            1},
+           {std::string(good).replace(0, 0, "task: a\x01\n"), "control character", 1},
+       }) {
+    const Result<Spec> r = LoadSpec(c.text, "t.yaml");
+    ASSERT_FALSE(r.ok()) << c.says;
+    bool found = false;
+    for (const Diagnostic& d : r.diagnostics()) {
+      if (d.message.find(c.says) != std::string::npos) {
+        found = true;
+        EXPECT_EQ(d.location.line, c.line) << c.says;
+        EXPECT_EQ(d.source, "t.yaml");
+      }
+    }
+    EXPECT_TRUE(found) << c.says << "\n" << Render(r.diagnostics(), c.text);
+  }
+}
+
+}  // namespace
+}  // namespace rtlplan::spec
