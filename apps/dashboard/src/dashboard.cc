@@ -269,19 +269,18 @@ std::string Dashboard::Impl::MakeState(const runtime::Snapshot& s) {
                    {"c", {v.rgba[0], v.rgba[1], v.rgba[2], v.rgba[3]}}});
   }
   j["visuals"] = vis;
-  // The plan from the committed state under σu (the lasso), and the edges enabled.
+  // The plan from the committed state under σu (the lasso the planner follows: its
+  // own walk, the same as `Explain`'s), and the edges enabled.
   Json plan = Json::array({s.state});
-  std::uint32_t at = s.state;
-  int current = s.behaviour;
-  for (int k = 0; k < 32; ++k) {
-    const task::Planner::Choice c = planner->Choose(s.sigma_u, at, current);
-    if (c.behaviour < 0) break;
-    at = c.next_state;
-    current = c.behaviour;
-    plan.push_back(at);
-    if (std::count(plan.begin(), plan.end(), Json(at)) > 1) break;
+  std::size_t loop_start = 0;
+  if (s.plan_status == static_cast<int>(task::PlanStatus::kOk) ||
+      s.plan_status == static_cast<int>(task::PlanStatus::kHolding)) {
+    const task::PlanWalk walk = planner->Walk(s.sigma_u, s.state, s.behaviour);
+    for (const task::PlanStep& step : walk.steps) plan.push_back(step.next_state);
+    loop_start = walk.loop_start;
   }
   j["plan"] = plan;
+  j["plan_loop_start"] = loop_start;
   Json enabled = Json::array();
   const automata::Automaton& a = runner->planner_config().automaton;
   for (std::uint32_t st = 0; st < a.num_states(); ++st)
