@@ -284,7 +284,7 @@ class Translator {
     if (!options_.simplify) return f;
     auto it = canonical_.find(f);
     if (it != canonical_.end()) return it->second;
-    Formula s = simplifier_.Simplify(f);
+    Formula s = state_simplifier_.Simplify(f);
     canonical_.emplace(f, s);
     return s;
   }
@@ -340,6 +340,7 @@ class Translator {
   std::unordered_map<Formula, std::uint32_t, logic::FormulaHash> state_ids_;
   std::unordered_map<Formula, Formula, logic::FormulaHash> canonical_;
   logic::FormulaSimplifier simplifier_;
+  logic::FormulaSimplifier state_simplifier_{{.automaton_states = true}};
   std::deque<Formula> queue_;
 };
 

@@ -83,6 +83,7 @@ class NnfBuilder {
 
 class Simplifier {
  public:
+  explicit Simplifier(bool for_states = false) : for_states_(for_states) {}
   Formula Run(const Formula& f) { return Simp(nnf_.Run(f, false)); }
 
  private:
@@ -255,9 +256,13 @@ class Simplifier {
           if (i == j || gone[j]) continue;
           // In `&`, kids[i] goes when another implies it; in `|`, when it implies
           // another. Equal strength: keep the first.
-          const bool covered = is_and ? Implies(kids[j], kids[i]) : Implies(kids[i], kids[j]);
+          // For automaton states, a conjunct goes only when another one contains it step by
+          // step (see StepwiseImplies).
+          const bool covered =
+              is_and ? ConjunctImplies(kids[j], kids[i]) : Implies(kids[i], kids[j]);
           if (!covered) continue;
-          const bool mutual = is_and ? Implies(kids[i], kids[j]) : Implies(kids[j], kids[i]);
+          const bool mutual =
+              is_and ? ConjunctImplies(kids[i], kids[j]) : Implies(kids[j], kids[i]);
           redundant = !mutual || j < i;
         }
         if (redundant) {
@@ -341,6 +346,94 @@ class Simplifier {
 
   static constexpr std::size_t kMaxImplicationChildren = 16;
 
+  bool ConjunctImplies(const Formula& f, const Formula& g) {
+    return for_states_ ? StepwiseImplies(f, g) : Implies(f, g);
+  }
+
+  // f => g such that every step f's expansion allows is one g's expansion allows with the
+  // same or fewer postponed eventualities: f carries each obligation of g itself (G a => a,
+  // a R b => b, c => a U c, ...), never through a delay (F x => F y when x => F y holds,
+  // but F x postponed is not F y postponed). Only such a g may be dropped from an automaton
+  // state: an implied eventuality dropped through a delay is never tracked, and a run
+  // could postpone it forever (G F(a & F b) with F b dropped accepts (a !b)^w).
+  bool StepwiseImplies(const Formula& f, const Formula& g) {
+    if (f == g || f.is_false() || g.is_true()) return true;
+    if (f.is_true() || g.is_false()) return false;
+    if (f.is_boolean() && g.is_boolean()) return Implies(f, g);
+    const std::uint64_t key = (std::uint64_t{f.id()} << 32) | g.id();
+    if (auto it = stepwise_memo_.find(key); it != stepwise_memo_.end()) return it->second;
+    if (++implies_depth_ > 64) {
+      --implies_depth_;
+      return false;
+    }
+    const bool r = StepwiseUncached(f, g);
+    --implies_depth_;
+    stepwise_memo_.emplace(key, r);
+    return r;
+  }
+
+  bool StepwiseUncached(const Formula& f, const Formula& g) {
+    // Structure of g first.
+    switch (g.op()) {
+      case Op::kAnd:
+        if (std::all_of(g.children().begin(), g.children().end(),
+                        [&](const Formula& k) { return StepwiseImplies(f, k); })) {
+          return true;
+        }
+        break;
+      case Op::kOr:
+        for (const Formula& k : g.children()) {
+          if (StepwiseImplies(f, k)) return true;
+        }
+        break;
+      case Op::kF:  // every step of f fulfils F h
+      case Op::kU:
+        if (StepwiseImplies(f, g.child(g.op() == Op::kF ? 0 : 1))) return true;
+        break;
+      case Op::kW:
+        if (StepwiseImplies(f, g.child(1))) return true;
+        if (f.op() == Op::kG && StepwiseImplies(f.child(0), g.child(0))) return true;
+        break;
+      case Op::kR:
+      case Op::kM:
+        if (StepwiseImplies(f, g.child(0)) && StepwiseImplies(f, g.child(1))) return true;
+        if (g.op() == Op::kR && f.op() == Op::kG && StepwiseImplies(f.child(0), g.child(1))) {
+          return true;
+        }
+        break;
+      case Op::kG:
+        if (f.op() == Op::kG && StepwiseImplies(f.child(0), g.child(0))) return true;
+        break;
+      case Op::kX:
+        if (f.op() == Op::kX && StepwiseImplies(f.child(0), g.child(0))) return true;
+        if (f.op() == Op::kG && StepwiseImplies(f, g.child(0))) return true;
+        break;
+      default:
+        break;
+    }
+    // Then structure of f.
+    switch (f.op()) {
+      case Op::kAnd:
+        for (const Formula& k : f.children()) {
+          if (StepwiseImplies(k, g)) return true;
+        }
+        return false;
+      case Op::kOr:
+        return std::all_of(f.children().begin(), f.children().end(),
+                           [&](const Formula& k) { return StepwiseImplies(k, g); });
+      case Op::kG:  // G a = a & X G a
+        return StepwiseImplies(f.child(0), g);
+      case Op::kU:  // a U b = b | a & X(a U b)
+      case Op::kW:
+        return StepwiseImplies(f.child(0), g) && StepwiseImplies(f.child(1), g);
+      case Op::kR:  // a R b = b & (a | X(a R b))
+      case Op::kM:  // a M b = b & (a | X(a M b))
+        return StepwiseImplies(f.child(1), g);
+      default:
+        return false;
+    }
+  }
+
   // f => g, decided syntactically (sound, incomplete), on NNF formulas; memoised.
   bool Implies(const Formula& f, const Formula& g) {
     if (f == g || f.is_false() || g.is_true()) return true;
@@ -363,6 +456,26 @@ class Simplifier {
   }
 
   bool ImpliesUncached(const Formula& f, const Formula& g) {
+    // A purely eventual g (g = F g) follows from F x, x U b, a M b, X x as soon as the
+    // operand that must eventually hold implies g.
+    if (g.is_eventual()) {
+      switch (f.op()) {
+        case Op::kF:
+        case Op::kX:
+          if (Implies(f.child(0), g)) return true;
+          break;
+        case Op::kU:
+          if (Implies(f.child(1), g)) return true;
+          break;
+        case Op::kM:  // a M b => F a and F b
+          if (Implies(f.child(0), g) || Implies(f.child(1), g)) return true;
+          break;
+        default:
+          break;
+      }
+    }
+    // A purely universal f (f = G f) implies G h, X h, a W h, a R h whenever it implies h.
+    const bool universal = f.is_universal();
     // Structure of g first.
     switch (g.op()) {
       case Op::kAnd:
@@ -378,14 +491,9 @@ class Simplifier {
         break;
       case Op::kF:  // f => g1 => F g1
         if (Implies(f, g.child(0))) return true;
-        if (f.op() == Op::kF && Implies(f.child(0), g.child(0))) return true;
-        if (f.op() == Op::kU && Implies(f.child(1), g.child(0))) return true;
-        if (f.op() == Op::kM && Implies(f.child(0), g.child(0)) &&
-            Implies(f.child(1), g.child(0))) {
-          return true;
-        }
         break;
       case Op::kG:
+        if (universal && Implies(f, g.child(0))) return true;
         if (f.op() == Op::kG && Implies(f.child(0), g.child(0))) return true;
         if (f.op() == Op::kR && f.child(0).is_false() && Implies(f.child(1), g.child(0)))
           return true;
@@ -396,22 +504,39 @@ class Simplifier {
             Implies(f.child(1), g.child(1))) {
           return true;
         }
+        // c M d = d U (c & d)
+        if (f.op() == Op::kM && Implies(f.child(1), g.child(0)) &&
+            (Implies(f.child(0), g.child(1)) || Implies(f.child(1), g.child(1)))) {
+          return true;
+        }
         break;
       case Op::kW:
         if (Implies(f, g.child(1))) return true;
+        if (universal && Implies(f, g.child(0))) return true;
         if ((f.op() == Op::kU || f.op() == Op::kW) && Implies(f.child(0), g.child(0)) &&
             Implies(f.child(1), g.child(1))) {
           return true;
         }
         if (f.op() == Op::kG && Implies(f.child(0), g.child(0))) return true;
+        // c R d = d W (c & d), and likewise for M
+        if ((f.op() == Op::kR || f.op() == Op::kM) && Implies(f.child(1), g.child(0)) &&
+            (Implies(f.child(0), g.child(1)) || Implies(f.child(1), g.child(1)))) {
+          return true;
+        }
         break;
       case Op::kR:  // a & b => a R b
         if (Implies(f, g.child(0)) && Implies(f, g.child(1))) return true;
+        if (universal && Implies(f, g.child(1))) return true;
         if ((f.op() == Op::kR || f.op() == Op::kM) && Implies(f.child(0), g.child(0)) &&
             Implies(f.child(1), g.child(1))) {
           return true;
         }
         if (f.op() == Op::kG && Implies(f.child(0), g.child(1))) return true;
+        // a R b = b W (a & b)
+        if ((f.op() == Op::kU || f.op() == Op::kW) && Implies(f.child(0), g.child(1)) &&
+            Implies(f.child(1), g.child(0)) && Implies(f.child(1), g.child(1))) {
+          return true;
+        }
         break;
       case Op::kM:
         if (Implies(f, g.child(0)) && Implies(f, g.child(1))) return true;
@@ -419,10 +544,15 @@ class Simplifier {
             Implies(f.child(1), g.child(1))) {
           return true;
         }
+        // a M b = b U (a & b)
+        if (f.op() == Op::kU && Implies(f.child(0), g.child(1)) &&
+            Implies(f.child(1), g.child(0)) && Implies(f.child(1), g.child(1))) {
+          return true;
+        }
         break;
       case Op::kX:
         if (f.op() == Op::kX && Implies(f.child(0), g.child(0))) return true;
-        if (f.op() == Op::kG && Implies(f, g.child(0))) return true;  // G a => X G a
+        if (universal && Implies(f, g.child(0))) return true;  // G a => X G a
         break;
       default:
         break;
@@ -453,7 +583,8 @@ class Simplifier {
 
   NnfBuilder nnf_;
   std::unordered_map<Formula, Formula, FormulaHash> memo_;
-  std::unordered_map<std::uint64_t, bool> implies_memo_;
+  std::unordered_map<std::uint64_t, bool> implies_memo_, stepwise_memo_;
+  bool for_states_ = false;
   int implies_depth_ = 0;
   int active_ = 0;
 };
@@ -465,9 +596,11 @@ Formula NegateNnf(const Formula& f) { return NnfBuilder().Run(f, true); }
 Formula Simplify(const Formula& f) { return Simplifier().Run(f); }
 
 struct FormulaSimplifier::Impl {
+  explicit Impl(bool for_states) : simplifier(for_states) {}
   Simplifier simplifier;
 };
-FormulaSimplifier::FormulaSimplifier() : impl_(new Impl()) {}
+FormulaSimplifier::FormulaSimplifier(const FormulaSimplifierOptions& options)
+    : impl_(new Impl(options.automaton_states)) {}
 FormulaSimplifier::~FormulaSimplifier() { delete impl_; }
 Formula FormulaSimplifier::Simplify(const Formula& f) { return impl_->simplifier.Run(f); }
 

@@ -45,11 +45,20 @@ Formula NegateNnf(const Formula& f);
 /// Negation normal form, then the rewrites listed above.
 Formula Simplify(const Formula& f);
 
+struct FormulaSimplifierOptions {
+  /// Simplify the states of a tableau automaton (the translator's successor formulas): a
+  /// conjunct implied by another is dropped only when the other carries it step by step
+  /// (`G a & a = G a`, `(b R a) & a = b R a`), never when the implication goes through a
+  /// delay (`F(a & X F b) & F b` stays). Dropping an eventuality implied only in the long
+  /// run would let a run of the automaton postpone it forever.
+  bool automaton_states = false;
+};
+
 /// The same, keeping its memo tables across calls: for simplifying many related
 /// formulas (the translator simplifies every successor state). Not thread-safe.
 class FormulaSimplifier {
  public:
-  FormulaSimplifier();
+  explicit FormulaSimplifier(const FormulaSimplifierOptions& options = {});
   ~FormulaSimplifier();
   FormulaSimplifier(const FormulaSimplifier&) = delete;
   FormulaSimplifier& operator=(const FormulaSimplifier&) = delete;
