@@ -15,7 +15,7 @@ std::uint64_t Hash3(std::uint64_t a, std::uint64_t b, std::uint64_t c) {
   return h;
 }
 
-enum : std::uint32_t { kOpAnd = 1, kOpNot = 2, kOpOr = 3, kOpExists = 4 };
+enum : std::uint32_t { kOpAnd = 1, kOpNot = 2, kOpOr = 3, kOpExists = 4, kOpImplies = 5 };
 
 }  // namespace
 
@@ -107,6 +107,22 @@ Bdd BddManager::Apply(std::uint32_t op, Bdd a, Bdd b) {
 }
 
 Bdd BddManager::And(Bdd a, Bdd b) { return Apply(kOpAnd, a, b); }
+
+// a => b on both cofactors of the top variable; the cache holds the answer as 0 or 1.
+bool BddManager::Implies(Bdd a, Bdd b) {
+  if (a == kBddFalse || b == kBddTrue || a == b) return true;
+  if (a == kBddTrue || b == kBddFalse) return false;
+  {
+    const CacheEntry& e = Slot(kOpImplies, a, b);
+    if (e.op == kOpImplies && e.a == a && e.b == b) return e.result != 0;
+  }
+  const Node na = nodes_[a], nb = nodes_[b];
+  const std::uint32_t v = std::min(na.var, nb.var);
+  const bool r = Implies(na.var == v ? na.lo : a, nb.var == v ? nb.lo : b) &&
+                 Implies(na.var == v ? na.hi : a, nb.var == v ? nb.hi : b);
+  Slot(kOpImplies, a, b) = {kOpImplies, a, b, r ? 1u : 0u};
+  return r;
+}
 Bdd BddManager::Or(Bdd a, Bdd b) { return Apply(kOpOr, a, b); }
 
 Bdd BddManager::ExistsFrom(Bdd a, int first_var) {

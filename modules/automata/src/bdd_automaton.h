@@ -44,10 +44,13 @@ void MergeParallelEdges(BddAutomaton& a);
 /// clears acceptance that cannot matter (on edges between SCCs, in rejecting SCCs).
 void PruneUseless(BddAutomaton& a);
 
-/// Direct-simulation reduction: merges states that simulate each other and
-/// trims edges whose letters a "bigger brother" edge already covers. Repeats
-/// with PruneUseless until the automaton stops shrinking.
-void SimulationReduce(BddAutomaton& a);
+/// Direct-simulation reduction: merges states that simulate each other (forward, and
+/// backward: the same pasts) and trims edges whose letters a "bigger brother" edge from
+/// the same state already covers. Repeats with PruneUseless until the automaton stops
+/// shrinking. With `prune_backward`, then also trims edges covered by an edge into the
+/// same state from a backward-simulating source (the final pass: it makes states that
+/// would have merged later unequal).
+void SimulationReduce(BddAutomaton& a, bool prune_backward = false);
 
 /// Transition-based generalized Büchi to state-based Büchi: SCC-aware, with
 /// level skipping and reuse of the level an SCC was first entered with.

@@ -1,7 +1,6 @@
 // Postprocessing passes on the BDD-labelled form (see bdd_automaton.h).
 #include <algorithm>
 #include <map>
-#include <unordered_map>
 
 #include "bdd_automaton.h"
 #include "scc.h"
@@ -140,88 +139,152 @@ void PruneUseless(BddAutomaton& a) {
 
 namespace {
 
-constexpr std::uint32_t kMaxSimulationStates = 3000;
+// Simulation is skipped on larger automata (the result stays correct, only larger).
+constexpr std::uint32_t kMaxSimulationStates = 2000;
 
-// One round of direct simulation; returns true if it changed the automaton.
-bool SimulationRound(BddAutomaton& a) {
-  const std::uint32_t n = a.num_states();
-  // The relation is n x n and a round costs O(n^2 deg^2): beyond a few thousand states
-  // the reduction is skipped (the automaton stays correct, only larger).
-  if (n <= 1 || n > kMaxSimulationStates) return false;
+// A direct simulation preorder as a partition and an order of its classes: class b
+// simulates class a when leq[a][b]. Forward: b can match every step a takes (same
+// letter, at least the marks, to a state simulating a's); backward: the same for the
+// steps into a state, and the initial state is simulated only by the initial state.
+struct Simulation {
+  std::vector<std::uint32_t> cls;      // per state
+  std::vector<std::vector<char>> leq;  // per class pair
+  std::uint32_t count() const { return static_cast<std::uint32_t>(leq.size()); }
+};
+
+// The greatest simulation: starting from "every state simulates every state with the
+// same or a stronger flag", a pair (i, j) goes when some step of i has a letter that no
+// step of j matches (to a state related to the destination of i's step, with at least
+// its marks), until a whole pass removes nothing. The labels j offers for a destination
+// and marks are cached per pass; every BDD here is over the letters only.
+Simulation ComputeSimulation(const BddAutomaton& a, bool backward) {
   BddManager& m = *a.m;
-  // sim[i][j]: j simulates i.
-  std::vector<std::vector<char>> sim(n, std::vector<char>(n, 1));
-  if (a.state_based) {
-    for (std::uint32_t i = 0; i < n; ++i) {
-      for (std::uint32_t j = 0; j < n; ++j) sim[i][j] = !a.accepting[i] || a.accepting[j];
+  const std::uint32_t n = a.num_states();
+  struct Step {
+    std::uint32_t to;
+    Bdd label;
+    AccMarks acc;
+  };
+  std::vector<std::vector<Step>> steps(n);
+  for (std::uint32_t q = 0; q < n; ++q) {
+    for (const BEdge& e : a.out[q]) {
+      const AccMarks acc = a.state_based ? 0 : e.acc;
+      if (backward) {
+        steps[e.dst].push_back({q, e.label, acc});
+      } else {
+        steps[q].push_back({e.dst, e.label, acc});
+      }
     }
   }
+  // Flags a simulating state must have too: acceptance (state-based), being initial
+  // (backward).
+  std::vector<unsigned> flag(n, 0);
+  for (std::uint32_t q = 0; q < n; ++q) {
+    if (a.state_based && a.accepting[q]) flag[q] |= 1;
+    if (backward && q == a.initial) flag[q] |= 2;
+  }
+  // rel[i * n + j]: j simulates i.
+  std::vector<char> rel(std::size_t{n} * n, 0);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    for (std::uint32_t j = 0; j < n; ++j) rel[std::size_t{i} * n + j] = (flag[i] & ~flag[j]) == 0;
+  }
+  // cover(j, t, marks): the letters with which j steps to a state simulating t with at
+  // least these marks; cached per (j, t) for the last marks asked, within a pass.
+  struct Cover {
+    unsigned pass = 0;
+    AccMarks acc = 0;
+    Bdd letters = kBddFalse;
+  };
+  std::vector<Cover> cover(std::size_t{n} * n);
+  unsigned pass = 0;
+  auto covering = [&](std::uint32_t j, std::uint32_t t, AccMarks acc) {
+    Cover& c = cover[std::size_t{j} * n + t];
+    if (c.pass == pass && c.acc == acc) return c.letters;
+    Bdd l = kBddFalse;
+    const char* row = &rel[std::size_t{t} * n];
+    for (const Step& f : steps[j]) {
+      if (row[f.to] && (acc & ~f.acc) == 0) l = m.Or(l, f.label);
+    }
+    c = {pass, acc, l};
+    return l;
+  };
+  // A pair needs checking again only when the row of one of its first state's
+  // successors changed in the previous pass (its covers may have been larger then).
+  std::vector<char> dirty(n, 1), dirty_next(n, 0);
   bool changed = true;
   while (changed) {
     changed = false;
+    ++pass;
     for (std::uint32_t i = 0; i < n; ++i) {
+      bool recheck = false;
+      for (const Step& e : steps[i]) recheck = recheck || dirty[e.to];
+      if (!recheck) continue;
       for (std::uint32_t j = 0; j < n; ++j) {
-        if (i == j || !sim[i][j]) continue;
-        bool ok = true;
-        for (const BEdge& e : a.out[i]) {
-          Bdd cover = kBddFalse;
-          for (const BEdge& f : a.out[j]) {
-            if (!sim[e.dst][f.dst]) continue;
-            if (!a.state_based && (e.acc & ~f.acc) != 0) continue;
-            cover = m.Or(cover, f.label);
-          }
-          if (!m.Implies(e.label, cover)) {
-            ok = false;
+        char& r = rel[std::size_t{i} * n + j];
+        if (i == j || !r) continue;
+        for (const Step& e : steps[i]) {
+          if (!m.Implies(e.label, covering(j, e.to, e.acc))) {
+            r = 0;
+            changed = true;
+            dirty_next[i] = 1;
             break;
           }
         }
-        if (!ok) {
-          sim[i][j] = 0;
-          changed = true;
-        }
       }
     }
+    dirty.swap(dirty_next);
+    std::fill(dirty_next.begin(), dirty_next.end(), 0);
   }
-
-  // Quotient by mutual simulation: each state maps to the first of its class.
-  std::vector<std::uint32_t> rep(n);
-  bool merged = false;
+  // Classes of mutually simulating states, numbered by their first state.
+  Simulation sim;
+  sim.cls.assign(n, 0);
+  std::vector<std::uint32_t> rep;
   for (std::uint32_t i = 0; i < n; ++i) {
-    rep[i] = i;
-    for (std::uint32_t j = 0; j < i; ++j) {
-      if (rep[j] == j && sim[i][j] && sim[j][i]) {
-        rep[i] = j;
-        merged = true;
+    std::uint32_t c = static_cast<std::uint32_t>(rep.size());
+    for (std::uint32_t x = 0; x < rep.size(); ++x) {
+      if (rel[std::size_t{i} * n + rep[x]] && rel[std::size_t{rep[x]} * n + i]) {
+        c = x;
         break;
       }
     }
+    if (c == rep.size()) rep.push_back(i);
+    sim.cls[i] = c;
   }
-  std::size_t edges_before = a.num_edges();
-  std::vector<char> keep(n, 0);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    keep[i] = rep[i] == i;
-    for (BEdge& e : a.out[i]) e.dst = rep[e.dst];
+  sim.leq.assign(rep.size(), std::vector<char>(rep.size(), 0));
+  for (std::size_t x = 0; x < rep.size(); ++x) {
+    for (std::size_t y = 0; y < rep.size(); ++y)
+      sim.leq[x][y] = rel[std::size_t{rep[x]} * n + rep[y]];
   }
-  a.initial = rep[a.initial];
-  MergeParallelEdges(a);
+  return sim;
+}
 
-  // Little brothers: a letter need not lead to a state that a sibling edge's
-  // destination simulates (with at least the same marks).
+// Quotient by forward simulation equivalence, and removal of the letters an edge
+// shares with a sibling that leads to a strictly simulating state with at least its
+// marks ("little brothers"). Returns whether the automaton changed.
+bool ForwardReduce(BddAutomaton& a) {
+  const Simulation sim = ComputeSimulation(a, false);
+  const std::uint32_t c = sim.count();
+  BddManager& m = *a.m;
+  std::vector<std::vector<BEdge>> out(c);
+  std::vector<bool> accepting(c, false);
+  std::vector<char> done(c, 0);
+  for (std::uint32_t q = 0; q < a.num_states(); ++q) {
+    const std::uint32_t x = sim.cls[q];
+    if (done[x]) continue;
+    done[x] = 1;
+    if (a.state_based) accepting[x] = a.accepting[q];
+    for (const BEdge& e : a.out[q]) out[x].push_back({sim.cls[e.dst], e.label, e.acc});
+  }
+  const std::size_t edges_before = a.num_edges();
   bool trimmed = false;
-  for (std::uint32_t q = 0; q < n; ++q) {
-    if (!keep[q]) continue;
-    auto& edges = a.out[q];
-    for (std::size_t x = 0; x < edges.size(); ++x) {
-      for (std::size_t y = 0; y < edges.size(); ++y) {
-        if (x == y) continue;
-        const BEdge& big = edges[y];
-        BEdge& small = edges[x];
-        if (small.label == kBddFalse || big.label == kBddFalse) continue;
-        const bool marks_ok = a.state_based || (small.acc & ~big.acc) == 0;
-        if (!marks_ok) continue;
-        const bool strictly = small.dst != big.dst ? sim[small.dst][big.dst] != 0
-                                                   : (!a.state_based && small.acc != big.acc);
-        if (!strictly) continue;
+  for (auto& edges : out) {
+    for (BEdge& small : edges) {
+      for (const BEdge& big : edges) {
+        if (&small == &big || small.label == kBddFalse || big.label == kBddFalse) continue;
+        if (!a.state_based && (small.acc & ~big.acc) != 0) continue;
+        const bool dominated = small.dst != big.dst ? sim.leq[small.dst][big.dst] != 0
+                                                    : (!a.state_based && small.acc != big.acc);
+        if (!dominated) continue;
         const Bdd reduced = m.Diff(small.label, big.label);
         if (reduced != small.label) {
           small.label = reduced;
@@ -230,19 +293,80 @@ bool SimulationRound(BddAutomaton& a) {
       }
     }
   }
-  if (merged || trimmed) {
-    KeepStates(a, keep);  // drop the merged-away states
-    MergeParallelEdges(a);
+  const bool merged = c < a.num_states();
+  a.out = std::move(out);
+  a.accepting = std::move(accepting);
+  a.initial = sim.cls[a.initial];
+  MergeParallelEdges(a);
+  return merged || trimmed || a.num_edges() != edges_before;
+}
+
+// Quotient by backward simulation equivalence (states with the same pasts merge, and the
+// merged state keeps the steps of all of them), and removal of the letters an edge shares
+// with an edge into the same state from a strictly backward-simulating source with at
+// least its marks (Clemente and Mayr's pruning with the backward relation).
+bool BackwardReduce(BddAutomaton& a, bool prune) {
+  const Simulation sim = ComputeSimulation(a, true);
+  const std::uint32_t c = sim.count();
+  BddManager& m = *a.m;
+  std::vector<std::vector<BEdge>> out(c);
+  std::vector<bool> accepting(c, false);
+  for (std::uint32_t q = 0; q < a.num_states(); ++q) {
+    const std::uint32_t x = sim.cls[q];
+    if (a.state_based) accepting[x] = a.accepting[q];
+    for (const BEdge& e : a.out[q]) out[x].push_back({sim.cls[e.dst], e.label, e.acc});
   }
+  const bool merged = c < a.num_states();
+  const std::size_t edges_before = a.num_edges();
+  a.out = std::move(out);
+  a.accepting = std::move(accepting);
+  a.initial = sim.cls[a.initial];
+  MergeParallelEdges(a);
+  // Edges into each state, by source.
+  std::vector<std::vector<std::pair<std::uint32_t, std::size_t>>> into(c);
+  for (std::uint32_t p = 0; p < c; ++p) {
+    for (std::size_t i = 0; i < a.out[p].size(); ++i) into[a.out[p][i].dst].emplace_back(p, i);
+  }
+  bool trimmed = false;
+  for (const auto& edges : into) {
+    if (!prune) break;
+    for (const auto& [ps, xs] : edges) {
+      for (const auto& [pb, xb] : edges) {
+        if (ps == pb || !sim.leq[ps][pb]) continue;
+        BEdge& small = a.out[ps][xs];
+        const BEdge& big = a.out[pb][xb];
+        if (small.label == kBddFalse || big.label == kBddFalse) continue;
+        if (!a.state_based && (small.acc & ~big.acc) != 0) continue;
+        const Bdd reduced = m.Diff(small.label, big.label);
+        if (reduced != small.label) {
+          small.label = reduced;
+          trimmed = true;
+        }
+      }
+    }
+  }
+  if (trimmed) MergeParallelEdges(a);
   return merged || trimmed || a.num_edges() != edges_before;
 }
 
 }  // namespace
 
-void SimulationReduce(BddAutomaton& a) {
+void SimulationReduce(BddAutomaton& a, bool prune_backward) {
   PruneUseless(a);
+  // Quotients by both relations and forward pruning until nothing changes, then one
+  // round of backward pruning: pruning early makes states that would merge unequal.
   for (int round = 0; round < 8; ++round) {
-    if (!SimulationRound(a)) break;
+    if (a.num_states() <= 1 || a.num_states() > kMaxSimulationStates) return;
+    bool changed = ForwardReduce(a);
+    PruneUseless(a);
+    if (a.num_states() > 1) changed = BackwardReduce(a, false) || changed;
+    PruneUseless(a);
+    if (!changed) break;
+  }
+  if (!prune_backward || a.num_states() <= 1 || a.num_states() > kMaxSimulationStates) return;
+  if (BackwardReduce(a, true)) {
+    PruneUseless(a);
+    ForwardReduce(a);
     PruneUseless(a);
   }
 }
@@ -323,17 +447,18 @@ void DropImpliedSets(BddAutomaton& a, const SccResult& s) {
 BddAutomaton Degeneralize(const BddAutomaton& input, const DegeneralizeOptions& options) {
   BddAutomaton a = input;
   DropImpliedSets(a, Sccs(a));
-  if (options.propagate_marks) PropagateMarks(a, Sccs(a));
-  if (!options.order.empty()) {
-    // Renumber the sets: level i waits for set order[i].
-    for (auto& edges : a.out) {
-      for (BEdge& e : edges) {
-        AccMarks m = 0;
-        for (std::size_t i = 0; i < options.order.size(); ++i) {
-          if ((e.acc >> options.order[i]) & 1) m |= AccMarks{1} << i;
-        }
-        e.acc = m;
+  const SccResult s = Sccs(a);
+  if (options.propagate_marks) PropagateMarks(a, s);
+  // Renumber the sets of the edges inside SCCs: level i waits for set order[i].
+  const std::vector<int>& order = options.order;
+  for (std::uint32_t q = 0; q < a.num_states() && !order.empty(); ++q) {
+    for (BEdge& e : a.out[q]) {
+      if (s.component[e.dst] != s.component[q]) continue;
+      AccMarks m = 0;
+      for (std::size_t i = 0; i < order.size(); ++i) {
+        if ((e.acc >> order[i]) & 1) m |= AccMarks{1} << i;
       }
+      e.acc = m;
     }
   }
   BddAutomaton out;
@@ -342,7 +467,6 @@ BddAutomaton Degeneralize(const BddAutomaton& input, const DegeneralizeOptions& 
   out.state_based = true;
   out.num_acc = 1;
   const int k = a.num_acc;
-  const SccResult s = Sccs(a);
   const std::vector<char> acc_scc = AcceptingSccs(a, s);
 
   // New states are (q, level); level k marks the accepting copy.

@@ -52,6 +52,49 @@ class TermList {
   std::vector<Term> terms_;
 };
 
+// The syntactic classes of Manna and Pnueli's hierarchy, on NNF formulas: safety
+// (G R W X over safety), guarantee (F U M X over guarantee), and obligation (their
+// Boolean combinations, X, obligation U guarantee, obligation R safety).
+bool IsSyntacticSafety(const Formula& f) {
+  switch (f.op()) {
+    case Op::kF:
+    case Op::kU:
+    case Op::kM:
+      return false;
+    default:
+      return f.num_children() == 0 || f.op() == Op::kNot ||
+             std::all_of(f.children().begin(), f.children().end(), IsSyntacticSafety);
+  }
+}
+
+bool IsSyntacticGuarantee(const Formula& f) {
+  switch (f.op()) {
+    case Op::kG:
+    case Op::kR:
+    case Op::kW:
+      return false;
+    default:
+      return f.num_children() == 0 || f.op() == Op::kNot ||
+             std::all_of(f.children().begin(), f.children().end(), IsSyntacticGuarantee);
+  }
+}
+
+bool IsSyntacticObligation(const Formula& f) {
+  if (IsSyntacticSafety(f) || IsSyntacticGuarantee(f)) return true;
+  switch (f.op()) {
+    case Op::kAnd:
+    case Op::kOr:
+    case Op::kX:
+      return std::all_of(f.children().begin(), f.children().end(), IsSyntacticObligation);
+    case Op::kU:
+      return IsSyntacticObligation(f.child(0)) && IsSyntacticGuarantee(f.child(1));
+    case Op::kR:
+      return IsSyntacticObligation(f.child(0)) && IsSyntacticSafety(f.child(1));
+    default:
+      return false;
+  }
+}
+
 bool SameAutomaton(const detail::BddAutomaton& x, const detail::BddAutomaton& y) {
   if (x.num_states() != y.num_states() || x.initial != y.initial || x.accepting != y.accepting) {
     return false;
@@ -90,7 +133,8 @@ class Translator {
     if (!options_.state_based) return detail::ToAutomaton(a_);
     // Degeneralization is a heuristic: try a few variants, keep the smallest.
     // Every order of the sets when there are at most 3, else rotations and their
-    // reversals; each with and without mark propagation.
+    // reversals; each entering SCCs at the accepting level or at level 0, with or
+    // without the level cache. (Mark propagation, tried too once, almost never won.)
     std::vector<detail::DegeneralizeOptions> variants(1);
     if (options_.simulation && a_.num_acc > 1) {
       const int k = a_.num_acc;
@@ -112,7 +156,6 @@ class Translator {
       variants.clear();
       for (const auto& o : orders) {
         variants.push_back({false, o});
-        variants.push_back({true, o});
       }
     }
     if (options_.simulation) {
@@ -126,12 +169,12 @@ class Translator {
       }
     }
     if (!options_.try_variants) variants.resize(1);
-    // Degeneralize every variant, then reduce only the few smallest.
+    // Degeneralize every variant; reduce each distinct result, keep the smallest.
     std::vector<detail::BddAutomaton> candidates;
     for (const detail::DegeneralizeOptions& v : variants) {
       candidates.push_back(detail::Degeneralize(a_, v));
-      detail::PruneUseless(candidates.back());
     }
+    for (detail::BddAutomaton& c : candidates) detail::PruneUseless(c);
     std::stable_sort(candidates.begin(), candidates.end(), [](const auto& x, const auto& y) {
       return std::pair(x.num_states(), x.num_edges()) < std::pair(y.num_states(), y.num_edges());
     });
@@ -145,7 +188,7 @@ class Translator {
     candidates = std::move(distinct);
     std::optional<detail::BddAutomaton> best;
     for (detail::BddAutomaton& sba : candidates) {
-      if (options_.simulation) detail::SimulationReduce(sba);
+      if (options_.simulation) detail::SimulationReduce(sba, true);
       if (!best || std::pair(sba.num_states(), sba.num_edges()) <
                        std::pair(best->num_states(), best->num_edges())) {
         best = std::move(sba);
@@ -154,11 +197,16 @@ class Translator {
     Automaton result = detail::ToAutomaton(*best);
     // Obligations: the minimal weak deterministic automaton, when it is no larger.
     if (options_.wdba && result.num_states() > 1) {
-      TranslateOptions inner = options_;
-      inner.wdba = false;
-      inner.try_variants = false;  // only its language matters
-      const Automaton negated = Translate(Formula::Not(input), inner, a_.aps);
-      if (std::optional<Automaton> w = detail::MinimizeObligation(result, negated)) {
+      // ¬φ is needed only to check a candidate, and only its language matters.
+      auto negated = [&] {
+        TranslateOptions inner = options_;
+        inner.wdba = false;
+        inner.state_based = false;
+        inner.simulation = false;
+        return Translate(Formula::Not(input), inner, a_.aps);
+      };
+      if (std::optional<Automaton> w =
+              detail::MinimizeObligation(result, negated, IsSyntacticObligation(f))) {
         if (std::pair(w->num_states(), w->num_edges()) <=
             std::pair(result.num_states(), result.num_edges())) {
           result = std::move(*w);

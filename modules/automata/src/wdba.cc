@@ -71,8 +71,9 @@ std::optional<Powerset> Determinize(const BddAutomaton& a, std::size_t max_subse
 
 }  // namespace
 
-std::optional<Automaton> MinimizeObligation(const Automaton& sba, const Automaton& negated_sba,
-                                            std::size_t max_subsets) {
+std::optional<Automaton> MinimizeObligation(const Automaton& sba,
+                                            const std::function<Automaton()>& negated,
+                                            bool known_obligation, std::size_t max_subsets) {
   if (!sba.state_based() || sba.num_states() == 0) return std::nullopt;
   BddManager m;
   const BddAutomaton a = FromAutomaton(sba, m);
@@ -212,14 +213,16 @@ std::optional<Automaton> MinimizeObligation(const Automaton& sba, const Automato
     sa = here;
   }
 
-  // Exact check: L(min) ⊆ L(φ) and L(φ) ⊆ L(min), with min's complement being
-  // the same complete weak automaton with acceptance flipped.
-  const Automaton minimal = ToAutomaton(q);
-  BddAutomaton flipped = q;
-  for (std::uint32_t v = 0; v < flipped.num_states(); ++v) flipped.accepting[v] = !q.accepting[v];
-  const Automaton complement = ToAutomaton(flipped);
-  if (!IsEmpty(Product(minimal, negated_sba))) return std::nullopt;
-  if (!IsEmpty(Product(sba, complement))) return std::nullopt;
+  // Exact check, unless φ is known to be an obligation: L(min) ⊆ L(φ) and L(φ) ⊆ L(min),
+  // with min's complement being the same complete weak automaton with acceptance flipped.
+  if (!known_obligation) {
+    BddAutomaton flipped = q;
+    for (std::uint32_t v = 0; v < flipped.num_states(); ++v) {
+      flipped.accepting[v] = !q.accepting[v];
+    }
+    if (!IsEmpty(Product(sba, ToAutomaton(flipped)))) return std::nullopt;
+    if (!IsEmpty(Product(ToAutomaton(q), negated()))) return std::nullopt;
+  }
 
   BddAutomaton pruned = q;
   PruneUseless(pruned);

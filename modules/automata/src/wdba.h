@@ -2,16 +2,19 @@
 // Minimization of obligation properties into minimal weak deterministic Büchi
 // automata (Dax, Eisinger & Klaedtke 2007; Löding 2001), as Spot's
 // postprocessor does for "small" output. Private to the automata module.
+#include <functional>
 #include <optional>
 
 #include "rtlplan/automata/automaton.h"
 
 namespace rtlplan::automata::detail {
 
-/// Given a state-based automaton for φ and one for ¬φ, returns the minimal WDBA of
-/// φ when L(φ) is an obligation (checked exactly with both automata) and the
-/// powerset stays within `max_subsets`; nothing otherwise.
-std::optional<Automaton> MinimizeObligation(const Automaton& sba, const Automaton& negated_sba,
-                                            std::size_t max_subsets = 2048);
+/// Given a state-based automaton for φ, returns the minimal WDBA of φ when L(φ) is an
+/// obligation and the powerset stays within `max_subsets`; nothing otherwise. Unless
+/// `known_obligation` (φ is a syntactic obligation), the result is checked exactly
+/// against `sba` and against `negated()`, an automaton for ¬φ, built only then.
+std::optional<Automaton> MinimizeObligation(const Automaton& sba,
+                                            const std::function<Automaton()>& negated,
+                                            bool known_obligation, std::size_t max_subsets = 2048);
 
 }  // namespace rtlplan::automata::detail

@@ -134,14 +134,54 @@ class Simplifier {
     }
   }
 
-  static Formula RewriteX(const Formula& g) {
+  Formula RewriteX(const Formula& g) {
     const Formula& a = g.child(0);
     if (a.is_constant()) return a;
     if (a.is_eventual() && a.is_universal()) return a;  // X s = s for suspendable s
     return g;
   }
 
-  static Formula RewriteF(const Formula& g) {
+  static bool Suspendable(const Formula& f) { return f.is_eventual() && f.is_universal(); }
+
+  // The children of an n-ary `op` node split into suspendable ones and the others.
+  static void SplitSuspendable(const Formula& f, std::vector<Formula>& susp,
+                               std::vector<Formula>& rest) {
+    for (const Formula& k : f.children()) (Suspendable(k) ? susp : rest).push_back(k);
+  }
+
+  // `f` without its top-level X, for a child of `GF(... | X f | ...)` or
+  // `FG(... & X f & ...)` (GF(a | X b) = GF a | GF b = GF(a | b)).
+  static Formula WithoutX(const Formula& f, Op n_ary) {
+    if (f.op() == Op::kX) return f.child(0);
+    if (f.op() != n_ary) return f;
+    std::vector<Formula> kids;
+    bool changed = false;
+    for (const Formula& k : f.children()) {
+      changed = changed || k.op() == Op::kX;
+      kids.push_back(k.op() == Op::kX ? k.child(0) : k);
+    }
+    if (!changed) return f;
+    return Nary(n_ary, std::move(kids));
+  }
+
+  // An n-ary node with `X k` children replaced by k where `keep(k)` holds.
+  template <class Pred>
+  static Formula WithoutXOf(const Formula& f, Pred keep) {
+    std::vector<Formula> kids;
+    bool changed = false;
+    for (const Formula& k : f.children()) {
+      const bool drop = k.op() == Op::kX && keep(k.child(0));
+      changed = changed || drop;
+      kids.push_back(drop ? k.child(0) : k);
+    }
+    return changed ? Nary(f.op(), std::move(kids)) : f;
+  }
+
+  static Formula Nary(Op op, std::vector<Formula> kids) {
+    return op == Op::kAnd ? F::And(std::move(kids)) : F::Or(std::move(kids));
+  }
+
+  Formula RewriteF(const Formula& g) {
     const Formula& a = g.child(0);
     if (a.is_eventual()) return a;  // covers constants, F F a, F G F a
     switch (a.op()) {
@@ -151,12 +191,31 @@ class Simplifier {
         return F::F(F::And(a.child(0), a.child(1)));  // F(a M b) = F(a & b)
       case Op::kX:
         return F::X(F::F(a.child(0)));  // F X a = X F a
+      case Op::kAnd:
+      case Op::kOr: {
+        // Suspendable s (s = F s = G s) leave: F(s & b) = s & F b, F(s | b) = s | F b.
+        std::vector<Formula> susp, rest;
+        SplitSuspendable(a, susp, rest);
+        if (susp.empty()) {
+          // F(a | X u) = F(a | u) for universal u (F X u = F u is suspendable).
+          if (a.op() != Op::kOr) return g;
+          const Formula without = WithoutXOf(a, [](const Formula& k) { return k.is_universal(); });
+          return without == a ? g : F::F(without);
+        }
+        susp.push_back(F::F(Nary(a.op(), std::move(rest))));
+        return Nary(a.op(), std::move(susp));
+      }
+      case Op::kG: {  // FG(a & X b) = FG(a & b)
+        const Formula inner = WithoutX(a.child(0), Op::kAnd);
+        if (inner == a.child(0)) return g;
+        return F::F(F::G(inner));
+      }
       default:
         return g;
     }
   }
 
-  static Formula RewriteG(const Formula& g) {
+  Formula RewriteG(const Formula& g) {
     const Formula& a = g.child(0);
     if (a.is_universal()) return a;  // covers constants, G G a, G F G a
     switch (a.op()) {
@@ -164,14 +223,45 @@ class Simplifier {
         return F::G(a.child(1));  // G(a R b) = G b
       case Op::kW:
         return F::G(F::Or(a.child(0), a.child(1)));  // G(a W b) = G(a | b)
+      case Op::kM:
+        return F::G(F::And(F::F(a.child(0)), a.child(1)));  // G(a M b) = G(F a & b)
       case Op::kX:
         return F::X(F::G(a.child(0)));  // G X a = X G a
+      case Op::kAnd:
+      case Op::kOr: {
+        // G(s & b) = s & G b, G(s | b) = s | G b for suspendable s.
+        std::vector<Formula> susp, rest;
+        SplitSuspendable(a, susp, rest);
+        if (!susp.empty()) {
+          susp.push_back(F::G(Nary(a.op(), std::move(rest))));
+          return Nary(a.op(), std::move(susp));
+        }
+        // G(a & X e) = G(a & e) for eventual e (G X e = G e is suspendable).
+        if (a.op() == Op::kAnd) {
+          const Formula without = WithoutXOf(a, [](const Formula& k) { return k.is_eventual(); });
+          if (!(without == a)) return F::G(without);
+        }
+        // G(a & b) = 0 when G a contradicts G b (G(!c & F c)).
+        if (a.op() == Op::kAnd && a.num_children() <= kMaxImplicationChildren) {
+          for (const Formula& x : a.children()) {
+            for (const Formula& y : a.children()) {
+              if (!(x == y) && Implies(F::G(x), nnf_.Run(F::G(y), true))) return F::False();
+            }
+          }
+        }
+        return g;
+      }
+      case Op::kF: {  // GF(a | X b) = GF(a | b)
+        const Formula inner = WithoutX(a.child(0), Op::kOr);
+        if (inner == a.child(0)) return g;
+        return F::G(F::F(inner));
+      }
       default:
         return g;
     }
   }
 
-  static Formula RewriteU(const Formula& g) {
+  Formula RewriteU(const Formula& g) {
     const Formula& a = g.child(0);
     const Formula& b = g.child(1);
     if (b.is_constant()) return b;
@@ -180,10 +270,12 @@ class Simplifier {
     if (b.op() == Op::kU && b.child(0) == a) return b;  // a U (a U b) = a U b
     if (a.op() == Op::kU && a.child(1) == b) return a;  // (a U b) U b = a U b
     if (a.op() == Op::kX && b.op() == Op::kX) return F::X(F::U(a.child(0), b.child(0)));
+    if (Implies(a, b)) return b;                        // a => b: a U b = b
+    if (Implies(nnf_.Run(a, true), b)) return F::F(b);  // !a => b: a U b = F b
     return g;
   }
 
-  static Formula RewriteR(const Formula& g) {
+  Formula RewriteR(const Formula& g) {
     const Formula& a = g.child(0);
     const Formula& b = g.child(1);
     if (b.is_constant()) return b;
@@ -192,10 +284,12 @@ class Simplifier {
     if (b.op() == Op::kR && b.child(0) == a) return b;  // a R (a R b) = a R b
     if (a.op() == Op::kR && a.child(1) == b) return a;  // (a R b) R b = a R b
     if (a.op() == Op::kX && b.op() == Op::kX) return F::X(F::R(a.child(0), b.child(0)));
+    if (Implies(b, a)) return b;                        // b => a: a R b = b
+    if (Implies(a, nnf_.Run(b, true))) return F::G(b);  // a => !b: a R b = G b
     return g;
   }
 
-  static Formula RewriteW(const Formula& g) {
+  Formula RewriteW(const Formula& g) {
     const Formula& a = g.child(0);
     const Formula& b = g.child(1);
     if (b.is_true() || a.is_true()) return F::True();
@@ -204,10 +298,13 @@ class Simplifier {
     if (b.op() == Op::kW && b.child(0) == a) return b;  // a W (a W b) = a W b
     if (a.op() == Op::kW && a.child(1) == b) return a;  // (a W b) W b = a W b
     if (a.op() == Op::kX && b.op() == Op::kX) return F::X(F::W(a.child(0), b.child(0)));
+    if (a.is_universal()) return F::Or(a, b);             // u W b = u | b
+    if (Implies(a, b)) return b;                          // a => b: a W b = b
+    if (Implies(nnf_.Run(a, true), b)) return F::True();  // !a => b: a W b = 1
     return g;
   }
 
-  static Formula RewriteM(const Formula& g) {
+  Formula RewriteM(const Formula& g) {
     const Formula& a = g.child(0);
     const Formula& b = g.child(1);
     if (b.is_false() || a.is_false()) return F::False();
@@ -217,6 +314,11 @@ class Simplifier {
     if (b.op() == Op::kM && b.child(0) == a) return b;  // a M (a M b) = a M b
     if (a.op() == Op::kM && a.child(1) == b) return a;  // (a M b) M b = a M b
     if (a.op() == Op::kX && b.op() == Op::kX) return F::X(F::M(a.child(0), b.child(0)));
+    if (b.is_universal()) return F::And(F::F(a), b);       // a M u = F a & u
+    if (b.is_eventual()) return F::F(F::And(a, b));        // a M e = F(a & e)
+    if (Suspendable(a)) return F::And(a, b);               // s M b = s & b
+    if (Implies(b, a)) return b;                           // b => a: a M b = b
+    if (Implies(a, nnf_.Run(b, true))) return F::False();  // a => !b: a M b = 0
     return g;
   }
 

@@ -44,7 +44,8 @@ class BddManager {
   /// a & !b
   Bdd Diff(Bdd a, Bdd b) { return And(a, Not(b)); }
   Bdd Ite(Bdd c, Bdd t, Bdd e) { return Or(And(c, t), And(Not(c), e)); }
-  bool Implies(Bdd a, Bdd b) { return Diff(a, b) == kBddFalse; }
+  /// Whether a => b; builds no node.
+  bool Implies(Bdd a, Bdd b);
 
   /// Existential quantification of the variables at or above `first_var`.
   Bdd ExistsFrom(Bdd a, int first_var);
