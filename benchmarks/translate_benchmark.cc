@@ -7,6 +7,7 @@
 // their ratios, the time of the set and the five slowest formulas; with a file name it also
 // writes one row per formula (set, line, states, edges, seconds, Spot's states/edges/seconds).
 #include <cstring>
+#include <ctime>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -117,7 +118,15 @@ std::vector<SpotRow> SpotPerFormula(const std::string& file) {
   return out;
 }
 
-// The report: one block per set, then (optionally) the per-formula table.
+// CPU time of this thread: steadier than wall time on a machine shared with builds.
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// The report: one block per set, then (optionally) the per-formula table. Times are the
+// thread's CPU time per translation.
 int Report(const char* per_formula_path) {
   const std::map<std::string, SpotRow> spot = SpotTotals();
   // Spot's recorded time per set (benchmarks/ltl/README.md), seconds; 0 when none.
@@ -138,9 +147,9 @@ int Report(const char* per_formula_path) {
     double total = 0;
     std::vector<std::pair<double, std::size_t>> times;
     for (std::size_t i = 0; i < parsed.formulas.size(); ++i) {
-      const auto t0 = std::chrono::steady_clock::now();
+      const double t0 = ThreadCpuSeconds();
       const automata::Automaton a = automata::Translate(parsed.formulas[i]);
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double s = ThreadCpuSeconds() - t0;
       states += a.num_states();
       edges += a.num_edges();
       total += s;

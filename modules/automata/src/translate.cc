@@ -6,8 +6,12 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include <random>
 #include "bdd_automaton.h"
+#include "rtlplan/automata/product.h"
 #include "rtlplan/logic/simplify.h"
+#include "rtlplan/logic/word.h"
+#include "scc.h"
 #include "wdba.h"
 
 namespace rtlplan::automata {
@@ -95,6 +99,9 @@ bool IsSyntacticObligation(const Formula& f) {
   }
 }
 
+// The largest automaton built to decide an equivalence of two states.
+constexpr std::uint32_t kMaxCheckStates = 1000;
+
 bool SameAutomaton(const detail::BddAutomaton& x, const detail::BddAutomaton& y) {
   if (x.num_states() != y.num_states() || x.initial != y.initial || x.accepting != y.accepting) {
     return false;
@@ -111,7 +118,9 @@ bool SameAutomaton(const detail::BddAutomaton& x, const detail::BddAutomaton& y)
 
 class Translator {
  public:
-  Translator(const TranslateOptions& o, std::vector<std::string> aps) : options_(o) {
+  // `nested`: a translation made for another one's checks (no checks of its own).
+  Translator(const TranslateOptions& o, std::vector<std::string> aps, bool nested = false)
+      : options_(o), nested_(nested) {
     a_.m = &m_;
     a_.aps = std::move(aps);
     for (std::size_t i = 0; i < a_.aps.size(); ++i)
@@ -128,6 +137,7 @@ class Translator {
       for (detail::BEdge& e : edges) e.acc = all & ~e.acc;
     }
     a_.accepting.assign(a_.num_states(), false);
+    if (options_.simplify && !nested_) StartInEquivalentState();
     detail::PruneUseless(a_);
     if (options_.simulation) detail::SimulationReduce(a_);
     if (!options_.state_based) return detail::ToAutomaton(a_);
@@ -198,13 +208,7 @@ class Translator {
     // Obligations: the minimal weak deterministic automaton, when it is no larger.
     if (options_.wdba && result.num_states() > 1) {
       // ¬φ is needed only to check a candidate, and only its language matters.
-      auto negated = [&] {
-        TranslateOptions inner = options_;
-        inner.wdba = false;
-        inner.state_based = false;
-        inner.simulation = false;
-        return Translate(Formula::Not(input), inner, a_.aps);
-      };
+      auto negated = [&] { return Plain(Formula::Not(input), options_.max_states); };
       if (std::optional<Automaton> w =
               detail::MinimizeObligation(result, negated, IsSyntacticObligation(f))) {
         if (std::pair(w->num_states(), w->num_edges()) <=
@@ -217,6 +221,64 @@ class Translator {
   }
 
  private:
+  // A plain transition-based automaton for `f`, for checks: its language is all that
+  // matters. @throws std::length_error past `max_states` tableau states.
+  Automaton Plain(const Formula& f, std::uint32_t max_states) const {
+    TranslateOptions o;
+    o.state_based = false;
+    o.simulation = false;
+    o.wdba = false;
+    o.max_states = max_states;
+    return Translator(o, a_.aps, true).Run(f);
+  }
+
+  // Whether L(f) ⊆ L(g): f & !g has no accepting run ("no" when that automaton is large).
+  bool Contained(const Formula& f, const Formula& g) const {
+    try {
+      return IsEmpty(Plain(Formula::And(f, Formula::Not(g)), kMaxCheckStates));
+    } catch (const std::length_error&) {
+      return false;
+    }
+  }
+
+  // When the initial state is transient (on no cycle), start instead in a state of a
+  // cycle with the same language, if there is one: the states before it then go.
+  void StartInEquivalentState() {
+    const std::uint32_t n = a_.num_states();
+    std::vector<Formula> formula(n);
+    for (const auto& [f, id] : state_ids_) formula[id] = f;
+    const SccResult s = ComputeSccs(n, [&](std::uint32_t v, auto&& visit) {
+      for (const detail::BEdge& e : a_.out[v]) visit(e.dst);
+    });
+    std::vector<char> cyclic(s.count, 0);
+    for (std::uint32_t q = 0; q < n; ++q) {
+      for (const detail::BEdge& e : a_.out[q]) {
+        if (s.component[e.dst] == s.component[q]) cyclic[s.component[q]] = 1;
+      }
+    }
+    const std::uint32_t q0 = a_.initial;
+    if (cyclic[s.component[q0]]) return;
+    std::mt19937_64 rng(1);
+    std::vector<logic::LassoWord> words;
+    std::vector<bool> expected;
+    for (int k = 0; k < 48; ++k) {
+      words.push_back(logic::RandomWord(a_.aps, 3, 4, rng));
+      expected.push_back(logic::Evaluate(formula[q0], words.back()));
+    }
+    for (std::uint32_t p = 0; p < n; ++p) {
+      if (!cyclic[s.component[p]]) continue;
+      bool same = true;
+      for (std::size_t k = 0; k < words.size() && same; ++k) {
+        same = logic::Evaluate(formula[p], words[k]) == expected[k];
+      }
+      if (!same) continue;
+      if (Contained(formula[q0], formula[p]) && Contained(formula[p], formula[q0])) {
+        a_.initial = p;
+        return;
+      }
+    }
+  }
+
   // Index of the acceptance set of an eventuality, assigned on first sight.
   AccMarks PromiseBit(const Formula& f) {
     auto it = promises_.find(f);
@@ -380,6 +442,7 @@ class Translator {
   }
 
   const TranslateOptions& options_;
+  const bool nested_ = false;
   BddManager m_;
   detail::BddAutomaton a_;
   std::unordered_map<std::string, int> ap_index_;
