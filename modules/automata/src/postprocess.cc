@@ -184,10 +184,16 @@ Simulation ComputeSimulation(const BddAutomaton& a, bool backward) {
     if (a.state_based && a.accepting[q]) flag[q] |= 1;
     if (backward && q == a.initial) flag[q] |= 2;
   }
-  // rel[i * n + j]: j simulates i.
+  // rel[i * n + j]: j simulates i. A state simulating another reads every letter it reads.
+  std::vector<Bdd> reads(n, kBddFalse);
+  for (std::uint32_t q = 0; q < n; ++q) {
+    for (const Step& st : steps[q]) reads[q] = m.Or(reads[q], st.label);
+  }
   std::vector<char> rel(std::size_t{n} * n, 0);
   for (std::uint32_t i = 0; i < n; ++i) {
-    for (std::uint32_t j = 0; j < n; ++j) rel[std::size_t{i} * n + j] = (flag[i] & ~flag[j]) == 0;
+    for (std::uint32_t j = 0; j < n; ++j) {
+      rel[std::size_t{i} * n + j] = (flag[i] & ~flag[j]) == 0 && m.Implies(reads[i], reads[j]);
+    }
   }
   // cover(j, t, marks): the letters with which j steps to a state simulating t with at
   // least these marks; cached per (j, t) for the last marks asked, within a pass.

@@ -99,6 +99,13 @@ bool IsSyntacticObligation(const Formula& f) {
   }
 }
 
+// A degeneralized candidate larger than this factor (in tenths) times the best reduced
+// one is not reduced (candidates come smallest first).
+constexpr std::size_t kSkipFactorTenths = 25;
+
+// Random lasso words tried on a WDBA candidate before the exact check.
+constexpr int kWdbaWords = 64;
+
 // The largest automaton built to decide an equivalence of two states.
 constexpr std::uint32_t kMaxCheckStates = 1000;
 
@@ -198,6 +205,8 @@ class Translator {
     candidates = std::move(distinct);
     std::optional<detail::BddAutomaton> best;
     for (detail::BddAutomaton& sba : candidates) {
+      // Simulation seldom halves an automaton: skip candidates that cannot win.
+      if (best && sba.num_states() * 10 > best->num_states() * kSkipFactorTenths) break;
       if (options_.simulation) detail::SimulationReduce(sba, true);
       if (!best || std::pair(sba.num_states(), sba.num_edges()) <
                        std::pair(best->num_states(), best->num_edges())) {
@@ -207,10 +216,19 @@ class Translator {
     Automaton result = detail::ToAutomaton(*best);
     // Obligations: the minimal weak deterministic automaton, when it is no larger.
     if (options_.wdba && result.num_states() > 1) {
-      // ¬φ is needed only to check a candidate, and only its language matters.
-      auto negated = [&] { return Plain(Formula::Not(input), options_.max_states); };
+      // L(candidate) ⊆ L(φ): first on random lasso words (most candidates that are wrong
+      // accept one of them), then exactly with an automaton for ¬φ.
+      auto within = [&](const Automaton& candidate) {
+        std::mt19937_64 rng(2);
+        for (int k = 0; k < kWdbaWords; ++k) {
+          const logic::LassoWord w = logic::RandomWord(a_.aps, 3, 4, rng);
+          if (Accepts(candidate, w) && !logic::Evaluate(input, w)) return false;
+        }
+        return IsEmpty(
+            automata::Product(candidate, Plain(Formula::Not(input), options_.max_states)));
+      };
       if (std::optional<Automaton> w =
-              detail::MinimizeObligation(result, negated, IsSyntacticObligation(f))) {
+              detail::MinimizeObligation(result, within, IsSyntacticObligation(f))) {
         if (std::pair(w->num_states(), w->num_edges()) <=
             std::pair(result.num_states(), result.num_edges())) {
           result = std::move(*w);
@@ -297,10 +315,19 @@ class Translator {
       for (const Term& b : y) {
         const Bdd l = m_.And(a.label, b.label);
         if (l == kBddFalse) continue;
-        out.Add(l, Formula::And(a.next, b.next), a.pending | b.pending);
+        out.Add(l, Conjunction(a.next, b.next), a.pending | b.pending);
       }
     }
     return out.Take();
+  }
+
+  // a & b, memoised: term products build the same conjunctions again and again.
+  Formula Conjunction(const Formula& a, const Formula& b) {
+    if (a.is_true()) return b;
+    if (b.is_true() || a == b) return a;
+    auto [it, fresh] = conjunctions_.try_emplace(a < b ? std::pair(a, b) : std::pair(b, a));
+    if (fresh) it->second = Formula::And(a, b);
+    return it->second;
   }
 
   std::vector<Term> Union(const std::vector<Term>& x, const std::vector<Term>& y) {
@@ -450,6 +477,12 @@ class Translator {
   std::unordered_map<Formula, std::vector<Term>, logic::FormulaHash> memo_;
   std::unordered_map<Formula, std::uint32_t, logic::FormulaHash> state_ids_;
   std::unordered_map<Formula, Formula, logic::FormulaHash> canonical_;
+  struct PairHash {
+    std::size_t operator()(const std::pair<Formula, Formula>& p) const noexcept {
+      return static_cast<std::size_t>(p.first.hash() * 0x9e3779b97f4a7c15ULL ^ p.second.hash());
+    }
+  };
+  std::unordered_map<std::pair<Formula, Formula>, Formula, PairHash> conjunctions_;
   logic::FormulaSimplifier simplifier_;
   logic::FormulaSimplifier state_simplifier_{{.automaton_states = true}};
   std::deque<Formula> queue_;

@@ -72,7 +72,7 @@ std::optional<Powerset> Determinize(const BddAutomaton& a, std::size_t max_subse
 }  // namespace
 
 std::optional<Automaton> MinimizeObligation(const Automaton& sba,
-                                            const std::function<Automaton()>& negated,
+                                            const std::function<bool(const Automaton&)>& within,
                                             bool known_obligation, std::size_t max_subsets) {
   if (!sba.state_based() || sba.num_states() == 0) return std::nullopt;
   BddManager m;
@@ -221,7 +221,7 @@ std::optional<Automaton> MinimizeObligation(const Automaton& sba,
       flipped.accepting[v] = !q.accepting[v];
     }
     if (!IsEmpty(Product(sba, ToAutomaton(flipped)))) return std::nullopt;
-    if (!IsEmpty(Product(ToAutomaton(q), negated()))) return std::nullopt;
+    if (!within(ToAutomaton(q))) return std::nullopt;
   }
 
   BddAutomaton pruned = q;
