@@ -118,6 +118,9 @@ std::vector<SpotRow> SpotPerFormula(const std::string& file) {
   return out;
 }
 
+// Runs per formula in the report.
+constexpr int kRuns = 3;
+
 // CPU time of this thread: steadier than wall time on a machine shared with builds.
 double ThreadCpuSeconds() {
   timespec ts{};
@@ -126,7 +129,7 @@ double ThreadCpuSeconds() {
 }
 
 // The report: one block per set, then (optionally) the per-formula table. Times are the
-// thread's CPU time per translation.
+// thread's CPU time per translation, the fastest of kRuns.
 int Report(const char* per_formula_path) {
   const std::map<std::string, SpotRow> spot = SpotTotals();
   // Spot's recorded time per set (benchmarks/ltl/README.md), seconds; 0 when none.
@@ -147,9 +150,14 @@ int Report(const char* per_formula_path) {
     double total = 0;
     std::vector<std::pair<double, std::size_t>> times;
     for (std::size_t i = 0; i < parsed.formulas.size(); ++i) {
-      const double t0 = ThreadCpuSeconds();
-      const automata::Automaton a = automata::Translate(parsed.formulas[i]);
-      const double s = ThreadCpuSeconds() - t0;
+      // The fastest of a few runs: the machine is shared, and a run can only be slowed.
+      double s = 1e9;
+      automata::Automaton a;
+      for (int run = 0; run < kRuns; ++run) {
+        const double t0 = ThreadCpuSeconds();
+        a = automata::Translate(parsed.formulas[i]);
+        s = std::min(s, ThreadCpuSeconds() - t0);
+      }
       states += a.num_states();
       edges += a.num_edges();
       total += s;

@@ -25,6 +25,9 @@ struct BddAutomaton {
   std::uint32_t initial = 0;
   std::vector<std::vector<BEdge>> out;
   std::vector<bool> accepting;
+  /// What PruneUseless puts on edges between SCCs, where marks cannot matter: every mark
+  /// (such an edge then dominates its siblings) or none (it is then dominated).
+  bool marks_between_sccs = false;
 
   std::uint32_t num_states() const { return static_cast<std::uint32_t>(out.size()); }
   std::size_t num_edges() const {

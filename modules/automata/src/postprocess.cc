@@ -120,14 +120,14 @@ void PruneUseless(BddAutomaton& a) {
   std::vector<char> keep(a.num_states(), 0);
   for (std::uint32_t q = 0; q < a.num_states(); ++q) keep[q] = useful_scc[s.component[q]];
 
-  // Acceptance that cannot matter: edges between SCCs and edges of rejecting SCCs take
-  // no mark (an edge with fewer marks is pruned more easily in favour of a sibling);
-  // states outside accepting cycles are not accepting.
+  // Acceptance that cannot matter: edges between SCCs take all marks or none (as the
+  // automaton asks), edges of rejecting SCCs none; states outside accepting cycles are
+  // not accepting.
   for (std::uint32_t q = 0; q < a.num_states(); ++q) {
     const std::uint32_t c = s.component[q];
     for (BEdge& e : a.out[q]) {
       if (s.component[e.dst] != c) {
-        e.acc = 0;
+        e.acc = a.marks_between_sccs ? a.all_marks() : 0;
       } else if (!acc[c]) {
         e.acc = 0;
       }

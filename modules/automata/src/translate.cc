@@ -103,6 +103,10 @@ bool IsSyntacticObligation(const Formula& f) {
 // one is not reduced (candidates come smallest first).
 constexpr std::size_t kSkipFactorTenths = 25;
 
+// The transition-based automaton is reduced a second time, with every mark on the edges
+// between SCCs, only up to this many states.
+constexpr std::uint32_t kMaxStatesForSecondReduction = 15;
+
 // Random lasso words tried on a WDBA candidate before the exact check.
 constexpr int kWdbaWords = 64;
 
@@ -145,9 +149,23 @@ class Translator {
     }
     a_.accepting.assign(a_.num_states(), false);
     if (options_.simplify && !nested_) StartInEquivalentState();
+    // Marks between SCCs do not matter, but simulation sees them: reduce the automaton
+    // with none there and, for state-based output, with all of them too.
+    std::vector<detail::BddAutomaton> tgbas;
+    if (options_.simulation && options_.state_based && options_.try_variants) {
+      tgbas.push_back(a_);
+      tgbas.back().marks_between_sccs = true;
+    }
     detail::PruneUseless(a_);
     if (options_.simulation) detail::SimulationReduce(a_);
     if (!options_.state_based) return detail::ToAutomaton(a_);
+    // (The second reduction only pays on small automata.)
+    if (a_.num_states() > kMaxStatesForSecondReduction) tgbas.clear();
+    for (detail::BddAutomaton& t : tgbas) {
+      detail::PruneUseless(t);
+      detail::SimulationReduce(t);
+    }
+    tgbas.insert(tgbas.begin(), a_);
     // Degeneralization is a heuristic: try a few variants, keep the smallest.
     // Every order of the sets when there are at most 3, else rotations and their
     // reversals; each entering SCCs at the accepting level or at level 0, with or
@@ -188,8 +206,10 @@ class Translator {
     if (!options_.try_variants) variants.resize(1);
     // Degeneralize every variant; reduce each distinct result, keep the smallest.
     std::vector<detail::BddAutomaton> candidates;
-    for (const detail::DegeneralizeOptions& v : variants) {
-      candidates.push_back(detail::Degeneralize(a_, v));
+    for (const detail::BddAutomaton& t : tgbas) {
+      for (const detail::DegeneralizeOptions& v : variants) {
+        candidates.push_back(detail::Degeneralize(t, v));
+      }
     }
     for (detail::BddAutomaton& c : candidates) detail::PruneUseless(c);
     std::stable_sort(candidates.begin(), candidates.end(), [](const auto& x, const auto& y) {
