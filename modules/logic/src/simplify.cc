@@ -164,6 +164,29 @@ class Simplifier {
     return Nary(n_ary, std::move(kids));
   }
 
+  // The suspendable children of an `n_ary` node, as one formula (0 when none, or when
+  // every child is suspendable: then the node is, and other rules apply).
+  static Formula SuspendableOf(const Formula& f, Op n_ary) {
+    if (f.op() != n_ary) return F::False();
+    std::vector<Formula> susp, rest;
+    SplitSuspendable(f, susp, rest);
+    if (susp.empty() || rest.empty()) return F::False();
+    return Nary(n_ary, std::move(susp));
+  }
+
+  // `f` (n-ary) without the children that make up `part`.
+  static Formula Without(const Formula& f, const Formula& part) {
+    std::vector<Formula> rest;
+    for (const Formula& k : f.children()) {
+      const bool in_part = part.op() == f.op()
+                               ? std::find(part.children().begin(), part.children().end(), k) !=
+                                     part.children().end()
+                               : k == part;
+      if (!in_part) rest.push_back(k);
+    }
+    return Nary(f.op(), std::move(rest));
+  }
+
   // An n-ary node with `X k` children replaced by k where `keep(k)` holds.
   template <class Pred>
   static Formula WithoutXOf(const Formula& f, Pred keep) {
@@ -272,6 +295,12 @@ class Simplifier {
     if (a.op() == Op::kX && b.op() == Op::kX) return F::X(F::U(a.child(0), b.child(0)));
     if (Implies(a, b)) return b;                        // a => b: a U b = b
     if (Implies(nnf_.Run(a, true), b)) return F::F(b);  // !a => b: a U b = F b
+    // a U (s | b) = s | (a U b) and a U (s & b) = s & (a U b) for suspendable s.
+    for (const Op n : {Op::kOr, Op::kAnd}) {
+      if (const Formula s = SuspendableOf(b, n); !s.is_false()) {
+        return Nary(n, {s, F::U(a, Without(b, s))});
+      }
+    }
     return g;
   }
 
@@ -286,6 +315,12 @@ class Simplifier {
     if (a.op() == Op::kX && b.op() == Op::kX) return F::X(F::R(a.child(0), b.child(0)));
     if (Implies(b, a)) return b;                        // b => a: a R b = b
     if (Implies(a, nnf_.Run(b, true))) return F::G(b);  // a => !b: a R b = G b
+    // a R (s | b) = s | (a R b) and a R (s & b) = s & (a R b) for suspendable s.
+    for (const Op n : {Op::kOr, Op::kAnd}) {
+      if (const Formula s = SuspendableOf(b, n); !s.is_false()) {
+        return Nary(n, {s, F::R(a, Without(b, s))});
+      }
+    }
     return g;
   }
 
@@ -298,7 +333,16 @@ class Simplifier {
     if (b.op() == Op::kW && b.child(0) == a) return b;  // a W (a W b) = a W b
     if (a.op() == Op::kW && a.child(1) == b) return a;  // (a W b) W b = a W b
     if (a.op() == Op::kX && b.op() == Op::kX) return F::X(F::W(a.child(0), b.child(0)));
-    if (a.is_universal()) return F::Or(a, b);             // u W b = u | b
+    if (a.is_universal()) return F::Or(a, b);                          // u W b = u | b
+    if (a.is_eventual() && b.is_eventual()) return F::Or(b, F::G(a));  // e W f = f | G e
+    // A suspendable s (s = F s = G s) holds everywhere or nowhere:
+    // (s | a) W b = s | (a W b) and a W (s | b) = s | (a W b).
+    if (const Formula s = SuspendableOf(a, Op::kOr); !s.is_false()) {
+      return F::Or(s, F::W(Without(a, s), b));
+    }
+    if (const Formula s = SuspendableOf(b, Op::kOr); !s.is_false()) {
+      return F::Or(s, F::W(a, Without(b, s)));
+    }
     if (Implies(a, b)) return b;                          // a => b: a W b = b
     if (Implies(nnf_.Run(a, true), b)) return F::True();  // !a => b: a W b = 1
     return g;
@@ -319,6 +363,10 @@ class Simplifier {
     if (Suspendable(a)) return F::And(a, b);               // s M b = s & b
     if (Implies(b, a)) return b;                           // b => a: a M b = b
     if (Implies(a, nnf_.Run(b, true))) return F::False();  // a => !b: a M b = 0
+    // a M (s & b) = s & (a M b) for suspendable s.
+    if (const Formula s = SuspendableOf(b, Op::kAnd); !s.is_false()) {
+      return F::And(s, F::M(a, Without(b, s)));
+    }
     return g;
   }
 
@@ -390,9 +438,22 @@ class Simplifier {
       }
       if (absorbed) {
         changed = true;
-      } else {
-        kept.push_back(k);
+        continue;
       }
+      // a | (!a & b) = a | b;  a & (!a | b) = a & b.
+      if (k.op() == dual) {
+        std::vector<Formula> inner;
+        for (const Formula& x : k.children()) {
+          const Formula negated = x.op() == Op::kNot ? x.child(0) : nnf_.Run(x, true);
+          if (present.count(negated) == 0) inner.push_back(x);
+        }
+        if (inner.size() < k.num_children()) {
+          changed = true;
+          kept.push_back(Nary(dual, std::move(inner)));
+          continue;
+        }
+      }
+      kept.push_back(k);
     }
 
     // Merging. For `&`: G, X, F G children merge; U and W by their right operand,
