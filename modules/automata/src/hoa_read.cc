@@ -1,4 +1,5 @@
 // HOA v1 reader: lexer, header, body; labels to BDDs, then to cubes.
+#include <algorithm>
 #include <cctype>
 #include <map>
 #include <optional>
@@ -479,13 +480,21 @@ class HoaParser {
     for (std::size_t q = 0; q < states_.size(); ++q) {
       const RawState& s = states_[q];
       std::uint64_t k = 0;
-      if (implicit_labels_ && !s.label && !s.edges.empty() && !s.edges[0].label &&
-          aps_.size() < 20 && s.edges.size() != (std::size_t{1} << aps_.size())) {
+      // Implicit labels (the k-th edge takes the k-th valuation): a state without a label
+      // whose edges have none, with 2^|AP| of them. The 'implicit-labels' property is only
+      // a hint (the format's own examples omit it); when it is given, the count must match.
+      const bool unlabelled =
+          !s.label && !s.edges.empty() &&
+          std::none_of(s.edges.begin(), s.edges.end(), [](const RawEdge& e) { return e.label; });
+      const bool valuation_count =
+          aps_.size() < 20 && s.edges.size() == (std::size_t{1} << aps_.size());
+      if (implicit_labels_ && unlabelled && aps_.size() < 20 && !valuation_count) {
         Error(s.edges[0].offset, "with implicit labels a state has 2^" +
                                      std::to_string(aps_.size()) + " edges, this one has " +
                                      std::to_string(s.edges.size()));
         continue;
       }
+      const bool implicit = unlabelled && (implicit_labels_ || valuation_count);
       for (const RawEdge& e : s.edges) {
         if (e.dst < 0 || static_cast<std::size_t>(e.dst) >= states_.size() ||
             (num_states_ >= 0 && e.dst >= num_states_)) {
@@ -497,11 +506,14 @@ class HoaParser {
           label = *e.label;
         } else if (s.label) {
           label = *s.label;
-        } else if (implicit_labels_) {
+        } else if (implicit) {
           // The k-th edge takes the k-th valuation, proposition 0 the lowest bit.
           label = m_.FromCube(Cube{aps_.size() >= 64 ? ~0ULL : ((1ULL << aps_.size()) - 1), k});
         } else {
-          Error(e.offset, "edge without a label (and no 'implicit-labels' property)");
+          Error(e.offset,
+                "edge without a label: label every edge of this state, or list one "
+                "edge per valuation (2^" +
+                    std::to_string(aps_.size()) + ", implicit labels)");
           continue;
         }
         if (e.acc != 0) state_acc_only = false;

@@ -1,8 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "rtlplan/automata/io.h"
+#include "rtlplan/automata/product.h"
 #include "rtlplan/automata/translate.h"
 #include "rtlplan/logic/parser.h"
+#include "rtlplan/logic/printer.h"
 #include "rtlplan/logic/random.h"
 #include "rtlplan/testing/testing.h"
 
@@ -209,6 +213,257 @@ TEST(NeverClaimRegression, UnterminatedCommentIsAnError) {
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.diagnostics().at(0).message, "unterminated comment");
   EXPECT_EQ(r.diagnostics().at(0).location.line, 4);
+}
+
+}  // namespace
+}  // namespace rtlplan::automata
+
+namespace rtlplan::automata {
+namespace {
+
+// The Büchi-type examples of the HOA v1 specification (the format's reference document,
+// "Examples" section), written out as inputs. Each must read, and have the language of
+// the formula its `name:` gives: no word of the negation is accepted (the product with
+// our automaton of the negation is empty), and random lasso words agree with the
+// exact evaluator.
+void ExpectLanguage(const char* text, std::string_view formula) {
+  const logic::Formula f = logic::ParseOrThrow(formula);
+  for (const bool sb : {true, false}) {
+    const Result<Automaton> r = ReadHoa(text, {.state_based = sb});
+    ASSERT_TRUE(r.ok()) << Render(r.diagnostics(), text);
+    const Automaton& a = r.value();
+    const Automaton negated = Translate(logic::Formula::Not(f), {}, a.aps());
+    EXPECT_TRUE(IsEmpty(Product(a, negated))) << formula << ", state-based " << sb;
+    std::mt19937_64 rng(7);
+    for (int k = 0; k < 200; ++k) {
+      const logic::LassoWord w = logic::RandomWord(a.aps(), 3, 4, rng);
+      ASSERT_EQ(Accepts(a, w), logic::Evaluate(f, w))
+          << formula << ", state-based " << sb << ", word " << logic::ToString(w);
+    }
+  }
+}
+
+TEST(HoaSpecExamples, TgbaWithImplicitLabelsAndNoProperty) {
+  // No `properties: implicit-labels`: the four unlabelled edges of the state (2^|AP|)
+  // take the valuations in order.
+  ExpectLanguage(R"hoa(HOA: v1
+name: "GFa & GFb"
+States: 1
+Start: 0
+acc-name: generalized-Buchi 2
+Acceptance: 2 (Inf(0) & Inf(1))
+AP: 2 "a" "b"
+--BODY--
+State: 0
+  0       /* !a  & !b */
+  0 {0}   /*  a  & !b */
+  0 {1}   /* !a  &  b */
+  0 {0 1} /*  a  &  b */
+--END--
+)hoa",
+                 "GFa & GFb");
+}
+
+TEST(HoaSpecExamples, TgbaWithExplicitLabels) {
+  ExpectLanguage(R"hoa(HOA: v1
+name: "GFa & GFb"
+States: 1
+Start: 0
+acc-name: generalized-Buchi 2
+Acceptance: 2 (Inf(0) & Inf(1))
+AP: 2 "a" "b"
+--BODY--
+State: 0
+[!0 & !1] 0
+[0 & !1]  0 {0}
+[!0 & 1]  0 {1}
+[0 & 1]   0 {0 1}
+--END--
+)hoa",
+                 "GFa & GFb");
+}
+
+TEST(HoaSpecExamples, TgbaWithAliases) {
+  ExpectLanguage(R"hoa(HOA: v1
+name: "GFa & GF(b & c)"
+States: 1
+Start: 0
+acc-name: generalized-Buchi 2
+Acceptance: 2 (Inf(0) & Inf(1))
+AP: 3 "a" "b" "c"
+Alias: @a 0
+Alias: @bc 1 & 2
+--BODY--
+State: 0
+[!@a & !@bc] 0
+[@a & !@bc]  0 {0}
+[!@a & @bc]  0 {1}
+[@a & @bc]   0 {0 1}
+--END--
+)hoa",
+                 "GFa & GF(b & c)");
+}
+
+TEST(HoaSpecExamples, StateLabelledBuchiWithTwoStartStates) {
+  // À la Wring: the labels are on the states (each edge takes its source's label), so
+  // the two unlabelled edges are not implicit labels although 2 = 2^|AP|.
+  ExpectLanguage(R"hoa(HOA: v1
+name: "GFa"
+States: 2
+Start: 0
+Start: 1
+acc-name: Buchi
+Acceptance: 1 Inf(0)
+AP: 1 "a"
+--BODY--
+State: [0] 0 {0}
+  0 1
+State: [!0] 1
+  0 1
+--END--
+)hoa",
+                 "GFa");
+}
+
+TEST(HoaSpecExamples, TransitionBasedBuchiEquivalentToTheStateLabelledOne) {
+  ExpectLanguage(R"hoa(HOA: v1
+States: 3
+Start: 0
+acc-name: Buchi
+Acceptance: 1 Inf(0)
+AP: 1 "a"
+--BODY--
+State: 0
+ [0] 1
+ [!0]  2
+State: 1  /* former state 0 */
+ [0] 1 {0}
+ [!0] 2 {0}
+State: 2  /* former state 1 */
+ [0] 1
+ [!0] 2
+--END--
+)hoa",
+                 "GFa");
+}
+
+TEST(HoaSpecExamples, MixedStateAndTransitionAcceptanceWithoutStatesHeader) {
+  ExpectLanguage(R"hoa(HOA: v1
+name: "GFa | G(b <-> Xa)"
+Start: 0
+acc-name: Buchi
+Acceptance: 1 Inf(0)
+AP: 2 "a" "b"
+properties: explicit-labels trans-labels
+--BODY--
+State: 0
+ [t] 1
+ [1] 2
+ [!1] 3
+State: 1 "GFa"
+ [0] 1 {0}
+ [!0] 1
+State: 2 "a & G(b <-> Xa)" {0}
+ [0&1] 2
+ [0&!1] 3
+State: 3 "!a & G(b <-> Xa)" {0}
+ [!0&1] 2
+ [!0&!1] 3
+--END--
+)hoa",
+                 "GFa | G(b <-> Xa)");
+}
+
+TEST(HoaSpecExamples, TransitionAcceptanceVersionOfTheMixedOne) {
+  ExpectLanguage(R"hoa(HOA: v1
+name: "GFa | G(b <-> Xa)"
+Start: 0
+acc-name: Buchi
+Acceptance: 1 Inf(0)
+AP: 2 "a" "b"
+properties: explicit-labels trans-labels trans-acc
+--BODY--
+State: 0
+ [t] 1
+ [1] 2
+ [!1] 3
+State: 1 "GFa"
+ [0] 1 {0}
+ [!0] 1
+State: 2 "a & G(b <-> Xa)"
+ [0&1] 2 {0}
+ [0&!1] 3 {0}
+State: 3 "!a & G(b <-> Xa)"
+ [!0&1] 2 {0}
+ [!0&!1] 3 {0}
+--END--
+)hoa",
+                 "GFa | G(b <-> Xa)");
+}
+
+TEST(HoaSpecExamples, StateAndEdgeMarksInOneState) {
+  // The specification's two state fragments (`State: 1 {1}  [0] 2  [!0] 3 {0}` and its
+  // transition-based equivalent `[0] 2 {1}  [!0] 3 {0 1}`), completed into automata over
+  // `a` in which states 1, 2 and 3 all have the fragment's edges: set 1 is on every step
+  // after the first, set 0 on every step that reads !a.
+  std::string mixed =
+      "HOA: v1\nStates: 4\nStart: 0\nacc-name: generalized-Buchi 2\n"
+      "Acceptance: 2 Inf(0)&Inf(1)\nAP: 1 \"a\"\n--BODY--\nState: 0\n [t] 1\n";
+  std::string edges = mixed;
+  for (const char* q : {"1", "2", "3"}) {
+    mixed += std::string("State: ") + q + " {1}\n [0] 2\n [!0] 3 {0}\n";
+    edges += std::string("State: ") + q + "\n [0] 2 {1}\n [!0] 3 {0 1}\n";
+  }
+  mixed += "--END--\n";
+  edges += "--END--\n";
+  ExpectLanguage(mixed.c_str(), "GF!a");
+  ExpectLanguage(edges.c_str(), "GF!a");
+}
+
+TEST(HoaSpecExamples, NonBuchiExamplesAreRefusedWithAReason) {
+  const char* rabin = R"hoa(HOA: v1
+States: 2
+Start: 0
+acc-name: Rabin 1
+Acceptance: 2 (Fin(0) & Inf(1))
+AP: 2 "a" "b"
+--BODY--
+State: 0 "a U b"   /* An example of named state */
+  [0 & !1] 0 {0}
+  [1] 1 {0}
+State: 1
+  [t] 1 {1}
+--END--
+)hoa";
+  const char* alternating = R"hoa(HOA: v1
+name: "(Fa & G(b&Xc)) | c"
+States: 4
+Start: 0&2
+Start: 3
+acc-name: co-Buchi
+Acceptance: 1 Fin(0)
+AP: 3 "a" "b" "c"
+--BODY--
+State: 0 "Fa"
+[t] 0 {0}
+[0] 1
+State: 1 "true"
+[t] 1
+State: 2 "G(b&Xc)"
+[1] 2&3
+State: 3 "c"
+[2] 1
+--END--
+)hoa";
+  const Result<Automaton> r = ReadHoa(rabin);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.diagnostics().at(0).message.find("only Büchi and generalized Büchi"),
+            std::string::npos)
+      << r.diagnostics().at(0).message;
+  const Result<Automaton> alt = ReadHoa(alternating);
+  ASSERT_FALSE(alt.ok());
+  EXPECT_NE(alt.diagnostics().at(0).message.find("alternating automata"), std::string::npos)
+      << alt.diagnostics().at(0).message;
 }
 
 }  // namespace

@@ -5,7 +5,9 @@
 ///
 /// The HOA reader accepts state- and transition-based (generalized) Büchi
 /// acceptance (`Inf(0)&Inf(1)&...`, `t` for "all runs"), explicit labels over
-/// AP indices and `@aliases`, and implicit labels (`properties: implicit-labels`);
+/// AP indices and `@aliases`, state labels, and implicit labels (a state without a
+/// label listing exactly 2^|AP| unlabelled edges, with or without the optional
+/// `properties: implicit-labels`);
 /// several start states are joined by a fresh initial state. Generalized or
 /// transition-based acceptance is degeneralized on load when
 /// `HoaReadOptions::state_based` asks for the planner's form. Every problem is a
