@@ -6,10 +6,13 @@
 #include <array>
 #include <cstdio>
 #include <memory>
+#include <optional>
+#include <tuple>
 
 #include "rtlplan/automata/io.h"
 #include "rtlplan/automata/product.h"
 #include "rtlplan/automata/translate.h"
+#include "rtlplan/logic/parser.h"
 #include "rtlplan/logic/printer.h"
 #include "rtlplan/logic/random.h"
 #include "rtlplan/testing/testing.h"
@@ -95,6 +98,40 @@ TEST(SpinCrossCheck, ProductsWithTheNegationAreEmpty) {
   }
   // spin must have answered for most formulas, or the check proves little.
   EXPECT_LE(g_skipped * 10, run.count()) << g_skipped << " formulas skipped (spin too slow)";
+}
+
+// The X-free formulas of benchmarks/ltl/rand500.ltl (106 of them, constants included):
+// the first RTLPLAN_PROPERTY_N (default 40) in file order.
+TEST(SpinCrossCheck, Rand500XFreeFormulas) {
+  const std::string text = testing::ReadFile(testing::SourceDir() / "benchmarks/ltl/rand500.ltl");
+  const logic::ParseLinesResult parsed = logic::ParseLines(text, "rand500.ltl");
+  ASSERT_TRUE(parsed.ok());
+  const std::vector<std::string> aps = logic::AtomicPropositions(parsed.formulas);
+  const testing::PropertyRun run(40);
+  int checked = 0, skipped = 0;
+  for (std::size_t k = 0; k < parsed.formulas.size() && checked + skipped < run.count(); ++k) {
+    const logic::Formula& f = parsed.formulas[k];
+    if (!f.is_x_free()) continue;
+    const logic::Formula nf = logic::Formula::Not(f);
+    const std::optional<Automaton> spin_f = Spin(f), spin_nf = Spin(nf);
+    if (!spin_f || !spin_nf) {
+      ++skipped;
+      continue;
+    }
+    ++checked;
+    const Automaton ours = Translate(f, {}, aps), ours_neg = Translate(nf, {}, aps);
+    for (const auto& [x, y, what] : {std::tuple{&ours, &*spin_nf, "ours(f) x spin(!f)"},
+                                     std::tuple{&*spin_f, &ours_neg, "spin(f) x ours(!f)"}}) {
+      const Automaton p = Product(*x, *y);
+      const std::optional<AcceptingRun> witness = FindAcceptingRun(p);
+      if (!witness) continue;
+      const logic::LassoWord w = witness->Word(p.aps());
+      ADD_FAILURE() << "rand500.ltl line " << parsed.lines[k] << ": " << what
+                    << " is not empty for " << logic::ToString(f) << "\nwitness "
+                    << logic::ToString(w) << " satisfies f: " << logic::Evaluate(f, w);
+    }
+  }
+  EXPECT_LE(skipped * 10, checked + skipped) << skipped << " formulas skipped (spin too slow)";
 }
 
 }  // namespace

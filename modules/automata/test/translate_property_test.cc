@@ -1,7 +1,10 @@
 // The translator against the exact evaluator on random lasso words.
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include "rtlplan/automata/translate.h"
+#include "rtlplan/logic/parser.h"
 #include "rtlplan/logic/printer.h"
 #include "rtlplan/logic/random.h"
 #include "rtlplan/logic/simplify.h"
@@ -39,6 +42,32 @@ TEST(TranslateProperty, GeneralizedAutomatonAgreesWithTheEvaluator) {
 }
 TEST(TranslateProperty, UnreducedTableauAgreesWithTheEvaluator) {
   CheckAgainstEvaluator(false, false, 500);
+}
+
+// The formulas of benchmarks/ltl/rand500.ltl (500 random formulas over 5 propositions,
+// tree sizes 5 to 40), each automaton built once, then checked on random lasso words:
+// case i draws 8 words for formula i mod 500 (RTLPLAN_PROPERTY_N = 50000 gives each
+// formula 800 words).
+TEST(TranslateProperty, Rand500AgreesWithTheEvaluator) {
+  const std::string text = testing::ReadFile(testing::SourceDir() / "benchmarks/ltl/rand500.ltl");
+  const logic::ParseLinesResult parsed = logic::ParseLines(text, "rand500.ltl");
+  ASSERT_TRUE(parsed.ok());
+  ASSERT_EQ(parsed.formulas.size(), 500u);
+  const std::vector<std::string> aps = logic::AtomicPropositions(parsed.formulas);
+  std::vector<std::optional<Automaton>> automata(parsed.formulas.size());
+  const testing::PropertyRun run(1000);
+  for (int i = 0; i < run.count(); ++i) {
+    const std::size_t k = static_cast<std::size_t>(i) % parsed.formulas.size();
+    const logic::Formula& f = parsed.formulas[k];
+    if (!automata[k]) automata[k] = Translate(f, {}, aps);
+    auto rng = run.rng(i);
+    for (int j = 0; j < 8; ++j) {
+      const logic::LassoWord w = logic::RandomWord(aps, 3, 4, rng);
+      ASSERT_EQ(Accepts(*automata[k], w), logic::Evaluate(f, w))
+          << run.Reproduce(i) << "\nrand500.ltl line " << parsed.lines[k] << ": "
+          << logic::ToString(f) << "\nword:    " << logic::ToString(w);
+    }
+  }
 }
 
 }  // namespace
