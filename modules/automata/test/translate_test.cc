@@ -64,5 +64,40 @@ TEST(Translate, LabelsPrintInSpotSyntax) {
   EXPECT_EQ(LabelToString(a.out(a.initial()).at(0).label, a.aps()), "a");
 }
 
+// Issue 18: an eventuality implied only through a delay must stay in the automaton's
+// states. With F b dropped from "F b & G F(a & F b)" (G F(a & F b) implies F b, but only
+// in the long run), a run could postpone F b forever and accept (a !b)^w.
+TEST(Translate, Issue18ImpliedEventualitiesStayInStates) {
+  for (const bool sb : {true, false}) {
+    const Automaton gf = T("G F(a & F b)", sb);
+    EXPECT_FALSE(Acc(gf, "cycle{a & !b}")) << sb;
+    EXPECT_FALSE(Acc(gf, "cycle{a & !b; !a & !b}")) << sb;
+    EXPECT_TRUE(Acc(gf, "cycle{a; b}")) << sb;
+    const Automaton dac = T("G(p0 -> F(p1 & X F p2))", sb);
+    EXPECT_FALSE(Acc(dac, "p0 & p1 & !p2; cycle{p0 & !p1 & !p2; !p0 & p1 & !p2}")) << sb;
+    EXPECT_TRUE(Acc(dac, "p0 & p1; cycle{p2}")) << sb;
+  }
+}
+
+// Issue 18: edges between SCCs carry no mark, so that simulation prunes the edge into
+// the part where G e started before !a in favour of the self-loop that waits.
+TEST(Translate, Issue18EdgesBetweenSccsArePrunedInFavourOfSiblings) {
+  const Automaton a = T("F !a & F G e");
+  EXPECT_EQ(a.num_states(), 3u);
+  EXPECT_TRUE(Acc(a, "a & e; !a; cycle{e}"));
+  EXPECT_FALSE(Acc(a, "cycle{a & e}"));
+  EXPECT_FALSE(Acc(a, "!a; cycle{e; !e}"));
+}
+
+// Issue 18: a transient initial state with the language of a state on a cycle is
+// replaced by it (G(c & X(...)) whose successor is equivalent to G c & G F a).
+TEST(Translate, Issue18StartsInAnEquivalentStateOfACycle) {
+  const Automaton a = T("G(c & X(c | FG(a W e) -> G((1 <-> d) & (!e <-> b)) R a M c))");
+  EXPECT_LE(a.num_states(), 3u);
+  EXPECT_TRUE(Acc(a, "cycle{a & c; c}"));
+  EXPECT_FALSE(Acc(a, "c; cycle{c}"));
+  EXPECT_FALSE(Acc(a, "cycle{a & c; a}"));
+}
+
 }  // namespace
 }  // namespace rtlplan::automata

@@ -83,6 +83,29 @@ TEST(Simplify, SyntacticImplication) {
   EXPECT_EQ(S("G(a & b) & G a"), "G(a & b)");
 }
 
+// Issue 18's rewrites (Spot's basic rules, eventual/universal/suspendable operands).
+TEST(Simplify, SuspendableParts) {
+  EXPECT_EQ(S("F(a & GFb)"), "Fa & GFb");
+  EXPECT_EQ(S("G(a | FGb)"), "Ga | FGb");
+  EXPECT_EQ(S("GF(a | X b)"), "GF(a | b)");
+  EXPECT_EQ(S("FG(a & X b)"), "FG(a & b)");
+  EXPECT_EQ(S("G(a & X F b)"), "G(a & Fb)");
+  EXPECT_EQ(S("a U (b | GFc)"), "GFc | a U b");
+  EXPECT_EQ(S("a R (b & FGc)"), "FGc & a R b");
+  EXPECT_EQ(S("X F a W F b"), "Fb | GFa");
+  EXPECT_EQ(S("G b W c"), "c | Gb");
+}
+
+TEST(Simplify, OperandsThatImplyEachOther) {
+  EXPECT_EQ(S("(a & b) U a"), "a");
+  EXPECT_EQ(S("!a U (a | b)"), "F(a | b)");
+  EXPECT_EQ(S("a R (a & b)"), "a & b");
+  EXPECT_EQ(S("a M !a"), "0");
+  EXPECT_EQ(S("a | (!a & b)"), "a | b");
+  EXPECT_EQ(S("G(!c & F c)"), "0");
+  EXPECT_EQ(S("F b | F(a & X F b)"), "Fb");  // F(a & X F b) implies F b
+}
+
 TEST(Simplify, ThePapersFig3Formula) {
   EXPECT_EQ(S("G(h -> s) & G(!h -> F p)"), "G((h | Fp) & (!h | s))");
 }
