@@ -244,8 +244,12 @@ class Translator {
           const logic::LassoWord w = logic::RandomWord(a_.aps, 3, 4, rng);
           if (Accepts(candidate, w) && !logic::Evaluate(input, w)) return false;
         }
-        return IsEmpty(
-            automata::Product(candidate, Plain(Formula::Not(input), options_.max_states)));
+        try {
+          return IsEmpty(
+              automata::Product(candidate, Plain(Formula::Not(input), options_.max_states)));
+        } catch (const std::length_error&) {
+          return false;  // the negation is too large to check: keep the automaton we have
+        }
       };
       if (std::optional<Automaton> w =
               detail::MinimizeObligation(result, within, IsSyntacticObligation(f))) {

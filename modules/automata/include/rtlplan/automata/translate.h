@@ -2,16 +2,21 @@
 /// @file
 /// LTL → Büchi automata, our own translator (the paper uses Spot 2.0, §IV-A).
 ///
-/// Pipeline, after Spot's: formula simplification (logic::Simplify); a tableau
-/// translation to a transition-based generalized Büchi automaton in which a
-/// state is the conjunction of the obligations still to be met (Couvreur's
-/// construction: each state formula is expanded into "label now ∧ X next",
-/// with one acceptance set per eventuality `a U b`, `F b`, `a M b`, which an
-/// edge belongs to unless it postpones that eventuality); removal of useless
-/// states; direct-simulation reduction (merging mutually simulating states,
-/// trimming edges covered by a bigger brother); then, for state-based output,
-/// SCC-aware degeneralization with level skipping and a level cache, followed by
-/// a second simulation pass.
+/// Pipeline, after Spot's: formula simplification (logic::Simplify: basic rewrites,
+/// eventual/universal/suspendable operands, syntactic implication); a tableau
+/// translation to a transition-based generalized Büchi automaton in which a state is
+/// the conjunction of the obligations still to be met (Couvreur's construction: each
+/// state formula is expanded into "label now ∧ X next", with one acceptance set per
+/// eventuality `a U b`, `F b`, `a M b`, which an edge belongs to unless it postpones
+/// that eventuality; successor formulas are simplified without dropping an eventuality
+/// that another one implies only in the long run); a transient initial state replaced
+/// by a state of a cycle with the same language; removal of useless states (edges
+/// between SCCs carry no mark); direct-simulation reduction (quotients by forward and
+/// backward simulation, edges trimmed where a "bigger brother" covers them); then, for
+/// state-based output, SCC-aware degeneralization with level skipping and a level cache
+/// (several set orders and entry levels tried), each candidate reduced by simulation
+/// again (with a final backward pruning), the smallest kept; and for obligation
+/// properties the minimal weak deterministic automaton when it is no larger.
 ///
 /// Allocates: yes.  Throws: std::length_error when the formula has more than 32
 /// eventualities or more than 64 propositions, or the automaton exceeds

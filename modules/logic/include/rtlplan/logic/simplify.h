@@ -23,9 +23,17 @@
 ///   `(a R b) & (a R c) = a R (b & c)`, `(a R c) | (b R c) = (a | b) R c`, and likewise
 ///   for `W` (as `U`) and `M` (as `R`).
 ///
+/// - suspendable operands s (both eventual and universal, as `G F a`, `F G a`) leave:
+///   `F(s & b) = s & F b`, `G(s | b) = s | G b`, `a U (s | b) = s | a U b`, and likewise
+///   under `U`, `R`, `W`, `M`; `X` goes under `G F`/`F G`: `G F(a | X b) = G F(a | b)`,
+///   `G(a & X e) = G(a & e)` for eventual e; `a M u = F a & u`, `a M e = F(a & e)`,
+///   `e W f = f | G e`, `u W b = u | b` (u universal, e and f eventual), `G(a M b) = G(F a & b)`
+/// - `a | (!a & b) = a | b` and dually; `G(a & b) = 0` when `G a` contradicts `G b`
 /// - syntactic implication (Somenzi & Bloem 2000): in `a & b` with a ⇒ b, b goes; with
-///   a ⇒ !b the conjunction is 0; dually for `|`. The implication test is sound and
-///   incomplete (structural rules, e.g. `G a ⇒ a`, `a U b ⇒ a | b`, `b ⇒ a U b`).
+///   a ⇒ !b the conjunction is 0; dually for `|`; `a U b = b` when a ⇒ b, `= F b` when
+///   !a ⇒ b, and the like for `R`, `W`, `M`. The implication test is sound and
+///   incomplete (structural rules, e.g. `G a ⇒ a`, `a U b ⇒ a | b`, `b ⇒ a U b`,
+///   `x ⇒ e` gives `F x ⇒ e` for eventual e, `u ⇒ x` gives `u ⇒ G x` for universal u).
 ///
 /// Every rule preserves meaning; the property tests check it against the exact
 /// evaluator on random lasso words.
