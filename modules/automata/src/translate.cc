@@ -110,6 +110,11 @@ constexpr std::uint32_t kMaxStatesForSecondReduction = 15;
 // Random lasso words tried on a WDBA candidate before the exact check.
 constexpr int kWdbaWords = 64;
 
+// A transient initial state is compared with the states of cycles on this many random
+// lasso words, and at most kMaxEquivalenceChecks candidates are then checked exactly.
+constexpr int kEquivalenceWords = 32;
+constexpr int kMaxEquivalenceChecks = 2;
+
 // The largest automaton built to decide an equivalence of two states.
 constexpr std::uint32_t kMaxCheckStates = 1000;
 
@@ -129,9 +134,13 @@ bool SameAutomaton(const detail::BddAutomaton& x, const detail::BddAutomaton& y)
 
 class Translator {
  public:
-  // `nested`: a translation made for another one's checks (no checks of its own).
-  Translator(const TranslateOptions& o, std::vector<std::string> aps, bool nested = false)
-      : options_(o), nested_(nested) {
+  // `parent`: the translation this one is made for, to check something (it makes no
+  // checks of its own, and shares the parent's simplifiers and their memos).
+  Translator(const TranslateOptions& o, std::vector<std::string> aps, Translator* parent = nullptr)
+      : options_(o),
+        nested_(parent != nullptr),
+        simplifier_(parent ? parent->simplifier_ : own_simplifier_),
+        state_simplifier_(parent ? parent->state_simplifier_ : own_state_simplifier_) {
     a_.m = &m_;
     a_.aps = std::move(aps);
     for (std::size_t i = 0; i < a_.aps.size(); ++i)
@@ -265,17 +274,17 @@ class Translator {
  private:
   // A plain transition-based automaton for `f`, for checks: its language is all that
   // matters. @throws std::length_error past `max_states` tableau states.
-  Automaton Plain(const Formula& f, std::uint32_t max_states) const {
+  Automaton Plain(const Formula& f, std::uint32_t max_states) {
     TranslateOptions o;
     o.state_based = false;
     o.simulation = false;
     o.wdba = false;
     o.max_states = max_states;
-    return Translator(o, a_.aps, true).Run(f);
+    return Translator(o, a_.aps, this).Run(f);
   }
 
   // Whether L(f) ⊆ L(g): f & !g has no accepting run ("no" when that automaton is large).
-  bool Contained(const Formula& f, const Formula& g) const {
+  bool Contained(const Formula& f, const Formula& g) {
     try {
       return IsEmpty(Plain(Formula::And(f, Formula::Not(g)), kMaxCheckStates));
     } catch (const std::length_error&) {
@@ -303,17 +312,19 @@ class Translator {
     std::mt19937_64 rng(1);
     std::vector<logic::LassoWord> words;
     std::vector<bool> expected;
-    for (int k = 0; k < 48; ++k) {
+    for (int k = 0; k < kEquivalenceWords; ++k) {
       words.push_back(logic::RandomWord(a_.aps, 3, 4, rng));
       expected.push_back(logic::Evaluate(formula[q0], words.back()));
     }
-    for (std::uint32_t p = 0; p < n; ++p) {
+    int checks = kMaxEquivalenceChecks;
+    for (std::uint32_t p = 0; p < n && checks > 0; ++p) {
       if (!cyclic[s.component[p]]) continue;
       bool same = true;
       for (std::size_t k = 0; k < words.size() && same; ++k) {
         same = logic::Evaluate(formula[p], words[k]) == expected[k];
       }
       if (!same) continue;
+      --checks;
       if (Contained(formula[q0], formula[p]) && Contained(formula[p], formula[q0])) {
         a_.initial = p;
         return;
@@ -507,8 +518,10 @@ class Translator {
     }
   };
   std::unordered_map<std::pair<Formula, Formula>, Formula, PairHash> conjunctions_;
-  logic::FormulaSimplifier simplifier_;
-  logic::FormulaSimplifier state_simplifier_{{.automaton_states = true}};
+  logic::FormulaSimplifier own_simplifier_;
+  logic::FormulaSimplifier own_state_simplifier_{{.automaton_states = true}};
+  logic::FormulaSimplifier& simplifier_;
+  logic::FormulaSimplifier& state_simplifier_;
   std::deque<Formula> queue_;
 };
 
