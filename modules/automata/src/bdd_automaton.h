@@ -25,6 +25,9 @@ struct BddAutomaton {
   std::uint32_t initial = 0;
   std::vector<std::vector<BEdge>> out;
   std::vector<bool> accepting;
+  /// What PruneUseless puts on edges between SCCs, where marks cannot matter: every mark
+  /// (such an edge then dominates its siblings) or none (it is then dominated).
+  bool marks_between_sccs = false;
 
   std::uint32_t num_states() const { return static_cast<std::uint32_t>(out.size()); }
   std::size_t num_edges() const {
@@ -44,10 +47,13 @@ void MergeParallelEdges(BddAutomaton& a);
 /// clears acceptance that cannot matter (on edges between SCCs, in rejecting SCCs).
 void PruneUseless(BddAutomaton& a);
 
-/// Direct-simulation reduction: merges states that simulate each other and
-/// trims edges whose letters a "bigger brother" edge already covers. Repeats
-/// with PruneUseless until the automaton stops shrinking.
-void SimulationReduce(BddAutomaton& a);
+/// Direct-simulation reduction: merges states that simulate each other (forward, and
+/// backward: the same pasts) and trims edges whose letters a "bigger brother" edge from
+/// the same state already covers. Repeats with PruneUseless until the automaton stops
+/// shrinking. With `prune_backward`, then also trims edges covered by an edge into the
+/// same state from a backward-simulating source (the final pass: it makes states that
+/// would have merged later unequal).
+void SimulationReduce(BddAutomaton& a, bool prune_backward = false);
 
 /// Transition-based generalized Büchi to state-based Büchi: SCC-aware, with
 /// level skipping and reuse of the level an SCC was first entered with.

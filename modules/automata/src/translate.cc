@@ -6,8 +6,12 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include <random>
 #include "bdd_automaton.h"
+#include "rtlplan/automata/product.h"
 #include "rtlplan/logic/simplify.h"
+#include "rtlplan/logic/word.h"
+#include "scc.h"
 #include "wdba.h"
 
 namespace rtlplan::automata {
@@ -52,6 +56,68 @@ class TermList {
   std::vector<Term> terms_;
 };
 
+// The syntactic classes of Manna and Pnueli's hierarchy, on NNF formulas: safety
+// (G R W X over safety), guarantee (F U M X over guarantee), and obligation (their
+// Boolean combinations, X, obligation U guarantee, obligation R safety).
+bool IsSyntacticSafety(const Formula& f) {
+  switch (f.op()) {
+    case Op::kF:
+    case Op::kU:
+    case Op::kM:
+      return false;
+    default:
+      return f.num_children() == 0 || f.op() == Op::kNot ||
+             std::all_of(f.children().begin(), f.children().end(), IsSyntacticSafety);
+  }
+}
+
+bool IsSyntacticGuarantee(const Formula& f) {
+  switch (f.op()) {
+    case Op::kG:
+    case Op::kR:
+    case Op::kW:
+      return false;
+    default:
+      return f.num_children() == 0 || f.op() == Op::kNot ||
+             std::all_of(f.children().begin(), f.children().end(), IsSyntacticGuarantee);
+  }
+}
+
+bool IsSyntacticObligation(const Formula& f) {
+  if (IsSyntacticSafety(f) || IsSyntacticGuarantee(f)) return true;
+  switch (f.op()) {
+    case Op::kAnd:
+    case Op::kOr:
+    case Op::kX:
+      return std::all_of(f.children().begin(), f.children().end(), IsSyntacticObligation);
+    case Op::kU:
+      return IsSyntacticObligation(f.child(0)) && IsSyntacticGuarantee(f.child(1));
+    case Op::kR:
+      return IsSyntacticObligation(f.child(0)) && IsSyntacticSafety(f.child(1));
+    default:
+      return false;
+  }
+}
+
+// A degeneralized candidate larger than this factor (in tenths) times the best reduced
+// one is not reduced (candidates come smallest first).
+constexpr std::size_t kSkipFactorTenths = 25;
+
+// The transition-based automaton is reduced a second time, with every mark on the edges
+// between SCCs, only up to this many states.
+constexpr std::uint32_t kMaxStatesForSecondReduction = 15;
+
+// Random lasso words tried on a WDBA candidate before the exact check.
+constexpr int kWdbaWords = 64;
+
+// A transient initial state is compared with the states of cycles on this many random
+// lasso words, and at most kMaxEquivalenceChecks candidates are then checked exactly.
+constexpr int kEquivalenceWords = 32;
+constexpr int kMaxEquivalenceChecks = 2;
+
+// The largest automaton built to decide an equivalence of two states.
+constexpr std::uint32_t kMaxCheckStates = 1000;
+
 bool SameAutomaton(const detail::BddAutomaton& x, const detail::BddAutomaton& y) {
   if (x.num_states() != y.num_states() || x.initial != y.initial || x.accepting != y.accepting) {
     return false;
@@ -68,7 +134,13 @@ bool SameAutomaton(const detail::BddAutomaton& x, const detail::BddAutomaton& y)
 
 class Translator {
  public:
-  Translator(const TranslateOptions& o, std::vector<std::string> aps) : options_(o) {
+  // `parent`: the translation this one is made for, to check something (it makes no
+  // checks of its own, and shares the parent's simplifiers and their memos).
+  Translator(const TranslateOptions& o, std::vector<std::string> aps, Translator* parent = nullptr)
+      : options_(o),
+        nested_(parent != nullptr),
+        simplifier_(parent ? parent->simplifier_ : own_simplifier_),
+        state_simplifier_(parent ? parent->state_simplifier_ : own_state_simplifier_) {
     a_.m = &m_;
     a_.aps = std::move(aps);
     for (std::size_t i = 0; i < a_.aps.size(); ++i)
@@ -85,12 +157,28 @@ class Translator {
       for (detail::BEdge& e : edges) e.acc = all & ~e.acc;
     }
     a_.accepting.assign(a_.num_states(), false);
+    if (options_.simplify && !nested_) StartInEquivalentState();
+    // Marks between SCCs do not matter, but simulation sees them: reduce the automaton
+    // with none there and, for state-based output, with all of them too.
+    std::vector<detail::BddAutomaton> tgbas;
+    if (options_.simulation && options_.state_based && options_.try_variants) {
+      tgbas.push_back(a_);
+      tgbas.back().marks_between_sccs = true;
+    }
     detail::PruneUseless(a_);
     if (options_.simulation) detail::SimulationReduce(a_);
     if (!options_.state_based) return detail::ToAutomaton(a_);
+    // (The second reduction only pays on small automata.)
+    if (a_.num_states() > kMaxStatesForSecondReduction) tgbas.clear();
+    for (detail::BddAutomaton& t : tgbas) {
+      detail::PruneUseless(t);
+      detail::SimulationReduce(t);
+    }
+    tgbas.insert(tgbas.begin(), a_);
     // Degeneralization is a heuristic: try a few variants, keep the smallest.
     // Every order of the sets when there are at most 3, else rotations and their
-    // reversals; each with and without mark propagation.
+    // reversals; each entering SCCs at the accepting level or at level 0, with or
+    // without the level cache. (Mark propagation, tried too once, almost never won.)
     std::vector<detail::DegeneralizeOptions> variants(1);
     if (options_.simulation && a_.num_acc > 1) {
       const int k = a_.num_acc;
@@ -112,7 +200,6 @@ class Translator {
       variants.clear();
       for (const auto& o : orders) {
         variants.push_back({false, o});
-        variants.push_back({true, o});
       }
     }
     if (options_.simulation) {
@@ -126,12 +213,14 @@ class Translator {
       }
     }
     if (!options_.try_variants) variants.resize(1);
-    // Degeneralize every variant, then reduce only the few smallest.
+    // Degeneralize every variant; reduce each distinct result, keep the smallest.
     std::vector<detail::BddAutomaton> candidates;
-    for (const detail::DegeneralizeOptions& v : variants) {
-      candidates.push_back(detail::Degeneralize(a_, v));
-      detail::PruneUseless(candidates.back());
+    for (const detail::BddAutomaton& t : tgbas) {
+      for (const detail::DegeneralizeOptions& v : variants) {
+        candidates.push_back(detail::Degeneralize(t, v));
+      }
     }
+    for (detail::BddAutomaton& c : candidates) detail::PruneUseless(c);
     std::stable_sort(candidates.begin(), candidates.end(), [](const auto& x, const auto& y) {
       return std::pair(x.num_states(), x.num_edges()) < std::pair(y.num_states(), y.num_edges());
     });
@@ -145,7 +234,9 @@ class Translator {
     candidates = std::move(distinct);
     std::optional<detail::BddAutomaton> best;
     for (detail::BddAutomaton& sba : candidates) {
-      if (options_.simulation) detail::SimulationReduce(sba);
+      // Simulation seldom halves an automaton: skip candidates that cannot win.
+      if (best && sba.num_states() * 10 > best->num_states() * kSkipFactorTenths) break;
+      if (options_.simulation) detail::SimulationReduce(sba, true);
       if (!best || std::pair(sba.num_states(), sba.num_edges()) <
                        std::pair(best->num_states(), best->num_edges())) {
         best = std::move(sba);
@@ -154,11 +245,23 @@ class Translator {
     Automaton result = detail::ToAutomaton(*best);
     // Obligations: the minimal weak deterministic automaton, when it is no larger.
     if (options_.wdba && result.num_states() > 1) {
-      TranslateOptions inner = options_;
-      inner.wdba = false;
-      inner.try_variants = false;  // only its language matters
-      const Automaton negated = Translate(Formula::Not(input), inner, a_.aps);
-      if (std::optional<Automaton> w = detail::MinimizeObligation(result, negated)) {
+      // L(candidate) ⊆ L(φ): first on random lasso words (most candidates that are wrong
+      // accept one of them), then exactly with an automaton for ¬φ.
+      auto within = [&](const Automaton& candidate) {
+        std::mt19937_64 rng(2);
+        for (int k = 0; k < kWdbaWords; ++k) {
+          const logic::LassoWord w = logic::RandomWord(a_.aps, 3, 4, rng);
+          if (Accepts(candidate, w) && !logic::Evaluate(input, w)) return false;
+        }
+        try {
+          return IsEmpty(
+              automata::Product(candidate, Plain(Formula::Not(input), options_.max_states)));
+        } catch (const std::length_error&) {
+          return false;  // the negation is too large to check: keep the automaton we have
+        }
+      };
+      if (std::optional<Automaton> w =
+              detail::MinimizeObligation(result, within, IsSyntacticObligation(f))) {
         if (std::pair(w->num_states(), w->num_edges()) <=
             std::pair(result.num_states(), result.num_edges())) {
           result = std::move(*w);
@@ -169,6 +272,66 @@ class Translator {
   }
 
  private:
+  // A plain transition-based automaton for `f`, for checks: its language is all that
+  // matters. @throws std::length_error past `max_states` tableau states.
+  Automaton Plain(const Formula& f, std::uint32_t max_states) {
+    TranslateOptions o;
+    o.state_based = false;
+    o.simulation = false;
+    o.wdba = false;
+    o.max_states = max_states;
+    return Translator(o, a_.aps, this).Run(f);
+  }
+
+  // Whether L(f) ⊆ L(g): f & !g has no accepting run ("no" when that automaton is large).
+  bool Contained(const Formula& f, const Formula& g) {
+    try {
+      return IsEmpty(Plain(Formula::And(f, Formula::Not(g)), kMaxCheckStates));
+    } catch (const std::length_error&) {
+      return false;
+    }
+  }
+
+  // When the initial state is transient (on no cycle), start instead in a state of a
+  // cycle with the same language, if there is one: the states before it then go.
+  void StartInEquivalentState() {
+    const std::uint32_t n = a_.num_states();
+    std::vector<Formula> formula(n);
+    for (const auto& [f, id] : state_ids_) formula[id] = f;
+    const SccResult s = ComputeSccs(n, [&](std::uint32_t v, auto&& visit) {
+      for (const detail::BEdge& e : a_.out[v]) visit(e.dst);
+    });
+    std::vector<char> cyclic(s.count, 0);
+    for (std::uint32_t q = 0; q < n; ++q) {
+      for (const detail::BEdge& e : a_.out[q]) {
+        if (s.component[e.dst] == s.component[q]) cyclic[s.component[q]] = 1;
+      }
+    }
+    const std::uint32_t q0 = a_.initial;
+    if (cyclic[s.component[q0]]) return;
+    std::mt19937_64 rng(1);
+    std::vector<logic::LassoWord> words;
+    std::vector<bool> expected;
+    for (int k = 0; k < kEquivalenceWords; ++k) {
+      words.push_back(logic::RandomWord(a_.aps, 3, 4, rng));
+      expected.push_back(logic::Evaluate(formula[q0], words.back()));
+    }
+    int checks = kMaxEquivalenceChecks;
+    for (std::uint32_t p = 0; p < n && checks > 0; ++p) {
+      if (!cyclic[s.component[p]]) continue;
+      bool same = true;
+      for (std::size_t k = 0; k < words.size() && same; ++k) {
+        same = logic::Evaluate(formula[p], words[k]) == expected[k];
+      }
+      if (!same) continue;
+      --checks;
+      if (Contained(formula[q0], formula[p]) && Contained(formula[p], formula[q0])) {
+        a_.initial = p;
+        return;
+      }
+    }
+  }
+
   // Index of the acceptance set of an eventuality, assigned on first sight.
   AccMarks PromiseBit(const Formula& f) {
     auto it = promises_.find(f);
@@ -187,10 +350,19 @@ class Translator {
       for (const Term& b : y) {
         const Bdd l = m_.And(a.label, b.label);
         if (l == kBddFalse) continue;
-        out.Add(l, Formula::And(a.next, b.next), a.pending | b.pending);
+        out.Add(l, Conjunction(a.next, b.next), a.pending | b.pending);
       }
     }
     return out.Take();
+  }
+
+  // a & b, memoised: term products build the same conjunctions again and again.
+  Formula Conjunction(const Formula& a, const Formula& b) {
+    if (a.is_true()) return b;
+    if (b.is_true() || a == b) return a;
+    auto [it, fresh] = conjunctions_.try_emplace(a < b ? std::pair(a, b) : std::pair(b, a));
+    if (fresh) it->second = Formula::And(a, b);
+    return it->second;
   }
 
   std::vector<Term> Union(const std::vector<Term>& x, const std::vector<Term>& y) {
@@ -284,7 +456,7 @@ class Translator {
     if (!options_.simplify) return f;
     auto it = canonical_.find(f);
     if (it != canonical_.end()) return it->second;
-    Formula s = simplifier_.Simplify(f);
+    Formula s = state_simplifier_.Simplify(f);
     canonical_.emplace(f, s);
     return s;
   }
@@ -332,6 +504,7 @@ class Translator {
   }
 
   const TranslateOptions& options_;
+  const bool nested_ = false;
   BddManager m_;
   detail::BddAutomaton a_;
   std::unordered_map<std::string, int> ap_index_;
@@ -339,7 +512,16 @@ class Translator {
   std::unordered_map<Formula, std::vector<Term>, logic::FormulaHash> memo_;
   std::unordered_map<Formula, std::uint32_t, logic::FormulaHash> state_ids_;
   std::unordered_map<Formula, Formula, logic::FormulaHash> canonical_;
-  logic::FormulaSimplifier simplifier_;
+  struct PairHash {
+    std::size_t operator()(const std::pair<Formula, Formula>& p) const noexcept {
+      return static_cast<std::size_t>(p.first.hash() * 0x9e3779b97f4a7c15ULL ^ p.second.hash());
+    }
+  };
+  std::unordered_map<std::pair<Formula, Formula>, Formula, PairHash> conjunctions_;
+  logic::FormulaSimplifier own_simplifier_;
+  logic::FormulaSimplifier own_state_simplifier_{{.automaton_states = true}};
+  logic::FormulaSimplifier& simplifier_;
+  logic::FormulaSimplifier& state_simplifier_;
   std::deque<Formula> queue_;
 };
 

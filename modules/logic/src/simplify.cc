@@ -83,6 +83,7 @@ class NnfBuilder {
 
 class Simplifier {
  public:
+  explicit Simplifier(bool for_states = false) : for_states_(for_states) {}
   Formula Run(const Formula& f) { return Simp(nnf_.Run(f, false)); }
 
  private:
@@ -133,14 +134,77 @@ class Simplifier {
     }
   }
 
-  static Formula RewriteX(const Formula& g) {
+  Formula RewriteX(const Formula& g) {
     const Formula& a = g.child(0);
     if (a.is_constant()) return a;
     if (a.is_eventual() && a.is_universal()) return a;  // X s = s for suspendable s
     return g;
   }
 
-  static Formula RewriteF(const Formula& g) {
+  static bool Suspendable(const Formula& f) { return f.is_eventual() && f.is_universal(); }
+
+  // The children of an n-ary `op` node split into suspendable ones and the others.
+  static void SplitSuspendable(const Formula& f, std::vector<Formula>& susp,
+                               std::vector<Formula>& rest) {
+    for (const Formula& k : f.children()) (Suspendable(k) ? susp : rest).push_back(k);
+  }
+
+  // `f` without its top-level X, for a child of `GF(... | X f | ...)` or
+  // `FG(... & X f & ...)` (GF(a | X b) = GF a | GF b = GF(a | b)).
+  static Formula WithoutX(const Formula& f, Op n_ary) {
+    if (f.op() == Op::kX) return f.child(0);
+    if (f.op() != n_ary) return f;
+    std::vector<Formula> kids;
+    bool changed = false;
+    for (const Formula& k : f.children()) {
+      changed = changed || k.op() == Op::kX;
+      kids.push_back(k.op() == Op::kX ? k.child(0) : k);
+    }
+    if (!changed) return f;
+    return Nary(n_ary, std::move(kids));
+  }
+
+  // The suspendable children of an `n_ary` node, as one formula (0 when none, or when
+  // every child is suspendable: then the node is, and other rules apply).
+  static Formula SuspendableOf(const Formula& f, Op n_ary) {
+    if (f.op() != n_ary) return F::False();
+    std::vector<Formula> susp, rest;
+    SplitSuspendable(f, susp, rest);
+    if (susp.empty() || rest.empty()) return F::False();
+    return Nary(n_ary, std::move(susp));
+  }
+
+  // `f` (n-ary) without the children that make up `part`.
+  static Formula Without(const Formula& f, const Formula& part) {
+    std::vector<Formula> rest;
+    for (const Formula& k : f.children()) {
+      const bool in_part = part.op() == f.op()
+                               ? std::find(part.children().begin(), part.children().end(), k) !=
+                                     part.children().end()
+                               : k == part;
+      if (!in_part) rest.push_back(k);
+    }
+    return Nary(f.op(), std::move(rest));
+  }
+
+  // An n-ary node with `X k` children replaced by k where `keep(k)` holds.
+  template <class Pred>
+  static Formula WithoutXOf(const Formula& f, Pred keep) {
+    std::vector<Formula> kids;
+    bool changed = false;
+    for (const Formula& k : f.children()) {
+      const bool drop = k.op() == Op::kX && keep(k.child(0));
+      changed = changed || drop;
+      kids.push_back(drop ? k.child(0) : k);
+    }
+    return changed ? Nary(f.op(), std::move(kids)) : f;
+  }
+
+  static Formula Nary(Op op, std::vector<Formula> kids) {
+    return op == Op::kAnd ? F::And(std::move(kids)) : F::Or(std::move(kids));
+  }
+
+  Formula RewriteF(const Formula& g) {
     const Formula& a = g.child(0);
     if (a.is_eventual()) return a;  // covers constants, F F a, F G F a
     switch (a.op()) {
@@ -150,12 +214,31 @@ class Simplifier {
         return F::F(F::And(a.child(0), a.child(1)));  // F(a M b) = F(a & b)
       case Op::kX:
         return F::X(F::F(a.child(0)));  // F X a = X F a
+      case Op::kAnd:
+      case Op::kOr: {
+        // Suspendable s (s = F s = G s) leave: F(s & b) = s & F b, F(s | b) = s | F b.
+        std::vector<Formula> susp, rest;
+        SplitSuspendable(a, susp, rest);
+        if (susp.empty()) {
+          // F(a | X u) = F(a | u) for universal u (F X u = F u is suspendable).
+          if (a.op() != Op::kOr) return g;
+          const Formula without = WithoutXOf(a, [](const Formula& k) { return k.is_universal(); });
+          return without == a ? g : F::F(without);
+        }
+        susp.push_back(F::F(Nary(a.op(), std::move(rest))));
+        return Nary(a.op(), std::move(susp));
+      }
+      case Op::kG: {  // FG(a & X b) = FG(a & b)
+        const Formula inner = WithoutX(a.child(0), Op::kAnd);
+        if (inner == a.child(0)) return g;
+        return F::F(F::G(inner));
+      }
       default:
         return g;
     }
   }
 
-  static Formula RewriteG(const Formula& g) {
+  Formula RewriteG(const Formula& g) {
     const Formula& a = g.child(0);
     if (a.is_universal()) return a;  // covers constants, G G a, G F G a
     switch (a.op()) {
@@ -163,14 +246,45 @@ class Simplifier {
         return F::G(a.child(1));  // G(a R b) = G b
       case Op::kW:
         return F::G(F::Or(a.child(0), a.child(1)));  // G(a W b) = G(a | b)
+      case Op::kM:
+        return F::G(F::And(F::F(a.child(0)), a.child(1)));  // G(a M b) = G(F a & b)
       case Op::kX:
         return F::X(F::G(a.child(0)));  // G X a = X G a
+      case Op::kAnd:
+      case Op::kOr: {
+        // G(s & b) = s & G b, G(s | b) = s | G b for suspendable s.
+        std::vector<Formula> susp, rest;
+        SplitSuspendable(a, susp, rest);
+        if (!susp.empty()) {
+          susp.push_back(F::G(Nary(a.op(), std::move(rest))));
+          return Nary(a.op(), std::move(susp));
+        }
+        // G(a & X e) = G(a & e) for eventual e (G X e = G e is suspendable).
+        if (a.op() == Op::kAnd) {
+          const Formula without = WithoutXOf(a, [](const Formula& k) { return k.is_eventual(); });
+          if (!(without == a)) return F::G(without);
+        }
+        // G(a & b) = 0 when G a contradicts G b (G(!c & F c)).
+        if (a.op() == Op::kAnd && a.num_children() <= kMaxImplicationChildren) {
+          for (const Formula& x : a.children()) {
+            for (const Formula& y : a.children()) {
+              if (!(x == y) && Implies(F::G(x), nnf_.Run(F::G(y), true))) return F::False();
+            }
+          }
+        }
+        return g;
+      }
+      case Op::kF: {  // GF(a | X b) = GF(a | b)
+        const Formula inner = WithoutX(a.child(0), Op::kOr);
+        if (inner == a.child(0)) return g;
+        return F::G(F::F(inner));
+      }
       default:
         return g;
     }
   }
 
-  static Formula RewriteU(const Formula& g) {
+  Formula RewriteU(const Formula& g) {
     const Formula& a = g.child(0);
     const Formula& b = g.child(1);
     if (b.is_constant()) return b;
@@ -179,10 +293,18 @@ class Simplifier {
     if (b.op() == Op::kU && b.child(0) == a) return b;  // a U (a U b) = a U b
     if (a.op() == Op::kU && a.child(1) == b) return a;  // (a U b) U b = a U b
     if (a.op() == Op::kX && b.op() == Op::kX) return F::X(F::U(a.child(0), b.child(0)));
+    if (Implies(a, b)) return b;                        // a => b: a U b = b
+    if (Implies(nnf_.Run(a, true), b)) return F::F(b);  // !a => b: a U b = F b
+    // a U (s | b) = s | (a U b) and a U (s & b) = s & (a U b) for suspendable s.
+    for (const Op n : {Op::kOr, Op::kAnd}) {
+      if (const Formula s = SuspendableOf(b, n); !s.is_false()) {
+        return Nary(n, {s, F::U(a, Without(b, s))});
+      }
+    }
     return g;
   }
 
-  static Formula RewriteR(const Formula& g) {
+  Formula RewriteR(const Formula& g) {
     const Formula& a = g.child(0);
     const Formula& b = g.child(1);
     if (b.is_constant()) return b;
@@ -191,10 +313,18 @@ class Simplifier {
     if (b.op() == Op::kR && b.child(0) == a) return b;  // a R (a R b) = a R b
     if (a.op() == Op::kR && a.child(1) == b) return a;  // (a R b) R b = a R b
     if (a.op() == Op::kX && b.op() == Op::kX) return F::X(F::R(a.child(0), b.child(0)));
+    if (Implies(b, a)) return b;                        // b => a: a R b = b
+    if (Implies(a, nnf_.Run(b, true))) return F::G(b);  // a => !b: a R b = G b
+    // a R (s | b) = s | (a R b) and a R (s & b) = s & (a R b) for suspendable s.
+    for (const Op n : {Op::kOr, Op::kAnd}) {
+      if (const Formula s = SuspendableOf(b, n); !s.is_false()) {
+        return Nary(n, {s, F::R(a, Without(b, s))});
+      }
+    }
     return g;
   }
 
-  static Formula RewriteW(const Formula& g) {
+  Formula RewriteW(const Formula& g) {
     const Formula& a = g.child(0);
     const Formula& b = g.child(1);
     if (b.is_true() || a.is_true()) return F::True();
@@ -203,10 +333,22 @@ class Simplifier {
     if (b.op() == Op::kW && b.child(0) == a) return b;  // a W (a W b) = a W b
     if (a.op() == Op::kW && a.child(1) == b) return a;  // (a W b) W b = a W b
     if (a.op() == Op::kX && b.op() == Op::kX) return F::X(F::W(a.child(0), b.child(0)));
+    if (a.is_universal()) return F::Or(a, b);                          // u W b = u | b
+    if (a.is_eventual() && b.is_eventual()) return F::Or(b, F::G(a));  // e W f = f | G e
+    // A suspendable s (s = F s = G s) holds everywhere or nowhere:
+    // (s | a) W b = s | (a W b) and a W (s | b) = s | (a W b).
+    if (const Formula s = SuspendableOf(a, Op::kOr); !s.is_false()) {
+      return F::Or(s, F::W(Without(a, s), b));
+    }
+    if (const Formula s = SuspendableOf(b, Op::kOr); !s.is_false()) {
+      return F::Or(s, F::W(a, Without(b, s)));
+    }
+    if (Implies(a, b)) return b;                          // a => b: a W b = b
+    if (Implies(nnf_.Run(a, true), b)) return F::True();  // !a => b: a W b = 1
     return g;
   }
 
-  static Formula RewriteM(const Formula& g) {
+  Formula RewriteM(const Formula& g) {
     const Formula& a = g.child(0);
     const Formula& b = g.child(1);
     if (b.is_false() || a.is_false()) return F::False();
@@ -216,6 +358,15 @@ class Simplifier {
     if (b.op() == Op::kM && b.child(0) == a) return b;  // a M (a M b) = a M b
     if (a.op() == Op::kM && a.child(1) == b) return a;  // (a M b) M b = a M b
     if (a.op() == Op::kX && b.op() == Op::kX) return F::X(F::M(a.child(0), b.child(0)));
+    if (b.is_universal()) return F::And(F::F(a), b);       // a M u = F a & u
+    if (b.is_eventual()) return F::F(F::And(a, b));        // a M e = F(a & e)
+    if (Suspendable(a)) return F::And(a, b);               // s M b = s & b
+    if (Implies(b, a)) return b;                           // b => a: a M b = b
+    if (Implies(a, nnf_.Run(b, true))) return F::False();  // a => !b: a M b = 0
+    // a M (s & b) = s & (a M b) for suspendable s.
+    if (const Formula s = SuspendableOf(b, Op::kAnd); !s.is_false()) {
+      return F::And(s, F::M(a, Without(b, s)));
+    }
     return g;
   }
 
@@ -255,9 +406,13 @@ class Simplifier {
           if (i == j || gone[j]) continue;
           // In `&`, kids[i] goes when another implies it; in `|`, when it implies
           // another. Equal strength: keep the first.
-          const bool covered = is_and ? Implies(kids[j], kids[i]) : Implies(kids[i], kids[j]);
+          // For automaton states, a conjunct goes only when another one contains it step by
+          // step (see StepwiseImplies).
+          const bool covered =
+              is_and ? ConjunctImplies(kids[j], kids[i]) : Implies(kids[i], kids[j]);
           if (!covered) continue;
-          const bool mutual = is_and ? Implies(kids[i], kids[j]) : Implies(kids[j], kids[i]);
+          const bool mutual =
+              is_and ? ConjunctImplies(kids[i], kids[j]) : Implies(kids[j], kids[i]);
           redundant = !mutual || j < i;
         }
         if (redundant) {
@@ -283,9 +438,22 @@ class Simplifier {
       }
       if (absorbed) {
         changed = true;
-      } else {
-        kept.push_back(k);
+        continue;
       }
+      // a | (!a & b) = a | b;  a & (!a | b) = a & b.
+      if (k.op() == dual) {
+        std::vector<Formula> inner;
+        for (const Formula& x : k.children()) {
+          const Formula negated = x.op() == Op::kNot ? x.child(0) : nnf_.Run(x, true);
+          if (present.count(negated) == 0) inner.push_back(x);
+        }
+        if (inner.size() < k.num_children()) {
+          changed = true;
+          kept.push_back(Nary(dual, std::move(inner)));
+          continue;
+        }
+      }
+      kept.push_back(k);
     }
 
     // Merging. For `&`: G, X, F G children merge; U and W by their right operand,
@@ -341,6 +509,94 @@ class Simplifier {
 
   static constexpr std::size_t kMaxImplicationChildren = 16;
 
+  bool ConjunctImplies(const Formula& f, const Formula& g) {
+    return for_states_ ? StepwiseImplies(f, g) : Implies(f, g);
+  }
+
+  // f => g such that every step f's expansion allows is one g's expansion allows with the
+  // same or fewer postponed eventualities: f carries each obligation of g itself (G a => a,
+  // a R b => b, c => a U c, ...), never through a delay (F x => F y when x => F y holds,
+  // but F x postponed is not F y postponed). Only such a g may be dropped from an automaton
+  // state: an implied eventuality dropped through a delay is never tracked, and a run
+  // could postpone it forever (G F(a & F b) with F b dropped accepts (a !b)^w).
+  bool StepwiseImplies(const Formula& f, const Formula& g) {
+    if (f == g || f.is_false() || g.is_true()) return true;
+    if (f.is_true() || g.is_false()) return false;
+    if (f.is_boolean() && g.is_boolean()) return Implies(f, g);
+    const std::uint64_t key = (std::uint64_t{f.id()} << 32) | g.id();
+    if (auto it = stepwise_memo_.find(key); it != stepwise_memo_.end()) return it->second;
+    if (++implies_depth_ > 64) {
+      --implies_depth_;
+      return false;
+    }
+    const bool r = StepwiseUncached(f, g);
+    --implies_depth_;
+    stepwise_memo_.emplace(key, r);
+    return r;
+  }
+
+  bool StepwiseUncached(const Formula& f, const Formula& g) {
+    // Structure of g first.
+    switch (g.op()) {
+      case Op::kAnd:
+        if (std::all_of(g.children().begin(), g.children().end(),
+                        [&](const Formula& k) { return StepwiseImplies(f, k); })) {
+          return true;
+        }
+        break;
+      case Op::kOr:
+        for (const Formula& k : g.children()) {
+          if (StepwiseImplies(f, k)) return true;
+        }
+        break;
+      case Op::kF:  // every step of f fulfils F h
+      case Op::kU:
+        if (StepwiseImplies(f, g.child(g.op() == Op::kF ? 0 : 1))) return true;
+        break;
+      case Op::kW:
+        if (StepwiseImplies(f, g.child(1))) return true;
+        if (f.op() == Op::kG && StepwiseImplies(f.child(0), g.child(0))) return true;
+        break;
+      case Op::kR:
+      case Op::kM:
+        if (StepwiseImplies(f, g.child(0)) && StepwiseImplies(f, g.child(1))) return true;
+        if (g.op() == Op::kR && f.op() == Op::kG && StepwiseImplies(f.child(0), g.child(1))) {
+          return true;
+        }
+        break;
+      case Op::kG:
+        if (f.op() == Op::kG && StepwiseImplies(f.child(0), g.child(0))) return true;
+        break;
+      case Op::kX:
+        if (f.op() == Op::kX && StepwiseImplies(f.child(0), g.child(0))) return true;
+        if (f.op() == Op::kG && StepwiseImplies(f, g.child(0))) return true;
+        break;
+      default:
+        break;
+    }
+    // Then structure of f.
+    switch (f.op()) {
+      case Op::kAnd:
+        for (const Formula& k : f.children()) {
+          if (StepwiseImplies(k, g)) return true;
+        }
+        return false;
+      case Op::kOr:
+        return std::all_of(f.children().begin(), f.children().end(),
+                           [&](const Formula& k) { return StepwiseImplies(k, g); });
+      case Op::kG:  // G a = a & X G a
+        return StepwiseImplies(f.child(0), g);
+      case Op::kU:  // a U b = b | a & X(a U b)
+      case Op::kW:
+        return StepwiseImplies(f.child(0), g) && StepwiseImplies(f.child(1), g);
+      case Op::kR:  // a R b = b & (a | X(a R b))
+      case Op::kM:  // a M b = b & (a | X(a M b))
+        return StepwiseImplies(f.child(1), g);
+      default:
+        return false;
+    }
+  }
+
   // f => g, decided syntactically (sound, incomplete), on NNF formulas; memoised.
   bool Implies(const Formula& f, const Formula& g) {
     if (f == g || f.is_false() || g.is_true()) return true;
@@ -363,6 +619,26 @@ class Simplifier {
   }
 
   bool ImpliesUncached(const Formula& f, const Formula& g) {
+    // A purely eventual g (g = F g) follows from F x, x U b, a M b, X x as soon as the
+    // operand that must eventually hold implies g.
+    if (g.is_eventual()) {
+      switch (f.op()) {
+        case Op::kF:
+        case Op::kX:
+          if (Implies(f.child(0), g)) return true;
+          break;
+        case Op::kU:
+          if (Implies(f.child(1), g)) return true;
+          break;
+        case Op::kM:  // a M b => F a and F b
+          if (Implies(f.child(0), g) || Implies(f.child(1), g)) return true;
+          break;
+        default:
+          break;
+      }
+    }
+    // A purely universal f (f = G f) implies G h, X h, a W h, a R h whenever it implies h.
+    const bool universal = f.is_universal();
     // Structure of g first.
     switch (g.op()) {
       case Op::kAnd:
@@ -378,14 +654,9 @@ class Simplifier {
         break;
       case Op::kF:  // f => g1 => F g1
         if (Implies(f, g.child(0))) return true;
-        if (f.op() == Op::kF && Implies(f.child(0), g.child(0))) return true;
-        if (f.op() == Op::kU && Implies(f.child(1), g.child(0))) return true;
-        if (f.op() == Op::kM && Implies(f.child(0), g.child(0)) &&
-            Implies(f.child(1), g.child(0))) {
-          return true;
-        }
         break;
       case Op::kG:
+        if (universal && Implies(f, g.child(0))) return true;
         if (f.op() == Op::kG && Implies(f.child(0), g.child(0))) return true;
         if (f.op() == Op::kR && f.child(0).is_false() && Implies(f.child(1), g.child(0)))
           return true;
@@ -396,22 +667,39 @@ class Simplifier {
             Implies(f.child(1), g.child(1))) {
           return true;
         }
+        // c M d = d U (c & d)
+        if (f.op() == Op::kM && Implies(f.child(1), g.child(0)) &&
+            (Implies(f.child(0), g.child(1)) || Implies(f.child(1), g.child(1)))) {
+          return true;
+        }
         break;
       case Op::kW:
         if (Implies(f, g.child(1))) return true;
+        if (universal && Implies(f, g.child(0))) return true;
         if ((f.op() == Op::kU || f.op() == Op::kW) && Implies(f.child(0), g.child(0)) &&
             Implies(f.child(1), g.child(1))) {
           return true;
         }
         if (f.op() == Op::kG && Implies(f.child(0), g.child(0))) return true;
+        // c R d = d W (c & d), and likewise for M
+        if ((f.op() == Op::kR || f.op() == Op::kM) && Implies(f.child(1), g.child(0)) &&
+            (Implies(f.child(0), g.child(1)) || Implies(f.child(1), g.child(1)))) {
+          return true;
+        }
         break;
       case Op::kR:  // a & b => a R b
         if (Implies(f, g.child(0)) && Implies(f, g.child(1))) return true;
+        if (universal && Implies(f, g.child(1))) return true;
         if ((f.op() == Op::kR || f.op() == Op::kM) && Implies(f.child(0), g.child(0)) &&
             Implies(f.child(1), g.child(1))) {
           return true;
         }
         if (f.op() == Op::kG && Implies(f.child(0), g.child(1))) return true;
+        // a R b = b W (a & b)
+        if ((f.op() == Op::kU || f.op() == Op::kW) && Implies(f.child(0), g.child(1)) &&
+            Implies(f.child(1), g.child(0)) && Implies(f.child(1), g.child(1))) {
+          return true;
+        }
         break;
       case Op::kM:
         if (Implies(f, g.child(0)) && Implies(f, g.child(1))) return true;
@@ -419,10 +707,15 @@ class Simplifier {
             Implies(f.child(1), g.child(1))) {
           return true;
         }
+        // a M b = b U (a & b)
+        if (f.op() == Op::kU && Implies(f.child(0), g.child(1)) &&
+            Implies(f.child(1), g.child(0)) && Implies(f.child(1), g.child(1))) {
+          return true;
+        }
         break;
       case Op::kX:
         if (f.op() == Op::kX && Implies(f.child(0), g.child(0))) return true;
-        if (f.op() == Op::kG && Implies(f, g.child(0))) return true;  // G a => X G a
+        if (universal && Implies(f, g.child(0))) return true;  // G a => X G a
         break;
       default:
         break;
@@ -453,7 +746,8 @@ class Simplifier {
 
   NnfBuilder nnf_;
   std::unordered_map<Formula, Formula, FormulaHash> memo_;
-  std::unordered_map<std::uint64_t, bool> implies_memo_;
+  std::unordered_map<std::uint64_t, bool> implies_memo_, stepwise_memo_;
+  bool for_states_ = false;
   int implies_depth_ = 0;
   int active_ = 0;
 };
@@ -465,9 +759,11 @@ Formula NegateNnf(const Formula& f) { return NnfBuilder().Run(f, true); }
 Formula Simplify(const Formula& f) { return Simplifier().Run(f); }
 
 struct FormulaSimplifier::Impl {
+  explicit Impl(bool for_states) : simplifier(for_states) {}
   Simplifier simplifier;
 };
-FormulaSimplifier::FormulaSimplifier() : impl_(new Impl()) {}
+FormulaSimplifier::FormulaSimplifier(const FormulaSimplifierOptions& options)
+    : impl_(new Impl(options.automaton_states)) {}
 FormulaSimplifier::~FormulaSimplifier() { delete impl_; }
 Formula FormulaSimplifier::Simplify(const Formula& f) { return impl_->simplifier.Run(f); }
 

@@ -23,9 +23,17 @@
 ///   `(a R b) & (a R c) = a R (b & c)`, `(a R c) | (b R c) = (a | b) R c`, and likewise
 ///   for `W` (as `U`) and `M` (as `R`).
 ///
+/// - suspendable operands s (both eventual and universal, as `G F a`, `F G a`) leave:
+///   `F(s & b) = s & F b`, `G(s | b) = s | G b`, `a U (s | b) = s | a U b`, and likewise
+///   under `U`, `R`, `W`, `M`; `X` goes under `G F`/`F G`: `G F(a | X b) = G F(a | b)`,
+///   `G(a & X e) = G(a & e)` for eventual e; `a M u = F a & u`, `a M e = F(a & e)`,
+///   `e W f = f | G e`, `u W b = u | b` (u universal, e and f eventual), `G(a M b) = G(F a & b)`
+/// - `a | (!a & b) = a | b` and dually; `G(a & b) = 0` when `G a` contradicts `G b`
 /// - syntactic implication (Somenzi & Bloem 2000): in `a & b` with a ⇒ b, b goes; with
-///   a ⇒ !b the conjunction is 0; dually for `|`. The implication test is sound and
-///   incomplete (structural rules, e.g. `G a ⇒ a`, `a U b ⇒ a | b`, `b ⇒ a U b`).
+///   a ⇒ !b the conjunction is 0; dually for `|`; `a U b = b` when a ⇒ b, `= F b` when
+///   !a ⇒ b, and the like for `R`, `W`, `M`. The implication test is sound and
+///   incomplete (structural rules, e.g. `G a ⇒ a`, `a U b ⇒ a | b`, `b ⇒ a U b`,
+///   `x ⇒ e` gives `F x ⇒ e` for eventual e, `u ⇒ x` gives `u ⇒ G x` for universal u).
 ///
 /// Every rule preserves meaning; the property tests check it against the exact
 /// evaluator on random lasso words.
@@ -45,11 +53,20 @@ Formula NegateNnf(const Formula& f);
 /// Negation normal form, then the rewrites listed above.
 Formula Simplify(const Formula& f);
 
+struct FormulaSimplifierOptions {
+  /// Simplify the states of a tableau automaton (the translator's successor formulas): a
+  /// conjunct implied by another is dropped only when the other carries it step by step
+  /// (`G a & a = G a`, `(b R a) & a = b R a`), never when the implication goes through a
+  /// delay (`F(a & X F b) & F b` stays). Dropping an eventuality implied only in the long
+  /// run would let a run of the automaton postpone it forever.
+  bool automaton_states = false;
+};
+
 /// The same, keeping its memo tables across calls: for simplifying many related
 /// formulas (the translator simplifies every successor state). Not thread-safe.
 class FormulaSimplifier {
  public:
-  FormulaSimplifier();
+  explicit FormulaSimplifier(const FormulaSimplifierOptions& options = {});
   ~FormulaSimplifier();
   FormulaSimplifier(const FormulaSimplifier&) = delete;
   FormulaSimplifier& operator=(const FormulaSimplifier&) = delete;
