@@ -4,7 +4,7 @@
 # when the person comes to squeeze it.
 name: mannequin (Fig. 5)
 spec: mannequin/mannequin.yaml
-world: mannequin
+scene: mannequin/scene.yaml
 plant: kinematic
 duration: 60
 start: ready
@@ -15,8 +15,8 @@ motions:
 press: 0.03
 events:
   - {t: 0, choose: legs}
-  - {t: 10, gesture: back}
-  - {t: 18, gesture: none}
+  - {t: 10, set: back}
+  - {t: 18, set: back, value: false}
   - {t: 22, choose: hands}
-  - {t: 44, person: enter}
+  - {t: 44, enter: person}
   - {t: 52, push: [0, 15, 0], duration: 0.3}

@@ -4,7 +4,7 @@
 # it, pick it up, and go back to wiping.
 name: whiteboard (Fig. 4)
 spec: whiteboard/whiteboard.yaml
-world: whiteboard
+scene: whiteboard/scene.yaml
 plant: kinematic
 duration: 60
 start: ready

@@ -1,7 +1,7 @@
 find_package(yaml-cpp REQUIRED)
 
 rtlplan_add_module(NAME runtime
-  SOURCES src/scenario.cc src/runner.cc src/report.cc
+  SOURCES src/scenario.cc src/scene_file.cc src/events.cc src/runner.cc src/report.cc
   DEPS rtlplan::core rtlplan::spec rtlplan::task rtlplan::motion rtlplan::ds rtlplan::control
        rtlplan::sim
   PRIVATE_DEPS yaml-cpp)

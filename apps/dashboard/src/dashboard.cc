@@ -19,6 +19,8 @@
 #include "http_server.h"
 #include "rtlplan/automata/automaton.h"
 #include "rtlplan/control/panda.h"
+#include "rtlplan/runtime/events.h"
+#include "rtlplan/sim/scene_world.h"
 
 namespace rtlplan::dashboard {
 
@@ -91,8 +93,25 @@ const char* ShapeName(sim::WorldVisual::Shape s) {
       return "disc";
     case sim::WorldVisual::Shape::kCylinder:
       return "cylinder";
+    case sim::WorldVisual::Shape::kCapsule:
+      return "capsule";
+    case sim::WorldVisual::Shape::kPatch:
+      return "patch";
     default:
       return "sphere";
+  }
+}
+
+const char* RoleName(sim::WorldVisual::Role r) {
+  switch (r) {
+    case sim::WorldVisual::Role::kBody:
+      return "body";
+    case sim::WorldVisual::Role::kStain:
+      return "stain";
+    case sim::WorldVisual::Role::kHoldable:
+      return "holdable";
+    default:
+      return "person";
   }
 }
 
@@ -120,24 +139,67 @@ bool Number(const Json& j, const char* key, double lo, double hi, double& out, s
   return true;
 }
 
-bool Vector(const Json& j, const char* key, int n, double bound, Eigen::VectorXd& out,
-            std::string& why) {
-  if (!j.contains(key) || !j[key].is_array() || static_cast<int>(j[key].size()) != n) {
-    why = std::string("'") + key + "' must be a list of " + std::to_string(n) + " numbers";
-    return false;
+// An event's fields in a JSON object; the first mistake is kept as the reply.
+class JsonEventFields final : public runtime::EventFields {
+ public:
+  explicit JsonEventFields(const Json& j) : j_(j) {}
+  std::vector<std::string> Keys() const override {
+    std::vector<std::string> out;
+    for (auto it = j_.begin(); it != j_.end(); ++it) out.push_back(it.key());
+    return out;
   }
-  out.resize(n);
-  for (int i = 0; i < n; ++i) {
-    const Json& v = j[key][static_cast<std::size_t>(i)];
-    if (!v.is_number() || !std::isfinite(v.get<double>()) || std::abs(v.get<double>()) > bound) {
-      why = std::string("'") + key + "' must hold numbers within ±" +
-            std::to_string(static_cast<int>(bound));
-      return false;
+  bool Has(const std::string& key) const override { return j_.contains(key); }
+  std::optional<std::string> String(const std::string& key) override {
+    if (!j_[key].is_string() || j_[key].get<std::string>().size() > 128) {
+      Error(key, "'" + key + "' must be a name (a string of at most 128 bytes)");
+      return std::nullopt;
     }
-    out[i] = v.get<double>();
+    return j_[key].get<std::string>();
   }
-  return true;
-}
+  std::optional<double> Number(const std::string& key, double lo, double hi) override {
+    double v = 0;
+    std::string why;
+    if (!dashboard::Number(j_, key.c_str(), lo, hi, v, why)) {
+      Error(key, why);
+      return std::nullopt;
+    }
+    return v;
+  }
+  std::optional<std::vector<double>> Numbers(const std::string& key, std::size_t size, double lo,
+                                             double hi) override {
+    const Json& a = j_[key];
+    if (!a.is_array() || a.size() != size) {
+      Error(key, "'" + key + "' must be a list of " + std::to_string(size) + " numbers");
+      return std::nullopt;
+    }
+    std::vector<double> out;
+    for (const Json& v : a) {
+      if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < lo || v.get<double>() > hi) {
+        std::ostringstream m;
+        m << "'" << key << "' must hold numbers in [" << lo << ", " << hi << "]";
+        Error(key, m.str());
+        return std::nullopt;
+      }
+      out.push_back(v.get<double>());
+    }
+    return out;
+  }
+  std::optional<bool> Bool(const std::string& key) override {
+    if (!j_[key].is_boolean()) {
+      Error(key, "'" + key + "' must be true or false");
+      return std::nullopt;
+    }
+    return j_[key].get<bool>();
+  }
+  void Error(const std::string&, const std::string& message) override {
+    if (message_.empty()) message_ = message;
+  }
+  const std::string& message() const noexcept { return message_; }
+
+ private:
+  const Json& j_;
+  std::string message_;
+};
 
 }  // namespace
 
@@ -194,7 +256,7 @@ Dashboard::Dashboard(std::unique_ptr<runtime::Runner> runner, const ServeOptions
   impl_->runner = std::move(runner);
   impl_->options = options;
   impl_->speed = options.speed;
-  impl_->checker = sim::MakeWorld(impl_->runner->scenario().world);
+  impl_->checker = sim::MakeSceneWorld(impl_->runner->scenario().scene);
   impl_->planner = std::make_unique<task::Planner>(impl_->runner->planner_config());
   impl_->info_text = impl_->MakeInfo();
   if (impl_->options.web_dir.empty()) impl_->options.web_dir = DefaultWebDir();
@@ -206,9 +268,31 @@ std::string Dashboard::Impl::MakeInfo() {
   const spec::Spec& sp = runner->spec();
   const automata::Automaton& a = runner->planner_config().automaton;
   Json j;
+  const sim::Scene& scene = runner->scenario().scene;
   j["scenario"] = runner->scenario().name;
-  j["world"] = runner->scenario().world;
+  j["world"] = scene.name;
   j["plant"] = runner->scenario().plant;
+  // The scene, for the page's controls: what can be clicked, dropped, chosen, ...
+  Json sc;
+  sc["bodies"] = Json::array();
+  for (const sim::Body& b : scene.bodies) {
+    sc["bodies"].push_back({{"name", b.name},
+                            {"contact", b.contact},
+                            {"wipeable", b.wipeable.has_value()},
+                            {"obstacle", b.obstacle.has_value()}});
+  }
+  auto names = [](const auto& things) {
+    Json list = Json::array();
+    for (const auto& t : things) list.push_back(t.name);
+    return list;
+  };
+  sc["holdables"] = names(scene.holdables);
+  sc["timers"] = names(scene.timers);
+  sc["flags"] = names(scene.flags);
+  sc["people"] = names(scene.people);
+  sc["choices"] = Json::array();
+  for (const sim::Choice& c : scene.choices) sc["choices"].push_back({{"name", c.name}, {"options", c.options}});
+  j["scene"] = sc;
   j["formula"] = sp.formula_text;
   for (const auto& o : sp.observations)
     j["observations"].push_back({{"name", o.name}, {"description", o.description}});
@@ -262,6 +346,8 @@ std::string Dashboard::Impl::MakeState(const runtime::Snapshot& s) {
   for (int i = 0; i < s.visuals; ++i) {
     const sim::WorldVisual& v = s.visual[static_cast<std::size_t>(i)];
     vis.push_back({{"shape", ShapeName(v.shape)},
+                   {"role", RoleName(v.role)},
+                   {"held", v.held},
                    {"name", v.name},
                    {"p", Vec(v.position)},
                    {"s", Vec(v.size)},
@@ -388,7 +474,7 @@ CommandReply Dashboard::Command(const std::string& body) {
     m.step_budget = m.step_budget.load() + v;
     return Reply(200, "stepping");
   }
-  if (type == "set") {
+  if (type == "observe") {
     if (!j.contains("name") || !j["name"].is_string())
       return Reply(422, "'name' must be an observation's name");
     const int index = m.runner->spec().ObservationIndex(j["name"].get<std::string>());
@@ -399,37 +485,16 @@ CommandReply Dashboard::Command(const std::string& body) {
     c.kind = runtime::LiveCommand::Kind::kOverride;
     c.observation = index;
     c.value = j["value"].is_null() ? -1 : (j["value"].get<bool>() ? 1 : 0);
-  } else if (type == "stain") {
-    Eigen::VectorXd at;
-    if (!Vector(j, "at", 2, 10.0, at, why)) return Reply(422, why);
-    e.kind = sim::WorldEvent::Kind::kStain;
-    e.position = Vec3(at[0], at[1], 0);
-    if (!Number(j, "radius", 0.005, 0.1, e.radius, why, false)) return Reply(422, why);
-  } else if (type == "push") {
-    Eigen::VectorXd f;
-    if (!Vector(j, "force", 3, 100.0, f, why)) return Reply(422, why);
-    e.kind = sim::WorldEvent::Kind::kPush;
-    e.force = f;
-    if (!Number(j, "duration", 0.01, 5.0, e.duration, why, false)) return Reply(422, why);
-  } else if (type == "drop_eraser") {
-    e.kind = sim::WorldEvent::Kind::kDropEraser;
-  } else if (type == "dry_towel") {
-    e.kind = sim::WorldEvent::Kind::kDryTowel;
-  } else if (type == "choose" || type == "gesture" || type == "person") {
-    if (!j.contains("value") || !j["value"].is_string() || j["value"].get<std::string>().size() > 8)
-      return Reply(422, "'value' must be a short string");
-    e.kind = type == "choose"    ? sim::WorldEvent::Kind::kChoose
-             : type == "gesture" ? sim::WorldEvent::Kind::kGesture
-                                 : sim::WorldEvent::Kind::kPerson;
-    e.value = j["value"].get<std::string>();
+  } else if (type == "event") {
+    // The world's events, in the same vocabulary as the scenario files.
+    if (!j.contains("event") || !j["event"].is_object())
+      return Reply(422, "an event command carries {\"event\": {\"push\": [0, 20, 0], ...}}");
+    JsonEventFields fields(j["event"]);
+    if (!runtime::DecodeEvent(fields, *m.checker, e)) return Reply(422, fields.message());
   } else {
-    return Reply(
-        400, "unknown command type '" + type +
-                 "' (expected set, stain, push, drop_eraser, choose, gesture, person, dry_towel, "
-                 "pause, resume, step, speed, reset)");
+    return Reply(400, "unknown command type '" + type +
+                          "' (expected event, observe, pause, resume, step, speed, reset)");
   }
-  if (c.kind == runtime::LiveCommand::Kind::kEvent && !m.checker->Accepts(e, why))
-    return Reply(422, why);
   std::lock_guard<std::mutex> lock(m.session_mutex);
   if (!m.session || !m.session->Push(c)) return Reply(503, "the loop is busy: try again");
   return Reply(200, "queued");

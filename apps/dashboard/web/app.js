@@ -37,25 +37,43 @@ for (const o of info.observations) {
     const b = document.createElement('button');
     b.textContent = label;
     b.dataset.value = String(value);
-    b.onclick = () => command({ type: 'set', name: o.name, value });
+    b.onclick = () => command({ type: 'observe', name: o.name, value });
     buttons.appendChild(b);
   }
   row.appendChild(buttons);
   $('observations').appendChild(row);
   obsRows[o.name] = row;
 }
-$('push').onclick = () => { const a = Math.random() * 2 * Math.PI; command({ type: 'push', force: [30 * Math.cos(a), 30 * Math.sin(a), 0], duration: 0.3 }); };
-$('drop').onclick = () => command({ type: 'drop_eraser' });
-$('person').onclick = () => command({ type: 'person', value: 'enter' });
-$('dry').onclick = () => command({ type: 'dry_towel' });
+// --- World controls, generated from the scene: its own event vocabulary --------
+const event = (e) => command({ type: 'event', event: e });
+function worldButton(label, e) {  // e: the event, or a function that makes one
+  const b = document.createElement('button');
+  b.textContent = label;
+  b.onclick = () => event(typeof e === 'function' ? e() : e);
+  $('world-controls').appendChild(b);
+}
+worldButton('push the tool (30 N)', () => { const a = Math.random() * 2 * Math.PI; return { push: [30 * Math.cos(a), 30 * Math.sin(a), 0], duration: 0.3 }; });
+for (const h of info.scene.holdables) worldButton(`knock ${h} out`, { drop: h });
+for (const t of info.scene.timers) worldButton(`${t} stops`, { dry: t });
+for (const f of info.scene.flags) {
+  worldButton(`set ${f}`, { set: f, value: true });
+  worldButton(`clear ${f}`, { set: f, value: false });
+}
+for (const c of info.scene.choices) for (const o of c.options) worldButton(`${c.name}: ${o}`, { choose: o, choice: c.name });
+for (const p of info.scene.people) {
+  worldButton(`${p} comes`, { enter: p });
+  worldButton(`${p} leaves`, { leave: p });
+}
+const wipeable = new Set(info.scene.bodies.filter((b) => b.wipeable).map((b) => b.name));
+$('hint').textContent = wipeable.size > 0
+  ? `Click ${[...wipeable].join(' or ')} to drop a stain there. Drag to turn the view.`
+  : 'Drag to turn the view.';
 let paused = false, speed = 1;
 $('pause').onclick = () => command({ type: paused ? 'resume' : 'pause' });
 $('step').onclick = () => command({ type: 'step', seconds: 0.1 });
 $('slower').onclick = () => command({ type: 'speed', value: Math.max(0.05, speed / 2) });
 $('faster').onclick = () => command({ type: 'speed', value: Math.min(20, speed * 2) });
 $('reset').onclick = () => command({ type: 'reset' });
-for (const id of ['push', 'drop']) $(id).hidden = info.world !== 'whiteboard';
-for (const id of ['person', 'dry']) $(id).hidden = info.world !== 'mannequin';
 
 // --- The 3-D view ---------------------------------------------------------------
 const canvas = $('scene');
@@ -115,12 +133,15 @@ function drawWorld(visuals) {
     if (v.shape === 'box') mesh = new THREE.Mesh(new THREE.BoxGeometry(2 * v.s[0], 2 * v.s[1], 2 * v.s[2]), material);
     else if (v.shape === 'disc') { mesh = new THREE.Mesh(new THREE.CircleGeometry(v.s[0], 32), material); }
     else if (v.shape === 'sphere') mesh = new THREE.Mesh(new THREE.SphereGeometry(v.s[0], 16, 12), material);
+    else if (v.shape === 'patch') mesh = new THREE.Mesh(new THREE.BoxGeometry(2 * v.s[0], 2 * v.s[1], 2 * v.s[2]), material);
     else {
-      mesh = new THREE.Mesh(new THREE.CylinderGeometry(v.s[0], v.s[0], 2 * v.s[1], 24), material);
+      mesh = new THREE.Mesh(v.shape === 'capsule' ? new THREE.CapsuleGeometry(v.s[0], 2 * v.s[1], 8, 16)
+                                                  : new THREE.CylinderGeometry(v.s[0], v.s[0], 2 * v.s[1], 24), material);
       mesh.quaternion.setFromUnitVectors(up, new THREE.Vector3(...v.axis));
     }
     mesh.position.set(...v.p);
     mesh.name = v.name;
+    mesh.userData.role = v.role;
     worldGroup.add(mesh);
   }
 }
@@ -144,15 +165,17 @@ canvas.addEventListener('pointermove', (e) => {
 canvas.addEventListener('pointerup', (e) => {
   const clicked = drag && !drag.moved;
   drag = null;
-  if (!clicked || info.world !== 'whiteboard') return;
+  if (!clicked || wipeable.size === 0) return;
   const rect = canvas.getBoundingClientRect();
   const ndc = new THREE.Vector2(((e.clientX - rect.left) / rect.width) * 2 - 1, -((e.clientY - rect.top) / rect.height) * 2 + 1);
   const ray = new THREE.Raycaster();
   ray.setFromCamera(ndc, camera);
-  const hit = new THREE.Vector3();
-  if (ray.ray.intersectPlane(new THREE.Plane(new THREE.Vector3(0, 0, 1), -0.02), hit)) {
-    command({ type: 'stain', at: [hit.x, hit.y], radius: 0.03 });
-    addLog(`stain placed at (${hit.x.toFixed(2)}, ${hit.y.toFixed(2)})`);
+  // The first wipeable body under the pointer gets the stain.
+  const hits = ray.intersectObjects(worldGroup.children.filter((m) => m.userData.role === 'body' && wipeable.has(m.name)));
+  if (hits.length > 0) {
+    const hit = hits[0].point;
+    event({ stain: [hit.x, hit.y], on: hits[0].object.name, radius: 0.03 });
+    addLog(`stain placed on ${hits[0].object.name} at (${hit.x.toFixed(2)}, ${hit.y.toFixed(2)})`);
   }
 });
 // For tests: where a point of the world lands on the screen.

@@ -14,7 +14,10 @@ MotionPlanner::MotionPlanner(MotionConfig config)
   RTLPLAN_THROW_UNLESS(config_.barrier_gain > 0.0, config_.barrier_gain);
   RTLPLAN_THROW_UNLESS(config_.max_speed > 0.0, config_.max_speed);
   RTLPLAN_THROW_UNLESS(config_.mixing_duration >= 0.0, config_.mixing_duration);
-  const std::size_t barriers = config_.half_spaces.size() + config_.spheres.size();
+  const std::size_t barriers =
+      config_.half_spaces.size() + config_.spheres.size() + config_.capsules.size();
+  RTLPLAN_THROW_UNLESS((config_.workspace.min.array() < config_.workspace.max.array()).all(),
+                       config_.workspace.min.transpose(), config_.workspace.max.transpose());
   RTLPLAN_THROW_UNLESS(barriers <= static_cast<std::size_t>(kMaxBarriers), barriers, kMaxBarriers);
   for (HalfSpace& h : config_.half_spaces) {
     RTLPLAN_THROW_UNLESS(h.normal.norm() > 0.0, h.normal.norm());
@@ -124,6 +127,39 @@ std::uint32_t ActiveBarriers(const Qp& q, int first) noexcept {
 }
 }  // namespace
 
+namespace {
+
+// The closest point to x on the segment a–b.
+Vec3 Closest(const Capsule& c, const Vec3& x) noexcept {
+  const Vec3 d = c.b - c.a;
+  const double len2 = d.squaredNorm();
+  const double s = len2 > 0 ? std::clamp((x - c.a).dot(d) / len2, 0.0, 1.0) : 0.0;
+  return c.a + s * d;
+}
+
+}  // namespace
+
+void MotionPlanner::UpdateHalfSpace(int i, const HalfSpace& h) noexcept {
+  config_.half_spaces[static_cast<std::size_t>(i)] = h;
+}
+void MotionPlanner::UpdateSphere(int i, const Sphere& s) noexcept {
+  config_.spheres[static_cast<std::size_t>(i)] = s;
+}
+void MotionPlanner::UpdateCapsule(int i, const Capsule& c) noexcept {
+  config_.capsules[static_cast<std::size_t>(i)] = c;
+}
+
+template <class Qp>
+void MotionPlanner::SetBounds(Qp& q, const Vec3& x, const Vec3& base) const noexcept {
+  const double vmax = config_.max_speed, gamma = config_.barrier_gain;
+  for (int i = 0; i < 3; ++i) {
+    const double lo = std::max(-vmax, -gamma * (x[i] - config_.workspace.min[i]));
+    const double hi = std::min(vmax, gamma * (config_.workspace.max[i] - x[i]));
+    q.lb[i] = std::min(lo, hi) - base[i];
+    q.ub[i] = hi - base[i];
+  }
+}
+
 int MotionPlanner::Barriers(const Vec3& x, FixedVector<double, kMaxBarriers>& b,
                             FixedVector<Vec3, kMaxBarriers>& grad) const noexcept {
   b.clear();
@@ -135,6 +171,11 @@ int MotionPlanner::Barriers(const Vec3& x, FixedVector<double, kMaxBarriers>& b,
   for (const Sphere& s : config_.spheres) {
     b.push_back((x - s.center).squaredNorm() - s.radius * s.radius);
     grad.push_back(2.0 * (x - s.center));
+  }
+  for (const Capsule& c : config_.capsules) {
+    const Vec3 d = x - Closest(c, x);
+    b.push_back(d.squaredNorm() - c.radius * c.radius);
+    grad.push_back(2.0 * d);
   }
   return static_cast<int>(b.size());
 }
@@ -154,10 +195,13 @@ void MotionPlanner::AddSafetyRows(Qp& q, int first_row, const Vec3& x, const Vec
   for (const Sphere& s : config_.spheres) {
     row(2.0 * (x - s.center), (x - s.center).squaredNorm() - s.radius * s.radius);
   }
+  for (const Capsule& c : config_.capsules) {
+    const Vec3 d = x - Closest(c, x);
+    row(2.0 * d, d.squaredNorm() - c.radius * c.radius);
+  }
 }
 
 StepStatus MotionPlanner::Command(const Vec3& x, double t, Vec3& cmd, MotionOutput& out) noexcept {
-  const double vmax = config_.max_speed;
   const int first_safety = 1;
   if (mode_ == Mode::kNominal) {
     const Vec3 f = motion_->Velocity(x);
@@ -177,10 +221,7 @@ StepStatus MotionPlanner::Command(const Vec3& x, double t, Vec3& cmd, MotionOutp
     q.lo[0] = -qp::kInf;
     q.hi[0] = -config_.alpha * v - 2.0 * e.dot(f - xs_dot);
     AddSafetyRows(q, first_safety, x, f);
-    for (int i = 0; i < 3; ++i) {
-      q.lb[i] = -vmax - f[i];
-      q.ub[i] = vmax - f[i];
-    }
+    SetBounds(q, x, f);
     q.lb[3] = 0.0;
     q.ub[3] = qp::kInf;
     out.qp_status = q.Solve();
@@ -207,8 +248,7 @@ StepStatus MotionPlanner::Command(const Vec3& x, double t, Vec3& cmd, MotionOutp
     q.lo[0] = -config_.barrier_gain * b - 2.0 * radius * gd + 2.0 * d.norm() * reach_.disturbance;
     q.hi[0] = qp::kInf;
     AddSafetyRows(q, first_safety, x, Vec3::Zero());
-    q.lb.setConstant(-vmax);
-    q.ub.setConstant(vmax);
+    SetBounds(q, x, Vec3::Zero());
     out.reached = d.norm() <= reach_.epsilon;
     // The blend of a switch must keep the tube too: the row goes to the projection.
     stl_row_ = q.a.row(0).transpose();
@@ -250,6 +290,13 @@ StepStatus MotionPlanner::Step(const Vec3& x, double t, MotionOutput& out) noexc
   for (const Sphere& s : config_.spheres) {
     out.barrier = std::min(out.barrier, (x - s.center).squaredNorm() - s.radius * s.radius);
   }
+  for (const Capsule& c : config_.capsules) {
+    out.barrier = std::min(out.barrier, (x - Closest(c, x)).squaredNorm() - c.radius * c.radius);
+  }
+  for (int i = 0; i < 3; ++i) {
+    out.barrier = std::min(out.barrier, std::min(x[i] - config_.workspace.min[i],
+                                                 config_.workspace.max[i] - x[i]));
+  }
   Vec3 cmd = Vec3::Zero();
   out.reached = false;
   relax_to_projection_ = false;
@@ -283,8 +330,7 @@ StepStatus MotionPlanner::Step(const Vec3& x, double t, MotionOutput& out) noexc
     q.lo[0] = stl_in_projection_ ? stl_lo_ : -qp::kInf;
     q.hi[0] = qp::kInf;
     AddSafetyRows(q, 1, x, Vec3::Zero());
-    q.lb.setConstant(-config_.max_speed);
-    q.ub.setConstant(config_.max_speed);
+    SetBounds(q, x, Vec3::Zero());
     if (q.Solve() == qp::SolveStatus::kSolved) {
       cmd = q.x.head<3>();
     } else {

@@ -1,5 +1,10 @@
 #include "rtlplan/runtime/report.h"
 
+#include <cstdio>
+#include <optional>
+
+#include "rtlplan/runtime/events.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -22,35 +27,6 @@ std::string Colour(int behaviour) { return behaviour < 0 ? "#bbbbbb" : kPalette[
 
 std::string BehaviourName(const RunResult& r, int b) {
   return b < 0 ? std::string("hold") : r.behaviours[static_cast<std::size_t>(b)];
-}
-
-std::string EventText(const sim::WorldEvent& e) {
-  std::ostringstream s;
-  s.precision(3);
-  switch (e.kind) {
-    case sim::WorldEvent::Kind::kChoose:
-      s << "choose " << e.value;
-      break;
-    case sim::WorldEvent::Kind::kStain:
-      s << "stain at (" << e.position.x() << ", " << e.position.y() << ") r " << e.radius;
-      break;
-    case sim::WorldEvent::Kind::kDropEraser:
-      s << "eraser dropped";
-      break;
-    case sim::WorldEvent::Kind::kPush:
-      s << "push " << e.force.norm() << " N for " << e.duration << " s";
-      break;
-    case sim::WorldEvent::Kind::kGesture:
-      s << "gesture " << e.value;
-      break;
-    case sim::WorldEvent::Kind::kPerson:
-      s << "person " << e.value << "s";
-      break;
-    case sim::WorldEvent::Kind::kDryTowel:
-      s << "towel dried";
-      break;
-  }
-  return s.str();
 }
 
 // A small SVG line plot over time.
@@ -166,8 +142,47 @@ std::string TimelinePlot(const RunResult& r) {
   return svg.str();
 }
 
+// A body's footprint seen from above: a box or patch as its rectangle, a cylinder or
+// capsule as the rectangle of its projection, a sphere as its disc; planes are left out.
+struct Footprint {
+  bool disc = false;
+  double x0 = 0, x1 = 0, y0 = 0, y1 = 0;  // rectangle, or the disc's bounding box
+};
+std::optional<Footprint> FootprintOf(const sim::Shape& s) {
+  Footprint f;
+  switch (s.kind) {
+    case sim::Shape::Kind::kBox:
+    case sim::Shape::Kind::kPatch:
+      f.x0 = s.center.x() - s.half.x();
+      f.x1 = s.center.x() + s.half.x();
+      f.y0 = s.center.y() - s.half.y();
+      f.y1 = s.center.y() + s.half.y();
+      return f;
+    case sim::Shape::Kind::kSphere:
+      f.disc = true;
+      f.x0 = s.center.x() - s.radius;
+      f.x1 = s.center.x() + s.radius;
+      f.y0 = s.center.y() - s.radius;
+      f.y1 = s.center.y() + s.radius;
+      return f;
+    case sim::Shape::Kind::kCylinder:
+    case sim::Shape::Kind::kCapsule: {
+      const Vec3 a = s.center - s.half_length * s.axis, b = s.center + s.half_length * s.axis;
+      f.x0 = std::min(a.x(), b.x()) - s.radius;
+      f.x1 = std::max(a.x(), b.x()) + s.radius;
+      f.y0 = std::min(a.y(), b.y()) - s.radius;
+      f.y1 = std::max(a.y(), b.y()) + s.radius;
+      return f;
+    }
+    case sim::Shape::Kind::kPlane:
+      return std::nullopt;
+  }
+  return std::nullopt;
+}
+
 std::string PathPlot(const RunResult& r) {
-  // Top view (x, y): the tool path coloured by behaviour, thicker in contact.
+  // Top view (x, y): the scene's bodies, the stains, and the tool path coloured by
+  // behaviour, thicker in contact.
   double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
   for (const LogRecord& rec : r.log) {
     xmin = std::min(xmin, rec.x.x());
@@ -175,11 +190,18 @@ std::string PathPlot(const RunResult& r) {
     ymin = std::min(ymin, rec.x.y());
     ymax = std::max(ymax, rec.x.y());
   }
-  if (r.world_name == "whiteboard") {
-    xmin = std::min(xmin, 0.25);
-    xmax = std::max(xmax, 0.65);
-    ymin = std::min(ymin, -0.5);
-    ymax = std::max(ymax, 0.5);
+  std::vector<std::pair<const sim::Body*, Footprint>> bodies;
+  for (const sim::Body& b : r.scene.bodies) {
+    if (const auto f = FootprintOf(b.shape)) {
+      bodies.emplace_back(&b, *f);
+      xmin = std::min(xmin, f->x0);
+      xmax = std::max(xmax, f->x1);
+      ymin = std::min(ymin, f->y0);
+      ymax = std::max(ymax, f->y1);
+    }
+  }
+  if (!(xmax > xmin) || !(ymax > ymin)) {
+    xmin = 0, xmax = 1, ymin = -0.5, ymax = 0.5;
   }
   const double m = 0.03;
   xmin -= m;
@@ -187,10 +209,15 @@ std::string PathPlot(const RunResult& r) {
   ymin -= m;
   ymax += m;
   const double w = 700, h = std::clamp(700 * (xmax - xmin) / (ymax - ymin), 200.0, 700.0);
-  // The board's y runs left-right in the picture, x upwards (the robot at the bottom).
-  auto px = [&](const Vec3& p) {
-    return std::pair<double, double>{(p.y() - ymin) / (ymax - ymin) * w,
-                                     h - (p.x() - xmin) / (xmax - xmin) * h};
+  // y runs left-right in the picture, x upwards (the robot at the bottom).
+  auto px = [&](double x, double y) {
+    return std::pair<double, double>{(y - ymin) / (ymax - ymin) * w, h - (x - xmin) / (xmax - xmin) * h};
+  };
+  auto colour = [](const std::array<float, 4>& c) {
+    char b[32];
+    std::snprintf(b, sizeof b, "#%02x%02x%02x", static_cast<int>(c[0] * 255), static_cast<int>(c[1] * 255),
+                  static_cast<int>(c[2] * 255));
+    return std::string(b);
   };
   std::ostringstream svg;
   svg.setf(std::ios::fixed);
@@ -198,30 +225,36 @@ std::string PathPlot(const RunResult& r) {
   svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w << "\" height=\"" << h + 20
       << "\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  if (r.world_name == "whiteboard") {
-    const auto [x0, y0] = px(Vec3(0.65, -0.5, 0));
-    const auto [x1, y1] = px(Vec3(0.25, 0.5, 0));
-    svg << "<rect x=\"" << x0 << "\" y=\"" << y0 << "\" width=\"" << x1 - x0 << "\" height=\""
-        << y1 - y0 << "\" fill=\"#f4f4f4\" stroke=\"#999\"/>\n";
-    for (const auto& e : r.events) {
-      if (e.kind != sim::WorldEvent::Kind::kStain) continue;
-      const auto [cx, cy] = px(e.position);
-      svg << "<circle cx=\"" << cx << "\" cy=\"" << cy << "\" r=\"" << e.radius / (ymax - ymin) * w
-          << "\" fill=\"#c9a06b\" fill-opacity=\"0.5\"/>\n";
+  for (const auto& [body, f] : bodies) {
+    const auto [x0, y0] = px(f.x1, f.y0);
+    const auto [x1, y1] = px(f.x0, f.y1);
+    if (f.disc) {
+      svg << "<ellipse cx=\"" << (x0 + x1) / 2 << "\" cy=\"" << (y0 + y1) / 2 << "\" rx=\""
+          << (x1 - x0) / 2 << "\" ry=\"" << (y1 - y0) / 2 << "\" fill=\"" << colour(body->rgba)
+          << "\" fill-opacity=\"0.5\" stroke=\"#999\"/>\n";
+    } else {
+      svg << "<rect x=\"" << x0 << "\" y=\"" << y0 << "\" width=\"" << x1 - x0 << "\" height=\""
+          << y1 - y0 << "\" fill=\"" << colour(body->rgba) << "\" fill-opacity=\"0.5\" stroke=\"#999\"/>\n";
     }
+  }
+  for (const auto& e : r.events) {
+    if (e.kind != sim::WorldEvent::Kind::kStain) continue;
+    const auto [cx, cy] = px(e.position.x(), e.position.y());
+    svg << "<circle cx=\"" << cx << "\" cy=\"" << cy << "\" r=\"" << e.radius / (ymax - ymin) * w
+        << "\" fill=\"#c9a06b\" fill-opacity=\"0.5\"/>\n";
   }
   for (std::size_t i = 1; i < r.log.size(); ++i) {
     const LogRecord& a = r.log[i - 1];
     const LogRecord& b = r.log[i];
-    const auto [x0, y0] = px(a.x);
-    const auto [x1, y1] = px(b.x);
+    const auto [x0, y0] = px(a.x.x(), a.x.y());
+    const auto [x1, y1] = px(b.x.x(), b.x.y());
     svg << "<line x1=\"" << x0 << "\" y1=\"" << y0 << "\" x2=\"" << x1 << "\" y2=\"" << y1
         << "\" stroke=\"" << Colour(b.behaviour) << "\" stroke-width=\""
         << (b.contact_force > 1.0 ? 2.2 : 0.7) << "\"/>\n";
   }
   svg << "<text x=\"6\" y=\"" << h + 14
       << "\" font-family=\"sans-serif\" font-size=\"11\">top view: y to the "
-      << "right, x up (robot below); thick = in contact; colours as in the "
+      << "right, x up (robot below); the scene's bodies; thick = in contact; colours as in the "
          "timeline</text>\n</svg>\n";
   return svg.str();
 }
@@ -326,7 +359,7 @@ std::string WriteReport(const RunResult& r, const std::string& dir) {
                      {{"|F|", "#8c564b", [](const LogRecord& x) { return x.contact_force; }}}));
   std::ostringstream md;
   md << "# Run report: " << (r.scenario_name.empty() ? r.world_name : r.scenario_name) << "\n\n";
-  md << "World `" << r.world_name << "`, plant `" << r.plant << "`, " << Fixed(r.duration, 1)
+  md << "Scene `" << r.world_name << "`, plant `" << r.plant << "`, " << Fixed(r.duration, 1)
      << " s simulated in " << Fixed(r.wall_seconds, 2) << " s of wall time ("
      << Fixed(r.wall_seconds > 0 ? r.duration / r.wall_seconds : 0, 0) << "× real time).\n\n";
   md << "## Verdicts\n\n| check | holds | figures |\n|---|---|---|\n";

@@ -11,6 +11,7 @@
 #include "rtlplan/motion/motion_planner.h"
 #include "rtlplan/sim/kinematic_sim.h"
 #include "rtlplan/sim/mujoco_sim.h"
+#include "rtlplan/sim/scene_world.h"
 #include "rtlplan/spec/spec.h"
 #include "rtlplan/task/analysis.h"
 #include "rtlplan/task/planner.h"
@@ -99,6 +100,11 @@ std::vector<Verdict> RunResult::Verdicts() const {
   }
   out.push_back({"safety barriers", min_barrier >= -1e-6,
                  min_barrier < 1e299 ? "smallest B(x) = " + Fixed(min_barrier, 4) : "none"});
+  if (min_person_distance < 1e299) {
+    out.push_back({"distance to people", min_person_clearance >= -1e-6,
+                   "smallest " + Fixed(min_person_distance, 3) + " m, " +
+                       Fixed(min_person_clearance, 3) + " m beyond the margin"});
+  }
   out.push_back({"planner", deadlock_ticks == 0 && rejected_ticks == 0,
                  std::to_string(deadlock_ticks) + " deadlock ticks, " +
                      std::to_string(rejected_ticks) + " rejected ticks"});
@@ -187,6 +193,82 @@ Diagnostic Problem(const std::string& source, std::string message, SourceLocatio
   return d;
 }
 
+// Where an obstacle's barrier sits in the motion planner's configuration.
+struct Barrier {
+  enum class Kind : std::uint8_t { kHalfSpace, kSphere, kCapsule };
+  Kind kind = Kind::kHalfSpace;
+  int index = 0;     // among the barriers of its kind
+  int obstacle = 0;  // in World::Obstacles()
+};
+
+// An obstacle's barrier: a plane or a box's top face as a half-space (the tool works
+// above it), a sphere as a keep-out sphere, a cylinder or capsule as a capsule; the
+// margin widens it (or, negative, lets the pad press in).
+void SetBarrier(const sim::Shape& s, double margin, motion::MotionConfig& c, Barrier& b, bool add) {
+  switch (s.kind) {
+    case sim::Shape::Kind::kPlane:
+    case sim::Shape::Kind::kBox:
+    case sim::Shape::Kind::kPatch: {
+      const Vec3 n = s.kind == sim::Shape::Kind::kPlane ? s.axis : Vec3(Vec3::UnitZ());
+      const double offset = s.kind == sim::Shape::Kind::kPlane ? n.dot(s.center) : sim::TopOf(s);
+      const motion::HalfSpace h{n, offset + margin};
+      b.kind = Barrier::Kind::kHalfSpace;
+      if (add) {
+        b.index = static_cast<int>(c.half_spaces.size());
+        c.half_spaces.push_back(h);
+      } else {
+        c.half_spaces[static_cast<std::size_t>(b.index)] = h;
+      }
+      break;
+    }
+    case sim::Shape::Kind::kSphere: {
+      const motion::Sphere sp{s.center, s.radius + margin};
+      b.kind = Barrier::Kind::kSphere;
+      if (add) {
+        b.index = static_cast<int>(c.spheres.size());
+        c.spheres.push_back(sp);
+      } else {
+        c.spheres[static_cast<std::size_t>(b.index)] = sp;
+      }
+      break;
+    }
+    case sim::Shape::Kind::kCylinder:
+    case sim::Shape::Kind::kCapsule: {
+      const motion::Capsule cap{s.center - s.half_length * s.axis, s.center + s.half_length * s.axis,
+                                s.radius + margin};
+      b.kind = Barrier::Kind::kCapsule;
+      if (add) {
+        b.index = static_cast<int>(c.capsules.size());
+        c.capsules.push_back(cap);
+      } else {
+        c.capsules[static_cast<std::size_t>(b.index)] = cap;
+      }
+      break;
+    }
+  }
+}
+
+void AddBarrier(const sim::Shape& s, double margin, motion::MotionConfig& c, Barrier& b) {
+  SetBarrier(s, margin, c, b, true);
+}
+
+// Distance from x to a solid (a person's body), m.
+double SolidDistance(const sim::Shape& s, const Vec3& x) noexcept {
+  switch (s.kind) {
+    case sim::Shape::Kind::kSphere:
+      return (x - s.center).norm() - s.radius;
+    case sim::Shape::Kind::kCylinder:
+    case sim::Shape::Kind::kCapsule: {
+      const double along = std::clamp((x - s.center).dot(s.axis), -s.half_length, s.half_length);
+      return (x - (s.center + along * s.axis)).norm() - s.radius;
+    }
+    case sim::Shape::Kind::kBox:
+      return ((x - s.center).cwiseAbs() - s.half).cwiseMax(0.0).norm();
+    default:
+      return sim::SignedDistance(s, x);
+  }
+}
+
 }  // namespace
 
 struct RunnerImpl {
@@ -204,6 +286,8 @@ struct RunnerImpl {
   std::vector<std::unique_ptr<ShiftedMotion>> shifted;
   std::vector<std::unique_ptr<PressingMotion>> pressing;
   std::vector<std::string> anchors;
+  std::vector<sim::Obstacle> obstacles;  // the world's, in its order
+  std::vector<Barrier> barriers;         // where each obstacle sits in motion_config
 };
 
 Runner::Runner(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -218,8 +302,13 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
   std::vector<Diagnostic> problems = spec.diagnostics();  // warnings
   impl->spec = std::move(spec).value();
   const spec::Spec& sp = impl->spec;
-  impl->world = sim::MakeWorld(sc.world);
-  if (!impl->world) return R::Failure({Problem(sc.source, "unknown world '" + sc.world + "'")});
+  try {
+    impl->world = sim::MakeSceneWorld(sc.scene);
+  } catch (const std::invalid_argument& e) {
+    problems.push_back(Problem(sc.scene_path, e.what()));
+    return R::Failure(std::move(problems));
+  }
+  const std::string world_name = "scene " + sc.scene_path;
   // Observations: every one the spec reads must come from the world.
   const std::vector<std::string> provided = impl->world->observation_names();
   for (const spec::Observation& o : sp.observations) {
@@ -228,7 +317,7 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
       std::string list;
       for (const auto& p : provided) list += (list.empty() ? "" : ", ") + p;
       problems.push_back(Problem(sp.source, "the spec observes '" + o.name + "', which the " +
-                                                sc.world + " world does not provide (it provides " +
+                                                world_name + " does not provide (it provides " +
                                                 list + ")",
                                  o.where));
       continue;
@@ -261,7 +350,7 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
           std::find(targets.begin(), targets.end(), beh.reach.target) == targets.end())
         problems.push_back(
             Problem(sp.source, "behaviour '" + beh.name + "' reaches '" + beh.reach.target +
-                                   "', which is not a target of the " + sc.world + " world",
+                                   "', which is not a target of the " + world_name,
                     beh.where));
       continue;
     }
@@ -285,7 +374,7 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
       if (std::find(targets.begin(), targets.end(), it->second.anchor) == targets.end()) {
         problems.push_back(
             Problem(sc.source, "motion '" + beh.motion + "' is moved onto '" + it->second.anchor +
-                                   "', which is not a target of the " + sc.world + " world",
+                                   "', which is not a target of the " + world_name,
                     it->second.where));
         continue;
       }
@@ -307,8 +396,8 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
     }
   }
   if (HasErrors(problems)) return R::Failure(std::move(problems));
-  // The task planner and the motion planner's safety set: the world's barriers and
-  // the workspace box.
+  // The task planner, and the motion planner's safety set: the scene's obstacles and
+  // its workspace.
   Result<task::PlannerConfig> config = task::BuildPlannerConfig(sp);
   if (!config.ok()) {
     for (const Diagnostic& d : config.diagnostics()) problems.push_back(d);
@@ -316,13 +405,15 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
   }
   impl->planner = std::make_unique<task::Planner>(std::move(config).value());
   impl->assumptions = task::Assumptions(sp);
-  for (const sim::WorldBarrier& w : impl->world->Barriers())
-    impl->motion_config.half_spaces.push_back({w.normal, w.offset});
-  impl->motion_config.half_spaces.push_back({Vec3::UnitX(), 0.15});
-  impl->motion_config.half_spaces.push_back({-Vec3::UnitX(), -0.80});
-  impl->motion_config.half_spaces.push_back({Vec3::UnitY(), -0.70});
-  impl->motion_config.half_spaces.push_back({-Vec3::UnitY(), -0.70});
-  impl->motion_config.half_spaces.push_back({-Vec3::UnitZ(), -0.80});
+  impl->obstacles = impl->world->Obstacles();
+  for (std::size_t i = 0; i < impl->obstacles.size(); ++i) {
+    Barrier b;
+    b.obstacle = static_cast<int>(i);
+    AddBarrier(impl->obstacles[i].shape, impl->obstacles[i].margin, impl->motion_config, b);
+    impl->barriers.push_back(b);
+  }
+  impl->motion_config.workspace.min = sc.scene.workspace_min;
+  impl->motion_config.workspace.max = sc.scene.workspace_max;
   return R(std::unique_ptr<Runner>(new Runner(std::move(impl))), std::move(problems));
 }
 
@@ -357,7 +448,8 @@ struct Session::State {
   std::vector<LiveCommand> queue, draining;
   task::Valuation override_mask = 0, override_value = 0;
   std::chrono::steady_clock::time_point wall0;
-  State(RunnerImpl& impl) : m(impl), mp(impl.motion_config) {}
+  motion::MotionConfig moving;  // scratch for the barriers of moving obstacles
+  State(RunnerImpl& impl) : m(impl), mp(impl.motion_config), moving(impl.motion_config) {}
 };
 
 Session::Session(RunnerImpl& m, const RunOptions& options) : state_(std::make_unique<State>(m)) {
@@ -367,14 +459,15 @@ Session::Session(RunnerImpl& m, const RunOptions& options) : state_(std::make_un
   RunResult& r = st.r;
   r.duration = options.duration > 0 ? options.duration : sc.duration;
   r.plant = m.plant->name();
-  r.world_name = sc.world;
+  r.world_name = sc.scene.name.empty() ? sc.scene_path : sc.scene.name;
+  r.scene = sc.scene;
   r.scenario_name = sc.name;
   for (const auto& b : sp.behaviours) r.behaviours.push_back(b.name);
   for (const auto& o : sp.observations) r.observations.push_back(o.name);
   r.events = sc.events;
   r.events.reserve(sc.events.size() + 1024);  // room for live events
   // Fresh state for the episode (the world is rebuilt: a runner can run again).
-  m.world = sim::MakeWorld(sc.world);
+  m.world = sim::MakeSceneWorld(sc.scene);
   m.plant->Reset(sc.start);
   m.plant->SetSurfaces(m.surfaces);
   m.planner->Reset();
@@ -552,10 +645,38 @@ void Session::Tick() noexcept {
   tick_us[static_cast<std::size_t>(k)] =
       std::chrono::duration<float, std::micro>(std::chrono::steady_clock::now() - c0).count();
   r.min_barrier = std::min(r.min_barrier, out.barrier);
+  // People: the tool's clearance from each present person's body, against its margin.
+  for (std::size_t i = 0; i < m.obstacles.size(); ++i) {
+    if (!m.obstacles[i].person) continue;
+    const sim::Shape shape = m.world->ObstacleShape(static_cast<int>(i));
+    if (shape.center.z() > 50.0) continue;  // not present
+    const double d = SolidDistance(shape, s.x);
+    r.min_person_distance = std::min(r.min_person_distance, d);
+    r.min_person_clearance = std::min(r.min_person_clearance, d - m.obstacles[i].margin);
+  }
   // The plant and the world.
   const Vec3 push = m.world->PushForce(t);
   m.plant->Step({v, push}, kDt);
   m.world->Update(m.plant->state(), t + kDt, kDt);
+  // Moving obstacles (people, bodies moved by events): their barriers follow.
+  for (std::size_t i = 0; i < m.obstacles.size(); ++i) {
+    if (!m.obstacles[i].moves) continue;
+    Barrier& b = m.barriers[i];
+    const sim::Shape shape = m.world->ObstacleShape(static_cast<int>(i));
+    motion::MotionConfig& c = st.moving;
+    SetBarrier(shape, m.obstacles[i].margin, c, b, false);
+    switch (b.kind) {
+      case Barrier::Kind::kHalfSpace:
+        mp.UpdateHalfSpace(b.index, c.half_spaces[static_cast<std::size_t>(b.index)]);
+        break;
+      case Barrier::Kind::kSphere:
+        mp.UpdateSphere(b.index, c.spheres[static_cast<std::size_t>(b.index)]);
+        break;
+      case Barrier::Kind::kCapsule:
+        mp.UpdateCapsule(b.index, c.capsules[static_cast<std::size_t>(b.index)]);
+        break;
+    }
+  }
   // The reach, judged on the state the world sees: within ε of its target.
   if (!r.reaches.empty() && !reach_done && current == r.reaches.back().behaviour) {
     ReachEpisode& e = r.reaches.back();

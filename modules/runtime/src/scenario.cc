@@ -2,14 +2,14 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <limits>
-
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
+#include <limits>
 #include <random>
-#include <sstream>
 
+#include "rtlplan/runtime/events.h"
+#include "rtlplan/runtime/scene_file.h"
+#include "rtlplan/sim/scene_world.h"
 #include "rtlplan/spec/yaml.h"
 
 namespace rtlplan::runtime {
@@ -24,71 +24,115 @@ std::string Resolve(const std::string& scenario_path, const std::string& relativ
   return (fs::path(scenario_path).parent_path() / p).lexically_normal().string();
 }
 
+// An event's fields in a YAML mapping, with errors placed at their keys.
+class YamlEventFields final : public EventFields {
+ public:
+  YamlEventFields(spec::YamlReader& y, const YAML::Node& map) : y_(y), map_(map) {}
+  std::vector<std::string> Keys() const override {
+    std::vector<std::string> out;
+    for (const auto& kv : map_) out.push_back(y_.Key(kv.first));
+    return out;
+  }
+  bool Has(const std::string& key) const override { return static_cast<bool>(map_[key]); }
+  std::optional<std::string> String(const std::string& key) override { return y_.String(map_[key], key); }
+  std::optional<double> Number(const std::string& key, double lo, double hi) override {
+    return y_.Number(map_[key], key, lo, hi);
+  }
+  std::optional<std::vector<double>> Numbers(const std::string& key, std::size_t size, double lo,
+                                             double hi) override {
+    return y_.Numbers(map_[key], key, size, lo, hi);
+  }
+  std::optional<bool> Bool(const std::string& key) override { return y_.Bool(map_[key], key); }
+  void Error(const std::string& key, const std::string& message) override {
+    for (const auto& kv : map_) {
+      if (y_.Key(kv.first) == key) {
+        y_.Error(kv.first.Mark(), message);
+        return;
+      }
+    }
+    y_.Error(map_.Mark(), message);
+  }
+
+ private:
+  spec::YamlReader& y_;
+  const YAML::Node& map_;
+};
+
 }  // namespace
 
-std::vector<sim::WorldEvent> DrawRandomEvents(const RandomEvents& r, std::string_view world,
+std::vector<sim::WorldEvent> DrawRandomEvents(const RandomEvents& r, const sim::Scene& scene,
                                               double duration) {
   std::mt19937_64 rng(r.seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
+  const sim::RandomKinds& k = scene.random;
+  auto in = [&](const double range[2]) { return range[0] + (range[1] - range[0]) * u(rng); };
   std::vector<sim::WorldEvent> out;
   // Times leave the first 5 % and the last 25 % of the episode alone, so that what
   // happens can be dealt with before the end (the verdicts judge the whole run).
   auto time = [&] { return duration * (0.05 + 0.7 * u(rng)); };
-  auto add = [&](sim::WorldEvent e) { out.push_back(std::move(e)); };
-  const bool board = world == "whiteboard";
-  for (int i = 0; i < r.stains && board; ++i) {
+  const int wipe = scene.BodyIndex(k.stain_on);
+  for (int i = 0; i < r.stain && wipe >= 0; ++i) {
+    const sim::Shape& s = scene.bodies[static_cast<std::size_t>(wipe)].shape;
     sim::WorldEvent e;
     e.kind = sim::WorldEvent::Kind::kStain;
+    e.name = k.stain_on;
     e.t = time();
-    e.radius = 0.02 + 0.01 * u(rng);  // what the wiping motion of the example covers
-    e.position = Vec3(0.32 + 0.26 * u(rng), -0.4 + 0.8 * u(rng), 0.0);
-    add(e);
+    e.radius = in(k.stain_radius);
+    const double hx = std::max(0.0, s.half.x() - e.radius - k.stain_inset);
+    const double hy = std::max(0.0, s.half.y() - e.radius - k.stain_inset);
+    e.position = Vec3(s.center.x() - hx + 2 * hx * u(rng), s.center.y() - hy + 2 * hy * u(rng), 0.0);
+    out.push_back(e);
   }
-  for (int i = 0; i < r.drops && board; ++i) {
+  for (int i = 0; i < r.drop && scene.HoldableIndex(k.drop) >= 0; ++i) {
     sim::WorldEvent e;
-    e.kind = sim::WorldEvent::Kind::kDropEraser;
+    e.kind = sim::WorldEvent::Kind::kDrop;
+    e.name = k.drop;
     e.t = time();
-    add(e);
+    out.push_back(e);
   }
-  for (int i = 0; i < r.pushes; ++i) {
+  for (int i = 0; i < r.push; ++i) {
     sim::WorldEvent e;
     e.kind = sim::WorldEvent::Kind::kPush;
     e.t = time();
     const double angle = 2 * M_PI * u(rng);
-    const double f = 5.0 + 15.0 * u(rng);  // below the eraser's drop threshold
-    e.force = Vec3(f * std::cos(angle), f * std::sin(angle), 5.0 * u(rng));
-    e.duration = 0.2 + 0.3 * u(rng);
-    add(e);
+    const double f = in(k.push_force);
+    e.force = Vec3(f * std::cos(angle), f * std::sin(angle), in(k.push_up));
+    e.duration = in(k.push_duration);
+    out.push_back(e);
   }
-  for (int i = 0; i < r.choices; ++i) {
+  const int choice = scene.ChoiceIndex(k.choose);
+  for (int i = 0; i < r.choose && choice >= 0; ++i) {
+    const auto& options = scene.choices[static_cast<std::size_t>(choice)].options;
     sim::WorldEvent e;
     e.kind = sim::WorldEvent::Kind::kChoose;
+    e.name = k.choose;
     e.t = time();
-    e.value = board ? (u(rng) < 0.5 ? "left" : "right") : (u(rng) < 0.5 ? "legs" : "hands");
-    add(e);
+    e.value = options[std::min(options.size() - 1, static_cast<std::size_t>(u(rng) * options.size()))];
+    out.push_back(e);
   }
-  for (int i = 0; i < r.gestures && !board; ++i) {
+  for (int i = 0; i < r.set && scene.FlagIndex(k.set) >= 0; ++i) {
     sim::WorldEvent on, off;
-    on.kind = off.kind = sim::WorldEvent::Kind::kGesture;
+    on.kind = off.kind = sim::WorldEvent::Kind::kSet;
+    on.name = off.name = k.set;
     on.t = time();
-    on.value = "back";
-    off.t = std::min(duration, on.t + 5.0 + 10.0 * u(rng));
-    off.value = "none";
-    add(on);
-    add(off);
+    off.t = std::min(duration, on.t + in(k.set_hold));
+    off.flag = false;
+    out.push_back(on);
+    out.push_back(off);
   }
-  for (int i = 0; i < r.persons && !board; ++i) {
+  for (int i = 0; i < r.enter && scene.PersonIndex(k.enter) >= 0; ++i) {
     sim::WorldEvent e;
-    e.kind = sim::WorldEvent::Kind::kPerson;
+    e.kind = sim::WorldEvent::Kind::kEnter;
+    e.name = k.enter;
     e.t = time();
-    e.value = "enter";
-    add(e);
+    out.push_back(e);
   }
-  for (int i = 0; i < r.dries && !board; ++i) {
+  for (int i = 0; i < r.dry && scene.TimerIndex(k.expire) >= 0; ++i) {
     sim::WorldEvent e;
-    e.kind = sim::WorldEvent::Kind::kDryTowel;
+    e.kind = sim::WorldEvent::Kind::kDry;
+    e.name = k.expire;
     e.t = time();
-    add(e);
+    out.push_back(e);
   }
   std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.t < b.t; });
   return out;
@@ -96,8 +140,7 @@ std::vector<sim::WorldEvent> DrawRandomEvents(const RandomEvents& r, std::string
 
 void DrawEvents(Scenario& sc) {
   sc.events = sc.scripted;
-  for (auto& e : DrawRandomEvents(sc.random, sc.world, sc.duration))
-    sc.events.push_back(std::move(e));
+  for (auto& e : DrawRandomEvents(sc.random, sc.scene, sc.duration)) sc.events.push_back(std::move(e));
   std::stable_sort(sc.events.begin(), sc.events.end(),
                    [](const auto& a, const auto& b) { return a.t < b.t; });
 }
@@ -110,17 +153,21 @@ Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path) {
   if (!loaded) return Result<Scenario>::Failure(y.TakeDiagnostics());
   const YAML::Node& root = *loaded;
   if (!root.IsMap()) {
-    y.Error(root.Mark(),
-            "a scenario is a mapping (spec, world, plant, duration, motions, events, ...)");
+    y.Error(root.Mark(), "a scenario is a mapping (spec, scene, plant, duration, motions, events, ...)");
     return Result<Scenario>::Failure(y.TakeDiagnostics());
   }
+  if (root["world"]) {
+    y.Error(root["world"].Mark(),
+            "'world' is gone: the world is a scene file now (scene: FILE; see "
+            "examples/whiteboard/scene.yaml)");
+  }
   y.CheckKeys(root,
-              {"name", "spec", "world", "plant", "duration", "start", "motions", "press", "reach",
+              {"name", "spec", "scene", "world", "plant", "duration", "start", "motions", "press",
                "events", "random"},
               "the scenario");
   YAML::Node events;
-  bool have_events = false;
-  bool have_spec = false;
+  bool have_events = false, have_spec = false, have_scene = false;
+  std::vector<Diagnostic> scene_problems;
   const control::PandaLimits limits = control::PandaDefaultLimits();
   for (const auto& kv : root) {
     const std::string key = y.Key(kv.first);
@@ -136,11 +183,24 @@ Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path) {
       std::error_code ec;
       if (!fs::is_regular_file(sc.spec, ec))
         y.Error(v.Mark(), "spec file '" + sc.spec + "' does not exist (or is not a file)");
-    } else if (key == "world") {
-      sc.world = y.String(v, "world").value_or("");
-      sc.world_where = y.Where(v.Mark());
-      if (!sim::MakeWorld(sc.world))
-        y.Error(v.Mark(), "unknown world '" + sc.world + "' (expected whiteboard or mannequin)");
+    } else if (key == "scene") {
+      const std::optional<std::string> file = y.String(v, "scene");
+      if (!file) continue;
+      sc.scene_path = Resolve(path, *file);
+      sc.scene_where = y.Where(v.Mark());
+      std::error_code ec;
+      if (!fs::is_regular_file(sc.scene_path, ec)) {
+        y.Error(v.Mark(), "scene file '" + sc.scene_path + "' does not exist (or is not a file)");
+        continue;
+      }
+      Result<sim::Scene> scene = LoadSceneFile(sc.scene_path);
+      for (const Diagnostic& d : scene.diagnostics()) scene_problems.push_back(d);
+      if (scene.ok()) {
+        sc.scene = std::move(scene).value();
+        have_scene = true;
+      } else {
+        y.Error(v.Mark(), "the scene file '" + sc.scene_path + "' has errors (below)");
+      }
     } else if (key == "plant") {
       sc.plant = y.String(v, "plant").value_or("");
       sc.plant_where = y.Where(v.Mark());
@@ -170,14 +230,6 @@ Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path) {
           sc.start[i] = (*q)[i];
         }
       }
-    } else if (key == "reach") {
-      if (!v.IsMap()) {
-        y.Error(v.Mark(), "'reach' is {epsilon: M, speed: M/S}");
-        continue;
-      }
-      y.CheckKeys(v, {"epsilon", "speed"}, "'reach'");
-      if (v["epsilon"]) sc.reach_epsilon = y.Number(v["epsilon"], "epsilon", 1e-4, 1.0).value_or(sc.reach_epsilon);
-      if (v["speed"]) sc.reach_speed = y.Number(v["speed"], "speed", 1e-3, 2.0).value_or(sc.reach_speed);
     } else if (key == "motions") {
       if (!v.IsMap()) {
         y.Error(v.Mark(), "'motions' maps the spec's motion names to model files");
@@ -209,11 +261,10 @@ Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path) {
       have_events = !v.IsNull();
     } else if (key == "random") {
       if (!v.IsMap()) {
-        y.Error(v.Mark(), "'random' is {seed: N, stains: N, drops: N, pushes: N, choices: N, ...}");
+        y.Error(v.Mark(), "'random' is {seed: N, stain: N, push: N, choose: N, drop: N, ...}");
         continue;
       }
-      y.CheckKeys(v, {"seed", "stains", "drops", "pushes", "choices", "gestures", "persons", "dries"},
-                  "'random'");
+      y.CheckKeys(v, {"seed", "stain", "push", "choose", "drop", "set", "enter", "dry"}, "'random'");
       for (const auto& r : v) {
         const std::string k = y.Key(r.first);
         if (k == "seed") {
@@ -221,97 +272,65 @@ Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path) {
             sc.random.seed = static_cast<std::uint64_t>(*seed);
           continue;
         }
-        int* count = k == "stains"     ? &sc.random.stains
-                     : k == "drops"    ? &sc.random.drops
-                     : k == "pushes"   ? &sc.random.pushes
-                     : k == "choices"  ? &sc.random.choices
-                     : k == "gestures" ? &sc.random.gestures
-                     : k == "persons"  ? &sc.random.persons
-                     : k == "dries"    ? &sc.random.dries
-                                       : nullptr;
+        int* count = k == "stain"    ? &sc.random.stain
+                     : k == "push"   ? &sc.random.push
+                     : k == "choose" ? &sc.random.choose
+                     : k == "drop"   ? &sc.random.drop
+                     : k == "set"    ? &sc.random.set
+                     : k == "enter"  ? &sc.random.enter
+                     : k == "dry"    ? &sc.random.dry
+                                     : nullptr;
         if (count == nullptr) continue;  // reported by CheckKeys
         if (const auto n = y.Integer(r.second, k, 0, RandomEvents::kMaxCount)) *count = static_cast<int>(*n);
       }
     }
   }
   if (!have_spec) y.Error(root.Mark(), "a scenario needs 'spec: FILE'");
-  // Events, checked against the world.
-  const auto world = sim::MakeWorld(sc.world);
+  if (!root["scene"]) y.Error(root.Mark(), "a scenario needs 'scene: FILE' (the world around the robot)");
+  // Random kinds the scene does not describe.
+  if (have_scene) {
+    const sim::RandomKinds& k = sc.scene.random;
+    const YAML::Node r = root["random"];
+    auto missing = [&](const char* kind, int count, bool described) {
+      if (count > 0 && !described)
+        y.Error(r[kind].Mark(), std::string("random '") + kind + "' events: the scene's 'random:' section does not say how (" +
+                                    sc.scene_path + ")");
+    };
+    if (r && r.IsMap()) {
+      missing("stain", sc.random.stain, !k.stain_on.empty());
+      missing("choose", sc.random.choose, !k.choose.empty());
+      missing("drop", sc.random.drop, !k.drop.empty());
+      missing("set", sc.random.set, !k.set.empty());
+      missing("enter", sc.random.enter, !k.enter.empty());
+      missing("dry", sc.random.dry, !k.expire.empty());
+    }
+  }
+  // Events, checked against the scene's world.
   if (have_events && !events.IsSequence()) {
     y.Error(events.Mark(), "'events' is a list of {t: SECONDS, ...}");
   } else if (have_events && events.size() > Scenario::kMaxEvents) {
     y.Error(events.Mark(), "more than " + std::to_string(Scenario::kMaxEvents) + " events");
-  } else if (have_events) {
+  } else if (have_events && have_scene) {
+    const std::unique_ptr<sim::World> world = sim::MakeSceneWorld(sc.scene);
     for (const auto& ev : events) {
       if (!ev.IsMap() || !ev["t"]) {
         y.Error(ev.Mark(), "an event needs 't' (seconds) and what happens");
         continue;
       }
+      const std::optional<double> t = y.Number(ev["t"], "t", 0.0, Scenario::kMaxDuration);
+      YamlEventFields fields(y, ev);
       sim::WorldEvent e;
-      std::string what;  // the key that says what happens
-      bool bad = false;
-      for (const auto& f : ev) {
-        const std::string k = y.Key(f.first);
-        const YAML::Node& val = f.second;
-        const bool kind = k == "choose" || k == "gesture" || k == "person" || k == "stain" ||
-                          k == "drop_eraser" || k == "dry_towel" || k == "push";
-        if (kind && !what.empty()) {
-          y.Error(f.first.Mark(), "an event does one thing: it has '" + what + "' already, and '" +
-                                      k + "' (write two events)");
-          bad = true;
-          continue;
-        }
-        if (kind) what = k;
-        if (k == "t") {
-          e.t = y.Number(val, "t", 0.0, Scenario::kMaxDuration).value_or(0.0);
-        } else if (k == "choose" || k == "gesture" || k == "person") {
-          e.kind = k == "choose"    ? sim::WorldEvent::Kind::kChoose
-                   : k == "gesture" ? sim::WorldEvent::Kind::kGesture
-                                    : sim::WorldEvent::Kind::kPerson;
-          e.value = y.String(val, k).value_or("");
-        } else if (k == "stain") {
-          e.kind = sim::WorldEvent::Kind::kStain;
-          if (const auto p = y.Numbers(val, "stain", 2, -10.0, 10.0)) e.position = Vec3((*p)[0], (*p)[1], 0.0);
-        } else if (k == "radius") {
-          e.radius = y.Number(val, "radius", 1e-3, 0.2).value_or(e.radius);
-        } else if (k == "drop_eraser" || k == "dry_towel") {
-          e.kind = k == "drop_eraser" ? sim::WorldEvent::Kind::kDropEraser
-                                      : sim::WorldEvent::Kind::kDryTowel;
-          const std::optional<bool> on = y.Bool(val, k);
-          if (on && !*on) {
-            y.Error(val.Mark(), "'" + k + ": false' says nothing happens; leave the event out");
-            bad = true;
-          }
-        } else if (k == "push") {
-          e.kind = sim::WorldEvent::Kind::kPush;
-          if (const auto f3 = y.Numbers(val, "push", 3, -200.0, 200.0)) e.force = Vec3((*f3)[0], (*f3)[1], (*f3)[2]);
-        } else if (k == "duration") {
-          e.duration = y.Number(val, "duration", 1e-3, 10.0).value_or(e.duration);
-        } else {
-          y.Error(f.first.Mark(),
-                  "unknown event key '" + k +
-                      "' (expected t, choose, stain, radius, drop_eraser, push, duration, "
-                      "gesture, person, dry_towel)");
-          bad = true;
-        }
-      }
-      if (bad) continue;
-      if (what.empty()) {
-        y.Error(ev.Mark(), "the event says nothing happens (choose, stain, drop_eraser, push, ...)");
-        continue;
-      }
-      std::string why;
-      if (world && !world->Accepts(e, why)) {
-        y.Error(ev.Mark(), why);
-        continue;
-      }
+      if (!DecodeEvent(fields, *world, e, {"t"}) || !t) continue;
+      e.t = *t;
       if (e.t > sc.duration) y.Error(ev.Mark(), "the event comes after the end of the episode");
       sc.scripted.push_back(std::move(e));
     }
   }
-  if (y.has_errors()) return Result<Scenario>::Failure(y.TakeDiagnostics());
+  std::vector<Diagnostic> diags = y.TakeDiagnostics();
+  for (Diagnostic& d : scene_problems) diags.push_back(std::move(d));
+  if (HasErrors(diags)) return Result<Scenario>::Failure(std::move(diags));
   DrawEvents(sc);
-  return Result<Scenario>(std::move(sc), y.TakeDiagnostics());
+  return Result<Scenario>(std::move(sc), std::move(diags));
 }
 
 Result<Scenario> LoadScenarioFile(const std::string& path) {

@@ -23,6 +23,14 @@ RunResult RunFile(const std::string& name, const RunOptions& options = {}) {
 }
 
 // Every verdict of the run holds; the failing ones are named, with the report.
+// A goal the world counted: (achieved, total), or (-1, -1) when it has none such.
+std::pair<int, int> Goal(const RunResult& r, const std::string& what) {
+  for (const sim::WorldGoal& g : r.goals) {
+    if (g.what == what) return {g.achieved, g.total};
+  }
+  return {-1, -1};
+}
+
 void ExpectClean(const RunResult& r, const std::string& what) {
   if (!r.all_hold()) {
     const auto dir = std::filesystem::temp_directory_path() / "rtlplan_failed_run";
@@ -71,10 +79,8 @@ TEST(ClosedLoop, WhiteboardFig4) {
   const RunResult r = RunFile("examples/whiteboard.yaml");
   std::cout << Summary(r);
   ExpectClean(r, "whiteboard");
-  EXPECT_EQ(r.world.stains, 1);
-  EXPECT_EQ(r.world.stains_removed, 1);
-  EXPECT_EQ(r.world.drops, 1);
-  EXPECT_EQ(r.world.pickups, 1);
+  EXPECT_EQ(Goal(r, "stains removed on board"), std::make_pair(1, 1));
+  EXPECT_EQ(Goal(r, "eraser picked up after each drop"), std::make_pair(1, 1));
   EXPECT_GT(r.world.contact_time, 20.0);  // wiping is done in contact
   // The sequence of Fig. 4: left, right, to the stain, wipe it, right, to the eraser, ...
   std::vector<std::string> order;
@@ -94,8 +100,7 @@ TEST(ClosedLoop, MannequinFig5) {
   const RunResult r = RunFile("examples/mannequin.yaml");
   std::cout << Summary(r);
   ExpectClean(r, "mannequin");
-  EXPECT_GE(r.world.dips, 1);
-  EXPECT_EQ(r.world.squeezes, 1);
+  EXPECT_EQ(Goal(r, "person served on each visit"), std::make_pair(1, 1));
   EXPECT_GT(r.world.contact_time, 10.0);
 }
 
@@ -128,7 +133,7 @@ void RandomSchedules(const std::string& file, RandomEvents random) {
     const RunResult res = r.value()->Run();
     std::string why = run.Reproduce(i) + "\n" + Summary(res);
     if (!res.all_hold()) {
-      const auto dir = std::filesystem::temp_directory_path() / ("rtlplan_failed_" + sc.world);
+      const auto dir = std::filesystem::temp_directory_path() / ("rtlplan_failed_" + sc.scene.name);
       why += "report: " + WriteReport(res, dir.string());
       WriteLog(res, (dir / "log.csv").string(), LogFormat::kCsv);
     }
@@ -145,20 +150,20 @@ void RandomSchedules(const std::string& file, RandomEvents random) {
 
 TEST(ClosedLoopProperty, WhiteboardRandomSchedules) {
   RandomEvents r;
-  r.stains = 2;
-  r.drops = 1;
-  r.pushes = 2;
-  r.choices = 3;
+  r.stain = 2;
+  r.drop = 1;
+  r.push = 2;
+  r.choose = 3;
   RandomSchedules("examples/whiteboard.yaml", r);
 }
 
 TEST(ClosedLoopProperty, MannequinRandomSchedules) {
   RandomEvents r;
-  r.gestures = 1;
-  r.persons = 1;
-  r.dries = 1;
-  r.pushes = 2;
-  r.choices = 3;
+  r.set = 1;
+  r.enter = 1;
+  r.dry = 1;
+  r.push = 2;
+  r.choose = 3;
   RandomSchedules("examples/mannequin.yaml", r);
 }
 
@@ -176,13 +181,15 @@ RunResult RunOn(const std::string& file, const std::string& plant, std::uint64_t
   Scenario s = sc.value();
   s.plant = plant;
   if (seed != 0) {
-    s.random = {.seed = seed,
-                .stains = 1,
-                .drops = 1,
-                .pushes = 2,
-                .choices = 2,
-                .gestures = 1,
-                .persons = 1};
+    s.random = RandomEvents{};
+    s.random.seed = seed;
+    const bool board = s.scene.BodyIndex("board") >= 0;
+    s.random.stain = board ? 1 : 0;
+    s.random.drop = board ? 1 : 0;
+    s.random.push = 2;
+    s.random.choose = 2;
+    s.random.set = board ? 0 : 1;
+    s.random.enter = board ? 0 : 1;
     DrawEvents(s);
   }
   auto runner = Runner::Create(s);
@@ -195,13 +202,13 @@ TEST(ClosedLoopMujoco, WhiteboardAndMannequin) {
   const RunResult w = RunOn("examples/whiteboard.yaml", "mujoco");
   std::cout << Summary(w);
   ExpectClean(w, "whiteboard on MuJoCo");
-  EXPECT_EQ(w.world.stains_removed, 1);
-  EXPECT_EQ(w.world.pickups, 1);
+  EXPECT_EQ(Goal(w, "stains removed on board"), std::make_pair(1, 1));
+  EXPECT_EQ(Goal(w, "eraser picked up after each drop"), std::make_pair(1, 1));
   EXPECT_GT(w.world.contact_time, 20.0);
   const RunResult m = RunOn("examples/mannequin.yaml", "mujoco");
   std::cout << Summary(m);
   ExpectClean(m, "mannequin on MuJoCo");
-  EXPECT_EQ(m.world.squeezes, 1);
+  EXPECT_EQ(Goal(m, "person served on each visit"), std::make_pair(1, 1));
   EXPECT_GT(m.world.contact_time, 10.0);
 }
 

@@ -2,6 +2,9 @@
 // random schedules are reproducible from their seed.
 #include "rtlplan/runtime/scenario.h"
 
+#include "rtlplan/runtime/scene_file.h"
+#include "rtlplan/sim/scene_world.h"
+
 #include <gtest/gtest.h>
 
 #include "rtlplan/testing/testing.h"
@@ -26,7 +29,8 @@ TEST(Scenario, MistakesComeWithLineAndColumn) {
     std::string expect;
   };
   const std::vector<Case> cases = {
-      {"spec: whiteboard/whiteboard.yaml\nworld: garden\n", 2, 8, "unknown world 'garden'"},
+      {"spec: whiteboard/whiteboard.yaml\nworld: garden\n", 2, 8, "'world' is gone"},
+      {"spec: whiteboard/whiteboard.yaml\nscene: no/such.yaml\n", 2, 8, "does not exist"},
       {"spec: whiteboard/whiteboard.yaml\nduration: -3\n", 2, 11, "'duration' must lie in [0, 3600]"},
       {"spec: whiteboard/whiteboard.yaml\nduration: .nan\n", 2, 11, "'duration' must be a number"},
       {"spec: whiteboard/whiteboard.yaml\nduration: 100000\n", 2, 11, "must lie in [0, 3600]"},
@@ -70,24 +74,29 @@ TEST(Scenario, MistakesComeWithLineAndColumn) {
 }
 
 TEST(Scenario, RandomEventsFollowTheSeed) {
+  const auto scene = LoadSceneFile((testing::SourceDir() / "examples/whiteboard/scene.yaml").string());
+  ASSERT_TRUE(scene.ok()) << Render(scene.diagnostics(), "");
   RandomEvents r;
   r.seed = 7;
-  r.stains = 3;
-  r.drops = 1;
-  r.pushes = 2;
-  r.choices = 2;
-  const auto a = DrawRandomEvents(r, "whiteboard", 60), b = DrawRandomEvents(r, "whiteboard", 60);
+  r.stain = 3;
+  r.drop = 1;
+  r.push = 2;
+  r.choose = 2;
+  const auto a = DrawRandomEvents(r, scene.value(), 60), b = DrawRandomEvents(r, scene.value(), 60);
   ASSERT_EQ(a.size(), 8u);
+  const auto world = sim::MakeSceneWorld(scene.value());
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a[i].t, b[i].t);
     EXPECT_GE(a[i].t, 3.0);
-    EXPECT_LE(a[i].t, 57.0);
+    EXPECT_LE(a[i].t, 45.0);  // the last quarter is left alone
     if (i > 0) {
       EXPECT_GE(a[i].t, a[i - 1].t);
     }
+    std::string why;
+    EXPECT_TRUE(world->Accepts(a[i], why)) << why;  // every draw is an event the scene takes
   }
   r.seed = 8;
-  EXPECT_NE(DrawRandomEvents(r, "whiteboard", 60)[0].t, a[0].t);
+  EXPECT_NE(DrawRandomEvents(r, scene.value(), 60)[0].t, a[0].t);
 }
 
 }  // namespace

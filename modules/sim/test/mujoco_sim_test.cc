@@ -3,6 +3,9 @@
 // presses on the board with a steady force.
 #include "rtlplan/sim/mujoco_sim.h"
 
+#include "rtlplan/sim/scene_world.h"
+#include "test_scenes.h"
+
 #include <gtest/gtest.h>
 
 #include "rtlplan/testing/testing.h"
@@ -15,7 +18,7 @@ namespace rtlplan::sim {
 namespace {
 
 TEST(MujocoSim, MjcfKinematicsAgreeWithTheDhModel) {
-  auto world = MakeWorld("whiteboard");
+  auto world = MakeSceneWorld(test::BoardScene());
   const std::string xml = MakeMjcf(*world);
   EXPECT_NE(xml.find("cone=\"elliptic\""), std::string::npos);
   EXPECT_NE(xml.find("solimp=\"0.01 0.95 0.001\""), std::string::npos);
@@ -45,7 +48,7 @@ TEST(MujocoSim, MjcfKinematicsAgreeWithTheDhModel) {
 
 TEST(MujocoSim, HoldsTracksAndPresses) {
   if (!MujocoAvailable()) GTEST_SKIP() << "built without MuJoCo";
-  auto world = MakeWorld("whiteboard");
+  auto world = MakeSceneWorld(test::BoardScene());
   MujocoSim sim(*world);
   sim.Reset(control::PandaReadyPose());
   const Vec3 x0 = sim.state().x;

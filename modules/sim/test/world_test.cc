@@ -1,12 +1,15 @@
-// The worlds: stains swept away by the pad in contact (not by a timer), the camera's
-// latency, the eraser dropped by a hard push and picked up by a completed reach, the
-// towel that dries and the person who leaves after squeezing.
-#include "rtlplan/sim/world.h"
+// The world of a scene: stains swept away by the pad in contact (not by a timer),
+// the camera's latency, a holdable dropped by a hard push and picked up by a
+// completed reach, timers, flags with latency, people who leave after being served
+// and whose bodies move and are obstacles, and contact surfaces from the shapes.
+#include "rtlplan/sim/scene_world.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
+
+#include "test_scenes.h"
 
 namespace rtlplan::sim {
 namespace {
@@ -19,16 +22,23 @@ PlantState OnBoard(const Vec3& xy, bool contact) {
   return s;
 }
 
-TEST(Whiteboard, StainsGoOnlyWhenSweptInContact) {
-  auto w = MakeWorld("whiteboard");
-  ASSERT_TRUE(w);
+int Goal(const World& w, const std::string& what, bool achieved) {
+  for (const WorldGoal& g : w.Goals()) {
+    if (g.what == what) return achieved ? g.achieved : g.total;
+  }
+  return -1;
+}
+
+TEST(SceneWorld, StainsGoOnlyWhenSweptInContact) {
+  auto w = MakeSceneWorld(test::BoardScene());
   WorldEvent e;
   e.kind = WorldEvent::Kind::kStain;
+  e.name = "board";
   e.t = 1.0;
   e.position = Vec3(0.45, 0.2, 0);
   e.radius = 0.04;
   std::string why;
-  ASSERT_TRUE(w->Accepts(e, why));
+  ASSERT_TRUE(w->Accepts(e, why)) << why;
   w->Apply(e);
   // The camera needs 0.3 s.
   w->Update(OnBoard(Vec3(0.3, -0.3, 0), false), 1.1, 1e-3);
@@ -42,22 +52,27 @@ TEST(Whiteboard, StainsGoOnlyWhenSweptInContact) {
   // Hovering over it without contact removes nothing, however long.
   double t = 1.4;
   for (int k = 0; k < 2000; ++k, t += 1e-3) w->Update(OnBoard(Vec3(0.45, 0.2, 0), false), t, 1e-3);
-  EXPECT_EQ(w->stats().stains_removed, 0);
+  EXPECT_EQ(Goal(*w, "stains removed on board", true), 0);
   // Wiping circles over it in contact does.
   EXPECT_TRUE(w->Observe(3));  // near the stain
-  for (int k = 0; k < 4000 && w->stats().stains_removed == 0; ++k, t += 1e-3) {
+  for (int k = 0; k < 4000 && Goal(*w, "stains removed on board", true) == 0; ++k, t += 1e-3) {
     const double phi = 2 * std::numbers::pi * k / 1000.0;
     w->Update(OnBoard(Vec3(0.45 + 0.02 * std::cos(phi), 0.2 + 0.02 * std::sin(phi), 0), true), t,
               1e-3);
   }
-  EXPECT_EQ(w->stats().stains_removed, 1);
+  EXPECT_EQ(Goal(*w, "stains removed on board", true), 1);
+  EXPECT_EQ(Goal(*w, "stains removed on board", false), 1);
   EXPECT_TRUE(w->Observe(2));  // the camera still sees it for 0.3 s
   for (int k = 0; k < 400; ++k, t += 1e-3) w->Update(OnBoard(Vec3(0.3, -0.3, 0), false), t, 1e-3);
   EXPECT_FALSE(w->Observe(2));
+  // A stain off the board is refused, with the board's extent.
+  e.position = Vec3(2, 0, 0);
+  EXPECT_FALSE(w->Accepts(e, why));
+  EXPECT_NE(why.find("a stain must lie on the board (x 0.25..0.65 m"), std::string::npos) << why;
 }
 
-TEST(Whiteboard, AHardPushDropsTheEraserAndAReachPicksItUp) {
-  auto w = MakeWorld("whiteboard");
+TEST(SceneWorld, AHardPushDropsTheHoldableAndAReachPicksItUp) {
+  auto w = MakeSceneWorld(test::BoardScene());
   EXPECT_TRUE(w->Observe(0));
   WorldEvent push;
   push.kind = WorldEvent::Kind::kPush;
@@ -80,20 +95,25 @@ TEST(Whiteboard, AHardPushDropsTheEraserAndAReachPicksItUp) {
   EXPECT_FALSE(w->Observe(0));  // the gripper is closing
   w->Update(OnBoard(Vec3(0.5, 0.22, 0), false), 4.31, 1e-3);
   EXPECT_TRUE(w->Observe(0));
-  EXPECT_EQ(w->stats().drops, 1);
-  EXPECT_EQ(w->stats().pickups, 1);
-  WorldEvent bad;
-  bad.kind = WorldEvent::Kind::kStain;
-  bad.position = Vec3(2, 0, 0);
+  EXPECT_EQ(Goal(*w, "eraser picked up after each drop", false), 1);
+  EXPECT_EQ(Goal(*w, "eraser picked up after each drop", true), 1);
+  // A choice.
+  WorldEvent right;
+  right.kind = WorldEvent::Kind::kChoose;
+  right.name = "side";
+  right.value = "right";
+  w->Apply(right);
+  EXPECT_FALSE(w->Observe(1));
+  right.value = "up";
   std::string why;
-  EXPECT_FALSE(w->Accepts(bad, why));
-  EXPECT_NE(why.find("on the board"), std::string::npos);
+  EXPECT_FALSE(w->Accepts(right, why));
+  EXPECT_EQ(why, "choice 'side' is one of left or right");
 }
 
-TEST(Mannequin, TowelDriesAndThePersonLeavesAfterSqueezing) {
-  auto w = MakeWorld("mannequin");
-  ASSERT_TRUE(w);
+TEST(SceneWorld, TimersFlagsAndPeople) {
+  auto w = MakeSceneWorld(test::BodyScene());
   PlantState s;
+  s.x = Vec3(0.4, 0.0, 0.3);
   EXPECT_TRUE(w->Observe(0));  // wet
   w->Update(s, 29.9, 1e-3);
   EXPECT_TRUE(w->Observe(0));
@@ -103,24 +123,74 @@ TEST(Mannequin, TowelDriesAndThePersonLeavesAfterSqueezing) {
   EXPECT_TRUE(w->Observe(0));
   w->Update(s, 60.5, 1e-3);
   EXPECT_TRUE(w->Observe(0));  // 29.5 s after the dip
-  WorldEvent person;
-  person.kind = WorldEvent::Kind::kPerson;
-  person.value = "enter";
-  w->Apply(person);
+  WorldEvent dry;
+  dry.kind = WorldEvent::Kind::kDry;
+  dry.name = "towel";
+  w->Apply(dry);
+  EXPECT_FALSE(w->Observe(0));
+  // A flag with a latency of 0.5 s.
+  WorldEvent set;
+  set.kind = WorldEvent::Kind::kSet;
+  set.name = "back";
+  w->Apply(set);
+  w->Update(s, 61.0, 1e-3);
+  EXPECT_FALSE(w->Observe(1));
+  w->Update(s, 61.49, 1e-3);
+  EXPECT_FALSE(w->Observe(1));
+  w->Update(s, 61.5, 1e-3);
+  EXPECT_TRUE(w->Observe(1));
+  // The person comes, is served and leaves 2 s later; their hand is an obstacle.
+  WorldEvent enter;
+  enter.kind = WorldEvent::Kind::kEnter;
+  enter.name = "person";
+  w->Apply(enter);
+  EXPECT_TRUE(w->Observe(2));
+  EXPECT_FALSE(w->Observe(3));  // the hand is not in the region yet
+  const std::vector<Obstacle> obstacles = w->Obstacles();
+  ASSERT_EQ(obstacles.size(), 2u);  // the legs and the hand
+  EXPECT_TRUE(obstacles[1].person);
+  EXPECT_NEAR(w->DistanceToPeople(Vec3(0.8, -0.1, 0.5)), 0.15, 1e-12);
+  // It moves into the region over 1 s.
+  WorldEvent move;
+  move.kind = WorldEvent::Kind::kMove;
+  move.name = "person/hand";
+  move.t = 62.0;
+  move.position = Vec3(0.5, 0.0, 0.3);
+  move.duration = 1.0;
+  std::string why;
+  ASSERT_TRUE(w->Accepts(move, why)) << why;
+  w->Apply(move);
+  w->Update(s, 62.5, 1e-3);
+  EXPECT_LT((w->ObstacleShape(1).center - Vec3(0.65, -0.05, 0.3)).norm(), 1e-12);
+  w->Update(s, 63.0, 1e-3);
   EXPECT_TRUE(w->Observe(3));
-  w->OnReached("bowl", 40.0);
-  w->Update(s, 41.0, 1e-3);
-  EXPECT_TRUE(w->Observe(3));
-  w->Update(s, 42.0, 1e-3);
-  EXPECT_FALSE(w->Observe(3));
-  EXPECT_EQ(w->stats().squeezes, 1);
-  // The surfaces: on the legs' top line the distance is 0, outside positive.
+  Vec3 hand;
+  ASSERT_TRUE(w->Target("hand", hand));
+  EXPECT_LT((hand - Vec3(0.5, 0.0, 0.35)).norm(), 1e-12);
+  w->OnReached("bowl", 64.0);
+  w->Update(s, 65.0, 1e-3);
+  EXPECT_TRUE(w->Observe(2));
+  w->Update(s, 66.0, 1e-3);
+  EXPECT_FALSE(w->Observe(2));
+  EXPECT_EQ(Goal(*w, "person served on each visit", true), 1);
+  EXPECT_EQ(Goal(*w, "person served on each visit", false), 1);
+  EXPECT_GT(w->ObstacleShape(1).center.z(), 50.0);  // gone: no barrier near the arm
+}
+
+TEST(SceneWorld, ContactSurfacesFromTheShapes) {
+  auto w = MakeSceneWorld(test::BodyScene());
   const auto surfaces = w->Surfaces();
-  ASSERT_EQ(surfaces.size(), 3u);
+  ASSERT_EQ(surfaces.size(), 2u);
+  // The legs: on their top line the distance is 0, above positive, the normal up.
   EXPECT_NEAR(surfaces[0].distance(Vec3(0.42, -0.3, 0.22)), 0.0, 1e-12);
   EXPECT_NEAR(surfaces[0].distance(Vec3(0.42, -0.3, 0.25)), 0.03, 1e-12);
   EXPECT_LT((surfaces[0].normal(Vec3(0.42, -0.3, 0.25)) - Vec3::UnitZ()).norm(), 1e-12);
-  EXPECT_NEAR(surfaces[2].distance(Vec3(0.45, 0.12, 0.25)), 0.0, 1e-12);
+  EXPECT_EQ(surfaces[0].distance(Vec3(0.42, 0.3, 0.22)), 1.0);  // beyond their length
+  // The back's ridge, and a point beside it along the normal.
+  EXPECT_NEAR(surfaces[1].distance(Vec3(0.45, 0.12, 0.25)), 0.0, 1e-12);
+  const Vec3 on(0.45, 0.18, 0.25 - 1.5 * 0.06 * 0.06);
+  const Vec3 n = surfaces[1].normal(on);
+  EXPECT_NEAR(surfaces[1].distance(on + 0.001 * n), 0.001, 1e-5);
 }
 
 }  // namespace

@@ -25,8 +25,10 @@
 ///   behaviour is a reach task, onto its STL constraint, so a blend longer than t*
 ///   cannot cost the deadline.
 ///
-/// Safety CBFs: half-spaces n·x ≥ d (B = n·x − d) and keep-out spheres
-/// (B = ‖x − c‖² − r²). Units: m, m/s, s.
+/// Safety CBFs: half-spaces n·x ≥ d (B = n·x − d), keep-out spheres
+/// (B = ‖x − c‖² − r²) and capsules (B = dist(x, segment)² − r²), at most
+/// kMaxBarriers of them in all, which may move (Update*: a person's hand); and the
+/// workspace box, whose faces bound the velocity. Units: m, m/s, s.
 ///
 /// A reach task within ε of its target is satisfied (`reached`), and the planner settles
 /// there. Where the shrinking tube outruns the speed limit, the STL row cannot hold: the
@@ -57,6 +59,17 @@ struct Sphere {
   double radius = 0.0;         ///< keep-out radius, m
 };
 
+/// A keep-out capsule: the points within `radius` of the segment a–b (a limb).
+struct Capsule {
+  Vec3 a = Vec3::Zero(), b = Vec3::Zero();  ///< the segment's ends, m
+  double radius = 0.0;                      ///< keep-out radius, m
+};
+
+/// An axis-aligned box the tool stays inside (the workspace).
+struct Box {
+  Vec3 min = Vec3::Constant(-1e9), max = Vec3::Constant(1e9);  ///< m
+};
+
 struct MotionConfig {
   double alpha = 20.0;            ///< CLF rate α, 1/s
   double lambda = 1000.0;         ///< weight λ of the relaxation η
@@ -65,6 +78,10 @@ struct MotionConfig {
   double mixing_duration = 0.67;  ///< Δt of the blend on a switch, s
   std::vector<HalfSpace> half_spaces;
   std::vector<Sphere> spheres;
+  std::vector<Capsule> capsules;
+  /// The workspace: its six faces are barriers too, kept as bounds on the velocity
+  /// (axis-aligned, so they cost no QP row): ẋ_i ≥ −γ (x_i − min_i), ẋ_i ≤ γ (max_i − x_i).
+  Box workspace;
 };
 
 /// An STL reach task F[0,t*] ‖x − target‖ ≤ ε.
@@ -126,8 +143,13 @@ class MotionPlanner {
   double Gamma(double t) const noexcept;
   double GammaDot(double t) const noexcept;
 
+  /// Moves barrier i of its kind (a person's body). Real-time safe; i in range.
+  void UpdateHalfSpace(int i, const HalfSpace& h) noexcept;
+  void UpdateSphere(int i, const Sphere& s) noexcept;
+  void UpdateCapsule(int i, const Capsule& c) noexcept;
+
   /// The safety barriers at x: values B_i and gradients ∂B_i/∂x (half-spaces first,
-  /// then spheres), for reports and tests. Returns how many there are.
+  /// then spheres, then capsules), for reports and tests. Returns how many there are.
   int Barriers(const Vec3& x, FixedVector<double, kMaxBarriers>& b,
                FixedVector<Vec3, kMaxBarriers>& grad) const noexcept;
   const MotionCounters& counters() const noexcept { return counters_; }
@@ -140,6 +162,9 @@ class MotionPlanner {
   // Adds the safety rows ∇B·w >= rhs - ∇B·base (w = the QP's velocity variable).
   template <class Qp>
   void AddSafetyRows(Qp& q, int first_row, const Vec3& x, const Vec3& base) noexcept;
+  // Velocity bounds: the speed limit and the workspace's faces (offset by -base).
+  template <class Qp>
+  void SetBounds(Qp& q, const Vec3& x, const Vec3& base) const noexcept;
   StepStatus Command(const Vec3& x, double t, Vec3& cmd, MotionOutput& out) noexcept;
 
   MotionConfig config_;

@@ -105,6 +105,9 @@ struct RunResult {
   double assumption_broken_at = -1;      ///< s, -1 if every assumption held
   std::string assumption_broken;         ///< the one that broke first
   double min_barrier = 1e300;            ///< smallest safety B(x) over the run
+  double min_person_distance = 1e300;    ///< m, tool to the nearest present person's body
+  double min_person_clearance = 1e300;   ///< m, that distance less the body's margin (worst)
+  sim::Scene scene;                      ///< the world's description
   int deadlock_ticks = 0, rejected_ticks = 0;
   std::uint64_t qp_infeasible = 0, qp_relaxed = 0, watchdog_trips = 0;
   sim::WorldStats world;

@@ -1,0 +1,242 @@
+#include "rtlplan/runtime/events.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <sstream>
+
+namespace rtlplan::runtime {
+namespace {
+
+constexpr const char* kKinds[] = {"choose", "set", "stain", "drop", "push", "move", "dry", "enter", "leave"};
+
+// The parameters each kind may carry besides its own key.
+std::vector<std::string> ParametersOf(const std::string& kind) {
+  if (kind == "choose") return {"choice"};
+  if (kind == "set") return {"value"};
+  if (kind == "stain") return {"on", "radius"};
+  if (kind == "push") return {"duration"};
+  if (kind == "move") return {"to", "duration"};
+  return {};
+}
+
+std::string Number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+std::string Quoted(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) continue;
+    out += c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+bool DecodeEvent(EventFields& f, const sim::World& world, sim::WorldEvent& e,
+                 const std::vector<std::string>& extra) {
+  const sim::Scene& scene = world.scene();
+  // Exactly one kind.
+  std::string kind;
+  for (const char* k : kKinds) {
+    if (!f.Has(k)) continue;
+    if (!kind.empty()) {
+      f.Error(k, "an event does one thing: it has '" + kind + "' already, and '" + k +
+                     "' (write two events)");
+      return false;
+    }
+    kind = k;
+  }
+  if (kind.empty()) {
+    f.Error("", "the event says nothing happens (choose, set, stain, drop, push, move, dry, enter or leave)");
+    return false;
+  }
+  // No key it does not take.
+  std::vector<std::string> allowed = ParametersOf(kind);
+  allowed.push_back(kind);
+  allowed.insert(allowed.end(), extra.begin(), extra.end());
+  bool ok = true;
+  for (const std::string& k : f.Keys()) {
+    if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
+    std::string list;
+    for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    f.Error(k, "'" + kind + "' takes no '" + k + "' (it takes " + list + ")");
+    ok = false;
+  }
+  if (!ok) return false;
+  e = sim::WorldEvent{};
+  if (kind == "choose") {
+    e.kind = sim::WorldEvent::Kind::kChoose;
+    const std::optional<std::string> option = f.String("choose");
+    if (!option) return false;
+    e.value = *option;
+    if (f.Has("choice")) {
+      const std::optional<std::string> c = f.String("choice");
+      if (!c) return false;
+      e.name = *c;
+    } else {
+      const int c = scene.ChoiceWithOption(e.value);
+      if (c < 0) {
+        f.Error("choose", scene.ChoiceIndex(e.value) >= 0 || scene.choices.empty()
+                              ? "no choice has the option '" + e.value + "'"
+                              : "'" + e.value + "' is not an option of one choice of the scene (name the choice)");
+        return false;
+      }
+      e.name = scene.choices[static_cast<std::size_t>(c)].name;
+    }
+  } else if (kind == "set") {
+    e.kind = sim::WorldEvent::Kind::kSet;
+    const std::optional<std::string> name = f.String("set");
+    if (!name) return false;
+    e.name = *name;
+    if (f.Has("value")) {
+      const std::optional<bool> v = f.Bool("value");
+      if (!v) return false;
+      e.flag = *v;
+    }
+  } else if (kind == "stain") {
+    e.kind = sim::WorldEvent::Kind::kStain;
+    const auto p = f.Numbers("stain", 2, -10.0, 10.0);
+    if (!p) return false;
+    e.position = Vec3((*p)[0], (*p)[1], 0.0);
+    if (f.Has("on")) {
+      const std::optional<std::string> on = f.String("on");
+      if (!on) return false;
+      e.name = *on;
+    } else {
+      int wipeables = 0;
+      for (const sim::Body& b : scene.bodies) {
+        if (b.wipeable) {
+          ++wipeables;
+          e.name = b.name;
+        }
+      }
+      if (wipeables != 1) {
+        f.Error("stain", wipeables == 0 ? "the scene has no wipeable body"
+                                        : "the scene has several wipeable bodies: say which with 'on'");
+        return false;
+      }
+    }
+    if (f.Has("radius")) {
+      const auto r = f.Number("radius", 1e-3, 0.2);
+      if (!r) return false;
+      e.radius = *r;
+    }
+  } else if (kind == "drop" || kind == "dry" || kind == "enter" || kind == "leave") {
+    e.kind = kind == "drop"    ? sim::WorldEvent::Kind::kDrop
+             : kind == "dry"   ? sim::WorldEvent::Kind::kDry
+             : kind == "enter" ? sim::WorldEvent::Kind::kEnter
+                               : sim::WorldEvent::Kind::kLeave;
+    const std::optional<std::string> name = f.String(kind);
+    if (!name) return false;
+    e.name = *name;
+  } else if (kind == "push") {
+    e.kind = sim::WorldEvent::Kind::kPush;
+    const auto force = f.Numbers("push", 3, -200.0, 200.0);
+    if (!force) return false;
+    e.force = Vec3((*force)[0], (*force)[1], (*force)[2]);
+    if (f.Has("duration")) {
+      const auto d = f.Number("duration", 1e-3, 10.0);
+      if (!d) return false;
+      e.duration = *d;
+    }
+  } else {  // move
+    e.kind = sim::WorldEvent::Kind::kMove;
+    const std::optional<std::string> name = f.String("move");
+    if (!name) return false;
+    e.name = *name;
+    if (!f.Has("to")) {
+      f.Error("move", "a move says where to: to: [x, y, z]");
+      return false;
+    }
+    const auto to = f.Numbers("to", 3, -10.0, 10.0);
+    if (!to) return false;
+    e.position = Vec3((*to)[0], (*to)[1], (*to)[2]);
+    e.duration = 0.0;
+    if (f.Has("duration")) {
+      const auto d = f.Number("duration", 0.0, 600.0);
+      if (!d) return false;
+      e.duration = *d;
+    }
+  }
+  std::string why;
+  if (!world.Accepts(e, why)) {
+    f.Error(kind, why);
+    return false;
+  }
+  return true;
+}
+
+std::string EventText(const sim::WorldEvent& e) {
+  std::ostringstream s;
+  switch (e.kind) {
+    case sim::WorldEvent::Kind::kChoose:
+      s << "choose " << e.value;
+      break;
+    case sim::WorldEvent::Kind::kSet:
+      s << (e.flag ? "set " : "clear ") << e.name;
+      break;
+    case sim::WorldEvent::Kind::kStain:
+      s << "stain on " << e.name << " at (" << Number(e.position.x()) << ", "
+        << Number(e.position.y()) << "), r " << Number(e.radius) << " m";
+      break;
+    case sim::WorldEvent::Kind::kDrop:
+      s << e.name << " dropped";
+      break;
+    case sim::WorldEvent::Kind::kPush:
+      s << "push " << Number(e.force.norm()) << " N for " << Number(e.duration) << " s";
+      break;
+    case sim::WorldEvent::Kind::kMove:
+      s << e.name << " moves to (" << Number(e.position.x()) << ", " << Number(e.position.y())
+        << ", " << Number(e.position.z()) << ")";
+      break;
+    case sim::WorldEvent::Kind::kDry:
+      s << e.name << " stops";
+      break;
+    case sim::WorldEvent::Kind::kEnter:
+      s << e.name << " enters";
+      break;
+    case sim::WorldEvent::Kind::kLeave:
+      s << e.name << " leaves";
+      break;
+  }
+  return s.str();
+}
+
+std::string EventJson(const sim::WorldEvent& e) {
+  std::ostringstream s;
+  s << "{\"t\":" << Number(e.t) << ",";
+  const char* kind = sim::EventKindName(e.kind);
+  switch (e.kind) {
+    case sim::WorldEvent::Kind::kChoose:
+      s << "\"choose\":" << Quoted(e.value) << ",\"choice\":" << Quoted(e.name);
+      break;
+    case sim::WorldEvent::Kind::kSet:
+      s << "\"set\":" << Quoted(e.name) << ",\"value\":" << (e.flag ? "true" : "false");
+      break;
+    case sim::WorldEvent::Kind::kStain:
+      s << "\"stain\":[" << Number(e.position.x()) << "," << Number(e.position.y())
+        << "],\"on\":" << Quoted(e.name) << ",\"radius\":" << Number(e.radius);
+      break;
+    case sim::WorldEvent::Kind::kPush:
+      s << "\"push\":[" << Number(e.force.x()) << "," << Number(e.force.y()) << ","
+        << Number(e.force.z()) << "],\"duration\":" << Number(e.duration);
+      break;
+    case sim::WorldEvent::Kind::kMove:
+      s << "\"move\":" << Quoted(e.name) << ",\"to\":[" << Number(e.position.x()) << ","
+        << Number(e.position.y()) << "," << Number(e.position.z())
+        << "],\"duration\":" << Number(e.duration);
+      break;
+    default:
+      s << "\"" << kind << "\":" << Quoted(e.name);
+      break;
+  }
+  s << "}";
+  return s.str();
+}
+
+}  // namespace runtime
