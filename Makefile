@@ -50,7 +50,7 @@ bench: deps
 fuzz: deps
 	cmake --preset fuzz
 	cmake --build --preset fuzz
-	@for t in ltl_parse hoa_read spec_load timeline_load scenario_load npy_read model_sidecar \
+	@for t in ltl_parse hoa_read spec_load timeline_load scenario_load scene_load npy_read model_sidecar \
 	          dashboard_command; do \
 	  mkdir -p fuzz/corpus-work/$$t; \
 	  echo "== $${t}_fuzzer for $(FUZZ_SECONDS) s"; \

@@ -6,6 +6,7 @@ set(RTLPLAN_FUZZ_TARGETS
     "spec_load|rtlplan::task rtlplan::spec"
     "timeline_load|rtlplan::spec"
     "scenario_load|rtlplan::runtime"
+    "scene_load|rtlplan::runtime rtlplan::sim"
     "npy_read|rtlplan::ds"
     "model_sidecar|rtlplan::ds")
 # The dashboard's command checker, when the apps are built.

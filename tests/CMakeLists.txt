@@ -51,6 +51,7 @@ set(fuzz_replays
     "spec_load|rtlplan::task rtlplan::spec|examples/hot_pan/hot_pan.yaml examples/whiteboard/whiteboard.yaml examples/mannequin/mannequin.yaml"
     "timeline_load|rtlplan::spec|examples/hot_pan/events.yaml"
     "scenario_load|rtlplan::runtime|examples/whiteboard.yaml examples/mannequin.yaml"
+    "scene_load|rtlplan::runtime rtlplan::sim|examples/whiteboard/scene.yaml examples/mannequin/scene.yaml apps/dashboard/test/data/hostile_scene.yaml"
     "npy_read|rtlplan::ds|examples/models/hands.npy"
     "model_sidecar|rtlplan::ds|examples/models/hands.json"
     "dashboard_command|rtlplan_dashboard rtlplan::runtime nlohmann_json::nlohmann_json|")

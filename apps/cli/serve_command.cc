@@ -57,7 +57,7 @@ int Serve(const ServeCliOptions& o, Streams& s) {
   const std::string shown = wildcard                                ? std::string("127.0.0.1")
                             : o.host.find(':') != std::string::npos ? "[" + o.host + "]"
                                                                     : o.host;
-  s.out << "rtlplan serve: " << (sc.name.empty() ? sc.world : sc.name) << " on http://" << shown
+  s.out << "rtlplan serve: " << (sc.name.empty() ? sc.scene.name : sc.name) << " on http://" << shown
         << ":" << d.port() << "/ (Ctrl-C to stop)" << std::endl;
   // The signal handlers only raise a flag (async-signal-safe); this thread stops.
   std::signal(SIGINT, [](int) { g_stop = true; });

@@ -7,7 +7,7 @@ rtlplan_add_module(NAME runtime
   PRIVATE_DEPS yaml-cpp)
 
 rtlplan_add_test(NAME runtime_unit_tests LABEL unit
-  SOURCES test/scenario_test.cc
+  SOURCES test/scenario_test.cc test/scene_file_test.cc
   DEPS rtlplan::runtime)
 rtlplan_add_test(NAME runtime_integration_tests LABEL integration
   SOURCES test/closed_loop_test.cc

@@ -28,7 +28,7 @@ int StainsAt(const Dashboard& d, double x, double y) {
   int n = 0;
   if (!s.is_object() || !s.contains("visuals")) return 0;
   for (const auto& v : s["visuals"])
-    if (v["name"] == "stain" &&
+    if (v["role"] == "stain" &&
         std::hypot(v["p"][0].get<double>() - x, v["p"][1].get<double>() - y) < 0.01)
       ++n;
   return n;
@@ -48,19 +48,26 @@ TEST(Dashboard, ChecksEveryCommand) {
       {std::string(17000, ' ') + "{}", 413, "at most 16384 bytes"},
       {std::string(16000, '['), 400, "invalid JSON"},     // deep, within the cap
       {"{\"type\": \"\xff\xfe\"}", 400, "invalid JSON"},  // not UTF-8, and quoted back
-      {R"({"type": "stain", "at": [3.0, 0.0]})", 422, "on the board"},
-      {R"({"type": "stain", "at": [0.4]})", 422, "list of 2 numbers"},
-      {R"({"type": "stain", "at": [0.4, 0.1], "radius": 7})", 422, "'radius' must lie in"},
-      {R"({"type": "push", "force": [1e9, 0, 0]})", 422, "within"},
-      {R"({"type": "set", "name": "weather", "value": true})", 422, "not an observation"},
-      {R"({"type": "set", "name": "left", "value": "yes"})", 422, "true, false or null"},
+      {R"({"type": "event", "event": {"stain": [3.0, 0.0]}})", 422, "on the board"},
+      {R"({"type": "event", "event": {"stain": [0.4]}})", 422, "list of 2 numbers"},
+      {R"({"type": "event", "event": {"stain": [0.4, 0.1], "radius": 7}})", 422,
+       "'radius' must lie in"},
+      {R"({"type": "event", "event": {"push": [1e9, 0, 0]}})", 422, "must hold numbers in [-200, 200]"},
+      {R"({"type": "event", "event": {"push": [1, 0, 0], "stain": [0.4, 0.1]}})", 422,
+       "an event does one thing"},
+      {R"({"type": "event", "event": {"jump": 1}})", 422, "unknown event key 'jump'"},
+      {R"({"type": "event", "event": {"enter": "person"}})", 422, "no person 'person'"},
+      {R"({"type": "event", "event": {"choose": "sideways"}})", 422, "no choice of the scene"},
+      {R"({"type": "event", "event": {"choose": "left", "t": 3}})", 422, "'choose' takes no 't'"},
+      {R"({"type": "event", "event": [1]})", 422, "an event command carries"},
+      {R"({"type": "observe", "name": "weather", "value": true})", 422, "not an observation"},
+      {R"({"type": "observe", "name": "left", "value": "yes"})", 422, "true, false or null"},
       {R"({"type": "speed", "value": 1000})", 422, "must lie in"},
       {R"({"type": "speed", "value": 0})", 422, "must lie in [0.05, 20]"},
       {R"({"type": "speed", "value": -1})", 422, "must lie in [0.05, 20]"},
       {R"({"type": "speed", "value": 1e999})", 400, "number overflow"},
       {R"({"type": "speed", "value": "fast"})", 422, "must be a number"},
       {R"({"type": "speed"})", 422, "is required"},
-      {R"({"type": "choose", "value": "sideways"})", 422, "left or right"},
   };
   for (const Case& c : cases) {
     const CommandReply r = d->Command(c.body);
@@ -71,14 +78,14 @@ TEST(Dashboard, ChecksEveryCommand) {
   // Still alive and well: a good command goes through and reaches the world: a
   // stain is drawn where it was dropped (the scenario has none there).
   EXPECT_EQ(StainsAt(*d, 0.45, -0.2), 0);
-  EXPECT_EQ(d->Command(R"({"type": "stain", "at": [0.45, -0.2], "radius": 0.03})").status, 200);
+  EXPECT_EQ(d->Command(R"({"type": "event", "event": {"stain": [0.45, -0.2], "radius": 0.03}})").status, 200);
   bool seen = false;
   for (int i = 0; i < 200 && !seen; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     seen = StainsAt(*d, 0.45, -0.2) == 1;
   }
   EXPECT_TRUE(seen);
-  EXPECT_EQ(d->Command(R"({"type": "set", "name": "left", "value": false})").status, 200);
+  EXPECT_EQ(d->Command(R"({"type": "observe", "name": "left", "value": false})").status, 200);
   EXPECT_EQ(d->Command(R"({"type": "pause"})").status, 200);
   EXPECT_EQ(d->Command(R"({"type": "step", "seconds": 0.5})").status, 200);
   EXPECT_EQ(d->Command(R"({"type": "reset"})").status, 200);
@@ -120,7 +127,7 @@ TEST(Dashboard, ServesThePageTheInfoAndTheStreamOverHttp) {
     EXPECT_EQ(r->status, status) << speed << " -> " << r->body;
   }
   const auto good = client.Post("/api/command", with_token,
-                                R"({"type": "push", "force": [0, 10, 0]})", "application/json");
+                                R"({"type": "event", "event": {"push": [0, 10, 0]}})", "application/json");
   ASSERT_TRUE(good);
   EXPECT_EQ(good->status, 200);
   // The stream: read until two messages came.

@@ -110,10 +110,14 @@ try {
       const seen = await names.evaluate(() => ({
         injected: document.querySelectorAll('#injected, img').length,
         shown: [...document.querySelectorAll('#automaton title')].some((t) => t.textContent.includes('<img id=injected src=x>')),
+        controls: [...document.querySelectorAll('#world-controls button')].map((b) => b.textContent),
       }));
-      if (seen.injected !== 0) fail('a name from the spec became markup in the page');
+      if (seen.injected !== 0) fail('a name from the spec or the scene became markup in the page');
       if (!seen.shown) fail('the markup-like name is not shown as text in the automaton');
-      console.log('e2e: a markup-like name from the spec is shown as text');
+      const option = '<img id=injected_choice src=x>: <img id=injected_option src=x>';
+      if (!seen.controls.includes(option)) fail(`the scene's markup-like choice is not a control (${seen.controls})`);
+      if (!seen.controls.includes('set <img id=injected_flag src=x>')) fail('the markup-like flag is not a control');
+      console.log('e2e: markup-like names from the spec and the scene are shown as text');
     } finally {
       await stop(other);
     }

@@ -1,6 +1,6 @@
 name: fuzz seed
 spec: whiteboard/whiteboard.yaml
-world: whiteboard
+scene: whiteboard/scene.yaml
 duration: 20
 motions:
   wipe_left: models/wipe_left.json
@@ -8,4 +8,4 @@ events:
   - {t: 0, choose: left}
   - {t: 5, stain: [0.45, 0.25], radius: 0.03}
   - {t: 8, push: [0, -35, 0], duration: 0.3}
-random: {seed: -2, stains: 1, pushes: 1}
+random: {seed: -2, stain: 1, push: 1}

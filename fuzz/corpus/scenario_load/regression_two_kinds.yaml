@@ -1,11 +1,11 @@
 name: fuzz seed
 spec: whiteboard/whiteboard.yaml
-world: whiteboard
+scene: whiteboard/scene.yaml
 duration: 20
 motions:
   wipe_left: models/wipe_left.json
 events:
-  - {t: 0, choose: left, drop_eraser: true}
+  - {t: 0, choose: left, drop: eraser}
   - {t: 5, stain: [0.45, 0.25], radius: 0.03}
   - {t: 8, push: [0, -35, 0], duration: 0.3}
-random: {seed: 3, stains: 1, pushes: 1}
+random: {seed: 3, stain: 1, push: 1}

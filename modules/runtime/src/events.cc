@@ -1,6 +1,7 @@
 #include "rtlplan/runtime/events.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <sstream>
 
@@ -23,6 +24,13 @@ std::string Number(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.6g", v);
   return b;
+}
+
+// The shortest text that reads back as the same double (JSON for the logs).
+std::string Exact(double v) {
+  char b[32];
+  const auto r = std::to_chars(b, b + sizeof b, v);
+  return std::string(b, r.ptr);
 }
 
 std::string Quoted(const std::string& s) {
@@ -52,6 +60,20 @@ bool DecodeEvent(EventFields& f, const sim::World& world, sim::WorldEvent& e,
     kind = k;
   }
   if (kind.empty()) {
+    // A key no event takes is the likelier mistake (a misspelt kind): name it.
+    for (const std::string& k : f.Keys()) {
+      if (std::find(extra.begin(), extra.end(), k) != extra.end()) continue;
+      bool parameter = false;
+      for (const char* other : kKinds) {
+        const std::vector<std::string> p = ParametersOf(other);
+        parameter = parameter || std::find(p.begin(), p.end(), k) != p.end();
+      }
+      if (!parameter) {
+        f.Error(k, "unknown event key '" + k +
+                       "' (an event is one of choose, set, stain, drop, push, move, dry, enter, leave)");
+        return false;
+      }
+    }
     f.Error("", "the event says nothing happens (choose, set, stain, drop, push, move, dry, enter or leave)");
     return false;
   }
@@ -81,9 +103,13 @@ bool DecodeEvent(EventFields& f, const sim::World& world, sim::WorldEvent& e,
     } else {
       const int c = scene.ChoiceWithOption(e.value);
       if (c < 0) {
-        f.Error("choose", scene.ChoiceIndex(e.value) >= 0 || scene.choices.empty()
-                              ? "no choice has the option '" + e.value + "'"
-                              : "'" + e.value + "' is not an option of one choice of the scene (name the choice)");
+        int having = 0;
+        for (const sim::Choice& ch : scene.choices) {
+          having += std::count(ch.options.begin(), ch.options.end(), e.value) > 0;
+        }
+        f.Error("choose", having == 0 ? "no choice of the scene has the option '" + e.value + "'"
+                                      : "several choices have the option '" + e.value +
+                                            "': say which with 'choice'");
         return false;
       }
       e.name = scene.choices[static_cast<std::size_t>(c)].name;
@@ -209,7 +235,7 @@ std::string EventText(const sim::WorldEvent& e) {
 
 std::string EventJson(const sim::WorldEvent& e) {
   std::ostringstream s;
-  s << "{\"t\":" << Number(e.t) << ",";
+  s << "{\"t\":" << Exact(e.t) << ",";
   const char* kind = sim::EventKindName(e.kind);
   switch (e.kind) {
     case sim::WorldEvent::Kind::kChoose:
@@ -219,17 +245,17 @@ std::string EventJson(const sim::WorldEvent& e) {
       s << "\"set\":" << Quoted(e.name) << ",\"value\":" << (e.flag ? "true" : "false");
       break;
     case sim::WorldEvent::Kind::kStain:
-      s << "\"stain\":[" << Number(e.position.x()) << "," << Number(e.position.y())
-        << "],\"on\":" << Quoted(e.name) << ",\"radius\":" << Number(e.radius);
+      s << "\"stain\":[" << Exact(e.position.x()) << "," << Exact(e.position.y())
+        << "],\"on\":" << Quoted(e.name) << ",\"radius\":" << Exact(e.radius);
       break;
     case sim::WorldEvent::Kind::kPush:
-      s << "\"push\":[" << Number(e.force.x()) << "," << Number(e.force.y()) << ","
-        << Number(e.force.z()) << "],\"duration\":" << Number(e.duration);
+      s << "\"push\":[" << Exact(e.force.x()) << "," << Exact(e.force.y()) << ","
+        << Exact(e.force.z()) << "],\"duration\":" << Exact(e.duration);
       break;
     case sim::WorldEvent::Kind::kMove:
-      s << "\"move\":" << Quoted(e.name) << ",\"to\":[" << Number(e.position.x()) << ","
-        << Number(e.position.y()) << "," << Number(e.position.z())
-        << "],\"duration\":" << Number(e.duration);
+      s << "\"move\":" << Quoted(e.name) << ",\"to\":[" << Exact(e.position.x()) << ","
+        << Exact(e.position.y()) << "," << Exact(e.position.z())
+        << "],\"duration\":" << Exact(e.duration);
       break;
     default:
       s << "\"" << kind << "\":" << Quoted(e.name);

@@ -351,7 +351,14 @@ class SceneLoader {
       return;
     }
     y_.CheckKeys(n, {"duration", "running", "started_by"}, "timer '" + name + "'");
-    if (n["duration"]) t.duration = Size(n["duration"], "duration").value_or(t.duration);
+    if (n["duration"]) {
+      const auto d = y_.Number(n["duration"], "duration", 0.0, 3600.0);
+      if (d && *d <= 0) {
+        y_.Error(n["duration"].Mark(), "'duration' must be positive");
+      } else if (d) {
+        t.duration = *d;
+      }
+    }
     if (n["running"]) t.running = y_.Bool(n["running"], "running").value_or(false);
     if (n["started_by"]) Ref(n["started_by"], "targets", t.started_by);
     scene_.timers.push_back(t);
@@ -548,6 +555,7 @@ class SceneLoader {
     y_.CheckKeys(n, {"stain", "push", "choose", "drop", "set", "enter", "dry"}, "'random'");
     sim::RandomKinds& r = scene_.random;
     if (const YAML::Node& s = n["stain"]) {
+      where_["random/stain"] = s.Mark();
       if (s.IsMap()) {
         y_.CheckKeys(s, {"on", "radius", "inset"}, "'random: stain'");
         if (s["on"]) Ref(s["on"], "bodies", r.stain_on);
@@ -641,7 +649,7 @@ class SceneLoader {
     if (!scene_.random.stain_on.empty()) {
       const int b = scene_.BodyIndex(scene_.random.stain_on);
       if (b >= 0 && !scene_.bodies[static_cast<std::size_t>(b)].wipeable)
-        y_.Error(YAML::Mark(), "random stains: body '" + scene_.random.stain_on + "' is not wipeable");
+        y_.Error(where_["random/stain"], "random stains: body '" + scene_.random.stain_on + "' is not wipeable");
     }
   }
 

@@ -28,39 +28,37 @@ TEST(Scenario, MistakesComeWithLineAndColumn) {
     int line, column;
     std::string expect;
   };
+  const std::string head = "spec: whiteboard/whiteboard.yaml\nscene: whiteboard/scene.yaml\n";
   const std::vector<Case> cases = {
       {"spec: whiteboard/whiteboard.yaml\nworld: garden\n", 2, 8, "'world' is gone"},
       {"spec: whiteboard/whiteboard.yaml\nscene: no/such.yaml\n", 2, 8, "does not exist"},
-      {"spec: whiteboard/whiteboard.yaml\nduration: -3\n", 2, 11, "'duration' must lie in [0, 3600]"},
-      {"spec: whiteboard/whiteboard.yaml\nduration: .nan\n", 2, 11, "'duration' must be a number"},
-      {"spec: whiteboard/whiteboard.yaml\nduration: 100000\n", 2, 11, "must lie in [0, 3600]"},
-      {"spec: whiteboard/whiteboard.yaml\nstart: [0, .nan, 0, -2, 0, 2, 0.8]\n", 2, 12,
-       "'start' must be a number"},
-      {"spec: whiteboard/whiteboard.yaml\nstart: [0, 0, 0, 0, 0, 2, 0.8]\n", 2, 18,
+      {"spec: whiteboard/whiteboard.yaml\n", 1, 1, "needs 'scene: FILE'"},
+      {head + "duration: -3\n", 3, 11, "'duration' must lie in [0, 3600]"},
+      {head + "duration: .nan\n", 3, 11, "'duration' must be a number"},
+      {head + "duration: 100000\n", 3, 11, "must lie in [0, 3600]"},
+      {head + "start: [0, .nan, 0, -2, 0, 2, 0.8]\n", 3, 12, "'start' must be a number"},
+      {head + "start: [0, 0, 0, 0, 0, 2, 0.8]\n", 3, 18,
        "joint 4 of 'start' is outside the Panda's limits"},
-      {"spec: whiteboard/whiteboard.yaml\nevents:\n  - {t: 1, push: [0, .inf, 0]}\n", 3, 22,
-       "'push' must be a number"},
-      {"spec: whiteboard/whiteboard.yaml\nevents:\n  - {t: 1, stain: [0.4, 0.1], push: [0, 9, 0]}\n",
-       3, 31, "an event does one thing"},
-      {"spec: whiteboard/whiteboard.yaml\nrandom: {stains: 1000000000}\n", 2, 18,
-       "'stains' must lie in [0, 1000]"},
-      {"spec: whiteboard/whiteboard.yaml\nrandom: {seed: -2}\n", 2, 16, "'seed' must lie in"},
-      {"spec: whiteboard/whiteboard.yaml\nworld: whiteboard\nworld: mannequin\n", 3, 1,
-       "key 'world' is given twice"},
-      {"spec: whiteboard/whiteboard.yaml\n---\nworld: whiteboard\n", 3, 1, "a second YAML document"},
+      {head + "events:\n  - {t: 1, push: [0, .inf, 0]}\n", 4, 22, "'push' must be a number"},
+      {head + "events:\n  - {t: 1, stain: [0.4, 0.1], push: [0, 9, 0]}\n", 4, 31,
+       "an event does one thing"},
+      {head + "random: {stain: 1000000000}\n", 3, 17, "'stain' must lie in [0, 1000]"},
+      {head + "random: {stains: 3}\n", 3, 10, "unknown key 'stains'"},
+      {head + "random: {seed: -2}\n", 3, 16, "'seed' must lie in"},
+      {head + "random: {enter: 2}\n", 3, 17, "the scene's 'random:' section does not say how"},
+      {head + "name: a\nname: b\n", 4, 1, "key 'name' is given twice"},
+      {head + "---\nname: b\n", 4, 1, "a second YAML document"},
       {"spec: /dev/zero\n", 1, 7, "does not exist (or is not a file)"},
-      {"spec: whiteboard/whiteboard.yaml\nevents:\n  - {t: 1, stain: [2.0, 0.0]}\n", 3, 5,
-       "must lie on the board"},
-      {"spec: whiteboard/whiteboard.yaml\nevents:\n  - {t: 1, choose: legs}\n", 3, 5,
-       "left or right"},
-      {"spec: whiteboard/whiteboard.yaml\nevents:\n  - {t: 1, jump: true}\n", 3, 12,
-       "unknown event key 'jump'"},
-      {"spec: whiteboard/whiteboard.yaml\nmotions: {wipe_left: no/such.json}\n", 2, 22,
-       "does not exist"},
+      {head + "events:\n  - {t: 1, stain: [2.0, 0.0]}\n", 4, 12, "a stain must lie on the board"},
+      {head + "events:\n  - {t: 1, choose: legs}\n", 4, 12, "no choice of the scene has the option 'legs'"},
+      {head + "events:\n  - {t: 1, set: back}\n", 4, 12, "no flag 'back'"},
+      {head + "events:\n  - {t: 1, enter: person}\n", 4, 12, "no person 'person'"},
+      {head + "events:\n  - {t: 1, jump: true}\n", 4, 12, "unknown event key 'jump'"},
+      {head + "events:\n  - {t: 1, choose: left, radius: 3}\n", 4, 26, "'choose' takes no 'radius'"},
+      {head + "motions: {wipe_left: no/such.json}\n", 3, 22, "does not exist"},
       {"spec: nowhere.yaml\n", 1, 7, "does not exist"},
-      {"world: whiteboard\n", 1, 1, "needs 'spec: FILE'"},
-      {"spec: whiteboard/whiteboard.yaml\nrandom: {seed: 1, comets: 2}\n", 2, 19,
-       "unknown key 'comets'"},
+      {"scene: whiteboard/scene.yaml\n", 1, 1, "needs 'spec: FILE'"},
+      {head + "random: {seed: 1, comets: 2}\n", 3, 19, "unknown key 'comets'"},
       {"spec: [unclosed\n", 2, 1, "YAML syntax"},
   };
   for (const Case& c : cases) {
@@ -123,7 +121,7 @@ TEST(Runner, ProblemsBetweenTheScenarioAndItsSpecArePlaced) {
                                       "  go: {reach: nowhere}\n"
                                       "formula: G(smoke -> go) & G(!smoke -> wl)\n";
   std::ofstream(dir / "scenario.yaml") << "spec: spec.yaml\n"
-                                          "world: whiteboard\n"
+                                          "scene: " << (testing::SourceDir() / "examples/whiteboard/scene.yaml").string() << "\n"
                                           "motions:\n"
                                           "  wipe_left: " << models << "/wipe_left.json\n"
                                           "  wipe_rihgt: " << models << "/wipe_right.json\n";

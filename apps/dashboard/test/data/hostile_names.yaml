@@ -1,7 +1,7 @@
 # The whiteboard scenario over hostile_names_spec.yaml, for the dashboard's end-to-end test.
 name: hostile names
 spec: hostile_names_spec.yaml
-world: whiteboard
+scene: hostile_scene.yaml
 plant: kinematic
 duration: 60
 start: ready
