@@ -22,7 +22,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!r.ok()) return 0;
   const runtime::Scenario& s = r.value();
   if (!(s.duration > 0) || s.duration > runtime::Scenario::kMaxDuration ||
-      s.events.size() > runtime::Scenario::kMaxEvents + 7 * runtime::RandomEvents::kMaxCount * 2)
+      s.events.size() > runtime::Scenario::kMaxEvents + 55 * runtime::RandomEvents::kMaxCount)
     fuzz::Fail("scenario_load_fuzzer", "a loaded scenario outside its bounds", text);
   return 0;
 }

@@ -49,6 +49,7 @@ void MotionPlanner::SetReach(const ReachTask& task, const Vec3& x, double t) {
   BeginSwitch(t);
   mode_ = Mode::kReach;
   reach_ = task;
+  reach_velocity_.setZero();
   reach_start_ = t;
   const double d = (x - task.target).norm();
   reach_deadline_ = task.deadline > 0.0 ? task.deadline : std::max(1e-3, d / task.speed);
@@ -56,6 +57,11 @@ void MotionPlanner::SetReach(const ReachTask& task, const Vec3& x, double t) {
   RTLPLAN_THROW_UNLESS(task.disturbance >= 0.0 && task.disturbance < config_.max_speed,
                        task.disturbance, config_.max_speed);
   reach_k_ = std::max(0.0, d - task.tightening * task.epsilon + task.margin);
+}
+
+void MotionPlanner::UpdateReachTarget(const Vec3& target, const Vec3& velocity) noexcept {
+  reach_.target = target;
+  reach_velocity_ = velocity;
 }
 
 void MotionPlanner::SetHold(double t) {
@@ -245,7 +251,8 @@ StepStatus MotionPlanner::Command(const Vec3& x, double t, Vec3& cmd, MotionOutp
     q.h.setConstant(2.0);
     q.g.setZero();
     q.a.row(0) = (-2.0 * d).transpose();  // ∂B/∂x · v + ∂B/∂t >= -γ B
-    q.lo[0] = -config_.barrier_gain * b - 2.0 * radius * gd + 2.0 * d.norm() * reach_.disturbance;
+    q.lo[0] = -config_.barrier_gain * b - 2.0 * radius * gd - 2.0 * d.dot(reach_velocity_) +
+              2.0 * d.norm() * reach_.disturbance;
     q.hi[0] = qp::kInf;
     AddSafetyRows(q, first_safety, x, Vec3::Zero());
     SetBounds(q, x, Vec3::Zero());
@@ -256,7 +263,7 @@ StepStatus MotionPlanner::Command(const Vec3& x, double t, Vec3& cmd, MotionOutp
     stl_in_projection_ = !out.reached;
     if (out.reached) {
       // Satisfied: settle on the target (a gentle pull, projected onto safety below).
-      cmd = -config_.barrier_gain * d;
+      cmd = reach_velocity_ - config_.barrier_gain * d;
       return StepStatus::kOk;
     }
     out.qp_status = q.Solve();

@@ -449,6 +449,7 @@ struct Session::State {
   task::Valuation override_mask = 0, override_value = 0;
   std::chrono::steady_clock::time_point wall0;
   motion::MotionConfig moving;  // scratch for the barriers of moving obstacles
+  Vec3 reach_target = Vec3::Zero();  // where the running reach's target was last tick
   State(RunnerImpl& impl) : m(impl), mp(impl.motion_config), moving(impl.motion_config) {}
 };
 
@@ -605,6 +606,7 @@ void Session::Tick() noexcept {
             ++reach->repeats;
           } else {
             task.target = target;
+            st.reach_target = target;
             task.epsilon = beh.reach.epsilon;
             task.speed = beh.reach.speed;
             task.deadline = beh.reach.deadline;
@@ -675,6 +677,20 @@ void Session::Tick() noexcept {
       case Barrier::Kind::kCapsule:
         mp.UpdateCapsule(b.index, c.capsules[static_cast<std::size_t>(b.index)]);
         break;
+    }
+  }
+  // A reach's target that moves (a person's hand): the tube and the episode follow it.
+  if (current >= 0 && !r.reaches.empty() && current == r.reaches.back().behaviour) {
+    const spec::Behaviour& beh = sp.behaviours[static_cast<std::size_t>(current)];
+    Vec3 target = st.reach_target;
+    if (beh.durative() && !beh.reach.target_position &&
+        m.world->Target(beh.reach.target, target)) {
+      Vec3 velocity = (target - st.reach_target) / kDt;
+      // Faster than the tool may go is a jump (another stain seen, say), not a motion.
+      if (velocity.norm() > m.motion_config.max_speed) velocity.setZero();
+      mp.UpdateReachTarget(target, velocity);
+      st.reach_target = target;
+      r.reaches.back().position = target;
     }
   }
   // The reach, judged on the state the world sees: within ε of its target.

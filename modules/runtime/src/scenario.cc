@@ -110,15 +110,19 @@ std::vector<sim::WorldEvent> DrawRandomEvents(const RandomEvents& r, const sim::
     e.value = options[std::min(options.size() - 1, static_cast<std::size_t>(u(rng) * options.size()))];
     out.push_back(e);
   }
-  for (int i = 0; i < r.set && scene.FlagIndex(k.set) >= 0; ++i) {
-    sim::WorldEvent on, off;
-    on.kind = off.kind = sim::WorldEvent::Kind::kSet;
-    on.name = off.name = k.set;
-    on.t = time();
-    off.t = std::min(duration, on.t + in(k.set_hold));
-    off.flag = false;
-    out.push_back(on);
-    out.push_back(off);
+  for (const sim::RandomKinds::Set& set : k.sets) {
+    for (int i = 0; i < r.set && scene.FlagIndex(set.flag) >= 0; ++i) {
+      sim::WorldEvent on;
+      on.kind = sim::WorldEvent::Kind::kSet;
+      on.name = set.flag;
+      on.t = time();
+      out.push_back(on);
+      if (set.hold[0] < 0) continue;  // lowered by the robot, not by the schedule
+      sim::WorldEvent off = on;
+      off.t = std::min(duration, on.t + in(set.hold));
+      off.flag = false;
+      out.push_back(off);
+    }
   }
   for (int i = 0; i < r.enter && scene.PersonIndex(k.enter) >= 0; ++i) {
     sim::WorldEvent e;
@@ -126,6 +130,21 @@ std::vector<sim::WorldEvent> DrawRandomEvents(const RandomEvents& r, const sim::
     e.name = k.enter;
     e.t = time();
     out.push_back(e);
+    if (k.stay[0] < 0) continue;  // they leave once served
+    e.kind = sim::WorldEvent::Kind::kLeave;
+    e.t = std::min(duration, e.t + in(k.stay));
+    out.push_back(e);
+  }
+  for (const sim::RandomKinds::Move& mv : k.moves) {
+    for (int i = 0; i < r.move; ++i) {
+      sim::WorldEvent e;
+      e.kind = sim::WorldEvent::Kind::kMove;
+      e.name = mv.body;
+      e.t = time();
+      for (int a = 0; a < 3; ++a) e.position[a] = mv.min[a] + (mv.max[a] - mv.min[a]) * u(rng);
+      e.duration = in(mv.duration);
+      out.push_back(e);
+    }
   }
   for (int i = 0; i < r.dry && scene.TimerIndex(k.expire) >= 0; ++i) {
     sim::WorldEvent e;
@@ -264,7 +283,7 @@ Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path) {
         y.Error(v.Mark(), "'random' is {seed: N, stain: N, push: N, choose: N, drop: N, ...}");
         continue;
       }
-      y.CheckKeys(v, {"seed", "stain", "push", "choose", "drop", "set", "enter", "dry"}, "'random'");
+      y.CheckKeys(v, {"seed", "stain", "push", "choose", "drop", "set", "enter", "dry", "move"}, "'random'");
       for (const auto& r : v) {
         const std::string k = y.Key(r.first);
         if (k == "seed") {
@@ -279,6 +298,7 @@ Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path) {
                      : k == "set"    ? &sc.random.set
                      : k == "enter"  ? &sc.random.enter
                      : k == "dry"    ? &sc.random.dry
+                     : k == "move"   ? &sc.random.move
                                      : nullptr;
         if (count == nullptr) continue;  // reported by CheckKeys
         if (const auto n = y.Integer(r.second, k, 0, RandomEvents::kMaxCount)) *count = static_cast<int>(*n);
@@ -300,7 +320,8 @@ Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path) {
       missing("stain", sc.random.stain, !k.stain_on.empty());
       missing("choose", sc.random.choose, !k.choose.empty());
       missing("drop", sc.random.drop, !k.drop.empty());
-      missing("set", sc.random.set, !k.set.empty());
+      missing("set", sc.random.set, !k.sets.empty());
+      missing("move", sc.random.move, !k.moves.empty());
       missing("enter", sc.random.enter, !k.enter.empty());
       missing("dry", sc.random.dry, !k.expire.empty());
     }

@@ -327,7 +327,8 @@ class SceneLoader {
       scene_.holdables.push_back(h);
       return;
     }
-    y_.CheckKeys(n, {"size", "color", "held", "at", "drop_force", "throw", "lands_on", "picked_by", "pickup_delay"},
+    y_.CheckKeys(n, {"size", "color", "held", "at", "drop_force", "throw", "lands_on", "picked_by", "pickup_delay",
+                     "handed_to", "restock"},
                  "holdable '" + name + "'");
     if (n["size"]) {
       if (const auto s = Point(n["size"], "size", kSize)) h.half = *s;
@@ -340,6 +341,8 @@ class SceneLoader {
     if (n["lands_on"]) Ref(n["lands_on"], "bodies", h.lands_on);
     if (n["picked_by"]) Ref(n["picked_by"], "targets", h.picked_by);
     if (n["pickup_delay"]) h.pickup_delay = y_.Number(n["pickup_delay"], "pickup_delay", 0.0, 60.0).value_or(h.pickup_delay);
+    if (n["handed_to"]) Ref(n["handed_to"], "people", h.handed_to);
+    if (n["restock"]) h.restock = Point(n["restock"], "restock");
     scene_.holdables.push_back(h);
   }
 
@@ -552,7 +555,7 @@ class SceneLoader {
       y_.Error(n.Mark(), "'random' gives the parameters of random events per kind");
       return;
     }
-    y_.CheckKeys(n, {"stain", "push", "choose", "drop", "set", "enter", "dry"}, "'random'");
+    y_.CheckKeys(n, {"stain", "push", "choose", "drop", "set", "enter", "dry", "move"}, "'random'");
     sim::RandomKinds& r = scene_.random;
     if (const YAML::Node& s = n["stain"]) {
       where_["random/stain"] = s.Mark();
@@ -577,17 +580,68 @@ class SceneLoader {
     }
     if (n["choose"]) Ref(n["choose"], "choices", r.choose);
     if (n["drop"]) Ref(n["drop"], "holdables", r.drop);
+    // set: FLAG | {flag, hold: [lo, hi] | none} | a list of those.
     if (const YAML::Node& s = n["set"]) {
-      if (s.IsMap()) {
-        y_.CheckKeys(s, {"flag", "hold"}, "'random: set'");
-        if (s["flag"]) Ref(s["flag"], "flags", r.set);
-        if (s["hold"]) Range(s["hold"], "hold", 0.0, 3600.0, r.set_hold);
+      auto one = [&](const YAML::Node& e) {
+        sim::RandomKinds::Set set;
+        if (e.IsMap()) {
+          y_.CheckKeys(e, {"flag", "hold"}, "'random: set'");
+          if (!e["flag"]) y_.Error(e.Mark(), "'random: set' names its flag: {flag: NAME, hold: [lo, hi]}");
+          if (e["flag"]) Ref(e["flag"], "flags", set.flag);
+          if (e["hold"] && e["hold"].IsScalar() && e["hold"].Scalar() == "none") {
+            set.hold[0] = set.hold[1] = -1.0;
+          } else if (e["hold"]) {
+            Range(e["hold"], "hold", 0.0, 3600.0, set.hold);
+          }
+        } else {
+          Ref(e, "flags", set.flag);
+        }
+        r.sets.push_back(set);
+      };
+      if (s.IsSequence()) {
+        if (s.size() > 16) y_.Error(s.Mark(), "'random: set' lists at most 16 flags");
+        for (std::size_t i = 0; i < s.size() && i < 16; ++i) one(s[i]);
       } else {
-        Ref(s, "flags", r.set);
+        one(s);
       }
     }
-    if (n["enter"]) Ref(n["enter"], "people", r.enter);
+    // enter: PERSON | {person, stay: [lo, hi]}.
+    if (const YAML::Node& e = n["enter"]) {
+      if (e.IsMap()) {
+        y_.CheckKeys(e, {"person", "stay"}, "'random: enter'");
+        if (!e["person"]) y_.Error(e.Mark(), "'random: enter' names the person: {person: NAME, stay: [lo, hi]}");
+        if (e["person"]) Ref(e["person"], "people", r.enter);
+        if (e["stay"]) Range(e["stay"], "stay", 0.0, 3600.0, r.stay);
+      } else {
+        Ref(e, "people", r.enter);
+      }
+    }
     if (n["dry"]) Ref(n["dry"], "timers", r.expire);
+    // move: a list of {body: NAME | PERSON/BODY, min, max, duration: [lo, hi]}.
+    if (const YAML::Node& m = n["move"]) {
+      if (!m.IsSequence() && !m.IsMap()) {
+        y_.Error(m.Mark(), "'random: move' is {body: NAME, min: [x, y, z], max: [x, y, z], duration: [lo, hi]} or a list of them");
+      }
+      const std::size_t count = m.IsSequence() ? m.size() : 1;
+      if (count > 16) y_.Error(m.Mark(), "'random: move' lists at most 16 bodies");
+      for (std::size_t i = 0; i < count && i < 16 && (m.IsMap() || m.IsSequence()); ++i) {
+        const YAML::Node e = m.IsSequence() ? m[i] : m;
+        if (!e.IsMap() || !e["body"] || !e["min"] || !e["max"]) {
+          y_.Error(e.Mark(), "a random move is {body: NAME, min: [x, y, z], max: [x, y, z], duration: [lo, hi]}");
+          continue;
+        }
+        y_.CheckKeys(e, {"body", "min", "max", "duration"}, "'random: move'");
+        sim::RandomKinds::Move mv;
+        mv.body = y_.String(e["body"], "body").value_or("");
+        pending_movables_.push_back({mv.body, "", e["body"].Mark()});
+        mv.min = Point(e["min"], "min").value_or(Vec3::Zero());
+        mv.max = Point(e["max"], "max").value_or(Vec3::Zero());
+        if (!(mv.min.array() <= mv.max.array()).all())
+          y_.Error(e["max"].Mark(), "the move's min must not lie above its max on any axis");
+        if (e["duration"]) Range(e["duration"], "duration", 0.0, 600.0, mv.duration);
+        r.moves.push_back(mv);
+      }
+    }
   }
 
   // A reference by name to something of `scope`, checked once everything is read.
@@ -612,6 +666,21 @@ class SceneLoader {
       bool ok = false;
       for (const sim::Body& b : bodies) ok = ok || b.name == wanted;
       if (!ok) y_.Error(mark, "person '" + person + "' has no body '" + body + "'");
+    }
+    for (const auto& [name, unused, mark] : pending_movables_) {
+      if (scene_.BodyIndex(name) >= 0) continue;
+      const std::size_t slash = name.find('/');
+      const int p = scene_.PersonIndex(name.substr(0, slash));
+      bool ok = false;
+      if (p >= 0) {
+        const auto& bodies = scene_.people[static_cast<std::size_t>(p)].bodies;
+        if (slash == std::string::npos) {
+          ok = bodies.size() == 1;
+        } else {
+          for (const sim::Body& b : bodies) ok = ok || b.name == name.substr(slash + 1);
+        }
+      }
+      if (!ok) y_.Error(mark, "'" + name + "' is neither a body of the scene nor PERSON/BODY of one of its people");
     }
     for (const auto& [choice, option, mark] : pending_options_) {
       const int c = scene_.ChoiceIndex(choice);
@@ -666,7 +735,7 @@ class SceneLoader {
   std::map<std::string, std::set<std::string>> names_;
   std::map<std::string, YAML::Mark> where_;
   std::vector<Reference> refs_;
-  std::vector<Pending> pending_person_bodies_, pending_options_;
+  std::vector<Pending> pending_person_bodies_, pending_options_, pending_movables_;
 };
 
 }  // namespace

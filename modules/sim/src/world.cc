@@ -15,6 +15,9 @@ namespace rtlplan::sim {
 
 namespace {
 
+// Where things out of the scene are (a person not present, an object handed away).
+constexpr double kAway = 100.0;
+
 template <class T>
 int IndexByName(const std::vector<T>& v, const std::string& name) noexcept {
   for (std::size_t i = 0; i < v.size(); ++i) {
@@ -458,7 +461,7 @@ class SceneWorld final : public World {
     if (o.body >= 0) return body_shape_[static_cast<std::size_t>(o.body)];
     const PersonState& p = people_[static_cast<std::size_t>(o.person)];
     Shape s = p.shape[static_cast<std::size_t>(o.part)];
-    if (!p.present) s.center = Vec3(0, 0, 100.0);
+    if (!p.present) s.center = Vec3(0, 0, kAway);
     return s;
   }
 
@@ -668,8 +671,17 @@ class SceneWorld final : public World {
     }
     for (std::size_t p = 0; p < s.people.size(); ++p) {
       PersonState& ps = people_[p];
-      if (s.people[p].served_by == target && ps.present && ps.leaving < 0)
-        ps.leaving = t + s.people[p].leaves_after;
+      if (s.people[p].served_by != target || !ps.present || ps.leaving >= 0) continue;
+      ps.leaving = t + s.people[p].leaves_after;
+      // What is handed to them leaves the gripper; a new one waits at its restock.
+      for (std::size_t h = 0; h < s.holdables.size(); ++h) {
+        HoldableState& hs = holdables_[h];
+        if (s.holdables[h].handed_to != s.people[p].name || !hs.held) continue;
+        hs.held = false;
+        hs.closing = -1;
+        ++hs.handed;
+        hs.position = s.holdables[h].restock.value_or(Vec3(0.0, 0.0, kAway));
+      }
     }
   }
 
@@ -697,8 +709,11 @@ class SceneWorld final : public World {
       out.push_back(g);
     }
     for (std::size_t h = 0; h < s.holdables.size(); ++h) {
-      out.push_back({s.holdables[h].name + " picked up after each drop", holdables_[h].pickups,
-                     holdables_[h].drops});
+      const HoldableState& hs = holdables_[h];
+      const bool restocks = !s.holdables[h].handed_to.empty() && s.holdables[h].restock;
+      out.push_back({s.holdables[h].name + (restocks ? " picked up after each drop and each handover"
+                                                     : " picked up after each drop"),
+                     hs.pickups, hs.drops + (restocks ? hs.handed : 0)});
     }
     for (std::size_t p = 0; p < s.people.size(); ++p) {
       if (s.people[p].served_by.empty()) continue;
@@ -741,6 +756,7 @@ class SceneWorld final : public World {
       add(v);
     }
     for (std::size_t h = 0; h < s.holdables.size(); ++h) {
+      if (holdables_[h].position.z() > kAway / 2) continue;  // handed away
       Shape box;
       box.kind = Shape::Kind::kBox;
       box.center = holdables_[h].position;
@@ -795,7 +811,7 @@ class SceneWorld final : public World {
     bool held = true, was_hard = false;
     double closing = -1;
     Vec3 position = Vec3::Zero();
-    int drops = 0, pickups = 0;
+    int drops = 0, pickups = 0, handed = 0;
   };
   struct TimerState {
     bool running = false;

@@ -135,6 +135,11 @@ class MotionPlanner {
   void SetReach(const ReachTask& task, const Vec3& x, double t);
   /// Hold still (zero nominal velocity, safety kept).
   void SetHold(double t);
+  /// The running reach's target moved (a person's hand): where it is and how fast it
+  /// goes. The tube's centre follows it, and the STL row gains the target's velocity
+  /// (∂B/∂t = 2 r γ̇ + 2 (x − c)·ċ), so that B keeps rising while the target moves.
+  /// Its deadline and tube stay those set at the start. Real-time safe.
+  void UpdateReachTarget(const Vec3& target, const Vec3& velocity) noexcept;
 
   /// One 1 kHz step at state x and time t. Real-time safe.
   StepStatus Step(const Vec3& x, double t, MotionOutput& out) noexcept;
@@ -171,6 +176,7 @@ class MotionPlanner {
   Mode mode_ = Mode::kHold;
   const ds::NominalMotion* motion_ = nullptr;
   ReachTask reach_;
+  Vec3 reach_velocity_ = Vec3::Zero();  // of the target, m/s
   double reach_start_ = 0.0, reach_deadline_ = 0.0, reach_k_ = 0.0;
   int last_index_ = -1;
   // Mixing.

@@ -47,7 +47,7 @@ struct MotionBinding {
 struct RandomEvents {
   static constexpr int kMaxCount = 1000;  ///< events of one kind, at most
   std::uint64_t seed = 1;
-  int stain = 0, push = 0, choose = 0, drop = 0, set = 0, enter = 0, dry = 0;
+  int stain = 0, push = 0, choose = 0, drop = 0, set = 0, enter = 0, dry = 0, move = 0;
 };
 
 /// Bounds (each checked with a located error): duration in (0, 3600] s, at most

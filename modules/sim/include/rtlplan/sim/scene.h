@@ -76,6 +76,10 @@ struct Holdable {
   std::string lands_on{};                 ///< the body it falls onto (clamped to its top)
   std::string picked_by{};                ///< the reach target whose completion grips it
   double pickup_delay = 0.3;            ///< the gripper closes this long after, s
+  /// Handed over: when this person is served while it is held, the gripper lets it go
+  /// to them; a new one then waits at `restock` (if given).
+  std::string handed_to{};
+  std::optional<Vec3> restock;  ///< m
 };
 
 struct Timer {
@@ -146,10 +150,23 @@ struct RandomKinds {
   double push_duration[2] = {0.2, 0.5};    ///< s
   std::string choose{};                      ///< the choice random choices change
   std::string drop{};                        ///< the holdable random drops knock out
-  std::string set{};                         ///< the flag random sets raise (then lower)
-  double set_hold[2] = {5.0, 15.0};        ///< s the flag stays up
-  std::string enter{};                       ///< the person random visits bring
-  std::string expire{};                      ///< the timer random events stop ("dry")
+  /// A flag random sets raise, and how long it stays up before the schedule lowers it
+  /// again (hold[0] < 0: the schedule never lowers it; a reach may, `cleared_by`).
+  struct Set {
+    std::string flag{};
+    double hold[2] = {5.0, 15.0};  ///< s
+  };
+  std::vector<Set> sets;
+  std::string enter{};                   ///< the person random visits bring
+  double stay[2] = {-1.0, -1.0};         ///< s they stay before leaving; < 0: until served
+  std::string expire{};                  ///< the timer random events stop ("dry")
+  /// A body (or "person/body") random moves take somewhere in a box, over a duration.
+  struct Move {
+    std::string body{};
+    Vec3 min = Vec3::Zero(), max = Vec3::Zero();  ///< m
+    double duration[2] = {0.5, 2.0};              ///< s
+  };
+  std::vector<Move> moves;
 };
 
 struct Scene {
