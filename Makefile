@@ -51,21 +51,26 @@ fuzz: deps
 	cmake --preset fuzz
 	cmake --build --preset fuzz
 	@for t in ltl_parse hoa_read spec_load timeline_load scenario_load scene_load npy_read model_sidecar \
-	          dashboard_command; do \
+	          demo_recipe dashboard_command; do \
 	  mkdir -p fuzz/corpus-work/$$t; \
 	  echo "== $${t}_fuzzer for $(FUZZ_SECONDS) s"; \
 	  build/fuzz/fuzz/$${t}_fuzzer -max_total_time=$(FUZZ_SECONDS) -max_len=8192 -timeout=10 \
 	    fuzz/corpus-work/$$t fuzz/corpus/$$t || exit 1; \
 	done
 
-# The example motions: synthetic demonstrations, and the models learned from them
-# with the Neural-ODE recipe (about 1.5 min of one core each; libtorch needed). The
-# hands use seed 2, whose best checkpoint is the one under 5 mm (seed 0: 5.16 mm).
+# The example motions: synthetic demonstrations of the recipe files' motions, and the
+# models learned from them with the Neural-ODE recipe (about 1.5 min of one core each;
+# libtorch needed). The hands use seed 2, whose best checkpoint was the one under 5 mm
+# (seed 0: 5.16 mm) on the demos shipped in examples/demos, which an earlier generator
+# made: regenerating them now gives other noise draws, so check that choice again.
+RECIPES := examples/whiteboard/demos.yaml examples/mannequin/demos.yaml
 MOTIONS := wipe_left wipe_right wipe_stain legs hands back
 models: deps
 	cmake --preset release
 	cmake --build --preset release --target rtlplan
-	build/release/apps/cli/rtlplan demos all -o examples/demos -n 3 --seed 1
+	@for r in $(RECIPES); do \
+	  build/release/apps/cli/rtlplan demos $$r all -o examples/demos -n 3 --seed 1 || exit 1; \
+	done
 	@for m in $(MOTIONS); do \
 	  echo "== $$m"; \
 	  seed=0; [ $$m = hands ] && seed=2; \

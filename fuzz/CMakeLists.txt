@@ -8,7 +8,8 @@ set(RTLPLAN_FUZZ_TARGETS
     "scenario_load|rtlplan::runtime"
     "scene_load|rtlplan::runtime rtlplan::sim"
     "npy_read|rtlplan::ds"
-    "model_sidecar|rtlplan::ds")
+    "model_sidecar|rtlplan::ds"
+    "demo_recipe|rtlplan::learn")
 # The dashboard's command checker, when the apps are built.
 if(TARGET rtlplan_dashboard)
   list(APPEND RTLPLAN_FUZZ_TARGETS

@@ -54,6 +54,7 @@ set(fuzz_replays
     "scene_load|rtlplan::runtime rtlplan::sim|examples/whiteboard/scene.yaml examples/mannequin/scene.yaml apps/dashboard/test/data/hostile_scene.yaml"
     "npy_read|rtlplan::ds|examples/models/hands.npy"
     "model_sidecar|rtlplan::ds|examples/models/hands.json"
+    "demo_recipe|rtlplan::learn|examples/whiteboard/demos.yaml examples/mannequin/demos.yaml"
     "dashboard_command|rtlplan_dashboard rtlplan::runtime nlohmann_json::nlohmann_json|")
 find_package(nlohmann_json REQUIRED)
 foreach(entry ${fuzz_replays})

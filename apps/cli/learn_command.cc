@@ -1,4 +1,4 @@
-// `rtlplan learn DEMOS... -o MODEL` and `rtlplan demos KIND -o DIR`.
+// `rtlplan learn DEMOS... -o MODEL` and `rtlplan demos RECIPES.yaml [MOTION|all] -o DIR`.
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -13,6 +13,7 @@
 #include "rtlplan/core/diagnostic.h"
 #include "rtlplan/ds/demonstration.h"
 #include "rtlplan/ds/motion_model.h"
+#include "rtlplan/learn/demo_recipe.h"
 #include "rtlplan/learn/evaluate.h"
 #include "rtlplan/learn/node_trainer.h"
 #include "rtlplan/learn/synthetic.h"
@@ -164,7 +165,8 @@ int RunLearn(const LearnOptions& o, Streams& s) {
 }
 
 struct DemosOptions {
-  std::string kind;
+  std::string recipes;
+  std::string motion = "all";
   std::string output = ".";
   int count = 3;
   int samples = 200;
@@ -172,18 +174,27 @@ struct DemosOptions {
 };
 
 int RunDemos(const DemosOptions& o, Streams& s) {
-  std::vector<learn::MotionKind> kinds;
-  if (o.kind == "all") {
-    kinds = learn::AllMotionKinds();
-  } else {
-    kinds = {learn::ParseMotionKind(o.kind)};
+  // The recipe file: its mistakes with their places, and exit status 2.
+  auto loaded = learn::LoadDemoRecipesFile(o.recipes);
+  s.err << RenderFromFiles(loaded.diagnostics());
+  if (!loaded.ok()) return 2;
+  const std::vector<learn::MotionPattern>& all = loaded.value();
+  std::vector<const learn::MotionPattern*> chosen;
+  for (const learn::MotionPattern& m : all) {
+    if (o.motion == "all" || m.name == o.motion) chosen.push_back(&m);
+  }
+  if (chosen.empty()) {
+    std::string names;
+    for (const learn::MotionPattern& m : all) names += (names.empty() ? "" : ", ") + m.name;
+    s.err << "rtlplan demos: error: " << o.recipes << " has no motion '" << o.motion
+          << "' (it has " << names << ", or all)\n";
+    return 2;
   }
   fs::create_directories(o.output);
-  for (const learn::MotionKind kind : kinds) {
-    const auto demos = learn::GenerateDemonstrations(kind, o.count, o.seed, o.samples);
+  for (const learn::MotionPattern* m : chosen) {
+    const auto demos = learn::GenerateDemonstrations(*m, o.count, o.seed, o.samples);
     for (std::size_t d = 0; d < demos.size(); ++d) {
-      const fs::path path = fs::path(o.output) / (std::string(learn::MotionKindName(kind)) + "_" +
-                                                  std::to_string(d + 1) + ".csv");
+      const fs::path path = fs::path(o.output) / (m->name + "_" + std::to_string(d + 1) + ".csv");
       std::ofstream out(path);
       out << ds::ToCsv(demos[d]);
       if (!out) {
@@ -238,11 +249,11 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
   learn->callback([o, &runner] { runner = [o](Streams& s) { return RunLearn(*o, s); }; });
 
   auto d = std::make_shared<DemosOptions>();
-  CLI::App* demos =
-      app.add_subcommand("demos",
-                         "write synthetic human-like demonstrations as CSV (wipe_left, wipe_right, "
-                         "wipe_stain, legs, hands, back, or all)");
-  demos->add_option("kind", d->kind, "the motion, or all")->required();
+  CLI::App* demos = app.add_subcommand(
+      "demos",
+      "write synthetic human-like demonstrations as CSV, of the motions a recipe file describes");
+  demos->add_option("recipes", d->recipes, "the demo recipe file (YAML)")->required();
+  demos->add_option("motion", d->motion, "one of the file's motions, or all")->capture_default_str();
   demos->add_option("-o,--output", d->output, "directory")->capture_default_str();
   demos->add_option("-n,--count", d->count, "demos per motion")
       ->capture_default_str()

@@ -15,8 +15,8 @@ else()
 endif()
 
 rtlplan_add_module(NAME learn
-  SOURCES src/synthetic.cc src/evaluate.cc src/rollout_rmse.cc ${node_source}
-  DEPS rtlplan::core rtlplan::ds)
+  SOURCES src/synthetic.cc src/demo_recipe.cc src/evaluate.cc src/rollout_rmse.cc ${node_source}
+  DEPS rtlplan::core rtlplan::ds rtlplan::spec)
 
 if(Torch_FOUND)
   message(STATUS "rtlplan: libtorch found, building the Neural-ODE trainer")
@@ -29,7 +29,7 @@ else()
 endif()
 
 rtlplan_add_test(NAME learn_unit_tests LABEL unit
-  SOURCES test/synthetic_test.cc test/fourier_test.cc
+  SOURCES test/synthetic_test.cc test/demo_recipe_test.cc test/fourier_test.cc
   DEPS rtlplan::learn)
 rtlplan_add_test(NAME learn_training_tests LABEL property
   SOURCES test/node_trainer_test.cc

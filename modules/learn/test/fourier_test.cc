@@ -1,30 +1,33 @@
-// The Fourier method on the synthetic demos of every motion: fit, cycle, period,
-// the report and the plot, and the model file it writes.
+// The Fourier method on the synthetic demos of every motion of the example recipe
+// files: fit, cycle, period, the report and the plot, and the model file it writes.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
 #include "rtlplan/ds/motion_model.h"
 #include "rtlplan/learn/evaluate.h"
+#include "example_patterns.h"
 #include "rtlplan/learn/synthetic.h"
 
 namespace rtlplan::learn {
 namespace {
 
 TEST(LearnFourier, FitsEveryMotionWithAnAttractingCycle) {
-  for (const MotionKind kind : AllMotionKinds()) {
-    const auto demos = GenerateDemonstrations(kind, 3, 1);
+  const std::vector<MotionPattern> patterns = test::ExamplePatterns();
+  ASSERT_EQ(patterns.size(), 6u);
+  for (const MotionPattern& m : patterns) {
+    const auto demos = GenerateDemonstrations(m, 3, 1);
     const ds::FourierCurve curve = LearnFourier(demos, {.harmonics = 20, .gain = 20.0});
     const MotionReport r = EvaluateMotion(curve, demos, {.perturbation = 0.03, .starts = 6});
-    for (const double e : r.rmse) EXPECT_LT(e, 0.005) << MotionKindName(kind);
-    EXPECT_LT(r.path_distance_max, 0.006) << MotionKindName(kind);
-    EXPECT_EQ(r.diverged, 0);
-    EXPECT_NEAR(r.period, r.demo_period, 0.01 * r.demo_period) << MotionKindName(kind);
+    for (const double e : r.rmse) EXPECT_LT(e, 0.005) << m.name;
+    EXPECT_LT(r.path_distance_max, 0.006) << m.name;
+    EXPECT_EQ(r.diverged, 0) << m.name;
+    EXPECT_NEAR(r.period, r.demo_period, 0.01 * r.demo_period) << m.name;
   }
 }
 
 TEST(LearnFourier, ReportPlotAndModelFile) {
-  const auto demos = GenerateDemonstrations(MotionKind::kWipeRight, 2, 5);
+  const auto demos = GenerateDemonstrations(test::ExamplePattern("wipe_right"), 2, 5);
   const ds::FourierCurve curve = LearnFourier(demos, {.harmonics = 12});
   const MotionReport r = EvaluateMotion(curve, demos, {.starts = 3, .periods = 2});
   const std::string text = FormatReport(r);

@@ -9,13 +9,14 @@
 
 #include "rtlplan/ds/motion_model.h"
 #include "rtlplan/learn/evaluate.h"
+#include "example_patterns.h"
 #include "rtlplan/learn/synthetic.h"
 
 namespace rtlplan::learn {
 namespace {
 
 TEST(NodeTrainer, ShortTrainingLowersTheLossAndTracksTheDemo) {
-  const auto demos = GenerateDemonstrations(MotionKind::kWipeLeft, 1, 3);
+  const auto demos = GenerateDemonstrations(test::ExamplePattern("wipe_left"), 1, 3);
   NodeTrainOptions o;
   o.phases = {{8, 150, 3e-3}};
   o.check_every = 25;
@@ -45,7 +46,7 @@ TEST(NodeTrainer, FullRecipeMeetsTheTargets) {
   if (std::getenv("RTLPLAN_FULL_TRAINING") == nullptr)
     GTEST_SKIP() << "set RTLPLAN_FULL_TRAINING=1";
   if (!NodeTrainerAvailable()) GTEST_SKIP() << "built without libtorch";
-  const auto demos = GenerateDemonstrations(MotionKind::kWipeLeft, 3, 1);
+  const auto demos = GenerateDemonstrations(test::ExamplePattern("wipe_left"), 3, 1);
   const auto r = TrainNode(demos, NodeTrainOptions{});
   ASSERT_TRUE(r.ok()) << r.diagnostics()[0].message;
   double duration = 0;

@@ -1,35 +1,40 @@
-// The synthetic demonstrations: deterministic, one closed period each, human-like
-// variation of the right size, on the surfaces they belong to.
+// The synthetic demonstrations of the example recipes: deterministic, one closed
+// period each, human-like variation of the right size, on the surfaces they belong to.
 #include "rtlplan/learn/synthetic.h"
 
 #include <gtest/gtest.h>
 
+#include <numbers>
+
+#include "example_patterns.h"
 #include "rtlplan/testing/testing.h"
 
 namespace rtlplan::learn {
 namespace {
 
 TEST(Synthetic, DemosAreDeterministicClosedAndVaried) {
-  for (const MotionKind kind : AllMotionKinds()) {
-    const auto a = GenerateDemonstrations(kind, 3, 42);
-    const auto b = GenerateDemonstrations(kind, 3, 42);
-    const auto c = GenerateDemonstrations(kind, 3, 43);
+  const std::vector<MotionPattern> patterns = test::ExamplePatterns();
+  ASSERT_EQ(patterns.size(), 6u);
+  for (const MotionPattern& m : patterns) {
+    const auto a = GenerateDemonstrations(m, 3, 42);
+    const auto b = GenerateDemonstrations(m, 3, 42);
+    const auto c = GenerateDemonstrations(m, 3, 43);
     ASSERT_EQ(a.size(), 3u);
-    EXPECT_EQ(ParseMotionKind(MotionKindName(kind)), kind);
     for (std::size_t d = 0; d < 3; ++d) {
       ASSERT_EQ(a[d].position.size(), 200u);
+      EXPECT_EQ(a[d].source, m.name + "#" + std::to_string(d));
       EXPECT_EQ(a[d].position, b[d].position);  // same seed, same demo
+      EXPECT_EQ(a[d].duration, b[d].duration);
       EXPECT_NE(a[d].position, c[d].position);  // another seed, another demo
-      EXPECT_NEAR(a[d].duration, NominalDuration(kind), 0.15 * NominalDuration(kind));
+      EXPECT_NEAR(a[d].duration, m.duration, 0.15 * m.duration);
       // Closed: the last sample within a few mm of the first (tremor and offset only).
-      EXPECT_LT((a[d].position.back() - a[d].position.front()).norm(), 0.004)
-          << MotionKindName(kind);
+      EXPECT_LT((a[d].position.back() - a[d].position.front()).norm(), 0.004) << m.name;
       // Near the nominal path everywhere (warp, offset, scale, tremor: < 2 cm).
       double worst = 0;
       for (int i = 0; i < 200; ++i)
-        worst = std::max(worst, (a[d].position[i] - NominalPath(kind, i / 199.0)).norm());
-      EXPECT_LT(worst, 0.02) << MotionKindName(kind);
-      EXPECT_GT(worst, 0.0002) << MotionKindName(kind);  // not a copy of the nominal path
+        worst = std::max(worst, (a[d].position[i] - NominalPath(m, i / 199.0)).norm());
+      EXPECT_LT(worst, 0.02) << m.name;
+      EXPECT_GT(worst, 0.0002) << m.name;  // not a copy of the nominal path
     }
     // Demos of the same motion differ from each other by millimetres, not centimetres.
     double spread = 0;
@@ -38,11 +43,35 @@ TEST(Synthetic, DemosAreDeterministicClosedAndVaried) {
     EXPECT_GT(spread, 0.0005);
     EXPECT_LT(spread, 0.03);
   }
-  RTLPLAN_EXPECT_THROW_MESSAGE(ParseMotionKind("juggle"), std::invalid_argument, "unknown motion 'juggle' (known:");
+}
+
+// The seed of a motion's draws mixes the caller's seed with the FNV-1a hash of its
+// name: the same name and seed give the same demos, another name or seed others.
+TEST(Synthetic, SeedMixesTheNameByFnv1a) {
+  // The published FNV-1a 64-bit test vectors.
+  EXPECT_EQ(Fnv1a64(""), 0xcbf29ce484222325ULL);
+  EXPECT_EQ(Fnv1a64("a"), 0xaf63dc4c8601ec8cULL);
+  EXPECT_EQ(Fnv1a64("foobar"), 0x85944171f73967e8ULL);
+  EXPECT_EQ(DemoSeed("wipe_left", 1), DemoSeed("wipe_left", 1));
+  EXPECT_NE(DemoSeed("wipe_left", 1), DemoSeed("wipe_left", 2));
+  EXPECT_NE(DemoSeed("wipe_left", 1), DemoSeed("wipe_right", 1));
+  // SplitMix64(SplitMix64(1) ^ Fnv1a64("wipe_left")), computed apart (Python), so that
+  // a change of the mixing (which would change every demo) is seen.
+  EXPECT_EQ(DemoSeed("wipe_left", 1), 0xa83d3be6e4c939a8ULL);
+
+  // The same path under two names: other noise, the same shape.
+  MotionPattern a = test::ExamplePattern("wipe_stain");
+  MotionPattern b = a;
+  b.name = "wipe_stain_copy";
+  const auto da = GenerateDemonstrations(a, 2, 7), db = GenerateDemonstrations(b, 2, 7);
+  const auto da2 = GenerateDemonstrations(a, 2, 7);
+  EXPECT_EQ(da[1].position, da2[1].position);
+  EXPECT_NE(da[0].position, db[0].position);
+  EXPECT_EQ(db[0].source, "wipe_stain_copy#0");
 }
 
 TEST(Synthetic, BoardWipingIsInContactThenLifted) {
-  const auto demos = GenerateDemonstrations(MotionKind::kWipeLeft, 1, 7);
+  const auto demos = GenerateDemonstrations(test::ExamplePattern("wipe_left"), 1, 7);
   int contact = 0, lifted = 0;
   for (const Vec3& p : demos[0].position) {
     EXPECT_LT(p.y(), 0.0);  // the left half of the board
@@ -51,6 +80,64 @@ TEST(Synthetic, BoardWipingIsInContactThenLifted) {
   }
   EXPECT_GT(contact, 90);
   EXPECT_GT(lifted, 30);
+}
+
+TEST(Synthetic, WrapStaysAtTheRadiusInContact) {
+  const MotionPattern legs = test::ExamplePattern("legs");
+  const WrapShape& w = std::get<WrapShape>(legs.shape);
+  // The axis runs along y through (0.42, ·, 0.15); in the contact half the pad is on
+  // the cylinder, in the return half off it by lift·Lift(φ).
+  for (int i = 0; i <= 1000; ++i) {
+    const double phi = 2 * std::numbers::pi * i / 1000.0;
+    const Vec3 p = PatternPoint(legs, phi);
+    const double r = std::hypot(p.x() - 0.42, p.z() - 0.15);
+    const double lift = std::pow(std::max(0.0, -std::sin(phi)), 2);
+    EXPECT_NEAR(r, w.radius + w.lift * lift, 1e-12) << phi;
+  }
+}
+
+// A stir is strokes with n = 1, S = (r, 0, 0), Tr = (0, r, 0) and lift 0: a circle
+// (the header's claim).
+TEST(Synthetic, StrokesWithOneStrokeAndEqualTravelMakeACircle) {
+  MotionPattern stir;
+  stir.name = "stir";
+  stir.duration = 4.0;
+  StrokesShape s;
+  s.center = Vec3(0.5, 0.1, 0.05);
+  s.stroke = Vec3(0.04, 0, 0);
+  s.travel = Vec3(0, 0.04, 0);
+  s.count = 1;
+  stir.shape = s;
+  for (int i = 0; i <= 360; ++i) {
+    const double phi = 2 * std::numbers::pi * i / 360.0;
+    const Vec3 p = PatternPoint(stir, phi);
+    EXPECT_NEAR((p - s.center).norm(), 0.04, 1e-12);
+    EXPECT_NEAR(p.x(), 0.5 + 0.04 * std::sin(phi), 1e-12);
+    EXPECT_NEAR(p.y(), 0.1 - 0.04 * std::cos(phi), 1e-12);
+  }
+  EXPECT_EQ(GenerateDemonstrations(stir, 1, 3)[0].position.size(), 200u);
+}
+
+TEST(Synthetic, RefusesPatternsOutsideItsBounds) {
+  MotionPattern m = test::ExamplePattern("hands");
+  RTLPLAN_EXPECT_THROW_MESSAGE(GenerateDemonstrations(m, 0, 1), std::invalid_argument,
+                               "count >= 1, samples >= 2");
+  MotionPattern slow = m;
+  slow.duration = 601;
+  RTLPLAN_EXPECT_THROW_MESSAGE(GenerateDemonstrations(slow, 1, 1), std::invalid_argument,
+                               "m.duration = 601");
+  MotionPattern skew = m;
+  std::get<WrapShape>(skew.shape).side = Vec3(0.6, 0.8, 0.0);  // unit, but not ⊥ travel (x)
+  RTLPLAN_EXPECT_THROW_MESSAGE(GenerateDemonstrations(skew, 1, 1), std::invalid_argument,
+                               "Perpendicular(w.side, w.travel)");
+  MotionPattern longer = m;
+  std::get<WrapShape>(longer.shape).up = Vec3(0, 0, 2);
+  RTLPLAN_EXPECT_THROW_MESSAGE(GenerateDemonstrations(longer, 1, 1), std::invalid_argument,
+                               "Unit(w.up)");
+  MotionPattern many = test::ExamplePattern("back");
+  std::get<StrokesShape>(many.shape).count = 21;
+  RTLPLAN_EXPECT_THROW_MESSAGE(GenerateDemonstrations(many, 1, 1), std::invalid_argument,
+                               "g->count = 21");
 }
 
 }  // namespace

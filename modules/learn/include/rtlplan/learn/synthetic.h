@@ -1,50 +1,120 @@
 #pragma once
 /// @file
-/// Human-like synthetic demonstrations of the paper's motions, so that examples and
-/// tests learn from data we may ship (the authors' files carry no licence,
-/// reference/formats.md).
+/// Human-like synthetic demonstrations of a motion pattern given as data, so that
+/// examples and tests learn from data we may ship (the authors' files carry no
+/// licence, reference/formats.md) and any lab can make demos of its own task
+/// without C++: the patterns come from a recipe file (demo_recipe.h).
 ///
-/// Each kind is one closed period of a smooth path in the robot base frame (m),
-/// shaped after the authors' demos (reference/formats.md §2.3): on a flat board at
-/// z = 0.02 (x 0.26–0.62 m), the left half y < 0 and the right half y > 0, wiping in
-/// three zig-zag strokes in contact and returning lifted through the air; a 6 cm
-/// stain wiped the same way in short strokes; and on a mannequin, the legs and hands
-/// (cylinders the pad wraps around on the way out, lifted 6 cm on the way back) and
-/// the back (a curved surface, strokes up in contact and back down lifted).
-/// No path crosses itself: a field of position alone (a Neural ODE, a phase curve)
-/// cannot follow a self-crossing loop, and a lifted return keeps the strokes apart.
+/// A pattern is one closed period of a smooth path in the robot base frame (m),
+/// with φ ∈ [0, 2π] its phase and Lift(φ) = max(0, −sin φ)², which is 0 in the
+/// first half (φ ∈ [0, π], in contact) and a C¹ bump in the second (the return).
+/// Two shapes:
+///
+/// - strokes: n back-and-forth strokes while travelling across, then back lifted,
+///       q(φ) = c + sin(nφ)·S − cos(φ)·Tr
+///       p(φ) = q + ẑ·(lift·Lift(φ) + kx·(q_x − c_x)² + ky·(q_y − c_y)²)
+///   with c the centre, S the stroke vector (half the stroke, and its direction),
+///   Tr the travel vector (half the way across), and [kx, ky] the curvature of the
+///   surface the strokes run on (z follows it; 0 for a flat surface). A closed
+///   circle of radius r (a stir) is strokes with n = 1, S = (r, 0, 0),
+///   Tr = (0, r, 0) and lift 0: p = c + r·(sin φ, −cos φ, 0). No separate kind.
+/// - wrap: around a cylinder (a limb) whose axis runs along Tr through c, the pad
+///   swinging round it n times on the way out and lifted off it on the way back,
+///       θ = sweep·sin(nφ),  r = radius + lift·Lift(φ),
+///       p(φ) = c − cos(φ)·Tr + r·(sin θ·side + cos θ·up)
+///   where side and up are unit vectors, perpendicular to each other and to Tr:
+///   only then is r the pad's distance from the axis, so that the contact half
+///   stays on the surface of radius `radius` (a side with a component along Tr
+///   would push the pad into the limb or off it as θ changes). With Tr = 0 the
+///   pad swings on the spot round the axis side × up.
+///
+/// A field of position alone (a Neural ODE, a phase curve) cannot follow a
+/// self-crossing loop: a pattern should not cross itself (a lifted return keeps the
+/// strokes apart). That is the recipe author's part; it is not checked.
 ///
 /// A person demonstrating is not a machine, so each demo gets
-/// - its own duration (±5 %), a smooth timing warp (phase off by up to 0.01 rad) and
-///   ±3 ms jitter of the sample times;
-/// - a small offset and scale of the whole path (1 mm, 0.5 % rms);
-/// - tremor: a few sinusoids at 7–12 Hz of ~0.4 mm, plus 0.15 mm sensor noise.
-/// The same seed gives the same demos.
-/// Allocates: yes.  Throws: std::invalid_argument on an unknown kind name.
+/// - its own duration (±5 %, clamped to ±15 %), a smooth timing warp (phase off by
+///   up to 0.01 rad) and ±3 ms jitter of the sample times;
+/// - a small offset and scale of the whole path in the horizontal plane about its
+///   centroid (1 mm, 0.5 % rms), so that surfaces keep their height;
+/// - tremor: three sinusoids per axis at 7–12 Hz, ~0.4 mm together, plus 0.15 mm
+///   sensor noise.
+///
+/// Reproducible: the random draws of a motion come from a 64-bit Mersenne Twister
+/// seeded with `DemoSeed(name, seed)` (the caller's seed mixed with the FNV-1a hash
+/// of the motion's name) and turned into uniform and normal numbers by our own
+/// code, not by std:: distributions (whose algorithms differ between standard
+/// libraries). The same name and seed thus give the same draws on any machine, and
+/// the same demos up to the last-bit rounding of the platform's sin, cos and log.
+/// These demos differ from those of the previous generator (a fixed list of
+/// motions, each seeded by its place in the list): the CSVs shipped in
+/// examples/demos came from that one, so regenerating them gives other noise.
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <variant>
 #include <vector>
 
+#include "rtlplan/core/math.h"
 #include "rtlplan/ds/demonstration.h"
 
 namespace rtlplan::learn {
 
-enum class MotionKind { kWipeLeft, kWipeRight, kWipeStain, kLegs, kHands, kBack };
+/// Back-and-forth strokes across a (possibly curved) surface; see the file comment.
+struct StrokesShape {
+  Vec3 center = Vec3::Zero();  ///< c, m
+  Vec3 stroke = Vec3::Zero();  ///< S: half a stroke and its direction, m
+  int count = 1;               ///< n: strokes per period, 1..kMaxPatternCount
+  Vec3 travel = Vec3::Zero();  ///< Tr: half the way across and its direction, m
+  double lift = 0.0;           ///< height of the lifted return, m (>= 0)
+  double curvature_x = 0.0;    ///< kx: z += kx (x − c_x)², 1/m
+  double curvature_y = 0.0;    ///< ky: z += ky (y − c_y)², 1/m
+};
 
-/// "wipe_left", "wipe_right", "wipe_stain", "legs", "hands", "back".
-std::string_view MotionKindName(MotionKind kind) noexcept;
-/// @throws std::invalid_argument naming the known kinds.
-MotionKind ParseMotionKind(std::string_view name);
-/// Every kind, in declaration order.
-std::vector<MotionKind> AllMotionKinds();
+/// Wrapping around a cylinder whose axis runs along `travel`; see the file comment.
+struct WrapShape {
+  Vec3 center = Vec3::Zero();   ///< c: a point of the axis, m
+  Vec3 travel = Vec3::Zero();   ///< Tr: half the way along the axis, m
+  Vec3 side = Vec3::UnitX();    ///< unit, ⊥ up and ⊥ Tr: where θ = π/2 points
+  Vec3 up = Vec3::UnitZ();      ///< unit, ⊥ side and ⊥ Tr: where θ = 0 points
+  double radius = 0.05;         ///< of the cylinder, m (> 0)
+  double sweep = 0.5;           ///< half the angle swept round it, rad, [0, π]
+  int count = 1;                ///< n: swings per period, 1..kMaxPatternCount
+  double lift = 0.0;            ///< radial lift of the return, m (>= 0)
+};
 
-/// The nominal (noise-free) path at normalised time s ∈ [0, 1], and its period T.
-Vec3 NominalPath(MotionKind kind, double s) noexcept;
-double NominalDuration(MotionKind kind) noexcept;
+/// One motion to demonstrate: a name (the demos' file names), its period and its path.
+struct MotionPattern {
+  std::string name;                            ///< [A-Za-z0-9_-], 1 to 64 characters
+  double duration = 10.0;                      ///< T, s, in (0, kMaxPatternDuration]
+  std::variant<StrokesShape, WrapShape> shape;  ///< the path
+};
 
-/// `count` demos of `samples` points each, uniform in normalised time.
-std::vector<ds::Demonstration> GenerateDemonstrations(MotionKind kind, int count,
+inline constexpr int kMaxPatternCount = 20;            ///< strokes or swings per period
+inline constexpr double kMaxPatternDuration = 600.0;   ///< s
+
+/// The noise-free path at phase φ (any real; 2π-periodic). Allocates: no.
+Vec3 PatternPoint(const MotionPattern& pattern, double phi) noexcept;
+
+/// The noise-free path at normalised time s ∈ [0, 1]: PatternPoint(2π s).
+Vec3 NominalPath(const MotionPattern& pattern, double s) noexcept;
+
+/// 64-bit FNV-1a of the bytes of `text` (offset basis 14695981039346656037,
+/// prime 1099511628211): a hash that is the same on every machine.
+std::uint64_t Fnv1a64(std::string_view text) noexcept;
+
+/// The seed of a motion's random draws: `seed` and Fnv1a64(name), mixed by SplitMix64.
+std::uint64_t DemoSeed(std::string_view name, std::uint64_t seed) noexcept;
+
+/// `count` demos of `samples` points each, uniform in normalised time, with the
+/// noise model of the file comment; demo d's source is "<name>#d".
+/// Allocates: yes.
+/// @throws std::invalid_argument for count < 1, samples < 2, or a pattern outside
+///   the bounds above (what LoadDemoRecipes guarantees): a duration not in
+///   (0, kMaxPatternDuration], a count not in 1..kMaxPatternCount, a value that is
+///   not finite, a negative lift, a radius <= 0, a sweep outside [0, π], or wrap
+///   vectors that are not unit and perpendicular as required.
+std::vector<ds::Demonstration> GenerateDemonstrations(const MotionPattern& pattern, int count,
                                                       std::uint64_t seed, int samples = 200);
 
 }  // namespace rtlplan::learn
