@@ -1,7 +1,7 @@
 #pragma once
-// Shared shape of rtlplan's benchmarks (STYLE §8): warm up, then time every call
+// Shared shape of rtlplan's benchmarks (docs/style.md §6): warm up, then time every call
 // and report p50, p99 and worst per call and allocations per call, next to the
-// budget from DESIGN.md §4.
+// budget from docs/architecture.md §8.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -16,7 +16,7 @@
 
 namespace rtlplan::bench {
 
-/// Times `op` once per iteration; `budget_us` is the DESIGN.md budget (0: none).
+/// Times `op` once per iteration; `budget_us` is the budget of docs/architecture.md §8 (0: none).
 template <class Op>
 void TimePerCall(benchmark::State& state, Op&& op, double budget_us) {
   for (int i = 0; i < 3; ++i) op();  // warm-up: caches, lazy tables

@@ -1,4 +1,4 @@
-// Parse + simplify of the paper's specs. DESIGN §4 gives LTL -> BA 50 ms in all; the
+// Parse + simplify of the paper's specs. docs/architecture.md §8 gives LTL -> BA 50 ms in all; the
 // front end's share here is 2 % of that (1 ms), and it should take microseconds.
 #include "bench_util.h"
 #include "rtlplan/logic/parser.h"

@@ -1,5 +1,5 @@
-// One motion step: f̂(x), target selection, the QP, mixing (DESIGN §4: <= 3 µs median,
-// zero allocations).
+// One motion step: f̂(x), target selection, the QP, mixing (docs/architecture.md §8: <= 3 µs
+// median, zero allocations).
 #include <numbers>
 
 #include "bench_util.h"

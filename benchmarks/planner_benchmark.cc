@@ -1,4 +1,4 @@
-// Task planner tick (DESIGN §4: <= 1 µs median per tick, replan included; the
+// Task planner tick (docs/architecture.md §8: <= 1 µs median per tick, replan included; the
 // authors' Python takes 9-23 ms per replan).
 #include "bench_util.h"
 #include "rtlplan/automata/translate.h"

@@ -1,6 +1,6 @@
-// The QP solver on the six instance classes of reference/qp.md (DESIGN §4: one QP
+// The QP solver on the six instance classes of docs/qp.md §3 (docs/architecture.md §8: one QP
 // (8)/(9) <= 0.3 µs median, <= 1 µs p99). The instances are the closed-loop sets
-// of reference/qp.md regenerated from their seeds (modules/qp/test/qp_instances.h):
+// of docs/qp.md §3 regenerated from their seeds (modules/qp/test/qp_instances.h):
 // 50 episodes of 200 consecutive 1 kHz ticks per set, so warm starts mean
 // something. Timed: loading the tick's data into the solver plus solving.
 #include <algorithm>

@@ -1,4 +1,4 @@
-// A whole 60 s episode of each scenario (DESIGN §4: kinematic plant >= 500x real
+// A whole 60 s episode of each scenario (docs/architecture.md §8: kinematic plant >= 500x real
 // time, MuJoCo >= 20x). Reported: wall time per episode and the real-time factor.
 #include <benchmark/benchmark.h>
 

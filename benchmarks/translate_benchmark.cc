@@ -1,5 +1,5 @@
-// LTL -> Büchi translation (DESIGN §4: paper specs <= 50 ms). Issue 18's budgets: each set
-// faster than Spot 2.12's recorded total (dac55 0.1 s, rand300 0.23 s, rand500 1.5 s), no
+// LTL -> Büchi translation (docs/architecture.md §8: paper specs <= 50 ms). Issue 18's budgets:
+// each set faster than Spot 2.12's recorded total (dac55 0.1 s, rand300 0.23 s, rand500 1.5 s), no
 // formula over 1 s, and on rand500 every formula within 2x Spot's recorded time + 5 ms.
 //
 // `translate_benchmark --report[=per_formula.tsv]` prints instead the size record of every

@@ -30,6 +30,13 @@ add_test(NAME packaging.consumer_builds_against_install
 set_tests_properties(packaging.consumer_builds_against_install PROPERTIES LABELS integration
   TIMEOUT 300)
 
+# The documentation's references resolve: no file cites a note that is not in the
+# repository, and every relative link of README.md and docs/*.md finds its file and heading.
+add_test(NAME docs.references_resolve
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.cmake)
+set_tests_properties(docs.references_resolve PROPERTIES LABELS unit TIMEOUT 60)
+
 # Command-line transcripts, compared with golden files.
 if(RTLPLAN_BUILD_APPS)
   file(GLOB cli_cases CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cmd)

@@ -1,5 +1,5 @@
 # The live dashboard: an HTTP server (cpp-httplib) for the page built with npm from
-# its lockfile. Only this target includes the HTTP library (DESIGN.md §2).
+# its lockfile. Only this target includes the HTTP library (docs/architecture.md §1).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(nlohmann_json REQUIRED)

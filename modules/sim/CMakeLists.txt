@@ -3,7 +3,7 @@
 find_package(mujoco 2.2 QUIET)
 if(mujoco_FOUND)
   # Debian 12's mujocoConfig lists qhull's include folder, which libmujoco-dev does
-  # not depend on (reference/sim.md §1.1): drop it.
+  # not depend on: drop it.
   get_target_property(_mj_inc mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
   list(FILTER _mj_inc EXCLUDE REGEX "libqhull_r")
   set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mj_inc}")

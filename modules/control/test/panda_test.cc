@@ -11,7 +11,7 @@ namespace rtlplan::control {
 namespace {
 
 TEST(Panda, ReadyPoseMatchesTheReference) {
-  // reference/sim.md §1.2: flange (0.307, 0, 0.590), hand TCP (0.307, 0, 0.487) pointing down.
+  // docs/robot.md §1: flange (0.307, 0, 0.590), hand TCP (0.307, 0, 0.487) pointing down.
   const PandaModel panda(0.1034);
   const PandaPose p = panda.Kinematics(PandaReadyPose());
   EXPECT_LT((p.flange - Vec3(0.307, 0, 0.590)).norm(), 1.5e-3);

@@ -103,7 +103,7 @@ Demos Finish(std::vector<Demonstration> demos, const DemoOptions& options) {
   return demos;
 }
 
-// The authors' npy pair (reference/formats.md §2).
+// The authors' npy pair (docs/formats.md §2).
 Demos LoadAuthorsNpy(const std::string& path, const DemoOptions& options) {
   Result<std::vector<NpyArray>> read = ReadNpyFile(path);
   if (!read.ok()) return Demos::Failure(read.diagnostics());

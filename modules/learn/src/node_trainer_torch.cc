@@ -12,7 +12,7 @@ namespace rtlplan::learn {
 namespace {
 
 // One thread for OpenBLAS too, whichever BLAS libtorch picked up: through dlsym, so
-// that no BLAS is linked by us (reference/learn.md §2.1: 2 threads on 2 cores made
+// that no BLAS is linked by us (docs/learning.md §2: 2 threads on 2 cores made
 // an iteration 12× slower).
 void SingleThreaded() {
   torch::set_num_threads(1);

@@ -168,7 +168,7 @@ TEST(DenseQpProperty, MoreRowsThanVariables) {
   EXPECT_GT(full, run.count() / 10);
 }
 
-// The closed-loop sets of reference/qp.md (the benchmark's instances): every
+// The closed-loop sets of docs/qp.md §3 (the benchmark's instances): every
 // instance solved, optimal to 1e-9, and the warm-started answer equal to the cold.
 TEST(DenseQpProperty, ClosedLoopSetsAreSolvedExactly) {
   for (const char set : {'0', 'a', 'b', 'c', 'd', 'e'}) {

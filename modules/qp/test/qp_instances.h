@@ -1,5 +1,5 @@
 #pragma once
-// The six closed-loop instance sets of reference/qp.md, regenerated from seeds:
+// The six closed-loop instance sets of docs/qp.md §3, regenerated from seeds:
 // each set is 50 episodes × 200 consecutive 1 kHz ticks of a simulated controller
 // (x ← x + dt·(f + v*)), so consecutive QPs are correlated as a controller's are.
 //

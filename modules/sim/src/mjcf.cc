@@ -8,7 +8,7 @@ namespace rtlplan::sim {
 
 namespace {
 
-// Gaz et al. 2019 (reference/sim.md §2.3): mass, COM, and inertia about the COM in
+// Gaz et al. 2019 (docs/robot.md §2): mass, COM, and inertia about the COM in
 // link axes, in MJCF's fullinertia order ixx iyy izz ixy ixz iyz.
 struct Inertial {
   double m, c[3], i[6];

@@ -4,7 +4,7 @@
 ///
 /// `PassiveDsController`: the passive-DS impedance controller of Kronander and
 /// Billard (the paper's [28]), as the authors run it on the Panda
-/// (reference/sim.md §2.6b/c):
+/// (docs/robot.md §3):
 ///
 ///     F_lin = D(v_d) (v_d − ẋ),   D = Q diag(λ0, λ1, λ1) Qᵀ,  Q e1 = v_d / |v_d|
 ///     F_rot = K_r rotvec(R_d Rᵀ) − D_r ω                (orientation held, tool down)

@@ -2,7 +2,7 @@
 /// @file
 /// The Franka Emika Panda: kinematics from Franka's modified DH table (Craig's
 /// convention, each row ^{i−1}T_i = Rx(α)·Tx(a)·Rz(θ)·Tz(d)), the limits of the
-/// Franka documentation, and a tool on the flange (reference/sim.md §2).
+/// Franka documentation, and a tool on the flange (docs/robot.md §1).
 ///
 /// The tool is mounted as the Franka Hand is, rotated −π/4 about the flange z axis,
 /// with its tool centre point (the wiping pad's face) `tool_length` along that axis.

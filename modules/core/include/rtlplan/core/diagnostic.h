@@ -5,7 +5,7 @@
 ///
 /// Parsers never throw and never print. They return a list of `Diagnostic`s,
 /// and the caller renders them, for example with `Render`, which prints the
-/// offending source line with a caret under the column (STYLE §5):
+/// offending source line with a caret under the column (docs/style.md §2):
 ///
 ///     <spec>:1:37: error: expected ')' to close the '(' at column 21
 ///       G (hot -> stir) & G (!hot -> F press

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Checks for the three error situations of STYLE §5.
+/// Checks for the three error situations of docs/style.md §2.
 ///
 /// - `RTLPLAN_THROW_UNLESS(cond, values...)`: bad arguments at setup. Throws
 ///   `std::invalid_argument` whose message names the function, the condition

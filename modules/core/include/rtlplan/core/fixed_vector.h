@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// `FixedVector<T, N>`: a vector with inline storage for at most N elements,
-/// for the real-time paths (STYLE §6), where `std::vector::push_back` is banned.
+/// for the real-time paths (docs/style.md §4), where `std::vector::push_back` is banned.
 ///
 /// Capacity is fixed at compile time; size changes at run time. `push_back`
 /// past capacity is a programming error caught by RTLPLAN_DEMAND (it would

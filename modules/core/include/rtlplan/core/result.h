@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// `Result<T>`: the answer of a function that reads text from outside: a value
-/// when it could build one, plus every diagnostic it found (STYLE §5).
+/// when it could build one, plus every diagnostic it found (docs/style.md §2).
 ///
 /// A result can hold a value and warnings at once; `ok()` means "a value and
 /// no errors". Parsers that recover may also return a best-effort value next

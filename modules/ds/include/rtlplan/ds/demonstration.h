@@ -2,7 +2,7 @@
 /// @file
 /// Demonstrations of a motion, from the three file formats users have:
 ///
-/// - the authors' `.npy` streams (reference/formats.md §2): `trajectory_data_<task>_orig.npy`
+/// - the authors' `.npy` streams (docs/formats.md §2): `trajectory_data_<task>_orig.npy`
 ///   holds positions in metres and w-first quaternions, (D, 1, N, 7); its companion
 ///   `trajectory_data_<task>.npy` holds 1/T per demo (record 3) and the min–max box
 ///   (record 4). Either file may be given: the `_orig` one reads T from the companion

@@ -1,13 +1,13 @@
 #pragma once
 /// @file
 /// The learned vector field of a nominal motion: a tanh MLP, evaluated in float in
-/// the 1 kHz loop (reference/learn.md §3: float, because Eigen vectorises tanh for
+/// the 1 kHz loop (docs/learning.md §6: float, because Eigen vectorises tanh for
 /// float only; outputs differ from double by ~1e-6 m per normalised time).
 ///
 ///     h_1 = tanh(W_0 x + b_0), …, h_k = tanh(W_{k-1} h_{k-1} + b_{k-1}),  y = W_k h_k + b_k
 ///
 /// Weights are (out, in), applied as W·x + b, no activation on the output layer: the
-/// layout of the authors' `.eqx` files (an `equinox.nn.MLP`, reference/formats.md §3),
+/// layout of the authors' `.eqx` files (an `equinox.nn.MLP`, docs/formats.md §4),
 /// read from an `.npy` stream W0, b0, …, Wk, bk. Input: position in m (base frame);
 /// output: dx/ds in m per unit of normalised time s = t/T.
 ///

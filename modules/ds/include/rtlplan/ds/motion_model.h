@@ -6,7 +6,7 @@
 /// dx/ds per normalised time s = t/T, so the field is f̂(x) = mlp(x) / T in m/s, and
 /// the reference x*(s_j) is an RK4 rollout of that field from the demo's first point
 /// over one period (what the authors store in `trajectory_ref_<i>.npy`, done with an
-/// accurate integrator, reference/learn.md §2.5). It implements `NominalMotion`, so the
+/// accurate integrator, docs/learning.md §5). It implements `NominalMotion`, so the
 /// motion planner uses it exactly like a primitive.
 ///
 /// A model on disk is two files side by side:

@@ -11,7 +11,7 @@
 ///   a phase φ uniform in time (period T), fitted by least squares to a closed path
 ///   or a demonstration, and the field f̂(x) = ω x_d'(φ(x)) + k (x_d(φ(x)) − x),
 ///   φ(x) the phase of the closest point: a stable limit cycle by construction
-///   (reference/learn.md §6). The learned models of the learning issue implement
+///   (docs/learning.md §7). The learned models of the learning issue implement
 ///   the same interface.
 ///
 /// Positions in m, velocities in m/s, times in s.
@@ -31,7 +31,7 @@ struct Reference {
   std::vector<Vec3> velocity;  ///< ẋ*(s_j), m/s
   bool periodic = false;       ///< wrap around at the end (else hold the last sample)
   double period = 0.0;         ///< s, for periodic references
-  int look_ahead = 0;          ///< samples ahead of the closest one (reference/learn.md §2.4)
+  int look_ahead = 0;          ///< samples ahead of the closest one (docs/learning.md §4)
 };
 
 class NominalMotion {

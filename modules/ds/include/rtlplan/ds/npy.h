@@ -2,7 +2,7 @@
 /// @file
 /// Streams of NumPy `.npy` v1.0 records written back to back in one file: the
 /// container of the authors' demonstrations (`trajectory_data_*.npy`) and trained
-/// models (`*.eqx`, `equinox.tree_serialise_leaves`), reference/formats.md §1.
+/// models (`*.eqx`, `equinox.tree_serialise_leaves`), docs/formats.md §1.
 ///
 /// Each record: the magic `\x93NUMPY`, version 1.0, a little-endian uint16 header
 /// length, an ASCII dict `{'descr': '<f4', 'fortran_order': False, 'shape': (…), }`,

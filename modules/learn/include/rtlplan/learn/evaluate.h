@@ -1,8 +1,8 @@
 #pragma once
 /// @file
-/// Learning a periodic nominal motion without a network (reference/learn.md §6: a
+/// Learning a periodic nominal motion without a network (docs/learning.md §7: a
 /// Fourier curve with a phase), and judging any learned motion against its
-/// demonstrations the way reference/learn.md §2.3 does:
+/// demonstrations the way docs/learning.md §3 describes:
 ///
 /// - RMSE of a one-period rollout of the field from each demo's first point against
 ///   that demo, time-aligned (sample i at t = i/(N−1)·T of the model);
@@ -23,7 +23,7 @@
 namespace rtlplan::learn {
 
 struct FourierLearnOptions {
-  int harmonics = 20;  ///< H (reference/learn.md §6: 1.15 mm fit on wiping_left at 20)
+  int harmonics = 20;  ///< H (docs/learning.md §7: 1.15 mm fit on wiping_left at 20)
   double gain = 20.0;  ///< k, 1/s
   int look_ahead = 0;  ///< samples, for target selection
 };

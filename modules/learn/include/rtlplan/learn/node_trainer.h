@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Neural-ODE training of a nominal motion (paper §IV-B.1, its ref. [24]), with the
-/// recipe of reference/learn.md §2.2 rather than the authors' single shooting:
+/// recipe of docs/learning.md §2 rather than the authors' single shooting:
 ///
 /// - model: the authors' MLP (3 → 64 → 64 → 64 → 3, tanh, orthogonal weights)
 ///   wrapped as f(x) = s_out ⊙ g((x − μ) ⊘ s_in), μ and s_in the mean and spread of
@@ -43,7 +43,7 @@ struct NodeTrainOptions {
   int hidden_layers = 3;  ///< tanh layers
   std::vector<NodePhase> phases = {{8, 1000, 3e-3}, {30, 500, 2e-3}};
   int batch = 200;           ///< start samples per iteration (plus as many pushed)
-  double push_sigma = 0.01;  ///< σ, m (learn.md used 2 cm on one demo; 1 cm fits 3 demos closer)
+  double push_sigma = 0.01;  ///< σ, m (2 cm on one demo in docs/learning.md §2; 1 cm fits 3 closer)
   double push_decay = 20.0;  ///< λ, per normalised time
   double gradient_clip = 1.0;
   int check_every = 25;  ///< iterations between checkpoint rollouts

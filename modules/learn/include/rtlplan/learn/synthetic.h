@@ -2,10 +2,10 @@
 /// @file
 /// Human-like synthetic demonstrations of the paper's motions, so that examples and
 /// tests learn from data we may ship (the authors' files carry no licence,
-/// reference/formats.md).
+/// docs/formats.md).
 ///
 /// Each kind is one closed period of a smooth path in the robot base frame (m),
-/// shaped after the authors' demos (reference/formats.md §2.3): on a flat board at
+/// shaped after the authors' demos (docs/formats.md §2.3): on a flat board at
 /// z = 0.02 (x 0.26–0.62 m), the left half y < 0 and the right half y > 0, wiping in
 /// three zig-zag strokes in contact and returning lifted through the air; a 6 cm
 /// stain wiped the same way in short strokes; and on a mannequin, the legs and hands

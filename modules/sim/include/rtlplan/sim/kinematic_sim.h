@@ -1,13 +1,13 @@
 #pragma once
 /// @file
-/// The built-in plant: the Panda as an ideal velocity tracker (reference/sim.md §4).
+/// The built-in plant: the Panda as an ideal velocity tracker (docs/robot.md §5).
 /// Each step solves damped-least-squares resolved rate,
 ///
 ///     q̇ = Jᵀ (J Jᵀ + μ² I)⁻¹ [v; ω],   ω = k_R rotvec(R_d Rᵀ)   (tool held down),
 ///
 /// scales q̇ into the joint velocity limits, integrates, and holds q inside its limits.
 /// The tool velocity v is ẋ_ref plus what a person's push F does to a passive-DS
-/// arm (F / λ: the push is met by damping λ, reference/sim.md §2.6c). Surfaces stop
+/// arm (F / λ: the push is met by damping λ, docs/robot.md §3). Surfaces stop
 /// the tool: the velocity component into a touched surface is removed and becomes
 /// the contact force λ₀ · (speed into the surface) along the normal — what the
 /// impedance controller would press with. Deterministic; about 1 µs per step.

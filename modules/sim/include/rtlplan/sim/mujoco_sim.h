@@ -4,7 +4,7 @@
 /// full rigid-body dynamics of the Panda under the passive-DS impedance
 /// controller at 1 kHz, with real contact between the wiping pad and the world.
 ///
-/// The model is our own MJCF, written from the facts of reference/sim.md: bodies
+/// The model is our own MJCF, written from the facts of docs/robot.md: bodies
 /// on the modified-DH frames (pos = (a, −d sin α, d cos α), quat = (cos α/2,
 /// sin α/2, 0, 0), hinge about z), Gaz et al.'s inertials, joint armature 0.1 and
 /// damping 0.5, torque motors ±87/±12 N·m, a 0.35 kg tool turned −45° about the

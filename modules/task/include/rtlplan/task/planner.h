@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The reactive task planner: the paper's Algorithm 1 (§IV-A), made correct as
-/// DESIGN §3 commits.
+/// docs/architecture.md §5 sets out.
 ///
 /// Given a state-based Büchi automaton over controllable propositions (one per
 /// behaviour, exactly one true at a time) and uncontrollable ones (observations

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Counts heap allocations made by the calling thread, for `alloc` tests and
-/// the allocations-per-call column of benchmarks (STYLE §7).
+/// the allocations-per-call column of benchmarks (docs/style.md §5).
 ///
 /// Linking `rtlplan::testing` or `rtlplan::alloc_counter` replaces the C
 /// allocator's entry points (malloc, calloc, realloc, posix_memalign,

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Helpers for rtlplan's tests (STYLE §7).
+/// Helpers for rtlplan's tests (docs/style.md §5).
 ///
 /// - Property tests take their case count from `RTLPLAN_PROPERTY_N` and their
 ///   seed from `RTLPLAN_SEED`; `PropertyRun` prints the seed that reproduces a
@@ -43,7 +43,7 @@ class PropertyRun {
   std::uint64_t seed_;
 };
 
-/// Runs `f` and expects it to throw `E` with `fragment` in its message (STYLE §7:
+/// Runs `f` and expects it to throw `E` with `fragment` in its message (docs/style.md §5:
 /// check the message, not only that something was thrown).
 #define RTLPLAN_EXPECT_THROW_MESSAGE(statement, E, fragment)                           \
   do {                                                                                 \
