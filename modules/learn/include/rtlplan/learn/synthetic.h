@@ -2,7 +2,7 @@
 /// @file
 /// Human-like synthetic demonstrations of a motion pattern given as data, so that
 /// examples and tests learn from data we may ship (the authors' files carry no
-/// licence, reference/formats.md) and any lab can make demos of its own task
+/// licence, docs/formats.md) and any lab can make demos of its own task
 /// without C++: the patterns come from a recipe file (demo_recipe.h).
 ///
 /// A pattern is one closed period of a smooth path in the robot base frame (m),
