@@ -200,6 +200,55 @@ TEST(MotionPlannerProperty, ReachWithLinearGammaAndPushes) {
   }
 }
 
+// A reach whose target moves (a person's hand withdrawn or wandering at 10 cm/s): fed
+// the target and its velocity every step, the planner never leaves the tube of radius
+// ε + γ(t) around the moving target, and at t* it is inside the barrier's own tube,
+// tightening·ε (10 mm). Without the target's velocity in the STL row the tool lags
+// behind and ends 13-18 mm off on these draws.
+TEST(MotionPlannerProperty, AMovingTargetIsReachedByItsDeadline) {
+  const testing::PropertyRun run(40);
+  for (int i = 0; i < run.count(); ++i) {
+    auto rng = run.rng(i);
+    std::uniform_real_distribution<double> u(-0.3, 0.3), dist(0.15, 0.35), speed(0.15, 0.3);
+    const Vec3 x0(0.5 + u(rng), u(rng), 0.3 + 0.5 * u(rng));
+    Vec3 dir(u(rng), u(rng), u(rng)), drift(u(rng), u(rng), u(rng));
+    dir.normalize();
+    drift = i % 2 == 0 ? -0.1 * dir : 0.1 * drift.normalized();  // away, or anywhere
+    ReachTask task;
+    const Vec3 c0 = x0 + dist(rng) * dir;
+    task.target = c0;
+    task.epsilon = 0.02;
+    task.speed = speed(rng);
+    MotionPlanner p(MotionConfig{});
+    p.SetReach(task, x0, 0.0);
+    Vec3 x = x0;
+    MotionOutput out;
+    double min_b = 1e9;
+    const double t_star = (x0 - c0).norm() / task.speed;
+    Vec3 c = c0;
+    for (int k = 0; k * kDt <= t_star + 1e-9; ++k) {
+      const double t = k * kDt;
+      c = c0 + t * drift;
+      p.UpdateReachTarget(c, drift);
+      ASSERT_NE(p.Step(x, t, out), StepStatus::kFallback) << run.Reproduce(i) << " k=" << k;
+      const double r = task.epsilon + p.Gamma(t);
+      min_b = std::min(min_b, r * r - (x - c).squaredNorm());
+      x += kDt * out.x_ref_dot;
+    }
+    EXPECT_LE((x - c).norm(), task.tightening * task.epsilon + 1e-6) << run.Reproduce(i);
+    EXPECT_GE(min_b, -1e-6) << run.Reproduce(i);
+    // Once reached, the settling pull moves with the target.
+    for (int k = 0; k < 500; ++k) {
+      const double t = t_star + k * kDt;
+      c = c0 + t * drift;
+      p.UpdateReachTarget(c, drift);
+      p.Step(x, t, out);
+      x += kDt * out.x_ref_dot;
+    }
+    EXPECT_LE((x - c).norm(), task.epsilon) << run.Reproduce(i);
+  }
+}
+
 TEST(MotionPlanner, RejectsBadConfigurations) {
   MotionConfig c;
   c.alpha = 0;

@@ -7,6 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
+
 #include "rtlplan/testing/testing.h"
 
 namespace rtlplan::runtime {
@@ -95,6 +98,88 @@ TEST(Scenario, RandomEventsFollowTheSeed) {
   }
   r.seed = 8;
   EXPECT_NE(DrawRandomEvents(r, scene.value(), 60)[0].t, a[0].t);
+}
+
+
+// Random flags that stay up until the robot clears them, flags lowered after a drawn
+// hold, visits that end after a drawn stay, and moves of a person's hand within a box.
+TEST(Scenario, RandomSetsStaysAndMovesFollowTheScene) {
+  std::string text;
+  {
+    std::ifstream in(testing::SourceDir() / "examples/mannequin/scene.yaml");
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const std::size_t cut = text.find("random:");
+  ASSERT_NE(cut, std::string::npos);
+  text = text.substr(0, cut);
+  // A second flag, a hand on the person, and the random section under test.
+  text.replace(text.find("flags:\n"), 7, "flags:\n  hot: false\n");
+  text.replace(text.find("      body: {sphere"), 0,
+               "      hand: {sphere: {center: [0.7, 0.2, 0.3], radius: 0.05}}\n");
+  text += R"(random:
+  set:
+    - {flag: back, hold: none}
+    - {flag: hot, hold: [1, 2]}
+  enter: {person: person, stay: [3, 4]}
+  move:
+    - {body: person/hand, min: [0.5, -0.1, 0.2], max: [0.6, 0.1, 0.4], duration: [0.5, 1]}
+)";
+  const auto scene = LoadScene(text, "scene.yaml");
+  ASSERT_TRUE(scene.ok()) << Render(scene.diagnostics(), text);
+  RandomEvents r;
+  r.seed = 3;
+  r.set = 4;
+  r.enter = 3;
+  r.move = 5;
+  const auto events = DrawRandomEvents(r, scene.value(), 600);
+  const auto world = sim::MakeSceneWorld(scene.value());
+  int back_up = 0, back_down = 0, hot_up = 0, hot_down = 0, enters = 0, leaves = 0, moves = 0;
+  std::vector<double> hot_on, enter_at;
+  for (const sim::WorldEvent& e : events) {
+    std::string why;
+    EXPECT_TRUE(world->Accepts(e, why)) << why;
+    using K = sim::WorldEvent::Kind;
+    if (e.kind == K::kSet && e.name == "back") (e.flag ? back_up : back_down)++;
+    if (e.kind == K::kSet && e.name == "hot") {
+      if (e.flag) {
+        ++hot_up;
+        hot_on.push_back(e.t);
+      } else {
+        // Lowered 1-2 s after the rise it belongs to (the draws come in pairs).
+        ++hot_down;
+        ASSERT_FALSE(hot_on.empty());
+        EXPECT_GE(e.t - hot_on.back(), 1.0);
+        EXPECT_LE(e.t - hot_on.back(), 2.0);
+      }
+    }
+    if (e.kind == K::kEnter) {
+      ++enters;
+      enter_at.push_back(e.t);
+    }
+    if (e.kind == K::kLeave) {
+      ++leaves;
+      ASSERT_FALSE(enter_at.empty());
+      EXPECT_GE(e.t - enter_at.back(), 3.0);
+      EXPECT_LE(e.t - enter_at.back(), 4.0);
+    }
+    if (e.kind == K::kMove) {
+      ++moves;
+      EXPECT_EQ(e.name, "person/hand");
+      for (int a = 0; a < 3; ++a) {
+        EXPECT_GE(e.position[a], (a == 0 ? 0.5 : a == 1 ? -0.1 : 0.2));
+        EXPECT_LE(e.position[a], (a == 0 ? 0.6 : a == 1 ? 0.1 : 0.4));
+      }
+      EXPECT_GE(e.duration, 0.5);
+      EXPECT_LE(e.duration, 1.0);
+    }
+  }
+  EXPECT_EQ(back_up, 4);
+  EXPECT_EQ(back_down, 0);  // held until a reach clears it
+  EXPECT_EQ(hot_up, 4);
+  EXPECT_EQ(hot_down, 4);
+  EXPECT_EQ(enters, 3);
+  EXPECT_EQ(leaves, 3);
+  EXPECT_EQ(moves, 5);
 }
 
 }  // namespace

@@ -177,6 +177,54 @@ TEST(SceneWorld, TimersFlagsAndPeople) {
   EXPECT_GT(w->ObstacleShape(1).center.z(), 50.0);  // gone: no barrier near the arm
 }
 
+TEST(SceneWorld, AHeldObjectIsHandedToTheServedPersonAndRestocked) {
+  Scene scene = test::BodyScene();
+  Holdable cup;
+  cup.name = "cup";
+  cup.picked_by = "cup";
+  cup.handed_to = "person";
+  cup.restock = Vec3(0.3, 0.3, 0.1);
+  scene.holdables.push_back(cup);
+  scene.targets.push_back({.name = "cup", .kind = Target::Kind::kHoldable, .of = "cup"});
+  scene.people[0].served_by = "hand";
+  scene.observations.push_back({.name = "cup", .kind = Observation::Kind::kHolding, .of = "cup"});
+  auto w = MakeSceneWorld(scene);
+  const int holding = static_cast<int>(scene.observations.size()) - 1;
+  const std::string goal = "cup picked up after each drop and each handover";
+  PlantState s;
+  s.x = Vec3(0.4, 0.0, 0.3);
+  EXPECT_TRUE(w->Observe(holding));
+  w->OnReached("hand", 1.0);  // nobody there: nothing is handed over
+  EXPECT_TRUE(w->Observe(holding));
+  WorldEvent enter;
+  enter.kind = WorldEvent::Kind::kEnter;
+  enter.name = "person";
+  w->Apply(enter);
+  w->OnReached("hand", 2.0);
+  w->Update(s, 2.001, 1e-3);
+  EXPECT_FALSE(w->Observe(holding));
+  Vec3 at;
+  ASSERT_TRUE(w->Target("cup", at));
+  EXPECT_LT((at - Vec3(0.3, 0.3, 0.1)).norm(), 1e-12);  // the next one waits on the shelf
+  EXPECT_EQ(Goal(*w, goal, false), 1);
+  EXPECT_EQ(Goal(*w, goal, true), 0);
+  // Served again while they leave: nothing more is handed (nothing is held).
+  w->OnReached("hand", 2.5);
+  EXPECT_EQ(Goal(*w, goal, false), 1);
+  w->OnReached("cup", 3.0);
+  w->Update(s, 3.31, 1e-3);
+  EXPECT_TRUE(w->Observe(holding));
+  EXPECT_EQ(Goal(*w, goal, true), 1);
+  // Without a restock the object is gone and draws nowhere near the scene.
+  scene.holdables.back().restock.reset();
+  auto gone = MakeSceneWorld(scene);
+  gone->Apply(enter);
+  gone->OnReached("hand", 1.0);
+  ASSERT_TRUE(gone->Target("cup", at));
+  EXPECT_GT(at.z(), 50.0);
+  EXPECT_EQ(Goal(*gone, "cup picked up after each drop", false), 0);
+}
+
 TEST(SceneWorld, ContactSurfacesFromTheShapes) {
   auto w = MakeSceneWorld(test::BodyScene());
   const auto surfaces = w->Surfaces();
