@@ -14,11 +14,15 @@ MotionPlanner::MotionPlanner(MotionConfig config)
   RTLPLAN_THROW_UNLESS(config_.barrier_gain > 0.0, config_.barrier_gain);
   RTLPLAN_THROW_UNLESS(config_.max_speed > 0.0, config_.max_speed);
   RTLPLAN_THROW_UNLESS(config_.mixing_duration >= 0.0, config_.mixing_duration);
+  RTLPLAN_THROW_UNLESS(config_.barrier_robustness >= 0.0 &&
+                           config_.barrier_robustness < config_.max_speed,
+                       config_.barrier_robustness);
   const std::size_t barriers =
       config_.half_spaces.size() + config_.spheres.size() + config_.capsules.size();
   RTLPLAN_THROW_UNLESS((config_.workspace.min.array() < config_.workspace.max.array()).all(),
                        config_.workspace.min.transpose(), config_.workspace.max.transpose());
   RTLPLAN_THROW_UNLESS(barriers <= static_cast<std::size_t>(kMaxBarriers), barriers, kMaxBarriers);
+  barrier_velocity_.fill(Vec3::Zero());
   for (HalfSpace& h : config_.half_spaces) {
     RTLPLAN_THROW_UNLESS(h.normal.norm() > 0.0, h.normal.norm());
     h.normal.normalize();
@@ -145,14 +149,18 @@ Vec3 Closest(const Capsule& c, const Vec3& x) noexcept {
 
 }  // namespace
 
-void MotionPlanner::UpdateHalfSpace(int i, const HalfSpace& h) noexcept {
+void MotionPlanner::UpdateHalfSpace(int i, const HalfSpace& h, const Vec3& velocity) noexcept {
   config_.half_spaces[static_cast<std::size_t>(i)] = h;
+  barrier_velocity_[static_cast<std::size_t>(i)] = velocity;
 }
-void MotionPlanner::UpdateSphere(int i, const Sphere& s) noexcept {
+void MotionPlanner::UpdateSphere(int i, const Sphere& s, const Vec3& velocity) noexcept {
   config_.spheres[static_cast<std::size_t>(i)] = s;
+  barrier_velocity_[config_.half_spaces.size() + static_cast<std::size_t>(i)] = velocity;
 }
-void MotionPlanner::UpdateCapsule(int i, const Capsule& c) noexcept {
+void MotionPlanner::UpdateCapsule(int i, const Capsule& c, const Vec3& velocity) noexcept {
   config_.capsules[static_cast<std::size_t>(i)] = c;
+  barrier_velocity_[config_.half_spaces.size() + config_.spheres.size() + static_cast<std::size_t>(i)] =
+      velocity;
 }
 
 template <class Qp>
@@ -193,7 +201,10 @@ void MotionPlanner::AddSafetyRows(Qp& q, int first_row, const Vec3& x, const Vec
   auto row = [&](const Vec3& grad, double b) {
     q.a.row(r).setZero();
     q.a.row(r).head(3) = grad.transpose();
-    q.lo[r] = -gamma * b - grad.dot(base);
+    // ∂B/∂x·v + ∂B/∂t >= −γ B + ‖∂B/∂x‖ δ_s with ∂B/∂t = −∂B/∂x·(the obstacle's velocity).
+    q.lo[r] = -gamma * b - grad.dot(base) +
+              grad.dot(barrier_velocity_[static_cast<std::size_t>(r - first_row)]) +
+              grad.norm() * config_.barrier_robustness;
     q.hi[r] = qp::kInf;
     ++r;
   };

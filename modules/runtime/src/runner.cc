@@ -1,6 +1,7 @@
 #include "rtlplan/runtime/runner.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cmath>
@@ -194,6 +195,9 @@ Diagnostic Problem(const std::string& source, std::string message, SourceLocatio
 }
 
 // Where an obstacle's barrier sits in the motion planner's configuration.
+// A moving obstacle faster than this (m/s) has jumped rather than moved.
+constexpr double kMaxObstacleSpeed = 3.0;
+
 struct Barrier {
   enum class Kind : std::uint8_t { kHalfSpace, kSphere, kCapsule };
   Kind kind = Kind::kHalfSpace;
@@ -450,7 +454,13 @@ struct Session::State {
   std::chrono::steady_clock::time_point wall0;
   motion::MotionConfig moving;  // scratch for the barriers of moving obstacles
   Vec3 reach_target = Vec3::Zero();  // where the running reach's target was last tick
-  State(RunnerImpl& impl) : m(impl), mp(impl.motion_config), moving(impl.motion_config) {}
+  // Where each obstacle's shape was last tick, for the velocity of moving ones.
+  std::array<Vec3, motion::kMaxBarriers> obstacle_at;
+  State(RunnerImpl& impl) : m(impl), mp(impl.motion_config), moving(impl.motion_config) {
+    obstacle_at.fill(Vec3::Zero());
+    for (std::size_t i = 0; i < m.obstacles.size() && i < obstacle_at.size(); ++i)
+      obstacle_at[i] = m.world->ObstacleShape(static_cast<int>(i)).center;
+  }
 };
 
 Session::Session(RunnerImpl& m, const RunOptions& options) : state_(std::make_unique<State>(m)) {
@@ -665,17 +675,22 @@ void Session::Tick() noexcept {
     if (!m.obstacles[i].moves) continue;
     Barrier& b = m.barriers[i];
     const sim::Shape shape = m.world->ObstacleShape(static_cast<int>(i));
+    // Its velocity over the last tick; faster than a person's hand moves (a visit's
+    // start or end, a move at once) is a jump, which no velocity describes.
+    Vec3 velocity = (shape.center - st.obstacle_at[i]) / kDt;
+    if (velocity.norm() > kMaxObstacleSpeed) velocity.setZero();
+    st.obstacle_at[i] = shape.center;
     motion::MotionConfig& c = st.moving;
     SetBarrier(shape, m.obstacles[i].margin, c, b, false);
     switch (b.kind) {
       case Barrier::Kind::kHalfSpace:
-        mp.UpdateHalfSpace(b.index, c.half_spaces[static_cast<std::size_t>(b.index)]);
+        mp.UpdateHalfSpace(b.index, c.half_spaces[static_cast<std::size_t>(b.index)], velocity);
         break;
       case Barrier::Kind::kSphere:
-        mp.UpdateSphere(b.index, c.spheres[static_cast<std::size_t>(b.index)]);
+        mp.UpdateSphere(b.index, c.spheres[static_cast<std::size_t>(b.index)], velocity);
         break;
       case Barrier::Kind::kCapsule:
-        mp.UpdateCapsule(b.index, c.capsules[static_cast<std::size_t>(b.index)]);
+        mp.UpdateCapsule(b.index, c.capsules[static_cast<std::size_t>(b.index)], velocity);
         break;
     }
   }

@@ -167,6 +167,29 @@ TEST(ClosedLoopProperty, MannequinRandomSchedules) {
   RandomSchedules("examples/mannequin.yaml", r);
 }
 
+// Tasks written only as files: the oven rings early, spills, the pan heats and cools,
+// the cook's hand comes, wanders and leaves (kitchen); guests come and hold out a hand
+// that moves, cups are knocked out (handover).
+TEST(ClosedLoopProperty, KitchenRandomSchedules) {
+  RandomEvents r;
+  r.stain = 2;
+  r.push = 2;
+  r.set = 2;
+  r.enter = 2;
+  r.move = 4;
+  r.dry = 1;
+  RandomSchedules("examples/kitchen.yaml", r);
+}
+
+TEST(ClosedLoopProperty, HandoverRandomSchedules) {
+  RandomEvents r;
+  r.enter = 3;
+  r.move = 4;
+  r.drop = 1;
+  r.push = 2;
+  RandomSchedules("examples/handover.yaml", r);
+}
+
 }  // namespace
 }  // namespace rtlplan::runtime
 
@@ -210,6 +233,50 @@ TEST(ClosedLoopMujoco, WhiteboardAndMannequin) {
   ExpectClean(m, "mannequin on MuJoCo");
   EXPECT_EQ(Goal(m, "person served on each visit"), std::make_pair(1, 1));
   EXPECT_GT(m.world.contact_time, 10.0);
+}
+
+// The tasks written only as files, scripted and on seeded random schedules.
+RunResult RunRandomOn(const std::string& file, RandomEvents random) {
+  auto sc = LoadScenarioFile((testing::SourceDir() / file).string());
+  EXPECT_TRUE(sc.ok());
+  Scenario s = sc.value();
+  s.plant = "mujoco";
+  s.scripted.clear();
+  s.random = random;
+  DrawEvents(s);
+  auto runner = Runner::Create(s);
+  EXPECT_TRUE(runner.ok()) << Render(runner.diagnostics(), "");
+  return runner.value()->Run();
+}
+
+TEST(ClosedLoopMujoco, KitchenAndHandover) {
+  if (!sim::MujocoAvailable()) GTEST_SKIP() << "built without MuJoCo";
+  const RunResult k = RunOn("examples/kitchen.yaml", "mujoco");
+  ExpectClean(k, "kitchen on MuJoCo");
+  EXPECT_EQ(Goal(k, "stains removed on counter"), std::make_pair(1, 1));
+  const RunResult h = RunOn("examples/handover.yaml", "mujoco");
+  ExpectClean(h, "handover on MuJoCo");
+  EXPECT_EQ(Goal(h, "guest served on each visit"), std::make_pair(2, 2));
+  EXPECT_EQ(Goal(h, "cup picked up after each drop and each handover"), std::make_pair(3, 3));
+  const testing::PropertyRun run(5);
+  for (int i = 0; i < run.count(); ++i) {
+    RandomEvents kr;
+    kr.seed = run.rng(i)();
+    kr.stain = 1;
+    kr.push = 2;
+    kr.set = 2;
+    kr.enter = 1;
+    kr.move = 3;
+    kr.dry = 1;
+    ExpectClean(RunRandomOn("examples/kitchen.yaml", kr), "kitchen " + run.Reproduce(i));
+    RandomEvents hr;
+    hr.seed = kr.seed;
+    hr.enter = 2;
+    hr.move = 3;
+    hr.drop = 1;
+    hr.push = 2;
+    ExpectClean(RunRandomOn("examples/handover.yaml", hr), "handover " + run.Reproduce(i));
+  }
 }
 
 // Whiteboard only: on the mannequin, a switch from the hands to the back can drive

@@ -8,12 +8,14 @@
 ///                               scripts: app.js, three.module.js, three.core.js; style.css)
 ///     GET  /api/info            the scenario: observations, behaviours, the automaton
 ///     GET  /api/stream?token=T  server-sent events: the state, about 30 times a second
-///     POST /api/command         one JSON command, e.g. {"type": "stain", "at": [0.45, 0.2]}
+///     POST /api/command         one JSON command, e.g.
+///                               {"type": "event", "event": {"push": [0, 20, 0]}}
 ///
-/// Commands: `set` {name, value: true|false|null} overrides an observation of the
-/// spec (null hands it back to the world); `stain` {at: [x, y], radius}; `push`
-/// {force: [fx, fy, fz], duration}; `drop_eraser`; `choose` / `gesture` / `person`
-/// {value}; `dry_towel`; `pause`; `resume`; `step` {seconds}; `speed` {value}; `reset`.
+/// Commands: `event` {event: {...}} applies one event of the scene's vocabulary, the
+/// one scenario files use (docs/scene-format.md §5; checked against the scene);
+/// `observe` {name, value: true|false|null} overrides an observation of the spec
+/// (null hands it back to the world); `pause`; `resume`; `step` {seconds}; `speed`
+/// {value}; `reset`.
 /// Every command is checked: a body over kMaxCommandBytes (16 KiB) is 413, however
 /// it is sent (chunked too: it is never read past the cap); malformed JSON or an
 /// unknown type 400, a value out of range or one the world refuses 422 — each with

@@ -37,6 +37,7 @@
 /// Allocates: in the constructor and in the Set* calls.  `Step` allocates nothing and
 /// never throws; an infeasible safety QP yields ẋ_ref = 0 (hold still) and a counter.
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -76,6 +77,12 @@ struct MotionConfig {
   double barrier_gain = 5.0;      ///< γ of the safety and STL CBFs, 1/s
   double max_speed = 0.5;         ///< |ẋ_ref|_∞, m/s
   double mixing_duration = 0.67;  ///< Δt of the blend on a switch, s
+  /// δ_s, m/s: the safety rows are made robust to the tool lagging its command by up
+  /// to this speed (the output stage's smoothing, the controller's tracking):
+  /// ∂B/∂x·v + ∂B/∂t ≥ −γ B + ‖∂B/∂x‖ δ_s. Against an obstacle the nominal flow pushes
+  /// into, the tool then rests δ_s/γ (0.4 mm) outside the barrier rather than on it,
+  /// where a lag of micrometres would take it inside.
+  double barrier_robustness = 0.002;
   std::vector<HalfSpace> half_spaces;
   std::vector<Sphere> spheres;
   std::vector<Capsule> capsules;
@@ -148,10 +155,13 @@ class MotionPlanner {
   double Gamma(double t) const noexcept;
   double GammaDot(double t) const noexcept;
 
-  /// Moves barrier i of its kind (a person's body). Real-time safe; i in range.
-  void UpdateHalfSpace(int i, const HalfSpace& h) noexcept;
-  void UpdateSphere(int i, const Sphere& s) noexcept;
-  void UpdateCapsule(int i, const Capsule& c) noexcept;
+  /// Moves barrier i of its kind (a person's body), translating at `velocity` (m/s).
+  /// The barrier's row gains ∂B/∂t = −∂B/∂x·velocity, so that the tool keeps its
+  /// distance from an obstacle that comes towards it (as fast as the speed limit lets
+  /// it get away), not only from where the obstacle was. Real-time safe; i in range.
+  void UpdateHalfSpace(int i, const HalfSpace& h, const Vec3& velocity = Vec3::Zero()) noexcept;
+  void UpdateSphere(int i, const Sphere& s, const Vec3& velocity = Vec3::Zero()) noexcept;
+  void UpdateCapsule(int i, const Capsule& c, const Vec3& velocity = Vec3::Zero()) noexcept;
 
   /// The safety barriers at x: values B_i and gradients ∂B_i/∂x (half-spaces first,
   /// then spheres, then capsules), for reports and tests. Returns how many there are.
@@ -177,6 +187,8 @@ class MotionPlanner {
   const ds::NominalMotion* motion_ = nullptr;
   ReachTask reach_;
   Vec3 reach_velocity_ = Vec3::Zero();  // of the target, m/s
+  // Of each safety barrier's obstacle, in the order of Barriers(), m/s.
+  std::array<Vec3, kMaxBarriers> barrier_velocity_;
   double reach_start_ = 0.0, reach_deadline_ = 0.0, reach_k_ = 0.0;
   int last_index_ = -1;
   // Mixing.

@@ -9,8 +9,8 @@
 /// hold); the motion planner turns it into ẋ_ref; the output stage shapes it within
 /// the arm's limits; the plant moves; the world sees the result (contact, coverage,
 /// drops). A reach behaviour is complete when the motion planner reports it
-/// reached (the world is told: the gripper closes, the towel dips) or its deadline
-/// t* passed.
+/// reached (the world is told: a gripper closes, a timer restarts, a person is served)
+/// or its deadline t* passed.
 ///
 /// Everything the loop touches is allocated before it starts, so ticks allocate
 /// nothing. The same loop serves `rtlplan run` and, stepped tick by tick, the
@@ -149,7 +149,7 @@ struct Snapshot {
   int plan_status = 0;
   std::uint64_t sigma_u = 0, override_mask = 0;
   double barrier = 0, stl_barrier = 0, lyapunov = 0, eta = 0, speed = 0, contact_force = 0;
-  std::array<sim::WorldVisual, 32> visual{};  ///< stains, eraser, bowl, person, ...
+  std::array<sim::WorldVisual, 32> visual{};  ///< the scene's bodies, holdables, stains, people
   int visuals = 0;
 };
 
