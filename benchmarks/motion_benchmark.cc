@@ -1,5 +1,6 @@
 // One motion step: f̂(x), target selection, the QP, mixing (docs/architecture.md §8: <= 3 µs
 // median, zero allocations).
+#include <cmath>
 #include <numbers>
 
 #include "bench_util.h"
@@ -18,12 +19,18 @@ ds::FourierCurve Wipe(int harmonics) {
   return ds::FourierCurve::Fit(pts, 8.0, {.harmonics = harmonics, .look_ahead = 1});
 }
 
+// Args: harmonics, spheres (besides the board's half-space), capsules (moving, as a
+// person's limbs do: updated with their velocity every step).
 void BM_MotionStep(benchmark::State& state) {
   const ds::FourierCurve wipe = Wipe(static_cast<int>(state.range(0)));
   motion::MotionConfig c;
   c.half_spaces.push_back({Vec3::UnitZ(), 0.29});
   for (int i = 0; i < static_cast<int>(state.range(1)); ++i) {
     c.spheres.push_back({Vec3(0.62, 0.02 * i, 0.3), 0.02});
+  }
+  const int capsules = static_cast<int>(state.range(2));
+  for (int i = 0; i < capsules; ++i) {
+    c.capsules.push_back({Vec3(0.8, -0.3, 0.2 + 0.05 * i), Vec3(0.8, 0.3, 0.2 + 0.05 * i), 0.03});
   }
   motion::MotionPlanner p(c);
   p.SetNominal(&wipe, 0.0);
@@ -35,13 +42,20 @@ void BM_MotionStep(benchmark::State& state) {
       [&] {
         const double t = static_cast<double>(k++) * 1e-3;
         if (k % 4000 == 0) p.SetNominal(&wipe, t);  // a switch now and then: mixing
+        for (int i = 0; i < capsules; ++i) {
+          const double dx = 0.02 * std::sin(t);
+          motion::Capsule cap = c.capsules[static_cast<std::size_t>(i)];
+          cap.a.x() += dx;
+          cap.b.x() += dx;
+          p.UpdateCapsule(i, cap, Vec3(0.02 * std::cos(t), 0, 0));
+        }
         p.Step(x, t, out);
         x += 1e-3 * out.x_ref_dot;
       },
       3.0);
 }
 
-BENCHMARK(BM_MotionStep)->Args({20, 0})->Args({20, 2})->Args({5, 2});
+BENCHMARK(BM_MotionStep)->Args({20, 0, 0})->Args({20, 2, 0})->Args({5, 2, 0})->Args({20, 4, 3});
 
 }  // namespace
 }  // namespace rtlplan::bench

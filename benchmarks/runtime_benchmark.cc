@@ -38,9 +38,17 @@ BENCHMARK_CAPTURE(BM_Episode, whiteboard_60s_kinematic, "examples/whiteboard.yam
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Episode, mannequin_60s_kinematic, "examples/mannequin.yaml", "kinematic")
     ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Episode, kitchen_60s_kinematic, "examples/kitchen.yaml", "kinematic")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Episode, handover_60s_kinematic, "examples/handover.yaml", "kinematic")
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Episode, whiteboard_60s_mujoco, "examples/whiteboard.yaml", "mujoco")
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Episode, mannequin_60s_mujoco, "examples/mannequin.yaml", "mujoco")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Episode, kitchen_60s_mujoco, "examples/kitchen.yaml", "mujoco")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Episode, handover_60s_mujoco, "examples/handover.yaml", "mujoco")
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

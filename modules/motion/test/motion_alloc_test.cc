@@ -31,5 +31,51 @@ TEST(MotionPlanner, StepDoesNotAllocate) {
   EXPECT_EQ(guard.count(), 0u);
 }
 
+// The most barriers the planner takes (a table, a person's limbs and hand, bodies),
+// moving every step with their velocities, through nominal motion, a switch and a
+// reach whose target moves too.
+TEST(MotionPlanner, StepWithEightMovingBarriersDoesNotAllocate) {
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 100; ++i) {
+    const double phi = 2 * std::numbers::pi * i / 100;
+    pts.emplace_back(0.5 + 0.1 * std::cos(phi), 0.1 * std::sin(phi), 0.3);
+  }
+  const ds::FourierCurve wipe = ds::FourierCurve::Fit(pts, 5.0, {.harmonics = 4});
+  MotionConfig c;
+  c.half_spaces.push_back({Vec3::UnitZ(), 0.29});
+  c.half_spaces.push_back({-Vec3::UnitX(), -0.9});
+  for (int i = 0; i < 3; ++i) c.spheres.push_back({Vec3(0.75, -0.2 + 0.2 * i, 0.3), 0.03});
+  for (int i = 0; i < 3; ++i)
+    c.capsules.push_back({Vec3(0.3, -0.5, 0.5 + 0.05 * i), Vec3(0.3, 0.5, 0.5 + 0.05 * i), 0.02});
+  ASSERT_EQ(c.half_spaces.size() + c.spheres.size() + c.capsules.size(),
+            static_cast<std::size_t>(kMaxBarriers));
+  MotionPlanner p(c);
+  p.SetNominal(&wipe, 0.0);
+  Vec3 x(0.6, 0.05, 0.31);
+  MotionOutput out;
+  p.Step(x, 0.0, out);
+  testing::AllocationGuard guard;
+  const Vec3 drift(0.0, 0.05, 0.0);
+  ReachTask task;
+  task.target = Vec3(0.45, 0.0, 0.35);
+  for (int k = 1; k < 4000; ++k) {
+    const double t = k * 1e-3;
+    for (int i = 0; i < 3; ++i) {
+      p.UpdateSphere(i, {Vec3(0.75, -0.2 + 0.2 * i + t * drift.y(), 0.3), 0.03}, drift);
+      Capsule cap = c.capsules[static_cast<std::size_t>(i)];
+      cap.a += t * drift;
+      cap.b += t * drift;
+      p.UpdateCapsule(i, cap, drift);
+    }
+    p.UpdateHalfSpace(1, {-Vec3::UnitX(), -0.9 - 0.01 * t}, Vec3(0.01, 0, 0));
+    if (k == 2000) p.SetReach(task, x, t);
+    if (k > 2000) p.UpdateReachTarget(task.target + (t - 2.0) * drift, drift);
+    p.Step(x, t, out);
+    x += 1e-3 * out.x_ref_dot;
+  }
+  EXPECT_EQ(guard.count(), 0u);
+  EXPECT_EQ(p.counters().infeasible, 0u);
+}
+
 }  // namespace
 }  // namespace rtlplan::motion
