@@ -258,10 +258,17 @@ TEST(ClosedLoopMujoco, KitchenAndHandover) {
   ExpectClean(h, "handover on MuJoCo");
   EXPECT_EQ(Goal(h, "guest served on each visit"), std::make_pair(2, 2));
   EXPECT_EQ(Goal(h, "cup picked up after each drop and each handover"), std::make_pair(3, 3));
-  const testing::PropertyRun run(5);
+}
+
+// Ten seeded random schedules per task on MuJoCo, zero violations. The mannequin's
+// legs and hands are barriers now, so a switch no longer drives the pad into them.
+TEST(ClosedLoopMujoco, RandomSchedulesOfEveryTask) {
+  if (!sim::MujocoAvailable()) GTEST_SKIP() << "built without MuJoCo";
+  const testing::PropertyRun run(10);
   for (int i = 0; i < run.count(); ++i) {
+    const std::uint64_t seed = run.rng(i)();
     RandomEvents kr;
-    kr.seed = run.rng(i)();
+    kr.seed = seed;
     kr.stain = 1;
     kr.push = 2;
     kr.set = 2;
@@ -270,21 +277,26 @@ TEST(ClosedLoopMujoco, KitchenAndHandover) {
     kr.dry = 1;
     ExpectClean(RunRandomOn("examples/kitchen.yaml", kr), "kitchen " + run.Reproduce(i));
     RandomEvents hr;
-    hr.seed = kr.seed;
+    hr.seed = seed;
     hr.enter = 2;
     hr.move = 3;
     hr.drop = 1;
     hr.push = 2;
     ExpectClean(RunRandomOn("examples/handover.yaml", hr), "handover " + run.Reproduce(i));
+    RandomEvents mr;
+    mr.seed = seed;
+    mr.set = 1;
+    mr.enter = 1;
+    mr.dry = 1;
+    mr.push = 2;
+    mr.choose = 3;
+    ExpectClean(RunRandomOn("examples/mannequin.yaml", mr), "mannequin " + run.Reproduce(i));
   }
 }
 
-// Whiteboard only: on the mannequin, a switch from the hands to the back can drive
-// the pad into the hands' cylinder, where MuJoCo's friction jams it (the kinematic
-// plant slides along); the motion planner has no barrier for the body yet.
 TEST(ClosedLoopMujoco, WhiteboardRandomSchedules) {
   if (!sim::MujocoAvailable()) GTEST_SKIP() << "built without MuJoCo";
-  const testing::PropertyRun run(6);
+  const testing::PropertyRun run(10);
   for (int i = 0; i < run.count(); ++i) {
     const RunResult r = RunOn("examples/whiteboard.yaml", "mujoco", run.rng(i)() | 1);
     ExpectClean(r, "whiteboard " + run.Reproduce(i));
