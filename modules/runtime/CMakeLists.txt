@@ -1,13 +1,13 @@
 find_package(yaml-cpp REQUIRED)
 
 rtlplan_add_module(NAME runtime
-  SOURCES src/scenario.cc src/scene_file.cc src/events.cc src/runner.cc src/report.cc
+  SOURCES src/scenario.cc src/scene_file.cc src/events.cc src/runner.cc src/recorder.cc src/report.cc
   DEPS rtlplan::core rtlplan::spec rtlplan::task rtlplan::motion rtlplan::ds rtlplan::control
        rtlplan::sim
   PRIVATE_DEPS yaml-cpp)
 
 rtlplan_add_test(NAME runtime_unit_tests LABEL unit
-  SOURCES test/scenario_test.cc test/scene_file_test.cc
+  SOURCES test/scenario_test.cc test/scene_file_test.cc test/recorder_test.cc
   DEPS rtlplan::runtime)
 rtlplan_add_test(NAME runtime_integration_tests LABEL integration
   SOURCES test/closed_loop_test.cc

@@ -1,5 +1,7 @@
 #include "rtlplan/runtime/runner.h"
 
+#include "rtlplan/runtime/recorder.h"
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -19,122 +21,11 @@
 
 namespace rtlplan::runtime {
 
-bool RunResult::deadlines_met() const noexcept {
-  for (const ReachEpisode& r : reaches) {
-    if (r.judged() && !r.met()) return false;
-  }
-  return true;
-}
-
-int RunResult::reaches_met() const noexcept {
-  int n = 0;
-  for (const ReachEpisode& r : reaches) n += r.judged() && r.met();
-  return n;
-}
-
-int RunResult::reaches_judged() const noexcept {
-  int n = 0;
-  for (const ReachEpisode& r : reaches) n += r.judged();
-  return n;
-}
-
-int RunResult::pushes_recovered() const noexcept {
-  int n = 0;
-  for (const PushRecovery& p : pushes) n += p.recovered_at >= 0;
-  return n;
-}
 
 namespace {
 
-std::string Fixed(double v, int digits) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", digits, v);
-  return buffer;
-}
-
-}  // namespace
-
-std::vector<Verdict> RunResult::Verdicts() const {
-  std::vector<Verdict> out;
-  // The spec, on the run's word and its planned continuation.
-  {
-    Verdict v{"spec", word.satisfied(), ""};
-    const std::string n = std::to_string(letters.size());
-    if (word.violated) {
-      v.detail = "violated: letter " + std::to_string(word.violated_at + 1) + " of the run (t = " +
-                 Fixed(violated_at, 3) + " s) leaves every automaton state";
-    } else if (word.deadlocked) {
-      v.detail = "the run's " + n +
-                 " letters violate nothing, but it ends in a deadlock: no continuation satisfies "
-                 "the spec under the last observations";
-    } else if (!word.continuation) {
-      v.detail = "the run's " + n +
-                 " letters violate nothing, but their continuation as planned is not accepted";
-    } else {
-      v.detail = "the run's " + n +
-                 " letters violate nothing, and continued as planned under the last "
-                 "observations they satisfy it";
-    }
-    out.push_back(std::move(v));
-  }
-  if (!assumptions.empty()) {
-    Verdict v{"environment assumptions", assumption_broken_at < 0, ""};
-    v.detail = v.holds ? "all " + std::to_string(assumptions.size()) + " held"
-                       : "broken at t = " + Fixed(assumption_broken_at, 3) +
-                             " s: " + assumption_broken + " (the planner's guarantees assume it)";
-    out.push_back(std::move(v));
-  }
-  {
-    int interrupted = 0, unfinished = 0;
-    double margin = 1e300;
-    for (const ReachEpisode& e : reaches) {
-      interrupted += e.interrupted;
-      unfinished += e.unfinished;
-      if (e.judged() && e.met()) margin = std::min(margin, e.start + e.deadline - e.reached_at);
-    }
-    Verdict v{"STL deadlines", deadlines_met(), ""};
-    v.detail = std::to_string(reaches_met()) + " of " + std::to_string(reaches_judged()) + " met";
-    if (margin < 1e299) v.detail += ", smallest margin " + Fixed(margin, 2) + " s";
-    if (interrupted > 0) v.detail += "; " + std::to_string(interrupted) + " ended by a switch";
-    if (unfinished > 0) v.detail += "; " + std::to_string(unfinished) + " unfinished at the end";
-    out.push_back(std::move(v));
-  }
-  out.push_back({"safety barriers", min_barrier >= -1e-6,
-                 min_barrier < 1e299 ? "smallest B(x) = " + Fixed(min_barrier, 4) : "none"});
-  if (min_person_distance < 1e299) {
-    out.push_back({"distance to people", min_person_clearance >= -1e-6,
-                   "smallest " + Fixed(min_person_distance, 3) + " m, " +
-                       Fixed(min_person_clearance, 3) + " m beyond the margin"});
-  }
-  out.push_back({"planner", deadlock_ticks == 0 && rejected_ticks == 0,
-                 std::to_string(deadlock_ticks) + " deadlock ticks, " +
-                     std::to_string(rejected_ticks) + " rejected ticks"});
-  out.push_back({"motion QPs", qp_infeasible == 0,
-                 std::to_string(qp_infeasible) + " infeasible, " + std::to_string(qp_relaxed) +
-                     " with the CLF relaxed"});
-  out.push_back({"output stage", watchdog_trips == 0,
-                 std::to_string(watchdog_trips) + " watchdog trips"});
-  for (const sim::WorldGoal& g : goals) {
-    out.push_back({g.what, g.achieved == g.total,
-                   std::to_string(g.achieved) + " of " + std::to_string(g.total)});
-  }
-  out.push_back({"pushes recovered", pushes_recovered() == static_cast<int>(pushes.size()),
-                 std::to_string(pushes_recovered()) + " of " + std::to_string(pushes.size()) +
-                     " (back within 1 cm of a nominal motion)"});
-  return out;
-}
-
-bool RunResult::all_hold() const {
-  for (const Verdict& v : Verdicts()) {
-    if (!v.holds) return false;
-  }
-  return true;
-}
-
-namespace {
-
-constexpr double kDt = 1e-3;
-constexpr int kPlannerEvery = 5;  // 200 Hz
+constexpr double kDt = kLoopPeriod;
+constexpr int kPlannerEvery = kPlannerTicks;  // 200 Hz
 
 // A nominal motion moved onto a world target (its reference's centroid, in x and y),
 // the offset rewritten in place at each start: no allocation.
@@ -256,22 +147,6 @@ void AddBarrier(const sim::Shape& s, double margin, motion::MotionConfig& c, Bar
   SetBarrier(s, margin, c, b, true);
 }
 
-// Distance from x to a solid (a person's body), m.
-double SolidDistance(const sim::Shape& s, const Vec3& x) noexcept {
-  switch (s.kind) {
-    case sim::Shape::Kind::kSphere:
-      return (x - s.center).norm() - s.radius;
-    case sim::Shape::Kind::kCylinder:
-    case sim::Shape::Kind::kCapsule: {
-      const double along = std::clamp((x - s.center).dot(s.axis), -s.half_length, s.half_length);
-      return (x - (s.center + along * s.axis)).norm() - s.radius;
-    }
-    case sim::Shape::Kind::kBox:
-      return ((x - s.center).cwiseAbs() - s.half).cwiseMax(0.0).norm();
-    default:
-      return sim::SignedDistance(s, x);
-  }
-}
 
 }  // namespace
 
@@ -432,18 +307,28 @@ Vec3 ReachTarget(const RunnerImpl& m, const spec::Behaviour& beh) noexcept {
 
 }  // namespace
 
+// The running reach, as far as the loop must know it: the planner is told it is
+// complete once the tool is within ε of its target or t* has passed.
+struct LoopReach {
+  int behaviour = -1;
+  const std::string* target = nullptr;
+  Vec3 position = Vec3::Zero();  // where the target is now
+  double start = 0, deadline = 0, epsilon = 0;
+  double reached_at = -1;
+  bool done = false;  // met or past t*: the planner has been told it is complete
+  bool told = false;  // the world was told it was reached
+};
+
 // The loop's state between ticks: what Run kept in locals, so that a live session
 // (the dashboard) can tick it one millisecond at a time.
 struct Session::State {
   RunnerImpl& m;
-  RunResult r;
   motion::MotionPlanner mp;
   control::CommandShaper shaper;
-  long ticks = 0, log_every = 10, k = 0;
-  std::vector<float> tick_us;
+  long ticks = 0, k = 0;
   std::size_t next_event = 0;
   int current = -2;  // nothing yet
-  bool reach_done = false, reach_told = false;
+  LoopReach reach;
   task::Valuation sigma = 0;
   motion::MotionOutput out;
   Vec3 v = Vec3::Zero();
@@ -453,50 +338,195 @@ struct Session::State {
   task::Valuation override_mask = 0, override_value = 0;
   std::chrono::steady_clock::time_point wall0;
   motion::MotionConfig moving;  // scratch for the barriers of moving obstacles
-  Vec3 reach_target = Vec3::Zero();  // where the running reach's target was last tick
   // Where each obstacle's shape was last tick, for the velocity of moving ones.
   std::array<Vec3, motion::kMaxBarriers> obstacle_at;
-  State(RunnerImpl& impl) : m(impl), mp(impl.motion_config), moving(impl.motion_config) {
-    obstacle_at.fill(Vec3::Zero());
-    for (std::size_t i = 0; i < m.obstacles.size() && i < obstacle_at.size(); ++i)
-      obstacle_at[i] = m.world->ObstacleShape(static_cast<int>(i)).center;
+  std::unique_ptr<Recorder> recorder;
+  TickRecord record;
+  State(RunnerImpl& impl) : m(impl), mp(impl.motion_config), moving(impl.motion_config) {}
+
+  // σu as the planner sees it: the world's observations, with the overrides.
+  task::Valuation Observe() const noexcept {
+    task::Valuation now = 0;
+    for (std::size_t i = 0; i < m.observation_index.size(); ++i)
+      if (m.world->Observe(m.observation_index[i])) now |= task::Valuation{1} << i;
+    return (now & ~override_mask) | (override_value & override_mask);
+  }
+
+  // Live commands: world events now (and to the recorder), observation overrides.
+  void ApplyCommands(double t) noexcept {
+    {
+      std::unique_lock<std::mutex> lock(queue_mutex, std::try_to_lock);
+      if (lock.owns_lock() && !queue.empty()) draining.swap(queue);
+    }
+    for (LiveCommand& c : draining) {
+      if (c.kind == LiveCommand::Kind::kOverride) {
+        const task::Valuation bit = task::Valuation{1} << c.observation;
+        if (c.value < 0) {
+          override_mask &= ~bit;
+        } else {
+          override_mask |= bit;
+          override_value = c.value ? (override_value | bit) : (override_value & ~bit);
+        }
+        continue;
+      }
+      c.event.t = t;
+      m.world->Apply(c.event);
+      recorder->Event(c.event);
+    }
+    draining.clear();
+  }
+
+  // The 200 Hz planner tick: tells it whether the running reach is complete and
+  // starts what it decides.
+  void Plan(double t) noexcept {
+    const spec::Spec& sp = m.spec;
+    const sim::PlantState& s = m.plant->state();
+    TickRecord& rec = record;
+    task::Valuation now = Observe();
+    const bool durative =
+        current >= 0 && sp.behaviours[static_cast<std::size_t>(current)].durative();
+    const bool running = durative && reach.behaviour == current;
+    // A reach is complete once within ε of its target (judged at 1 kHz below) or past
+    // its deadline t*.
+    bool complete = true;
+    if (running && !reach.done) {
+      const bool within = reach.reached_at >= 0;
+      complete = within || t - reach.start >= reach.deadline;
+      if (within && !reach.told) {
+        reach.told = true;
+        m.world->OnReached(*reach.target, t);
+        // The world may have changed at once (the gripper closed): read it again.
+        now = Observe();
+      }
+      if (complete) reach.done = true;
+    }
+    sigma = now;
+    const task::Decision d = m.planner->Tick(sigma, complete);
+    rec.planned = true;
+    rec.decision = d;
+    if (d.new_instance || d.behaviour != current) {
+      // A switch before the reach was met or missed interrupts it.
+      rec.reach_interrupted = running && !reach.done && d.behaviour != current;
+      rec.switched = d.behaviour != current;
+      const int previous = current;
+      current = d.behaviour;
+      if (current < 0) {
+        mp.SetHold(t);
+      } else {
+        const spec::Behaviour& beh = sp.behaviours[static_cast<std::size_t>(current)];
+        if (beh.durative()) {
+          const Vec3 target = ReachTarget(m, beh);
+          // Chosen again right after it was met, still within its ε (the world has not
+          // caught up yet, e.g. the gripper is closing): the same episode goes on.
+          const bool again = previous == current && running && reach.reached_at >= 0 &&
+                             (s.x - target).norm() <= beh.reach.epsilon;
+          if (again) {
+            rec.reach_chosen_again = true;
+          } else {
+            motion::ReachTask task;
+            task.target = target;
+            task.epsilon = beh.reach.epsilon;
+            task.speed = beh.reach.speed;
+            task.deadline = beh.reach.deadline;
+            mp.SetReach(task, s.x, t);
+            reach = LoopReach{};
+            reach.behaviour = current;
+            reach.target = &beh.reach.target;
+            reach.position = target;
+            reach.start = t;
+            reach.epsilon = task.epsilon;
+            reach.deadline = task.deadline > 0 ? task.deadline
+                                               : std::max(1e-3, (s.x - target).norm() / task.speed);
+            if ((s.x - target).norm() <= task.epsilon) reach.reached_at = t;  // met at once
+            rec.reach_started = true;
+            rec.reach_target = reach.target;
+            rec.reach_epsilon = reach.epsilon;
+            rec.reach_deadline = reach.deadline;
+          }
+        } else {
+          reach = LoopReach{};
+          const auto b = static_cast<std::size_t>(current);
+          if (m.shifted[b]) {
+            Vec3 anchor;
+            if (m.world->Target(m.anchors[b], anchor)) m.shifted[b]->MoveTo(anchor);
+          }
+          mp.SetNominal(m.pressing[b].get(), t);
+        }
+      }
+      if (current < 0) reach = LoopReach{};
+    }
+  }
+
+  // Moving obstacles (people, bodies moved by events): their barriers follow, with
+  // their velocity.
+  void FollowObstacles() noexcept {
+    for (std::size_t i = 0; i < m.obstacles.size(); ++i) {
+      if (!m.obstacles[i].moves) continue;
+      Barrier& b = m.barriers[i];
+      const sim::Shape shape = m.world->ObstacleShape(static_cast<int>(i));
+      // Its velocity over the last tick; faster than a person's hand moves (a visit's
+      // start or end, a move at once) is a jump, which no velocity describes.
+      Vec3 velocity = (shape.center - obstacle_at[i]) / kDt;
+      if (velocity.norm() > kMaxObstacleSpeed) velocity.setZero();
+      obstacle_at[i] = shape.center;
+      motion::MotionConfig& c = moving;
+      SetBarrier(shape, m.obstacles[i].margin, c, b, false);
+      switch (b.kind) {
+        case Barrier::Kind::kHalfSpace:
+          mp.UpdateHalfSpace(b.index, c.half_spaces[static_cast<std::size_t>(b.index)], velocity);
+          break;
+        case Barrier::Kind::kSphere:
+          mp.UpdateSphere(b.index, c.spheres[static_cast<std::size_t>(b.index)], velocity);
+          break;
+        case Barrier::Kind::kCapsule:
+          mp.UpdateCapsule(b.index, c.capsules[static_cast<std::size_t>(b.index)], velocity);
+          break;
+      }
+    }
+  }
+
+  // The running reach: its target may move (a person's hand), and the tube follows
+  // it; it is judged on the state the world sees, within its epsilon of the target.
+  void FollowReach(double t) noexcept {
+    const spec::Spec& sp = m.spec;
+    TickRecord& rec = record;
+    if (current >= 0 && reach.behaviour == current) {
+      const spec::Behaviour& beh = sp.behaviours[static_cast<std::size_t>(current)];
+      Vec3 target = reach.position;
+      if (!beh.reach.target_position && m.world->Target(beh.reach.target, target)) {
+        Vec3 velocity = (target - reach.position) / kDt;
+        // Faster than the tool may go is a jump (another stain seen, say), not a motion.
+        if (velocity.norm() > m.motion_config.max_speed) velocity.setZero();
+        mp.UpdateReachTarget(target, velocity);
+        reach.position = target;
+      }
+      if (!reach.done) {
+        if (reach.reached_at < 0 && (m.plant->state().x - reach.position).norm() <= reach.epsilon)
+          reach.reached_at = t + kDt;
+        rec.reach_tracked = true;
+      }
+      rec.reach_reached_at = reach.reached_at;
+    }
+    rec.reach_position = reach.position;
   }
 };
 
 Session::Session(RunnerImpl& m, const RunOptions& options) : state_(std::make_unique<State>(m)) {
   State& st = *state_;
   const Scenario& sc = m.scenario;
-  const spec::Spec& sp = m.spec;
-  RunResult& r = st.r;
-  r.duration = options.duration > 0 ? options.duration : sc.duration;
-  r.plant = m.plant->name();
-  r.world_name = sc.scene.name.empty() ? sc.scene_path : sc.scene.name;
-  r.scene = sc.scene;
-  r.scenario_name = sc.name;
-  for (const auto& b : sp.behaviours) r.behaviours.push_back(b.name);
-  for (const auto& o : sp.observations) r.observations.push_back(o.name);
-  r.events = sc.events;
-  r.events.reserve(sc.events.size() + 1024);  // room for live events
+  const double duration = options.duration > 0 ? options.duration : sc.duration;
   // Fresh state for the episode (the world is rebuilt: a runner can run again).
   m.world = sim::MakeSceneWorld(sc.scene);
   m.plant->Reset(sc.start);
   m.plant->SetSurfaces(m.surfaces);
   m.planner->Reset();
-  st.ticks = std::lround(r.duration / kDt);
-  st.log_every = std::max(1L, std::lround(options.log_every / kDt));
-  // Everything the loop writes, sized up front.
-  r.log.reserve(static_cast<std::size_t>(st.ticks / st.log_every + 2));
-  r.letters.reserve(static_cast<std::size_t>(st.ticks / kPlannerEvery + 2));
-  r.letter_times.reserve(static_cast<std::size_t>(st.ticks / kPlannerEvery + 2));
-  for (const spec::Assumption& a : sp.assumptions) r.assumptions.push_back(a.text);
-  r.reaches.reserve(1024);
-  r.switches.reserve(4096);
-  r.pushes.reserve(sc.events.size() + 1024);
-  for (const auto& e : sc.events) {
-    if (e.kind == sim::WorldEvent::Kind::kPush)
-      r.pushes.push_back({e.t, e.t + e.duration, e.force.norm(), -1});
-  }
-  st.tick_us.assign(static_cast<std::size_t>(st.ticks), 0.0f);
+  st.obstacle_at.fill(Vec3::Zero());
+  for (std::size_t i = 0; i < m.obstacles.size() && i < st.obstacle_at.size(); ++i)
+    st.obstacle_at[i] = m.world->ObstacleShape(static_cast<int>(i)).center;
+  st.ticks = std::lround(duration / kDt);
+  st.recorder = std::make_unique<Recorder>(m.spec, sc, *m.world, m.obstacles, duration, st.ticks,
+                                           std::max(1L, std::lround(options.log_every / kDt)),
+                                           m.plant->name());
   st.queue.reserve(256);
   st.draining.reserve(256);
   st.wall0 = std::chrono::steady_clock::now();
@@ -506,7 +536,7 @@ Session::~Session() = default;
 
 bool Session::finished() const noexcept { return state_->k >= state_->ticks; }
 double Session::time() const noexcept { return static_cast<double>(state_->k) * kDt; }
-const RunResult& Session::result() const noexcept { return state_->r; }
+const RunResult& Session::result() const noexcept { return state_->recorder->result(); }
 
 bool Session::Push(const LiveCommand& c) {
   State& st = *state_;
@@ -521,239 +551,48 @@ void Session::Tick() noexcept {
   if (st.k >= st.ticks) return;
   RunnerImpl& m = st.m;
   const Scenario& sc = m.scenario;
-  const spec::Spec& sp = m.spec;
-  RunResult& r = st.r;
-  motion::MotionPlanner& mp = st.mp;
-  control::CommandShaper& shaper = st.shaper;
   motion::MotionOutput& out = st.out;
   const long k = st.k;
-  auto& next_event = st.next_event;
-  auto& current = st.current;
-  auto& reach_done = st.reach_done;
-  auto& reach_told = st.reach_told;
-  auto& sigma = st.sigma;
-  auto& tick_us = st.tick_us;
-  const long log_every = st.log_every;
-  // Live commands: world events now, observation overrides.
-  {
-    std::unique_lock<std::mutex> lock(st.queue_mutex, std::try_to_lock);
-    if (lock.owns_lock() && !st.queue.empty()) st.draining.swap(st.queue);
-  }
-  for (LiveCommand& c : st.draining) {
-    if (c.kind == LiveCommand::Kind::kOverride) {
-      const task::Valuation bit = task::Valuation{1} << c.observation;
-      if (c.value < 0) {
-        st.override_mask &= ~bit;
-      } else {
-        st.override_mask |= bit;
-        st.override_value = c.value ? (st.override_value | bit) : (st.override_value & ~bit);
-      }
-      continue;
-    }
-    c.event.t = static_cast<double>(k) * kDt;
-    m.world->Apply(c.event);
-    if (r.events.size() < r.events.capacity()) r.events.push_back(c.event);
-    if (c.event.kind == sim::WorldEvent::Kind::kPush && r.pushes.size() < r.pushes.capacity())
-      r.pushes.push_back({c.event.t, c.event.t + c.event.duration, c.event.force.norm(), -1});
-  }
-  st.draining.clear();
   const double t = static_cast<double>(k) * kDt;
+  TickRecord& rec = st.record;
+  rec = TickRecord{};
+  rec.k = k;
+  rec.t = t;
+  st.ApplyCommands(t);
   const sim::PlantState& s = m.plant->state();
+  rec.q = s.q;
+  rec.x = s.x;
   // Events due.
-  while (next_event < sc.events.size() && sc.events[next_event].t <= t + 1e-12) {
-    m.world->Apply(sc.events[next_event]);
-    ++next_event;
+  while (st.next_event < sc.events.size() && sc.events[st.next_event].t <= t + 1e-12) {
+    m.world->Apply(sc.events[st.next_event]);
+    ++st.next_event;
   }
   const auto c0 = std::chrono::steady_clock::now();
-  // 200 Hz: the task planner.
-  if (k % kPlannerEvery == 0) {
-    task::Valuation now = Observations();
-    const bool durative =
-        current >= 0 && sp.behaviours[static_cast<std::size_t>(current)].durative();
-    ReachEpisode* reach = durative && !r.reaches.empty() ? &r.reaches.back() : nullptr;
-    // A reach is complete once within ε of its target (judged at 1 kHz below) or past
-    // its deadline t*.
-    bool complete = true;
-    if (reach && !reach_done) {
-      const bool within = reach->reached_at >= 0;
-      complete = within || t - reach->start >= reach->deadline;
-      if (within && !reach_told) {
-        reach_told = true;
-        m.world->OnReached(reach->target, t);
-        // The world may have changed at once (the gripper closed): read it again.
-        now = Observations();
-      }
-      if (complete) reach_done = true;
-    }
-    sigma = now;
-    const task::Decision d = m.planner->Tick(sigma, complete);
-    if (d.status == task::PlanStatus::kDeadlock) ++r.deadlock_ticks;
-    if (d.status == task::PlanStatus::kRejected) ++r.rejected_ticks;
-    // The run's word: the letter of the period that ended, as the planner read it.
-    if (d.stepped && r.letters.size() < r.letters.capacity()) {
-      r.letters.emplace_back(d.letter_sigma_u, d.letter_behaviour);
-      r.letter_times.push_back(t);
-    }
-    if (d.new_instance || d.behaviour != current) {
-      // A switch before the reach was met or missed interrupts it.
-      if (reach && !reach_done && d.behaviour != current) reach->interrupted = true;
-      if (d.behaviour != current && r.switches.size() < r.switches.capacity())
-        r.switches.emplace_back(t, d.behaviour);
-      const int previous = current;
-      current = d.behaviour;
-      if (current < 0) {
-        mp.SetHold(t);
-      } else {
-        const spec::Behaviour& beh = sp.behaviours[static_cast<std::size_t>(current)];
-        if (beh.durative()) {
-          motion::ReachTask task;
-          const Vec3 target = ReachTarget(m, beh);
-          // Chosen again right after it was met, still within its ε (the world has not
-          // caught up yet, e.g. the gripper is closing): the same episode goes on.
-          const bool again = previous == current && reach && reach->reached_at >= 0 &&
-                             (s.x - target).norm() <= beh.reach.epsilon;
-          if (again) {
-            ++reach->repeats;
-          } else {
-            task.target = target;
-            st.reach_target = target;
-            task.epsilon = beh.reach.epsilon;
-            task.speed = beh.reach.speed;
-            task.deadline = beh.reach.deadline;
-            mp.SetReach(task, s.x, t);
-            reach_done = false;
-            reach_told = false;
-            if (r.reaches.size() < r.reaches.capacity()) {
-              ReachEpisode e;
-              e.behaviour = current;
-              e.target = beh.reach.target;  // short names: no allocation beyond SSO
-              e.position = target;
-              e.start = t;
-              e.epsilon = task.epsilon;
-              e.deadline = task.deadline > 0 ? task.deadline
-                                             : std::max(1e-3, (s.x - target).norm() / task.speed);
-              e.min_distance = (s.x - target).norm();
-              if (e.min_distance <= task.epsilon) e.reached_at = t;  // satisfied at once
-              r.reaches.push_back(std::move(e));
-            }
-          }
-        } else {
-          const auto b = static_cast<std::size_t>(current);
-          if (m.shifted[b]) {
-            Vec3 anchor;
-            if (m.world->Target(m.anchors[b], anchor)) m.shifted[b]->MoveTo(anchor);
-          }
-          mp.SetNominal(m.pressing[b].get(), t);
-        }
-      }
-    }
-  }
+  if (k % kPlannerEvery == 0) st.Plan(t);  // 200 Hz: the task planner
   // 1 kHz: the motion planner and the output stage.
-  const motion::StepStatus step_status = mp.Step(s.x, t, out);
-  if (step_status == motion::StepStatus::kRelaxed) ++r.qp_relaxed;
-  shaper.Command(out.x_ref_dot, t);
-  st.v = shaper.Shape(t, kDt);
-  const Vec3& v = st.v;
-  tick_us[static_cast<std::size_t>(k)] =
+  rec.relaxed = st.mp.Step(s.x, t, out) == motion::StepStatus::kRelaxed;
+  st.shaper.Command(out.x_ref_dot, t);
+  st.v = st.shaper.Shape(t, kDt);
+  rec.compute_us =
       std::chrono::duration<float, std::micro>(std::chrono::steady_clock::now() - c0).count();
-  r.min_barrier = std::min(r.min_barrier, out.barrier);
-  // People: the tool's clearance from each present person's body, against its margin.
-  for (std::size_t i = 0; i < m.obstacles.size(); ++i) {
-    if (!m.obstacles[i].person) continue;
-    const sim::Shape shape = m.world->ObstacleShape(static_cast<int>(i));
-    if (shape.center.z() > 50.0) continue;  // not present
-    const double d = SolidDistance(shape, s.x);
-    r.min_person_distance = std::min(r.min_person_distance, d);
-    r.min_person_clearance = std::min(r.min_person_clearance, d - m.obstacles[i].margin);
-  }
-  // The plant and the world.
-  const Vec3 push = m.world->PushForce(t);
-  m.plant->Step({v, push}, kDt);
+  // The plant and the world; the barriers and the reach follow what moved.
+  m.plant->Step({st.v, m.world->PushForce(t)}, kDt);
   m.world->Update(m.plant->state(), t + kDt, kDt);
-  // Moving obstacles (people, bodies moved by events): their barriers follow.
-  for (std::size_t i = 0; i < m.obstacles.size(); ++i) {
-    if (!m.obstacles[i].moves) continue;
-    Barrier& b = m.barriers[i];
-    const sim::Shape shape = m.world->ObstacleShape(static_cast<int>(i));
-    // Its velocity over the last tick; faster than a person's hand moves (a visit's
-    // start or end, a move at once) is a jump, which no velocity describes.
-    Vec3 velocity = (shape.center - st.obstacle_at[i]) / kDt;
-    if (velocity.norm() > kMaxObstacleSpeed) velocity.setZero();
-    st.obstacle_at[i] = shape.center;
-    motion::MotionConfig& c = st.moving;
-    SetBarrier(shape, m.obstacles[i].margin, c, b, false);
-    switch (b.kind) {
-      case Barrier::Kind::kHalfSpace:
-        mp.UpdateHalfSpace(b.index, c.half_spaces[static_cast<std::size_t>(b.index)], velocity);
-        break;
-      case Barrier::Kind::kSphere:
-        mp.UpdateSphere(b.index, c.spheres[static_cast<std::size_t>(b.index)], velocity);
-        break;
-      case Barrier::Kind::kCapsule:
-        mp.UpdateCapsule(b.index, c.capsules[static_cast<std::size_t>(b.index)], velocity);
-        break;
-    }
-  }
-  // A reach's target that moves (a person's hand): the tube and the episode follow it.
-  if (current >= 0 && !r.reaches.empty() && current == r.reaches.back().behaviour) {
-    const spec::Behaviour& beh = sp.behaviours[static_cast<std::size_t>(current)];
-    Vec3 target = st.reach_target;
-    if (beh.durative() && !beh.reach.target_position &&
-        m.world->Target(beh.reach.target, target)) {
-      Vec3 velocity = (target - st.reach_target) / kDt;
-      // Faster than the tool may go is a jump (another stain seen, say), not a motion.
-      if (velocity.norm() > m.motion_config.max_speed) velocity.setZero();
-      mp.UpdateReachTarget(target, velocity);
-      st.reach_target = target;
-      r.reaches.back().position = target;
-    }
-  }
-  // The reach, judged on the state the world sees: within ε of its target.
-  if (!r.reaches.empty() && !reach_done && current == r.reaches.back().behaviour) {
-    ReachEpisode& e = r.reaches.back();
-    const double dist = (m.plant->state().x - e.position).norm();
-    e.min_distance = std::min(e.min_distance, dist);
-    if (e.reached_at < 0 && dist <= e.epsilon) e.reached_at = t + kDt;
-  }
-  // Recovery from pushes: back within 1 cm of a nominal motion's reference.
-  for (PushRecovery& p : r.pushes) {
-    if (p.recovered_at < 0 && t >= p.end && current >= 0 &&
-        !sp.behaviours[static_cast<std::size_t>(current)].durative() &&
-        std::sqrt(out.lyapunov) < 0.01)
-      p.recovered_at = t;
-  }
-  if (k % log_every == 0) {
-    LogRecord rec;
-    rec.t = t;
-    rec.q = s.q;
-    rec.x = s.x;
-    rec.x_ref_dot = v;
-    rec.target = out.target;
-    rec.behaviour = current;
-    const task::Decision& last = m.planner->last_decision();
-    rec.state = last.state;
-    rec.state_set = last.num_states_in_set;
-    rec.plan_status = static_cast<std::uint8_t>(last.status);
-    rec.sigma_u = sigma;
-    rec.barrier = out.barrier;
-    rec.stl_barrier = out.stl_barrier;
-    rec.lyapunov = out.lyapunov;
-    rec.eta = out.eta;
-    rec.contact_force = m.plant->state().contact_force.norm();
-    rec.qp_status = static_cast<std::uint8_t>(out.qp_status);
-    rec.blending = out.blending;
-    r.log.push_back(rec);
-  }
+  st.FollowObstacles();
+  st.FollowReach(t);
+  // What the tick did, for the recorder.
+  rec.x_after = m.plant->state().x;
+  rec.v = st.v;
+  rec.contact_force = m.plant->state().contact_force.norm();
+  rec.behaviour = st.current;
+  rec.sigma_u = st.sigma;
+  rec.out = out;
+  rec.last_decision = &m.planner->last_decision();
+  st.recorder->Record(rec);
   ++st.k;
 }
 
-task::Valuation Session::Observations() const noexcept {
-  const State& st = *state_;
-  task::Valuation now = 0;
-  for (std::size_t i = 0; i < st.m.observation_index.size(); ++i)
-    if (st.m.world->Observe(st.m.observation_index[i])) now |= task::Valuation{1} << i;
-  return (now & ~st.override_mask) | (st.override_value & st.override_mask);
-}
+task::Valuation Session::Observations() const noexcept { return state_->Observe(); }
 
 Snapshot Session::Look() const noexcept {
   const State& st = *state_;
@@ -785,55 +624,10 @@ Snapshot Session::Look() const noexcept {
 
 RunResult Session::Finish() {
   State& st = *state_;
-  RunnerImpl& m = st.m;
-  RunResult& r = st.r;
-  motion::MotionPlanner& mp = st.mp;
-  control::CommandShaper& shaper = st.shaper;
-  auto& tick_us = st.tick_us;
-  r.duration = static_cast<double>(st.k) * kDt;
-  tick_us.resize(static_cast<std::size_t>(st.k));
-  r.wall_seconds =
+  const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - st.wall0).count();
-  // A reach neither met nor past its deadline when the run ended is unfinished.
-  for (ReachEpisode& e : r.reaches) {
-    if (!e.interrupted && e.reached_at < 0 && e.start + e.deadline > r.duration) e.unfinished = true;
-  }
-  r.qp_infeasible = mp.counters().infeasible;
-  r.watchdog_trips = shaper.watchdog_trips();
-  r.world = m.world->stats();
-  // Loop timing.
-  std::sort(tick_us.begin(), tick_us.end());
-  if (!tick_us.empty()) {
-    r.tick_p50_us = tick_us[tick_us.size() / 2];
-    r.tick_p99_us = tick_us[std::min(tick_us.size() - 1, tick_us.size() * 99 / 100)];
-    r.tick_max_us = tick_us.back();
-  }
-  // The spec on the run's word and the planner's continuation from where it ended.
-  r.word = task::JudgeWord(*m.planner, r.letters, m.planner->state());
-  if (r.word.violated) {
-    r.violated_at = r.word.violated_at < r.letter_times.size() ? r.letter_times[r.word.violated_at]
-                                                               : r.duration;
-  }
-  // The environment assumptions on the same word; the running period's observations
-  // follow the last letter.
-  for (std::size_t i = 0; i < r.letters.size() && !m.assumptions.empty(); ++i) {
-    const task::Valuation next =
-        i + 1 < r.letters.size() ? r.letters[i + 1].first : m.planner->state().sigma_u;
-    std::size_t broken = 0;
-    if (!m.assumptions.Allows(i, r.letters[i].first, r.letters[i].second, next, &broken)) {
-      r.assumption_broken_at = r.letter_times[i];
-      r.assumption_broken = m.assumptions.text(broken);
-      break;
-    }
-  }
-  // The running period's observations, which no letter holds yet, against the invariants.
-  if (r.assumption_broken_at < 0 && !m.assumptions.empty() && m.planner->state().started &&
-      !m.assumptions.Possible(m.planner->state().sigma_u)) {
-    r.assumption_broken_at = r.duration;
-    r.assumption_broken = "an invariant, by the observations at the end of the run";
-  }
-  r.goals = m.world->Goals();
-  return std::move(r);
+  return st.recorder->Finish(st.k, wall, *st.m.planner, st.m.assumptions,
+                             st.mp.counters().infeasible, st.shaper.watchdog_trips(), *st.m.world);
 }
 
 const spec::Spec& Runner::spec() const noexcept { return impl_->spec; }

@@ -1,0 +1,313 @@
+#include "rtlplan/runtime/recorder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace rtlplan::runtime {
+
+namespace {
+
+// Distance from x to a solid (a person's body), m.
+double SolidDistance(const sim::Shape& s, const Vec3& x) noexcept {
+  switch (s.kind) {
+    case sim::Shape::Kind::kSphere:
+      return (x - s.center).norm() - s.radius;
+    case sim::Shape::Kind::kCylinder:
+    case sim::Shape::Kind::kCapsule: {
+      const double along = std::clamp((x - s.center).dot(s.axis), -s.half_length, s.half_length);
+      return (x - (s.center + along * s.axis)).norm() - s.radius;
+    }
+    case sim::Shape::Kind::kBox:
+      return ((x - s.center).cwiseAbs() - s.half).cwiseMax(0.0).norm();
+    default:
+      return sim::SignedDistance(s, x);
+  }
+}
+
+}  // namespace
+
+bool RunResult::deadlines_met() const noexcept {
+  for (const ReachEpisode& r : reaches) {
+    if (r.judged() && !r.met()) return false;
+  }
+  return true;
+}
+
+int RunResult::reaches_met() const noexcept {
+  int n = 0;
+  for (const ReachEpisode& r : reaches) n += r.judged() && r.met();
+  return n;
+}
+
+int RunResult::reaches_judged() const noexcept {
+  int n = 0;
+  for (const ReachEpisode& r : reaches) n += r.judged();
+  return n;
+}
+
+int RunResult::pushes_recovered() const noexcept {
+  int n = 0;
+  for (const PushRecovery& p : pushes) n += p.recovered_at >= 0;
+  return n;
+}
+
+namespace {
+
+std::string Fixed(double v, int digits) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", digits, v);
+  return buffer;
+}
+
+}  // namespace
+
+std::vector<Verdict> RunResult::Verdicts() const {
+  std::vector<Verdict> out;
+  // The spec, on the run's word and its planned continuation.
+  {
+    Verdict v{"spec", word.satisfied(), ""};
+    const std::string n = std::to_string(letters.size());
+    if (word.violated) {
+      v.detail = "violated: letter " + std::to_string(word.violated_at + 1) + " of the run (t = " +
+                 Fixed(violated_at, 3) + " s) leaves every automaton state";
+    } else if (word.deadlocked) {
+      v.detail = "the run's " + n +
+                 " letters violate nothing, but it ends in a deadlock: no continuation satisfies "
+                 "the spec under the last observations";
+    } else if (!word.continuation) {
+      v.detail = "the run's " + n +
+                 " letters violate nothing, but their continuation as planned is not accepted";
+    } else {
+      v.detail = "the run's " + n +
+                 " letters violate nothing, and continued as planned under the last "
+                 "observations they satisfy it";
+    }
+    out.push_back(std::move(v));
+  }
+  if (!assumptions.empty()) {
+    Verdict v{"environment assumptions", assumption_broken_at < 0, ""};
+    v.detail = v.holds ? "all " + std::to_string(assumptions.size()) + " held"
+                       : "broken at t = " + Fixed(assumption_broken_at, 3) +
+                             " s: " + assumption_broken + " (the planner's guarantees assume it)";
+    out.push_back(std::move(v));
+  }
+  {
+    int interrupted = 0, unfinished = 0;
+    double margin = 1e300;
+    for (const ReachEpisode& e : reaches) {
+      interrupted += e.interrupted;
+      unfinished += e.unfinished;
+      if (e.judged() && e.met()) margin = std::min(margin, e.start + e.deadline - e.reached_at);
+    }
+    Verdict v{"STL deadlines", deadlines_met(), ""};
+    v.detail = std::to_string(reaches_met()) + " of " + std::to_string(reaches_judged()) + " met";
+    if (margin < 1e299) v.detail += ", smallest margin " + Fixed(margin, 2) + " s";
+    if (interrupted > 0) v.detail += "; " + std::to_string(interrupted) + " ended by a switch";
+    if (unfinished > 0) v.detail += "; " + std::to_string(unfinished) + " unfinished at the end";
+    out.push_back(std::move(v));
+  }
+  out.push_back({"safety barriers", min_barrier >= -1e-6,
+                 min_barrier < 1e299 ? "smallest B(x) = " + Fixed(min_barrier, 4) : "none"});
+  if (min_person_distance < 1e299) {
+    out.push_back({"distance to people", min_person_clearance >= -1e-6,
+                   "smallest " + Fixed(min_person_distance, 3) + " m, " +
+                       Fixed(min_person_clearance, 3) + " m beyond the margin"});
+  }
+  out.push_back({"planner", deadlock_ticks == 0 && rejected_ticks == 0,
+                 std::to_string(deadlock_ticks) + " deadlock ticks, " +
+                     std::to_string(rejected_ticks) + " rejected ticks"});
+  out.push_back({"motion QPs", qp_infeasible == 0,
+                 std::to_string(qp_infeasible) + " infeasible, " + std::to_string(qp_relaxed) +
+                     " with the CLF relaxed"});
+  out.push_back({"output stage", watchdog_trips == 0,
+                 std::to_string(watchdog_trips) + " watchdog trips"});
+  for (const sim::WorldGoal& g : goals) {
+    out.push_back({g.what, g.achieved == g.total,
+                   std::to_string(g.achieved) + " of " + std::to_string(g.total)});
+  }
+  out.push_back({"pushes recovered", pushes_recovered() == static_cast<int>(pushes.size()),
+                 std::to_string(pushes_recovered()) + " of " + std::to_string(pushes.size()) +
+                     " (back within 1 cm of a nominal motion)"});
+  return out;
+}
+
+bool RunResult::all_hold() const {
+  for (const Verdict& v : Verdicts()) {
+    if (!v.holds) return false;
+  }
+  return true;
+}
+
+Recorder::Recorder(const spec::Spec& spec, const Scenario& sc, const sim::World& world,
+                   const std::vector<sim::Obstacle>& obstacles, double duration, long ticks,
+                   long log_every, std::string plant)
+    : spec_(spec), world_(world), obstacles_(obstacles), log_every_(std::max(1L, log_every)) {
+  RunResult& r = r_;
+  r.duration = duration;
+  r.plant = std::move(plant);
+  r.world_name = sc.scene.name.empty() ? sc.scene_path : sc.scene.name;
+  r.scene = sc.scene;
+  r.scenario_name = sc.name;
+  for (const auto& b : spec.behaviours) r.behaviours.push_back(b.name);
+  for (const auto& o : spec.observations) r.observations.push_back(o.name);
+  r.events = sc.events;
+  r.events.reserve(sc.events.size() + 1024);  // room for live events
+  for (const spec::Assumption& a : spec.assumptions) r.assumptions.push_back(a.text);
+  // Everything Record writes, sized up front.
+  const auto periods = static_cast<std::size_t>(ticks / kPlannerTicks + 2);
+  r.log.reserve(static_cast<std::size_t>(ticks / log_every_ + 2));
+  r.letters.reserve(periods);
+  r.letter_times.reserve(periods);
+  r.reaches.reserve(1024);
+  r.switches.reserve(4096);
+  r.pushes.reserve(sc.events.size() + 1024);
+  for (const auto& e : sc.events) {
+    if (e.kind == sim::WorldEvent::Kind::kPush)
+      r.pushes.push_back({e.t, e.t + e.duration, e.force.norm(), -1});
+  }
+  tick_us_.reserve(static_cast<std::size_t>(std::max(0L, ticks)));
+}
+
+void Recorder::Event(const sim::WorldEvent& e) noexcept {
+  RunResult& r = r_;
+  if (r.events.size() < r.events.capacity()) r.events.push_back(e);
+  if (e.kind == sim::WorldEvent::Kind::kPush && r.pushes.size() < r.pushes.capacity())
+    r.pushes.push_back({e.t, e.t + e.duration, e.force.norm(), -1});
+}
+
+void Recorder::Record(const TickRecord& rec) noexcept {
+  RunResult& r = r_;
+  const double t = rec.t;
+  if (tick_us_.size() < tick_us_.capacity()) tick_us_.push_back(rec.compute_us);
+  // The planner's period: the run's word, deadlocks and rejections.
+  if (rec.planned) {
+    const task::Decision& d = rec.decision;
+    if (d.status == task::PlanStatus::kDeadlock) ++r.deadlock_ticks;
+    if (d.status == task::PlanStatus::kRejected) ++r.rejected_ticks;
+    if (d.stepped && r.letters.size() < r.letters.capacity()) {
+      r.letters.emplace_back(d.letter_sigma_u, d.letter_behaviour);
+      r.letter_times.push_back(t);
+    }
+  }
+  // The reach episodes.
+  if (rec.reach_interrupted && last_reach_recorded_ && !r.reaches.empty())
+    r.reaches.back().interrupted = true;
+  if (rec.switched && r.switches.size() < r.switches.capacity())
+    r.switches.emplace_back(t, rec.behaviour);
+  if (rec.reach_chosen_again && last_reach_recorded_ && !r.reaches.empty()) ++r.reaches.back().repeats;
+  if (rec.reach_started) {
+    last_reach_recorded_ = r.reaches.size() < r.reaches.capacity();
+    if (last_reach_recorded_) {
+      ReachEpisode e;
+      e.behaviour = rec.behaviour;
+      if (rec.reach_target != nullptr) e.target = *rec.reach_target;  // short names: SSO
+      e.position = rec.reach_position;
+      e.start = t;
+      e.epsilon = rec.reach_epsilon;
+      e.deadline = rec.reach_deadline;
+      e.min_distance = (rec.x - rec.reach_position).norm();
+      r.reaches.push_back(std::move(e));
+    }
+  }
+  if (rec.reach_tracked && last_reach_recorded_ && !r.reaches.empty()) {
+    ReachEpisode& e = r.reaches.back();
+    e.position = rec.reach_position;
+    e.min_distance = std::min(e.min_distance, (rec.x_after - e.position).norm());
+  }
+  if (last_reach_recorded_ && !r.reaches.empty() && r.reaches.back().reached_at < 0 &&
+      rec.reach_reached_at >= 0 && rec.behaviour == r.reaches.back().behaviour)
+    r.reaches.back().reached_at = rec.reach_reached_at;
+  // Safety: the barriers, and the clearance from each present person's body.
+  r.min_barrier = std::min(r.min_barrier, rec.out.barrier);
+  if (rec.relaxed) ++r.qp_relaxed;
+  for (std::size_t i = 0; i < obstacles_.size(); ++i) {
+    if (!obstacles_[i].person) continue;
+    const sim::Shape shape = world_.ObstacleShape(static_cast<int>(i));
+    if (shape.center.z() > 50.0) continue;  // not present
+    const double d = SolidDistance(shape, rec.x_after);
+    r.min_person_distance = std::min(r.min_person_distance, d);
+    r.min_person_clearance = std::min(r.min_person_clearance, d - obstacles_[i].margin);
+  }
+  // Recovery from pushes: back within 1 cm of a nominal motion's reference.
+  const bool nominal =
+      rec.behaviour >= 0 && !spec_.behaviours[static_cast<std::size_t>(rec.behaviour)].durative();
+  for (PushRecovery& p : r.pushes) {
+    if (p.recovered_at < 0 && t >= p.end && nominal && std::sqrt(rec.out.lyapunov) < 0.01)
+      p.recovered_at = t;
+  }
+  // The log.
+  if (rec.k % log_every_ == 0 && r.log.size() < r.log.capacity()) {
+    LogRecord row;
+    row.t = t;
+    row.q = rec.q;
+    row.x = rec.x;
+    row.x_ref_dot = rec.v;
+    row.target = rec.out.target;
+    row.behaviour = rec.behaviour;
+    if (rec.last_decision != nullptr) {
+      row.state = rec.last_decision->state;
+      row.state_set = rec.last_decision->num_states_in_set;
+      row.plan_status = static_cast<std::uint8_t>(rec.last_decision->status);
+    }
+    row.sigma_u = rec.sigma_u;
+    row.barrier = rec.out.barrier;
+    row.stl_barrier = rec.out.stl_barrier;
+    row.lyapunov = rec.out.lyapunov;
+    row.eta = rec.out.eta;
+    row.contact_force = rec.contact_force;
+    row.qp_status = static_cast<std::uint8_t>(rec.out.qp_status);
+    row.blending = rec.out.blending;
+    r.log.push_back(row);
+  }
+}
+
+RunResult Recorder::Finish(long ticks, double wall_seconds, const task::Planner& planner,
+                           const task::Assumptions& assumptions, std::uint64_t qp_infeasible,
+                           std::uint64_t watchdog_trips, const sim::World& world) {
+  RunResult& r = r_;
+  r.duration = static_cast<double>(ticks) * kLoopPeriod;
+  r.wall_seconds = wall_seconds;
+  // A reach neither met nor past its deadline when the run ended is unfinished.
+  for (ReachEpisode& e : r.reaches) {
+    if (!e.interrupted && e.reached_at < 0 && e.start + e.deadline > r.duration) e.unfinished = true;
+  }
+  r.qp_infeasible = qp_infeasible;
+  r.watchdog_trips = watchdog_trips;
+  r.world = world.stats();
+  // Loop timing.
+  std::sort(tick_us_.begin(), tick_us_.end());
+  if (!tick_us_.empty()) {
+    r.tick_p50_us = tick_us_[tick_us_.size() / 2];
+    r.tick_p99_us = tick_us_[std::min(tick_us_.size() - 1, tick_us_.size() * 99 / 100)];
+    r.tick_max_us = tick_us_.back();
+  }
+  // The spec on the run's word and the planner's continuation from where it ended.
+  r.word = task::JudgeWord(planner, r.letters, planner.state());
+  if (r.word.violated) {
+    r.violated_at = r.word.violated_at < r.letter_times.size() ? r.letter_times[r.word.violated_at]
+                                                               : r.duration;
+  }
+  // The environment assumptions on the same word; the running period's observations
+  // follow the last letter.
+  for (std::size_t i = 0; i < r.letters.size() && !assumptions.empty(); ++i) {
+    const task::Valuation next =
+        i + 1 < r.letters.size() ? r.letters[i + 1].first : planner.state().sigma_u;
+    std::size_t broken = 0;
+    if (!assumptions.Allows(i, r.letters[i].first, r.letters[i].second, next, &broken)) {
+      r.assumption_broken_at = r.letter_times[i];
+      r.assumption_broken = assumptions.text(broken);
+      break;
+    }
+  }
+  // The running period's observations, which no letter holds yet, against the invariants.
+  if (r.assumption_broken_at < 0 && !assumptions.empty() && planner.state().started &&
+      !assumptions.Possible(planner.state().sigma_u)) {
+    r.assumption_broken_at = r.duration;
+    r.assumption_broken = "an invariant, by the observations at the end of the run";
+  }
+  r.goals = world.Goals();
+  return std::move(r);
+}
+
+}  // namespace rtlplan::runtime
