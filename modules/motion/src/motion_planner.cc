@@ -105,10 +105,15 @@ int MotionPlanner::SelectTarget(const Vec3& x) noexcept {
     }
   } else {
     const int w = std::max(3, n / 10);
-    for (int o = -w; o <= w; ++o) {
-      int i = last_index_ + o;
+    // The window last − w … last + w, wrapped without a division per sample.
+    int i = last_index_ - w;
+    if (ref.periodic) {
+      i %= n;
+      if (i < 0) i += n;
+    }
+    for (int o = -w; o <= w; ++o, ++i) {
       if (ref.periodic) {
-        i = ((i % n) + n) % n;
+        if (i >= n) i -= n;
       } else if (i < 0 || i >= n) {
         continue;
       }
