@@ -152,6 +152,51 @@ TEST(Dashboard, ServesThePageTheInfoAndTheStreamOverHttp) {
   d->Stop();
 }
 
+// Every task of examples/ is served as it is: its spec's observations and behaviours,
+// the scene's bodies in the state, and an event of its own scene's vocabulary taken
+// and seen (a guest comes into the handover, the cook into the kitchen).
+TEST(Dashboard, ServesEveryTaskFromItsFiles) {
+  struct Task {
+    std::string file, event, person;
+    std::size_t observations;
+  };
+  const std::vector<Task> tasks = {
+      {"examples/mannequin.yaml", R"({"enter": "person"})", "person", 4},
+      {"examples/kitchen.yaml", R"({"enter": "cook"})", "cook", 4},
+      {"examples/handover.yaml", R"({"enter": "guest"})", "guest", 2},
+  };
+  for (const Task& task : tasks) {
+    auto d = std::make_unique<Dashboard>(test::ScenarioRunner(task.file), test::TestOptions());
+    std::string error;
+    ASSERT_TRUE(d->Start(&error)) << task.file << ": " << error;
+    httplib::Client client("127.0.0.1", d->port());
+    client.set_read_timeout(5, 0);
+    const auto info = client.Get("/api/info");
+    ASSERT_TRUE(info) << task.file;
+    const auto j = nlohmann::json::parse(info->body);
+    EXPECT_EQ(j["observations"].size(), task.observations) << task.file;
+    const std::string token = test::PageToken(d->port());
+    const auto reply =
+        client.Post("/api/command", {{"X-Rtlplan-Token", token}},
+                    R"({"type": "event", "event": )" + task.event + "}", "application/json");
+    ASSERT_TRUE(reply) << task.file;
+    EXPECT_EQ(reply->status, 200) << task.file << ": " << reply->body;
+    // The person's parts are drawn once the loop has taken the event.
+    bool drawn = false;
+    for (int i = 0; i < 200 && !drawn; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      const auto s = nlohmann::json::parse(d->State(), nullptr, false);
+      if (!s.is_object() || !s.contains("visuals")) continue;
+      for (const auto& v : s["visuals"]) {
+        if (v.contains("name") && v["name"].get<std::string>().rfind(task.person, 0) == 0)
+          drawn = true;
+      }
+    }
+    EXPECT_TRUE(drawn) << task.file << ": no part of " << task.person << " in the state";
+    d->Stop();
+  }
+}
+
 TEST(Dashboard, RefusesServeOptionsThatWouldFreezeOrMislead) {
   // Issue 13: --speed 0, negative or NaN froze the loop; --port 99999 printed 99999
   // and listened elsewhere.

@@ -21,12 +21,16 @@
 
 namespace rtlplan::dashboard::test {
 
-inline std::unique_ptr<runtime::Runner> WhiteboardRunner() {
-  auto sc = runtime::LoadScenarioFile((testing::SourceDir() / "examples/whiteboard.yaml").string());
+inline std::unique_ptr<runtime::Runner> ScenarioRunner(const std::string& file) {
+  auto sc = runtime::LoadScenarioFile((testing::SourceDir() / file).string());
   EXPECT_TRUE(sc.ok());
   auto runner = runtime::Runner::Create(sc.value());
   EXPECT_TRUE(runner.ok());
   return std::move(runner).value();
+}
+
+inline std::unique_ptr<runtime::Runner> WhiteboardRunner() {
+  return ScenarioRunner("examples/whiteboard.yaml");
 }
 
 /// Options for a test server: any free port, five times real time.
