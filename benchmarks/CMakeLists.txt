@@ -12,7 +12,7 @@ endfunction()
 
 rtlplan_add_benchmark(ltl_benchmark ltl_benchmark.cc DEPS rtlplan::logic)
 rtlplan_add_benchmark(translate_benchmark translate_benchmark.cc DEPS rtlplan::automata)
-rtlplan_add_benchmark(planner_benchmark planner_benchmark.cc DEPS rtlplan::task)
+rtlplan_add_benchmark(planner_benchmark planner_benchmark.cc DEPS rtlplan::task rtlplan::spec)
 rtlplan_add_benchmark(qp_benchmark qp_benchmark.cc DEPS rtlplan::qp)
 target_include_directories(qp_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/modules/qp/test)
 rtlplan_add_benchmark(motion_benchmark motion_benchmark.cc DEPS rtlplan::motion)

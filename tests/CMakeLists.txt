@@ -26,6 +26,8 @@ add_test(NAME packaging.consumer_builds_against_install
     -DCXX=${CMAKE_CXX_COMPILER}
     "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
     "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+    "-DPYTHON=$<$<TARGET_EXISTS:_rtlplan>:${Python3_EXECUTABLE}>"
+    "-DPYTHON_DIR=$<$<TARGET_EXISTS:_rtlplan>:${RTLPLAN_PYTHON_INSTALL_DIR}>"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/packaging/run.cmake)
 set_tests_properties(packaging.consumer_builds_against_install PROPERTIES LABELS integration
   TIMEOUT 300)

@@ -1,11 +1,9 @@
 // `rtlplan learn DEMOS... -o MODEL` and `rtlplan demos RECIPES.yaml [MOTION|all] -o DIR`.
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "commands.h"
@@ -15,6 +13,7 @@
 #include "rtlplan/ds/motion_model.h"
 #include "rtlplan/learn/demo_recipe.h"
 #include "rtlplan/learn/evaluate.h"
+#include "rtlplan/learn/learn.h"
 #include "rtlplan/learn/node_trainer.h"
 #include "rtlplan/learn/synthetic.h"
 
@@ -83,69 +82,36 @@ int RunLearn(const LearnOptions& o, Streams& s) {
     s.err << "rtlplan learn: " << demos.size() << " demonstration(s) of " << o.samples
           << " samples, mean duration " << std::fixed << std::setprecision(2) << duration << " s\n";
 
-  nlohmann::json training;
-  training["method"] = o.method;
-  training["demos"] = o.demos;
-  training["samples"] = o.samples;
-  std::shared_ptr<ds::NominalMotion> motion;
-  const auto start = std::chrono::steady_clock::now();
-  if (o.method == "fourier") {
-    learn::FourierLearnOptions f;
-    f.harmonics = o.harmonics;
-    f.gain = o.gain;
-    f.look_ahead = o.look_ahead;
-    motion = std::make_shared<ds::FourierCurve>(learn::LearnFourier(demos, f));
-    training["harmonics"] = o.harmonics;
-    training["gain"] = o.gain;
-  } else if (o.method == "node") {
-    learn::NodeTrainOptions n;
-    n.seed = o.seed;
-    n.max_seconds = o.max_seconds;
-    n.batch = o.batch;
-    n.push_sigma = o.push_sigma;
-    if (o.iterations > 0) {
-      // Scale the two phases of the recipe to the requested total.
-      const int first = std::max(1, o.iterations * 2 / 3);
-      n.phases = {{8, first, 3e-3}, {30, std::max(1, o.iterations - first), 2e-3}};
-    }
-    auto r = learn::TrainNode(demos, n, [&](const learn::NodeProgress& p) {
-      if (!o.quiet && (p.iteration % 5 == 0 || p.iteration == p.total)) ProgressBar(s.err, p);
-    });
-    if (!o.quiet) s.err << "\n";
-    if (!r.ok()) {
-      s.err << Render(r.diagnostics(), "");
-      return 1;
-    }
-    const learn::NodeTrainResult& t = r.value();
-    motion = std::make_shared<ds::LearnedMotion>(
-        t.mlp, duration, demos[0].position[0],
-        ds::LearnedMotionOptions{.periodic = true, .look_ahead = o.look_ahead});
-    training["iterations"] = t.iterations;
-    training["best_iteration"] = t.best_iteration;
-    training["seed"] = o.seed;
-    training["batch"] = o.batch;
-    training["push_sigma_m"] = o.push_sigma;
-    training["recipe"] = "RK4 windows K=8 then K=30, pushes lambda 20, Adam, best checkpoint";
-  } else {
-    s.err << "rtlplan learn: error: unknown method '" << o.method
-          << "' (expected node or fourier)\n";
+  learn::LearnOptions options;
+  options.method = o.method;
+  options.harmonics = o.harmonics;
+  options.gain = o.gain;
+  options.look_ahead = o.look_ahead;
+  options.iterations = o.iterations;
+  options.max_seconds = o.max_seconds;
+  options.seed = o.seed;
+  options.batch = o.batch;
+  options.push_sigma = o.push_sigma;
+  options.demo_files = o.demos;
+  if (const auto wrong = learn::CheckLearnOptions(options); !wrong.empty()) {
+    for (const std::string& w : wrong) s.err << "rtlplan learn: error: " << w << "\n";
     return 2;
   }
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  training["seconds"] = seconds;
-
-  // The report: rollouts against the demos and from pushed starts.
-  const learn::MotionReport report = learn::EvaluateMotion(*motion, demos);
-  nlohmann::json rmse = nlohmann::json::array();
-  for (const double e : report.rmse) rmse.push_back(e);
-  training["rmse_m"] = rmse;
-  training["pushed_path_distance_mean_m"] = report.path_distance_mean;
-  training["pushed_path_distance_max_m"] = report.path_distance_max;
-  training["period_s"] = report.period;
+  auto learned = learn::Learn(demos, options, [&](const learn::NodeProgress& p) {
+    if (!o.quiet && (p.iteration % 5 == 0 || p.iteration == p.total)) ProgressBar(s.err, p);
+  });
+  if (!o.quiet && o.method == "node") s.err << "\n";
+  if (!learned.ok()) {
+    s.err << Render(learned.diagnostics(), "");
+    return 1;
+  }
+  const learn::LearnedModel& model = learned.value();
+  const ds::NominalMotion* motion = model.motion.get();
+  const learn::MotionReport& report = model.report;
+  const double seconds = model.seconds;
   if (fs::path(o.output).has_parent_path())
     fs::create_directories(fs::path(o.output).parent_path());
-  ds::SaveMotionModel(o.output, *motion, training.dump());
+  ds::SaveMotionModel(o.output, *motion, model.training_json);
   fs::path stem(o.output);
   if (stem.extension() == ".json" || stem.extension() == ".npy") stem.replace_extension();
   if (!o.quiet)

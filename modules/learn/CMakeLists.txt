@@ -1,3 +1,4 @@
+find_package(nlohmann_json REQUIRED)
 # Learning nominal motions from demonstrations. The Neural-ODE trainer needs
 # libtorch (Debian's libtorch-dev), an optional dependency: without it the module
 # still builds, with the Fourier method, and TrainNode reports that it is missing.
@@ -15,8 +16,10 @@ else()
 endif()
 
 rtlplan_add_module(NAME learn
-  SOURCES src/synthetic.cc src/demo_recipe.cc src/evaluate.cc src/rollout_rmse.cc ${node_source}
-  DEPS rtlplan::core rtlplan::ds rtlplan::spec)
+  SOURCES src/synthetic.cc src/demo_recipe.cc src/evaluate.cc src/rollout_rmse.cc src/learn.cc
+          ${node_source}
+  DEPS rtlplan::core rtlplan::ds rtlplan::spec
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
 if(Torch_FOUND)
   message(STATUS "rtlplan: libtorch found, building the Neural-ODE trainer")

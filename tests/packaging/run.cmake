@@ -23,3 +23,14 @@ message(STATUS "consumer printed: ${out}")
 if(NOT rc EQUAL 0 OR NOT out MATCHES "G\\(!h \\| s\\)")
   message(FATAL_ERROR "the consumer did not run as expected (${rc}): ${out}")
 endif()
+
+# The Python package, when it was built: importable from the installed tree alone.
+if(PYTHON AND PYTHON_DIR)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env "PYTHONPATH=${WORK_DIR}/prefix/${PYTHON_DIR}"
+    ${PYTHON} -c "import rtlplan, sys; a = rtlplan.translate('G(h -> F s)'); print(rtlplan.__file__); sys.exit(0 if a.accepts('h; cycle{s}') else 1)"
+    WORKING_DIRECTORY "${WORK_DIR}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  message(STATUS "python imported: ${out}")
+  if(NOT rc EQUAL 0 OR NOT out MATCHES "^${WORK_DIR}/prefix/")
+    message(FATAL_ERROR "the installed Python package did not work (${rc}): ${out}${err}")
+  endif()
+endif()

@@ -189,6 +189,34 @@ Demos LoadAuthorsNpy(const std::string& path, const DemoOptions& options) {
   return Finish(std::move(demos), options);
 }
 
+// Timed samples (t increasing) onto a uniform time grid of `options.samples` points
+// (all of them when 0), then checked and kept as a demonstration.
+Demos Uniform(const std::vector<double>& times, Demonstration demo, const DemoOptions& options) {
+  demo.duration = times.back() - times.front();
+  // Non-uniform samples: interpolate onto a uniform time grid first.
+  Demonstration uniform;
+  uniform.source = demo.source;
+  uniform.duration = demo.duration;
+  const int m = static_cast<int>(times.size());
+  const int n = options.samples > 0 ? options.samples : m;
+  std::size_t k = 0;
+  for (int i = 0; i < n; ++i) {
+    const double t = times.front() + demo.duration * i / (n - 1);
+    while (k + 2 < times.size() && times[k + 1] < t) ++k;
+    const double w = std::clamp((t - times[k]) / (times[k + 1] - times[k]), 0.0, 1.0);
+    uniform.position.push_back((1 - w) * demo.position[k] + w * demo.position[k + 1]);
+    if (!demo.orientation.empty()) {
+      Eigen::Vector4d b = demo.orientation[k + 1];
+      if (b.dot(demo.orientation[k]) < 0) b = -b;
+      uniform.orientation.push_back(((1 - w) * demo.orientation[k] + w * b).normalized());
+    }
+  }
+  AlignHemispheres(uniform.orientation);
+  DemoOptions keep = options;
+  keep.samples = 0;  // resampled above
+  return Finish(std::vector<Demonstration>{std::move(uniform)}, keep);
+}
+
 }  // namespace
 
 Demonstration Resample(const Demonstration& demo, int n) {
@@ -323,29 +351,58 @@ Result<std::vector<Demonstration>> ParseCsvDemonstration(std::string_view text,
     return Demos::Failure(
         {Error(source, header.number, 1,
                "a demonstration needs at least 2 samples, found " + std::to_string(times.size()))});
-  demo.duration = times.back() - times.front();
-  // Non-uniform samples: interpolate onto a uniform time grid first.
-  Demonstration uniform;
-  uniform.source = demo.source;
-  uniform.duration = demo.duration;
-  const int m = static_cast<int>(times.size());
-  const int n = options.samples > 0 ? options.samples : m;
-  std::size_t k = 0;
-  for (int i = 0; i < n; ++i) {
-    const double t = times.front() + demo.duration * i / (n - 1);
-    while (k + 2 < times.size() && times[k + 1] < t) ++k;
-    const double w = std::clamp((t - times[k]) / (times[k + 1] - times[k]), 0.0, 1.0);
-    uniform.position.push_back((1 - w) * demo.position[k] + w * demo.position[k + 1]);
-    if (!demo.orientation.empty()) {
-      Eigen::Vector4d b = demo.orientation[k + 1];
-      if (b.dot(demo.orientation[k]) < 0) b = -b;
-      uniform.orientation.push_back(((1 - w) * demo.orientation[k] + w * b).normalized());
-    }
+  return Uniform(times, std::move(demo), options);
+}
+
+Result<std::vector<Demonstration>> FromSamples(std::span<const double> t,
+                                               std::span<const Vec3> position,
+                                               std::span<const Eigen::Vector4d> orientation,
+                                               std::string_view source,
+                                               const DemoOptions& options) {
+  if (options.samples != 0 && (options.samples < 2 || options.samples > kMaxDemoSamples)) {
+    return Demos::Failure({Error(source, 0, 0,
+                                 "resampling to " + std::to_string(options.samples) +
+                                     " samples: use 2 to " + std::to_string(kMaxDemoSamples))});
   }
-  AlignHemispheres(uniform.orientation);
-  DemoOptions keep = options;
-  keep.samples = 0;  // resampled above
-  return Finish(std::vector<Demonstration>{std::move(uniform)}, keep);
+  if (position.size() != t.size() || (!orientation.empty() && orientation.size() != t.size()))
+    return Demos::Failure({Error(source, 0, 0,
+                                 "the times, positions and orientations differ in length (" +
+                                     std::to_string(t.size()) + ", " +
+                                     std::to_string(position.size()) + ", " +
+                                     std::to_string(orientation.size()) + ")")});
+  if (t.size() < 2 || t.size() > kMaxDemoRows)
+    return Demos::Failure({Error(source, 0, 0,
+                                 "a demonstration has 2 to " + std::to_string(kMaxDemoRows) +
+                                     " samples, got " + std::to_string(t.size()))});
+  std::vector<Diagnostic> errors;
+  Demonstration demo;
+  demo.source = std::string(source);
+  std::vector<double> times;
+  for (std::size_t i = 0; i < t.size() && errors.size() < 20; ++i) {
+    const std::string row = "row " + std::to_string(i);
+    if (!std::isfinite(t[i]) || !position[i].allFinite() ||
+        (!orientation.empty() && !orientation[i].allFinite())) {
+      errors.push_back(Error(source, 0, 0, row + ": not a finite number"));
+      continue;
+    }
+    if (!times.empty() && !(t[i] > times.back())) {
+      errors.push_back(Error(source, 0, 0,
+                             row + ": time must increase: " + Number(t[i]) + " after " +
+                                 Number(times.back())));
+      continue;
+    }
+    if (!orientation.empty()) {
+      if (!(orientation[i].norm() > 1e-6)) {
+        errors.push_back(Error(source, 0, 0, row + ": the quaternion is zero"));
+        continue;
+      }
+      demo.orientation.push_back(orientation[i].normalized());
+    }
+    times.push_back(t[i]);
+    demo.position.push_back(position[i]);
+  }
+  if (!errors.empty()) return Demos::Failure(std::move(errors));
+  return Uniform(times, std::move(demo), options);
 }
 
 Result<std::vector<Demonstration>> ParseDrawing(std::string_view text, std::string_view source,

@@ -145,6 +145,50 @@ TEST(Demonstration, CsvWithAnyColumnOrderAndUnevenTimes) {
   EXPECT_EQ(back.value()[0].orientation.size(), 50u);
 }
 
+TEST(Demonstration, SamplesInMemoryAreReadLikeTheFiles) {
+  // The same uneven samples as a CSV and as arrays: the same demonstration.
+  std::vector<double> t;
+  std::vector<Vec3> x;
+  std::string csv = "t,x,y,z\n";
+  for (int i = 0; i <= 80; ++i) {
+    const double s = std::pow(i / 80.0, 1.2);
+    t.push_back(6.0 * s);
+    x.push_back(Loop(s, 0));
+    csv += std::to_string(t.back()) + "," + std::to_string(x.back().x()) + "," +
+           std::to_string(x.back().y()) + "," + std::to_string(x.back().z()) + "\n";
+  }
+  const auto a = FromSamples(t, x, {}, "array", {.samples = 40});
+  const auto b = ParseCsvDemonstration(csv, "demo.csv", {.samples = 40});
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_NEAR(a.value()[0].duration, b.value()[0].duration, 1e-5);
+  for (int i = 0; i < 40; ++i)
+    EXPECT_LT((a.value()[0].position[i] - b.value()[0].position[i]).norm(), 1e-5) << i;
+  EXPECT_EQ(a.value()[0].source, "array");
+  // Mistakes name the row.
+  std::vector<double> back = t;
+  back[7] = back[6];
+  auto r = FromSamples(back, x, {}, "array");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.diagnostics()[0].message.find("row 7: time must increase"), std::string::npos);
+  std::vector<Vec3> nan = x;
+  nan[3].y() = std::nan("");
+  r = FromSamples(t, nan, {}, "array");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.diagnostics()[0].message.find("row 3: not a finite number"), std::string::npos);
+  std::vector<Eigen::Vector4d> q(t.size(), Eigen::Vector4d(1, 0, 0, 0));
+  q[5].setZero();
+  r = FromSamples(t, x, q, "array");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.diagnostics()[0].message.find("row 5: the quaternion is zero"), std::string::npos);
+  EXPECT_FALSE(FromSamples(std::span(t).first(10), x, {}, "array").ok());  // lengths differ
+  EXPECT_FALSE(FromSamples(std::span(t).first(1), std::span(x).first(1), {}, "array").ok());
+  EXPECT_FALSE(FromSamples(t, x, {}, "array", {.samples = 1}).ok());
+  const std::vector<Vec3> still(t.size(), Vec3(0.4, 0, 0.1));
+  r = FromSamples(t, still, {}, "array");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.diagnostics()[0].message.find("does not move"), std::string::npos);
+}
+
 TEST(Demonstration, MalformedCsvReportsLineAndColumn) {
   struct Case {
     std::string text;

@@ -2,10 +2,13 @@
 // files: fit, cycle, period, the report and the plot, and the model file it writes.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <functional>
 
 #include "rtlplan/ds/motion_model.h"
 #include "rtlplan/learn/evaluate.h"
+#include "rtlplan/learn/learn.h"
 #include "example_patterns.h"
 #include "rtlplan/learn/synthetic.h"
 
@@ -47,6 +50,42 @@ TEST(LearnFourier, ReportPlotAndModelFile) {
       (back.value().motion->Velocity(demos[0].position[10]) - curve.Velocity(demos[0].position[10]))
           .norm(),
       1e-12);
+}
+
+TEST(Learn, TheWholeCallChecksFitsReportsAndRecords) {
+  const auto demos = GenerateDemonstrations(test::ExamplePattern("wipe_right"), 2, 5);
+  LearnOptions o;
+  o.method = "fourier";
+  o.harmonics = 12;
+  const auto r = Learn(demos, o);
+  ASSERT_TRUE(r.ok()) << r.diagnostics()[0].message;
+  const LearnedModel& m = r.value();
+  EXPECT_EQ(m.method, "fourier");
+  ASSERT_EQ(m.report.rmse.size(), 2u);
+  for (const double e : m.report.rmse) EXPECT_LT(e, 0.005);
+  EXPECT_NE(m.training_json.find("\"harmonics\":12"), std::string::npos);
+  EXPECT_NE(m.training_json.find("\"rmse_m\""), std::string::npos);
+  // Bad options and demos are diagnostics, never a throw.
+  const std::vector<std::function<void(LearnOptions&)>> wrong = {
+      [](LearnOptions& b) { b.method = "spline"; }, [](LearnOptions& b) { b.harmonics = 0; },
+      [](LearnOptions& b) { b.gain = std::nan(""); }, [](LearnOptions& b) { b.batch = 0; },
+      [](LearnOptions& b) { b.push_sigma = -1; }, [](LearnOptions& b) { b.look_ahead = 100000; }};
+  for (const auto& make : wrong) {
+    LearnOptions bad = o;
+    make(bad);
+    EXPECT_EQ(CheckLearnOptions(bad).size(), 1u);
+    const auto f = Learn(demos, bad);
+    ASSERT_FALSE(f.ok());
+    EXPECT_FALSE(f.diagnostics().empty());
+  }
+  EXPECT_FALSE(Learn({}, o).ok());
+  auto uneven = demos;
+  uneven[1] = ds::Resample(uneven[1], 50);
+  EXPECT_FALSE(Learn(uneven, o).ok());
+  auto short_demos = demos;
+  for (auto& d : short_demos) d = ds::Resample(d, 8);  // fewer than 2H+1 samples for H = 12
+  const auto f = Learn(short_demos, o);
+  ASSERT_FALSE(f.ok());
 }
 
 }  // namespace

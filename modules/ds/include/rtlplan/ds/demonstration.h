@@ -19,6 +19,7 @@
 /// file and the offending record or line and column; nothing is half-loaded.
 /// Allocates: yes.  Throws: no (std::bad_alloc aside).
 #include <Eigen/Core>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -37,6 +38,8 @@ struct Demonstration {
 
 /// Resampling takes 2 to this many samples per demonstration.
 inline constexpr int kMaxDemoSamples = 100000;
+/// Samples read from memory (FromSamples) are at most this many per demonstration.
+inline constexpr std::size_t kMaxDemoRows = 10000000;
 
 struct DemoOptions {
   int samples = 200;                            ///< N after resampling (0: keep as read)
@@ -56,6 +59,16 @@ Result<std::vector<Demonstration>> ParseCsvDemonstration(std::string_view text,
                                                          const DemoOptions& options = {});
 Result<std::vector<Demonstration>> ParseDrawing(std::string_view text, std::string_view source,
                                                 const DemoOptions& options = {});
+
+/// A demonstration from timed samples held in memory (a recording, a numpy array):
+/// times in s strictly increasing, positions in m, optionally w-first quaternions
+/// (empty: none); every value finite; 2 to kMaxDemoRows samples. Resampled as the
+/// files are; a mistake names the row (from 0).
+Result<std::vector<Demonstration>> FromSamples(std::span<const double> t,
+                                               std::span<const Vec3> position,
+                                               std::span<const Eigen::Vector4d> orientation,
+                                               std::string_view source,
+                                               const DemoOptions& options = {});
 
 /// Linear resampling to n points uniform in normalised time (quaternions by
 /// normalised interpolation in the hemisphere of the previous sample).

@@ -1,0 +1,57 @@
+#pragma once
+/// @file
+/// Learning a nominal motion from demonstrations, whole: the method (the Neural-ODE
+/// trainer of node_trainer.h, or the Fourier curve of evaluate.h), its options
+/// checked, the report against the demos (evaluate.h) and the record that goes into
+/// the model's sidecar (motion_model.h). `rtlplan learn` and the Python package's
+/// `rtlplan.learn` are both this call.
+/// Allocates: yes.  Throws: no (std::bad_alloc aside): bad options and demos that
+/// cannot be learned from are diagnostics.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rtlplan/core/result.h"
+#include "rtlplan/ds/demonstration.h"
+#include "rtlplan/ds/nominal_motion.h"
+#include "rtlplan/learn/evaluate.h"
+#include "rtlplan/learn/node_trainer.h"
+
+namespace rtlplan::learn {
+
+struct LearnOptions {
+  std::string method = "node";  ///< "node" (needs libtorch) or "fourier"
+  // fourier
+  int harmonics = 20;  ///< H, 1 to 200
+  double gain = 20.0;  ///< k, 1/s, in [1e-3, 1e4]
+  // both: the target look-ahead L of the reference, 0 to 10,000 samples
+  int look_ahead = 0;
+  // node
+  int iterations = 0;        ///< 0: the recipe's (node_trainer.h); at most 1,000,000
+  double max_seconds = 0;    ///< stop training early after this long (0: no limit)
+  std::uint64_t seed = 0;
+  int batch = 200;           ///< 1 to 100,000
+  double push_sigma = 0.01;  ///< m, in [0, 1]
+  /// What the demos were read from, for the record (empty: each demo's source).
+  std::vector<std::string> demo_files;
+};
+
+struct LearnedModel {
+  std::string method;
+  std::shared_ptr<ds::NominalMotion> motion;  ///< a LearnedMotion or a FourierCurve
+  MotionReport report;                        ///< the motion against its demos
+  std::string training_json;  ///< the sidecar's "training" object (ds::SaveMotionModel)
+  double seconds = 0;         ///< wall time of the fit or the training
+};
+
+/// The options' mistakes, one message each (empty when they are fine).
+std::vector<std::string> CheckLearnOptions(const LearnOptions& options);
+
+/// Learns a periodic motion from demos resampled to a common length.
+Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& demos,
+                           const LearnOptions& options,
+                           const std::function<void(const NodeProgress&)>& progress = {});
+
+}  // namespace rtlplan::learn

@@ -1,0 +1,49 @@
+# The Python package `rtlplan` over the C++ libraries (pybind11 and numpy from Debian).
+# The extension module `_rtlplan` and the package's Python files are put together in
+# <build>/python/rtlplan, so that PYTHONPATH=<build>/python finds `import rtlplan`;
+# `cmake --install` puts the package into RTLPLAN_PYTHON_INSTALL_DIR.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)  # Debian's, whose numpy and pytest we install
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 CONFIG QUIET)
+if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+  message(STATUS "rtlplan: Python package skipped (needs python3-dev and pybind11-dev)")
+  return()
+endif()
+
+pybind11_add_module(_rtlplan MODULE src/bindings.cc src/runs.cc src/learning.cc)
+target_link_libraries(_rtlplan PRIVATE rtlplan::runtime rtlplan::learn rtlplan::sim rtlplan::ds
+                                       rtlplan::task rtlplan::spec rtlplan::automata
+                                       rtlplan::logic rtlplan::core)
+target_compile_features(_rtlplan PRIVATE cxx_std_20)
+set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/rtlplan)
+set_target_properties(_rtlplan PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})
+file(GLOB package_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/rtlplan/*.py)
+foreach(f IN LISTS package_files)
+  get_filename_component(name ${f} NAME)
+  configure_file(${f} ${package_dir}/${name} COPYONLY)
+endforeach()
+
+set(RTLPLAN_PYTHON_INSTALL_DIR
+    "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
+    CACHE STRING "where `cmake --install` puts the Python package (relative to the prefix)")
+set(RTLPLAN_PYTHON_INSTALL_DIR "${RTLPLAN_PYTHON_INSTALL_DIR}" PARENT_SCOPE)
+set(Python3_EXECUTABLE "${Python3_EXECUTABLE}" PARENT_SCOPE)
+install(TARGETS _rtlplan LIBRARY DESTINATION ${RTLPLAN_PYTHON_INSTALL_DIR}/rtlplan)
+install(FILES ${package_files} DESTINATION ${RTLPLAN_PYTHON_INSTALL_DIR}/rtlplan)
+
+if(RTLPLAN_BUILD_TESTS)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest, numpy"
+                  RESULT_VARIABLE have_pytest OUTPUT_QUIET ERROR_QUIET)
+  if(have_pytest EQUAL 0)
+    add_test(NAME python.pytest
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+    set_tests_properties(python.pytest PROPERTIES LABELS unit TIMEOUT 300
+      ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};RTLPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR};RTLPLAN_CLI=$<$<TARGET_EXISTS:rtlplan>:$<TARGET_FILE:rtlplan>>;PYTHONDONTWRITEBYTECODE=1")
+  else()
+    message(STATUS "rtlplan: Python tests skipped (needs python3-pytest and python3-numpy)")
+  endif()
+endif()

@@ -1,0 +1,267 @@
+// Learning nominal motions from Python: demos as numpy arrays (t, x, y, z[, qw, qx, qy,
+// qz] per row) or files, the Fourier or Neural-ODE method of `rtlplan learn`, and the
+// model: its figures against the demos, its field, rollouts, and its files.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <memory>
+#include <numeric>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "module.h"
+#include "rtlplan/ds/demonstration.h"
+#include "rtlplan/ds/motion_model.h"
+#include "rtlplan/learn/evaluate.h"
+#include "rtlplan/learn/learn.h"
+
+namespace rtlplan::python {
+namespace {
+
+struct PyModel {
+  std::string method;
+  std::shared_ptr<const ds::NominalMotion> motion;
+  std::optional<learn::MotionReport> report;  // none for a model read from files
+  std::string training_json;
+  double seconds = 0;
+};
+
+std::string ShapeText(const py::array& a) {
+  std::string s = "(";
+  for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
+  return s + (a.ndim() == 1 ? ",)" : ")");
+}
+
+// One demo from an array of rows t, x, y, z[, qw, qx, qy, qz].
+std::vector<ds::Demonstration> FromArray(const py::handle& obj, const std::string& name,
+                                         const ds::DemoOptions& options) {
+  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
+  if (!a) RaiseMessage(name + ": expected an array of numbers");
+  if (a.ndim() != 2 || (a.shape(1) != 4 && a.shape(1) != 8))
+    RaiseMessage(name + ": expected an array of shape (N, 4) (t, x, y, z) or (N, 8) (with qw, "
+                        "qx, qy, qz), got shape " + ShapeText(a));
+  const auto n = static_cast<std::size_t>(a.shape(0));
+  const auto cols = static_cast<std::size_t>(a.shape(1));
+  if (n > ds::kMaxDemoRows)
+    RaiseMessage(name + ": at most " + std::to_string(ds::kMaxDemoRows) + " rows, got " +
+                 std::to_string(n));
+  const double* v = a.data();
+  std::vector<double> t(n);
+  std::vector<Vec3> x(n);
+  std::vector<Eigen::Vector4d> q(cols == 8 ? n : 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double* row = v + i * cols;
+    t[i] = row[0];
+    x[i] = Vec3(row[1], row[2], row[3]);
+    if (cols == 8) q[i] = Eigen::Vector4d(row[4], row[5], row[6], row[7]);
+  }
+  Result<std::vector<ds::Demonstration>> r = ds::FromSamples(t, x, q, name, options);
+  if (!r.ok()) Raise(r.diagnostics(), "");
+  return std::move(r).value();
+}
+
+std::vector<ds::Demonstration> FromFile(const std::string& path, const ds::DemoOptions& options) {
+  Result<std::vector<ds::Demonstration>> r = ds::LoadDemonstrations(path, options);
+  if (!r.ok()) Raise(r.diagnostics(), "", true);
+  return std::move(r).value();
+}
+
+bool IsPath(const py::handle& o) {
+  return py::isinstance<py::str>(o) ||
+         py::isinstance(o, py::module_::import("os").attr("PathLike"));
+}
+
+std::vector<ds::Demonstration> Demos(const py::object& demos, int samples,
+                                     std::vector<std::string>& files) {
+  ds::DemoOptions options;
+  options.samples = samples;
+  std::vector<ds::Demonstration> out;
+  auto add = [&](const py::handle& item, const std::string& name) {
+    std::vector<ds::Demonstration> got;
+    if (IsPath(item)) {
+      const std::string path = py::str(py::module_::import("os").attr("fspath")(item));
+      got = FromFile(path, options);
+      files.push_back(path);
+    } else {
+      got = FromArray(item, name, options);
+      files.push_back(name);
+    }
+    for (auto& d : got) out.push_back(std::move(d));
+  };
+  if (IsPath(demos) || py::isinstance<py::array>(demos)) {
+    add(demos, "demos");
+  } else if (py::isinstance<py::sequence>(demos)) {
+    const auto seq = demos.cast<py::sequence>();
+    if (py::len(seq) == 0) RaiseMessage("demos: no demonstrations to learn from");
+    if (py::len(seq) > 10000) RaiseMessage("demos: at most 10000 demonstrations");
+    for (std::size_t i = 0; i < py::len(seq); ++i)
+      add(seq[i], "demos[" + std::to_string(i) + "]");
+  } else {
+    RaiseMessage("demos: expected arrays of shape (N, 4), file paths, or a list of them");
+  }
+  return out;
+}
+
+PyModel Learn(const py::object& demos, const std::string& method, int samples, int harmonics,
+              double gain, int look_ahead, int iterations, double max_seconds, std::int64_t seed,
+              int batch, double push_sigma) {
+  if (samples < 2 || samples > ds::kMaxDemoSamples)
+    RaiseMessage("samples must lie in [2, " + std::to_string(ds::kMaxDemoSamples) + "]");
+  if (seed < 0) RaiseMessage("seed must be >= 0");
+  learn::LearnOptions o;
+  o.method = method;
+  o.harmonics = harmonics;
+  o.gain = gain;
+  o.look_ahead = look_ahead;
+  o.iterations = iterations;
+  o.max_seconds = max_seconds;
+  o.seed = static_cast<std::uint64_t>(seed);
+  o.batch = batch;
+  o.push_sigma = push_sigma;
+  const std::vector<std::string> wrong = learn::CheckLearnOptions(o);
+  if (!wrong.empty()) RaiseMessage(wrong.front());
+  const std::vector<ds::Demonstration> d = Demos(demos, samples, o.demo_files);
+  std::optional<Result<learn::LearnedModel>> r;
+  {
+    py::gil_scoped_release release;
+    r.emplace(learn::Learn(d, o));
+  }
+  if (!r->ok()) Raise(r->diagnostics(), "");
+  learn::LearnedModel m = std::move(*r).value();
+  return PyModel{m.method, std::move(m.motion), std::move(m.report), std::move(m.training_json),
+                 m.seconds};
+}
+
+Vec3 Point(const py::handle& o, const char* what) {
+  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(o);
+  if (!a || a.ndim() != 1 || a.shape(0) != 3)
+    RaiseMessage(std::string(what) + ": expected 3 numbers (x, y, z in m)");
+  const Vec3 p(a.at(0), a.at(1), a.at(2));
+  if (!p.allFinite() || p.cwiseAbs().maxCoeff() > 100)
+    RaiseMessage(std::string(what) + ": expected finite numbers within ±100 m");
+  return p;
+}
+
+// RK4 of the field from x0: rows t, x, y, z every dt.
+py::array_t<double> Rollout(const PyModel& m, const py::object& x0, double seconds, double dt) {
+  const Vec3 start = Point(x0, "x0");
+  if (!(std::isfinite(dt) && dt >= 1e-4 && dt <= 1)) RaiseMessage("dt must lie in [1e-4, 1] s");
+  if (!(std::isfinite(seconds) && seconds > 0 && seconds <= 3600))
+    RaiseMessage("seconds must lie in (0, 3600]");
+  const auto steps = static_cast<long>(std::ceil(seconds / dt - 1e-9));
+  if (steps > 10000000) RaiseMessage("at most 10,000,000 steps: use a larger dt");
+  py::array_t<double> out({static_cast<py::ssize_t>(steps + 1), py::ssize_t{4}});
+  double* row = out.mutable_data();
+  {
+    py::gil_scoped_release release;
+    const ds::NominalMotion& f = *m.motion;
+    Vec3 x = start;
+    for (long i = 0; i <= steps; ++i) {
+      row[4 * i] = static_cast<double>(i) * dt;
+      row[4 * i + 1] = x.x();
+      row[4 * i + 2] = x.y();
+      row[4 * i + 3] = x.z();
+      const Vec3 k1 = f.Velocity(x), k2 = f.Velocity(x + 0.5 * dt * k1),
+                 k3 = f.Velocity(x + 0.5 * dt * k2), k4 = f.Velocity(x + dt * k3);
+      x += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+  }
+  return out;
+}
+
+py::object Report(const PyModel& m, auto field) {
+  if (!m.report) return py::none();
+  return py::cast(field(*m.report));
+}
+
+}  // namespace
+
+void BindLearning(py::module_& m) {
+  py::class_<PyModel>(m, "Model", "A nominal motion learned from demonstrations, or read from files.")
+      .def_readonly("method", &PyModel::method, "'fourier' or 'node'")
+      .def_property_readonly(
+          "rmse",
+          [](const PyModel& p) {
+            return Report(p, [](const learn::MotionReport& r) {
+              return std::accumulate(r.rmse.begin(), r.rmse.end(), 0.0) /
+                     static_cast<double>(std::max<std::size_t>(1, r.rmse.size()));
+            });
+          },
+          "m, mean over the demos of the one-period rollout's RMSE (None when read from files)")
+      .def_property_readonly(
+          "rmse_per_demo",
+          [](const PyModel& p) { return Report(p, [](const learn::MotionReport& r) { return r.rmse; }); })
+      .def_property_readonly(
+          "period",
+          [](const PyModel& p) { return Report(p, [](const learn::MotionReport& r) { return r.period; }); },
+          "s, of the rolled-out cycle (0 when none was found)")
+      .def_property_readonly(
+          "path_distance",
+          [](const PyModel& p) {
+            return Report(p, [](const learn::MotionReport& r) {
+              return std::pair{r.path_distance_mean, r.path_distance_max};
+            });
+          },
+          "m, (mean, worst) distance to the demos' path after pushes off it")
+      .def_readonly("seconds", &PyModel::seconds, "wall time of the fit or training")
+      .def_property_readonly(
+          "training",
+          [](const PyModel& p) {
+            return p.training_json.empty()
+                       ? py::object(py::dict())
+                       : py::module_::import("json").attr("loads")(p.training_json);
+          },
+          "what the sidecar records of the training")
+      .def(
+          "velocity", [](const PyModel& p, const py::object& x) {
+            const Vec3 v = p.motion->Velocity(Point(x, "x"));
+            return std::vector<double>{v.x(), v.y(), v.z()};
+          },
+          py::arg("x"), "the field f(x), m/s")
+      .def("rollout", &Rollout, py::arg("x0"), py::arg("seconds"), py::arg("dt") = 0.01,
+           "RK4 of the field from x0: an array of rows t, x, y, z")
+      .def(
+          "save",
+          [](const PyModel& p, const py::object& path) {
+            const std::string where = py::str(py::module_::import("os").attr("fspath")(path));
+            try {
+              ds::SaveMotionModel(where, *p.motion, p.training_json);
+            } catch (const std::exception& e) {
+              RaiseMessage(e.what());
+            }
+          },
+          py::arg("path"), "writes MODEL.json (and MODEL.npy for a network), as rtlplan learn")
+      .def("__repr__", [](const PyModel& p) {
+        std::string s = "<rtlplan.Model " + p.method;
+        if (p.report && !p.report->rmse.empty()) {
+          const double e = std::accumulate(p.report->rmse.begin(), p.report->rmse.end(), 0.0) /
+                           static_cast<double>(p.report->rmse.size());
+          s += ", rmse " + std::to_string(e * 1e3) + " mm";
+        }
+        return s + ">";
+      });
+
+  m.def("learn", &Learn, py::arg("demos"), py::arg("method") = "fourier", py::arg("samples") = 200,
+        py::arg("harmonics") = 20, py::arg("gain") = 20.0, py::arg("look_ahead") = 0,
+        py::arg("iterations") = 0, py::arg("max_seconds") = 0.0, py::arg("seed") = 0,
+        py::arg("batch") = 200, py::arg("push_sigma") = 0.01,
+        "learn a periodic motion from demos: arrays (N, 4) of t, x, y, z, or files (.csv, .npy, "
+        ".txt), or a list of them; the GIL is released while it learns");
+  m.def("has_node_trainer", &learn::NodeTrainerAvailable,
+        "whether this build trains Neural ODEs (method='node' needs libtorch)");
+  m.def(
+      "load_model",
+      [](const py::object& path) {
+        const std::string where = py::str(py::module_::import("os").attr("fspath")(path));
+        Result<ds::MotionModel> r = ds::LoadMotionModel(where);
+        if (!r.ok()) Raise(r.diagnostics(), "", true);
+        ds::MotionModel mm = std::move(r).value();
+        return PyModel{mm.method, std::move(mm.motion), std::nullopt, mm.training_json, 0};
+      },
+      py::arg("path"), "a model written by rtlplan learn or Model.save");
+}
+
+}  // namespace rtlplan::python

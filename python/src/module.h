@@ -1,0 +1,42 @@
+// What the extension module's parts share: rtlplan.Error and how to raise it, and
+// the spec object the planner, the check and the scenarios hand around.
+#pragma once
+#include <pybind11/pybind11.h>
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rtlplan/core/diagnostic.h"
+#include "rtlplan/core/result.h"
+#include "rtlplan/spec/spec.h"
+#include "rtlplan/task/planner.h"
+
+namespace rtlplan::python {
+
+namespace py = pybind11;
+
+/// rtlplan.Error (a ValueError), made when the module loads.
+py::object& ErrorType();
+
+/// Raises rtlplan.Error with the diagnostics rendered as the CLI renders them (with
+/// `text` for the excerpt, or the files they name) and the first error's place.
+[[noreturn]] void Raise(const std::vector<Diagnostic>& diagnostics, std::string_view text,
+                        bool from_files = false);
+/// Raises rtlplan.Error with a message and no place.
+[[noreturn]] void RaiseMessage(const std::string& message);
+
+/// A loaded spec; its planner configuration (automaton and tables) is built on first use
+/// and shared by every planner made from it.
+struct PySpec {
+  std::shared_ptr<const spec::Spec> spec;
+  std::shared_ptr<const task::PlannerConfig> config;
+
+  const task::PlannerConfig& Config();
+};
+
+void BindRuns(py::module_& m);
+void BindLearning(py::module_& m);
+
+}  // namespace rtlplan::python

@@ -1,0 +1,205 @@
+"""Closed loop from Python: scenarios, sessions ticked by the caller, the log as a
+numpy structured array, learning motions, and the bring-your-own-loop example."""
+import csv
+import importlib.util
+import os
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+
+import rtlplan
+
+ROOT = pathlib.Path(os.environ.get("RTLPLAN_SOURCE_DIR", pathlib.Path(__file__).parents[2]))
+KITCHEN = str(ROOT / "examples/kitchen.yaml")
+
+
+def read_cli_log(path, behaviours):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    return rows
+
+
+def test_session_ticked_from_python_gives_the_cli_log(tmp_path):
+    """The same scenario and seed, run by `rtlplan run` and ticked 1 ms at a time from
+    Python, give the same log row for row (the CSV holds 6 significant digits)."""
+    cli = os.environ.get("RTLPLAN_CLI")
+    if not cli:
+        pytest.skip("RTLPLAN_CLI is not set (the suite sets it)")
+    seed, seconds = 7, 12.0
+    log_csv = tmp_path / "log.csv"
+    done = subprocess.run([cli, "run", KITCHEN, "--seed", str(seed), "--duration", str(seconds),
+                           "--log", str(log_csv), "--report", str(tmp_path / "report")],
+                          capture_output=True, text=True, timeout=300, check=False)
+    assert done.returncode in (0, 3), done.stderr
+    session = rtlplan.Scenario.load(KITCHEN).session(seed=seed, duration=seconds)
+    while not session.finished:
+        session.tick()
+    result = session.finish()
+    assert (done.returncode == 0) == result.all_hold
+    log = result.log
+    rows = read_cli_log(log_csv, result.behaviours)
+    assert len(rows) == len(log) > 1000
+    def col(name):
+        return np.array([float(r[name]) for r in rows])
+    close = dict(rtol=2e-5, atol=2e-6)
+    np.testing.assert_allclose(col("t"), log["t"], **close)
+    for j in range(7):
+        np.testing.assert_allclose(col(f"q{j + 1}"), log["q"][:, j], **close)
+    for a, name in enumerate("xyz"):
+        np.testing.assert_allclose(col(name), log["x"][:, a], **close)
+        np.testing.assert_allclose(col(f"{name}d_ref"), log["x_ref_dot"][:, a], **close)
+        np.testing.assert_allclose(col(f"{name}_star"), log["target"][:, a], **close)
+    barrier = np.where(np.isfinite(log["barrier"]), log["barrier"], 1e9)
+    np.testing.assert_allclose(col("barrier"), barrier, **close)
+    for name in ["stl_barrier", "lyapunov", "eta", "contact_force"]:
+        np.testing.assert_allclose(col(name), log[name], **close)
+    for name in ["state", "state_set", "sigma_u", "plan_status", "qp_status", "blending"]:
+        np.testing.assert_array_equal(col(name).astype(np.int64), log[name].astype(np.int64))
+    names = [result.behaviours[b] if b >= 0 else "hold" for b in log["behaviour"]]
+    assert [r["behaviour"] for r in rows] == names
+    # And the whole-run call agrees with both.
+    again = rtlplan.Scenario.load(KITCHEN).run(seed=seed, duration=seconds)
+    np.testing.assert_array_equal(again.log["x"], log["x"])
+    assert again.verdicts == result.verdicts
+
+
+def test_session_overrides_and_events():
+    session = rtlplan.Scenario.load(KITCHEN).session(duration=20.0)
+    assert session.observation_names == ["ring", "spill", "at_spill", "hot"]
+    assert session.tick(1000) == 1000
+    s = session.state()
+    assert s["t"] == pytest.approx(1.0)
+    assert s["behaviour"] == "scoop" and s["q"].shape == (7,) and s["status"] == "ok"
+    # The operator says the pan is hot: the planner stirs within a planner period.
+    session.observe("hot", True)
+    session.tick(10)
+    s = session.state()
+    assert s["behaviour"] == "stir" and s["observations"]["hot"] and s["overridden"] == ["hot"]
+    session.observe("hot", None)  # the world's again (not hot until 5 s)
+    session.tick(10)
+    assert session.state()["behaviour"] == "scoop"
+    # A spill seen by the caller's camera: reached, then wiped.
+    session.event({"stain": [0.40, 0.30], "radius": 0.025})
+    session.tick(3000)
+    assert "go_spill" in [b for _, b in session.finish().switches]
+    with pytest.raises(rtlplan.Error, match="finished"):
+        session.tick()
+
+
+def test_session_refuses_bad_commands():
+    session = rtlplan.Scenario.load(KITCHEN).session(duration=2.0)
+    with pytest.raises(rtlplan.Error, match="not an observation"):
+        session.observe("cold", True)
+    with pytest.raises(TypeError):
+        session.observe("hot", "yes")
+    for bad, why in [({"stain": [0.4]}, "list of 2"), ({"stain": [0.4, float("nan")]}, "stain"),
+                     ({"drop": "nothing"}, "nothing"), ({"sett": "hot"}, "sett"),
+                     ({"push": [1e9, 0, 0]}, "push"), ({}, "")]:
+        with pytest.raises(rtlplan.Error, match=why):
+            session.event(bad)
+    with pytest.raises(rtlplan.Error):
+        session.tick(-1)
+    assert session.tick(10 ** 9) == 2000 and session.finished
+    with pytest.raises(rtlplan.Error):
+        rtlplan.Scenario.load(KITCHEN).session(duration=float("inf"))
+    with pytest.raises(rtlplan.Error):
+        rtlplan.Scenario.load(KITCHEN).run(seed=-1)
+
+
+def test_bring_your_own_loop_example():
+    spec = importlib.util.spec_from_file_location("own_loop", ROOT / "examples/python/own_loop.py")
+    example = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(example)
+    result, told = example.main(seconds=25.0)
+    assert result.all_hold, result.verdicts
+    # What the node told the planner is what the log shows, period by period.
+    hot_bit = 1 << result.observations.index("hot")
+    log = result.log
+    told_t = np.array([t for t, _ in told])
+    told_hot = np.array([v for _, v in told])
+    for row in log[::50]:
+        # The row's σu is the last one the planner read at or before the row's time
+        # (the override sent at period start t applies from the tick at t).
+        i = np.searchsorted(told_t, row["t"] + 1e-9, side="right") - 1
+        if i >= 0:
+            assert bool(int(row["sigma_u"]) & hot_bit) == told_hot[i], row["t"]
+    assert told_hot.any() and not told_hot.all()
+    behaviours = [b for _, b in result.switches]
+    assert "stir" in behaviours and "scoop" in behaviours and "go_spill" in behaviours
+    assert result.verdicts["STL deadlines"]["holds"]
+
+
+def circle_demo(period=4.0, n=400, radius=0.08, phase=0.0):
+    t = np.linspace(0.0, period, n)
+    a = 2 * np.pi * t / period + phase
+    return np.column_stack([t, 0.45 + radius * np.cos(a), radius * np.sin(a), 0.02 + 0 * t])
+
+
+def test_learn_from_arrays_and_files(tmp_path):
+    model = rtlplan.learn([circle_demo(), circle_demo(radius=0.082)], method="fourier")
+    assert model.method == "fourier"
+    assert model.rmse < 0.003 and len(model.rmse_per_demo) == 2
+    assert model.period == pytest.approx(4.0, rel=0.05)
+    path = model.rollout([0.45 + 0.081, 0.0, 0.02], seconds=8.0, dt=0.01)
+    assert path.shape == (801, 4)
+    radius = np.hypot(path[:, 1] - 0.45, path[:, 2])
+    assert np.all(np.abs(radius[-100:] - 0.081) < 0.005)  # stays on the cycle
+    model.save(tmp_path / "circle")
+    again = rtlplan.load_model(tmp_path / "circle.json")
+    assert again.method == "fourier" and again.rmse is None
+    np.testing.assert_allclose(again.velocity([0.5, 0.0, 0.02]), model.velocity([0.5, 0.0, 0.02]),
+                               atol=1e-9)
+    assert again.training["method"] == "fourier"
+    demos = [ROOT / "tests/cli/data/demos/wipe_right_1.csv",
+             str(ROOT / "tests/cli/data/demos/wipe_right_2.csv")]
+    wipe = rtlplan.learn(demos, method="fourier", harmonics=10)
+    assert wipe.rmse < 0.01 and wipe.training["harmonics"] == 10
+
+
+def test_learn_refuses_bad_demos():
+    with pytest.raises(rtlplan.Error, match=r"shape \(N, 4\).*got shape \(5, 3\)"):
+        rtlplan.learn(np.zeros((5, 3)))
+    bad = circle_demo()
+    bad[10, 0] = bad[9, 0]
+    with pytest.raises(rtlplan.Error, match="row 10: time must increase"):
+        rtlplan.learn([circle_demo(), bad])
+    bad = circle_demo()
+    bad[3, 2] = np.nan
+    with pytest.raises(rtlplan.Error, match="row 3"):
+        rtlplan.learn(bad)
+    with pytest.raises(rtlplan.Error, match="does not move"):
+        rtlplan.learn(np.column_stack([np.linspace(0, 1, 50), np.zeros((50, 3))]))
+    with pytest.raises(rtlplan.Error, match="unknown method"):
+        rtlplan.learn(circle_demo(), method="spline")
+    with pytest.raises(rtlplan.Error, match="harmonics"):
+        rtlplan.learn(circle_demo(), harmonics=0)
+    with pytest.raises(rtlplan.Error) as e:
+        rtlplan.learn(str(ROOT / "tests/cli/data/demos/bad.csv"))
+    assert e.value.line is not None and e.value.source.endswith("bad.csv")
+    with pytest.raises(rtlplan.Error):
+        rtlplan.learn([])
+    with pytest.raises(rtlplan.Error):
+        rtlplan.learn(42)
+    with pytest.raises(rtlplan.Error):
+        rtlplan.learn(np.array([["a", "b", "c", "d"]] * 5))
+    model = rtlplan.learn(circle_demo())
+    with pytest.raises(rtlplan.Error):
+        model.rollout([0.5, 0.0], 1.0)
+    with pytest.raises(rtlplan.Error):
+        model.rollout([0.5, 0.0, 0.0], float("nan"))
+    with pytest.raises(rtlplan.Error):
+        rtlplan.load_model(ROOT / "examples/no_such_model.json")
+
+
+@pytest.mark.skipif(not rtlplan.has_node_trainer(), reason="this build has no libtorch")
+def test_learn_a_neural_ode(tmp_path):
+    model = rtlplan.learn(circle_demo(), method="node", samples=100, iterations=30, seed=1)
+    assert model.method == "node" and model.training["iterations"] == 30
+    assert np.isfinite(model.rmse) and model.rmse < 0.2
+    model.save(tmp_path / "circle")
+    assert (tmp_path / "circle.npy").exists()
+    again = rtlplan.load_model(tmp_path / "circle.json")
+    np.testing.assert_allclose(again.velocity([0.5, 0.0, 0.02]), model.velocity([0.5, 0.0, 0.02]),
+                               rtol=1e-5, atol=1e-7)
