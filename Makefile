@@ -46,6 +46,9 @@ bench: deps
 	cmake --preset release
 	cmake --build --preset release
 	@for b in build/release/benchmarks/*_benchmark; do echo "== $$b"; $$b; done
+	@if [ -d build/release/python/rtlplan ]; then echo "== benchmarks/python/bench_python.py"; \
+	  PYTHONPATH=build/release/python /usr/bin/python3 benchmarks/python/bench_python.py \
+	    --cli build/release/apps/cli/rtlplan; fi
 
 fuzz: deps
 	cmake --preset fuzz

@@ -43,6 +43,12 @@ if(RTLPLAN_BUILD_TESTS)
                      ${CMAKE_CURRENT_SOURCE_DIR}/tests)
     set_tests_properties(python.pytest PROPERTIES LABELS unit TIMEOUT 300
       ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};RTLPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR};RTLPLAN_CLI=$<$<TARGET_EXISTS:rtlplan>:$<TARGET_FILE:rtlplan>>;PYTHONDONTWRITEBYTECODE=1")
+    # The timing script still runs (a smoke run: no timing is asserted).
+    add_test(NAME python.benchmark_smoke
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/benchmarks/python/bench_python.py
+                     --quick)
+    set_tests_properties(python.benchmark_smoke PROPERTIES LABELS unit TIMEOUT 300
+      ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
   else()
     message(STATUS "rtlplan: Python tests skipped (needs python3-pytest and python3-numpy)")
   endif()

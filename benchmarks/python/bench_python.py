@@ -15,6 +15,7 @@ Debian). What a caller pays from a Python loop, the loop included:
 import argparse
 import os
 import pathlib
+import re
 import statistics
 import subprocess
 import tempfile
@@ -80,19 +81,26 @@ def own_loop_periods(periods=4000, repeats=5):
 
 
 def episodes(cli, repeats=5):
+    """Whole calls (Python: load, set up, run; the CLI: its process, report included), and
+    the loop alone as each reports it (RunResult.wall_seconds; the CLI's summary line)."""
     path = str(ROOT / "examples/kitchen.yaml")
-    py, sh = [], []
+    py, py_loop, sh, sh_loop = [], [], [], []
     with tempfile.TemporaryDirectory() as tmp:
         for _ in range(repeats):
             t0 = time.perf_counter()
-            rtlplan.run(path)
+            r = rtlplan.run(path)
             py.append(time.perf_counter() - t0)
+            py_loop.append(r.wall_seconds)
             if cli:
                 t0 = time.perf_counter()
-                subprocess.run([cli, "run", path, "--report", os.path.join(tmp, "r")],
-                               check=False, capture_output=True)
+                done = subprocess.run([cli, "run", path, "--report", os.path.join(tmp, "r")],
+                                      check=False, capture_output=True, text=True)
                 sh.append(time.perf_counter() - t0)
-    return statistics.median(py), (statistics.median(sh) if sh else None)
+                m = re.search(r" in ([0-9.]+) s \(", done.stdout)
+                if m:
+                    sh_loop.append(float(m.group(1)))
+    med = lambda v: statistics.median(v) if v else None  # noqa: E731
+    return med(py), med(py_loop), med(sh), med(sh_loop)
 
 
 def main():
@@ -110,11 +118,11 @@ def main():
     print(f"session.tick():               {t * 1e6:7.3f} us median per 1 ms step")
     t = own_loop_periods(periods=4000 // scale)
     print(f"own loop period (5 ms):       {t * 1e6:7.3f} us median")
-    py, sh = episodes(a.cli, repeats=1 if a.quick else 5)
-    line = f"60 s kitchen episode:         Scenario.run {py:.3f} s"
+    py, py_loop, sh, sh_loop = episodes(a.cli, repeats=1 if a.quick else 5)
+    print(f"60 s kitchen episode:         rtlplan.run {py:.3f} s (its loop {py_loop:.3f} s)")
     if sh is not None:
-        line += f", rtlplan run {sh:.3f} s ({(py / sh - 1) * 100:+.1f} %)"
-    print(line)
+        print(f"                              rtlplan run {sh:.3f} s (its loop {sh_loop:.2f} s), "
+              f"whole call {(py / sh - 1) * 100:+.1f} %")
 
 
 if __name__ == "__main__":

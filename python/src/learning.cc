@@ -152,7 +152,7 @@ py::array_t<double> Rollout(const PyModel& m, const py::object& x0, double secon
   if (!(std::isfinite(seconds) && seconds > 0 && seconds <= 3600))
     RaiseMessage("seconds must lie in (0, 3600]");
   const auto steps = static_cast<long>(std::ceil(seconds / dt - 1e-9));
-  if (steps > 10000000) RaiseMessage("at most 10,000,000 steps: use a larger dt");
+  if (steps > 1000000) RaiseMessage("at most 1,000,000 steps: use a larger dt");
   py::array_t<double> out({static_cast<py::ssize_t>(steps + 1), py::ssize_t{4}});
   double* row = out.mutable_data();
   {
