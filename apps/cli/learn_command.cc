@@ -38,6 +38,10 @@ struct LearnOptions {
   double push_sigma = 0.01;
   bool quiet = false;
   bool no_plot = false;
+  std::vector<int> demo;  // indices to keep from each file (empty: all)
+  bool strict = false;
+  double max_rmse_mm = 10.0;
+  double max_period_percent = 2.0;
 };
 
 // "[#####.....]  42%  loss 1.2e-05  best 4.1 mm  0:31 left"
@@ -73,7 +77,20 @@ int RunLearn(const LearnOptions& o, Streams& s) {
       ok = false;
       continue;
     }
-    for (auto& d : std::move(r).value()) demos.push_back(std::move(d));
+    std::vector<ds::Demonstration> got = std::move(r).value();
+    if (o.demo.empty()) {
+      for (auto& d : got) demos.push_back(std::move(d));
+      continue;
+    }
+    for (const int k : o.demo) {
+      if (k < 0 || static_cast<std::size_t>(k) >= got.size()) {
+        s.err << "rtlplan learn: error: " << path << " holds " << got.size()
+              << " demonstration(s): --demo " << k << " is out of range (0 to "
+              << got.size() - 1 << ")\n";
+        return 2;
+      }
+      demos.push_back(got[static_cast<std::size_t>(k)]);
+    }
   }
   if (!ok) return 1;
   double duration = 0;
@@ -93,6 +110,8 @@ int RunLearn(const LearnOptions& o, Streams& s) {
   options.batch = o.batch;
   options.push_sigma = o.push_sigma;
   options.demo_files = o.demos;
+  options.max_rmse = o.max_rmse_mm * 1e-3;
+  options.max_period_error = o.max_period_percent * 1e-2;
   if (const auto wrong = learn::CheckLearnOptions(options); !wrong.empty()) {
     for (const std::string& w : wrong) s.err << "rtlplan learn: error: " << w << "\n";
     return 2;
@@ -109,6 +128,12 @@ int RunLearn(const LearnOptions& o, Streams& s) {
   const ds::NominalMotion* motion = model.motion.get();
   const learn::MotionReport& report = model.report;
   const double seconds = model.seconds;
+  for (const std::string& w : model.warnings) s.err << "rtlplan learn: warning: " << w << "\n";
+  if (o.strict && model.bad_fit) {
+    s.out << learn::FormatReport(report);
+    s.err << "rtlplan learn: error: the fit is bad and --strict was given: nothing written\n";
+    return 4;
+  }
   if (fs::path(o.output).has_parent_path())
     fs::create_directories(fs::path(o.output).parent_path());
   ds::SaveMotionModel(o.output, *motion, model.training_json);
@@ -198,6 +223,19 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
   learn->add_option("--look-ahead", o->look_ahead, "target look-ahead L, samples")
       ->capture_default_str()
       ->check(CLI::Range(0, 10000));
+  learn->add_option("--demo", o->demo,
+                    "keep only these demonstrations (0-based) of each file, e.g. --demo 0")
+      ->check(CLI::Range(0, 100000));
+  learn->add_flag("--strict", o->strict,
+                  "a bad fit (see --max-rmse, --max-period-error, diverging pushed starts) "
+                  "writes nothing and exits 4");
+  learn->add_option("--max-rmse", o->max_rmse_mm, "a good fit's one-period RMSE, at most, mm")
+      ->capture_default_str()
+      ->check(FiniteIn(1e-3, 1000));
+  learn->add_option("--max-period-error", o->max_period_percent,
+                    "a good fit's period error, at most, % of the demos'")
+      ->capture_default_str()
+      ->check(FiniteIn(1e-4, 100));
   learn->add_option("--iterations", o->iterations,
                     "node: total iterations (default: the recipe's 1500)")
       ->check(CLI::Range(0, 1000000));

@@ -27,6 +27,8 @@ struct PyModel {
   std::optional<learn::MotionReport> report;  // none for a model read from files
   std::string training_json;
   double seconds = 0;
+  std::vector<std::string> warnings;  // demos given twice, a bad fit
+  bool bad_fit = false;
 };
 
 std::string ShapeText(const py::array& a) {
@@ -75,6 +77,7 @@ bool IsPath(const py::handle& o) {
 }
 
 std::vector<ds::Demonstration> Demos(const py::object& demos, int samples,
+                                     const std::vector<int>& pick,
                                      std::vector<std::string>& files) {
   ds::DemoOptions options;
   options.samples = samples;
@@ -85,6 +88,16 @@ std::vector<ds::Demonstration> Demos(const py::object& demos, int samples,
       const std::string path = py::str(py::module_::import("os").attr("fspath")(item));
       got = FromFile(path, options);
       files.push_back(path);
+      if (!pick.empty()) {
+        std::vector<ds::Demonstration> kept;
+        for (const int k : pick) {
+          if (k < 0 || static_cast<std::size_t>(k) >= got.size())
+            RaiseMessage(path + " holds " + std::to_string(got.size()) +
+                         " demonstration(s): demo " + std::to_string(k) + " is out of range");
+          kept.push_back(got[static_cast<std::size_t>(k)]);
+        }
+        got = std::move(kept);
+      }
     } else {
       got = FromArray(item, name, options);
       files.push_back(name);
@@ -107,7 +120,8 @@ std::vector<ds::Demonstration> Demos(const py::object& demos, int samples,
 
 PyModel Learn(const py::object& demos, const std::string& method, int samples, int harmonics,
               double gain, int look_ahead, int iterations, double max_seconds, std::int64_t seed,
-              int batch, double push_sigma) {
+              int batch, double push_sigma, const std::optional<std::vector<int>>& demo,
+              bool strict, double max_rmse, double max_period_error) {
   if (samples < 2 || samples > ds::kMaxDemoSamples)
     RaiseMessage("samples must lie in [2, " + std::to_string(ds::kMaxDemoSamples) + "]");
   if (seed < 0) RaiseMessage("seed must be >= 0");
@@ -121,9 +135,12 @@ PyModel Learn(const py::object& demos, const std::string& method, int samples, i
   o.seed = static_cast<std::uint64_t>(seed);
   o.batch = batch;
   o.push_sigma = push_sigma;
+  o.max_rmse = max_rmse;
+  o.max_period_error = max_period_error;
   const std::vector<std::string> wrong = learn::CheckLearnOptions(o);
   if (!wrong.empty()) RaiseMessage(wrong.front());
-  const std::vector<ds::Demonstration> d = Demos(demos, samples, o.demo_files);
+  const std::vector<ds::Demonstration> d =
+      Demos(demos, samples, demo.value_or(std::vector<int>{}), o.demo_files);
   std::optional<Result<learn::LearnedModel>> r;
   {
     py::gil_scoped_release release;
@@ -131,8 +148,13 @@ PyModel Learn(const py::object& demos, const std::string& method, int samples, i
   }
   if (!r->ok()) Raise(r->diagnostics(), "");
   learn::LearnedModel m = std::move(*r).value();
-  return PyModel{m.method, std::move(m.motion), std::move(m.report), std::move(m.training_json),
-                 m.seconds};
+  if (strict && m.bad_fit) {
+    std::string message = "the fit is bad (strict=True):";
+    for (const std::string& w : m.warnings) message += "\n  " + w;
+    RaiseMessage(message);
+  }
+  return PyModel{m.method,  std::move(m.motion), std::move(m.report), std::move(m.training_json),
+                 m.seconds, std::move(m.warnings), m.bad_fit};
 }
 
 Vec3 Point(const py::handle& o, const char* what) {
@@ -207,6 +229,10 @@ void BindLearning(py::module_& m) {
           },
           "m, (mean, worst) distance to the demos' path after pushes off it")
       .def_readonly("seconds", &PyModel::seconds, "wall time of the fit or training")
+      .def_readonly("warnings", &PyModel::warnings,
+                    "demos given twice (learned from once) and what makes the fit bad")
+      .def_readonly("bad_fit", &PyModel::bad_fit,
+                    "the RMSE, the period or a pushed start is beyond the limits")
       .def_property_readonly(
           "training",
           [](const PyModel& p) {
@@ -247,9 +273,12 @@ void BindLearning(py::module_& m) {
   m.def("learn", &Learn, py::arg("demos"), py::arg("method") = "fourier", py::arg("samples") = 200,
         py::arg("harmonics") = 20, py::arg("gain") = 20.0, py::arg("look_ahead") = 0,
         py::arg("iterations") = 0, py::arg("max_seconds") = 0.0, py::arg("seed") = 0,
-        py::arg("batch") = 200, py::arg("push_sigma") = 0.01,
+        py::arg("batch") = 200, py::arg("push_sigma") = 0.01, py::arg("demo") = py::none(),
+        py::arg("strict") = false, py::arg("max_rmse") = 0.010, py::arg("max_period_error") = 0.02,
         "learn a periodic motion from demos: arrays (N, 4) of t, x, y, z, or files (.csv, .npy, "
-        ".txt), or a list of them; the GIL is released while it learns");
+        ".txt), or a list of them; demo=[k, ...] keeps those of each file; strict=True raises on "
+        "a bad fit (RMSE over max_rmse m, period off by more than max_period_error, or a pushed "
+        "start diverging); the GIL is released while it learns");
   m.def("has_node_trainer", &learn::NodeTrainerAvailable,
         "whether this build trains Neural ODEs (method='node' needs libtorch)");
   m.def(
@@ -259,7 +288,8 @@ void BindLearning(py::module_& m) {
         Result<ds::MotionModel> r = ds::LoadMotionModel(where);
         if (!r.ok()) Raise(r.diagnostics(), "", true);
         ds::MotionModel mm = std::move(r).value();
-        return PyModel{mm.method, std::move(mm.motion), std::nullopt, mm.training_json, 0};
+        return PyModel{mm.method, std::move(mm.motion), std::nullopt, mm.training_json, 0, {},
+                       false};
       },
       py::arg("path"), "a model written by rtlplan learn or Model.save");
 }

@@ -158,6 +158,23 @@ def test_learn_from_arrays_and_files(tmp_path):
     assert wipe.rmse < 0.01 and wipe.training["harmonics"] == 10
 
 
+def test_learn_selects_demos_flags_repeats_and_bad_fits():
+    demo = circle_demo()
+    model = rtlplan.learn([demo, demo.copy()])
+    assert len(model.rmse_per_demo) == 1 and not model.bad_fit
+    assert "demos[1] is the same demonstration as demos[0]" in model.warnings[0]
+    wipe = str(ROOT / "tests/cli/data/demos/wipe_right_1.csv")
+    assert rtlplan.learn(wipe, demo=[0]).rmse == rtlplan.learn(wipe).rmse
+    with pytest.raises(rtlplan.Error, match="out of range"):
+        rtlplan.learn(wipe, demo=[1])
+    bad = rtlplan.learn(wipe, harmonics=1)
+    assert bad.bad_fit and any("a bad fit" in w for w in bad.warnings)
+    with pytest.raises(rtlplan.Error, match="the fit is bad"):
+        rtlplan.learn(wipe, harmonics=1, strict=True)
+    with pytest.raises(rtlplan.Error, match="max_rmse"):
+        rtlplan.learn(wipe, max_rmse=float("nan"))
+
+
 def test_learn_refuses_bad_demos():
     with pytest.raises(rtlplan.Error, match=r"shape \(N, 4\).*got shape \(5, 3\)"):
         rtlplan.learn(np.zeros((5, 3)))

@@ -1,5 +1,6 @@
 #include "rtlplan/learn/learn.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -49,11 +50,79 @@ std::vector<std::string> CheckLearnOptions(const LearnOptions& o) {
   if (!Within(o.max_seconds, 0.0, 1e7)) out.push_back(Range("max_seconds", o.max_seconds, 0.0, 1e7));
   if (!Within(o.batch, 1, 100000)) out.push_back(Range("batch", o.batch, 1, 100000));
   if (!Within(o.push_sigma, 0.0, 1.0)) out.push_back(Range("push_sigma", o.push_sigma, 0.0, 1.0));
+  if (!Within(o.max_rmse, 1e-6, 1.0)) out.push_back(Range("max_rmse", o.max_rmse, 1e-6, 1.0));
+  if (!Within(o.max_period_error, 1e-6, 1.0))
+    out.push_back(Range("max_period_error", o.max_period_error, 1e-6, 1.0));
   return out;
 }
 
-Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& demos, const LearnOptions& o,
+std::vector<std::string> FitProblems(const MotionReport& r, const LearnOptions& o) {
+  std::vector<std::string> out;
+  auto mm = [](double m) {
+    std::ostringstream s;
+    s.setf(std::ios::fixed);
+    s.precision(2);
+    s << m * 1e3 << " mm";
+    return s.str();
+  };
+  for (std::size_t i = 0; i < r.rmse.size(); ++i) {
+    if (!(r.rmse[i] <= o.max_rmse))
+      out.push_back("a bad fit: the one-period RMSE against demo " + std::to_string(i) + " is " +
+                    mm(r.rmse[i]) + " (at most " + mm(o.max_rmse) + " is a good fit)");
+  }
+  if (!(r.period > 0)) {
+    out.push_back("a bad fit: the rollout does not come back to its start (no period found)");
+  } else if (!(std::abs(r.period - r.demo_period) <= o.max_period_error * r.demo_period)) {
+    std::ostringstream s;
+    s.setf(std::ios::fixed);
+    s.precision(1);
+    s << "a bad fit: the rolled-out period is " << 100 * (r.period / r.demo_period - 1)
+      << " % off the demos' (at most " << 100 * o.max_period_error << " % is a good fit)";
+    out.push_back(s.str());
+  }
+  if (r.diverged > 0)
+    out.push_back("a bad fit: " + std::to_string(r.diverged) + " of " +
+                  std::to_string(r.perturbed.size()) +
+                  " pushed starts diverged (ended more than 10 cm from the demos' path)");
+  return out;
+}
+
+std::vector<std::pair<std::size_t, std::size_t>> DuplicateDemos(
+    const std::vector<ds::Demonstration>& demos) {
+  std::vector<std::pair<std::size_t, std::size_t>> out;
+  for (std::size_t i = 0; i < demos.size(); ++i) {
+    for (std::size_t j = i + 1; j < demos.size(); ++j) {
+      const ds::Demonstration &a = demos[i], &b = demos[j];
+      if (a.position.size() != b.position.size() ||
+          !(std::abs(a.duration - b.duration) <= 1e-6 * std::max(1.0, a.duration)))
+        continue;
+      bool same = true;
+      for (std::size_t k = 0; k < a.position.size() && same; ++k)
+        same = (a.position[k] - b.position[k]).norm() <= 1e-6;
+      if (same) out.emplace_back(i, j);
+    }
+  }
+  return out;
+}
+
+Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const LearnOptions& o,
                            const std::function<void(const NodeProgress&)>& progress) {
+  // The same demonstration twice weighs it double and says nothing new: learn from one.
+  std::vector<std::string> warnings;
+  std::vector<ds::Demonstration> demos;
+  {
+    std::vector<bool> drop(given.size(), false);
+    for (const auto& [i, j] : DuplicateDemos(given)) {
+      if (drop[j] || drop[i]) continue;
+      drop[j] = true;
+      warnings.push_back(given[j].source == given[i].source
+                             ? given[j].source + " is given twice: learned from once"
+                             : given[j].source + " is the same demonstration as " +
+                                   given[i].source + ": learned from once");
+    }
+    for (std::size_t i = 0; i < given.size(); ++i)
+      if (!drop[i]) demos.push_back(given[i]);
+  }
   std::vector<Diagnostic> problems;
   for (std::string& m : CheckLearnOptions(o)) problems.push_back(Problem(std::move(m)));
   if (demos.empty()) problems.push_back(Problem("no demonstrations to learn from"));
@@ -130,6 +199,12 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& demos, const Le
   training["pushed_path_distance_mean_m"] = out.report.path_distance_mean;
   training["pushed_path_distance_max_m"] = out.report.path_distance_max;
   training["period_s"] = out.report.period;
+  for (std::string& w : FitProblems(out.report, o)) {
+    out.bad_fit = true;
+    warnings.push_back(std::move(w));
+  }
+  training["warnings"] = warnings;
+  out.warnings = std::move(warnings);
   out.training_json = training.dump();
   return out;
 }

@@ -88,5 +88,53 @@ TEST(Learn, TheWholeCallChecksFitsReportsAndRecords) {
   ASSERT_FALSE(f.ok());
 }
 
+TEST(Learn, DemosGivenTwiceAreLearnedFromOnce) {
+  const auto demos = GenerateDemonstrations(test::ExamplePattern("wipe_right"), 2, 5);
+  std::vector<ds::Demonstration> three = {demos[0], demos[1], demos[0]};
+  three[2].source = "again.npy";
+  ASSERT_EQ(DuplicateDemos(three), (std::vector<std::pair<std::size_t, std::size_t>>{{0, 2}}));
+  LearnOptions o;
+  o.method = "fourier";
+  o.harmonics = 12;
+  const auto r = Learn(three, o);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.value().report.rmse.size(), 2u);  // judged against the two distinct demos
+  ASSERT_EQ(r.value().warnings.size(), 1u);
+  EXPECT_NE(r.value().warnings[0].find("again.npy is the same demonstration as"), std::string::npos);
+  EXPECT_FALSE(r.value().bad_fit);
+  EXPECT_TRUE(DuplicateDemos(demos).empty());
+}
+
+TEST(Learn, BadFitsAreNamed) {
+  MotionReport r;
+  r.rmse = {0.002, 0.004};
+  r.period = 10.1;
+  r.demo_period = 10.0;
+  r.perturbed.resize(12);
+  const LearnOptions o;  // 10 mm, 2 %
+  EXPECT_TRUE(FitProblems(r, o).empty());
+  r.rmse[1] = 0.013;
+  r.period = 10.3;
+  r.diverged = 2;
+  const auto p = FitProblems(r, o);
+  ASSERT_EQ(p.size(), 3u);
+  EXPECT_NE(p[0].find("demo 1 is 13.00 mm"), std::string::npos) << p[0];
+  EXPECT_NE(p[1].find("3.0 % off"), std::string::npos) << p[1];
+  EXPECT_NE(p[2].find("2 of 12 pushed starts diverged"), std::string::npos) << p[2];
+  r = MotionReport{};
+  r.rmse = {0.001};
+  r.demo_period = 4;
+  ASSERT_EQ(FitProblems(r, o).size(), 1u);  // no period found
+  // One harmonic cannot draw the wiping loop: Learn says so.
+  const auto demos = GenerateDemonstrations(test::ExamplePattern("wipe_right"), 1, 5);
+  LearnOptions one;
+  one.method = "fourier";
+  one.harmonics = 1;
+  const auto bad = Learn(demos, one);
+  ASSERT_TRUE(bad.ok());
+  EXPECT_TRUE(bad.value().bad_fit);
+  EXPECT_FALSE(bad.value().warnings.empty());
+}
+
 }  // namespace
 }  // namespace rtlplan::learn

@@ -11,6 +11,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rtlplan/core/result.h"
@@ -36,6 +37,11 @@ struct LearnOptions {
   double push_sigma = 0.01;  ///< m, in [0, 1]
   /// What the demos were read from, for the record (empty: each demo's source).
   std::vector<std::string> demo_files;
+  // What a good fit is (FitProblems): one-period RMSE at most `max_rmse` m against every
+  // demo, the rolled-out period within `max_period_error` of the demos' (relative), and
+  // no pushed start diverging. In (0, 1] m and (0, 1].
+  double max_rmse = 0.010;
+  double max_period_error = 0.02;
 };
 
 struct LearnedModel {
@@ -44,7 +50,19 @@ struct LearnedModel {
   MotionReport report;                        ///< the motion against its demos
   std::string training_json;  ///< the sidecar's "training" object (ds::SaveMotionModel)
   double seconds = 0;         ///< wall time of the fit or the training
+  /// What the caller should know: demos given twice (learned from once) and, from
+  /// FitProblems, a bad fit. Empty when all is well.
+  std::vector<std::string> warnings;
+  bool bad_fit = false;  ///< FitProblems found something
 };
+
+/// The report's failings against the options' limits, one sentence each (empty: a good fit).
+std::vector<std::string> FitProblems(const MotionReport& report, const LearnOptions& options);
+
+/// Index pairs (i, j), i < j, of demos that are the same demonstration: equal duration and
+/// samples within 1 µm of each other (e.g. both files of the authors' `.npy` pair).
+std::vector<std::pair<std::size_t, std::size_t>> DuplicateDemos(
+    const std::vector<ds::Demonstration>& demos);
 
 /// The options' mistakes, one message each (empty when they are fine).
 std::vector<std::string> CheckLearnOptions(const LearnOptions& options);
