@@ -33,7 +33,7 @@ void AddServeCommand(CLI::App& app, Runner& runner);
 /// `rtlplan run`.
 void AddRunCommand(CLI::App& app, Runner& runner);
 
-/// `rtlplan learn` and `rtlplan demos`.
+/// `rtlplan learn`, `rtlplan demos` and `rtlplan model import|eval`.
 void AddLearnCommands(CLI::App& app, Runner& runner);
 
 /// Parses the command line and runs the selected verb: its exit code, 2 for a

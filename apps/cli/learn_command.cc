@@ -61,13 +61,14 @@ void ProgressBar(std::ostream& err, const learn::NodeProgress& p) {
   err << line.str() << std::flush;
 }
 
-int RunLearn(const LearnOptions& o, Streams& s) {
-  // Demonstrations, all resampled to the same N.
-  std::vector<ds::Demonstration> demos;
+// Loads the demos of every file, resampled to `samples`, keeping the `pick`ed ones of
+// each (all when empty): 0, or the exit status after printing the problem.
+int LoadDemos(const std::vector<std::string>& paths, int samples, const std::vector<int>& pick,
+              Streams& s, std::vector<ds::Demonstration>& demos) {
   ds::DemoOptions demo_options;
-  demo_options.samples = o.samples;
+  demo_options.samples = samples;
   bool ok = true;
-  for (const std::string& path : o.demos) {
+  for (const std::string& path : paths) {
     auto r = ds::LoadDemonstrations(path, demo_options);
     if (!r.ok()) {
       std::string text;
@@ -78,21 +79,28 @@ int RunLearn(const LearnOptions& o, Streams& s) {
       continue;
     }
     std::vector<ds::Demonstration> got = std::move(r).value();
-    if (o.demo.empty()) {
+    if (pick.empty()) {
       for (auto& d : got) demos.push_back(std::move(d));
       continue;
     }
-    for (const int k : o.demo) {
+    for (const int k : pick) {
       if (k < 0 || static_cast<std::size_t>(k) >= got.size()) {
-        s.err << "rtlplan learn: error: " << path << " holds " << got.size()
-              << " demonstration(s): --demo " << k << " is out of range (0 to "
+        s.err << "rtlplan: error: " << path << " holds " << got.size()
+              << " demonstration(s): demo " << k << " is out of range (0 to "
               << got.size() - 1 << ")\n";
         return 2;
       }
       demos.push_back(got[static_cast<std::size_t>(k)]);
     }
   }
-  if (!ok) return 1;
+  return ok ? 0 : 1;
+}
+
+int RunLearn(const LearnOptions& o, Streams& s) {
+  // Demonstrations, all resampled to the same N.
+  std::vector<ds::Demonstration> demos;
+  if (const int status = LoadDemos(o.demos, o.samples, o.demo, s, demos); status != 0)
+    return status;
   double duration = 0;
   for (const auto& d : demos) duration += d.duration / static_cast<double>(demos.size());
   if (!o.quiet)
@@ -153,6 +161,89 @@ int RunLearn(const LearnOptions& o, Streams& s) {
   }
   s.out << "\n";
   return 0;
+}
+
+struct ModelOptions {
+  // import
+  std::string weights, demo_file, output;
+  int index = 0;
+  int look_ahead = 0;
+  bool no_plot = false;
+  // eval
+  std::string model;
+  std::vector<std::string> demos;
+  std::vector<int> pick;
+  // both
+  int samples = 200;
+  bool strict = false;
+  double max_rmse_mm = 10.0;
+  double max_period_percent = 2.0;
+};
+
+learn::LearnOptions Limits(const ModelOptions& o) {
+  learn::LearnOptions l;
+  l.look_ahead = o.look_ahead;
+  l.max_rmse = o.max_rmse_mm * 1e-3;
+  l.max_period_error = o.max_period_percent * 1e-2;
+  return l;
+}
+
+void PrintWarnings(const std::vector<std::string>& warnings, const char* verb, Streams& s) {
+  for (const std::string& w : warnings) s.err << "rtlplan " << verb << ": warning: " << w << "\n";
+}
+
+// `rtlplan model import WEIGHTS --demo DEMO -o MODEL`: the sidecar for weights trained
+// elsewhere, the period and the reference from the demo they were trained on.
+int RunModelImport(const ModelOptions& o, Streams& s) {
+  std::vector<ds::Demonstration> demos;
+  if (const int status = LoadDemos({o.demo_file}, o.samples, {o.index}, s, demos); status != 0)
+    return status;
+  auto imported = learn::ImportNode(o.weights, demos.front(), Limits(o));
+  if (!imported.ok()) {
+    s.err << RenderFromFiles(imported.diagnostics());
+    return 1;
+  }
+  const learn::LearnedModel& m = imported.value();
+  s.out << learn::FormatReport(m.report);
+  PrintWarnings(m.warnings, "model import", s);
+  if (o.strict && m.bad_fit) {
+    s.err << "rtlplan model import: error: the fit is bad and --strict was given: nothing "
+             "written\n";
+    return 4;
+  }
+  if (fs::path(o.output).has_parent_path())
+    fs::create_directories(fs::path(o.output).parent_path());
+  ds::SaveMotionModel(o.output, *m.motion, m.training_json);
+  fs::path stem(o.output);
+  if (stem.extension() == ".json" || stem.extension() == ".npy") stem.replace_extension();
+  s.out << "wrote " << stem.string() << ".json and " << stem.string() << ".npy";
+  if (!o.no_plot) {
+    std::ofstream(stem.string() + ".svg")
+        << learn::PlotSvg(*m.motion, demos, m.report, stem.filename().string() + " (imported)");
+    s.out << ", plot " << stem.string() << ".svg";
+  }
+  s.out << "\n";
+  return 0;
+}
+
+// `rtlplan model eval MODEL DEMOS...`: the report of `learn` for a model on disk.
+int RunModelEval(const ModelOptions& o, Streams& s) {
+  auto model = ds::LoadMotionModel(o.model);
+  if (!model.ok()) {
+    s.err << RenderFromFiles(model.diagnostics());
+    return 1;
+  }
+  std::vector<ds::Demonstration> demos;
+  if (const int status = LoadDemos(o.demos, o.samples, o.pick, s, demos); status != 0)
+    return status;
+  auto e = learn::EvaluateModel(*model.value().motion, demos, Limits(o));
+  if (!e.ok()) {
+    s.err << Render(e.diagnostics(), "");
+    return 1;
+  }
+  s.out << learn::FormatReport(e.value().report);
+  PrintWarnings(e.value().warnings, "model eval", s);
+  return o.strict && e.value().bad_fit ? 4 : 0;
 }
 
 struct DemosOptions {
@@ -267,6 +358,49 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
       ->check(CLI::Range(2, ds::kMaxDemoSamples));
   demos->add_option("--seed", d->seed, "random seed")->capture_default_str();
   demos->callback([d, &runner] { runner = [d](Streams& s) { return RunDemos(*d, s); }; });
+
+  auto m = std::make_shared<ModelOptions>();
+  CLI::App* model = app.add_subcommand("model", "models trained elsewhere, and models on disk");
+  model->require_subcommand(1);
+  auto add_limits = [&](CLI::App* c) {
+    c->add_option("--samples", m->samples, "resample each demo to N points (2 to 100000)")
+        ->capture_default_str()
+        ->check(CLI::Range(2, ds::kMaxDemoSamples));
+    c->add_flag("--strict", m->strict, "a bad fit exits 4 (import: and writes nothing)");
+    c->add_option("--max-rmse", m->max_rmse_mm, "a good fit's one-period RMSE, at most, mm")
+        ->capture_default_str()
+        ->check(FiniteIn(1e-3, 1000));
+    c->add_option("--max-period-error", m->max_period_percent,
+                  "a good fit's period error, at most, % of the demos'")
+        ->capture_default_str()
+        ->check(FiniteIn(1e-4, 100));
+  };
+  CLI::App* import = model->add_subcommand(
+      "import", "write the sidecar for Neural-ODE weights trained elsewhere (an authors' .eqx)");
+  import->add_option("weights", m->weights, "the weights: W0, b0, ..., float32 .npy records")
+      ->required()
+      ->check(CLI::ExistingFile);
+  import->add_option("--demo", m->demo_file, "the demonstration the weights were trained on")
+      ->required()
+      ->check(CLI::ExistingFile);
+  import->add_option("--index", m->index, "which demo of the file (0-based)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100000));
+  import->add_option("-o,--output", m->output, "the model: writes MODEL.json, MODEL.npy, MODEL.svg")
+      ->required();
+  import->add_option("--look-ahead", m->look_ahead, "target look-ahead L, samples")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 10000));
+  import->add_flag("--no-plot", m->no_plot, "do not write MODEL.svg");
+  add_limits(import);
+  import->callback([m, &runner] { runner = [m](Streams& s) { return RunModelImport(*m, s); }; });
+  CLI::App* eval = model->add_subcommand("eval", "judge a model on disk against demonstrations");
+  eval->add_option("model", m->model, "the model's MODEL.json")->required()->check(CLI::ExistingFile);
+  eval->add_option("demos", m->demos, "demonstration files")->required()->check(CLI::ExistingFile);
+  eval->add_option("--demo", m->pick, "keep only these demonstrations (0-based) of each file")
+      ->check(CLI::Range(0, 100000));
+  add_limits(eval);
+  eval->callback([m, &runner] { runner = [m](Streams& s) { return RunModelEval(*m, s); }; });
 }
 
 }  // namespace rtlplan::cli

@@ -3,7 +3,7 @@
 // The front end: the verbs on formulas, automata and specs run here, linking only
 // the light libraries, so that `rtlplan ltl print a` starts in milliseconds. The
 // verbs that need the robot (run, serve: MuJoCo, the dashboard) and learning
-// (learn, demos: libtorch) live in two helper programs next to this one, which the
+// (learn, demos, model: libtorch) live in two helper programs next to this one, which the
 // front hands the command line to unchanged (exec).
 #include <unistd.h>
 
@@ -20,7 +20,7 @@ namespace {
 // The helper that runs `verb`, or nullptr when the front runs it itself.
 const char* HelperFor(std::string_view verb) {
   if (verb == "run" || verb == "serve") return "rtlplan-sim";
-  if (verb == "learn" || verb == "demos") return "rtlplan-learn";
+  if (verb == "learn" || verb == "demos" || verb == "model") return "rtlplan-learn";
   return nullptr;
 }
 
@@ -54,7 +54,8 @@ int main(int argc, char** argv) {
        {std::pair{"run", "run a scenario in closed loop: planner, motion, robot, world"},
         std::pair{"serve", "run a scenario live with the web dashboard"},
         std::pair{"learn", "learn a nominal motion from demonstrations (.npy, .csv, .txt drawings)"},
-        std::pair{"demos", "write synthetic human-like demonstrations as CSV"}}) {
+        std::pair{"demos", "write synthetic human-like demonstrations as CSV"},
+        std::pair{"model", "import models trained elsewhere (an authors' .eqx), judge models on disk"}}) {
     app.add_subcommand(verb, what)->allow_extras()->prefix_command();
   }
   return rtlplan::cli::Main(app, runner, argc, argv);

@@ -1,4 +1,4 @@
-// rtlplan-learn: the verbs of `rtlplan` that learn motions (learn, demos), started
+// rtlplan-learn: the verbs of `rtlplan` that learn motions (learn, demos, model), started
 // by the `rtlplan` front end with the same command line.
 #include "commands.h"
 

@@ -28,6 +28,7 @@ from ._rtlplan import (  # noqa: F401
     Session,
     Spec,
     has_node_trainer,
+    import_model,
     learn,
     load_model,
     read_hoa,
@@ -38,7 +39,7 @@ from ._rtlplan import (  # noqa: F401
 
 __all__ = [
     "Automaton", "CheckReport", "Decision", "Error", "Formula", "Model", "Planner",
-    "RunResult", "Scenario", "Session", "Spec", "has_node_trainer", "learn", "load_model", "read_hoa", "run",
+    "RunResult", "Scenario", "Session", "Spec", "has_node_trainer", "import_model", "learn", "load_model", "read_hoa", "run",
     "simplify", "translate",
 ]
 

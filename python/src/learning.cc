@@ -157,6 +157,70 @@ PyModel Learn(const py::object& demos, const std::string& method, int samples, i
                  m.seconds, std::move(m.warnings), m.bad_fit};
 }
 
+learn::LearnOptions Limits(double max_rmse, double max_period_error, int look_ahead = 0) {
+  learn::LearnOptions o;
+  o.method = "fourier";  // not used: only the limits and the look-ahead are read
+  o.max_rmse = max_rmse;
+  o.max_period_error = max_period_error;
+  o.look_ahead = look_ahead;
+  const std::vector<std::string> wrong = learn::CheckLearnOptions(o);
+  if (!wrong.empty()) RaiseMessage(wrong.front());
+  return o;
+}
+
+py::dict ReportDict(const learn::MotionReport& r, const std::vector<std::string>& warnings,
+                    bool bad_fit) {
+  py::dict d;
+  d["rmse_per_demo"] = r.rmse;
+  d["rmse"] = std::accumulate(r.rmse.begin(), r.rmse.end(), 0.0) /
+              static_cast<double>(std::max<std::size_t>(1, r.rmse.size()));
+  d["path_distance"] = std::pair{r.path_distance_mean, r.path_distance_max};
+  d["diverged"] = r.diverged;
+  d["period"] = r.period;
+  d["demo_period"] = r.demo_period;
+  d["warnings"] = warnings;
+  d["bad_fit"] = bad_fit;
+  return d;
+}
+
+PyModel Import(const py::object& weights, const py::object& demo, int index, int samples,
+               int look_ahead, double max_rmse, double max_period_error) {
+  if (samples < 2 || samples > ds::kMaxDemoSamples)
+    RaiseMessage("samples must lie in [2, " + std::to_string(ds::kMaxDemoSamples) + "]");
+  const learn::LearnOptions o = Limits(max_rmse, max_period_error, look_ahead);
+  std::vector<std::string> files;
+  const std::vector<ds::Demonstration> d = Demos(demo, samples, {index}, files);
+  if (d.size() != 1) RaiseMessage("demo: give the one demonstration the weights were trained on");
+  const std::string path = py::str(py::module_::import("os").attr("fspath")(weights));
+  std::optional<Result<learn::LearnedModel>> r;
+  {
+    py::gil_scoped_release release;
+    r.emplace(learn::ImportNode(path, d.front(), o));
+  }
+  if (!r->ok()) Raise(r->diagnostics(), "", true);
+  learn::LearnedModel m = std::move(*r).value();
+  return PyModel{m.method,  std::move(m.motion), std::move(m.report), std::move(m.training_json),
+                 m.seconds, std::move(m.warnings), m.bad_fit};
+}
+
+py::dict EvaluateAgainst(const PyModel& model, const py::object& demos,
+                         const std::optional<std::vector<int>>& demo, int samples,
+                         double max_rmse, double max_period_error) {
+  if (samples < 2 || samples > ds::kMaxDemoSamples)
+    RaiseMessage("samples must lie in [2, " + std::to_string(ds::kMaxDemoSamples) + "]");
+  const learn::LearnOptions o = Limits(max_rmse, max_period_error);
+  std::vector<std::string> files;
+  const std::vector<ds::Demonstration> d =
+      Demos(demos, samples, demo.value_or(std::vector<int>{}), files);
+  std::optional<Result<learn::Evaluation>> r;
+  {
+    py::gil_scoped_release release;
+    r.emplace(learn::EvaluateModel(*model.motion, d, o));
+  }
+  if (!r->ok()) Raise(r->diagnostics(), "");
+  return ReportDict(r->value().report, r->value().warnings, r->value().bad_fit);
+}
+
 Vec3 Point(const py::handle& o, const char* what) {
   const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(o);
   if (!a || a.ndim() != 1 || a.shape(0) != 3)
@@ -247,6 +311,11 @@ void BindLearning(py::module_& m) {
             return std::vector<double>{v.x(), v.y(), v.z()};
           },
           py::arg("x"), "the field f(x), m/s")
+      .def("evaluate", &EvaluateAgainst, py::arg("demos"), py::arg("demo") = py::none(),
+           py::arg("samples") = 200, py::arg("max_rmse") = 0.010,
+           py::arg("max_period_error") = 0.02,
+           "the report of rtlplan model eval against demos (arrays, files, or a list): "
+           "rmse_per_demo, rmse, path_distance, diverged, period, demo_period, warnings, bad_fit")
       .def("rollout", &Rollout, py::arg("x0"), py::arg("seconds"), py::arg("dt") = 0.01,
            "RK4 of the field from x0: an array of rows t, x, y, z")
       .def(
@@ -279,6 +348,11 @@ void BindLearning(py::module_& m) {
         ".txt), or a list of them; demo=[k, ...] keeps those of each file; strict=True raises on "
         "a bad fit (RMSE over max_rmse m, period off by more than max_period_error, or a pushed "
         "start diverging); the GIL is released while it learns");
+  m.def("import_model", &Import, py::arg("weights"), py::arg("demo"), py::arg("index") = 0,
+        py::arg("samples") = 200, py::arg("look_ahead") = 0, py::arg("max_rmse") = 0.010,
+        py::arg("max_period_error") = 0.02,
+        "a Neural-ODE model from weights trained elsewhere (an authors' .eqx) and the demo "
+        "they were trained on (its duration is the period); save() writes its files");
   m.def("has_node_trainer", &learn::NodeTrainerAvailable,
         "whether this build trains Neural ODEs (method='node' needs libtorch)");
   m.def(

@@ -220,3 +220,27 @@ def test_learn_a_neural_ode(tmp_path):
     again = rtlplan.load_model(tmp_path / "circle.json")
     np.testing.assert_allclose(again.velocity([0.5, 0.0, 0.02]), model.velocity([0.5, 0.0, 0.02]),
                                rtol=1e-5, atol=1e-7)
+
+
+def test_import_weights_trained_elsewhere_and_evaluate(tmp_path):
+    # The shipped model's weights under an .eqx name: the authors' layout.
+    eqx = tmp_path / "authors.eqx"
+    eqx.write_bytes((ROOT / "examples/models/wipe_right.npy").read_bytes())
+    demo = ROOT / "examples/demos/wipe_right_1.csv"
+    model = rtlplan.import_model(eqx, demo)
+    assert model.method == "node" and not model.bad_fit and model.rmse < 0.005
+    model.save(tmp_path / "wr")
+    again = rtlplan.load_model(tmp_path / "wr.json")
+    report = again.evaluate(demo)
+    assert report["rmse"] == pytest.approx(model.rmse, abs=1e-9)
+    # The shipped model judged against its own demos gives the figures its sidecar recorded.
+    shipped = rtlplan.load_model(ROOT / "examples/models/wipe_right.json")
+    demos = sorted(str(p) for p in (ROOT / "examples/demos").glob("wipe_right_*.csv"))
+    report = shipped.evaluate(demos)
+    np.testing.assert_allclose(report["rmse_per_demo"], shipped.training["rmse_m"], rtol=1e-6)
+    wrong = rtlplan.load_model(ROOT / "examples/models/wipe_left.json").evaluate(demos[0])
+    assert wrong["bad_fit"] and wrong["diverged"] > 0
+    with pytest.raises(rtlplan.Error):
+        rtlplan.import_model(ROOT / "examples/models/wipe_right.json", demo)
+    with pytest.raises(rtlplan.Error, match="out of range"):
+        rtlplan.import_model(eqx, demo, index=2)

@@ -9,6 +9,7 @@
 
 #include "rtlplan/core/diagnostic.h"
 #include "rtlplan/ds/motion_model.h"
+#include "rtlplan/ds/npy.h"
 
 namespace rtlplan::learn {
 
@@ -207,6 +208,74 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
   out.warnings = std::move(warnings);
   out.training_json = training.dump();
   return out;
+}
+
+Result<LearnedModel> ImportNode(const std::string& weights, const ds::Demonstration& demo,
+                                const LearnOptions& o) {
+  std::vector<Diagnostic> problems;
+  for (std::string& m : CheckLearnOptions(o)) problems.push_back(Problem(std::move(m)));
+  if (!problems.empty()) return Result<LearnedModel>::Failure(std::move(problems));
+  Result<std::vector<ds::NpyArray>> arrays = ds::ReadNpyFile(weights);
+  if (!arrays.ok()) return Result<LearnedModel>::Failure(arrays.diagnostics());
+  Result<ds::Mlp> mlp = ds::Mlp::FromArrays(arrays.value(), weights);
+  if (!mlp.ok()) return Result<LearnedModel>::Failure(mlp.diagnostics());
+  const int in = mlp.value().input_size(), out_size = mlp.value().output_size();
+  if (in != 3 || out_size != 3) {
+    Diagnostic d = Problem(
+        "the network maps " + std::to_string(in) + " inputs to " + std::to_string(out_size) +
+        (in == 7 && out_size == 6 ? " (a full-pose model: position and quaternion to linear and "
+                                    "angular velocity); rtlplan's motions take a position model"
+                                  : "") +
+        ", expected 3 → 3 (position to dx/ds)");
+    d.source = weights;
+    return Result<LearnedModel>::Failure({d});
+  }
+  if (demo.position.size() < 2 || !(demo.duration > 0))
+    return Result<LearnedModel>::Failure({Problem("the demonstration is empty")});
+  LearnedModel m;
+  m.method = "node";
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    m.motion = std::make_shared<ds::LearnedMotion>(
+        std::move(mlp).value(), demo.duration, demo.position[0],
+        ds::LearnedMotionOptions{.periodic = true, .look_ahead = o.look_ahead});
+  } catch (const std::invalid_argument& e) {
+    return Result<LearnedModel>::Failure({Problem(e.what())});
+  }
+  m.report = EvaluateMotion(*m.motion, {demo});
+  m.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (std::string& w : FitProblems(m.report, o)) {
+    m.bad_fit = true;
+    m.warnings.push_back(std::move(w));
+  }
+  nlohmann::json training;
+  training["method"] = "node";
+  training["imported"] = weights;
+  training["demos"] = nlohmann::json::array({demo.source});
+  training["duration_from"] = demo.source;
+  training["rmse_m"] = m.report.rmse;
+  training["pushed_path_distance_mean_m"] = m.report.path_distance_mean;
+  training["pushed_path_distance_max_m"] = m.report.path_distance_max;
+  training["period_s"] = m.report.period;
+  training["warnings"] = m.warnings;
+  m.training_json = training.dump();
+  return m;
+}
+
+Result<Evaluation> EvaluateModel(const ds::NominalMotion& motion,
+                                 const std::vector<ds::Demonstration>& demos,
+                                 const LearnOptions& o) {
+  std::vector<Diagnostic> problems;
+  for (std::string& m : CheckLearnOptions(o)) problems.push_back(Problem(std::move(m)));
+  if (demos.empty()) problems.push_back(Problem("no demonstrations to judge the model against"));
+  if (!problems.empty()) return Result<Evaluation>::Failure(std::move(problems));
+  Evaluation e;
+  e.report = EvaluateMotion(motion, demos);
+  for (std::string& w : FitProblems(e.report, o)) {
+    e.bad_fit = true;
+    e.warnings.push_back(std::move(w));
+  }
+  return e;
 }
 
 }  // namespace rtlplan::learn

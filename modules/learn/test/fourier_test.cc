@@ -11,6 +11,8 @@
 #include "rtlplan/learn/learn.h"
 #include "example_patterns.h"
 #include "rtlplan/learn/synthetic.h"
+#include "rtlplan/ds/npy.h"
+#include "rtlplan/testing/testing.h"
 
 namespace rtlplan::learn {
 namespace {
@@ -134,6 +136,48 @@ TEST(Learn, BadFitsAreNamed) {
   ASSERT_TRUE(bad.ok());
   EXPECT_TRUE(bad.value().bad_fit);
   EXPECT_FALSE(bad.value().warnings.empty());
+}
+
+TEST(Learn, ImportedWeightsGetTheirPeriodAndReferenceFromTheirDemo) {
+  // The shipped wipe_right model's weights, in the authors' layout, under an .eqx name.
+  const auto root = rtlplan::testing::SourceDir();
+  const auto dir = std::filesystem::temp_directory_path() / "rtlplan_import_test";
+  std::filesystem::create_directories(dir);
+  const auto eqx = dir / "wipe_right.eqx";
+  std::filesystem::copy_file(root / "examples/models/wipe_right.npy", eqx,
+                             std::filesystem::copy_options::overwrite_existing);
+  const auto demo = ds::LoadDemonstrations((root / "examples/demos/wipe_right_1.csv").string());
+  ASSERT_TRUE(demo.ok());
+  const auto imported = ImportNode(eqx.string(), demo.value()[0]);
+  ASSERT_TRUE(imported.ok()) << imported.diagnostics()[0].message;
+  const LearnedModel& m = imported.value();
+  const auto shipped = ds::LoadMotionModel((root / "examples/models/wipe_right.json").string());
+  ASSERT_TRUE(shipped.ok());
+  const auto& original = dynamic_cast<const ds::LearnedMotion&>(*shipped.value().motion);
+  const auto& mine = dynamic_cast<const ds::LearnedMotion&>(*m.motion);
+  // Same field per normalised time; the period is the demo's.
+  EXPECT_NEAR(mine.duration(), demo.value()[0].duration, 1e-12);
+  const Vec3 x = demo.value()[0].position[40];
+  EXPECT_LT((mine.NormalisedVelocity(x) - original.NormalisedVelocity(x)).norm(), 1e-12);
+  EXPECT_LT((mine.reference().position[0] - demo.value()[0].position[0]).norm(), 1e-12);
+  // Judged like a learned model: the shipped model's own figure on this demo.
+  const auto judged = EvaluateModel(original, {demo.value()[0]});
+  ASSERT_TRUE(judged.ok());
+  ASSERT_EQ(m.report.rmse.size(), 1u);
+  EXPECT_LT(m.report.rmse[0], 0.005);
+  EXPECT_NEAR(m.report.rmse[0], judged.value().report.rmse[0], 2e-4);
+  EXPECT_FALSE(m.bad_fit);
+  // A full-pose network (7 -> 6) is refused by name; a file that is no weights too.
+  std::vector<ds::NpyArray> full;
+  for (const auto& [rows, cols] : {std::pair{64, 7}, {64, 64}, {64, 64}, {6, 64}}) {
+    full.push_back({{rows, cols}, std::vector<double>(static_cast<std::size_t>(rows * cols), 0.01)});
+    full.push_back({{rows}, std::vector<double>(static_cast<std::size_t>(rows), 0.0)});
+  }
+  ASSERT_TRUE(ds::WriteNpyFile((dir / "full.eqx").string(), full));
+  const auto refused = ImportNode((dir / "full.eqx").string(), demo.value()[0]);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.diagnostics()[0].message.find("full-pose"), std::string::npos);
+  EXPECT_FALSE(ImportNode((root / "examples/models/wipe_right.json").string(), demo.value()[0]).ok());
 }
 
 }  // namespace

@@ -56,6 +56,27 @@ struct LearnedModel {
   bool bad_fit = false;  ///< FitProblems found something
 };
 
+/// A Neural-ODE motion trained elsewhere, made usable (docs/formats.md §4): `weights`
+/// holds a 3 → … → 3 tanh MLP giving dx/ds as W0, b0, …, Wk, bk float records (an
+/// authors' `.eqx` file, or rtlplan's `.npy`); `demo` is the demonstration it was
+/// trained on: T is its duration and the reference is the RK4 rollout of the field from
+/// its first point. Judged against `demo` as a learned motion is (`options`: the
+/// look-ahead and the limits of a good fit). A full-pose network (7 → 6) is refused by
+/// name.
+Result<LearnedModel> ImportNode(const std::string& weights, const ds::Demonstration& demo,
+                                const LearnOptions& options = {});
+
+/// A motion (e.g. read from its files) judged against demos: the report, and the
+/// warnings of FitProblems.
+struct Evaluation {
+  MotionReport report;
+  std::vector<std::string> warnings;
+  bool bad_fit = false;
+};
+Result<Evaluation> EvaluateModel(const ds::NominalMotion& motion,
+                                 const std::vector<ds::Demonstration>& demos,
+                                 const LearnOptions& options = {});
+
 /// The report's failings against the options' limits, one sentence each (empty: a good fit).
 std::vector<std::string> FitProblems(const MotionReport& report, const LearnOptions& options);
 
