@@ -54,6 +54,29 @@ double SegmentDistance(const Vec3& x, const Vec3& a, const Vec3& b) noexcept {
 
 }  // namespace
 
+double PhaseShift(const ds::Demonstration& a, const ds::Demonstration& b, int grid) {
+  RTLPLAN_THROW_UNLESS(a.position.size() >= 3 && b.position.size() >= 3 && grid >= 2,
+                       a.position.size(), b.position.size(), grid);
+  // A closed period sampled at phase j/grid (the last sample repeats the first).
+  auto at = [grid](const ds::Demonstration& d, int j) -> const Vec3& {
+    const std::size_t n = d.position.size() - 1;
+    const auto i = static_cast<std::size_t>(std::lround(static_cast<double>(j % grid) /
+                                                        grid * static_cast<double>(n))) % n;
+    return d.position[i];
+  };
+  int best_shift = 0;
+  double best = 1e300;
+  for (int s = 0; s < grid; ++s) {
+    double cost = 0;
+    for (int j = 0; j < grid && cost < best; ++j) cost += (at(b, j + s) - at(a, j)).squaredNorm();
+    if (cost < best) {
+      best = cost;
+      best_shift = s;
+    }
+  }
+  return static_cast<double>(best_shift) / grid;
+}
+
 ds::FourierCurve LearnFourier(const std::vector<ds::Demonstration>& demos,
                               const FourierLearnOptions& options) {
   RTLPLAN_THROW_UNLESS(!demos.empty(), demos.size());
@@ -62,9 +85,11 @@ ds::FourierCurve LearnFourier(const std::vector<ds::Demonstration>& demos,
   for (const ds::Demonstration& d : demos) {
     const std::size_t n = d.position.size();
     RTLPLAN_THROW_UNLESS(n >= 3, n);
+    const double shift =
+        options.align_phases && &d != &demos.front() ? PhaseShift(demos.front(), d) : 0.0;
     // One closed period: the last sample coincides with the first, so it is dropped.
     for (std::size_t i = 0; i + 1 < n; ++i) {
-      phases.push_back(2 * kPi * static_cast<double>(i) / static_cast<double>(n - 1));
+      phases.push_back(2 * kPi * (static_cast<double>(i) / static_cast<double>(n - 1) - shift));
       points.push_back(d.position[i]);
     }
   }

@@ -31,6 +31,26 @@ TEST(LearnFourier, FitsEveryMotionWithAnAttractingCycle) {
   }
 }
 
+TEST(LearnFourier, DemosStartingAnywhereOnTheLoopAreAlignedInPhase) {
+  const auto demos = GenerateDemonstrations(test::ExamplePattern("wipe_right"), 2, 3);
+  // The second demo starts 60 of its 199 intervals later on the loop.
+  ds::Demonstration late = demos[1];
+  const std::size_t n = late.position.size() - 1;
+  for (std::size_t i = 0; i < n; ++i) late.position[i] = demos[1].position[(i + 60) % n];
+  late.position[n] = late.position[0];
+  // late(φ) = demo(φ + 60/199), so late lags by 1 − 60/199 (late(φ + shift) = demo(φ)).
+  EXPECT_NEAR(PhaseShift(demos[0], late), 1.0 - 60.0 / 199.0, 1.0 / 256 + 1.0 / 199);
+  EXPECT_NEAR(PhaseShift(demos[0], demos[1]), 0.0, 2.0 / 256);
+  const std::vector<ds::Demonstration> mixed = {demos[0], late};
+  const auto rmse = [&](bool align) {
+    const ds::FourierCurve c = LearnFourier(mixed, {.harmonics = 15, .align_phases = align});
+    const MotionReport r = EvaluateMotion(c, mixed, {.starts = 2, .periods = 1});
+    return std::max(r.rmse[0], r.rmse[1]);
+  };
+  EXPECT_LT(rmse(true), 0.005);
+  EXPECT_GT(rmse(false), 0.02);  // fitted as one curve, the two phases blur the loop
+}
+
 TEST(LearnFourier, ReportPlotAndModelFile) {
   const auto demos = GenerateDemonstrations(test::ExamplePattern("wipe_right"), 2, 5);
   const ds::FourierCurve curve = LearnFourier(demos, {.harmonics = 12});

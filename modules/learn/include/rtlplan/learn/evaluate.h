@@ -26,10 +26,14 @@ struct FourierLearnOptions {
   int harmonics = 20;  ///< H (docs/learning.md §7: 1.15 mm fit on wiping_left at 20)
   double gain = 20.0;  ///< k, 1/s
   int look_ahead = 0;  ///< samples, for target selection
+  /// Lay every demo onto the first in phase before fitting (demos that start at different
+  /// points of the loop); off, each demo's phase starts at 0.
+  bool align_phases = true;
 };
 
-/// One curve through all demos (each one period, phases uniform in its own time),
-/// with period the mean of their durations.
+/// One curve through all demos (each one period, phases uniform in its own time and,
+/// with `align_phases`, shifted to lie on the first demo's), with period the mean of
+/// their durations.
 /// @throws std::invalid_argument with no demos or too few samples for H.
 ds::FourierCurve LearnFourier(const std::vector<ds::Demonstration>& demos,
                               const FourierLearnOptions& options = {});
@@ -58,6 +62,10 @@ struct MotionReport {
 MotionReport EvaluateMotion(const ds::NominalMotion& motion,
                             const std::vector<ds::Demonstration>& demos,
                             const EvaluateOptions& options = {});
+
+/// The phase, in periods ∈ [0, 1), by which `b` lags `a`: b at phase φ + shift is
+/// nearest a at φ, over a grid of `grid` phases (least squares). Both are closed periods.
+double PhaseShift(const ds::Demonstration& a, const ds::Demonstration& b, int grid = 256);
 
 /// Distance from x to the closed polylines of the demos, m.
 double DistanceToDemos(const Vec3& x, const std::vector<ds::Demonstration>& demos) noexcept;
