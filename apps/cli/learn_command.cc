@@ -39,6 +39,7 @@ struct LearnOptions {
   bool quiet = false;
   bool no_plot = false;
   std::vector<int> demo;  // indices to keep from each file (empty: all)
+  std::string stroke = "auto";
   bool strict = false;
   double max_rmse_mm = 10.0;
   double max_period_percent = 2.0;
@@ -120,6 +121,7 @@ int RunLearn(const LearnOptions& o, Streams& s) {
   options.demo_files = o.demos;
   options.max_rmse = o.max_rmse_mm * 1e-3;
   options.max_period_error = o.max_period_percent * 1e-2;
+  options.stroke = o.stroke;
   if (const auto wrong = learn::CheckLearnOptions(options); !wrong.empty()) {
     for (const std::string& w : wrong) s.err << "rtlplan learn: error: " << w << "\n";
     return 2;
@@ -136,6 +138,7 @@ int RunLearn(const LearnOptions& o, Streams& s) {
   const ds::NominalMotion* motion = model.motion.get();
   const learn::MotionReport& report = model.report;
   const double seconds = model.seconds;
+  for (const std::string& n : model.notes) s.err << "rtlplan learn: note: " << n << "\n";
   for (const std::string& w : model.warnings) s.err << "rtlplan learn: warning: " << w << "\n";
   if (o.strict && model.bad_fit) {
     s.out << learn::FormatReport(report);
@@ -317,6 +320,11 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
   learn->add_option("--demo", o->demo,
                     "keep only these demonstrations (0-based) of each file, e.g. --demo 0")
       ->check(CLI::Range(0, 100000));
+  learn->add_option("--stroke", o->stroke,
+                    "an open stroke (end far from start): auto or there-and-back (learn the "
+                    "cycle there and back), loop (close it as it is)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "there-and-back", "loop"}));
   learn->add_flag("--strict", o->strict,
                   "a bad fit (see --max-rmse, --max-period-error, diverging pushed starts) "
                   "writes nothing and exits 4");

@@ -29,6 +29,7 @@ struct PyModel {
   double seconds = 0;
   std::vector<std::string> warnings;  // demos given twice, a bad fit
   bool bad_fit = false;
+  std::vector<std::string> notes;  // how the demos were taken (an open stroke there and back)
 };
 
 std::string ShapeText(const py::array& a) {
@@ -121,7 +122,7 @@ std::vector<ds::Demonstration> Demos(const py::object& demos, int samples,
 PyModel Learn(const py::object& demos, const std::string& method, int samples, int harmonics,
               double gain, int look_ahead, int iterations, double max_seconds, std::int64_t seed,
               int batch, double push_sigma, const std::optional<std::vector<int>>& demo,
-              bool strict, double max_rmse, double max_period_error) {
+              bool strict, double max_rmse, double max_period_error, const std::string& stroke) {
   if (samples < 2 || samples > ds::kMaxDemoSamples)
     RaiseMessage("samples must lie in [2, " + std::to_string(ds::kMaxDemoSamples) + "]");
   if (seed < 0) RaiseMessage("seed must be >= 0");
@@ -137,6 +138,7 @@ PyModel Learn(const py::object& demos, const std::string& method, int samples, i
   o.push_sigma = push_sigma;
   o.max_rmse = max_rmse;
   o.max_period_error = max_period_error;
+  o.stroke = stroke;
   const std::vector<std::string> wrong = learn::CheckLearnOptions(o);
   if (!wrong.empty()) RaiseMessage(wrong.front());
   const std::vector<ds::Demonstration> d =
@@ -154,7 +156,7 @@ PyModel Learn(const py::object& demos, const std::string& method, int samples, i
     RaiseMessage(message);
   }
   return PyModel{m.method,  std::move(m.motion), std::move(m.report), std::move(m.training_json),
-                 m.seconds, std::move(m.warnings), m.bad_fit};
+                 m.seconds, std::move(m.warnings), m.bad_fit, std::move(m.notes)};
 }
 
 learn::LearnOptions Limits(double max_rmse, double max_period_error, int look_ahead = 0) {
@@ -295,6 +297,8 @@ void BindLearning(py::module_& m) {
       .def_readonly("seconds", &PyModel::seconds, "wall time of the fit or training")
       .def_readonly("warnings", &PyModel::warnings,
                     "demos given twice (learned from once) and what makes the fit bad")
+      .def_readonly("notes", &PyModel::notes,
+                    "how the demos were taken, e.g. an open stroke learned there and back")
       .def_readonly("bad_fit", &PyModel::bad_fit,
                     "the RMSE, the period or a pushed start is beyond the limits")
       .def_property_readonly(
@@ -344,10 +348,12 @@ void BindLearning(py::module_& m) {
         py::arg("iterations") = 0, py::arg("max_seconds") = 0.0, py::arg("seed") = 0,
         py::arg("batch") = 200, py::arg("push_sigma") = 0.01, py::arg("demo") = py::none(),
         py::arg("strict") = false, py::arg("max_rmse") = 0.010, py::arg("max_period_error") = 0.02,
+        py::arg("stroke") = "auto",
         "learn a periodic motion from demos: arrays (N, 4) of t, x, y, z, or files (.csv, .npy, "
         ".txt), or a list of them; demo=[k, ...] keeps those of each file; strict=True raises on "
         "a bad fit (RMSE over max_rmse m, period off by more than max_period_error, or a pushed "
-        "start diverging); the GIL is released while it learns");
+        "start diverging); stroke='auto' | 'there-and-back' | 'loop' says how an open stroke is "
+        "learned; the GIL is released while it learns");
   m.def("import_model", &Import, py::arg("weights"), py::arg("demo"), py::arg("index") = 0,
         py::arg("samples") = 200, py::arg("look_ahead") = 0, py::arg("max_rmse") = 0.010,
         py::arg("max_period_error") = 0.02,
@@ -363,7 +369,7 @@ void BindLearning(py::module_& m) {
         if (!r.ok()) Raise(r.diagnostics(), "", true);
         ds::MotionModel mm = std::move(r).value();
         return PyModel{mm.method, std::move(mm.motion), std::nullopt, mm.training_json, 0, {},
-                       false};
+                       false, {}};
       },
       py::arg("path"), "a model written by rtlplan learn or Model.save");
 }

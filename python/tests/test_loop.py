@@ -175,6 +175,20 @@ def test_learn_selects_demos_flags_repeats_and_bad_fits():
         rtlplan.learn(wipe, max_rmse=float("nan"))
 
 
+def test_an_open_stroke_is_learned_there_and_back():
+    t = np.linspace(0.0, 3.0, 200)
+    u = 0.5 - 0.5 * np.cos(np.pi * t / 3.0)
+    stroke = np.column_stack([t, 0.45 + 0.05 * np.sin(np.pi * u), -0.2 + 0.4 * u, 0.3 + 0 * t])
+    model = rtlplan.learn(stroke)
+    assert "open stroke" in model.notes[0] and model.period == pytest.approx(6.0, rel=0.01)
+    path = model.rollout(stroke[0, 1:], seconds=3.0)
+    assert np.linalg.norm(path[-1, 1:] - stroke[-1, 1:]) < 0.01  # at the end after T
+    closed = rtlplan.learn(stroke, stroke="loop")
+    assert not closed.notes and "closed loop" in closed.warnings[0]
+    with pytest.raises(rtlplan.Error, match="unknown stroke"):
+        rtlplan.learn(stroke, stroke="sideways")
+
+
 def test_learn_refuses_bad_demos():
     with pytest.raises(rtlplan.Error, match=r"shape \(N, 4\).*got shape \(5, 3\)"):
         rtlplan.learn(np.zeros((5, 3)))

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <iomanip>
+#include <numbers>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -51,6 +53,9 @@ std::vector<std::string> CheckLearnOptions(const LearnOptions& o) {
   if (!Within(o.max_seconds, 0.0, 1e7)) out.push_back(Range("max_seconds", o.max_seconds, 0.0, 1e7));
   if (!Within(o.batch, 1, 100000)) out.push_back(Range("batch", o.batch, 1, 100000));
   if (!Within(o.push_sigma, 0.0, 1.0)) out.push_back(Range("push_sigma", o.push_sigma, 0.0, 1.0));
+  if (o.stroke != "auto" && o.stroke != "there-and-back" && o.stroke != "loop")
+    out.push_back("unknown stroke '" + o.stroke + "' (expected auto, there-and-back or loop)");
+  if (!Within(o.lift, 0.005, 0.5)) out.push_back(Range("lift", o.lift, 0.005, 0.5));
   if (!Within(o.max_rmse, 1e-6, 1.0)) out.push_back(Range("max_rmse", o.max_rmse, 1e-6, 1.0));
   if (!Within(o.max_period_error, 1e-6, 1.0))
     out.push_back(Range("max_period_error", o.max_period_error, 1e-6, 1.0));
@@ -88,6 +93,37 @@ std::vector<std::string> FitProblems(const MotionReport& r, const LearnOptions& 
   return out;
 }
 
+bool OpenStroke(const ds::Demonstration& d, double* gap_out, double* length_out) {
+  double length = 0;
+  for (std::size_t i = 1; i < d.position.size(); ++i)
+    length += (d.position[i] - d.position[i - 1]).norm();
+  const double gap =
+      d.position.empty() ? 0.0 : (d.position.back() - d.position.front()).norm();
+  if (gap_out) *gap_out = gap;
+  if (length_out) *length_out = length;
+  return gap > 0.02 && gap > 0.2 * length;
+}
+
+ds::Demonstration ThereAndBack(const ds::Demonstration& d, double lift) {
+  ds::Demonstration out;
+  out.source = d.source;
+  out.duration = 2 * d.duration;
+  const std::size_t n = d.position.size();
+  out.position = d.position;
+  // Back over the stroke lifted by `lift` along +z, rising and settling smoothly: a
+  // field cannot run the same points both ways.
+  for (std::size_t i = n - 1; i-- > 0;) {
+    const double s = static_cast<double>(n - 1 - i) / static_cast<double>(n - 1);  // 0 → 1
+    const double rise = std::sin(std::numbers::pi * s);
+    out.position.push_back(d.position[i] + Vec3(0, 0, lift * rise));
+  }
+  if (!d.orientation.empty()) {
+    out.orientation = d.orientation;
+    for (std::size_t i = n - 1; i-- > 0;) out.orientation.push_back(d.orientation[i]);
+  }
+  return n >= 2 ? ds::Resample(out, static_cast<int>(n)) : out;
+}
+
 std::vector<std::pair<std::size_t, std::size_t>> DuplicateDemos(
     const std::vector<ds::Demonstration>& demos) {
   std::vector<std::pair<std::size_t, std::size_t>> out;
@@ -123,6 +159,36 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
     }
     for (std::size_t i = 0; i < given.size(); ++i)
       if (!drop[i]) demos.push_back(given[i]);
+  }
+  // Open strokes: run there and back (a cycle), or closed as they are when asked.
+  std::vector<std::string> notes;
+  for (ds::Demonstration& d : demos) {
+    double gap = 0, length = 0;
+    if (d.position.size() < 2 || !OpenStroke(d, &gap, &length)) continue;
+    std::ostringstream what;
+    what.setf(std::ios::fixed);
+    what.precision(1);
+    what << d.source << " is an open stroke (its end is " << gap * 100 << " cm from its start, "
+         << std::setprecision(0) << 100 * gap / length << " % of its path)";
+    if (o.stroke == "loop") {
+      warnings.push_back(what.str() +
+                         ": learned as a closed loop, whose end jumps back to its start");
+    } else if (o.stroke == "auto" || o.stroke == "there-and-back") {
+      d = ThereAndBack(d, o.lift);
+      notes.push_back(what.str() + ": learned as the cycle there and back, lifted " + [&] {
+                        std::ostringstream t;
+                        t << o.lift * 100;
+                        return t.str();
+                      }() + " cm on the way back (period " +
+                      [&] {
+                        std::ostringstream t;
+                        t.setf(std::ios::fixed);
+                        t.precision(2);
+                        t << d.duration;
+                        return t.str();
+                      }() +
+                      " s); the report judges that cycle");
+    }
   }
   std::vector<Diagnostic> problems;
   for (std::string& m : CheckLearnOptions(o)) problems.push_back(Problem(std::move(m)));
@@ -205,7 +271,9 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
     warnings.push_back(std::move(w));
   }
   training["warnings"] = warnings;
+  training["notes"] = notes;
   out.warnings = std::move(warnings);
+  out.notes = std::move(notes);
   out.training_json = training.dump();
   return out;
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <numbers>
 
 #include "rtlplan/ds/motion_model.h"
 #include "rtlplan/learn/evaluate.h"
@@ -156,6 +157,55 @@ TEST(Learn, BadFitsAreNamed) {
   ASSERT_TRUE(bad.ok());
   EXPECT_TRUE(bad.value().bad_fit);
   EXPECT_FALSE(bad.value().warnings.empty());
+}
+
+// A stroke like wiping a back: 40 cm across with a bow, at rest at both ends, 3 s.
+ds::Demonstration Stroke() {
+  ds::Demonstration d;
+  d.source = "stroke.csv";
+  d.duration = 3.0;
+  for (int i = 0; i < 200; ++i) {
+    const double s = i / 199.0, u = 0.5 - 0.5 * std::cos(std::numbers::pi * s);
+    d.position.emplace_back(0.45 + 0.05 * std::sin(std::numbers::pi * u), -0.2 + 0.4 * u, 0.3);
+  }
+  return d;
+}
+
+TEST(Learn, OpenStrokesAreLearnedThereAndBackOrClosedWithAWarning) {
+  const ds::Demonstration stroke = Stroke();
+  double gap = 0, length = 0;
+  EXPECT_TRUE(OpenStroke(stroke, &gap, &length));
+  EXPECT_NEAR(gap, 0.4, 1e-9);
+  const auto loops = GenerateDemonstrations(test::ExamplePattern("wipe_right"), 1, 3);
+  EXPECT_FALSE(OpenStroke(loops[0]));
+  const ds::Demonstration cycle = ThereAndBack(stroke);
+  EXPECT_EQ(cycle.position.size(), 200u);
+  EXPECT_NEAR(cycle.duration, 6.0, 1e-12);
+  EXPECT_LT((cycle.position.front() - cycle.position.back()).norm(), 1e-9);
+  EXPECT_LT((cycle.position[100] - stroke.position.back()).norm(), 0.01);
+  LearnOptions o;
+  o.method = "fourier";
+  const auto auto_ = Learn({stroke}, o);
+  ASSERT_TRUE(auto_.ok());
+  ASSERT_EQ(auto_.value().notes.size(), 1u);
+  EXPECT_NE(auto_.value().notes[0].find("open stroke (its end is 40.0 cm from its start"),
+            std::string::npos) << auto_.value().notes[0];
+  EXPECT_LT(auto_.value().report.rmse[0], 0.005);
+  EXPECT_NEAR(auto_.value().report.period, 6.0, 0.06);
+  EXPECT_FALSE(auto_.value().bad_fit);
+  o.stroke = "loop";
+  const auto closed = Learn({stroke}, o);
+  ASSERT_TRUE(closed.ok());
+  EXPECT_TRUE(closed.value().notes.empty());
+  ASSERT_FALSE(closed.value().warnings.empty());
+  EXPECT_NE(closed.value().warnings[0].find("learned as a closed loop"), std::string::npos);
+  o.stroke = "sideways";
+  EXPECT_FALSE(Learn({stroke}, o).ok());
+  // Closed demos get no note.
+  o.stroke = "auto";
+  const auto loop = Learn(loops, o);
+  ASSERT_TRUE(loop.ok());
+  EXPECT_TRUE(loop.value().notes.empty());
 }
 
 TEST(Learn, ImportedWeightsGetTheirPeriodAndReferenceFromTheirDemo) {

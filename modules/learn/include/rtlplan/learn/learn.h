@@ -42,7 +42,22 @@ struct LearnOptions {
   // no pushed start diverging. In (0, 1] m and (0, 1].
   double max_rmse = 0.010;
   double max_period_error = 0.02;
+  /// How a demo that is an open stroke (OpenStroke) is learned: "auto" and
+  /// "there-and-back" learn the cycle that runs the stroke, then back lifted by `lift`
+  /// (ThereAndBack; period 2T), with a note; "loop" closes it as it is (its end jumps back
+  /// to its start), with a warning. Closed demos are learned as they are.
+  std::string stroke = "auto";
+  double lift = 0.03;  ///< m, in [0.005, 0.5]
 };
+
+/// Whether a demo is an open stroke: its end lies more than 2 cm and more than a fifth
+/// of its path's length from its start. `gap` and `length` (m) are set either way.
+bool OpenStroke(const ds::Demonstration& demo, double* gap = nullptr, double* length = nullptr);
+
+/// The demo, then the demo backwards lifted along +z (up to `lift` m mid-way, smoothly
+/// from and to the ends): one period of the there-and-back cycle (2T), resampled to the
+/// demo's sample count. (A field cannot run the same points both ways.)
+ds::Demonstration ThereAndBack(const ds::Demonstration& demo, double lift = 0.03);
 
 struct LearnedModel {
   std::string method;
@@ -54,6 +69,8 @@ struct LearnedModel {
   /// FitProblems, a bad fit. Empty when all is well.
   std::vector<std::string> warnings;
   bool bad_fit = false;  ///< FitProblems found something
+  /// How the demos were taken (an open stroke learned there and back).
+  std::vector<std::string> notes;
 };
 
 /// A Neural-ODE motion trained elsewhere, made usable (docs/formats.md §4): `weights`
