@@ -66,6 +66,10 @@ void ProgressBar(std::ostream& err, const learn::NodeProgress& p) {
 // each (all when empty): 0, or the exit status after printing the problem.
 int LoadDemos(const std::vector<std::string>& paths, int samples, const std::vector<int>& pick,
               Streams& s, std::vector<ds::Demonstration>& demos) {
+  if (pick.size() > 1000) {
+    s.err << "rtlplan: error: at most 1000 demo indices, got " << pick.size() << "\n";
+    return 2;
+  }
   ds::DemoOptions demo_options;
   demo_options.samples = samples;
   bool ok = true;
@@ -305,7 +309,7 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
       ->required();
   learn->add_option("--method", o->method, "node (Neural ODE, needs libtorch) or fourier")
       ->capture_default_str();
-  learn->add_option("--samples", o->samples, "resample each demo to N points (2 to 100000)")
+  learn->add_option("--samples", o->samples, "resample each demo to N points (2 to 10000)")
       ->capture_default_str()
       ->check(CLI::Range(2, ds::kMaxDemoSamples));
   learn->add_option("--harmonics", o->harmonics, "fourier: harmonics H (1 to 200)")
@@ -371,7 +375,7 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
   CLI::App* model = app.add_subcommand("model", "models trained elsewhere, and models on disk");
   model->require_subcommand(1);
   auto add_limits = [&](CLI::App* c) {
-    c->add_option("--samples", m->samples, "resample each demo to N points (2 to 100000)")
+    c->add_option("--samples", m->samples, "resample each demo to N points (2 to 10000)")
         ->capture_default_str()
         ->check(CLI::Range(2, ds::kMaxDemoSamples));
     c->add_flag("--strict", m->strict, "a bad fit exits 4 (import: and writes nothing)");

@@ -38,7 +38,7 @@ py::object& ErrorType() {
                         bool from_files) {
   const std::string message =
       from_files ? RenderFromFiles(diagnostics) : Render(diagnostics, text);
-  py::object e = ErrorType()(message);
+  py::object e = ErrorType()(Text(message));
   const Diagnostic* first = nullptr;
   for (const Diagnostic& d : diagnostics) {
     if (d.severity == Severity::kError) {
@@ -46,27 +46,56 @@ py::object& ErrorType() {
       break;
     }
   }
-  e.attr("source") = first ? py::cast(first->source) : py::none();
+  e.attr("source") = first ? py::object(Text(first->source)) : py::object(py::none());
   e.attr("line") = first && first->location.line > 0 ? py::cast(first->location.line) : py::none();
   e.attr("column") =
       first && first->location.column > 0 ? py::cast(first->location.column) : py::none();
-  e.attr("diagnostics") = py::cast([&] {
-    std::vector<std::string> out;
-    for (const Diagnostic& d : diagnostics) out.push_back(d.message);
-    return out;
-  }());
+  py::list messages;
+  for (const Diagnostic& d : diagnostics) messages.append(Text(d.message));
+  e.attr("diagnostics") = messages;
   PyErr_SetObject(ErrorType().ptr(), e.ptr());
   throw py::error_already_set();
 }
 
 [[noreturn]] void RaiseMessage(const std::string& message) {
-  py::object e = ErrorType()(message);
+  py::object e = ErrorType()(Text(message));
   e.attr("source") = py::none();
   e.attr("line") = py::none();
   e.attr("column") = py::none();
-  e.attr("diagnostics") = py::cast(std::vector<std::string>{message});
+  py::list messages;
+  messages.append(Text(message));
+  e.attr("diagnostics") = messages;
   PyErr_SetObject(ErrorType().ptr(), e.ptr());
   throw py::error_already_set();
+}
+
+py::str Text(std::string_view bytes) {
+  PyObject* s = PyUnicode_DecodeUTF8(bytes.data(), static_cast<Py_ssize_t>(bytes.size()), "replace");
+  if (s == nullptr) throw py::error_already_set();
+  return py::reinterpret_steal<py::str>(s);
+}
+
+std::string Utf8(const py::handle& s, const std::string& what) {
+  Py_ssize_t size = 0;
+  const char* data = PyUnicode_Check(s.ptr()) ? PyUnicode_AsUTF8AndSize(s.ptr(), &size) : nullptr;
+  if (data == nullptr) {
+    PyErr_Clear();
+    RaiseMessage(what + " must be text (a str that encodes as UTF-8)");
+  }
+  return std::string(data, static_cast<std::size_t>(size));
+}
+
+std::string PathArg(const py::handle& path, const std::string& what) {
+  py::object bytes;
+  try {
+    bytes = py::module_::import("os").attr("fsencode")(path);
+  } catch (py::error_already_set&) {
+    RaiseMessage(what + " must be a path (str, bytes or os.PathLike)");
+  }
+  std::string out = bytes.cast<std::string>();
+  if (out.empty()) RaiseMessage(what + " is empty");
+  if (out.find('\0') != std::string::npos) RaiseMessage(what + " holds a NUL byte");
+  return out;
 }
 
 const task::PlannerConfig& PySpec::Config() {
@@ -94,17 +123,15 @@ PyFormula ParseFormula(const std::string& text) {
     Raise(r.diagnostics, text);
   }
   PyFormula out{r.formula, {}};
-  for (const auto& ap : r.aps) {
-    if (std::find(out.aps.begin(), out.aps.end(), ap.name) == out.aps.end())
-      out.aps.push_back(ap.name);
-  }
+  for (const auto& ap : r.aps) out.aps.push_back(ap.name);
   std::sort(out.aps.begin(), out.aps.end());
+  out.aps.erase(std::unique(out.aps.begin(), out.aps.end()), out.aps.end());
   return out;
 }
 
 PyFormula AsFormula(const py::object& o) {
   if (py::isinstance<PyFormula>(o)) return o.cast<PyFormula>();
-  if (py::isinstance<py::str>(o)) return ParseFormula(o.cast<std::string>());
+  if (py::isinstance<py::str>(o)) return ParseFormula(Utf8(o, "a formula"));
   RaiseMessage("a formula is a rtlplan.Formula or its text");
 }
 
@@ -121,12 +148,15 @@ automata::Automaton TranslateFormula(const py::object& formula, bool tgba,
   const PyFormula f = AsFormula(formula);
   automata::TranslateOptions o;
   o.state_based = !tgba;
+  if (max_states < 1 || max_states > 10000000) RaiseMessage("max_states must lie in [1, 10000000]");
   o.max_states = max_states;
   try {
     py::gil_scoped_release release;
     return automata::Translate(f.f, o);
   } catch (const std::exception& e) {
-    RaiseMessage(std::string("cannot translate ") + logic::ToString(f.f) + ": " + e.what());
+    std::string text = logic::ToString(f.f);
+    if (text.size() > 200) text = text.substr(0, 200) + "…";
+    RaiseMessage("cannot translate " + text + ": " + e.what());
   }
 }
 
@@ -143,16 +173,18 @@ bool IsNumpyBool(const py::handle& value) {
   return type == "numpy.bool_" || type == "numpy.bool";
 }
 
-// {name: bool} for every observation of the spec, as the planner's valuation. A dict's
-// keys are distinct, so as many known names as observations means all were given.
+// {name: bool} for every observation of the spec, as the planner's valuation: each
+// observation exactly once (str subclasses could otherwise name one twice).
 task::Valuation Observations(const spec::Spec& s, const py::dict& obs) {
-  task::Valuation v = 0;
-  std::size_t given = 0;
+  task::Valuation v = 0, seen = 0;
   for (const auto& [key, value] : obs) {
     if (!PyUnicode_Check(key.ptr())) RaiseMessage("observation names are strings");
     Py_ssize_t size = 0;
     const char* data = PyUnicode_AsUTF8AndSize(key.ptr(), &size);
-    if (data == nullptr) throw py::error_already_set();
+    if (data == nullptr) {
+      PyErr_Clear();
+      RaiseMessage("observation names must be text (a str that encodes as UTF-8)");
+    }
     const std::string_view name(data, static_cast<std::size_t>(size));
     int i = -1;
     for (std::size_t k = 0; k < s.observations.size(); ++k) {
@@ -162,19 +194,19 @@ task::Valuation Observations(const spec::Spec& s, const py::dict& obs) {
       }
     }
     if (i < 0) RaiseMessage("'" + std::string(name) + "' is not an observation of the spec");
+    const task::Valuation bit = task::Valuation{1} << i;
+    if (seen & bit) RaiseMessage("observation '" + std::string(name) + "' is given twice");
+    seen |= bit;
     if (value.ptr() == Py_True || (value.ptr() != Py_False && IsNumpyBool(value) &&
                                    PyObject_IsTrue(value.ptr()) == 1)) {
-      v |= task::Valuation{1} << i;
+      v |= bit;
     } else if (value.ptr() != Py_False && !IsNumpyBool(value)) {
       RaiseMessage("observation '" + std::string(name) + "' must be True or False");
     }
-    ++given;
   }
-  if (given != s.observations.size()) {
-    for (std::size_t i = 0; i < s.observations.size(); ++i) {
-      if (!obs.contains(py::str(s.observations[i].name)))
-        RaiseMessage("observation '" + s.observations[i].name + "' is not given");
-    }
+  for (std::size_t i = 0; i < s.observations.size(); ++i) {
+    if (!((seen >> i) & 1u))
+      RaiseMessage("observation '" + s.observations[i].name + "' is not given");
   }
   return v;
 }
@@ -331,11 +363,13 @@ PYBIND11_MODULE(_rtlplan, m) {
     } catch (const std::bad_alloc&) {
       PyErr_SetString(PyExc_MemoryError, "out of memory");
     } catch (const std::exception& e) {
-      py::object err = ErrorType()(e.what());
+      py::object err = ErrorType()(Text(e.what()));
       err.attr("source") = py::none();
       err.attr("line") = py::none();
       err.attr("column") = py::none();
-      err.attr("diagnostics") = py::cast(std::vector<std::string>{e.what()});
+      py::list messages;
+      messages.append(Text(e.what()));
+      err.attr("diagnostics") = messages;
       PyErr_SetObject(ErrorType().ptr(), err.ptr());
     }
   });
@@ -345,7 +379,11 @@ PYBIND11_MODULE(_rtlplan, m) {
       .def("__str__", [](const PyFormula& f) { return logic::ToString(f.f); })
       .def("__repr__",
            [](const PyFormula& f) { return "rtlplan.Formula(" + py::repr(py::str(logic::ToString(f.f))).cast<std::string>() + ")"; })
-      .def("__eq__", [](const PyFormula& a, const PyFormula& b) { return a.f == b.f; })
+      .def("__eq__",
+           [](const PyFormula& a, const py::object& b) -> py::object {
+             if (!py::isinstance<PyFormula>(b)) return py::reinterpret_borrow<py::object>(Py_NotImplemented);
+             return py::bool_(a.f == b.cast<const PyFormula&>().f);
+           })
       .def("__hash__", [](const PyFormula& f) { return std::hash<std::string>{}(logic::ToString(f.f)); })
       .def("to_spin", [](const PyFormula& f) { return logic::ToString(f.f, logic::Syntax::kSpin); })
       .def("to_unicode",
@@ -385,7 +423,8 @@ PYBIND11_MODULE(_rtlplan, m) {
                std::to_string(a.num_edges()) + " edges>";
       });
   m.def("translate", &TranslateFormula, py::arg("formula"), py::arg("tgba") = false,
-        py::arg("max_states") = 200000, "LTL to a Büchi automaton (a TGBA with tgba=True)");
+        py::arg("max_states") = automata::TranslateOptions{}.max_states,
+        "LTL to a Büchi automaton (a TGBA with tgba=True); max_states bounds the tableau");
   m.def(
       "read_hoa",
       [](const std::string& text) {
@@ -409,7 +448,7 @@ PYBIND11_MODULE(_rtlplan, m) {
       });
 
   py::class_<PyPlanner>(m, "Planner", "The reactive task planner of a spec.")
-      .def("tick", &PyPlanner::Tick, py::arg("observations"), py::arg("complete") = true,
+      .def("tick", &PyPlanner::Tick, py::arg("observations"), py::arg("complete").noconvert() = true,
            "one 200 Hz tick: observations is {name: bool} for every observation of the spec; "
            "complete says whether a running reach has finished")
       .def("explain", &PyPlanner::Explain, "the last decision's reason, state set and plan")
@@ -428,7 +467,10 @@ PYBIND11_MODULE(_rtlplan, m) {
 
   py::class_<PySpec>(m, "Spec", "A Reactive Temporal Logic spec (YAML).")
       .def_static(
-          "load", [](const std::string& path) { return SpecFrom(spec::LoadSpecFile(path), "", true); },
+          "load",
+          [](const py::object& path) {
+            return SpecFrom(spec::LoadSpecFile(PathArg(path)), "", true);
+          },
           py::arg("path"))
       .def_static(
           "from_yaml",
@@ -449,7 +491,8 @@ PYBIND11_MODULE(_rtlplan, m) {
                                for (const auto& b : s.spec->behaviours) out.push_back(b.name);
                                return out;
                              })
-      .def_property_readonly("formula", [](const PySpec& s) { return PyFormula{s.spec->formula, {}}; })
+      .def_property_readonly("formula",
+                             [](const PySpec& s) { return ParseFormula(logic::ToString(s.spec->formula)); })
       .def_property_readonly("automaton", [](PySpec& s) { return s.Config().automaton; },
                              "the planner's state-based automaton")
       .def("check", &Check, "the static deadlock analysis (rtlplan check)")

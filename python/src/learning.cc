@@ -6,6 +6,7 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <filesystem>
 #include <memory>
 #include <numeric>
 #include <optional>
@@ -73,7 +74,7 @@ std::vector<ds::Demonstration> FromFile(const std::string& path, const ds::DemoO
 }
 
 bool IsPath(const py::handle& o) {
-  return py::isinstance<py::str>(o) ||
+  return py::isinstance<py::str>(o) || py::isinstance<py::bytes>(o) ||
          py::isinstance(o, py::module_::import("os").attr("PathLike"));
 }
 
@@ -86,7 +87,7 @@ std::vector<ds::Demonstration> Demos(const py::object& demos, int samples,
   auto add = [&](const py::handle& item, const std::string& name) {
     std::vector<ds::Demonstration> got;
     if (IsPath(item)) {
-      const std::string path = py::str(py::module_::import("os").attr("fspath")(item));
+      const std::string path = PathArg(item, name);
       got = FromFile(path, options);
       files.push_back(path);
       if (!pick.empty()) {
@@ -105,6 +106,7 @@ std::vector<ds::Demonstration> Demos(const py::object& demos, int samples,
     }
     for (auto& d : got) out.push_back(std::move(d));
   };
+  if (pick.size() > 1000) RaiseMessage("demo: at most 1000 indices");
   if (IsPath(demos) || py::isinstance<py::array>(demos)) {
     add(demos, "demos");
   } else if (py::isinstance<py::sequence>(demos)) {
@@ -193,7 +195,7 @@ PyModel Import(const py::object& weights, const py::object& demo, int index, int
   std::vector<std::string> files;
   const std::vector<ds::Demonstration> d = Demos(demo, samples, {index}, files);
   if (d.size() != 1) RaiseMessage("demo: give the one demonstration the weights were trained on");
-  const std::string path = py::str(py::module_::import("os").attr("fspath")(weights));
+  const std::string path = PathArg(weights, "weights");
   std::optional<Result<learn::LearnedModel>> r;
   {
     py::gil_scoped_release release;
@@ -325,7 +327,21 @@ void BindLearning(py::module_& m) {
       .def(
           "save",
           [](const PyModel& p, const py::object& path) {
-            const std::string where = py::str(py::module_::import("os").attr("fspath")(path));
+            const std::string where = PathArg(path);
+            // The files are MODEL.json (and MODEL.npy) beside each other: a folder, or a
+            // name that is something other than a file, is not a model's name.
+            std::filesystem::path stem(where);
+            if (where.back() == '/' || std::filesystem::is_directory(stem))
+              RaiseMessage(where + ": a folder; give the model's name, e.g. " +
+                           (stem / "model").string());
+            if (stem.extension() == ".json" || stem.extension() == ".npy") stem.replace_extension();
+            for (const char* ext : {".json", ".npy"}) {
+              std::filesystem::path f = stem;
+              f += ext;
+              std::error_code ec;
+              if (std::filesystem::exists(f, ec) && !std::filesystem::is_regular_file(f, ec))
+                RaiseMessage(f.string() + ": exists and is not a regular file");
+            }
             try {
               ds::SaveMotionModel(where, *p.motion, p.training_json);
             } catch (const std::exception& e) {
@@ -364,8 +380,7 @@ void BindLearning(py::module_& m) {
   m.def(
       "load_model",
       [](const py::object& path) {
-        const std::string where = py::str(py::module_::import("os").attr("fspath")(path));
-        Result<ds::MotionModel> r = ds::LoadMotionModel(where);
+        Result<ds::MotionModel> r = ds::LoadMotionModel(PathArg(path));
         if (!r.ok()) Raise(r.diagnostics(), "", true);
         ds::MotionModel mm = std::move(r).value();
         return PyModel{mm.method, std::move(mm.motion), std::nullopt, mm.training_json, 0, {},

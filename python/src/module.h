@@ -27,6 +27,15 @@ py::object& ErrorType();
 /// Raises rtlplan.Error with a message and no place.
 [[noreturn]] void RaiseMessage(const std::string& message);
 
+/// Text for Python from bytes that may not be UTF-8 (a diagnostic quoting a binary
+/// file): invalid bytes become U+FFFD.
+py::str Text(std::string_view bytes);
+/// A str's UTF-8; rtlplan.Error naming `what` when it cannot be encoded (lone surrogates).
+std::string Utf8(const py::handle& s, const std::string& what);
+/// A path argument (str, bytes or os.PathLike) as the file system's bytes; rtlplan.Error
+/// when it is empty, holds a NUL byte, or is not a path.
+std::string PathArg(const py::handle& path, const std::string& what = "path");
+
 /// A loaded spec; its planner configuration (automaton and tables) is built on first use
 /// and shared by every planner made from it.
 struct PySpec {

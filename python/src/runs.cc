@@ -144,22 +144,37 @@ PyRun RunScenario(const PyScenario& sc, const std::optional<std::string>& plant,
 
 // An event's fields in a Python dict, in the scenario files' vocabulary; the first
 // mistake is kept.
+// A numpy real scalar (float64, int32, ...): taken like a float; complex ones are not.
+bool IsNumpyReal(const py::handle& v) {
+  const std::string_view type = Py_TYPE(v.ptr())->tp_name;
+  return type.starts_with("numpy.") &&
+         (type.find("float") != std::string_view::npos || type.find("int") != std::string_view::npos);
+}
+
 class DictEventFields final : public runtime::EventFields {
  public:
   explicit DictEventFields(const py::dict& d) : d_(d) {}
   std::vector<std::string> Keys() const override {
     std::vector<std::string> out;
-    for (const auto& [k, v] : d_) out.push_back(py::str(k).cast<std::string>());
+    for (const auto& [k, v] : d_) {
+      if (!PyUnicode_Check(k.ptr())) RaiseMessage("event: keys must be strings");
+      out.push_back(Utf8(k, "event: a key"));
+    }
     return out;
   }
   bool Has(const std::string& key) const override { return d_.contains(py::str(key)); }
   std::optional<std::string> String(const std::string& key) override {
     const py::object v = d_[py::str(key)];
-    if (!py::isinstance<py::str>(v) || v.cast<std::string>().size() > 128) {
+    if (!py::isinstance<py::str>(v) || py::len(v) > 128) {
       Error(key, "'" + key + "' must be a name (a string of at most 128 bytes)");
       return std::nullopt;
     }
-    return v.cast<std::string>();
+    std::string text = Utf8(v, "'" + key + "'");
+    if (text.size() > 128) {
+      Error(key, "'" + key + "' must be a name (a string of at most 128 bytes)");
+      return std::nullopt;
+    }
+    return text;
   }
   std::optional<double> Number(const std::string& key, double lo, double hi) override {
     double v = 0;
@@ -178,8 +193,18 @@ class DictEventFields final : public runtime::EventFields {
       Error(key, Range(key, lo, hi, what));
       return std::nullopt;
     }
+    // Exactly `size` items, each owned while it is read (a sequence may make them on
+    // demand, and may change its length meanwhile).
+    const auto seq = v.cast<py::sequence>();
     std::vector<double> out;
-    for (const py::handle item : v.cast<py::sequence>()) {
+    for (std::size_t i = 0; i < size; ++i) {
+      py::object item;
+      try {
+        item = seq[i];
+      } catch (py::error_already_set&) {
+        Error(key, Range(key, lo, hi, what));
+        return std::nullopt;
+      }
       double x = 0;
       if (!AsNumber(item, x) || x < lo || x > hi) {
         Error(key, Range(key, lo, hi, what));
@@ -204,7 +229,8 @@ class DictEventFields final : public runtime::EventFields {
 
  private:
   static bool AsNumber(const py::handle v, double& out) {
-    if (py::isinstance<py::bool_>(v) || !PyNumber_Check(v.ptr()) || py::isinstance<py::str>(v))
+    if (py::isinstance<py::bool_>(v) || !(PyFloat_Check(v.ptr()) || PyLong_Check(v.ptr()) ||
+                                          IsNumpyReal(v)))
       return false;
     const double x = PyFloat_AsDouble(v.ptr());
     if (x == -1.0 && PyErr_Occurred()) {
@@ -235,21 +261,27 @@ class PySession {
   }
 
   long Tick(long n) {
-    const std::lock_guard<std::mutex> lock(busy_);
-    Live();
     if (n < 0) RaiseMessage("tick(n): n must be >= 0");
     long done = 0;
+    bool spent = false;
     if (n > 200) {
+      // Without the GIL while it runs, and holding the lock only then: a thread waiting
+      // for the lock with the GIL gets it before this one needs the GIL back.
       py::gil_scoped_release release;
-      for (; done < n && !session_->finished(); ++done) session_->Tick();
+      const std::lock_guard<std::mutex> lock(busy_);
+      spent = !session_;
+      for (; !spent && done < n && !session_->finished(); ++done) session_->Tick();
     } else {
-      for (; done < n && !session_->finished(); ++done) session_->Tick();
+      const std::unique_lock<std::mutex> lock = Lock();
+      spent = !session_;
+      for (; !spent && done < n && !session_->finished(); ++done) session_->Tick();
     }
+    if (spent) RaiseMessage("the session has finished: finish() was called");
     return done;
   }
 
   void Observe(const std::string& name, const std::optional<bool>& value) {
-    const std::lock_guard<std::mutex> lock(busy_);
+    const std::unique_lock<std::mutex> lock = Lock();
     Live();
     const int i = runner_->spec().ObservationIndex(name);
     if (i < 0) RaiseMessage("'" + name + "' is not an observation of the spec");
@@ -261,7 +293,7 @@ class PySession {
   }
 
   void Event(const py::dict& fields) {
-    const std::lock_guard<std::mutex> lock(busy_);
+    const std::unique_lock<std::mutex> lock = Lock();
     Live();
     DictEventFields f(fields);
     runtime::LiveCommand c;
@@ -271,7 +303,7 @@ class PySession {
   }
 
   py::dict State() const {
-    const std::lock_guard<std::mutex> lock(busy_);
+    const std::unique_lock<std::mutex> lock = Lock();
     Live();
     const runtime::Snapshot s = session_->Look();
     py::dict d;
@@ -311,13 +343,13 @@ class PySession {
   }
 
   py::array_t<LogRow> LogSoFar() const {
-    const std::lock_guard<std::mutex> lock(busy_);
+    const std::unique_lock<std::mutex> lock = Lock();
     Live();
     return Log(session_->result().log);
   }
 
   PyRun Finish() {
-    const std::lock_guard<std::mutex> lock(busy_);
+    const std::unique_lock<std::mutex> lock = Lock();
     Live();
     auto result = std::make_shared<runtime::RunResult>(session_->Finish());
     session_.reset();
@@ -325,11 +357,11 @@ class PySession {
   }
 
   bool finished() const {
-    const std::lock_guard<std::mutex> lock(busy_);
+    const std::unique_lock<std::mutex> lock = Lock();
     return !session_ || session_->finished();
   }
   double time() const {
-    const std::lock_guard<std::mutex> lock(busy_);
+    const std::unique_lock<std::mutex> lock = Lock();
     Live();
     return session_->time();
   }
@@ -337,6 +369,15 @@ class PySession {
   const std::vector<std::string>& behaviours() const { return behaviours_; }
 
  private:
+  // The lock, waited for without the GIL (a long tick holds it without the GIL too).
+  std::unique_lock<std::mutex> Lock() const {
+    std::unique_lock<std::mutex> lock(busy_, std::defer_lock);
+    if (!lock.try_lock()) {
+      py::gil_scoped_release release;
+      lock.lock();
+    }
+    return lock;
+  }
   void Live() const {
     if (!session_) RaiseMessage("the session has finished: finish() was called");
   }
@@ -451,8 +492,8 @@ void BindRuns(py::module_& m) {
   py::class_<PyScenario>(m, "Scenario", "A closed-loop scenario file: spec, scene, motions, events.")
       .def_static(
           "load",
-          [](const std::string& path) {
-            Result<runtime::Scenario> r = runtime::LoadScenarioFile(path);
+          [](const py::object& path) {
+            Result<runtime::Scenario> r = runtime::LoadScenarioFile(PathArg(path));
             if (!r.ok()) Raise(r.diagnostics(), "", true);
             return PyScenario{std::move(r).value()};
           },
@@ -504,9 +545,9 @@ void BindRuns(py::module_& m) {
 
   m.def(
       "run",
-      [](const std::string& path, const std::optional<std::string>& plant,
+      [](const py::object& path, const std::optional<std::string>& plant,
          std::optional<std::int64_t> seed, std::optional<double> duration) {
-        Result<runtime::Scenario> r = runtime::LoadScenarioFile(path);
+        Result<runtime::Scenario> r = runtime::LoadScenarioFile(PathArg(path));
         if (!r.ok()) Raise(r.diagnostics(), "", true);
         return RunScenario(PyScenario{std::move(r).value()}, plant, seed, duration);
       },

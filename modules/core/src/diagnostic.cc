@@ -98,10 +98,22 @@ std::string Render(const Diagnostic& d, std::string_view text) {
   return out;
 }
 
+namespace {
+
+// What follows the first kMaxRendered diagnostics: how many more there were.
+std::string More(std::size_t total) {
+  return total > kMaxRendered ? "(and " + std::to_string(total - kMaxRendered) +
+                                    " more diagnostics, not shown)\n"
+                              : std::string();
+}
+
+}  // namespace
+
 std::string Render(const std::vector<Diagnostic>& diagnostics, std::string_view text) {
   std::string out;
-  for (const Diagnostic& d : diagnostics) out += Render(d, text);
-  return out;
+  for (std::size_t i = 0; i < diagnostics.size() && i < kMaxRendered; ++i)
+    out += Render(diagnostics[i], text);
+  return out + More(diagnostics.size());
 }
 
 namespace detail {
@@ -115,7 +127,8 @@ void DemandFailed(const char* condition, const char* file, int line) noexcept {
 std::string RenderFromFiles(const std::vector<Diagnostic>& diagnostics) {
   std::map<std::string, std::string> texts;
   std::string out;
-  for (const Diagnostic& d : diagnostics) {
+  for (std::size_t i = 0; i < diagnostics.size() && i < kMaxRendered; ++i) {
+    const Diagnostic& d = diagnostics[i];
     auto it = texts.find(d.source);
     if (it == texts.end()) {
       std::string text;
@@ -127,7 +140,7 @@ std::string RenderFromFiles(const std::vector<Diagnostic>& diagnostics) {
     }
     out += Render(d, it->second);
   }
-  return out;
+  return out + More(diagnostics.size());
 }
 
 }  // namespace rtlplan

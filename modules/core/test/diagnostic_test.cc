@@ -72,3 +72,26 @@ TEST(Diagnostic, HasErrorsIgnoresWarnings) {
 
 }  // namespace
 }  // namespace rtlplan
+
+namespace rtlplan {
+namespace {
+
+TEST(Diagnostic, AListShowsTheFirstHundredAndCountsTheRest) {
+  std::vector<Diagnostic> many(150);
+  std::string text;
+  for (int i = 0; i < 150; ++i) {
+    many[i].source = "f.yaml";
+    many[i].location = {i + 1, 1};
+    many[i].message = "mistake " + std::to_string(i);
+    text += "k" + std::to_string(i) + ": v\n";
+  }
+  const std::string out = Render(many, text);
+  EXPECT_NE(out.find("f.yaml:100:1: error: mistake 99"), std::string::npos);
+  EXPECT_EQ(out.find("mistake 100"), std::string::npos);
+  EXPECT_NE(out.find("(and 50 more diagnostics, not shown)"), std::string::npos);
+  many.resize(kMaxRendered);
+  EXPECT_EQ(Render(many, text).find("more diagnostics"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace rtlplan

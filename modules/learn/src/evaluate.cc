@@ -153,7 +153,10 @@ MotionReport EvaluateMotion(const ds::NominalMotion& motion,
     const std::vector<Vec3> path = ds::Rollout(field, start, h, steps);
     double worst = 0;
     std::vector<Vec3> last;
-    for (int i = steps - (n - 1) * k; i <= steps; ++i) {
+    // At every RK4 step; beyond 2,000 samples only at the samples (each distance is a
+    // pass over every demo's polyline: every step would make the check quadratic).
+    const int stride = n > 2000 ? k : 1;
+    for (int i = steps - (n - 1) * k; i <= steps; i += stride) {
       const Vec3& p = path[static_cast<std::size_t>(i)];
       worst = std::max(worst, p.allFinite() ? DistanceToDemos(p, demos) : 1e300);
       if ((i - steps) % k == 0) last.push_back(p);

@@ -39,6 +39,14 @@ std::string Range(const char* name, T v, T lo, T hi) {
   return s.str();
 }
 
+// Every rollout figure of the report is a number (a NaN model is not a bad fit: it is
+// no model).
+bool Finite(const MotionReport& r) {
+  for (const double e : r.rmse)
+    if (!std::isfinite(e)) return false;
+  return !r.rmse.empty();
+}
+
 }  // namespace
 
 std::vector<std::string> CheckLearnOptions(const LearnOptions& o) {
@@ -260,6 +268,10 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
 
   // The report: rollouts against the demos and from pushed starts.
   out.report = EvaluateMotion(*out.motion, demos);
+  if (!Finite(out.report))
+    return Result<LearnedModel>::Failure({Problem(
+        "the learned motion is not finite (its rollouts give NaN or infinity): are the demos "
+        "in metres and seconds?")});
   nlohmann::json rmse = nlohmann::json::array();
   for (const double e : out.report.rmse) rmse.push_back(e);
   training["rmse_m"] = rmse;
@@ -311,6 +323,10 @@ Result<LearnedModel> ImportNode(const std::string& weights, const ds::Demonstrat
     return Result<LearnedModel>::Failure({Problem(e.what())});
   }
   m.report = EvaluateMotion(*m.motion, {demo});
+  if (!Finite(m.report))
+    return Result<LearnedModel>::Failure({Problem(
+        "the imported motion is not finite (its rollout gives NaN or infinity): are these "
+        "weights of a position model in metres?")});
   m.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (std::string& w : FitProblems(m.report, o)) {
     m.bad_fit = true;

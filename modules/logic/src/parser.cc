@@ -194,8 +194,8 @@ void LexText(std::string_view text, std::vector<Token>& tokens, std::vector<LexE
       // goes to them).
       Tok word = Tok::kError;
       std::size_t word_len = 0;
-      std::size_t run = i;
-      while (run < n && IsAsciiLetter(text[run])) ++run;
+      std::size_t run = i;  // the words are at most 5 letters: look no further (linear)
+      while (run < n && run - i < 5 && IsAsciiLetter(text[run])) ++run;
       const std::string_view letters = text.substr(i, run - i);
       if (letters.size() >= 4 && EqualsNoCase(letters.substr(0, 4), "true")) {
         word = Tok::kTrue, word_len = 4;

@@ -35,7 +35,9 @@ struct TranslateOptions {
   bool simulation = true;             ///< simulation-based reductions
   bool wdba = true;                   ///< minimal weak deterministic automaton for obligations
   bool try_variants = true;           ///< try several degeneralization orders, keep the smallest
-  std::uint32_t max_states = 200000;  ///< refuse larger tableaux
+  /// Refuse larger tableaux: every formula of the benchmark sets needs fewer, and a
+  /// tableau this large takes a few seconds (200,000 took minutes and gigabytes).
+  std::uint32_t max_states = 20000;
 };
 
 /// Translates `f`; the automaton's propositions are those of `f`, sorted by name,

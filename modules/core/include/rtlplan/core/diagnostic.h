@@ -50,7 +50,11 @@ std::string_view SeverityName(Severity severity) noexcept;
 /// when `text` holds the source, by the offending line and a caret line.
 std::string Render(const Diagnostic& diagnostic, std::string_view text);
 
-/// Renders every diagnostic in order, each ending with a newline.
+/// Rendering a list shows at most this many diagnostics, then how many more there were
+/// (a file with thousands of mistakes gets a readable answer, in linear time).
+inline constexpr std::size_t kMaxRendered = 100;
+
+/// Renders the diagnostics in order (the first kMaxRendered), each ending with a newline.
 std::string Render(const std::vector<Diagnostic>& diagnostics, std::string_view text);
 
 /// Renders every diagnostic, each with the offending line read from the file its

@@ -36,8 +36,9 @@ struct Demonstration {
   double duration = 0.0;                     ///< T, s
 };
 
-/// Resampling takes 2 to this many samples per demonstration.
-inline constexpr int kMaxDemoSamples = 100000;
+/// Resampling takes 2 to this many samples per demonstration (a learned motion is
+/// judged by rollouts at every sample: more would take minutes and say nothing new).
+inline constexpr int kMaxDemoSamples = 10000;
 /// Samples read from memory (FromSamples) are at most this many per demonstration.
 inline constexpr std::size_t kMaxDemoRows = 10000000;
 
