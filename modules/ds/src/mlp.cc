@@ -92,15 +92,17 @@ Result<Mlp> Mlp::FromArrays(const std::vector<NpyArray>& arrays, std::string_vie
     for (std::int64_t r = 0; r < w.shape[0]; ++r) {
       for (std::int64_t c = 0; c < w.shape[1]; ++c) {
         const double v = w.data[static_cast<std::size_t>(r * w.shape[1] + c)];
-        if (!std::isfinite(v))
-          return fail(
-              k, "weight (" + std::to_string(r) + ", " + std::to_string(c) + ") is not finite");
+        if (!std::isfinite(v) || std::abs(v) > kMaxWeight)
+          return fail(k, "weight (" + std::to_string(r) + ", " + std::to_string(c) +
+                             ") is not a finite number of magnitude at most 1e4");
         l.weight(r, c) = static_cast<float>(v);
       }
     }
     for (std::int64_t r = 0; r < b.shape[0]; ++r) {
       const double v = b.data[static_cast<std::size_t>(r)];
-      if (!std::isfinite(v)) return fail(k + 1, "bias " + std::to_string(r) + " is not finite");
+      if (!std::isfinite(v) || std::abs(v) > kMaxWeight)
+        return fail(k + 1, "bias " + std::to_string(r) +
+                               " is not a finite number of magnitude at most 1e4");
       l.bias[r] = static_cast<float>(v);
     }
     layers.push_back(std::move(l));

@@ -84,7 +84,10 @@ TEST(Mlp, ArraysRoundTripAndBadArraysAreRefused) {
   expect_error(mismatch, "record 3");
   std::vector<NpyArray> nan = arrays;
   nan[2].data[5] = std::nan("");
-  expect_error(nan, "not finite");
+  expect_error(nan, "weight (0, 5) is not a finite number");
+  std::vector<NpyArray> huge = arrays;
+  huge[3].data[2] = 3e38;  // finite, but float overflows to infinity in the first product
+  expect_error(huge, "bias 2 is not a finite number of magnitude at most 1e4");
   std::vector<NpyArray> chain = arrays;
   chain[2].shape = {64, 32};
   chain[2].data.resize(64 * 32);

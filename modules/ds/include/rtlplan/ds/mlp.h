@@ -28,6 +28,9 @@ namespace rtlplan::ds {
 class Mlp {
  public:
   static constexpr int kMaxWidth = 256;
+  /// Weights and biases read from files lie within ±kMaxWeight (trained networks hold
+  /// values of order 1–100; larger ones overflow float to infinity).
+  static constexpr double kMaxWeight = 1e4;
 
   struct Layer {
     Eigen::MatrixXf weight;  ///< (out, in)
@@ -43,7 +46,8 @@ class Mlp {
   Mlp& operator=(Mlp&&) noexcept;
   ~Mlp();
 
-  /// From the arrays of an `.npy` stream (W0, b0, …): shapes checked, NaNs refused.
+  /// From the arrays of an `.npy` stream (W0, b0, …): shapes checked, NaNs and values
+  /// beyond ±kMaxWeight refused.
   static Result<Mlp> FromArrays(const std::vector<NpyArray>& arrays, std::string_view source);
   /// The arrays to write (float32), in the same order.
   std::vector<NpyArray> ToArrays() const;
