@@ -9,8 +9,11 @@ Debian). What a caller pays from a Python loop, the loop included:
   Scenario.run      a 60 s kitchen episode: load, set up and run, against the wall time
                     of `rtlplan run` for the same file (both interleaved)
 
-    PYTHONPATH=build/release/python python3 benchmarks/python/bench_python.py \
+    PYTHONPATH=build/release/python taskset -c 1 python3 benchmarks/python/bench_python.py \
         --cli build/release/apps/cli/rtlplan
+
+Pin it to one CPU (taskset): on this project's virtual machines the two CPUs have run some
+30 % apart, and a process keeps the speed of the CPU it started on.
 """
 import argparse
 import os

@@ -119,7 +119,7 @@ def test_bring_your_own_loop_example():
     log = result.log
     told_t = np.array([t for t, _ in told])
     told_hot = np.array([v for _, v in told])
-    for row in log[::50]:
+    for row in log:
         # The row's σu is the last one the planner read at or before the row's time
         # (the override sent at period start t applies from the tick at t).
         i = np.searchsorted(told_t, row["t"] + 1e-9, side="right") - 1
