@@ -258,3 +258,57 @@ def test_import_weights_trained_elsewhere_and_evaluate(tmp_path):
         rtlplan.import_model(ROOT / "examples/models/wipe_right.json", demo)
     with pytest.raises(rtlplan.Error, match="out of range"):
         rtlplan.import_model(eqx, demo, index=2)
+
+
+def write_authors_pair(folder, task, loops, durations, n=200):
+    """trajectory_data_<task>_orig.npy (poses (D, 1, N, 7) in m, w-first quaternions whose
+    sign flips from sample to sample) and its companion (normalised poses, velocities,
+    times, 1/T per demo, the min-max box), float32 records back to back as the authors'."""
+    poses = np.zeros((len(loops), 1, n, 7), np.float32)
+    for k, loop in enumerate(loops):
+        s = np.linspace(0, 1, n)
+        poses[k, 0, :, :3] = loop(s)
+        q = np.column_stack([0.05 * np.sin(2 * np.pi * s), np.ones(n), 0 * s, 0.01 + 0 * s])
+        q /= np.linalg.norm(q, axis=1, keepdims=True)
+        q[1::2] *= -1
+        poses[k, 0, :, 3:] = q
+    lo = poses[..., :3].reshape(-1, 3).min(0)
+    hi = poses[..., :3].reshape(-1, 3).max(0)
+    standard = poses.copy()
+    span = np.where(hi > lo, hi - lo, 1.0)  # a flat axis normalises to 0
+    standard[..., :3] = (poses[..., :3] - lo) / span
+    vel = np.full_like(poses, 99.0)
+    with open(folder / f"trajectory_data_{task}_orig.npy", "wb") as f:
+        np.save(f, poses)
+        np.save(f, vel)
+    with open(folder / f"trajectory_data_{task}.npy", "wb") as f:
+        for a in [standard, vel, np.linspace(0, 1, n).astype(np.float32),
+                  (1.0 / np.array(durations, np.float32)).reshape(-1, 1, 1),
+                  np.column_stack([lo, hi]).astype(np.float32)]:
+            np.save(f, a)
+    return folder / f"trajectory_data_{task}_orig.npy", folder / f"trajectory_data_{task}.npy"
+
+
+def test_recordings_shaped_like_the_authors(tmp_path):
+    """Two differing passes in one float32 pair, starting at different points of the
+    loop: picked by index, both files of the pair recognised as one recording, and the
+    two passes laid onto each other in phase."""
+    def loop(radius, phase):
+        def at(s):
+            a = 2 * np.pi * s + phase
+            return np.column_stack([0.45 + radius * np.cos(a), -0.25 + 0.12 * np.sin(a),
+                                    0.02 + 0 * s])
+        return at
+    orig, companion = write_authors_pair(tmp_path, "wiping_right", [loop(0.10, 0.0),
+                                                                    loop(0.104, 1.9)],
+                                         [11.62, 10.84])
+    both = rtlplan.learn([orig, companion])
+    assert sum("is the same demonstration as" in w for w in both.warnings) == 2, both.warnings
+    assert len(both.rmse_per_demo) == 2 and not both.bad_fit
+    assert max(both.rmse_per_demo) < 0.005  # the passes, 1.9 rad apart, aligned in phase
+    assert both.period == pytest.approx((11.62 + 10.84) / 2, rel=0.01)
+    second = rtlplan.learn(orig, demo=[1])
+    assert len(second.rmse_per_demo) == 1
+    assert second.period == pytest.approx(10.84, rel=0.01)
+    with pytest.raises(rtlplan.Error, match="holds 2 demonstration"):
+        rtlplan.learn(orig, demo=[2])
