@@ -47,7 +47,8 @@ bench: deps
 	cmake --build --preset release
 	@for b in build/release/benchmarks/*_benchmark; do echo "== $$b"; $$b; done
 	@if [ -d build/release/python/rtlplan ]; then echo "== benchmarks/python/bench_python.py"; \
-	  PYTHONPATH=build/release/python /usr/bin/python3 benchmarks/python/bench_python.py \
+	  PYTHONPATH=build/release/python $$(command -v taskset >/dev/null && echo taskset -c 1) \
+	    /usr/bin/python3 benchmarks/python/bench_python.py \
 	    --cli build/release/apps/cli/rtlplan; fi
 
 fuzz: deps

@@ -162,7 +162,8 @@ int RunLearn(const LearnOptions& o, Streams& s) {
   if (o.method == "node") s.out << " and " << stem.string() << ".npy";
   if (!o.no_plot) {
     const std::string svg =
-        learn::PlotSvg(*motion, demos, report, stem.filename().string() + " (" + o.method + ")");
+        learn::PlotSvg(*motion, model.demos, report,
+                       stem.filename().string() + " (" + o.method + ")");
     std::ofstream(stem.string() + ".svg") << svg;
     s.out << ", plot " << stem.string() << ".svg";
   }
@@ -322,11 +323,12 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
       ->capture_default_str()
       ->check(CLI::Range(0, 10000));
   learn->add_option("--demo", o->demo,
-                    "keep only these demonstrations (0-based) of each file, e.g. --demo 0")
+                    "keep only this demonstration (0-based) of each file; repeat for more")
+      ->expected(1)
       ->check(CLI::Range(0, 100000));
   learn->add_option("--stroke", o->stroke,
-                    "an open stroke (end far from start): auto or there-and-back (learn the "
-                    "cycle there and back), loop (close it as it is)")
+                    "an open stroke (end far from start): there-and-back (learn the cycle "
+                    "there and back, lifted), loop (close it as it is); auto is there-and-back")
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "there-and-back", "loop"}));
   learn->add_flag("--strict", o->strict,
@@ -409,7 +411,9 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
   CLI::App* eval = model->add_subcommand("eval", "judge a model on disk against demonstrations");
   eval->add_option("model", m->model, "the model's MODEL.json")->required()->check(CLI::ExistingFile);
   eval->add_option("demos", m->demos, "demonstration files")->required()->check(CLI::ExistingFile);
-  eval->add_option("--demo", m->pick, "keep only these demonstrations (0-based) of each file")
+  eval->add_option("--demo", m->pick,
+                   "keep only this demonstration (0-based) of each file; repeat for more")
+      ->expected(1)
       ->check(CLI::Range(0, 100000));
   add_limits(eval);
   eval->callback([m, &runner] { runner = [m](Streams& s) { return RunModelEval(*m, s); }; });

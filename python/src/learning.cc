@@ -42,6 +42,13 @@ std::string ShapeText(const py::array& a) {
 // One demo from an array of rows t, x, y, z[, qw, qx, qy, qz].
 std::vector<ds::Demonstration> FromArray(const py::handle& obj, const std::string& name,
                                          const ds::DemoOptions& options) {
+  // The shape before any conversion copies the data.
+  if (py::isinstance<py::array>(obj)) {
+    const auto raw = py::reinterpret_borrow<py::array>(obj);
+    if (raw.ndim() == 2 && static_cast<std::size_t>(raw.shape(0)) > ds::kMaxDemoRows)
+      RaiseMessage(name + ": at most " + std::to_string(ds::kMaxDemoRows) + " rows, got " +
+                   std::to_string(raw.shape(0)));
+  }
   const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
   if (!a) RaiseMessage(name + ": expected an array of numbers");
   if (a.ndim() != 2 || (a.shape(1) != 4 && a.shape(1) != 8))
@@ -101,6 +108,8 @@ std::vector<ds::Demonstration> Demos(const py::object& demos, int samples,
         got = std::move(kept);
       }
     } else {
+      if (!pick.empty())
+        RaiseMessage(name + ": demo= picks demonstrations of files; an array is one demonstration");
       got = FromArray(item, name, options);
       files.push_back(name);
     }
@@ -193,7 +202,10 @@ PyModel Import(const py::object& weights, const py::object& demo, int index, int
     RaiseMessage("samples must lie in [2, " + std::to_string(ds::kMaxDemoSamples) + "]");
   const learn::LearnOptions o = Limits(max_rmse, max_period_error, look_ahead);
   std::vector<std::string> files;
-  const std::vector<ds::Demonstration> d = Demos(demo, samples, {index}, files);
+  if (!IsPath(demo) && index != 0)
+    RaiseMessage("demo: index= picks a demonstration of a file; an array is one demonstration");
+  const std::vector<ds::Demonstration> d =
+      Demos(demo, samples, IsPath(demo) ? std::vector<int>{index} : std::vector<int>{}, files);
   if (d.size() != 1) RaiseMessage("demo: give the one demonstration the weights were trained on");
   const std::string path = PathArg(weights, "weights");
   std::optional<Result<learn::LearnedModel>> r;
@@ -366,7 +378,8 @@ void BindLearning(py::module_& m) {
         py::arg("strict") = false, py::arg("max_rmse") = 0.010, py::arg("max_period_error") = 0.02,
         py::arg("stroke") = "auto",
         "learn a periodic motion from demos: arrays (N, 4) of t, x, y, z, or files (.csv, .npy, "
-        ".txt), or a list of them; demo=[k, ...] keeps those of each file; strict=True raises on "
+        ".txt), or a list of them; method defaults to 'fourier' here (no training, no libtorch), "
+        "where rtlplan learn defaults to 'node'; demo=[k, ...] keeps those of each file; strict=True raises on "
         "a bad fit (RMSE over max_rmse m, period off by more than max_period_error, or a pushed "
         "start diverging); stroke='auto' | 'there-and-back' | 'loop' says how an open stroke is "
         "learned; the GIL is released while it learns");

@@ -47,6 +47,23 @@ def test_event_sequences_that_make_their_items_or_change_their_length():
     assert session.tick(10) == 10
 
 
+def test_an_event_whose_values_call_the_session_back():
+    session = rtlplan.Scenario.load(KITCHEN).session(duration=1.0)
+
+    class Sneaky:
+        def __len__(self):
+            return 2
+
+        def __getitem__(self, i):
+            session.state()  # re-enters the session while the event is read
+            if i > 1:
+                raise IndexError(i)
+            return 0.40 - 0.10 * i
+
+    session.event({"stain": Sneaky()})
+    assert session.tick(5) == 5
+
+
 def test_a_long_tick_in_one_thread_and_calls_from_another():
     """tick(n > 200) runs without the GIL; another thread's state(), tick() and finish()
     wait for it instead of deadlocking."""

@@ -92,8 +92,10 @@ def test_session_refuses_bad_commands():
     session = rtlplan.Scenario.load(KITCHEN).session(duration=2.0)
     with pytest.raises(rtlplan.Error, match="not an observation"):
         session.observe("cold", True)
-    with pytest.raises(TypeError):
-        session.observe("hot", "yes")
+    for value in ["yes", 1, 0.0, 2.5]:  # as planner.tick: a bool, or None
+        with pytest.raises(rtlplan.Error, match="True, False or None"):
+            session.observe("hot", value)
+    session.observe("hot", np.bool_(True))
     for bad, why in [({"stain": [0.4]}, "list of 2"), ({"stain": [0.4, float("nan")]}, "stain"),
                      ({"drop": "nothing"}, "nothing"), ({"sett": "hot"}, "sett"),
                      ({"push": [1e9, 0, 0]}, "push"), ({}, "")]:
@@ -167,6 +169,8 @@ def test_learn_selects_demos_flags_repeats_and_bad_fits():
     assert rtlplan.learn(wipe, demo=[0]).rmse == rtlplan.learn(wipe).rmse
     with pytest.raises(rtlplan.Error, match="out of range"):
         rtlplan.learn(wipe, demo=[1])
+    with pytest.raises(rtlplan.Error, match="an array is one demonstration"):
+        rtlplan.learn(circle_demo(), demo=[7])
     bad = rtlplan.learn(wipe, harmonics=1)
     assert bad.bad_fit and any("a bad fit" in w for w in bad.warnings)
     with pytest.raises(rtlplan.Error, match="the fit is bad"):
@@ -182,11 +186,15 @@ def test_an_open_stroke_is_learned_there_and_back():
     model = rtlplan.learn(stroke)
     assert "open stroke" in model.notes[0] and model.period == pytest.approx(6.0, rel=0.01)
     path = model.rollout(stroke[0, 1:], seconds=3.0)
-    assert np.linalg.norm(path[-1, 1:] - stroke[-1, 1:]) < 0.01  # at the end after T
+    assert np.linalg.norm(path[-1, 1:] - stroke[-1, 1:]) < 0.001  # at the end after T
+    assert model.rmse < 0.004
     closed = rtlplan.learn(stroke, stroke="loop")
     assert not closed.notes and "closed loop" in closed.warnings[0]
     with pytest.raises(rtlplan.Error, match="unknown stroke"):
         rtlplan.learn(stroke, stroke="sideways")
+    with pytest.raises(rtlplan.Error, match="some demos are open strokes"):
+        rtlplan.learn([stroke, circle_demo()])
+    assert rtlplan.learn([stroke, circle_demo()], stroke="loop").bad_fit
 
 
 def test_learn_refuses_bad_demos():

@@ -32,23 +32,31 @@ def test_parse_error_is_located():
     assert isinstance(e.value, ValueError)
 
 
+def random_word(aps, rng):
+    """A lasso word u; cycle{v} over exactly `aps`, each letter a full valuation."""
+    def letter():
+        return " & ".join(ap if rng.random() < 0.5 else "!" + ap for ap in aps)
+    u = "; ".join(letter() for _ in range(rng.integers(0, 3)))
+    v = "; ".join(letter() for _ in range(rng.integers(1, 4)))
+    return (u + "; " if u else "") + "cycle{" + v + "}"
+
+
 def test_translate_and_accept_words_like_the_evaluator():
+    rng = np.random.default_rng(7)
+    compared = 0
     for text in ["G(hot -> F stir)", "F G a | G F b", "a U (b R c)", "X X !a W b"]:
         f = rtlplan.Formula(text)
         a = rtlplan.translate(f)
         t = rtlplan.translate(text, tgba=True)
         assert a.is_state_based and not t.is_state_based
         assert a.num_states >= 1 and a.num_edges >= 1
-        for word in ["cycle{a & b & c & hot & stir}", "a; b; cycle{!a & !b & !c}",
-                     "hot; !stir; cycle{c & !hot}", "cycle{a & !b; b & !a}"]:
-            # words over the formula's propositions only
-            letters = word
-            try:
-                expected = f.evaluate(letters)
-            except rtlplan.Error:
-                continue
-            assert a.accepts(letters) == expected, (text, word)
-            assert t.accepts(letters) == expected, (text, word)
+        for _ in range(40):
+            word = random_word(f.aps, rng)
+            expected = f.evaluate(word)
+            assert a.accepts(word) == expected, (text, word)
+            assert t.accepts(word) == expected, (text, word)
+            compared += 1
+    assert compared == 160
     a = rtlplan.translate("G F a")
     assert rtlplan.read_hoa(a.to_hoa()).num_states == a.num_states
     assert "digraph" in a.to_dot()

@@ -168,7 +168,25 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
     for (std::size_t i = 0; i < given.size(); ++i)
       if (!drop[i]) demos.push_back(given[i]);
   }
-  // Open strokes: run there and back (a cycle), or closed as they are when asked.
+  // The options first: the strokes below read them.
+  {
+    std::vector<Diagnostic> wrong;
+    for (std::string& m : CheckLearnOptions(o)) wrong.push_back(Problem(std::move(m)));
+    if (!wrong.empty()) return Result<LearnedModel>::Failure(std::move(wrong));
+  }
+  // Open strokes: run there and back (a cycle), or closed as they are when asked. One
+  // motion's demos are all strokes or all loops: mixed, their periods (2T and T) differ.
+  {
+    std::string open, closed;
+    for (const ds::Demonstration& d : demos) {
+      std::string& list = d.position.size() >= 2 && OpenStroke(d) ? open : closed;
+      list += (list.empty() ? "" : ", ") + d.source;
+    }
+    if (!open.empty() && !closed.empty() && o.stroke != "loop")
+      return Result<LearnedModel>::Failure({Problem(
+          "some demos are open strokes (" + open + ") and some closed loops (" + closed +
+          "): learn them apart, or all as loops (stroke loop)")});
+  }
   std::vector<std::string> notes;
   for (ds::Demonstration& d : demos) {
     double gap = 0, length = 0;
@@ -286,6 +304,7 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
   training["notes"] = notes;
   out.warnings = std::move(warnings);
   out.notes = std::move(notes);
+  out.demos = std::move(demos);
   out.training_json = training.dump();
   return out;
 }
@@ -311,7 +330,8 @@ Result<LearnedModel> ImportNode(const std::string& weights, const ds::Demonstrat
     return Result<LearnedModel>::Failure({d});
   }
   if (demo.position.size() < 2 || !(demo.duration > 0))
-    return Result<LearnedModel>::Failure({Problem("the demonstration is empty")});
+    return Result<LearnedModel>::Failure(
+        {Problem("the demonstration has fewer than 2 samples or lasts no time")});
   LearnedModel m;
   m.method = "node";
   const auto start = std::chrono::steady_clock::now();
@@ -323,6 +343,7 @@ Result<LearnedModel> ImportNode(const std::string& weights, const ds::Demonstrat
     return Result<LearnedModel>::Failure({Problem(e.what())});
   }
   m.report = EvaluateMotion(*m.motion, {demo});
+  m.demos = {demo};
   if (!Finite(m.report))
     return Result<LearnedModel>::Failure({Problem(
         "the imported motion is not finite (its rollout gives NaN or infinity): are these "

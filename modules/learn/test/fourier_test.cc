@@ -1,5 +1,7 @@
 // The Fourier method on the synthetic demos of every motion of the example recipe
 // files: fit, cycle, period, the report and the plot, and the model file it writes.
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,12 +9,12 @@
 #include <functional>
 #include <numbers>
 
+#include "example_patterns.h"
 #include "rtlplan/ds/motion_model.h"
+#include "rtlplan/ds/npy.h"
 #include "rtlplan/learn/evaluate.h"
 #include "rtlplan/learn/learn.h"
-#include "example_patterns.h"
 #include "rtlplan/learn/synthetic.h"
-#include "rtlplan/ds/npy.h"
 #include "rtlplan/testing/testing.h"
 
 namespace rtlplan::learn {
@@ -64,7 +66,8 @@ TEST(LearnFourier, ReportPlotAndModelFile) {
   EXPECT_EQ(std::count(svg.begin(), svg.end(), '<') - std::count(svg.begin(), svg.end(), '>'), 0);
   EXPECT_NE(svg.find("&amp; co &lt;test&gt;"), std::string::npos);
   EXPECT_GE(std::count(svg.begin(), svg.end(), 'p'), 5);
-  const auto dir = std::filesystem::temp_directory_path() / "rtlplan_fourier_model";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("rtlplan_fourier_model_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   ds::SaveMotionModel((dir / "wipe").string(), curve, "{\"method\": \"fourier\"}");
   const auto back = ds::LoadMotionModel((dir / "wipe.json").string());
@@ -89,10 +92,12 @@ TEST(Learn, TheWholeCallChecksFitsReportsAndRecords) {
   EXPECT_NE(m.training_json.find("\"harmonics\":12"), std::string::npos);
   EXPECT_NE(m.training_json.find("\"rmse_m\""), std::string::npos);
   // Bad options and demos are diagnostics, never a throw.
-  const std::vector<std::function<void(LearnOptions&)>> wrong = {
-      [](LearnOptions& b) { b.method = "spline"; }, [](LearnOptions& b) { b.harmonics = 0; },
-      [](LearnOptions& b) { b.gain = std::nan(""); }, [](LearnOptions& b) { b.batch = 0; },
-      [](LearnOptions& b) { b.push_sigma = -1; }, [](LearnOptions& b) { b.look_ahead = 100000; }};
+  const std::vector<std::function<void(LearnOptions&)>> wrong = {[](LearnOptions& b) { b.method = "spline"; },
+                                                                 [](LearnOptions& b) { b.harmonics = 0; },
+                                                                 [](LearnOptions& b) { b.gain = std::nan(""); },
+                                                                 [](LearnOptions& b) { b.batch = 0; },
+                                                                 [](LearnOptions& b) { b.push_sigma = -1; },
+                                                                 [](LearnOptions& b) { b.look_ahead = 100000; }};
   for (const auto& make : wrong) {
     LearnOptions bad = o;
     make(bad);
@@ -123,7 +128,8 @@ TEST(Learn, DemosGivenTwiceAreLearnedFromOnce) {
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r.value().report.rmse.size(), 2u);  // judged against the two distinct demos
   ASSERT_EQ(r.value().warnings.size(), 1u);
-  EXPECT_NE(r.value().warnings[0].find("again.npy is the same demonstration as"), std::string::npos);
+  EXPECT_NE(r.value().warnings[0].find("again.npy is the same demonstration as"),
+            std::string::npos);
   EXPECT_FALSE(r.value().bad_fit);
   EXPECT_TRUE(DuplicateDemos(demos).empty());
 }
@@ -189,9 +195,14 @@ TEST(Learn, OpenStrokesAreLearnedThereAndBackOrClosedWithAWarning) {
   ASSERT_TRUE(auto_.ok());
   ASSERT_EQ(auto_.value().notes.size(), 1u);
   EXPECT_NE(auto_.value().notes[0].find("open stroke (its end is 40.0 cm from its start"),
-            std::string::npos) << auto_.value().notes[0];
-  EXPECT_LT(auto_.value().report.rmse[0], 0.005);
+            std::string::npos)
+      << auto_.value().notes[0];
+  EXPECT_LT(auto_.value().report.rmse[0], 0.004);  // 3.6 mm when measured
   EXPECT_NEAR(auto_.value().report.period, 6.0, 0.06);
+  // After T from the stroke's start the tool is at its end.
+  const auto path = ds::Rollout([&](const Vec3& x) { return auto_.value().motion->Velocity(x); },
+                                stroke.position.front(), 1e-3, 3000);
+  EXPECT_LT((path.back() - stroke.position.back()).norm(), 1e-3);
   EXPECT_FALSE(auto_.value().bad_fit);
   o.stroke = "loop";
   const auto closed = Learn({stroke}, o);
@@ -201,6 +212,11 @@ TEST(Learn, OpenStrokesAreLearnedThereAndBackOrClosedWithAWarning) {
   EXPECT_NE(closed.value().warnings[0].find("learned as a closed loop"), std::string::npos);
   o.stroke = "sideways";
   EXPECT_FALSE(Learn({stroke}, o).ok());
+  // A stroke and a loop together: refused (their periods would be 2T and T).
+  o.stroke = "auto";
+  const auto mixed = Learn({stroke, loops[0]}, o);
+  ASSERT_FALSE(mixed.ok());
+  EXPECT_NE(mixed.diagnostics()[0].message.find("some demos are open strokes"), std::string::npos);
   // Closed demos get no note.
   o.stroke = "auto";
   const auto loop = Learn(loops, o);
@@ -211,7 +227,8 @@ TEST(Learn, OpenStrokesAreLearnedThereAndBackOrClosedWithAWarning) {
 TEST(Learn, ImportedWeightsGetTheirPeriodAndReferenceFromTheirDemo) {
   // The shipped wipe_right model's weights, in the authors' layout, under an .eqx name.
   const auto root = rtlplan::testing::SourceDir();
-  const auto dir = std::filesystem::temp_directory_path() / "rtlplan_import_test";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("rtlplan_import_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto eqx = dir / "wipe_right.eqx";
   std::filesystem::copy_file(root / "examples/models/wipe_right.npy", eqx,
@@ -240,14 +257,16 @@ TEST(Learn, ImportedWeightsGetTheirPeriodAndReferenceFromTheirDemo) {
   // A full-pose network (7 -> 6) is refused by name; a file that is no weights too.
   std::vector<ds::NpyArray> full;
   for (const auto& [rows, cols] : {std::pair{64, 7}, {64, 64}, {64, 64}, {6, 64}}) {
-    full.push_back({{rows, cols}, std::vector<double>(static_cast<std::size_t>(rows * cols), 0.01)});
+    full.push_back(
+        {{rows, cols}, std::vector<double>(static_cast<std::size_t>(rows * cols), 0.01)});
     full.push_back({{rows}, std::vector<double>(static_cast<std::size_t>(rows), 0.0)});
   }
   ASSERT_TRUE(ds::WriteNpyFile((dir / "full.eqx").string(), full));
   const auto refused = ImportNode((dir / "full.eqx").string(), demo.value()[0]);
   ASSERT_FALSE(refused.ok());
   EXPECT_NE(refused.diagnostics()[0].message.find("full-pose"), std::string::npos);
-  EXPECT_FALSE(ImportNode((root / "examples/models/wipe_right.json").string(), demo.value()[0]).ok());
+  EXPECT_FALSE(
+      ImportNode((root / "examples/models/wipe_right.json").string(), demo.value()[0]).ok());
 }
 
 }  // namespace

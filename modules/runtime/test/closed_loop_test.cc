@@ -1,5 +1,7 @@
 // The closed loop end to end on the kinematic plant: the paper's two scenarios,
 // with their verdicts, and seeded random event schedules with zero violations.
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,6 +15,12 @@
 
 namespace rtlplan::runtime {
 namespace {
+
+// A folder of this test process's own: the suite runs tests in parallel (ctest -j), and
+// two suites may share a machine, so a fixed /tmp name would be written by several at once.
+std::filesystem::path Scratch(const std::string& name) {
+  return std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+}
 
 RunResult RunFile(const std::string& name, const RunOptions& options = {}) {
   auto sc = LoadScenarioFile((testing::SourceDir() / name).string());
@@ -33,17 +41,18 @@ std::pair<int, int> Goal(const RunResult& r, const std::string& what) {
 
 void ExpectClean(const RunResult& r, const std::string& what) {
   if (!r.all_hold()) {
-    const auto dir = std::filesystem::temp_directory_path() / "rtlplan_failed_run";
+    const auto dir = Scratch("rtlplan_failed_run");
     std::cout << "report of the failed run: " << WriteReport(r, dir.string()) << "\n";
     WriteLog(r, (dir / "log.csv").string(), LogFormat::kCsv);
   }
-  for (const Verdict& v : r.Verdicts()) EXPECT_TRUE(v.holds) << what << ": " << v.name << ": " << v.detail;
+  for (const Verdict& v : r.Verdicts())
+    EXPECT_TRUE(v.holds) << what << ": " << v.name << ": " << v.detail;
 }
 
 // The report's verdict figures agree with its own tables (issue 12: "STL deadlines
 // met: 1 of 1" printed above a table that said "interrupted").
 void ExpectReportConsistent(const RunResult& r, const std::string& what) {
-  const auto dir = std::filesystem::temp_directory_path() / "rtlplan_report_check";
+  const auto dir = Scratch("rtlplan_report_check");
   const std::string md = testing::ReadFile(WriteReport(r, dir.string()));
   // Rows of the reach table: met ones show a time and a margin.
   const std::size_t table = md.find("## Reach tasks (STL)");
@@ -62,16 +71,18 @@ void ExpectReportConsistent(const RunResult& r, const std::string& what) {
   EXPECT_EQ(rows_seen, static_cast<int>(r.reaches.size())) << what;
   EXPECT_EQ(met, r.reaches_met()) << what;
   EXPECT_EQ(judged, r.reaches_judged()) << what;
-  const std::string figures =
-      "| STL deadlines | " + std::string(r.deadlines_met() ? "**yes**" : "**no**") + " | " +
-      std::to_string(met) + " of " + std::to_string(judged) + " met";
+  const std::string figures = "| STL deadlines | " +
+                              std::string(r.deadlines_met() ? "**yes**" : "**no**") + " | " +
+                              std::to_string(met) + " of " + std::to_string(judged) + " met";
   EXPECT_NE(md.find(figures), std::string::npos) << what << ": " << figures;
   // Pushes: the table's recovered rows and the verdict's count.
   int recovered = 0;
   for (const PushRecovery& p : r.pushes) recovered += p.recovered_at >= 0;
-  EXPECT_NE(md.find("| pushes recovered | " + std::string(recovered == static_cast<int>(r.pushes.size()) ? "**yes**" : "**no**") + " | " +
-                    std::to_string(recovered) + " of " + std::to_string(r.pushes.size())),
-            std::string::npos)
+  EXPECT_NE(
+      md.find("| pushes recovered | " +
+              std::string(recovered == static_cast<int>(r.pushes.size()) ? "**yes**" : "**no**") +
+              " | " + std::to_string(recovered) + " of " + std::to_string(r.pushes.size())),
+      std::string::npos)
       << what;
 }
 
@@ -133,13 +144,14 @@ void RandomSchedules(const std::string& file, RandomEvents random) {
     const RunResult res = r.value()->Run();
     std::string why = run.Reproduce(i) + "\n" + Summary(res);
     if (!res.all_hold()) {
-      const auto dir = std::filesystem::temp_directory_path() / ("rtlplan_failed_" + sc.scene.name);
+      const auto dir = Scratch("rtlplan_failed_" + sc.scene.name);
       why += "report: " + WriteReport(res, dir.string());
       WriteLog(res, (dir / "log.csv").string(), LogFormat::kCsv);
     }
     // Every verdict: the spec, deadlines, barriers, the planner, the QPs, the world's
     // goals and every push recovered from.
-    for (const Verdict& v : res.Verdicts()) ASSERT_TRUE(v.holds) << v.name << ": " << v.detail << "\n" << why;
+    for (const Verdict& v : res.Verdicts())
+      ASSERT_TRUE(v.holds) << v.name << ": " << v.detail << "\n" << why;
     ExpectReportConsistent(res, why);
     pushes += static_cast<int>(res.pushes.size());
     reaches += res.reaches_met();

@@ -5,6 +5,8 @@
 #include "rtlplan/runtime/scene_file.h"
 #include "rtlplan/sim/scene_world.h"
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -53,11 +55,13 @@ TEST(Scenario, MistakesComeWithLineAndColumn) {
       {head + "---\nname: b\n", 4, 1, "a second YAML document"},
       {"spec: /dev/zero\n", 1, 7, "does not exist (or is not a file)"},
       {head + "events:\n  - {t: 1, stain: [2.0, 0.0]}\n", 4, 12, "a stain must lie on the board"},
-      {head + "events:\n  - {t: 1, choose: legs}\n", 4, 12, "no choice of the scene has the option 'legs'"},
+      {head + "events:\n  - {t: 1, choose: legs}\n", 4, 12,
+       "no choice of the scene has the option 'legs'"},
       {head + "events:\n  - {t: 1, set: back}\n", 4, 12, "no flag 'back'"},
       {head + "events:\n  - {t: 1, enter: person}\n", 4, 12, "no person 'person'"},
       {head + "events:\n  - {t: 1, jump: true}\n", 4, 12, "unknown event key 'jump'"},
-      {head + "events:\n  - {t: 1, choose: left, radius: 3}\n", 4, 26, "'choose' takes no 'radius'"},
+      {head + "events:\n  - {t: 1, choose: left, radius: 3}\n", 4, 26,
+       "'choose' takes no 'radius'"},
       {head + "motions: {wipe_left: no/such.json}\n", 3, 22, "does not exist"},
       {"spec: nowhere.yaml\n", 1, 7, "does not exist"},
       {"scene: whiteboard/scene.yaml\n", 1, 1, "needs 'spec: FILE'"},
@@ -75,7 +79,8 @@ TEST(Scenario, MistakesComeWithLineAndColumn) {
 }
 
 TEST(Scenario, RandomEventsFollowTheSeed) {
-  const auto scene = LoadSceneFile((testing::SourceDir() / "examples/whiteboard/scene.yaml").string());
+  const auto scene =
+      LoadSceneFile((testing::SourceDir() / "examples/whiteboard/scene.yaml").string());
   ASSERT_TRUE(scene.ok()) << Render(scene.diagnostics(), "");
   RandomEvents r;
   r.seed = 7;
@@ -99,7 +104,6 @@ TEST(Scenario, RandomEventsFollowTheSeed) {
   r.seed = 8;
   EXPECT_NE(DrawRandomEvents(r, scene.value(), 60)[0].t, a[0].t);
 }
-
 
 // Random flags that stay up until the robot clears them, flags lowered after a drawn
 // hold, visits that end after a drawn stay, and moves of a person's hand within a box.
@@ -196,7 +200,8 @@ namespace {
 // Issue 13: problems found when a scenario meets its spec and world used to name the
 // scenario file with no line; an unused motion binding went unnoticed.
 TEST(Runner, ProblemsBetweenTheScenarioAndItsSpecArePlaced) {
-  const auto dir = std::filesystem::temp_directory_path() / "rtlplan_runner_places";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("rtlplan_runner_places_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string models = (testing::SourceDir() / "examples/models").string();
   std::ofstream(dir / "spec.yaml") << "uncontrollable:\n"
@@ -205,11 +210,17 @@ TEST(Runner, ProblemsBetweenTheScenarioAndItsSpecArePlaced) {
                                       "  wl: {motion: wipe_left}\n"
                                       "  go: {reach: nowhere}\n"
                                       "formula: G(smoke -> go) & G(!smoke -> wl)\n";
-  std::ofstream(dir / "scenario.yaml") << "spec: spec.yaml\n"
-                                          "scene: " << (testing::SourceDir() / "examples/whiteboard/scene.yaml").string() << "\n"
-                                          "motions:\n"
-                                          "  wipe_left: " << models << "/wipe_left.json\n"
-                                          "  wipe_rihgt: " << models << "/wipe_right.json\n";
+  std::ofstream(dir / "scenario.yaml")
+      << "spec: spec.yaml\n"
+         "scene: "
+      << (testing::SourceDir() / "examples/whiteboard/scene.yaml").string()
+      << "\n"
+         "motions:\n"
+         "  wipe_left: "
+      << models
+      << "/wipe_left.json\n"
+         "  wipe_rihgt: "
+      << models << "/wipe_right.json\n";
   const auto sc = LoadScenarioFile((dir / "scenario.yaml").string());
   ASSERT_TRUE(sc.ok()) << Render(sc.diagnostics(), "");
   const auto r = Runner::Create(sc.value());

@@ -40,7 +40,7 @@ struct Demonstration {
 /// judged by rollouts at every sample: more would take minutes and say nothing new).
 inline constexpr int kMaxDemoSamples = 10000;
 /// Samples read from memory (FromSamples) are at most this many per demonstration.
-inline constexpr std::size_t kMaxDemoRows = 10000000;
+inline constexpr std::size_t kMaxDemoRows = 1000000;
 
 struct DemoOptions {
   int samples = 200;                            ///< N after resampling (0: keep as read)

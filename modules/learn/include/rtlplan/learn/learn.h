@@ -39,7 +39,7 @@ struct LearnOptions {
   std::vector<std::string> demo_files;
   // What a good fit is (FitProblems): one-period RMSE at most `max_rmse` m against every
   // demo, the rolled-out period within `max_period_error` of the demos' (relative), and
-  // no pushed start diverging. In (0, 1] m and (0, 1].
+  // no pushed start diverging. Each in [1e-6, 1] (m; a fraction).
   double max_rmse = 0.010;
   double max_period_error = 0.02;
   /// How a demo that is an open stroke (OpenStroke) is learned: "auto" and
@@ -71,6 +71,8 @@ struct LearnedModel {
   bool bad_fit = false;  ///< FitProblems found something
   /// How the demos were taken (an open stroke learned there and back).
   std::vector<std::string> notes;
+  /// The demos learned from and judged against: given twice, once; a stroke, there and back.
+  std::vector<ds::Demonstration> demos;
 };
 
 /// A Neural-ODE motion trained elsewhere, made usable (docs/formats.md §4): `weights`
