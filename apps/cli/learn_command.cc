@@ -62,6 +62,18 @@ void ProgressBar(std::ostream& err, const learn::NodeProgress& p) {
   err << line.str() << std::flush;
 }
 
+// A model's name (MODEL.json, MODEL.npy beside it), not a folder: 0, or the exit status.
+int CheckModelName(const std::string& output, Streams& s) {
+  std::error_code ec;
+  if (output.empty() || output.back() == '/' || fs::is_directory(output, ec)) {
+    s.err << "rtlplan: error: -o " << output
+          << " is a folder; give the model's name, e.g. " << (fs::path(output) / "model").string()
+          << "\n";
+    return 2;
+  }
+  return 0;
+}
+
 // Loads the demos of every file, resampled to `samples`, keeping the `pick`ed ones of
 // each (all when empty): 0, or the exit status after printing the problem.
 int LoadDemos(const std::vector<std::string>& paths, int samples, const std::vector<int>& pick,
@@ -102,6 +114,7 @@ int LoadDemos(const std::vector<std::string>& paths, int samples, const std::vec
 }
 
 int RunLearn(const LearnOptions& o, Streams& s) {
+  if (const int status = CheckModelName(o.output, s); status != 0) return status;
   // Demonstrations, all resampled to the same N.
   std::vector<ds::Demonstration> demos;
   if (const int status = LoadDemos(o.demos, o.samples, o.demo, s, demos); status != 0)
@@ -203,6 +216,7 @@ void PrintWarnings(const std::vector<std::string>& warnings, const char* verb, S
 // `rtlplan model import WEIGHTS --demo DEMO -o MODEL`: the sidecar for weights trained
 // elsewhere, the period and the reference from the demo they were trained on.
 int RunModelImport(const ModelOptions& o, Streams& s) {
+  if (const int status = CheckModelName(o.output, s); status != 0) return status;
   std::vector<ds::Demonstration> demos;
   if (const int status = LoadDemos({o.demo_file}, o.samples, {o.index}, s, demos); status != 0)
     return status;

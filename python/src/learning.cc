@@ -154,10 +154,25 @@ PyModel Learn(const py::object& demos, const std::string& method, int samples, i
   if (!wrong.empty()) RaiseMessage(wrong.front());
   const std::vector<ds::Demonstration> d =
       Demos(demos, samples, demo.value_or(std::vector<int>{}), o.demo_files);
+  // Ctrl-C stops a training between iterations (the best checkpoint so far is dropped
+  // and KeyboardInterrupt raised): signals are seen only with the GIL, taken briefly.
+  bool interrupted = false;
+  o.stop = [&interrupted] {
+    const py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) {
+      PyErr_Clear();
+      interrupted = true;
+    }
+    return interrupted;
+  };
   std::optional<Result<learn::LearnedModel>> r;
   {
     py::gil_scoped_release release;
     r.emplace(learn::Learn(d, o));
+  }
+  if (interrupted) {
+    PyErr_SetNone(PyExc_KeyboardInterrupt);
+    throw py::error_already_set();
   }
   if (!r->ok()) Raise(r->diagnostics(), "");
   learn::LearnedModel m = std::move(*r).value();

@@ -5,6 +5,7 @@ import importlib.util
 import os
 import pathlib
 import subprocess
+import threading
 
 import numpy as np
 import pytest
@@ -266,6 +267,21 @@ def test_import_weights_trained_elsewhere_and_evaluate(tmp_path):
         rtlplan.import_model(ROOT / "examples/models/wipe_right.json", demo)
     with pytest.raises(rtlplan.Error, match="out of range"):
         rtlplan.import_model(eqx, demo, index=2)
+
+
+@pytest.mark.skipif(not rtlplan.has_node_trainer(), reason="this build has no libtorch")
+def test_ctrl_c_stops_a_training():
+    """A training of hours (1,000,000 iterations) stopped by a SIGINT from another thread:
+    KeyboardInterrupt at the next iteration. Were the interrupt not seen, the training
+    would run on and the suite's timeout would fail this test."""
+    import _thread
+    timer = threading.Timer(0.5, _thread.interrupt_main)
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            rtlplan.learn(circle_demo(), method="node", samples=100, iterations=1000000)
+    finally:
+        timer.cancel()
 
 
 def write_authors_pair(folder, task, loops, durations, n=200):

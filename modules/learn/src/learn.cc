@@ -260,6 +260,7 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
       n.max_seconds = o.max_seconds;
       n.batch = o.batch;
       n.push_sigma = o.push_sigma;
+      n.stop = o.stop;
       if (o.iterations > 0) {
         // Scale the two phases of the recipe to the requested total.
         const int first = std::max(1, o.iterations * 2 / 3);

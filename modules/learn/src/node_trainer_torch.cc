@@ -208,6 +208,7 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
       if ((iteration + 1) % options.check_every == 0) checkpoint();
       if (progress) progress({iteration + 1, total, value, best ? best_rmse : 0.0, seconds()});
       if (options.max_seconds > 0 && seconds() > options.max_seconds) out_of_time = true;
+      if (options.stop && options.stop()) out_of_time = true;
     }
   }
   checkpoint();

@@ -32,6 +32,7 @@ struct LearnOptions {
   // node
   int iterations = 0;        ///< 0: the recipe's (node_trainer.h); at most 1,000,000
   double max_seconds = 0;    ///< stop training early after this long (0: no limit)
+  std::function<bool()> stop;  ///< node: asked after every iteration; true stops early
   std::uint64_t seed = 0;
   int batch = 200;           ///< 1 to 100,000
   double push_sigma = 0.01;  ///< m, in [0, 1]

@@ -49,6 +49,9 @@ struct NodeTrainOptions {
   int check_every = 25;  ///< iterations between checkpoint rollouts
   std::uint64_t seed = 0;
   double max_seconds = 0.0;  ///< stop early after this long (0: no limit)
+  /// Asked after every iteration when set: true stops early as max_seconds does (the
+  /// best checkpoint kept), e.g. when the user pressed Ctrl-C.
+  std::function<bool()> stop;
 };
 
 struct NodeProgress {
