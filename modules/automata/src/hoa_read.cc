@@ -10,6 +10,11 @@
 namespace rtlplan::automata {
 namespace {
 
+// A state number as read: the lexer keeps numbers of more than 9 digits as -1.
+std::string StateNumber(long long v) {
+  return v < 0 ? std::string("(a number of more than 9 digits)") : std::to_string(v);
+}
+
 enum class T {
   kEnd,
   kHeader,
@@ -498,7 +503,7 @@ class HoaParser {
       for (const RawEdge& e : s.edges) {
         if (e.dst < 0 || static_cast<std::size_t>(e.dst) >= states_.size() ||
             (num_states_ >= 0 && e.dst >= num_states_)) {
-          Error(e.offset, "destination state " + std::to_string(e.dst) + " is out of range");
+          Error(e.offset, "destination state " + StateNumber(e.dst) + " is out of range");
           continue;
         }
         Bdd label;
@@ -531,7 +536,7 @@ class HoaParser {
     for (const auto& [s, offset] : starts_) {
       if (s < 0 || static_cast<std::size_t>(s) >= states_.size() ||
           (num_states_ >= 0 && s >= num_states_)) {
-        Error(offset, "start state " + std::to_string(s) + " is out of range");
+        Error(offset, "start state " + StateNumber(s) + " is out of range");
         return Result<Automaton>::Failure(std::move(diags_));
       }
     }

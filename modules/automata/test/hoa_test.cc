@@ -125,6 +125,19 @@ TEST(Hoa, ErrorsHaveLineAndColumn) {
                 .at(0)
                 .message,
             "destination state 5 is out of range");
+  // Numbers too long to be states are named as such (not as state -1).
+  EXPECT_EQ(ReadHoa("HOA: v1\nStates: 1\nStart: 4294967295\nAcceptance: 1 Inf(0)\n--BODY--\n"
+                    "State: 0\n[t] 0\n--END--")
+                .diagnostics()
+                .at(0)
+                .message,
+            "start state (a number of more than 9 digits) is out of range");
+  EXPECT_EQ(ReadHoa("HOA: v1\nStates: 1\nAcceptance: 1 Inf(0)\n--BODY--\nState: 0\n[t] "
+                    "4294967296\n--END--")
+                .diagnostics()
+                .at(0)
+                .message,
+            "destination state (a number of more than 9 digits) is out of range");
 }
 
 TEST(HoaProperty, WriteThenReadIsTheSameAutomaton) {
