@@ -61,7 +61,8 @@ BENCHMARK_CAPTURE(BM_PlannerTick, whiteboard, std::string("examples/specs/whiteb
     ->Arg(200);
 // The spec file, the same pattern over its observations in order: the C++ side of the
 // Python package's planner.tick figure (benchmarks/python/bench_python.py).
-BENCHMARK_CAPTURE(BM_PlannerTick, whiteboard_spec, std::string("examples/whiteboard/whiteboard.yaml"))
+BENCHMARK_CAPTURE(BM_PlannerTick, whiteboard_spec,
+                  std::string("examples/whiteboard/whiteboard.yaml"))
     ->Arg(1)
     ->Arg(200);
 BENCHMARK_CAPTURE(BM_PlannerTick, mannequin, std::string("examples/specs/mannequin_authors.ltl"))

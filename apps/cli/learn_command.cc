@@ -66,9 +66,8 @@ void ProgressBar(std::ostream& err, const learn::NodeProgress& p) {
 int CheckModelName(const std::string& output, Streams& s) {
   std::error_code ec;
   if (output.empty() || output.back() == '/' || fs::is_directory(output, ec)) {
-    s.err << "rtlplan: error: -o " << output
-          << " is a folder; give the model's name, e.g. " << (fs::path(output) / "model").string()
-          << "\n";
+    s.err << "rtlplan: error: -o " << output << " is a folder; give the model's name, e.g. "
+          << (fs::path(output) / "model").string() << "\n";
     return 2;
   }
   return 0;
@@ -102,9 +101,8 @@ int LoadDemos(const std::vector<std::string>& paths, int samples, const std::vec
     }
     for (const int k : pick) {
       if (k < 0 || static_cast<std::size_t>(k) >= got.size()) {
-        s.err << "rtlplan: error: " << path << " holds " << got.size()
-              << " demonstration(s): demo " << k << " is out of range (0 to "
-              << got.size() - 1 << ")\n";
+        s.err << "rtlplan: error: " << path << " holds " << got.size() << " demonstration(s): demo "
+              << k << " is out of range (0 to " << got.size() - 1 << ")\n";
         return 2;
       }
       demos.push_back(got[static_cast<std::size_t>(k)]);
@@ -174,9 +172,8 @@ int RunLearn(const LearnOptions& o, Streams& s) {
   s.out << "wrote " << stem.string() << ".json";
   if (o.method == "node") s.out << " and " << stem.string() << ".npy";
   if (!o.no_plot) {
-    const std::string svg =
-        learn::PlotSvg(*motion, model.demos, report,
-                       stem.filename().string() + " (" + o.method + ")");
+    const std::string svg = learn::PlotSvg(*motion, model.demos, report,
+                                           stem.filename().string() + " (" + o.method + ")");
     std::ofstream(stem.string() + ".svg") << svg;
     s.out << ", plot " << stem.string() << ".svg";
   }
@@ -290,8 +287,8 @@ int RunDemos(const DemosOptions& o, Streams& s) {
   if (chosen.empty()) {
     std::string names;
     for (const learn::MotionPattern& m : all) names += (names.empty() ? "" : ", ") + m.name;
-    s.err << "rtlplan demos: error: " << o.recipes << " has no motion '" << o.motion
-          << "' (it has " << names << ", or all)\n";
+    s.err << "rtlplan demos: error: " << o.recipes << " has no motion '" << o.motion << "' (it has "
+          << names << ", or all)\n";
     return 2;
   }
   fs::create_directories(o.output);
@@ -336,13 +333,15 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
   learn->add_option("--look-ahead", o->look_ahead, "target look-ahead L, samples")
       ->capture_default_str()
       ->check(CLI::Range(0, 10000));
-  learn->add_option("--demo", o->demo,
-                    "keep only this demonstration (0-based) of each file; repeat for more")
+  learn
+      ->add_option("--demo", o->demo,
+                   "keep only this demonstration (0-based) of each file; repeat for more")
       ->expected(1)
       ->check(CLI::Range(0, 100000));
-  learn->add_option("--stroke", o->stroke,
-                    "an open stroke (end far from start): there-and-back (learn the cycle "
-                    "there and back, lifted), loop (close it as it is); auto is there-and-back")
+  learn
+      ->add_option("--stroke", o->stroke,
+                   "an open stroke (end far from start): there-and-back (learn the cycle "
+                   "there and back, lifted), loop (close it as it is); auto is there-and-back")
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "there-and-back", "loop"}));
   learn->add_flag("--strict", o->strict,
@@ -351,12 +350,14 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
   learn->add_option("--max-rmse", o->max_rmse_mm, "a good fit's one-period RMSE, at most, mm")
       ->capture_default_str()
       ->check(FiniteIn(1e-3, 1000));
-  learn->add_option("--max-period-error", o->max_period_percent,
-                    "a good fit's period error, at most, % of the demos'")
+  learn
+      ->add_option("--max-period-error", o->max_period_percent,
+                   "a good fit's period error, at most, % of the demos'")
       ->capture_default_str()
       ->check(FiniteIn(1e-4, 100));
-  learn->add_option("--iterations", o->iterations,
-                    "node: total iterations (default: the recipe's 1500)")
+  learn
+      ->add_option("--iterations", o->iterations,
+                   "node: total iterations (default: the recipe's 1500)")
       ->check(CLI::Range(0, 1000000));
   learn->add_option("--max-seconds", o->max_seconds, "node: stop training after this long")
       ->check(FiniteIn(0.0, 86400.0));
@@ -376,7 +377,8 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
       "demos",
       "write synthetic human-like demonstrations as CSV, of the motions a recipe file describes");
   demos->add_option("recipes", d->recipes, "the demo recipe file (YAML)")->required();
-  demos->add_option("motion", d->motion, "one of the file's motions, or all")->capture_default_str();
+  demos->add_option("motion", d->motion, "one of the file's motions, or all")
+      ->capture_default_str();
   demos->add_option("-o,--output", d->output, "directory")->capture_default_str();
   demos->add_option("-n,--count", d->count, "demos per motion")
       ->capture_default_str()
@@ -421,16 +423,19 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
       ->check(CLI::Range(0, 10000));
   import->add_flag("--no-plot", m->no_plot, "do not write MODEL.svg");
   add_limits(import);
-  import->callback([m, &runner] { runner = [m](Streams& s) { return RunModelImport(*m, s); }; });
-  CLI::App* eval = model->add_subcommand("eval", "judge a model on disk against demonstrations");
-  eval->add_option("model", m->model, "the model's MODEL.json")->required()->check(CLI::ExistingFile);
-  eval->add_option("demos", m->demos, "demonstration files")->required()->check(CLI::ExistingFile);
-  eval->add_option("--demo", m->pick,
-                   "keep only this demonstration (0-based) of each file; repeat for more")
-      ->expected(1)
-      ->check(CLI::Range(0, 100000));
-  add_limits(eval);
-  eval->callback([m, &runner] { runner = [m](Streams& s) { return RunModelEval(*m, s); }; });
+  import->callback([m, &runner] { runner = [m](Streams& s) { return RunModelImport(*m, s);
+};
+}  // namespace rtlplan::cli
+);
+CLI::App* eval = model->add_subcommand("eval", "judge a model on disk against demonstrations");
+eval->add_option("model", m->model, "the model's MODEL.json")->required()->check(CLI::ExistingFile);
+eval->add_option("demos", m->demos, "demonstration files")->required()->check(CLI::ExistingFile);
+eval->add_option("--demo", m->pick,
+                 "keep only this demonstration (0-based) of each file; repeat for more")
+    ->expected(1)
+    ->check(CLI::Range(0, 100000));
+add_limits(eval);
+eval->callback([m, &runner] { runner = [m](Streams& s) { return RunModelEval(*m, s); }; });
 }
 
 }  // namespace rtlplan::cli

@@ -53,9 +53,11 @@ int main(int argc, char** argv) {
   for (const auto& [verb, what] :
        {std::pair{"run", "run a scenario in closed loop: planner, motion, robot, world"},
         std::pair{"serve", "run a scenario live with the web dashboard"},
-        std::pair{"learn", "learn a nominal motion from demonstrations (.npy, .csv, .txt drawings)"},
+        std::pair{"learn",
+                  "learn a nominal motion from demonstrations (.npy, .csv, .txt drawings)"},
         std::pair{"demos", "write synthetic human-like demonstrations as CSV"},
-        std::pair{"model", "import models trained elsewhere (an authors' .eqx), judge models on disk"}}) {
+        std::pair{"model",
+                  "import models trained elsewhere (an authors' .eqx), judge models on disk"}}) {
     app.add_subcommand(verb, what)->allow_extras()->prefix_command();
   }
   return rtlplan::cli::Main(app, runner, argc, argv);

@@ -36,8 +36,7 @@ py::object& ErrorType() {
 // Raises rtlplan.Error with the rendered diagnostics and the first error's place.
 [[noreturn]] void Raise(const std::vector<Diagnostic>& diagnostics, std::string_view text,
                         bool from_files) {
-  const std::string message =
-      from_files ? RenderFromFiles(diagnostics) : Render(diagnostics, text);
+  const std::string message = from_files ? RenderFromFiles(diagnostics) : Render(diagnostics, text);
   py::object e = ErrorType()(Text(message));
   const Diagnostic* first = nullptr;
   for (const Diagnostic& d : diagnostics) {
@@ -70,7 +69,8 @@ py::object& ErrorType() {
 }
 
 py::str Text(std::string_view bytes) {
-  PyObject* s = PyUnicode_DecodeUTF8(bytes.data(), static_cast<Py_ssize_t>(bytes.size()), "replace");
+  PyObject* s =
+      PyUnicode_DecodeUTF8(bytes.data(), static_cast<Py_ssize_t>(bytes.size()), "replace");
   if (s == nullptr) throw py::error_already_set();
   return py::reinterpret_steal<py::str>(s);
 }
@@ -197,8 +197,8 @@ task::Valuation Observations(const spec::Spec& s, const py::dict& obs) {
     const task::Valuation bit = task::Valuation{1} << i;
     if (seen & bit) RaiseMessage("observation '" + std::string(name) + "' is given twice");
     seen |= bit;
-    if (value.ptr() == Py_True || (value.ptr() != Py_False && IsNumpyBool(value) &&
-                                   PyObject_IsTrue(value.ptr()) == 1)) {
+    if (value.ptr() == Py_True ||
+        (value.ptr() != Py_False && IsNumpyBool(value) && PyObject_IsTrue(value.ptr()) == 1)) {
       v |= bit;
     } else if (value.ptr() != Py_False && !IsNumpyBool(value)) {
       RaiseMessage("observation '" + std::string(name) + "' must be True or False");
@@ -246,7 +246,8 @@ class PyPlanner {
   PyDecision Tick(const py::dict& obs, bool complete) {
     const task::Decision d = planner_.Tick(Observations(*spec_.spec, obs), complete);
     PyDecision out;
-    if (d.behaviour >= 0) out.behaviour = spec_.spec->behaviours[static_cast<std::size_t>(d.behaviour)].name;
+    if (d.behaviour >= 0)
+      out.behaviour = spec_.spec->behaviours[static_cast<std::size_t>(d.behaviour)].name;
     out.status = StatusName(d.status);
     out.state = d.state;
     out.next_state = d.next_state;
@@ -378,18 +379,23 @@ PYBIND11_MODULE(_rtlplan, m) {
       .def(py::init(&ParseFormula), py::arg("text"))
       .def("__str__", [](const PyFormula& f) { return logic::ToString(f.f); })
       .def("__repr__",
-           [](const PyFormula& f) { return "rtlplan.Formula(" + py::repr(py::str(logic::ToString(f.f))).cast<std::string>() + ")"; })
+           [](const PyFormula& f) {
+             return "rtlplan.Formula(" +
+                    py::repr(py::str(logic::ToString(f.f))).cast<std::string>() + ")";
+           })
       .def("__eq__",
            [](const PyFormula& a, const py::object& b) -> py::object {
-             if (!py::isinstance<PyFormula>(b)) return py::reinterpret_borrow<py::object>(Py_NotImplemented);
+             if (!py::isinstance<PyFormula>(b))
+               return py::reinterpret_borrow<py::object>(Py_NotImplemented);
              return py::bool_(a.f == b.cast<const PyFormula&>().f);
            })
-      .def("__hash__", [](const PyFormula& f) { return std::hash<std::string>{}(logic::ToString(f.f)); })
+      .def("__hash__",
+           [](const PyFormula& f) { return std::hash<std::string>{}(logic::ToString(f.f)); })
       .def("to_spin", [](const PyFormula& f) { return logic::ToString(f.f, logic::Syntax::kSpin); })
       .def("to_unicode",
            [](const PyFormula& f) { return logic::ToString(f.f, logic::Syntax::kUnicode); })
-      .def_property_readonly("aps", [](const PyFormula& f) { return f.aps; },
-                             "the atomic propositions, sorted")
+      .def_property_readonly(
+          "aps", [](const PyFormula& f) { return f.aps; }, "the atomic propositions, sorted")
       .def(
           "evaluate",
           [](const PyFormula& f, const std::string& word) {
@@ -448,7 +454,8 @@ PYBIND11_MODULE(_rtlplan, m) {
       });
 
   py::class_<PyPlanner>(m, "Planner", "The reactive task planner of a spec.")
-      .def("tick", &PyPlanner::Tick, py::arg("observations"), py::arg("complete").noconvert() = true,
+      .def("tick", &PyPlanner::Tick, py::arg("observations"),
+           py::arg("complete").noconvert() = true,
            "one 200 Hz tick: observations is {name: bool} for every observation of the spec; "
            "complete says whether a running reach has finished")
       .def("explain", &PyPlanner::Explain, "the last decision's reason, state set and plan")
@@ -456,7 +463,8 @@ PYBIND11_MODULE(_rtlplan, m) {
 
   py::class_<PyCheck>(m, "CheckReport", "The static deadlock analysis and the grammar (6).")
       .def_readonly("holds", &PyCheck::holds, "no schedule of observations deadlocks the planner")
-      .def_readonly("verdict", &PyCheck::verdict, "'holds', 'deadlock', 'unsatisfiable' or 'too large'")
+      .def_readonly("verdict", &PyCheck::verdict,
+                    "'holds', 'deadlock', 'unsatisfiable' or 'too large'")
       .def_readonly("message", &PyCheck::message)
       .def_readonly("witness", &PyCheck::witness, "observations tick by tick to the deadlock")
       .def_readonly("grammar", &PyCheck::grammar, "per conjunct: in the fragment, and why not")
@@ -491,15 +499,19 @@ PYBIND11_MODULE(_rtlplan, m) {
                                for (const auto& b : s.spec->behaviours) out.push_back(b.name);
                                return out;
                              })
-      .def_property_readonly("formula",
-                             [](const PySpec& s) { return ParseFormula(logic::ToString(s.spec->formula)); })
-      .def_property_readonly("automaton", [](PySpec& s) { return s.Config().automaton; },
-                             "the planner's state-based automaton")
+      .def_property_readonly(
+          "formula", [](const PySpec& s) { return ParseFormula(logic::ToString(s.spec->formula)); })
+      .def_property_readonly(
+          "automaton", [](PySpec& s) { return s.Config().automaton; },
+          "the planner's state-based automaton")
       .def("check", &Check, "the static deadlock analysis (rtlplan check)")
-      .def("planner", [](PySpec& s) {
-        s.Config();  // built once, shared by the planners
-        return std::make_unique<PyPlanner>(s);
-      }, "a new task planner for the spec");
+      .def(
+          "planner",
+          [](PySpec& s) {
+            s.Config();  // built once, shared by the planners
+            return std::make_unique<PyPlanner>(s);
+          },
+          "a new task planner for the spec");
 
   BindRuns(m);
   BindLearning(m);

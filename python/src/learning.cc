@@ -52,8 +52,10 @@ std::vector<ds::Demonstration> FromArray(const py::handle& obj, const std::strin
   const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
   if (!a) RaiseMessage(name + ": expected an array of numbers");
   if (a.ndim() != 2 || (a.shape(1) != 4 && a.shape(1) != 8))
-    RaiseMessage(name + ": expected an array of shape (N, 4) (t, x, y, z) or (N, 8) (with qw, "
-                        "qx, qy, qz), got shape " + ShapeText(a));
+    RaiseMessage(name +
+                 ": expected an array of shape (N, 4) (t, x, y, z) or (N, 8) (with qw, "
+                 "qx, qy, qz), got shape " +
+                 ShapeText(a));
   const auto n = static_cast<std::size_t>(a.shape(0));
   const auto cols = static_cast<std::size_t>(a.shape(1));
   if (n > ds::kMaxDemoRows)
@@ -122,8 +124,7 @@ std::vector<ds::Demonstration> Demos(const py::object& demos, int samples,
     const auto seq = demos.cast<py::sequence>();
     if (py::len(seq) == 0) RaiseMessage("demos: no demonstrations to learn from");
     if (py::len(seq) > 10000) RaiseMessage("demos: at most 10000 demonstrations");
-    for (std::size_t i = 0; i < py::len(seq); ++i)
-      add(seq[i], "demos[" + std::to_string(i) + "]");
+    for (std::size_t i = 0; i < py::len(seq); ++i) add(seq[i], "demos[" + std::to_string(i) + "]");
   } else {
     RaiseMessage("demos: expected arrays of shape (N, 4), file paths, or a list of them");
   }
@@ -181,8 +182,8 @@ PyModel Learn(const py::object& demos, const std::string& method, int samples, i
     for (const std::string& w : m.warnings) message += "\n  " + w;
     RaiseMessage(message);
   }
-  return PyModel{m.method,  std::move(m.motion), std::move(m.report), std::move(m.training_json),
-                 m.seconds, std::move(m.warnings), m.bad_fit, std::move(m.notes)};
+  return PyModel{m.method,  std::move(m.motion),   std::move(m.report), std::move(m.training_json),
+                 m.seconds, std::move(m.warnings), m.bad_fit,           std::move(m.notes)};
 }
 
 learn::LearnOptions Limits(double max_rmse, double max_period_error, int look_ahead = 0) {
@@ -230,13 +231,18 @@ PyModel Import(const py::object& weights, const py::object& demo, int index, int
   }
   if (!r->ok()) Raise(r->diagnostics(), "", true);
   learn::LearnedModel m = std::move(*r).value();
-  return PyModel{m.method,  std::move(m.motion), std::move(m.report), std::move(m.training_json),
-                 m.seconds, std::move(m.warnings), m.bad_fit};
+  return PyModel{m.method,
+                 std::move(m.motion),
+                 std::move(m.report),
+                 std::move(m.training_json),
+                 m.seconds,
+                 std::move(m.warnings),
+                 m.bad_fit};
 }
 
 py::dict EvaluateAgainst(const PyModel& model, const py::object& demos,
-                         const std::optional<std::vector<int>>& demo, int samples,
-                         double max_rmse, double max_period_error) {
+                         const std::optional<std::vector<int>>& demo, int samples, double max_rmse,
+                         double max_period_error) {
   if (samples < 2 || samples > ds::kMaxDemoSamples)
     RaiseMessage("samples must lie in [2, " + std::to_string(ds::kMaxDemoSamples) + "]");
   const learn::LearnOptions o = Limits(max_rmse, max_period_error);
@@ -297,7 +303,8 @@ py::object Report(const PyModel& m, auto field) {
 }  // namespace
 
 void BindLearning(py::module_& m) {
-  py::class_<PyModel>(m, "Model", "A nominal motion learned from demonstrations, or read from files.")
+  py::class_<PyModel>(m, "Model",
+                      "A nominal motion learned from demonstrations, or read from files.")
       .def_readonly("method", &PyModel::method, "'fourier' or 'node'")
       .def_property_readonly(
           "rmse",
@@ -308,12 +315,16 @@ void BindLearning(py::module_& m) {
             });
           },
           "m, mean over the demos of the one-period rollout's RMSE (None when read from files)")
-      .def_property_readonly(
-          "rmse_per_demo",
-          [](const PyModel& p) { return Report(p, [](const learn::MotionReport& r) { return r.rmse; }); })
+      .def_property_readonly("rmse_per_demo",
+                             [](const PyModel& p) {
+                               return Report(p,
+                                             [](const learn::MotionReport& r) { return r.rmse; });
+                             })
       .def_property_readonly(
           "period",
-          [](const PyModel& p) { return Report(p, [](const learn::MotionReport& r) { return r.period; }); },
+          [](const PyModel& p) {
+            return Report(p, [](const learn::MotionReport& r) { return r.period; });
+          },
           "s, of the rolled-out cycle (0 when none was found)")
       .def_property_readonly(
           "path_distance",
@@ -339,7 +350,8 @@ void BindLearning(py::module_& m) {
           },
           "what the sidecar records of the training")
       .def(
-          "velocity", [](const PyModel& p, const py::object& x) {
+          "velocity",
+          [](const PyModel& p, const py::object& x) {
             const Vec3 v = p.motion->Velocity(Point(x, "x"));
             return std::vector<double>{v.x(), v.y(), v.z()};
           },
@@ -394,7 +406,8 @@ void BindLearning(py::module_& m) {
         py::arg("stroke") = "auto",
         "learn a periodic motion from demos: arrays (N, 4) of t, x, y, z, or files (.csv, .npy, "
         ".txt), or a list of them; method defaults to 'fourier' here (no training, no libtorch), "
-        "where rtlplan learn defaults to 'node'; demo=[k, ...] keeps those of each file; strict=True raises on "
+        "where rtlplan learn defaults to 'node'; demo=[k, ...] keeps those of each file; "
+        "strict=True raises on "
         "a bad fit (RMSE over max_rmse m, period off by more than max_period_error, or a pushed "
         "start diverging); stroke='auto' | 'there-and-back' | 'loop' says how an open stroke is "
         "learned; the GIL is released while it learns");
@@ -411,8 +424,8 @@ void BindLearning(py::module_& m) {
         Result<ds::MotionModel> r = ds::LoadMotionModel(PathArg(path));
         if (!r.ok()) Raise(r.diagnostics(), "", true);
         ds::MotionModel mm = std::move(r).value();
-        return PyModel{mm.method, std::move(mm.motion), std::nullopt, mm.training_json, 0, {},
-                       false, {}};
+        return PyModel{
+            mm.method, std::move(mm.motion), std::nullopt, mm.training_json, 0, {}, false, {}};
       },
       py::arg("path"), "a model written by rtlplan learn or Model.save");
 }

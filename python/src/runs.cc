@@ -153,8 +153,8 @@ bool IsNumpyBoolScalar(const py::handle& v) {
 // A numpy real scalar (float64, int32, ...): taken like a float; complex ones are not.
 bool IsNumpyReal(const py::handle& v) {
   const std::string_view type = Py_TYPE(v.ptr())->tp_name;
-  return type.starts_with("numpy.") &&
-         (type.find("float") != std::string_view::npos || type.find("int") != std::string_view::npos);
+  return type.starts_with("numpy.") && (type.find("float") != std::string_view::npos ||
+                                        type.find("int") != std::string_view::npos);
 }
 
 class DictEventFields final : public runtime::EventFields {
@@ -194,8 +194,7 @@ class DictEventFields final : public runtime::EventFields {
                                              double hi) override {
     const py::object v = d_[py::str(key)];
     const std::string what = "must be a list of " + std::to_string(size) + " numbers";
-    if (py::isinstance<py::str>(v) || !py::isinstance<py::sequence>(v) ||
-        py::len(v) != size) {
+    if (py::isinstance<py::str>(v) || !py::isinstance<py::sequence>(v) || py::len(v) != size) {
       Error(key, Range(key, lo, hi, what));
       return std::nullopt;
     }
@@ -235,8 +234,8 @@ class DictEventFields final : public runtime::EventFields {
 
  private:
   static bool AsNumber(const py::handle v, double& out) {
-    if (py::isinstance<py::bool_>(v) || !(PyFloat_Check(v.ptr()) || PyLong_Check(v.ptr()) ||
-                                          IsNumpyReal(v)))
+    if (py::isinstance<py::bool_>(v) ||
+        !(PyFloat_Check(v.ptr()) || PyLong_Check(v.ptr()) || IsNumpyReal(v)))
       return false;
     const double x = PyFloat_AsDouble(v.ptr());
     if (x == -1.0 && PyErr_Occurred()) {
@@ -247,8 +246,8 @@ class DictEventFields final : public runtime::EventFields {
     return std::isfinite(x);
   }
   static std::string Range(const std::string& key, double lo, double hi, const std::string& what) {
-    return "'" + key + "' " + what + " in [" + py::repr(py::float_(lo)).cast<std::string>() +
-           ", " + py::repr(py::float_(hi)).cast<std::string>() + "]";
+    return "'" + key + "' " + what + " in [" + py::repr(py::float_(lo)).cast<std::string>() + ", " +
+           py::repr(py::float_(hi)).cast<std::string>() + "]";
   }
 
   const py::dict& d_;
@@ -433,10 +432,12 @@ void BindRuns(py::module_& m) {
             return out;
           },
           "{name: {'holds': bool, 'detail': figures}} in the order the report prints them")
-      .def_property_readonly("all_hold", [](const PyRun& r) { return r.r->all_hold(); },
-                             "every verdict holds (rtlplan run's exit status 0)")
-      .def_property_readonly("satisfied", [](const PyRun& r) { return r.r->satisfied(); },
-                             "the spec holds on the run's word and its planned continuation")
+      .def_property_readonly(
+          "all_hold", [](const PyRun& r) { return r.r->all_hold(); },
+          "every verdict holds (rtlplan run's exit status 0)")
+      .def_property_readonly(
+          "satisfied", [](const PyRun& r) { return r.r->satisfied(); },
+          "the spec holds on the run's word and its planned continuation")
       .def_property_readonly("duration", [](const PyRun& r) { return r.r->duration; })
       .def_property_readonly("plant", [](const PyRun& r) { return r.r->plant; })
       .def_property_readonly("behaviours", [](const PyRun& r) { return r.r->behaviours; })
@@ -488,25 +489,28 @@ void BindRuns(py::module_& m) {
           "events",
           [](const PyRun& r) {
             py::list out;
-            for (const sim::WorldEvent& e : r.r->events) out.append(JsonValue(runtime::EventJson(e)));
+            for (const sim::WorldEvent& e : r.r->events)
+              out.append(JsonValue(runtime::EventJson(e)));
             return out;
           },
           "the world's events as applied, in the scenario files' vocabulary")
       .def_property_readonly("min_barrier", [](const PyRun& r) { return r.r->min_barrier; })
       .def_property_readonly("wall_seconds", [](const PyRun& r) { return r.r->wall_seconds; })
       .def_property_readonly(
-          "tick_us", [](const PyRun& r) { return py::make_tuple(r.r->tick_p50_us, r.r->tick_p99_us); },
+          "tick_us",
+          [](const PyRun& r) { return py::make_tuple(r.r->tick_p50_us, r.r->tick_p99_us); },
           "controller compute per 1 ms tick: (median, p99), µs")
-      .def_property_readonly("log", [](const PyRun& r) { return Log(r.r->log); },
-                             "numpy structured array, one row per 10 ms, one field per column")
+      .def_property_readonly(
+          "log", [](const PyRun& r) { return Log(r.r->log); },
+          "numpy structured array, one row per 10 ms, one field per column")
       .def("__bool__", [](const PyRun& r) { return r.r->all_hold(); })
       .def("__repr__", [](const PyRun& r) {
-        return "<rtlplan.RunResult " + r.r->scenario_name + ": " +
-               std::to_string(r.r->duration) + " s, " +
-               (r.r->all_hold() ? "every verdict holds" : "some verdicts FAIL") + ">";
+        return "<rtlplan.RunResult " + r.r->scenario_name + ": " + std::to_string(r.r->duration) +
+               " s, " + (r.r->all_hold() ? "every verdict holds" : "some verdicts FAIL") + ">";
       });
 
-  py::class_<PyScenario>(m, "Scenario", "A closed-loop scenario file: spec, scene, motions, events.")
+  py::class_<PyScenario>(m, "Scenario",
+                         "A closed-loop scenario file: spec, scene, motions, events.")
       .def_static(
           "load",
           [](const py::object& path) {
@@ -525,7 +529,8 @@ void BindRuns(py::module_& m) {
           "events",
           [](const PyScenario& s) {
             py::list out;
-            for (const sim::WorldEvent& e : s.s.events) out.append(JsonValue(runtime::EventJson(e)));
+            for (const sim::WorldEvent& e : s.s.events)
+              out.append(JsonValue(runtime::EventJson(e)));
             return out;
           },
           "scripted and random events, sorted by time")

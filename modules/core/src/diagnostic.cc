@@ -102,9 +102,9 @@ namespace {
 
 // What follows the first kMaxRendered diagnostics: how many more there were.
 std::string More(std::size_t total) {
-  return total > kMaxRendered ? "(and " + std::to_string(total - kMaxRendered) +
-                                    " more diagnostics, not shown)\n"
-                              : std::string();
+  return total > kMaxRendered
+             ? "(and " + std::to_string(total - kMaxRendered) + " more diagnostics, not shown)\n"
+             : std::string();
 }
 
 }  // namespace

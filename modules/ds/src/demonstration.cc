@@ -86,10 +86,12 @@ Demos Finish(std::vector<Demonstration> demos, const DemoOptions& options) {
   std::vector<Diagnostic> problems;
   for (const Demonstration& d : demos) {
     double length = 0;
-    for (std::size_t i = 1; i < d.position.size(); ++i) length += (d.position[i] - d.position[i - 1]).norm();
+    for (std::size_t i = 1; i < d.position.size(); ++i)
+      length += (d.position[i] - d.position[i - 1]).norm();
     if (!(d.duration > 1e-3) || !std::isfinite(d.duration)) {
-      problems.push_back(Error(d.source, 0, 0, "the demonstration lasts no time (" +
-                                                   std::to_string(d.duration) + " s)"));
+      problems.push_back(
+          Error(d.source, 0, 0,
+                "the demonstration lasts no time (" + std::to_string(d.duration) + " s)"));
     } else if (!(length >= 1e-3)) {
       problems.push_back(Error(d.source, 0, 0,
                                "the demonstration does not move (its path is " +
@@ -365,11 +367,11 @@ Result<std::vector<Demonstration>> FromSamples(std::span<const double> t,
                                      " samples: use 2 to " + std::to_string(kMaxDemoSamples))});
   }
   if (position.size() != t.size() || (!orientation.empty() && orientation.size() != t.size()))
-    return Demos::Failure({Error(source, 0, 0,
-                                 "the times, positions and orientations differ in length (" +
-                                     std::to_string(t.size()) + ", " +
-                                     std::to_string(position.size()) + ", " +
-                                     std::to_string(orientation.size()) + ")")});
+    return Demos::Failure(
+        {Error(source, 0, 0,
+               "the times, positions and orientations differ in length (" +
+                   std::to_string(t.size()) + ", " + std::to_string(position.size()) + ", " +
+                   std::to_string(orientation.size()) + ")")});
   if (t.size() < 2 || t.size() > kMaxDemoRows)
     return Demos::Failure({Error(source, 0, 0,
                                  "a demonstration has 2 to " + std::to_string(kMaxDemoRows) +
@@ -386,9 +388,9 @@ Result<std::vector<Demonstration>> FromSamples(std::span<const double> t,
       continue;
     }
     if (!times.empty() && !(t[i] > times.back())) {
-      errors.push_back(Error(source, 0, 0,
-                             row + ": time must increase: " + Number(t[i]) + " after " +
-                                 Number(times.back())));
+      errors.push_back(
+          Error(source, 0, 0,
+                row + ": time must increase: " + Number(t[i]) + " after " + Number(times.back())));
       continue;
     }
     if (!orientation.empty()) {

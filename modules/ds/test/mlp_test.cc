@@ -92,7 +92,8 @@ TEST(Mlp, ArraysRoundTripAndBadArraysAreRefused) {
   chain[2].shape = {64, 32};
   chain[2].data.resize(64 * 32);
   expect_error(chain, "does not match the previous layer");
-  RTLPLAN_EXPECT_THROW_MESSAGE(Mlp(std::vector<Mlp::Layer>{}), std::invalid_argument, "condition '!layers_.empty()' failed");
+  RTLPLAN_EXPECT_THROW_MESSAGE(Mlp(std::vector<Mlp::Layer>{}), std::invalid_argument,
+                               "condition '!layers_.empty()' failed");
 }
 
 }  // namespace

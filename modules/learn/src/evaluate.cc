@@ -60,8 +60,9 @@ double PhaseShift(const ds::Demonstration& a, const ds::Demonstration& b, int gr
   // A closed period sampled at phase j/grid (the last sample repeats the first).
   auto at = [grid](const ds::Demonstration& d, int j) -> const Vec3& {
     const std::size_t n = d.position.size() - 1;
-    const auto i = static_cast<std::size_t>(std::lround(static_cast<double>(j % grid) /
-                                                        grid * static_cast<double>(n))) % n;
+    const auto i = static_cast<std::size_t>(
+                       std::lround(static_cast<double>(j % grid) / grid * static_cast<double>(n))) %
+                   n;
     return d.position[i];
   };
   int best_shift = 0;

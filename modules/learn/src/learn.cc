@@ -5,8 +5,8 @@
 #include <cmath>
 #include <exception>
 #include <iomanip>
-#include <numbers>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <sstream>
 
 #include "rtlplan/core/diagnostic.h"
@@ -58,7 +58,8 @@ std::vector<std::string> CheckLearnOptions(const LearnOptions& o) {
   if (!Within(o.look_ahead, 0, 10000)) out.push_back(Range("look_ahead", o.look_ahead, 0, 10000));
   if (!Within(o.iterations, 0, 1000000))
     out.push_back(Range("iterations", o.iterations, 0, 1000000));
-  if (!Within(o.max_seconds, 0.0, 1e7)) out.push_back(Range("max_seconds", o.max_seconds, 0.0, 1e7));
+  if (!Within(o.max_seconds, 0.0, 1e7))
+    out.push_back(Range("max_seconds", o.max_seconds, 0.0, 1e7));
   if (!Within(o.batch, 1, 100000)) out.push_back(Range("batch", o.batch, 1, 100000));
   if (!Within(o.push_sigma, 0.0, 1.0)) out.push_back(Range("push_sigma", o.push_sigma, 0.0, 1.0));
   if (o.stroke != "auto" && o.stroke != "there-and-back" && o.stroke != "loop")
@@ -105,8 +106,7 @@ bool OpenStroke(const ds::Demonstration& d, double* gap_out, double* length_out)
   double length = 0;
   for (std::size_t i = 1; i < d.position.size(); ++i)
     length += (d.position[i] - d.position[i - 1]).norm();
-  const double gap =
-      d.position.empty() ? 0.0 : (d.position.back() - d.position.front()).norm();
+  const double gap = d.position.empty() ? 0.0 : (d.position.back() - d.position.front()).norm();
   if (gap_out) *gap_out = gap;
   if (length_out) *length_out = length;
   return gap > 0.02 && gap > 0.2 * length;
@@ -183,9 +183,9 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
       list += (list.empty() ? "" : ", ") + d.source;
     }
     if (!open.empty() && !closed.empty() && o.stroke != "loop")
-      return Result<LearnedModel>::Failure({Problem(
-          "some demos are open strokes (" + open + ") and some closed loops (" + closed +
-          "): learn them apart, or all as loops (stroke loop)")});
+      return Result<LearnedModel>::Failure(
+          {Problem("some demos are open strokes (" + open + ") and some closed loops (" + closed +
+                   "): learn them apart, or all as loops (stroke loop)")});
   }
   std::vector<std::string> notes;
   for (ds::Demonstration& d : demos) {
@@ -201,19 +201,22 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
                          ": learned as a closed loop, whose end jumps back to its start");
     } else if (o.stroke == "auto" || o.stroke == "there-and-back") {
       d = ThereAndBack(d, o.lift);
-      notes.push_back(what.str() + ": learned as the cycle there and back, lifted " + [&] {
-                        std::ostringstream t;
-                        t << o.lift * 100;
-                        return t.str();
-                      }() + " cm on the way back (period " +
-                      [&] {
-                        std::ostringstream t;
-                        t.setf(std::ios::fixed);
-                        t.precision(2);
-                        t << d.duration;
-                        return t.str();
-                      }() +
-                      " s); the report judges that cycle");
+      notes.push_back(
+          what.str() + ": learned as the cycle there and back, lifted " +
+          [&] {
+            std::ostringstream t;
+            t << o.lift * 100;
+            return t.str();
+          }() +
+          " cm on the way back (period " +
+          [&] {
+            std::ostringstream t;
+            t.setf(std::ios::fixed);
+            t.precision(2);
+            t << d.duration;
+            return t.str();
+          }() +
+          " s); the report judges that cycle");
     }
   }
   std::vector<Diagnostic> problems;
@@ -223,8 +226,8 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
     if (d.position.size() != demos.front().position.size()) {
       problems.push_back(Problem("the demonstrations differ in length (" +
                                  std::to_string(d.position.size()) + " samples in " + d.source +
-                                 ", " + std::to_string(demos.front().position.size()) +
-                                 " in " + demos.front().source + "): resample them alike"));
+                                 ", " + std::to_string(demos.front().position.size()) + " in " +
+                                 demos.front().source + "): resample them alike"));
       break;
     }
   }
@@ -346,9 +349,9 @@ Result<LearnedModel> ImportNode(const std::string& weights, const ds::Demonstrat
   m.report = EvaluateMotion(*m.motion, {demo});
   m.demos = {demo};
   if (!Finite(m.report))
-    return Result<LearnedModel>::Failure({Problem(
-        "the imported motion is not finite (its rollout gives NaN or infinity): are these "
-        "weights of a position model in metres?")});
+    return Result<LearnedModel>::Failure(
+        {Problem("the imported motion is not finite (its rollout gives NaN or infinity): are these "
+                 "weights of a position model in metres?")});
   m.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (std::string& w : FitProblems(m.report, o)) {
     m.bad_fit = true;

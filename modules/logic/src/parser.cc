@@ -74,7 +74,9 @@ bool IsNameChar(char c) {
 }
 bool IsAsciiLetter(char c) { return std::isalpha(static_cast<unsigned char>(c)) != 0; }
 // Letters a name may start with where an operand is expected: all but F, G, X.
-bool StartsName(char c) { return (IsAsciiLetter(c) || c == '_' || c == '.') && c != 'F' && c != 'G' && c != 'X'; }
+bool StartsName(char c) {
+  return (IsAsciiLetter(c) || c == '_' || c == '.') && c != 'F' && c != 'G' && c != 'X';
+}
 // Right after a proposition or ')': M, R, U, V, W cannot start one either.
 bool StartsNameAfterOperand(char c) {
   return StartsName(c) && c != 'M' && c != 'R' && c != 'U' && c != 'V' && c != 'W';
@@ -96,18 +98,21 @@ void LexText(std::string_view text, std::vector<Token>& tokens, std::vector<LexE
   };
   // Operators, longest spellings first where one is a prefix of another.
   static const Spelling kSpellings[] = {
-      {"<-->", Tok::kEquiv}, {"<->", Tok::kEquiv}, {"<=>", Tok::kEquiv}, {"\u2194", Tok::kEquiv},
-      {"\u21d4", Tok::kEquiv}, {"-->", Tok::kImplies}, {"->", Tok::kImplies},
-      {"=>", Tok::kImplies}, {"\u2192", Tok::kImplies}, {"\u27f6", Tok::kImplies},
-      {"\u21d2", Tok::kImplies}, {"\u27f9", Tok::kImplies}, {"&&", Tok::kAnd},
-      {"/\\", Tok::kAnd}, {"\u2227", Tok::kAnd}, {"\u2229", Tok::kAnd}, {"&", Tok::kAnd},
-      {"||", Tok::kOr}, {"\\/", Tok::kOr}, {"\u2228", Tok::kOr}, {"\u222a", Tok::kOr},
-      {"|", Tok::kOr}, {"+", Tok::kOr}, {"^", Tok::kXor}, {"\u2295", Tok::kXor},
-      {"[]", Tok::kG}, {"\u25a1", Tok::kG}, {"\u2b1c", Tok::kG}, {"\u25fb", Tok::kG},
-      {"<>", Tok::kF}, {"\u25c7", Tok::kF}, {"\u22c4", Tok::kF}, {"\u2662", Tok::kF},
-      {"()", Tok::kX}, {"\u25cb", Tok::kX}, {"\u25ef", Tok::kX}, {"!", Tok::kNot},
-      {"~", Tok::kNot}, {"\u00ac", Tok::kNot}, {"\u22a4", Tok::kTrue}, {"\u22a5", Tok::kFalse},
-      {"(", Tok::kLParen}, {")", Tok::kRParen},
+      {"<-->", Tok::kEquiv},     {"<->", Tok::kEquiv},      {"<=>", Tok::kEquiv},
+      {"\u2194", Tok::kEquiv},   {"\u21d4", Tok::kEquiv},   {"-->", Tok::kImplies},
+      {"->", Tok::kImplies},     {"=>", Tok::kImplies},     {"\u2192", Tok::kImplies},
+      {"\u27f6", Tok::kImplies}, {"\u21d2", Tok::kImplies}, {"\u27f9", Tok::kImplies},
+      {"&&", Tok::kAnd},         {"/\\", Tok::kAnd},        {"\u2227", Tok::kAnd},
+      {"\u2229", Tok::kAnd},     {"&", Tok::kAnd},          {"||", Tok::kOr},
+      {"\\/", Tok::kOr},         {"\u2228", Tok::kOr},      {"\u222a", Tok::kOr},
+      {"|", Tok::kOr},           {"+", Tok::kOr},           {"^", Tok::kXor},
+      {"\u2295", Tok::kXor},     {"[]", Tok::kG},           {"\u25a1", Tok::kG},
+      {"\u2b1c", Tok::kG},       {"\u25fb", Tok::kG},       {"<>", Tok::kF},
+      {"\u25c7", Tok::kF},       {"\u22c4", Tok::kF},       {"\u2662", Tok::kF},
+      {"()", Tok::kX},           {"\u25cb", Tok::kX},       {"\u25ef", Tok::kX},
+      {"!", Tok::kNot},          {"~", Tok::kNot},          {"\u00ac", Tok::kNot},
+      {"\u22a4", Tok::kTrue},    {"\u22a5", Tok::kFalse},   {"(", Tok::kLParen},
+      {")", Tok::kRParen},
   };
   std::size_t i = 0;
   const std::size_t n = text.size();
@@ -208,15 +213,30 @@ void LexText(std::string_view text, std::vector<Token>& tokens, std::vector<LexE
       if (word == Tok::kError && c == '0') word = Tok::kFalse, word_len = 1;
       if (word == Tok::kError) {
         switch (c) {
-          case 'F': word = Tok::kF; break;
-          case 'G': word = Tok::kG; break;
-          case 'X': word = Tok::kX; break;
-          case 'U': word = Tok::kU; break;
+          case 'F':
+            word = Tok::kF;
+            break;
+          case 'G':
+            word = Tok::kG;
+            break;
+          case 'X':
+            word = Tok::kX;
+            break;
+          case 'U':
+            word = Tok::kU;
+            break;
           case 'R':
-          case 'V': word = Tok::kR; break;
-          case 'W': word = Tok::kW; break;
-          case 'M': word = Tok::kM; break;
-          default: break;
+          case 'V':
+            word = Tok::kR;
+            break;
+          case 'W':
+            word = Tok::kW;
+            break;
+          case 'M':
+            word = Tok::kM;
+            break;
+          default:
+            break;
         }
         if (word != Tok::kError) word_len = 1;
       }
@@ -230,7 +250,8 @@ void LexText(std::string_view text, std::vector<Token>& tokens, std::vector<LexE
         // X[...], F[...], G[...] (bounded operators) are not LTL.
         if (word_len == 1 && (c == 'X' || c == 'F' || c == 'G')) {
           std::size_t j = i + 1;
-          while (j < n && (text[j] == ' ' || text[j] == '\t' || text[j] == '\n' || text[j] == '\r')) ++j;
+          while (j < n && (text[j] == ' ' || text[j] == '\t' || text[j] == '\n' || text[j] == '\r'))
+            ++j;
           if (j < n && text[j] == '[' && !(j + 1 < n && text[j + 1] == ']')) {
             error(i, j + 1 - i,
                   std::string("'") + c + "[...]' (bounded operators) is not supported; use LTL");
@@ -253,8 +274,9 @@ void LexText(std::string_view text, std::vector<Token>& tokens, std::vector<LexE
                   std::string(text.substr(i, j - i)) + "\"",
               true);
       } else {
-        error(i, j - i, "a proposition cannot start right after another operand here: '" +
-                            std::string(text.substr(i, j - i)) + "'");
+        error(i, j - i,
+              "a proposition cannot start right after another operand here: '" +
+                  std::string(text.substr(i, j - i)) + "'");
       }
       i = j;
       continue;
@@ -281,10 +303,10 @@ void LexText(std::string_view text, std::vector<Token>& tokens, std::vector<LexE
       message = "unexpected '-'; did you mean '->'?";
     } else if (c == '<') {
       message = "unexpected '<'; did you mean '<->' or '<>'?";
-    } else if (c == '{' || c == '}' || c == '[' || c == ']' || c == ';' || c == ':' ||
-               c == '*' || c == '#') {
-      message = std::string("unexpected '") + c +
-                "' (SERE and PSL operators are not supported; use LTL)";
+    } else if (c == '{' || c == '}' || c == '[' || c == ']' || c == ';' || c == ':' || c == '*' ||
+               c == '#') {
+      message =
+          std::string("unexpected '") + c + "' (SERE and PSL operators are not supported; use LTL)";
     } else if (static_cast<unsigned char>(c) >= 0x80) {
       while (i + len < n && (static_cast<unsigned char>(text[i + len]) & 0xC0) == 0x80) ++len;
       message = "unexpected non-ASCII character; quote propositions with such names";

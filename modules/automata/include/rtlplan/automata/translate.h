@@ -30,11 +30,11 @@
 namespace rtlplan::automata {
 
 struct TranslateOptions {
-  bool state_based = true;            ///< state-based Büchi (the planner's input) or TGBA
-  bool simplify = true;               ///< run logic::Simplify first
-  bool simulation = true;             ///< simulation-based reductions
-  bool wdba = true;                   ///< minimal weak deterministic automaton for obligations
-  bool try_variants = true;           ///< try several degeneralization orders, keep the smallest
+  bool state_based = true;   ///< state-based Büchi (the planner's input) or TGBA
+  bool simplify = true;      ///< run logic::Simplify first
+  bool simulation = true;    ///< simulation-based reductions
+  bool wdba = true;          ///< minimal weak deterministic automaton for obligations
+  bool try_variants = true;  ///< try several degeneralization orders, keep the smallest
   /// Refuse larger tableaux: every formula of the benchmark sets needs fewer, and a
   /// tableau this large takes a few seconds (200,000 took minutes and gigabytes).
   std::uint32_t max_states = 20000;

@@ -30,8 +30,8 @@ struct LearnOptions {
   // both: the target look-ahead L of the reference, 0 to 10,000 samples
   int look_ahead = 0;
   // node
-  int iterations = 0;        ///< 0: the recipe's (node_trainer.h); at most 1,000,000
-  double max_seconds = 0;    ///< stop training early after this long (0: no limit)
+  int iterations = 0;          ///< 0: the recipe's (node_trainer.h); at most 1,000,000
+  double max_seconds = 0;      ///< stop training early after this long (0: no limit)
   std::function<bool()> stop;  ///< node: asked after every iteration; true stops early
   std::uint64_t seed = 0;
   int batch = 200;           ///< 1 to 100,000
@@ -109,8 +109,7 @@ std::vector<std::pair<std::size_t, std::size_t>> DuplicateDemos(
 std::vector<std::string> CheckLearnOptions(const LearnOptions& options);
 
 /// Learns a periodic motion from demos resampled to a common length.
-Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& demos,
-                           const LearnOptions& options,
+Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& demos, const LearnOptions& options,
                            const std::function<void(const NodeProgress&)>& progress = {});
 
 }  // namespace rtlplan::learn
