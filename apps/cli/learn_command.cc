@@ -308,6 +308,17 @@ int RunDemos(const DemosOptions& o, Streams& s) {
   return 0;
 }
 
+// --max-rmse and --max-period-error: what a good fit is (learn::FitProblems).
+void AddFitLimits(CLI::App* c, double& max_rmse_mm, double& max_period_percent) {
+  c->add_option("--max-rmse", max_rmse_mm, "a good fit's one-period RMSE, at most, mm")
+      ->capture_default_str()
+      ->check(FiniteIn(1e-3, 1000));
+  c->add_option("--max-period-error", max_period_percent,
+                "a good fit's period error, at most, % of the demos'")
+      ->capture_default_str()
+      ->check(FiniteIn(1e-4, 100));
+}
+
 }  // namespace
 
 void AddLearnCommands(CLI::App& app, Runner& runner) {
@@ -347,14 +358,7 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
   learn->add_flag("--strict", o->strict,
                   "a bad fit (see --max-rmse, --max-period-error, diverging pushed starts) "
                   "writes nothing and exits 4");
-  learn->add_option("--max-rmse", o->max_rmse_mm, "a good fit's one-period RMSE, at most, mm")
-      ->capture_default_str()
-      ->check(FiniteIn(1e-3, 1000));
-  learn
-      ->add_option("--max-period-error", o->max_period_percent,
-                   "a good fit's period error, at most, % of the demos'")
-      ->capture_default_str()
-      ->check(FiniteIn(1e-4, 100));
+  AddFitLimits(learn, o->max_rmse_mm, o->max_period_percent);
   learn
       ->add_option("--iterations", o->iterations,
                    "node: total iterations (default: the recipe's 1500)")
@@ -397,13 +401,7 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
         ->capture_default_str()
         ->check(CLI::Range(2, ds::kMaxDemoSamples));
     c->add_flag("--strict", m->strict, "a bad fit exits 4 (import: and writes nothing)");
-    c->add_option("--max-rmse", m->max_rmse_mm, "a good fit's one-period RMSE, at most, mm")
-        ->capture_default_str()
-        ->check(FiniteIn(1e-3, 1000));
-    c->add_option("--max-period-error", m->max_period_percent,
-                  "a good fit's period error, at most, % of the demos'")
-        ->capture_default_str()
-        ->check(FiniteIn(1e-4, 100));
+    AddFitLimits(c, m->max_rmse_mm, m->max_period_percent);
   };
   CLI::App* import = model->add_subcommand(
       "import", "write the sidecar for Neural-ODE weights trained elsewhere (an authors' .eqx)");

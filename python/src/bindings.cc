@@ -33,11 +33,29 @@ py::object& ErrorType() {
   return type;
 }
 
+namespace {
+
+// Sets rtlplan.Error as the pending Python error: the message, the place (None where
+// unknown) and every diagnostic's own message.
+void SetError(const std::string& message, const Diagnostic* place,
+              const std::vector<std::string>& messages) {
+  py::object e = ErrorType()(Text(message));
+  e.attr("source") = place ? py::object(Text(place->source)) : py::object(py::none());
+  e.attr("line") = place && place->location.line > 0 ? py::cast(place->location.line) : py::none();
+  e.attr("column") =
+      place && place->location.column > 0 ? py::cast(place->location.column) : py::none();
+  py::list all;
+  for (const std::string& m : messages) all.append(Text(m));
+  e.attr("diagnostics") = all;
+  PyErr_SetObject(ErrorType().ptr(), e.ptr());
+}
+
+}  // namespace
+
 // Raises rtlplan.Error with the rendered diagnostics and the first error's place.
 [[noreturn]] void Raise(const std::vector<Diagnostic>& diagnostics, std::string_view text,
                         bool from_files) {
   const std::string message = from_files ? RenderFromFiles(diagnostics) : Render(diagnostics, text);
-  py::object e = ErrorType()(Text(message));
   const Diagnostic* first = nullptr;
   for (const Diagnostic& d : diagnostics) {
     if (d.severity == Severity::kError) {
@@ -45,27 +63,23 @@ py::object& ErrorType() {
       break;
     }
   }
-  e.attr("source") = first ? py::object(Text(first->source)) : py::object(py::none());
-  e.attr("line") = first && first->location.line > 0 ? py::cast(first->location.line) : py::none();
-  e.attr("column") =
-      first && first->location.column > 0 ? py::cast(first->location.column) : py::none();
-  py::list messages;
-  for (const Diagnostic& d : diagnostics) messages.append(Text(d.message));
-  e.attr("diagnostics") = messages;
-  PyErr_SetObject(ErrorType().ptr(), e.ptr());
+  std::vector<std::string> messages;
+  for (const Diagnostic& d : diagnostics) messages.push_back(d.message);
+  SetError(message, first, messages);
   throw py::error_already_set();
 }
 
 [[noreturn]] void RaiseMessage(const std::string& message) {
-  py::object e = ErrorType()(Text(message));
-  e.attr("source") = py::none();
-  e.attr("line") = py::none();
-  e.attr("column") = py::none();
-  py::list messages;
-  messages.append(Text(message));
-  e.attr("diagnostics") = messages;
-  PyErr_SetObject(ErrorType().ptr(), e.ptr());
+  SetError(message, nullptr, {message});
   throw py::error_already_set();
+}
+
+std::optional<bool> AsBool(const py::handle& value) {
+  if (value.ptr() == Py_True) return true;
+  if (value.ptr() == Py_False) return false;
+  const std::string_view type = Py_TYPE(value.ptr())->tp_name;  // numpy's bool scalar
+  if (type == "numpy.bool_" || type == "numpy.bool") return PyObject_IsTrue(value.ptr()) == 1;
+  return std::nullopt;
 }
 
 py::str Text(std::string_view bytes) {
@@ -167,12 +181,6 @@ PySpec SpecFrom(Result<spec::Spec> r, std::string_view text, bool from_files) {
   return PySpec{std::make_shared<const spec::Spec>(std::move(r).value()), nullptr};
 }
 
-// numpy's bool scalar (what a comparison of arrays gives), taken like bool.
-bool IsNumpyBool(const py::handle& value) {
-  const std::string_view type = Py_TYPE(value.ptr())->tp_name;
-  return type == "numpy.bool_" || type == "numpy.bool";
-}
-
 // {name: bool} for every observation of the spec, as the planner's valuation: each
 // observation exactly once (str subclasses could otherwise name one twice).
 task::Valuation Observations(const spec::Spec& s, const py::dict& obs) {
@@ -197,12 +205,9 @@ task::Valuation Observations(const spec::Spec& s, const py::dict& obs) {
     const task::Valuation bit = task::Valuation{1} << i;
     if (seen & bit) RaiseMessage("observation '" + std::string(name) + "' is given twice");
     seen |= bit;
-    if (value.ptr() == Py_True ||
-        (value.ptr() != Py_False && IsNumpyBool(value) && PyObject_IsTrue(value.ptr()) == 1)) {
-      v |= bit;
-    } else if (value.ptr() != Py_False && !IsNumpyBool(value)) {
-      RaiseMessage("observation '" + std::string(name) + "' must be True or False");
-    }
+    const std::optional<bool> b = AsBool(value);
+    if (!b) RaiseMessage("observation '" + std::string(name) + "' must be True or False");
+    if (*b) v |= bit;
   }
   for (std::size_t i = 0; i < s.observations.size(); ++i) {
     if (!((seen >> i) & 1u))
@@ -364,14 +369,7 @@ PYBIND11_MODULE(_rtlplan, m) {
     } catch (const std::bad_alloc&) {
       PyErr_SetString(PyExc_MemoryError, "out of memory");
     } catch (const std::exception& e) {
-      py::object err = ErrorType()(Text(e.what()));
-      err.attr("source") = py::none();
-      err.attr("line") = py::none();
-      err.attr("column") = py::none();
-      py::list messages;
-      messages.append(Text(e.what()));
-      err.attr("diagnostics") = messages;
-      PyErr_SetObject(ErrorType().ptr(), err.ptr());
+      SetError(e.what(), nullptr, {e.what()});
     }
   });
 
@@ -421,7 +419,12 @@ PYBIND11_MODULE(_rtlplan, m) {
       .def_property_readonly("aps", &automata::Automaton::aps)
       .def_property_readonly("initial", &automata::Automaton::initial)
       .def("to_hoa", [](const automata::Automaton& a) { return automata::ToHoa(a); })
-      .def("to_dot", [](const automata::Automaton& a) { return automata::ToDot(a); })
+      .def(
+          "to_dot",
+          [](const automata::Automaton& a, const std::string& title) {
+            return automata::ToDot(a, title);
+          },
+          py::arg("title") = "", "Graphviz DOT; title names the graph")
       .def("accepts", &Accepts, py::arg("word"),
            "whether the automaton accepts the lasso word 'u; cycle{v}'")
       .def("__repr__", [](const automata::Automaton& a) {

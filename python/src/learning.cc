@@ -33,6 +33,21 @@ struct PyModel {
   std::vector<std::string> notes;  // how the demos were taken (an open stroke there and back)
 };
 
+double MeanRmse(const learn::MotionReport& r) {
+  return std::accumulate(r.rmse.begin(), r.rmse.end(), 0.0) /
+         static_cast<double>(std::max<std::size_t>(1, r.rmse.size()));
+}
+
+void CheckSamples(int samples) {
+  if (samples < 2 || samples > ds::kMaxDemoSamples)
+    RaiseMessage("samples must lie in [2, " + std::to_string(ds::kMaxDemoSamples) + "]");
+}
+
+PyModel FromLearned(learn::LearnedModel m) {
+  return PyModel{m.method,  std::move(m.motion),   std::move(m.report), std::move(m.training_json),
+                 m.seconds, std::move(m.warnings), m.bad_fit,           std::move(m.notes)};
+}
+
 std::string ShapeText(const py::array& a) {
   std::string s = "(";
   for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
@@ -135,8 +150,7 @@ PyModel Learn(const py::object& demos, const std::string& method, int samples, i
               double gain, int look_ahead, int iterations, double max_seconds, std::int64_t seed,
               int batch, double push_sigma, const std::optional<std::vector<int>>& demo,
               bool strict, double max_rmse, double max_period_error, const std::string& stroke) {
-  if (samples < 2 || samples > ds::kMaxDemoSamples)
-    RaiseMessage("samples must lie in [2, " + std::to_string(ds::kMaxDemoSamples) + "]");
+  CheckSamples(samples);
   if (seed < 0) RaiseMessage("seed must be >= 0");
   learn::LearnOptions o;
   o.method = method;
@@ -182,8 +196,7 @@ PyModel Learn(const py::object& demos, const std::string& method, int samples, i
     for (const std::string& w : m.warnings) message += "\n  " + w;
     RaiseMessage(message);
   }
-  return PyModel{m.method,  std::move(m.motion),   std::move(m.report), std::move(m.training_json),
-                 m.seconds, std::move(m.warnings), m.bad_fit,           std::move(m.notes)};
+  return FromLearned(std::move(m));
 }
 
 learn::LearnOptions Limits(double max_rmse, double max_period_error, int look_ahead = 0) {
@@ -201,8 +214,7 @@ py::dict ReportDict(const learn::MotionReport& r, const std::vector<std::string>
                     bool bad_fit) {
   py::dict d;
   d["rmse_per_demo"] = r.rmse;
-  d["rmse"] = std::accumulate(r.rmse.begin(), r.rmse.end(), 0.0) /
-              static_cast<double>(std::max<std::size_t>(1, r.rmse.size()));
+  d["rmse"] = MeanRmse(r);
   d["path_distance"] = std::pair{r.path_distance_mean, r.path_distance_max};
   d["diverged"] = r.diverged;
   d["period"] = r.period;
@@ -214,8 +226,7 @@ py::dict ReportDict(const learn::MotionReport& r, const std::vector<std::string>
 
 PyModel Import(const py::object& weights, const py::object& demo, int index, int samples,
                int look_ahead, double max_rmse, double max_period_error) {
-  if (samples < 2 || samples > ds::kMaxDemoSamples)
-    RaiseMessage("samples must lie in [2, " + std::to_string(ds::kMaxDemoSamples) + "]");
+  CheckSamples(samples);
   const learn::LearnOptions o = Limits(max_rmse, max_period_error, look_ahead);
   std::vector<std::string> files;
   if (!IsPath(demo) && index != 0)
@@ -230,21 +241,13 @@ PyModel Import(const py::object& weights, const py::object& demo, int index, int
     r.emplace(learn::ImportNode(path, d.front(), o));
   }
   if (!r->ok()) Raise(r->diagnostics(), "", true);
-  learn::LearnedModel m = std::move(*r).value();
-  return PyModel{m.method,
-                 std::move(m.motion),
-                 std::move(m.report),
-                 std::move(m.training_json),
-                 m.seconds,
-                 std::move(m.warnings),
-                 m.bad_fit};
+  return FromLearned(std::move(*r).value());
 }
 
 py::dict EvaluateAgainst(const PyModel& model, const py::object& demos,
                          const std::optional<std::vector<int>>& demo, int samples, double max_rmse,
                          double max_period_error) {
-  if (samples < 2 || samples > ds::kMaxDemoSamples)
-    RaiseMessage("samples must lie in [2, " + std::to_string(ds::kMaxDemoSamples) + "]");
+  CheckSamples(samples);
   const learn::LearnOptions o = Limits(max_rmse, max_period_error);
   std::vector<std::string> files;
   const std::vector<ds::Demonstration> d =
@@ -276,21 +279,18 @@ py::array_t<double> Rollout(const PyModel& m, const py::object& x0, double secon
     RaiseMessage("seconds must lie in (0, 3600]");
   const auto steps = static_cast<long>(std::ceil(seconds / dt - 1e-9));
   if (steps > 1000000) RaiseMessage("at most 1,000,000 steps: use a larger dt");
-  py::array_t<double> out({static_cast<py::ssize_t>(steps + 1), py::ssize_t{4}});
-  double* row = out.mutable_data();
+  std::vector<Vec3> path;
   {
     py::gil_scoped_release release;
     const ds::NominalMotion& f = *m.motion;
-    Vec3 x = start;
-    for (long i = 0; i <= steps; ++i) {
-      row[4 * i] = static_cast<double>(i) * dt;
-      row[4 * i + 1] = x.x();
-      row[4 * i + 2] = x.y();
-      row[4 * i + 3] = x.z();
-      const Vec3 k1 = f.Velocity(x), k2 = f.Velocity(x + 0.5 * dt * k1),
-                 k3 = f.Velocity(x + 0.5 * dt * k2), k4 = f.Velocity(x + dt * k3);
-      x += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-    }
+    path = ds::Rollout([&f](const Vec3& x) { return f.Velocity(x); }, start, dt,
+                       static_cast<int>(steps));
+  }
+  py::array_t<double> out({static_cast<py::ssize_t>(path.size()), py::ssize_t{4}});
+  double* row = out.mutable_data();
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    row[4 * i] = static_cast<double>(i) * dt;
+    for (int a = 0; a < 3; ++a) row[4 * i + 1 + static_cast<std::size_t>(a)] = path[i][a];
   }
   return out;
 }
@@ -309,10 +309,7 @@ void BindLearning(py::module_& m) {
       .def_property_readonly(
           "rmse",
           [](const PyModel& p) {
-            return Report(p, [](const learn::MotionReport& r) {
-              return std::accumulate(r.rmse.begin(), r.rmse.end(), 0.0) /
-                     static_cast<double>(std::max<std::size_t>(1, r.rmse.size()));
-            });
+            return Report(p, [](const learn::MotionReport& r) { return MeanRmse(r); });
           },
           "m, mean over the demos of the one-period rollout's RMSE (None when read from files)")
       .def_property_readonly("rmse_per_demo",
@@ -391,9 +388,7 @@ void BindLearning(py::module_& m) {
       .def("__repr__", [](const PyModel& p) {
         std::string s = "<rtlplan.Model " + p.method;
         if (p.report && !p.report->rmse.empty()) {
-          const double e = std::accumulate(p.report->rmse.begin(), p.report->rmse.end(), 0.0) /
-                           static_cast<double>(p.report->rmse.size());
-          s += ", rmse " + std::to_string(e * 1e3) + " mm";
+          s += ", rmse " + std::to_string(MeanRmse(*p.report) * 1e3) + " mm";
         }
         return s + ">";
       });

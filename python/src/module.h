@@ -4,6 +4,7 @@
 #include <pybind11/pybind11.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -32,6 +33,9 @@ py::object& ErrorType();
 py::str Text(std::string_view bytes);
 /// A str's UTF-8; rtlplan.Error naming `what` when it cannot be encoded (lone surrogates).
 std::string Utf8(const py::handle& s, const std::string& what);
+/// True, False or a numpy bool as a bool; nullopt for anything else (1, 0.0, "yes").
+std::optional<bool> AsBool(const py::handle& value);
+
 /// A path argument (str, bytes or os.PathLike) as the file system's bytes; rtlplan.Error
 /// when it is empty, holds a NUL byte, or is not a path.
 std::string PathArg(const py::handle& path, const std::string& what = "path");

@@ -144,12 +144,6 @@ PyRun RunScenario(const PyScenario& sc, const std::optional<std::string>& plant,
 
 // An event's fields in a Python dict, in the scenario files' vocabulary; the first
 // mistake is kept.
-// numpy's bool scalar.
-bool IsNumpyBoolScalar(const py::handle& v) {
-  const std::string_view type = Py_TYPE(v.ptr())->tp_name;
-  return type == "numpy.bool_" || type == "numpy.bool";
-}
-
 // A numpy real scalar (float64, int32, ...): taken like a float; complex ones are not.
 bool IsNumpyReal(const py::handle& v) {
   const std::string_view type = Py_TYPE(v.ptr())->tp_name;
@@ -287,14 +281,10 @@ class PySession {
 
   void Observe(const std::string& name, const py::object& value) {
     // The value as the planner takes them: True, False (numpy's too), or None.
-    int v = -1;
-    if (value.ptr() == Py_True || value.ptr() == Py_False) {
-      v = value.ptr() == Py_True ? 1 : 0;
-    } else if (IsNumpyBoolScalar(value)) {
-      v = PyObject_IsTrue(value.ptr()) == 1 ? 1 : 0;
-    } else if (!value.is_none()) {
+    const std::optional<bool> b = AsBool(value);
+    if (!b && !value.is_none())
       RaiseMessage("observe: the value of '" + name + "' must be True, False or None");
-    }
+    const int v = b ? (*b ? 1 : 0) : -1;
     const int i = runner_->spec().ObservationIndex(name);  // the spec never changes
     if (i < 0) RaiseMessage("'" + name + "' is not an observation of the spec");
     runtime::LiveCommand c;
