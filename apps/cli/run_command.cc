@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "inputs.h"
 #include "rtlplan/core/diagnostic.h"
+#include "rtlplan/dashboard/recording.h"
 #include "rtlplan/runtime/report.h"
 #include "rtlplan/runtime/runner.h"
 #include "rtlplan/runtime/scenario.h"
@@ -39,11 +40,14 @@ int RunScenario(const RunCliOptions& o, Streams& s) {
   auto runner = runtime::Runner::Create(sc);
   s.err << RenderFromFiles(runner.diagnostics());
   if (!runner.ok()) return 2;
-  const runtime::RunResult r = runner.value()->Run();
+  // A JSON Lines log is the dashboard's recording (replayable with serve --replay):
+  // written while the run goes, one frame per log period.
+  const bool record = !o.log.empty() && o.format == "jsonl";
+  const runtime::RunResult r = record ? dashboard::RecordRun(*runner.value(), o.log)
+                                      : runner.value()->Run();
   s.out << runtime::Summary(r);
   if (!o.log.empty()) {
-    runtime::WriteLog(
-        r, o.log, o.format == "jsonl" ? runtime::LogFormat::kJsonLines : runtime::LogFormat::kCsv);
+    if (!record) runtime::WriteLog(r, o.log);
     s.out << "log: " << o.log << "\n";
   }
   const std::string dir =
@@ -65,7 +69,8 @@ void AddRunCommand(CLI::App& app, Runner& runner) {
       ->required()
       ->check(CLI::ExistingFile);
   run->add_option("--log", o->log, "write the log here");
-  run->add_option("--format", o->format, "log format: csv or jsonl")
+  run->add_option("--format", o->format,
+                  "log format: csv, or jsonl (a recording the dashboard replays: serve --replay)")
       ->check(CLI::IsMember({"csv", "jsonl"}))
       ->capture_default_str();
   run->add_option("--report", o->report, "report folder (default rtlplan-runs/<scenario>)");

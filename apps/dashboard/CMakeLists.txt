@@ -7,25 +7,30 @@ find_program(NPM_EXECUTABLE npm REQUIRED)
 
 set(web_src ${CMAKE_CURRENT_SOURCE_DIR}/web)
 set(web_out ${CMAKE_CURRENT_BINARY_DIR}/web)
-set(web_files index.html app.js style.css)
-set(web_outputs ${web_out}/three.module.js ${web_out}/three.core.js)
-foreach(f ${web_files})
-  list(APPEND web_outputs ${web_out}/${f})
-endforeach()
+# The packages, from the lockfile (again only when it changes), then the page's modules
+# bundled by esbuild into app.js and app.css (three.js, uPlot and elkjs inside).
+set(npm_stamp ${CMAKE_CURRENT_BINARY_DIR}/npm-ci.stamp)
+add_custom_command(
+  OUTPUT ${npm_stamp}
+  COMMAND ${NPM_EXECUTABLE} ci --no-audit --no-fund --loglevel=error
+  COMMAND ${CMAKE_COMMAND} -E touch ${npm_stamp}
+  WORKING_DIRECTORY ${web_src}
+  DEPENDS ${web_src}/package.json ${web_src}/package-lock.json
+  COMMENT "Installing the dashboard's packages (npm ci)")
+file(GLOB web_modules CONFIGURE_DEPENDS ${web_src}/src/*.js)
+set(web_outputs ${web_out}/app.js ${web_out}/app.css ${web_out}/index.html ${web_out}/style.css)
 add_custom_command(
   OUTPUT ${web_outputs}
-  COMMAND ${NPM_EXECUTABLE} ci --no-audit --no-fund --loglevel=error
   COMMAND ${CMAKE_COMMAND} -E make_directory ${web_out}
-  COMMAND ${CMAKE_COMMAND} -E copy ${web_src}/node_modules/three/build/three.module.js
-          ${web_src}/node_modules/three/build/three.core.js ${web_out}/
-  COMMAND ${CMAKE_COMMAND} -E copy ${web_files} ${web_out}/
+  COMMAND ${web_src}/node_modules/.bin/esbuild src/main.js --bundle --format=esm --minify
+          --target=es2022 --legal-comments=eof --log-level=warning --outfile=${web_out}/app.js
+  COMMAND ${CMAKE_COMMAND} -E copy index.html style.css ${web_out}/
   WORKING_DIRECTORY ${web_src}
-  DEPENDS ${web_src}/package.json ${web_src}/package-lock.json ${web_src}/index.html ${web_src}/app.js
-          ${web_src}/style.css
-  COMMENT "Building the dashboard's page (npm ci)")
+  DEPENDS ${npm_stamp} ${web_modules} ${web_src}/index.html ${web_src}/style.css
+  COMMENT "Bundling the dashboard's page (esbuild)")
 add_custom_target(dashboard_web ALL DEPENDS ${web_outputs})
 
-add_library(rtlplan_dashboard STATIC src/dashboard.cc src/http_server.cc)
+add_library(rtlplan_dashboard STATIC src/dashboard.cc src/recording.cc src/http_server.cc)
 target_include_directories(rtlplan_dashboard PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(rtlplan_dashboard PRIVATE RTLPLAN_DASHBOARD_WEB_DIR="${web_out}")
 target_link_libraries(rtlplan_dashboard PUBLIC rtlplan::runtime
@@ -40,18 +45,26 @@ if(RTLPLAN_BUILD_TESTS)
   rtlplan_set_warnings(dashboard_tests)
   gtest_discover_tests(dashboard_tests PROPERTIES LABELS integration
                        ENVIRONMENT "RTLPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR}" DISCOVERY_MODE PRE_TEST)
+  find_program(NODE_EXECUTABLE node)
+  # The page's code: eslint, and unit tests of its pure functions (Node's test runner).
+  if(NODE_EXECUTABLE)
+    add_test(NAME dashboard.web_lint COMMAND ${web_src}/node_modules/.bin/eslint --max-warnings=0 .
+             WORKING_DIRECTORY ${web_src})
+    add_test(NAME dashboard.web_unit COMMAND ${NODE_EXECUTABLE} --test test/
+             WORKING_DIRECTORY ${web_src})
+    set_tests_properties(dashboard.web_lint dashboard.web_unit PROPERTIES LABELS unit TIMEOUT 120)
+  endif()
   # End to end in headless Chromium (Debian's chromium, driven by playwright-core).
   find_program(CHROMIUM_EXECUTABLE chromium)
-  find_program(NODE_EXECUTABLE node)
   if(CHROMIUM_EXECUTABLE AND NODE_EXECUTABLE)
-    add_test(NAME dashboard.e2e_stain_in_chromium
+    add_test(NAME dashboard.e2e_in_chromium
              COMMAND ${NODE_EXECUTABLE} ${web_src}/e2e.test.mjs $<TARGET_FILE:rtlplan>
-                     ${PROJECT_SOURCE_DIR}/examples/whiteboard.yaml ${CHROMIUM_EXECUTABLE}
-                     ${CMAKE_CURRENT_BINARY_DIR}/dashboard.png
+                     ${PROJECT_SOURCE_DIR}/examples ${CHROMIUM_EXECUTABLE}
+                     ${CMAKE_CURRENT_BINARY_DIR}/e2e
                      ${CMAKE_CURRENT_SOURCE_DIR}/test/data/hostile_names.yaml
              WORKING_DIRECTORY ${web_src})
     # Paced in real time: run alone, so that other tests do not load the machine meanwhile.
-    set_tests_properties(dashboard.e2e_stain_in_chromium PROPERTIES LABELS integration TIMEOUT 300
+    set_tests_properties(dashboard.e2e_in_chromium PROPERTIES LABELS integration TIMEOUT 300
                          RUN_SERIAL TRUE)
   else()
     message(STATUS "rtlplan: chromium or node missing, the dashboard's end-to-end test is not registered")

@@ -33,6 +33,12 @@ observations:
   left: {choice: side, is: left}
   stain: {dirty: board}
   at_stain: {near: stain, within: 0.05}   # near(x, stain), the reach's epsilon
+  # The same observations under the names of the authors' shipped automaton
+  # (examples/whiteboard/authors.yaml): w left, x right, y eraser held, z stain seen.
+  w: {choice: side, is: left}
+  x: {choice: side, is: right}
+  y: {holding: eraser}
+  z: {dirty: board}
 random:
   stain: {on: board, radius: [0.02, 0.03], inset: 0.02}   # what the wiping motion covers
   push: {force: [5, 20], up: [0, 5], duration: [0.2, 0.5]}  # below the eraser's drop force

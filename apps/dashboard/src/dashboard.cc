@@ -21,6 +21,7 @@
 #include "rtlplan/control/panda.h"
 #include "rtlplan/runtime/events.h"
 #include "rtlplan/sim/scene_world.h"
+#include "rtlplan/dashboard/recording.h"
 
 namespace rtlplan::dashboard {
 
@@ -38,9 +39,8 @@ constexpr WebFile kWebFiles[] = {
     {"/", "index.html", "text/html; charset=utf-8"},
     {"/index.html", "index.html", "text/html; charset=utf-8"},
     {"/app.js", "app.js", "text/javascript; charset=utf-8"},
+    {"/app.css", "app.css", "text/css; charset=utf-8"},
     {"/style.css", "style.css", "text/css; charset=utf-8"},
-    {"/three.module.js", "three.module.js", "text/javascript; charset=utf-8"},
-    {"/three.core.js", "three.core.js", "text/javascript; charset=utf-8"},
 };
 // Where index.html receives the server's token.
 constexpr const char* kTokenSlot = "<meta name=\"rtlplan-token\" content=\"\">";
@@ -71,51 +71,6 @@ bool IsHostName(const std::string& h) {
            c == ':' || c == '[' || c == ']';
   });
 }
-
-const char* StatusName(int s) {
-  switch (s) {
-    case 0:
-      return "ok";
-    case 1:
-      return "holding";
-    case 2:
-      return "deadlock";
-    default:
-      return "rejected";
-  }
-}
-
-const char* ShapeName(sim::WorldVisual::Shape s) {
-  switch (s) {
-    case sim::WorldVisual::Shape::kBox:
-      return "box";
-    case sim::WorldVisual::Shape::kDisc:
-      return "disc";
-    case sim::WorldVisual::Shape::kCylinder:
-      return "cylinder";
-    case sim::WorldVisual::Shape::kCapsule:
-      return "capsule";
-    case sim::WorldVisual::Shape::kPatch:
-      return "patch";
-    default:
-      return "sphere";
-  }
-}
-
-const char* RoleName(sim::WorldVisual::Role r) {
-  switch (r) {
-    case sim::WorldVisual::Role::kBody:
-      return "body";
-    case sim::WorldVisual::Role::kStain:
-      return "stain";
-    case sim::WorldVisual::Role::kHoldable:
-      return "holdable";
-    default:
-      return "person";
-  }
-}
-
-Json Vec(const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
 
 // A number in [lo, hi] from j[key]; false (and a message) otherwise.
 bool Number(const Json& j, const char* key, double lo, double hi, double& out, std::string& why,
@@ -226,10 +181,10 @@ std::string CheckServeOptions(const ServeOptions& o) {
 }
 
 struct Dashboard::Impl {
-  std::unique_ptr<runtime::Runner> runner;
+  std::unique_ptr<runtime::Runner> runner;  // live; null in a replay
+  std::vector<Recording> runs;              // a replay's recordings
   ServeOptions options;
   std::unique_ptr<sim::World> checker;     // validates events without touching the loop's world
-  std::unique_ptr<task::Planner> planner;  // pure queries for the page (edges, plans)
   // The loop thread's session, and what it shares.
   std::unique_ptr<runtime::Session> session;
   std::mutex session_mutex;  // the pointer changes on reset; Push comes from HTTP threads
@@ -244,9 +199,10 @@ struct Dashboard::Impl {
   int bound_port = -1;
   std::string info_text;
 
+  std::atomic<std::uint64_t> frames_made{0};
+  std::atomic<double> frame_us_total{0.0};
+
   void Loop();
-  std::string MakeState(const runtime::Snapshot& s);
-  std::string MakeInfo();
 };
 
 Dashboard::Dashboard(std::unique_ptr<runtime::Runner> runner, const ServeOptions& options)
@@ -257,127 +213,29 @@ Dashboard::Dashboard(std::unique_ptr<runtime::Runner> runner, const ServeOptions
   impl_->options = options;
   impl_->speed = options.speed;
   impl_->checker = sim::MakeSceneWorld(impl_->runner->scenario().scene);
-  impl_->planner = std::make_unique<task::Planner>(impl_->runner->planner_config());
-  impl_->info_text = impl_->MakeInfo();
+  impl_->info_text = "{\"mode\":\"live\"," + InfoJson(*impl_->runner).substr(1);
+  if (impl_->options.web_dir.empty()) impl_->options.web_dir = DefaultWebDir();
+}
+
+Dashboard::Dashboard(std::vector<Recording> runs, const ServeOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  if (const std::string problem = CheckServeOptions(options); !problem.empty())
+    throw std::invalid_argument("Dashboard: " + problem);
+  if (runs.empty() || runs.size() > kMaxReplayRuns)
+    throw std::invalid_argument("Dashboard: a replay shows 1 to " + std::to_string(kMaxReplayRuns) +
+                                " recordings");
+  impl_->options = options;
+  Json info;
+  info["mode"] = "replay";
+  info["runs"] = Json::array();
+  for (const Recording& r : runs)
+    info["runs"].push_back({{"path", r.path}, {"frames", r.frames}, {"duration", r.duration}});
+  impl_->info_text = info.dump(-1, ' ', false, Json::error_handler_t::replace);
+  impl_->runs = std::move(runs);
   if (impl_->options.web_dir.empty()) impl_->options.web_dir = DefaultWebDir();
 }
 
 Dashboard::~Dashboard() { Stop(); }
-
-std::string Dashboard::Impl::MakeInfo() {
-  const spec::Spec& sp = runner->spec();
-  const automata::Automaton& a = runner->planner_config().automaton;
-  Json j;
-  const sim::Scene& scene = runner->scenario().scene;
-  j["scenario"] = runner->scenario().name;
-  j["world"] = scene.name;
-  j["plant"] = runner->scenario().plant;
-  // The scene, for the page's controls: what can be clicked, dropped, chosen, ...
-  Json sc;
-  sc["bodies"] = Json::array();
-  for (const sim::Body& b : scene.bodies) {
-    sc["bodies"].push_back({{"name", b.name},
-                            {"contact", b.contact},
-                            {"wipeable", b.wipeable.has_value()},
-                            {"obstacle", b.obstacle.has_value()}});
-  }
-  auto names = [](const auto& things) {
-    Json list = Json::array();
-    for (const auto& t : things) list.push_back(t.name);
-    return list;
-  };
-  sc["holdables"] = names(scene.holdables);
-  sc["timers"] = names(scene.timers);
-  sc["flags"] = names(scene.flags);
-  sc["people"] = names(scene.people);
-  sc["choices"] = Json::array();
-  for (const sim::Choice& c : scene.choices) sc["choices"].push_back({{"name", c.name}, {"options", c.options}});
-  j["scene"] = sc;
-  j["formula"] = sp.formula_text;
-  for (const auto& o : sp.observations)
-    j["observations"].push_back({{"name", o.name}, {"description", o.description}});
-  for (const auto& b : sp.behaviours)
-    j["behaviours"].push_back({{"name", b.name}, {"kind", b.durative() ? "reach" : "motion"}});
-  Json aut;
-  aut["states"] = a.num_states();
-  aut["initial"] = a.initial();
-  for (std::uint32_t s = 0; s < a.num_states(); ++s) {
-    aut["accepting"].push_back(a.is_accepting(s));
-    for (const auto& e : a.out(s))
-      aut["edges"].push_back(
-          {{"from", s}, {"to", e.dst}, {"label", automata::LabelToString(e.label, a.aps())}});
-  }
-  j["automaton"] = aut;
-  return j.dump();
-}
-
-std::string Dashboard::Impl::MakeState(const runtime::Snapshot& s) {
-  const spec::Spec& sp = runner->spec();
-  Json j;
-  j["t"] = s.t;
-  j["behaviour"] =
-      s.behaviour < 0 ? "hold" : sp.behaviours[static_cast<std::size_t>(s.behaviour)].name;
-  j["state"] = s.state;
-  j["next_state"] = s.next_state;
-  j["distance"] = s.distance;
-  j["state_set"] = s.state_set;
-  j["status"] = StatusName(s.plan_status);
-  for (std::size_t i = 0; i < sp.observations.size(); ++i) {
-    j["sigma"][sp.observations[i].name] = ((s.sigma_u >> i) & 1) != 0;
-    if ((s.override_mask >> i) & 1)
-      j["overrides"][sp.observations[i].name] = ((s.sigma_u >> i) & 1) != 0;
-  }
-  if (!j.contains("overrides")) j["overrides"] = Json::object();
-  j["x"] = Vec(s.x);
-  j["target"] = Vec(s.target);
-  // The arm as joint positions along the chain, and the tool.
-  const control::PandaModel panda(0.12);
-  Json joints = Json::array();
-  for (int i = 0; i <= 8; ++i) joints.push_back(Vec(panda.Frame(s.q, i).translation()));
-  joints.push_back(Vec(s.x));
-  j["joints"] = joints;
-  j["barrier"] = std::isfinite(s.barrier) ? s.barrier : 1.0;
-  j["stl_barrier"] = s.stl_barrier;
-  j["V"] = s.lyapunov;
-  j["eta"] = s.eta;
-  j["speed"] = s.speed;
-  j["force"] = s.contact_force;
-  Json vis = Json::array();
-  for (int i = 0; i < s.visuals; ++i) {
-    const sim::WorldVisual& v = s.visual[static_cast<std::size_t>(i)];
-    vis.push_back({{"shape", ShapeName(v.shape)},
-                   {"role", RoleName(v.role)},
-                   {"held", v.held},
-                   {"name", v.name},
-                   {"p", Vec(v.position)},
-                   {"s", Vec(v.size)},
-                   {"axis", Vec(v.axis)},
-                   {"c", {v.rgba[0], v.rgba[1], v.rgba[2], v.rgba[3]}}});
-  }
-  j["visuals"] = vis;
-  // The plan from the committed state under σu (the lasso the planner follows: its
-  // own walk, the same as `Explain`'s), and the edges enabled.
-  Json plan = Json::array({s.state});
-  std::size_t loop_start = 0;
-  if (s.plan_status == static_cast<int>(task::PlanStatus::kOk) ||
-      s.plan_status == static_cast<int>(task::PlanStatus::kHolding)) {
-    const task::PlanWalk walk = planner->Walk(s.sigma_u, s.state, s.behaviour);
-    for (const task::PlanStep& step : walk.steps) plan.push_back(step.next_state);
-    loop_start = walk.loop_start;
-  }
-  j["plan"] = plan;
-  j["plan_loop_start"] = loop_start;
-  Json enabled = Json::array();
-  const automata::Automaton& a = runner->planner_config().automaton;
-  for (std::uint32_t st = 0; st < a.num_states(); ++st)
-    for (std::uint32_t e = 0; e < a.out(st).size(); ++e)
-      if (planner->EdgeOptions(s.sigma_u, st, e) != 0) enabled.push_back({st, a.out(st)[e].dst});
-  j["enabled"] = enabled;
-  j["paused"] = paused.load();
-  j["speed_factor"] = speed.load();
-  j["finished"] = session && session->finished();
-  return j.dump();
-}
 
 void Dashboard::Impl::Loop() {
   using Clock = std::chrono::steady_clock;
@@ -387,6 +245,7 @@ void Dashboard::Impl::Loop() {
     std::lock_guard<std::mutex> lock(session_mutex);
     session = runner->Start(run);
   }
+  auto frames = std::make_unique<FrameMaker>(*runner);
   auto wall = Clock::now();
   double sim_at_wall = 0.0;
   auto next_frame = Clock::now();
@@ -395,6 +254,7 @@ void Dashboard::Impl::Loop() {
       std::lock_guard<std::mutex> lock(session_mutex);
       session.reset();
       session = runner->Start(run);
+      frames = std::make_unique<FrameMaker>(*runner);
       wall = Clock::now();
       sim_at_wall = 0.0;
     }
@@ -404,6 +264,7 @@ void Dashboard::Impl::Loop() {
       double budget = step_budget.exchange(0.0);
       while (budget > 0 && !session->finished()) {
         session->Tick();
+        frames->AfterTick(*session);
         budget -= 1e-3;
       }
       wall = now;
@@ -415,6 +276,7 @@ void Dashboard::Impl::Loop() {
       int ticks = 0;
       while (session->time() < target && !session->finished() && ticks < 2000) {
         session->Tick();
+        frames->AfterTick(*session);
         ++ticks;
       }
       if (ticks == 2000) {  // fell behind: do not try to catch up forever
@@ -425,7 +287,17 @@ void Dashboard::Impl::Loop() {
     if (now >= next_frame) {
       next_frame = now + std::chrono::duration_cast<Clock::duration>(
                              std::chrono::duration<double>(1.0 / options.frame_rate));
-      std::string text = MakeState(session->Look());
+      const auto made = Clock::now();
+      Json extra;
+      extra["paused"] = paused.load();
+      extra["speed_factor"] = speed.load();
+      extra["finished"] = session->finished();
+      extra["loop"] = {{"ticks", static_cast<std::uint64_t>(std::llround(session->time() * 1e3))},
+                       {"frame_us", frames_made ? frame_us_total.load() / frames_made.load() : 0.0}};
+      std::string text = frames->Frame(*session, true, extra.dump());
+      frame_us_total = frame_us_total.load() +
+                       std::chrono::duration<double, std::micro>(Clock::now() - made).count();
+      ++frames_made;
       {
         std::lock_guard<std::mutex> lock(state_mutex);
         state_text = std::move(text);
@@ -439,6 +311,7 @@ void Dashboard::Impl::Loop() {
 
 CommandReply Dashboard::Command(const std::string& body) {
   Impl& m = *impl_;
+  if (!m.runner) return Reply(409, "this is a replay of recorded runs: it takes no commands");
   if (body.size() > kMaxCommandBytes)
     return Reply(413, "a command is at most " + std::to_string(kMaxCommandBytes) + " bytes");
   Json j;
@@ -544,6 +417,20 @@ bool Dashboard::Start(std::string* error) {
     s.AddFile(f.path, std::move(body), f.mime);
   }
   s.AddJson("/api/info", [this] { return Info(); });
+  if (!m.runner) {
+    // A replay: the recordings, checked when they were read, and nothing to command.
+    for (std::size_t i = 0; i < m.runs.size(); ++i) {
+      const std::string* json = &m.runs[i].json;
+      s.AddJson("/api/recording/" + std::to_string(i), [json] { return *json; });
+    }
+    s.AddCommand("/api/command", [this](const std::string& body) {
+      const CommandReply r = Command(body);
+      return detail::HttpReply{r.status, r.message};
+    });
+    if (!s.Start(error)) return false;
+    m.bound_port = s.port();
+    return true;
+  }
   s.AddCommand("/api/command", [this](const std::string& body) {
     CommandReply r;
     try {

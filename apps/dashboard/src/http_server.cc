@@ -285,8 +285,17 @@ class ConnectionStream final : public httplib::Stream {
 class Router final : public httplib::Server {
  public:
   bool ProcessOne(httplib::Stream& stream, bool last, bool& closed) {
-    // No partial content: a long Range list would multiply a file in memory.
-    return process_request(stream, last, closed, [](httplib::Request& req) { req.ranges.clear(); });
+    // No partial content: a long Range list would multiply a file in memory. gzip,
+    // never brotli: httplib compresses at brotli's quality 11, 3.5 s for the page's
+    // 2 MB bundle and 11 s for a 60 s recording, where gzip takes tens of ms.
+    return process_request(stream, last, closed, [](httplib::Request& req) {
+      req.ranges.clear();
+      const auto it = req.headers.find("Accept-Encoding");
+      if (it == req.headers.end()) return;
+      const bool gzip = it->second.find("gzip") != std::string::npos;
+      req.headers.erase("Accept-Encoding");
+      if (gzip) req.headers.emplace("Accept-Encoding", "gzip");
+    });
   }
 };
 

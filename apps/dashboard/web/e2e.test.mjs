@@ -1,20 +1,35 @@
-// End to end in headless Chromium: serve the whiteboard scenario, load the page,
-// click the board to add a stain, and watch the robot reach it, wipe it, and go
-// back to the nominal wiping; the 3-D view must be rendered (not blank). The page
-// runs under the server's Content-Security-Policy without a violation, and a page
-// of another origin in the same browser cannot drive the loop. Then, served a spec
-// whose behaviour is named like markup, the page shows the name as text.
-//   node e2e.test.mjs RTLPLAN SCENARIO CHROMIUM SCREENSHOT [HOSTILE_NAMES_SCENARIO]
-import { spawn } from 'node:child_process';
+// End to end in headless Chromium (Debian's chromium, driven by playwright-core).
+//   node e2e.test.mjs RTLPLAN EXAMPLES CHROMIUM OUT_DIR HOSTILE_NAMES_SCENARIO
+// 1. Live, the whiteboard: the page loads under the server's Content-Security-Policy
+//    without a violation; the plots have time and unit axes and grow; a click on the
+//    board drops a stain, and the robot reaches it, wipes it and goes back to wiping;
+//    clicking that switch (in the log, and on the timeline) shows the planner's
+//    reason and the STL reach's margin; a page of another origin cannot drive the loop.
+// 2. Live, the authors' 45-state whiteboard automaton: laid out with no two states
+//    and no two state labels overlapping, the committed state and the consistent
+//    state set marked as the frame says, the restriction to σu hiding the others.
+// 3. Replay: a recorded run, the slider moved to a time: the time, the behaviour, the
+//    3-D view's tool, the automaton's state and set and the plots' legends show that
+//    time's frame, read here from the log itself. Compare: two logs side by side,
+//    each showing its own frame at the slider's time.
+// 4. A spec whose names look like markup: shown as text, no element made of them.
+// Prints the page's size and its first paint; writes screenshots to OUT_DIR.
+import { spawn, spawnSync } from 'node:child_process';
 import { createServer } from 'node:http';
+import { readFileSync, mkdirSync } from 'node:fs';
+import { join } from 'node:path';
 import { chromium } from 'playwright-core';
+import { overlappingPairs } from './src/model.js';
 
-const [rtlplan, scenario, browserPath, screenshot, hostileNames] = process.argv.slice(2);
+const [rtlplan, examples, browserPath, outDir, hostileNames] = process.argv.slice(2);
+mkdirSync(outDir, { recursive: true });
 const fail = (why) => { console.error(`e2e: FAILED: ${why}`); process.exitCode = 1; };
+const check = (ok, why) => { if (!ok) fail(why); return ok; };
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
-// A server for `file`, on a free port it reports.
-async function serve(file) {
-  const child = spawn(rtlplan, ['serve', file, '--port', '0', '--speed', '2'], { stdio: ['ignore', 'pipe', 'inherit'] });
+// A server for `args`, on a free port it reports.
+async function serve(args) {
+  const child = spawn(rtlplan, ['serve', ...args, '--port', '0', '--speed', '2'], { stdio: ['ignore', 'pipe', 'inherit'] });
   const at = await new Promise((resolve, reject) => {
     let out = '';
     child.stdout.on('data', (d) => {
@@ -31,36 +46,81 @@ async function serve(file) {
 async function stop(child) {
   const stopped = new Promise((r) => child.on('exit', () => r(true)));
   child.kill('SIGTERM');
-  if (!await Promise.race([stopped, new Promise((r) => setTimeout(() => r(false), 5000))])) {
+  if (!await Promise.race([stopped, sleep(5000).then(() => false)])) {
     fail('rtlplan serve did not stop on SIGTERM');
     child.kill('SIGKILL');
   }
 }
-
-const { child: server, at: url } = await serve(scenario);
-console.log(`e2e: serving at ${url}`);
-
-const browser = await chromium.launch({
-  executablePath: browserPath,
-  args: ['--no-sandbox', '--disable-dev-shm-usage', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
-});
-try {
-  const page = await browser.newPage({ viewport: { width: 1400, height: 1000 } });
+async function open(browser, url) {
+  const page = await browser.newPage({ viewport: { width: 1500, height: 1300 } });
   page.on('pageerror', (e) => fail(`page error: ${e.message}`));
   page.on('console', (m) => { if (/Content.Security.Policy/i.test(m.text())) fail(`CSP violation: ${m.text()}`); });
   const served = await page.goto(url);
+  return { page, served };
+}
+// The frame of a recording at time t, as a reader of the file finds it: the last
+// frame at or before t, with the fields written only on change carried forward.
+function recordedFrame(path, t) {
+  const lines = readFileSync(path, 'utf8').split('\n').filter((l) => l.trim());
+  let at = null;
+  const carried = {};
+  for (const line of lines.slice(1)) {
+    const f = JSON.parse(line);
+    if (f.end || f.t > t) break;
+    for (const k of ['visuals', 'set', 'enabled']) if (k in f) carried[k] = f[k];
+    at = { ...f, ...carried };
+  }
+  return at;
+}
+
+const browser = await chromium.launch({
+  executablePath: browserPath,
+  args: ['--no-sandbox', '--disable-dev-shm-usage', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
+    '--disable-background-networking', '--disable-component-update', '--no-first-run'],
+});
+const servers = [];
+try {
+  // --- 1. Live: the whiteboard ---------------------------------------------------
+  const live = await serve([join(examples, 'whiteboard.yaml')]);
+  servers.push(live.child);
+  console.log(`e2e: serving at ${live.at}`);
+  const { page, served } = await open(browser, live.at);
   const csp = served.headers()['content-security-policy'] || '';
-  if (!csp.includes("script-src 'self'") || served.headers()['x-frame-options'] !== 'DENY') fail(`the page lacks its security headers (CSP: ${csp})`);
+  check(csp.includes("script-src 'self'") && served.headers()['x-frame-options'] === 'DENY', `the page lacks its security headers (CSP: ${csp})`);
   await page.waitForFunction(() => document.getElementById('connection').textContent === 'connected', null, { timeout: 120000 });
-  // Wait for the robot to wipe first (the scenario starts on the left half).
-  await page.waitForFunction(() => ['wleft', 'wright'].includes(document.getElementById('behaviour').textContent), null, { timeout: 120000 });
-  const before = await page.evaluate(() => document.getElementById('behaviour').textContent);
-  console.log(`e2e: wiping (${before})`);
-  // Click the board: a stain on the other side of the board from the tool.
-  const at = await page.evaluate(() => window.rtlplan.project(0.45, 0.3, 0.02));
+  await page.waitForFunction(() => window.rtlplan.frames > 5, null, { timeout: 60000 });
+  // The page's size and first paint, on this loaded page.
+  const load = await page.evaluate(() => {
+    const nav = performance.getEntriesByType('navigation')[0];
+    const files = performance.getEntriesByType('resource').filter((r) => !r.name.includes('/api/'));
+    const paint = performance.getEntriesByName('first-contentful-paint')[0];
+    const ready = performance.getEntriesByName('rtlplan-ready')[0];
+    return {
+      bytes: files.reduce((s, r) => s + r.decodedBodySize, nav.decodedBodySize),
+      transferred: files.reduce((s, r) => s + r.transferSize, nav.transferSize),
+      paint: paint ? paint.startTime : null,
+      ready: ready ? ready.startTime : null,
+    };
+  });
+  console.log(`e2e: page size ${(load.bytes / 1024).toFixed(0)} KiB (${(load.transferred / 1024).toFixed(0)} KiB transferred, gzip); first contentful paint ${load.paint?.toFixed(0)} ms, first frame drawn ${load.ready?.toFixed(0)} ms after navigation`);
+  check(load.paint != null, 'no first contentful paint was recorded');
+  // The plots: every chart with a time axis and a unit, and growing.
+  const plots0 = await page.evaluate(() => window.rtlplan.runs[0].plots.describe());
+  await sleep(1500);
+  const plots1 = await page.evaluate(() => window.rtlplan.runs[0].plots.describe());
+  for (const [i, p] of plots1.entries()) {
+    check(p.axes[0] === 'time (s)', `${p.id}: the x axis is not labelled in seconds (${p.axes[0]})`);
+    if (p.id === 'timeline') continue;
+    check(typeof p.axes[1] === 'string' && p.axes[1].length > 0, `${p.id}: the y axis has no unit`);
+    check(p.series.every((s) => /\(.+\)$/.test(s)), `${p.id}: a legend entry has no unit (${p.series})`);
+    check(p.last > plots0[i].last, `${p.id}: the plot did not update (${plots0[i].last} then ${p.last})`);
+  }
+  console.log(`e2e: ${plots1.length} charts with time and unit axes, updating (${plots1.map((p) => `${p.id}: ${p.points} points`).join(', ')})`);
+  // Wait for the robot to wipe (the scenario starts on the left half), then click the board.
+  await page.waitForFunction(() => ['wleft', 'wright'].includes(document.querySelector('.run .behaviour').textContent), null, { timeout: 120000 });
+  const at = await page.evaluate(() => window.rtlplan.runs[0].view.project(0.45, 0.3, 0.02));
   await page.mouse.click(at.x, at.y);
   console.log(`e2e: clicked the board at (${Math.round(at.x)}, ${Math.round(at.y)})`);
-  // Reach the stain, wipe it, go back to wiping.
   await page.waitForFunction(() => window.rtlplan.behaviours.includes('sp'), null, { timeout: 90000 });
   console.log('e2e: reaching the stain (sp)');
   await page.waitForFunction(() => window.rtlplan.behaviours.includes('wstain'), null, { timeout: 90000 });
@@ -71,8 +131,21 @@ try {
     return i >= 0 && b.slice(i + 1).some((x) => x === 'wleft' || x === 'wright');
   }, null, { timeout: 120000 });
   console.log('e2e: back to the nominal wiping');
-  // Another site's page (served here on another loopback port, so that the browser
-  // sends its requests) posts commands: the server refuses them, the loop runs on.
+  // The switch to the reach, explained: from the log, and from the timeline.
+  await sleep(500);
+  await page.locator('.run .log li.switch', { hasText: '→ sp' }).first().click();
+  const fromLog = await page.evaluate(() => window.rtlplan.runs[0].explain.textContent);
+  check(/reason: .*behaviour sp takes edge/.test(fromLog), `no planner's reason for the switch to sp: ${fromLog}`);
+  check(/state set: \{[0-9, ]+\}/.test(fromLog) && /matched cube: .*sp/.test(fromLog) && /observations true: .*stain/.test(fromLog), `the explanation lacks the state set, cube or σu: ${fromLog}`);
+  check(/STL reach: stain, .*met at [0-9.]+ s, margin [0-9.]+ s/.test(fromLog), `no STL margin in the explanation: ${fromLog}`);
+  const spAt = Number(fromLog.match(/t = ([0-9.]+) s: \S+ → sp/)[1]);
+  const point = await page.evaluate((t) => window.rtlplan.runs[0].plots.timelinePoint(t), spAt);
+  await page.evaluate(() => { window.rtlplan.runs[0].explain.textContent = ''; });
+  await page.mouse.click(point.x, point.y);
+  const fromTimeline = await page.evaluate(() => window.rtlplan.runs[0].explain.textContent);
+  check(fromTimeline.includes(`t = ${spAt.toFixed(2)} s`) && fromTimeline.includes('→ sp'), `a click on the timeline at ${spAt} s did not explain that switch: ${fromTimeline}`);
+  console.log(`e2e: the switch to sp at ${spAt} s explained (log and timeline): ${fromLog.split('\n')[0].slice(0, 160)}`);
+  // Another site's page posts commands: the server refuses them, the loop runs on.
   const site = createServer((req, res) => { res.writeHead(200, { 'Content-Type': 'text/html' }); res.end('<!doctype html><title>another site</title>'); });
   await new Promise((r) => site.listen(0, '127.0.0.1', r));
   const other = await browser.newPage();
@@ -84,48 +157,134 @@ try {
       fetch(`${target}api/command`, { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: pause }),
     ]);
     return results.map((r) => (r.status === 'fulfilled' ? `${r.value.type} response` : 'rejected')).join(', ');
-  }, url);
+  }, live.at);
   await other.close();
   site.close();
-  await new Promise((r) => setTimeout(r, 1000));
-  if (await page.evaluate(() => document.getElementById('pause').textContent) !== 'pause') fail('a page of another origin paused the loop');
+  await sleep(1000);
+  check(await page.evaluate(() => document.getElementById('pause').textContent) === 'pause', 'a page of another origin paused the loop');
   console.log(`e2e: commands from another origin had no effect (what that page saw: ${tried})`);
-  const colours = await page.evaluate(() => window.rtlplan.colours());
+  const colours = await page.evaluate(() => window.rtlplan.runs[0].view.colours());
   console.log(`e2e: the 3-D view shows ${colours} distinct colours`);
-  if (colours < 8) fail(`the 3-D view looks blank (${colours} colours)`);
-  const log = await page.evaluate(() => document.getElementById('log').children.length);
-  if (log < 3) fail('the event log is empty');
-  await page.screenshot({ path: screenshot });
-  console.log(`e2e: screenshot ${screenshot}`);
-  // A behaviour named "<img id=injected src=x>": in the labels as text, no element made of it.
+  check(colours >= 8, `the 3-D view looks blank (${colours} colours)`);
+  await page.evaluate(() => window.scrollTo(0, 0));
+  await page.screenshot({ path: join(outDir, 'live.png') });
+  await page.close();
+  await stop(live.child);
+
+  // --- 2. Live: the authors' 45-state automaton ----------------------------------
+  const authors = await serve([join(examples, 'whiteboard_authors.yaml')]);
+  servers.push(authors.child);
+  const { page: ap } = await open(browser, authors.at);
+  await ap.waitForFunction(() => window.rtlplan.frames > 30, null, { timeout: 120000 });
+  const laid = await ap.evaluate(() => {
+    const r = window.rtlplan.runs[0];
+    return { layout: r.automaton.layout(), frame: r.frame() };
+  });
+  check(laid.layout.states === 45, `the authors' automaton has ${laid.layout.states} states, not 45`);
+  check(overlappingPairs(laid.layout.boxes).length === 0, 'two states overlap in the layout');
+  const labelPairs = overlappingPairs(laid.layout.labels);
+  check(labelPairs.length === 0, `state labels overlap: ${JSON.stringify(labelPairs.slice(0, 5))}`);
+  check(laid.layout.committed === laid.frame.state, `the committed state drawn is ${laid.layout.committed}, the frame's ${laid.frame.state}`);
+  check(JSON.stringify(laid.layout.inSet) === JSON.stringify(laid.frame.set), `the state set drawn is ${laid.layout.inSet}, the frame's ${laid.frame.set}`);
+  check(laid.layout.planEdges.length > 0, 'no edge of the plan is drawn');
+  await ap.check('#restricted');
+  const restricted = await ap.evaluate(() => ({ l: window.rtlplan.runs[0].automaton.layout(), f: window.rtlplan.runs[0].frame() }));
+  const enabledPairs = new Set(restricted.f.enabled.map(([a, b]) => `${a}-${b}`)).size;
+  check(restricted.l.hiddenEdges === restricted.l.edges - enabledPairs, `restricted to σu: ${restricted.l.hiddenEdges} arrows hidden, expected ${restricted.l.edges - enabledPairs}`);
+  console.log(`e2e: the authors' automaton: ${laid.layout.states} states, ${laid.layout.edges} arrows, no overlap; state ${laid.frame.state} committed, set {${laid.frame.set}}; restricted to σu: ${restricted.l.edges - restricted.l.hiddenEdges} arrows shown`);
+  await ap.uncheck('#restricted');
+  await ap.locator('.automaton-panel').screenshot({ path: join(outDir, 'automaton.png') });
+  await ap.close();
+  await stop(authors.child);
+
+  // --- 3. Replay and compare -----------------------------------------------------
+  const logA = join(outDir, 'whiteboard.jsonl'), logB = join(outDir, 'whiteboard_authors.jsonl');
+  for (const [scenario, log] of [['whiteboard.yaml', logA], ['whiteboard_authors.yaml', logB]]) {
+    const ran = spawnSync(rtlplan, ['run', join(examples, scenario), '--log', log, '--format', 'jsonl', '--report', join(outDir, `report-${scenario}`)], { encoding: 'utf8' });
+    check(ran.status === 0, `rtlplan run ${scenario} exited with ${ran.status}: ${ran.stdout}${ran.stderr}`);
+  }
+  const seek = (p, t) => p.evaluate((t) => {
+    const s = document.getElementById('slider');
+    s.value = String(t);
+    s.dispatchEvent(new Event('input'));
+    return Number(s.value);  // the slider's own step (0.01 s) rounds t
+  }, t);
+  const shown = (p, i) => p.evaluate((i) => {
+    const r = window.rtlplan.runs[i];
+    const a = r.automaton.layout();
+    return {
+      time: r.root.querySelector('.time').textContent,
+      behaviour: r.root.querySelector('.behaviour').textContent,
+      tool: r.view.tool(),
+      committed: a.committed, inSet: a.inSet,
+      legend: r.plots.describe().find((c) => c.id === 'tracking').legend,
+    };
+  }, i);
+  const agrees = (got, want, what) => {
+    check(got.time === want.t.toFixed(2), `${what}: time shown ${got.time}, the log's frame ${want.t}`);
+    check(got.behaviour === want.behaviour, `${what}: behaviour shown ${got.behaviour}, the log's ${want.behaviour}`);
+    check(got.tool.every((v, k) => Math.abs(v - want.x[k]) < 1e-6), `${what}: the tool drawn at ${got.tool}, the log's ${want.x}`);
+    check(got.committed === want.state, `${what}: state drawn ${got.committed}, the log's ${want.state}`);
+    check(JSON.stringify(got.inSet) === JSON.stringify(want.set), `${what}: set drawn ${got.inSet}, the log's ${want.set}`);
+    check(Number(got.legend[0]) === Number(want.t.toPrecision(4)), `${what}: the plots' legend is at ${got.legend[0]} s`);
+    check(Math.abs(Number(got.legend[1]) - Math.sqrt(want.V)) <= 5e-3 * Math.sqrt(want.V) + 1e-12, `${what}: the legend's √V ${got.legend[1]}, the log's ${Math.sqrt(want.V)}`);
+  };
+  const replay = await serve(['--replay', logA]);
+  servers.push(replay.child);
+  const { page: rp } = await open(browser, replay.at);
+  await rp.waitForFunction(() => window.rtlplan.replay, null, { timeout: 120000 });
+  const times = [];
+  for (const want of [3.217, 26.5, 41.0]) {
+    const t = await seek(rp, want);
+    times.push(t);
+    agrees(await shown(rp, 0), recordedFrame(logA, t), `replay at ${t} s`);
+  }
+  console.log(`e2e: replay: at ${times.join(' s, ')} s the time, behaviour, tool, state, set and legends are the log's`);
+  await seek(rp, 26.5);
+  await rp.screenshot({ path: join(outDir, 'replay.png') });
+  await rp.close();
+  await stop(replay.child);
+  const compare = await serve(['--replay', logA, '--compare', logB]);
+  servers.push(compare.child);
+  const { page: cp } = await open(browser, compare.at);
+  await cp.waitForFunction(() => window.rtlplan.replay && window.rtlplan.runs.length === 2, null, { timeout: 120000 });
+  for (const want of [12.0, 27.25]) {
+    const t = await seek(cp, want);
+    agrees(await shown(cp, 0), recordedFrame(logA, t), `compare, run A at ${t} s`);
+    agrees(await shown(cp, 1), recordedFrame(logB, t), `compare, run B at ${t} s`);
+  }
+  const side = await cp.evaluate(() => [...document.querySelectorAll('.run')].map((r) => r.getBoundingClientRect().left));
+  check(side.length === 2 && side[1] > side[0] + 300, `the two runs are not side by side (${side})`);
+  console.log('e2e: compare: two recordings side by side, each showing its own frame at 12 s and 27.25 s');
+  await cp.screenshot({ path: join(outDir, 'compare.png') });
+  await cp.close();
+  await stop(compare.child);
+
+  // --- 4. Markup-like names ------------------------------------------------------
   if (hostileNames) {
-    const { child: other, at } = await serve(hostileNames);
-    try {
-      const names = await browser.newPage();
-      names.on('pageerror', (e) => fail(`page error: ${e.message}`));
-      await names.goto(at);
-      // The first state drawn: its handler writes the behaviour, then draws the automaton.
-      await names.waitForFunction(() => document.getElementById('behaviour').textContent !== '—', null, { timeout: 120000 });
-      await new Promise((r) => setTimeout(r, 500));
-      const seen = await names.evaluate(() => ({
-        injected: document.querySelectorAll('#injected, img').length,
-        shown: [...document.querySelectorAll('#automaton title')].some((t) => t.textContent.includes('<img id=injected src=x>')),
-        controls: [...document.querySelectorAll('#world-controls button')].map((b) => b.textContent),
-      }));
-      if (seen.injected !== 0) fail('a name from the spec or the scene became markup in the page');
-      if (!seen.shown) fail('the markup-like name is not shown as text in the automaton');
-      const option = '<img id=injected_choice src=x>: <img id=injected_option src=x>';
-      if (!seen.controls.includes(option)) fail(`the scene's markup-like choice is not a control (${seen.controls})`);
-      if (!seen.controls.includes('set <img id=injected_flag src=x>')) fail('the markup-like flag is not a control');
-      console.log('e2e: markup-like names from the spec and the scene are shown as text');
-    } finally {
-      await stop(other);
-    }
+    const { child, at } = await serve([hostileNames]);
+    servers.push(child);
+    const { page: names } = await open(browser, at);
+    await names.waitForFunction(() => window.rtlplan.frames > 2, null, { timeout: 120000 });
+    await sleep(500);
+    const seen = await names.evaluate(() => ({
+      injected: document.querySelectorAll('#injected, img').length,
+      shown: [...document.querySelectorAll('.automaton title, .behaviour')].some((t) => t.textContent.includes('<img id=injected src=x>')),
+      controls: [...document.querySelectorAll('#world-controls button')].map((b) => b.textContent),
+    }));
+    check(seen.injected === 0, 'a name from the spec or the scene became markup in the page');
+    check(seen.shown, 'the markup-like name is not shown as text');
+    const option = '<img id=injected_choice src=x>: <img id=injected_option src=x>';
+    check(seen.controls.includes(option), `the scene's markup-like choice is not a control (${seen.controls})`);
+    check(seen.controls.includes('set <img id=injected_flag src=x>'), 'the markup-like flag is not a control');
+    console.log('e2e: markup-like names from the spec and the scene are shown as text');
+    await names.close();
+    await stop(child);
   }
 } catch (e) {
-  fail(e.message);
+  fail(e.stack || e.message);
 } finally {
-  await Promise.race([browser.close(), new Promise((r) => setTimeout(r, 5000))]);
-  await stop(server);
+  await Promise.race([browser.close(), sleep(5000)]);
+  for (const c of servers) if (c.exitCode === null && c.signalCode === null) c.kill('SIGKILL');
   process.exit(process.exitCode ?? 0);
 }

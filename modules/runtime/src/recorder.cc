@@ -6,8 +6,6 @@
 
 namespace rtlplan::runtime {
 
-namespace {
-
 // Distance from x to a solid (a person's body), m.
 double SolidDistance(const sim::Shape& s, const Vec3& x) noexcept {
   switch (s.kind) {
@@ -24,8 +22,6 @@ double SolidDistance(const sim::Shape& s, const Vec3& x) noexcept {
       return sim::SignedDistance(s, x);
   }
 }
-
-}  // namespace
 
 bool RunResult::deadlines_met() const noexcept {
   for (const ReachEpisode& r : reaches) {

@@ -275,13 +275,13 @@ std::string Fixed(double v, int digits) {
 
 }  // namespace
 
-void WriteLog(const RunResult& r, const std::string& path, LogFormat format) {
+void WriteLog(const RunResult& r, const std::string& path) {
   const fs::path parent = fs::path(path).parent_path();
   std::error_code ec;
   if (!parent.empty()) fs::create_directories(parent, ec);
   std::ofstream out(path, std::ios::trunc);
   out.precision(6);
-  if (format == LogFormat::kCsv) {
+  {
     out << "t,q1,q2,q3,q4,q5,q6,q7,x,y,z,xd_ref,yd_ref,zd_ref,behaviour,state,state_set,sigma_u,"
            "barrier,"
            "stl_barrier,lyapunov,eta,contact_force,plan_status,qp_status,blending,x_star,y_star,"
@@ -296,24 +296,6 @@ void WriteLog(const RunResult& r, const std::string& path, LogFormat format) {
           << rec.stl_barrier << "," << rec.lyapunov << "," << rec.eta << "," << rec.contact_force
           << "," << int{rec.plan_status} << "," << int{rec.qp_status} << "," << int{rec.blending}
           << "," << rec.target.x() << "," << rec.target.y() << "," << rec.target.z() << "\n";
-    }
-  } else {
-    for (const LogRecord& rec : r.log) {
-      out << "{\"t\":" << rec.t << ",\"q\":[";
-      for (int i = 0; i < 7; ++i) out << (i ? "," : "") << rec.q[i];
-      out << "],\"x\":[" << rec.x.x() << "," << rec.x.y() << "," << rec.x.z() << "],\"x_ref_dot\":["
-          << rec.x_ref_dot.x() << "," << rec.x_ref_dot.y() << "," << rec.x_ref_dot.z()
-          << "],\"behaviour\":\"" << BehaviourName(r, rec.behaviour) << "\",\"state\":" << rec.state
-          << ",\"state_set\":" << rec.state_set << ",\"sigma_u\":{";
-      for (std::size_t i = 0; i < r.observations.size(); ++i)
-        out << (i ? "," : "") << "\"" << r.observations[i]
-            << "\":" << (((rec.sigma_u >> i) & 1) ? "true" : "false");
-      out << "},\"barrier\":" << (std::isfinite(rec.barrier) ? rec.barrier : 1e9)
-          << ",\"stl_barrier\":" << rec.stl_barrier << ",\"lyapunov\":" << rec.lyapunov
-          << ",\"eta\":" << rec.eta << ",\"contact_force\":" << rec.contact_force
-          << ",\"plan_status\":" << int{rec.plan_status} << ",\"qp_status\":" << int{rec.qp_status}
-          << ",\"blending\":" << (rec.blending ? "true" : "false") << ",\"target\":["
-          << rec.target.x() << "," << rec.target.y() << "," << rec.target.z() << "]}\n";
     }
   }
   if (!out) throw std::runtime_error(path + ": cannot write file");

@@ -619,8 +619,16 @@ Snapshot Session::Look() const noexcept {
   snap.speed = s.x_dot.norm();
   snap.contact_force = s.contact_force.norm();
   snap.visuals = st.m.world->Visuals(snap.visual.data(), static_cast<int>(snap.visual.size()));
+  for (std::size_t i = 0; i < st.m.obstacles.size(); ++i) {
+    if (!st.m.obstacles[i].person) continue;
+    const sim::Shape shape = st.m.world->ObstacleShape(static_cast<int>(i));
+    if (shape.center.z() > 50.0) continue;  // not present
+    snap.person_distance = std::min(snap.person_distance, SolidDistance(shape, s.x));
+  }
   return snap;
 }
+
+const task::Planner& Session::planner() const noexcept { return *state_->m.planner; }
 
 RunResult Session::Finish() {
   State& st = *state_;

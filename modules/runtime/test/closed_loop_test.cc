@@ -43,7 +43,7 @@ void ExpectClean(const RunResult& r, const std::string& what) {
   if (!r.all_hold()) {
     const auto dir = Scratch("rtlplan_failed_run");
     std::cout << "report of the failed run: " << WriteReport(r, dir.string()) << "\n";
-    WriteLog(r, (dir / "log.csv").string(), LogFormat::kCsv);
+    WriteLog(r, (dir / "log.csv").string());
   }
   for (const Verdict& v : r.Verdicts())
     EXPECT_TRUE(v.holds) << what << ": " << v.name << ": " << v.detail;
@@ -146,7 +146,7 @@ void RandomSchedules(const std::string& file, RandomEvents random) {
     if (!res.all_hold()) {
       const auto dir = Scratch("rtlplan_failed_" + sc.scene.name);
       why += "report: " + WriteReport(res, dir.string());
-      WriteLog(res, (dir / "log.csv").string(), LogFormat::kCsv);
+      WriteLog(res, (dir / "log.csv").string());
     }
     // Every verdict: the spec, deadlines, barriers, the planner, the QPs, the world's
     // goals and every push recovered from.

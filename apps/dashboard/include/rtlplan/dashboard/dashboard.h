@@ -5,9 +5,13 @@
 /// the page and its data.
 ///
 ///     GET  /                    the page, with the server's token in it (and its
-///                               scripts: app.js, three.module.js, three.core.js; style.css)
-///     GET  /api/info            the scenario: observations, behaviours, the automaton
-///     GET  /api/stream?token=T  server-sent events: the state, about 30 times a second
+///                               bundle: app.js, app.css; style.css)
+///     GET  /api/info            live: {"mode": "live"} and the scenario (InfoJson:
+///                               observations, behaviours, the automaton, the scene);
+///                               a replay: {"mode": "replay", "runs": [{path, frames, duration}]}
+///     GET  /api/stream?token=T  live: server-sent events, one frame (recording.h) about
+///                               30 times a second
+///     GET  /api/recording/I     a replay: recorded run I, checked (Recording::json)
 ///     POST /api/command         one JSON command, e.g.
 ///                               {"type": "event", "event": {"push": [0, 20, 0]}}
 ///
@@ -44,6 +48,7 @@
 #include <string>
 #include <vector>
 
+#include "rtlplan/dashboard/recording.h"
 #include "rtlplan/runtime/runner.h"
 
 namespace rtlplan::dashboard {
@@ -51,6 +56,8 @@ namespace rtlplan::dashboard {
 /// Bounds of ServeOptions::speed and of the `speed` command: simulated s per wall s.
 inline constexpr double kMinSpeed = 0.05;
 inline constexpr double kMaxSpeed = 20.0;
+/// The most recordings a replay shows side by side.
+inline constexpr std::size_t kMaxReplayRuns = 2;
 /// The largest command body accepted, bytes (16 KiB).
 inline constexpr std::size_t kMaxCommandBytes = 16384;
 
@@ -82,6 +89,10 @@ class Dashboard {
   /// @throws std::invalid_argument if CheckServeOptions(options) finds a problem (its
   /// message, after "Dashboard: "); std::runtime_error if the scenario cannot start.
   Dashboard(std::unique_ptr<runtime::Runner> runner, const ServeOptions& options);
+  /// A replay of recorded runs (1 or 2, side by side): no loop; GET
+  /// /api/recording/I gives run I (Recording::json); a command is 409.
+  /// @throws std::invalid_argument on bad options or a number of runs out of [1, 2].
+  Dashboard(std::vector<Recording> runs, const ServeOptions& options);
   ~Dashboard();
 
   /// Loads the page, binds and starts serving in background threads; false (and why)

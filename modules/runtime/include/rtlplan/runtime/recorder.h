@@ -66,6 +66,10 @@ struct TickRecord {
   float compute_us = 0;           ///< planner + motion + output stage, µs
 };
 
+/// Distance from `x` to a solid (a person's body: sphere, cylinder, capsule, box), m;
+/// other shapes by their signed distance. Allocates: no.  Throws: no.
+double SolidDistance(const sim::Shape& s, const Vec3& x) noexcept;
+
 class Recorder {
  public:
   /// For a run of `ticks` ticks logging every `log_every`; `world` and `obstacles`

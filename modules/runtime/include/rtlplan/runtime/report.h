@@ -1,8 +1,9 @@
 #pragma once
 /// @file
-/// What a run leaves behind: the log (CSV or JSON Lines, one row per log period:
-/// time, q, x, ẋ_ref, behaviour, automaton state and state-set size, σu, barrier
-/// and Lyapunov values, η, contact force) and a report — a Markdown summary with
+/// What a run leaves behind: the log (CSV, one row per log period: time, q, x,
+/// ẋ_ref, behaviour, automaton state and state-set size, σu, barrier and Lyapunov
+/// values, η, contact force; the JSON Lines log, a recording the dashboard
+/// replays, is apps/dashboard's recording.h) and a report — a Markdown summary with
 /// SVG plots (the tool path on the board or body, the behaviour timeline against
 /// the events, B, V and η over time, the contact force) and verdicts: the trace
 /// satisfies the spec (trace monitor), every STL deadline met and by how much, the
@@ -15,9 +16,8 @@
 
 namespace rtlplan::runtime {
 
-enum class LogFormat { kCsv, kJsonLines };
-
-void WriteLog(const RunResult& result, const std::string& path, LogFormat format);
+/// Writes the run's log as CSV. @throws std::runtime_error if it cannot be written.
+void WriteLog(const RunResult& result, const std::string& path);
 
 /// Writes `dir`/report.md and its plots; returns the report's path.
 std::string WriteReport(const RunResult& result, const std::string& dir);

@@ -149,6 +149,7 @@ struct Snapshot {
   int plan_status = 0;
   std::uint64_t sigma_u = 0, override_mask = 0;
   double barrier = 0, stl_barrier = 0, lyapunov = 0, eta = 0, speed = 0, contact_force = 0;
+  double person_distance = 1e300;  ///< m, tool to the nearest present person's body (1e300: none)
   std::array<sim::WorldVisual, 32> visual{};  ///< the scene's bodies, holdables, stains, people
   int visuals = 0;
 };
@@ -172,6 +173,9 @@ class Session {
   /// σu as the planner sees it now (the world's, with the overrides).
   std::uint64_t Observations() const noexcept;
   const RunResult& result() const noexcept;
+  /// The planner, as the loop last left it: its run state (the consistent state
+  /// set) and `Explain` (call from the ticking thread, between ticks).
+  const task::Planner& planner() const noexcept;
   /// Post-processing (trace monitor, timings) of what ran so far.
   RunResult Finish();
 

@@ -1,0 +1,80 @@
+#pragma once
+/// @file
+/// A run as the dashboard's page sees it, live or recorded: the scenario's
+/// description (`InfoJson`: observations, behaviours, the automaton, the scene),
+/// and one frame per period (`FrameMaker`: the arm's joints and tool, the world's
+/// visuals, the planner's committed state, its consistent state set and its plan,
+/// the barriers and the tracking, the switches with the planner's reasons, the
+/// events and the reach deadlines as they settle). The live stream sends these
+/// frames; `RecordRun` writes them, one per log period, as the JSON Lines log of
+/// `rtlplan run --format jsonl`; `ReadRecording` reads such a log back, checked,
+/// for `rtlplan serve --replay`. docs/formats.md §7 gives the format.
+///
+/// Allocates: yes.  Throws: std::runtime_error when a file cannot be written;
+/// `ReadRecording` reports every mistake in the file as a located diagnostic.
+#include <cstddef>
+#include <memory>
+#include <string>
+
+#include "rtlplan/core/result.h"
+#include "rtlplan/runtime/runner.h"
+
+namespace rtlplan::dashboard {
+
+/// The recording format's version (the first line's "rtlplan_recording").
+inline constexpr int kRecordingVersion = 1;
+/// Bounds of what ReadRecording accepts.
+inline constexpr std::size_t kMaxRecordingBytes = std::size_t{512} << 20;  ///< 512 MiB
+inline constexpr std::size_t kMaxRecordingLine = std::size_t{4} << 20;     ///< 4 MiB per line
+inline constexpr std::size_t kMaxRecordingFrames = 400000;                 ///< 3600 s at 100 Hz, and more
+
+/// The page's description of the runner's scenario, as JSON text.
+std::string InfoJson(const runtime::Runner& runner);
+
+/// Watches one session and makes the page's frames. Call `AfterTick` after every
+/// tick (it notes each switch of behaviour with the planner's explanation, made at
+/// that tick), and `Frame` when a frame is due.
+class FrameMaker {
+ public:
+  explicit FrameMaker(const runtime::Runner& runner);
+  ~FrameMaker();
+  FrameMaker(const FrameMaker&) = delete;
+  FrameMaker& operator=(const FrameMaker&) = delete;
+
+  /// Cheap unless the behaviour switched this tick. Call from the ticking thread.
+  void AfterTick(const runtime::Session& session);
+  /// The frame now, as a JSON object's text. `full`: every field; otherwise the
+  /// world's visuals, the state set and the enabled edges only when they changed
+  /// since the last frame (a reader carries them forward). Either way, the notes
+  /// since the last frame: switches, events that happened, reaches that settled.
+  /// `extra` (a JSON object's text, or empty) is merged in. Call from the ticking thread.
+  std::string Frame(const runtime::Session& session, bool full, const std::string& extra = "");
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Runs one episode of `runner` and writes its recording to `path`: a header line
+/// (the format's version and InfoJson), one frame every `options.log_every`
+/// (starting at t = 0), and an end line with the verdicts and every reach.
+/// @throws std::runtime_error if the file cannot be written.
+runtime::RunResult RecordRun(runtime::Runner& runner, const std::string& path,
+                             const runtime::RunOptions& options = {});
+
+/// A recording read back and checked, as the page takes it.
+struct Recording {
+  std::string path;
+  std::string json;      ///< {"path", "info", "frames": [...], "end": {...}}, re-made from what was checked
+  std::size_t frames = 0;
+  double duration = 0;   ///< s, the last frame's time
+};
+
+/// Reads a recording written by RecordRun. Every mistake is an error with the line
+/// and column: not JSON, a missing or mistyped field, a number that is not finite
+/// or out of its range, a time that goes back, a state the automaton does not
+/// have, a behaviour or an observation the header does not name, more than the
+/// bounds above.
+Result<Recording> ReadRecording(const std::string& path);
+
+}  // namespace rtlplan::dashboard

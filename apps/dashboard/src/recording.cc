@@ -1,0 +1,704 @@
+#include "rtlplan/dashboard/recording.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string_view>
+#include <vector>
+
+#include "rtlplan/automata/automaton.h"
+#include "rtlplan/control/panda.h"
+#include "rtlplan/runtime/events.h"
+#include "rtlplan/runtime/recorder.h"
+#include "rtlplan/sim/scene_world.h"
+
+namespace rtlplan::dashboard {
+
+namespace {
+
+using Json = nlohmann::json;
+
+std::string Dump(const Json& j) { return j.dump(-1, ' ', false, Json::error_handler_t::replace); }
+
+// Positions and angles to the micrometre and microradian (17 digits say nothing more
+// of a simulated robot and triple the recording's size).
+double Micro(double v) { return std::round(v * 1e6) / 1e6; }
+Json Vec(const Vec3& v) { return Json::array({Micro(v.x()), Micro(v.y()), Micro(v.z())}); }
+double Milli(float v) { return std::round(static_cast<double>(v) * 1e3) / 1e3; }
+
+const char* ShapeName(sim::WorldVisual::Shape s) {
+  switch (s) {
+    case sim::WorldVisual::Shape::kBox:
+      return "box";
+    case sim::WorldVisual::Shape::kDisc:
+      return "disc";
+    case sim::WorldVisual::Shape::kCylinder:
+      return "cylinder";
+    case sim::WorldVisual::Shape::kCapsule:
+      return "capsule";
+    case sim::WorldVisual::Shape::kPatch:
+      return "patch";
+    default:
+      return "sphere";
+  }
+}
+
+const char* RoleName(sim::WorldVisual::Role r) {
+  switch (r) {
+    case sim::WorldVisual::Role::kBody:
+      return "body";
+    case sim::WorldVisual::Role::kStain:
+      return "stain";
+    case sim::WorldVisual::Role::kHoldable:
+      return "holdable";
+    default:
+      return "person";
+  }
+}
+
+constexpr const char* kShapes[] = {"box", "disc", "cylinder", "capsule", "patch", "sphere"};
+constexpr const char* kRoles[] = {"body", "stain", "holdable", "person"};
+constexpr const char* kStatuses[] = {"ok", "holding", "deadlock", "rejected"};
+
+std::string BehaviourName(const spec::Spec& sp, int b) {
+  return b < 0 ? "hold" : sp.behaviours[static_cast<std::size_t>(b)].name;
+}
+
+Json ReachJson(const spec::Spec& sp, std::size_t i, const runtime::ReachEpisode& r) {
+  Json j = {{"i", i},
+            {"behaviour", BehaviourName(sp, r.behaviour)},
+            {"target", r.target},
+            {"start", r.start},
+            {"deadline", r.deadline},
+            {"epsilon", r.epsilon},
+            {"reached_at", r.reached_at},
+            {"min_distance", r.min_distance < 1e299 ? Json(r.min_distance) : Json(nullptr)},
+            {"interrupted", r.interrupted},
+            {"unfinished", r.unfinished}};
+  return j;
+}
+
+}  // namespace
+
+std::string InfoJson(const runtime::Runner& runner) {
+  const spec::Spec& sp = runner.spec();
+  const automata::Automaton& a = runner.planner_config().automaton;
+  Json j;
+  const sim::Scene& scene = runner.scenario().scene;
+  j["scenario"] = runner.scenario().name;
+  j["world"] = scene.name;
+  j["plant"] = runner.scenario().plant;
+  j["duration"] = runner.scenario().duration;
+  // The scene, for the page's controls: what can be clicked, dropped, chosen, ...
+  Json sc;
+  sc["bodies"] = Json::array();
+  for (const sim::Body& b : scene.bodies) {
+    sc["bodies"].push_back({{"name", b.name},
+                            {"contact", b.contact},
+                            {"wipeable", b.wipeable.has_value()},
+                            {"obstacle", b.obstacle.has_value()}});
+  }
+  auto names = [](const auto& things) {
+    Json list = Json::array();
+    for (const auto& t : things) list.push_back(t.name);
+    return list;
+  };
+  sc["holdables"] = names(scene.holdables);
+  sc["timers"] = names(scene.timers);
+  sc["flags"] = names(scene.flags);
+  sc["people"] = names(scene.people);
+  sc["choices"] = Json::array();
+  for (const sim::Choice& c : scene.choices) sc["choices"].push_back({{"name", c.name}, {"options", c.options}});
+  j["scene"] = sc;
+  j["formula"] = sp.formula_text;
+  j["observations"] = Json::array();
+  for (const auto& o : sp.observations)
+    j["observations"].push_back({{"name", o.name}, {"description", o.description}});
+  j["behaviours"] = Json::array();
+  for (const auto& b : sp.behaviours)
+    j["behaviours"].push_back({{"name", b.name}, {"kind", b.durative() ? "reach" : "motion"}});
+  Json aut;
+  aut["states"] = a.num_states();
+  aut["initial"] = a.initial();
+  aut["accepting"] = Json::array();
+  aut["edges"] = Json::array();
+  for (std::uint32_t s = 0; s < a.num_states(); ++s) {
+    aut["accepting"].push_back(a.is_accepting(s));
+    for (const auto& e : a.out(s))
+      aut["edges"].push_back(
+          {{"from", s}, {"to", e.dst}, {"label", automata::LabelToString(e.label, a.aps())}});
+  }
+  j["automaton"] = aut;
+  return Dump(j);
+}
+
+// --- Frames -------------------------------------------------------------------------
+
+struct FrameMaker::Impl {
+  const runtime::Runner& runner;
+  const spec::Spec& sp;
+  task::Planner planner;  // pure queries (walks, enabled edges); the session's own runs the loop
+  control::PandaModel panda{0.12};
+  std::size_t switches_seen = 0;
+  Json switches = Json::array();  // noted since the last frame
+  std::vector<bool> event_shown;
+  std::vector<std::pair<double, bool>> reach_seen;  // (reached_at, settled) as last sent
+  std::string last_visuals;
+  std::vector<std::uint32_t> last_set;
+  std::uint64_t last_sigma = 0;
+  bool first = true;
+
+  explicit Impl(const runtime::Runner& r)
+      : runner(r), sp(r.spec()), planner(r.planner_config()) {}
+};
+
+FrameMaker::FrameMaker(const runtime::Runner& runner) : impl_(std::make_unique<Impl>(runner)) {}
+FrameMaker::~FrameMaker() = default;
+
+void FrameMaker::AfterTick(const runtime::Session& session) {
+  Impl& m = *impl_;
+  const auto& sw = session.result().switches;
+  if (sw.size() == m.switches_seen) return;
+  // A switch happened this tick: the planner's decision is this tick's.
+  const task::Explanation x = session.planner().Explain();
+  const task::Decision& d = session.planner().last_decision();
+  const std::uint64_t sigma = session.planner().state().sigma_u;
+  for (; m.switches_seen < sw.size(); ++m.switches_seen) {
+    const int from = m.switches_seen == 0 ? -2 : sw[m.switches_seen - 1].second;
+    const int to = sw[m.switches_seen].second;
+    Json j = {{"t", sw[m.switches_seen].first},
+              {"from", from == -2 ? Json(nullptr) : Json(BehaviourName(m.sp, from))},
+              {"to", BehaviourName(m.sp, to)},
+              {"reason", x.reason},
+              {"status", task::PlanStatusName(d.status)},
+              {"state", d.state},
+              {"next_state", d.next_state},
+              {"distance", d.distance},
+              {"set", x.state_set},
+              {"plan", x.plan},
+              {"plan_loop_start", x.plan_loop_start},
+              {"cube", x.edge_label}};
+    Json seen = Json::array();
+    for (std::size_t i = 0; i < m.sp.observations.size(); ++i)
+      if ((sigma >> i) & 1) seen.push_back(m.sp.observations[i].name);
+    j["sigma"] = seen;
+    if (m.switches.size() < 256) m.switches.push_back(std::move(j));  // a frame's bound
+  }
+}
+
+std::string FrameMaker::Frame(const runtime::Session& session, bool full, const std::string& extra) {
+  Impl& m = *impl_;
+  const runtime::Snapshot s = session.Look();
+  const automata::Automaton& a = m.runner.planner_config().automaton;
+  Json j;
+  j["t"] = s.t;
+  j["behaviour"] = BehaviourName(m.sp, s.behaviour);
+  j["state"] = s.state;
+  j["next_state"] = s.next_state;
+  j["distance"] = s.distance;
+  j["state_set"] = s.state_set;
+  j["status"] = kStatuses[std::clamp(s.plan_status, 0, 3)];
+  j["sigma"] = Json::object();
+  j["overrides"] = Json::object();
+  for (std::size_t i = 0; i < m.sp.observations.size(); ++i) {
+    j["sigma"][m.sp.observations[i].name] = ((s.sigma_u >> i) & 1) != 0;
+    if ((s.override_mask >> i) & 1)
+      j["overrides"][m.sp.observations[i].name] = ((s.sigma_u >> i) & 1) != 0;
+  }
+  j["q"] = Json::array();
+  for (int i = 0; i < 7; ++i) j["q"].push_back(Micro(s.q[i]));
+  j["x"] = Vec(s.x);
+  j["x_ref_dot"] = Vec(s.x_ref_dot);
+  j["target"] = Vec(s.target);
+  // The arm as joint positions along the chain, and the tool.
+  Json joints = Json::array();
+  for (int i = 0; i <= 8; ++i) joints.push_back(Vec(m.panda.Frame(s.q, i).translation()));
+  joints.push_back(Vec(s.x));
+  j["joints"] = joints;
+  j["barrier"] = std::isfinite(s.barrier) ? std::min(s.barrier, 1e9) : 1e9;
+  j["stl_barrier"] = s.stl_barrier;
+  j["V"] = s.lyapunov;
+  j["eta"] = s.eta;
+  j["speed"] = s.speed;
+  j["force"] = s.contact_force;
+  j["person_distance"] = s.person_distance < 1e299 ? Json(s.person_distance) : Json(nullptr);
+  // The world's visuals, when they changed.
+  Json vis = Json::array();
+  for (int i = 0; i < s.visuals; ++i) {
+    const sim::WorldVisual& v = s.visual[static_cast<std::size_t>(i)];
+    vis.push_back({{"shape", ShapeName(v.shape)},
+                   {"role", RoleName(v.role)},
+                   {"held", v.held},
+                   {"name", std::string(v.name, strnlen(v.name, sizeof v.name))},
+                   {"p", Vec(v.position)},
+                   {"s", Vec(v.size)},
+                   {"axis", Vec(v.axis)},
+                   {"c", {Milli(v.rgba[0]), Milli(v.rgba[1]), Milli(v.rgba[2]), Milli(v.rgba[3])}}});
+  }
+  std::string vis_text = Dump(vis);
+  if (full || m.first || vis_text != m.last_visuals) {
+    j["visuals"] = std::move(vis);
+    m.last_visuals = std::move(vis_text);
+  }
+  // The consistent state set, when it changed.
+  const task::PlannerState& run = session.planner().state();
+  std::vector<std::uint32_t> set;
+  for (std::uint32_t q = 0; q < a.num_states(); ++q)
+    if (q / 64 < run.set.size() && ((run.set[q / 64] >> (q % 64)) & 1)) set.push_back(q);
+  if (full || m.first || set != m.last_set) {
+    j["set"] = set;
+    m.last_set = std::move(set);
+  }
+  // The plan from the committed state under σu (the lasso the planner follows: its
+  // own walk, the same as `Explain`'s).
+  Json plan = Json::array({s.state});
+  std::size_t loop_start = 0;
+  if (s.plan_status == static_cast<int>(task::PlanStatus::kOk) ||
+      s.plan_status == static_cast<int>(task::PlanStatus::kHolding)) {
+    const task::PlanWalk walk = m.planner.Walk(s.sigma_u, s.state, s.behaviour);
+    for (const task::PlanStep& step : walk.steps) plan.push_back(step.next_state);
+    loop_start = walk.loop_start;
+  }
+  j["plan"] = plan;
+  j["plan_loop_start"] = loop_start;
+  // The edges enabled under σu, when σu changed.
+  if (full || m.first || s.sigma_u != m.last_sigma) {
+    Json enabled = Json::array();
+    for (std::uint32_t st = 0; st < a.num_states(); ++st)
+      for (std::uint32_t e = 0; e < a.out(st).size(); ++e)
+        if (m.planner.EdgeOptions(s.sigma_u, st, e) != 0) enabled.push_back({st, a.out(st)[e].dst});
+    j["enabled"] = enabled;
+    m.last_sigma = s.sigma_u;
+  }
+  // The notes: switches, events that happened, reaches that settled.
+  if (!m.switches.empty()) j["switches"] = std::exchange(m.switches, Json::array());
+  const runtime::RunResult& r = session.result();
+  m.event_shown.resize(r.events.size(), false);
+  Json events = Json::array();
+  for (std::size_t i = 0; i < r.events.size(); ++i) {
+    if (m.event_shown[i] || r.events[i].t > s.t) continue;
+    m.event_shown[i] = true;
+    events.push_back({{"t", r.events[i].t},
+                      {"kind", sim::EventKindName(r.events[i].kind)},
+                      {"text", runtime::EventText(r.events[i])}});
+  }
+  if (!events.empty()) j["events"] = std::move(events);
+  m.reach_seen.resize(r.reaches.size(), {-2.0, false});
+  Json reaches = Json::array();
+  for (std::size_t i = 0; i < r.reaches.size(); ++i) {
+    const runtime::ReachEpisode& e = r.reaches[i];
+    const bool settled = e.reached_at >= 0 || e.interrupted || s.t > e.start + e.deadline;
+    if (m.reach_seen[i].first == e.reached_at && m.reach_seen[i].second == settled) continue;
+    m.reach_seen[i] = {e.reached_at, settled};
+    reaches.push_back(ReachJson(m.sp, i, e));
+  }
+  if (!reaches.empty()) j["reaches"] = std::move(reaches);
+  if (!extra.empty()) j.update(Json::parse(extra));
+  m.first = false;
+  return Dump(j);
+}
+
+// --- Recording ----------------------------------------------------------------------
+
+runtime::RunResult RecordRun(runtime::Runner& runner, const std::string& path,
+                             const runtime::RunOptions& options) {
+  std::ofstream out(path, std::ios::trunc | std::ios::binary);
+  if (!out) throw std::runtime_error(path + ": cannot write file");
+  out << "{\"rtlplan_recording\":" << kRecordingVersion << ",\"info\":" << InfoJson(runner)
+      << "}\n";
+  std::unique_ptr<runtime::Session> session = runner.Start(options);
+  FrameMaker maker(runner);
+  const long every = std::max(1L, std::lround(options.log_every / runtime::kLoopPeriod));
+  out << maker.Frame(*session, true) << "\n";
+  long k = 0;
+  while (!session->finished()) {
+    session->Tick();
+    maker.AfterTick(*session);
+    if (++k % every == 0 || session->finished()) out << maker.Frame(*session, false) << "\n";
+  }
+  runtime::RunResult r = session->Finish();
+  Json end;
+  end["duration"] = r.duration;
+  end["all_hold"] = r.all_hold();
+  end["verdicts"] = Json::array();
+  for (const runtime::Verdict& v : r.Verdicts())
+    end["verdicts"].push_back({{"name", v.name}, {"holds", v.holds}, {"detail", v.detail}});
+  end["reaches"] = Json::array();
+  for (std::size_t i = 0; i < r.reaches.size(); ++i)
+    end["reaches"].push_back(ReachJson(runner.spec(), i, r.reaches[i]));
+  out << Dump(Json{{"end", end}}) << "\n";
+  out.flush();
+  if (!out) throw std::runtime_error(path + ": cannot write file");
+  return r;
+}
+
+// --- Reading a recording back -------------------------------------------------------
+
+namespace {
+
+// Thrown inside the reader with the place of a mistake; turned into a diagnostic.
+struct Mistake {
+  int line = 0, column = 1;
+  std::string message;
+};
+
+[[noreturn]] void Fail(int line, const std::string& message, int column = 1) {
+  throw Mistake{line, column, message};
+}
+
+// Checks and copies what the page reads from a recording; anything else is dropped.
+class Checker {
+ public:
+  explicit Checker(int line) : line_(line) {}
+
+  const Json& Field(const Json& o, const char* key, const char* where) const {
+    if (!o.is_object()) Fail(line_, std::string(where) + " must be a JSON object");
+    const auto it = o.find(key);
+    if (it == o.end()) Fail(line_, std::string(where) + " has no '" + key + "'");
+    return *it;
+  }
+  double Number(const Json& v, const std::string& what, double lo, double hi) const {
+    if (!v.is_number()) Fail(line_, what + " must be a number");
+    const double x = v.get<double>();
+    if (!std::isfinite(x) || x < lo || x > hi) {
+      std::ostringstream s;
+      s << what << " must be a finite number in [" << lo << ", " << hi << "], got " << v.dump();
+      Fail(line_, s.str());
+    }
+    return x;
+  }
+  std::uint32_t Index(const Json& v, const std::string& what, std::uint32_t bound) const {
+    if (!v.is_number_unsigned() || v.get<std::uint64_t>() >= bound)
+      Fail(line_, what + " must be a whole number below " + std::to_string(bound) + ", got " +
+                      v.dump());
+    return static_cast<std::uint32_t>(v.get<std::uint64_t>());
+  }
+  std::string Name(const Json& v, const std::string& what, std::size_t max = 4096) const {
+    if (!v.is_string() || v.get_ref<const std::string&>().size() > max)
+      Fail(line_, what + " must be a string of at most " + std::to_string(max) + " bytes");
+    return v.get<std::string>();
+  }
+  bool Bool(const Json& v, const std::string& what) const {
+    if (!v.is_boolean()) Fail(line_, what + " must be true or false");
+    return v.get<bool>();
+  }
+  const Json& Array(const Json& v, const std::string& what, std::size_t max) const {
+    if (!v.is_array() || v.size() > max)
+      Fail(line_, what + " must be a list of at most " + std::to_string(max) + " items");
+    return v;
+  }
+  Json Point(const Json& v, const std::string& what, double bound = 1e6) const {
+    if (!v.is_array() || v.size() != 3) Fail(line_, what + " must be a list of 3 numbers");
+    return Json::array({Number(v[0], what, -bound, bound), Number(v[1], what, -bound, bound),
+                        Number(v[2], what, -bound, bound)});
+  }
+
+ private:
+  int line_;
+};
+
+// What the header told: the names and the automaton frames are checked against.
+struct Header {
+  std::uint32_t states = 0;
+  std::set<std::string> behaviours, observations;
+};
+
+Json CheckInfo(const Json& info, int line, Header& h) {
+  const Checker c(line);
+  Json out;
+  out["scenario"] = c.Name(c.Field(info, "scenario", "the info"), "the info's 'scenario'");
+  out["world"] = c.Name(c.Field(info, "world", "the info"), "the info's 'world'");
+  out["plant"] = c.Name(c.Field(info, "plant", "the info"), "the info's 'plant'", 64);
+  out["duration"] = c.Number(c.Field(info, "duration", "the info"), "the info's 'duration'", 0, 3600);
+  out["formula"] = c.Name(c.Field(info, "formula", "the info"), "the info's 'formula'", 1 << 20);
+  out["observations"] = Json::array();
+  for (const Json& o : c.Array(c.Field(info, "observations", "the info"), "'observations'", 64)) {
+    const std::string name = c.Name(c.Field(o, "name", "an observation"), "an observation's name", 128);
+    if (!h.observations.insert(name).second) Fail(line, "the observation '" + name + "' is listed twice");
+    out["observations"].push_back(
+        {{"name", name},
+         {"description", c.Name(c.Field(o, "description", "an observation"), "its description")}});
+  }
+  out["behaviours"] = Json::array();
+  for (const Json& b : c.Array(c.Field(info, "behaviours", "the info"), "'behaviours'", 64)) {
+    const std::string name = c.Name(c.Field(b, "name", "a behaviour"), "a behaviour's name", 128);
+    const std::string kind = c.Name(c.Field(b, "kind", "a behaviour"), "a behaviour's kind", 16);
+    if (kind != "reach" && kind != "motion") Fail(line, "a behaviour's kind must be reach or motion");
+    if (name == "hold" || !h.behaviours.insert(name).second)
+      Fail(line, "the behaviour '" + name + "' is listed twice (or named hold)");
+    out["behaviours"].push_back({{"name", name}, {"kind", kind}});
+  }
+  const Json& a = c.Field(info, "automaton", "the info");
+  Json aut;
+  h.states = static_cast<std::uint32_t>(c.Number(c.Field(a, "states", "the automaton"),
+                                                 "the automaton's 'states'", 1, 100000));
+  aut["states"] = h.states;
+  aut["initial"] = c.Index(c.Field(a, "initial", "the automaton"), "the initial state", h.states);
+  const Json& acc = c.Array(c.Field(a, "accepting", "the automaton"), "'accepting'", h.states);
+  if (acc.size() != h.states) Fail(line, "'accepting' must have one entry per state");
+  aut["accepting"] = Json::array();
+  for (const Json& v : acc) aut["accepting"].push_back(c.Bool(v, "an 'accepting' entry"));
+  aut["edges"] = Json::array();
+  for (const Json& e : c.Array(c.Field(a, "edges", "the automaton"), "'edges'", 1000000)) {
+    aut["edges"].push_back({{"from", c.Index(c.Field(e, "from", "an edge"), "an edge's 'from'", h.states)},
+                            {"to", c.Index(c.Field(e, "to", "an edge"), "an edge's 'to'", h.states)},
+                            {"label", c.Name(c.Field(e, "label", "an edge"), "an edge's label", 1 << 16)}});
+  }
+  out["automaton"] = aut;
+  return out;
+}
+
+Json StateList(const Checker& c, const Json& v, const std::string& what, const Header& h) {
+  Json out = Json::array();
+  for (const Json& s : c.Array(v, what, h.states + 1)) out.push_back(c.Index(s, "a state of " + what, h.states));
+  return out;
+}
+
+Json CheckReach(const Checker& c, const Json& r, const Header& h, int line) {
+  const std::string b = c.Name(c.Field(r, "behaviour", "a reach"), "a reach's behaviour", 128);
+  if (!h.behaviours.count(b)) Fail(line, "a reach's behaviour '" + b + "' is not one of the header's");
+  const Json& md = c.Field(r, "min_distance", "a reach");
+  return {{"i", c.Number(c.Field(r, "i", "a reach"), "a reach's 'i'", 0, 1e6)},
+          {"behaviour", b},
+          {"target", c.Name(c.Field(r, "target", "a reach"), "a reach's target", 128)},
+          {"start", c.Number(c.Field(r, "start", "a reach"), "a reach's start", 0, 4000)},
+          {"deadline", c.Number(c.Field(r, "deadline", "a reach"), "a reach's deadline", 0, 4000)},
+          {"epsilon", c.Number(c.Field(r, "epsilon", "a reach"), "a reach's epsilon", 0, 10)},
+          {"reached_at", c.Number(c.Field(r, "reached_at", "a reach"), "a reach's reached_at", -1, 4000)},
+          {"min_distance", md.is_null() ? Json(nullptr) : Json(c.Number(md, "a reach's min_distance", 0, 1e6))},
+          {"interrupted", c.Bool(c.Field(r, "interrupted", "a reach"), "a reach's interrupted")},
+          {"unfinished", c.Bool(c.Field(r, "unfinished", "a reach"), "a reach's unfinished")}};
+}
+
+Json CheckFrame(const Json& f, int line, const Header& h, double& last_t) {
+  const Checker c(line);
+  Json out;
+  const double t = c.Number(c.Field(f, "t", "a frame"), "'t'", 0, 4000);
+  if (t < last_t) {
+    std::ostringstream s;
+    s << "'t' goes back in time (" << t << " s after " << last_t << " s)";
+    Fail(line, s.str());
+  }
+  last_t = t;
+  out["t"] = t;
+  const std::string b = c.Name(c.Field(f, "behaviour", "a frame"), "'behaviour'", 128);
+  if (b != "hold" && !h.behaviours.count(b)) Fail(line, "the behaviour '" + b + "' is not one of the header's");
+  out["behaviour"] = b;
+  out["state"] = c.Index(c.Field(f, "state", "a frame"), "'state'", h.states);
+  out["next_state"] = c.Index(c.Field(f, "next_state", "a frame"), "'next_state'", h.states);
+  out["distance"] = c.Number(c.Field(f, "distance", "a frame"), "'distance'", 0, 4294967295.0);
+  out["state_set"] = c.Number(c.Field(f, "state_set", "a frame"), "'state_set'", 0, h.states);
+  const std::string status = c.Name(c.Field(f, "status", "a frame"), "'status'", 16);
+  if (std::find(std::begin(kStatuses), std::end(kStatuses), status) == std::end(kStatuses))
+    Fail(line, "'status' must be ok, holding, deadlock or rejected, got '" + status + "'");
+  out["status"] = status;
+  const Json& sigma = c.Field(f, "sigma", "a frame");
+  if (!sigma.is_object() || sigma.size() != h.observations.size())
+    Fail(line, "'sigma' must give every observation of the header, true or false");
+  out["sigma"] = Json::object();
+  for (const std::string& o : h.observations) out["sigma"][o] = c.Bool(c.Field(sigma, o.c_str(), "'sigma'"), "'sigma'." + o);
+  out["overrides"] = Json::object();
+  const Json q = c.Array(c.Field(f, "q", "a frame"), "'q'", 7);
+  if (q.size() != 7) Fail(line, "'q' must be a list of 7 joint angles");
+  out["q"] = Json::array();
+  for (const Json& v : q) out["q"].push_back(c.Number(v, "a joint angle", -10, 10));
+  out["x"] = c.Point(c.Field(f, "x", "a frame"), "'x'", 100);
+  out["x_ref_dot"] = c.Point(c.Field(f, "x_ref_dot", "a frame"), "'x_ref_dot'", 100);
+  out["target"] = c.Point(c.Field(f, "target", "a frame"), "'target'");
+  const Json& joints = c.Array(c.Field(f, "joints", "a frame"), "'joints'", 10);
+  if (joints.size() != 10) Fail(line, "'joints' must be a list of 10 points");
+  out["joints"] = Json::array();
+  for (const Json& p : joints) out["joints"].push_back(c.Point(p, "a joint's position", 100));
+  out["barrier"] = c.Number(c.Field(f, "barrier", "a frame"), "'barrier'", -1e9, 1e9);
+  out["stl_barrier"] = c.Number(c.Field(f, "stl_barrier", "a frame"), "'stl_barrier'", -1e9, 1e9);
+  out["V"] = c.Number(c.Field(f, "V", "a frame"), "'V'", 0, 1e9);
+  out["eta"] = c.Number(c.Field(f, "eta", "a frame"), "'eta'", -1e9, 1e9);
+  out["speed"] = c.Number(c.Field(f, "speed", "a frame"), "'speed'", 0, 1e3);
+  out["force"] = c.Number(c.Field(f, "force", "a frame"), "'force'", 0, 1e6);
+  const Json& pd = c.Field(f, "person_distance", "a frame");
+  out["person_distance"] = pd.is_null() ? Json(nullptr) : Json(c.Number(pd, "'person_distance'", -1e3, 1e6));
+  out["plan"] = StateList(c, c.Field(f, "plan", "a frame"), "'plan'", h);
+  out["plan_loop_start"] = c.Number(c.Field(f, "plan_loop_start", "a frame"), "'plan_loop_start'", 0, h.states);
+  if (f.contains("visuals")) {
+    out["visuals"] = Json::array();
+    for (const Json& v : c.Array(f["visuals"], "'visuals'", 32)) {
+      const std::string shape = c.Name(c.Field(v, "shape", "a visual"), "a visual's shape", 16);
+      const std::string role = c.Name(c.Field(v, "role", "a visual"), "a visual's role", 16);
+      if (std::find_if(std::begin(kShapes), std::end(kShapes), [&](const char* s) { return shape == s; }) == std::end(kShapes))
+        Fail(line, "a visual's shape must be box, disc, cylinder, capsule, patch or sphere, got '" + shape + "'");
+      if (std::find_if(std::begin(kRoles), std::end(kRoles), [&](const char* s) { return role == s; }) == std::end(kRoles))
+        Fail(line, "a visual's role must be body, stain, holdable or person, got '" + role + "'");
+      const Json& col = c.Array(c.Field(v, "c", "a visual"), "a visual's colour", 4);
+      if (col.size() != 4) Fail(line, "a visual's colour must be 4 numbers (RGBA)");
+      Json rgba = Json::array();
+      for (const Json& x : col) rgba.push_back(c.Number(x, "a colour component", 0, 1));
+      out["visuals"].push_back({{"shape", shape},
+                                {"role", role},
+                                {"held", c.Bool(c.Field(v, "held", "a visual"), "a visual's 'held'")},
+                                {"name", c.Name(c.Field(v, "name", "a visual"), "a visual's name", 64)},
+                                {"p", c.Point(c.Field(v, "p", "a visual"), "a visual's position", 100)},
+                                {"s", c.Point(c.Field(v, "s", "a visual"), "a visual's size", 100)},
+                                {"axis", c.Point(c.Field(v, "axis", "a visual"), "a visual's axis", 2)},
+                                {"c", rgba}});
+    }
+  }
+  if (f.contains("set")) out["set"] = StateList(c, f["set"], "'set'", h);
+  if (f.contains("enabled")) {
+    out["enabled"] = Json::array();
+    for (const Json& e : c.Array(f["enabled"], "'enabled'", 1000000)) {
+      if (!e.is_array() || e.size() != 2) Fail(line, "an enabled edge must be [from, to]");
+      out["enabled"].push_back({c.Index(e[0], "an enabled edge's 'from'", h.states),
+                                c.Index(e[1], "an enabled edge's 'to'", h.states)});
+    }
+  }
+  if (f.contains("switches")) {
+    out["switches"] = Json::array();
+    for (const Json& s : c.Array(f["switches"], "'switches'", 256)) {
+      const Json& from = c.Field(s, "from", "a switch");
+      const std::string to = c.Name(c.Field(s, "to", "a switch"), "a switch's 'to'", 128);
+      if (to != "hold" && !h.behaviours.count(to)) Fail(line, "a switch to '" + to + "', not a behaviour of the header");
+      Json seen = Json::array();
+      for (const Json& o : c.Array(c.Field(s, "sigma", "a switch"), "a switch's 'sigma'", 64)) {
+        const std::string name = c.Name(o, "an observation", 128);
+        if (!h.observations.count(name)) Fail(line, "a switch names '" + name + "', not an observation of the header");
+        seen.push_back(name);
+      }
+      out["switches"].push_back(
+          {{"t", c.Number(c.Field(s, "t", "a switch"), "a switch's 't'", 0, 4000)},
+           {"from", from.is_null() ? Json(nullptr) : Json(c.Name(from, "a switch's 'from'", 128))},
+           {"to", to},
+           {"reason", c.Name(c.Field(s, "reason", "a switch"), "a switch's reason", 1 << 16)},
+           {"status", c.Name(c.Field(s, "status", "a switch"), "a switch's status", 16)},
+           {"state", c.Index(c.Field(s, "state", "a switch"), "a switch's state", h.states)},
+           {"next_state", c.Index(c.Field(s, "next_state", "a switch"), "a switch's next state", h.states)},
+           {"distance", c.Number(c.Field(s, "distance", "a switch"), "a switch's distance", 0, 4294967295.0)},
+           {"set", StateList(c, c.Field(s, "set", "a switch"), "a switch's 'set'", h)},
+           {"plan", StateList(c, c.Field(s, "plan", "a switch"), "a switch's 'plan'", h)},
+           {"plan_loop_start", c.Number(c.Field(s, "plan_loop_start", "a switch"), "a switch's 'plan_loop_start'", 0, h.states)},
+           {"cube", c.Name(c.Field(s, "cube", "a switch"), "a switch's cube", 1 << 16)},
+           {"sigma", seen}});
+    }
+  }
+  if (f.contains("events")) {
+    out["events"] = Json::array();
+    for (const Json& e : c.Array(f["events"], "'events'", 10000))
+      out["events"].push_back({{"t", c.Number(c.Field(e, "t", "an event"), "an event's 't'", 0, 4000)},
+                               {"kind", c.Name(c.Field(e, "kind", "an event"), "an event's kind", 16)},
+                               {"text", c.Name(c.Field(e, "text", "an event"), "an event's text", 1024)}});
+  }
+  if (f.contains("reaches")) {
+    out["reaches"] = Json::array();
+    for (const Json& r : c.Array(f["reaches"], "'reaches'", 1024)) out["reaches"].push_back(CheckReach(c, r, h, line));
+  }
+  return out;
+}
+
+Json CheckEnd(const Json& e, int line, const Header& h) {
+  const Checker c(line);
+  Json out;
+  out["duration"] = c.Number(c.Field(e, "duration", "the end"), "the end's 'duration'", 0, 4000);
+  out["all_hold"] = c.Bool(c.Field(e, "all_hold", "the end"), "'all_hold'");
+  out["verdicts"] = Json::array();
+  for (const Json& v : c.Array(c.Field(e, "verdicts", "the end"), "'verdicts'", 64))
+    out["verdicts"].push_back({{"name", c.Name(c.Field(v, "name", "a verdict"), "a verdict's name", 256)},
+                               {"holds", c.Bool(c.Field(v, "holds", "a verdict"), "a verdict's 'holds'")},
+                               {"detail", c.Name(c.Field(v, "detail", "a verdict"), "a verdict's detail", 4096)}});
+  out["reaches"] = Json::array();
+  for (const Json& r : c.Array(c.Field(e, "reaches", "the end"), "the end's 'reaches'", 1024))
+    out["reaches"].push_back(CheckReach(c, r, h, line));
+  return out;
+}
+
+}  // namespace
+
+Result<Recording> ReadRecording(const std::string& path) {
+  auto failure = [&](int line, int column, const std::string& message) {
+    Diagnostic d;
+    d.source = path;
+    d.location = {line, column};
+    d.message = message;
+    return Result<Recording>::Failure({d});
+  };
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return failure(0, 0, "cannot open the recording");
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0);
+  if (size < 0 || static_cast<std::size_t>(size) > kMaxRecordingBytes)
+    return failure(0, 0, "a recording is at most " + std::to_string(kMaxRecordingBytes >> 20) + " MiB");
+  Recording rec;
+  rec.path = path;
+  Header h;
+  std::string text;  // the page's JSON, built as the lines are checked
+  std::string line;
+  int n = 0;
+  double last_t = 0;
+  bool have_end = false;
+  try {
+    while (std::getline(in, line)) {
+      ++n;
+      if (line.size() > kMaxRecordingLine)
+        Fail(n, "a line is at most " + std::to_string(kMaxRecordingLine >> 20) + " MiB");
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (line.find_first_not_of(" \t") == std::string::npos) {
+        if (n == 1) Fail(n, "the first line must be the recording's header");
+        continue;
+      }
+      if (have_end) Fail(n, "nothing may follow the end line");
+      Json j;
+      try {
+        j = Json::parse(line);
+      } catch (const Json::parse_error& e) {
+        // nlohmann counts bytes from 1 and names the byte after the mistake.
+        std::string what = e.what();
+        const std::size_t at = what.find("syntax error");
+        Fail(n, "not JSON: " + (at == std::string::npos ? what : what.substr(at)),
+             static_cast<int>(std::clamp<std::size_t>(e.byte, 1, line.size() + 1)));
+      } catch (const Json::exception& e) {
+        Fail(n, std::string("not JSON: ") + e.what());
+      }
+      if (n == 1) {
+        if (!j.is_object() || !j.contains("rtlplan_recording"))
+          Fail(n, "not an rtlplan recording: the first line must be {\"rtlplan_recording\": 1, \"info\": {...}} "
+                  "(write one with rtlplan run --log FILE --format jsonl)");
+        if (j["rtlplan_recording"] != kRecordingVersion)
+          Fail(n, "this build reads recordings of version " + std::to_string(kRecordingVersion) +
+                      ", not " + j["rtlplan_recording"].dump());
+        text = "{\"info\":" + Dump(CheckInfo(Checker(n).Field(j, "info", "the header"), n, h)) +
+               ",\"frames\":[";
+        continue;
+      }
+      if (j.is_object() && j.contains("end")) {
+        text += "],\"end\":" + Dump(CheckEnd(j["end"], n, h));
+        have_end = true;
+        continue;
+      }
+      if (rec.frames == kMaxRecordingFrames)
+        Fail(n, "a recording holds at most " + std::to_string(kMaxRecordingFrames) + " frames");
+      const Json f = CheckFrame(j, n, h, last_t);
+      if (rec.frames == 0 && (!f.contains("visuals") || !f.contains("set") || !f.contains("enabled")))
+        Fail(n, "the first frame must be whole (with 'visuals', 'set' and 'enabled')");
+      if (rec.frames > 0) text += ",";
+      text += Dump(f);
+      ++rec.frames;
+      rec.duration = last_t;
+    }
+  } catch (const Mistake& m) {
+    return failure(m.line, m.column, m.message);
+  }
+  if (in.bad()) return failure(n, 0, "cannot read the recording");
+  if (n == 0) return failure(1, 1, "the recording is empty");
+  if (rec.frames == 0) return failure(n, 1, "the recording has no frames");
+  if (!have_end) text += "],\"end\":null";  // a run cut short: replayable, without verdicts
+  Json p = path;
+  text += ",\"path\":" + Dump(p) + "}";
+  rec.json = std::move(text);
+  return rec;
+}
+
+}  // namespace rtlplan::dashboard

@@ -1,0 +1,143 @@
+// The automaton, laid out by ELK (elkjs: layered, left to right): states as
+// circles (accepting ones doubled), one arrow per pair of states with its cube
+// abbreviated (the full label on hover). Each frame marks the committed state, the
+// consistent state set and the planned lasso; with `restricted`, only the edges
+// enabled under the current σu are drawn. The wheel zooms, dragging pans.
+import ELK from 'elkjs/lib/elk.bundled.js';
+import { elkGraph, mergedEdges, planEdges } from './model.js';
+
+const NS = 'http://www.w3.org/2000/svg';
+const el = (name, attrs = {}) => {
+  const e = document.createElementNS(NS, name);
+  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
+  return e;
+};
+const text = (name, attrs, content) => { const e = el(name, attrs); e.textContent = content; return e; };
+
+export async function createAutomaton(svg, automaton, behaviours = []) {
+  const graph = await new ELK().layout(elkGraph(automaton, { behaviours }));
+  svg.replaceChildren();
+  const defs = el('defs');
+  const marker = el('marker', { id: `arrow-${svg.id}`, viewBox: '0 0 10 10', refX: '9', refY: '5', markerWidth: '6', markerHeight: '6', orient: 'auto-start-reverse' });
+  marker.append(el('path', { d: 'M 0 0 L 10 5 L 0 10 z', fill: 'context-stroke' }));
+  defs.append(marker);
+  svg.append(defs);
+  const world = el('g');
+  svg.append(world);
+  const W = graph.width + 20, H = graph.height + 20;
+  let view = { x: -10, y: -10, w: W, h: H };
+  const setView = () => svg.setAttribute('viewBox', `${view.x} ${view.y} ${view.w} ${view.h}`);
+  // The whole automaton when it fits at a readable scale (node labels of 11 px at
+  // least 0.6 of that); else life size, following the committed state.
+  const screen = () => ({ w: svg.clientWidth || 600, h: svg.clientHeight || 400 });
+  const fitScale = () => Math.min(screen().w / W, screen().h / H);
+  let follow = fitScale() < 0.6;
+  function fit() {
+    const k = Math.min(2, fitScale());  // a small automaton is not blown up
+    view = { x: -10 - (screen().w / k - W) / 2, y: -10 - (screen().h / k - H) / 2, w: screen().w / k, h: screen().h / k };
+    setView();
+  }
+  function centre(s) {
+    const b = boxes[s];
+    if (!b) return;
+    const { w, h } = screen();
+    view = { x: b.x + b.w / 2 - w / 2, y: b.y + b.h / 2 - h / 2, w, h };
+    setView();
+  }
+  const inView = (s) => { const b = boxes[s]; return b && b.x >= view.x && b.y >= view.y && b.x + b.w <= view.x + view.w && b.y + b.h <= view.y + view.h; };
+
+  const edges = mergedEdges(automaton);
+  const edgeEls = new Map();
+  graph.edges.forEach((g, i) => {
+    const e = edges[i];
+    const group = el('g', { class: 'edge' });
+    const title = text('title', {}, `${e.from} → ${e.to}: ${e.labels.join(' | ')}`);
+    for (const s of g.sections ?? []) {
+      const pts = [s.startPoint, ...(s.bendPoints ?? []), s.endPoint];
+      group.append(el('path', { d: `M ${pts.map((p) => `${p.x} ${p.y}`).join(' L ')}`, 'marker-end': `url(#arrow-${svg.id})` }));
+    }
+    for (const l of g.labels ?? []) group.append(text('text', { x: l.x, y: l.y + l.height * 0.8, class: 'edge-label' }, l.text));
+    group.append(title);
+    world.append(group);
+    edgeEls.set(e.key, group);
+  });
+  const nodeEls = [];
+  const boxes = [];
+  for (const n of graph.children) {
+    const s = Number(n.id.slice(1));
+    const cx = n.x + n.width / 2, cy = n.y + n.height / 2;
+    const g = el('g', { class: `state${automaton.accepting[s] ? ' accepting' : ''}`, 'data-state': String(s) });
+    if (automaton.accepting[s]) g.append(el('circle', { cx, cy, r: n.width / 2 + 2, class: 'ring' }));
+    g.append(el('circle', { cx, cy, r: n.width / 2 - 1 }));
+    g.append(text('text', { x: cx, y: cy + 4, class: 'state-label' }, String(s)));
+    g.append(text('title', {}, `state ${s}${automaton.accepting[s] ? ' (accepting)' : ''}${s === automaton.initial ? ' (initial)' : ''}`));
+    world.append(g);
+    nodeEls[s] = g;
+    boxes[s] = { x: n.x, y: n.y, w: n.width, h: n.height };
+  }
+  if (follow) centre(automaton.initial); else fit();
+
+  // Zoom with the wheel, pan by dragging.
+  svg.addEventListener('wheel', (e) => {
+    e.preventDefault();
+    const r = svg.getBoundingClientRect();
+    const fx = (e.clientX - r.left) / r.width, fy = (e.clientY - r.top) / r.height;
+    const k = e.deltaY < 0 ? 0.8 : 1.25;
+    const w = Math.min(W * 2, view.w * k), h = Math.min(H * 2, view.h * k);
+    view = { x: view.x + (view.w - w) * fx, y: view.y + (view.h - h) * fy, w, h };
+    follow = false;
+    setView();
+  }, { passive: false });
+  let pan = null;
+  svg.addEventListener('pointerdown', (e) => { pan = { x: e.clientX, y: e.clientY }; });
+  svg.addEventListener('pointerup', () => { pan = null; });
+  svg.addEventListener('pointermove', (e) => {
+    if (!pan) return;
+    const r = svg.getBoundingClientRect();
+    view.x -= (e.clientX - pan.x) * view.w / r.width;
+    view.y -= (e.clientY - pan.y) * view.h / r.height;
+    pan = { x: e.clientX, y: e.clientY };
+    follow = false;
+    setView();
+  });
+
+  let shown = '';
+  return {
+    // Marks a frame's committed state, state set, plan and enabled edges.
+    update(frame, restricted) {
+      const key = `${frame.state}|${frame.set}|${frame.plan}|${restricted}|${frame.enabled?.length}|${frame.enabled?.[0]}`;
+      if (key === shown) return;
+      shown = key;
+      if (follow && !inView(frame.state)) centre(frame.state);
+      const inSet = new Set(frame.set ?? []);
+      const onPlan = new Set(frame.plan);
+      nodeEls.forEach((g, s) => {
+        g.classList.toggle('committed', s === frame.state);
+        g.classList.toggle('in-set', inSet.has(s));
+        g.classList.toggle('on-plan', onPlan.has(s) && s !== frame.state);
+      });
+      const enabled = new Set((frame.enabled ?? []).map(([a, b]) => `${a}-${b}`));
+      const plan = planEdges(frame.plan);
+      for (const [k, g] of edgeEls) {
+        g.classList.toggle('enabled', enabled.has(k));
+        g.classList.toggle('on-plan', plan.has(k));
+        g.classList.toggle('hidden', restricted && !enabled.has(k));
+      }
+    },
+    fit() { follow = false; fit(); },
+    follow() { follow = true; shown = ''; },
+    // For tests: the laid-out node boxes (ELK's coordinates) and the node labels as drawn.
+    layout() {
+      return {
+        states: automaton.states,
+        boxes,
+        labels: nodeEls.map((g) => { const b = g.querySelector('.state-label').getBoundingClientRect(); return { x: b.x, y: b.y, w: b.width, h: b.height }; }),
+        committed: nodeEls.findIndex((g) => g.classList.contains('committed')),
+        inSet: nodeEls.flatMap((g, s) => (g.classList.contains('in-set') ? [s] : [])),
+        planEdges: [...edgeEls].filter(([, g]) => g.classList.contains('on-plan')).map(([k]) => k),
+        hiddenEdges: [...edgeEls.values()].filter((g) => g.classList.contains('hidden')).length,
+        edges: edgeEls.size,
+      };
+    },
+  };
+}

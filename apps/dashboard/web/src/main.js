@@ -1,0 +1,91 @@
+// The rtlplan dashboard. Live (`rtlplan serve SCENARIO`): the loop's frames arrive by
+// server-sent events, commands go out as JSON POSTs with the token the server put in
+// the page. Replay (`rtlplan serve --replay A [--compare B]`): recorded runs, side by
+// side, following one time slider. Text from the spec, the scene or a recording goes
+// into the page as text (textContent), never as markup; no inline script (the
+// Content-Security-Policy allows only this origin's files).
+import { createRunView } from './runview.js';
+import { createLiveControls, createReplayControls } from './controls.js';
+import { openStream, loadRecording, sendCommand } from './source.js';
+import { History, frameIndexAt, collectNotes } from './model.js';
+
+const $ = (id) => document.getElementById(id);
+const token = document.querySelector('meta[name="rtlplan-token"]').content;
+const restricted = () => $('restricted').checked;
+// For tests: the runs' panels, the behaviours seen live, the time to first frame.
+const hooks = { runs: [], behaviours: [] };
+window.rtlplan = hooks;
+
+const info = await (await fetch('api/info')).json();
+if (info.mode === 'replay') await replay(info);
+else await live(info);
+$('restricted').addEventListener('change', () => hooks.runs.forEach((r) => r.redraw()));
+window.addEventListener('resize', () => hooks.runs.forEach((r) => r.resize()));
+
+async function live(info) {
+  document.body.classList.add('live');
+  $('title').textContent = `${info.scenario || info.world} — live`;
+  const note = (text) => { const li = document.createElement('li'); li.textContent = text; hooks.runs[0]?.log.prepend(li); };
+  const command = async (body) => { const why = await sendCommand(token, body); if (why) note(why); };
+  const onPick = (name, p) => {
+    command({ type: 'event', event: { stain: [p.x, p.y], on: name, radius: 0.03 } });
+    note(`stain placed on ${name} at (${p.x.toFixed(2)}, ${p.y.toFixed(2)})`);
+  };
+  const run = await createRunView($('runs'), info, { follow: 30, onPick, restricted });
+  hooks.runs.push(run);
+  const controls = createLiveControls($('controls'), info, command);
+  const history = new History(30);
+  let notes = { switches: [], events: [], reaches: [] };
+  let last = null, drawn = 0;
+  const connection = $('connection');
+  openStream(token, (message) => {
+    const frame = history.push(message);
+    if (last && frame.t < last.t) notes = { switches: [], events: [], reaches: [] };
+    const fresh = collectNotes([message]);
+    notes = {
+      switches: notes.switches.concat(fresh.switches).slice(-500),
+      events: notes.events.concat(fresh.events).slice(-500),
+      reaches: mergeReaches(notes.reaches, fresh.reaches),
+    };
+    if (!last || last.behaviour !== frame.behaviour) hooks.behaviours.push(frame.behaviour);
+    last = frame;
+    controls.show(frame);
+    run.show(frame);
+    // The plots at most 10 times a second: the frames arrive at 30 Hz.
+    const now = performance.now();
+    if (now - drawn > 100) { run.setFrames(history.frames, notes); drawn = now; }
+    hooks.frames = (hooks.frames ?? 0) + 1;
+    if (hooks.frames === 1) performance.mark('rtlplan-ready');
+  }, (ok) => { connection.textContent = ok ? 'connected' : 'disconnected'; connection.className = ok ? 'good' : 'bad'; });
+}
+
+function mergeReaches(old, fresh) {
+  const byId = new Map(old.map((r) => [r.i, r]));
+  for (const r of fresh) byId.set(r.i, r);
+  return [...byId.values()].slice(-500);
+}
+
+async function replay(info) {
+  document.body.classList.add('replay');
+  if (info.runs.length > 1) document.body.classList.add('compare');
+  $('connection').textContent = 'replay';
+  $('connection').className = 'good';
+  const runs = await Promise.all(info.runs.map((_, i) => loadRecording(i)));
+  $('title').textContent = `replay of ${runs.map((r) => r.path).join(' and ')}`;
+  const duration = Math.max(...runs.map((r) => r.frames[r.frames.length - 1].t));
+  const views = [];
+  for (const [i, r] of runs.entries()) {
+    const view = await createRunView($('runs'), r.info, { index: i, restricted });
+    view.setFrames(r.frames, r.notes);
+    view.setVerdicts(r.end);
+    views.push(view);
+    hooks.runs.push(view);
+  }
+  const show = (t) => views.forEach((v, i) => {
+    const frames = runs[i].frames;
+    v.show(frames[frameIndexAt(frames, t)], { now: t });
+  });
+  hooks.replay = createReplayControls($('replay-bar'), duration, show);
+  hooks.replay.set(0);
+  performance.mark('rtlplan-ready');
+}

@@ -1,0 +1,219 @@
+// The page's pure functions: frames (live or recorded) to what the panels draw.
+// No DOM here, so that `node --test` checks them (test/model.test.mjs).
+
+// Fields a recording writes only when they change (recording.h); a reader carries
+// them forward so that every frame is whole.
+export const CARRIED = ['visuals', 'set', 'enabled'];
+
+// Every frame whole: the carried fields copied (by reference) from the last frame
+// that had them. The first frame must have them all.
+export function fillForward(frames) {
+  const last = {};
+  return frames.map((f) => {
+    const out = { ...f };
+    for (const k of CARRIED) {
+      if (k in f) last[k] = f[k];
+      else if (k in last) out[k] = last[k];
+    }
+    return out;
+  });
+}
+
+// The index of the last frame at or before t (0 when t is before the first).
+export function frameIndexAt(frames, t) {
+  let lo = 0, hi = frames.length - 1;
+  if (hi < 0) return -1;
+  if (t >= frames[hi].t) return hi;
+  while (lo < hi) {
+    const mid = (lo + hi + 1) >> 1;
+    if (frames[mid].t <= t) lo = mid; else hi = mid - 1;
+  }
+  return lo;
+}
+
+// The notes the frames carry, gathered: switches and events in time order, and each
+// reach in its latest state (a recording's end line has the final word on them).
+export function collectNotes(frames, end = null) {
+  const switches = [], events = [], reaches = new Map();
+  for (const f of frames) {
+    for (const s of f.switches ?? []) switches.push(s);
+    for (const e of f.events ?? []) events.push(e);
+    for (const r of f.reaches ?? []) reaches.set(r.i, r);
+  }
+  for (const r of end?.reaches ?? []) reaches.set(r.i, r);
+  return { switches, events, reaches: [...reaches.values()].sort((a, b) => a.start - b.start) };
+}
+
+// The quantity families the plots draw: each a chart with its unit, and its series
+// as functions of a frame (null where a quantity does not apply).
+export const FAMILIES = [
+  {
+    id: 'barriers', title: 'Barriers', unit: 'm',
+    series: [
+      { label: 'safety B (smallest)', unit: 'm', colour: '#2ca02c', of: (f) => (f.barrier >= 1e8 ? null : f.barrier) },
+      { label: 'STL B(x,t)', unit: 'm²', colour: '#d62728', of: (f) => (f.stl_barrier !== 0 ? f.stl_barrier : null) },
+    ],
+  },
+  {
+    id: 'tracking', title: 'Tracking', unit: 'm',
+    series: [
+      { label: '√V = |e|', unit: 'm', colour: '#1f77b4', of: (f) => Math.sqrt(Math.max(0, f.V)) },
+      { label: 'η (CLF relaxation)', unit: 'm', colour: '#ff7f0e', of: (f) => f.eta },
+    ],
+  },
+  {
+    id: 'speed', title: 'Tool speed', unit: 'm/s',
+    series: [{ label: '|ẋ|', unit: 'm/s', colour: '#9467bd', of: (f) => f.speed }],
+  },
+  {
+    id: 'force', title: 'Contact force', unit: 'N',
+    series: [{ label: '|F|', unit: 'N', colour: '#8c564b', of: (f) => f.force }],
+  },
+  {
+    id: 'people', title: 'Distance to people', unit: 'm',
+    series: [{ label: 'nearest person', unit: 'm', colour: '#e377c2', of: (f) => f.person_distance ?? null }],
+  },
+];
+
+// Columns for one family's chart: [times, series...] (uPlot's data layout).
+export function familyColumns(family, frames) {
+  const cols = [frames.map((f) => f.t)];
+  for (const s of family.series) cols.push(frames.map((f) => { const v = s.of(f); return Number.isFinite(v) ? v : null; }));
+  return cols;
+}
+
+// The behaviour timeline: runs of one behaviour as bands [from, to).
+export function behaviourBands(frames) {
+  const bands = [];
+  for (const f of frames) {
+    const last = bands[bands.length - 1];
+    if (last && last.behaviour === f.behaviour) last.to = f.t;
+    else {
+      if (last) last.to = f.t;
+      bands.push({ behaviour: f.behaviour, from: f.t, to: f.t });
+    }
+  }
+  return bands;
+}
+
+// A label cut to `max` characters, with an ellipsis when cut.
+export function abbreviate(label, max = 18) {
+  const s = String(label);
+  return s.length <= max ? s : `${s.slice(0, Math.max(1, max - 1))}…`;
+}
+
+export const escapeXml = (s) => String(s).replace(/[&<>"']/g, (c) => `&#${c.charCodeAt(0)};`);
+
+// Pairs of boxes {x, y, w, h} that overlap (by more than `slack` in both axes).
+export function overlappingPairs(boxes, slack = 0) {
+  const pairs = [];
+  for (let i = 0; i < boxes.length; ++i) {
+    for (let j = i + 1; j < boxes.length; ++j) {
+      const a = boxes[i], b = boxes[j];
+      const dx = Math.min(a.x + a.w, b.x + b.w) - Math.max(a.x, b.x);
+      const dy = Math.min(a.y + a.h, b.y + b.h) - Math.max(a.y, b.y);
+      if (dx > slack && dy > slack) pairs.push([i, j]);
+    }
+  }
+  return pairs;
+}
+
+// The automaton's edges merged per (from, to): one arrow per pair, its labels joined.
+export function mergedEdges(automaton) {
+  const byPair = new Map();
+  for (const e of automaton.edges) {
+    const key = `${e.from}-${e.to}`;
+    const m = byPair.get(key);
+    if (m) m.labels.push(e.label);
+    else byPair.set(key, { key, from: e.from, to: e.to, labels: [e.label] });
+  }
+  return [...byPair.values()];
+}
+
+// A label's short form: in each cube, the negated behaviours left out (exactly one
+// behaviour holds at a time, so its positive literal says it), e.g.
+// "!a & b & !c & y & !z" -> "b & y & !z".
+export function shortLabel(label, behaviours = []) {
+  const drop = new Set(behaviours.map((b) => `!${b}`));
+  return String(label).split(' | ').map((cube) => {
+    const kept = cube.split(' & ').filter((l) => !drop.has(l.trim()));
+    return kept.length ? kept.join(' & ') : cube;
+  }).join(' | ');
+}
+
+// The ELK graph of an automaton: layered, left to right, node sizes from their labels.
+export function elkGraph(automaton, { labelChars = 16, charWidth = 5, behaviours = [] } = {}) {
+  const edges = mergedEdges(automaton);
+  return {
+    id: 'root',
+    // Brandes-Köpf placement and polyline routing: about 1 s for the authors' 45-state,
+    // 308-edge whiteboard automaton (network-simplex placement took 100 s, splines too).
+    layoutOptions: {
+      'elk.algorithm': 'layered',
+      'elk.direction': 'RIGHT',
+      'elk.edgeRouting': 'POLYLINE',
+      'elk.layered.nodePlacement.strategy': 'BRANDES_KOEPF',
+      'elk.layered.spacing.nodeNodeBetweenLayers': '20',
+      'elk.spacing.nodeNode': '8',
+      'elk.spacing.edgeEdge': '2',
+      'elk.spacing.edgeNode': '4',
+      'elk.spacing.edgeLabel': '1',
+      'elk.layered.spacing.edgeEdgeBetweenLayers': '2',
+      'elk.layered.spacing.edgeNodeBetweenLayers': '4',
+    },
+    children: Array.from({ length: automaton.states }, (_, s) => ({ id: `s${s}`, width: 26, height: 26 })),
+    edges: edges.map((e) => {
+      const text = abbreviate(shortLabel(e.labels.join(' | '), behaviours), labelChars);
+      return {
+        id: `e${e.key}`, sources: [`s${e.from}`], targets: [`s${e.to}`],
+        labels: [{ text, width: text.length * charWidth, height: 10 }],
+      };
+    }),
+  };
+}
+
+// The edges the plan takes: consecutive states of plan (a lasso: the walk, then
+// where its loop closes), as "from-to" keys.
+export function planEdges(plan) {
+  const keys = new Set();
+  for (let i = 1; i < plan.length; ++i) keys.add(`${plan[i - 1]}-${plan[i]}`);
+  return keys;
+}
+
+// The reach a switch started (same behaviour, starting at the switch), if any.
+export function reachOfSwitch(reaches, sw) {
+  return reaches.find((r) => r.behaviour === sw.to && Math.abs(r.start - sw.t) < 0.0105) ?? null;
+}
+
+// A reach's outcome: met (with the margin to its deadline), missed, interrupted, or
+// still running at time `now`.
+export function reachOutcome(r, now = Infinity) {
+  const due = r.start + r.deadline;
+  if (r.reached_at >= 0 && r.reached_at <= due + 1e-9) return { verdict: 'met', margin: due - r.reached_at, due };
+  if (r.interrupted) return { verdict: 'interrupted', margin: null, due };
+  if (now > due || r.reached_at > due) return { verdict: 'missed', margin: due - (r.reached_at >= 0 ? r.reached_at : now), due };
+  return { verdict: 'running', margin: null, due };
+}
+
+// The switch nearest to time t (within `within` seconds), or null.
+export function switchNear(switches, t, within = 0.5) {
+  let best = null;
+  for (const s of switches) if (Math.abs(s.t - t) <= within && (!best || Math.abs(s.t - t) < Math.abs(best.t - t))) best = s;
+  return best;
+}
+
+// The live history: the last `seconds` of frames, whole (carried fields filled).
+export class History {
+  constructor(seconds = 30) { this.seconds = seconds; this.frames = []; this.last = null; }
+  push(frame) {
+    if (this.last && frame.t < this.last.t) this.frames = [];  // a reset
+    const whole = fillForward(this.last ? [this.last, frame] : [frame]).pop();
+    this.frames.push(whole);
+    const from = whole.t - this.seconds;
+    let cut = 0;
+    while (cut < this.frames.length && this.frames[cut].t < from) ++cut;
+    if (cut > 0) this.frames.splice(0, cut);
+    this.last = whole;
+    return whole;
+  }
+}

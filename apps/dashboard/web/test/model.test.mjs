@@ -1,0 +1,150 @@
+// Unit tests of the page's pure functions (src/model.js), run by `make test` with
+// Node's own test runner: node --test test/
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import ELK from 'elkjs/lib/elk.bundled.js';
+import {
+  fillForward, frameIndexAt, collectNotes, familyColumns, FAMILIES, behaviourBands, abbreviate,
+  shortLabel, overlappingPairs, mergedEdges, elkGraph, planEdges, reachOfSwitch, reachOutcome,
+  switchNear, History, escapeXml,
+} from '../src/model.js';
+
+const frame = (t, extra = {}) => ({ t, behaviour: 'a', barrier: 0.1, stl_barrier: 0, V: 0.04, eta: 0, speed: 0.1, force: 0, person_distance: null, plan: [0], ...extra });
+
+test('fillForward carries the fields a recording writes only when they change', () => {
+  const v1 = [{ shape: 'box' }], v2 = [{ shape: 'disc' }];
+  const frames = fillForward([
+    frame(0, { visuals: v1, set: [0], enabled: [[0, 0]] }),
+    frame(0.01),
+    frame(0.02, { visuals: v2 }),
+    frame(0.03, { set: [0, 1] }),
+  ]);
+  assert.equal(frames[1].visuals, v1);
+  assert.deepEqual(frames[1].set, [0]);
+  assert.equal(frames[2].visuals, v2);
+  assert.deepEqual(frames[2].enabled, [[0, 0]]);
+  assert.equal(frames[3].visuals, v2);
+  assert.deepEqual(frames[3].set, [0, 1]);
+  assert.ok(!('set' in fillForward([frame(0)])[0]), 'nothing is made up when the first frame lacks a field');
+});
+
+test('frameIndexAt finds the last frame at or before a time', () => {
+  const frames = [0, 0.5, 1, 1, 2].map((t) => frame(t));
+  assert.equal(frameIndexAt(frames, -1), 0);
+  assert.equal(frameIndexAt(frames, 0), 0);
+  assert.equal(frameIndexAt(frames, 0.49), 0);
+  assert.equal(frameIndexAt(frames, 0.5), 1);
+  assert.equal(frameIndexAt(frames, 1.5), 3);
+  assert.equal(frameIndexAt(frames, 99), 4);
+  assert.equal(frameIndexAt([], 1), -1);
+  // Against a linear scan, on random times.
+  const many = [];
+  for (let t = 0; t < 50; t += Math.random() * 0.3) many.push(frame(t));
+  for (let k = 0; k < 200; ++k) {
+    const t = Math.random() * 55 - 2;
+    let want = 0;
+    many.forEach((f, i) => { if (f.t <= t) want = i; });
+    assert.equal(frameIndexAt(many, t), want, `t = ${t}`);
+  }
+});
+
+test('collectNotes gathers switches and events in order and keeps the latest word on each reach', () => {
+  const frames = [
+    frame(0, { switches: [{ t: 0, to: 'a' }], events: [{ t: 0, text: 'choose left' }] }),
+    frame(1, { reaches: [{ i: 0, start: 1, reached_at: -1 }] }),
+    frame(2, { switches: [{ t: 2, to: 'c' }], reaches: [{ i: 0, start: 1, reached_at: 1.5 }] }),
+  ];
+  const n = collectNotes(frames);
+  assert.deepEqual(n.switches.map((s) => s.t), [0, 2]);
+  assert.equal(n.events.length, 1);
+  assert.equal(n.reaches.length, 1);
+  assert.equal(n.reaches[0].reached_at, 1.5);
+  const end = collectNotes(frames, { reaches: [{ i: 0, start: 1, reached_at: 1.4 }] });
+  assert.equal(end.reaches[0].reached_at, 1.4, "the end line's reaches win");
+});
+
+test('familyColumns gives uPlot columns in SI units, with gaps where a quantity does not apply', () => {
+  const byId = Object.fromEntries(FAMILIES.map((f) => [f.id, f]));
+  const frames = [frame(0, { V: 0.0004, stl_barrier: 0.2, person_distance: 0.5 }), frame(1, { barrier: 1e9 })];
+  const tracking = familyColumns(byId.tracking, frames);
+  assert.deepEqual(tracking[0], [0, 1]);
+  assert.ok(Math.abs(tracking[1][0] - 0.02) < 1e-12, '√V is the tracking error in m');
+  const barriers = familyColumns(byId.barriers, frames);
+  assert.equal(barriers[1][1], null, 'no barrier (1e9) is a gap, not a spike');
+  assert.equal(barriers[2][0], 0.2);
+  assert.equal(barriers[2][1], null, 'no STL reach running is a gap');
+  assert.deepEqual(familyColumns(byId.people, frames)[1], [0.5, null]);
+  for (const f of FAMILIES) for (const s of f.series) assert.ok(s.unit, `${f.id}: ${s.label} has a unit`);
+});
+
+test('behaviourBands merges runs of one behaviour', () => {
+  const frames = ['a', 'a', 'b', 'b', 'b', 'a'].map((b, i) => frame(i, { behaviour: b }));
+  assert.deepEqual(behaviourBands(frames), [
+    { behaviour: 'a', from: 0, to: 2 }, { behaviour: 'b', from: 2, to: 5 }, { behaviour: 'a', from: 5, to: 5 },
+  ]);
+  assert.deepEqual(behaviourBands([]), []);
+});
+
+test('labels are shortened, and escaped', () => {
+  assert.equal(abbreviate('short'), 'short');
+  assert.equal(abbreviate('a & b & c & d & e & f', 8), 'a & b &…');
+  assert.equal(abbreviate('a & b & c & d & e & f', 8).length, 8);
+  assert.equal(shortLabel('!a & b & !c & y & !z', ['a', 'b', 'c']), 'b & y & !z');
+  assert.equal(shortLabel('!a & !b | a & y', ['a', 'b']), '!a & !b | a & y', 'a cube of negated behaviours only stays whole');
+  assert.equal(escapeXml('<img src=x onerror="1">'), '&#60;img src=x onerror=&#34;1&#34;&#62;');
+});
+
+test('overlappingPairs finds boxes that overlap, and only those', () => {
+  const boxes = [{ x: 0, y: 0, w: 10, h: 10 }, { x: 10, y: 0, w: 10, h: 10 }, { x: 5, y: 5, w: 10, h: 10 }];
+  assert.deepEqual(overlappingPairs(boxes), [[0, 2], [1, 2]]);
+  assert.deepEqual(overlappingPairs(boxes.slice(0, 2)), [], 'touching is not overlapping');
+});
+
+test('mergedEdges makes one arrow per pair of states', () => {
+  const a = { states: 2, edges: [{ from: 0, to: 1, label: 'x' }, { from: 0, to: 1, label: 'y' }, { from: 1, to: 1, label: 'true' }] };
+  const m = mergedEdges(a);
+  assert.equal(m.length, 2);
+  assert.deepEqual(m[0].labels, ['x', 'y']);
+  assert.deepEqual([...planEdges([0, 1, 1])], ['0-1', '1-1']);
+});
+
+test('ELK lays out an automaton of 60 states with no two states overlapping', async () => {
+  // A random automaton of 60 states and 4 edges per state, labelled like the planner's.
+  let seed = 7;
+  const rand = () => ((seed = (seed * 1103515245 + 12345) % 2147483648) / 2147483648);
+  const edges = [];
+  for (let s = 0; s < 60; ++s) for (let k = 0; k < 4; ++k) edges.push({ from: s, to: Math.floor(rand() * 60), label: `!a & b & ${rand() < 0.5 ? '!' : ''}y` });
+  const automaton = { states: 60, initial: 0, accepting: Array.from({ length: 60 }, (_, s) => s % 7 === 0), edges };
+  const g = await new ELK().layout(elkGraph(automaton, { behaviours: ['a', 'b'] }));
+  assert.equal(g.children.length, 60);
+  const boxes = g.children.map((n) => ({ x: n.x, y: n.y, w: n.width, h: n.height }));
+  for (const b of boxes) assert.ok(Number.isFinite(b.x) && Number.isFinite(b.y));
+  assert.deepEqual(overlappingPairs(boxes), []);
+  assert.ok(g.edges.every((e) => e.sections?.length > 0), 'every edge is routed');
+});
+
+test('a switch finds the reach it started, and the reach its outcome', () => {
+  const reaches = [{ i: 0, behaviour: 'sp', start: 25.3, deadline: 2, reached_at: 26.9, interrupted: false }];
+  const sw = { t: 25.3, to: 'sp' };
+  assert.equal(reachOfSwitch(reaches, sw), reaches[0]);
+  assert.equal(reachOfSwitch(reaches, { t: 20, to: 'sp' }), null);
+  const met = reachOutcome(reaches[0]);
+  assert.equal(met.verdict, 'met');
+  assert.ok(Math.abs(met.margin - 0.4) < 1e-9);
+  assert.equal(reachOutcome({ start: 0, deadline: 1, reached_at: -1, interrupted: false }, 0.5).verdict, 'running');
+  assert.equal(reachOutcome({ start: 0, deadline: 1, reached_at: -1, interrupted: false }, 2).verdict, 'missed');
+  assert.equal(reachOutcome({ start: 0, deadline: 1, reached_at: 1.5, interrupted: false }).verdict, 'missed');
+  assert.equal(reachOutcome({ start: 0, deadline: 1, reached_at: -1, interrupted: true }, 0.5).verdict, 'interrupted');
+  assert.equal(switchNear([{ t: 1 }, { t: 2 }], 1.8).t, 2);
+  assert.equal(switchNear([{ t: 1 }], 5), null);
+});
+
+test('History keeps the last seconds of whole frames and starts again on a reset', () => {
+  const h = new History(1);
+  h.push(frame(0, { visuals: [1], set: [0], enabled: [] }));
+  for (let k = 1; k <= 30; ++k) h.push(frame(k * 0.1));
+  assert.ok(h.frames[0].t >= 2 - 1e-9);
+  assert.deepEqual(h.frames[h.frames.length - 1].visuals, [1], 'carried forward');
+  h.push(frame(0, { visuals: [2], set: [0], enabled: [] }));
+  assert.equal(h.frames.length, 1, 'a time that goes back is a reset');
+});
