@@ -13,7 +13,8 @@ set(RTLPLAN_FUZZ_TARGETS
 # The dashboard's command checker, when the apps are built.
 if(TARGET rtlplan_dashboard)
   list(APPEND RTLPLAN_FUZZ_TARGETS
-       "dashboard_command|rtlplan_dashboard rtlplan::runtime nlohmann_json::nlohmann_json")
+       "dashboard_command|rtlplan_dashboard rtlplan::runtime nlohmann_json::nlohmann_json"
+       "recording_read|rtlplan_dashboard rtlplan::runtime nlohmann_json::nlohmann_json")
 endif()
 find_package(nlohmann_json REQUIRED)
 foreach(entry ${RTLPLAN_FUZZ_TARGETS})

@@ -64,7 +64,8 @@ set(fuzz_replays
     "npy_read|rtlplan::ds|examples/models/hands.npy"
     "model_sidecar|rtlplan::ds|examples/models/hands.json"
     "demo_recipe|rtlplan::learn|examples/whiteboard/demos.yaml examples/mannequin/demos.yaml"
-    "dashboard_command|rtlplan_dashboard rtlplan::runtime nlohmann_json::nlohmann_json|")
+    "dashboard_command|rtlplan_dashboard rtlplan::runtime nlohmann_json::nlohmann_json|"
+    "recording_read|rtlplan_dashboard rtlplan::runtime nlohmann_json::nlohmann_json|")
 find_package(nlohmann_json REQUIRED)
 foreach(entry ${fuzz_replays})
   string(REPLACE "|" ";" parts "${entry}")

@@ -43,8 +43,8 @@ int RunScenario(const RunCliOptions& o, Streams& s) {
   // A JSON Lines log is the dashboard's recording (replayable with serve --replay):
   // written while the run goes, one frame per log period.
   const bool record = !o.log.empty() && o.format == "jsonl";
-  const runtime::RunResult r = record ? dashboard::RecordRun(*runner.value(), o.log)
-                                      : runner.value()->Run();
+  const runtime::RunResult r =
+      record ? dashboard::RecordRun(*runner.value(), o.log) : runner.value()->Run();
   s.out << runtime::Summary(r);
   if (!o.log.empty()) {
     if (!record) runtime::WriteLog(r, o.log);

@@ -77,8 +77,8 @@ int Serve(const ServeCliOptions& o, Streams& s) {
   const std::string shown = wildcard                                ? std::string("127.0.0.1")
                             : o.host.find(':') != std::string::npos ? "[" + o.host + "]"
                                                                     : o.host;
-  s.out << "rtlplan serve: " << title << " on http://" << shown
-        << ":" << d.port() << "/ (Ctrl-C to stop)" << std::endl;
+  s.out << "rtlplan serve: " << title << " on http://" << shown << ":" << d.port()
+        << "/ (Ctrl-C to stop)" << std::endl;
   // The signal handlers only raise a flag (async-signal-safe); this thread stops.
   std::signal(SIGINT, [](int) { g_stop = true; });
   std::signal(SIGTERM, [](int) { g_stop = true; });
@@ -95,8 +95,9 @@ void AddServeCommand(CLI::App& app, Runner& runner) {
   CLI::Option* scenario =
       serve->add_option("scenario", o->scenario, "the scenario (YAML)")->check(CLI::ExistingFile);
   CLI::Option* replay =
-      serve->add_option("--replay", o->replay,
-                        "show a recorded run instead (rtlplan run --log FILE --format jsonl)")
+      serve
+          ->add_option("--replay", o->replay,
+                       "show a recorded run instead (rtlplan run --log FILE --format jsonl)")
           ->check(CLI::ExistingFile)
           ->excludes(scenario);
   serve->add_option("--compare", o->compare, "with --replay: a second recording, side by side")

@@ -18,13 +18,15 @@ add_custom_command(
   DEPENDS ${web_src}/package.json ${web_src}/package-lock.json
   COMMENT "Installing the dashboard's packages (npm ci)")
 file(GLOB web_modules CONFIGURE_DEPENDS ${web_src}/src/*.js)
-set(web_outputs ${web_out}/app.js ${web_out}/app.css ${web_out}/index.html ${web_out}/style.css)
+set(web_outputs ${web_out}/app.js ${web_out}/app.css ${web_out}/index.html ${web_out}/style.css
+                ${web_out}/elk-worker.min.js)
 add_custom_command(
   OUTPUT ${web_outputs}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${web_out}
   COMMAND ${web_src}/node_modules/.bin/esbuild src/main.js --bundle --format=esm --minify
           --target=es2022 --legal-comments=eof --log-level=warning --outfile=${web_out}/app.js
-  COMMAND ${CMAKE_COMMAND} -E copy index.html style.css ${web_out}/
+  COMMAND ${CMAKE_COMMAND} -E copy index.html style.css node_modules/elkjs/lib/elk-worker.min.js
+          ${web_out}/
   WORKING_DIRECTORY ${web_src}
   DEPENDS ${npm_stamp} ${web_modules} ${web_src}/index.html ${web_src}/style.css
   COMMENT "Bundling the dashboard's page (esbuild)")
@@ -39,7 +41,7 @@ add_dependencies(rtlplan_dashboard dashboard_web)
 rtlplan_set_warnings(rtlplan_dashboard)
 
 if(RTLPLAN_BUILD_TESTS)
-  add_executable(dashboard_tests test/dashboard_test.cc test/hostile_client_test.cc)
+  add_executable(dashboard_tests test/dashboard_test.cc test/hostile_client_test.cc test/recording_test.cc)
   target_link_libraries(dashboard_tests PRIVATE rtlplan_dashboard PkgConfig::HTTPLIB rtlplan::testing
                         GTest::gtest GTest::gtest_main)
   rtlplan_set_warnings(dashboard_tests)

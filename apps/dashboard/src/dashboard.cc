@@ -19,9 +19,9 @@
 #include "http_server.h"
 #include "rtlplan/automata/automaton.h"
 #include "rtlplan/control/panda.h"
+#include "rtlplan/dashboard/recording.h"
 #include "rtlplan/runtime/events.h"
 #include "rtlplan/sim/scene_world.h"
-#include "rtlplan/dashboard/recording.h"
 
 namespace rtlplan::dashboard {
 
@@ -40,6 +40,7 @@ constexpr WebFile kWebFiles[] = {
     {"/index.html", "index.html", "text/html; charset=utf-8"},
     {"/app.js", "app.js", "text/javascript; charset=utf-8"},
     {"/app.css", "app.css", "text/css; charset=utf-8"},
+    {"/elk-worker.min.js", "elk-worker.min.js", "text/javascript; charset=utf-8"},
     {"/style.css", "style.css", "text/css; charset=utf-8"},
 };
 // Where index.html receives the server's token.
@@ -129,7 +130,8 @@ class JsonEventFields final : public runtime::EventFields {
     }
     std::vector<double> out;
     for (const Json& v : a) {
-      if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < lo || v.get<double>() > hi) {
+      if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < lo ||
+          v.get<double>() > hi) {
         std::ostringstream m;
         m << "'" << key << "' must hold numbers in [" << lo << ", " << hi << "]";
         Error(key, m.str());
@@ -184,7 +186,7 @@ struct Dashboard::Impl {
   std::unique_ptr<runtime::Runner> runner;  // live; null in a replay
   std::vector<Recording> runs;              // a replay's recordings
   ServeOptions options;
-  std::unique_ptr<sim::World> checker;     // validates events without touching the loop's world
+  std::unique_ptr<sim::World> checker;  // validates events without touching the loop's world
   // The loop thread's session, and what it shares.
   std::unique_ptr<runtime::Session> session;
   std::mutex session_mutex;  // the pointer changes on reset; Push comes from HTTP threads
@@ -199,8 +201,8 @@ struct Dashboard::Impl {
   int bound_port = -1;
   std::string info_text;
 
-  std::atomic<std::uint64_t> frames_made{0};
-  std::atomic<double> frame_us_total{0.0};
+  std::atomic<std::uint64_t> frames_made{0}, ticks_run{0};
+  std::atomic<double> frame_us_total{0.0}, tick_us_total{0.0}, sim_seconds{0.0};
 
   void Loop();
 };
@@ -274,11 +276,18 @@ void Dashboard::Impl::Loop() {
       const double target =
           sim_at_wall + std::chrono::duration<double>(now - wall).count() * speed.load();
       int ticks = 0;
+      const auto started = Clock::now();
       while (session->time() < target && !session->finished() && ticks < 2000) {
         session->Tick();
         frames->AfterTick(*session);
         ++ticks;
       }
+      if (ticks > 0) {
+        tick_us_total = tick_us_total.load() +
+                        std::chrono::duration<double, std::micro>(Clock::now() - started).count();
+        ticks_run += static_cast<std::uint64_t>(ticks);
+      }
+      sim_seconds = session->time();
       if (ticks == 2000) {  // fell behind: do not try to catch up forever
         wall = now;
         sim_at_wall = session->time();
@@ -292,8 +301,10 @@ void Dashboard::Impl::Loop() {
       extra["paused"] = paused.load();
       extra["speed_factor"] = speed.load();
       extra["finished"] = session->finished();
-      extra["loop"] = {{"ticks", static_cast<std::uint64_t>(std::llround(session->time() * 1e3))},
-                       {"frame_us", frames_made ? frame_us_total.load() / frames_made.load() : 0.0}};
+      // The loop's own cost, for the page's status line.
+      const std::uint64_t n = ticks_run.load(), f = frames_made.load();
+      extra["loop"] = {{"tick_us", n ? tick_us_total.load() / static_cast<double>(n) : 0.0},
+                       {"frame_us", f ? frame_us_total.load() / static_cast<double>(f) : 0.0}};
       std::string text = frames->Frame(*session, true, extra.dump());
       frame_us_total = frame_us_total.load() +
                        std::chrono::duration<double, std::micro>(Clock::now() - made).count();
@@ -374,6 +385,17 @@ CommandReply Dashboard::Command(const std::string& body) {
 }
 
 std::string Dashboard::Info() const { return impl_->info_text; }
+
+Dashboard::LoopStats Dashboard::Stats() const {
+  const Impl& m = *impl_;
+  LoopStats s;
+  s.sim_seconds = m.sim_seconds.load();
+  s.ticks = m.ticks_run.load();
+  s.tick_us = s.ticks ? m.tick_us_total.load() / static_cast<double>(s.ticks) : 0.0;
+  s.frames = m.frames_made.load();
+  s.frame_us = s.frames ? m.frame_us_total.load() / static_cast<double>(s.frames) : 0.0;
+  return s;
+}
 
 std::string Dashboard::State() const {
   std::lock_guard<std::mutex> lock(impl_->state_mutex);

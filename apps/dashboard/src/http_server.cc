@@ -42,7 +42,8 @@ constexpr int kLingerMs = 500;                 // a closing connection is draine
 constexpr int kMaxClosing = 256;               // connections being drained at once
 
 constexpr const char* kCsp =
-    "default-src 'none'; script-src 'self'; style-src 'self'; connect-src 'self'; "
+    "default-src 'none'; script-src 'self'; worker-src 'self'; style-src 'self'; connect-src "
+    "'self'; "
     "img-src 'self'; base-uri 'none'; form-action 'none'; frame-ancestors 'none'";
 
 // The headers every response carries, canned ones included.

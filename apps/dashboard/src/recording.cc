@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -113,7 +114,8 @@ std::string InfoJson(const runtime::Runner& runner) {
   sc["flags"] = names(scene.flags);
   sc["people"] = names(scene.people);
   sc["choices"] = Json::array();
-  for (const sim::Choice& c : scene.choices) sc["choices"].push_back({{"name", c.name}, {"options", c.options}});
+  for (const sim::Choice& c : scene.choices)
+    sc["choices"].push_back({{"name", c.name}, {"options", c.options}});
   j["scene"] = sc;
   j["formula"] = sp.formula_text;
   j["observations"] = Json::array();
@@ -153,8 +155,7 @@ struct FrameMaker::Impl {
   std::uint64_t last_sigma = 0;
   bool first = true;
 
-  explicit Impl(const runtime::Runner& r)
-      : runner(r), sp(r.spec()), planner(r.planner_config()) {}
+  explicit Impl(const runtime::Runner& r) : runner(r), sp(r.spec()), planner(r.planner_config()) {}
 };
 
 FrameMaker::FrameMaker(const runtime::Runner& runner) : impl_(std::make_unique<Impl>(runner)) {}
@@ -191,7 +192,8 @@ void FrameMaker::AfterTick(const runtime::Session& session) {
   }
 }
 
-std::string FrameMaker::Frame(const runtime::Session& session, bool full, const std::string& extra) {
+std::string FrameMaker::Frame(const runtime::Session& session, bool full,
+                              const std::string& extra) {
   Impl& m = *impl_;
   const runtime::Snapshot s = session.Look();
   const automata::Automaton& a = m.runner.planner_config().automaton;
@@ -231,14 +233,15 @@ std::string FrameMaker::Frame(const runtime::Session& session, bool full, const 
   Json vis = Json::array();
   for (int i = 0; i < s.visuals; ++i) {
     const sim::WorldVisual& v = s.visual[static_cast<std::size_t>(i)];
-    vis.push_back({{"shape", ShapeName(v.shape)},
-                   {"role", RoleName(v.role)},
-                   {"held", v.held},
-                   {"name", std::string(v.name, strnlen(v.name, sizeof v.name))},
-                   {"p", Vec(v.position)},
-                   {"s", Vec(v.size)},
-                   {"axis", Vec(v.axis)},
-                   {"c", {Milli(v.rgba[0]), Milli(v.rgba[1]), Milli(v.rgba[2]), Milli(v.rgba[3])}}});
+    vis.push_back(
+        {{"shape", ShapeName(v.shape)},
+         {"role", RoleName(v.role)},
+         {"held", v.held},
+         {"name", std::string(v.name, strnlen(v.name, sizeof v.name))},
+         {"p", Vec(v.position)},
+         {"s", Vec(v.size)},
+         {"axis", Vec(v.axis)},
+         {"c", {Milli(v.rgba[0]), Milli(v.rgba[1]), Milli(v.rgba[2]), Milli(v.rgba[3])}}});
   }
   std::string vis_text = Dump(vis);
   if (full || m.first || vis_text != m.last_visuals) {
@@ -374,8 +377,8 @@ class Checker {
   }
   std::uint32_t Index(const Json& v, const std::string& what, std::uint32_t bound) const {
     if (!v.is_number_unsigned() || v.get<std::uint64_t>() >= bound)
-      Fail(line_, what + " must be a whole number below " + std::to_string(bound) + ", got " +
-                      v.dump());
+      Fail(line_,
+           what + " must be a whole number below " + std::to_string(bound) + ", got " + v.dump());
     return static_cast<std::uint32_t>(v.get<std::uint64_t>());
   }
   std::string Name(const Json& v, const std::string& what, std::size_t max = 4096) const {
@@ -414,12 +417,15 @@ Json CheckInfo(const Json& info, int line, Header& h) {
   out["scenario"] = c.Name(c.Field(info, "scenario", "the info"), "the info's 'scenario'");
   out["world"] = c.Name(c.Field(info, "world", "the info"), "the info's 'world'");
   out["plant"] = c.Name(c.Field(info, "plant", "the info"), "the info's 'plant'", 64);
-  out["duration"] = c.Number(c.Field(info, "duration", "the info"), "the info's 'duration'", 0, 3600);
+  out["duration"] =
+      c.Number(c.Field(info, "duration", "the info"), "the info's 'duration'", 0, 3600);
   out["formula"] = c.Name(c.Field(info, "formula", "the info"), "the info's 'formula'", 1 << 20);
   out["observations"] = Json::array();
   for (const Json& o : c.Array(c.Field(info, "observations", "the info"), "'observations'", 64)) {
-    const std::string name = c.Name(c.Field(o, "name", "an observation"), "an observation's name", 128);
-    if (!h.observations.insert(name).second) Fail(line, "the observation '" + name + "' is listed twice");
+    const std::string name =
+        c.Name(c.Field(o, "name", "an observation"), "an observation's name", 128);
+    if (!h.observations.insert(name).second)
+      Fail(line, "the observation '" + name + "' is listed twice");
     out["observations"].push_back(
         {{"name", name},
          {"description", c.Name(c.Field(o, "description", "an observation"), "its description")}});
@@ -428,15 +434,16 @@ Json CheckInfo(const Json& info, int line, Header& h) {
   for (const Json& b : c.Array(c.Field(info, "behaviours", "the info"), "'behaviours'", 64)) {
     const std::string name = c.Name(c.Field(b, "name", "a behaviour"), "a behaviour's name", 128);
     const std::string kind = c.Name(c.Field(b, "kind", "a behaviour"), "a behaviour's kind", 16);
-    if (kind != "reach" && kind != "motion") Fail(line, "a behaviour's kind must be reach or motion");
+    if (kind != "reach" && kind != "motion")
+      Fail(line, "a behaviour's kind must be reach or motion");
     if (name == "hold" || !h.behaviours.insert(name).second)
       Fail(line, "the behaviour '" + name + "' is listed twice (or named hold)");
     out["behaviours"].push_back({{"name", name}, {"kind", kind}});
   }
   const Json& a = c.Field(info, "automaton", "the info");
   Json aut;
-  h.states = static_cast<std::uint32_t>(c.Number(c.Field(a, "states", "the automaton"),
-                                                 "the automaton's 'states'", 1, 100000));
+  h.states = static_cast<std::uint32_t>(
+      c.Number(c.Field(a, "states", "the automaton"), "the automaton's 'states'", 1, 100000));
   aut["states"] = h.states;
   aut["initial"] = c.Index(c.Field(a, "initial", "the automaton"), "the initial state", h.states);
   const Json& acc = c.Array(c.Field(a, "accepting", "the automaton"), "'accepting'", h.states);
@@ -445,9 +452,10 @@ Json CheckInfo(const Json& info, int line, Header& h) {
   for (const Json& v : acc) aut["accepting"].push_back(c.Bool(v, "an 'accepting' entry"));
   aut["edges"] = Json::array();
   for (const Json& e : c.Array(c.Field(a, "edges", "the automaton"), "'edges'", 1000000)) {
-    aut["edges"].push_back({{"from", c.Index(c.Field(e, "from", "an edge"), "an edge's 'from'", h.states)},
-                            {"to", c.Index(c.Field(e, "to", "an edge"), "an edge's 'to'", h.states)},
-                            {"label", c.Name(c.Field(e, "label", "an edge"), "an edge's label", 1 << 16)}});
+    aut["edges"].push_back(
+        {{"from", c.Index(c.Field(e, "from", "an edge"), "an edge's 'from'", h.states)},
+         {"to", c.Index(c.Field(e, "to", "an edge"), "an edge's 'to'", h.states)},
+         {"label", c.Name(c.Field(e, "label", "an edge"), "an edge's label", 1 << 16)}});
   }
   out["automaton"] = aut;
   return out;
@@ -455,13 +463,15 @@ Json CheckInfo(const Json& info, int line, Header& h) {
 
 Json StateList(const Checker& c, const Json& v, const std::string& what, const Header& h) {
   Json out = Json::array();
-  for (const Json& s : c.Array(v, what, h.states + 1)) out.push_back(c.Index(s, "a state of " + what, h.states));
+  for (const Json& s : c.Array(v, what, h.states + 1))
+    out.push_back(c.Index(s, "a state of " + what, h.states));
   return out;
 }
 
 Json CheckReach(const Checker& c, const Json& r, const Header& h, int line) {
   const std::string b = c.Name(c.Field(r, "behaviour", "a reach"), "a reach's behaviour", 128);
-  if (!h.behaviours.count(b)) Fail(line, "a reach's behaviour '" + b + "' is not one of the header's");
+  if (!h.behaviours.count(b))
+    Fail(line, "a reach's behaviour '" + b + "' is not one of the header's");
   const Json& md = c.Field(r, "min_distance", "a reach");
   return {{"i", c.Number(c.Field(r, "i", "a reach"), "a reach's 'i'", 0, 1e6)},
           {"behaviour", b},
@@ -469,8 +479,10 @@ Json CheckReach(const Checker& c, const Json& r, const Header& h, int line) {
           {"start", c.Number(c.Field(r, "start", "a reach"), "a reach's start", 0, 4000)},
           {"deadline", c.Number(c.Field(r, "deadline", "a reach"), "a reach's deadline", 0, 4000)},
           {"epsilon", c.Number(c.Field(r, "epsilon", "a reach"), "a reach's epsilon", 0, 10)},
-          {"reached_at", c.Number(c.Field(r, "reached_at", "a reach"), "a reach's reached_at", -1, 4000)},
-          {"min_distance", md.is_null() ? Json(nullptr) : Json(c.Number(md, "a reach's min_distance", 0, 1e6))},
+          {"reached_at",
+           c.Number(c.Field(r, "reached_at", "a reach"), "a reach's reached_at", -1, 4000)},
+          {"min_distance",
+           md.is_null() ? Json(nullptr) : Json(c.Number(md, "a reach's min_distance", 0, 1e6))},
           {"interrupted", c.Bool(c.Field(r, "interrupted", "a reach"), "a reach's interrupted")},
           {"unfinished", c.Bool(c.Field(r, "unfinished", "a reach"), "a reach's unfinished")}};
 }
@@ -487,7 +499,8 @@ Json CheckFrame(const Json& f, int line, const Header& h, double& last_t) {
   last_t = t;
   out["t"] = t;
   const std::string b = c.Name(c.Field(f, "behaviour", "a frame"), "'behaviour'", 128);
-  if (b != "hold" && !h.behaviours.count(b)) Fail(line, "the behaviour '" + b + "' is not one of the header's");
+  if (b != "hold" && !h.behaviours.count(b))
+    Fail(line, "the behaviour '" + b + "' is not one of the header's");
   out["behaviour"] = b;
   out["state"] = c.Index(c.Field(f, "state", "a frame"), "'state'", h.states);
   out["next_state"] = c.Index(c.Field(f, "next_state", "a frame"), "'next_state'", h.states);
@@ -501,7 +514,8 @@ Json CheckFrame(const Json& f, int line, const Header& h, double& last_t) {
   if (!sigma.is_object() || sigma.size() != h.observations.size())
     Fail(line, "'sigma' must give every observation of the header, true or false");
   out["sigma"] = Json::object();
-  for (const std::string& o : h.observations) out["sigma"][o] = c.Bool(c.Field(sigma, o.c_str(), "'sigma'"), "'sigma'." + o);
+  for (const std::string& o : h.observations)
+    out["sigma"][o] = c.Bool(c.Field(sigma, o.c_str(), "'sigma'"), "'sigma'." + o);
   out["overrides"] = Json::object();
   const Json q = c.Array(c.Field(f, "q", "a frame"), "'q'", 7);
   if (q.size() != 7) Fail(line, "'q' must be a list of 7 joint angles");
@@ -521,30 +535,36 @@ Json CheckFrame(const Json& f, int line, const Header& h, double& last_t) {
   out["speed"] = c.Number(c.Field(f, "speed", "a frame"), "'speed'", 0, 1e3);
   out["force"] = c.Number(c.Field(f, "force", "a frame"), "'force'", 0, 1e6);
   const Json& pd = c.Field(f, "person_distance", "a frame");
-  out["person_distance"] = pd.is_null() ? Json(nullptr) : Json(c.Number(pd, "'person_distance'", -1e3, 1e6));
+  out["person_distance"] =
+      pd.is_null() ? Json(nullptr) : Json(c.Number(pd, "'person_distance'", -1e3, 1e6));
   out["plan"] = StateList(c, c.Field(f, "plan", "a frame"), "'plan'", h);
-  out["plan_loop_start"] = c.Number(c.Field(f, "plan_loop_start", "a frame"), "'plan_loop_start'", 0, h.states);
+  out["plan_loop_start"] =
+      c.Number(c.Field(f, "plan_loop_start", "a frame"), "'plan_loop_start'", 0, h.states);
   if (f.contains("visuals")) {
     out["visuals"] = Json::array();
     for (const Json& v : c.Array(f["visuals"], "'visuals'", 32)) {
       const std::string shape = c.Name(c.Field(v, "shape", "a visual"), "a visual's shape", 16);
       const std::string role = c.Name(c.Field(v, "role", "a visual"), "a visual's role", 16);
-      if (std::find_if(std::begin(kShapes), std::end(kShapes), [&](const char* s) { return shape == s; }) == std::end(kShapes))
-        Fail(line, "a visual's shape must be box, disc, cylinder, capsule, patch or sphere, got '" + shape + "'");
-      if (std::find_if(std::begin(kRoles), std::end(kRoles), [&](const char* s) { return role == s; }) == std::end(kRoles))
+      if (std::find_if(std::begin(kShapes), std::end(kShapes),
+                       [&](const char* s) { return shape == s; }) == std::end(kShapes))
+        Fail(line, "a visual's shape must be box, disc, cylinder, capsule, patch or sphere, got '" +
+                       shape + "'");
+      if (std::find_if(std::begin(kRoles), std::end(kRoles),
+                       [&](const char* s) { return role == s; }) == std::end(kRoles))
         Fail(line, "a visual's role must be body, stain, holdable or person, got '" + role + "'");
       const Json& col = c.Array(c.Field(v, "c", "a visual"), "a visual's colour", 4);
       if (col.size() != 4) Fail(line, "a visual's colour must be 4 numbers (RGBA)");
       Json rgba = Json::array();
       for (const Json& x : col) rgba.push_back(c.Number(x, "a colour component", 0, 1));
-      out["visuals"].push_back({{"shape", shape},
-                                {"role", role},
-                                {"held", c.Bool(c.Field(v, "held", "a visual"), "a visual's 'held'")},
-                                {"name", c.Name(c.Field(v, "name", "a visual"), "a visual's name", 64)},
-                                {"p", c.Point(c.Field(v, "p", "a visual"), "a visual's position", 100)},
-                                {"s", c.Point(c.Field(v, "s", "a visual"), "a visual's size", 100)},
-                                {"axis", c.Point(c.Field(v, "axis", "a visual"), "a visual's axis", 2)},
-                                {"c", rgba}});
+      out["visuals"].push_back(
+          {{"shape", shape},
+           {"role", role},
+           {"held", c.Bool(c.Field(v, "held", "a visual"), "a visual's 'held'")},
+           {"name", c.Name(c.Field(v, "name", "a visual"), "a visual's name", 64)},
+           {"p", c.Point(c.Field(v, "p", "a visual"), "a visual's position", 100)},
+           {"s", c.Point(c.Field(v, "s", "a visual"), "a visual's size", 100)},
+           {"axis", c.Point(c.Field(v, "axis", "a visual"), "a visual's axis", 2)},
+           {"c", rgba}});
     }
   }
   if (f.contains("set")) out["set"] = StateList(c, f["set"], "'set'", h);
@@ -561,11 +581,13 @@ Json CheckFrame(const Json& f, int line, const Header& h, double& last_t) {
     for (const Json& s : c.Array(f["switches"], "'switches'", 256)) {
       const Json& from = c.Field(s, "from", "a switch");
       const std::string to = c.Name(c.Field(s, "to", "a switch"), "a switch's 'to'", 128);
-      if (to != "hold" && !h.behaviours.count(to)) Fail(line, "a switch to '" + to + "', not a behaviour of the header");
+      if (to != "hold" && !h.behaviours.count(to))
+        Fail(line, "a switch to '" + to + "', not a behaviour of the header");
       Json seen = Json::array();
       for (const Json& o : c.Array(c.Field(s, "sigma", "a switch"), "a switch's 'sigma'", 64)) {
         const std::string name = c.Name(o, "an observation", 128);
-        if (!h.observations.count(name)) Fail(line, "a switch names '" + name + "', not an observation of the header");
+        if (!h.observations.count(name))
+          Fail(line, "a switch names '" + name + "', not an observation of the header");
         seen.push_back(name);
       }
       out["switches"].push_back(
@@ -575,11 +597,14 @@ Json CheckFrame(const Json& f, int line, const Header& h, double& last_t) {
            {"reason", c.Name(c.Field(s, "reason", "a switch"), "a switch's reason", 1 << 16)},
            {"status", c.Name(c.Field(s, "status", "a switch"), "a switch's status", 16)},
            {"state", c.Index(c.Field(s, "state", "a switch"), "a switch's state", h.states)},
-           {"next_state", c.Index(c.Field(s, "next_state", "a switch"), "a switch's next state", h.states)},
-           {"distance", c.Number(c.Field(s, "distance", "a switch"), "a switch's distance", 0, 4294967295.0)},
+           {"next_state",
+            c.Index(c.Field(s, "next_state", "a switch"), "a switch's next state", h.states)},
+           {"distance",
+            c.Number(c.Field(s, "distance", "a switch"), "a switch's distance", 0, 4294967295.0)},
            {"set", StateList(c, c.Field(s, "set", "a switch"), "a switch's 'set'", h)},
            {"plan", StateList(c, c.Field(s, "plan", "a switch"), "a switch's 'plan'", h)},
-           {"plan_loop_start", c.Number(c.Field(s, "plan_loop_start", "a switch"), "a switch's 'plan_loop_start'", 0, h.states)},
+           {"plan_loop_start", c.Number(c.Field(s, "plan_loop_start", "a switch"),
+                                        "a switch's 'plan_loop_start'", 0, h.states)},
            {"cube", c.Name(c.Field(s, "cube", "a switch"), "a switch's cube", 1 << 16)},
            {"sigma", seen}});
     }
@@ -587,13 +612,15 @@ Json CheckFrame(const Json& f, int line, const Header& h, double& last_t) {
   if (f.contains("events")) {
     out["events"] = Json::array();
     for (const Json& e : c.Array(f["events"], "'events'", 10000))
-      out["events"].push_back({{"t", c.Number(c.Field(e, "t", "an event"), "an event's 't'", 0, 4000)},
-                               {"kind", c.Name(c.Field(e, "kind", "an event"), "an event's kind", 16)},
-                               {"text", c.Name(c.Field(e, "text", "an event"), "an event's text", 1024)}});
+      out["events"].push_back(
+          {{"t", c.Number(c.Field(e, "t", "an event"), "an event's 't'", 0, 4000)},
+           {"kind", c.Name(c.Field(e, "kind", "an event"), "an event's kind", 16)},
+           {"text", c.Name(c.Field(e, "text", "an event"), "an event's text", 1024)}});
   }
   if (f.contains("reaches")) {
     out["reaches"] = Json::array();
-    for (const Json& r : c.Array(f["reaches"], "'reaches'", 1024)) out["reaches"].push_back(CheckReach(c, r, h, line));
+    for (const Json& r : c.Array(f["reaches"], "'reaches'", 1024))
+      out["reaches"].push_back(CheckReach(c, r, h, line));
   }
   return out;
 }
@@ -605,9 +632,10 @@ Json CheckEnd(const Json& e, int line, const Header& h) {
   out["all_hold"] = c.Bool(c.Field(e, "all_hold", "the end"), "'all_hold'");
   out["verdicts"] = Json::array();
   for (const Json& v : c.Array(c.Field(e, "verdicts", "the end"), "'verdicts'", 64))
-    out["verdicts"].push_back({{"name", c.Name(c.Field(v, "name", "a verdict"), "a verdict's name", 256)},
-                               {"holds", c.Bool(c.Field(v, "holds", "a verdict"), "a verdict's 'holds'")},
-                               {"detail", c.Name(c.Field(v, "detail", "a verdict"), "a verdict's detail", 4096)}});
+    out["verdicts"].push_back(
+        {{"name", c.Name(c.Field(v, "name", "a verdict"), "a verdict's name", 256)},
+         {"holds", c.Bool(c.Field(v, "holds", "a verdict"), "a verdict's 'holds'")},
+         {"detail", c.Name(c.Field(v, "detail", "a verdict"), "a verdict's detail", 4096)}});
   out["reaches"] = Json::array();
   for (const Json& r : c.Array(c.Field(e, "reaches", "the end"), "the end's 'reaches'", 1024))
     out["reaches"].push_back(CheckReach(c, r, h, line));
@@ -616,36 +644,36 @@ Json CheckEnd(const Json& e, int line, const Header& h) {
 
 }  // namespace
 
-Result<Recording> ReadRecording(const std::string& path) {
+Result<Recording> ParseRecording(std::string_view text, const std::string& source) {
   auto failure = [&](int line, int column, const std::string& message) {
     Diagnostic d;
-    d.source = path;
+    d.source = source;
     d.location = {line, column};
     d.message = message;
     return Result<Recording>::Failure({d});
   };
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return failure(0, 0, "cannot open the recording");
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  in.seekg(0);
-  if (size < 0 || static_cast<std::size_t>(size) > kMaxRecordingBytes)
-    return failure(0, 0, "a recording is at most " + std::to_string(kMaxRecordingBytes >> 20) + " MiB");
+  if (text.size() > kMaxRecordingBytes)
+    return failure(0, 0,
+                   "a recording is at most " + std::to_string(kMaxRecordingBytes >> 20) + " MiB");
   Recording rec;
-  rec.path = path;
+  rec.path = source;
   Header h;
-  std::string text;  // the page's JSON, built as the lines are checked
-  std::string line;
+  std::string out;  // the page's JSON, built as the lines are checked
   int n = 0;
   double last_t = 0;
   bool have_end = false;
   try {
-    while (std::getline(in, line)) {
+    std::size_t at = 0;
+    while (at < text.size()) {
+      std::size_t eol = text.find('\n', at);
+      if (eol == std::string_view::npos) eol = text.size();
+      std::string_view line = text.substr(at, eol - at);
+      at = eol + 1;
       ++n;
       if (line.size() > kMaxRecordingLine)
         Fail(n, "a line is at most " + std::to_string(kMaxRecordingLine >> 20) + " MiB");
-      if (!line.empty() && line.back() == '\r') line.pop_back();
-      if (line.find_first_not_of(" \t") == std::string::npos) {
+      if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+      if (line.find_first_not_of(" \t") == std::string_view::npos) {
         if (n == 1) Fail(n, "the first line must be the recording's header");
         continue;
       }
@@ -655,50 +683,74 @@ Result<Recording> ReadRecording(const std::string& path) {
         j = Json::parse(line);
       } catch (const Json::parse_error& e) {
         // nlohmann counts bytes from 1 and names the byte after the mistake.
-        std::string what = e.what();
-        const std::size_t at = what.find("syntax error");
-        Fail(n, "not JSON: " + (at == std::string::npos ? what : what.substr(at)),
+        const std::string what = e.what();
+        const std::size_t where = what.find("syntax error");
+        Fail(n, "not JSON: " + (where == std::string::npos ? what : what.substr(where)),
              static_cast<int>(std::clamp<std::size_t>(e.byte, 1, line.size() + 1)));
       } catch (const Json::exception& e) {
         Fail(n, std::string("not JSON: ") + e.what());
       }
       if (n == 1) {
         if (!j.is_object() || !j.contains("rtlplan_recording"))
-          Fail(n, "not an rtlplan recording: the first line must be {\"rtlplan_recording\": 1, \"info\": {...}} "
-                  "(write one with rtlplan run --log FILE --format jsonl)");
+          Fail(n,
+               "not an rtlplan recording: the first line must be {\"rtlplan_recording\": 1, "
+               "\"info\": {...}} "
+               "(write one with rtlplan run --log FILE --format jsonl)");
         if (j["rtlplan_recording"] != kRecordingVersion)
           Fail(n, "this build reads recordings of version " + std::to_string(kRecordingVersion) +
                       ", not " + j["rtlplan_recording"].dump());
-        text = "{\"info\":" + Dump(CheckInfo(Checker(n).Field(j, "info", "the header"), n, h)) +
-               ",\"frames\":[";
+        out = "{\"info\":" + Dump(CheckInfo(Checker(n).Field(j, "info", "the header"), n, h)) +
+              ",\"frames\":[";
         continue;
       }
       if (j.is_object() && j.contains("end")) {
-        text += "],\"end\":" + Dump(CheckEnd(j["end"], n, h));
+        if (rec.frames == 0) Fail(n, "the recording has no frames before its end line");
+        out += "],\"end\":" + Dump(CheckEnd(j["end"], n, h));
         have_end = true;
         continue;
       }
       if (rec.frames == kMaxRecordingFrames)
         Fail(n, "a recording holds at most " + std::to_string(kMaxRecordingFrames) + " frames");
       const Json f = CheckFrame(j, n, h, last_t);
-      if (rec.frames == 0 && (!f.contains("visuals") || !f.contains("set") || !f.contains("enabled")))
+      if (rec.frames == 0 &&
+          (!f.contains("visuals") || !f.contains("set") || !f.contains("enabled")))
         Fail(n, "the first frame must be whole (with 'visuals', 'set' and 'enabled')");
-      if (rec.frames > 0) text += ",";
-      text += Dump(f);
+      if (rec.frames > 0) out += ",";
+      out += Dump(f);
       ++rec.frames;
       rec.duration = last_t;
     }
   } catch (const Mistake& m) {
     return failure(m.line, m.column, m.message);
   }
-  if (in.bad()) return failure(n, 0, "cannot read the recording");
   if (n == 0) return failure(1, 1, "the recording is empty");
   if (rec.frames == 0) return failure(n, 1, "the recording has no frames");
-  if (!have_end) text += "],\"end\":null";  // a run cut short: replayable, without verdicts
-  Json p = path;
-  text += ",\"path\":" + Dump(p) + "}";
-  rec.json = std::move(text);
+  if (!have_end) out += "],\"end\":null";  // a run cut short: replayable, without verdicts
+  out += ",\"path\":" + Dump(Json(source)) + "}";
+  rec.json = std::move(out);
   return rec;
+}
+
+Result<Recording> ReadRecording(const std::string& path) {
+  auto failure = [&](const std::string& message) {
+    Diagnostic d;
+    d.source = path;
+    d.message = message;
+    return Result<Recording>::Failure({d});
+  };
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return failure("is a folder, not a recording");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return failure("cannot open the recording");
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0);
+  if (size < 0 || static_cast<std::size_t>(size) > kMaxRecordingBytes)
+    return failure("a recording is at most " + std::to_string(kMaxRecordingBytes >> 20) + " MiB");
+  std::string text(static_cast<std::size_t>(size), '\0');
+  in.read(text.data(), size);
+  if (!in) return failure("cannot read the recording");
+  return ParseRecording(text, path);
 }
 
 }  // namespace rtlplan::dashboard

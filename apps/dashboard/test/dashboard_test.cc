@@ -52,7 +52,8 @@ TEST(Dashboard, ChecksEveryCommand) {
       {R"({"type": "event", "event": {"stain": [0.4]}})", 422, "list of 2 numbers"},
       {R"({"type": "event", "event": {"stain": [0.4, 0.1], "radius": 7}})", 422,
        "'radius' must lie in"},
-      {R"({"type": "event", "event": {"push": [1e9, 0, 0]}})", 422, "must hold numbers in [-200, 200]"},
+      {R"({"type": "event", "event": {"push": [1e9, 0, 0]}})", 422,
+       "must hold numbers in [-200, 200]"},
       {R"({"type": "event", "event": {"push": [1, 0, 0], "stain": [0.4, 0.1]}})", 422,
        "an event does one thing"},
       {R"({"type": "event", "event": {"jump": 1}})", 422, "unknown event key 'jump'"},
@@ -78,7 +79,9 @@ TEST(Dashboard, ChecksEveryCommand) {
   // Still alive and well: a good command goes through and reaches the world: a
   // stain is drawn where it was dropped (the scenario has none there).
   EXPECT_EQ(StainsAt(*d, 0.45, -0.2), 0);
-  EXPECT_EQ(d->Command(R"({"type": "event", "event": {"stain": [0.45, -0.2], "radius": 0.03}})").status, 200);
+  EXPECT_EQ(
+      d->Command(R"({"type": "event", "event": {"stain": [0.45, -0.2], "radius": 0.03}})").status,
+      200);
   bool seen = false;
   for (int i = 0; i < 200 && !seen; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -100,9 +103,9 @@ TEST(Dashboard, ServesThePageTheInfoAndTheStreamOverHttp) {
   ASSERT_TRUE(page);
   EXPECT_EQ(page->status, 200);
   EXPECT_NE(page->body.find("rtlplan dashboard"), std::string::npos);
-  const auto three = client.Get("/three.module.js");
-  ASSERT_TRUE(three);
-  EXPECT_EQ(three->status, 200);
+  const auto bundle = client.Get("/app.js");
+  ASSERT_TRUE(bundle);
+  EXPECT_EQ(bundle->status, 200);
   const auto info = client.Get("/api/info");
   ASSERT_TRUE(info);
   const auto j = nlohmann::json::parse(info->body);
@@ -126,8 +129,9 @@ TEST(Dashboard, ServesThePageTheInfoAndTheStreamOverHttp) {
     ASSERT_TRUE(r);
     EXPECT_EQ(r->status, status) << speed << " -> " << r->body;
   }
-  const auto good = client.Post("/api/command", with_token,
-                                R"({"type": "event", "event": {"push": [0, 10, 0]}})", "application/json");
+  const auto good =
+      client.Post("/api/command", with_token, R"({"type": "event", "event": {"push": [0, 10, 0]}})",
+                  "application/json");
   ASSERT_TRUE(good);
   EXPECT_EQ(good->status, 200);
   // The stream: read until two messages came.

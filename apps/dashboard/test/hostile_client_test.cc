@@ -403,11 +403,26 @@ TEST(DashboardHostileClient, ServesOnlyThePagesFilesWithTheirTypes) {
   auto d = test::Serve();
   const int port = d->port();
   const std::string host = HostOf(port);
-  for (const std::string& path : std::vector<std::string>{
-           "/index.html%00.js", "/app.js%00", "/%00", "/index.html%00", "/../CMakeLists.txt",
-           "/%2e%2e/%2e%2e/etc/passwd", "/web/app.js", "/app.js/", "//app.js", "/APP.JS",
-           "/node_modules/three/package.json", "/e2e.test.mjs", "/package.json", "/api",
-           "/api/info/", "/index.html/.js", std::string("/index.html\0.js", 15)}) {
+  for (const std::string& path : std::vector<std::string>{"/index.html%00.js",
+                                                          "/app.js%00",
+                                                          "/%00",
+                                                          "/index.html%00",
+                                                          "/../CMakeLists.txt",
+                                                          "/%2e%2e/%2e%2e/etc/passwd",
+                                                          "/web/app.js",
+                                                          "/app.js/",
+                                                          "//app.js",
+                                                          "/APP.JS",
+                                                          "/node_modules/three/package.json",
+                                                          "/e2e.test.mjs",
+                                                          "/package.json",
+                                                          "/api",
+                                                          "/api/info/",
+                                                          "/index.html/.js",
+                                                          "/three.module.js",
+                                                          "/src/main.js",
+                                                          "/api/recording/0",
+                                                          std::string("/index.html\0.js", 15)}) {
     const RawReply r = Exchange(port, Get(path, host));
     EXPECT_TRUE(r.status == 404 || r.status == 400) << path << " -> " << r.status;
     EXPECT_EQ(r.body.find("rtlplan dashboard"), std::string::npos) << path;
@@ -422,8 +437,8 @@ TEST(DashboardHostileClient, ServesOnlyThePagesFilesWithTheirTypes) {
                          {"/index.html", "text/html; charset=utf-8", "rtlplan dashboard"},
                          {"/app.js", "text/javascript; charset=utf-8", "EventSource"},
                          {"/style.css", "text/css; charset=utf-8", "body"},
-                         {"/three.module.js", "text/javascript; charset=utf-8", "three.core.js"},
-                         {"/three.core.js", "text/javascript; charset=utf-8", "REVISION"}}) {
+                         {"/app.css", "text/css; charset=utf-8", "u-legend"},
+                         {"/elk-worker.min.js", "text/javascript; charset=utf-8", "onmessage"}}) {
     const RawReply r = Exchange(port, Get(f.path, host));
     EXPECT_EQ(r.status, 200) << f.path;
     EXPECT_EQ(r.Header("Content-Type"), f.type) << f.path;
@@ -448,10 +463,18 @@ TEST(DashboardHostileClient, ServesOnlyThePagesFilesWithTheirTypes) {
   // No partial content: a list of ranges cannot multiply a file.
   std::string ranges = "Range: bytes=0-";
   for (int i = 0; i < 500; ++i) ranges += ",0-";
-  const RawReply whole = Exchange(port, Get("/three.core.js", host, ranges + "\r\n"));
+  const RawReply whole = Exchange(port, Get("/app.js", host, ranges + "\r\n"));
   EXPECT_EQ(whole.status, 200);
   EXPECT_EQ(whole.Header("Content-Length"), std::to_string(whole.body.size()));
   EXPECT_LT(whole.body.size(), 4u << 20);
+  // Compressed with gzip when asked, never with brotli (httplib's brotli takes seconds).
+  const RawReply br = Exchange(port, Get("/app.js", host, "Accept-Encoding: br, gzip\r\n"));
+  EXPECT_EQ(br.status, 200);
+  EXPECT_EQ(br.Header("Content-Encoding"), "gzip");
+  EXPECT_LT(br.body.size(), whole.body.size() / 2);
+  EXPECT_EQ(
+      Exchange(port, Get("/app.js", host, "Accept-Encoding: br\r\n")).Header("Content-Encoding"),
+      "");
   d->Stop();
 }
 

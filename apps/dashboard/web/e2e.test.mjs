@@ -121,6 +121,9 @@ try {
   const at = await page.evaluate(() => window.rtlplan.runs[0].view.project(0.45, 0.3, 0.02));
   await page.mouse.click(at.x, at.y);
   console.log(`e2e: clicked the board at (${Math.round(at.x)}, ${Math.round(at.y)})`);
+  // The stain is where the click was (the scenario's own comes later, 5 cm away).
+  await page.waitForFunction(() => (window.rtlplan.runs[0].frame().visuals ?? []).some((v) => v.role === 'stain' && Math.hypot(v.p[0] - 0.45, v.p[1] - 0.3) < 0.01), null, { timeout: 20000 });
+  console.log('e2e: a stain lies where the board was clicked');
   await page.waitForFunction(() => window.rtlplan.behaviours.includes('sp'), null, { timeout: 90000 });
   console.log('e2e: reaching the stain (sp)');
   await page.waitForFunction(() => window.rtlplan.behaviours.includes('wstain'), null, { timeout: 90000 });

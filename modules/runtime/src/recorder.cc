@@ -65,8 +65,8 @@ std::vector<Verdict> RunResult::Verdicts() const {
     Verdict v{"spec", word.satisfied(), ""};
     const std::string n = std::to_string(letters.size());
     if (word.violated) {
-      v.detail = "violated: letter " + std::to_string(word.violated_at + 1) + " of the run (t = " +
-                 Fixed(violated_at, 3) + " s) leaves every automaton state";
+      v.detail = "violated: letter " + std::to_string(word.violated_at + 1) +
+                 " of the run (t = " + Fixed(violated_at, 3) + " s) leaves every automaton state";
     } else if (word.deadlocked) {
       v.detail = "the run's " + n +
                  " letters violate nothing, but it ends in a deadlock: no continuation satisfies "
@@ -116,8 +116,8 @@ std::vector<Verdict> RunResult::Verdicts() const {
   out.push_back({"motion QPs", qp_infeasible == 0,
                  std::to_string(qp_infeasible) + " infeasible, " + std::to_string(qp_relaxed) +
                      " with the CLF relaxed"});
-  out.push_back({"output stage", watchdog_trips == 0,
-                 std::to_string(watchdog_trips) + " watchdog trips"});
+  out.push_back(
+      {"output stage", watchdog_trips == 0, std::to_string(watchdog_trips) + " watchdog trips"});
   for (const sim::WorldGoal& g : goals) {
     out.push_back({g.what, g.achieved == g.total,
                    std::to_string(g.achieved) + " of " + std::to_string(g.total)});
@@ -191,7 +191,8 @@ void Recorder::Record(const TickRecord& rec) noexcept {
     r.reaches.back().interrupted = true;
   if (rec.switched && r.switches.size() < r.switches.capacity())
     r.switches.emplace_back(t, rec.behaviour);
-  if (rec.reach_chosen_again && last_reach_recorded_ && !r.reaches.empty()) ++r.reaches.back().repeats;
+  if (rec.reach_chosen_again && last_reach_recorded_ && !r.reaches.empty())
+    ++r.reaches.back().repeats;
   if (rec.reach_started) {
     last_reach_recorded_ = r.reaches.size() < r.reaches.capacity();
     if (last_reach_recorded_) {
@@ -266,7 +267,8 @@ RunResult Recorder::Finish(long ticks, double wall_seconds, const task::Planner&
   r.wall_seconds = wall_seconds;
   // A reach neither met nor past its deadline when the run ended is unfinished.
   for (ReachEpisode& e : r.reaches) {
-    if (!e.interrupted && e.reached_at < 0 && e.start + e.deadline > r.duration) e.unfinished = true;
+    if (!e.interrupted && e.reached_at < 0 && e.start + e.deadline > r.duration)
+      e.unfinished = true;
   }
   r.qp_infeasible = qp_infeasible;
   r.watchdog_trips = watchdog_trips;

@@ -211,12 +211,13 @@ std::string PathPlot(const RunResult& r) {
   const double w = 700, h = std::clamp(700 * (xmax - xmin) / (ymax - ymin), 200.0, 700.0);
   // y runs left-right in the picture, x upwards (the robot at the bottom).
   auto px = [&](double x, double y) {
-    return std::pair<double, double>{(y - ymin) / (ymax - ymin) * w, h - (x - xmin) / (xmax - xmin) * h};
+    return std::pair<double, double>{(y - ymin) / (ymax - ymin) * w,
+                                     h - (x - xmin) / (xmax - xmin) * h};
   };
   auto colour = [](const std::array<float, 4>& c) {
     char b[32];
-    std::snprintf(b, sizeof b, "#%02x%02x%02x", static_cast<int>(c[0] * 255), static_cast<int>(c[1] * 255),
-                  static_cast<int>(c[2] * 255));
+    std::snprintf(b, sizeof b, "#%02x%02x%02x", static_cast<int>(c[0] * 255),
+                  static_cast<int>(c[1] * 255), static_cast<int>(c[2] * 255));
     return std::string(b);
   };
   std::ostringstream svg;
@@ -234,7 +235,8 @@ std::string PathPlot(const RunResult& r) {
           << "\" fill-opacity=\"0.5\" stroke=\"#999\"/>\n";
     } else {
       svg << "<rect x=\"" << x0 << "\" y=\"" << y0 << "\" width=\"" << x1 - x0 << "\" height=\""
-          << y1 - y0 << "\" fill=\"" << colour(body->rgba) << "\" fill-opacity=\"0.5\" stroke=\"#999\"/>\n";
+          << y1 - y0 << "\" fill=\"" << colour(body->rgba)
+          << "\" fill-opacity=\"0.5\" stroke=\"#999\"/>\n";
     }
   }
   for (const auto& e : r.events) {
@@ -361,10 +363,10 @@ std::string WriteReport(const RunResult& r, const std::string& dir) {
        << " | " << Fixed(e.deadline, 2) << " | "
        << (e.interrupted  ? std::string("ended by a switch (not judged)")
            : e.unfinished ? std::string("unfinished at the end (not judged)")
-           : e.met()      ? Fixed(e.reached_at, 2) + (e.repeats > 0 ? " (chosen again " +
-                                                                      std::to_string(e.repeats) +
-                                                                      "x while there)"
-                                                                : std::string())
+           : e.met()      ? Fixed(e.reached_at, 2) +
+                           (e.repeats > 0
+                                ? " (chosen again " + std::to_string(e.repeats) + "x while there)"
+                                : std::string())
            : e.reached_at >= 0 ? Fixed(e.reached_at, 2) + " — missed"
                                : std::string("missed"))
        << " | " << (e.reached_at >= 0 ? Fixed(e.start + e.deadline - e.reached_at, 2) : "—")

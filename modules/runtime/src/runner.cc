@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <mutex>
 
 #include "rtlplan/control/controller.h"
@@ -20,7 +20,6 @@
 #include "rtlplan/task/planner.h"
 
 namespace rtlplan::runtime {
-
 
 namespace {
 
@@ -129,8 +128,8 @@ void SetBarrier(const sim::Shape& s, double margin, motion::MotionConfig& c, Bar
     }
     case sim::Shape::Kind::kCylinder:
     case sim::Shape::Kind::kCapsule: {
-      const motion::Capsule cap{s.center - s.half_length * s.axis, s.center + s.half_length * s.axis,
-                                s.radius + margin};
+      const motion::Capsule cap{s.center - s.half_length * s.axis,
+                                s.center + s.half_length * s.axis, s.radius + margin};
       b.kind = Barrier::Kind::kCapsule;
       if (add) {
         b.index = static_cast<int>(c.capsules.size());
@@ -146,7 +145,6 @@ void SetBarrier(const sim::Shape& s, double margin, motion::MotionConfig& c, Bar
 void AddBarrier(const sim::Shape& s, double margin, motion::MotionConfig& c, Barrier& b) {
   SetBarrier(s, margin, c, b, true);
 }
-
 
 }  // namespace
 
@@ -195,9 +193,9 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
     if (it == provided.end()) {
       std::string list;
       for (const auto& p : provided) list += (list.empty() ? "" : ", ") + p;
-      problems.push_back(Problem(sp.source, "the spec observes '" + o.name + "', which the " +
-                                                world_name + " does not provide (it provides " +
-                                                list + ")",
+      problems.push_back(Problem(sp.source,
+                                 "the spec observes '" + o.name + "', which the " + world_name +
+                                     " does not provide (it provides " + list + ")",
                                  o.where));
       continue;
     }
@@ -209,11 +207,11 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
   } else if (sc.plant == "mujoco" && sim::MujocoAvailable()) {
     impl->plant = std::make_unique<sim::MujocoSim>(*impl->world);
   } else {
-    problems.push_back(
-        Problem(sc.source, "plant '" + sc.plant +
-                               "' is not available in this build (install libmujoco-dev and "
-                               "reconfigure, or use plant: kinematic)",
-                sc.plant_where));
+    problems.push_back(Problem(sc.source,
+                               "plant '" + sc.plant +
+                                   "' is not available in this build (install libmujoco-dev and "
+                                   "reconfigure, or use plant: kinematic)",
+                               sc.plant_where));
   }
   impl->surfaces = impl->world->Surfaces();
   // Behaviours: motions loaded (and moved or pressing), reach targets checked.
@@ -227,10 +225,10 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
     if (beh.kind == spec::BehaviourKind::kReach) {
       if (!beh.reach.target_position &&
           std::find(targets.begin(), targets.end(), beh.reach.target) == targets.end())
-        problems.push_back(
-            Problem(sp.source, "behaviour '" + beh.name + "' reaches '" + beh.reach.target +
-                                   "', which is not a target of the " + world_name,
-                    beh.where));
+        problems.push_back(Problem(sp.source,
+                                   "behaviour '" + beh.name + "' reaches '" + beh.reach.target +
+                                       "', which is not a target of the " + world_name,
+                                   beh.where));
       continue;
     }
     const auto it = sc.motions.find(beh.motion);
@@ -251,10 +249,11 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
     ds::NominalMotion* base = impl->loaded[b].get();
     if (!it->second.anchor.empty()) {
       if (std::find(targets.begin(), targets.end(), it->second.anchor) == targets.end()) {
-        problems.push_back(
-            Problem(sc.source, "motion '" + beh.motion + "' is moved onto '" + it->second.anchor +
-                                   "', which is not a target of the " + world_name,
-                    it->second.where));
+        problems.push_back(Problem(sc.source,
+                                   "motion '" + beh.motion + "' is moved onto '" +
+                                       it->second.anchor + "', which is not a target of the " +
+                                       world_name,
+                                   it->second.where));
         continue;
       }
       impl->shifted[b] = std::make_unique<ShiftedMotion>(impl->loaded[b]);
@@ -268,10 +267,10 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
     bool used = false;
     for (const spec::Behaviour& beh : sp.behaviours) used = used || beh.motion == name;
     if (!used) {
-      problems.push_back(Problem(sc.source,
-                                 "motion '" + name + "' is bound but no behaviour of the spec " +
-                                     sp.source + " runs it",
-                                 binding.where, Severity::kWarning));
+      problems.push_back(Problem(
+          sc.source,
+          "motion '" + name + "' is bound but no behaviour of the spec " + sp.source + " runs it",
+          binding.where, Severity::kWarning));
     }
   }
   if (HasErrors(problems)) return R::Failure(std::move(problems));

@@ -2,8 +2,10 @@
 // circles (accepting ones doubled), one arrow per pair of states with its cube
 // abbreviated (the full label on hover). Each frame marks the committed state, the
 // consistent state set and the planned lasso; with `restricted`, only the edges
-// enabled under the current σu are drawn. The wheel zooms, dragging pans.
-import ELK from 'elkjs/lib/elk.bundled.js';
+// enabled under the current σu are drawn. The wheel zooms, dragging pans. ELK runs in
+// a web worker (elk-worker.min.js, served beside the page), so that the page goes on
+// drawing while a large automaton is laid out.
+import ELK from 'elkjs/lib/elk-api.js';
 import { elkGraph, mergedEdges, planEdges } from './model.js';
 
 const NS = 'http://www.w3.org/2000/svg';
@@ -15,7 +17,9 @@ const el = (name, attrs = {}) => {
 const text = (name, attrs, content) => { const e = el(name, attrs); e.textContent = content; return e; };
 
 export async function createAutomaton(svg, automaton, behaviours = []) {
-  const graph = await new ELK().layout(elkGraph(automaton, { behaviours }));
+  const elk = new ELK({ workerUrl: 'elk-worker.min.js' });
+  const graph = await elk.layout(elkGraph(automaton, { behaviours }));
+  elk.terminateWorker();
   svg.replaceChildren();
   const defs = el('defs');
   const marker = el('marker', { id: `arrow-${svg.id}`, viewBox: '0 0 10 10', refX: '9', refY: '5', markerWidth: '6', markerHeight: '6', orient: 'auto-start-reverse' });

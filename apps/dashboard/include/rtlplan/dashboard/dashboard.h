@@ -5,7 +5,7 @@
 /// the page and its data.
 ///
 ///     GET  /                    the page, with the server's token in it (and its
-///                               bundle: app.js, app.css; style.css)
+///                               bundle: app.js, app.css; style.css; elk-worker.min.js)
 ///     GET  /api/info            live: {"mode": "live"} and the scenario (InfoJson:
 ///                               observations, behaviours, the automaton, the scene);
 ///                               a replay: {"mode": "replay", "runs": [{path, frames, duration}]}
@@ -44,6 +44,7 @@
 /// Listens on 127.0.0.1 unless told otherwise.
 /// Allocates: yes (the server side).  Throws: see the constructor and Start.
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -104,6 +105,15 @@ class Dashboard {
 
   /// Checks a command body and, if good, queues it. Thread-safe (the HTTP handler).
   CommandReply Command(const std::string& body);
+  /// What the live loop has done so far (zeros in a replay). Thread-safe.
+  struct LoopStats {
+    double sim_seconds = 0;   ///< simulated time of the running episode
+    std::uint64_t ticks = 0;  ///< 1 ms ticks run since Start (all episodes)
+    double tick_us = 0;  ///< mean wall time per tick, µs (the session's Tick and the frame watcher)
+    std::uint64_t frames = 0;  ///< stream frames made
+    double frame_us = 0;       ///< mean wall time to make one, µs (in the loop's thread)
+  };
+  LoopStats Stats() const;
   /// /api/info and the latest /api/stream message, as JSON text.
   std::string Info() const;
   std::string State() const;

@@ -15,6 +15,7 @@
 #include <cstddef>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "rtlplan/core/result.h"
 #include "rtlplan/runtime/runner.h"
@@ -26,7 +27,7 @@ inline constexpr int kRecordingVersion = 1;
 /// Bounds of what ReadRecording accepts.
 inline constexpr std::size_t kMaxRecordingBytes = std::size_t{512} << 20;  ///< 512 MiB
 inline constexpr std::size_t kMaxRecordingLine = std::size_t{4} << 20;     ///< 4 MiB per line
-inline constexpr std::size_t kMaxRecordingFrames = 400000;                 ///< 3600 s at 100 Hz, and more
+inline constexpr std::size_t kMaxRecordingFrames = 400000;  ///< 3600 s at 100 Hz, and more
 
 /// The page's description of the runner's scenario, as JSON text.
 std::string InfoJson(const runtime::Runner& runner);
@@ -65,9 +66,10 @@ runtime::RunResult RecordRun(runtime::Runner& runner, const std::string& path,
 /// A recording read back and checked, as the page takes it.
 struct Recording {
   std::string path;
-  std::string json;      ///< {"path", "info", "frames": [...], "end": {...}}, re-made from what was checked
+  std::string
+      json;  ///< {"path", "info", "frames": [...], "end": {...}}, re-made from what was checked
   std::size_t frames = 0;
-  double duration = 0;   ///< s, the last frame's time
+  double duration = 0;  ///< s, the last frame's time
 };
 
 /// Reads a recording written by RecordRun. Every mistake is an error with the line
@@ -76,5 +78,7 @@ struct Recording {
 /// have, a behaviour or an observation the header does not name, more than the
 /// bounds above.
 Result<Recording> ReadRecording(const std::string& path);
+/// The same, on a recording's text; `source` names it in the diagnostics.
+Result<Recording> ParseRecording(std::string_view text, const std::string& source);
 
 }  // namespace rtlplan::dashboard

@@ -37,33 +37,33 @@ inline constexpr int kPlannerTicks = 5;      ///< loop ticks per planner tick (2
 
 /// What one tick did, as the loop saw it.
 struct TickRecord {
-  long k = 0;                     ///< the tick's index from 0
-  double t = 0;                   ///< the tick's start, s
+  long k = 0;                                   ///< the tick's index from 0
+  double t = 0;                                 ///< the tick's start, s
   control::Joint7 q = control::Joint7::Zero();  ///< joints at the start
-  Vec3 x = Vec3::Zero();          ///< tool at the start, m
-  Vec3 x_after = Vec3::Zero();    ///< tool after the plant's step, m
-  Vec3 v = Vec3::Zero();          ///< the shaped command sent to the plant, m/s
-  double contact_force = 0;       ///< after the step, N
-  int behaviour = -1;             ///< after this tick's decision; -1 hold
-  std::uint64_t sigma_u = 0;      ///< the observations the planner last read
+  Vec3 x = Vec3::Zero();                        ///< tool at the start, m
+  Vec3 x_after = Vec3::Zero();                  ///< tool after the plant's step, m
+  Vec3 v = Vec3::Zero();                        ///< the shaped command sent to the plant, m/s
+  double contact_force = 0;                     ///< after the step, N
+  int behaviour = -1;                           ///< after this tick's decision; -1 hold
+  std::uint64_t sigma_u = 0;                    ///< the observations the planner last read
   // The 200 Hz planner, when it ran this tick.
   bool planned = false;
-  task::Decision decision;        ///< its decision (valid when planned)
-  bool switched = false;          ///< the behaviour changed
+  task::Decision decision;  ///< its decision (valid when planned)
+  bool switched = false;    ///< the behaviour changed
   // The running reach.
-  bool reach_interrupted = false; ///< a switch ended it before it was met or missed
-  bool reach_started = false;     ///< a new reach instance began (fields below)
-  bool reach_chosen_again = false;  ///< chosen again while already within its ε
-  const std::string* reach_target = nullptr;  ///< its target's name (started)
+  bool reach_interrupted = false;                ///< a switch ended it before it was met or missed
+  bool reach_started = false;                    ///< a new reach instance began (fields below)
+  bool reach_chosen_again = false;               ///< chosen again while already within its ε
+  const std::string* reach_target = nullptr;     ///< its target's name (started)
   double reach_epsilon = 0, reach_deadline = 0;  ///< m, s (started)
-  bool reach_tracked = false;     ///< it runs, neither met nor past t*, after this tick
+  bool reach_tracked = false;          ///< it runs, neither met nor past t*, after this tick
   Vec3 reach_position = Vec3::Zero();  ///< its target now, m
-  double reach_reached_at = -1;   ///< when the loop saw it within ε, s (-1: not yet)
+  double reach_reached_at = -1;        ///< when the loop saw it within ε, s (-1: not yet)
   // The motion step.
   motion::MotionOutput out;
-  bool relaxed = false;           ///< the CLF was relaxed
+  bool relaxed = false;                           ///< the CLF was relaxed
   const task::Decision* last_decision = nullptr;  ///< the planner's latest, for the log
-  float compute_us = 0;           ///< planner + motion + output stage, µs
+  float compute_us = 0;                           ///< planner + motion + output stage, µs
 };
 
 /// Distance from `x` to a solid (a person's body: sphere, cylinder, capsule, box), m;
@@ -75,8 +75,8 @@ class Recorder {
   /// For a run of `ticks` ticks logging every `log_every`; `world` and `obstacles`
   /// (the world's, in its order) give the people the tool keeps clear of.
   Recorder(const spec::Spec& spec, const Scenario& scenario, const sim::World& world,
-           const std::vector<sim::Obstacle>& obstacles, double duration, long ticks,
-           long log_every, std::string plant);
+           const std::vector<sim::Obstacle>& obstacles, double duration, long ticks, long log_every,
+           std::string plant);
 
   /// A live event the loop applied (its time set). Real-time safe.
   void Event(const sim::WorldEvent& e) noexcept;

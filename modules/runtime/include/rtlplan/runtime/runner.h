@@ -75,7 +75,7 @@ struct PushRecovery {
 
 /// One verdict on a run: what is judged, whether it holds, and the figures.
 struct Verdict {
-  std::string name;    ///< e.g. "spec", "STL deadlines", "stains removed"
+  std::string name;  ///< e.g. "spec", "STL deadlines", "stains removed"
   bool holds = true;
   std::string detail;  ///< e.g. "3 of 3 met, smallest margin 1.20 s"
 };
@@ -99,8 +99,8 @@ struct RunResult {
   std::vector<double> letter_times;
   std::vector<std::string> behaviours, observations;  ///< the spec's names
   std::vector<sim::WorldEvent> events;
-  task::WordVerdict word;       ///< the spec on the run's word and its planned continuation
-  double violated_at = -1;      ///< s, when a prefix violated the spec
+  task::WordVerdict word;   ///< the spec on the run's word and its planned continuation
+  double violated_at = -1;  ///< s, when a prefix violated the spec
   std::vector<std::string> assumptions;  ///< the spec's environment assumptions
   double assumption_broken_at = -1;      ///< s, -1 if every assumption held
   std::string assumption_broken;         ///< the one that broke first

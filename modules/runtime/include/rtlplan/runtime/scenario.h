@@ -38,8 +38,8 @@
 namespace rtlplan::runtime {
 
 struct MotionBinding {
-  std::string model;   ///< path of the model file (resolved against the scenario's folder)
-  std::string anchor;  ///< named world target the motion is moved onto ("" = where learned)
+  std::string model;     ///< path of the model file (resolved against the scenario's folder)
+  std::string anchor;    ///< named world target the motion is moved onto ("" = where learned)
   SourceLocation where;  ///< the binding in the scenario file
 };
 
@@ -57,7 +57,7 @@ struct RandomEvents {
 struct Scenario {
   static constexpr double kMaxDuration = 3600.0;
   static constexpr std::size_t kMaxEvents = 10000;
-  std::string source;  ///< the scenario file
+  std::string source;                                   ///< the scenario file
   SourceLocation spec_where, scene_where, plant_where;  ///< where the file says them
   std::string name;
   std::string spec;        ///< resolved path
@@ -67,7 +67,7 @@ struct Scenario {
   double duration = 60.0;
   control::Joint7 start = control::PandaReadyPose();
   std::map<std::string, MotionBinding> motions;
-  double press = 0.03;  ///< m/s
+  double press = 0.03;                    ///< m/s
   std::vector<sim::WorldEvent> scripted;  ///< the timeline as written
   RandomEvents random;
   std::vector<sim::WorldEvent> events;  ///< scripted and random, sorted by time

@@ -1,0 +1,264 @@
+// Recordings (recording.h): what `rtlplan run --format jsonl` writes is what
+// `rtlplan serve --replay` reads back, frame for frame; every frame agrees with the
+// planner's own account (the set holds the committed state, the plan starts there,
+// the set's size is the one the planner counts); every switch is in it, explained;
+// a damaged file is refused with its line and column; a replay serves the runs and
+// takes no commands.
+#include "rtlplan/dashboard/recording.h"
+
+#include <gtest/gtest.h>
+#include <httplib.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "rtlplan/dashboard/dashboard.h"
+#include "test_server.h"
+
+namespace rtlplan::dashboard {
+namespace {
+
+using Json = nlohmann::json;
+namespace fs = std::filesystem;
+
+fs::path TempDir() {
+  const fs::path d =
+      fs::temp_directory_path() / ("rtlplan_recording_test_" + std::to_string(getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+std::string Join(const std::vector<std::string>& lines) {
+  std::string s;
+  for (const auto& l : lines) s += l + "\n";
+  return s;
+}
+
+// One recorded run of the whiteboard on the authors' 45-state automaton, shared by the
+// tests: 16 s, with the first switches, the choice of the left half at 0 s and of the
+// right half at 15 s.
+struct Recorded {
+  fs::path path;
+  runtime::RunResult result;
+  std::string text;
+};
+const Recorded& Whiteboard() {
+  static const Recorded r = [] {
+    Recorded out;
+    out.path = TempDir() / "whiteboard.jsonl";
+    auto runner = test::ScenarioRunner("examples/whiteboard_authors.yaml");
+    runtime::RunOptions o;
+    o.duration = 16.0;
+    out.result = RecordRun(*runner, out.path.string(), o);
+    out.text = Slurp(out.path);
+    return out;
+  }();
+  return r;
+}
+
+TEST(Recording, ReadsBackWhatARunWroteFrameForFrame) {
+  const Recorded& w = Whiteboard();
+  const auto read = ReadRecording(w.path.string());
+  ASSERT_TRUE(read.ok()) << (read.diagnostics().empty() ? "" : read.diagnostics()[0].message);
+  const Recording& rec = read.value();
+  EXPECT_EQ(rec.frames, 1601u);  // t = 0, then every 10 ms for 16 s
+  EXPECT_DOUBLE_EQ(rec.duration, 16.0);
+  const Json page = Json::parse(rec.json);
+  ASSERT_EQ(page["frames"].size(), rec.frames);
+  EXPECT_EQ(page["info"]["automaton"]["states"], 45);
+  EXPECT_EQ(page["path"], w.path.string());
+  // What the file says, line by line, is what the page gets (the reader drops nothing it checks).
+  const auto lines = Lines(w.text);
+  ASSERT_EQ(lines.size(), rec.frames + 2);  // header, frames, end
+  for (std::size_t k = 0; k < rec.frames; k += 97) {
+    const Json f = Json::parse(lines[k + 1]);
+    EXPECT_EQ(page["frames"][k], f) << "frame " << k;
+  }
+  // Every frame agrees with the planner; every switch of the run is in the frames,
+  // explained; so is every event that happened.
+  Json set, enabled;
+  std::size_t switches = 0, events = 0;
+  for (const Json& f : page["frames"]) {
+    if (f.contains("set")) set = f["set"];
+    if (f.contains("enabled")) enabled = f["enabled"];
+    ASSERT_FALSE(set.is_null());
+    EXPECT_EQ(set.size(), f["state_set"].get<std::size_t>()) << "t = " << f["t"];
+    if (f["t"] > 0) {  // before the first tick the planner has decided nothing: an empty set
+      EXPECT_NE(std::find(set.begin(), set.end(), f["state"]), set.end()) << "t = " << f["t"];
+    }
+    EXPECT_EQ(f["plan"][0], f["state"]);
+    EXPECT_EQ(f["joints"].size(), 10u);
+    EXPECT_EQ(f["joints"][9], f["x"]) << "the tool ends the chain";
+    for (const Json& s : f.value("switches", Json::array())) {
+      ASSERT_LT(switches, w.result.switches.size());
+      EXPECT_NEAR(s["t"].get<double>(), w.result.switches[switches].first, 1e-9);
+      EXPECT_EQ(s["to"],
+                w.result.behaviours[static_cast<std::size_t>(w.result.switches[switches].second)]);
+      EXPECT_NE(s["reason"].get<std::string>().find("takes edge"), std::string::npos)
+          << s["reason"];
+      EXPECT_FALSE(s["set"].empty());
+      EXPECT_LE(s["t"].get<double>(), f["t"].get<double>());
+      ++switches;
+    }
+    events += f.value("events", Json::array()).size();
+  }
+  EXPECT_EQ(switches, w.result.switches.size());
+  EXPECT_GE(switches, 2u);  // to a at the start, to b at 15 s
+  std::size_t happened = 0;
+  for (const auto& e : w.result.events) happened += e.t <= 16.0;
+  EXPECT_EQ(events, happened);
+  // The end: the run's verdicts, in the one list's order.
+  const auto verdicts = w.result.Verdicts();
+  ASSERT_EQ(page["end"]["verdicts"].size(), verdicts.size());
+  for (std::size_t i = 0; i < verdicts.size(); ++i) {
+    EXPECT_EQ(page["end"]["verdicts"][i]["name"], verdicts[i].name);
+    EXPECT_EQ(page["end"]["verdicts"][i]["holds"], verdicts[i].holds);
+  }
+  EXPECT_EQ(page["end"]["all_hold"], w.result.all_hold());
+}
+
+// A damaged copy of the recording: (what was done, the text, the line, the column or
+// 0 for any, what the message must say).
+struct Damage {
+  std::string what, text;
+  int line, column;
+  std::string says;
+};
+
+TEST(Recording, RefusesADamagedFileWithItsLineAndColumn) {
+  const Recorded& w = Whiteboard();
+  const auto lines = Lines(w.text);
+  auto with = [&](std::size_t i, const std::string& line) {
+    auto l = lines;
+    l[i] = line;
+    return Join(l);
+  };
+  auto edited = [&](std::size_t i, const std::function<void(Json&)>& edit) {
+    Json j = Json::parse(lines[i]);
+    edit(j);
+    return with(i, j.dump());
+  };
+  auto first = Json::parse(lines[1]);
+  std::vector<Damage> cases = {
+      {"empty", "", 1, 0, "empty"},
+      {"no header", Join({lines.begin() + 1, lines.end()}), 1, 0, "not an rtlplan recording"},
+      {"another version", edited(0, [](Json& j) { j["rtlplan_recording"] = 2; }), 1, 0,
+       "version 1, not 2"},
+      {"cut in the middle of a line", with(5, lines[5].substr(0, 40)), 6, 41, "not JSON"},
+      {"a stray comma", with(3, "{\"t\": 0.02,, \"x\": 1}"), 4, 12, "not JSON"},
+      {"time goes back", edited(4, [](Json& j) { j["t"] = 0.001; }), 5, 0, "goes back in time"},
+      {"a state the automaton lacks", edited(3, [](Json& j) { j["state"] = 45; }), 4, 0,
+       "'state' must be a whole number below 45"},
+      {"a negative state", edited(3, [](Json& j) { j["state"] = -1; }), 4, 0,
+       "'state' must be a whole number below 45"},
+      {"a behaviour the header lacks", edited(3, [](Json& j) { j["behaviour"] = "dance"; }), 4, 0,
+       "'dance' is not one of the header's"},
+      {"a huge number", edited(3, [](Json& j) { j["x"][0] = 1e300; }), 4, 0,
+       "'x' must be a finite number"},
+      {"a missing field", edited(3, [](Json& j) { j.erase("joints"); }), 4, 0, "has no 'joints'"},
+      {"a missing observation", edited(3, [](Json& j) { j["sigma"].erase("y"); }), 4, 0,
+       "'sigma' must give every observation"},
+      {"too many visuals",
+       edited(1,
+              [&](Json& j) {
+                j["visuals"] = Json::array();
+                for (int i = 0; i < 33; ++i) j["visuals"].push_back(first["visuals"][0]);
+              }),
+       2, 0, "at most 32"},
+      {"a shape that is none", edited(1, [](Json& j) { j["visuals"][0]["shape"] = "torus"; }), 2, 0,
+       "shape must be box"},
+      {"a first frame not whole", edited(1, [](Json& j) { j.erase("set"); }), 2, 0,
+       "first frame must be whole"},
+      {"a set with a state too many", edited(1, [](Json& j) { j["set"].push_back(99); }), 2, 0,
+       "a state of 'set'"},
+      {"a line after the end", Join(lines) + lines[2] + "\n", static_cast<int>(lines.size()) + 1, 0,
+       "nothing may follow the end"},
+      {"an automaton edge to nowhere",
+       edited(0, [](Json& j) { j["info"]["automaton"]["edges"][0]["to"] = 1000; }), 1, 0,
+       "an edge's 'to' must be a whole number below 45"},
+      {"an observation twice",
+       edited(0,
+              [](Json& j) { j["info"]["observations"].push_back(j["info"]["observations"][0]); }),
+       1, 0, "listed twice"},
+      {"a switch to nothing", edited(2, [](Json& j) { j["switches"][0]["to"] = "fly"; }), 3, 0,
+       "a switch to 'fly'"},
+      {"the header only", lines[0] + "\n", 1, 0, "no frames"},
+  };
+  for (const Damage& c : cases) {
+    const auto r = ParseRecording(c.text, "damaged.jsonl");
+    ASSERT_FALSE(r.ok()) << c.what;
+    ASSERT_EQ(r.diagnostics().size(), 1u) << c.what;
+    const Diagnostic& d = r.diagnostics()[0];
+    EXPECT_EQ(d.source, "damaged.jsonl") << c.what;
+    EXPECT_EQ(d.location.line, c.line) << c.what << ": " << d.message;
+    if (c.column > 0) {
+      EXPECT_EQ(d.location.column, c.column) << c.what << ": " << d.message;
+    }
+    EXPECT_NE(d.message.find(c.says), std::string::npos) << c.what << ": " << d.message;
+  }
+  // Without its end line (a run cut short) a recording still replays, without verdicts.
+  auto cut = lines;
+  cut.pop_back();
+  const auto r = ParseRecording(Join(cut), "cut.jsonl");
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(Json::parse(r.value().json)["end"].is_null());
+  // A folder, a missing file.
+  EXPECT_NE(ReadRecording(TempDir().string()).diagnostics().at(0).message.find("folder"),
+            std::string::npos);
+  EXPECT_NE(ReadRecording((TempDir() / "none.jsonl").string())
+                .diagnostics()
+                .at(0)
+                .message.find("cannot open"),
+            std::string::npos);
+}
+
+TEST(Recording, AReplayServesItsRunsAndTakesNoCommands) {
+  const Recorded& w = Whiteboard();
+  std::vector<Recording> runs;
+  for (int i = 0; i < 2; ++i) runs.push_back(ReadRecording(w.path.string()).value());
+  const std::string json = runs[0].json;
+  ServeOptions o = test::TestOptions();
+  Dashboard d(std::move(runs), o);
+  std::string error;
+  ASSERT_TRUE(d.Start(&error)) << error;
+  httplib::Client client("127.0.0.1", d.port());
+  const auto info = client.Get("/api/info");
+  ASSERT_TRUE(info);
+  const Json j = Json::parse(info->body);
+  EXPECT_EQ(j["mode"], "replay");
+  ASSERT_EQ(j["runs"].size(), 2u);
+  EXPECT_EQ(j["runs"][1]["frames"], 1601);
+  const auto run = client.Get("/api/recording/1");
+  ASSERT_TRUE(run);
+  EXPECT_EQ(run->status, 200);
+  EXPECT_EQ(run->body, json);
+  EXPECT_EQ(client.Get("/api/recording/2")->status, 404);
+  EXPECT_EQ(client.Get("/api/stream?token=" + test::PageToken(d.port()))->status, 404);
+  const auto cmd = client.Post("/api/command", {{"X-Rtlplan-Token", test::PageToken(d.port())}},
+                               R"({"type": "pause"})", "application/json");
+  ASSERT_TRUE(cmd);
+  EXPECT_EQ(cmd->status, 409);
+  EXPECT_NE(cmd->body.find("replay"), std::string::npos);
+  d.Stop();
+  EXPECT_THROW(Dashboard(std::vector<Recording>{}, o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rtlplan::dashboard
