@@ -27,4 +27,9 @@ if(TARGET rtlplan_dashboard)
   pkg_check_modules(BENCH_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
   rtlplan_add_benchmark(dashboard_benchmark dashboard_benchmark.cc
                         DEPS rtlplan_dashboard rtlplan::runtime PkgConfig::BENCH_HTTPLIB)
+  if(RTLPLAN_BUILD_TESTS)
+    # A smoke run (0.2 s per run: that it serves and streams; no timing is asserted).
+    add_test(NAME dashboard.benchmark_smoke COMMAND dashboard_benchmark 0.2)
+    set_tests_properties(dashboard.benchmark_smoke PROPERTIES LABELS integration TIMEOUT 120)
+  endif()
 endif()

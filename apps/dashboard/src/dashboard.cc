@@ -7,6 +7,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstring>
+#include <deque>
 #include <fstream>
 #include <iterator>
 #include <mutex>
@@ -201,6 +202,17 @@ struct Dashboard::Impl {
   int bound_port = -1;
   std::string info_text;
 
+  // The notes of the live episode (switches, events, reaches), each with its number:
+  // frames may be skipped by a slow reader, notes are not; the page asks for them.
+  struct Note {
+    std::uint64_t seq;
+    int kind;  // 0 switch, 1 event, 2 reach
+    std::string json;
+  };
+  mutable std::mutex notes_mutex;
+  std::deque<Note> notes;
+  std::uint64_t note_seq = 0, episode = 0;
+  std::string NotesSince(std::uint64_t since) const;
   std::atomic<std::uint64_t> frames_made{0}, ticks_run{0};
   std::atomic<double> frame_us_total{0.0}, tick_us_total{0.0}, sim_seconds{0.0};
 
@@ -257,6 +269,11 @@ void Dashboard::Impl::Loop() {
       session.reset();
       session = runner->Start(run);
       frames = std::make_unique<FrameMaker>(*runner);
+      {
+        std::lock_guard<std::mutex> notes_lock(notes_mutex);
+        notes.clear();
+        ++episode;
+      }
       wall = Clock::now();
       sim_at_wall = 0.0;
     }
@@ -305,7 +322,21 @@ void Dashboard::Impl::Loop() {
       const std::uint64_t n = ticks_run.load(), f = frames_made.load();
       extra["loop"] = {{"tick_us", n ? tick_us_total.load() / static_cast<double>(n) : 0.0},
                        {"frame_us", f ? frame_us_total.load() / static_cast<double>(f) : 0.0}};
-      std::string text = frames->Frame(*session, true, extra.dump());
+      FrameMaker::Notes fresh;
+      std::string text = frames->Frame(*session, true, extra.dump(), &fresh);
+      {
+        std::lock_guard<std::mutex> notes_lock(notes_mutex);
+        int kind = 0;
+        for (auto* list : {&fresh.switches, &fresh.events, &fresh.reaches}) {
+          for (std::string& note : *list) notes.push_back({++note_seq, kind, std::move(note)});
+          ++kind;
+        }
+        while (notes.size() > kMaxNotes) notes.pop_front();
+        // The frame says how far the notes go (its text is a JSON object).
+        text.pop_back();
+        text += ",\"notes_seq\":" + std::to_string(note_seq) +
+                ",\"episode\":" + std::to_string(episode) + "}";
+      }
       frame_us_total = frame_us_total.load() +
                        std::chrono::duration<double, std::micro>(Clock::now() - made).count();
       ++frames_made;
@@ -386,6 +417,22 @@ CommandReply Dashboard::Command(const std::string& body) {
 
 std::string Dashboard::Info() const { return impl_->info_text; }
 
+std::string Dashboard::Impl::NotesSince(std::uint64_t since) const {
+  std::lock_guard<std::mutex> lock(notes_mutex);
+  std::string lists[3];
+  for (const Note& n : notes) {
+    if (n.seq <= since) continue;
+    std::string& l = lists[n.kind];
+    l += l.empty() ? "" : ",";
+    l += n.json;
+  }
+  return "{\"episode\":" + std::to_string(episode) + ",\"seq\":" + std::to_string(note_seq) +
+         ",\"switches\":[" + lists[0] + "],\"events\":[" + lists[1] + "],\"reaches\":[" + lists[2] +
+         "]}";
+}
+
+std::string Dashboard::Notes(std::uint64_t since) const { return impl_->NotesSince(since); }
+
 Dashboard::LoopStats Dashboard::Stats() const {
   const Impl& m = *impl_;
   LoopStats s;
@@ -462,6 +509,7 @@ bool Dashboard::Start(std::string* error) {
     }
     return detail::HttpReply{r.status, r.message};
   });
+  s.AddJsonSince("/api/notes", [&m](std::uint64_t since) { return m.NotesSince(since); });
   s.AddEventStream("/api/stream", [&m](std::uint64_t& seq, std::string& text) {
     std::unique_lock<std::mutex> lock(m.state_mutex);
     m.state_changed.wait_for(lock, std::chrono::milliseconds(100),

@@ -786,6 +786,26 @@ void HttpServer::AddJson(const std::string& path, std::function<std::string()> f
                     });
 }
 
+void HttpServer::AddJsonSince(const std::string& path,
+                              std::function<std::string(std::uint64_t)> fn) {
+  impl_->router.Get(
+      Literal(path), [fn = std::move(fn)](const httplib::Request& req, httplib::Response& res) {
+        const std::string since = req.get_param_value("since");
+        std::uint64_t n = 0;
+        const bool ok = since.size() <= 19 && std::all_of(since.begin(), since.end(), [](char c) {
+                          return c >= '0' && c <= '9';
+                        });
+        if (!ok) {
+          res.status = 400;
+          res.set_content("{\"ok\":false,\"message\":\"'since' must be a whole number\"}",
+                          "application/json");
+          return;
+        }
+        for (char c : since) n = n * 10 + static_cast<std::uint64_t>(c - '0');
+        res.set_content(fn(n), "application/json");
+      });
+}
+
 void HttpServer::AddCommand(const std::string& path,
                             std::function<HttpReply(const std::string&)> fn) {
   impl_->command_paths.insert(path);

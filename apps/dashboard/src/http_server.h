@@ -83,6 +83,9 @@ class HttpServer {
   void AddFile(const std::string& path, std::string body, const std::string& mime);
   /// GET path answers fn() as application/json.
   void AddJson(const std::string& path, std::function<std::string()> fn);
+  /// GET path?since=N answers fn(N) as application/json (N: a whole number, 0 when
+  /// missing; anything else is 400).
+  void AddJsonSince(const std::string& path, std::function<std::string(std::uint64_t)> fn);
   /// POST path: a checked command body (at most max_body bytes) to fn.
   void AddCommand(const std::string& path, std::function<HttpReply(const std::string&)> fn);
   /// GET path?token=TOKEN: server-sent events, one `data:` message per frame.

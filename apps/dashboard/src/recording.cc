@@ -147,15 +147,20 @@ struct FrameMaker::Impl {
   task::Planner planner;  // pure queries (walks, enabled edges); the session's own runs the loop
   control::PandaModel panda{0.12};
   std::size_t switches_seen = 0;
-  Json switches = Json::array();  // noted since the last frame
-  std::vector<bool> event_shown;
-  std::vector<std::pair<double, bool>> reach_seen;  // (reached_at, settled) as last sent
+  Json switches = Json::array();                               // noted since the last frame
+  std::size_t next_scripted = 0, next_live = 0, scripted = 0;  // events shown: see Frame
+  std::vector<std::pair<double, bool>> reach_seen;             // (reached_at, settled) as last sent
   std::string last_visuals;
   std::vector<std::uint32_t> last_set;
   std::uint64_t last_sigma = 0;
   bool first = true;
 
   explicit Impl(const runtime::Runner& r) : runner(r), sp(r.spec()), planner(r.planner_config()) {}
+  // Where the scenario's events end in the result's list (fixed at the first frame).
+  std::size_t scripted_end(const runtime::RunResult& r) {
+    if (first) scripted = r.events.size();
+    return scripted;
+  }
 };
 
 FrameMaker::FrameMaker(const runtime::Runner& runner) : impl_(std::make_unique<Impl>(runner)) {}
@@ -192,13 +197,13 @@ void FrameMaker::AfterTick(const runtime::Session& session) {
   }
 }
 
-std::string FrameMaker::Frame(const runtime::Session& session, bool full,
-                              const std::string& extra) {
+std::string FrameMaker::Frame(const runtime::Session& session, bool full, const std::string& extra,
+                              Notes* notes) {
   Impl& m = *impl_;
   const runtime::Snapshot s = session.Look();
   const automata::Automaton& a = m.runner.planner_config().automaton;
   Json j;
-  j["t"] = s.t;
+  j["t"] = Micro(s.t);  // k·1e-3 is a hair off the log period's multiples: 0.07 must read 0.07
   j["behaviour"] = BehaviourName(m.sp, s.behaviour);
   j["state"] = s.state;
   j["next_state"] = s.next_state;
@@ -279,18 +284,19 @@ std::string FrameMaker::Frame(const runtime::Session& session, bool full,
     m.last_sigma = s.sigma_u;
   }
   // The notes: switches, events that happened, reaches that settled.
-  if (!m.switches.empty()) j["switches"] = std::exchange(m.switches, Json::array());
+  Json switches = std::exchange(m.switches, Json::array());
   const runtime::RunResult& r = session.result();
-  m.event_shown.resize(r.events.size(), false);
+  // The scenario's events are the first ones, in time order; live ones are appended.
+  if (m.first) m.next_live = r.events.size();
   Json events = Json::array();
-  for (std::size_t i = 0; i < r.events.size(); ++i) {
-    if (m.event_shown[i] || r.events[i].t > s.t) continue;
-    m.event_shown[i] = true;
-    events.push_back({{"t", r.events[i].t},
-                      {"kind", sim::EventKindName(r.events[i].kind)},
-                      {"text", runtime::EventText(r.events[i])}});
-  }
-  if (!events.empty()) j["events"] = std::move(events);
+  auto note_event = [&](const sim::WorldEvent& e) {
+    events.push_back(
+        {{"t", e.t}, {"kind", sim::EventKindName(e.kind)}, {"text", runtime::EventText(e)}});
+  };
+  const std::size_t scripted = std::min(m.scripted_end(r), r.events.size());
+  for (; m.next_scripted < scripted && r.events[m.next_scripted].t <= s.t; ++m.next_scripted)
+    note_event(r.events[m.next_scripted]);
+  for (; m.next_live < r.events.size(); ++m.next_live) note_event(r.events[m.next_live]);
   m.reach_seen.resize(r.reaches.size(), {-2.0, false});
   Json reaches = Json::array();
   for (std::size_t i = 0; i < r.reaches.size(); ++i) {
@@ -300,7 +306,15 @@ std::string FrameMaker::Frame(const runtime::Session& session, bool full,
     m.reach_seen[i] = {e.reached_at, settled};
     reaches.push_back(ReachJson(m.sp, i, e));
   }
-  if (!reaches.empty()) j["reaches"] = std::move(reaches);
+  if (notes) {
+    for (Json& x : switches) notes->switches.push_back(Dump(x));
+    for (Json& x : events) notes->events.push_back(Dump(x));
+    for (Json& x : reaches) notes->reaches.push_back(Dump(x));
+  } else {
+    if (!switches.empty()) j["switches"] = std::move(switches);
+    if (!events.empty()) j["events"] = std::move(events);
+    if (!reaches.empty()) j["reaches"] = std::move(reaches);
+  }
   if (!extra.empty()) j.update(Json::parse(extra));
   m.first = false;
   return Dump(j);
@@ -310,13 +324,20 @@ std::string FrameMaker::Frame(const runtime::Session& session, bool full,
 
 runtime::RunResult RecordRun(runtime::Runner& runner, const std::string& path,
                              const runtime::RunOptions& options) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  std::error_code ec;
+  if (!parent.empty()) std::filesystem::create_directories(parent, ec);
   std::ofstream out(path, std::ios::trunc | std::ios::binary);
   if (!out) throw std::runtime_error(path + ": cannot write file");
   out << "{\"rtlplan_recording\":" << kRecordingVersion << ",\"info\":" << InfoJson(runner)
       << "}\n";
   std::unique_ptr<runtime::Session> session = runner.Start(options);
   FrameMaker maker(runner);
-  const long every = std::max(1L, std::lround(options.log_every / runtime::kLoopPeriod));
+  // One frame per log period, or fewer for a long run: at most kMaxWrittenFrames.
+  const double duration = options.duration > 0 ? options.duration : runner.scenario().duration;
+  const double period =
+      std::max(options.log_every, duration / static_cast<double>(kMaxWrittenFrames));
+  const long every = std::max(1L, std::lround(std::ceil(period / runtime::kLoopPeriod)));
   out << maker.Frame(*session, true) << "\n";
   long k = 0;
   while (!session->finished()) {
@@ -354,65 +375,103 @@ struct Mistake {
   throw Mistake{line, column, message};
 }
 
-// Checks and copies what the page reads from a recording; anything else is dropped.
+// A value for a message: a scalar as written, a list or an object by its kind (dumping
+// those would recurse as deep as a hostile file nests them).
+std::string Shown(const Json& v) {
+  if (v.is_array()) return "a list";
+  if (v.is_object()) return "an object";
+  return v.dump();
+}
+
+// Checks and copies what the page reads from a recording; anything else is dropped. A
+// mistake in a value is placed at the first occurrence of its key on the line.
 class Checker {
  public:
-  explicit Checker(int line) : line_(line) {}
+  Checker(int line, std::string_view text) : line_(line), text_(text) {}
 
+  [[noreturn]] void Fail(const std::string& message) const {
+    const std::size_t at =
+        key_ ? text_.find("\"" + std::string(key_) + "\"") : std::string_view::npos;
+    throw Mistake{line_, at == std::string_view::npos ? 1 : static_cast<int>(at) + 1, message};
+  }
   const Json& Field(const Json& o, const char* key, const char* where) const {
-    if (!o.is_object()) Fail(line_, std::string(where) + " must be a JSON object");
+    if (!o.is_object()) Fail(std::string(where) + " must be a JSON object");
     const auto it = o.find(key);
-    if (it == o.end()) Fail(line_, std::string(where) + " has no '" + key + "'");
+    if (it == o.end()) Fail(std::string(where) + " has no '" + key + "'");
+    key_ = key;
     return *it;
   }
   double Number(const Json& v, const std::string& what, double lo, double hi) const {
-    if (!v.is_number()) Fail(line_, what + " must be a number");
+    if (!v.is_number()) Fail(what + " must be a number");
     const double x = v.get<double>();
     if (!std::isfinite(x) || x < lo || x > hi) {
       std::ostringstream s;
-      s << what << " must be a finite number in [" << lo << ", " << hi << "], got " << v.dump();
-      Fail(line_, s.str());
+      s << what << " must be a finite number in [" << lo << ", " << hi << "], got " << Shown(v);
+      Fail(s.str());
     }
     return x;
   }
   std::uint32_t Index(const Json& v, const std::string& what, std::uint32_t bound) const {
     if (!v.is_number_unsigned() || v.get<std::uint64_t>() >= bound)
-      Fail(line_,
-           what + " must be a whole number below " + std::to_string(bound) + ", got " + v.dump());
+      Fail(what + " must be a whole number below " + std::to_string(bound) + ", got " + Shown(v));
     return static_cast<std::uint32_t>(v.get<std::uint64_t>());
   }
   std::string Name(const Json& v, const std::string& what, std::size_t max = 4096) const {
     if (!v.is_string() || v.get_ref<const std::string&>().size() > max)
-      Fail(line_, what + " must be a string of at most " + std::to_string(max) + " bytes");
+      Fail(what + " must be a string of at most " + std::to_string(max) + " bytes");
     return v.get<std::string>();
   }
+  // A name from a closed list.
+  std::string OneOf(const Json& v, const std::string& what,
+                    const std::set<std::string>& names) const {
+    const std::string n = Name(v, what, 128);
+    if (!names.count(n)) Fail(what + " '" + n + "' is not one the header names");
+    return n;
+  }
   bool Bool(const Json& v, const std::string& what) const {
-    if (!v.is_boolean()) Fail(line_, what + " must be true or false");
+    if (!v.is_boolean()) Fail(what + " must be true or false");
     return v.get<bool>();
   }
   const Json& Array(const Json& v, const std::string& what, std::size_t max) const {
     if (!v.is_array() || v.size() > max)
-      Fail(line_, what + " must be a list of at most " + std::to_string(max) + " items");
+      Fail(what + " must be a list of at most " + std::to_string(max) + " items");
     return v;
   }
   Json Point(const Json& v, const std::string& what, double bound = 1e6) const {
-    if (!v.is_array() || v.size() != 3) Fail(line_, what + " must be a list of 3 numbers");
+    if (!v.is_array() || v.size() != 3) Fail(what + " must be a list of 3 numbers");
     return Json::array({Number(v[0], what, -bound, bound), Number(v[1], what, -bound, bound),
                         Number(v[2], what, -bound, bound)});
   }
 
  private:
   int line_;
+  std::string_view text_;
+  mutable const char* key_ = nullptr;  // the last field looked up
 };
 
 // What the header told: the names and the automaton frames are checked against.
 struct Header {
   std::uint32_t states = 0;
-  std::set<std::string> behaviours, observations;
+  std::uint32_t walk = 0;  // the longest plan: a walk visits each (state, behaviour running) once
+  std::set<std::string> behaviours, observations, behaviours_and_hold;
 };
 
-Json CheckInfo(const Json& info, int line, Header& h) {
-  const Checker c(line);
+const std::set<std::string>& Statuses() {
+  static const std::set<std::string> s(std::begin(kStatuses), std::end(kStatuses));
+  return s;
+}
+const std::set<std::string>& EventKinds() {
+  static const std::set<std::string> s = [] {
+    std::set<std::string> k;
+    for (int i = 0; i <= static_cast<int>(sim::WorldEvent::Kind::kLeave); ++i)
+      k.insert(sim::EventKindName(static_cast<sim::WorldEvent::Kind>(i)));
+    return k;
+  }();
+  return s;
+}
+
+Json CheckInfo(const Json& info, int line, std::string_view text, Header& h) {
+  const Checker c(line, text);
   Json out;
   out["scenario"] = c.Name(c.Field(info, "scenario", "the info"), "the info's 'scenario'");
   out["world"] = c.Name(c.Field(info, "world", "the info"), "the info's 'world'");
@@ -425,7 +484,7 @@ Json CheckInfo(const Json& info, int line, Header& h) {
     const std::string name =
         c.Name(c.Field(o, "name", "an observation"), "an observation's name", 128);
     if (!h.observations.insert(name).second)
-      Fail(line, "the observation '" + name + "' is listed twice");
+      c.Fail("the observation '" + name + "' is listed twice");
     out["observations"].push_back(
         {{"name", name},
          {"description", c.Name(c.Field(o, "description", "an observation"), "its description")}});
@@ -434,10 +493,9 @@ Json CheckInfo(const Json& info, int line, Header& h) {
   for (const Json& b : c.Array(c.Field(info, "behaviours", "the info"), "'behaviours'", 64)) {
     const std::string name = c.Name(c.Field(b, "name", "a behaviour"), "a behaviour's name", 128);
     const std::string kind = c.Name(c.Field(b, "kind", "a behaviour"), "a behaviour's kind", 16);
-    if (kind != "reach" && kind != "motion")
-      Fail(line, "a behaviour's kind must be reach or motion");
+    if (kind != "reach" && kind != "motion") c.Fail("a behaviour's kind must be reach or motion");
     if (name == "hold" || !h.behaviours.insert(name).second)
-      Fail(line, "the behaviour '" + name + "' is listed twice (or named hold)");
+      c.Fail("the behaviour '" + name + "' is listed twice (or named hold)");
     out["behaviours"].push_back({{"name", name}, {"kind", kind}});
   }
   const Json& a = c.Field(info, "automaton", "the info");
@@ -445,9 +503,12 @@ Json CheckInfo(const Json& info, int line, Header& h) {
   h.states = static_cast<std::uint32_t>(
       c.Number(c.Field(a, "states", "the automaton"), "the automaton's 'states'", 1, 100000));
   aut["states"] = h.states;
+  h.walk = h.states * static_cast<std::uint32_t>(h.behaviours.size() + 1);
+  h.behaviours_and_hold = h.behaviours;
+  h.behaviours_and_hold.insert("hold");
   aut["initial"] = c.Index(c.Field(a, "initial", "the automaton"), "the initial state", h.states);
   const Json& acc = c.Array(c.Field(a, "accepting", "the automaton"), "'accepting'", h.states);
-  if (acc.size() != h.states) Fail(line, "'accepting' must have one entry per state");
+  if (acc.size() != h.states) c.Fail("'accepting' must have one entry per state");
   aut["accepting"] = Json::array();
   for (const Json& v : acc) aut["accepting"].push_back(c.Bool(v, "an 'accepting' entry"));
   aut["edges"] = Json::array();
@@ -461,17 +522,17 @@ Json CheckInfo(const Json& info, int line, Header& h) {
   return out;
 }
 
-Json StateList(const Checker& c, const Json& v, const std::string& what, const Header& h) {
+Json StateList(const Checker& c, const Json& v, const std::string& what, const Header& h,
+               std::size_t max) {
   Json out = Json::array();
-  for (const Json& s : c.Array(v, what, h.states + 1))
+  for (const Json& s : c.Array(v, what, max))
     out.push_back(c.Index(s, "a state of " + what, h.states));
   return out;
 }
 
-Json CheckReach(const Checker& c, const Json& r, const Header& h, int line) {
+Json CheckReach(const Checker& c, const Json& r, const Header& h) {
   const std::string b = c.Name(c.Field(r, "behaviour", "a reach"), "a reach's behaviour", 128);
-  if (!h.behaviours.count(b))
-    Fail(line, "a reach's behaviour '" + b + "' is not one of the header's");
+  if (!h.behaviours.count(b)) c.Fail("a reach's behaviour '" + b + "' is not one of the header's");
   const Json& md = c.Field(r, "min_distance", "a reach");
   return {{"i", c.Number(c.Field(r, "i", "a reach"), "a reach's 'i'", 0, 1e6)},
           {"behaviour", b},
@@ -487,20 +548,20 @@ Json CheckReach(const Checker& c, const Json& r, const Header& h, int line) {
           {"unfinished", c.Bool(c.Field(r, "unfinished", "a reach"), "a reach's unfinished")}};
 }
 
-Json CheckFrame(const Json& f, int line, const Header& h, double& last_t) {
-  const Checker c(line);
+Json CheckFrame(const Json& f, int line, std::string_view text, const Header& h, double& last_t) {
+  const Checker c(line, text);
   Json out;
   const double t = c.Number(c.Field(f, "t", "a frame"), "'t'", 0, 4000);
   if (t < last_t) {
     std::ostringstream s;
     s << "'t' goes back in time (" << t << " s after " << last_t << " s)";
-    Fail(line, s.str());
+    c.Fail(s.str());
   }
   last_t = t;
   out["t"] = t;
   const std::string b = c.Name(c.Field(f, "behaviour", "a frame"), "'behaviour'", 128);
   if (b != "hold" && !h.behaviours.count(b))
-    Fail(line, "the behaviour '" + b + "' is not one of the header's");
+    c.Fail("the behaviour '" + b + "' is not one of the header's");
   out["behaviour"] = b;
   out["state"] = c.Index(c.Field(f, "state", "a frame"), "'state'", h.states);
   out["next_state"] = c.Index(c.Field(f, "next_state", "a frame"), "'next_state'", h.states);
@@ -508,24 +569,24 @@ Json CheckFrame(const Json& f, int line, const Header& h, double& last_t) {
   out["state_set"] = c.Number(c.Field(f, "state_set", "a frame"), "'state_set'", 0, h.states);
   const std::string status = c.Name(c.Field(f, "status", "a frame"), "'status'", 16);
   if (std::find(std::begin(kStatuses), std::end(kStatuses), status) == std::end(kStatuses))
-    Fail(line, "'status' must be ok, holding, deadlock or rejected, got '" + status + "'");
+    c.Fail("'status' must be ok, holding, deadlock or rejected, got '" + status + "'");
   out["status"] = status;
   const Json& sigma = c.Field(f, "sigma", "a frame");
   if (!sigma.is_object() || sigma.size() != h.observations.size())
-    Fail(line, "'sigma' must give every observation of the header, true or false");
+    c.Fail("'sigma' must give every observation of the header, true or false");
   out["sigma"] = Json::object();
   for (const std::string& o : h.observations)
     out["sigma"][o] = c.Bool(c.Field(sigma, o.c_str(), "'sigma'"), "'sigma'." + o);
   out["overrides"] = Json::object();
-  const Json q = c.Array(c.Field(f, "q", "a frame"), "'q'", 7);
-  if (q.size() != 7) Fail(line, "'q' must be a list of 7 joint angles");
+  const Json& q = c.Array(c.Field(f, "q", "a frame"), "'q'", 7);
+  if (q.size() != 7) c.Fail("'q' must be a list of 7 joint angles");
   out["q"] = Json::array();
   for (const Json& v : q) out["q"].push_back(c.Number(v, "a joint angle", -10, 10));
   out["x"] = c.Point(c.Field(f, "x", "a frame"), "'x'", 100);
   out["x_ref_dot"] = c.Point(c.Field(f, "x_ref_dot", "a frame"), "'x_ref_dot'", 100);
   out["target"] = c.Point(c.Field(f, "target", "a frame"), "'target'");
   const Json& joints = c.Array(c.Field(f, "joints", "a frame"), "'joints'", 10);
-  if (joints.size() != 10) Fail(line, "'joints' must be a list of 10 points");
+  if (joints.size() != 10) c.Fail("'joints' must be a list of 10 points");
   out["joints"] = Json::array();
   for (const Json& p : joints) out["joints"].push_back(c.Point(p, "a joint's position", 100));
   out["barrier"] = c.Number(c.Field(f, "barrier", "a frame"), "'barrier'", -1e9, 1e9);
@@ -537,9 +598,9 @@ Json CheckFrame(const Json& f, int line, const Header& h, double& last_t) {
   const Json& pd = c.Field(f, "person_distance", "a frame");
   out["person_distance"] =
       pd.is_null() ? Json(nullptr) : Json(c.Number(pd, "'person_distance'", -1e3, 1e6));
-  out["plan"] = StateList(c, c.Field(f, "plan", "a frame"), "'plan'", h);
+  out["plan"] = StateList(c, c.Field(f, "plan", "a frame"), "'plan'", h, h.walk + 1);
   out["plan_loop_start"] =
-      c.Number(c.Field(f, "plan_loop_start", "a frame"), "'plan_loop_start'", 0, h.states);
+      c.Number(c.Field(f, "plan_loop_start", "a frame"), "'plan_loop_start'", 0, h.walk);
   if (f.contains("visuals")) {
     out["visuals"] = Json::array();
     for (const Json& v : c.Array(f["visuals"], "'visuals'", 32)) {
@@ -547,13 +608,13 @@ Json CheckFrame(const Json& f, int line, const Header& h, double& last_t) {
       const std::string role = c.Name(c.Field(v, "role", "a visual"), "a visual's role", 16);
       if (std::find_if(std::begin(kShapes), std::end(kShapes),
                        [&](const char* s) { return shape == s; }) == std::end(kShapes))
-        Fail(line, "a visual's shape must be box, disc, cylinder, capsule, patch or sphere, got '" +
-                       shape + "'");
+        c.Fail("a visual's shape must be box, disc, cylinder, capsule, patch or sphere, got '" +
+               shape + "'");
       if (std::find_if(std::begin(kRoles), std::end(kRoles),
                        [&](const char* s) { return role == s; }) == std::end(kRoles))
-        Fail(line, "a visual's role must be body, stain, holdable or person, got '" + role + "'");
+        c.Fail("a visual's role must be body, stain, holdable or person, got '" + role + "'");
       const Json& col = c.Array(c.Field(v, "c", "a visual"), "a visual's colour", 4);
-      if (col.size() != 4) Fail(line, "a visual's colour must be 4 numbers (RGBA)");
+      if (col.size() != 4) c.Fail("a visual's colour must be 4 numbers (RGBA)");
       Json rgba = Json::array();
       for (const Json& x : col) rgba.push_back(c.Number(x, "a colour component", 0, 1));
       out["visuals"].push_back(
@@ -567,11 +628,11 @@ Json CheckFrame(const Json& f, int line, const Header& h, double& last_t) {
            {"c", rgba}});
     }
   }
-  if (f.contains("set")) out["set"] = StateList(c, f["set"], "'set'", h);
+  if (f.contains("set")) out["set"] = StateList(c, f["set"], "'set'", h, h.states);
   if (f.contains("enabled")) {
     out["enabled"] = Json::array();
     for (const Json& e : c.Array(f["enabled"], "'enabled'", 1000000)) {
-      if (!e.is_array() || e.size() != 2) Fail(line, "an enabled edge must be [from, to]");
+      if (!e.is_array() || e.size() != 2) c.Fail("an enabled edge must be [from, to]");
       out["enabled"].push_back({c.Index(e[0], "an enabled edge's 'from'", h.states),
                                 c.Index(e[1], "an enabled edge's 'to'", h.states)});
     }
@@ -582,27 +643,30 @@ Json CheckFrame(const Json& f, int line, const Header& h, double& last_t) {
       const Json& from = c.Field(s, "from", "a switch");
       const std::string to = c.Name(c.Field(s, "to", "a switch"), "a switch's 'to'", 128);
       if (to != "hold" && !h.behaviours.count(to))
-        Fail(line, "a switch to '" + to + "', not a behaviour of the header");
+        c.Fail("a switch to '" + to + "', not a behaviour of the header");
       Json seen = Json::array();
       for (const Json& o : c.Array(c.Field(s, "sigma", "a switch"), "a switch's 'sigma'", 64)) {
         const std::string name = c.Name(o, "an observation", 128);
         if (!h.observations.count(name))
-          Fail(line, "a switch names '" + name + "', not an observation of the header");
+          c.Fail("a switch names '" + name + "', not an observation of the header");
         seen.push_back(name);
       }
       out["switches"].push_back(
           {{"t", c.Number(c.Field(s, "t", "a switch"), "a switch's 't'", 0, 4000)},
-           {"from", from.is_null() ? Json(nullptr) : Json(c.Name(from, "a switch's 'from'", 128))},
+           {"from", from.is_null()
+                        ? Json(nullptr)
+                        : Json(c.OneOf(from, "a switch's 'from'", h.behaviours_and_hold))},
            {"to", to},
            {"reason", c.Name(c.Field(s, "reason", "a switch"), "a switch's reason", 1 << 16)},
-           {"status", c.Name(c.Field(s, "status", "a switch"), "a switch's status", 16)},
+           {"status", c.OneOf(c.Field(s, "status", "a switch"), "a switch's status", Statuses())},
            {"state", c.Index(c.Field(s, "state", "a switch"), "a switch's state", h.states)},
            {"next_state",
             c.Index(c.Field(s, "next_state", "a switch"), "a switch's next state", h.states)},
            {"distance",
             c.Number(c.Field(s, "distance", "a switch"), "a switch's distance", 0, 4294967295.0)},
-           {"set", StateList(c, c.Field(s, "set", "a switch"), "a switch's 'set'", h)},
-           {"plan", StateList(c, c.Field(s, "plan", "a switch"), "a switch's 'plan'", h)},
+           {"set", StateList(c, c.Field(s, "set", "a switch"), "a switch's 'set'", h, h.states)},
+           {"plan",
+            StateList(c, c.Field(s, "plan", "a switch"), "a switch's 'plan'", h, h.walk + 1)},
            {"plan_loop_start", c.Number(c.Field(s, "plan_loop_start", "a switch"),
                                         "a switch's 'plan_loop_start'", 0, h.states)},
            {"cube", c.Name(c.Field(s, "cube", "a switch"), "a switch's cube", 1 << 16)},
@@ -614,19 +678,19 @@ Json CheckFrame(const Json& f, int line, const Header& h, double& last_t) {
     for (const Json& e : c.Array(f["events"], "'events'", 10000))
       out["events"].push_back(
           {{"t", c.Number(c.Field(e, "t", "an event"), "an event's 't'", 0, 4000)},
-           {"kind", c.Name(c.Field(e, "kind", "an event"), "an event's kind", 16)},
+           {"kind", c.OneOf(c.Field(e, "kind", "an event"), "an event's kind", EventKinds())},
            {"text", c.Name(c.Field(e, "text", "an event"), "an event's text", 1024)}});
   }
   if (f.contains("reaches")) {
     out["reaches"] = Json::array();
     for (const Json& r : c.Array(f["reaches"], "'reaches'", 1024))
-      out["reaches"].push_back(CheckReach(c, r, h, line));
+      out["reaches"].push_back(CheckReach(c, r, h));
   }
   return out;
 }
 
-Json CheckEnd(const Json& e, int line, const Header& h) {
-  const Checker c(line);
+Json CheckEnd(const Json& e, int line, std::string_view text, const Header& h) {
+  const Checker c(line, text);
   Json out;
   out["duration"] = c.Number(c.Field(e, "duration", "the end"), "the end's 'duration'", 0, 4000);
   out["all_hold"] = c.Bool(c.Field(e, "all_hold", "the end"), "'all_hold'");
@@ -635,10 +699,10 @@ Json CheckEnd(const Json& e, int line, const Header& h) {
     out["verdicts"].push_back(
         {{"name", c.Name(c.Field(v, "name", "a verdict"), "a verdict's name", 256)},
          {"holds", c.Bool(c.Field(v, "holds", "a verdict"), "a verdict's 'holds'")},
-         {"detail", c.Name(c.Field(v, "detail", "a verdict"), "a verdict's detail", 4096)}});
+         {"detail", c.Name(c.Field(v, "detail", "a verdict"), "a verdict's detail", 1 << 16)}});
   out["reaches"] = Json::array();
   for (const Json& r : c.Array(c.Field(e, "reaches", "the end"), "the end's 'reaches'", 1024))
-    out["reaches"].push_back(CheckReach(c, r, h, line));
+    out["reaches"].push_back(CheckReach(c, r, h));
   return out;
 }
 
@@ -698,20 +762,21 @@ Result<Recording> ParseRecording(std::string_view text, const std::string& sourc
                "(write one with rtlplan run --log FILE --format jsonl)");
         if (j["rtlplan_recording"] != kRecordingVersion)
           Fail(n, "this build reads recordings of version " + std::to_string(kRecordingVersion) +
-                      ", not " + j["rtlplan_recording"].dump());
-        out = "{\"info\":" + Dump(CheckInfo(Checker(n).Field(j, "info", "the header"), n, h)) +
+                      ", not " + Shown(j["rtlplan_recording"]));
+        out = "{\"info\":" +
+              Dump(CheckInfo(Checker(n, line).Field(j, "info", "the header"), n, line, h)) +
               ",\"frames\":[";
         continue;
       }
       if (j.is_object() && j.contains("end")) {
         if (rec.frames == 0) Fail(n, "the recording has no frames before its end line");
-        out += "],\"end\":" + Dump(CheckEnd(j["end"], n, h));
+        out += "],\"end\":" + Dump(CheckEnd(j["end"], n, line, h));
         have_end = true;
         continue;
       }
       if (rec.frames == kMaxRecordingFrames)
         Fail(n, "a recording holds at most " + std::to_string(kMaxRecordingFrames) + " frames");
-      const Json f = CheckFrame(j, n, h, last_t);
+      const Json f = CheckFrame(j, n, line, h, last_t);
       if (rec.frames == 0 &&
           (!f.contains("visuals") || !f.contains("set") || !f.contains("enabled")))
         Fail(n, "the first frame must be whole (with 'visuals', 'set' and 'enabled')");

@@ -156,6 +156,54 @@ TEST(Dashboard, ServesThePageTheInfoAndTheStreamOverHttp) {
   d->Stop();
 }
 
+// The live episode's notes are kept apart from the frames (a slow reader skips frames,
+// not notes): every switch is in /api/notes with the planner's reason, numbered; the
+// frames say how far the notes go and carry none themselves; a reset starts them again.
+TEST(Dashboard, KeepsEveryNoteOfTheLiveEpisodeForThePage) {
+  auto d = Serve();
+  httplib::Client client("127.0.0.1", d->port());
+  // The scenario chooses the left half at 0 s: a switch to wleft.
+  nlohmann::json notes;
+  for (int i = 0; i < 200; ++i) {
+    notes = nlohmann::json::parse(client.Get("/api/notes?since=0")->body);
+    if (!notes["switches"].empty() && !notes["events"].empty()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_FALSE(notes["switches"].empty());
+  EXPECT_EQ(notes["switches"][0]["to"], "wleft");
+  EXPECT_NE(notes["switches"][0]["reason"].get<std::string>().find("takes edge"),
+            std::string::npos);
+  EXPECT_EQ(notes["events"][0]["kind"], "choose");
+  const auto seq = notes["seq"].get<std::uint64_t>();
+  EXPECT_GE(seq, 2u);
+  const auto later =
+      nlohmann::json::parse(client.Get("/api/notes?since=" + std::to_string(seq))->body);
+  EXPECT_GE(later["seq"].get<std::uint64_t>(), seq);
+  if (later["seq"] == seq) {
+    EXPECT_TRUE(later["switches"].empty() && later["events"].empty());
+  }
+  const auto frame = nlohmann::json::parse(d->State());
+  EXPECT_GE(frame["notes_seq"].get<std::uint64_t>(), seq);
+  EXPECT_EQ(frame["episode"], notes["episode"]);
+  EXPECT_FALSE(frame.contains("switches") || frame.contains("events") || frame.contains("reaches"));
+  for (const char* bad :
+       {"/api/notes?since=-1", "/api/notes?since=abc", "/api/notes?since=99999999999999999999"})
+    EXPECT_EQ(client.Get(bad)->status, 400) << bad;
+  // A reset: a new episode, its notes from the start.
+  EXPECT_EQ(d->Command(R"({"type": "reset"})").status, 200);
+  nlohmann::json again;
+  for (int i = 0; i < 200; ++i) {
+    again = nlohmann::json::parse(client.Get("/api/notes?since=0")->body);
+    if (again["episode"] != notes["episode"] && !again["switches"].empty()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_NE(again["episode"], notes["episode"]);
+  ASSERT_FALSE(again["switches"].empty());
+  EXPECT_LT(again["switches"][0]["t"].get<double>(), 0.1)
+      << "the new episode's notes start at its start";
+  d->Stop();
+}
+
 // Every task of examples/ is served as it is: its spec's observations and behaviours,
 // the scene's bodies in the state, and an event of its own scene's vocabulary taken
 // and seen (a guest comes into the handover, the cook into the kitchen).

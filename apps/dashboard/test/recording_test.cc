@@ -87,7 +87,7 @@ TEST(Recording, ReadsBackWhatARunWroteFrameForFrame) {
   // What the file says, line by line, is what the page gets (the reader drops nothing it checks).
   const auto lines = Lines(w.text);
   ASSERT_EQ(lines.size(), rec.frames + 2);  // header, frames, end
-  for (std::size_t k = 0; k < rec.frames; k += 97) {
+  for (std::size_t k = 0; k < rec.frames; ++k) {
     const Json f = Json::parse(lines[k + 1]);
     EXPECT_EQ(page["frames"][k], f) << "frame " << k;
   }
@@ -135,12 +135,19 @@ TEST(Recording, ReadsBackWhatARunWroteFrameForFrame) {
 }
 
 // A damaged copy of the recording: (what was done, the text, the line, the column or
-// 0 for any, what the message must say).
+// 0 for any, what the message must say, and the key whose first occurrence on the line
+// the column must point at, if any).
 struct Damage {
   std::string what, text;
   int line, column;
-  std::string says;
+  std::string says, key = "";
 };
+
+// A JSON value nested `depth` lists deep.
+std::string Nested(int depth) {
+  return std::string(static_cast<std::size_t>(depth), '[') +
+         std::string(static_cast<std::size_t>(depth), ']');
+}
 
 TEST(Recording, RefusesADamagedFileWithItsLineAndColumn) {
   const Recorded& w = Whiteboard();
@@ -165,13 +172,34 @@ TEST(Recording, RefusesADamagedFileWithItsLineAndColumn) {
       {"a stray comma", with(3, "{\"t\": 0.02,, \"x\": 1}"), 4, 12, "not JSON"},
       {"time goes back", edited(4, [](Json& j) { j["t"] = 0.001; }), 5, 0, "goes back in time"},
       {"a state the automaton lacks", edited(3, [](Json& j) { j["state"] = 45; }), 4, 0,
-       "'state' must be a whole number below 45"},
+       "'state' must be a whole number below 45", "state"},
       {"a negative state", edited(3, [](Json& j) { j["state"] = -1; }), 4, 0,
        "'state' must be a whole number below 45"},
       {"a behaviour the header lacks", edited(3, [](Json& j) { j["behaviour"] = "dance"; }), 4, 0,
        "'dance' is not one of the header's"},
       {"a huge number", edited(3, [](Json& j) { j["x"][0] = 1e300; }), 4, 0,
-       "'x' must be a finite number"},
+       "'x' must be a finite number", "x"},
+      {"a plan longer than any walk",
+       edited(3, [](Json& j) { j["plan"] = Json(std::vector<int>(45 * 6 + 2, 0)); }), 4, 0,
+       "'plan' must be a list of at most 271", "plan"},
+      {"joint angles nested a million deep",
+       with(3,
+            [&] {
+              const std::string l = lines[3];
+              const auto at = l.find("\"q\":") + 4;
+              return l.substr(0, at) + "[" + Nested(1000000) + "]" + l.substr(l.find(']', at) + 1);
+            }()),
+       4, 0, "'q' must be a list of 7 joint angles", "q"},
+      {"a state nested a million deep",
+       with(3,
+            [&] {
+              const std::string l = lines[3];
+              const auto at = l.find("\"state\":") + 8;
+              return l.substr(0, at) + Nested(1000000) + l.substr(l.find(',', at));
+            }()),
+       4, 0, "got a list", "state"},
+      {"a version nested a million deep", "{\"rtlplan_recording\":" + Nested(1000000) + "}\n", 1, 0,
+       "not a list"},
       {"a missing field", edited(3, [](Json& j) { j.erase("joints"); }), 4, 0, "has no 'joints'"},
       {"a missing observation", edited(3, [](Json& j) { j["sigma"].erase("y"); }), 4, 0,
        "'sigma' must give every observation"},
@@ -211,7 +239,19 @@ TEST(Recording, RefusesADamagedFileWithItsLineAndColumn) {
     if (c.column > 0) {
       EXPECT_EQ(d.location.column, c.column) << c.what << ": " << d.message;
     }
+    if (!c.key.empty()) {
+      const std::string line = Lines(c.text)[static_cast<std::size_t>(c.line - 1)];
+      EXPECT_EQ(d.location.column, static_cast<int>(line.find("\"" + c.key + "\"")) + 1)
+          << c.what << ": the column of '" << c.key << "'";
+    }
     EXPECT_NE(d.message.find(c.says), std::string::npos) << c.what << ": " << d.message;
+  }
+  // A plan may be longer than the automaton has states (a walk visits a state once per
+  // behaviour running), and still be read.
+  {
+    const auto r = ParseRecording(
+        edited(3, [](Json& j) { j["plan"] = Json(std::vector<int>(60, 0)); }), "long.jsonl");
+    EXPECT_TRUE(r.ok()) << (r.diagnostics().empty() ? "" : r.diagnostics()[0].message);
   }
   // Without its end line (a run cut short) a recording still replays, without verdicts.
   auto cut = lines;

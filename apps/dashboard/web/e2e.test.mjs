@@ -142,12 +142,17 @@ try {
   check(/state set: \{[0-9, ]+\}/.test(fromLog) && /matched cube: .*sp/.test(fromLog) && /observations true: .*stain/.test(fromLog), `the explanation lacks the state set, cube or σu: ${fromLog}`);
   check(/STL reach: stain, .*met at [0-9.]+ s, margin [0-9.]+ s/.test(fromLog), `no STL margin in the explanation: ${fromLog}`);
   const spAt = Number(fromLog.match(/t = ([0-9.]+) s: \S+ → sp/)[1]);
-  const point = await page.evaluate((t) => window.rtlplan.runs[0].plots.timelinePoint(t), spAt);
+  // The latest switch, clicked on the timeline (which shows the last 30 s).
+  const latest = await page.evaluate(() => document.querySelector('.run .log li.switch').textContent);
+  const [, latestAt, latestMove] = latest.match(/^t=([0-9.]+) s: (.*)$/);
+  const shownRange = (await page.evaluate(() => window.rtlplan.runs[0].plots.describe())).find((c) => c.id === 'timeline').x;
+  check(Number(latestAt) >= shownRange.min && Number(latestAt) <= shownRange.max, `the latest switch (${latestAt} s) is not on the timeline (${shownRange.min}–${shownRange.max} s)`);
+  const point = await page.evaluate((t) => window.rtlplan.runs[0].plots.timelinePoint(t), Number(latestAt));
   await page.evaluate(() => { window.rtlplan.runs[0].explain.textContent = ''; });
   await page.mouse.click(point.x, point.y);
   const fromTimeline = await page.evaluate(() => window.rtlplan.runs[0].explain.textContent);
-  check(fromTimeline.includes(`t = ${spAt.toFixed(2)} s`) && fromTimeline.includes('→ sp'), `a click on the timeline at ${spAt} s did not explain that switch: ${fromTimeline}`);
-  console.log(`e2e: the switch to sp at ${spAt} s explained (log and timeline): ${fromLog.split('\n')[0].slice(0, 160)}`);
+  check(fromTimeline.includes(`t = ${latestAt} s: ${latestMove}`) && /reason: /.test(fromTimeline), `a click on the timeline at ${latestAt} s did not explain that switch (${latestMove}): ${fromTimeline}`);
+  console.log(`e2e: the switch to sp at ${spAt} s explained from the log, the one at ${latestAt} s (${latestMove}) from the timeline: ${fromLog.slice(0, 160)}`);
   // Another site's page posts commands: the server refuses them, the loop runs on.
   const site = createServer((req, res) => { res.writeHead(200, { 'Content-Type': 'text/html' }); res.end('<!doctype html><title>another site</title>'); });
   await new Promise((r) => site.listen(0, '127.0.0.1', r));
@@ -230,7 +235,8 @@ try {
     check(got.committed === want.state, `${what}: state drawn ${got.committed}, the log's ${want.state}`);
     check(JSON.stringify(got.inSet) === JSON.stringify(want.set), `${what}: set drawn ${got.inSet}, the log's ${want.set}`);
     check(Number(got.legend[0]) === Number(want.t.toPrecision(4)), `${what}: the plots' legend is at ${got.legend[0]} s`);
-    check(Math.abs(Number(got.legend[1]) - Math.sqrt(want.V)) <= 5e-3 * Math.sqrt(want.V) + 1e-12, `${what}: the legend's √V ${got.legend[1]}, the log's ${Math.sqrt(want.V)}`);
+    if (want.V > 0) check(Math.abs(Number(got.legend[1]) - Math.sqrt(want.V)) <= 5e-3 * Math.sqrt(want.V) + 1e-12, `${what}: the legend's √V ${got.legend[1]}, the log's ${Math.sqrt(want.V)}`);
+    else check(got.legend[1] === '—', `${what}: the legend shows √V ${got.legend[1]} where no nominal motion runs`);
   };
   const replay = await serve(['--replay', logA]);
   servers.push(replay.child);

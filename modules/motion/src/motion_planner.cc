@@ -14,9 +14,9 @@ MotionPlanner::MotionPlanner(MotionConfig config)
   RTLPLAN_THROW_UNLESS(config_.barrier_gain > 0.0, config_.barrier_gain);
   RTLPLAN_THROW_UNLESS(config_.max_speed > 0.0, config_.max_speed);
   RTLPLAN_THROW_UNLESS(config_.mixing_duration >= 0.0, config_.mixing_duration);
-  RTLPLAN_THROW_UNLESS(config_.barrier_robustness >= 0.0 &&
-                           config_.barrier_robustness < config_.max_speed,
-                       config_.barrier_robustness);
+  RTLPLAN_THROW_UNLESS(
+      config_.barrier_robustness >= 0.0 && config_.barrier_robustness < config_.max_speed,
+      config_.barrier_robustness);
   const std::size_t barriers =
       config_.half_spaces.size() + config_.spheres.size() + config_.capsules.size();
   RTLPLAN_THROW_UNLESS((config_.workspace.min.array() < config_.workspace.max.array()).all(),
@@ -164,8 +164,8 @@ void MotionPlanner::UpdateSphere(int i, const Sphere& s, const Vec3& velocity) n
 }
 void MotionPlanner::UpdateCapsule(int i, const Capsule& c, const Vec3& velocity) noexcept {
   config_.capsules[static_cast<std::size_t>(i)] = c;
-  barrier_velocity_[config_.half_spaces.size() + config_.spheres.size() + static_cast<std::size_t>(i)] =
-      velocity;
+  barrier_velocity_[config_.half_spaces.size() + config_.spheres.size() +
+                    static_cast<std::size_t>(i)] = velocity;
 }
 
 template <class Qp>
@@ -303,6 +303,8 @@ StepStatus MotionPlanner::Command(const Vec3& x, double t, Vec3& cmd, MotionOutp
 StepStatus MotionPlanner::Step(const Vec3& x, double t, MotionOutput& out) noexcept {
   ++counters_.steps;
   out.eta = 0.0;
+  out.lyapunov = 0.0;     // set by a nominal motion's step, 0 otherwise
+  out.stl_barrier = 0.0;  // set by a reach's step, 0 otherwise
   out.active = 0;
   out.active_barriers = 0;
   out.blending = false;
@@ -317,8 +319,8 @@ StepStatus MotionPlanner::Step(const Vec3& x, double t, MotionOutput& out) noexc
     out.barrier = std::min(out.barrier, (x - Closest(c, x)).squaredNorm() - c.radius * c.radius);
   }
   for (int i = 0; i < 3; ++i) {
-    out.barrier = std::min(out.barrier, std::min(x[i] - config_.workspace.min[i],
-                                                 config_.workspace.max[i] - x[i]));
+    out.barrier = std::min(
+        out.barrier, std::min(x[i] - config_.workspace.min[i], config_.workspace.max[i] - x[i]));
   }
   Vec3 cmd = Vec3::Zero();
   out.reached = false;

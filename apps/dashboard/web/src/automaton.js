@@ -1,12 +1,14 @@
 // The automaton, laid out by ELK (elkjs: layered, left to right): states as
-// circles (accepting ones doubled), one arrow per pair of states with its cube
-// abbreviated (the full label on hover). Each frame marks the committed state, the
-// consistent state set and the planned lasso; with `restricted`, only the edges
-// enabled under the current σu are drawn. The wheel zooms, dragging pans. ELK runs in
+// circles (accepting ones doubled), one arrow per pair of states, labelled with its
+// cube shortened (the negated behaviours left out, cut to 18 characters) halfway
+// along it; the labels of the plan's arrows always show, the others when the arrow is
+// hovered or `labels` is on; the full label is the arrow's tooltip. Each frame marks
+// the committed state, the consistent state set and the planned lasso; with
+// `restricted`, only the edges enabled under the current σu are drawn. The wheel zooms, dragging pans. ELK runs in
 // a web worker (elk-worker.min.js, served beside the page), so that the page goes on
 // drawing while a large automaton is laid out.
 import ELK from 'elkjs/lib/elk-api.js';
-import { elkGraph, mergedEdges, planEdges } from './model.js';
+import { elkGraph, mergedEdges, planEdges, abbreviate, shortLabel } from './model.js';
 
 const NS = 'http://www.w3.org/2000/svg';
 const el = (name, attrs = {}) => {
@@ -18,7 +20,7 @@ const text = (name, attrs, content) => { const e = el(name, attrs); e.textConten
 
 export async function createAutomaton(svg, automaton, behaviours = []) {
   const elk = new ELK({ workerUrl: 'elk-worker.min.js' });
-  const graph = await elk.layout(elkGraph(automaton, { behaviours }));
+  const graph = await elk.layout(elkGraph(automaton));
   elk.terminateWorker();
   svg.replaceChildren();
   const defs = el('defs');
@@ -56,13 +58,21 @@ export async function createAutomaton(svg, automaton, behaviours = []) {
     const e = edges[i];
     const group = el('g', { class: 'edge' });
     const title = text('title', {}, `${e.from} → ${e.to}: ${e.labels.join(' | ')}`);
+    const paths = [];
     for (const s of g.sections ?? []) {
       const pts = [s.startPoint, ...(s.bendPoints ?? []), s.endPoint];
-      group.append(el('path', { d: `M ${pts.map((p) => `${p.x} ${p.y}`).join(' L ')}`, 'marker-end': `url(#arrow-${svg.id})` }));
+      const path = el('path', { d: `M ${pts.map((p) => `${p.x} ${p.y}`).join(' L ')}`, 'marker-end': `url(#arrow-${svg.id})` });
+      group.append(path);
+      paths.push(path);
     }
-    for (const l of g.labels ?? []) group.append(text('text', { x: l.x, y: l.y + l.height * 0.8, class: 'edge-label' }, l.text));
     group.append(title);
     world.append(group);
+    // The label halfway along the arrow's last section (the part that is its own).
+    const last = paths[paths.length - 1];
+    if (last) {
+      const mid = last.getPointAtLength(last.getTotalLength() / 2);
+      group.append(text('text', { x: mid.x, y: mid.y - 2, class: 'edge-label' }, abbreviate(shortLabel(e.labels.join(' | '), behaviours), 18)));
+    }
     edgeEls.set(e.key, group);
   });
   const nodeEls = [];
@@ -108,8 +118,9 @@ export async function createAutomaton(svg, automaton, behaviours = []) {
   let shown = '';
   return {
     // Marks a frame's committed state, state set, plan and enabled edges.
-    update(frame, restricted) {
-      const key = `${frame.state}|${frame.set}|${frame.plan}|${restricted}|${frame.enabled?.length}|${frame.enabled?.[0]}`;
+    update(frame, restricted, labels = false) {
+      svg.classList.toggle('all-labels', labels);
+      const key = `${frame.state}|${frame.set}|${frame.plan}|${restricted}|${frame.enabled?.join(';')}`;
       if (key === shown) return;
       shown = key;
       if (follow && !inView(frame.state)) centre(frame.state);

@@ -106,31 +106,32 @@ export function createReplayControls(bar, duration, onTime) {
     speed.append(o);
   }
   bar.append(play, slider, 't = ', shown, ' s of ', duration.toFixed(2), ' s ', speed);
-  let playing = false, last = 0;
+  // The time lives here: the slider only shows it (it rounds what it is given to its
+  // step, and playing slowly would never leave the frame it rounded to).
+  let playing = false, last = 0, time = 0;
   function set(t) {
-    const c = Math.min(duration, Math.max(0, t));
-    slider.value = String(c);
-    shown.textContent = c.toFixed(2);
-    onTime(c);
+    time = Math.min(duration, Math.max(0, t));
+    slider.value = String(time);
+    shown.textContent = time.toFixed(2);
+    onTime(time);
   }
   slider.addEventListener('input', () => set(Number(slider.value)));
   function tick(now) {
     if (!playing) return;
     const dt = (now - last) / 1000;
     last = now;
-    const t = Number(slider.value) + dt * Number(speed.value);
-    set(t);
-    if (t >= duration) setPlaying(false);
+    set(time + dt * Number(speed.value));
+    if (time >= duration) setPlaying(false);
     else requestAnimationFrame(tick);
   }
   function setPlaying(p) {
     playing = p;
     play.textContent = p ? 'pause' : 'play';
     if (p) {
-      if (Number(slider.value) >= duration) set(0);
+      if (time >= duration) set(0);
       last = performance.now();
       requestAnimationFrame(tick);
     }
   }
-  return { set, time: () => Number(slider.value) };
+  return { set, time: () => time, playing: () => playing };
 }

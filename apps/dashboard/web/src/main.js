@@ -7,11 +7,12 @@
 import { createRunView } from './runview.js';
 import { createLiveControls, createReplayControls } from './controls.js';
 import { openStream, loadRecording, sendCommand } from './source.js';
-import { History, frameIndexAt, collectNotes } from './model.js';
+import { History, LiveNotes, frameIndexAt } from './model.js';
 
 const $ = (id) => document.getElementById(id);
 const token = document.querySelector('meta[name="rtlplan-token"]').content;
 const restricted = () => $('restricted').checked;
+const labels = () => $('labels').checked;
 // For tests: the runs' panels, the behaviours seen live, the time to first frame.
 const hooks = { runs: [], behaviours: [] };
 window.rtlplan = hooks;
@@ -19,7 +20,7 @@ window.rtlplan = hooks;
 const info = await (await fetch('api/info')).json();
 if (info.mode === 'replay') await replay(info);
 else await live(info);
-$('restricted').addEventListener('change', () => hooks.runs.forEach((r) => r.redraw()));
+for (const box of ['restricted', 'labels']) $(box).addEventListener('change', () => hooks.runs.forEach((r) => r.redraw()));
 window.addEventListener('resize', () => hooks.runs.forEach((r) => r.resize()));
 
 async function live(info) {
@@ -31,23 +32,33 @@ async function live(info) {
     command({ type: 'event', event: { stain: [p.x, p.y], on: name, radius: 0.03 } });
     note(`stain placed on ${name} at (${p.x.toFixed(2)}, ${p.y.toFixed(2)})`);
   };
-  const run = await createRunView($('runs'), info, { follow: 30, onPick, restricted });
+  const run = await createRunView($('runs'), info, { follow: 30, onPick, restricted, labels });
   hooks.runs.push(run);
   const controls = createLiveControls($('controls'), info, command);
   const history = new History(30);
-  let notes = { switches: [], events: [], reaches: [] };
+  // The notes (switches with their reasons, events, reaches) come apart from the
+  // frames, which a slow connection may skip: each frame says how far they go.
+  const notes = new LiveNotes();
+  let asking = false;
+  async function askNotes() {
+    asking = true;
+    try {
+      const r = await fetch(`api/notes?since=${notes.seq}`);
+      if (r.ok) notes.merge(await r.json());
+    } finally {
+      asking = false;
+    }
+  }
   let last = null, drawn = 0;
   const connection = $('connection');
   openStream(token, (message) => {
     const frame = history.push(message);
-    if (last && frame.t < last.t) notes = { switches: [], events: [], reaches: [] };
-    const fresh = collectNotes([message]);
-    notes = {
-      switches: notes.switches.concat(fresh.switches).slice(-500),
-      events: notes.events.concat(fresh.events).slice(-500),
-      reaches: mergeReaches(notes.reaches, fresh.reaches),
-    };
-    if (!last || last.behaviour !== frame.behaviour) hooks.behaviours.push(frame.behaviour);
+    if (message.episode !== notes.episode && notes.episode !== null) notes.clear();
+    if (!asking && (message.notes_seq > notes.seq || message.episode !== notes.episode)) askNotes();
+    if (!last || last.behaviour !== frame.behaviour) {
+      hooks.behaviours.push(frame.behaviour);
+      if (hooks.behaviours.length > 1000) hooks.behaviours.splice(0, 500);
+    }
     last = frame;
     controls.show(frame);
     run.show(frame);
@@ -57,12 +68,6 @@ async function live(info) {
     hooks.frames = (hooks.frames ?? 0) + 1;
     if (hooks.frames === 1) performance.mark('rtlplan-ready');
   }, (ok) => { connection.textContent = ok ? 'connected' : 'disconnected'; connection.className = ok ? 'good' : 'bad'; });
-}
-
-function mergeReaches(old, fresh) {
-  const byId = new Map(old.map((r) => [r.i, r]));
-  for (const r of fresh) byId.set(r.i, r);
-  return [...byId.values()].slice(-500);
 }
 
 async function replay(info) {
@@ -75,7 +80,7 @@ async function replay(info) {
   const duration = Math.max(...runs.map((r) => r.frames[r.frames.length - 1].t));
   const views = [];
   for (const [i, r] of runs.entries()) {
-    const view = await createRunView($('runs'), r.info, { index: i, restricted });
+    const view = await createRunView($('runs'), r.info, { index: i, restricted, labels });
     view.setFrames(r.frames, r.notes);
     view.setVerdicts(r.end);
     views.push(view);

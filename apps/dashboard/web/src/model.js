@@ -48,18 +48,21 @@ export function collectNotes(frames, end = null) {
 // as functions of a frame (null where a quantity does not apply).
 export const FAMILIES = [
   {
-    id: 'barriers', title: 'Barriers', unit: 'm',
+    id: 'barriers', title: 'Barriers', unit: 'm, m²',
     series: [
-      { label: 'safety B (smallest)', unit: 'm', colour: '#2ca02c', of: (f) => (f.barrier >= 1e8 ? null : f.barrier) },
+      // B of a plane or the workspace's walls is a distance (m), of a ball or a capsule a
+      // difference of squares (m²); the chart shows the smallest.
+      { label: 'safety B (smallest)', unit: 'm or m²', colour: '#2ca02c', of: (f) => (f.barrier >= 1e8 ? null : f.barrier) },
       { label: 'STL B(x,t)', unit: 'm²', colour: '#d62728', of: (f) => (f.stl_barrier !== 0 ? f.stl_barrier : null) },
     ],
   },
   {
-    id: 'tracking', title: 'Tracking', unit: 'm',
-    series: [
-      { label: '√V = |e|', unit: 'm', colour: '#1f77b4', of: (f) => Math.sqrt(Math.max(0, f.V)) },
-      { label: 'η (CLF relaxation)', unit: 'm', colour: '#ff7f0e', of: (f) => f.eta },
-    ],
+    id: 'tracking', title: 'Tracking error', unit: 'm',
+    series: [{ label: '√V = |x − x*|', unit: 'm', colour: '#1f77b4', of: (f) => (f.V > 0 ? Math.sqrt(f.V) : null) }],
+  },
+  {
+    id: 'relaxation', title: 'CLF relaxation', unit: 'm²/s',
+    series: [{ label: 'η', unit: 'm²/s', colour: '#ff7f0e', of: (f) => f.eta }],
   },
   {
     id: 'speed', title: 'Tool speed', unit: 'm/s',
@@ -102,8 +105,6 @@ export function abbreviate(label, max = 18) {
   return s.length <= max ? s : `${s.slice(0, Math.max(1, max - 1))}…`;
 }
 
-export const escapeXml = (s) => String(s).replace(/[&<>"']/g, (c) => `&#${c.charCodeAt(0)};`);
-
 // Pairs of boxes {x, y, w, h} that overlap (by more than `slack` in both axes).
 export function overlappingPairs(boxes, slack = 0) {
   const pairs = [];
@@ -141,34 +142,31 @@ export function shortLabel(label, behaviours = []) {
   }).join(' | ');
 }
 
-// The ELK graph of an automaton: layered, left to right, node sizes from their labels.
-export function elkGraph(automaton, { labelChars = 16, charWidth = 5, behaviours = [] } = {}) {
+// The ELK graph of an automaton: layered, left to right, one arrow per pair of states,
+// arrows merged where they run together. Edge labels are not given room in the layout
+// (the authors' 45-state, 308-edge automaton would take 8 times the area); the page
+// puts each one on its arrow.
+// Brandes-Köpf placement and polyline routing: about 1 s for that automaton in a
+// browser (network-simplex placement took 100 s, splines too).
+export function elkGraph(automaton) {
   const edges = mergedEdges(automaton);
   return {
     id: 'root',
-    // Brandes-Köpf placement and polyline routing: about 1 s for the authors' 45-state,
-    // 308-edge whiteboard automaton (network-simplex placement took 100 s, splines too).
     layoutOptions: {
       'elk.algorithm': 'layered',
       'elk.direction': 'RIGHT',
       'elk.edgeRouting': 'POLYLINE',
+      'elk.layered.mergeEdges': 'true',
       'elk.layered.nodePlacement.strategy': 'BRANDES_KOEPF',
-      'elk.layered.spacing.nodeNodeBetweenLayers': '20',
-      'elk.spacing.nodeNode': '8',
-      'elk.spacing.edgeEdge': '2',
-      'elk.spacing.edgeNode': '4',
-      'elk.spacing.edgeLabel': '1',
-      'elk.layered.spacing.edgeEdgeBetweenLayers': '2',
-      'elk.layered.spacing.edgeNodeBetweenLayers': '4',
+      'elk.layered.spacing.nodeNodeBetweenLayers': '30',
+      'elk.spacing.nodeNode': '12',
+      'elk.spacing.edgeEdge': '3',
+      'elk.spacing.edgeNode': '5',
+      'elk.layered.spacing.edgeEdgeBetweenLayers': '3',
+      'elk.layered.spacing.edgeNodeBetweenLayers': '5',
     },
     children: Array.from({ length: automaton.states }, (_, s) => ({ id: `s${s}`, width: 26, height: 26 })),
-    edges: edges.map((e) => {
-      const text = abbreviate(shortLabel(e.labels.join(' | '), behaviours), labelChars);
-      return {
-        id: `e${e.key}`, sources: [`s${e.from}`], targets: [`s${e.to}`],
-        labels: [{ text, width: text.length * charWidth, height: 10 }],
-      };
-    }),
+    edges: edges.map((e) => ({ id: `e${e.key}`, sources: [`s${e.from}`], targets: [`s${e.to}`] })),
   };
 }
 
@@ -200,6 +198,26 @@ export function switchNear(switches, t, within = 0.5) {
   let best = null;
   for (const s of switches) if (Math.abs(s.t - t) <= within && (!best || Math.abs(s.t - t) < Math.abs(best.t - t))) best = s;
   return best;
+}
+
+// The live notes, kept as they come from /api/notes: switches and events appended,
+// reaches by their number; at most `max` of each. `version` changes with every merge
+// that added something (the log redraws then).
+export class LiveNotes {
+  constructor(max = 2000) { this.max = max; this.clear(); }
+  clear() { this.switches = []; this.events = []; this.byReach = new Map(); this.reaches = []; this.version = 0; this.seq = 0; this.episode = null; }
+  merge(reply) {
+    if (reply.episode !== this.episode) { this.clear(); this.episode = reply.episode; }
+    if (reply.seq <= this.seq) return false;
+    this.seq = reply.seq;
+    this.switches = this.switches.concat(reply.switches).slice(-this.max);
+    this.events = this.events.concat(reply.events).slice(-this.max);
+    for (const r of reply.reaches) this.byReach.set(r.i, r);
+    while (this.byReach.size > this.max) this.byReach.delete(this.byReach.keys().next().value);
+    this.reaches = [...this.byReach.values()].sort((a, b) => a.start - b.start);
+    ++this.version;
+    return true;
+  }
 }
 
 // The live history: the last `seconds` of frames, whole (carried fields filled).

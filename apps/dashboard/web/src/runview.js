@@ -16,7 +16,7 @@ function node(tag, className, content) {
 }
 const fixed = (v, d = 2) => (v == null ? '—' : Number(v).toFixed(d));
 
-export async function createRunView(container, info, { index = 0, follow = 0, onPick = null, restricted = () => false } = {}) {
+export async function createRunView(container, info, { index = 0, follow = 0, onPick = null, restricted = () => false, labels = () => false } = {}) {
   const root = node('section', 'run');
   root.dataset.run = String(index);
   const title = node('h2', 'run-title');
@@ -53,8 +53,9 @@ export async function createRunView(container, info, { index = 0, follow = 0, on
   const view = createView(canvas, { onPick, pickable });
   const automaton = await createAutomaton(svg, info.automaton, info.behaviours.map((b) => b.name));
   fitButton.onclick = () => automaton.fit();
-  followButton.onclick = () => { automaton.follow(); if (current) automaton.update(current, restricted()); };
+  followButton.onclick = () => { automaton.follow(); if (current) automaton.update(current, restricted(), labels()); };
   let notes = { switches: [], events: [], reaches: [] };
+  let logVersion = -1;
   let current = null;
   let explained = null;
   const plots = createPlots(plotsBox, { colourOf, follow, syncKey: `run${index}`, onPickTime: (t) => explainAt(t) });
@@ -97,7 +98,8 @@ export async function createRunView(container, info, { index = 0, follow = 0, on
     root,
     // The frames drawn by the plots (whole), with the notes they carry.
     setFrames(frames, newNotes) {
-      const grew = newNotes.switches.length !== notes.switches.length || newNotes.events.length !== notes.events.length;
+      const grew = newNotes !== notes || newNotes.version !== logVersion;
+      logVersion = newNotes.version;
       notes = newNotes;
       plots.setData(frames, notes);
       if (grew) renderLog();
@@ -110,7 +112,7 @@ export async function createRunView(container, info, { index = 0, follow = 0, on
       behaviour.textContent = frame.behaviour;
       plan.textContent = `${frame.status}, state ${frame.state} of a set of ${frame.state_set}`;
       view.update(frame);
-      automaton.update(frame, restricted());
+      automaton.update(frame, restricted(), labels());
       if (now != null) plots.setNow(now);
     },
     setVerdicts(end) {
@@ -123,7 +125,7 @@ export async function createRunView(container, info, { index = 0, follow = 0, on
       }
     },
     explainSwitch,
-    redraw() { if (current) automaton.update(current, restricted()); },
+    redraw() { if (current) automaton.update(current, restricted(), labels()); },
     resize() { plots.resize(); },
     view, automaton, plots,
     log, explain,

@@ -43,7 +43,7 @@ export function createView(canvas, { onPick = null, pickable = new Set() } = {})
   scene.add(target);
   const world = new THREE.Group();
   scene.add(world);
-  let drawnVisuals = null;
+  let drawnVisuals = null, drawnShapes = '';
 
   function placeBetween(mesh, a, b) {
     const d = new THREE.Vector3().subVectors(b, a);
@@ -89,7 +89,19 @@ export function createView(canvas, { onPick = null, pickable = new Set() } = {})
     for (let i = 0; i < 9; ++i) placeBetween(links[i], j[i], j[i + 1]);
     target.position.set(...frame.target);
     if (frame.visuals && frame.visuals !== drawnVisuals) {
-      drawWorld(frame.visuals);
+      // The same things in new places (a held object, a person walking) move; anything
+      // else (a stain wiped, something dropped) is drawn again.
+      const shapes = JSON.stringify(frame.visuals.map((v) => [v.shape, v.role, v.name, v.s, v.c]));
+      if (shapes === drawnShapes) {
+        frame.visuals.forEach((v, i) => {
+          const mesh = world.children[i];
+          mesh.position.set(...v.p);
+          if (v.shape === 'capsule' || v.shape === 'cylinder') mesh.quaternion.setFromUnitVectors(UP, new THREE.Vector3(...v.axis));
+        });
+      } else {
+        drawWorld(frame.visuals);
+        drawnShapes = shapes;
+      }
       drawnVisuals = frame.visuals;
     }
     render();

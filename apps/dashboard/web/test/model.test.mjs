@@ -6,7 +6,7 @@ import ELK from 'elkjs/lib/elk.bundled.js';
 import {
   fillForward, frameIndexAt, collectNotes, familyColumns, FAMILIES, behaviourBands, abbreviate,
   shortLabel, overlappingPairs, mergedEdges, elkGraph, planEdges, reachOfSwitch, reachOutcome,
-  switchNear, History, escapeXml,
+  switchNear, History, LiveNotes,
 } from '../src/model.js';
 
 const frame = (t, extra = {}) => ({ t, behaviour: 'a', barrier: 0.1, stl_barrier: 0, V: 0.04, eta: 0, speed: 0.1, force: 0, person_distance: null, plan: [0], ...extra });
@@ -66,9 +66,10 @@ test('collectNotes gathers switches and events in order and keeps the latest wor
 test('familyColumns gives uPlot columns in SI units, with gaps where a quantity does not apply', () => {
   const byId = Object.fromEntries(FAMILIES.map((f) => [f.id, f]));
   const frames = [frame(0, { V: 0.0004, stl_barrier: 0.2, person_distance: 0.5 }), frame(1, { barrier: 1e9 })];
-  const tracking = familyColumns(byId.tracking, frames);
-  assert.deepEqual(tracking[0], [0, 1]);
+  const tracking = familyColumns(byId.tracking, [...frames, frame(2, { V: 0 })]);
+  assert.deepEqual(tracking[0], [0, 1, 2]);
   assert.ok(Math.abs(tracking[1][0] - 0.02) < 1e-12, '√V is the tracking error in m');
+  assert.equal(tracking[1][2], null, 'no nominal motion (V = 0) is a gap');
   const barriers = familyColumns(byId.barriers, frames);
   assert.equal(barriers[1][1], null, 'no barrier (1e9) is a gap, not a spike');
   assert.equal(barriers[2][0], 0.2);
@@ -85,13 +86,12 @@ test('behaviourBands merges runs of one behaviour', () => {
   assert.deepEqual(behaviourBands([]), []);
 });
 
-test('labels are shortened, and escaped', () => {
+test('labels are shortened', () => {
   assert.equal(abbreviate('short'), 'short');
   assert.equal(abbreviate('a & b & c & d & e & f', 8), 'a & b &…');
   assert.equal(abbreviate('a & b & c & d & e & f', 8).length, 8);
   assert.equal(shortLabel('!a & b & !c & y & !z', ['a', 'b', 'c']), 'b & y & !z');
   assert.equal(shortLabel('!a & !b | a & y', ['a', 'b']), '!a & !b | a & y', 'a cube of negated behaviours only stays whole');
-  assert.equal(escapeXml('<img src=x onerror="1">'), '&#60;img src=x onerror=&#34;1&#34;&#62;');
 });
 
 test('overlappingPairs finds boxes that overlap, and only those', () => {
@@ -115,7 +115,7 @@ test('ELK lays out an automaton of 60 states with no two states overlapping', as
   const edges = [];
   for (let s = 0; s < 60; ++s) for (let k = 0; k < 4; ++k) edges.push({ from: s, to: Math.floor(rand() * 60), label: `!a & b & ${rand() < 0.5 ? '!' : ''}y` });
   const automaton = { states: 60, initial: 0, accepting: Array.from({ length: 60 }, (_, s) => s % 7 === 0), edges };
-  const g = await new ELK().layout(elkGraph(automaton, { behaviours: ['a', 'b'] }));
+  const g = await new ELK().layout(elkGraph(automaton));
   assert.equal(g.children.length, 60);
   const boxes = g.children.map((n) => ({ x: n.x, y: n.y, w: n.width, h: n.height }));
   for (const b of boxes) assert.ok(Number.isFinite(b.x) && Number.isFinite(b.y));
@@ -147,4 +147,20 @@ test('History keeps the last seconds of whole frames and starts again on a reset
   assert.deepEqual(h.frames[h.frames.length - 1].visuals, [1], 'carried forward');
   h.push(frame(0, { visuals: [2], set: [0], enabled: [] }));
   assert.equal(h.frames.length, 1, 'a time that goes back is a reset');
+});
+
+test('LiveNotes merges replies of /api/notes once each, and starts again with a new episode', () => {
+  const n = new LiveNotes(3);
+  assert.ok(n.merge({ episode: 0, seq: 2, switches: [{ t: 0 }], events: [{ t: 0 }], reaches: [] }));
+  assert.ok(!n.merge({ episode: 0, seq: 2, switches: [{ t: 0 }], events: [], reaches: [] }), 'a reply seen already adds nothing');
+  assert.equal(n.switches.length, 1);
+  const v = n.version;
+  n.merge({ episode: 0, seq: 9, switches: [{ t: 1 }, { t: 2 }, { t: 3 }], events: [], reaches: [{ i: 0, start: 1, reached_at: -1 }] });
+  assert.deepEqual(n.switches.map((s) => s.t), [1, 2, 3], 'at most max kept, the latest');
+  assert.ok(n.version > v);
+  n.merge({ episode: 0, seq: 10, switches: [], events: [], reaches: [{ i: 0, start: 1, reached_at: 1.5 }] });
+  assert.equal(n.reaches.length, 1);
+  assert.equal(n.reaches[0].reached_at, 1.5, 'a reach is replaced by its later state');
+  n.merge({ episode: 1, seq: 11, switches: [{ t: 0 }], events: [], reaches: [] });
+  assert.deepEqual(n.switches.map((s) => s.t), [0], 'a reset starts the notes again');
 });

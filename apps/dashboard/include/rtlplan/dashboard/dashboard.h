@@ -11,6 +11,10 @@
 ///                               a replay: {"mode": "replay", "runs": [{path, frames, duration}]}
 ///     GET  /api/stream?token=T  live: server-sent events, one frame (recording.h) about
 ///                               30 times a second
+///     GET  /api/notes?since=N   live: the episode's switches (with the planner's reasons),
+///                               events and settled reaches numbered above N (the last
+///                               kMaxNotes), {"episode", "seq", "switches", "events",
+///                               "reaches"}; each frame carries "notes_seq" and "episode"
 ///     GET  /api/recording/I     a replay: recorded run I, checked (Recording::json)
 ///     POST /api/command         one JSON command, e.g.
 ///                               {"type": "event", "event": {"push": [0, 20, 0]}}
@@ -59,6 +63,8 @@ inline constexpr double kMinSpeed = 0.05;
 inline constexpr double kMaxSpeed = 20.0;
 /// The most recordings a replay shows side by side.
 inline constexpr std::size_t kMaxReplayRuns = 2;
+/// The live episode's notes kept for /api/notes (switches, events and reaches together).
+inline constexpr std::size_t kMaxNotes = 3000;
 /// The largest command body accepted, bytes (16 KiB).
 inline constexpr std::size_t kMaxCommandBytes = 16384;
 
@@ -114,6 +120,8 @@ class Dashboard {
     double frame_us = 0;       ///< mean wall time to make one, µs (in the loop's thread)
   };
   LoopStats Stats() const;
+  /// /api/notes?since=N, as JSON text. Thread-safe.
+  std::string Notes(std::uint64_t since) const;
   /// /api/info and the latest /api/stream message, as JSON text.
   std::string Info() const;
   std::string State() const;

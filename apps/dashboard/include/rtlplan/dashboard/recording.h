@@ -8,7 +8,7 @@
 /// events and the reach deadlines as they settle). The live stream sends these
 /// frames; `RecordRun` writes them, one per log period, as the JSON Lines log of
 /// `rtlplan run --format jsonl`; `ReadRecording` reads such a log back, checked,
-/// for `rtlplan serve --replay`. docs/formats.md §7 gives the format.
+/// for `rtlplan serve --replay`. docs/formats.md §6 gives the format.
 ///
 /// Allocates: yes.  Throws: std::runtime_error when a file cannot be written;
 /// `ReadRecording` reports every mistake in the file as a located diagnostic.
@@ -16,6 +16,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "rtlplan/core/result.h"
 #include "rtlplan/runtime/runner.h"
@@ -24,10 +25,14 @@ namespace rtlplan::dashboard {
 
 /// The recording format's version (the first line's "rtlplan_recording").
 inline constexpr int kRecordingVersion = 1;
-/// Bounds of what ReadRecording accepts.
-inline constexpr std::size_t kMaxRecordingBytes = std::size_t{512} << 20;  ///< 512 MiB
+/// Bounds of what ReadRecording accepts (a page holds a recording in memory: a 60 s
+/// run is 7 MB and 6,000 frames).
+inline constexpr std::size_t kMaxRecordingBytes = std::size_t{256} << 20;  ///< 256 MiB
 inline constexpr std::size_t kMaxRecordingLine = std::size_t{4} << 20;     ///< 4 MiB per line
-inline constexpr std::size_t kMaxRecordingFrames = 400000;  ///< 3600 s at 100 Hz, and more
+inline constexpr std::size_t kMaxRecordingFrames = 200000;
+/// RecordRun writes at most this many frames: a run longer than 1,000 s at the default
+/// 10 ms log period is recorded at a longer period (3,600 s: every 36 ms).
+inline constexpr std::size_t kMaxWrittenFrames = 100000;
 
 /// The page's description of the runner's scenario, as JSON text.
 std::string InfoJson(const runtime::Runner& runner);
@@ -48,8 +53,14 @@ class FrameMaker {
   /// world's visuals, the state set and the enabled edges only when they changed
   /// since the last frame (a reader carries them forward). Either way, the notes
   /// since the last frame: switches, events that happened, reaches that settled.
-  /// `extra` (a JSON object's text, or empty) is merged in. Call from the ticking thread.
-  std::string Frame(const runtime::Session& session, bool full, const std::string& extra = "");
+  /// `extra` (a JSON object's text, or empty) is merged in. With `notes`, the notes go
+  /// there (one JSON object's text each) instead of into the frame: a live stream may
+  /// skip frames, so the dashboard keeps them apart. Call from the ticking thread.
+  struct Notes {
+    std::vector<std::string> switches, events, reaches;
+  };
+  std::string Frame(const runtime::Session& session, bool full, const std::string& extra = "",
+                    Notes* notes = nullptr);
 
  private:
   struct Impl;
@@ -57,8 +68,9 @@ class FrameMaker {
 };
 
 /// Runs one episode of `runner` and writes its recording to `path`: a header line
-/// (the format's version and InfoJson), one frame every `options.log_every`
-/// (starting at t = 0), and an end line with the verdicts and every reach.
+/// (the format's version and InfoJson), one frame every `options.log_every` or
+/// longer (kMaxWrittenFrames), starting at t = 0, and an end line with the verdicts
+/// and every reach. Makes the file's folder if it is missing.
 /// @throws std::runtime_error if the file cannot be written.
 runtime::RunResult RecordRun(runtime::Runner& runner, const std::string& path,
                              const runtime::RunOptions& options = {});

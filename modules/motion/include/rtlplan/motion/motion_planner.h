@@ -114,9 +114,9 @@ enum class StepStatus : std::uint8_t { kOk, kRelaxed, kFallback };
 struct MotionOutput {
   Vec3 x_ref_dot = Vec3::Zero();      ///< commanded velocity, m/s
   double eta = 0.0;                   ///< CLF relaxation used, >= 0
-  double lyapunov = 0.0;              ///< V(e) (nominal motions)
+  double lyapunov = 0.0;              ///< V(e) (nominal motions; 0 in a reach or hold)
   double barrier = 0.0;               ///< smallest safety B_i(x) (+inf with none)
-  double stl_barrier = 0.0;           ///< B(x, t) of the reach task
+  double stl_barrier = 0.0;           ///< B(x, t) of the reach task (0 when none runs)
   double deadline = 0.0;              ///< t* of the reach task, s
   Vec3 target = Vec3::Zero();         ///< x* this tick
   int target_index = 0;               ///< sample of the reference
