@@ -14,7 +14,7 @@ set(RTLPLAN_FUZZ_TARGETS
 if(TARGET rtlplan_dashboard)
   list(APPEND RTLPLAN_FUZZ_TARGETS
        "dashboard_command|rtlplan_dashboard rtlplan::runtime nlohmann_json::nlohmann_json"
-       "recording_read|rtlplan_dashboard rtlplan::runtime nlohmann_json::nlohmann_json")
+       "recording_read|rtlplan::runtime nlohmann_json::nlohmann_json")
 endif()
 find_package(nlohmann_json REQUIRED)
 foreach(entry ${RTLPLAN_FUZZ_TARGETS})

@@ -8,13 +8,13 @@
 #include <string_view>
 
 #include "fuzz_util.h"
-#include "rtlplan/dashboard/recording.h"
+#include "rtlplan/runtime/recording.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace rtlplan;
   if (size > (1 << 18)) return 0;
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  const Result<dashboard::Recording> r = dashboard::ParseRecording(text, "recording.jsonl");
+  const Result<runtime::Recording> r = runtime::ParseRecording(text, "recording.jsonl");
   fuzz::CheckDiagnostics("recording_read_fuzzer", r.diagnostics(), r.ok(), "recording.jsonl", text);
   if (!r.ok()) return 0;
   const nlohmann::json page = nlohmann::json::parse(r.value().json, nullptr, false);

@@ -65,7 +65,7 @@ set(fuzz_replays
     "model_sidecar|rtlplan::ds|examples/models/hands.json"
     "demo_recipe|rtlplan::learn|examples/whiteboard/demos.yaml examples/mannequin/demos.yaml"
     "dashboard_command|rtlplan_dashboard rtlplan::runtime nlohmann_json::nlohmann_json|"
-    "recording_read|rtlplan_dashboard rtlplan::runtime nlohmann_json::nlohmann_json|")
+    "recording_read|rtlplan::runtime nlohmann_json::nlohmann_json|")
 find_package(nlohmann_json REQUIRED)
 foreach(entry ${fuzz_replays})
   string(REPLACE "|" ";" parts "${entry}")

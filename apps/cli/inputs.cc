@@ -98,7 +98,8 @@ bool ReadFormulaInputs(const std::vector<std::string>& formulas,
     for (std::size_t i = 0; i < r.formulas.size(); ++i) {
       out.push_back(r.formulas[i]);
       if (texts) texts->push_back(std::string(SourceLine(text, r.lines[i])));
-      if (places) places->push_back((file == "-" ? "<stdin>" : file) + ":" + std::to_string(r.lines[i]));
+      if (places)
+        places->push_back((file == "-" ? "<stdin>" : file) + ":" + std::to_string(r.lines[i]));
     }
   }
   return ok;

@@ -9,7 +9,7 @@
 #include "commands.h"
 #include "inputs.h"
 #include "rtlplan/core/diagnostic.h"
-#include "rtlplan/dashboard/recording.h"
+#include "rtlplan/runtime/recording.h"
 #include "rtlplan/runtime/report.h"
 #include "rtlplan/runtime/runner.h"
 #include "rtlplan/runtime/scenario.h"
@@ -44,7 +44,7 @@ int RunScenario(const RunCliOptions& o, Streams& s) {
   // written while the run goes, one frame per log period.
   const bool record = !o.log.empty() && o.format == "jsonl";
   const runtime::RunResult r =
-      record ? dashboard::RecordRun(*runner.value(), o.log) : runner.value()->Run();
+      record ? runtime::RecordRun(*runner.value(), o.log) : runner.value()->Run();
   s.out << runtime::Summary(r);
   if (!o.log.empty()) {
     if (!record) runtime::WriteLog(r, o.log);

@@ -10,7 +10,7 @@
 #include "commands.h"
 #include "rtlplan/core/diagnostic.h"
 #include "rtlplan/dashboard/dashboard.h"
-#include "rtlplan/dashboard/recording.h"
+#include "rtlplan/runtime/recording.h"
 #include "rtlplan/runtime/runner.h"
 
 namespace rtlplan::cli {
@@ -44,10 +44,10 @@ int Serve(const ServeCliOptions& o, Streams& s) {
   std::string title;
   if (!o.replay.empty()) {
     // Recorded runs (rtlplan run --log FILE --format jsonl), checked before serving.
-    std::vector<dashboard::Recording> runs;
+    std::vector<runtime::Recording> runs;
     for (const std::string& path : {o.replay, o.compare}) {
       if (path.empty()) continue;
-      auto read = dashboard::ReadRecording(path);
+      auto read = runtime::ReadRecording(path);
       s.err << RenderFromFiles(read.diagnostics());
       if (!read.ok()) return 2;
       runs.push_back(std::move(read).value());

@@ -48,7 +48,9 @@ std::string Valuation(const spec::Spec& sp, task::Valuation v,
   for (std::size_t i = 0; i < sp.observations.size(); ++i) {
     if (!out.empty()) out += ' ';
     out += sp.observations[i].name + "=" +
-           (((shown >> i) & 1) == 0 ? "*" : ((v >> i) & 1) ? "1" : "0");
+           (((shown >> i) & 1) == 0 ? "*"
+            : ((v >> i) & 1)        ? "1"
+                                    : "0");
   }
   return out.empty() ? "(no observations)" : out;
 }
@@ -146,8 +148,8 @@ int RunCheck(const SpecCliOptions& o, Streams& s) {
     ++possible;
     all_live += pv.dead.empty();
   }
-  s.out << "valuations of the " << relevant << " observation(s) that matter: "
-        << r.per_valuation.size();
+  s.out << "valuations of the " << relevant
+        << " observation(s) that matter: " << r.per_valuation.size();
   if (!assumptions.empty()) s.out << ", " << possible << " possible under the assumptions";
   s.out << "; under " << all_live << " every reachable state keeps an accepting lasso, under "
         << possible - all_live << " some do not"
@@ -256,8 +258,8 @@ int RunPlan(const SpecCliOptions& o, Streams& s) {
     }
   }
   if (r.assumption_broken_at >= 0) {
-    verdict << "; the assumption " << r.assumption_broken << " broke at t="
-            << std::setprecision(3) << r.assumption_broken_at;
+    verdict << "; the assumption " << r.assumption_broken << " broke at t=" << std::setprecision(3)
+            << r.assumption_broken_at;
   }
   if (o.json) {
     nlohmann::json j;

@@ -47,7 +47,8 @@ int RunTranslate(const TranslateCliOptions& o, Streams& s) {
       a = automata::Translate(formulas[i], to);
     } catch (const std::exception& e) {
       // Too many propositions or eventualities, or over the state budget: say which.
-      s.err << places[i] << ": error: cannot translate " << logic::ToString(formulas[i]).substr(0, 80)
+      s.err << places[i] << ": error: cannot translate "
+            << logic::ToString(formulas[i]).substr(0, 80)
             << (logic::ToString(formulas[i]).size() > 80 ? "..." : "") << ": " << e.what() << "\n";
       ok = false;
       continue;

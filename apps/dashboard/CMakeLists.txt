@@ -32,7 +32,7 @@ add_custom_command(
   COMMENT "Bundling the dashboard's page (esbuild)")
 add_custom_target(dashboard_web ALL DEPENDS ${web_outputs})
 
-add_library(rtlplan_dashboard STATIC src/dashboard.cc src/recording.cc src/http_server.cc)
+add_library(rtlplan_dashboard STATIC src/dashboard.cc src/http_server.cc)
 target_include_directories(rtlplan_dashboard PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(rtlplan_dashboard PRIVATE RTLPLAN_DASHBOARD_WEB_DIR="${web_out}")
 target_link_libraries(rtlplan_dashboard PUBLIC rtlplan::runtime
@@ -41,7 +41,7 @@ add_dependencies(rtlplan_dashboard dashboard_web)
 rtlplan_set_warnings(rtlplan_dashboard)
 
 if(RTLPLAN_BUILD_TESTS)
-  add_executable(dashboard_tests test/dashboard_test.cc test/hostile_client_test.cc test/recording_test.cc)
+  add_executable(dashboard_tests test/dashboard_test.cc test/hostile_client_test.cc)
   target_link_libraries(dashboard_tests PRIVATE rtlplan_dashboard PkgConfig::HTTPLIB rtlplan::testing
                         GTest::gtest GTest::gtest_main)
   rtlplan_set_warnings(dashboard_tests)

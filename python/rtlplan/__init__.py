@@ -32,6 +32,7 @@ from ._rtlplan import (  # noqa: F401
     learn,
     load_model,
     read_hoa,
+    read_recording,
     run,
     simplify,
     translate,
@@ -39,7 +40,7 @@ from ._rtlplan import (  # noqa: F401
 
 __all__ = [
     "Automaton", "CheckReport", "Decision", "Error", "Formula", "Model", "Planner",
-    "RunResult", "Scenario", "Session", "Spec", "has_node_trainer", "import_model", "learn", "load_model", "read_hoa", "run",
+    "RunResult", "Scenario", "Session", "Spec", "has_node_trainer", "import_model", "learn", "load_model", "read_hoa", "read_recording", "run",
     "simplify", "translate",
 ]
 

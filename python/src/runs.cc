@@ -15,6 +15,7 @@
 
 #include "module.h"
 #include "rtlplan/runtime/events.h"
+#include "rtlplan/runtime/recording.h"
 #include "rtlplan/runtime/runner.h"
 #include "rtlplan/runtime/scenario.h"
 #include "rtlplan/sim/scene_world.h"
@@ -130,12 +131,15 @@ std::unique_ptr<runtime::Runner> MakeRunner(const runtime::Scenario& s) {
 }
 
 PyRun RunScenario(const PyScenario& sc, const std::optional<std::string>& plant,
-                  std::optional<std::int64_t> seed, std::optional<double> duration) {
+                  std::optional<std::int64_t> seed, std::optional<double> duration,
+                  const py::object& record) {
   const std::unique_ptr<runtime::Runner> runner = MakeRunner(sc.With(plant, seed, duration));
+  const std::string path = record.is_none() ? std::string() : PathArg(record);
   auto result = std::make_shared<runtime::RunResult>();
   {
     py::gil_scoped_release release;
-    *result = runner->Run();
+    // With `record`, the recording `rtlplan serve --replay` shows (the same run).
+    *result = path.empty() ? runner->Run() : runtime::RecordRun(*runner, path);
   }
   return PyRun{std::move(result)};
 }
@@ -525,8 +529,9 @@ void BindRuns(py::module_& m) {
           },
           "scripted and random events, sorted by time")
       .def("run", &RunScenario, py::arg("plant") = py::none(), py::arg("seed") = py::none(),
-           py::arg("duration") = py::none(),
-           "the whole episode (the GIL is released); seed or duration redraws the random events")
+           py::arg("duration") = py::none(), py::arg("record") = py::none(),
+           "the whole episode (the GIL is released); seed or duration redraws the random events; "
+           "record=PATH also writes the recording `rtlplan serve --replay` shows")
       .def(
           "session",
           [](const PyScenario& s, const std::optional<std::string>& plant,
@@ -558,13 +563,31 @@ void BindRuns(py::module_& m) {
   m.def(
       "run",
       [](const py::object& path, const std::optional<std::string>& plant,
-         std::optional<std::int64_t> seed, std::optional<double> duration) {
+         std::optional<std::int64_t> seed, std::optional<double> duration,
+         const py::object& record) {
         Result<runtime::Scenario> r = runtime::LoadScenarioFile(PathArg(path));
         if (!r.ok()) Raise(r.diagnostics(), "", true);
-        return RunScenario(PyScenario{std::move(r).value()}, plant, seed, duration);
+        return RunScenario(PyScenario{std::move(r).value()}, plant, seed, duration, record);
       },
       py::arg("scenario"), py::arg("plant") = py::none(), py::arg("seed") = py::none(),
-      py::arg("duration") = py::none(), "Scenario.load(scenario).run(...)");
+      py::arg("duration") = py::none(), py::arg("record") = py::none(),
+      "Scenario.load(scenario).run(...)");
+  m.def(
+      "read_recording",
+      [](const py::object& path) {
+        const std::string file = PathArg(path);
+        Result<runtime::Recording> r = [&] {
+          py::gil_scoped_release release;
+          return runtime::ReadRecording(file);
+        }();
+        if (!r.ok()) Raise(r.diagnostics(), "", true);
+        // The checked recording as the page takes it: {"info", "frames", "end", "path"}.
+        return py::module_::import("json").attr("loads")(r.value().json);
+      },
+      py::arg("path"),
+      "a recording (rtlplan run --format jsonl, Scenario.run(record=...)) read back and checked: "
+      "a dict with 'info', 'frames' (the fields docs/formats.md §6 names; those written only "
+      "when they change are left out of later frames), 'end' (verdicts, reaches) and 'path'");
 }
 
 }  // namespace rtlplan::python

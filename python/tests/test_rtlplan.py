@@ -134,6 +134,29 @@ def test_run_a_scenario_and_read_its_log():
         rtlplan.run(str(ROOT / "examples/no_such.yaml"))
 
 
+def test_a_recorded_run_reads_back_as_the_dashboard_replays_it(tmp_path):
+    path = tmp_path / "sub" / "kitchen.jsonl"
+    r = rtlplan.Scenario.load(str(ROOT / "examples/kitchen.yaml")).run(duration=8.0, record=path)
+    rec = rtlplan.read_recording(path)
+    assert rec["path"] == str(path)
+    assert len(rec["frames"]) == 801  # t = 0, then every 10 ms
+    assert rec["frames"][-1]["t"] == pytest.approx(8.0)
+    # The same run: its switches, with the planner's reasons, and its verdicts.
+    switches = [s for f in rec["frames"] for s in f.get("switches", [])]
+    assert [(round(s["t"], 6), s["to"]) for s in switches] == [(round(t, 6), b) for t, b in r.switches]
+    assert all("takes edge" in s["reason"] for s in switches)
+    assert {v["name"]: v["holds"] for v in rec["end"]["verdicts"]} == {k: v["holds"] for k, v in r.verdicts.items()}
+    assert "scoop" in [b["name"] for b in rec["info"]["behaviours"]]
+    # A damaged recording is an Error with its place.
+    lines = path.read_text().splitlines()
+    lines[3] = lines[3].replace('"state":', '"state":-', 1)
+    bad = tmp_path / "bad.jsonl"
+    bad.write_text("\n".join(lines) + "\n")
+    with pytest.raises(rtlplan.Error) as e:
+        rtlplan.read_recording(bad)
+    assert e.value.line == 4 and "'state'" in str(e.value)
+
+
 def test_hostile_input_raises_and_never_crashes():
     with pytest.raises(rtlplan.Error) as e:
         rtlplan.Formula("a U " * 20000 + "b")

@@ -20,8 +20,8 @@
 #include "http_server.h"
 #include "rtlplan/automata/automaton.h"
 #include "rtlplan/control/panda.h"
-#include "rtlplan/dashboard/recording.h"
 #include "rtlplan/runtime/events.h"
+#include "rtlplan/runtime/recording.h"
 #include "rtlplan/sim/scene_world.h"
 
 namespace rtlplan::dashboard {
@@ -29,6 +29,9 @@ namespace rtlplan::dashboard {
 namespace {
 
 using Json = nlohmann::json;
+using runtime::FrameMaker;
+using runtime::InfoJson;
+using runtime::Recording;
 
 // The page's files, as served: path, file in the web folder, MIME type. Nothing else is.
 struct WebFile {

@@ -8,8 +8,11 @@
 #include <gtest/gtest.h>
 #include <httplib.h>
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -302,6 +305,44 @@ TEST(Dashboard, StartFailsWithAMessageWhenThePageIsMissing) {
   std::string error;
   EXPECT_FALSE(d.Start(&error));
   EXPECT_NE(error.find("the page is missing"), std::string::npos) << error;
+}
+
+TEST(Dashboard, AReplayServesItsRunsAndTakesNoCommands) {
+  // A short recorded run, read back twice (side by side).
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("rtlplan_replay_test_" + std::to_string(getpid()) + ".jsonl"))
+                               .string();
+  runtime::RunOptions ro;
+  ro.duration = 2.0;
+  runtime::RecordRun(*test::WhiteboardRunner(), path, ro);
+  std::vector<runtime::Recording> runs;
+  for (int i = 0; i < 2; ++i) runs.push_back(runtime::ReadRecording(path).value());
+  const std::string json = runs[0].json;
+  ServeOptions o = test::TestOptions();
+  Dashboard d(std::move(runs), o);
+  std::string error;
+  ASSERT_TRUE(d.Start(&error)) << error;
+  httplib::Client client("127.0.0.1", d.port());
+  const auto info = client.Get("/api/info");
+  ASSERT_TRUE(info);
+  const nlohmann::json j = nlohmann::json::parse(info->body);
+  EXPECT_EQ(j["mode"], "replay");
+  ASSERT_EQ(j["runs"].size(), 2u);
+  EXPECT_EQ(j["runs"][1]["frames"], 201);
+  const auto run = client.Get("/api/recording/1");
+  ASSERT_TRUE(run);
+  EXPECT_EQ(run->status, 200);
+  EXPECT_EQ(run->body, json);
+  EXPECT_EQ(client.Get("/api/recording/2")->status, 404);
+  EXPECT_EQ(client.Get("/api/stream?token=" + test::PageToken(d.port()))->status, 404);
+  const auto cmd = client.Post("/api/command", {{"X-Rtlplan-Token", test::PageToken(d.port())}},
+                               R"({"type": "pause"})", "application/json");
+  ASSERT_TRUE(cmd);
+  EXPECT_EQ(cmd->status, 409);
+  EXPECT_NE(cmd->body.find("replay"), std::string::npos);
+  d.Stop();
+  EXPECT_THROW(Dashboard(std::vector<runtime::Recording>{}, o), std::invalid_argument);
+  std::filesystem::remove(path);
 }
 
 }  // namespace

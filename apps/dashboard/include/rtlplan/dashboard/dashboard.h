@@ -9,7 +9,7 @@
 ///     GET  /api/info            live: {"mode": "live"} and the scenario (InfoJson:
 ///                               observations, behaviours, the automaton, the scene);
 ///                               a replay: {"mode": "replay", "runs": [{path, frames, duration}]}
-///     GET  /api/stream?token=T  live: server-sent events, one frame (recording.h) about
+///     GET  /api/stream?token=T  live: server-sent events, one frame (runtime/recording.h) about
 ///                               30 times a second
 ///     GET  /api/notes?since=N   live: the episode's switches (with the planner's reasons),
 ///                               events and settled reaches numbered above N (the last
@@ -53,7 +53,7 @@
 #include <string>
 #include <vector>
 
-#include "rtlplan/dashboard/recording.h"
+#include "rtlplan/runtime/recording.h"
 #include "rtlplan/runtime/runner.h"
 
 namespace rtlplan::dashboard {
@@ -99,7 +99,7 @@ class Dashboard {
   /// A replay of recorded runs (1 or 2, side by side): no loop; GET
   /// /api/recording/I gives run I (Recording::json); a command is 409.
   /// @throws std::invalid_argument on bad options or a number of runs out of [1, 2].
-  Dashboard(std::vector<Recording> runs, const ServeOptions& options);
+  Dashboard(std::vector<runtime::Recording> runs, const ServeOptions& options);
   ~Dashboard();
 
   /// Loads the page, binds and starts serving in background threads; false (and why)

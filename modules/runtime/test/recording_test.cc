@@ -2,12 +2,11 @@
 // `rtlplan serve --replay` reads back, frame for frame; every frame agrees with the
 // planner's own account (the set holds the committed state, the plan starts there,
 // the set's size is the one the planner counts); every switch is in it, explained;
-// a damaged file is refused with its line and column; a replay serves the runs and
-// takes no commands.
-#include "rtlplan/dashboard/recording.h"
+// a damaged file is refused with its line and column. (A replay served:
+// apps/dashboard/test/dashboard_test.cc.)
+#include "rtlplan/runtime/recording.h"
 
 #include <gtest/gtest.h>
-#include <httplib.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -15,10 +14,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "rtlplan/dashboard/dashboard.h"
-#include "test_server.h"
+#include "rtlplan/testing/testing.h"
 
-namespace rtlplan::dashboard {
+namespace rtlplan::runtime {
 namespace {
 
 using Json = nlohmann::json;
@@ -56,15 +54,18 @@ std::string Join(const std::vector<std::string>& lines) {
 // right half at 15 s.
 struct Recorded {
   fs::path path;
-  runtime::RunResult result;
+  RunResult result;
   std::string text;
 };
 const Recorded& Whiteboard() {
   static const Recorded r = [] {
     Recorded out;
     out.path = TempDir() / "whiteboard.jsonl";
-    auto runner = test::ScenarioRunner("examples/whiteboard_authors.yaml");
-    runtime::RunOptions o;
+    auto sc =
+        LoadScenarioFile((testing::SourceDir() / "examples/whiteboard_authors.yaml").string());
+    EXPECT_TRUE(sc.ok());
+    auto runner = std::move(Runner::Create(sc.value())).value();
+    RunOptions o;
     o.duration = 16.0;
     out.result = RecordRun(*runner, out.path.string(), o);
     out.text = Slurp(out.path);
@@ -269,36 +270,5 @@ TEST(Recording, RefusesADamagedFileWithItsLineAndColumn) {
             std::string::npos);
 }
 
-TEST(Recording, AReplayServesItsRunsAndTakesNoCommands) {
-  const Recorded& w = Whiteboard();
-  std::vector<Recording> runs;
-  for (int i = 0; i < 2; ++i) runs.push_back(ReadRecording(w.path.string()).value());
-  const std::string json = runs[0].json;
-  ServeOptions o = test::TestOptions();
-  Dashboard d(std::move(runs), o);
-  std::string error;
-  ASSERT_TRUE(d.Start(&error)) << error;
-  httplib::Client client("127.0.0.1", d.port());
-  const auto info = client.Get("/api/info");
-  ASSERT_TRUE(info);
-  const Json j = Json::parse(info->body);
-  EXPECT_EQ(j["mode"], "replay");
-  ASSERT_EQ(j["runs"].size(), 2u);
-  EXPECT_EQ(j["runs"][1]["frames"], 1601);
-  const auto run = client.Get("/api/recording/1");
-  ASSERT_TRUE(run);
-  EXPECT_EQ(run->status, 200);
-  EXPECT_EQ(run->body, json);
-  EXPECT_EQ(client.Get("/api/recording/2")->status, 404);
-  EXPECT_EQ(client.Get("/api/stream?token=" + test::PageToken(d.port()))->status, 404);
-  const auto cmd = client.Post("/api/command", {{"X-Rtlplan-Token", test::PageToken(d.port())}},
-                               R"({"type": "pause"})", "application/json");
-  ASSERT_TRUE(cmd);
-  EXPECT_EQ(cmd->status, 409);
-  EXPECT_NE(cmd->body.find("replay"), std::string::npos);
-  d.Stop();
-  EXPECT_THROW(Dashboard(std::vector<Recording>{}, o), std::invalid_argument);
-}
-
 }  // namespace
-}  // namespace rtlplan::dashboard
+}  // namespace rtlplan::runtime

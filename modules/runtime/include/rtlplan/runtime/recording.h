@@ -21,7 +21,7 @@
 #include "rtlplan/core/result.h"
 #include "rtlplan/runtime/runner.h"
 
-namespace rtlplan::dashboard {
+namespace rtlplan::runtime {
 
 /// The recording format's version (the first line's "rtlplan_recording").
 inline constexpr int kRecordingVersion = 1;
@@ -93,4 +93,4 @@ Result<Recording> ReadRecording(const std::string& path);
 /// The same, on a recording's text; `source` names it in the diagnostics.
 Result<Recording> ParseRecording(std::string_view text, const std::string& source);
 
-}  // namespace rtlplan::dashboard
+}  // namespace rtlplan::runtime

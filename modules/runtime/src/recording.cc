@@ -1,4 +1,4 @@
-#include "rtlplan/dashboard/recording.h"
+#include "rtlplan/runtime/recording.h"
 
 #include <algorithm>
 #include <cmath>
@@ -18,7 +18,7 @@
 #include "rtlplan/runtime/recorder.h"
 #include "rtlplan/sim/scene_world.h"
 
-namespace rtlplan::dashboard {
+namespace rtlplan::runtime {
 
 namespace {
 
@@ -818,4 +818,4 @@ Result<Recording> ReadRecording(const std::string& path) {
   return ParseRecording(text, path);
 }
 
-}  // namespace rtlplan::dashboard
+}  // namespace rtlplan::runtime
