@@ -146,8 +146,8 @@ export function shortLabel(label, behaviours = []) {
 // arrows merged where they run together. Edge labels are not given room in the layout
 // (the authors' 45-state, 308-edge automaton would take 8 times the area); the page
 // puts each one on its arrow.
-// Brandes-Köpf placement and polyline routing: about 1 s for that automaton in a
-// browser (network-simplex placement took 100 s, splines too).
+// Brandes-Köpf placement and polyline routing: 1–2 s for that automaton (network-simplex
+// placement took 100 s, splines too).
 export function elkGraph(automaton) {
   const edges = mergedEdges(automaton);
   return {
