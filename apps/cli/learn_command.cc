@@ -166,14 +166,14 @@ int RunLearn(const LearnOptions& o, Streams& s) {
   fs::path stem(o.output);
   if (stem.extension() == ".json" || stem.extension() == ".npy") stem.replace_extension();
   if (!o.quiet)
-    s.err << "trained " << o.method << " model in " << std::fixed << std::setprecision(1) << seconds
-          << " s\n";
+    s.err << "trained " << model.method << " model in " << std::fixed << std::setprecision(1)
+          << seconds << " s\n";
   s.out << learn::FormatReport(report);
   s.out << "wrote " << stem.string() << ".json";
-  if (o.method == "node") s.out << " and " << stem.string() << ".npy";
+  if (model.method == "node") s.out << " and " << stem.string() << ".npy";
   if (!o.no_plot) {
     const std::string svg = learn::PlotSvg(*motion, model.demos, report,
-                                           stem.filename().string() + " (" + o.method + ")");
+                                           stem.filename().string() + " (" + model.method + ")");
     std::ofstream(stem.string() + ".svg") << svg;
     s.out << ", plot " << stem.string() << ".svg";
   }
@@ -352,9 +352,10 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
   learn
       ->add_option("--stroke", o->stroke,
                    "an open stroke (end far from start): there-and-back (learn the cycle "
-                   "there and back, lifted), loop (close it as it is); auto is there-and-back")
+                   "there and back, lifted), once (run it once and rest at its end), loop "
+                   "(close it as it is); auto is there-and-back")
       ->capture_default_str()
-      ->check(CLI::IsMember({"auto", "there-and-back", "loop"}));
+      ->check(CLI::IsMember({"auto", "there-and-back", "once", "loop"}));
   learn->add_flag("--strict", o->strict,
                   "a bad fit (see --max-rmse, --max-period-error, diverging pushed starts) "
                   "writes nothing and exits 4");

@@ -189,6 +189,12 @@ def test_an_open_stroke_is_learned_there_and_back():
     path = model.rollout(stroke[0, 1:], seconds=3.0)
     assert np.linalg.norm(path[-1, 1:] - stroke[-1, 1:]) < 0.001  # at the end after T
     assert model.rmse < 0.004
+    # Run once: it comes to rest at the stroke's end, and is saved and loaded as it is.
+    once = rtlplan.learn(stroke, stroke="once")
+    assert "run once" in once.notes[0] and once.rmse < 0.001 and not once.bad_fit
+    rest = once.rollout(stroke[0, 1:], seconds=9.0)
+    assert np.linalg.norm(rest[-1, 1:] - stroke[-1, 1:]) < 0.002
+    assert np.linalg.norm(once.velocity(rest[-1, 1:])) < 0.01
     closed = rtlplan.learn(stroke, stroke="loop")
     assert not closed.notes and "closed loop" in closed.warnings[0]
     with pytest.raises(rtlplan.Error, match="unknown stroke"):

@@ -94,7 +94,8 @@ std::vector<Vec3> ReadPoints(const Json& j, const char* key, double bound) {
     const Vec3 v(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
     if (!v.allFinite() || v.cwiseAbs().maxCoeff() > bound)
       throw SidecarError{key, std::string("'") + key + "[" + std::to_string(i) +
-                                  "]' is not finite or beyond ±" + std::to_string(static_cast<int>(bound))};
+                                  "]' is not finite or beyond ±" +
+                                  std::to_string(static_cast<int>(bound))};
     out.push_back(v);
   }
   return out;
@@ -125,13 +126,14 @@ int OptInt(const Json& j, const char* key, int otherwise, int lo, int hi) {
     throw SidecarError{key, std::string("'") + key + "' must be a whole number"};
   const auto v = j[key].get<long long>();
   if (v < lo || v > hi)
-    throw SidecarError{key, std::string("'") + key + "' must lie in [" + std::to_string(lo) +
-                                ", " + std::to_string(hi) + "] (got " + std::to_string(v) + ")"};
+    throw SidecarError{key, std::string("'") + key + "' must lie in [" + std::to_string(lo) + ", " +
+                                std::to_string(hi) + "] (got " + std::to_string(v) + ")"};
   return static_cast<int>(v);
 }
 bool OptBool(const Json& j, const char* key, bool otherwise) {
   if (!j.is_object() || !j.contains(key)) return otherwise;
-  if (!j[key].is_boolean()) throw SidecarError{key, std::string("'") + key + "' must be true or false"};
+  if (!j[key].is_boolean())
+    throw SidecarError{key, std::string("'") + key + "' must be true or false"};
   return j[key].get<bool>();
 }
 std::string OptString(const Json& j, const char* key, const std::string& otherwise) {
@@ -251,9 +253,23 @@ Result<MotionModel> LoadMotionModel(const std::string& path) {
       model.motion = std::make_shared<FourierCurve>(std::move(a), std::move(b), duration, fo);
       return model;
     }
+    if (model.method == "stroke") {
+      if (!j.contains("stroke") || !j["stroke"].is_object())
+        throw SidecarError{"stroke", "method \"stroke\" needs a \"stroke\" object"};
+      if (!ref.contains("position"))
+        throw SidecarError{"reference", "method \"stroke\" needs the stroke as 'position'"};
+      std::vector<Vec3> points = ReadPoints(ref["position"], "position", 100.0);
+      if (points.size() < 3 || points.size() > StrokeMotion::kMaxPoints)
+        throw SidecarError{"position", "a stroke needs 3 to " +
+                                           std::to_string(StrokeMotion::kMaxPoints) + " points"};
+      const double gain = OptNumber(j["stroke"], "gain", 20.0, 1e-3, 1e4);
+      model.motion =
+          std::make_shared<StrokeMotion>(std::move(points), duration, gain, options.look_ahead);
+      return model;
+    }
     if (model.method != "node")
-      throw SidecarError{"method",
-                         "unknown method '" + model.method + "' (expected node or fourier)"};
+      throw SidecarError{
+          "method", "unknown method '" + model.method + "' (expected node, fourier or stroke)"};
     if (OptString(j, "activation", "tanh") != "tanh")
       throw SidecarError{"activation", "only the tanh activation is supported"};
     if (j.contains("input_normalisation") && !j["input_normalisation"].is_null())
@@ -337,9 +353,13 @@ void SaveMotionModel(const std::string& path, const NominalMotion& motion,
     f["a"] = points(fourier->cosine_coefficients());
     f["b"] = points(fourier->sine_coefficients());
     j["fourier"] = f;
+  } else if (const auto* stroke = dynamic_cast<const StrokeMotion*>(&motion)) {
+    j["method"] = "stroke";
+    j["duration"] = stroke->duration();
+    j["stroke"] = {{"gain", stroke->gain()}};
   } else {
     throw std::invalid_argument(
-        "SaveMotionModel: only learned and Fourier motions have a file form");
+        "SaveMotionModel: only learned, Fourier and stroke motions have a file form");
   }
   j["reference"] = ref;
   if (!training_json.empty()) j["training"] = Json::parse(training_json);

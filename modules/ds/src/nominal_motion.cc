@@ -3,6 +3,7 @@
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "rtlplan/core/error.h"
@@ -141,6 +142,51 @@ Vec3 FourierCurve::Velocity(const Vec3& x) const noexcept {
   Vec3 p, d1, d2;
   Evaluate(phi, p, d1, d2);
   return omega_ * d1 + options_.gain * (p - x);
+}
+
+StrokeMotion::StrokeMotion(std::vector<Vec3> points, double duration, double gain, int look_ahead)
+    : duration_(duration), gain_(gain) {
+  RTLPLAN_THROW_UNLESS(points.size() >= 3 && points.size() <= kMaxPoints, points.size());
+  RTLPLAN_THROW_UNLESS(duration > 0.0 && std::isfinite(duration), duration);
+  RTLPLAN_THROW_UNLESS(gain > 0.0 && std::isfinite(gain), gain);
+  RTLPLAN_THROW_UNLESS(look_ahead >= 0, look_ahead);
+  for (const Vec3& p : points) RTLPLAN_THROW_UNLESS(p.allFinite(), p.x(), p.y(), p.z());
+  const std::size_t n = points.size();
+  const double dt = duration / static_cast<double>(n - 1);
+  reference_.velocity.resize(n);
+  reference_.velocity[0] = (points[1] - points[0]) / dt;
+  for (std::size_t i = 1; i + 1 < n; ++i)
+    reference_.velocity[i] = (points[i + 1] - points[i - 1]) / (2 * dt);
+  reference_.velocity[n - 1] = Vec3::Zero();  // at rest at the end
+  reference_.position = std::move(points);
+  reference_.periodic = false;
+  reference_.period = 0.0;
+  reference_.look_ahead = look_ahead;
+}
+
+Vec3 StrokeMotion::Velocity(const Vec3& x) const noexcept {
+  const std::vector<Vec3>& p = reference_.position;
+  const std::vector<Vec3>& v = reference_.velocity;
+  // The closest point of the polyline: segment j, fraction u along it.
+  std::size_t best = 0;
+  double best_u = 0.0, best_d = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j + 1 < p.size(); ++j) {
+    const Vec3 seg = p[j + 1] - p[j];
+    const double len2 = seg.squaredNorm();
+    const double u = len2 > 0.0 ? std::clamp((x - p[j]).dot(seg) / len2, 0.0, 1.0) : 0.0;
+    const double d = (p[j] + u * seg - x).squaredNorm();
+    if (d < best_d) {
+      best_d = d;
+      best = j;
+      best_u = u;
+    }
+  }
+  const std::size_t last = p.size() - 1;
+  const std::size_t j = std::min(best + static_cast<std::size_t>(reference_.look_ahead), last);
+  const std::size_t k = std::min(j + 1, last);
+  const Vec3 at = p[j] + best_u * (p[k] - p[j]);
+  const Vec3 vel = v[j] + best_u * (v[k] - v[j]);
+  return vel + gain_ * (at - x);
 }
 
 }  // namespace rtlplan::ds

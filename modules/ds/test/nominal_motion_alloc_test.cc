@@ -18,7 +18,10 @@ TEST(NominalMotion, VelocityDoesNotAllocate) {
   }
   const FourierCurve c = FourierCurve::Fit(pts, 8.0, {.harmonics = 5});
   const LinearAttractor a(Vec3(0.4, 0, 0.3), 1.0, 0.2);
-  const NominalMotion* motions[] = {&c, &a};
+  std::vector<Vec3> line;
+  for (int i = 0; i < 200; ++i) line.emplace_back(0.4, -0.2 + 0.002 * i, 0.3);
+  const StrokeMotion stroke(line, 3.0, 20.0, 2);
+  const NominalMotion* motions[] = {&c, &a, &stroke};
   Vec3 x(0.55, 0.02, 0.31), acc = Vec3::Zero();
   testing::AllocationGuard guard;
   for (int k = 0; k < 1000; ++k) {

@@ -111,17 +111,13 @@ double DistanceToDemos(const Vec3& x, const std::vector<ds::Demonstration>& demo
   return best;
 }
 
-MotionReport EvaluateMotion(const ds::NominalMotion& motion,
-                            const std::vector<ds::Demonstration>& demos,
-                            const EvaluateOptions& options) {
-  RTLPLAN_THROW_UNLESS(!demos.empty(), demos.size());
-  RTLPLAN_THROW_UNLESS(options.periods >= 1 && options.steps_per_sample >= 1, options.periods,
-                       options.steps_per_sample);
-  MotionReport r;
-  r.demo_period = MeanDuration(demos);
-  const double period = motion.reference().period > 0 ? motion.reference().period : r.demo_period;
+namespace {
+
+// One period from each demo's start, time-aligned with the demo's samples: the RMSE
+// against each demo, and the rollouts for the plot.
+void OnePeriod(const ds::NominalMotion& motion, const std::vector<ds::Demonstration>& demos,
+               double period, const EvaluateOptions& options, MotionReport& r) {
   auto field = [&](const Vec3& x) { return motion.Velocity(x); };
-  // One period from each demo's start, time-aligned with the demo's samples.
   for (const ds::Demonstration& d : demos) {
     const int n = static_cast<int>(d.position.size());
     const int k = options.steps_per_sample;
@@ -137,6 +133,70 @@ MotionReport EvaluateMotion(const ds::NominalMotion& motion,
     r.rmse.push_back(std::sqrt(sum / n));
     r.one_period.push_back(std::move(samples));
   }
+}
+
+}  // namespace
+
+MotionReport EvaluateStroke(const ds::NominalMotion& motion,
+                            const std::vector<ds::Demonstration>& demos,
+                            const EvaluateOptions& options) {
+  RTLPLAN_THROW_UNLESS(!demos.empty(), demos.size());
+  RTLPLAN_THROW_UNLESS(options.periods >= 1 && options.steps_per_sample >= 1, options.periods,
+                       options.steps_per_sample);
+  MotionReport r;
+  r.open = true;
+  r.demo_period = MeanDuration(demos);
+  OnePeriod(motion, demos, r.demo_period, options, r);
+  auto field = [&](const Vec3& x) { return motion.Velocity(x); };
+  // Where each demo ends (their mean): the stroke must come to rest there, from its
+  // start and from pushed starts, within `periods` strokes' time.
+  Vec3 end = Vec3::Zero();
+  for (const ds::Demonstration& d : demos)
+    end += d.position.back() / static_cast<double>(demos.size());
+  const ds::Demonstration& base = demos[0];
+  const int n = static_cast<int>(base.position.size());
+  const int k = options.steps_per_sample;
+  const double h = r.demo_period / ((n - 1) * k);
+  const int steps = options.periods * (n - 1) * k;
+  for (const ds::Demonstration& d : demos) {
+    const Vec3 last = ds::Rollout(field, d.position[0], h, steps).back();
+    r.end_error = std::max(r.end_error, last.allFinite() ? (last - end).norm() : 1e300);
+  }
+  std::mt19937_64 rng(options.seed);
+  std::normal_distribution<double> normal(0, 1);
+  double sum = 0;
+  for (int s = 0; s < options.starts; ++s) {
+    Vec3 dir(normal(rng), normal(rng), normal(rng));
+    dir.normalize();
+    const Vec3 start =
+        base.position[rng() % static_cast<std::size_t>(n)] + options.perturbation * dir;
+    const std::vector<Vec3> path = ds::Rollout(field, start, h, steps);
+    const double off = path.back().allFinite() ? (path.back() - end).norm() : 1e300;
+    if (off > 0.1) ++r.diverged;
+    sum += std::min(off, 1.0);
+    r.path_distance_max = std::max(r.path_distance_max, off);
+    r.end_error = std::max(r.end_error, off);
+    std::vector<Vec3> shown;
+    for (int i = steps - (n - 1) * k; i <= steps; i += k)
+      shown.push_back(path[static_cast<std::size_t>(i)]);
+    r.perturbed.push_back(std::move(shown));
+  }
+  r.path_distance_mean = options.starts > 0 ? sum / options.starts : 0;
+  r.period = r.demo_period;  // a stroke's duration: it runs once
+  return r;
+}
+
+MotionReport EvaluateMotion(const ds::NominalMotion& motion,
+                            const std::vector<ds::Demonstration>& demos,
+                            const EvaluateOptions& options) {
+  RTLPLAN_THROW_UNLESS(!demos.empty(), demos.size());
+  RTLPLAN_THROW_UNLESS(options.periods >= 1 && options.steps_per_sample >= 1, options.periods,
+                       options.steps_per_sample);
+  MotionReport r;
+  r.demo_period = MeanDuration(demos);
+  const double period = motion.reference().period > 0 ? motion.reference().period : r.demo_period;
+  auto field = [&](const Vec3& x) { return motion.Velocity(x); };
+  OnePeriod(motion, demos, period, options, r);
   // Pushed starts: several periods, then the worst distance over the last one.
   std::mt19937_64 rng(options.seed);
   std::normal_distribution<double> normal(0, 1);
@@ -192,9 +252,19 @@ std::string FormatReport(const MotionReport& r) {
   std::ostringstream out;
   out.setf(std::ios::fixed);
   out.precision(2);
-  out << "one-period RMSE against each demo:";
+  out << (r.open ? "one-stroke RMSE against each demo:" : "one-period RMSE against each demo:");
   for (const double e : r.rmse) out << " " << e * 1e3 << " mm";
   out << "\n";
+  if (r.open) {
+    out << "at rest at the stroke's end: within " << r.end_error * 1e3
+        << " mm, from each demo's start and " << r.perturbed.size()
+        << " pushed starts (mean of those " << r.path_distance_mean * 1e3 << " mm)";
+    if (r.diverged > 0) out << " — " << r.diverged << " diverged";
+    out << "\n";
+    out.precision(3);
+    out << "stroke " << r.demo_period << " s, run once\n";
+    return out.str();
+  }
   out << "pushed " << r.perturbed.size() << " starts: last-period distance to the demo path "
       << r.path_distance_mean * 1e3 << " mm mean, " << r.path_distance_max * 1e3 << " mm max";
   if (r.diverged > 0) out << " — " << r.diverged << " diverged";

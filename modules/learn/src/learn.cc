@@ -62,8 +62,10 @@ std::vector<std::string> CheckLearnOptions(const LearnOptions& o) {
     out.push_back(Range("max_seconds", o.max_seconds, 0.0, 1e7));
   if (!Within(o.batch, 1, 100000)) out.push_back(Range("batch", o.batch, 1, 100000));
   if (!Within(o.push_sigma, 0.0, 1.0)) out.push_back(Range("push_sigma", o.push_sigma, 0.0, 1.0));
-  if (o.stroke != "auto" && o.stroke != "there-and-back" && o.stroke != "loop")
-    out.push_back("unknown stroke '" + o.stroke + "' (expected auto, there-and-back or loop)");
+  if (o.stroke != "auto" && o.stroke != "there-and-back" && o.stroke != "loop" &&
+      o.stroke != "once")
+    out.push_back("unknown stroke '" + o.stroke +
+                  "' (expected auto, there-and-back, once or loop)");
   if (!Within(o.lift, 0.005, 0.5)) out.push_back(Range("lift", o.lift, 0.005, 0.5));
   if (!Within(o.max_rmse, 1e-6, 1.0)) out.push_back(Range("max_rmse", o.max_rmse, 1e-6, 1.0));
   if (!Within(o.max_period_error, 1e-6, 1.0))
@@ -85,7 +87,11 @@ std::vector<std::string> FitProblems(const MotionReport& r, const LearnOptions& 
       out.push_back("a bad fit: the one-period RMSE against demo " + std::to_string(i) + " is " +
                     mm(r.rmse[i]) + " (at most " + mm(o.max_rmse) + " is a good fit)");
   }
-  if (!(r.period > 0)) {
+  if (r.open) {
+    if (!(r.end_error <= o.max_rmse))
+      out.push_back("a bad fit: the stroke does not come to rest at its end (" + mm(r.end_error) +
+                    " from it at the worst; at most " + mm(o.max_rmse) + " is a good fit)");
+  } else if (!(r.period > 0)) {
     out.push_back("a bad fit: the rollout does not come back to its start (no period found)");
   } else if (!(std::abs(r.period - r.demo_period) <= o.max_period_error * r.demo_period)) {
     std::ostringstream s;
@@ -199,6 +205,10 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
     if (o.stroke == "loop") {
       warnings.push_back(what.str() +
                          ": learned as a closed loop, whose end jumps back to its start");
+    } else if (o.stroke == "once") {
+      notes.push_back(what.str() +
+                      ": learned as a stroke run once, which comes to rest at its end (no "
+                      "network or curve is fitted: the demos' mean path, smoothed, is the motion)");
     } else if (o.stroke == "auto" || o.stroke == "there-and-back") {
       d = ThereAndBack(d, o.lift);
       notes.push_back(
@@ -247,9 +257,35 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
   training["samples"] = demos.front().position.size();
   LearnedModel out;
   out.method = o.method;
+  // Strokes run once: the demos' mean path (they have one length), lightly smoothed.
+  const bool once =
+      o.stroke == "once" && std::all_of(demos.begin(), demos.end(), [](const auto& d) {
+        return d.position.size() >= 3 && OpenStroke(d);
+      });
   const auto start = std::chrono::steady_clock::now();
   try {
-    if (o.method == "fourier") {
+    if (once) {
+      const std::size_t n = demos.front().position.size();
+      std::vector<Vec3> mean(n, Vec3::Zero());
+      for (const auto& d : demos)
+        for (std::size_t i = 0; i < n; ++i)
+          mean[i] += d.position[i] / static_cast<double>(demos.size());
+      std::vector<Vec3> smooth = mean;  // a 5-sample moving average; the ends stay put
+      for (std::size_t i = 2; i + 2 < n; ++i)
+        smooth[i] = (mean[i - 2] + mean[i - 1] + mean[i] + mean[i + 1] + mean[i + 2]) / 5.0;
+      if (smooth.size() > ds::StrokeMotion::kMaxPoints) {  // uniform in time still
+        std::vector<Vec3> fewer;
+        const std::size_t m = ds::StrokeMotion::kMaxPoints;
+        for (std::size_t i = 0; i < m; ++i)
+          fewer.push_back(smooth[(i * (n - 1) + (m - 1) / 2) / (m - 1)]);
+        smooth = std::move(fewer);
+      }
+      out.method = "stroke";
+      training["method"] = "stroke";
+      training["gain"] = o.gain;
+      out.motion =
+          std::make_shared<ds::StrokeMotion>(std::move(smooth), duration, o.gain, o.look_ahead);
+    } else if (o.method == "fourier") {
       FourierLearnOptions f;
       f.harmonics = o.harmonics;
       f.gain = o.gain;
@@ -289,7 +325,7 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
   training["seconds"] = out.seconds;
 
   // The report: rollouts against the demos and from pushed starts.
-  out.report = EvaluateMotion(*out.motion, demos);
+  out.report = once ? EvaluateStroke(*out.motion, demos) : EvaluateMotion(*out.motion, demos);
   if (!Finite(out.report))
     return Result<LearnedModel>::Failure({Problem(
         "the learned motion is not finite (its rollouts give NaN or infinity): are the demos "
@@ -379,7 +415,8 @@ Result<Evaluation> EvaluateModel(const ds::NominalMotion& motion,
   if (demos.empty()) problems.push_back(Problem("no demonstrations to judge the model against"));
   if (!problems.empty()) return Result<Evaluation>::Failure(std::move(problems));
   Evaluation e;
-  e.report = EvaluateMotion(motion, demos);
+  e.report = dynamic_cast<const ds::StrokeMotion*>(&motion) ? EvaluateStroke(motion, demos)
+                                                            : EvaluateMotion(motion, demos);
   for (std::string& w : FitProblems(e.report, o)) {
     e.bad_fit = true;
     e.warnings.push_back(std::move(w));

@@ -224,6 +224,59 @@ TEST(Learn, OpenStrokesAreLearnedThereAndBackOrClosedWithAWarning) {
   EXPECT_TRUE(loop.value().notes.empty());
 }
 
+// A stroke run once (--stroke once): it follows the stroke at the demo's pace and comes
+// to rest at its end, from its start and from pushed starts; the model file keeps it.
+TEST(Learn, AStrokeRunOnceFollowsTheStrokeAndRestsAtItsEnd) {
+  const ds::Demonstration stroke = Stroke();
+  LearnOptions o;
+  o.method = "fourier";
+  o.stroke = "once";
+  const auto r = Learn({stroke}, o);
+  ASSERT_TRUE(r.ok()) << r.diagnostics()[0].message;
+  const LearnedModel& m = r.value();
+  EXPECT_EQ(m.method, "stroke");
+  ASSERT_EQ(m.notes.size(), 1u);
+  EXPECT_NE(m.notes[0].find("learned as a stroke run once"), std::string::npos) << m.notes[0];
+  EXPECT_TRUE(m.report.open);
+  ASSERT_EQ(m.report.rmse.size(), 1u);
+  EXPECT_LT(m.report.rmse[0], 0.001);  // 0.53 mm when measured (the issue asks 8 mm at most)
+  EXPECT_LT(m.report.end_error, 0.002);
+  EXPECT_EQ(m.report.diverged, 0);
+  EXPECT_FALSE(m.bad_fit) << (m.warnings.empty() ? "" : m.warnings[0]);
+  EXPECT_FALSE(m.motion->reference().periodic);
+  // Half-way in time, the rollout is half-way along the stroke; after 2T it rests at the end.
+  auto field = [&](const Vec3& x) { return m.motion->Velocity(x); };
+  const auto path = ds::Rollout(field, stroke.position.front(), 1e-3, 6000);
+  EXPECT_LT((path[1500] - stroke.position[100]).norm(), 0.01);
+  EXPECT_LT((path.back() - stroke.position.back()).norm(), 1e-3);
+  EXPECT_LT(m.motion->Velocity(path.back()).norm(), 1e-2);
+  EXPECT_NE(FormatReport(m.report).find("at rest at the stroke's end"), std::string::npos);
+  // Saved and loaded: the same field.
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("rtlplan_stroke_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  ds::SaveMotionModel((dir / "stroke").string(), *m.motion, m.training_json);
+  const auto loaded = ds::LoadMotionModel((dir / "stroke.json").string());
+  ASSERT_TRUE(loaded.ok()) << loaded.diagnostics()[0].message;
+  EXPECT_EQ(loaded.value().method, "stroke");
+  for (int i = 0; i < 200; i += 17) {
+    const Vec3 x = stroke.position[static_cast<std::size_t>(i)] + Vec3(0.01, -0.02, 0.005);
+    EXPECT_LT((loaded.value().motion->Velocity(x) - m.motion->Velocity(x)).norm(), 1e-9);
+  }
+  // Judged again from disk, as rtlplan model eval does: the same report.
+  const auto judged = EvaluateModel(*loaded.value().motion, {stroke}, o);
+  ASSERT_TRUE(judged.ok());
+  EXPECT_NEAR(judged.value().report.rmse[0], m.report.rmse[0], 1e-9);
+  EXPECT_TRUE(judged.value().report.open);
+  std::filesystem::remove_all(dir);
+  // A closed loop is not a stroke: "once" leaves it a loop.
+  const auto loops = GenerateDemonstrations(test::ExamplePattern("wipe_right"), 1, 3);
+  const auto loop = Learn(loops, o);
+  ASSERT_TRUE(loop.ok());
+  EXPECT_EQ(loop.value().method, "fourier");
+  EXPECT_FALSE(loop.value().report.open);
+}
+
 TEST(Learn, ImportedWeightsGetTheirPeriodAndReferenceFromTheirDemo) {
   // The shipped wipe_right model's weights, in the authors' layout, under an .eqx name.
   const auto root = rtlplan::testing::SourceDir();

@@ -5,9 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <numbers>
 #include <sstream>
 
+#include "rtlplan/ds/motion_model.h"
 #include "rtlplan/runtime/report.h"
 #include "rtlplan/runtime/runner.h"
 #include "rtlplan/sim/mujoco_sim.h"
@@ -105,6 +109,49 @@ TEST(ClosedLoop, WhiteboardFig4) {
   int recovered = 0;
   for (const auto& p : r.pushes) recovered += p.recovered_at >= 0;
   EXPECT_EQ(recovered, static_cast<int>(r.pushes.size()));
+}
+
+// A stroke run once (ds::StrokeMotion, what `rtlplan learn --stroke once` makes) in
+// closed loop: the kitchen's scoop bound to a 40 cm stroke, from the ready pose; the
+// tool comes onto it, runs it and rests at its end.
+TEST(ClosedLoop, AStrokeRunOnceRestsAtItsEnd) {
+  const std::filesystem::path dir = Scratch("rtlplan_stroke_loop");
+  std::filesystem::create_directories(dir);
+  std::vector<Vec3> stroke;
+  for (int i = 0; i < 200; ++i) {
+    const double u = 0.5 - 0.5 * std::cos(std::numbers::pi * i / 199.0);
+    stroke.emplace_back(0.45 + 0.05 * std::sin(std::numbers::pi * u), -0.2 + 0.4 * u, 0.3);
+  }
+  ds::SaveMotionModel((dir / "stroke").string(), ds::StrokeMotion(stroke, 3.0, 20.0));
+  const std::string root = testing::SourceDir().string();
+  {
+    std::ofstream f(dir / "scenario.yaml");
+    f << "name: a stroke run once\nspec: " << root
+      << "/examples/kitchen/kitchen.yaml\nscene: " << root
+      << "/examples/kitchen/scene.yaml\nduration: 7\nmotions:\n  stir: " << root
+      << "/examples/models/stir.json\n  scoop: " << (dir / "stroke.json").string()
+      << "\n  wipe_spill: {model: " << root << "/examples/models/wipe_spill.json, at: spill}\n";
+  }
+  auto sc = LoadScenarioFile((dir / "scenario.yaml").string());
+  ASSERT_TRUE(sc.ok()) << Render(sc.diagnostics(), "");
+  auto runner = Runner::Create(sc.value());
+  ASSERT_TRUE(runner.ok()) << Render(runner.diagnostics(), "");
+  const RunResult r = runner.value()->Run();
+  EXPECT_TRUE(r.all_hold()) << Summary(r);
+  const int scoop = runner.value()->spec().BehaviourIndex("scoop");
+  int rows = 0;
+  for (const LogRecord& rec : r.log) {
+    if (rec.t < 5.0) continue;
+    ++rows;
+    EXPECT_EQ(rec.behaviour, scoop) << "t = " << rec.t;
+    EXPECT_LT((rec.x - stroke.back()).norm(), 0.005) << "t = " << rec.t;
+  }
+  EXPECT_GT(rows, 150);
+  // On the way: it passed the stroke's middle.
+  double closest = 1e9;
+  for (const LogRecord& rec : r.log) closest = std::min(closest, (rec.x - stroke[100]).norm());
+  EXPECT_LT(closest, 0.01);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(ClosedLoop, MannequinFig5) {

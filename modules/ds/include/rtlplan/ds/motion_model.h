@@ -90,8 +90,8 @@ std::vector<Vec3> Rollout(const Field& field, const Vec3& x0, double h, int step
 
 /// A model read from disk: the motion, and what its sidecar said.
 struct MotionModel {
-  std::string method;                     ///< "node" or "fourier"
-  std::shared_ptr<NominalMotion> motion;  ///< a LearnedMotion or a FourierCurve
+  std::string method;                     ///< "node", "fourier" or "stroke"
+  std::shared_ptr<NominalMotion> motion;  ///< a LearnedMotion, a FourierCurve or a StrokeMotion
   std::string training_json;              ///< the sidecar's "training" object, as text
 };
 

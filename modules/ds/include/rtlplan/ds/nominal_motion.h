@@ -18,6 +18,7 @@
 /// Allocates: at construction and fitting.  `Velocity` is real-time safe: no
 /// allocation, no exception.
 
+#include <cstddef>
 #include <span>
 #include <vector>
 
@@ -100,6 +101,34 @@ class FourierCurve final : public NominalMotion {
   double period_, omega_;
   Options options_;
   std::vector<Vec3> grid_;  // x_d at search_samples phases
+  Reference reference_;
+};
+
+/// An open stroke run once (a wipe across, a stroke along a back): the stroke's path
+/// x*(s_j), samples uniform in time over its duration T, with the velocities of that
+/// path (central differences; at rest at the end), and the field
+///     f̂(x) = ẋ*(s) + k (x*(s) − x),  s the closest point of the path's polyline to x,
+/// taken `look_ahead` samples further, never past the end. It runs the stroke at the
+/// demonstration's pace and comes to rest at its end: at the end ẋ* = 0 and the pull
+/// k (x*_end − x) is all that is left. The reference is not periodic.
+class StrokeMotion final : public NominalMotion {
+ public:
+  /// The most points a stroke has: `Velocity` is a pass over them (2,000: a few µs).
+  static constexpr std::size_t kMaxPoints = 2000;
+  /// @throws std::invalid_argument with fewer than 3 or more than kMaxPoints points, a point that
+  /// is not finite, duration <= 0, gain <= 0 or look_ahead < 0.
+  StrokeMotion(std::vector<Vec3> points, double duration, double gain, int look_ahead = 0);
+
+  /// Real-time safe: a pass over the path's segments.
+  Vec3 Velocity(const Vec3& x) const noexcept override;
+  const Reference& reference() const noexcept override { return reference_; }
+
+  double duration() const noexcept { return duration_; }
+  double gain() const noexcept { return gain_; }
+  const Vec3& end() const noexcept { return reference_.position.back(); }
+
+ private:
+  double duration_, gain_;
   Reference reference_;
 };
 

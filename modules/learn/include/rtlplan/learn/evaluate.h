@@ -51,8 +51,10 @@ struct MotionReport {
   double path_distance_mean = 0;  ///< m, mean over starts of the last period's worst distance
   double path_distance_max = 0;   ///< m, worst over starts
   int diverged = 0;               ///< starts that ended more than 10 cm from the path
-  double period = 0;              ///< s, of the rolled-out cycle (0 if not found)
-  double demo_period = 0;         ///< s, the demos' mean duration
+  double period = 0;       ///< s, of the rolled-out cycle (0 if not found); a stroke's duration
+  bool open = false;       ///< a stroke run once (EvaluateStroke)
+  double end_error = 0;    ///< m, a stroke: worst distance to its end after `periods` strokes' time
+  double demo_period = 0;  ///< s, the demos' mean duration
   // For the plot:
   std::vector<std::vector<Vec3>> one_period;  ///< rollout from each demo's start
   std::vector<std::vector<Vec3>> perturbed;   ///< last period of each pushed start
@@ -60,6 +62,14 @@ struct MotionReport {
 
 /// Rolls the field out (RK4, real time) and measures it against the demos.
 MotionReport EvaluateMotion(const ds::NominalMotion& motion,
+                            const std::vector<ds::Demonstration>& demos,
+                            const EvaluateOptions& options = {});
+
+/// A stroke run once (ds::StrokeMotion) against its demos: the RMSE of one stroke from
+/// each demo's start, time-aligned; from those starts and from starts pushed off the
+/// stroke, the distance to the demos' mean end after `periods` strokes' time
+/// (end_error: the worst; path_distance_*: the pushed starts'; diverged: beyond 10 cm).
+MotionReport EvaluateStroke(const ds::NominalMotion& motion,
                             const std::vector<ds::Demonstration>& demos,
                             const EvaluateOptions& options = {});
 

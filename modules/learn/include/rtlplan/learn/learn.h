@@ -45,8 +45,10 @@ struct LearnOptions {
   double max_period_error = 0.02;
   /// How a demo that is an open stroke (OpenStroke) is learned: "auto" and
   /// "there-and-back" learn the cycle that runs the stroke, then back lifted by `lift`
-  /// (ThereAndBack; period 2T), with a note; "loop" closes it as it is (its end jumps back
-  /// to its start), with a warning. Closed demos are learned as they are.
+  /// (ThereAndBack; period 2T), with a note; "once" makes the stroke run once and come to
+  /// rest at its end (a ds::StrokeMotion on the demos' mean path, lightly smoothed, with
+  /// `gain` as its pull; judged by EvaluateStroke), with a note; "loop" closes it as it is
+  /// (its end jumps back to its start), with a warning. Closed demos are learned as they are.
   std::string stroke = "auto";
   double lift = 0.03;  ///< m, in [0.005, 0.5]
 };
@@ -62,7 +64,7 @@ ds::Demonstration ThereAndBack(const ds::Demonstration& demo, double lift = 0.03
 
 struct LearnedModel {
   std::string method;
-  std::shared_ptr<ds::NominalMotion> motion;  ///< a LearnedMotion or a FourierCurve
+  std::shared_ptr<ds::NominalMotion> motion;  ///< a LearnedMotion, FourierCurve or StrokeMotion
   MotionReport report;                        ///< the motion against its demos
   std::string training_json;  ///< the sidecar's "training" object (ds::SaveMotionModel)
   double seconds = 0;         ///< wall time of the fit or the training

@@ -73,25 +73,25 @@ struct StrokesShape {
 
 /// Wrapping around a cylinder whose axis runs along `travel`; see the file comment.
 struct WrapShape {
-  Vec3 center = Vec3::Zero();   ///< c: a point of the axis, m
-  Vec3 travel = Vec3::Zero();   ///< Tr: half the way along the axis, m
-  Vec3 side = Vec3::UnitX();    ///< unit, ⊥ up and ⊥ Tr: where θ = π/2 points
-  Vec3 up = Vec3::UnitZ();      ///< unit, ⊥ side and ⊥ Tr: where θ = 0 points
-  double radius = 0.05;         ///< of the cylinder, m (> 0)
-  double sweep = 0.5;           ///< half the angle swept round it, rad, [0, π]
-  int count = 1;                ///< n: swings per period, 1..kMaxPatternCount
-  double lift = 0.0;            ///< radial lift of the return, m (>= 0)
+  Vec3 center = Vec3::Zero();  ///< c: a point of the axis, m
+  Vec3 travel = Vec3::Zero();  ///< Tr: half the way along the axis, m
+  Vec3 side = Vec3::UnitX();   ///< unit, ⊥ up and ⊥ Tr: where θ = π/2 points
+  Vec3 up = Vec3::UnitZ();     ///< unit, ⊥ side and ⊥ Tr: where θ = 0 points
+  double radius = 0.05;        ///< of the cylinder, m (> 0)
+  double sweep = 0.5;          ///< half the angle swept round it, rad, [0, π]
+  int count = 1;               ///< n: swings per period, 1..kMaxPatternCount
+  double lift = 0.0;           ///< radial lift of the return, m (>= 0)
 };
 
 /// One motion to demonstrate: a name (the demos' file names), its period and its path.
 struct MotionPattern {
-  std::string name;                            ///< [A-Za-z0-9_-], 1 to 64 characters
-  double duration = 10.0;                      ///< T, s, in (0, kMaxPatternDuration]
+  std::string name;                             ///< [A-Za-z0-9_-], 1 to 64 characters
+  double duration = 10.0;                       ///< T, s, in (0, kMaxPatternDuration]
   std::variant<StrokesShape, WrapShape> shape;  ///< the path
 };
 
-inline constexpr int kMaxPatternCount = 20;            ///< strokes or swings per period
-inline constexpr double kMaxPatternDuration = 600.0;   ///< s
+inline constexpr int kMaxPatternCount = 20;           ///< strokes or swings per period
+inline constexpr double kMaxPatternDuration = 600.0;  ///< s
 
 /// The noise-free path at phase φ (any real; 2π-periodic). Allocates: no.
 Vec3 PatternPoint(const MotionPattern& pattern, double phi) noexcept;
