@@ -115,8 +115,12 @@ namespace {
 
 // One period from each demo's start, time-aligned with the demo's samples: the RMSE
 // against each demo, and the rollouts for the plot.
+// Checks the arguments first (both evaluations start here).
 void OnePeriod(const ds::NominalMotion& motion, const std::vector<ds::Demonstration>& demos,
                double period, const EvaluateOptions& options, MotionReport& r) {
+  RTLPLAN_THROW_UNLESS(!demos.empty(), demos.size());
+  RTLPLAN_THROW_UNLESS(options.periods >= 1 && options.steps_per_sample >= 1, options.periods,
+                       options.steps_per_sample);
   auto field = [&](const Vec3& x) { return motion.Velocity(x); };
   for (const ds::Demonstration& d : demos) {
     const int n = static_cast<int>(d.position.size());
@@ -140,11 +144,9 @@ void OnePeriod(const ds::NominalMotion& motion, const std::vector<ds::Demonstrat
 MotionReport EvaluateStroke(const ds::NominalMotion& motion,
                             const std::vector<ds::Demonstration>& demos,
                             const EvaluateOptions& options) {
-  RTLPLAN_THROW_UNLESS(!demos.empty(), demos.size());
-  RTLPLAN_THROW_UNLESS(options.periods >= 1 && options.steps_per_sample >= 1, options.periods,
-                       options.steps_per_sample);
   MotionReport r;
   r.open = true;
+  RTLPLAN_THROW_UNLESS(!demos.empty(), demos.size());
   r.demo_period = MeanDuration(demos);
   OnePeriod(motion, demos, r.demo_period, options, r);
   auto field = [&](const Vec3& x) { return motion.Velocity(x); };
@@ -189,10 +191,8 @@ MotionReport EvaluateStroke(const ds::NominalMotion& motion,
 MotionReport EvaluateMotion(const ds::NominalMotion& motion,
                             const std::vector<ds::Demonstration>& demos,
                             const EvaluateOptions& options) {
-  RTLPLAN_THROW_UNLESS(!demos.empty(), demos.size());
-  RTLPLAN_THROW_UNLESS(options.periods >= 1 && options.steps_per_sample >= 1, options.periods,
-                       options.steps_per_sample);
   MotionReport r;
+  RTLPLAN_THROW_UNLESS(!demos.empty(), demos.size());
   r.demo_period = MeanDuration(demos);
   const double period = motion.reference().period > 0 ? motion.reference().period : r.demo_period;
   auto field = [&](const Vec3& x) { return motion.Velocity(x); };
