@@ -28,8 +28,9 @@ if(TARGET rtlplan_dashboard)
   rtlplan_add_benchmark(dashboard_benchmark dashboard_benchmark.cc
                         DEPS rtlplan_dashboard rtlplan::runtime PkgConfig::BENCH_HTTPLIB)
   if(RTLPLAN_BUILD_TESTS)
-    # A smoke run (0.2 s per run: that it serves and streams; no timing is asserted).
-    add_test(NAME dashboard.benchmark_smoke COMMAND dashboard_benchmark 0.2)
+    # A smoke run (0.5 s per run, after 0.3 s of warm-up: that it serves and every client
+    # receives frames, on a loaded machine too; no timing is asserted).
+    add_test(NAME dashboard.benchmark_smoke COMMAND dashboard_benchmark 0.5)
     set_tests_properties(dashboard.benchmark_smoke PROPERTIES LABELS integration TIMEOUT 120)
   endif()
 endif()
