@@ -326,7 +326,7 @@ void Dashboard::Impl::Loop() {
       extra["loop"] = {{"tick_us", n ? tick_us_total.load() / static_cast<double>(n) : 0.0},
                        {"frame_us", f ? frame_us_total.load() / static_cast<double>(f) : 0.0}};
       FrameMaker::Notes fresh;
-      std::string text = frames->Frame(*session, true, extra.dump(), &fresh);
+      std::string text = frames->Frame(*session, true, &fresh);
       {
         std::lock_guard<std::mutex> notes_lock(notes_mutex);
         int kind = 0;
@@ -335,11 +335,14 @@ void Dashboard::Impl::Loop() {
           ++kind;
         }
         while (notes.size() > kMaxNotes) notes.pop_front();
-        // The frame says how far the notes go (its text is a JSON object).
-        text.pop_back();
-        text += ",\"notes_seq\":" + std::to_string(note_seq) +
-                ",\"episode\":" + std::to_string(episode) + "}";
+        // The frame says how far the notes go.
+        extra["notes_seq"] = note_seq;
+        extra["episode"] = episode;
       }
+      // The loop's fields, appended to the frame (both are JSON objects' text).
+      const std::string fields = extra.dump();
+      text.back() = ',';
+      text.append(fields, 1, std::string::npos);
       frame_us_total = frame_us_total.load() +
                        std::chrono::duration<double, std::micro>(Clock::now() - made).count();
       ++frames_made;

@@ -139,6 +139,20 @@ void OnePeriod(const ds::NominalMotion& motion, const std::vector<ds::Demonstrat
   }
 }
 
+// The pushed starts of both evaluations: `options.starts` points of `base` drawn at
+// random, each pushed `options.perturbation` in a random direction.
+std::vector<Vec3> PushedStarts(const ds::Demonstration& base, const EvaluateOptions& options) {
+  std::mt19937_64 rng(options.seed);
+  std::normal_distribution<double> normal(0, 1);
+  std::vector<Vec3> out;
+  for (int s = 0; s < options.starts; ++s) {
+    Vec3 dir(normal(rng), normal(rng), normal(rng));
+    dir.normalize();
+    out.push_back(base.position[rng() % base.position.size()] + options.perturbation * dir);
+  }
+  return out;
+}
+
 }  // namespace
 
 MotionReport EvaluateStroke(const ds::NominalMotion& motion,
@@ -164,14 +178,8 @@ MotionReport EvaluateStroke(const ds::NominalMotion& motion,
     const Vec3 last = ds::Rollout(field, d.position[0], h, steps).back();
     r.end_error = std::max(r.end_error, last.allFinite() ? (last - end).norm() : 1e300);
   }
-  std::mt19937_64 rng(options.seed);
-  std::normal_distribution<double> normal(0, 1);
   double sum = 0;
-  for (int s = 0; s < options.starts; ++s) {
-    Vec3 dir(normal(rng), normal(rng), normal(rng));
-    dir.normalize();
-    const Vec3 start =
-        base.position[rng() % static_cast<std::size_t>(n)] + options.perturbation * dir;
+  for (const Vec3& start : PushedStarts(base, options)) {
     const std::vector<Vec3> path = ds::Rollout(field, start, h, steps);
     const double off = path.back().allFinite() ? (path.back() - end).norm() : 1e300;
     if (off > 0.1) ++r.diverged;
@@ -198,19 +206,13 @@ MotionReport EvaluateMotion(const ds::NominalMotion& motion,
   auto field = [&](const Vec3& x) { return motion.Velocity(x); };
   OnePeriod(motion, demos, period, options, r);
   // Pushed starts: several periods, then the worst distance over the last one.
-  std::mt19937_64 rng(options.seed);
-  std::normal_distribution<double> normal(0, 1);
   const ds::Demonstration& base = demos[0];
   const int n = static_cast<int>(base.position.size());
   const int k = options.steps_per_sample;
   const double h = period / ((n - 1) * k);
   const int steps = options.periods * (n - 1) * k;
   double sum = 0;
-  for (int s = 0; s < options.starts; ++s) {
-    Vec3 dir(normal(rng), normal(rng), normal(rng));
-    dir.normalize();
-    const Vec3 start =
-        base.position[rng() % static_cast<std::size_t>(n)] + options.perturbation * dir;
+  for (const Vec3& start : PushedStarts(base, options)) {
     const std::vector<Vec3> path = ds::Rollout(field, start, h, steps);
     double worst = 0;
     std::vector<Vec3> last;

@@ -197,8 +197,7 @@ void FrameMaker::AfterTick(const runtime::Session& session) {
   }
 }
 
-std::string FrameMaker::Frame(const runtime::Session& session, bool full, const std::string& extra,
-                              Notes* notes) {
+std::string FrameMaker::Frame(const runtime::Session& session, bool full, Notes* notes) {
   Impl& m = *impl_;
   const runtime::Snapshot s = session.Look();
   const automata::Automaton& a = m.runner.planner_config().automaton;
@@ -209,7 +208,8 @@ std::string FrameMaker::Frame(const runtime::Session& session, bool full, const 
   j["next_state"] = s.next_state;
   j["distance"] = s.distance;
   j["state_set"] = s.state_set;
-  j["status"] = kStatuses[std::clamp(s.plan_status, 0, 3)];
+  j["status"] =
+      task::PlanStatusName(static_cast<task::PlanStatus>(std::clamp(s.plan_status, 0, 3)));
   j["sigma"] = Json::object();
   j["overrides"] = Json::object();
   for (std::size_t i = 0; i < m.sp.observations.size(); ++i) {
@@ -315,7 +315,6 @@ std::string FrameMaker::Frame(const runtime::Session& session, bool full, const 
     if (!events.empty()) j["events"] = std::move(events);
     if (!reaches.empty()) j["reaches"] = std::move(reaches);
   }
-  if (!extra.empty()) j.update(Json::parse(extra));
   m.first = false;
   return Dump(j);
 }

@@ -53,14 +53,13 @@ class FrameMaker {
   /// world's visuals, the state set and the enabled edges only when they changed
   /// since the last frame (a reader carries them forward). Either way, the notes
   /// since the last frame: switches, events that happened, reaches that settled.
-  /// `extra` (a JSON object's text, or empty) is merged in. With `notes`, the notes go
+  /// With `notes`, the notes go
   /// there (one JSON object's text each) instead of into the frame: a live stream may
   /// skip frames, so the dashboard keeps them apart. Call from the ticking thread.
   struct Notes {
     std::vector<std::string> switches, events, reaches;
   };
-  std::string Frame(const runtime::Session& session, bool full, const std::string& extra = "",
-                    Notes* notes = nullptr);
+  std::string Frame(const runtime::Session& session, bool full, Notes* notes = nullptr);
 
  private:
   struct Impl;
