@@ -3,7 +3,7 @@ rtlplan_add_module(NAME motion
   DEPS rtlplan::ds rtlplan::qp rtlplan::core)
 
 rtlplan_add_test(NAME motion_property_tests LABEL property
-  SOURCES test/motion_planner_test.cc
+  SOURCES test/motion_planner_test.cc test/full_pose_test.cc
   DEPS rtlplan::motion)
 rtlplan_add_test(NAME motion_alloc_tests LABEL alloc
   SOURCES test/motion_alloc_test.cc

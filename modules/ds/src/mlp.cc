@@ -6,14 +6,28 @@
 
 namespace rtlplan::ds {
 
+// The two shapes of the authors' networks, 3-64-64-64-3 (position) and 7-64-64-64-6
+// (full pose), in fixed-size matrices: the position net uses the first 3 columns of w0
+// and the first 3 rows of w3.
 struct Mlp::Fixed {
   EIGEN_MAKE_ALIGNED_OPERATOR_NEW
-  Eigen::Matrix<float, 64, 3> w0;
+  bool pose = false;
+  Eigen::Matrix<float, 64, 7> w0 = Eigen::Matrix<float, 64, 7>::Zero();
   Eigen::Matrix<float, 64, 1> b0;
   Eigen::Matrix<float, 64, 64> w1, w2;
   Eigen::Matrix<float, 64, 1> b1, b2;
-  Eigen::Matrix<float, 3, 64> w3;
-  Eigen::Matrix<float, 3, 1> b3;
+  Eigen::Matrix<float, 6, 64> w3 = Eigen::Matrix<float, 6, 64>::Zero();
+  Eigen::Matrix<float, 6, 1> b3 = Eigen::Matrix<float, 6, 1>::Zero();
+
+  template <int In, int Out>
+  void Run(const float* x, float* y) const noexcept {
+    const Eigen::Map<const Eigen::Matrix<float, In, 1>> in(x);
+    Eigen::Matrix<float, 64, 1> h = (w0.leftCols<In>() * in + b0).array().tanh();
+    Eigen::Matrix<float, 64, 1> g = (w1 * h + b1).array().tanh();
+    h = (w2 * g + b2).array().tanh();
+    Eigen::Map<Eigen::Matrix<float, Out, 1>> out(y);
+    out = w3.topRows<Out>() * h + b3.head<Out>();
+  }
 };
 
 Mlp::Mlp(std::vector<Layer> layers) : layers_(std::move(layers)) {
@@ -30,16 +44,19 @@ Mlp::Mlp(std::vector<Layer> layers) : layers_(std::move(layers)) {
                            layers_[i - 1].weight.rows());
     RTLPLAN_THROW_UNLESS(l.weight.allFinite() && l.bias.allFinite(), i);
   }
-  if (sizes() == std::vector<int>{3, 64, 64, 64, 3}) {
+  const std::vector<int> shape = sizes();
+  const bool position = shape == std::vector<int>{3, 64, 64, 64, 3};
+  if (position || shape == std::vector<int>{7, 64, 64, 64, 6}) {
     fixed_ = std::make_unique<Fixed>();
-    fixed_->w0 = layers_[0].weight;
+    fixed_->pose = !position;
+    fixed_->w0.leftCols(shape[0]) = layers_[0].weight;
     fixed_->b0 = layers_[0].bias;
     fixed_->w1 = layers_[1].weight;
     fixed_->b1 = layers_[1].bias;
     fixed_->w2 = layers_[2].weight;
     fixed_->b2 = layers_[2].bias;
-    fixed_->w3 = layers_[3].weight;
-    fixed_->b3 = layers_[3].bias;
+    fixed_->w3.topRows(shape[4]) = layers_[3].weight;
+    fixed_->b3.head(shape[4]) = layers_[3].bias;
   }
 }
 
@@ -128,13 +145,11 @@ std::vector<NpyArray> Mlp::ToArrays() const {
 
 void Mlp::Evaluate(const float* x, float* y) const noexcept {
   if (fixed_) {
-    const Fixed& f = *fixed_;
-    const Eigen::Map<const Eigen::Matrix<float, 3, 1>> in(x);
-    Eigen::Matrix<float, 64, 1> h = (f.w0 * in + f.b0).array().tanh();
-    Eigen::Matrix<float, 64, 1> g = (f.w1 * h + f.b1).array().tanh();
-    h = (f.w2 * g + f.b2).array().tanh();
-    Eigen::Map<Eigen::Matrix<float, 3, 1>> out(y);
-    out = f.w3 * h + f.b3;
+    if (fixed_->pose) {
+      fixed_->Run<7, 6>(x, y);
+    } else {
+      fixed_->Run<3, 3>(x, y);
+    }
     return;
   }
   // General shapes: ping-pong between two stack buffers.

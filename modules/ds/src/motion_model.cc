@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -39,26 +40,128 @@ LearnedMotion::LearnedMotion(Mlp mlp, double duration, const Vec3& start,
   FillVelocities();
 }
 
-LearnedMotion::LearnedMotion(Mlp mlp, double duration, std::vector<Vec3> reference,
-                             const LearnedMotionOptions& options)
+LearnedMotion::LearnedMotion(Mlp mlp, double duration, const Vec3& start,
+                             const Quat& start_orientation, const LearnedMotionOptions& options)
     : mlp_(std::move(mlp)), duration_(duration), options_(options) {
-  RTLPLAN_THROW_UNLESS(mlp_.input_size() == 3 && mlp_.output_size() == 3, mlp_.input_size(),
+  RTLPLAN_THROW_UNLESS(mlp_.input_size() == 7 && mlp_.output_size() == 6, mlp_.input_size(),
                        mlp_.output_size());
   RTLPLAN_THROW_UNLESS(duration > 0.0 && std::isfinite(duration), duration);
+  RTLPLAN_THROW_UNLESS(options.reference_samples >= 2, options.reference_samples);
+  RTLPLAN_THROW_UNLESS(options.rk4_substeps >= 1, options.rk4_substeps);
+  RTLPLAN_THROW_UNLESS(start_orientation.coeffs().allFinite() && start_orientation.norm() > 1e-6,
+                       start_orientation.norm());
+  const int n = options.reference_samples;
+  const int intervals = options.periodic ? n : n - 1;
+  const double h = 1.0 / (intervals * options.rk4_substeps);
+  // State (p, q) in normalised time: ṗ = v, q̇ = ½ (0, ω) ⊗ q, the network's q in the
+  // hemisphere of the rollout's start.
+  using State = Eigen::Matrix<double, 7, 1>;
+  const Quat q0 = start_orientation.normalized();
+  auto field = [&](const State& s) {
+    float in[7], out[6];
+    Quat q(s[3], s[4], s[5], s[6]);
+    q = SameHemisphere(q, q0);
+    for (int i = 0; i < 3; ++i) in[i] = static_cast<float>(s[i]);
+    in[3] = static_cast<float>(q.w());
+    in[4] = static_cast<float>(q.x());
+    in[5] = static_cast<float>(q.y());
+    in[6] = static_cast<float>(q.z());
+    mlp_.Evaluate(in, out);
+    const Quat qs(s[3], s[4], s[5], s[6]);
+    const Quat dq = Quat(0.0, out[3], out[4], out[5]) * qs;
+    State d;
+    d << out[0], out[1], out[2], 0.5 * dq.w(), 0.5 * dq.x(), 0.5 * dq.y(), 0.5 * dq.z();
+    return d;
+  };
+  State s;
+  s << start, q0.w(), q0.x(), q0.y(), q0.z();
+  for (int i = 0; i < n; ++i) {
+    reference_.position.push_back(s.head<3>());
+    reference_.orientation.push_back(Quat(s[3], s[4], s[5], s[6]));
+    if (i + 1 == n) break;
+    for (int k = 0; k < options.rk4_substeps; ++k) {
+      const State k1 = field(s), k2 = field(s + 0.5 * h * k1), k3 = field(s + 0.5 * h * k2),
+                  k4 = field(s + h * k3);
+      s += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+      s.tail<4>().normalize();
+      RTLPLAN_THROW_UNLESS(s.allFinite(), i, k);
+    }
+  }
+  FillVelocities();
+}
+
+LearnedMotion::LearnedMotion(Mlp mlp, double duration, std::vector<Vec3> reference,
+                             const LearnedMotionOptions& options, std::vector<Quat> orientations)
+    : mlp_(std::move(mlp)), duration_(duration), options_(options) {
+  const bool pose = mlp_.input_size() == 7 && mlp_.output_size() == 6;
+  RTLPLAN_THROW_UNLESS(pose || (mlp_.input_size() == 3 && mlp_.output_size() == 3),
+                       mlp_.input_size(), mlp_.output_size());
+  RTLPLAN_THROW_UNLESS(duration > 0.0 && std::isfinite(duration), duration);
   RTLPLAN_THROW_UNLESS(reference.size() >= 2, reference.size());
+  RTLPLAN_THROW_UNLESS(orientations.size() == (pose ? reference.size() : 0), orientations.size(),
+                       reference.size(), pose);
+  for (const Quat& o : orientations)
+    RTLPLAN_THROW_UNLESS(o.coeffs().allFinite() && o.norm() > 1e-6, o.norm());
+  AlignHemispheres(orientations);
   reference_.position = std::move(reference);
+  reference_.orientation = std::move(orientations);
   FillVelocities();
 }
 
 void LearnedMotion::FillVelocities() {
   reference_.velocity.clear();
-  for (const Vec3& p : reference_.position) reference_.velocity.push_back(Velocity(p));
+  reference_.angular_velocity.clear();
+  for (std::size_t i = 0; i < reference_.position.size(); ++i) {
+    if (reference_.orientation.empty()) {
+      reference_.velocity.push_back(Velocity(reference_.position[i]));
+    } else {
+      Vec3 v, w;
+      Twist(reference_.position[i], reference_.orientation[i], v, w);
+      reference_.velocity.push_back(v);
+      reference_.angular_velocity.push_back(w);
+    }
+  }
   reference_.periodic = options_.periodic;
   reference_.period = duration_;
   reference_.look_ahead = options_.look_ahead;
 }
 
-Vec3 LearnedMotion::Velocity(const Vec3& x) const noexcept { return mlp_.Evaluate3(x) / duration_; }
+std::size_t LearnedMotion::Nearest(const Vec3& x) const noexcept {
+  std::size_t best = 0;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < reference_.position.size(); ++i) {
+    const double d = (reference_.position[i] - x).squaredNorm();
+    if (d < best_d) {
+      best_d = d;
+      best = i;
+    }
+  }
+  return best;
+}
+
+Vec3 LearnedMotion::Velocity(const Vec3& x) const noexcept {
+  if (reference_.orientation.empty()) return mlp_.Evaluate3(x) / duration_;
+  Vec3 v, w;
+  Twist(x, reference_.orientation[Nearest(x)], v, w);
+  return v;
+}
+
+void LearnedMotion::Twist(const Vec3& x, const Quat& q, Vec3& v, Vec3& w) const noexcept {
+  if (reference_.orientation.empty()) {
+    v = mlp_.Evaluate3(x) / duration_;
+    w.setZero();
+    return;
+  }
+  const Quat qn = SameHemisphere(q, reference_.orientation[Nearest(x)]);
+  const float in[7] = {static_cast<float>(x[0]),   static_cast<float>(x[1]),
+                       static_cast<float>(x[2]),   static_cast<float>(qn.w()),
+                       static_cast<float>(qn.x()), static_cast<float>(qn.y()),
+                       static_cast<float>(qn.z())};
+  float out[6];
+  mlp_.Evaluate(in, out);
+  v = Vec3(out[0], out[1], out[2]) / duration_;
+  w = Vec3(out[3], out[4], out[5]) / duration_;
+}
 
 namespace {
 
@@ -97,6 +200,29 @@ std::vector<Vec3> ReadPoints(const Json& j, const char* key, double bound) {
                                   "]' is not finite or beyond ±" +
                                   std::to_string(static_cast<int>(bound))};
     out.push_back(v);
+  }
+  return out;
+}
+
+// Unit quaternions [w, x, y, z] (normalised; a zero or huge one is an error).
+std::vector<Quat> ReadQuats(const Json& j, const char* key) {
+  if (!j.is_array())
+    throw SidecarError{key, std::string("'") + key + "' must be a list of [w, x, y, z]"};
+  if (j.size() > kMaxReferencePoints)
+    throw SidecarError{key, std::string("'") + key + "' has more than " +
+                                std::to_string(kMaxReferencePoints) + " quaternions"};
+  std::vector<Quat> out;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    const Json& p = j[i];
+    const std::string at = std::string("'") + key + "[" + std::to_string(i) + "]'";
+    if (!p.is_array() || p.size() != 4)
+      throw SidecarError{key, at + " must be four numbers [w, x, y, z]"};
+    for (const Json& c : p)
+      if (!c.is_number()) throw SidecarError{key, at + " must be four numbers [w, x, y, z]"};
+    const Quat q(p[0].get<double>(), p[1].get<double>(), p[2].get<double>(), p[3].get<double>());
+    if (!q.coeffs().allFinite() || !(q.norm() > 0.5 && q.norm() < 2.0))
+      throw SidecarError{key, at + " is not a unit quaternion"};
+    out.push_back(q.normalized());
   }
   return out;
 }
@@ -250,7 +376,24 @@ Result<MotionModel> LoadMotionModel(const std::string& path) {
       fo.harmonics = static_cast<int>(a.size()) - 1;
       fo.gain = OptNumber(f, "gain", fo.gain, 1e-6, 1e4);
       fo.look_ahead = options.look_ahead;
-      model.motion = std::make_shared<FourierCurve>(std::move(a), std::move(b), duration, fo);
+      CurveOrientation orientation;
+      if (f.contains("orientation")) {
+        const Json& o = f["orientation"];
+        if (!o.is_object())
+          throw SidecarError{"orientation", "'orientation' must be an object (mean, gain, a, b)"};
+        const std::vector<Quat> mean =
+            ReadQuats(Json::array({o.contains("mean") ? o["mean"] : Json()}), "mean");
+        orientation.mean = mean.front();
+        orientation.gain = OptNumber(o, "gain", orientation.gain, 1e-6, 1e4);
+        orientation.a = ReadPoints(o.contains("a") ? o["a"] : Json::array(), "a", 100.0);
+        orientation.b = ReadPoints(o.contains("b") ? o["b"] : Json::array(), "b", 100.0);
+        if (orientation.a.size() != a.size() || orientation.b.size() != a.size())
+          throw SidecarError{"orientation",
+                             "the orientation's 'a' and 'b' must hold H + 1 coefficients each, "
+                             "as the position's"};
+      }
+      model.motion = std::make_shared<FourierCurve>(std::move(a), std::move(b), duration, fo,
+                                                    std::move(orientation));
       return model;
     }
     if (model.method == "stroke") {
@@ -263,6 +406,15 @@ Result<MotionModel> LoadMotionModel(const std::string& path) {
         throw SidecarError{"position", "a stroke needs 3 to " +
                                            std::to_string(StrokeMotion::kMaxPoints) + " points"};
       const double gain = OptNumber(j["stroke"], "gain", 20.0, 1e-3, 1e4);
+      if (ref.contains("orientation")) {
+        std::vector<Quat> q = ReadQuats(ref["orientation"], "orientation");
+        if (q.size() != points.size())
+          throw SidecarError{"orientation", "the stroke needs one orientation per point"};
+        const double k_r = OptNumber(j["stroke"], "orientation_gain", 5.0, 1e-3, 1e4);
+        model.motion = std::make_shared<StrokeMotion>(std::move(points), std::move(q), duration,
+                                                      gain, k_r, options.look_ahead);
+        return model;
+      }
       model.motion =
           std::make_shared<StrokeMotion>(std::move(points), duration, gain, options.look_ahead);
       return model;
@@ -292,16 +444,30 @@ Result<MotionModel> LoadMotionModel(const std::string& path) {
       if (!same)
         throw SidecarError{"layers", "'layers' does not match the weights in " + weights.string()};
     }
-    if (mlp.value().input_size() != 3 || mlp.value().output_size() != 3)
-      throw SidecarError{"layers", "a position field needs 3 inputs and 3 outputs"};
+    const bool pose = mlp.value().input_size() == 7 && mlp.value().output_size() == 6;
+    if (!pose && (mlp.value().input_size() != 3 || mlp.value().output_size() != 3))
+      throw SidecarError{"layers",
+                         "a field needs 3 inputs and 3 outputs (position) or 7 and 6 (full pose)"};
     if (!ref.contains("position"))
       throw SidecarError{"reference", "the model needs \"reference\": {\"position\": [...]}"};
     std::vector<Vec3> points = ReadPoints(ref["position"], "position", 100.0);
     if (points.size() < 2) throw SidecarError{"position", "the reference needs at least 2 points"};
     if (options.look_ahead >= static_cast<int>(points.size()))
       throw SidecarError{"look_ahead", "'look_ahead' must be smaller than the reference"};
-    model.motion = std::make_shared<LearnedMotion>(std::move(mlp).value(), duration,
-                                                   std::move(points), options);
+    std::vector<Quat> orientations;
+    if (pose) {
+      if (!ref.contains("orientation"))
+        throw SidecarError{"reference",
+                           "a full-pose model needs the reference's \"orientation\": [[w, x, y, "
+                           "z], ...]"};
+      orientations = ReadQuats(ref["orientation"], "orientation");
+      if (orientations.size() != points.size())
+        throw SidecarError{"orientation", "the reference needs one orientation per position"};
+    } else if (ref.contains("orientation")) {
+      throw SidecarError{"orientation", "a position model (3 inputs) has no orientation"};
+    }
+    model.motion = std::make_shared<LearnedMotion>(
+        std::move(mlp).value(), duration, std::move(points), options, std::move(orientations));
     return model;
   } catch (const SidecarError& e) {
     return Failure(source, e.key.empty() ? SourceLocation{1, 1} : KeyLocation(text, e.key),
@@ -332,6 +498,12 @@ void SaveMotionModel(const std::string& path, const NominalMotion& motion,
   };
   ref["position"] = points(r.position);
   ref["velocity"] = points(r.velocity);
+  auto quats = [](const std::vector<Quat>& v) {
+    Json a = Json::array();
+    for (const Quat& q : v) a.push_back({q.w(), q.x(), q.y(), q.z()});
+    return a;
+  };
+  if (!r.orientation.empty()) ref["orientation"] = quats(r.orientation);
   if (const auto* learned = dynamic_cast<const LearnedMotion*>(&motion)) {
     const fs::path weights = fs::path(stem.string() + ".npy");
     std::string error;
@@ -352,11 +524,19 @@ void SaveMotionModel(const std::string& path, const NominalMotion& motion,
     f["gain"] = fourier->options().gain;
     f["a"] = points(fourier->cosine_coefficients());
     f["b"] = points(fourier->sine_coefficients());
+    if (fourier->full_pose()) {
+      const CurveOrientation& o = fourier->orientation();
+      f["orientation"] = {{"mean", quats({o.mean}).front()},
+                          {"gain", o.gain},
+                          {"a", points(o.a)},
+                          {"b", points(o.b)}};
+    }
     j["fourier"] = f;
   } else if (const auto* stroke = dynamic_cast<const StrokeMotion*>(&motion)) {
     j["method"] = "stroke";
     j["duration"] = stroke->duration();
     j["stroke"] = {{"gain", stroke->gain()}};
+    if (stroke->full_pose()) j["stroke"]["orientation_gain"] = stroke->orientation_gain();
   } else {
     throw std::invalid_argument(
         "SaveMotionModel: only learned, Fourier and stroke motions have a file form");

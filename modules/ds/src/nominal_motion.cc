@@ -22,11 +22,39 @@ Vec3 LinearAttractor::Velocity(const Vec3& x) const noexcept {
   return ClampNorm(-gain_ * (x - goal_), max_speed_);
 }
 
+void AlignHemispheres(std::vector<Quat>& q) {
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    q[i].normalize();
+    if (i > 0) q[i] = SameHemisphere(q[i], q[i - 1]);
+  }
+}
+
+Mat3 RightJacobian(const Vec3& r) noexcept {
+  const double t = r.norm();
+  Mat3 k;
+  k << 0, -r.z(), r.y(), r.z(), 0, -r.x(), -r.y(), r.x(), 0;
+  // J_r = I − (1 − cos θ)/θ² [r]× + (θ − sin θ)/θ³ [r]×², by their series near 0.
+  const double c1 = t < 1e-4 ? 0.5 - t * t / 24.0 : (1.0 - std::cos(t)) / (t * t);
+  const double c2 = t < 1e-4 ? 1.0 / 6.0 - t * t / 120.0 : (t - std::sin(t)) / (t * t * t);
+  return Mat3::Identity() - c1 * k + c2 * k * k;
+}
+
 FourierCurve::FourierCurve(std::vector<Vec3> a, std::vector<Vec3> b, double period,
-                           const Options& options)
-    : a_(std::move(a)), b_(std::move(b)), period_(period), options_(options) {
+                           const Options& options, CurveOrientation orientation)
+    : a_(std::move(a)),
+      b_(std::move(b)),
+      period_(period),
+      options_(options),
+      orientation_(std::move(orientation)) {
   RTLPLAN_THROW_UNLESS(period > 0.0, period);
   RTLPLAN_THROW_UNLESS(!a_.empty() && a_.size() == b_.size(), a_.size(), b_.size());
+  RTLPLAN_THROW_UNLESS(orientation_.a.size() == orientation_.b.size() &&
+                           (orientation_.a.empty() || orientation_.a.size() == a_.size()),
+                       orientation_.a.size(), orientation_.b.size(), a_.size());
+  RTLPLAN_THROW_UNLESS(orientation_.a.empty() || orientation_.gain > 0.0, orientation_.gain);
+  RTLPLAN_THROW_UNLESS(orientation_.mean.coeffs().allFinite() && orientation_.mean.norm() > 0.0,
+                       orientation_.mean.norm());
+  orientation_.mean.normalize();
   RTLPLAN_THROW_UNLESS(options.search_samples >= 8, options.search_samples);
   RTLPLAN_THROW_UNLESS(options.reference_samples >= 2, options.reference_samples);
   omega_ = 2.0 * std::numbers::pi / period;
@@ -41,7 +69,96 @@ FourierCurve::FourierCurve(std::vector<Vec3> a, std::vector<Vec3> b, double peri
     const double phi = 2.0 * std::numbers::pi * i / options.reference_samples;
     reference_.position.push_back(Position(phi));
     reference_.velocity.push_back(omega_ * Derivative(phi));
+    if (!orientation_.a.empty()) {
+      Quat q;
+      Vec3 w;
+      Orientation(phi, q, w);
+      if (!reference_.orientation.empty()) q = SameHemisphere(q, reference_.orientation.back());
+      reference_.orientation.push_back(q);
+      reference_.angular_velocity.push_back(omega_ * w);
+    }
   }
+}
+
+CurveOrientation FourierCurve::FitOrientation(std::span<const double> phases,
+                                              std::span<const Quat> orientations, int harmonics,
+                                              double gain) {
+  const int h = harmonics;
+  const int n = static_cast<int>(orientations.size());
+  RTLPLAN_THROW_UNLESS(h >= 1, h);
+  RTLPLAN_THROW_UNLESS(phases.size() == orientations.size(), phases.size(), orientations.size());
+  RTLPLAN_THROW_UNLESS(n >= 2 * h + 1, n, h);
+  RTLPLAN_THROW_UNLESS(gain > 0.0 && std::isfinite(gain), gain);
+  std::vector<Quat> q(orientations.begin(), orientations.end());
+  for (const Quat& o : q) RTLPLAN_THROW_UNLESS(o.coeffs().allFinite() && o.norm() > 1e-6, o.norm());
+  AlignHemispheres(q);
+  // The mean: the normalised sum, each sample in the hemisphere of the first (the
+  // chordal mean, the rotation closest to all samples in the quaternions' metric).
+  Eigen::Vector4d sum = Eigen::Vector4d::Zero();
+  for (const Quat& o : q) sum += SameHemisphere(o, q.front()).coeffs();
+  RTLPLAN_THROW_UNLESS(sum.norm() > 1e-6, sum.norm());
+  CurveOrientation out;
+  out.mean = Quat(sum.normalized());
+  out.gain = gain;
+  Eigen::MatrixXd basis(n, 2 * h + 1);
+  Eigen::MatrixXd target(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const double phi = phases[static_cast<std::size_t>(i)];
+    basis(i, 0) = 1.0;
+    for (int k = 1; k <= h; ++k) {
+      basis(i, 2 * k - 1) = std::cos(k * phi);
+      basis(i, 2 * k) = std::sin(k * phi);
+    }
+    const Vec3 r = LogMap(out.mean.conjugate() * q[static_cast<std::size_t>(i)]);
+    RTLPLAN_THROW_UNLESS(r.norm() <= 0.9 * std::numbers::pi, r.norm());
+    target.row(i) = r.transpose();
+  }
+  const Eigen::MatrixXd coef = basis.colPivHouseholderQr().solve(target);
+  out.a.assign(static_cast<std::size_t>(h + 1), Vec3::Zero());
+  out.b.assign(static_cast<std::size_t>(h + 1), Vec3::Zero());
+  out.a[0] = coef.row(0).transpose();
+  for (int k = 1; k <= h; ++k) {
+    out.a[static_cast<std::size_t>(k)] = coef.row(2 * k - 1).transpose();
+    out.b[static_cast<std::size_t>(k)] = coef.row(2 * k).transpose();
+  }
+  return out;
+}
+
+void FourierCurve::Orientation(double phase, Quat& q, Vec3& w_per_phase) const noexcept {
+  if (orientation_.a.empty()) {
+    q = Quat::Identity();
+    w_per_phase.setZero();
+    return;
+  }
+  const double c1 = std::cos(phase), s1 = std::sin(phase);
+  double c = 1.0, s = 0.0;
+  Vec3 r = orientation_.a[0], dr = Vec3::Zero();
+  for (std::size_t k = 1; k < orientation_.a.size(); ++k) {
+    const double ck = c * c1 - s * s1;
+    s = s * c1 + c * s1;
+    c = ck;
+    const double kk = static_cast<double>(k);
+    r += orientation_.a[k] * c + orientation_.b[k] * s;
+    dr += kk * (orientation_.b[k] * c - orientation_.a[k] * s);
+  }
+  q = orientation_.mean * ExpMap(r);
+  // Body angular velocity J_r(r)·dr, turned into the base frame.
+  w_per_phase = q * (RightJacobian(r) * dr);
+}
+
+void FourierCurve::Twist(const Vec3& x, const Quat& q, Vec3& v, Vec3& w) const noexcept {
+  const double phi = ClosestPhase(x);
+  Vec3 p, d1, d2;
+  Evaluate(phi, p, d1, d2);
+  v = omega_ * d1 + options_.gain * (p - x);
+  if (orientation_.a.empty()) {
+    w.setZero();
+    return;
+  }
+  Quat qd;
+  Vec3 wd;
+  Orientation(phi, qd, wd);
+  w = omega_ * wd + orientation_.gain * OrientationError(qd, q);
 }
 
 FourierCurve FourierCurve::Fit(std::span<const Vec3> points, double period,
@@ -164,29 +281,75 @@ StrokeMotion::StrokeMotion(std::vector<Vec3> points, double duration, double gai
   reference_.look_ahead = look_ahead;
 }
 
-Vec3 StrokeMotion::Velocity(const Vec3& x) const noexcept {
+StrokeMotion::StrokeMotion(std::vector<Vec3> points, std::vector<Quat> orientations,
+                           double duration, double gain, double orientation_gain, int look_ahead)
+    : StrokeMotion(std::move(points), duration, gain, look_ahead) {
+  const std::size_t n = reference_.position.size();
+  RTLPLAN_THROW_UNLESS(orientations.size() == n, orientations.size(), n);
+  RTLPLAN_THROW_UNLESS(orientation_gain > 0.0 && std::isfinite(orientation_gain), orientation_gain);
+  for (const Quat& o : orientations)
+    RTLPLAN_THROW_UNLESS(o.coeffs().allFinite() && o.norm() > 1e-6, o.norm());
+  AlignHemispheres(orientations);
+  orientation_gain_ = orientation_gain;
+  const double dt = duration / static_cast<double>(n - 1);
+  reference_.angular_velocity.resize(n);
+  reference_.angular_velocity[0] =
+      OrientationError(orientations[1], orientations[0]) / dt;  // Log(q1 q0⁻¹) / dt
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    reference_.angular_velocity[i] =
+        OrientationError(orientations[i + 1], orientations[i - 1]) / (2 * dt);
+  }
+  reference_.angular_velocity[n - 1] = Vec3::Zero();
+  reference_.orientation = std::move(orientations);
+}
+
+void StrokeMotion::Target(const Vec3& x, std::size_t& j, std::size_t& k, double& u) const noexcept {
   const std::vector<Vec3>& p = reference_.position;
-  const std::vector<Vec3>& v = reference_.velocity;
   // The closest point of the polyline: segment j, fraction u along it.
   std::size_t best = 0;
   double best_u = 0.0, best_d = std::numeric_limits<double>::infinity();
-  for (std::size_t j = 0; j + 1 < p.size(); ++j) {
-    const Vec3 seg = p[j + 1] - p[j];
+  for (std::size_t i = 0; i + 1 < p.size(); ++i) {
+    const Vec3 seg = p[i + 1] - p[i];
     const double len2 = seg.squaredNorm();
-    const double u = len2 > 0.0 ? std::clamp((x - p[j]).dot(seg) / len2, 0.0, 1.0) : 0.0;
-    const double d = (p[j] + u * seg - x).squaredNorm();
+    const double f = len2 > 0.0 ? std::clamp((x - p[i]).dot(seg) / len2, 0.0, 1.0) : 0.0;
+    const double d = (p[i] + f * seg - x).squaredNorm();
     if (d < best_d) {
       best_d = d;
-      best = j;
-      best_u = u;
+      best = i;
+      best_u = f;
     }
   }
   const std::size_t last = p.size() - 1;
-  const std::size_t j = std::min(best + static_cast<std::size_t>(reference_.look_ahead), last);
-  const std::size_t k = std::min(j + 1, last);
-  const Vec3 at = p[j] + best_u * (p[k] - p[j]);
-  const Vec3 vel = v[j] + best_u * (v[k] - v[j]);
+  j = std::min(best + static_cast<std::size_t>(reference_.look_ahead), last);
+  k = std::min(j + 1, last);
+  u = best_u;
+}
+
+Vec3 StrokeMotion::Velocity(const Vec3& x) const noexcept {
+  const std::vector<Vec3>& p = reference_.position;
+  const std::vector<Vec3>& v = reference_.velocity;
+  std::size_t j = 0, k = 0;
+  double u = 0.0;
+  Target(x, j, k, u);
+  const Vec3 at = p[j] + u * (p[k] - p[j]);
+  const Vec3 vel = v[j] + u * (v[k] - v[j]);
   return vel + gain_ * (at - x);
+}
+
+void StrokeMotion::Twist(const Vec3& x, const Quat& q, Vec3& v, Vec3& w) const noexcept {
+  const Reference& r = reference_;
+  std::size_t j = 0, k = 0;
+  double u = 0.0;
+  Target(x, j, k, u);
+  v = r.velocity[j] + u * (r.velocity[k] - r.velocity[j]) +
+      gain_ * (r.position[j] + u * (r.position[k] - r.position[j]) - x);
+  if (r.orientation.empty()) {
+    w.setZero();
+    return;
+  }
+  const Quat at = r.orientation[j].slerp(u, r.orientation[k]);
+  w = r.angular_velocity[j] + u * (r.angular_velocity[k] - r.angular_velocity[j]) +
+      orientation_gain_ * OrientationError(at, q);
 }
 
 }  // namespace rtlplan::ds

@@ -31,6 +31,36 @@ TEST(NominalMotion, VelocityDoesNotAllocate) {
   EXPECT_TRUE(acc.allFinite());
 }
 
+TEST(NominalMotion, FullPoseTwistDoesNotAllocate) {
+  std::vector<double> phases;
+  std::vector<Vec3> pts;
+  std::vector<Quat> quats;
+  for (int i = 0; i < 100; ++i) {
+    phases.push_back(2 * std::numbers::pi * i / 100);
+    pts.emplace_back(0.5 + 0.1 * std::cos(phases.back()), 0.1 * std::sin(phases.back()), 0.3);
+    quats.push_back(Quat(0, 1, 0, 0) * ExpMap(Vec3(0.4 * std::sin(phases.back()), 0, 0)));
+  }
+  FourierCurve::Options o;
+  o.harmonics = 5;
+  const FourierCurve fit = FourierCurve::FitPhased(phases, pts, 8.0, o);
+  const FourierCurve c(fit.cosine_coefficients(), fit.sine_coefficients(), 8.0, o,
+                       FourierCurve::FitOrientation(phases, quats, 5, 5.0));
+  const StrokeMotion stroke(pts, quats, 3.0, 20.0, 5.0, 2);
+  const LearnedMotion learned(test::RandomMlp({7, 64, 64, 64, 6}, 3), 4.0, pts[0], quats[0], {});
+  const NominalMotion* motions[] = {&c, &stroke, &learned};
+  Vec3 x(0.55, 0.02, 0.31), acc = Vec3::Zero();
+  testing::AllocationGuard guard;
+  for (int k = 0; k < 1000; ++k) {
+    for (const NominalMotion* m : motions) {
+      Vec3 v, w;
+      m->Twist(x + 1e-4 * k * Vec3::UnitX(), ExpMap(Vec3(1e-3 * k, 0, 0)) * quats[0], v, w);
+      acc += v + w;
+    }
+  }
+  EXPECT_EQ(guard.count(), 0u);
+  EXPECT_TRUE(acc.allFinite());
+}
+
 }  // namespace
 }  // namespace rtlplan::ds
 

@@ -8,11 +8,20 @@
 namespace rtlplan::motion {
 
 MotionPlanner::MotionPlanner(MotionConfig config)
-    : config_(std::move(config)), clf_qp_(4, 1), stl_qp_(3, 1), projection_qp_(3, 0) {
+    : config_(std::move(config)),
+      clf_qp_(4, 1),
+      stl_qp_(3, 1),
+      projection_qp_(3, 0),
+      angular_clf_qp_(4, 1),
+      angular_stl_qp_(3, 1),
+      angular_projection_qp_(3, 1) {
   RTLPLAN_THROW_UNLESS(config_.alpha > 0.0, config_.alpha);
   RTLPLAN_THROW_UNLESS(config_.lambda > 0.0, config_.lambda);
   RTLPLAN_THROW_UNLESS(config_.barrier_gain > 0.0, config_.barrier_gain);
   RTLPLAN_THROW_UNLESS(config_.max_speed > 0.0, config_.max_speed);
+  RTLPLAN_THROW_UNLESS(config_.orientation_alpha > 0.0, config_.orientation_alpha);
+  RTLPLAN_THROW_UNLESS(config_.max_angular_speed > 0.0, config_.max_angular_speed);
+  RTLPLAN_THROW_UNLESS(config_.orientation_gain > 0.0, config_.orientation_gain);
   RTLPLAN_THROW_UNLESS(config_.mixing_duration >= 0.0, config_.mixing_duration);
   RTLPLAN_THROW_UNLESS(
       config_.barrier_robustness >= 0.0 && config_.barrier_robustness < config_.max_speed,
@@ -37,7 +46,9 @@ void MotionPlanner::BeginSwitch(double t) {
   blending_ = config_.mixing_duration > 0.0 && counters_.steps > 0;
   switch_time_ = t;
   switch_command_ = last_command_;
+  switch_w_ = last_w_;
   last_index_ = -1;
+  capture_orientation_ = true;
 }
 
 void MotionPlanner::SetNominal(const ds::NominalMotion* motion, double t) {
@@ -48,7 +59,15 @@ void MotionPlanner::SetNominal(const ds::NominalMotion* motion, double t) {
 }
 
 void MotionPlanner::SetReach(const ReachTask& task, const Vec3& x, double t) {
+  SetReach(task, x, held_orientation_, t);
+}
+
+void MotionPlanner::SetReach(const ReachTask& task, const Vec3& x, const Quat& q, double t) {
   RTLPLAN_THROW_UNLESS(task.epsilon > 0.0, task.epsilon);
+  RTLPLAN_THROW_UNLESS(
+      !task.orient || (task.angle_tolerance > 0.0 && task.angle_margin >= 0.0 &&
+                       task.orientation.coeffs().allFinite() && task.orientation.norm() > 1e-6),
+      task.angle_tolerance, task.angle_margin, task.orientation.norm());
   RTLPLAN_THROW_UNLESS(task.deadline > 0.0 || task.speed > 0.0, task.deadline, task.speed);
   BeginSwitch(t);
   mode_ = Mode::kReach;
@@ -61,6 +80,12 @@ void MotionPlanner::SetReach(const ReachTask& task, const Vec3& x, double t) {
   RTLPLAN_THROW_UNLESS(task.disturbance >= 0.0 && task.disturbance < config_.max_speed,
                        task.disturbance, config_.max_speed);
   reach_k_ = std::max(0.0, d - task.tightening * task.epsilon + task.margin);
+  if (task.orient) {
+    reach_.orientation.normalize();
+    const double angle = OrientationError(reach_.orientation, q.normalized()).norm();
+    reach_k_angle_ =
+        std::max(0.0, angle - task.tightening * task.angle_tolerance + task.angle_margin);
+  }
 }
 
 void MotionPlanner::UpdateReachTarget(const Vec3& target, const Vec3& velocity) noexcept {
@@ -73,21 +98,24 @@ void MotionPlanner::SetHold(double t) {
   mode_ = Mode::kHold;
 }
 
-double MotionPlanner::Gamma(double t) const noexcept {
+double MotionPlanner::Shape(double t) const noexcept {
   if (t >= reach_deadline_) return 0.0;
-  if (reach_.linear) return reach_k_ * (1.0 - t / reach_deadline_);
+  if (reach_.linear) return 1.0 - t / reach_deadline_;
   const double tau = reach_.time_constant;
   const double end = std::exp(-reach_deadline_ / tau);
-  return std::max(0.0, reach_k_ * (std::exp(-t / tau) - end) / (1.0 - end));
+  return std::max(0.0, (std::exp(-t / tau) - end) / (1.0 - end));
 }
 
-double MotionPlanner::GammaDot(double t) const noexcept {
+double MotionPlanner::ShapeDot(double t) const noexcept {
   if (t >= reach_deadline_) return 0.0;
-  if (reach_.linear) return -reach_k_ / reach_deadline_;
+  if (reach_.linear) return -1.0 / reach_deadline_;
   const double tau = reach_.time_constant;
   const double end = std::exp(-reach_deadline_ / tau);
-  return -reach_k_ * std::exp(-t / tau) / (tau * (1.0 - end));
+  return -std::exp(-t / tau) / (tau * (1.0 - end));
 }
+
+double MotionPlanner::Gamma(double t) const noexcept { return reach_k_ * Shape(t); }
+double MotionPlanner::GammaDot(double t) const noexcept { return reach_k_ * ShapeDot(t); }
 
 // Closest sample near the previous one, plus the look-ahead; wraps or holds at the end.
 int MotionPlanner::SelectTarget(const Vec3& x) noexcept {
@@ -223,10 +251,12 @@ void MotionPlanner::AddSafetyRows(Qp& q, int first_row, const Vec3& x, const Vec
   }
 }
 
-StepStatus MotionPlanner::Command(const Vec3& x, double t, Vec3& cmd, MotionOutput& out) noexcept {
+StepStatus MotionPlanner::Command(const Vec3& x, const Quat& qt, double t, Vec3& cmd,
+                                  MotionOutput& out) noexcept {
   const int first_safety = 1;
   if (mode_ == Mode::kNominal) {
-    const Vec3 f = motion_->Velocity(x);
+    Vec3 f;
+    motion_->Twist(x, qt, f, nominal_w_);
     const int j = SelectTarget(x);
     const ds::Reference& ref = motion_->reference();
     const Vec3& xs = ref.position[j];
@@ -272,12 +302,12 @@ StepStatus MotionPlanner::Command(const Vec3& x, double t, Vec3& cmd, MotionOutp
     q.hi[0] = qp::kInf;
     AddSafetyRows(q, first_safety, x, Vec3::Zero());
     SetBounds(q, x, Vec3::Zero());
-    out.reached = d.norm() <= reach_.epsilon;
+    position_reached_ = d.norm() <= reach_.epsilon;
     // The blend of a switch must keep the tube too: the row goes to the projection.
     stl_row_ = q.a.row(0).transpose();
     stl_lo_ = q.lo[0];
-    stl_in_projection_ = !out.reached;
-    if (out.reached) {
+    stl_in_projection_ = !position_reached_;
+    if (position_reached_) {
       // Satisfied: settle on the target (a gentle pull, projected onto safety below).
       cmd = reach_velocity_ - config_.barrier_gain * d;
       return StepStatus::kOk;
@@ -301,6 +331,18 @@ StepStatus MotionPlanner::Command(const Vec3& x, double t, Vec3& cmd, MotionOutp
 }
 
 StepStatus MotionPlanner::Step(const Vec3& x, double t, MotionOutput& out) noexcept {
+  return Step(x, held_orientation_, t, out);
+}
+
+StepStatus MotionPlanner::Step(const Vec3& x, const Quat& q_in, double t,
+                               MotionOutput& out) noexcept {
+  const Quat rot = q_in.normalized();
+  const bool pose_motion = mode_ == Mode::kNominal && motion_->full_pose();
+  if (capture_orientation_) {
+    // A behaviour without an orientation holds the one the tool has at its start.
+    if (!pose_motion && !(mode_ == Mode::kReach && reach_.orient)) held_orientation_ = rot;
+    capture_orientation_ = false;
+  }
   ++counters_.steps;
   out.eta = 0.0;
   out.lyapunov = 0.0;     // set by a nominal motion's step, 0 otherwise
@@ -324,9 +366,11 @@ StepStatus MotionPlanner::Step(const Vec3& x, double t, MotionOutput& out) noexc
   }
   Vec3 cmd = Vec3::Zero();
   out.reached = false;
+  position_reached_ = false;
   relax_to_projection_ = false;
   stl_in_projection_ = false;
-  StepStatus status = Command(x, t, cmd, out);
+  nominal_w_.setZero();
+  StepStatus status = Command(x, rot, t, cmd, out);
   if (status == StepStatus::kFallback) {
     if (out.qp_status == qp::SolveStatus::kIterationLimit) {
       ++counters_.iteration_limit;
@@ -339,7 +383,7 @@ StepStatus MotionPlanner::Step(const Vec3& x, double t, MotionOutput& out) noexc
   }
   // Hold and the blend of a switch: project onto the safety constraints (and, in a
   // reach, onto its STL constraint, so that mixing cannot cost the deadline).
-  const bool project = mode_ == Mode::kHold || out.reached || relax_to_projection_;
+  const bool project = mode_ == Mode::kHold || position_reached_ || relax_to_projection_;
   if (blending_ || project) {
     Vec3 want = cmd;
     if (blending_) {
@@ -366,7 +410,108 @@ StepStatus MotionPlanner::Step(const Vec3& x, double t, MotionOutput& out) noexc
   }
   out.x_ref_dot = cmd;
   last_command_ = cmd;
+  // The orientation.
+  Vec3 w = Vec3::Zero();
+  const StepStatus angular = AngularCommand(rot, t, w, out);
+  if (angular == StepStatus::kRelaxed && status == StepStatus::kOk) {
+    status = StepStatus::kRelaxed;
+    ++counters_.relaxed;
+  }
+  out.reached = mode_ == Mode::kReach && position_reached_ &&
+                (!reach_.orient || out.orientation_error <= reach_.angle_tolerance);
+  if (out.blending || angular_in_projection_) {
+    Vec3 want = w;
+    if (out.blending) {
+      const double beta = std::clamp((t - switch_time_) / config_.mixing_duration, 0.0, 1.0);
+      want = (1.0 - beta) * switch_w_ + beta * w;
+    }
+    auto& p = angular_projection_qp_;
+    p.h.setOnes();
+    p.g = -want;
+    p.a.row(0) = angular_row_.transpose();
+    p.lo[0] = angular_in_projection_ ? angular_lo_ : -qp::kInf;
+    p.hi[0] = qp::kInf;
+    p.lb.setConstant(-config_.max_angular_speed);
+    p.ub.setConstant(config_.max_angular_speed);
+    w = p.Solve() == qp::SolveStatus::kSolved ? Vec3(p.x)
+                                              : ClampAbs(want, config_.max_angular_speed).eval();
+  }
+  out.omega_ref = w;
+  last_w_ = w;
   return status;
+}
+
+StepStatus MotionPlanner::AngularCommand(const Quat& q, double t, Vec3& w,
+                                         MotionOutput& out) noexcept {
+  const double wmax = config_.max_angular_speed;
+  angular_in_projection_ = false;
+  out.orientation_barrier = 0.0;
+  if (mode_ == Mode::kReach && reach_.orient) {
+    const Vec3 e = OrientationError(reach_.orientation, q);
+    const double tau = t - reach_start_;
+    const double radius = reach_.tightening * reach_.angle_tolerance + reach_k_angle_ * Shape(tau);
+    const double b = radius * radius - e.squaredNorm();
+    out.target_orientation = reach_.orientation;
+    out.orientation_error = e.norm();
+    out.orientation_barrier = b;
+    if (out.orientation_error <= reach_.angle_tolerance) {
+      w = ClampAbs(config_.orientation_gain * e, wmax);  // satisfied: settle on it
+      return StepStatus::kOk;
+    }
+    // ∂B/∂t + ∂B/∂q·ω = 2 r γ̇_R + 2 eᵀω >= −γ_B B.
+    auto& p = angular_stl_qp_;
+    p.h.setConstant(2.0);
+    p.g.setZero();
+    p.a.row(0) = (2.0 * e).transpose();
+    p.lo[0] = -config_.barrier_gain * b - 2.0 * radius * reach_k_angle_ * ShapeDot(tau);
+    p.hi[0] = qp::kInf;
+    p.lb.setConstant(-wmax);
+    p.ub.setConstant(wmax);
+    angular_row_ = 2.0 * e;
+    angular_lo_ = p.lo[0];
+    if (p.Solve() == qp::SolveStatus::kSolved) {
+      w = p.x;
+      angular_in_projection_ = out.blending;  // the blend keeps the tube
+      return StepStatus::kOk;
+    }
+    // Turning as fast as allowed cannot keep the tube: turn towards it at the limit.
+    w = ClampAbs(1e3 * e, wmax);
+    return StepStatus::kRelaxed;
+  }
+  Quat target = held_orientation_;
+  Vec3 w_target = Vec3::Zero();
+  if (mode_ == Mode::kNominal && motion_->full_pose()) {
+    const ds::Reference& ref = motion_->reference();
+    target = ref.orientation[static_cast<std::size_t>(out.target_index)];
+    w_target = ref.angular_velocity[static_cast<std::size_t>(out.target_index)];
+  }
+  const Vec3 e = OrientationError(target, q);
+  const double v = e.squaredNorm();
+  out.target_orientation = target;
+  out.orientation_error = std::sqrt(v);
+  // Holding: the nominal field is the pull k_R e (what f̂'s gain is to a curve), so that
+  // the CLF needs no relaxation near the target (λη² is cheaper than ‖u‖² there).
+  if (!(mode_ == Mode::kNominal && motion_->full_pose())) nominal_w_ = config_.orientation_gain * e;
+  // dV_R/dt = 2eᵀ(ω* − ω̂ − u) <= −α_R V_R + η.
+  auto& p = angular_clf_qp_;
+  p.h << 2, 2, 2, 2 * config_.lambda;
+  p.g.setZero();
+  p.a.row(0) << -2 * e.x(), -2 * e.y(), -2 * e.z(), -1.0;
+  p.lo[0] = -qp::kInf;
+  p.hi[0] = -config_.orientation_alpha * v - 2.0 * e.dot(w_target - nominal_w_);
+  for (int i = 0; i < 3; ++i) {
+    p.lb[i] = -wmax - nominal_w_[i];
+    p.ub[i] = wmax - nominal_w_[i];
+  }
+  p.lb[3] = 0.0;
+  p.ub[3] = qp::kInf;
+  if (p.Solve() != qp::SolveStatus::kSolved) {
+    w = ClampAbs(nominal_w_, wmax);
+    return StepStatus::kFallback;
+  }
+  w = nominal_w_ + p.x.head<3>();
+  return p.x[3] > 1e-9 && mode_ == Mode::kNominal && motion_->full_pose() ? StepStatus::kRelaxed
+                                                                          : StepStatus::kOk;
 }
 
 }  // namespace rtlplan::motion

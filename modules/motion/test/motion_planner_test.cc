@@ -252,10 +252,12 @@ TEST(MotionPlannerProperty, AMovingTargetIsReachedByItsDeadline) {
 TEST(MotionPlanner, RejectsBadConfigurations) {
   MotionConfig c;
   c.alpha = 0;
-  RTLPLAN_EXPECT_THROW_MESSAGE(MotionPlanner{c}, std::invalid_argument, "condition 'config_.alpha > 0.0' failed (config_.alpha = 0)");
+  RTLPLAN_EXPECT_THROW_MESSAGE(MotionPlanner{c}, std::invalid_argument,
+                               "condition 'config_.alpha > 0.0' failed (config_.alpha = 0)");
   MotionConfig many;
   many.spheres.resize(kMaxBarriers + 1);
-  RTLPLAN_EXPECT_THROW_MESSAGE(MotionPlanner{many}, std::invalid_argument, "(barriers = 9, kMaxBarriers = 8)");
+  RTLPLAN_EXPECT_THROW_MESSAGE(MotionPlanner{many}, std::invalid_argument,
+                               "(barriers = 9, kMaxBarriers = 8)");
 }
 
 }  // namespace

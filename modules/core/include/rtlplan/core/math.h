@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 
 namespace rtlplan {
 
@@ -33,6 +35,40 @@ typename Derived::PlainObject ClampNorm(const Eigen::MatrixBase<Derived>& v, dou
   const double n = v.norm();
   if (n > max_norm && n > 0.0) return v * (max_norm / n);
   return v;
+}
+
+/// The log map of a unit quaternion: its rotation vector (axis times angle), of the
+/// shorter of the two rotations q and −q stand for, so |angle| <= π.
+inline Vec3 LogMap(const Quat& q) noexcept {
+  Vec3 v = q.vec();
+  double w = q.w();
+  if (w < 0.0) {
+    v = -v;
+    w = -w;
+  }
+  const double s = v.norm();
+  if (s < 1e-9) return 2.0 * v / std::max(w, 1e-9);  // angle ≈ 2s/w near the identity
+  return v * (2.0 * std::atan2(s, w) / s);
+}
+
+/// The exponential map: the unit quaternion of rotation vector r (rad).
+inline Quat ExpMap(const Vec3& r) noexcept {
+  const double angle = r.norm();
+  // sin(θ/2)/θ, by its series near 0.
+  const double k = angle < 1e-6 ? 0.5 - angle * angle / 48.0 : std::sin(0.5 * angle) / angle;
+  return Quat(std::cos(0.5 * angle), k * r.x(), k * r.y(), k * r.z());
+}
+
+/// The orientation error of q with respect to a target, as a rotation vector in the
+/// base frame: LogMap(target ⊗ q⁻¹), the rotation that takes q to the target (rad).
+/// For a target moving at ω* and q at ω (both spatial), d‖e‖²/dt = 2 eᵀ(ω* − ω).
+inline Vec3 OrientationError(const Quat& target, const Quat& q) noexcept {
+  return LogMap(target * q.conjugate());
+}
+
+/// q or −q, whichever lies in the hemisphere of `near` (q·near >= 0).
+inline Quat SameHemisphere(const Quat& q, const Quat& near) noexcept {
+  return q.coeffs().dot(near.coeffs()) < 0.0 ? Quat(-q.coeffs()) : q;
 }
 
 }  // namespace rtlplan

@@ -9,9 +9,11 @@
 /// Weights are (out, in), applied as W·x + b, no activation on the output layer: the
 /// layout of the authors' `.eqx` files (an `equinox.nn.MLP`, docs/formats.md §4),
 /// read from an `.npy` stream W0, b0, …, Wk, bk. Input: position in m (base frame);
-/// output: dx/ds in m per unit of normalised time s = t/T.
+/// output: dx/ds in m per unit of normalised time s = t/T. A full-pose network takes
+/// [p (3), q (4, w first)] and gives [v (3), ω (3)] per unit of normalised time.
 ///
-/// The common 3 → 64 → 64 → 64 → 3 network runs through fixed-size code; any other
+/// The common 3 → 64 → 64 → 64 → 3 network and the full-pose 7 → 64 → 64 → 64 → 6 run
+/// through fixed-size code; any other
 /// shape (width ≤ 256) through a general path with stack buffers.
 /// Allocates: at construction only.  Throws: at construction only.  `Evaluate` is
 /// real-time safe and thread-safe.
@@ -57,7 +59,7 @@ class Mlp {
   const std::vector<Layer>& layers() const noexcept { return layers_; }
   /// Layer sizes, input first: {3, 64, 64, 64, 3}.
   std::vector<int> sizes() const;
-  /// True when the fixed-size 3-64-64-64-3 code path is used.
+  /// True when a fixed-size code path is used (3-64-64-64-3 or 7-64-64-64-6).
   bool specialised() const noexcept { return fixed_ != nullptr; }
 
   /// y = mlp(x); x has input_size() values, y output_size(). Real-time safe.
@@ -66,7 +68,7 @@ class Mlp {
   Eigen::Vector3d Evaluate3(const Eigen::Vector3d& x) const noexcept;
 
  private:
-  struct Fixed;  // the 3-64-64-64-3 weights in fixed-size matrices
+  struct Fixed;  // the 3-64-64-64-3 or 7-64-64-64-6 weights in fixed-size matrices
   std::vector<Layer> layers_;
   std::unique_ptr<Fixed> fixed_;
 };

@@ -9,6 +9,12 @@
 /// accurate integrator, docs/learning.md §5). It implements `NominalMotion`, so the
 /// motion planner uses it exactly like a primitive.
 ///
+/// A full-pose LearnedMotion has a 7 → … → 6 MLP (the authors' cooking models): input
+/// [p, q] (q w first, taken in the hemisphere of the reference's nearest sample: the
+/// network saw one sign only), output [v, ω] per normalised time, so ṗ = v/T and
+/// q̇ = ½ (0, ω/T) ⊗ q with ω in the base frame. Its reference is the RK4 rollout of
+/// both from the demo's first pose (the quaternion renormalised after every step).
+///
 /// A model on disk is two files side by side:
 /// - `<name>.npy`: the MLP weights W0, b0, …, Wk, bk as float32 `.npy` records, the
 ///   byte layout of the authors' `.eqx` files (which therefore load too);
@@ -17,8 +23,11 @@
 ///     "duration": T, "activation": "tanh", "layers": [3, 64, 64, 64, 3],
 ///     "weights": "<name>.npy", "input_normalisation": null,
 ///     "reference": {"position": [[x, y, z], …], "velocity": [[…], …], "periodic": true,
-///                   "look_ahead": L, "loop_index": 0},
-///     "fourier": {"harmonics": H, "gain": k, "a": [[…]], "b": [[…]]},   (method fourier)
+///                   "look_ahead": L, "loop_index": 0,
+///                   "orientation": [[w, x, y, z], …]},          (full pose only)
+///     "fourier": {"harmonics": H, "gain": k, "a": [[…]], "b": [[…]],    (method fourier)
+///                 "orientation": {"mean": [w, x, y, z], "gain": k_R, "a": [[…]], "b": [[…]]}},
+///     "stroke": {"gain": k, "orientation_gain": k_R},                     (method stroke)
 ///     "training": {…}}`  (free-form: demos, recipe, figures).
 /// Normalisation, when the trainer used one, is folded into the weights, so
 /// `input_normalisation` is null in the files we write; a non-null one
@@ -51,12 +60,19 @@ class LearnedMotion final : public NominalMotion {
   /// Rolls the field out from `start` to build the reference.
   /// @throws std::invalid_argument unless the MLP is 3 → … → 3 and duration > 0.
   LearnedMotion(Mlp mlp, double duration, const Vec3& start, const LearnedMotionOptions& options);
-  /// With a stored reference (positions; velocities recomputed from the field).
-  LearnedMotion(Mlp mlp, double duration, std::vector<Vec3> reference,
+  /// A full-pose motion rolled out from the pose (start, start_orientation).
+  /// @throws std::invalid_argument unless the MLP is 7 → … → 6 and duration > 0.
+  LearnedMotion(Mlp mlp, double duration, const Vec3& start, const Quat& start_orientation,
                 const LearnedMotionOptions& options);
+  /// With a stored reference (positions, and for a full-pose MLP one orientation per
+  /// position; velocities recomputed from the field).
+  LearnedMotion(Mlp mlp, double duration, std::vector<Vec3> reference,
+                const LearnedMotionOptions& options, std::vector<Quat> orientations = {});
 
+  /// A full-pose motion: v at x with the reference's orientation nearest to x.
   Vec3 Velocity(const Vec3& x) const noexcept override;
   const Reference& reference() const noexcept override { return reference_; }
+  void Twist(const Vec3& x, const Quat& q, Vec3& v, Vec3& w) const noexcept override;
 
   /// dx/ds = mlp(x), m per normalised time (no 1/T).
   Vec3 NormalisedVelocity(const Vec3& x) const noexcept { return mlp_.Evaluate3(x); }
@@ -66,6 +82,7 @@ class LearnedMotion final : public NominalMotion {
 
  private:
   void FillVelocities();
+  std::size_t Nearest(const Vec3& x) const noexcept;  // reference sample closest to x
 
   Mlp mlp_;
   double duration_;

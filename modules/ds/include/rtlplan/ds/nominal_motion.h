@@ -14,7 +14,14 @@
 ///   (docs/learning.md §7). The learned models of the learning issue implement
 ///   the same interface.
 ///
-/// Positions in m, velocities in m/s, times in s.
+/// Full pose: a motion may also carry an orientation along its reference, q*(s_j)
+/// (unit quaternions, w first, each in the hemisphere of the previous) with its
+/// angular velocity ω*(s_j) in the base frame, and then its field is a twist
+/// (v, ω) = f̂(x, q) (`Twist`). Position-only motions have no orientation and ω = 0:
+/// whoever runs them holds the tool's orientation (docs/motion.md, "Full pose").
+///
+/// Positions in m, velocities in m/s, angles in rad, angular velocities in rad/s
+/// (base frame), times in s.
 /// Allocates: at construction and fitting.  `Velocity` is real-time safe: no
 /// allocation, no exception.
 
@@ -28,11 +35,13 @@ namespace rtlplan::ds {
 
 /// The reference x*(s) of a motion, sampled: what target selection searches.
 struct Reference {
-  std::vector<Vec3> position;  ///< x*(s_j), m
-  std::vector<Vec3> velocity;  ///< ẋ*(s_j), m/s
-  bool periodic = false;       ///< wrap around at the end (else hold the last sample)
-  double period = 0.0;         ///< s, for periodic references
-  int look_ahead = 0;          ///< samples ahead of the closest one (docs/learning.md §4)
+  std::vector<Vec3> position;          ///< x*(s_j), m
+  std::vector<Vec3> velocity;          ///< ẋ*(s_j), m/s
+  bool periodic = false;               ///< wrap around at the end (else hold the last sample)
+  double period = 0.0;                 ///< s, for periodic references
+  int look_ahead = 0;                  ///< samples ahead of the closest one (docs/learning.md §4)
+  std::vector<Quat> orientation;       ///< q*(s_j), unit; empty for a position-only motion
+  std::vector<Vec3> angular_velocity;  ///< ω*(s_j), rad/s, base frame (with orientation)
 };
 
 class NominalMotion {
@@ -41,7 +50,31 @@ class NominalMotion {
   /// f̂(x), m/s. Real-time safe.
   virtual Vec3 Velocity(const Vec3& x) const noexcept = 0;
   virtual const Reference& reference() const noexcept = 0;
+  /// The full-pose field at pose (x, q): v in m/s and ω in rad/s (base frame).
+  /// Position-only motions give v = Velocity(x) and ω = 0. Real-time safe.
+  virtual void Twist(const Vec3& x, const Quat& q, Vec3& v, Vec3& w) const noexcept {
+    static_cast<void>(q);
+    v = Velocity(x);
+    w.setZero();
+  }
+  /// Whether the motion prescribes an orientation (its reference has one).
+  bool full_pose() const noexcept { return !reference().orientation.empty(); }
 };
+
+/// The orientation part of a full-pose curve, a function of the curve's phase φ:
+///     q_d(φ) = q̄ ⊗ Exp(r(φ)),   r(φ) = Σ_k a_k cos kφ + b_k sin kφ  (k = 0..H, b_0 = 0),
+/// rotation vectors (rad) in the mean orientation q̄'s frame. It covers any loop that
+/// stays within π of its mean, whichever sign the samples had (a quaternion series
+/// would break where a loop's samples return as −q). Empty `a`: position only.
+struct CurveOrientation {
+  Quat mean = Quat::Identity();
+  std::vector<Vec3> a, b;  ///< H + 1 each (b[0] unused)
+  double gain = 5.0;       ///< k_R, 1/s: pull towards the curve's orientation
+};
+
+/// The rotation vectors' right Jacobian J_r(r): the body angular velocity of Exp(r(t))
+/// is J_r(r) ṙ.
+Mat3 RightJacobian(const Vec3& r) noexcept;
 
 /// f̂(x) = −K (x − goal), its norm capped at `max_speed`.
 class LinearAttractor final : public NominalMotion {
@@ -77,10 +110,25 @@ class FourierCurve final : public NominalMotion {
   static FourierCurve FitPhased(std::span<const double> phases, std::span<const Vec3> points,
                                 double period, const Options& options);
   /// A curve from its coefficients: a[0] the mean, a[k], b[k] for k = 1..H.
-  FourierCurve(std::vector<Vec3> a, std::vector<Vec3> b, double period, const Options& options);
+  FourierCurve(std::vector<Vec3> a, std::vector<Vec3> b, double period, const Options& options,
+               CurveOrientation orientation = {});
+  /// The orientation part fitted to unit quaternions at the given phases (each sample
+  /// taken in the hemisphere of the previous), with the same harmonics as `options`.
+  /// @throws std::invalid_argument on mismatched sizes, fewer than 2H+1 samples, or a
+  /// sample more than 0.9π from the samples' mean orientation.
+  static CurveOrientation FitOrientation(std::span<const double> phases,
+                                         std::span<const Quat> orientations, int harmonics,
+                                         double gain);
 
   Vec3 Velocity(const Vec3& x) const noexcept override;
   const Reference& reference() const noexcept override { return reference_; }
+  /// v as `Velocity`; with an orientation part, ω = ω_d(φ) + k_R·OrientationError(q_d(φ), q)
+  /// at the closest phase φ of x (the orientation follows the position's phase).
+  void Twist(const Vec3& x, const Quat& q, Vec3& v, Vec3& w) const noexcept override;
+  /// q_d(φ) and its angular velocity per radian of phase (base frame); identity and 0
+  /// without an orientation part.
+  void Orientation(double phase, Quat& q, Vec3& w_per_phase) const noexcept;
+  const CurveOrientation& orientation() const noexcept { return orientation_; }
 
   Vec3 Position(double phase) const noexcept;    ///< x_d(φ)
   Vec3 Derivative(double phase) const noexcept;  ///< dx_d/dφ
@@ -100,6 +148,7 @@ class FourierCurve final : public NominalMotion {
   std::vector<Vec3> a_, b_;  // index 0..H (b_[0] unused)
   double period_, omega_;
   Options options_;
+  CurveOrientation orientation_;
   std::vector<Vec3> grid_;  // x_d at search_samples phases
   Reference reference_;
 };
@@ -118,18 +167,36 @@ class StrokeMotion final : public NominalMotion {
   /// @throws std::invalid_argument with fewer than 3 or more than kMaxPoints points, a point that
   /// is not finite, duration <= 0, gain <= 0 or look_ahead < 0.
   StrokeMotion(std::vector<Vec3> points, double duration, double gain, int look_ahead = 0);
+  /// A full-pose stroke: one unit quaternion per point (taken hemisphere-continuous),
+  /// followed with the pull `orientation_gain` (k_R, 1/s); ω*(s_j) by central
+  /// differences of the log map, at rest at the end.
+  /// @throws std::invalid_argument as above, or on a count that differs from the
+  /// points', a zero or non-finite quaternion, orientation_gain <= 0.
+  StrokeMotion(std::vector<Vec3> points, std::vector<Quat> orientations, double duration,
+               double gain, double orientation_gain, int look_ahead = 0);
 
   /// Real-time safe: a pass over the path's segments.
   Vec3 Velocity(const Vec3& x) const noexcept override;
   const Reference& reference() const noexcept override { return reference_; }
+  /// With orientations: ω = ω*(s) + k_R·OrientationError(q*(s), q), q*(s) the slerp along
+  /// the same segment as the position's target. Real-time safe.
+  void Twist(const Vec3& x, const Quat& q, Vec3& v, Vec3& w) const noexcept override;
+  double orientation_gain() const noexcept { return orientation_gain_; }
 
   double duration() const noexcept { return duration_; }
   double gain() const noexcept { return gain_; }
   const Vec3& end() const noexcept { return reference_.position.back(); }
 
  private:
-  double duration_, gain_;
+  // The target on the path for x: segment sample j, next sample k, fraction u.
+  void Target(const Vec3& x, std::size_t& j, std::size_t& k, double& u) const noexcept;
+
+  double duration_, gain_, orientation_gain_ = 0.0;
   Reference reference_;
 };
+
+/// Makes a sequence of quaternions hemisphere-continuous (each in the hemisphere of
+/// the previous) and unit.
+void AlignHemispheres(std::vector<Quat>& q);
 
 }  // namespace rtlplan::ds

@@ -25,6 +25,20 @@
 ///   behaviour is a reach task, onto its STL constraint, so a blend longer than t*
 ///   cannot cost the deadline.
 ///
+/// - Full pose (docs/motion.md, "Full pose"): the orientation q is steered alongside, by
+///   ω_ref, with the orientation error e_R = OrientationError(q*, q) = Log(q* ⊗ q⁻¹)
+///   (the geodesic on SO(3), whichever sign q has) and V_R = ‖e_R‖², for which
+///   dV_R/dt = 2 e_Rᵀ(ω* − ω) exactly (J_l⁻¹(e) e = e). A full-pose motion gives
+///   (f̂, ω̂) = f̂(x, q) and q*, ω* at the position's target sample, and
+///       min ‖u‖² + λη²  s.t.  −2e_Rᵀ(ω̂ + u − ω*) ≤ −α_R V_R + η,  |ω̂ + u|_∞ ≤ ω_max,
+///   ω_ref = ω̂ + u. A reach task with an orientation reaches q_T within θ_ε by the
+///   same t*, through the CBF B_R = (θ' + γ_R(t))² − ‖e_R‖² (γ_R shaped like γ, from
+///   ‖e_R(0)‖ − θ' + margin): 2e_Rᵀω + 2(θ' + γ_R)γ̇_R ≥ −γ_B B_R. Every other
+///   behaviour (position-only motions, hold, reaches without an orientation) holds the
+///   orientation the tool had when it started (ω* = 0, ω̂ = k_R e_R): a position-only task
+///   keeps the tool as it was, as before full pose. The blend of a switch blends ω_ref
+///   too. No safety barrier depends on the orientation.
+///
 /// Safety CBFs: half-spaces n·x ≥ d (B = n·x − d), keep-out spheres
 /// (B = ‖x − c‖² − r²) and capsules (B = dist(x, segment)² − r²), at most
 /// kMaxBarriers of them in all, which may move (Update*: a person's hand); and the
@@ -83,6 +97,11 @@ struct MotionConfig {
   /// into, the tool then rests δ_s/γ (0.4 mm) outside the barrier rather than on it,
   /// where a lag of micrometres would take it inside.
   double barrier_robustness = 0.002;
+  double orientation_alpha = 10.0;  ///< α_R of the orientation CLF, 1/s
+  double max_angular_speed = 1.0;   ///< |ω_ref|_∞, rad/s
+  /// k_R, 1/s: the pull towards a held orientation (ω̂ = k_R e_R), as a full-pose
+  /// motion's own field pulls towards its curve; 2 k_R >= α_R makes the CLF hold unrelaxed.
+  double orientation_gain = 5.0;
   std::vector<HalfSpace> half_spaces;
   std::vector<Sphere> spheres;
   std::vector<Capsule> capsules;
@@ -107,6 +126,11 @@ struct ReachTask {
   /// rising while something pushes the tool at up to δ (a 20 N push against the
   /// impedance's 150 N·s/m moves it at 0.13 m/s).
   double disturbance = 0.15;
+  /// Also reach `orientation` within `angle_tolerance` by the same t* (full pose).
+  bool orient = false;
+  Quat orientation = Quat::Identity();  ///< unit, w first
+  double angle_tolerance = 0.1;         ///< θ_ε, rad
+  double angle_margin = 0.1;            ///< added to γ_R(0), rad
 };
 
 enum class StepStatus : std::uint8_t { kOk, kRelaxed, kFallback };
@@ -123,7 +147,11 @@ struct MotionOutput {
   int active = 0;                     ///< constraints at their bound
   std::uint32_t active_barriers = 0;  ///< bit i: safety barrier i at its bound
   bool blending = false;              ///< inside a switch's Δt
-  bool reached = false;               ///< reach task: within ε of the target (satisfied)
+  bool reached = false;  ///< reach task: within ε of the target (and θ_ε of its orientation)
+  Vec3 omega_ref = Vec3::Zero();               ///< commanded angular velocity, rad/s (base)
+  Quat target_orientation = Quat::Identity();  ///< q* this tick
+  double orientation_error = 0.0;              ///< ‖e_R‖, rad
+  double orientation_barrier = 0.0;  ///< B_R of a reach with an orientation (0 otherwise), rad²
   qp::SolveStatus qp_status = qp::SolveStatus::kSolved;
 };
 
@@ -138,8 +166,9 @@ class MotionPlanner {
 
   /// Follow a nominal motion from time t (the motion must outlive its use).
   void SetNominal(const ds::NominalMotion* motion, double t);
-  /// Run a reach task from time t, starting at x.
+  /// Run a reach task from time t, starting at x (with orientation q).
   void SetReach(const ReachTask& task, const Vec3& x, double t);
+  void SetReach(const ReachTask& task, const Vec3& x, const Quat& q, double t);
   /// Hold still (zero nominal velocity, safety kept).
   void SetHold(double t);
   /// The running reach's target moved (a person's hand): where it is and how fast it
@@ -148,7 +177,10 @@ class MotionPlanner {
   /// Its deadline and tube stay those set at the start. Real-time safe.
   void UpdateReachTarget(const Vec3& target, const Vec3& velocity) noexcept;
 
-  /// One 1 kHz step at state x and time t. Real-time safe.
+  /// One 1 kHz step at pose (x, q) and time t. Real-time safe.
+  StepStatus Step(const Vec3& x, const Quat& q, double t, MotionOutput& out) noexcept;
+  /// Position only: the tool taken to be at the orientation it holds (ω_ref = 0 unless a
+  /// full-pose behaviour runs).
   StepStatus Step(const Vec3& x, double t, MotionOutput& out) noexcept;
 
   /// The reach task's γ(t) and its derivative (t from the task's start).
@@ -180,7 +212,11 @@ class MotionPlanner {
   // Velocity bounds: the speed limit and the workspace's faces (offset by -base).
   template <class Qp>
   void SetBounds(Qp& q, const Vec3& x, const Vec3& base) const noexcept;
-  StepStatus Command(const Vec3& x, double t, Vec3& cmd, MotionOutput& out) noexcept;
+  StepStatus Command(const Vec3& x, const Quat& q, double t, Vec3& cmd, MotionOutput& out) noexcept;
+  // ω_ref before the blend; sets the output's orientation fields.
+  StepStatus AngularCommand(const Quat& q, double t, Vec3& w, MotionOutput& out) noexcept;
+  double Shape(double t) const noexcept;     // γ / k: 1 at the start, 0 at t*
+  double ShapeDot(double t) const noexcept;  // its derivative, 1/s
 
   MotionConfig config_;
   Mode mode_ = Mode::kHold;
@@ -201,6 +237,18 @@ class MotionPlanner {
   qp::DenseQp<4, 1 + kMaxBarriers> clf_qp_;
   qp::DenseQp<3, 1 + kMaxBarriers> stl_qp_;
   qp::DenseQp<3, 1 + kMaxBarriers> projection_qp_;  // row 0: the STL row in a reach
+  // Orientation.
+  Vec3 nominal_w_ = Vec3::Zero();  // ω̂ of this tick's full-pose motion
+  Quat held_orientation_ = Quat::Identity();
+  bool capture_orientation_ = true;  // hold the orientation of the next step's q
+  bool position_reached_ = false;
+  double reach_k_angle_ = 0.0;
+  Vec3 switch_w_ = Vec3::Zero(), last_w_ = Vec3::Zero();
+  qp::DenseQp<4, 1> angular_clf_qp_;
+  qp::DenseQp<3, 1> angular_stl_qp_, angular_projection_qp_;
+  Vec3 angular_row_ = Vec3::Zero();
+  double angular_lo_ = 0.0;
+  bool angular_in_projection_ = false;
   Vec3 stl_row_ = Vec3::Zero();
   double stl_lo_ = 0.0;
   bool stl_in_projection_ = false;
