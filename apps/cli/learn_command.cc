@@ -40,6 +40,9 @@ struct LearnOptions {
   bool no_plot = false;
   std::vector<int> demo;  // indices to keep from each file (empty: all)
   std::string stroke = "auto";
+  std::string pose = "position";
+  double orientation_gain = 5.0;
+  double max_orientation_rmse = 0.05;
   bool strict = false;
   double max_rmse_mm = 10.0;
   double max_period_percent = 2.0;
@@ -137,6 +140,9 @@ int RunLearn(const LearnOptions& o, Streams& s) {
   options.max_rmse = o.max_rmse_mm * 1e-3;
   options.max_period_error = o.max_period_percent * 1e-2;
   options.stroke = o.stroke;
+  options.pose = o.pose;
+  options.orientation_gain = o.orientation_gain;
+  options.max_orientation_rmse = o.max_orientation_rmse;
   if (const auto wrong = learn::CheckLearnOptions(options); !wrong.empty()) {
     for (const std::string& w : wrong) s.err << "rtlplan learn: error: " << w << "\n";
     return 2;
@@ -356,6 +362,22 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
                    "(close it as it is); auto is there-and-back")
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "there-and-back", "once", "loop"}));
+  learn
+      ->add_option("--pose", o->pose,
+                   "position, or full: learn the demos' orientation too (method fourier, or "
+                   "--stroke once; the demos need quaternions)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"position", "full"}));
+  learn
+      ->add_option("--orientation-gain", o->orientation_gain,
+                   "full pose: pull towards the learned orientation, 1/s")
+      ->capture_default_str()
+      ->check(FiniteIn(1e-3, 1e3));
+  learn
+      ->add_option("--max-orientation-rmse", o->max_orientation_rmse,
+                   "full pose: a good fit's largest orientation RMSE, rad")
+      ->capture_default_str()
+      ->check(FiniteIn(1e-6, 3.0));
   learn->add_flag("--strict", o->strict,
                   "a bad fit (see --max-rmse, --max-period-error, diverging pushed starts) "
                   "writes nothing and exits 4");

@@ -48,7 +48,7 @@ TEST(Mlp, SpecialisedNetworkAgreesWithDoubleEvaluation) {
 
 TEST(Mlp, OtherShapesUseTheGeneralPath) {
   for (const auto& sizes :
-       std::vector<std::vector<int>>{{3, 32, 32, 3}, {7, 64, 64, 64, 6}, {2, 128, 2}}) {
+       std::vector<std::vector<int>>{{3, 32, 32, 3}, {7, 64, 64, 6}, {2, 128, 2}}) {
     const Mlp mlp = test::RandomMlp(sizes, 7);
     EXPECT_FALSE(mlp.specialised());
     EXPECT_EQ(mlp.sizes(), sizes);

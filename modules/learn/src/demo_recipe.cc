@@ -31,7 +31,8 @@ class RecipeLoader {
     if (!loaded) return Fail();
     const YAML::Node& root = *loaded;
     if (!root.IsMap()) {
-      const char* what = "a demo recipe file is a mapping: motions: {NAME: {duration, strokes | wrap}}";
+      const char* what =
+          "a demo recipe file is a mapping: motions: {NAME: {duration, strokes | wrap}}";
       if (root.IsDefined() && !root.IsNull()) {
         y_.Error(root.Mark(), what);
       } else {
@@ -62,7 +63,8 @@ class RecipeLoader {
         continue;
       }
       if (name == "all") {
-        y_.Error(kv.first.Mark(), "'all' is not a motion's name: it stands for every motion of the file");
+        y_.Error(kv.first.Mark(),
+                 "'all' is not a motion's name: it stands for every motion of the file");
         continue;
       }
       if (auto m = ReadMotion(name, kv.second)) patterns_.push_back(std::move(*m));
@@ -86,10 +88,12 @@ class RecipeLoader {
 
   std::optional<MotionPattern> ReadMotion(const std::string& name, const YAML::Node& n) {
     if (!n.IsMap()) {
-      y_.Error(n.Mark(), "motion '" + name + "' is a mapping: {duration: S, strokes: {...}} or {duration: S, wrap: {...}}");
+      y_.Error(n.Mark(),
+               "motion '" + name +
+                   "' is a mapping: {duration: S, strokes: {...}} or {duration: S, wrap: {...}}");
       return std::nullopt;
     }
-    y_.CheckKeys(n, {"duration", "strokes", "wrap"}, "motion '" + name + "'");
+    y_.CheckKeys(n, {"duration", "strokes", "wrap", "turn"}, "motion '" + name + "'");
     MotionPattern m;
     m.name = name;
     bool ok = true;
@@ -109,7 +113,8 @@ class RecipeLoader {
     }
     // Exactly one shape.
     if (n["strokes"] && n["wrap"]) {
-      y_.Error(n["wrap"].Mark(), "motion '" + name + "' has two shapes ('strokes' and 'wrap'); give one");
+      y_.Error(n["wrap"].Mark(),
+               "motion '" + name + "' has two shapes ('strokes' and 'wrap'); give one");
       return std::nullopt;
     }
     if (n["strokes"]) {
@@ -124,8 +129,58 @@ class RecipeLoader {
       y_.Error(n.Mark(), "motion '" + name + "' needs a shape: 'strokes' or 'wrap'");
       return std::nullopt;
     }
+    if (n["turn"]) {
+      m.turn = ReadTurn(n["turn"]);
+      if (!m.turn) ok = false;
+    }
     if (!ok) return std::nullopt;
     return m;
+  }
+
+  std::optional<TurnShape> ReadTurn(const YAML::Node& g) {
+    if (!g.IsMap()) {
+      y_.Error(g.Mark(), "'turn' is {base, amplitude, phase, count}");
+      return std::nullopt;
+    }
+    y_.CheckKeys(g, {"base", "amplitude", "phase", "count"}, "'turn'");
+    TurnShape t;
+    bool ok = true;
+    if (g["base"]) {
+      if (const auto q = y_.Numbers(g["base"], "base", 4, -1.0, 1.0)) {
+        const Quat b((*q)[0], (*q)[1], (*q)[2], (*q)[3]);
+        if (std::abs(b.norm() - 1.0) > 1e-3) {
+          y_.Error(g["base"].Mark(), "'base' is a unit quaternion [w, x, y, z]");
+          ok = false;
+        } else {
+          t.base = b.normalized();
+        }
+      } else {
+        ok = false;
+      }
+    }
+    if (!Need(g, "turn", "amplitude")) return std::nullopt;
+    if (const auto a = y_.Numbers(g["amplitude"], "amplitude", 3, 0.0, kMaxTurn)) {
+      t.amplitude = Vec3((*a)[0], (*a)[1], (*a)[2]);
+    } else {
+      ok = false;
+    }
+    if (g["phase"]) {
+      if (const auto p =
+              y_.Numbers(g["phase"], "phase", 3, -2 * std::numbers::pi, 2 * std::numbers::pi)) {
+        t.phase = Vec3((*p)[0], (*p)[1], (*p)[2]);
+      } else {
+        ok = false;
+      }
+    }
+    if (g["count"]) {
+      if (const auto c = Count(g["count"])) {
+        t.count = *c;
+      } else {
+        ok = false;
+      }
+    }
+    if (!ok) return std::nullopt;
+    return t;
   }
 
   // A required key of shape mapping `g` named `shape`; an error when it is missing.
@@ -183,10 +238,22 @@ class RecipeLoader {
         ok = false;
       }
     };
-    if (Need(g, "strokes", "center")) take(Point(g["center"], "center", kCoord), s.center); else ok = false;
-    if (Need(g, "strokes", "stroke")) take(Amplitude(g["stroke"], "stroke"), s.stroke); else ok = false;
-    if (Need(g, "strokes", "count")) take(Count(g["count"]), s.count); else ok = false;
-    if (Need(g, "strokes", "travel")) take(Amplitude(g["travel"], "travel"), s.travel); else ok = false;
+    if (Need(g, "strokes", "center"))
+      take(Point(g["center"], "center", kCoord), s.center);
+    else
+      ok = false;
+    if (Need(g, "strokes", "stroke"))
+      take(Amplitude(g["stroke"], "stroke"), s.stroke);
+    else
+      ok = false;
+    if (Need(g, "strokes", "count"))
+      take(Count(g["count"]), s.count);
+    else
+      ok = false;
+    if (Need(g, "strokes", "travel"))
+      take(Amplitude(g["travel"], "travel"), s.travel);
+    else
+      ok = false;
     if (g["lift"]) take(y_.Number(g["lift"], "lift", 0.0, kAmplitude), s.lift);
     if (g["curvature"]) {
       if (const auto c = y_.Numbers(g["curvature"], "curvature", 2, -kCurvature, kCurvature)) {
@@ -209,7 +276,8 @@ class RecipeLoader {
       y_.Error(g.Mark(), "'wrap' is {center, travel, side, up, radius, sweep, count, lift}");
       return std::nullopt;
     }
-    y_.CheckKeys(g, {"center", "travel", "side", "up", "radius", "sweep", "count", "lift"}, "'wrap'");
+    y_.CheckKeys(g, {"center", "travel", "side", "up", "radius", "sweep", "count", "lift"},
+                 "'wrap'");
     WrapShape w;
     bool ok = true;
     auto take = [&ok](auto v, auto& into) {
@@ -219,9 +287,18 @@ class RecipeLoader {
         ok = false;
       }
     };
-    if (Need(g, "wrap", "center")) take(Point(g["center"], "center", kCoord), w.center); else ok = false;
-    if (Need(g, "wrap", "travel")) take(Amplitude(g["travel"], "travel"), w.travel); else ok = false;
-    if (Need(g, "wrap", "side")) take(Direction(g["side"], "side"), w.side); else ok = false;
+    if (Need(g, "wrap", "center"))
+      take(Point(g["center"], "center", kCoord), w.center);
+    else
+      ok = false;
+    if (Need(g, "wrap", "travel"))
+      take(Amplitude(g["travel"], "travel"), w.travel);
+    else
+      ok = false;
+    if (Need(g, "wrap", "side"))
+      take(Direction(g["side"], "side"), w.side);
+    else
+      ok = false;
     if (g["up"]) take(Direction(g["up"], "up"), w.up);
     if (Need(g, "wrap", "radius")) {
       if (const auto r = y_.Number(g["radius"], "radius", 0.0, kAmplitude)) {
@@ -237,8 +314,14 @@ class RecipeLoader {
     } else {
       ok = false;
     }
-    if (Need(g, "wrap", "sweep")) take(y_.Number(g["sweep"], "sweep", 0.0, std::numbers::pi), w.sweep); else ok = false;
-    if (Need(g, "wrap", "count")) take(Count(g["count"]), w.count); else ok = false;
+    if (Need(g, "wrap", "sweep"))
+      take(y_.Number(g["sweep"], "sweep", 0.0, std::numbers::pi), w.sweep);
+    else
+      ok = false;
+    if (Need(g, "wrap", "count"))
+      take(Count(g["count"]), w.count);
+    else
+      ok = false;
     if (g["lift"]) take(y_.Number(g["lift"], "lift", 0.0, kAmplitude), w.lift);
     if (!ok) return std::nullopt;
     // side and up span the cross-section: perpendicular to each other and to the axis.

@@ -83,22 +83,32 @@ ds::FourierCurve LearnFourier(const std::vector<ds::Demonstration>& demos,
   RTLPLAN_THROW_UNLESS(!demos.empty(), demos.size());
   std::vector<double> phases;
   std::vector<Vec3> points;
+  std::vector<Quat> quats;
   for (const ds::Demonstration& d : demos) {
     const std::size_t n = d.position.size();
     RTLPLAN_THROW_UNLESS(n >= 3, n);
+    RTLPLAN_THROW_UNLESS(!options.full_pose || d.orientation.size() == n, d.orientation.size(), n);
     const double shift =
         options.align_phases && &d != &demos.front() ? PhaseShift(demos.front(), d) : 0.0;
     // One closed period: the last sample coincides with the first, so it is dropped.
     for (std::size_t i = 0; i + 1 < n; ++i) {
       phases.push_back(2 * kPi * (static_cast<double>(i) / static_cast<double>(n - 1) - shift));
       points.push_back(d.position[i]);
+      if (options.full_pose) {
+        const Eigen::Vector4d& q = d.orientation[i];
+        quats.emplace_back(q[0], q[1], q[2], q[3]);
+      }
     }
   }
   ds::FourierCurve::Options o;
   o.harmonics = options.harmonics;
   o.gain = options.gain;
   o.look_ahead = options.look_ahead;
-  return ds::FourierCurve::FitPhased(phases, points, MeanDuration(demos), o);
+  const ds::FourierCurve fit = ds::FourierCurve::FitPhased(phases, points, MeanDuration(demos), o);
+  if (!options.full_pose) return fit;
+  return ds::FourierCurve(
+      fit.cosine_coefficients(), fit.sine_coefficients(), fit.period(), o,
+      ds::FourierCurve::FitOrientation(phases, quats, options.harmonics, options.orientation_gain));
 }
 
 double DistanceToDemos(const Vec3& x, const std::vector<ds::Demonstration>& demos) noexcept {
@@ -122,11 +132,46 @@ void OnePeriod(const ds::NominalMotion& motion, const std::vector<ds::Demonstrat
   RTLPLAN_THROW_UNLESS(options.periods >= 1 && options.steps_per_sample >= 1, options.periods,
                        options.steps_per_sample);
   auto field = [&](const Vec3& x) { return motion.Velocity(x); };
+  const bool pose =
+      motion.full_pose() && std::all_of(demos.begin(), demos.end(), [](const ds::Demonstration& d) {
+        return d.orientation.size() == d.position.size();
+      });
   for (const ds::Demonstration& d : demos) {
     const int n = static_cast<int>(d.position.size());
     const int k = options.steps_per_sample;
     const double h = period / ((n - 1) * k);
-    const std::vector<Vec3> path = ds::Rollout(field, d.position[0], h, (n - 1) * k);
+    std::vector<Vec3> path;
+    if (pose) {
+      // The pose together: RK4 on p with the twist's v, and q ← Exp(h ω) q with the
+      // twists' RK4 mean (a Lie-group RK4 of the kind that keeps q unit).
+      std::vector<Quat> turned;
+      Vec3 x = d.position[0];
+      const Eigen::Vector4d& q0 = d.orientation[0];
+      Quat q(q0[0], q0[1], q0[2], q0[3]);
+      path.push_back(x);
+      turned.push_back(q);
+      for (int s = 0; s < (n - 1) * k; ++s) {
+        Vec3 v1, w1, v2, w2, v3, w3, v4, w4;
+        motion.Twist(x, q, v1, w1);
+        motion.Twist(x + 0.5 * h * v1, ExpMap(0.5 * h * w1) * q, v2, w2);
+        motion.Twist(x + 0.5 * h * v2, ExpMap(0.5 * h * w2) * q, v3, w3);
+        motion.Twist(x + h * v3, ExpMap(h * w3) * q, v4, w4);
+        x += h / 6.0 * (v1 + 2.0 * v2 + 2.0 * v3 + v4);
+        q = (ExpMap(h / 6.0 * (w1 + 2.0 * w2 + 2.0 * w3 + w4)) * q).normalized();
+        path.push_back(x);
+        turned.push_back(q);
+      }
+      double sum = 0;
+      for (int i = 0; i < n; ++i) {
+        const Eigen::Vector4d& o = d.orientation[static_cast<std::size_t>(i)];
+        sum +=
+            OrientationError(Quat(o[0], o[1], o[2], o[3]), turned[static_cast<std::size_t>(i * k)])
+                .squaredNorm();
+      }
+      r.orientation_rmse.push_back(std::sqrt(sum / n));
+    } else {
+      path = ds::Rollout(field, d.position[0], h, (n - 1) * k);
+    }
     double sum = 0;
     std::vector<Vec3> samples;
     for (int i = 0; i < n; ++i) {
@@ -257,6 +302,13 @@ std::string FormatReport(const MotionReport& r) {
   out << (r.open ? "one-stroke RMSE against each demo:" : "one-period RMSE against each demo:");
   for (const double e : r.rmse) out << " " << e * 1e3 << " mm";
   out << "\n";
+  if (!r.orientation_rmse.empty()) {
+    out << "orientation RMSE against each demo:";
+    out.precision(4);
+    for (const double e : r.orientation_rmse) out << " " << e << " rad";
+    out.precision(2);
+    out << "\n";
+  }
   if (r.open) {
     out << "at rest at the stroke's end: within " << r.end_error * 1e3
         << " mm, from each demo's start and " << r.perturbed.size()

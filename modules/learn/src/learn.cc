@@ -70,6 +70,12 @@ std::vector<std::string> CheckLearnOptions(const LearnOptions& o) {
   if (!Within(o.max_rmse, 1e-6, 1.0)) out.push_back(Range("max_rmse", o.max_rmse, 1e-6, 1.0));
   if (!Within(o.max_period_error, 1e-6, 1.0))
     out.push_back(Range("max_period_error", o.max_period_error, 1e-6, 1.0));
+  if (o.pose != "position" && o.pose != "full")
+    out.push_back("unknown pose '" + o.pose + "' (expected position or full)");
+  if (!Within(o.orientation_gain, 1e-3, 1e3))
+    out.push_back(Range("orientation_gain", o.orientation_gain, 1e-3, 1e3));
+  if (!Within(o.max_orientation_rmse, 1e-6, 3.0))
+    out.push_back(Range("max_orientation_rmse", o.max_orientation_rmse, 1e-6, 3.0));
   return out;
 }
 
@@ -86,6 +92,14 @@ std::vector<std::string> FitProblems(const MotionReport& r, const LearnOptions& 
     if (!(r.rmse[i] <= o.max_rmse))
       out.push_back("a bad fit: the one-period RMSE against demo " + std::to_string(i) + " is " +
                     mm(r.rmse[i]) + " (at most " + mm(o.max_rmse) + " is a good fit)");
+  }
+  for (std::size_t i = 0; i < r.orientation_rmse.size(); ++i) {
+    if (!(r.orientation_rmse[i] <= o.max_orientation_rmse)) {
+      std::ostringstream s;
+      s << "a bad fit: the orientation RMSE against demo " << i << " is " << r.orientation_rmse[i]
+        << " rad (at most " << o.max_orientation_rmse << " rad is a good fit)";
+      out.push_back(s.str());
+    }
   }
   if (r.open) {
     if (!(r.end_error <= o.max_rmse))
@@ -232,6 +246,19 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
   std::vector<Diagnostic> problems;
   for (std::string& m : CheckLearnOptions(o)) problems.push_back(Problem(std::move(m)));
   if (demos.empty()) problems.push_back(Problem("no demonstrations to learn from"));
+  const bool full = o.pose == "full";
+  if (full) {
+    for (const ds::Demonstration& d : demos) {
+      if (d.orientation.size() != d.position.size())
+        problems.push_back(Problem(d.source + " has no orientations: pose full needs quaternions "
+                                              "in every demo (a 7-column .npy, or qw qx qy qz)"));
+    }
+    if (o.method == "node" && o.stroke != "once")
+      problems.push_back(Problem(
+          "the Neural-ODE trainer learns positions only: learn the full pose with method fourier "
+          "(or stroke once), or import a full-pose network trained elsewhere (rtlplan model "
+          "import)"));
+  }
   for (const ds::Demonstration& d : demos) {
     if (d.position.size() != demos.front().position.size()) {
       problems.push_back(Problem("the demonstrations differ in length (" +
@@ -283,14 +310,46 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
       out.method = "stroke";
       training["method"] = "stroke";
       training["gain"] = o.gain;
-      out.motion =
-          std::make_shared<ds::StrokeMotion>(std::move(smooth), duration, o.gain, o.look_ahead);
+      if (full) {
+        // The demos' mean orientation per sample (each in the hemisphere of the first
+        // demo's), smoothed like the path, taken at the same samples.
+        std::vector<Quat> turn(n);
+        for (std::size_t i = 0; i < n; ++i) {
+          Eigen::Vector4d sum = Eigen::Vector4d::Zero();
+          const std::size_t lo = i >= 2 && i + 2 < n ? i - 2 : i,
+                            hi = i >= 2 && i + 2 < n ? i + 2 : i;
+          const Eigen::Vector4d& ref = demos.front().orientation[i];
+          for (const auto& d : demos)
+            for (std::size_t j = lo; j <= hi; ++j) {
+              const Eigen::Vector4d& q = d.orientation[j];
+              sum += q.dot(ref) < 0 ? Eigen::Vector4d(-q) : q;
+            }
+          const Eigen::Vector4d m = sum.normalized();
+          turn[i] = Quat(m[0], m[1], m[2], m[3]);
+        }
+        if (turn.size() > ds::StrokeMotion::kMaxPoints) {
+          std::vector<Quat> fewer;
+          const std::size_t m = ds::StrokeMotion::kMaxPoints;
+          for (std::size_t i = 0; i < m; ++i)
+            fewer.push_back(turn[(i * (n - 1) + (m - 1) / 2) / (m - 1)]);
+          turn = std::move(fewer);
+        }
+        training["orientation_gain"] = o.orientation_gain;
+        out.motion = std::make_shared<ds::StrokeMotion>(
+            std::move(smooth), std::move(turn), duration, o.gain, o.orientation_gain, o.look_ahead);
+      } else {
+        out.motion =
+            std::make_shared<ds::StrokeMotion>(std::move(smooth), duration, o.gain, o.look_ahead);
+      }
     } else if (o.method == "fourier") {
       FourierLearnOptions f;
       f.harmonics = o.harmonics;
       f.gain = o.gain;
       f.look_ahead = o.look_ahead;
+      f.full_pose = full;
+      f.orientation_gain = o.orientation_gain;
       out.motion = std::make_shared<ds::FourierCurve>(LearnFourier(demos, f));
+      if (full) training["orientation_gain"] = o.orientation_gain;
       training["harmonics"] = o.harmonics;
       training["gain"] = o.gain;
     } else {
@@ -333,6 +392,8 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
   nlohmann::json rmse = nlohmann::json::array();
   for (const double e : out.report.rmse) rmse.push_back(e);
   training["rmse_m"] = rmse;
+  if (!out.report.orientation_rmse.empty())
+    training["orientation_rmse_rad"] = out.report.orientation_rmse;
   training["pushed_path_distance_mean_m"] = out.report.path_distance_mean;
   training["pushed_path_distance_max_m"] = out.report.path_distance_max;
   training["period_s"] = out.report.period;
@@ -359,14 +420,20 @@ Result<LearnedModel> ImportNode(const std::string& weights, const ds::Demonstrat
   Result<ds::Mlp> mlp = ds::Mlp::FromArrays(arrays.value(), weights);
   if (!mlp.ok()) return Result<LearnedModel>::Failure(mlp.diagnostics());
   const int in = mlp.value().input_size(), out_size = mlp.value().output_size();
-  if (in != 3 || out_size != 3) {
-    Diagnostic d = Problem(
-        "the network maps " + std::to_string(in) + " inputs to " + std::to_string(out_size) +
-        (in == 7 && out_size == 6 ? " (a full-pose model: position and quaternion to linear and "
-                                    "angular velocity); rtlplan's motions take a position model"
-                                  : "") +
-        ", expected 3 → 3 (position to dx/ds)");
+  const bool pose = in == 7 && out_size == 6;
+  if (!pose && (in != 3 || out_size != 3)) {
+    Diagnostic d = Problem("the network maps " + std::to_string(in) + " inputs to " +
+                           std::to_string(out_size) +
+                           ", expected 3 → 3 (position to dx/ds) or 7 → 6 (position and "
+                           "quaternion to linear and angular velocity)");
     d.source = weights;
+    return Result<LearnedModel>::Failure({d});
+  }
+  if (pose && demo.orientation.size() != demo.position.size()) {
+    Diagnostic d = Problem(
+        "a full-pose network (7 → 6) needs a demonstration with quaternions: its reference "
+        "is rolled out from the demo's first pose");
+    d.source = demo.source;
     return Result<LearnedModel>::Failure({d});
   }
   if (demo.position.size() < 2 || !(demo.duration > 0))
@@ -376,9 +443,16 @@ Result<LearnedModel> ImportNode(const std::string& weights, const ds::Demonstrat
   m.method = "node";
   const auto start = std::chrono::steady_clock::now();
   try {
-    m.motion = std::make_shared<ds::LearnedMotion>(
-        std::move(mlp).value(), demo.duration, demo.position[0],
-        ds::LearnedMotionOptions{.periodic = true, .look_ahead = o.look_ahead});
+    const ds::LearnedMotionOptions lo{.periodic = true, .look_ahead = o.look_ahead};
+    if (pose) {
+      const Eigen::Vector4d& q0 = demo.orientation[0];
+      m.motion = std::make_shared<ds::LearnedMotion>(std::move(mlp).value(), demo.duration,
+                                                     demo.position[0],
+                                                     Quat(q0[0], q0[1], q0[2], q0[3]), lo);
+    } else {
+      m.motion = std::make_shared<ds::LearnedMotion>(std::move(mlp).value(), demo.duration,
+                                                     demo.position[0], lo);
+    }
   } catch (const std::invalid_argument& e) {
     return Result<LearnedModel>::Failure({Problem(e.what())});
   }

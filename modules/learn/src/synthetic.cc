@@ -87,6 +87,16 @@ void CheckPattern(const MotionPattern& m) {
                              Perpendicular(w.up, w.travel),
                          m.name, w.side.dot(w.up), w.side.dot(w.travel), w.up.dot(w.travel));
   }
+  if (m.turn) {
+    const TurnShape& t = *m.turn;
+    RTLPLAN_THROW_UNLESS(t.base.coeffs().allFinite() && std::abs(t.base.norm() - 1.0) < 1e-6,
+                         m.name, t.base.norm());
+    RTLPLAN_THROW_UNLESS(Finite(t.amplitude) && Finite(t.phase), m.name);
+    RTLPLAN_THROW_UNLESS((t.amplitude.array() >= 0).all() && t.amplitude.maxCoeff() <= kMaxTurn,
+                         m.name, t.amplitude.transpose());
+    RTLPLAN_THROW_UNLESS(t.phase.cwiseAbs().maxCoeff() <= 2 * kPi, m.name, t.phase.transpose());
+    RTLPLAN_THROW_UNLESS(t.count >= 1 && t.count <= kMaxPatternCount, m.name, t.count);
+  }
 }
 
 }  // namespace
@@ -94,6 +104,14 @@ void CheckPattern(const MotionPattern& m) {
 Vec3 PatternPoint(const MotionPattern& pattern, double phi) noexcept {
   if (const auto* g = std::get_if<StrokesShape>(&pattern.shape)) return StrokesPoint(*g, phi);
   return WrapPoint(std::get<WrapShape>(pattern.shape), phi);
+}
+
+Quat PatternOrientation(const MotionPattern& pattern, double phi) noexcept {
+  if (!pattern.turn) return Quat(0.0, 1.0, 0.0, 0.0);
+  const TurnShape& t = *pattern.turn;
+  Vec3 r;
+  for (int a = 0; a < 3; ++a) r[a] = t.amplitude[a] * std::sin(t.count * phi + t.phase[a]);
+  return t.base * ExpMap(r);
 }
 
 Vec3 NominalPath(const MotionPattern& pattern, double s) noexcept {
@@ -160,7 +178,19 @@ std::vector<ds::Demonstration> GenerateDemonstrations(const MotionPattern& patte
         p[a] += tremor;
       }
       demo.position.push_back(p);
-      demo.orientation.emplace_back(0.0, 1.0, 0.0, 0.0);  // tool pointing down (w, x, y, z)
+      if (pattern.turn) {
+        // The turn at the same (warped) phase, with 3 mrad of tremor per axis, each sample
+        // in the hemisphere of the previous.
+        const Vec3 shake(0.003 * rng.Normal(), 0.003 * rng.Normal(), 0.003 * rng.Normal());
+        Quat q = PatternOrientation(pattern, phi) * ExpMap(shake);
+        if (!demo.orientation.empty()) {
+          const Eigen::Vector4d& b = demo.orientation.back();
+          if (q.w() * b[0] + q.x() * b[1] + q.y() * b[2] + q.z() * b[3] < 0) q.coeffs() *= -1.0;
+        }
+        demo.orientation.emplace_back(q.w(), q.x(), q.y(), q.z());
+      } else {
+        demo.orientation.emplace_back(0.0, 1.0, 0.0, 0.0);  // tool pointing down (w, x, y, z)
+      }
     }
     demos.push_back(std::move(demo));
   }

@@ -307,7 +307,7 @@ TEST(Learn, ImportedWeightsGetTheirPeriodAndReferenceFromTheirDemo) {
   EXPECT_LT(m.report.rmse[0], 0.005);
   EXPECT_NEAR(m.report.rmse[0], judged.value().report.rmse[0], 2e-4);
   EXPECT_FALSE(m.bad_fit);
-  // A full-pose network (7 -> 6) is refused by name; a file that is no weights too.
+  // A full-pose network (7 -> 6) with weights that barely move it; a file that is no weights.
   std::vector<ds::NpyArray> full;
   for (const auto& [rows, cols] : {std::pair{64, 7}, {64, 64}, {64, 64}, {6, 64}}) {
     full.push_back(
@@ -315,9 +315,17 @@ TEST(Learn, ImportedWeightsGetTheirPeriodAndReferenceFromTheirDemo) {
     full.push_back({{rows}, std::vector<double>(static_cast<std::size_t>(rows), 0.0)});
   }
   ASSERT_TRUE(ds::WriteNpyFile((dir / "full.eqx").string(), full));
-  const auto refused = ImportNode((dir / "full.eqx").string(), demo.value()[0]);
+  // A full-pose network (7 → 6) takes a demo with quaternions; this one stands still
+  // (zero weights), which is a bad fit, said so.
+  const auto still = ImportNode((dir / "full.eqx").string(), demo.value()[0]);
+  ASSERT_TRUE(still.ok()) << still.diagnostics()[0].message;
+  EXPECT_TRUE(still.value().motion->full_pose());
+  EXPECT_TRUE(still.value().bad_fit);
+  ds::Demonstration positions = demo.value()[0];
+  positions.orientation.clear();
+  const auto refused = ImportNode((dir / "full.eqx").string(), positions);
   ASSERT_FALSE(refused.ok());
-  EXPECT_NE(refused.diagnostics()[0].message.find("full-pose"), std::string::npos);
+  EXPECT_NE(refused.diagnostics()[0].message.find("quaternions"), std::string::npos);
   EXPECT_FALSE(
       ImportNode((root / "examples/models/wipe_right.json").string(), demo.value()[0]).ok());
 }

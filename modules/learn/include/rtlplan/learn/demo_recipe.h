@@ -27,6 +27,12 @@
 ///   `travel` (within 1e-6 of a right angle's cosine), since only then does the
 ///   pad stay at `radius` from the axis (synthetic.h).
 ///
+/// and, for demos of a full-pose motion, optionally how the tool turns (synthetic.h's
+/// TurnShape): `turn: {base: [w, x, y, z], amplitude: [ax, ay, az], phase: [...],
+/// count: n}` — `amplitude` required, each in [0, 1.5] rad; `base` a unit quaternion
+/// (default tool down, [0, 1, 0, 0]); `phase` within ±2π (default 0); `count` 1..20
+/// (default 1).
+///
 /// Bounds: at most 64 motions; names of 1 to 64 characters of [A-Za-z0-9_-], each
 /// once, and not `all` (the word for every motion of a file); coordinates (center,
 /// side, up) within ±10 m; stroke and travel vectors of length ≤ 2 m; lift in

@@ -29,6 +29,9 @@ struct FourierLearnOptions {
   /// Lay every demo onto the first in phase before fitting (demos that start at different
   /// points of the loop); off, each demo's phase starts at 0.
   bool align_phases = true;
+  /// Fit the demos' orientation too (every demo must hold quaternions), with pull k_R.
+  bool full_pose = false;
+  double orientation_gain = 5.0;
 };
 
 /// One curve through all demos (each one period, phases uniform in its own time and,
@@ -55,6 +58,9 @@ struct MotionReport {
   bool open = false;       ///< a stroke run once (EvaluateStroke)
   double end_error = 0;    ///< m, a stroke: worst distance to its end after `periods` strokes' time
   double demo_period = 0;  ///< s, the demos' mean duration
+  /// rad, per demo: a full-pose motion's one-period (one-stroke) orientation RMSE, the
+  /// pose rolled out from the demo's first pose (empty for a position-only motion).
+  std::vector<double> orientation_rmse;
   // For the plot:
   std::vector<std::vector<Vec3>> one_period;  ///< rollout from each demo's start
   std::vector<std::vector<Vec3>> perturbed;   ///< last period of each pushed start

@@ -51,6 +51,15 @@ struct LearnOptions {
   /// (its end jumps back to its start), with a warning. Closed demos are learned as they are.
   std::string stroke = "auto";
   double lift = 0.03;  ///< m, in [0.005, 0.5]
+  /// "position", or "full": learn the demos' orientation too (they must all hold
+  /// quaternions): a Fourier loop's orientation series, or a stroke's orientation per
+  /// point, pulled with `orientation_gain` (k_R, 1/s, in [1e-3, 1e3]). The Neural-ODE
+  /// trainer is position only: a full-pose network trained elsewhere comes in through
+  /// ImportNode.
+  std::string pose = "position";
+  double orientation_gain = 5.0;
+  /// A good full-pose fit: the one-period orientation RMSE at most this, rad, in [1e-6, 3].
+  double max_orientation_rmse = 0.05;
 };
 
 /// Whether a demo is an open stroke: its end lies more than 2 cm and more than a fifth
@@ -83,8 +92,9 @@ struct LearnedModel {
 /// authors' `.eqx` file, or rtlplan's `.npy`); `demo` is the demonstration it was
 /// trained on: T is its duration and the reference is the RK4 rollout of the field from
 /// its first point. Judged against `demo` as a learned motion is (`options`: the
-/// look-ahead and the limits of a good fit). A full-pose network (7 → 6) is refused by
-/// name.
+/// look-ahead and the limits of a good fit). A full-pose network (7 → 6: [p, q] to
+/// [v, ω], the authors' cooking models) needs a demo with quaternions: its reference is
+/// the rollout of the pose from the demo's first pose.
 Result<LearnedModel> ImportNode(const std::string& weights, const ds::Demonstration& demo,
                                 const LearnOptions& options = {});
 

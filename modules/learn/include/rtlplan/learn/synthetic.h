@@ -50,6 +50,7 @@
 /// motions, each seeded by its place in the list): the CSVs shipped in
 /// examples/demos came from that one, so regenerating them gives other noise.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -83,11 +84,25 @@ struct WrapShape {
   double lift = 0.0;           ///< radial lift of the return, m (>= 0)
 };
 
+/// How the tool turns along a pattern (demos of a full-pose motion: a stir's tilt, a
+/// scoop's turn of the spoon), in the frame of `base`:
+///     q(φ) = base ⊗ Exp(r(φ)),   r_a(φ) = amplitude_a · sin(count·φ + phase_a)
+/// for each axis a of the tool's frame. Without a turn the tool points down,
+/// q = (0, 1, 0, 0). The demos' quaternions get 3 mrad of tremor per axis.
+struct TurnShape {
+  Quat base = Quat(0.0, 1.0, 0.0, 0.0);  ///< unit, w first
+  Vec3 amplitude = Vec3::Zero();         ///< rad, each in [0, kMaxTurn]
+  Vec3 phase = Vec3::Zero();             ///< rad, each within ±2π
+  int count = 1;                         ///< turns per period, 1..kMaxPatternCount
+};
+inline constexpr double kMaxTurn = 1.5;  ///< rad: the largest turn amplitude per axis
+
 /// One motion to demonstrate: a name (the demos' file names), its period and its path.
 struct MotionPattern {
   std::string name;                             ///< [A-Za-z0-9_-], 1 to 64 characters
   double duration = 10.0;                       ///< T, s, in (0, kMaxPatternDuration]
   std::variant<StrokesShape, WrapShape> shape;  ///< the path
+  std::optional<TurnShape> turn;                ///< how the tool turns (none: held down)
 };
 
 inline constexpr int kMaxPatternCount = 20;           ///< strokes or swings per period
@@ -96,6 +111,8 @@ inline constexpr double kMaxPatternDuration = 600.0;  ///< s
 /// The noise-free path at phase φ (any real; 2π-periodic). Allocates: no.
 Vec3 PatternPoint(const MotionPattern& pattern, double phi) noexcept;
 
+/// The noise-free orientation at phase φ (tool down without a turn). Allocates: no.
+Quat PatternOrientation(const MotionPattern& pattern, double phi) noexcept;
 /// The noise-free path at normalised time s ∈ [0, 1]: PatternPoint(2π s).
 Vec3 NominalPath(const MotionPattern& pattern, double s) noexcept;
 
