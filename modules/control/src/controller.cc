@@ -29,9 +29,9 @@ Joint7 PassiveDsController::Compute(const Input& in, double dt) noexcept {
   const Vec3 v = twist.head<3>(), w = twist.tail<3>();
   // Linear: damping aligned with the desired velocity.
   force_ = Damping(in.v_desired) * (in.v_desired - v);
-  // Angular: hold the desired orientation.
+  // Angular: track the desired orientation and its angular velocity.
   const Vec3 e_rot = RotationVector(in.rotation_desired * in.rotation.transpose());
-  const Vec3 torque = gains_.rot_stiffness * e_rot - gains_.rot_damping * w;
+  const Vec3 torque = gains_.rot_stiffness * e_rot + gains_.rot_damping * (in.w_desired - w);
   Vec6 wrench;
   wrench << force_, torque;
   Joint7 tau = in.jacobian.transpose() * wrench + in.bias;
@@ -64,22 +64,51 @@ double BrakingAcceleration(double e, double j, double dt) {
   return -h + std::sqrt(h * h + 2.0 * j * e);
 }
 
+// One jerk-limited sample towards `target` (norm <= v_max): advances the velocity
+// v and its acceleration a (both 3-vectors, used for translation and rotation
+// alike) within v_max, a_max and j_max. Returns whether a limit changed v.
+bool JerkLimitedStep(const Vec3& target, double v_max, double a_max, double j_max, double dt,
+                     Vec3& v, Vec3& a) noexcept {
+  // Jerk-limited approach: the acceleration from which the jerk limit can still
+  // bring it to zero exactly when the velocity error closes, √(2 j |e|), within a_max
+  // and without passing the target this sample.
+  const Vec3 e = target - v;
+  const double en = e.norm();
+  const Vec3 a_wanted =
+      en < 1e-12 ? Vec3::Zero()
+                 : Vec3(e / en * std::min({a_max, BrakingAcceleration(en, j_max, dt), en / dt}));
+  const Vec3 a_next = a + ClampNorm(a_wanted - a, j_max * dt);
+  Vec3 v_next = v + a_next * dt;
+  if (en > 0 && (target - v_next).dot(e) < 0) v_next = target;  // numerical overshoot
+  const bool limited = (v_next - target).squaredNorm() > 1e-18;
+  v_next = ClampNorm(v_next, v_max);
+  a = (v_next - v) / dt;  // what was actually used
+  v = v_next;
+  return limited;
+}
+
 }  // namespace
 
 CommandShaper::CommandShaper(const ShaperConfig& config) : config_(config) {
   RTLPLAN_THROW_UNLESS(
       config.v_max > 0 && config.a_max > 0 && config.j_max > 0 && config.timeout > 0, config.v_max,
       config.a_max, config.j_max, config.timeout);
+  RTLPLAN_THROW_UNLESS(config.w_max > 0 && config.dw_max > 0 && config.ddw_max > 0, config.w_max,
+                       config.dw_max, config.ddw_max);
 }
 
 void CommandShaper::Reset() noexcept {
   wanted_ = v_ = a_ = Vec3::Zero();
+  wanted_w_ = w_ = dw_ = Vec3::Zero();
   last_command_ = -1e300;
   watchdog_ = false;
 }
 
-void CommandShaper::Command(const Vec3& v, double t) noexcept {
+void CommandShaper::Command(const Vec3& v, double t) noexcept { Command(v, Vec3::Zero(), t); }
+
+void CommandShaper::Command(const Vec3& v, const Vec3& w, double t) noexcept {
   wanted_ = v.allFinite() ? v : Vec3::Zero();
+  wanted_w_ = w.allFinite() ? w : Vec3::Zero();
   last_command_ = t;
 }
 
@@ -87,24 +116,13 @@ Vec3 CommandShaper::Shape(double t, double dt) noexcept {
   const bool stale = t - last_command_ > config_.timeout;
   if (stale && !watchdog_) ++trips_;
   watchdog_ = stale;
-  const Vec3 target = stale ? Vec3::Zero() : ClampNorm(wanted_, config_.v_max);
-  // Jerk-limited approach: the acceleration from which the jerk limit can still
-  // bring it to zero exactly when the velocity error closes, √(2 j |e|), within a_max
-  // and without passing the target this sample.
-  const Vec3 e = target - v_;
-  const double en = e.norm();
-  const Vec3 a_wanted =
-      en < 1e-12
-          ? Vec3::Zero()
-          : Vec3(e / en *
-                 std::min({config_.a_max, BrakingAcceleration(en, config_.j_max, dt), en / dt}));
-  const Vec3 a = a_ + ClampNorm(a_wanted - a_, config_.j_max * dt);
-  Vec3 v = v_ + a * dt;
-  if (en > 0 && (target - v).dot(e) < 0) v = target;  // numerical overshoot
-  if ((v - target).squaredNorm() > 1e-18) ++limited_;
-  v = ClampNorm(v, config_.v_max);
-  a_ = (v - v_) / dt;  // what was actually used
-  v_ = v;
+  const Vec3 target_v = stale ? Vec3::Zero() : ClampNorm(wanted_, config_.v_max);
+  const Vec3 target_w = stale ? Vec3::Zero() : ClampNorm(wanted_w_, config_.w_max);
+  const bool limited_v =
+      JerkLimitedStep(target_v, config_.v_max, config_.a_max, config_.j_max, dt, v_, a_);
+  const bool limited_w =
+      JerkLimitedStep(target_w, config_.w_max, config_.dw_max, config_.ddw_max, dt, w_, dw_);
+  if (limited_v || limited_w) ++limited_;
   return v_;
 }
 

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 namespace rtlplan::control {
@@ -70,6 +72,26 @@ TEST(PassiveDsController, NullSpaceTorqueDoesNotAccelerateTheTask) {
   EXPECT_LT((plant.jacobian * plant.mass.inverse() * (a - b)).norm(), 1e-9);
 }
 
+TEST(PassiveDsController, AngularVelocityReferenceIsMetByTheRotationalDamping) {
+  LinearPlant plant;
+  PassiveDsGains gains;
+  PassiveDsController c(gains);
+  PassiveDsController::Input in;
+  in.jacobian = plant.jacobian;
+  in.mass = plant.mass;
+  in.w_desired = Vec3(0.3, -0.2, 0.5);  // R = R_d, ω = 0, at the posture, no bias
+  // No rate limit in the way: a long sample. τ = Jᵀ W, so W = (J Jᵀ)⁻¹ J τ.
+  const Joint7 tau = c.Compute(in, 1.0);
+  const Mat6 jjt = plant.jacobian * plant.jacobian.transpose();
+  const Vec6 wrench = jjt.ldlt().solve(plant.jacobian * tau);
+  EXPECT_LT(wrench.head<3>().norm(), 1e-12);
+  EXPECT_LT((wrench.tail<3>() - gains.rot_damping * in.w_desired).norm(), 1e-12);
+  // ω_d = 0: the law of before, nothing to do at rest.
+  in.w_desired.setZero();
+  c.Reset();
+  EXPECT_LT(c.Compute(in, 1.0).norm(), 1e-12);
+}
+
 TEST(PassiveDsController, TorqueRateAndMagnitudeAreLimited) {
   LinearPlant plant;
   PassiveDsController c;
@@ -109,6 +131,48 @@ TEST(CommandShaper, KeepsVelocityAccelerationAndJerkWithinLimits) {
   EXPECT_FALSE(s.stopped_by_watchdog());
 }
 
+TEST(CommandShaper, KeepsAngularVelocityAccelerationAndJerkWithinLimits) {
+  CommandShaper s;  // Franka's rotational limits: 2.5 rad/s, 25 rad/s², 12500 rad/s³
+  const double dt = 1e-3;
+  Vec3 w_prev = Vec3::Zero(), a_prev = Vec3::Zero();
+  double worst_jerk = 0, peak = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double t = k * dt;
+    s.Command(Vec3::Zero(), k < 1000 ? Vec3(5.0, 0, 0) : Vec3(0, 0, -1.0), t);  // 5 > w_max
+    EXPECT_LT(s.Shape(t, dt).norm(), 1e-12);                                    // no linear motion
+    const Vec3 w = s.angular();
+    const Vec3 a = (w - w_prev) / dt;
+    EXPECT_LE(w.norm(), 2.5 + 1e-12);
+    EXPECT_LE(a.norm(), 25.0 + 1e-9) << k;
+    worst_jerk = std::max(worst_jerk, ((a - a_prev) / dt).norm());
+    peak = std::max(peak, w.norm());
+    w_prev = w;
+    a_prev = a;
+  }
+  EXPECT_NEAR(peak, 2.5, 1e-9);                         // the step was cut to w_max
+  EXPECT_LE(worst_jerk, 12500.0 * 1.2);                 // within 20 %, as the linear one
+  EXPECT_LT((w_prev - Vec3(0, 0, -1.0)).norm(), 1e-9);  // settled on the last command
+  EXPECT_GT(s.limited(), 0u);
+  EXPECT_FALSE(s.stopped_by_watchdog());
+}
+
+TEST(CommandShaper, LinearShapingIsUnchangedByAZeroAngularCommand) {
+  CommandShaper a({.v_max = 1.0, .a_max = 5.0, .j_max = 500.0, .timeout = 0.05}), b(a.config());
+  const double dt = 1e-3;
+  for (int k = 0; k < 1500; ++k) {
+    const Vec3 v = k < 700 ? Vec3(3.0, -1.0, 0.5) : Vec3(0, 0.5, 0);
+    a.Command(v, k * dt);
+    b.Command(v, Vec3::Zero(), k * dt);
+    ASSERT_EQ(a.Shape(k * dt, dt), b.Shape(k * dt, dt)) << k;  // bit for bit
+    ASSERT_EQ(b.angular(), Vec3::Zero());
+  }
+  EXPECT_EQ(a.limited(), b.limited());
+  // Non-finite commands are zero, as for v.
+  b.Command(Vec3::Zero(), Vec3(std::nan(""), 0, 0), 1.5);
+  b.Shape(1.5, dt);
+  EXPECT_TRUE(b.angular().allFinite());
+}
+
 TEST(CommandShaper, WatchdogStopsTheArmWhenCommandsStop) {
   CommandShaper s({.v_max = 1.7, .a_max = 13.0, .j_max = 6500.0, .timeout = 0.02});
   const double dt = 1e-3;
@@ -125,6 +189,29 @@ TEST(CommandShaper, WatchdogStopsTheArmWhenCommandsStop) {
   s.Command(Vec3(0.1, 0, 0), 0.301);
   s.Shape(0.301, dt);
   EXPECT_FALSE(s.stopped_by_watchdog());
+}
+
+TEST(CommandShaper, WatchdogStopsTheRotationToo) {
+  CommandShaper s({.timeout = 0.02});
+  const double dt = 1e-3;
+  double w_prev = 0;
+  for (int k = 0; k < 400; ++k) {
+    if (k < 200) s.Command(Vec3(0.2, 0, 0), Vec3(0, 1.0, 0), k * dt);  // then silence
+    s.Shape(k * dt, dt);
+    const double w = s.angular().norm();
+    if (k == 199 || k == 215) {
+      EXPECT_NEAR(w, 1.0, 1e-9);  // still turning within the timeout
+    }
+    if (k > 221) {
+      EXPECT_LE(w, w_prev + 1e-12) << k;  // slowing down, within the angular limits
+    }
+    EXPECT_LE(std::abs(w - w_prev) / dt, 25.0 + 1e-9) << k;
+    w_prev = w;
+  }
+  EXPECT_TRUE(s.stopped_by_watchdog());
+  EXPECT_EQ(s.watchdog_trips(), 1u);
+  s.Shape(0.4, dt);
+  EXPECT_LT(s.angular().norm(), 1e-12);  // at rest
 }
 
 }  // namespace

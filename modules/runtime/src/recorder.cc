@@ -202,6 +202,7 @@ void Recorder::Record(const TickRecord& rec) noexcept {
       e.position = rec.reach_position;
       e.start = t;
       e.epsilon = rec.reach_epsilon;
+      e.angle_tolerance = rec.reach_angle_tolerance;
       e.deadline = rec.reach_deadline;
       e.min_distance = (rec.x - rec.reach_position).norm();
       r.reaches.push_back(std::move(e));
@@ -211,6 +212,7 @@ void Recorder::Record(const TickRecord& rec) noexcept {
     ReachEpisode& e = r.reaches.back();
     e.position = rec.reach_position;
     e.min_distance = std::min(e.min_distance, (rec.x_after - e.position).norm());
+    if (e.angle_tolerance > 0) e.min_angle = std::min(e.min_angle, rec.out.orientation_error);
   }
   if (last_reach_recorded_ && !r.reaches.empty() && r.reaches.back().reached_at < 0 &&
       rec.reach_reached_at >= 0 && rec.behaviour == r.reaches.back().behaviour)
@@ -251,6 +253,7 @@ void Recorder::Record(const TickRecord& rec) noexcept {
     row.barrier = rec.out.barrier;
     row.stl_barrier = rec.out.stl_barrier;
     row.lyapunov = rec.out.lyapunov;
+    row.orientation_error = rec.out.orientation_error;
     row.eta = rec.out.eta;
     row.contact_force = rec.contact_force;
     row.qp_status = static_cast<std::uint8_t>(rec.out.qp_status);

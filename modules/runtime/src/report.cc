@@ -287,7 +287,7 @@ void WriteLog(const RunResult& r, const std::string& path) {
     out << "t,q1,q2,q3,q4,q5,q6,q7,x,y,z,xd_ref,yd_ref,zd_ref,behaviour,state,state_set,sigma_u,"
            "barrier,"
            "stl_barrier,lyapunov,eta,contact_force,plan_status,qp_status,blending,x_star,y_star,"
-           "z_star\n";
+           "z_star,orientation_error\n";
     for (const LogRecord& rec : r.log) {
       out << rec.t;
       for (int i = 0; i < 7; ++i) out << "," << rec.q[i];
@@ -297,7 +297,8 @@ void WriteLog(const RunResult& r, const std::string& path) {
           << rec.sigma_u << "," << (std::isfinite(rec.barrier) ? rec.barrier : 1e9) << ","
           << rec.stl_barrier << "," << rec.lyapunov << "," << rec.eta << "," << rec.contact_force
           << "," << int{rec.plan_status} << "," << int{rec.qp_status} << "," << int{rec.blending}
-          << "," << rec.target.x() << "," << rec.target.y() << "," << rec.target.z() << "\n";
+          << "," << rec.target.x() << "," << rec.target.y() << "," << rec.target.z() << ","
+          << rec.orientation_error << "\n";
     }
   }
   if (!out) throw std::runtime_error(path + ": cannot write file");
@@ -370,7 +371,11 @@ std::string WriteReport(const RunResult& r, const std::string& dir) {
            : e.reached_at >= 0 ? Fixed(e.reached_at, 2) + " — missed"
                                : std::string("missed"))
        << " | " << (e.reached_at >= 0 ? Fixed(e.start + e.deadline - e.reached_at, 2) : "—")
-       << " | " << (e.min_distance < 1e299 ? Fixed(e.min_distance, 3) : "—") << " |\n";
+       << " | " << (e.min_distance < 1e299 ? Fixed(e.min_distance, 3) : "—")
+       << (e.angle_tolerance > 0 && e.min_angle < 1e299
+               ? ", " + Fixed(e.min_angle, 3) + " rad (θ_ε " + Fixed(e.angle_tolerance, 3) + ")"
+               : std::string())
+       << " |\n";
   }
   md << "\n## Behaviours over time\n\n![timeline](timeline.svg)\n\n";
   md << "| t (s) | behaviour |\n|---|---|\n";

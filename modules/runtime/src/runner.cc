@@ -313,7 +313,15 @@ struct LoopReach {
   const std::string* target = nullptr;
   Vec3 position = Vec3::Zero();  // where the target is now
   double start = 0, deadline = 0, epsilon = 0;
+  bool orient = false;  // also an orientation, within angle_tolerance
+  Quat orientation = Quat::Identity();
+  double angle_tolerance = 0;
   double reached_at = -1;
+  // Within ε (and θ_ε) of the target at pose (x, R).
+  bool Within(const Vec3& x, const Mat3& rotation) const noexcept {
+    return (x - position).norm() <= epsilon &&
+           (!orient || OrientationError(orientation, Quat(rotation)).norm() <= angle_tolerance);
+  }
   bool done = false;  // met or past t*: the planner has been told it is complete
   bool told = false;  // the world was told it was reached
 };
@@ -330,7 +338,7 @@ struct Session::State {
   LoopReach reach;
   task::Valuation sigma = 0;
   motion::MotionOutput out;
-  Vec3 v = Vec3::Zero();
+  Vec3 v = Vec3::Zero(), w = Vec3::Zero();  // the shaped command: m/s, rad/s
   // Live commands, queued by other threads and applied at the start of a tick.
   std::mutex queue_mutex;
   std::vector<LiveCommand> queue, draining;
@@ -418,7 +426,7 @@ struct Session::State {
           // Chosen again right after it was met, still within its ε (the world has not
           // caught up yet, e.g. the gripper is closing): the same episode goes on.
           const bool again = previous == current && running && reach.reached_at >= 0 &&
-                             (s.x - target).norm() <= beh.reach.epsilon;
+                             reach.Within(s.x, s.rotation);
           if (again) {
             rec.reach_chosen_again = true;
           } else {
@@ -427,8 +435,16 @@ struct Session::State {
             task.epsilon = beh.reach.epsilon;
             task.speed = beh.reach.speed;
             task.deadline = beh.reach.deadline;
-            mp.SetReach(task, s.x, t);
+            task.orient = beh.reach.orientation.has_value();
+            if (task.orient) {
+              task.orientation = *beh.reach.orientation;
+              task.angle_tolerance = beh.reach.angle_tolerance;
+            }
+            mp.SetReach(task, s.x, Quat(s.rotation), t);
             reach = LoopReach{};
+            reach.orient = task.orient;
+            reach.orientation = task.orientation;
+            reach.angle_tolerance = task.orient ? task.angle_tolerance : 0.0;
             reach.behaviour = current;
             reach.target = &beh.reach.target;
             reach.position = target;
@@ -436,11 +452,12 @@ struct Session::State {
             reach.epsilon = task.epsilon;
             reach.deadline = task.deadline > 0 ? task.deadline
                                                : std::max(1e-3, (s.x - target).norm() / task.speed);
-            if ((s.x - target).norm() <= task.epsilon) reach.reached_at = t;  // met at once
+            if (reach.Within(s.x, s.rotation)) reach.reached_at = t;  // met at once
             rec.reach_started = true;
             rec.reach_target = reach.target;
             rec.reach_epsilon = reach.epsilon;
             rec.reach_deadline = reach.deadline;
+            rec.reach_angle_tolerance = reach.angle_tolerance;
           }
         } else {
           reach = LoopReach{};
@@ -500,7 +517,7 @@ struct Session::State {
         reach.position = target;
       }
       if (!reach.done) {
-        if (reach.reached_at < 0 && (m.plant->state().x - reach.position).norm() <= reach.epsilon)
+        if (reach.reached_at < 0 && reach.Within(m.plant->state().x, m.plant->state().rotation))
           reach.reached_at = t + kDt;
         rec.reach_tracked = true;
       }
@@ -569,19 +586,25 @@ void Session::Tick() noexcept {
   const auto c0 = std::chrono::steady_clock::now();
   if (k % kPlannerEvery == 0) st.Plan(t);  // 200 Hz: the task planner
   // 1 kHz: the motion planner and the output stage.
-  rec.relaxed = st.mp.Step(s.x, t, out) == motion::StepStatus::kRelaxed;
-  st.shaper.Command(out.x_ref_dot, t);
+  rec.relaxed = st.mp.Step(s.x, Quat(s.rotation), t, out) == motion::StepStatus::kRelaxed;
+  st.shaper.Command(out.x_ref_dot, out.omega_ref, t);
   st.v = st.shaper.Shape(t, kDt);
+  st.w = st.shaper.angular();
   rec.compute_us =
       std::chrono::duration<float, std::micro>(std::chrono::steady_clock::now() - c0).count();
   // The plant and the world; the barriers and the reach follow what moved.
-  m.plant->Step({st.v, m.world->PushForce(t)}, kDt);
+  sim::PlantCommand command;
+  command.x_ref_dot = st.v;
+  command.push_force = m.world->PushForce(t);
+  command.omega_ref = st.w;
+  m.plant->Step(command, kDt);
   m.world->Update(m.plant->state(), t + kDt, kDt);
   st.FollowObstacles();
   st.FollowReach(t);
   // What the tick did, for the recorder.
   rec.x_after = m.plant->state().x;
   rec.v = st.v;
+  rec.w = st.w;
   rec.contact_force = m.plant->state().contact_force.norm();
   rec.behaviour = st.current;
   rec.sigma_u = st.sigma;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <sstream>
 
@@ -152,6 +153,65 @@ TEST(ClosedLoop, AStrokeRunOnceRestsAtItsEnd) {
   for (const LogRecord& rec : r.log) closest = std::min(closest, (rec.x - stroke[100]).norm());
   EXPECT_LT(closest, 0.01);
   std::filesystem::remove_all(dir);
+}
+
+// The cooking task in full pose, on a plant: every verdict holds; scoop, carry and drop
+// each reach their orientation (within 0.1 rad) by their deadline, round after round; and
+// while the pan is hot the spoon stirs it following the learned turning loop: the tool's
+// orientation, from the logged joints through the arm's kinematics, against the loop's
+// orientation at the phase of the tool's position, within `stir_tolerance` rad from 2 s
+// into each stir. Returns the worst stir error (rad).
+double ExpectCooking(const std::string& plant, double stir_tolerance) {
+  auto sc = LoadScenarioFile((testing::SourceDir() / "examples/cooking.yaml").string());
+  EXPECT_TRUE(sc.ok()) << Render(sc.diagnostics(), "");
+  Scenario scenario = sc.value();
+  scenario.plant = plant;
+  auto runner = Runner::Create(scenario);
+  EXPECT_TRUE(runner.ok()) << Render(runner.diagnostics(), "");
+  const RunResult r = runner.value()->Run();
+  std::cout << Summary(r);
+  ExpectClean(r, "cooking on " + plant);
+  ExpectReportConsistent(r, "cooking on " + plant);
+  std::map<std::string, int> met;
+  for (const ReachEpisode& e : r.reaches) {
+    EXPECT_NEAR(e.angle_tolerance, 0.1, 1e-12) << e.target;  // every reach has an orientation
+    if (e.judged() && e.met()) ++met[r.behaviours[static_cast<std::size_t>(e.behaviour)]];
+  }
+  EXPECT_GE(met["scoop"], 3) << plant;
+  EXPECT_GE(met["carry"], 3) << plant;
+  EXPECT_GE(met["drop"], 3) << plant;
+  const auto model =
+      ds::LoadMotionModel((testing::SourceDir() / "examples/models/pan_stir.json").string());
+  EXPECT_TRUE(model.ok());
+  const auto& stir = dynamic_cast<const ds::FourierCurve&>(*model.value().motion);
+  EXPECT_TRUE(stir.full_pose());
+  const control::PandaModel arm(0.12);  // the plants' tool (docs/robot.md)
+  int stir_index = -1;
+  for (std::size_t b = 0; b < r.behaviours.size(); ++b)
+    if (r.behaviours[b] == "stir") stir_index = static_cast<int>(b);
+  double since = -1, worst = 0;
+  int rows = 0;
+  for (const LogRecord& rec : r.log) {
+    if (rec.behaviour != stir_index) {
+      since = -1;
+      continue;
+    }
+    if (since < 0) since = rec.t;
+    if (rec.t < since + 2.0) continue;
+    Quat qd;
+    Vec3 wd;
+    stir.Orientation(stir.ClosestPhase(rec.x), qd, wd);
+    const double e = OrientationError(qd, Quat(arm.Kinematics(rec.q).rotation)).norm();
+    worst = std::max(worst, e);
+    ++rows;
+  }
+  EXPECT_GT(rows, 2000) << plant;  // two stirs, 14 s and 12 s long, logged every 10 ms
+  EXPECT_LT(worst, stir_tolerance) << plant;
+  return worst;
+}
+
+TEST(ClosedLoop, CookingInFullPose) {
+  std::cout << "worst stir error " << ExpectCooking("kinematic", 0.05) << " rad\n";
 }
 
 TEST(ClosedLoop, MannequinFig5) {
@@ -306,6 +366,11 @@ RunResult RunRandomOn(const std::string& file, RandomEvents random) {
   auto runner = Runner::Create(s);
   EXPECT_TRUE(runner.ok()) << Render(runner.diagnostics(), "");
   return runner.value()->Run();
+}
+
+TEST(ClosedLoopMujoco, CookingInFullPose) {
+  if (!sim::MujocoAvailable()) GTEST_SKIP() << "built without MuJoCo";
+  std::cout << "worst stir error " << ExpectCooking("mujoco", 0.08) << " rad\n";
 }
 
 TEST(ClosedLoopMujoco, KitchenAndHandover) {

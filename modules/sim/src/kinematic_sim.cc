@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 
+#include "desired_orientation.h"
 #include "rtlplan/core/error.h"
 
 namespace rtlplan::sim {
@@ -20,12 +21,17 @@ void KinematicSim::Reset(const control::Joint7& q) {
   pose_ = panda_.Kinematics(q);
   state_.x = pose_.position;
   state_.rotation = pose_.rotation;
-  held_rotation_ = pose_.rotation;
+  state_.rotation_desired = pose_.rotation;
+  desired_ = Quat(pose_.rotation).normalized();
 }
 
 void KinematicSim::Step(const PlantCommand& command, double dt) noexcept {
   const control::PandaLimits& limits = panda_.limits();
   const control::PandaPose& pose = pose_;  // at the current q (kept from the last step)
+  // The desired orientation moves first (held exactly while ω_ref = 0).
+  const Vec3 omega_ref = detail::FiniteOr0(command.omega_ref);
+  if (detail::TurnBy(desired_, omega_ref, dt))
+    state_.rotation_desired = desired_.toRotationMatrix();
   // The tool's velocity: the command, plus what a push does against the damping.
   Vec3 v = command.x_ref_dot + command.push_force / config_.push_damping;
   // Surfaces stop it; the blocked speed becomes the contact force.
@@ -43,10 +49,11 @@ void KinematicSim::Step(const PlantCommand& command, double dt) noexcept {
     if (d < 0.0) v -= d / dt * n;  // back out of a penetration (curved surfaces)
     state_.contact_surface = static_cast<int>(i);
   }
-  // Resolved rate with damped least squares, orientation held.
+  // Resolved rate with damped least squares, tracking R_d.
   Vec6 twist;
-  twist << v, config_.orientation_gain *
-                  control::RotationVector(held_rotation_ * pose.rotation.transpose());
+  twist << v,
+      omega_ref + config_.orientation_gain *
+                      control::RotationVector(state_.rotation_desired * pose.rotation.transpose());
   const Mat67& j = pose.jacobian;
   const Mat6 jjt = j * j.transpose() + config_.damping * config_.damping * Mat6::Identity();
   control::Joint7 dq = j.transpose() * jjt.ldlt().solve(twist);

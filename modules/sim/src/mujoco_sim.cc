@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "desired_orientation.h"
+
 namespace rtlplan::sim {
 
 bool MujocoAvailable() noexcept { return true; }
@@ -19,7 +21,7 @@ struct MujocoSim::Impl {
   std::vector<int> surface_geoms;
   control::PassiveDsController controller;
   control::PandaLimits limits = control::PandaDefaultLimits();
-  Mat3 held = Mat3::Identity();
+  Quat desired = Quat::Identity();  // R_d
   control::Joint7 posture = control::Joint7::Zero();
   std::vector<mjtNum> jacp, jacr, mass;
   explicit Impl(const MujocoSimConfig& c) : controller(c.gains) {}
@@ -73,7 +75,8 @@ void MujocoSim::Reset(const control::Joint7& q) {
     state_.x[r] = d->site_xpos[3 * impl_->site + r];
     for (int c = 0; c < 3; ++c) state_.rotation(r, c) = d->site_xmat[9 * impl_->site + 3 * r + c];
   }
-  impl_->held = state_.rotation;
+  state_.rotation_desired = state_.rotation;
+  impl_->desired = Quat(state_.rotation).normalized();
   impl_->posture = q;
   // Start with gravity compensated, so the torque-rate limit does not let it sag.
   control::Joint7 bias;
@@ -96,6 +99,10 @@ void MujocoSim::Step(const PlantCommand& command, double dt) noexcept {
   mjModel* m = s.model;
   mjData* d = s.data;
   const int nv = m->nv;
+  // The desired orientation moves first (held exactly while ω_ref = 0).
+  const Vec3 omega_ref = detail::FiniteOr0(command.omega_ref);
+  if (detail::TurnBy(s.desired, omega_ref, dt))
+    state_.rotation_desired = s.desired.toRotationMatrix();
   mj_step1(m, d);
   // The controller's inputs from the current state.
   control::PassiveDsController::Input in;
@@ -117,7 +124,8 @@ void MujocoSim::Step(const PlantCommand& command, double dt) noexcept {
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) in.rotation(r, c) = d->site_xmat[9 * s.site + 3 * r + c];
   in.v_desired = command.x_ref_dot;
-  in.rotation_desired = s.held;
+  in.rotation_desired = state_.rotation_desired;
+  in.w_desired = omega_ref;
   in.q_nullspace = s.posture;
   const control::Joint7 tau = s.controller.Compute(in, dt);
   for (int i = 0; i < 7; ++i) d->ctrl[i] = tau[i];

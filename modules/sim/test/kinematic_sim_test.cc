@@ -1,9 +1,11 @@
 // The kinematic plant: it tracks the commanded velocity with the tool held down,
-// respects joint limits, is stopped by surfaces (reporting the contact force),
-// and gives way to pushes.
+// turns the tool at a commanded angular velocity, respects joint limits, is
+// stopped by surfaces (reporting the contact force), and gives way to pushes.
 #include "rtlplan/sim/kinematic_sim.h"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 namespace rtlplan::sim {
 namespace {
@@ -17,7 +19,36 @@ TEST(KinematicSim, TracksTheCommandWithTheToolHeldDown) {
   EXPECT_LT((sim.state().x - (x0 + v)).norm(), 1e-3);  // 1 s at v
   EXPECT_LT((sim.state().x_dot - v).norm(), 1e-3);
   EXPECT_LT((sim.state().rotation - r0).norm(), 1e-3);
+  EXPECT_EQ(sim.state().rotation_desired, r0);  // ω_ref = 0: R_d is the reset orientation
   EXPECT_NEAR(sim.state().t, 1.0, 1e-9);
+}
+
+// The angle between two orientations, rad.
+double Angle(const Mat3& a, const Mat3& b) { return Eigen::AngleAxisd(a * b.transpose()).angle(); }
+
+TEST(KinematicSim, FollowsTheCommandedAngularVelocity) {
+  KinematicSim sim;
+  const Vec3 x0 = sim.state().x;
+  const Mat3 r0 = sim.state().rotation;
+  PlantCommand turn;
+  turn.omega_ref = Vec3(0.5, 0, 0);  // about the base x axis
+  double worst_turning = 0, worst_after = 0, worst_drift = 0;
+  for (int k = 0; k < 2000; ++k) {
+    sim.Step(k < 1000 ? turn : PlantCommand{}, 1e-3);  // 1 s at 0.5 rad/s, then 1 s still
+    const double e = Angle(sim.state().rotation, sim.state().rotation_desired);
+    double& worst = k < 1000 ? worst_turning : worst_after;
+    worst = std::max(worst, e);
+    worst_drift = std::max(worst_drift, (sim.state().x - x0).norm());
+  }
+  const Mat3 want = Eigen::AngleAxisd(0.5, Vec3::UnitX()).toRotationMatrix() * r0;
+  EXPECT_LT((sim.state().rotation_desired - want).norm(), 1e-9);  // R_d: exact integration
+  // Measured: 4.7e-4 rad (the tool leads R_d by ω_ref dt), 3e-6 rad off 0.5 rad at the
+  // end, the tool centre point within 0.14 mm.
+  EXPECT_LT(worst_turning, 1e-3);
+  EXPECT_LT(worst_after, 1e-3);
+  EXPECT_NEAR(Angle(sim.state().rotation, r0), 0.5, 1e-4);
+  EXPECT_LT(Angle(sim.state().rotation, want), 1e-4);
+  EXPECT_LT(worst_drift, 1e-3);  // the tool centre point stays put (ẋ_ref = 0)
 }
 
 TEST(KinematicSim, SurfacesStopTheToolAndPushBack) {

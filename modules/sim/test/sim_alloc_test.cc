@@ -1,9 +1,10 @@
 #include <gtest/gtest.h>
 
 #include "rtlplan/sim/kinematic_sim.h"
+#include "rtlplan/sim/mujoco_sim.h"
 #include "rtlplan/sim/scene_world.h"
-#include "test_scenes.h"
 #include "rtlplan/testing/testing.h"
+#include "test_scenes.h"
 
 namespace rtlplan::sim {
 namespace {
@@ -27,6 +28,32 @@ TEST(KinematicSim, StepAndWorldUpdateDoNotAllocate) {
     (void)world->Target("stain", target);
   }
   EXPECT_EQ(guard.count(), 0u);
+}
+
+TEST(KinematicSim, StepWithAnAngularVelocityDoesNotAllocate) {
+  KinematicSim sim;
+  PlantCommand command;
+  command.omega_ref = Vec3(0.5, -0.2, 0.1);
+  sim.Step(command, 1e-3);
+  const Mat3 before = sim.state().rotation_desired;
+  testing::AllocationGuard guard;
+  for (int k = 0; k < 1000; ++k) sim.Step(command, 1e-3);
+  EXPECT_EQ(guard.count(), 0u);
+  EXPECT_GT((sim.state().rotation_desired - before).norm(), 0.1);  // it did turn
+}
+
+TEST(MujocoSim, StepWithAnAngularVelocityDoesNotAllocate) {
+  if (!MujocoAvailable()) GTEST_SKIP() << "built without MuJoCo";
+  auto world = MakeSceneWorld(test::BoardScene());
+  MujocoSim sim(*world);
+  PlantCommand command;
+  command.omega_ref = Vec3(0.5, 0, 0);
+  sim.Step(command, 1e-3);
+  const Mat3 before = sim.state().rotation_desired;
+  testing::AllocationGuard guard;
+  for (int k = 0; k < 1000; ++k) sim.Step(command, 1e-3);
+  EXPECT_EQ(guard.count(), 0u);
+  EXPECT_GT((sim.state().rotation_desired - before).norm(), 0.1);  // it did turn
 }
 
 }  // namespace

@@ -156,7 +156,9 @@ class Loader {
         b.kind = BehaviourKind::kMotion;
         b.motion = y_.String(v["motion"], "motion").value_or("");
       } else {
-        y_.CheckKeys(v, {"reach", "epsilon", "speed", "deadline", "description"},
+        y_.CheckKeys(v,
+                     {"reach", "epsilon", "speed", "deadline", "orientation", "angle_tolerance",
+                      "description"},
                      "behaviour '" + name + "'", Severity::kWarning);
         b.kind = BehaviourKind::kReach;
         const YAML::Node& t = v["reach"];
@@ -174,6 +176,25 @@ class Loader {
         }
         if (v["speed"]) b.reach.speed = Positive(v["speed"], "speed", 10.0, 0.2);
         if (v["deadline"]) b.reach.deadline = Positive(v["deadline"], "deadline", 3600.0, 0.0);
+        if (v["orientation"]) {
+          const auto q = y_.Numbers(v["orientation"], "orientation", 4, -1.0, 1.0);
+          if (q) {
+            const Quat o((*q)[0], (*q)[1], (*q)[2], (*q)[3]);
+            if (std::abs(o.norm() - 1.0) > 1e-3) {
+              y_.Error(v["orientation"].Mark(),
+                       "'orientation' is a unit quaternion [w, x, y, z] (its norm is " +
+                           std::to_string(o.norm()) + ")");
+            } else {
+              b.reach.orientation = o.normalized();
+            }
+          }
+        }
+        if (v["angle_tolerance"]) {
+          if (!v["orientation"]) {
+            y_.Error(v["angle_tolerance"].Mark(), "'angle_tolerance' needs an 'orientation'");
+          }
+          b.reach.angle_tolerance = Positive(v["angle_tolerance"], "angle_tolerance", 3.14159, 0.1);
+        }
       }
       spec_.behaviours.push_back(std::move(b));
     }
@@ -297,7 +318,8 @@ class Loader {
         return true;
       case Op::kX:
         if (next) {
-          why = "X inside X is not supported (transition constraints relate one letter to the next)";
+          why =
+              "X inside X is not supported (transition constraints relate one letter to the next)";
           return false;
         }
         return Reads(f.child(0), true, obs_now, beh_now, obs_next, why);
@@ -332,7 +354,7 @@ class Loader {
       why = "without X it would constrain the robot's behaviour, not the environment";
       return false;
     }
-    kind = !always ? AssumptionKind::kInitial
+    kind = !always    ? AssumptionKind::kInitial
            : obs_next ? AssumptionKind::kTransition
                       : AssumptionKind::kInvariant;
     return true;
@@ -440,9 +462,10 @@ GrammarReport CheckGrammar(const Spec& spec) {
     r.conjuncts.push_back(std::move(c));
   }
   for (const Assumption& a : spec.assumptions) {
-    r.assumptions.push_back({a.text, a.kind == AssumptionKind::kInitial     ? "initial condition"
-                                     : a.kind == AssumptionKind::kInvariant ? "invariant"
-                                                                            : "transition constraint"});
+    r.assumptions.push_back({a.text, a.kind == AssumptionKind::kInitial ? "initial condition"
+                                     : a.kind == AssumptionKind::kInvariant
+                                         ? "invariant"
+                                         : "transition constraint"});
   }
   return r;
 }

@@ -18,7 +18,7 @@
 /// (unit quaternions, w first, each in the hemisphere of the previous) with its
 /// angular velocity ω*(s_j) in the base frame, and then its field is a twist
 /// (v, ω) = f̂(x, q) (`Twist`). Position-only motions have no orientation and ω = 0:
-/// whoever runs them holds the tool's orientation (docs/motion.md, "Full pose").
+/// whoever runs them holds the tool's orientation (docs/full-pose.md).
 ///
 /// Positions in m, velocities in m/s, angles in rad, angular velocities in rad/s
 /// (base frame), times in s.

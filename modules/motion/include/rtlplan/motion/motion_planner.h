@@ -25,7 +25,7 @@
 ///   behaviour is a reach task, onto its STL constraint, so a blend longer than t*
 ///   cannot cost the deadline.
 ///
-/// - Full pose (docs/motion.md, "Full pose"): the orientation q is steered alongside, by
+/// - Full pose (docs/full-pose.md): the orientation q is steered alongside, by
 ///   ω_ref, with the orientation error e_R = OrientationError(q*, q) = Log(q* ⊗ q⁻¹)
 ///   (the geodesic on SO(3), whichever sign q has) and V_R = ‖e_R‖², for which
 ///   dV_R/dt = 2 e_Rᵀ(ω* − ω) exactly (J_l⁻¹(e) e = e). A full-pose motion gives

@@ -43,6 +43,7 @@ struct TickRecord {
   Vec3 x = Vec3::Zero();                        ///< tool at the start, m
   Vec3 x_after = Vec3::Zero();                  ///< tool after the plant's step, m
   Vec3 v = Vec3::Zero();                        ///< the shaped command sent to the plant, m/s
+  Vec3 w = Vec3::Zero();                        ///< its angular part, rad/s (base frame)
   double contact_force = 0;                     ///< after the step, N
   int behaviour = -1;                           ///< after this tick's decision; -1 hold
   std::uint64_t sigma_u = 0;                    ///< the observations the planner last read
@@ -56,6 +57,7 @@ struct TickRecord {
   bool reach_chosen_again = false;               ///< chosen again while already within its ε
   const std::string* reach_target = nullptr;     ///< its target's name (started)
   double reach_epsilon = 0, reach_deadline = 0;  ///< m, s (started)
+  double reach_angle_tolerance = 0;              ///< rad (started; 0: position only)
   bool reach_tracked = false;          ///< it runs, neither met nor past t*, after this tick
   Vec3 reach_position = Vec3::Zero();  ///< its target now, m
   double reach_reached_at = -1;        ///< when the loop saw it within ε, s (-1: not yet)

@@ -43,7 +43,8 @@ struct LogRecord {
   std::uint32_t state_set = 0;  ///< size of the consistent state set
   std::uint64_t sigma_u = 0;    ///< observations, bit i = the spec's observation i
   double barrier = 0, stl_barrier = 0, lyapunov = 0, eta = 0;
-  double contact_force = 0;  ///< N
+  double orientation_error = 0;  ///< ‖e_R‖ of the motion step, rad
+  double contact_force = 0;      ///< N
   std::uint8_t plan_status = 0, qp_status = 0;
   bool blending = false;
 };
@@ -58,7 +59,9 @@ struct ReachEpisode {
   Vec3 position = Vec3::Zero();    ///< the target's position, m
   double start = 0, deadline = 0;  ///< s; t* from the start
   double epsilon = 0;
+  double angle_tolerance = 0;   ///< rad: also within this of its orientation (0: position only)
   double reached_at = -1;       ///< s, -1 if not reached
+  double min_angle = 1e300;     ///< rad, smallest orientation error (with an orientation)
   double min_distance = 1e300;  ///< m, closest approach
   bool interrupted = false;     ///< the planner switched behaviour before it was met or missed
   bool unfinished = false;      ///< the run ended before it was met and before its deadline

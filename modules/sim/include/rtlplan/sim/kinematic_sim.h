@@ -3,9 +3,11 @@
 /// The built-in plant: the Panda as an ideal velocity tracker (docs/robot.md §5).
 /// Each step solves damped-least-squares resolved rate,
 ///
-///     q̇ = Jᵀ (J Jᵀ + μ² I)⁻¹ [v; ω],   ω = k_R rotvec(R_d Rᵀ)   (tool held down),
+///     q̇ = Jᵀ (J Jᵀ + μ² I)⁻¹ [v; ω],   ω = ω_ref + k_R rotvec(R_d Rᵀ),
 ///
-/// scales q̇ into the joint velocity limits, integrates, and holds q inside its limits.
+/// after turning R_d by ω_ref (plant.h; ω_ref = 0 holds the tool as it was at
+/// Reset), scales q̇ into the joint velocity limits, integrates, and holds q
+/// inside its limits.
 /// The tool velocity v is ẋ_ref plus what a person's push F does to a passive-DS
 /// arm (F / λ: the push is met by damping λ, docs/robot.md §3). Surfaces stop
 /// the tool: the velocity component into a touched surface is removed and becomes
@@ -30,7 +32,7 @@ class KinematicSim final : public Plant {
  public:
   explicit KinematicSim(const KinematicSimConfig& config = {});
 
-  /// Joints to q; the tool orientation there becomes the one held.
+  /// Joints to q; the tool orientation there becomes R_d.
   void Reset(const control::Joint7& q) override;
   void Step(const PlantCommand& command, double dt) noexcept override;
   const PlantState& state() const noexcept override { return state_; }
@@ -42,8 +44,8 @@ class KinematicSim final : public Plant {
   KinematicSimConfig config_;
   control::PandaModel panda_;
   PlantState state_;
-  control::PandaPose pose_;  // kinematics at state_.q
-  Mat3 held_rotation_ = Mat3::Identity();
+  control::PandaPose pose_;          // kinematics at state_.q
+  Quat desired_ = Quat::Identity();  // R_d
   std::vector<Surface> surfaces_;
 };
 

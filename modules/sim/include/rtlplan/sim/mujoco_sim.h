@@ -12,10 +12,11 @@
 /// geoms, and the contact settings that keep sliding contact stable (elliptic
 /// cone, solimp 0.01 0.95 0.001 on pad and surfaces, μ = 0.3; 1 ms Euler steps).
 ///
-/// Each step: mj_step1, then the controller (passive DS on ẋ_ref with the site
-/// Jacobian, M from mj_fullM, C q̇ + g from qfrc_bias, orientation held, null-space
-/// posture, torque-rate limit), a person's push as an external force on the tool
-/// body, then mj_step2. Contact force: the sum of the pad's contacts.
+/// Each step: R_d turned by ω_ref (plant.h), mj_step1, then the controller (passive
+/// DS on ẋ_ref with the site Jacobian, M from mj_fullM, C q̇ + g from qfrc_bias,
+/// tracking R_d with ω_d = ω_ref, null-space posture, torque-rate limit), a person's
+/// push as an external force on the tool body, then mj_step2. Contact force: the
+/// sum of the pad's contacts.
 /// Allocates: at construction.  `Step` is real-time safe.
 #include <memory>
 #include <string>

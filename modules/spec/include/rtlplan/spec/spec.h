@@ -56,6 +56,9 @@ struct ReachTask {
   double epsilon = 0.05;                ///< ε, m
   double speed = 0.2;                   ///< v_u, m/s (used when deadline == 0)
   double deadline = 0.0;                ///< t*, s; 0: from speed
+  /// Full pose: also reach this orientation (unit, w first) within angle_tolerance.
+  std::optional<Quat> orientation;
+  double angle_tolerance = 0.1;  ///< θ_ε, rad
 };
 
 enum class BehaviourKind { kMotion, kReach };
@@ -82,8 +85,8 @@ enum class AssumptionKind { kInitial, kInvariant, kTransition };
 
 /// One conjunct of the spec's `assume:` section.
 struct Assumption {
-  std::string text;         ///< the conjunct, Spot syntax
-  logic::Formula formula;   ///< G(ψ) for invariants and transition constraints; φ otherwise
+  std::string text;        ///< the conjunct, Spot syntax
+  logic::Formula formula;  ///< G(ψ) for invariants and transition constraints; φ otherwise
   AssumptionKind kind = AssumptionKind::kInvariant;
   SourceLocation where;
 };
