@@ -149,7 +149,8 @@ std::vector<ds::Demonstration> Demos(const py::object& demos, int samples,
 PyModel Learn(const py::object& demos, const std::string& method, int samples, int harmonics,
               double gain, int look_ahead, int iterations, double max_seconds, std::int64_t seed,
               int batch, double push_sigma, const std::optional<std::vector<int>>& demo,
-              bool strict, double max_rmse, double max_period_error, const std::string& stroke) {
+              bool strict, double max_rmse, double max_period_error, const std::string& stroke,
+              const std::string& pose, double orientation_gain, double max_orientation_rmse) {
   CheckSamples(samples);
   if (seed < 0) RaiseMessage("seed must be >= 0");
   learn::LearnOptions o;
@@ -165,6 +166,9 @@ PyModel Learn(const py::object& demos, const std::string& method, int samples, i
   o.max_rmse = max_rmse;
   o.max_period_error = max_period_error;
   o.stroke = stroke;
+  o.pose = pose;
+  o.orientation_gain = orientation_gain;
+  o.max_orientation_rmse = max_orientation_rmse;
   const std::vector<std::string> wrong = learn::CheckLearnOptions(o);
   if (!wrong.empty()) RaiseMessage(wrong.front());
   const std::vector<ds::Demonstration> d =
@@ -215,6 +219,7 @@ py::dict ReportDict(const learn::MotionReport& r, const std::vector<std::string>
   py::dict d;
   d["rmse_per_demo"] = r.rmse;
   d["rmse"] = MeanRmse(r);
+  d["orientation_rmse_per_demo"] = r.orientation_rmse;
   d["path_distance"] = std::pair{r.path_distance_mean, r.path_distance_max};
   d["diverged"] = r.diverged;
   d["period"] = r.period;
@@ -318,6 +323,13 @@ void BindLearning(py::module_& m) {
                                              [](const learn::MotionReport& r) { return r.rmse; });
                              })
       .def_property_readonly(
+          "orientation_rmse_per_demo",
+          [](const PyModel& p) {
+            return Report(p, [](const learn::MotionReport& r) { return r.orientation_rmse; });
+          },
+          "rad, per demo: a full-pose motion's one-period orientation RMSE (empty for a "
+          "position-only motion; None when read from files)")
+      .def_property_readonly(
           "period",
           [](const PyModel& p) {
             return Report(p, [](const learn::MotionReport& r) { return r.period; });
@@ -398,9 +410,12 @@ void BindLearning(py::module_& m) {
         py::arg("iterations") = 0, py::arg("max_seconds") = 0.0, py::arg("seed") = 0,
         py::arg("batch") = 200, py::arg("push_sigma") = 0.01, py::arg("demo") = py::none(),
         py::arg("strict") = false, py::arg("max_rmse") = 0.010, py::arg("max_period_error") = 0.02,
-        py::arg("stroke") = "auto",
-        "learn a periodic motion from demos: arrays (N, 4) of t, x, y, z, or files (.csv, .npy, "
-        ".txt), or a list of them; method defaults to 'fourier' here (no training, no libtorch), "
+        py::arg("stroke") = "auto", py::arg("pose") = "position", py::arg("orientation_gain") = 5.0,
+        py::arg("max_orientation_rmse") = 0.05,
+        "learn a periodic motion from demos: arrays (N, 4) of t, x, y, z or (N, 8) with qw, qx, "
+        "qy, qz, or files (.csv, .npy, .txt), or a list of them; pose='full' learns the "
+        "orientation too (method 'fourier' or stroke='once'; judged by max_orientation_rmse, "
+        "rad); method defaults to 'fourier' here (no training, no libtorch), "
         "where rtlplan learn defaults to 'node'; demo=[k, ...] keeps those of each file; "
         "strict=True raises on "
         "a bad fit (RMSE over max_rmse m, period off by more than max_period_error, or a pushed "

@@ -161,6 +161,36 @@ def test_learn_from_arrays_and_files(tmp_path):
     assert wipe.rmse < 0.01 and wipe.training["harmonics"] == 10
 
 
+def turning_circle_demo(period=4.0, n=400, tilt=0.4):
+    """A circle while the tool, pointing down (q = (0, 1, 0, 0): w crosses zero), tilts
+    about the tool's x axis by up to `tilt` rad: rows t, x, y, z, qw, qx, qy, qz."""
+    base = circle_demo(period, n)
+    a = 2 * np.pi * base[:, 0] / period
+    half = 0.5 * tilt * np.sin(a)
+    # (0, 1, 0, 0) ⊗ (cos h, sin h, 0, 0) = (−sin h, cos h, 0, 0)
+    quats = np.column_stack([-np.sin(half), np.cos(half), 0 * a, 0 * a])
+    return np.column_stack([base, quats])
+
+
+def test_learn_full_pose_from_arrays(tmp_path):
+    demo = turning_circle_demo()
+    assert demo[:, 4].min() < 0 < demo[:, 4].max()
+    model = rtlplan.learn(demo, method="fourier", pose="full", harmonics=6)
+    assert model.rmse < 0.002
+    (orientation,) = model.orientation_rmse_per_demo
+    assert orientation < 0.005
+    model.save(tmp_path / "turning")
+    again = rtlplan.load_model(tmp_path / "turning.json")
+    np.testing.assert_allclose(again.velocity([0.5, 0.0, 0.02]), model.velocity([0.5, 0.0, 0.02]),
+                               atol=1e-9)
+    # Position-only, the same demo has no orientation figure.
+    assert rtlplan.learn(demo, method="fourier").orientation_rmse_per_demo == []
+    with pytest.raises(rtlplan.Error, match="no orientations"):
+        rtlplan.learn(circle_demo(), method="fourier", pose="full")
+    with pytest.raises(rtlplan.Error, match="unknown pose"):
+        rtlplan.learn(demo, method="fourier", pose="sideways")
+
+
 def test_learn_selects_demos_flags_repeats_and_bad_fits():
     demo = circle_demo()
     model = rtlplan.learn([demo, demo.copy()])
