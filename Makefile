@@ -5,6 +5,7 @@
 #   make fuzz    run the libFuzzer targets for a bounded time (FUZZ_SECONDS)
 #   make format  clang-format every C++ file
 #   make models  regenerate examples/demos (synthetic demonstrations) and examples/models
+#                (the cooking task's full-pose stir included)
 PRESET ?= dev
 FUZZ_SECONDS ?= 60
 DEMO_PORT ?= 8080
@@ -81,6 +82,10 @@ models: deps
 	  build/release/apps/cli/rtlplan learn examples/demos/$${m}_*.csv -o examples/models/$$m \
 	    --method node --seed $$seed --quiet || exit 1; \
 	done
+	@# The cooking task's full-pose stir: turning demos, a Fourier loop over the pose.
+	build/release/apps/cli/rtlplan demos examples/cooking/demos.yaml all -o examples/demos -n 3 --seed 1
+	build/release/apps/cli/rtlplan learn examples/demos/pan_stir_*.csv -o examples/models/pan_stir \
+	  --method fourier --pose full --quiet
 
 format:
 	@git ls-files '*.h' '*.cc' | xargs clang-format -i

@@ -42,6 +42,8 @@ BENCHMARK_CAPTURE(BM_Episode, kitchen_60s_kinematic, "examples/kitchen.yaml", "k
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Episode, handover_60s_kinematic, "examples/handover.yaml", "kinematic")
     ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Episode, cooking_60s_kinematic, "examples/cooking.yaml", "kinematic")
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Episode, whiteboard_60s_mujoco, "examples/whiteboard.yaml", "mujoco")
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Episode, mannequin_60s_mujoco, "examples/mannequin.yaml", "mujoco")
@@ -49,6 +51,8 @@ BENCHMARK_CAPTURE(BM_Episode, mannequin_60s_mujoco, "examples/mannequin.yaml", "
 BENCHMARK_CAPTURE(BM_Episode, kitchen_60s_mujoco, "examples/kitchen.yaml", "mujoco")
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Episode, handover_60s_mujoco, "examples/handover.yaml", "mujoco")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Episode, cooking_60s_mujoco, "examples/cooking.yaml", "mujoco")
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

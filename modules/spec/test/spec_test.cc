@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "rtlplan/logic/printer.h"
 #include "rtlplan/testing/testing.h"
 
@@ -98,6 +100,49 @@ TEST(Spec, GrammarReportFlagsConjunctsOutsideTheFragment) {
   EXPECT_EQ(outside, 2) << g.conjuncts[0].text;
 }
 
+// Full pose: a reach's orientation and angle tolerance, and their mistakes at their place.
+TEST(Spec, AReachMayNameAnOrientation) {
+  const std::string good =
+      "uncontrollable: {hot: ''}\n"
+      "controllable:\n"
+      "  stir: {motion: stir}\n"
+      "  tip: {reach: [0.4, 0, 0.1], orientation: [0, 0.8776, 0, -0.4794], angle_tolerance: 0.05}\n"
+      "formula: G(hot -> stir) & G(!hot -> F tip)\n";
+  const Result<Spec> ok = LoadSpec(good, "t.yaml");
+  ASSERT_TRUE(ok.ok()) << Render(ok.diagnostics(), good);
+  const ReachTask& tip = ok.value().behaviours[1].reach;
+  ASSERT_TRUE(tip.orientation.has_value());
+  EXPECT_NEAR(tip.orientation->norm(), 1.0, 1e-12);
+  EXPECT_NEAR(tip.orientation->x(), 0.8776 / std::hypot(0.8776, 0.4794), 1e-12);
+  EXPECT_DOUBLE_EQ(tip.angle_tolerance, 0.05);
+  EXPECT_FALSE(ok.value().behaviours[0].reach.orientation.has_value());
+  struct Case {
+    std::string text, says;
+  };
+  for (const Case& c : std::vector<Case>{
+           {std::string(good).replace(good.find("0, 0.8776"), 9, "0, 0.5"), "unit quaternion"},
+           {std::string(good).replace(good.find("[0, 0.8776, 0, -0.4794]"), 23, "[0, 1, 0]"),
+            "'orientation' must"},
+           {std::string(good).replace(good.find("-0.4794"), 7, ".nan"), "'orientation' must"},
+           {std::string(good).replace(good.find("0.05"), 4, "-1"), "'angle_tolerance' must"},
+           {std::string(good).replace(good.find("0.05"), 4, "4"), "'angle_tolerance' must"},
+           {std::string(good).replace(good.find("orientation: [0, 0.8776, 0, -0.4794], "), 38, ""),
+            "'angle_tolerance' needs an 'orientation'"},
+       }) {
+    const Result<Spec> r = LoadSpec(c.text, "t.yaml");
+    ASSERT_FALSE(r.ok()) << c.says;
+    bool found = false;
+    for (const Diagnostic& d : r.diagnostics()) {
+      if (d.message.find(c.says) != std::string::npos) {
+        found = true;
+        EXPECT_EQ(d.location.line, 4) << c.says;
+        EXPECT_GT(d.location.column, 8) << c.says;
+      }
+    }
+    EXPECT_TRUE(found) << c.says << "\n" << Render(r.diagnostics(), c.text);
+  }
+}
+
 }  // namespace
 }  // namespace rtlplan::spec
 
@@ -147,7 +192,8 @@ TEST(Spec, FormulaErrorsArePlacedInEveryScalarStyle) {
     ASSERT_NE(found, nullptr) << c.formula << "\n" << Render(r.diagnostics(), text);
     EXPECT_EQ(found->location.line, c.line) << c.formula;
     EXPECT_EQ(found->location.column, c.column) << c.formula;
-    EXPECT_EQ(SourceLine(text, found->location.line).substr(static_cast<std::size_t>(found->location.column - 1), 4),
+    EXPECT_EQ(SourceLine(text, found->location.line)
+                  .substr(static_cast<std::size_t>(found->location.column - 1), 4),
               "oops")
         << c.formula;
   }
@@ -170,14 +216,15 @@ TEST(Spec, RefusesWhatYamlWouldSilentlyAccept) {
   for (const Case& c : std::vector<Case>{
            {good + "formula: G stir\n", "key 'formula' is given twice", 6},
            {good + "---\ntask: other\n", "a second YAML document", 7},
-           {std::string(good).replace(good.find("0.02"), 4, ".nan"), "'epsilon' must be a number", 4},
+           {std::string(good).replace(good.find("0.02"), 4, ".nan"), "'epsilon' must be a number",
+            4},
            {std::string(good).replace(good.find("0.02"), 4, "-1"), "'epsilon' must lie in", 4},
            {std::string(good).replace(good.find("speed: 0.2"), 10, "deadline: .inf"),
             "'deadline' must be a number", 4},
            {std::string(good).replace(good.find("[0.4, 0, 0.1]"), 13, "[1e300, 0, 0.1]"),
             "'reach' must lie in", 4},
-           {"task: " + std::string(5000, '[') + std::string(5000, ']') + "\n", "nested more than 64",
-            1},
+           {"task: " + std::string(5000, '[') + std::string(5000, ']') + "\n",
+            "nested more than 64", 1},
            {std::string(good).replace(0, 0, "task: a\x01\n"), "control character", 1},
        }) {
     const Result<Spec> r = LoadSpec(c.text, "t.yaml");
