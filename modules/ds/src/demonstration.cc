@@ -183,7 +183,13 @@ Demos LoadAuthorsNpy(const std::string& path, const DemoOptions& options) {
         }
       }
       demo.position.push_back(p);
-      if (width >= 7) demo.orientation.emplace_back(row[3], row[4], row[5], row[6]);
+      if (width >= 7) {
+        const Eigen::Vector4d q(row[3], row[4], row[5], row[6]);
+        if (!(q.norm() > 1e-6))
+          return fail("record 0 at byte 0", "demo " + std::to_string(d) + " sample " +
+                                                std::to_string(i) + ": the quaternion is zero");
+        demo.orientation.push_back(q.normalized());
+      }
     }
     AlignHemispheres(demo.orientation);
     demos.push_back(std::move(demo));

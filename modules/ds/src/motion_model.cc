@@ -54,13 +54,15 @@ LearnedMotion::LearnedMotion(Mlp mlp, double duration, const Vec3& start,
   const int intervals = options.periodic ? n : n - 1;
   const double h = 1.0 / (intervals * options.rk4_substeps);
   // State (p, q) in normalised time: ṗ = v, q̇ = ½ (0, ω) ⊗ q, the network's q in the
-  // hemisphere of the rollout's start.
+  // hemisphere of the rollout's last sample (`Twist` takes the reference's nearest:
+  // the same, the rollout being hemisphere-continuous).
   using State = Eigen::Matrix<double, 7, 1>;
   const Quat q0 = start_orientation.normalized();
+  Quat near = q0;
   auto field = [&](const State& s) {
     float in[7], out[6];
     Quat q(s[3], s[4], s[5], s[6]);
-    q = SameHemisphere(q, q0);
+    q = SameHemisphere(q, near);
     for (int i = 0; i < 3; ++i) in[i] = static_cast<float>(s[i]);
     in[3] = static_cast<float>(q.w());
     in[4] = static_cast<float>(q.x());
@@ -77,7 +79,8 @@ LearnedMotion::LearnedMotion(Mlp mlp, double duration, const Vec3& start,
   s << start, q0.w(), q0.x(), q0.y(), q0.z();
   for (int i = 0; i < n; ++i) {
     reference_.position.push_back(s.head<3>());
-    reference_.orientation.push_back(Quat(s[3], s[4], s[5], s[6]));
+    near = Quat(s[3], s[4], s[5], s[6]);
+    reference_.orientation.push_back(near);
     if (i + 1 == n) break;
     for (int k = 0; k < options.rk4_substeps; ++k) {
       const State k1 = field(s), k2 = field(s + 0.5 * h * k1), k3 = field(s + 0.5 * h * k2),
@@ -165,11 +168,19 @@ void LearnedMotion::Twist(const Vec3& x, const Quat& q, Vec3& v, Vec3& w) const 
 
 namespace {
 
-// Where a key first appears in the text, for diagnostics on well-formed JSON.
-SourceLocation KeyLocation(std::string_view text, std::string_view key) {
-  const std::string quoted = "\"" + std::string(key) + "\"";
-  const std::size_t at = text.find(quoted);
-  return at == std::string_view::npos ? SourceLocation{1, 1} : LocationOf(text, at);
+// Where a key appears in the text, for diagnostics on well-formed JSON: "a/b" is the
+// first "b" after the first "a" (a key inside an object: fourier/orientation/a).
+SourceLocation KeyLocation(std::string_view text, std::string_view path) {
+  std::size_t at = 0, found = std::string_view::npos;
+  while (!path.empty()) {
+    const std::size_t slash = path.find('/');
+    const std::string quoted = "\"" + std::string(path.substr(0, slash)) + "\"";
+    const std::size_t next = text.find(quoted, at);
+    if (next == std::string_view::npos) break;
+    found = at = next;
+    path = slash == std::string_view::npos ? std::string_view() : path.substr(slash + 1);
+  }
+  return found == std::string_view::npos ? SourceLocation{1, 1} : LocationOf(text, found);
 }
 
 struct SidecarError {
@@ -377,21 +388,24 @@ Result<MotionModel> LoadMotionModel(const std::string& path) {
       fo.gain = OptNumber(f, "gain", fo.gain, 1e-6, 1e4);
       fo.look_ahead = options.look_ahead;
       CurveOrientation orientation;
-      if (f.contains("orientation")) {
-        const Json& o = f["orientation"];
-        if (!o.is_object())
-          throw SidecarError{"orientation", "'orientation' must be an object (mean, gain, a, b)"};
-        const std::vector<Quat> mean =
-            ReadQuats(Json::array({o.contains("mean") ? o["mean"] : Json()}), "mean");
-        orientation.mean = mean.front();
-        orientation.gain = OptNumber(o, "gain", orientation.gain, 1e-6, 1e4);
-        orientation.a = ReadPoints(o.contains("a") ? o["a"] : Json::array(), "a", 100.0);
-        orientation.b = ReadPoints(o.contains("b") ? o["b"] : Json::array(), "b", 100.0);
-        if (orientation.a.size() != a.size() || orientation.b.size() != a.size())
-          throw SidecarError{"orientation",
-                             "the orientation's 'a' and 'b' must hold H + 1 coefficients each, "
-                             "as the position's"};
-      }
+      if (f.contains("orientation")) try {
+          const Json& o = f["orientation"];
+          if (!o.is_object())
+            throw SidecarError{"orientation", "'orientation' must be an object (mean, gain, a, b)"};
+          const std::vector<Quat> mean =
+              ReadQuats(Json::array({o.contains("mean") ? o["mean"] : Json()}), "mean");
+          orientation.mean = mean.front();
+          orientation.gain = OptNumber(o, "gain", orientation.gain, 1e-6, 1e4);
+          orientation.a = ReadPoints(o.contains("a") ? o["a"] : Json::array(), "a", 100.0);
+          orientation.b = ReadPoints(o.contains("b") ? o["b"] : Json::array(), "b", 100.0);
+          if (orientation.a.size() != a.size() || orientation.b.size() != a.size())
+            throw SidecarError{"",
+                               "the orientation's 'a' and 'b' must hold H + 1 coefficients each, "
+                               "as the position's"};
+        } catch (const SidecarError& e) {
+          // Placed inside fourier.orientation, not at the position's keys of the same name.
+          throw SidecarError{"fourier/orientation" + (e.key.empty() ? "" : "/" + e.key), e.message};
+        }
       model.motion = std::make_shared<FourierCurve>(std::move(a), std::move(b), duration, fo,
                                                     std::move(orientation));
       return model;

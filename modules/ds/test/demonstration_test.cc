@@ -116,6 +116,18 @@ TEST(Demonstration, AuthorsFilesWithProblemsAreNamed) {
   EXPECT_NE(s.diagnostics()[0].message.find("expected poses of shape (D, 1, N, 7), got (20, 7)"),
             std::string::npos)
       << s.diagnostics()[0].message;
+  // A zero quaternion (sample 5 of demo 0) is named, not normalised into NaN.
+  WriteAuthorsPair(dir, "zero", 1, 20, {5.0});
+  auto arrays = ReadNpyFile((dir / "trajectory_data_zero_orig.npy").string());
+  ASSERT_TRUE(arrays.ok());
+  std::vector<NpyArray> records = arrays.value();
+  for (int c = 3; c < 7; ++c) records[0].data[static_cast<std::size_t>(5 * 7 + c)] = 0.0;
+  ASSERT_TRUE(WriteNpyFile((dir / "trajectory_data_zero_orig.npy").string(), records));
+  const auto z = LoadDemonstrations((dir / "trajectory_data_zero_orig.npy").string());
+  ASSERT_FALSE(z.ok());
+  EXPECT_NE(z.diagnostics()[0].message.find("demo 0 sample 5: the quaternion is zero"),
+            std::string::npos)
+      << z.diagnostics()[0].message;
 }
 
 TEST(Demonstration, CsvWithAnyColumnOrderAndUnevenTimes) {

@@ -332,5 +332,72 @@ TEST(FullPoseFiles, BadOrientationsAreReportedWithTheirPlace) {
   EXPECT_GT(r.diagnostics().front().location.line, 1);
 }
 
+// A full-pose Fourier loop's orientation with another number of coefficients than its
+// position's, and a full-pose stroke with fewer orientations than points: errors placed
+// at the orientation's keys (not at the position's keys of the same name).
+TEST(FullPoseFiles, MismatchedCountsAreReportedAtTheOrientation) {
+  const auto dir = test::ScratchDir();
+  std::vector<double> phases;
+  std::vector<Vec3> points;
+  std::vector<Quat> quats;
+  for (int i = 0; i < 40; ++i) {
+    phases.push_back(2 * kPi * i / 40);
+    points.push_back(LoopPosition(phases.back()));
+    quats.push_back(LoopOrientation(phases.back()));
+  }
+  FourierCurve::Options o;
+  o.harmonics = 3;
+  const FourierCurve fit = FourierCurve::FitPhased(phases, points, 2.0, o);
+  SaveMotionModel((dir / "loop").string(),
+                  FourierCurve(fit.cosine_coefficients(), fit.sine_coefficients(), 2.0, o,
+                               FourierCurve::FitOrientation(phases, quats, 3, 5.0)));
+  SaveMotionModel((dir / "stroke").string(), StrokeMotion(points, quats, 2.0, 20.0, 5.0));
+  auto read = [&](const char* name) {
+    std::ifstream in(dir / name);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  auto load_with = [&](const char* name, const std::string& text) {
+    std::ofstream(dir / name, std::ios::trunc) << text;
+    return LoadMotionModel((dir / name).string());
+  };
+  // The loop: drop the orientation's last sine coefficient.
+  std::string loop = read("loop.json");
+  const std::size_t orientation = loop.find("\"orientation\": {");
+  ASSERT_NE(orientation, std::string::npos);
+  const std::size_t b = loop.find("\"b\"", orientation);
+  ASSERT_NE(b, std::string::npos);
+  // The orientation's b with H coefficients instead of H + 1.
+  const std::size_t open = loop.find('[', b);
+  std::size_t depth = 0, close = open;
+  for (; close < loop.size(); ++close) {
+    if (loop[close] == '[') ++depth;
+    if (loop[close] == ']' && --depth == 0) break;
+  }
+  const std::string shorter =
+      loop.substr(0, open) + "[[0, 0, 0], [0, 0, 0], [0, 0, 0]]" + loop.substr(close + 1);
+  Result<MotionModel> r = load_with("loop.json", shorter);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.diagnostics().front().message.find("as the position's"), std::string::npos)
+      << r.diagnostics().front().message;
+  // Placed at the orientation object, after the position's coefficients.
+  const SourceLocation at = r.diagnostics().front().location;
+  int line_of_orientation = 1;
+  for (std::size_t i = 0; i < orientation; ++i) line_of_orientation += shorter[i] == '\n';
+  EXPECT_EQ(at.line, line_of_orientation);
+  // The stroke: one orientation fewer than points.
+  std::string stroke = read("stroke.json");
+  const std::size_t q = stroke.find("\"orientation\": [");
+  ASSERT_NE(q, std::string::npos);
+  const std::size_t first = stroke.find('[', q + 16);  // the first quaternion
+  const std::size_t end_first = stroke.find(']', first);
+  std::string fewer = stroke;
+  fewer.erase(first, end_first - first + 1);
+  fewer.erase(first, fewer.find('[', first) - first);  // the comma and space after it
+  r = load_with("stroke.json", fewer);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.diagnostics().front().message.find("one orientation per point"), std::string::npos)
+      << r.diagnostics().front().message;
+}
+
 }  // namespace
 }  // namespace rtlplan::ds

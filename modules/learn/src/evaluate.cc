@@ -142,8 +142,11 @@ void OnePeriod(const ds::NominalMotion& motion, const std::vector<ds::Demonstrat
     const double h = period / ((n - 1) * k);
     std::vector<Vec3> path;
     if (pose) {
-      // The pose together: RK4 on p with the twist's v, and q ← Exp(h ω) q with the
-      // twists' RK4 mean (a Lie-group RK4 of the kind that keeps q unit).
+      // The pose together: RK4 on p with the twist's v, and q ← Exp(h ω̄) q with ω̄ the
+      // twists' RK4 mean. It keeps q unit; without the dexp⁻¹ correction it is second
+      // order in q, which at steps of 1/(steps_per_sample · n) of a period is far below
+      // the figures judged (the pose rollout of a learned 7 → 6 field matches its own
+      // RK4 reference to 0.2 mrad, full_pose_learn_test.cc).
       std::vector<Quat> turned;
       Vec3 x = d.position[0];
       const Eigen::Vector4d& q0 = d.orientation[0];

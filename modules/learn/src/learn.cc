@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "rtlplan/core/diagnostic.h"
+#include "rtlplan/core/error.h"
 #include "rtlplan/ds/motion_model.h"
 #include "rtlplan/ds/npy.h"
 
@@ -152,6 +153,33 @@ ds::Demonstration ThereAndBack(const ds::Demonstration& d, double lift) {
   return n >= 2 ? ds::Resample(out, static_cast<int>(n)) : out;
 }
 
+double CloseLoop(ds::Demonstration& d, double fraction) {
+  RTLPLAN_THROW_UNLESS(fraction > 0.0 && fraction <= 1.0, fraction);
+  const std::size_t n = d.position.size();
+  if (n < 2) return 0.0;
+  const Vec3 gap = d.position.back() - d.position.front();
+  const bool turned = d.orientation.size() == n;
+  Vec3 turn = Vec3::Zero();  // q(1) = Exp(turn) q(0)
+  if (turned) {
+    const Eigen::Vector4d &a = d.orientation.front(), &b = d.orientation.back();
+    turn = OrientationError(Quat(b[0], b[1], b[2], b[3]), Quat(a[0], a[1], a[2], a[3]));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const double s = static_cast<double>(i) / static_cast<double>(n - 1);
+    const double u = std::clamp((s - 1.0 + fraction) / fraction, 0.0, 1.0);
+    const double w = u * u * (3.0 - 2.0 * u);
+    if (w == 0.0) continue;
+    d.position[i] -= w * gap;
+    if (turned) {
+      const Eigen::Vector4d& c = d.orientation[i];
+      const Quat q = ExpMap(-w * turn) * Quat(c[0], c[1], c[2], c[3]);
+      d.orientation[i] = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
+      if (i > 0 && d.orientation[i].dot(d.orientation[i - 1]) < 0) d.orientation[i] *= -1.0;
+    }
+  }
+  return gap.norm();
+}
+
 std::vector<std::pair<std::size_t, std::size_t>> DuplicateDemos(
     const std::vector<ds::Demonstration>& demos) {
   std::vector<std::pair<std::size_t, std::size_t>> out;
@@ -253,7 +281,11 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
         problems.push_back(Problem(d.source + " has no orientations: pose full needs quaternions "
                                               "in every demo (a 7-column .npy, or qw qx qy qz)"));
     }
-    if (o.method == "node" && o.stroke != "once")
+    const bool strokes_once =
+        o.stroke == "once" && std::all_of(demos.begin(), demos.end(), [](const auto& d) {
+          return d.position.size() >= 3 && OpenStroke(d);
+        });
+    if (o.method == "node" && !strokes_once)
       problems.push_back(Problem(
           "the Neural-ODE trainer learns positions only: learn the full pose with method fourier "
           "(or stroke once), or import a full-pose network trained elsewhere (rtlplan model "
@@ -269,6 +301,23 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
     }
   }
   if (!problems.empty()) return Result<LearnedModel>::Failure(std::move(problems));
+
+  // Loops whose end misses their start are learned closed and judged as recorded.
+  std::vector<ds::Demonstration> judged = demos;
+  if (o.stroke != "loop") {
+    for (ds::Demonstration& d : demos) {
+      if (d.position.size() < 3 || OpenStroke(d)) continue;
+      const double gap = (d.position.back() - d.position.front()).norm();
+      if (!(gap > 5e-3)) continue;  // below 5 mm: recording noise, the fit absorbs it
+      CloseLoop(d);
+      std::ostringstream what;
+      what.setf(std::ios::fixed);
+      what.precision(1);
+      what << d.source << " ends " << gap * 100
+           << " cm from its start: learned closed over its last 5 % (judged as recorded)";
+      notes.push_back(what.str());
+    }
+  }
 
   double duration = 0;
   for (const auto& d : demos) duration += d.duration / static_cast<double>(demos.size());
@@ -384,7 +433,7 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
   training["seconds"] = out.seconds;
 
   // The report: rollouts against the demos and from pushed starts.
-  out.report = once ? EvaluateStroke(*out.motion, demos) : EvaluateMotion(*out.motion, demos);
+  out.report = once ? EvaluateStroke(*out.motion, judged) : EvaluateMotion(*out.motion, judged);
   if (!Finite(out.report))
     return Result<LearnedModel>::Failure({Problem(
         "the learned motion is not finite (its rollouts give NaN or infinity): are the demos "
@@ -405,7 +454,7 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
   training["notes"] = notes;
   out.warnings = std::move(warnings);
   out.notes = std::move(notes);
-  out.demos = std::move(demos);
+  out.demos = std::move(judged);
   out.training_json = training.dump();
   return out;
 }

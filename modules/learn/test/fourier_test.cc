@@ -277,6 +277,41 @@ TEST(Learn, AStrokeRunOnceFollowsTheStrokeAndRestsAtItsEnd) {
   EXPECT_FALSE(loop.value().report.open);
 }
 
+// A loop recorded as real ones are: its end 3 cm from its start (the authors' second
+// wiping_right demo ends 3.1 cm from it). Fitted as it is, the curve must jump there and
+// the rollout runs off the demo all along (18.9 mm); closed over its last 5 % first, the
+// motion follows the demo as recorded within 5 mm, with its period, and says so.
+TEST(Learn, ALoopWhoseEndMissesItsStartIsLearnedClosed) {
+  std::vector<ds::Demonstration> demos =
+      GenerateDemonstrations(test::ExamplePattern("wipe_right"), 1, 3);
+  ds::Demonstration& d = demos.front();
+  const std::size_t n = d.position.size();
+  for (std::size_t i = 0; i < n; ++i)
+    d.position[i].x() += 0.03 * static_cast<double>(i) / static_cast<double>(n - 1);
+  ASSERT_FALSE(OpenStroke(d));
+  LearnOptions o;
+  o.method = "fourier";
+  const auto closed = Learn(demos, o);
+  ASSERT_TRUE(closed.ok());
+  EXPECT_LT(closed.value().report.rmse[0], 0.005);  // against the demo as recorded
+  EXPECT_NEAR(closed.value().report.period, d.duration, 0.01 * d.duration);
+  ASSERT_EQ(closed.value().notes.size(), 1u);
+  EXPECT_NE(closed.value().notes[0].find("ends 3.0 cm from its start"), std::string::npos)
+      << closed.value().notes[0];
+  EXPECT_LT((closed.value().demos[0].position.back() - d.position.back()).norm(), 1e-12)
+      << "the report's demo is the recorded one";
+  // Closed as it is (stroke loop keeps the jump): far worse.
+  o.stroke = "loop";
+  const auto jump = Learn(demos, o);
+  ASSERT_TRUE(jump.ok());
+  EXPECT_GT(jump.value().report.rmse[0], 0.010);
+  // CloseLoop itself: the end meets the start, the first 95 % untouched.
+  ds::Demonstration c = d;
+  EXPECT_NEAR(CloseLoop(c), 0.03, 1e-3);
+  EXPECT_LT((c.position.back() - c.position.front()).norm(), 1e-12);
+  for (std::size_t i = 0; i < n * 94 / 100; ++i) EXPECT_EQ(c.position[i], d.position[i]);
+}
+
 TEST(Learn, ImportedWeightsGetTheirPeriodAndReferenceFromTheirDemo) {
   // The shipped wipe_right model's weights, in the authors' layout, under an .eqx name.
   const auto root = rtlplan::testing::SourceDir();

@@ -59,15 +59,16 @@ void MotionPlanner::SetNominal(const ds::NominalMotion* motion, double t) {
 }
 
 void MotionPlanner::SetReach(const ReachTask& task, const Vec3& x, double t) {
-  SetReach(task, x, held_orientation_, t);
+  SetReach(task, x, last_orientation_, t);
 }
 
 void MotionPlanner::SetReach(const ReachTask& task, const Vec3& x, const Quat& q, double t) {
   RTLPLAN_THROW_UNLESS(task.epsilon > 0.0, task.epsilon);
-  RTLPLAN_THROW_UNLESS(
-      !task.orient || (task.angle_tolerance > 0.0 && task.angle_margin >= 0.0 &&
-                       task.orientation.coeffs().allFinite() && task.orientation.norm() > 1e-6),
-      task.angle_tolerance, task.angle_margin, task.orientation.norm());
+  RTLPLAN_THROW_UNLESS(!task.orient || (task.angle_tolerance > 0.0 && task.angle_margin >= 0.0 &&
+                                        task.orientation.coeffs().allFinite() &&
+                                        task.orientation.norm() > 1e-6 && task.angular_speed > 0.0),
+                       task.angle_tolerance, task.angle_margin, task.orientation.norm(),
+                       task.angular_speed);
   RTLPLAN_THROW_UNLESS(task.deadline > 0.0 || task.speed > 0.0, task.deadline, task.speed);
   BeginSwitch(t);
   mode_ = Mode::kReach;
@@ -75,14 +76,18 @@ void MotionPlanner::SetReach(const ReachTask& task, const Vec3& x, const Quat& q
   reach_velocity_.setZero();
   reach_start_ = t;
   const double d = (x - task.target).norm();
-  reach_deadline_ = task.deadline > 0.0 ? task.deadline : std::max(1e-3, d / task.speed);
+  const double angle =
+      task.orient ? OrientationError(task.orientation.normalized(), q.normalized()).norm() : 0.0;
+  // From the speeds: long enough for the distance and for the turn.
+  reach_deadline_ = task.deadline > 0.0
+                        ? task.deadline
+                        : std::max({1e-3, d / task.speed, angle / task.angular_speed});
   RTLPLAN_THROW_UNLESS(task.tightening > 0.0 && task.tightening <= 1.0, task.tightening);
   RTLPLAN_THROW_UNLESS(task.disturbance >= 0.0 && task.disturbance < config_.max_speed,
                        task.disturbance, config_.max_speed);
   reach_k_ = std::max(0.0, d - task.tightening * task.epsilon + task.margin);
   if (task.orient) {
     reach_.orientation.normalize();
-    const double angle = OrientationError(reach_.orientation, q.normalized()).norm();
     reach_k_angle_ =
         std::max(0.0, angle - task.tightening * task.angle_tolerance + task.angle_margin);
   }
@@ -337,11 +342,14 @@ StepStatus MotionPlanner::Step(const Vec3& x, double t, MotionOutput& out) noexc
 StepStatus MotionPlanner::Step(const Vec3& x, const Quat& q_in, double t,
                                MotionOutput& out) noexcept {
   const Quat rot = q_in.normalized();
+  last_orientation_ = rot;
   const bool pose_motion = mode_ == Mode::kNominal && motion_->full_pose();
   if (capture_orientation_) {
-    // A behaviour without an orientation holds the one the tool has at its start.
+    // A behaviour without an orientation holds the one the tool has when the blend of
+    // its switch is over: until then the blend fades the previous ω out, and the tool
+    // turns on a little; holding where it was at the switch would turn it back.
     if (!pose_motion && !(mode_ == Mode::kReach && reach_.orient)) held_orientation_ = rot;
-    capture_orientation_ = false;
+    if (!blending_) capture_orientation_ = false;
   }
   ++counters_.steps;
   out.eta = 0.0;
@@ -413,7 +421,12 @@ StepStatus MotionPlanner::Step(const Vec3& x, const Quat& q_in, double t,
   // The orientation.
   Vec3 w = Vec3::Zero();
   const StepStatus angular = AngularCommand(rot, t, w, out);
-  if (angular == StepStatus::kRelaxed && status == StepStatus::kOk) {
+  if (angular == StepStatus::kFallback) {
+    // The orientation's QP failed (it has no hard row, so only by its iteration limit):
+    // counted as the position's are; ω is the nominal one, within the speed limit.
+    ++counters_.iteration_limit;
+    status = StepStatus::kFallback;
+  } else if (angular == StepStatus::kRelaxed && status == StepStatus::kOk) {
     status = StepStatus::kRelaxed;
     ++counters_.relaxed;
   }
@@ -449,7 +462,13 @@ StepStatus MotionPlanner::AngularCommand(const Quat& q, double t, Vec3& w,
   if (mode_ == Mode::kReach && reach_.orient) {
     const Vec3 e = OrientationError(reach_.orientation, q);
     const double tau = t - reach_start_;
-    const double radius = reach_.tightening * reach_.angle_tolerance + reach_k_angle_ * Shape(tau);
+    // The tube shrinks linearly (γ_R = k_R (1 − t/t*)): at the rate k_R/t*, about ω_u. The
+    // exponential shape front-loads it at ~k_R/τ, which a large turn cannot follow within
+    // the angular speed limit.
+    const bool before = tau < reach_deadline_;
+    const double shape = before ? 1.0 - tau / reach_deadline_ : 0.0;
+    const double shape_dot = before ? -1.0 / reach_deadline_ : 0.0;
+    const double radius = reach_.tightening * reach_.angle_tolerance + reach_k_angle_ * shape;
     const double b = radius * radius - e.squaredNorm();
     out.target_orientation = reach_.orientation;
     out.orientation_error = e.norm();
@@ -463,7 +482,7 @@ StepStatus MotionPlanner::AngularCommand(const Quat& q, double t, Vec3& w,
     p.h.setConstant(2.0);
     p.g.setZero();
     p.a.row(0) = (2.0 * e).transpose();
-    p.lo[0] = -config_.barrier_gain * b - 2.0 * radius * reach_k_angle_ * ShapeDot(tau);
+    p.lo[0] = -config_.barrier_gain * b - 2.0 * radius * reach_k_angle_ * shape_dot;
     p.hi[0] = qp::kInf;
     p.lb.setConstant(-wmax);
     p.ub.setConstant(wmax);

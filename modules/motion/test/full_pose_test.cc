@@ -110,7 +110,10 @@ TEST(FullPose, ReachMeetsPositionAndOrientationByTheDeadline) {
   for (int k = 0; k < 3000; ++k) {
     const double t = k * kDt;
     p.Step(x, q, t, out);
-    min_barrier = std::min(min_barrier, out.orientation_barrier);
+    // The tube holds until the reach is met (then the tool settles within θ_ε, inside
+    // what the tube's end θ' = tightening·θ_ε would allow or not: it is done).
+    if (reached_at < 0 && !out.reached)
+      min_barrier = std::min(min_barrier, out.orientation_barrier);
     const bool at_position = (x - task.target).norm() <= task.epsilon;
     if (at_position && position_at < 0) position_at = t;
     const bool both = at_position && OrientationError(task.orientation, q).norm() <= 0.05;
@@ -120,7 +123,7 @@ TEST(FullPose, ReachMeetsPositionAndOrientationByTheDeadline) {
   }
   EXPECT_GE(reached_at, 0.0);
   EXPECT_LE(reached_at, task.deadline);
-  EXPECT_GE(min_barrier, -1e-6);  // the orientation's tube held all along
+  EXPECT_GE(min_barrier, -1e-6);  // the orientation's tube held until the reach was met
   EXPECT_LT(OrientationError(task.orientation, q).norm(), 0.05);
 }
 
@@ -140,7 +143,7 @@ TEST(FullPose, APositionOnlyBehaviourHoldsTheOrientationItStartedWith) {
   MotionOutput out;
   for (int k = 0; k < 1000; ++k) {
     p.Step(x, q, k * kDt, out);
-    EXPECT_LT(out.omega_ref.norm(), 1e-12);  // nothing to do
+    EXPECT_LT(out.omega_ref.norm(), 1e-12);  // at the held orientation: nothing to do
     Integrate(x, q, out);
   }
   // A push turns the tool by 0.3 rad: it turns back to where it started.
@@ -170,17 +173,54 @@ TEST(FullPose, ASwitchBlendsTheAngularVelocity) {
   const Vec3 before = out.omega_ref;
   ASSERT_GT(before.norm(), 0.2);  // turning
   p.SetHold(1.5);
-  double largest_jump = 0;
+  const Quat at_switch = q;
+  double largest_jump = 0, farthest = 0, turned_back = 0;
   Vec3 last = before;
   for (int k = 1500; k < 1500 + 2000; ++k) {
     p.Step(x, q, k * kDt, out);
     largest_jump = std::max(largest_jump, (out.omega_ref - last).norm());
     last = out.omega_ref;
     Integrate(x, q, out);
+    // The tool turns on while the blend fades ω out, then holds where it came to: it
+    // never turns back towards where it was at the switch.
+    const double away = OrientationError(q, at_switch).norm();
+    farthest = std::max(farthest, away);
+    turned_back = std::max(turned_back, farthest - away);
   }
   // Over Δt = 0.67 s the command goes from ~before to 0 in steps of ~|before|·dt/Δt.
   EXPECT_LT(largest_jump, 5.0 * before.norm() * kDt / c.mixing_duration + 1e-6);
   EXPECT_LT(out.omega_ref.norm(), 1e-3);  // holding
+  EXPECT_GT(farthest, 0.05);              // it turned on during the blend
+  EXPECT_LT(turned_back, 1e-3);           // and held there
+}
+
+// A reach with an orientation and no deadline gets the time to turn: t* covers the angle
+// at ω_u as well as the distance at v_u (1 cm away but 1.2 rad off: 2.4 s, not 0.05 s).
+TEST(FullPose, AReachCloseByButTurnedFarGetsTheTimeToTurn) {
+  MotionPlanner p(MotionConfig{});
+  Vec3 x(0.5, 0.0, 0.3);
+  Quat q(0, 1, 0, 0);
+  ReachTask task;
+  task.target = x + Vec3(0.01, 0, 0);
+  task.epsilon = 0.005;
+  task.speed = 0.2;
+  task.orient = true;
+  task.orientation = ExpMap(Vec3(0, 1.2, 0)) * q;
+  task.angle_tolerance = 0.05;
+  p.SetReach(task, x, q, 0.0);
+  EXPECT_NEAR(p.reach_deadline(), 1.2 / task.angular_speed, 1e-9);
+  MotionOutput out;
+  double reached_at = -1, min_barrier = 1e9;
+  for (int k = 0; k < 4000 && reached_at < 0; ++k) {
+    p.Step(x, q, k * kDt, out);
+    min_barrier = std::min(min_barrier, out.orientation_barrier);
+    if (out.reached) reached_at = k * kDt;
+    Integrate(x, q, out);
+  }
+  EXPECT_GE(reached_at, 0.0);
+  EXPECT_LE(reached_at, p.reach_deadline());
+  EXPECT_GE(min_barrier, -1e-6);
+  EXPECT_EQ(p.counters().relaxed, 0u);
 }
 
 }  // namespace

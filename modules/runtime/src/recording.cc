@@ -81,6 +81,10 @@ Json ReachJson(const spec::Spec& sp, std::size_t i, const runtime::ReachEpisode&
             {"min_distance", r.min_distance < 1e299 ? Json(r.min_distance) : Json(nullptr)},
             {"interrupted", r.interrupted},
             {"unfinished", r.unfinished}};
+  if (r.angle_tolerance > 0) {  // full pose: the orientation's tolerance and closest angle
+    j["angle_tolerance"] = r.angle_tolerance;
+    j["min_angle"] = r.min_angle < 1e299 ? Json(r.min_angle) : Json(nullptr);
+  }
   return j;
 }
 
@@ -533,18 +537,26 @@ Json CheckReach(const Checker& c, const Json& r, const Header& h) {
   const std::string b = c.Name(c.Field(r, "behaviour", "a reach"), "a reach's behaviour", 128);
   if (!h.behaviours.count(b)) c.Fail("a reach's behaviour '" + b + "' is not one of the header's");
   const Json& md = c.Field(r, "min_distance", "a reach");
-  return {{"i", c.Number(c.Field(r, "i", "a reach"), "a reach's 'i'", 0, 1e6)},
-          {"behaviour", b},
-          {"target", c.Name(c.Field(r, "target", "a reach"), "a reach's target", 128)},
-          {"start", c.Number(c.Field(r, "start", "a reach"), "a reach's start", 0, 4000)},
-          {"deadline", c.Number(c.Field(r, "deadline", "a reach"), "a reach's deadline", 0, 4000)},
-          {"epsilon", c.Number(c.Field(r, "epsilon", "a reach"), "a reach's epsilon", 0, 10)},
-          {"reached_at",
-           c.Number(c.Field(r, "reached_at", "a reach"), "a reach's reached_at", -1, 4000)},
-          {"min_distance",
-           md.is_null() ? Json(nullptr) : Json(c.Number(md, "a reach's min_distance", 0, 1e6))},
-          {"interrupted", c.Bool(c.Field(r, "interrupted", "a reach"), "a reach's interrupted")},
-          {"unfinished", c.Bool(c.Field(r, "unfinished", "a reach"), "a reach's unfinished")}};
+  Json out = {
+      {"i", c.Number(c.Field(r, "i", "a reach"), "a reach's 'i'", 0, 1e6)},
+      {"behaviour", b},
+      {"target", c.Name(c.Field(r, "target", "a reach"), "a reach's target", 128)},
+      {"start", c.Number(c.Field(r, "start", "a reach"), "a reach's start", 0, 4000)},
+      {"deadline", c.Number(c.Field(r, "deadline", "a reach"), "a reach's deadline", 0, 4000)},
+      {"epsilon", c.Number(c.Field(r, "epsilon", "a reach"), "a reach's epsilon", 0, 10)},
+      {"reached_at",
+       c.Number(c.Field(r, "reached_at", "a reach"), "a reach's reached_at", -1, 4000)},
+      {"min_distance",
+       md.is_null() ? Json(nullptr) : Json(c.Number(md, "a reach's min_distance", 0, 1e6))},
+      {"interrupted", c.Bool(c.Field(r, "interrupted", "a reach"), "a reach's interrupted")},
+      {"unfinished", c.Bool(c.Field(r, "unfinished", "a reach"), "a reach's unfinished")}};
+  if (r.contains("angle_tolerance")) {  // full pose (optional: older recordings lack it)
+    out["angle_tolerance"] = c.Number(r["angle_tolerance"], "a reach's angle_tolerance", 0, 3.15);
+    const Json& ma = c.Field(r, "min_angle", "a reach");
+    out["min_angle"] =
+        ma.is_null() ? Json(nullptr) : Json(c.Number(ma, "a reach's min_angle", 0, 3.15));
+  }
+  return out;
 }
 
 Json CheckFrame(const Json& f, int line, std::string_view text, const Header& h, double& last_t) {

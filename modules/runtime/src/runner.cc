@@ -393,8 +393,8 @@ struct Session::State {
     const bool durative =
         current >= 0 && sp.behaviours[static_cast<std::size_t>(current)].durative();
     const bool running = durative && reach.behaviour == current;
-    // A reach is complete once within ε of its target (judged at 1 kHz below) or past
-    // its deadline t*.
+    // A reach is complete once within ε of its target, and within θ_ε of its orientation
+    // when it has one (judged at 1 kHz below), or past its deadline t*.
     bool complete = true;
     if (running && !reach.done) {
       const bool within = reach.reached_at >= 0;
@@ -450,8 +450,7 @@ struct Session::State {
             reach.position = target;
             reach.start = t;
             reach.epsilon = task.epsilon;
-            reach.deadline = task.deadline > 0 ? task.deadline
-                                               : std::max(1e-3, (s.x - target).norm() / task.speed);
+            reach.deadline = mp.reach_deadline();  // given, or from the distance and the turn
             if (reach.Within(s.x, s.rotation)) reach.reached_at = t;  // met at once
             rec.reach_started = true;
             rec.reach_target = reach.target;
@@ -502,7 +501,8 @@ struct Session::State {
   }
 
   // The running reach: its target may move (a person's hand), and the tube follows
-  // it; it is judged on the state the world sees, within its epsilon of the target.
+  // it; it is judged on the pose the plant reports: within its ε of the target and, with
+  // an orientation, within its θ_ε of it.
   void FollowReach(double t) noexcept {
     const spec::Spec& sp = m.spec;
     TickRecord& rec = record;

@@ -30,7 +30,7 @@ void KinematicSim::Step(const PlantCommand& command, double dt) noexcept {
   const control::PandaPose& pose = pose_;  // at the current q (kept from the last step)
   // The desired orientation moves first (held exactly while ω_ref = 0).
   const Vec3 omega_ref = detail::FiniteOr0(command.omega_ref);
-  if (detail::TurnBy(desired_, omega_ref, dt))
+  if (detail::TurnBy(desired_, omega_ref, dt, pose.rotation))
     state_.rotation_desired = desired_.toRotationMatrix();
   // The tool's velocity: the command, plus what a push does against the damping.
   Vec3 v = command.x_ref_dot + command.push_force / config_.push_damping;

@@ -101,7 +101,7 @@ void MujocoSim::Step(const PlantCommand& command, double dt) noexcept {
   const int nv = m->nv;
   // The desired orientation moves first (held exactly while ω_ref = 0).
   const Vec3 omega_ref = detail::FiniteOr0(command.omega_ref);
-  if (detail::TurnBy(s.desired, omega_ref, dt))
+  if (detail::TurnBy(s.desired, omega_ref, dt, state_.rotation))
     state_.rotation_desired = s.desired.toRotationMatrix();
   mj_step1(m, d);
   // The controller's inputs from the current state.

@@ -1,5 +1,6 @@
-// The kinematic plant: it tracks the commanded velocity with the tool held down,
-// turns the tool at a commanded angular velocity, respects joint limits, is
+// The kinematic plant: it tracks the commanded velocity holding the tool's orientation,
+// turns the tool at a commanded angular velocity (its desired orientation never far
+// ahead of the tool), respects joint limits, is
 // stopped by surfaces (reporting the contact force), and gives way to pushes.
 #include "rtlplan/sim/kinematic_sim.h"
 
@@ -49,6 +50,26 @@ TEST(KinematicSim, FollowsTheCommandedAngularVelocity) {
   EXPECT_NEAR(Angle(sim.state().rotation, r0), 0.5, 1e-4);
   EXPECT_LT(Angle(sim.state().rotation, want), 1e-4);
   EXPECT_LT(worst_drift, 1e-3);  // the tool centre point stays put (ẋ_ref = 0)
+}
+
+// Commanded faster than the joints can turn it, the tool lags: its desired orientation
+// stays within kMaxLead (0.25 rad) of it instead of running on (past π the error would
+// flip and turn the tool the wrong way), and the tool keeps turning the commanded way.
+TEST(KinematicSim, TheDesiredOrientationNeverRunsFarAhead) {
+  KinematicSim sim;
+  const Mat3 r0 = sim.state().rotation;
+  PlantCommand turn;
+  turn.omega_ref = Vec3(0, 0, 30.0);  // rad/s about the base z axis: beyond the wrist's speed
+  double lead = 0, turned = 0;
+  for (int k = 0; k < 300; ++k) {
+    sim.Step(turn, 1e-3);
+    lead = std::max(lead, Angle(sim.state().rotation_desired, sim.state().rotation));
+    const Eigen::AngleAxisd aa(sim.state().rotation * r0.transpose());
+    if (k == 100) turned = aa.angle() * aa.axis().z();
+  }
+  EXPECT_GT(lead, 0.2);          // it did lag
+  EXPECT_LE(lead, 0.25 + 1e-3);  // and no further
+  EXPECT_GT(turned, 0.2);        // turning about +z
 }
 
 TEST(KinematicSim, SurfacesStopTheToolAndPushBack) {

@@ -64,7 +64,7 @@ class Mlp {
 
   /// y = mlp(x); x has input_size() values, y output_size(). Real-time safe.
   void Evaluate(const float* x, float* y) const noexcept;
-  /// The same for a 3-D position, in double at the interface.
+  /// The same for a 3-D position, in double at the interface (input_size() must be 3).
   Eigen::Vector3d Evaluate3(const Eigen::Vector3d& x) const noexcept;
 
  private:

@@ -74,8 +74,11 @@ class LearnedMotion final : public NominalMotion {
   const Reference& reference() const noexcept override { return reference_; }
   void Twist(const Vec3& x, const Quat& q, Vec3& v, Vec3& w) const noexcept override;
 
-  /// dx/ds = mlp(x), m per normalised time (no 1/T).
-  Vec3 NormalisedVelocity(const Vec3& x) const noexcept { return mlp_.Evaluate3(x); }
+  /// dx/ds = mlp(x), m per normalised time (no 1/T); a full-pose motion's at the
+  /// reference's orientation nearest to x.
+  Vec3 NormalisedVelocity(const Vec3& x) const noexcept {
+    return reference_.orientation.empty() ? mlp_.Evaluate3(x) : Vec3(Velocity(x) * duration_);
+  }
   const Mlp& mlp() const noexcept { return mlp_; }
   double duration() const noexcept { return duration_; }
   const LearnedMotionOptions& options() const noexcept { return options_; }

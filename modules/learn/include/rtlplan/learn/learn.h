@@ -71,6 +71,17 @@ bool OpenStroke(const ds::Demonstration& demo, double* gap = nullptr, double* le
 /// demo's sample count. (A field cannot run the same points both ways.)
 ds::Demonstration ThereAndBack(const ds::Demonstration& demo, double lift = 0.03);
 
+/// A loop whose end misses its start (a recording stops a little short of it or beyond),
+/// closed: the gap g = x(1) − x(0) is taken out over the last `fraction` of the period
+/// with a C¹ ramp, x'(s) = x(s) − w(s) g with w(s) = smoothstep((s − 1 + fraction) /
+/// fraction), and the orientation likewise by the rotation from q(0) to q(1). A periodic
+/// motion fitted to the demo as it is would have to jump there (a Fourier series rings,
+/// a phase field races); closed, the fit follows the demo everywhere but in that last
+/// stretch. Returns the gap's length, m. fraction in (0, 1]. Learn closes the loops whose
+/// gap exceeds 5 mm this way (over their last 5 %), with a note, and judges the motion
+/// against the demos as recorded.
+double CloseLoop(ds::Demonstration& demo, double fraction = 0.05);
+
 struct LearnedModel {
   std::string method;
   std::shared_ptr<ds::NominalMotion> motion;  ///< a LearnedMotion, FourierCurve or StrokeMotion
@@ -83,7 +94,8 @@ struct LearnedModel {
   bool bad_fit = false;  ///< FitProblems found something
   /// How the demos were taken (an open stroke learned there and back).
   std::vector<std::string> notes;
-  /// The demos learned from and judged against: given twice, once; a stroke, there and back.
+  /// The demos learned from and judged against: given twice, once; a stroke, there and back;
+  /// a loop whose end misses its start as it was recorded (it is learned closed, CloseLoop).
   std::vector<ds::Demonstration> demos;
 };
 

@@ -32,8 +32,9 @@
 ///   (f̂, ω̂) = f̂(x, q) and q*, ω* at the position's target sample, and
 ///       min ‖u‖² + λη²  s.t.  −2e_Rᵀ(ω̂ + u − ω*) ≤ −α_R V_R + η,  |ω̂ + u|_∞ ≤ ω_max,
 ///   ω_ref = ω̂ + u. A reach task with an orientation reaches q_T within θ_ε by the
-///   same t*, through the CBF B_R = (θ' + γ_R(t))² − ‖e_R‖² (γ_R shaped like γ, from
-///   ‖e_R(0)‖ − θ' + margin): 2e_Rᵀω + 2(θ' + γ_R)γ̇_R ≥ −γ_B B_R. Every other
+///   same t*, through the CBF B_R = (θ' + γ_R(t))² − ‖e_R‖², γ_R = k_R (1 − t/t*) with
+///   k_R = ‖e_R(0)‖ − θ' + margin (linear: the tube shrinks at about ω_u, which the angular
+///   speed limit can follow): 2e_Rᵀω + 2(θ' + γ_R)γ̇_R ≥ −γ_B B_R. Every other
 ///   behaviour (position-only motions, hold, reaches without an orientation) holds the
 ///   orientation the tool had when it started (ω* = 0, ω̂ = k_R e_R): a position-only task
 ///   keeps the tool as it was, as before full pose. The blend of a switch blends ω_ref
@@ -131,6 +132,9 @@ struct ReachTask {
   Quat orientation = Quat::Identity();  ///< unit, w first
   double angle_tolerance = 0.1;         ///< θ_ε, rad
   double angle_margin = 0.1;            ///< added to γ_R(0), rad
+  /// ω_u, rad/s: without a deadline, t* = max(‖x(0) − target‖ / v_u, θ(0) / ω_u), θ(0) the
+  /// angle to turn, so that a reach close by but turned far gets the time to turn.
+  double angular_speed = 0.5;
 };
 
 enum class StepStatus : std::uint8_t { kOk, kRelaxed, kFallback };
@@ -183,6 +187,8 @@ class MotionPlanner {
   /// full-pose behaviour runs).
   StepStatus Step(const Vec3& x, double t, MotionOutput& out) noexcept;
 
+  /// t* of the running reach, s (as set by SetReach: given, or from the speeds).
+  double reach_deadline() const noexcept { return reach_deadline_; }
   /// The reach task's γ(t) and its derivative (t from the task's start).
   double Gamma(double t) const noexcept;
   double GammaDot(double t) const noexcept;
@@ -240,7 +246,8 @@ class MotionPlanner {
   // Orientation.
   Vec3 nominal_w_ = Vec3::Zero();  // ω̂ of this tick's full-pose motion
   Quat held_orientation_ = Quat::Identity();
-  bool capture_orientation_ = true;  // hold the orientation of the next step's q
+  Quat last_orientation_ = Quat::Identity();  // q of the last step
+  bool capture_orientation_ = true;           // hold the orientation of the next step's q
   bool position_reached_ = false;
   double reach_k_angle_ = 0.0;
   Vec3 switch_w_ = Vec3::Zero(), last_w_ = Vec3::Zero();

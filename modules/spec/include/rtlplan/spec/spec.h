@@ -20,8 +20,11 @@
 ///
 /// A reach task names its target (a position the world provides) or gives it as
 /// `[x, y, z]` in metres, its ε (m), and either `speed` v_u (m/s, t* = |x(0) - x*| / v_u)
-/// or `deadline` t* (s). The one-behaviour-at-a-time constraint is added by the
-/// loader (`Spec::full_formula`), not written by the user.
+/// or `deadline` t* (s). Full pose: `orientation: [w, x, y, z]` (unit within 1e-3,
+/// normalised) with `angle_tolerance` θ_ε in (0, π] rad (default 0.1; only with an
+/// orientation): then the tool must also be within θ_ε of that orientation, and t* from
+/// the speed covers the turn too (docs/full-pose.md). The one-behaviour-at-a-time
+/// constraint is added by the loader (`Spec::full_formula`), not written by the user.
 ///
 /// Assumptions are safety constraints on the observations: a conjunct without G
 /// holds on the first letter; G(φ) with φ over observations holds on every letter;
