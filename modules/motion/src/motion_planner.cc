@@ -462,12 +462,14 @@ StepStatus MotionPlanner::AngularCommand(const Quat& q, double t, Vec3& w,
   if (mode_ == Mode::kReach && reach_.orient) {
     const Vec3 e = OrientationError(reach_.orientation, q);
     const double tau = t - reach_start_;
-    // The tube shrinks linearly (γ_R = k_R (1 − t/t*)): at the rate k_R/t*, about ω_u. The
-    // exponential shape front-loads it at ~k_R/τ, which a large turn cannot follow within
-    // the angular speed limit.
-    const bool before = tau < reach_deadline_;
-    const double shape = before ? 1.0 - tau / reach_deadline_ : 0.0;
-    const double shape_dot = before ? -1.0 / reach_deadline_ : 0.0;
+    // The tube shrinks linearly, γ_R = k_R (1 − t/t_R) with t_R = 0.8 t*: at the rate
+    // k_R/t_R, about 1.25 ω_u, and closed a fifth of t* early, so that a push near the end
+    // does not cost the deadline. The exponential shape front-loads it at ~k_R/τ, which a
+    // large turn cannot follow within the angular speed limit.
+    const double t_r = 0.8 * reach_deadline_;
+    const bool before = tau < t_r;
+    const double shape = before ? 1.0 - tau / t_r : 0.0;
+    const double shape_dot = before ? -1.0 / t_r : 0.0;
     const double radius = reach_.tightening * reach_.angle_tolerance + reach_k_angle_ * shape;
     const double b = radius * radius - e.squaredNorm();
     out.target_orientation = reach_.orientation;

@@ -32,9 +32,10 @@
 ///   (f̂, ω̂) = f̂(x, q) and q*, ω* at the position's target sample, and
 ///       min ‖u‖² + λη²  s.t.  −2e_Rᵀ(ω̂ + u − ω*) ≤ −α_R V_R + η,  |ω̂ + u|_∞ ≤ ω_max,
 ///   ω_ref = ω̂ + u. A reach task with an orientation reaches q_T within θ_ε by the
-///   same t*, through the CBF B_R = (θ' + γ_R(t))² − ‖e_R‖², γ_R = k_R (1 − t/t*) with
-///   k_R = ‖e_R(0)‖ − θ' + margin (linear: the tube shrinks at about ω_u, which the angular
-///   speed limit can follow): 2e_Rᵀω + 2(θ' + γ_R)γ̇_R ≥ −γ_B B_R. Every other
+///   same t*, through the CBF B_R = (θ' + γ_R(t))² − ‖e_R‖², γ_R = k_R (1 − t/t_R) until
+///   t_R = 0.8 t* (0 after), k_R = ‖e_R(0)‖ − θ' + margin (linear: the tube shrinks at about
+///   1.25 ω_u, which the angular speed limit can follow, and closes a fifth of t* early):
+///   2e_Rᵀω + 2(θ' + γ_R)γ̇_R ≥ −γ_B B_R. Every other
 ///   behaviour (position-only motions, hold, reaches without an orientation) holds the
 ///   orientation the tool had when it started (ω* = 0, ω̂ = k_R e_R): a position-only task
 ///   keeps the tool as it was, as before full pose. The blend of a switch blends ω_ref
