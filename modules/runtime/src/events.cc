@@ -8,7 +8,8 @@
 namespace rtlplan::runtime {
 namespace {
 
-constexpr const char* kKinds[] = {"choose", "set", "stain", "drop", "push", "move", "dry", "enter", "leave"};
+constexpr const char* kKinds[] = {"choose", "set", "stain", "drop", "push",
+                                  "move",   "dry", "enter", "leave"};
 
 // The parameters each kind may carry besides its own key.
 std::vector<std::string> ParametersOf(const std::string& kind) {
@@ -69,12 +70,16 @@ bool DecodeEvent(EventFields& f, const sim::World& world, sim::WorldEvent& e,
         parameter = parameter || std::find(p.begin(), p.end(), k) != p.end();
       }
       if (!parameter) {
-        f.Error(k, "unknown event key '" + k +
-                       "' (an event is one of choose, set, stain, drop, push, move, dry, enter, leave)");
+        f.Error(
+            k,
+            "unknown event key '" + k +
+                "' (an event is one of choose, set, stain, drop, push, move, dry, enter, leave)");
         return false;
       }
     }
-    f.Error("", "the event says nothing happens (choose, set, stain, drop, push, move, dry, enter or leave)");
+    f.Error("",
+            "the event says nothing happens (choose, set, stain, drop, push, move, dry, enter or "
+            "leave)");
     return false;
   }
   // No key it does not take.
@@ -142,8 +147,9 @@ bool DecodeEvent(EventFields& f, const sim::World& world, sim::WorldEvent& e,
         }
       }
       if (wipeables != 1) {
-        f.Error("stain", wipeables == 0 ? "the scene has no wipeable body"
-                                        : "the scene has several wipeable bodies: say which with 'on'");
+        f.Error("stain", wipeables == 0
+                             ? "the scene has no wipeable body"
+                             : "the scene has several wipeable bodies: say which with 'on'");
         return false;
       }
     }
@@ -265,4 +271,4 @@ std::string EventJson(const sim::WorldEvent& e) {
   return s.str();
 }
 
-}  // namespace runtime
+}  // namespace rtlplan::runtime

@@ -48,6 +48,12 @@ int RunResult::pushes_recovered() const noexcept {
   return n;
 }
 
+int RunResult::pushes_judged() const noexcept {
+  int n = 0;
+  for (const PushRecovery& p : pushes) n += p.judged;
+  return n;
+}
+
 namespace {
 
 std::string Fixed(double v, int digits) {
@@ -122,9 +128,13 @@ std::vector<Verdict> RunResult::Verdicts() const {
     out.push_back({g.what, g.achieved == g.total,
                    std::to_string(g.achieved) + " of " + std::to_string(g.total)});
   }
-  out.push_back({"pushes recovered", pushes_recovered() == static_cast<int>(pushes.size()),
-                 std::to_string(pushes_recovered()) + " of " + std::to_string(pushes.size()) +
-                     " (back within 1 cm of a nominal motion)"});
+  const int unjudged = static_cast<int>(pushes.size()) - pushes_judged();
+  out.push_back({"pushes recovered", pushes_recovered() == pushes_judged(),
+                 std::to_string(pushes_recovered()) + " of " + std::to_string(pushes_judged()) +
+                     " (back within 1 cm of a nominal motion)" +
+                     (unjudged > 0 ? "; " + std::to_string(unjudged) +
+                                         " not judged (no nominal motion ran after them)"
+                                   : std::string())});
   return out;
 }
 
@@ -232,6 +242,7 @@ void Recorder::Record(const TickRecord& rec) noexcept {
   const bool nominal =
       rec.behaviour >= 0 && !spec_.behaviours[static_cast<std::size_t>(rec.behaviour)].durative();
   for (PushRecovery& p : r.pushes) {
+    if (t >= p.end && nominal) p.judged = true;
     if (p.recovered_at < 0 && t >= p.end && nominal && std::sqrt(rec.out.lyapunov) < 0.01)
       p.recovered_at = t;
   }

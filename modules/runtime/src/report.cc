@@ -387,7 +387,10 @@ std::string WriteReport(const RunResult& r, const std::string& dir) {
     md << "\n## Pushes\n\n| start (s) | force (N) | back within 1 cm at (s) |\n|---|---|---|\n";
     for (const auto& p : r.pushes)
       md << "| " << Fixed(p.start, 2) << " | " << Fixed(p.force, 1) << " | "
-         << (p.recovered_at >= 0 ? Fixed(p.recovered_at, 2) : "—") << " |\n";
+         << (p.recovered_at >= 0 ? Fixed(p.recovered_at, 2)
+             : p.judged          ? std::string("—")
+                                 : std::string("not judged (no nominal motion after it)"))
+         << " |\n";
   }
   md << "\n## Plots\n\n![tool "
         "path](path.svg)\n\n![barriers](barriers.svg)\n\n![tracking](lyapunov.svg)\n\n"

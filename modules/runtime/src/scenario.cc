@@ -34,7 +34,9 @@ class YamlEventFields final : public EventFields {
     return out;
   }
   bool Has(const std::string& key) const override { return static_cast<bool>(map_[key]); }
-  std::optional<std::string> String(const std::string& key) override { return y_.String(map_[key], key); }
+  std::optional<std::string> String(const std::string& key) override {
+    return y_.String(map_[key], key);
+  }
   std::optional<double> Number(const std::string& key, double lo, double hi) override {
     return y_.Number(map_[key], key, lo, hi);
   }
@@ -80,7 +82,8 @@ std::vector<sim::WorldEvent> DrawRandomEvents(const RandomEvents& r, const sim::
     e.radius = in(k.stain_radius);
     const double hx = std::max(0.0, s.half.x() - e.radius - k.stain_inset);
     const double hy = std::max(0.0, s.half.y() - e.radius - k.stain_inset);
-    e.position = Vec3(s.center.x() - hx + 2 * hx * u(rng), s.center.y() - hy + 2 * hy * u(rng), 0.0);
+    e.position =
+        Vec3(s.center.x() - hx + 2 * hx * u(rng), s.center.y() - hy + 2 * hy * u(rng), 0.0);
     out.push_back(e);
   }
   for (int i = 0; i < r.drop && scene.HoldableIndex(k.drop) >= 0; ++i) {
@@ -107,7 +110,8 @@ std::vector<sim::WorldEvent> DrawRandomEvents(const RandomEvents& r, const sim::
     e.kind = sim::WorldEvent::Kind::kChoose;
     e.name = k.choose;
     e.t = time();
-    e.value = options[std::min(options.size() - 1, static_cast<std::size_t>(u(rng) * options.size()))];
+    e.value =
+        options[std::min(options.size() - 1, static_cast<std::size_t>(u(rng) * options.size()))];
     out.push_back(e);
   }
   for (const sim::RandomKinds::Set& set : k.sets) {
@@ -159,7 +163,8 @@ std::vector<sim::WorldEvent> DrawRandomEvents(const RandomEvents& r, const sim::
 
 void DrawEvents(Scenario& sc) {
   sc.events = sc.scripted;
-  for (auto& e : DrawRandomEvents(sc.random, sc.scene, sc.duration)) sc.events.push_back(std::move(e));
+  for (auto& e : DrawRandomEvents(sc.random, sc.scene, sc.duration))
+    sc.events.push_back(std::move(e));
   std::stable_sort(sc.events.begin(), sc.events.end(),
                    [](const auto& a, const auto& b) { return a.t < b.t; });
 }
@@ -172,7 +177,8 @@ Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path) {
   if (!loaded) return Result<Scenario>::Failure(y.TakeDiagnostics());
   const YAML::Node& root = *loaded;
   if (!root.IsMap()) {
-    y.Error(root.Mark(), "a scenario is a mapping (spec, scene, plant, duration, motions, events, ...)");
+    y.Error(root.Mark(),
+            "a scenario is a mapping (spec, scene, plant, duration, motions, events, ...)");
     return Result<Scenario>::Failure(y.TakeDiagnostics());
   }
   if (root["world"]) {
@@ -242,7 +248,8 @@ Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path) {
         for (int i = 0; i < 7; ++i) {
           if ((*q)[i] < limits.q_min[i] || (*q)[i] > limits.q_max[i]) {
             y.Error(v[static_cast<std::size_t>(i)].Mark(),
-                    "joint " + std::to_string(i + 1) + " of 'start' is outside the Panda's limits [" +
+                    "joint " + std::to_string(i + 1) +
+                        " of 'start' is outside the Panda's limits [" +
                         std::to_string(limits.q_min[i]) + ", " + std::to_string(limits.q_max[i]) +
                         "] rad");
           }
@@ -283,11 +290,13 @@ Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path) {
         y.Error(v.Mark(), "'random' is {seed: N, stain: N, push: N, choose: N, drop: N, ...}");
         continue;
       }
-      y.CheckKeys(v, {"seed", "stain", "push", "choose", "drop", "set", "enter", "dry", "move"}, "'random'");
+      y.CheckKeys(v, {"seed", "stain", "push", "choose", "drop", "set", "enter", "dry", "move"},
+                  "'random'");
       for (const auto& r : v) {
         const std::string k = y.Key(r.first);
         if (k == "seed") {
-          if (const auto seed = y.Integer(r.second, "seed", 0, std::numeric_limits<std::int64_t>::max()))
+          if (const auto seed =
+                  y.Integer(r.second, "seed", 0, std::numeric_limits<std::int64_t>::max()))
             sc.random.seed = static_cast<std::uint64_t>(*seed);
           continue;
         }
@@ -301,19 +310,22 @@ Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path) {
                      : k == "move"   ? &sc.random.move
                                      : nullptr;
         if (count == nullptr) continue;  // reported by CheckKeys
-        if (const auto n = y.Integer(r.second, k, 0, RandomEvents::kMaxCount)) *count = static_cast<int>(*n);
+        if (const auto n = y.Integer(r.second, k, 0, RandomEvents::kMaxCount))
+          *count = static_cast<int>(*n);
       }
     }
   }
   if (!have_spec) y.Error(root.Mark(), "a scenario needs 'spec: FILE'");
-  if (!root["scene"]) y.Error(root.Mark(), "a scenario needs 'scene: FILE' (the world around the robot)");
+  if (!root["scene"])
+    y.Error(root.Mark(), "a scenario needs 'scene: FILE' (the world around the robot)");
   // Random kinds the scene does not describe.
   if (have_scene) {
     const sim::RandomKinds& k = sc.scene.random;
     const YAML::Node r = root["random"];
     auto missing = [&](const char* kind, int count, bool described) {
       if (count > 0 && !described)
-        y.Error(r[kind].Mark(), std::string("random '") + kind + "' events: the scene's 'random:' section does not say how (" +
+        y.Error(r[kind].Mark(), std::string("random '") + kind +
+                                    "' events: the scene's 'random:' section does not say how (" +
                                     sc.scene_path + ")");
     };
     if (r && r.IsMap()) {

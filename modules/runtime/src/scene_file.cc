@@ -8,8 +8,8 @@
 namespace rtlplan::runtime {
 namespace {
 
-constexpr double kCoord = 10.0;   // m
-constexpr double kSize = 10.0;    // m
+constexpr double kCoord = 10.0;  // m
+constexpr double kSize = 10.0;   // m
 constexpr std::size_t kMaxCells = 4000000;
 
 class SceneLoader {
@@ -23,11 +23,13 @@ class SceneLoader {
     if (!loaded) return Result<sim::Scene>::Failure(y_.TakeDiagnostics());
     const YAML::Node& root = *loaded;
     if (!root.IsMap()) {
-      y_.Error(root.Mark(), "a scene is a mapping (scene, bodies, holdables, targets, observations, ...)");
+      y_.Error(root.Mark(),
+               "a scene is a mapping (scene, bodies, holdables, targets, observations, ...)");
       return Result<sim::Scene>::Failure(y_.TakeDiagnostics());
     }
-    y_.CheckKeys(root, {"scene", "workspace", "bodies", "holdables", "timers", "flags", "choices",
-                        "people", "targets", "observations", "random"},
+    y_.CheckKeys(root,
+                 {"scene", "workspace", "bodies", "holdables", "timers", "flags", "choices",
+                  "people", "targets", "observations", "random"},
                  "the scene");
     if (root["scene"]) scene_.name = y_.String(root["scene"], "scene").value_or("");
     if (root["workspace"]) ReadWorkspace(root["workspace"]);
@@ -35,27 +37,20 @@ class SceneLoader {
     Each(root["bodies"], "bodies", 64, [&](const std::string& name, const YAML::Node& n) {
       if (auto b = ReadBody(name, n)) scene_.bodies.push_back(std::move(*b));
     });
-    Each(root["holdables"], "holdables", 16, [&](const std::string& name, const YAML::Node& n) {
-      ReadHoldable(name, n);
-    });
-    Each(root["timers"], "timers", 16, [&](const std::string& name, const YAML::Node& n) {
-      ReadTimer(name, n);
-    });
-    Each(root["flags"], "flags", 16, [&](const std::string& name, const YAML::Node& n) {
-      ReadFlag(name, n);
-    });
-    Each(root["choices"], "choices", 16, [&](const std::string& name, const YAML::Node& n) {
-      ReadChoice(name, n);
-    });
-    Each(root["people"], "people", 16, [&](const std::string& name, const YAML::Node& n) {
-      ReadPerson(name, n);
-    });
-    Each(root["targets"], "targets", 64, [&](const std::string& name, const YAML::Node& n) {
-      ReadTarget(name, n);
-    });
-    Each(root["observations"], "observations", 64, [&](const std::string& name, const YAML::Node& n) {
-      ReadObservation(name, n);
-    });
+    Each(root["holdables"], "holdables", 16,
+         [&](const std::string& name, const YAML::Node& n) { ReadHoldable(name, n); });
+    Each(root["timers"], "timers", 16,
+         [&](const std::string& name, const YAML::Node& n) { ReadTimer(name, n); });
+    Each(root["flags"], "flags", 16,
+         [&](const std::string& name, const YAML::Node& n) { ReadFlag(name, n); });
+    Each(root["choices"], "choices", 16,
+         [&](const std::string& name, const YAML::Node& n) { ReadChoice(name, n); });
+    Each(root["people"], "people", 16,
+         [&](const std::string& name, const YAML::Node& n) { ReadPerson(name, n); });
+    Each(root["targets"], "targets", 64,
+         [&](const std::string& name, const YAML::Node& n) { ReadTarget(name, n); });
+    Each(root["observations"], "observations", 64,
+         [&](const std::string& name, const YAML::Node& n) { ReadObservation(name, n); });
     if (root["random"]) ReadRandom(root["random"]);
     CheckReferences();
     // The obstacles the motion planner can take.
@@ -65,7 +60,8 @@ class SceneLoader {
       for (const sim::Body& b : p.bodies) obstacles += b.obstacle.has_value();
     }
     if (obstacles > motion::kMaxBarriers) {
-      y_.Error(root.Mark(), std::to_string(obstacles) + " obstacles; the motion planner takes at most " +
+      y_.Error(root.Mark(), std::to_string(obstacles) +
+                                " obstacles; the motion planner takes at most " +
                                 std::to_string(motion::kMaxBarriers));
     }
     if (y_.has_errors()) return Result<sim::Scene>::Failure(y_.TakeDiagnostics());
@@ -91,7 +87,8 @@ class SceneLoader {
         continue;
       }
       if (!names_[what].insert(name).second) {
-        y_.Error(kv.first.Mark(), std::string("'") + name + "' is declared twice in '" + what + "'");
+        y_.Error(kv.first.Mark(),
+                 std::string("'") + name + "' is declared twice in '" + what + "'");
         continue;
       }
       where_[std::string(what) + "/" + name] = kv.first.Mark();
@@ -163,7 +160,8 @@ class SceneLoader {
       kind = k;
     }
     if (kind == nullptr) {
-      y_.Error(n.Mark(), "'" + owner + "' needs a shape: box, plane, sphere, cylinder, capsule or patch");
+      y_.Error(n.Mark(),
+               "'" + owner + "' needs a shape: box, plane, sphere, cylinder, capsule or patch");
       return std::nullopt;
     }
     const YAML::Node& g = n[kind];
@@ -255,8 +253,9 @@ class SceneLoader {
       y_.Error(n.Mark(), "body '" + name + "' is a mapping: a shape and its flags");
       return std::nullopt;
     }
-    y_.CheckKeys(n, {"box", "plane", "sphere", "cylinder", "capsule", "patch", "color", "contact",
-                     "wipeable", "obstacle", "mujoco"},
+    y_.CheckKeys(n,
+                 {"box", "plane", "sphere", "cylinder", "capsule", "patch", "color", "contact",
+                  "wipeable", "obstacle", "mujoco"},
                  "body '" + name + "'");
     sim::Body b;
     b.name = name;
@@ -269,12 +268,20 @@ class SceneLoader {
       const YAML::Node& w = n["wipeable"];
       sim::Wipeable wp;
       if (w.IsMap()) {
-        y_.CheckKeys(w, {"cell", "pad_radius", "remove_below", "latency", "contact_force"}, "'wipeable'");
+        y_.CheckKeys(w, {"cell", "pad_radius", "remove_below", "latency", "contact_force"},
+                     "'wipeable'");
         if (w["cell"]) wp.cell = y_.Number(w["cell"], "cell", 1e-3, 0.1).value_or(wp.cell);
-        if (w["pad_radius"]) wp.pad_radius = y_.Number(w["pad_radius"], "pad_radius", 1e-3, 0.5).value_or(wp.pad_radius);
-        if (w["remove_below"]) wp.remove_below = y_.Number(w["remove_below"], "remove_below", 0.0, 1.0).value_or(wp.remove_below);
-        if (w["latency"]) wp.latency = y_.Number(w["latency"], "latency", 0.0, 60.0).value_or(wp.latency);
-        if (w["contact_force"]) wp.contact_force = y_.Number(w["contact_force"], "contact_force", 0.0, 1000.0).value_or(wp.contact_force);
+        if (w["pad_radius"])
+          wp.pad_radius =
+              y_.Number(w["pad_radius"], "pad_radius", 1e-3, 0.5).value_or(wp.pad_radius);
+        if (w["remove_below"])
+          wp.remove_below =
+              y_.Number(w["remove_below"], "remove_below", 0.0, 1.0).value_or(wp.remove_below);
+        if (w["latency"])
+          wp.latency = y_.Number(w["latency"], "latency", 0.0, 60.0).value_or(wp.latency);
+        if (w["contact_force"])
+          wp.contact_force = y_.Number(w["contact_force"], "contact_force", 0.0, 1000.0)
+                                 .value_or(wp.contact_force);
       } else if (!(w.IsScalar() && y_.Bool(w, "wipeable").value_or(false))) {
         y_.Error(w.Mark(), "'wipeable' is true or {cell, pad_radius, remove_below, latency}");
       }
@@ -285,8 +292,9 @@ class SceneLoader {
       } else {
         const double cells = (2 * b.shape.half.x() / wp.cell) * (2 * b.shape.half.y() / wp.cell);
         if (cells > static_cast<double>(kMaxCells)) {
-          y_.Error(w.Mark(), "its coverage map would have " + std::to_string(static_cast<long long>(cells)) +
-                                 " cells; at most " + std::to_string(kMaxCells) + " (a larger cell)");
+          y_.Error(w.Mark(),
+                   "its coverage map would have " + std::to_string(static_cast<long long>(cells)) +
+                       " cells; at most " + std::to_string(kMaxCells) + " (a larger cell)");
         }
       }
       b.wipeable = wp;
@@ -314,7 +322,10 @@ class SceneLoader {
         }
       }
     } else if (b.shape.kind == sim::Shape::Kind::kPatch && b.contact) {
-      y_.Warning(n.Mark(), "body '" + name + "' is a patch: without 'mujoco:' it has no collision shape on the MuJoCo plant");
+      y_.Warning(
+          n.Mark(),
+          "body '" + name +
+              "' is a patch: without 'mujoco:' it has no collision shape on the MuJoCo plant");
     }
     return b;
   }
@@ -327,8 +338,9 @@ class SceneLoader {
       scene_.holdables.push_back(h);
       return;
     }
-    y_.CheckKeys(n, {"size", "color", "held", "at", "drop_force", "throw", "lands_on", "picked_by", "pickup_delay",
-                     "handed_to", "restock"},
+    y_.CheckKeys(n,
+                 {"size", "color", "held", "at", "drop_force", "throw", "lands_on", "picked_by",
+                  "pickup_delay", "handed_to", "restock"},
                  "holdable '" + name + "'");
     if (n["size"]) {
       if (const auto s = Point(n["size"], "size", kSize)) h.half = *s;
@@ -336,11 +348,15 @@ class SceneLoader {
     h.rgba = Color(n["color"], h.rgba);
     if (n["held"]) h.held = y_.Bool(n["held"], "held").value_or(true);
     if (n["at"]) h.position = Point(n["at"], "at").value_or(Vec3::Zero());
-    if (n["drop_force"]) h.drop_force = y_.Number(n["drop_force"], "drop_force", 0.0, 1000.0).value_or(h.drop_force);
-    if (n["throw"]) h.throw_distance = y_.Number(n["throw"], "throw", 0.0, 2.0).value_or(h.throw_distance);
+    if (n["drop_force"])
+      h.drop_force = y_.Number(n["drop_force"], "drop_force", 0.0, 1000.0).value_or(h.drop_force);
+    if (n["throw"])
+      h.throw_distance = y_.Number(n["throw"], "throw", 0.0, 2.0).value_or(h.throw_distance);
     if (n["lands_on"]) Ref(n["lands_on"], "bodies", h.lands_on);
     if (n["picked_by"]) Ref(n["picked_by"], "targets", h.picked_by);
-    if (n["pickup_delay"]) h.pickup_delay = y_.Number(n["pickup_delay"], "pickup_delay", 0.0, 60.0).value_or(h.pickup_delay);
+    if (n["pickup_delay"])
+      h.pickup_delay =
+          y_.Number(n["pickup_delay"], "pickup_delay", 0.0, 60.0).value_or(h.pickup_delay);
     if (n["handed_to"]) Ref(n["handed_to"], "people", h.handed_to);
     if (n["restock"]) h.restock = Point(n["restock"], "restock");
     scene_.holdables.push_back(h);
@@ -350,7 +366,8 @@ class SceneLoader {
     sim::Timer t;
     t.name = name;
     if (!n.IsMap()) {
-      y_.Error(n.Mark(), "timer '" + name + "' is {duration: S, running: BOOL, started_by: TARGET}");
+      y_.Error(n.Mark(),
+               "timer '" + name + "' is {duration: S, running: BOOL, started_by: TARGET}");
       return;
     }
     y_.CheckKeys(n, {"duration", "running", "started_by"}, "timer '" + name + "'");
@@ -415,13 +432,16 @@ class SceneLoader {
     sim::Person p;
     p.name = name;
     if (!n.IsMap()) {
-      y_.Error(n.Mark(), "person '" + name + "' is {bodies: {...}, present, served_by, leaves_after}");
+      y_.Error(n.Mark(),
+               "person '" + name + "' is {bodies: {...}, present, served_by, leaves_after}");
       return;
     }
     y_.CheckKeys(n, {"bodies", "present", "served_by", "leaves_after"}, "person '" + name + "'");
     if (n["present"]) p.present = y_.Bool(n["present"], "present").value_or(false);
     if (n["served_by"]) Ref(n["served_by"], "targets", p.served_by);
-    if (n["leaves_after"]) p.leaves_after = y_.Number(n["leaves_after"], "leaves_after", 0.0, 3600.0).value_or(p.leaves_after);
+    if (n["leaves_after"])
+      p.leaves_after =
+          y_.Number(n["leaves_after"], "leaves_after", 0.0, 3600.0).value_or(p.leaves_after);
     const std::string scope = "people/" + name + "/bodies";
     Each(n["bodies"], scope.c_str(), 8, [&](const std::string& part, const YAML::Node& b) {
       if (auto body = ReadBody(part, b)) {
@@ -446,10 +466,12 @@ class SceneLoader {
       return;
     }
     if (!n.IsMap()) {
-      y_.Error(n.Mark(), "target '" + name + "' is [x, y, z] or {point | stain | holdable | person: ..., offset}");
+      y_.Error(n.Mark(), "target '" + name +
+                             "' is [x, y, z] or {point | stain | holdable | person: ..., offset}");
       return;
     }
-    y_.CheckKeys(n, {"point", "stain", "holdable", "person", "body", "offset"}, "target '" + name + "'");
+    y_.CheckKeys(n, {"point", "stain", "holdable", "person", "body", "offset"},
+                 "target '" + name + "'");
     int kinds = 0;
     if (n["point"]) {
       ++kinds;
@@ -485,11 +507,14 @@ class SceneLoader {
     sim::Observation o;
     o.name = name;
     if (!n.IsMap()) {
-      y_.Error(n.Mark(), "observation '" + name + "' is {near | holding | dirty | timer | expired | flag | choice | present | inside: ...}");
+      y_.Error(n.Mark(), "observation '" + name +
+                             "' is {near | holding | dirty | timer | expired | flag | choice | "
+                             "present | inside: ...}");
       return;
     }
-    y_.CheckKeys(n, {"near", "within", "holding", "dirty", "timer", "expired", "flag", "choice", "is",
-                     "present", "inside", "min", "max", "latency"},
+    y_.CheckKeys(n,
+                 {"near", "within", "holding", "dirty", "timer", "expired", "flag", "choice", "is",
+                  "present", "inside", "min", "max", "latency"},
                  "observation '" + name + "'");
     struct Kind {
       const char* key;
@@ -524,7 +549,9 @@ class SceneLoader {
       }
     }
     if (found != 1) {
-      y_.Error(n.Mark(), "observation '" + name + "' has one provider (near, holding, dirty, timer, expired, flag, choice, present, inside)");
+      y_.Error(n.Mark(), "observation '" + name +
+                             "' has one provider (near, holding, dirty, timer, expired, flag, "
+                             "choice, present, inside)");
       return;
     }
     if (o.kind == sim::Observation::Kind::kNear) {
@@ -540,7 +567,8 @@ class SceneLoader {
     }
     if (o.kind == sim::Observation::Kind::kInside) {
       if (!n["min"] || !n["max"]) {
-        y_.Error(n.Mark(), "an 'inside' observation gives the region: min: [x, y, z], max: [x, y, z]");
+        y_.Error(n.Mark(),
+                 "an 'inside' observation gives the region: min: [x, y, z], max: [x, y, z]");
       } else {
         o.min = Point(n["min"], "min").value_or(Vec3::Zero());
         o.max = Point(n["max"], "max").value_or(Vec3::Zero());
@@ -563,7 +591,8 @@ class SceneLoader {
         y_.CheckKeys(s, {"on", "radius", "inset"}, "'random: stain'");
         if (s["on"]) Ref(s["on"], "bodies", r.stain_on);
         if (s["radius"]) Range(s["radius"], "radius", 1e-3, 1.0, r.stain_radius);
-        if (s["inset"]) r.stain_inset = y_.Number(s["inset"], "inset", 0.0, 1.0).value_or(r.stain_inset);
+        if (s["inset"])
+          r.stain_inset = y_.Number(s["inset"], "inset", 0.0, 1.0).value_or(r.stain_inset);
       } else {
         Ref(s, "bodies", r.stain_on);
       }
@@ -586,7 +615,8 @@ class SceneLoader {
         sim::RandomKinds::Set set;
         if (e.IsMap()) {
           y_.CheckKeys(e, {"flag", "hold"}, "'random: set'");
-          if (!e["flag"]) y_.Error(e.Mark(), "'random: set' names its flag: {flag: NAME, hold: [lo, hi]}");
+          if (!e["flag"])
+            y_.Error(e.Mark(), "'random: set' names its flag: {flag: NAME, hold: [lo, hi]}");
           if (e["flag"]) Ref(e["flag"], "flags", set.flag);
           if (e["hold"] && e["hold"].IsScalar() && e["hold"].Scalar() == "none") {
             set.hold[0] = set.hold[1] = -1.0;
@@ -609,7 +639,8 @@ class SceneLoader {
     if (const YAML::Node& e = n["enter"]) {
       if (e.IsMap()) {
         y_.CheckKeys(e, {"person", "stay"}, "'random: enter'");
-        if (!e["person"]) y_.Error(e.Mark(), "'random: enter' names the person: {person: NAME, stay: [lo, hi]}");
+        if (!e["person"])
+          y_.Error(e.Mark(), "'random: enter' names the person: {person: NAME, stay: [lo, hi]}");
         if (e["person"]) Ref(e["person"], "people", r.enter);
         if (e["stay"]) Range(e["stay"], "stay", 0.0, 3600.0, r.stay);
       } else {
@@ -620,14 +651,18 @@ class SceneLoader {
     // move: a list of {body: NAME | PERSON/BODY, min, max, duration: [lo, hi]}.
     if (const YAML::Node& m = n["move"]) {
       if (!m.IsSequence() && !m.IsMap()) {
-        y_.Error(m.Mark(), "'random: move' is {body: NAME, min: [x, y, z], max: [x, y, z], duration: [lo, hi]} or a list of them");
+        y_.Error(m.Mark(),
+                 "'random: move' is {body: NAME, min: [x, y, z], max: [x, y, z], duration: [lo, "
+                 "hi]} or a list of them");
       }
       const std::size_t count = m.IsSequence() ? m.size() : 1;
       if (count > 16) y_.Error(m.Mark(), "'random: move' lists at most 16 bodies");
       for (std::size_t i = 0; i < count && i < 16 && (m.IsMap() || m.IsSequence()); ++i) {
         const YAML::Node e = m.IsSequence() ? m[i] : m;
         if (!e.IsMap() || !e["body"] || !e["min"] || !e["max"]) {
-          y_.Error(e.Mark(), "a random move is {body: NAME, min: [x, y, z], max: [x, y, z], duration: [lo, hi]}");
+          y_.Error(
+              e.Mark(),
+              "a random move is {body: NAME, min: [x, y, z], max: [x, y, z], duration: [lo, hi]}");
           continue;
         }
         y_.CheckKeys(e, {"body", "min", "max", "duration"}, "'random: move'");
@@ -680,7 +715,9 @@ class SceneLoader {
           for (const sim::Body& b : bodies) ok = ok || b.name == name.substr(slash + 1);
         }
       }
-      if (!ok) y_.Error(mark, "'" + name + "' is neither a body of the scene nor PERSON/BODY of one of its people");
+      if (!ok)
+        y_.Error(mark, "'" + name +
+                           "' is neither a body of the scene nor PERSON/BODY of one of its people");
     }
     for (const auto& [choice, option, mark] : pending_options_) {
       const int c = scene_.ChoiceIndex(choice);
@@ -707,18 +744,21 @@ class SceneLoader {
       if (t.kind != sim::Target::Kind::kStain) continue;
       const int b = scene_.BodyIndex(t.of);
       if (b >= 0 && !scene_.bodies[static_cast<std::size_t>(b)].wipeable)
-        y_.Error(where_["targets/" + t.name], "target '" + t.name + "': body '" + t.of + "' is not wipeable");
+        y_.Error(where_["targets/" + t.name],
+                 "target '" + t.name + "': body '" + t.of + "' is not wipeable");
     }
     for (const sim::Observation& o : scene_.observations) {
       if (o.kind != sim::Observation::Kind::kDirty) continue;
       const int b = scene_.BodyIndex(o.of);
       if (b >= 0 && !scene_.bodies[static_cast<std::size_t>(b)].wipeable)
-        y_.Error(where_["observations/" + o.name], "observation '" + o.name + "': body '" + o.of + "' is not wipeable");
+        y_.Error(where_["observations/" + o.name],
+                 "observation '" + o.name + "': body '" + o.of + "' is not wipeable");
     }
     if (!scene_.random.stain_on.empty()) {
       const int b = scene_.BodyIndex(scene_.random.stain_on);
       if (b >= 0 && !scene_.bodies[static_cast<std::size_t>(b)].wipeable)
-        y_.Error(where_["random/stain"], "random stains: body '" + scene_.random.stain_on + "' is not wipeable");
+        y_.Error(where_["random/stain"],
+                 "random stains: body '" + scene_.random.stain_on + "' is not wipeable");
     }
   }
 

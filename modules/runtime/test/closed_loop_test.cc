@@ -81,13 +81,15 @@ void ExpectReportConsistent(const RunResult& r, const std::string& what) {
                               std::to_string(met) + " of " + std::to_string(judged) + " met";
   EXPECT_NE(md.find(figures), std::string::npos) << what << ": " << figures;
   // Pushes: the table's recovered rows and the verdict's count.
-  int recovered = 0;
-  for (const PushRecovery& p : r.pushes) recovered += p.recovered_at >= 0;
-  EXPECT_NE(
-      md.find("| pushes recovered | " +
-              std::string(recovered == static_cast<int>(r.pushes.size()) ? "**yes**" : "**no**") +
-              " | " + std::to_string(recovered) + " of " + std::to_string(r.pushes.size())),
-      std::string::npos)
+  int recovered = 0, judged_pushes = 0;
+  for (const PushRecovery& p : r.pushes) {
+    recovered += p.recovered_at >= 0;
+    judged_pushes += p.judged;
+  }
+  EXPECT_NE(md.find("| pushes recovered | " +
+                    std::string(recovered == judged_pushes ? "**yes**" : "**no**") + " | " +
+                    std::to_string(recovered) + " of " + std::to_string(judged_pushes)),
+            std::string::npos)
       << what;
 }
 
@@ -289,6 +291,15 @@ TEST(ClosedLoopProperty, MannequinRandomSchedules) {
 // Tasks written only as files: the oven rings early, spills, the pan heats and cools,
 // the cook's hand comes, wanders and leaves (kitchen); guests come and hold out a hand
 // that moves, cups are knocked out (handover).
+// Full pose: the pan heats and cools at random and the spoon is pushed (while it scoops,
+// carries, tips or stirs); every reach still meets its orientation by its deadline.
+TEST(ClosedLoopProperty, CookingRandomSchedules) {
+  RandomEvents r;
+  r.push = 3;
+  r.set = 3;
+  RandomSchedules("examples/cooking.yaml", r);
+}
+
 TEST(ClosedLoopProperty, KitchenRandomSchedules) {
   RandomEvents r;
   r.stain = 2;
@@ -415,6 +426,11 @@ TEST(ClosedLoopMujoco, RandomSchedulesOfEveryTask) {
     mr.push = 2;
     mr.choose = 3;
     ExpectClean(RunRandomOn("examples/mannequin.yaml", mr), "mannequin " + run.Reproduce(i));
+    RandomEvents cr;
+    cr.seed = seed;
+    cr.set = 3;
+    cr.push = 3;
+    ExpectClean(RunRandomOn("examples/cooking.yaml", cr), "cooking " + run.Reproduce(i));
   }
 }
 

@@ -70,10 +70,14 @@ struct ReachEpisode {
   bool met() const noexcept { return reached_at >= 0 && reached_at <= start + deadline + 1e-9; }
 };
 
+/// A push on the tool, judged by a nominal motion after it: recovered when back within 1 cm
+/// of the motion's reference. A push after which no nominal motion ran (the task went on
+/// with reaches, which their own deadlines judge, or the run ended) is not judged.
 struct PushRecovery {
   double start = 0, end = 0;  ///< s
   double force = 0;           ///< N, magnitude
   double recovered_at = -1;   ///< back within 1 cm of the reference, s (-1: not, or no motion)
+  bool judged = false;        ///< a nominal motion ran after it ended
 };
 
 /// One verdict on a run: what is judged, whether it holds, and the figures.
@@ -123,6 +127,7 @@ struct RunResult {
   int reaches_met() const noexcept;
   int reaches_judged() const noexcept;
   int pushes_recovered() const noexcept;
+  int pushes_judged() const noexcept;
   bool satisfied() const noexcept { return word.satisfied(); }
   /// Every verdict on the run, in the order reports print them (one place: the CLI's
   /// exit status, the summary, the report and the tests read this list).
