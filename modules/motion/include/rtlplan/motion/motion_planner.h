@@ -37,9 +37,9 @@
 ///   1.25 ω_u, which the angular speed limit can follow, and closes a fifth of t* early):
 ///   2e_Rᵀω + 2(θ' + γ_R)γ̇_R ≥ −γ_B B_R. Every other
 ///   behaviour (position-only motions, hold, reaches without an orientation) holds the
-///   orientation the tool had when it started (ω* = 0, ω̂ = k_R e_R): a position-only task
-///   keeps the tool as it was, as before full pose. The blend of a switch blends ω_ref
-///   too. No safety barrier depends on the orientation.
+///   orientation the tool has once its switch's blend is over (ω* = 0, ω̂ = k_R e_R): a
+///   position-only task keeps the tool as it was, as before full pose. The blend of a switch blends
+///   ω_ref too. No safety barrier depends on the orientation.
 ///
 /// Safety CBFs: half-spaces n·x ≥ d (B = n·x − d), keep-out spheres
 /// (B = ‖x − c‖² − r²) and capsules (B = dist(x, segment)² − r²), at most
