@@ -276,6 +276,17 @@ Vec3 Point(const py::handle& o, const char* what) {
   return p;
 }
 
+// A unit quaternion [w, x, y, z] from Python (finite, norm in (0.5, 2), normalised).
+Quat Quaternion(const py::handle& o, const char* what) {
+  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(o);
+  if (!a || a.ndim() != 1 || a.shape(0) != 4)
+    RaiseMessage(std::string(what) + ": expected 4 numbers (w, x, y, z)");
+  const Quat q(a.at(0), a.at(1), a.at(2), a.at(3));
+  if (!q.coeffs().allFinite() || !(q.norm() > 0.5 && q.norm() < 2.0))
+    RaiseMessage(std::string(what) + ": expected a unit quaternion (w, x, y, z)");
+  return q.normalized();
+}
+
 // RK4 of the field from x0: rows t, x, y, z every dt.
 py::array_t<double> Rollout(const PyModel& m, const py::object& x0, double seconds, double dt) {
   const Vec3 start = Point(x0, "x0");
@@ -365,6 +376,21 @@ void BindLearning(py::module_& m) {
             return std::vector<double>{v.x(), v.y(), v.z()};
           },
           py::arg("x"), "the field f(x), m/s")
+      .def_property_readonly(
+          "full_pose", [](const PyModel& p) { return p.motion->full_pose(); },
+          "whether the motion prescribes an orientation (learned with pose='full', or a 7 → 6 "
+          "network)")
+      .def(
+          "twist",
+          [](const PyModel& p, const py::object& x, const py::object& q) {
+            Vec3 v, w;
+            p.motion->Twist(Point(x, "x"), Quaternion(q, "q"), v, w);
+            return std::pair{std::vector<double>{v.x(), v.y(), v.z()},
+                             std::vector<double>{w.x(), w.y(), w.z()}};
+          },
+          py::arg("x"), py::arg("q"),
+          "the full-pose field at pose (x, q = [w, x, y, z]): (v in m/s, ω in rad/s, base "
+          "frame); a position-only motion gives ω = 0")
       .def("evaluate", &EvaluateAgainst, py::arg("demos"), py::arg("demo") = py::none(),
            py::arg("samples") = 200, py::arg("max_rmse") = 0.010,
            py::arg("max_period_error") = 0.02,

@@ -183,6 +183,18 @@ def test_learn_full_pose_from_arrays(tmp_path):
     again = rtlplan.load_model(tmp_path / "turning.json")
     np.testing.assert_allclose(again.velocity([0.5, 0.0, 0.02]), model.velocity([0.5, 0.0, 0.02]),
                                atol=1e-9)
+    assert model.full_pose and again.full_pose
+    # The field's angular part, read back from the files. The loop tilts about x only; a
+    # tool turned 0.2 rad about the base z axis, Exp(0.2 z) ⊗ (0, 1, 0, 0), is pulled back
+    # at k_R = 5 /s: ω_z ≈ −5 · 0.2 = −1 rad/s.
+    tilted = [0.0, np.cos(0.1), np.sin(0.1), 0.0]
+    v1, w1 = model.twist([0.53, 0.0, 0.02], tilted)
+    v2, w2 = again.twist([0.53, 0.0, 0.02], tilted)
+    np.testing.assert_allclose(w1, w2, atol=1e-9)
+    np.testing.assert_allclose(v1, v2, atol=1e-9)
+    assert -1.2 < w1[2] < -0.8
+    with pytest.raises(rtlplan.Error, match="unit quaternion"):
+        model.twist([0.5, 0.0, 0.02], [0.0, 0.0, 0.0, 0.0])
     # Position-only, the same demo has no orientation figure.
     assert rtlplan.learn(demo, method="fourier").orientation_rmse_per_demo == []
     with pytest.raises(rtlplan.Error, match="no orientations"):
