@@ -57,13 +57,13 @@ endif()
 set(fuzz_replays
     "ltl_parse|rtlplan::logic|modules/logic/test/golden/malformed.ltl examples/specs"
     "hoa_read|rtlplan::automata|tests/cli/data"
-    "spec_load|rtlplan::task rtlplan::spec|examples/hot_pan/hot_pan.yaml examples/whiteboard/whiteboard.yaml examples/mannequin/mannequin.yaml"
+    "spec_load|rtlplan::task rtlplan::spec|examples/hot_pan/hot_pan.yaml examples/whiteboard/whiteboard.yaml examples/mannequin/mannequin.yaml examples/cooking/cooking.yaml"
     "timeline_load|rtlplan::spec|examples/hot_pan/events.yaml"
-    "scenario_load|rtlplan::runtime|examples/whiteboard.yaml examples/mannequin.yaml"
-    "scene_load|rtlplan::runtime rtlplan::sim|examples/whiteboard/scene.yaml examples/mannequin/scene.yaml apps/dashboard/test/data/hostile_scene.yaml"
+    "scenario_load|rtlplan::runtime|examples/whiteboard.yaml examples/mannequin.yaml examples/cooking.yaml"
+    "scene_load|rtlplan::runtime rtlplan::sim|examples/whiteboard/scene.yaml examples/mannequin/scene.yaml examples/cooking/scene.yaml apps/dashboard/test/data/hostile_scene.yaml"
     "npy_read|rtlplan::ds|examples/models/hands.npy"
-    "model_sidecar|rtlplan::ds|examples/models/hands.json"
-    "demo_recipe|rtlplan::learn|examples/whiteboard/demos.yaml examples/mannequin/demos.yaml"
+    "model_sidecar|rtlplan::ds|examples/models/hands.json examples/models/pan_stir.json"
+    "demo_recipe|rtlplan::learn|examples/whiteboard/demos.yaml examples/mannequin/demos.yaml examples/cooking/demos.yaml"
     "dashboard_command|rtlplan_dashboard rtlplan::runtime nlohmann_json::nlohmann_json|"
     "recording_read|rtlplan::runtime nlohmann_json::nlohmann_json|")
 find_package(nlohmann_json REQUIRED)
