@@ -22,6 +22,57 @@ Vec3 LinearAttractor::Velocity(const Vec3& x) const noexcept {
   return ClampNorm(-gain_ * (x - goal_), max_speed_);
 }
 
+namespace {
+
+// The least-squares Fourier series of `values` at `phases` on [1, cos φ, sin φ, …,
+// cos Hφ, sin Hφ]: a[0..H], b[0..H] (b[0] = 0).
+void FitSeries(std::span<const double> phases, std::span<const Vec3> values, int h,
+               std::vector<Vec3>& a, std::vector<Vec3>& b) {
+  const int n = static_cast<int>(values.size());
+  Eigen::MatrixXd basis(n, 2 * h + 1);
+  Eigen::MatrixXd target(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const double phi = phases[static_cast<std::size_t>(i)];
+    basis(i, 0) = 1.0;
+    for (int k = 1; k <= h; ++k) {
+      basis(i, 2 * k - 1) = std::cos(k * phi);
+      basis(i, 2 * k) = std::sin(k * phi);
+    }
+    target.row(i) = values[static_cast<std::size_t>(i)].transpose();
+  }
+  const Eigen::MatrixXd coef = basis.colPivHouseholderQr().solve(target);
+  a.assign(static_cast<std::size_t>(h + 1), Vec3::Zero());
+  b.assign(static_cast<std::size_t>(h + 1), Vec3::Zero());
+  a[0] = coef.row(0).transpose();
+  for (int k = 1; k <= h; ++k) {
+    a[static_cast<std::size_t>(k)] = coef.row(2 * k - 1).transpose();
+    b[static_cast<std::size_t>(k)] = coef.row(2 * k).transpose();
+  }
+}
+
+// A series and its first two phase derivatives at once: one sin/cos, then the
+// angle-addition recurrence for the harmonics. Real-time safe.
+void EvaluateSeries(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double phase, Vec3& p,
+                    Vec3& d1, Vec3& d2) noexcept {
+  const double c1 = std::cos(phase), s1 = std::sin(phase);
+  double c = 1.0, s = 0.0;
+  p = a[0];
+  d1.setZero();
+  d2.setZero();
+  for (std::size_t k = 1; k < a.size(); ++k) {
+    const double ck = c * c1 - s * s1;  // cos kφ, sin kφ from (k−1)φ
+    s = s * c1 + c * s1;
+    c = ck;
+    const double kk = static_cast<double>(k);
+    const Vec3 even = a[k] * c + b[k] * s;
+    p += even;
+    d1 += kk * (b[k] * c - a[k] * s);
+    d2 -= (kk * kk) * even;
+  }
+}
+
+}  // namespace
+
 void AlignHemispheres(std::vector<Quat>& q) {
   for (std::size_t i = 0; i < q.size(); ++i) {
     q[i].normalize();
@@ -100,27 +151,12 @@ CurveOrientation FourierCurve::FitOrientation(std::span<const double> phases,
   CurveOrientation out;
   out.mean = Quat(sum.normalized());
   out.gain = gain;
-  Eigen::MatrixXd basis(n, 2 * h + 1);
-  Eigen::MatrixXd target(n, 3);
-  for (int i = 0; i < n; ++i) {
-    const double phi = phases[static_cast<std::size_t>(i)];
-    basis(i, 0) = 1.0;
-    for (int k = 1; k <= h; ++k) {
-      basis(i, 2 * k - 1) = std::cos(k * phi);
-      basis(i, 2 * k) = std::sin(k * phi);
-    }
-    const Vec3 r = LogMap(out.mean.conjugate() * q[static_cast<std::size_t>(i)]);
-    RTLPLAN_THROW_UNLESS(r.norm() <= 0.9 * std::numbers::pi, r.norm());
-    target.row(i) = r.transpose();
+  std::vector<Vec3> r(q.size());
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    r[i] = LogMap(out.mean.conjugate() * q[i]);
+    RTLPLAN_THROW_UNLESS(r[i].norm() <= 0.9 * std::numbers::pi, r[i].norm());
   }
-  const Eigen::MatrixXd coef = basis.colPivHouseholderQr().solve(target);
-  out.a.assign(static_cast<std::size_t>(h + 1), Vec3::Zero());
-  out.b.assign(static_cast<std::size_t>(h + 1), Vec3::Zero());
-  out.a[0] = coef.row(0).transpose();
-  for (int k = 1; k <= h; ++k) {
-    out.a[static_cast<std::size_t>(k)] = coef.row(2 * k - 1).transpose();
-    out.b[static_cast<std::size_t>(k)] = coef.row(2 * k).transpose();
-  }
+  FitSeries(phases, r, h, out.a, out.b);
   return out;
 }
 
@@ -130,17 +166,8 @@ void FourierCurve::Orientation(double phase, Quat& q, Vec3& w_per_phase) const n
     w_per_phase.setZero();
     return;
   }
-  const double c1 = std::cos(phase), s1 = std::sin(phase);
-  double c = 1.0, s = 0.0;
-  Vec3 r = orientation_.a[0], dr = Vec3::Zero();
-  for (std::size_t k = 1; k < orientation_.a.size(); ++k) {
-    const double ck = c * c1 - s * s1;
-    s = s * c1 + c * s1;
-    c = ck;
-    const double kk = static_cast<double>(k);
-    r += orientation_.a[k] * c + orientation_.b[k] * s;
-    dr += kk * (orientation_.b[k] * c - orientation_.a[k] * s);
-  }
+  Vec3 r, dr, d2r;
+  EvaluateSeries(orientation_.a, orientation_.b, phase, r, dr, d2r);
   q = orientation_.mean * ExpMap(r);
   // Body angular velocity J_r(r)·dr, turned into the base frame.
   w_per_phase = q * (RightJacobian(r) * dr);
@@ -177,44 +204,13 @@ FourierCurve FourierCurve::FitPhased(std::span<const double> phases, std::span<c
   RTLPLAN_THROW_UNLESS(h >= 1, h);
   RTLPLAN_THROW_UNLESS(phases.size() == points.size(), phases.size(), points.size());
   RTLPLAN_THROW_UNLESS(n >= 2 * h + 1, n, h);
-  // Least squares on [1, cos φ, sin φ, ..., cos Hφ, sin Hφ].
-  Eigen::MatrixXd basis(n, 2 * h + 1);
-  Eigen::MatrixXd target(n, 3);
-  for (int i = 0; i < n; ++i) {
-    const double phi = phases[static_cast<std::size_t>(i)];
-    basis(i, 0) = 1.0;
-    for (int k = 1; k <= h; ++k) {
-      basis(i, 2 * k - 1) = std::cos(k * phi);
-      basis(i, 2 * k) = std::sin(k * phi);
-    }
-    target.row(i) = points[static_cast<std::size_t>(i)].transpose();
-  }
-  const Eigen::MatrixXd coef = basis.colPivHouseholderQr().solve(target);
-  std::vector<Vec3> a(h + 1), b(h + 1, Vec3::Zero());
-  a[0] = coef.row(0).transpose();
-  for (int k = 1; k <= h; ++k) {
-    a[k] = coef.row(2 * k - 1).transpose();
-    b[k] = coef.row(2 * k).transpose();
-  }
+  std::vector<Vec3> a, b;
+  FitSeries(phases, points, h, a, b);
   return FourierCurve(std::move(a), std::move(b), period, options);
 }
 
 void FourierCurve::Evaluate(double phase, Vec3& p, Vec3& d1, Vec3& d2) const noexcept {
-  const double c1 = std::cos(phase), s1 = std::sin(phase);
-  double c = 1.0, s = 0.0;
-  p = a_[0];
-  d1.setZero();
-  d2.setZero();
-  for (std::size_t k = 1; k < a_.size(); ++k) {
-    const double ck = c * c1 - s * s1;  // cos kφ, sin kφ from (k−1)φ
-    s = s * c1 + c * s1;
-    c = ck;
-    const double kk = static_cast<double>(k);
-    const Vec3 even = a_[k] * c + b_[k] * s;
-    p += even;
-    d1 += kk * (b_[k] * c - a_[k] * s);
-    d2 -= (kk * kk) * even;
-  }
+  EvaluateSeries(a_, b_, phase, p, d1, d2);
 }
 
 Vec3 FourierCurve::Position(double phase) const noexcept {
