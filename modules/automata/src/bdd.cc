@@ -19,7 +19,7 @@ enum : std::uint32_t { kOpAnd = 1, kOpNot = 2, kOpOr = 3, kOpExists = 4, kOpImpl
 
 }  // namespace
 
-BddManager::BddManager() : unique_(1 << 12, 0), cache_(1 << 14) {
+BddManager::BddManager() : unique_(1 << 10, 0), cache_(1 << 11) {
   nodes_.push_back({kTerminal, 0, 0});  // false
   nodes_.push_back({kTerminal, 1, 1});  // true
 }
@@ -38,7 +38,8 @@ void BddManager::GrowUnique() {
     }
   }
   unique_.swap(bigger);
-  // The operation cache grows with the table, up to 4M entries.
+  // The operation cache grows with the table (twice its size), up to 4M entries; both
+  // start small, as most managers (one per check) stay small.
   if (cache_.size() < (1u << 22) && cache_.size() < unique_.size() * 2) {
     cache_.assign(unique_.size() * 2, CacheEntry{});
   }

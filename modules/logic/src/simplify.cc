@@ -166,13 +166,22 @@ class Simplifier {
 
   // The suspendable children of an `n_ary` node, as one formula (0 when none, or when
   // every child is suspendable: then the node is, and other rules apply).
-  static Formula SuspendableOf(const Formula& f, Op n_ary) {
+  static Formula SuspendableOf(const Formula& f, Op n_ary) { return PartOf(f, n_ary, Suspendable); }
+
+  // The children of an `n_ary` node for which `pred` holds, as one formula (0 when none,
+  // or when every child does).
+  template <class Pred>
+  static Formula PartOf(const Formula& f, Op n_ary, Pred pred) {
     if (f.op() != n_ary) return F::False();
-    std::vector<Formula> susp, rest;
-    SplitSuspendable(f, susp, rest);
-    if (susp.empty() || rest.empty()) return F::False();
-    return Nary(n_ary, std::move(susp));
+    std::vector<Formula> part;
+    for (const Formula& k : f.children()) {
+      if (pred(k)) part.push_back(k);
+    }
+    if (part.empty() || part.size() == f.num_children()) return F::False();
+    return Nary(n_ary, std::move(part));
   }
+  static bool Eventual(const Formula& f) { return f.is_eventual(); }
+  static bool Universal(const Formula& f) { return f.is_universal(); }
 
   // `f` (n-ary) without the children that make up `part`.
   static Formula Without(const Formula& f, const Formula& part) {
@@ -295,11 +304,13 @@ class Simplifier {
     if (a.op() == Op::kX && b.op() == Op::kX) return F::X(F::U(a.child(0), b.child(0)));
     if (Implies(a, b)) return b;                        // a => b: a U b = b
     if (Implies(nnf_.Run(a, true), b)) return F::F(b);  // !a => b: a U b = F b
-    // a U (s | b) = s | (a U b) and a U (s & b) = s & (a U b) for suspendable s.
-    for (const Op n : {Op::kOr, Op::kAnd}) {
-      if (const Formula s = SuspendableOf(b, n); !s.is_false()) {
-        return Nary(n, {s, F::U(a, Without(b, s))});
-      }
+    // a U (e | b) = e | (a U b) for eventual e (a U e = e), and a U (s & b) = s & (a U b)
+    // for suspendable s.
+    if (const Formula e = PartOf(b, Op::kOr, Eventual); !e.is_false()) {
+      return F::Or(e, F::U(a, Without(b, e)));
+    }
+    if (const Formula s = SuspendableOf(b, Op::kAnd); !s.is_false()) {
+      return F::And(s, F::U(a, Without(b, s)));
     }
     return g;
   }
@@ -315,11 +326,13 @@ class Simplifier {
     if (a.op() == Op::kX && b.op() == Op::kX) return F::X(F::R(a.child(0), b.child(0)));
     if (Implies(b, a)) return b;                        // b => a: a R b = b
     if (Implies(a, nnf_.Run(b, true))) return F::G(b);  // a => !b: a R b = G b
-    // a R (s | b) = s | (a R b) and a R (s & b) = s & (a R b) for suspendable s.
-    for (const Op n : {Op::kOr, Op::kAnd}) {
-      if (const Formula s = SuspendableOf(b, n); !s.is_false()) {
-        return Nary(n, {s, F::R(a, Without(b, s))});
-      }
+    // a R (u & b) = u & (a R b) for universal u (a R u = u), and a R (s | b) = s | (a R b)
+    // for suspendable s.
+    if (const Formula u = PartOf(b, Op::kAnd, Universal); !u.is_false()) {
+      return F::And(u, F::R(a, Without(b, u)));
+    }
+    if (const Formula s = SuspendableOf(b, Op::kOr); !s.is_false()) {
+      return F::Or(s, F::R(a, Without(b, s)));
     }
     return g;
   }
@@ -340,8 +353,9 @@ class Simplifier {
     if (const Formula s = SuspendableOf(a, Op::kOr); !s.is_false()) {
       return F::Or(s, F::W(Without(a, s), b));
     }
-    if (const Formula s = SuspendableOf(b, Op::kOr); !s.is_false()) {
-      return F::Or(s, F::W(a, Without(b, s)));
+    // a W (e | b) = e | (a W b) for eventual e (a W e = e | G a, and G a implies a W b).
+    if (const Formula e = PartOf(b, Op::kOr, Eventual); !e.is_false()) {
+      return F::Or(e, F::W(a, Without(b, e)));
     }
     if (Implies(a, b)) return b;                          // a => b: a W b = b
     if (Implies(nnf_.Run(a, true), b)) return F::True();  // !a => b: a W b = 1
@@ -354,18 +368,18 @@ class Simplifier {
     if (b.is_false() || a.is_false()) return F::False();
     if (b.is_true()) return F::F(a);
     if (a.is_true() || a == b) return b;
-    if (a.is_eventual() && b.is_eventual()) return F::And(a, b);
+    if (a.is_eventual()) return F::And(a, b);           // e M b = e & b (dual of u W b = u | b)
     if (b.op() == Op::kM && b.child(0) == a) return b;  // a M (a M b) = a M b
     if (a.op() == Op::kM && a.child(1) == b) return a;  // (a M b) M b = a M b
     if (a.op() == Op::kX && b.op() == Op::kX) return F::X(F::M(a.child(0), b.child(0)));
     if (b.is_universal()) return F::And(F::F(a), b);       // a M u = F a & u
     if (b.is_eventual()) return F::F(F::And(a, b));        // a M e = F(a & e)
-    if (Suspendable(a)) return F::And(a, b);               // s M b = s & b
     if (Implies(b, a)) return b;                           // b => a: a M b = b
     if (Implies(a, nnf_.Run(b, true))) return F::False();  // a => !b: a M b = 0
-    // a M (s & b) = s & (a M b) for suspendable s.
-    if (const Formula s = SuspendableOf(b, Op::kAnd); !s.is_false()) {
-      return F::And(s, F::M(a, Without(b, s)));
+    // a M (u & b) = u & (a M b) for universal u (u holds wherever a M b needs it once it
+    // holds at the start).
+    if (const Formula u = PartOf(b, Op::kAnd, Universal); !u.is_false()) {
+      return F::And(u, F::M(a, Without(b, u)));
     }
     return g;
   }

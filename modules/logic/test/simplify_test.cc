@@ -96,6 +96,19 @@ TEST(Simplify, SuspendableParts) {
   EXPECT_EQ(S("G b W c"), "c | Gb");
 }
 
+// Eventual parts (e = F e) leave the right of U and W, universal ones (u = G u) the
+// right of R and M, and an eventual left operand makes M a conjunction.
+TEST(Simplify, EventualAndUniversalPartsLeaveOperands) {
+  EXPECT_EQ(S("a U (b | F c)"), "Fc | a U b");
+  EXPECT_EQ(S("a W (b | F c)"), "Fc | a W b");
+  EXPECT_EQ(S("a R (b & G c)"), "Gc & a R b");
+  EXPECT_EQ(S("a M (b & G c)"), "Gc & a M b");
+  EXPECT_EQ(S("X F b M !e"), "!e & XFb");  // the dual of G b W c = c | G b
+  // Not where the rule does not hold: a universal part of U's right, an eventual one of R's.
+  EXPECT_EQ(S("a U (b & G c)"), "a U (b & Gc)");
+  EXPECT_EQ(S("a R (b | F c)"), "a R (b | Fc)");
+}
+
 TEST(Simplify, OperandsThatImplyEachOther) {
   EXPECT_EQ(S("(a & b) U a"), "a");
   EXPECT_EQ(S("!a U (a | b)"), "F(a | b)");
