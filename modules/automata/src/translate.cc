@@ -115,6 +115,12 @@ constexpr int kWdbaWords = 64;
 constexpr int kEquivalenceWords = 32;
 constexpr int kMaxEquivalenceChecks = 2;
 
+// A transient initial state of the result is tried against this many random lasso words
+// per candidate state to absorb it, and at most kMaxAbsorbChecks candidates are then
+// checked exactly.
+constexpr int kAbsorbWords = 64;
+constexpr int kMaxAbsorbChecks = 2;
+
 // The largest automaton built to decide an equivalence of two states.
 constexpr std::uint32_t kMaxCheckStates = 1000;
 
@@ -136,9 +142,13 @@ class Translator {
  public:
   // `parent`: the translation this one is made for, to check something (it makes no
   // checks of its own, and shares the parent's simplifiers and their memos).
-  Translator(const TranslateOptions& o, std::vector<std::string> aps, Translator* parent = nullptr)
+  // `merge_next`: simplify the input with `X a | X b = X(a | b)` (see Translate).
+  Translator(const TranslateOptions& o, std::vector<std::string> aps, Translator* parent = nullptr,
+             bool merge_next = false)
       : options_(o),
         nested_(parent != nullptr),
+        own_simplifier_({.merge_next_under_or = merge_next}),
+        own_state_simplifier_({.automaton_states = true, .merge_next_under_or = merge_next}),
         simplifier_(parent ? parent->simplifier_ : own_simplifier_),
         state_simplifier_(parent ? parent->state_simplifier_ : own_state_simplifier_) {
     a_.m = &m_;
@@ -147,8 +157,13 @@ class Translator {
       ap_index_.emplace(a_.aps[i], static_cast<int>(i));
   }
 
+  // The formula Run translates.
+  Formula Prepare(const Formula& input) {
+    return options_.simplify ? simplifier_.Simplify(input) : logic::ToNnf(input);
+  }
+
   Automaton Run(const Formula& input) {
-    const Formula f = options_.simplify ? simplifier_.Simplify(input) : logic::ToNnf(input);
+    const Formula f = Prepare(input);
     BuildTableau(f);
     a_.num_acc = static_cast<int>(promises_.size());
     // Edges carry the sets of the eventualities they do not postpone.
@@ -268,10 +283,78 @@ class Translator {
         }
       }
     }
+    if (options_.simplify && options_.try_variants) AbsorbTransientInitial(result, input);
     return result;
   }
 
  private:
+  // When the state-based result starts in a transient state q0 (no edge comes back to
+  // it), q0 can often go: its edges move to a state p on a cycle, which becomes initial.
+  // Every run from q0 is then one from p, so the language can only grow; the change is
+  // kept when it stays within L(φ) (random lasso words first, then exactly: the product
+  // with an automaton for ¬φ is empty). E.g. GF b | FG !d: 5 states, 4 this way.
+  void AbsorbTransientInitial(Automaton& result, const Formula& input) {
+    const std::uint32_t n = result.num_states();
+    const std::uint32_t q0 = result.initial();
+    if (n < 2) return;
+    for (std::uint32_t q = 0; q < n; ++q) {
+      for (const Edge& e : result.out(q)) {
+        if (e.dst == q0) return;  // q0 is on a cycle
+      }
+    }
+    const SccResult s = ComputeSccs(n, [&](std::uint32_t v, auto&& visit) {
+      for (const Edge& e : result.out(v)) visit(e.dst);
+    });
+    std::vector<char> cyclic(s.count, 0);
+    for (std::uint32_t q = 0; q < n; ++q) {
+      for (const Edge& e : result.out(q)) {
+        if (s.component[e.dst] == s.component[q]) cyclic[s.component[q]] = 1;
+      }
+    }
+    std::mt19937_64 rng(3);
+    std::vector<logic::LassoWord> words;
+    for (int k = 0; k < kAbsorbWords; ++k) words.push_back(logic::RandomWord(a_.aps, 3, 4, rng));
+    std::vector<std::optional<bool>> in_language(words.size());
+    std::optional<Automaton> negation;
+    int checks = kMaxAbsorbChecks;
+    for (std::uint32_t p = 0; p < n && checks > 0; ++p) {
+      if (p == q0 || !cyclic[s.component[p]]) continue;
+      Automaton candidate = WithInitialMovedTo(result, p);
+      bool plausible = true;
+      for (std::size_t k = 0; k < words.size() && plausible; ++k) {
+        if (!Accepts(candidate, words[k])) continue;
+        if (!in_language[k]) in_language[k] = logic::Evaluate(input, words[k]);
+        plausible = *in_language[k];
+      }
+      if (!plausible) continue;
+      --checks;
+      try {
+        if (!negation) negation = Plain(Formula::Not(input), options_.max_states);
+        if (!IsEmpty(automata::Product(candidate, *negation))) continue;
+      } catch (const std::length_error&) {
+        return;  // the negation is too large to check: keep the automaton we have
+      }
+      result = std::move(candidate);
+      return;
+    }
+  }
+
+  // `a` without its initial state, whose edges go to `p`, the new initial state.
+  Automaton WithInitialMovedTo(const Automaton& a, std::uint32_t p) {
+    detail::BddAutomaton b = detail::FromAutomaton(a, m_);
+    const std::uint32_t q0 = b.initial;
+    for (const detail::BEdge& e : b.out[q0]) b.out[p].push_back(e);
+    detail::MergeParallelEdges(b);
+    auto id = [q0](std::uint32_t q) { return q < q0 ? q : q - 1; };
+    b.out.erase(b.out.begin() + q0);
+    b.accepting.erase(b.accepting.begin() + q0);
+    for (auto& edges : b.out) {
+      for (detail::BEdge& e : edges) e.dst = id(e.dst);
+    }
+    b.initial = id(p);
+    return detail::ToAutomaton(b);
+  }
+
   // A plain transition-based automaton for `f`, for checks: its language is all that
   // matters. @throws std::length_error past `max_states` tableau states.
   Automaton Plain(const Formula& f, std::uint32_t max_states) {
@@ -519,7 +602,7 @@ class Translator {
   };
   std::unordered_map<std::pair<Formula, Formula>, Formula, PairHash> conjunctions_;
   logic::FormulaSimplifier own_simplifier_;
-  logic::FormulaSimplifier own_state_simplifier_{{.automaton_states = true}};
+  logic::FormulaSimplifier own_state_simplifier_;
   logic::FormulaSimplifier& simplifier_;
   logic::FormulaSimplifier& state_simplifier_;
   std::deque<Formula> queue_;
@@ -534,7 +617,20 @@ Automaton Translate(const logic::Formula& f, const TranslateOptions& options,
     throw std::length_error("Translate: more than 64 propositions (" +
                             std::to_string(names.size()) + ")");
   }
-  return Translator(options, std::move(names)).Run(f);
+  Translator first(options, names);
+  Automaton a = first.Run(f);
+  // Whether `X a | X b` is better kept apart or merged depends on the formula: when the
+  // choice changes the simplified input, translate it both ways and keep the smaller.
+  if (options.simplify && options.try_variants) {
+    Translator second(options, names, nullptr, /*merge_next=*/true);
+    if (!(second.Prepare(f) == first.Prepare(f))) {
+      Automaton b = second.Run(f);
+      if (std::pair(b.num_states(), b.num_edges()) < std::pair(a.num_states(), a.num_edges())) {
+        return b;
+      }
+    }
+  }
+  return a;
 }
 
 }  // namespace rtlplan::automata

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "rtlplan/logic/parser.h"
+#include "rtlplan/logic/word.h"
 
 namespace rtlplan::automata {
 namespace {
@@ -97,6 +100,41 @@ TEST(Translate, Issue18StartsInAnEquivalentStateOfACycle) {
   EXPECT_TRUE(Acc(a, "cycle{a & c; c}"));
   EXPECT_FALSE(Acc(a, "c; cycle{c}"));
   EXPECT_FALSE(Acc(a, "cycle{a & c; a}"));
+}
+
+// Issue 18: a transient initial state whose edges a state on a cycle can take over goes
+// (the language only grows, and the translator checks it stays within the formula's).
+TEST(Translate, Issue18ATransientInitialStateIsAbsorbedByACycle) {
+  const Automaton a = T("GF b | FG !d");
+  EXPECT_EQ(a.num_states(), 4u);  // 5 with the initial state kept
+  EXPECT_TRUE(Acc(a, "d; cycle{b; !b}"));
+  EXPECT_TRUE(Acc(a, "cycle{d & !b; b}"));
+  EXPECT_TRUE(Acc(a, "b & d; !b & d; cycle{!b & !d}"));
+  EXPECT_FALSE(Acc(a, "b; cycle{!b & d; !b}"));
+  EXPECT_FALSE(Acc(a, "cycle{d & !b}"));
+}
+
+// Against the exact evaluator on random lasso words.
+void ExpectSameLanguage(const Automaton& a, std::string_view text) {
+  const logic::Formula f = logic::ParseOrThrow(text);
+  std::mt19937_64 rng(7);
+  for (int k = 0; k < 400; ++k) {
+    const logic::LassoWord w = logic::RandomWord(a.aps(), 4, 4, rng);
+    ASSERT_EQ(Accepts(a, w), logic::Evaluate(f, w)) << text << " on " << logic::ToString(w);
+  }
+}
+
+// Issue 18: X a | X b kept apart or merged into X(a | b), whichever translates smaller.
+TEST(Translate, Issue18NextStepsUnderOrAreMergedWhenThatIsSmaller) {
+  // Kept apart: 10 states; merged, G(X(G p1 & XX p2 | F !p1 & XX !p2)): 8.
+  const char* merged = "!p1 W !F(XXXp2 xor XGp1)";
+  EXPECT_LE(T(merged).num_states(), 8u);
+  ExpectSameLanguage(T(merged), merged);
+  // Merged: 7 states; kept apart: 6 (the default).
+  const char* apart = "G(p0 & XFp1 -> XF(p1 & Fp2))";
+  EXPECT_LE(T(apart).num_states(), 6u);
+  ExpectSameLanguage(T(apart), apart);
+  ExpectSameLanguage(T("GF b | FG !d"), "GF b | FG !d");
 }
 
 }  // namespace

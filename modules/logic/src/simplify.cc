@@ -83,7 +83,8 @@ class NnfBuilder {
 
 class Simplifier {
  public:
-  explicit Simplifier(bool for_states = false) : for_states_(for_states) {}
+  explicit Simplifier(bool for_states = false, bool merge_next_under_or = false)
+      : for_states_(for_states), merge_next_under_or_(merge_next_under_or) {}
   Formula Run(const Formula& f) { return Simp(nnf_.Run(f, false)); }
 
  private:
@@ -481,7 +482,7 @@ class Simplifier {
       const Op op = k.op();
       if (op == unary_merge) {
         unary_args.push_back(k.child(0));
-      } else if (op == Op::kX && is_and) {
+      } else if (op == Op::kX && (is_and || merge_next_under_or_)) {
         x_args.push_back(k.child(0));
       } else if (op == inner_merge && k.child(0).op() == unary_merge) {
         nested_args.push_back(k.child(0).child(0));
@@ -762,6 +763,7 @@ class Simplifier {
   std::unordered_map<Formula, Formula, FormulaHash> memo_;
   std::unordered_map<std::uint64_t, bool> implies_memo_, stepwise_memo_;
   bool for_states_ = false;
+  bool merge_next_under_or_ = false;
   int implies_depth_ = 0;
   int active_ = 0;
 };
@@ -773,11 +775,12 @@ Formula NegateNnf(const Formula& f) { return NnfBuilder().Run(f, true); }
 Formula Simplify(const Formula& f) { return Simplifier().Run(f); }
 
 struct FormulaSimplifier::Impl {
-  explicit Impl(bool for_states) : simplifier(for_states) {}
+  explicit Impl(const FormulaSimplifierOptions& o)
+      : simplifier(o.automaton_states, o.merge_next_under_or) {}
   Simplifier simplifier;
 };
 FormulaSimplifier::FormulaSimplifier(const FormulaSimplifierOptions& options)
-    : impl_(new Impl(options.automaton_states)) {}
+    : impl_(new Impl(options)) {}
 FormulaSimplifier::~FormulaSimplifier() { delete impl_; }
 Formula FormulaSimplifier::Simplify(const Formula& f) { return impl_->simplifier.Run(f); }
 

@@ -60,6 +60,9 @@ struct FormulaSimplifierOptions {
   /// delay (`F(a & X F b) & F b` stays). Dropping an eventuality implied only in the long
   /// run would let a run of the automaton postpone it forever.
   bool automaton_states = false;
+  /// `X a | X b = X(a | b)` too (kept apart by default: the two successors usually
+  /// translate to smaller automata, but not always; the translator tries both).
+  bool merge_next_under_or = false;
 };
 
 /// The same, keeping its memo tables across calls: for simplifying many related
