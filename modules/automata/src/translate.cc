@@ -121,6 +121,12 @@ constexpr int kMaxEquivalenceChecks = 2;
 constexpr int kAbsorbWords = 64;
 constexpr int kMaxAbsorbChecks = 2;
 
+// State-based results up to this size are tried for exact state merges, which stop once
+// their checks have explored this many product states in all (a bound on the work: on the
+// benchmark sets a formula needs at most 331,021).
+constexpr std::uint32_t kMaxMergeStates = 64;
+constexpr std::uint64_t kMaxMergeWork = std::uint64_t{1} << 20;
+
 // The largest automaton built to decide an equivalence of two states.
 constexpr std::uint32_t kMaxCheckStates = 1000;
 
@@ -268,12 +274,9 @@ class Translator {
           const logic::LassoWord w = logic::RandomWord(a_.aps, 3, 4, rng);
           if (Accepts(candidate, w) && !logic::Evaluate(input, w)) return false;
         }
-        try {
-          return IsEmpty(
-              automata::Product(candidate, Plain(Formula::Not(input), options_.max_states)));
-        } catch (const std::length_error&) {
-          return false;  // the negation is too large to check: keep the automaton we have
-        }
+        const detail::BddAutomaton* negation = Negation(input);
+        // (Without one, the negation is too large to check: keep the automaton we have.)
+        return negation && IntersectionEmpty(detail::FromAutomaton(candidate, m_), *negation);
       };
       if (std::optional<Automaton> w =
               detail::MinimizeObligation(result, within, IsSyntacticObligation(f))) {
@@ -283,11 +286,144 @@ class Translator {
         }
       }
     }
-    if (options_.simplify && options_.try_variants) AbsorbTransientInitial(result, input);
+    if (options_.simplify && options_.try_variants) {
+      AbsorbTransientInitial(result, input);
+      MergeStates(result, input);
+    }
     return result;
   }
 
  private:
+  // Greedy exact state merging on a small state-based result: merging q into p (edges
+  // into q go to p, p takes q's edges, p accepts if either did) only adds runs, so the
+  // language can only grow; the merge is kept when the result still has no word of ¬φ.
+  // Simulation merges only states that simulate each other; this finds merges that
+  // hold for the language as a whole.
+  void MergeStates(Automaton& result, const Formula& input) {
+    if (result.num_states() < 2 || result.num_states() > kMaxMergeStates) return;
+    const detail::BddAutomaton* negation = Negation(input);
+    if (!negation) return;  // too large to check: keep the automaton we have
+    detail::BddAutomaton a = detail::FromAutomaton(result, m_);
+    bool changed = false;
+    for (std::uint32_t p = 0; p < a.num_states(); ++p) {
+      for (std::uint32_t q = p + 1; q < a.num_states();) {
+        if (merge_work_ > kMaxMergeWork) break;
+        detail::BddAutomaton merged = Quotient(a, p, q);
+        if (IntersectionEmpty(merged, *negation)) {
+          a = std::move(merged);  // q is gone: the next state is now q
+          changed = true;
+        } else {
+          ++q;
+        }
+      }
+    }
+    if (!changed) return;
+    detail::PruneUseless(a);
+    result = detail::ToAutomaton(a);
+  }
+
+  // `a` (state-based) with q merged into p.
+  static detail::BddAutomaton Quotient(const detail::BddAutomaton& a, std::uint32_t p,
+                                       std::uint32_t q) {
+    detail::BddAutomaton b = a;
+    for (const detail::BEdge& e : a.out[q]) b.out[p].push_back(e);
+    b.accepting[p] = a.accepting[p] || a.accepting[q];
+    if (b.initial == q) b.initial = p;
+    b.out.erase(b.out.begin() + q);
+    b.accepting.erase(b.accepting.begin() + q);
+    auto id = [p, q](std::uint32_t s) { return s == q ? (p < q ? p : p - 1) : s < q ? s : s - 1; };
+    for (auto& edges : b.out) {
+      for (detail::BEdge& e : edges) e.dst = id(e.dst);
+    }
+    b.initial = id(b.initial);
+    detail::MergeParallelEdges(b);
+    return b;
+  }
+
+  // Whether L(a) ∩ L(n) is empty: a state-based or transition-based, n transition-based
+  // generalized Büchi, both labelled in this translator's manager. The product is explored on the
+  // fly, depth first, merging the SCCs of back edges with the marks seen (Couvreur's check): it
+  // stops at the first SCC with every set (n's, and a's accepting sources), so a merge
+  // that adds a word of ¬φ is refuted without building the whole product.
+  bool IntersectionEmpty(const detail::BddAutomaton& a, const detail::BddAutomaton& n) {
+    const std::uint32_t nb = n.num_states();
+    if (a.num_states() == 0 || nb == 0) return true;
+    // Marks of the product: n's sets, then a's accepting sources (state-based) or sets.
+    const int a_sets = a.state_based ? 1 : a.num_acc;
+    if (n.num_acc + a_sets > 63) throw std::length_error("Translate: too many sets to check");
+    const std::uint64_t a_mark = std::uint64_t{1} << n.num_acc;
+    const std::uint64_t all = (std::uint64_t{1} << (n.num_acc + a_sets)) - 1;
+    constexpr std::uint32_t kDead = 0xffffffffu;
+    std::vector<std::uint32_t> num(static_cast<std::size_t>(a.num_states()) * nb, 0);
+    auto key = [nb](std::uint32_t x, std::uint32_t y) { return std::size_t{x} * nb + y; };
+    struct Frame {
+      std::uint32_t x, y;
+      std::uint32_t i = 0, j = 0;  // next pair of edges: a.out[x][i], n.out[y][j]
+    };
+    struct Root {
+      std::uint32_t num;
+      std::uint64_t marks;  // of the SCC's inner edges
+      std::uint64_t entry;  // of the edge it was entered by
+    };
+    std::vector<Frame> todo;
+    std::vector<Root> roots;
+    std::vector<std::size_t> live;  // visited states not yet in a finished SCC, in order
+    std::uint32_t count = 0;
+    auto push = [&](std::uint32_t x, std::uint32_t y, std::uint64_t entry) {
+      num[key(x, y)] = ++count;
+      ++merge_work_;
+      roots.push_back({count, 0, entry});
+      live.push_back(key(x, y));
+      todo.push_back({x, y});
+    };
+    push(a.initial, n.initial, 0);
+    while (!todo.empty()) {
+      Frame& f = todo.back();
+      const auto& ea = a.out[f.x];
+      const auto& en = n.out[f.y];
+      bool stepped = false;
+      while (f.i < ea.size()) {
+        if (f.j >= en.size()) {
+          ++f.i;
+          f.j = 0;
+          continue;
+        }
+        const detail::BEdge& e1 = ea[f.i];
+        const detail::BEdge& e2 = en[f.j++];
+        if (m_.And(e1.label, e2.label) == kBddFalse) continue;
+        const std::uint64_t marks =
+            (a.state_based ? (a.accepting[f.x] ? a_mark : 0) : std::uint64_t{e1.acc} << n.num_acc) |
+            e2.acc;
+        const std::uint32_t d = num[key(e1.dst, e2.dst)];
+        if (d == kDead) continue;
+        if (d == 0) {
+          push(e1.dst, e2.dst, marks);  // invalidates f
+          stepped = true;
+          break;
+        }
+        // A back or cross edge into the stack: everything above d's root is one SCC.
+        std::uint64_t acc = marks;
+        while (roots.back().num > d) {
+          acc |= roots.back().marks | roots.back().entry;
+          roots.pop_back();
+        }
+        roots.back().marks |= acc;
+        if (roots.back().marks == all) return false;
+      }
+      if (stepped) continue;
+      const std::uint32_t done = num[key(f.x, f.y)];
+      todo.pop_back();
+      if (roots.back().num == done) {  // the root of an SCC: all of it is finished
+        roots.pop_back();
+        while (!live.empty() && num[live.back()] >= done) {
+          num[live.back()] = kDead;
+          live.pop_back();
+        }
+      }
+    }
+    return true;
+  }
+
   // When the state-based result starts in a transient state q0 (no edge comes back to
   // it), q0 can often go: its edges move to a state p on a cycle, which becomes initial.
   // Every run from q0 is then one from p, so the language can only grow; the change is
@@ -315,7 +451,6 @@ class Translator {
     std::vector<logic::LassoWord> words;
     for (int k = 0; k < kAbsorbWords; ++k) words.push_back(logic::RandomWord(a_.aps, 3, 4, rng));
     std::vector<std::optional<bool>> in_language(words.size());
-    std::optional<Automaton> negation;
     int checks = kMaxAbsorbChecks;
     for (std::uint32_t p = 0; p < n && checks > 0; ++p) {
       if (p == q0 || !cyclic[s.component[p]]) continue;
@@ -328,12 +463,9 @@ class Translator {
       }
       if (!plausible) continue;
       --checks;
-      try {
-        if (!negation) negation = Plain(Formula::Not(input), options_.max_states);
-        if (!IsEmpty(automata::Product(candidate, *negation))) continue;
-      } catch (const std::length_error&) {
-        return;  // the negation is too large to check: keep the automaton we have
-      }
+      const detail::BddAutomaton* negation = Negation(input);
+      if (!negation) return;  // too large to check: keep the automaton we have
+      if (!IntersectionEmpty(detail::FromAutomaton(candidate, m_), *negation)) continue;
       result = std::move(candidate);
       return;
     }
@@ -357,6 +489,21 @@ class Translator {
 
   // A plain transition-based automaton for `f`, for checks: its language is all that
   // matters. @throws std::length_error past `max_states` tableau states.
+  // The unreduced transition-based automaton of ¬input in this translator's manager, for
+  // the exact checks of the result's reductions (built once, on first need); null when
+  // it has more than `max_states` tableau states.
+  const detail::BddAutomaton* Negation(const Formula& input) {
+    if (!negation_built_) {
+      negation_built_ = true;
+      try {
+        negation_ = detail::FromAutomaton(Plain(Formula::Not(input), options_.max_states), m_);
+      } catch (const std::length_error&) {
+        negation_.reset();
+      }
+    }
+    return negation_ ? &*negation_ : nullptr;
+  }
+
   Automaton Plain(const Formula& f, std::uint32_t max_states) {
     TranslateOptions o;
     o.state_based = false;
@@ -606,6 +753,9 @@ class Translator {
   logic::FormulaSimplifier& simplifier_;
   logic::FormulaSimplifier& state_simplifier_;
   std::deque<Formula> queue_;
+  std::uint64_t merge_work_ = 0;  // product states explored by the exact checks
+  bool negation_built_ = false;
+  std::optional<detail::BddAutomaton> negation_;
 };
 
 }  // namespace

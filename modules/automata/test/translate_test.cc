@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "rtlplan/automata/product.h"
 #include "rtlplan/logic/parser.h"
 #include "rtlplan/logic/word.h"
 
@@ -103,10 +104,11 @@ TEST(Translate, Issue18StartsInAnEquivalentStateOfACycle) {
 }
 
 // Issue 18: a transient initial state whose edges a state on a cycle can take over goes
-// (the language only grows, and the translator checks it stays within the formula's).
-TEST(Translate, Issue18ATransientInitialStateIsAbsorbedByACycle) {
+// (the language only grows, and the translator checks it stays within the formula's);
+// then states merge wherever the language allows: 5 states before either step, 3 after.
+TEST(Translate, Issue18ATransientInitialStateIsAbsorbedAndStatesMerge) {
   const Automaton a = T("GF b | FG !d");
-  EXPECT_EQ(a.num_states(), 4u);  // 5 with the initial state kept
+  EXPECT_EQ(a.num_states(), 3u);
   EXPECT_TRUE(Acc(a, "d; cycle{b; !b}"));
   EXPECT_TRUE(Acc(a, "cycle{d & !b; b}"));
   EXPECT_TRUE(Acc(a, "b & d; !b & d; cycle{!b & !d}"));
@@ -122,6 +124,14 @@ void ExpectSameLanguage(const Automaton& a, std::string_view text) {
     const logic::LassoWord w = logic::RandomWord(a.aps(), 4, 4, rng);
     ASSERT_EQ(Accepts(a, w), logic::Evaluate(f, w)) << text << " on " << logic::ToString(w);
   }
+  // And exactly, L(a) ⊆ L(f): no word of the unreduced tableau of !f.
+  TranslateOptions plain;
+  plain.state_based = false;
+  plain.simplify = false;
+  plain.simulation = false;
+  plain.wdba = false;
+  plain.try_variants = false;
+  EXPECT_TRUE(IsEmpty(Product(a, Translate(logic::Formula::Not(f), plain, a.aps())))) << text;
 }
 
 // Issue 18: X a | X b kept apart or merged into X(a | b), whichever translates smaller.
@@ -135,6 +145,19 @@ TEST(Translate, Issue18NextStepsUnderOrAreMergedWhenThatIsSmaller) {
   EXPECT_LE(T(apart).num_states(), 6u);
   ExpectSameLanguage(T(apart), apart);
   ExpectSameLanguage(T("GF b | FG !d"), "GF b | FG !d");
+}
+
+// Issue 18: exact state merges (each kept only when the automaton still has no word of the
+// negation). Dwyer et al.'s response chain pattern: 16 states with simulation alone, 9.
+TEST(Translate, Issue18StatesMergeWhereTheLanguageAllows) {
+  const char* chain =
+      "G(p0 -> (p1 & X(!p2 U p3) -> X(!p2 U (p3 & Fp4))) U (p2 | G(p1 & X(!p2 U p3) -> "
+      "X(!p2 U (p3 & Fp4)))))";
+  EXPECT_LE(T(chain).num_states(), 9u);
+  ExpectSameLanguage(T(chain), chain);
+  const char* precedence = "G(p0 & Fp1 -> (p2 & X(!p1 U p3) -> X(!p1 U (p3 & Fp4))) U p1)";
+  EXPECT_LE(T(precedence).num_states(), 8u);  // 12 before
+  ExpectSameLanguage(T(precedence), precedence);
 }
 
 }  // namespace
