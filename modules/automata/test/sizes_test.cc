@@ -86,11 +86,10 @@ TEST(TranslatorSizes, WithinTargetsAndNoRegression) {
     EXPECT_LE(ours[f].states, spot.at(f).states) << f;
     EXPECT_LE(ours[f].edges, spot.at(f).edges) << f;
   }
-  // Issue 18: total edges within 1.10x Spot's on the random sets, and no formula of
-  // rand500 above 1.5x Spot's states. (Its other targets, total states <= Spot's on
-  // dac55, rand300 and rand500 and dac55's edges within 1.10x, are not reached: the
-  // looser bounds below hold, and the record keeps every gain.)
-  for (const char* f : {"rand300.ltl", "rand500.ltl"}) {
+  // Issue 18: total states no more than Spot's on every set, total edges within 1.10x
+  // Spot's, and no formula of rand500 above 1.5x Spot's states.
+  for (const char* f : {"dac55.ltl", "rand300.ltl", "rand500.ltl"}) {
+    EXPECT_LE(ours[f].states, spot.at(f).states) << f;
     EXPECT_LE(ours[f].edges * 100, spot.at(f).edges * 110) << f;
   }
   const std::vector<std::size_t> spot500 = ReadSpotPerFormula(
@@ -100,11 +99,6 @@ TEST(TranslatorSizes, WithinTargetsAndNoRegression) {
     EXPECT_LE(ours["rand500.ltl"].states_per_formula[i] * 2, spot500[i] * 3)
         << "rand500.ltl line " << i + 1;
   }
-  // The earlier, looser state targets: within 10 % of Spot on dac55 and 15 % on rand300,
-  // and, for rand500, within 5 %.
-  EXPECT_LE(ours["dac55.ltl"].states * 100, spot.at("dac55.ltl").states * 110);
-  EXPECT_LE(ours["rand300.ltl"].states * 100, spot.at("rand300.ltl").states * 115);
-  EXPECT_LE(ours["rand500.ltl"].states * 100, spot.at("rand500.ltl").states * 105);
 
   // No regression against the recorded sizes.
   const std::string record = "benchmarks/ltl/rtlplan-sizes.tsv";

@@ -15,8 +15,14 @@
 /// backward simulation, edges trimmed where a "bigger brother" covers them); then, for
 /// state-based output, SCC-aware degeneralization with level skipping and a level cache
 /// (several set orders and entry levels tried), each candidate reduced by simulation
-/// again (with a final backward pruning), the smallest kept; and for obligation
-/// properties the minimal weak deterministic automaton when it is no larger.
+/// again (with a final backward pruning), the smallest kept; for obligation
+/// properties the minimal weak deterministic automaton when it is no larger; then, on
+/// the state-based result, exact language-growing reductions, each kept only when the
+/// automaton still has no word of ¬φ (an on-the-fly emptiness check of its product with
+/// the tableau of ¬φ): a transient initial state absorbed by a state on a cycle, and
+/// states merged pairwise (results of up to 64 states, within a bounded amount of
+/// product exploration). When `X a | X b = X(a | b)` changes the simplified input, both
+/// forms are translated and the smaller result kept.
 ///
 /// Allocates: yes.  Throws: std::length_error when the formula has more than 32
 /// eventualities or more than 64 propositions, or the automaton exceeds
@@ -30,11 +36,13 @@
 namespace rtlplan::automata {
 
 struct TranslateOptions {
-  bool state_based = true;   ///< state-based Büchi (the planner's input) or TGBA
-  bool simplify = true;      ///< run logic::Simplify first
-  bool simulation = true;    ///< simulation-based reductions
-  bool wdba = true;          ///< minimal weak deterministic automaton for obligations
-  bool try_variants = true;  ///< try several degeneralization orders, keep the smallest
+  bool state_based = true;  ///< state-based Büchi (the planner's input) or TGBA
+  bool simplify = true;     ///< run logic::Simplify first
+  bool simulation = true;   ///< simulation-based reductions
+  bool wdba = true;         ///< minimal weak deterministic automaton for obligations
+  /// try several degeneralization orders and both forms of `X a | X b`, keep the
+  /// smallest; with `simplify`, also the exact reductions of the state-based result
+  bool try_variants = true;
   /// Refuse larger tableaux: every formula of the benchmark sets needs fewer, and a
   /// tableau this large takes a few seconds (200,000 took minutes and gigabytes).
   std::uint32_t max_states = 20000;
