@@ -354,8 +354,14 @@ class Translator {
     const std::uint64_t a_mark = std::uint64_t{1} << n.num_acc;
     const std::uint64_t all = (std::uint64_t{1} << (n.num_acc + a_sets)) - 1;
     constexpr std::uint32_t kDead = 0xffffffffu;
-    std::vector<std::uint32_t> num(static_cast<std::size_t>(a.num_states()) * nb, 0);
+    // The DFS number of each product state (0: not seen), in a table when the product
+    // space is small and in a hash map otherwise (it is explored only where it is reached).
+    const std::size_t space = std::size_t{a.num_states()} * nb;
+    const bool dense = space <= (std::size_t{1} << 20);
+    std::vector<std::uint32_t> table(dense ? space : 0, 0);
+    std::unordered_map<std::size_t, std::uint32_t> sparse;
     auto key = [nb](std::uint32_t x, std::uint32_t y) { return std::size_t{x} * nb + y; };
+    auto num = [&](std::size_t k) -> std::uint32_t& { return dense ? table[k] : sparse[k]; };
     struct Frame {
       std::uint32_t x, y;
       std::uint32_t i = 0, j = 0;  // next pair of edges: a.out[x][i], n.out[y][j]
@@ -370,7 +376,7 @@ class Translator {
     std::vector<std::size_t> live;  // visited states not yet in a finished SCC, in order
     std::uint32_t count = 0;
     auto push = [&](std::uint32_t x, std::uint32_t y, std::uint64_t entry) {
-      num[key(x, y)] = ++count;
+      num(key(x, y)) = ++count;
       ++merge_work_;
       roots.push_back({count, 0, entry});
       live.push_back(key(x, y));
@@ -394,7 +400,7 @@ class Translator {
         const std::uint64_t marks =
             (a.state_based ? (a.accepting[f.x] ? a_mark : 0) : std::uint64_t{e1.acc} << n.num_acc) |
             e2.acc;
-        const std::uint32_t d = num[key(e1.dst, e2.dst)];
+        const std::uint32_t d = num(key(e1.dst, e2.dst));
         if (d == kDead) continue;
         if (d == 0) {
           push(e1.dst, e2.dst, marks);  // invalidates f
@@ -411,12 +417,12 @@ class Translator {
         if (roots.back().marks == all) return false;
       }
       if (stepped) continue;
-      const std::uint32_t done = num[key(f.x, f.y)];
+      const std::uint32_t done = num(key(f.x, f.y));
       todo.pop_back();
       if (roots.back().num == done) {  // the root of an SCC: all of it is finished
         roots.pop_back();
-        while (!live.empty() && num[live.back()] >= done) {
-          num[live.back()] = kDead;
+        while (!live.empty() && num(live.back()) >= done) {
+          num(live.back()) = kDead;
           live.pop_back();
         }
       }
@@ -487,8 +493,6 @@ class Translator {
     return detail::ToAutomaton(b);
   }
 
-  // A plain transition-based automaton for `f`, for checks: its language is all that
-  // matters. @throws std::length_error past `max_states` tableau states.
   // The unreduced transition-based automaton of ¬input in this translator's manager, for
   // the exact checks of the result's reductions (built once, on first need); null when
   // it has more than `max_states` tableau states.
@@ -504,6 +508,8 @@ class Translator {
     return negation_ ? &*negation_ : nullptr;
   }
 
+  // A plain transition-based automaton for `f`, for checks: its language is all that
+  // matters. @throws std::length_error past `max_states` tableau states.
   Automaton Plain(const Formula& f, std::uint32_t max_states) {
     TranslateOptions o;
     o.state_based = false;
