@@ -28,12 +28,6 @@ struct Term {
   AccMarks pending = 0;
 };
 
-struct TermKey {
-  std::uint64_t hash;
-  const Formula* next;
-  AccMarks pending;
-};
-
 // Builds a list of terms, merging those with the same (next, pending) by
 // disjunction of their labels, in order of first appearance.
 class TermList {
@@ -41,19 +35,36 @@ class TermList {
   explicit TermList(BddManager& m) : m_(&m) {}
   void Add(Bdd label, const Formula& next, AccMarks pending) {
     if (label == kBddFalse || next.is_false()) return;
-    for (Term& t : terms_) {
-      if (t.pending == pending && t.next == next) {
+    const std::uint64_t key = (std::uint64_t{next.id()} << 32) | pending;
+    if (terms_.size() < kLinear) {  // few terms: a scan is cheaper than a map
+      for (Term& t : terms_) {
+        if (t.pending == pending && t.next == next) {
+          t.label = m_->Or(t.label, label);
+          return;
+        }
+      }
+    } else {
+      if (index_.empty()) {
+        for (std::size_t i = 0; i < terms_.size(); ++i) {
+          index_.emplace((std::uint64_t{terms_[i].next.id()} << 32) | terms_[i].pending, i);
+        }
+      }
+      if (auto it = index_.find(key); it != index_.end()) {
+        Term& t = terms_[it->second];
         t.label = m_->Or(t.label, label);
         return;
       }
+      index_.emplace(key, terms_.size());
     }
     terms_.push_back({label, next, pending});
   }
   std::vector<Term> Take() { return std::move(terms_); }
 
  private:
+  static constexpr std::size_t kLinear = 16;
   BddManager* m_;
   std::vector<Term> terms_;
+  std::unordered_map<std::uint64_t, std::size_t> index_;  // once there are kLinear terms
 };
 
 // The syntactic classes of Manna and Pnueli's hierarchy, on NNF formulas: safety
@@ -719,9 +730,13 @@ class Translator {
       std::vector<Term> terms = Expand(state);
       // A term postponing more than another with the same successor only keeps the
       // letters the better one lacks.
+      // (Terms grouped by successor, each group in the order of the list.)
+      std::unordered_map<std::uint32_t, std::vector<std::size_t>> by_next;
+      for (std::size_t i = 0; i < terms.size(); ++i) by_next[terms[i].next.id()].push_back(i);
       for (Term& t : terms) {
-        for (const Term& u : terms) {
-          if (&t == &u || !(t.next == u.next)) continue;
+        for (const std::size_t j : by_next[t.next.id()]) {
+          const Term& u = terms[j];
+          if (&t == &u) continue;
           if ((u.pending & ~t.pending) == 0 && u.pending != t.pending) {
             t.label = m_.Diff(t.label, u.label);
           }
