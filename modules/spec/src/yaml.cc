@@ -93,8 +93,10 @@ void YamlReader::Warning(const YAML::Mark& m, std::string message) {
   Add(m, Severity::kWarning, std::move(message));
 }
 
-// Size, control characters and nesting depth, before yaml-cpp's recursive parser
-// sees the text.
+// Size, control characters, nesting depth and stray flow separators, before yaml-cpp's
+// recursive parser sees the text. (yaml-cpp 0.7 loops, allocating without bound, on a ','
+// outside brackets at the start of a line or right after a closed [...] or {...}: a
+// 4-byte file "a: b\n," took gigabytes.)
 bool YamlReader::Prescan() {
   if (text_.size() > kMaxBytes) {
     Add(SourceLocation{1, 1}, Severity::kError,
@@ -108,6 +110,9 @@ bool YamlReader::Prescan() {
   std::size_t indent = 0;
   char quote = 0;
   char previous = '\n';  // last non-space character outside quotes
+  // A block scalar (| or >) holds the lines indented past its header line's: text.
+  bool block_header = false, in_block = false;
+  std::size_t block_indent = 0;
   for (std::size_t i = 0; i < text_.size(); ++i) {
     const char c = text_[i];
     const unsigned char u = static_cast<unsigned char>(c);
@@ -131,6 +136,8 @@ bool YamlReader::Prescan() {
       continue;
     }
     if (c == '\n') {
+      if (block_header) in_block = true;
+      block_header = false;
       line_start = true;
       indent = 0;
       previous = '\n';
@@ -142,7 +149,14 @@ bool YamlReader::Prescan() {
         continue;
       }
       line_start = false;
-      if (c == '#' || c == '\r') continue;
+      if (c == '\r') continue;
+      if (in_block && indent > block_indent) {  // a line of the block scalar's text
+        while (i + 1 < text_.size() && text_[i + 1] != '\n') ++i;
+        continue;
+      }
+      in_block = false;
+      if (c == '#') continue;
+      block_indent = indent;
       // Block nesting: a stack of indentation widths, plus "- " entries on the line.
       if (flow == 0) {
         while (!indents.empty() && indents.back() > indent) indents.pop_back();
@@ -169,6 +183,25 @@ bool YamlReader::Prescan() {
                                     previous == '\n' || previous == '!' || previous == '&')) {
       quote = c;
       continue;
+    }
+    // A block scalar's header: | or > (with indicators) ending the line after an indicator.
+    if ((c == '|' || c == '>') && flow == 0 &&
+        (previous == ':' || previous == '-' || previous == '?' || previous == '\n')) {
+      std::size_t j = i + 1;
+      while (j < text_.size() &&
+             (text_[j] == '-' || text_[j] == '+' || (text_[j] >= '0' && text_[j] <= '9'))) {
+        ++j;
+      }
+      while (j < text_.size() && (text_[j] == ' ' || text_[j] == '\t')) ++j;
+      if (j >= text_.size() || text_[j] == '\n' || text_[j] == '\r' || text_[j] == '#') {
+        block_header = true;
+      }
+    }
+    if (c == ',' && flow == 0 && (previous == '\n' || previous == ']' || previous == '}')) {
+      Add(At(i), Severity::kError,
+          "',' outside brackets: YAML separates items with ',' only inside [...] or {...} "
+          "(a list in block style puts each item on its own line after '- ')");
+      return false;
     }
     if (c == '[' || c == '{') {
       if (++flow > kMaxDepth) {

@@ -141,6 +141,11 @@ TEST(Spec, AReachMayNameAnOrientation) {
     }
     EXPECT_TRUE(found) << c.says << "\n" << Render(r.diagnostics(), c.text);
   }
+  // A block scalar's lines are text: a ',' or a '[' starting one is no flow syntax.
+  const std::string block = "task: |\n  , stirs when hot\n  [the pan\n" + good;
+  const Result<Spec> r = LoadSpec(block, "t.yaml");
+  ASSERT_TRUE(r.ok()) << Render(r.diagnostics(), block);
+  EXPECT_EQ(r.value().task, ", stirs when hot\n[the pan\n");
 }
 
 }  // namespace
@@ -226,6 +231,10 @@ TEST(Spec, RefusesWhatYamlWouldSilentlyAccept) {
            {"task: " + std::string(5000, '[') + std::string(5000, ']') + "\n",
             "nested more than 64", 1},
            {std::string(good).replace(0, 0, "task: a\x01\n"), "control character", 1},
+           // yaml-cpp allocated without bound on these (found by the spec_load fuzzer).
+           {good + ",\n", "',' outside brackets", 6},
+           {"task: a\n  , b\n" + good, "',' outside brackets", 2},
+           {"[a, b], c\n", "',' outside brackets", 1},
        }) {
     const Result<Spec> r = LoadSpec(c.text, "t.yaml");
     ASSERT_FALSE(r.ok()) << c.says;
@@ -239,6 +248,11 @@ TEST(Spec, RefusesWhatYamlWouldSilentlyAccept) {
     }
     EXPECT_TRUE(found) << c.says << "\n" << Render(r.diagnostics(), c.text);
   }
+  // A block scalar's lines are text: a ',' or a '[' starting one is no flow syntax.
+  const std::string block = "task: |\n  , stirs when hot\n  [the pan\n" + good;
+  const Result<Spec> r = LoadSpec(block, "t.yaml");
+  ASSERT_TRUE(r.ok()) << Render(r.diagnostics(), block);
+  EXPECT_EQ(r.value().task, ", stirs when hot\n[the pan\n");
 }
 
 }  // namespace
