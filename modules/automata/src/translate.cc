@@ -132,6 +132,8 @@ constexpr int kMaxEquivalenceChecks = 2;
 constexpr int kAbsorbWords = 64;
 constexpr int kMaxAbsorbChecks = 2;
 
+constexpr std::uint32_t kNone = 0xffffffffu;
+
 // State-based results up to this size are tried for exact state merges, which stop once
 // their checks have explored this many product states in all (a bound on the work: on the
 // benchmark sets a formula needs at most 331,021).
@@ -319,9 +321,8 @@ class Translator {
     for (std::uint32_t p = 0; p < a.num_states(); ++p) {
       for (std::uint32_t q = p + 1; q < a.num_states();) {
         if (merge_work_ > kMaxMergeWork) break;
-        detail::BddAutomaton merged = Quotient(a, p, q);
-        if (IntersectionEmpty(merged, *negation)) {
-          a = std::move(merged);  // q is gone: the next state is now q
+        if (IntersectionEmpty(a, *negation, p, q)) {
+          a = Quotient(a, p, q);  // q is gone: the next state is now q
           changed = true;
         } else {
           ++q;
@@ -356,7 +357,10 @@ class Translator {
   // fly, depth first, merging the SCCs of back edges with the marks seen (Couvreur's check): it
   // stops at the first SCC with every set (n's, and a's accepting sources), so a merge
   // that adds a word of ¬φ is refuted without building the whole product.
-  bool IntersectionEmpty(const detail::BddAutomaton& a, const detail::BddAutomaton& n) {
+  // With `into` and `merged` (state numbers of a), a is taken with `merged` merged into
+  // `into`, as Quotient would make it, without building it.
+  bool IntersectionEmpty(const detail::BddAutomaton& a, const detail::BddAutomaton& n,
+                         std::uint32_t into = kNone, std::uint32_t merged = kNone) {
     const std::uint32_t nb = n.num_states();
     if (a.num_states() == 0 || nb == 0) return true;
     // Marks of the product: n's sets, then a's accepting sources (state-based) or sets.
@@ -393,28 +397,33 @@ class Translator {
       live.push_back(key(x, y));
       todo.push_back({x, y});
     };
-    push(a.initial, n.initial, 0);
+    auto state = [&](std::uint32_t x) { return x == merged ? into : x; };
+    static const std::vector<detail::BEdge> kNoEdges;
+    push(state(a.initial), n.initial, 0);
     while (!todo.empty()) {
       Frame& f = todo.back();
       const auto& ea = a.out[f.x];
+      const auto& more = f.x == into ? a.out[merged] : kNoEdges;  // the merged state's edges
       const auto& en = n.out[f.y];
+      const bool accepting = a.accepting[f.x] || (f.x == into && a.accepting[merged]);
       bool stepped = false;
-      while (f.i < ea.size()) {
+      while (f.i < ea.size() + more.size()) {
         if (f.j >= en.size()) {
           ++f.i;
           f.j = 0;
           continue;
         }
-        const detail::BEdge& e1 = ea[f.i];
+        const detail::BEdge& e1 = f.i < ea.size() ? ea[f.i] : more[f.i - ea.size()];
         const detail::BEdge& e2 = en[f.j++];
         if (m_.And(e1.label, e2.label) == kBddFalse) continue;
         const std::uint64_t marks =
-            (a.state_based ? (a.accepting[f.x] ? a_mark : 0) : std::uint64_t{e1.acc} << n.num_acc) |
+            (a.state_based ? (accepting ? a_mark : 0) : std::uint64_t{e1.acc} << n.num_acc) |
             e2.acc;
-        const std::uint32_t d = num(key(e1.dst, e2.dst));
+        const std::uint32_t to = state(e1.dst);
+        const std::uint32_t d = num(key(to, e2.dst));
         if (d == kDead) continue;
         if (d == 0) {
-          push(e1.dst, e2.dst, marks);  // invalidates f
+          push(to, e2.dst, marks);  // invalidates f
           stepped = true;
           break;
         }
