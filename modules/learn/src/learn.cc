@@ -408,6 +408,7 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
       n.batch = o.batch;
       n.push_sigma = o.push_sigma;
       n.stop = o.stop;
+      n.judged = judged;  // checkpoints judged as the report judges: against the recordings
       if (o.iterations > 0) {
         // Scale the two phases of the recipe to the requested total.
         const int first = std::max(1, o.iterations * 2 / 3);
@@ -421,10 +422,13 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
           ds::LearnedMotionOptions{.periodic = true, .look_ahead = o.look_ahead});
       training["iterations"] = t.iterations;
       training["best_iteration"] = t.best_iteration;
+      training["time_scale"] = t.time_scale;
       training["seed"] = o.seed;
       training["batch"] = o.batch;
       training["push_sigma_m"] = o.push_sigma;
-      training["recipe"] = "RK4 windows K=8 then K=30, pushes lambda 20, Adam, best checkpoint";
+      training["recipe"] =
+          "RK4 windows K=8 then K=30, pushes lambda 20, Adam, best checkpoint "
+          "with its time scale";
     }
   } catch (const std::invalid_argument& e) {
     return Result<LearnedModel>::Failure({Problem(e.what())});

@@ -1,6 +1,9 @@
 // The libtorch Neural-ODE trainer (built only when libtorch is found).
 #include <dlfcn.h>
 #include <torch/torch.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <chrono>
 #include <cmath>
@@ -20,6 +23,31 @@ void SingleThreaded() {
     if (void* f = dlsym(RTLD_DEFAULT, name)) reinterpret_cast<void (*)(int)>(f)(1);
   }
 }
+
+// The heap kept while training, trimmed after. glibc gives the top of its heap back to
+// the OS whenever 128 KB of it is free, and every iteration frees and takes back the
+// autograd graph's tensors (tens of MB): measured, page faults made the recipe 1.7×
+// slower (600 iterations, one core: 34.6 s against 20.1 s kept, the same peak memory
+// and the same weights). Process-wide, like the thread count; after training the
+// thresholds are glibc's defaults again, fixed (no longer adapted to the allocations).
+class HeapKept {
+ public:
+  HeapKept() {
+#if defined(__GLIBC__)
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
+  }
+  ~HeapKept() {
+#if defined(__GLIBC__)
+    mallopt(M_TRIM_THRESHOLD, 128 << 10);
+    mallopt(M_MMAP_THRESHOLD, 128 << 10);
+    malloc_trim(0);
+#endif
+  }
+  HeapKept(const HeapKept&) = delete;
+  HeapKept& operator=(const HeapKept&) = delete;
+};
 
 struct FieldNetImpl : torch::nn::Module {
   FieldNetImpl(int width, int hidden_layers) {
@@ -77,6 +105,62 @@ ds::Mlp Export(FieldNet& net, const torch::Tensor& mu, const torch::Tensor& s_in
   return ds::Mlp(std::move(layers));
 }
 
+// The field c·mlp: the last layer scaled (a motion c times as fast).
+ds::Mlp TimeScaled(const ds::Mlp& mlp, double c) {
+  std::vector<ds::Mlp::Layer> layers = mlp.layers();
+  layers.back().weight *= static_cast<float>(c);
+  layers.back().bias *= static_cast<float>(c);
+  return ds::Mlp(std::move(layers));
+}
+
+// Mean over the demos of the one-period rollout RMSE of c·mlp, m.
+double ScaledRmse(const ds::Mlp& mlp, double c, const std::vector<ds::Demonstration>& demos) {
+  const ds::Mlp scaled = TimeScaled(mlp, c);
+  double rmse = 0;
+  for (const auto& d : demos) rmse += RolloutRmse(scaled, d) / static_cast<double>(demos.size());
+  return rmse;
+}
+
+// The time scale c ∈ [0.95, 1.05] with the least ScaledRmse: a grid of step 0.005
+// (c = 1 among them), then a golden-section search around the grid's best to 1e-4.
+// About 35 rollouts. Returns the RMSE; `c` gets the scale.
+double FitTimeScale(const ds::Mlp& mlp, const std::vector<ds::Demonstration>& demos, double& c) {
+  constexpr double kStep = 0.005, kLow = 1.0 - 10 * kStep, kHigh = 1.0 + 10 * kStep;
+  c = 1.0;
+  double best = ScaledRmse(mlp, c, demos);
+  for (int j = -10; j <= 10; ++j) {
+    const double e = j == 0 ? best : ScaledRmse(mlp, 1.0 + kStep * j, demos);
+    if (e < best) {
+      best = e;
+      c = 1.0 + kStep * j;
+    }
+  }
+  const double g = (std::sqrt(5.0) - 1.0) / 2.0;
+  double lo = std::max(kLow, c - kStep), hi = std::min(kHigh, c + kStep);
+  double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
+  double fa = ScaledRmse(mlp, a, demos), fb = ScaledRmse(mlp, b, demos);
+  while (hi - lo > 1e-4) {
+    if (fa < fb) {
+      hi = b;
+      b = a;
+      fb = fa;
+      a = hi - g * (hi - lo);
+      fa = ScaledRmse(mlp, a, demos);
+    } else {
+      lo = a;
+      a = b;
+      fa = fb;
+      b = lo + g * (hi - lo);
+      fb = ScaledRmse(mlp, b, demos);
+    }
+  }
+  if (std::min(fa, fb) < best) {
+    best = std::min(fa, fb);
+    c = fa < fb ? a : b;
+  }
+  return best;
+}
+
 }  // namespace
 
 bool NodeTrainerAvailable() noexcept { return true; }
@@ -100,7 +184,16 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
     if (static_cast<int>(d.position.size()) - 1 != m || m < 8)
       return fail("every demonstration must have the same number of samples (>= 9); resample them");
   }
+  const std::vector<ds::Demonstration>& judged = options.judged.empty() ? demos : options.judged;
+  if (judged.size() != demos.size())
+    return fail("the demos to judge the checkpoints against must be one per training demo");
+  for (std::size_t d = 0; d < demos.size(); ++d) {
+    if (judged[d].position.size() != demos[d].position.size())
+      return fail(
+          "each demo to judge the checkpoints against must have its training demo's samples");
+  }
   SingleThreaded();
+  const HeapKept heap;
   torch::manual_seed(options.seed);
   const auto start_time = std::chrono::steady_clock::now();
   auto seconds = [&] {
@@ -152,18 +245,19 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
   std::optional<ds::Mlp> best;
   double best_rmse = 1e300;
   int best_iteration = 0, iteration = 0;
+  double best_scale = 1.0;
   double first_loss = 0, last_loss = 0;
   int first_n = 0;
   std::vector<double> recent;
   auto checkpoint = [&] {
-    ds::Mlp candidate = Export(net, mu, s_in, s_out);
-    double rmse = 0;
-    for (const auto& d : demos)
-      rmse += RolloutRmse(candidate, d) / static_cast<double>(demos.size());
+    const ds::Mlp candidate = Export(net, mu, s_in, s_out);
+    double c = 1.0;
+    const double rmse = FitTimeScale(candidate, judged, c);
     if (rmse < best_rmse) {
       best_rmse = rmse;
       best_iteration = iteration;
-      best = std::move(candidate);
+      best_scale = c;
+      best = TimeScaled(candidate, c);
     }
   };
   bool out_of_time = false;
@@ -214,8 +308,8 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
   checkpoint();
   for (const double v : recent) last_loss += v / static_cast<double>(recent.size());
   if (first_n > 0 && first_n < 25) first_loss *= 25.0 / first_n;
-  NodeTrainResult result{std::move(*best), best_rmse,  best_iteration, iteration,
-                         seconds(),        first_loss, last_loss};
+  NodeTrainResult result{std::move(*best), best_rmse, best_iteration, best_scale,
+                         iteration,        seconds(), first_loss,     last_loss};
   return result;
 }
 

@@ -1,15 +1,17 @@
 // The Neural-ODE trainer: a few seconds of training must lower the loss and give a
 // rollout within a loose bound. The full recipe, with the targets, runs when
-// RTLPLAN_FULL_TRAINING=1 (about a minute and a half of one core).
+// RTLPLAN_FULL_TRAINING=1: on three demos, and on a loop whose end misses its start
+// (about a minute and a half of one core each).
 #include "rtlplan/learn/node_trainer.h"
 
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 
+#include "example_patterns.h"
 #include "rtlplan/ds/motion_model.h"
 #include "rtlplan/learn/evaluate.h"
-#include "example_patterns.h"
+#include "rtlplan/learn/learn.h"
 #include "rtlplan/learn/synthetic.h"
 
 namespace rtlplan::learn {
@@ -42,6 +44,41 @@ TEST(NodeTrainer, ShortTrainingLowersTheLossAndTracksTheDemo) {
   EXPECT_EQ(r.value().mlp.sizes(), (std::vector<int>{3, 64, 64, 64, 3}));
 }
 
+// Checkpoints judged against other demos (Learn's recordings of loops it closed): the
+// best one's RMSE is its rollout's against those, with its time scale folded in.
+TEST(NodeTrainer, CheckpointsAreJudgedAgainstTheJudgedDemosWithTheirTimeScale) {
+  if (!NodeTrainerAvailable()) GTEST_SKIP() << "built without libtorch";
+  std::vector<ds::Demonstration> recorded =
+      GenerateDemonstrations(test::ExamplePattern("wipe_right"), 1, 3);
+  const std::size_t n = recorded[0].position.size();
+  for (std::size_t i = 0; i < n; ++i)
+    recorded[0].position[i].x() += 0.03 * static_cast<double>(i) / static_cast<double>(n - 1);
+  std::vector<ds::Demonstration> closed = recorded;
+  CloseLoop(closed[0]);
+  NodeTrainOptions o;
+  o.phases = {{8, 200, 3e-3}};
+  o.judged = recorded;
+  const auto r = TrainNode(closed, o);
+  ASSERT_TRUE(r.ok()) << r.diagnostics()[0].message;
+  EXPECT_NEAR(RolloutRmse(r.value().mlp, recorded[0]), r.value().best_rmse, 1e-9);
+  EXPECT_GE(r.value().time_scale, 0.95);
+  EXPECT_LE(r.value().time_scale, 1.05);
+  // The time scale is the least RMSE's: neither a slower nor a faster field does better.
+  const auto scaled = [&](double c) {
+    std::vector<ds::Mlp::Layer> layers = r.value().mlp.layers();
+    layers.back().weight *= static_cast<float>(c);
+    layers.back().bias *= static_cast<float>(c);
+    return RolloutRmse(ds::Mlp(std::move(layers)), recorded[0]);
+  };
+  EXPECT_GE(scaled(1.002), r.value().best_rmse - 1e-6);
+  EXPECT_GE(scaled(0.998), r.value().best_rmse - 1e-6);
+  // One judged demo per training demo, with its samples.
+  o.judged.push_back(recorded[0]);
+  EXPECT_FALSE(TrainNode(closed, o).ok());
+  o.judged = {ds::Resample(recorded[0], 150)};
+  EXPECT_FALSE(TrainNode(closed, o).ok());
+}
+
 TEST(NodeTrainer, FullRecipeMeetsTheTargets) {
   if (std::getenv("RTLPLAN_FULL_TRAINING") == nullptr)
     GTEST_SKIP() << "set RTLPLAN_FULL_TRAINING=1";
@@ -57,6 +94,28 @@ TEST(NodeTrainer, FullRecipeMeetsTheTargets) {
             << r.value().seconds << " s\n";
   for (const double e : report.rmse) EXPECT_LE(e, 0.005);
   EXPECT_LE(report.path_distance_max, 0.006);
+  EXPECT_LE(r.value().seconds, 90.0);
+}
+
+// A loop whose end misses its start by 3 cm, learned closed (CloseLoop) and judged as
+// recorded: the closing alone costs 4.4 mm of RMSE against the recording.
+TEST(NodeTrainer, FullRecipeLearnsALoopWhoseEndMissesItsStart) {
+  if (std::getenv("RTLPLAN_FULL_TRAINING") == nullptr)
+    GTEST_SKIP() << "set RTLPLAN_FULL_TRAINING=1";
+  if (!NodeTrainerAvailable()) GTEST_SKIP() << "built without libtorch";
+  std::vector<ds::Demonstration> demos =
+      GenerateDemonstrations(test::ExamplePattern("wipe_right"), 1, 3);
+  ds::Demonstration& d = demos.front();
+  const std::size_t n = d.position.size();
+  for (std::size_t i = 0; i < n; ++i)
+    d.position[i].x() += 0.03 * static_cast<double>(i) / static_cast<double>(n - 1);
+  const auto r = Learn(demos, LearnOptions{});
+  ASSERT_TRUE(r.ok()) << r.diagnostics()[0].message;
+  const MotionReport& report = r.value().report;
+  std::cout << FormatReport(report) << "trained in " << r.value().seconds << " s\n";
+  EXPECT_LE(report.rmse[0], 0.005);
+  EXPECT_NEAR(report.period, d.duration, 0.01 * d.duration);
+  EXPECT_EQ(report.diverged, 0);
   EXPECT_LE(r.value().seconds, 90.0);
 }
 

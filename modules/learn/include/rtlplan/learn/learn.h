@@ -79,7 +79,8 @@ ds::Demonstration ThereAndBack(const ds::Demonstration& demo, double lift = 0.03
 /// a phase field races); closed, the fit follows the demo everywhere but in that last
 /// stretch. Returns the gap's length, m. fraction in (0, 1]. Learn closes the loops whose
 /// gap exceeds 5 mm this way (over their last 5 %), with a note, and judges the motion
-/// against the demos as recorded.
+/// against the demos as recorded (the Neural-ODE trainer's checkpoints too:
+/// NodeTrainOptions::judged).
 double CloseLoop(ds::Demonstration& demo, double fraction = 0.05);
 
 struct LearnedModel {

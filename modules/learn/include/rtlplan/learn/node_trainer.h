@@ -17,7 +17,16 @@
 /// - Adam with per-phase cosine decay to 0.1·lr and gradient-norm clipping; phases
 ///   K = 8 for 1000 iterations at 3e-3, then K = 30 for 500 at 2e-3; the best
 ///   checkpoint by one-period rollout RMSE (checked every 25 iterations) is kept;
-/// - one thread (torch and OpenBLAS).
+/// - each checkpoint with its time scale: the field times the c ∈ [0.95, 1.05] whose
+///   one-period rollout RMSE is least. A field of position alone sets its phase by its
+///   speed, which the windows fit only locally: a speed off by 0.3 % puts a one-period
+///   rollout of a 1.9 m loop 6 mm behind at its end, and a closed seam (CloseLoop)
+///   blurs the speed nearby. The checkpoints and their scales are judged against
+///   `NodeTrainOptions::judged` when given (as the report judges them: Learn passes
+///   the demos as recorded), else against the training demos;
+/// - one thread (torch and OpenBLAS), and glibc's heap kept while training rather than
+///   given back to the OS after every iteration (the recipe on one 200-sample demo, one
+///   core: 72 s → 52 s, the same weights).
 ///
 /// Needs libtorch (an optional build: `NodeTrainerAvailable()` says whether this
 /// build has it). The runtime never links it: the result is a plain `ds::Mlp`.
@@ -52,6 +61,11 @@ struct NodeTrainOptions {
   /// Asked after every iteration when set: true stops early as max_seconds does (the
   /// best checkpoint kept), e.g. when the user pressed Ctrl-C.
   std::function<bool()> stop;
+  /// What the checkpoints and their time scales are judged against: one demo per
+  /// training demo, with its sample count and its first point (a one-period rollout
+  /// from there). Empty: the training demos. Learn passes the demos as recorded, so
+  /// that a loop learned closed (CloseLoop) is judged as the report judges it.
+  std::vector<ds::Demonstration> judged;
 };
 
 struct NodeProgress {
@@ -62,9 +76,10 @@ struct NodeProgress {
 };
 
 struct NodeTrainResult {
-  ds::Mlp mlp;           ///< best checkpoint, normalisation folded in
-  double best_rmse = 0;  ///< m, mean over demos of the one-period rollout RMSE
+  ds::Mlp mlp;           ///< best checkpoint, normalisation and time scale folded in
+  double best_rmse = 0;  ///< m, mean over the judged demos of the one-period rollout RMSE
   int best_iteration = 0;
+  double time_scale = 1;                 ///< c of the best checkpoint (in `mlp`'s last layer)
   int iterations = 0;                    ///< run (fewer than planned after max_seconds)
   double seconds = 0;                    ///< wall time of training
   double first_loss = 0, last_loss = 0;  ///< mean loss of the first and last 25 iterations
