@@ -66,4 +66,19 @@ SccResult ComputeSccs(std::uint32_t n, Succ&& for_each_succ) {
   return r;
 }
 
+/// Per vertex, whether it lies on a cycle (its SCC has an inner edge).
+template <class Succ>
+std::vector<char> OnCycle(std::uint32_t n, Succ&& for_each_succ) {
+  const SccResult s = ComputeSccs(n, for_each_succ);
+  std::vector<char> cyclic(s.count, 0);
+  for (std::uint32_t v = 0; v < n; ++v) {
+    for_each_succ(v, [&](std::uint32_t w) {
+      if (s.component[w] == s.component[v]) cyclic[s.component[v]] = 1;
+    });
+  }
+  std::vector<char> out(n);
+  for (std::uint32_t v = 0; v < n; ++v) out[v] = cyclic[s.component[v]];
+  return out;
+}
+
 }  // namespace rtlplan::automata

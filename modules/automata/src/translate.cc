@@ -334,16 +334,15 @@ class Translator {
     result = detail::ToAutomaton(a);
   }
 
-  // `a` (state-based) with q merged into p.
+  // `a` (state-based) with q merged into p (p < q).
   static detail::BddAutomaton Quotient(const detail::BddAutomaton& a, std::uint32_t p,
                                        std::uint32_t q) {
     detail::BddAutomaton b = a;
     for (const detail::BEdge& e : a.out[q]) b.out[p].push_back(e);
     b.accepting[p] = a.accepting[p] || a.accepting[q];
-    if (b.initial == q) b.initial = p;
     b.out.erase(b.out.begin() + q);
     b.accepting.erase(b.accepting.begin() + q);
-    auto id = [p, q](std::uint32_t s) { return s == q ? (p < q ? p : p - 1) : s < q ? s : s - 1; };
+    auto id = [p, q](std::uint32_t s) { return s == q ? p : s < q ? s : s - 1; };
     for (auto& edges : b.out) {
       for (detail::BEdge& e : edges) e.dst = id(e.dst);
     }
@@ -386,7 +385,7 @@ class Translator {
       std::uint64_t marks;  // of the SCC's inner edges
       std::uint64_t entry;  // of the edge it was entered by
     };
-    std::vector<Frame> todo;
+    std::vector<Frame> dfs;  // the depth-first search's stack
     std::vector<Root> roots;
     std::vector<std::size_t> live;  // visited states not yet in a finished SCC, in order
     std::uint32_t count = 0;
@@ -395,13 +394,13 @@ class Translator {
       ++merge_work_;
       roots.push_back({count, 0, entry});
       live.push_back(key(x, y));
-      todo.push_back({x, y});
+      dfs.push_back({x, y});
     };
     auto state = [&](std::uint32_t x) { return x == merged ? into : x; };
     static const std::vector<detail::BEdge> kNoEdges;
     push(state(a.initial), n.initial, 0);
-    while (!todo.empty()) {
-      Frame& f = todo.back();
+    while (!dfs.empty()) {
+      Frame& f = dfs.back();
       const auto& ea = a.out[f.x];
       const auto& more = f.x == into ? a.out[merged] : kNoEdges;  // the merged state's edges
       const auto& en = n.out[f.y];
@@ -438,7 +437,7 @@ class Translator {
       }
       if (stepped) continue;
       const std::uint32_t done = num(key(f.x, f.y));
-      todo.pop_back();
+      dfs.pop_back();
       if (roots.back().num == done) {  // the root of an SCC: all of it is finished
         roots.pop_back();
         while (!live.empty() && num(live.back()) >= done) {
@@ -464,22 +463,16 @@ class Translator {
         if (e.dst == q0) return;  // q0 is on a cycle
       }
     }
-    const SccResult s = ComputeSccs(n, [&](std::uint32_t v, auto&& visit) {
+    const std::vector<char> cyclic = OnCycle(n, [&](std::uint32_t v, auto&& visit) {
       for (const Edge& e : result.out(v)) visit(e.dst);
     });
-    std::vector<char> cyclic(s.count, 0);
-    for (std::uint32_t q = 0; q < n; ++q) {
-      for (const Edge& e : result.out(q)) {
-        if (s.component[e.dst] == s.component[q]) cyclic[s.component[q]] = 1;
-      }
-    }
     std::mt19937_64 rng(3);
     std::vector<logic::LassoWord> words;
     for (int k = 0; k < kAbsorbWords; ++k) words.push_back(logic::RandomWord(a_.aps, 3, 4, rng));
     std::vector<std::optional<bool>> in_language(words.size());
     int checks = kMaxAbsorbChecks;
     for (std::uint32_t p = 0; p < n && checks > 0; ++p) {
-      if (p == q0 || !cyclic[s.component[p]]) continue;
+      if (p == q0 || !cyclic[p]) continue;
       Automaton candidate = WithInitialMovedTo(result, p);
       bool plausible = true;
       for (std::size_t k = 0; k < words.size() && plausible; ++k) {
@@ -554,17 +547,11 @@ class Translator {
     const std::uint32_t n = a_.num_states();
     std::vector<Formula> formula(n);
     for (const auto& [f, id] : state_ids_) formula[id] = f;
-    const SccResult s = ComputeSccs(n, [&](std::uint32_t v, auto&& visit) {
+    const std::vector<char> cyclic = OnCycle(n, [&](std::uint32_t v, auto&& visit) {
       for (const detail::BEdge& e : a_.out[v]) visit(e.dst);
     });
-    std::vector<char> cyclic(s.count, 0);
-    for (std::uint32_t q = 0; q < n; ++q) {
-      for (const detail::BEdge& e : a_.out[q]) {
-        if (s.component[e.dst] == s.component[q]) cyclic[s.component[q]] = 1;
-      }
-    }
     const std::uint32_t q0 = a_.initial;
-    if (cyclic[s.component[q0]]) return;
+    if (cyclic[q0]) return;
     std::mt19937_64 rng(1);
     std::vector<logic::LassoWord> words;
     std::vector<bool> expected;
@@ -574,7 +561,7 @@ class Translator {
     }
     int checks = kMaxEquivalenceChecks;
     for (std::uint32_t p = 0; p < n && checks > 0; ++p) {
-      if (!cyclic[s.component[p]]) continue;
+      if (!cyclic[p]) continue;
       bool same = true;
       for (std::size_t k = 0; k < words.size() && same; ++k) {
         same = logic::Evaluate(formula[p], words[k]) == expected[k];

@@ -159,20 +159,27 @@ TEST(DemoRecipe, MissingPartsAreLocated) {
   ExpectError("{}\n", 1, 1, "the recipe file needs 'motions'");
   ExpectError("motions: {}\n", 1, 10, "'motions' maps each motion's name");
   ExpectError("motions:\n  a:\n" + std::string(kStrokes), 3, 5, "motion 'a' needs 'duration'");
-  ExpectError("motions:\n  a:\n    duration: 3\n", 3, 5, "motion 'a' needs a shape: 'strokes' or 'wrap'");
-  ExpectError("motions:\n  a:\n    duration: 3\n    strokes: {center: [0, 0, 0], count: 1, travel: [0, 1, 0]}\n",
-              4, 14, "'strokes' needs 'stroke'");
-  ExpectError("motions:\n  a:\n    duration: 3\n    wrap: {center: [0, 0, 0], travel: [0, 1, 0], side: [1, 0, 0], sweep: 1, count: 1}\n",
-              4, 11, "'wrap' needs 'radius'");
+  ExpectError("motions:\n  a:\n    duration: 3\n", 3, 5,
+              "motion 'a' needs a shape: 'strokes' or 'wrap'");
+  ExpectError(
+      "motions:\n  a:\n    duration: 3\n    strokes: {center: [0, 0, 0], count: 1, travel: [0, 1, "
+      "0]}\n",
+      4, 14, "'strokes' needs 'stroke'");
+  ExpectError(
+      "motions:\n  a:\n    duration: 3\n    wrap: {center: [0, 0, 0], travel: [0, 1, 0], side: [1, "
+      "0, 0], sweep: 1, count: 1}\n",
+      4, 11, "'wrap' needs 'radius'");
   ExpectError("motions:\n  a: 3\n", 2, 6, "motion 'a' is a mapping");
-  ExpectError("motions:\n  a:\n    duration: 3\n    strokes: [1, 2]\n", 4, 14, "'strokes' is {center");
+  ExpectError("motions:\n  a:\n    duration: 3\n    strokes: [1, 2]\n", 4, 14,
+              "'strokes' is {center");
 }
 
 TEST(DemoRecipe, TwoShapesAreRefused) {
-  ExpectError("motions:\n  a:\n    duration: 1\n" + std::string(kStrokes) +
-                  "    wrap: {center: [0, 0, 0], travel: [0, 0.1, 0], side: [1, 0, 0], radius: 0.1, "
-                  "sweep: 0.5, count: 2}\n",
-              5, 11, "motion 'a' has two shapes ('strokes' and 'wrap')");
+  ExpectError(
+      "motions:\n  a:\n    duration: 1\n" + std::string(kStrokes) +
+          "    wrap: {center: [0, 0, 0], travel: [0, 0.1, 0], side: [1, 0, 0], radius: 0.1, "
+          "sweep: 0.5, count: 2}\n",
+      5, 11, "motion 'a' has two shapes ('strokes' and 'wrap')");
 }
 
 TEST(DemoRecipe, NumbersOutOfRangeOrNotFiniteAreLocated) {
@@ -185,27 +192,46 @@ TEST(DemoRecipe, NumbersOutOfRangeOrNotFiniteAreLocated) {
               "'duration' must be positive");
   ExpectError("motions:\n  a:\n    duration: 600.5\n" + std::string(kStrokes), 3, 15,
               "'duration' must lie in [0, 600] (got 600.5)");
-  ExpectError(head + "    strokes: {center: [10.5, 0, 0], stroke: [0.1, 0, 0], count: 3, travel: [0, 0.1, 0]}\n",
+  ExpectError(head +
+                  "    strokes: {center: [10.5, 0, 0], stroke: [0.1, 0, 0], count: 3, travel: [0, "
+                  "0.1, 0]}\n",
               4, 24, "'center' must lie in [-10, 10] (got 10.5)");
-  ExpectError(head + "    strokes: {center: [0, 0, 1e400], stroke: [0.1, 0, 0], count: 3, travel: [0, 0.1, 0]}\n",
+  ExpectError(head +
+                  "    strokes: {center: [0, 0, 1e400], stroke: [0.1, 0, 0], count: 3, travel: [0, "
+                  "0.1, 0]}\n",
               4, 30, "'center' must lie in [-10, 10]");
-  ExpectError(head + "    strokes: {center: [0, 0, 0], stroke: [1.5, 1.5, 0], count: 3, travel: [0, 0.1, 0]}\n",
+  ExpectError(head +
+                  "    strokes: {center: [0, 0, 0], stroke: [1.5, 1.5, 0], count: 3, travel: [0, "
+                  "0.1, 0]}\n",
               4, 42, "'stroke' is 2.121 m long; at most 2 m");
-  ExpectError(head + "    strokes: {center: [0, 0, 0], stroke: [0.1, 0], count: 3, travel: [0, 0.1, 0]}\n",
-              4, 42, "'stroke' must be a list of 3 numbers");
-  ExpectError(head + "    strokes: {center: [0, 0, 0], stroke: [0.1, 0, 0], count: 0, travel: [0, 0.1, 0]}\n",
-              4, 62, "'count' must lie in [1, 20] (got 0)");
-  ExpectError(head + "    strokes: {center: [0, 0, 0], stroke: [0.1, 0, 0], count: 21, travel: [0, 0.1, 0]}\n",
-              4, 62, "'count' must lie in [1, 20] (got 21)");
-  ExpectError(head + "    strokes: {center: [0, 0, 0], stroke: [0.1, 0, 0], count: 2.5, travel: [0, 0.1, 0]}\n",
+  ExpectError(
+      head + "    strokes: {center: [0, 0, 0], stroke: [0.1, 0], count: 3, travel: [0, 0.1, 0]}\n",
+      4, 42, "'stroke' must be a list of 3 numbers");
+  ExpectError(
+      head +
+          "    strokes: {center: [0, 0, 0], stroke: [0.1, 0, 0], count: 0, travel: [0, 0.1, 0]}\n",
+      4, 62, "'count' must lie in [1, 20] (got 0)");
+  ExpectError(
+      head +
+          "    strokes: {center: [0, 0, 0], stroke: [0.1, 0, 0], count: 21, travel: [0, 0.1, 0]}\n",
+      4, 62, "'count' must lie in [1, 20] (got 21)");
+  ExpectError(head +
+                  "    strokes: {center: [0, 0, 0], stroke: [0.1, 0, 0], count: 2.5, travel: [0, "
+                  "0.1, 0]}\n",
               4, 62, "'count' must be a whole number (got '2.5')");
-  ExpectError(head + "    strokes: {center: [0, 0, 0], stroke: [0.1, 0, 0], count: 3, travel: [0, 0.1, 0], lift: -0.01}\n",
+  ExpectError(head +
+                  "    strokes: {center: [0, 0, 0], stroke: [0.1, 0, 0], count: 3, travel: [0, "
+                  "0.1, 0], lift: -0.01}\n",
               4, 92, "'lift' must lie in [0, 2] (got -0.01)");
-  ExpectError(head + "    strokes: {center: [0, 0, 0], stroke: [0.1, 0, 0], count: 3, travel: [0, 0.1, 0], curvature: [0, 101]}\n",
+  ExpectError(head +
+                  "    strokes: {center: [0, 0, 0], stroke: [0.1, 0, 0], count: 3, travel: [0, "
+                  "0.1, 0], curvature: [0, 101]}\n",
               4, 101, "'curvature' must lie in [-100, 100] (got 101)");
   const std::string wrap = "    wrap: {center: [0, 0, 0], travel: [0, 0.1, 0], side: [1, 0, 0], ";
-  ExpectError(head + wrap + "radius: 0, sweep: 0.5, count: 2}\n", 4, 77, "'radius' must be positive");
-  ExpectError(head + wrap + "radius: 2.5, sweep: 0.5, count: 2}\n", 4, 77, "'radius' must lie in [0, 2]");
+  ExpectError(head + wrap + "radius: 0, sweep: 0.5, count: 2}\n", 4, 77,
+              "'radius' must be positive");
+  ExpectError(head + wrap + "radius: 2.5, sweep: 0.5, count: 2}\n", 4, 77,
+              "'radius' must lie in [0, 2]");
   ExpectError(head + wrap + "radius: 0.1, sweep: 3.2, count: 2}\n", 4, 89,
               "'sweep' must lie in [0, 3.14159] (got 3.2)");
   ExpectError(head + wrap + "radius: 0.1, sweep: 0.5, count: 2, lift: 3}\n", 4, 110,
@@ -229,7 +255,9 @@ TEST(DemoRecipe, BadNamesAreLocated) {
 TEST(DemoRecipe, AtMost64Motions) {
   std::string yaml = "motions:\n";
   for (int i = 0; i < 65; ++i)
-    yaml += "  m" + std::to_string(i) + ": {duration: 1, strokes: {center: [0, 0, 0], stroke: [0.1, 0, 0], count: 1, travel: [0, 0.1, 0]}}\n";
+    yaml += "  m" + std::to_string(i) +
+            ": {duration: 1, strokes: {center: [0, 0, 0], stroke: [0.1, 0, 0], count: 1, travel: "
+            "[0, 0.1, 0]}}\n";
   ExpectError(yaml, 2, 3, "more than 64 motions");
   yaml.erase(yaml.rfind("  m64"));
   const auto r = LoadDemoRecipes(yaml, "r.yaml");
@@ -256,18 +284,20 @@ TEST(DemoRecipe, WrapDirectionsMustBeNonZeroAndPerpendicular) {
   ExpectError(head + "travel: [0, 0, 0.1], side: [1, 0, 0], " + tail, 4, 39,
               "'up' (by default [0, 0, 1]) must be perpendicular to 'travel' (the axis)");
   // A limb along z is wrapped with an up across it; directions need not be unit.
-  EXPECT_TRUE(LoadDemoRecipes(head + "travel: [0, 0, 0.1], side: [3, 0, 0], up: [0, -2, 0], " + tail,
-                              "r.yaml")
+  EXPECT_TRUE(LoadDemoRecipes(
+                  head + "travel: [0, 0, 0.1], side: [3, 0, 0], up: [0, -2, 0], " + tail, "r.yaml")
                   .ok());
 }
 
 TEST(DemoRecipe, PathsThatDoNotMoveAreRefused) {
-  ExpectError("motions:\n  a:\n    duration: 1\n    strokes: {center: [0, 0, 0], stroke: [0, 0, 0], "
-              "count: 1, travel: [0, 0, 0], lift: 0.1}\n",
-              4, 14, "this path does not move: 'stroke' and 'travel' are both zero");
-  ExpectError("motions:\n  a:\n    duration: 1\n    wrap: {center: [0, 0, 0], travel: [0, 0, 0], "
-              "side: [1, 0, 0], radius: 0.1, sweep: 0, count: 1}\n",
-              4, 11, "this path does not move: 'sweep' and 'travel' are both zero");
+  ExpectError(
+      "motions:\n  a:\n    duration: 1\n    strokes: {center: [0, 0, 0], stroke: [0, 0, 0], "
+      "count: 1, travel: [0, 0, 0], lift: 0.1}\n",
+      4, 14, "this path does not move: 'stroke' and 'travel' are both zero");
+  ExpectError(
+      "motions:\n  a:\n    duration: 1\n    wrap: {center: [0, 0, 0], travel: [0, 0, 0], "
+      "side: [1, 0, 0], radius: 0.1, sweep: 0, count: 1}\n",
+      4, 11, "this path does not move: 'sweep' and 'travel' are both zero");
 }
 
 TEST(DemoRecipe, EveryMistakeIsReportedInOnePass) {
@@ -282,7 +312,8 @@ TEST(DemoRecipe, EveryMistakeIsReportedInOnePass) {
                                  "two.yaml");
   ASSERT_FALSE(r.ok());
   std::vector<std::pair<int, int>> places;
-  for (const Diagnostic& d : r.diagnostics()) places.emplace_back(d.location.line, d.location.column);
+  for (const Diagnostic& d : r.diagnostics())
+    places.emplace_back(d.location.line, d.location.column);
   EXPECT_EQ(places, (std::vector<std::pair<int, int>>{{3, 15}, {4, 62}, {7, 58}, {7, 89}}))
       << Render(r.diagnostics(), "");
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "rtlplan/learn/demo_recipe.h"
+#include "rtlplan/learn/synthetic.h"
 #include "rtlplan/testing/testing.h"
 
 namespace rtlplan::learn::test {
@@ -33,6 +34,17 @@ inline MotionPattern ExamplePattern(std::string_view name) {
   }
   ADD_FAILURE() << "no example motion '" << name << "'";
   return {};
+}
+
+// One `wipe_right` demo recorded as real ones are: its end `gap` m from its start along x
+// (the authors' second wiping_right demo ends 3.1 cm from it), drifting there linearly.
+inline std::vector<ds::Demonstration> GappedWipeRight(double gap) {
+  std::vector<ds::Demonstration> demos = GenerateDemonstrations(ExamplePattern("wipe_right"), 1, 3);
+  ds::Demonstration& d = demos.front();
+  const std::size_t n = d.position.size();
+  for (std::size_t i = 0; i < n; ++i)
+    d.position[i].x() += gap * static_cast<double>(i) / static_cast<double>(n - 1);
+  return demos;
 }
 
 }  // namespace rtlplan::learn::test

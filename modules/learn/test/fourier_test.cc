@@ -282,12 +282,9 @@ TEST(Learn, AStrokeRunOnceFollowsTheStrokeAndRestsAtItsEnd) {
 // the rollout runs off the demo all along (18.9 mm); closed over its last 5 % first, the
 // motion follows the demo as recorded within 5 mm, with its period, and says so.
 TEST(Learn, ALoopWhoseEndMissesItsStartIsLearnedClosed) {
-  std::vector<ds::Demonstration> demos =
-      GenerateDemonstrations(test::ExamplePattern("wipe_right"), 1, 3);
-  ds::Demonstration& d = demos.front();
+  std::vector<ds::Demonstration> demos = test::GappedWipeRight(0.03);
+  const ds::Demonstration& d = demos.front();
   const std::size_t n = d.position.size();
-  for (std::size_t i = 0; i < n; ++i)
-    d.position[i].x() += 0.03 * static_cast<double>(i) / static_cast<double>(n - 1);
   ASSERT_FALSE(OpenStroke(d));
   LearnOptions o;
   o.method = "fourier";

@@ -103,12 +103,8 @@ TEST(NodeTrainer, FullRecipeLearnsALoopWhoseEndMissesItsStart) {
   if (std::getenv("RTLPLAN_FULL_TRAINING") == nullptr)
     GTEST_SKIP() << "set RTLPLAN_FULL_TRAINING=1";
   if (!NodeTrainerAvailable()) GTEST_SKIP() << "built without libtorch";
-  std::vector<ds::Demonstration> demos =
-      GenerateDemonstrations(test::ExamplePattern("wipe_right"), 1, 3);
-  ds::Demonstration& d = demos.front();
-  const std::size_t n = d.position.size();
-  for (std::size_t i = 0; i < n; ++i)
-    d.position[i].x() += 0.03 * static_cast<double>(i) / static_cast<double>(n - 1);
+  std::vector<ds::Demonstration> demos = test::GappedWipeRight(0.03);
+  const ds::Demonstration& d = demos.front();
   const auto r = Learn(demos, LearnOptions{});
   ASSERT_TRUE(r.ok()) << r.diagnostics()[0].message;
   const MotionReport& report = r.value().report;
