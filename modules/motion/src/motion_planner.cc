@@ -237,8 +237,11 @@ void MotionPlanner::AddSafetyRows(Qp& q, int first_row, const Vec3& x, const Vec
   const double gamma = config_.barrier_gain;
   int r = first_row;
   auto row = [&](const Vec3& grad, double b) {
-    q.a.row(r).setZero();
-    q.a.row(r).head(3) = grad.transpose();
+    // The row is written once, whole: zeroing it and then writing its head is what GCC 12's
+    // loop distribution (-O3) reordered, leaving the gradient zeroed (toolchain.md).
+    typename Qp::Vec whole = Qp::Vec::Zero();
+    whole.template head<3>() = grad;
+    q.a.row(r) = whole.transpose();
     // ∂B/∂x·v + ∂B/∂t >= −γ B + ‖∂B/∂x‖ δ_s with ∂B/∂t = −∂B/∂x·(the obstacle's velocity).
     q.lo[r] = -gamma * b - grad.dot(base) +
               grad.dot(barrier_velocity_[static_cast<std::size_t>(r - first_row)]) +
