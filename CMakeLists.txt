@@ -16,6 +16,13 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# GCC 12's loop distribution (-O3) reordered a store past another to the same place in the
+# motion planner (docs/architecture.md §10); that code no longer has the pattern, and the
+# pass stays off for GCC before 13 wherever else it might.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-fno-tree-loop-distribution)
+endif()
+
 include(GNUInstallDirs)
 include(cmake/rtlplan_helpers.cmake)
 
@@ -59,6 +66,17 @@ if(RTLPLAN_FUZZ)
 endif()
 if(RTLPLAN_BUILD_TESTS)
   add_subdirectory(tests)
+  # What the release build runs in `make test` (ctest -L optimised): the tests marked
+  # BOTH_BUILDS, the command line's transcripts, the Python package, and the examples
+  # compared run by run with the dev build (docs/architecture.md §10).
+  get_property(optimised_targets GLOBAL PROPERTY RTLPLAN_OPTIMISED_TARGETS)
+  add_custom_target(optimised-suite)
+  add_dependencies(optimised-suite ${optimised_targets})
+  foreach(t rtlplan rtlplan-sim rtlplan-learn _rtlplan)
+    if(TARGET ${t})
+      add_dependencies(optimised-suite ${t})
+    endif()
+  endforeach()
 endif()
 
 # Installation: headers, libraries, and an exported package so that

@@ -1,6 +1,9 @@
 # The front door: every target installs what it needs first (scripts/install-deps).
-#   make demo    run the whiteboard example
-#   make test    configure, build and run the whole suite
+#   make demo    run the whiteboard example (on the release build, the one users run)
+#   make test    build twice and run the whole suite on both builds: the dev build (Debug,
+#                libstdc++ assertions, AddressSanitizer and UndefinedBehaviorSanitizer) and
+#                the release build (-O3), which also runs every example run by run against
+#                the dev build's (docs/architecture.md §10)
 #   make bench   build optimised and run the benchmarks
 #   make fuzz    run the libFuzzer targets for a bounded time (FUZZ_SECONDS)
 #   make format  clang-format every C++ file
@@ -10,6 +13,7 @@ PRESET ?= dev
 FUZZ_SECONDS ?= 60
 DEMO_PORT ?= 8080
 BUILD_DIR := build/$(PRESET)
+DEMO_DIR := build/release
 
 .PHONY: all deps configure build test demo bench fuzz format golden models clean
 
@@ -24,24 +28,31 @@ configure: deps
 build: configure
 	cmake --build --preset $(PRESET)
 
-test: build
-	ctest --preset $(PRESET)
+test: deps
+	cmake --preset dev
+	cmake --build --preset dev
+	cmake --preset release
+	cmake --build --preset release --target optimised-suite
+	ctest --preset dev
+	RTLPLAN_REQUIRE_COMPARE=1 ctest --preset release -L optimised
 
 # Regenerate the golden files after a deliberate change, then review `git diff`.
 golden: build
 	RTLPLAN_UPDATE_GOLDEN=1 ctest --preset $(PRESET) -L golden
 
-demo: build
+demo: deps
+	cmake --preset release
+	cmake --build --preset release
 	@mkdir -p build/demo/whiteboard
 	@echo "== The whiteboard spec (examples/whiteboard/whiteboard.yaml), checked:"
-	@$(BUILD_DIR)/apps/cli/rtlplan check examples/whiteboard/whiteboard.yaml | grep -v '^  eraser'
+	@$(DEMO_DIR)/apps/cli/rtlplan check examples/whiteboard/whiteboard.yaml | grep -v '^  eraser'
 	@echo "== The whiteboard task of the paper's Fig. 4, closed loop (examples/whiteboard.yaml):"
 	@echo "   planner 200 Hz, motion 1 kHz, kinematic Panda, stains, an eraser knocked out by a push"
-	@$(BUILD_DIR)/apps/cli/rtlplan run examples/whiteboard.yaml --report build/demo/whiteboard \
+	@$(DEMO_DIR)/apps/cli/rtlplan run examples/whiteboard.yaml --report build/demo/whiteboard \
 	  --log build/demo/whiteboard/log.csv
 	@echo "== Open build/demo/whiteboard/report.md for the verdicts and the plots."
 	@echo "== Now live, with the dashboard (Ctrl-C to stop): click the board to drop a stain."
-	@$(BUILD_DIR)/apps/cli/rtlplan serve examples/whiteboard.yaml --port $(DEMO_PORT)
+	@$(DEMO_DIR)/apps/cli/rtlplan serve examples/whiteboard.yaml --port $(DEMO_PORT)
 
 bench: deps
 	cmake --preset release

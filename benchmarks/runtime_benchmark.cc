@@ -26,7 +26,7 @@ void BM_Episode(benchmark::State& state, const char* file, const char* plant) {
     const runtime::RunResult r = runner.value()->Run();
     simulated += r.duration;
     wall += r.wall_seconds;
-    tick = r.tick_p50_us;
+    tick = r.timing.p50_us;
     benchmark::DoNotOptimize(r.min_barrier);
   }
   state.counters["real_time_factor"] = wall > 0 ? simulated / wall : 0;

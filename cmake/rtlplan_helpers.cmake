@@ -35,18 +35,32 @@ function(rtlplan_add_module)
   set_property(GLOBAL APPEND PROPERTY RTLPLAN_MODULE_TARGETS ${target})
 endfunction()
 
-# rtlplan_add_test(NAME name LABEL label SOURCES ... [DEPS ...])
-# One GoogleTest executable; each TEST becomes a ctest entry carrying LABEL.
+# rtlplan_optimised_label(label out): the label of a test that also runs on the release
+# build in `make test` (ctest -L optimised there): "<label>+optimised", so that -L <label>
+# still selects it (one label, as gtest_discover_tests passes labels without lists).
+function(rtlplan_optimised_label label out)
+  set(${out} "${label}+optimised" PARENT_SCOPE)
+endfunction()
+
+# rtlplan_add_test(NAME name LABEL label SOURCES ... [DEPS ...] [BOTH_BUILDS])
+# One GoogleTest executable; each TEST becomes a ctest entry carrying LABEL. BOTH_BUILDS:
+# the release build runs it too (`make test`, target optimised-suite; the closed loop and
+# what it is made of: docs/architecture.md §10).
 function(rtlplan_add_test)
-  cmake_parse_arguments(T "" "NAME;LABEL" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(T "BOTH_BUILDS" "NAME;LABEL" "SOURCES;DEPS" ${ARGN})
   if(NOT RTLPLAN_BUILD_TESTS)
     return()
   endif()
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_DEPS} rtlplan::testing GTest::gtest GTest::gmock)
   rtlplan_set_warnings(${T_NAME})
+  set(label ${T_LABEL})
+  if(T_BOTH_BUILDS)
+    rtlplan_optimised_label(${T_LABEL} label)
+    set_property(GLOBAL APPEND PROPERTY RTLPLAN_OPTIMISED_TARGETS ${T_NAME})
+  endif()
   gtest_discover_tests(${T_NAME}
-    PROPERTIES LABELS ${T_LABEL}
+    PROPERTIES LABELS ${label}
     ENVIRONMENT "RTLPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
     DISCOVERY_MODE PRE_TEST)
 endfunction()

@@ -34,6 +34,19 @@ set(Python3_EXECUTABLE "${Python3_EXECUTABLE}" PARENT_SCOPE)
 install(TARGETS _rtlplan LIBRARY DESTINATION ${RTLPLAN_PYTHON_INSTALL_DIR}/rtlplan)
 install(FILES ${package_files} DESTINATION ${RTLPLAN_PYTHON_INSTALL_DIR}/rtlplan)
 
+# A sanitized build (the dev preset): the interpreter is not, so the AddressSanitizer
+# runtime must be loaded before anything else, with libstdc++ (whose __cxa_throw it
+# intercepts; python3 does not link it), and CPython's memory held at exit is not a leak
+# of ours.
+set(python_test_env "")
+if("${CMAKE_CXX_FLAGS}" MATCHES "-fsanitize=[^ ]*address")
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                  OUTPUT_VARIABLE _libasan OUTPUT_STRIP_TRAILING_WHITESPACE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+                  OUTPUT_VARIABLE _libstdcxx OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(python_test_env "LD_PRELOAD=${_libasan} ${_libstdcxx};ASAN_OPTIONS=detect_leaks=0")
+endif()
+
 if(RTLPLAN_BUILD_TESTS)
   execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest, numpy"
                   RESULT_VARIABLE have_pytest OUTPUT_QUIET ERROR_QUIET)
@@ -41,14 +54,15 @@ if(RTLPLAN_BUILD_TESTS)
     add_test(NAME python.pytest
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-    set_tests_properties(python.pytest PROPERTIES LABELS unit TIMEOUT 300
-      ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};RTLPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR};RTLPLAN_CLI=$<$<TARGET_EXISTS:rtlplan>:$<TARGET_FILE:rtlplan>>;PYTHONDONTWRITEBYTECODE=1")
+    rtlplan_optimised_label(unit label)
+    set_tests_properties(python.pytest PROPERTIES LABELS ${label} TIMEOUT 300
+      ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};RTLPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR};RTLPLAN_CLI=$<$<TARGET_EXISTS:rtlplan>:$<TARGET_FILE:rtlplan>>;PYTHONDONTWRITEBYTECODE=1;${python_test_env}")
     # The timing script still runs (a smoke run: no timing is asserted).
     add_test(NAME python.benchmark_smoke
              COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/benchmarks/python/bench_python.py
                      --quick)
     set_tests_properties(python.benchmark_smoke PROPERTIES LABELS unit TIMEOUT 300
-      ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
+      ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1;${python_test_env}")
   else()
     message(STATUS "rtlplan: Python tests skipped (needs python3-pytest and python3-numpy)")
   endif()

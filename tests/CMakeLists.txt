@@ -47,7 +47,8 @@ if(RTLPLAN_BUILD_APPS)
     add_test(NAME cli.${name}
       COMMAND ${CMAKE_COMMAND} -DRTLPLAN=$<TARGET_FILE:rtlplan> -DCASE=${case}
         -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_case.cmake)
-    set_tests_properties(cli.${name} PROPERTIES LABELS golden)
+    rtlplan_optimised_label(golden label)
+    set_tests_properties(cli.${name} PROPERTIES LABELS ${label})
   endforeach()
 endif()
 
@@ -87,3 +88,25 @@ foreach(entry ${fuzz_replays})
   add_test(NAME fuzz.${name}_corpus_replay COMMAND ${name}_fuzz_replay ${inputs})
   set_tests_properties(fuzz.${name}_corpus_replay PROPERTIES LABELS property)
 endforeach()
+
+# One build, one behaviour: the scenarios under examples/ and seeded random schedules of
+# every task (tests/builds/), run by this build and by the build in RTLPLAN_COMPARE_BUILD
+# (the release preset names the dev build) with the same seeds, reach the same verdicts,
+# hold every one, and log the same trajectories (tolerance: tests/builds/compare_builds.py).
+# Skipped when that build is missing, unless RTLPLAN_REQUIRE_COMPARE is set (make test).
+set(RTLPLAN_COMPARE_BUILD "" CACHE PATH "another build tree of rtlplan to compare runs with")
+if(RTLPLAN_BUILD_APPS AND RTLPLAN_COMPARE_BUILD)
+  find_package(Python3 COMPONENTS Interpreter REQUIRED)
+  set(compare_mujoco "")
+  if(RTLPLAN_WITH_MUJOCO)
+    set(compare_mujoco --mujoco)
+  endif()
+  add_test(NAME builds.examples_agree_with_the_other_build
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/builds/compare_builds.py
+      --reference ${RTLPLAN_COMPARE_BUILD}/apps/cli/rtlplan --candidate $<TARGET_FILE:rtlplan>
+      --source ${PROJECT_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/compare_builds
+      --seeds 3 ${compare_mujoco})
+  rtlplan_optimised_label(integration label)
+  set_tests_properties(builds.examples_agree_with_the_other_build PROPERTIES
+    LABELS ${label} SKIP_RETURN_CODE 77 TIMEOUT 900)
+endif()

@@ -7,7 +7,7 @@ planner, and lets the motion planner and the plant run five 1 kHz steps. Here th
 on and off) and a camera that reports a spill on the counter; the plant is the
 built-in kinematic Panda.
 
-    PYTHONPATH=build/dev/python python3 examples/python/own_loop.py
+    PYTHONPATH=build/release/python python3 examples/python/own_loop.py
 """
 import pathlib
 import sys

@@ -12,12 +12,12 @@ file(GLOB_RECURSE qp_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 set_property(GLOBAL APPEND PROPERTY RTLPLAN_PUBLIC_HEADERS ${qp_headers})
 set_property(GLOBAL APPEND PROPERTY RTLPLAN_MODULE_TARGETS rtlplan_qp)
 
-rtlplan_add_test(NAME qp_property_tests LABEL property
+rtlplan_add_test(NAME qp_property_tests LABEL property BOTH_BUILDS
   SOURCES test/dense_qp_property_test.cc
   DEPS rtlplan::qp)
-rtlplan_add_test(NAME qp_unit_tests LABEL unit
+rtlplan_add_test(NAME qp_unit_tests LABEL unit BOTH_BUILDS
   SOURCES test/dense_qp_test.cc
   DEPS rtlplan::qp)
-rtlplan_add_test(NAME qp_alloc_tests LABEL alloc
+rtlplan_add_test(NAME qp_alloc_tests LABEL alloc BOTH_BUILDS
   SOURCES test/dense_qp_alloc_test.cc
   DEPS rtlplan::qp)

@@ -23,9 +23,9 @@ if(mujoco_FOUND)
   target_link_libraries(rtlplan_sim PRIVATE mujoco::mujoco)
 endif()
 
-rtlplan_add_test(NAME sim_unit_tests LABEL unit
+rtlplan_add_test(NAME sim_unit_tests LABEL unit BOTH_BUILDS
   SOURCES test/kinematic_sim_test.cc test/world_test.cc test/mujoco_sim_test.cc
   DEPS rtlplan::sim)
-rtlplan_add_test(NAME sim_alloc_tests LABEL alloc
+rtlplan_add_test(NAME sim_alloc_tests LABEL alloc BOTH_BUILDS
   SOURCES test/sim_alloc_test.cc
   DEPS rtlplan::sim)

@@ -492,8 +492,29 @@ void BindRuns(py::module_& m) {
       .def_property_readonly("wall_seconds", [](const PyRun& r) { return r.r->wall_seconds; })
       .def_property_readonly(
           "tick_us",
-          [](const PyRun& r) { return py::make_tuple(r.r->tick_p50_us, r.r->tick_p99_us); },
+          [](const PyRun& r) { return py::make_tuple(r.r->timing.p50_us, r.r->timing.p99_us); },
           "controller compute per 1 ms tick: (median, p99), µs")
+      .def_property_readonly(
+          "timing",
+          [](const PyRun& r) {
+            const runtime::LoopTiming& t = r.r->timing;
+            py::dict d;
+            d["median_us"] = t.p50_us;
+            d["p99_us"] = t.p99_us;
+            d["max_us"] = t.max_us;
+            d["max_at"] = t.max_at;
+            d["max_cause"] = runtime::TickCauseName(t.max_cause);
+            d["first_us"] = t.first_us;
+            d["over_period"] = t.over_period;
+            d["slow"] = t.slow;
+            d["involuntary_switches"] = t.involuntary_switches;
+            d["page_faults"] = t.page_faults;
+            d["explain"] = t.Explain();
+            return d;
+          },
+          "the controller's time per 1 ms tick: median, p99 and max (µs), when the max was (s) "
+          "and its cause, the first tick (µs), ticks over the 1 ms period, and one sentence "
+          "on the max")
       .def_property_readonly(
           "log", [](const PyRun& r) { return Log(r.r->log); },
           "numpy structured array, one row per 10 ms, one field per column")

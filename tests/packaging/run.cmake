@@ -25,9 +25,18 @@ if(NOT rc EQUAL 0 OR NOT out MATCHES "G\\(!h \\| s\\)")
 endif()
 
 # The Python package, when it was built: importable from the installed tree alone.
+# A sanitized build (the dev preset) needs the AddressSanitizer runtime loaded first.
 if(PYTHON AND PYTHON_DIR)
+  set(sanitizer_env "")
+  if(CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+    execute_process(COMMAND ${CXX} -print-file-name=libasan.so OUTPUT_VARIABLE libasan
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CXX} -print-file-name=libstdc++.so OUTPUT_VARIABLE libstdcxx
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    set(sanitizer_env "LD_PRELOAD=${libasan} ${libstdcxx}" "ASAN_OPTIONS=detect_leaks=0")
+  endif()
   execute_process(COMMAND ${CMAKE_COMMAND} -E env "PYTHONPATH=${WORK_DIR}/prefix/${PYTHON_DIR}"
-    ${PYTHON} -c "import rtlplan, sys; a = rtlplan.translate('G(h -> F s)'); print(rtlplan.__file__); sys.exit(0 if a.accepts('h; cycle{s}') else 1)"
+    ${sanitizer_env} ${PYTHON} -c "import rtlplan, sys; a = rtlplan.translate('G(h -> F s)'); print(rtlplan.__file__); sys.exit(0 if a.accepts('h; cycle{s}') else 1)"
     WORKING_DIRECTORY "${WORK_DIR}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   message(STATUS "python imported: ${out}")
   if(NOT rc EQUAL 0 OR NOT out MATCHES "^${WORK_DIR}/prefix/")

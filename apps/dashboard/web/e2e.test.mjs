@@ -134,8 +134,18 @@ try {
     return i >= 0 && b.slice(i + 1).some((x) => x === 'wleft' || x === 'wright');
   }, null, { timeout: 120000 });
   console.log('e2e: back to the nominal wiping');
-  // The switch to the reach, explained: from the log, and from the timeline.
-  await sleep(500);
+  // The switch to the reach, explained: from the log, and from the timeline. The loop is
+  // paused first (and the page waits until it says so, and until the run's time stands
+  // still), so that neither the log nor the timeline's window moves while they are read,
+  // however fast or slow the machine is.
+  await page.click('#pause');
+  await page.waitForFunction(() => document.getElementById('pause').textContent === 'resume', null, { timeout: 60000 });
+  await page.waitForFunction(() => {
+    const t = window.rtlplan.runs[0].frame().t;
+    const still = window.rtlplan.lastT === t;
+    window.rtlplan.lastT = t;
+    return still && window.rtlplan.runs[0].frame().paused === true;
+  }, null, { timeout: 60000, polling: 250 });
   await page.locator('.run .log li.switch', { hasText: '→ sp' }).first().click();
   const fromLog = await page.evaluate(() => window.rtlplan.runs[0].explain.textContent);
   check(/reason: .*behaviour sp takes edge/.test(fromLog), `no planner's reason for the switch to sp: ${fromLog}`);
@@ -153,6 +163,8 @@ try {
   const fromTimeline = await page.evaluate(() => window.rtlplan.runs[0].explain.textContent);
   check(fromTimeline.includes(`t = ${latestAt} s: ${latestMove}`) && /reason: /.test(fromTimeline), `a click on the timeline at ${latestAt} s did not explain that switch (${latestMove}): ${fromTimeline}`);
   console.log(`e2e: the switch to sp at ${spAt} s explained from the log, the one at ${latestAt} s (${latestMove}) from the timeline: ${fromLog.slice(0, 160)}`);
+  await page.click('#pause');
+  await page.waitForFunction(() => document.getElementById('pause').textContent === 'pause', null, { timeout: 60000 });
   // Another site's page posts commands: the server refuses them, the loop runs on.
   const site = createServer((req, res) => { res.writeHead(200, { 'Content-Type': 'text/html' }); res.end('<!doctype html><title>another site</title>'); });
   await new Promise((r) => site.listen(0, '127.0.0.1', r));

@@ -15,6 +15,11 @@ namespace {
 void Use(const void* p) { asm volatile("" : : "g"(p) : "memory"); }
 
 TEST(AllocationCounter, CountsEveryWayToTheHeap) {
+  if (kSanitized) {
+    // AddressSanitizer interposes the C allocator itself: only operator new is counted
+    // (alloc_counter.cc). The release build, which runs this test too, counts them all.
+    GTEST_SKIP() << "a sanitized build counts operator new only";
+  }
   {
     AllocationGuard g;
     Eigen::VectorXd v(1000);

@@ -21,9 +21,12 @@ Vec3 Path(double phi) {
 
 std::vector<Vec3> Samples(int n, double noise, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
-  std::normal_distribution<double> d(0, noise);
+  // A normal distribution needs a positive deviation (libstdc++ asserts it): noise 0 is
+  // the unit one scaled by 0.
+  std::normal_distribution<double> d(0, 1);
   std::vector<Vec3> out;
-  for (int i = 0; i < n; ++i) out.push_back(Path(2 * kPi * i / n) + Vec3(d(rng), d(rng), d(rng)));
+  for (int i = 0; i < n; ++i)
+    out.push_back(Path(2 * kPi * i / n) + noise * Vec3(d(rng), d(rng), d(rng)));
   return out;
 }
 
@@ -34,7 +37,8 @@ TEST(LinearAttractor, PointsAtTheGoalAndSaturates) {
   EXPECT_NEAR(near.x(), 0.1, 1e-12);
   EXPECT_NEAR(a.Velocity(Vec3(-1, 0, 0.2)).norm(), 0.25, 1e-12);
   EXPECT_FALSE(a.reference().periodic);
-  RTLPLAN_EXPECT_THROW_MESSAGE(LinearAttractor(Vec3::Zero(), -1, 1), std::invalid_argument, "condition 'gain > 0.0' failed (gain = -1)");
+  RTLPLAN_EXPECT_THROW_MESSAGE(LinearAttractor(Vec3::Zero(), -1, 1), std::invalid_argument,
+                               "condition 'gain > 0.0' failed (gain = -1)");
 }
 
 TEST(FourierCurve, FitsAClosedPathExactlyWithEnoughHarmonics) {

@@ -238,7 +238,8 @@ void MotionPlanner::AddSafetyRows(Qp& q, int first_row, const Vec3& x, const Vec
   int r = first_row;
   auto row = [&](const Vec3& grad, double b) {
     // The row is written once, whole: zeroing it and then writing its head is what GCC 12's
-    // loop distribution (-O3) reordered, leaving the gradient zeroed (toolchain.md).
+    // loop distribution (-O3) reordered, leaving the gradient zeroed (docs/architecture.md
+    // §10).
     typename Qp::Vec whole = Qp::Vec::Zero();
     whole.template head<3>() = grad;
     q.a.row(r) = whole.transpose();

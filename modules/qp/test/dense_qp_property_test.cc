@@ -65,7 +65,7 @@ void Randomize(Qp& q, std::mt19937_64& rng) {
 }
 
 TEST(DenseQpProperty, AgreesWithKktAndBruteForce) {
-  const testing::PropertyRun run(100000);
+  const testing::PropertyRun run(100000, 20000);  // fewer under the sanitizers (dev build)
   Qp q;
   int infeasible = 0, degenerate_active = 0, ill_conditioned = 0;
   for (int i = 0; i < run.count(); ++i) {

@@ -56,6 +56,14 @@ int RunResult::pushes_judged() const noexcept {
 
 namespace {
 
+// Writes every element of a vector's reserved room once (and leaves it as it was).
+template <class T>
+void Prefault(std::vector<T>& v) {
+  const std::size_t n = v.size();
+  v.resize(v.capacity());
+  v.resize(n);
+}
+
 std::string Fixed(double v, int digits) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.*f", digits, v);
@@ -138,6 +146,27 @@ std::vector<Verdict> RunResult::Verdicts() const {
   return out;
 }
 
+std::string LoopTiming::Explain() const {
+  std::string s = Fixed(max_us, 1) + " µs max at " + Fixed(max_at, 3) + " s";
+  if (max_us <= 10.0 * p50_us) return s + ", within 10x the median";
+  s += ", " + Fixed(max_us / std::max(p50_us, 1e-3), 0) + "x the median: ";
+  if (max_us <= kSlowTickUs)
+    return s + "under " + Fixed(kSlowTickUs, 0) +
+           " µs, so not looked into (a cache miss or an interrupt)";
+  switch (max_cause) {
+    case TickCause::kPreempted:
+      return s + "the OS preempted the loop's thread (another process had the core; " +
+             std::to_string(involuntary_switches) +
+             " involuntary context switches in the run), not the controller";
+    case TickCause::kPageFaults:
+      return s + "the thread took page faults (" + std::to_string(page_faults) +
+             " in the run): memory touched for the first time";
+    case TickCause::kController:
+      break;
+  }
+  return s + "the controller's own work (no preemption, no page fault)";
+}
+
 bool RunResult::all_hold() const {
   for (const Verdict& v : Verdicts()) {
     if (!v.holds) return false;
@@ -173,6 +202,17 @@ Recorder::Recorder(const spec::Spec& spec, const Scenario& sc, const sim::World&
       r.pushes.push_back({e.t, e.t + e.duration, e.force.norm(), -1});
   }
   tick_us_.reserve(static_cast<std::size_t>(std::max(0L, ticks)));
+  r.timing.longest.reserve(LoopTiming::kListed);
+  // Every page of that room written once now, so that the loop takes no first-touch page
+  // faults while it fills it.
+  Prefault(r.events);
+  Prefault(r.log);
+  Prefault(r.letters);
+  Prefault(r.letter_times);
+  Prefault(r.reaches);
+  Prefault(r.switches);
+  Prefault(r.pushes);
+  Prefault(tick_us_);
 }
 
 void Recorder::Event(const sim::WorldEvent& e) noexcept {
@@ -182,10 +222,39 @@ void Recorder::Event(const sim::WorldEvent& e) noexcept {
     r.pushes.push_back({e.t, e.t + e.duration, e.force.norm(), -1});
 }
 
+void Recorder::RecordTiming(const TickRecord& rec) noexcept {
+  LoopTiming& timing = r_.timing;
+  const TickTimer::Tick& c = rec.compute;
+  if (rec.k == 0) {
+    timing.first_us = c.us;  // apart: the distribution is the steady state's
+    return;
+  }
+  if (tick_us_.size() < tick_us_.capacity()) tick_us_.push_back(c.us);
+  if (c.us > timing.max_us) {
+    timing.max_us = c.us;
+    timing.max_at = rec.t;
+    timing.max_cause = c.cause;
+  }
+  if (c.us > kLoopPeriod * 1e6) ++timing.over_period;
+  if (!c.slow) return;
+  ++timing.slow;
+  if (c.cause == TickCause::kPreempted) ++timing.slow_preempted;
+  if (c.cause == TickCause::kPageFaults) ++timing.slow_page_faults;
+  // The longest kListed, longest first (capacity reserved: no allocation).
+  std::vector<LoopTiming::Tick>& v = timing.longest;
+  if (v.size() == LoopTiming::kListed && !(c.us > v.back().us)) return;
+  if (v.size() == LoopTiming::kListed) v.pop_back();
+  const LoopTiming::Tick tick{rec.t, c.us, c.cause};
+  v.insert(std::upper_bound(
+               v.begin(), v.end(), tick,
+               [](const LoopTiming::Tick& a, const LoopTiming::Tick& b) { return a.us > b.us; }),
+           tick);
+}
+
 void Recorder::Record(const TickRecord& rec) noexcept {
   RunResult& r = r_;
   const double t = rec.t;
-  if (tick_us_.size() < tick_us_.capacity()) tick_us_.push_back(rec.compute_us);
+  RecordTiming(rec);
   // The planner's period: the run's word, deadlocks and rejections.
   if (rec.planned) {
     const task::Decision& d = rec.decision;
@@ -275,7 +344,8 @@ void Recorder::Record(const TickRecord& rec) noexcept {
 
 RunResult Recorder::Finish(long ticks, double wall_seconds, const task::Planner& planner,
                            const task::Assumptions& assumptions, std::uint64_t qp_infeasible,
-                           std::uint64_t watchdog_trips, const sim::World& world) {
+                           std::uint64_t watchdog_trips, const sim::World& world,
+                           const ThreadUsage& usage) {
   RunResult& r = r_;
   r.duration = static_cast<double>(ticks) * kLoopPeriod;
   r.wall_seconds = wall_seconds;
@@ -290,10 +360,11 @@ RunResult Recorder::Finish(long ticks, double wall_seconds, const task::Planner&
   // Loop timing.
   std::sort(tick_us_.begin(), tick_us_.end());
   if (!tick_us_.empty()) {
-    r.tick_p50_us = tick_us_[tick_us_.size() / 2];
-    r.tick_p99_us = tick_us_[std::min(tick_us_.size() - 1, tick_us_.size() * 99 / 100)];
-    r.tick_max_us = tick_us_.back();
+    r.timing.p50_us = tick_us_[tick_us_.size() / 2];
+    r.timing.p99_us = tick_us_[std::min(tick_us_.size() - 1, tick_us_.size() * 99 / 100)];
   }
+  r.timing.involuntary_switches = usage.involuntary_switches;
+  r.timing.page_faults = usage.page_faults;
   // The spec on the run's word and the planner's continuation from where it ended.
   r.word = task::JudgeWord(planner, r.letters, planner.state());
   if (r.word.violated) {

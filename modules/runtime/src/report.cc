@@ -304,6 +304,19 @@ void WriteLog(const RunResult& r, const std::string& path) {
   if (!out) throw std::runtime_error(path + ": cannot write file");
 }
 
+// The controller's time per tick in one line: the distribution, the longest tick and
+// why, the first tick, the ticks over the period.
+std::string TimingLine(const LoopTiming& t) {
+  std::string s = Fixed(t.p50_us, 2) + " µs median, " + Fixed(t.p99_us, 2) + " µs p99, " +
+                  t.Explain() + "; first tick " + Fixed(t.first_us, 1) + " µs; " +
+                  std::to_string(t.over_period) + " over the 1 ms period";
+  if (t.over_period > 0) {
+    s += " (a real-time loop would have missed " + std::to_string(t.over_period) +
+         (t.over_period == 1 ? " deadline" : " deadlines") + ")";
+  }
+  return s;
+}
+
 std::string Summary(const RunResult& r) {
   std::ostringstream s;
   const double rtf = r.wall_seconds > 0 ? r.duration / r.wall_seconds : 0;
@@ -315,8 +328,7 @@ std::string Summary(const RunResult& r) {
     s << "  " << (v.holds ? "ok    " : "FAILS ") << v.name << ": " << v.detail << "\n";
     all = all && v.holds;
   }
-  s << "  controller per 1 ms tick: " << Fixed(r.tick_p50_us, 2) << " us median, "
-    << Fixed(r.tick_p99_us, 2) << " us p99\n";
+  s << "  controller per 1 ms tick: " << TimingLine(r.timing) << "\n";
   s << (all ? "every verdict holds\n" : "some verdicts FAIL\n");
   return s.str();
 }
@@ -353,8 +365,7 @@ std::string WriteReport(const RunResult& r, const std::string& dir) {
        << " |\n";
   }
   md << "| controller time per 1 ms tick (planner + motion + output stage) | | "
-     << Fixed(r.tick_p50_us, 2) << " µs median, " << Fixed(r.tick_p99_us, 2) << " µs p99, "
-     << Fixed(r.tick_max_us, 1) << " µs max |\n";
+     << TimingLine(r.timing) << " |\n";
   md << "| time in contact | | " << Fixed(r.world.contact_time, 1) << " s |\n\n";
   md << "## Reach tasks (STL)\n\n| behaviour | target | start (s) | deadline t* (s) | reached at "
         "(s) | margin (s) "
@@ -390,6 +401,21 @@ std::string WriteReport(const RunResult& r, const std::string& dir) {
          << (p.recovered_at >= 0 ? Fixed(p.recovered_at, 2)
              : p.judged          ? std::string("—")
                                  : std::string("not judged (no nominal motion after it)"))
+         << " |\n";
+  }
+  const LoopTiming& lt = r.timing;
+  md << "\n## Loop timing\n\nThe controller's time per 1 ms tick (the task planner, the motion "
+        "step, the output stage): "
+     << TimingLine(lt) << ". Ticks over " << Fixed(kSlowTickUs, 0) << " µs: " << lt.slow << " ("
+     << lt.slow_preempted << " preempted by the OS, " << lt.slow_page_faults
+     << " with page faults); the loop's thread was switched out " << lt.involuntary_switches
+     << " times against its will and took " << lt.page_faults
+     << " page faults during the run. A tick the OS preempted measures the machine, not the "
+        "controller.\n\n";
+  if (!lt.longest.empty()) {
+    md << "| t (s) | µs | cause |\n|---|---|---|\n";
+    for (const LoopTiming::Tick& k : lt.longest)
+      md << "| " << Fixed(k.t, 3) << " | " << Fixed(k.us, 1) << " | " << TickCauseName(k.cause)
          << " |\n";
   }
   md << "\n## Plots\n\n![tool "

@@ -349,6 +349,7 @@ struct Session::State {
   std::array<Vec3, motion::kMaxBarriers> obstacle_at;
   std::unique_ptr<Recorder> recorder;
   TickRecord record;
+  TickTimer timer;
   State(RunnerImpl& impl) : m(impl), mp(impl.motion_config), moving(impl.motion_config) {}
 
   // σu as the planner sees it: the world's observations, with the overrides.
@@ -472,6 +473,48 @@ struct Session::State {
     }
   }
 
+  // The warm-up, before tick 0: the controller's code and data are touched once so that
+  // the first tick costs what the others do (no cold caches, no first-touch page faults,
+  // no lazily built table): the planner decides from the initial observations and is
+  // reset; a copy of the motion planner steps each behaviour and the hold at the start
+  // pose; a copy of the output stage shapes a command. Nothing the run reads is changed.
+  void WarmUp() {
+    const spec::Spec& sp = m.spec;
+    const sim::PlantState& s = m.plant->state();
+    const Quat q(s.rotation);
+    m.planner->Tick(Observe(), true);
+    m.planner->Reset();
+    motion::MotionPlanner scratch = mp;
+    motion::MotionOutput scratch_out;
+    for (std::size_t b = 0; b < sp.behaviours.size(); ++b) {
+      const spec::Behaviour& beh = sp.behaviours[b];
+      if (beh.durative()) {
+        motion::ReachTask task;
+        task.target = ReachTarget(m, beh);
+        task.epsilon = beh.reach.epsilon;
+        task.speed = beh.reach.speed;
+        task.deadline = beh.reach.deadline;
+        task.orient = beh.reach.orientation.has_value();
+        if (task.orient) {
+          task.orientation = *beh.reach.orientation;
+          task.angle_tolerance = beh.reach.angle_tolerance;
+        }
+        if ((task.target - s.x).norm() <= task.epsilon) task.target.x() += 2.0 * task.epsilon;
+        scratch.SetReach(task, s.x, q, 0.0);
+      } else if (m.pressing[b]) {
+        scratch.SetNominal(m.pressing[b].get(), 0.0);
+      } else {
+        continue;
+      }
+      for (int i = 0; i < 2; ++i) scratch.Step(s.x, q, i * kDt, scratch_out);
+    }
+    scratch.SetHold(0.0);
+    scratch.Step(s.x, q, 0.0, scratch_out);
+    control::CommandShaper shaper_copy = shaper;
+    shaper_copy.Command(scratch_out.x_ref_dot, scratch_out.omega_ref, 0.0);
+    shaper_copy.Shape(0.0, kDt);
+  }
+
   // Moving obstacles (people, bodies moved by events): their barriers follow, with
   // their velocity.
   void FollowObstacles() noexcept {
@@ -545,7 +588,9 @@ Session::Session(RunnerImpl& m, const RunOptions& options) : state_(std::make_un
                                            m.plant->name());
   st.queue.reserve(256);
   st.draining.reserve(256);
+  st.WarmUp();
   st.wall0 = std::chrono::steady_clock::now();
+  st.timer.Arm();
 }
 
 Session::~Session() = default;
@@ -583,15 +628,14 @@ void Session::Tick() noexcept {
     m.world->Apply(sc.events[st.next_event]);
     ++st.next_event;
   }
-  const auto c0 = std::chrono::steady_clock::now();
+  st.timer.Begin();
   if (k % kPlannerEvery == 0) st.Plan(t);  // 200 Hz: the task planner
   // 1 kHz: the motion planner and the output stage.
   rec.relaxed = st.mp.Step(s.x, Quat(s.rotation), t, out) == motion::StepStatus::kRelaxed;
   st.shaper.Command(out.x_ref_dot, out.omega_ref, t);
   st.v = st.shaper.Shape(t, kDt);
   st.w = st.shaper.angular();
-  rec.compute_us =
-      std::chrono::duration<float, std::micro>(std::chrono::steady_clock::now() - c0).count();
+  rec.compute = st.timer.End();
   // The plant and the world; the barriers and the reach follow what moved.
   sim::PlantCommand command;
   command.x_ref_dot = st.v;
@@ -625,7 +669,7 @@ Snapshot Session::Look() const noexcept {
   snap.x = s.x;
   snap.x_ref_dot = st.v;
   snap.target = st.out.target;
-  snap.behaviour = st.current;
+  snap.behaviour = std::max(st.current, -1);  // before the first planner tick: none (hold)
   const task::Decision& d = st.m.planner->last_decision();
   snap.state = d.state;
   snap.next_state = d.next_state;
@@ -657,7 +701,8 @@ RunResult Session::Finish() {
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - st.wall0).count();
   return st.recorder->Finish(st.k, wall, *st.m.planner, st.m.assumptions,
-                             st.mp.counters().infeasible, st.shaper.watchdog_trips(), *st.m.world);
+                             st.mp.counters().infeasible, st.shaper.watchdog_trips(), *st.m.world,
+                             st.timer.Totals());
 }
 
 const spec::Spec& Runner::spec() const noexcept { return impl_->spec; }

@@ -236,7 +236,8 @@ namespace {
 // deadline met, every barrier non-negative, the world's goals, every push recovered
 // from), and each report's figures agree with its tables.
 void RandomSchedules(const std::string& file, RandomEvents random) {
-  const testing::PropertyRun run(50);
+  // 50 schedules per task on the release build, 20 under the sanitizers (the dev build).
+  const testing::PropertyRun run(50, 20);
   auto loaded = LoadScenarioFile((testing::SourceDir() / file).string());
   ASSERT_TRUE(loaded.ok());
   Scenario sc = loaded.value();
@@ -395,11 +396,12 @@ TEST(ClosedLoopMujoco, KitchenAndHandover) {
   EXPECT_EQ(Goal(h, "cup picked up after each drop and each handover"), std::make_pair(3, 3));
 }
 
-// Ten seeded random schedules per task on MuJoCo, zero violations. The mannequin's
+// Ten seeded random schedules per task on MuJoCo (two on the sanitized dev build), zero
+// violations. The mannequin's
 // legs and hands are barriers now, so a switch no longer drives the pad into them.
 TEST(ClosedLoopMujoco, RandomSchedulesOfEveryTask) {
   if (!sim::MujocoAvailable()) GTEST_SKIP() << "built without MuJoCo";
-  const testing::PropertyRun run(10);
+  const testing::PropertyRun run(10, 2);  // 2 under the sanitizers (the dev build)
   for (int i = 0; i < run.count(); ++i) {
     const std::uint64_t seed = run.rng(i)();
     RandomEvents kr;
@@ -436,7 +438,7 @@ TEST(ClosedLoopMujoco, RandomSchedulesOfEveryTask) {
 
 TEST(ClosedLoopMujoco, WhiteboardRandomSchedules) {
   if (!sim::MujocoAvailable()) GTEST_SKIP() << "built without MuJoCo";
-  const testing::PropertyRun run(10);
+  const testing::PropertyRun run(10, 2);  // 2 under the sanitizers (the dev build)
   for (int i = 0; i < run.count(); ++i) {
     const RunResult r = RunOn("examples/whiteboard.yaml", "mujoco", run.rng(i)() | 1);
     ExpectClean(r, "whiteboard " + run.Reproduce(i));

@@ -162,3 +162,79 @@ TEST(Recorder, BuildsEpisodesPushesClearanceAndTheLogFromTickRecords) {
 
 }  // namespace
 }  // namespace rtlplan::runtime
+
+namespace rtlplan::runtime {
+namespace {
+
+// The controller's time per tick: the first tick apart, the distribution over the others,
+// the ticks over the 1 ms period counted, the longest slow ones kept longest first with
+// their cause, and the sentence on the longest saying why it was long.
+TEST(Recorder, TimesTheControllerAndSaysWhyTheLongestTickWasLong) {
+  Fixture f;
+  Recorder rec(f.sp, f.sc, *f.world, f.obstacles, 2.0, 2000, 10, "kinematic");
+  for (long k = 0; k < 2000; ++k) {
+    TickRecord r = At(k, f.carry, Vec3(0.45, 0, 0.35));
+    r.compute.us = k == 0 ? 900.0f : 1.0f + 0.001f * static_cast<float>(k % 7);
+    if (k % 100 == 50) {  // twenty slow ticks: two over the period, preempted
+      r.compute.us = k == 1050 || k == 1550 ? 1500.0f + static_cast<float>(k) : 30.0f;
+      r.compute.slow = true;
+      r.compute.cause = r.compute.us > 1000 ? TickCause::kPreempted : TickCause::kPageFaults;
+    }
+    rec.Record(r);
+  }
+  ThreadUsage usage;
+  usage.involuntary_switches = 7;
+  usage.page_faults = 3;
+  const RunResult r = rec.Finish(2000, 0.01, *f.planner, f.assumptions, 0, 0, *f.world, usage);
+  const LoopTiming& t = r.timing;
+  EXPECT_FLOAT_EQ(t.first_us, 900.0f);  // not in the distribution
+  EXPECT_NEAR(t.p50_us, 1.003, 0.004);
+  EXPECT_FLOAT_EQ(t.max_us, 3050.0f);
+  EXPECT_DOUBLE_EQ(t.max_at, 1.55);
+  EXPECT_EQ(t.max_cause, TickCause::kPreempted);
+  EXPECT_EQ(t.over_period, 2);
+  EXPECT_EQ(t.slow, 20);
+  EXPECT_EQ(t.slow_preempted, 2);
+  EXPECT_EQ(t.slow_page_faults, 18);
+  ASSERT_EQ(t.longest.size(), LoopTiming::kListed);
+  EXPECT_FLOAT_EQ(t.longest[0].us, 3050.0f);
+  EXPECT_FLOAT_EQ(t.longest[1].us, 2550.0f);
+  EXPECT_EQ(t.longest[2].cause, TickCause::kPageFaults);
+  EXPECT_EQ(t.involuntary_switches, 7);
+  const std::string why = t.Explain();
+  EXPECT_NE(why.find("3050.0 µs max at 1.550 s"), std::string::npos) << why;
+  EXPECT_NE(why.find("preempted"), std::string::npos) << why;
+  EXPECT_NE(why.find("7 involuntary context switches"), std::string::npos) << why;
+  // Within 10x the median: said so, and nothing more.
+  LoopTiming quiet;
+  quiet.p50_us = 1.0;
+  quiet.max_us = 9.0;
+  EXPECT_NE(quiet.Explain().find("within 10x the median"), std::string::npos);
+  quiet.max_us = 15.0;  // over 10x, under the slow threshold: not looked into
+  EXPECT_NE(quiet.Explain().find("not looked into"), std::string::npos) << quiet.Explain();
+}
+
+// The timer itself: a tick that touches 64 MB of fresh memory for the first time is slow and
+// blamed on page faults (or on the OS, had it preempted the thread meanwhile), never on the
+// controller; a quick tick is not looked into.
+TEST(TickTimer, BlamesASlowTickOnPageFaultsOrTheOsNotTheController) {
+  TickTimer timer;
+  timer.Arm();
+  timer.Begin();
+  const TickTimer::Tick quick = timer.End();
+  EXPECT_GE(quick.us, 0.0f);
+  EXPECT_EQ(quick.slow, quick.us > kSlowTickUs);
+  constexpr std::size_t kBytes = std::size_t{64} << 20;
+  std::unique_ptr<char[]> fresh(new char[kBytes]);
+  timer.Begin();
+  for (std::size_t i = 0; i < kBytes; i += 4096) fresh[i] = static_cast<char>(i);
+  const TickTimer::Tick tick = timer.End();
+  EXPECT_TRUE(tick.slow) << tick.us << " µs";
+  EXPECT_NE(tick.cause, TickCause::kController);
+  EXPECT_GE(timer.Totals().page_faults, 16384 / 2);
+  EXPECT_STREQ(TickCauseName(TickCause::kPreempted), "preempted");
+  EXPECT_STREQ(TickCauseName(TickCause::kPageFaults), "page faults");
+}
+
+}  // namespace
+}  // namespace rtlplan::runtime

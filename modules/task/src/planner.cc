@@ -46,7 +46,14 @@ struct Planner::Scratch {
   std::vector<std::uint32_t> index, low, comp, stack, call, cursor, comp_size, queue;
   std::vector<std::uint8_t> on_stack;
   explicit Scratch(std::size_t n)
-      : index(n), low(n), comp(n), stack(n), call(n), cursor(n), comp_size(n), queue(n),
+      : index(n),
+        low(n),
+        comp(n),
+        stack(n),
+        call(n),
+        cursor(n),
+        comp_size(n),
+        queue(n),
         on_stack(n) {}
 };
 
@@ -197,13 +204,15 @@ void Planner::BuildClasses() {
     const automata::Letter letter = LetterOf(sigma, -1);
     std::fill(truth.begin(), truth.end(), 0);
     for (std::size_t c = 0; c < cubes.size(); ++c) {
-      if (((letter ^ cubes[c].value) & cubes[c].care) == 0) truth[c / 64] |= std::uint64_t{1} << (c % 64);
+      if (((letter ^ cubes[c].value) & cubes[c].care) == 0)
+        truth[c / 64] |= std::uint64_t{1} << (c % 64);
     }
     std::fill(signature.begin(), signature.end(), 0);
     std::uint64_t hash = 1469598103934665603ull;
     for (std::size_t u = 0; u < num_uses; ++u) {
       bool meets = false;
-      for (std::size_t w = 0; w < words && !meets; ++w) meets = (truth[w] & uses[u * words + w]) != 0;
+      for (std::size_t w = 0; w < words && !meets; ++w)
+        meets = (truth[w] & uses[u * words + w]) != 0;
       if (meets) signature[u / 64] |= std::uint64_t{1} << (u % 64);
     }
     for (const std::uint64_t w : signature) hash = (hash ^ w) * 1099511628211ull;
@@ -383,7 +392,8 @@ Decision Planner::Tick(Valuation sigma_u, bool behaviour_complete) noexcept {
   return Step(run_, sigma_u, behaviour_complete);
 }
 
-Decision Planner::Step(PlannerState& st, Valuation sigma_u, bool behaviour_complete) const noexcept {
+Decision Planner::Step(PlannerState& st, Valuation sigma_u,
+                       bool behaviour_complete) const noexcept {
   sigma_u &= mask_;
   const std::uint32_t n = num_states();
   Decision d;
@@ -561,6 +571,8 @@ automata::Cube Planner::MatchedCube(Valuation sigma_u, int behaviour, std::uint3
 // edge and behaviour, until a (state, behaviour) pair comes back.
 PlanWalk Planner::Walk(Valuation sigma_u, std::uint32_t state, int current) const {
   if (state >= num_states()) throw std::invalid_argument("Walk: state out of range");
+  if (current < -1 || current >= static_cast<int>(config_.controllable.size()))
+    throw std::invalid_argument("Walk: behaviour out of range");
   PlanWalk w;
   const Tables& t = TablesFor(sigma_u);
   const std::size_t nb = config_.controllable.size() + 1;

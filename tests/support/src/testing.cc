@@ -13,12 +13,12 @@ std::filesystem::path SourceDir() {
   return RTLPLAN_SOURCE_DIR_DEFAULT;
 }
 
-int PropertyCount(int default_count) {
+int PropertyCount(int default_count, int sanitized_count) {
   if (const char* n = std::getenv("RTLPLAN_PROPERTY_N"); n && *n) {
     const long v = std::strtol(n, nullptr, 10);
     if (v > 0) return static_cast<int>(v);
   }
-  return default_count;
+  return kSanitized && sanitized_count >= 0 ? sanitized_count : default_count;
 }
 
 std::uint64_t PropertySeed() {

@@ -60,7 +60,7 @@ void DenseQp<N, M>::Build() noexcept {
       const double bound = side == 0 ? lb[j] : ub[j];
       if (side == 0 ? !(bound > -kInf) : !(bound < kInf)) continue;
       const double sign = side == 0 ? 1.0 : -1.0;
-      normal_.col(count_) = sign * Vec::Unit(j);  // written once, whole (see toolchain.md)
+      normal_.col(count_) = sign * Vec::Unit(j);  // written once, whole (docs/architecture.md §10)
       bound_var_[count_ - row_count_] = j;
       rhs_[count_] = sign * (bound + shift_[j]) / scale_[j];
       constraint_source_[count_] = m_ + j;

@@ -5,7 +5,8 @@
 /// everything a run is judged by: the run's word, the reach episodes with their
 /// closest approach and time met, the pushes and when the tool recovered from each,
 /// the switches, the smallest barrier value and the tool's clearance from people,
-/// the log rows, the compute time per tick. `Finish` adds what only the end knows
+/// the log rows, the controller's time per tick (its distribution, the ticks over the period, the
+/// longest with their cause). `Finish` adds what only the end knows
 /// (the spec on the run's word and its continuation, the environment assumptions,
 /// the world's goals) and returns the `RunResult`, whose `Verdicts()` and
 /// `all_hold()` are the one verdict list the summary, the report, the dashboard and
@@ -65,7 +66,7 @@ struct TickRecord {
   motion::MotionOutput out;
   bool relaxed = false;                           ///< the CLF was relaxed
   const task::Decision* last_decision = nullptr;  ///< the planner's latest, for the log
-  float compute_us = 0;                           ///< planner + motion + output stage, µs
+  TickTimer::Tick compute;  ///< planner + motion + output stage: µs, and a slow tick's cause
 };
 
 /// Distance from `x` to a solid (a person's body: sphere, cylinder, capsule, box), m;
@@ -93,7 +94,8 @@ class Recorder {
   /// keep, the world's goals and stats, timings. Leaves the recorder spent.
   RunResult Finish(long ticks, double wall_seconds, const task::Planner& planner,
                    const task::Assumptions& assumptions, std::uint64_t qp_infeasible,
-                   std::uint64_t watchdog_trips, const sim::World& world);
+                   std::uint64_t watchdog_trips, const sim::World& world,
+                   const ThreadUsage& usage = {});
 
  private:
   const spec::Spec& spec_;
@@ -101,6 +103,7 @@ class Recorder {
   const std::vector<sim::Obstacle>& obstacles_;
   long log_every_ = 10;
   bool last_reach_recorded_ = false;  // the running reach has an episode in r_.reaches
+  void RecordTiming(const TickRecord& r) noexcept;
   std::vector<float> tick_us_;
   RunResult r_;
 };

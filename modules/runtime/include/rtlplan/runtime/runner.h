@@ -26,6 +26,7 @@
 
 #include "rtlplan/core/result.h"
 #include "rtlplan/runtime/scenario.h"
+#include "rtlplan/runtime/tick_timer.h"
 #include "rtlplan/sim/world.h"
 #include "rtlplan/spec/spec.h"
 #include "rtlplan/task/analysis.h"
@@ -87,6 +88,32 @@ struct Verdict {
   std::string detail;  ///< e.g. "3 of 3 met, smallest margin 1.20 s"
 };
 
+/// The controller's time per 1 ms tick (the task planner, the motion step and the output
+/// stage; tick_timer.h): its distribution, the ticks over the period and the longest
+/// ones with their cause.
+struct LoopTiming {
+  /// A tick of the loop: when, how long, and why (for slow ticks, kSlowTickUs).
+  struct Tick {
+    double t = 0;  ///< s
+    float us = 0;  ///< µs
+    TickCause cause = TickCause::kController;
+  };
+  static constexpr std::size_t kListed = 16;     ///< slow ticks kept, the longest
+  double p50_us = 0, p99_us = 0, max_us = 0;     ///< over every tick after the first
+  double max_at = 0;                             ///< s, when the longest tick was
+  TickCause max_cause = TickCause::kController;  ///< its cause, when slow
+  double first_us = 0;                           ///< the first tick's (after the warm-up)
+  int over_period = 0;        ///< ticks longer than the 1 ms period: deadlines a real loop misses
+  int slow = 0;               ///< ticks longer than kSlowTickUs
+  int slow_preempted = 0;     ///< of those, the ones the OS preempted
+  int slow_page_faults = 0;   ///< of those, the ones with page faults
+  std::vector<Tick> longest;  ///< the slow ticks, longest first (at most kListed)
+  std::int64_t involuntary_switches = 0;  ///< of the loop's thread over the run
+  std::int64_t page_faults = 0;           ///< of the loop's thread over the run (after warm-up)
+  /// One sentence on the longest tick: within 10x the median, or why not.
+  std::string Explain() const;
+};
+
 struct RunOptions {
   double log_every = 0.01;  ///< s between log rows
   double duration = 0;      ///< override the scenario's (0: keep)
@@ -120,7 +147,7 @@ struct RunResult {
   sim::WorldStats world;
   std::vector<sim::WorldGoal> goals;  ///< what the world counts as done, and of how many
   double duration = 0, wall_seconds = 0;
-  double tick_p50_us = 0, tick_p99_us = 0, tick_max_us = 0;  ///< controller compute per 1 ms tick
+  LoopTiming timing;  ///< controller compute per 1 ms tick
   std::string plant, world_name, scenario_name;
 
   bool deadlines_met() const noexcept;

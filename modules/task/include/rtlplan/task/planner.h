@@ -83,15 +83,15 @@ const char* PlanStatusName(PlanStatus status) noexcept;
 struct Decision {
   int behaviour = -1;  ///< index into PlannerConfig::controllable; -1 = hold still
   PlanStatus status = PlanStatus::kOk;
-  bool replanned = false;     ///< σu changed or the committed state was lost
-  bool stepped = false;       ///< the automaton read the letter of the period that ended
-  bool new_instance = false;  ///< `behaviour` starts afresh this tick (see the file comment)
-  Valuation letter_sigma_u = 0;         ///< when stepped: that letter's σu
-  int letter_behaviour = -1;            ///< when stepped: that letter's behaviour
-  std::uint32_t state = 0;              ///< the committed automaton state
-  std::uint32_t next_state = 0;         ///< where the chosen edge leads
-  std::uint32_t edge = 0;               ///< the chosen edge: index in automaton.out(state)
-  std::uint32_t distance = 0;           ///< steps to the next target along the plan
+  bool replanned = false;        ///< σu changed or the committed state was lost
+  bool stepped = false;          ///< the automaton read the letter of the period that ended
+  bool new_instance = false;     ///< `behaviour` starts afresh this tick (see the file comment)
+  Valuation letter_sigma_u = 0;  ///< when stepped: that letter's σu
+  int letter_behaviour = -1;     ///< when stepped: that letter's behaviour
+  std::uint32_t state = 0;       ///< the committed automaton state
+  std::uint32_t next_state = 0;  ///< where the chosen edge leads
+  std::uint32_t edge = 0;        ///< the chosen edge: index in automaton.out(state)
+  std::uint32_t distance = 0;    ///< steps to the next target along the plan
   std::uint32_t num_states_in_set = 0;  ///< size of the consistent state set
 };
 
@@ -167,6 +167,7 @@ class Planner {
 
   /// The plan from `state` under σu with `current` running (-1: none), following
   /// exactly the choices `Step` makes while σu stays. Allocates.
+  /// @throws std::invalid_argument when `state` or `current` is out of range.
   PlanWalk Walk(Valuation sigma_u, std::uint32_t state, int current) const;
 
   /// What the plan does from `state` under σu with `current` behaviour running
@@ -230,7 +231,7 @@ class Planner {
   mutable std::vector<Valuation> cache_key_;  // class id, or σu without classes
   mutable std::vector<std::uint64_t> cache_use_;
   mutable std::uint64_t clock_ = 0;
-  Scratch* scratch_ = nullptr;        // Tarjan and BFS scratch for Compute
+  Scratch* scratch_ = nullptr;                   // Tarjan and BFS scratch for Compute
   mutable std::vector<std::uint64_t> next_set_;  // Step's scratch
   PlannerState run_;
 };

@@ -21,8 +21,18 @@ namespace rtlplan::testing {
 /// The repository's root (from RTLPLAN_SOURCE_DIR, else the configure-time path).
 std::filesystem::path SourceDir();
 
-/// Number of property cases: RTLPLAN_PROPERTY_N if set, else `default_count`.
-int PropertyCount(int default_count);
+/// Whether this build runs under AddressSanitizer (the dev preset): its closed loops run
+/// about 30 times slower than the release build's, which runs the full counts.
+constexpr bool kSanitized =
+#if defined(__SANITIZE_ADDRESS__)
+    true;
+#else
+    false;
+#endif
+
+/// Number of property cases: RTLPLAN_PROPERTY_N if set, else `default_count`, or
+/// `sanitized_count` in a sanitized build when one is given (>= 0).
+int PropertyCount(int default_count, int sanitized_count = -1);
 
 /// Base seed for property tests: RTLPLAN_SEED if set, else 20240701.
 std::uint64_t PropertySeed();
@@ -31,8 +41,9 @@ std::uint64_t PropertySeed();
 /// text to print with a failure, e.g. "RTLPLAN_SEED=20240731 RTLPLAN_PROPERTY_N=1".
 class PropertyRun {
  public:
-  explicit PropertyRun(int default_count)
-      : count_(PropertyCount(default_count)), seed_(PropertySeed()) {}
+  /// `sanitized_count` (>= 0): the count a sanitized build runs instead of the default.
+  explicit PropertyRun(int default_count, int sanitized_count = -1)
+      : count_(PropertyCount(default_count, sanitized_count)), seed_(PropertySeed()) {}
   int count() const noexcept { return count_; }
   std::uint64_t case_seed(int i) const noexcept { return seed_ + static_cast<std::uint64_t>(i); }
   std::mt19937_64 rng(int i) const { return std::mt19937_64(case_seed(i)); }
@@ -45,15 +56,15 @@ class PropertyRun {
 
 /// Runs `f` and expects it to throw `E` with `fragment` in its message (docs/style.md §5:
 /// check the message, not only that something was thrown).
-#define RTLPLAN_EXPECT_THROW_MESSAGE(statement, E, fragment)                           \
-  do {                                                                                 \
-    try {                                                                              \
-      statement;                                                                       \
-      ADD_FAILURE() << "expected " #E " from: " #statement;                            \
-    } catch (const E& rtlplan_e_) {                                                    \
-      EXPECT_NE(std::string(rtlplan_e_.what()).find(fragment), std::string::npos)      \
-          << "the message of " #statement " was: " << rtlplan_e_.what();              \
-    }                                                                                  \
+#define RTLPLAN_EXPECT_THROW_MESSAGE(statement, E, fragment)                      \
+  do {                                                                            \
+    try {                                                                         \
+      statement;                                                                  \
+      ADD_FAILURE() << "expected " #E " from: " #statement;                       \
+    } catch (const E& rtlplan_e_) {                                               \
+      EXPECT_NE(std::string(rtlplan_e_.what()).find(fragment), std::string::npos) \
+          << "the message of " #statement " was: " << rtlplan_e_.what();          \
+    }                                                                             \
   } while (false)
 
 /// Reads a whole file; fails the current test (and returns "") when it cannot.
