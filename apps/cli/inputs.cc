@@ -1,28 +1,96 @@
 #include "inputs.h"
 
-#include <cmath>
+#include <fcntl.h>
+#include <unistd.h>
 
+#include <array>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <sstream>
+#include <streambuf>
 
 #include "rtlplan/core/file.h"
 #include "rtlplan/logic/parser.h"
 
 namespace rtlplan::cli {
 
+namespace {
+
+// Standard output as the verbs write it: buffered, written with write(2), and the first
+// failure kept with its errno (a full disk, a closed descriptor), so that the command
+// can say why its output was lost and exit with an error.
+class CheckedOutput : public std::streambuf {
+ public:
+  explicit CheckedOutput(int fd) : fd_(fd) { setp(buffer_.data(), buffer_.data() + buffer_.size()); }
+  ~CheckedOutput() override { Drain(); }
+  CheckedOutput(const CheckedOutput&) = delete;
+  CheckedOutput& operator=(const CheckedOutput&) = delete;
+  int error() const noexcept { return error_; }
+
+ protected:
+  int_type overflow(int_type c) override {
+    if (!Drain()) return traits_type::eof();
+    if (!traits_type::eq_int_type(c, traits_type::eof())) {
+      *pptr() = traits_type::to_char_type(c);
+      pbump(1);
+    }
+    return traits_type::not_eof(c);
+  }
+  int sync() override { return Drain() ? 0 : -1; }
+
+ private:
+  // Writes what is buffered; after a failure, output is dropped (the error is kept).
+  bool Drain() {
+    const char* p = pbase();
+    std::size_t left = static_cast<std::size_t>(pptr() - pbase());
+    while (left > 0 && error_ == 0) {
+      const ssize_t n = ::write(fd_, p, left);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        error_ = errno;
+        break;
+      }
+      p += n;
+      left -= static_cast<std::size_t>(n);
+    }
+    setp(buffer_.data(), buffer_.data() + buffer_.size());
+    return error_ == 0;
+  }
+
+  int fd_;
+  int error_ = 0;
+  std::array<char, 1 << 16> buffer_{};
+};
+
+// A standard stream that was closed (`>&-`, `<&-`) gets /dev/null opened the wrong way
+// round on its descriptor: reading or writing it then fails, and says so, and no file this
+// process opens later takes that number (a log opened as descriptor 1 would receive the
+// output).
+void HoldClosedStandardStreams() {
+  for (const int fd : {0, 1, 2}) {
+    if (::fcntl(fd, F_GETFD) != -1 || errno != EBADF) continue;
+    const int held = ::open("/dev/null", (fd == 0 ? O_WRONLY : O_RDONLY) | O_CLOEXEC);
+    if (held >= 0 && held != fd) {
+      ::dup2(held, fd);
+      ::close(held);
+    }
+  }
+}
+
+}  // namespace
+
 bool ReadFileText(const std::string& path, Streams& s, std::string& text) {
   constexpr std::size_t kMax = std::size_t{64} << 20;
   if (path == "-") {
-    text.clear();
-    char buffer[65536];
-    while (std::cin) {
-      std::cin.read(buffer, sizeof buffer);
-      text.append(buffer, static_cast<std::size_t>(std::cin.gcount()));
-      if (text.size() > kMax) {
-        s.err << "<stdin>: error: more than " << kMax << " bytes; not read\n";
-        return false;
-      }
+    std::string error;
+    if (!ReadDescriptorBounded(0, kMax, text, error)) {
+      s.err << "<stdin>: error: cannot read standard input: " << error << "\n";
+      return false;
     }
     return true;
   }
@@ -35,19 +103,36 @@ bool ReadFileText(const std::string& path, Streams& s, std::string& text) {
 }
 
 int Main(CLI::App& app, Runner& runner, int argc, char** argv) {
+  HoldClosedStandardStreams();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);  // CLI11 prints the message
+    const int code = app.exit(e);  // CLI11 prints the message (--help: to standard output)
+    std::string error;
+    if (!FlushChecked(std::cout, error)) {
+      std::cerr << "rtlplan: error: cannot write the output: " << error << "\n";
+      return 2;
+    }
     return code == 0 ? 0 : 2;
   }
-  Streams streams{std::cout, std::cerr};
+  CheckedOutput out_buffer(1);
+  std::ostream out(&out_buffer);
+  Streams streams{out, std::cerr};
+  int status = 2;
   try {
-    return runner ? runner(streams) : 0;
+    status = runner ? runner(streams) : 0;
   } catch (const std::exception& e) {
     std::cerr << "rtlplan: error: " << e.what() << "\n";
-    return 2;
+    status = 2;
   }
+  // Output that did not get out is an error, whatever the verb found.
+  out.flush();
+  if (out_buffer.error() != 0) {
+    std::cerr << "rtlplan: error: cannot write the output: " << std::strerror(out_buffer.error())
+              << "\n";
+    if (status == 0) status = 2;
+  }
+  return status;
 }
 
 CLI::Validator FiniteIn(double lo, double hi) {
@@ -66,6 +151,38 @@ CLI::Validator FiniteIn(double lo, double hi) {
         return std::string();
       },
       name.str());
+}
+
+CLI::Validator WholeIn(std::int64_t lo, std::int64_t hi) {
+  std::ostringstream name;
+  name << "INT in [" << lo << ", " << hi << "]";
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        std::int64_t v = 0;
+        const char* begin = text.data();
+        const char* end = text.data() + text.size();
+        if (begin != end && *begin == '+') ++begin;
+        const auto [stop, ec] = std::from_chars(begin, end, v);
+        if (ec != std::errc() || stop != end || begin == end || v < lo || v > hi) {
+          std::ostringstream m;
+          m << "must be a whole number in [" << lo << ", " << hi << "], got " << text;
+          return m.str();
+        }
+        return std::string();
+      },
+      name.str());
+}
+
+CLI::Validator Seed() { return WholeIn(0, std::numeric_limits<std::int64_t>::max()); }
+
+CLI::Validator OutputPath() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (text.empty()) return "an empty path";
+        if (text.find('\0') != std::string::npos) return "a path with a NUL byte";
+        return std::string();
+      },
+      "PATH");
 }
 
 bool ReadFormulaInputs(const std::vector<std::string>& formulas,

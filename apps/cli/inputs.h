@@ -2,6 +2,7 @@
 // Reading what the verbs take from outside: files, and formulas given on the
 // command line or one a line in files. Problems go to the error stream with
 // their place; the functions return false when anything was wrong.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -24,5 +25,15 @@ bool ReadFormulaInputs(const std::vector<std::string>& formulas,
 
 /// A CLI11 check: a finite number in [lo, hi] (CLI11's Range lets NaN through).
 CLI::Validator FiniteIn(double lo, double hi);
+
+/// A CLI11 check: a whole number written in decimal, in [lo, hi] (CLI11's own conversion
+/// wraps 9223372036854775808 and -1 for unsigned options).
+CLI::Validator WholeIn(std::int64_t lo, std::int64_t hi);
+
+/// A random seed: a whole number in [0, 2^63 - 1].
+CLI::Validator Seed();
+
+/// A path to write: not empty, no NUL byte.
+CLI::Validator OutputPath();
 
 }  // namespace rtlplan::cli

@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "inputs.h"
 #include "rtlplan/core/diagnostic.h"
+#include "rtlplan/core/file.h"
 #include "rtlplan/ds/demonstration.h"
 #include "rtlplan/ds/motion_model.h"
 #include "rtlplan/learn/demo_recipe.h"
@@ -76,6 +77,26 @@ int CheckModelName(const std::string& output, Streams& s) {
   return 0;
 }
 
+// Writes MODEL.json (and MODEL.npy), its folder made first: 0, or the exit status after
+// printing why it could not.
+int SaveModel(const std::string& output, const ds::NominalMotion& motion,
+              const std::string& training_json, Streams& s) {
+  const fs::path parent = fs::path(output).parent_path();
+  std::error_code ec;
+  if (!parent.empty() && !fs::create_directories(parent, ec) && !fs::is_directory(parent)) {
+    s.err << "rtlplan: error: -o " << output << ": cannot make the folder " << parent.string()
+          << " (" << (ec ? ec.message() : "it is not a folder") << ")\n";
+    return 1;
+  }
+  try {
+    ds::SaveMotionModel(output, motion, training_json);
+  } catch (const std::runtime_error& e) {
+    s.err << "rtlplan: error: " << e.what() << " (the model)\n";
+    return 1;
+  }
+  return 0;
+}
+
 // Loads the demos of every file, resampled to `samples`, keeping the `pick`ed ones of
 // each (all when empty): 0, or the exit status after printing the problem.
 int LoadDemos(const std::vector<std::string>& paths, int samples, const std::vector<int>& pick,
@@ -90,10 +111,8 @@ int LoadDemos(const std::vector<std::string>& paths, int samples, const std::vec
   for (const std::string& path : paths) {
     auto r = ds::LoadDemonstrations(path, demo_options);
     if (!r.ok()) {
-      std::string text;
-      std::ifstream in(path, std::ios::binary);
-      if (in && !path.ends_with(".npy")) text.assign(std::istreambuf_iterator<char>(in), {});
-      s.err << Render(r.diagnostics(), text);
+      // (The lines shown come from the file again, bounded: only a regular file is read.)
+      s.err << RenderFromFiles(r.diagnostics());
       ok = false;
       continue;
     }
@@ -166,9 +185,8 @@ int RunLearn(const LearnOptions& o, Streams& s) {
     s.err << "rtlplan learn: error: the fit is bad and --strict was given: nothing written\n";
     return 4;
   }
-  if (fs::path(o.output).has_parent_path())
-    fs::create_directories(fs::path(o.output).parent_path());
-  ds::SaveMotionModel(o.output, *motion, model.training_json);
+  if (const int status = SaveModel(o.output, *motion, model.training_json, s); status != 0)
+    return status;
   fs::path stem(o.output);
   if (stem.extension() == ".json" || stem.extension() == ".npy") stem.replace_extension();
   if (!o.quiet)
@@ -180,7 +198,11 @@ int RunLearn(const LearnOptions& o, Streams& s) {
   if (!o.no_plot) {
     const std::string svg = learn::PlotSvg(*motion, model.demos, report,
                                            stem.filename().string() + " (" + model.method + ")");
-    std::ofstream(stem.string() + ".svg") << svg;
+    if (std::string error; !WriteFileChecked(stem.string() + ".svg", svg, error)) {
+      s.out << "\n";
+      s.err << "rtlplan learn: error: " << error << " (the plot)\n";
+      return 1;
+    }
     s.out << ", plot " << stem.string() << ".svg";
   }
   s.out << "\n";
@@ -236,15 +258,19 @@ int RunModelImport(const ModelOptions& o, Streams& s) {
              "written\n";
     return 4;
   }
-  if (fs::path(o.output).has_parent_path())
-    fs::create_directories(fs::path(o.output).parent_path());
-  ds::SaveMotionModel(o.output, *m.motion, m.training_json);
+  if (const int status = SaveModel(o.output, *m.motion, m.training_json, s); status != 0)
+    return status;
   fs::path stem(o.output);
   if (stem.extension() == ".json" || stem.extension() == ".npy") stem.replace_extension();
   s.out << "wrote " << stem.string() << ".json and " << stem.string() << ".npy";
   if (!o.no_plot) {
-    std::ofstream(stem.string() + ".svg")
-        << learn::PlotSvg(*m.motion, demos, m.report, stem.filename().string() + " (imported)");
+    const std::string svg =
+        learn::PlotSvg(*m.motion, demos, m.report, stem.filename().string() + " (imported)");
+    if (std::string error; !WriteFileChecked(stem.string() + ".svg", svg, error)) {
+      s.out << "\n";
+      s.err << "rtlplan model import: error: " << error << " (the plot)\n";
+      return 1;
+    }
     s.out << ", plot " << stem.string() << ".svg";
   }
   s.out << "\n";
@@ -297,15 +323,17 @@ int RunDemos(const DemosOptions& o, Streams& s) {
           << names << ", or all)\n";
     return 2;
   }
-  fs::create_directories(o.output);
+  if (std::error_code ec; !fs::create_directories(o.output, ec) && !fs::is_directory(o.output)) {
+    s.err << "rtlplan demos: error: -o " << o.output << ": cannot make the folder ("
+          << (ec ? ec.message() : "it is not a folder") << ")\n";
+    return 1;
+  }
   for (const learn::MotionPattern* m : chosen) {
     const auto demos = learn::GenerateDemonstrations(*m, o.count, o.seed, o.samples);
     for (std::size_t d = 0; d < demos.size(); ++d) {
       const fs::path path = fs::path(o.output) / (m->name + "_" + std::to_string(d + 1) + ".csv");
-      std::ofstream out(path);
-      out << ds::ToCsv(demos[d]);
-      if (!out) {
-        s.err << "rtlplan demos: error: cannot write " << path.string() << "\n";
+      if (std::string error; !WriteFileChecked(path.string(), ds::ToCsv(demos[d]), error)) {
+        s.err << "rtlplan demos: error: " << error << "\n";
         return 1;
       }
       s.out << path.string() << "\n";
@@ -335,7 +363,8 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
   learn
       ->add_option("-o,--output", o->output,
                    "the model: writes MODEL.json (+ MODEL.npy, MODEL.svg)")
-      ->required();
+      ->required()
+      ->check(OutputPath());
   learn->add_option("--method", o->method, "node (Neural ODE, needs libtorch) or fourier")
       ->capture_default_str();
   learn->add_option("--samples", o->samples, "resample each demo to N points (2 to 10000)")
@@ -388,7 +417,9 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
       ->check(CLI::Range(0, 1000000));
   learn->add_option("--max-seconds", o->max_seconds, "node: stop training after this long")
       ->check(FiniteIn(0.0, 86400.0));
-  learn->add_option("--seed", o->seed, "node: random seed")->capture_default_str();
+  learn->add_option("--seed", o->seed, "node: random seed, 0 to 2^63 - 1")
+      ->capture_default_str()
+      ->check(Seed());
   learn->add_option("--batch", o->batch, "node: window starts per iteration")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
@@ -406,14 +437,16 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
   demos->add_option("recipes", d->recipes, "the demo recipe file (YAML)")->required();
   demos->add_option("motion", d->motion, "one of the file's motions, or all")
       ->capture_default_str();
-  demos->add_option("-o,--output", d->output, "directory")->capture_default_str();
+  demos->add_option("-o,--output", d->output, "directory")->capture_default_str()->check(OutputPath());
   demos->add_option("-n,--count", d->count, "demos per motion")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
   demos->add_option("--samples", d->samples, "samples per demo")
       ->capture_default_str()
       ->check(CLI::Range(2, ds::kMaxDemoSamples));
-  demos->add_option("--seed", d->seed, "random seed")->capture_default_str();
+  demos->add_option("--seed", d->seed, "random seed, 0 to 2^63 - 1")
+      ->capture_default_str()
+      ->check(Seed());
   demos->callback([d, &runner] { runner = [d](Streams& s) { return RunDemos(*d, s); }; });
 
   auto m = std::make_shared<ModelOptions>();
@@ -438,25 +471,24 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
       ->capture_default_str()
       ->check(CLI::Range(0, 100000));
   import->add_option("-o,--output", m->output, "the model: writes MODEL.json, MODEL.npy, MODEL.svg")
-      ->required();
+      ->required()
+      ->check(OutputPath());
   import->add_option("--look-ahead", m->look_ahead, "target look-ahead L, samples")
       ->capture_default_str()
       ->check(CLI::Range(0, 10000));
   import->add_flag("--no-plot", m->no_plot, "do not write MODEL.svg");
   add_limits(import);
-  import->callback([m, &runner] { runner = [m](Streams& s) { return RunModelImport(*m, s);
-};
-}  // namespace rtlplan::cli
-);
-CLI::App* eval = model->add_subcommand("eval", "judge a model on disk against demonstrations");
-eval->add_option("model", m->model, "the model's MODEL.json")->required()->check(CLI::ExistingFile);
-eval->add_option("demos", m->demos, "demonstration files")->required()->check(CLI::ExistingFile);
-eval->add_option("--demo", m->pick,
-                 "keep only this demonstration (0-based) of each file; repeat for more")
-    ->expected(1)
-    ->check(CLI::Range(0, 100000));
-add_limits(eval);
-eval->callback([m, &runner] { runner = [m](Streams& s) { return RunModelEval(*m, s); }; });
+  import->callback([m, &runner] { runner = [m](Streams& s) { return RunModelImport(*m, s); }; });
+
+  CLI::App* eval = model->add_subcommand("eval", "judge a model on disk against demonstrations");
+  eval->add_option("model", m->model, "the model's MODEL.json")->required()->check(CLI::ExistingFile);
+  eval->add_option("demos", m->demos, "demonstration files")->required()->check(CLI::ExistingFile);
+  eval->add_option("--demo", m->pick,
+                   "keep only this demonstration (0-based) of each file; repeat for more")
+      ->expected(1)
+      ->check(CLI::Range(0, 100000));
+  add_limits(eval);
+  eval->callback([m, &runner] { runner = [m](Streams& s) { return RunModelEval(*m, s); }; });
 }
 
 }  // namespace rtlplan::cli

@@ -66,12 +66,26 @@ int RunPrint(const LtlOptions& o, Streams& s, bool simplify) {
   return ok ? 0 : 1;
 }
 
+// Bounds of `ltl random`: a formula of at most kMaxRandomSize nodes nests at most that
+// deep, which the parser reads back (ParseOptions::max_depth).
+constexpr int kMaxRandomSize = 1000;
+constexpr std::size_t kMaxRandomAps = 1000;
+constexpr int kMaxRandomCount = 1000000;
+
 int RunRandom(const LtlOptions& o, Streams& s) {
   logic::Syntax syntax;
   if (!SyntaxOf(o, s, syntax)) return 1;
-  if (o.size < 1 || o.count < 0 || o.num_aps < 1) {
-    s.err << "rtlplan ltl random: error: --size and --num-aps must be >= 1, -n >= 0\n";
+  // (The option checks bound --size, --num-aps and -n.)
+  if (o.aps.size() > kMaxRandomAps) {
+    s.err << "rtlplan ltl random: error: --aps lists " << o.aps.size()
+          << " propositions; at most " << kMaxRandomAps << "\n";
     return 1;
+  }
+  for (const std::string& ap : o.aps) {
+    if (ap.empty()) {
+      s.err << "rtlplan ltl random: error: --aps: a proposition's name must not be empty\n";
+      return 1;
+    }
   }
   logic::RandomFormulaOptions ro;
   ro.aps = o.aps.empty() ? logic::NumberedAps(o.num_aps) : o.aps;
@@ -126,10 +140,13 @@ void AddLtlCommand(CLI::App& app, Runner& runner) {
 
   CLI::App* random = ltl->add_subcommand("random", "generate random formulas (like randltl)");
   random->add_option("--aps", o->aps, "propositions to use (default p0, p1, ...)")->delimiter(',');
-  random->add_option("--num-aps", o->num_aps, "number of propositions p0..p{N-1}");
-  random->add_option("--size", o->size, "tree size of each formula");
-  random->add_option("-n,--count", o->count, "how many formulas");
-  random->add_option("--seed", o->seed, "random seed");
+  random->add_option("--num-aps", o->num_aps, "number of propositions p0..p{N-1}, 1 to 1000")
+      ->check(WholeIn(1, static_cast<std::int64_t>(kMaxRandomAps)));
+  random->add_option("--size", o->size, "tree size of each formula, 1 to 1000")
+      ->check(WholeIn(1, kMaxRandomSize));
+  random->add_option("-n,--count", o->count, "how many formulas, 0 to 1000000")
+      ->check(WholeIn(0, kMaxRandomCount));
+  random->add_option("--seed", o->seed, "random seed, 0 to 2^63 - 1")->check(Seed());
   random->add_flag("--simplify", o->simplify, "simplify each formula");
   random->add_flag("--no-x", o->no_x, "do not use X (for spin)");
   random->add_option("-s,--syntax", o->syntax, "output syntax: spot, spin or unicode");

@@ -8,6 +8,7 @@
 
 #include "commands.h"
 #include "inputs.h"
+#include "rtlplan/core/file.h"
 #include "rtlplan/core/diagnostic.h"
 #include "rtlplan/runtime/recording.h"
 #include "rtlplan/runtime/report.h"
@@ -40,23 +41,49 @@ int RunScenario(const RunCliOptions& o, Streams& s) {
   auto runner = runtime::Runner::Create(sc);
   s.err << RenderFromFiles(runner.diagnostics());
   if (!runner.ok()) return 2;
-  // A JSON Lines log is the dashboard's recording (replayable with serve --replay):
-  // written while the run goes, one frame per log period.
-  const bool record = !o.log.empty() && o.format == "jsonl";
-  const runtime::RunResult r =
-      record ? runtime::RecordRun(*runner.value(), o.log) : runner.value()->Run();
-  s.out << runtime::Summary(r);
-  if (!o.log.empty()) {
-    if (!record) runtime::WriteLog(r, o.log);
-    s.out << "log: " << o.log << "\n";
-  }
+  // Where the run's files go, made (and the log created) before the run: a folder that
+  // cannot be made or a log that cannot be written is said before, not after, the run.
   const std::string dir =
       o.report.empty()
           ? (std::filesystem::path("rtlplan-runs") / std::filesystem::path(o.scenario).stem())
                 .string()
           : o.report;
-  s.out << "report: " << runtime::WriteReport(r, dir) << "\n";
-  return r.all_hold() ? 0 : 3;
+  try {
+    runtime::MakeOutputFolder(dir);
+  } catch (const std::runtime_error& e) {
+    s.err << "rtlplan run: error: the report (--report): " << e.what() << "\n";
+    return 2;
+  }
+  if (!o.log.empty()) {
+    std::string error;
+    try {
+      const std::string log_dir = std::filesystem::path(o.log).parent_path().string();
+      if (!log_dir.empty()) runtime::MakeOutputFolder(log_dir);
+    } catch (const std::runtime_error& e) {
+      error = e.what();
+    }
+    if (!error.empty() || !WriteFileChecked(o.log, "", error)) {
+      s.err << "rtlplan run: error: the log (--log): " << error << "\n";
+      return 2;
+    }
+  }
+  // A JSON Lines log is the dashboard's recording (replayable with serve --replay):
+  // written while the run goes, one frame per log period.
+  const bool record = !o.log.empty() && o.format == "jsonl";
+  try {
+    const runtime::RunResult r =
+        record ? runtime::RecordRun(*runner.value(), o.log) : runner.value()->Run();
+    s.out << runtime::Summary(r);
+    if (!o.log.empty()) {
+      if (!record) runtime::WriteLog(r, o.log);
+      s.out << "log: " << o.log << "\n";
+    }
+    s.out << "report: " << runtime::WriteReport(r, dir) << "\n";
+    return r.all_hold() ? 0 : 3;
+  } catch (const std::runtime_error& e) {  // a log or report file that cannot be written
+    s.err << "rtlplan run: error: " << e.what() << "\n";
+    return 2;
+  }
 }
 
 }  // namespace
@@ -68,16 +95,17 @@ void AddRunCommand(CLI::App& app, Runner& runner) {
   run->add_option("scenario", o->scenario, "the scenario (YAML)")
       ->required()
       ->check(CLI::ExistingFile);
-  run->add_option("--log", o->log, "write the log here");
+  run->add_option("--log", o->log, "write the log here")->check(OutputPath());
   run->add_option("--format", o->format,
                   "log format: csv, or jsonl (a recording the dashboard replays: serve --replay)")
       ->check(CLI::IsMember({"csv", "jsonl"}))
       ->capture_default_str();
-  run->add_option("--report", o->report, "report folder (default rtlplan-runs/<scenario>)");
+  run->add_option("--report", o->report, "report folder (default rtlplan-runs/<scenario>)")
+      ->check(OutputPath());
   run->add_option("--duration", o->duration, "seconds, at most 3600 (default: the scenario's)")
       ->check(FiniteIn(1e-3, runtime::Scenario::kMaxDuration));
   run->add_option("--seed", o->seed, "redraw the scenario's random events with this seed (>= 0)")
-      ->check(CLI::Range(std::int64_t{0}, std::numeric_limits<std::int64_t>::max()));
+      ->check(Seed());
   run->add_option("--plant", o->plant, "kinematic (default) or mujoco")
       ->check(CLI::IsMember({"kinematic", "mujoco"}));
   run->callback([o, &runner] { runner = [o](Streams& s) { return RunScenario(*o, s); }; });

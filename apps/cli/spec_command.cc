@@ -11,6 +11,7 @@
 
 #include "commands.h"
 #include "inputs.h"
+#include "rtlplan/core/file.h"
 #include "rtlplan/logic/printer.h"
 #include "rtlplan/spec/yaml.h"
 #include "rtlplan/task/analysis.h"
@@ -185,10 +186,9 @@ int RunCheck(const SpecCliOptions& o, Streams& s) {
     }
   }
   if (!o.witness.empty()) {
-    std::ofstream out(o.witness, std::ios::trunc);
-    out << WitnessTimeline(*sp, r, o.spec);
-    if (!out) {
-      s.err << "rtlplan check: error: " << o.witness << ": cannot write the witness\n";
+    std::string error;
+    if (!WriteFileChecked(o.witness, WitnessTimeline(*sp, r, o.spec), error)) {
+      s.err << "rtlplan check: error: " << error << " (the witness)\n";
       return 2;
     }
     s.out << "witness timeline: " << o.witness << " (replay it with rtlplan plan)\n";
@@ -286,7 +286,8 @@ void AddSpecCommands(CLI::App& app, Runner& runner) {
   check->add_option("spec", o->spec, "the spec (YAML)")->required();
   check->add_flag("-v,--verbose", o->verbose, "list every valuation of the observations");
   check->add_option("--witness", o->witness,
-                    "write a deadlock witness here, as a timeline for rtlplan plan");
+                    "write a deadlock witness here, as a timeline for rtlplan plan")
+      ->check(OutputPath());
   check->callback([o, &runner] { runner = [o](Streams& s) { return RunCheck(*o, s); }; });
 
   CLI::App* plan = app.add_subcommand("plan", "replay a timeline of observations with the planner");

@@ -557,9 +557,9 @@ void SaveMotionModel(const std::string& path, const NominalMotion& motion,
   }
   j["reference"] = ref;
   if (!training_json.empty()) j["training"] = Json::parse(training_json);
-  std::ofstream out(stem.string() + ".json", std::ios::trunc);
-  out << j.dump(1) << "\n";
-  if (!out) throw std::runtime_error(stem.string() + ".json: cannot write file");
+  std::string error;
+  if (!WriteFileChecked(stem.string() + ".json", j.dump(1) + "\n", error))
+    throw std::runtime_error(error);
 }
 
 }  // namespace rtlplan::ds

@@ -213,14 +213,10 @@ std::string WriteNpyStream(const std::vector<NpyArray>& arrays) {
 
 bool WriteNpyFile(const std::string& path, const std::vector<NpyArray>& arrays,
                   std::string* error) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  const std::string bytes = WriteNpyStream(arrays);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  if (!out) {
-    if (error) *error = path + ": cannot write file";
-    return false;
-  }
-  return true;
+  std::string why;
+  if (WriteFileChecked(path, WriteNpyStream(arrays), why)) return true;
+  if (error) *error = why;
+  return false;
 }
 
 }  // namespace rtlplan::ds

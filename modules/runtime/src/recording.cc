@@ -1,6 +1,7 @@
 #include "rtlplan/runtime/recording.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -360,7 +361,7 @@ runtime::RunResult RecordRun(runtime::Runner& runner, const std::string& path,
     end["reaches"].push_back(ReachJson(runner.spec(), i, r.reaches[i]));
   out << Dump(Json{{"end", end}}) << "\n";
   out.flush();
-  if (!out) throw std::runtime_error(path + ": cannot write file");
+  if (!out) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
   return r;
 }
 

@@ -1,12 +1,16 @@
 #include "rtlplan/runtime/report.h"
 
+#include "rtlplan/core/file.h"
+
 #include <cstdio>
 #include <optional>
 
 #include "rtlplan/runtime/events.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -262,9 +266,8 @@ std::string PathPlot(const RunResult& r) {
 }
 
 void WriteFile(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::trunc);
-  out << text;
-  if (!out) throw std::runtime_error(path.string() + ": cannot write file");
+  std::string error;
+  if (!WriteFileChecked(path.string(), text, error)) throw std::runtime_error(error);
 }
 
 std::string Fixed(double v, int digits) {
@@ -301,7 +304,8 @@ void WriteLog(const RunResult& r, const std::string& path) {
           << rec.orientation_error << "\n";
     }
   }
-  if (!out) throw std::runtime_error(path + ": cannot write file");
+  out.flush();
+  if (!out) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
 }
 
 std::string Summary(const RunResult& r) {
@@ -321,8 +325,17 @@ std::string Summary(const RunResult& r) {
   return s.str();
 }
 
+void MakeOutputFolder(const std::string& dir) {
+  std::error_code ec;
+  if (dir.empty()) throw std::runtime_error("cannot make the folder '': an empty path");
+  if (!fs::create_directories(dir, ec) && !fs::is_directory(dir)) {
+    throw std::runtime_error("cannot make the folder " + dir + ": " +
+                             (ec ? ec.message() : std::string("it is not a folder")));
+  }
+}
+
 std::string WriteReport(const RunResult& r, const std::string& dir) {
-  fs::create_directories(dir);
+  MakeOutputFolder(dir);
   const fs::path d(dir);
   WriteFile(d / "path.svg", PathPlot(r));
   WriteFile(d / "timeline.svg", TimelinePlot(r));

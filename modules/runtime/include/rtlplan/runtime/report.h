@@ -19,7 +19,13 @@ namespace rtlplan::runtime {
 /// Writes the run's log as CSV. @throws std::runtime_error if it cannot be written.
 void WriteLog(const RunResult& result, const std::string& path);
 
+/// Makes the folder `dir` (and its parents) unless it is one already.
+/// @throws std::runtime_error naming the folder and the reason when it cannot be made
+/// (a file is in the way, /dev/null, no permission, an empty path).
+void MakeOutputFolder(const std::string& dir);
+
 /// Writes `dir`/report.md and its plots; returns the report's path.
+/// @throws std::runtime_error naming the file when one cannot be written.
 std::string WriteReport(const RunResult& result, const std::string& dir);
 
 /// A few lines for the terminal: verdicts and figures.
