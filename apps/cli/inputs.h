@@ -36,4 +36,7 @@ CLI::Validator Seed();
 /// A path to write: not empty, no NUL byte.
 CLI::Validator OutputPath();
 
+/// The `--max-work STEPS` option: the work budget of `what` (core/budget.h), 1 to 10^12.
+void AddMaxWork(CLI::App* command, std::uint64_t& max_work, const std::string& what);
+
 }  // namespace rtlplan::cli

@@ -22,6 +22,7 @@ struct TranslateCliOptions {
   bool dot = false, stats = false, hoa = false, tgba = false;
   bool no_simplify = false, no_simulation = false;
   std::uint32_t max_states = automata::TranslateOptions{}.max_states;
+  std::uint64_t max_work = automata::kDefaultMaxWork;
   std::string hoa_file;
 };
 
@@ -38,6 +39,7 @@ int RunTranslate(const TranslateCliOptions& o, Streams& s) {
   to.simplify = !o.no_simplify;
   to.simulation = !o.no_simulation;
   to.max_states = o.max_states;
+  to.max_work = o.max_work;
   std::size_t total_states = 0, total_edges = 0;
   double total_ms = 0, worst_ms = 0;
   for (std::size_t i = 0; i < formulas.size(); ++i) {
@@ -115,7 +117,8 @@ void AddTranslateCommand(CLI::App& app, Runner& runner) {
   tr->add_option("--max-states", o->max_states,
                  "refuse formulas whose construction needs more states than this")
       ->capture_default_str()
-      ->check(CLI::Range(1u, 10000000u));
+      ->check(WholeIn(1, 10000000));
+  AddMaxWork(tr, o->max_work, "the translation of each formula");
   tr->callback([o, &runner] { runner = [o](Streams& s) { return RunTranslate(*o, s); }; });
 
   CLI::App* hoa = app.add_subcommand("hoa", "read a HOA automaton and report on it");

@@ -10,7 +10,10 @@
 #include <deque>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <mutex>
+#include <optional>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -20,6 +23,7 @@
 #include "http_server.h"
 #include "rtlplan/automata/automaton.h"
 #include "rtlplan/control/panda.h"
+#include "rtlplan/core/json_keys.h"
 #include "rtlplan/runtime/events.h"
 #include "rtlplan/runtime/recording.h"
 #include "rtlplan/sim/scene_world.h"
@@ -368,9 +372,27 @@ CommandReply Dashboard::Command(const std::string& body) {
   } catch (const Json::exception& e) {  // malformed, or a number out of range (1e999)
     return Reply(400, std::string("invalid JSON: ") + e.what());
   }
+  // (nlohmann keeps the last of two equal keys: {"type":"pause","type":"reset"} would reset.)
+  if (const std::optional<DuplicateKey> twice = FindDuplicateKey(body))
+    return Reply(400, "the key '" + twice->key + "' is given twice (at byte " +
+                          std::to_string(twice->offset + 1) + ")");
   if (!j.is_object() || !j.contains("type") || !j["type"].is_string())
     return Reply(400, "a command is a JSON object with a string 'type'");
   const std::string type = j["type"].get<std::string>();
+  // Each command takes its own fields and no others: a field it does not read is a mistake.
+  {
+    static const std::map<std::string, std::set<std::string>> kFields = {
+        {"pause", {"type"}},           {"resume", {"type"}},
+        {"reset", {"type"}},           {"speed", {"type", "value"}},
+        {"step", {"type", "seconds"}}, {"observe", {"type", "name", "value"}},
+        {"event", {"type", "event"}}};
+    if (const auto known = kFields.find(type); known != kFields.end()) {
+      for (const auto& item : j.items()) {
+        if (!known->second.count(item.key()))
+          return Reply(400, "a '" + type + "' command has no field '" + item.key() + "'");
+      }
+    }
+  }
   std::string why;
   runtime::LiveCommand c;
   sim::WorldEvent& e = c.event;

@@ -64,10 +64,10 @@ int Automaton::ap_index(const std::string& name) const noexcept {
 bool Automaton::IsDeterministic() const {
   BddManager m;
   for (const auto& edges : out_) {
+    if (edges.size() < 2) continue;  // one edge (or none) overlaps nothing
     Bdd seen = kBddFalse;
     for (const Edge& e : edges) {
-      Bdd l = kBddFalse;
-      for (const Cube& c : e.label) l = m.Or(l, m.FromCube(c));
+      const Bdd l = m.FromCubes(e.label);
       if (m.And(seen, l) != kBddFalse) return false;
       seen = m.Or(seen, l);
     }

@@ -1,5 +1,7 @@
 #include "rtlplan/automata/bdd.h"
 
+#include "rtlplan/core/budget.h"
+
 #include <algorithm>
 #include <stdexcept>
 #include <string>
@@ -16,6 +18,10 @@ std::uint64_t Hash3(std::uint64_t a, std::uint64_t b, std::uint64_t c) {
 }
 
 enum : std::uint32_t { kOpAnd = 1, kOpNot = 2, kOpOr = 3, kOpExists = 4, kOpImplies = 5 };
+
+// Steps charged for a node made (see ChargeWork): its memory and its share of the unique
+// table's and the cache's growth, a few times an operation's.
+constexpr std::uint64_t kNewNodeSteps = 4;
 
 }  // namespace
 
@@ -38,6 +44,8 @@ void BddManager::GrowUnique() {
     }
   }
   unique_.swap(bigger);
+  // Past the processor's caches, every step is a memory access: it counts for more.
+  step_cost_ = 1 + static_cast<std::uint32_t>(unique_.size() >> 19);
   // The operation cache grows with the table (twice its size), up to 4M entries; both
   // start small, as most managers (one per check) stay small.
   if (cache_.size() < (1u << 22) && cache_.size() < unique_.size() * 2) {
@@ -56,6 +64,8 @@ Bdd BddManager::Make(std::uint32_t var, Bdd lo, Bdd hi) {
         throw std::length_error("BddManager: more than " + std::to_string(node_limit_) +
                                 " nodes (Boolean expressions too complex)");
       }
+      // A new node costs more than a cached step: memory, and the table's growth.
+      ChargeWork(kNewNodeSteps);
       const Bdd id = static_cast<Bdd>(nodes_.size());
       nodes_.push_back({var, lo, hi});
       unique_[i] = id;
@@ -75,6 +85,7 @@ Bdd BddManager::NotVar(int v) { return Make(static_cast<std::uint32_t>(v), kBddT
 
 Bdd BddManager::Not(Bdd a) {
   if (a <= 1) return 1 - a;
+  ChargeWork(step_cost_);
   CacheEntry& e = Slot(kOpNot, a, 0);
   if (e.op == kOpNot && e.a == a) return e.result;
   const Node n = nodes_[a];
@@ -94,6 +105,7 @@ Bdd BddManager::Apply(std::uint32_t op, Bdd a, Bdd b) {
   if (a == neutral) return b;
   if (b == neutral || a == b) return a;
   if (a > b) std::swap(a, b);
+  ChargeWork(step_cost_);
   {
     const CacheEntry& e = Slot(op, a, b);
     if (e.op == op && e.a == a && e.b == b) return e.result;
@@ -113,6 +125,7 @@ Bdd BddManager::And(Bdd a, Bdd b) { return Apply(kOpAnd, a, b); }
 bool BddManager::Implies(Bdd a, Bdd b) {
   if (a == kBddFalse || b == kBddTrue || a == b) return true;
   if (a == kBddTrue || b == kBddFalse) return false;
+  ChargeWork(step_cost_);
   {
     const CacheEntry& e = Slot(kOpImplies, a, b);
     if (e.op == kOpImplies && e.a == a && e.b == b) return e.result != 0;
@@ -128,6 +141,7 @@ Bdd BddManager::Or(Bdd a, Bdd b) { return Apply(kOpOr, a, b); }
 
 Bdd BddManager::ExistsFrom(Bdd a, int first_var) {
   if (a <= 1) return a;
+  ChargeWork(step_cost_);
   const Node n = nodes_[a];
   if (n.var < static_cast<std::uint32_t>(first_var)) {
     const std::uint32_t key = kOpExists + (static_cast<std::uint32_t>(first_var) << 3);
@@ -146,11 +160,23 @@ Bdd BddManager::ExistsFrom(Bdd a, int first_var) {
 }
 
 Bdd BddManager::FromCube(const Cube& c) {
+  // Bottom-up, one node per literal: each variable lies above the ones already placed.
+  ChargeWork(step_cost_);
   Bdd r = kBddTrue;
   for (int v = 63; v >= 0; --v) {
-    if ((c.care >> v) & 1) r = And(((c.value >> v) & 1) ? Var(v) : NotVar(v), r);
+    if (((c.care >> v) & 1) == 0) continue;
+    const auto var = static_cast<std::uint32_t>(v);
+    r = ((c.value >> v) & 1) ? Make(var, kBddFalse, r) : Make(var, r, kBddFalse);
   }
   return r;
+}
+
+Bdd BddManager::FromCubes(std::span<const Cube> cubes) {
+  if (cubes.empty()) return kBddFalse;
+  if (cubes.size() == 1) return FromCube(cubes.front());
+  const std::size_t half = cubes.size() / 2;
+  const Bdd left = FromCubes(cubes.first(half));
+  return Or(left, FromCubes(cubes.subspan(half)));
 }
 
 bool BddManager::Evaluate(Bdd a, std::uint64_t assignment) const {
@@ -179,6 +205,7 @@ Cube BddManager::SatOne(Bdd a) const {
 
 // Minato–Morreale: an irredundant cover C with lower <= C <= upper; returns C.
 Bdd BddManager::IsopRec(Bdd lower, Bdd upper, std::vector<Cube>& out, Cube prefix, Bdd& cover) {
+  ChargeWork(step_cost_);
   if (lower == kBddFalse) {
     cover = kBddFalse;
     return kBddFalse;

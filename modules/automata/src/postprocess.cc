@@ -3,6 +3,7 @@
 #include <map>
 
 #include "bdd_automaton.h"
+#include "rtlplan/core/budget.h"
 #include "scc.h"
 
 namespace rtlplan::automata::detail {
@@ -63,6 +64,7 @@ void MergeParallelEdges(BddAutomaton& a) {
   for (auto& edges : a.out) {
     std::vector<BEdge> merged;
     for (const BEdge& e : edges) {
+      ChargeWork(1 + merged.size());  // the scan below
       if (e.label == kBddFalse) continue;
       const AccMarks acc = a.state_based ? 0 : e.acc;
       auto it = std::find_if(merged.begin(), merged.end(),
@@ -79,6 +81,7 @@ void MergeParallelEdges(BddAutomaton& a) {
 
 void PruneUseless(BddAutomaton& a) {
   if (a.num_states() == 0) return;
+  ChargeWork(a.num_states() + a.num_edges());  // the SCCs and the passes over the edges
   MergeParallelEdges(a);
   // Reachable states.
   std::vector<char> reach(a.num_states(), 0);
@@ -191,6 +194,7 @@ Simulation ComputeSimulation(const BddAutomaton& a, bool backward) {
   }
   std::vector<char> rel(std::size_t{n} * n, 0);
   for (std::uint32_t i = 0; i < n; ++i) {
+    ChargeWork(n);
     for (std::uint32_t j = 0; j < n; ++j) {
       rel[std::size_t{i} * n + j] = (flag[i] & ~flag[j]) == 0 && m.Implies(reads[i], reads[j]);
     }
@@ -209,6 +213,7 @@ Simulation ComputeSimulation(const BddAutomaton& a, bool backward) {
     if (c.pass == pass && c.acc == acc) return c.letters;
     Bdd l = kBddFalse;
     const char* row = &rel[std::size_t{t} * n];
+    ChargeWork(steps[j].size());
     for (const Step& f : steps[j]) {
       if (row[f.to] && (acc & ~f.acc) == 0) l = m.Or(l, f.label);
     }
@@ -226,9 +231,11 @@ Simulation ComputeSimulation(const BddAutomaton& a, bool backward) {
       bool recheck = false;
       for (const Step& e : steps[i]) recheck = recheck || dirty[e.to];
       if (!recheck) continue;
+      ChargeWork(n);
       for (std::uint32_t j = 0; j < n; ++j) {
         char& r = rel[std::size_t{i} * n + j];
         if (i == j || !r) continue;
+        ChargeWork(steps[i].size());
         for (const Step& e : steps[i]) {
           if (!m.Implies(e.label, covering(j, e.to, e.acc))) {
             r = 0;
@@ -285,6 +292,7 @@ bool ForwardReduce(BddAutomaton& a) {
   const std::size_t edges_before = a.num_edges();
   bool trimmed = false;
   for (auto& edges : out) {
+    ChargeWork(edges.size() * edges.size());
     for (BEdge& small : edges) {
       for (const BEdge& big : edges) {
         if (&small == &big || small.label == kBddFalse || big.label == kBddFalse) continue;
@@ -337,6 +345,7 @@ bool BackwardReduce(BddAutomaton& a, bool prune) {
   bool trimmed = false;
   for (const auto& edges : into) {
     if (!prune) break;
+    ChargeWork(edges.size() * edges.size());
     for (const auto& [ps, xs] : edges) {
       for (const auto& [pb, xb] : edges) {
         if (ps == pb || !sim.leq[ps][pb]) continue;
@@ -430,6 +439,7 @@ void DropImpliedSets(BddAutomaton& a, const SccResult& s) {
     }
   }
   for (std::uint32_t c = 0; c < s.count; ++c) {
+    ChargeWork(static_cast<std::uint64_t>(k) * k * (1 + edges[c].size()));
     for (int j = 0; j < k; ++j) {
       for (int i = 0; i < k; ++i) {
         if (i == j) continue;
@@ -503,6 +513,7 @@ BddAutomaton Degeneralize(const BddAutomaton& input, const DegeneralizeOptions& 
   for (std::size_t i = 0; i < keys.size(); ++i) {
     const auto [q, level] = keys[i];
     const std::uint32_t c = s.component[q];
+    ChargeWork(1 + a.out[q].size());
     for (const BEdge& e : a.out[q]) {
       int target;
       if (s.component[e.dst] != c || !acc_scc[c]) {
@@ -529,6 +540,7 @@ Automaton ToAutomaton(const BddAutomaton& a) {
   for (std::uint32_t q = 0; q < a.num_states(); ++q) {
     if (a.state_based && a.accepting[q]) out.SetAccepting(q);
     for (const BEdge& e : a.out[q]) {
+      ChargeWork();
       if (e.label == kBddFalse) continue;
       out.AddEdge(q, e.dst, a.m->Isop(e.label), a.state_based ? 0 : e.acc);
     }
@@ -548,8 +560,8 @@ BddAutomaton FromAutomaton(const Automaton& a, BddManager& m) {
   for (std::uint32_t q = 0; q < a.num_states(); ++q) {
     if (a.state_based()) out.accepting[q] = a.is_accepting(q);
     for (const Edge& e : a.out(q)) {
-      Bdd l = kBddFalse;
-      for (const Cube& c : e.label) l = m.Or(l, m.FromCube(c));
+      ChargeWork(1 + e.label.size());
+      const Bdd l = m.FromCubes(e.label);
       out.out[q].push_back({e.dst, l, e.acc});
     }
   }

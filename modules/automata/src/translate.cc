@@ -1,4 +1,6 @@
 #include "rtlplan/automata/translate.h"
+#include "rtlplan/core/budget.h"
+#include "rtlplan/core/stack.h"
 
 #include <algorithm>
 #include <deque>
@@ -34,6 +36,7 @@ class TermList {
  public:
   explicit TermList(BddManager& m) : m_(&m) {}
   void Add(Bdd label, const Formula& next, AccMarks pending) {
+    ChargeWork(4);  // a scan of a few terms, or a hash map entry
     if (label == kBddFalse || next.is_false()) return;
     const std::uint64_t key = (std::uint64_t{next.id()} << 32) | pending;
     if (terms_.size() < kLinear) {  // few terms: a scan is cheaper than a map
@@ -134,6 +137,9 @@ constexpr int kMaxAbsorbChecks = 2;
 
 constexpr std::uint32_t kNone = 0xffffffffu;
 
+// Steps a new formula costs (interning it, its memo entries): tens of BDD operations.
+constexpr std::uint64_t kFormulaSteps = 16;
+
 // State-based results up to this size are tried for exact state merges, which stop once
 // their checks have explored this many product states in all (a bound on the work: on the
 // benchmark sets a formula needs at most 331,021).
@@ -162,10 +168,13 @@ class Translator {
   // `parent`: the translation this one is made for, to check something (it makes no
   // checks of its own, and shares the parent's simplifiers and their memos).
   // `merge_next`: simplify the input with `X a | X b = X(a | b)` (see Translate).
-  Translator(const TranslateOptions& o, std::vector<std::string> aps, Translator* parent = nullptr,
-             bool merge_next = false)
+  // `optional`: the budget of the reductions (see Optional); a nested translator shares its
+  // parent's.
+  Translator(const TranslateOptions& o, std::vector<std::string> aps, WorkBudget* optional,
+             Translator* parent = nullptr, bool merge_next = false)
       : options_(o),
         nested_(parent != nullptr),
+        optional_(optional),
         own_simplifier_({.merge_next_under_or = merge_next}),
         own_state_simplifier_({.automaton_states = true, .merge_next_under_or = merge_next}),
         simplifier_(parent ? parent->simplifier_ : own_simplifier_),
@@ -181,6 +190,23 @@ class Translator {
     return options_.simplify ? simplifier_.Simplify(input) : logic::ToNnf(input);
   }
 
+  // Runs a reduction (work that makes the result smaller, never needed for it) on the
+  // budget of the reductions: when that budget runs out, the reduction under way is
+  // abandoned (each works on a copy and commits at its end) and no later one starts; the
+  // automaton stays correct, only larger. Returns whether it ran to its end.
+  template <class F>
+  bool Optional(F&& reduction) {
+    if (optional_ == nullptr || optional_->exhausted()) return false;
+    BudgetScope scope(optional_);
+    try {
+      reduction();
+      return true;
+    } catch (const BudgetExceeded&) {
+      if (!optional_->exhausted()) throw;
+      return false;
+    }
+  }
+
   Automaton Run(const Formula& input) {
     const Formula f = Prepare(input);
     BuildTableau(f);
@@ -191,7 +217,7 @@ class Translator {
       for (detail::BEdge& e : edges) e.acc = all & ~e.acc;
     }
     a_.accepting.assign(a_.num_states(), false);
-    if (options_.simplify && !nested_) StartInEquivalentState();
+    if (options_.simplify && !nested_) Optional([&] { StartInEquivalentState(); });
     // Marks between SCCs do not matter, but simulation sees them: reduce the automaton
     // with none there and, for state-based output, with all of them too.
     std::vector<detail::BddAutomaton> tgbas;
@@ -200,14 +226,20 @@ class Translator {
       tgbas.back().marks_between_sccs = true;
     }
     detail::PruneUseless(a_);
-    if (options_.simulation) detail::SimulationReduce(a_);
+    if (options_.simulation) Reduce(a_);
     if (!options_.state_based) return detail::ToAutomaton(a_);
     // (The second reduction only pays on small automata.)
     if (a_.num_states() > kMaxStatesForSecondReduction) tgbas.clear();
+    std::vector<detail::BddAutomaton> reduced;
     for (detail::BddAutomaton& t : tgbas) {
-      detail::PruneUseless(t);
-      detail::SimulationReduce(t);
+      Optional([&] {
+        detail::BddAutomaton c = t;
+        detail::PruneUseless(c);
+        detail::SimulationReduce(c);
+        reduced.push_back(std::move(c));
+      });
     }
+    tgbas = std::move(reduced);
     tgbas.insert(tgbas.begin(), a_);
     // Degeneralization is a heuristic: try a few variants, keep the smallest.
     // Every order of the sets when there are at most 3, else rotations and their
@@ -247,14 +279,23 @@ class Translator {
       }
     }
     if (!options_.try_variants) variants.resize(1);
-    // Degeneralize every variant; reduce each distinct result, keep the smallest.
+    // Degeneralize every variant (the first is the result, the others reductions); reduce
+    // each distinct result, keep the smallest.
     std::vector<detail::BddAutomaton> candidates;
     for (const detail::BddAutomaton& t : tgbas) {
       for (const detail::DegeneralizeOptions& v : variants) {
-        candidates.push_back(detail::Degeneralize(t, v));
+        if (candidates.empty()) {
+          candidates.push_back(detail::Degeneralize(t, v));
+          detail::PruneUseless(candidates.back());
+          continue;
+        }
+        Optional([&] {
+          detail::BddAutomaton c = detail::Degeneralize(t, v);
+          detail::PruneUseless(c);
+          candidates.push_back(std::move(c));
+        });
       }
     }
-    for (detail::BddAutomaton& c : candidates) detail::PruneUseless(c);
     std::stable_sort(candidates.begin(), candidates.end(), [](const auto& x, const auto& y) {
       return std::pair(x.num_states(), x.num_edges()) < std::pair(y.num_states(), y.num_edges());
     });
@@ -270,7 +311,7 @@ class Translator {
     for (detail::BddAutomaton& sba : candidates) {
       // Simulation seldom halves an automaton: skip candidates that cannot win.
       if (best && sba.num_states() * 10 > best->num_states() * kSkipFactorTenths) break;
-      if (options_.simulation) detail::SimulationReduce(sba, true);
+      if (options_.simulation) Reduce(sba, true);
       if (!best || std::pair(sba.num_states(), sba.num_edges()) <
                        std::pair(best->num_states(), best->num_edges())) {
         best = std::move(sba);
@@ -278,7 +319,7 @@ class Translator {
     }
     Automaton result = detail::ToAutomaton(*best);
     // Obligations: the minimal weak deterministic automaton, when it is no larger.
-    if (options_.wdba && result.num_states() > 1) {
+    if (options_.wdba && result.num_states() > 1) Optional([&] {
       // L(candidate) ⊆ L(φ): first on random lasso words (most candidates that are wrong
       // accept one of them), then exactly with an automaton for ¬φ.
       auto within = [&](const Automaton& candidate) {
@@ -298,12 +339,29 @@ class Translator {
           result = std::move(*w);
         }
       }
-    }
+    });
     if (options_.simplify && options_.try_variants) {
-      AbsorbTransientInitial(result, input);
-      MergeStates(result, input);
+      Optional([&] {
+        Automaton r = result;
+        AbsorbTransientInitial(r, input);
+        result = std::move(r);
+      });
+      Optional([&] {
+        Automaton r = result;
+        MergeStates(r, input);
+        result = std::move(r);
+      });
     }
     return result;
+  }
+
+  // Simulation reduction of `a` as a reduction (Optional): on a copy, committed at its end.
+  void Reduce(detail::BddAutomaton& a, bool prune_backward = false) {
+    Optional([&] {
+      detail::BddAutomaton c = a;
+      detail::SimulationReduce(c, prune_backward);
+      a = std::move(c);
+    });
   }
 
  private:
@@ -414,6 +472,7 @@ class Translator {
         }
         const detail::BEdge& e1 = f.i < ea.size() ? ea[f.i] : more[f.i - ea.size()];
         const detail::BEdge& e2 = en[f.j++];
+        ChargeWork();
         if (m_.And(e1.label, e2.label) == kBddFalse) continue;
         const std::uint64_t marks =
             (a.state_based ? (accepting ? a_mark : 0) : std::uint64_t{e1.acc} << n.num_acc) |
@@ -514,6 +573,8 @@ class Translator {
       negation_built_ = true;
       try {
         negation_ = detail::FromAutomaton(Plain(Formula::Not(input), options_.max_states), m_);
+      } catch (const BudgetExceeded&) {
+        throw;
       } catch (const std::length_error&) {
         negation_.reset();
       }
@@ -529,13 +590,15 @@ class Translator {
     o.simulation = false;
     o.wdba = false;
     o.max_states = max_states;
-    return Translator(o, a_.aps, this).Run(f);
+    return Translator(o, a_.aps, optional_, this).Run(f);
   }
 
   // Whether L(f) ⊆ L(g): f & !g has no accepting run ("no" when that automaton is large).
   bool Contained(const Formula& f, const Formula& g) {
     try {
       return IsEmpty(Plain(Formula::And(f, Formula::Not(g)), kMaxCheckStates));
+    } catch (const BudgetExceeded&) {
+      throw;
     } catch (const std::length_error&) {
       return false;
     }
@@ -580,7 +643,7 @@ class Translator {
     auto it = promises_.find(f);
     if (it == promises_.end()) {
       if (promises_.size() >= 32) {
-        throw std::length_error("Translate: more than 32 eventualities (U, F, M) in the formula");
+        throw std::length_error("more than 32 eventualities (U, F, M) in the formula");
       }
       it = promises_.emplace(f, static_cast<int>(promises_.size())).first;
     }
@@ -588,6 +651,7 @@ class Translator {
   }
 
   std::vector<Term> Product(const std::vector<Term>& x, const std::vector<Term>& y) {
+    ChargeWork(x.size() * y.size());
     TermList out(m_);
     for (const Term& a : x) {
       for (const Term& b : y) {
@@ -604,7 +668,11 @@ class Translator {
     if (a.is_true()) return b;
     if (b.is_true() || a == b) return a;
     auto [it, fresh] = conjunctions_.try_emplace(a < b ? std::pair(a, b) : std::pair(b, a));
-    if (fresh) it->second = Formula::And(a, b);
+    if (fresh) {
+      // (Building a conjunction flattens, sorts and hashes its operands.)
+      ChargeWork(kFormulaSteps * (1 + a.num_children() + b.num_children()));
+      it->second = Formula::And(a, b);
+    }
     return it->second;
   }
 
@@ -622,6 +690,7 @@ class Translator {
   // Expansion of an NNF formula into "label ∧ X next" terms (memoised).
   const std::vector<Term>& Expand(const Formula& f) {
     if (auto it = memo_.find(f); it != memo_.end()) return it->second;
+    StackGuard("translating a formula");
     std::vector<Term> r = Compute(f);
     return memo_.emplace(f, std::move(r)).first->second;
   }
@@ -708,8 +777,9 @@ class Translator {
     auto [it, fresh] = state_ids_.emplace(f, a_.num_states());
     if (fresh) {
       if (a_.num_states() >= options_.max_states) {
-        throw std::length_error("Translate: more than " + std::to_string(options_.max_states) +
-                                " tableau states");
+        throw std::length_error("the translation needs more than " +
+                                WithSeparators(options_.max_states) +
+                                " tableau states (--max-states raises it)");
       }
       a_.out.emplace_back();
       queue_.push_back(f);
@@ -724,6 +794,7 @@ class Translator {
       const Formula state = queue_.front();
       queue_.pop_front();
       std::vector<Term> terms = Expand(state);
+      ChargeWork(terms.size() * (1 + terms.size() / 8));  // grouping and the letters kept
       // A term postponing more than another with the same successor only keeps the
       // letters the better one lacks.
       // (Terms grouped by successor, each group in the order of the list.)
@@ -752,6 +823,7 @@ class Translator {
 
   const TranslateOptions& options_;
   const bool nested_ = false;
+  WorkBudget* optional_ = nullptr;
   BddManager m_;
   detail::BddAutomaton a_;
   std::unordered_map<std::string, int> ap_index_;
@@ -778,24 +850,43 @@ class Translator {
 }  // namespace
 
 Automaton Translate(const logic::Formula& f, const TranslateOptions& options,
-                    const std::vector<std::string>& aps) {
+                    const std::vector<std::string>& aps, TranslateWork* work) {
   std::vector<std::string> names = aps.empty() ? logic::AtomicPropositions(f) : aps;
   if (names.size() > 64) {
-    throw std::length_error("Translate: more than 64 propositions (" +
-                            std::to_string(names.size()) + ")");
+    throw std::length_error("more than 64 propositions (" + std::to_string(names.size()) + ")");
   }
-  Translator first(options, names);
+  // Two budgets of max_work steps: the translation's own work, whose end is an error, and
+  // the reductions', whose end only stops reducing.
+  WorkBudget needed(options.max_work, "the translation", "--max-work");
+  WorkBudget reductions(options.max_work, "the reductions", "--max-work");
+  struct Report {
+    TranslateWork* work;
+    const WorkBudget &needed, &reductions;
+    ~Report() {
+      if (work) *work = {needed.used(), reductions.used(), reductions.exhausted()};
+    }
+  } report{work, needed, reductions};
+  BudgetScope scope(&needed);
+  Translator first(options, names, &reductions);
   Automaton a = first.Run(f);
   // Whether `X a | X b` is better kept apart or merged depends on the formula: when the
-  // choice changes the simplified input, translate it both ways and keep the smaller.
-  if (options.simplify && options.try_variants) {
-    Translator second(options, names, nullptr, /*merge_next=*/true);
-    if (!(second.Prepare(f) == first.Prepare(f))) {
-      Automaton b = second.Run(f);
-      if (std::pair(b.num_states(), b.num_edges()) < std::pair(a.num_states(), a.num_edges())) {
-        return b;
+  // choice changes the simplified input, translate it both ways and keep the smaller (a
+  // reduction too: on the reductions' budget).
+  if (options.simplify && options.try_variants && !reductions.exhausted()) {
+    std::optional<Automaton> b;
+    {
+      BudgetScope second_scope(&reductions);
+      try {
+        Translator second(options, names, &reductions, nullptr, /*merge_next=*/true);
+        if (!(second.Prepare(f) == first.Prepare(f))) b = second.Run(f);
+      } catch (const BudgetExceeded&) {
+        if (!reductions.exhausted()) throw;
+      } catch (const std::length_error&) {
+        // (Over max_states this way: the first form stands.)
       }
     }
+    if (b && std::pair(b->num_states(), b->num_edges()) < std::pair(a.num_states(), a.num_edges()))
+      return std::move(*b);
   }
   return a;
 }

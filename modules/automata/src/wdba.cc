@@ -4,6 +4,7 @@
 #include <map>
 
 #include "bdd_automaton.h"
+#include "rtlplan/core/budget.h"
 #include "rtlplan/automata/product.h"
 #include "scc.h"
 
@@ -40,6 +41,7 @@ std::optional<Powerset> Determinize(const BddAutomaton& a, std::size_t max_subse
     for (std::uint32_t q : current) {
       for (const BEdge& e : a.out[q]) {
         std::vector<std::pair<Bdd, Subset>> next;
+        ChargeWork(regions.size() * (1 + current.size()));
         for (auto& [r, dsts] : regions) {
           const Bdd in = m.And(r, e.label), out = m.Diff(r, e.label);
           if (in != kBddFalse) {

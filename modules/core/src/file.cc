@@ -58,6 +58,12 @@ std::string FileProblem(const std::string& path) {
   return "";
 }
 
+std::string FileProblemSentence(const std::string& problem) {
+  if (problem.starts_with("no such file")) return "does not exist" + problem.substr(12);
+  if (problem.starts_with("a ") || problem.starts_with("an ")) return "is " + problem;
+  return "cannot be read: " + problem;
+}
+
 bool ReadFileBounded(const std::string& path, std::size_t max_bytes, std::string& bytes,
                      std::vector<Diagnostic>& diagnostics, const std::string& what) {
   auto fail = [&](std::string message) {

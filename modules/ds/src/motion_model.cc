@@ -10,6 +10,7 @@
 #include "rtlplan/core/diagnostic.h"
 #include "rtlplan/core/error.h"
 #include "rtlplan/core/file.h"
+#include "rtlplan/core/json_keys.h"
 
 namespace rtlplan::ds {
 
@@ -315,13 +316,25 @@ bool NestingWithin(std::string_view text, int limit, std::size_t& where) {
 
 }  // namespace
 
-Result<MotionModel> LoadMotionModel(const std::string& path) {
+std::string ModelSidecarPath(const std::string& path, std::string& problem) {
   fs::path json_path(path);
-  if (json_path.extension() != ".json") json_path.replace_extension(".json");
+  const std::string ext = json_path.extension().string();
+  if (ext == ".json") return path;
+  if (ext == ".npy" || ext == ".eqx") return json_path.replace_extension(".json").string();
+  if (ext.empty() && !path.empty() && path.back() != '/') return path + ".json";
+  problem = "'" + path + "' is not a model file: a model is <name>.json (with <name>.npy " +
+            "beside it for a Neural ODE); give <name>.json, <name>.npy or <name>";
+  return "";
+}
+
+Result<MotionModel> LoadMotionModel(const std::string& path) {
+  std::string problem;
+  const fs::path json_path = ModelSidecarPath(path, problem);
+  if (!problem.empty()) return Failure(path, {}, problem);
   const std::string source = json_path.string();
   std::string text;
   std::vector<Diagnostic> diags;
-  if (!fs::exists(json_path)) {
+  if (FileProblem(source) == "no such file") {
     return Failure(source, {},
                    "cannot open the model sidecar" +
                        (json_path.string() != path ? " for " + path : std::string()) +
@@ -358,6 +371,11 @@ Result<MotionModel> LoadMotionModel(const std::string& path) {
     if (bracket != std::string::npos) what = what.substr(bracket + 2);
     return Failure(source, where, "invalid JSON: " + what);
   }
+  // (nlohmann keeps the last of two equal keys; NumPy's and our writers never repeat one.)
+  if (const std::optional<DuplicateKey> twice = FindDuplicateKey(text)) {
+    return Failure(source, LocationOf(text, twice->offset),
+                   "the key '" + twice->key + "' is given twice in one object");
+  }
   try {
     if (!j.is_object()) throw SidecarError{"", "the model file must be a JSON object"};
     if (!j.contains("format") || j["format"] != "rtlplan-motion")
@@ -385,6 +403,14 @@ Result<MotionModel> LoadMotionModel(const std::string& path) {
         throw SidecarError{"a", "'a' and 'b' must hold H + 1 coefficients each (H <= 1000)"};
       FourierCurve::Options fo;
       fo.harmonics = static_cast<int>(a.size()) - 1;
+      // The harmonics the file states (SaveMotionModel writes them) must be the coefficients'.
+      if (f.contains("harmonics")) {
+        const int h = OptInt(f, "harmonics", fo.harmonics, 1, 1000);
+        if (h != fo.harmonics)
+          throw SidecarError{"harmonics", "'harmonics' is " + std::to_string(h) + " but 'a' and " +
+                                              "'b' hold " + std::to_string(a.size()) +
+                                              " coefficients (H + 1)"};
+      }
       fo.gain = OptNumber(f, "gain", fo.gain, 1e-6, 1e4);
       fo.look_ahead = options.look_ahead;
       CurveOrientation orientation;
@@ -468,6 +494,9 @@ Result<MotionModel> LoadMotionModel(const std::string& path) {
     if (points.size() < 2) throw SidecarError{"position", "the reference needs at least 2 points"};
     if (options.look_ahead >= static_cast<int>(points.size()))
       throw SidecarError{"look_ahead", "'look_ahead' must be smaller than the reference"};
+    if (options.loop_index >= static_cast<int>(points.size()))
+      throw SidecarError{"loop_index", "'loop_index' must be a sample of the reference (below " +
+                                           std::to_string(points.size()) + ")"};
     std::vector<Quat> orientations;
     if (pose) {
       if (!ref.contains("orientation"))

@@ -1,5 +1,7 @@
 #include "rtlplan/logic/parser.h"
 
+#include "rtlplan/core/stack.h"
+
 #include <algorithm>
 #include <cctype>
 #include <stdexcept>
@@ -324,7 +326,10 @@ void LexText(std::string_view text, std::vector<Token>& tokens, std::vector<LexE
 
 class Parser {
  public:
-  Parser(std::string_view text, const ParseOptions& options) : text_(text), options_(options) {}
+  // The nesting limit: the option's, or less when this thread's stack is small (each level
+  // of the formula costs stack here and in every recursive pass over it later).
+  Parser(std::string_view text, const ParseOptions& options)
+      : text_(text), options_(options), max_depth_(NestingLimitForStack(options.max_depth)) {}
 
   ParseResult Run() {
     ParseResult result;
@@ -422,11 +427,15 @@ class Parser {
 
   // Refuses nesting past the limit once, then skips the rest of the input.
   bool TooDeep(std::size_t offset) {
-    if (depth_ <= options_.max_depth) return false;
+    if (depth_ <= max_depth_) return false;
     if (!too_deep_) {
       Error(offset, 1,
-            "formula nested too deeply (more than " + std::to_string(options_.max_depth) +
-                " levels)");
+            "formula nested too deeply (more than " + std::to_string(max_depth_) + " levels" +
+                (max_depth_ < options_.max_depth
+                     ? ", as many as the stack left to this thread takes: " +
+                           std::to_string(StackLeft() >> 10) + " KB"
+                     : std::string()) +
+                ")");
       too_deep_ = true;
     }
     pos_ = tokens_.size() - 1;
@@ -491,8 +500,8 @@ class Parser {
           if (nests) --depth_;
           left = Formula::Make(BinaryOp(op.kind), {std::move(left), std::move(right)});
         }
-        if (static_cast<int>(left.depth()) > options_.max_depth + 1) {
-          depth_ = options_.max_depth + 1;
+        if (static_cast<int>(left.depth()) > max_depth_ + 1) {
+          depth_ = max_depth_ + 1;
           TooDeep(op.offset);
           depth_ = 0;
           return left;
@@ -604,6 +613,7 @@ class Parser {
   const ParseOptions& options_;
   std::vector<Token> tokens_;
   std::size_t pos_ = 0;
+  const int max_depth_;
   int depth_ = 0;
   bool too_deep_ = false;
   std::vector<Diagnostic> diagnostics_;
@@ -631,7 +641,9 @@ ParseLinesResult ParseLines(std::string_view text, std::string_view source_name)
   while (begin <= text.size()) {
     std::size_t end = text.find('\n', begin);
     if (end == std::string_view::npos) end = text.size();
-    const std::string_view raw = text.substr(begin, end - begin);
+    std::string_view raw = text.substr(begin, end - begin);
+    // A CRLF file's '\r' is not part of the line (columns after it would be one off).
+    if (!raw.empty() && raw.back() == '\r') raw.remove_suffix(1);
     std::size_t first = 0;
     while (first < raw.size() && (raw[first] == ' ' || raw[first] == '\t' || raw[first] == '\r')) {
       ++first;

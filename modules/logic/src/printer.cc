@@ -1,4 +1,5 @@
 #include "rtlplan/logic/printer.h"
+#include "rtlplan/core/stack.h"
 
 #include "rtlplan/logic/parser.h"
 
@@ -97,6 +98,7 @@ void PrintOperand(const Formula& f, int min_level, const Spelling& s, bool unico
 }
 
 void PrintInfix(const Formula& f, const Spelling& s, bool unicode, std::string& out) {
+  StackGuard("printing a formula");
   switch (f.op()) {
     case Op::kTrue:
       out += s.t;
@@ -148,6 +150,7 @@ void PrintInfix(const Formula& f, const Spelling& s, bool unicode, std::string& 
 
 // spin: every binary operator parenthesised; W, M and xor expanded.
 void PrintSpin(const Formula& f, std::string& out) {
+  StackGuard("printing a formula");
   auto bin = [&](const Formula& a, const char* op, const Formula& b) {
     out += '(';
     PrintSpin(a, out);

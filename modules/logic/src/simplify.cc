@@ -1,4 +1,6 @@
 #include "rtlplan/logic/simplify.h"
+#include "rtlplan/core/budget.h"
+#include "rtlplan/core/stack.h"
 
 #include <algorithm>
 #include <map>
@@ -19,6 +21,8 @@ class NnfBuilder {
   Formula Run(const Formula& f, bool negated) {
     auto& memo = negated ? negative_ : positive_;
     if (auto it = memo.find(f); it != memo.end()) return it->second;
+    StackGuard("simplifying a formula");
+    ChargeWork(1 + f.num_children());
     Formula r = Build(f, negated);
     memo.emplace(f, r);
     return r;
@@ -92,6 +96,8 @@ class Simplifier {
   Formula Simp(const Formula& f) {
     if (f.num_children() == 0) return f;
     if (auto it = memo_.find(f); it != memo_.end()) return it->second;
+    StackGuard("simplifying a formula");
+    ChargeWork(1 + f.num_children());
     std::vector<Formula> kids;
     kids.reserve(f.num_children());
     for (std::size_t i = 0; i < f.num_children(); ++i) kids.push_back(Simp(f.child(i)));
@@ -390,6 +396,7 @@ class Simplifier {
     const bool is_and = g.op() == Op::kAnd;
     const Op dual = is_and ? Op::kOr : Op::kAnd;
     const std::vector<Formula>& kids = g.children();
+    ChargeWork(kids.size());
     const FormulaSet present(kids.begin(), kids.end());
 
     // p & !p = 0 (and any f with its NNF negation); p | !p = 1.
@@ -544,6 +551,7 @@ class Simplifier {
       --implies_depth_;
       return false;
     }
+    ChargeWork();
     const bool r = StepwiseUncached(f, g);
     --implies_depth_;
     stepwise_memo_.emplace(key, r);
@@ -627,6 +635,7 @@ class Simplifier {
       --implies_depth_;
       return false;
     }
+    ChargeWork();
     const bool r = ImpliesUncached(f, g);
     --implies_depth_;
     implies_memo_.emplace(key, r);

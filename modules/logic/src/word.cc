@@ -1,4 +1,5 @@
 #include "rtlplan/logic/word.h"
+#include "rtlplan/core/stack.h"
 
 #include <algorithm>
 #include <cctype>
@@ -27,6 +28,7 @@ class Evaluator {
 
   const std::vector<bool>& Values(const Formula& f) {
     if (auto it = memo_.find(f); it != memo_.end()) return it->second;
+    StackGuard("evaluating a formula");
     std::vector<bool> v = Compute(f);
     return memo_.emplace(f, std::move(v)).first->second;
   }

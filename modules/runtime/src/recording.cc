@@ -15,6 +15,9 @@
 
 #include "rtlplan/automata/automaton.h"
 #include "rtlplan/control/panda.h"
+#include "rtlplan/core/file.h"
+#include "rtlplan/core/json_keys.h"
+#include "rtlplan/logic/parser.h"
 #include "rtlplan/runtime/events.h"
 #include "rtlplan/runtime/recorder.h"
 #include "rtlplan/sim/scene_world.h"
@@ -474,6 +477,24 @@ const std::set<std::string>& EventKinds() {
   return s;
 }
 
+// An edge label: a Boolean formula in Spot's syntax over the header's behaviours and
+// observations (the page shows it and matches letters against it).
+void CheckLabel(const Checker& c, const std::string& label, const Header& h) {
+  const logic::ParseResult r = logic::Parse(label, {.source_name = "<label>"});
+  if (!r.ok()) {
+    const Diagnostic& d = r.diagnostics.front();
+    c.Fail("an edge's label '" + label.substr(0, 80) + "' is not a formula (column " +
+           std::to_string(d.location.column) + ": " + d.message + ")");
+  }
+  if (!r.formula.is_boolean())
+    c.Fail("an edge's label '" + label.substr(0, 80) + "' is not a Boolean formula");
+  for (const std::string& ap : logic::AtomicPropositions(r.formula)) {
+    if (!h.behaviours.count(ap) && !h.observations.count(ap))
+      c.Fail("an edge's label names '" + ap + "', neither a behaviour nor an observation of the "
+             "header");
+  }
+}
+
 Json CheckInfo(const Json& info, int line, std::string_view text, Header& h) {
   const Checker c(line, text);
   Json out;
@@ -517,12 +538,15 @@ Json CheckInfo(const Json& info, int line, std::string_view text, Header& h) {
   for (const Json& v : acc) aut["accepting"].push_back(c.Bool(v, "an 'accepting' entry"));
   aut["edges"] = Json::array();
   for (const Json& e : c.Array(c.Field(a, "edges", "the automaton"), "'edges'", 1000000)) {
-    aut["edges"].push_back(
-        {{"from", c.Index(c.Field(e, "from", "an edge"), "an edge's 'from'", h.states)},
-         {"to", c.Index(c.Field(e, "to", "an edge"), "an edge's 'to'", h.states)},
-         {"label", c.Name(c.Field(e, "label", "an edge"), "an edge's label", 1 << 16)}});
+    const std::uint32_t from = c.Index(c.Field(e, "from", "an edge"), "an edge's 'from'", h.states);
+    const std::uint32_t to = c.Index(c.Field(e, "to", "an edge"), "an edge's 'to'", h.states);
+    const std::string label = c.Name(c.Field(e, "label", "an edge"), "an edge's label", 1 << 16);
+    CheckLabel(c, label, h);
+    aut["edges"].push_back({{"from", from}, {"to", to}, {"label", label}});
   }
   out["automaton"] = aut;
+  // The scene's controls are the live page's: a recording carries them, the replay drops them.
+  if (!c.Field(info, "scene", "the info").is_object()) c.Fail("the info's 'scene' must be an object");
   return out;
 }
 
@@ -731,6 +755,22 @@ Result<Recording> ParseRecording(std::string_view text, const std::string& sourc
   if (text.size() > kMaxRecordingBytes)
     return failure(0, 0,
                    "a recording is at most " + std::to_string(kMaxRecordingBytes >> 20) + " MiB");
+  // More lines than a recording may have frames (and its header and end line) are refused
+  // before any is parsed: counting them is cheap, parsing 200,000 frames is not.
+  {
+    std::size_t lines = 0, at = 0;
+    while (at < text.size()) {
+      std::size_t eol = text.find('\n', at);
+      if (eol == std::string_view::npos) eol = text.size();
+      if (text.substr(at, eol - at).find_first_not_of(" \t\r") != std::string_view::npos &&
+          ++lines > kMaxRecordingFrames + 2) {
+        return failure(static_cast<int>(LocationOf(text, at).line), 1,
+                       "a recording holds at most " + std::to_string(kMaxRecordingFrames) +
+                           " frames (and its header and end line): this line is one too many");
+      }
+      at = eol + 1;
+    }
+  }
   Recording rec;
   rec.path = source;
   Header h;
@@ -757,6 +797,10 @@ Result<Recording> ParseRecording(std::string_view text, const std::string& sourc
       Json j;
       try {
         j = Json::parse(line);
+        // (nlohmann keeps the last of two equal keys.)
+        if (const std::optional<DuplicateKey> twice = FindDuplicateKey(line))
+          Fail(n, "the key '" + twice->key + "' is given twice in one object",
+               static_cast<int>(twice->offset) + 1);
       } catch (const Json::parse_error& e) {
         // nlohmann counts bytes from 1 and names the byte after the mistake.
         const std::string what = e.what();
@@ -809,24 +853,11 @@ Result<Recording> ParseRecording(std::string_view text, const std::string& sourc
 }
 
 Result<Recording> ReadRecording(const std::string& path) {
-  auto failure = [&](const std::string& message) {
-    Diagnostic d;
-    d.source = path;
-    d.message = message;
-    return Result<Recording>::Failure({d});
-  };
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) return failure("is a folder, not a recording");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return failure("cannot open the recording");
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  in.seekg(0);
-  if (size < 0 || static_cast<std::size_t>(size) > kMaxRecordingBytes)
-    return failure("a recording is at most " + std::to_string(kMaxRecordingBytes >> 20) + " MiB");
-  std::string text(static_cast<std::size_t>(size), '\0');
-  in.read(text.data(), size);
-  if (!in) return failure("cannot read the recording");
+  // Only a regular file, never a FIFO or a device, and at most kMaxRecordingBytes.
+  std::string text;
+  std::vector<Diagnostic> diagnostics;
+  if (!ReadFileBounded(path, kMaxRecordingBytes, text, diagnostics, "the recording"))
+    return Result<Recording>::Failure(std::move(diagnostics));
   return ParseRecording(text, path);
 }
 

@@ -7,6 +7,8 @@
 #include <limits>
 #include <random>
 
+#include "rtlplan/core/file.h"
+#include "rtlplan/ds/motion_model.h"
 #include "rtlplan/runtime/events.h"
 #include "rtlplan/runtime/scene_file.h"
 #include "rtlplan/sim/scene_world.h"
@@ -205,17 +207,15 @@ Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path) {
       sc.spec = Resolve(path, *file);
       sc.spec_where = y.Where(v.Mark());
       have_spec = true;
-      std::error_code ec;
-      if (!fs::is_regular_file(sc.spec, ec))
-        y.Error(v.Mark(), "spec file '" + sc.spec + "' does not exist (or is not a file)");
+      if (const std::string problem = FileProblem(sc.spec); !problem.empty())
+        y.Error(v.Mark(), "spec file '" + sc.spec + "': " + FileProblemSentence(problem));
     } else if (key == "scene") {
       const std::optional<std::string> file = y.String(v, "scene");
       if (!file) continue;
       sc.scene_path = Resolve(path, *file);
       sc.scene_where = y.Where(v.Mark());
-      std::error_code ec;
-      if (!fs::is_regular_file(sc.scene_path, ec)) {
-        y.Error(v.Mark(), "scene file '" + sc.scene_path + "' does not exist (or is not a file)");
+      if (const std::string problem = FileProblem(sc.scene_path); !problem.empty()) {
+        y.Error(v.Mark(), "scene file '" + sc.scene_path + "': " + FileProblemSentence(problem));
         continue;
       }
       Result<sim::Scene> scene = LoadSceneFile(sc.scene_path);
@@ -275,11 +275,13 @@ Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path) {
           y.Error(m.second.Mark(), "a motion is a model file, or {model: FILE, at: TARGET}");
           continue;
         }
-        fs::path json(b.model);
-        if (json.extension() != ".json") json.replace_extension(".json");
-        std::error_code ec;
-        if (!fs::is_regular_file(json, ec))
-          y.Error(m.second.Mark(), "model file '" + json.string() + "' does not exist");
+        std::string problem;
+        const std::string json = ds::ModelSidecarPath(b.model, problem);
+        if (!problem.empty()) {
+          y.Error(m.second.Mark(), problem);
+        } else if (problem = FileProblem(json); !problem.empty()) {
+          y.Error(m.second.Mark(), "model file '" + json + "': " + FileProblemSentence(problem));
+        }
         sc.motions[name] = b;
       }
     } else if (key == "events") {

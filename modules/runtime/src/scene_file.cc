@@ -60,9 +60,13 @@ class SceneLoader {
       for (const sim::Body& b : p.bodies) obstacles += b.obstacle.has_value();
     }
     if (obstacles > motion::kMaxBarriers) {
-      y_.Error(root.Mark(), std::to_string(obstacles) +
-                                " obstacles; the motion planner takes at most " +
-                                std::to_string(motion::kMaxBarriers));
+      // Placed on the first obstacle too many (bodies, then people's bodies, as read).
+      const YAML::Mark at = obstacle_marks_.size() > static_cast<std::size_t>(motion::kMaxBarriers)
+                                ? obstacle_marks_[motion::kMaxBarriers]
+                                : root.Mark();
+      y_.Error(at, std::to_string(obstacles) + " obstacles; the motion planner takes at most " +
+                       std::to_string(motion::kMaxBarriers) + " (this is obstacle " +
+                       std::to_string(motion::kMaxBarriers + 1) + ")");
     }
     if (y_.has_errors()) return Result<sim::Scene>::Failure(y_.TakeDiagnostics());
     return Result<sim::Scene>(std::move(scene_), y_.TakeDiagnostics());
@@ -304,8 +308,10 @@ class SceneLoader {
       if (o.IsMap()) {
         y_.CheckKeys(o, {"margin"}, "'obstacle'");
         b.obstacle = o["margin"] ? y_.Number(o["margin"], "margin", -1.0, 1.0).value_or(0.0) : 0.0;
+        obstacle_marks_.push_back(o.Mark());
       } else if (y_.Bool(o, "obstacle").value_or(false)) {
         b.obstacle = 0.0;
+        obstacle_marks_.push_back(o.Mark());
       }
       if (b.obstacle && b.shape.kind == sim::Shape::Kind::kPatch)
         y_.Error(o.Mark(), "a patch cannot be an obstacle (give a plane or a box under it)");
@@ -409,7 +415,7 @@ class SceneLoader {
     y_.CheckKeys(n, {"options", "initial"}, "choice '" + name + "'");
     std::set<std::string> seen;
     for (const auto& o : n["options"]) {
-      const std::string v = y_.String(o, "option").value_or("");
+      const std::string v = y_.Name(o, "option").value_or("");
       if (v.empty() || !seen.insert(v).second) {
         y_.Error(o.Mark(), "options are distinct non-empty names");
         continue;
@@ -418,7 +424,7 @@ class SceneLoader {
     }
     c.initial = c.options.empty() ? "" : c.options[0];
     if (n["initial"]) {
-      const std::string v = y_.String(n["initial"], "initial").value_or("");
+      const std::string v = y_.Name(n["initial"], "initial").value_or("");
       if (!seen.count(v)) {
         y_.Error(n["initial"].Mark(), "'initial' must be one of the options");
       } else {
@@ -492,7 +498,7 @@ class SceneLoader {
       ++kinds;
       t.kind = sim::Target::Kind::kPersonBody;
       Ref(n["person"], "people", t.of);
-      if (n["body"]) t.body = y_.String(n["body"], "body").value_or("");
+      if (n["body"]) t.body = y_.Name(n["body"], "body").value_or("");
       pending_person_bodies_.push_back({t.of, t.body, n["body"] ? n["body"].Mark() : n.Mark()});
     }
     if (kinds != 1) {
@@ -538,7 +544,7 @@ class SceneLoader {
       ++found;
       o.kind = k.kind;
       if (k.kind == sim::Observation::Kind::kInside) {
-        const std::string v = y_.String(n[k.key], "inside").value_or("");
+        const std::string v = y_.Name(n[k.key], "inside").value_or("");
         const std::size_t slash = v.find('/');
         o.of = v.substr(0, slash);
         o.body = slash == std::string::npos ? "" : v.substr(slash + 1);
@@ -561,7 +567,7 @@ class SceneLoader {
       if (!n["is"]) {
         y_.Error(n.Mark(), "a choice observation says which option: {choice: NAME, is: OPTION}");
       } else {
-        o.option = y_.String(n["is"], "is").value_or("");
+        o.option = y_.Name(n["is"], "is").value_or("");
         pending_options_.push_back({o.of, o.option, n["is"].Mark()});
       }
     }
@@ -667,7 +673,7 @@ class SceneLoader {
         }
         y_.CheckKeys(e, {"body", "min", "max", "duration"}, "'random: move'");
         sim::RandomKinds::Move mv;
-        mv.body = y_.String(e["body"], "body").value_or("");
+        mv.body = y_.Name(e["body"], "body").value_or("");
         pending_movables_.push_back({mv.body, "", e["body"].Mark()});
         mv.min = Point(e["min"], "min").value_or(Vec3::Zero());
         mv.max = Point(e["max"], "max").value_or(Vec3::Zero());
@@ -775,6 +781,7 @@ class SceneLoader {
   std::map<std::string, std::set<std::string>> names_;
   std::map<std::string, YAML::Mark> where_;
   std::vector<Reference> refs_;
+  std::vector<YAML::Mark> obstacle_marks_;  // where each obstacle is declared, in order
   std::vector<Pending> pending_person_bodies_, pending_options_, pending_movables_;
 };
 

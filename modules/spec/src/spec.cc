@@ -44,7 +44,7 @@ class Loader {
       } else if (key == "assume") {
         assume_node = kv.second;
       } else if (key == "fallback") {
-        fallback = y_.String(kv.second, "fallback").value_or("");
+        fallback = y_.Name(kv.second, "fallback").value_or("");
         fallback_mark = kv.second.Mark();
       }
     }
@@ -154,7 +154,7 @@ class Loader {
       if (v["motion"]) {
         y_.CheckKeys(v, {"motion", "description"}, "behaviour '" + name + "'", Severity::kWarning);
         b.kind = BehaviourKind::kMotion;
-        b.motion = y_.String(v["motion"], "motion").value_or("");
+        b.motion = y_.Name(v["motion"], "motion").value_or("");
       } else {
         y_.CheckKeys(v,
                      {"reach", "epsilon", "speed", "deadline", "orientation", "angle_tolerance",
@@ -166,7 +166,7 @@ class Loader {
           const auto p = y_.Numbers(t, "reach", 3, -100.0, 100.0);
           if (p) b.reach.target_position = Vec3((*p)[0], (*p)[1], (*p)[2]);
         } else if (t.IsScalar()) {
-          b.reach.target = t.Scalar();
+          b.reach.target = y_.Name(t, "reach").value_or("");
         } else {
           y_.Error(t.Mark(), "'reach' is a target's name or a position [x, y, z] in metres");
         }

@@ -1,5 +1,8 @@
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <utility>
+#include <vector>
 
 #include "rtlplan/spec/spec.h"
 #include "rtlplan/spec/yaml.h"
@@ -19,6 +22,8 @@ Result<Timeline> LoadTimeline(std::string_view yaml, const Spec& spec, std::stri
   }
   y.CheckKeys(root, {"rate", "duration", "reach_time", "events"}, "the timeline");
   YAML::Mark duration_mark = root.Mark(), rate_mark = root.Mark();
+  double last_t = 0;                                   // the latest event time so far
+  std::vector<std::pair<double, YAML::Mark>> t_marks;  // each event's time and place
   for (const auto& kv : root) {
     const std::string key = y.Key(kv.first);
     if (key == "rate") {
@@ -62,7 +67,20 @@ Result<Timeline> LoadTimeline(std::string_view yaml, const Spec& spec, std::stri
         for (const auto& f : ev) {
           const std::string name = y.Key(f.first);
           if (name == "t") {
-            e.t = y.Number(f.second, "t", 0.0, Timeline::kMaxDuration).value_or(0.0);
+            const std::optional<double> t = y.Number(f.second, "t", 0.0, Timeline::kMaxDuration);
+            e.t = t.value_or(0.0);
+            // Events come in time order: one listed after a later one is a mistake (sorted,
+            // it would happen before what the file says precedes it).
+            if (t && !tl.events.empty() && *t < last_t) {
+              std::ostringstream m;
+              m << "'t' goes back: " << *t << " s after the event at " << last_t
+                << " s (list the events in time order)";
+              y.Error(f.second.Mark(), m.str());
+            }
+            if (t) {
+              last_t = std::max(last_t, *t);
+              t_marks.push_back({*t, f.second.Mark()});
+            }
             continue;
           }
           const int o = spec.ObservationIndex(name);
@@ -76,9 +94,19 @@ Result<Timeline> LoadTimeline(std::string_view yaml, const Spec& spec, std::stri
       }
     }
   }
-  std::stable_sort(tl.events.begin(), tl.events.end(),
-                   [](const Timeline::Event& a, const Timeline::Event& b) { return a.t < b.t; });
-  if (tl.duration <= 0) tl.duration = (tl.events.empty() ? 0.0 : tl.events.back().t) + 1.0;
+  if (tl.duration <= 0) {
+    tl.duration = (tl.events.empty() ? 0.0 : last_t) + 1.0;
+  } else {
+    // An event after the end would never happen: say so where it is.
+    for (const auto& [t, mark] : t_marks) {
+      if (t > tl.duration) {
+        std::ostringstream m;
+        m << "the event at t = " << t << " s comes after the end of the replay (duration "
+          << tl.duration << " s)";
+        y.Error(mark, m.str());
+      }
+    }
+  }
   // The replay ticks rate × duration times: bounded.
   const double ticks = std::floor(tl.rate * tl.duration);
   if (!y.has_errors() && ticks > static_cast<double>(Timeline::kMaxTicks)) {

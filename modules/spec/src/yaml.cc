@@ -283,6 +283,15 @@ std::optional<std::string> YamlReader::String(const YAML::Node& n, std::string_v
   return n.Scalar();
 }
 
+std::optional<std::string> YamlReader::Name(const YAML::Node& n, std::string_view what) {
+  std::optional<std::string> s = String(n, what);
+  if (s && s->find_first_not_of(" \t") == std::string::npos) {
+    Error(n.Mark(), "empty name: " + Quoted(what) + " must name something");
+    return std::nullopt;
+  }
+  return s;
+}
+
 std::optional<double> YamlReader::Number(const YAML::Node& n, std::string_view what, double lo,
                                          double hi) {
   if (!n.IsScalar() || !IsDecimal(n.Scalar())) {

@@ -9,10 +9,16 @@
 /// freed before the manager: a manager serves one translation or one file.
 /// Every operation is memoised in direct-mapped caches.
 ///
+/// Every operation's steps are charged to the calling thread's current WorkBudget
+/// (core/budget.h), when there is one: the translator and the HOA reader bound their time
+/// so.
+///
 /// Allocates: when it creates nodes.  Throws: std::length_error past `node_limit()`
-/// nodes (default 2^24, about 200 MB), so hostile labels cannot exhaust memory.
+/// nodes (default 2^24, about 200 MB), so hostile labels cannot exhaust memory;
+/// BudgetExceeded (a std::length_error) past the current budget.
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -52,6 +58,9 @@ class BddManager {
 
   /// The BDD of a cube (variables < 64).
   Bdd FromCube(const Cube& c);
+  /// The BDD of a sum of cubes, joined pairwise (a balanced tree of Or: far fewer steps
+  /// than adding them one by one to a growing sum).
+  Bdd FromCubes(std::span<const Cube> cubes);
 
   /// An irredundant sum of products of `a` (Minato–Morreale), over variables < 64.
   std::vector<Cube> Isop(Bdd a);
@@ -90,6 +99,7 @@ class BddManager {
   std::vector<Bdd> unique_;  // open addressing, 0 = empty slot
   std::vector<CacheEntry> cache_;
   std::size_t node_limit_ = std::size_t{1} << 24;
+  std::uint32_t step_cost_ = 1;  // steps charged per operation step (grows with the tables)
 };
 
 }  // namespace rtlplan::automata

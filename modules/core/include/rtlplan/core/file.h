@@ -26,6 +26,11 @@ namespace rtlplan {
 /// Never opens the file (a FIFO would block), never blocks.
 std::string FileProblem(const std::string& path);
 
+/// FileProblem's words as the end of a sentence about the file: "does not exist", "is a
+/// directory", "is a FIFO (a named pipe), not a regular file", "cannot be read: permission
+/// denied".
+std::string FileProblemSentence(const std::string& problem);
+
 /// Reads `path` whole into `bytes`; false (and a diagnostic) when it cannot.
 /// `what` names the file's role in the messages ("the spec", "the model weights").
 bool ReadFileBounded(const std::string& path, std::size_t max_bytes, std::string& bytes,

@@ -115,7 +115,13 @@ struct MotionModel {
   std::string training_json;              ///< the sidecar's "training" object, as text
 };
 
-/// Loads `<name>.json` (or, given `<name>.npy`/`.eqx`, the sidecar next to it).
+/// The sidecar a model path names: `<name>.json` itself, the `<name>.json` next to
+/// `<name>.npy` or `<name>.eqx`, or `<name>` + `.json` for a bare name. Any other extension
+/// (`wipe_left.svg`, the model's plot) is not a model: "" and `problem` says so.
+std::string ModelSidecarPath(const std::string& path, std::string& problem);
+
+/// Loads `<name>.json` (or, given `<name>.npy`/`.eqx`, the sidecar next to it; see
+/// ModelSidecarPath). The sidecar is refused, with the place, when its JSON repeats a key.
 Result<MotionModel> LoadMotionModel(const std::string& path);
 
 /// Writes `<stem>.json` and, for a LearnedMotion, `<stem>.npy`, where `path` is

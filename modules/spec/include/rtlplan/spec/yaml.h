@@ -50,6 +50,9 @@ class YamlReader {
 
   /// A scalar as text; nullopt (and an error naming `what`) for a list or mapping.
   std::optional<std::string> String(const YAML::Node& n, std::string_view what);
+  /// A scalar naming something (a behaviour, a target, a body): not empty nor blank;
+  /// nullopt and an error naming `what` otherwise.
+  std::optional<std::string> Name(const YAML::Node& n, std::string_view what);
   /// A finite decimal number in [lo, hi]; nullopt and an error otherwise.
   std::optional<double> Number(const YAML::Node& n, std::string_view what, double lo, double hi);
   /// A whole number in [lo, hi].
