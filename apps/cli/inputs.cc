@@ -13,6 +13,7 @@
 #include <limits>
 #include <sstream>
 #include <streambuf>
+#include <vector>
 
 #include "rtlplan/core/file.h"
 #include "rtlplan/logic/parser.h"
@@ -26,7 +27,9 @@ namespace {
 // can say why its output was lost and exit with an error.
 class CheckedOutput : public std::streambuf {
  public:
-  explicit CheckedOutput(int fd) : fd_(fd) { setp(buffer_.data(), buffer_.data() + buffer_.size()); }
+  explicit CheckedOutput(int fd) : fd_(fd) {
+    setp(buffer_.data(), buffer_.data() + buffer_.size());
+  }
   ~CheckedOutput() override { Drain(); }
   CheckedOutput(const CheckedOutput&) = delete;
   CheckedOutput& operator=(const CheckedOutput&) = delete;
@@ -64,7 +67,7 @@ class CheckedOutput : public std::streambuf {
 
   int fd_;
   int error_ = 0;
-  std::array<char, 1 << 16> buffer_{};
+  std::vector<char> buffer_ = std::vector<char>(std::size_t{1} << 16);  // (not on the stack)
 };
 
 // A standard stream that was closed (`>&-`, `<&-`) gets /dev/null opened the wrong way

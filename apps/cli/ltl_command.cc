@@ -6,6 +6,8 @@
 
 #include "commands.h"
 #include "inputs.h"
+#include "rtlplan/automata/translate.h"
+#include "rtlplan/core/budget.h"
 #include "rtlplan/logic/parser.h"
 #include "rtlplan/logic/printer.h"
 #include "rtlplan/logic/random.h"
@@ -26,6 +28,7 @@ struct LtlOptions {
   int size = 15;
   int count = 10;
   std::uint64_t seed = 1;
+  std::uint64_t max_work = automata::kDefaultMaxWork;
   bool simplify = false;
   bool no_x = false;
   // eval
@@ -52,10 +55,28 @@ int RunPrint(const LtlOptions& o, Streams& s, bool simplify) {
   logic::Syntax syntax;
   if (!SyntaxOf(o, s, syntax)) return 1;
   std::vector<logic::Formula> formulas;
-  const bool ok = ReadFormulas(o, s, formulas);
-  for (const logic::Formula& f : formulas) {
-    const logic::Formula g = simplify ? logic::Simplify(f) : f;
-    s.out << logic::ToString(g, syntax);
+  std::vector<std::string> texts, places;
+  bool ok = ReadFormulaInputs(o.formulas, o.files, s, formulas, &texts, &places);
+  if (formulas.empty() && ok && o.files.empty()) {
+    s.err << "rtlplan ltl: error: no formula given (pass one, or -F FILE)\n";
+    return 1;
+  }
+  for (std::size_t i = 0; i < formulas.size(); ++i) {
+    const logic::Formula& f = formulas[i];
+    // Simplifying is bounded in steps (--max-work); the text written out in bytes.
+    logic::Formula g = f;
+    std::string text;
+    try {
+      WorkBudget budget(o.max_work, "simplifying the formula", "--max-work");
+      BudgetScope scope(&budget);
+      if (simplify) g = logic::Simplify(f);
+      text = logic::ToString(g, syntax);
+    } catch (const std::length_error& e) {
+      s.err << places[i] << ": error: " << e.what() << "\n";
+      ok = false;
+      continue;
+    }
+    s.out << text;
     if (o.stats) {
       s.out << "\t# size " << f.tree_size();
       if (simplify) s.out << " -> " << g.tree_size();
@@ -136,6 +157,7 @@ void AddLtlCommand(CLI::App& app, Runner& runner) {
   AddFormulaInputs(simplify, *o);
   simplify->add_option("-s,--syntax", o->syntax, "output syntax: spot, spin or unicode");
   simplify->add_flag("--stats", o->stats, "append the size before and after");
+  AddMaxWork(simplify, o->max_work, "simplifying each formula");
   simplify->callback([o, &runner] { runner = [o](Streams& s) { return RunPrint(*o, s, true); }; });
 
   CLI::App* random = ltl->add_subcommand("random", "generate random formulas (like randltl)");

@@ -26,6 +26,7 @@ struct SpecCliOptions {
   std::string witness;
   bool json = false;
   bool verbose = false;
+  automata::TranslateOptions translate;  ///< --max-states, --max-work
 };
 
 // Loads and reports a spec; nullopt (diagnostics printed) on errors.
@@ -102,7 +103,7 @@ std::string WitnessTimeline(const spec::Spec& sp, const task::DeadlockReport& r,
 int RunCheck(const SpecCliOptions& o, Streams& s) {
   const std::optional<spec::Spec> sp = Load(o.spec, s);
   if (!sp) return 2;
-  Result<task::PlannerConfig> config = task::BuildPlannerConfig(*sp);
+  Result<task::PlannerConfig> config = task::BuildPlannerConfig(*sp, o.translate);
   s.err << RenderFromFiles(config.diagnostics());
   if (!config.ok()) return 2;
   task::Planner planner(std::move(config).value());
@@ -288,6 +289,12 @@ void AddSpecCommands(CLI::App& app, Runner& runner) {
   check->add_option("--witness", o->witness,
                     "write a deadlock witness here, as a timeline for rtlplan plan")
       ->check(OutputPath());
+  check
+      ->add_option("--max-states", o->translate.max_states,
+                   "refuse a formula whose construction needs more states than this")
+      ->capture_default_str()
+      ->check(WholeIn(1, 10000000));
+  AddMaxWork(check, o->translate.max_work, "the translation of the spec's formula");
   check->callback([o, &runner] { runner = [o](Streams& s) { return RunCheck(*o, s); }; });
 
   CLI::App* plan = app.add_subcommand("plan", "replay a timeline of observations with the planner");

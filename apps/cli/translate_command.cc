@@ -84,8 +84,8 @@ int RunTranslate(const TranslateCliOptions& o, Streams& s) {
 int RunHoa(const TranslateCliOptions& o, Streams& s) {
   std::string text;
   if (!ReadFileText(o.hoa_file, s, text)) return 1;
-  Result<automata::Automaton> r =
-      automata::ReadHoa(text, {.source_name = o.hoa_file, .state_based = !o.tgba});
+  Result<automata::Automaton> r = automata::ReadHoa(
+      text, {.source_name = o.hoa_file, .state_based = !o.tgba, .max_work = o.max_work});
   s.err << Render(r.diagnostics(), text);
   if (!r.ok()) return 1;
   const automata::Automaton& a = r.value();
@@ -127,6 +127,7 @@ void AddTranslateCommand(CLI::App& app, Runner& runner) {
   hoa->add_flag("--dot", o->dot, "print Graphviz DOT");
   hoa->add_flag("--hoa", o->hoa, "print it again as HOA (after degeneralization)");
   hoa->add_flag("--tgba", o->tgba, "keep generalized acceptance");
+  AddMaxWork(hoa, o->max_work, "reading the automaton");
   hoa->callback([o, &runner] { runner = [o](Streams& s) { return RunHoa(*o, s); }; });
 }
 

@@ -63,8 +63,13 @@ void SetError(const std::string& message, const Diagnostic* place,
       break;
     }
   }
+  // As many messages as the rendering shows (kMaxRendered), then how many more there were.
   std::vector<std::string> messages;
-  for (const Diagnostic& d : diagnostics) messages.push_back(d.message);
+  for (std::size_t i = 0; i < diagnostics.size() && i < kMaxRendered; ++i)
+    messages.push_back(diagnostics[i].message);
+  if (diagnostics.size() > kMaxRendered)
+    messages.push_back("(and " + std::to_string(diagnostics.size() - kMaxRendered) +
+                       " more diagnostics, not shown)");
   SetError(message, first, messages);
   throw py::error_already_set();
 }

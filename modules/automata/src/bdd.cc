@@ -179,6 +179,29 @@ Bdd BddManager::FromCubes(std::span<const Cube> cubes) {
   return Or(left, FromCubes(cubes.subspan(half)));
 }
 
+Bdd BddManager::FromValuations(std::span<const std::uint64_t> valuations, int n) {
+  // Splits by the lowest variable still free: its 0s and its 1s, each on the others.
+  struct Rec {
+    BddManager& m;
+    int n;
+    Bdd Run(std::vector<std::uint64_t> set, int v) {
+      if (set.empty()) return kBddFalse;
+      ChargeWork(m.step_cost_ * set.size());
+      if (v == n) return kBddTrue;
+      // Every valuation of the remaining n - v variables: true.
+      if (n - v < 64 && set.size() == (std::uint64_t{1} << (n - v))) return kBddTrue;
+      std::vector<std::uint64_t> zero, one;
+      for (const std::uint64_t x : set) ((x & 1) ? one : zero).push_back(x >> 1);
+      set.clear();
+      set.shrink_to_fit();
+      const Bdd lo = Run(std::move(zero), v + 1);
+      const Bdd hi = Run(std::move(one), v + 1);
+      return m.Make(static_cast<std::uint32_t>(v), lo, hi);
+    }
+  };
+  return Rec{*this, n}.Run(std::vector<std::uint64_t>(valuations.begin(), valuations.end()), 0);
+}
+
 bool BddManager::Evaluate(Bdd a, std::uint64_t assignment) const {
   while (a > 1) {
     const Node& n = nodes_[a];

@@ -5,6 +5,8 @@
 #include <optional>
 
 #include "bdd_automaton.h"
+#include "rtlplan/core/budget.h"
+#include "rtlplan/core/stack.h"
 #include "rtlplan/automata/io.h"
 
 namespace rtlplan::automata {
@@ -45,7 +47,15 @@ class HoaParser {
   Result<Automaton> Run() {
     Lex();
     if (!ParseHeader() || !ParseBody()) return Result<Automaton>::Failure(std::move(diags_));
-    return Build();
+    Result<Automaton> built = Build();
+    if (!built.ok() || !trailing_automaton_) return built;
+    Diagnostic d;
+    d.source = o_.source_name;
+    d.location = LocationOf(text_, *trailing_automaton_);
+    d.length = 4;
+    d.severity = Severity::kWarning;
+    d.message = "another automaton follows '--END--': only the first is read";
+    return Result<Automaton>(std::move(built).value(), {d});
   }
 
  private:
@@ -130,6 +140,18 @@ class HoaParser {
     tokens_.push_back({T::kEnd, "", n});
   }
 
+  // The place for "expected X": the next token, or just after the previous one when the
+  // next is on a later line (the mistake is the end of that line); and what was found.
+  std::pair<std::size_t, std::string> Found() const {
+    if (pos_ == 0) return {Peek().offset, Describe(Peek())};
+    const std::size_t after = tokens_[pos_ - 1].offset + std::max<std::size_t>(
+                                                            1, tokens_[pos_ - 1].text.size());
+    const std::size_t next = std::max(after, Peek().offset);
+    if (text_.substr(after, next - after).find('\n') == std::string_view::npos)
+      return {Peek().offset, Describe(Peek())};
+    return {after, "the end of the line"};
+  }
+
   const Token& Peek() const { return tokens_[pos_]; }
   const Token& Next() {
     const Token& t = tokens_[pos_];
@@ -191,7 +213,21 @@ class HoaParser {
           return false;
         }
         const Token count = Next();
-        while (Peek().kind == T::kString) aps_.push_back(Next().text);
+        while (Peek().kind == T::kString) {
+          const Token ap = Next();
+          if (std::any_of(ap.text.begin(), ap.text.end(),
+                          [](char ch) { return static_cast<unsigned char>(ch) < 0x20; })) {
+            Error(ap.offset, "a proposition's name has a control character (a NUL, a newline)",
+                  ap.text.size() + 2);
+            return false;
+          }
+          if (std::find(aps_.begin(), aps_.end(), ap.text) != aps_.end()) {
+            Error(ap.offset, "proposition \"" + ap.text + "\" is listed twice in 'AP:'",
+                  ap.text.size() + 2);
+            return false;
+          }
+          aps_.push_back(ap.text);
+        }
         if (static_cast<long long>(aps_.size()) != count.value) {
           Error(count.offset, "'AP:' announces " + count.text + " propositions but lists " +
                                   std::to_string(aps_.size()));
@@ -206,7 +242,16 @@ class HoaParser {
           Error(Peek().offset, "expected an @alias name after 'Alias:'");
           return false;
         }
-        const std::string name = Next().text;
+        const Token alias = Next();
+        const std::string name = alias.text;
+        if (const auto it = alias_places_.find(name); it != alias_places_.end()) {
+          Error(alias.offset,
+                "alias " + name + " is defined twice (first on line " +
+                    std::to_string(LocationOf(text_, it->second).line) + ")",
+                name.size());
+          return false;
+        }
+        alias_places_[name] = alias.offset;
         std::optional<Bdd> b = ParseLabelExpr();
         if (!b) return false;
         aliases_[name] = *b;
@@ -255,23 +300,49 @@ class HoaParser {
       required_ = 0;
       return true;
     }
+    if (!ParseAccConjunction(start, count.text, 0)) return false;
+    if (IsPunct(")")) {
+      Error(Peek().offset, "unmatched ')' in the acceptance condition");
+      return false;
+    }
+    return true;
+  }
+
+  // acc ::= atom ('&' atom)*;  atom ::= 'Inf' '(' set ')' | '(' acc ')'. Parentheses are
+  // matched: `(Inf(0)` and `Inf(0))` are mistakes.
+  bool ParseAccConjunction(std::size_t start, const std::string& count, int depth) {
     while (true) {
-      while (IsPunct("(")) Next();
-      if (Peek().kind != T::kIdent || Peek().text != "Inf") {
+      if (IsPunct("(")) {
+        const Token open = Next();
+        if (depth >= kMaxAccDepth) {
+          Error(open.offset, "acceptance condition nested too deeply");
+          return false;
+        }
+        if (!ParseAccConjunction(start, count, depth + 1)) return false;
+        if (!IsPunct(")")) {
+          const auto [at, found] = Found();
+          Error(at, "expected ')' to close the '(' at column " +
+                        std::to_string(LocationOf(text_, open.offset).column) +
+                        " of the acceptance condition, found " + found);
+          return false;
+        }
+        Next();
+      } else if (Peek().kind == T::kIdent && Peek().text == "Inf") {
+        Next();
+        if (!Expect("(")) return false;
+        if (IsPunct("!") || Peek().kind != T::kInt || Peek().value < 0 ||
+            Peek().value >= num_sets_) {
+          Error(Peek().offset, "expected an acceptance set number below " + count);
+          return false;
+        }
+        required_ |= AccMarks{1} << Next().value;
+        if (!Expect(")")) return false;
+      } else {
         Error(start,
               "unsupported acceptance condition: only Büchi and generalized Büchi "
               "(Inf(0)&Inf(1)&...) are read");
         return false;
       }
-      Next();
-      if (!Expect("(")) return false;
-      if (IsPunct("!") || Peek().kind != T::kInt || Peek().value < 0 || Peek().value >= num_sets_) {
-        Error(Peek().offset, "expected an acceptance set number below " + count.text);
-        return false;
-      }
-      required_ |= AccMarks{1} << Next().value;
-      if (!Expect(")")) return false;
-      while (IsPunct(")")) Next();
       if (IsPunct("&")) {
         Next();
         continue;
@@ -308,8 +379,10 @@ class HoaParser {
     return l;
   }
   std::optional<Bdd> ParseLabelAtom() {
-    if (++depth_ > 500) {
-      Error(Peek().offset, "label nested too deeply");
+    if (++depth_ > max_label_depth_) {
+      Error(Peek().offset, "label nested too deeply (more than " +
+                               std::to_string(max_label_depth_) + " levels)");
+      --depth_;
       return std::nullopt;
     }
     std::optional<Bdd> r;
@@ -431,7 +504,8 @@ class HoaParser {
           if (!e.label || !Expect("]")) return false;
         }
         if (Peek().kind != T::kInt) {
-          Error(Peek().offset, "expected a destination state, found " + Describe(Peek()));
+          const auto [at, found] = Found();
+          Error(at, "expected a destination state, found " + found);
           return false;
         }
         e.dst = Next().value;
@@ -456,6 +530,12 @@ class HoaParser {
       return false;
     }
     Next();
+    // After --END--: another automaton (read alone, with a warning), or a mistake.
+    if (Peek().kind == T::kHeader && Peek().text == "HOA:") {
+      trailing_automaton_ = Peek().offset;
+    } else if (Peek().kind != T::kEnd) {
+      Error(Peek().offset, "unexpected " + Describe(Peek()) + " after '--END--'");
+    }
     return diags_.empty();
   }
 
@@ -484,22 +564,46 @@ class HoaParser {
     bool state_acc_only = true;
     for (std::size_t q = 0; q < states_.size(); ++q) {
       const RawState& s = states_[q];
-      std::uint64_t k = 0;
       // Implicit labels (the k-th edge takes the k-th valuation): a state without a label
       // whose edges have none, with 2^|AP| of them. The 'implicit-labels' property is only
       // a hint (the format's own examples omit it); when it is given, the count must match.
       const bool unlabelled =
           !s.label && !s.edges.empty() &&
           std::none_of(s.edges.begin(), s.edges.end(), [](const RawEdge& e) { return e.label; });
+      // (2^|AP| edges: more than any file holds from 40 propositions on.)
       const bool valuation_count =
-          aps_.size() < 20 && s.edges.size() == (std::size_t{1} << aps_.size());
-      if (implicit_labels_ && unlabelled && aps_.size() < 20 && !valuation_count) {
+          aps_.size() < 40 && s.edges.size() == (std::size_t{1} << aps_.size());
+      if (implicit_labels_ && unlabelled && !valuation_count) {
         Error(s.edges[0].offset, "with implicit labels a state has 2^" +
                                      std::to_string(aps_.size()) + " edges, this one has " +
                                      std::to_string(s.edges.size()));
         continue;
       }
       const bool implicit = unlabelled && (implicit_labels_ || valuation_count);
+      if (implicit) {
+        // The k-th edge takes the k-th valuation, proposition 0 the lowest bit: the edges to
+        // one state (with the same marks) are one edge, labelled by their set of valuations.
+        std::vector<std::pair<std::pair<long long, AccMarks>, std::vector<std::uint64_t>>> groups;
+        std::map<std::pair<long long, AccMarks>, std::size_t> group_of;
+        for (std::size_t k = 0; k < s.edges.size(); ++k) {
+          const RawEdge& e = s.edges[k];
+          if (e.dst < 0 || static_cast<std::size_t>(e.dst) >= states_.size() ||
+              (num_states_ >= 0 && e.dst >= num_states_)) {
+            Error(e.offset, "destination state " + StateNumber(e.dst) + " is out of range");
+            continue;
+          }
+          const auto key = std::make_pair(e.dst, e.acc | s.acc);
+          auto [it, fresh] = group_of.emplace(key, groups.size());
+          if (fresh) groups.push_back({key, {}});
+          groups[it->second].second.push_back(k);
+          if (e.acc != 0) state_acc_only = false;
+        }
+        for (const auto& [key, valuations] : groups) {
+          const Bdd label = m_.FromValuations(valuations, static_cast<int>(aps_.size()));
+          b.out[q].push_back({static_cast<std::uint32_t>(key.first), label, key.second});
+        }
+        continue;
+      }
       for (const RawEdge& e : s.edges) {
         if (e.dst < 0 || static_cast<std::size_t>(e.dst) >= states_.size() ||
             (num_states_ >= 0 && e.dst >= num_states_)) {
@@ -511,9 +615,6 @@ class HoaParser {
           label = *e.label;
         } else if (s.label) {
           label = *s.label;
-        } else if (implicit) {
-          // The k-th edge takes the k-th valuation, proposition 0 the lowest bit.
-          label = m_.FromCube(Cube{aps_.size() >= 64 ? ~0ULL : ((1ULL << aps_.size()) - 1), k});
         } else {
           Error(e.offset,
                 "edge without a label: label every edge of this state, or list one "
@@ -523,7 +624,6 @@ class HoaParser {
         }
         if (e.acc != 0) state_acc_only = false;
         b.out[q].push_back({static_cast<std::uint32_t>(e.dst), label, e.acc | s.acc});
-        ++k;
       }
     }
     if (!diags_.empty()) return Result<Automaton>::Failure(std::move(diags_));
@@ -599,12 +699,17 @@ class HoaParser {
   std::vector<Token> tokens_;
   std::size_t pos_ = 0;
   int depth_ = 0;
+  // At most 500 levels, fewer on a small stack (three frames a level).
+  const int max_label_depth_ = NestingLimitForStack(500);
   std::vector<Diagnostic> diags_;
   BddManager m_;
   long long num_states_ = -1;
   std::vector<std::pair<long long, std::size_t>> starts_;
   std::vector<std::string> aps_;
   std::map<std::string, Bdd> aliases_;
+  std::map<std::string, std::size_t> alias_places_;  // where each alias is defined
+  std::optional<std::size_t> trailing_automaton_;     // a second automaton's offset
+  static constexpr int kMaxAccDepth = 64;
   int num_sets_ = 0;
   AccMarks required_ = 0;
   bool have_acceptance_ = false, reject_all_ = false, implicit_labels_ = false;
@@ -614,6 +719,8 @@ class HoaParser {
 }  // namespace
 
 Result<Automaton> ReadHoa(std::string_view text, const HoaReadOptions& options) {
+  WorkBudget budget(options.max_work, "reading the automaton", "--max-work");
+  BudgetScope scope(&budget);
   try {
     return HoaParser(text, options).Run();
   } catch (const std::exception& e) {  // a label too complex for the BDD budget, or memory

@@ -58,6 +58,30 @@ SourceLocation LocationOf(std::string_view text, std::size_t offset) noexcept {
   return loc;
 }
 
+LineIndex::LineIndex(std::string_view text) : text_(text) {
+  starts_.push_back(0);
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\n') starts_.push_back(i + 1);
+  }
+}
+
+SourceLocation LineIndex::At(std::size_t offset) const noexcept {
+  offset = std::min(offset, text_.size());
+  const auto it = std::upper_bound(starts_.begin(), starts_.end(), offset);
+  const std::size_t line = static_cast<std::size_t>(it - starts_.begin());  // >= 1
+  return {static_cast<int>(line), static_cast<int>(offset - starts_[line - 1]) + 1};
+}
+
+namespace {
+
+// Moves `i` back to the start of the UTF-8 character it falls in.
+std::size_t CharStart(std::string_view s, std::size_t i) {
+  while (i > 0 && i < s.size() && (static_cast<unsigned char>(s[i]) & 0xC0) == 0x80) --i;
+  return i;
+}
+
+}  // namespace
+
 std::string Render(const Diagnostic& d, std::string_view text) {
   std::string out = d.source.empty() ? std::string("<input>") : d.source;
   if (d.location.line > 0) {
@@ -71,22 +95,44 @@ std::string Render(const Diagnostic& d, std::string_view text) {
   out += '\n';
 
   // The source line, with tabs kept so that the caret line lines up.
-  const std::string_view line = SourceLine(text, d.location.line);
+  const std::string_view whole = SourceLine(text, d.location.line);
   if (d.location.line < 1 || d.location.column < 1) return out;
-  if (line.empty() && text.empty()) return out;
+  if (whole.empty() && text.empty()) return out;
+  // A long line: the part around the caret (a 300 KB line repeated per diagnostic would
+  // bury the messages), cut at character boundaries.
+  std::string_view line = whole;
+  std::size_t shift = 0;  // columns the shown text starts after, less the "..." shown
+  std::string head, tail;
+  std::size_t caret = static_cast<std::size_t>(d.location.column) - 1;
+  if (whole.size() > kMaxShownLine) {
+    const std::size_t keep = kMaxShownLine - 40;
+    std::size_t begin = caret > keep / 2 ? caret - keep / 2 : 0;
+    begin = CharStart(whole, std::min(begin, whole.size()));
+    std::size_t end = CharStart(whole, std::min(whole.size(), begin + keep));
+    if (end < begin + keep && end < whole.size()) end = std::min(whole.size(), begin + keep);
+    line = whole.substr(begin, end - begin);
+    if (begin > 0) head = "...";
+    if (end < whole.size()) tail = "...";
+    shift = begin;
+  }
   out += "  ";
+  out += head;
   out += line;
+  out += tail;
   out += '\n';
-  const std::size_t width = std::max<std::size_t>(line.size() + 1, d.location.column);
+  if (caret < shift) caret = shift;
+  caret = caret - shift + head.size();
+  const std::size_t width =
+      std::max<std::size_t>(head.size() + line.size() + tail.size() + 1, caret + 1);
   std::string marks(width, ' ');
   for (std::size_t i = 0; i < line.size(); ++i) {
-    if (line[i] == '\t') marks[i] = '\t';
+    if (line[i] == '\t') marks[head.size() + i] = '\t';
   }
-  if (d.related.line == d.location.line && d.related.column >= 1 &&
-      static_cast<std::size_t>(d.related.column) <= width) {
-    marks[d.related.column - 1] = '~';
+  if (d.related.line == d.location.line && d.related.column >= 1) {
+    const std::size_t r = static_cast<std::size_t>(d.related.column) - 1;
+    if (r >= shift && r - shift + head.size() < width) marks[r - shift + head.size()] = '~';
   }
-  const std::size_t first = d.location.column - 1;
+  const std::size_t first = caret;
   const std::size_t length = std::max(1, d.length);
   for (std::size_t i = first; i < first + length && i < width; ++i) {
     marks[i] = i == first ? '^' : '~';

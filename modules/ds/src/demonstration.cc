@@ -73,6 +73,25 @@ bool ParseNumber(std::string_view s, double& v) {
   return ec == std::errc() && end == s.data() + s.size() && std::isfinite(v);
 }
 
+// Why `q` is not a unit quaternion (within kQuaternionNormTolerance), or "".
+std::string QuaternionProblem(const Eigen::Vector4d& q) {
+  if (!(q.norm() > 1e-6)) return "the quaternion is zero";
+  if (std::abs(q.norm() - 1.0) > kQuaternionNormTolerance)
+    return "the quaternion's norm is " + Number(q.norm()) + ", not 1 (a unit quaternion w, x, y, z)";
+  return "";
+}
+
+// The 1-based column where field `index` (0-based, comma-separated) of a line starts.
+int FieldColumn(std::string_view line, int index) {
+  std::size_t at = 0;
+  for (int k = 0; k < index; ++k) {
+    const std::size_t comma = line.find(',', at);
+    if (comma == std::string_view::npos) return 1;
+    at = comma + 1;
+  }
+  return static_cast<int>(at) + 1;
+}
+
 // Keeps quaternion signs continuous: each sample in the hemisphere of the previous.
 void AlignHemispheres(std::vector<Eigen::Vector4d>& q) {
   for (std::size_t i = 1; i < q.size(); ++i) {
@@ -123,6 +142,14 @@ Demos LoadAuthorsNpy(const std::string& path, const DemoOptions& options) {
                 "expected poses of shape (D, 1, N, 7), got " + poses.ShapeString());
   const auto d_count = poses.shape[0] * poses.shape[1];
   const auto n = poses.shape[2], width = poses.shape[3];
+  if (width != 3 && width != 7)
+    return fail("record 0 at byte 0",
+                "poses are 3 wide (positions) or 7 (positions and w-first quaternions), got " +
+                    poses.ShapeString());
+  if (static_cast<std::size_t>(d_count) > kMaxDemos)
+    return fail("record 0 at byte 0", "holds " + std::to_string(d_count) +
+                                          " demonstrations; learning takes at most " +
+                                          std::to_string(kMaxDemos));
   // Durations: 1/T in record 3 of the standard file (this one, or the companion).
   std::vector<NpyArray> companion_store;
   const std::vector<NpyArray>* standard = &arrays;
@@ -140,7 +167,7 @@ Demos LoadAuthorsNpy(const std::string& path, const DemoOptions& options) {
     companion_store = std::move(c).value();
     standard = &companion_store;
   }
-  if (standard->size() < 4)
+  if (standard->size() != 5)
     return Demos::Failure({Error(standard_name, 0, 0,
                                  "expected 5 records (poses, velocities, times, 1/T, box), found " +
                                      std::to_string(standard->size()))});
@@ -155,6 +182,16 @@ Demos LoadAuthorsNpy(const std::string& path, const DemoOptions& options) {
     if (arrays.size() < 5 || arrays[4].shape != std::vector<std::int64_t>{3, 2})
       return fail("record 4", "expected the (3, 2) min-max box of the normalised positions");
     box = &arrays[4];
+    for (int a = 0; a < 3; ++a) {
+      const double lo = box->data[static_cast<std::size_t>(2 * a)],
+                   hi = box->data[static_cast<std::size_t>(2 * a + 1)];
+      if (!std::isfinite(lo) || !std::isfinite(hi) || !(lo <= hi) ||
+          std::abs(lo) > kMaxCoordinate || std::abs(hi) > kMaxCoordinate)
+        return fail("record 4 at byte " + std::to_string(box->offset),
+                    std::string("the box's ") + "xyz"[a] + " range is [" + Number(lo) + ", " +
+                        Number(hi) + "]: a minimum at most its maximum, within ±" +
+                        Number(kMaxCoordinate) + " m");
+    }
   }
   std::vector<Demonstration> demos;
   for (std::int64_t d = 0; d < d_count; ++d) {
@@ -182,12 +219,19 @@ Demos LoadAuthorsNpy(const std::string& path, const DemoOptions& options) {
           p[a] = lo + p[a] * (hi - lo);
         }
       }
+      const std::size_t byte = poses.data_offset +
+                               static_cast<std::size_t>((d * n + i) * width) * (poses.float64 ? 8 : 4);
+      if (!(p.cwiseAbs().maxCoeff() <= kMaxCoordinate))
+        return fail("record 0 at byte " + std::to_string(byte),
+                    "demo " + std::to_string(d) + " sample " + std::to_string(i) +
+                        ": the position is more than " + Number(kMaxCoordinate) +
+                        " m from the robot (are the demos in metres?)");
       demo.position.push_back(p);
       if (width >= 7) {
         const Eigen::Vector4d q(row[3], row[4], row[5], row[6]);
-        if (!(q.norm() > 1e-6))
-          return fail("record 0 at byte 0", "demo " + std::to_string(d) + " sample " +
-                                                std::to_string(i) + ": the quaternion is zero");
+        if (const std::string wrong = QuaternionProblem(q); !wrong.empty())
+          return fail("record 0 at byte " + std::to_string(byte),
+                      "demo " + std::to_string(d) + " sample " + std::to_string(i) + ": " + wrong);
         demo.orientation.push_back(q.normalized());
       }
     }
@@ -343,12 +387,24 @@ Result<std::vector<Demonstration>> ParseCsvDemonstration(std::string_view text,
                 "time must increase: " + Number(values[0]) + " after " + Number(times.back())));
       continue;
     }
+    // Metres near the robot, unit quaternions: anything else is a mistake in the file.
+    bool out_of_range = false;
+    for (int k = 1; k <= 3; ++k) {
+      if (std::abs(values[k]) > kMaxCoordinate) {
+        errors.push_back(Error(source, line.number, FieldColumn(line.text, column_of[k]),
+                               std::string("'") + names[k] + "' = " + Number(values[k]) +
+                                   " m is out of range (at most " + Number(kMaxCoordinate) +
+                                   " m from the robot: are the demos in metres?)"));
+        out_of_range = true;
+      }
+    }
+    if (out_of_range) continue;
     times.push_back(values[0]);
     demo.position.emplace_back(values[1], values[2], values[3]);
     if (quat_columns == 4) {
       Eigen::Vector4d q(values[4], values[5], values[6], values[7]);
-      if (!(q.norm() > 1e-6)) {
-        errors.push_back(Error(source, line.number, 1, "the quaternion is zero"));
+      if (const std::string wrong = QuaternionProblem(q); !wrong.empty()) {
+        errors.push_back(Error(source, line.number, FieldColumn(line.text, column_of[4]), wrong));
         continue;
       }
       demo.orientation.push_back(q.normalized());
@@ -422,6 +478,14 @@ Result<std::vector<Demonstration>> ParseDrawing(std::string_view text, std::stri
     const std::string_view t = Trim(line.text);
     if (t.empty() || t[0] == '#') continue;
     if (t == "New trajectory") {
+      if (strokes.size() == kMaxDemos) {
+        errors.push_back(Error(source, line.number, 1,
+                               "more than " + std::to_string(kMaxDemos) +
+                                   " trajectories in one file (learning takes at most " +
+                                   std::to_string(kMaxDemos) + " demonstrations)",
+                               static_cast<int>(t.size())));
+        break;
+      }
       strokes.emplace_back();
       stroke_line = line.number;
       continue;
@@ -443,6 +507,13 @@ Result<std::vector<Demonstration>> ParseDrawing(std::string_view text, std::stri
     if (strokes.empty()) {
       strokes.emplace_back();  // points before any header: one implicit demo
       stroke_line = line.number;
+    }
+    if (!(std::abs(u) <= 1e6 && std::abs(v) <= 1e6)) {
+      errors.push_back(Error(source, line.number, column,
+                             "a drawing's point is in pixels, at most 1000000 from the origin, "
+                             "got '" + std::string(t) + "'",
+                             static_cast<int>(t.size())));
+      continue;
     }
     strokes.back().emplace_back(u, v);
   }

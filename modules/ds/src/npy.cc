@@ -25,51 +25,134 @@ Diagnostic Error(std::string_view source, std::string message) {
   return d;
 }
 
-// A tiny tokenizer for the header dict: finds the value text of a key.
-bool FindValue(std::string_view header, std::string_view key, std::string_view& value) {
-  for (const char quote : {'\'', '"'}) {
-    const std::string quoted = std::string(1, quote) + std::string(key) + quote;
-    const std::size_t at = header.find(quoted);
-    if (at == std::string_view::npos) continue;
-    std::size_t colon = header.find(':', at + quoted.size());
-    if (colon == std::string_view::npos) return false;
-    value = header.substr(colon + 1);
-    std::size_t start = value.find_first_not_of(" \t");
-    if (start == std::string_view::npos) return false;
-    value = value.substr(start);
+// The header dict, read as NumPy writes it and nothing else: `{'descr': '<f8',
+// 'fortran_order': False, 'shape': (2, 3), }`, each of the three keys once and no other
+// (NumPy would take the last of two `descr`s), padded with spaces and ended by '\n'.
+struct Header {
+  std::string descr;
+  bool fortran = false;
+  std::vector<std::int64_t> shape;
+};
+
+class HeaderReader {
+ public:
+  explicit HeaderReader(std::string_view text) : t_(text) {}
+
+  // An empty string, or what is wrong and `offset` (in the header) where.
+  std::string Read(Header& h, std::size_t& offset) {
+    if (t_.empty() || t_.back() != '\n') {
+      offset = t_.size();
+      return "the header dict does not end with a newline";
+    }
+    Blank();
+    if (!Eat('{')) return Bad("expected the header dict's '{'", offset);
+    bool seen[3] = {false, false, false};
+    while (true) {
+      Blank();
+      if (Eat('}')) break;
+      const std::size_t key_at = i_;
+      std::string key;
+      if (!String(key)) return Bad("expected a quoted key in the header dict", offset);
+      const int k = key == "descr" ? 0 : key == "fortran_order" ? 1 : key == "shape" ? 2 : -1;
+      if (k < 0) {
+        i_ = key_at;
+        return Bad("unexpected key '" + key + "' in the header dict (NumPy writes descr, "
+                   "fortran_order and shape)", offset);
+      }
+      if (seen[k]) {
+        i_ = key_at;
+        return Bad("the header gives '" + key + "' twice", offset);
+      }
+      seen[k] = true;
+      Blank();
+      if (!Eat(':')) return Bad("expected ':' after '" + key + "'", offset);
+      Blank();
+      if (k == 0 && !String(h.descr)) return Bad("'descr' must be a quoted type", offset);
+      if (k == 1) {
+        if (t_.substr(i_, 4) == "True") {
+          h.fortran = true;
+          i_ += 4;
+        } else if (t_.substr(i_, 5) == "False") {
+          h.fortran = false;
+          i_ += 5;
+        } else {
+          return Bad("'fortran_order' must be True or False", offset);
+        }
+      }
+      if (k == 2 && !Shape(h.shape)) return Bad("'shape' must be a tuple of sizes", offset);
+      Blank();
+      if (Eat(',')) continue;
+      Blank();
+      if (Eat('}')) break;
+      return Bad("expected ',' or '}' in the header dict", offset);
+    }
+    for (int k = 0; k < 3; ++k) {
+      if (!seen[k]) {
+        offset = i_;
+        return std::string("the header has no '") +
+               (k == 0 ? "descr" : k == 1 ? "fortran_order" : "shape") + "'";
+      }
+    }
+    // Then only the padding: spaces, and the final newline.
+    while (i_ + 1 < t_.size() && t_[i_] == ' ') ++i_;
+    if (i_ + 1 != t_.size()) return Bad("unexpected text after the header dict", offset);
+    return "";
+  }
+
+ private:
+  std::string Bad(std::string message, std::size_t& offset) const {
+    offset = i_;
+    return message;
+  }
+  void Blank() {
+    while (i_ < t_.size() && (t_[i_] == ' ' || t_[i_] == '\t')) ++i_;
+  }
+  bool Eat(char c) {
+    if (i_ >= t_.size() || t_[i_] != c) return false;
+    ++i_;
     return true;
   }
-  return false;
-}
-
-// Parses "(2, 1, 200, 7)", "(200,)", "()" into dimensions.
-bool ParseShape(std::string_view text, std::vector<std::int64_t>& shape) {
-  if (text.empty() || text[0] != '(') return false;
-  const std::size_t close = text.find(')');
-  if (close == std::string_view::npos) return false;
-  std::string_view inner = text.substr(1, close - 1);
-  shape.clear();
-  std::size_t i = 0;
-  while (i < inner.size()) {
-    while (i < inner.size() && (inner[i] == ' ' || inner[i] == ',')) ++i;
-    if (i >= inner.size()) break;
-    std::int64_t v = 0;
-    std::size_t digits = 0;
-    while (i < inner.size() && inner[i] >= '0' && inner[i] <= '9') {
-      v = v * 10 + (inner[i] - '0');
-      if (v > kMaxDimension) return false;
-      ++i;
-      ++digits;
-    }
-    if (i < inner.size() && inner[i] == 'L') ++i;  // Python 2 longs
-    if (digits == 0) return false;
-    shape.push_back(v);
-    if (shape.size() > static_cast<std::size_t>(kMaxRank)) return false;
-    while (i < inner.size() && inner[i] == ' ') ++i;
-    if (i < inner.size() && inner[i] != ',') return false;
+  bool String(std::string& out) {
+    if (i_ >= t_.size() || (t_[i_] != '\'' && t_[i_] != '"')) return false;
+    const char quote = t_[i_];
+    const std::size_t end = t_.find(quote, i_ + 1);
+    if (end == std::string_view::npos) return false;
+    out = std::string(t_.substr(i_ + 1, end - i_ - 1));
+    i_ = end + 1;
+    return true;
   }
-  return true;
-}
+  // "(2, 1, 200, 7)", "(200,)", "()"; Python 2's `L` after a size.
+  bool Shape(std::vector<std::int64_t>& shape) {
+    if (!Eat('(')) return false;
+    shape.clear();
+    while (true) {
+      Blank();
+      if (Eat(')')) return true;
+      std::int64_t v = 0;
+      std::size_t digits = 0;
+      while (i_ < t_.size() && t_[i_] >= '0' && t_[i_] <= '9') {
+        v = v * 10 + (t_[i_] - '0');
+        if (v > kMaxDimension) return false;
+        ++i_;
+        ++digits;
+      }
+      if (digits == 0) return false;
+      Eat('L');
+      shape.push_back(v);
+      if (shape.size() > static_cast<std::size_t>(kMaxRank)) return false;
+      Blank();
+      if (Eat(')')) return true;
+      if (!Eat(',')) return false;
+      if (shape.size() == 1) {  // "(200,)"
+        Blank();
+        if (Eat(')')) return true;
+      }
+    }
+  }
+
+  std::string_view t_;
+  std::size_t i_ = 0;
+};
 
 }  // namespace
 
@@ -120,20 +203,22 @@ Result<std::vector<NpyArray>> ParseNpyStream(std::string_view bytes, std::string
     const std::string_view header = bytes.substr(pos + prefix, header_len);
     NpyArray a;
     a.offset = pos;
-    std::string_view descr, fortran, shape_text;
-    if (!FindValue(header, "descr", descr)) return fail("header has no 'descr'");
-    if (descr.starts_with("'<f4'") || descr.starts_with("\"<f4\"")) {
+    Header parsed;
+    std::size_t at = 0;
+    if (const std::string wrong = HeaderReader(header).Read(parsed, at); !wrong.empty()) {
+      return Result<std::vector<NpyArray>>::Failure(
+          {Error(source, "record " + std::to_string(record) + " at byte " +
+                             std::to_string(pos + prefix + at) + ": " + wrong)});
+    }
+    if (parsed.descr == "<f4") {
       a.float64 = false;
-    } else if (descr.starts_with("'<f8'") || descr.starts_with("\"<f8\"")) {
+    } else if (parsed.descr == "<f8") {
       a.float64 = true;
     } else {
-      return fail("unsupported element type " + std::string(descr.substr(0, descr.find(','))) +
-                  " (expected '<f4' or '<f8')");
+      return fail("unsupported element type '" + parsed.descr + "' (expected '<f4' or '<f8')");
     }
-    if (FindValue(header, "fortran_order", fortran) && fortran.starts_with("True"))
-      return fail("Fortran-order arrays are not supported");
-    if (!FindValue(header, "shape", shape_text) || !ParseShape(shape_text, a.shape))
-      return fail("header has no readable 'shape'");
+    if (parsed.fortran) return fail("Fortran-order arrays are not supported");
+    a.shape = parsed.shape;
     // The element count, multiplied without overflow and checked against the bytes
     // that follow before anything is allocated.
     const std::size_t item = a.float64 ? 8 : 4;
@@ -152,6 +237,7 @@ Result<std::vector<NpyArray>> ParseNpyStream(std::string_view bytes, std::string
                   std::to_string(left) + " left");
     }
     const std::size_t nbytes = n * item;
+    a.data_offset = data_at;
     a.data.resize(static_cast<std::size_t>(n));
     for (std::size_t i = 0; i < a.data.size(); ++i) {
       if (a.float64) {

@@ -4,6 +4,7 @@
 #include "rtlplan/logic/parser.h"
 
 #include <cctype>
+#include <stdexcept>
 
 namespace rtlplan::logic {
 namespace {
@@ -97,8 +98,18 @@ void PrintOperand(const Formula& f, int min_level, const Spelling& s, bool unico
   }
 }
 
+// Text past kMaxPrintedBytes: refused (see printer.h).
+void CheckLength(const std::string& out) {
+  if (out.size() > kMaxPrintedBytes) {
+    throw std::length_error("the formula written out is longer than " +
+                            std::to_string(kMaxPrintedBytes >> 20) +
+                            " MiB (its equal subformulas are shared in memory, repeated in text)");
+  }
+}
+
 void PrintInfix(const Formula& f, const Spelling& s, bool unicode, std::string& out) {
   StackGuard("printing a formula");
+  CheckLength(out);
   switch (f.op()) {
     case Op::kTrue:
       out += s.t;
@@ -151,6 +162,7 @@ void PrintInfix(const Formula& f, const Spelling& s, bool unicode, std::string& 
 // spin: every binary operator parenthesised; W, M and xor expanded.
 void PrintSpin(const Formula& f, std::string& out) {
   StackGuard("printing a formula");
+  CheckLength(out);
   auto bin = [&](const Formula& a, const char* op, const Formula& b) {
     out += '(';
     PrintSpin(a, out);

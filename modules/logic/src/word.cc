@@ -152,10 +152,11 @@ Result<LassoWord> ParseWord(std::string_view text, std::vector<std::string> know
   w.aps = std::move(known_aps);
   const std::size_t known = w.aps.size();
   std::vector<Diagnostic> diags;
+  const LineIndex lines(text);  // (a diagnostic per letter of a long word: no rescans)
   auto error = [&](std::size_t offset, std::size_t length, std::string message) {
     Diagnostic d;
     d.source = std::string(source_name);
-    d.location = LocationOf(text, offset);
+    d.location = lines.At(offset);
     d.length = static_cast<int>(std::max<std::size_t>(1, length));
     d.message = std::move(message);
     diags.push_back(std::move(d));

@@ -61,6 +61,10 @@ class BddManager {
   /// The BDD of a sum of cubes, joined pairwise (a balanced tree of Or: far fewer steps
   /// than adding them one by one to a growing sum).
   Bdd FromCubes(std::span<const Cube> cubes);
+  /// The BDD of a set of valuations of variables 0..n-1 (bit v of a valuation is variable
+  /// v), given sorted and without repeats: built top-down, one node per node of the result
+  /// (no intermediate sums), in O(|valuations| · n).
+  Bdd FromValuations(std::span<const std::uint64_t> valuations, int n);
 
   /// An irredundant sum of products of `a` (Minato–Morreale), over variables < 64.
   std::vector<Cube> Isop(Bdd a);

@@ -11,10 +11,17 @@
 /// several start states are joined by a fresh initial state. Generalized or
 /// transition-based acceptance is degeneralized on load when
 /// `HoaReadOptions::state_based` asks for the planner's form. Every problem is a
-/// Diagnostic with line and column; the reader never throws on bad text.
+/// Diagnostic with line and column; the reader never throws on bad text. What the format
+/// forbids is refused, not guessed at: acceptance parentheses that do not match, an alias
+/// or a proposition given twice, a name with a control character, implicit labels with
+/// another count of edges than 2^|AP|, text after `--END--` (a second automaton is a
+/// warning: only the first is read). Its work is bounded in steps (core/budget.h:
+/// `max_work`, the BDD operations of the labels and the degeneralization) and its label
+/// nesting by the stack left to the thread (core/stack.h).
 ///
 /// Allocates: yes.  Throws: only std::bad_alloc.
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -33,6 +40,9 @@ std::string ToHoa(const Automaton& a, const HoaWriteOptions& options = {});
 struct HoaReadOptions {
   std::string source_name = "<hoa>";  ///< used in diagnostics
   bool state_based = true;            ///< degeneralize to state-based Büchi on load
+  /// Steps of work reading may take (`rtlplan hoa --max-work`): a 4 MB file of 2^20
+  /// implicitly labelled edges takes about 10^7.
+  std::uint64_t max_work = 50'000'000;
 };
 
 /// Reads one HOA v1 automaton.

@@ -47,8 +47,12 @@ bool HasErrors(const std::vector<Diagnostic>& diagnostics) noexcept;
 std::string_view SeverityName(Severity severity) noexcept;
 
 /// Renders one diagnostic as "source:line:col: severity: message", followed,
-/// when `text` holds the source, by the offending line and a caret line.
+/// when `text` holds the source, by the offending line and a caret line. A line longer
+/// than kMaxShownLine bytes is shown as the part around the caret, "..." either side.
 std::string Render(const Diagnostic& diagnostic, std::string_view text);
+
+/// The longest source line Render shows whole.
+inline constexpr std::size_t kMaxShownLine = 160;
 
 /// Rendering a list shows at most this many diagnostics, then how many more there were
 /// (a file with thousands of mistakes gets a readable answer, in linear time).
@@ -65,7 +69,20 @@ std::string RenderFromFiles(const std::vector<Diagnostic>& diagnostics);
 /// Returns the 1-based line `line` of `text` without its newline ("" if absent).
 std::string_view SourceLine(std::string_view text, int line) noexcept;
 
-/// Converts a byte offset in `text` to a 1-based line and column.
+/// Converts a byte offset in `text` to a 1-based line and column. O(offset): a reader that
+/// places many diagnostics uses a LineIndex.
 SourceLocation LocationOf(std::string_view text, std::size_t offset) noexcept;
+
+/// Byte offsets to lines and columns in O(log lines) each, for readers that may report a
+/// diagnostic per token of a long text. Keeps a view of `text`.
+class LineIndex {
+ public:
+  explicit LineIndex(std::string_view text);
+  SourceLocation At(std::size_t offset) const noexcept;
+
+ private:
+  std::string_view text_;
+  std::vector<std::size_t> starts_;  // offset of each line's first byte
+};
 
 }  // namespace rtlplan

@@ -16,7 +16,11 @@
 ///
 /// Each demo is resampled to `samples` points uniform in normalised time s = t/T ∈
 /// [0, 1], and keeps its duration T. Malformed files give a diagnostic naming the
-/// file and the offending record or line and column; nothing is half-loaded.
+/// file and the offending record or line and column; nothing is half-loaded. Values are
+/// checked where they are read: positions within ±kMaxCoordinate m, quaternions of unit
+/// norm (within kQuaternionNormTolerance), at most kMaxDemos demonstrations a file; an
+/// authors' `.npy` is exactly its five records (the `_orig` one its two or more), poses 3
+/// or 7 wide, and its box's minima below its maxima.
 /// Allocates: yes.  Throws: no (std::bad_alloc aside).
 #include <Eigen/Core>
 #include <span>
@@ -41,6 +45,14 @@ struct Demonstration {
 inline constexpr int kMaxDemoSamples = 10000;
 /// Samples read from memory (FromSamples) are at most this many per demonstration.
 inline constexpr std::size_t kMaxDemoRows = 1000000;
+/// A file holds at most this many demonstrations (and learning takes at most as many):
+/// each is fitted and judged, a hundred thousand would take hours.
+inline constexpr std::size_t kMaxDemos = 1000;
+/// Positions are in metres within this distance of the robot's base on every axis: a
+/// demo in millimetres (or 1e308) is refused at its line, not learned.
+inline constexpr double kMaxCoordinate = 100.0;
+/// A quaternion read from a file is a unit one, within this (it is normalised after).
+inline constexpr double kQuaternionNormTolerance = 0.01;
 
 struct DemoOptions {
   int samples = 200;                            ///< N after resampling (0: keep as read)

@@ -31,6 +31,7 @@ struct NpyArray {
   std::vector<double> data;         ///< prod(shape) values, C order
   bool float64 = false;             ///< stored as <f8 (else <f4)
   std::size_t offset = 0;           ///< byte offset of the record in its file (on read)
+  std::size_t data_offset = 0;      ///< byte offset of its first value in its file (on read)
 
   std::int64_t size() const noexcept;
   /// "(2, 1, 200, 7)" as NumPy prints shapes.

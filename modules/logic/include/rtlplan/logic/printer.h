@@ -14,8 +14,14 @@
 ///   (`□(a → ◇b)`, `¬`, `∧`, `∨`, `↔`, `⊕`, `◯`, `⊤`, `⊥`), with parentheses
 ///   around conjunctions inside disjunctions; not meant to be parsed back.
 ///
-/// Allocates: yes.  Throws: only std::bad_alloc.
+/// A formula shares its equal subformulas in memory, not in text: written out, a chain of
+/// 40 `xor` in negation normal form (what Simplify makes of it) or in spin's syntax repeats
+/// them 2^40 times. Text longer than kMaxPrintedBytes is refused.
+///
+/// Allocates: yes.  Throws: std::length_error past kMaxPrintedBytes, or when the formula
+/// nests deeper than the stack left to the thread takes (core/stack.h).
 
+#include <cstddef>
 #include <string>
 #include <string_view>
 
@@ -25,7 +31,11 @@ namespace rtlplan::logic {
 
 enum class Syntax { kSpot, kSpin, kUnicode };
 
+/// The longest text ToString writes: 64 MiB.
+inline constexpr std::size_t kMaxPrintedBytes = std::size_t{64} << 20;
+
 /// Prints `f` in the given syntax.
+/// @throws std::length_error when the text would be longer than kMaxPrintedBytes.
 std::string ToString(const Formula& f, Syntax syntax = Syntax::kSpot);
 
 /// Prints a proposition's name as the Spot lexer reads it back (quoted if needed).
