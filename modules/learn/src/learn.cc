@@ -1,5 +1,7 @@
 #include "rtlplan/learn/learn.h"
 
+#include "rtlplan/core/budget.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -77,6 +79,7 @@ std::vector<std::string> CheckLearnOptions(const LearnOptions& o) {
     out.push_back(Range("orientation_gain", o.orientation_gain, 1e-3, 1e3));
   if (!Within(o.max_orientation_rmse, 1e-6, 3.0))
     out.push_back(Range("max_orientation_rmse", o.max_orientation_rmse, 1e-6, 3.0));
+  if (o.max_work < 1) out.push_back("max_work must be at least 1");
   return out;
 }
 
@@ -198,8 +201,19 @@ std::vector<std::pair<std::size_t, std::size_t>> DuplicateDemos(
   return out;
 }
 
+std::uint64_t LearnWork(std::size_t demos, std::size_t samples, const LearnOptions& o) {
+  const std::uint64_t per_step =
+      64 + (o.method == "fourier" ? static_cast<std::uint64_t>(std::max(0, o.harmonics)) : 0);
+  return static_cast<std::uint64_t>(demos) * samples * per_step;
+}
+
 Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const LearnOptions& o,
                            const std::function<void(const NodeProgress&)>& progress) {
+  // How many, before anything looks at them (finding the duplicates compares every pair).
+  if (given.size() > ds::kMaxDemos)
+    return Result<LearnedModel>::Failure(
+        {Problem(std::to_string(given.size()) + " demonstrations: learning takes at most " +
+                 std::to_string(ds::kMaxDemos))});
   // The same demonstration twice weighs it double and says nothing new: learn from one.
   std::vector<std::string> warnings;
   std::vector<ds::Demonstration> demos;
@@ -298,6 +312,25 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
                                  ", " + std::to_string(demos.front().position.size()) + " in " +
                                  demos.front().source + "): resample them alike"));
       break;
+    }
+  }
+  // What the options ask of these demos: a look-ahead within them, work within the budget.
+  if (problems.empty() && !demos.empty()) {
+    const std::size_t samples = demos.front().position.size();
+    if (static_cast<std::size_t>(o.look_ahead) >= samples)
+      problems.push_back(Problem("look_ahead " + std::to_string(o.look_ahead) +
+                                 " must be smaller than the demos' " + std::to_string(samples) +
+                                 " samples (the reference it looks ahead on)"));
+    const std::uint64_t work = LearnWork(demos.size(), samples, o);
+    if (work > o.max_work) {
+      std::ostringstream m;
+      m << "learning " << demos.size() << " demonstration(s) of " << samples << " samples"
+        << (o.method == "fourier" ? " with " + std::to_string(o.harmonics) + " harmonics" : "")
+        << " needs about " << WithSeparators(work) << " steps of work (demos x samples x (64"
+        << (o.method == "fourier" ? " + harmonics" : "") << ")), more than its budget of "
+        << WithSeparators(o.max_work) << " (max_work, --max-work raises it; fewer samples"
+        << (o.method == "fourier" ? " or harmonics" : "") << " need less)";
+      problems.push_back(Problem(m.str()));
     }
   }
   if (!problems.empty()) return Result<LearnedModel>::Failure(std::move(problems));
@@ -540,6 +573,27 @@ Result<Evaluation> EvaluateModel(const ds::NominalMotion& motion,
   std::vector<Diagnostic> problems;
   for (std::string& m : CheckLearnOptions(o)) problems.push_back(Problem(std::move(m)));
   if (demos.empty()) problems.push_back(Problem("no demonstrations to judge the model against"));
+  if (demos.size() > ds::kMaxDemos)
+    problems.push_back(Problem(std::to_string(demos.size()) +
+                               " demonstrations: a model is judged against at most " +
+                               std::to_string(ds::kMaxDemos)));
+  if (problems.empty()) {
+    // Judging rolls the motion out along every sample of every demo: bounded like learning.
+    LearnOptions as = o;
+    const auto* curve = dynamic_cast<const ds::FourierCurve*>(&motion);
+    as.method = curve ? "fourier" : "node";
+    as.harmonics = curve ? curve->harmonics() : 0;
+    std::size_t samples = 0;
+    for (const ds::Demonstration& d : demos) samples = std::max(samples, d.position.size());
+    const std::uint64_t work = LearnWork(demos.size(), samples, as);
+    if (work > o.max_work)
+      problems.push_back(Problem("judging the model against " + std::to_string(demos.size()) +
+                                 " demonstration(s) of " + std::to_string(samples) +
+                                 " samples needs about " + WithSeparators(work) +
+                                 " steps of work, more than its budget of " +
+                                 WithSeparators(o.max_work) +
+                                 " (max_work, --max-work raises it; fewer samples need less)"));
+  }
   if (!problems.empty()) return Result<Evaluation>::Failure(std::move(problems));
   Evaluation e;
   e.report = dynamic_cast<const ds::StrokeMotion*>(&motion) ? EvaluateStroke(motion, demos)

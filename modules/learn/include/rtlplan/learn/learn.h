@@ -22,6 +22,9 @@
 
 namespace rtlplan::learn {
 
+/// The default of LearnOptions::max_work.
+inline constexpr std::uint64_t kDefaultLearnWork = 400000;
+
 struct LearnOptions {
   std::string method = "node";  ///< "node" (needs libtorch) or "fourier"
   // fourier
@@ -60,7 +63,18 @@ struct LearnOptions {
   double orientation_gain = 5.0;
   /// A good full-pose fit: the one-period orientation RMSE at most this, rad, in [1e-6, 3].
   double max_orientation_rmse = 0.05;
+  /// The work learning and judging may take, in LearnWork's steps (`--max-work`): a
+  /// bound on time that does not depend on the machine. The fit and the report roll the
+  /// motion out along every sample of every demo, each step as costly as the curve's
+  /// harmonics: 400,000 is about ten seconds of one core; the defaults (one demo of 200
+  /// samples, 20 harmonics) need 16,800. A Neural ODE's training is bounded by its
+  /// iterations besides.
+  std::uint64_t max_work = kDefaultLearnWork;
 };
+
+/// The steps of work learning `demos` demonstrations of `samples` samples takes (see
+/// LearnOptions::max_work): demos × samples × (64 + harmonics for a Fourier curve).
+std::uint64_t LearnWork(std::size_t demos, std::size_t samples, const LearnOptions& options);
 
 /// Whether a demo is an open stroke: its end lies more than 2 cm and more than a fifth
 /// of its path's length from its start. `gap` and `length` (m) are set either way.
@@ -133,7 +147,9 @@ std::vector<std::pair<std::size_t, std::size_t>> DuplicateDemos(
 /// The options' mistakes, one message each (empty when they are fine).
 std::vector<std::string> CheckLearnOptions(const LearnOptions& options);
 
-/// Learns a periodic motion from demos resampled to a common length.
+/// Learns a periodic motion from demos resampled to a common length. Refused before any
+/// work: more than ds::kMaxDemos demos, a look-ahead not below the demos' sample count,
+/// more work than `max_work`.
 Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& demos, const LearnOptions& options,
                            const std::function<void(const NodeProgress&)>& progress = {});
 
