@@ -47,6 +47,7 @@ struct LearnOptions {
   bool strict = false;
   double max_rmse_mm = 10.0;
   double max_period_percent = 2.0;
+  std::uint64_t max_work = learn::kDefaultLearnWork;
 };
 
 // "[#####.....]  42%  loss 1.2e-05  best 4.1 mm  0:31 left"
@@ -117,6 +118,11 @@ int LoadDemos(const std::vector<std::string>& paths, int samples, const std::vec
       continue;
     }
     std::vector<ds::Demonstration> got = std::move(r).value();
+    if (demos.size() + (pick.empty() ? got.size() : pick.size()) > ds::kMaxDemos) {
+      s.err << "rtlplan: error: " << path << ": more than " << ds::kMaxDemos
+            << " demonstrations in all (learning takes at most " << ds::kMaxDemos << ")\n";
+      return 2;
+    }
     if (pick.empty()) {
       for (auto& d : got) demos.push_back(std::move(d));
       continue;
@@ -162,6 +168,7 @@ int RunLearn(const LearnOptions& o, Streams& s) {
   options.pose = o.pose;
   options.orientation_gain = o.orientation_gain;
   options.max_orientation_rmse = o.max_orientation_rmse;
+  options.max_work = o.max_work;
   if (const auto wrong = learn::CheckLearnOptions(options); !wrong.empty()) {
     for (const std::string& w : wrong) s.err << "rtlplan learn: error: " << w << "\n";
     return 2;
@@ -224,10 +231,12 @@ struct ModelOptions {
   bool strict = false;
   double max_rmse_mm = 10.0;
   double max_period_percent = 2.0;
+  std::uint64_t max_work = learn::kDefaultLearnWork;
 };
 
 learn::LearnOptions Limits(const ModelOptions& o) {
   learn::LearnOptions l;
+  l.max_work = o.max_work;
   l.look_ahead = o.look_ahead;
   l.max_rmse = o.max_rmse_mm * 1e-3;
   l.max_period_error = o.max_period_percent * 1e-2;
@@ -413,10 +422,14 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
   AddFitLimits(learn, o->max_rmse_mm, o->max_period_percent);
   learn
       ->add_option("--iterations", o->iterations,
-                   "node: total iterations (default: the recipe's 1500)")
-      ->check(CLI::Range(0, 1000000));
-  learn->add_option("--max-seconds", o->max_seconds, "node: stop training after this long")
-      ->check(FiniteIn(0.0, 86400.0));
+                   "node: total iterations, 1 to 1000000 (default: the recipe's 1500)")
+      ->check(WholeIn(1, 1000000));
+  learn
+      ->add_option("--max-seconds", o->max_seconds,
+                   "node: stop training after this long, 0.001 to 86400 (default: no limit)")
+      ->check(FiniteIn(1e-3, 86400.0));
+  AddMaxWork(learn, o->max_work, "learning and judging the motion (demos x samples x (64 + "
+                                 "harmonics))");
   learn->add_option("--seed", o->seed, "node: random seed, 0 to 2^63 - 1")
       ->capture_default_str()
       ->check(Seed());
@@ -458,6 +471,7 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
         ->check(CLI::Range(2, ds::kMaxDemoSamples));
     c->add_flag("--strict", m->strict, "a bad fit exits 4 (import: and writes nothing)");
     AddFitLimits(c, m->max_rmse_mm, m->max_period_percent);
+    AddMaxWork(c, m->max_work, "judging the motion (demos x samples x (64 + harmonics))");
   };
   CLI::App* import = model->add_subcommand(
       "import", "write the sidecar for Neural-ODE weights trained elsewhere (an authors' .eqx)");
