@@ -5,6 +5,7 @@ rtlplan_add_module(NAME automata
 
 rtlplan_add_test(NAME automata_unit_tests LABEL unit
   SOURCES test/bdd_test.cc test/translate_test.cc test/hoa_test.cc test/product_test.cc
+          test/hostile_input_test.cc
   DEPS rtlplan::automata)
 rtlplan_add_test(NAME automata_property_tests LABEL property
   SOURCES test/translate_property_test.cc test/spin_crosscheck_test.cc

@@ -8,6 +8,7 @@ rtlplan_add_module(NAME ds
 rtlplan_add_test(NAME ds_unit_tests LABEL unit
   SOURCES test/nominal_motion_test.cc test/npy_test.cc test/demonstration_test.cc
           test/mlp_test.cc test/motion_model_test.cc test/full_pose_test.cc
+          test/hostile_input_test.cc
   DEPS rtlplan::ds)
 rtlplan_add_test(NAME ds_alloc_tests LABEL alloc
   SOURCES test/nominal_motion_alloc_test.cc

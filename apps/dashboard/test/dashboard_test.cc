@@ -72,6 +72,13 @@ TEST(Dashboard, ChecksEveryCommand) {
       {R"({"type": "speed", "value": 1e999})", 400, "number overflow"},
       {R"({"type": "speed", "value": "fast"})", 422, "must be a number"},
       {R"({"type": "speed"})", 422, "is required"},
+      // Issue 32 (S20): nlohmann keeps the last of two keys: this one would have reset.
+      {R"({"type":"pause","type":"reset"})", 400, "the key 'type' is given twice"},
+      {R"({"type": "pause", "\u0074ype": "reset"})", 400, "the key 'type' is given twice"},
+      {R"({"type": "event", "event": {"push": [1, 0, 0], "push": [0, 0, 9]}})", 400,
+       "the key 'push' is given twice"},
+      {R"({"type": "pause", "now": true})", 400, "a 'pause' command has no field 'now'"},
+      {R"({"type": "speed", "value": 2, "units": "x"})", 400, "has no field 'units'"},
   };
   for (const Case& c : cases) {
     const CommandReply r = d->Command(c.body);

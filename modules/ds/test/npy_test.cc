@@ -76,7 +76,7 @@ TEST(Npy, MalformedStreamsGiveDiagnosticsNamingRecordAndByte) {
       {good.substr(0, good.size() - 3), "data truncated"},
       {good + "\x93NUM", "record 2 at byte"},
       {bad_descr, "unsupported element type '<i8'"},
-      {bad_shape, "no readable 'shape'"},
+      {bad_shape, "'shape' must be a tuple of sizes"},
   };
   for (const Case& c : cases) {
     const auto r = ParseNpyStream(c.bytes, "bad.npy");

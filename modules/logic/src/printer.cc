@@ -99,12 +99,14 @@ void PrintOperand(const Formula& f, int min_level, const Spelling& s, bool unico
 }
 
 // Text past kMaxPrintedBytes: refused (see printer.h).
+[[noreturn]] void TooLong() {
+  throw std::length_error("the formula written out is longer than " +
+                          std::to_string(kMaxPrintedBytes >> 20) +
+                          " MiB (its equal subformulas are shared in memory, repeated in text)");
+}
+
 void CheckLength(const std::string& out) {
-  if (out.size() > kMaxPrintedBytes) {
-    throw std::length_error("the formula written out is longer than " +
-                            std::to_string(kMaxPrintedBytes >> 20) +
-                            " MiB (its equal subformulas are shared in memory, repeated in text)");
-  }
+  if (out.size() > kMaxPrintedBytes) TooLong();
 }
 
 void PrintInfix(const Formula& f, const Spelling& s, bool unicode, std::string& out) {
@@ -259,6 +261,8 @@ std::string QuoteApName(std::string_view name) {
 }
 
 std::string ToString(const Formula& f, Syntax syntax) {
+  // Every node prints at least one byte: a tree this large is refused before any is written.
+  if (f.tree_size() > kMaxPrintedBytes) TooLong();
   std::string out;
   switch (syntax) {
     case Syntax::kSpot:

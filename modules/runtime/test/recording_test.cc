@@ -7,6 +7,7 @@
 #include "rtlplan/runtime/recording.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -150,6 +151,26 @@ std::string Nested(int depth) {
          std::string(static_cast<std::size_t>(depth), ']');
 }
 
+// Issue 32 (H14): 200,001 frames (258 MB) were parsed for 21 s before the refusal; the
+// lines are counted first.
+TEST(Recording, TooManyFramesAreRefusedBeforeAnyIsParsed) {
+  std::string text = Lines(Whiteboard().text)[0] + "\n";
+  for (int i = 0; i < 200001; ++i) text += "{}\n";
+  text += "{\"end\": {}}\n";
+  const auto r = ParseRecording(text, "big.jsonl");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.diagnostics()[0].location.line, 200003);
+  EXPECT_NE(r.diagnostics()[0].message.find("at most 200000 frames"), std::string::npos)
+      << r.diagnostics()[0].message;
+  // A FIFO is refused without being opened (it blocked for ever).
+  const fs::path fifo = TempDir() / "fifo.jsonl";
+  fs::remove(fifo);
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const auto f = ReadRecording(fifo.string());
+  ASSERT_FALSE(f.ok());
+  EXPECT_NE(f.diagnostics()[0].message.find("a FIFO (a named pipe)"), std::string::npos);
+}
+
 TEST(Recording, RefusesADamagedFileWithItsLineAndColumn) {
   const Recorded& w = Whiteboard();
   const auto lines = Lines(w.text);
@@ -229,6 +250,20 @@ TEST(Recording, RefusesADamagedFileWithItsLineAndColumn) {
       {"a switch to nothing", edited(2, [](Json& j) { j["switches"][0]["to"] = "fly"; }), 3, 0,
        "a switch to 'fly'"},
       {"the header only", lines[0] + "\n", 1, 0, "no frames"},
+      // Issue 32 (S16): an edge label that is no formula, a key given twice, no scene.
+      {"an edge label that is not a formula",
+       edited(0, [](Json& j) { j["info"]["automaton"]["edges"][0]["label"] = "G ("; }), 1, 0,
+       "an edge's label 'G (' is not a formula"},
+      {"a temporal edge label",
+       edited(0, [](Json& j) { j["info"]["automaton"]["edges"][0]["label"] = "F y"; }), 1, 0,
+       "is not a Boolean formula"},
+      {"an edge label naming another proposition",
+       edited(0, [](Json& j) { j["info"]["automaton"]["edges"][0]["label"] = "y & zz"; }), 1, 0,
+       "names 'zz', neither a behaviour nor an observation"},
+      {"a header without its scene", edited(0, [](Json& j) { j["info"].erase("scene"); }), 1, 0,
+       "has no 'scene'"},
+      {"a key given twice", with(3, "{\"t\":0.0," + lines[3].substr(1)), 4, 0,
+       "the key 't' is given twice in one object"},
   };
   for (const Damage& c : cases) {
     const auto r = ParseRecording(c.text, "damaged.jsonl");

@@ -5,6 +5,7 @@
 #include "rtlplan/runtime/scene_file.h"
 #include "rtlplan/sim/scene_world.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -53,7 +54,14 @@ TEST(Scenario, MistakesComeWithLineAndColumn) {
       {head + "random: {enter: 2}\n", 3, 17, "the scene's 'random:' section does not say how"},
       {head + "name: a\nname: b\n", 4, 1, "key 'name' is given twice"},
       {head + "---\nname: b\n", 4, 1, "a second YAML document"},
-      {"spec: /dev/zero\n", 1, 7, "does not exist (or is not a file)"},
+      {"spec: /dev/zero\n", 1, 7, "is a device, not a regular file"},
+      // Issue 32 (S19, M3): a motion bound to the model's plot loaded the .json beside it;
+      // a FIFO or a device named as a model "does not exist".
+      {head + "motions: {wipe_left: models/wipe_left.svg}\n", 3, 22,
+       "'" + (testing::SourceDir() / "examples/models/wipe_left.svg").string() +
+           "' is not a model file"},
+      {head + "motions: {wipe_left: /dev/null/x.json}\n", 3, 22,
+       "does not exist (a part of its path is not a directory)"},
       {head + "events:\n  - {t: 1, stain: [2.0, 0.0]}\n", 4, 12, "a stain must lie on the board"},
       {head + "events:\n  - {t: 1, choose: legs}\n", 4, 12,
        "no choice of the scene has the option 'legs'"},
@@ -76,6 +84,27 @@ TEST(Scenario, MistakesComeWithLineAndColumn) {
     EXPECT_EQ(d.location.line, c.line) << c.expect << ": " << d.message;
     EXPECT_EQ(d.location.column, c.column) << c.expect << ": " << d.message;
   }
+}
+
+// Issue 32 (M3): a model that is a FIFO or a link to /dev/urandom exists; it is said what
+// it is (and never opened).
+TEST(Scenario, AModelThatIsNotARegularFileIsNamedAsSuch) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("rtlplan_scenario_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  ASSERT_EQ(mkfifo((dir / "fifo.json").c_str(), 0600), 0);
+  std::filesystem::create_symlink("/dev/urandom", dir / "random.json");
+  const std::string path = (testing::SourceDir() / "examples/x.yaml").string();
+  const std::string head = "spec: whiteboard/whiteboard.yaml\nscene: whiteboard/scene.yaml\n";
+  for (const auto& [model, says] :
+       {std::pair{"fifo.json", "is a FIFO (a named pipe), not a regular file"},
+        std::pair{"random.json", "is a device, not a regular file"}}) {
+    const auto r = LoadScenario(head + "motions: {wipe_left: " + (dir / model).string() + "}\n", path);
+    ASSERT_FALSE(r.ok()) << model;
+    EXPECT_NE(r.diagnostics()[0].message.find(says), std::string::npos) << r.diagnostics()[0].message;
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Scenario, RandomEventsFollowTheSeed) {

@@ -120,6 +120,8 @@ TEST(SceneFile, MoreObstaclesThanTheMotionPlannerTakesAreRefused) {
   ASSERT_FALSE(r.ok());
   EXPECT_NE(Render(r.diagnostics(), "").find("the motion planner takes at most 8"), std::string::npos)
       << Render(r.diagnostics(), "");
+  // Issue 32 (M4): placed on the ninth obstacle, not on the scene's first line.
+  EXPECT_EQ(r.diagnostics()[0].location, (SourceLocation{10, 60})) << Render(r.diagnostics(), "");
 }
 
 // Every event a scene's random schedule can draw, written as the logs write it

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
 
 #include "rtlplan/logic/printer.h"
 #include "rtlplan/testing/testing.h"
@@ -206,6 +207,57 @@ TEST(Spec, FormulaErrorsArePlacedInEveryScalarStyle) {
 
 // Issue 13: a key given twice (the last one won), a second document, NaN and
 // out-of-range numbers were accepted without a word.
+// Issue 32 (S11): `fallback: ''` was taken as hold, `reach: ''` as an empty target.
+TEST(Spec, AnEmptyNameIsRefusedAtItsLine) {
+  const std::string good =
+      "uncontrollable: {hot: ''}\n"
+      "controllable:\n"
+      "  stir: {motion: stir}\n"
+      "  press: {reach: button, epsilon: 0.02, speed: 0.2}\n"
+      "formula: G(hot -> stir) & G(!hot -> F press)\n";
+  ASSERT_TRUE(LoadSpec(good, "t.yaml").ok());
+  for (const auto& [text, line, says] :
+       {std::tuple{good + "fallback: ''\n", 6, "empty name: 'fallback' must name something"},
+        std::tuple{std::string(good).replace(good.find("button"), 6, "''"), 4,
+                   "empty name: 'reach' must name something"},
+        std::tuple{std::string(good).replace(good.find("motion: stir"), 12, "motion: ' '"), 3,
+                   "empty name: 'motion' must name something"}}) {
+    const Result<Spec> r = LoadSpec(text, "t.yaml");
+    ASSERT_FALSE(r.ok()) << says;
+    EXPECT_EQ(r.diagnostics()[0].location.line, line) << says;
+    EXPECT_EQ(r.diagnostics()[0].message, says);
+  }
+}
+
+// Issue 32 (S9, S10): an event listed after a later one was sorted before it, one after
+// the end was dropped: both are mistakes at their 't'.
+TEST(Spec, TimelineEventsOutOfOrderOrAfterTheEndAreRefused) {
+  const Result<Spec> spec = LoadSpecFile((testing::SourceDir() / "examples/hot_pan/hot_pan.yaml").string());
+  ASSERT_TRUE(spec.ok());
+  const std::string head = "rate: 200\nduration: 4\nevents:\n  - {t: 0, hot: true}\n";
+  struct Case {
+    std::string text;
+    int line, column;
+    std::string says;
+  };
+  for (const Case& c : std::vector<Case>{
+           {head + "  - {t: 1.5, hot: false}\n  - {t: 1.0, hot: true}\n", 6, 9,
+            "'t' goes back: 1 s after the event at 1.5 s (list the events in time order)"},
+           {head + "  - {t: 30.0, hot: true}\n", 5, 9,
+            "the event at t = 30 s comes after the end of the replay (duration 4 s)"},
+       }) {
+    const Result<Timeline> r = LoadTimeline(c.text, spec.value(), "t.yaml");
+    ASSERT_FALSE(r.ok()) << c.says;
+    EXPECT_EQ(r.diagnostics()[0].location, (SourceLocation{c.line, c.column})) << c.says;
+    EXPECT_EQ(r.diagnostics()[0].message, c.says);
+  }
+  // In order, at the end, and without a duration (1 s after the last event): fine.
+  EXPECT_TRUE(LoadTimeline(head + "  - {t: 4, hot: false}\n", spec.value()).ok());
+  EXPECT_TRUE(LoadTimeline("events:\n  - {t: 0, hot: true}\n  - {t: 0, hot: false}\n  - {t: 9, hot: true}\n",
+                           spec.value())
+                  .ok());
+}
+
 TEST(Spec, RefusesWhatYamlWouldSilentlyAccept) {
   const std::string good =
       "uncontrollable: {hot: ''}\n"

@@ -1,0 +1,1 @@
+sh: ulimit -s 512; "$RTLPLAN" translate -F tests/cli/data/hostile/ltl_X999.ltl > /tmp/rtlplan_cli_hostile-c1b.txt 2>&1; echo "exit $?"; head -1 /tmp/rtlplan_cli_hostile-c1b.txt | sed -E 's/:1:[0-9]+:/:1:COLUMN:/; s/than [0-9]+ levels/than N levels/; s/takes: [0-9]+ KB/takes: K KB/'

@@ -1,0 +1,1 @@
+sh: mkdir -p /tmp/rtlplan_cli_hostile && python3 tests/cli/data/hostile/make_inputs.py drawing100k /tmp/rtlplan_cli_hostile/d.txt && "$RTLPLAN" learn /tmp/rtlplan_cli_hostile/d.txt -o /tmp/rtlplan_cli_hostile/m --method fourier

@@ -1,0 +1,1 @@
+learn examples/demos/wipe_left_1.csv -o /tmp/rtlplan_cli_hostile/m --method fourier --samples 10000 --harmonics 200

@@ -1,0 +1,1 @@
+translate --stats -F tests/cli/data/hostile/ltl_GF16.ltl

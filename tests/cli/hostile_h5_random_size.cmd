@@ -1,0 +1,1 @@
+ltl random --size 1000000000

@@ -1,0 +1,1 @@
+ltl random --num-aps 1000000000

@@ -1,0 +1,1 @@
+model eval examples/models/wipe_left.json /dev/zero

@@ -1,0 +1,1 @@
+learn /dev/zero -o /tmp/rtlplan_cli_hostile/m --method fourier

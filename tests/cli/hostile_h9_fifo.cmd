@@ -1,0 +1,1 @@
+sh: mkdir -p /tmp/rtlplan_cli_hostile && rm -f /tmp/rtlplan_cli_hostile/f.npy /tmp/rtlplan_cli_hostile/r.jsonl && mkfifo /tmp/rtlplan_cli_hostile/f.npy /tmp/rtlplan_cli_hostile/r.jsonl && "$RTLPLAN" learn /tmp/rtlplan_cli_hostile/f.npy -o /tmp/rtlplan_cli_hostile/m; echo "exit $?"; "$RTLPLAN" serve --replay /tmp/rtlplan_cli_hostile/r.jsonl

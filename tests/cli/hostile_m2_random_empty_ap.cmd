@@ -1,0 +1,1 @@
+sh: "$RTLPLAN" ltl random --aps ''

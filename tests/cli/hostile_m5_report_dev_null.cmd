@@ -1,0 +1,1 @@
+run examples/whiteboard.yaml --duration 1 --report /dev/null

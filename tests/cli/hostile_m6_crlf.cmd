@@ -1,0 +1,1 @@
+translate -F tests/cli/data/hostile/ltl_crlf_col.ltl

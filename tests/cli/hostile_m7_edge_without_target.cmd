@@ -1,0 +1,1 @@
+hoa tests/cli/data/hostile/hoa_no_target.hoa

@@ -1,0 +1,1 @@
+plan examples/hot_pan/hot_pan.yaml --events tests/cli/data/hostile/timeline_after_end.yaml

@@ -1,0 +1,1 @@
+check tests/cli/data/hostile/spec_fallback_empty.yaml

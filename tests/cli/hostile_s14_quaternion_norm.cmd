@@ -1,0 +1,1 @@
+sh: "$RTLPLAN" learn tests/cli/data/hostile/demo_quat_norm6.csv -o /tmp/rtlplan_cli_hostile/m --method fourier --pose full > /tmp/rtlplan_cli_hostile-s14.txt 2>&1; echo "exit $?"; head -3 /tmp/rtlplan_cli_hostile-s14.txt; tail -1 /tmp/rtlplan_cli_hostile-s14.txt

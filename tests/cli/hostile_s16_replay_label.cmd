@@ -1,0 +1,1 @@
+serve --replay tests/cli/data/hostile/rec_label_unparsable.jsonl

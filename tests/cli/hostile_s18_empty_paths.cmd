@@ -1,0 +1,1 @@
+sh: "$RTLPLAN" run examples/whiteboard.yaml --duration 1 --log ''; echo "exit $?"; "$RTLPLAN" run examples/whiteboard.yaml --duration 1 --report ''

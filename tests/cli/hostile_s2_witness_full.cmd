@@ -1,0 +1,1 @@
+check examples/deadlock/deadlock.yaml --witness /dev/full

@@ -1,0 +1,1 @@
+sh: "$RTLPLAN" ltl print -F - <&-

@@ -1,0 +1,1 @@
+hoa tests/cli/data/hostile/hoa_acc_unbalanced.hoa

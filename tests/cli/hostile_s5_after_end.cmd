@@ -1,0 +1,1 @@
+hoa tests/cli/data/hostile/hoa_after_end.hoa

@@ -1,0 +1,1 @@
+hoa tests/cli/data/hostile/hoa_implicit_ap30.hoa
