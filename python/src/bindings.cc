@@ -15,6 +15,7 @@
 #include "rtlplan/automata/automaton.h"
 #include "rtlplan/automata/io.h"
 #include "rtlplan/automata/translate.h"
+#include "rtlplan/core/budget.h"
 #include "rtlplan/core/diagnostic.h"
 #include "rtlplan/logic/parser.h"
 #include "rtlplan/logic/printer.h"
@@ -37,15 +38,28 @@ namespace {
 
 // Sets rtlplan.Error as the pending Python error: the message, the place (None where
 // unknown) and every diagnostic's own message.
-void SetError(const std::string& message, const Diagnostic* place,
+// The options a budget's message names, as this package spells them (keyword arguments).
+std::string PythonSpelling(std::string m) {
+  for (const auto& [cli, py] : {std::pair<std::string, std::string>{"--max-work", "max_work"},
+                                std::pair<std::string, std::string>{"--max-states", "max_states"}}) {
+    for (std::size_t at = m.find(cli + " raises it"); at != std::string::npos;
+         at = m.find(cli + " raises it", at)) {
+      m.replace(at, cli.size(), py);
+    }
+  }
+  return m;
+}
+
+void SetError(const std::string& raw, const Diagnostic* place,
               const std::vector<std::string>& messages) {
+  const std::string message = PythonSpelling(raw);
   py::object e = ErrorType()(Text(message));
   e.attr("source") = place ? py::object(Text(place->source)) : py::object(py::none());
   e.attr("line") = place && place->location.line > 0 ? py::cast(place->location.line) : py::none();
   e.attr("column") =
       place && place->location.column > 0 ? py::cast(place->location.column) : py::none();
   py::list all;
-  for (const std::string& m : messages) all.append(Text(m));
+  for (const std::string& m : messages) all.append(Text(PythonSpelling(m)));
   e.attr("diagnostics") = all;
   PyErr_SetObject(ErrorType().ptr(), e.ptr());
 }
@@ -163,17 +177,23 @@ bool Accepts(const automata::Automaton& a, const std::string& word) {
 }
 
 automata::Automaton TranslateFormula(const py::object& formula, bool tgba,
-                                     std::uint32_t max_states) {
+                                     std::uint32_t max_states, std::uint64_t max_work) {
   const PyFormula f = AsFormula(formula);
   automata::TranslateOptions o;
   o.state_based = !tgba;
   if (max_states < 1 || max_states > 10000000) RaiseMessage("max_states must lie in [1, 10000000]");
+  if (max_work < 1 || max_work > 1000000000000) RaiseMessage("max_work must lie in [1, 10^12]");
   o.max_states = max_states;
+  o.max_work = max_work;
   try {
     py::gil_scoped_release release;
     return automata::Translate(f.f, o);
   } catch (const std::exception& e) {
-    std::string text = logic::ToString(f.f);
+    std::string text = "the formula";
+    try {
+      text = logic::ToString(f.f);
+    } catch (const std::length_error&) {
+    }
     if (text.size() > 200) text = text.substr(0, 200) + "…";
     RaiseMessage("cannot translate " + text + ": " + e.what());
   }
@@ -409,12 +429,15 @@ PYBIND11_MODULE(_rtlplan, m) {
           py::arg("word"), "whether the lasso word 'u; cycle{v}' satisfies the formula");
   m.def(
       "simplify",
-      [](const py::object& f) {
+      [](const py::object& f, std::uint64_t max_work) {
         PyFormula p = AsFormula(f);
+        WorkBudget budget(max_work, "simplifying the formula", "--max-work");
+        BudgetScope scope(&budget);
         p.f = logic::Simplify(p.f);
         return p;
       },
-      py::arg("formula"), "the formula simplified as the translator does first");
+      py::arg("formula"), py::arg("max_work") = automata::kDefaultMaxWork,
+      "the formula simplified as the translator does first, in at most max_work steps");
 
   py::class_<automata::Automaton>(m, "Automaton", "A Büchi automaton (state-based or TGBA).")
       .def_property_readonly("num_states", &automata::Automaton::num_states)
@@ -438,7 +461,9 @@ PYBIND11_MODULE(_rtlplan, m) {
       });
   m.def("translate", &TranslateFormula, py::arg("formula"), py::arg("tgba") = false,
         py::arg("max_states") = automata::TranslateOptions{}.max_states,
-        "LTL to a Büchi automaton (a TGBA with tgba=True); max_states bounds the tableau");
+        py::arg("max_work") = automata::kDefaultMaxWork,
+        "LTL to a Büchi automaton (a TGBA with tgba=True); max_states bounds the tableau, "
+        "max_work the steps of work (a bound on time that does not depend on the machine)");
   m.def(
       "read_hoa",
       [](const std::string& text) {

@@ -138,7 +138,8 @@ std::vector<ds::Demonstration> Demos(const py::object& demos, int samples,
   } else if (py::isinstance<py::sequence>(demos)) {
     const auto seq = demos.cast<py::sequence>();
     if (py::len(seq) == 0) RaiseMessage("demos: no demonstrations to learn from");
-    if (py::len(seq) > 10000) RaiseMessage("demos: at most 10000 demonstrations");
+    if (py::len(seq) > ds::kMaxDemos)
+      RaiseMessage("demos: at most " + std::to_string(ds::kMaxDemos) + " demonstrations");
     for (std::size_t i = 0; i < py::len(seq); ++i) add(seq[i], "demos[" + std::to_string(i) + "]");
   } else {
     RaiseMessage("demos: expected arrays of shape (N, 4), file paths, or a list of them");
@@ -150,7 +151,8 @@ PyModel Learn(const py::object& demos, const std::string& method, int samples, i
               double gain, int look_ahead, int iterations, double max_seconds, std::int64_t seed,
               int batch, double push_sigma, const std::optional<std::vector<int>>& demo,
               bool strict, double max_rmse, double max_period_error, const std::string& stroke,
-              const std::string& pose, double orientation_gain, double max_orientation_rmse) {
+              const std::string& pose, double orientation_gain, double max_orientation_rmse,
+              std::uint64_t max_work) {
   CheckSamples(samples);
   if (seed < 0) RaiseMessage("seed must be >= 0");
   learn::LearnOptions o;
@@ -169,6 +171,7 @@ PyModel Learn(const py::object& demos, const std::string& method, int samples, i
   o.pose = pose;
   o.orientation_gain = orientation_gain;
   o.max_orientation_rmse = max_orientation_rmse;
+  o.max_work = max_work;
   const std::vector<std::string> wrong = learn::CheckLearnOptions(o);
   if (!wrong.empty()) RaiseMessage(wrong.front());
   const std::vector<ds::Demonstration> d =
@@ -437,7 +440,7 @@ void BindLearning(py::module_& m) {
         py::arg("batch") = 200, py::arg("push_sigma") = 0.01, py::arg("demo") = py::none(),
         py::arg("strict") = false, py::arg("max_rmse") = 0.010, py::arg("max_period_error") = 0.02,
         py::arg("stroke") = "auto", py::arg("pose") = "position", py::arg("orientation_gain") = 5.0,
-        py::arg("max_orientation_rmse") = 0.05,
+        py::arg("max_orientation_rmse") = 0.05, py::arg("max_work") = learn::kDefaultLearnWork,
         "learn a periodic motion from demos: arrays (N, 4) of t, x, y, z or (N, 8) with qw, qx, "
         "qy, qz, or files (.csv, .npy, .txt), or a list of them; pose='full' learns the "
         "orientation too (method 'fourier' or stroke='once'; judged by max_orientation_rmse, "
@@ -446,7 +449,8 @@ void BindLearning(py::module_& m) {
         "strict=True raises on "
         "a bad fit (RMSE over max_rmse m, period off by more than max_period_error, or a pushed "
         "start diverging); stroke='auto' | 'there-and-back' | 'loop' says how an open stroke is "
-        "learned; the GIL is released while it learns");
+        "learned; max_work bounds the work (demos x samples x (64 + harmonics)); the GIL is "
+        "released while it learns");
   m.def("import_model", &Import, py::arg("weights"), py::arg("demo"), py::arg("index") = 0,
         py::arg("samples") = 200, py::arg("look_ahead") = 0, py::arg("max_rmse") = 0.010,
         py::arg("max_period_error") = 0.02,

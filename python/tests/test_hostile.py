@@ -142,7 +142,7 @@ def test_quadratic_inputs_are_linear_now():
     with pytest.raises(rtlplan.Error) as e:
         rtlplan.Spec.from_yaml("".join(f"k{i}: v\n" for i in range(40000)))
     assert "more diagnostics, not shown" in str(e.value) and len(str(e.value)) < 100000
-    with pytest.raises(rtlplan.Error, match="tableau"):
+    with pytest.raises(rtlplan.Error, match="the translation needs more than"):
         rtlplan.translate(" & ".join(f"(F p{i} | G q{i})" for i in range(10)))
     with pytest.raises(rtlplan.Error, match="at most 1000"):
         rtlplan.learn(str(ROOT / "examples/demos/wipe_right_1.csv"), demo=[0] * 100000)
@@ -164,3 +164,81 @@ def test_formulas_compare_with_anything_and_spec_formulas_know_their_proposition
     assert "hot" in spec.formula.aps
     letters = " & ".join(spec.formula.aps)
     assert isinstance(spec.formula.evaluate(f"cycle{{{letters}}}"), bool)
+
+
+# Issue 32, the second round: each of these crashed the interpreter, blocked, took minutes,
+# or was accepted though wrong.
+DATA = ROOT / "tests/cli/data/hostile"
+
+
+def test_deep_formulas_in_a_thread_with_a_small_stack():
+    """C2: a 999-deep formula in a thread with a 512 KB stack was a SIGSEGV."""
+    seen = []
+
+    def work():
+        for make in (lambda: rtlplan.Formula("(" * 999 + "a" + ")" * 999),
+                     lambda: rtlplan.translate("X " * 999 + "a")):
+            try:
+                make()
+                seen.append("ok")
+            except rtlplan.Error as e:
+                seen.append(str(e))
+
+    threading.stack_size(512 * 1024)
+    try:
+        t = threading.Thread(target=work)
+        t.start()
+        t.join()
+    finally:
+        threading.stack_size(0)
+    assert len(seen) == 2
+    for message in seen:
+        assert "nested too deeply" in message and "stack left to this thread" in message
+
+
+def test_a_word_with_a_mistake_per_letter_gives_a_short_message():
+    """H13: 100,000 mistakes each repeating the 300 KB line made a 30 MB message."""
+    with pytest.raises(rtlplan.Error) as e:
+        rtlplan.Formula("G F a").evaluate("b; " * 100000 + "cycle{a}")
+    assert len(str(e.value)) < 100000
+    assert len(e.value.diagnostics) == 101
+    assert e.value.diagnostics[-1] == "(and 99900 more diagnostics, not shown)"
+
+
+def test_budgets_stop_translation_simplification_and_learning():
+    """H1, H4, H11: bounded in steps; the message names the keyword that raises it."""
+    responses = " & ".join("G(p%d -> F q%d)" % (i, i) for i in range(8))
+    with pytest.raises(rtlplan.Error, match=r"needs more than 1,000,000 steps .*max_work raises it"):
+        rtlplan.translate(responses, max_work=1000000)
+    assert rtlplan.translate("G(p0 -> F q0)", max_work=1000000).num_states == 2
+    with pytest.raises(rtlplan.Error, match="longer than 64 MiB"):
+        str(rtlplan.simplify(" xor ".join("p%d" % i for i in range(40))))
+    with pytest.raises(rtlplan.Error, match="max_work raises it"):
+        rtlplan.simplify(" xor ".join("p%d" % i for i in range(40)), max_work=10)
+    demo = str(ROOT / "examples/demos/wipe_left_1.csv")
+    with pytest.raises(rtlplan.Error, match="2,640,000 steps of work"):
+        rtlplan.learn(demo, samples=10000, harmonics=200)
+    with pytest.raises(rtlplan.Error, match="look_ahead 10000 must be smaller"):
+        rtlplan.learn(demo, look_ahead=10000)  # S12: refused before training
+    circle = np.column_stack([np.linspace(0, 2, 50),
+                              0.45 + 0.05 * np.cos(np.linspace(0, 2 * np.pi, 50)),
+                              0.05 * np.sin(np.linspace(0, 2 * np.pi, 50)), np.full(50, 0.1)])
+    with pytest.raises(rtlplan.Error, match="at most 1000 demonstrations"):
+        rtlplan.learn([circle] * 1001)  # H10
+
+
+def test_files_that_are_not_files_or_not_what_they_say(tmp_path):
+    """H9, S13, S16: a FIFO blocked read_recording for ever; damaged files got in."""
+    fifo = tmp_path / "r.jsonl"
+    os.mkfifo(fifo)
+    with pytest.raises(rtlplan.Error, match="FIFO"):
+        rtlplan.read_recording(str(fifo))
+    with pytest.raises(rtlplan.Error, match="an edge's label 'G \\(' is not a formula"):
+        rtlplan.read_recording(str(DATA / "rec_label_unparsable.jsonl"))
+    with pytest.raises(rtlplan.Error, match="the key 't' is given twice") as e:
+        rtlplan.read_recording(str(DATA / "rec_dup_t.jsonl"))
+    assert e.value.line == 4
+    with pytest.raises(rtlplan.Error, match="the header gives 'descr' twice"):
+        rtlplan.learn(str(DATA / "npy_dup_descr.npy"))
+    with pytest.raises(rtlplan.Error, match="'harmonics' must lie in"):
+        rtlplan.load_model(str(DATA / "model_fourier_harmonics1001.json"))
