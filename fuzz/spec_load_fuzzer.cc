@@ -1,5 +1,7 @@
 // libFuzzer target for spec files: any text loads or fails with located errors,
-// never crashing or hanging; a loaded spec's grammar report and assumptions build.
+// never crashing or hanging; a loaded spec's grammar report and assumptions build,
+// and `check` runs within small budgets: its automaton built (or refused with a
+// located diagnostic) and the deadlock analysis run on it.
 #include <cstdint>
 #include <string_view>
 
@@ -16,6 +18,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!r.ok()) return 0;
   (void)spec::CheckGrammar(r.value());
   const task::Assumptions a(r.value());  // the loader refused what this would not take
-  (void)a;
+  automata::TranslateOptions o;
+  o.max_work = 500000;
+  o.max_states = 500;
+  Result<task::PlannerConfig> config = task::BuildPlannerConfig(r.value(), o);
+  fuzz::CheckDiagnostics("spec_load_fuzzer", config.diagnostics(), config.ok(), "fuzz.yaml", text);
+  if (!config.ok()) return 0;
+  task::Planner planner(std::move(config).value());
+  (void)task::AnalyzeDeadlocks(planner, a);
   return 0;
 }

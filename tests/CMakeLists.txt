@@ -55,7 +55,7 @@ endif()
 # and a regression input for every crash, hang and silent acceptance found so far.
 # name|libraries|extra inputs (besides fuzz/corpus/<name>)
 set(fuzz_replays
-    "ltl_parse|rtlplan::logic|modules/logic/test/golden/malformed.ltl examples/specs"
+    "ltl_parse|rtlplan::automata rtlplan::logic|modules/logic/test/golden/malformed.ltl examples/specs"
     "hoa_read|rtlplan::automata|tests/cli/data"
     "spec_load|rtlplan::task rtlplan::spec|examples/hot_pan/hot_pan.yaml examples/whiteboard/whiteboard.yaml examples/mannequin/mannequin.yaml examples/cooking/cooking.yaml"
     "timeline_load|rtlplan::spec|examples/hot_pan/events.yaml"
