@@ -2,7 +2,8 @@
 #   make demo    run the whiteboard example
 #   make test    configure, build and run the whole suite
 #   make bench   build optimised and run the benchmarks
-#   make fuzz    run the libFuzzer targets for a bounded time (FUZZ_SECONDS)
+#   make fuzz    run the libFuzzer targets and the Python API fuzzer for a bounded time
+#                (FUZZ_SECONDS each)
 #   make format  clang-format every C++ file
 #   make models  regenerate examples/demos (synthetic demonstrations) and examples/models
 #                (the cooking task's full-pose stir included)
@@ -56,12 +57,16 @@ fuzz: deps
 	cmake --preset fuzz
 	cmake --build --preset fuzz
 	@for t in ltl_parse hoa_read spec_load timeline_load scenario_load scene_load npy_read model_sidecar \
-	          demo_recipe dashboard_command; do \
+	          demo_recipe dashboard_command recording_read; do \
 	  mkdir -p fuzz/corpus-work/$$t; \
 	  echo "== $${t}_fuzzer for $(FUZZ_SECONDS) s"; \
 	  build/fuzz/fuzz/$${t}_fuzzer -max_total_time=$(FUZZ_SECONDS) -max_len=8192 -timeout=10 \
 	    fuzz/corpus-work/$$t fuzz/corpus/$$t || exit 1; \
 	done
+	@# The Python package's entry points (a seeded mutation fuzzer), on the PRESET's module.
+	@if [ -d $(BUILD_DIR)/python/rtlplan ]; then echo "== python_api_fuzz for $(FUZZ_SECONDS) s"; \
+	  PYTHONPATH=$(BUILD_DIR)/python /usr/bin/python3 fuzz/python_api_fuzz.py \
+	    --seconds $(FUZZ_SECONDS) || exit 1; fi
 
 # The example motions: synthetic demonstrations of the recipe files' motions, and the
 # models learned from them with the Neural-ODE recipe (about 1.5 min of one core each;

@@ -153,7 +153,9 @@ namespace rtlplan::spec {
 ///       - {t: 2.5, hot: false}
 ///
 /// Bounds: rate in [0.001, 10000] ticks/s, times and durations in [0, 86400] s,
-/// at most 10,000,000 ticks in all.
+/// at most 10,000,000 ticks in all. Events are listed in time order (an event before an
+/// earlier-listed one is an error at its `t`, not sorted into place) and none comes after
+/// the `duration` when one is given.
 struct Timeline {
   static constexpr double kMaxRate = 10000.0;
   static constexpr double kMaxDuration = 86400.0;
@@ -165,7 +167,7 @@ struct Timeline {
     double t = 0.0;
     std::vector<std::pair<int, bool>> set;  ///< (observation index, value)
   };
-  std::vector<Event> events;  ///< sorted by time
+  std::vector<Event> events;  ///< in time order, as listed
 };
 
 /// Loads a timeline for `spec` (observation and behaviour names are checked).
