@@ -181,8 +181,9 @@ CLI::Validator Seed() { return WholeIn(0, std::numeric_limits<std::int64_t>::max
 void AddMaxWork(CLI::App* command, std::uint64_t& max_work, const std::string& what) {
   command
       ->add_option("--max-work", max_work,
-                   "steps of work " + what + " may take (a bound on its time that does not "
-                   "depend on the machine: about 10^7 steps a second)")
+                   "steps of work " + what +
+                       " may take (a bound on its time that does not "
+                       "depend on the machine: about 10^7 steps a second)")
       ->capture_default_str()
       ->check(WholeIn(1, 1000000000000));
 }

@@ -428,8 +428,8 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
       ->add_option("--max-seconds", o->max_seconds,
                    "node: stop training after this long, 0.001 to 86400 (default: no limit)")
       ->check(FiniteIn(1e-3, 86400.0));
-  AddMaxWork(learn, o->max_work, "learning and judging the motion (demos x samples x (64 + "
-                                 "harmonics))");
+  AddMaxWork(learn, o->max_work,
+             "learning and judging the motion (demos x samples x (64 + harmonics))");
   learn->add_option("--seed", o->seed, "node: random seed, 0 to 2^63 - 1")
       ->capture_default_str()
       ->check(Seed());
@@ -450,7 +450,9 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
   demos->add_option("recipes", d->recipes, "the demo recipe file (YAML)")->required();
   demos->add_option("motion", d->motion, "one of the file's motions, or all")
       ->capture_default_str();
-  demos->add_option("-o,--output", d->output, "directory")->capture_default_str()->check(OutputPath());
+  demos->add_option("-o,--output", d->output, "directory")
+      ->capture_default_str()
+      ->check(OutputPath());
   demos->add_option("-n,--count", d->count, "demos per motion")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
@@ -473,29 +475,33 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
     AddFitLimits(c, m->max_rmse_mm, m->max_period_percent);
     AddMaxWork(c, m->max_work, "judging the motion (demos x samples x (64 + harmonics))");
   };
-  CLI::App* import = model->add_subcommand(
+  CLI::App* import_cmd = model->add_subcommand(
       "import", "write the sidecar for Neural-ODE weights trained elsewhere (an authors' .eqx)");
-  import->add_option("weights", m->weights, "the weights: W0, b0, ..., float32 .npy records")
+  import_cmd->add_option("weights", m->weights, "the weights: W0, b0, ..., float32 .npy records")
       ->required()
       ->check(CLI::ExistingFile);
-  import->add_option("--demo", m->demo_file, "the demonstration the weights were trained on")
+  import_cmd->add_option("--demo", m->demo_file, "the demonstration the weights were trained on")
       ->required()
       ->check(CLI::ExistingFile);
-  import->add_option("--index", m->index, "which demo of the file (0-based)")
+  import_cmd->add_option("--index", m->index, "which demo of the file (0-based)")
       ->capture_default_str()
       ->check(CLI::Range(0, 100000));
-  import->add_option("-o,--output", m->output, "the model: writes MODEL.json, MODEL.npy, MODEL.svg")
+  import_cmd
+      ->add_option("-o,--output", m->output, "the model: writes MODEL.json, MODEL.npy, MODEL.svg")
       ->required()
       ->check(OutputPath());
-  import->add_option("--look-ahead", m->look_ahead, "target look-ahead L, samples")
+  import_cmd->add_option("--look-ahead", m->look_ahead, "target look-ahead L, samples")
       ->capture_default_str()
       ->check(CLI::Range(0, 10000));
-  import->add_flag("--no-plot", m->no_plot, "do not write MODEL.svg");
-  add_limits(import);
-  import->callback([m, &runner] { runner = [m](Streams& s) { return RunModelImport(*m, s); }; });
+  import_cmd->add_flag("--no-plot", m->no_plot, "do not write MODEL.svg");
+  add_limits(import_cmd);
+  import_cmd->callback(
+      [m, &runner] { runner = [m](Streams& s) { return RunModelImport(*m, s); }; });
 
   CLI::App* eval = model->add_subcommand("eval", "judge a model on disk against demonstrations");
-  eval->add_option("model", m->model, "the model's MODEL.json")->required()->check(CLI::ExistingFile);
+  eval->add_option("model", m->model, "the model's MODEL.json")
+      ->required()
+      ->check(CLI::ExistingFile);
   eval->add_option("demos", m->demos, "demonstration files")->required()->check(CLI::ExistingFile);
   eval->add_option("--demo", m->pick,
                    "keep only this demonstration (0-based) of each file; repeat for more")

@@ -98,8 +98,8 @@ int RunRandom(const LtlOptions& o, Streams& s) {
   if (!SyntaxOf(o, s, syntax)) return 1;
   // (The option checks bound --size, --num-aps and -n.)
   if (o.aps.size() > kMaxRandomAps) {
-    s.err << "rtlplan ltl random: error: --aps lists " << o.aps.size()
-          << " propositions; at most " << kMaxRandomAps << "\n";
+    s.err << "rtlplan ltl random: error: --aps lists " << o.aps.size() << " propositions; at most "
+          << kMaxRandomAps << "\n";
     return 1;
   }
   for (const std::string& ap : o.aps) {

@@ -8,8 +8,8 @@
 
 #include "commands.h"
 #include "inputs.h"
-#include "rtlplan/core/file.h"
 #include "rtlplan/core/diagnostic.h"
+#include "rtlplan/core/file.h"
 #include "rtlplan/runtime/recording.h"
 #include "rtlplan/runtime/report.h"
 #include "rtlplan/runtime/runner.h"

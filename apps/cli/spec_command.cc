@@ -286,8 +286,9 @@ void AddSpecCommands(CLI::App& app, Runner& runner) {
       "check", "check a spec: automaton size, grammar (6), deadlocks (the paper's Remark)");
   check->add_option("spec", o->spec, "the spec (YAML)")->required();
   check->add_flag("-v,--verbose", o->verbose, "list every valuation of the observations");
-  check->add_option("--witness", o->witness,
-                    "write a deadlock witness here, as a timeline for rtlplan plan")
+  check
+      ->add_option("--witness", o->witness,
+                   "write a deadlock witness here, as a timeline for rtlplan plan")
       ->check(OutputPath());
   check
       ->add_option("--max-states", o->translate.max_states,

@@ -40,8 +40,9 @@ namespace {
 // unknown) and every diagnostic's own message.
 // The options a budget's message names, as this package spells them (keyword arguments).
 std::string PythonSpelling(std::string m) {
-  for (const auto& [cli, py] : {std::pair<std::string, std::string>{"--max-work", "max_work"},
-                                std::pair<std::string, std::string>{"--max-states", "max_states"}}) {
+  for (const auto& [cli, py] :
+       {std::pair<std::string, std::string>{"--max-work", "max_work"},
+        std::pair<std::string, std::string>{"--max-states", "max_states"}}) {
     for (std::size_t at = m.find(cli + " raises it"); at != std::string::npos;
          at = m.find(cli + " raises it", at)) {
       m.replace(at, cli.size(), py);
@@ -176,8 +177,8 @@ bool Accepts(const automata::Automaton& a, const std::string& word) {
   return automata::Accepts(a, w.value());
 }
 
-automata::Automaton TranslateFormula(const py::object& formula, bool tgba,
-                                     std::uint32_t max_states, std::uint64_t max_work) {
+automata::Automaton TranslateFormula(const py::object& formula, bool tgba, std::uint32_t max_states,
+                                     std::uint64_t max_work) {
   const PyFormula f = AsFormula(formula);
   automata::TranslateOptions o;
   o.state_based = !tgba;

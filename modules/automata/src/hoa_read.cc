@@ -5,9 +5,9 @@
 #include <optional>
 
 #include "bdd_automaton.h"
+#include "rtlplan/automata/io.h"
 #include "rtlplan/core/budget.h"
 #include "rtlplan/core/stack.h"
-#include "rtlplan/automata/io.h"
 
 namespace rtlplan::automata {
 namespace {
@@ -144,8 +144,8 @@ class HoaParser {
   // next is on a later line (the mistake is the end of that line); and what was found.
   std::pair<std::size_t, std::string> Found() const {
     if (pos_ == 0) return {Peek().offset, Describe(Peek())};
-    const std::size_t after = tokens_[pos_ - 1].offset + std::max<std::size_t>(
-                                                            1, tokens_[pos_ - 1].text.size());
+    const std::size_t after =
+        tokens_[pos_ - 1].offset + std::max<std::size_t>(1, tokens_[pos_ - 1].text.size());
     const std::size_t next = std::max(after, Peek().offset);
     if (text_.substr(after, next - after).find('\n') == std::string_view::npos)
       return {Peek().offset, Describe(Peek())};
@@ -380,8 +380,8 @@ class HoaParser {
   }
   std::optional<Bdd> ParseLabelAtom() {
     if (++depth_ > max_label_depth_) {
-      Error(Peek().offset, "label nested too deeply (more than " +
-                               std::to_string(max_label_depth_) + " levels)");
+      Error(Peek().offset,
+            "label nested too deeply (more than " + std::to_string(max_label_depth_) + " levels)");
       --depth_;
       return std::nullopt;
     }
@@ -708,7 +708,7 @@ class HoaParser {
   std::vector<std::string> aps_;
   std::map<std::string, Bdd> aliases_;
   std::map<std::string, std::size_t> alias_places_;  // where each alias is defined
-  std::optional<std::size_t> trailing_automaton_;     // a second automaton's offset
+  std::optional<std::size_t> trailing_automaton_;    // a second automaton's offset
   static constexpr int kMaxAccDepth = 64;
   int num_sets_ = 0;
   AccMarks required_ = 0;

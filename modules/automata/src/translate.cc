@@ -319,27 +319,28 @@ class Translator {
     }
     Automaton result = detail::ToAutomaton(*best);
     // Obligations: the minimal weak deterministic automaton, when it is no larger.
-    if (options_.wdba && result.num_states() > 1) Optional([&] {
-      // L(candidate) ⊆ L(φ): first on random lasso words (most candidates that are wrong
-      // accept one of them), then exactly with an automaton for ¬φ.
-      auto within = [&](const Automaton& candidate) {
-        std::mt19937_64 rng(2);
-        for (int k = 0; k < kWdbaWords; ++k) {
-          const logic::LassoWord w = logic::RandomWord(a_.aps, 3, 4, rng);
-          if (Accepts(candidate, w) && !logic::Evaluate(input, w)) return false;
+    if (options_.wdba && result.num_states() > 1)
+      Optional([&] {
+        // L(candidate) ⊆ L(φ): first on random lasso words (most candidates that are wrong
+        // accept one of them), then exactly with an automaton for ¬φ.
+        auto within = [&](const Automaton& candidate) {
+          std::mt19937_64 rng(2);
+          for (int k = 0; k < kWdbaWords; ++k) {
+            const logic::LassoWord w = logic::RandomWord(a_.aps, 3, 4, rng);
+            if (Accepts(candidate, w) && !logic::Evaluate(input, w)) return false;
+          }
+          const detail::BddAutomaton* negation = Negation(input);
+          // (Without one, the negation is too large to check: keep the automaton we have.)
+          return negation && IntersectionEmpty(detail::FromAutomaton(candidate, m_), *negation);
+        };
+        if (std::optional<Automaton> w =
+                detail::MinimizeObligation(result, within, IsSyntacticObligation(f))) {
+          if (std::pair(w->num_states(), w->num_edges()) <=
+              std::pair(result.num_states(), result.num_edges())) {
+            result = std::move(*w);
+          }
         }
-        const detail::BddAutomaton* negation = Negation(input);
-        // (Without one, the negation is too large to check: keep the automaton we have.)
-        return negation && IntersectionEmpty(detail::FromAutomaton(candidate, m_), *negation);
-      };
-      if (std::optional<Automaton> w =
-              detail::MinimizeObligation(result, within, IsSyntacticObligation(f))) {
-        if (std::pair(w->num_states(), w->num_edges()) <=
-            std::pair(result.num_states(), result.num_edges())) {
-          result = std::move(*w);
-        }
-      }
-    });
+      });
     if (options_.simplify && options_.try_variants) {
       Optional([&] {
         Automaton r = result;

@@ -4,8 +4,8 @@
 #include <map>
 
 #include "bdd_automaton.h"
-#include "rtlplan/core/budget.h"
 #include "rtlplan/automata/product.h"
+#include "rtlplan/core/budget.h"
 #include "scc.h"
 
 namespace rtlplan::automata::detail {

@@ -29,8 +29,9 @@ TEST(Issue32, TheWorkBudgetStopsATranslationAndNamesItsOption) {
   TranslateOptions o;
   o.max_work = 2'000'000;
   for (const std::string& text :
-       {Responses(8), std::string("F p0 & F p1 & F p2 & F p3 & F p4 & F p5 & F p6 & F p7 & "
-                                  "F p8 & F p9 & F p10 & F p11 & F p12 & F p13 & F p14 & F p15"),
+       {Responses(8),
+        std::string("F p0 & F p1 & F p2 & F p3 & F p4 & F p5 & F p6 & F p7 & "
+                    "F p8 & F p9 & F p10 & F p11 & F p12 & F p13 & F p14 & F p15"),
         std::string("p0 xor p1 xor p2 xor p3 xor p4 xor p5 xor p6 xor p7 xor p8 xor p9 xor p10 "
                     "xor p11 xor p12 xor p13 xor p14 xor p15 xor p16 xor p17 xor p18 xor p19")}) {
     TranslateWork work;
@@ -121,8 +122,9 @@ TEST(Issue32, HoaTextTheFormatForbidsIsRefused) {
   // Implicit labels: 2^|AP| edges per state at any number of propositions.
   std::string ap30 = "HOA: v1\nStates: 1\nStart: 0\nAP: 30";
   for (int i = 0; i < 30; ++i) ap30 += " \"p" + std::to_string(i) + "\"";
-  ap30 += "\nAcceptance: 1 Inf(0)\nproperties: implicit-labels\n--BODY--\nState: 0 {0}\n0\n0\n"
-          "--END--\n";
+  ap30 +=
+      "\nAcceptance: 1 Inf(0)\nproperties: implicit-labels\n--BODY--\nState: 0 {0}\n0\n0\n"
+      "--END--\n";
   EXPECT_EQ(FirstError(Hoa(ap30)),
             "t.hoa:9:1: error: with implicit labels a state has 2^30 edges, this one has 2\n");
   // A second automaton after --END-- is read alone, with a warning.

@@ -55,11 +55,21 @@ std::string ReadString(std::string_view s, std::size_t& i) {
     const char e = s[i + 1];
     i += 2;
     switch (e) {
-      case 'n': out += '\n'; break;
-      case 't': out += '\t'; break;
-      case 'r': out += '\r'; break;
-      case 'b': out += '\b'; break;
-      case 'f': out += '\f'; break;
+      case 'n':
+        out += '\n';
+        break;
+      case 't':
+        out += '\t';
+        break;
+      case 'r':
+        out += '\r';
+        break;
+      case 'b':
+        out += '\b';
+        break;
+      case 'f':
+        out += '\f';
+        break;
       case 'u': {
         long cp = Hex4(s, i);
         if (cp < 0) break;
@@ -75,7 +85,9 @@ std::string ReadString(std::string_view s, std::size_t& i) {
         AppendUtf8(out, static_cast<unsigned long>(cp));
         break;
       }
-      default: out += e; break;  // \" \\ \/
+      default:
+        out += e;
+        break;  // \" \\ \/
     }
   }
   if (i < s.size()) ++i;

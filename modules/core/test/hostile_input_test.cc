@@ -52,7 +52,8 @@ TEST(HostileFiles, EachKindOfNonFileIsNamedWithoutOpeningIt) {
   EXPECT_FALSE(ReadFileBounded("/dev/zero", 1 << 20, bytes, diags, "the demo"));
   EXPECT_FALSE(ReadFileBounded((dir / "loop").string(), 1 << 20, bytes, diags, "the demo"));
   ASSERT_EQ(diags.size(), 3u);
-  EXPECT_EQ(diags[0].message, "cannot read the demo: it is a FIFO (a named pipe), not a regular file");
+  EXPECT_EQ(diags[0].message,
+            "cannot read the demo: it is a FIFO (a named pipe), not a regular file");
   EXPECT_EQ(diags[1].message, "cannot read the demo: it is a device, not a regular file");
   EXPECT_EQ(diags[2].message, "cannot open the demo: a loop of symbolic links");
   EXPECT_TRUE(ReadFileBounded((dir / "ok.txt").string(), 1 << 20, bytes, diags));
@@ -166,7 +167,8 @@ TEST(Diagnostic, ALongLineIsShownAroundTheCaret) {
 TEST(Diagnostic, ALineIndexAgreesWithLocationOf) {
   const std::string text = "a\nbc\n\ndef\r\ng";
   const LineIndex index(text);
-  for (std::size_t i = 0; i <= text.size() + 2; ++i) EXPECT_EQ(index.At(i), LocationOf(text, i)) << i;
+  for (std::size_t i = 0; i <= text.size() + 2; ++i)
+    EXPECT_EQ(index.At(i), LocationOf(text, i)) << i;
 }
 
 }  // namespace

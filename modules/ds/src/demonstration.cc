@@ -77,7 +77,8 @@ bool ParseNumber(std::string_view s, double& v) {
 std::string QuaternionProblem(const Eigen::Vector4d& q) {
   if (!(q.norm() > 1e-6)) return "the quaternion is zero";
   if (std::abs(q.norm() - 1.0) > kQuaternionNormTolerance)
-    return "the quaternion's norm is " + Number(q.norm()) + ", not 1 (a unit quaternion w, x, y, z)";
+    return "the quaternion's norm is " + Number(q.norm()) +
+           ", not 1 (a unit quaternion w, x, y, z)";
   return "";
 }
 
@@ -219,8 +220,8 @@ Demos LoadAuthorsNpy(const std::string& path, const DemoOptions& options) {
           p[a] = lo + p[a] * (hi - lo);
         }
       }
-      const std::size_t byte = poses.data_offset +
-                               static_cast<std::size_t>((d * n + i) * width) * (poses.float64 ? 8 : 4);
+      const std::size_t byte = poses.data_offset + static_cast<std::size_t>((d * n + i) * width) *
+                                                       (poses.float64 ? 8 : 4);
       if (!(p.cwiseAbs().maxCoeff() <= kMaxCoordinate))
         return fail("record 0 at byte " + std::to_string(byte),
                     "demo " + std::to_string(d) + " sample " + std::to_string(i) +
@@ -511,7 +512,8 @@ Result<std::vector<Demonstration>> ParseDrawing(std::string_view text, std::stri
     if (!(std::abs(u) <= 1e6 && std::abs(v) <= 1e6)) {
       errors.push_back(Error(source, line.number, column,
                              "a drawing's point is in pixels, at most 1000000 from the origin, "
-                             "got '" + std::string(t) + "'",
+                             "got '" +
+                                 std::string(t) + "'",
                              static_cast<int>(t.size())));
       continue;
     }

@@ -56,8 +56,10 @@ class HeaderReader {
       const int k = key == "descr" ? 0 : key == "fortran_order" ? 1 : key == "shape" ? 2 : -1;
       if (k < 0) {
         i_ = key_at;
-        return Bad("unexpected key '" + key + "' in the header dict (NumPy writes descr, "
-                   "fortran_order and shape)", offset);
+        return Bad("unexpected key '" + key +
+                       "' in the header dict (NumPy writes descr, "
+                       "fortran_order and shape)",
+                   offset);
       }
       if (seen[k]) {
         i_ = key_at;
@@ -90,7 +92,10 @@ class HeaderReader {
       if (!seen[k]) {
         offset = i_;
         return std::string("the header has no '") +
-               (k == 0 ? "descr" : k == 1 ? "fortran_order" : "shape") + "'";
+               (k == 0   ? "descr"
+                : k == 1 ? "fortran_order"
+                         : "shape") +
+               "'";
       }
     }
     // Then only the padding: spaces, and the final newline.

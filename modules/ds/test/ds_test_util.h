@@ -21,6 +21,22 @@ inline std::filesystem::path ScratchDir() {
   return dir;
 }
 
+// One .npy record: the header dict `dict` padded to a 64-byte boundary (and ended by '\n'
+// when `newline`), then `data_bytes` zero bytes.
+inline std::string NpyRecord(const std::string& dict, std::size_t data_bytes, bool newline = true) {
+  std::string header = dict;
+  header.append((64 - (10 + header.size() + (newline ? 1 : 0)) % 64) % 64, ' ');
+  if (newline) header += '\n';
+  std::string out = "\x93NUMPY";
+  out += '\x01';
+  out += '\x00';
+  out += static_cast<char>(header.size() & 0xff);
+  out += static_cast<char>(header.size() >> 8);
+  out += header;
+  out.append(data_bytes, '\0');
+  return out;
+}
+
 inline Mlp RandomMlp(std::vector<int> sizes, std::uint64_t seed, float scale = 0.3f) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<float> n(0.0f, 1.0f);

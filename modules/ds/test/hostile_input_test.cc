@@ -22,18 +22,7 @@ constexpr double kPi = std::numbers::pi;
 
 // One .npy record with this header dict (padded and ended as given) and `values` doubles.
 std::string Record(const std::string& dict, std::size_t values, bool newline = true) {
-  std::string header = dict;
-  const std::size_t total = 10 + header.size() + (newline ? 1 : 0);
-  header.append((64 - total % 64) % 64, ' ');
-  if (newline) header += '\n';
-  std::string out = "\x93NUMPY";
-  out += '\x01';
-  out += '\x00';
-  out += static_cast<char>(header.size() & 0xff);
-  out += static_cast<char>(header.size() >> 8);
-  out += header;
-  out.append(values * 8, '\0');
-  return out;
+  return test::NpyRecord(dict, values * 8, newline);
 }
 
 std::string Message(const Result<std::vector<NpyArray>>& r) {
@@ -79,8 +68,8 @@ void WriteAuthors(const std::filesystem::path& path, int demos, double scale, in
   for (int d = 0; d < demos; ++d) {
     for (int i = 0; i < n; ++i) {
       const double phi = 2 * kPi * i / (n - 1);
-      const double row[7] = {0.5 + 0.4 * std::cos(phi), 0.5 + 0.4 * std::sin(phi), 0.5,
-                             quaternion_norm, 0, 0, 0};
+      const double row[7] = {
+          0.5 + 0.4 * std::cos(phi), 0.5 + 0.4 * std::sin(phi), 0.5, quaternion_norm, 0, 0, 0};
       for (int c = 0; c < width; ++c) poses.data.push_back(c < 3 ? row[c] * scale : row[c]);
     }
   }
@@ -113,8 +102,9 @@ TEST(Issue32, AuthorsNpyValuesAreCheckedWhereTheyAreRead) {
   EXPECT_NE(LoadError(path).find("record 4 at byte"), std::string::npos);
   EXPECT_NE(LoadError(path).find("the box's x range is [0.6, 0.3]"), std::string::npos);
   WriteAuthors(path, 2, 1.0, 7, false, true, 1.0);
-  EXPECT_NE(LoadError(path).find("expected 5 records (poses, velocities, times, 1/T, box), found 6"),
-            std::string::npos);
+  EXPECT_NE(
+      LoadError(path).find("expected 5 records (poses, velocities, times, 1/T, box), found 6"),
+      std::string::npos);
   WriteAuthors(path, 2, 3e38, 7, false, false, 1.0);
   EXPECT_NE(LoadError(path).find("the position is more than 100 m from the robot"),
             std::string::npos);
@@ -128,13 +118,12 @@ TEST(Issue32, AuthorsNpyValuesAreCheckedWhereTheyAreRead) {
 
 TEST(Issue32, CsvAndDrawingValuesAreCheckedAtTheirLine) {
   const auto csv = [](const std::string& row) {
-    return ParseCsvDemonstration("t,x,y,z,qw,qx,qy,qz\n0,0.4,0,0.02,1,0,0,0\n" + row +
-                                     "\n2,0.5,0.1,0.02,1,0,0,0\n",
-                                 "d.csv");
+    return ParseCsvDemonstration(
+        "t,x,y,z,qw,qx,qy,qz\n0,0.4,0,0.02,1,0,0,0\n" + row + "\n2,0.5,0.1,0.02,1,0,0,0\n",
+        "d.csv");
   };
   const auto first = [](const Result<std::vector<Demonstration>>& r) {
-    return r.ok() ? std::string("(ok)")
-                  : Render(r.diagnostics().front(), "");
+    return r.ok() ? std::string("(ok)") : Render(r.diagnostics().front(), "");
   };
   EXPECT_EQ(first(csv("1,0.45,0.05,0.02,1,0,0,0")), "(ok)");
   // M1, S13: a position of 1e308 (or in millimetres) is refused at its line and column.
@@ -143,8 +132,9 @@ TEST(Issue32, CsvAndDrawingValuesAreCheckedAtTheirLine) {
             "the demos in metres?)\n");
   EXPECT_EQ(first(csv("1,0.45,450000,0.02,1,0,0,0")).substr(0, 20), "d.csv:3:8: error: 'y");
   // S14: a quaternion of norm 6 was normalised silently.
-  EXPECT_EQ(first(csv("1,0.45,0.05,0.02,3,3,3,3")),
-            "d.csv:3:18: error: the quaternion's norm is 6, not 1 (a unit quaternion w, x, y, z)\n");
+  EXPECT_EQ(
+      first(csv("1,0.45,0.05,0.02,3,3,3,3")),
+      "d.csv:3:18: error: the quaternion's norm is 6, not 1 (a unit quaternion w, x, y, z)\n");
   // H10: 100,000 drawn trajectories: refused at the 1,001st, before any is resampled.
   std::string drawing;
   for (int i = 0; i < 100000; ++i)

@@ -6,6 +6,8 @@
 
 #include <random>
 
+#include "ds_test_util.h"
+
 namespace rtlplan::ds {
 namespace {
 
@@ -112,17 +114,8 @@ namespace {
 
 // A record whose header declares `shape`, followed by `data_bytes` bytes.
 std::string Record(const std::string& shape, std::size_t data_bytes) {
-  std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': " + shape + ", }";
-  header.append((64 - (10 + header.size() + 1) % 64) % 64, ' ');
-  header += '\n';
-  std::string out = "\x93NUMPY";
-  out += '\x01';
-  out += '\x00';
-  out += static_cast<char>(header.size() & 0xff);
-  out += static_cast<char>(header.size() >> 8);
-  out += header;
-  out.append(data_bytes, '\0');
-  return out;
+  return test::NpyRecord("{'descr': '<f8', 'fortran_order': False, 'shape': " + shape + ", }",
+                         data_bytes);
 }
 
 // Issue 13: a declared shape whose element count overflows wrapped to 0 and the reader

@@ -587,12 +587,11 @@ Result<Evaluation> EvaluateModel(const ds::NominalMotion& motion,
     for (const ds::Demonstration& d : demos) samples = std::max(samples, d.position.size());
     const std::uint64_t work = LearnWork(demos.size(), samples, as);
     if (work > o.max_work)
-      problems.push_back(Problem("judging the model against " + std::to_string(demos.size()) +
-                                 " demonstration(s) of " + std::to_string(samples) +
-                                 " samples needs about " + WithSeparators(work) +
-                                 " steps of work, more than its budget of " +
-                                 WithSeparators(o.max_work) +
-                                 " (max_work, --max-work raises it; fewer samples need less)"));
+      problems.push_back(Problem(
+          "judging the model against " + std::to_string(demos.size()) + " demonstration(s) of " +
+          std::to_string(samples) + " samples needs about " + WithSeparators(work) +
+          " steps of work, more than its budget of " + WithSeparators(o.max_work) +
+          " (max_work, --max-work raises it; fewer samples need less)"));
   }
   if (!problems.empty()) return Result<Evaluation>::Failure(std::move(problems));
   Evaluation e;

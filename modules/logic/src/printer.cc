@@ -248,8 +248,8 @@ void PrintSpin(const Formula& f, std::string& out) {
 std::string QuoteApName(std::string_view name) {
   const std::vector<Lexeme> tokens = Lex(name);
   const bool plain = tokens.size() == 2 && tokens[0].kind == Lexeme::Kind::kAp &&
-                     tokens[0].offset == 0 && tokens[0].length == name.size() &&
-                     !name.empty() && name[0] != '"';
+                     tokens[0].offset == 0 && tokens[0].length == name.size() && !name.empty() &&
+                     name[0] != '"';
   if (plain) return std::string(name);
   std::string out = "\"";
   for (const char c : name) {

@@ -218,8 +218,9 @@ Result<LassoWord> ParseWord(std::string_view text, std::vector<std::string> know
       const int bit = index_of(name);
       if (only_known && static_cast<std::size_t>(bit) >= known) {
         error(start, name.size(),
-              "'" + name + "' is not a proposition of the formula (it would only ever be false "
-                           "there; a typo?)");
+              "'" + name +
+                  "' is not a proposition of the formula (it would only ever be false "
+                  "there; a typo?)");
       }
       if (bit >= 64) {
         error(start, name.size(), "a word can name at most 64 propositions");

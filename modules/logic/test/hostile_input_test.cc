@@ -59,8 +59,8 @@ std::string Repeat(const std::string& s, int n) {
 // limit comes from the stack the thread has, and what parses is printed and simplified.
 TEST(Issue32, DeepFormulasOnASmallStackAreRefusedNotACrash) {
   for (const std::string& text :
-       {Repeat("(", 999) + "a" + Repeat(")", 999), Repeat("X ", 999) + "a",
-        Repeat("!", 999) + "a", Repeat("a U ", 999) + "a", Repeat("G F ", 499) + "a"}) {
+       {Repeat("(", 999) + "a" + Repeat(")", 999), Repeat("X ", 999) + "a", Repeat("!", 999) + "a",
+        Repeat("a U ", 999) + "a", Repeat("G F ", 499) + "a"}) {
     const DeepRun small = OnStack(512 * 1024, text);
     EXPECT_FALSE(small.ok) << text.substr(0, 20);
     EXPECT_NE(small.first_message.find("formula nested too deeply"), std::string::npos)

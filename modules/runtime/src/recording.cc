@@ -490,7 +490,8 @@ void CheckLabel(const Checker& c, const std::string& label, const Header& h) {
     c.Fail("an edge's label '" + label.substr(0, 80) + "' is not a Boolean formula");
   for (const std::string& ap : logic::AtomicPropositions(r.formula)) {
     if (!h.behaviours.count(ap) && !h.observations.count(ap))
-      c.Fail("an edge's label names '" + ap + "', neither a behaviour nor an observation of the "
+      c.Fail("an edge's label names '" + ap +
+             "', neither a behaviour nor an observation of the "
              "header");
   }
 }
@@ -546,7 +547,8 @@ Json CheckInfo(const Json& info, int line, std::string_view text, Header& h) {
   }
   out["automaton"] = aut;
   // The scene's controls are the live page's: a recording carries them, the replay drops them.
-  if (!c.Field(info, "scene", "the info").is_object()) c.Fail("the info's 'scene' must be an object");
+  if (!c.Field(info, "scene", "the info").is_object())
+    c.Fail("the info's 'scene' must be an object");
   return out;
 }
 

@@ -100,9 +100,11 @@ TEST(Scenario, AModelThatIsNotARegularFileIsNamedAsSuch) {
   for (const auto& [model, says] :
        {std::pair{"fifo.json", "is a FIFO (a named pipe), not a regular file"},
         std::pair{"random.json", "is a device, not a regular file"}}) {
-    const auto r = LoadScenario(head + "motions: {wipe_left: " + (dir / model).string() + "}\n", path);
+    const auto r =
+        LoadScenario(head + "motions: {wipe_left: " + (dir / model).string() + "}\n", path);
     ASSERT_FALSE(r.ok()) << model;
-    EXPECT_NE(r.diagnostics()[0].message.find(says), std::string::npos) << r.diagnostics()[0].message;
+    EXPECT_NE(r.diagnostics()[0].message.find(says), std::string::npos)
+        << r.diagnostics()[0].message;
   }
   std::filesystem::remove_all(dir);
 }

@@ -51,19 +51,9 @@ int Utf8Length(unsigned long cp) { return cp < 0x80 ? 1 : cp < 0x800 ? 2 : cp < 
 }  // namespace
 
 YamlReader::YamlReader(std::string_view text, std::string_view source)
-    : text_(text), source_(source) {
-  line_starts_.push_back(0);
-  for (std::size_t i = 0; i < text_.size(); ++i) {
-    if (text_[i] == '\n') line_starts_.push_back(i + 1);
-  }
-}
+    : text_(text), source_(source), lines_(text) {}
 
-SourceLocation YamlReader::At(std::size_t offset) const noexcept {
-  offset = std::min(offset, text_.size());
-  const auto it = std::upper_bound(line_starts_.begin(), line_starts_.end(), offset);
-  const std::size_t line = static_cast<std::size_t>(it - line_starts_.begin());
-  return {static_cast<int>(line), static_cast<int>(offset - line_starts_[line - 1] + 1)};
-}
+SourceLocation YamlReader::At(std::size_t offset) const noexcept { return lines_.At(offset); }
 
 SourceLocation YamlReader::Where(const YAML::Mark& m) const noexcept {
   if (m.pos >= 0 && static_cast<std::size_t>(m.pos) <= text_.size()) {

@@ -232,7 +232,8 @@ TEST(Spec, AnEmptyNameIsRefusedAtItsLine) {
 // Issue 32 (S9, S10): an event listed after a later one was sorted before it, one after
 // the end was dropped: both are mistakes at their 't'.
 TEST(Spec, TimelineEventsOutOfOrderOrAfterTheEndAreRefused) {
-  const Result<Spec> spec = LoadSpecFile((testing::SourceDir() / "examples/hot_pan/hot_pan.yaml").string());
+  const Result<Spec> spec =
+      LoadSpecFile((testing::SourceDir() / "examples/hot_pan/hot_pan.yaml").string());
   ASSERT_TRUE(spec.ok());
   const std::string head = "rate: 200\nduration: 4\nevents:\n  - {t: 0, hot: true}\n";
   struct Case {
@@ -253,8 +254,9 @@ TEST(Spec, TimelineEventsOutOfOrderOrAfterTheEndAreRefused) {
   }
   // In order, at the end, and without a duration (1 s after the last event): fine.
   EXPECT_TRUE(LoadTimeline(head + "  - {t: 4, hot: false}\n", spec.value()).ok());
-  EXPECT_TRUE(LoadTimeline("events:\n  - {t: 0, hot: true}\n  - {t: 0, hot: false}\n  - {t: 9, hot: true}\n",
-                           spec.value())
+  EXPECT_TRUE(LoadTimeline(
+                  "events:\n  - {t: 0, hot: true}\n  - {t: 0, hot: false}\n  - {t: 9, hot: true}\n",
+                  spec.value())
                   .ok());
 }
 

@@ -67,9 +67,9 @@ struct TranslateOptions {
 
 /// What a translation spent, in steps (for measuring budgets: benchmarks, tests).
 struct TranslateWork {
-  std::uint64_t construction = 0;  ///< charged to TranslateOptions::max_work
-  std::uint64_t reductions = 0;    ///< charged to the reductions' max_work
-  bool reductions_stopped = false; ///< their budget ran out: some were skipped
+  std::uint64_t construction = 0;   ///< charged to TranslateOptions::max_work
+  std::uint64_t reductions = 0;     ///< charged to the reductions' max_work
+  bool reductions_stopped = false;  ///< their budget ran out: some were skipped
 };
 
 /// Translates `f`; the automaton's propositions are those of `f`, sorted by name,

@@ -19,8 +19,8 @@
 namespace rtlplan {
 
 struct DuplicateKey {
-  std::string key;          ///< as decoded
-  std::size_t offset = 0;   ///< byte offset of the second occurrence's opening quote
+  std::string key;         ///< as decoded
+  std::size_t offset = 0;  ///< byte offset of the second occurrence's opening quote
 };
 
 /// The first key that repeats within one object of `json`, if any.

@@ -91,7 +91,7 @@ class YamlReader {
 
   std::string_view text_;
   std::string source_;
-  std::vector<std::size_t> line_starts_;
+  LineIndex lines_;
   std::vector<Diagnostic> diagnostics_;
 };
 
