@@ -134,7 +134,7 @@ std::string PathArg(const py::handle& path, const std::string& what) {
 
 const task::PlannerConfig& PySpec::Config() {
   if (!config) {
-    Result<task::PlannerConfig> c = task::BuildPlannerConfig(*spec);
+    Result<task::PlannerConfig> c = task::BuildPlannerConfig(*spec, translate);
     if (!c.ok()) Raise(c.diagnostics(), "", true);
     config = std::make_shared<const task::PlannerConfig>(std::move(c).value());
   }
@@ -171,6 +171,16 @@ PyFormula AsFormula(const py::object& o) {
 
 // --- Automata ----------------------------------------------------------------------
 
+// The translator's limits from keyword arguments, checked (the CLI's --max-states, --max-work).
+automata::TranslateOptions TranslateLimits(std::uint32_t max_states, std::uint64_t max_work) {
+  if (max_states < 1 || max_states > 10000000) RaiseMessage("max_states must lie in [1, 10000000]");
+  if (max_work < 1 || max_work > 1000000000000) RaiseMessage("max_work must lie in [1, 10^12]");
+  automata::TranslateOptions o;
+  o.max_states = max_states;
+  o.max_work = max_work;
+  return o;
+}
+
 bool Accepts(const automata::Automaton& a, const std::string& word) {
   Result<logic::LassoWord> w = logic::ParseWord(word, a.aps(), "<word>", true);
   if (!w.ok()) Raise(w.diagnostics(), word);
@@ -180,12 +190,8 @@ bool Accepts(const automata::Automaton& a, const std::string& word) {
 automata::Automaton TranslateFormula(const py::object& formula, bool tgba, std::uint32_t max_states,
                                      std::uint64_t max_work) {
   const PyFormula f = AsFormula(formula);
-  automata::TranslateOptions o;
+  automata::TranslateOptions o = TranslateLimits(max_states, max_work);
   o.state_based = !tgba;
-  if (max_states < 1 || max_states > 10000000) RaiseMessage("max_states must lie in [1, 10000000]");
-  if (max_work < 1 || max_work > 1000000000000) RaiseMessage("max_work must lie in [1, 10^12]");
-  o.max_states = max_states;
-  o.max_work = max_work;
   try {
     py::gil_scoped_release release;
     return automata::Translate(f.f, o);
@@ -510,16 +516,26 @@ PYBIND11_MODULE(_rtlplan, m) {
   py::class_<PySpec>(m, "Spec", "A Reactive Temporal Logic spec (YAML).")
       .def_static(
           "load",
-          [](const py::object& path) {
-            return SpecFrom(spec::LoadSpecFile(PathArg(path)), "", true);
+          [](const py::object& path, std::uint32_t max_states, std::uint64_t max_work) {
+            PySpec s = SpecFrom(spec::LoadSpecFile(PathArg(path)), "", true);
+            s.translate = TranslateLimits(max_states, max_work);
+            return s;
           },
-          py::arg("path"))
+          py::arg("path"), py::arg("max_states") = automata::TranslateOptions{}.max_states,
+          py::arg("max_work") = automata::kDefaultMaxWork,
+          "a spec file; max_states and max_work bound the translation of its formula "
+          "(rtlplan check's --max-states, --max-work)")
       .def_static(
           "from_yaml",
-          [](const std::string& text, const std::string& name) {
-            return SpecFrom(spec::LoadSpec(text, name), text, false);
+          [](const std::string& text, const std::string& name, std::uint32_t max_states,
+             std::uint64_t max_work) {
+            PySpec s = SpecFrom(spec::LoadSpec(text, name), text, false);
+            s.translate = TranslateLimits(max_states, max_work);
+            return s;
           },
-          py::arg("text"), py::arg("name") = "<spec>")
+          py::arg("text"), py::arg("name") = "<spec>",
+          py::arg("max_states") = automata::TranslateOptions{}.max_states,
+          py::arg("max_work") = automata::kDefaultMaxWork)
       .def_property_readonly("task", [](const PySpec& s) { return s.spec->task; })
       .def_property_readonly("observations",
                              [](const PySpec& s) {

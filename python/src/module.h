@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "rtlplan/automata/translate.h"
 #include "rtlplan/core/diagnostic.h"
 #include "rtlplan/core/result.h"
 #include "rtlplan/spec/spec.h"
@@ -45,6 +46,7 @@ std::string PathArg(const py::handle& path, const std::string& what = "path");
 struct PySpec {
   std::shared_ptr<const spec::Spec> spec;
   std::shared_ptr<const task::PlannerConfig> config;
+  automata::TranslateOptions translate;  ///< max_states, max_work of load / from_yaml
 
   const task::PlannerConfig& Config();
 };

@@ -216,6 +216,9 @@ def test_budgets_stop_translation_simplification_and_learning():
     with pytest.raises(rtlplan.Error, match="max_work raises it"):
         rtlplan.simplify(" xor ".join("p%d" % i for i in range(40)), max_work=10)
     demo = str(ROOT / "examples/demos/wipe_left_1.csv")
+    spec = rtlplan.Spec.load(str(DATA / "spec_response8.yaml"), max_work=2000000)  # H1
+    with pytest.raises(rtlplan.Error, match="spec_response8.yaml.*2,000,000 steps.*max_work raises"):
+        spec.check()
     with pytest.raises(rtlplan.Error, match="2,640,000 steps of work"):
         rtlplan.learn(demo, samples=10000, harmonics=200)
     with pytest.raises(rtlplan.Error, match="look_ahead 10000 must be smaller"):

@@ -176,6 +176,21 @@ TEST(Issue32, SidecarsThatDisagreeOrRepeatAKeyAreRefused) {
             "'harmonics' is 7 but 'a' and 'b' hold 5 coefficients (H + 1)");
   EXPECT_EQ(error_with("\"harmonics\": 4", "\"harmonics\": 4, \"gain\": 3, \"gain\": 4"),
             "the key 'gain' is given twice in one object");
+  // A Neural ODE's loop index must be a sample of its reference.
+  const LearnedMotion node(test::RandomMlp({3, 64, 64, 64, 3}, 11, 0.2f), 5.0, Vec3(0.5, 0.1, 0.2),
+                           {});
+  SaveMotionModel((dir / "node").string(), node);
+  std::ifstream node_in(dir / "node.json");
+  std::string node_text((std::istreambuf_iterator<char>(node_in)),
+                        std::istreambuf_iterator<char>());
+  node_text.replace(node_text.find("\"loop_index\": 0"), 15, "\"loop_index\": 1000000");
+  std::ofstream(dir / "node.json") << node_text;
+  const auto looped = LoadMotionModel((dir / "node.json").string());
+  ASSERT_FALSE(looped.ok());
+  EXPECT_NE(
+      looped.diagnostics().front().message.find("'loop_index' must be a sample of the reference"),
+      std::string::npos)
+      << looped.diagnostics().front().message;
   // A model path with another extension (the model's plot) is not a model.
   std::string problem;
   EXPECT_EQ(ModelSidecarPath("models/wipe_left.svg", problem), "");

@@ -1,0 +1,1 @@
+translate --stats "F(p0 & G(F(p1 & G(F(p2 & G(F(p3 & G(F(p4 & G(F(p5 & G(F(p6 & G(F(p7 & G(F(p8 & G(F(p9 & G(F(p10 & G(F(p11 & G(F(p12 & G(F(p13 & G(F(p14 & G(F(p15 & G(F(p16 & G(F(p17 & G(F(p18 & G(F(p19 & G(F(p20 & G(F(p21 & G(F(p22 & G(F(p23 & G(F(p24 & G(F(p25 & G(F(p26 & G(F(p27 & G(F(p28 & G(p29))))))))))))))))))))))))))))))))))))))))))))))))))))))))))"
