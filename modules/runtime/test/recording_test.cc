@@ -296,7 +296,7 @@ TEST(Recording, RefusesADamagedFileWithItsLineAndColumn) {
   ASSERT_TRUE(r.ok());
   EXPECT_TRUE(Json::parse(r.value().json)["end"].is_null());
   // A folder, a missing file.
-  EXPECT_NE(ReadRecording(TempDir().string()).diagnostics().at(0).message.find("folder"),
+  EXPECT_NE(ReadRecording(TempDir().string()).diagnostics().at(0).message.find("a directory"),
             std::string::npos);
   EXPECT_NE(ReadRecording((TempDir() / "none.jsonl").string())
                 .diagnostics()
