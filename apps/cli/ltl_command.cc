@@ -6,6 +6,8 @@
 
 #include "commands.h"
 #include "inputs.h"
+#include "rtlplan/automata/translate.h"
+#include "rtlplan/core/budget.h"
 #include "rtlplan/logic/parser.h"
 #include "rtlplan/logic/printer.h"
 #include "rtlplan/logic/random.h"
@@ -26,6 +28,7 @@ struct LtlOptions {
   int size = 15;
   int count = 10;
   std::uint64_t seed = 1;
+  std::uint64_t max_work = automata::kDefaultMaxWork;
   bool simplify = false;
   bool no_x = false;
   // eval
@@ -52,10 +55,28 @@ int RunPrint(const LtlOptions& o, Streams& s, bool simplify) {
   logic::Syntax syntax;
   if (!SyntaxOf(o, s, syntax)) return 1;
   std::vector<logic::Formula> formulas;
-  const bool ok = ReadFormulas(o, s, formulas);
-  for (const logic::Formula& f : formulas) {
-    const logic::Formula g = simplify ? logic::Simplify(f) : f;
-    s.out << logic::ToString(g, syntax);
+  std::vector<std::string> texts, places;
+  bool ok = ReadFormulaInputs(o.formulas, o.files, s, formulas, &texts, &places);
+  if (formulas.empty() && ok && o.files.empty()) {
+    s.err << "rtlplan ltl: error: no formula given (pass one, or -F FILE)\n";
+    return 1;
+  }
+  for (std::size_t i = 0; i < formulas.size(); ++i) {
+    const logic::Formula& f = formulas[i];
+    // Simplifying is bounded in steps (--max-work); the text written out in bytes.
+    logic::Formula g = f;
+    std::string text;
+    try {
+      WorkBudget budget(o.max_work, "simplifying the formula", "--max-work");
+      BudgetScope scope(&budget);
+      if (simplify) g = logic::Simplify(f);
+      text = logic::ToString(g, syntax);
+    } catch (const std::length_error& e) {
+      s.err << places[i] << ": error: " << e.what() << "\n";
+      ok = false;
+      continue;
+    }
+    s.out << text;
     if (o.stats) {
       s.out << "\t# size " << f.tree_size();
       if (simplify) s.out << " -> " << g.tree_size();
@@ -66,12 +87,26 @@ int RunPrint(const LtlOptions& o, Streams& s, bool simplify) {
   return ok ? 0 : 1;
 }
 
+// Bounds of `ltl random`: a formula of at most kMaxRandomSize nodes nests at most that
+// deep, which the parser reads back (ParseOptions::max_depth).
+constexpr int kMaxRandomSize = 1000;
+constexpr std::size_t kMaxRandomAps = 1000;
+constexpr int kMaxRandomCount = 1000000;
+
 int RunRandom(const LtlOptions& o, Streams& s) {
   logic::Syntax syntax;
   if (!SyntaxOf(o, s, syntax)) return 1;
-  if (o.size < 1 || o.count < 0 || o.num_aps < 1) {
-    s.err << "rtlplan ltl random: error: --size and --num-aps must be >= 1, -n >= 0\n";
+  // (The option checks bound --size, --num-aps and -n.)
+  if (o.aps.size() > kMaxRandomAps) {
+    s.err << "rtlplan ltl random: error: --aps lists " << o.aps.size() << " propositions; at most "
+          << kMaxRandomAps << "\n";
     return 1;
+  }
+  for (const std::string& ap : o.aps) {
+    if (ap.empty()) {
+      s.err << "rtlplan ltl random: error: --aps: a proposition's name must not be empty\n";
+      return 1;
+    }
   }
   logic::RandomFormulaOptions ro;
   ro.aps = o.aps.empty() ? logic::NumberedAps(o.num_aps) : o.aps;
@@ -122,14 +157,18 @@ void AddLtlCommand(CLI::App& app, Runner& runner) {
   AddFormulaInputs(simplify, *o);
   simplify->add_option("-s,--syntax", o->syntax, "output syntax: spot, spin or unicode");
   simplify->add_flag("--stats", o->stats, "append the size before and after");
+  AddMaxWork(simplify, o->max_work, "simplifying each formula");
   simplify->callback([o, &runner] { runner = [o](Streams& s) { return RunPrint(*o, s, true); }; });
 
   CLI::App* random = ltl->add_subcommand("random", "generate random formulas (like randltl)");
   random->add_option("--aps", o->aps, "propositions to use (default p0, p1, ...)")->delimiter(',');
-  random->add_option("--num-aps", o->num_aps, "number of propositions p0..p{N-1}");
-  random->add_option("--size", o->size, "tree size of each formula");
-  random->add_option("-n,--count", o->count, "how many formulas");
-  random->add_option("--seed", o->seed, "random seed");
+  random->add_option("--num-aps", o->num_aps, "number of propositions p0..p{N-1}, 1 to 1000")
+      ->check(WholeIn(1, static_cast<std::int64_t>(kMaxRandomAps)));
+  random->add_option("--size", o->size, "tree size of each formula, 1 to 1000")
+      ->check(WholeIn(1, kMaxRandomSize));
+  random->add_option("-n,--count", o->count, "how many formulas, 0 to 1000000")
+      ->check(WholeIn(0, kMaxRandomCount));
+  random->add_option("--seed", o->seed, "random seed, 0 to 2^63 - 1")->check(Seed());
   random->add_flag("--simplify", o->simplify, "simplify each formula");
   random->add_flag("--no-x", o->no_x, "do not use X (for spin)");
   random->add_option("-s,--syntax", o->syntax, "output syntax: spot, spin or unicode");

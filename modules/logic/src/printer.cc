@@ -1,8 +1,10 @@
 #include "rtlplan/logic/printer.h"
+#include "rtlplan/core/stack.h"
 
 #include "rtlplan/logic/parser.h"
 
 #include <cctype>
+#include <stdexcept>
 
 namespace rtlplan::logic {
 namespace {
@@ -96,7 +98,20 @@ void PrintOperand(const Formula& f, int min_level, const Spelling& s, bool unico
   }
 }
 
+// Text past kMaxPrintedBytes: refused (see printer.h).
+[[noreturn]] void TooLong() {
+  throw std::length_error("the formula written out is longer than " +
+                          std::to_string(kMaxPrintedBytes >> 20) +
+                          " MiB (its equal subformulas are shared in memory, repeated in text)");
+}
+
+void CheckLength(const std::string& out) {
+  if (out.size() > kMaxPrintedBytes) TooLong();
+}
+
 void PrintInfix(const Formula& f, const Spelling& s, bool unicode, std::string& out) {
+  StackGuard("printing a formula");
+  CheckLength(out);
   switch (f.op()) {
     case Op::kTrue:
       out += s.t;
@@ -148,6 +163,8 @@ void PrintInfix(const Formula& f, const Spelling& s, bool unicode, std::string& 
 
 // spin: every binary operator parenthesised; W, M and xor expanded.
 void PrintSpin(const Formula& f, std::string& out) {
+  StackGuard("printing a formula");
+  CheckLength(out);
   auto bin = [&](const Formula& a, const char* op, const Formula& b) {
     out += '(';
     PrintSpin(a, out);
@@ -231,8 +248,8 @@ void PrintSpin(const Formula& f, std::string& out) {
 std::string QuoteApName(std::string_view name) {
   const std::vector<Lexeme> tokens = Lex(name);
   const bool plain = tokens.size() == 2 && tokens[0].kind == Lexeme::Kind::kAp &&
-                     tokens[0].offset == 0 && tokens[0].length == name.size() &&
-                     !name.empty() && name[0] != '"';
+                     tokens[0].offset == 0 && tokens[0].length == name.size() && !name.empty() &&
+                     name[0] != '"';
   if (plain) return std::string(name);
   std::string out = "\"";
   for (const char c : name) {
@@ -244,6 +261,8 @@ std::string QuoteApName(std::string_view name) {
 }
 
 std::string ToString(const Formula& f, Syntax syntax) {
+  // Every node prints at least one byte: a tree this large is refused before any is written.
+  if (f.tree_size() > kMaxPrintedBytes) TooLong();
   std::string out;
   switch (syntax) {
     case Syntax::kSpot:

@@ -1,4 +1,5 @@
 #include "rtlplan/logic/word.h"
+#include "rtlplan/core/stack.h"
 
 #include <algorithm>
 #include <cctype>
@@ -27,6 +28,7 @@ class Evaluator {
 
   const std::vector<bool>& Values(const Formula& f) {
     if (auto it = memo_.find(f); it != memo_.end()) return it->second;
+    StackGuard("evaluating a formula");
     std::vector<bool> v = Compute(f);
     return memo_.emplace(f, std::move(v)).first->second;
   }
@@ -150,10 +152,11 @@ Result<LassoWord> ParseWord(std::string_view text, std::vector<std::string> know
   w.aps = std::move(known_aps);
   const std::size_t known = w.aps.size();
   std::vector<Diagnostic> diags;
+  const LineIndex lines(text);  // (a diagnostic per letter of a long word: no rescans)
   auto error = [&](std::size_t offset, std::size_t length, std::string message) {
     Diagnostic d;
     d.source = std::string(source_name);
-    d.location = LocationOf(text, offset);
+    d.location = lines.At(offset);
     d.length = static_cast<int>(std::max<std::size_t>(1, length));
     d.message = std::move(message);
     diags.push_back(std::move(d));
@@ -215,8 +218,9 @@ Result<LassoWord> ParseWord(std::string_view text, std::vector<std::string> know
       const int bit = index_of(name);
       if (only_known && static_cast<std::size_t>(bit) >= known) {
         error(start, name.size(),
-              "'" + name + "' is not a proposition of the formula (it would only ever be false "
-                           "there; a typo?)");
+              "'" + name +
+                  "' is not a proposition of the formula (it would only ever be false "
+                  "there; a typo?)");
       }
       if (bit >= 64) {
         error(start, name.size(), "a word can name at most 64 propositions");
