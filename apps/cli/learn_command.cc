@@ -1,4 +1,5 @@
 // `rtlplan learn DEMOS... -o MODEL` and `rtlplan demos RECIPES.yaml [MOTION|all] -o DIR`.
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -23,29 +24,33 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The command's options, with the library's defaults (learn::LearnOptions), which the
+// Python package's rtlplan.learn takes too.
+inline const learn::LearnOptions kDefaults{};
+
 struct LearnOptions {
   std::vector<std::string> demos;
   std::string output;
-  std::string method = "node";
+  std::string method = kDefaults.method;
   int samples = 200;
-  int harmonics = 20;
-  double gain = 20.0;
-  int look_ahead = 0;
-  int iterations = 0;  // 0: the recipe's
-  double max_seconds = 0;
-  std::uint64_t seed = 0;
-  int batch = 200;
-  double push_sigma = 0.01;
+  std::string harmonics = "auto";  // kDefaults.harmonics == 0
+  double gain = kDefaults.gain;
+  int look_ahead = kDefaults.look_ahead;
+  int iterations = kDefaults.iterations;  // 0: the recipe's
+  double max_seconds = kDefaults.max_seconds;
+  std::uint64_t seed = kDefaults.seed;
+  int batch = kDefaults.batch;
+  double push_sigma = kDefaults.push_sigma;
   bool quiet = false;
   bool no_plot = false;
   std::vector<int> demo;  // indices to keep from each file (empty: all)
-  std::string stroke = "auto";
-  std::string pose = "position";
-  double orientation_gain = 5.0;
-  double max_orientation_rmse = 0.05;
+  std::string stroke = kDefaults.stroke;
+  std::string pose = kDefaults.pose;
+  double orientation_gain = kDefaults.orientation_gain;
+  double max_orientation_rmse = kDefaults.max_orientation_rmse;
   bool strict = false;
-  double max_rmse_mm = 10.0;
-  double max_period_percent = 2.0;
+  double max_rmse_mm = kDefaults.max_rmse * 1e3;
+  double max_period_percent = kDefaults.max_period_error * 1e2;
 };
 
 // "[#####.....]  42%  loss 1.2e-05  best 4.1 mm  0:31 left"
@@ -128,7 +133,7 @@ int RunLearn(const LearnOptions& o, Streams& s) {
 
   learn::LearnOptions options;
   options.method = o.method;
-  options.harmonics = o.harmonics;
+  options.harmonics = o.harmonics == "auto" ? 0 : std::stoi(o.harmonics);  // checked by CLI11
   options.gain = o.gain;
   options.look_ahead = o.look_ahead;
   options.iterations = o.iterations;
@@ -276,8 +281,9 @@ struct DemosOptions {
   std::string motion = "all";
   std::string output = ".";
   int count = 3;
-  int samples = 200;
+  int samples = 0;  // 0: the recipe's (recording.samples), else 200
   std::uint64_t seed = 1;
+  std::string format = "csv";
 };
 
 int RunDemos(const DemosOptions& o, Streams& s) {
@@ -300,6 +306,16 @@ int RunDemos(const DemosOptions& o, Streams& s) {
   fs::create_directories(o.output);
   for (const learn::MotionPattern* m : chosen) {
     const auto demos = learn::GenerateDemonstrations(*m, o.count, o.seed, o.samples);
+    if (o.format == "npy") {  // the authors' pair, float32, every demo in one file
+      std::string why;
+      if (!ds::WriteAuthorsNpy(o.output, m->name, demos, &why)) {
+        s.err << "rtlplan demos: error: " << why << "\n";
+        return 1;
+      }
+      const fs::path base = fs::path(o.output) / ("trajectory_data_" + m->name);
+      s.out << base.string() << ".npy\n" << base.string() << "_orig.npy\n";
+      continue;
+    }
     for (std::size_t d = 0; d < demos.size(); ++d) {
       const fs::path path = fs::path(o.output) / (m->name + "_" + std::to_string(d + 1) + ".csv");
       std::ofstream out(path);
@@ -336,14 +352,28 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
       ->add_option("-o,--output", o->output,
                    "the model: writes MODEL.json (+ MODEL.npy, MODEL.svg)")
       ->required();
-  learn->add_option("--method", o->method, "node (Neural ODE, needs libtorch) or fourier")
+  learn
+      ->add_option("--method", o->method,
+                   "fourier (a Fourier curve with a phase) or node (Neural ODE, needs libtorch)")
       ->capture_default_str();
   learn->add_option("--samples", o->samples, "resample each demo to N points (2 to 10000)")
       ->capture_default_str()
       ->check(CLI::Range(2, ds::kMaxDemoSamples));
-  learn->add_option("--harmonics", o->harmonics, "fourier: harmonics H (1 to 200)")
+  learn
+      ->add_option("--harmonics", o->harmonics,
+                   "fourier: harmonics H (1 to 200), or auto: H and the smoothing chosen by "
+                   "held-out error, and printed")
       ->capture_default_str()
-      ->check(CLI::Range(1, 200));
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            if (v == "auto") return "";
+            int h = 0;
+            const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), h);
+            if (ec != std::errc() || end != v.data() + v.size() || h < 1 || h > 200)
+              return "expected auto or a whole number from 1 to 200, got " + v;
+            return "";
+          },
+          "auto|1..200"));
   learn->add_option("--gain", o->gain, "fourier: pull towards the curve, 1/s")
       ->capture_default_str()
       ->check(FiniteIn(1e-3, 1e4));
@@ -410,9 +440,14 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
   demos->add_option("-n,--count", d->count, "demos per motion")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
-  demos->add_option("--samples", d->samples, "samples per demo")
-      ->capture_default_str()
+  demos->add_option("--samples", d->samples, "samples per demo (default: the recipe's, else 200)")
       ->check(CLI::Range(2, ds::kMaxDemoSamples));
+  demos
+      ->add_option("--format", d->format,
+                   "csv (one file per demo) or npy (the authors' float32 pair, "
+                   "trajectory_data_MOTION.npy and _orig.npy, every demo in one)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"csv", "npy"}));
   demos->add_option("--seed", d->seed, "random seed")->capture_default_str();
   demos->callback([d, &runner] { runner = [d](Streams& s) { return RunDemos(*d, s); }; });
 
@@ -444,19 +479,16 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
       ->check(CLI::Range(0, 10000));
   import->add_flag("--no-plot", m->no_plot, "do not write MODEL.svg");
   add_limits(import);
-  import->callback([m, &runner] { runner = [m](Streams& s) { return RunModelImport(*m, s);
-};
-}  // namespace rtlplan::cli
-);
-CLI::App* eval = model->add_subcommand("eval", "judge a model on disk against demonstrations");
-eval->add_option("model", m->model, "the model's MODEL.json")->required()->check(CLI::ExistingFile);
-eval->add_option("demos", m->demos, "demonstration files")->required()->check(CLI::ExistingFile);
-eval->add_option("--demo", m->pick,
-                 "keep only this demonstration (0-based) of each file; repeat for more")
-    ->expected(1)
-    ->check(CLI::Range(0, 100000));
-add_limits(eval);
-eval->callback([m, &runner] { runner = [m](Streams& s) { return RunModelEval(*m, s); }; });
+  import->callback([m, &runner] { runner = [m](Streams& s) { return RunModelImport(*m, s); }; });
+  CLI::App* eval = model->add_subcommand("eval", "judge a model on disk against demonstrations");
+  eval->add_option("model", m->model, "the model's MODEL.json")->required()->check(CLI::ExistingFile);
+  eval->add_option("demos", m->demos, "demonstration files")->required()->check(CLI::ExistingFile);
+  eval->add_option("--demo", m->pick,
+                   "keep only this demonstration (0-based) of each file; repeat for more")
+      ->expected(1)
+      ->check(CLI::Range(0, 100000));
+  add_limits(eval);
+  eval->callback([m, &runner] { runner = [m](Streams& s) { return RunModelEval(*m, s); }; });
 }
 
 }  // namespace rtlplan::cli

@@ -146,8 +146,9 @@ std::vector<ds::Demonstration> Demos(const py::object& demos, int samples,
   return out;
 }
 
-PyModel Learn(const py::object& demos, const std::string& method, int samples, int harmonics,
-              double gain, int look_ahead, int iterations, double max_seconds, std::int64_t seed,
+PyModel Learn(const py::object& demos, const std::string& method, int samples,
+              const std::optional<int>& harmonics, double gain, int look_ahead, int iterations,
+              double max_seconds, std::int64_t seed,
               int batch, double push_sigma, const std::optional<std::vector<int>>& demo,
               bool strict, double max_rmse, double max_period_error, const std::string& stroke,
               const std::string& pose, double orientation_gain, double max_orientation_rmse) {
@@ -155,7 +156,8 @@ PyModel Learn(const py::object& demos, const std::string& method, int samples, i
   if (seed < 0) RaiseMessage("seed must be >= 0");
   learn::LearnOptions o;
   o.method = method;
-  o.harmonics = harmonics;
+  if (harmonics && *harmonics < 1) RaiseMessage("harmonics must be None (chosen) or at least 1");
+  o.harmonics = harmonics.value_or(0);
   o.gain = gain;
   o.look_ahead = look_ahead;
   o.iterations = iterations;
@@ -431,22 +433,26 @@ void BindLearning(py::module_& m) {
         return s + ">";
       });
 
-  m.def("learn", &Learn, py::arg("demos"), py::arg("method") = "fourier", py::arg("samples") = 200,
-        py::arg("harmonics") = 20, py::arg("gain") = 20.0, py::arg("look_ahead") = 0,
-        py::arg("iterations") = 0, py::arg("max_seconds") = 0.0, py::arg("seed") = 0,
-        py::arg("batch") = 200, py::arg("push_sigma") = 0.01, py::arg("demo") = py::none(),
-        py::arg("strict") = false, py::arg("max_rmse") = 0.010, py::arg("max_period_error") = 0.02,
-        py::arg("stroke") = "auto", py::arg("pose") = "position", py::arg("orientation_gain") = 5.0,
-        py::arg("max_orientation_rmse") = 0.05,
-        "learn a periodic motion from demos: arrays (N, 4) of t, x, y, z or (N, 8) with qw, qx, "
-        "qy, qz, or files (.csv, .npy, .txt), or a list of them; pose='full' learns the "
-        "orientation too (method 'fourier' or stroke='once'; judged by max_orientation_rmse, "
-        "rad); method defaults to 'fourier' here (no training, no libtorch), "
-        "where rtlplan learn defaults to 'node'; demo=[k, ...] keeps those of each file; "
-        "strict=True raises on "
-        "a bad fit (RMSE over max_rmse m, period off by more than max_period_error, or a pushed "
-        "start diverging); stroke='auto' | 'there-and-back' | 'loop' says how an open stroke is "
-        "learned; the GIL is released while it learns");
+  // The defaults are the library's (learn::LearnOptions), as the command line's are.
+  const learn::LearnOptions d;
+  m.def("learn", &Learn, py::arg("demos"), py::arg("method") = d.method, py::arg("samples") = 200,
+        py::arg("harmonics") = py::none(), py::arg("gain") = d.gain,
+        py::arg("look_ahead") = d.look_ahead, py::arg("iterations") = d.iterations,
+        py::arg("max_seconds") = d.max_seconds, py::arg("seed") = d.seed, py::arg("batch") = d.batch,
+        py::arg("push_sigma") = d.push_sigma, py::arg("demo") = py::none(),
+        py::arg("strict") = false, py::arg("max_rmse") = d.max_rmse,
+        py::arg("max_period_error") = d.max_period_error, py::arg("stroke") = d.stroke,
+        py::arg("pose") = d.pose, py::arg("orientation_gain") = d.orientation_gain,
+        py::arg("max_orientation_rmse") = d.max_orientation_rmse,
+        "learn a nominal motion from demos: arrays (N, 4) of t, x, y, z or (N, 8) with qw, qx, "
+        "qy, qz, or files (.csv, .npy, .txt), or a list of them, with the defaults of rtlplan "
+        "learn: method 'fourier' (a Fourier curve, harmonics=None: its order chosen by held-out "
+        "error; or 'node', a Neural ODE, needs libtorch); pose='full' learns the orientation too "
+        "(method 'fourier', or an open stroke; judged by max_orientation_rmse, rad); "
+        "demo=[k, ...] keeps those of each file; strict=True raises on a bad fit (RMSE over "
+        "max_rmse m, period off by more than max_period_error, or a pushed start diverging); "
+        "stroke='auto' | 'once' | 'there-and-back' | 'loop' says how an open stroke is learned "
+        "(auto: once); the GIL is released while it learns");
   m.def("import_model", &Import, py::arg("weights"), py::arg("demo"), py::arg("index") = 0,
         py::arg("samples") = 200, py::arg("look_ahead") = 0, py::arg("max_rmse") = 0.010,
         py::arg("max_period_error") = 0.02,

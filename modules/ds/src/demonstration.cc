@@ -517,4 +517,67 @@ std::string ToCsv(const Demonstration& demo) {
   return out.str();
 }
 
+bool WriteAuthorsNpy(const std::string& dir, const std::string& task,
+                     const std::vector<Demonstration>& demos, std::string* error) {
+  auto fail = [&](const std::string& why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (demos.empty()) return fail("no demonstrations to write");
+  const std::size_t n = demos.front().position.size();
+  for (const Demonstration& d : demos) {
+    if (d.position.size() != n || n < 2)
+      return fail("the demonstrations differ in length or have fewer than 2 samples");
+    if (!(d.duration > 0)) return fail(d.source + " lasts no time");
+  }
+  const auto count = static_cast<std::int64_t>(demos.size()), samples = static_cast<std::int64_t>(n);
+  // The box of the raw positions over every demo, per axis.
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  for (const Demonstration& d : demos) {
+    for (const Vec3& p : d.position) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+  }
+  const Vec3 span = (hi - lo).cwiseMax(Vec3::Constant(1e-9));
+  NpyArray raw{{count, 1, samples, 7}, {}}, normalised = raw, velocity = raw, normalised_velocity = raw;
+  for (const Demonstration& d : demos) {
+    const double dt = d.duration / static_cast<double>(n - 1);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3& p = d.position[i];
+      const Eigen::Vector4d q = d.orientation.size() == n ? d.orientation[i]
+                                                          : Eigen::Vector4d(0.0, 1.0, 0.0, 0.0);
+      const std::size_t a = i == 0 ? 0 : i - 1, b = i + 1 < n ? i + 1 : n - 1;
+      const Vec3 v = (d.position[b] - d.position[a]) / (static_cast<double>(b - a) * dt);
+      for (int k = 0; k < 3; ++k) {
+        raw.data.push_back(p[k]);
+        normalised.data.push_back((p[k] - lo[k]) / span[k]);
+        velocity.data.push_back(v[k]);
+        normalised_velocity.data.push_back(v[k] * d.duration / span[k]);
+      }
+      for (int k = 0; k < 4; ++k) {
+        raw.data.push_back(q[k]);
+        normalised.data.push_back(q[k]);
+        velocity.data.push_back(0.0);
+        normalised_velocity.data.push_back(0.0);
+      }
+    }
+  }
+  NpyArray times{{samples}, {}}, inverse{{count, 1, 1}, {}}, box{{3, 2}, {}};
+  for (std::size_t i = 0; i < n; ++i)
+    times.data.push_back(static_cast<double>(i) / static_cast<double>(n - 1));
+  for (const Demonstration& d : demos) inverse.data.push_back(1.0 / d.duration);
+  for (int k = 0; k < 3; ++k) {
+    box.data.push_back(lo[k]);
+    box.data.push_back(hi[k]);
+  }
+  const std::filesystem::path base = std::filesystem::path(dir) / ("trajectory_data_" + task);
+  std::string why;
+  if (!WriteNpyFile(base.string() + ".npy", {normalised, normalised_velocity, times, inverse, box},
+                    &why) ||
+      !WriteNpyFile(base.string() + "_orig.npy", {raw, velocity}, &why))
+    return fail(why);
+  return true;
+}
+
 }  // namespace rtlplan::ds

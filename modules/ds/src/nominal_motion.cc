@@ -24,23 +24,8 @@ Vec3 LinearAttractor::Velocity(const Vec3& x) const noexcept {
 
 namespace {
 
-// The least-squares Fourier series of `values` at `phases` on [1, cos φ, sin φ, …,
-// cos Hφ, sin Hφ]: a[0..H], b[0..H] (b[0] = 0).
-void FitSeries(std::span<const double> phases, std::span<const Vec3> values, int h,
-               std::vector<Vec3>& a, std::vector<Vec3>& b) {
-  const int n = static_cast<int>(values.size());
-  Eigen::MatrixXd basis(n, 2 * h + 1);
-  Eigen::MatrixXd target(n, 3);
-  for (int i = 0; i < n; ++i) {
-    const double phi = phases[static_cast<std::size_t>(i)];
-    basis(i, 0) = 1.0;
-    for (int k = 1; k <= h; ++k) {
-      basis(i, 2 * k - 1) = std::cos(k * phi);
-      basis(i, 2 * k) = std::sin(k * phi);
-    }
-    target.row(i) = values[static_cast<std::size_t>(i)].transpose();
-  }
-  const Eigen::MatrixXd coef = basis.colPivHouseholderQr().solve(target);
+// The coefficients' rows [a_0; a_1; b_1; …] as the series' a[0..H], b[0..H] (b[0] = 0).
+void Unpack(const Eigen::MatrixXd& coef, int h, std::vector<Vec3>& a, std::vector<Vec3>& b) {
   a.assign(static_cast<std::size_t>(h + 1), Vec3::Zero());
   b.assign(static_cast<std::size_t>(h + 1), Vec3::Zero());
   a[0] = coef.row(0).transpose();
@@ -48,6 +33,20 @@ void FitSeries(std::span<const double> phases, std::span<const Vec3> values, int
     a[static_cast<std::size_t>(k)] = coef.row(2 * k - 1).transpose();
     b[static_cast<std::size_t>(k)] = coef.row(2 * k).transpose();
   }
+}
+
+Eigen::MatrixXd Targets(std::span<const Vec3> values) {
+  Eigen::MatrixXd target(static_cast<Eigen::Index>(values.size()), 3);
+  for (std::size_t i = 0; i < values.size(); ++i)
+    target.row(static_cast<Eigen::Index>(i)) = values[i].transpose();
+  return target;
+}
+
+// The least-squares Fourier series of `values` at `phases` on [1, cos φ, sin φ, …,
+// cos Hφ, sin Hφ]: a[0..H], b[0..H] (b[0] = 0).
+void FitSeries(std::span<const double> phases, std::span<const Vec3> values, int h,
+               std::vector<Vec3>& a, std::vector<Vec3>& b) {
+  Unpack(FourierBasis(phases, h).colPivHouseholderQr().solve(Targets(values)), h, a, b);
 }
 
 // A series and its first two phase derivatives at once: one sin/cos, then the
@@ -72,6 +71,19 @@ void EvaluateSeries(const std::vector<Vec3>& a, const std::vector<Vec3>& b, doub
 }
 
 }  // namespace
+
+Eigen::MatrixXd FourierBasis(std::span<const double> phases, int harmonics) {
+  Eigen::MatrixXd basis(static_cast<Eigen::Index>(phases.size()), 2 * harmonics + 1);
+  for (std::size_t i = 0; i < phases.size(); ++i) {
+    const auto r = static_cast<Eigen::Index>(i);
+    basis(r, 0) = 1.0;
+    for (int k = 1; k <= harmonics; ++k) {
+      basis(r, 2 * k - 1) = std::cos(k * phases[i]);
+      basis(r, 2 * k) = std::sin(k * phases[i]);
+    }
+  }
+  return basis;
+}
 
 void AlignHemispheres(std::vector<Quat>& q) {
   for (std::size_t i = 0; i < q.size(); ++i) {
@@ -175,9 +187,7 @@ void FourierCurve::Orientation(double phase, Quat& q, Vec3& w_per_phase) const n
 
 void FourierCurve::Twist(const Vec3& x, const Quat& q, Vec3& v, Vec3& w) const noexcept {
   const double phi = ClosestPhase(x);
-  Vec3 p, d1, d2;
-  Evaluate(phi, p, d1, d2);
-  v = omega_ * d1 + options_.gain * (p - x);
+  v = Field(x, phi);
   if (orientation_.a.empty()) {
     w.setZero();
     return;
@@ -206,6 +216,40 @@ FourierCurve FourierCurve::FitPhased(std::span<const double> phases, std::span<c
   RTLPLAN_THROW_UNLESS(n >= 2 * h + 1, n, h);
   std::vector<Vec3> a, b;
   FitSeries(phases, points, h, a, b);
+  return FourierCurve(std::move(a), std::move(b), period, options);
+}
+
+FourierCurve FourierCurve::FitWeighted(std::span<const double> phases, std::span<const Vec3> points,
+                                       std::span<const double> weights, double smoothing,
+                                       double period, const Options& options) {
+  const int h = options.harmonics;
+  const int n = static_cast<int>(points.size());
+  RTLPLAN_THROW_UNLESS(h >= 1, h);
+  RTLPLAN_THROW_UNLESS(phases.size() == points.size() && weights.size() == points.size(),
+                       phases.size(), points.size(), weights.size());
+  RTLPLAN_THROW_UNLESS(n >= 2 * h + 1, n, h);
+  RTLPLAN_THROW_UNLESS(smoothing >= 0.0 && std::isfinite(smoothing), smoothing);
+  double total = 0;
+  for (const double w : weights) {
+    RTLPLAN_THROW_UNLESS(w >= 0.0 && std::isfinite(w), w);
+    total += w;
+  }
+  RTLPLAN_THROW_UNLESS(total > 0.0, total);
+  // The normal equations (BᵀWB / Σw + λD) c = BᵀWy / Σw, D = diag(k⁴).
+  const Eigen::MatrixXd basis = FourierBasis(phases, h);
+  const Eigen::Map<const Eigen::VectorXd> w(weights.data(), n);
+  const Eigen::MatrixXd weighted = w.asDiagonal() * basis;
+  Eigen::MatrixXd normal = basis.transpose() * weighted / total;
+  for (int k = 1; k <= h; ++k) {
+    const double q = smoothing * std::pow(static_cast<double>(k), 4);
+    normal(2 * k - 1, 2 * k - 1) += q;
+    normal(2 * k, 2 * k) += q;
+  }
+  const Eigen::MatrixXd coef =
+      normal.ldlt().solve(weighted.transpose() * Targets(points) / total);
+  RTLPLAN_THROW_UNLESS(coef.allFinite(), h, smoothing);
+  std::vector<Vec3> a, b;
+  Unpack(coef, h, a, b);
   return FourierCurve(std::move(a), std::move(b), period, options);
 }
 
@@ -250,12 +294,19 @@ double FourierCurve::ClosestPhase(const Vec3& x) const noexcept {
   return phi;
 }
 
-Vec3 FourierCurve::Velocity(const Vec3& x) const noexcept {
-  const double phi = ClosestPhase(x);
+Vec3 FourierCurve::Field(const Vec3& x, double phi) const noexcept {
   Vec3 p, d1, d2;
   Evaluate(phi, p, d1, d2);
-  return omega_ * d1 + options_.gain * (p - x);
+  // The tangential speed that keeps the closest phase advancing at ω (d/dt of
+  // (x_d(φ) − x)·x_d'(φ) = 0 with φ̇ = ω), clamped where the closest point is ill-defined.
+  const double speed2 = d1.squaredNorm();
+  const double alpha =
+      speed2 > 0.0 ? std::clamp(1.0 - (x - p).dot(d2) / speed2, kMinPhaseScale, kMaxPhaseScale)
+                   : 1.0;
+  return alpha * omega_ * d1 + options_.gain * (p - x);
 }
+
+Vec3 FourierCurve::Velocity(const Vec3& x) const noexcept { return Field(x, ClosestPhase(x)); }
 
 StrokeMotion::StrokeMotion(std::vector<Vec3> points, double duration, double gain, int look_ahead)
     : duration_(duration), gain_(gain) {
@@ -271,6 +322,9 @@ StrokeMotion::StrokeMotion(std::vector<Vec3> points, double duration, double gai
   for (std::size_t i = 1; i + 1 < n; ++i)
     reference_.velocity[i] = (points[i + 1] - points[i - 1]) / (2 * dt);
   reference_.velocity[n - 1] = Vec3::Zero();  // at rest at the end
+  // Each segment's velocity as the field runs it: its length over Δt along it.
+  mean_velocity_.assign(n, Vec3::Zero());
+  for (std::size_t j = 0; j + 1 < n; ++j) mean_velocity_[j] = (points[j + 1] - points[j]) / dt;
   reference_.position = std::move(points);
   reference_.periodic = false;
   reference_.period = 0.0;
@@ -289,6 +343,7 @@ StrokeMotion::StrokeMotion(std::vector<Vec3> points, std::vector<Quat> orientati
   orientation_gain_ = orientation_gain;
   const double dt = duration / static_cast<double>(n - 1);
   reference_.angular_velocity.resize(n);
+  mean_angular_velocity_.assign(n, Vec3::Zero());
   reference_.angular_velocity[0] =
       OrientationError(orientations[1], orientations[0]) / dt;  // Log(q1 q0⁻¹) / dt
   for (std::size_t i = 1; i + 1 < n; ++i) {
@@ -296,6 +351,8 @@ StrokeMotion::StrokeMotion(std::vector<Vec3> points, std::vector<Quat> orientati
         OrientationError(orientations[i + 1], orientations[i - 1]) / (2 * dt);
   }
   reference_.angular_velocity[n - 1] = Vec3::Zero();
+  for (std::size_t i = 0; i + 1 < n; ++i)
+    mean_angular_velocity_[i] = OrientationError(orientations[i + 1], orientations[i]) / dt;
   reference_.orientation = std::move(orientations);
 }
 
@@ -307,7 +364,8 @@ void StrokeMotion::Target(const Vec3& x, std::size_t& j, std::size_t& k, double&
   for (std::size_t i = 0; i + 1 < p.size(); ++i) {
     const Vec3 seg = p[i + 1] - p[i];
     const double len2 = seg.squaredNorm();
-    const double f = len2 > 0.0 ? std::clamp((x - p[i]).dot(seg) / len2, 0.0, 1.0) : 0.0;
+    if (!(len2 > 0.0)) continue;  // a repeated sample: its neighbours' segments hold it
+    const double f = std::clamp((x - p[i]).dot(seg) / len2, 0.0, 1.0);
     const double d = (p[i] + f * seg - x).squaredNorm();
     if (d < best_d) {
       best_d = d;
@@ -323,13 +381,11 @@ void StrokeMotion::Target(const Vec3& x, std::size_t& j, std::size_t& k, double&
 
 Vec3 StrokeMotion::Velocity(const Vec3& x) const noexcept {
   const std::vector<Vec3>& p = reference_.position;
-  const std::vector<Vec3>& v = reference_.velocity;
   std::size_t j = 0, k = 0;
   double u = 0.0;
   Target(x, j, k, u);
   const Vec3 at = p[j] + u * (p[k] - p[j]);
-  const Vec3 vel = v[j] + u * (v[k] - v[j]);
-  return vel + gain_ * (at - x);
+  return mean_velocity_[j] + gain_ * (at - x);  // 0 at the end
 }
 
 void StrokeMotion::Twist(const Vec3& x, const Quat& q, Vec3& v, Vec3& w) const noexcept {
@@ -337,15 +393,13 @@ void StrokeMotion::Twist(const Vec3& x, const Quat& q, Vec3& v, Vec3& w) const n
   std::size_t j = 0, k = 0;
   double u = 0.0;
   Target(x, j, k, u);
-  v = r.velocity[j] + u * (r.velocity[k] - r.velocity[j]) +
-      gain_ * (r.position[j] + u * (r.position[k] - r.position[j]) - x);
+  v = mean_velocity_[j] + gain_ * (r.position[j] + u * (r.position[k] - r.position[j]) - x);
   if (r.orientation.empty()) {
     w.setZero();
     return;
   }
   const Quat at = r.orientation[j].slerp(u, r.orientation[k]);
-  w = r.angular_velocity[j] + u * (r.angular_velocity[k] - r.angular_velocity[j]) +
-      orientation_gain_ * OrientationError(at, q);
+  w = mean_angular_velocity_[j] + orientation_gain_ * OrientationError(at, q);
 }
 
 }  // namespace rtlplan::ds

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <optional>
 #include <sstream>
+#include <type_traits>
 
 #include "rtlplan/spec/yaml.h"
 
@@ -93,7 +94,8 @@ class RecipeLoader {
                    "' is a mapping: {duration: S, strokes: {...}} or {duration: S, wrap: {...}}");
       return std::nullopt;
     }
-    y_.CheckKeys(n, {"duration", "strokes", "wrap", "turn"}, "motion '" + name + "'");
+    y_.CheckKeys(n, {"duration", "strokes", "wrap", "turn", "recording", "check"},
+                 "motion '" + name + "'");
     MotionPattern m;
     m.name = name;
     bool ok = true;
@@ -133,8 +135,110 @@ class RecipeLoader {
       m.turn = ReadTurn(n["turn"]);
       if (!m.turn) ok = false;
     }
+    if (n["recording"]) {
+      m.recording = ReadRecording(n["recording"]);
+      if (!m.recording) ok = false;
+    }
+    if (n["check"]) {
+      m.check = ReadCheck(n["check"]);
+      if (!m.check) ok = false;
+    }
     if (!ok) return std::nullopt;
     return m;
+  }
+
+  std::optional<RecordingShape> ReadRecording(const YAML::Node& g) {
+    if (!g.IsMap()) {
+      y_.Error(g.Mark(),
+               "'recording' is {speed_ratio, pauses, pause_samples, gap, extent, samples, rest}");
+      return std::nullopt;
+    }
+    y_.CheckKeys(g, {"speed_ratio", "pauses", "pause_samples", "gap", "extent", "samples", "rest"},
+                 "'recording'");
+    RecordingShape r;
+    bool ok = true;
+    auto take = [&ok](auto v, auto& into) {
+      if (v) {
+        into = static_cast<std::remove_reference_t<decltype(into)>>(*v);
+      } else {
+        ok = false;
+      }
+    };
+    if (g["speed_ratio"]) take(y_.Number(g["speed_ratio"], "speed_ratio", 1.0, 100.0), r.speed_ratio);
+    if (g["pauses"]) take(y_.Integer(g["pauses"], "pauses", 0, 10), r.pauses);
+    if (g["pause_samples"])
+      take(y_.Integer(g["pause_samples"], "pause_samples", 1, 20), r.pause_samples);
+    if (g["samples"]) take(y_.Integer(g["samples"], "samples", 2, 10000), r.samples);
+    if (g["rest"]) take(y_.Bool(g["rest"], "rest"), r.rest);
+    if (const YAML::Node gap = g["gap"]) {  // a length, or a range [min, max]
+      if (gap.IsSequence()) {
+        if (const auto v = y_.Numbers(gap, "gap", 2, 0.0, 0.2)) {
+          if ((*v)[0] > (*v)[1]) {
+            y_.Error(gap.Mark(), "'gap' is [min, max] with min <= max");
+            ok = false;
+          } else {
+            r.gap_min = (*v)[0];
+            r.gap_max = (*v)[1];
+          }
+        } else {
+          ok = false;
+        }
+      } else if (const auto v = y_.Number(gap, "gap", 0.0, 0.2)) {
+        r.gap_min = r.gap_max = *v;
+      } else {
+        ok = false;
+      }
+    }
+    if (const YAML::Node e = g["extent"]) {
+      if (const auto v = y_.Numbers(e, "extent", 2, 0.0, 2.0)) {
+        if (!((*v)[0] < 1.0 && (*v)[1] > (*v)[0] && (*v)[1] <= (*v)[0] + 1.0)) {
+          y_.Error(e.Mark(),
+                   "'extent' is [begin, end] in periods: begin in [0, 1), end after it and at "
+                   "most one period later");
+          ok = false;
+        } else {
+          r.extent_begin = (*v)[0];
+          r.extent_end = (*v)[1];
+        }
+      } else {
+        ok = false;
+      }
+    }
+    if (ok && r.pauses * r.pause_samples > 100) {
+      y_.Error(g.Mark(), "at most 100 repeated samples in all ('pauses' × 'pause_samples')");
+      ok = false;
+    }
+    if (ok && r.open() && r.gap_max > 0) {
+      y_.Error(g["gap"].Mark(),
+               "'gap' is a loop's: an open stroke ('extent' less than a period) has no gap to "
+               "miss");
+      ok = false;
+    }
+    if (!ok) return std::nullopt;
+    return r;
+  }
+
+  std::optional<FitTarget> ReadCheck(const YAML::Node& g) {
+    if (!g.IsMap()) {
+      y_.Error(g.Mark(), "'check' is {rmse, period_error, orientation_rmse}");
+      return std::nullopt;
+    }
+    y_.CheckKeys(g, {"rmse", "period_error", "orientation_rmse"}, "'check'");
+    FitTarget t;
+    bool ok = true;
+    auto take = [&](const char* key, double hi, double& into) {
+      if (!g[key]) return;
+      if (const auto v = y_.Number(g[key], key, 1e-6, hi)) {
+        into = *v;
+      } else {
+        ok = false;
+      }
+    };
+    take("rmse", 1.0, t.rmse);
+    take("period_error", 1.0, t.period_error);
+    take("orientation_rmse", 3.0, t.orientation_rmse);
+    if (!ok) return std::nullopt;
+    return t;
   }
 
   std::optional<TurnShape> ReadTurn(const YAML::Node& g) {

@@ -1,8 +1,10 @@
 #include "rtlplan/learn/evaluate.h"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -78,10 +80,98 @@ double PhaseShift(const ds::Demonstration& a, const ds::Demonstration& b, int gr
   return static_cast<double>(best_shift) / grid;
 }
 
+FourierOrder ChooseFourierOrder(std::span<const double> phases, std::span<const Vec3> points,
+                                std::span<const double> weights, int max_harmonics, int folds) {
+  const auto n = static_cast<Eigen::Index>(points.size());
+  RTLPLAN_THROW_UNLESS(phases.size() == points.size() && weights.size() == points.size(),
+                       phases.size(), points.size(), weights.size());
+  RTLPLAN_THROW_UNLESS(n >= 12 && folds >= 2, n, folds);
+  FourierOrder out;
+  out.chosen = true;
+  out.folds = folds;
+  out.max_harmonics = std::max(2, std::min(max_harmonics, static_cast<int>(n / 4)));
+  const int top = out.max_harmonics, p_top = 2 * top + 1;
+  // The normal equations of every fit are sub-blocks of the largest basis's: the whole
+  // Gram matrix less the held-out stretch's.
+  const Eigen::MatrixXd basis = ds::FourierBasis(phases, top);
+  Eigen::MatrixXd target(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i) target.row(i) = points[static_cast<std::size_t>(i)].transpose();
+  const Eigen::Map<const Eigen::VectorXd> w(weights.data(), n);
+  std::vector<std::vector<Eigen::Index>> rows(static_cast<std::size_t>(folds));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double u = phases[static_cast<std::size_t>(i)] / (2 * kPi);
+    const double frac = u - std::floor(u);
+    rows[static_cast<std::size_t>(std::min(folds - 1, static_cast<int>(frac * folds)))].push_back(i);
+  }
+  std::vector<Eigen::MatrixXd> gram(static_cast<std::size_t>(folds)),
+      rhs(static_cast<std::size_t>(folds));
+  Eigen::MatrixXd gram_all = Eigen::MatrixXd::Zero(p_top, p_top);
+  Eigen::MatrixXd rhs_all = Eigen::MatrixXd::Zero(p_top, 3);
+  for (int f = 0; f < folds; ++f) {
+    Eigen::MatrixXd& g = gram[static_cast<std::size_t>(f)];
+    Eigen::MatrixXd& r = rhs[static_cast<std::size_t>(f)];
+    g = Eigen::MatrixXd::Zero(p_top, p_top);
+    r = Eigen::MatrixXd::Zero(p_top, 3);
+    for (const Eigen::Index i : rows[static_cast<std::size_t>(f)]) {
+      g.noalias() += w(i) * basis.row(i).transpose() * basis.row(i);
+      r.noalias() += w(i) * basis.row(i).transpose() * target.row(i);
+    }
+    gram_all += g;
+    rhs_all += r;
+  }
+  const double total = w.sum();
+  RTLPLAN_THROW_UNLESS(total > 0.0, total);
+  constexpr double kSmoothing[] = {0.0, 1e-9, 3e-9, 1e-8, 3e-8, 1e-7, 3e-7, 1e-6};
+  double best = std::numeric_limits<double>::infinity();
+  for (int h = 2; h <= top; h += h < 20 ? 2 : 3) {
+    const int p = 2 * h + 1;
+    double best_here = std::numeric_limits<double>::infinity();
+    for (const double lambda : kSmoothing) {
+      double sum = 0;
+      Eigen::Index count = 0;
+      for (int f = 0; f < folds; ++f) {
+        const auto& held = rows[static_cast<std::size_t>(f)];
+        if (held.empty()) continue;
+        // The fit without the stretch (as FitWeighted: normalised by the weights kept).
+        double kept = total;
+        for (const Eigen::Index i : held) kept -= w(i);
+        if (!(kept > 0.0)) continue;
+        Eigen::MatrixXd a = (gram_all.topLeftCorner(p, p) -
+                             gram[static_cast<std::size_t>(f)].topLeftCorner(p, p)) / kept;
+        for (int k = 1; k <= h; ++k) {
+          const double q = lambda * std::pow(static_cast<double>(k), 4);
+          a(2 * k - 1, 2 * k - 1) += q;
+          a(2 * k, 2 * k) += q;
+        }
+        a.diagonal().array() += 1e-12;  // a hole the basis can oscillate in, still solvable
+        const Eigen::MatrixXd c = a.ldlt().solve(
+            (rhs_all.topRows(p) - rhs[static_cast<std::size_t>(f)].topRows(p)) / kept);
+        for (const Eigen::Index i : held) {
+          sum += (basis.row(i).head(p) * c - target.row(i)).squaredNorm();
+          ++count;
+        }
+      }
+      const double rmse = count > 0 ? std::sqrt(sum / static_cast<double>(count)) : 1e300;
+      if (!(rmse < best_here)) continue;
+      best_here = rmse;
+      if (rmse < best) {
+        best = rmse;
+        out.harmonics = h;
+        out.smoothing = lambda;
+        out.held_out = rmse;
+      }
+    }
+    out.tried.emplace_back(h, best_here);
+  }
+  return out;
+}
+
 ds::FourierCurve LearnFourier(const std::vector<ds::Demonstration>& demos,
-                              const FourierLearnOptions& options) {
+                              const FourierLearnOptions& options, FourierOrder* order) {
   RTLPLAN_THROW_UNLESS(!demos.empty(), demos.size());
-  std::vector<double> phases;
+  RTLPLAN_THROW_UNLESS(options.harmonics >= 0 && options.start_weight >= 1.0, options.harmonics,
+                       options.start_weight);
+  std::vector<double> phases, weights;
   std::vector<Vec3> points;
   std::vector<Quat> quats;
   for (const ds::Demonstration& d : demos) {
@@ -94,21 +184,35 @@ ds::FourierCurve LearnFourier(const std::vector<ds::Demonstration>& demos,
     for (std::size_t i = 0; i + 1 < n; ++i) {
       phases.push_back(2 * kPi * (static_cast<double>(i) / static_cast<double>(n - 1) - shift));
       points.push_back(d.position[i]);
+      weights.push_back(i == 0 ? options.start_weight : 1.0);
       if (options.full_pose) {
         const Eigen::Vector4d& q = d.orientation[i];
         quats.emplace_back(q[0], q[1], q[2], q[3]);
       }
     }
   }
+  // The order: given, or the one that predicts held-out stretches best.
+  FourierOrder chosen;
+  if (options.harmonics > 0) {
+    chosen.harmonics = options.harmonics;
+    chosen.smoothing = std::max(0.0, options.smoothing);
+  } else {
+    const int per_period = static_cast<int>(demos.front().position.size()) - 1;
+    chosen = ChooseFourierOrder(phases, points, weights,
+                                std::min(options.max_harmonics, std::max(2, per_period / 4)));
+    if (options.smoothing >= 0) chosen.smoothing = options.smoothing;
+  }
+  if (order) *order = chosen;
   ds::FourierCurve::Options o;
-  o.harmonics = options.harmonics;
+  o.harmonics = chosen.harmonics;
   o.gain = options.gain;
   o.look_ahead = options.look_ahead;
-  const ds::FourierCurve fit = ds::FourierCurve::FitPhased(phases, points, MeanDuration(demos), o);
+  const ds::FourierCurve fit = ds::FourierCurve::FitWeighted(phases, points, weights,
+                                                             chosen.smoothing, MeanDuration(demos), o);
   if (!options.full_pose) return fit;
   return ds::FourierCurve(
       fit.cosine_coefficients(), fit.sine_coefficients(), fit.period(), o,
-      ds::FourierCurve::FitOrientation(phases, quats, options.harmonics, options.orientation_gain));
+      ds::FourierCurve::FitOrientation(phases, quats, chosen.harmonics, options.orientation_gain));
 }
 
 double DistanceToDemos(const Vec3& x, const std::vector<ds::Demonstration>& demos) noexcept {

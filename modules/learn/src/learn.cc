@@ -5,6 +5,7 @@
 #include <cmath>
 #include <exception>
 #include <iomanip>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
@@ -40,6 +41,102 @@ std::string Range(const char* name, T v, T lo, T hi) {
   return s.str();
 }
 
+// An open stroke is run once (the default) rather than learned as a cycle.
+bool RunsOnce(const LearnOptions& o) { return o.stroke == "once" || o.stroke == "auto"; }
+
+// x averaged over the `window` samples centred on each (fewer near the ends, which stay
+// put), quaternions in the hemisphere of the first demo's sample there.
+std::vector<Vec3> MovingAverage(const std::vector<Vec3>& x, int window) {
+  const auto n = static_cast<std::ptrdiff_t>(x.size());
+  std::vector<Vec3> out(x.size());
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const std::ptrdiff_t h = std::min<std::ptrdiff_t>({window / 2, i, n - 1 - i});
+    Vec3 sum = Vec3::Zero();
+    for (std::ptrdiff_t j = i - h; j <= i + h; ++j) sum += x[static_cast<std::size_t>(j)];
+    out[static_cast<std::size_t>(i)] = sum / static_cast<double>(2 * h + 1);
+  }
+  return out;
+}
+
+// The path without its tangles: where the arm barely moved (at rest at a stroke's
+// start or end, paused), tremor and sensor noise make the samples step back and forth,
+// and a field that follows the closest point of such a polyline runs in circles there.
+// Every run of samples where a step turns back on the one before (or does not move) is
+// replaced by the straight line between the samples around it, uniform in time, until
+// none is left; the ends stay put.
+std::vector<Vec3> Untangle(std::vector<Vec3> p) {
+  const std::size_t n = p.size();
+  if (n < 3) return p;
+  for (int pass = 0; pass < 50; ++pass) {
+    std::vector<bool> turned(n, false);
+    bool any = false;
+    for (std::size_t j = 1; j + 1 < n; ++j) {
+      if (!((p[j + 1] - p[j]).dot(p[j] - p[j - 1]) > 0.0)) turned[j] = any = true;
+    }
+    if (!any) break;
+    for (std::size_t j = 1; j + 1 < n;) {
+      if (!turned[j]) {
+        ++j;
+        continue;
+      }
+      std::size_t last = j;  // runs two samples apart are one
+      while (last + 2 < n && (turned[last + 1] || (last + 2 < n - 1 && turned[last + 2])))
+        last += turned[last + 1] ? 1 : 2;
+      const std::size_t a = j - 1, b = std::min(n - 1, last + 1);
+      for (std::size_t i = a + 1; i < b; ++i)
+        p[i] = p[a] + (p[b] - p[a]) * (static_cast<double>(i - a) / static_cast<double>(b - a));
+      j = b + 1;
+    }
+  }
+  return p;
+}
+
+// Every `step`-th of n items, the first and the last kept (uniform in time still).
+template <class T>
+std::vector<T> Fewer(std::vector<T> x, std::size_t m) {
+  const std::size_t n = x.size();
+  if (n <= m) return x;
+  std::vector<T> out;
+  for (std::size_t i = 0; i < m; ++i) out.push_back(x[(i * (n - 1) + (m - 1) / 2) / (m - 1)]);
+  return out;
+}
+
+// A stroke run once from the demos (one length): their mean path, averaged over the
+// window ChooseStrokeWindow picks, and with pose full their mean orientation averaged
+// alike.
+std::shared_ptr<ds::NominalMotion> StrokeFromDemos(const std::vector<ds::Demonstration>& demos,
+                                                   const LearnOptions& o, double duration,
+                                                   int& window) {
+  const std::size_t n = demos.front().position.size();
+  std::vector<Vec3> mean(n, Vec3::Zero());
+  for (const auto& d : demos)
+    for (std::size_t i = 0; i < n; ++i) mean[i] += d.position[i] / static_cast<double>(demos.size());
+  window = ChooseStrokeWindow(mean);
+  std::vector<Vec3> path =
+      Fewer(Untangle(MovingAverage(mean, window)), ds::StrokeMotion::kMaxPoints);
+  if (o.pose != "full")
+    return std::make_shared<ds::StrokeMotion>(std::move(path), duration, o.gain, o.look_ahead);
+  // The demos' orientations per sample, each in the hemisphere of the first demo's, summed
+  // over the same window and normalised.
+  std::vector<Quat> turn(n);
+  const auto count = static_cast<std::ptrdiff_t>(n);
+  for (std::ptrdiff_t i = 0; i < count; ++i) {
+    const std::ptrdiff_t h = std::min<std::ptrdiff_t>({window / 2, i, count - 1 - i});
+    const Eigen::Vector4d& ref = demos.front().orientation[static_cast<std::size_t>(i)];
+    Eigen::Vector4d sum = Eigen::Vector4d::Zero();
+    for (const auto& d : demos)
+      for (std::ptrdiff_t j = i - h; j <= i + h; ++j) {
+        const Eigen::Vector4d& q = d.orientation[static_cast<std::size_t>(j)];
+        sum += q.dot(ref) < 0 ? Eigen::Vector4d(-q) : q;
+      }
+    const Eigen::Vector4d m = sum.normalized();
+    turn[static_cast<std::size_t>(i)] = Quat(m[0], m[1], m[2], m[3]);
+  }
+  return std::make_shared<ds::StrokeMotion>(std::move(path),
+                                            Fewer(std::move(turn), ds::StrokeMotion::kMaxPoints),
+                                            duration, o.gain, o.orientation_gain, o.look_ahead);
+}
+
 // Every rollout figure of the report is a number (a NaN model is not a bad fit: it is
 // no model).
 bool Finite(const MotionReport& r) {
@@ -54,7 +151,7 @@ std::vector<std::string> CheckLearnOptions(const LearnOptions& o) {
   std::vector<std::string> out;
   if (o.method != "node" && o.method != "fourier")
     out.push_back("unknown method '" + o.method + "' (expected node or fourier)");
-  if (!Within(o.harmonics, 1, 200)) out.push_back(Range("harmonics", o.harmonics, 1, 200));
+  if (!Within(o.harmonics, 0, 200)) out.push_back(Range("harmonics", o.harmonics, 0, 200));
   if (!Within(o.gain, 1e-3, 1e4)) out.push_back(Range("gain", o.gain, 1e-3, 1e4));
   if (!Within(o.look_ahead, 0, 10000)) out.push_back(Range("look_ahead", o.look_ahead, 0, 10000));
   if (!Within(o.iterations, 0, 1000000))
@@ -153,31 +250,128 @@ ds::Demonstration ThereAndBack(const ds::Demonstration& d, double lift) {
   return n >= 2 ? ds::Resample(out, static_cast<int>(n)) : out;
 }
 
-double CloseLoop(ds::Demonstration& d, double fraction) {
-  RTLPLAN_THROW_UNLESS(fraction > 0.0 && fraction <= 1.0, fraction);
+LoopClosing CloseLoop(ds::Demonstration& d, const Vec3& start_shift) {
+  LoopClosing out;
   const std::size_t n = d.position.size();
-  if (n < 2) return 0.0;
-  const Vec3 gap = d.position.back() - d.position.front();
+  if (n < 3) return out;
+  RTLPLAN_THROW_UNLESS(start_shift.allFinite(), start_shift.norm());
+  const std::vector<Vec3>& x = d.position;
+  const Vec3 gap = x.back() - x.front();
+  out.gap = gap.norm();
+  out.start_shift = start_shift;
+  // The pace at either end (path per sample over 3 intervals: a repeated sample does not
+  // make it zero), and the gap's part along the path there.
+  const std::size_t k = std::min<std::size_t>(3, n - 1);
+  auto path = [&](std::size_t from, std::size_t to) {
+    double length = 0;
+    for (std::size_t i = from; i < to; ++i) length += (x[i + 1] - x[i]).norm();
+    return length;
+  };
+  const double start_step = std::max(path(0, k) / static_cast<double>(k), 1e-6);
+  const double end_step = std::max(path(n - 1 - k, n - 1) / static_cast<double>(k), 1e-6);
+  Vec3 tangent = (x[k] - x[0]) + (x[n - 1] - x[n - 1 - k]);
+  tangent = tangent.norm() > 1e-12 ? Vec3(tangent.normalized()) : Vec3::UnitX();
+  const Vec3 end_move = gap - start_shift;  // the end goes back by this: onto the moved start
+  // Along the path: an end that ran on past the start (along > 0) slows down over the
+  // ramp, to at most half its pace; one that stopped short hurries, to at most 3 times.
+  const double along = end_move.dot(tangent);
+  const double across = (end_move - along * tangent).norm();
+  const int shortest = std::max(3, static_cast<int>(n) / 50), longest = std::max(3, static_cast<int>(n) / 4);
+  auto samples = [&](double length, double step) {
+    return std::clamp(static_cast<int>(std::ceil(length / step)), shortest, longest);
+  };
+  out.end_samples =
+      std::max(samples(along > 0 ? along / 0.5 : -along / 2.0, end_step), samples(across, end_step));
+  out.start_samples = start_shift.norm() > 0 ? samples(start_shift.norm(), start_step) : 0;
   const bool turned = d.orientation.size() == n;
   Vec3 turn = Vec3::Zero();  // q(1) = Exp(turn) q(0)
   if (turned) {
     const Eigen::Vector4d &a = d.orientation.front(), &b = d.orientation.back();
     turn = OrientationError(Quat(b[0], b[1], b[2], b[3]), Quat(a[0], a[1], a[2], a[3]));
   }
+  auto smooth = [](double u) {
+    u = std::clamp(u, 0.0, 1.0);
+    return u * u * (3.0 - 2.0 * u);
+  };
+  const auto last = static_cast<double>(n - 1);
   for (std::size_t i = 0; i < n; ++i) {
-    const double s = static_cast<double>(i) / static_cast<double>(n - 1);
-    const double u = std::clamp((s - 1.0 + fraction) / fraction, 0.0, 1.0);
-    const double w = u * u * (3.0 - 2.0 * u);
-    if (w == 0.0) continue;
-    d.position[i] -= w * gap;
-    if (turned) {
+    const auto at = static_cast<double>(i);
+    const double begin = out.start_samples > 0 ? smooth(1.0 - at / out.start_samples) : 0.0;
+    const double end = smooth((at - (last - out.end_samples)) / out.end_samples);
+    if (begin == 0.0 && end == 0.0) continue;
+    d.position[i] += begin * start_shift - end * end_move;
+    if (turned && end > 0.0) {
       const Eigen::Vector4d& c = d.orientation[i];
-      const Quat q = ExpMap(-w * turn) * Quat(c[0], c[1], c[2], c[3]);
+      const Quat q = ExpMap(-end * turn) * Quat(c[0], c[1], c[2], c[3]);
       d.orientation[i] = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
       if (i > 0 && d.orientation[i].dot(d.orientation[i - 1]) < 0) d.orientation[i] *= -1.0;
     }
   }
-  return gap.norm();
+  d.position.back() = d.position.front();
+  return out;
+}
+
+LoopClosing CloseLoopShared(ds::Demonstration& d) {
+  const std::size_t n = d.position.size();
+  ds::Demonstration end_only = d;
+  LoopClosing closing = CloseLoop(end_only);
+  if (n < 12 || closing.gap == 0.0) {
+    d = std::move(end_only);
+    return closing;
+  }
+  // The start's phase on a curve through the closed demo: it starts in phase when the
+  // recorded start lies nearest to the curve's point at phase 0.
+  auto in_phase = [&](const ds::Demonstration& closed, Vec3* tangent) {
+    const ds::FourierCurve curve = LearnFourier({closed});
+    if (tangent) *tangent = curve.Derivative(0.0).normalized();
+    const double phase = std::remainder(curve.ClosestPhase(d.position.front()), 2 * std::numbers::pi);
+    return std::abs(phase / (2 * std::numbers::pi) * static_cast<double>(n - 1)) < 0.05;
+  };
+  Vec3 tangent = Vec3::UnitX();
+  in_phase(end_only, &tangent);
+  const Vec3 gap = d.position.back() - d.position.front();
+  const Vec3 across = gap - gap.dot(tangent) * tangent;
+  for (const double share : {0.5, 0.25, 0.125}) {
+    if (!(across.norm() * share > 1e-3)) break;  // under a millimetre: not worth moving the start
+    ds::Demonstration shared = d;
+    const LoopClosing c = CloseLoop(shared, share * across);
+    if (in_phase(shared, nullptr)) {
+      d = std::move(shared);
+      return c;
+    }
+  }
+  d = std::move(end_only);
+  return closing;
+}
+
+int ChooseStrokeWindow(const std::vector<Vec3>& path, std::vector<std::pair<int, double>>* tried) {
+  constexpr int kWidest = 15;
+  const auto n = static_cast<std::ptrdiff_t>(path.size());
+  if (n < kWidest + 2) return 1;
+  int best = 1;
+  double best_error = std::numeric_limits<double>::infinity();
+  for (int w = 5; w <= kWidest; w += 2) {
+    // Each sample against the mean of the others in its window but its two neighbours
+    // (which a demo resampled to more samples than it had interpolates from it), over
+    // the samples every window spans whole.
+    const std::ptrdiff_t h = w / 2;
+    double sum = 0;
+    std::ptrdiff_t count = 0;
+    for (std::ptrdiff_t i = kWidest / 2; i < n - kWidest / 2; ++i, ++count) {
+      Vec3 others = Vec3::Zero();
+      for (std::ptrdiff_t j = 2; j <= h; ++j)
+        others += path[static_cast<std::size_t>(i - j)] + path[static_cast<std::size_t>(i + j)];
+      sum += (path[static_cast<std::size_t>(i)] - others / static_cast<double>(2 * (h - 1)))
+                 .squaredNorm();
+    }
+    const double rmse = std::sqrt(sum / static_cast<double>(count));
+    if (tried) tried->emplace_back(w, rmse);
+    if (rmse < best_error) {
+      best_error = rmse;
+      best = w;
+    }
+  }
+  return best;
 }
 
 std::vector<std::pair<std::size_t, std::size_t>> DuplicateDemos(
@@ -247,11 +441,12 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
     if (o.stroke == "loop") {
       warnings.push_back(what.str() +
                          ": learned as a closed loop, whose end jumps back to its start");
-    } else if (o.stroke == "once") {
+    } else if (o.stroke == "once" || o.stroke == "auto") {
       notes.push_back(what.str() +
                       ": learned as a stroke run once, which comes to rest at its end (no "
-                      "network or curve is fitted: the demos' mean path, smoothed, is the motion)");
-    } else if (o.stroke == "auto" || o.stroke == "there-and-back") {
+                      "network or curve is fitted: the demos' mean path is the motion; "
+                      "--stroke there-and-back makes it a periodic motion)");
+    } else if (o.stroke == "there-and-back") {
       d = ThereAndBack(d, o.lift);
       notes.push_back(
           what.str() + ": learned as the cycle there and back, lifted " +
@@ -282,7 +477,7 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
                                               "in every demo (a 7-column .npy, or qw qx qy qz)"));
     }
     const bool strokes_once =
-        o.stroke == "once" && std::all_of(demos.begin(), demos.end(), [](const auto& d) {
+        RunsOnce(o) && std::all_of(demos.begin(), demos.end(), [](const auto& d) {
           return d.position.size() >= 3 && OpenStroke(d);
         });
     if (o.method == "node" && !strokes_once)
@@ -308,13 +503,17 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
     for (ds::Demonstration& d : demos) {
       if (d.position.size() < 3 || OpenStroke(d)) continue;
       const double gap = (d.position.back() - d.position.front()).norm();
-      if (!(gap > 5e-3)) continue;  // below 5 mm: recording noise, the fit absorbs it
-      CloseLoop(d);
+      if (!(gap > 1e-3)) continue;  // under a millimetre: recording noise, the fit absorbs it
+      const LoopClosing c = CloseLoopShared(d);
       std::ostringstream what;
       what.setf(std::ios::fixed);
       what.precision(1);
-      what << d.source << " ends " << gap * 100
-           << " cm from its start: learned closed over its last 5 % (judged as recorded)";
+      what << d.source << " ends " << gap * 100 << " cm from its start: learned closed, its last "
+           << c.end_samples << " samples moved onto its start";
+      if (c.start_samples > 0)
+        what << " and its first " << c.start_samples << " moved "
+             << c.start_shift.norm() * 1e3 << " mm across the path towards its end";
+      what << " (judged as recorded)";
       notes.push_back(what.str());
     }
   }
@@ -335,61 +534,22 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
   out.method = o.method;
   // Strokes run once: the demos' mean path (they have one length), lightly smoothed.
   const bool once =
-      o.stroke == "once" && std::all_of(demos.begin(), demos.end(), [](const auto& d) {
+      RunsOnce(o) && std::all_of(demos.begin(), demos.end(), [](const auto& d) {
         return d.position.size() >= 3 && OpenStroke(d);
       });
   const auto start = std::chrono::steady_clock::now();
   try {
     if (once) {
-      const std::size_t n = demos.front().position.size();
-      std::vector<Vec3> mean(n, Vec3::Zero());
-      for (const auto& d : demos)
-        for (std::size_t i = 0; i < n; ++i)
-          mean[i] += d.position[i] / static_cast<double>(demos.size());
-      std::vector<Vec3> smooth = mean;  // a 5-sample moving average; the ends stay put
-      for (std::size_t i = 2; i + 2 < n; ++i)
-        smooth[i] = (mean[i - 2] + mean[i - 1] + mean[i] + mean[i + 1] + mean[i + 2]) / 5.0;
-      if (smooth.size() > ds::StrokeMotion::kMaxPoints) {  // uniform in time still
-        std::vector<Vec3> fewer;
-        const std::size_t m = ds::StrokeMotion::kMaxPoints;
-        for (std::size_t i = 0; i < m; ++i)
-          fewer.push_back(smooth[(i * (n - 1) + (m - 1) / 2) / (m - 1)]);
-        smooth = std::move(fewer);
-      }
       out.method = "stroke";
       training["method"] = "stroke";
       training["gain"] = o.gain;
-      if (full) {
-        // The demos' mean orientation per sample (each in the hemisphere of the first
-        // demo's), smoothed like the path, taken at the same samples.
-        std::vector<Quat> turn(n);
-        for (std::size_t i = 0; i < n; ++i) {
-          Eigen::Vector4d sum = Eigen::Vector4d::Zero();
-          const std::size_t lo = i >= 2 && i + 2 < n ? i - 2 : i,
-                            hi = i >= 2 && i + 2 < n ? i + 2 : i;
-          const Eigen::Vector4d& ref = demos.front().orientation[i];
-          for (const auto& d : demos)
-            for (std::size_t j = lo; j <= hi; ++j) {
-              const Eigen::Vector4d& q = d.orientation[j];
-              sum += q.dot(ref) < 0 ? Eigen::Vector4d(-q) : q;
-            }
-          const Eigen::Vector4d m = sum.normalized();
-          turn[i] = Quat(m[0], m[1], m[2], m[3]);
-        }
-        if (turn.size() > ds::StrokeMotion::kMaxPoints) {
-          std::vector<Quat> fewer;
-          const std::size_t m = ds::StrokeMotion::kMaxPoints;
-          for (std::size_t i = 0; i < m; ++i)
-            fewer.push_back(turn[(i * (n - 1) + (m - 1) / 2) / (m - 1)]);
-          turn = std::move(fewer);
-        }
-        training["orientation_gain"] = o.orientation_gain;
-        out.motion = std::make_shared<ds::StrokeMotion>(
-            std::move(smooth), std::move(turn), duration, o.gain, o.orientation_gain, o.look_ahead);
-      } else {
-        out.motion =
-            std::make_shared<ds::StrokeMotion>(std::move(smooth), duration, o.gain, o.look_ahead);
-      }
+      int window = 0;
+      out.motion = StrokeFromDemos(demos, o, duration, window);
+      training["smoothing_window"] = window;
+      training["smoothing_chosen_by"] = "held-out samples";
+      if (full) training["orientation_gain"] = o.orientation_gain;
+      notes.push_back("the stroke: the demos' mean path averaged over " + std::to_string(window) +
+                      " samples, chosen by held-out error (windows of 5 to 15)");
     } else if (o.method == "fourier") {
       FourierLearnOptions f;
       f.harmonics = o.harmonics;
@@ -397,9 +557,33 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
       f.look_ahead = o.look_ahead;
       f.full_pose = full;
       f.orientation_gain = o.orientation_gain;
-      out.motion = std::make_shared<ds::FourierCurve>(LearnFourier(demos, f));
+      out.motion = std::make_shared<ds::FourierCurve>(LearnFourier(demos, f, &out.order));
       if (full) training["orientation_gain"] = o.orientation_gain;
-      training["harmonics"] = o.harmonics;
+      training["harmonics"] = out.order.harmonics;
+      training["smoothing"] = out.order.smoothing;
+      nlohmann::json order;
+      order["chosen_by"] = out.order.chosen ? "held-out stretches" : "given";
+      if (out.order.chosen) {
+        order["folds"] = out.order.folds;
+        order["max_harmonics"] = out.order.max_harmonics;
+        order["held_out_rmse_m"] = out.order.held_out;
+        nlohmann::json tried = nlohmann::json::array();
+        for (const auto& [h, e] : out.order.tried) tried.push_back({h, e});
+        order["tried"] = tried;  // [H, held-out RMSE (m) with its best smoothing]
+      }
+      training["order"] = order;
+      std::ostringstream what;
+      what << "order: " << out.order.harmonics << " harmonics, smoothing "
+           << std::setprecision(2) << out.order.smoothing;
+      if (out.order.chosen) {
+        what.setf(std::ios::fixed);
+        what << ", chosen by held-out error (" << out.order.folds
+             << " stretches left out in turn, H from 2 to " << out.order.max_harmonics
+             << "; held-out RMSE " << std::setprecision(2) << out.order.held_out * 1e3 << " mm)";
+      } else {
+        what << ", as given";
+      }
+      notes.push_back(what.str());
       training["gain"] = o.gain;
     } else {
       NodeTrainOptions n;

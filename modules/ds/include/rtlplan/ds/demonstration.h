@@ -79,4 +79,14 @@ Demonstration Resample(const Demonstration& demo, int n);
 /// "t,x,y,z[,qw,qx,qy,qz]" CSV of a demo (t = s·T), readable by ParseCsvDemonstration.
 std::string ToCsv(const Demonstration& demo);
 
+/// Demos of one task as the authors publish them (docs/formats.md §2), float32:
+/// `<dir>/trajectory_data_<task>.npy` (poses normalised by the box, velocities, times,
+/// 1/T, box) and `<dir>/trajectory_data_<task>_orig.npy` (raw poses, velocities by
+/// differences), readable by LoadDemonstrations. The demos must share one sample count
+/// (at least 2); a demo without quaternions is written with the tool pointing down.
+/// Returns false, with the reason in `error`, if there is nothing to write or a file
+/// cannot be written.
+bool WriteAuthorsNpy(const std::string& dir, const std::string& task,
+                     const std::vector<Demonstration>& demos, std::string* error = nullptr);
+
 }  // namespace rtlplan::ds

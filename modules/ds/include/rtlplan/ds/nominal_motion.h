@@ -12,7 +12,9 @@
 ///   or a demonstration, and the field f̂(x) = ω x_d'(φ(x)) + k (x_d(φ(x)) − x),
 ///   φ(x) the phase of the closest point: a stable limit cycle by construction
 ///   (docs/learning.md §7). The learned models of the learning issue implement
-///   the same interface.
+///   the same interface. Off the curve the tangential part is scaled so that the
+///   closest phase advances at exactly ω (below), so a start off the curve keeps its
+///   time.
 ///
 /// Full pose: a motion may also carry an orientation along its reference, q*(s_j)
 /// (unit quaternions, w first, each in the hemisphere of the previous) with its
@@ -25,6 +27,7 @@
 /// Allocates: at construction and fitting.  `Velocity` is real-time safe: no
 /// allocation, no exception.
 
+#include <Eigen/Core>
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -91,7 +94,18 @@ class LinearAttractor final : public NominalMotion {
   Reference reference_;
 };
 
-/// A closed curve with a phase, and its limit-cycle field.
+/// The design matrix of a Fourier series at `phases` (rad): one row per phase,
+/// [1, cos φ, sin φ, cos 2φ, sin 2φ, …, cos Hφ, sin Hφ] (2H + 1 columns). Allocates.
+Eigen::MatrixXd FourierBasis(std::span<const double> phases, int harmonics);
+
+/// A closed curve with a phase, and its limit-cycle field
+///     f̂(x) = α(x) ω x_d'(φ) + k (x_d(φ) − x),   α(x) = 1 − (x − x_d(φ))·x_d''(φ) / |x_d'(φ)|²,
+/// φ = φ(x) the phase of the closest point. α makes the closest phase advance at
+/// exactly ω wherever x is (1 on the curve; below 1 inside a bend, where the closest
+/// point moves faster than x, above 1 outside it), clamped to [0.2, 5] (near a bend's
+/// centre the closest point is ill-defined). So the period is T from any start, and a
+/// start off the curve converges onto it at the rate k without falling behind or
+/// running ahead in time.
 class FourierCurve final : public NominalMotion {
  public:
   struct Options {
@@ -109,6 +123,15 @@ class FourierCurve final : public NominalMotion {
   /// @throws std::invalid_argument with fewer than 2H+1 points or mismatched sizes.
   static FourierCurve FitPhased(std::span<const double> phases, std::span<const Vec3> points,
                                 double period, const Options& options);
+  /// The same with a weight per point and a smoothing penalty: the coefficients minimise
+  ///     Σ w_i |x_d(φ_i) − p_i)|² / Σ w_i + λ Σ_k k⁴ (|a_k|² + |b_k|²),
+  /// λ = `smoothing` (the penalty on the curve's mean squared second derivative in φ, up
+  /// to a factor 2).
+  /// @throws std::invalid_argument as FitPhased, on a weight that is negative or not
+  /// finite, weights summing to 0, or smoothing < 0.
+  static FourierCurve FitWeighted(std::span<const double> phases, std::span<const Vec3> points,
+                                  std::span<const double> weights, double smoothing,
+                                  double period, const Options& options);
   /// A curve from its coefficients: a[0] the mean, a[k], b[k] for k = 1..H.
   FourierCurve(std::vector<Vec3> a, std::vector<Vec3> b, double period, const Options& options,
                CurveOrientation orientation = {});
@@ -144,6 +167,9 @@ class FourierCurve final : public NominalMotion {
   // x_d and its first two phase derivatives at once: one sin/cos, then the
   // angle-addition recurrence for the harmonics.
   void Evaluate(double phase, Vec3& p, Vec3& d1, Vec3& d2) const noexcept;
+  // f̂(x) at x's closest phase φ.
+  Vec3 Field(const Vec3& x, double phi) const noexcept;
+  static constexpr double kMinPhaseScale = 0.2, kMaxPhaseScale = 5.0;  // α's clamp
 
   std::vector<Vec3> a_, b_;  // index 0..H (b_[0] unused)
   double period_, omega_;
@@ -154,12 +180,17 @@ class FourierCurve final : public NominalMotion {
 };
 
 /// An open stroke run once (a wipe across, a stroke along a back): the stroke's path
-/// x*(s_j), samples uniform in time over its duration T, with the velocities of that
-/// path (central differences; at rest at the end), and the field
-///     f̂(x) = ẋ*(s) + k (x*(s) − x),  s the closest point of the path's polyline to x,
-/// taken `look_ahead` samples further, never past the end. It runs the stroke at the
-/// demonstration's pace and comes to rest at its end: at the end ẋ* = 0 and the pull
-/// k (x*_end − x) is all that is left. The reference is not periodic.
+/// x*(s_j), samples uniform in time over its duration T (Δt apart), and the field
+///     f̂(x) = v_j + k (x*(s) − x),  s the closest point of the path's polyline to x,
+/// on its segment j, taken `look_ahead` samples further, never past the end, and
+/// v_j = (x*_{j+1} − x*_j)/Δt that segment's velocity (0 at the end). Each segment takes
+/// Δt on the path whatever its length, so the stroke keeps the demonstration's time at
+/// every sample (velocities interpolated between the samples take longer where the pace
+/// changes fast: a stroke starting from rest ran a sample late); a segment of zero
+/// length (a repeated sample) is never the closest. It comes to rest at its end: there
+/// the pull k (x*_end − x) is all that is left. The reference is not periodic; its
+/// `velocity` holds the path's velocities at the samples (central differences, 0 at
+/// the end), for readers and target selection.
 class StrokeMotion final : public NominalMotion {
  public:
   /// The most points a stroke has: `Velocity` is a pass over them (2,000: a few µs).
@@ -168,8 +199,9 @@ class StrokeMotion final : public NominalMotion {
   /// is not finite, duration <= 0, gain <= 0 or look_ahead < 0.
   StrokeMotion(std::vector<Vec3> points, double duration, double gain, int look_ahead = 0);
   /// A full-pose stroke: one unit quaternion per point (taken hemisphere-continuous),
-  /// followed with the pull `orientation_gain` (k_R, 1/s); ω*(s_j) by central
-  /// differences of the log map, at rest at the end.
+  /// followed with the pull `orientation_gain` (k_R, 1/s); the reference's ω*(s_j) by
+  /// central differences of the log map, at rest at the end; the field turns each
+  /// segment at ω_j = Log(q*_{j+1} q*_j⁻¹)/Δt.
   /// @throws std::invalid_argument as above, or on a count that differs from the
   /// points', a zero or non-finite quaternion, orientation_gain <= 0.
   StrokeMotion(std::vector<Vec3> points, std::vector<Quat> orientations, double duration,
@@ -178,7 +210,7 @@ class StrokeMotion final : public NominalMotion {
   /// Real-time safe: a pass over the path's segments.
   Vec3 Velocity(const Vec3& x) const noexcept override;
   const Reference& reference() const noexcept override { return reference_; }
-  /// With orientations: ω = ω*(s) + k_R·OrientationError(q*(s), q), q*(s) the slerp along
+  /// With orientations: ω = ω_j + k_R·OrientationError(q*(s), q), q*(s) the slerp along
   /// the same segment as the position's target. Real-time safe.
   void Twist(const Vec3& x, const Quat& q, Vec3& v, Vec3& w) const noexcept override;
   double orientation_gain() const noexcept { return orientation_gain_; }
@@ -190,9 +222,9 @@ class StrokeMotion final : public NominalMotion {
  private:
   // The target on the path for x: segment sample j, next sample k, fraction u.
   void Target(const Vec3& x, std::size_t& j, std::size_t& k, double& u) const noexcept;
-
   double duration_, gain_, orientation_gain_ = 0.0;
   Reference reference_;
+  std::vector<Vec3> mean_velocity_, mean_angular_velocity_;  // v_j, ω_j per segment (0 at the end)
 };
 
 /// Makes a sequence of quaternions hemisphere-continuous (each in the hemisphere of

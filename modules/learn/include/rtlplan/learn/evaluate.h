@@ -14,7 +14,9 @@
 /// An SVG shows the demos, the rollouts and a slice of the vector field.
 /// Allocates: yes.  Throws: std::invalid_argument on empty demos or bad options.
 #include <cstdint>
+#include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rtlplan/ds/demonstration.h"
@@ -23,9 +25,19 @@
 namespace rtlplan::learn {
 
 struct FourierLearnOptions {
-  int harmonics = 20;  ///< H (docs/learning.md §7: 1.15 mm fit on wiping_left at 20)
-  double gain = 20.0;  ///< k, 1/s
-  int look_ahead = 0;  ///< samples, for target selection
+  /// H; 0: chosen with the smoothing by held-out error (ChooseFourierOrder), up to
+  /// `max_harmonics`.
+  int harmonics = 0;
+  /// λ of ds::FourierCurve::FitWeighted; negative: chosen with H (0 when H is given).
+  double smoothing = -1.0;
+  int max_harmonics = 60;  ///< the bound of the choice (also at most a quarter of the samples)
+  double gain = 20.0;      ///< k, 1/s
+  int look_ahead = 0;      ///< samples, for target selection
+  /// Each demo's first sample counts this many times in the fit: the curve passes
+  /// through it at the demo's phase, so that a rollout from it starts in phase (a
+  /// point a fraction of a millimetre off a slow stretch of the curve would otherwise
+  /// start a sample or more early or late, and stay so). 1: no more than the others.
+  double start_weight = 200.0;
   /// Lay every demo onto the first in phase before fitting (demos that start at different
   /// points of the loop); off, each demo's phase starts at 0.
   bool align_phases = true;
@@ -34,12 +46,36 @@ struct FourierLearnOptions {
   double orientation_gain = 5.0;
 };
 
+/// How a Fourier curve's order came about: given, or chosen by ChooseFourierOrder.
+struct FourierOrder {
+  int harmonics = 0;        ///< H
+  double smoothing = 0;     ///< λ
+  bool chosen = false;      ///< by held-out error (false: given)
+  double held_out = 0;      ///< m: the choice's RMSE on the samples held out
+  int folds = 0;            ///< stretches held out in turn
+  int max_harmonics = 0;    ///< the largest H tried
+  /// Every H tried, with its best smoothing's held-out RMSE (m).
+  std::vector<std::pair<int, double>> tried;
+};
+
+/// The order (H and λ) of the Fourier curve through `points` at `phases` (rad) with
+/// `weights` that predicts held-out points best: the phases are cut into `folds`
+/// stretches of equal length, each left out in turn and predicted by the curve fitted
+/// to the rest (every demo's stretch at once, so a stretch is a true hole in the
+/// loop); H from 2 to `max_harmonics` (bounded by a quarter of the points), λ from 0 to
+/// 1e-6 (ds::FourierCurve::FitWeighted). The least held-out RMSE wins.
+/// @throws std::invalid_argument on mismatched sizes, fewer than 12 points, folds < 2.
+FourierOrder ChooseFourierOrder(std::span<const double> phases, std::span<const Vec3> points,
+                                std::span<const double> weights, int max_harmonics,
+                                int folds = 40);
+
 /// One curve through all demos (each one period, phases uniform in its own time and,
 /// with `align_phases`, shifted to lie on the first demo's), with period the mean of
-/// their durations.
+/// their durations; its order given or chosen (`order`, when not null, says which).
 /// @throws std::invalid_argument with no demos or too few samples for H.
 ds::FourierCurve LearnFourier(const std::vector<ds::Demonstration>& demos,
-                              const FourierLearnOptions& options = {});
+                              const FourierLearnOptions& options = {},
+                              FourierOrder* order = nullptr);
 
 struct EvaluateOptions {
   double perturbation = 0.03;  ///< m, push off the path for the cycle test

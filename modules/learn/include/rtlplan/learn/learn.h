@@ -23,9 +23,11 @@
 namespace rtlplan::learn {
 
 struct LearnOptions {
-  std::string method = "node";  ///< "node" (needs libtorch) or "fourier"
+  std::string method = "fourier";  ///< "fourier" or "node" (needs libtorch)
   // fourier
-  int harmonics = 20;  ///< H, 1 to 200
+  /// H, 1 to 200; 0: chosen with the smoothing by held-out error (ChooseFourierOrder,
+  /// up to 60 and a quarter of the samples per period), and reported.
+  int harmonics = 0;
   double gain = 20.0;  ///< k, 1/s, in [1e-3, 1e4]
   // both: the target look-ahead L of the reference, 0 to 10,000 samples
   int look_ahead = 0;
@@ -43,12 +45,14 @@ struct LearnOptions {
   // no pushed start diverging. Each in [1e-6, 1] (m; a fraction).
   double max_rmse = 0.010;
   double max_period_error = 0.02;
-  /// How a demo that is an open stroke (OpenStroke) is learned: "auto" and
-  /// "there-and-back" learn the cycle that runs the stroke, then back lifted by `lift`
-  /// (ThereAndBack; period 2T), with a note; "once" makes the stroke run once and come to
-  /// rest at its end (a ds::StrokeMotion on the demos' mean path, lightly smoothed, with
-  /// `gain` as its pull; judged by EvaluateStroke), with a note; "loop" closes it as it is
-  /// (its end jumps back to its start), with a warning. Closed demos are learned as they are.
+  /// How a demo that is an open stroke (OpenStroke) is learned. "auto" and "once" (what a
+  /// one-way demonstration shows) make the stroke run once and come to rest at its end (a
+  /// ds::StrokeMotion on the demos' mean path, with `gain` as its pull; judged by
+  /// EvaluateStroke against the stroke, in its duration), whatever the method, with a note;
+  /// "there-and-back" learns the cycle that runs the stroke, then back lifted by `lift`
+  /// (ThereAndBack; period 2T), for a spec that needs the motion periodic, with a note, and
+  /// judges that cycle in its period 2T; "loop" closes it as it is (its end jumps back to
+  /// its start), with a warning. Closed demos are learned as they are.
   std::string stroke = "auto";
   double lift = 0.03;  ///< m, in [0.005, 0.5]
   /// "position", or "full": learn the demos' orientation too (they must all hold
@@ -71,18 +75,45 @@ bool OpenStroke(const ds::Demonstration& demo, double* gap = nullptr, double* le
 /// demo's sample count. (A field cannot run the same points both ways.)
 ds::Demonstration ThereAndBack(const ds::Demonstration& demo, double lift = 0.03);
 
-/// A loop whose end misses its start (a recording stops a little short of it or beyond),
-/// closed: the gap g = x(1) − x(0) is taken out over the last `fraction` of the period
-/// with a C¹ ramp, x'(s) = x(s) − w(s) g with w(s) = smoothstep((s − 1 + fraction) /
-/// fraction), and the orientation likewise by the rotation from q(0) to q(1). A periodic
-/// motion fitted to the demo as it is would have to jump there (a Fourier series rings,
-/// a phase field races); closed, the fit follows the demo everywhere but in that last
-/// stretch. Returns the gap's length, m. fraction in (0, 1]. Learn closes the loops whose
-/// gap exceeds 5 mm this way (over their last 5 %), with a note, and judges the motion
-/// against the demos as recorded (the Neural-ODE trainer's checkpoints too:
-/// NodeTrainOptions::judged).
-double CloseLoop(ds::Demonstration& demo, double fraction = 0.05);
+/// The moving-average window (odd, in samples, 5 to 15) that predicts each sample of a
+/// stroke's path best from the others in its window but its two neighbours (held out
+/// with it: a demo resampled to more samples than it had interpolates them from it),
+/// over the samples every window spans whole: the stroke run once follows the path
+/// averaged so. 1 (no average) for fewer than 17 samples. `tried`, when not null, gets
+/// each window with its held-out RMSE (m).
+int ChooseStrokeWindow(const std::vector<Vec3>& path,
+                       std::vector<std::pair<int, double>>* tried = nullptr);
 
+/// How a loop whose end misses its start was closed (CloseLoop).
+struct LoopClosing {
+  double gap = 0;                    ///< m, |x(1) − x(0)| as recorded
+  Vec3 start_shift = Vec3::Zero();   ///< m, how far its start was moved (across the path)
+  int start_samples = 0;             ///< samples over which the start was moved
+  int end_samples = 0;               ///< samples over which the end was moved
+};
+
+/// A loop whose end misses its start (a recording stops a little short of it or runs on
+/// past it, or the hand drifted), closed: its start is moved by `start_shift` and its end
+/// onto the moved start, each with a C¹ ramp (smoothstep) that leaves the rest of the
+/// demo as it is; the orientation's end likewise turns onto its start. A periodic motion
+/// fitted to the demo as it is would have to jump there (a Fourier series rings, a phase
+/// field races). The ramps are as short as the gap allows: at least 2 % of the samples
+/// (3 at the least), long enough that the end's part along the path at most halves its
+/// pace (an end that ran on past the start; else a slow end would turn back) or at most
+/// triples it (one that stopped short), and that either part across the path is at most
+/// as long as the path it is spread over; at most a quarter of the samples. The start may
+/// only move across the path (a move along it would start the motion early or late).
+/// Demos of fewer than 3 samples are left alone.
+LoopClosing CloseLoop(ds::Demonstration& demo, const Vec3& start_shift = Vec3::Zero());
+
+/// The closing Learn uses: CloseLoop with the end alone moved, then — when the gap has
+/// a part across the path — that part shared half and half with the start (the end
+/// then moves half as far), so that the seam costs half as much: kept only if the
+/// rollout from the recorded start still starts in phase (the closest phase of the
+/// recorded start on a Fourier curve fitted to the closed demo within 0.05 samples of
+/// 0; a slow start on a bend, where a point beside the curve lies nearest to another
+/// of its points, moves less or not at all: a quarter, an eighth of the part, none).
+LoopClosing CloseLoopShared(ds::Demonstration& demo);
 struct LearnedModel {
   std::string method;
   std::shared_ptr<ds::NominalMotion> motion;  ///< a LearnedMotion, FourierCurve or StrokeMotion
@@ -93,8 +124,10 @@ struct LearnedModel {
   /// FitProblems, a bad fit. Empty when all is well.
   std::vector<std::string> warnings;
   bool bad_fit = false;  ///< FitProblems found something
-  /// How the demos were taken (an open stroke learned there and back).
+  /// How the demos were taken (an open stroke learned there and back, a loop closed) and
+  /// how the model's order was chosen.
   std::vector<std::string> notes;
+  FourierOrder order;  ///< a Fourier loop's order (harmonics 0 for other methods)
   /// The demos learned from and judged against: given twice, once; a stroke, there and back;
   /// a loop whose end misses its start as it was recorded (it is learned closed, CloseLoop).
   std::vector<ds::Demonstration> demos;

@@ -97,12 +97,59 @@ struct TurnShape {
 };
 inline constexpr double kMaxTurn = 1.5;  ///< rad: the largest turn amplitude per axis
 
+/// How the demos were recorded, when they should look like a lab's recordings of an
+/// arm rather than the even pace above (docs/learning.md §9): given, it replaces the
+/// timing warp of the file comment (the draws of a pattern without it are unchanged).
+///
+/// - speed: a person slows where the path bends (the two-thirds power law, v ∝ κ^(−1/3))
+///   and hurries along straight stretches; the pace is that law raised to the power that
+///   makes the fastest speed `speed_ratio` times the slowest (each demo's ratio drawn
+///   within ±15 % of it; a path of constant curvature, a circle, slows and hurries once
+///   per period instead). An open stroke starts and ends at rest; so does a loop with
+///   `rest` (the demonstrator starts from rest and stops at the end, easing over the
+///   first and last 8 % of the period from and to a twentieth of the pace).
+/// - pauses: `pauses` times per demo, at random places, the arm stops for
+///   `pause_samples` sample intervals and the recorder repeats the sample it had,
+///   exactly (the demo's duration includes the pauses); a pause after the last moving
+///   sample is the recorder running on after the arm stopped.
+/// - gap: a loop's recording ends `gap_min`–`gap_max` m from its start (drawn per demo):
+///   partly because it stops a little short of the start or runs on past it (along the
+///   path), partly because the hand drifted (across it), in a random mix.
+/// - extent: the part of the period demonstrated, [extent_begin, extent_end] in periods;
+///   less than a whole period is an open stroke, one way (e.g. [0, 0.5]: the contact half
+///   of a stroke pattern, from −travel to +travel). Its duration is the stroke's.
+/// - samples: the demos' sample count (0: the caller's); the authors' files hold 200 per
+///   demo, their cooking task 100.
+struct RecordingShape {
+  double speed_ratio = 1.0;   ///< fastest over slowest speed, [1, 100]; 1: the pattern's pace
+  int pauses = 0;             ///< per demo, 0..10
+  int pause_samples = 1;      ///< samples repeated at each pause, 1..20
+  double gap_min = 0.0;       ///< m, [0, 0.2]; a loop's end from its start, at least
+  double gap_max = 0.0;       ///< m, [gap_min, 0.2]; at most
+  double extent_begin = 0.0;  ///< periods, [0, 1)
+  double extent_end = 1.0;    ///< periods, (extent_begin, extent_begin + 1]
+  int samples = 0;            ///< per demo, 0 or 2..10000
+  bool rest = false;          ///< a loop starts and ends at rest (an open stroke always does)
+  /// An open stroke: less than a whole period is demonstrated.
+  bool open() const noexcept { return extent_end - extent_begin < 1.0 - 1e-9; }
+};
+
+/// What a learned model of a pattern's demos must reach (the regression suite of
+/// docs/learning.md §9 reads it; `rtlplan demos` does not use it). 0: not checked.
+struct FitTarget {
+  double rmse = 0.0;              ///< m, one period (one stroke) against each demo, at most
+  double period_error = 0.0;      ///< a loop's period against the demos', relative, at most
+  double orientation_rmse = 0.0;  ///< rad, full pose, at most
+};
+
 /// One motion to demonstrate: a name (the demos' file names), its period and its path.
 struct MotionPattern {
   std::string name;                             ///< [A-Za-z0-9_-], 1 to 64 characters
   double duration = 10.0;                       ///< T, s, in (0, kMaxPatternDuration]
   std::variant<StrokesShape, WrapShape> shape;  ///< the path
   std::optional<TurnShape> turn;                ///< how the tool turns (none: held down)
+  std::optional<RecordingShape> recording;      ///< recorded like a lab's arm (none: even pace)
+  std::optional<FitTarget> check;               ///< what a learned model must reach
 };
 
 inline constexpr int kMaxPatternCount = 20;           ///< strokes or swings per period
@@ -123,15 +170,17 @@ std::uint64_t Fnv1a64(std::string_view text) noexcept;
 /// The seed of a motion's random draws: `seed` and Fnv1a64(name), mixed by SplitMix64.
 std::uint64_t DemoSeed(std::string_view name, std::uint64_t seed) noexcept;
 
-/// `count` demos of `samples` points each, uniform in normalised time, with the
-/// noise model of the file comment; demo d's source is "<name>#d".
+/// `count` demos of `samples` points each (0: the pattern's recording.samples, else
+/// 200), uniform in normalised time, with the noise model of the file comment and the
+/// pattern's recording; demo d's source is "<name>#d".
 /// Allocates: yes.
 /// @throws std::invalid_argument for count < 1, samples < 2, or a pattern outside
 ///   the bounds above (what LoadDemoRecipes guarantees): a duration not in
 ///   (0, kMaxPatternDuration], a count not in 1..kMaxPatternCount, a value that is
-///   not finite, a negative lift, a radius <= 0, a sweep outside [0, π], or wrap
-///   vectors that are not unit and perpendicular as required.
+///   not finite, a negative lift, a radius <= 0, a sweep outside [0, π], wrap
+///   vectors that are not unit and perpendicular as required, or a recording outside
+///   the bounds of RecordingShape.
 std::vector<ds::Demonstration> GenerateDemonstrations(const MotionPattern& pattern, int count,
-                                                      std::uint64_t seed, int samples = 200);
+                                                      std::uint64_t seed, int samples = 0);
 
 }  // namespace rtlplan::learn
