@@ -270,7 +270,7 @@ Vec3 FourierCurve::Derivative(double phase) const noexcept {
 }
 
 double FourierCurve::ClosestPhase(const Vec3& x) const noexcept {
-  // Coarse: the nearest grid point; fine: Newton on g(φ) = (x_d(φ) − x)·x_d'(φ).
+  // Coarse: the nearest grid point.
   std::size_t best = 0;
   double best_d = (grid_[0] - x).squaredNorm();
   for (std::size_t i = 1; i < grid_.size(); ++i) {
@@ -280,16 +280,44 @@ double FourierCurve::ClosestPhase(const Vec3& x) const noexcept {
       best = i;
     }
   }
+  // Fine: the minimum of |x_d(φ) − x|² within a grid step either side, where its slope
+  // g(φ) = (x_d(φ) − x)·x_d'(φ) changes sign: Newton steps, and halving the bracket where
+  // Newton would leave it or the curvature term makes g' ≤ 0 (a slow stretch, where
+  // |x_d'|² is small, would otherwise stop the search at the grid point).
   const double step = 2.0 * std::numbers::pi / static_cast<double>(grid_.size());
-  double phi = step * static_cast<double>(best);
-  for (int it = 0; it < 3; ++it) {
+  const double centre = step * static_cast<double>(best);
+  auto slope = [&](double phi, double* dg) {
     Vec3 p, d1, d2;
     Evaluate(phi, p, d1, d2);
-    const double g = (p - x).dot(d1);
-    const double dg = d1.squaredNorm() + (p - x).dot(d2);
-    if (!(dg > 0.0)) break;
-    const double delta = std::clamp(g / dg, -step, step);
-    phi -= delta;
+    if (dg) *dg = d1.squaredNorm() + (p - x).dot(d2);
+    return (p - x).dot(d1);
+  };
+  double lo = centre - step, hi = centre + step;
+  const double g_lo = slope(lo, nullptr), g_hi = slope(hi, nullptr);
+  if (!(g_lo < 0.0 && g_hi > 0.0)) {
+    // No sign change across the bracket: Newton from the grid point, as far as it goes.
+    double phi = centre;
+    for (int it = 0; it < 3; ++it) {
+      double dg = 0;
+      const double g = slope(phi, &dg);
+      if (!(dg > 0.0)) break;
+      phi -= std::clamp(g / dg, -step, step);
+    }
+    return phi;
+  }
+  double phi = centre;
+  for (int it = 0; it < 8; ++it) {
+    double dg = 0;
+    const double g = slope(phi, &dg);
+    if (g < 0.0) {
+      lo = phi;
+    } else {
+      hi = phi;
+    }
+    const double newton = dg > 0.0 ? phi - g / dg : lo - 1.0;
+    const double next = newton >= lo && newton <= hi ? newton : 0.5 * (lo + hi);
+    if (std::abs(next - phi) < 1e-12) break;
+    phi = next;
   }
   return phi;
 }

@@ -6,9 +6,11 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <sstream>
 
+#include "cycle_period.h"
 #include "rtlplan/core/error.h"
 #include "rtlplan/ds/motion_model.h"
 
@@ -152,6 +154,7 @@ FourierOrder ChooseFourierOrder(std::span<const double> phases, std::span<const 
         }
       }
       const double rmse = count > 0 ? std::sqrt(sum / static_cast<double>(count)) : 1e300;
+      out.ranked.push_back({h, lambda, rmse});
       if (!(rmse < best_here)) continue;
       best_here = rmse;
       if (rmse < best) {
@@ -163,28 +166,96 @@ FourierOrder ChooseFourierOrder(std::span<const double> phases, std::span<const 
     }
     out.tried.emplace_back(h, best_here);
   }
+  std::stable_sort(out.ranked.begin(), out.ranked.end(),
+                   [](const auto& x, const auto& y) { return x.held_out < y.held_out; });
   return out;
 }
+
+namespace {
+
+// A point the fit holds: its residual's part along `direction` (unit) weighs `pin`
+// times a sample's.
+struct Pin {
+  std::size_t sample = 0;
+  Vec3 direction = Vec3::UnitX();
+};
+
+// The penalised least-squares Fourier series of the points (as ds::FourierCurve's
+// FitPhased, with the smoothing λ Σ k⁴ (|a_k|² + |b_k|²) on the mean squared residual),
+// with pins: each adds (pin − 1)/n (r_i·u)² for its sample i and direction u, a rank-one
+// term of the normal equations; all of them are one Woodbury update of the plain fit.
+// The residuals r along the pins solve (I + G) r = r₀, G_de = s² (b_d·A⁻¹b_e)(u_d·u_e),
+// s² = (pin − 1)/n and r₀ the plain fit's; then C = C₀ − Σ_d s² r_d (A⁻¹b_d) u_dᵀ.
+void FitPinned(std::span<const double> phases, std::span<const Vec3> points, int h,
+               double smoothing, const std::vector<Pin>& pins, double pin, std::vector<Vec3>& a,
+               std::vector<Vec3>& b) {
+  const Eigen::MatrixXd basis = ds::FourierBasis(phases, h);
+  const auto n = static_cast<double>(points.size());
+  Eigen::MatrixXd target(basis.rows(), 3);
+  for (Eigen::Index i = 0; i < basis.rows(); ++i)
+    target.row(i) = points[static_cast<std::size_t>(i)].transpose();
+  Eigen::MatrixXd normal = basis.transpose() * basis / n;
+  for (int k = 1; k <= h; ++k) {
+    const double q = smoothing * std::pow(static_cast<double>(k), 4);
+    normal(2 * k - 1, 2 * k - 1) += q;
+    normal(2 * k, 2 * k) += q;
+  }
+  const Eigen::LDLT<Eigen::MatrixXd> solve(normal);
+  Eigen::MatrixXd coef = solve.solve(basis.transpose() * target / n);  // (2H+1) × 3
+  if (pin > 1.0 && !pins.empty()) {
+    const auto k = static_cast<Eigen::Index>(pins.size());
+    const double s = std::sqrt((pin - 1.0) / n);
+    Eigen::MatrixXd influence(normal.rows(), k);  // A⁻¹ b_d
+    Eigen::VectorXd residual(k);                  // s r₀
+    for (Eigen::Index d = 0; d < k; ++d) {
+      const Pin& p = pins[static_cast<std::size_t>(d)];
+      const auto i = static_cast<Eigen::Index>(p.sample);
+      influence.col(d) = solve.solve(basis.row(i).transpose());
+      residual(d) = s * (basis.row(i) * coef - target.row(i)).dot(p.direction.transpose());
+    }
+    Eigen::MatrixXd gram = Eigen::MatrixXd::Identity(k, k);
+    for (Eigen::Index d = 0; d < k; ++d) {
+      const Pin& p = pins[static_cast<std::size_t>(d)];
+      for (Eigen::Index e = 0; e < k; ++e)
+        gram(d, e) += s * s * basis.row(static_cast<Eigen::Index>(p.sample)).dot(influence.col(e)) *
+                      p.direction.dot(pins[static_cast<std::size_t>(e)].direction);
+    }
+    const Eigen::VectorXd weight = gram.ldlt().solve(residual);  // s r
+    for (Eigen::Index d = 0; d < k; ++d)
+      coef -= s * weight(d) * influence.col(d) *
+              pins[static_cast<std::size_t>(d)].direction.transpose();
+  }
+  a.assign(static_cast<std::size_t>(h + 1), Vec3::Zero());
+  b.assign(static_cast<std::size_t>(h + 1), Vec3::Zero());
+  a[0] = coef.row(0).transpose();
+  for (int m = 1; m <= h; ++m) {
+    a[static_cast<std::size_t>(m)] = coef.row(2 * m - 1).transpose();
+    b[static_cast<std::size_t>(m)] = coef.row(2 * m).transpose();
+  }
+}
+
+}  // namespace
 
 ds::FourierCurve LearnFourier(const std::vector<ds::Demonstration>& demos,
                               const FourierLearnOptions& options, FourierOrder* order) {
   RTLPLAN_THROW_UNLESS(!demos.empty(), demos.size());
   RTLPLAN_THROW_UNLESS(options.harmonics >= 0 && options.start_weight >= 1.0, options.harmonics,
                        options.start_weight);
-  std::vector<double> phases, weights;
+  std::vector<double> phases;
   std::vector<Vec3> points;
   std::vector<Quat> quats;
+  std::vector<std::size_t> starts;
   for (const ds::Demonstration& d : demos) {
     const std::size_t n = d.position.size();
     RTLPLAN_THROW_UNLESS(n >= 3, n);
     RTLPLAN_THROW_UNLESS(!options.full_pose || d.orientation.size() == n, d.orientation.size(), n);
     const double shift =
         options.align_phases && &d != &demos.front() ? PhaseShift(demos.front(), d) : 0.0;
-    // One closed period: the last sample coincides with the first, so it is dropped.
+    // One period: the last sample, at the first's phase, is dropped.
+    starts.push_back(points.size());
     for (std::size_t i = 0; i + 1 < n; ++i) {
       phases.push_back(2 * kPi * (static_cast<double>(i) / static_cast<double>(n - 1) - shift));
       points.push_back(d.position[i]);
-      weights.push_back(i == 0 ? options.start_weight : 1.0);
       if (options.full_pose) {
         const Eigen::Vector4d& q = d.orientation[i];
         quats.emplace_back(q[0], q[1], q[2], q[3]);
@@ -198,21 +269,96 @@ ds::FourierCurve LearnFourier(const std::vector<ds::Demonstration>& demos,
     chosen.smoothing = std::max(0.0, options.smoothing);
   } else {
     const int per_period = static_cast<int>(demos.front().position.size()) - 1;
-    chosen = ChooseFourierOrder(phases, points, weights,
+    const std::vector<double> even(points.size(), 1.0);
+    chosen = ChooseFourierOrder(phases, points, even,
                                 std::min(options.max_harmonics, std::max(2, per_period / 4)));
-    if (options.smoothing >= 0) chosen.smoothing = options.smoothing;
   }
-  if (order) *order = chosen;
+  // The curve of an order, each demo's start held along the path, so that its rollout
+  // starts in phase; where that is not enough (a start nearest to another phase, or off
+  // the curve by more than a fifth of its radius there, where the phase field's speed
+  // factor α − 1 = −e·κ would make it crawl or race a while), held whole.
+  const double period = MeanDuration(demos);
   ds::FourierCurve::Options o;
-  o.harmonics = chosen.harmonics;
   o.gain = options.gain;
   o.look_ahead = options.look_ahead;
-  const ds::FourierCurve fit = ds::FourierCurve::FitWeighted(phases, points, weights,
-                                                             chosen.smoothing, MeanDuration(demos), o);
-  if (!options.full_pose) return fit;
+  auto curve = [&](int h, double smoothing) {
+    RTLPLAN_THROW_UNLESS(h >= 1 && points.size() >= static_cast<std::size_t>(2 * h + 1), h,
+                         points.size());
+    o.harmonics = h;
+    std::vector<Vec3> a, b;
+    FitPinned(phases, points, h, smoothing, {}, 1.0, a, b);
+    std::vector<bool> whole(starts.size(), false);
+    for (int round = 0; round < 2; ++round) {
+      const ds::FourierCurve plain(a, b, period, o);
+      std::vector<Pin> pins;
+      for (std::size_t d = 0; d < starts.size(); ++d) {
+        if (whole[d]) {
+          for (const Vec3& u : {Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()})
+            pins.push_back({starts[d], u});
+        } else {
+          pins.push_back({starts[d], plain.Derivative(phases[starts[d]]).normalized()});
+        }
+      }
+      FitPinned(phases, points, h, smoothing, pins, options.start_weight, a, b);
+      if (round == 1) break;
+      const ds::FourierCurve held(a, b, period, o);
+      bool again = false;
+      for (std::size_t d = 0; d < starts.size(); ++d) {
+        const double phi = phases[starts[d]];
+        const Vec3& x0 = points[starts[d]];
+        const double off = std::remainder(held.ClosestPhase(x0) - phi, 2 * kPi);
+        const auto per_period = static_cast<double>(demos[d].position.size() - 1);
+        const Vec3 d1 = held.Derivative(phi);
+        const Vec3 d2 = (held.Derivative(phi + 1e-4) - held.Derivative(phi - 1e-4)) / 2e-4;
+        const double speed = d1.norm();
+        const double bend = speed > 0 ? d1.cross(d2).norm() / (speed * speed * speed) : 1e300;
+        if (std::abs(off) / (2 * kPi) * per_period > 0.05 ||
+            (x0 - held.Position(phi)).norm() * bend > 0.2)
+          whole[d] = again = true;
+      }
+      if (!again) break;
+      FitPinned(phases, points, h, smoothing, {}, 1.0, a, b);
+    }
+    return ds::FourierCurve(std::move(a), std::move(b), period, o);
+  };
+  // Whether the phase field is well defined along the curve: each of its points, at 8
+  // phases a sample, lies nearest to its own phase (within a tenth of a sample).
+  const double sample = 2 * kPi / static_cast<double>(demos.front().position.size() - 1);
+  auto unfolded = [&](const ds::FourierCurve& c) {
+    const int m = static_cast<int>(std::ceil(8 * 2 * kPi / sample));
+    for (int j = 0; j < m; ++j) {
+      const double phi = 2 * kPi * j / m;
+      if (std::abs(std::remainder(c.ClosestPhase(c.Position(phi)) - phi, 2 * kPi)) > 0.1 * sample)
+        return false;
+    }
+    return true;
+  };
+  std::optional<ds::FourierCurve> fit;
+  if (!chosen.chosen) {
+    fit.emplace(curve(chosen.harmonics, chosen.smoothing));
+  } else {
+    // The best held-out order whose curve does not fold (at most 30 tried; else the best).
+    for (std::size_t c = 0; c < chosen.ranked.size() && c < 30 && !fit; ++c) {
+      const auto& candidate = chosen.ranked[c];
+      ds::FourierCurve tried = curve(candidate.harmonics, candidate.smoothing);
+      if (!unfolded(tried)) {
+        ++chosen.folded;
+        continue;
+      }
+      chosen.harmonics = candidate.harmonics;
+      chosen.smoothing = candidate.smoothing;
+      chosen.held_out = candidate.held_out;
+      fit.emplace(std::move(tried));
+    }
+    if (!fit) fit.emplace(curve(chosen.ranked.front().harmonics, chosen.ranked.front().smoothing));
+  }
+  if (order) *order = chosen;
+  const int h = chosen.harmonics;
+  o.harmonics = h;
+  if (!options.full_pose) return *fit;
   return ds::FourierCurve(
-      fit.cosine_coefficients(), fit.sine_coefficients(), fit.period(), o,
-      ds::FourierCurve::FitOrientation(phases, quats, chosen.harmonics, options.orientation_gain));
+      fit->cosine_coefficients(), fit->sine_coefficients(), fit->period(), o,
+      ds::FourierCurve::FitOrientation(phases, quats, h, options.orientation_gain));
 }
 
 double DistanceToDemos(const Vec3& x, const std::vector<ds::Demonstration>& demos) noexcept {
@@ -382,23 +528,9 @@ MotionReport EvaluateMotion(const ds::NominalMotion& motion,
     r.perturbed.push_back(std::move(last));
   }
   r.path_distance_mean = options.starts > 0 ? sum / options.starts : 0;
-  // The period of the cycle: from the first demo's start, the times of closest
-  // returns to the start point after the first half period.
-  {
-    const int per_period = (n - 1) * k;
-    const std::vector<Vec3> path = ds::Rollout(field, base.position[0], h, 3 * per_period);
-    const Vec3 anchor = path[static_cast<std::size_t>(per_period)];  // on the cycle by now
-    double best = 1e300;
-    int at = -1;
-    for (int i = per_period + per_period / 2; i <= 3 * per_period - per_period / 4; ++i) {
-      const double dist = (path[static_cast<std::size_t>(i)] - anchor).norm();
-      if (dist < best) {
-        best = dist;
-        at = i;
-      }
-    }
-    if (at > 0 && best < 0.02) r.period = (at - per_period) * h;
-  }
+  // The period of the cycle: from the first demo's start, the time of the closest
+  // return to where it is after one period.
+  r.period = CyclePeriod(field, base.position[0], h, (n - 1) * k);
   return r;
 }
 

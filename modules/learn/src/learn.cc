@@ -58,12 +58,14 @@ std::vector<Vec3> MovingAverage(const std::vector<Vec3>& x, int window) {
   return out;
 }
 
-// The path without its tangles: where the arm barely moved (at rest at a stroke's
-// start or end, paused), tremor and sensor noise make the samples step back and forth,
-// and a field that follows the closest point of such a polyline runs in circles there.
-// Every run of samples where a step turns back on the one before (or does not move) is
-// replaced by the straight line between the samples around it, uniform in time, until
-// none is left; the ends stay put.
+// The path without its tangles: where the arm barely moved (at rest at a start or an
+// end, paused), tremor and sensor noise make the samples step back and forth, and a
+// field of position alone cannot keep time there (a stroke's closest point runs in
+// circles, a loop's curve folds). Every run of samples where a step turns back on the
+// one before (or does not move) is replaced by the straight line between the samples
+// around it, uniform in time, until none is left; the ends stay put. (A sharp reversal
+// at speed loses its tip sample, a millimetre or two: a field of position alone cannot
+// run back along the way it came anyway.)
 std::vector<Vec3> Untangle(std::vector<Vec3> p) {
   const std::size_t n = p.size();
   if (n < 3) return p;
@@ -497,13 +499,26 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
   }
   if (!problems.empty()) return Result<LearnedModel>::Failure(std::move(problems));
 
-  // Loops whose end misses their start are learned closed and judged as recorded.
+  // Loops whose end misses their start: a Fourier curve is fitted to them as recorded
+  // (the seam is the fit's, and the fit's the least squares'); the Neural ODE learns them
+  // closed (its windows run round the loop). Both are judged as recorded.
   std::vector<ds::Demonstration> judged = demos;
   if (o.stroke != "loop") {
     for (ds::Demonstration& d : demos) {
       if (d.position.size() < 3 || OpenStroke(d)) continue;
       const double gap = (d.position.back() - d.position.front()).norm();
       if (!(gap > 1e-3)) continue;  // under a millimetre: recording noise, the fit absorbs it
+      if (o.method != "node") {
+        if (!(gap > 5e-3)) continue;
+        std::ostringstream what;
+        what.setf(std::ios::fixed);
+        what.precision(1);
+        what << d.source << " ends " << gap * 100
+             << " cm from its start: the curve is fitted to it as recorded, its start held "
+                "(the seam is where the fit misses the recording most)";
+        notes.push_back(what.str());
+        continue;
+      }
       const LoopClosing c = CloseLoopShared(d);
       std::ostringstream what;
       what.setf(std::ios::fixed);
@@ -516,6 +531,13 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
       what << " (judged as recorded)";
       notes.push_back(what.str());
     }
+  }
+
+  // Where the arm barely moved, the demos are learned from without their tremor's tangles.
+  if (!RunsOnce(o) || !std::all_of(demos.begin(), demos.end(), [](const auto& d) {
+        return d.position.size() >= 3 && OpenStroke(d);
+      })) {
+    for (ds::Demonstration& d : demos) d.position = Untangle(std::move(d.position));
   }
 
   double duration = 0;
@@ -567,6 +589,7 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
         order["folds"] = out.order.folds;
         order["max_harmonics"] = out.order.max_harmonics;
         order["held_out_rmse_m"] = out.order.held_out;
+        order["passed_over_folded"] = out.order.folded;
         nlohmann::json tried = nlohmann::json::array();
         for (const auto& [h, e] : out.order.tried) tried.push_back({h, e});
         order["tried"] = tried;  // [H, held-out RMSE (m) with its best smoothing]
@@ -579,7 +602,11 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
         what.setf(std::ios::fixed);
         what << ", chosen by held-out error (" << out.order.folds
              << " stretches left out in turn, H from 2 to " << out.order.max_harmonics
-             << "; held-out RMSE " << std::setprecision(2) << out.order.held_out * 1e3 << " mm)";
+             << "; held-out RMSE " << std::setprecision(2) << out.order.held_out * 1e3 << " mm";
+        if (out.order.folded > 0)
+          what << "; " << out.order.folded
+               << " better-scoring order(s) passed over: their curve folds back on itself";
+        what << ")";
       } else {
         what << ", as given";
       }

@@ -224,6 +224,17 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
   torch::Tensor tangents = next - prev;
   tangents = tangents / tangents.norm(2, 1, true).clamp_min(1e-9);
   const torch::Tensor velocity = (next - points) / h;
+  // The weight of an error along the path at each sample: (v̄ / v)², v its pace and v̄ the
+  // RMS pace, capped at max_slowness². An error along the path is one in time, which a
+  // slow stretch turns into a large one downstream: there the windows must keep time.
+  torch::Tensor along_weight;
+  {
+    const torch::Tensor pace = (next - prev).norm(2, 1) / (2 * h);
+    const double rms = pace.pow(2).mean().sqrt().item<double>();
+    const double cap = getenv("XSLOW") ? atof(getenv("XSLOW")) : options.max_slowness;  // XXX experiment
+    along_weight = (rms / pace.clamp_min(1e-9)).clamp(1.0, std::max(1.0, cap)).pow(2) - 1.0;
+    along_weight = along_weight / (1.0 + along_weight.mean());  // XXX the loss's scale kept
+  }
   const torch::Tensor mu = points.mean(0);
   const torch::Tensor s_in = points.std(0).clamp_min(1e-3);
   const torch::Tensor s_out = velocity.std(0).clamp_min(1e-3);
@@ -251,8 +262,16 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
   std::vector<double> recent;
   auto checkpoint = [&] {
     const ds::Mlp candidate = Export(net, mu, s_in, s_out);
-    double c = 1.0;
-    const double rmse = FitTimeScale(candidate, judged, c);
+    // The time scale that gives the cycle the demos' period (a field c times as fast runs
+    // its cycle in 1/c of the time), else the one with the least RMSE.
+    double c = 1.0, rmse = 0;
+    const double period = (getenv("XPERIOD") ? atoi(getenv("XPERIOD")) : options.period_time_scale) ? RolloutPeriod(candidate, judged.front()) : 0;  // XXX
+    if (period > 0.8 && period < 1.25) {
+      c = period;
+      rmse = ScaledRmse(candidate, c, judged);
+    } else {
+      rmse = FitTimeScale(candidate, judged, c);
+    }
     if (rmse < best_rmse) {
       best_rmse = rmse;
       best_iteration = iteration;
@@ -280,9 +299,14 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
       torch::Tensor loss = torch::zeros({}, torch::kFloat32);
       for (int k = 1; k <= phase.window; ++k) {
         x = rk4(x);
-        const torch::Tensor target = points.index_select(0, shifted(starts, k));
+        const torch::Tensor at = shifted(starts, k);
+        const torch::Tensor target = points.index_select(0, at);
         const torch::Tensor pushed_target = target + std::exp(-options.push_decay * k * h) * push;
-        loss = loss + (x - torch::cat({target, pushed_target})).pow(2).mean();
+        const torch::Tensor error = x - torch::cat({target, pushed_target});
+        const torch::Tensor tangent = torch::cat({tangents.index_select(0, at), tangents.index_select(0, at)});
+        const torch::Tensor weight = torch::cat({along_weight.index_select(0, at), along_weight.index_select(0, at)});
+        const torch::Tensor along = (error * tangent).sum(1);
+        loss = loss + (error.pow(2).sum(1) + weight * along.pow(2)).mean() / 3.0;
       }
       loss = loss / phase.window;
       optimiser.zero_grad();

@@ -1,6 +1,7 @@
 // The checkpoint metric, shared by the libtorch trainer and builds without it.
 #include <cmath>
 
+#include "cycle_period.h"
 #include "rtlplan/ds/motion_model.h"
 #include "rtlplan/learn/node_trainer.h"
 
@@ -19,6 +20,14 @@ double RolloutRmse(const ds::Mlp& mlp, const ds::Demonstration& demo, int steps_
     sum += (p - demo.position[static_cast<std::size_t>(i)]).squaredNorm();
   }
   return std::sqrt(sum / n);
+}
+
+double RolloutPeriod(const ds::Mlp& mlp, const ds::Demonstration& demo, int steps_per_sample) {
+  const int n = static_cast<int>(demo.position.size());
+  if (n < 2 || steps_per_sample < 1) return 0.0;
+  const int per_period = (n - 1) * steps_per_sample;
+  return CyclePeriod([&](const Vec3& x) { return mlp.Evaluate3(x); }, demo.position[0],
+                     1.0 / per_period, per_period);
 }
 
 }  // namespace rtlplan::learn

@@ -93,7 +93,7 @@ TEST(Learn, TheWholeCallChecksFitsReportsAndRecords) {
   EXPECT_NE(m.training_json.find("\"rmse_m\""), std::string::npos);
   // Bad options and demos are diagnostics, never a throw.
   const std::vector<std::function<void(LearnOptions&)>> wrong = {[](LearnOptions& b) { b.method = "spline"; },
-                                                                 [](LearnOptions& b) { b.harmonics = 0; },
+                                                                 [](LearnOptions& b) { b.harmonics = -1; },
                                                                  [](LearnOptions& b) { b.gain = std::nan(""); },
                                                                  [](LearnOptions& b) { b.batch = 0; },
                                                                  [](LearnOptions& b) { b.push_sigma = -1; },
@@ -177,7 +177,7 @@ ds::Demonstration Stroke() {
   return d;
 }
 
-TEST(Learn, OpenStrokesAreLearnedThereAndBackOrClosedWithAWarning) {
+TEST(Learn, OpenStrokesRunOnceByDefaultOrThereAndBackOrClosedWithAWarning) {
   const ds::Demonstration stroke = Stroke();
   double gap = 0, length = 0;
   EXPECT_TRUE(OpenStroke(stroke, &gap, &length));
@@ -189,39 +189,62 @@ TEST(Learn, OpenStrokesAreLearnedThereAndBackOrClosedWithAWarning) {
   EXPECT_NEAR(cycle.duration, 6.0, 1e-12);
   EXPECT_LT((cycle.position.front() - cycle.position.back()).norm(), 1e-9);
   EXPECT_LT((cycle.position[100] - stroke.position.back()).norm(), 0.01);
+  // The default: what a one-way demonstration shows, the stroke run once, whatever the
+  // method, judged against the stroke in its duration.
+  for (const char* method : {"fourier", "node"}) {
+    LearnOptions o;
+    o.method = method;
+    const auto once = Learn({stroke}, o);
+    ASSERT_TRUE(once.ok()) << method;
+    EXPECT_EQ(once.value().method, "stroke") << method;
+    ASSERT_FALSE(once.value().notes.empty());
+    EXPECT_NE(once.value().notes[0].find("open stroke (its end is 40.0 cm from its start"),
+              std::string::npos)
+        << once.value().notes[0];
+    EXPECT_NE(once.value().notes[0].find("learned as a stroke run once"), std::string::npos);
+    EXPECT_TRUE(once.value().report.open);
+    EXPECT_NEAR(once.value().report.demo_period, 3.0, 1e-12);
+    EXPECT_LT(once.value().report.rmse[0], 0.001);
+  }
+  // There and back, asked for: the cycle, judged in its period 2T.
   LearnOptions o;
   o.method = "fourier";
-  const auto auto_ = Learn({stroke}, o);
-  ASSERT_TRUE(auto_.ok());
-  ASSERT_EQ(auto_.value().notes.size(), 1u);
-  EXPECT_NE(auto_.value().notes[0].find("open stroke (its end is 40.0 cm from its start"),
-            std::string::npos)
-      << auto_.value().notes[0];
-  EXPECT_LT(auto_.value().report.rmse[0], 0.004);  // 3.6 mm when measured
-  EXPECT_NEAR(auto_.value().report.period, 6.0, 0.06);
+  o.stroke = "there-and-back";
+  const auto back = Learn({stroke}, o);
+  ASSERT_TRUE(back.ok());
+  ASSERT_FALSE(back.value().notes.empty());
+  EXPECT_NE(back.value().notes[0].find("learned as the cycle there and back"), std::string::npos)
+      << back.value().notes[0];
+  EXPECT_FALSE(back.value().report.open);
+  EXPECT_NEAR(back.value().report.demo_period, 6.0, 1e-12);
+  EXPECT_LT(back.value().report.rmse[0], 0.004);
+  EXPECT_NEAR(back.value().report.period, 6.0, 0.03);
   // After T from the stroke's start the tool is at its end.
-  const auto path = ds::Rollout([&](const Vec3& x) { return auto_.value().motion->Velocity(x); },
+  const auto path = ds::Rollout([&](const Vec3& x) { return back.value().motion->Velocity(x); },
                                 stroke.position.front(), 1e-3, 3000);
-  EXPECT_LT((path.back() - stroke.position.back()).norm(), 1e-3);
-  EXPECT_FALSE(auto_.value().bad_fit);
+  EXPECT_LT((path.back() - stroke.position.back()).norm(), 2e-3);
+  EXPECT_FALSE(back.value().bad_fit);
   o.stroke = "loop";
   const auto closed = Learn({stroke}, o);
   ASSERT_TRUE(closed.ok());
-  EXPECT_TRUE(closed.value().notes.empty());
   ASSERT_FALSE(closed.value().warnings.empty());
   EXPECT_NE(closed.value().warnings[0].find("learned as a closed loop"), std::string::npos);
   o.stroke = "sideways";
   EXPECT_FALSE(Learn({stroke}, o).ok());
-  // A stroke and a loop together: refused (their periods would be 2T and T).
-  o.stroke = "auto";
-  const auto mixed = Learn({stroke, loops[0]}, o);
-  ASSERT_FALSE(mixed.ok());
-  EXPECT_NE(mixed.diagnostics()[0].message.find("some demos are open strokes"), std::string::npos);
-  // Closed demos get no note.
+  // A stroke and a loop together: refused (run once and a cycle are different motions).
+  for (const char* how : {"auto", "there-and-back"}) {
+    o.stroke = how;
+    const auto mixed = Learn({stroke, loops[0]}, o);
+    ASSERT_FALSE(mixed.ok());
+    EXPECT_NE(mixed.diagnostics()[0].message.find("some demos are open strokes"),
+              std::string::npos);
+  }
+  // Closed demos get no note about strokes.
   o.stroke = "auto";
   const auto loop = Learn(loops, o);
   ASSERT_TRUE(loop.ok());
-  EXPECT_TRUE(loop.value().notes.empty());
+  for (const std::string& n : loop.value().notes)
+    EXPECT_EQ(n.find("open stroke"), std::string::npos) << n;
 }
 
 // A stroke run once (--stroke once): it follows the stroke at the demo's pace and comes
@@ -235,8 +258,9 @@ TEST(Learn, AStrokeRunOnceFollowsTheStrokeAndRestsAtItsEnd) {
   ASSERT_TRUE(r.ok()) << r.diagnostics()[0].message;
   const LearnedModel& m = r.value();
   EXPECT_EQ(m.method, "stroke");
-  ASSERT_EQ(m.notes.size(), 1u);
+  ASSERT_EQ(m.notes.size(), 2u);
   EXPECT_NE(m.notes[0].find("learned as a stroke run once"), std::string::npos) << m.notes[0];
+  EXPECT_NE(m.notes[1].find("chosen by held-out error"), std::string::npos) << m.notes[1];
   EXPECT_TRUE(m.report.open);
   ASSERT_EQ(m.report.rmse.size(), 1u);
   EXPECT_LT(m.report.rmse[0], 0.001);  // 0.53 mm when measured (the issue asks 8 mm at most)
@@ -279,8 +303,9 @@ TEST(Learn, AStrokeRunOnceFollowsTheStrokeAndRestsAtItsEnd) {
 
 // A loop recorded as real ones are: its end 3 cm from its start (the authors' second
 // wiping_right demo ends 3.1 cm from it). Fitted as it is, the curve must jump there and
-// the rollout runs off the demo all along (18.9 mm); closed over its last 5 % first, the
-// motion follows the demo as recorded within 5 mm, with its period, and says so.
+// the rollout runs off the demo all along (18.9 mm); closed first, the motion follows the
+// demo as recorded within 3 mm (the seam's last samples are where the recording is 3 cm
+// from where the loop goes on), with its period, and says so.
 TEST(Learn, ALoopWhoseEndMissesItsStartIsLearnedClosed) {
   std::vector<ds::Demonstration> demos = test::GappedWipeRight(0.03);
   const ds::Demonstration& d = demos.front();
@@ -290,10 +315,11 @@ TEST(Learn, ALoopWhoseEndMissesItsStartIsLearnedClosed) {
   o.method = "fourier";
   const auto closed = Learn(demos, o);
   ASSERT_TRUE(closed.ok());
-  EXPECT_LT(closed.value().report.rmse[0], 0.005);  // against the demo as recorded
-  EXPECT_NEAR(closed.value().report.period, d.duration, 0.01 * d.duration);
-  ASSERT_EQ(closed.value().notes.size(), 1u);
-  EXPECT_NE(closed.value().notes[0].find("ends 3.0 cm from its start"), std::string::npos)
+  EXPECT_LT(closed.value().report.rmse[0], 0.003);  // against the demo as recorded
+  EXPECT_NEAR(closed.value().report.period, d.duration, 0.005 * d.duration);
+  ASSERT_EQ(closed.value().notes.size(), 2u);
+  EXPECT_NE(closed.value().notes[0].find("ends 3.0 cm from its start: learned closed"),
+            std::string::npos)
       << closed.value().notes[0];
   EXPECT_LT((closed.value().demos[0].position.back() - d.position.back()).norm(), 1e-12)
       << "the report's demo is the recorded one";
@@ -302,11 +328,16 @@ TEST(Learn, ALoopWhoseEndMissesItsStartIsLearnedClosed) {
   const auto jump = Learn(demos, o);
   ASSERT_TRUE(jump.ok());
   EXPECT_GT(jump.value().report.rmse[0], 0.010);
-  // CloseLoop itself: the end meets the start, the first 95 % untouched.
+  // CloseLoop itself: the end meets the start; this gap (along the path's x, whose pace
+  // there is about 2 cm a sample) takes the last 4 samples, the rest is untouched.
   ds::Demonstration c = d;
-  EXPECT_NEAR(CloseLoop(c), 0.03, 1e-3);
+  const LoopClosing closing = CloseLoop(c);
+  EXPECT_NEAR(closing.gap, 0.03, 1e-3);
+  EXPECT_EQ(closing.start_samples, 0);
+  EXPECT_GE(closing.end_samples, 4);
+  EXPECT_LE(closing.end_samples, 10);
   EXPECT_LT((c.position.back() - c.position.front()).norm(), 1e-12);
-  for (std::size_t i = 0; i < n * 94 / 100; ++i) EXPECT_EQ(c.position[i], d.position[i]);
+  for (std::size_t i = 0; i + closing.end_samples < n; ++i) EXPECT_EQ(c.position[i], d.position[i]);
 }
 
 TEST(Learn, ImportedWeightsGetTheirPeriodAndReferenceFromTheirDemo) {

@@ -31,18 +31,19 @@ motions:
               travel: [0, 0.2, 0], lift: 0.12}
     recording: {speed_ratio: 12, gap: [0.028, 0.032], pauses: 2}
     check: {rmse: 0.003, period_error: 0.005}
-  # Like legs: round a limb and back off it, 1.6 m in 7.3 s, the end 0.5 cm from the start.
+  # Like legs: along a leg and round it, back off it, 1.6 m in 7.3 s, the end 0.5 cm from
+  # the start.
   legs:
     duration: 7.3
-    wrap: {center: [0.4, -0.3, 0.18], travel: [0, 0.17, 0], side: [1, 0, 0],
-           radius: 0.06, sweep: 1.1, count: 4, lift: 0.05}
+    wrap: {center: [0.4, -0.31, 0.12], travel: [0, 0.31, 0], side: [1, 0, 0],
+           radius: 0.1, sweep: 0.55, count: 3, lift: 0.06}
     recording: {speed_ratio: 10, gap: [0.004, 0.006], pauses: 1, rest: true}
     check: {rmse: 0.003, period_error: 0.005}
   # Like hands: 2.2 m round a thin limb in 13.4 s, the end 3 cm from the start.
   hands:
     duration: 13.4
-    wrap: {center: [0.41, 0.38, 0.38], travel: [0.17, 0, 0], side: [0, 1, 0],
-           radius: 0.04, sweep: 1.3, count: 6, lift: 0.07}
+    wrap: {center: [0.41, 0.38, 0.38], travel: [0.2, 0, 0], side: [0, 1, 0],
+           radius: 0.09, sweep: 1.2, count: 4, lift: 0.08}
     recording: {speed_ratio: 14, gap: [0.029, 0.033], extent: [0.3, 1.3]}
     check: {rmse: 0.003, period_error: 0.005}
   # Like back: one way across a curved patch, two strokes while travelling 42 cm, 5.4 s.

@@ -155,7 +155,8 @@ class FourierCurve final : public NominalMotion {
 
   Vec3 Position(double phase) const noexcept;    ///< x_d(φ)
   Vec3 Derivative(double phase) const noexcept;  ///< dx_d/dφ
-  /// Phase of the closest point of the curve (grid search, then Newton steps).
+  /// Phase of the closest point of the curve (grid search, then safeguarded Newton steps
+  /// within a grid step of the nearest grid point).
   double ClosestPhase(const Vec3& x) const noexcept;
   double period() const noexcept { return period_; }
   int harmonics() const noexcept { return static_cast<int>(b_.size()) - 1; }

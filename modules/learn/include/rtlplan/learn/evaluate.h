@@ -28,15 +28,20 @@ struct FourierLearnOptions {
   /// H; 0: chosen with the smoothing by held-out error (ChooseFourierOrder), up to
   /// `max_harmonics`.
   int harmonics = 0;
-  /// λ of ds::FourierCurve::FitWeighted; negative: chosen with H (0 when H is given).
+  /// λ, the penalty λ Σ k⁴ (|a_k|² + |b_k|²) on the mean squared residual, with a given
+  /// H (negative: 0); chosen with H when H is.
   double smoothing = -1.0;
   int max_harmonics = 60;  ///< the bound of the choice (also at most a quarter of the samples)
   double gain = 20.0;      ///< k, 1/s
   int look_ahead = 0;      ///< samples, for target selection
-  /// Each demo's first sample counts this many times in the fit: the curve passes
-  /// through it at the demo's phase, so that a rollout from it starts in phase (a
-  /// point a fraction of a millimetre off a slow stretch of the curve would otherwise
-  /// start a sample or more early or late, and stay so). 1: no more than the others.
+  /// Each demo's first sample is held: the part of its residual along the curve weighs
+  /// this many samples' (its part across the path as one; the whole residual when a
+  /// start held along the path alone still lies nearest to another phase, as a start
+  /// beside a slow bend does), so that a rollout from it starts in phase: a point a
+  /// fraction of a millimetre off a slow stretch of the curve would otherwise start a
+  /// sample or more early or late, and stay so. Held along the path only, a loop whose
+  /// end misses its start by a few centimetres across the path is met half-way at its
+  /// seam. 1: not held.
   double start_weight = 200.0;
   /// Lay every demo onto the first in phase before fitting (demos that start at different
   /// points of the loop); off, each demo's phase starts at 0.
@@ -56,6 +61,17 @@ struct FourierOrder {
   int max_harmonics = 0;    ///< the largest H tried
   /// Every H tried, with its best smoothing's held-out RMSE (m).
   std::vector<std::pair<int, double>> tried;
+  /// Every (H, λ) tried, the least held-out RMSE first.
+  struct Candidate {
+    int harmonics = 0;
+    double smoothing = 0;
+    double held_out = 0;  ///< m
+  };
+  std::vector<Candidate> ranked;
+  /// Better candidates passed over because their curve folds back on itself (a slow
+  /// stretch fitted with a wiggle, where the closest phase jumps): LearnFourier takes
+  /// the best whose curve's points all lie nearest to their own phase.
+  int folded = 0;
 };
 
 /// The order (H and λ) of the Fourier curve through `points` at `phases` (rad) with
@@ -63,7 +79,8 @@ struct FourierOrder {
 /// stretches of equal length, each left out in turn and predicted by the curve fitted
 /// to the rest (every demo's stretch at once, so a stretch is a true hole in the
 /// loop); H from 2 to `max_harmonics` (bounded by a quarter of the points), λ from 0 to
-/// 1e-6 (ds::FourierCurve::FitWeighted). The least held-out RMSE wins.
+/// 1e-6 (the penalty λ Σ k⁴ (|a_k|² + |b_k|²) on the mean squared residual). The least
+/// held-out RMSE wins; `ranked` holds them all.
 /// @throws std::invalid_argument on mismatched sizes, fewer than 12 points, folds < 2.
 FourierOrder ChooseFourierOrder(std::span<const double> phases, std::span<const Vec3> points,
                                 std::span<const double> weights, int max_harmonics,
@@ -71,7 +88,9 @@ FourierOrder ChooseFourierOrder(std::span<const double> phases, std::span<const 
 
 /// One curve through all demos (each one period, phases uniform in its own time and,
 /// with `align_phases`, shifted to lie on the first demo's), with period the mean of
-/// their durations; its order given or chosen (`order`, when not null, says which).
+/// their durations, each demo's start held (`start_weight`); its order given, or the
+/// best held-out one (ChooseFourierOrder) whose curve does not fold back on itself
+/// (`order`, when not null, says which).
 /// @throws std::invalid_argument with no demos or too few samples for H.
 ds::FourierCurve LearnFourier(const std::vector<ds::Demonstration>& demos,
                               const FourierLearnOptions& options = {},

@@ -54,6 +54,15 @@ struct NodeTrainOptions {
   int batch = 200;           ///< start samples per iteration (plus as many pushed)
   double push_sigma = 0.01;  ///< σ, m (2 cm on one demo in docs/learning.md §2; 1 cm fits 3 closer)
   double push_decay = 20.0;  ///< λ, per normalised time
+  /// Errors along the path weigh (v̄/v)² − 1 more than across it, v the pace at the
+  /// target sample and v̄ the RMS pace, the ratio capped at this (1: all alike): an error
+  /// along the path is one in time, and a slow stretch run too fast puts everything
+  /// after it early.
+  double max_slowness = 10.0;
+  /// Each checkpoint's time scale c makes its cycle's period the demos' (c = the rolled-out
+  /// period in normalised time, when it is found within [0.8, 1.25]); false, or no period
+  /// found: the c ∈ [0.95, 1.05] with the least one-period RMSE.
+  bool period_time_scale = true;
   double gradient_clip = 1.0;
   int check_every = 25;  ///< iterations between checkpoint rollouts
   std::uint64_t seed = 0;
@@ -97,5 +106,9 @@ Result<NodeTrainResult> TrainNode(const std::vector<ds::Demonstration>& demos,
 /// One-period RK4 rollout RMSE of dx/ds = mlp(x) from a demo's first point, in
 /// normalised time (m). Shared by the trainer's checkpoints and its tests.
 double RolloutRmse(const ds::Mlp& mlp, const ds::Demonstration& demo, int steps_per_sample = 1);
+
+/// The period of the cycle dx/ds = mlp(x) rolled out from a demo's first point, in
+/// normalised time (1: the demo's; 0 when the rollout does not come back round).
+double RolloutPeriod(const ds::Mlp& mlp, const ds::Demonstration& demo, int steps_per_sample = 1);
 
 }  // namespace rtlplan::learn
