@@ -33,8 +33,8 @@ endif()
 
 rtlplan_add_test(NAME learn_unit_tests LABEL unit
   SOURCES test/synthetic_test.cc test/demo_recipe_test.cc test/fourier_test.cc
-          test/full_pose_learn_test.cc
-  DEPS rtlplan::learn)
+          test/full_pose_learn_test.cc test/recordings_test.cc
+  DEPS rtlplan::learn nlohmann_json::nlohmann_json)
 rtlplan_add_test(NAME learn_training_tests LABEL property
   SOURCES test/node_trainer_test.cc
   DEPS rtlplan::learn)

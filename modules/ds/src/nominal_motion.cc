@@ -350,9 +350,25 @@ StrokeMotion::StrokeMotion(std::vector<Vec3> points, double duration, double gai
   for (std::size_t i = 1; i + 1 < n; ++i)
     reference_.velocity[i] = (points[i + 1] - points[i - 1]) / (2 * dt);
   reference_.velocity[n - 1] = Vec3::Zero();  // at rest at the end
-  // Each segment's velocity as the field runs it: its length over Δt along it.
+  // Each segment's velocity as the field runs it: its length over its time, Δt, along it;
+  // a segment of zero length (a repeated sample) gives its Δt to its neighbours, half
+  // each, so that the pause's time is kept.
+  segment_time_.assign(n, dt);
+  segment_time_[n - 1] = 0.0;
+  for (std::size_t j = 0; j + 1 < n; ++j) {
+    if ((points[j + 1] - points[j]).squaredNorm() > 0.0) continue;
+    segment_time_[j] -= dt;
+    std::size_t before = j, after = j + 1;
+    while (before > 0 && (points[before] - points[before - 1]).squaredNorm() == 0.0) --before;
+    while (after + 1 < n && (points[after + 1] - points[after]).squaredNorm() == 0.0) ++after;
+    const bool has_before = before > 0, has_after = after + 1 < n;
+    if (has_before) segment_time_[before - 1] += has_after ? 0.5 * dt : dt;
+    if (has_after) segment_time_[after] += has_before ? 0.5 * dt : dt;
+  }
   mean_velocity_.assign(n, Vec3::Zero());
-  for (std::size_t j = 0; j + 1 < n; ++j) mean_velocity_[j] = (points[j + 1] - points[j]) / dt;
+  for (std::size_t j = 0; j + 1 < n; ++j) {
+    if (segment_time_[j] > 0.0) mean_velocity_[j] = (points[j + 1] - points[j]) / segment_time_[j];
+  }
   reference_.position = std::move(points);
   reference_.periodic = false;
   reference_.period = 0.0;
@@ -379,8 +395,11 @@ StrokeMotion::StrokeMotion(std::vector<Vec3> points, std::vector<Quat> orientati
         OrientationError(orientations[i + 1], orientations[i - 1]) / (2 * dt);
   }
   reference_.angular_velocity[n - 1] = Vec3::Zero();
-  for (std::size_t i = 0; i + 1 < n; ++i)
-    mean_angular_velocity_[i] = OrientationError(orientations[i + 1], orientations[i]) / dt;
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    if (segment_time_[i] > 0.0)
+      mean_angular_velocity_[i] =
+          OrientationError(orientations[i + 1], orientations[i]) / segment_time_[i];
+  }
   reference_.orientation = std::move(orientations);
 }
 
@@ -407,13 +426,19 @@ void StrokeMotion::Target(const Vec3& x, std::size_t& j, std::size_t& k, double&
   u = best_u;
 }
 
+Vec3 StrokeMotion::SegmentVelocity(const std::vector<Vec3>& per_segment, std::size_t j,
+                                   double u) const noexcept {
+  // The last segment slows to rest at the end (the rollout nears it as e^(−t/Δt)).
+  return j + 2 == reference_.position.size() ? Vec3((1.0 - u) * per_segment[j]) : per_segment[j];
+}
+
 Vec3 StrokeMotion::Velocity(const Vec3& x) const noexcept {
   const std::vector<Vec3>& p = reference_.position;
   std::size_t j = 0, k = 0;
   double u = 0.0;
   Target(x, j, k, u);
   const Vec3 at = p[j] + u * (p[k] - p[j]);
-  return mean_velocity_[j] + gain_ * (at - x);  // 0 at the end
+  return SegmentVelocity(mean_velocity_, j, u) + gain_ * (at - x);
 }
 
 void StrokeMotion::Twist(const Vec3& x, const Quat& q, Vec3& v, Vec3& w) const noexcept {
@@ -421,13 +446,14 @@ void StrokeMotion::Twist(const Vec3& x, const Quat& q, Vec3& v, Vec3& w) const n
   std::size_t j = 0, k = 0;
   double u = 0.0;
   Target(x, j, k, u);
-  v = mean_velocity_[j] + gain_ * (r.position[j] + u * (r.position[k] - r.position[j]) - x);
+  v = SegmentVelocity(mean_velocity_, j, u) +
+      gain_ * (r.position[j] + u * (r.position[k] - r.position[j]) - x);
   if (r.orientation.empty()) {
     w.setZero();
     return;
   }
   const Quat at = r.orientation[j].slerp(u, r.orientation[k]);
-  w = mean_angular_velocity_[j] + orientation_gain_ * OrientationError(at, q);
+  w = SegmentVelocity(mean_angular_velocity_, j, u) + orientation_gain_ * OrientationError(at, q);
 }
 
 }  // namespace rtlplan::ds

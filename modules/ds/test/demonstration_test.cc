@@ -99,6 +99,59 @@ TEST(Demonstration, LoadsTheAuthorsNpyPairFromEitherFile) {
   }
 }
 
+// rtlplan's writer of the authors' pair (what `rtlplan demos --format npy` writes): read
+// back from either file, the demos are the same to float32's precision, repeated samples
+// stay exactly repeated, and the records have the authors' shapes and element type.
+TEST(Demonstration, WritesTheAuthorsNpyPairAsTheyPublishIt) {
+  std::vector<Demonstration> demos(2);
+  for (int k = 0; k < 2; ++k) {
+    Demonstration& d = demos[static_cast<std::size_t>(k)];
+    d.source = "loop#" + std::to_string(k);
+    d.duration = k == 0 ? 11.62 : 10.84;
+    for (int i = 0; i < 200; ++i) {
+      d.position.push_back(Loop(i / 199.0, k));
+      const Quat q = Quat(0, 1, 0, 0) * ExpMap(Vec3(0.3 * std::sin(2 * kPi * i / 199.0), 0, 0));
+      d.orientation.emplace_back(q.w(), q.x(), q.y(), q.z());
+    }
+    d.position[120] = d.position[119];  // the arm paused: the recorder repeats its sample
+  }
+  const auto dir = test::ScratchDir();
+  std::string why;
+  ASSERT_TRUE(WriteAuthorsNpy(dir.string(), "loop", demos, &why)) << why;
+  const auto arrays = ReadNpyFile((dir / "trajectory_data_loop.npy").string());
+  ASSERT_TRUE(arrays.ok());
+  ASSERT_EQ(arrays.value().size(), 5u);
+  EXPECT_EQ(arrays.value()[0].ShapeString(), "(2, 1, 200, 7)");
+  EXPECT_EQ(arrays.value()[2].ShapeString(), "(200,)");
+  EXPECT_EQ(arrays.value()[3].ShapeString(), "(2, 1, 1)");
+  EXPECT_EQ(arrays.value()[4].ShapeString(), "(3, 2)");
+  for (const NpyArray& a : arrays.value()) EXPECT_FALSE(a.float64);
+  for (const char* file : {"trajectory_data_loop_orig.npy", "trajectory_data_loop.npy"}) {
+    const auto back = LoadDemonstrations((dir / file).string());
+    ASSERT_TRUE(back.ok()) << file << ": " << back.diagnostics()[0].message;
+    ASSERT_EQ(back.value().size(), 2u);
+    for (std::size_t k = 0; k < 2; ++k) {
+      const Demonstration& a = demos[k];
+      const Demonstration& b = back.value()[k];
+      EXPECT_NEAR(b.duration, a.duration, 1e-5);
+      for (std::size_t i = 0; i < 200; ++i) {
+        EXPECT_LT((b.position[i] - a.position[i]).norm(), 1e-6) << file << " " << i;
+        EXPECT_LT((b.orientation[i] - a.orientation[i]).norm(), 1e-6);
+      }
+      if (std::string(file).ends_with("_orig.npy")) {
+        EXPECT_EQ(b.position[120], b.position[119]);
+      }
+    }
+  }
+  // Nothing to write, or demos of different lengths: refused with the reason.
+  EXPECT_FALSE(WriteAuthorsNpy(dir.string(), "none", {}, &why));
+  EXPECT_NE(why.find("no demonstrations"), std::string::npos);
+  std::vector<Demonstration> uneven = demos;
+  uneven[1] = Resample(uneven[1], 150);
+  EXPECT_FALSE(WriteAuthorsNpy(dir.string(), "uneven", uneven, &why));
+  EXPECT_NE(why.find("differ in length"), std::string::npos);
+}
+
 TEST(Demonstration, AuthorsFilesWithProblemsAreNamed) {
   const auto dir = test::ScratchDir();
   WriteAuthorsPair(dir, "legs", 1, 20, {7.26});

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "rtlplan/ds/motion_model.h"
 #include "rtlplan/testing/testing.h"
 
 #include <cmath>
@@ -124,6 +125,85 @@ TEST(FourierCurve, PerturbedStartsReturnToTheCurve) {
     EXPECT_LT((x - c.Position(c.ClosestPhase(x))).norm(), 2e-4) << trial;
     EXPECT_NEAR(unwrapped - start, 2 * kPi, 0.25) << trial;  // one lap per period
   }
+}
+
+// A loop that nearly stops once a period (p = r₁ e^{iφ} + r₂ e^{2iφ}, r₂ = 0.48 r₁, with a
+// 0.3 mm ripple at the 15th harmonic: its speed falls to a thirtieth near φ = π, where it
+// turns sharply): every point of it lies nearest to its own phase, to 1e-9 rad. The
+// search used to take three Newton steps from the grid point and stop where the bend made
+// a step uphill (here 5e-6 rad short; on a fitted loop's slow, rippled start a fifth of a
+// sample, which stalled the rollout there).
+TEST(FourierCurve, EveryPointOfASlowStretchLiesNearestToItsOwnPhase) {
+  std::vector<Vec3> a(16, Vec3::Zero()), b(16, Vec3::Zero());
+  a[0] = Vec3(0.45, 0, 0.3);
+  a[1] = Vec3(0.1, 0, 0);
+  b[1] = Vec3(0, 0.1, 0);
+  a[2] = Vec3(0.048, 0, 0);
+  b[2] = Vec3(0, 0.048, 0);
+  a[15] = Vec3(0, 0, 0.0003);
+  b[15] = Vec3(0.0003, 0, 0);
+  FourierCurve::Options o;
+  o.harmonics = 15;
+  const FourierCurve c(a, b, 10.0, o);
+  EXPECT_GT(c.Derivative(0).norm(), 30 * c.Derivative(kPi).norm());
+  double worst = 0;
+  for (int j = 0; j < 4000; ++j) {
+    const double phi = 2 * kPi * j / 4000;
+    worst = std::max(worst, std::abs(std::remainder(c.ClosestPhase(c.Position(phi)) - phi, 2 * kPi)));
+  }
+  EXPECT_LT(worst, 1e-9);
+  // A rollout through the slow stretch keeps the curve's time: after one period it is
+  // where it started.
+  const std::vector<Vec3> path =
+      Rollout([&](const Vec3& x) { return c.Velocity(x); }, c.Position(2.0), 10.0 / 8000, 8000);
+  EXPECT_LT((path.back() - c.Position(2.0)).norm(), 1e-4);
+}
+
+// The closest phase advances at exactly ω wherever the motion is: a start 2 cm inside
+// or outside a bend converges onto the curve and, after one period, is back at the phase
+// it started at. Without the tangential factor α the closest point of an inside start
+// would run ahead (a circle of 10 cm: 20 % faster at 2 cm inside) while it converges.
+TEST(FourierCurve, AStartOffTheCurveKeepsItsPhase) {
+  const std::vector<Vec3> a = {Vec3(0.45, 0, 0.3), Vec3(0.1, 0, 0)};
+  const std::vector<Vec3> b = {Vec3::Zero(), Vec3(0, 0.1, 0)};
+  FourierCurve::Options o;
+  o.harmonics = 1;
+  o.gain = 2.0;  // slow convergence: most of the period off the curve
+  const FourierCurve c(a, b, 4.0, o);
+  for (const double offset : {-0.02, 0.02}) {
+    const Vec3 start = c.Position(0.0) + offset * Vec3::UnitX();  // radially in or out
+    const std::vector<Vec3> path =
+        Rollout([&](const Vec3& x) { return c.Velocity(x); }, start, 4.0 / 4000, 4000);
+    EXPECT_LT(std::abs(std::remainder(c.ClosestPhase(path.back()), 2 * kPi)), 1e-3) << offset;
+    EXPECT_LT((path.back() - c.Position(0.0)).norm(), 0.02 * std::exp(-2.0 * 4.0) + 1e-4);
+  }
+}
+
+// A stroke keeps the demonstration's time at every sample, from rest: its path eases in
+// and out (as x ∝ u^1.5 with u = (1 − cos πs)/2, the pace growing fast from rest); rolled
+// out from its start, the motion is at each sample when the stroke was. A repeated sample
+// (the arm paused) is no resting place: the motion goes on past it.
+TEST(StrokeMotion, KeepsTheDemonstrationsTimeFromRest) {
+  std::vector<Vec3> points;
+  const int n = 200;
+  for (int i = 0; i < n; ++i) {
+    const double u = 0.5 - 0.5 * std::cos(kPi * i / (n - 1.0));
+    points.emplace_back(0.3 + 0.8 * std::pow(u, 1.5), 0.1 * u, 0.2);
+  }
+  points[60] = points[59];
+  const StrokeMotion stroke(points, 4.0, 20.0);
+  const int k = 4;
+  const std::vector<Vec3> path = Rollout([&](const Vec3& x) { return stroke.Velocity(x); },
+                                         points[0], 4.0 / ((n - 1) * k), 2 * (n - 1) * k);
+  // Within a few tenths of a millimetre of every sample but those either side of the pause
+  // (which the motion runs through at two-thirds of their pace).
+  double worst = 0;
+  for (int i = 0; i < n; ++i)
+    if (i < 58 || i > 61) worst = std::max(worst, (path[static_cast<std::size_t>(i * k)] - points[i]).norm());
+  EXPECT_LT(worst, 5e-4);
+  // At rest at its end, after twice its time.
+  EXPECT_LT((path.back() - points.back()).norm(), 1e-4);
+  EXPECT_LT(stroke.Velocity(points.back()).norm(), 1e-12);
 }
 
 }  // namespace

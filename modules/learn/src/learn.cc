@@ -625,7 +625,25 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
         const int first = std::max(1, o.iterations * 2 / 3);
         n.phases = {{8, first, 3e-3}, {30, std::max(1, o.iterations - first), 2e-3}};
       }
-      Result<NodeTrainResult> r = TrainNode(demos, n, progress);
+      std::vector<ds::Demonstration> taught = demos;
+      std::shared_ptr<ds::FourierCurve> field_teacher;
+      if (getenv("XFIELD")) {  // XXX experiment
+        field_teacher = std::make_shared<ds::FourierCurve>(LearnFourier(judged));
+        const double period = field_teacher->period();
+        n.teacher = [field_teacher, period](const Vec3& x) { return Vec3(field_teacher->Velocity(x) * period); };
+        n.teacher_iterations = atoi(getenv("XFIELD"));
+      }
+      if (getenv("XTEACH")) {  // XXX experiment: the Fourier curve of the recordings as the teacher
+        const ds::FourierCurve teacher = LearnFourier(judged);
+        for (std::size_t k = 0; k < taught.size(); ++k) {
+          const double shift = k == 0 ? 0.0 : PhaseShift(judged.front(), judged[k]);
+          const std::size_t m = taught[k].position.size();
+          for (std::size_t i = 0; i < m; ++i)
+            taught[k].position[i] = teacher.Position(
+                2 * std::numbers::pi * (static_cast<double>(i) / static_cast<double>(m - 1) - shift));
+        }
+      }
+      Result<NodeTrainResult> r = TrainNode(taught, n, progress);
       if (!r.ok()) return Result<LearnedModel>::Failure(r.diagnostics());
       const NodeTrainResult& t = r.value();
       out.motion = std::make_shared<ds::LearnedMotion>(

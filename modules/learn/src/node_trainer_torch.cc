@@ -250,6 +250,35 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
   };
   torch::optim::Adam optimiser(net->parameters(),
                                torch::optim::AdamOptions(options.phases[0].learning_rate));
+  // A teacher's field first, where there is one: the network regresses onto it at the
+  // demo points and at points pushed off them, one evaluation a point (no rollout).
+  if (options.teacher && options.teacher_iterations > 0) {
+    const int b = std::min(options.batch, count);
+    for (int it = 0; it < options.teacher_iterations; ++it) {
+      const double lr = options.phases[0].learning_rate *
+                        (0.1 + 0.45 * (1 + std::cos(M_PI * it / std::max(1, options.teacher_iterations - 1))));
+      for (auto& group : optimiser.param_groups())
+        static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+      const torch::Tensor starts = torch::randint(count, {b}, torch::kLong);
+      const torch::Tensor x0 = points.index_select(0, starts);
+      const torch::Tensor x = torch::cat({x0, x0 + options.teacher_push * torch::randn({b, 3})});
+      torch::Tensor target = torch::empty({2 * b, 3}, torch::kFloat32);
+      {
+        auto xa = x.accessor<float, 2>();
+        auto ta = target.accessor<float, 2>();
+        for (int r = 0; r < 2 * b; ++r) {
+          const Vec3 v = options.teacher(Vec3(xa[r][0], xa[r][1], xa[r][2]));
+          for (int c = 0; c < 3; ++c) ta[r][c] = static_cast<float>(v[c]);
+        }
+      }
+      const torch::Tensor loss = ((field(x) - target) / s_out).pow(2).mean();
+      optimiser.zero_grad();
+      loss.backward();
+      torch::nn::utils::clip_grad_norm_(net->parameters(), options.gradient_clip);
+      optimiser.step();
+      if (options.stop && options.stop()) break;
+    }
+  }
 
   int total = 0;
   for (const NodePhase& p : options.phases) total += p.iterations;
@@ -267,8 +296,16 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
     double c = 1.0, rmse = 0;
     const double period = (getenv("XPERIOD") ? atoi(getenv("XPERIOD")) : options.period_time_scale) ? RolloutPeriod(candidate, judged.front()) : 0;  // XXX
     if (period > 0.8 && period < 1.25) {
-      c = period;
-      rmse = ScaledRmse(candidate, c, judged);
+      // Within 0.3 % of the period-matching scale, the one with the least RMSE (a grid).
+      rmse = 1e300;
+      for (int j = -6; j <= 6; ++j) {
+        const double cj = period * (1.0 + 0.0005 * j);
+        const double e = ScaledRmse(candidate, cj, judged);
+        if (e < rmse) {
+          rmse = e;
+          c = cj;
+        }
+      }
     } else {
       rmse = FitTimeScale(candidate, judged, c);
     }

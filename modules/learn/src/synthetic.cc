@@ -143,13 +143,14 @@ class Pace {
       for (int j = 0; j <= kGrid; ++j)
         raw[static_cast<std::size_t>(j)] = std::exp(0.5 * std::cos(begin + j * step - slow_phase));
     }
+    // The pace from the slowest (1/ratio) to the fastest (1) in proportion to the law's.
     const auto [lo2, hi2] = std::minmax_element(raw.begin(), raw.end());
-    const double power = ratio > 1.0 ? std::log(ratio) / std::log(*hi2 / *lo2) : 0.0;
-    const double top = std::pow(*hi2, power);
+    const double low = *lo2, span = *hi2 - *lo2;
     time_.assign(kGrid + 1, 0.0);
     double previous = 0;
     for (int j = 0; j <= kGrid; ++j) {
-      double v = std::pow(raw[static_cast<std::size_t>(j)], power) / top;
+      const double w = span > 0 ? (raw[static_cast<std::size_t>(j)] - low) / span : 1.0;
+      double v = 1.0 / ratio + (1.0 - 1.0 / ratio) * w;
       if (open) {
         v *= std::sqrt(std::max(std::sin(kPi * j / kGrid), 0.0)) + 0.01;
       } else if (rest) {  // eased from and to a twentieth of the pace over 8 % at each end

@@ -328,5 +328,49 @@ TEST(DemoRecipe, SyntaxErrorsAndUnreadableFilesAreLocated) {
       << r.diagnostics()[0].message;
 }
 
+// How the demos were recorded (recording:) and what a model of them must reach (check:).
+TEST(DemoRecipe, ReadsRecordingsAndChecks) {
+  const auto r = LoadDemoRecipes(std::string("motions:\n  a:\n    duration: 1\n") + kStrokes +
+                                     "    recording: {speed_ratio: 14, pauses: 2, pause_samples: "
+                                     "3, gap: [0.005, 0.03], samples: 100, rest: true}\n"
+                                     "    check: {rmse: 0.003, period_error: 0.005}\n"
+                                     "  b:\n    duration: 2\n" +
+                                     kStrokes + "    recording: {extent: [0.25, 0.75], gap: 0}\n"
+                                     "    check: {orientation_rmse: 0.02}\n",
+                                 "r.yaml");
+  ASSERT_TRUE(r.ok()) << Render(r.diagnostics(), "");
+  const RecordingShape& a = *r.value()[0].recording;
+  EXPECT_EQ(a.speed_ratio, 14.0);
+  EXPECT_EQ(a.pauses, 2);
+  EXPECT_EQ(a.pause_samples, 3);
+  EXPECT_EQ(a.gap_min, 0.005);
+  EXPECT_EQ(a.gap_max, 0.03);
+  EXPECT_EQ(a.samples, 100);
+  EXPECT_TRUE(a.rest);
+  EXPECT_FALSE(a.open());
+  EXPECT_EQ(r.value()[0].check->rmse, 0.003);
+  EXPECT_EQ(r.value()[0].check->period_error, 0.005);
+  EXPECT_EQ(r.value()[0].check->orientation_rmse, 0.0);
+  const RecordingShape& b = *r.value()[1].recording;
+  EXPECT_EQ(b.speed_ratio, 1.0);  // the defaults
+  EXPECT_EQ(b.pauses, 0);
+  EXPECT_EQ(b.extent_begin, 0.25);
+  EXPECT_EQ(b.extent_end, 0.75);
+  EXPECT_TRUE(b.open());
+  EXPECT_FALSE(r.value()[0].turn);
+  const std::string head = std::string("motions:\n  a:\n    duration: 1\n") + kStrokes;
+  ExpectError(head + "    recording: {speed_ratio: 0.5}\n", 5, 30,
+              "'speed_ratio' must lie in [1, 100]");
+  ExpectError(head + "    recording: {extent: [0.5, 0.2]}\n", 5, 25, "'extent' is [begin, end]");
+  ExpectError(head + "    recording: {extent: [0, 0.5], gap: 0.01}\n", 5, 40,
+              "an open stroke ('extent' less than a period) has no gap");
+  ExpectError(head + "    recording: {gap: [0.03, 0.01]}\n", 5, 22, "'gap' is [min, max]");
+  ExpectError(head + "    recording: {pauses: 10, pause_samples: 20}\n", 5, 16,
+              "at most 100 repeated samples");
+  ExpectError(head + "    recording: {tremor: 1}\n", 5, 17, "unknown key 'tremor' in 'recording'");
+  ExpectError(head + "    check: {rmse: 0}\n", 5, 19, "'rmse' must lie in [1e-06, 1]");
+  ExpectError(head + "    check: {period: 0.1}\n", 5, 13, "unknown key 'period' in 'check'");
+}
+
 }  // namespace
 }  // namespace rtlplan::learn

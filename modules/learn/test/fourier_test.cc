@@ -302,34 +302,47 @@ TEST(Learn, AStrokeRunOnceFollowsTheStrokeAndRestsAtItsEnd) {
 }
 
 // A loop recorded as real ones are: its end 3 cm from its start (the authors' second
-// wiping_right demo ends 3.1 cm from it). Fitted as it is, the curve must jump there and
-// the rollout runs off the demo all along (18.9 mm); closed first, the motion follows the
-// demo as recorded within 3 mm (the seam's last samples are where the recording is 3 cm
-// from where the loop goes on), with its period, and says so.
-TEST(Learn, ALoopWhoseEndMissesItsStartIsLearnedClosed) {
+// wiping_right demo ends 3.1 cm from it). The curve is fitted to it as it is, its start
+// held: it follows the demo as recorded within 3 mm over the whole period and within
+// 1.5 mm away from the seam (the last samples, where the recording is 3 cm from where
+// the loop goes on, cost the rest), with its period, and says so.
+TEST(Learn, ALoopWhoseEndMissesItsStartCostsAccuracyOnlyAtItsSeam) {
   std::vector<ds::Demonstration> demos = test::GappedWipeRight(0.03);
   const ds::Demonstration& d = demos.front();
   const std::size_t n = d.position.size();
   ASSERT_FALSE(OpenStroke(d));
   LearnOptions o;
   o.method = "fourier";
-  const auto closed = Learn(demos, o);
-  ASSERT_TRUE(closed.ok());
-  EXPECT_LT(closed.value().report.rmse[0], 0.003);  // against the demo as recorded
-  EXPECT_NEAR(closed.value().report.period, d.duration, 0.005 * d.duration);
-  ASSERT_EQ(closed.value().notes.size(), 2u);
-  EXPECT_NE(closed.value().notes[0].find("ends 3.0 cm from its start: learned closed"),
+  const auto learned = Learn(demos, o);
+  ASSERT_TRUE(learned.ok());
+  const MotionReport& r = learned.value().report;
+  EXPECT_LT(r.rmse[0], 0.003);  // against the demo as recorded
+  double away = 0;
+  const std::size_t seam = n / 20;
+  for (std::size_t i = seam; i + seam < n; ++i)
+    away += (r.one_period[0][i] - d.position[i]).squaredNorm();
+  EXPECT_LT(std::sqrt(away / static_cast<double>(n - 2 * seam)), 0.0015);
+  EXPECT_NEAR(r.period, d.duration, 0.005 * d.duration);
+  ASSERT_FALSE(learned.value().notes.empty());
+  EXPECT_NE(learned.value().notes[0].find("ends 3.0 cm from its start: the curve is fitted to it "
+                                          "as recorded"),
             std::string::npos)
-      << closed.value().notes[0];
-  EXPECT_LT((closed.value().demos[0].position.back() - d.position.back()).norm(), 1e-12)
+      << learned.value().notes[0];
+  EXPECT_LT((learned.value().demos[0].position.back() - d.position.back()).norm(), 1e-12)
       << "the report's demo is the recorded one";
-  // Closed as it is (stroke loop keeps the jump): far worse.
-  o.stroke = "loop";
-  const auto jump = Learn(demos, o);
-  ASSERT_TRUE(jump.ok());
-  EXPECT_GT(jump.value().report.rmse[0], 0.010);
-  // CloseLoop itself: the end meets the start; this gap (along the path's x, whose pace
-  // there is about 2 cm a sample) takes the last 4 samples, the rest is untouched.
+  // Its start not held, the rollout starts out of phase, and is a worse fit everywhere.
+  FourierLearnOptions loose;
+  loose.start_weight = 1.0;
+  const MotionReport free = EvaluateMotion(LearnFourier(demos, loose), demos, {.starts = 2});
+  EXPECT_GT(free.rmse[0], r.rmse[0]);
+}
+
+// The closing the Neural ODE learns a loop from: the end meets the start; this gap (along
+// the path's x, whose pace there is about 2 cm a sample) takes a few samples at the end,
+// the rest is untouched; moving the start too moves only the first samples.
+TEST(Learn, CloseLoopMovesOnlyTheEndsOfALoop) {
+  const ds::Demonstration d = test::GappedWipeRight(0.03).front();
+  const std::size_t n = d.position.size();
   ds::Demonstration c = d;
   const LoopClosing closing = CloseLoop(c);
   EXPECT_NEAR(closing.gap, 0.03, 1e-3);
@@ -338,6 +351,14 @@ TEST(Learn, ALoopWhoseEndMissesItsStartIsLearnedClosed) {
   EXPECT_LE(closing.end_samples, 10);
   EXPECT_LT((c.position.back() - c.position.front()).norm(), 1e-12);
   for (std::size_t i = 0; i + closing.end_samples < n; ++i) EXPECT_EQ(c.position[i], d.position[i]);
+  ds::Demonstration shared = d;
+  const Vec3 across(0, 0.004, 0);
+  const LoopClosing both = CloseLoop(shared, across);
+  EXPECT_GE(both.start_samples, 4);
+  EXPECT_LT((shared.position.front() - (d.position.front() + across)).norm(), 1e-12);
+  EXPECT_LT((shared.position.back() - shared.position.front()).norm(), 1e-12);
+  for (std::size_t i = both.start_samples; i + both.end_samples < n; ++i)
+    EXPECT_EQ(shared.position[i], d.position[i]);
 }
 
 TEST(Learn, ImportedWeightsGetTheirPeriodAndReferenceFromTheirDemo) {

@@ -109,7 +109,8 @@ TEST(FullPoseLearn, AFourierLoopLearnsPositionAndOrientation) {
 TEST(FullPoseLearn, WhatCannotBeLearnedFullPoseIsSaid) {
   std::vector<ds::Demonstration> demos = TurningStir(1);
   LearnOptions o;
-  o.pose = "full";  // method node
+  o.pose = "full";
+  o.method = "node";
   auto r = Learn(demos, o);
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.diagnostics().front().message.find("positions only"), std::string::npos);

@@ -140,5 +140,54 @@ TEST(Synthetic, RefusesPatternsOutsideItsBounds) {
                                "g->count = 21");
 }
 
+// Recorded like a lab's arm: the pace slows at the bends by the ratio asked, the recorder
+// repeats samples where the arm paused, a loop's end misses its start by a length within
+// the range asked, an open stroke runs one way from rest to rest; the same seed, the same
+// demos.
+TEST(Synthetic, RecordingsHaveTheirPacePausesGapsAndExtent) {
+  MotionPattern m = test::ExamplePattern("wipe_left");
+  m.recording = RecordingShape{};
+  m.recording->speed_ratio = 14;
+  m.recording->pauses = 2;
+  m.recording->gap_min = 0.01;
+  m.recording->gap_max = 0.02;
+  m.recording->samples = 150;
+  const auto demos = GenerateDemonstrations(m, 6, 3);
+  EXPECT_EQ(GenerateDemonstrations(m, 6, 3)[5].position, demos[5].position);
+  for (const ds::Demonstration& d : demos) {
+    ASSERT_EQ(d.position.size(), 150u);
+    int repeats = 0;
+    double slowest = 1e9, fastest = 0;
+    for (std::size_t i = 1; i < d.position.size(); ++i) {
+      repeats += d.position[i] == d.position[i - 1];
+      if (i >= 3) {
+        const double pace = (d.position[i] - d.position[i - 3]).norm();
+        slowest = std::min(slowest, pace);
+        fastest = std::max(fastest, pace);
+      }
+    }
+    EXPECT_EQ(repeats, 2);
+    EXPECT_GT(fastest / slowest, 6.0);
+    const double gap = (d.position.back() - d.position.front()).norm();
+    EXPECT_GE(gap, 0.01 - 0.003);  // the tremor at either end aside
+    EXPECT_LE(gap, 0.02 + 0.003);
+    // The duration is the recording's: about the period, and longer with the pauses.
+    EXPECT_NEAR(d.duration, m.duration, 0.2 * m.duration);
+  }
+  // One way: the contact half of the strokes, 36 cm across, from rest to rest.
+  MotionPattern stroke = test::ExamplePattern("wipe_left");
+  stroke.recording = RecordingShape{};
+  stroke.recording->extent_end = 0.5;
+  const auto one_way = GenerateDemonstrations(stroke, 1, 3).front();
+  EXPECT_NEAR((one_way.position.back() - one_way.position.front()).norm(), 0.36, 0.01);
+  const double first = (one_way.position[1] - one_way.position[0]).norm();
+  const double middle = (one_way.position[101] - one_way.position[100]).norm();
+  EXPECT_LT(first, 0.1 * middle);
+  for (const Vec3& p : one_way.position) EXPECT_LT(std::abs(p.z() - 0.02), 0.002);  // in contact
+  // Out of bounds: refused as setup mistakes.
+  stroke.recording->gap_max = 0.5;
+  EXPECT_THROW(GenerateDemonstrations(stroke, 1, 3), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace rtlplan::learn

@@ -45,7 +45,10 @@ motions:
     wrap: {center: [0.41, 0.38, 0.38], travel: [0.2, 0, 0], side: [0, 1, 0],
            radius: 0.09, sweep: 1.2, count: 4, lift: 0.08}
     recording: {speed_ratio: 14, gap: [0.029, 0.033], extent: [0.3, 1.3]}
-    check: {rmse: 0.003, period_error: 0.005}
+    # 3.5 mm: where a 3 cm gap lies along the path (the recording stopped short of the start
+    # or ran past it), a motion of period T is 3 cm from the recording's last sample at T,
+    # which alone costs 3 cm / √200 = 2.1 mm of RMSE; away from the seam it is within 1 mm.
+    check: {rmse: 0.0035, period_error: 0.005}
   # Like back: one way across a curved patch, two strokes while travelling 42 cm, 5.4 s.
   back:
     duration: 5.4

@@ -188,8 +188,11 @@ class FourierCurve final : public NominalMotion {
 /// Δt on the path whatever its length, so the stroke keeps the demonstration's time at
 /// every sample (velocities interpolated between the samples take longer where the pace
 /// changes fast: a stroke starting from rest ran a sample late); a segment of zero
-/// length (a repeated sample) is never the closest. It comes to rest at its end: there
-/// the pull k (x*_end − x) is all that is left. The reference is not periodic; its
+/// length (a repeated sample: the arm paused) is never the closest, and gives its Δt to
+/// the segments either side, half each, which run slower by as much: a field of
+/// position alone cannot stop and go on, but it keeps the pause's time. It comes to rest at its end: the
+/// last segment's velocity falls to 0 along it, and there the pull k (x*_end − x) is all
+/// that is left. The reference is not periodic; its
 /// `velocity` holds the path's velocities at the samples (central differences, 0 at
 /// the end), for readers and target selection.
 class StrokeMotion final : public NominalMotion {
@@ -223,9 +226,14 @@ class StrokeMotion final : public NominalMotion {
  private:
   // The target on the path for x: segment sample j, next sample k, fraction u.
   void Target(const Vec3& x, std::size_t& j, std::size_t& k, double& u) const noexcept;
+  // v_j (or ω_j) at fraction u of segment j: the last slows to rest at the end.
+  Vec3 SegmentVelocity(const std::vector<Vec3>& per_segment, std::size_t j,
+                       double u) const noexcept;
+
   double duration_, gain_, orientation_gain_ = 0.0;
   Reference reference_;
   std::vector<Vec3> mean_velocity_, mean_angular_velocity_;  // v_j, ω_j per segment (0 at the end)
+  std::vector<double> segment_time_;  // each segment's time, s (Δt; a repeat's goes to its neighbours)
 };
 
 /// Makes a sequence of quaternions hemisphere-continuous (each in the hemisphere of

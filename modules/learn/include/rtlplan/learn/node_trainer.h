@@ -58,11 +58,11 @@ struct NodeTrainOptions {
   /// target sample and v̄ the RMS pace, the ratio capped at this (1: all alike): an error
   /// along the path is one in time, and a slow stretch run too fast puts everything
   /// after it early.
-  double max_slowness = 10.0;
+  double max_slowness = 1.0;
   /// Each checkpoint's time scale c makes its cycle's period the demos' (c = the rolled-out
   /// period in normalised time, when it is found within [0.8, 1.25]); false, or no period
   /// found: the c ∈ [0.95, 1.05] with the least one-period RMSE.
-  bool period_time_scale = true;
+  bool period_time_scale = false;
   double gradient_clip = 1.0;
   int check_every = 25;  ///< iterations between checkpoint rollouts
   std::uint64_t seed = 0;
@@ -75,6 +75,12 @@ struct NodeTrainOptions {
   /// from there). Empty: the training demos. Learn passes the demos as recorded, so
   /// that a loop learned closed (CloseLoop) is judged as the report judges it.
   std::vector<ds::Demonstration> judged;
+  /// A field to start from (dx/ds, m per normalised time): when set, the network first
+  /// regresses onto it for `teacher_iterations` at the demo points and at points pushed
+  /// N(0, teacher_push²) off them, then trains as above.
+  std::function<Vec3(const Vec3&)> teacher;
+  int teacher_iterations = 500;
+  double teacher_push = 0.02;  ///< m
 };
 
 struct NodeProgress {

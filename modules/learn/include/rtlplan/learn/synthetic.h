@@ -102,9 +102,11 @@ inline constexpr double kMaxTurn = 1.5;  ///< rad: the largest turn amplitude pe
 /// timing warp of the file comment (the draws of a pattern without it are unchanged).
 ///
 /// - speed: a person slows where the path bends (the two-thirds power law, v ∝ κ^(−1/3))
-///   and hurries along straight stretches; the pace is that law raised to the power that
-///   makes the fastest speed `speed_ratio` times the slowest (each demo's ratio drawn
-///   within ±15 % of it; a path of constant curvature, a circle, slows and hurries once
+///   and hurries along straight stretches; the pace runs from the slowest to the fastest,
+///   `speed_ratio` times as fast, in proportion to that law's (so most of the path goes
+///   at a good pace, slowing at the bends: the authors' wiping_left runs at 0.13 m/s on
+///   average, 0.016 at the slowest, 0.22 at the fastest) (each demo's ratio drawn within
+///   ±15 % of it; a path of constant curvature, a circle, slows and hurries once
 ///   per period instead). An open stroke starts and ends at rest; so does a loop with
 ///   `rest` (the demonstrator starts from rest and stops at the end, easing over the
 ///   first and last 8 % of the period from and to a twentieth of the pace).
