@@ -68,6 +68,8 @@ fuzz: deps
 # libtorch needed). The hands use seed 2, whose best checkpoint was the one under 5 mm
 # (seed 0: 5.16 mm) on the demos shipped in examples/demos, which an earlier generator
 # made: regenerating them now gives other noise draws, so check that choice again.
+# Every learn is --strict: a model with a bad-fit warning is not written, and the
+# target stops there.
 RECIPES := examples/whiteboard/demos.yaml examples/mannequin/demos.yaml
 MOTIONS := wipe_left wipe_right wipe_stain legs hands back
 models: deps
@@ -80,12 +82,12 @@ models: deps
 	  echo "== $$m"; \
 	  seed=0; [ $$m = hands ] && seed=2; \
 	  build/release/apps/cli/rtlplan learn examples/demos/$${m}_*.csv -o examples/models/$$m \
-	    --method node --seed $$seed --quiet || exit 1; \
+	    --method node --seed $$seed --strict --quiet || exit 1; \
 	done
 	@# The cooking task's full-pose stir: turning demos, a Fourier loop over the pose.
 	build/release/apps/cli/rtlplan demos examples/cooking/demos.yaml all -o examples/demos -n 3 --seed 1
 	build/release/apps/cli/rtlplan learn examples/demos/pan_stir_*.csv -o examples/models/pan_stir \
-	  --method fourier --pose full --quiet
+	  --method fourier --pose full --strict --quiet
 
 format:
 	@git ls-files '*.h' '*.cc' | xargs clang-format -i

@@ -222,28 +222,50 @@ def test_learn_selects_demos_flags_repeats_and_bad_fits():
         rtlplan.learn(wipe, max_rmse=float("nan"))
 
 
-def test_an_open_stroke_is_learned_there_and_back():
+def test_an_open_stroke_is_run_once_by_default_or_there_and_back():
     t = np.linspace(0.0, 3.0, 200)
     u = 0.5 - 0.5 * np.cos(np.pi * t / 3.0)
     stroke = np.column_stack([t, 0.45 + 0.05 * np.sin(np.pi * u), -0.2 + 0.4 * u, 0.3 + 0 * t])
-    model = rtlplan.learn(stroke)
-    assert "open stroke" in model.notes[0] and model.period == pytest.approx(6.0, rel=0.01)
-    path = model.rollout(stroke[0, 1:], seconds=3.0)
-    assert np.linalg.norm(path[-1, 1:] - stroke[-1, 1:]) < 0.001  # at the end after T
-    assert model.rmse < 0.004
-    # Run once: it comes to rest at the stroke's end, and is saved and loaded as it is.
-    once = rtlplan.learn(stroke, stroke="once")
+    # By default (as rtlplan learn): run once, it comes to rest at the stroke's end, and is
+    # saved and loaded as it is.
+    once = rtlplan.learn(stroke)
+    assert once.method == "stroke"
     assert "run once" in once.notes[0] and once.rmse < 0.001 and not once.bad_fit
+    assert once.period == pytest.approx(3.0)
     rest = once.rollout(stroke[0, 1:], seconds=9.0)
     assert np.linalg.norm(rest[-1, 1:] - stroke[-1, 1:]) < 0.002
     assert np.linalg.norm(once.velocity(rest[-1, 1:])) < 0.01
+    assert rtlplan.learn(stroke, stroke="once").rmse == once.rmse
+    # There and back, asked for: a cycle of period 2T.
+    model = rtlplan.learn(stroke, stroke="there-and-back")
+    assert "there and back" in model.notes[0] and model.period == pytest.approx(6.0, rel=0.01)
+    path = model.rollout(stroke[0, 1:], seconds=3.0)
+    assert np.linalg.norm(path[-1, 1:] - stroke[-1, 1:]) < 0.002  # at the end after T
+    assert model.rmse < 0.004
     closed = rtlplan.learn(stroke, stroke="loop")
-    assert not closed.notes and "closed loop" in closed.warnings[0]
+    assert not any("open stroke" in n for n in closed.notes)
+    assert "closed loop" in closed.warnings[0]
     with pytest.raises(rtlplan.Error, match="unknown stroke"):
         rtlplan.learn(stroke, stroke="sideways")
     with pytest.raises(rtlplan.Error, match="some demos are open strokes"):
         rtlplan.learn([stroke, circle_demo()])
     assert rtlplan.learn([stroke, circle_demo()], stroke="loop").bad_fit
+
+
+def test_the_order_is_chosen_by_held_out_error_and_recorded(tmp_path):
+    """The command's defaults: method fourier, harmonics chosen (and said and stored)."""
+    demos = [ROOT / "tests/cli/data/demos/wipe_right_1.csv"]
+    model = rtlplan.learn(demos)
+    assert model.method == "fourier"
+    order = model.training["order"]
+    assert order["chosen_by"] == "held-out stretches"
+    assert any(n.startswith("order: %d harmonics" % model.training["harmonics"])
+               and "held-out error" in n for n in model.notes)
+    assert all(e >= order["held_out_rmse_m"] - 1e-15 for _, e in order["tried"])
+    model.save(tmp_path / "wipe")
+    assert rtlplan.load_model(tmp_path / "wipe.json").training["order"] == order
+    given = rtlplan.learn(demos, harmonics=12)
+    assert given.training["harmonics"] == 12 and given.training["order"]["chosen_by"] == "given"
 
 
 def test_learn_refuses_bad_demos():

@@ -83,10 +83,12 @@ double PhaseShift(const ds::Demonstration& a, const ds::Demonstration& b, int gr
 }
 
 FourierOrder ChooseFourierOrder(std::span<const double> phases, std::span<const Vec3> points,
-                                std::span<const double> weights, int max_harmonics, int folds) {
+                                std::span<const double> weights, int max_harmonics, int folds,
+                                const std::vector<bool>& scored) {
   const auto n = static_cast<Eigen::Index>(points.size());
-  RTLPLAN_THROW_UNLESS(phases.size() == points.size() && weights.size() == points.size(),
-                       phases.size(), points.size(), weights.size());
+  RTLPLAN_THROW_UNLESS(phases.size() == points.size() && weights.size() == points.size() &&
+                           (scored.empty() || scored.size() == points.size()),
+                       phases.size(), points.size(), weights.size(), scored.size());
   RTLPLAN_THROW_UNLESS(n >= 12 && folds >= 2, n, folds);
   FourierOrder out;
   out.chosen = true;
@@ -123,7 +125,7 @@ FourierOrder ChooseFourierOrder(std::span<const double> phases, std::span<const 
   }
   const double total = w.sum();
   RTLPLAN_THROW_UNLESS(total > 0.0, total);
-  constexpr double kSmoothing[] = {0.0, 1e-9, 3e-9, 1e-8, 3e-8, 1e-7, 3e-7, 1e-6};
+  constexpr double kSmoothing[] = {0.0, 1e-9, 3e-9, 1e-8, 3e-8, 1e-7, 3e-7, 1e-6, 3e-6, 1e-5};
   double best = std::numeric_limits<double>::infinity();
   for (int h = 2; h <= top; h += h < 20 ? 2 : 3) {
     const int p = 2 * h + 1;
@@ -149,6 +151,7 @@ FourierOrder ChooseFourierOrder(std::span<const double> phases, std::span<const 
         const Eigen::MatrixXd c = a.ldlt().solve(
             (rhs_all.topRows(p) - rhs[static_cast<std::size_t>(f)].topRows(p)) / kept);
         for (const Eigen::Index i : held) {
+          if (!scored.empty() && !scored[static_cast<std::size_t>(i)]) continue;
           sum += (basis.row(i).head(p) * c - target.row(i)).squaredNorm();
           ++count;
         }
@@ -270,8 +273,19 @@ ds::FourierCurve LearnFourier(const std::vector<ds::Demonstration>& demos,
   } else {
     const int per_period = static_cast<int>(demos.front().position.size()) - 1;
     const std::vector<double> even(points.size(), 1.0);
+    // A seam where a demo's end misses its start by more than 5 mm is a jump no curve
+    // predicts: the samples within a fold's length of it are fitted but not scored.
+    std::vector<bool> scored(points.size(), true);
+    for (std::size_t d = 0; d < demos.size(); ++d) {
+      const auto& x = demos[d].position;
+      if (!((x.back() - x.front()).norm() > 5e-3)) continue;
+      const std::size_t m = x.size() - 1, edge = std::max<std::size_t>(1, (m + 39) / 40);
+      for (std::size_t i = 0; i < m; ++i)
+        if (i < edge || i + edge >= m) scored[starts[d] + i] = false;
+    }
     chosen = ChooseFourierOrder(phases, points, even,
-                                std::min(options.max_harmonics, std::max(2, per_period / 4)));
+                                std::min(options.max_harmonics, std::max(2, per_period / 4)), 40,
+                                scored);
   }
   // The curve of an order, each demo's start held along the path, so that its rollout
   // starts in phase; where that is not enough (a start nearest to another phase, or off
@@ -293,8 +307,7 @@ ds::FourierCurve LearnFourier(const std::vector<ds::Demonstration>& demos,
       std::vector<Pin> pins;
       for (std::size_t d = 0; d < starts.size(); ++d) {
         if (whole[d]) {
-          for (const Vec3& u : {Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()})
-            pins.push_back({starts[d], u});
+          for (int axis = 0; axis < 3; ++axis) pins.push_back({starts[d], Vec3::Unit(axis)});
         } else {
           pins.push_back({starts[d], plain.Derivative(phases[starts[d]]).normalized()});
         }

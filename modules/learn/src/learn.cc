@@ -252,100 +252,6 @@ ds::Demonstration ThereAndBack(const ds::Demonstration& d, double lift) {
   return n >= 2 ? ds::Resample(out, static_cast<int>(n)) : out;
 }
 
-LoopClosing CloseLoop(ds::Demonstration& d, const Vec3& start_shift) {
-  LoopClosing out;
-  const std::size_t n = d.position.size();
-  if (n < 3) return out;
-  RTLPLAN_THROW_UNLESS(start_shift.allFinite(), start_shift.norm());
-  const std::vector<Vec3>& x = d.position;
-  const Vec3 gap = x.back() - x.front();
-  out.gap = gap.norm();
-  out.start_shift = start_shift;
-  // The pace at either end (path per sample over 3 intervals: a repeated sample does not
-  // make it zero), and the gap's part along the path there.
-  const std::size_t k = std::min<std::size_t>(3, n - 1);
-  auto path = [&](std::size_t from, std::size_t to) {
-    double length = 0;
-    for (std::size_t i = from; i < to; ++i) length += (x[i + 1] - x[i]).norm();
-    return length;
-  };
-  const double start_step = std::max(path(0, k) / static_cast<double>(k), 1e-6);
-  const double end_step = std::max(path(n - 1 - k, n - 1) / static_cast<double>(k), 1e-6);
-  Vec3 tangent = (x[k] - x[0]) + (x[n - 1] - x[n - 1 - k]);
-  tangent = tangent.norm() > 1e-12 ? Vec3(tangent.normalized()) : Vec3::UnitX();
-  const Vec3 end_move = gap - start_shift;  // the end goes back by this: onto the moved start
-  // Along the path: an end that ran on past the start (along > 0) slows down over the
-  // ramp, to at most half its pace; one that stopped short hurries, to at most 3 times.
-  const double along = end_move.dot(tangent);
-  const double across = (end_move - along * tangent).norm();
-  const int shortest = std::max(3, static_cast<int>(n) / 50), longest = std::max(3, static_cast<int>(n) / 4);
-  auto samples = [&](double length, double step) {
-    return std::clamp(static_cast<int>(std::ceil(length / step)), shortest, longest);
-  };
-  out.end_samples =
-      std::max(samples(along > 0 ? along / 0.5 : -along / 2.0, end_step), samples(across, end_step));
-  out.start_samples = start_shift.norm() > 0 ? samples(start_shift.norm(), start_step) : 0;
-  const bool turned = d.orientation.size() == n;
-  Vec3 turn = Vec3::Zero();  // q(1) = Exp(turn) q(0)
-  if (turned) {
-    const Eigen::Vector4d &a = d.orientation.front(), &b = d.orientation.back();
-    turn = OrientationError(Quat(b[0], b[1], b[2], b[3]), Quat(a[0], a[1], a[2], a[3]));
-  }
-  auto smooth = [](double u) {
-    u = std::clamp(u, 0.0, 1.0);
-    return u * u * (3.0 - 2.0 * u);
-  };
-  const auto last = static_cast<double>(n - 1);
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto at = static_cast<double>(i);
-    const double begin = out.start_samples > 0 ? smooth(1.0 - at / out.start_samples) : 0.0;
-    const double end = smooth((at - (last - out.end_samples)) / out.end_samples);
-    if (begin == 0.0 && end == 0.0) continue;
-    d.position[i] += begin * start_shift - end * end_move;
-    if (turned && end > 0.0) {
-      const Eigen::Vector4d& c = d.orientation[i];
-      const Quat q = ExpMap(-end * turn) * Quat(c[0], c[1], c[2], c[3]);
-      d.orientation[i] = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
-      if (i > 0 && d.orientation[i].dot(d.orientation[i - 1]) < 0) d.orientation[i] *= -1.0;
-    }
-  }
-  d.position.back() = d.position.front();
-  return out;
-}
-
-LoopClosing CloseLoopShared(ds::Demonstration& d) {
-  const std::size_t n = d.position.size();
-  ds::Demonstration end_only = d;
-  LoopClosing closing = CloseLoop(end_only);
-  if (n < 12 || closing.gap == 0.0) {
-    d = std::move(end_only);
-    return closing;
-  }
-  // The start's phase on a curve through the closed demo: it starts in phase when the
-  // recorded start lies nearest to the curve's point at phase 0.
-  auto in_phase = [&](const ds::Demonstration& closed, Vec3* tangent) {
-    const ds::FourierCurve curve = LearnFourier({closed});
-    if (tangent) *tangent = curve.Derivative(0.0).normalized();
-    const double phase = std::remainder(curve.ClosestPhase(d.position.front()), 2 * std::numbers::pi);
-    return std::abs(phase / (2 * std::numbers::pi) * static_cast<double>(n - 1)) < 0.05;
-  };
-  Vec3 tangent = Vec3::UnitX();
-  in_phase(end_only, &tangent);
-  const Vec3 gap = d.position.back() - d.position.front();
-  const Vec3 across = gap - gap.dot(tangent) * tangent;
-  for (const double share : {0.5, 0.25, 0.125}) {
-    if (!(across.norm() * share > 1e-3)) break;  // under a millimetre: not worth moving the start
-    ds::Demonstration shared = d;
-    const LoopClosing c = CloseLoop(shared, share * across);
-    if (in_phase(shared, nullptr)) {
-      d = std::move(shared);
-      return c;
-    }
-  }
-  d = std::move(end_only);
-  return closing;
-}
-
 int ChooseStrokeWindow(const std::vector<Vec3>& path, std::vector<std::pair<int, double>>* tried) {
   constexpr int kWidest = 15;
   const auto n = static_cast<std::ptrdiff_t>(path.size());
@@ -499,36 +405,22 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
   }
   if (!problems.empty()) return Result<LearnedModel>::Failure(std::move(problems));
 
-  // Loops whose end misses their start: a Fourier curve is fitted to them as recorded
-  // (the seam is the fit's, and the fit's the least squares'); the Neural ODE learns them
-  // closed (its windows run round the loop). Both are judged as recorded.
+  // Loops whose end misses their start: the Fourier curve is fitted to them as recorded
+  // (the seam is the fit's, and the fit's the least squares'); the Neural ODE learns from
+  // that curve. Both are judged against the recordings.
   std::vector<ds::Demonstration> judged = demos;
   if (o.stroke != "loop") {
-    for (ds::Demonstration& d : demos) {
+    for (const ds::Demonstration& d : demos) {
       if (d.position.size() < 3 || OpenStroke(d)) continue;
       const double gap = (d.position.back() - d.position.front()).norm();
-      if (!(gap > 1e-3)) continue;  // under a millimetre: recording noise, the fit absorbs it
-      if (o.method != "node") {
-        if (!(gap > 5e-3)) continue;
-        std::ostringstream what;
-        what.setf(std::ios::fixed);
-        what.precision(1);
-        what << d.source << " ends " << gap * 100
-             << " cm from its start: the curve is fitted to it as recorded, its start held "
-                "(the seam is where the fit misses the recording most)";
-        notes.push_back(what.str());
-        continue;
-      }
-      const LoopClosing c = CloseLoopShared(d);
+      if (!(gap > 5e-3)) continue;  // recording noise, or nearly so
       std::ostringstream what;
       what.setf(std::ios::fixed);
       what.precision(1);
-      what << d.source << " ends " << gap * 100 << " cm from its start: learned closed, its last "
-           << c.end_samples << " samples moved onto its start";
-      if (c.start_samples > 0)
-        what << " and its first " << c.start_samples << " moved "
-             << c.start_shift.norm() * 1e3 << " mm across the path towards its end";
-      what << " (judged as recorded)";
+      what << d.source << " ends " << gap * 100
+           << " cm from its start: the curve is fitted to it as recorded, its start held (the "
+              "seam is where the fit misses the recording most)";
+      if (o.method == "node") what << "; the network learns from that curve";
       notes.push_back(what.str());
     }
   }
@@ -625,24 +517,23 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
         const int first = std::max(1, o.iterations * 2 / 3);
         n.phases = {{8, first, 3e-3}, {30, std::max(1, o.iterations - first), 2e-3}};
       }
+      // The network learns from the Fourier curve through the demos (fitted as Learn's
+      // Fourier method fits it: the order chosen, the starts held): a closed period, without
+      // the tremor, at each demo's phases. Its checkpoints and their time scales are judged
+      // against the recordings, which it does not learn from.
+      FourierOrder teacher_order;
+      const ds::FourierCurve teacher = LearnFourier(demos, {}, &teacher_order);
       std::vector<ds::Demonstration> taught = demos;
-      std::shared_ptr<ds::FourierCurve> field_teacher;
-      if (getenv("XFIELD")) {  // XXX experiment
-        field_teacher = std::make_shared<ds::FourierCurve>(LearnFourier(judged));
-        const double period = field_teacher->period();
-        n.teacher = [field_teacher, period](const Vec3& x) { return Vec3(field_teacher->Velocity(x) * period); };
-        n.teacher_iterations = atoi(getenv("XFIELD"));
+      for (std::size_t k = 0; k < taught.size(); ++k) {
+        const double shift = k == 0 ? 0.0 : PhaseShift(demos.front(), demos[k]);
+        const std::size_t m = taught[k].position.size();
+        for (std::size_t i = 0; i < m; ++i)
+          taught[k].position[i] = teacher.Position(
+              2 * std::numbers::pi * (static_cast<double>(i) / static_cast<double>(m - 1) - shift));
       }
-      if (getenv("XTEACH")) {  // XXX experiment: the Fourier curve of the recordings as the teacher
-        const ds::FourierCurve teacher = LearnFourier(judged);
-        for (std::size_t k = 0; k < taught.size(); ++k) {
-          const double shift = k == 0 ? 0.0 : PhaseShift(judged.front(), judged[k]);
-          const std::size_t m = taught[k].position.size();
-          for (std::size_t i = 0; i < m; ++i)
-            taught[k].position[i] = teacher.Position(
-                2 * std::numbers::pi * (static_cast<double>(i) / static_cast<double>(m - 1) - shift));
-        }
-      }
+      training["taught_by"] = {{"method", "fourier"},
+                               {"harmonics", teacher_order.harmonics},
+                               {"smoothing", teacher_order.smoothing}};
       Result<NodeTrainResult> r = TrainNode(taught, n, progress);
       if (!r.ok()) return Result<LearnedModel>::Failure(r.diagnostics());
       const NodeTrainResult& t = r.value();
@@ -656,8 +547,9 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
       training["batch"] = o.batch;
       training["push_sigma_m"] = o.push_sigma;
       training["recipe"] =
-          "RK4 windows K=8 then K=30, pushes lambda 20, Adam, best checkpoint "
-          "with its time scale";
+          "from the Fourier curve through the demos; RK4 windows K=8 then K=30, pushes lambda "
+          "20, Adam; the best checkpoint against the recordings, with its time scale (the "
+          "period within 0.4 %)";
     }
   } catch (const std::invalid_argument& e) {
     return Result<LearnedModel>::Failure({Problem(e.what())});

@@ -121,25 +121,34 @@ double ScaledRmse(const ds::Mlp& mlp, double c, const std::vector<ds::Demonstrat
   return rmse;
 }
 
-// The time scale c ∈ [0.95, 1.05] with the least ScaledRmse: a grid of step 0.005
-// (c = 1 among them), then a golden-section search around the grid's best to 1e-4.
-// About 35 rollouts. Returns the RMSE; `c` gets the scale.
-double FitTimeScale(const ds::Mlp& mlp, const std::vector<ds::Demonstration>& demos, double& c) {
-  constexpr double kStep = 0.005, kLow = 1.0 - 10 * kStep, kHigh = 1.0 + 10 * kStep;
-  c = 1.0;
-  double best = ScaledRmse(mlp, c, demos);
-  for (int j = -10; j <= 10; ++j) {
-    const double e = j == 0 ? best : ScaledRmse(mlp, 1.0 + kStep * j, demos);
+// The time scale c ∈ [low, high] with the least ScaledRmse: a grid of 21 (c = 1 among them
+// when it lies within), then a golden-section search around the grid's best to 1e-4 of
+// the range. About 35 rollouts. Returns the RMSE; `c` gets the scale.
+double FitTimeScale(const ds::Mlp& mlp, const std::vector<ds::Demonstration>& demos, double low,
+                    double high, double& c) {
+  const double step = (high - low) / 20;
+  c = low;
+  double best = 1e300;
+  for (int j = 0; j <= 20; ++j) {
+    const double cj = low + step * j;
+    const double e = ScaledRmse(mlp, cj, demos);
     if (e < best) {
       best = e;
-      c = 1.0 + kStep * j;
+      c = cj;
+    }
+  }
+  if (low <= 1.0 && 1.0 <= high) {
+    const double e = ScaledRmse(mlp, 1.0, demos);
+    if (e < best) {
+      best = e;
+      c = 1.0;
     }
   }
   const double g = (std::sqrt(5.0) - 1.0) / 2.0;
-  double lo = std::max(kLow, c - kStep), hi = std::min(kHigh, c + kStep);
+  double lo = std::max(low, c - step), hi = std::min(high, c + step);
   double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
   double fa = ScaledRmse(mlp, a, demos), fb = ScaledRmse(mlp, b, demos);
-  while (hi - lo > 1e-4) {
+  while (hi - lo > 1e-4 * (high - low)) {
     if (fa < fb) {
       hi = b;
       b = a;
@@ -224,17 +233,6 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
   torch::Tensor tangents = next - prev;
   tangents = tangents / tangents.norm(2, 1, true).clamp_min(1e-9);
   const torch::Tensor velocity = (next - points) / h;
-  // The weight of an error along the path at each sample: (v̄ / v)², v its pace and v̄ the
-  // RMS pace, capped at max_slowness². An error along the path is one in time, which a
-  // slow stretch turns into a large one downstream: there the windows must keep time.
-  torch::Tensor along_weight;
-  {
-    const torch::Tensor pace = (next - prev).norm(2, 1) / (2 * h);
-    const double rms = pace.pow(2).mean().sqrt().item<double>();
-    const double cap = getenv("XSLOW") ? atof(getenv("XSLOW")) : options.max_slowness;  // XXX experiment
-    along_weight = (rms / pace.clamp_min(1e-9)).clamp(1.0, std::max(1.0, cap)).pow(2) - 1.0;
-    along_weight = along_weight / (1.0 + along_weight.mean());  // XXX the loss's scale kept
-  }
   const torch::Tensor mu = points.mean(0);
   const torch::Tensor s_in = points.std(0).clamp_min(1e-3);
   const torch::Tensor s_out = velocity.std(0).clamp_min(1e-3);
@@ -250,36 +248,6 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
   };
   torch::optim::Adam optimiser(net->parameters(),
                                torch::optim::AdamOptions(options.phases[0].learning_rate));
-  // A teacher's field first, where there is one: the network regresses onto it at the
-  // demo points and at points pushed off them, one evaluation a point (no rollout).
-  if (options.teacher && options.teacher_iterations > 0) {
-    const int b = std::min(options.batch, count);
-    for (int it = 0; it < options.teacher_iterations; ++it) {
-      const double lr = options.phases[0].learning_rate *
-                        (0.1 + 0.45 * (1 + std::cos(M_PI * it / std::max(1, options.teacher_iterations - 1))));
-      for (auto& group : optimiser.param_groups())
-        static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
-      const torch::Tensor starts = torch::randint(count, {b}, torch::kLong);
-      const torch::Tensor x0 = points.index_select(0, starts);
-      const torch::Tensor x = torch::cat({x0, x0 + options.teacher_push * torch::randn({b, 3})});
-      torch::Tensor target = torch::empty({2 * b, 3}, torch::kFloat32);
-      {
-        auto xa = x.accessor<float, 2>();
-        auto ta = target.accessor<float, 2>();
-        for (int r = 0; r < 2 * b; ++r) {
-          const Vec3 v = options.teacher(Vec3(xa[r][0], xa[r][1], xa[r][2]));
-          for (int c = 0; c < 3; ++c) ta[r][c] = static_cast<float>(v[c]);
-        }
-      }
-      const torch::Tensor loss = ((field(x) - target) / s_out).pow(2).mean();
-      optimiser.zero_grad();
-      loss.backward();
-      torch::nn::utils::clip_grad_norm_(net->parameters(), options.gradient_clip);
-      optimiser.step();
-      if (options.stop && options.stop()) break;
-    }
-  }
-
   int total = 0;
   for (const NodePhase& p : options.phases) total += p.iterations;
   std::optional<ds::Mlp> best;
@@ -291,23 +259,17 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
   std::vector<double> recent;
   auto checkpoint = [&] {
     const ds::Mlp candidate = Export(net, mu, s_in, s_out);
-    // The time scale that gives the cycle the demos' period (a field c times as fast runs
-    // its cycle in 1/c of the time), else the one with the least RMSE.
+    // The time scale: the one with the least RMSE among those that keep the cycle's period
+    // within period_tolerance of the demos' (a field c times as fast runs its cycle in 1/c
+    // of the time); without a period found, the least RMSE's within [0.95, 1.05].
     double c = 1.0, rmse = 0;
-    const double period = (getenv("XPERIOD") ? atoi(getenv("XPERIOD")) : options.period_time_scale) ? RolloutPeriod(candidate, judged.front()) : 0;  // XXX
+    const double period =
+        options.period_tolerance > 0 ? RolloutPeriod(candidate, judged.front()) : 0.0;
     if (period > 0.8 && period < 1.25) {
-      // Within 0.3 % of the period-matching scale, the one with the least RMSE (a grid).
-      rmse = 1e300;
-      for (int j = -6; j <= 6; ++j) {
-        const double cj = period * (1.0 + 0.0005 * j);
-        const double e = ScaledRmse(candidate, cj, judged);
-        if (e < rmse) {
-          rmse = e;
-          c = cj;
-        }
-      }
+      rmse = FitTimeScale(candidate, judged, period / (1 + options.period_tolerance),
+                          period / (1 - options.period_tolerance), c);
     } else {
-      rmse = FitTimeScale(candidate, judged, c);
+      rmse = FitTimeScale(candidate, judged, 0.95, 1.05, c);
     }
     if (rmse < best_rmse) {
       best_rmse = rmse;
@@ -336,14 +298,9 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
       torch::Tensor loss = torch::zeros({}, torch::kFloat32);
       for (int k = 1; k <= phase.window; ++k) {
         x = rk4(x);
-        const torch::Tensor at = shifted(starts, k);
-        const torch::Tensor target = points.index_select(0, at);
+        const torch::Tensor target = points.index_select(0, shifted(starts, k));
         const torch::Tensor pushed_target = target + std::exp(-options.push_decay * k * h) * push;
-        const torch::Tensor error = x - torch::cat({target, pushed_target});
-        const torch::Tensor tangent = torch::cat({tangents.index_select(0, at), tangents.index_select(0, at)});
-        const torch::Tensor weight = torch::cat({along_weight.index_select(0, at), along_weight.index_select(0, at)});
-        const torch::Tensor along = (error * tangent).sum(1);
-        loss = loss + (error.pow(2).sum(1) + weight * along.pow(2)).mean() / 3.0;
+        loss = loss + (x - torch::cat({target, pushed_target})).pow(2).mean();
       }
       loss = loss / phase.window;
       optimiser.zero_grad();

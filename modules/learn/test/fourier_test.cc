@@ -337,30 +337,6 @@ TEST(Learn, ALoopWhoseEndMissesItsStartCostsAccuracyOnlyAtItsSeam) {
   EXPECT_GT(free.rmse[0], r.rmse[0]);
 }
 
-// The closing the Neural ODE learns a loop from: the end meets the start; this gap (along
-// the path's x, whose pace there is about 2 cm a sample) takes a few samples at the end,
-// the rest is untouched; moving the start too moves only the first samples.
-TEST(Learn, CloseLoopMovesOnlyTheEndsOfALoop) {
-  const ds::Demonstration d = test::GappedWipeRight(0.03).front();
-  const std::size_t n = d.position.size();
-  ds::Demonstration c = d;
-  const LoopClosing closing = CloseLoop(c);
-  EXPECT_NEAR(closing.gap, 0.03, 1e-3);
-  EXPECT_EQ(closing.start_samples, 0);
-  EXPECT_GE(closing.end_samples, 4);
-  EXPECT_LE(closing.end_samples, 10);
-  EXPECT_LT((c.position.back() - c.position.front()).norm(), 1e-12);
-  for (std::size_t i = 0; i + closing.end_samples < n; ++i) EXPECT_EQ(c.position[i], d.position[i]);
-  ds::Demonstration shared = d;
-  const Vec3 across(0, 0.004, 0);
-  const LoopClosing both = CloseLoop(shared, across);
-  EXPECT_GE(both.start_samples, 4);
-  EXPECT_LT((shared.position.front() - (d.position.front() + across)).norm(), 1e-12);
-  EXPECT_LT((shared.position.back() - shared.position.front()).norm(), 1e-12);
-  for (std::size_t i = both.start_samples; i + both.end_samples < n; ++i)
-    EXPECT_EQ(shared.position[i], d.position[i]);
-}
-
 TEST(Learn, ImportedWeightsGetTheirPeriodAndReferenceFromTheirDemo) {
   // The shipped wipe_right model's weights, in the authors' layout, under an .eqx name.
   const auto root = rtlplan::testing::SourceDir();

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <numbers>
 
 #include "example_patterns.h"
 #include "rtlplan/ds/motion_model.h"
@@ -22,6 +23,7 @@ TEST(NodeTrainer, ShortTrainingLowersTheLossAndTracksTheDemo) {
   NodeTrainOptions o;
   o.phases = {{8, 150, 3e-3}};
   o.check_every = 25;
+  o.period_tolerance = 0;  // the fit alone (150 iterations seldom come round the loop)
   o.max_seconds = 0.0;  // bounded by the 150 iterations, never by the clock (issue 12)
   int calls = 0;
   const auto r = TrainNode(demos, o, [&](const NodeProgress& p) {
@@ -44,39 +46,51 @@ TEST(NodeTrainer, ShortTrainingLowersTheLossAndTracksTheDemo) {
   EXPECT_EQ(r.value().mlp.sizes(), (std::vector<int>{3, 64, 64, 64, 3}));
 }
 
-// Checkpoints judged against other demos (Learn's recordings of loops it closed): the
-// best one's RMSE is its rollout's against those, with its time scale folded in.
+// Checkpoints judged against other demos (Learn's recordings, while the network learns
+// from the Fourier curve through them): the best one's RMSE is its rollout's against
+// those, with its time scale folded in, and that scale keeps its cycle's period within
+// 0.4 % of the demos'. The time scale is the least RMSE's in that range.
 TEST(NodeTrainer, CheckpointsAreJudgedAgainstTheJudgedDemosWithTheirTimeScale) {
   if (!NodeTrainerAvailable()) GTEST_SKIP() << "built without libtorch";
-  std::vector<ds::Demonstration> recorded =
-      GenerateDemonstrations(test::ExamplePattern("wipe_right"), 1, 3);
-  const std::size_t n = recorded[0].position.size();
+  const std::vector<ds::Demonstration> recorded = test::GappedWipeRight(0.03);
+  std::vector<ds::Demonstration> taught = recorded;
+  const ds::FourierCurve curve = LearnFourier(recorded);
+  const std::size_t n = taught[0].position.size();
   for (std::size_t i = 0; i < n; ++i)
-    recorded[0].position[i].x() += 0.03 * static_cast<double>(i) / static_cast<double>(n - 1);
-  std::vector<ds::Demonstration> closed = recorded;
-  CloseLoop(closed[0]);
+    taught[0].position[i] = curve.Position(2 * std::numbers::pi * static_cast<double>(i) / (n - 1));
   NodeTrainOptions o;
-  o.phases = {{8, 200, 3e-3}};
+  o.phases = {{8, 400, 3e-3}};
   o.judged = recorded;
-  const auto r = TrainNode(closed, o);
+  const auto r = TrainNode(taught, o);
   ASSERT_TRUE(r.ok()) << r.diagnostics()[0].message;
   EXPECT_NEAR(RolloutRmse(r.value().mlp, recorded[0]), r.value().best_rmse, 1e-9);
-  EXPECT_GE(r.value().time_scale, 0.95);
-  EXPECT_LE(r.value().time_scale, 1.05);
-  // The time scale is the least RMSE's: neither a slower nor a faster field does better.
+  const double period = RolloutPeriod(r.value().mlp, recorded[0]);
+  ASSERT_GT(period, 0.0) << "400 iterations come round the loop";
+  EXPECT_NEAR(period, 1.0, 0.0041);
   const auto scaled = [&](double c) {
     std::vector<ds::Mlp::Layer> layers = r.value().mlp.layers();
     layers.back().weight *= static_cast<float>(c);
     layers.back().bias *= static_cast<float>(c);
-    return RolloutRmse(ds::Mlp(std::move(layers)), recorded[0]);
+    return ds::Mlp(std::move(layers));
   };
-  EXPECT_GE(scaled(1.002), r.value().best_rmse - 1e-6);
-  EXPECT_GE(scaled(0.998), r.value().best_rmse - 1e-6);
+  // Within the period's range, neither a slower nor a faster field does better.
+  for (const double c : {0.999, 1.001}) {
+    const ds::Mlp other = scaled(c);
+    if (std::abs(RolloutPeriod(other, recorded[0]) - 1.0) <= 0.004) {
+      EXPECT_GE(RolloutRmse(other, recorded[0]), r.value().best_rmse - 1e-6) << c;
+    }
+  }
+  // With no period constraint, the least RMSE's scale within [0.95, 1.05].
+  o.period_tolerance = 0;
+  const auto free = TrainNode(taught, o);
+  ASSERT_TRUE(free.ok());
+  EXPECT_GE(free.value().time_scale, 0.95);
+  EXPECT_LE(free.value().time_scale, 1.05);
   // One judged demo per training demo, with its samples.
   o.judged.push_back(recorded[0]);
-  EXPECT_FALSE(TrainNode(closed, o).ok());
+  EXPECT_FALSE(TrainNode(taught, o).ok());
   o.judged = {ds::Resample(recorded[0], 150)};
-  EXPECT_FALSE(TrainNode(closed, o).ok());
+  EXPECT_FALSE(TrainNode(taught, o).ok());
 }
 
 TEST(NodeTrainer, FullRecipeMeetsTheTargets) {
@@ -97,20 +111,23 @@ TEST(NodeTrainer, FullRecipeMeetsTheTargets) {
   EXPECT_LE(r.value().seconds, 90.0);
 }
 
-// A loop whose end misses its start by 3 cm, learned closed (CloseLoop) and judged as
-// recorded: the closing alone costs 4.4 mm of RMSE against the recording.
+// A loop whose end misses its start by 3 cm, learned from the Fourier curve through it and
+// judged as recorded (the opt-in full recipe; the regression suite's loops are in
+// recordings_test.cc).
 TEST(NodeTrainer, FullRecipeLearnsALoopWhoseEndMissesItsStart) {
   if (std::getenv("RTLPLAN_FULL_TRAINING") == nullptr)
     GTEST_SKIP() << "set RTLPLAN_FULL_TRAINING=1";
   if (!NodeTrainerAvailable()) GTEST_SKIP() << "built without libtorch";
   std::vector<ds::Demonstration> demos = test::GappedWipeRight(0.03);
   const ds::Demonstration& d = demos.front();
-  const auto r = Learn(demos, LearnOptions{});
+  LearnOptions o;
+  o.method = "node";
+  const auto r = Learn(demos, o);
   ASSERT_TRUE(r.ok()) << r.diagnostics()[0].message;
   const MotionReport& report = r.value().report;
   std::cout << FormatReport(report) << "trained in " << r.value().seconds << " s\n";
   EXPECT_LE(report.rmse[0], 0.005);
-  EXPECT_NEAR(report.period, d.duration, 0.01 * d.duration);
+  EXPECT_NEAR(report.period, d.duration, 0.005 * d.duration);
   EXPECT_EQ(report.diverged, 0);
   EXPECT_LE(r.value().seconds, 90.0);
 }

@@ -33,6 +33,17 @@
 /// (default tool down, [0, 1, 0, 0]); `phase` within ±2π (default 0); `count` 1..20
 /// (default 1).
 ///
+/// Optionally too, how the demos were recorded (synthetic.h's RecordingShape: demos that
+/// look like a lab's recordings rather than an even pace): `recording: {speed_ratio: r,
+/// pauses: n, pause_samples: k, gap: g | [min, max], extent: [begin, end], samples: N,
+/// rest: true|false}` — `speed_ratio` in [1, 100] (default 1), `pauses` 0..10 (0),
+/// `pause_samples` 1..20 (1), at most 100 repeated samples in all, `gap` in [0, 0.2] m
+/// (0; a loop's only), `extent` in periods, begin in [0, 1), end after it and at most a
+/// period later ([0, 1]), `samples` 2..10000 (0: the caller's), `rest` (false); and what
+/// a model learned from them must reach (FitTarget, read by the regression suite of
+/// docs/learning.md §9): `check: {rmse: m, period_error: fraction, orientation_rmse:
+/// rad}`, each in [1e-6, 1] (rad: [1e-6, 3]).
+///
 /// Bounds: at most 64 motions; names of 1 to 64 characters of [A-Za-z0-9_-], each
 /// once, and not `all` (the word for every motion of a file); coordinates (center,
 /// side, up) within ±10 m; stroke and travel vectors of length ≤ 2 m; lift in

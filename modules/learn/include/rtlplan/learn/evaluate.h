@@ -79,12 +79,15 @@ struct FourierOrder {
 /// stretches of equal length, each left out in turn and predicted by the curve fitted
 /// to the rest (every demo's stretch at once, so a stretch is a true hole in the
 /// loop); H from 2 to `max_harmonics` (bounded by a quarter of the points), λ from 0 to
-/// 1e-6 (the penalty λ Σ k⁴ (|a_k|² + |b_k|²) on the mean squared residual). The least
-/// held-out RMSE wins; `ranked` holds them all.
+/// 1e-5 (the penalty λ Σ k⁴ (|a_k|² + |b_k|²) on the mean squared residual). The least
+/// held-out RMSE wins; `ranked` holds them all. Points whose `scored` is false (when
+/// given, one per point) are fitted but not scored (LearnFourier: a fold's length either
+/// side of a seam where a demo's end misses its start by more than 5 mm, a jump no curve
+/// predicts).
 /// @throws std::invalid_argument on mismatched sizes, fewer than 12 points, folds < 2.
 FourierOrder ChooseFourierOrder(std::span<const double> phases, std::span<const Vec3> points,
                                 std::span<const double> weights, int max_harmonics,
-                                int folds = 40);
+                                int folds = 40, const std::vector<bool>& scored = {});
 
 /// One curve through all demos (each one period, phases uniform in its own time and,
 /// with `align_phases`, shifted to lie on the first demo's), with period the mean of

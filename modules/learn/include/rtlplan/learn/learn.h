@@ -84,36 +84,6 @@ ds::Demonstration ThereAndBack(const ds::Demonstration& demo, double lift = 0.03
 int ChooseStrokeWindow(const std::vector<Vec3>& path,
                        std::vector<std::pair<int, double>>* tried = nullptr);
 
-/// How a loop whose end misses its start was closed (CloseLoop).
-struct LoopClosing {
-  double gap = 0;                    ///< m, |x(1) − x(0)| as recorded
-  Vec3 start_shift = Vec3::Zero();   ///< m, how far its start was moved (across the path)
-  int start_samples = 0;             ///< samples over which the start was moved
-  int end_samples = 0;               ///< samples over which the end was moved
-};
-
-/// A loop whose end misses its start (a recording stops a little short of it or runs on
-/// past it, or the hand drifted), closed: its start is moved by `start_shift` and its end
-/// onto the moved start, each with a C¹ ramp (smoothstep) that leaves the rest of the
-/// demo as it is; the orientation's end likewise turns onto its start. A periodic motion
-/// fitted to the demo as it is would have to jump there (a Fourier series rings, a phase
-/// field races). The ramps are as short as the gap allows: at least 2 % of the samples
-/// (3 at the least), long enough that the end's part along the path at most halves its
-/// pace (an end that ran on past the start; else a slow end would turn back) or at most
-/// triples it (one that stopped short), and that either part across the path is at most
-/// as long as the path it is spread over; at most a quarter of the samples. The start may
-/// only move across the path (a move along it would start the motion early or late).
-/// Demos of fewer than 3 samples are left alone.
-LoopClosing CloseLoop(ds::Demonstration& demo, const Vec3& start_shift = Vec3::Zero());
-
-/// The closing Learn uses: CloseLoop with the end alone moved, then — when the gap has
-/// a part across the path — that part shared half and half with the start (the end
-/// then moves half as far), so that the seam costs half as much: kept only if the
-/// rollout from the recorded start still starts in phase (the closest phase of the
-/// recorded start on a Fourier curve fitted to the closed demo within 0.05 samples of
-/// 0; a slow start on a bend, where a point beside the curve lies nearest to another
-/// of its points, moves less or not at all: a quarter, an eighth of the part, none).
-LoopClosing CloseLoopShared(ds::Demonstration& demo);
 struct LearnedModel {
   std::string method;
   std::shared_ptr<ds::NominalMotion> motion;  ///< a LearnedMotion, FourierCurve or StrokeMotion
@@ -128,8 +98,8 @@ struct LearnedModel {
   /// how the model's order was chosen.
   std::vector<std::string> notes;
   FourierOrder order;  ///< a Fourier loop's order (harmonics 0 for other methods)
-  /// The demos learned from and judged against: given twice, once; a stroke, there and back;
-  /// a loop whose end misses its start as it was recorded (it is learned closed, CloseLoop).
+  /// The demos judged against, as recorded: given twice, once; a stroke learned there and
+  /// back, that cycle.
   std::vector<ds::Demonstration> demos;
 };
 

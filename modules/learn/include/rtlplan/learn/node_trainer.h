@@ -15,15 +15,16 @@
 ///   push δ⊥ ~ N(0, σ²) (σ = 1 cm) whose targets decay back as e^{−λkh} δ⊥ (an attracting
 ///   cycle, not just a fit);
 /// - Adam with per-phase cosine decay to 0.1·lr and gradient-norm clipping; phases
-///   K = 8 for 1000 iterations at 3e-3, then K = 30 for 500 at 2e-3; the best
+///   K = 8 for 1500 iterations at 3e-3, then K = 30 for 750 at 2e-3; the best
 ///   checkpoint by one-period rollout RMSE (checked every 25 iterations) is kept;
-/// - each checkpoint with its time scale: the field times the c ∈ [0.95, 1.05] whose
-///   one-period rollout RMSE is least. A field of position alone sets its phase by its
-///   speed, which the windows fit only locally: a speed off by 0.3 % puts a one-period
-///   rollout of a 1.9 m loop 6 mm behind at its end, and a closed seam (CloseLoop)
-///   blurs the speed nearby. The checkpoints and their scales are judged against
-///   `NodeTrainOptions::judged` when given (as the report judges them: Learn passes
-///   the demos as recorded), else against the training demos;
+/// - each checkpoint with its time scale: the field times the c that keeps the cycle's
+///   period within `period_tolerance` (0.4 %) of the demos' with the least one-period
+///   rollout RMSE. A field of position alone sets its phase by its speed, which the
+///   windows fit only locally: a speed off by 0.3 % puts a one-period rollout of a 1.9 m
+///   loop 6 mm behind at its end. The checkpoints and their scales are judged against
+///   `NodeTrainOptions::judged` when given (as the report judges them: Learn passes the
+///   recordings, while the network learns from the Fourier curve through them), else
+///   against the training demos;
 /// - one thread (torch and OpenBLAS), and glibc's heap kept while training rather than
 ///   given back to the OS after every iteration (the recipe on one 200-sample demo, one
 ///   core: 72 s → 52 s, the same weights).
@@ -50,19 +51,15 @@ struct NodePhase {
 struct NodeTrainOptions {
   int width = 64;         ///< hidden units per layer
   int hidden_layers = 3;  ///< tanh layers
-  std::vector<NodePhase> phases = {{8, 1000, 3e-3}, {30, 500, 2e-3}};
+  std::vector<NodePhase> phases = {{8, 1500, 3e-3}, {30, 750, 2e-3}};
   int batch = 200;           ///< start samples per iteration (plus as many pushed)
   double push_sigma = 0.01;  ///< σ, m (2 cm on one demo in docs/learning.md §2; 1 cm fits 3 closer)
   double push_decay = 20.0;  ///< λ, per normalised time
-  /// Errors along the path weigh (v̄/v)² − 1 more than across it, v the pace at the
-  /// target sample and v̄ the RMS pace, the ratio capped at this (1: all alike): an error
-  /// along the path is one in time, and a slow stretch run too fast puts everything
-  /// after it early.
-  double max_slowness = 1.0;
-  /// Each checkpoint's time scale c makes its cycle's period the demos' (c = the rolled-out
-  /// period in normalised time, when it is found within [0.8, 1.25]); false, or no period
-  /// found: the c ∈ [0.95, 1.05] with the least one-period RMSE.
-  bool period_time_scale = false;
+  /// Each checkpoint's time scale c keeps its cycle's period within this of the demos'
+  /// (relative; the period rolled out from the first judged demo's start), the least
+  /// one-period RMSE's in that range; 0, or no period found: the least RMSE's c within
+  /// [0.95, 1.05].
+  double period_tolerance = 0.004;
   double gradient_clip = 1.0;
   int check_every = 25;  ///< iterations between checkpoint rollouts
   std::uint64_t seed = 0;
@@ -72,15 +69,10 @@ struct NodeTrainOptions {
   std::function<bool()> stop;
   /// What the checkpoints and their time scales are judged against: one demo per
   /// training demo, with its sample count and its first point (a one-period rollout
-  /// from there). Empty: the training demos. Learn passes the demos as recorded, so
-  /// that a loop learned closed (CloseLoop) is judged as the report judges it.
+  /// from there). Empty: the training demos. Learn passes the demos as recorded (it
+  /// trains on the Fourier curve through them), so that the checkpoints are judged as the
+  /// report judges the result.
   std::vector<ds::Demonstration> judged;
-  /// A field to start from (dx/ds, m per normalised time): when set, the network first
-  /// regresses onto it for `teacher_iterations` at the demo points and at points pushed
-  /// N(0, teacher_push²) off them, then trains as above.
-  std::function<Vec3(const Vec3&)> teacher;
-  int teacher_iterations = 500;
-  double teacher_push = 0.02;  ///< m
 };
 
 struct NodeProgress {
