@@ -24,23 +24,8 @@ Vec3 LinearAttractor::Velocity(const Vec3& x) const noexcept {
 
 namespace {
 
-// The least-squares Fourier series of `values` at `phases` on [1, cos φ, sin φ, …,
-// cos Hφ, sin Hφ]: a[0..H], b[0..H] (b[0] = 0).
-void FitSeries(std::span<const double> phases, std::span<const Vec3> values, int h,
-               std::vector<Vec3>& a, std::vector<Vec3>& b) {
-  const int n = static_cast<int>(values.size());
-  Eigen::MatrixXd basis(n, 2 * h + 1);
-  Eigen::MatrixXd target(n, 3);
-  for (int i = 0; i < n; ++i) {
-    const double phi = phases[static_cast<std::size_t>(i)];
-    basis(i, 0) = 1.0;
-    for (int k = 1; k <= h; ++k) {
-      basis(i, 2 * k - 1) = std::cos(k * phi);
-      basis(i, 2 * k) = std::sin(k * phi);
-    }
-    target.row(i) = values[static_cast<std::size_t>(i)].transpose();
-  }
-  const Eigen::MatrixXd coef = basis.colPivHouseholderQr().solve(target);
+// The coefficients' rows [a_0; a_1; b_1; …] as the series' a[0..H], b[0..H] (b[0] = 0).
+void Unpack(const Eigen::MatrixXd& coef, int h, std::vector<Vec3>& a, std::vector<Vec3>& b) {
   a.assign(static_cast<std::size_t>(h + 1), Vec3::Zero());
   b.assign(static_cast<std::size_t>(h + 1), Vec3::Zero());
   a[0] = coef.row(0).transpose();
@@ -48,6 +33,20 @@ void FitSeries(std::span<const double> phases, std::span<const Vec3> values, int
     a[static_cast<std::size_t>(k)] = coef.row(2 * k - 1).transpose();
     b[static_cast<std::size_t>(k)] = coef.row(2 * k).transpose();
   }
+}
+
+Eigen::MatrixXd Targets(std::span<const Vec3> values) {
+  Eigen::MatrixXd target(static_cast<Eigen::Index>(values.size()), 3);
+  for (std::size_t i = 0; i < values.size(); ++i)
+    target.row(static_cast<Eigen::Index>(i)) = values[i].transpose();
+  return target;
+}
+
+// The least-squares Fourier series of `values` at `phases` on [1, cos φ, sin φ, …,
+// cos Hφ, sin Hφ]: a[0..H], b[0..H] (b[0] = 0).
+void FitSeries(std::span<const double> phases, std::span<const Vec3> values, int h,
+               std::vector<Vec3>& a, std::vector<Vec3>& b) {
+  Unpack(FourierBasis(phases, h).colPivHouseholderQr().solve(Targets(values)), h, a, b);
 }
 
 // A series and its first two phase derivatives at once: one sin/cos, then the
@@ -72,6 +71,19 @@ void EvaluateSeries(const std::vector<Vec3>& a, const std::vector<Vec3>& b, doub
 }
 
 }  // namespace
+
+Eigen::MatrixXd FourierBasis(std::span<const double> phases, int harmonics) {
+  Eigen::MatrixXd basis(static_cast<Eigen::Index>(phases.size()), 2 * harmonics + 1);
+  for (std::size_t i = 0; i < phases.size(); ++i) {
+    const auto r = static_cast<Eigen::Index>(i);
+    basis(r, 0) = 1.0;
+    for (int k = 1; k <= harmonics; ++k) {
+      basis(r, 2 * k - 1) = std::cos(k * phases[i]);
+      basis(r, 2 * k) = std::sin(k * phases[i]);
+    }
+  }
+  return basis;
+}
 
 void AlignHemispheres(std::vector<Quat>& q) {
   for (std::size_t i = 0; i < q.size(); ++i) {
@@ -175,9 +187,7 @@ void FourierCurve::Orientation(double phase, Quat& q, Vec3& w_per_phase) const n
 
 void FourierCurve::Twist(const Vec3& x, const Quat& q, Vec3& v, Vec3& w) const noexcept {
   const double phi = ClosestPhase(x);
-  Vec3 p, d1, d2;
-  Evaluate(phi, p, d1, d2);
-  v = omega_ * d1 + options_.gain * (p - x);
+  v = Field(x, phi);
   if (orientation_.a.empty()) {
     w.setZero();
     return;
@@ -209,6 +219,40 @@ FourierCurve FourierCurve::FitPhased(std::span<const double> phases, std::span<c
   return FourierCurve(std::move(a), std::move(b), period, options);
 }
 
+FourierCurve FourierCurve::FitWeighted(std::span<const double> phases, std::span<const Vec3> points,
+                                       std::span<const double> weights, double smoothing,
+                                       double period, const Options& options) {
+  const int h = options.harmonics;
+  const int n = static_cast<int>(points.size());
+  RTLPLAN_THROW_UNLESS(h >= 1, h);
+  RTLPLAN_THROW_UNLESS(phases.size() == points.size() && weights.size() == points.size(),
+                       phases.size(), points.size(), weights.size());
+  RTLPLAN_THROW_UNLESS(n >= 2 * h + 1, n, h);
+  RTLPLAN_THROW_UNLESS(smoothing >= 0.0 && std::isfinite(smoothing), smoothing);
+  double total = 0;
+  for (const double w : weights) {
+    RTLPLAN_THROW_UNLESS(w >= 0.0 && std::isfinite(w), w);
+    total += w;
+  }
+  RTLPLAN_THROW_UNLESS(total > 0.0, total);
+  // The normal equations (BᵀWB / Σw + λD) c = BᵀWy / Σw, D = diag(k⁴).
+  const Eigen::MatrixXd basis = FourierBasis(phases, h);
+  const Eigen::Map<const Eigen::VectorXd> w(weights.data(), n);
+  const Eigen::MatrixXd weighted = w.asDiagonal() * basis;
+  Eigen::MatrixXd normal = basis.transpose() * weighted / total;
+  for (int k = 1; k <= h; ++k) {
+    const double q = smoothing * std::pow(static_cast<double>(k), 4);
+    normal(2 * k - 1, 2 * k - 1) += q;
+    normal(2 * k, 2 * k) += q;
+  }
+  const Eigen::MatrixXd coef =
+      normal.ldlt().solve(weighted.transpose() * Targets(points) / total);
+  RTLPLAN_THROW_UNLESS(coef.allFinite(), h, smoothing);
+  std::vector<Vec3> a, b;
+  Unpack(coef, h, a, b);
+  return FourierCurve(std::move(a), std::move(b), period, options);
+}
+
 void FourierCurve::Evaluate(double phase, Vec3& p, Vec3& d1, Vec3& d2) const noexcept {
   EvaluateSeries(a_, b_, phase, p, d1, d2);
 }
@@ -226,7 +270,7 @@ Vec3 FourierCurve::Derivative(double phase) const noexcept {
 }
 
 double FourierCurve::ClosestPhase(const Vec3& x) const noexcept {
-  // Coarse: the nearest grid point; fine: Newton on g(φ) = (x_d(φ) − x)·x_d'(φ).
+  // Coarse: the nearest grid point.
   std::size_t best = 0;
   double best_d = (grid_[0] - x).squaredNorm();
   for (std::size_t i = 1; i < grid_.size(); ++i) {
@@ -236,26 +280,61 @@ double FourierCurve::ClosestPhase(const Vec3& x) const noexcept {
       best = i;
     }
   }
+  // Fine: the minimum of |x_d(φ) − x|² within a grid step either side, where its slope
+  // g(φ) = (x_d(φ) − x)·x_d'(φ) changes sign: Newton steps, and halving the bracket where
+  // Newton would leave it or the curvature term makes g' ≤ 0 (a slow stretch, where
+  // |x_d'|² is small, would otherwise stop the search at the grid point).
   const double step = 2.0 * std::numbers::pi / static_cast<double>(grid_.size());
-  double phi = step * static_cast<double>(best);
-  for (int it = 0; it < 3; ++it) {
+  const double centre = step * static_cast<double>(best);
+  auto slope = [&](double phi, double* dg) {
     Vec3 p, d1, d2;
     Evaluate(phi, p, d1, d2);
-    const double g = (p - x).dot(d1);
-    const double dg = d1.squaredNorm() + (p - x).dot(d2);
-    if (!(dg > 0.0)) break;
-    const double delta = std::clamp(g / dg, -step, step);
-    phi -= delta;
+    if (dg) *dg = d1.squaredNorm() + (p - x).dot(d2);
+    return (p - x).dot(d1);
+  };
+  double lo = centre - step, hi = centre + step;
+  const double g_lo = slope(lo, nullptr), g_hi = slope(hi, nullptr);
+  if (!(g_lo < 0.0 && g_hi > 0.0)) {
+    // No sign change across the bracket: Newton from the grid point, as far as it goes.
+    double phi = centre;
+    for (int it = 0; it < 3; ++it) {
+      double dg = 0;
+      const double g = slope(phi, &dg);
+      if (!(dg > 0.0)) break;
+      phi -= std::clamp(g / dg, -step, step);
+    }
+    return phi;
+  }
+  double phi = centre;
+  for (int it = 0; it < 8; ++it) {
+    double dg = 0;
+    const double g = slope(phi, &dg);
+    if (g < 0.0) {
+      lo = phi;
+    } else {
+      hi = phi;
+    }
+    const double newton = dg > 0.0 ? phi - g / dg : lo - 1.0;
+    const double next = newton >= lo && newton <= hi ? newton : 0.5 * (lo + hi);
+    if (std::abs(next - phi) < 1e-12) break;
+    phi = next;
   }
   return phi;
 }
 
-Vec3 FourierCurve::Velocity(const Vec3& x) const noexcept {
-  const double phi = ClosestPhase(x);
+Vec3 FourierCurve::Field(const Vec3& x, double phi) const noexcept {
   Vec3 p, d1, d2;
   Evaluate(phi, p, d1, d2);
-  return omega_ * d1 + options_.gain * (p - x);
+  // The tangential speed that keeps the closest phase advancing at ω (d/dt of
+  // (x_d(φ) − x)·x_d'(φ) = 0 with φ̇ = ω), clamped where the closest point is ill-defined.
+  const double speed2 = d1.squaredNorm();
+  const double alpha =
+      speed2 > 0.0 ? std::clamp(1.0 - (x - p).dot(d2) / speed2, kMinPhaseScale, kMaxPhaseScale)
+                   : 1.0;
+  return alpha * omega_ * d1 + options_.gain * (p - x);
 }
+
+Vec3 FourierCurve::Velocity(const Vec3& x) const noexcept { return Field(x, ClosestPhase(x)); }
 
 StrokeMotion::StrokeMotion(std::vector<Vec3> points, double duration, double gain, int look_ahead)
     : duration_(duration), gain_(gain) {
@@ -271,6 +350,25 @@ StrokeMotion::StrokeMotion(std::vector<Vec3> points, double duration, double gai
   for (std::size_t i = 1; i + 1 < n; ++i)
     reference_.velocity[i] = (points[i + 1] - points[i - 1]) / (2 * dt);
   reference_.velocity[n - 1] = Vec3::Zero();  // at rest at the end
+  // Each segment's velocity as the field runs it: its length over its time, Δt, along it;
+  // a segment of zero length (a repeated sample) gives its Δt to its neighbours, half
+  // each, so that the pause's time is kept.
+  segment_time_.assign(n, dt);
+  segment_time_[n - 1] = 0.0;
+  for (std::size_t j = 0; j + 1 < n; ++j) {
+    if ((points[j + 1] - points[j]).squaredNorm() > 0.0) continue;
+    segment_time_[j] -= dt;
+    std::size_t before = j, after = j + 1;
+    while (before > 0 && (points[before] - points[before - 1]).squaredNorm() == 0.0) --before;
+    while (after + 1 < n && (points[after + 1] - points[after]).squaredNorm() == 0.0) ++after;
+    const bool has_before = before > 0, has_after = after + 1 < n;
+    if (has_before) segment_time_[before - 1] += has_after ? 0.5 * dt : dt;
+    if (has_after) segment_time_[after] += has_before ? 0.5 * dt : dt;
+  }
+  mean_velocity_.assign(n, Vec3::Zero());
+  for (std::size_t j = 0; j + 1 < n; ++j) {
+    if (segment_time_[j] > 0.0) mean_velocity_[j] = (points[j + 1] - points[j]) / segment_time_[j];
+  }
   reference_.position = std::move(points);
   reference_.periodic = false;
   reference_.period = 0.0;
@@ -289,6 +387,7 @@ StrokeMotion::StrokeMotion(std::vector<Vec3> points, std::vector<Quat> orientati
   orientation_gain_ = orientation_gain;
   const double dt = duration / static_cast<double>(n - 1);
   reference_.angular_velocity.resize(n);
+  mean_angular_velocity_.assign(n, Vec3::Zero());
   reference_.angular_velocity[0] =
       OrientationError(orientations[1], orientations[0]) / dt;  // Log(q1 q0⁻¹) / dt
   for (std::size_t i = 1; i + 1 < n; ++i) {
@@ -296,6 +395,11 @@ StrokeMotion::StrokeMotion(std::vector<Vec3> points, std::vector<Quat> orientati
         OrientationError(orientations[i + 1], orientations[i - 1]) / (2 * dt);
   }
   reference_.angular_velocity[n - 1] = Vec3::Zero();
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    if (segment_time_[i] > 0.0)
+      mean_angular_velocity_[i] =
+          OrientationError(orientations[i + 1], orientations[i]) / segment_time_[i];
+  }
   reference_.orientation = std::move(orientations);
 }
 
@@ -307,7 +411,8 @@ void StrokeMotion::Target(const Vec3& x, std::size_t& j, std::size_t& k, double&
   for (std::size_t i = 0; i + 1 < p.size(); ++i) {
     const Vec3 seg = p[i + 1] - p[i];
     const double len2 = seg.squaredNorm();
-    const double f = len2 > 0.0 ? std::clamp((x - p[i]).dot(seg) / len2, 0.0, 1.0) : 0.0;
+    if (!(len2 > 0.0)) continue;  // a repeated sample: its neighbours' segments hold it
+    const double f = std::clamp((x - p[i]).dot(seg) / len2, 0.0, 1.0);
     const double d = (p[i] + f * seg - x).squaredNorm();
     if (d < best_d) {
       best_d = d;
@@ -321,15 +426,19 @@ void StrokeMotion::Target(const Vec3& x, std::size_t& j, std::size_t& k, double&
   u = best_u;
 }
 
+Vec3 StrokeMotion::SegmentVelocity(const std::vector<Vec3>& per_segment, std::size_t j,
+                                   double u) const noexcept {
+  // The last segment slows to rest at the end (the rollout nears it as e^(−t/Δt)).
+  return j + 2 == reference_.position.size() ? Vec3((1.0 - u) * per_segment[j]) : per_segment[j];
+}
+
 Vec3 StrokeMotion::Velocity(const Vec3& x) const noexcept {
   const std::vector<Vec3>& p = reference_.position;
-  const std::vector<Vec3>& v = reference_.velocity;
   std::size_t j = 0, k = 0;
   double u = 0.0;
   Target(x, j, k, u);
   const Vec3 at = p[j] + u * (p[k] - p[j]);
-  const Vec3 vel = v[j] + u * (v[k] - v[j]);
-  return vel + gain_ * (at - x);
+  return SegmentVelocity(mean_velocity_, j, u) + gain_ * (at - x);
 }
 
 void StrokeMotion::Twist(const Vec3& x, const Quat& q, Vec3& v, Vec3& w) const noexcept {
@@ -337,15 +446,14 @@ void StrokeMotion::Twist(const Vec3& x, const Quat& q, Vec3& v, Vec3& w) const n
   std::size_t j = 0, k = 0;
   double u = 0.0;
   Target(x, j, k, u);
-  v = r.velocity[j] + u * (r.velocity[k] - r.velocity[j]) +
+  v = SegmentVelocity(mean_velocity_, j, u) +
       gain_ * (r.position[j] + u * (r.position[k] - r.position[j]) - x);
   if (r.orientation.empty()) {
     w.setZero();
     return;
   }
   const Quat at = r.orientation[j].slerp(u, r.orientation[k]);
-  w = r.angular_velocity[j] + u * (r.angular_velocity[k] - r.angular_velocity[j]) +
-      orientation_gain_ * OrientationError(at, q);
+  w = SegmentVelocity(mean_angular_velocity_, j, u) + orientation_gain_ * OrientationError(at, q);
 }
 
 }  // namespace rtlplan::ds

@@ -1,12 +1,16 @@
 #include "rtlplan/learn/evaluate.h"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <sstream>
 
+#include "cycle_period.h"
 #include "rtlplan/core/error.h"
 #include "rtlplan/ds/motion_model.h"
 
@@ -78,19 +82,180 @@ double PhaseShift(const ds::Demonstration& a, const ds::Demonstration& b, int gr
   return static_cast<double>(best_shift) / grid;
 }
 
+FourierOrder ChooseFourierOrder(std::span<const double> phases, std::span<const Vec3> points,
+                                std::span<const double> weights, int max_harmonics, int folds,
+                                const std::vector<bool>& scored) {
+  const auto n = static_cast<Eigen::Index>(points.size());
+  RTLPLAN_THROW_UNLESS(phases.size() == points.size() && weights.size() == points.size() &&
+                           (scored.empty() || scored.size() == points.size()),
+                       phases.size(), points.size(), weights.size(), scored.size());
+  RTLPLAN_THROW_UNLESS(n >= 12 && folds >= 2, n, folds);
+  FourierOrder out;
+  out.chosen = true;
+  out.folds = folds;
+  out.max_harmonics = std::max(2, std::min(max_harmonics, static_cast<int>(n / 4)));
+  const int top = out.max_harmonics, p_top = 2 * top + 1;
+  // The normal equations of every fit are sub-blocks of the largest basis's: the whole
+  // Gram matrix less the held-out stretch's.
+  const Eigen::MatrixXd basis = ds::FourierBasis(phases, top);
+  Eigen::MatrixXd target(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i) target.row(i) = points[static_cast<std::size_t>(i)].transpose();
+  const Eigen::Map<const Eigen::VectorXd> w(weights.data(), n);
+  std::vector<std::vector<Eigen::Index>> rows(static_cast<std::size_t>(folds));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double u = phases[static_cast<std::size_t>(i)] / (2 * kPi);
+    const double frac = u - std::floor(u);
+    rows[static_cast<std::size_t>(std::min(folds - 1, static_cast<int>(frac * folds)))].push_back(i);
+  }
+  std::vector<Eigen::MatrixXd> gram(static_cast<std::size_t>(folds)),
+      rhs(static_cast<std::size_t>(folds));
+  Eigen::MatrixXd gram_all = Eigen::MatrixXd::Zero(p_top, p_top);
+  Eigen::MatrixXd rhs_all = Eigen::MatrixXd::Zero(p_top, 3);
+  for (int f = 0; f < folds; ++f) {
+    Eigen::MatrixXd& g = gram[static_cast<std::size_t>(f)];
+    Eigen::MatrixXd& r = rhs[static_cast<std::size_t>(f)];
+    g = Eigen::MatrixXd::Zero(p_top, p_top);
+    r = Eigen::MatrixXd::Zero(p_top, 3);
+    for (const Eigen::Index i : rows[static_cast<std::size_t>(f)]) {
+      g.noalias() += w(i) * basis.row(i).transpose() * basis.row(i);
+      r.noalias() += w(i) * basis.row(i).transpose() * target.row(i);
+    }
+    gram_all += g;
+    rhs_all += r;
+  }
+  const double total = w.sum();
+  RTLPLAN_THROW_UNLESS(total > 0.0, total);
+  constexpr double kSmoothing[] = {0.0, 1e-9, 3e-9, 1e-8, 3e-8, 1e-7, 3e-7, 1e-6, 3e-6, 1e-5};
+  double best = std::numeric_limits<double>::infinity();
+  for (int h = 2; h <= top; h += h < 20 ? 2 : 3) {
+    const int p = 2 * h + 1;
+    double best_here = std::numeric_limits<double>::infinity();
+    for (const double lambda : kSmoothing) {
+      double sum = 0;
+      Eigen::Index count = 0;
+      for (int f = 0; f < folds; ++f) {
+        const auto& held = rows[static_cast<std::size_t>(f)];
+        if (held.empty()) continue;
+        // The fit without the stretch (as FitWeighted: normalised by the weights kept).
+        double kept = total;
+        for (const Eigen::Index i : held) kept -= w(i);
+        if (!(kept > 0.0)) continue;
+        Eigen::MatrixXd a = (gram_all.topLeftCorner(p, p) -
+                             gram[static_cast<std::size_t>(f)].topLeftCorner(p, p)) / kept;
+        for (int k = 1; k <= h; ++k) {
+          const double q = lambda * std::pow(static_cast<double>(k), 4);
+          a(2 * k - 1, 2 * k - 1) += q;
+          a(2 * k, 2 * k) += q;
+        }
+        a.diagonal().array() += 1e-12;  // a hole the basis can oscillate in, still solvable
+        const Eigen::MatrixXd c = a.ldlt().solve(
+            (rhs_all.topRows(p) - rhs[static_cast<std::size_t>(f)].topRows(p)) / kept);
+        for (const Eigen::Index i : held) {
+          if (!scored.empty() && !scored[static_cast<std::size_t>(i)]) continue;
+          sum += (basis.row(i).head(p) * c - target.row(i)).squaredNorm();
+          ++count;
+        }
+      }
+      const double rmse = count > 0 ? std::sqrt(sum / static_cast<double>(count)) : 1e300;
+      out.ranked.push_back({h, lambda, rmse});
+      if (!(rmse < best_here)) continue;
+      best_here = rmse;
+      if (rmse < best) {
+        best = rmse;
+        out.harmonics = h;
+        out.smoothing = lambda;
+        out.held_out = rmse;
+      }
+    }
+    out.tried.emplace_back(h, best_here);
+  }
+  std::stable_sort(out.ranked.begin(), out.ranked.end(),
+                   [](const auto& x, const auto& y) { return x.held_out < y.held_out; });
+  return out;
+}
+
+namespace {
+
+// A point the fit holds: its residual's part along `direction` (unit) weighs `pin`
+// times a sample's.
+struct Pin {
+  std::size_t sample = 0;
+  Vec3 direction = Vec3::UnitX();
+};
+
+// The penalised least-squares Fourier series of the points (as ds::FourierCurve's
+// FitPhased, with the smoothing λ Σ k⁴ (|a_k|² + |b_k|²) on the mean squared residual),
+// with pins: each adds (pin − 1)/n (r_i·u)² for its sample i and direction u, a rank-one
+// term of the normal equations; all of them are one Woodbury update of the plain fit.
+// The residuals r along the pins solve (I + G) r = r₀, G_de = s² (b_d·A⁻¹b_e)(u_d·u_e),
+// s² = (pin − 1)/n and r₀ the plain fit's; then C = C₀ − Σ_d s² r_d (A⁻¹b_d) u_dᵀ.
+void FitPinned(std::span<const double> phases, std::span<const Vec3> points, int h,
+               double smoothing, const std::vector<Pin>& pins, double pin, std::vector<Vec3>& a,
+               std::vector<Vec3>& b) {
+  const Eigen::MatrixXd basis = ds::FourierBasis(phases, h);
+  const auto n = static_cast<double>(points.size());
+  Eigen::MatrixXd target(basis.rows(), 3);
+  for (Eigen::Index i = 0; i < basis.rows(); ++i)
+    target.row(i) = points[static_cast<std::size_t>(i)].transpose();
+  Eigen::MatrixXd normal = basis.transpose() * basis / n;
+  for (int k = 1; k <= h; ++k) {
+    const double q = smoothing * std::pow(static_cast<double>(k), 4);
+    normal(2 * k - 1, 2 * k - 1) += q;
+    normal(2 * k, 2 * k) += q;
+  }
+  const Eigen::LDLT<Eigen::MatrixXd> solve(normal);
+  Eigen::MatrixXd coef = solve.solve(basis.transpose() * target / n);  // (2H+1) × 3
+  if (pin > 1.0 && !pins.empty()) {
+    const auto k = static_cast<Eigen::Index>(pins.size());
+    const double s = std::sqrt((pin - 1.0) / n);
+    Eigen::MatrixXd influence(normal.rows(), k);  // A⁻¹ b_d
+    Eigen::VectorXd residual(k);                  // s r₀
+    for (Eigen::Index d = 0; d < k; ++d) {
+      const Pin& p = pins[static_cast<std::size_t>(d)];
+      const auto i = static_cast<Eigen::Index>(p.sample);
+      influence.col(d) = solve.solve(basis.row(i).transpose());
+      residual(d) = s * (basis.row(i) * coef - target.row(i)).dot(p.direction.transpose());
+    }
+    Eigen::MatrixXd gram = Eigen::MatrixXd::Identity(k, k);
+    for (Eigen::Index d = 0; d < k; ++d) {
+      const Pin& p = pins[static_cast<std::size_t>(d)];
+      for (Eigen::Index e = 0; e < k; ++e)
+        gram(d, e) += s * s * basis.row(static_cast<Eigen::Index>(p.sample)).dot(influence.col(e)) *
+                      p.direction.dot(pins[static_cast<std::size_t>(e)].direction);
+    }
+    const Eigen::VectorXd weight = gram.ldlt().solve(residual);  // s r
+    for (Eigen::Index d = 0; d < k; ++d)
+      coef -= s * weight(d) * influence.col(d) *
+              pins[static_cast<std::size_t>(d)].direction.transpose();
+  }
+  a.assign(static_cast<std::size_t>(h + 1), Vec3::Zero());
+  b.assign(static_cast<std::size_t>(h + 1), Vec3::Zero());
+  a[0] = coef.row(0).transpose();
+  for (int m = 1; m <= h; ++m) {
+    a[static_cast<std::size_t>(m)] = coef.row(2 * m - 1).transpose();
+    b[static_cast<std::size_t>(m)] = coef.row(2 * m).transpose();
+  }
+}
+
+}  // namespace
+
 ds::FourierCurve LearnFourier(const std::vector<ds::Demonstration>& demos,
-                              const FourierLearnOptions& options) {
+                              const FourierLearnOptions& options, FourierOrder* order) {
   RTLPLAN_THROW_UNLESS(!demos.empty(), demos.size());
+  RTLPLAN_THROW_UNLESS(options.harmonics >= 0 && options.start_weight >= 1.0, options.harmonics,
+                       options.start_weight);
   std::vector<double> phases;
   std::vector<Vec3> points;
   std::vector<Quat> quats;
+  std::vector<std::size_t> starts;
   for (const ds::Demonstration& d : demos) {
     const std::size_t n = d.position.size();
     RTLPLAN_THROW_UNLESS(n >= 3, n);
     RTLPLAN_THROW_UNLESS(!options.full_pose || d.orientation.size() == n, d.orientation.size(), n);
     const double shift =
         options.align_phases && &d != &demos.front() ? PhaseShift(demos.front(), d) : 0.0;
-    // One closed period: the last sample coincides with the first, so it is dropped.
+    // One period: the last sample, at the first's phase, is dropped.
+    starts.push_back(points.size());
     for (std::size_t i = 0; i + 1 < n; ++i) {
       phases.push_back(2 * kPi * (static_cast<double>(i) / static_cast<double>(n - 1) - shift));
       points.push_back(d.position[i]);
@@ -100,15 +265,113 @@ ds::FourierCurve LearnFourier(const std::vector<ds::Demonstration>& demos,
       }
     }
   }
+  // The order: given, or the one that predicts held-out stretches best.
+  FourierOrder chosen;
+  if (options.harmonics > 0) {
+    chosen.harmonics = options.harmonics;
+    chosen.smoothing = std::max(0.0, options.smoothing);
+  } else {
+    const int per_period = static_cast<int>(demos.front().position.size()) - 1;
+    const std::vector<double> even(points.size(), 1.0);
+    // A seam where a demo's end misses its start by more than 5 mm is a jump no curve
+    // predicts: the samples within a fold's length of it are fitted but not scored.
+    std::vector<bool> scored(points.size(), true);
+    for (std::size_t d = 0; d < demos.size(); ++d) {
+      const auto& x = demos[d].position;
+      if (!((x.back() - x.front()).norm() > 5e-3)) continue;
+      const std::size_t m = x.size() - 1, edge = std::max<std::size_t>(1, (m + 39) / 40);
+      for (std::size_t i = 0; i < m; ++i)
+        if (i < edge || i + edge >= m) scored[starts[d] + i] = false;
+    }
+    chosen = ChooseFourierOrder(phases, points, even,
+                                std::min(options.max_harmonics, std::max(2, per_period / 4)), 40,
+                                scored);
+  }
+  // The curve of an order, each demo's start held along the path, so that its rollout
+  // starts in phase; where that is not enough (a start nearest to another phase, or off
+  // the curve by more than a fifth of its radius there, where the phase field's speed
+  // factor α − 1 = −e·κ would make it crawl or race a while), held whole.
+  const double period = MeanDuration(demos);
   ds::FourierCurve::Options o;
-  o.harmonics = options.harmonics;
   o.gain = options.gain;
   o.look_ahead = options.look_ahead;
-  const ds::FourierCurve fit = ds::FourierCurve::FitPhased(phases, points, MeanDuration(demos), o);
-  if (!options.full_pose) return fit;
+  auto curve = [&](int h, double smoothing) {
+    RTLPLAN_THROW_UNLESS(h >= 1 && points.size() >= static_cast<std::size_t>(2 * h + 1), h,
+                         points.size());
+    o.harmonics = h;
+    std::vector<Vec3> a, b;
+    FitPinned(phases, points, h, smoothing, {}, 1.0, a, b);
+    std::vector<bool> whole(starts.size(), false);
+    for (int round = 0; round < 2; ++round) {
+      const ds::FourierCurve plain(a, b, period, o);
+      std::vector<Pin> pins;
+      for (std::size_t d = 0; d < starts.size(); ++d) {
+        if (whole[d]) {
+          for (int axis = 0; axis < 3; ++axis) pins.push_back({starts[d], Vec3::Unit(axis)});
+        } else {
+          pins.push_back({starts[d], plain.Derivative(phases[starts[d]]).normalized()});
+        }
+      }
+      FitPinned(phases, points, h, smoothing, pins, options.start_weight, a, b);
+      if (round == 1) break;
+      const ds::FourierCurve held(a, b, period, o);
+      bool again = false;
+      for (std::size_t d = 0; d < starts.size(); ++d) {
+        const double phi = phases[starts[d]];
+        const Vec3& x0 = points[starts[d]];
+        const double off = std::remainder(held.ClosestPhase(x0) - phi, 2 * kPi);
+        const auto per_period = static_cast<double>(demos[d].position.size() - 1);
+        const Vec3 d1 = held.Derivative(phi);
+        const Vec3 d2 = (held.Derivative(phi + 1e-4) - held.Derivative(phi - 1e-4)) / 2e-4;
+        const double speed = d1.norm();
+        const double bend = speed > 0 ? d1.cross(d2).norm() / (speed * speed * speed) : 1e300;
+        if (std::abs(off) / (2 * kPi) * per_period > 0.05 ||
+            (x0 - held.Position(phi)).norm() * bend > 0.2)
+          whole[d] = again = true;
+      }
+      if (!again) break;
+      FitPinned(phases, points, h, smoothing, {}, 1.0, a, b);
+    }
+    return ds::FourierCurve(std::move(a), std::move(b), period, o);
+  };
+  // Whether the phase field is well defined along the curve: each of its points, at 8
+  // phases a sample, lies nearest to its own phase (within a tenth of a sample).
+  const double sample = 2 * kPi / static_cast<double>(demos.front().position.size() - 1);
+  auto unfolded = [&](const ds::FourierCurve& c) {
+    const int m = static_cast<int>(std::ceil(8 * 2 * kPi / sample));
+    for (int j = 0; j < m; ++j) {
+      const double phi = 2 * kPi * j / m;
+      if (std::abs(std::remainder(c.ClosestPhase(c.Position(phi)) - phi, 2 * kPi)) > 0.1 * sample)
+        return false;
+    }
+    return true;
+  };
+  std::optional<ds::FourierCurve> fit;
+  if (!chosen.chosen) {
+    fit.emplace(curve(chosen.harmonics, chosen.smoothing));
+  } else {
+    // The best held-out order whose curve does not fold (at most 30 tried; else the best).
+    for (std::size_t c = 0; c < chosen.ranked.size() && c < 30 && !fit; ++c) {
+      const auto& candidate = chosen.ranked[c];
+      ds::FourierCurve tried = curve(candidate.harmonics, candidate.smoothing);
+      if (!unfolded(tried)) {
+        ++chosen.folded;
+        continue;
+      }
+      chosen.harmonics = candidate.harmonics;
+      chosen.smoothing = candidate.smoothing;
+      chosen.held_out = candidate.held_out;
+      fit.emplace(std::move(tried));
+    }
+    if (!fit) fit.emplace(curve(chosen.ranked.front().harmonics, chosen.ranked.front().smoothing));
+  }
+  if (order) *order = chosen;
+  const int h = chosen.harmonics;
+  o.harmonics = h;
+  if (!options.full_pose) return *fit;
   return ds::FourierCurve(
-      fit.cosine_coefficients(), fit.sine_coefficients(), fit.period(), o,
-      ds::FourierCurve::FitOrientation(phases, quats, options.harmonics, options.orientation_gain));
+      fit->cosine_coefficients(), fit->sine_coefficients(), fit->period(), o,
+      ds::FourierCurve::FitOrientation(phases, quats, h, options.orientation_gain));
 }
 
 double DistanceToDemos(const Vec3& x, const std::vector<ds::Demonstration>& demos) noexcept {
@@ -278,23 +541,9 @@ MotionReport EvaluateMotion(const ds::NominalMotion& motion,
     r.perturbed.push_back(std::move(last));
   }
   r.path_distance_mean = options.starts > 0 ? sum / options.starts : 0;
-  // The period of the cycle: from the first demo's start, the times of closest
-  // returns to the start point after the first half period.
-  {
-    const int per_period = (n - 1) * k;
-    const std::vector<Vec3> path = ds::Rollout(field, base.position[0], h, 3 * per_period);
-    const Vec3 anchor = path[static_cast<std::size_t>(per_period)];  // on the cycle by now
-    double best = 1e300;
-    int at = -1;
-    for (int i = per_period + per_period / 2; i <= 3 * per_period - per_period / 4; ++i) {
-      const double dist = (path[static_cast<std::size_t>(i)] - anchor).norm();
-      if (dist < best) {
-        best = dist;
-        at = i;
-      }
-    }
-    if (at > 0 && best < 0.02) r.period = (at - per_period) * h;
-  }
+  // The period of the cycle: from the first demo's start, the time of the closest
+  // return to where it is after one period.
+  r.period = CyclePeriod(field, base.position[0], h, (n - 1) * k);
   return r;
 }
 

@@ -121,25 +121,34 @@ double ScaledRmse(const ds::Mlp& mlp, double c, const std::vector<ds::Demonstrat
   return rmse;
 }
 
-// The time scale c ∈ [0.95, 1.05] with the least ScaledRmse: a grid of step 0.005
-// (c = 1 among them), then a golden-section search around the grid's best to 1e-4.
-// About 35 rollouts. Returns the RMSE; `c` gets the scale.
-double FitTimeScale(const ds::Mlp& mlp, const std::vector<ds::Demonstration>& demos, double& c) {
-  constexpr double kStep = 0.005, kLow = 1.0 - 10 * kStep, kHigh = 1.0 + 10 * kStep;
-  c = 1.0;
-  double best = ScaledRmse(mlp, c, demos);
-  for (int j = -10; j <= 10; ++j) {
-    const double e = j == 0 ? best : ScaledRmse(mlp, 1.0 + kStep * j, demos);
+// The time scale c ∈ [low, high] with the least ScaledRmse: a grid of 21 (c = 1 among them
+// when it lies within), then a golden-section search around the grid's best to 1e-4 of
+// the range. About 35 rollouts. Returns the RMSE; `c` gets the scale.
+double FitTimeScale(const ds::Mlp& mlp, const std::vector<ds::Demonstration>& demos, double low,
+                    double high, double& c) {
+  const double step = (high - low) / 20;
+  c = low;
+  double best = 1e300;
+  for (int j = 0; j <= 20; ++j) {
+    const double cj = low + step * j;
+    const double e = ScaledRmse(mlp, cj, demos);
     if (e < best) {
       best = e;
-      c = 1.0 + kStep * j;
+      c = cj;
+    }
+  }
+  if (low <= 1.0 && 1.0 <= high) {
+    const double e = ScaledRmse(mlp, 1.0, demos);
+    if (e < best) {
+      best = e;
+      c = 1.0;
     }
   }
   const double g = (std::sqrt(5.0) - 1.0) / 2.0;
-  double lo = std::max(kLow, c - kStep), hi = std::min(kHigh, c + kStep);
+  double lo = std::max(low, c - step), hi = std::min(high, c + step);
   double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
   double fa = ScaledRmse(mlp, a, demos), fb = ScaledRmse(mlp, b, demos);
-  while (hi - lo > 1e-4) {
+  while (hi - lo > 1e-4 * (high - low)) {
     if (fa < fb) {
       hi = b;
       b = a;
@@ -239,7 +248,6 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
   };
   torch::optim::Adam optimiser(net->parameters(),
                                torch::optim::AdamOptions(options.phases[0].learning_rate));
-
   int total = 0;
   for (const NodePhase& p : options.phases) total += p.iterations;
   std::optional<ds::Mlp> best;
@@ -251,8 +259,18 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
   std::vector<double> recent;
   auto checkpoint = [&] {
     const ds::Mlp candidate = Export(net, mu, s_in, s_out);
-    double c = 1.0;
-    const double rmse = FitTimeScale(candidate, judged, c);
+    // The time scale: the one with the least RMSE among those that keep the cycle's period
+    // within period_tolerance of the demos' (a field c times as fast runs its cycle in 1/c
+    // of the time); without a period found, the least RMSE's within [0.95, 1.05].
+    double c = 1.0, rmse = 0;
+    const double period =
+        options.period_tolerance > 0 ? RolloutPeriod(candidate, judged.front()) : 0.0;
+    if (period > 0.8 && period < 1.25) {
+      rmse = FitTimeScale(candidate, judged, period / (1 + options.period_tolerance),
+                          period / (1 - options.period_tolerance), c);
+    } else {
+      rmse = FitTimeScale(candidate, judged, 0.95, 1.05, c);
+    }
     if (rmse < best_rmse) {
       best_rmse = rmse;
       best_iteration = iteration;

@@ -14,7 +14,9 @@
 /// An SVG shows the demos, the rollouts and a slice of the vector field.
 /// Allocates: yes.  Throws: std::invalid_argument on empty demos or bad options.
 #include <cstdint>
+#include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rtlplan/ds/demonstration.h"
@@ -23,9 +25,24 @@
 namespace rtlplan::learn {
 
 struct FourierLearnOptions {
-  int harmonics = 20;  ///< H (docs/learning.md §7: 1.15 mm fit on wiping_left at 20)
-  double gain = 20.0;  ///< k, 1/s
-  int look_ahead = 0;  ///< samples, for target selection
+  /// H; 0: chosen with the smoothing by held-out error (ChooseFourierOrder), up to
+  /// `max_harmonics`.
+  int harmonics = 0;
+  /// λ, the penalty λ Σ k⁴ (|a_k|² + |b_k|²) on the mean squared residual, with a given
+  /// H (negative: 0); chosen with H when H is.
+  double smoothing = -1.0;
+  int max_harmonics = 60;  ///< the bound of the choice (also at most a quarter of the samples)
+  double gain = 20.0;      ///< k, 1/s
+  int look_ahead = 0;      ///< samples, for target selection
+  /// Each demo's first sample is held: the part of its residual along the curve weighs
+  /// this many samples' (its part across the path as one; the whole residual when a
+  /// start held along the path alone still lies nearest to another phase, as a start
+  /// beside a slow bend does), so that a rollout from it starts in phase: a point a
+  /// fraction of a millimetre off a slow stretch of the curve would otherwise start a
+  /// sample or more early or late, and stay so. Held along the path only, a loop whose
+  /// end misses its start by a few centimetres across the path is met half-way at its
+  /// seam. 1: not held.
+  double start_weight = 200.0;
   /// Lay every demo onto the first in phase before fitting (demos that start at different
   /// points of the loop); off, each demo's phase starts at 0.
   bool align_phases = true;
@@ -34,12 +51,53 @@ struct FourierLearnOptions {
   double orientation_gain = 5.0;
 };
 
+/// How a Fourier curve's order came about: given, or chosen by ChooseFourierOrder.
+struct FourierOrder {
+  int harmonics = 0;        ///< H
+  double smoothing = 0;     ///< λ
+  bool chosen = false;      ///< by held-out error (false: given)
+  double held_out = 0;      ///< m: the choice's RMSE on the samples held out
+  int folds = 0;            ///< stretches held out in turn
+  int max_harmonics = 0;    ///< the largest H tried
+  /// Every H tried, with its best smoothing's held-out RMSE (m).
+  std::vector<std::pair<int, double>> tried;
+  /// Every (H, λ) tried, the least held-out RMSE first.
+  struct Candidate {
+    int harmonics = 0;
+    double smoothing = 0;
+    double held_out = 0;  ///< m
+  };
+  std::vector<Candidate> ranked;
+  /// Better candidates passed over because their curve folds back on itself (a slow
+  /// stretch fitted with a wiggle, where the closest phase jumps): LearnFourier takes
+  /// the best whose curve's points all lie nearest to their own phase.
+  int folded = 0;
+};
+
+/// The order (H and λ) of the Fourier curve through `points` at `phases` (rad) with
+/// `weights` that predicts held-out points best: the phases are cut into `folds`
+/// stretches of equal length, each left out in turn and predicted by the curve fitted
+/// to the rest (every demo's stretch at once, so a stretch is a true hole in the
+/// loop); H from 2 to `max_harmonics` (bounded by a quarter of the points), λ from 0 to
+/// 1e-5 (the penalty λ Σ k⁴ (|a_k|² + |b_k|²) on the mean squared residual). The least
+/// held-out RMSE wins; `ranked` holds them all. Points whose `scored` is false (when
+/// given, one per point) are fitted but not scored (LearnFourier: a fold's length either
+/// side of a seam where a demo's end misses its start by more than 5 mm, a jump no curve
+/// predicts).
+/// @throws std::invalid_argument on mismatched sizes, fewer than 12 points, folds < 2.
+FourierOrder ChooseFourierOrder(std::span<const double> phases, std::span<const Vec3> points,
+                                std::span<const double> weights, int max_harmonics,
+                                int folds = 40, const std::vector<bool>& scored = {});
+
 /// One curve through all demos (each one period, phases uniform in its own time and,
 /// with `align_phases`, shifted to lie on the first demo's), with period the mean of
-/// their durations.
+/// their durations, each demo's start held (`start_weight`); its order given, or the
+/// best held-out one (ChooseFourierOrder) whose curve does not fold back on itself
+/// (`order`, when not null, says which).
 /// @throws std::invalid_argument with no demos or too few samples for H.
 ds::FourierCurve LearnFourier(const std::vector<ds::Demonstration>& demos,
-                              const FourierLearnOptions& options = {});
+                              const FourierLearnOptions& options = {},
+                              FourierOrder* order = nullptr);
 
 struct EvaluateOptions {
   double perturbation = 0.03;  ///< m, push off the path for the cycle test

@@ -15,15 +15,16 @@
 ///   push δ⊥ ~ N(0, σ²) (σ = 1 cm) whose targets decay back as e^{−λkh} δ⊥ (an attracting
 ///   cycle, not just a fit);
 /// - Adam with per-phase cosine decay to 0.1·lr and gradient-norm clipping; phases
-///   K = 8 for 1000 iterations at 3e-3, then K = 30 for 500 at 2e-3; the best
+///   K = 8 for 1500 iterations at 3e-3, then K = 30 for 750 at 2e-3; the best
 ///   checkpoint by one-period rollout RMSE (checked every 25 iterations) is kept;
-/// - each checkpoint with its time scale: the field times the c ∈ [0.95, 1.05] whose
-///   one-period rollout RMSE is least. A field of position alone sets its phase by its
-///   speed, which the windows fit only locally: a speed off by 0.3 % puts a one-period
-///   rollout of a 1.9 m loop 6 mm behind at its end, and a closed seam (CloseLoop)
-///   blurs the speed nearby. The checkpoints and their scales are judged against
-///   `NodeTrainOptions::judged` when given (as the report judges them: Learn passes
-///   the demos as recorded), else against the training demos;
+/// - each checkpoint with its time scale: the field times the c that keeps the cycle's
+///   period within `period_tolerance` (0.4 %) of the demos' with the least one-period
+///   rollout RMSE. A field of position alone sets its phase by its speed, which the
+///   windows fit only locally: a speed off by 0.3 % puts a one-period rollout of a 1.9 m
+///   loop 6 mm behind at its end. The checkpoints and their scales are judged against
+///   `NodeTrainOptions::judged` when given (as the report judges them: Learn passes the
+///   recordings, while the network learns from the Fourier curve through them), else
+///   against the training demos;
 /// - one thread (torch and OpenBLAS), and glibc's heap kept while training rather than
 ///   given back to the OS after every iteration (the recipe on one 200-sample demo, one
 ///   core: 72 s → 52 s, the same weights).
@@ -50,10 +51,15 @@ struct NodePhase {
 struct NodeTrainOptions {
   int width = 64;         ///< hidden units per layer
   int hidden_layers = 3;  ///< tanh layers
-  std::vector<NodePhase> phases = {{8, 1000, 3e-3}, {30, 500, 2e-3}};
+  std::vector<NodePhase> phases = {{8, 1500, 3e-3}, {30, 750, 2e-3}};
   int batch = 200;           ///< start samples per iteration (plus as many pushed)
   double push_sigma = 0.01;  ///< σ, m (2 cm on one demo in docs/learning.md §2; 1 cm fits 3 closer)
   double push_decay = 20.0;  ///< λ, per normalised time
+  /// Each checkpoint's time scale c keeps its cycle's period within this of the demos'
+  /// (relative; the period rolled out from the first judged demo's start), the least
+  /// one-period RMSE's in that range; 0, or no period found: the least RMSE's c within
+  /// [0.95, 1.05].
+  double period_tolerance = 0.004;
   double gradient_clip = 1.0;
   int check_every = 25;  ///< iterations between checkpoint rollouts
   std::uint64_t seed = 0;
@@ -63,8 +69,9 @@ struct NodeTrainOptions {
   std::function<bool()> stop;
   /// What the checkpoints and their time scales are judged against: one demo per
   /// training demo, with its sample count and its first point (a one-period rollout
-  /// from there). Empty: the training demos. Learn passes the demos as recorded, so
-  /// that a loop learned closed (CloseLoop) is judged as the report judges it.
+  /// from there). Empty: the training demos. Learn passes the demos as recorded (it
+  /// trains on the Fourier curve through them), so that the checkpoints are judged as the
+  /// report judges the result.
   std::vector<ds::Demonstration> judged;
 };
 
@@ -97,5 +104,9 @@ Result<NodeTrainResult> TrainNode(const std::vector<ds::Demonstration>& demos,
 /// One-period RK4 rollout RMSE of dx/ds = mlp(x) from a demo's first point, in
 /// normalised time (m). Shared by the trainer's checkpoints and its tests.
 double RolloutRmse(const ds::Mlp& mlp, const ds::Demonstration& demo, int steps_per_sample = 1);
+
+/// The period of the cycle dx/ds = mlp(x) rolled out from a demo's first point, in
+/// normalised time (1: the demo's; 0 when the rollout does not come back round).
+double RolloutPeriod(const ds::Mlp& mlp, const ds::Demonstration& demo, int steps_per_sample = 1);
 
 }  // namespace rtlplan::learn
