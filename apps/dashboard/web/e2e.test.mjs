@@ -160,6 +160,8 @@ try {
   const point = await page.evaluate((t) => window.rtlplan.runs[0].plots.timelinePoint(t), Number(latestAt));
   await page.evaluate(() => { window.rtlplan.runs[0].explain.textContent = ''; });
   await page.mouse.click(point.x, point.y);
+  // The explanation may come after the click's handler has asked for it: wait for it.
+  await page.waitForFunction(() => window.rtlplan.runs[0].explain.textContent !== '', null, { timeout: 20000 }).catch(() => {});
   const fromTimeline = await page.evaluate(() => window.rtlplan.runs[0].explain.textContent);
   check(fromTimeline.includes(`t = ${latestAt} s: ${latestMove}`) && /reason: /.test(fromTimeline), `a click on the timeline at ${latestAt} s did not explain that switch (${latestMove}): ${fromTimeline}`);
   console.log(`e2e: the switch to sp at ${spAt} s explained from the log, the one at ${latestAt} s (${latestMove}) from the timeline: ${fromLog.slice(0, 160)}`);

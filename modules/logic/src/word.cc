@@ -1,5 +1,4 @@
 #include "rtlplan/logic/word.h"
-#include "rtlplan/core/stack.h"
 
 #include <algorithm>
 #include <cctype>
@@ -26,11 +25,30 @@ class Evaluator {
     for (std::size_t i = 0; i < w.aps.size(); ++i) index_.emplace(w.aps[i], static_cast<int>(i));
   }
 
+  // Bottom-up with a stack of its own: every child is evaluated before its parent, so that
+  // Compute finds each child's values made and a formula nested thousands deep (a chain of
+  // 999 X) needs no call stack, whatever the thread's (a sanitized build's frames are
+  // several times larger).
   const std::vector<bool>& Values(const Formula& f) {
     if (auto it = memo_.find(f); it != memo_.end()) return it->second;
-    StackGuard("evaluating a formula");
-    std::vector<bool> v = Compute(f);
-    return memo_.emplace(f, std::move(v)).first->second;
+    std::vector<std::pair<Formula, std::size_t>> todo;  // a formula, its next child
+    todo.emplace_back(f, 0);
+    while (!todo.empty()) {
+      const Formula g = todo.back().first;
+      const std::size_t next = todo.back().second;
+      if (next < g.num_children()) {
+        ++todo.back().second;
+        const Formula c = g.child(next);
+        if (memo_.find(c) == memo_.end()) todo.emplace_back(c, 0);
+        continue;
+      }
+      todo.pop_back();
+      if (memo_.find(g) == memo_.end()) {
+        std::vector<bool> v = Compute(g);
+        memo_.emplace(g, std::move(v));
+      }
+    }
+    return memo_.find(f)->second;
   }
 
  private:
