@@ -237,6 +237,8 @@ Result<std::vector<NpyArray>> ParseNpyStream(std::string_view bytes, std::string
       n = fits ? n * du : 0;
       if (!fits) break;
     }
+    // A 0-d array (shape ()) has one element, which the loop above never weighed.
+    if (fits && n > left / item) fits = false;
     if (!fits) {
       return fail("data truncated: shape " + a.ShapeString() + " needs more bytes than the " +
                   std::to_string(left) + " left");

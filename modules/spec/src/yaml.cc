@@ -1,5 +1,7 @@
 #include "rtlplan/spec/yaml.h"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include "rtlplan/core/file.h"
 
 #include <algorithm>
@@ -239,30 +241,85 @@ bool YamlReader::Walk(const YAML::Node& n, std::size_t& count) {
   return true;
 }
 
+namespace {
+
+// Notes where a document's first event is, and nothing else (the parser's events are
+// counted, not built into nodes).
+class FirstMark final : public YAML::EventHandler {
+ public:
+  bool seen = false;
+  YAML::Mark mark = YAML::Mark::null_mark();
+  void OnDocumentStart(const YAML::Mark&) override {}  // the content is what to show
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t) override { Note(m); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { Note(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    Note(m);
+  }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    Note(m);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    Note(m);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void Note(const YAML::Mark& m) {
+    if (!seen || (mark.pos < 0 && m.pos >= 0)) mark = m;
+    seen = true;
+  }
+};
+
+}  // namespace
+
 std::optional<YAML::Node> YamlReader::Load() {
   if (!Prescan()) return std::nullopt;
-  std::vector<YAML::Node> docs;
+  // The first document as a node; then whether anything follows it. Not YAML::LoadAll:
+  // yaml-cpp 0.7's loops for ever (allocating) on a stray ',' after a quoted scalar, an
+  // anchor or a tag at the top ('&a,', '"x" ,y'; its issue #1040), so the documents are
+  // asked for one at a time, two at most.
+  YAML::Node doc;
+  bool second = false;
+  YAML::Mark second_at = YAML::Mark::null_mark();
   try {
-    docs = YAML::LoadAll(std::string(text_));
+    doc = YAML::Load(std::string(text_));
+    std::istringstream in{std::string(text_)};
+    YAML::Parser parser(in);
+    FirstMark first, next;
+    if (parser.HandleNextDocument(first)) second = parser.HandleNextDocument(next);
+    second_at = next.mark;
   } catch (const YAML::Exception& e) {
     Error(e.mark, "YAML syntax: " + e.msg);
     return std::nullopt;
   }
-  if (docs.size() > 1) {
-    // yaml-cpp does not mark an empty document; find its '---' then.
-    YAML::Mark m = docs[1].Mark();
+  if (second) {
+    // An empty document is not marked; find its '---' then.
+    YAML::Mark m = second_at;
     if (m.pos < 0) {
       std::size_t at = text_.find("\n---");
       if (at == std::string_view::npos) at = text_.find("\n...");
       m.pos = at == std::string_view::npos ? 0 : static_cast<int>(at + 1);
     }
-    Error(m, "a second YAML document: one file holds one (remove the '---' or split the file)");
+    // A second document follows a '---' (or '...') line; a stray ',' has none before it.
+    const std::string_view before =
+        text_.substr(0, std::min(text_.size(), static_cast<std::size_t>(std::max(0, m.pos))));
+    const bool marker = before.rfind("---") != std::string_view::npos ||
+                        before.rfind("...") != std::string_view::npos;
+    Error(m, marker ? "a second YAML document: one file holds one (remove the '---' or split "
+                      "the file)"
+                    : "YAML syntax: more follows the document here (a stray ',' or a second "
+                      "document)");
     return std::nullopt;
   }
-  if (docs.empty()) return YAML::Node();
+  if (!doc) return YAML::Node();
   std::size_t count = 0;
-  if (!Walk(docs[0], count) || has_errors()) return std::nullopt;
-  return docs[0];
+  if (!Walk(doc, count) || has_errors()) return std::nullopt;
+  return doc;
 }
 
 std::optional<std::string> YamlReader::String(const YAML::Node& n, std::string_view what) {
