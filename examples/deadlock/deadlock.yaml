@@ -6,6 +6,6 @@ uncontrollable:
   busy: the line is busy
 controllable:
   go: {motion: go}
-  wait: {motion: hold}
+  wait: hold            # the built-in: stay where it was chosen
 formula: G(busy -> wait) & G F go
 fallback: wait

@@ -13,7 +13,7 @@ rtlplan_add_test(NAME runtime_unit_tests LABEL unit BOTH_BUILDS
   SOURCES test/scenario_test.cc test/scene_file_test.cc test/recorder_test.cc
   DEPS rtlplan::runtime)
 rtlplan_add_test(NAME runtime_integration_tests LABEL integration BOTH_BUILDS
-  SOURCES test/closed_loop_test.cc test/recording_test.cc
+  SOURCES test/closed_loop_test.cc test/recording_test.cc test/verdicts_test.cc
   DEPS rtlplan::runtime nlohmann_json::nlohmann_json)
 rtlplan_add_test(NAME runtime_alloc_tests LABEL alloc BOTH_BUILDS
   SOURCES test/runner_alloc_test.cc

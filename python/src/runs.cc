@@ -16,6 +16,7 @@
 #include "module.h"
 #include "rtlplan/runtime/events.h"
 #include "rtlplan/runtime/recording.h"
+#include "rtlplan/runtime/report.h"
 #include "rtlplan/runtime/runner.h"
 #include "rtlplan/runtime/scenario.h"
 #include "rtlplan/sim/scene_world.h"
@@ -474,6 +475,14 @@ void BindRuns(py::module_& m) {
               d["judged"] = e.judged();
               d["interrupted"] = e.interrupted;
               d["min_distance"] = e.min_distance;
+              if (e.stuck_at >= 0) {
+                d["stuck"] = py::dict(py::arg("at") = e.stuck_at,
+                                      py::arg("distance") = e.stuck_distance,
+                                      py::arg("by") = std::string(e.stuck_by),
+                                      py::arg("clearance") = e.stuck_clearance);
+              } else {
+                d["stuck"] = py::none();
+              }
               out.push_back(d);
             }
             return out;
@@ -483,11 +492,36 @@ void BindRuns(py::module_& m) {
           "events",
           [](const PyRun& r) {
             py::list out;
-            for (const sim::WorldEvent& e : r.r->events)
-              out.append(JsonValue(runtime::EventJson(e)));
+            for (std::size_t i = 0; i < r.r->events.size(); ++i) {
+              py::object e = JsonValue(runtime::EventJson(r.r->events[i]));
+              const char* why = i < r.r->event_effect.size() ? r.r->event_effect[i] : nullptr;
+              if (why != nullptr) e["no_effect"] = std::string(why);
+              out.append(e);
+            }
             return out;
           },
-          "the world's events as applied, in the scenario files' vocabulary")
+          "the world's events as applied, in order, in the scenario files' vocabulary; one "
+          "that changed nothing has 'no_effect': the world's reason")
+      .def_property_readonly(
+          "switching",
+          [](const PyRun& r) {
+            const runtime::Switching& sw = r.r->switching;
+            py::dict d;
+            d["count"] = sw.count;
+            d["most_in_a_second"] = sw.most_in_a_second;
+            d["most_at"] = sw.most_at;
+            d["shortest_back"] =
+                sw.shortest_back ? py::cast(*sw.shortest_back) : py::object(py::none());
+            d["switch_rate_limit"] = r.r->limits.switch_rate;
+            d["dwell_limit"] = r.r->limits.dwell;
+            return d;
+          },
+          "how the run switched behaviours: the switches after the first choice, the most in "
+          "any 1 s (from most_at, s), the shortest stay switched straight back from (s; None: "
+          "never), and the scenario's limits on them")
+      .def_property_readonly(
+          "notes", [](const PyRun& r) { return runtime::RunNotes(*r.r); },
+          "what to know before the verdicts: a run cut short, events that changed nothing")
       .def_property_readonly("min_barrier", [](const PyRun& r) { return r.r->min_barrier; })
       .def_property_readonly("wall_seconds", [](const PyRun& r) { return r.r->wall_seconds; })
       .def_property_readonly(

@@ -78,10 +78,13 @@ void MotionPlanner::SetReach(const ReachTask& task, const Vec3& x, const Quat& q
   const double d = (x - task.target).norm();
   const double angle =
       task.orient ? OrientationError(task.orientation.normalized(), q.normalized()).norm() : 0.0;
-  // From the speeds: long enough for the distance and for the turn.
-  reach_deadline_ = task.deadline > 0.0
-                        ? task.deadline
-                        : std::max({1e-3, d / task.speed, angle / task.angular_speed});
+  // From the speeds: long enough for the distance and for the turn, and at least the
+  // switch's blend (the previous command fades out over it: a reach started 3 cm short of
+  // its target while the tool moved away at speed missed a 0.17 s t* by a millimetre).
+  reach_deadline_ =
+      task.deadline > 0.0
+          ? task.deadline
+          : std::max({config_.mixing_duration, d / task.speed, angle / task.angular_speed});
   RTLPLAN_THROW_UNLESS(task.tightening > 0.0 && task.tightening <= 1.0, task.tightening);
   RTLPLAN_THROW_UNLESS(task.disturbance >= 0.0 && task.disturbance < config_.max_speed,
                        task.disturbance, config_.max_speed);
@@ -101,6 +104,14 @@ void MotionPlanner::UpdateReachTarget(const Vec3& target, const Vec3& velocity) 
 void MotionPlanner::SetHold(double t) {
   BeginSwitch(t);
   mode_ = Mode::kHold;
+  hold_at_point_ = false;
+}
+
+void MotionPlanner::SetHold(double t, const Vec3& at) {
+  BeginSwitch(t);
+  mode_ = Mode::kHold;
+  hold_at_point_ = true;
+  hold_point_ = at;
 }
 
 double MotionPlanner::Shape(double t) const noexcept {
@@ -336,6 +347,12 @@ StepStatus MotionPlanner::Command(const Vec3& x, const Quat& qt, double t, Vec3&
     return StepStatus::kRelaxed;
   }
   cmd.setZero();
+  if (hold_at_point_) {  // back to where it was chosen (after a push), safety kept
+    const Vec3 e = x - hold_point_;
+    out.target = hold_point_;
+    out.lyapunov = e.squaredNorm();
+    cmd = ClampNorm(-config_.barrier_gain * e, config_.max_speed);
+  }
   return StepStatus::kOk;
 }
 

@@ -72,7 +72,8 @@ TEST(MotionPlannerProperty, ReachTasksMeetTheirDeadlines) {
     Vec3 x = x0;
     MotionOutput out;
     double best = 1e9, min_b = 1e9;
-    const double t_star = (x0 - task.target).norm() / task.speed;
+    // From the speed, and at least the switch's blend.
+    const double t_star = std::max(c.mixing_duration, (x0 - task.target).norm() / task.speed);
     for (int k = 0; k * kDt <= t_star + 1e-9; ++k) {
       ASSERT_NE(p.Step(x, k * kDt, out), StepStatus::kFallback)
           << run.Reproduce(i) << " k=" << k << " x0=" << x0.transpose()

@@ -23,6 +23,24 @@ double SolidDistance(const sim::Shape& s, const Vec3& x) noexcept {
   }
 }
 
+double BarrierClearance(const sim::Shape& s, double margin, const Vec3& x) noexcept {
+  switch (s.kind) {
+    case sim::Shape::Kind::kPlane:
+      return s.axis.dot(x) - s.axis.dot(s.center) - margin;
+    case sim::Shape::Kind::kBox:
+    case sim::Shape::Kind::kPatch:
+      return x.z() - sim::TopOf(s) - margin;
+    case sim::Shape::Kind::kSphere:
+      return (x - s.center).norm() - s.radius - margin;
+    case sim::Shape::Kind::kCylinder:
+    case sim::Shape::Kind::kCapsule: {
+      const double along = std::clamp((x - s.center).dot(s.axis), -s.half_length, s.half_length);
+      return (x - (s.center + along * s.axis)).norm() - s.radius - margin;
+    }
+  }
+  return 0.0;
+}
+
 bool RunResult::deadlines_met() const noexcept {
   for (const ReachEpisode& r : reaches) {
     if (r.judged() && !r.met()) return false;
@@ -70,6 +88,62 @@ std::string Fixed(double v, int digits) {
   return buffer;
 }
 
+// How the run switched (RunResult::switching): the first choice at the start is not a
+// switch; a stay in B between A and A counts towards the shortest unless B was a reach
+// that completed (met, or past its deadline) before the switch, or an event the world
+// took (in the stay or the second before it) explains it. The rate counts every switch.
+Switching JudgeSwitching(const RunResult& r, const spec::Spec& spec) {
+  constexpr double kEventExplains = 1.0;  // s before a stay in which an event explains it
+  Switching out;
+  const auto& sw = r.switches;
+  const std::size_t first =
+      !sw.empty() && sw.front().first < kPlannerTicks * kLoopPeriod - 1e-12 ? 1 : 0;
+  out.count = static_cast<int>(sw.size() - first);
+  for (std::size_t i = first, j = first; j < sw.size(); ++j) {
+    while (sw[j].first - sw[i].first >= 1.0 - 1e-9) ++i;
+    const int n = static_cast<int>(j - i + 1);
+    if (n > out.most_in_a_second) {
+      out.most_in_a_second = n;
+      out.most_at = sw[i].first;
+    }
+  }
+  std::size_t e = 0;  // reach episodes, by start
+  for (std::size_t i = 1; i + 1 < sw.size(); ++i) {
+    const int b = sw[i].second;
+    const double from = sw[i].first, to = sw[i + 1].first;
+    if (sw[i - 1].second != sw[i + 1].second) continue;
+    bool completed = false;
+    if (b >= 0 && static_cast<std::size_t>(b) < spec.behaviours.size() &&
+        spec.behaviours[static_cast<std::size_t>(b)].durative()) {
+      while (e < r.reaches.size() && r.reaches[e].start < from - 1e-12) ++e;
+      for (std::size_t k = e; k < r.reaches.size() && r.reaches[k].start < to - 1e-12; ++k) {
+        const ReachEpisode& ep = r.reaches[k];
+        if (ep.behaviour != b) continue;
+        completed = completed || (ep.reached_at >= 0 && ep.reached_at <= to + 1e-9) ||
+                    ep.start + ep.deadline <= to + 1e-9;
+      }
+    }
+    if (completed) continue;
+    // An event the world took in the stay, or in the second before it (a camera's latency,
+    // a debounce), explains it: the world changed, and the planner followed.
+    const auto after = std::lower_bound(
+        r.events.begin(), r.events.end(), from - kEventExplains,
+        [](const sim::WorldEvent& ev, double t) { return ev.t < t; });
+    bool explained = false;
+    for (auto it = after; it != r.events.end() && it->t <= to + 1e-9 && !explained; ++it) {
+      const auto k = static_cast<std::size_t>(it - r.events.begin());
+      explained = k >= r.event_effect.size() || r.event_effect[k] == nullptr;
+    }
+    if (explained) continue;
+    if (!out.shortest_back || to - from < *out.shortest_back) {
+      out.shortest_back = to - from;
+      out.shortest_back_at = from;
+      out.shortest_back_behaviour = b;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<Verdict> RunResult::Verdicts() const {
@@ -113,12 +187,49 @@ std::vector<Verdict> RunResult::Verdicts() const {
     Verdict v{"STL deadlines", deadlines_met(), ""};
     v.detail = std::to_string(reaches_met()) + " of " + std::to_string(reaches_judged()) + " met";
     if (margin < 1e299) v.detail += ", smallest margin " + Fixed(margin, 2) + " s";
+    int stuck = 0;
+    for (const ReachEpisode& e : reaches) {
+      if (!e.judged() || e.met() || e.stuck_at < 0) continue;
+      if (++stuck > 3) continue;  // the first three; the count below
+      const std::string name = e.behaviour >= 0 && static_cast<std::size_t>(e.behaviour) <
+                                                        behaviours.size()
+                                   ? behaviours[static_cast<std::size_t>(e.behaviour)]
+                                   : e.target;
+      v.detail += "; " + name + " (from " + Fixed(e.start, 2) + " s) stuck " +
+                  Fixed(e.stuck_distance, 3) + " m short from t = " + Fixed(e.stuck_at, 2) +
+                  " s, held by the barrier of " +
+                  (std::string(e.stuck_by) == "workspace" ? std::string("the workspace")
+                                                          : "'" + std::string(e.stuck_by) + "'") +
+                  " (" + Fixed(e.stuck_clearance * 1e3, 1) +
+                  " mm from it; a via point can route round it)";
+    }
+    if (stuck > 3) v.detail += "; " + std::to_string(stuck - 3) + " more stuck";
     if (interrupted > 0) v.detail += "; " + std::to_string(interrupted) + " ended by a switch";
     if (unfinished > 0) v.detail += "; " + std::to_string(unfinished) + " unfinished at the end";
     out.push_back(std::move(v));
   }
-  out.push_back({"safety barriers", min_barrier >= -1e-6,
-                 min_barrier < 1e299 ? "smallest B(x) = " + Fixed(min_barrier, 4) : "none"});
+  {
+    // The controller's own violations fail it; a push's only when the scenario says so.
+    const bool controller = min_barrier_controller >= -1e-6;
+    const bool pushed = !pushed_violation || pushed_violation->barrier >= -1e-6;
+    Verdict v{"safety barriers", controller && (pushed || !limits.judge_pushed), ""};
+    v.detail = min_barrier_controller < 1e299
+                   ? "smallest B(x) = " + Fixed(min_barrier_controller, 4) +
+                         (pushed_violation ? " under the controller alone" : "")
+                   : std::string(pushed_violation ? "no barrier outside the push" : "none");
+    if (pushed_violation) {
+      const PushedViolation& pv = *pushed_violation;
+      const auto i = static_cast<std::size_t>(pv.push);
+      v.detail += "; a push drove it to " + Fixed(pv.barrier, 5) + " at t = " + Fixed(pv.t, 3) +
+                  " s (the " + (i < pushes.size() ? Fixed(pushes[i].force, 0) : "?") +
+                  " N push at " + (i < pushes.size() ? Fixed(pushes[i].start, 2) : "?") +
+                  " s; " +
+                  (limits.judge_pushed ? "judged: limits pushed_barriers: judge"
+                                       : "the push's doing, not judged") +
+                  ")";
+    }
+    out.push_back(std::move(v));
+  }
   if (min_person_distance < 1e299) {
     out.push_back({"distance to people", min_person_clearance >= -1e-6,
                    "smallest " + Fixed(min_person_distance, 3) + " m, " +
@@ -127,9 +238,40 @@ std::vector<Verdict> RunResult::Verdicts() const {
   out.push_back({"planner", deadlock_ticks == 0 && rejected_ticks == 0,
                  std::to_string(deadlock_ticks) + " deadlock ticks, " +
                      std::to_string(rejected_ticks) + " rejected ticks"});
-  out.push_back({"motion QPs", qp_infeasible == 0,
-                 std::to_string(qp_infeasible) + " infeasible, " + std::to_string(qp_relaxed) +
-                     " with the CLF relaxed"});
+  {
+    // The switching verdict: chattering (many switches a second, or back and forth).
+    const Switching& sw = switching;
+    const bool rate = sw.most_in_a_second <= limits.switch_rate + 1e-9;
+    const bool dwell = !sw.shortest_back || *sw.shortest_back >= limits.dwell - 1e-9;
+    Verdict v{"switching", rate && dwell, ""};
+    v.detail = std::to_string(sw.count) + (sw.count == 1 ? " switch" : " switches") +
+               ", at most " + std::to_string(sw.most_in_a_second) + " in 1 s";
+    if (sw.most_in_a_second > 0) v.detail += " (from t = " + Fixed(sw.most_at, 2) + " s)";
+    v.detail += " of " + Fixed(limits.switch_rate, 1) + " allowed";
+    if (sw.shortest_back) {
+      const int b = sw.shortest_back_behaviour;
+      v.detail += "; shortest stay switched straight back from " + Fixed(*sw.shortest_back, 3) +
+                  " s (" +
+                  (b >= 0 && static_cast<std::size_t>(b) < behaviours.size()
+                       ? behaviours[static_cast<std::size_t>(b)]
+                       : std::string("hold")) +
+                  " at " + Fixed(sw.shortest_back_at, 2) + " s) of " + Fixed(limits.dwell, 2) +
+                  " s at least";
+    }
+    out.push_back(std::move(v));
+  }
+  {
+    const std::uint64_t steps = static_cast<std::uint64_t>(std::max(0.0, duration) * 1000.0 + 0.5);
+    const double share = steps > 0 ? 100.0 * static_cast<double>(qp_relaxed) /
+                                         static_cast<double>(steps)
+                                   : 0.0;
+    out.push_back({"motion QPs", qp_infeasible == 0,
+                   std::to_string(qp_infeasible) + " infeasible (the failures: no safe command, the "
+                   "tool held still); " + std::to_string(qp_relaxed) + " (" + Fixed(share, 0) +
+                   " % of ticks) with the CLF relaxed, which is expected: a barrier, a surface "
+                   "pressed or the speed limit kept the tool off its nominal flow, and safety "
+                   "came first"});
+  }
   out.push_back(
       {"output stage", watchdog_trips == 0, std::to_string(watchdog_trips) + " watchdog trips"});
   for (const sim::WorldGoal& g : goals) {
@@ -186,8 +328,14 @@ Recorder::Recorder(const spec::Spec& spec, const Scenario& sc, const sim::World&
   r.scenario_name = sc.name;
   for (const auto& b : spec.behaviours) r.behaviours.push_back(b.name);
   for (const auto& o : spec.observations) r.observations.push_back(o.name);
-  r.events = sc.events;
+  scheduled_ = sc.events;
   r.events.reserve(sc.events.size() + 1024);  // room for live events
+  r.event_effect.reserve(r.events.capacity());
+  r.limits = sc.limits;
+  r.scheduled_duration = sc.duration;
+  // The scenario's events after the last tick are never applied (a run cut short).
+  const double last_tick = static_cast<double>(ticks - 1) * kLoopPeriod;
+  for (const auto& e : sc.events) r.events_not_reached += e.t > last_tick + 1e-12;
   for (const spec::Assumption& a : spec.assumptions) r.assumptions.push_back(a.text);
   // Everything Record writes, sized up front.
   const auto periods = static_cast<std::size_t>(ticks / kPlannerTicks + 2);
@@ -197,15 +345,12 @@ Recorder::Recorder(const spec::Spec& spec, const Scenario& sc, const sim::World&
   r.reaches.reserve(1024);
   r.switches.reserve(4096);
   r.pushes.reserve(sc.events.size() + 1024);
-  for (const auto& e : sc.events) {
-    if (e.kind == sim::WorldEvent::Kind::kPush)
-      r.pushes.push_back({e.t, e.t + e.duration, e.force.norm(), -1});
-  }
   tick_us_.reserve(static_cast<std::size_t>(std::max(0L, ticks)));
   r.timing.longest.reserve(LoopTiming::kListed);
   // Every page of that room written once now, so that the loop takes no first-touch page
   // faults while it fills it.
   Prefault(r.events);
+  Prefault(r.event_effect);
   Prefault(r.log);
   Prefault(r.letters);
   Prefault(r.letter_times);
@@ -215,11 +360,23 @@ Recorder::Recorder(const spec::Spec& spec, const Scenario& sc, const sim::World&
   Prefault(tick_us_);
 }
 
-void Recorder::Event(const sim::WorldEvent& e) noexcept {
+void Recorder::Event(sim::WorldEvent e, const char* effect) noexcept {
+  Append(std::move(e), effect);
+}
+
+void Recorder::Scheduled(std::size_t index, const char* effect) noexcept {
+  if (index < scheduled_.size()) Append(std::move(scheduled_[index]), effect);
+}
+
+void Recorder::Append(sim::WorldEvent&& e, const char* effect) noexcept {
   RunResult& r = r_;
-  if (r.events.size() < r.events.capacity()) r.events.push_back(e);
-  if (e.kind == sim::WorldEvent::Kind::kPush && r.pushes.size() < r.pushes.capacity())
+  if (effect == nullptr && e.kind == sim::WorldEvent::Kind::kPush &&
+      r.pushes.size() < r.pushes.capacity())
     r.pushes.push_back({e.t, e.t + e.duration, e.force.norm(), -1});
+  if (r.events.size() < r.events.capacity()) {
+    r.events.push_back(std::move(e));
+    r.event_effect.push_back(effect);
+  }
 }
 
 void Recorder::RecordTiming(const TickRecord& rec) noexcept {
@@ -249,6 +406,38 @@ void Recorder::RecordTiming(const TickRecord& rec) noexcept {
                v.begin(), v.end(), tick,
                [](const LoopTiming::Tick& a, const LoopTiming::Tick& b) { return a.us > b.us; }),
            tick);
+}
+
+// A reach that came no closer for RunLimits::stuck_after while far from its target: the
+// barrier nearest the tool is the one that holds it (the CBF's local minimum).
+void Recorder::CheckStuck(ReachEpisode& e, double t, const Vec3& x) noexcept {
+  const double d = (x - e.position).norm();
+  if (d < progress_best_ - 1e-3) {
+    progress_best_ = d;
+    progress_t_ = t;
+  }
+  if (e.stuck_at >= 0 || e.reached_at >= 0 || d <= 2.0 * e.epsilon ||
+      t - progress_t_ < r_.limits.stuck_after)
+    return;
+  e.stuck_at = progress_t_;
+  e.stuck_distance = d;
+  const sim::Scene& sc = r_.scene;
+  double best = 1e300;
+  const char* name = "workspace";
+  for (int a = 0; a < 3; ++a) {
+    best = std::min({best, x[a] - sc.workspace_min[a], sc.workspace_max[a] - x[a]});
+  }
+  for (std::size_t i = 0; i < obstacles_.size(); ++i) {
+    const sim::Shape shape = world_.ObstacleShape(static_cast<int>(i));
+    if (obstacles_[i].person && shape.center.z() > 50.0) continue;  // not present
+    const double c = BarrierClearance(shape, obstacles_[i].margin, x);
+    if (c < best) {
+      best = c;
+      name = obstacles_[i].name.c_str();
+    }
+  }
+  e.stuck_clearance = best;
+  std::snprintf(e.stuck_by, sizeof e.stuck_by, "%s", name);
 }
 
 void Recorder::Record(const TickRecord& rec) noexcept {
@@ -284,6 +473,8 @@ void Recorder::Record(const TickRecord& rec) noexcept {
       e.angle_tolerance = rec.reach_angle_tolerance;
       e.deadline = rec.reach_deadline;
       e.min_distance = (rec.x - rec.reach_position).norm();
+      progress_best_ = e.min_distance;
+      progress_t_ = t;
       r.reaches.push_back(std::move(e));
     }
   }
@@ -292,12 +483,35 @@ void Recorder::Record(const TickRecord& rec) noexcept {
     e.position = rec.reach_position;
     e.min_distance = std::min(e.min_distance, (rec.x_after - e.position).norm());
     if (e.angle_tolerance > 0) e.min_angle = std::min(e.min_angle, rec.out.orientation_error);
+    CheckStuck(e, t, rec.x_after);
   }
   if (last_reach_recorded_ && !r.reaches.empty() && r.reaches.back().reached_at < 0 &&
       rec.reach_reached_at >= 0 && rec.behaviour == r.reaches.back().behaviour)
     r.reaches.back().reached_at = rec.reach_reached_at;
-  // Safety: the barriers, and the clearance from each present person's body.
-  r.min_barrier = std::min(r.min_barrier, rec.out.barrier);
+  // Safety: the barriers, and the clearance from each present person's body. A violation
+  // that begins while a push acts, or just after, is the push's to its end.
+  const double b = rec.out.barrier;
+  r.min_barrier = std::min(r.min_barrier, b);
+  if (b < 0) {
+    if (violation_push_ == -2) {
+      violation_push_ = -1;
+      for (std::size_t i = r.pushes.size(); i-- > 0;) {
+        const PushRecovery& p = r.pushes[i];
+        if (t >= p.start - 1e-12 && t <= p.end + RunLimits::kPushAftermath) {
+          violation_push_ = static_cast<int>(i);
+          break;
+        }
+      }
+    }
+  } else {
+    violation_push_ = -2;
+  }
+  if (violation_push_ >= 0) {
+    if (!r.pushed_violation || b < r.pushed_violation->barrier)
+      r.pushed_violation = PushedViolation{b, t, violation_push_};
+  } else {
+    r.min_barrier_controller = std::min(r.min_barrier_controller, b);
+  }
   if (rec.relaxed) ++r.qp_relaxed;
   for (std::size_t i = 0; i < obstacles_.size(); ++i) {
     if (!obstacles_[i].person) continue;
@@ -390,6 +604,7 @@ RunResult Recorder::Finish(long ticks, double wall_seconds, const task::Planner&
     r.assumption_broken = "an invariant, by the observations at the end of the run";
   }
   r.goals = world.Goals();
+  r.switching = JudgeSwitching(r, spec_);
   return std::move(r);
 }
 

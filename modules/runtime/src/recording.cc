@@ -131,7 +131,11 @@ std::string InfoJson(const runtime::Runner& runner) {
     j["observations"].push_back({{"name", o.name}, {"description", o.description}});
   j["behaviours"] = Json::array();
   for (const auto& b : sp.behaviours)
-    j["behaviours"].push_back({{"name", b.name}, {"kind", b.durative() ? "reach" : "motion"}});
+    j["behaviours"].push_back(
+        {{"name", b.name},
+         {"kind", b.durative()                               ? "reach"
+                  : b.kind == spec::BehaviourKind::kHold ? "hold"
+                                                             : "motion"}});
   Json aut;
   aut["states"] = a.num_states();
   aut["initial"] = a.initial();
@@ -156,7 +160,7 @@ struct FrameMaker::Impl {
   control::PandaModel panda{0.12};
   std::size_t switches_seen = 0;
   Json switches = Json::array();                               // noted since the last frame
-  std::size_t next_scripted = 0, next_live = 0, scripted = 0;  // events shown: see Frame
+  std::size_t next_event = 0;  // the result's events noted so far (they are listed as applied)
   std::vector<std::pair<double, bool>> reach_seen;             // (reached_at, settled) as last sent
   std::string last_visuals;
   std::vector<std::uint32_t> last_set;
@@ -164,11 +168,6 @@ struct FrameMaker::Impl {
   bool first = true;
 
   explicit Impl(const runtime::Runner& r) : runner(r), sp(r.spec()), planner(r.planner_config()) {}
-  // Where the scenario's events end in the result's list (fixed at the first frame).
-  std::size_t scripted_end(const runtime::RunResult& r) {
-    if (first) scripted = r.events.size();
-    return scripted;
-  }
 };
 
 FrameMaker::FrameMaker(const runtime::Runner& runner) : impl_(std::make_unique<Impl>(runner)) {}
@@ -294,17 +293,16 @@ std::string FrameMaker::Frame(const runtime::Session& session, bool full, Notes*
   // The notes: switches, events that happened, reaches that settled.
   Json switches = std::exchange(m.switches, Json::array());
   const runtime::RunResult& r = session.result();
-  // The scenario's events are the first ones, in time order; live ones are appended.
-  if (m.first) m.next_live = r.events.size();
+  // The events as the loop applied them (scripted, random and live, in order); one that
+  // changed nothing says why.
   Json events = Json::array();
-  auto note_event = [&](const sim::WorldEvent& e) {
-    events.push_back(
-        {{"t", e.t}, {"kind", sim::EventKindName(e.kind)}, {"text", runtime::EventText(e)}});
-  };
-  const std::size_t scripted = std::min(m.scripted_end(r), r.events.size());
-  for (; m.next_scripted < scripted && r.events[m.next_scripted].t <= s.t; ++m.next_scripted)
-    note_event(r.events[m.next_scripted]);
-  for (; m.next_live < r.events.size(); ++m.next_live) note_event(r.events[m.next_live]);
+  for (; m.next_event < r.events.size(); ++m.next_event) {
+    const sim::WorldEvent& e = r.events[m.next_event];
+    Json note = {{"t", e.t}, {"kind", sim::EventKindName(e.kind)}, {"text", runtime::EventText(e)}};
+    if (m.next_event < r.event_effect.size() && r.event_effect[m.next_event] != nullptr)
+      note["no_effect"] = r.event_effect[m.next_event];
+    events.push_back(std::move(note));
+  }
   m.reach_seen.resize(r.reaches.size(), {-2.0, false});
   Json reaches = Json::array();
   for (std::size_t i = 0; i < r.reaches.size(); ++i) {
@@ -519,7 +517,8 @@ Json CheckInfo(const Json& info, int line, std::string_view text, Header& h) {
   for (const Json& b : c.Array(c.Field(info, "behaviours", "the info"), "'behaviours'", 64)) {
     const std::string name = c.Name(c.Field(b, "name", "a behaviour"), "a behaviour's name", 128);
     const std::string kind = c.Name(c.Field(b, "kind", "a behaviour"), "a behaviour's kind", 16);
-    if (kind != "reach" && kind != "motion") c.Fail("a behaviour's kind must be reach or motion");
+    if (kind != "reach" && kind != "motion" && kind != "hold")
+      c.Fail("a behaviour's kind must be reach, motion or hold");
     if (name == "hold" || !h.behaviours.insert(name).second)
       c.Fail("the behaviour '" + name + "' is listed twice (or named hold)");
     out["behaviours"].push_back({{"name", name}, {"kind", kind}});
@@ -713,11 +712,14 @@ Json CheckFrame(const Json& f, int line, std::string_view text, const Header& h,
   }
   if (f.contains("events")) {
     out["events"] = Json::array();
-    for (const Json& e : c.Array(f["events"], "'events'", 10000))
-      out["events"].push_back(
-          {{"t", c.Number(c.Field(e, "t", "an event"), "an event's 't'", 0, 4000)},
-           {"kind", c.OneOf(c.Field(e, "kind", "an event"), "an event's kind", EventKinds())},
-           {"text", c.Name(c.Field(e, "text", "an event"), "an event's text", 1024)}});
+    for (const Json& e : c.Array(f["events"], "'events'", 10000)) {
+      Json event = {{"t", c.Number(c.Field(e, "t", "an event"), "an event's 't'", 0, 4000)},
+                    {"kind", c.OneOf(c.Field(e, "kind", "an event"), "an event's kind", EventKinds())},
+                    {"text", c.Name(c.Field(e, "text", "an event"), "an event's text", 1024)}};
+      if (e.is_object() && e.contains("no_effect"))
+        event["no_effect"] = c.Name(e["no_effect"], "an event's 'no_effect'", 256);
+      out["events"].push_back(std::move(event));
+    }
   }
   if (f.contains("reaches")) {
     out["reaches"] = Json::array();

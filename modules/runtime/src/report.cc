@@ -321,12 +321,34 @@ std::string TimingLine(const LoopTiming& t) {
   return s;
 }
 
+// What the reader must know before the verdicts: a run cut short, events that changed
+// nothing (two-space indented lines; empty when neither).
+std::string RunNotes(const RunResult& r) {
+  std::string s;
+  if (r.scheduled_duration > r.duration + 1e-9) {
+    s += "  cut short: " + Fixed(r.duration, 1) + " s of the scenario's " +
+         Fixed(r.scheduled_duration, 1) + " s";
+    if (r.events_not_reached > 0)
+      s += "; its " + std::to_string(r.events_not_reached) +
+           (r.events_not_reached == 1 ? " event" : " events") +
+           " after that did not happen and are not judged";
+    s += "\n";
+  }
+  for (std::size_t i = 0; i < r.events.size() && i < r.event_effect.size(); ++i) {
+    if (r.event_effect[i] == nullptr) continue;
+    s += "  no effect: " + EventText(r.events[i]) + " at t = " + Fixed(r.events[i].t, 2) +
+         " s (" + r.event_effect[i] + ")\n";
+  }
+  return s;
+}
+
 std::string Summary(const RunResult& r) {
   std::ostringstream s;
   const double rtf = r.wall_seconds > 0 ? r.duration / r.wall_seconds : 0;
   s << (r.scenario_name.empty() ? r.world_name : r.scenario_name) << ": " << Fixed(r.duration, 1)
     << " s on the " << r.plant << " plant in " << Fixed(r.wall_seconds, 2) << " s ("
     << Fixed(rtf, 0) << "x real time)\n";
+  s << RunNotes(r);
   bool all = true;
   for (const Verdict& v : r.Verdicts()) {
     s << "  " << (v.holds ? "ok    " : "FAILS ") << v.name << ": " << v.detail << "\n";
@@ -405,8 +427,16 @@ std::string WriteReport(const RunResult& r, const std::string& dir) {
   md << "| t (s) | behaviour |\n|---|---|\n";
   for (const auto& [t, b] : r.switches)
     md << "| " << Fixed(t, 3) << " | " << BehaviourName(r, b) << " |\n";
-  md << "\n## Events\n\n| t (s) | event |\n|---|---|\n";
-  for (const auto& e : r.events) md << "| " << Fixed(e.t, 2) << " | " << EventText(e) << " |\n";
+  md << "\n## Events\n\n";
+  if (r.events_not_reached > 0)
+    md << "The run was cut short at " << Fixed(r.duration, 1) << " s: the scenario's "
+       << r.events_not_reached << " later events did not happen and are not listed.\n\n";
+  md << "| t (s) | event | effect |\n|---|---|---|\n";
+  for (std::size_t i = 0; i < r.events.size(); ++i) {
+    const char* why = i < r.event_effect.size() ? r.event_effect[i] : nullptr;
+    md << "| " << Fixed(r.events[i].t, 2) << " | " << EventText(r.events[i]) << " | "
+       << (why == nullptr ? std::string("applied") : std::string("none: ") + why) << " |\n";
+  }
   if (!r.pushes.empty()) {
     md << "\n## Pushes\n\n| start (s) | force (N) | back within 1 cm at (s) |\n|---|---|---|\n";
     for (const auto& p : r.pushes)

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <sstream>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -148,6 +149,9 @@ void AddBarrier(const sim::Shape& s, double margin, motion::MotionConfig& c, Bar
 
 }  // namespace
 
+struct RunnerImpl;
+void WarnUnreachable(const RunnerImpl& m, std::vector<Diagnostic>& problems);
+
 struct RunnerImpl {
   Scenario scenario;
   spec::Spec spec;
@@ -166,6 +170,55 @@ struct RunnerImpl {
   std::vector<sim::Obstacle> obstacles;  // the world's, in its order
   std::vector<Barrier> barriers;         // where each obstacle sits in motion_config
 };
+
+// A reach whose fixed target (or via point) lies deeper than its ε inside an obstacle's
+// barrier cannot arrive: a located warning at load time (a box keeps the tool above
+// the plane of its top everywhere, so a target beside a box but below its top is one).
+void WarnUnreachable(const RunnerImpl& m, std::vector<Diagnostic>& problems) {
+  const spec::Spec& sp = m.spec;
+  std::vector<std::pair<std::string, Vec3>> points;  // what, where
+  for (const spec::Behaviour& beh : sp.behaviours) {
+    if (beh.kind != spec::BehaviourKind::kReach) continue;
+    points.clear();
+    if (beh.reach.target_position) {
+      points.emplace_back("its target", *beh.reach.target_position);
+    } else {
+      const int ti = m.scenario.scene.TargetIndex(beh.reach.target);
+      if (ti >= 0) {
+        const sim::Target& tg = m.scenario.scene.targets[static_cast<std::size_t>(ti)];
+        if (tg.kind == sim::Target::Kind::kPoint)
+          points.emplace_back("its target '" + tg.name + "'", tg.point + tg.offset);
+      }
+    }
+    for (std::size_t v = 0; v < beh.reach.via.size(); ++v)
+      points.emplace_back("its via point " + std::to_string(v + 1), beh.reach.via[v]);
+    for (const auto& [what, x] : points) {
+      for (const sim::Obstacle& o : m.obstacles) {
+        const double depth = -BarrierClearance(o.shape, o.margin, x);
+        if (depth <= beh.reach.epsilon || o.person) continue;
+        // One the scenario's events move may be out of the way by then.
+        const bool moved = std::any_of(m.scenario.events.begin(), m.scenario.events.end(),
+                                       [&](const sim::WorldEvent& e) {
+                                         return e.kind == sim::WorldEvent::Kind::kMove &&
+                                                e.name == o.name;
+                                       });
+        if (moved) continue;
+        std::ostringstream text;
+        text.precision(3);
+        text << "reach '" << beh.name << "': " << what << " [" << x.x() << ", " << x.y() << ", "
+             << x.z() << "] lies " << depth << " m inside the keep-out of obstacle '" << o.name
+             << "'"
+             << (o.shape.kind == sim::Shape::Kind::kBox || o.shape.kind == sim::Shape::Kind::kPlane ||
+                         o.shape.kind == sim::Shape::Kind::kPatch
+                     ? " (a box or plane keeps the tool on the far side of the plane of its top, "
+                       "everywhere)"
+                     : "")
+             << ", more than its epsilon " << beh.reach.epsilon << " m: it cannot arrive";
+        problems.push_back(Problem(sp.source, text.str(), beh.where, Severity::kWarning));
+      }
+    }
+  }
+}
 
 Runner::Runner(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Runner::~Runner() = default;
@@ -231,6 +284,7 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
                                    beh.where));
       continue;
     }
+    if (beh.kind == spec::BehaviourKind::kHold) continue;  // built in: nothing to bind
     const auto it = sc.motions.find(beh.motion);
     if (it == sc.motions.end()) {
       problems.push_back(Problem(sp.source,
@@ -292,12 +346,28 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
   }
   impl->motion_config.workspace.min = sc.scene.workspace_min;
   impl->motion_config.workspace.max = sc.scene.workspace_max;
+  WarnUnreachable(*impl, problems);
   return R(std::unique_ptr<Runner>(new Runner(std::move(impl))), std::move(problems));
 }
 
 namespace {
 
 // Where a reach behaviour goes now: its fixed position, or the world's named target.
+// The motion planner's reach task for a spec's reach to `target` (its deadline as given).
+motion::ReachTask MotionTask(const spec::ReachTask& r, const Vec3& target) noexcept {
+  motion::ReachTask task;
+  task.target = target;
+  task.epsilon = r.epsilon;
+  task.speed = r.speed;
+  task.deadline = r.deadline;
+  task.orient = r.orientation.has_value();
+  if (task.orient) {
+    task.orientation = *r.orientation;
+    task.angle_tolerance = r.angle_tolerance;
+  }
+  return task;
+}
+
 Vec3 ReachTarget(const RunnerImpl& m, const spec::Behaviour& beh) noexcept {
   Vec3 target = beh.reach.target_position.value_or(Vec3::Zero());
   if (!beh.reach.target_position) m.world->Target(beh.reach.target, target);
@@ -324,6 +394,11 @@ struct LoopReach {
   }
   bool done = false;  // met or past t*: the planner has been told it is complete
   bool told = false;  // the world was told it was reached
+  // Via points: the leg running (via.size(): the last, to the target) and when each leg
+  // is due to end (its share of t* by length, fixed at the start).
+  const spec::ReachTask* task = nullptr;
+  std::size_t leg = 0;
+  std::array<double, spec::ReachTask::kMaxVia + 1> leg_end{};
 };
 
 // The loop's state between ticks: what Run kept in locals, so that a live session
@@ -378,8 +453,8 @@ struct Session::State {
         continue;
       }
       c.event.t = t;
-      m.world->Apply(c.event);
-      recorder->Event(c.event);
+      const char* effect = m.world->Apply(c.event);
+      recorder->Event(std::move(c.event), effect);
     }
     draining.clear();
   }
@@ -420,6 +495,10 @@ struct Session::State {
       current = d.behaviour;
       if (current < 0) {
         mp.SetHold(t);
+      } else if (sp.behaviours[static_cast<std::size_t>(current)].kind ==
+                 spec::BehaviourKind::kHold) {
+        reach = LoopReach{};
+        mp.SetHold(t, s.x);  // where the tool is now
       } else {
         const spec::Behaviour& beh = sp.behaviours[static_cast<std::size_t>(current)];
         if (beh.durative()) {
@@ -430,19 +509,17 @@ struct Session::State {
                              reach.Within(s.x, s.rotation);
           if (again) {
             rec.reach_chosen_again = true;
+            m.world->OnStillAt(*reach.target, t);  // a person who came since is served
           } else {
-            motion::ReachTask task;
-            task.target = target;
-            task.epsilon = beh.reach.epsilon;
-            task.speed = beh.reach.speed;
-            task.deadline = beh.reach.deadline;
-            task.orient = beh.reach.orientation.has_value();
-            if (task.orient) {
-              task.orientation = *beh.reach.orientation;
-              task.angle_tolerance = beh.reach.angle_tolerance;
-            }
-            mp.SetReach(task, s.x, Quat(s.rotation), t);
+            const motion::ReachTask task = MotionTask(beh.reach, target);
             reach = LoopReach{};
+            reach.task = &beh.reach;
+            if (beh.reach.via.empty()) {
+              mp.SetReach(task, s.x, Quat(s.rotation), t);
+              reach.deadline = mp.reach_deadline();  // given, or from the distance and the turn
+            } else {
+              reach.deadline = PlanLegs(task, s.x, Quat(s.rotation), t);
+            }
             reach.orient = task.orient;
             reach.orientation = task.orientation;
             reach.angle_tolerance = task.orient ? task.angle_tolerance : 0.0;
@@ -451,8 +528,8 @@ struct Session::State {
             reach.position = target;
             reach.start = t;
             reach.epsilon = task.epsilon;
-            reach.deadline = mp.reach_deadline();  // given, or from the distance and the turn
-            if (reach.Within(s.x, s.rotation)) reach.reached_at = t;  // met at once
+            if (reach.task->via.empty() && reach.Within(s.x, s.rotation))
+              reach.reached_at = t;  // met at once
             rec.reach_started = true;
             rec.reach_target = reach.target;
             rec.reach_epsilon = reach.epsilon;
@@ -473,6 +550,50 @@ struct Session::State {
     }
   }
 
+  // A reach through via points: t* (given, or the path's length at the speed, the turn
+  // included), shared among the legs by their lengths; the first leg starts. Returns t*.
+  double PlanLegs(motion::ReachTask task, const Vec3& x, const Quat& q, double t) noexcept {
+    const std::vector<Vec3>& via = reach.task->via;
+    const std::size_t legs = via.size() + 1;
+    std::array<double, spec::ReachTask::kMaxVia + 1> length{};
+    double total = 0.0;
+    Vec3 from = x;
+    for (std::size_t i = 0; i < legs; ++i) {
+      const Vec3& to = i < via.size() ? via[i] : task.target;
+      length[i] = (to - from).norm();
+      total += length[i];
+      from = to;
+    }
+    double deadline = task.deadline;
+    if (deadline <= 0.0) {
+      const double angle =
+          task.orient ? OrientationError(task.orientation.normalized(), q.normalized()).norm()
+                      : 0.0;
+      deadline = std::max(
+          {m.motion_config.mixing_duration, total / task.speed, angle / task.angular_speed});
+    }
+    double along = 0.0;
+    for (std::size_t i = 0; i < legs; ++i) {
+      along += length[i];
+      reach.leg_end[i] = t + (total > 0 ? deadline * along / total : deadline);
+    }
+    reach.leg = 0;
+    StartLeg(task, x, q, t);
+    return deadline;
+  }
+
+  // The running reach's current leg, from pose (x, q) at t: to its via point (position
+  // only) or, the last, to the target with the task's orientation; due at its leg_end.
+  void StartLeg(motion::ReachTask task, const Vec3& x, const Quat& q, double t) noexcept {
+    const std::vector<Vec3>& via = reach.task->via;
+    if (reach.leg < via.size()) {
+      task.target = via[reach.leg];
+      task.orient = false;
+    }
+    task.deadline = std::max(1e-3, reach.leg_end[reach.leg] - t);
+    mp.SetReach(task, x, q, t);
+  }
+
   // The warm-up, before tick 0: the controller's code and data are touched once so that
   // the first tick costs what the others do (no cold caches, no first-touch page faults,
   // no lazily built table): the planner decides from the initial observations and is
@@ -489,16 +610,7 @@ struct Session::State {
     for (std::size_t b = 0; b < sp.behaviours.size(); ++b) {
       const spec::Behaviour& beh = sp.behaviours[b];
       if (beh.durative()) {
-        motion::ReachTask task;
-        task.target = ReachTarget(m, beh);
-        task.epsilon = beh.reach.epsilon;
-        task.speed = beh.reach.speed;
-        task.deadline = beh.reach.deadline;
-        task.orient = beh.reach.orientation.has_value();
-        if (task.orient) {
-          task.orientation = *beh.reach.orientation;
-          task.angle_tolerance = beh.reach.angle_tolerance;
-        }
+        motion::ReachTask task = MotionTask(beh.reach, ReachTarget(m, beh));
         if ((task.target - s.x).norm() <= task.epsilon) task.target.x() += 2.0 * task.epsilon;
         scratch.SetReach(task, s.x, q, 0.0);
       } else if (m.pressing[b]) {
@@ -551,16 +663,25 @@ struct Session::State {
     TickRecord& rec = record;
     if (current >= 0 && reach.behaviour == current) {
       const spec::Behaviour& beh = sp.behaviours[static_cast<std::size_t>(current)];
+      const sim::PlantState& s = m.plant->state();
+      const std::vector<Vec3>& via = beh.reach.via;
+      // A via point passed (within ε): the next leg starts, under the same t*.
+      if (reach.leg < via.size() && !reach.done &&
+          (s.x - via[reach.leg]).norm() <= reach.epsilon) {
+        ++reach.leg;
+        StartLeg(MotionTask(beh.reach, reach.position), s.x, Quat(s.rotation), t + kDt);
+      }
+      const bool last_leg = reach.leg >= via.size();
       Vec3 target = reach.position;
       if (!beh.reach.target_position && m.world->Target(beh.reach.target, target)) {
         Vec3 velocity = (target - reach.position) / kDt;
         // Faster than the tool may go is a jump (another stain seen, say), not a motion.
         if (velocity.norm() > m.motion_config.max_speed) velocity.setZero();
-        mp.UpdateReachTarget(target, velocity);
+        if (last_leg) mp.UpdateReachTarget(target, velocity);
         reach.position = target;
       }
       if (!reach.done) {
-        if (reach.reached_at < 0 && reach.Within(m.plant->state().x, m.plant->state().rotation))
+        if (reach.reached_at < 0 && last_leg && reach.Within(s.x, s.rotation))
           reach.reached_at = t + kDt;
         rec.reach_tracked = true;
       }
@@ -625,7 +746,7 @@ void Session::Tick() noexcept {
   rec.x = s.x;
   // Events due.
   while (st.next_event < sc.events.size() && sc.events[st.next_event].t <= t + 1e-12) {
-    m.world->Apply(sc.events[st.next_event]);
+    st.recorder->Scheduled(st.next_event, m.world->Apply(sc.events[st.next_event]));
     ++st.next_event;
   }
   st.timer.Begin();

@@ -3,6 +3,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <random>
@@ -66,6 +69,7 @@ class YamlEventFields final : public EventFields {
 
 std::vector<sim::WorldEvent> DrawRandomEvents(const RandomEvents& r, const sim::Scene& scene,
                                               double duration) {
+  constexpr double kApart = 1.0;  // s: random changes of one choice or flag, at least
   std::mt19937_64 rng(r.seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const sim::RandomKinds& k = scene.random;
@@ -105,7 +109,10 @@ std::vector<sim::WorldEvent> DrawRandomEvents(const RandomEvents& r, const sim::
     e.duration = in(k.push_duration);
     out.push_back(e);
   }
+  // A changed mind is at least kApart after the last one (a user does not choose twice in
+  // 20 ms; two draws that close would make the robot switch there and straight back).
   const int choice = scene.ChoiceIndex(k.choose);
+  const std::size_t first_choice = out.size();
   for (int i = 0; i < r.choose && choice >= 0; ++i) {
     const auto& options = scene.choices[static_cast<std::size_t>(choice)].options;
     sim::WorldEvent e;
@@ -116,18 +123,35 @@ std::vector<sim::WorldEvent> DrawRandomEvents(const RandomEvents& r, const sim::
         options[std::min(options.size() - 1, static_cast<std::size_t>(u(rng) * options.size()))];
     out.push_back(e);
   }
+  std::sort(out.begin() + static_cast<std::ptrdiff_t>(first_choice), out.end(),
+            [](const auto& a, const auto& b) { return a.t < b.t; });
+  for (std::size_t i = first_choice + 1; i < out.size(); ++i)
+    out[i].t = std::min(duration, std::max(out[i].t, out[i - 1].t + kApart));
+  // A flag's random raisings: each held for a time drawn from `hold`; raisings that overlap,
+  // or come within kApart of the last one's end, are one (so that no clear falls 20 ms
+  // before the next raising: the world does not flicker).
   for (const sim::RandomKinds::Set& set : k.sets) {
+    std::vector<std::pair<double, double>> up;  // [set, clear) (clear < 0: never)
     for (int i = 0; i < r.set && scene.FlagIndex(set.flag) >= 0; ++i) {
-      sim::WorldEvent on;
-      on.kind = sim::WorldEvent::Kind::kSet;
-      on.name = set.flag;
-      on.t = time();
-      out.push_back(on);
-      if (set.hold[0] < 0) continue;  // lowered by the robot, not by the schedule
-      sim::WorldEvent off = on;
-      off.t = std::min(duration, on.t + in(set.hold));
-      off.flag = false;
-      out.push_back(off);
+      const double on = time();
+      up.emplace_back(on, set.hold[0] < 0 ? -1.0 : std::min(duration, on + in(set.hold)));
+    }
+    std::sort(up.begin(), up.end());
+    for (std::size_t i = 0; i < up.size(); ++i) {
+      auto [on, off] = up[i];
+      while (off >= 0 && i + 1 < up.size() && up[i + 1].first <= off + kApart) {
+        off = up[i + 1].second < 0 ? off : std::max(off, up[i + 1].second);
+        ++i;
+      }
+      sim::WorldEvent e;
+      e.kind = sim::WorldEvent::Kind::kSet;
+      e.name = set.flag;
+      e.t = on;
+      out.push_back(e);
+      if (off < 0) continue;  // lowered by the robot, not by the schedule
+      e.t = off;
+      e.flag = false;
+      out.push_back(e);
     }
   }
   for (int i = 0; i < r.enter && scene.PersonIndex(k.enter) >= 0; ++i) {
@@ -171,6 +195,87 @@ void DrawEvents(Scenario& sc) {
                    [](const auto& a, const auto& b) { return a.t < b.t; });
 }
 
+namespace {
+
+std::string FormatNumber(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+// A number with an optional unit after it ("2/s", "0.2 s", "200 ms"): the unit's factor
+// applied, within [lo, hi] in the first unit's terms.
+std::optional<double> WithUnit(spec::YamlReader& y, const YAML::Node& n, const char* what,
+                               std::initializer_list<std::pair<std::string_view, double>> units,
+                               double lo, double hi) {
+  if (!n.IsScalar()) {
+    y.Error(n.Mark(), std::string("'") + what + "' is a number");
+    return std::nullopt;
+  }
+  std::string text = n.Scalar();
+  double factor = 1.0;
+  for (const auto& [unit, f] : units) {
+    if (text.size() > unit.size() && text.compare(text.size() - unit.size(), unit.size(), unit) == 0) {
+      text.resize(text.size() - unit.size());
+      factor = f;
+      break;
+    }
+  }
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  char* end = nullptr;
+  const double v = text.empty() ? NAN : std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v)) {
+    std::string names;
+    for (const auto& u : units) names += (names.empty() ? "" : ", ") + std::string(u.first);
+    y.Error(n.Mark(), std::string("'") + what + "' is a number, optionally with its unit (" +
+                          names + "): got '" + n.Scalar() + "'");
+    return std::nullopt;
+  }
+  const double value = v * factor;
+  if (!(value >= lo && value <= hi)) {
+    y.Error(n.Mark(), std::string("'") + what + "' must be within [" + FormatNumber(lo) + ", " +
+                          FormatNumber(hi) + "] (got " + n.Scalar() + ")");
+    return std::nullopt;
+  }
+  return value;
+}
+
+// limits: {switch_rate: 6/s, dwell: 0.1 s, pushed_barriers: report | judge}
+void ReadLimits(spec::YamlReader& y, const YAML::Node& n, RunLimits& limits) {
+  if (!n.IsMap()) {
+    y.Error(n.Mark(),
+            "'limits' is a mapping: {switch_rate: N/s, dwell: S s, pushed_barriers: report | "
+            "judge, stuck: S s}");
+    return;
+  }
+  y.CheckKeys(n, {"switch_rate", "dwell", "pushed_barriers", "stuck"}, "'limits'");
+  if (n["stuck"]) {
+    if (const auto v = WithUnit(y, n["stuck"], "stuck", {{"ms", 1e-3}, {"s", 1.0}}, 0.01, 3600.0))
+      limits.stuck_after = *v;
+  }
+  if (n["switch_rate"]) {
+    if (const auto v = WithUnit(y, n["switch_rate"], "switch_rate", {{"/s", 1.0}, {"/min", 1.0 / 60}},
+                                0.0, 1000.0))
+      limits.switch_rate = *v;
+  }
+  if (n["dwell"]) {
+    if (const auto v = WithUnit(y, n["dwell"], "dwell", {{"ms", 1e-3}, {"s", 1.0}}, 0.0, 3600.0))
+      limits.dwell = *v;
+  }
+  if (n["pushed_barriers"]) {
+    const std::string v = y.Name(n["pushed_barriers"], "pushed_barriers").value_or("");
+    if (v == "judge" || v == "report") {
+      limits.judge_pushed = v == "judge";
+    } else if (!v.empty()) {
+      y.Error(n["pushed_barriers"].Mark(),
+              "'pushed_barriers' is report (a push's violations are reported, not judged) or "
+              "judge (they fail \"safety barriers\" too): got '" + v + "'");
+    }
+  }
+}
+
+}  // namespace
+
 Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path) {
   spec::YamlReader y(yaml, path);
   Scenario sc;
@@ -190,7 +295,7 @@ Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path) {
   }
   y.CheckKeys(root,
               {"name", "spec", "scene", "world", "plant", "duration", "start", "motions", "press",
-               "events", "random"},
+               "events", "random", "limits"},
               "the scenario");
   YAML::Node events;
   bool have_events = false, have_spec = false, have_scene = false;
@@ -239,6 +344,8 @@ Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path) {
           sc.duration = *d;
         }
       }
+    } else if (key == "limits") {
+      ReadLimits(y, v, sc.limits);
     } else if (key == "press") {
       sc.press = y.Number(v, "press", 0.0, 0.2).value_or(sc.press);
     } else if (key == "start") {

@@ -520,7 +520,7 @@ class SceneLoader {
     }
     y_.CheckKeys(n,
                  {"near", "within", "holding", "dirty", "timer", "expired", "flag", "choice", "is",
-                  "present", "inside", "min", "max", "latency"},
+                  "present", "inside", "min", "max", "latency", "leave", "debounce"},
                  "observation '" + name + "'");
     struct Kind {
       const char* key;
@@ -562,6 +562,24 @@ class SceneLoader {
     }
     if (o.kind == sim::Observation::Kind::kNear) {
       o.within = n["within"] ? Size(n["within"], "within").value_or(o.within) : o.within;
+      // Hysteresis: on within `within`, off only beyond `leave` (default twice as far), so
+      // that a motion run on arrival does not carry the tool across one radius and back.
+      o.leave = 2.0 * o.within;
+      if (n["leave"]) {
+        o.leave = Size(n["leave"], "leave").value_or(o.leave);
+        if (o.leave < o.within) {
+          y_.Error(n["leave"].Mark(), "'leave' (" + n["leave"].Scalar() +
+                                          " m) is where a near observation turns off again: at "
+                                          "least its 'within' (" +
+                                          std::to_string(o.within) + " m)");
+          o.leave = o.within;
+        }
+      }
+    } else {
+      for (const char* key : {"within", "leave"}) {
+        if (n[key])
+          y_.Error(n[key].Mark(), std::string("'") + key + "' is for near observations only");
+      }
     }
     if (o.kind == sim::Observation::Kind::kChoice) {
       if (!n["is"]) {
@@ -581,6 +599,8 @@ class SceneLoader {
       }
     }
     if (n["latency"]) o.latency = y_.Number(n["latency"], "latency", 0.0, 60.0).value_or(0.0);
+    if (n["debounce"])
+      o.debounce = y_.Number(n["debounce"], "debounce", 0.0, 60.0).value_or(0.0);
     scene_.observations.push_back(o);
   }
 

@@ -86,12 +86,12 @@ TEST(Recorder, BuildsEpisodesPushesClearanceAndTheLogFromTickRecords) {
   push.t = 0.6;
   push.duration = 0.1;
   push.force = Vec3(0, 30, 0);
-  rec.Event(push);
+  rec.Event(push, nullptr);
   for (; k < 1000; ++k) {
     TickRecord r = At(k, f.carry, Vec3(0.45, 0, 0.35));
     r.switched = k == 500;
     r.out.lyapunov = k >= 800 ? 1e-5 : 1e-2;
-    r.out.barrier = k == 700 ? -0.002 : 0.5;  // one tick inside a barrier
+    r.out.barrier = k == 700 ? -0.003 : 0.5;  // one tick inside a barrier: the push's doing
     rec.Record(r);
   }
   // A second reach, interrupted by a switch at t = 1.2 s; a guest arrives.
@@ -122,6 +122,7 @@ TEST(Recorder, BuildsEpisodesPushesClearanceAndTheLogFromTickRecords) {
     r.reach_position = target;
     r.reach_tracked = true;
     r.switched = k == 1300;
+    if (k == 1400) r.out.barrier = -0.002;  // and one under the controller alone
     rec.Record(r);
   }
   const RunResult r = rec.Finish(k, 0.01, *f.planner, f.assumptions, 0, 0, *f.world);
@@ -137,7 +138,12 @@ TEST(Recorder, BuildsEpisodesPushesClearanceAndTheLogFromTickRecords) {
   EXPECT_TRUE(r.deadlines_met());
   ASSERT_EQ(r.pushes.size(), 1u);
   EXPECT_DOUBLE_EQ(r.pushes[0].recovered_at, 0.8);
-  EXPECT_DOUBLE_EQ(r.min_barrier, -0.002);
+  EXPECT_DOUBLE_EQ(r.min_barrier, -0.003);
+  EXPECT_DOUBLE_EQ(r.min_barrier_controller, -0.002);
+  ASSERT_TRUE(r.pushed_violation.has_value());
+  EXPECT_DOUBLE_EQ(r.pushed_violation->barrier, -0.003);
+  EXPECT_DOUBLE_EQ(r.pushed_violation->t, 0.7);
+  EXPECT_EQ(r.pushed_violation->push, 0);
   EXPECT_EQ(r.switches.size(), 5u);  // at 0, 0.5, 1.0, 1.2 and 1.3 s
   EXPECT_EQ(r.letters.size(), 99u);  // ticks 5, 10, ..., 495
   EXPECT_EQ(r.log.size(), 150u);     // every 10th of 1,500 ticks
@@ -145,7 +151,7 @@ TEST(Recorder, BuildsEpisodesPushesClearanceAndTheLogFromTickRecords) {
   // The torso: a capsule of radius 0.15 about x = 0.98, 5 cm margin: 0.75 is 0.08 m off.
   EXPECT_NEAR(r.min_person_distance, 0.08, 1e-12);
   EXPECT_NEAR(r.min_person_clearance, 0.03, 1e-12);
-  // The verdicts follow: the barrier broke once, everything else held.
+  // The verdicts follow: the controller broke the barrier once, everything else held.
   bool barrier_seen = false;
   for (const Verdict& v : r.Verdicts()) {
     if (v.name == "safety barriers") {

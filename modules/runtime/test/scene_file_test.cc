@@ -78,6 +78,11 @@ TEST(SceneFile, MistakesComeWithLineAndColumn) {
        9, 25, "choice 'side' has no option 'up'"},
       {board + "choices:\n  side: {options: [left, right]}\nobservations:\n  o: {choice: side}\n", 9, 6,
        "says which option"},
+      {board + "targets:\n  t: {point: [0, 0, 0]}\nobservations:\n  o: {near: t, within: 0.05, leave: 0.02}\n",
+       9, 37, "'leave' (0.02 m) is where a near observation turns off again: at least its 'within'"},
+      {board + "observations:\n  o: {dirty: board, leave: 0.1}\n", 7, 28,
+       "'leave' is for near observations only"},
+      {board + "observations:\n  o: {dirty: board, debounce: -1}\n", 7, 31, "must lie in [0, 60]"},
       {"choices:\n  side: {options: [left]}\n", 2, 9, "2 to 16"},
       {"choices:\n  side: {options: [left, left]}\n", 2, 26, "distinct"},
       {"choices:\n  side: {options: [a, b], initial: c}\n", 2, 36, "must be one of the options"},
@@ -108,6 +113,22 @@ TEST(SceneFile, MistakesComeWithLineAndColumn) {
     EXPECT_EQ(d->location.column, c.column) << c.expect << ": " << d->message;
     EXPECT_EQ(d->source, path);
   }
+}
+
+// Hysteresis and debounce as read: `leave` defaults to twice `within`.
+TEST(SceneFile, ObservationsHaveHysteresisAndDebounce) {
+  const auto r = LoadScene(
+      "targets:\n  t: {point: [0.4, 0, 0.2]}\nflags:\n  f: {}\nobservations:\n"
+      "  a: {near: t, within: 0.03}\n  b: {near: t, within: 0.03, leave: 0.045}\n"
+      "  c: {flag: f, debounce: 0.2, latency: 0.1}\n",
+      "scene.yaml");
+  ASSERT_TRUE(r.ok()) << Render(r.diagnostics(), "");
+  const auto& o = r.value().observations;
+  ASSERT_EQ(o.size(), 3u);
+  EXPECT_DOUBLE_EQ(o[0].leave, 0.06);
+  EXPECT_DOUBLE_EQ(o[1].leave, 0.045);
+  EXPECT_DOUBLE_EQ(o[2].debounce, 0.2);
+  EXPECT_DOUBLE_EQ(o[2].latency, 0.1);
 }
 
 TEST(SceneFile, MoreObstaclesThanTheMotionPlannerTakesAreRefused) {

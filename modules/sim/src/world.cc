@@ -320,6 +320,8 @@ class SceneWorld final : public World {
       Resolved r;
       r.kind = o.kind;
       r.within = o.within;
+      r.leave = std::max(o.within, o.leave);
+      r.debounce = o.debounce;
       r.min = o.min;
       r.max = o.max;
       r.latency = o.latency;
@@ -387,7 +389,8 @@ class SceneWorld final : public World {
     }
     // The reported values at the start.
     for (std::size_t i = 0; i < observations_.size(); ++i) {
-      observations_[i].value = observations_[i].raw = Raw(static_cast<int>(i));
+      Resolved& r = observations_[i];
+      r.value = r.raw = r.steady = r.sent = Raw(static_cast<int>(i), false);
     }
   }
 
@@ -405,11 +408,12 @@ class SceneWorld final : public World {
     return out;
   }
 
-  // Live, unless the observation lags: then what held `latency` ago.
+  // Live (with its hysteresis), unless the observation lags or is debounced: then what
+  // Update last reported.
   bool Observe(int index) const noexcept override {
     if (index < 0 || static_cast<std::size_t>(index) >= observations_.size()) return false;
     const Resolved& r = observations_[static_cast<std::size_t>(index)];
-    return r.latency > 0 ? r.value : Raw(index);
+    return r.latency > 0 || r.debounce > 0 ? r.value : Raw(index, r.raw);
   }
 
   bool Target(std::string_view name, Vec3& p) const noexcept override {
@@ -528,33 +532,42 @@ class SceneWorld final : public World {
     return false;
   }
 
-  void Apply(const WorldEvent& e) override {
+  const char* Apply(const WorldEvent& e) override {
     const Scene& s = scene_;
     switch (e.kind) {
       case WorldEvent::Kind::kChoose: {
         const int c = s.ChoiceIndex(e.name);
-        if (c < 0) return;
+        if (c < 0) return "no such choice";
         const auto& opts = s.choices[static_cast<std::size_t>(c)].options;
         const auto it = std::find(opts.begin(), opts.end(), e.value);
-        if (it != opts.end()) choice_[static_cast<std::size_t>(c)] = static_cast<int>(it - opts.begin());
-        break;
+        if (it == opts.end()) return "no such option";
+        const int option = static_cast<int>(it - opts.begin());
+        int& now = choice_[static_cast<std::size_t>(c)];
+        if (now == option) return "already the choice";
+        now = option;
+        return nullptr;
       }
       case WorldEvent::Kind::kSet: {
         const int f = s.FlagIndex(e.name);
-        if (f >= 0) flags_[static_cast<std::size_t>(f)] = e.flag;
-        break;
+        if (f < 0) return "no such flag";
+        auto&& flag = flags_[static_cast<std::size_t>(f)];
+        if (static_cast<bool>(flag) == e.flag) return e.flag ? "already set" : "already clear";
+        flag = e.flag;
+        return nullptr;
       }
       case WorldEvent::Kind::kStain:
-        AddStain(e);
-        break;
+        return AddStain(e);
       case WorldEvent::Kind::kDrop: {
         const int h = s.HoldableIndex(e.name);
-        if (h >= 0) Drop(static_cast<std::size_t>(h), Vec3::Zero());
-        break;
+        if (h < 0) return "no such holdable";
+        if (!holdables_[static_cast<std::size_t>(h)].held) return "it is not held";
+        Drop(static_cast<std::size_t>(h), Vec3::Zero());
+        return nullptr;
       }
       case WorldEvent::Kind::kPush:
-        if (pushes_.size() < pushes_.capacity()) pushes_.push_back({e.t, e.t + e.duration, e.force});
-        break;
+        if (pushes_.size() >= pushes_.capacity()) return "too many pushes in one run";
+        pushes_.push_back({e.t, e.t + e.duration, e.force});
+        return nullptr;
       case WorldEvent::Kind::kMove: {
         int p = -1, part = -1;
         const int b = ResolveMovable(e.name, p, part);
@@ -566,25 +579,35 @@ class SceneWorld final : public World {
           PersonState& ps = people_[static_cast<std::size_t>(p)];
           m.from = ps.shape[static_cast<std::size_t>(part)].center;
           ps.moves[static_cast<std::size_t>(part)] = m;
+        } else {
+          return "nothing of that name moves";
         }
-        break;
+        return nullptr;
       }
       case WorldEvent::Kind::kDry: {
         const int i = s.TimerIndex(e.name);
-        if (i >= 0) timers_[static_cast<std::size_t>(i)].running = false;
-        break;
+        if (i < 0) return "no such timer";
+        if (!timers_[static_cast<std::size_t>(i)].running) return "the timer is not running";
+        timers_[static_cast<std::size_t>(i)].running = false;
+        return nullptr;
       }
       case WorldEvent::Kind::kEnter:
       case WorldEvent::Kind::kLeave: {
         const int p = s.PersonIndex(e.name);
-        if (p < 0) break;
+        if (p < 0) return "no such person";
         PersonState& ps = people_[static_cast<std::size_t>(p)];
-        if (e.kind == WorldEvent::Kind::kEnter && !ps.present) ++ps.visits;
-        ps.present = e.kind == WorldEvent::Kind::kEnter;
+        const bool enter = e.kind == WorldEvent::Kind::kEnter;
+        // An entry while present is no new visit, and does not undo one being served
+        // (they leave as they were going to); a person who leaves unserved stays
+        // unserved on that visit.
+        if (enter == ps.present) return enter ? "the person is already present" : "the person is not present";
+        if (enter) ++ps.visits;
+        ps.present = enter;
         ps.leaving = -1;
-        break;
+        return nullptr;
       }
     }
+    return "unknown event";
   }
 
   void Update(const PlantState& st, double t, double dt) noexcept override {
@@ -633,18 +656,24 @@ class SceneWorld final : public World {
       const Wipeable& w = *scene_.bodies[static_cast<std::size_t>(touched)].wipeable;
       if (force > w.contact_force) Sweep(touched, st.x, w, t);
     }
-    // Observations, with their latency.
+    // Observations: the underlying value with its hysteresis, held until a change lasted
+    // the debounce time, then reported after the latency.
     for (std::size_t i = 0; i < observations_.size(); ++i) {
       Resolved& r = observations_[i];
-      const bool now = Raw(static_cast<int>(i));
+      const bool now = Raw(static_cast<int>(i), r.raw);
+      if (now != r.raw) {
+        r.raw = now;
+        r.raw_since = t;
+      }
+      if (r.raw != r.steady && t - r.raw_since >= r.debounce - 1e-12) r.steady = r.raw;
       if (r.latency <= 0) {
-        r.value = now;
+        r.value = r.steady;
         continue;
       }
-      if (now != r.raw && r.pending.size() < r.pending.capacity()) {
-        r.pending.push_back({t + r.latency, now});
+      if (r.steady != r.sent && r.pending.size() < r.pending.capacity()) {
+        r.pending.push_back({t + r.latency, r.steady});
+        r.sent = r.steady;
       }
-      r.raw = now;
       std::size_t done = 0;
       while (done < r.pending.size() && r.pending[done].first <= t + 1e-12) r.value = r.pending[done++].second;
       if (done > 0) r.pending.erase(r.pending.begin(), r.pending.begin() + static_cast<std::ptrdiff_t>(done));
@@ -669,11 +698,20 @@ class SceneWorld final : public World {
       if (s.flags[i].set_by == target) flags_[i] = true;
       if (s.flags[i].cleared_by == target) flags_[i] = false;
     }
+    Serve(target, t);
+  }
+
+  void OnStillAt(std::string_view target, double t) noexcept override { Serve(target, t); }
+
+  // The people `target` serves who are present and not yet served: they leave after
+  // their time; what is handed to them leaves the gripper, and a new one waits at its
+  // restock.
+  void Serve(std::string_view target, double t) noexcept {
+    const Scene& s = scene_;
     for (std::size_t p = 0; p < s.people.size(); ++p) {
       PersonState& ps = people_[p];
       if (s.people[p].served_by != target || !ps.present || ps.leaving >= 0) continue;
       ps.leaving = t + s.people[p].leaves_after;
-      // What is handed to them leaves the gripper; a new one waits at its restock.
       for (std::size_t h = 0; h < s.holdables.size(); ++h) {
         HoldableState& hs = holdables_[h];
         if (s.holdables[h].handed_to != s.people[p].name || !hs.held) continue;
@@ -836,9 +874,13 @@ class SceneWorld final : public World {
   struct Resolved {
     Observation::Kind kind = Observation::Kind::kFlag;
     int index = -1, option = -1;
-    double within = 0, latency = 0;
+    double within = 0, leave = 0, latency = 0, debounce = 0;
     Vec3 min, max;
-    bool value = false, raw = false;
+    bool value = false;   // reported
+    bool raw = false;     // underlying, with its hysteresis
+    double raw_since = 0;  // when raw took its value
+    bool steady = false;  // raw once it lasted `debounce`
+    bool sent = false;    // the last steady value put into the latency's pipeline
     std::vector<std::pair<double, bool>> pending;  // (when, value) not yet reported
   };
 
@@ -942,14 +984,15 @@ class SceneWorld final : public World {
     return true;
   }
 
-  // The underlying value of observation i now.
-  bool Raw(int i) const noexcept {
+  // The underlying value of observation i now; `was` its last value (a near observation
+  // that holds turns off only beyond `leave`).
+  bool Raw(int i, bool was) const noexcept {
     const Resolved& r = observations_[static_cast<std::size_t>(i)];
     const auto k = static_cast<std::size_t>(r.index);
     switch (r.kind) {
       case Observation::Kind::kNear: {
         Vec3 p;
-        return TargetAt(r.index, p) && (x_ - p).norm() <= r.within;
+        return TargetAt(r.index, p) && (x_ - p).norm() <= (was ? r.leave : r.within);
       }
       case Observation::Kind::kHolding:
         return holdables_[k].held;
@@ -974,11 +1017,12 @@ class SceneWorld final : public World {
     return false;
   }
 
-  void AddStain(const WorldEvent& e) {
+  const char* AddStain(const WorldEvent& e) {
     const int b = scene_.BodyIndex(e.name);
-    if (b < 0 || stains_.size() >= stains_.capacity()) return;
+    if (b < 0) return "no such body";
+    if (stains_.size() >= stains_.capacity()) return "too many stains in one run";
     Map& m = maps_[static_cast<std::size_t>(b)];
-    if (m.nx == 0) return;
+    if (m.nx == 0) return "the body is not wipeable";
     Stain st;
     st.body = b;
     st.centre = e.position;
@@ -995,6 +1039,7 @@ class SceneWorld final : public World {
     }
     st.dirty = st.cells;
     stains_.push_back(st);
+    return nullptr;
   }
 
   void Sweep(int b, const Vec3& x, const Wipeable& w, double t) noexcept {

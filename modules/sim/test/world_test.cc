@@ -241,5 +241,131 @@ TEST(SceneWorld, ContactSurfacesFromTheShapes) {
   EXPECT_NEAR(surfaces[1].distance(on + 0.001 * n), 0.001, 1e-5);
 }
 
+// Hysteresis: a near observation turns on within `within` and off only beyond `leave`
+// (default twice `within`), so that a motion run on arrival that carries the tool across
+// one radius and back does not make it flicker (issue 26's chattering whiteboard).
+TEST(SceneWorld, ANearObservationTurnsOffOnlyBeyondItsLeaveDistance) {
+  Scene scene = test::BodyScene();
+  scene.observations.push_back(
+      {.name = "at_dip", .kind = Observation::Kind::kNear, .of = "dip", .within = 0.05});
+  const Vec3 dip(0.66, -0.08, 0.1);
+  const int near = static_cast<int>(scene.observations.size()) - 1;
+  for (const double leave : {0.05, 0.10}) {
+    scene.observations.back().leave = leave;
+    auto w = MakeSceneWorld(scene);
+    PlantState s;
+    double t = 0.0;
+    auto at = [&](double d) {
+      s.x = dip + Vec3(d, 0, 0);
+      t += 1e-3;
+      w->Update(s, t, 1e-3);
+      return w->Observe(near);
+    };
+    EXPECT_FALSE(at(0.2));
+    EXPECT_FALSE(at(0.06));
+    EXPECT_TRUE(at(0.049));
+    EXPECT_EQ(at(0.07), leave > 0.07) << leave;  // inside leave, beyond within
+    EXPECT_EQ(at(0.09), leave > 0.09) << leave;
+    EXPECT_FALSE(at(0.11)) << leave;
+    EXPECT_FALSE(at(0.07)) << leave;  // once off, on again only within `within`
+    EXPECT_TRUE(at(0.04)) << leave;
+  }
+}
+
+// Debounce: a change is reported only once it lasted the debounce time; a shorter
+// flicker is never seen. It comes before the latency.
+TEST(SceneWorld, ADebouncedObservationIgnoresFlickersShorterThanItsTime) {
+  Scene scene = test::BodyScene();
+  scene.observations.push_back(
+      {.name = "gesture", .kind = Observation::Kind::kFlag, .of = "back", .debounce = 0.1});
+  const int obs = static_cast<int>(scene.observations.size()) - 1;
+  auto w = MakeSceneWorld(scene);
+  PlantState s;
+  WorldEvent set;
+  set.kind = WorldEvent::Kind::kSet;
+  set.name = "back";
+  double t = 0.0;
+  auto run = [&](double seconds) {
+    for (int k = 0; k < static_cast<int>(std::lround(seconds * 1e3)); ++k) {
+      t += 1e-3;
+      w->Update(s, t, 1e-3);
+    }
+  };
+  EXPECT_EQ(w->Apply(set), nullptr);
+  run(0.05);
+  set.flag = false;
+  EXPECT_EQ(w->Apply(set), nullptr);  // 50 ms up: a flicker
+  run(0.2);
+  EXPECT_FALSE(w->Observe(obs));
+  set.flag = true;
+  w->Apply(set);
+  run(0.099);
+  EXPECT_FALSE(w->Observe(obs));
+  run(0.002);
+  EXPECT_TRUE(w->Observe(obs));  // lasted 0.1 s
+  // With a latency too: seen `latency` after the debounce.
+  scene.observations.back().latency = 0.3;
+  w = MakeSceneWorld(scene);
+  t = 0.0;
+  w->Apply(set);
+  run(0.39);
+  EXPECT_FALSE(w->Observe(obs));
+  run(0.02);
+  EXPECT_TRUE(w->Observe(obs));
+}
+
+// Events that find nothing to change say why and change nothing: an entry while present
+// starts no visit and does not cancel the one being served (issue 26: mannequin seed
+// 20028 re-entered while leaving, stayed for ever and was never counted served).
+TEST(SceneWorld, AnEventThatChangesNothingSaysWhyAndAVisitBeingServedGoesOn) {
+  Scene scene = test::BodyScene();
+  scene.people[0].served_by = "bowl";
+  auto w = MakeSceneWorld(scene);
+  const std::string goal = "person served on each visit";
+  PlantState s;
+  WorldEvent enter;
+  enter.kind = WorldEvent::Kind::kEnter;
+  enter.name = "person";
+  WorldEvent leave = enter;
+  leave.kind = WorldEvent::Kind::kLeave;
+  EXPECT_STREQ(w->Apply(leave), "the person is not present");
+  EXPECT_EQ(w->Apply(enter), nullptr);
+  w->OnReached("bowl", 1.0);  // served: leaves 2 s later
+  EXPECT_STREQ(w->Apply(enter), "the person is already present");
+  w->Update(s, 2.5, 1e-3);
+  EXPECT_EQ(Goal(*w, goal, false), 1);
+  w->Update(s, 3.01, 1e-3);
+  EXPECT_EQ(Goal(*w, goal, true), 1);  // left as they were going to: served
+  EXPECT_EQ(Goal(*w, goal, false), 1);
+  WorldEvent drop;
+  drop.kind = WorldEvent::Kind::kDrop;
+  drop.name = "eraser";
+  EXPECT_STREQ(w->Apply(drop), "no such holdable");
+  WorldEvent dry;
+  dry.kind = WorldEvent::Kind::kDry;
+  dry.name = "towel";
+  EXPECT_EQ(w->Apply(dry), nullptr);
+  EXPECT_STREQ(w->Apply(dry), "the timer is not running");
+}
+
+// A person who comes while the tool already waits at the reach that serves them (the
+// planner chooses it again, already met) is served there.
+TEST(SceneWorld, APersonWhoComesWhileTheToolWaitsAtTheServingReachIsServed) {
+  Scene scene = test::BodyScene();
+  scene.people[0].served_by = "bowl";
+  auto w = MakeSceneWorld(scene);
+  PlantState s;
+  w->OnReached("bowl", 1.0);  // nobody there yet
+  WorldEvent enter;
+  enter.kind = WorldEvent::Kind::kEnter;
+  enter.name = "person";
+  EXPECT_EQ(w->Apply(enter), nullptr);
+  w->OnStillAt("bowl", 2.0);
+  w->OnStillAt("bowl", 2.5);  // once: the visit is being served
+  w->Update(s, 4.01, 1e-3);
+  EXPECT_EQ(Goal(*w, "person served on each visit", true), 1);
+  EXPECT_EQ(Goal(*w, "person served on each visit", false), 1);
+}
+
 }  // namespace
 }  // namespace rtlplan::sim

@@ -131,20 +131,33 @@ class Loader {
   void ReadBehaviours(const YAML::Node& n) {
     if (!n.IsMap()) {
       y_.Error(n.Mark(),
-               "'controllable' maps each behaviour to {motion: NAME} or {reach: TARGET, ...}");
+               "'controllable' maps each behaviour to {motion: NAME}, {reach: TARGET, ...} or "
+               "hold");
       return;
     }
     for (const auto& kv : n) {
       const std::string name = y_.Key(kv.first);
       if (!CheckName(name, kv.first.Mark())) continue;
+      if (name == "hold") {  // the fallback's word and the logs' name for holding still
+        y_.Error(kv.first.Mark(),
+                 "'hold' names holding still (the fallback, the logs): call the behaviour "
+                 "otherwise, e.g. wait: hold");
+        continue;
+      }
       Behaviour b;
       b.name = name;
       b.where = y_.Where(kv.first.Mark());
       const YAML::Node& v = kv.second;
+      if (v.IsScalar() && v.Scalar() == "hold") {  // the built-in: stay where chosen
+        b.kind = BehaviourKind::kHold;
+        spec_.behaviours.push_back(std::move(b));
+        continue;
+      }
       if (!v.IsMap() || (!v["motion"] && !v["reach"])) {
         y_.Error(
             v.IsNull() ? kv.first.Mark() : v.Mark(),
-            "behaviour '" + name + "' is bound to nothing: give {motion: NAME} or {reach: TARGET}");
+            "behaviour '" + name +
+                "' is bound to nothing: give {motion: NAME}, {reach: TARGET} or hold");
         continue;
       }
       if (v["motion"] && v["reach"]) {
@@ -158,7 +171,7 @@ class Loader {
       } else {
         y_.CheckKeys(v,
                      {"reach", "epsilon", "speed", "deadline", "orientation", "angle_tolerance",
-                      "description"},
+                      "via", "description"},
                      "behaviour '" + name + "'", Severity::kWarning);
         b.kind = BehaviourKind::kReach;
         const YAML::Node& t = v["reach"];
@@ -186,6 +199,17 @@ class Loader {
                            std::to_string(o.norm()) + ")");
             } else {
               b.reach.orientation = o.normalized();
+            }
+          }
+        }
+        if (const YAML::Node& via = v["via"]) {
+          if (!via.IsSequence() || via.size() == 0 || via.size() > ReachTask::kMaxVia) {
+            y_.Error(via.Mark(), "'via' is a list of 1 to " + std::to_string(ReachTask::kMaxVia) +
+                                     " points [x, y, z] in metres, passed in order");
+          } else {
+            for (std::size_t i = 0; i < via.size(); ++i) {
+              const auto p = y_.Numbers(via[i], "a via point", 3, -100.0, 100.0);
+              if (p) b.reach.via.emplace_back((*p)[0], (*p)[1], (*p)[2]);
             }
           }
         }

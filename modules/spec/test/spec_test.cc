@@ -47,8 +47,8 @@ TEST(Spec, ErrorsPointIntoTheFile) {
             "pan.yaml:6:3: error: 'hot' is declared twice\n"
             "    hot: {motion: x}\n"
             "    ^\n"
-            "pan.yaml:7:9: error: behaviour 'idle' is bound to nothing: give {motion: NAME} or "
-            "{reach: TARGET}\n"
+            "pan.yaml:7:9: error: behaviour 'idle' is bound to nothing: give {motion: NAME}, "
+            "{reach: TARGET} or hold\n"
             "    idle: {}\n"
             "          ^\n"
             "pan.yaml:10:17: error: proposition 'press' is not declared (add it under "
@@ -86,6 +86,35 @@ TEST(Spec, ReachTasksAndFallback) {
   EXPECT_DOUBLE_EQ(r.value().behaviours[0].reach.deadline, 5.0);
   EXPECT_FALSE(LoadSpec("controllable:\n  go: {reach: t, speed: -1}\nformula: G go\n").ok());
   EXPECT_FALSE(LoadSpec("controllable:\n  go: {motion: m}\nformula: G go\nfallback: fly\n").ok());
+}
+
+// The built-in hold (`NAME: hold`) and a reach's via points; 'hold' itself is not a name.
+TEST(Spec, TheBuiltInHoldAndViaPoints) {
+  Result<Spec> r = LoadSpec(
+      "controllable:\n  go: {reach: [0.5, 0, 0.1], via: [[0.4, 0.2, 0.3], [0.5, 0.2, 0.3]]}\n"
+      "  wait: hold\nuncontrollable: {obs: ''}\nformula: G(obs -> go) & G(!obs -> wait)\n");
+  ASSERT_TRUE(r.ok()) << Render(r.diagnostics(), "");
+  EXPECT_EQ(r.value().behaviours[1].kind, BehaviourKind::kHold);
+  EXPECT_FALSE(r.value().behaviours[1].durative());
+  ASSERT_EQ(r.value().behaviours[0].reach.via.size(), 2u);
+  EXPECT_DOUBLE_EQ(r.value().behaviours[0].reach.via[1].x(), 0.5);
+  const std::string named = "controllable:\n  hold: hold\nformula: G hold\n";
+  Result<Spec> n = LoadSpec(named, "h.yaml");
+  ASSERT_FALSE(n.ok());
+  EXPECT_NE(Render(n.diagnostics(), named)
+                .find("h.yaml:2:3: error: 'hold' names holding still (the fallback, the logs)"),
+            std::string::npos)
+      << Render(n.diagnostics(), named);
+  const std::string bad = "controllable:\n  go: {reach: [0.5, 0, 0.1], via: [0.4, 0.2, 0.3]}\nformula: G go\n";
+  Result<Spec> b = LoadSpec(bad, "v.yaml");
+  ASSERT_FALSE(b.ok());
+  EXPECT_NE(Render(b.diagnostics(), bad).find("v.yaml:2:36: error: 'a via point' must be a list of 3 numbers"),
+            std::string::npos)
+      << Render(b.diagnostics(), bad);
+  std::string many = "controllable:\n  go: {reach: [0.5, 0, 0.1], via: [";
+  for (int i = 0; i < 17; ++i) many += std::string(i ? ", " : "") + "[0, 0, 0]";
+  many += "]}\nformula: G go\n";
+  EXPECT_FALSE(LoadSpec(many).ok());
 }
 
 TEST(Spec, GrammarReportFlagsConjunctsOutsideTheFragment) {
@@ -289,6 +318,12 @@ TEST(Spec, RefusesWhatYamlWouldSilentlyAccept) {
            {good + ",\n", "',' outside brackets", 6},
            {"task: a\n  , b\n" + good, "',' outside brackets", 2},
            {"[a, b], c\n", "',' outside brackets", 1},
+           // And yaml-cpp 0.7's LoadAll looped for ever on a ',' after a quoted scalar, an
+           // anchor or a tag at the top (found by the fuzzers, round two).
+           {"&(ol,", "more follows the document here", 1},
+           {"!a,", "more follows the document here", 1},
+           {"\" \" ,s", "more follows the document here", 1},
+           {"task: x\n&a,\n", "YAML syntax", 2},
        }) {
     const Result<Spec> r = LoadSpec(c.text, "t.yaml");
     ASSERT_FALSE(r.ok()) << c.says;

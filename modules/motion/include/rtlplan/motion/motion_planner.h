@@ -116,7 +116,7 @@ struct MotionConfig {
 struct ReachTask {
   Vec3 target = Vec3::Zero();
   double epsilon = 0.05;       ///< m
-  double speed = 0.2;          ///< v_u, m/s (t* = ‖x(0) − target‖ / v_u)
+  double speed = 0.2;          ///< v_u, m/s (t* = ‖x(0) − target‖ / v_u, at least the blend)
   double deadline = 0.0;       ///< t*, s; 0: from speed
   double margin = 0.05;        ///< added to γ(0), m
   double time_constant = 1.0;  ///< τ of the exponential γ, s
@@ -133,7 +133,8 @@ struct ReachTask {
   Quat orientation = Quat::Identity();  ///< unit, w first
   double angle_tolerance = 0.1;         ///< θ_ε, rad
   double angle_margin = 0.1;            ///< added to γ_R(0), rad
-  /// ω_u, rad/s: without a deadline, t* = max(‖x(0) − target‖ / v_u, θ(0) / ω_u), θ(0) the
+  /// ω_u, rad/s: without a deadline, t* = max(‖x(0) − target‖ / v_u, θ(0) / ω_u, the switch's
+  /// blend `mixing_duration`), θ(0) the
   /// angle to turn, so that a reach close by but turned far gets the time to turn.
   double angular_speed = 0.5;
 };
@@ -176,6 +177,9 @@ class MotionPlanner {
   void SetReach(const ReachTask& task, const Vec3& x, const Quat& q, double t);
   /// Hold still (zero nominal velocity, safety kept).
   void SetHold(double t);
+  /// Hold at `at` (the spec's built-in `hold` behaviour): a pull back to it (gain γ, the
+  /// barrier gain), safety kept; V = |x − at|² is reported as a nominal motion's is.
+  void SetHold(double t, const Vec3& at);
   /// The running reach's target moved (a person's hand): where it is and how fast it
   /// goes. The tube's centre follows it, and the STL row gains the target's velocity
   /// (∂B/∂t = 2 r γ̇ + 2 (x − c)·ċ), so that B keeps rising while the target moves.
@@ -227,6 +231,8 @@ class MotionPlanner {
 
   MotionConfig config_;
   Mode mode_ = Mode::kHold;
+  bool hold_at_point_ = false;             // the hold pulls back to hold_point_
+  Vec3 hold_point_ = Vec3::Zero();
   const ds::NominalMotion* motion_ = nullptr;
   ReachTask reach_;
   Vec3 reach_velocity_ = Vec3::Zero();  // of the target, m/s

@@ -20,6 +20,10 @@
 /// recorder is made (a run's log rows, letters and tick times from its length; up
 /// to 1,024 reaches and 4,096 switches, and room for 1,024 live events and pushes
 /// beyond the scenario's; what does not fit is dropped, not allocated).
+///
+/// Blame: a barrier violation (B(x) < 0) that begins while a push acts on the tool or
+/// within RunLimits::kPushAftermath after it is that push's doing to its end; it is kept
+/// apart from the controller's own (`RunResult::pushed_violation`).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -73,6 +77,12 @@ struct TickRecord {
 /// other shapes by their signed distance. Allocates: no.  Throws: no.
 double SolidDistance(const sim::Shape& s, const Vec3& x) noexcept;
 
+/// How far `x` is on the allowed side of the barrier the motion planner keeps around an
+/// obstacle of shape `s` with `margin` (runner.cc): above the plane of a box's, patch's
+/// or plane's top (a plane along its normal), outside a sphere, outside a cylinder's or
+/// capsule's capsule; negative inside, m. Allocates: no.  Throws: no.
+double BarrierClearance(const sim::Shape& s, double margin, const Vec3& x) noexcept;
+
 class Recorder {
  public:
   /// For a run of `ticks` ticks logging every `log_every`; `world` and `obstacles`
@@ -81,8 +91,12 @@ class Recorder {
            const std::vector<sim::Obstacle>& obstacles, double duration, long ticks, long log_every,
            std::string plant);
 
-  /// A live event the loop applied (its time set). Real-time safe.
-  void Event(const sim::WorldEvent& e) noexcept;
+  /// An event the loop applied (its time set), and the world's word on it: nullptr when
+  /// it took effect, else why it changed nothing. Real-time safe when `e` is moved in.
+  void Event(sim::WorldEvent e, const char* effect) noexcept;
+  /// The scenario's event `index` (in Scenario::events), applied: as Event, from the
+  /// recorder's own copy (moved, so that long names allocate nothing in the loop).
+  void Scheduled(std::size_t index, const char* effect) noexcept;
   /// One tick. Real-time safe.
   void Record(const TickRecord& r) noexcept;
 
@@ -103,8 +117,13 @@ class Recorder {
   const std::vector<sim::Obstacle>& obstacles_;
   long log_every_ = 10;
   bool last_reach_recorded_ = false;  // the running reach has an episode in r_.reaches
+  double progress_best_ = 0, progress_t_ = 0;  // the running reach: closest by 1 mm, since when
+  void CheckStuck(ReachEpisode& e, double t, const Vec3& x) noexcept;
+  int violation_push_ = -2;  // the barrier violation now: -2 none, -1 the controller's, else a push
   void RecordTiming(const TickRecord& r) noexcept;
   std::vector<float> tick_us_;
+  std::vector<sim::WorldEvent> scheduled_;  // the scenario's events, moved out as applied
+  void Append(sim::WorldEvent&& e, const char* effect) noexcept;
   RunResult r_;
 };
 

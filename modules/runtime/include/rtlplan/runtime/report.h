@@ -31,4 +31,9 @@ std::string WriteReport(const RunResult& result, const std::string& dir);
 /// A few lines for the terminal: verdicts and figures.
 std::string Summary(const RunResult& result);
 
+/// What a reader must know before the verdicts, as indented lines (empty when neither):
+/// a run cut short (and how many of the scenario's events it did not reach), and each
+/// event that changed nothing, with the world's reason.
+std::string RunNotes(const RunResult& result);
+
 }  // namespace rtlplan::runtime

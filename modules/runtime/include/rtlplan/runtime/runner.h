@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,12 @@ struct ReachEpisode {
   bool interrupted = false;     ///< the planner switched behaviour before it was met or missed
   bool unfinished = false;      ///< the run ended before it was met and before its deadline
   int repeats = 0;  ///< times the planner chose it again, already met, while the world caught up
+  /// Stuck: from `stuck_at` it came no closer (by 1 mm) for RunLimits::stuck_after while
+  /// farther than 2 ε, `stuck_distance` from the target; `stuck_by` names the barrier
+  /// nearest the tool then (an obstacle, or "workspace"), `stuck_clearance` m from it.
+  double stuck_at = -1;
+  double stuck_distance = 0, stuck_clearance = 0;
+  char stuck_by[32] = {};
   bool judged() const noexcept { return !interrupted && !unfinished; }
   bool met() const noexcept { return reached_at >= 0 && reached_at <= start + deadline + 1e-9; }
 };
@@ -79,6 +86,27 @@ struct PushRecovery {
   double force = 0;           ///< N, magnitude
   double recovered_at = -1;   ///< back within 1 cm of the reference, s (-1: not, or no motion)
   bool judged = false;        ///< a nominal motion ran after it ended
+};
+
+/// How the robot switched behaviours over a run (the "switching" verdict): every
+/// change of behaviour after the first choice, the most in any 1 s window, and the
+/// shortest stay in a behaviour the robot switched straight back from (A, B, A) where
+/// B did not end by its own completion and no event explains it (the world took one in
+/// the stay or the second before: the planner followed the world, it did not chatter).
+struct Switching {
+  int count = 0;
+  int most_in_a_second = 0;
+  double most_at = 0;                 ///< s, where that window starts
+  std::optional<double> shortest_back;  ///< s (none: it never switched straight back)
+  double shortest_back_at = 0;        ///< s, when that stay began
+  int shortest_back_behaviour = -1;   ///< the behaviour of that stay
+};
+
+/// The deepest barrier violation a push drove (RunLimits::judge_pushed).
+struct PushedViolation {
+  double barrier = 0;  ///< the smallest B(x) in it
+  double t = 0;        ///< s, when
+  int push = -1;       ///< index into RunResult::pushes
 };
 
 /// One verdict on a run: what is judged, whether it holds, and the figures.
@@ -132,13 +160,25 @@ struct RunResult {
   std::vector<std::pair<std::uint64_t, int>> letters;
   std::vector<double> letter_times;
   std::vector<std::string> behaviours, observations;  ///< the spec's names
+  /// The events applied, in order (scripted, random and live); an event that changed
+  /// nothing has the world's reason in `event_effect` (nullptr: it took effect).
   std::vector<sim::WorldEvent> events;
+  std::vector<const char*> event_effect;
+  /// The scenario's events the run did not reach (it was cut short: `duration` below
+  /// the scenario's `scheduled_duration`).
+  int events_not_reached = 0;
+  double scheduled_duration = 0;  ///< s, the scenario's
+  RunLimits limits;               ///< the scenario's
+  Switching switching;
   task::WordVerdict word;   ///< the spec on the run's word and its planned continuation
   double violated_at = -1;  ///< s, when a prefix violated the spec
   std::vector<std::string> assumptions;  ///< the spec's environment assumptions
   double assumption_broken_at = -1;      ///< s, -1 if every assumption held
   std::string assumption_broken;         ///< the one that broke first
   double min_barrier = 1e300;            ///< smallest safety B(x) over the run
+  /// smallest B(x) outside violations a push drove (the controller's own doing)
+  double min_barrier_controller = 1e300;
+  std::optional<PushedViolation> pushed_violation;  ///< the deepest a push drove
   double min_person_distance = 1e300;    ///< m, tool to the nearest present person's body
   double min_person_clearance = 1e300;   ///< m, that distance less the body's margin (worst)
   sim::Scene scene;                      ///< the world's description

@@ -18,6 +18,7 @@
 ///       - {t: 30, drop: eraser}
 ///       - {t: 40, push: [0, 20, 0], duration: 0.3}
 ///     random: {seed: 1, stain: 2, drop: 1, push: 2, choose: 2, set: 1, enter: 1, dry: 1}
+///     limits: {switch_rate: 6/s, dwell: 0.1 s, pushed_barriers: report, stuck: 1 s}
 ///
 /// Events are decoded by runtime/events.h against the scene. Random events are drawn
 /// from the seed at load time, of the kinds the scene's `random:` section
@@ -50,6 +51,28 @@ struct RandomEvents {
   int stain = 0, push = 0, choose = 0, drop = 0, set = 0, enter = 0, dry = 0, move = 0;
 };
 
+/// What a run's owner accepts beyond the spec: how the robot may switch behaviours
+/// (the "switching" verdict) and whether the safety barriers are also judged while a
+/// push drives the tool (`limits:` in a scenario; docs/scenario-format.md).
+struct RunLimits {
+  /// At most this many behaviour switches in any 1 s window (chattering: a robot that
+  /// switches back and forth many times a second).
+  double switch_rate = 6.0;
+  /// s: the shortest stay in a behaviour the robot then switched straight back from
+  /// (A, B, A), where the stay in B did not end by B's own completion (a reach met or
+  /// past its deadline) and no event the world took in it, or in the second before it,
+  /// explains it.
+  double dwell = 0.1;
+  /// Barrier violations that began during a push or within kPushAftermath after it are
+  /// the push's doing: reported apart, and they fail "safety barriers" only when this is
+  /// set.
+  bool judge_pushed = false;
+  /// s: a reach that comes no closer (by 1 mm) for this long while farther than 2 ε from
+  /// its target is reported stuck, with the barrier that holds it.
+  double stuck_after = 1.0;
+  static constexpr double kPushAftermath = 0.5;  ///< s
+};
+
 /// Bounds (each checked with a located error): duration in (0, 3600] s, at most
 /// 10,000 scripted events and 1,000 random events of each kind, event times within
 /// the episode, the start pose within the Panda's joint limits, `press` in [0, 0.2]
@@ -71,6 +94,7 @@ struct Scenario {
   std::vector<sim::WorldEvent> scripted;  ///< the timeline as written
   RandomEvents random;
   std::vector<sim::WorldEvent> events;  ///< scripted and random, sorted by time
+  RunLimits limits;
 };
 
 Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path);

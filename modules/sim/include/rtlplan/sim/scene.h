@@ -135,7 +135,11 @@ struct Observation {
   std::string name{};
   Kind kind = Kind::kFlag;
   std::string of{}, option{}, body{};
-  double within = 0.05;        ///< kNear, m
+  double within = 0.05;        ///< kNear: it turns on within this distance, m
+  double leave = 0.10;         ///< kNear: and off again only beyond this one (>= within), m
+  /// s a change of the underlying value must last before it is reported (0: at once);
+  /// a flicker shorter than this is not seen.
+  double debounce = 0.0;
   Vec3 min = Vec3::Zero(), max = Vec3::Zero();  ///< kInside
   double latency = 0.0;        ///< s the value lags the world's
 };

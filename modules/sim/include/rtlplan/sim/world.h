@@ -101,13 +101,19 @@ class World {
   virtual Shape ObstacleShape(int index) const noexcept = 0;
   /// Whether an event makes sense here; the reason if not.
   virtual bool Accepts(const WorldEvent& e, std::string& why) const = 0;
-  /// Applies an event at its time.
-  virtual void Apply(const WorldEvent& e) = 0;
+  /// Applies an event at its time. Returns nullptr when it changed the world, else why
+  /// it changed nothing (static text, e.g. "the person is already present": an entry
+  /// while present neither starts a visit nor cancels one being served).
+  virtual const char* Apply(const WorldEvent& e) = 0;
   /// After a plant step ending at time t. Real-time safe.
   virtual void Update(const PlantState& s, double t, double dt) noexcept = 0;
   /// A reach behaviour to `target` completed at time t (a gripper closes, a timer
   /// starts, a flag clears, a person is served).
   virtual void OnReached(std::string_view target, double t) noexcept = 0;
+  /// The tool is still within a completed reach to `target` at time t, chosen again: a
+  /// person it serves who came since is served now (nothing else a completion does is
+  /// done twice). Real-time safe.
+  virtual void OnStillAt(std::string_view target, double t) noexcept = 0;
   /// The push a person applies to the tool at time t, N.
   virtual Vec3 PushForce(double t) const noexcept = 0;
   virtual const WorldStats& stats() const noexcept = 0;

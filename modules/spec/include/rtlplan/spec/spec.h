@@ -62,9 +62,15 @@ struct ReachTask {
   /// Full pose: also reach this orientation (unit, w first) within angle_tolerance.
   std::optional<Quat> orientation;
   double angle_tolerance = 0.1;  ///< θ_ε, rad
+  /// Points passed through in order on the way (within ε of each), under the same t*
+  /// (each leg's share of it in proportion to its length); at most kMaxVia.
+  std::vector<Vec3> via;
+  static constexpr std::size_t kMaxVia = 16;
 };
 
-enum class BehaviourKind { kMotion, kReach };
+/// A nominal motion, a reach task, or the built-in hold: stay at the pose where it was
+/// chosen (the safety barriers active; `NAME: hold` in a spec).
+enum class BehaviourKind { kMotion, kReach, kHold };
 
 struct Behaviour {
   std::string name;  ///< the controllable proposition
