@@ -98,7 +98,7 @@ Switching JudgeSwitching(const RunResult& r, const spec::Spec& spec) {
   const auto& sw = r.switches;
   const std::size_t first =
       !sw.empty() && sw.front().first < kPlannerTicks * kLoopPeriod - 1e-12 ? 1 : 0;
-  out.count = static_cast<int>(sw.size() - first);
+  out.count = r.switch_count - static_cast<int>(first);
   for (std::size_t i = first, j = first; j < sw.size(); ++j) {
     while (sw[j].first - sw[i].first >= 1.0 - 1e-9) ++i;
     const int n = static_cast<int>(j - i + 1);
@@ -107,7 +107,8 @@ Switching JudgeSwitching(const RunResult& r, const spec::Spec& spec) {
       out.most_at = sw[i].first;
     }
   }
-  std::size_t e = 0;  // reach episodes, by start
+  std::size_t e = 0;   // reach episodes, by start
+  std::size_t ev = 0;  // events
   for (std::size_t i = 1; i + 1 < sw.size(); ++i) {
     const int b = sw[i].second;
     const double from = sw[i].first, to = sw[i + 1].first;
@@ -125,15 +126,13 @@ Switching JudgeSwitching(const RunResult& r, const spec::Spec& spec) {
     }
     if (completed) continue;
     // An event the world took in the stay, or in the second before it (a camera's latency,
-    // a debounce), explains it: the world changed, and the planner followed.
-    const auto after = std::lower_bound(
-        r.events.begin(), r.events.end(), from - kEventExplains,
-        [](const sim::WorldEvent& ev, double t) { return ev.t < t; });
+    // a debounce), explains it: the world changed, and the planner followed. The events are
+    // in the order applied (a live one, stamped with its tick, may come before a scheduled
+    // one of the millisecond before): scanned from a start that only moves forward.
+    while (ev < r.events.size() && r.events[ev].t < from - kEventExplains - 0.01) ++ev;
     bool explained = false;
-    for (auto it = after; it != r.events.end() && it->t <= to + 1e-9 && !explained; ++it) {
-      const auto k = static_cast<std::size_t>(it - r.events.begin());
+    for (std::size_t k = ev; k < r.events.size() && r.events[k].t <= to + 1e-9 && !explained; ++k)
       explained = k >= r.event_effect.size() || r.event_effect[k] == nullptr;
-    }
     if (explained) continue;
     if (!out.shortest_back || to - from < *out.shortest_back) {
       out.shortest_back = to - from;
@@ -196,12 +195,18 @@ std::vector<Verdict> RunResult::Verdicts() const {
                                    ? behaviours[static_cast<std::size_t>(e.behaviour)]
                                    : e.target;
       v.detail += "; " + name + " (from " + Fixed(e.start, 2) + " s) stuck " +
-                  Fixed(e.stuck_distance, 3) + " m short from t = " + Fixed(e.stuck_at, 2) +
-                  " s, held by the barrier of " +
-                  (std::string(e.stuck_by) == "workspace" ? std::string("the workspace")
-                                                          : "'" + std::string(e.stuck_by) + "'") +
-                  " (" + Fixed(e.stuck_clearance * 1e3, 1) +
-                  " mm from it; a via point can route round it)";
+                  Fixed(e.stuck_distance, 3) + " m short from t = " + Fixed(e.stuck_at, 2) + " s";
+      if (e.stuck_by == ReachEpisode::kNoBarrier) {
+        v.detail += ", no barrier near it (the target moved away, or the reach was too slow)";
+      } else {
+        const auto i = static_cast<std::size_t>(e.stuck_by);
+        v.detail += ", held by the barrier of " +
+                    (e.stuck_by == ReachEpisode::kWorkspace ? std::string("the workspace")
+                     : i < obstacle_names.size()            ? "'" + obstacle_names[i] + "'"
+                                                            : std::string("an obstacle")) +
+                    " (" + Fixed(e.stuck_clearance * 1e3, 1) +
+                    " mm from it; a via point can route round it)";
+      }
     }
     if (stuck > 3) v.detail += "; " + std::to_string(stuck - 3) + " more stuck";
     if (interrupted > 0) v.detail += "; " + std::to_string(interrupted) + " ended by a switch";
@@ -333,9 +338,7 @@ Recorder::Recorder(const spec::Spec& spec, const Scenario& sc, const sim::World&
   r.event_effect.reserve(r.events.capacity());
   r.limits = sc.limits;
   r.scheduled_duration = sc.duration;
-  // The scenario's events after the last tick are never applied (a run cut short).
-  const double last_tick = static_cast<double>(ticks - 1) * kLoopPeriod;
-  for (const auto& e : sc.events) r.events_not_reached += e.t > last_tick + 1e-12;
+  for (const sim::Obstacle& o : obstacles) r.obstacle_names.push_back(o.name);
   for (const spec::Assumption& a : spec.assumptions) r.assumptions.push_back(a.text);
   // Everything Record writes, sized up front.
   const auto periods = static_cast<std::size_t>(ticks / kPlannerTicks + 2);
@@ -365,7 +368,9 @@ void Recorder::Event(sim::WorldEvent e, const char* effect) noexcept {
 }
 
 void Recorder::Scheduled(std::size_t index, const char* effect) noexcept {
-  if (index < scheduled_.size()) Append(std::move(scheduled_[index]), effect);
+  if (index >= scheduled_.size()) return;
+  ++scheduled_applied_;
+  Append(std::move(scheduled_[index]), effect);
 }
 
 void Recorder::Append(sim::WorldEvent&& e, const char* effect) noexcept {
@@ -410,20 +415,28 @@ void Recorder::RecordTiming(const TickRecord& rec) noexcept {
 
 // A reach that came no closer for RunLimits::stuck_after while far from its target: the
 // barrier nearest the tool is the one that holds it (the CBF's local minimum).
-void Recorder::CheckStuck(ReachEpisode& e, double t, const Vec3& x) noexcept {
-  const double d = (x - e.position).norm();
+void Recorder::CheckStuck(ReachEpisode& e, double t, const Vec3& x, const Vec3& goal) noexcept {
+  // Progress towards where the running leg heads; a new leg (a via point passed) or a
+  // target that jumped (another stain seen) starts the count again.
+  const double d = (x - goal).norm();
+  if ((goal - progress_goal_).norm() > 1e-3) {
+    progress_goal_ = goal;
+    progress_best_ = d;
+    progress_t_ = t;
+  }
   if (d < progress_best_ - 1e-3) {
     progress_best_ = d;
     progress_t_ = t;
   }
-  if (e.stuck_at >= 0 || e.reached_at >= 0 || d <= 2.0 * e.epsilon ||
+  const double to_target = (x - e.position).norm();
+  if (e.stuck_at >= 0 || e.reached_at >= 0 || to_target <= 2.0 * e.epsilon ||
       t - progress_t_ < r_.limits.stuck_after)
     return;
   e.stuck_at = progress_t_;
-  e.stuck_distance = d;
+  e.stuck_distance = to_target;
   const sim::Scene& sc = r_.scene;
   double best = 1e300;
-  const char* name = "workspace";
+  int by = ReachEpisode::kWorkspace;
   for (int a = 0; a < 3; ++a) {
     best = std::min({best, x[a] - sc.workspace_min[a], sc.workspace_max[a] - x[a]});
   }
@@ -433,11 +446,11 @@ void Recorder::CheckStuck(ReachEpisode& e, double t, const Vec3& x) noexcept {
     const double c = BarrierClearance(shape, obstacles_[i].margin, x);
     if (c < best) {
       best = c;
-      name = obstacles_[i].name.c_str();
+      by = static_cast<int>(i);
     }
   }
   e.stuck_clearance = best;
-  std::snprintf(e.stuck_by, sizeof e.stuck_by, "%s", name);
+  e.stuck_by = best <= 2.0 * e.epsilon ? by : ReachEpisode::kNoBarrier;  // resting on it
 }
 
 void Recorder::Record(const TickRecord& rec) noexcept {
@@ -457,6 +470,7 @@ void Recorder::Record(const TickRecord& rec) noexcept {
   // The reach episodes.
   if (rec.reach_interrupted && last_reach_recorded_ && !r.reaches.empty())
     r.reaches.back().interrupted = true;
+  r.switch_count += rec.switched;
   if (rec.switched && r.switches.size() < r.switches.capacity())
     r.switches.emplace_back(t, rec.behaviour);
   if (rec.reach_chosen_again && last_reach_recorded_ && !r.reaches.empty())
@@ -473,7 +487,8 @@ void Recorder::Record(const TickRecord& rec) noexcept {
       e.angle_tolerance = rec.reach_angle_tolerance;
       e.deadline = rec.reach_deadline;
       e.min_distance = (rec.x - rec.reach_position).norm();
-      progress_best_ = e.min_distance;
+      progress_goal_ = rec.reach_goal;
+      progress_best_ = (rec.x - rec.reach_goal).norm();
       progress_t_ = t;
       r.reaches.push_back(std::move(e));
     }
@@ -483,7 +498,7 @@ void Recorder::Record(const TickRecord& rec) noexcept {
     e.position = rec.reach_position;
     e.min_distance = std::min(e.min_distance, (rec.x_after - e.position).norm());
     if (e.angle_tolerance > 0) e.min_angle = std::min(e.min_angle, rec.out.orientation_error);
-    CheckStuck(e, t, rec.x_after);
+    CheckStuck(e, t, rec.x_after, rec.reach_goal);
   }
   if (last_reach_recorded_ && !r.reaches.empty() && r.reaches.back().reached_at < 0 &&
       rec.reach_reached_at >= 0 && rec.behaviour == r.reaches.back().behaviour)
@@ -563,6 +578,8 @@ RunResult Recorder::Finish(long ticks, double wall_seconds, const task::Planner&
   RunResult& r = r_;
   r.duration = static_cast<double>(ticks) * kLoopPeriod;
   r.wall_seconds = wall_seconds;
+  // The scenario's events the run never applied (it ended, or was ended, before them).
+  r.events_not_reached = static_cast<int>(scheduled_.size() - scheduled_applied_);
   // A reach neither met nor past its deadline when the run ended is unfinished.
   for (ReachEpisode& e : r.reaches) {
     if (!e.interrupted && e.reached_at < 0 && e.start + e.deadline > r.duration)

@@ -428,7 +428,7 @@ std::string WriteReport(const RunResult& r, const std::string& dir) {
   for (const auto& [t, b] : r.switches)
     md << "| " << Fixed(t, 3) << " | " << BehaviourName(r, b) << " |\n";
   md << "\n## Events\n\n";
-  if (r.events_not_reached > 0)
+  if (r.scheduled_duration > r.duration + 1e-9 && r.events_not_reached > 0)
     md << "The run was cut short at " << Fixed(r.duration, 1) << " s: the scenario's "
        << r.events_not_reached << " later events did not happen and are not listed.\n\n";
   md << "| t (s) | event | effect |\n|---|---|---|\n";

@@ -276,6 +276,11 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
   for (std::size_t b = 0; b < sp.behaviours.size(); ++b) {
     const spec::Behaviour& beh = sp.behaviours[b];
     if (beh.kind == spec::BehaviourKind::kReach) {
+      if (beh.reach.via.size() > spec::ReachTask::kMaxVia)
+        problems.push_back(Problem(sp.source,
+                                   "behaviour '" + beh.name + "' has more than " +
+                                       std::to_string(spec::ReachTask::kMaxVia) + " via points",
+                                   beh.where));
       if (!beh.reach.target_position &&
           std::find(targets.begin(), targets.end(), beh.reach.target) == targets.end())
         problems.push_back(Problem(sp.source,
@@ -564,19 +569,21 @@ struct Session::State {
       total += length[i];
       from = to;
     }
+    const double angle =
+        task.orient ? OrientationError(task.orientation.normalized(), q.normalized()).norm() : 0.0;
+    const double blend = m.motion_config.mixing_duration;
     double deadline = task.deadline;
-    if (deadline <= 0.0) {
-      const double angle =
-          task.orient ? OrientationError(task.orientation.normalized(), q.normalized()).norm()
-                      : 0.0;
-      deadline = std::max(
-          {m.motion_config.mixing_duration, total / task.speed, angle / task.angular_speed});
-    }
+    if (deadline <= 0.0)
+      deadline = std::max({blend, total / task.speed, angle / task.angular_speed});
+    // The last leg turns the tool (the via legs do not) and starts with a blend: it keeps
+    // that much of t* (at most half), and the legs share the rest by their lengths.
+    const double reserve = std::min(0.5 * deadline, std::max(blend, angle / task.angular_speed));
     double along = 0.0;
     for (std::size_t i = 0; i < legs; ++i) {
       along += length[i];
-      reach.leg_end[i] = t + (total > 0 ? deadline * along / total : deadline);
+      reach.leg_end[i] = t + (total > 0 ? (deadline - reserve) * along / total : 0.0);
     }
+    reach.leg_end[legs - 1] = t + deadline;
     reach.leg = 0;
     StartLeg(task, x, q, t);
     return deadline;
@@ -688,6 +695,9 @@ struct Session::State {
       rec.reach_reached_at = reach.reached_at;
     }
     rec.reach_position = reach.position;
+    rec.reach_goal = reach.task != nullptr && reach.leg < reach.task->via.size()
+                         ? reach.task->via[reach.leg]
+                         : reach.position;
   }
 };
 

@@ -125,8 +125,13 @@ std::vector<sim::WorldEvent> DrawRandomEvents(const RandomEvents& r, const sim::
   }
   std::sort(out.begin() + static_cast<std::ptrdiff_t>(first_choice), out.end(),
             [](const auto& a, const auto& b) { return a.t < b.t; });
-  for (std::size_t i = first_choice + 1; i < out.size(); ++i)
-    out[i].t = std::min(duration, std::max(out[i].t, out[i - 1].t + kApart));
+  for (std::size_t i = first_choice + 1; i < out.size(); ++i) {
+    out[i].t = std::max(out[i].t, out[i - 1].t + kApart);
+    if (out[i].t > duration - kApart) {  // no room left before the end: drawn, not held
+      out.resize(i);
+      break;
+    }
+  }
   // A flag's random raisings: each held for a time drawn from `hold`; raisings that overlap,
   // or come within kApart of the last one's end, are one (so that no clear falls 20 ms
   // before the next raising: the world does not flicker).

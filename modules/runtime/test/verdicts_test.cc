@@ -163,7 +163,9 @@ TEST(Verdicts, ABlockedReachIsReportedStuckAndAViaPointRoutesItRound) {
     if (!via) {
       EXPECT_FALSE(first.met());
       EXPECT_GE(first.stuck_at, 0.0) << deadlines->detail;
-      EXPECT_EQ(std::string(first.stuck_by).rfind("pipe_", 0), 0u) << first.stuck_by;
+      ASSERT_GE(first.stuck_by, 0);
+      ASSERT_LT(static_cast<std::size_t>(first.stuck_by), r.obstacle_names.size());
+      EXPECT_EQ(r.obstacle_names[static_cast<std::size_t>(first.stuck_by)].rfind("pipe_", 0), 0u);
       EXPECT_NEAR(first.stuck_clearance, 0.0, 0.01);
       EXPECT_GT(first.stuck_distance, 0.1);
       EXPECT_FALSE(deadlines->holds);

@@ -532,7 +532,7 @@ class SceneWorld final : public World {
     return false;
   }
 
-  const char* Apply(const WorldEvent& e) override {
+  const char* Apply(const WorldEvent& e) noexcept override {
     const Scene& s = scene_;
     switch (e.kind) {
       case WorldEvent::Kind::kChoose: {
@@ -1017,7 +1017,7 @@ class SceneWorld final : public World {
     return false;
   }
 
-  const char* AddStain(const WorldEvent& e) {
+  const char* AddStain(const WorldEvent& e) noexcept {
     const int b = scene_.BodyIndex(e.name);
     if (b < 0) return "no such body";
     if (stains_.size() >= stains_.capacity()) return "too many stains in one run";

@@ -68,12 +68,14 @@ struct ReachEpisode {
   bool interrupted = false;     ///< the planner switched behaviour before it was met or missed
   bool unfinished = false;      ///< the run ended before it was met and before its deadline
   int repeats = 0;  ///< times the planner chose it again, already met, while the world caught up
-  /// Stuck: from `stuck_at` it came no closer (by 1 mm) for RunLimits::stuck_after while
-  /// farther than 2 ε, `stuck_distance` from the target; `stuck_by` names the barrier
-  /// nearest the tool then (an obstacle, or "workspace"), `stuck_clearance` m from it.
+  /// Stuck: from `stuck_at` it came no closer (by 1 mm) to where its leg heads for
+  /// RunLimits::stuck_after while farther than 2 ε from the target, `stuck_distance` from
+  /// it; `stuck_by` the barrier nearest the tool then, `stuck_clearance` m from it: an
+  /// index into RunResult::obstacle_names, kWorkspace, or kNoBarrier (none within 2 ε).
   double stuck_at = -1;
   double stuck_distance = 0, stuck_clearance = 0;
-  char stuck_by[32] = {};
+  int stuck_by = -1;
+  static constexpr int kWorkspace = -1, kNoBarrier = -2;
   bool judged() const noexcept { return !interrupted && !unfinished; }
   bool met() const noexcept { return reached_at >= 0 && reached_at <= start + deadline + 1e-9; }
 };
@@ -167,6 +169,8 @@ struct RunResult {
   /// The scenario's events the run did not reach (it was cut short: `duration` below
   /// the scenario's `scheduled_duration`).
   int events_not_reached = 0;
+  std::vector<std::string> obstacle_names;  ///< the world's obstacles, in its order
+  int switch_count = 0;  ///< every change of behaviour (`switches` keeps the first 4,096)
   double scheduled_duration = 0;  ///< s, the scenario's
   RunLimits limits;               ///< the scenario's
   Switching switching;

@@ -53,7 +53,7 @@ struct RandomEvents {
 
 /// What a run's owner accepts beyond the spec: how the robot may switch behaviours
 /// (the "switching" verdict) and whether the safety barriers are also judged while a
-/// push drives the tool (`limits:` in a scenario; docs/scenario-format.md).
+/// push drives the tool (`limits:` in a scenario; docs/scene-format.md §4).
 struct RunLimits {
   /// At most this many behaviour switches in any 1 s window (chattering: a robot that
   /// switches back and forth many times a second).

@@ -104,7 +104,7 @@ class World {
   /// Applies an event at its time. Returns nullptr when it changed the world, else why
   /// it changed nothing (static text, e.g. "the person is already present": an entry
   /// while present neither starts a visit nor cancels one being served).
-  virtual const char* Apply(const WorldEvent& e) = 0;
+  virtual const char* Apply(const WorldEvent& e) noexcept = 0;
   /// After a plant step ending at time t. Real-time safe.
   virtual void Update(const PlantState& s, double t, double dt) noexcept = 0;
   /// A reach behaviour to `target` completed at time t (a gripper closes, a timer
