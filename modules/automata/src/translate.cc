@@ -72,46 +72,68 @@ class TermList {
 
 // The syntactic classes of Manna and Pnueli's hierarchy, on NNF formulas: safety
 // (G R W X over safety), guarantee (F U M X over guarantee), and obligation (their
-// Boolean combinations, X, obligation U guarantee, obligation R safety).
-bool IsSyntacticSafety(const Formula& f) {
-  switch (f.op()) {
-    case Op::kF:
-    case Op::kU:
-    case Op::kM:
-      return false;
-    default:
-      return f.num_children() == 0 || f.op() == Op::kNot ||
-             std::all_of(f.children().begin(), f.children().end(), IsSyntacticSafety);
+// Boolean combinations, X, obligation U guarantee, obligation R safety). Memoized per
+// subformula: formulas share their subformulas, and a chain of 40 xor in NNF is a DAG of
+// 80 nodes but a tree of 2^40 paths (found by the ltl_parse fuzzer: translate never
+// ended).
+class SyntacticClass {
+ public:
+  bool Obligation(const Formula& f) {
+    if (const auto it = obligation_.find(f); it != obligation_.end()) return it->second;
+    bool v = Pure(f, safety_, true) || Pure(f, guarantee_, false);
+    if (!v) {
+      switch (f.op()) {
+        case Op::kAnd:
+        case Op::kOr:
+        case Op::kX:
+          v = true;
+          for (const Formula& c : f.children()) {
+            if (!Obligation(c)) {
+              v = false;
+              break;
+            }
+          }
+          break;
+        case Op::kU:
+          v = Obligation(f.child(0)) && Pure(f.child(1), guarantee_, false);
+          break;
+        case Op::kR:
+          v = Obligation(f.child(0)) && Pure(f.child(1), safety_, true);
+          break;
+        default:
+          break;
+      }
+    }
+    obligation_.emplace(f, v);
+    return v;
   }
-}
 
-bool IsSyntacticGuarantee(const Formula& f) {
-  switch (f.op()) {
-    case Op::kG:
-    case Op::kR:
-    case Op::kW:
-      return false;
-    default:
-      return f.num_children() == 0 || f.op() == Op::kNot ||
-             std::all_of(f.children().begin(), f.children().end(), IsSyntacticGuarantee);
-  }
-}
+ private:
+  using Memo = std::unordered_map<Formula, bool, logic::FormulaHash>;
 
-bool IsSyntacticObligation(const Formula& f) {
-  if (IsSyntacticSafety(f) || IsSyntacticGuarantee(f)) return true;
-  switch (f.op()) {
-    case Op::kAnd:
-    case Op::kOr:
-    case Op::kX:
-      return std::all_of(f.children().begin(), f.children().end(), IsSyntacticObligation);
-    case Op::kU:
-      return IsSyntacticObligation(f.child(0)) && IsSyntacticGuarantee(f.child(1));
-    case Op::kR:
-      return IsSyntacticObligation(f.child(0)) && IsSyntacticSafety(f.child(1));
-    default:
-      return false;
+  // Safety (`safety`) or guarantee: no operator of the other kind anywhere below.
+  bool Pure(const Formula& f, Memo& memo, bool safety) {
+    if (const auto it = memo.find(f); it != memo.end()) return it->second;
+    const Op op = f.op();
+    const bool other = safety ? (op == Op::kF || op == Op::kU || op == Op::kM)
+                              : (op == Op::kG || op == Op::kR || op == Op::kW);
+    bool v = !other;
+    if (v && f.num_children() > 0 && op != Op::kNot) {
+      for (const Formula& c : f.children()) {
+        if (!Pure(c, memo, safety)) {
+          v = false;
+          break;
+        }
+      }
+    }
+    memo.emplace(f, v);
+    return v;
   }
-}
+
+  Memo safety_, guarantee_, obligation_;
+};
+
+bool IsSyntacticObligation(const Formula& f) { return SyntacticClass().Obligation(f); }
 
 // A degeneralized candidate larger than this factor (in tenths) times the best reduced
 // one is not reduced (candidates come smallest first).

@@ -80,6 +80,23 @@ TEST(Issue32, ALongChainOfNextIsCheap) {
   EXPECT_LE(work.construction + work.reductions, 2 * kDefaultMaxWork);
 }
 
+// A chain of some 40 xor (round two's fuzzing): its NNF is a DAG of ~80 nodes but a tree
+// of 2^40 paths, which the syntactic-class test walked path by path (translate never
+// ended, in no budget). Each subformula is classified once now.
+TEST(Issue32, AnXorChainIsClassifiedOncePerSubformula) {
+  // The fuzzer's input (fuzz/corpus/ltl_parse/regression_fuzz_xor_chain.ltl, its first line).
+  const logic::Formula f = logic::ParseOrThrow(
+      "p0 xor p1 xor p2 xor p3 xor p4 xor p5 xor p6 xor p7 xor p8 xor p9p27 xor p28 xor p29 xor p30 xor p310 xor p1 xor p2 xor p3 xor p4 xor p5 xor p6 xor p7 xor p8 xor p9p27 xor p28 xor p29 xor p30 xor p31 xor p32 xor p32 xor p34 xor p35 xor p36 xor p37 xor p38 xor p39");
+  TranslateWork work;
+  const Automaton a = Translate(f, {}, {}, &work);
+  EXPECT_LE(a.num_states(), 4u);
+  std::mt19937_64 rng(40);
+  for (int k = 0; k < 100; ++k) {
+    const logic::LassoWord w = logic::RandomWord(a.aps(), 3, 4, rng);
+    EXPECT_EQ(Accepts(a, w), logic::Evaluate(f, w)) << logic::ToString(w);
+  }
+}
+
 Result<Automaton> Hoa(const std::string& text) { return ReadHoa(text, {.source_name = "t.hoa"}); }
 
 std::string FirstError(const Result<Automaton>& r) {
