@@ -31,18 +31,18 @@ class Evaluator {
   // several times larger).
   const std::vector<bool>& Values(const Formula& f) {
     if (auto it = memo_.find(f); it != memo_.end()) return it->second;
-    std::vector<std::pair<Formula, std::size_t>> todo;  // a formula, its next child
-    todo.emplace_back(f, 0);
-    while (!todo.empty()) {
-      const Formula g = todo.back().first;
-      const std::size_t next = todo.back().second;
+    std::vector<std::pair<Formula, std::size_t>> pending;  // a formula, its next child
+    pending.emplace_back(f, 0);
+    while (!pending.empty()) {
+      const Formula g = pending.back().first;
+      const std::size_t next = pending.back().second;
       if (next < g.num_children()) {
-        ++todo.back().second;
+        ++pending.back().second;
         const Formula c = g.child(next);
-        if (memo_.find(c) == memo_.end()) todo.emplace_back(c, 0);
+        if (memo_.find(c) == memo_.end()) pending.emplace_back(c, 0);
         continue;
       }
-      todo.pop_back();
+      pending.pop_back();
       if (memo_.find(g) == memo_.end()) {
         std::vector<bool> v = Compute(g);
         memo_.emplace(g, std::move(v));
