@@ -149,11 +149,10 @@ std::vector<ds::Demonstration> Demos(const py::object& demos, int samples,
 
 PyModel Learn(const py::object& demos, const std::string& method, int samples,
               const std::optional<int>& harmonics, double gain, int look_ahead, int iterations,
-              double max_seconds, std::int64_t seed,
-              int batch, double push_sigma, const std::optional<std::vector<int>>& demo,
-              bool strict, double max_rmse, double max_period_error, const std::string& stroke,
-              const std::string& pose, double orientation_gain, double max_orientation_rmse,
-              std::uint64_t max_work) {
+              double max_seconds, std::int64_t seed, int batch, double push_sigma,
+              const std::optional<std::vector<int>>& demo, bool strict, double max_rmse,
+              double max_period_error, const std::string& stroke, const std::string& pose,
+              double orientation_gain, double max_orientation_rmse, std::uint64_t max_work) {
   CheckSamples(samples);
   if (seed < 0) RaiseMessage("seed must be >= 0");
   learn::LearnOptions o;
@@ -441,9 +440,9 @@ void BindLearning(py::module_& m) {
   m.def("learn", &Learn, py::arg("demos"), py::arg("method") = d.method, py::arg("samples") = 200,
         py::arg("harmonics") = py::none(), py::arg("gain") = d.gain,
         py::arg("look_ahead") = d.look_ahead, py::arg("iterations") = d.iterations,
-        py::arg("max_seconds") = d.max_seconds, py::arg("seed") = d.seed, py::arg("batch") = d.batch,
-        py::arg("push_sigma") = d.push_sigma, py::arg("demo") = py::none(),
-        py::arg("strict") = false, py::arg("max_rmse") = d.max_rmse,
+        py::arg("max_seconds") = d.max_seconds, py::arg("seed") = d.seed,
+        py::arg("batch") = d.batch, py::arg("push_sigma") = d.push_sigma,
+        py::arg("demo") = py::none(), py::arg("strict") = false, py::arg("max_rmse") = d.max_rmse,
         py::arg("max_period_error") = d.max_period_error, py::arg("stroke") = d.stroke,
         py::arg("pose") = d.pose, py::arg("orientation_gain") = d.orientation_gain,
         py::arg("max_orientation_rmse") = d.max_orientation_rmse, py::arg("max_work") = d.max_work,

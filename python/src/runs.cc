@@ -476,17 +476,15 @@ void BindRuns(py::module_& m) {
               d["interrupted"] = e.interrupted;
               d["min_distance"] = e.min_distance;
               if (e.stuck_at >= 0) {
-                d["stuck"] = py::dict(py::arg("at") = e.stuck_at,
-                                      py::arg("distance") = e.stuck_distance,
-                                      py::arg("by") =
-                                          e.stuck_by >= 0 && static_cast<std::size_t>(e.stuck_by) <
-                                                                 r.r->obstacle_names.size()
-                                              ? py::cast(r.r->obstacle_names[static_cast<std::size_t>(
-                                                    e.stuck_by)])
-                                          : e.stuck_by == runtime::ReachEpisode::kWorkspace
-                                              ? py::cast("workspace")
-                                              : py::object(py::none()),
-                                      py::arg("clearance") = e.stuck_clearance);
+                d["stuck"] = py::dict(
+                    py::arg("at") = e.stuck_at, py::arg("distance") = e.stuck_distance,
+                    py::arg("by") =
+                        e.stuck_by >= 0 &&
+                                static_cast<std::size_t>(e.stuck_by) < r.r->obstacle_names.size()
+                            ? py::cast(r.r->obstacle_names[static_cast<std::size_t>(e.stuck_by)])
+                        : e.stuck_by == runtime::ReachEpisode::kWorkspace ? py::cast("workspace")
+                                                                          : py::object(py::none()),
+                    py::arg("clearance") = e.stuck_clearance);
               } else {
                 d["stuck"] = py::none();
               }

@@ -86,7 +86,9 @@ TEST(Issue32, ALongChainOfNextIsCheap) {
 TEST(Issue32, AnXorChainIsClassifiedOncePerSubformula) {
   // The fuzzer's input (fuzz/corpus/ltl_parse/regression_fuzz_xor_chain.ltl, its first line).
   const logic::Formula f = logic::ParseOrThrow(
-      "p0 xor p1 xor p2 xor p3 xor p4 xor p5 xor p6 xor p7 xor p8 xor p9p27 xor p28 xor p29 xor p30 xor p310 xor p1 xor p2 xor p3 xor p4 xor p5 xor p6 xor p7 xor p8 xor p9p27 xor p28 xor p29 xor p30 xor p31 xor p32 xor p32 xor p34 xor p35 xor p36 xor p37 xor p38 xor p39");
+      "p0 xor p1 xor p2 xor p3 xor p4 xor p5 xor p6 xor p7 xor p8 xor p9p27 xor p28 xor p29 xor "
+      "p30 xor p310 xor p1 xor p2 xor p3 xor p4 xor p5 xor p6 xor p7 xor p8 xor p9p27 xor p28 xor "
+      "p29 xor p30 xor p31 xor p32 xor p32 xor p34 xor p35 xor p36 xor p37 xor p38 xor p39");
   TranslateWork work;
   const Automaton a = Translate(f, {}, {}, &work);
   EXPECT_LE(a.num_states(), 4u);

@@ -603,7 +603,8 @@ bool WriteAuthorsNpy(const std::string& dir, const std::string& task,
       return fail("the demonstrations differ in length or have fewer than 2 samples");
     if (!(d.duration > 0)) return fail(d.source + " lasts no time");
   }
-  const auto count = static_cast<std::int64_t>(demos.size()), samples = static_cast<std::int64_t>(n);
+  const auto count = static_cast<std::int64_t>(demos.size()),
+             samples = static_cast<std::int64_t>(n);
   // The box of the raw positions over every demo, per axis.
   Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
   for (const Demonstration& d : demos) {
@@ -613,13 +614,14 @@ bool WriteAuthorsNpy(const std::string& dir, const std::string& task,
     }
   }
   const Vec3 span = (hi - lo).cwiseMax(Vec3::Constant(1e-9));
-  NpyArray raw{{count, 1, samples, 7}, {}}, normalised = raw, velocity = raw, normalised_velocity = raw;
+  NpyArray raw{{count, 1, samples, 7}, {}}, normalised = raw, velocity = raw,
+                                            normalised_velocity = raw;
   for (const Demonstration& d : demos) {
     const double dt = d.duration / static_cast<double>(n - 1);
     for (std::size_t i = 0; i < n; ++i) {
       const Vec3& p = d.position[i];
-      const Eigen::Vector4d q = d.orientation.size() == n ? d.orientation[i]
-                                                          : Eigen::Vector4d(0.0, 1.0, 0.0, 0.0);
+      const Eigen::Vector4d q =
+          d.orientation.size() == n ? d.orientation[i] : Eigen::Vector4d(0.0, 1.0, 0.0, 0.0);
       const std::size_t a = i == 0 ? 0 : i - 1, b = i + 1 < n ? i + 1 : n - 1;
       const Vec3 v = (d.position[b] - d.position[a]) / (static_cast<double>(b - a) * dt);
       for (int k = 0; k < 3; ++k) {

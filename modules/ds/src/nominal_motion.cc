@@ -245,8 +245,7 @@ FourierCurve FourierCurve::FitWeighted(std::span<const double> phases, std::span
     normal(2 * k - 1, 2 * k - 1) += q;
     normal(2 * k, 2 * k) += q;
   }
-  const Eigen::MatrixXd coef =
-      normal.ldlt().solve(weighted.transpose() * Targets(points) / total);
+  const Eigen::MatrixXd coef = normal.ldlt().solve(weighted.transpose() * Targets(points) / total);
   RTLPLAN_THROW_UNLESS(coef.allFinite(), h, smoothing);
   std::vector<Vec3> a, b;
   Unpack(coef, h, a, b);

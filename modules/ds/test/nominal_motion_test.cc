@@ -153,7 +153,8 @@ TEST(FourierCurve, EveryPointOfASlowStretchLiesNearestToItsOwnPhase) {
   double worst = 0;
   for (int j = 0; j < 4000; ++j) {
     const double phi = 2 * kPi * j / 4000;
-    worst = std::max(worst, std::abs(std::remainder(c.ClosestPhase(c.Position(phi)) - phi, 2 * kPi)));
+    worst =
+        std::max(worst, std::abs(std::remainder(c.ClosestPhase(c.Position(phi)) - phi, 2 * kPi)));
   }
   EXPECT_LT(worst, 1e-9);
   // A rollout through the slow stretch keeps the curve's time: after one period it is
@@ -203,7 +204,8 @@ TEST(StrokeMotion, KeepsTheDemonstrationsTimeFromRest) {
   // (which the motion runs through at two-thirds of their pace).
   double worst = 0;
   for (int i = 0; i < n; ++i)
-    if (i < 58 || i > 61) worst = std::max(worst, (path[static_cast<std::size_t>(i * k)] - points[i]).norm());
+    if (i < 58 || i > 61)
+      worst = std::max(worst, (path[static_cast<std::size_t>(i * k)] - points[i]).norm());
   EXPECT_LT(worst, 5e-4);
   // At rest at its end, after twice its time.
   EXPECT_LT((path.back() - points.back()).norm(), 1e-4);

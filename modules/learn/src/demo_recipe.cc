@@ -164,7 +164,8 @@ class RecipeLoader {
         ok = false;
       }
     };
-    if (g["speed_ratio"]) take(y_.Number(g["speed_ratio"], "speed_ratio", 1.0, 100.0), r.speed_ratio);
+    if (g["speed_ratio"])
+      take(y_.Number(g["speed_ratio"], "speed_ratio", 1.0, 100.0), r.speed_ratio);
     if (g["pauses"]) take(y_.Integer(g["pauses"], "pauses", 0, 10), r.pauses);
     if (g["pause_samples"])
       take(y_.Integer(g["pause_samples"], "pause_samples", 1, 20), r.pause_samples);

@@ -99,13 +99,15 @@ FourierOrder ChooseFourierOrder(std::span<const double> phases, std::span<const 
   // Gram matrix less the held-out stretch's.
   const Eigen::MatrixXd basis = ds::FourierBasis(phases, top);
   Eigen::MatrixXd target(n, 3);
-  for (Eigen::Index i = 0; i < n; ++i) target.row(i) = points[static_cast<std::size_t>(i)].transpose();
+  for (Eigen::Index i = 0; i < n; ++i)
+    target.row(i) = points[static_cast<std::size_t>(i)].transpose();
   const Eigen::Map<const Eigen::VectorXd> w(weights.data(), n);
   std::vector<std::vector<Eigen::Index>> rows(static_cast<std::size_t>(folds));
   for (Eigen::Index i = 0; i < n; ++i) {
     const double u = phases[static_cast<std::size_t>(i)] / (2 * kPi);
     const double frac = u - std::floor(u);
-    rows[static_cast<std::size_t>(std::min(folds - 1, static_cast<int>(frac * folds)))].push_back(i);
+    rows[static_cast<std::size_t>(std::min(folds - 1, static_cast<int>(frac * folds)))].push_back(
+        i);
   }
   std::vector<Eigen::MatrixXd> gram(static_cast<std::size_t>(folds)),
       rhs(static_cast<std::size_t>(folds));
@@ -140,8 +142,9 @@ FourierOrder ChooseFourierOrder(std::span<const double> phases, std::span<const 
         double kept = total;
         for (const Eigen::Index i : held) kept -= w(i);
         if (!(kept > 0.0)) continue;
-        Eigen::MatrixXd a = (gram_all.topLeftCorner(p, p) -
-                             gram[static_cast<std::size_t>(f)].topLeftCorner(p, p)) / kept;
+        Eigen::MatrixXd a =
+            (gram_all.topLeftCorner(p, p) - gram[static_cast<std::size_t>(f)].topLeftCorner(p, p)) /
+            kept;
         for (int k = 1; k <= h; ++k) {
           const double q = lambda * std::pow(static_cast<double>(k), 4);
           a(2 * k - 1, 2 * k - 1) += q;

@@ -114,7 +114,8 @@ std::shared_ptr<ds::NominalMotion> StrokeFromDemos(const std::vector<ds::Demonst
   const std::size_t n = demos.front().position.size();
   std::vector<Vec3> mean(n, Vec3::Zero());
   for (const auto& d : demos)
-    for (std::size_t i = 0; i < n; ++i) mean[i] += d.position[i] / static_cast<double>(demos.size());
+    for (std::size_t i = 0; i < n; ++i)
+      mean[i] += d.position[i] / static_cast<double>(demos.size());
   window = ChooseStrokeWindow(mean);
   std::vector<Vec3> path =
       Fewer(Untangle(MovingAverage(mean, window)), ds::StrokeMotion::kMaxPoints);
@@ -480,10 +481,9 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
   LearnedModel out;
   out.method = o.method;
   // Strokes run once: the demos' mean path (they have one length), lightly smoothed.
-  const bool once =
-      RunsOnce(o) && std::all_of(demos.begin(), demos.end(), [](const auto& d) {
-        return d.position.size() >= 3 && OpenStroke(d);
-      });
+  const bool once = RunsOnce(o) && std::all_of(demos.begin(), demos.end(), [](const auto& d) {
+                      return d.position.size() >= 3 && OpenStroke(d);
+                    });
   const auto start = std::chrono::steady_clock::now();
   try {
     if (once) {
@@ -521,8 +521,8 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
       }
       training["order"] = order;
       std::ostringstream what;
-      what << "order: " << out.order.harmonics << " harmonics, smoothing "
-           << std::setprecision(2) << out.order.smoothing;
+      what << "order: " << out.order.harmonics << " harmonics, smoothing " << std::setprecision(2)
+           << out.order.smoothing;
       if (out.order.chosen) {
         what.setf(std::ios::fixed);
         what << ", chosen by held-out error (" << out.order.folds

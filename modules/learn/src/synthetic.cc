@@ -93,9 +93,9 @@ void CheckPattern(const MotionPattern& m) {
     const RecordingShape& r = *m.recording;
     RTLPLAN_THROW_UNLESS(std::isfinite(r.speed_ratio) && r.speed_ratio >= 1 && r.speed_ratio <= 100,
                          m.name, r.speed_ratio);
-    RTLPLAN_THROW_UNLESS(r.pauses >= 0 && r.pauses <= 10 && r.pause_samples >= 1 &&
-                             r.pause_samples <= 20,
-                         m.name, r.pauses, r.pause_samples);
+    RTLPLAN_THROW_UNLESS(
+        r.pauses >= 0 && r.pauses <= 10 && r.pause_samples >= 1 && r.pause_samples <= 20, m.name,
+        r.pauses, r.pause_samples);
     RTLPLAN_THROW_UNLESS(r.gap_min >= 0 && r.gap_min <= r.gap_max && r.gap_max <= 0.2, m.name,
                          r.gap_min, r.gap_max);
     RTLPLAN_THROW_UNLESS(r.extent_begin >= 0 && r.extent_begin < 1 &&
@@ -123,15 +123,16 @@ void CheckPattern(const MotionPattern& m) {
 // once per period, at `slow_phase`), eased in and out at the ends of an open stroke.
 class Pace {
  public:
-  Pace(const MotionPattern& m, double begin, double end, double ratio, double slow_phase,
-       bool open, bool rest)
+  Pace(const MotionPattern& m, double begin, double end, double ratio, double slow_phase, bool open,
+       bool rest)
       : begin_(begin), end_(end) {
     constexpr int kGrid = 4096;
     const double step = (end - begin) / kGrid, h = 1e-4;
     std::vector<double> length(kGrid + 1), raw(kGrid + 1);
     for (int j = 0; j <= kGrid; ++j) {
       const double phi = begin + j * step;
-      const Vec3 a = PatternPoint(m, phi - h), b = PatternPoint(m, phi), c = PatternPoint(m, phi + h);
+      const Vec3 a = PatternPoint(m, phi - h), b = PatternPoint(m, phi),
+                 c = PatternPoint(m, phi + h);
       const Vec3 d1 = (c - a) / (2 * h), d2 = (c - 2 * b + a) / (h * h);
       const double g = d1.norm();
       const double bend = g > 1e-9 ? d1.cross(d2).norm() / (g * g * g) : 0.0;
@@ -158,8 +159,9 @@ class Pace {
         v *= 0.05 + 0.95 * u * u * (3 - 2 * u);
       }
       const double rate = length[static_cast<std::size_t>(j)] / v;  // dt/dφ
-      if (j > 0) time_[static_cast<std::size_t>(j)] = time_[static_cast<std::size_t>(j - 1)] +
-                                                       0.5 * (previous + rate) * step;
+      if (j > 0)
+        time_[static_cast<std::size_t>(j)] =
+            time_[static_cast<std::size_t>(j - 1)] + 0.5 * (previous + rate) * step;
       previous = rate;
     }
   }
@@ -292,9 +294,9 @@ std::uint64_t DemoSeed(std::string_view name, std::uint64_t seed) noexcept {
 
 std::vector<ds::Demonstration> GenerateDemonstrations(const MotionPattern& pattern, int count,
                                                       std::uint64_t seed, int samples) {
-  if (samples == 0) samples = pattern.recording && pattern.recording->samples > 0
-                                  ? pattern.recording->samples
-                                  : 200;
+  if (samples == 0)
+    samples =
+        pattern.recording && pattern.recording->samples > 0 ? pattern.recording->samples : 200;
   if (count < 1 || samples < 2)
     throw std::invalid_argument("GenerateDemonstrations: count >= 1, samples >= 2");
   CheckPattern(pattern);

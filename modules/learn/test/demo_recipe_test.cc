@@ -335,7 +335,8 @@ TEST(DemoRecipe, ReadsRecordingsAndChecks) {
                                      "3, gap: [0.005, 0.03], samples: 100, rest: true}\n"
                                      "    check: {rmse: 0.003, period_error: 0.005}\n"
                                      "  b:\n    duration: 2\n" +
-                                     kStrokes + "    recording: {extent: [0.25, 0.75], gap: 0}\n"
+                                     kStrokes +
+                                     "    recording: {extent: [0.25, 0.75], gap: 0}\n"
                                      "    check: {orientation_rmse: 0.02}\n",
                                  "r.yaml");
   ASSERT_TRUE(r.ok()) << Render(r.diagnostics(), "");

@@ -24,7 +24,7 @@ TEST(NodeTrainer, ShortTrainingLowersTheLossAndTracksTheDemo) {
   o.phases = {{8, 150, 3e-3}};
   o.check_every = 25;
   o.period_tolerance = 0;  // the fit alone (150 iterations seldom come round the loop)
-  o.max_seconds = 0.0;  // bounded by the 150 iterations, never by the clock (issue 12)
+  o.max_seconds = 0.0;     // bounded by the 150 iterations, never by the clock (issue 12)
   int calls = 0;
   const auto r = TrainNode(demos, o, [&](const NodeProgress& p) {
     ++calls;

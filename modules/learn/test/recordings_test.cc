@@ -99,7 +99,8 @@ TEST(Recordings, HaveTheLabRecordingsProperties) {
         narrowest_gap = std::min(narrowest_gap, gap);
         // The pace over 5 samples varies by an order of magnitude along the loop.
         std::vector<double> pace;
-        for (std::size_t i = 5; i < n; i += 5) pace.push_back((d.position[i] - d.position[i - 5]).norm());
+        for (std::size_t i = 5; i < n; i += 5)
+          pace.push_back((d.position[i] - d.position[i - 5]).norm());
         EXPECT_GT(*std::max_element(pace.begin(), pace.end()) /
                       *std::min_element(pace.begin(), pace.end()),
                   6.0)
@@ -107,9 +108,9 @@ TEST(Recordings, HaveTheLabRecordingsProperties) {
       }
       for (const Eigen::Vector4d& q : d.orientation) {
         const Eigen::Vector4d& q0 = d.orientation.front();
-        turned = std::max(turned, OrientationError(Quat(q[0], q[1], q[2], q[3]),
-                                                   Quat(q0[0], q0[1], q0[2], q0[3]))
-                                      .norm());
+        turned = std::max(
+            turned, OrientationError(Quat(q[0], q[1], q[2], q[3]), Quat(q0[0], q0[1], q0[2], q0[3]))
+                        .norm());
       }
     }
   }
@@ -191,8 +192,7 @@ TEST(Recordings, AWrongOrderOrAFreeStartWouldMissTheFigures) {
   }
   EXPECT_GT(Fourier(Recording("hands").demos[0], {.harmonics = 20, .smoothing = 0}).rmse[0],
             Recording("hands").pattern.check->rmse);
-  EXPECT_GT(Fourier(Recording("legs").demos[0], {.harmonics = 49, .smoothing = 0}).rmse[0],
-            0.005);
+  EXPECT_GT(Fourier(Recording("legs").demos[0], {.harmonics = 49, .smoothing = 0}).rmse[0], 0.005);
 }
 
 // The choice is printed and recorded: Learn's note names it, the sidecar keeps it with
@@ -206,9 +206,9 @@ TEST(Recordings, TheOrderChosenIsPrintedAndStored) {
   EXPECT_GE(m.order.harmonics, 12);
   bool noted = false;
   for (const std::string& n : m.notes)
-    noted |= n.find("order: " + std::to_string(m.order.harmonics) +
-                    " harmonics") != std::string::npos &&
-             n.find("chosen by held-out error") != std::string::npos;
+    noted |=
+        n.find("order: " + std::to_string(m.order.harmonics) + " harmonics") != std::string::npos &&
+        n.find("chosen by held-out error") != std::string::npos;
   EXPECT_TRUE(noted);
   const auto training = nlohmann::json::parse(m.training_json);
   EXPECT_EQ(training["harmonics"], m.order.harmonics);

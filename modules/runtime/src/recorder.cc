@@ -190,10 +190,10 @@ std::vector<Verdict> RunResult::Verdicts() const {
     for (const ReachEpisode& e : reaches) {
       if (!e.judged() || e.met() || e.stuck_at < 0) continue;
       if (++stuck > 3) continue;  // the first three; the count below
-      const std::string name = e.behaviour >= 0 && static_cast<std::size_t>(e.behaviour) <
-                                                        behaviours.size()
-                                   ? behaviours[static_cast<std::size_t>(e.behaviour)]
-                                   : e.target;
+      const std::string name =
+          e.behaviour >= 0 && static_cast<std::size_t>(e.behaviour) < behaviours.size()
+              ? behaviours[static_cast<std::size_t>(e.behaviour)]
+              : e.target;
       v.detail += "; " + name + " (from " + Fixed(e.start, 2) + " s) stuck " +
                   Fixed(e.stuck_distance, 3) + " m short from t = " + Fixed(e.stuck_at, 2) + " s";
       if (e.stuck_by == ReachEpisode::kNoBarrier) {
@@ -227,8 +227,7 @@ std::vector<Verdict> RunResult::Verdicts() const {
       const auto i = static_cast<std::size_t>(pv.push);
       v.detail += "; a push drove it to " + Fixed(pv.barrier, 5) + " at t = " + Fixed(pv.t, 3) +
                   " s (the " + (i < pushes.size() ? Fixed(pushes[i].force, 0) : "?") +
-                  " N push at " + (i < pushes.size() ? Fixed(pushes[i].start, 2) : "?") +
-                  " s; " +
+                  " N push at " + (i < pushes.size() ? Fixed(pushes[i].start, 2) : "?") + " s; " +
                   (limits.judge_pushed ? "judged: limits pushed_barriers: judge"
                                        : "the push's doing, not judged") +
                   ")";
@@ -249,8 +248,8 @@ std::vector<Verdict> RunResult::Verdicts() const {
     const bool rate = sw.most_in_a_second <= limits.switch_rate + 1e-9;
     const bool dwell = !sw.shortest_back || *sw.shortest_back >= limits.dwell - 1e-9;
     Verdict v{"switching", rate && dwell, ""};
-    v.detail = std::to_string(sw.count) + (sw.count == 1 ? " switch" : " switches") +
-               ", at most " + std::to_string(sw.most_in_a_second) + " in 1 s";
+    v.detail = std::to_string(sw.count) + (sw.count == 1 ? " switch" : " switches") + ", at most " +
+               std::to_string(sw.most_in_a_second) + " in 1 s";
     if (sw.most_in_a_second > 0) v.detail += " (from t = " + Fixed(sw.most_at, 2) + " s)";
     v.detail += " of " + Fixed(limits.switch_rate, 1) + " allowed";
     if (sw.shortest_back) {
@@ -267,15 +266,16 @@ std::vector<Verdict> RunResult::Verdicts() const {
   }
   {
     const std::uint64_t steps = static_cast<std::uint64_t>(std::max(0.0, duration) * 1000.0 + 0.5);
-    const double share = steps > 0 ? 100.0 * static_cast<double>(qp_relaxed) /
-                                         static_cast<double>(steps)
-                                   : 0.0;
+    const double share =
+        steps > 0 ? 100.0 * static_cast<double>(qp_relaxed) / static_cast<double>(steps) : 0.0;
     out.push_back({"motion QPs", qp_infeasible == 0,
-                   std::to_string(qp_infeasible) + " infeasible (the failures: no safe command, the "
-                   "tool held still); " + std::to_string(qp_relaxed) + " (" + Fixed(share, 0) +
-                   " % of ticks) with the CLF relaxed, which is expected: a barrier, a surface "
-                   "pressed or the speed limit kept the tool off its nominal flow, and safety "
-                   "came first"});
+                   std::to_string(qp_infeasible) +
+                       " infeasible (the failures: no safe command, the "
+                       "tool held still); " +
+                       std::to_string(qp_relaxed) + " (" + Fixed(share, 0) +
+                       " % of ticks) with the CLF relaxed, which is expected: a barrier, a surface "
+                       "pressed or the speed limit kept the tool off its nominal flow, and safety "
+                       "came first"});
   }
   out.push_back(
       {"output stage", watchdog_trips == 0, std::to_string(watchdog_trips) + " watchdog trips"});

@@ -131,11 +131,10 @@ std::string InfoJson(const runtime::Runner& runner) {
     j["observations"].push_back({{"name", o.name}, {"description", o.description}});
   j["behaviours"] = Json::array();
   for (const auto& b : sp.behaviours)
-    j["behaviours"].push_back(
-        {{"name", b.name},
-         {"kind", b.durative()                               ? "reach"
-                  : b.kind == spec::BehaviourKind::kHold ? "hold"
-                                                             : "motion"}});
+    j["behaviours"].push_back({{"name", b.name},
+                               {"kind", b.durative()                           ? "reach"
+                                        : b.kind == spec::BehaviourKind::kHold ? "hold"
+                                                                               : "motion"}});
   Json aut;
   aut["states"] = a.num_states();
   aut["initial"] = a.initial();
@@ -159,9 +158,9 @@ struct FrameMaker::Impl {
   task::Planner planner;  // pure queries (walks, enabled edges); the session's own runs the loop
   control::PandaModel panda{0.12};
   std::size_t switches_seen = 0;
-  Json switches = Json::array();                               // noted since the last frame
-  std::size_t next_event = 0;  // the result's events noted so far (they are listed as applied)
-  std::vector<std::pair<double, bool>> reach_seen;             // (reached_at, settled) as last sent
+  Json switches = Json::array();  // noted since the last frame
+  std::size_t next_event = 0;     // the result's events noted so far (they are listed as applied)
+  std::vector<std::pair<double, bool>> reach_seen;  // (reached_at, settled) as last sent
   std::string last_visuals;
   std::vector<std::uint32_t> last_set;
   std::uint64_t last_sigma = 0;
@@ -713,9 +712,10 @@ Json CheckFrame(const Json& f, int line, std::string_view text, const Header& h,
   if (f.contains("events")) {
     out["events"] = Json::array();
     for (const Json& e : c.Array(f["events"], "'events'", 10000)) {
-      Json event = {{"t", c.Number(c.Field(e, "t", "an event"), "an event's 't'", 0, 4000)},
-                    {"kind", c.OneOf(c.Field(e, "kind", "an event"), "an event's kind", EventKinds())},
-                    {"text", c.Name(c.Field(e, "text", "an event"), "an event's text", 1024)}};
+      Json event = {
+          {"t", c.Number(c.Field(e, "t", "an event"), "an event's 't'", 0, 4000)},
+          {"kind", c.OneOf(c.Field(e, "kind", "an event"), "an event's kind", EventKinds())},
+          {"text", c.Name(c.Field(e, "text", "an event"), "an event's text", 1024)}};
       if (e.is_object() && e.contains("no_effect"))
         event["no_effect"] = c.Name(e["no_effect"], "an event's 'no_effect'", 256);
       out["events"].push_back(std::move(event));

@@ -336,8 +336,8 @@ std::string RunNotes(const RunResult& r) {
   }
   for (std::size_t i = 0; i < r.events.size() && i < r.event_effect.size(); ++i) {
     if (r.event_effect[i] == nullptr) continue;
-    s += "  no effect: " + EventText(r.events[i]) + " at t = " + Fixed(r.events[i].t, 2) +
-         " s (" + r.event_effect[i] + ")\n";
+    s += "  no effect: " + EventText(r.events[i]) + " at t = " + Fixed(r.events[i].t, 2) + " s (" +
+         r.event_effect[i] + ")\n";
   }
   return s;
 }

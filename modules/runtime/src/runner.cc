@@ -4,11 +4,11 @@
 
 #include <algorithm>
 #include <array>
-#include <sstream>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <mutex>
+#include <sstream>
 
 #include "rtlplan/control/controller.h"
 #include "rtlplan/ds/motion_model.h"
@@ -197,18 +197,18 @@ void WarnUnreachable(const RunnerImpl& m, std::vector<Diagnostic>& problems) {
         const double depth = -BarrierClearance(o.shape, o.margin, x);
         if (depth <= beh.reach.epsilon || o.person) continue;
         // One the scenario's events move may be out of the way by then.
-        const bool moved = std::any_of(m.scenario.events.begin(), m.scenario.events.end(),
-                                       [&](const sim::WorldEvent& e) {
-                                         return e.kind == sim::WorldEvent::Kind::kMove &&
-                                                e.name == o.name;
-                                       });
+        const bool moved = std::any_of(
+            m.scenario.events.begin(), m.scenario.events.end(), [&](const sim::WorldEvent& e) {
+              return e.kind == sim::WorldEvent::Kind::kMove && e.name == o.name;
+            });
         if (moved) continue;
         std::ostringstream text;
         text.precision(3);
         text << "reach '" << beh.name << "': " << what << " [" << x.x() << ", " << x.y() << ", "
              << x.z() << "] lies " << depth << " m inside the keep-out of obstacle '" << o.name
              << "'"
-             << (o.shape.kind == sim::Shape::Kind::kBox || o.shape.kind == sim::Shape::Kind::kPlane ||
+             << (o.shape.kind == sim::Shape::Kind::kBox ||
+                         o.shape.kind == sim::Shape::Kind::kPlane ||
                          o.shape.kind == sim::Shape::Kind::kPatch
                      ? " (a box or plane keeps the tool on the far side of the plane of its top, "
                        "everywhere)"
@@ -673,8 +673,7 @@ struct Session::State {
       const sim::PlantState& s = m.plant->state();
       const std::vector<Vec3>& via = beh.reach.via;
       // A via point passed (within ε): the next leg starts, under the same t*.
-      if (reach.leg < via.size() && !reach.done &&
-          (s.x - via[reach.leg]).norm() <= reach.epsilon) {
+      if (reach.leg < via.size() && !reach.done && (s.x - via[reach.leg]).norm() <= reach.epsilon) {
         ++reach.leg;
         StartLeg(MotionTask(beh.reach, reach.position), s.x, Quat(s.rotation), t + kDt);
       }

@@ -220,7 +220,8 @@ std::optional<double> WithUnit(spec::YamlReader& y, const YAML::Node& n, const c
   std::string text = n.Scalar();
   double factor = 1.0;
   for (const auto& [unit, f] : units) {
-    if (text.size() > unit.size() && text.compare(text.size() - unit.size(), unit.size(), unit) == 0) {
+    if (text.size() > unit.size() &&
+        text.compare(text.size() - unit.size(), unit.size(), unit) == 0) {
       text.resize(text.size() - unit.size());
       factor = f;
       break;
@@ -259,8 +260,8 @@ void ReadLimits(spec::YamlReader& y, const YAML::Node& n, RunLimits& limits) {
       limits.stuck_after = *v;
   }
   if (n["switch_rate"]) {
-    if (const auto v = WithUnit(y, n["switch_rate"], "switch_rate", {{"/s", 1.0}, {"/min", 1.0 / 60}},
-                                0.0, 1000.0))
+    if (const auto v = WithUnit(y, n["switch_rate"], "switch_rate",
+                                {{"/s", 1.0}, {"/min", 1.0 / 60}}, 0.0, 1000.0))
       limits.switch_rate = *v;
   }
   if (n["dwell"]) {
@@ -274,7 +275,8 @@ void ReadLimits(spec::YamlReader& y, const YAML::Node& n, RunLimits& limits) {
     } else if (!v.empty()) {
       y.Error(n["pushed_barriers"].Mark(),
               "'pushed_barriers' is report (a push's violations are reported, not judged) or "
-              "judge (they fail \"safety barriers\" too): got '" + v + "'");
+              "judge (they fail \"safety barriers\" too): got '" +
+                  v + "'");
     }
   }
 }

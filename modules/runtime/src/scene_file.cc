@@ -599,8 +599,7 @@ class SceneLoader {
       }
     }
     if (n["latency"]) o.latency = y_.Number(n["latency"], "latency", 0.0, 60.0).value_or(0.0);
-    if (n["debounce"])
-      o.debounce = y_.Number(n["debounce"], "debounce", 0.0, 60.0).value_or(0.0);
+    if (n["debounce"]) o.debounce = y_.Number(n["debounce"], "debounce", 0.0, 60.0).value_or(0.0);
     scene_.observations.push_back(o);
   }
 

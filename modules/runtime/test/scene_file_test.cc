@@ -17,9 +17,9 @@ namespace rtlplan::runtime {
 namespace {
 
 TEST(SceneFile, TheExampleScenesLoadWithoutWarnings) {
-  for (const char* name : {"examples/whiteboard/scene.yaml", "examples/mannequin/scene.yaml",
-                           "fuzz/corpus/scene_load/seed.yaml",
-                           "apps/dashboard/test/data/hostile_scene.yaml"}) {
+  for (const char* name :
+       {"examples/whiteboard/scene.yaml", "examples/mannequin/scene.yaml",
+        "fuzz/corpus/scene_load/seed.yaml", "apps/dashboard/test/data/hostile_scene.yaml"}) {
     const auto r = LoadSceneFile((testing::SourceDir() / name).string());
     ASSERT_TRUE(r.ok()) << name << ": " << Render(r.diagnostics(), "");
     EXPECT_TRUE(r.diagnostics().empty()) << name << ": " << Render(r.diagnostics(), "");
@@ -45,41 +45,53 @@ TEST(SceneFile, MistakesComeWithLineAndColumn) {
   const std::vector<Case> cases = {
       {"scene: a\nplanets: 3\n", 2, 1, "unknown key 'planets'"},
       {"scene: a\nscene: b\n", 2, 1, "given twice"},
-      {"bodies:\n  b: {box: {center: [0, 0, 0], half: [1, 1, 1]}, sphere: {center: [0, 0, 0], radius: 1}}\n",
+      {"bodies:\n  b: {box: {center: [0, 0, 0], half: [1, 1, 1]}, sphere: {center: [0, 0, 0], "
+       "radius: 1}}\n",
        2, 58, "has two shapes"},
       {"bodies:\n  b: {color: [1, 0, 0]}\n", 2, 6, "needs a shape"},
-      {"bodies:\n  b: {box: {center: [0, 0, 0], half: [1, -1, 1]}}\n", 2, 38, "three positive half extents"},
-      {"bodies:\n  b: {box: {center: [0, 0, 1e9], half: [1, 1, 1]}}\n", 2, 28, "must lie in [-10, 10]"},
+      {"bodies:\n  b: {box: {center: [0, 0, 0], half: [1, -1, 1]}}\n", 2, 38,
+       "three positive half extents"},
+      {"bodies:\n  b: {box: {center: [0, 0, 1e9], half: [1, 1, 1]}}\n", 2, 28,
+       "must lie in [-10, 10]"},
       {"bodies:\n  b: {box: {center: [0, 0, .nan], half: [1, 1, 1]}}\n", 2, 28, "must be a number"},
       {"bodies:\n  b: {box: {center: [0, 0], half: [1, 1, 1]}}\n", 2, 21, "list of 3 numbers"},
-      {"bodies:\n  b: {plane: {point: [0, 0, 0], normal: [0, 0, 0]}}\n", 2, 41, "'normal' must not be zero"},
-      {"bodies:\n  b: {sphere: {center: [0, 0, 0], radius: 0}}\n", 2, 43, "'radius' must be positive"},
+      {"bodies:\n  b: {plane: {point: [0, 0, 0], normal: [0, 0, 0]}}\n", 2, 41,
+       "'normal' must not be zero"},
+      {"bodies:\n  b: {sphere: {center: [0, 0, 0], radius: 0}}\n", 2, 43,
+       "'radius' must be positive"},
       {"bodies:\n  b: {sphere: {center: [0, 0, 0]}}\n", 2, 15, "'sphere' needs 'radius'"},
-      {"bodies:\n  b: {sphere: {center: [0, 0, 0], radius: 1}, contact: true, wipeable: true}\n", 2, 72,
-       "only a box's or a patch's top can be wiped"},
+      {"bodies:\n  b: {sphere: {center: [0, 0, 0], radius: 1}, contact: true, wipeable: true}\n", 2,
+       72, "only a box's or a patch's top can be wiped"},
       {"bodies:\n  b: {box: {center: [0, 0, 0], half: [1, 1, 1]}, wipeable: true}\n", 2, 60,
        "must be a contact surface"},
-      {"bodies:\n  b: {box: {center: [0, 0, 0], half: [5, 5, 1]}, contact: true, wipeable: {cell: 0.001}}\n",
+      {"bodies:\n  b: {box: {center: [0, 0, 0], half: [5, 5, 1]}, contact: true, wipeable: {cell: "
+       "0.001}}\n",
        2, 75, "coverage map would have"},
       {"bodies:\n  b: {patch: {center: [0, 0, 0], half: [1, 1]}, obstacle: true}\n", 2, 59,
        "a patch cannot be an obstacle"},
-      {"bodies:\n  b: {sphere: {center: [0, 0, 0], radius: 1}, color: [2, 0, 0]}\n", 2, 55, "must lie in [0, 1]"},
+      {"bodies:\n  b: {sphere: {center: [0, 0, 0], radius: 1}, color: [2, 0, 0]}\n", 2, 55,
+       "must lie in [0, 1]"},
       {"bodies:\n  a/b: {sphere: {center: [0, 0, 0], radius: 1}}\n", 2, 3, "no '/'"},
       {"bodies:\n  b: {sphere: {center: [0, 0, 0], radius: 1}, obstacle: {margin: 5}}\n", 2, 66,
        "'margin' must lie in [-1, 1]"},
       {"workspace: {min: [1, 0, 0], max: [0, 1, 1]}\n", 1, 12, "min must lie below its max"},
       {board + "holdables:\n  eraser: {lands_on: floor}\n", 7, 22,
        "'floor' is not one of the scene's bodies (board)"},
-      {board + "targets:\n  t: {stain: board, holdable: x}\n", 7, 6, "one of point, stain, holdable or person"},
-      {board + "targets:\n  t: {person: nobody}\n", 7, 15, "'nobody' is not one of the scene's people (it has none)"},
+      {board + "targets:\n  t: {stain: board, holdable: x}\n", 7, 6,
+       "one of point, stain, holdable or person"},
+      {board + "targets:\n  t: {person: nobody}\n", 7, 15,
+       "'nobody' is not one of the scene's people (it has none)"},
       {board + "observations:\n  o: {near: t}\n", 7, 13, "'t' is not one of the scene's targets"},
       {board + "observations:\n  o: {dirty: board, flag: f}\n", 7, 6, "has one provider"},
-      {board + "choices:\n  side: {options: [left, right]}\nobservations:\n  o: {choice: side, is: up}\n",
+      {board + "choices:\n  side: {options: [left, right]}\nobservations:\n  o: {choice: side, is: "
+               "up}\n",
        9, 25, "choice 'side' has no option 'up'"},
-      {board + "choices:\n  side: {options: [left, right]}\nobservations:\n  o: {choice: side}\n", 9, 6,
-       "says which option"},
-      {board + "targets:\n  t: {point: [0, 0, 0]}\nobservations:\n  o: {near: t, within: 0.05, leave: 0.02}\n",
-       9, 37, "'leave' (0.02 m) is where a near observation turns off again: at least its 'within'"},
+      {board + "choices:\n  side: {options: [left, right]}\nobservations:\n  o: {choice: side}\n",
+       9, 6, "says which option"},
+      {board + "targets:\n  t: {point: [0, 0, 0]}\nobservations:\n  o: {near: t, within: 0.05, "
+               "leave: 0.02}\n",
+       9, 37,
+       "'leave' (0.02 m) is where a near observation turns off again: at least its 'within'"},
       {board + "observations:\n  o: {dirty: board, leave: 0.1}\n", 7, 28,
        "'leave' is for near observations only"},
       {board + "observations:\n  o: {dirty: board, debounce: -1}\n", 7, 31, "must lie in [0, 60]"},
@@ -89,7 +101,8 @@ TEST(SceneFile, MistakesComeWithLineAndColumn) {
       {"timers:\n  t: {duration: 0}\n", 2, 17, "'duration' must be positive"},
       {"timers:\n  t: {duration: 1e9}\n", 2, 17, "must lie in [0, 3600]"},
       {"people:\n  p: {present: true}\n", 2, 6, "needs at least one body"},
-      {"people:\n  p:\n    bodies:\n      hand: {sphere: {center: [0, 0, 0], radius: 0.1}, contact: true}\n",
+      {"people:\n  p:\n    bodies:\n      hand: {sphere: {center: [0, 0, 0], radius: 0.1}, "
+       "contact: true}\n",
        4, 13, "not a contact surface"},
       {"people:\n  p:\n    bodies:\n      hand: {sphere: {center: [0, 0, 0], radius: 0.1}}\n"
        "targets:\n  t: {person: p, body: foot}\n",
@@ -139,7 +152,8 @@ TEST(SceneFile, MoreObstaclesThanTheMotionPlannerTakesAreRefused) {
   }
   const auto r = LoadScene(text, "scene.yaml");
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(Render(r.diagnostics(), "").find("the motion planner takes at most 8"), std::string::npos)
+  EXPECT_NE(Render(r.diagnostics(), "").find("the motion planner takes at most 8"),
+            std::string::npos)
       << Render(r.diagnostics(), "");
   // Issue 32 (M4): placed on the ninth obstacle, not on the scene's first line.
   EXPECT_EQ(r.diagnostics()[0].location, (SourceLocation{10, 60})) << Render(r.diagnostics(), "");
@@ -168,7 +182,8 @@ TEST(Events, TheLogsJsonReadsBackAsTheSameEvent) {
   leave.name = "person";
   drawn.push_back(leave);
   std::set<sim::WorldEvent::Kind> kinds;
-  std::string yaml = "spec: ../../../examples/whiteboard/whiteboard.yaml\nscene: seed.yaml\nevents:\n";
+  std::string yaml =
+      "spec: ../../../examples/whiteboard/whiteboard.yaml\nscene: seed.yaml\nevents:\n";
   for (const sim::WorldEvent& e : drawn) {
     yaml += "  - " + EventJson(e) + "\n";
     kinds.insert(e.kind);

@@ -109,7 +109,8 @@ double PatchHeight(const Shape& s, const Vec3& x, Vec3& gradient) noexcept {
 
 // Whether x lies over the xy extent of a box or a patch.
 bool Over(const Shape& s, const Vec3& x) noexcept {
-  return std::abs(x.x() - s.center.x()) <= s.half.x() && std::abs(x.y() - s.center.y()) <= s.half.y();
+  return std::abs(x.x() - s.center.x()) <= s.half.x() &&
+         std::abs(x.y() - s.center.y()) <= s.half.y();
 }
 
 }  // namespace
@@ -239,10 +240,10 @@ std::string Geom(const Shape& s, const std::string& name, const std::array<float
     case Shape::Kind::kCylinder:
     case Shape::Kind::kCapsule: {
       const Eigen::Quaterniond q = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), s.axis);
-      g << "type=\"" << (s.kind == Shape::Kind::kCylinder ? "cylinder" : "capsule")
-        << "\" pos=\"" << s.center.x() << " " << s.center.y() << " " << s.center.z()
-        << "\" quat=\"" << q.w() << " " << q.x() << " " << q.y() << " " << q.z() << "\" size=\""
-        << s.radius << " " << s.half_length << "\" ";
+      g << "type=\"" << (s.kind == Shape::Kind::kCylinder ? "cylinder" : "capsule") << "\" pos=\""
+        << s.center.x() << " " << s.center.y() << " " << s.center.z() << "\" quat=\"" << q.w()
+        << " " << q.x() << " " << q.y() << " " << q.z() << "\" size=\"" << s.radius << " "
+        << s.half_length << "\" ";
       break;
     }
   }
@@ -346,7 +347,8 @@ class SceneWorld final : public World {
           r.index = s.ChoiceIndex(o.of);
           if (r.index >= 0) {
             const auto& opts = s.choices[static_cast<std::size_t>(r.index)].options;
-            r.option = static_cast<int>(std::find(opts.begin(), opts.end(), o.option) - opts.begin());
+            r.option =
+                static_cast<int>(std::find(opts.begin(), opts.end(), o.option) - opts.begin());
           }
           break;
         }
@@ -355,7 +357,8 @@ class SceneWorld final : public World {
           break;
         case Observation::Kind::kInside: {
           r.index = s.PersonIndex(o.of);
-          if (r.index >= 0) r.option = IndexByName(s.people[static_cast<std::size_t>(r.index)].bodies, o.body);
+          if (r.index >= 0)
+            r.option = IndexByName(s.people[static_cast<std::size_t>(r.index)].bodies, o.body);
           break;
         }
       }
@@ -373,14 +376,16 @@ class SceneWorld final : public World {
         case sim::Target::Kind::kPoint:
           break;
         case sim::Target::Kind::kStain:
-          ok = s.BodyIndex(t.of) >= 0 && s.bodies[static_cast<std::size_t>(s.BodyIndex(t.of))].wipeable;
+          ok = s.BodyIndex(t.of) >= 0 &&
+               s.bodies[static_cast<std::size_t>(s.BodyIndex(t.of))].wipeable;
           break;
         case sim::Target::Kind::kHoldable:
           ok = s.HoldableIndex(t.of) >= 0;
           break;
         case sim::Target::Kind::kPersonBody:
           ok = s.PersonIndex(t.of) >= 0 &&
-               IndexByName(s.people[static_cast<std::size_t>(s.PersonIndex(t.of))].bodies, t.body) >= 0;
+               IndexByName(s.people[static_cast<std::size_t>(s.PersonIndex(t.of))].bodies,
+                           t.body) >= 0;
           break;
       }
       if (!ok)
@@ -600,7 +605,8 @@ class SceneWorld final : public World {
         // An entry while present is no new visit, and does not undo one being served
         // (they leave as they were going to); a person who leaves unserved stays
         // unserved on that visit.
-        if (enter == ps.present) return enter ? "the person is already present" : "the person is not present";
+        if (enter == ps.present)
+          return enter ? "the person is already present" : "the person is not present";
         if (enter) ++ps.visits;
         ps.present = enter;
         ps.leaving = -1;
@@ -613,8 +619,8 @@ class SceneWorld final : public World {
   void Update(const PlantState& st, double t, double dt) noexcept override {
     t_ = t;
     x_ = st.x;
-    const int touched = st.contact_surface >= 0 &&
-                                static_cast<std::size_t>(st.contact_surface) < contact_of_surface_.size()
+    const int touched = st.contact_surface >= 0 && static_cast<std::size_t>(st.contact_surface) <
+                                                       contact_of_surface_.size()
                             ? contact_of_surface_[static_cast<std::size_t>(st.contact_surface)]
                             : -1;
     const double force = st.contact_force.norm();
@@ -642,7 +648,8 @@ class SceneWorld final : public World {
     }
     // Timers and people.
     for (std::size_t i = 0; i < timers_.size(); ++i) {
-      if (timers_[i].running && t - timers_[i].started >= scene_.timers[i].duration) timers_[i].running = false;
+      if (timers_[i].running && t - timers_[i].started >= scene_.timers[i].duration)
+        timers_[i].running = false;
     }
     for (PersonState& p : people_) {
       if (p.leaving >= 0 && t >= p.leaving) {
@@ -675,8 +682,10 @@ class SceneWorld final : public World {
         r.sent = r.steady;
       }
       std::size_t done = 0;
-      while (done < r.pending.size() && r.pending[done].first <= t + 1e-12) r.value = r.pending[done++].second;
-      if (done > 0) r.pending.erase(r.pending.begin(), r.pending.begin() + static_cast<std::ptrdiff_t>(done));
+      while (done < r.pending.size() && r.pending[done].first <= t + 1e-12)
+        r.value = r.pending[done++].second;
+      if (done > 0)
+        r.pending.erase(r.pending.begin(), r.pending.begin() + static_cast<std::ptrdiff_t>(done));
     }
   }
 
@@ -749,13 +758,15 @@ class SceneWorld final : public World {
     for (std::size_t h = 0; h < s.holdables.size(); ++h) {
       const HoldableState& hs = holdables_[h];
       const bool restocks = !s.holdables[h].handed_to.empty() && s.holdables[h].restock;
-      out.push_back({s.holdables[h].name + (restocks ? " picked up after each drop and each handover"
-                                                     : " picked up after each drop"),
-                     hs.pickups, hs.drops + (restocks ? hs.handed : 0)});
+      out.push_back(
+          {s.holdables[h].name + (restocks ? " picked up after each drop and each handover"
+                                           : " picked up after each drop"),
+           hs.pickups, hs.drops + (restocks ? hs.handed : 0)});
     }
     for (std::size_t p = 0; p < s.people.size(); ++p) {
       if (s.people[p].served_by.empty()) continue;
-      out.push_back({s.people[p].name + " served on each visit", people_[p].served, people_[p].visits});
+      out.push_back(
+          {s.people[p].name + " served on each visit", people_[p].served, people_[p].visits});
     }
     return out;
   }
@@ -784,8 +795,10 @@ class SceneWorld final : public World {
       WorldVisual v;
       v.shape = WorldVisual::Shape::kDisc;
       v.role = WorldVisual::Role::kStain;
-      std::snprintf(v.name, sizeof(v.name), "%s", s.bodies[static_cast<std::size_t>(st.body)].name.c_str());
-      v.position = Vec3(st.centre.x(), st.centre.y(), TopOf(body_shape_[static_cast<std::size_t>(st.body)]) + 0.001);
+      std::snprintf(v.name, sizeof(v.name), "%s",
+                    s.bodies[static_cast<std::size_t>(st.body)].name.c_str());
+      v.position = Vec3(st.centre.x(), st.centre.y(),
+                        TopOf(body_shape_[static_cast<std::size_t>(st.body)]) + 0.001);
       v.size = Vec3(st.radius, 0, 0);
       v.rgba[0] = 0.55f;
       v.rgba[1] = 0.35f;
@@ -799,7 +812,8 @@ class SceneWorld final : public World {
       box.kind = Shape::Kind::kBox;
       box.center = holdables_[h].position;
       box.half = s.holdables[h].half;
-      WorldVisual v = VisualOf(box, s.holdables[h].name, s.holdables[h].rgba, WorldVisual::Role::kHoldable);
+      WorldVisual v =
+          VisualOf(box, s.holdables[h].name, s.holdables[h].rgba, WorldVisual::Role::kHoldable);
       v.held = holdables_[h].held;
       add(v);
     }
@@ -876,17 +890,18 @@ class SceneWorld final : public World {
     int index = -1, option = -1;
     double within = 0, leave = 0, latency = 0, debounce = 0;
     Vec3 min, max;
-    bool value = false;   // reported
-    bool raw = false;     // underlying, with its hysteresis
+    bool value = false;    // reported
+    bool raw = false;      // underlying, with its hysteresis
     double raw_since = 0;  // when raw took its value
-    bool steady = false;  // raw once it lasted `debounce`
-    bool sent = false;    // the last steady value put into the latency's pipeline
+    bool steady = false;   // raw once it lasted `debounce`
+    bool sent = false;     // the last steady value put into the latency's pipeline
     std::vector<std::pair<double, bool>> pending;  // (when, value) not yet reported
   };
 
   static std::string Join(const std::vector<std::string>& v) {
     std::string s;
-    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? (i + 1 == v.size() ? " or " : ", ") : "") + v[i];
+    for (std::size_t i = 0; i < v.size(); ++i)
+      s += (i ? (i + 1 == v.size() ? " or " : ", ") : "") + v[i];
     return s;
   }
 
@@ -1045,7 +1060,8 @@ class SceneWorld final : public World {
   void Sweep(int b, const Vec3& x, const Wipeable& w, double t) noexcept {
     Map& m = maps_[static_cast<std::size_t>(b)];
     const int r = static_cast<int>(std::ceil(w.pad_radius / m.cell));
-    const int ci = static_cast<int>((x.x() - m.x0) / m.cell), cj = static_cast<int>((x.y() - m.y0) / m.cell);
+    const int ci = static_cast<int>((x.x() - m.x0) / m.cell),
+              cj = static_cast<int>((x.y() - m.y0) / m.cell);
     const double pad2 = w.pad_radius * w.pad_radius;
     for (int i = std::max(0, ci - r); i <= std::min(m.nx - 1, ci + r); ++i) {
       for (int j = std::max(0, cj - r); j <= std::min(m.ny - 1, cj + r); ++j) {

@@ -154,10 +154,9 @@ class Loader {
         continue;
       }
       if (!v.IsMap() || (!v["motion"] && !v["reach"])) {
-        y_.Error(
-            v.IsNull() ? kv.first.Mark() : v.Mark(),
-            "behaviour '" + name +
-                "' is bound to nothing: give {motion: NAME}, {reach: TARGET} or hold");
+        y_.Error(v.IsNull() ? kv.first.Mark() : v.Mark(),
+                 "behaviour '" + name +
+                     "' is bound to nothing: give {motion: NAME}, {reach: TARGET} or hold");
         continue;
       }
       if (v["motion"] && v["reach"]) {

@@ -105,10 +105,12 @@ TEST(Spec, TheBuiltInHoldAndViaPoints) {
                 .find("h.yaml:2:3: error: 'hold' names holding still (the fallback, the logs)"),
             std::string::npos)
       << Render(n.diagnostics(), named);
-  const std::string bad = "controllable:\n  go: {reach: [0.5, 0, 0.1], via: [0.4, 0.2, 0.3]}\nformula: G go\n";
+  const std::string bad =
+      "controllable:\n  go: {reach: [0.5, 0, 0.1], via: [0.4, 0.2, 0.3]}\nformula: G go\n";
   Result<Spec> b = LoadSpec(bad, "v.yaml");
   ASSERT_FALSE(b.ok());
-  EXPECT_NE(Render(b.diagnostics(), bad).find("v.yaml:2:36: error: 'a via point' must be a list of 3 numbers"),
+  EXPECT_NE(Render(b.diagnostics(), bad)
+                .find("v.yaml:2:36: error: 'a via point' must be a list of 3 numbers"),
             std::string::npos)
       << Render(b.diagnostics(), bad);
   std::string many = "controllable:\n  go: {reach: [0.5, 0, 0.1], via: [";

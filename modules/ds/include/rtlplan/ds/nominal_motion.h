@@ -130,8 +130,8 @@ class FourierCurve final : public NominalMotion {
   /// @throws std::invalid_argument as FitPhased, on a weight that is negative or not
   /// finite, weights summing to 0, or smoothing < 0.
   static FourierCurve FitWeighted(std::span<const double> phases, std::span<const Vec3> points,
-                                  std::span<const double> weights, double smoothing,
-                                  double period, const Options& options);
+                                  std::span<const double> weights, double smoothing, double period,
+                                  const Options& options);
   /// A curve from its coefficients: a[0] the mean, a[k], b[k] for k = 1..H.
   FourierCurve(std::vector<Vec3> a, std::vector<Vec3> b, double period, const Options& options,
                CurveOrientation orientation = {});
@@ -190,8 +190,8 @@ class FourierCurve final : public NominalMotion {
 /// changes fast: a stroke starting from rest ran a sample late); a segment of zero
 /// length (a repeated sample: the arm paused) is never the closest, and gives its Δt to
 /// the segments either side, half each, which run slower by as much: a field of
-/// position alone cannot stop and go on, but it keeps the pause's time. It comes to rest at its end: the
-/// last segment's velocity falls to 0 along it, and there the pull k (x*_end − x) is all
+/// position alone cannot stop and go on, but it keeps the pause's time. It comes to rest at its
+/// end: the last segment's velocity falls to 0 along it, and there the pull k (x*_end − x) is all
 /// that is left. The reference is not periodic; its
 /// `velocity` holds the path's velocities at the samples (central differences, 0 at
 /// the end), for readers and target selection.
@@ -233,7 +233,8 @@ class StrokeMotion final : public NominalMotion {
   double duration_, gain_, orientation_gain_ = 0.0;
   Reference reference_;
   std::vector<Vec3> mean_velocity_, mean_angular_velocity_;  // v_j, ω_j per segment (0 at the end)
-  std::vector<double> segment_time_;  // each segment's time, s (Δt; a repeat's goes to its neighbours)
+  std::vector<double>
+      segment_time_;  // each segment's time, s (Δt; a repeat's goes to its neighbours)
 };
 
 /// Makes a sequence of quaternions hemisphere-continuous (each in the hemisphere of

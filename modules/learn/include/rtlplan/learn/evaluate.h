@@ -53,12 +53,12 @@ struct FourierLearnOptions {
 
 /// How a Fourier curve's order came about: given, or chosen by ChooseFourierOrder.
 struct FourierOrder {
-  int harmonics = 0;        ///< H
-  double smoothing = 0;     ///< λ
-  bool chosen = false;      ///< by held-out error (false: given)
-  double held_out = 0;      ///< m: the choice's RMSE on the samples held out
-  int folds = 0;            ///< stretches held out in turn
-  int max_harmonics = 0;    ///< the largest H tried
+  int harmonics = 0;      ///< H
+  double smoothing = 0;   ///< λ
+  bool chosen = false;    ///< by held-out error (false: given)
+  double held_out = 0;    ///< m: the choice's RMSE on the samples held out
+  int folds = 0;          ///< stretches held out in turn
+  int max_harmonics = 0;  ///< the largest H tried
   /// Every H tried, with its best smoothing's held-out RMSE (m).
   std::vector<std::pair<int, double>> tried;
   /// Every (H, λ) tried, the least held-out RMSE first.
@@ -86,8 +86,8 @@ struct FourierOrder {
 /// predicts).
 /// @throws std::invalid_argument on mismatched sizes, fewer than 12 points, folds < 2.
 FourierOrder ChooseFourierOrder(std::span<const double> phases, std::span<const Vec3> points,
-                                std::span<const double> weights, int max_harmonics,
-                                int folds = 40, const std::vector<bool>& scored = {});
+                                std::span<const double> weights, int max_harmonics, int folds = 40,
+                                const std::vector<bool>& scored = {});
 
 /// One curve through all demos (each one period, phases uniform in its own time and,
 /// with `align_phases`, shifted to lie on the first demo's), with period the mean of

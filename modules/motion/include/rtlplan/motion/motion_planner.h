@@ -231,7 +231,7 @@ class MotionPlanner {
 
   MotionConfig config_;
   Mode mode_ = Mode::kHold;
-  bool hold_at_point_ = false;             // the hold pulls back to hold_point_
+  bool hold_at_point_ = false;  // the hold pulls back to hold_point_
   Vec3 hold_point_ = Vec3::Zero();
   const ds::NominalMotion* motion_ = nullptr;
   ReachTask reach_;

@@ -65,8 +65,8 @@ struct TickRecord {
   double reach_angle_tolerance = 0;              ///< rad (started; 0: position only)
   bool reach_tracked = false;          ///< it runs, neither met nor past t*, after this tick
   Vec3 reach_position = Vec3::Zero();  ///< its target now, m
-  Vec3 reach_goal = Vec3::Zero();      ///< where its running leg heads: a via point or the target, m
-  double reach_reached_at = -1;        ///< when the loop saw it within ε, s (-1: not yet)
+  Vec3 reach_goal = Vec3::Zero();  ///< where its running leg heads: a via point or the target, m
+  double reach_reached_at = -1;    ///< when the loop saw it within ε, s (-1: not yet)
   // The motion step.
   motion::MotionOutput out;
   bool relaxed = false;                           ///< the CLF was relaxed
@@ -117,7 +117,7 @@ class Recorder {
   const sim::World& world_;
   const std::vector<sim::Obstacle>& obstacles_;
   long log_every_ = 10;
-  bool last_reach_recorded_ = false;  // the running reach has an episode in r_.reaches
+  bool last_reach_recorded_ = false;           // the running reach has an episode in r_.reaches
   double progress_best_ = 0, progress_t_ = 0;  // the running reach: closest by 1 mm, since when
   void CheckStuck(ReachEpisode& e, double t, const Vec3& x, const Vec3& goal) noexcept;
   int violation_push_ = -2;  // the barrier violation now: -2 none, -1 the controller's, else a push

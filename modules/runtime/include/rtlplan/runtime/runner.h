@@ -98,10 +98,10 @@ struct PushRecovery {
 struct Switching {
   int count = 0;
   int most_in_a_second = 0;
-  double most_at = 0;                 ///< s, where that window starts
+  double most_at = 0;                   ///< s, where that window starts
   std::optional<double> shortest_back;  ///< s (none: it never switched straight back)
-  double shortest_back_at = 0;        ///< s, when that stay began
-  int shortest_back_behaviour = -1;   ///< the behaviour of that stay
+  double shortest_back_at = 0;          ///< s, when that stay began
+  int shortest_back_behaviour = -1;     ///< the behaviour of that stay
 };
 
 /// The deepest barrier violation a push drove (RunLimits::judge_pushed).
@@ -170,7 +170,7 @@ struct RunResult {
   /// the scenario's `scheduled_duration`).
   int events_not_reached = 0;
   std::vector<std::string> obstacle_names;  ///< the world's obstacles, in its order
-  int switch_count = 0;  ///< every change of behaviour (`switches` keeps the first 4,096)
+  int switch_count = 0;           ///< every change of behaviour (`switches` keeps the first 4,096)
   double scheduled_duration = 0;  ///< s, the scenario's
   RunLimits limits;               ///< the scenario's
   Switching switching;
@@ -183,9 +183,9 @@ struct RunResult {
   /// smallest B(x) outside violations a push drove (the controller's own doing)
   double min_barrier_controller = 1e300;
   std::optional<PushedViolation> pushed_violation;  ///< the deepest a push drove
-  double min_person_distance = 1e300;    ///< m, tool to the nearest present person's body
-  double min_person_clearance = 1e300;   ///< m, that distance less the body's margin (worst)
-  sim::Scene scene;                      ///< the world's description
+  double min_person_distance = 1e300;   ///< m, tool to the nearest present person's body
+  double min_person_clearance = 1e300;  ///< m, that distance less the body's margin (worst)
+  sim::Scene scene;                     ///< the world's description
   int deadlock_ticks = 0, rejected_ticks = 0;
   std::uint64_t qp_infeasible = 0, qp_relaxed = 0, watchdog_trips = 0;
   sim::WorldStats world;

@@ -69,13 +69,13 @@ struct Holdable {
   std::string name{};
   Vec3 half = Vec3(0.03, 0.015, 0.01);  ///< its box, m
   std::array<float, 4> rgba = {0.2f, 0.2f, 0.7f, 1.0f};
-  bool held = true;                     ///< in the gripper at the start
-  Vec3 position = Vec3::Zero();         ///< where it lies when not held at the start
-  double drop_force = 25.0;             ///< a push harder than this knocks it out, N
-  double throw_distance = 0.12;         ///< it lands this far along the push, m
-  std::string lands_on{};                 ///< the body it falls onto (clamped to its top)
-  std::string picked_by{};                ///< the reach target whose completion grips it
-  double pickup_delay = 0.3;            ///< the gripper closes this long after, s
+  bool held = true;              ///< in the gripper at the start
+  Vec3 position = Vec3::Zero();  ///< where it lies when not held at the start
+  double drop_force = 25.0;      ///< a push harder than this knocks it out, N
+  double throw_distance = 0.12;  ///< it lands this far along the push, m
+  std::string lands_on{};        ///< the body it falls onto (clamped to its top)
+  std::string picked_by{};       ///< the reach target whose completion grips it
+  double pickup_delay = 0.3;     ///< the gripper closes this long after, s
   /// Handed over: when this person is served while it is held, the gripper lets it go
   /// to them; a new one then waits at `restock` (if given).
   std::string handed_to{};
@@ -84,14 +84,14 @@ struct Holdable {
 
 struct Timer {
   std::string name{};
-  double duration = 30.0;  ///< it stops this long after it started, s
-  bool running = false;    ///< at the start
+  double duration = 30.0;    ///< it stops this long after it started, s
+  bool running = false;      ///< at the start
   std::string started_by{};  ///< the reach target whose completion (re)starts it
 };
 
 struct Flag {
   std::string name{};
-  bool value = false;      ///< at the start
+  bool value = false;        ///< at the start
   std::string set_by{};      ///< a reach target whose completion sets it ("" none)
   std::string cleared_by{};  ///< a reach target whose completion clears it
 };
@@ -105,19 +105,19 @@ struct Choice {
 struct Person {
   std::string name{};
   std::vector<Body> bodies{};  ///< obstacles while present (moved by `move` events)
-  bool present = false;      ///< at the start
+  bool present = false;        ///< at the start
   std::string served_by{};     ///< the reach target whose completion serves them
-  double leaves_after = 2.0; ///< they leave this long after being served, s
+  double leaves_after = 2.0;   ///< they leave this long after being served, s
 };
 
 struct Target {
   enum class Kind : std::uint8_t { kPoint, kStain, kHoldable, kPersonBody };
   std::string name{};
   Kind kind = Kind::kPoint;
-  Vec3 point = Vec3::Zero();  ///< kPoint
-  std::string of{};             ///< the wipeable body, holdable or person
-  std::string body{};           ///< kPersonBody: which of the person's bodies
-  Vec3 offset = Vec3::Zero(); ///< added to where the target is, m
+  Vec3 point = Vec3::Zero();   ///< kPoint
+  std::string of{};            ///< the wipeable body, holdable or person
+  std::string body{};          ///< kPersonBody: which of the person's bodies
+  Vec3 offset = Vec3::Zero();  ///< added to where the target is, m
 };
 
 struct Observation {
@@ -135,25 +135,25 @@ struct Observation {
   std::string name{};
   Kind kind = Kind::kFlag;
   std::string of{}, option{}, body{};
-  double within = 0.05;        ///< kNear: it turns on within this distance, m
-  double leave = 0.10;         ///< kNear: and off again only beyond this one (>= within), m
+  double within = 0.05;  ///< kNear: it turns on within this distance, m
+  double leave = 0.10;   ///< kNear: and off again only beyond this one (>= within), m
   /// s a change of the underlying value must last before it is reported (0: at once);
   /// a flicker shorter than this is not seen.
   double debounce = 0.0;
   Vec3 min = Vec3::Zero(), max = Vec3::Zero();  ///< kInside
-  double latency = 0.0;        ///< s the value lags the world's
+  double latency = 0.0;                         ///< s the value lags the world's
 };
 
 /// Parameters of the seeded random events of each kind (the scenario says how many).
 struct RandomKinds {
-  std::string stain_on{};                    ///< wipeable body for random stains
-  double stain_radius[2] = {0.02, 0.03};   ///< m
-  double stain_inset = 0.02;               ///< kept from the body's edge beyond the radius, m
-  double push_force[2] = {5.0, 20.0};      ///< horizontal N
-  double push_up[2] = {0.0, 5.0};          ///< vertical N
-  double push_duration[2] = {0.2, 0.5};    ///< s
-  std::string choose{};                      ///< the choice random choices change
-  std::string drop{};                        ///< the holdable random drops knock out
+  std::string stain_on{};                 ///< wipeable body for random stains
+  double stain_radius[2] = {0.02, 0.03};  ///< m
+  double stain_inset = 0.02;              ///< kept from the body's edge beyond the radius, m
+  double push_force[2] = {5.0, 20.0};     ///< horizontal N
+  double push_up[2] = {0.0, 5.0};         ///< vertical N
+  double push_duration[2] = {0.2, 0.5};   ///< s
+  std::string choose{};                   ///< the choice random choices change
+  std::string drop{};                     ///< the holdable random drops knock out
   /// A flag random sets raise, and how long it stays up before the schedule lowers it
   /// again (hold[0] < 0: the schedule never lowers it; a reach may, `cleared_by`).
   struct Set {
@@ -161,9 +161,9 @@ struct RandomKinds {
     double hold[2] = {5.0, 15.0};  ///< s
   };
   std::vector<Set> sets;
-  std::string enter{};                   ///< the person random visits bring
-  double stay[2] = {-1.0, -1.0};         ///< s they stay before leaving; < 0: until served
-  std::string expire{};                  ///< the timer random events stop ("dry")
+  std::string enter{};            ///< the person random visits bring
+  double stay[2] = {-1.0, -1.0};  ///< s they stay before leaving; < 0: until served
+  std::string expire{};           ///< the timer random events stop ("dry")
   /// A body (or "person/body") random moves take somewhere in a box, over a duration.
   struct Move {
     std::string body{};

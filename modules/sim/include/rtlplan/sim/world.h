@@ -29,12 +29,22 @@
 namespace rtlplan::sim {
 
 struct WorldEvent {
-  enum class Kind : std::uint8_t { kChoose, kSet, kStain, kDrop, kPush, kMove, kDry, kEnter, kLeave };
+  enum class Kind : std::uint8_t {
+    kChoose,
+    kSet,
+    kStain,
+    kDrop,
+    kPush,
+    kMove,
+    kDry,
+    kEnter,
+    kLeave
+  };
   double t = 0.0;
   Kind kind = Kind::kChoose;
-  std::string name;   ///< what it is about: the choice, flag, wipeable body, holdable,
-                      ///< body (or "person/body") to move, timer, or person
-  std::string value;  ///< kChoose: the option
+  std::string name;              ///< what it is about: the choice, flag, wipeable body, holdable,
+                                 ///< body (or "person/body") to move, timer, or person
+  std::string value;             ///< kChoose: the option
   bool flag = true;              ///< kSet: set (true) or clear (false)
   Vec3 position = Vec3::Zero();  ///< kStain: centre (x, y; z ignored); kMove: where to, m
   double radius = 0.03;          ///< kStain, m
@@ -68,7 +78,7 @@ struct WorldVisual {
                                  ///< cylinder/capsule: radius, half-length
   Vec3 axis = Vec3::UnitZ();     ///< cylinder/capsule axis
   float rgba[4] = {0.8f, 0.8f, 0.8f, 1.0f};
-  bool held = false;             ///< a holdable in the gripper
+  bool held = false;  ///< a holdable in the gripper
 };
 
 struct WorldStats {
