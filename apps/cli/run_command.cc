@@ -14,6 +14,7 @@
 #include "rtlplan/runtime/report.h"
 #include "rtlplan/runtime/runner.h"
 #include "rtlplan/runtime/scenario.h"
+#include "rtlplan/spec/yaml.h"
 
 namespace rtlplan::cli {
 
@@ -27,10 +28,22 @@ struct RunCliOptions {
   std::optional<double> duration;
   std::optional<std::int64_t> seed;
   std::string plant;
+  std::vector<std::string> set;  // KEY.PATH=VALUE overrides
 };
 
 int RunScenario(const RunCliOptions& o, Streams& s) {
-  auto loaded = runtime::LoadScenarioFile(o.scenario);
+  std::vector<spec::YamlOverride> overrides;
+  {
+    std::vector<Diagnostic> bad;
+    for (const std::string& text : o.set) {
+      if (auto parsed = spec::ParseOverride(text, bad)) overrides.push_back(std::move(*parsed));
+    }
+    if (!bad.empty()) {
+      s.err << RenderFromFiles(bad);
+      return 2;
+    }
+  }
+  auto loaded = runtime::LoadScenarioFile(o.scenario, overrides);
   s.err << RenderFromFiles(loaded.diagnostics());
   if (!loaded.ok()) return 2;
   runtime::Scenario sc = std::move(loaded).value();
@@ -108,6 +121,11 @@ void AddRunCommand(CLI::App& app, Runner& runner) {
       ->check(Seed());
   run->add_option("--plant", o->plant, "kinematic (default) or mujoco")
       ->check(CLI::IsMember({"kinematic", "mujoco"}));
+  run->add_option("--set", o->set,
+                  "[scene:|spec:]KEY.PATH=VALUE: a value of the scenario (or its scene or spec) "
+                  "set as if the file said it, e.g. random.push=3, "
+                  "scene:observations.stain.latency=0.1 (repeatable, at most 64)")
+      ->allow_extra_args(false);
   run->callback([o, &runner] { runner = [o](Streams& s) { return RunScenario(*o, s); }; });
 }
 

@@ -125,6 +125,38 @@ struct PyScenario {
   }
 };
 
+// `overrides={KEY.PATH: value}` as the command line's --set KEY.PATH=VALUE: each value
+// written as JSON (a YAML flow value), a str taken as the YAML text itself.
+std::vector<spec::YamlOverride> Overrides(const py::object& given) {
+  std::vector<spec::YamlOverride> out;
+  if (given.is_none()) return out;
+  if (!py::isinstance<py::dict>(given))
+    RaiseMessage("overrides must be a dict {'random.push': 3, 'scene:...': value}");
+  const py::dict d = given.cast<py::dict>();
+  if (d.size() > spec::YamlOverride::kMaxCount)
+    RaiseMessage("at most " + std::to_string(spec::YamlOverride::kMaxCount) + " overrides");
+  const py::object dumps = py::module_::import("json").attr("dumps");
+  std::vector<Diagnostic> bad;
+  for (const auto& [k, v] : d) {
+    if (!PyUnicode_Check(k.ptr())) RaiseMessage("overrides: keys must be str (KEY.PATH)");
+    const std::string key = Utf8(k, "an override's key");
+    std::string value;
+    if (PyUnicode_Check(v.ptr())) {
+      value = Utf8(v, "the override of '" + key + "'");
+    } else {
+      value = Utf8(dumps(v, py::arg("allow_nan") = false), "an override");
+    }
+    if (auto o = spec::ParseOverride(key + "=" + value, bad)) out.push_back(std::move(*o));
+  }
+  if (!bad.empty()) Raise(bad, "", true);
+  return out;
+}
+
+Result<runtime::Scenario> LoadScenarioArg(const py::object& path, const py::object& overrides) {
+  const std::vector<spec::YamlOverride> o = Overrides(overrides);
+  return runtime::LoadScenarioFile(PathArg(path), o);
+}
+
 std::unique_ptr<runtime::Runner> MakeRunner(const runtime::Scenario& s) {
   auto runner = runtime::Runner::Create(s);
   if (!runner.ok()) Raise(runner.diagnostics(), "", true);
@@ -422,11 +454,15 @@ void BindRuns(py::module_& m) {
               py::dict d;
               d["holds"] = v.holds;
               d["detail"] = v.detail;
+              d["margin"] = v.margin ? py::cast(*v.margin) : py::object(py::none());
+              d["unit"] = v.unit;
               out[py::str(v.name)] = d;
             }
             return out;
           },
-          "{name: {'holds': bool, 'detail': figures}} in the order the report prints them")
+          "{name: {'holds': bool, 'detail': figures, 'margin': the figure behind it, negative "
+          "when it fails (None for the spec), 'unit': its unit}} in the order the report prints "
+          "them")
       .def_property_readonly(
           "all_hold", [](const PyRun& r) { return r.r->all_hold(); },
           "every verdict holds (rtlplan run's exit status 0)")
@@ -567,12 +603,14 @@ void BindRuns(py::module_& m) {
                          "A closed-loop scenario file: spec, scene, motions, events.")
       .def_static(
           "load",
-          [](const py::object& path) {
-            Result<runtime::Scenario> r = runtime::LoadScenarioFile(PathArg(path));
+          [](const py::object& path, const py::object& overrides) {
+            Result<runtime::Scenario> r = LoadScenarioArg(path, overrides);
             if (!r.ok()) Raise(r.diagnostics(), "", true);
             return PyScenario{std::move(r).value()};
           },
-          py::arg("path"))
+          py::arg("path"), py::arg("overrides") = py::none(),
+          "a scenario file; overrides={'random.push': 3, 'scene:observations.stain.latency': "
+          "0.1} sets values as `rtlplan run --set` does")
       .def_property_readonly("name", [](const PyScenario& s) { return s.s.name; })
       .def_property_readonly("duration", [](const PyScenario& s) { return s.s.duration; })
       .def_property_readonly("plant", [](const PyScenario& s) { return s.s.plant; })
@@ -623,15 +661,15 @@ void BindRuns(py::module_& m) {
   m.def(
       "run",
       [](const py::object& path, const std::optional<std::string>& plant,
-         std::optional<std::int64_t> seed, std::optional<double> duration,
-         const py::object& record) {
-        Result<runtime::Scenario> r = runtime::LoadScenarioFile(PathArg(path));
+         std::optional<std::int64_t> seed, std::optional<double> duration, const py::object& record,
+         const py::object& overrides) {
+        Result<runtime::Scenario> r = LoadScenarioArg(path, overrides);
         if (!r.ok()) Raise(r.diagnostics(), "", true);
         return RunScenario(PyScenario{std::move(r).value()}, plant, seed, duration, record);
       },
       py::arg("scenario"), py::arg("plant") = py::none(), py::arg("seed") = py::none(),
       py::arg("duration") = py::none(), py::arg("record") = py::none(),
-      "Scenario.load(scenario).run(...)");
+      py::arg("overrides") = py::none(), "Scenario.load(scenario, overrides).run(...)");
   m.def(
       "read_recording",
       [](const py::object& path) {

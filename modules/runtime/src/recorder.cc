@@ -149,7 +149,7 @@ std::vector<Verdict> RunResult::Verdicts() const {
   std::vector<Verdict> out;
   // The spec, on the run's word and its planned continuation.
   {
-    Verdict v{"spec", word.satisfied(), ""};
+    Verdict v{"spec", word.satisfied(), "", std::nullopt, ""};
     const std::string n = std::to_string(letters.size());
     if (word.violated) {
       v.detail = "violated: letter " + std::to_string(word.violated_at + 1) +
@@ -169,7 +169,7 @@ std::vector<Verdict> RunResult::Verdicts() const {
     out.push_back(std::move(v));
   }
   if (!assumptions.empty()) {
-    Verdict v{"environment assumptions", assumption_broken_at < 0, ""};
+    Verdict v{"environment assumptions", assumption_broken_at < 0, "", std::nullopt, ""};
     v.detail = v.holds ? "all " + std::to_string(assumptions.size()) + " held"
                        : "broken at t = " + Fixed(assumption_broken_at, 3) +
                              " s: " + assumption_broken + " (the planner's guarantees assume it)";
@@ -178,12 +178,22 @@ std::vector<Verdict> RunResult::Verdicts() const {
   {
     int interrupted = 0, unfinished = 0;
     double margin = 1e300;
+    // The margin behind the verdict: the smallest over judged reaches of the time left at
+    // the deadline (negative: how late), one never reached counting minus the time it ran
+    // past its deadline (at most its lateness).
+    std::optional<double> worst;
     for (const ReachEpisode& e : reaches) {
       interrupted += e.interrupted;
       unfinished += e.unfinished;
       if (e.judged() && e.met()) margin = std::min(margin, e.start + e.deadline - e.reached_at);
+      if (!e.judged()) continue;
+      const double m =
+          e.start + e.deadline - (e.reached_at >= 0 ? e.reached_at : std::max(e.ended_at, e.start));
+      worst = std::min(worst.value_or(m), m);
     }
-    Verdict v{"STL deadlines", deadlines_met(), ""};
+    Verdict v{"STL deadlines", deadlines_met(), "", std::nullopt, ""};
+    v.margin = worst;
+    v.unit = "s";
     v.detail = std::to_string(reaches_met()) + " of " + std::to_string(reaches_judged()) + " met";
     if (margin < 1e299) v.detail += ", smallest margin " + Fixed(margin, 2) + " s";
     int stuck = 0;
@@ -217,7 +227,12 @@ std::vector<Verdict> RunResult::Verdicts() const {
     // The controller's own violations fail it; a push's only when the scenario says so.
     const bool controller = min_barrier_controller >= -1e-6;
     const bool pushed = !pushed_violation || pushed_violation->barrier >= -1e-6;
-    Verdict v{"safety barriers", controller && (pushed || !limits.judge_pushed), ""};
+    Verdict v{"safety barriers", controller && (pushed || !limits.judge_pushed), "", std::nullopt,
+              ""};
+    double b = min_barrier_controller;
+    if (pushed_violation && limits.judge_pushed) b = std::min(b, pushed_violation->barrier);
+    if (b < 1e299) v.margin = b;
+    v.unit = "m";
     v.detail = min_barrier_controller < 1e299
                    ? "smallest B(x) = " + Fixed(min_barrier_controller, 4) +
                          (pushed_violation ? " under the controller alone" : "")
@@ -237,17 +252,21 @@ std::vector<Verdict> RunResult::Verdicts() const {
   if (min_person_distance < 1e299) {
     out.push_back({"distance to people", min_person_clearance >= -1e-6,
                    "smallest " + Fixed(min_person_distance, 3) + " m, " +
-                       Fixed(min_person_clearance, 3) + " m beyond the margin"});
+                       Fixed(min_person_clearance, 3) + " m beyond the margin",
+                   min_person_clearance, "m"});
   }
   out.push_back({"planner", deadlock_ticks == 0 && rejected_ticks == 0,
                  std::to_string(deadlock_ticks) + " deadlock ticks, " +
-                     std::to_string(rejected_ticks) + " rejected ticks"});
+                     std::to_string(rejected_ticks) + " rejected ticks",
+                 -static_cast<double>(deadlock_ticks + rejected_ticks), ""});
   {
     // The switching verdict: chattering (many switches a second, or back and forth).
     const Switching& sw = switching;
     const bool rate = sw.most_in_a_second <= limits.switch_rate + 1e-9;
     const bool dwell = !sw.shortest_back || *sw.shortest_back >= limits.dwell - 1e-9;
-    Verdict v{"switching", rate && dwell, ""};
+    Verdict v{"switching", rate && dwell, "", std::nullopt, ""};
+    v.margin = limits.switch_rate - sw.most_in_a_second;
+    v.unit = "1/s";
     v.detail = std::to_string(sw.count) + (sw.count == 1 ? " switch" : " switches") + ", at most " +
                std::to_string(sw.most_in_a_second) + " in 1 s";
     if (sw.most_in_a_second > 0) v.detail += " (from t = " + Fixed(sw.most_at, 2) + " s)";
@@ -275,21 +294,26 @@ std::vector<Verdict> RunResult::Verdicts() const {
                        std::to_string(qp_relaxed) + " (" + Fixed(share, 0) +
                        " % of ticks) with the CLF relaxed, which is expected: a barrier, a surface "
                        "pressed or the speed limit kept the tool off its nominal flow, and safety "
-                       "came first"});
+                       "came first",
+                   -static_cast<double>(qp_infeasible), ""});
   }
-  out.push_back(
-      {"output stage", watchdog_trips == 0, std::to_string(watchdog_trips) + " watchdog trips"});
+  out.push_back({"output stage", watchdog_trips == 0,
+                 std::to_string(watchdog_trips) + " watchdog trips",
+                 -static_cast<double>(watchdog_trips), ""});
   for (const sim::WorldGoal& g : goals) {
     out.push_back({g.what, g.achieved == g.total,
-                   std::to_string(g.achieved) + " of " + std::to_string(g.total)});
+                   std::to_string(g.achieved) + " of " + std::to_string(g.total),
+                   static_cast<double>(g.achieved) - static_cast<double>(g.total), ""});
   }
   const int unjudged = static_cast<int>(pushes.size()) - pushes_judged();
-  out.push_back({"pushes recovered", pushes_recovered() == pushes_judged(),
-                 std::to_string(pushes_recovered()) + " of " + std::to_string(pushes_judged()) +
-                     " (back within 1 cm of a nominal motion)" +
-                     (unjudged > 0 ? "; " + std::to_string(unjudged) +
-                                         " not judged (no nominal motion ran after them)"
-                                   : std::string())});
+  out.push_back(
+      {"pushes recovered", pushes_recovered() == pushes_judged(),
+       std::to_string(pushes_recovered()) + " of " + std::to_string(pushes_judged()) +
+           " (back within 1 cm of a nominal motion)" +
+           (unjudged > 0
+                ? "; " + std::to_string(unjudged) + " not judged (no nominal motion ran after them)"
+                : std::string()),
+       static_cast<double>(pushes_recovered()) - static_cast<double>(pushes_judged()), ""});
   return out;
 }
 
@@ -470,6 +494,8 @@ void Recorder::Record(const TickRecord& rec) noexcept {
   // The reach episodes.
   if (rec.reach_interrupted && last_reach_recorded_ && !r.reaches.empty())
     r.reaches.back().interrupted = true;
+  if (rec.switched && !r.reaches.empty() && r.reaches.back().ended_at < 0)
+    r.reaches.back().ended_at = t;
   r.switch_count += rec.switched;
   if (rec.switched && r.switches.size() < r.switches.capacity())
     r.switches.emplace_back(t, rec.behaviour);
@@ -584,6 +610,7 @@ RunResult Recorder::Finish(long ticks, double wall_seconds, const task::Planner&
   for (ReachEpisode& e : r.reaches) {
     if (!e.interrupted && e.reached_at < 0 && e.start + e.deadline > r.duration)
       e.unfinished = true;
+    if (e.ended_at < 0) e.ended_at = r.duration;
   }
   r.qp_infeasible = qp_infeasible;
   r.watchdog_trips = watchdog_trips;

@@ -227,7 +227,7 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
   using R = Result<std::unique_ptr<Runner>>;
   auto impl = std::make_unique<Impl>();
   impl->scenario = sc;
-  Result<spec::Spec> spec = spec::LoadSpecFile(sc.spec);
+  Result<spec::Spec> spec = spec::LoadSpecFile(sc.spec, sc.overrides);
   if (!spec.ok()) return R::Failure(spec.diagnostics());
   std::vector<Diagnostic> problems = spec.diagnostics();  // warnings
   impl->spec = std::move(spec).value();

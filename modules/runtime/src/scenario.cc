@@ -283,10 +283,19 @@ void ReadLimits(spec::YamlReader& y, const YAML::Node& n, RunLimits& limits) {
 
 }  // namespace
 
-Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path) {
+Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path,
+                              const std::vector<spec::YamlOverride>& overrides) {
   spec::YamlReader y(yaml, path);
   Scenario sc;
   sc.source = path;
+  if (overrides.size() > spec::YamlOverride::kMaxCount) {
+    y.Add(SourceLocation{}, Severity::kError,
+          std::to_string(overrides.size()) + " overrides; at most " +
+              std::to_string(spec::YamlOverride::kMaxCount) + " are taken");
+    return Result<Scenario>::Failure(y.TakeDiagnostics());
+  }
+  sc.overrides = overrides;
+  y.SetOverrides(overrides, spec::YamlOverride::File::kScenario);
   const std::optional<YAML::Node> loaded = y.Load();
   if (!loaded) return Result<Scenario>::Failure(y.TakeDiagnostics());
   const YAML::Node& root = *loaded;
@@ -330,7 +339,7 @@ Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path) {
         y.Error(v.Mark(), "scene file '" + sc.scene_path + "': " + FileProblemSentence(problem));
         continue;
       }
-      Result<sim::Scene> scene = LoadSceneFile(sc.scene_path);
+      Result<sim::Scene> scene = LoadSceneFile(sc.scene_path, overrides);
       for (const Diagnostic& d : scene.diagnostics()) scene_problems.push_back(d);
       if (scene.ok()) {
         sc.scene = std::move(scene).value();
@@ -482,11 +491,12 @@ Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path) {
   return Result<Scenario>(std::move(sc), std::move(diags));
 }
 
-Result<Scenario> LoadScenarioFile(const std::string& path) {
+Result<Scenario> LoadScenarioFile(const std::string& path,
+                                  const std::vector<spec::YamlOverride>& overrides) {
   std::string text;
   std::vector<Diagnostic> diags;
   if (!spec::ReadTextFile(path, text, diags)) return Result<Scenario>::Failure(std::move(diags));
-  return LoadScenario(text, path);
+  return LoadScenario(text, path, overrides);
 }
 
 }  // namespace rtlplan::runtime

@@ -14,8 +14,11 @@ constexpr std::size_t kMaxCells = 4000000;
 
 class SceneLoader {
  public:
-  SceneLoader(std::string_view text, const std::string& path) : y_(text, path) {
+  SceneLoader(std::string_view text, const std::string& path,
+              const std::vector<spec::YamlOverride>& overrides)
+      : y_(text, path) {
     scene_.source = path;
+    y_.SetOverrides(overrides, spec::YamlOverride::File::kScene);
   }
 
   Result<sim::Scene> Run() {
@@ -806,15 +809,17 @@ class SceneLoader {
 
 }  // namespace
 
-Result<sim::Scene> LoadScene(std::string_view yaml, const std::string& path) {
-  return SceneLoader(yaml, path).Run();
+Result<sim::Scene> LoadScene(std::string_view yaml, const std::string& path,
+                             const std::vector<spec::YamlOverride>& overrides) {
+  return SceneLoader(yaml, path, overrides).Run();
 }
 
-Result<sim::Scene> LoadSceneFile(const std::string& path) {
+Result<sim::Scene> LoadSceneFile(const std::string& path,
+                                 const std::vector<spec::YamlOverride>& overrides) {
   std::string text;
   std::vector<Diagnostic> diags;
   if (!spec::ReadTextFile(path, text, diags)) return Result<sim::Scene>::Failure(std::move(diags));
-  return LoadScene(text, path);
+  return LoadScene(text, path, overrides);
 }
 
 }  // namespace rtlplan::runtime

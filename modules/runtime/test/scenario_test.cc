@@ -2,6 +2,7 @@
 // random schedules are reproducible from their seed.
 #include "rtlplan/runtime/scenario.h"
 
+#include "rtlplan/runtime/runner.h"
 #include "rtlplan/runtime/scene_file.h"
 #include "rtlplan/sim/scene_world.h"
 
@@ -25,6 +26,94 @@ TEST(Scenario, TheExamplesLoad) {
     EXPECT_GT(r.value().events.size(), 3u);
     EXPECT_EQ(r.value().plant, "kinematic");
   }
+}
+
+std::vector<spec::YamlOverride> Overrides(std::initializer_list<const char*> texts) {
+  std::vector<spec::YamlOverride> out;
+  std::vector<Diagnostic> bad;
+  for (const char* t : texts) {
+    auto o = spec::ParseOverride(t, bad);
+    EXPECT_TRUE(o.has_value()) << t << ": " << Render(bad, "");
+    if (o) out.push_back(std::move(*o));
+  }
+  return out;
+}
+
+TEST(Scenario, OverridesSetValuesOfTheScenarioItsSceneAndItsSpec) {
+  const std::string path = (testing::SourceDir() / "examples/whiteboard.yaml").string();
+  const auto plain = LoadScenarioFile(path);
+  ASSERT_TRUE(plain.ok());
+  const auto r = LoadScenarioFile(
+      path, Overrides({"random.push=4", "random.seed=9", "duration=55", "events.3.push=[0, -30, 0]",
+                       "scene:random.push.force=[30, 40]", "scene:observations.stain.latency=0.25",
+                       "spec:controllable.sp.speed=0.3"}));
+  ASSERT_TRUE(r.ok()) << Render(r.diagnostics(), "");
+  const Scenario& sc = r.value();
+  EXPECT_EQ(sc.random.push, 4);  // added: the file has no random: section
+  EXPECT_EQ(sc.random.seed, 9u);
+  EXPECT_EQ(sc.duration, 55.0);
+  ASSERT_GE(sc.scripted.size(), 4u);
+  EXPECT_EQ(sc.scripted[3].force, Vec3(0, -30, 0));
+  EXPECT_EQ(sc.scene.random.push_force[0], 30.0);
+  EXPECT_EQ(sc.scene.random.push_force[1], 40.0);
+  int pushes = 0;
+  for (const sim::WorldEvent& e : sc.events) {
+    if (e.kind != sim::WorldEvent::Kind::kPush || e.t == sc.scripted[3].t) continue;
+    ++pushes;
+    EXPECT_GE(e.force.head<2>().norm(), 30.0 - 1e-9);
+  }
+  EXPECT_EQ(pushes, 4);
+  EXPECT_EQ(sc.overrides.size(), 7u);
+  // Without overrides, the same file as before.
+  EXPECT_EQ(plain.value().random.push, 0);
+  EXPECT_EQ(plain.value().duration, 60.0);
+  // The spec's overrides reach the spec when the runner loads it.
+  const auto bad_spec = LoadScenarioFile(path, Overrides({"spec:controllable.sp.speed=-1"}));
+  ASSERT_TRUE(bad_spec.ok());
+  const auto runner = Runner::Create(bad_spec.value());
+  ASSERT_FALSE(runner.ok());
+  EXPECT_EQ(runner.diagnostics().at(0).source, "--set spec:controllable.sp.speed=-1");
+  EXPECT_TRUE(Runner::Create(sc).ok());
+}
+
+TEST(Scenario, AMistakeInAnOverrideIsPlacedInTheOverride) {
+  const std::string path = (testing::SourceDir() / "examples/whiteboard.yaml").string();
+  struct Case {
+    const char* text;
+    int column;
+    const char* expect;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"random.push=abc", 19, "'push' must be a whole number"},
+           {"random.pushy=3", 7, "unknown key 'pushy'"},
+           {"events.9.t=3", 7, "a list of 5 items"},
+           {"name.x=3", 7, "'name' is a single value"},
+           {"events.1.t=[3", 20, "YAML syntax"},
+           {"duration=-4", 16, "'duration' must lie in [0, 3600]"},
+           {"scene:observations.stain.latency=99", 40, "'latency' must lie in [0, 60]"},
+       }) {
+    const auto r = LoadScenarioFile(path, Overrides({c.text}));
+    ASSERT_FALSE(r.ok()) << c.text;
+    bool found = false;
+    for (const Diagnostic& d : r.diagnostics()) {
+      if (d.source != std::string("--set ") + c.text) continue;
+      found = true;
+      EXPECT_EQ(d.location.line, 1) << c.text;
+      EXPECT_EQ(d.location.column, c.column) << c.text << ": " << d.message;
+      EXPECT_NE(d.message.find(c.expect), std::string::npos) << c.text << ": " << d.message;
+    }
+    EXPECT_TRUE(found) << c.text << ": " << Render(r.diagnostics(), "");
+  }
+  // Malformed overrides are refused before any file is read.
+  for (const char* text :
+       {"random.push", "=3", "random..push=3", "random.push=", "a b=1", "random.push=1\n2"}) {
+    std::vector<Diagnostic> bad;
+    EXPECT_FALSE(spec::ParseOverride(text, bad).has_value()) << text;
+    ASSERT_EQ(bad.size(), 1u) << text;
+    EXPECT_EQ(bad[0].source.rfind("--set ", 0), 0u);
+  }
+  std::vector<Diagnostic> bad;
+  EXPECT_FALSE(spec::ParseOverride(std::string(5000, 'a') + "=1", bad).has_value());
 }
 
 TEST(Scenario, MistakesComeWithLineAndColumn) {

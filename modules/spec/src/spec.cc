@@ -15,8 +15,10 @@ namespace {
 
 class Loader {
  public:
-  Loader(std::string_view text, std::string_view source) : y_(text, source) {
+  Loader(std::string_view text, std::string_view source, const std::vector<YamlOverride>& overrides)
+      : y_(text, source) {
     spec_.source = std::string(source);
+    y_.SetOverrides(overrides, YamlOverride::File::kSpec);
   }
 
   Result<Spec> Run() {
@@ -452,15 +454,16 @@ int Spec::ObservationIndex(std::string_view name) const noexcept {
   return -1;
 }
 
-Result<Spec> LoadSpec(std::string_view yaml, std::string_view source_name) {
-  return Loader(yaml, source_name).Run();
+Result<Spec> LoadSpec(std::string_view yaml, std::string_view source_name,
+                      const std::vector<YamlOverride>& overrides) {
+  return Loader(yaml, source_name, overrides).Run();
 }
 
-Result<Spec> LoadSpecFile(const std::string& path) {
+Result<Spec> LoadSpecFile(const std::string& path, const std::vector<YamlOverride>& overrides) {
   std::string text;
   std::vector<Diagnostic> diags;
   if (!ReadTextFile(path, text, diags)) return Result<Spec>::Failure(std::move(diags));
-  return LoadSpec(text, path);
+  return LoadSpec(text, path, overrides);
 }
 
 bool GrammarReport::all_in_fragment() const noexcept {

@@ -61,8 +61,28 @@ SourceLocation YamlReader::Where(const YAML::Mark& m) const noexcept {
   if (m.pos >= 0 && static_cast<std::size_t>(m.pos) <= text_.size()) {
     return At(static_cast<std::size_t>(m.pos));
   }
+  SourceLocation in_override;
+  if (OverrideAt(m.pos, in_override) != nullptr) return in_override;
   if (m.line < 0) return {};
   return {m.line + 1, m.column + 1};
+}
+
+const YamlOverride* YamlReader::OverrideAt(int pos, SourceLocation& where) const noexcept {
+  if (pos < 0) return nullptr;
+  const auto p = static_cast<std::size_t>(pos);
+  for (std::size_t k = 0; k < regions_.size(); ++k) {
+    const Region& r = regions_[k];
+    if (p < r.begin || p > r.end) continue;
+    const YamlOverride& o = overrides_[k];
+    // Columns count bytes of "--set TEXT"; a byte of the wrapping (a key added on the
+    // way) is placed at the start of the text.
+    constexpr std::size_t kPrefix = 6;  // "--set "
+    const std::size_t column =
+        p >= r.value_begin ? kPrefix + o.value_offset + (p - r.value_begin) + 1 : kPrefix + 1;
+    where = {1, static_cast<int>(std::min<std::size_t>(column, kPrefix + o.text.size() + 1))};
+    return &o;
+  }
+  return nullptr;
 }
 
 void YamlReader::Add(SourceLocation where, Severity severity, std::string message, int length) {
@@ -76,6 +96,12 @@ void YamlReader::Add(SourceLocation where, Severity severity, std::string messag
 }
 
 void YamlReader::Add(const YAML::Mark& m, Severity severity, std::string message, int length) {
+  SourceLocation where;
+  if (const YamlOverride* o = OverrideAt(m.pos, where); o != nullptr) {
+    Add(where, severity, std::move(message), length);
+    diagnostics_.back().source = "--set " + o->text;
+    return;
+  }
   Add(Where(m), severity, std::move(message), length);
 }
 void YamlReader::Error(const YAML::Mark& m, std::string message) {
@@ -316,10 +342,121 @@ std::optional<YAML::Node> YamlReader::Load() {
                       "document)");
     return std::nullopt;
   }
-  if (!doc) return YAML::Node();
+  if (!doc) {
+    if (overrides_.empty()) return YAML::Node();
+    doc = YAML::Node(YAML::NodeType::Null);
+  }
+  for (std::size_t k = 0; k < overrides_.size(); ++k) {
+    if (!Apply(doc, k)) return std::nullopt;
+  }
   std::size_t count = 0;
   if (!Walk(doc, count) || has_errors()) return std::nullopt;
   return doc;
+}
+
+void YamlReader::SetOverrides(const std::vector<YamlOverride>& all, YamlOverride::File file) {
+  overrides_.clear();
+  for (const YamlOverride& o : all) {
+    if (o.file == file) overrides_.push_back(o);
+  }
+}
+
+const char* YamlOverride::FileName(File f) noexcept {
+  switch (f) {
+    case File::kScene:
+      return "scene";
+    case File::kSpec:
+      return "spec";
+    case File::kScenario:
+      break;
+  }
+  return "scenario";
+}
+
+// Override k into the document: the value parsed from its own text, placed after the
+// file's bytes (and the earlier overrides') so that its marks say where they came from.
+bool YamlReader::Apply(YAML::Node& doc, std::size_t k) {
+  const YamlOverride& o = overrides_[k];
+  const std::size_t begin = regions_.empty() ? text_.size() + 1 : regions_.back().end + 1;
+  auto fail = [&](std::size_t column_in_text, std::string message) {
+    Add(SourceLocation{1, static_cast<int>(6 + column_in_text + 1)}, Severity::kError,
+        std::move(message));
+    diagnostics_.back().source = "--set " + o.text;
+    return false;
+  };
+  const std::string where_in =
+      std::string(" in the ") + YamlOverride::FileName(o.file) + " file (" + source_ + ")";
+  // How far the path exists.
+  YAML::Node cur;
+  cur.reset(doc);
+  std::size_t j = 0;
+  std::string so_far;
+  for (; j < o.path.size(); ++j) {
+    const std::string& c = o.path[j];
+    if (cur.IsSequence()) {
+      std::size_t index = 0;
+      const auto [end, ec] = std::from_chars(c.data(), c.data() + c.size(), index);
+      if (ec != std::errc() || end != c.data() + c.size()) {
+        return fail(0, "'" + so_far + "' is a list" + where_in + ": '" + c +
+                           "' must be an index (0, 1, ...)");
+      }
+      if (index >= cur.size()) {
+        return fail(0, "'" + so_far + "' is a list of " + std::to_string(cur.size()) + " items" +
+                           where_in + ": index " + c + " is not in it");
+      }
+      if (j + 1 == o.path.size()) break;
+      YAML::Node next = cur[index];
+      cur.reset(next);
+    } else if (cur.IsMap()) {
+      const YAML::Node& view = cur;
+      if (!view[c]) break;  // to be added from here
+      if (j + 1 == o.path.size()) break;
+      YAML::Node next = cur[c];
+      cur.reset(next);
+    } else if (cur.IsNull()) {
+      break;  // an empty value: a mapping from here
+    } else {
+      return fail(0, "'" + so_far + "' is a single value" + where_in +
+                         ", not a mapping or a list: it has no '" + c + "'");
+    }
+    so_far += (so_far.empty() ? "" : ".") + c;
+  }
+  // The value with the keys still to add around it: {c_j: {c_j+1: VALUE}} (j < last).
+  std::string prefix, suffix;
+  const YAML::Node& view = cur;
+  const bool add_keys = !cur.IsSequence() && (cur.IsNull() || !view[o.path[j]]);
+  if (add_keys) {
+    for (std::size_t i = j; i < o.path.size(); ++i) {
+      prefix += "{\"" + o.path[i] + "\": ";
+      suffix += "}";
+    }
+  }
+  const std::string padded = std::string(begin, '\n') + prefix + o.value + suffix;
+  YAML::Node value;
+  try {
+    value = YAML::Load(padded);
+  } catch (const YAML::Exception& e) {
+    const std::size_t at =
+        e.mark.pos >= 0 && static_cast<std::size_t>(e.mark.pos) >= begin + prefix.size()
+            ? static_cast<std::size_t>(e.mark.pos) - begin - prefix.size()
+            : 0;
+    return fail(o.value_offset + std::min(at, o.value.size()), "YAML syntax: " + e.msg);
+  }
+  regions_.push_back(Region{begin, begin + prefix.size(), padded.size()});
+  if (!add_keys) {
+    if (cur.IsSequence()) {
+      std::size_t index = 0;
+      std::from_chars(o.path[j].data(), o.path[j].data() + o.path[j].size(), index);
+      cur[index] = value;
+    } else {
+      cur[o.path[j]] = value;
+    }
+  } else if (cur.IsNull()) {
+    cur = value;  // the empty value becomes the mapping (cur refers into the document)
+  } else {
+    for (const auto& kv : value) cur.force_insert(kv.first, kv.second);
+  }
+  return true;
 }
 
 std::optional<std::string> YamlReader::String(const YAML::Node& n, std::string_view what) {
@@ -519,6 +656,68 @@ YamlReader::LocatedText YamlReader::Located(const YAML::Node& n) const {
 bool ReadTextFile(const std::string& path, std::string& text, std::vector<Diagnostic>& diagnostics,
                   std::size_t max_bytes) {
   return ReadFileBounded(path, max_bytes, text, diagnostics);
+}
+
+std::optional<YamlOverride> ParseOverride(std::string_view text,
+                                          std::vector<Diagnostic>& diagnostics) {
+  const std::string shown(text.substr(0, std::min<std::size_t>(text.size(), 200)));
+  auto fail = [&](std::size_t column, std::string message) {
+    Diagnostic d;
+    d.source = "--set " + shown;
+    d.location = {1, static_cast<int>(6 + std::min(column, shown.size()) + 1)};
+    d.message = std::move(message);
+    diagnostics.push_back(std::move(d));
+    return std::nullopt;
+  };
+  if (text.size() > YamlOverride::kMaxBytes)
+    return fail(0, "an override has at most " + std::to_string(YamlOverride::kMaxBytes) +
+                       " bytes (this one " + std::to_string(text.size()) + ")");
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c < 0x20 || c == 0x7f)
+      return fail(i, "an override is one line of text: no newline, tab or control character");
+  }
+  const std::size_t eq = text.find('=');
+  if (eq == std::string_view::npos)
+    return fail(text.size(),
+                "an override is KEY.PATH=VALUE (e.g. random.push=3, "
+                "scene:observations.stain.latency=0.1)");
+  YamlOverride o;
+  o.text = std::string(text);
+  std::string_view key = text.substr(0, eq);
+  std::size_t at = 0;
+  if (key.starts_with("scene:")) {
+    o.file = YamlOverride::File::kScene;
+    at = 6;
+  } else if (key.starts_with("spec:")) {
+    o.file = YamlOverride::File::kSpec;
+    at = 5;
+  } else if (key.starts_with("scenario:")) {
+    at = 9;
+  }
+  std::size_t start = at;
+  for (std::size_t i = at; i <= key.size(); ++i) {
+    if (i < key.size() && key[i] != '.') {
+      const char c = key[i];
+      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '/'))
+        return fail(i, std::string("a key of an override is letters, digits and _-/ (got '") + c +
+                           "'; a file other than the scenario is named first: scene:..., "
+                           "spec:...)");
+      continue;
+    }
+    if (i == start) return fail(i, "an empty key in the override's path");
+    o.path.emplace_back(key.substr(start, i - start));
+    start = i + 1;
+  }
+  if (o.path.size() > YamlOverride::kMaxDepth)
+    return fail(
+        at, "an override's path has at most " + std::to_string(YamlOverride::kMaxDepth) + " keys");
+  o.value = std::string(text.substr(eq + 1));
+  o.value_offset = eq + 1;
+  std::size_t first = 0;
+  while (first < o.value.size() && o.value[first] == ' ') ++first;
+  if (first == o.value.size()) return fail(eq + 1, "the override gives no value after '='");
+  return o;
 }
 
 }  // namespace rtlplan::spec

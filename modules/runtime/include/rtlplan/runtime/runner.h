@@ -63,6 +63,7 @@ struct ReachEpisode {
   double epsilon = 0;
   double angle_tolerance = 0;   ///< rad: also within this of its orientation (0: position only)
   double reached_at = -1;       ///< s, -1 if not reached
+  double ended_at = -1;         ///< s: the switch away from it, or the end of the run
   double min_angle = 1e300;     ///< rad, smallest orientation error (with an orientation)
   double min_distance = 1e300;  ///< m, closest approach
   bool interrupted = false;     ///< the planner switched behaviour before it was met or missed
@@ -116,6 +117,12 @@ struct Verdict {
   std::string name;  ///< e.g. "spec", "STL deadlines", "stains removed"
   bool holds = true;
   std::string detail;  ///< e.g. "3 of 3 met, smallest margin 1.20 s"
+  /// The figure behind it, negative when it fails (docs/sweeps.md §3 gives each one): the
+  /// smallest deadline margin (s), B(x), clearance from people (m), switch-rate headroom
+  /// (1/s), or minus the count of bad ticks, QPs, trips, goals or pushes. None for the
+  /// spec and the assumptions (true or false) and when nothing was judged.
+  std::optional<double> margin;
+  const char* unit = "";  ///< "s", "m", "1/s", "" (a count)
 };
 
 /// The controller's time per 1 ms tick (the task planner, the motion step and the output

@@ -35,6 +35,7 @@
 #include "rtlplan/control/panda.h"
 #include "rtlplan/core/result.h"
 #include "rtlplan/sim/world.h"
+#include "rtlplan/spec/yaml.h"
 
 namespace rtlplan::runtime {
 
@@ -95,10 +96,17 @@ struct Scenario {
   RandomEvents random;
   std::vector<sim::WorldEvent> events;  ///< scripted and random, sorted by time
   RunLimits limits;
+  /// Values set from outside the files (`rtlplan run --set`, a sweep), for the scenario,
+  /// its scene and its spec (the spec's are applied when the runner loads it).
+  std::vector<spec::YamlOverride> overrides;
 };
 
-Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path);
-Result<Scenario> LoadScenarioFile(const std::string& path);
+/// A scenario from YAML text (or a file), with `overrides` applied to it, its scene and
+/// (through Runner::Create) its spec; at most YamlOverride::kMaxCount of them.
+Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path,
+                              const std::vector<spec::YamlOverride>& overrides = {});
+Result<Scenario> LoadScenarioFile(const std::string& path,
+                                  const std::vector<spec::YamlOverride>& overrides = {});
 
 /// Rebuilds `events` from `scripted` and a fresh draw of `random` (after changing
 /// the seed or the duration).

@@ -41,10 +41,14 @@
 
 #include "rtlplan/core/result.h"
 #include "rtlplan/sim/scene.h"
+#include "rtlplan/spec/yaml.h"
 
 namespace rtlplan::runtime {
 
-Result<sim::Scene> LoadScene(std::string_view yaml, const std::string& path);
-Result<sim::Scene> LoadSceneFile(const std::string& path);
+/// A scene from YAML text (or a file), with the `scene:` overrides among `overrides`.
+Result<sim::Scene> LoadScene(std::string_view yaml, const std::string& path,
+                             const std::vector<spec::YamlOverride>& overrides = {});
+Result<sim::Scene> LoadSceneFile(const std::string& path,
+                                 const std::vector<spec::YamlOverride>& overrides = {});
 
 }  // namespace rtlplan::runtime

@@ -30,6 +30,33 @@
 
 namespace rtlplan::spec {
 
+/// A value set from outside the file it lands in (`rtlplan run --set`, a sweep's axis):
+/// `[scene:|spec:]KEY.KEY.INDEX...=VALUE`, the value in YAML's flow form (30, 0.1,
+/// [0, -35, 0], left). It replaces the value at that key path, or adds the key (and the
+/// mappings on the way) when the file has none; a list index must exist. The file then
+/// reads as if it were written so: every check applies, and a mistake in the value is
+/// placed in the override's text (source "--set TEXT", column of the byte).
+struct YamlOverride {
+  enum class File : std::uint8_t { kScenario, kScene, kSpec };
+  static constexpr std::size_t kMaxBytes = 4096;  ///< of the whole text
+  static constexpr std::size_t kMaxDepth = 16;    ///< keys in the path
+  static constexpr std::size_t kMaxCount = 64;    ///< overrides of one run
+  File file = File::kScenario;
+  std::vector<std::string> path;  ///< keys (or list indices), outermost first
+  std::string value;              ///< YAML text
+  std::string text;               ///< as written: "scene:random.push.force=[10, 30]"
+  std::size_t value_offset = 0;   ///< where `value` starts in `text`
+
+  /// "scene", "spec" or "scenario".
+  static const char* FileName(File f) noexcept;
+};
+
+/// Parses "[scene:|spec:]PATH=VALUE"; nullopt and an error (source "--set TEXT") when
+/// malformed: no '=', an empty key, a key of other than letters, digits and _-/, a
+/// newline or control character, more than kMaxBytes or kMaxDepth.
+std::optional<YamlOverride> ParseOverride(std::string_view text,
+                                          std::vector<Diagnostic>& diagnostics);
+
 class YamlReader {
  public:
   static constexpr std::size_t kMaxBytes = std::size_t{4} << 20;  ///< 4 MiB
@@ -39,7 +66,10 @@ class YamlReader {
   YamlReader(std::string_view text, std::string_view source);
 
   /// The document, or nullopt when it cannot be read (the reasons are diagnostics).
+  /// The overrides set for this reader are applied to it first.
   std::optional<YAML::Node> Load();
+  /// The overrides of `file` among `all` apply to the document Load reads.
+  void SetOverrides(const std::vector<YamlOverride>& all, YamlOverride::File file);
 
   SourceLocation Where(const YAML::Mark& mark) const noexcept;
   void Error(const YAML::Mark& mark, std::string message);
@@ -87,12 +117,21 @@ class YamlReader {
  private:
   bool Prescan();
   bool Walk(const YAML::Node& n, std::size_t& count);
+  bool Apply(YAML::Node& doc, std::size_t k);
   SourceLocation At(std::size_t offset) const noexcept;
+  // The override whose padded text holds byte `pos` of a mark (nullptr: the file's own).
+  const YamlOverride* OverrideAt(int pos, SourceLocation& where) const noexcept;
+
+  struct Region {
+    std::size_t begin = 0, value_begin = 0, end = 0;  // in mark positions
+  };
 
   std::string_view text_;
   std::string source_;
   LineIndex lines_;
   std::vector<Diagnostic> diagnostics_;
+  std::vector<YamlOverride> overrides_;
+  std::vector<Region> regions_;  // one per override applied
 };
 
 /// Reads a whole file of text from outside, refusing one over `max_bytes`
