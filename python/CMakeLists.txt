@@ -14,6 +14,7 @@ if(NOT Python3_FOUND OR NOT pybind11_FOUND)
 endif()
 
 pybind11_add_module(_rtlplan MODULE src/bindings.cc src/runs.cc src/learning.cc)
+target_compile_definitions(_rtlplan PRIVATE RTLPLAN_VERSION="${PROJECT_VERSION}")
 target_link_libraries(_rtlplan PRIVATE rtlplan::runtime rtlplan::learn rtlplan::sim rtlplan::ds
                                        rtlplan::task rtlplan::spec rtlplan::automata
                                        rtlplan::logic rtlplan::core)
@@ -53,10 +54,18 @@ if(RTLPLAN_BUILD_TESTS)
   if(have_pytest EQUAL 0)
     add_test(NAME python.pytest
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     --ignore=${CMAKE_CURRENT_SOURCE_DIR}/tests/test_sweeps.py
                      ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+    # Sweeps and falsification: Dask clusters of their own on loopback (docs/sweeps.md).
+    add_test(NAME python.sweeps
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_sweeps.py)
     rtlplan_optimised_label(unit label)
+    set(python_env "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};RTLPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR};RTLPLAN_CLI=$<$<TARGET_EXISTS:rtlplan>:$<TARGET_FILE:rtlplan>>;PYTHONDONTWRITEBYTECODE=1;${python_test_env}")
     set_tests_properties(python.pytest PROPERTIES LABELS ${label} TIMEOUT 300
-      ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};RTLPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR};RTLPLAN_CLI=$<$<TARGET_EXISTS:rtlplan>:$<TARGET_FILE:rtlplan>>;PYTHONDONTWRITEBYTECODE=1;${python_test_env}")
+      ENVIRONMENT "${python_env}")
+    set_tests_properties(python.sweeps PROPERTIES LABELS ${label} TIMEOUT 600
+      ENVIRONMENT "${python_env}")
     # The timing script still runs (a smoke run: no timing is asserted).
     add_test(NAME python.benchmark_smoke
              COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/benchmarks/python/bench_python.py

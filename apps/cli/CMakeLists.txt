@@ -14,6 +14,22 @@ add_executable(rtlplan main.cc ltl_command.cc translate_command.cc spec_command.
 target_link_libraries(rtlplan PRIVATE rtlplan_cli_common rtlplan::task rtlplan::spec
                       rtlplan::automata nlohmann_json::nlohmann_json)
 rtlplan_set_warnings(rtlplan)
+# `rtlplan sweep` and `rtlplan falsify` run the Python package (python/rtlplan/sweeps.py)
+# with Debian's interpreter, found beside the program (the build tree or the install).
+if(EXISTS /usr/bin/python3)
+  set(rtlplan_cli_python /usr/bin/python3)
+else()
+  set(rtlplan_cli_python python3)
+endif()
+execute_process(COMMAND ${rtlplan_cli_python} -c
+                "import sys; print('%d.%d' % sys.version_info[:2])"
+                OUTPUT_VARIABLE rtlplan_cli_pyver OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT rtlplan_cli_pyver)
+  set(rtlplan_cli_pyver 3)
+endif()
+target_compile_definitions(rtlplan PRIVATE
+  RTLPLAN_PYTHON_EXECUTABLE="${rtlplan_cli_python}"
+  RTLPLAN_PYTHON_INSTALL_DIR="lib/python${rtlplan_cli_pyver}/dist-packages")
 
 add_executable(rtlplan-sim main_sim.cc run_command.cc serve_command.cc)
 target_link_libraries(rtlplan-sim PRIVATE rtlplan_cli_common rtlplan::runtime rtlplan_dashboard)

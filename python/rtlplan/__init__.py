@@ -38,10 +38,13 @@ from ._rtlplan import (  # noqa: F401
     translate,
 )
 
+from ._rtlplan import __version__  # noqa: E402,F401
+from .sweeps import SweepError, falsify, sweep, sweep_report  # noqa: E402,F401
+
 __all__ = [
     "Automaton", "CheckReport", "Decision", "Error", "Formula", "Model", "Planner",
     "RunResult", "Scenario", "Session", "Spec", "has_node_trainer", "import_model", "learn", "load_model", "read_hoa", "read_recording", "run",
-    "simplify", "translate",
+    "simplify", "translate", "sweep", "falsify", "sweep_report", "SweepError",
 ]
 
 

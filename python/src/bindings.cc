@@ -383,6 +383,7 @@ PYBIND11_MODULE(_rtlplan, m) {
   using namespace rtlplan;
   using namespace rtlplan::python;
   m.doc() = "rtlplan's C++ core: formulas, automata, specs, the planner, closed-loop runs";
+  m.attr("__version__") = RTLPLAN_VERSION;
 
   ErrorType() = py::reinterpret_borrow<py::object>(
       PyErr_NewExceptionWithDoc("rtlplan.Error",

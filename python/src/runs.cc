@@ -144,7 +144,14 @@ std::vector<spec::YamlOverride> Overrides(const py::object& given) {
     if (PyUnicode_Check(v.ptr())) {
       value = Utf8(v, "the override of '" + key + "'");
     } else {
-      value = Utf8(dumps(v, py::arg("allow_nan") = false), "an override");
+      py::object text;
+      try {
+        text = dumps(v, py::arg("allow_nan") = false);
+      } catch (const py::error_already_set&) {
+        RaiseMessage("the override of '" + key +
+                     "' must be a str, a finite number, a bool, or a list or dict of them");
+      }
+      value = Utf8(text, "an override");
     }
     if (auto o = spec::ParseOverride(key + "=" + value, bad)) out.push_back(std::move(*o));
   }
@@ -564,6 +571,29 @@ void BindRuns(py::module_& m) {
           "notes", [](const PyRun& r) { return runtime::RunNotes(*r.r); },
           "what to know before the verdicts: a run cut short, events that changed nothing")
       .def_property_readonly("min_barrier", [](const PyRun& r) { return r.r->min_barrier; })
+      .def_property_readonly(
+          "figures",
+          [](const PyRun& r) {
+            const runtime::RunResult& x = *r.r;
+            auto some = [](double v) { return v < 1e299 ? py::cast(v) : py::object(py::none()); };
+            py::dict d;
+            d["min_barrier"] = some(x.min_barrier);
+            d["min_barrier_controller"] = some(x.min_barrier_controller);
+            d["min_person_distance"] = some(x.min_person_distance);
+            d["min_person_clearance"] = some(x.min_person_clearance);
+            d["deadlock_ticks"] = x.deadlock_ticks;
+            d["rejected_ticks"] = x.rejected_ticks;
+            d["qp_infeasible"] = x.qp_infeasible;
+            d["qp_relaxed"] = x.qp_relaxed;
+            d["watchdog_trips"] = x.watchdog_trips;
+            d["switches"] = x.switching.count;
+            d["most_switches_in_a_second"] = x.switching.most_in_a_second;
+            return d;
+          },
+          "the run's figures behind the verdicts: smallest B(x) (all, and under the controller "
+          "alone), closest person (m, and beyond the margin; None without people), deadlock and "
+          "rejected planner ticks, infeasible and relaxed QPs, watchdog trips, switches and the "
+          "most in any 1 s")
       .def_property_readonly("wall_seconds", [](const PyRun& r) { return r.r->wall_seconds; })
       .def_property_readonly(
           "tick_us",

@@ -283,8 +283,81 @@ void ReadLimits(spec::YamlReader& y, const YAML::Node& n, RunLimits& limits) {
 
 }  // namespace
 
+namespace {
+
+constexpr int kMaxBaseDepth = 4;
+
+Result<Scenario> LoadScenarioAt(std::string_view yaml, const std::string& path,
+                                const std::vector<spec::YamlOverride>& overrides, int depth);
+
+// A scenario written as another one with values set: `base: FILE` and `set: {KEY.PATH:
+// VALUE}`, the overrides `rtlplan run --set` takes (those from outside applied after).
+Result<Scenario> LoadDerived(spec::YamlReader& y, const YAML::Node& root, const std::string& path,
+                             const std::vector<spec::YamlOverride>& outside, int depth) {
+  y.CheckKeys(root, {"name", "base", "set"}, "a scenario with 'base' (name and set go with it)");
+  const std::optional<std::string> base = y.String(root["base"], "base");
+  std::vector<spec::YamlOverride> all;
+  if (const YAML::Node set = root["set"]; set && !set.IsNull()) {
+    if (!set.IsMap()) {
+      y.Error(set.Mark(), "'set' maps KEY.PATH to a value (random.seed: 3, scene:...: 0.1)");
+    } else {
+      for (const auto& kv : set) {
+        const std::string key = y.Key(kv.first);
+        YAML::Emitter e;
+        e << YAML::Flow << kv.second;
+        std::vector<Diagnostic> bad;
+        if (auto o = spec::ParseOverride(key + "=" + e.c_str(), bad)) {
+          all.push_back(std::move(*o));
+        } else if (!bad.empty()) {
+          y.Error(kv.first.Mark(), bad.front().message);
+        }
+      }
+    }
+  }
+  for (const spec::YamlOverride& o : outside) all.push_back(o);
+  if (all.size() > spec::YamlOverride::kMaxCount)
+    y.Error(root.Mark(), std::to_string(all.size()) + " overrides; at most " +
+                             std::to_string(spec::YamlOverride::kMaxCount) + " are taken");
+  if (depth >= kMaxBaseDepth)
+    y.Error(root["base"].Mark(), "a base names a base more than " + std::to_string(kMaxBaseDepth) +
+                                     " times (a loop of files?)");
+  std::string file;
+  if (base) {
+    file = Resolve(path, *base);
+    if (const std::string problem = FileProblem(file); !problem.empty())
+      y.Error(root["base"].Mark(), "base scenario '" + file + "': " + FileProblemSentence(problem));
+  }
+  if (!base || y.has_errors()) return Result<Scenario>::Failure(y.TakeDiagnostics());
+  std::string text;
+  std::vector<Diagnostic> diags = y.TakeDiagnostics();
+  if (!spec::ReadTextFile(file, text, diags)) return Result<Scenario>::Failure(std::move(diags));
+  Result<Scenario> r = LoadScenarioAt(text, file, all, depth + 1);
+  for (const Diagnostic& d : r.diagnostics()) diags.push_back(d);
+  if (!r.ok()) return Result<Scenario>::Failure(std::move(diags));
+  Scenario sc = std::move(r).value();
+  sc.source = path;
+  if (root["name"]) sc.name = y.String(root["name"], "name").value_or(sc.name);
+  return Result<Scenario>(std::move(sc), std::move(diags));
+}
+
+}  // namespace
+
 Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path,
                               const std::vector<spec::YamlOverride>& overrides) {
+  return LoadScenarioAt(yaml, path, overrides, 0);
+}
+
+namespace {
+
+Result<Scenario> LoadScenarioAt(std::string_view yaml, const std::string& path,
+                                const std::vector<spec::YamlOverride>& overrides, int depth) {
+  {
+    // A scenario made of another (base: FILE): the overrides are passed on, not applied here.
+    spec::YamlReader probe(yaml, path);
+    const std::optional<YAML::Node> doc = probe.Load();
+    if (doc && doc->IsMap() && (*doc)["base"])
+      return LoadDerived(probe, *doc, path, overrides, depth);
+  }
   spec::YamlReader y(yaml, path);
   Scenario sc;
   sc.source = path;
@@ -490,6 +563,8 @@ Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path,
   DrawEvents(sc);
   return Result<Scenario>(std::move(sc), std::move(diags));
 }
+
+}  // namespace
 
 Result<Scenario> LoadScenarioFile(const std::string& path,
                                   const std::vector<spec::YamlOverride>& overrides) {

@@ -116,6 +116,55 @@ TEST(Scenario, AMistakeInAnOverrideIsPlacedInTheOverride) {
   EXPECT_FALSE(spec::ParseOverride(std::string(5000, 'a') + "=1", bad).has_value());
 }
 
+// A scenario made of another: base: FILE and set: (a falsification's worst case).
+TEST(Scenario, ABaseScenarioWithValuesSetLoadsAsTheOverridesDo) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("rtlplan_derived_scenario_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string base = (testing::SourceDir() / "examples/whiteboard.yaml").string();
+  const std::string derived = (dir / "worst.yaml").string();
+  {
+    std::ofstream f(derived);
+    f << "name: pushed\nbase: " << base
+      << "\nset:\n  random.push: 2\n  random.seed: 5\n  scene:random.push.force: [30, 40]\n";
+  }
+  const auto d = LoadScenarioFile(derived);
+  ASSERT_TRUE(d.ok()) << Render(d.diagnostics(), "");
+  const auto o = LoadScenarioFile(
+      base, Overrides({"random.push=2", "random.seed=5", "scene:random.push.force=[30, 40]"}));
+  ASSERT_TRUE(o.ok());
+  EXPECT_EQ(d.value().name, "pushed");
+  EXPECT_EQ(d.value().source, derived);
+  ASSERT_EQ(d.value().events.size(), o.value().events.size());
+  for (std::size_t i = 0; i < o.value().events.size(); ++i) {
+    EXPECT_EQ(d.value().events[i].t, o.value().events[i].t);
+    EXPECT_EQ(d.value().events[i].force, o.value().events[i].force);
+  }
+  // Overrides from outside come after the file's own.
+  const auto later = LoadScenarioFile(derived, Overrides({"random.push=1"}));
+  ASSERT_TRUE(later.ok());
+  EXPECT_EQ(later.value().random.push, 1);
+  // Only name and set go with base; a loop of bases ends.
+  struct Case {
+    std::string text;
+    const char* expect;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"base: " + base + "\nevents: []\n", "unknown key 'events'"},
+           {"base: nowhere.yaml\n", "does not exist"},
+           {"base: loop.yaml\n", "more than 4 times"},
+           {"base: " + base + "\nset: [a]\n", "'set' maps KEY.PATH"},
+           {"base: " + base + "\nset: {random.bogus: 1}\n", "unknown key 'bogus'"},
+       }) {
+    const std::string path = (dir / "loop.yaml").string();
+    std::ofstream(path) << c.text;
+    const auto r = LoadScenarioFile(path);
+    ASSERT_FALSE(r.ok()) << c.text;
+    EXPECT_NE(Render(r.diagnostics(), "").find(c.expect), std::string::npos)
+        << c.text << ": " << Render(r.diagnostics(), "");
+  }
+}
+
 TEST(Scenario, MistakesComeWithLineAndColumn) {
   const std::string path = (testing::SourceDir() / "examples/x.yaml").string();
   struct Case {
