@@ -584,7 +584,7 @@ def _first_keys(s: Sweep) -> list[str]:
 
 
 def _now() -> str:
-    return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
+    return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="milliseconds")
 
 
 def _file_hashes(paths: Iterable[str]) -> dict[str, str]:
@@ -941,6 +941,12 @@ class Report:
             self.margins = db.execute(
                 "SELECT params, all_hold, " + ", ".join(c for c, _ in MARGINS) +
                 " FROM runs WHERE kind = 'sweep' ORDER BY idx").fetchall()
+            self.failing = db.execute(
+                "SELECT COUNT(*) FROM runs WHERE kind = 'sweep' AND all_hold = 0").fetchone()[0]
+            span = db.execute("SELECT MIN(finished_at), MAX(finished_at) FROM runs "
+                              "WHERE kind = 'sweep'").fetchone()
+            self.span = _seconds_between(*span) if span[0] else 0.0
+            self.last_at = span[1]
             wall = db.execute("SELECT SUM(wall_seconds) FROM runs").fetchone()[0]
             self.wall_seconds = wall or 0.0
             self.falsified = db.execute(
@@ -966,6 +972,15 @@ class Report:
                  + (f", {self.error_count} not loadable" if self.error_count else "")
                  + f", {self.wall_seconds:.0f} s of runs",
                  "build: " + (", ".join(self.builds) if self.builds else "-")]
+        left = self.total - self.done - self.error_count
+        if left > 0:
+            # A sweep still running (or interrupted): its pace from the stored runs' times.
+            line = f"progress: {self.done} done, {self.failing} failing so far, {left} left"
+            if self.done > 1 and self.span > 0:
+                rate = (self.done - 1) / self.span
+                line += (f"; {rate:.2f} runs/s until {self.last_at}, "
+                         f"~{_duration(left / rate)} more at that pace")
+            lines.append(line)
         for e in self.errors:
             lines.append("  not loadable: " + e.splitlines()[0])
         if not self.verdicts:
@@ -1051,6 +1066,14 @@ class Report:
             plt.close(fig)
             written.append(path)
         return written
+
+
+def _seconds_between(a: str, b: str) -> float:
+    try:
+        return (datetime.datetime.fromisoformat(b) - datetime.datetime.fromisoformat(a)) \
+            .total_seconds()
+    except (TypeError, ValueError):
+        return 0.0
 
 
 def _sort_key(text: str):

@@ -6,6 +6,7 @@ import json
 import math
 import os
 import pathlib
+import shutil
 import signal
 import socket
 import sqlite3
@@ -221,21 +222,25 @@ def test_a_sweep_on_a_cluster_survives_a_killed_worker_and_a_restart(tmp_path):
     address = f"tcp://127.0.0.1:{port}"
     procs = []
 
-    def start(*argv):
-        p = subprocess.Popen([sys.executable, "-m", *argv], env=env, stdout=subprocess.DEVNULL,
+    def start(program, *argv):
+        # Debian's programs (python3-distributed), else the same modules under this python.
+        found = shutil.which(program)
+        cmd = [found] if found else [sys.executable, "-m",
+                                     "distributed.cli." + program.replace("-", "_")]
+        p = subprocess.Popen(cmd + list(argv), env=env, stdout=subprocess.DEVNULL,
                              stderr=subprocess.DEVNULL, start_new_session=True)
         procs.append(p)
         return p
 
     def worker(name):
-        return start("distributed.cli.dask_worker", address, "--nthreads", "1", "--nworkers",
-                     "1", "--no-nanny", "--host", "127.0.0.1", "--name", name,
-                     "--no-dashboard", "--death-timeout", "60")
+        return start("dask-worker", address, "--nthreads", "1", "--nworkers", "1",
+                     "--no-nanny", "--host", "127.0.0.1", "--name", name, "--no-dashboard",
+                     "--death-timeout", "60")
 
     path = write_sweep(tmp_path, SWEEP.replace("count: 3", "count: 4"))  # 16 runs
     db = tmp_path / "cluster.sqlite"
     try:
-        start("distributed.cli.dask_scheduler", "--host", "127.0.0.1", "--port", str(port),
+        start("dask-scheduler", "--host", "127.0.0.1", "--port", str(port),
               "--no-dashboard", "--no-show")
         w1, _ = worker("w1"), worker("w2")
         from distributed import Client
@@ -260,6 +265,9 @@ def test_a_sweep_on_a_cluster_survives_a_killed_worker_and_a_restart(tmp_path):
         client.communicate(timeout=120)
         before = count_rows(db)
         assert before < 16, "the sweep ended before it could be interrupted"
+        report = sweeps.sweep_report(db).text()
+        assert f"{before} of 16 runs (not finished" in report
+        assert f"progress: {before} done, " in report and f"{16 - before} left" in report
         done = subprocess.run(
             [sys.executable, "-m", "rtlplan", "sweep", str(path), "--out", str(db),
              "--scheduler", address, "--quiet"], env=env, capture_output=True, text=True,
