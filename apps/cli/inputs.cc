@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <charconv>
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "rtlplan/core/file.h"
+#include "rtlplan/core/suggest.h"
 #include "rtlplan/logic/parser.h"
 
 namespace rtlplan::cli {
@@ -105,11 +107,64 @@ bool ReadFileText(const std::string& path, Streams& s, std::string& text) {
   return true;
 }
 
+namespace {
+
+// The command as typed so far: "rtlplan run".
+std::string CommandName(const CLI::App* sub) {
+  std::string name;
+  for (const CLI::App* a = sub; a != nullptr; a = a->get_parent())
+    name = (a->get_parent() == nullptr ? std::string("rtlplan") : a->get_name()) +
+           (name.empty() ? "" : " " + name);
+  return name;
+}
+
+// A mistake CLI11 words badly, said with what was probably meant: an unknown verb, an
+// unknown option. True when it printed the message.
+bool ExplainMistake(CLI::App& app, const CLI::ParseError& e, int argc, char** argv) {
+  // The deepest verb the command line selected.
+  CLI::App* sub = &app;
+  while (!sub->get_subcommands().empty()) sub = sub->get_subcommands().back();
+  if (sub == &app && argc > 1 && argv[1][0] != '-') {
+    std::vector<std::string> verbs;
+    for (const CLI::App* v : app.get_subcommands([](CLI::App*) { return true; }))
+      verbs.push_back(v->get_name());
+    if (std::find(verbs.begin(), verbs.end(), argv[1]) == verbs.end()) {
+      std::cerr << "rtlplan: error: unknown command '" << argv[1] << "'"
+                << DidYouMean(argv[1], verbs) << " (rtlplan --help lists the commands)\n";
+      return true;
+    }
+  }
+  if (dynamic_cast<const CLI::ExtrasError*>(&e) == nullptr) return false;
+  std::vector<std::string> flags;
+  for (const CLI::App* a = sub; a != nullptr; a = a->get_parent()) {
+    for (const CLI::Option* o : a->get_options()) {
+      for (const std::string& l : o->get_lnames()) flags.push_back("--" + l);
+      for (const std::string& n : o->get_snames()) flags.push_back("-" + n);
+    }
+  }
+  for (const std::string& extra : sub->remaining()) {
+    if (extra.size() < 2 || extra[0] != '-') continue;
+    const std::string flag = extra.substr(0, extra.find('='));
+    std::cerr << CommandName(sub) << ": error: unknown option '" << flag << "'"
+              << DidYouMean(flag, flags) << " (" << CommandName(sub)
+              << " --help lists the options)\n";
+    return true;
+  }
+  std::string args;
+  for (const std::string& extra : sub->remaining()) args += " " + extra;
+  std::cerr << CommandName(sub) << ": error: unexpected argument" << args << " ("
+            << CommandName(sub) << " --help says what it takes)\n";
+  return true;
+}
+
+}  // namespace
+
 int Main(CLI::App& app, Runner& runner, int argc, char** argv) {
   HoldClosedStandardStreams();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() != 0 && ExplainMistake(app, e, argc, argv)) return 2;
     const int code = app.exit(e);  // CLI11 prints the message (--help: to standard output)
     std::string error;
     if (!FlushChecked(std::cout, error)) {

@@ -19,6 +19,7 @@ namespace {
 
 struct LtlOptions {
   std::vector<std::string> formulas;
+  std::vector<std::string> spot_formulas;  // -f FORMULA, as Spot's tools take them
   std::vector<std::string> files;
   std::string syntax = "spot";
   bool stats = false;
@@ -36,8 +37,15 @@ struct LtlOptions {
 };
 
 // The formulas named on the command line or in -F FILE; diagnostics go to `err`.
+// The formulas given plainly and with -f, in that order.
+std::vector<std::string> Given(const LtlOptions& o) {
+  std::vector<std::string> given = o.formulas;
+  given.insert(given.end(), o.spot_formulas.begin(), o.spot_formulas.end());
+  return given;
+}
+
 bool ReadFormulas(const LtlOptions& o, Streams& s, std::vector<logic::Formula>& out) {
-  const bool ok = ReadFormulaInputs(o.formulas, o.files, s, out);
+  const bool ok = ReadFormulaInputs(Given(o), o.files, s, out);
   if (out.empty() && ok && o.files.empty()) {
     s.err << "rtlplan ltl: error: no formula given (pass one, or -F FILE)\n";
     return false;
@@ -56,7 +64,7 @@ int RunPrint(const LtlOptions& o, Streams& s, bool simplify) {
   if (!SyntaxOf(o, s, syntax)) return 1;
   std::vector<logic::Formula> formulas;
   std::vector<std::string> texts, places;
-  bool ok = ReadFormulaInputs(o.formulas, o.files, s, formulas, &texts, &places);
+  bool ok = ReadFormulaInputs(Given(o), o.files, s, formulas, &texts, &places);
   if (formulas.empty() && ok && o.files.empty()) {
     s.err << "rtlplan ltl: error: no formula given (pass one, or -F FILE)\n";
     return 1;
@@ -136,6 +144,9 @@ int RunEval(const LtlOptions& o, Streams& s) {
 
 void AddFormulaInputs(CLI::App* cmd, LtlOptions& o) {
   cmd->add_option("formula", o.formulas, "LTL formulas in Spot's syntax");
+  cmd->add_option("-f,--formula", o.spot_formulas,
+                  "a formula, as Spot's tools take it (repeatable; the same as giving it plainly)")
+      ->allow_extra_args(false);
   cmd->add_option("-F,--file", o.files, "read formulas from FILE, one a line ('-' for stdin)")
       ->allow_extra_args(false);
 }

@@ -18,6 +18,7 @@ namespace {
 
 struct TranslateCliOptions {
   std::vector<std::string> formulas;
+  std::vector<std::string> spot_formulas;  // -f FORMULA, as Spot's tools take them
   std::vector<std::string> files;
   bool dot = false, stats = false, hoa = false, tgba = false;
   bool no_simplify = false, no_simulation = false;
@@ -29,7 +30,9 @@ struct TranslateCliOptions {
 int RunTranslate(const TranslateCliOptions& o, Streams& s) {
   std::vector<logic::Formula> formulas;
   std::vector<std::string> texts, places;
-  bool ok = ReadFormulaInputs(o.formulas, o.files, s, formulas, &texts, &places);
+  std::vector<std::string> given = o.formulas;
+  given.insert(given.end(), o.spot_formulas.begin(), o.spot_formulas.end());
+  bool ok = ReadFormulaInputs(given, o.files, s, formulas, &texts, &places);
   if (formulas.empty()) {
     if (ok) s.err << "rtlplan translate: error: no formula given (pass one, or -F FILE)\n";
     return 1;
@@ -107,6 +110,9 @@ void AddTranslateCommand(CLI::App& app, Runner& runner) {
   auto o = std::make_shared<TranslateCliOptions>();
   CLI::App* tr = app.add_subcommand("translate", "translate LTL formulas to Büchi automata");
   tr->add_option("formula", o->formulas, "LTL formulas in Spot's syntax");
+  tr->add_option("-f,--formula", o->spot_formulas,
+                 "a formula, as Spot's tools take it (repeatable; the same as giving it plainly)")
+      ->allow_extra_args(false);
   tr->add_option("-F,--file", o->files, "read formulas from FILE, one a line");
   tr->add_flag("--hoa", o->hoa, "print HOA v1 (the default)");
   tr->add_flag("--dot", o->dot, "print Graphviz DOT");

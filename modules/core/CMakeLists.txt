@@ -1,5 +1,6 @@
 rtlplan_add_module(NAME core
   SOURCES src/budget.cc src/diagnostic.cc src/file.cc src/json_keys.cc src/stack.cc
+          src/suggest.cc
   DEPS Eigen3::Eigen)
 
 rtlplan_add_test(NAME core_unit_tests LABEL unit

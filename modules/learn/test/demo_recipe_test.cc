@@ -191,15 +191,15 @@ TEST(DemoRecipe, NumbersOutOfRangeOrNotFiniteAreLocated) {
   ExpectError("motions:\n  a:\n    duration: 0\n" + std::string(kStrokes), 3, 15,
               "'duration' must be positive");
   ExpectError("motions:\n  a:\n    duration: 600.5\n" + std::string(kStrokes), 3, 15,
-              "'duration' must lie in [0, 600] (got 600.5)");
+              "'duration' must lie in [0, 600] s (got 600.5)");
   ExpectError(head +
                   "    strokes: {center: [10.5, 0, 0], stroke: [0.1, 0, 0], count: 3, travel: [0, "
                   "0.1, 0]}\n",
-              4, 24, "'center' must lie in [-10, 10] (got 10.5)");
+              4, 24, "'center' must lie in [-10, 10] m (got 10.5)");
   ExpectError(head +
                   "    strokes: {center: [0, 0, 1e400], stroke: [0.1, 0, 0], count: 3, travel: [0, "
                   "0.1, 0]}\n",
-              4, 30, "'center' must lie in [-10, 10]");
+              4, 30, "'center' must lie in [-10, 10] m");
   ExpectError(head +
                   "    strokes: {center: [0, 0, 0], stroke: [1.5, 1.5, 0], count: 3, travel: [0, "
                   "0.1, 0]}\n",
@@ -222,20 +222,20 @@ TEST(DemoRecipe, NumbersOutOfRangeOrNotFiniteAreLocated) {
   ExpectError(head +
                   "    strokes: {center: [0, 0, 0], stroke: [0.1, 0, 0], count: 3, travel: [0, "
                   "0.1, 0], lift: -0.01}\n",
-              4, 92, "'lift' must lie in [0, 2] (got -0.01)");
+              4, 92, "'lift' must lie in [0, 2] m (got -0.01)");
   ExpectError(head +
                   "    strokes: {center: [0, 0, 0], stroke: [0.1, 0, 0], count: 3, travel: [0, "
                   "0.1, 0], curvature: [0, 101]}\n",
-              4, 101, "'curvature' must lie in [-100, 100] (got 101)");
+              4, 101, "'curvature' must lie in [-100, 100] 1/m (got 101)");
   const std::string wrap = "    wrap: {center: [0, 0, 0], travel: [0, 0.1, 0], side: [1, 0, 0], ";
   ExpectError(head + wrap + "radius: 0, sweep: 0.5, count: 2}\n", 4, 77,
               "'radius' must be positive");
   ExpectError(head + wrap + "radius: 2.5, sweep: 0.5, count: 2}\n", 4, 77,
-              "'radius' must lie in [0, 2]");
+              "'radius' must lie in [0, 2] m");
   ExpectError(head + wrap + "radius: 0.1, sweep: 3.2, count: 2}\n", 4, 89,
-              "'sweep' must lie in [0, 3.14159] (got 3.2)");
+              "'sweep' must lie in [0, 3.14159] rad (got 3.2)");
   ExpectError(head + wrap + "radius: 0.1, sweep: 0.5, count: 2, lift: 3}\n", 4, 110,
-              "'lift' must lie in [0, 2] (got 3)");
+              "'lift' must lie in [0, 2] m (got 3)");
 }
 
 TEST(DemoRecipe, BadNamesAreLocated) {

@@ -255,9 +255,22 @@ void LexText(std::string_view text, std::vector<Token>& tokens, std::vector<LexE
           while (j < n && (text[j] == ' ' || text[j] == '\t' || text[j] == '\n' || text[j] == '\r'))
             ++j;
           if (j < n && text[j] == '[' && !(j + 1 < n && text[j + 1] == ']')) {
-            error(i, j + 1 - i,
-                  std::string("'") + c + "[...]' (bounded operators) is not supported; use LTL");
-            i = j + 1;
+            // One error for the whole bound, then the operator read without it, so that
+            // the rest of the formula is checked as if the bound were not there.
+            const std::size_t close = text.find(']', j);
+            const bool whole = close != std::string_view::npos && close - j <= 64 &&
+                               text.substr(j + 1, close - j - 1).find_first_of("()[") ==
+                                   std::string_view::npos;
+            const std::size_t end = whole ? close + 1 : j + 1;
+            error(i, end - i,
+                  "'" + std::string(text.substr(i, end - i)) +
+                      "' (a bounded operator) is not LTL; read here as " + c +
+                      (c == 'F' ? ": a deadline belongs in a reach behaviour of the spec "
+                                  "({reach: TARGET, epsilon: E, speed: V}: its t* is the "
+                                  "distance over the speed), which the motion planner keeps"
+                                : ""));
+            push(word, i, word_len, std::string(text.substr(i, word_len)));
+            i = end;
             continue;
           }
         }

@@ -3,6 +3,7 @@
 #include <yaml-cpp/eventhandler.h>
 
 #include "rtlplan/core/file.h"
+#include "rtlplan/core/suggest.h"
 
 #include <algorithm>
 #include <charconv>
@@ -45,6 +46,39 @@ std::string Shown(double v) {
   std::ostringstream s;
   s << v;
   return s.str();
+}
+
+// The unit of a number by the name of its key, for range messages: every format here
+// (scenes, scenarios, specs, events) gives each of these keys one unit.
+std::string_view UnitOf(std::string_view what) {
+  static constexpr std::pair<std::string_view, std::string_view> kUnits[] = {
+      {"t", "s"},           {"duration", "s"},       {"latency", "s"},
+      {"debounce", "s"},    {"leaves_after", "s"},   {"pickup_delay", "s"},
+      {"deadline", "s"},    {"dwell", "s"},          {"stuck", "s"},
+      {"press", "m/s"},     {"speed", "m/s"},        {"start", "rad"},
+      {"angle_tolerance", "rad"}, {"epsilon", "m"},  {"radius", "m"},
+      {"margin", "m"},      {"cell", "m"},           {"pad_radius", "m"},
+      {"inset", "m"},       {"throw", "m"},          {"within", "m"},
+      {"leave", "m"},       {"half", "m"},           {"half_length", "m"},
+      {"size", "m"},        {"center", "m"},         {"point", "m"},
+      {"min", "m"},         {"max", "m"},            {"at", "m"},
+      {"restock", "m"},     {"target", "m"},         {"offset", "m"},
+      {"reach", "m"},       {"a via point", "m"},    {"stain", "m"},
+      {"to", "m"},          {"push", "N"},           {"force", "N"},
+      {"up", "N"},          {"drop_force", "N"},     {"contact_force", "N"},
+      {"curvature", "1/m"}, {"switch_rate", "1/s"},  {"lift", "m"},
+      {"sweep", "rad"},
+  };
+  for (const auto& [key, unit] : kUnits) {
+    if (key == what) return unit;
+  }
+  return {};
+}
+
+// "[lo, hi] UNIT" for a range message.
+std::string RangeText(std::string_view what, const std::string& lo, const std::string& hi) {
+  const std::string_view unit = UnitOf(what);
+  return "[" + lo + ", " + hi + "]" + (unit.empty() ? "" : " " + std::string(unit));
 }
 
 // Bytes of the UTF-8 encoding of code point cp.
@@ -320,6 +354,25 @@ std::optional<YAML::Node> YamlReader::Load() {
     if (parser.HandleNextDocument(first)) second = parser.HandleNextDocument(next);
     second_at = next.mark;
   } catch (const YAML::Exception& e) {
+    // A tab that indents a line is the usual cause, and yaml-cpp does not say so.
+    for (std::size_t i = 0, line_start = 0; i < text_.size(); ++i) {
+      if (text_[i] == '\n') {
+        line_start = i + 1;
+      } else if (text_[i] == '\t') {
+        if (text_.substr(line_start, i - line_start).find_first_not_of(" \t-") ==
+            std::string_view::npos) {
+          Add(At(i), Severity::kError,
+              "a tab indents this line: YAML indents with spaces only (the parser said: " +
+                  e.msg + ")");
+          return std::nullopt;
+        }
+      } else if (text_[i] != ' ' && text_[i] != '-') {
+        // past this line's indentation: skip to its end
+        const std::size_t end = text_.find('\n', i);
+        if (end == std::string_view::npos) break;
+        i = end - 1;
+      }
+    }
     Error(e.mark, "YAML syntax: " + e.msg);
     return std::nullopt;
   }
@@ -485,8 +538,8 @@ std::optional<double> YamlReader::Number(const YAML::Node& n, std::string_view w
   }
   const double v = std::strtod(n.Scalar().c_str(), nullptr);
   if (!std::isfinite(v) || v < lo || v > hi) {
-    Error(n.Mark(), Quoted(what) + " must lie in [" + Shown(lo) + ", " + Shown(hi) + "] (got " +
-                        n.Scalar() + ")");
+    Error(n.Mark(), Quoted(what) + " must lie in " + RangeText(what, Shown(lo), Shown(hi)) +
+                        " (got " + n.Scalar() + ")");
     return std::nullopt;
   }
   return v;
@@ -553,9 +606,14 @@ void YamlReader::CheckKeys(const YAML::Node& map, std::initializer_list<std::str
     const std::string key = Key(kv.first);
     if (std::find(known.begin(), known.end(), key) != known.end()) continue;
     std::string list;
-    for (const std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+    std::vector<std::string> names;
+    for (const std::string_view k : known) {
+      list += (list.empty() ? "" : ", ") + std::string(k);
+      names.emplace_back(k);
+    }
     Add(kv.first.Mark(), severity,
-        "unknown key " + Quoted(key) + " in " + std::string(context) + " (expected " + list + ")",
+        "unknown key " + Quoted(key) + " in " + std::string(context) + " (expected " + list +
+            ")" + DidYouMean(key, names),
         static_cast<int>(std::max<std::size_t>(1, key.size())));
   }
 }
