@@ -1,5 +1,5 @@
 # Demo recipes for the handover task (examples/handover.yaml). See
-# modules/learn/include/rtlplan/learn/demo_recipe.h.
+# docs/demo-recipes.md for every field.
 #   rtlplan demos examples/handover/demos.yaml all -o examples/demos -n 3 --seed 1
 motions:
   # Carrying the cup: a slow circle of radius 3 cm in front of the robot.

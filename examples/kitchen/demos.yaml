@@ -1,5 +1,5 @@
 # Demo recipes for the kitchen task (examples/kitchen.yaml), on the bodies of
-# examples/kitchen/scene.yaml. See modules/learn/include/rtlplan/learn/demo_recipe.h.
+# examples/kitchen/scene.yaml. Every field: docs/demo-recipes.md.
 #   rtlplan demos examples/kitchen/demos.yaml all -o examples/demos -n 3 --seed 1
 motions:
   # Stirring: a circle of radius 5 cm in the pan, 4 cm above its bottom

@@ -1,7 +1,7 @@
 # Demo recipes for the mannequin task (examples/mannequin.yaml): the motion
 # patterns `rtlplan demos` makes synthetic human-like demonstrations of, one
 # closed period each, on the bodies of examples/mannequin/scene.yaml. See
-# modules/learn/include/rtlplan/learn/demo_recipe.h for every field.
+# docs/demo-recipes.md for every field.
 #   rtlplan demos examples/mannequin/demos.yaml -o examples/demos -n 3 --seed 1
 motions:
   # The legs: a cylinder of radius 7 cm along y (axis at x 0.42, z 0.15). The pad

@@ -2,7 +2,7 @@
 # patterns `rtlplan demos` makes synthetic human-like demonstrations of, one
 # closed period each, on the board's top at z = 0.02 m (x 0.26–0.62 m). Each
 # wipes in contact, then comes back lifted through the air. See
-# modules/learn/include/rtlplan/learn/demo_recipe.h for every field.
+# docs/demo-recipes.md for every field.
 #   rtlplan demos examples/whiteboard/demos.yaml -o examples/demos -n 3 --seed 1
 motions:
   # The left half of the board (y < 0): three zig-zag strokes of ±13 cm along x
