@@ -258,9 +258,9 @@ void LexText(std::string_view text, std::vector<Token>& tokens, std::vector<LexE
             // One error for the whole bound, then the operator read without it, so that
             // the rest of the formula is checked as if the bound were not there.
             const std::size_t close = text.find(']', j);
-            const bool whole = close != std::string_view::npos && close - j <= 64 &&
-                               text.substr(j + 1, close - j - 1).find_first_of("()[") ==
-                                   std::string_view::npos;
+            const bool whole =
+                close != std::string_view::npos && close - j <= 64 &&
+                text.substr(j + 1, close - j - 1).find_first_of("()[") == std::string_view::npos;
             const std::size_t end = whole ? close + 1 : j + 1;
             error(i, end - i,
                   "'" + std::string(text.substr(i, end - i)) +

@@ -52,21 +52,51 @@ std::string Shown(double v) {
 // (scenes, scenarios, specs, events) gives each of these keys one unit.
 std::string_view UnitOf(std::string_view what) {
   static constexpr std::pair<std::string_view, std::string_view> kUnits[] = {
-      {"t", "s"},           {"duration", "s"},       {"latency", "s"},
-      {"debounce", "s"},    {"leaves_after", "s"},   {"pickup_delay", "s"},
-      {"deadline", "s"},    {"dwell", "s"},          {"stuck", "s"},
-      {"press", "m/s"},     {"speed", "m/s"},        {"start", "rad"},
-      {"angle_tolerance", "rad"}, {"epsilon", "m"},  {"radius", "m"},
-      {"margin", "m"},      {"cell", "m"},           {"pad_radius", "m"},
-      {"inset", "m"},       {"throw", "m"},          {"within", "m"},
-      {"leave", "m"},       {"half", "m"},           {"half_length", "m"},
-      {"size", "m"},        {"center", "m"},         {"point", "m"},
-      {"min", "m"},         {"max", "m"},            {"at", "m"},
-      {"restock", "m"},     {"target", "m"},         {"offset", "m"},
-      {"reach", "m"},       {"a via point", "m"},    {"stain", "m"},
-      {"to", "m"},          {"push", "N"},           {"force", "N"},
-      {"up", "N"},          {"drop_force", "N"},     {"contact_force", "N"},
-      {"curvature", "1/m"}, {"switch_rate", "1/s"},  {"lift", "m"},
+      {"t", "s"},
+      {"duration", "s"},
+      {"latency", "s"},
+      {"debounce", "s"},
+      {"leaves_after", "s"},
+      {"pickup_delay", "s"},
+      {"deadline", "s"},
+      {"dwell", "s"},
+      {"stuck", "s"},
+      {"press", "m/s"},
+      {"speed", "m/s"},
+      {"start", "rad"},
+      {"angle_tolerance", "rad"},
+      {"epsilon", "m"},
+      {"radius", "m"},
+      {"margin", "m"},
+      {"cell", "m"},
+      {"pad_radius", "m"},
+      {"inset", "m"},
+      {"throw", "m"},
+      {"within", "m"},
+      {"leave", "m"},
+      {"half", "m"},
+      {"half_length", "m"},
+      {"size", "m"},
+      {"center", "m"},
+      {"point", "m"},
+      {"min", "m"},
+      {"max", "m"},
+      {"at", "m"},
+      {"restock", "m"},
+      {"target", "m"},
+      {"offset", "m"},
+      {"reach", "m"},
+      {"a via point", "m"},
+      {"stain", "m"},
+      {"to", "m"},
+      {"push", "N"},
+      {"force", "N"},
+      {"up", "N"},
+      {"drop_force", "N"},
+      {"contact_force", "N"},
+      {"curvature", "1/m"},
+      {"switch_rate", "1/s"},
+      {"lift", "m"},
       {"sweep", "rad"},
   };
   for (const auto& [key, unit] : kUnits) {
@@ -362,8 +392,8 @@ std::optional<YAML::Node> YamlReader::Load() {
         if (text_.substr(line_start, i - line_start).find_first_not_of(" \t-") ==
             std::string_view::npos) {
           Add(At(i), Severity::kError,
-              "a tab indents this line: YAML indents with spaces only (the parser said: " +
-                  e.msg + ")");
+              "a tab indents this line: YAML indents with spaces only (the parser said: " + e.msg +
+                  ")");
           return std::nullopt;
         }
       } else if (text_[i] != ' ' && text_[i] != '-') {
@@ -612,8 +642,8 @@ void YamlReader::CheckKeys(const YAML::Node& map, std::initializer_list<std::str
       names.emplace_back(k);
     }
     Add(kv.first.Mark(), severity,
-        "unknown key " + Quoted(key) + " in " + std::string(context) + " (expected " + list +
-            ")" + DidYouMean(key, names),
+        "unknown key " + Quoted(key) + " in " + std::string(context) + " (expected " + list + ")" +
+            DidYouMean(key, names),
         static_cast<int>(std::max<std::size_t>(1, key.size())));
   }
 }

@@ -1,0 +1,1 @@
+runn examples/whiteboard.yaml

@@ -1,0 +1,1 @@
+run examples/whiteboard.yaml --durration 10

@@ -1,0 +1,1 @@
+translate --stat "G a"

@@ -1,0 +1,1 @@
+translate -f "G a" -f "F b"

@@ -1,0 +1,1 @@
+sh: printf 'spec: whiteboard/whiteboard.yaml\nscene: whiteboard/scene.yaml\nrandom:\n\tpush: 3\n' > build/tab_scenario.yaml && $RTLPLAN run build/tab_scenario.yaml; rc=$?; rm -f build/tab_scenario.yaml; exit $rc
