@@ -134,10 +134,18 @@ class _Reader:
             self.fail(node, f"more than {MAX_NODES} YAML nodes (aliases that expand?)")
         if depth > 32:
             self.fail(node, "nested more than 32 levels deep")
+        plain_tags = ("tag:yaml.org,2002:str", "tag:yaml.org,2002:int", "tag:yaml.org,2002:float",
+                      "tag:yaml.org,2002:bool", "tag:yaml.org,2002:null",
+                      "tag:yaml.org,2002:seq", "tag:yaml.org,2002:map",
+                      "tag:yaml.org,2002:timestamp")
+        if node.tag not in plain_tags:
+            self.fail(node, f"a YAML tag ({node.tag}) is not taken: write the value plainly")
         if isinstance(node, yaml.ScalarNode):
             if node.style in ("'", '"', "|", ">"):
                 return node.value
             text = node.value
+            if not text.isascii():
+                return text
             if text in ("true", "True", "TRUE"):
                 return True
             if text in ("false", "False", "FALSE"):
@@ -193,6 +201,32 @@ class _Reader:
         return [node]
 
 
+def _canonical(key: str) -> str:
+    """scenario:a.b is a.b (the scenario is the file a plain key names)."""
+    return key[len("scenario:"):] if key.startswith("scenario:") else key
+
+
+def _overlap(a: str, b: str) -> bool:
+    """Whether two key paths set the same value, or one a part of the other's."""
+    return a == b or a.startswith(b + ".") or b.startswith(a + ".")
+
+
+class _Keys:
+    """The key paths a sweep sets, each once: a second one that overlaps is an error."""
+
+    def __init__(self, r: _Reader):
+        self.r, self.seen = r, {}
+
+    def add(self, node, key: str, what: str) -> str:
+        key = _canonical(key)
+        for other, other_what in self.seen.items():
+            if _overlap(key, other):
+                self.r.fail(node, f"'{key}' ({what}) and '{other}' ({other_what}) set the same "
+                                  "value: give it once")
+        self.seen[key] = what
+        return key
+
+
 def _check_key_path(r: _Reader, node, key: str):
     """An override key as the C++ reader takes it ([scene:|spec:]a.b.0.c)."""
     body = key
@@ -207,9 +241,37 @@ def _check_key_path(r: _Reader, node, key: str):
                      "with scene: or spec: first for those files")
 
 
+def _did_you_mean(word: str, names: list[str]) -> str:
+    import difflib
+
+    near = difflib.get_close_matches(word, names, n=1)
+    return f"; did you mean '{near[0]}'?" if near else ""
+
+
 def _yaml_text(value: Any) -> str:
     """A value as the YAML flow text an override carries (JSON is YAML)."""
     return json.dumps(value, allow_nan=False, separators=(", ", ": "))
+
+
+def _as_overrides(values: dict) -> dict:
+    """The values as the YAML texts rtlplan.run takes: a str stays a string (quoted), as the
+    worst-case file writes it."""
+    return {k: _yaml_text(v) for k, v in values.items()}
+
+
+def _same_value_key(value: Any) -> str:
+    """Equal values compare equal (0 and 0.0 are one value)."""
+    def norm(v):
+        if isinstance(v, bool) or v is None or isinstance(v, str):
+            return v
+        if isinstance(v, (int, float)):
+            return float(v)
+        if isinstance(v, list):
+            return [norm(x) for x in v]
+        if isinstance(v, dict):
+            return {k: norm(x) for k, x in v.items()}
+        return v
+    return json.dumps(norm(value), sort_keys=True)
 
 
 @dataclass(frozen=True)
@@ -320,10 +382,13 @@ def load_sweep(path: str | os.PathLike) -> Sweep:
     scenarios = []
     for node in r.items(top["scenarios"][1], "scenarios", MAX_SCENARIOS):
         written = r.string(node, "scenarios")
-        full = os.path.normpath(os.path.join(base, written))
+        full = os.path.realpath(os.path.join(base, written))
         if not os.path.isfile(full):
             r.fail(node, f"scenario file '{full}' does not exist")
+        if any(full == f for _, f in scenarios):
+            r.fail(node, f"scenario '{written}' is given twice (as {full})")
         scenarios.append((written, full))
+    keys = _Keys(r)
     seeds = [1]
     if "seeds" in top:
         seeds = _read_seeds(r, top["seeds"][1])
@@ -331,7 +396,9 @@ def load_sweep(path: str | os.PathLike) -> Sweep:
     if "set" in top:
         for name, (k, v) in r.mapping(top["set"][1], "'set'").items():
             _check_key_path(r, k, name)
-            fixed[name] = r.value(v)
+            if _overlap(_canonical(name), "random.seed"):
+                r.fail(k, "the seed of each run is the sweep's 'seeds:', not a value of 'set'")
+            fixed[keys.add(k, name, "set")] = r.value(v)
     axes: list[tuple[str, list]] = []
     if "plant" in top:
         plants = []
@@ -339,7 +406,10 @@ def load_sweep(path: str | os.PathLike) -> Sweep:
             p = r.string(node, "plant")
             if p not in ("kinematic", "mujoco"):
                 r.fail(node, f"unknown plant '{p}' (expected kinematic or mujoco)")
+            if p in plants:
+                r.fail(node, f"plant '{p}' is given twice")
             plants.append(p)
+        keys.add(top["plant"][0], "plant", "plant")
         if len(plants) == 1:
             fixed["plant"] = plants[0]
         else:
@@ -350,8 +420,9 @@ def load_sweep(path: str | os.PathLike) -> Sweep:
             r.fail(top["axes"][1], f"at most {MAX_AXES} axes")
         for name, (k, v) in entries.items():
             _check_key_path(r, k, name)
-            if name in fixed or name == "random.seed":
-                r.fail(k, f"'{name}' is set already (by 'set', 'plant' or 'seeds')")
+            if _overlap(_canonical(name), "random.seed"):
+                r.fail(k, f"'{name}' is set already (by 'seeds')")
+            name = keys.add(k, name, "an axis")
             import yaml
 
             if not isinstance(v, yaml.SequenceNode) or not v.value:
@@ -361,13 +432,13 @@ def load_sweep(path: str | os.PathLike) -> Sweep:
             values = [r.value(x) for x in v.value]
             seen = set()
             for x, node in zip(values, v.value):
-                canon = _yaml_text(x)
+                canon = _same_value_key(x)
                 if canon in seen:
-                    r.fail(node, f"axis '{name}' gives the value {canon} twice")
+                    r.fail(node, f"axis '{name}' gives the value {_yaml_text(x)} twice")
                 seen.add(canon)
             axes.append((name, values))
     name = r.string(top["name"][1], "name") if "name" in top else os.path.basename(path)
-    falsification = _read_falsify(r, top["falsify"][1], scenarios, seeds) \
+    falsification = _read_falsify(r, top["falsify"][1], scenarios, seeds, keys) \
         if "falsify" in top else None
     s = Sweep(path=os.path.abspath(path), name=name, scenarios=scenarios, seeds=seeds,
               fixed=fixed, axes=axes, falsification=falsification,
@@ -394,7 +465,7 @@ def _read_seeds(r: _Reader, node) -> list[int]:
     return seeds
 
 
-def _read_falsify(r: _Reader, node, scenarios, seeds) -> Falsification:
+def _read_falsify(r: _Reader, node, scenarios, seeds, keys: "_Keys") -> Falsification:
     import yaml
 
     entries = r.mapping(node, "'falsify'")
@@ -428,6 +499,14 @@ def _read_falsify(r: _Reader, node, scenarios, seeds) -> Falsification:
         r.fail(entries["parameters"][1], f"'parameters' names 1 to {MAX_AXES} key paths")
     for name, (k, v) in params.items():
         _check_key_path(r, k, name)
+        if _overlap(_canonical(name), "random.seed"):
+            r.fail(k, "the seeds of the candidates are falsify's 'seeds:', not a parameter")
+        # A parameter may be an axis of the sweep (the sweep tries its values, the search
+        # its range), not a value of 'set'.
+        for other, what in keys.seen.items():
+            if what != "an axis" and _overlap(_canonical(name), other):
+                r.fail(k, f"'{name}' is set by the sweep's {what} already")
+        name = _canonical(name)
         integer = False
         rng = v
         if isinstance(v, yaml.MappingNode):
@@ -437,7 +516,9 @@ def _read_falsify(r: _Reader, node, scenarios, seeds) -> Falsification:
                 r.fail(v, f"parameter '{name}' needs 'range: [LOW, HIGH]'")
             rng = e["range"][1]
             if "integer" in e:
-                integer = r.value(e["integer"][1]) is True
+                integer = r.value(e["integer"][1])
+                if not isinstance(integer, bool):
+                    r.fail(e["integer"][1], "'integer' is true or false")
         if not isinstance(rng, yaml.SequenceNode) or len(rng.value) != 2:
             r.fail(rng, f"parameter '{name}' is [LOW, HIGH]")
         lo, hi = (r.number(x, name) for x in rng.value)
@@ -512,7 +593,7 @@ class Results:
     def begin(self, s: Sweep, files: dict[str, str]):
         """Ties the file to the sweep; a second start must be the same sweep on the same
         files (else SweepError: results of two sweeps never mix)."""
-        identity = json.dumps({"count": s.count, "first": _first_keys(s)}, sort_keys=True)
+        identity = _identity(s)
         stored = self.meta("identity")
         if stored is not None and stored != identity:
             raise SweepError("this results file holds another sweep (its runs differ from "
@@ -537,6 +618,14 @@ class Results:
         merged = dict(json.loads(old)) if old else {}
         merged.update(files)
         self.set_meta("files", json.dumps(merged, sort_keys=True))
+
+    def adopt(self, run: "Run") -> bool:
+        """A run a falsification made already, now one of the sweep's (the same run: its
+        key is its scenario and every value set)."""
+        cur = self.db.execute("UPDATE runs SET kind = 'sweep', idx = ?, params = ? "
+                              "WHERE run_key = ? AND kind = 'falsify'",
+                              (run.index, json.dumps(run.params, sort_keys=True), run.key))
+        return cur.rowcount == 1
 
     def done_keys(self) -> set[str]:
         return {k for (k,) in self.db.execute("SELECT run_key FROM runs")} | \
@@ -579,22 +668,45 @@ class Results:
         return out
 
 
-def _first_keys(s: Sweep) -> list[str]:
-    return [r.key for r in itertools.islice(s.runs(), 3)]
+def _identity(s: Sweep) -> str:
+    """The sweep's runs, all of them, in order: one digest (a sweep file edited so that any
+    run differs is another sweep)."""
+    h = hashlib.sha256(str(s.count).encode())
+    for r in s.runs():
+        h.update(r.key.encode())
+    return json.dumps({"count": s.count, "runs": h.hexdigest()})
 
 
 def _now() -> str:
     return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="milliseconds")
 
 
+def _base_chain(path: str) -> list[str]:
+    """A scenario file and the files it is made of (base: FILE, at most 4 deep)."""
+    import yaml
+
+    chain = [path]
+    for _ in range(5):
+        try:
+            with open(chain[-1], "rb") as fh:
+                doc = yaml.safe_load(fh.read(MAX_FILE_BYTES))
+        except (OSError, yaml.YAMLError):
+            break
+        if not isinstance(doc, dict) or not isinstance(doc.get("base"), str):
+            break
+        chain.append(os.path.normpath(os.path.join(os.path.dirname(chain[-1]), doc["base"])))
+    return chain
+
+
 def _file_hashes(paths: Iterable[str]) -> dict[str, str]:
-    """The scenario files and what they name (spec, scene, models) by content."""
+    """The scenario files, the files they are made of, and their spec and scene, by
+    content."""
     import rtlplan
 
     out = {}
     for p in paths:
         sc = rtlplan.Scenario.load(p)
-        for f in [p, sc.spec_path, sc.scene_path]:
+        for f in _base_chain(p) + [sc.spec_path, sc.scene_path]:
             with contextlib.suppress(OSError):
                 with open(f, "rb") as fh:
                     out[f] = hashlib.sha256(fh.read()).hexdigest()
@@ -625,7 +737,7 @@ def execute(task: dict) -> dict:
 
     t0 = time.perf_counter()
     try:
-        r = rtlplan.run(task["scenario"], overrides=task["overrides"])
+        r = rtlplan.run(task["scenario"], overrides=_as_overrides(task["overrides"]))
     except rtlplan.Error as e:
         return {"run_key": task["run_key"], "idx": task.get("idx"), "error": str(e)}
     wall = time.perf_counter() - t0
@@ -638,7 +750,7 @@ def execute(task: dict) -> dict:
         "run_key": task["run_key"], "kind": task["kind"], "idx": task.get("idx"),
         "scenario": task["scenario"], "seed": task["seed"], "plant": r.plant,
         "params": json.dumps(task["params"], sort_keys=True),
-        "overrides": json.dumps(task["overrides"], sort_keys=True),
+        "overrides": json.dumps(task["overrides"]),  # in the order applied
         "all_hold": int(r.all_hold),
         "min_stl_margin": by.get("STL deadlines", {}).get("margin"),
         "min_barrier": fig["min_barrier"],
@@ -671,7 +783,11 @@ def _client(scheduler: str | None, workers: int | None):
     from distributed import Client, LocalCluster
 
     if scheduler:
-        with Client(scheduler, timeout="30s") as c:
+        try:
+            c = Client(scheduler, timeout="30s")
+        except (OSError, ValueError, TypeError) as e:
+            raise SweepError(f"no Dask scheduler answers at {scheduler} ({e})") from None
+        with c:
             yield c
         return
     # The workers are new processes: they find the package where this one did.
@@ -783,7 +899,7 @@ def check_values(s: Sweep):
             overrides = dict(s.fixed)
             overrides.update(extra)
             try:
-                rtlplan.Scenario.load(scenario, overrides=overrides)
+                rtlplan.Scenario.load(scenario, overrides=_as_overrides(overrides))
             except rtlplan.Error as e:
                 raise SweepError(f"scenario {written} with {what}:\n{e}", s.path) from None
 
@@ -805,6 +921,13 @@ def sweep(path: str | os.PathLike, out: str | os.PathLike, scheduler: str | None
     try:
         results.begin(s, _file_hashes(s.files()))
         done = results.done_keys()
+        made = {k for (k,) in results.db.execute("SELECT run_key FROM runs WHERE kind = 'falsify'")}
+        if made:
+            results.db.execute("BEGIN IMMEDIATE")
+            for r in s.runs():
+                if r.key in made:
+                    results.adopt(r)
+            results.db.execute("COMMIT")
         tasks = [_task(r) for r in s.runs() if r.key not in done]
         if limit is not None:
             tasks = tasks[:limit]
@@ -1136,6 +1259,18 @@ def falsify(path: str | os.PathLike, out: str | os.PathLike, worst: str | os.Pat
     import numpy as np
     import rtlplan
 
+    if worst is not None:
+        folder = os.path.dirname(os.path.abspath(os.fspath(worst)))
+        try:
+            os.makedirs(folder, exist_ok=True)
+            existed = os.path.exists(os.fspath(worst))
+            with open(os.fspath(worst), "a", encoding="utf-8"):
+                pass
+            if not existed:
+                os.remove(os.fspath(worst))
+        except OSError as e:
+            raise SweepError(f"the worst case cannot be written there: {e.strerror}",
+                             os.fspath(worst)) from None
     rng = np.random.default_rng(f.seed)
     d = len(f.parameters)
     results = Results(out)
@@ -1169,7 +1304,7 @@ def falsify(path: str | os.PathLike, out: str | os.PathLike, worst: str | os.Pat
         for corner in (np.zeros(d), np.ones(d)):
             values, tasks = candidate_tasks(corner)
             try:
-                rtlplan.Scenario.load(f.scenario, overrides=tasks[0]["overrides"])
+                rtlplan.Scenario.load(f.scenario, overrides=_as_overrides(tasks[0]["overrides"]))
             except rtlplan.Error as e:
                 raise SweepError(f"the falsification's parameters at {values}: {e}",
                                  s.path) from None
@@ -1198,6 +1333,11 @@ def falsify(path: str | os.PathLike, out: str | os.PathLike, worst: str | os.Pat
                 meter.add(row)
 
             _map(todo, on_row, client)
+            names = {v["name"] for row in rows.values() for v in row.get("verdicts", [])}
+            if rows and verdict not in names:
+                raise SweepError(f"no verdict '{verdict}' in these runs" +
+                                 _did_you_mean(verdict, sorted(names)) + " (they have: " +
+                                 ", ".join(sorted(names)) + ")", s.path)
             scores = []
             for values, tasks in all_tasks:
                 worst_seed = None
@@ -1274,7 +1414,7 @@ def write_scenario(path: str | os.PathLike, scenario: str, row: dict, verdict: s
     path = os.fspath(path)
     folder = os.path.dirname(os.path.abspath(path))
     os.makedirs(folder, exist_ok=True)
-    overrides = json.loads(row["overrides"])
+    overrides = json.loads(row["overrides"], object_pairs_hook=dict)
     base = os.path.relpath(scenario, folder)
     lines = [
         f"# The worst case rtlplan falsify found for '{verdict}': margin {margin!r}"
@@ -1285,8 +1425,8 @@ def write_scenario(path: str | os.PathLike, scenario: str, row: dict, verdict: s
         f"base: {json.dumps(base)}",
         "set:",
     ]
-    for k in sorted(overrides):
-        lines.append(f"  {k}: {_yaml_text(overrides[k])}")
+    for k, v in overrides.items():  # in the order the run applied them
+        lines.append(f"  {k}: {_yaml_text(v)}")
     with open(path, "w", encoding="utf-8") as fh:
         fh.write("\n".join(lines) + "\n")
     return path
@@ -1431,6 +1571,10 @@ def main(argv: list[str] | None = None) -> int:
     co.add_argument("--parts", required=True)
     co.add_argument("--out", required=True)
     a = p.parse_args(argv)
+    for name, lo in (("workers", 1), ("limit", 0), ("budget", 2), ("chunk", 1), ("max_array", 1)):
+        v = getattr(a, name, None)
+        if v is not None and v < lo:
+            p.error(f"--{name.replace('_', '-')} must be at least {lo} (got {v})")
     try:
         if a.command == "sweep" and a.sweep == "report":
             if len(a.rest) != 1:
@@ -1478,6 +1622,9 @@ def main(argv: list[str] | None = None) -> int:
             return 0
     except SweepError as e:
         print(f"rtlplan {a.command}: {e}", file=sys.stderr)
+        return 2
+    except OSError as e:  # a scheduler that does not answer, a file that cannot be written
+        print(f"rtlplan {a.command}: error: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"rtlplan {a.command}: interrupted; what finished is stored, run it again to "

@@ -84,6 +84,18 @@ def test_a_sweep_expands_in_a_fixed_order_into_distinct_runs(tmp_path):
     ("falsify: {parameters: {}}\n", 2, 23, "names 1 to 16 key paths"),
     ("falsify: {method: cmaes, parameters: {random.push: [0, 3]}}\n", 2, 19,
      "unknown method 'cmaes'"),
+    ("plant: [kinematic, kinematic]\n", 2, 20, "plant 'kinematic' is given twice"),
+    ("set: {random.seed: 7}\n", 2, 7, "the seed of each run is the sweep's 'seeds:'"),
+    ("set: {plant: mujoco}\nplant: kinematic\n", 3, 1, "set the same value"),
+    ("set: {random.push: 2}\naxes:\n  random: [{push: 1}]\n", 4, 3, "set already (by 'seeds')"),
+    ("set: {random.push: 2}\naxes:\n  random.push.x: [1]\n", 4, 3, "set the same value"),
+    ("axes:\n  scenario:random.push: [1]\n  random.push: [2]\n", 4, 3, "set the same value"),
+    ("axes:\n  random.push: [0, 0.0]\n", 3, 20, "gives the value 0.0 twice"),
+    ("set: {random.push: !!binary aGVsbG8=}\n", 2, 20, "a YAML tag"),
+    ("falsify: {parameters: {random.push: {range: [0, 3], integer: yes}}}\n", 2, 62,
+     "'integer' is true or false"),
+    ("set: {random.push: 1}\nfalsify: {parameters: {random.push: [0, 3]}}\n", 3, 24,
+     "set by the sweep's set already"),
     ("name: [a\n", 3, 1, "YAML syntax"),
     ("name: a\n---\nname: b\n", 4, 1, "a second YAML document"),
 ])
@@ -93,6 +105,19 @@ def test_a_mistake_in_a_sweep_file_is_placed(tmp_path, body, line, column, expec
         sweeps.load_sweep(path)
     assert expect in e.value.message, str(e.value)
     assert (e.value.source, e.value.line, e.value.column) == (str(path), line, column), str(e.value)
+
+
+def test_a_scenario_given_twice_is_refused(tmp_path):
+    short_scenario(tmp_path)
+    path = tmp_path / "twice.yaml"
+    path.write_text("scenarios: [short.yaml, ./short.yaml]\n")
+    with pytest.raises(sweeps.SweepError, match="is given twice"):
+        sweeps.load_sweep(path)
+
+
+def test_digits_other_than_ascii_are_text_not_numbers(tmp_path):
+    path = write_sweep(tmp_path, "set: {random.push: \u0661\u0662}\n")
+    assert sweeps.load_sweep(path).fixed == {"random.push": "\u0661\u0662"}
 
 
 def test_hostile_sweep_files_are_refused_quickly(tmp_path):
@@ -188,6 +213,62 @@ def test_a_sweep_in_process_resumes_and_stores_each_run_once(tmp_path):
         sweeps.sweep(other, db, local=True, progress=False)
     text = sweeps.sweep_report(db).text()
     assert "12 of 12 runs" in text and "0 of 12: below 2.2e-01" in text
+
+
+def test_an_edited_sweep_is_refused_and_a_falsifications_runs_are_the_sweeps(tmp_path):
+    body = ("axes: {random.push: [0, 1]}\nfalsify:\n  parameters:\n"
+            "    random.push: {range: [0, 1], integer: true}\n  budget: 4\n  method: random\n")
+    path = write_sweep(tmp_path, body)
+    db = tmp_path / "both.sqlite"
+    sweeps.falsify(path, db, local=True, progress=False)
+    report = sweeps.sweep(path, db, local=True, progress=False)  # runs only what is missing
+    assert report.done == 2 and [i for (i,) in stored(db)] == [0, 1]
+    with sqlite3.connect(db) as c:
+        assert c.execute("SELECT COUNT(*) FROM runs").fetchone()[0] == 2
+    path.write_text(path.read_text().replace("[0, 1]}", "[0, 2]}"))
+    with pytest.raises(sweeps.SweepError, match="holds another sweep"):
+        sweeps.sweep(path, db, local=True, progress=False)
+    # A file the scenario is made of, edited, is refused too.
+    path.write_text(path.read_text().replace("[0, 2]}", "[0, 1]}"))
+    (tmp_path / "short.yaml").write_text((tmp_path / "short.yaml").read_text() + "# edited\n")
+    with pytest.raises(sweeps.SweepError, match="the files changed"):
+        sweeps.sweep(path, db, local=True, progress=False)
+
+
+def test_an_unknown_verdict_is_named_with_the_known_ones(tmp_path):
+    path = write_sweep(tmp_path, FALSIFY % "random")
+    with pytest.raises(sweeps.SweepError, match="did you mean 'STL deadlines'"):
+        sweeps.falsify(path, tmp_path / "v.sqlite", verdict="STL deadline", budget=2,
+                       local=True, progress=False)
+
+
+def test_a_string_value_replays_as_the_string_it_was(tmp_path):
+    short = short_scenario(tmp_path)
+    path = tmp_path / "names.yaml"
+    path.write_text(f"scenarios: [{short.name}]\nset: {{name: '[not, a, list]'}}\n"
+                    "falsify:\n  verdict: safety barriers\n  parameters:\n"
+                    "    scene:random.push.force.1: [10, 20]\n  budget: 2\n  method: random\n")
+    w = sweeps.falsify(path, tmp_path / "n.sqlite", worst=tmp_path / "w.yaml", local=True,
+                       progress=False)
+    replay = rtlplan.run(str(tmp_path / "w.yaml"))
+    assert replay.verdicts["safety barriers"]["margin"] == w.margin
+
+
+@pytest.mark.parametrize("args,expect", [
+    (["--workers", "0"], "--workers must be at least 1"),
+    (["--limit", "-1"], "--limit must be at least 0"),
+    (["--chunk", "-1"], "--chunk must be at least 1"),
+    (["--scheduler", "nonsense"], "no Dask scheduler answers at nonsense"),
+])
+def test_bad_options_are_refused_with_status_2(tmp_path, args, expect, capsys):
+    path = write_sweep(tmp_path, "seeds: [1]\n")
+    code = None
+    try:
+        code = sweeps.main(["sweep", str(path), "--out", str(tmp_path / "o.sqlite"), *args])
+    except SystemExit as e:  # argparse's own refusals
+        code = e.code
+    assert code == 2
+    assert expect in capsys.readouterr().err
 
 
 def free_port():

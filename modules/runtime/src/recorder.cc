@@ -195,7 +195,10 @@ std::vector<Verdict> RunResult::Verdicts() const {
     v.margin = worst;
     v.unit = "s";
     v.detail = std::to_string(reaches_met()) + " of " + std::to_string(reaches_judged()) + " met";
-    if (margin < 1e299) v.detail += ", smallest margin " + Fixed(margin, 2) + " s";
+    if (margin < 1e299)
+      v.detail += (reaches_met() < reaches_judged() ? ", smallest margin of those met "
+                                                     : ", smallest margin ") +
+                  Fixed(margin, 2) + " s";
     int stuck = 0;
     for (const ReachEpisode& e : reaches) {
       if (!e.judged() || e.met() || e.stuck_at < 0) continue;

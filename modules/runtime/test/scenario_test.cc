@@ -73,6 +73,14 @@ TEST(Scenario, OverridesSetValuesOfTheScenarioItsSceneAndItsSpec) {
   const auto runner = Runner::Create(bad_spec.value());
   ASSERT_FALSE(runner.ok());
   EXPECT_EQ(runner.diagnostics().at(0).source, "--set spec:controllable.sp.speed=-1");
+  // A key the spec would only warn about refuses an override: it would change nothing.
+  const auto typo = LoadScenarioFile(path, Overrides({"spec:controllable.sp.sped=0.1"}));
+  ASSERT_TRUE(typo.ok());
+  const auto refused = Runner::Create(typo.value());
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.diagnostics().at(0).message.find("an override must take effect"),
+            std::string::npos)
+      << refused.diagnostics().at(0).message;
   EXPECT_TRUE(Runner::Create(sc).ok());
 }
 
@@ -89,8 +97,9 @@ TEST(Scenario, AMistakeInAnOverrideIsPlacedInTheOverride) {
            {"events.9.t=3", 7, "a list of 5 items"},
            {"name.x=3", 7, "'name' is a single value"},
            {"events.1.t=[3", 20, "YAML syntax"},
-           {"duration=-4", 16, "'duration' must lie in [0, 3600]"},
+           {"duration=-4", 16, "'duration' must lie in [0, 3600] s"},
            {"scene:observations.stain.latency=99", 40, "'latency' must lie in [0, 60]"},
+           {"events.3.t=70", 18, "the event comes after the end of the episode"},
        }) {
     const auto r = LoadScenarioFile(path, Overrides({c.text}));
     ASSERT_FALSE(r.ok()) << c.text;
@@ -177,7 +186,7 @@ TEST(Scenario, MistakesComeWithLineAndColumn) {
       {"spec: whiteboard/whiteboard.yaml\nworld: garden\n", 2, 8, "'world' is gone"},
       {"spec: whiteboard/whiteboard.yaml\nscene: no/such.yaml\n", 2, 8, "does not exist"},
       {"spec: whiteboard/whiteboard.yaml\n", 1, 1, "needs 'scene: FILE'"},
-      {head + "duration: -3\n", 3, 11, "'duration' must lie in [0, 3600]"},
+      {head + "duration: -3\n", 3, 11, "'duration' must lie in [0, 3600] s"},
       {head + "duration: .nan\n", 3, 11, "'duration' must be a number"},
       {head + "duration: 100000\n", 3, 11, "must lie in [0, 3600]"},
       {head + "start: [0, .nan, 0, -2, 0, 2, 0.8]\n", 3, 12, "'start' must be a number"},

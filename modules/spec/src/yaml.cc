@@ -19,7 +19,14 @@ namespace {
 
 bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
 
-std::string Quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
+std::string Quoted(std::string_view s) {
+  std::string out;
+  out.reserve(s.size() + 2);
+  out += '\'';
+  out += s;
+  out += '\'';
+  return out;
+}
 
 // A decimal number as YAML writes one: [+-]digits[.digits][e[+-]digits] (or .5).
 bool IsDecimal(std::string_view s) {
@@ -162,6 +169,12 @@ void YamlReader::Add(SourceLocation where, Severity severity, std::string messag
 void YamlReader::Add(const YAML::Mark& m, Severity severity, std::string message, int length) {
   SourceLocation where;
   if (const YamlOverride* o = OverrideAt(m.pos, where); o != nullptr) {
+    // What only warns in a file refuses an override: a value set from outside that
+    // changes nothing (a misspelt key) must not pass for one that did.
+    if (severity == Severity::kWarning) {
+      severity = Severity::kError;
+      message += " (an override must take effect)";
+    }
     Add(where, severity, std::move(message), length);
     diagnostics_.back().source = "--set " + o->text;
     return;
