@@ -36,6 +36,7 @@ if(RTLPLAN_BUILD_TESTS)
 endif()
 
 add_subdirectory(modules/core)
+add_subdirectory(modules/plot)
 add_subdirectory(modules/logic)
 add_subdirectory(modules/automata)
 add_subdirectory(modules/spec)

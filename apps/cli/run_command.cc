@@ -29,6 +29,7 @@ struct RunCliOptions {
   std::optional<std::int64_t> seed;
   std::string plant;
   std::vector<std::string> set;  // KEY.PATH=VALUE overrides
+  runtime::ReportOptions figures;
 };
 
 int RunScenario(const RunCliOptions& o, Streams& s) {
@@ -91,7 +92,7 @@ int RunScenario(const RunCliOptions& o, Streams& s) {
       if (!record) runtime::WriteLog(r, o.log);
       s.out << "log: " << o.log << "\n";
     }
-    s.out << "report: " << runtime::WriteReport(r, dir) << "\n";
+    s.out << "report: " << runtime::WriteReport(r, dir, o.figures) << "\n";
     return r.all_hold() ? 0 : 3;
   } catch (const std::runtime_error& e) {  // a log or report file that cannot be written
     s.err << "rtlplan run: error: " << e.what() << "\n";
@@ -121,6 +122,11 @@ void AddRunCommand(CLI::App& app, Runner& runner) {
       ->check(Seed());
   run->add_option("--plant", o->plant, "kinematic (default) or mujoco")
       ->check(CLI::IsMember({"kinematic", "mujoco"}));
+  run->add_flag("--pdf", o->figures.pdf, "also write each figure of the report as a PDF");
+  run->add_option("--figure-width", o->figures.width_in,
+                  "the report's figures' width, in (7: a page; 3.5: one column of two)")
+      ->check(FiniteIn(2.0, 20.0))
+      ->capture_default_str();
   run->add_option("--set", o->set,
                   "[scene:|spec:]KEY.PATH=VALUE: a value of the scenario (or its scene or spec) "
                   "set as if the file said it, e.g. random.push=3, "

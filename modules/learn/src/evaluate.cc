@@ -1,5 +1,7 @@
 #include "rtlplan/learn/evaluate.h"
 
+#include "rtlplan/plot/figure.h"
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -24,29 +26,6 @@ double MeanDuration(const std::vector<ds::Demonstration>& demos) {
   double t = 0;
   for (const auto& d : demos) t += d.duration;
   return t / static_cast<double>(demos.size());
-}
-
-std::string XmlEscape(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 double SegmentDistance(const Vec3& x, const Vec3& a, const Vec3& b) noexcept {
@@ -583,8 +562,9 @@ std::string FormatReport(const MotionReport& r) {
   return out.str();
 }
 
-std::string PlotSvg(const ds::NominalMotion& motion, const std::vector<ds::Demonstration>& demos,
-                    const MotionReport& report, const std::string& title) {
+plot::Figure PlotFigure(const ds::NominalMotion& motion,
+                        const std::vector<ds::Demonstration>& demos, const MotionReport& report,
+                        const std::string& title, double width_in) {
   // The plane: the two principal axes of the demo points.
   Vec3 mean = Vec3::Zero();
   std::size_t count = 0;
@@ -592,7 +572,7 @@ std::string PlotSvg(const ds::NominalMotion& motion, const std::vector<ds::Demon
     for (const Vec3& p : d.position) mean += p;
     count += d.position.size();
   }
-  mean /= static_cast<double>(count);
+  mean /= static_cast<double>(std::max<std::size_t>(count, 1));
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   for (const auto& d : demos)
     for (const Vec3& p : d.position) cov += (p - mean) * (p - mean).transpose();
@@ -607,23 +587,25 @@ std::string PlotSvg(const ds::NominalMotion& motion, const std::vector<ds::Demon
       vmax = std::max(vmax, (p - mean).dot(v));
     }
   }
+  if (!(umax > umin)) umin = -0.1, umax = 0.1;
+  if (!(vmax > vmin)) vmin = -0.1, vmax = 0.1;
   const double margin = 0.15 * std::max(umax - umin, vmax - vmin) + 0.01;
   umin -= margin;
   umax += margin;
   vmin -= margin;
   vmax += margin;
-  const double width = 640, height = std::clamp(640 * (vmax - vmin) / (umax - umin), 240.0, 900.0);
-  auto px = [&](const Vec3& p) {
-    const double a = (p - mean).dot(u), b = (p - mean).dot(v);
-    return std::pair<double, double>{(a - umin) / (umax - umin) * width,
-                                     height - (b - vmin) / (vmax - vmin) * height};
-  };
-  std::ostringstream svg;
-  svg.setf(std::ios::fixed);
-  svg.precision(1);
-  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\""
-      << height + 40 << "\" viewBox=\"0 0 " << width << " " << height + 40 << "\">\n";
-  svg << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  plot::Size size;
+  size.width = std::clamp(width_in, 2.0, 20.0) * 72.0;
+  size.height = size.width * 0.8;
+  size.font = size.width <= 4.5 * 72 ? 7.5 : 9.0;
+  plot::Figure fig(size);
+  fig.SetTitle(title);
+  plot::Axes& a = fig.AddAxes();
+  a.SetLabels("u: along the demos' widest spread (m)", "v: across it (m)");
+  a.SetEqualAspect();
+  a.SetXRange(umin, umax);
+  a.SetYRange(vmin, vmax);
+  a.SetLegend("outside");
   // Field arrows on a grid in the plane through the mean.
   const int grid = 18;
   double fmax = 1e-9;
@@ -640,41 +622,48 @@ std::string PlotSvg(const ds::NominalMotion& motion, const std::vector<ds::Demon
     }
   }
   const double cell = 0.8 * std::min(umax - umin, vmax - vmin) / grid;
+  bool first = true;
   for (const auto& [p, f] : arrows) {
     const Vec3 q = p + f / fmax * cell;
-    const auto [x0, y0] = px(p);
-    const auto [x1, y1] = px(q);
-    svg << "<line x1=\"" << x0 << "\" y1=\"" << y0 << "\" x2=\"" << x1 << "\" y2=\"" << y1
-        << "\" stroke=\"#bbb\" stroke-width=\"1\"/><circle cx=\"" << x1 << "\" cy=\"" << y1
-        << "\" r=\"1.5\" fill=\"#999\"/>\n";
+    const double pu = (p - mean).dot(u), pv = (p - mean).dot(v);
+    const double qu = (q - mean).dot(u), qv = (q - mean).dot(v);
+    a.Line({pu, qu}, {pv, qv}, {"#bbbbbb", 0.6},
+           first ? "the learned field (arrows: its direction)" : std::string());
+    const double r = 0.08 * cell;
+    a.Rect(qu - r, qv - r, qu + r, qv + r, {"#999999"}, {}, true);
+    first = false;
   }
-  auto polyline = [&](const std::vector<Vec3>& pts, const char* colour, double w) {
-    svg << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"" << w
-        << "\" points=\"";
+  auto polyline = [&](const std::vector<Vec3>& pts, const char* colour, double w,
+                      const std::string& label) {
+    std::vector<double> xs, ys;
     for (const Vec3& p : pts) {
-      if (!p.allFinite()) continue;
-      const auto [x, y] = px(p);
-      svg << x << "," << y << " ";
+      xs.push_back(p.allFinite() ? (p - mean).dot(u) : NAN);
+      ys.push_back(p.allFinite() ? (p - mean).dot(v) : NAN);
     }
-    svg << "\"/>\n";
+    a.Line(xs, ys, {colour, w}, label);
   };
-  for (const auto& d : demos) polyline(d.position, "#444", 2.5);
-  for (const auto& p : report.perturbed) polyline(p, "#e08020", 1.0);
-  for (const auto& p : report.one_period) polyline(p, "#2060d0", 1.5);
-  svg << "<text x=\"8\" y=\"" << height + 16 << "\" font-family=\"sans-serif\" font-size=\"13\">"
-      << XmlEscape(title) << "</text>\n";
-  std::ostringstream figures;
-  figures.setf(std::ios::fixed);
-  figures.precision(2);
+  for (std::size_t i = 0; i < demos.size(); ++i)
+    polyline(demos[i].position, "#444444", 1.6, i == 0 ? "demonstrations" : "");
+  for (std::size_t i = 0; i < report.perturbed.size(); ++i)
+    polyline(report.perturbed[i], "#e08020", 0.8, i == 0 ? "pushed starts, last period" : "");
+  for (std::size_t i = 0; i < report.one_period.size(); ++i)
+    polyline(report.one_period[i], "#2060d0", 1.0, i == 0 ? "one-period rollouts" : "");
   double worst_rmse = 0;
   for (const double e : report.rmse) worst_rmse = std::max(worst_rmse, e);
-  figures << "demos (grey), one-period rollouts (blue), pushed starts' last period (orange); RMSE "
-             "&lt;= "
-          << worst_rmse * 1e3 << " mm, path distance &lt;= " << report.path_distance_max * 1e3
-          << " mm";
-  svg << "<text x=\"8\" y=\"" << height + 33 << "\" font-family=\"sans-serif\" font-size=\"11\">"
-      << figures.str() << "</text>\n</svg>\n";
-  return svg.str();
+  std::ostringstream caption;
+  caption.setf(std::ios::fixed);
+  caption.precision(2);
+  caption << "RMSE <= " << worst_rmse * 1e3
+          << " mm, path distance <= " << report.path_distance_max * 1e3
+          << " mm. The plane of the two axes along which the demos spread most, through their "
+             "mean.";
+  fig.SetCaption(caption.str());
+  return fig;
+}
+
+std::string PlotSvg(const ds::NominalMotion& motion, const std::vector<ds::Demonstration>& demos,
+                    const MotionReport& report, const std::string& title) {
+  return PlotFigure(motion, demos, report, title, 7.0).Svg();
 }
 
 }  // namespace rtlplan::learn

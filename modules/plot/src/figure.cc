@@ -56,13 +56,26 @@ void Axes::Line(const std::vector<double>& x, const std::vector<double>& y, Line
 }
 void Axes::Rect(double x0, double y0, double x1, double y1, FillStyle style, std::string label,
                 bool ellipse) {
-  items_.push_back({Item::Kind::kRect, {std::min(x0, x1), std::max(x0, x1)},
-                    {std::min(y0, y1), std::max(y0, y1)}, {}, std::move(style), ellipse, false,
-                    std::move(label), 0});
+  items_.push_back({Item::Kind::kRect,
+                    {std::min(x0, x1), std::max(x0, x1)},
+                    {std::min(y0, y1), std::max(y0, y1)},
+                    {},
+                    std::move(style),
+                    ellipse,
+                    false,
+                    std::move(label),
+                    0});
 }
 void Axes::VLine(double x, LineStyle style, std::string label, int label_row) {
-  items_.push_back(
-      {Item::Kind::kVLine, {x}, {}, std::move(style), {}, false, false, std::move(label), label_row});
+  items_.push_back({Item::Kind::kVLine,
+                    {x},
+                    {},
+                    std::move(style),
+                    {},
+                    false,
+                    false,
+                    std::move(label),
+                    label_row});
 }
 void Axes::HLine(double y, LineStyle style, std::string label) {
   items_.push_back(
@@ -71,7 +84,8 @@ void Axes::HLine(double y, LineStyle style, std::string label) {
 void Axes::Text(double x, double y, std::string text, std::string colour) {
   LineStyle s;
   s.colour = std::move(colour);
-  items_.push_back({Item::Kind::kText, {x}, {y}, std::move(s), {}, false, false, std::move(text), 0});
+  items_.push_back(
+      {Item::Kind::kText, {x}, {y}, std::move(s), {}, false, false, std::move(text), 0});
 }
 void Axes::LegendEntry(std::string label, LineStyle style, bool filled) {
   items_.push_back(
@@ -96,11 +110,17 @@ std::vector<double> NiceTicks(double lo, double hi, int target) {
   std::vector<double> out;
   if (!(std::isfinite(lo) && std::isfinite(hi)) || !(hi > lo)) return out;
   const double step = NiceStep(hi - lo, target);
-  const double first = std::ceil(lo / step - 1e-9) * step;
+  // step = m·10^e (m of 1, 2, 5, 10): ticks as k·m·10^e, divided rather than multiplied by
+  // a power of ten below 1, so that 3 steps of 0.01 are 0.03, not 0.030000000000000002.
+  const int e = static_cast<int>(std::floor(std::log10(step) + 1e-9));
+  const double m = std::round(step / std::pow(10.0, e));
+  const double scale = std::pow(10.0, std::abs(e));
+  auto at = [&](double k) { return e >= 0 ? k * m * scale : k * m / scale; };
+  const double first = std::ceil(lo / step - 1e-9);
   for (int i = 0; i < 1000; ++i) {
-    const double v = first + i * step;
+    const double v = at(first + i);
     if (v > hi + 1e-9 * step) break;
-    out.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);
+    out.push_back(v == 0 ? 0.0 : v);
   }
   return out;
 }
@@ -116,7 +136,7 @@ std::string TickLabel(double value, double step) {
   if (step > 0) digits = std::clamp(static_cast<int>(std::ceil(-std::log10(step) - 1e-9)), 0, 6);
   std::snprintf(buf, sizeof buf, "%.*f", digits, value);
   std::string s = buf;
-  if (s == "-0" || s.starts_with("-0.") && s.find_first_not_of("-0.") == std::string::npos)
+  if (s == "-0" || (s.starts_with("-0.") && s.find_first_not_of("-0.") == std::string::npos))
     s = s.substr(1);
   return s;
 }
@@ -149,7 +169,8 @@ std::string XmlEscape(std::string_view text) {
 namespace {
 
 struct Op {
-  enum class Kind : std::uint8_t { kPath, kRect, kEllipse, kText, kClip, kUnclip } kind;
+  enum class Kind : std::uint8_t { kPath, kRect, kEllipse, kText, kClip, kUnclip };
+  Kind kind = Kind::kPath;
   std::vector<std::pair<double, double>> points;  // kPath
   double x0 = 0, y0 = 0, x1 = 0, y1 = 0;          // kRect, kEllipse, kClip; kText: x0, y0
   std::string stroke, fill;                       // "" for none
@@ -160,6 +181,12 @@ struct Op {
   int anchor = 0;  // 0 start, 1 middle, 2 end
   bool vertical = false;
 };
+
+Op MakeOp(Op::Kind kind) {
+  Op op;
+  op.kind = kind;
+  return op;
+}
 
 // An estimate of Helvetica's advance widths (in em) for laying text out: exact enough to
 // centre a label and size a legend.
@@ -175,8 +202,7 @@ double TextWidth(std::string_view text, double size) {
       em += 0.28;
     } else if (std::string_view("mwMW").find(static_cast<char>(c)) != std::string_view::npos) {
       em += 0.83;
-    } else if (std::string_view("ftrj()[]-").find(static_cast<char>(c)) !=
-               std::string_view::npos) {
+    } else if (std::string_view("ftrj()[]-").find(static_cast<char>(c)) != std::string_view::npos) {
       em += 0.33;
     } else if (c >= 'A' && c <= 'Z') {
       em += 0.67;
@@ -184,13 +210,13 @@ double TextWidth(std::string_view text, double size) {
       em += 0.55;
     }
   }
-  return em * size;
+  return em * size * 1.08;  // a little over Helvetica: the fonts that stand in are wider
 }
 
 struct Frame {
-  double x0, y0, x1, y1;        // the panel's plot area, pt
-  double xlo, xhi, ylo, yhi;    // its data ranges
-  bool inverted = false;        // categories: row 0 at the top
+  double x0, y0, x1, y1;      // the panel's plot area, pt
+  double xlo, xhi, ylo, yhi;  // its data ranges
+  bool inverted = false;      // categories: row 0 at the top
   double px(double x) const { return x0 + (x - xlo) / (xhi - xlo) * (x1 - x0); }
   double py(double y) const {
     const double f = (y - ylo) / (yhi - ylo);
@@ -288,7 +314,7 @@ Figure::Drawing Figure::Draw() const {
   const double f = size_.font, label_size = f * 1.1, small = f * 0.85;
   auto text = [&](double x, double y, std::string s, double sz, int anchor, bool vertical = false,
                   std::string colour = "#000000") {
-    Op op{Op::Kind::kText};
+    Op op = MakeOp(Op::Kind::kText);
     op.x0 = x;
     op.y0 = y;
     op.text = std::move(s);
@@ -299,7 +325,7 @@ Figure::Drawing Figure::Draw() const {
     d.ops.push_back(std::move(op));
   };
   auto path = [&](std::vector<std::pair<double, double>> pts, const LineStyle& s) {
-    Op op{Op::Kind::kPath};
+    Op op = MakeOp(Op::Kind::kPath);
     op.points = std::move(pts);
     op.stroke = s.colour;
     op.width = s.width;
@@ -309,7 +335,7 @@ Figure::Drawing Figure::Draw() const {
   };
   // White page.
   {
-    Op bg{Op::Kind::kRect};
+    Op bg = MakeOp(Op::Kind::kRect);
     bg.x1 = size_.width;
     bg.y1 = size_.height;
     bg.fill = "#ffffff";
@@ -327,7 +353,7 @@ Figure::Drawing Figure::Draw() const {
     std::istringstream words(caption_);
     while (words >> word) {
       const std::string next = line.empty() ? word : line + " " + word;
-      if (!line.empty() && TextWidth(next, small) > size_.width - 12) {
+      if (!line.empty() && TextWidth(next, small) > size_.width - 24) {
         caption_lines.push_back(line);
         line = word;
       } else {
@@ -346,6 +372,24 @@ Figure::Drawing Figure::Draw() const {
   const double available = bottom - top;
   double y = top;
   int clip_id = 0;
+  // One left edge for every panel: the widest y tick labels among them.
+  double widest_left = 0;
+  for (std::size_t k = 0; k < axes_.size(); ++k) {
+    const Axes& a = axes_[k];
+    const double h = available * weights_[k] / total;
+    double xlo, xhi, ylo, yhi;
+    Ranges(a, a.items_, a.categories_, a.x_lo_, a.x_hi_, a.y_lo_, a.y_hi_, xlo, xhi, ylo, yhi);
+    const std::vector<double> ticks =
+        NiceTicks(ylo, yhi, std::clamp(static_cast<int>(h / (f * 2.4)), 4, 8));
+    const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1;
+    double w = 0;
+    if (a.categories_.empty()) {
+      for (const double t : ticks) w = std::max(w, TextWidth(TickLabel(t, step), f));
+    } else {
+      for (const std::string& c : a.categories_) w = std::max(w, TextWidth(c, f));
+    }
+    widest_left = std::max(widest_left, 6 + (a.y_label_.empty() ? 0 : label_size * 1.4) + w + 6);
+  }
   for (std::size_t k = 0; k < axes_.size(); ++k) {
     const Axes& a = axes_[k];
     const double h = available * weights_[k] / total;
@@ -353,7 +397,8 @@ Figure::Drawing Figure::Draw() const {
     Ranges(a, a.items_, a.categories_, a.x_lo_, a.x_hi_, a.y_lo_, a.y_hi_, fr.xlo, fr.xhi, fr.ylo,
            fr.yhi);
     fr.inverted = !a.categories_.empty();
-    const std::vector<double> yticks = NiceTicks(fr.ylo, fr.yhi, std::max(2, static_cast<int>(h / (f * 3.5))));
+    const std::vector<double> yticks =
+        NiceTicks(fr.ylo, fr.yhi, std::clamp(static_cast<int>(h / (f * 2.4)), 4, 8));
     const double ystep = yticks.size() > 1 ? yticks[1] - yticks[0] : 1;
     double ytick_w = 0;
     if (a.categories_.empty()) {
@@ -372,9 +417,16 @@ Figure::Drawing Figure::Draw() const {
     for (const Axes::Item* it : keys) legend_w = std::max(legend_w, TextWidth(it->label, small));
     legend_w += 24;
     const bool outside = a.legend_ == "outside" && !keys.empty();
-    const double left = 6 + (a.y_label_.empty() ? 0 : label_size * 1.4) + ytick_w + 6;
+    const double left =
+        std::max(widest_left, 6 + (a.y_label_.empty() ? 0 : label_size * 1.4) + ytick_w + 6);
     const double right = outside ? legend_w + 10 : 8;
-    const double panel_top = y + (a.title_.empty() ? 4 : label_size * 1.6);
+    int label_rows = 0;
+    for (const Axes::Item& it : a.items_) {
+      if (it.kind == Axes::Item::Kind::kVLine && !it.label.empty())
+        label_rows = std::max(label_rows, it.row + 1);
+    }
+    const double strip = label_rows > 0 ? label_rows * small * 1.05 + 3 : 0;
+    const double panel_top = y + (a.title_.empty() ? 4 : label_size * 1.6) + strip;
     const double panel_bottom = y + h - f * 1.4 - (a.x_label_.empty() ? 0 : label_size * 1.4) - 4;
     fr.x0 = left;
     fr.x1 = size_.width - right;
@@ -382,7 +434,8 @@ Figure::Drawing Figure::Draw() const {
     fr.y1 = std::max(panel_top + 10, panel_bottom);
     if (a.equal_ && a.categories_.empty()) {
       // Widen the range that is short, so that a metre is as long on both axes.
-      const double sx = (fr.xhi - fr.xlo) / (fr.x1 - fr.x0), sy = (fr.yhi - fr.ylo) / (fr.y1 - fr.y0);
+      const double sx = (fr.xhi - fr.xlo) / (fr.x1 - fr.x0),
+                   sy = (fr.yhi - fr.ylo) / (fr.y1 - fr.y0);
       if (sx > sy) {
         const double c = (fr.ylo + fr.yhi) / 2, half = sx * (fr.y1 - fr.y0) / 2;
         fr.ylo = c - half;
@@ -398,7 +451,8 @@ Figure::Drawing Figure::Draw() const {
         NiceTicks(fr.xlo, fr.xhi, std::max(2, static_cast<int>((fr.x1 - fr.x0) / (f * 6))));
     const std::vector<double> yt =
         a.categories_.empty()
-            ? NiceTicks(fr.ylo, fr.yhi, std::max(2, static_cast<int>((fr.y1 - fr.y0) / (f * 3.5))))
+            ? NiceTicks(fr.ylo, fr.yhi,
+                        std::clamp(static_cast<int>((fr.y1 - fr.y0) / (f * 2.4)), 4, 8))
             : std::vector<double>{};
     const double xstep = xticks.size() > 1 ? xticks[1] - xticks[0] : 1;
     const double ystep2 = yt.size() > 1 ? yt[1] - yt[0] : 1;
@@ -408,7 +462,7 @@ Figure::Drawing Figure::Draw() const {
     for (const double t : yt) path({{fr.x0, fr.py(t)}, {fr.x1, fr.py(t)}}, grid);
     // What is drawn, clipped to the panel.
     {
-      Op clip{Op::Kind::kClip};
+      Op clip = MakeOp(Op::Kind::kClip);
       clip.x0 = fr.x0;
       clip.y0 = fr.y0;
       clip.x1 = fr.x1;
@@ -436,7 +490,7 @@ Figure::Drawing Figure::Draw() const {
           break;
         }
         case Axes::Item::Kind::kRect: {
-          Op op{it.ellipse ? Op::Kind::kEllipse : Op::Kind::kRect};
+          Op op = MakeOp(it.ellipse ? Op::Kind::kEllipse : Op::Kind::kRect);
           op.x0 = fr.px(it.x[0]);
           op.x1 = fr.px(it.x[1]);
           op.y0 = std::min(fr.py(it.y[0]), fr.py(it.y[1]));
@@ -451,9 +505,6 @@ Figure::Drawing Figure::Draw() const {
         }
         case Axes::Item::Kind::kVLine:
           path({{fr.px(it.x[0]), fr.y0}, {fr.px(it.x[0]), fr.y1}}, it.line);
-          if (!it.label.empty())
-            text(fr.px(it.x[0]) + 2, fr.y0 + small * (1.0 + 1.05 * it.row), it.label, small * 0.9,
-                 0, false, "#444444");
           break;
         case Axes::Item::Kind::kHLine:
           path({{fr.x0, fr.py(it.y[0])}, {fr.x1, fr.py(it.y[0])}}, it.line);
@@ -465,7 +516,16 @@ Figure::Drawing Figure::Draw() const {
           break;
       }
     }
-    d.ops.push_back(Op{Op::Kind::kUnclip});
+    d.ops.push_back(MakeOp(Op::Kind::kUnclip));
+    // The vertical lines' labels, in the strip above the panel, with a tick down to it.
+    for (const Axes::Item& it : a.items_) {
+      if (it.kind != Axes::Item::Kind::kVLine || it.label.empty()) continue;
+      const double x = fr.px(it.x[0]);
+      if (x < fr.x0 - 0.5 || x > fr.x1 + 0.5) continue;
+      const double ty = fr.y0 - strip + small * (0.85 + 1.05 * it.row);
+      path({{x, ty + 1}, {x, fr.y0}}, {"#b0b0b0", 0.4, true});
+      text(x + 1.5, ty, it.label, small * 0.9, 0, false, "#444444");
+    }
     // Frame, ticks, labels.
     const LineStyle frame{"#000000", 0.6, false, 1.0};
     path({{fr.x0, fr.y0}, {fr.x1, fr.y0}, {fr.x1, fr.y1}, {fr.x0, fr.y1}, {fr.x0, fr.y0}}, frame);
@@ -503,7 +563,7 @@ Figure::Drawing Figure::Draw() const {
         lx = fr.x0 + 4;
         ly = fr.y1 - lh - 4;
       }
-      Op box{Op::Kind::kRect};
+      Op box = MakeOp(Op::Kind::kRect);
       box.x0 = lx;
       box.y0 = ly;
       box.x1 = lx + legend_w;
@@ -516,8 +576,9 @@ Figure::Drawing Figure::Draw() const {
       for (std::size_t i = 0; i < keys.size(); ++i) {
         const Axes::Item& it = *keys[i];
         const double cy = ly + 3 + row * (i + 0.5);
-        if (it.kind == Axes::Item::Kind::kRect || (it.kind == Axes::Item::Kind::kKey && it.key_filled)) {
-          Op sw{Op::Kind::kRect};
+        if (it.kind == Axes::Item::Kind::kRect ||
+            (it.kind == Axes::Item::Kind::kKey && it.key_filled)) {
+          Op sw = MakeOp(Op::Kind::kRect);
           sw.x0 = lx + 4;
           sw.x1 = lx + 16;
           sw.y0 = cy - small * 0.35;
@@ -642,13 +703,13 @@ std::string WinAnsi(std::string_view text) {
       continue;
     }
     static const std::map<std::uint32_t, std::string> kSpelt = {
-        {0x2013, "\x96"},   {0x2014, "\x97"},   {0x2018, "\x91"},   {0x2019, "\x92"},
-        {0x201C, "\x93"},   {0x201D, "\x94"},   {0x2022, "\x95"},   {0x2026, "\x85"},
-        {0x2212, "-"},      {0x03B7, "eta"},    {0x03B5, "eps"},    {0x03C3, "sigma"},
-        {0x03C4, "tau"},    {0x03B1, "alpha"},  {0x03B2, "beta"},   {0x03B3, "gamma"},
-        {0x03BB, "lambda"}, {0x03C9, "omega"},  {0x03C6, "phi"},    {0x03C8, "psi"},
-        {0x0394, "Delta"},  {0x221A, "sqrt"},   {0x2264, "<="},     {0x2265, ">="},
-        {0x2016, "||"},     {0x2192, "->"},     {0x2248, "~"},      {0x2217, "*"},
+        {0x2013, "\x96"},   {0x2014, "\x97"},  {0x2018, "\x91"}, {0x2019, "\x92"},
+        {0x201C, "\x93"},   {0x201D, "\x94"},  {0x2022, "\x95"}, {0x2026, "\x85"},
+        {0x2212, "-"},      {0x03B7, "eta"},   {0x03B5, "eps"},  {0x03C3, "sigma"},
+        {0x03C4, "tau"},    {0x03B1, "alpha"}, {0x03B2, "beta"}, {0x03B3, "gamma"},
+        {0x03BB, "lambda"}, {0x03C9, "omega"}, {0x03C6, "phi"},  {0x03C8, "psi"},
+        {0x0394, "Delta"},  {0x221A, "sqrt"},  {0x2264, "<="},   {0x2265, ">="},
+        {0x2016, "||"},     {0x2192, "->"},    {0x2248, "~"},    {0x2217, "*"},
     };
     const auto it = kSpelt.find(cp);
     out += it == kSpelt.end() ? "?" : it->second;
@@ -696,7 +757,8 @@ std::string Figure::Pdf() const {
   auto style = [&](const Op& op) {
     std::string s;
     if (!op.stroke.empty())
-      s += Rgb(op.stroke) + " RG " + Num(op.width) + " w " + (op.dashed ? "[3 2] 0 d\n" : "[] 0 d\n");
+      s += Rgb(op.stroke) + " RG " + Num(op.width) + " w " +
+           (op.dashed ? "[3 2] 0 d\n" : "[] 0 d\n");
     if (!op.fill.empty()) s += Rgb(op.fill) + " rg\n";
     s += gs(op.stroke_opacity, op.fill_opacity);
     return s;

@@ -197,7 +197,7 @@ std::vector<Verdict> RunResult::Verdicts() const {
     v.detail = std::to_string(reaches_met()) + " of " + std::to_string(reaches_judged()) + " met";
     if (margin < 1e299)
       v.detail += (reaches_met() < reaches_judged() ? ", smallest margin of those met "
-                                                     : ", smallest margin ") +
+                                                    : ", smallest margin ") +
                   Fixed(margin, 2) + " s";
     int stuck = 0;
     for (const ReachEpisode& e : reaches) {

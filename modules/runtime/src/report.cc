@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <optional>
 
+#include "rtlplan/plot/figure.h"
 #include "rtlplan/runtime/events.h"
 
 #include <algorithm>
@@ -33,117 +34,115 @@ std::string BehaviourName(const RunResult& r, int b) {
   return b < 0 ? std::string("hold") : r.behaviours[static_cast<std::size_t>(b)];
 }
 
-// A small SVG line plot over time.
-struct Series {
-  std::string label, colour;
-  std::function<double(const LogRecord&)> value;
-};
+// --- The report's figures (one plotting path: rtlplan/plot/figure.h) ----------------
 
-std::string TimePlot(const RunResult& r, const std::string& title, const std::string& unit,
-                     const std::vector<Series>& series, bool symmetric_zero = false) {
-  const double w = 760, h = 220, left = 60, right = 10, top = 24, bottom = 30;
-  double lo = 1e300, hi = -1e300;
-  for (const auto& s : series) {
-    for (const LogRecord& rec : r.log) {
-      const double v = s.value(rec);
-      if (!std::isfinite(v)) continue;
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
-    }
-  }
-  if (!(hi > lo)) {
-    lo = std::isfinite(lo) && lo < 1e299 ? lo - 1 : 0;
-    hi = lo + 2;
-  }
-  if (symmetric_zero) lo = std::min(lo, 0.0);
-  const double span = hi - lo;
-  lo -= 0.05 * span;
-  hi += 0.05 * span;
-  const double t1 = std::max(1e-9, r.duration);
-  auto px = [&](double t) { return left + (w - left - right) * t / t1; };
-  auto py = [&](double v) { return top + (h - top - bottom) * (1 - (v - lo) / (hi - lo)); };
-  std::ostringstream svg;
-  svg.setf(std::ios::fixed);
-  svg.precision(1);
-  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w << "\" height=\"" << h << "\">\n"
-      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      << "<text x=\"" << left << "\" y=\"16\" font-family=\"sans-serif\" font-size=\"13\">" << title
-      << " (" << unit << ")</text>\n";
-  // Axes, zero line, ticks.
-  svg << "<line x1=\"" << left << "\" y1=\"" << h - bottom << "\" x2=\"" << w - right << "\" y2=\""
-      << h - bottom << "\" stroke=\"#666\"/>\n";
-  if (lo < 0 && hi > 0)
-    svg << "<line x1=\"" << left << "\" y1=\"" << py(0) << "\" x2=\"" << w - right << "\" y2=\""
-        << py(0) << "\" stroke=\"#999\" stroke-dasharray=\"4 3\"/>\n";
-  for (int i = 0; i <= 6; ++i) {
-    const double t = t1 * i / 6;
-    svg << "<text x=\"" << px(t) << "\" y=\"" << h - 12
-        << "\" font-family=\"sans-serif\" font-size=\"10\" "
-        << "text-anchor=\"middle\">" << std::setprecision(0) << t << " s</text>\n"
-        << std::setprecision(1);
-  }
-  svg << std::setprecision(3);
-  svg << "<text x=\"4\" y=\"" << py(hi) + 10 << "\" font-family=\"sans-serif\" font-size=\"10\">"
-      << hi << "</text>\n";
-  svg << "<text x=\"4\" y=\"" << py(lo) << "\" font-family=\"sans-serif\" font-size=\"10\">" << lo
-      << "</text>\n";
-  svg << std::setprecision(1);
-  // Events as faint vertical lines.
-  for (const auto& e : r.events)
-    svg << "<line x1=\"" << px(e.t) << "\" y1=\"" << top << "\" x2=\"" << px(e.t) << "\" y2=\""
-        << h - bottom << "\" stroke=\"#ddd\"/>\n";
-  int legend = 0;
-  for (const auto& s : series) {
-    svg << "<polyline fill=\"none\" stroke=\"" << s.colour << "\" stroke-width=\"1.2\" points=\"";
-    for (const LogRecord& rec : r.log) {
-      const double v = s.value(rec);
-      if (std::isfinite(v)) svg << px(rec.t) << "," << py(std::clamp(v, lo, hi)) << " ";
-    }
-    svg << "\"/>\n";
-    svg << "<text x=\"" << w - right - 150 << "\" y=\"" << top + 12 + 13 * legend++ << "\" fill=\""
-        << s.colour << "\" font-family=\"sans-serif\" font-size=\"11\">" << s.label << "</text>\n";
-  }
-  svg << "</svg>\n";
-  return svg.str();
+// A figure of `panels` stacked panels, `options.width_in` wide.
+plot::Figure MakeFigure(const ReportOptions& o, double aspect) {
+  plot::Size size;
+  size.width = std::clamp(o.width_in, 2.0, 20.0) * 72.0;
+  size.height = size.width * aspect;
+  size.font = size.width <= 4.5 * 72 ? 7.5 : 9.0;
+  return plot::Figure(size);
 }
 
-std::string TimelinePlot(const RunResult& r) {
-  const double w = 760, left = 90, right = 10, row = 16, top = 10;
-  const double h = top + row * (r.behaviours.size() + 1) + 60;
-  const double t1 = std::max(1e-9, r.duration);
-  auto px = [&](double t) { return left + (w - left - right) * t / t1; };
-  std::ostringstream svg;
-  svg.setf(std::ios::fixed);
-  svg.precision(1);
-  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w << "\" height=\"" << h << "\">\n"
-      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  const std::size_t rows = r.behaviours.size() + 1;  // + hold
-  for (std::size_t b = 0; b < rows; ++b) {
-    const int beh = b < r.behaviours.size() ? static_cast<int>(b) : -1;
-    svg << "<text x=\"4\" y=\"" << top + row * b + 12
-        << "\" font-family=\"sans-serif\" font-size=\"11\">" << BehaviourName(r, beh)
-        << "</text>\n";
+std::vector<double> Times(const RunResult& r) {
+  std::vector<double> t;
+  t.reserve(r.log.size());
+  for (const LogRecord& rec : r.log) t.push_back(rec.t);
+  return t;
+}
+
+std::vector<double> Column(const RunResult& r, const std::function<double(const LogRecord&)>& f) {
+  std::vector<double> v;
+  v.reserve(r.log.size());
+  for (const LogRecord& rec : r.log) v.push_back(f(rec));
+  return v;
+}
+
+// The events as light vertical lines (labelled on the timeline only).
+void EventLines(plot::Axes& a, const RunResult& r, bool labelled) {
+  for (std::size_t i = 0; i < r.events.size(); ++i) {
+    const sim::WorldEvent& e = r.events[i];
+    a.VLine(e.t, {"#b0b0b0", 0.5, true}, labelled ? EventText(e) : std::string(),
+            static_cast<int>(i % 4));
   }
+}
+
+plot::Axes& TimeAxes(plot::Figure& fig, const RunResult& r, const std::string& y_label,
+                     double weight = 1.0) {
+  plot::Axes& a = fig.AddAxes(weight);
+  a.SetLabels("time (s)", y_label);
+  a.SetXRange(0, std::max(1e-3, r.duration));
+  EventLines(a, r, false);
+  return a;
+}
+
+plot::Figure BarriersFigure(const RunResult& r, const ReportOptions& o) {
+  plot::Figure fig = MakeFigure(o, 0.55);
+  fig.SetTitle("Safety and STL barriers");
+  const std::vector<double> t = Times(r);
+  plot::Axes& b = TimeAxes(fig, r, "B(x) (m)");
+  b.Line(t, Column(r, [](const LogRecord& x) { return std::min(x.barrier, 1.0); }),
+         {"#2ca02c", 1.0}, "safety B(x), the smallest (shown up to 1 m)");
+  b.HLine(0, {"#d62728", 0.6, true}, "B = 0: the safe set's edge");
+  plot::Axes& stl = TimeAxes(fig, r, "B(x, t) (m²)");
+  // The STL barrier exists only while a reach runs: 0 in the log elsewhere, drawn as a gap.
+  stl.Line(t,
+           Column(r, [](const LogRecord& x) { return x.stl_barrier != 0 ? x.stl_barrier : NAN; }),
+           {"#d62728", 1.0}, "STL barrier B(x, t) of the running reach");
+  stl.HLine(0, {"#777777", 0.6, true});
+  fig.SetCaption(
+      "Both must stay at or above 0. The STL barrier is drawn only while a reach "
+      "behaviour runs; dashed lines mark the world's events.");
+  return fig;
+}
+
+plot::Figure TrackingFigure(const RunResult& r, const ReportOptions& o) {
+  plot::Figure fig = MakeFigure(o, 0.55);
+  fig.SetTitle("Tracking the nominal motion");
+  const std::vector<double> t = Times(r);
+  plot::Axes& e = TimeAxes(fig, r, "|e| = √V (m)");
+  e.Line(t, Column(r, [](const LogRecord& x) { return std::sqrt(std::max(0.0, x.lyapunov)); }),
+         {"#1f77b4", 1.0}, "tracking error √V");
+  plot::Axes& eta = TimeAxes(fig, r, "η (m²/s)");
+  eta.Line(t, Column(r, [](const LogRecord& x) { return x.eta; }), {"#ff7f0e", 1.0},
+           "CLF relaxation η");
+  fig.SetCaption(
+      "V is the CLF of the motion planner's QP; η > 0 where a barrier, a pressed "
+      "surface or the speed limit kept the tool off its nominal flow.");
+  return fig;
+}
+
+plot::Figure ForceFigure(const RunResult& r, const ReportOptions& o) {
+  plot::Figure fig = MakeFigure(o, 0.36);
+  fig.SetTitle("Contact force");
+  plot::Axes& f = TimeAxes(fig, r, "|F| (N)");
+  f.Line(Times(r), Column(r, [](const LogRecord& x) { return x.contact_force; }), {"#8c564b", 1.0},
+         "force the pad presses with");
+  return fig;
+}
+
+plot::Figure TimelineFigure(const RunResult& r, const ReportOptions& o) {
+  std::vector<std::string> rows = r.behaviours;
+  rows.push_back("hold");
+  plot::Figure fig = MakeFigure(o, std::clamp(0.2 + 0.05 * rows.size(), 0.35, 1.3));
+  fig.SetTitle("Behaviours and events");
+  plot::Axes& a = fig.AddAxes();
+  a.SetLabels("time (s)", "");
+  a.SetXRange(0, std::max(1e-3, r.duration));
+  a.SetYCategories(rows);
   for (std::size_t i = 0; i < r.switches.size(); ++i) {
     const double t0 = r.switches[i].first;
-    const double tend = i + 1 < r.switches.size() ? r.switches[i + 1].first : r.duration;
-    const int beh = r.switches[i].second;
-    const std::size_t rowi = beh < 0 ? r.behaviours.size() : static_cast<std::size_t>(beh);
-    svg << "<rect x=\"" << px(t0) << "\" y=\"" << top + row * rowi + 2 << "\" width=\""
-        << std::max(0.5, px(tend) - px(t0)) << "\" height=\"" << row - 4 << "\" fill=\""
-        << Colour(beh) << "\"/>\n";
+    const double t1 = i + 1 < r.switches.size() ? r.switches[i + 1].first : r.duration;
+    const int b = r.switches[i].second;
+    const double row = b < 0 ? static_cast<double>(r.behaviours.size()) : b;
+    a.Rect(t0, row - 0.38, t1, row + 0.38, {Colour(b)});
   }
-  const double ey = top + row * rows + 6;
-  for (std::size_t i = 0; i < r.events.size(); ++i) {
-    const auto& e = r.events[i];
-    svg << "<line x1=\"" << px(e.t) << "\" y1=\"" << top << "\" x2=\"" << px(e.t) << "\" y2=\""
-        << ey << "\" stroke=\"#444\" stroke-dasharray=\"2 2\"/>\n"
-        << "<text x=\"" << px(e.t) + 2 << "\" y=\"" << ey + 10 + 11 * (i % 4)
-        << "\" font-family=\"sans-serif\" "
-        << "font-size=\"9\">" << EventText(e) << "</text>\n";
-  }
-  svg << "</svg>\n";
-  return svg.str();
+  EventLines(a, r, true);
+  fig.SetCaption(
+      "Each row a behaviour of the spec (hold: the planner's fallback); the bars "
+      "when it ran; dashed lines the world's events, as applied.");
+  return fig;
 }
 
 // A body's footprint seen from above: a box or patch as its rectangle, a cylinder or
@@ -184,85 +183,90 @@ std::optional<Footprint> FootprintOf(const sim::Shape& s) {
   return std::nullopt;
 }
 
-std::string PathPlot(const RunResult& r) {
-  // Top view (x, y): the scene's bodies, the stains, and the tool path coloured by
-  // behaviour, thicker in contact.
-  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-  for (const LogRecord& rec : r.log) {
-    xmin = std::min(xmin, rec.x.x());
-    xmax = std::max(xmax, rec.x.x());
-    ymin = std::min(ymin, rec.x.y());
-    ymax = std::max(ymax, rec.x.y());
+std::string Hex(const std::array<float, 4>& c) {
+  char b[32];
+  std::snprintf(b, sizeof b, "#%02x%02x%02x", static_cast<int>(c[0] * 255),
+                static_cast<int>(c[1] * 255), static_cast<int>(c[2] * 255));
+  return b;
+}
+
+void Footprints(plot::Axes& a, const std::vector<sim::Body>& bodies, const std::string& colour,
+                double opacity, const std::string& label, bool& labelled) {
+  for (const sim::Body& b : bodies) {
+    const auto f = FootprintOf(b.shape);
+    if (!f) continue;
+    a.Rect(f->x0, f->y0, f->x1, f->y1,
+           {colour.empty() ? Hex(b.rgba) : colour, opacity, "#777777", 0.4},
+           labelled ? std::string() : label, f->disc);
+    labelled = true;
+    if (b.obstacle && *b.obstacle > 0) {
+      const double m = *b.obstacle;
+      a.Rect(f->x0 - m, f->y0 - m, f->x1 + m, f->y1 + m, {"#ffffff", 0.0, "#d62728", 0.5, true}, {},
+             f->disc);
+    }
   }
-  std::vector<std::pair<const sim::Body*, Footprint>> bodies;
+}
+
+plot::Figure PathFigure(const RunResult& r, const ReportOptions& o) {
+  plot::Figure fig = MakeFigure(o, 0.75);
+  fig.SetTitle("The tool's path, seen from above (true scale)");
+  plot::Axes& a = fig.AddAxes();
+  a.SetLabels("x (m)", "y (m)");
+  a.SetEqualAspect();
+  a.SetLegend("outside");
+  bool scene_labelled = false, obstacle_key = false;
+  std::vector<sim::Body> plain, obstacles;
   for (const sim::Body& b : r.scene.bodies) {
-    if (const auto f = FootprintOf(b.shape)) {
-      bodies.emplace_back(&b, *f);
-      xmin = std::min(xmin, f->x0);
-      xmax = std::max(xmax, f->x1);
-      ymin = std::min(ymin, f->y0);
-      ymax = std::max(ymax, f->y1);
-    }
+    (b.obstacle && *b.obstacle > 0 ? obstacles : plain).push_back(b);
+    obstacle_key = obstacle_key || (b.obstacle && *b.obstacle > 0);
   }
-  if (!(xmax > xmin) || !(ymax > ymin)) {
-    xmin = 0, xmax = 1, ymin = -0.5, ymax = 0.5;
+  Footprints(a, plain, "", 0.45, "the scene's bodies", scene_labelled);
+  bool obstacle_labelled = false;
+  Footprints(a, obstacles, "", 0.45, "obstacles (dashed: their margin)", obstacle_labelled);
+  for (const sim::Person& p : r.scene.people) {
+    bool labelled = false;
+    Footprints(a, p.bodies, "#e377c2", 0.35, "person '" + p.name + "'", labelled);
   }
-  const double m = 0.03;
-  xmin -= m;
-  xmax += m;
-  ymin -= m;
-  ymax += m;
-  const double w = 700, h = std::clamp(700 * (xmax - xmin) / (ymax - ymin), 200.0, 700.0);
-  // y runs left-right in the picture, x upwards (the robot at the bottom).
-  auto px = [&](double x, double y) {
-    return std::pair<double, double>{(y - ymin) / (ymax - ymin) * w,
-                                     h - (x - xmin) / (xmax - xmin) * h};
-  };
-  auto colour = [](const std::array<float, 4>& c) {
-    char b[32];
-    std::snprintf(b, sizeof b, "#%02x%02x%02x", static_cast<int>(c[0] * 255),
-                  static_cast<int>(c[1] * 255), static_cast<int>(c[2] * 255));
-    return std::string(b);
-  };
-  std::ostringstream svg;
-  svg.setf(std::ios::fixed);
-  svg.precision(1);
-  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w << "\" height=\"" << h + 20
-      << "\">\n"
-      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  for (const auto& [body, f] : bodies) {
-    const auto [x0, y0] = px(f.x1, f.y0);
-    const auto [x1, y1] = px(f.x0, f.y1);
-    if (f.disc) {
-      svg << "<ellipse cx=\"" << (x0 + x1) / 2 << "\" cy=\"" << (y0 + y1) / 2 << "\" rx=\""
-          << (x1 - x0) / 2 << "\" ry=\"" << (y1 - y0) / 2 << "\" fill=\"" << colour(body->rgba)
-          << "\" fill-opacity=\"0.5\" stroke=\"#999\"/>\n";
-    } else {
-      svg << "<rect x=\"" << x0 << "\" y=\"" << y0 << "\" width=\"" << x1 - x0 << "\" height=\""
-          << y1 - y0 << "\" fill=\"" << colour(body->rgba)
-          << "\" fill-opacity=\"0.5\" stroke=\"#999\"/>\n";
-    }
-  }
-  for (const auto& e : r.events) {
+  bool stain_labelled = false;
+  for (const sim::WorldEvent& e : r.events) {
     if (e.kind != sim::WorldEvent::Kind::kStain) continue;
-    const auto [cx, cy] = px(e.position.x(), e.position.y());
-    svg << "<circle cx=\"" << cx << "\" cy=\"" << cy << "\" r=\"" << e.radius / (ymax - ymin) * w
-        << "\" fill=\"#c9a06b\" fill-opacity=\"0.5\"/>\n";
+    a.Rect(e.position.x() - e.radius, e.position.y() - e.radius, e.position.x() + e.radius,
+           e.position.y() + e.radius, {"#c9a06b", 0.6}, stain_labelled ? "" : "stains", true);
+    stain_labelled = true;
   }
-  for (std::size_t i = 1; i < r.log.size(); ++i) {
-    const LogRecord& a = r.log[i - 1];
-    const LogRecord& b = r.log[i];
-    const auto [x0, y0] = px(a.x.x(), a.x.y());
-    const auto [x1, y1] = px(b.x.x(), b.x.y());
-    svg << "<line x1=\"" << x0 << "\" y1=\"" << y0 << "\" x2=\"" << x1 << "\" y2=\"" << y1
-        << "\" stroke=\"" << Colour(b.behaviour) << "\" stroke-width=\""
-        << (b.contact_force > 1.0 ? 2.2 : 0.7) << "\"/>\n";
+  // The path, one line per stretch of one behaviour; thick while in contact.
+  std::vector<bool> seen(r.behaviours.size() + 1, false);
+  std::size_t i = 0;
+  while (i < r.log.size()) {
+    const int b = r.log[i].behaviour;
+    const bool contact = r.log[i].contact_force > 1.0;
+    std::vector<double> xs, ys;
+    std::size_t j = i;
+    for (; j < r.log.size() && r.log[j].behaviour == b && (r.log[j].contact_force > 1.0) == contact;
+         ++j) {
+      xs.push_back(r.log[j].x.x());
+      ys.push_back(r.log[j].x.y());
+    }
+    if (j < r.log.size()) {  // join to the next stretch
+      xs.push_back(r.log[j].x.x());
+      ys.push_back(r.log[j].x.y());
+    }
+    const std::size_t row = b < 0 ? r.behaviours.size() : static_cast<std::size_t>(b);
+    const bool first = row < seen.size() && !seen[row];
+    if (row < seen.size()) seen[row] = true;
+    a.Line(xs, ys, {Colour(b), contact ? 1.8 : 0.7}, first ? BehaviourName(r, b) : std::string());
+    i = j;
   }
-  svg << "<text x=\"6\" y=\"" << h + 14
-      << "\" font-family=\"sans-serif\" font-size=\"11\">top view: y to the "
-      << "right, x up (robot below); the scene's bodies; thick = in contact; colours as in the "
-         "timeline</text>\n</svg>\n";
-  return svg.str();
+  a.LegendEntry("thick: the pad in contact", {"#555555", 1.8});
+  a.LegendEntry("dashed: an obstacle's margin", {"#d62728", 0.5, true});
+  if (!r.log.empty()) {
+    a.Text(r.log.front().x.x(), r.log.front().x.y(), "start");
+    a.Text(r.log.back().x.x(), r.log.back().x.y(), "end");
+  }
+  fig.SetCaption(
+      "x forward from the robot's base, y to its left (z up, out of the page); "
+      "colours as in the timeline.");
+  return fig;
 }
 
 void WriteFile(const fs::path& path, const std::string& text) {
@@ -368,27 +372,14 @@ void MakeOutputFolder(const std::string& dir) {
   }
 }
 
-std::string WriteReport(const RunResult& r, const std::string& dir) {
+std::string WriteReport(const RunResult& r, const std::string& dir, const ReportOptions& o) {
   MakeOutputFolder(dir);
   const fs::path d(dir);
-  WriteFile(d / "path.svg", PathPlot(r));
-  WriteFile(d / "timeline.svg", TimelinePlot(r));
-  WriteFile(
-      d / "barriers.svg",
-      TimePlot(
-          r, "safety barrier B (smallest), STL barrier B(x,t)", "m, m²",
-          {{"safety B", "#2ca02c", [](const LogRecord& x) { return std::min(x.barrier, 1.0); }},
-           {"STL B(x,t)", "#d62728",
-            [](const LogRecord& x) { return x.stl_barrier != 0 ? x.stl_barrier : NAN; }}},
-          true));
-  WriteFile(
-      d / "lyapunov.svg",
-      TimePlot(r, "tracking: |e| = sqrt(V) and the relaxation eta", "m",
-               {{"sqrt(V)", "#1f77b4", [](const LogRecord& x) { return std::sqrt(x.lyapunov); }},
-                {"eta", "#ff7f0e", [](const LogRecord& x) { return x.eta; }}}));
-  WriteFile(d / "force.svg",
-            TimePlot(r, "contact force", "N",
-                     {{"|F|", "#8c564b", [](const LogRecord& x) { return x.contact_force; }}}));
+  plot::WriteFigure(PathFigure(r, o), (d / "path").string(), o.pdf);
+  plot::WriteFigure(TimelineFigure(r, o), (d / "timeline").string(), o.pdf);
+  plot::WriteFigure(BarriersFigure(r, o), (d / "barriers").string(), o.pdf);
+  plot::WriteFigure(TrackingFigure(r, o), (d / "lyapunov").string(), o.pdf);
+  plot::WriteFigure(ForceFigure(r, o), (d / "force").string(), o.pdf);
   std::ostringstream md;
   md << "# Run report: " << (r.scenario_name.empty() ? r.world_name : r.scenario_name) << "\n\n";
   md << "Scene `" << r.world_name << "`, plant `" << r.plant << "`, " << Fixed(r.duration, 1)

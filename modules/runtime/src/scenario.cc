@@ -553,7 +553,8 @@ Result<Scenario> LoadScenarioAt(std::string_view yaml, const std::string& path,
       sim::WorldEvent e;
       if (!DecodeEvent(fields, *world, e, {"t"}) || !t) continue;
       e.t = *t;
-      if (e.t > sc.duration) y.Error(ev["t"].Mark(), "the event comes after the end of the episode");
+      if (e.t > sc.duration)
+        y.Error(ev["t"].Mark(), "the event comes after the end of the episode");
       sc.scripted.push_back(std::move(e));
     }
   }

@@ -93,6 +93,48 @@ void ExpectReportConsistent(const RunResult& r, const std::string& what) {
       << what;
 }
 
+// Every figure of the report is a figure a paper can take: axes labelled with their
+// units, ticks on both axes, a legend where there are several things, and a PDF beside
+// each SVG with the same texts.
+TEST(Report, EveryFigureHasAxesLabelsWithUnitsTicksAndAPdf) {
+  RunOptions options;
+  options.duration = 14.0;
+  const RunResult r = RunFile("examples/kitchen.yaml", options);
+  const auto dir = Scratch("rtlplan_report_figures");
+  WriteReport(r, dir.string(), {.width_in = 3.5, .pdf = true});
+  struct Expect {
+    const char* file;
+    std::vector<const char*> labels;  // axis labels, each with its unit
+  };
+  for (const Expect& e : std::vector<Expect>{
+           {"path", {">x (m)</text>", ">y (m)</text>", ">person 'cook'</text>", ">stains</text>"}},
+           {"timeline", {">time (s)</text>", ">hold</text>", ">stir</text>"}},
+           {"barriers", {">time (s)</text>", ">B(x) (m)</text>", ">B(x, t) (m²)</text>"}},
+           {"lyapunov", {">time (s)</text>", ">|e| = √V (m)</text>", ">η (m²/s)</text>"}},
+           {"force", {">time (s)</text>", ">|F| (N)</text>"}},
+       }) {
+    SCOPED_TRACE(e.file);
+    const std::string svg = testing::ReadFile(dir / (std::string(e.file) + ".svg"));
+    for (const char* label : e.labels) EXPECT_NE(svg.find(label), std::string::npos) << label;
+    // 3.5 in wide, 7.5 pt text: set at its size in one column.
+    EXPECT_NE(svg.find("width=\"252pt\""), std::string::npos);
+    EXPECT_NE(svg.find("font-size=\"7.5\""), std::string::npos);
+    // Ticks: at least three labelled on the time axis of every time plot.
+    if (std::string(e.file) != "path") {
+      int ticks = 0;
+      for (const char* t : {">0</text>", ">2</text>", ">4</text>", ">5</text>", ">6</text>",
+                            ">8</text>", ">10</text>", ">12</text>", ">14</text>"})
+        ticks += svg.find(t) != std::string::npos;
+      EXPECT_GE(ticks, 3);
+    }
+    const std::string pdf = testing::ReadFile(dir / (std::string(e.file) + ".pdf"));
+    EXPECT_EQ(pdf.rfind("%PDF-1.4", 0), 0u);
+    EXPECT_NE(pdf.find("%%EOF"), std::string::npos);
+    EXPECT_TRUE(pdf.find("(time \\(s\\)) Tj") != std::string::npos ||
+                pdf.find("(x \\(m\\)) Tj") != std::string::npos);
+  }
+}
+
 TEST(ClosedLoop, WhiteboardFig4) {
   const RunResult r = RunFile("examples/whiteboard.yaml");
   std::cout << Summary(r);

@@ -21,6 +21,7 @@
 
 #include "rtlplan/ds/demonstration.h"
 #include "rtlplan/ds/nominal_motion.h"
+#include "rtlplan/plot/figure.h"
 
 namespace rtlplan::learn {
 
@@ -149,6 +150,11 @@ double DistanceToDemos(const Vec3& x, const std::vector<ds::Demonstration>& demo
 /// plane of the two axes along which the demos spread most.
 std::string PlotSvg(const ds::NominalMotion& motion, const std::vector<ds::Demonstration>& demos,
                     const MotionReport& report, const std::string& title);
+
+/// The same plot as a figure (rtlplan/plot/figure.h), `width_in` wide, for SVG or PDF.
+plot::Figure PlotFigure(const ds::NominalMotion& motion,
+                        const std::vector<ds::Demonstration>& demos, const MotionReport& report,
+                        const std::string& title, double width_in = 7.0);
 
 /// The report as a few lines of text (mm, s).
 std::string FormatReport(const MotionReport& report);

@@ -36,6 +36,9 @@ struct LineStyle {
   double width = 1.0;  ///< pt
   bool dashed = false;
   double opacity = 1.0;
+  LineStyle() = default;
+  LineStyle(std::string colour_, double width_ = 1.0, bool dashed_ = false, double opacity_ = 1.0)
+      : colour(std::move(colour_)), width(width_), dashed(dashed_), opacity(opacity_) {}
 };
 
 struct FillStyle {
@@ -44,6 +47,14 @@ struct FillStyle {
   std::string stroke;  ///< "" for none
   double stroke_width = 0.5;
   bool dashed_stroke = false;
+  FillStyle() = default;
+  FillStyle(std::string colour_, double opacity_ = 1.0, std::string stroke_ = {},
+            double stroke_width_ = 0.5, bool dashed_stroke_ = false)
+      : colour(std::move(colour_)),
+        opacity(opacity_),
+        stroke(std::move(stroke_)),
+        stroke_width(stroke_width_),
+        dashed_stroke(dashed_stroke_) {}
 };
 
 /// One panel: its data ranges, labels and what is drawn in it (in data coordinates).

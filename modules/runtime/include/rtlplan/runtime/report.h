@@ -24,9 +24,19 @@ void WriteLog(const RunResult& result, const std::string& path);
 /// (a file is in the way, /dev/null, no permission, an empty path).
 void MakeOutputFolder(const std::string& dir);
 
-/// Writes `dir`/report.md and its plots; returns the report's path.
+/// How the report's figures are set: their width (the height follows each figure's
+/// shape; text is 9 pt, 7.5 pt at 4.5 in and below) and whether a PDF of each is written
+/// beside its SVG.
+struct ReportOptions {
+  double width_in = 7.0;  ///< in: 7 a page, 3.5 a column of a two-column paper
+  bool pdf = false;
+};
+
+/// Writes `dir`/report.md and its figures (path, timeline, barriers, lyapunov, force: SVG,
+/// and PDF with `options.pdf`); returns the report's path.
 /// @throws std::runtime_error naming the file when one cannot be written.
-std::string WriteReport(const RunResult& result, const std::string& dir);
+std::string WriteReport(const RunResult& result, const std::string& dir,
+                        const ReportOptions& options = {});
 
 /// A few lines for the terminal: verdicts and figures.
 std::string Summary(const RunResult& result);
