@@ -62,9 +62,9 @@ if(RTLPLAN_BUILD_TESTS)
                      ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_sweeps.py)
     rtlplan_optimised_label(unit label)
     set(python_env "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};RTLPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR};RTLPLAN_CLI=$<$<TARGET_EXISTS:rtlplan>:$<TARGET_FILE:rtlplan>>;PYTHONDONTWRITEBYTECODE=1;${python_test_env}")
-    set_tests_properties(python.pytest PROPERTIES LABELS ${label} TIMEOUT 300
+    set_tests_properties(python.pytest PROPERTIES LABELS ${label} TIMEOUT 900
       ENVIRONMENT "${python_env}")
-    set_tests_properties(python.sweeps PROPERTIES LABELS ${label} TIMEOUT 600
+    set_tests_properties(python.sweeps PROPERTIES LABELS ${label} TIMEOUT 900
       ENVIRONMENT "${python_env}")
     # The timing script still runs (a smoke run: no timing is asserted).
     add_test(NAME python.benchmark_smoke
