@@ -21,11 +21,18 @@ target_link_libraries(_rtlplan PRIVATE rtlplan::runtime rtlplan::learn rtlplan::
 target_compile_features(_rtlplan PRIVATE cxx_std_20)
 set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/rtlplan)
 set_target_properties(_rtlplan PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})
-file(GLOB package_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/rtlplan/*.py)
+# The Python files, the type stubs of the extension module (checked by
+# tests/test_typing.py) and py.typed, the marker that says the package is typed.
+file(GLOB package_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/rtlplan/*.py
+     ${CMAKE_CURRENT_SOURCE_DIR}/rtlplan/*.pyi ${CMAKE_CURRENT_SOURCE_DIR}/rtlplan/py.typed)
 foreach(f IN LISTS package_files)
   get_filename_component(name ${f} NAME)
   configure_file(${f} ${package_dir}/${name} COPYONLY)
 endforeach()
+# The interpreter the module is built for, which `import rtlplan` names when it does not
+# load under another one.
+configure_file(rtlplan/_build_info.py.in ${package_dir}/_build_info.py @ONLY)
+list(APPEND package_files ${package_dir}/_build_info.py)
 
 set(RTLPLAN_PYTHON_INSTALL_DIR
     "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"

@@ -33,8 +33,9 @@ from dataclasses import dataclass, field
 from typing import Any, Callable, Iterable, Iterator
 
 __all__ = [
-    "SweepError", "Sweep", "Run", "load_sweep", "sweep", "falsify", "sweep_report",
-    "clopper_pearson", "write_slurm", "run_slurm_task", "collect",
+    "SweepError", "Sweep", "Run", "Falsification", "Parameter", "Report", "Worst",
+    "load_sweep", "sweep", "falsify", "sweep_report", "clopper_pearson", "write_slurm",
+    "run_slurm_task", "collect",
 ]
 
 MAX_FILE_BYTES = 1 << 20
@@ -54,6 +55,15 @@ class SweepError(ValueError):
 
     ``str(e)`` is ``file:line:column: error: message``; ``.source``, ``.line`` and
     ``.column`` (1-based, 0 when the mistake has no place) say where.
+
+    Parameters
+    ----------
+    message : str
+        What is wrong, without the place (``.message``).
+    source : str, default ""
+        The file the mistake is in; none when empty.
+    line, column : int, default 0
+        Where in it, 1-based; 0 when the mistake has no place.
     """
 
     def __init__(self, message: str, source: str = "", line: int = 0, column: int = 0):
@@ -214,19 +224,60 @@ def _yaml_text(value: Any) -> str:
 
 @dataclass(frozen=True)
 class Parameter:
-    """A falsification parameter: a key path and its range."""
+    """A falsification parameter: a key path and its range.
+
+    Attributes
+    ----------
+    key : str
+        The key path it sets, as ``rtlplan run --set`` writes it.
+    lo, hi : float
+        Its range, in the key's own unit.
+    integer : bool, default False
+        Whether its values are whole numbers.
+    """
     key: str
     lo: float
     hi: float
     integer: bool = False
 
     def value(self, u: float) -> float | int:
+        """The parameter's value at a point of the unit interval.
+
+        Parameters
+        ----------
+        u : float
+            In [0, 1] (clamped): 0 is ``lo``, 1 is ``hi``.
+
+        Returns
+        -------
+        float or int
+            An int, rounded, for an integer parameter.
+        """
         x = self.lo + min(max(u, 0.0), 1.0) * (self.hi - self.lo)
         return int(round(x)) if self.integer else float(x)
 
 
 @dataclass
 class Falsification:
+    """A sweep file's ``falsify:`` section (docs/sweeps.md §5).
+
+    Attributes
+    ----------
+    verdict : str, default "STL deadlines"
+        The verdict whose margin is minimised.
+    parameters : list of Parameter
+        What the search varies, each within its range.
+    budget : int, default 100
+        Candidates to try.
+    method : {'de', 'random'}, default 'de'
+        Differential evolution, or random search.
+    seed : int, default 1
+        The search's own random seed.
+    seeds : list of int, default [1]
+        The scenario's seeds each candidate runs with (its margin is the worst of them).
+    scenario : str
+        The scenario file searched (absolute).
+    """
     verdict: str = "STL deadlines"
     parameters: list[Parameter] = field(default_factory=list)
     budget: int = 100
@@ -238,7 +289,23 @@ class Falsification:
 
 @dataclass(frozen=True)
 class Run:
-    """One run of a sweep: its number, scenario, seed, plant and the values set."""
+    """One run of a sweep: its number, scenario, seed, plant and the values set.
+
+    Attributes
+    ----------
+    index : int
+        Its number in the sweep's order, from 0.
+    scenario : str
+        The scenario file, an absolute path.
+    scenario_name : str
+        The scenario as the sweep file wrote it.
+    seed : int
+        The seed of its random events.
+    params : dict
+        Axis to value (the plant included when it is an axis).
+    overrides : dict
+        Everything set: the sweep's ``set:``, the axes, ``random.seed``, the plant.
+    """
     index: int
     scenario: str          # absolute path
     scenario_name: str     # as the sweep file wrote it
@@ -248,6 +315,7 @@ class Run:
 
     @property
     def key(self) -> str:
+        """str: the run's identity, a sha256 of its scenario and everything set."""
         return run_key(self.scenario, self.overrides)
 
 
@@ -260,7 +328,27 @@ def run_key(scenario: str, overrides: dict) -> str:
 
 @dataclass
 class Sweep:
-    """A sweep file, read and checked: expands into runs (``runs()``, ``count``)."""
+    """A sweep file, read and checked: expands into runs (``runs()``, ``count``).
+
+    Attributes
+    ----------
+    path : str
+        The sweep file.
+    name : str
+        The sweep's name.
+    scenarios : list of (str, str)
+        Each scenario as written, and its absolute path.
+    seeds : list of int
+        The seeds every point runs with.
+    fixed : dict
+        The ``set:`` values every run has.
+    axes : list of (str, list)
+        Each axis's key path and its values, in the file's order.
+    falsification : Falsification or None
+        The ``falsify:`` section.
+    text_sha : str
+        The sha256 of the file's text.
+    """
     path: str
     name: str
     scenarios: list[tuple[str, str]]   # (as written, absolute)
@@ -272,6 +360,7 @@ class Sweep:
 
     @property
     def count(self) -> int:
+        """int: the number of runs: scenarios x axis values x seeds."""
         n = len(self.scenarios) * len(self.seeds)
         for _, values in self.axes:
             n *= len(values)
@@ -279,7 +368,12 @@ class Sweep:
 
     def runs(self) -> Iterator[Run]:
         """Every run, always in the same order: scenario, then axis values (the file's
-        order, the last axis fastest), then seed."""
+        order, the last axis fastest), then seed.
+
+        Yields
+        ------
+        Run
+        """
         index = 0
         names = [k for k, _ in self.axes]
         for written, scenario in self.scenarios:
@@ -293,11 +387,32 @@ class Sweep:
                     index += 1
 
     def files(self) -> list[str]:
+        """The scenario files, absolute.
+
+        Returns
+        -------
+        list of str
+        """
         return [s for _, s in self.scenarios]
 
 
 def load_sweep(path: str | os.PathLike) -> Sweep:
-    """Reads and checks a sweep file (docs/sweeps.md); SweepError with its place."""
+    """Reads and checks a sweep file (docs/sweeps.md).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The sweep file (YAML, at most 1 MiB).
+
+    Returns
+    -------
+    Sweep
+
+    Raises
+    ------
+    SweepError
+        With the place of the mistake.
+    """
     path = os.fspath(path)
     try:
         with open(path, "rb") as f:
@@ -689,9 +804,11 @@ def _client(scheduler: str | None, workers: int | None):
 class Progress:
     """Runs done, rate, failures so far and the time left, at most once a second."""
 
-    def __init__(self, total: int, done: int, out=sys.stderr, every: float = 1.0):
+    def __init__(self, total: int, done: int, out=sys.stderr, every: float = 1.0,
+                 describe: Callable[[], str] | None = None):
         self.total, self.done, self.fresh, self.failing, self.errors = total, done, 0, 0, 0
         self.out, self.every = out, every
+        self.describe = describe  # the line printed instead of line()'s
         self.t0 = self.last = time.monotonic()
 
     def add(self, row: dict):
@@ -704,7 +821,7 @@ class Progress:
         now = time.monotonic()
         if self.out is not None and (now - self.last >= self.every or self.done == self.total):
             self.last = now
-            print(self.line(), file=self.out, flush=True)
+            print(self.describe() if self.describe else self.line(), file=self.out, flush=True)
 
     def line(self) -> str:
         elapsed = max(time.monotonic() - self.t0, 1e-9)
@@ -776,7 +893,7 @@ def check_values(s: Sweep):
     import rtlplan
 
     for written, scenario in s.scenarios:
-        checks = [({}, "the sweep's set:")]
+        checks: list[tuple[dict, str]] = [({}, "the sweep's set:")]
         for axis, values in s.axes:
             checks += [({axis: v}, f"axis {axis} = {_yaml_text(v)}") for v in values]
         for extra, what in checks:
@@ -793,9 +910,27 @@ def sweep(path: str | os.PathLike, out: str | os.PathLike, scheduler: str | None
           limit: int | None = None) -> "Report":
     """Runs the sweep's runs that `out` lacks and returns the report of all of them.
 
-    scheduler: tcp://HOST:PORT of a running Dask scheduler (``dask-scheduler``); else an
-    embedded local cluster of `workers` processes (default: one per core). local=True runs
-    in this process (no Dask). limit: at most this many runs now (the rest another time).
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The sweep file.
+    out : str or os.PathLike
+        The results file (SQLite); made when missing, added to when not.
+    scheduler : str, optional
+        ``tcp://HOST:PORT`` of a running Dask scheduler (``dask-scheduler``); else an
+        embedded local cluster.
+    workers : int, optional
+        The local cluster's worker processes (default: one per core).
+    local : bool, default False
+        Run in this process, without Dask.
+    progress : bool, default True
+        Print the progress on stderr, at most once a second.
+    limit : int, optional
+        At most this many runs now (the rest another time).
+
+    Returns
+    -------
+    Report
     """
     s = load_sweep(path)
     import rtlplan
@@ -883,7 +1018,22 @@ def _beta_quantile(q: float, a: float, b: float) -> float:
 
 
 def clopper_pearson(k: int, n: int, confidence: float = 0.95) -> tuple[float, float]:
-    """The exact (Clopper–Pearson) two-sided interval of a rate from k failures in n runs."""
+    """The exact (Clopper–Pearson) two-sided interval of a rate from k failures in n runs.
+
+    Parameters
+    ----------
+    k : int
+        Failures, in [0, n].
+    n : int
+        Runs, > 0.
+    confidence : float, default 0.95
+        The interval's coverage.
+
+    Returns
+    -------
+    (float, float)
+        The interval's low and high ends, in [0, 1].
+    """
     if n <= 0 or not 0 <= k <= n:
         raise ValueError("need 0 <= k <= n and n > 0")
     alpha = 1.0 - confidence
@@ -919,7 +1069,20 @@ MARGINS = [("min_stl_margin", "smallest STL deadline margin (s)"),
 
 class Report:
     """What a results file says: per verdict the failure rate with its interval, overall
-    and per parameter value, and the margins' plots."""
+    and per parameter value, and the margins' plots.
+
+    ``str(report)`` is :meth:`text`.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The results file a sweep wrote.
+
+    Raises
+    ------
+    SweepError
+        No such file, or not an rtlplan results file.
+    """
 
     def __init__(self, path: str | os.PathLike):
         self.path = os.fspath(path)
@@ -966,6 +1129,12 @@ class Report:
                 t[1] += 1
 
     def text(self) -> str:
+        """The report as ``rtlplan sweep report`` prints it.
+
+        Returns
+        -------
+        str
+        """
         lines = [f"sweep '{self.name}': {self.done} of {self.total} runs"
                  + ("" if self.done + self.error_count >= self.total
                     else " (not finished: run the sweep again to add the rest)")
@@ -1013,12 +1182,24 @@ class Report:
         return f"<rtlplan sweep report {self.name!r}: {self.done} of {self.total} runs>"
 
     def plot(self, folder: str | os.PathLike, fmt: str = "svg") -> list[str]:
-        """One figure per axis: each margin against the axis's values (failing runs red);
-        written to `folder`, their paths returned."""
-        import matplotlib
+        """One figure per axis: each margin against the axis's values (failing runs red).
+
+        Parameters
+        ----------
+        folder : str or os.PathLike
+            Where the figures are written (made when missing).
+        fmt : str, default "svg"
+            The figures' format, as matplotlib names it ("svg", "png", "pdf").
+
+        Returns
+        -------
+        list of str
+            The figures' paths.
+        """
+        import matplotlib  # type: ignore[import]  # (no stubs in Debian)
 
         matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        import matplotlib.pyplot as plt  # type: ignore[import]
 
         folder = os.fspath(folder)
         os.makedirs(folder, exist_ok=True)
@@ -1087,7 +1268,17 @@ def _sort_key(text: str):
 
 
 def sweep_report(path: str | os.PathLike) -> Report:
-    """The report of a results file (``rtlplan sweep report``)."""
+    """The report of a results file (``rtlplan sweep report``).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The results file a sweep wrote.
+
+    Returns
+    -------
+    Report
+    """
     return Report(path)
 
 
@@ -1107,7 +1298,25 @@ def _objective(row: dict, verdict: str) -> tuple[bool, float]:
 
 @dataclass
 class Worst:
-    """The worst case a falsification found."""
+    """The worst case a falsification found.
+
+    Attributes
+    ----------
+    holds : bool
+        Whether the verdict still holds there.
+    margin : float
+        Its margin there (negative: it fails), in the verdict's unit.
+    values : dict
+        Parameter to value.
+    seed : int
+        The seed of the worst run.
+    run_key : str
+        The worst run's key in the results file.
+    evaluations : int
+        Candidates tried.
+    scenario_file : str
+        The scenario file written (``worst=``); empty when none was.
+    """
     holds: bool
     margin: float
     values: dict
@@ -1123,7 +1332,35 @@ def falsify(path: str | os.PathLike, out: str | os.PathLike, worst: str | os.Pat
             progress: bool = True) -> Worst:
     """Searches the sweep's `falsify:` parameters for the smallest margin of a verdict
     (random search, or differential evolution) and writes the worst case as a scenario
-    file that ``rtlplan run`` replays to the same margin."""
+    file that ``rtlplan run`` replays to the same margin.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The sweep file, with a ``falsify:`` section.
+    out : str or os.PathLike
+        The results file (SQLite): every candidate's runs.
+    worst : str or os.PathLike, optional
+        Where to write the worst case as a scenario file.
+    verdict : str, optional
+        The verdict to falsify; the file's when None.
+    budget : int, optional
+        Candidates to try, in [2, 100000]; the file's when None.
+    method : {'de', 'random'}, optional
+        The search; the file's when None.
+    scheduler : str, optional
+        ``tcp://HOST:PORT`` of a running Dask scheduler; else an embedded local cluster.
+    workers : int, optional
+        The local cluster's worker processes (default: one per core).
+    local : bool, default False
+        Run in this process, without Dask.
+    progress : bool, default True
+        Print the progress on stderr.
+
+    Returns
+    -------
+    Worst
+    """
     s = load_sweep(path)
     if s.falsification is None:
         raise SweepError("the sweep has no 'falsify:' section (docs/sweeps.md §5)", s.path)
@@ -1141,8 +1378,6 @@ def falsify(path: str | os.PathLike, out: str | os.PathLike, worst: str | os.Pat
     results = Results(out)
     try:
         results.begin(s, _file_hashes(s.files()))
-        meter = Progress(budget * len(f.seeds), 0, out=sys.stderr if progress else None)
-        meter.line = lambda: (f"falsify: {meter.done}/{meter.total} runs, {best_text()}")
         best: list = []
         evaluation = [0]  # the same search again numbers its candidates the same
 
@@ -1151,6 +1386,12 @@ def falsify(path: str | os.PathLike, out: str | os.PathLike, worst: str | os.Pat
                 return "nothing yet"
             b = best[0]
             return f"worst {verdict} margin {b[1]:.4g}" + ("" if b[0] else " (FAILS)")
+
+        def describe() -> str:
+            return f"falsify: {meter.done}/{meter.total} runs, {best_text()}"
+
+        meter = Progress(budget * len(f.seeds), 0, out=sys.stderr if progress else None,
+                         describe=describe)
 
         def candidate_tasks(u):
             values = {p.key: p.value(x) for p, x in zip(f.parameters, u)}
@@ -1232,8 +1473,10 @@ def falsify(path: str | os.PathLike, out: str | os.PathLike, worst: str | os.Pat
         holds, margin, values, seed, key = best[0]
         w = Worst(holds, margin, values, seed, key, evaluation[0])
         if worst is not None:
-            w.scenario_file = write_scenario(worst, f.scenario, results.row(key), verdict,
-                                             margin, holds)
+            row = results.row(key)
+            if row is None:
+                raise SweepError(f"the worst run {key[:12]} is missing from {results.path}")
+            w.scenario_file = write_scenario(worst, f.scenario, row, verdict, margin, holds)
         results.set_meta("falsified", _now())
         return w
     finally:
@@ -1299,7 +1542,30 @@ def write_slurm(path: str | os.PathLike, folder: str | os.PathLike, out: str | o
                 sbatch_options: Iterable[str] = ()) -> str:
     """Writes, into `folder`, a Slurm job array for the sweep (each array task runs a
     chunk of runs into its own SQLite part) and a collect job that merges the parts into
-    `out`; `submit.sh` submits both. Returns submit.sh's path."""
+    `out`; `submit.sh` submits both.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The sweep file.
+    folder : str or os.PathLike
+        Where the job scripts, the parts and the logs go.
+    out : str or os.PathLike
+        The results file the collect job writes.
+    chunk : int, optional
+        Runs per array task; by default as few tasks as `max_array` allows.
+    max_array : int, default 1000
+        The cluster's largest job array, in [1, 1000000].
+    python : str, optional
+        The interpreter the jobs run; this one when None.
+    sbatch_options : iterable of str, default ()
+        Extra ``#SBATCH`` lines, e.g. ``"--partition=short"``.
+
+    Returns
+    -------
+    str
+        submit.sh's path.
+    """
     s = load_sweep(path)
     folder = os.path.abspath(os.fspath(folder))
     out = os.path.abspath(os.fspath(out))
@@ -1346,7 +1612,26 @@ def write_slurm(path: str | os.PathLike, folder: str | os.PathLike, out: str | o
 def run_slurm_task(path: str | os.PathLike, task: int, chunk: int, parts: str | os.PathLike,
                    progress: bool = False) -> str:
     """Runs chunk `task` of the sweep (runs task*chunk .. task*chunk+chunk-1) into its own
-    part file, skipping what the part holds already (a requeued task resumes)."""
+    part file, skipping what the part holds already (a requeued task resumes).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The sweep file.
+    task : int
+        The array task's number, from 0.
+    chunk : int
+        Runs per task, >= 1.
+    parts : str or os.PathLike
+        The folder of the part files.
+    progress : bool, default False
+        Print the progress on stderr.
+
+    Returns
+    -------
+    str
+        The part file's path.
+    """
     s = load_sweep(path)
     if chunk < 1 or task < 0 or task * chunk >= s.count:
         raise SweepError(f"array task {task} of chunk {chunk} is outside the sweep's "
@@ -1359,14 +1644,33 @@ def run_slurm_task(path: str | os.PathLike, task: int, chunk: int, parts: str | 
         mine = itertools.islice(s.runs(), task * chunk, task * chunk + chunk)
         tasks = [_task(r) for r in mine if r.key not in done]
         meter = Progress(len(tasks), 0, out=sys.stderr if progress else None)
-        _map(tasks, lambda row: (results.store(row), meter.add(row)))
+
+        def on_row(row: dict) -> None:
+            results.store(row)
+            meter.add(row)
+
+        _map(tasks, on_row)
     finally:
         results.close()
     return part
 
 
 def collect(path: str | os.PathLike, parts: str | os.PathLike, out: str | os.PathLike) -> Report:
-    """Merges the parts of a Slurm sweep into one results file (each run once)."""
+    """Merges the parts of a Slurm sweep into one results file (each run once).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The sweep file.
+    parts : str or os.PathLike
+        The folder of the part files (``part-*.sqlite``).
+    out : str or os.PathLike
+        The results file.
+
+    Returns
+    -------
+    Report
+    """
     s = load_sweep(path)
     results = Results(out)
     try:
@@ -1379,7 +1683,8 @@ def collect(path: str | os.PathLike, parts: str | os.PathLike, out: str | os.Pat
             try:
                 for (key,) in part.db.execute("SELECT run_key FROM runs").fetchall():
                     row = part.row(key)
-                    results.store(row)
+                    if row is not None:
+                        results.store(row)
                 for key, idx, msg, _ in part.db.execute("SELECT * FROM errors").fetchall():
                     results.store({"run_key": key, "idx": idx, "error": msg})
             finally:

@@ -6,6 +6,7 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <numeric>
@@ -21,6 +22,14 @@
 
 namespace rtlplan::python {
 namespace {
+
+RTLPLAN_PY_HINT(DemosArg,
+                "numpy.typing.ArrayLike | str | os.PathLike[str] | "
+                "typing.Sequence[numpy.typing.ArrayLike | str | os.PathLike[str]]");
+RTLPLAN_PY_HINT(ArrayLike, "numpy.typing.ArrayLike");
+RTLPLAN_PY_HINT(OptionalFloat, "float | None");
+RTLPLAN_PY_HINT(OptionalFloats, "list[float] | None");
+RTLPLAN_PY_HINT(OptionalPair, "tuple[float, float] | None");
 
 struct PyModel {
   std::string method;
@@ -147,12 +156,13 @@ std::vector<ds::Demonstration> Demos(const py::object& demos, int samples,
   return out;
 }
 
-PyModel Learn(const py::object& demos, const std::string& method, int samples,
+PyModel Learn(const DemosArg& demos_arg, const std::string& method, int samples,
               const std::optional<int>& harmonics, double gain, int look_ahead, int iterations,
               double max_seconds, std::int64_t seed, int batch, double push_sigma,
               const std::optional<std::vector<int>>& demo, bool strict, double max_rmse,
               double max_period_error, const std::string& stroke, const std::string& pose,
               double orientation_gain, double max_orientation_rmse, std::uint64_t max_work) {
+  const py::object& demos = demos_arg.value;
   CheckSamples(samples);
   if (seed < 0) RaiseMessage("seed must be >= 0");
   learn::LearnOptions o;
@@ -233,8 +243,10 @@ py::dict ReportDict(const learn::MotionReport& r, const std::vector<std::string>
   return d;
 }
 
-PyModel Import(const py::object& weights, const py::object& demo, int index, int samples,
+PyModel Import(const PathLike& weights_arg, const DemosArg& demo_arg, int index, int samples,
                int look_ahead, double max_rmse, double max_period_error) {
+  const py::object& weights = weights_arg.value;
+  const py::object& demo = demo_arg.value;
   CheckSamples(samples);
   const learn::LearnOptions o = Limits(max_rmse, max_period_error, look_ahead);
   std::vector<std::string> files;
@@ -253,14 +265,14 @@ PyModel Import(const py::object& weights, const py::object& demo, int index, int
   return FromLearned(std::move(*r).value());
 }
 
-py::dict EvaluateAgainst(const PyModel& model, const py::object& demos,
+py::dict EvaluateAgainst(const PyModel& model, const DemosArg& demos_arg,
                          const std::optional<std::vector<int>>& demo, int samples, double max_rmse,
                          double max_period_error) {
   CheckSamples(samples);
   const learn::LearnOptions o = Limits(max_rmse, max_period_error);
   std::vector<std::string> files;
   const std::vector<ds::Demonstration> d =
-      Demos(demos, samples, demo.value_or(std::vector<int>{}), files);
+      Demos(demos_arg.value, samples, demo.value_or(std::vector<int>{}), files);
   std::optional<Result<learn::Evaluation>> r;
   {
     py::gil_scoped_release release;
@@ -292,8 +304,8 @@ Quat Quaternion(const py::handle& o, const char* what) {
 }
 
 // RK4 of the field from x0: rows t, x, y, z every dt.
-py::array_t<double> Rollout(const PyModel& m, const py::object& x0, double seconds, double dt) {
-  const Vec3 start = Point(x0, "x0");
+py::array_t<double> Rollout(const PyModel& m, const ArrayLike& x0, double seconds, double dt) {
+  const Vec3 start = Point(x0.value, "x0");
   if (!(std::isfinite(dt) && dt >= 1e-4 && dt <= 1)) RaiseMessage("dt must lie in [1e-4, 1] s");
   if (!(std::isfinite(seconds) && seconds > 0 && seconds <= 3600))
     RaiseMessage("seconds must lie in (0, 3600]");
@@ -324,88 +336,158 @@ py::object Report(const PyModel& m, auto field) {
 
 void BindLearning(py::module_& m) {
   py::class_<PyModel>(m, "Model",
-                      "A nominal motion learned from demonstrations, or read from files.")
-      .def_readonly("method", &PyModel::method, "'fourier' or 'node'")
+                      R"doc(A nominal motion learned from demonstrations, or read from files.
+
+Made by :func:`learn`, :func:`import_model` and :func:`load_model`; its field is
+:meth:`velocity` (and :meth:`twist` with an orientation), :meth:`save` writes the files
+``rtlplan run`` reads. The figures (``rmse`` …) are None for a model read from files.
+)doc")
+      .def_readonly("method", &PyModel::method, "str: 'fourier' or 'node'")
       .def_property_readonly(
           "rmse",
           [](const PyModel& p) {
-            return Report(p, [](const learn::MotionReport& r) { return MeanRmse(r); });
+            return OptionalFloat{
+                Report(p, [](const learn::MotionReport& r) { return MeanRmse(r); })};
           },
-          "m, mean over the demos of the one-period rollout's RMSE (None when read from files)")
-      .def_property_readonly("rmse_per_demo",
-                             [](const PyModel& p) {
-                               return Report(p,
-                                             [](const learn::MotionReport& r) { return r.rmse; });
-                             })
+          "float or None: m, the mean over the demos of the one-period rollout's RMSE (None "
+          "when read from files)")
+      .def_property_readonly(
+          "rmse_per_demo",
+          [](const PyModel& p) {
+            return OptionalFloats{Report(p, [](const learn::MotionReport& r) { return r.rmse; })};
+          },
+          "list of float or None: m, the one-period rollout's RMSE against each demo")
       .def_property_readonly(
           "orientation_rmse_per_demo",
           [](const PyModel& p) {
-            return Report(p, [](const learn::MotionReport& r) { return r.orientation_rmse; });
+            return OptionalFloats{
+                Report(p, [](const learn::MotionReport& r) { return r.orientation_rmse; })};
           },
-          "rad, per demo: a full-pose motion's one-period orientation RMSE (empty for a "
-          "position-only motion; None when read from files)")
+          "list of float or None: rad, per demo, a full-pose motion's one-period orientation "
+          "RMSE (empty for a position-only motion; None when read from files)")
       .def_property_readonly(
           "period",
           [](const PyModel& p) {
-            return Report(p, [](const learn::MotionReport& r) { return r.period; });
+            return OptionalFloat{Report(p, [](const learn::MotionReport& r) { return r.period; })};
           },
-          "s, of the rolled-out cycle (0 when none was found)")
+          "float or None: s, the rolled-out cycle's period (0 when none was found)")
       .def_property_readonly(
           "path_distance",
           [](const PyModel& p) {
-            return Report(p, [](const learn::MotionReport& r) {
+            return OptionalPair{Report(p, [](const learn::MotionReport& r) {
               return std::pair{r.path_distance_mean, r.path_distance_max};
-            });
+            })};
           },
-          "m, (mean, worst) distance to the demos' path after pushes off it")
-      .def_readonly("seconds", &PyModel::seconds, "wall time of the fit or training")
+          "(float, float) or None: m, the (mean, worst) distance to the demos' path after "
+          "pushes off it")
+      .def_readonly("seconds", &PyModel::seconds, "float: s of wall time the fit or training took")
       .def_readonly("warnings", &PyModel::warnings,
-                    "demos given twice (learned from once) and what makes the fit bad")
+                    "list of str: demos given twice (learned from once) and what makes the fit "
+                    "bad")
       .def_readonly("notes", &PyModel::notes,
-                    "how the demos were taken, e.g. an open stroke learned there and back")
+                    "list of str: how the demos were taken, e.g. an open stroke learned there "
+                    "and back")
       .def_readonly("bad_fit", &PyModel::bad_fit,
-                    "the RMSE, the period or a pushed start is beyond the limits")
+                    "bool: the RMSE, the period or a pushed start is beyond the limits")
       .def_property_readonly(
           "training",
           [](const PyModel& p) {
-            return p.training_json.empty()
-                       ? py::object(py::dict())
-                       : py::module_::import("json").attr("loads")(p.training_json);
+            return JsonObject{p.training_json.empty()
+                                  ? py::object(py::dict())
+                                  : py::module_::import("json").attr("loads")(p.training_json)};
           },
-          "what the sidecar records of the training")
+          "dict: what the model's sidecar records of the training")
       .def(
           "velocity",
-          [](const PyModel& p, const py::object& x) {
-            const Vec3 v = p.motion->Velocity(Point(x, "x"));
+          [](const PyModel& p, const ArrayLike& x) {
+            const Vec3 v = p.motion->Velocity(Point(x.value, "x"));
             return std::vector<double>{v.x(), v.y(), v.z()};
           },
-          py::arg("x"), "the field f(x), m/s")
+          py::arg("x"), R"doc(The nominal field f(x).
+
+Parameters
+----------
+x : array_like
+    The position, 3 numbers in m (base frame), within ±100 m.
+
+Returns
+-------
+list of float
+    The velocity, m/s (3).
+)doc")
       .def_property_readonly(
           "full_pose", [](const PyModel& p) { return p.motion->full_pose(); },
-          "whether the motion prescribes an orientation (learned with pose='full', or a 7 → 6 "
+          "bool: the motion prescribes an orientation (learned with pose='full', or a 7 → 6 "
           "network)")
       .def(
           "twist",
-          [](const PyModel& p, const py::object& x, const py::object& q) {
+          [](const PyModel& p, const ArrayLike& x, const ArrayLike& q) {
             Vec3 v, w;
-            p.motion->Twist(Point(x, "x"), Quaternion(q, "q"), v, w);
+            p.motion->Twist(Point(x.value, "x"), Quaternion(q.value, "q"), v, w);
             return std::pair{std::vector<double>{v.x(), v.y(), v.z()},
                              std::vector<double>{w.x(), w.y(), w.z()}};
           },
-          py::arg("x"), py::arg("q"),
-          "the full-pose field at pose (x, q = [w, x, y, z]): (v in m/s, ω in rad/s, base "
-          "frame); a position-only motion gives ω = 0")
+          py::arg("x"), py::arg("q"), R"doc(The full-pose field at a pose.
+
+Parameters
+----------
+x : array_like
+    The position, 3 numbers in m (base frame).
+q : array_like
+    The orientation, a unit quaternion ``[w, x, y, z]``.
+
+Returns
+-------
+(list of float, list of float)
+    (v in m/s, ω in rad/s), base frame; a position-only motion gives ω = 0.
+)doc")
       .def("evaluate", &EvaluateAgainst, py::arg("demos"), py::arg("demo") = py::none(),
            py::arg("samples") = 200, py::arg("max_rmse") = 0.010,
            py::arg("max_period_error") = 0.02,
-           "the report of rtlplan model eval against demos (arrays, files, or a list): "
-           "rmse_per_demo, rmse, path_distance, diverged, period, demo_period, warnings, bad_fit")
+           R"doc(Judges the model against demos (``rtlplan model eval``).
+
+Parameters
+----------
+demos : array_like, path, or a list of them
+    Arrays (N, 4) of rows t, x, y, z (s, m) or (N, 8) with qw, qx, qy, qz; files
+    (.csv, .npy, .txt).
+demo : list of int, optional
+    The demonstrations of each file to take (all when None).
+samples : int, default 200
+    Samples each demo is resampled to, in [2, the most a demo has].
+max_rmse : float, default 0.010
+    m: a good fit's one-period RMSE at most this.
+max_period_error : float, default 0.02
+    A good fit's period within this fraction of the demos'.
+
+Returns
+-------
+dict
+    'rmse_per_demo' and 'rmse' (m), 'orientation_rmse_per_demo' (rad),
+    'path_distance' ((mean, worst), m), 'diverged', 'period' and 'demo_period' (s),
+    'warnings', 'bad_fit'.
+)doc")
       .def("rollout", &Rollout, py::arg("x0"), py::arg("seconds"), py::arg("dt") = 0.01,
-           "RK4 of the field from x0: an array of rows t, x, y, z")
+           R"doc(Integrates the field (RK4) from a start.
+
+Parameters
+----------
+x0 : array_like
+    The start, 3 numbers in m.
+seconds : float
+    s, in (0, 3600].
+dt : float, default 0.01
+    s, the step, in [1e-4, 1]; at most 1,000,000 steps.
+
+Returns
+-------
+numpy.ndarray
+    Rows t, x, y, z (s, m), one per step from t = 0.
+)doc")
       .def(
           "save",
-          [](const PyModel& p, const py::object& path) {
-            const std::string where = PathArg(path);
+          [](const PyModel& p, const PathLike& path) {
+            const std::string where = PathArg(path.value);
             // The files are MODEL.json (and MODEL.npy) beside each other: a folder, or a
             // name that is something other than a file, is not a model's name.
             std::filesystem::path stem(where);
@@ -426,12 +508,28 @@ void BindLearning(py::module_& m) {
               RaiseMessage(e.what());
             }
           },
-          py::arg("path"), "writes MODEL.json (and MODEL.npy for a network), as rtlplan learn")
+          py::arg("path"), R"doc(Writes the model's files, as ``rtlplan learn`` does.
+
+Parameters
+----------
+path : str, bytes or os.PathLike
+    The model's name: MODEL.json is written (and MODEL.npy for a network).
+
+Raises
+------
+rtlplan.Error
+    A folder, a name that is not a regular file, a file that cannot be written.
+)doc")
       .def("__repr__", [](const PyModel& p) {
         std::string s = "<rtlplan.Model " + p.method;
+        if (p.motion && p.motion->full_pose()) s += ", full pose";
         if (p.report && !p.report->rmse.empty()) {
-          s += ", rmse " + std::to_string(MeanRmse(*p.report) * 1e3) + " mm";
+          char rmse[32];
+          std::snprintf(rmse, sizeof rmse, "%.3g", MeanRmse(*p.report) * 1e3);
+          s += std::string(", rmse ") + rmse + " mm";
         }
+        if (p.report && p.report->period > 0) s += ", period " + Short(p.report->period) + " s";
+        if (p.bad_fit) s += ", bad fit";
         return s + ">";
       });
 
@@ -446,33 +544,126 @@ void BindLearning(py::module_& m) {
         py::arg("max_period_error") = d.max_period_error, py::arg("stroke") = d.stroke,
         py::arg("pose") = d.pose, py::arg("orientation_gain") = d.orientation_gain,
         py::arg("max_orientation_rmse") = d.max_orientation_rmse, py::arg("max_work") = d.max_work,
-        "learn a nominal motion from demos: arrays (N, 4) of t, x, y, z or (N, 8) with qw, qx, "
-        "qy, qz, or files (.csv, .npy, .txt), or a list of them, with the defaults of rtlplan "
-        "learn: method 'fourier' (a Fourier curve, harmonics=None: its order chosen by held-out "
-        "error; or 'node', a Neural ODE, needs libtorch); pose='full' learns the orientation too "
-        "(method 'fourier', or an open stroke; judged by max_orientation_rmse, rad); "
-        "demo=[k, ...] keeps those of each file; strict=True raises on a bad fit (RMSE over "
-        "max_rmse m, period off by more than max_period_error, or a pushed start diverging); "
-        "stroke='auto' | 'once' | 'there-and-back' | 'loop' says how an open stroke is learned "
-        "(auto: once); max_work bounds the work (demos x samples x (64 + harmonics)); the GIL is "
-        "released while it learns");
+        R"doc(Learns a nominal motion from demonstrations (``rtlplan learn``, its defaults).
+
+The GIL is released while it learns; Ctrl-C stops a Neural-ODE training at its next
+iteration (``KeyboardInterrupt``).
+
+Parameters
+----------
+demos : array_like, path, or a list of them
+    Arrays (N, 4) of rows t, x, y, z (s, m) or (N, 8) with qw, qx, qy, qz; files
+    (.csv, .npy, .txt).
+method : {'fourier', 'node'}, default 'fourier'
+    A Fourier curve, or a Neural ODE (needs libtorch: :func:`has_node_trainer`).
+samples : int, default 200
+    Samples each demo is resampled to.
+harmonics : int, optional
+    The Fourier curve's order, >= 1; None chooses it by held-out error.
+gain : float, default 20.0
+    1/s, the pull towards the curve, in [1e-3, 1e4].
+look_ahead : int, default 0
+    Samples the target runs ahead of the nearest, in [0, 10000].
+iterations : int, default 0
+    The Neural ODE's training iterations; 0: the recipe's.
+max_seconds : float, default 0
+    s: stop training after this long; 0: no limit.
+seed : int, default 0
+    The training's random seed, >= 0.
+batch : int, default 200
+    The training's batch, in [1, 100000].
+push_sigma : float, default 0.01
+    m, the spread of the pushed starts that judge the fit, in [0, 1].
+demo : list of int, optional
+    The demonstrations of each file to take (``--demo``); all when None.
+strict : bool, default False
+    Raise on a bad fit (``--strict``).
+max_rmse : float, default 0.010
+    m: a good fit's one-period RMSE at most this.
+max_period_error : float, default 0.02
+    A good fit's period within this fraction of the demos'.
+stroke : {'auto', 'once', 'there-and-back', 'loop'}, default 'auto'
+    How an open stroke is learned (auto: once).
+pose : {'position', 'full'}, default 'position'
+    'full' learns the orientation too (method 'fourier', or an open stroke).
+orientation_gain : float, default 5.0
+    1/s, the pull towards the orientation, in [1e-3, 1e3].
+max_orientation_rmse : float, default 0.05
+    rad: a good full-pose fit's one-period orientation RMSE at most this.
+max_work : int, default 400000
+    The most steps of work (demos x samples x (64 + harmonics)), ``--max-work``.
+
+Returns
+-------
+Model
+
+Raises
+------
+rtlplan.Error
+    Bad demos (located), an option out of range, a bad fit with ``strict=True``.
+KeyboardInterrupt
+    Ctrl-C during a training.
+)doc");
   m.def("import_model", &Import, py::arg("weights"), py::arg("demo"), py::arg("index") = 0,
         py::arg("samples") = 200, py::arg("look_ahead") = 0, py::arg("max_rmse") = 0.010,
         py::arg("max_period_error") = 0.02,
-        "a Neural-ODE model from weights trained elsewhere (an authors' .eqx) and the demo "
-        "they were trained on (its duration is the period); save() writes its files");
+        R"doc(A Neural-ODE model from weights trained elsewhere (``rtlplan model import``).
+
+Parameters
+----------
+weights : str, bytes or os.PathLike
+    The weights (an authors' .eqx, docs/formats.md §4).
+demo : array_like or path
+    The one demonstration they were trained on (its duration is the period).
+index : int, default 0
+    Which demonstration of a file.
+samples : int, default 200
+    Samples the demo is resampled to.
+look_ahead : int, default 0
+    Samples the target runs ahead of the nearest.
+max_rmse : float, default 0.010
+    m: a good fit's one-period RMSE at most this.
+max_period_error : float, default 0.02
+    A good fit's period within this fraction of the demo's.
+
+Returns
+-------
+Model
+    :meth:`Model.save` writes its files.
+)doc");
   m.def("has_node_trainer", &learn::NodeTrainerAvailable,
-        "whether this build trains Neural ODEs (method='node' needs libtorch)");
+        R"doc(Whether this build trains Neural ODEs.
+
+Returns
+-------
+bool
+    True when ``method='node'`` works (the build has libtorch).
+)doc");
   m.def(
       "load_model",
-      [](const py::object& path) {
-        Result<ds::MotionModel> r = ds::LoadMotionModel(PathArg(path));
+      [](const PathLike& path) {
+        Result<ds::MotionModel> r = ds::LoadMotionModel(PathArg(path.value));
         if (!r.ok()) Raise(r.diagnostics(), "", true);
         ds::MotionModel mm = std::move(r).value();
         return PyModel{
             mm.method, std::move(mm.motion), std::nullopt, mm.training_json, 0, {}, false, {}};
       },
-      py::arg("path"), "a model written by rtlplan learn or Model.save");
+      py::arg("path"), R"doc(Reads a model written by ``rtlplan learn`` or :meth:`Model.save`.
+
+Parameters
+----------
+path : str, bytes or os.PathLike
+    MODEL.json (its MODEL.npy beside it for a network).
+
+Returns
+-------
+Model
+
+Raises
+------
+rtlplan.Error
+    The files cannot be read or are not a model: located diagnostics.
+)doc");
 }
 
 }  // namespace rtlplan::python

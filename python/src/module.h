@@ -3,6 +3,7 @@
 #pragma once
 #include <pybind11/pybind11.h>
 
+#include <cstdio>
 #include <memory>
 #include <optional>
 #include <string>
@@ -54,4 +55,44 @@ struct PySpec {
 void BindRuns(py::module_& m);
 void BindLearning(py::module_& m);
 
+/// A Python value taken or given as it is, whose type a signature (help(), the stubs)
+/// shows as `Tag::name` (e.g. `rtlplan.Formula | str`) rather than `object`.
+template <typename Tag>
+struct Hinted {
+  py::object value;
+};
+#define RTLPLAN_PY_HINT(Name, text)                                    \
+  struct Name##Tag {                                                   \
+    static constexpr auto name = ::pybind11::detail::const_name(text); \
+  };                                                                   \
+  using Name = ::rtlplan::python::Hinted<Name##Tag>
+
+RTLPLAN_PY_HINT(PathLike, "str | bytes | os.PathLike[str]");
+RTLPLAN_PY_HINT(OptionalPath, "str | bytes | os.PathLike[str] | None");
+RTLPLAN_PY_HINT(JsonObject, "dict[str, typing.Any]");
+RTLPLAN_PY_HINT(JsonList, "list[dict[str, typing.Any]]");
+
+/// A duration or figure as a person writes it: 6 significant digits, no trailing
+/// zeros ("60", "12.5", "0.001"), for reprs (std::to_string gives "60.000000").
+inline std::string Short(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", v);
+  return buffer;
+}
+
 }  // namespace rtlplan::python
+
+namespace pybind11::detail {
+template <typename Tag>
+struct type_caster<rtlplan::python::Hinted<Tag>> {
+  PYBIND11_TYPE_CASTER(rtlplan::python::Hinted<Tag>, Tag::name);
+  bool load(handle src, bool) {
+    if (!src) return false;
+    value.value = reinterpret_borrow<object>(src);
+    return true;
+  }
+  static handle cast(const rtlplan::python::Hinted<Tag>& v, return_value_policy, handle) {
+    return v.value.inc_ref();
+  }
+};
+}  // namespace pybind11::detail

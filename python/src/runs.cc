@@ -5,8 +5,10 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -21,10 +23,12 @@
 #include "rtlplan/runtime/scenario.h"
 #include "rtlplan/sim/scene_world.h"
 #include "rtlplan/spec/spec.h"
+#include "rtlplan/task/planner.h"
 
 namespace rtlplan::python {
 
-/// One row of the log as numpy holds it (fields as runner.h's LogRecord, SI units).
+/// One row of the log as numpy holds it (fields as runner.h's LogRecord, SI units); the
+/// array's rows hold the names after it (LogDtype).
 struct LogRow {
   double t;
   double q[7];
@@ -37,16 +41,79 @@ struct LogRow {
   double barrier, stl_barrier, lyapunov, eta, contact_force;
   std::uint8_t plan_status, qp_status;
   bool blending;
+  double orientation_error;  // rad
 };
 
 namespace {
 
-py::array_t<LogRow> Log(const std::vector<runtime::LogRecord>& log) {
-  py::array_t<LogRow> out(static_cast<py::ssize_t>(log.size()));
-  LogRow* rows = out.mutable_data();
+// A name as numpy's 'U' fields hold it: UCS-4, native (little-endian) order.
+std::string Ucs4(const std::string& name) {
+  return Text(name).attr("encode")("utf-32-le").cast<std::string>();
+}
+
+// The log as a numpy structured array: LogRow's fields (the CSV's numbers), then what
+// the CSV and the recordings write as names: `behaviour_name` (the CSV's `behaviour`:
+// the behaviour's name, "hold"), `status` (the plan status's name, the recordings'
+// `status`) and `sigma` (one bool per observation, by name: the recordings' `sigma`).
+py::array Log(const std::vector<runtime::LogRecord>& log,
+              const std::vector<std::string>& behaviours,
+              const std::vector<std::string>& observations) {
+  std::vector<std::string> names{Ucs4("hold")};  // names[b + 1]
+  for (const std::string& b : behaviours) names.push_back(Ucs4(b));
+  std::size_t name_chars = 1;
+  for (const std::string& n : names) name_chars = std::max(name_chars, n.size() / 4);
+  std::vector<std::string> statuses;
+  std::size_t status_chars = 1;
+  for (int k = 0; k <= static_cast<int>(task::PlanStatus::kRejected); ++k) {
+    statuses.push_back(Ucs4(task::PlanStatusName(static_cast<task::PlanStatus>(k))));
+    status_chars = std::max(status_chars, statuses.back().size() / 4);
+  }
+
+  // The layout: LogRow at 0, then the names (4-byte code points), then the bools.
+  static_assert(sizeof(LogRow) % 4 == 0);
+  const std::size_t name_at = sizeof(LogRow);
+  const std::size_t status_at = name_at + 4 * name_chars;
+  const std::size_t sigma_at = status_at + 4 * status_chars;
+  const std::size_t itemsize = (sigma_at + observations.size() + 7) / 8 * 8;
+  const py::object dtype = py::module_::import("numpy").attr("dtype");
+  py::list sigma_names, sigma_formats, sigma_offsets;
+  for (std::size_t k = 0; k < observations.size(); ++k) {
+    sigma_names.append(Text(observations[k]));
+    sigma_formats.append("?");
+    sigma_offsets.append(k);
+  }
+  const py::object sigma = dtype(
+      py::dict(py::arg("names") = sigma_names, py::arg("formats") = sigma_formats,
+               py::arg("offsets") = sigma_offsets, py::arg("itemsize") = observations.size()));
+  const py::dtype base = py::dtype::of<LogRow>();
+  py::list field_names, formats, offsets;
+  const py::dict fields = base.attr("fields");
+  for (const py::handle n : base.attr("names")) {
+    const py::tuple f = fields[n];
+    field_names.append(n);
+    formats.append(f[0]);
+    offsets.append(f[1]);
+  }
+  field_names.append("behaviour_name");
+  formats.append("<U" + std::to_string(name_chars));
+  offsets.append(name_at);
+  field_names.append("status");
+  formats.append("<U" + std::to_string(status_chars));
+  offsets.append(status_at);
+  field_names.append("sigma");
+  formats.append(sigma);
+  offsets.append(sigma_at);
+  const py::dtype row_type =
+      dtype(py::dict(py::arg("names") = field_names, py::arg("formats") = formats,
+                     py::arg("offsets") = offsets, py::arg("itemsize") = itemsize))
+          .cast<py::dtype>();
+
+  py::array out(row_type, py::array::ShapeContainer{static_cast<py::ssize_t>(log.size())});
+  char* rows = static_cast<char*>(out.mutable_data());
+  std::memset(rows, 0, log.size() * itemsize);
   for (std::size_t i = 0; i < log.size(); ++i) {
     const runtime::LogRecord& r = log[i];
-    LogRow& o = rows[i];
+    LogRow o{};
     o.t = r.t;
     for (int j = 0; j < 7; ++j) o.q[j] = r.q[j];
     for (int a = 0; a < 3; ++a) {
@@ -66,6 +133,18 @@ py::array_t<LogRow> Log(const std::vector<runtime::LogRecord>& log) {
     o.plan_status = r.plan_status;
     o.qp_status = r.qp_status;
     o.blending = r.blending;
+    o.orientation_error = r.orientation_error;
+    char* row = rows + i * itemsize;
+    std::memcpy(row, &o, sizeof o);
+    const std::size_t b =
+        r.behaviour >= 0 && static_cast<std::size_t>(r.behaviour) < behaviours.size()
+            ? static_cast<std::size_t>(r.behaviour) + 1
+            : 0;
+    std::memcpy(row + name_at, names[b].data(), names[b].size());
+    if (r.plan_status < statuses.size())
+      std::memcpy(row + status_at, statuses[r.plan_status].data(), statuses[r.plan_status].size());
+    for (std::size_t k = 0; k < observations.size(); ++k)
+      row[sigma_at + k] = static_cast<char>((r.sigma_u >> k) & 1u);
   }
   return out;
 }
@@ -127,6 +206,9 @@ struct PyScenario {
 
 // `overrides={KEY.PATH: value}` as the command line's --set KEY.PATH=VALUE: each value
 // written as JSON (a YAML flow value), a str taken as the YAML text itself.
+RTLPLAN_PY_HINT(OverridesArg, "dict[str, typing.Any] | None");
+RTLPLAN_PY_HINT(ObservationValue, "bool | None");
+
 std::vector<spec::YamlOverride> Overrides(const py::object& given) {
   std::vector<spec::YamlOverride> out;
   if (given.is_none()) return out;
@@ -159,9 +241,9 @@ std::vector<spec::YamlOverride> Overrides(const py::object& given) {
   return out;
 }
 
-Result<runtime::Scenario> LoadScenarioArg(const py::object& path, const py::object& overrides) {
-  const std::vector<spec::YamlOverride> o = Overrides(overrides);
-  return runtime::LoadScenarioFile(PathArg(path), o);
+Result<runtime::Scenario> LoadScenarioArg(const PathLike& path, const OverridesArg& overrides) {
+  const std::vector<spec::YamlOverride> o = Overrides(overrides.value);
+  return runtime::LoadScenarioFile(PathArg(path.value), o);
 }
 
 std::unique_ptr<runtime::Runner> MakeRunner(const runtime::Scenario& s) {
@@ -172,9 +254,9 @@ std::unique_ptr<runtime::Runner> MakeRunner(const runtime::Scenario& s) {
 
 PyRun RunScenario(const PyScenario& sc, const std::optional<std::string>& plant,
                   std::optional<std::int64_t> seed, std::optional<double> duration,
-                  const py::object& record) {
+                  const OptionalPath& record) {
   const std::unique_ptr<runtime::Runner> runner = MakeRunner(sc.With(plant, seed, duration));
-  const std::string path = record.is_none() ? std::string() : PathArg(record);
+  const std::string path = record.value.is_none() ? std::string() : PathArg(record.value);
   auto result = std::make_shared<runtime::RunResult>();
   {
     py::gil_scoped_release release;
@@ -301,6 +383,8 @@ class PySession {
     const spec::Spec& sp = runner_->spec();
     for (const auto& o : sp.observations) observations_.push_back(o.name);
     for (const auto& b : sp.behaviours) behaviours_.push_back(b.name);
+    name_ = s.name;
+    duration_ = s.duration;
   }
 
   long Tick(long n) {
@@ -323,8 +407,9 @@ class PySession {
     return done;
   }
 
-  void Observe(const std::string& name, const py::object& value) {
+  void Observe(const std::string& name, const ObservationValue& given) {
     // The value as the planner takes them: True, False (numpy's too), or None.
+    const py::object& value = given.value;
     const std::optional<bool> b = AsBool(value);
     if (!b && !value.is_none())
       RaiseMessage("observe: the value of '" + name + "' must be True, False or None");
@@ -392,10 +477,25 @@ class PySession {
     return d;
   }
 
-  py::array_t<LogRow> LogSoFar() const {
+  py::array LogSoFar() const {
     const std::unique_lock<std::mutex> lock = Lock();
     Live();
-    return Log(session_->result().log);
+    return Log(session_->result().log, behaviours_, observations_);
+  }
+
+  // <rtlplan.Session kitchen: t = 1.25 s of 30 s, scoop (ok)>
+  std::string Repr() const {
+    const std::unique_lock<std::mutex> lock = Lock();
+    std::string s = "<rtlplan.Session " + name_ + ": ";
+    if (!session_) return s + "finished, judged by finish()>";
+    const runtime::Snapshot now = session_->Look();
+    const std::string behaviour =
+        now.behaviour >= 0 && static_cast<std::size_t>(now.behaviour) < behaviours_.size()
+            ? behaviours_[static_cast<std::size_t>(now.behaviour)]
+            : std::string("hold");
+    return s + "t = " + Short(session_->time()) + " s of " + Short(duration_) + " s, " + behaviour +
+           " (" + task::PlanStatusName(static_cast<task::PlanStatus>(now.plan_status)) + ")" +
+           (session_->finished() ? ", at its end" : "") + ">";
   }
 
   PyRun Finish() {
@@ -443,16 +543,55 @@ class PySession {
   std::unique_ptr<runtime::Session> session_;  // null once finished
   std::unique_ptr<sim::World> checker_;        // validates events apart from the loop's world
   std::vector<std::string> observations_, behaviours_;
+  std::string name_;     // the scenario's
+  double duration_ = 0;  // s
 };
 
 }  // namespace
 
+// The log's fields, for the docstrings that name them.
+constexpr const char* kLogDoc = R"doc(
+The fields are the CSV log's columns (docs/formats.md §7), SI units: ``t`` (s), ``q``
+(rad, 7), ``x`` (m, 3: the CSV's ``x, y, z``), ``x_ref_dot`` (m/s, 3: ``xd_ref`` …),
+``target`` (m, 3: ``x_star`` …), ``behaviour_name`` (the CSV's ``behaviour``: the running
+behaviour's name, ``'hold'``), ``state``, ``state_set`` (its size), ``sigma`` (one bool per
+observation, by name: ``log["sigma"]["hot"]``), ``barrier`` (m or m²), ``stl_barrier``
+(m²), ``lyapunov`` (m², the recordings' ``V``), ``eta`` (m²/s), ``contact_force`` (N),
+``status`` (the plan status's name: ``'ok'``, ``'holding'``, ``'deadlock'``,
+``'rejected'``), ``qp_status``, ``blending``, ``orientation_error`` (rad). The numbers
+behind the names are there too: ``behaviour`` (an index into ``behaviours``, -1 for hold),
+``sigma_u`` (bit i: observation i) and ``plan_status``.
+)doc";
+
 void BindRuns(py::module_& m) {
   PYBIND11_NUMPY_DTYPE(LogRow, t, q, x, x_ref_dot, target, behaviour, state, state_set, sigma_u,
                        barrier, stl_barrier, lyapunov, eta, contact_force, plan_status, qp_status,
-                       blending);
+                       blending, orientation_error);
 
-  py::class_<PyRun>(m, "RunResult", "A closed-loop run and its verdicts (rtlplan run).")
+  // Made first, so that every signature names them (Scenario.session returns a Session).
+  py::class_<PyRun> run_type(m, "RunResult",
+                             R"doc(A closed-loop run and its verdicts (``rtlplan run``).
+
+True when every verdict holds (``rtlplan run``'s exit status 0). Made by :func:`run`,
+:meth:`Scenario.run` and :meth:`Session.finish`; :meth:`to_pandas` gives its log as a
+DataFrame with the CSV's columns.
+)doc");
+  py::class_<PyScenario> scenario_type(
+      m, "Scenario",
+      R"doc(A closed-loop scenario file: spec, scene, motions, events.
+
+Read with :meth:`Scenario.load`; :meth:`run` runs the whole episode, :meth:`session`
+gives one to tick from Python.
+)doc");
+  py::class_<PySession> session_type(
+      m, "Session", R"doc(An episode ticked by the caller (:meth:`Scenario.session`).
+
+One :meth:`tick` is one 1 ms step of the loop; the planner runs every fifth. Between
+ticks, :meth:`observe` overrides an observation and :meth:`event` sends a world event;
+:meth:`state` says where everything is, :meth:`finish` judges the run.
+)doc");
+
+  run_type
       .def_property_readonly(
           "verdicts",
           [](const PyRun& r) {
@@ -467,19 +606,25 @@ void BindRuns(py::module_& m) {
             }
             return out;
           },
-          "{name: {'holds': bool, 'detail': figures, 'margin': the figure behind it, negative "
-          "when it fails (None for the spec), 'unit': its unit}} in the order the report prints "
-          "them")
+          "dict of str to dict: per verdict, in the order the report prints them, "
+          "``{'holds': bool, 'detail': str (the figures), 'margin': float or None (the figure "
+          "behind it, in 'unit'; negative when it fails; None for the spec), 'unit': str}``")
       .def_property_readonly(
           "all_hold", [](const PyRun& r) { return r.r->all_hold(); },
-          "every verdict holds (rtlplan run's exit status 0)")
+          "bool: every verdict holds (rtlplan run's exit status 0)")
       .def_property_readonly(
           "satisfied", [](const PyRun& r) { return r.r->satisfied(); },
-          "the spec holds on the run's word and its planned continuation")
-      .def_property_readonly("duration", [](const PyRun& r) { return r.r->duration; })
-      .def_property_readonly("plant", [](const PyRun& r) { return r.r->plant; })
-      .def_property_readonly("behaviours", [](const PyRun& r) { return r.r->behaviours; })
-      .def_property_readonly("observations", [](const PyRun& r) { return r.r->observations; })
+          "bool: the spec holds on the run's word and its planned continuation")
+      .def_property_readonly(
+          "duration", [](const PyRun& r) { return r.r->duration; }, "float: s, simulated")
+      .def_property_readonly(
+          "plant", [](const PyRun& r) { return r.r->plant; }, "str: 'kinematic' or 'mujoco'")
+      .def_property_readonly(
+          "behaviours", [](const PyRun& r) { return r.r->behaviours; },
+          "list of str: the spec's behaviours (``log['behaviour']`` indexes them)")
+      .def_property_readonly(
+          "observations", [](const PyRun& r) { return r.r->observations; },
+          "list of str: the spec's observations (bit i of ``log['sigma_u']``)")
       .def_property_readonly(
           "switches",
           [](const PyRun& r) {
@@ -488,7 +633,8 @@ void BindRuns(py::module_& m) {
               out.push_back(py::make_tuple(t, NameOrNone(r.r->behaviours, b)));
             return out;
           },
-          "(t, behaviour name or None) at every change")
+          "list of (float, str or None): (t in s, the behaviour's name, None for hold) at every "
+          "change")
       .def_property_readonly(
           "word",
           [](const PyRun& r) {
@@ -501,7 +647,8 @@ void BindRuns(py::module_& m) {
             }
             return out;
           },
-          "the run's word: (t, observations, behaviour) per letter, a held reach being one")
+          "list of (float, dict of str to bool, str or None): the run's word, (t in s, the "
+          "observations, the behaviour) per letter, a held reach being one")
       .def_property_readonly(
           "reaches",
           [](const PyRun& r) {
@@ -535,7 +682,10 @@ void BindRuns(py::module_& m) {
             }
             return out;
           },
-          "every reach instance, judged by its own epsilon and t*")
+          "list of dict: every reach instance, judged by its own epsilon and t*: 'behaviour', "
+          "'target', 'start' and 'deadline' (s), 'epsilon' (m), 'reached_at' (s, None: not "
+          "reached), 'met', 'judged', 'interrupted', 'min_distance' (m), 'stuck' (None, or "
+          "'at' in s, 'distance' in m, 'by' the barrier's name, 'clearance' in m)")
       .def_property_readonly(
           "events",
           [](const PyRun& r) {
@@ -546,10 +696,10 @@ void BindRuns(py::module_& m) {
               if (why != nullptr) e["no_effect"] = std::string(why);
               out.append(e);
             }
-            return out;
+            return JsonList{out};
           },
-          "the world's events as applied, in order, in the scenario files' vocabulary; one "
-          "that changed nothing has 'no_effect': the world's reason")
+          "list of dict: the world's events as applied, in order, in the scenario files' "
+          "vocabulary; one that changed nothing has 'no_effect': the world's reason")
       .def_property_readonly(
           "switching",
           [](const PyRun& r) {
@@ -564,13 +714,17 @@ void BindRuns(py::module_& m) {
             d["dwell_limit"] = r.r->limits.dwell;
             return d;
           },
-          "how the run switched behaviours: the switches after the first choice, the most in "
-          "any 1 s (from most_at, s), the shortest stay switched straight back from (s; None: "
-          "never), and the scenario's limits on them")
+          "dict: how the run switched behaviours: 'count' (the switches after the first "
+          "choice), 'most_in_a_second' (in any 1 s, from 'most_at', s), 'shortest_back' (s, the "
+          "shortest stay switched straight back from; None: never), and the scenario's limits "
+          "'switch_rate_limit' (per s) and 'dwell_limit' (s)")
       .def_property_readonly(
           "notes", [](const PyRun& r) { return runtime::RunNotes(*r.r); },
-          "what to know before the verdicts: a run cut short, events that changed nothing")
-      .def_property_readonly("min_barrier", [](const PyRun& r) { return r.r->min_barrier; })
+          "str: what to know before the verdicts: a run cut short, events that changed "
+          "nothing")
+      .def_property_readonly(
+          "min_barrier", [](const PyRun& r) { return r.r->min_barrier; },
+          "float: the smallest safety barrier B(x) over the run (m or m²)")
       .def_property_readonly(
           "figures",
           [](const PyRun& r) {
@@ -590,15 +744,18 @@ void BindRuns(py::module_& m) {
             d["most_switches_in_a_second"] = x.switching.most_in_a_second;
             return d;
           },
-          "the run's figures behind the verdicts: smallest B(x) (all, and under the controller "
-          "alone), closest person (m, and beyond the margin; None without people), deadlock and "
-          "rejected planner ticks, infeasible and relaxed QPs, watchdog trips, switches and the "
-          "most in any 1 s")
-      .def_property_readonly("wall_seconds", [](const PyRun& r) { return r.r->wall_seconds; })
+          "dict: the figures behind the verdicts: 'min_barrier' (B(x), all) and "
+          "'min_barrier_controller' (under the controller alone), 'min_person_distance' and "
+          "'min_person_clearance' (m; beyond the margin; None without people), "
+          "'deadlock_ticks', 'rejected_ticks', 'qp_infeasible', 'qp_relaxed', "
+          "'watchdog_trips', 'switches', 'most_switches_in_a_second'")
+      .def_property_readonly(
+          "wall_seconds", [](const PyRun& r) { return r.r->wall_seconds; },
+          "float: s of wall time the run took")
       .def_property_readonly(
           "tick_us",
           [](const PyRun& r) { return py::make_tuple(r.r->timing.p50_us, r.r->timing.p99_us); },
-          "controller compute per 1 ms tick: (median, p99), µs")
+          "(float, float): the controller's compute per 1 ms tick, (median, p99) in µs")
       .def_property_readonly(
           "timing",
           [](const PyRun& r) {
@@ -617,49 +774,96 @@ void BindRuns(py::module_& m) {
             d["explain"] = t.Explain();
             return d;
           },
-          "the controller's time per 1 ms tick: median, p99 and max (µs), when the max was (s) "
-          "and its cause, the first tick (µs), ticks over the 1 ms period, and one sentence "
-          "on the max")
+          "dict: the controller's time per 1 ms tick: 'median_us', 'p99_us', 'max_us' (µs), "
+          "'max_at' (s) and 'max_cause', 'first_us' (the first tick, µs), 'over_period' (ticks "
+          "over 1 ms), 'slow', 'involuntary_switches', 'page_faults', and 'explain' (one "
+          "sentence on the max)")
       .def_property_readonly(
-          "log", [](const PyRun& r) { return Log(r.r->log); },
-          "numpy structured array, one row per 10 ms, one field per column")
+          "log", [](const PyRun& r) { return Log(r.r->log, r.r->behaviours, r.r->observations); },
+          (std::string("numpy.ndarray: the log, a structured array, one row per 10 ms.\n") +
+           kLogDoc)
+              .c_str())
       .def("__bool__", [](const PyRun& r) { return r.r->all_hold(); })
       .def("__repr__", [](const PyRun& r) {
-        return "<rtlplan.RunResult " + r.r->scenario_name + ": " + std::to_string(r.r->duration) +
-               " s, " + (r.r->all_hold() ? "every verdict holds" : "some verdicts FAIL") + ">";
+        return "<rtlplan.RunResult " + r.r->scenario_name + ": " + Short(r.r->duration) + " s, " +
+               (r.r->all_hold() ? "every verdict holds" : "some verdicts FAIL") + ">";
       });
 
-  py::class_<PyScenario>(m, "Scenario",
-                         "A closed-loop scenario file: spec, scene, motions, events.")
+  scenario_type
       .def_static(
           "load",
-          [](const py::object& path, const py::object& overrides) {
+          [](const PathLike& path, const OverridesArg& overrides) {
             Result<runtime::Scenario> r = LoadScenarioArg(path, overrides);
             if (!r.ok()) Raise(r.diagnostics(), "", true);
             return PyScenario{std::move(r).value()};
           },
-          py::arg("path"), py::arg("overrides") = py::none(),
-          "a scenario file; overrides={'random.push': 3, 'scene:observations.stain.latency': "
-          "0.1} sets values as `rtlplan run --set` does")
-      .def_property_readonly("name", [](const PyScenario& s) { return s.s.name; })
-      .def_property_readonly("duration", [](const PyScenario& s) { return s.s.duration; })
-      .def_property_readonly("plant", [](const PyScenario& s) { return s.s.plant; })
-      .def_property_readonly("seed", [](const PyScenario& s) { return s.s.random.seed; })
-      .def_property_readonly("spec_path", [](const PyScenario& s) { return s.s.spec; })
-      .def_property_readonly("scene_path", [](const PyScenario& s) { return s.s.scene_path; })
+          py::arg("path"), py::arg("overrides") = py::none(), R"doc(Reads a scenario file.
+
+Parameters
+----------
+path : str, bytes or os.PathLike
+    The scenario's YAML file (it names its spec and scene).
+overrides : dict of str to object, optional
+    Values set as ``rtlplan run --set KEY.PATH=VALUE`` sets them, e.g.
+    ``{'random.push': 3, 'scene:observations.stain.latency': 0.1}``: each value written as
+    JSON (a YAML flow value), a str taken as the YAML text itself.
+
+Returns
+-------
+Scenario
+
+Raises
+------
+rtlplan.Error
+    The file, its spec or its scene cannot be read or is wrong; a bad override.
+)doc")
+      .def_property_readonly(
+          "name", [](const PyScenario& s) { return s.s.name; }, "str: the scenario's name")
+      .def_property_readonly(
+          "duration", [](const PyScenario& s) { return s.s.duration; }, "float: s, simulated")
+      .def_property_readonly(
+          "plant", [](const PyScenario& s) { return s.s.plant; }, "str: 'kinematic' or 'mujoco'")
+      .def_property_readonly(
+          "seed", [](const PyScenario& s) { return s.s.random.seed; },
+          "int: the seed of the random events")
+      .def_property_readonly(
+          "spec_path", [](const PyScenario& s) { return s.s.spec; }, "str: the spec's file")
+      .def_property_readonly(
+          "scene_path", [](const PyScenario& s) { return s.s.scene_path; }, "str: the scene's file")
       .def_property_readonly(
           "events",
           [](const PyScenario& s) {
             py::list out;
             for (const sim::WorldEvent& e : s.s.events)
               out.append(JsonValue(runtime::EventJson(e)));
-            return out;
+            return JsonList{out};
           },
-          "scripted and random events, sorted by time")
+          "list of dict: the scripted and random events, sorted by time, in the scenario files' "
+          "vocabulary")
       .def("run", &RunScenario, py::arg("plant") = py::none(), py::arg("seed") = py::none(),
            py::arg("duration") = py::none(), py::arg("record") = py::none(),
-           "the whole episode (the GIL is released); seed or duration redraws the random events; "
-           "record=PATH also writes the recording `rtlplan serve --replay` shows")
+           R"doc(Runs the whole episode (``rtlplan run``); the GIL is released meanwhile.
+
+Parameters
+----------
+plant : {'kinematic', 'mujoco'}, optional
+    The plant; the scenario's when None.
+seed : int, optional
+    The seed of the random events (>= 0); they are drawn again with it.
+duration : float, optional
+    s, in [0.001, 3600]; the scenario's when None (the random events are drawn again).
+record : str, bytes or os.PathLike, optional
+    Also write the recording ``rtlplan serve --replay`` shows (JSON Lines).
+
+Returns
+-------
+RunResult
+
+Raises
+------
+rtlplan.Error
+    A bad plant, seed or duration; a scenario whose parts cannot be built.
+)doc")
       .def(
           "session",
           [](const PyScenario& s, const std::optional<std::string>& plant,
@@ -667,55 +871,177 @@ void BindRuns(py::module_& m) {
             return std::make_unique<PySession>(s.With(plant, seed, duration));
           },
           py::arg("plant") = py::none(), py::arg("seed") = py::none(),
-          py::arg("duration") = py::none(), "an episode ticked from Python")
+          py::arg("duration") = py::none(), R"doc(An episode to tick from Python, at t = 0.
+
+Parameters
+----------
+plant : {'kinematic', 'mujoco'}, optional
+    The plant; the scenario's when None.
+seed : int, optional
+    The seed of the random events (>= 0).
+duration : float, optional
+    s, in [0.001, 3600]; the scenario's when None.
+
+Returns
+-------
+Session
+)doc")
       .def("__repr__", [](const PyScenario& s) {
-        return "<rtlplan.Scenario " + s.s.name + ": " + std::to_string(s.s.duration) + " s>";
+        return "<rtlplan.Scenario " + s.s.name + ": " + Short(s.s.duration) + " s, " + s.s.plant +
+               ", " + std::to_string(s.s.events.size()) +
+               (s.s.events.size() == 1 ? " event>" : " events>");
       });
 
-  py::class_<PySession>(m, "Session",
-                        "An episode ticked by the caller, 1 ms per tick (the planner every fifth).")
+  session_type
       .def("tick", &PySession::Tick, py::arg("n") = 1,
-           "n ticks of 1 ms (fewer at the end); returns how many ran")
+           R"doc(Runs n ticks of 1 ms (fewer at the episode's end).
+
+Over 200 ticks the GIL is released while they run.
+
+Parameters
+----------
+n : int, default 1
+    How many ticks, >= 0.
+
+Returns
+-------
+int
+    How many ran.
+
+Raises
+------
+rtlplan.Error
+    After :meth:`finish`.
+)doc")
       .def("observe", &PySession::Observe, py::arg("name"), py::arg("value"),
-           "override an observation from the next tick on (None gives it back to the world)")
+           R"doc(Overrides an observation from the next tick on.
+
+Parameters
+----------
+name : str
+    An observation of the spec.
+value : bool or None
+    True or False (numpy's bools too); None gives the observation back to the world.
+
+Raises
+------
+rtlplan.Error
+    An observation the spec does not have, or a value that is not a bool or None.
+)doc")
       .def("event", &PySession::Event, py::arg("event"),
-           "a world event at the next tick, e.g. {'stain': [0.45, 0.25], 'on': 'board'}")
-      .def("state", &PySession::State, "the tool, joints, behaviour, planner and barriers now")
-      .def("finish", &PySession::Finish, "the run so far, judged; the session is spent after")
-      .def_property_readonly("log", &PySession::LogSoFar, "the log rows so far")
-      .def_property_readonly("time", &PySession::time, "s")
-      .def_property_readonly("finished", &PySession::finished)
-      .def_property_readonly("observation_names", &PySession::observations)
-      .def_property_readonly("behaviours", &PySession::behaviours);
+           R"doc(Sends a world event, applied at the next tick.
+
+Parameters
+----------
+event : dict of str to object
+    The event in the scenario files' vocabulary, e.g. ``{'stain': [0.45, 0.25], 'on':
+    'board'}`` (positions in m).
+
+Raises
+------
+rtlplan.Error
+    An event the scene cannot take (the first mistake in it).
+)doc")
+      .def("state", &PySession::State, R"doc(Where everything is now.
+
+Returns
+-------
+dict
+    't' (s), 'q' (rad, 7), 'x' (m, 3), 'x_ref_dot' (m/s, 3), 'target' (m, 3), 'speed'
+    (m/s), 'contact_force' (N), 'behaviour' (its name, None for hold), 'status',
+    'state', 'next_state', 'state_set' (its size), 'observations' (name to bool),
+    'overridden' (names), 'barrier', 'stl_barrier', 'lyapunov' (m², the recordings'
+    ``V``), 'eta', and 'so_far': what the recorder has judged up to now.
+)doc")
+      .def("finish", &PySession::Finish, R"doc(Judges the run so far; the session is spent after.
+
+Returns
+-------
+RunResult
+)doc")
+      .def_property_readonly("log", &PySession::LogSoFar,
+                             (std::string("numpy.ndarray: the log rows so far, as "
+                                          ":attr:`RunResult.log`.\n") +
+                              kLogDoc)
+                                 .c_str())
+      .def_property_readonly("time", &PySession::time, "float: s, simulated, since the start")
+      .def_property_readonly("finished", &PySession::finished,
+                             "bool: the episode is at its end (or finish() was called)")
+      .def_property_readonly("observation_names", &PySession::observations,
+                             "list of str: the spec's observations, in order")
+      .def_property_readonly("behaviours", &PySession::behaviours,
+                             "list of str: the spec's behaviours, in order")
+      .def("__repr__", &PySession::Repr);
 
   m.def(
       "run",
-      [](const py::object& path, const std::optional<std::string>& plant,
-         std::optional<std::int64_t> seed, std::optional<double> duration, const py::object& record,
-         const py::object& overrides) {
+      [](const PathLike& path, const std::optional<std::string>& plant,
+         std::optional<std::int64_t> seed, std::optional<double> duration,
+         const OptionalPath& record, const OverridesArg& overrides) {
         Result<runtime::Scenario> r = LoadScenarioArg(path, overrides);
         if (!r.ok()) Raise(r.diagnostics(), "", true);
         return RunScenario(PyScenario{std::move(r).value()}, plant, seed, duration, record);
       },
       py::arg("scenario"), py::arg("plant") = py::none(), py::arg("seed") = py::none(),
       py::arg("duration") = py::none(), py::arg("record") = py::none(),
-      py::arg("overrides") = py::none(), "Scenario.load(scenario, overrides).run(...)");
+      py::arg("overrides") = py::none(),
+      R"doc(Runs a scenario file: ``Scenario.load(scenario, overrides).run(...)``.
+
+Parameters
+----------
+scenario : str, bytes or os.PathLike
+    The scenario's YAML file.
+plant : {'kinematic', 'mujoco'}, optional
+    The plant; the scenario's when None.
+seed : int, optional
+    The seed of the random events (>= 0).
+duration : float, optional
+    s, in [0.001, 3600]; the scenario's when None.
+record : str, bytes or os.PathLike, optional
+    Also write the recording ``rtlplan serve --replay`` shows.
+overrides : dict of str to object, optional
+    Values set as ``rtlplan run --set`` sets them (see :meth:`Scenario.load`).
+
+Returns
+-------
+RunResult
+
+Raises
+------
+rtlplan.Error
+    The scenario cannot be read, or an argument is out of range.
+)doc");
   m.def(
       "read_recording",
-      [](const py::object& path) {
-        const std::string file = PathArg(path);
+      [](const PathLike& path) {
+        const std::string file = PathArg(path.value);
         Result<runtime::Recording> r = [&] {
           py::gil_scoped_release release;
           return runtime::ReadRecording(file);
         }();
         if (!r.ok()) Raise(r.diagnostics(), "", true);
         // The checked recording as the page takes it: {"info", "frames", "end", "path"}.
-        return py::module_::import("json").attr("loads")(r.value().json);
+        return JsonObject{py::module_::import("json").attr("loads")(r.value().json)};
       },
-      py::arg("path"),
-      "a recording (rtlplan run --format jsonl, Scenario.run(record=...)) read back and checked: "
-      "a dict with 'info', 'frames' (the fields docs/formats.md §6 names; those written only "
-      "when they change are left out of later frames), 'end' (verdicts, reaches) and 'path'");
+      py::arg("path"), R"doc(Reads a recording back, checked as the dashboard checks it.
+
+Parameters
+----------
+path : str, bytes or os.PathLike
+    A recording: ``rtlplan run --format jsonl``, or :meth:`Scenario.run` with ``record=``.
+
+Returns
+-------
+dict
+    'info' (the scenario), 'frames' (the keys docs/formats.md §6 names; those written
+    only when they change are left out of later frames), 'end' (verdicts, reaches) and
+    'path'.
+
+Raises
+------
+rtlplan.Error
+    Located at the line of the first mistake.
+)doc");
 }
 
 }  // namespace rtlplan::python
