@@ -1,5 +1,7 @@
 #include "rtlplan/runtime/events.h"
 
+#include "rtlplan/core/suggest.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
@@ -70,10 +72,14 @@ bool DecodeEvent(EventFields& f, const sim::World& world, sim::WorldEvent& e,
         parameter = parameter || std::find(p.begin(), p.end(), k) != p.end();
       }
       if (!parameter) {
-        f.Error(
-            k,
-            "unknown event key '" + k +
-                "' (an event is one of choose, set, stain, drop, push, move, dry, enter, leave)");
+        std::vector<std::string> words(std::begin(kKinds), std::end(kKinds));
+        for (const char* other : kKinds) {
+          for (const std::string& p : ParametersOf(other)) words.push_back(p);
+        }
+        f.Error(k, "unknown event key '" + k +
+                       "' (an event is one of choose, set, stain, drop, push, move, dry, enter, "
+                       "leave)" +
+                       DidYouMean(k, words));
         return false;
       }
     }

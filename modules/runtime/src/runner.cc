@@ -1,5 +1,7 @@
 #include "rtlplan/runtime/runner.h"
 
+#include "rtlplan/core/suggest.h"
+
 #include "rtlplan/runtime/recorder.h"
 
 #include <algorithm>
@@ -285,7 +287,8 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
           std::find(targets.begin(), targets.end(), beh.reach.target) == targets.end())
         problems.push_back(Problem(sp.source,
                                    "behaviour '" + beh.name + "' reaches '" + beh.reach.target +
-                                       "', which is not a target of the " + world_name,
+                                       "', which is not a target of the " + world_name +
+                                       DidYouMean(beh.reach.target, targets),
                                    beh.where));
       continue;
     }

@@ -1,5 +1,7 @@
 #include "rtlplan/runtime/scene_file.h"
 
+#include "rtlplan/core/suggest.h"
+
 #include <set>
 
 #include "rtlplan/motion/motion_planner.h"
@@ -717,9 +719,14 @@ class SceneLoader {
     for (const auto& [scope, name, mark] : refs_) {
       if (names_[scope].count(name)) continue;
       std::string list;
-      for (const std::string& k : names_[scope]) list += (list.empty() ? "" : ", ") + k;
+      std::vector<std::string> names;
+      for (const std::string& k : names_[scope]) {
+        list += (list.empty() ? "" : ", ") + k;
+        names.push_back(k);
+      }
       y_.Error(mark, "'" + name + "' is not one of the scene's " + scope +
-                         (list.empty() ? " (it has none)" : " (" + list + ")"));
+                         (list.empty() ? " (it has none)" : " (" + list + ")") +
+                         DidYouMean(name, names));
     }
     for (const auto& [person, body, mark] : pending_person_bodies_) {
       const int p = scene_.PersonIndex(person);

@@ -1,5 +1,7 @@
 #include "rtlplan/spec/spec.h"
 
+#include "rtlplan/core/suggest.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <fstream>
@@ -63,8 +65,14 @@ class Loader {
     if (!fallback.empty() && fallback != "hold") {
       spec_.fallback = spec_.BehaviourIndex(fallback);
       if (spec_.fallback < 0) {
-        y_.Error(fallback_mark,
-                 "fallback '" + fallback + "' is not a declared behaviour (or 'hold')");
+        y_.Error(fallback_mark, "fallback '" + fallback +
+                                    "' is not a declared behaviour (or 'hold')" +
+                                    DidYouMean(fallback, [&] {
+                                      std::vector<std::string> names{"hold"};
+                                      for (const auto& b : spec_.behaviours)
+                                        names.push_back(b.name);
+                                      return names;
+                                    }()));
       }
     }
     if (y_.has_errors()) return Result<Spec>::Failure(y_.TakeDiagnostics());
@@ -259,7 +267,8 @@ class Loader {
       reported.insert(occ.name);
       y_.Add(occ.location, Severity::kError,
              "proposition '" + occ.name +
-                 "' is not declared (add it under 'controllable' or 'uncontrollable')",
+                 "' is not declared (add it under 'controllable' or 'uncontrollable')" +
+                 DidYouMean(occ.name, std::vector<std::string>(declared_.begin(), declared_.end())),
              occ.length);
     }
   }

@@ -1,0 +1,1 @@
+sh: printf 'task: t\nuncontrollable: {hot: the pan is hot}\ncontrollable: {stir: {motion: stir}}\nformula: G(hot -> stri)\nfallback: hodl\n' > build/typo_spec.yaml && $RTLPLAN check build/typo_spec.yaml; rc=$?; rm -f build/typo_spec.yaml; exit $rc
