@@ -225,7 +225,8 @@ class _Keys:
     """The key paths a sweep sets, each once: a second one that overlaps is an error."""
 
     def __init__(self, r: _Reader):
-        self.r, self.seen = r, {}
+        self.r = r
+        self.seen: dict[str, str] = {}
 
     def add(self, node, key: str, what: str) -> str:
         key = _canonical(key)
@@ -494,7 +495,7 @@ def load_sweep(path: str | os.PathLike) -> Sweep:
     if "scenarios" not in top:
         r.fail(r.root, "a sweep needs 'scenarios: [FILE, ...]' (relative to the sweep file)")
     base = os.path.dirname(os.path.abspath(path))
-    scenarios = []
+    scenarios: list[tuple[str, str]] = []
     for node in r.items(top["scenarios"][1], "scenarios", MAX_SCENARIOS):
         written = r.string(node, "scenarios")
         full = os.path.realpath(os.path.join(base, written))
