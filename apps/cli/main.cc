@@ -88,6 +88,26 @@ int main(int argc, char** argv) {
     if (const char* helper = HelperFor(argv[1])) return ExecHelper(helper, argv);
     if (InPython(argv[1])) return ExecPython(argv, argc);
   }
+  // Spot's tools take --stats=FORMAT; here --stats alone is a flag, so the '=' form is
+  // handed on as --stats-format FORMAT (translate).
+  std::vector<std::string> words(argv, argv + argc);
+  std::vector<char*> args;
+  if (argc > 1 && std::string_view(argv[1]) == "translate") {
+    std::vector<std::string> rewritten;
+    for (const std::string& w : words) {
+      if (w.rfind("--stats=", 0) == 0) {
+        rewritten.push_back("--stats-format");
+        rewritten.push_back(w.substr(8));
+      } else {
+        rewritten.push_back(w);
+      }
+    }
+    words = std::move(rewritten);
+  }
+  for (std::string& w : words) args.push_back(w.data());
+  args.push_back(nullptr);
+  argc = static_cast<int>(words.size());
+  argv = args.data();
   CLI::App app{"rtlplan: reactive temporal-logic task planning and safe motion control"};
   app.set_version_flag("--version", "rtlplan 0.1.0");
   app.require_subcommand(1);

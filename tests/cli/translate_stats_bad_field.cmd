@@ -1,0 +1,1 @@
+translate --stats=%q a
