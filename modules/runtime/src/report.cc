@@ -274,6 +274,18 @@ void WriteFile(const fs::path& path, const std::string& text) {
   if (!WriteFileChecked(path.string(), text, error)) throw std::runtime_error(error);
 }
 
+// A CSV field (RFC 4180): quoted, with its quotes doubled, when it holds a comma, a quote
+// or a line break (a behaviour's name may).
+std::string CsvField(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
 std::string Fixed(double v, int digits) {
   std::ostringstream s;
   s.setf(std::ios::fixed);
@@ -300,8 +312,8 @@ void WriteLog(const RunResult& r, const std::string& path) {
       for (int i = 0; i < 7; ++i) out << "," << rec.q[i];
       out << "," << rec.x.x() << "," << rec.x.y() << "," << rec.x.z() << "," << rec.x_ref_dot.x()
           << "," << rec.x_ref_dot.y() << "," << rec.x_ref_dot.z() << ","
-          << BehaviourName(r, rec.behaviour) << "," << rec.state << "," << rec.state_set << ","
-          << rec.sigma_u << "," << (std::isfinite(rec.barrier) ? rec.barrier : 1e9) << ","
+          << CsvField(BehaviourName(r, rec.behaviour)) << "," << rec.state << "," << rec.state_set
+          << "," << rec.sigma_u << "," << (std::isfinite(rec.barrier) ? rec.barrier : 1e9) << ","
           << rec.stl_barrier << "," << rec.lyapunov << "," << rec.eta << "," << rec.contact_force
           << "," << int{rec.plan_status} << "," << int{rec.qp_status} << "," << int{rec.blending}
           << "," << rec.target.x() << "," << rec.target.y() << "," << rec.target.z() << ","

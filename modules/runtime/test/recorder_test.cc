@@ -3,8 +3,13 @@
 // tool's clearance from a person; the run's word; the log's rows. Every figure is
 // checked against what the records said, and the verdicts follow from them.
 #include "rtlplan/runtime/recorder.h"
+#include "rtlplan/runtime/report.h"
+
+#include <unistd.h>
 
 #include <gtest/gtest.h>
+
+#include <filesystem>
 
 #include "rtlplan/sim/scene_world.h"
 #include "rtlplan/testing/testing.h"
@@ -223,6 +228,25 @@ TEST(Recorder, TimesTheControllerAndSaysWhyTheLongestTickWasLong) {
 // The timer itself: a tick that touches 64 MB of fresh memory for the first time is slow and
 // blamed on page faults (or on the OS, had it preempted the thread meanwhile), never on the
 // controller; a quick tick is not looked into.
+// A behaviour's name with a comma or a quote stays one field of the CSV log.
+TEST(Log, ANameWithACommaOrAQuoteIsOneField) {
+  RunResult r;
+  r.behaviours = {"w,left", "say \"hi\""};
+  LogRecord a, b, c;
+  a.behaviour = 0;
+  b.behaviour = 1;
+  c.behaviour = -1;
+  r.log = {a, b, c};
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("rtlplan_log_quoting_" + std::to_string(::getpid()) + ".csv");
+  WriteLog(r, path.string());
+  const std::string csv = testing::ReadFile(path);
+  EXPECT_NE(csv.find(",\"w,left\","), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",\"say \"\"hi\"\"\","), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",hold,"), std::string::npos) << csv;
+  std::filesystem::remove(path);
+}
+
 TEST(TickTimer, BlamesASlowTickOnPageFaultsOrTheOsNotTheController) {
   TickTimer timer;
   timer.Arm();
