@@ -130,11 +130,25 @@ std::string InfoJson(const runtime::Runner& runner) {
   for (const auto& o : sp.observations)
     j["observations"].push_back({{"name", o.name}, {"description", o.description}});
   j["behaviours"] = Json::array();
-  for (const auto& b : sp.behaviours)
-    j["behaviours"].push_back({{"name", b.name},
-                               {"kind", b.durative()                           ? "reach"
-                                        : b.kind == spec::BehaviourKind::kHold ? "hold"
-                                                                               : "motion"}});
+  for (const auto& b : sp.behaviours) {
+    Json beh = {{"name", b.name},
+                {"kind", b.durative()                           ? "reach"
+                         : b.kind == spec::BehaviourKind::kHold ? "hold"
+                                                                : "motion"}};
+    // What it does, for the page's labels: the motion (and the target it is moved
+    // onto), or the reach's target and its ε.
+    if (b.kind == spec::BehaviourKind::kMotion) {
+      beh["motion"] = b.motion;
+      const auto bound = runner.scenario().motions.find(b.motion);
+      if (bound != runner.scenario().motions.end() && !bound->second.anchor.empty())
+        beh["at"] = bound->second.anchor;
+    } else if (b.durative()) {
+      beh["target"] = b.reach.target_position ? "a fixed point" : b.reach.target;
+      beh["epsilon"] = b.reach.epsilon;
+    }
+    j["behaviours"].push_back(std::move(beh));
+  }
+  j["workspace"] = {{"min", Vec(scene.workspace_min)}, {"max", Vec(scene.workspace_max)}};
   Json aut;
   aut["states"] = a.num_states();
   aut["initial"] = a.initial();
@@ -161,7 +175,7 @@ struct FrameMaker::Impl {
   Json switches = Json::array();  // noted since the last frame
   std::size_t next_event = 0;     // the result's events noted so far (they are listed as applied)
   std::vector<std::pair<double, bool>> reach_seen;  // (reached_at, settled) as last sent
-  std::string last_visuals;
+  std::string last_visuals, last_barriers;
   std::vector<std::uint32_t> last_set;
   std::uint64_t last_sigma = 0;
   bool first = true;
@@ -240,6 +254,40 @@ std::string FrameMaker::Frame(const runtime::Session& session, bool full, Notes*
   j["speed"] = s.speed;
   j["force"] = s.contact_force;
   j["person_distance"] = s.person_distance < 1e299 ? Json(s.person_distance) : Json(nullptr);
+  j["f_cmd"] = Vec(s.command_force);
+  j["R"] = Json::array();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) j["R"].push_back(Micro(s.rotation(r, c)));
+  // The barriers' volumes, when they changed.
+  Json volumes = Json::array();
+  for (int i = 0; i < s.barrier_volumes; ++i) {
+    const runtime::BarrierVolume& v = s.barrier_volume[static_cast<std::size_t>(i)];
+    Json b = {{"name", std::string(v.name, strnlen(v.name, sizeof v.name))}, {"person", v.person}};
+    switch (v.kind) {
+      case runtime::BarrierVolume::Kind::kHalfSpace:
+        b["kind"] = "half_space";
+        b["n"] = Vec(v.a);
+        b["d"] = Micro(v.radius);
+        break;
+      case runtime::BarrierVolume::Kind::kSphere:
+        b["kind"] = "sphere";
+        b["a"] = Vec(v.a);
+        b["r"] = Micro(v.radius);
+        break;
+      case runtime::BarrierVolume::Kind::kCapsule:
+        b["kind"] = "capsule";
+        b["a"] = Vec(v.a);
+        b["b"] = Vec(v.b);
+        b["r"] = Micro(v.radius);
+        break;
+    }
+    volumes.push_back(std::move(b));
+  }
+  std::string volumes_text = Dump(volumes);
+  if (full || m.first || volumes_text != m.last_barriers) {
+    j["barriers"] = std::move(volumes);
+    m.last_barriers = std::move(volumes_text);
+  }
   // The world's visuals, when they changed.
   Json vis = Json::array();
   for (int i = 0; i < s.visuals; ++i) {
@@ -321,6 +369,27 @@ std::string FrameMaker::Frame(const runtime::Session& session, bool full, Notes*
     if (!reaches.empty()) j["reaches"] = std::move(reaches);
   }
   m.first = false;
+  return Dump(j);
+}
+
+std::string FrameMaker::Sample(const runtime::Session& session) const {
+  const runtime::Snapshot s = session.Look();
+  const Json j = {
+      {"t", Micro(s.t)},
+      {"behaviour", BehaviourName(impl_->sp, s.behaviour)},
+      {"state", s.state},
+      {"status",
+       task::PlanStatusName(static_cast<task::PlanStatus>(std::clamp(s.plan_status, 0, 3)))},
+      {"barrier", std::isfinite(s.barrier) ? std::min(s.barrier, 1e9) : 1e9},
+      {"stl_barrier", s.stl_barrier},
+      {"V", s.lyapunov},
+      {"eta", s.eta},
+      {"speed", s.speed},
+      {"force", s.contact_force},
+      {"person_distance", s.person_distance < 1e299 ? Json(s.person_distance) : Json(nullptr)},
+      {"x", Vec(s.x)},
+      {"target", Vec(s.target)},
+      {"f_cmd", Vec(s.command_force)}};
   return Dump(j);
 }
 
@@ -520,7 +589,19 @@ Json CheckInfo(const Json& info, int line, std::string_view text, Header& h) {
       c.Fail("a behaviour's kind must be reach, motion or hold");
     if (name == "hold" || !h.behaviours.insert(name).second)
       c.Fail("the behaviour '" + name + "' is listed twice (or named hold)");
-    out["behaviours"].push_back({{"name", name}, {"kind", kind}});
+    Json beh = {{"name", name}, {"kind", kind}};
+    // What it does (optional: older recordings lack it).
+    for (const char* key : {"motion", "at", "target"})
+      if (b.contains(key)) beh[key] = c.Name(c.Field(b, key, "a behaviour"), key, 128);
+    if (b.contains("epsilon"))
+      beh["epsilon"] =
+          c.Number(c.Field(b, "epsilon", "a behaviour"), "a behaviour's epsilon", 0, 10);
+    out["behaviours"].push_back(std::move(beh));
+  }
+  if (info.contains("workspace")) {  // optional, as above
+    const Json& w = c.Field(info, "workspace", "the info");
+    out["workspace"] = {{"min", c.Point(c.Field(w, "min", "the workspace"), "its min", 1e3)},
+                        {"max", c.Point(c.Field(w, "max", "the workspace"), "its max", 1e3)}};
   }
   const Json& a = c.Field(info, "automaton", "the info");
   Json aut;
@@ -634,6 +715,36 @@ Json CheckFrame(const Json& f, int line, std::string_view text, const Header& h,
   const Json& pd = c.Field(f, "person_distance", "a frame");
   out["person_distance"] =
       pd.is_null() ? Json(nullptr) : Json(c.Number(pd, "'person_distance'", -1e3, 1e6));
+  // The tool's orientation, the commanded force and the barriers' volumes (optional:
+  // older recordings lack them).
+  if (f.contains("f_cmd")) out["f_cmd"] = c.Point(c.Field(f, "f_cmd", "a frame"), "'f_cmd'", 1e6);
+  if (f.contains("R")) {
+    const Json& r = c.Array(c.Field(f, "R", "a frame"), "'R'", 9);
+    if (r.size() != 9) c.Fail("'R' must be a list of 9 numbers (a rotation, row by row)");
+    out["R"] = Json::array();
+    for (const Json& v : r) out["R"].push_back(c.Number(v, "an entry of 'R'", -1.001, 1.001));
+  }
+  if (f.contains("barriers")) {
+    out["barriers"] = Json::array();
+    for (const Json& b : c.Array(f["barriers"], "'barriers'", 8)) {
+      const std::string kind = c.Name(c.Field(b, "kind", "a barrier"), "a barrier's kind", 16);
+      Json v = {{"kind", kind},
+                {"name", c.Name(c.Field(b, "name", "a barrier"), "a barrier's name", 64)},
+                {"person", c.Bool(c.Field(b, "person", "a barrier"), "a barrier's 'person'")}};
+      if (kind == "half_space") {
+        v["n"] = c.Point(c.Field(b, "n", "a half-space"), "a half-space's normal", 1.001);
+        v["d"] = c.Number(c.Field(b, "d", "a half-space"), "a half-space's offset", -1e3, 1e3);
+      } else if (kind == "sphere" || kind == "capsule") {
+        v["a"] = c.Point(c.Field(b, "a", "a barrier"), "a barrier's centre or end", 1e3);
+        if (kind == "capsule")
+          v["b"] = c.Point(c.Field(b, "b", "a capsule"), "a capsule's other end", 1e3);
+        v["r"] = c.Number(c.Field(b, "r", "a barrier"), "a barrier's radius", -1e3, 1e3);
+      } else {
+        c.Fail("a barrier's kind must be half_space, sphere or capsule, got '" + kind + "'");
+      }
+      out["barriers"].push_back(std::move(v));
+    }
+  }
   out["plan"] = StateList(c, c.Field(f, "plan", "a frame"), "'plan'", h, h.walk + 1);
   out["plan_loop_start"] =
       c.Number(c.Field(f, "plan_loop_start", "a frame"), "'plan_loop_start'", 0, h.walk);

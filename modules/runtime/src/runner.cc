@@ -790,6 +790,9 @@ void Session::Tick() noexcept {
 
 task::Valuation Session::Observations() const noexcept { return state_->Observe(); }
 
+static_assert(std::tuple_size_v<decltype(Snapshot::barrier_volume)> >= motion::kMaxBarriers,
+              "a snapshot holds every barrier the motion planner may have");
+
 Snapshot Session::Look() const noexcept {
   const State& st = *state_;
   const sim::PlantState& s = st.m.plant->state();
@@ -814,7 +817,36 @@ Snapshot Session::Look() const noexcept {
   snap.eta = st.out.eta;
   snap.speed = s.x_dot.norm();
   snap.contact_force = s.contact_force.norm();
+  snap.rotation = s.rotation;
+  snap.command_force = s.command_force;
   snap.visuals = st.m.world->Visuals(snap.visual.data(), static_cast<int>(snap.visual.size()));
+  // The barriers as the motion planner has them now (a moving obstacle's follows it).
+  for (std::size_t i = 0; i < st.m.obstacles.size() && i < snap.barrier_volume.size(); ++i) {
+    const Barrier& b = st.m.barriers[i];
+    const auto at = static_cast<std::size_t>(b.index);
+    BarrierVolume& v = snap.barrier_volume[i];
+    switch (b.kind) {
+      case Barrier::Kind::kHalfSpace:
+        v.kind = BarrierVolume::Kind::kHalfSpace;
+        v.a = st.moving.half_spaces[at].normal;
+        v.radius = st.moving.half_spaces[at].offset;
+        break;
+      case Barrier::Kind::kSphere:
+        v.kind = BarrierVolume::Kind::kSphere;
+        v.a = st.moving.spheres[at].center;
+        v.radius = st.moving.spheres[at].radius;
+        break;
+      case Barrier::Kind::kCapsule:
+        v.kind = BarrierVolume::Kind::kCapsule;
+        v.a = st.moving.capsules[at].a;
+        v.b = st.moving.capsules[at].b;
+        v.radius = st.moving.capsules[at].radius;
+        break;
+    }
+    std::snprintf(v.name, sizeof v.name, "%s", st.m.obstacles[i].name.c_str());
+    v.person = st.m.obstacles[i].person;
+    snap.barrier_volumes = static_cast<int>(i) + 1;
+  }
   for (std::size_t i = 0; i < st.m.obstacles.size(); ++i) {
     if (!st.m.obstacles[i].person) continue;
     const sim::Shape shape = st.m.world->ObstacleShape(static_cast<int>(i));

@@ -85,6 +85,12 @@ TEST(Recording, ReadsBackWhatARunWroteFrameForFrame) {
   const Json page = Json::parse(rec.json);
   ASSERT_EQ(page["frames"].size(), rec.frames);
   EXPECT_EQ(page["info"]["automaton"]["states"], 45);
+  // What each behaviour does, for the page's labels: a motion, or a reach's target and ε.
+  EXPECT_EQ(page["info"]["behaviours"][0]["motion"], "wipe_left");
+  EXPECT_EQ(page["info"]["behaviours"][2]["target"], "stain");
+  EXPECT_EQ(page["info"]["behaviours"][2]["epsilon"], 0.05);
+  EXPECT_EQ(page["info"]["behaviours"][3]["at"], "stain");
+  EXPECT_EQ(page["info"]["workspace"]["max"], Json::array({0.8, 0.7, 0.8}));
   EXPECT_EQ(page["path"], w.path.string());
   // What the file says, line by line, is what the page gets (the reader drops nothing it checks).
   const auto lines = Lines(w.text);
@@ -108,6 +114,8 @@ TEST(Recording, ReadsBackWhatARunWroteFrameForFrame) {
     EXPECT_EQ(f["plan"][0], f["state"]);
     EXPECT_EQ(f["joints"].size(), 10u);
     EXPECT_EQ(f["joints"][9], f["x"]) << "the tool ends the chain";
+    EXPECT_EQ(f["R"].size(), 9u);
+    EXPECT_EQ(f["f_cmd"].size(), 3u);
     for (const Json& s : f.value("switches", Json::array())) {
       ASSERT_LT(switches, w.result.switches.size());
       EXPECT_NEAR(s["t"].get<double>(), w.result.switches[switches].first, 1e-9);
@@ -264,6 +272,15 @@ TEST(Recording, RefusesADamagedFileWithItsLineAndColumn) {
        "has no 'scene'"},
       {"a key given twice", with(3, "{\"t\":0.0," + lines[3].substr(1)), 4, 0,
        "the key 't' is given twice in one object"},
+      // The barriers' volumes and the tool's orientation (issue 30's 3-D view).
+      {"a barrier of no known kind", edited(1, [](Json& j) { j["barriers"][0]["kind"] = "cone"; }),
+       2, 0, "a barrier's kind must be half_space, sphere or capsule, got 'cone'"},
+      {"a half-space without its offset", edited(1, [](Json& j) { j["barriers"][0].erase("d"); }),
+       2, 0, "a half-space has no 'd'"},
+      {"a rotation of 8 numbers", edited(3, [](Json& j) { j["R"].erase(0); }), 4, 0,
+       "'R' must be a list of 9 numbers"},
+      {"a commanded force too large", edited(3, [](Json& j) { j["f_cmd"][2] = 1e7; }), 4, 0,
+       "'f_cmd' must be a finite number", "f_cmd"},
   };
   for (const Damage& c : cases) {
     const auto r = ParseRecording(c.text, "damaged.jsonl");
@@ -288,6 +305,26 @@ TEST(Recording, RefusesADamagedFileWithItsLineAndColumn) {
     const auto r = ParseRecording(
         edited(3, [](Json& j) { j["plan"] = Json(std::vector<int>(60, 0)); }), "long.jsonl");
     EXPECT_TRUE(r.ok()) << (r.diagnostics().empty() ? "" : r.diagnostics()[0].message);
+  }
+  // A recording made before the 3-D view drew barriers, forces and frames still reads.
+  {
+    const auto r = ParseRecording(edited(0,
+                                         [](Json& j) {
+                                           j["info"].erase("workspace");
+                                           for (Json& b : j["info"]["behaviours"]) {
+                                             b.erase("motion");
+                                             b.erase("target");
+                                           }
+                                         }),
+                                  "older.jsonl");
+    EXPECT_TRUE(r.ok()) << (r.diagnostics().empty() ? "" : r.diagnostics()[0].message);
+    auto older = lines;
+    for (std::size_t i = 1; i + 1 < older.size(); ++i) {
+      Json f = Json::parse(older[i]);
+      for (const char* key : {"R", "f_cmd", "barriers"}) f.erase(key);
+      older[i] = f.dump();
+    }
+    EXPECT_TRUE(ParseRecording(Join(older), "older.jsonl").ok());
   }
   // Without its end line (a run cut short) a recording still replays, without verdicts.
   auto cut = lines;

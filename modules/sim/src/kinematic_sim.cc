@@ -49,6 +49,8 @@ void KinematicSim::Step(const PlantCommand& command, double dt) noexcept {
     if (d < 0.0) v -= d / dt * n;  // back out of a penetration (curved surfaces)
     state_.contact_surface = static_cast<int>(i);
   }
+  // What the impedance would exert to hold the command: into the surfaces, against the push.
+  state_.command_force = -state_.contact_force - command.push_force;
   // Resolved rate with damped least squares, tracking R_d.
   Vec6 twist;
   twist << v,

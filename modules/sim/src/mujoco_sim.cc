@@ -129,6 +129,7 @@ void MujocoSim::Step(const PlantCommand& command, double dt) noexcept {
   in.q_nullspace = s.posture;
   const control::Joint7 tau = s.controller.Compute(in, dt);
   for (int i = 0; i < 7; ++i) d->ctrl[i] = tau[i];
+  state_.command_force = s.controller.force();
   // A person's push on the tool.
   for (int k = 0; k < 3; ++k) d->xfrc_applied[6 * s.tool_body + k] = command.push_force[k];
   mj_step2(m, d);

@@ -60,6 +60,11 @@ class FrameMaker {
     std::vector<std::string> switches, events, reaches;
   };
   std::string Frame(const runtime::Session& session, bool full, Notes* notes = nullptr);
+  /// The frame now in short, for a live page's history of the episode (what its
+  /// plots, its timeline and the 3-D view's trails draw), as a JSON object's text with
+  /// the frame's keys: t, behaviour, state, status, barrier, stl_barrier, V, eta, speed,
+  /// force, person_distance, x, target, f_cmd. Call from the ticking thread.
+  std::string Sample(const runtime::Session& session) const;
 
  private:
   struct Impl;

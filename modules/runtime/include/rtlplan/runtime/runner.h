@@ -225,6 +225,19 @@ struct LiveCommand {
   int value = -1;
 };
 
+/// One safety barrier as the motion planner keeps it now, widened by its obstacle's
+/// margin: the volume the tool stays out of. A half-space keeps n·x >= d (`a` = n,
+/// `radius` = d); a sphere keeps out of the ball of `radius` around `a`; a capsule out of
+/// the points within `radius` of the segment a–b. An absent person's lies far away.
+struct BarrierVolume {
+  enum class Kind : std::uint8_t { kHalfSpace, kSphere, kCapsule };
+  Kind kind = Kind::kHalfSpace;
+  Vec3 a = Vec3::Zero(), b = Vec3::Zero();  ///< m (a half-space's `a`: its unit normal)
+  double radius = 0;                        ///< m (a half-space's offset d)
+  char name[24] = {};                       ///< the obstacle's name (a person's: "who/body")
+  bool person = false;                      ///< a person's body
+};
+
 /// What a watcher sees at one instant (plain data, copied out of the loop).
 struct Snapshot {
   double t = 0;
@@ -238,6 +251,13 @@ struct Snapshot {
   double person_distance = 1e300;  ///< m, tool to the nearest present person's body (1e300: none)
   std::array<sim::WorldVisual, 32> visual{};  ///< the scene's bodies, holdables, stains, people
   int visuals = 0;
+  /// The tool's orientation (base frame), and the controller's Cartesian force at the
+  /// tool, N (sim::PlantState::command_force).
+  Mat3 rotation = Mat3::Identity();
+  Vec3 command_force = Vec3::Zero();
+  /// The safety barriers, one per obstacle (at most motion::kMaxBarriers).
+  std::array<BarrierVolume, 8> barrier_volume{};
+  int barrier_volumes = 0;
 };
 
 class Runner;

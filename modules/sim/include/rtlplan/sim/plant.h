@@ -28,6 +28,10 @@ struct PlantState {
   Vec3 contact_force = Vec3::Zero();             ///< force of the surfaces on the tool, N
   int contact_surface = -1;                      ///< index of the surface touched, -1: none
   bool at_joint_limit = false;                   ///< a joint was held at its limit this step
+  /// The Cartesian force the controller commands at the tool, N: MuJoCo, the passive
+  /// DS's F_lin; kinematic, what holds the commanded velocity against the surfaces and
+  /// a push (−contact_force − push_force).
+  Vec3 command_force = Vec3::Zero();
 };
 
 struct PlantCommand {
