@@ -187,6 +187,8 @@ std::string CheckServeOptions(const ServeOptions& o) {
     return OutOf("request_timeout_ms", o.request_timeout_ms, 100, 600000);
   if (o.idle_timeout_ms < 100 || o.idle_timeout_ms > 600000)
     return OutOf("idle_timeout_ms", o.idle_timeout_ms, 100, 600000);
+  if (o.max_history < 64 || o.max_history > 65536)
+    return OutOf("max_history", o.max_history, 64, 65536);
   return "";
 }
 
@@ -220,6 +222,13 @@ struct Dashboard::Impl {
   std::deque<Note> notes;
   std::uint64_t note_seq = 0, episode = 0;
   std::string NotesSince(std::uint64_t since) const;
+  // The live episode's history (/api/history): one sample per frame from t = 0, thinned
+  // when full (ServeOptions::max_history): every other one dropped, the spacing doubled.
+  mutable std::mutex history_mutex;
+  std::vector<std::string> history;
+  double history_spacing = 0.0, history_last_t = -1.0;
+  void Remember(double t, std::string sample);
+  std::string HistoryText() const;
   std::atomic<std::uint64_t> frames_made{0}, ticks_run{0};
   std::atomic<double> frame_us_total{0.0}, tick_us_total{0.0}, sim_seconds{0.0};
 
@@ -267,6 +276,7 @@ void Dashboard::Impl::Loop() {
     session = runner->Start(run);
   }
   auto frames = std::make_unique<FrameMaker>(*runner);
+  Remember(0.0, frames->Sample(*session));  // the history starts at the episode's start
   auto wall = Clock::now();
   double sim_at_wall = 0.0;
   auto next_frame = Clock::now();
@@ -278,9 +288,14 @@ void Dashboard::Impl::Loop() {
       frames = std::make_unique<FrameMaker>(*runner);
       {
         std::lock_guard<std::mutex> notes_lock(notes_mutex);
+        std::lock_guard<std::mutex> history_lock(history_mutex);
         notes.clear();
+        history.clear();
+        history_spacing = 0.0;
+        history_last_t = -1.0;
         ++episode;
       }
+      Remember(0.0, frames->Sample(*session));
       wall = Clock::now();
       sim_at_wall = 0.0;
     }
@@ -331,6 +346,7 @@ void Dashboard::Impl::Loop() {
                        {"frame_us", f ? frame_us_total.load() / static_cast<double>(f) : 0.0}};
       FrameMaker::Notes fresh;
       std::string text = frames->Frame(*session, true, &fresh);
+      Remember(session->time(), frames->Sample(*session));
       {
         std::lock_guard<std::mutex> notes_lock(notes_mutex);
         int kind = 0;
@@ -461,6 +477,42 @@ std::string Dashboard::Impl::NotesSince(std::uint64_t since) const {
 
 std::string Dashboard::Notes(std::uint64_t since) const { return impl_->NotesSince(since); }
 
+void Dashboard::Impl::Remember(double t, std::string sample) {
+  std::lock_guard<std::mutex> lock(history_mutex);
+  // Paused, the frames repeat one time: it is kept once.
+  if (t <= history_last_t || t - history_last_t < history_spacing - 1e-9) return;
+  if (history.size() >= static_cast<std::size_t>(options.max_history)) {
+    // Full: every other sample goes (the first stays), and from now on half as many come.
+    std::size_t kept = 1;
+    for (std::size_t i = 2; i < history.size(); i += 2) history[kept++] = std::move(history[i]);
+    history.resize(kept);
+    history_spacing = history_spacing > 0 ? 2 * history_spacing : 2.0 / options.frame_rate;
+  }
+  history.push_back(std::move(sample));
+  history_last_t = t;
+}
+
+std::string Dashboard::Impl::HistoryText() const {
+  // The two locks in the order a reset takes them: the episode and its samples agree.
+  std::lock_guard<std::mutex> notes_lock(notes_mutex);
+  std::lock_guard<std::mutex> lock(history_mutex);
+  const std::uint64_t at = episode;
+  std::size_t bytes = 64;
+  for (const std::string& h : history) bytes += h.size() + 1;
+  std::string out;
+  out.reserve(bytes);
+  out += "{\"episode\":" + std::to_string(at) + ",\"spacing\":" + Json(history_spacing).dump() +
+         ",\"samples\":[";
+  for (std::size_t i = 0; i < history.size(); ++i) {
+    if (i > 0) out += ',';
+    out += history[i];
+  }
+  out += "]}";
+  return out;
+}
+
+std::string Dashboard::History() const { return impl_->HistoryText(); }
+
 Dashboard::LoopStats Dashboard::Stats() const {
   const Impl& m = *impl_;
   LoopStats s;
@@ -538,6 +590,7 @@ bool Dashboard::Start(std::string* error) {
     return detail::HttpReply{r.status, r.message};
   });
   s.AddJsonSince("/api/notes", [&m](std::uint64_t since) { return m.NotesSince(since); });
+  s.AddJson("/api/history", [&m] { return m.HistoryText(); });
   s.AddEventStream("/api/stream", [&m](std::uint64_t& seq, std::string& text) {
     std::unique_lock<std::mutex> lock(m.state_mutex);
     m.state_changed.wait_for(lock, std::chrono::milliseconds(100),

@@ -214,6 +214,62 @@ TEST(Dashboard, KeepsEveryNoteOfTheLiveEpisodeForThePage) {
   d->Stop();
 }
 
+// A page that connects late still draws the episode from its start: /api/history has
+// one sample per frame from t = 0, within its bound however long the run (thinned:
+// every other one dropped, the spacing doubled), and a reset starts it again.
+TEST(Dashboard, GivesALatePageTheEpisodeFromItsStartWithinItsBound) {
+  ServeOptions o = test::TestOptions();
+  o.speed = 20;
+  o.frame_rate = 120;
+  o.max_history = 64;
+  auto d = Serve(o);
+  httplib::Client client("127.0.0.1", d->port());
+  // 40 s of the run at 120 frames a second of 20 s each: about 240 frames, thinned twice.
+  for (int i = 0; i < 1000 && d->Stats().sim_seconds < 40; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_GE(d->Stats().sim_seconds, 40);
+  const auto got = client.Get("/api/history");
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->status, 200);
+  const auto h = nlohmann::json::parse(got->body);
+  const auto& samples = h["samples"];
+  ASSERT_GE(samples.size(), 16u);
+  EXPECT_LE(samples.size(), 64u);
+  EXPECT_GT(h["spacing"].get<double>(), 0.0) << "a full history is thinned";
+  EXPECT_EQ(samples[0]["t"].get<double>(), 0.0) << "the history starts at the run's start";
+  double last = -1;
+  for (const auto& s : samples) {
+    EXPECT_GT(s["t"].get<double>(), last);
+    last = s["t"].get<double>();
+    for (const char* key : {"behaviour", "state", "barrier", "V", "speed", "force"})
+      EXPECT_TRUE(s.contains(key)) << key;
+    EXPECT_EQ(s["x"].size(), 3u);
+    EXPECT_EQ(s["f_cmd"].size(), 3u);
+  }
+  EXPECT_GE(last, 30.0) << "the history reaches the present";
+  // The frames carry the tool's orientation, the commanded force and the barriers
+  // (the whiteboard's board: a half-space 1 cm under its top, as its margin says).
+  const auto frame = nlohmann::json::parse(d->State());
+  EXPECT_EQ(frame["R"].size(), 9u);
+  EXPECT_EQ(frame["f_cmd"].size(), 3u);
+  ASSERT_EQ(frame["barriers"].size(), 1u);
+  EXPECT_EQ(frame["barriers"][0]["name"], "board");
+  EXPECT_EQ(frame["barriers"][0]["kind"], "half_space");
+  EXPECT_NEAR(frame["barriers"][0]["d"].get<double>(), 0.01, 1e-9);
+  // A reset: a new episode, its history from its own start.
+  EXPECT_EQ(d->Command(R"({"type": "reset"})").status, 200);
+  nlohmann::json again;
+  for (int i = 0; i < 200; ++i) {
+    again = nlohmann::json::parse(client.Get("/api/history")->body);
+    if (again["episode"] != h["episode"] && !again["samples"].empty()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_NE(again["episode"], h["episode"]);
+  ASSERT_FALSE(again["samples"].empty());
+  EXPECT_EQ(again["samples"][0]["t"].get<double>(), 0.0);
+  d->Stop();
+}
+
 // Every task of examples/ is served as it is: its spec's observations and behaviours,
 // the scene's bodies in the state, and an event of its own scene's vocabulary taken
 // and seen (a guest comes into the handover, the cook into the kitchen).
@@ -289,6 +345,7 @@ TEST(Dashboard, RefusesServeOptionsThatWouldFreezeOrMislead) {
       {with([](ServeOptions& o) { o.max_connections = 0; }), "max_connections must lie"},
       {with([](ServeOptions& o) { o.request_timeout_ms = 0; }), "request_timeout_ms must lie"},
       {with([](ServeOptions& o) { o.idle_timeout_ms = -5; }), "idle_timeout_ms must lie"},
+      {with([](ServeOptions& o) { o.max_history = 10; }), "max_history must lie in [64, 65536]"},
   };
   for (const Case& c : cases) {
     EXPECT_NE(CheckServeOptions(c.options).find(c.says), std::string::npos)

@@ -15,6 +15,12 @@
 ///                               events and settled reaches numbered above N (the last
 ///                               kMaxNotes), {"episode", "seq", "switches", "events",
 ///                               "reaches"}; each frame carries "notes_seq" and "episode"
+///     GET  /api/history         live: the episode so far, from t = 0, one short sample per
+///                               frame (FrameMaker::Sample): {"episode", "spacing",
+///                               "samples"}, at most ServeOptions::max_history of them;
+///                               when full, every other sample is dropped and the spacing
+///                               between those kept doubles, so the whole episode stays,
+///                               ever more thinly (kMaxHistory: about 2.4 MB at most)
 ///     GET  /api/recording/I     a replay: recorded run I, checked (Recording::json)
 ///     POST /api/command         one JSON command, e.g.
 ///                               {"type": "event", "event": {"push": [0, 20, 0]}}
@@ -67,6 +73,9 @@ inline constexpr std::size_t kMaxReplayRuns = 2;
 inline constexpr std::size_t kMaxNotes = 3000;
 /// The largest command body accepted, bytes (16 KiB).
 inline constexpr std::size_t kMaxCommandBytes = 16384;
+/// The most samples /api/history keeps of the live episode (about 300 bytes each):
+/// 4.5 min at 30 frames a second before the first thinning.
+inline constexpr std::size_t kMaxHistory = 8192;
 
 struct ServeOptions {
   std::string host = "127.0.0.1";  ///< address to listen on
@@ -79,6 +88,7 @@ struct ServeOptions {
   int max_streams = 32;                    ///< event streams at once, [1, 1024]; beyond: 503
   int request_timeout_ms = 5000;           ///< a request must arrive whole within, [100, 600000]
   int idle_timeout_ms = 5000;              ///< keep-alive: the next request must start within, same
+  int max_history = static_cast<int>(kMaxHistory);  ///< samples /api/history keeps, [64, 65536]
 };
 
 /// The first thing wrong with `options`, e.g. "speed must lie in [0.05, 20], got 0";
@@ -122,6 +132,8 @@ class Dashboard {
   LoopStats Stats() const;
   /// /api/notes?since=N, as JSON text. Thread-safe.
   std::string Notes(std::uint64_t since) const;
+  /// /api/history, as JSON text. Thread-safe.
+  std::string History() const;
   /// /api/info and the latest /api/stream message, as JSON text.
   std::string Info() const;
   std::string State() const;
