@@ -67,7 +67,7 @@ namespace rtlplan::dashboard {
 /// Bounds of ServeOptions::speed and of the `speed` command: simulated s per wall s.
 inline constexpr double kMinSpeed = 0.05;
 inline constexpr double kMaxSpeed = 20.0;
-/// The most recordings a replay shows side by side.
+/// The most recordings a replay shows together (overlaid or side by side).
 inline constexpr std::size_t kMaxReplayRuns = 2;
 /// The live episode's notes kept for /api/notes (switches, events and reaches together).
 inline constexpr std::size_t kMaxNotes = 3000;
@@ -106,7 +106,7 @@ class Dashboard {
   /// @throws std::invalid_argument if CheckServeOptions(options) finds a problem (its
   /// message, after "Dashboard: "); std::runtime_error if the scenario cannot start.
   Dashboard(std::unique_ptr<runtime::Runner> runner, const ServeOptions& options);
-  /// A replay of recorded runs (1 or 2, side by side): no loop; GET
+  /// A replay of recorded runs (1 or 2, compared): no loop; GET
   /// /api/recording/I gives run I (Recording::json); a command is 409.
   /// @throws std::invalid_argument on bad options or a number of runs out of [1, 2].
   Dashboard(std::vector<runtime::Recording> runs, const ServeOptions& options);
