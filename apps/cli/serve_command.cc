@@ -100,7 +100,7 @@ void AddServeCommand(CLI::App& app, Runner& runner) {
                        "show a recorded run instead (rtlplan run --log FILE --format jsonl)")
           ->check(CLI::ExistingFile)
           ->excludes(scenario);
-  serve->add_option("--compare", o->compare, "with --replay: a second recording, side by side")
+  serve->add_option("--compare", o->compare, "with --replay: a second recording, overlaid")
       ->check(CLI::ExistingFile)
       ->needs(replay);
   serve->add_option("--host", o->host, "address to listen on")->capture_default_str();

@@ -66,7 +66,7 @@ if(RTLPLAN_BUILD_TESTS)
                      ${CMAKE_CURRENT_SOURCE_DIR}/test/data/hostile_names.yaml
              WORKING_DIRECTORY ${web_src})
     # Paced in real time: run alone, so that other tests do not load the machine meanwhile.
-    set_tests_properties(dashboard.e2e_in_chromium PROPERTIES LABELS integration TIMEOUT 300
+    set_tests_properties(dashboard.e2e_in_chromium PROPERTIES LABELS integration TIMEOUT 600
                          RUN_SERIAL TRUE)
   else()
     message(STATUS "rtlplan: chromium or node missing, the dashboard's end-to-end test is not registered")

@@ -1,14 +1,16 @@
 // The automaton, laid out by ELK (elkjs: layered, left to right): states as
 // circles (accepting ones doubled), one arrow per pair of states, labelled with its
-// cube shortened (the negated behaviours left out, cut to 18 characters) halfway
-// along it; the labels of the plan's arrows always show, the others when the arrow is
-// hovered or `labels` is on; the full label is the arrow's tooltip. Each frame marks
-// the committed state, the consistent state set and the planned lasso; with
-// `restricted`, only the edges enabled under the current σu are drawn. The wheel zooms, dragging pans. ELK runs in
-// a web worker (elk-worker.min.js, served beside the page), so that the page goes on
-// drawing while a large automaton is laid out.
+// cube shortened (the negated behaviours left out, each behaviour named with what it
+// does, "a:wipe_left", cut to 30 characters) halfway along it; the labels of the plan's
+// arrows always show, the others when the arrow is hovered or `labels` is on; the full
+// label is the arrow's tooltip. Each frame marks the committed state, the consistent
+// state set and the planned lasso; with `restricted`, only the edges enabled under the
+// current σu are drawn. The wheel zooms (about the pointer), dragging pans, zoomBy and
+// fit serve the panel's buttons; `resized` keeps the view when the panel grows to the
+// whole page. ELK runs in a web worker (elk-worker.min.js, served beside the page), so
+// that the page goes on drawing while a large automaton is laid out.
 import ELK from 'elkjs/lib/elk-api.js';
-import { elkGraph, mergedEdges, planEdges, abbreviate, shortLabel } from './model.js';
+import { elkGraph, mergedEdges, planEdges, abbreviate, shortLabel, namedLabel } from './model.js';
 
 const NS = 'http://www.w3.org/2000/svg';
 const el = (name, attrs = {}) => {
@@ -18,7 +20,9 @@ const el = (name, attrs = {}) => {
 };
 const text = (name, attrs, content) => { const e = el(name, attrs); e.textContent = content; return e; };
 
+// behaviours: the info's entries ({name, kind, motion, target, ...}).
 export async function createAutomaton(svg, automaton, behaviours = []) {
+  const names = behaviours.map((b) => b.name);
   const elk = new ELK({ workerUrl: 'elk-worker.min.js' });
   const graph = await elk.layout(elkGraph(automaton));
   elk.terminateWorker();
@@ -32,14 +36,15 @@ export async function createAutomaton(svg, automaton, behaviours = []) {
   svg.append(world);
   const W = graph.width + 20, H = graph.height + 20;
   let view = { x: -10, y: -10, w: W, h: H };
-  const setView = () => svg.setAttribute('viewBox', `${view.x} ${view.y} ${view.w} ${view.h}`);
+  let lastScreen = null;  // the panel's size when the view was set
+  const setView = () => { lastScreen = screen(); svg.setAttribute('viewBox', `${view.x} ${view.y} ${view.w} ${view.h}`); };
   // The whole automaton when it fits at a readable scale (node labels of 11 px at
   // least 0.6 of that); else life size, following the committed state.
   const screen = () => ({ w: svg.clientWidth || 600, h: svg.clientHeight || 400 });
   const fitScale = () => Math.min(screen().w / W, screen().h / H);
   let follow = fitScale() < 0.6;
   function fit() {
-    const k = Math.min(2, fitScale());  // a small automaton is not blown up
+    const k = Math.min(1.4, fitScale());  // a small automaton is not blown up
     view = { x: -10 - (screen().w / k - W) / 2, y: -10 - (screen().h / k - H) / 2, w: screen().w / k, h: screen().h / k };
     setView();
   }
@@ -57,7 +62,7 @@ export async function createAutomaton(svg, automaton, behaviours = []) {
   graph.edges.forEach((g, i) => {
     const e = edges[i];
     const group = el('g', { class: 'edge' });
-    const title = text('title', {}, `${e.from} → ${e.to}: ${e.labels.join(' | ')}`);
+    const title = text('title', {}, `${e.from} → ${e.to}: ${namedLabel(e.labels.join(' | '), behaviours)}`);
     const paths = [];
     for (const s of g.sections ?? []) {
       const pts = [s.startPoint, ...(s.bendPoints ?? []), s.endPoint];
@@ -71,7 +76,7 @@ export async function createAutomaton(svg, automaton, behaviours = []) {
     const last = paths[paths.length - 1];
     if (last) {
       const mid = last.getPointAtLength(last.getTotalLength() / 2);
-      group.append(text('text', { x: mid.x, y: mid.y - 2, class: 'edge-label' }, abbreviate(shortLabel(e.labels.join(' | '), behaviours), 18)));
+      group.append(text('text', { x: mid.x, y: mid.y - 2, class: 'edge-label' }, abbreviate(namedLabel(shortLabel(e.labels.join(' | '), names), behaviours), 30)));
     }
     edgeEls.set(e.key, group);
   });
@@ -89,18 +94,24 @@ export async function createAutomaton(svg, automaton, behaviours = []) {
     nodeEls[s] = g;
     boxes[s] = { x: n.x, y: n.y, w: n.width, h: n.height };
   }
+  let fitted = !follow;
   if (follow) centre(automaton.initial); else fit();
 
-  // Zoom with the wheel, pan by dragging.
+  // Zoom with the wheel (about the pointer) or the buttons (about the centre), pan by
+  // dragging; at most 8 times life size, at least the whole automaton twice over.
+  function zoomBy(k, fx = 0.5, fy = 0.5) {
+    const s = screen();
+    const w = Math.max(s.w / 8, Math.min(Math.max(W, H * s.w / s.h) * 2, view.w * k));
+    const h = w * view.h / view.w;
+    view = { x: view.x + (view.w - w) * fx, y: view.y + (view.h - h) * fy, w, h };
+    follow = false;
+    fitted = false;
+    setView();
+  }
   svg.addEventListener('wheel', (e) => {
     e.preventDefault();
     const r = svg.getBoundingClientRect();
-    const fx = (e.clientX - r.left) / r.width, fy = (e.clientY - r.top) / r.height;
-    const k = e.deltaY < 0 ? 0.8 : 1.25;
-    const w = Math.min(W * 2, view.w * k), h = Math.min(H * 2, view.h * k);
-    view = { x: view.x + (view.w - w) * fx, y: view.y + (view.h - h) * fy, w, h };
-    follow = false;
-    setView();
+    zoomBy(e.deltaY < 0 ? 0.8 : 1.25, (e.clientX - r.left) / r.width, (e.clientY - r.top) / r.height);
   }, { passive: false });
   let pan = null;
   svg.addEventListener('pointerdown', (e) => { pan = { x: e.clientX, y: e.clientY }; });
@@ -112,6 +123,7 @@ export async function createAutomaton(svg, automaton, behaviours = []) {
     view.y -= (e.clientY - pan.y) * view.h / r.height;
     pan = { x: e.clientX, y: e.clientY };
     follow = false;
+    fitted = false;
     setView();
   });
 
@@ -139,8 +151,23 @@ export async function createAutomaton(svg, automaton, behaviours = []) {
         g.classList.toggle('hidden', restricted && !enabled.has(k));
       }
     },
-    fit() { follow = false; fit(); },
-    follow() { follow = true; shown = ''; },
+    fit() { follow = false; fitted = true; fit(); },
+    follow() { follow = true; fitted = false; shown = ''; },
+    zoomBy(k) { fitted = false; zoomBy(k); },
+    // The panel changed size: the whole automaton again if it was shown whole, else the
+    // same centre at the same scale.
+    resized() {
+      if (fitted) { fit(); return; }
+      const s = screen(), k = lastScreen.w / view.w;
+      const cx = view.x + view.w / 2, cy = view.y + view.h / 2;
+      view = { x: cx - s.w / k / 2, y: cy - s.h / k / 2, w: s.w / k, h: s.h / k };
+      setView();
+    },
+    // A view kept by viewBox(), and whether it followed the state then.
+    restore(v) { view = { x: v.x, y: v.y, w: v.w, h: v.h }; follow = v.follow; fitted = v.fitted; setView(); this.resized(); },
+    // For tests: pixels per layout unit, and the part of the layout in view.
+    scale() { return screen().w / view.w; },
+    viewBox() { return { ...view, follow, fitted }; },
     // For tests: the laid-out node boxes (ELK's coordinates) and the node labels as drawn.
     layout() {
       return {

@@ -1,5 +1,5 @@
 // The controls. Live: one override per observation of the spec (auto, true,
-// false), the scene's own events (its vocabulary: docs/scene-format.md §5), and the
+// false), each with its description, the scene's own events (its vocabulary: docs/scene-format.md §5), and the
 // loop's time (pause, step, slower, faster, reset). Replay: a time slider, play and
 // pause, and the playback speed. Every label comes from the spec or the scene, as
 // text; the page's code names no world.
@@ -29,7 +29,10 @@ export function createLiveControls(aside, info, command) {
     const buttons = document.createElement('span');
     for (const [label, v] of [['auto', null], ['true', true], ['false', false]])
       buttons.append(button(label, () => command({ type: 'observe', name: o.name, value: v }), String(v)));
-    row.append(name, value, buttons);
+    const what = document.createElement('span');
+    what.className = 'obs-what';
+    what.textContent = o.description || '(no description)';
+    row.append(name, value, buttons, what);
     observations.append(row);
     rows[o.name] = row;
   }

@@ -3,7 +3,7 @@
 
 // Fields a recording writes only when they change (recording.h); a reader carries
 // them forward so that every frame is whole.
-export const CARRIED = ['visuals', 'set', 'enabled'];
+export const CARRIED = ['visuals', 'set', 'enabled', 'barriers'];
 
 // Every frame whole: the carried fields copied (by reference) from the last frame
 // that had them. The first frame must have them all.
@@ -142,6 +142,18 @@ export function shortLabel(label, behaviours = []) {
   }).join(' | ');
 }
 
+// A label with each behaviour named with what it does, briefly: "a & w" with a bound to
+// the motion wipe_left reads "a:wipe_left & w", a reach "c:reach stain". Names that say
+// it already stay as they are. behaviours: the info's entries.
+export function namedLabel(label, behaviours = []) {
+  const does = new Map();
+  for (const b of behaviours) {
+    const what = b.kind === 'reach' ? `reach ${b.target ?? ''}`.trim() : b.kind === 'hold' ? 'hold' : b.motion;
+    if (what && what !== b.name) does.set(b.name, what);
+  }
+  return String(label).replace(/[A-Za-z_][A-Za-z0-9_.]*/g, (w) => (does.has(w) ? `${w}:${does.get(w)}` : w));
+}
+
 // The ELK graph of an automaton: layered, left to right, one arrow per pair of states,
 // arrows merged where they run together. Edge labels are not given room in the layout
 // (the authors' 45-state, 308-edge automaton would take 8 times the area); the page
@@ -220,18 +232,150 @@ export class LiveNotes {
   }
 }
 
-// The live history: the last `seconds` of frames, whole (carried fields filled).
+// The fields of a frame the history keeps (what the plots, the timeline and the 3-D
+// view's trails draw): the server's short samples (FrameMaker::Sample) have exactly these.
+export const SAMPLE_KEYS = ['t', 'behaviour', 'state', 'status', 'barrier', 'stl_barrier', 'V', 'eta', 'speed', 'force', 'person_distance', 'x', 'target', 'f_cmd'];
+export const sampleOf = (frame) => Object.fromEntries(SAMPLE_KEYS.filter((k) => k in frame).map((k) => [k, frame[k]]));
+
+// The live history: the episode from its start, as samples, at most `max` of them. When
+// full, every other sample goes and the spacing kept between new ones doubles (the
+// server's rule for /api/history, dashboard.h): the whole run stays, ever more thinly,
+// in bounded memory. `last` is the latest frame, whole (its carried fields filled).
 export class History {
-  constructor(seconds = 30) { this.seconds = seconds; this.frames = []; this.last = null; }
+  constructor(max = 8192) { this.max = Math.max(4, max); this.clear(); }
+  clear() { this.frames = []; this.last = null; this.spacing = 0; this.episode = null; }
+  // A frame of the stream; a time that goes back, or a new episode, is a reset.
   push(frame) {
-    if (this.last && frame.t < this.last.t) this.frames = [];  // a reset
+    if (this.last && (frame.t < this.last.t || (frame.episode != null && frame.episode !== this.episode))) this.clear();
+    if (frame.episode != null) this.episode = frame.episode;
     const whole = fillForward(this.last ? [this.last, frame] : [frame]).pop();
-    this.frames.push(whole);
-    const from = whole.t - this.seconds;
-    let cut = 0;
-    while (cut < this.frames.length && this.frames[cut].t < from) ++cut;
-    if (cut > 0) this.frames.splice(0, cut);
     this.last = whole;
+    this.add(sampleOf(whole));
     return whole;
   }
+  add(sample) {
+    const back = this.frames[this.frames.length - 1];
+    if (back && (sample.t <= back.t || sample.t - back.t < this.spacing - 1e-9)) return;
+    if (this.frames.length >= this.max) this.thin();
+    this.frames.push(sample);
+  }
+  thin() {
+    const kept = this.frames.filter((_, i) => i % 2 === 0);
+    const span = kept.length > 1 ? (kept[kept.length - 1].t - kept[0].t) / (kept.length - 1) : 0;
+    this.spacing = Math.max(2 * this.spacing, span);
+    this.frames = kept;
+  }
+  // The server's history of this episode (/api/history): its samples older than ours go
+  // in front. A reply of another episode is dropped (the stream's frames say which).
+  prepend(reply) {
+    if (this.episode != null && reply.episode !== this.episode) return false;
+    const first = this.frames.length ? this.frames[0].t : Infinity;
+    const older = reply.samples.filter((s) => s.t < first);
+    this.frames = older.concat(this.frames);
+    this.spacing = Math.max(this.spacing, reply.spacing ?? 0);
+    while (this.frames.length > this.max) this.thin();
+    return true;
+  }
+}
+
+// What a behaviour does, in words, from the info's entry: its motion (and the target it
+// is moved onto), or its reach's target.
+export function behaviourDoes(b) {
+  if (!b) return '';
+  if (b.kind === 'reach') return `reach ${b.target ?? 'its target'}${b.epsilon != null ? ` (ε ${Number(b.epsilon).toFixed(3)} m)` : ''}`;
+  if (b.kind === 'hold') return 'hold still';
+  if (b.motion) return `${b.motion}${b.at ? ` at ${b.at}` : ''}`;
+  return 'a motion';
+}
+// A behaviour's label where room is short: its name and what it does ("a · wipe_left"),
+// or the name alone when the name says it already.
+export function behaviourLabel(b, name = b?.name) {
+  if (name === 'hold') return 'hold';
+  const does = behaviourDoes(b);
+  return !does || does === name ? name : `${name} · ${does}`;
+}
+
+// The colours of the behaviours of every run shown, one Map (name → colour) per run:
+// behaviours that do the same (the same motion, a reach to the same target) have the
+// same colour in every run, whatever their names; hold is grey.
+export const PALETTE = ['#1f77b4', '#d62728', '#2ca02c', '#9467bd', '#ff7f0e', '#8c564b', '#e377c2', '#17becf', '#bcbd22', '#7f7f7f'];
+export function behaviourColours(lists) {
+  const byWhat = new Map();
+  return lists.map((list) => {
+    const colours = new Map([['hold', '#a0a0a0']]);
+    for (const b of list) {
+      const what = behaviourDoes(b) || `name ${b.name}`;
+      if (!byWhat.has(what)) byWhat.set(what, PALETTE[byWhat.size % PALETTE.length]);
+      colours.set(b.name, byWhat.get(what));
+    }
+    return colours;
+  });
+}
+// The timeline's entries for a run's behaviours (and hold): name, labels, colour.
+export function behaviourKeys(list, colours) {
+  return [...list, { name: 'hold', kind: 'hold' }].map((b) => ({ name: b.name, does: behaviourDoes(b) || b.name, label: behaviourLabel(b), short: b.name, colour: colours.get(b.name) ?? '#a0a0a0' }));
+}
+// The colours of the runs of a comparison: fixed, whatever they hold (A blue, B orange).
+export const RUN_COLOURS = ['#1d4ed8', '#ea580c'];
+export const RUN_NAMES = ['A', 'B'];
+
+// Black or white text, whichever reads better on a background colour '#rrggbb'.
+export function textOn(colour) {
+  const v = parseInt(colour.slice(1), 16);
+  const lum = (0.299 * ((v >> 16) & 255) + 0.587 * ((v >> 8) & 255) + 0.114 * (v & 255)) / 255;
+  return lum > 0.6 ? '#111' : '#fff';
+}
+
+// Where the timeline writes each band's label: inside the part of the band that is in
+// view ([left, right], pixels), centred there, the longest of `texts(band)` that fits
+// with a margin; none when none fits. px(t) maps a time to pixels, width(text) measures.
+export function bandLabels(bands, px, left, right, width, texts, margin = 4) {
+  const out = [];
+  for (const b of bands) {
+    const x0 = Math.max(left, px(b.from)), x1 = Math.min(right, px(b.to));
+    if (!(x1 - x0 > 2 * margin)) continue;
+    const text = texts(b).find((t) => width(t) + 2 * margin <= x1 - x0);
+    if (text) out.push({ band: b, text, x: (x0 + x1) / 2, x0, x1 });
+  }
+  return out;
+}
+
+// The tool's and the reference's paths over the `seconds` before time t (at most `max`
+// points each, evenly thinned), from frames or samples with x and target.
+export function trailOf(frames, t, seconds, max = 600) {
+  const end = frameIndexAt(frames, t);
+  if (end < 0) return { tool: [], ref: [] };
+  let start = end;
+  while (start > 0 && frames[start - 1].t >= t - seconds) --start;
+  const step = Math.max(1, Math.ceil((end - start + 1) / max));
+  const tool = [], ref = [];
+  for (let i = start; i <= end; i += step) {
+    if (frames[i].x) tool.push(frames[i].x);
+    if (frames[i].target) ref.push(frames[i].target);
+  }
+  if ((end - start) % step !== 0) { tool.push(frames[end].x); ref.push(frames[end].target); }
+  return { tool, ref };
+}
+
+// The index of the last x at or before t in an ascending array of times (0 before the
+// first, -1 when empty).
+export function indexAt(xs, t) {
+  let lo = 0, hi = xs.length - 1;
+  if (hi < 0) return -1;
+  if (t >= xs[hi]) return hi;
+  while (lo < hi) {
+    const mid = (lo + hi + 1) >> 1;
+    if (xs[mid] <= t) lo = mid; else hi = mid - 1;
+  }
+  return lo;
+}
+
+// The time window the plots show: the whole run (span null), or the `span` seconds
+// that end at `end` (null: the latest, following it), or a range the user chose.
+export function plotWindow(first, last, { span = null, end = null, custom = null } = {}) {
+  if (custom) return { min: custom.min, max: custom.max };
+  if (span == null) return { min: first, max: Math.max(last, first + 1) };
+  const t1 = Math.min(last, end ?? last);
+  const t0 = Math.max(first, t1 - span);
+  return { min: t0, max: Math.max(t1, t0 + Math.min(span, 1)) };
 }

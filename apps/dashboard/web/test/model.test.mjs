@@ -6,7 +6,8 @@ import ELK from 'elkjs/lib/elk.bundled.js';
 import {
   fillForward, frameIndexAt, collectNotes, familyColumns, FAMILIES, behaviourBands, abbreviate,
   shortLabel, overlappingPairs, mergedEdges, elkGraph, planEdges, reachOfSwitch, reachOutcome,
-  switchNear, History, LiveNotes,
+  switchNear, History, LiveNotes, behaviourDoes, behaviourLabel, namedLabel, behaviourColours, textOn,
+  bandLabels, trailOf, plotWindow, indexAt,
 } from '../src/model.js';
 
 const frame = (t, extra = {}) => ({ t, behaviour: 'a', barrier: 0.1, stl_barrier: 0, V: 0.04, eta: 0, speed: 0.1, force: 0, person_distance: null, plan: [0], ...extra });
@@ -139,14 +140,103 @@ test('a switch finds the reach it started, and the reach its outcome', () => {
   assert.equal(switchNear([{ t: 1 }], 5), null);
 });
 
-test('History keeps the last seconds of whole frames and starts again on a reset', () => {
-  const h = new History(1);
-  h.push(frame(0, { visuals: [1], set: [0], enabled: [] }));
-  for (let k = 1; k <= 30; ++k) h.push(frame(k * 0.1));
-  assert.ok(h.frames[0].t >= 2 - 1e-9);
-  assert.deepEqual(h.frames[h.frames.length - 1].visuals, [1], 'carried forward');
-  h.push(frame(0, { visuals: [2], set: [0], enabled: [] }));
-  assert.equal(h.frames.length, 1, 'a time that goes back is a reset');
+test('History keeps the episode from its start, thinned within its bound, and starts again on a reset', () => {
+  const h = new History(8);
+  h.push(frame(0, { visuals: [1], set: [0], enabled: [], episode: 0, x: [0, 0, 0], target: [1, 0, 0] }));
+  for (let k = 1; k <= 30; ++k) h.push(frame(k * 0.1, { episode: 0, x: [k, 0, 0] }));
+  assert.ok(h.frames.length <= 8, `at most 8 samples (${h.frames.length})`);
+  assert.equal(h.frames[0].t, 0, 'the first sample stays');
+  assert.ok(Math.abs(h.frames[h.frames.length - 1].t - 3) < 0.25, 'the latest is near the present');
+  assert.ok(h.spacing > 0, 'thinned: a spacing between samples');
+  for (let i = 1; i < h.frames.length; ++i) assert.ok(h.frames[i].t > h.frames[i - 1].t);
+  assert.deepEqual(h.last.visuals, [1], 'the latest frame is whole (carried forward)');
+  assert.ok(!('visuals' in h.frames[3]) && !('joints' in h.frames[3]), 'a sample keeps only what the plots and trails draw');
+  h.push(frame(3.1, { episode: 0 }));
+  h.push(frame(3.1, { episode: 0 }));
+  assert.equal(h.frames.filter((f) => f.t === 3.1).length <= 1, true, 'a paused time is kept once');
+  h.push(frame(0, { visuals: [2], set: [0], enabled: [], episode: 1 }));
+  assert.equal(h.frames.length, 1, 'a new episode is a reset');
+  assert.equal(h.episode, 1);
+});
+
+test('History puts the server\'s older samples in front, for its own episode only', () => {
+  const h = new History(100);
+  for (let k = 50; k <= 60; ++k) h.push(frame(k * 0.1, { episode: 3 }));
+  assert.ok(!h.prepend({ episode: 2, spacing: 0, samples: [frame(0)] }), 'another episode is dropped');
+  assert.ok(h.prepend({ episode: 3, spacing: 0, samples: Array.from({ length: 55 }, (_, k) => frame(k * 0.1)) }));
+  assert.equal(h.frames[0].t, 0, 'from the run\'s start');
+  const ts = h.frames.map((f) => f.t);
+  assert.deepEqual(ts, [...ts].sort((a, b) => a - b), 'in order');
+  assert.equal(new Set(ts.map((t) => t.toFixed(3))).size, ts.length, 'no time twice');
+  const small = new History(16);
+  small.push(frame(10, { episode: 0 }));
+  small.prepend({ episode: 0, spacing: 0, samples: Array.from({ length: 100 }, (_, k) => frame(k * 0.1)) });
+  assert.ok(small.frames.length <= 16, 'within its bound');
+  assert.equal(small.frames[0].t, 0);
+});
+
+test('what a behaviour does, named in labels and edge labels', () => {
+  const bs = [{ name: 'a', kind: 'motion', motion: 'wipe_left' }, { name: 'c', kind: 'reach', target: 'stain', epsilon: 0.05 }, { name: 'd', kind: 'motion', motion: 'wipe_stain', at: 'stain' }, { name: 'wipe', kind: 'motion', motion: 'wipe' }];
+  assert.equal(behaviourDoes(bs[0]), 'wipe_left');
+  assert.equal(behaviourDoes(bs[1]), 'reach stain (ε 0.050 m)');
+  assert.equal(behaviourDoes(bs[2]), 'wipe_stain at stain');
+  assert.equal(behaviourLabel(bs[0]), 'a · wipe_left');
+  assert.equal(behaviourLabel(bs[3]), 'wipe', 'a name that says it already');
+  assert.equal(behaviourLabel(null, 'hold'), 'hold');
+  assert.equal(namedLabel('a & w | c & !z', bs), 'a:wipe_left & w | c:reach stain & !z');
+  assert.equal(namedLabel('wipe & x', bs), 'wipe & x');
+});
+
+test('behaviourColours: what a behaviour does has one colour in every run; textOn picks a readable ink', () => {
+  const [a, b] = behaviourColours([
+    [{ name: 'wleft', kind: 'motion', motion: 'wipe_left' }, { name: 'sp', kind: 'reach', target: 'stain', epsilon: 0.05 }],
+    [{ name: 'a', kind: 'motion', motion: 'wipe_left' }, { name: 'z', kind: 'motion', motion: 'dance' }, { name: 'c', kind: 'reach', target: 'stain', epsilon: 0.05 }],
+  ]);
+  assert.equal(a.get('hold'), '#a0a0a0');
+  assert.equal(a.get('wleft'), b.get('a'), 'the same motion, the same colour');
+  assert.equal(a.get('sp'), b.get('c'), 'a reach to the same target, the same colour');
+  assert.equal(new Set([b.get('a'), b.get('z'), b.get('c')]).size, 3);
+  assert.equal(textOn('#ffffff'), '#111');
+  assert.equal(textOn('#1f77b4'), '#fff');
+});
+
+test('bandLabels puts each label inside the visible part of its own band, or none', () => {
+  const bands = [{ behaviour: 'a', from: 0, to: 10 }, { behaviour: 'b', from: 10, to: 10.5 }, { behaviour: 'c', from: 10.5, to: 30 }];
+  const px = (t) => t * 10;  // 10 px a second
+  const width = (s) => s.length * 6;
+  const texts = (b) => [`${b.behaviour} · a long motion name`, b.behaviour];
+  // In view: 50..250 px (5 s to 25 s).
+  const labels = bandLabels(bands, px, 50, 250, width, texts);
+  assert.deepEqual(labels.map((l) => l.band.behaviour), ['a', 'c'], 'no label where the band is too narrow');
+  for (const l of labels) {
+    assert.ok(l.x0 >= 50 && l.x1 <= 250, 'within the view');
+    assert.ok(l.x - width(l.text) / 2 >= l.x0 && l.x + width(l.text) / 2 <= l.x1, `${l.text} inside its band`);
+  }
+  assert.equal(labels[0].text, 'a', 'the short label where the long one does not fit (50 px visible)');
+  assert.equal(labels[1].text, 'c · a long motion name');
+  assert.equal(bandLabels(bands, px, 400, 600, width, texts).length, 0, 'none out of view');
+});
+
+test('trailOf takes the recent path up to a time, thinned', () => {
+  const frames = Array.from({ length: 2001 }, (_, k) => frame(k * 0.01, { x: [k, 0, 0], target: [0, k, 0] }));
+  const t = trailOf(frames, 15.001, 5, 100);
+  assert.ok(t.tool.length <= 102 && t.tool.length >= 90);
+  assert.deepEqual(t.tool[t.tool.length - 1], [1500, 0, 0], 'it ends at the time asked');
+  assert.ok(t.tool[0][0] >= 999 && t.tool[0][0] <= 1010, 'it starts the seconds before');
+  assert.equal(t.ref.length, t.tool.length);
+  assert.deepEqual(trailOf([], 1, 5), { tool: [], ref: [] });
+});
+
+test('plotWindow: the whole run, the last seconds followed, scrolled back, or chosen', () => {
+  assert.deepEqual(plotWindow(0, 100), { min: 0, max: 100 });
+  assert.deepEqual(plotWindow(0, 100, { span: 30 }), { min: 70, max: 100 });
+  assert.deepEqual(plotWindow(0, 100, { span: 30, end: 40 }), { min: 10, max: 40 });
+  assert.deepEqual(plotWindow(0, 100, { span: 30, end: 10 }), { min: 0, max: 10 });
+  assert.deepEqual(plotWindow(0, 5, { span: 30 }), { min: 0, max: 5 });
+  assert.deepEqual(plotWindow(0, 100, { span: 30, custom: { min: 3, max: 4 } }), { min: 3, max: 4 });
+  assert.equal(indexAt([0, 1, 2, 3], 2.5), 2);
+  assert.equal(indexAt([0, 1, 2, 3], -1), 0);
+  assert.equal(indexAt([], 1), -1);
 });
 
 test('LiveNotes merges replies of /api/notes once each, and starts again with a new episode', () => {
