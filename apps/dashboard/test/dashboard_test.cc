@@ -241,7 +241,7 @@ TEST(Dashboard, GivesALatePageTheEpisodeFromItsStartWithinItsBound) {
   for (const auto& s : samples) {
     EXPECT_GT(s["t"].get<double>(), last);
     last = s["t"].get<double>();
-    for (const char* key : {"behaviour", "state", "barrier", "V", "speed", "force"})
+    for (const char* key : {"behaviour", "state", "barrier", "lyapunov", "speed", "contact_force"})
       EXPECT_TRUE(s.contains(key)) << key;
     EXPECT_EQ(s["x"].size(), 3u);
     EXPECT_EQ(s["f_cmd"].size(), 3u);

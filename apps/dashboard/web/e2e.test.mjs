@@ -390,7 +390,7 @@ try {
     check(got.committed === want.state, `${what}: state drawn ${got.committed}, the log's ${want.state}`);
     check(JSON.stringify(got.inSet) === JSON.stringify(want.set), `${what}: set drawn ${got.inSet}, the log's ${want.set}`);
     check(Number(got.legend[0]) === Number(want.t.toPrecision(4)), `${what}: the plots' legend is at ${got.legend[0]} s`);
-    if (want.V > 0) check(Math.abs(Number(got.legend[1]) - Math.sqrt(want.V)) <= 5e-3 * Math.sqrt(want.V) + 1e-12, `${what}: the legend's √V ${got.legend[1]}, the log's ${Math.sqrt(want.V)}`);
+    if (want.lyapunov > 0) check(Math.abs(Number(got.legend[1]) - Math.sqrt(want.lyapunov)) <= 5e-3 * Math.sqrt(want.lyapunov) + 1e-12, `${what}: the legend's √V ${got.legend[1]}, the log's ${Math.sqrt(want.lyapunov)}`);
     else check(got.legend[1] === '—', `${what}: the legend shows √V ${got.legend[1]} where no nominal motion runs`);
   };
   const replay = await serve(['--replay', logA]);
@@ -451,7 +451,7 @@ try {
   check(Number(tracking.legend[0]) === Number(tc.toPrecision(4)), `the overlay's legend is at ${tracking.legend[0]} s, the slider at ${tc} s`);
   for (const [k, f] of [[1, fa], [2, fb]]) {
     const v = tracking.legend[k];
-    if (f.V > 0) check(Math.abs(Number(v) - Math.sqrt(f.V)) <= 5e-3 * Math.sqrt(f.V), `the overlay's ${k === 1 ? 'A' : 'B'} √V ${v}, the log's ${Math.sqrt(f.V)}`);
+    if (f.lyapunov > 0) check(Math.abs(Number(v) - Math.sqrt(f.lyapunov)) <= 5e-3 * Math.sqrt(f.lyapunov), `the overlay's ${k === 1 ? 'A' : 'B'} √V ${v}, the log's ${Math.sqrt(f.lyapunov)}`);
     else check(v === '—', `the overlay's ${k === 1 ? 'A' : 'B'} √V is ${v} where no nominal motion runs`);
   }
   const lanes = await checkBandLabels(cp, 'overlay', 'the overlaid timeline');

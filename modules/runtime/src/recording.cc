@@ -249,10 +249,10 @@ std::string FrameMaker::Frame(const runtime::Session& session, bool full, Notes*
   j["joints"] = joints;
   j["barrier"] = std::isfinite(s.barrier) ? std::min(s.barrier, 1e9) : 1e9;
   j["stl_barrier"] = s.stl_barrier;
-  j["V"] = s.lyapunov;
+  j["lyapunov"] = s.lyapunov;  // the names of the CSV log and of Python (formats.md §7)
   j["eta"] = s.eta;
   j["speed"] = s.speed;
-  j["force"] = s.contact_force;
+  j["contact_force"] = s.contact_force;
   j["person_distance"] = s.person_distance < 1e299 ? Json(s.person_distance) : Json(nullptr);
   j["f_cmd"] = Vec(s.command_force);
   j["R"] = Json::array();
@@ -382,10 +382,10 @@ std::string FrameMaker::Sample(const runtime::Session& session) const {
        task::PlanStatusName(static_cast<task::PlanStatus>(std::clamp(s.plan_status, 0, 3)))},
       {"barrier", std::isfinite(s.barrier) ? std::min(s.barrier, 1e9) : 1e9},
       {"stl_barrier", s.stl_barrier},
-      {"V", s.lyapunov},
+      {"lyapunov", s.lyapunov},
       {"eta", s.eta},
       {"speed", s.speed},
-      {"force", s.contact_force},
+      {"contact_force", s.contact_force},
       {"person_distance", s.person_distance < 1e299 ? Json(s.person_distance) : Json(nullptr)},
       {"x", Vec(s.x)},
       {"target", Vec(s.target)},
@@ -708,10 +708,16 @@ Json CheckFrame(const Json& f, int line, std::string_view text, const Header& h,
   for (const Json& p : joints) out["joints"].push_back(c.Point(p, "a joint's position", 100));
   out["barrier"] = c.Number(c.Field(f, "barrier", "a frame"), "'barrier'", -1e9, 1e9);
   out["stl_barrier"] = c.Number(c.Field(f, "stl_barrier", "a frame"), "'stl_barrier'", -1e9, 1e9);
-  out["V"] = c.Number(c.Field(f, "V", "a frame"), "'V'", 0, 1e9);
+  // Recordings made before the log's names were used everywhere say V and force.
+  const char* v_key =
+      f.is_object() && !f.contains("lyapunov") && f.contains("V") ? "V" : "lyapunov";
+  out["lyapunov"] = c.Number(c.Field(f, v_key, "a frame"), "'lyapunov'", 0, 1e9);
   out["eta"] = c.Number(c.Field(f, "eta", "a frame"), "'eta'", -1e9, 1e9);
   out["speed"] = c.Number(c.Field(f, "speed", "a frame"), "'speed'", 0, 1e3);
-  out["force"] = c.Number(c.Field(f, "force", "a frame"), "'force'", 0, 1e6);
+  const char* f_key = f.is_object() && !f.contains("contact_force") && f.contains("force")
+                          ? "force"
+                          : "contact_force";
+  out["contact_force"] = c.Number(c.Field(f, f_key, "a frame"), "'contact_force'", 0, 1e6);
   const Json& pd = c.Field(f, "person_distance", "a frame");
   out["person_distance"] =
       pd.is_null() ? Json(nullptr) : Json(c.Number(pd, "'person_distance'", -1e3, 1e6));
@@ -726,19 +732,19 @@ Json CheckFrame(const Json& f, int line, std::string_view text, const Header& h,
   }
   if (f.contains("barriers")) {
     out["barriers"] = Json::array();
-    for (const Json& b : c.Array(f["barriers"], "'barriers'", 8)) {
-      const std::string kind = c.Name(c.Field(b, "kind", "a barrier"), "a barrier's kind", 16);
+    for (const Json& bar : c.Array(f["barriers"], "'barriers'", 8)) {
+      const std::string kind = c.Name(c.Field(bar, "kind", "a barrier"), "a barrier's kind", 16);
       Json v = {{"kind", kind},
-                {"name", c.Name(c.Field(b, "name", "a barrier"), "a barrier's name", 64)},
-                {"person", c.Bool(c.Field(b, "person", "a barrier"), "a barrier's 'person'")}};
+                {"name", c.Name(c.Field(bar, "name", "a barrier"), "a barrier's name", 64)},
+                {"person", c.Bool(c.Field(bar, "person", "a barrier"), "a barrier's 'person'")}};
       if (kind == "half_space") {
-        v["n"] = c.Point(c.Field(b, "n", "a half-space"), "a half-space's normal", 1.001);
-        v["d"] = c.Number(c.Field(b, "d", "a half-space"), "a half-space's offset", -1e3, 1e3);
+        v["n"] = c.Point(c.Field(bar, "n", "a half-space"), "a half-space's normal", 1.001);
+        v["d"] = c.Number(c.Field(bar, "d", "a half-space"), "a half-space's offset", -1e3, 1e3);
       } else if (kind == "sphere" || kind == "capsule") {
-        v["a"] = c.Point(c.Field(b, "a", "a barrier"), "a barrier's centre or end", 1e3);
+        v["a"] = c.Point(c.Field(bar, "a", "a barrier"), "a barrier's centre or end", 1e3);
         if (kind == "capsule")
-          v["b"] = c.Point(c.Field(b, "b", "a capsule"), "a capsule's other end", 1e3);
-        v["r"] = c.Number(c.Field(b, "r", "a barrier"), "a barrier's radius", -1e3, 1e3);
+          v["b"] = c.Point(c.Field(bar, "b", "a capsule"), "a capsule's other end", 1e3);
+        v["r"] = c.Number(c.Field(bar, "r", "a barrier"), "a barrier's radius", -1e3, 1e3);
       } else {
         c.Fail("a barrier's kind must be half_space, sphere or capsule, got '" + kind + "'");
       }

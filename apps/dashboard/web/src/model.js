@@ -58,7 +58,7 @@ export const FAMILIES = [
   },
   {
     id: 'tracking', title: 'Tracking error', unit: 'm',
-    series: [{ label: '√V = |x − x*|', unit: 'm', colour: '#1f77b4', of: (f) => (f.V > 0 ? Math.sqrt(f.V) : null) }],
+    series: [{ label: '√V = |x − x*|', unit: 'm', colour: '#1f77b4', of: (f) => (f.lyapunov > 0 ? Math.sqrt(f.lyapunov) : null) }],
   },
   {
     id: 'relaxation', title: 'CLF relaxation', unit: 'm²/s',
@@ -70,7 +70,7 @@ export const FAMILIES = [
   },
   {
     id: 'force', title: 'Contact force', unit: 'N',
-    series: [{ label: '|F|', unit: 'N', colour: '#8c564b', of: (f) => f.force }],
+    series: [{ label: '|F|', unit: 'N', colour: '#8c564b', of: (f) => f.contact_force }],
   },
   {
     id: 'people', title: 'Distance to people', unit: 'm',
@@ -234,7 +234,7 @@ export class LiveNotes {
 
 // The fields of a frame the history keeps (what the plots, the timeline and the 3-D
 // view's trails draw): the server's short samples (FrameMaker::Sample) have exactly these.
-export const SAMPLE_KEYS = ['t', 'behaviour', 'state', 'status', 'barrier', 'stl_barrier', 'V', 'eta', 'speed', 'force', 'person_distance', 'x', 'target', 'f_cmd'];
+export const SAMPLE_KEYS = ['t', 'behaviour', 'state', 'status', 'barrier', 'stl_barrier', 'lyapunov', 'eta', 'speed', 'contact_force', 'person_distance', 'x', 'target', 'f_cmd'];
 export const sampleOf = (frame) => Object.fromEntries(SAMPLE_KEYS.filter((k) => k in frame).map((k) => [k, frame[k]]));
 
 // The live history: the episode from its start, as samples, at most `max` of them. When

@@ -10,7 +10,7 @@ import {
   bandLabels, trailOf, plotWindow, indexAt,
 } from '../src/model.js';
 
-const frame = (t, extra = {}) => ({ t, behaviour: 'a', barrier: 0.1, stl_barrier: 0, V: 0.04, eta: 0, speed: 0.1, force: 0, person_distance: null, plan: [0], ...extra });
+const frame = (t, extra = {}) => ({ t, behaviour: 'a', barrier: 0.1, stl_barrier: 0, lyapunov: 0.04, eta: 0, speed: 0.1, contact_force: 0, person_distance: null, plan: [0], ...extra });
 
 test('fillForward carries the fields a recording writes only when they change', () => {
   const v1 = [{ shape: 'box' }], v2 = [{ shape: 'disc' }];
@@ -66,8 +66,8 @@ test('collectNotes gathers switches and events in order and keeps the latest wor
 
 test('familyColumns gives uPlot columns in SI units, with gaps where a quantity does not apply', () => {
   const byId = Object.fromEntries(FAMILIES.map((f) => [f.id, f]));
-  const frames = [frame(0, { V: 0.0004, stl_barrier: 0.2, person_distance: 0.5 }), frame(1, { barrier: 1e9 })];
-  const tracking = familyColumns(byId.tracking, [...frames, frame(2, { V: 0 })]);
+  const frames = [frame(0, { lyapunov: 0.0004, stl_barrier: 0.2, person_distance: 0.5 }), frame(1, { barrier: 1e9 })];
+  const tracking = familyColumns(byId.tracking, [...frames, frame(2, { lyapunov: 0 })]);
   assert.deepEqual(tracking[0], [0, 1, 2]);
   assert.ok(Math.abs(tracking[1][0] - 0.02) < 1e-12, '√V is the tracking error in m');
   assert.equal(tracking[1][2], null, 'no nominal motion (V = 0) is a gap');
