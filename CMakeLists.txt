@@ -48,6 +48,7 @@ add_subdirectory(modules/learn)
 add_subdirectory(modules/control)
 add_subdirectory(modules/sim)
 add_subdirectory(modules/runtime)
+add_subdirectory(modules/bridge)
 
 if(RTLPLAN_BUILD_APPS)
   add_subdirectory(apps/dashboard)

@@ -2,11 +2,12 @@
 
 # Warnings for our own code (dependencies come in as system headers).
 function(rtlplan_set_warnings target)
+  # C++ only: the C that idlc generates (the bridge's message types) is not ours.
   target_compile_options(${target} PRIVATE
-    -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Woverloaded-virtual
-    -Wimplicit-fallthrough -Wcast-qual -Wformat=2)
+    $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+    -Woverloaded-virtual -Wimplicit-fallthrough -Wcast-qual -Wformat=2>)
   if(RTLPLAN_WERROR)
-    target_compile_options(${target} PRIVATE -Werror)
+    target_compile_options(${target} PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Werror>)
   endif()
 endfunction()
 

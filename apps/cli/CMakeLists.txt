@@ -33,6 +33,12 @@ target_compile_definitions(rtlplan PRIVATE
 
 add_executable(rtlplan-sim main_sim.cc run_command.cc serve_command.cc)
 target_link_libraries(rtlplan-sim PRIVATE rtlplan_cli_common rtlplan::runtime rtlplan_dashboard)
+# `rtlplan bridge` and `rtlplan sim-robot --dds`, when Cyclone DDS is there.
+if(TARGET rtlplan::bridge)
+  target_sources(rtlplan-sim PRIVATE bridge_command.cc)
+  target_link_libraries(rtlplan-sim PRIVATE rtlplan::bridge)
+  target_compile_definitions(rtlplan-sim PRIVATE RTLPLAN_HAVE_DDS=1)
+endif()
 rtlplan_set_warnings(rtlplan-sim)
 
 add_executable(rtlplan-learn main_learn.cc learn_command.cc)

@@ -33,6 +33,9 @@ void AddServeCommand(CLI::App& app, Runner& runner);
 /// `rtlplan run`.
 void AddRunCommand(CLI::App& app, Runner& runner);
 
+/// `rtlplan bridge` and `rtlplan sim-robot` (builds with Cyclone DDS).
+void AddBridgeCommands(CLI::App& app, Runner& runner);
+
 /// `rtlplan learn`, `rtlplan demos` and `rtlplan model import|eval`.
 void AddLearnCommands(CLI::App& app, Runner& runner);
 

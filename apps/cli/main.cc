@@ -22,7 +22,8 @@ namespace {
 
 // The helper that runs `verb`, or nullptr when the front runs it itself.
 const char* HelperFor(std::string_view verb) {
-  if (verb == "run" || verb == "serve") return "rtlplan-sim";
+  if (verb == "run" || verb == "serve" || verb == "bridge" || verb == "sim-robot")
+    return "rtlplan-sim";
   if (verb == "learn" || verb == "demos" || verb == "model") return "rtlplan-learn";
   return nullptr;
 }
@@ -119,6 +120,9 @@ int main(int argc, char** argv) {
   for (const auto& [verb, what] :
        {std::pair{"run", "run a scenario in closed loop: planner, motion, robot, world"},
         std::pair{"serve", "run a scenario live with the web dashboard"},
+        std::pair{"bridge",
+                  "run a scenario's planners against a robot over DDS, as a ROS 2 peer"},
+        std::pair{"sim-robot", "a simulated robot behind the bridge's DDS topics (--dds)"},
         std::pair{"learn",
                   "learn a nominal motion from demonstrations (.npy, .csv, .txt drawings)"},
         std::pair{"demos", "write synthetic human-like demonstrations as CSV"},

@@ -1,4 +1,4 @@
-// rtlplan-sim: the verbs of `rtlplan` that run the robot (run, serve), started by
+// rtlplan-sim: the verbs of `rtlplan` that run the robot (run, serve, bridge, sim-robot), started by
 // the `rtlplan` front end with the same command line.
 #include "commands.h"
 
@@ -10,5 +10,8 @@ int main(int argc, char** argv) {
   rtlplan::cli::Runner runner;
   rtlplan::cli::AddRunCommand(app, runner);
   rtlplan::cli::AddServeCommand(app, runner);
+#ifdef RTLPLAN_HAVE_DDS
+  rtlplan::cli::AddBridgeCommands(app, runner);
+#endif
   return rtlplan::cli::Main(app, runner, argc, argv);
 }

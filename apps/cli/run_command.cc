@@ -33,18 +33,7 @@ struct RunCliOptions {
 };
 
 int RunScenario(const RunCliOptions& o, Streams& s) {
-  std::vector<spec::YamlOverride> overrides;
-  {
-    std::vector<Diagnostic> bad;
-    for (const std::string& text : o.set) {
-      if (auto parsed = spec::ParseOverride(text, bad)) overrides.push_back(std::move(*parsed));
-    }
-    if (!bad.empty()) {
-      s.err << RenderFromFiles(bad);
-      return 2;
-    }
-  }
-  auto loaded = runtime::LoadScenarioFile(o.scenario, overrides);
+  auto loaded = runtime::LoadScenarioSetting(o.scenario, o.set);
   s.err << RenderFromFiles(loaded.diagnostics());
   if (!loaded.ok()) return 2;
   runtime::Scenario sc = std::move(loaded).value();

@@ -103,69 +103,6 @@ bool Number(const Json& j, const char* key, double lo, double hi, double& out, s
   return true;
 }
 
-// An event's fields in a JSON object; the first mistake is kept as the reply.
-class JsonEventFields final : public runtime::EventFields {
- public:
-  explicit JsonEventFields(const Json& j) : j_(j) {}
-  std::vector<std::string> Keys() const override {
-    std::vector<std::string> out;
-    for (auto it = j_.begin(); it != j_.end(); ++it) out.push_back(it.key());
-    return out;
-  }
-  bool Has(const std::string& key) const override { return j_.contains(key); }
-  std::optional<std::string> String(const std::string& key) override {
-    if (!j_[key].is_string() || j_[key].get<std::string>().size() > 128) {
-      Error(key, "'" + key + "' must be a name (a string of at most 128 bytes)");
-      return std::nullopt;
-    }
-    return j_[key].get<std::string>();
-  }
-  std::optional<double> Number(const std::string& key, double lo, double hi) override {
-    double v = 0;
-    std::string why;
-    if (!dashboard::Number(j_, key.c_str(), lo, hi, v, why)) {
-      Error(key, why);
-      return std::nullopt;
-    }
-    return v;
-  }
-  std::optional<std::vector<double>> Numbers(const std::string& key, std::size_t size, double lo,
-                                             double hi) override {
-    const Json& a = j_[key];
-    if (!a.is_array() || a.size() != size) {
-      Error(key, "'" + key + "' must be a list of " + std::to_string(size) + " numbers");
-      return std::nullopt;
-    }
-    std::vector<double> out;
-    for (const Json& v : a) {
-      if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < lo ||
-          v.get<double>() > hi) {
-        std::ostringstream m;
-        m << "'" << key << "' must hold numbers in [" << lo << ", " << hi << "]";
-        Error(key, m.str());
-        return std::nullopt;
-      }
-      out.push_back(v.get<double>());
-    }
-    return out;
-  }
-  std::optional<bool> Bool(const std::string& key) override {
-    if (!j_[key].is_boolean()) {
-      Error(key, "'" + key + "' must be true or false");
-      return std::nullopt;
-    }
-    return j_[key].get<bool>();
-  }
-  void Error(const std::string&, const std::string& message) override {
-    if (message_.empty()) message_ = message;
-  }
-  const std::string& message() const noexcept { return message_; }
-
- private:
-  const Json& j_;
-  std::string message_;
-};
-
 }  // namespace
 
 std::string DefaultWebDir() { return RTLPLAN_DASHBOARD_WEB_DIR; }
@@ -448,8 +385,9 @@ CommandReply Dashboard::Command(const std::string& body) {
     // The world's events, in the same vocabulary as the scenario files.
     if (!j.contains("event") || !j["event"].is_object())
       return Reply(422, "an event command carries {\"event\": {\"push\": [0, 20, 0], ...}}");
-    JsonEventFields fields(j["event"]);
-    if (!runtime::DecodeEvent(fields, *m.checker, e)) return Reply(422, fields.message());
+    std::string refused;
+    if (!runtime::DecodeEventJson(j["event"].dump(), *m.checker, e, refused))
+      return Reply(422, refused);
   } else {
     return Reply(400, "unknown command type '" + type +
                           "' (expected event, observe, pause, resume, step, speed, reset)");

@@ -5,7 +5,10 @@
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
+#include <cmath>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 namespace rtlplan::runtime {
 namespace {
@@ -46,7 +49,95 @@ std::string Quoted(const std::string& s) {
   return out + "\"";
 }
 
+// An event's fields in a JSON object; the first mistake is kept.
+class JsonEventFields final : public EventFields {
+ public:
+  explicit JsonEventFields(const nlohmann::json& j) : j_(j) {}
+  std::vector<std::string> Keys() const override {
+    std::vector<std::string> out;
+    for (auto it = j_.begin(); it != j_.end(); ++it) out.push_back(it.key());
+    return out;
+  }
+  bool Has(const std::string& key) const override { return j_.contains(key); }
+  std::optional<std::string> String(const std::string& key) override {
+    const nlohmann::json& v = j_.at(key);
+    if (!v.is_string() || v.get_ref<const std::string&>().size() > 128) {
+      Error(key, "'" + key + "' must be a name (a string of at most 128 bytes)");
+      return std::nullopt;
+    }
+    return v.get<std::string>();
+  }
+  std::optional<double> Number(const std::string& key, double lo, double hi) override {
+    const nlohmann::json& v = j_.at(key);
+    if (!v.is_number()) {
+      Error(key, "'" + key + "' must be a number");
+      return std::nullopt;
+    }
+    if (!std::isfinite(v.get<double>()) || v.get<double>() < lo || v.get<double>() > hi) {
+      std::ostringstream s;
+      s << "'" << key << "' must lie in [" << lo << ", " << hi << "], got " << v.dump();
+      Error(key, s.str());
+      return std::nullopt;
+    }
+    return v.get<double>();
+  }
+  std::optional<std::vector<double>> Numbers(const std::string& key, std::size_t size, double lo,
+                                             double hi) override {
+    const nlohmann::json& a = j_.at(key);
+    if (!a.is_array() || a.size() != size) {
+      Error(key, "'" + key + "' must be a list of " + std::to_string(size) + " numbers");
+      return std::nullopt;
+    }
+    std::vector<double> out;
+    for (const nlohmann::json& v : a) {
+      if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < lo ||
+          v.get<double>() > hi) {
+        std::ostringstream m;
+        m << "'" << key << "' must hold numbers in [" << lo << ", " << hi << "]";
+        Error(key, m.str());
+        return std::nullopt;
+      }
+      out.push_back(v.get<double>());
+    }
+    return out;
+  }
+  std::optional<bool> Bool(const std::string& key) override {
+    const nlohmann::json& v = j_.at(key);
+    if (!v.is_boolean()) {
+      Error(key, "'" + key + "' must be true or false");
+      return std::nullopt;
+    }
+    return v.get<bool>();
+  }
+  void Error(const std::string&, const std::string& message) override {
+    if (message_.empty()) message_ = message;
+  }
+  const std::string& message() const noexcept { return message_; }
+
+ private:
+  const nlohmann::json& j_;
+  std::string message_;
+};
+
 }  // namespace
+
+bool DecodeEventJson(std::string_view text, const sim::World& world, sim::WorldEvent& out,
+                     std::string& error) {
+  if (text.size() > kMaxJsonBytes) {
+    error = "an event is at most " + std::to_string(kMaxJsonBytes) + " bytes of JSON";
+    return false;
+  }
+  // Depth is bounded by the size; the parser does not throw (allow_exceptions = false).
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) {
+    error = "an event is a JSON object such as {\"drop\": \"eraser\"} or {\"push\": [0, 20, 0]}";
+    return false;
+  }
+  JsonEventFields fields(j);
+  if (DecodeEvent(fields, world, out)) return true;
+  error = fields.message();
+  return false;
+}
 
 bool DecodeEvent(EventFields& f, const sim::World& world, sim::WorldEvent& e,
                  const std::vector<std::string>& extra) {

@@ -225,7 +225,7 @@ void WarnUnreachable(const RunnerImpl& m, std::vector<Diagnostic>& problems) {
 Runner::Runner(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Runner::~Runner() = default;
 
-Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
+Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc, const PlantFactory& make_plant) {
   using R = Result<std::unique_ptr<Runner>>;
   auto impl = std::make_unique<Impl>();
   impl->scenario = sc;
@@ -257,7 +257,9 @@ Result<std::unique_ptr<Runner>> Runner::Create(const Scenario& sc) {
     impl->observation_index.push_back(static_cast<int>(it - provided.begin()));
   }
   // Plant and world surfaces.
-  if (sc.plant == "kinematic") {
+  if (make_plant) {
+    impl->plant = make_plant(*impl->world);
+  } else if (sc.plant == "kinematic") {
     impl->plant = std::make_unique<sim::KinematicSim>();
   } else if (sc.plant == "mujoco" && sim::MujocoAvailable()) {
     impl->plant = std::make_unique<sim::MujocoSim>(*impl->world);

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -281,6 +282,147 @@ void ReadLimits(spec::YamlReader& y, const YAML::Node& n, RunLimits& limits) {
   }
 }
 
+// A ROS name as the bridge can use it without a node: absolute, of letters, digits, _ and
+// /, no empty or digit-led token, no ~ or {} substitution (docs/bridge.md §2).
+std::string TopicProblem(const std::string& t) {
+  if (t.empty() || t[0] != '/') return "must be an absolute ROS name (start with '/')";
+  if (t.size() > BridgeSettings::kMaxTopic)
+    return "is longer than " + std::to_string(BridgeSettings::kMaxTopic) + " bytes";
+  if (t.size() > 1 && t.back() == '/') return "must not end with '/'";
+  bool token_start = true;
+  for (const char c : t) {
+    if (c == '/') {
+      if (token_start && &c != t.data()) return "has an empty token ('//')";
+      token_start = true;
+      continue;
+    }
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_';
+    if (!ok)
+      return std::string("holds '") + (c == '~' || c == '{' ? std::string(1, c) : "a character") +
+             "', which a ROS name may not (letters, digits, _ and / only; no substitution)";
+    if (token_start && c >= '0' && c <= '9') return "has a token that starts with a digit";
+    token_start = false;
+  }
+  return "";
+}
+
+// bridge: {domain: 0, discovery: localhost, state_timeout: 50 ms, command: twist, topics: {...}}
+void ReadBridge(spec::YamlReader& y, const YAML::Node& n, BridgeSettings& b) {
+  b.where = y.Where(n.Mark());
+  if (!n.IsMap()) {
+    y.Error(n.Mark(),
+            "'bridge' is a mapping: {domain: N, discovery: localhost | network, state_timeout: "
+            "50 ms, command: twist | pose, topics: {...}, qos: {...}}");
+    return;
+  }
+  y.CheckKeys(n,
+              {"domain", "discovery", "state_timeout", "startup_timeout", "command", "topics",
+               "qos", "frame_id", "joint_prefix"},
+              "'bridge'");
+  if (n["domain"]) {
+    if (const auto d = y.Integer(n["domain"], "domain", 0, BridgeSettings::kMaxDomain))
+      b.domain = static_cast<int>(*d);
+  }
+  if (n["discovery"]) {
+    const std::string v = y.Name(n["discovery"], "discovery").value_or("");
+    if (v == "localhost" || v == "network") {
+      b.localhost = v == "localhost";
+    } else if (!v.empty()) {
+      y.Error(n["discovery"].Mark(),
+              "'discovery' is localhost (multicast off, 127.0.0.1 the only peer, as ROS 2's "
+              "ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST) or network (Cyclone DDS's own "
+              "configuration: CYCLONEDDS_URI, multicast): got '" +
+                  v + "'");
+    }
+  }
+  if (n["state_timeout"]) {
+    if (const auto v = WithUnit(y, n["state_timeout"], "state_timeout", {{"ms", 1e-3}, {"s", 1.0}},
+                                1e-3, 10.0))
+      b.state_timeout = *v;
+  }
+  if (n["startup_timeout"]) {
+    if (const auto v = WithUnit(y, n["startup_timeout"], "startup_timeout",
+                                {{"ms", 1e-3}, {"s", 1.0}}, 0.01, 600.0))
+      b.startup_timeout = *v;
+  }
+  if (n["command"]) {
+    const std::string v = y.Name(n["command"], "command").value_or("");
+    if (v == "twist" || v == "pose") {
+      b.command = v == "twist" ? BridgeSettings::Command::kTwist : BridgeSettings::Command::kPose;
+    } else if (!v.empty()) {
+      y.Error(n["command"].Mark(),
+              "'command' is twist (geometry_msgs/TwistStamped, as MoveIt Servo reads) or pose (a "
+              "target geometry_msgs/PoseStamped): got '" +
+                  v + "'");
+    }
+  }
+  for (const char* key : {"frame_id", "joint_prefix"}) {
+    if (!n[key]) continue;
+    const std::optional<std::string> v = y.Name(n[key], key);
+    if (!v) continue;
+    const bool ok = v->size() <= 64 && std::all_of(v->begin(), v->end(), [](char c) {
+                      return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '/';
+                    });
+    if (!ok) {
+      y.Error(n[key].Mark(), std::string("'") + key +
+                                 "' is a frame or joint name: at most 64 letters, digits, _ or /");
+      continue;
+    }
+    (std::string_view(key) == "frame_id" ? b.frame_id : b.joint_prefix) = *v;
+  }
+  if (const YAML::Node t = n["topics"]) {
+    if (!t.IsMap()) {
+      y.Error(t.Mark(), "'topics' is a mapping of ROS topic names: {pose: /..., twist: /..., ...}");
+    } else {
+      const std::pair<const char*, std::string*> topics[] = {
+          {"pose", &b.pose_topic},          {"joints", &b.joints_topic},
+          {"wrench", &b.wrench_topic},      {"twist", &b.twist_topic},
+          {"target_pose", &b.target_pose_topic}, {"observations", &b.observations},
+          {"events", &b.events},            {"status", &b.status}};
+      y.CheckKeys(t,
+                  {"pose", "joints", "wrench", "twist", "target_pose", "observations", "events",
+                   "status"},
+                  "'topics'");
+      for (const auto& [key, out] : topics) {
+        if (!t[key]) continue;
+        const std::optional<std::string> v = y.String(t[key], key);
+        if (!v) continue;
+        const bool optional = std::string_view(key) == "joints" || std::string_view(key) == "wrench";
+        if (v->empty() && optional) {
+          *out = "";
+          continue;
+        }
+        if (const std::string why = TopicProblem(*v); !why.empty()) {
+          y.Error(t[key].Mark(), std::string("topic '") + key + "' " + why + ": got '" + *v + "'" +
+                                     (optional ? " (\"\" reads none)" : ""));
+          continue;
+        }
+        *out = *v;
+      }
+    }
+  }
+  if (const YAML::Node q = n["qos"]) {
+    if (!q.IsMap()) {
+      y.Error(q.Mark(), "'qos' is a mapping: {state: best_effort | reliable, command: ...}");
+    } else {
+      y.CheckKeys(q, {"state", "command"}, "'qos'");
+      for (const char* key : {"state", "command"}) {
+        if (!q[key]) continue;
+        const std::string v = y.Name(q[key], key).value_or("");
+        if (v != "reliable" && v != "best_effort") {
+          if (!v.empty())
+            y.Error(q[key].Mark(),
+                    std::string("'") + key + "' is reliable or best_effort: got '" + v + "'");
+          continue;
+        }
+        (std::string_view(key) == "state" ? b.state_reliable : b.command_reliable) =
+            v == "reliable";
+      }
+    }
+  }
+}
+
 }  // namespace
 
 namespace {
@@ -384,7 +526,7 @@ Result<Scenario> LoadScenarioAt(std::string_view yaml, const std::string& path,
   }
   y.CheckKeys(root,
               {"name", "spec", "scene", "world", "plant", "duration", "start", "motions", "press",
-               "events", "random", "limits"},
+               "events", "random", "limits", "bridge"},
               "the scenario");
   YAML::Node events;
   bool have_events = false, have_spec = false, have_scene = false;
@@ -435,6 +577,8 @@ Result<Scenario> LoadScenarioAt(std::string_view yaml, const std::string& path,
       }
     } else if (key == "limits") {
       ReadLimits(y, v, sc.limits);
+    } else if (key == "bridge") {
+      ReadBridge(y, v, sc.bridge);
     } else if (key == "press") {
       sc.press = y.Number(v, "press", 0.0, 0.2).value_or(sc.press);
     } else if (key == "start") {
@@ -573,6 +717,16 @@ Result<Scenario> LoadScenarioFile(const std::string& path,
   std::vector<Diagnostic> diags;
   if (!spec::ReadTextFile(path, text, diags)) return Result<Scenario>::Failure(std::move(diags));
   return LoadScenario(text, path, overrides);
+}
+
+Result<Scenario> LoadScenarioSetting(const std::string& path, const std::vector<std::string>& set) {
+  std::vector<spec::YamlOverride> overrides;
+  std::vector<Diagnostic> bad;
+  for (const std::string& text : set) {
+    if (auto parsed = spec::ParseOverride(text, bad)) overrides.push_back(std::move(*parsed));
+  }
+  if (!bad.empty()) return Result<Scenario>::Failure(std::move(bad));
+  return LoadScenarioFile(path, overrides);
 }
 
 }  // namespace rtlplan::runtime

@@ -22,6 +22,7 @@
 /// Allocates: yes.  Throws: only std::bad_alloc.
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "rtlplan/sim/world.h"
@@ -48,6 +49,14 @@ class EventFields {
 /// reporting through `fields`. Keys in `extra` (such as "t") are left to the caller.
 bool DecodeEvent(EventFields& fields, const sim::World& world, sim::WorldEvent& out,
                  const std::vector<std::string>& extra = {});
+
+/// Decodes one event from a JSON object's text in the same vocabulary ({"drop": "eraser"},
+/// {"stain": [0.45, 0.25], "radius": 0.03}): false and the first mistake in `error` when
+/// the text is not such an object or the event is wrong (the dashboard's commands, the
+/// bridge's std_msgs/String events). At most kMaxJsonBytes; `t` is not read.
+bool DecodeEventJson(std::string_view json, const sim::World& world, sim::WorldEvent& out,
+                     std::string& error);
+inline constexpr std::size_t kMaxJsonBytes = 4096;
 
 /// One line for people: "stain on board at (0.45, 0.25), r 0.03 m".
 std::string EventText(const sim::WorldEvent& e);

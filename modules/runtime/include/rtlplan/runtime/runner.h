@@ -28,6 +28,7 @@
 #include "rtlplan/core/result.h"
 #include "rtlplan/runtime/scenario.h"
 #include "rtlplan/runtime/tick_timer.h"
+#include "rtlplan/sim/plant.h"
 #include "rtlplan/sim/world.h"
 #include "rtlplan/spec/spec.h"
 #include "rtlplan/task/analysis.h"
@@ -292,10 +293,16 @@ class Session {
   std::unique_ptr<State> state_;
 };
 
+/// Makes the plant a runner drives, for its world (the scenario's `plant:` when none is
+/// given): the bridge's plant is a robot on the wire (bridge/bridge.h).
+using PlantFactory = std::function<std::unique_ptr<sim::Plant>(const sim::World& world)>;
+
 class Runner {
  public:
-  /// Loads the spec, the motion models, the world and the plant of the scenario.
-  static Result<std::unique_ptr<Runner>> Create(const Scenario& scenario);
+  /// Loads the spec, the motion models, the world and the plant of the scenario (or the
+  /// one `make_plant` makes).
+  static Result<std::unique_ptr<Runner>> Create(const Scenario& scenario,
+                                                const PlantFactory& make_plant = {});
   ~Runner();
 
   /// Runs the whole episode.

@@ -74,6 +74,34 @@ struct RunLimits {
   static constexpr double kPushAftermath = 0.5;  ///< s
 };
 
+/// How `rtlplan bridge` and `rtlplan sim-robot --dds` meet a robot over DDS as ROS 2
+/// does (`bridge:` in a scenario; docs/bridge.md). Topic names are ROS names (the DDS
+/// topic is "rt" + the name); the defaults fit a Franka ROS 2 stack with MoveIt Servo.
+struct BridgeSettings {
+  enum class Command : std::uint8_t { kTwist, kPose };
+  static constexpr int kMaxDomain = 232;           ///< DDS's highest domain id for UDP
+  static constexpr std::size_t kMaxTopic = 200;    ///< bytes of a topic name
+  std::optional<int> domain;                       ///< none: ROS_DOMAIN_ID, else 0
+  bool localhost = true;                           ///< discovery: localhost (else network)
+  double state_timeout = 0.05;                     ///< s without robot state: zero twist, stop
+  double startup_timeout = 10.0;                   ///< s to wait for the robot's first state
+  Command command = Command::kTwist;               ///< twist (MoveIt Servo) or a target pose
+  std::string pose_topic = "/franka_robot_state_broadcaster/current_pose";
+  std::string joints_topic = "/joint_states";  ///< "" : no joint states read
+  std::string wrench_topic =                   ///< "" : no contact force read
+      "/franka_robot_state_broadcaster/external_wrench_in_base_frame";
+  std::string twist_topic = "/servo_node/delta_twist_cmds";
+  std::string target_pose_topic = "/target_pose";
+  std::string observations = "/rtlplan/observations";  ///< <ns>/<observation>: std_msgs/Bool
+  std::string events = "/rtlplan/events";  ///< <ns>: String events; <ns>/<target>: a point
+  std::string status = "/rtlplan";         ///< <ns>/behaviour, decision, verdicts: JSON
+  bool state_reliable = false;             ///< Franka's broadcasters publish best effort
+  bool command_reliable = true;
+  std::string frame_id = "panda_link0";   ///< the commands' frame
+  std::string joint_prefix = "panda_joint";  ///< joint i is <prefix>i (FR3: fr3_joint)
+  SourceLocation where;                      ///< the `bridge:` section
+};
+
 /// Bounds (each checked with a located error): duration in (0, 3600] s, at most
 /// 10,000 scripted events and 1,000 random events of each kind, event times within
 /// the episode, the start pose within the Panda's joint limits, `press` in [0, 0.2]
@@ -96,6 +124,7 @@ struct Scenario {
   RandomEvents random;
   std::vector<sim::WorldEvent> events;  ///< scripted and random, sorted by time
   RunLimits limits;
+  BridgeSettings bridge;
   /// Values set from outside the files (`rtlplan run --set`, a sweep), for the scenario,
   /// its scene and its spec (the spec's are applied when the runner loads it).
   std::vector<spec::YamlOverride> overrides;
@@ -107,6 +136,10 @@ Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path,
                               const std::vector<spec::YamlOverride>& overrides = {});
 Result<Scenario> LoadScenarioFile(const std::string& path,
                                   const std::vector<spec::YamlOverride>& overrides = {});
+
+/// A scenario file with overrides given as text ("[scene:|spec:]KEY.PATH=VALUE", as
+/// `rtlplan run --set` takes them): a malformed one is an error placed in its own text.
+Result<Scenario> LoadScenarioSetting(const std::string& path, const std::vector<std::string>& set);
 
 /// Rebuilds `events` from `scripted` and a fresh draw of `random` (after changing
 /// the seed or the duration).
