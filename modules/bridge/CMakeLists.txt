@@ -19,3 +19,39 @@ rtlplan_add_module(NAME bridge
   SOURCES src/wire.cc src/bridge.cc src/sim_robot.cc
   DEPS rtlplan::runtime
   PRIVATE_DEPS $<BUILD_INTERFACE:rtlplan_ros2_msgs> CycloneDDS::ddsc nlohmann_json::nlohmann_json)
+
+if(RTLPLAN_BUILD_TESTS)
+  rtlplan_add_test(NAME bridge_tests LABEL integration BOTH_BUILDS
+    SOURCES test/bridge_test.cc
+    DEPS rtlplan::bridge)
+  # A third participant for the tests, as `ros2 topic echo` / `pub` would be.
+  add_executable(rtlplan-dds-peer test/dds_peer.cc)
+  target_link_libraries(rtlplan-dds-peer PRIVATE rtlplan_ros2_msgs CycloneDDS::ddsc
+                        nlohmann_json::nlohmann_json)
+  rtlplan_set_warnings(rtlplan-dds-peer)
+  set_property(GLOBAL APPEND PROPERTY RTLPLAN_OPTIMISED_TARGETS rtlplan-dds-peer)
+  # The independent decoder's packages (npm's @foxglove), from the lockfile.
+  find_program(NPM_EXECUTABLE npm)
+  find_program(NODE_EXECUTABLE node)
+  find_package(Python3 COMPONENTS Interpreter)
+  set(wire_dir ${CMAKE_CURRENT_SOURCE_DIR}/test/wire)
+  if(NPM_EXECUTABLE AND NODE_EXECUTABLE AND Python3_Interpreter_FOUND)
+    set(wire_stamp ${CMAKE_CURRENT_BINARY_DIR}/wire-npm-ci.stamp)
+    add_custom_command(
+      OUTPUT ${wire_stamp}
+      COMMAND ${NPM_EXECUTABLE} ci --no-audit --no-fund --loglevel=error
+      COMMAND ${CMAKE_COMMAND} -E touch ${wire_stamp}
+      WORKING_DIRECTORY ${wire_dir}
+      DEPENDS ${wire_dir}/package.json ${wire_dir}/package-lock.json
+      COMMENT "Installing the wire check's packages (npm ci: @foxglove/rosmsg2-serialization)")
+    add_custom_target(bridge_wire_packages ALL DEPENDS ${wire_stamp})
+    add_dependencies(rtlplan-dds-peer bridge_wire_packages)
+    # Two processes on loopback DDS: rtlplan bridge and rtlplan sim-robot (test/test_two_process.py).
+    rtlplan_optimised_label(integration label)
+    add_test(NAME bridge.two_process
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/test/test_two_process.py)
+    set_tests_properties(bridge.two_process PROPERTIES LABELS ${label} TIMEOUT 900
+      ENVIRONMENT "RTLPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR};RTLPLAN_CLI=$<$<TARGET_EXISTS:rtlplan>:$<TARGET_FILE:rtlplan>>;RTLPLAN_DDS_PEER=$<TARGET_FILE:rtlplan-dds-peer>;RTLPLAN_NODE=${NODE_EXECUTABLE};RTLPLAN_WIRE_DIR=${wire_dir};RTLPLAN_BUILD_TYPE=${CMAKE_BUILD_TYPE};PYTHONDONTWRITEBYTECODE=1")
+  endif()
+endif()

@@ -122,12 +122,13 @@ class Robot {
 
   SimRobotStats Run() {
     const double duration =
-        o_.duration > 0 ? o_.duration : sc_.duration + std::max(1.0, o_.idle);
+        o_.duration > 0 ? o_.duration : sc_.duration + 2.0 * o_.idle + 1.0;
     const double dt = o_.lockstep ? runtime::kLoopPeriod : 1.0 / o_.rate;
     const long steps = std::lround(duration / dt);
     SimRobotStats st;
-    auto next = Clock::now();
-    auto last_command = Clock::now();
+    const auto start = Clock::now();
+    auto next = start;
+    auto last_command = start;
     bool commanded = false;
     for (long k = 0; k < steps; ++k) {
       if (o_.stop != nullptr && o_.stop->load()) {
@@ -172,14 +173,19 @@ class Robot {
           commanded = true;
           last_command = Clock::now();
         }
+        // Until the first command the robot stands where it is, its clock too: the
+        // bridge may take seconds to start, and the run's time is the robot's.
+        if (!commanded) {
+          --k;
+          if (Clock::now() - start >= std::chrono::duration<double>(o_.wait_for_bridge)) {
+            st.ended = "no command within " + Seconds(o_.wait_for_bridge) +
+                       ": is the bridge running, in the same domain?";
+            break;
+          }
+          continue;
+        }
         if (commanded && Clock::now() - last_command >= std::chrono::duration<double>(o_.idle)) {
           st.ended = "no command for " + Seconds(o_.idle) + ": the bridge stopped";
-          break;
-        }
-        if (!commanded && Clock::now() - last_command >=
-                              std::chrono::duration<double>(o_.wait_for_bridge)) {
-          st.ended = "no command within " + Seconds(o_.wait_for_bridge) +
-                     ": is the bridge running, in the same domain?";
           break;
         }
         // A command older than command_timeout of robot time: hold still.

@@ -290,9 +290,10 @@ std::string TopicProblem(const std::string& t) {
     return "is longer than " + std::to_string(BridgeSettings::kMaxTopic) + " bytes";
   if (t.size() > 1 && t.back() == '/') return "must not end with '/'";
   bool token_start = true;
-  for (const char c : t) {
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const char c = t[i];
     if (c == '/') {
-      if (token_start && &c != t.data()) return "has an empty token ('//')";
+      if (token_start && i > 0) return "has an empty token ('//')";
       token_start = true;
       continue;
     }

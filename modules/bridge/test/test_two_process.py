@@ -1,0 +1,216 @@
+"""The bridge as two processes on loopback DDS, as a lab would run it: `rtlplan bridge` (the
+planners) and `rtlplan sim-robot --dds` (the robot), each a participant with multicast off
+and 127.0.0.1 its only peer, in a domain of the test's own.
+
+- In lockstep the bridged whiteboard and kitchen runs give `rtlplan run`'s verdicts and
+  its log: the same behaviours, states and observations row by row, the tool within
+  0.5 mm (POSITION_TOLERANCE below).
+- Free-running at 1 kHz of wall time, every verdict of both tasks holds.
+- A target pose instead of a twist: every verdict holds.
+- SIGKILL the robot: the bridge sends one zero twist and nothing after it, says why, and
+  exits with status 3.
+- The wire, read by a third participant and decoded by npm's @foxglove against ROS 2's
+  message definitions, field by field; an observation, a String event and a stain as a
+  PointStamped reach the loop, and a malformed event is refused with its reason.
+Every wait is bounded; nothing here asserts a speed."""
+import csv
+import json
+import os
+import pathlib
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+ROOT = pathlib.Path(os.environ.get("RTLPLAN_SOURCE_DIR", pathlib.Path(__file__).parents[3]))
+CLI = os.environ.get("RTLPLAN_CLI", "rtlplan")
+PEER = os.environ.get("RTLPLAN_DDS_PEER", "rtlplan-dds-peer")
+NODE = os.environ.get("RTLPLAN_NODE", "node")
+WIRE = pathlib.Path(os.environ.get("RTLPLAN_WIRE_DIR", pathlib.Path(__file__).parent / "wire"))
+OPTIMISED = os.environ.get("RTLPLAN_BUILD_TYPE", "") not in ("Debug", "")
+WHITEBOARD = ROOT / "examples/whiteboard.yaml"
+KITCHEN = ROOT / "examples/kitchen.yaml"
+_next_domain = [0]
+
+
+def domain():
+    """A DDS domain of this test's own: two suites running at once do not meet."""
+    _next_domain[0] += 1
+    return 1 + (os.getpid() * 13 + _next_domain[0]) % 230
+
+
+def settings(dom, **extra):
+    out = ["--set", f"bridge.domain={dom}"]
+    for k, v in extra.items():
+        out += ["--set", f"bridge.{k}={v}"]
+    return out
+
+
+def start(args, **kw):
+    return subprocess.Popen([CLI, *map(str, args)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, **kw)
+
+
+def finish(p, timeout=600):
+    try:
+        out, err = p.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        out, err = p.communicate()
+        pytest.fail(f"{p.args} did not end within {timeout} s:\n{out}\n{err}")
+    return p.returncode, out, err
+
+
+def verdict_lines(summary):
+    return [line.strip() for line in summary.splitlines()
+            if line.startswith("  ok") or line.startswith("  FAIL")]
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+# The tolerance of a bridged trajectory: the pose crosses the wire as a quaternion, a few
+# ulps off the rotation matrix, and where the motion QP changes its active set (the kitchen
+# at t = 16 s, pressing on the spill) that moves the command for some milliseconds: the
+# tool within 0.1 mm there (measured), equal to the log's 6 digits elsewhere.
+POSITION_TOLERANCE = 5e-4  # m
+JOINT_TOLERANCE = 5e-3     # rad
+
+
+def logs_equal(a, b):
+    """The same behaviour, automaton state and observations at every row; the tool and the
+    joints within the tolerances above."""
+    assert len(a) == len(b), f"{len(a)} rows vs {len(b)}"
+    for i, (ra, rb) in enumerate(zip(a, b)):
+        for k in ("t", "behaviour", "state", "sigma_u"):
+            assert ra[k] == rb[k], f"row {i} {k}: {ra[k]!r} vs {rb[k]!r}"
+        for k in ("x", "y", "z"):
+            assert abs(float(ra[k]) - float(rb[k])) <= POSITION_TOLERANCE, (i, k, ra[k], rb[k])
+        for k in ("q1", "q2", "q3", "q4", "q5", "q6", "q7"):
+            assert abs(float(ra[k]) - float(rb[k])) <= JOINT_TOLERANCE, (i, k, ra[k], rb[k])
+
+
+def bridged(tmp_path, scenario, dom, robot_args=(), bridge_args=(), timeout=600):
+    robot = start(["sim-robot", scenario, "--dds", *robot_args, *settings(dom)])
+    bridge = start(["bridge", scenario, "--report", tmp_path / "bridge", "--log",
+                    tmp_path / "bridge.csv", *settings(dom), *bridge_args])
+    b = finish(bridge, timeout)
+    r = finish(robot, 60)
+    return b, r
+
+
+@pytest.mark.parametrize("scenario", [WHITEBOARD, KITCHEN], ids=["whiteboard", "kitchen"])
+def test_lockstep_gives_the_runs_verdicts_and_log(tmp_path, scenario):
+    run = subprocess.run([CLI, "run", scenario, "--report", tmp_path / "run", "--log",
+                          tmp_path / "run.csv"], capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stdout + run.stderr
+    (brc, bout, berr), (rrc, rout, rerr) = bridged(tmp_path, scenario, domain(),
+                                                   robot_args=["--lockstep"])
+    assert brc == 0, bout + berr
+    assert rrc == 0, rout + rerr
+    assert "on the dds plant" in bout
+    assert verdict_lines(bout) == verdict_lines(run.stdout)
+    assert "every verdict holds" in bout
+    assert "60001 robot states, 60001 commands" in bout, bout
+    logs_equal(read_csv(tmp_path / "run.csv"), read_csv(tmp_path / "bridge.csv"))
+    assert "the bridge stopped" in rout
+
+
+@pytest.mark.skipif(not OPTIMISED and not os.environ.get("RTLPLAN_LONG_TESTS"),
+                    reason="a minute of wall time per task: the optimised build's suite runs it "
+                           "(RTLPLAN_LONG_TESTS=1 runs it here)")
+@pytest.mark.parametrize("scenario", [WHITEBOARD, KITCHEN], ids=["whiteboard", "kitchen"])
+def test_free_running_at_1khz_every_verdict_holds(tmp_path, scenario):
+    # A state timeout of 0.5 s: a loaded machine (the whole suite on two cores) may pause a
+    # process for longer than a real robot's 50 ms; the kill test below uses the default.
+    (brc, bout, berr), (rrc, rout, rerr) = bridged(
+        tmp_path, scenario, domain(), robot_args=["--rate", "1000"],
+        bridge_args=["--set", "bridge.state_timeout=0.5"])
+    assert brc == 0, bout + berr + rout + rerr
+    assert "every verdict holds" in bout
+    assert rrc == 0 and "the bridge stopped" in rout, rout + rerr
+
+
+def test_a_target_pose_instead_of_a_twist(tmp_path):
+    (brc, bout, berr), (rrc, rout, rerr) = bridged(
+        tmp_path, WHITEBOARD, domain(), robot_args=["--lockstep", "--set", "bridge.command=pose"],
+        bridge_args=["--set", "bridge.command=pose"])
+    assert brc == 0, bout + berr + rout + rerr
+    assert "every verdict holds" in bout
+    assert rrc == 0, rout + rerr
+
+
+def test_killing_the_robot_stops_the_commands(tmp_path):
+    dom = domain()
+    capture = tmp_path / "twist.jsonl"
+    peer = subprocess.Popen([PEER, "--domain", str(dom), "--capture",
+                             "/servo_node/delta_twist_cmds:TwistStamped", "--count", "1000000",
+                             "--idle", "3", "--timeout", "300", "--out", capture],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    robot = start(["sim-robot", WHITEBOARD, "--dds", "--rate", "1000", *settings(dom)])
+    bridge = start(["bridge", WHITEBOARD, "--report", tmp_path / "bridge", *settings(dom)])
+    # Wait on a state: the bridge has answered 500 states (bounded: 300 s).
+    for _ in range(3000):
+        if capture.exists() and sum(1 for _ in open(capture)) >= 500:
+            break
+        if bridge.poll() is not None:
+            break
+        time.sleep(0.1)
+    robot.send_signal(signal.SIGKILL)
+    robot.wait(timeout=30)
+    rc, out, err = finish(bridge, 120)
+    peer_rc = peer.wait(timeout=60)
+    assert rc == 3, out + err
+    assert "the robot's state stopped" in err, err
+    assert "sent a zero twist and no command after it" in err
+    assert "state_lost" not in out  # said on stderr, not in the summary
+    samples = [json.loads(line) for line in open(capture)]
+    assert peer_rc == 0 and len(samples) >= 500
+    last = samples[-1]["cyclone"]["twist"]
+    assert all(v == 0.0 for part in last.values() for v in part.values()), last
+    # The zero twist answers the last state the robot sent: the same stamp as the command
+    # before it (a command is never older than its state).
+    assert samples[-1]["cyclone"]["header"]["stamp"] == samples[-2]["cyclone"]["header"]["stamp"]
+
+
+def test_the_wire_decodes_as_ros2_and_inputs_reach_the_loop(tmp_path):
+    dom = domain()
+    capture = tmp_path / "wire.jsonl"
+    ros_types = {"/servo_node/delta_twist_cmds": "TwistStamped",
+                 "/franka_robot_state_broadcaster/current_pose": "PoseStamped",
+                 "/joint_states": "JointState",
+                 "/franka_robot_state_broadcaster/external_wrench_in_base_frame": "WrenchStamped",
+                 "/rtlplan/decision": "String"}
+    args = [PEER, "--domain", str(dom), "--count", "3", "--timeout", "120", "--out", capture]
+    for topic, t in ros_types.items():
+        args += ["--capture", f"{topic}:{t}"]
+    peer = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # Inputs, once the loop runs: a stain as a point, an event as text, a malformed one,
+    # and an observation.
+    inputs = subprocess.Popen(
+        [PEER, "--domain", str(dom), "--after", "/rtlplan/decision", "--timeout", "120",
+         "--publish", "/rtlplan/events/stain:PointStamped=0.45,0.25,0.0",
+         "--publish", '/rtlplan/events:String={"choose": "right"}',
+         "--publish", '/rtlplan/events:String={"drop": "nothing_here"}',
+         "--publish", "/rtlplan/observations/left:Bool=false"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    (brc, bout, berr), (rrc, rout, rerr) = bridged(
+        tmp_path, WHITEBOARD, dom, robot_args=["--lockstep"],
+        bridge_args=["--duration", "20"])
+    assert peer.wait(timeout=120) == 0, peer.stderr.read()
+    assert inputs.wait(timeout=120) == 0, inputs.stderr.read()
+    assert brc in (0, 3), bout + berr
+    assert "1 observations, 2 events in, 1 refused" in bout, bout
+    assert "nothing_here" in bout, bout
+    # The scenario's own stain comes at 25 s: this one came over the wire.
+    assert "stains removed on board: 1 of 1" in bout, bout
+    check = subprocess.run(
+        [NODE, WIRE / "decode.mjs", capture, "--expect", "TwistStamped=3", "--expect",
+         "PoseStamped=3", "--expect", "JointState=3", "--expect", "WrenchStamped=3",
+         "--expect", "String=3"], capture_output=True, text=True, timeout=120)
+    assert check.returncode == 0, check.stdout + check.stderr
+    assert "every field equal" in check.stdout
