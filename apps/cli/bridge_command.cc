@@ -10,6 +10,7 @@
 #include "inputs.h"
 #include "rtlplan/bridge/bridge.h"
 #include "rtlplan/core/diagnostic.h"
+#include "rtlplan/dashboard/dashboard.h"
 #include "rtlplan/runtime/recording.h"
 #include "rtlplan/runtime/report.h"
 #include "rtlplan/runtime/scenario.h"
@@ -27,6 +28,7 @@ struct BridgeCliOptions {
   std::string report;
   std::string log;
   std::vector<std::string> set;
+  std::optional<int> serve;  // the dashboard's port
   // sim-robot
   bool dds = false, lockstep = false;
   double rate = 1000.0, idle = 2.0, wait = 30.0;
@@ -69,7 +71,30 @@ int Bridge(const BridgeCliOptions& o, Streams& s) {
   std::signal(SIGTERM, OnSignal);
   bridge::BridgeOptions bo;
   bo.stop = &g_stop;
+  // --serve: the dashboard watches the run (the robot's state paces it).
+  std::unique_ptr<dashboard::Dashboard> watcher;
+  std::string serve_error;
+  if (o.serve) {
+    bo.on_start = [&](const runtime::Runner& runner) {
+      dashboard::ServeOptions so;
+      so.port = *o.serve;
+      watcher = dashboard::Dashboard::Watching(runner, so);
+      if (!watcher->Start(&serve_error)) {
+        watcher.reset();
+        s.err << "rtlplan bridge: warning: no dashboard: " << serve_error << "\n";
+        return;
+      }
+      s.out << "dashboard: http://127.0.0.1:" << watcher->port() << "/ (watching)\n" << std::flush;
+    };
+    bo.on_tick = [&](runtime::Session& session) {
+      if (watcher) watcher->Watch(session);
+    };
+    bo.on_end = [&] {
+      if (watcher) watcher->Unwatch();
+    };
+  }
   auto run = bridge::RunBridge(*sc, bo);
+  if (watcher) watcher->Stop();
   s.err << RenderFromFiles(run.diagnostics());
   if (!run.ok()) return 2;
   const bridge::BridgeRun& r = run.value();
@@ -134,6 +159,9 @@ void AddBridgeCommands(CLI::App& app, Runner& runner) {
   b->add_option("--report", o->report, "report folder (default rtlplan-runs/<scenario>-bridge)")
       ->check(OutputPath());
   b->add_option("--log", o->log, "write the CSV log here")->check(OutputPath());
+  b->add_option("--serve", o->serve,
+                "watch the run in the dashboard on this port of 127.0.0.1 (0: any free port)")
+      ->check(CLI::Range(0, 65535));
   b->callback([o, &runner] { runner = [o](Streams& s) { return Bridge(*o, s); }; });
 
   auto r = std::make_shared<BridgeCliOptions>();

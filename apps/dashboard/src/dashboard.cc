@@ -130,7 +130,14 @@ std::string CheckServeOptions(const ServeOptions& o) {
 }
 
 struct Dashboard::Impl {
-  std::unique_ptr<runtime::Runner> runner;  // live; null in a replay
+  std::unique_ptr<runtime::Runner> owned;  // live; null in a replay or when watching
+  const runtime::Runner* runner = nullptr;  // live or watched; null in a replay
+  bool watching = false;                    // the owner ticks the session (Watch)
+  runtime::Session* watched = nullptr;      // under session_mutex
+  std::unique_ptr<FrameMaker> watch_frames;
+  std::chrono::steady_clock::time_point watch_next_frame{};
+  // A frame of `session` for the stream, with the loop's fields; the notes remembered.
+  void Publish(runtime::Session& live, FrameMaker& frames, bool finished);
   std::vector<Recording> runs;              // a replay's recordings
   ServeOptions options;
   std::unique_ptr<sim::World> checker;  // validates events without touching the loop's world
@@ -176,7 +183,8 @@ Dashboard::Dashboard(std::unique_ptr<runtime::Runner> runner, const ServeOptions
     : impl_(std::make_unique<Impl>()) {
   if (const std::string problem = CheckServeOptions(options); !problem.empty())
     throw std::invalid_argument("Dashboard: " + problem);
-  impl_->runner = std::move(runner);
+  impl_->owned = std::move(runner);
+  impl_->runner = impl_->owned.get();
   impl_->options = options;
   impl_->speed = options.speed;
   impl_->checker = sim::MakeSceneWorld(impl_->runner->scenario().scene);
@@ -202,6 +210,53 @@ Dashboard::Dashboard(std::vector<Recording> runs, const ServeOptions& options)
   if (impl_->options.web_dir.empty()) impl_->options.web_dir = DefaultWebDir();
 }
 
+std::unique_ptr<Dashboard> Dashboard::Watching(const runtime::Runner& runner,
+                                               const ServeOptions& options) {
+  if (const std::string problem = CheckServeOptions(options); !problem.empty())
+    throw std::invalid_argument("Dashboard: " + problem);
+  std::unique_ptr<Dashboard> d(new Dashboard(std::vector<Recording>{}, options, 0));
+  Impl& m = *d->impl_;
+  m.runner = &runner;
+  m.watching = true;
+  m.checker = sim::MakeSceneWorld(runner.scenario().scene);
+  m.info_text = "{\"mode\":\"live\",\"watching\":true," + InfoJson(runner).substr(1);
+  return d;
+}
+
+Dashboard::Dashboard(std::vector<Recording>, const ServeOptions& options, int)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->options = options;
+  if (impl_->options.web_dir.empty()) impl_->options.web_dir = DefaultWebDir();
+}
+
+void Dashboard::Watch(runtime::Session& session) {
+  Impl& m = *impl_;
+  if (!m.watching) return;
+  if (m.watched != &session) {
+    {
+      std::lock_guard<std::mutex> lock(m.session_mutex);
+      m.watched = &session;
+    }
+    m.watch_frames = std::make_unique<FrameMaker>(*m.runner);
+    m.Remember(session.time(), m.watch_frames->Sample(session));
+  }
+  m.watch_frames->AfterTick(session);
+  ++m.ticks_run;
+  const auto now = std::chrono::steady_clock::now();
+  if (now < m.watch_next_frame) return;
+  m.watch_next_frame = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                 std::chrono::duration<double>(1.0 / m.options.frame_rate));
+  m.sim_seconds = session.time();
+  m.Publish(session, *m.watch_frames, session.finished());
+}
+
+void Dashboard::Unwatch() {
+  Impl& m = *impl_;
+  if (m.watched != nullptr && m.watch_frames) m.Publish(*m.watched, *m.watch_frames, true);
+  std::lock_guard<std::mutex> lock(m.session_mutex);
+  m.watched = nullptr;
+}
+
 Dashboard::~Dashboard() { Stop(); }
 
 void Dashboard::Impl::Loop() {
@@ -210,7 +265,7 @@ void Dashboard::Impl::Loop() {
   run.duration = std::max(runner->scenario().duration, 600.0);
   {
     std::lock_guard<std::mutex> lock(session_mutex);
-    session = runner->Start(run);
+    session = owned->Start(run);
   }
   auto frames = std::make_unique<FrameMaker>(*runner);
   Remember(0.0, frames->Sample(*session));  // the history starts at the episode's start
@@ -221,7 +276,7 @@ void Dashboard::Impl::Loop() {
     if (reset.exchange(false)) {
       std::lock_guard<std::mutex> lock(session_mutex);
       session.reset();
-      session = runner->Start(run);
+      session = owned->Start(run);
       frames = std::make_unique<FrameMaker>(*runner);
       {
         std::lock_guard<std::mutex> notes_lock(notes_mutex);
@@ -272,46 +327,51 @@ void Dashboard::Impl::Loop() {
     if (now >= next_frame) {
       next_frame = now + std::chrono::duration_cast<Clock::duration>(
                              std::chrono::duration<double>(1.0 / options.frame_rate));
-      const auto made = Clock::now();
-      Json extra;
-      extra["paused"] = paused.load();
-      extra["speed_factor"] = speed.load();
-      extra["finished"] = session->finished();
-      // The loop's own cost, for the page's status line.
-      const std::uint64_t n = ticks_run.load(), f = frames_made.load();
-      extra["loop"] = {{"tick_us", n ? tick_us_total.load() / static_cast<double>(n) : 0.0},
-                       {"frame_us", f ? frame_us_total.load() / static_cast<double>(f) : 0.0}};
-      FrameMaker::Notes fresh;
-      std::string text = frames->Frame(*session, true, &fresh);
-      Remember(session->time(), frames->Sample(*session));
-      {
-        std::lock_guard<std::mutex> notes_lock(notes_mutex);
-        int kind = 0;
-        for (auto* list : {&fresh.switches, &fresh.events, &fresh.reaches}) {
-          for (std::string& note : *list) notes.push_back({++note_seq, kind, std::move(note)});
-          ++kind;
-        }
-        while (notes.size() > kMaxNotes) notes.pop_front();
-        // The frame says how far the notes go.
-        extra["notes_seq"] = note_seq;
-        extra["episode"] = episode;
-      }
-      // The loop's fields, appended to the frame (both are JSON objects' text).
-      const std::string fields = extra.dump();
-      text.back() = ',';
-      text.append(fields, 1, std::string::npos);
-      frame_us_total = frame_us_total.load() +
-                       std::chrono::duration<double, std::micro>(Clock::now() - made).count();
-      ++frames_made;
-      {
-        std::lock_guard<std::mutex> lock(state_mutex);
-        state_text = std::move(text);
-        ++state_seq;
-      }
-      state_changed.notify_all();
+      Publish(*session, *frames, session->finished());
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
+}
+
+void Dashboard::Impl::Publish(runtime::Session& live, FrameMaker& frames, bool finished) {
+  using Clock = std::chrono::steady_clock;
+    const auto made = Clock::now();
+    Json extra;
+    extra["paused"] = paused.load();
+    extra["speed_factor"] = speed.load();
+    extra["finished"] = finished;
+    // The loop's own cost, for the page's status line.
+    const std::uint64_t n = ticks_run.load(), f = frames_made.load();
+    extra["loop"] = {{"tick_us", n ? tick_us_total.load() / static_cast<double>(n) : 0.0},
+                     {"frame_us", f ? frame_us_total.load() / static_cast<double>(f) : 0.0}};
+    FrameMaker::Notes fresh;
+    std::string text = frames.Frame(live, true, &fresh);
+    Remember(live.time(), frames.Sample(live));
+    {
+      std::lock_guard<std::mutex> notes_lock(notes_mutex);
+      int kind = 0;
+      for (auto* list : {&fresh.switches, &fresh.events, &fresh.reaches}) {
+        for (std::string& note : *list) notes.push_back({++note_seq, kind, std::move(note)});
+        ++kind;
+      }
+      while (notes.size() > kMaxNotes) notes.pop_front();
+      // The frame says how far the notes go.
+      extra["notes_seq"] = note_seq;
+      extra["episode"] = episode;
+    }
+    // The loop's fields, appended to the frame (both are JSON objects' text).
+    const std::string fields = extra.dump();
+    text.back() = ',';
+    text.append(fields, 1, std::string::npos);
+    frame_us_total = frame_us_total.load() +
+                     std::chrono::duration<double, std::micro>(Clock::now() - made).count();
+    ++frames_made;
+    {
+      std::lock_guard<std::mutex> lock(state_mutex);
+      state_text = std::move(text);
+      ++state_seq;
+    }
+    state_changed.notify_all();
 }
 
 CommandReply Dashboard::Command(const std::string& body) {
@@ -349,6 +409,10 @@ CommandReply Dashboard::Command(const std::string& body) {
   std::string why;
   runtime::LiveCommand c;
   sim::WorldEvent& e = c.event;
+  if (m.watching && (type == "pause" || type == "resume" || type == "reset" || type == "speed" ||
+                     type == "step"))
+    return Reply(409, "this run is watched, not driven: the robot's clock runs it (a bridged "
+                      "run takes events and observations only)");
   if (type == "pause" || type == "resume") {
     m.paused = type == "pause";
     return Reply(200, type == "pause" ? "paused" : "running");
@@ -393,7 +457,8 @@ CommandReply Dashboard::Command(const std::string& body) {
                           "' (expected event, observe, pause, resume, step, speed, reset)");
   }
   std::lock_guard<std::mutex> lock(m.session_mutex);
-  if (!m.session || !m.session->Push(c)) return Reply(503, "the loop is busy: try again");
+  runtime::Session* target = m.watching ? m.watched : m.session.get();
+  if (target == nullptr || !target->Push(c)) return Reply(503, "the loop is busy: try again");
   return Reply(200, "queued");
 }
 
@@ -540,6 +605,7 @@ bool Dashboard::Start(std::string* error) {
   });
   if (!s.Start(error)) return false;
   m.bound_port = s.port();
+  if (m.watching) return true;  // the owner's thread makes the frames (Watch)
   m.loop = std::thread([&m] { m.Loop(); });
   // Wait for the first state, so that a client that connects at once sees one.
   for (int i = 0; i < 200 && State() == "{}"; ++i)

@@ -586,6 +586,7 @@ Result<BridgeRun> RunBridge(const runtime::Scenario& sc, const BridgeOptions& op
   runtime::RunOptions run;
   run.duration = options.duration;
   run.log_every = options.log_every;
+  if (options.on_start) options.on_start(*runner.value());
   std::unique_ptr<runtime::Session> session = runner.value()->Start(run);
   inputs.Start(*session);
   long tick = 0;
@@ -597,6 +598,7 @@ Result<BridgeRun> RunBridge(const runtime::Scenario& sc, const BridgeOptions& op
     if (plant->lost()) break;
   }
   inputs.Stop();
+  if (options.on_end) options.on_end();
   BridgeRun out;
   BridgeStats& st = out.stats;
   st.domain = wire.domain();

@@ -214,3 +214,59 @@ def test_the_wire_decodes_as_ros2_and_inputs_reach_the_loop(tmp_path):
          "--expect", "String=3"], capture_output=True, text=True, timeout=120)
     assert check.returncode == 0, check.stdout + check.stderr
     assert "every field equal" in check.stdout
+
+
+def test_the_dashboard_watches_a_bridged_run(tmp_path):
+    """`bridge --serve 0`: the page's API answers while the robot paces the run; an event
+    reaches the loop; pause and reset are refused (the robot's clock runs it)."""
+    import re
+    import threading
+    import urllib.request
+
+    dom = domain()
+    robot = start(["sim-robot", WHITEBOARD, "--dds", "--rate", "1000", "--duration", "20",
+                   *settings(dom)])
+    bridge = start(["bridge", WHITEBOARD, "--duration", "20", "--serve", "0", "--report",
+                    tmp_path / "bridge", *settings(dom, state_timeout="0.5")])
+    lines, found = [], threading.Event()
+
+    def read():
+        for line in bridge.stdout:
+            lines.append(line)
+            if line.startswith("dashboard: "):
+                found.set()
+
+    reader = threading.Thread(target=read, daemon=True)
+    reader.start()
+    assert found.wait(120), "".join(lines) + bridge.stderr.read()
+    url = re.search(r"http://127\.0\.0\.1:\d+/", "".join(lines)).group(0)
+    info = json.loads(urllib.request.urlopen(url + "api/info", timeout=30).read())
+    assert info["mode"] == "live" and info["watching"] is True
+    page = urllib.request.urlopen(url, timeout=30).read().decode()
+    token = re.search(r'name="rtlplan-token" content="([^"]+)"', page).group(1)
+
+    def command(body):
+        req = urllib.request.Request(url + "api/command", data=json.dumps(body).encode(),
+                                     headers={"Content-Type": "application/json",
+                                              "X-Rtlplan-Token": token}, method="POST")
+        try:
+            return urllib.request.urlopen(req, timeout=30).status
+        except urllib.error.HTTPError as e:
+            return e.code
+
+    assert command({"type": "pause"}) == 409
+    assert command({"type": "reset"}) == 409
+    assert command({"type": "event", "event": {"stain": [0.45, 0.25]}}) == 200
+    # A frame of the watched run (bounded wait on a state, not on the clock).
+    for _ in range(300):
+        history = json.loads(urllib.request.urlopen(url + "api/history", timeout=30).read())
+        if len(history["samples"]) >= 3:
+            break
+        time.sleep(0.1)
+    assert len(history["samples"]) >= 3
+    rc, out, err = finish(bridge, 300)
+    reader.join(timeout=30)
+    finish(robot, 60)
+    out = "".join(lines) + out
+    assert rc == 0, out + err
+    assert "stains removed on board: 1 of 1" in out, out

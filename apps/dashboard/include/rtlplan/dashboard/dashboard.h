@@ -110,7 +110,18 @@ class Dashboard {
   /// /api/recording/I gives run I (Recording::json); a command is 409.
   /// @throws std::invalid_argument on bad options or a number of runs out of [1, 2].
   Dashboard(std::vector<runtime::Recording> runs, const ServeOptions& options);
+  /// Watching a loop someone else ticks (`rtlplan bridge --serve`: the robot's state paces
+  /// it): the same page and stream, from Watch calls in the ticking thread; `event` and
+  /// `observe` commands reach the session, `pause`, `resume`, `step`, `speed` and `reset` are
+  /// 409 (the robot's clock runs the episode). `runner` must outlive the dashboard.
+  /// @throws std::invalid_argument on bad options.
+  static std::unique_ptr<Dashboard> Watching(const runtime::Runner& runner,
+                                             const ServeOptions& options);
   ~Dashboard();
+  /// Watching: call after each tick, from the thread that ticks `session` (it makes the
+  /// frames, at ServeOptions::frame_rate). Unwatch before the session goes.
+  void Watch(runtime::Session& session);
+  void Unwatch();
 
   /// Loads the page, binds and starts serving in background threads; false (and why)
   /// if the page is missing or it cannot bind. Call once.
@@ -139,6 +150,7 @@ class Dashboard {
   std::string State() const;
 
  private:
+  Dashboard(std::vector<runtime::Recording> none, const ServeOptions& options, int watching);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -59,8 +59,12 @@ struct BridgeOptions {
   double log_every = 0.01;
   /// Set from another thread to end the run early (it ends as a run cut short).
   const std::atomic<bool>* stop = nullptr;
+  /// Called once the robot answered, before the first tick, with the loaded task.
+  std::function<void(const runtime::Runner&)> on_start;
   /// Called from the ticking thread after each tick (the dashboard watches through it).
   std::function<void(runtime::Session&)> on_tick;
+  /// Called after the last tick, before the session goes.
+  std::function<void()> on_end;
 };
 
 /// What crossed the wire in a bridged run.
