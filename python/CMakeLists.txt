@@ -19,6 +19,11 @@ target_link_libraries(_rtlplan PRIVATE rtlplan::runtime rtlplan::learn rtlplan::
                                        rtlplan::task rtlplan::spec rtlplan::automata
                                        rtlplan::logic rtlplan::core)
 target_compile_features(_rtlplan PRIVATE cxx_std_20)
+# rtlplan.bridge and rtlplan.sim_robot, when Cyclone DDS is there (docs/bridge.md).
+if(TARGET rtlplan::bridge)
+  target_link_libraries(_rtlplan PRIVATE rtlplan::bridge)
+  target_compile_definitions(_rtlplan PRIVATE RTLPLAN_HAVE_DDS=1)
+endif()
 set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/rtlplan)
 set_target_properties(_rtlplan PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 # The Python files, the type stubs of the extension module (checked by

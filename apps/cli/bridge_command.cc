@@ -29,6 +29,7 @@ struct BridgeCliOptions {
   std::string log;
   std::vector<std::string> set;
   std::optional<int> serve;  // the dashboard's port
+  bool topics = false;
   // sim-robot
   bool dds = false, lockstep = false;
   double rate = 1000.0, idle = 2.0, wait = 30.0;
@@ -52,9 +53,30 @@ std::optional<runtime::Scenario> Load(const BridgeCliOptions& o, const char* ver
   return sc;
 }
 
+// The topics a ROS 2 side meets, one per line.
+int Topics(const runtime::Scenario& sc, Streams& s) {
+  auto runner = runtime::Runner::Create(sc);
+  s.err << RenderFromFiles(runner.diagnostics());
+  if (!runner.ok()) return 2;
+  std::vector<std::string> observations;
+  for (const auto& o : runner.value()->spec().observations) observations.push_back(o.name);
+  const Result<int> domain = bridge::DomainId(sc.bridge);
+  s.out << "DDS domain " << (domain.ok() ? std::to_string(domain.value()) : "?") << ", discovery "
+        << (sc.bridge.localhost ? "localhost (multicast off, 127.0.0.1 the only peer)"
+                                : "network (Cyclone DDS's configuration, CYCLONEDDS_URI)")
+        << ", state timeout " << sc.bridge.state_timeout * 1e3 << " ms\n";
+  for (const bridge::Endpoint& e : bridge::Endpoints(sc, observations)) {
+    s.out << (e.rtlplan_writes ? "  out " : "  in  ") << e.ros_topic << "  " << e.ros_type << "  ("
+          << (e.reliable ? "reliable" : "best effort") << ", depth " << e.depth << ")\n"
+          << "        " << e.what << "\n";
+  }
+  return 0;
+}
+
 int Bridge(const BridgeCliOptions& o, Streams& s) {
   std::optional<runtime::Scenario> sc = Load(o, "bridge", s);
   if (!sc) return 2;
+  if (o.topics) return Topics(*sc, s);
   const std::string dir =
       o.report.empty()
           ? (std::filesystem::path("rtlplan-runs") /
@@ -162,6 +184,8 @@ void AddBridgeCommands(CLI::App& app, Runner& runner) {
   b->add_option("--serve", o->serve,
                 "watch the run in the dashboard on this port of 127.0.0.1 (0: any free port)")
       ->check(CLI::Range(0, 65535));
+  b->add_flag("--topics", o->topics,
+              "print the topics, types and QoS the bridge would use, and stop");
   b->callback([o, &runner] { runner = [o](Streams& s) { return Bridge(*o, s); }; });
 
   auto r = std::make_shared<BridgeCliOptions>();

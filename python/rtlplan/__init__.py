@@ -58,6 +58,8 @@ try:
         Session,
         Spec,
         __version__,
+        bridge,
+        bridge_topics,
         has_node_trainer,
         import_model,
         learn,
@@ -65,6 +67,7 @@ try:
         read_hoa,
         read_recording,
         run,
+        sim_robot,
         simplify,
         translate,
     )
@@ -77,7 +80,7 @@ __all__ = [
     "Automaton", "CheckReport", "Decision", "Error", "Formula", "Model", "Planner",
     "RunResult", "Scenario", "Session", "Spec", "has_node_trainer", "import_model", "learn",
     "load_model", "read_hoa", "read_recording", "run", "simplify", "translate", "sweep",
-    "falsify", "sweep_report", "SweepError",
+    "falsify", "sweep_report", "SweepError", "bridge", "bridge_topics", "sim_robot",
 ]
 
 

@@ -313,6 +313,16 @@ def run(scenario: _Path, plant: str | None = ..., seed: int | None = ...,
         overrides: dict[str, Any] | None = ...) -> RunResult: ...
 def read_recording(path: _Path) -> dict[str, Any]: ...
 
+# --- The ROS 2 bridge ---------------------------------------------------------------
+
+def bridge(scenario: _Path, duration: float | None = ...,
+           overrides: dict[str, Any] | None = ...) -> tuple[RunResult, dict[str, Any]]: ...
+def sim_robot(scenario: _Path, lockstep: bool = ..., rate: float = ..., idle: float = ...,
+              wait: float = ..., duration: float | None = ...,
+              overrides: dict[str, Any] | None = ...) -> dict[str, Any]: ...
+def bridge_topics(scenario: _Path,
+                  overrides: dict[str, Any] | None = ...) -> list[dict[str, Any]]: ...
+
 # --- Learning ----------------------------------------------------------------------
 
 class _ModelReport(TypedDict):

@@ -24,6 +24,9 @@
 #include "rtlplan/sim/scene_world.h"
 #include "rtlplan/spec/spec.h"
 #include "rtlplan/task/planner.h"
+#ifdef RTLPLAN_HAVE_DDS
+#include "rtlplan/bridge/bridge.h"
+#endif
 
 namespace rtlplan::python {
 
@@ -563,6 +566,153 @@ behind the names are there too: ``behaviour`` (an index into ``behaviours``, -1 
 ``sigma_u`` (bit i: observation i) and ``plan_status``.
 )doc";
 
+// --- The ROS 2 bridge ------------------------------------------------------------------
+
+void BindBridge(py::module_& m) {
+#ifdef RTLPLAN_HAVE_DDS
+  const auto latency = [](const bridge::Latency& l) {
+    py::dict d;
+    d["p50_us"] = l.p50_us;
+    d["p99_us"] = l.p99_us;
+    d["max_us"] = l.max_us;
+    d["count"] = l.count;
+    return d;
+  };
+  m.def(
+      "bridge",
+      [latency](const PathLike& path, std::optional<double> duration,
+                const OverridesArg& overrides) {
+        Result<runtime::Scenario> r = LoadScenarioArg(path, overrides);
+        if (!r.ok()) Raise(r.diagnostics(), "", true);
+        runtime::Scenario sc = std::move(r).value();
+        if (duration) sc = PyScenario{sc}.With(std::nullopt, std::nullopt, duration);
+        Result<bridge::BridgeRun> run = Result<bridge::BridgeRun>::Failure({});
+        {
+          py::gil_scoped_release release;
+          run = bridge::RunBridge(sc);
+        }
+        if (!run.ok()) Raise(run.diagnostics(), "", true);
+        const bridge::BridgeStats& st = run.value().stats;
+        py::dict stats;
+        stats["domain"] = st.domain;
+        stats["states"] = st.states;
+        stats["repeats"] = st.repeats;
+        stats["commands"] = st.commands;
+        stats["observations"] = st.observations;
+        stats["events"] = st.events;
+        stats["events_refused"] = st.events_refused;
+        stats["refused"] = st.refused;
+        stats["state_to_command"] = latency(st.state_to_command);
+        stats["state_lost"] = st.state_lost;
+        stats["lost"] = st.lost.empty() ? py::object(py::none()) : py::object(py::str(st.lost));
+        auto result = std::make_shared<runtime::RunResult>(std::move(run.value().result));
+        return py::make_tuple(PyRun{std::move(result)}, stats);
+      },
+      py::arg("scenario"), py::arg("duration") = py::none(), py::arg("overrides") = py::none(),
+      R"doc(Runs a scenario's planners against a robot over DDS, as ``rtlplan bridge`` does
+(docs/bridge.md): its ``bridge:`` section names the topics, the domain and the discovery.
+
+Parameters
+----------
+scenario : str, bytes or os.PathLike
+    The scenario's YAML file.
+duration : float, optional
+    s, in [0.001, 3600]; the scenario's when None.
+overrides : dict of str to object, optional
+    As for :func:`run`, e.g. ``{"bridge.domain": 7}``.
+
+Returns
+-------
+tuple of (RunResult, dict)
+    The run, and what crossed the wire: states, commands, observations and events taken,
+    the state-to-command latency (``p50_us``, ``p99_us``, ``max_us``), and whether the
+    robot's state was lost (``lost``: why).
+
+Raises
+------
+rtlplan.Error
+    A mistake in the files, or no robot state within the startup timeout.
+)doc");
+  m.def(
+      "sim_robot",
+      [latency](const PathLike& path, bool lockstep, double rate, double idle, double wait,
+                std::optional<double> duration, const OverridesArg& overrides) {
+        Result<runtime::Scenario> r = LoadScenarioArg(path, overrides);
+        if (!r.ok()) Raise(r.diagnostics(), "", true);
+        bridge::SimRobotOptions o;
+        o.lockstep = lockstep;
+        o.rate = rate;
+        o.idle = idle;
+        o.wait_for_bridge = wait;
+        o.duration = duration.value_or(0.0);
+        Result<bridge::SimRobotStats> run = Result<bridge::SimRobotStats>::Failure({});
+        {
+          py::gil_scoped_release release;
+          run = bridge::RunSimRobot(r.value(), o);
+        }
+        if (!run.ok()) Raise(run.diagnostics(), "", true);
+        const bridge::SimRobotStats& st = run.value();
+        py::dict d;
+        d["steps"] = st.steps;
+        d["commands"] = st.commands;
+        d["stale_commands"] = st.stale_commands;
+        d["resent_states"] = st.resent_states;
+        d["round_trip"] = latency(st.round_trip);
+        d["ended_at"] = st.ended_at;
+        d["ended"] = st.ended;
+        return d;
+      },
+      py::arg("scenario"), py::arg("lockstep") = false, py::arg("rate") = 1000.0,
+      py::arg("idle") = 2.0, py::arg("wait") = 30.0, py::arg("duration") = py::none(),
+      py::arg("overrides") = py::none(),
+      R"doc(The scenario's plant and world behind the bridge's topics, as ``rtlplan sim-robot
+--dds`` (docs/bridge.md §5): until the bridge stops commanding (``idle`` s) or ``duration``
+s of robot time. ``lockstep``: each step waits for the command for the last state.
+
+Returns
+-------
+dict
+    steps, commands, stale_commands, resent_states, round_trip (p50_us, p99_us, max_us),
+    ended_at (s), ended (why).
+)doc");
+  m.def(
+      "bridge_topics",
+      [](const PathLike& path, const OverridesArg& overrides) {
+        Result<runtime::Scenario> r = LoadScenarioArg(path, overrides);
+        if (!r.ok()) Raise(r.diagnostics(), "", true);
+        const std::unique_ptr<runtime::Runner> runner = MakeRunner(r.value());
+        std::vector<std::string> observations;
+        for (const auto& o : runner->spec().observations) observations.push_back(o.name);
+        py::list out;
+        for (const bridge::Endpoint& e : bridge::Endpoints(r.value(), observations)) {
+          py::dict d;
+          d["ros_topic"] = e.ros_topic;
+          d["dds_topic"] = e.dds_topic;
+          d["ros_type"] = e.ros_type;
+          d["dds_type"] = e.dds_type;
+          d["direction"] = e.rtlplan_writes ? "out" : "in";
+          d["reliability"] = e.reliable ? "reliable" : "best_effort";
+          d["depth"] = e.depth;
+          d["what"] = e.what;
+          out.append(d);
+        }
+        return out;
+      },
+      py::arg("scenario"), py::arg("overrides") = py::none(),
+      R"doc(The topics a bridged run of the scenario reads ('in') and writes ('out'), as a
+ROS 2 node would name them: ``ros_topic`` and ``ros_type`` for rclpy
+(``geometry_msgs/msg/TwistStamped``), ``dds_topic`` and ``dds_type`` as they are on the
+wire, the reliability and the history depth to match.
+
+Returns
+-------
+list of dict
+)doc");
+#else
+  (void)m;
+#endif
+}
+
 void BindRuns(py::module_& m) {
   PYBIND11_NUMPY_DTYPE(LogRow, t, q, x, x_ref_dot, target, behaviour, state, state_set, sigma_u,
                        barrier, stl_barrier, lyapunov, eta, contact_force, plan_status, qp_status,
@@ -1042,6 +1192,7 @@ Raises
 rtlplan.Error
     Located at the line of the first mistake.
 )doc");
+  BindBridge(m);
 }
 
 }  // namespace rtlplan::python

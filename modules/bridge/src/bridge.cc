@@ -345,7 +345,7 @@ class Inputs {
     waitset_ = Entity(dds_create_waitset(wire_.participant()));
     for (const std::string& o : observation_names_) {
       // Best effort: it matches a sensor's reliable writer and a best-effort one alike.
-      const dds_entity_t r = wire_.Reader(sc_.bridge.observations + "/" + o,
+      const dds_entity_t r = wire_.Reader(ObservationTopic(sc_.bridge, o),
                                           std_msgs_msg_dds__Bool__desc, false, 1, error);
       if (r <= 0) return false;
       observations_.push_back(r);
@@ -355,16 +355,14 @@ class Inputs {
     if (events_ <= 0) return false;
     Attach(events_);
     // Points: a stain, and each holdable or person's body the scene's targets follow.
-    points_.push_back({wire_.Reader(sc_.bridge.events + "/stain",
+    points_.push_back({wire_.Reader(PointTopic(sc_.bridge, "stain"),
                                     geometry_msgs_msg_dds__PointStamped__desc, true, 16, error),
                        ""});
     for (const sim::Target& t : sc_.scene.targets) {
-      std::string moved;
-      if (t.kind == sim::Target::Kind::kHoldable) moved = t.of;
-      if (t.kind == sim::Target::Kind::kPersonBody) moved = t.of + "/" + t.body;
+      const std::string moved = MovedBy(t);
       if (moved.empty()) continue;
       std::string ignored;
-      const dds_entity_t r = wire_.Reader(sc_.bridge.events + "/" + t.name,
+      const dds_entity_t r = wire_.Reader(PointTopic(sc_.bridge, t.name),
                                           geometry_msgs_msg_dds__PointStamped__desc, true, 16,
                                           ignored);  // a name no topic can have is skipped
       if (r > 0) points_.push_back({r, moved});
@@ -486,11 +484,11 @@ class Status {
     message_.value.data = nullptr;  // points into buffer_
   }
   bool Open(std::string& error) {
-    behaviour_ = Entity(wire_.Writer(sc_.bridge.status + "/behaviour",
+    behaviour_ = Entity(wire_.Writer(StatusTopic(sc_.bridge, "behaviour"),
                                      std_msgs_msg_dds__String__desc, true, 10, error));
-    decision_ = Entity(wire_.Writer(sc_.bridge.status + "/decision",
+    decision_ = Entity(wire_.Writer(StatusTopic(sc_.bridge, "decision"),
                                     std_msgs_msg_dds__String__desc, true, 10, error));
-    verdicts_ = Entity(wire_.Writer(sc_.bridge.status + "/verdicts",
+    verdicts_ = Entity(wire_.Writer(StatusTopic(sc_.bridge, "verdicts"),
                                     std_msgs_msg_dds__String__desc, true, 10, error));
     return behaviour_.ok() && decision_.ok() && verdicts_.ok();
   }

@@ -47,6 +47,77 @@ std::string DdsTypeName(const std::string& ros_type) {
          ros_type.substr(b + 1) + "_";
 }
 
+std::string ObservationTopic(const runtime::BridgeSettings& b, const std::string& observation) {
+  return b.observations + "/" + observation;
+}
+std::string PointTopic(const runtime::BridgeSettings& b, const std::string& target) {
+  return b.events + "/" + target;
+}
+std::string StatusTopic(const runtime::BridgeSettings& b, const char* what) {
+  return b.status + "/" + what;
+}
+std::string MovedBy(const sim::Target& t) {
+  if (t.kind == sim::Target::Kind::kHoldable) return t.of;
+  if (t.kind == sim::Target::Kind::kPersonBody) return t.of + "/" + t.body;
+  return "";
+}
+
+std::vector<Endpoint> Endpoints(const runtime::Scenario& sc,
+                                const std::vector<std::string>& observations) {
+  const runtime::BridgeSettings& b = sc.bridge;
+  std::vector<Endpoint> out;
+  const auto add = [&](const std::string& topic, const char* type, bool writes, bool reliable,
+                       int depth, std::string what) {
+    Endpoint e;
+    e.ros_topic = topic;
+    e.dds_topic = DdsTopic(topic);
+    e.ros_type = type;
+    e.dds_type = DdsTypeName(type);
+    e.rtlplan_writes = writes;
+    e.reliable = reliable;
+    e.depth = depth;
+    e.what = std::move(what);
+    out.push_back(std::move(e));
+  };
+  add(b.pose_topic, "geometry_msgs/msg/PoseStamped", false, b.state_reliable, 1,
+      "the tool's pose in the base frame: each one starts a tick");
+  if (!b.joints_topic.empty())
+    add(b.joints_topic, "sensor_msgs/msg/JointState", false, b.state_reliable, 1,
+        "joints " + b.joint_prefix + "1.." + b.joint_prefix + "7 (position, velocity)");
+  if (!b.wrench_topic.empty())
+    add(b.wrench_topic, "geometry_msgs/msg/WrenchStamped", false, b.state_reliable, 1,
+        "the external force on the tool, N (contact with the scene's surfaces)");
+  if (b.command == runtime::BridgeSettings::Command::kTwist) {
+    add(b.twist_topic, "geometry_msgs/msg/TwistStamped", true, b.command_reliable, 10,
+        "the commanded velocity, m/s and rad/s, stamped with the state it answers");
+  } else {
+    add(b.target_pose_topic, "geometry_msgs/msg/PoseStamped", true, b.command_reliable, 10,
+        "the target pose, stamped with the state it answers");
+  }
+  for (const std::string& o : observations)
+    add(ObservationTopic(b, o), "std_msgs/msg/Bool", false, false, 1,
+        "observation '" + o + "': overrides the world's from its first sample");
+  add(b.events, "std_msgs/msg/String", false, true, 64,
+      "an event as JSON in the scenario files' vocabulary, e.g. {\"drop\": \"eraser\"}");
+  add(PointTopic(b, "stain"), "geometry_msgs/msg/PointStamped", false, true, 16,
+      "a stain seen at (x, y)");
+  for (const sim::Target& t : sc.scene.targets) {
+    const std::string moved = MovedBy(t);
+    if (!moved.empty())
+      add(PointTopic(b, t.name), "geometry_msgs/msg/PointStamped", false, true, 16,
+          "target '" + t.name + "' seen here: moves " + moved);
+  }
+  add(StatusTopic(b, "behaviour"), "std_msgs/msg/String", true, true, 10,
+      "JSON at each switch: {t, behaviour, index}");
+  add(StatusTopic(b, "decision"), "std_msgs/msg/String", true, true, 10,
+      "JSON at each planner tick (200 Hz): {t, behaviour, state, next_state, distance, "
+      "states_consistent, status, sigma_u}");
+  add(StatusTopic(b, "verdicts"), "std_msgs/msg/String", true, true, 10,
+      "JSON once, at the end: {scenario, duration, all_hold, verdicts: [{name, holds, detail, "
+      "margin}]}");
+  return out;
+}
+
 Result<int> DomainId(const runtime::BridgeSettings& s) {
   if (s.domain) return *s.domain;
   const char* env = std::getenv("ROS_DOMAIN_ID");

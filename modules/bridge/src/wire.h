@@ -92,6 +92,14 @@ class Wire {
   Entity participant_;
 };
 
+// The topics' names, one rule each (Endpoints and the bridge's readers and writers).
+std::string ObservationTopic(const runtime::BridgeSettings& b, const std::string& observation);
+std::string PointTopic(const runtime::BridgeSettings& b, const std::string& target);
+std::string StatusTopic(const runtime::BridgeSettings& b, const char* what);
+// The scene's targets a PointStamped moves (a holdable, a person's body): the topic's
+// target name and the move event's subject ("" for none).
+std::string MovedBy(const sim::Target& t);
+
 // Stamps: a state's time as ROS's Time, and back; comparisons.
 Stamp ToStamp(double seconds) noexcept;
 double FromStamp(const Stamp& s) noexcept;

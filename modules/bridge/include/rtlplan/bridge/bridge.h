@@ -48,6 +48,22 @@ std::string DdsTypeName(const std::string& ros_type);
 /// ROS_DOMAIN_ID (0..232), else 0; an unusable ROS_DOMAIN_ID is an error.
 Result<int> DomainId(const runtime::BridgeSettings& settings);
 
+/// One topic of a bridged run, as a ROS 2 node sees it (`rtlplan bridge --topics`).
+struct Endpoint {
+  std::string ros_topic, dds_topic;  ///< "/joint_states", "rt/joint_states"
+  std::string ros_type, dds_type;    ///< "sensor_msgs/msg/JointState", "sensor_msgs::msg::dds_::JointState_"
+  bool rtlplan_writes = false;       ///< else rtlplan reads it
+  bool reliable = false;
+  int depth = 1;  ///< KEEP_LAST
+  std::string what;
+};
+
+/// Every topic the bridge reads or writes for `scenario` whose spec observes
+/// `observations`, in one order: the robot's state, the commands, the observations, the
+/// events, the status. The bridge makes its readers and writers from the same rules.
+std::vector<Endpoint> Endpoints(const runtime::Scenario& scenario,
+                                const std::vector<std::string>& observations);
+
 /// Percentiles of a latency, µs.
 struct Latency {
   double p50_us = 0, p99_us = 0, max_us = 0;
