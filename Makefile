@@ -63,6 +63,9 @@ bench: deps
 	  PYTHONPATH=build/release/python $$(command -v taskset >/dev/null && echo taskset -c 1) \
 	    /usr/bin/python3 benchmarks/python/bench_python.py \
 	    --cli build/release/apps/cli/rtlplan; fi
+	@if [ -x build/release/modules/bridge/rtlplan-dds-peer ]; then \
+	  echo "== benchmarks/bridge/bench_bridge.py"; \
+	  /usr/bin/python3 benchmarks/bridge/bench_bridge.py --cli build/release/apps/cli/rtlplan --free; fi
 
 fuzz: deps
 	cmake --preset fuzz
