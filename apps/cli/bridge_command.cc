@@ -77,12 +77,11 @@ int Bridge(const BridgeCliOptions& o, Streams& s) {
   std::optional<runtime::Scenario> sc = Load(o, "bridge", s);
   if (!sc) return 2;
   if (o.topics) return Topics(*sc, s);
-  const std::string dir =
-      o.report.empty()
-          ? (std::filesystem::path("rtlplan-runs") /
-             (std::filesystem::path(o.scenario).stem().string() + "-bridge"))
-                .string()
-          : o.report;
+  const std::string dir = o.report.empty()
+                              ? (std::filesystem::path("rtlplan-runs") /
+                                 (std::filesystem::path(o.scenario).stem().string() + "-bridge"))
+                                    .string()
+                              : o.report;
   try {
     runtime::MakeOutputFolder(dir);
   } catch (const std::runtime_error& e) {
@@ -205,7 +204,8 @@ void AddBridgeCommands(CLI::App& app, Runner& runner) {
   sr->add_option("--wait", r->wait, "s to wait for the bridge's first command")
       ->check(FiniteIn(0.01, 3600))
       ->capture_default_str();
-  sr->add_option("--duration", r->duration, "s of robot time (default: the scenario's, plus --idle)")
+  sr->add_option("--duration", r->duration,
+                 "s of robot time (default: the scenario's, plus --idle)")
       ->check(FiniteIn(1e-3, runtime::Scenario::kMaxDuration));
   sr->callback([r, &runner] { runner = [r](Streams& s) { return SimRobot(*r, s); }; });
 }

@@ -120,8 +120,7 @@ int main(int argc, char** argv) {
   for (const auto& [verb, what] :
        {std::pair{"run", "run a scenario in closed loop: planner, motion, robot, world"},
         std::pair{"serve", "run a scenario live with the web dashboard"},
-        std::pair{"bridge",
-                  "run a scenario's planners against a robot over DDS, as a ROS 2 peer"},
+        std::pair{"bridge", "run a scenario's planners against a robot over DDS, as a ROS 2 peer"},
         std::pair{"sim-robot", "a simulated robot behind the bridge's DDS topics (--dds)"},
         std::pair{"learn",
                   "learn a nominal motion from demonstrations (.npy, .csv, .txt drawings)"},

@@ -1,5 +1,5 @@
-// rtlplan-sim: the verbs of `rtlplan` that run the robot (run, serve, bridge, sim-robot), started by
-// the `rtlplan` front end with the same command line.
+// rtlplan-sim: the verbs of `rtlplan` that run the robot (run, serve, bridge, sim-robot), started
+// by the `rtlplan` front end with the same command line.
 #include "commands.h"
 
 int main(int argc, char** argv) {

@@ -4,10 +4,10 @@
 find_package(CycloneDDS QUIET)
 if(NOT CycloneDDS_FOUND)
   message(STATUS "rtlplan: Cyclone DDS not found: no bridge (apt install cyclonedds-dev cyclonedds-tools)")
-  set(RTLPLAN_HAVE_DDS OFF PARENT_SCOPE)
+  set(RTLPLAN_WITH_DDS OFF CACHE INTERNAL "ROS 2 bridge built")
   return()
 endif()
-set(RTLPLAN_HAVE_DDS ON PARENT_SCOPE)
+set(RTLPLAN_WITH_DDS ON CACHE INTERNAL "ROS 2 bridge built")
 enable_language(C)
 find_package(nlohmann_json REQUIRED)
 

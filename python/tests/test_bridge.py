@@ -27,8 +27,9 @@ def test_a_bridged_run_from_python_is_the_run():
     direct = rtlplan.run(WHITEBOARD, duration=10)
     assert stats["states"] == 10001 and not stats["state_lost"] and stats["lost"] is None
     assert stats["state_to_command"]["count"] == stats["commands"]
-    assert {k: v["holds"] for k, v in result.verdicts.items()} == \
-        {k: v["holds"] for k, v in direct.verdicts.items()}
+    judged = {k: v["holds"] for k, v in result.verdicts.items()}
+    assert judged.pop("robot state") is True  # one verdict more: the state kept coming
+    assert judged == {k: v["holds"] for k, v in direct.verdicts.items()}
     assert abs(result.log["x"] - direct.log["x"]).max() < 1e-9
     assert robot["commands"] >= 10001 and "bridge stopped" in robot["ended"]
 

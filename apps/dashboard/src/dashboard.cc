@@ -130,7 +130,7 @@ std::string CheckServeOptions(const ServeOptions& o) {
 }
 
 struct Dashboard::Impl {
-  std::unique_ptr<runtime::Runner> owned;  // live; null in a replay or when watching
+  std::unique_ptr<runtime::Runner> owned;   // live; null in a replay or when watching
   const runtime::Runner* runner = nullptr;  // live or watched; null in a replay
   bool watching = false;                    // the owner ticks the session (Watch)
   runtime::Session* watched = nullptr;      // under session_mutex
@@ -138,7 +138,7 @@ struct Dashboard::Impl {
   std::chrono::steady_clock::time_point watch_next_frame{};
   // A frame of `session` for the stream, with the loop's fields; the notes remembered.
   void Publish(runtime::Session& live, FrameMaker& frames, bool finished);
-  std::vector<Recording> runs;              // a replay's recordings
+  std::vector<Recording> runs;  // a replay's recordings
   ServeOptions options;
   std::unique_ptr<sim::World> checker;  // validates events without touching the loop's world
   // The loop thread's session, and what it shares.
@@ -335,43 +335,43 @@ void Dashboard::Impl::Loop() {
 
 void Dashboard::Impl::Publish(runtime::Session& live, FrameMaker& frames, bool finished) {
   using Clock = std::chrono::steady_clock;
-    const auto made = Clock::now();
-    Json extra;
-    extra["paused"] = paused.load();
-    extra["speed_factor"] = speed.load();
-    extra["finished"] = finished;
-    // The loop's own cost, for the page's status line.
-    const std::uint64_t n = ticks_run.load(), f = frames_made.load();
-    extra["loop"] = {{"tick_us", n ? tick_us_total.load() / static_cast<double>(n) : 0.0},
-                     {"frame_us", f ? frame_us_total.load() / static_cast<double>(f) : 0.0}};
-    FrameMaker::Notes fresh;
-    std::string text = frames.Frame(live, true, &fresh);
-    Remember(live.time(), frames.Sample(live));
-    {
-      std::lock_guard<std::mutex> notes_lock(notes_mutex);
-      int kind = 0;
-      for (auto* list : {&fresh.switches, &fresh.events, &fresh.reaches}) {
-        for (std::string& note : *list) notes.push_back({++note_seq, kind, std::move(note)});
-        ++kind;
-      }
-      while (notes.size() > kMaxNotes) notes.pop_front();
-      // The frame says how far the notes go.
-      extra["notes_seq"] = note_seq;
-      extra["episode"] = episode;
+  const auto made = Clock::now();
+  Json extra;
+  extra["paused"] = paused.load();
+  extra["speed_factor"] = speed.load();
+  extra["finished"] = finished;
+  // The loop's own cost, for the page's status line.
+  const std::uint64_t n = ticks_run.load(), f = frames_made.load();
+  extra["loop"] = {{"tick_us", n ? tick_us_total.load() / static_cast<double>(n) : 0.0},
+                   {"frame_us", f ? frame_us_total.load() / static_cast<double>(f) : 0.0}};
+  FrameMaker::Notes fresh;
+  std::string text = frames.Frame(live, true, &fresh);
+  Remember(live.time(), frames.Sample(live));
+  {
+    std::lock_guard<std::mutex> notes_lock(notes_mutex);
+    int kind = 0;
+    for (auto* list : {&fresh.switches, &fresh.events, &fresh.reaches}) {
+      for (std::string& note : *list) notes.push_back({++note_seq, kind, std::move(note)});
+      ++kind;
     }
-    // The loop's fields, appended to the frame (both are JSON objects' text).
-    const std::string fields = extra.dump();
-    text.back() = ',';
-    text.append(fields, 1, std::string::npos);
-    frame_us_total = frame_us_total.load() +
-                     std::chrono::duration<double, std::micro>(Clock::now() - made).count();
-    ++frames_made;
-    {
-      std::lock_guard<std::mutex> lock(state_mutex);
-      state_text = std::move(text);
-      ++state_seq;
-    }
-    state_changed.notify_all();
+    while (notes.size() > kMaxNotes) notes.pop_front();
+    // The frame says how far the notes go.
+    extra["notes_seq"] = note_seq;
+    extra["episode"] = episode;
+  }
+  // The loop's fields, appended to the frame (both are JSON objects' text).
+  const std::string fields = extra.dump();
+  text.back() = ',';
+  text.append(fields, 1, std::string::npos);
+  frame_us_total = frame_us_total.load() +
+                   std::chrono::duration<double, std::micro>(Clock::now() - made).count();
+  ++frames_made;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex);
+    state_text = std::move(text);
+    ++state_seq;
+  }
+  state_changed.notify_all();
 }
 
 CommandReply Dashboard::Command(const std::string& body) {
@@ -409,10 +409,11 @@ CommandReply Dashboard::Command(const std::string& body) {
   std::string why;
   runtime::LiveCommand c;
   sim::WorldEvent& e = c.event;
-  if (m.watching && (type == "pause" || type == "resume" || type == "reset" || type == "speed" ||
-                     type == "step"))
-    return Reply(409, "this run is watched, not driven: the robot's clock runs it (a bridged "
-                      "run takes events and observations only)");
+  if (m.watching &&
+      (type == "pause" || type == "resume" || type == "reset" || type == "speed" || type == "step"))
+    return Reply(409,
+                 "this run is watched, not driven: the robot's clock runs it (a bridged "
+                 "run takes events and observations only)");
   if (type == "pause" || type == "resume") {
     m.paused = type == "pause";
     return Reply(200, type == "pause" ? "paused" : "running");

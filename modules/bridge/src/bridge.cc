@@ -31,15 +31,6 @@ constexpr double kMaxReach = 10.0;
 // The surface the tool touches: the nearest one within this, m, while a force is felt.
 constexpr double kContactDistance = 0.005;
 
-Diagnostic Problem(const runtime::Scenario& sc, std::string message) {
-  Diagnostic d;
-  d.source = sc.source;
-  d.location = sc.bridge.where;
-  d.severity = Severity::kError;
-  d.message = std::move(message);
-  return d;
-}
-
 bool Finite(const geometry_msgs_msg_dds__Pose_& p) noexcept {
   const double v[] = {p.position.x,    p.position.y,    p.position.z,   p.orientation.x,
                       p.orientation.y, p.orientation.z, p.orientation.w};
@@ -49,20 +40,6 @@ bool Finite(const geometry_msgs_msg_dds__Pose_& p) noexcept {
                              p.orientation.z * p.orientation.z + p.orientation.w * p.orientation.w);
   return n > 0.5 && n < 1.5 && std::abs(p.position.x) < kMaxReach &&
          std::abs(p.position.y) < kMaxReach && std::abs(p.position.z) < kMaxReach;
-}
-
-Latency Summarise(LatencyRecorder& r) {
-  Latency l;
-  l.count = r.count;
-  if (r.us.empty()) return l;
-  std::sort(r.us.begin(), r.us.end());
-  const auto at = [&](double q) {
-    return static_cast<double>(r.us[static_cast<std::size_t>(q * static_cast<double>(r.us.size() - 1))]);
-  };
-  l.p50_us = at(0.5);
-  l.p99_us = at(0.99);
-  l.max_us = r.us.back();
-  return l;
 }
 
 void SetString(StringMsg& m, char* buffer) noexcept { m.data = buffer; }
@@ -89,16 +66,17 @@ class RemotePlant final : public sim::Plant {
       if (!joints_reader_.ok()) return false;
     }
     if (!s_.wrench_topic.empty()) {
-      wrench_reader_ = Entity(wire_.Reader(
-          s_.wrench_topic, geometry_msgs_msg_dds__WrenchStamped__desc, s_.state_reliable, 1, error));
+      wrench_reader_ =
+          Entity(wire_.Reader(s_.wrench_topic, geometry_msgs_msg_dds__WrenchStamped__desc,
+                              s_.state_reliable, 1, error));
       if (!wrench_reader_.ok()) return false;
     }
     const bool twist = s_.command == runtime::BridgeSettings::Command::kTwist;
-    command_writer_ = Entity(
-        twist ? wire_.Writer(s_.twist_topic, geometry_msgs_msg_dds__TwistStamped__desc,
-                             s_.command_reliable, 10, error)
-              : wire_.Writer(s_.target_pose_topic, geometry_msgs_msg_dds__PoseStamped__desc,
-                             s_.command_reliable, 10, error));
+    command_writer_ =
+        Entity(twist ? wire_.Writer(s_.twist_topic, geometry_msgs_msg_dds__TwistStamped__desc,
+                                    s_.command_reliable, 10, error)
+                     : wire_.Writer(s_.target_pose_topic, geometry_msgs_msg_dds__PoseStamped__desc,
+                                    s_.command_reliable, 10, error));
     if (!command_writer_.ok()) return false;
     waitset_ = Entity(dds_create_waitset(wire_.participant()));
     const dds_entity_t cond = dds_create_readcondition(pose_reader_.get(), DDS_ANY_STATE);
@@ -116,7 +94,8 @@ class RemotePlant final : public sim::Plant {
   bool WaitFirst(double timeout, std::string& why) {
     const auto deadline = Clock::now() + std::chrono::duration<double>(timeout);
     while (Clock::now() < deadline) {
-      const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - Clock::now());
+      const auto left =
+          std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - Clock::now());
       dds_waitset_wait(waitset_.get(), nullptr, 0, std::max<std::int64_t>(left.count(), 0));
       if (TakePose()) {
         Accept();
@@ -150,7 +129,8 @@ class RemotePlant final : public sim::Plant {
     if (lost_) return;
     Command(c.x_ref_dot, c.omega_ref, dt);
     Write();
-    const auto deadline = Clock::now() + std::chrono::duration<double>(s_.state_timeout);
+    const auto waiting_from = Clock::now();
+    const auto deadline = waiting_from + std::chrono::duration<double>(s_.state_timeout);
     for (;;) {
       const auto now = Clock::now();
       if (now >= deadline) {
@@ -170,9 +150,15 @@ class RemotePlant final : public sim::Plant {
     }
     const double t_old = FromStamp(stamp_);
     const Vec3 x_old = state_.x;
+    // The wait the timeout bounds: from the command to the next state.
+    const double gap = std::chrono::duration<double>(Clock::now() - waiting_from).count();
+    if (gap > longest_gap_) {
+      longest_gap_ = gap;
+      longest_at_ = static_cast<double>(states_) * runtime::kLoopPeriod;
+    }
     Accept();
-    const double gap = FromStamp(stamp_) - t_old;
-    state_.x_dot = gap > 0 ? Vec3((state_.x - x_old) / gap) : Vec3::Zero();
+    const double between = FromStamp(stamp_) - t_old;
+    state_.x_dot = between > 0 ? Vec3((state_.x - x_old) / between) : Vec3::Zero();
     TakeJoints();
     TakeWrench();
   }
@@ -194,6 +180,8 @@ class RemotePlant final : public sim::Plant {
   long commands() const noexcept { return commands_; }
   double last_state_time() const noexcept { return FromStamp(stamp_); }
   Latency latency() { return Summarise(latency_); }
+  double longest_gap() const noexcept { return longest_gap_; }
+  double longest_at() const noexcept { return longest_at_; }
 
  private:
   // The newest valid pose sample into fresh_; false when none came.
@@ -290,7 +278,8 @@ class RemotePlant final : public sim::Plant {
     // A target pose: the reference moved by the command (it does not jump to the state).
     reference_x_ += v * dt;
     const double angle = w.norm() * dt;
-    if (angle > 0) reference_r_ = Eigen::AngleAxisd(angle, w.normalized()).toRotationMatrix() * reference_r_;
+    if (angle > 0)
+      reference_r_ = Eigen::AngleAxisd(angle, w.normalized()).toRotationMatrix() * reference_r_;
     auto& tp = target_.value;
     tp.header.stamp = stamp_;
     tp.pose.position = {reference_x_.x(), reference_x_.y(), reference_x_.z()};
@@ -326,6 +315,7 @@ class RemotePlant final : public sim::Plant {
   Mat3 reference_r_ = Mat3::Identity();
   std::int64_t source_ns_ = 0, received_ns_ = 0;
   LatencyRecorder latency_;
+  double longest_gap_ = 0, longest_at_ = 0;
   long states_ = 0, repeats_ = 0, commands_ = 0, invalid_ = 0;
   bool have_joints_ = false, lost_ = false, stopped_ = false;
 };
@@ -574,11 +564,11 @@ Result<BridgeRun> RunBridge(const runtime::Scenario& sc, const BridgeOptions& op
   Inputs inputs(wire, sc, runner.value()->spec());
   Status status(wire, sc, runner.value()->spec());
   if (!plant->Open(error) || !inputs.Open(error) || !status.Open(error)) {
-    problems.push_back(Problem(sc, error));
+    problems.push_back(BridgeProblem(sc, error));
     return R::Failure(std::move(problems));
   }
   if (!plant->WaitFirst(sc.bridge.startup_timeout, error)) {
-    problems.push_back(Problem(sc, error));
+    problems.push_back(BridgeProblem(sc, error));
     return R::Failure(std::move(problems));
   }
   runtime::RunOptions run;
@@ -605,17 +595,27 @@ Result<BridgeRun> RunBridge(const runtime::Scenario& sc, const BridgeOptions& op
     st.lost_at = session->time();
     std::ostringstream m;
     m << sc.source << ": error: the robot's state stopped: nothing on '"
-      << DdsTopic(sc.bridge.pose_topic) << "' for " << sc.bridge.state_timeout * 1e3
-      << " ms after " << st.lost_at << " s of the run (robot time " << plant->last_state_time()
+      << DdsTopic(sc.bridge.pose_topic) << "' for " << sc.bridge.state_timeout * 1e3 << " ms after "
+      << st.lost_at << " s of the run (robot time " << plant->last_state_time()
       << " s); sent a zero "
-      << (sc.bridge.command == runtime::BridgeSettings::Command::kTwist ? "twist"
-                                                                        : "motion (the pose it was at)")
+      << (sc.bridge.command == runtime::BridgeSettings::Command::kTwist
+              ? "twist"
+              : "motion (the pose it was at)")
       << " and no command after it";
     st.lost = m.str();
   } else {
     plant->SendStop();  // the run is over: the robot holds still
   }
   out.result = session->Finish();
+  runtime::RobotLink link;
+  link.topic = DdsTopic(sc.bridge.pose_topic);
+  link.timeout = sc.bridge.state_timeout;
+  link.longest_gap = plant->longest_gap();
+  link.longest_at = plant->longest_at();
+  link.lost = st.state_lost;
+  link.lost_at = st.lost_at;
+  if (link.lost) link.longest_gap = std::max(link.longest_gap, link.timeout);
+  out.result.robot = link;
   st.states = plant->states();
   st.repeats = plant->repeats();
   st.commands = plant->commands();

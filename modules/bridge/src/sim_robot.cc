@@ -25,30 +25,6 @@ constexpr auto kResend = std::chrono::milliseconds(20);
 // A target pose is followed at most this fast (m/s, rad/s).
 constexpr double kMaxFollowSpeed = 2.0, kMaxFollowTurn = 3.0;
 
-Diagnostic Problem(const runtime::Scenario& sc, std::string message) {
-  Diagnostic d;
-  d.source = sc.source;
-  d.location = sc.bridge.where;
-  d.severity = Severity::kError;
-  d.message = std::move(message);
-  return d;
-}
-
-Latency Summary(LatencyRecorder& r) {
-  Latency l;
-  l.count = r.count;
-  if (r.us.empty()) return l;
-  std::sort(r.us.begin(), r.us.end());
-  const auto at = [&](double q) {
-    return static_cast<double>(
-        r.us[static_cast<std::size_t>(q * static_cast<double>(r.us.size() - 1))]);
-  };
-  l.p50_us = at(0.5);
-  l.p99_us = at(0.99);
-  l.max_us = r.us.back();
-  return l;
-}
-
 class Robot {
  public:
   Robot(Wire& wire, const runtime::Scenario& sc, const SimRobotOptions& o)
@@ -86,16 +62,17 @@ class Robot {
       if (!joints_writer_.ok()) return false;
     }
     if (!s_.wrench_topic.empty()) {
-      wrench_writer_ = Entity(wire_.Writer(
-          s_.wrench_topic, geometry_msgs_msg_dds__WrenchStamped__desc, s_.state_reliable, 1, error));
+      wrench_writer_ =
+          Entity(wire_.Writer(s_.wrench_topic, geometry_msgs_msg_dds__WrenchStamped__desc,
+                              s_.state_reliable, 1, error));
       if (!wrench_writer_.ok()) return false;
     }
     twist_ = s_.command == runtime::BridgeSettings::Command::kTwist;
-    command_reader_ = Entity(
-        twist_ ? wire_.Reader(s_.twist_topic, geometry_msgs_msg_dds__TwistStamped__desc,
-                              s_.command_reliable, 10, error)
-               : wire_.Reader(s_.target_pose_topic, geometry_msgs_msg_dds__PoseStamped__desc,
-                              s_.command_reliable, 10, error));
+    command_reader_ =
+        Entity(twist_ ? wire_.Reader(s_.twist_topic, geometry_msgs_msg_dds__TwistStamped__desc,
+                                     s_.command_reliable, 10, error)
+                      : wire_.Reader(s_.target_pose_topic, geometry_msgs_msg_dds__PoseStamped__desc,
+                                     s_.command_reliable, 10, error));
     if (!command_reader_.ok()) return false;
     waitset_ = Entity(dds_create_waitset(wire_.participant()));
     const dds_entity_t cond = dds_create_readcondition(command_reader_.get(), DDS_ANY_STATE);
@@ -105,7 +82,8 @@ class Robot {
     }
     // The joint state's names and arrays live here; Cyclone only reads them.
     for (int i = 0; i < 7; ++i) {
-      std::snprintf(joint_names_[i], sizeof joint_names_[i], "%s%d", s_.joint_prefix.c_str(), i + 1);
+      std::snprintf(joint_names_[i], sizeof joint_names_[i], "%s%d", s_.joint_prefix.c_str(),
+                    i + 1);
       joint_name_ptrs_[i] = joint_names_[i];
     }
     std::snprintf(frame_, sizeof frame_, "%s", s_.frame_id.c_str());
@@ -121,8 +99,7 @@ class Robot {
   }
 
   SimRobotStats Run() {
-    const double duration =
-        o_.duration > 0 ? o_.duration : sc_.duration + 2.0 * o_.idle + 1.0;
+    const double duration = o_.duration > 0 ? o_.duration : sc_.duration + 2.0 * o_.idle + 1.0;
     const double dt = o_.lockstep ? runtime::kLoopPeriod : 1.0 / o_.rate;
     const long steps = std::lround(duration / dt);
     SimRobotStats st;
@@ -152,10 +129,13 @@ class Robot {
             ++st.resent_states;
             resend = now + kResend;
           }
-          const auto wait = std::min(resend, last_command + std::chrono::duration_cast<Clock::duration>(limit)) - now;
-          dds_waitset_wait(waitset_.get(), nullptr, 0,
-                           std::max<std::int64_t>(
-                               std::chrono::duration_cast<std::chrono::nanoseconds>(wait).count(), 0));
+          const auto wait =
+              std::min(resend, last_command + std::chrono::duration_cast<Clock::duration>(limit)) -
+              now;
+          dds_waitset_wait(
+              waitset_.get(), nullptr, 0,
+              std::max<std::int64_t>(
+                  std::chrono::duration_cast<std::chrono::nanoseconds>(wait).count(), 0));
           answered = TakeCommands(st, true);
         }
         if (!answered) {
@@ -199,7 +179,7 @@ class Robot {
       st.ended_at = t + dt;
     }
     if (st.ended.empty()) st.ended = "ran its " + Seconds(duration);
-    st.round_trip = Summary(latency_);
+    st.round_trip = Summarise(latency_);
     return st;
   }
 
@@ -328,16 +308,27 @@ class Robot {
 
 Result<SimRobotStats> RunSimRobot(const runtime::Scenario& sc, const SimRobotOptions& o) {
   using R = Result<SimRobotStats>;
-  if (!(o.rate >= 10 && o.rate <= 5000) || !(o.idle > 0 && o.idle <= 600) ||
-      !(o.wait_for_bridge > 0 && o.wait_for_bridge <= 3600) ||
-      !(o.command_timeout > 0 && o.command_timeout <= 10) ||
-      !(o.duration >= 0 && o.duration <= runtime::Scenario::kMaxDuration + 600))
-    return R::Failure({Problem(sc, "sim-robot options out of range")});
+  const struct {
+    const char* what;
+    double value, lo, hi;
+  } bounds[] = {{"rate (Hz)", o.rate, 10, 5000},
+                {"idle (s)", o.idle, 0.01, 600},
+                {"wait_for_bridge (s)", o.wait_for_bridge, 0.01, 3600},
+                {"command_timeout (s)", o.command_timeout, 1e-3, 10},
+                {"duration (s)", o.duration, 0, runtime::Scenario::kMaxDuration + 1200}};
+  for (const auto& b : bounds) {
+    if (!(b.value >= b.lo && b.value <= b.hi)) {
+      std::ostringstream m;
+      m << "sim-robot: " << b.what << " must lie in [" << b.lo << ", " << b.hi << "], got "
+        << b.value;
+      return R::Failure({BridgeProblem(sc, m.str())});
+    }
+  }
   Result<std::unique_ptr<Wire>> opened = Wire::Open(sc);
   if (!opened.ok()) return R::Failure(opened.diagnostics());
   Robot robot(*opened.value(), sc, o);
   std::string error;
-  if (!robot.Open(error)) return R::Failure({Problem(sc, error)});
+  if (!robot.Open(error)) return R::Failure({BridgeProblem(sc, error)});
   return R(robot.Run());
 }
 

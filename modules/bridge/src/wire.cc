@@ -1,5 +1,6 @@
 #include "wire.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <string>
@@ -23,7 +24,16 @@ constexpr const char* kLocalhostConfig =
     "<Tracing><Verbosity>severe</Verbosity><OutputFile>stderr</OutputFile></Tracing>"
     "</Domain></CycloneDDS>";
 
-Diagnostic Problem(const runtime::Scenario& sc, std::string message) {
+// Every sample, in or out, at most 256 KiB serialised (Cyclone drops a larger one with a
+// warning): what a peer sends cannot take unbounded memory (a reader's history holds at
+// most 64 samples).
+constexpr const char* kBounds =
+    "<CycloneDDS><Domain id=\"any\"><Internal><MaxSampleSize>262144B</MaxSampleSize>"
+    "</Internal></Domain></CycloneDDS>";
+
+}  // namespace
+
+Diagnostic BridgeProblem(const runtime::Scenario& sc, std::string message) {
   Diagnostic d;
   d.source = sc.source;
   d.location = sc.bridge.where;
@@ -32,7 +42,20 @@ Diagnostic Problem(const runtime::Scenario& sc, std::string message) {
   return d;
 }
 
-}  // namespace
+Latency Summarise(LatencyRecorder& r) {
+  Latency l;
+  l.count = r.count;
+  if (r.us.empty()) return l;
+  std::sort(r.us.begin(), r.us.end());
+  const auto at = [&](double q) {
+    return static_cast<double>(
+        r.us[static_cast<std::size_t>(q * static_cast<double>(r.us.size() - 1))]);
+  };
+  l.p50_us = at(0.5);
+  l.p99_us = at(0.99);
+  l.max_us = r.us.back();
+  return l;
+}
 
 bool Available() noexcept { return true; }
 
@@ -43,8 +66,8 @@ std::string DdsTypeName(const std::string& ros_type) {
   const std::size_t a = ros_type.find('/');
   const std::size_t b = ros_type.rfind('/');
   if (a == std::string::npos || a == b) return ros_type;
-  return ros_type.substr(0, a) + "::" + ros_type.substr(a + 1, b - a - 1) + "::dds_::" +
-         ros_type.substr(b + 1) + "_";
+  return ros_type.substr(0, a) + "::" + ros_type.substr(a + 1, b - a - 1) +
+         "::dds_::" + ros_type.substr(b + 1) + "_";
 }
 
 std::string ObservationTopic(const runtime::BridgeSettings& b, const std::string& observation) {
@@ -142,24 +165,31 @@ Result<std::unique_ptr<Wire>> Wire::Open(const runtime::Scenario& sc) {
   auto w = std::unique_ptr<Wire>(new Wire());
   w->domain_ = domain.value();
   const auto id = static_cast<dds_domainid_t>(w->domain_);
+  // localhost: our configuration; network: Cyclone's own (CYCLONEDDS_URI), with the bound.
+  std::string config = std::string(kBounds) + ",";
   if (sc.bridge.localhost) {
-    const dds_entity_t d = dds_create_domain(id, kLocalhostConfig);
+    config += kLocalhostConfig;
+  } else if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri != nullptr && *uri != '\0') {
+    config += uri;
+  }
+  {
+    const dds_entity_t d = dds_create_domain(id, config.c_str());
     // Already made in this process (a robot and a bridge in one test): join it.
     if (d > 0) {
       w->domain_entity_ = Entity(d);
     } else if (d != DDS_RETCODE_PRECONDITION_NOT_MET) {
-      return R::Failure({Problem(sc, std::string("cannot make DDS domain ") +
-                                         std::to_string(w->domain_) + " on 127.0.0.1: " +
-                                         dds_strretcode(d))});
+      return R::Failure(
+          {BridgeProblem(sc, std::string("cannot make DDS domain ") + std::to_string(w->domain_) +
+                                 (sc.bridge.localhost ? " on 127.0.0.1" : " (CYCLONEDDS_URI)") +
+                                 ": " + dds_strretcode(d))});
     }
   }
   const dds_entity_t p = dds_create_participant(id, nullptr, nullptr);
   if (p < 0)
-    return R::Failure({Problem(sc, std::string("cannot join DDS domain ") +
-                                       std::to_string(w->domain_) + ": " + dds_strretcode(p) +
-                                       (sc.bridge.localhost
-                                            ? ""
-                                            : " (discovery: network reads CYCLONEDDS_URI)"))});
+    return R::Failure({BridgeProblem(
+        sc, std::string("cannot join DDS domain ") + std::to_string(w->domain_) + ": " +
+                dds_strretcode(p) +
+                (sc.bridge.localhost ? "" : " (discovery: network reads CYCLONEDDS_URI)"))});
   w->participant_ = Entity(p);
   return R(std::move(w));
 }
@@ -223,7 +253,8 @@ Stamp ToStamp(double seconds) noexcept {
   if (!std::isfinite(seconds) || seconds < 0) return s;
   const double whole = std::floor(seconds);
   s.sec = static_cast<std::int32_t>(std::min(whole, 2147483647.0));
-  s.nanosec = static_cast<std::uint32_t>(std::min(999999999.0, std::round((seconds - whole) * 1e9)));
+  s.nanosec =
+      static_cast<std::uint32_t>(std::min(999999999.0, std::round((seconds - whole) * 1e9)));
   return s;
 }
 

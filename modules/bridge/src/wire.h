@@ -9,6 +9,7 @@
 #include <string>
 
 #include "ros2_msgs.h"
+#include "rtlplan/bridge/bridge.h"
 #include "rtlplan/core/math.h"
 #include "rtlplan/core/result.h"
 #include "rtlplan/runtime/scenario.h"
@@ -115,6 +116,9 @@ Mat3 FromQuaternion(const geometry_msgs_msg_dds__Quaternion_& q) noexcept;
 // Nanoseconds of DDS's clock (the writers' source timestamps use it).
 inline std::int64_t NowNs() noexcept { return dds_time(); }
 
+// A setup problem, located at the scenario's bridge: section.
+Diagnostic BridgeProblem(const runtime::Scenario& scenario, std::string message);
+
 // Percentiles of recorded latencies (µs), the buffer sorted in place.
 struct LatencyRecorder {
   explicit LatencyRecorder(std::size_t capacity) { us.reserve(capacity); }
@@ -125,5 +129,6 @@ struct LatencyRecorder {
   std::vector<float> us;
   long count = 0;
 };
+Latency Summarise(LatencyRecorder& recorder);
 
 }  // namespace rtlplan::bridge

@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include <thread>
 #include <unistd.h>
+#include <thread>
 
 #include "rtlplan/runtime/runner.h"
 #include "rtlplan/runtime/scenario.h"
@@ -18,7 +18,8 @@ namespace {
 TEST(Bridge, NamesTopicsAndTypesAsRos2Does) {
   EXPECT_EQ(DdsTopic("/joint_states"), "rt/joint_states");
   EXPECT_EQ(DdsTopic("/servo_node/delta_twist_cmds"), "rt/servo_node/delta_twist_cmds");
-  EXPECT_EQ(DdsTypeName("geometry_msgs/msg/TwistStamped"), "geometry_msgs::msg::dds_::TwistStamped_");
+  EXPECT_EQ(DdsTypeName("geometry_msgs/msg/TwistStamped"),
+            "geometry_msgs::msg::dds_::TwistStamped_");
   EXPECT_EQ(DdsTypeName("std_msgs/msg/Bool"), "std_msgs::msg::dds_::Bool_");
 }
 
@@ -90,6 +91,7 @@ TEST(Bridge, InLockstepABridgedRunIsTheRun) {
   const int domain = 1 + static_cast<int>((::getpid() * 17) % 230);
   runtime::Scenario sc = Load("bridge.domain=" + std::to_string(domain));
   sc.duration = 8;
+  sc.bridge.state_timeout = 5;  // a loaded machine may pause a thread longer than 50 ms
   runtime::DrawEvents(sc);
   auto runner = runtime::Runner::Create(sc);
   ASSERT_TRUE(runner.ok());
@@ -116,8 +118,12 @@ TEST(Bridge, InLockstepABridgedRunIsTheRun) {
   // The pose crosses the wire as a quaternion: a few ulps of the rotation, no more.
   EXPECT_LT(worst, 1e-9);
   const auto a = r.Verdicts(), b = direct.Verdicts();
-  ASSERT_EQ(a.size(), b.size());
-  for (std::size_t i = 0; i < a.size(); ++i) {
+  // The run's verdicts, and "robot state" last.
+  ASSERT_EQ(a.size(), b.size() + 1);
+  EXPECT_EQ(a.back().name, "robot state");
+  EXPECT_TRUE(a.back().holds) << a.back().detail;
+  EXPECT_GT(*a.back().margin, 0.0);
+  for (std::size_t i = 0; i < b.size(); ++i) {
     EXPECT_EQ(a[i].name, b[i].name);
     EXPECT_EQ(a[i].holds, b[i].holds) << a[i].name;
   }
@@ -157,8 +163,14 @@ TEST(Bridge, ARobotThatStopsEndsTheRunWithTheCause) {
   const BridgeStats& st = bridged.value().stats;
   EXPECT_TRUE(st.state_lost);
   EXPECT_FALSE(bridged.value().ok());
+  const runtime::Verdict last = bridged.value().result.Verdicts().back();
+  EXPECT_EQ(last.name, "robot state");
+  EXPECT_FALSE(last.holds);
+  EXPECT_LT(*last.margin, 0.0);
+  EXPECT_FALSE(bridged.value().result.all_hold());
   EXPECT_LT(st.lost_at, 1.0);
-  EXPECT_NE(st.lost.find("sent a zero twist and no command after it"), std::string::npos) << st.lost;
+  EXPECT_NE(st.lost.find("sent a zero twist and no command after it"), std::string::npos)
+      << st.lost;
 }
 
 }  // namespace

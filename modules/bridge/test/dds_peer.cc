@@ -10,7 +10,8 @@
 // timestamp; an independent decoder (test/wire/decode.mjs, npm's @foxglove) reads
 // the bytes against ROS 2's message definitions and must agree.
 // --publish sends VALUE (Bool: true|false; String: the text; PointStamped: x,y,z) once
-// a reader matches, after the first sample on --after when given. TYPE is Bool, String,
+// a reader matches, after the first sample on --after when given; VALUE @FILE is the
+// file's text. TYPE is Bool, String,
 // PointStamped, PoseStamped, TwistStamped, WrenchStamped or JointState.
 // Stops after --count samples on every captured topic, after --idle s without a sample
 // once one came (exit status 0 for both), or after --timeout s (exit status 1).
@@ -23,6 +24,7 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <string>
 #include <thread>
 #include <vector>
@@ -119,6 +121,10 @@ bool Split(const std::string& arg, Endpoint& e, bool with_value) {
   }
   e.type = rest;
   e.desc = Descriptor(e.type);
+  if (with_value && !e.value.empty() && e.value[0] == '@') {
+    std::ifstream f(e.value.substr(1), std::ios::binary);
+    e.value.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  }
   return e.desc != nullptr && !e.ros_topic.empty() && e.ros_topic[0] == '/';
 }
 
@@ -203,7 +209,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   const dds_entity_t dom = dds_create_domain(static_cast<dds_domainid_t>(domain), kConfig);
-  const dds_entity_t pp = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
+  const dds_entity_t pp =
+      dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
   if (pp < 0) {
     std::cerr << "rtlplan-dds-peer: " << dds_strretcode(pp) << "\n";
     return 2;
@@ -245,7 +252,8 @@ int main(int argc, char** argv) {
       std_msgs_msg_dds__String_ s{};
       void* samples[1] = {&s};
       dds_sample_info_t info[1];
-      while (dds_take(after_reader, samples, info, 1, 1) > 0) after_seen = after_seen || info[0].valid_data;
+      while (dds_take(after_reader, samples, info, 1, 1) > 0)
+        after_seen = after_seen || info[0].valid_data;
       dds_sample_free(&s, &std_msgs_msg_dds__String__desc, DDS_FREE_CONTENTS);
     }
     for (Endpoint& e : publishes) {

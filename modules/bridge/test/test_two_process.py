@@ -42,6 +42,10 @@ def domain():
 
 
 def settings(dom, **extra):
+    """The test's domain, and a state timeout of 5 s unless given: the whole suite on two
+    cores may pause a process for longer than a real robot's 50 ms (the kill test gives
+    the default)."""
+    extra.setdefault("state_timeout", 5)
     out = ["--set", f"bridge.domain={dom}"]
     for k, v in extra.items():
         out += ["--set", f"bridge.{k}={v}"]
@@ -113,7 +117,10 @@ def test_lockstep_gives_the_runs_verdicts_and_log(tmp_path, scenario):
     assert brc == 0, bout + berr
     assert rrc == 0, rout + rerr
     assert "on the dds plant" in bout
-    assert verdict_lines(bout) == verdict_lines(run.stdout)
+    # The run's verdicts, and one more: the robot's state kept coming.
+    bridged_lines = verdict_lines(bout)
+    assert bridged_lines[:-1] == verdict_lines(run.stdout)
+    assert bridged_lines[-1].startswith("ok    robot state: every state within 5000 ms"), bout
     assert "every verdict holds" in bout
     # One tick per state: 60 s of 1 ms ticks and the state after the last (a state the
     # robot sent again, on a loaded machine, is answered again and is no tick).
@@ -127,11 +134,8 @@ def test_lockstep_gives_the_runs_verdicts_and_log(tmp_path, scenario):
                            "(RTLPLAN_LONG_TESTS=1 runs it here)")
 @pytest.mark.parametrize("scenario", [WHITEBOARD, KITCHEN], ids=["whiteboard", "kitchen"])
 def test_free_running_at_1khz_every_verdict_holds(tmp_path, scenario):
-    # A state timeout of 0.5 s: a loaded machine (the whole suite on two cores) may pause a
-    # process for longer than a real robot's 50 ms; the kill test below uses the default.
     (brc, bout, berr), (rrc, rout, rerr) = bridged(
-        tmp_path, scenario, domain(), robot_args=["--rate", "1000"],
-        bridge_args=["--set", "bridge.state_timeout=0.5"])
+        tmp_path, scenario, domain(), robot_args=["--rate", "1000"])
     assert brc == 0, bout + berr + rout + rerr
     assert "every verdict holds" in bout
     assert rrc == 0 and "the bridge stopped" in rout, rout + rerr
@@ -146,6 +150,46 @@ def test_a_target_pose_instead_of_a_twist(tmp_path):
     assert rrc == 0, rout + rerr
 
 
+def test_network_discovery_reads_cyclonedds_uri(tmp_path):
+    """discovery: network takes Cyclone DDS's own configuration: here a CYCLONEDDS_URI that
+    keeps it on loopback with multicast off (the tests' rule), for both processes."""
+    config = tmp_path / "cyclonedds.xml"
+    config.write_text(
+        '<CycloneDDS><Domain id="any"><General><Interfaces>'
+        '<NetworkInterface address="127.0.0.1"/></Interfaces>'
+        "<AllowMulticast>false</AllowMulticast></General><Discovery>"
+        "<ParticipantIndex>auto</ParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers>"
+        "</Discovery></Domain></CycloneDDS>")
+    env = dict(os.environ, CYCLONEDDS_URI=config.as_uri())
+    dom = domain()
+    net = ["--set", "bridge.discovery=network", *settings(dom)]
+    robot = start(["sim-robot", WHITEBOARD, "--dds", "--lockstep", "--duration", "3", *net],
+                  env=env)
+    bridge = start(["bridge", WHITEBOARD, "--duration", "3", "--report", tmp_path / "b", *net],
+                   env=env)
+    rc, out, err = finish(bridge, 300)
+    finish(robot, 60)
+    assert rc == 0, out + err
+    assert "3001 robot states" in out
+
+
+def test_a_sample_too_large_is_dropped_not_stored(tmp_path):
+    """A 300 KiB event is over the bridge's 256 KiB bound on any sample: Cyclone drops it,
+    the run goes on, and no event is taken."""
+    dom = domain()
+    big = tmp_path / "big.json"
+    big.write_text('{"drop": "' + "x" * (300 * 1024) + '"}')
+    inputs = subprocess.Popen(
+        [PEER, "--domain", str(dom), "--after", "/rtlplan/decision", "--timeout", "120",
+         "--publish", f"/rtlplan/events:String=@{big}"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    (brc, bout, berr), _ = bridged(tmp_path, WHITEBOARD, dom, robot_args=["--lockstep"],
+                                   bridge_args=["--duration", "10"])
+    inputs.wait(timeout=120)
+    assert brc == 0, bout + berr
+    assert "events in" not in bout, bout
+
+
 def test_killing_the_robot_stops_the_commands(tmp_path):
     dom = domain()
     capture = tmp_path / "twist.jsonl"
@@ -154,7 +198,8 @@ def test_killing_the_robot_stops_the_commands(tmp_path):
                              "--idle", "3", "--timeout", "300", "--out", capture],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     robot = start(["sim-robot", WHITEBOARD, "--dds", "--rate", "1000", *settings(dom)])
-    bridge = start(["bridge", WHITEBOARD, "--report", tmp_path / "bridge", *settings(dom)])
+    bridge = start(["bridge", WHITEBOARD, "--report", tmp_path / "bridge",
+                    *settings(dom, state_timeout=0.05)])
     # Wait on a state: the bridge has answered 500 states (bounded: 300 s).
     for _ in range(3000):
         if capture.exists() and sum(1 for _ in open(capture)) >= 500:
@@ -167,6 +212,9 @@ def test_killing_the_robot_stops_the_commands(tmp_path):
     rc, out, err = finish(bridge, 120)
     peer_rc = peer.wait(timeout=60)
     assert rc == 3, out + err
+    assert "FAILS robot state: lost: nothing on 'rt/franka_robot_state_broadcaster/current_pose' " \
+        "for 50 ms" in out, out
+    assert "some verdicts FAIL" in out
     assert "the robot's state stopped" in err, err
     assert "sent a zero twist and no command after it" in err
     assert "state_lost" not in out  # said on stderr, not in the summary
@@ -229,7 +277,7 @@ def test_the_dashboard_watches_a_bridged_run(tmp_path):
     robot = start(["sim-robot", WHITEBOARD, "--dds", "--rate", "1000", "--duration", "20",
                    *settings(dom)])
     bridge = start(["bridge", WHITEBOARD, "--duration", "20", "--serve", "0", "--report",
-                    tmp_path / "bridge", *settings(dom, state_timeout="0.5")])
+                    tmp_path / "bridge", *settings(dom)])
     lines, found = [], threading.Event()
 
     def read():

@@ -317,6 +317,21 @@ std::vector<Verdict> RunResult::Verdicts() const {
                 ? "; " + std::to_string(unjudged) + " not judged (no nominal motion ran after them)"
                 : std::string()),
        static_cast<double>(pushes_recovered()) - static_cast<double>(pushes_judged()), ""});
+  if (robot) {
+    // The robot on the wire: every state within the timeout of the one before.
+    const RobotLink& l = *robot;
+    Verdict v{"robot state", !l.lost, "", l.timeout - l.longest_gap, "s"};
+    if (l.lost) {
+      v.detail = "lost: nothing on '" + l.topic + "' for " + Fixed(l.timeout * 1e3, 0) +
+                 " ms after " + Fixed(l.lost_at, 3) + " s of the run; the run ended there";
+      v.margin = std::min(*v.margin, -1e-6);
+    } else {
+      v.detail = "every state within " + Fixed(l.timeout * 1e3, 0) +
+                 " ms of the command before it: the longest wait " + Fixed(l.longest_gap * 1e3, 2) +
+                 " ms (at " + Fixed(l.longest_at, 3) + " s)";
+    }
+    out.push_back(std::move(v));
+  }
   return out;
 }
 

@@ -297,8 +297,8 @@ std::string TopicProblem(const std::string& t) {
       token_start = true;
       continue;
     }
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                    c == '_';
+    const bool ok =
+        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
     if (!ok)
       return std::string("holds '") + (c == '~' || c == '{' ? std::string(1, c) : "a character") +
              "', which a ROS name may not (letters, digits, _ and / only; no substitution)";
@@ -376,20 +376,24 @@ void ReadBridge(spec::YamlReader& y, const YAML::Node& n, BridgeSettings& b) {
     if (!t.IsMap()) {
       y.Error(t.Mark(), "'topics' is a mapping of ROS topic names: {pose: /..., twist: /..., ...}");
     } else {
-      const std::pair<const char*, std::string*> topics[] = {
-          {"pose", &b.pose_topic},          {"joints", &b.joints_topic},
-          {"wrench", &b.wrench_topic},      {"twist", &b.twist_topic},
-          {"target_pose", &b.target_pose_topic}, {"observations", &b.observations},
-          {"events", &b.events},            {"status", &b.status}};
-      y.CheckKeys(t,
-                  {"pose", "joints", "wrench", "twist", "target_pose", "observations", "events",
-                   "status"},
-                  "'topics'");
+      const std::pair<const char*, std::string*> topics[] = {{"pose", &b.pose_topic},
+                                                             {"joints", &b.joints_topic},
+                                                             {"wrench", &b.wrench_topic},
+                                                             {"twist", &b.twist_topic},
+                                                             {"target_pose", &b.target_pose_topic},
+                                                             {"observations", &b.observations},
+                                                             {"events", &b.events},
+                                                             {"status", &b.status}};
+      y.CheckKeys(
+          t,
+          {"pose", "joints", "wrench", "twist", "target_pose", "observations", "events", "status"},
+          "'topics'");
       for (const auto& [key, out] : topics) {
         if (!t[key]) continue;
         const std::optional<std::string> v = y.String(t[key], key);
         if (!v) continue;
-        const bool optional = std::string_view(key) == "joints" || std::string_view(key) == "wrench";
+        const bool optional =
+            std::string_view(key) == "joints" || std::string_view(key) == "wrench";
         if (v->empty() && optional) {
           *out = "";
           continue;

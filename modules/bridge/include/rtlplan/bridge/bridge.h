@@ -51,8 +51,9 @@ Result<int> DomainId(const runtime::BridgeSettings& settings);
 /// One topic of a bridged run, as a ROS 2 node sees it (`rtlplan bridge --topics`).
 struct Endpoint {
   std::string ros_topic, dds_topic;  ///< "/joint_states", "rt/joint_states"
-  std::string ros_type, dds_type;    ///< "sensor_msgs/msg/JointState", "sensor_msgs::msg::dds_::JointState_"
-  bool rtlplan_writes = false;       ///< else rtlplan reads it
+  std::string ros_type,
+      dds_type;  ///< "sensor_msgs/msg/JointState", "sensor_msgs::msg::dds_::JointState_"
+  bool rtlplan_writes = false;  ///< else rtlplan reads it
   bool reliable = false;
   int depth = 1;  ///< KEEP_LAST
   std::string what;
@@ -86,23 +87,23 @@ struct BridgeOptions {
 /// What crossed the wire in a bridged run.
 struct BridgeStats {
   int domain = 0;
-  long states = 0;       ///< robot states that started a tick
-  long repeats = 0;      ///< a state the robot sent again (its command answered again)
-  long commands = 0;     ///< commands written
+  long states = 0;    ///< robot states that started a tick
+  long repeats = 0;   ///< a state the robot sent again (its command answered again)
+  long commands = 0;  ///< commands written
   long observations = 0, events = 0, events_refused = 0;
   /// From the state's source timestamp (its writer's clock) to the command's write.
   Latency state_to_command;
   bool state_lost = false;
-  double lost_at = 0;       ///< s of the run, when the last state came
-  std::string lost;         ///< the located message when the state was lost
+  double lost_at = 0;                ///< s of the run, when the last state came
+  std::string lost;                  ///< the located message when the state was lost
   std::vector<std::string> refused;  ///< why events were refused (the first 16)
 };
 
 struct BridgeRun {
   runtime::RunResult result;
   BridgeStats stats;
-  /// Every verdict holds and the robot's state never went missing.
-  bool ok() const { return result.all_hold() && !stats.state_lost; }
+  /// Every verdict holds, "robot state" among them (the robot's state never went missing).
+  bool ok() const { return result.all_hold(); }
 };
 
 /// Runs `scenario` against the robot on the wire (bridge: settings in the scenario).

@@ -160,6 +160,17 @@ struct RunOptions {
   std::function<void(bool)> loop_hook;
 };
 
+/// A robot on the wire (the bridge, bridge/bridge.h), judged as the verdict "robot state":
+/// after each command, the robot's next state must come within the timeout.
+struct RobotLink {
+  std::string topic;       ///< where the state comes from, e.g. "rt/…/current_pose"
+  double timeout = 0;      ///< s
+  double longest_gap = 0;  ///< s of wall time, the longest wait from a command to the next state
+  double longest_at = 0;   ///< s of the run, when that wait ended
+  bool lost = false;       ///< a gap reached the timeout: the run ended there
+  double lost_at = 0;      ///< s of the run
+};
+
 struct RunResult {
   std::vector<LogRecord> log;
   std::vector<ReachEpisode> reaches;
@@ -201,6 +212,7 @@ struct RunResult {
   double duration = 0, wall_seconds = 0;
   LoopTiming timing;  ///< controller compute per 1 ms tick
   std::string plant, world_name, scenario_name;
+  std::optional<RobotLink> robot;  ///< set by the bridge; none for rtlplan's own plants
 
   bool deadlines_met() const noexcept;
   int reaches_met() const noexcept;

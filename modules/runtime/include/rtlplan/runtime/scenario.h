@@ -79,13 +79,13 @@ struct RunLimits {
 /// topic is "rt" + the name); the defaults fit a Franka ROS 2 stack with MoveIt Servo.
 struct BridgeSettings {
   enum class Command : std::uint8_t { kTwist, kPose };
-  static constexpr int kMaxDomain = 232;           ///< DDS's highest domain id for UDP
-  static constexpr std::size_t kMaxTopic = 200;    ///< bytes of a topic name
-  std::optional<int> domain;                       ///< none: ROS_DOMAIN_ID, else 0
-  bool localhost = true;                           ///< discovery: localhost (else network)
-  double state_timeout = 0.05;                     ///< s without robot state: zero twist, stop
-  double startup_timeout = 10.0;                   ///< s to wait for the robot's first state
-  Command command = Command::kTwist;               ///< twist (MoveIt Servo) or a target pose
+  static constexpr int kMaxDomain = 232;         ///< DDS's highest domain id for UDP
+  static constexpr std::size_t kMaxTopic = 200;  ///< bytes of a topic name
+  std::optional<int> domain;                     ///< none: ROS_DOMAIN_ID, else 0
+  bool localhost = true;                         ///< discovery: localhost (else network)
+  double state_timeout = 0.05;                   ///< s without robot state: zero twist, stop
+  double startup_timeout = 10.0;                 ///< s to wait for the robot's first state
+  Command command = Command::kTwist;             ///< twist (MoveIt Servo) or a target pose
   std::string pose_topic = "/franka_robot_state_broadcaster/current_pose";
   std::string joints_topic = "/joint_states";  ///< "" : no joint states read
   std::string wrench_topic =                   ///< "" : no contact force read
@@ -97,7 +97,7 @@ struct BridgeSettings {
   std::string status = "/rtlplan";         ///< <ns>/behaviour, decision, verdicts: JSON
   bool state_reliable = false;             ///< Franka's broadcasters publish best effort
   bool command_reliable = true;
-  std::string frame_id = "panda_link0";   ///< the commands' frame
+  std::string frame_id = "panda_link0";      ///< the commands' frame
   std::string joint_prefix = "panda_joint";  ///< joint i is <prefix>i (FR3: fr3_joint)
   SourceLocation where;                      ///< the `bridge:` section
 };
