@@ -98,6 +98,14 @@ class RemotePlant final : public sim::Plant {
           std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - Clock::now());
       dds_waitset_wait(waitset_.get(), nullptr, 0, std::max<std::int64_t>(left.count(), 0));
       if (TakePose()) {
+        // A pose in another frame than the commands' would be read as the base's.
+        const char* frame = fresh_.value.header.frame_id;
+        if (frame != nullptr && *frame != '\0' && s_.frame_id != frame) {
+          why = "the robot's pose on '" + DdsTopic(s_.pose_topic) + "' is in frame '" +
+                std::string(frame).substr(0, 64) + "', the bridge's commands in '" + s_.frame_id +
+                "': set bridge.frame_id to the robot's base frame (or publish the pose in it)";
+          return false;
+        }
         Accept();
         // The joints and the wrench of the first state, when they come with it.
         for (int i = 0; i < 50 && !have_joints_ && joints_reader_.ok(); ++i) {
@@ -396,8 +404,7 @@ class Inputs {
           c.kind = runtime::LiveCommand::Kind::kOverride;
           c.observation = static_cast<int>(i);
           c.value = b.data ? 1 : 0;
-          Queue(c);
-          ++n_observations_;
+          if (Queue(c)) ++n_observations_;
         }
       }
       {
@@ -440,14 +447,20 @@ class Inputs {
         refusals_.push_back("event on '" + DdsTopic(sc_.bridge.events) + "' refused: " + why);
       return;
     }
-    Queue(c);
-    ++n_events_;
+    if (Queue(c)) ++n_events_;
   }
 
-  void Queue(const runtime::LiveCommand& c) {
-    // The queue holds 256; a full one is retried for a little while (a flood of events).
-    for (int i = 0; i < 100 && !session_->Push(c); ++i)
+  bool Queue(const runtime::LiveCommand& c) {
+    // The queue holds 256; a full one is retried for a little while (a flood of events),
+    // then the input is dropped and counted as refused.
+    for (int i = 0; i < 100; ++i) {
+      if (session_->Push(c)) return true;
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    ++n_refused_;
+    if (refusals_.size() < 16)
+      refusals_.push_back("an input dropped: the loop's queue stayed full for 100 ms (a flood)");
+    return false;
   }
 
   Wire& wire_;

@@ -190,6 +190,19 @@ def test_a_sample_too_large_is_dropped_not_stored(tmp_path):
     assert "events in" not in bout, bout
 
 
+def test_a_pose_in_another_frame_is_refused(tmp_path):
+    """The robot's pose in a frame the commands are not in would be read as the base's: the
+    bridge stops before it moves anything, and says which frames."""
+    dom = domain()
+    robot = start(["sim-robot", WHITEBOARD, "--dds", "--lockstep", "--wait", "5",
+                   "--set", "bridge.frame_id=fr3_link0", *settings(dom)])
+    bridge = start(["bridge", WHITEBOARD, "--report", tmp_path / "b", *settings(dom)])
+    rc, out, err = finish(bridge, 120)
+    finish(robot, 60)
+    assert rc == 2, out + err
+    assert "is in frame 'fr3_link0', the bridge's commands in 'panda_link0'" in err, err
+
+
 def test_killing_the_robot_stops_the_commands(tmp_path):
     dom = domain()
     capture = tmp_path / "twist.jsonl"
