@@ -666,8 +666,25 @@ rtlplan.Error
       py::arg("idle") = 2.0, py::arg("wait") = 30.0, py::arg("duration") = py::none(),
       py::arg("overrides") = py::none(),
       R"doc(The scenario's plant and world behind the bridge's topics, as ``rtlplan sim-robot
---dds`` (docs/bridge.md §5): until the bridge stops commanding (``idle`` s) or ``duration``
-s of robot time. ``lockstep``: each step waits for the command for the last state.
+--dds`` (docs/bridge.md §5): until the bridge stops commanding or the robot's time is up.
+
+Parameters
+----------
+scenario : str, bytes or os.PathLike
+    The scenario's YAML file (its ``bridge:`` section names the topics).
+lockstep : bool
+    Each step waits for the command that answers the last state (deterministic); else
+    free-running at ``rate``.
+rate : float
+    Hz of the free-running plant, in [10, 5000].
+idle : float
+    s without a command, once commands came, after which it stops.
+wait : float
+    s to wait for the first command.
+duration : float, optional
+    s of robot time; the scenario's + 2 idle + 1 s when None.
+overrides : dict of str to object, optional
+    As for :func:`run`, e.g. ``{"bridge.domain": 7}``.
 
 Returns
 -------
@@ -703,6 +720,13 @@ dict
 ROS 2 node would name them: ``ros_topic`` and ``ros_type`` for rclpy
 (``geometry_msgs/msg/TwistStamped``), ``dds_topic`` and ``dds_type`` as they are on the
 wire, the reliability and the history depth to match.
+
+Parameters
+----------
+scenario : str, bytes or os.PathLike
+    The scenario's YAML file.
+overrides : dict of str to object, optional
+    As for :func:`run`, e.g. ``{"bridge.topics.twist": "/cmd_vel"}``.
 
 Returns
 -------
