@@ -36,9 +36,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (int i = 0; i < static_cast<int>(names.size()); ++i) (void)world->Observe(i);
   for (const std::string& t : world->target_names()) {
     Vec3 p;
-    if (world->Target(t, p) && !p.allFinite()) fuzz::Fail("scene_load_fuzzer", "a target that is not finite", text);
+    if (world->Target(t, p) && !p.allFinite())
+      fuzz::Fail("scene_load_fuzzer", "a target that is not finite", text);
   }
-  std::vector<sim::WorldVisual> visuals(256);
+  std::vector<sim::WorldVisual> visuals(sim::kMaxVisuals);
   const int n = world->Visuals(visuals.data(), static_cast<int>(visuals.size()));
   for (int i = 0; i < n; ++i) {
     if (!visuals[static_cast<std::size_t>(i)].position.allFinite() ||

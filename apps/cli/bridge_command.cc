@@ -105,17 +105,26 @@ int Bridge(const BridgeCliOptions& o, Streams& s) {
         s.err << "rtlplan bridge: warning: no dashboard: " << serve_error << "\n";
         return;
       }
-      s.out << "dashboard: http://127.0.0.1:" << watcher->port() << "/ (watching)\n" << std::flush;
     };
-    bo.on_tick = [&](runtime::Session& session) {
-      if (watcher) watcher->Watch(session);
-    };
-    bo.on_end = [&] {
-      if (watcher) watcher->Unwatch();
+    // The address once the page has the run to show (its first tick watched).
+    bo.on_tick = [&, told = false](runtime::Session& session) mutable {
+      if (!watcher) return;
+      watcher->Watch(session);
+      if (!told) {
+        s.out << "dashboard: http://127.0.0.1:" << watcher->port() << "/ (watching)\n"
+              << std::flush;
+        told = true;
+      }
     };
   }
+  // The dashboard stops with the run, before the task it shows goes.
+  bo.on_end = [&] {
+    if (watcher) {
+      watcher->Unwatch();
+      watcher->Stop();
+    }
+  };
   auto run = bridge::RunBridge(*sc, bo);
-  if (watcher) watcher->Stop();
   s.err << RenderFromFiles(run.diagnostics());
   if (!run.ok()) return 2;
   const bridge::BridgeRun& r = run.value();
@@ -132,6 +141,10 @@ int Bridge(const BridgeCliOptions& o, Streams& s) {
     return 2;
   }
   if (r.stats.state_lost) s.err << r.stats.lost << "\n";
+  if (r.stats.interrupted) {
+    s.err << "rtlplan bridge: interrupted: the run was cut short (the robot was sent a stop)\n";
+    return 130;
+  }
   return r.ok() ? 0 : 3;
 }
 

@@ -30,6 +30,10 @@ using Clock = std::chrono::steady_clock;
 constexpr double kMaxReach = 10.0;
 // The surface the tool touches: the nearest one within this, m, while a force is felt.
 constexpr double kContactDistance = 0.005;
+// Samples taken from one reader per wake-up: a flood cannot hold a thread.
+constexpr int kMaxTakes = 64;
+// States after which a wrench that stopped coming counts as none (50 ms at 1 kHz).
+constexpr long kStaleTicks = 50;
 
 bool Finite(const geometry_msgs_msg_dds__Pose_& p) noexcept {
   const double v[] = {p.position.x,    p.position.y,    p.position.z,   p.orientation.x,
@@ -91,12 +95,17 @@ class RemotePlant final : public sim::Plant {
   }
 
   // Waits for the robot's first state (before the session starts).
-  bool WaitFirst(double timeout, std::string& why) {
+  bool WaitFirst(double timeout, const std::atomic<bool>* stop, std::string& why) {
     const auto deadline = Clock::now() + std::chrono::duration<double>(timeout);
     while (Clock::now() < deadline) {
-      const auto left =
-          std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - Clock::now());
-      dds_waitset_wait(waitset_.get(), nullptr, 0, std::max<std::int64_t>(left.count(), 0));
+      if (stop != nullptr && stop->load()) {
+        why = "stopped before the robot's first state came";
+        return false;
+      }
+      const auto left = std::min<std::int64_t>(
+          std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - Clock::now()).count(),
+          DDS_MSECS(100));
+      dds_waitset_wait(waitset_.get(), nullptr, 0, std::max<std::int64_t>(left, 0));
       if (TakePose()) {
         // A pose in another frame than the commands' would be read as the base's.
         const char* frame = fresh_.value.header.frame_id;
@@ -115,7 +124,17 @@ class RemotePlant final : public sim::Plant {
         TakeWrench();
         reference_x_ = state_.x;
         reference_r_ = state_.rotation;
-        return true;
+        // Someone must read the commands (MoveIt Servo, the controller): wait for it.
+        while (Clock::now() < deadline && !(stop != nullptr && stop->load())) {
+          if (CommandReaders() > 0) return true;
+          std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        }
+        why = "nothing reads the commands on '" + DdsTopic(CommandTopic()) + "' (" +
+              (s_.command_reliable ? "reliable" : "best effort") + ") within " +
+              std::to_string(timeout).substr(0, 6) +
+              " s: is the controller (MoveIt Servo) running, in the same domain, with a "
+              "matching QoS?";
+        return false;
       }
     }
     std::ostringstream m;
@@ -138,11 +157,13 @@ class RemotePlant final : public sim::Plant {
     Command(c.x_ref_dot, c.omega_ref, dt);
     Write();
     const auto waiting_from = Clock::now();
+    bool repeated = false;
     const auto deadline = waiting_from + std::chrono::duration<double>(s_.state_timeout);
     for (;;) {
       const auto now = Clock::now();
       if (now >= deadline) {
         lost_ = true;
+        stuck_stamp_ = repeated;
         SendStop();
         return;
       }
@@ -151,6 +172,7 @@ class RemotePlant final : public sim::Plant {
       if (!TakePose()) continue;
       if (fresh_.value.header.stamp == stamp_) {  // the robot sent it again: answer again
         ++repeats_;
+        repeated = true;
         Write();
         continue;
       }
@@ -182,6 +204,20 @@ class RemotePlant final : public sim::Plant {
   }
 
   bool lost() const noexcept { return lost_; }
+  // Readers matched to the command writer now.
+  int CommandReaders() const noexcept {
+    dds_publication_matched_status_t m{};
+    if (dds_get_publication_matched_status(command_writer_.get(), &m) < 0) return 0;
+    return static_cast<int>(m.current_count);
+  }
+  const std::string& CommandTopic() const noexcept {
+    return s_.command == runtime::BridgeSettings::Command::kTwist ? s_.twist_topic
+                                                                  : s_.target_pose_topic;
+  }
+  // The robot's state came, but with the stamp it had (a repeat) all through the wait.
+  bool stuck_stamp() const noexcept { return stuck_stamp_; }
+  // Lets the last commands reach reliable readers (bounded).
+  void Flush() noexcept { dds_wait_for_acks(command_writer_.get(), DDS_MSECS(200)); }
   bool stopped() const noexcept { return stopped_; }
   long states() const noexcept { return states_; }
   long repeats() const noexcept { return repeats_; }
@@ -193,16 +229,27 @@ class RemotePlant final : public sim::Plant {
 
  private:
   // The newest valid pose sample into fresh_; false when none came.
+  // The newest valid pose into fresh_: each sample is taken into scratch_ and kept only
+  // when it is finite, from the robot's writer (the first one heard: a second publisher or
+  // a restarted robot is not spliced in) and not older than the state the bridge has.
   bool TakePose() noexcept {
-    void* samples[1] = {&fresh_.value};
+    void* samples[1] = {&scratch_.value};
     dds_sample_info_t info[1];
     bool got = false;
-    while (dds_take(pose_reader_.get(), samples, info, 1, 1) > 0) {
+    for (int n = 0; n < kMaxTakes && dds_take(pose_reader_.get(), samples, info, 1, 1) > 0; ++n) {
       if (!info[0].valid_data) continue;
-      if (!Finite(fresh_.value.pose)) {
+      if (writer_ == 0) writer_ = info[0].publication_handle;
+      const Stamp& st = scratch_.value.header.stamp;
+      if (info[0].publication_handle != writer_) {
+        ++foreign_;
+        continue;
+      }
+      if (!Finite(scratch_.value.pose) ||
+          (states_ > 0 && FromStamp(st) < FromStamp(stamp_) - 1e-9)) {
         ++invalid_;
         continue;
       }
+      std::swap(scratch_.value, fresh_.value);  // each owns its strings: a swap moves them
       got = true;
       source_ns_ = info[0].source_timestamp;
     }
@@ -224,7 +271,8 @@ class RemotePlant final : public sim::Plant {
     if (!joints_reader_.ok()) return;
     void* samples[1] = {&joints_.value};
     dds_sample_info_t info[1];
-    while (dds_take(joints_reader_.get(), samples, info, 1, 1) > 0) {
+    for (int taken = 0;
+         taken < kMaxTakes && dds_take(joints_reader_.get(), samples, info, 1, 1) > 0; ++taken) {
       if (!info[0].valid_data) continue;
       const JointState& j = joints_.value;
       const std::size_t n = j.name._length;
@@ -259,12 +307,15 @@ class RemotePlant final : public sim::Plant {
     if (!wrench_reader_.ok()) return;
     void* samples[1] = {&wrench_.value};
     dds_sample_info_t info[1];
-    while (dds_take(wrench_reader_.get(), samples, info, 1, 1) > 0) {
+    for (int n = 0; n < kMaxTakes && dds_take(wrench_reader_.get(), samples, info, 1, 1) > 0; ++n) {
       if (!info[0].valid_data) continue;
       const auto& f = wrench_.value.wrench.force;
       if (!std::isfinite(f.x) || !std::isfinite(f.y) || !std::isfinite(f.z)) continue;
       state_.contact_force = Vec3(f.x, f.y, f.z).cwiseMax(-1e4).cwiseMin(1e4);
+      wrench_at_ = states_;
     }
+    // A wrench that stopped coming is no contact (a dead publisher must not wipe).
+    if (states_ - wrench_at_ > kStaleTicks) state_.contact_force.setZero();
     // The surface touched: the nearest within kContactDistance while a force is felt.
     state_.contact_surface = -1;
     if (state_.contact_force.norm() <= 0.0) return;
@@ -310,6 +361,9 @@ class RemotePlant final : public sim::Plant {
   const runtime::BridgeSettings& s_;
   Entity pose_reader_, joints_reader_, wrench_reader_, command_writer_, waitset_;
   Sample<PoseStamped> fresh_{geometry_msgs_msg_dds__PoseStamped__desc};
+  Sample<PoseStamped> scratch_{geometry_msgs_msg_dds__PoseStamped__desc};
+  dds_instance_handle_t writer_ = 0;  // the robot's pose writer
+  long foreign_ = 0;
   Sample<JointState> joints_{sensor_msgs_msg_dds__JointState__desc};
   Sample<WrenchStamped> wrench_{geometry_msgs_msg_dds__WrenchStamped__desc};
   Sample<TwistStamped> twist_{geometry_msgs_msg_dds__TwistStamped__desc};
@@ -325,7 +379,8 @@ class RemotePlant final : public sim::Plant {
   LatencyRecorder latency_;
   double longest_gap_ = 0, longest_at_ = 0;
   long states_ = 0, repeats_ = 0, commands_ = 0, invalid_ = 0;
-  bool have_joints_ = false, lost_ = false, stopped_ = false;
+  long wrench_at_ = 0;  // states_ when the last wrench came
+  bool have_joints_ = false, lost_ = false, stopped_ = false, stuck_stamp_ = false;
 };
 
 // Observations and events from the wire, read on a thread of their own and queued into
@@ -398,7 +453,8 @@ class Inputs {
         BoolMsg b{};
         void* samples[1] = {&b};
         dds_sample_info_t info[1];
-        while (dds_take(observations_[i], samples, info, 1, 1) > 0) {
+        for (int n = 0;
+             n < kMaxTakes && !stop_ && dds_take(observations_[i], samples, info, 1, 1) > 0; ++n) {
           if (!info[0].valid_data) continue;
           runtime::LiveCommand c;
           c.kind = runtime::LiveCommand::Kind::kOverride;
@@ -411,7 +467,8 @@ class Inputs {
         Sample<StringMsg> s(std_msgs_msg_dds__String__desc);
         void* samples[1] = {&s.value};
         dds_sample_info_t info[1];
-        while (dds_take(events_, samples, info, 1, 1) > 0) {
+        for (int n = 0; n < kMaxTakes && !stop_ && dds_take(events_, samples, info, 1, 1) > 0;
+             ++n) {
           if (!info[0].valid_data || s.value.data == nullptr) continue;
           Decode(s.value.data);
         }
@@ -421,7 +478,7 @@ class Inputs {
         const PointStamped& p = sample.value;
         void* samples[1] = {&sample.value};
         dds_sample_info_t info[1];
-        while (dds_take(reader, samples, info, 1, 1) > 0) {
+        for (int n = 0; n < kMaxTakes && !stop_ && dds_take(reader, samples, info, 1, 1) > 0; ++n) {
           if (!info[0].valid_data) continue;
           nlohmann::json j;
           if (moved.empty()) {
@@ -453,7 +510,7 @@ class Inputs {
   bool Queue(const runtime::LiveCommand& c) {
     // The queue holds 256; a full one is retried for a little while (a flood of events),
     // then the input is dropped and counted as refused.
-    for (int i = 0; i < 100; ++i) {
+    for (int i = 0; i < 100 && !stop_; ++i) {
       if (session_->Push(c)) return true;
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
@@ -535,6 +592,7 @@ class Status {
     StringMsg m{};
     m.data = const_cast<char*>(text.c_str());
     dds_write(verdicts_.get(), &m);
+    dds_wait_for_acks(verdicts_.get(), DDS_MSECS(500));
   }
 
  private:
@@ -580,7 +638,7 @@ Result<BridgeRun> RunBridge(const runtime::Scenario& sc, const BridgeOptions& op
     problems.push_back(BridgeProblem(sc, error));
     return R::Failure(std::move(problems));
   }
-  if (!plant->WaitFirst(sc.bridge.startup_timeout, error)) {
+  if (!plant->WaitFirst(sc.bridge.startup_timeout, options.stop, error)) {
     problems.push_back(BridgeProblem(sc, error));
     return R::Failure(std::move(problems));
   }
@@ -591,33 +649,52 @@ Result<BridgeRun> RunBridge(const runtime::Scenario& sc, const BridgeOptions& op
   std::unique_ptr<runtime::Session> session = runner.value()->Start(run);
   inputs.Start(*session);
   long tick = 0;
+  bool unread = false;  // nothing read the commands any more
   while (!session->finished()) {
     if (options.stop != nullptr && options.stop->load()) break;
     session->Tick();
     status.After(*session, tick++);
     if (options.on_tick) options.on_tick(*session);
     if (plant->lost()) break;
+    // The controller went (its reader unmatched): commands into the void are no control.
+    if (tick % 100 == 0 && plant->CommandReaders() == 0) {
+      unread = true;
+      plant->SendStop();
+      break;
+    }
   }
+  // The robot holds still first; then the inputs and the watchers stop.
+  if (!plant->lost() && !unread) plant->SendStop();
+  plant->Flush();
   inputs.Stop();
   if (options.on_end) options.on_end();
   BridgeRun out;
   BridgeStats& st = out.stats;
   st.domain = wire.domain();
-  if (plant->lost()) {
+  st.interrupted = options.stop != nullptr && options.stop->load();
+  if (plant->lost() || unread) {
     st.state_lost = true;
     st.lost_at = session->time();
-    std::ostringstream m;
-    m << sc.source << ": error: the robot's state stopped: nothing on '"
-      << DdsTopic(sc.bridge.pose_topic) << "' for " << sc.bridge.state_timeout * 1e3 << " ms after "
-      << st.lost_at << " s of the run (robot time " << plant->last_state_time()
-      << " s); sent a zero "
+    std::ostringstream why, m;
+    if (unread) {
+      why << "nothing read the commands on '" << DdsTopic(plant->CommandTopic()) << "' after "
+          << st.lost_at << " s of the run (the controller went)";
+    } else if (plant->stuck_stamp()) {
+      why << "states came on '" << DdsTopic(sc.bridge.pose_topic) << "' but their stamp stayed at "
+          << plant->last_state_time() << " s for " << sc.bridge.state_timeout * 1e3 << " ms after "
+          << st.lost_at << " s of the run (the robot must stamp each state anew)";
+    } else {
+      why << "nothing on '" << DdsTopic(sc.bridge.pose_topic) << "' for "
+          << sc.bridge.state_timeout * 1e3 << " ms after " << st.lost_at
+          << " s of the run (robot time " << plant->last_state_time() << " s)";
+    }
+    st.lost_why = why.str();
+    m << sc.source << ": error: the robot's state stopped: " << st.lost_why << "; sent a zero "
       << (sc.bridge.command == runtime::BridgeSettings::Command::kTwist
               ? "twist"
               : "motion (the pose it was at)")
       << " and no command after it";
     st.lost = m.str();
-  } else {
-    plant->SendStop();  // the run is over: the robot holds still
   }
   out.result = session->Finish();
   runtime::RobotLink link;
@@ -627,6 +704,7 @@ Result<BridgeRun> RunBridge(const runtime::Scenario& sc, const BridgeOptions& op
   link.longest_at = plant->longest_at();
   link.lost = st.state_lost;
   link.lost_at = st.lost_at;
+  link.lost_why = st.lost_why;
   if (link.lost) link.longest_gap = std::max(link.longest_gap, link.timeout);
   out.result.robot = link;
   st.states = plant->states();
@@ -637,9 +715,7 @@ Result<BridgeRun> RunBridge(const runtime::Scenario& sc, const BridgeOptions& op
   st.events_refused = inputs.refused();
   st.refused = inputs.refusals();
   st.state_to_command = plant->latency();
-  status.Verdicts(out.result, st);
-  // Let the verdicts reach reliable readers before the participant goes.
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  status.Verdicts(out.result, st);  // and waits (bounded) for reliable readers to have them
   session.reset();
   return R(std::move(out), std::move(problems));
 }

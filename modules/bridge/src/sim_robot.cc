@@ -124,6 +124,7 @@ class Robot {
         while (!answered) {
           const auto now = Clock::now();
           if (now - last_command >= limit) break;
+          if (o_.stop != nullptr && o_.stop->load()) break;
           if (now >= resend) {
             Publish();
             ++st.resent_states;
@@ -139,9 +140,10 @@ class Robot {
           answered = TakeCommands(st, true);
         }
         if (!answered) {
-          st.ended = commanded ? "no command for " + Seconds(o_.idle) + ": the bridge stopped"
-                               : "no command within " + Seconds(o_.wait_for_bridge) +
-                                     ": is the bridge running, in the same domain?";
+          st.ended = o_.stop != nullptr && o_.stop->load() ? "stopped"
+                     : commanded ? "no command for " + Seconds(o_.idle) + ": the bridge stopped"
+                                 : "no command within " + Seconds(o_.wait_for_bridge) +
+                                       ": is the bridge running, in the same domain?";
           break;
         }
         commanded = true;

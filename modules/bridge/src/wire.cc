@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <map>
+#include <mutex>
 #include <string>
 
 #include "rtlplan/bridge/bridge.h"
@@ -30,6 +32,15 @@ constexpr const char* kLocalhostConfig =
 constexpr const char* kBounds =
     "<CycloneDDS><Domain id=\"any\"><Internal><MaxSampleSize>262144B</MaxSampleSize>"
     "</Internal></Domain></CycloneDDS>";
+
+// The domains this process made, by id, and how many Wires use each.
+struct SharedDomain {
+  dds_entity_t entity = 0;  // 0: made outside this registry (joined, not ours to delete)
+  int users = 0;
+  bool localhost = true;
+};
+std::mutex g_domains_mutex;
+std::map<int, SharedDomain> g_domains;
 
 }  // namespace
 
@@ -172,17 +183,29 @@ Result<std::unique_ptr<Wire>> Wire::Open(const runtime::Scenario& sc) {
   } else if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri != nullptr && *uri != '\0') {
     config += uri;
   }
+  // One domain per id in a process (a robot and a bridge in one test, two Python calls),
+  // shared by count: the last participant to go deletes it, with the same discovery.
   {
-    const dds_entity_t d = dds_create_domain(id, config.c_str());
-    // Already made in this process (a robot and a bridge in one test): join it.
-    if (d > 0) {
-      w->domain_entity_ = Entity(d);
-    } else if (d != DDS_RETCODE_PRECONDITION_NOT_MET) {
-      return R::Failure(
-          {BridgeProblem(sc, std::string("cannot make DDS domain ") + std::to_string(w->domain_) +
-                                 (sc.bridge.localhost ? " on 127.0.0.1" : " (CYCLONEDDS_URI)") +
-                                 ": " + dds_strretcode(d))});
+    std::lock_guard<std::mutex> lock(g_domains_mutex);
+    auto it = g_domains.find(w->domain_);
+    if (it != g_domains.end()) {
+      if (it->second.localhost != sc.bridge.localhost)
+        return R::Failure(
+            {BridgeProblem(sc, "DDS domain " + std::to_string(w->domain_) +
+                                   " is open in this process already, with discovery " +
+                                   (it->second.localhost ? "localhost" : "network") +
+                                   ": one process uses one discovery per domain")});
+      ++it->second.users;
+    } else {
+      const dds_entity_t d = dds_create_domain(id, config.c_str());
+      if (d < 0 && d != DDS_RETCODE_PRECONDITION_NOT_MET)
+        return R::Failure(
+            {BridgeProblem(sc, std::string("cannot make DDS domain ") + std::to_string(w->domain_) +
+                                   (sc.bridge.localhost ? " on 127.0.0.1" : " (CYCLONEDDS_URI)") +
+                                   ": " + dds_strretcode(d))});
+      g_domains[w->domain_] = SharedDomain{d > 0 ? d : 0, 1, sc.bridge.localhost};
     }
+    w->holds_domain_ = true;
   }
   const dds_entity_t p = dds_create_participant(id, nullptr, nullptr);
   if (p < 0)
@@ -196,7 +219,13 @@ Result<std::unique_ptr<Wire>> Wire::Open(const runtime::Scenario& sc) {
 
 Wire::~Wire() {
   participant_.Reset();
-  domain_entity_.Reset();
+  if (!holds_domain_) return;
+  std::lock_guard<std::mutex> lock(g_domains_mutex);
+  auto it = g_domains.find(domain_);
+  if (it != g_domains.end() && --it->second.users == 0) {
+    if (it->second.entity > 0) dds_delete(it->second.entity);
+    g_domains.erase(it);
+  }
 }
 
 dds_entity_t Wire::Topic(const std::string& name, const dds_topic_descriptor_t& desc,

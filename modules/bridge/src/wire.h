@@ -89,7 +89,7 @@ class Wire {
   dds_entity_t Topic(const std::string& name, const dds_topic_descriptor_t& desc,
                      std::string& error);
   int domain_ = 0;
-  Entity domain_entity_;
+  bool holds_domain_ = false;  // counted in the process's shared domains
   Entity participant_;
 };
 

@@ -160,7 +160,7 @@ bool Publish(Endpoint& e) {
   }
   if (e.type == "PointStamped") {
     geometry_msgs_msg_dds__PointStamped_ m{};
-    char frame[] = "panda_link0";
+    char frame[] = "fr3_link0";
     m.header.frame_id = frame;
     if (std::sscanf(e.value.c_str(), "%lf,%lf,%lf", &m.point.x, &m.point.y, &m.point.z) != 3)
       return false;

@@ -185,7 +185,7 @@ def test_a_sample_too_large_is_dropped_not_stored(tmp_path):
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     (brc, bout, berr), _ = bridged(tmp_path, WHITEBOARD, dom, robot_args=["--lockstep"],
                                    bridge_args=["--duration", "10"])
-    inputs.wait(timeout=120)
+    assert inputs.wait(timeout=120) == 0, inputs.stderr.read()  # it was published
     assert brc == 0, bout + berr
     assert "events in" not in bout, bout
 
@@ -195,12 +195,12 @@ def test_a_pose_in_another_frame_is_refused(tmp_path):
     bridge stops before it moves anything, and says which frames."""
     dom = domain()
     robot = start(["sim-robot", WHITEBOARD, "--dds", "--lockstep", "--wait", "5",
-                   "--set", "bridge.frame_id=fr3_link0", *settings(dom)])
+                   "--set", "bridge.frame_id=world", *settings(dom)])
     bridge = start(["bridge", WHITEBOARD, "--report", tmp_path / "b", *settings(dom)])
     rc, out, err = finish(bridge, 120)
     finish(robot, 60)
     assert rc == 2, out + err
-    assert "is in frame 'fr3_link0', the bridge's commands in 'panda_link0'" in err, err
+    assert "is in frame 'world', the bridge's commands in 'fr3_link0'" in err, err
 
 
 def test_killing_the_robot_stops_the_commands(tmp_path):
@@ -213,9 +213,9 @@ def test_killing_the_robot_stops_the_commands(tmp_path):
     robot = start(["sim-robot", WHITEBOARD, "--dds", "--rate", "1000", *settings(dom)])
     bridge = start(["bridge", WHITEBOARD, "--report", tmp_path / "bridge",
                     *settings(dom, state_timeout=0.05)])
-    # Wait on a state: the bridge has answered 500 states (bounded: 300 s).
+    # Wait on a state: the bridge has answered 200 states (bounded: 300 s).
     for _ in range(3000):
-        if capture.exists() and sum(1 for _ in open(capture)) >= 500:
+        if capture.exists() and sum(1 for _ in open(capture)) >= 200:
             break
         if bridge.poll() is not None:
             break
@@ -232,7 +232,7 @@ def test_killing_the_robot_stops_the_commands(tmp_path):
     assert "sent a zero twist and no command after it" in err
     assert "state_lost" not in out  # said on stderr, not in the summary
     samples = [json.loads(line) for line in open(capture)]
-    assert peer_rc == 0 and len(samples) >= 500
+    assert peer_rc == 0 and len(samples) >= 200
     last = samples[-1]["cyclone"]["twist"]
     assert all(v == 0.0 for part in last.values() for v in part.values()), last
     # The zero twist answers the last state the robot sent: the same stamp as the command
@@ -266,7 +266,7 @@ def test_the_wire_decodes_as_ros2_and_inputs_reach_the_loop(tmp_path):
         bridge_args=["--duration", "20"])
     assert peer.wait(timeout=120) == 0, peer.stderr.read()
     assert inputs.wait(timeout=120) == 0, inputs.stderr.read()
-    assert brc in (0, 3), bout + berr
+    assert brc == 0, bout + berr
     assert "1 observations, 2 events in, 1 refused" in bout, bout
     assert "nothing_here" in bout, bout
     # The scenario's own stain comes at 25 s: this one came over the wire.

@@ -322,8 +322,12 @@ std::vector<Verdict> RunResult::Verdicts() const {
     const RobotLink& l = *robot;
     Verdict v{"robot state", !l.lost, "", l.timeout - l.longest_gap, "s"};
     if (l.lost) {
-      v.detail = "lost: nothing on '" + l.topic + "' for " + Fixed(l.timeout * 1e3, 0) +
-                 " ms after " + Fixed(l.lost_at, 3) + " s of the run; the run ended there";
+      v.detail =
+          "lost: " +
+          (l.lost_why.empty() ? "nothing on '" + l.topic + "' for " + Fixed(l.timeout * 1e3, 0) +
+                                    " ms after " + Fixed(l.lost_at, 3) + " s of the run"
+                              : l.lost_why) +
+          "; the run ended there";
       v.margin = std::min(*v.margin, -1e-6);
     } else {
       v.detail = "every state within " + Fixed(l.timeout * 1e3, 0) +

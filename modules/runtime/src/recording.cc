@@ -289,6 +289,7 @@ std::string FrameMaker::Frame(const runtime::Session& session, bool full, Notes*
     m.last_barriers = std::move(volumes_text);
   }
   // The world's visuals, when they changed.
+  const sim::Scene& scene = m.runner.scenario().scene;
   Json vis = Json::array();
   for (int i = 0; i < s.visuals; ++i) {
     const sim::WorldVisual& v = s.visual[static_cast<std::size_t>(i)];
@@ -296,7 +297,7 @@ std::string FrameMaker::Frame(const runtime::Session& session, bool full, Notes*
         {{"shape", ShapeName(v.shape)},
          {"role", RoleName(v.role)},
          {"held", v.held},
-         {"name", std::string(v.name, strnlen(v.name, sizeof v.name))},
+         {"name", sim::VisualName(scene, v)},
          {"p", Vec(v.position)},
          {"s", Vec(v.size)},
          {"axis", Vec(v.axis)},
@@ -756,7 +757,7 @@ Json CheckFrame(const Json& f, int line, std::string_view text, const Header& h,
       c.Number(c.Field(f, "plan_loop_start", "a frame"), "'plan_loop_start'", 0, h.walk);
   if (f.contains("visuals")) {
     out["visuals"] = Json::array();
-    for (const Json& v : c.Array(f["visuals"], "'visuals'", 32)) {
+    for (const Json& v : c.Array(f["visuals"], "'visuals'", sim::kMaxVisuals)) {
       const std::string shape = c.Name(c.Field(v, "shape", "a visual"), "a visual's shape", 16);
       const std::string role = c.Name(c.Field(v, "role", "a visual"), "a visual's role", 16);
       if (std::find_if(std::begin(kShapes), std::end(kShapes),

@@ -286,6 +286,7 @@ void ReadLimits(spec::YamlReader& y, const YAML::Node& n, RunLimits& limits) {
 // /, no empty or digit-led token, no ~ or {} substitution (docs/bridge.md §2).
 std::string TopicProblem(const std::string& t) {
   if (t.empty() || t[0] != '/') return "must be an absolute ROS name (start with '/')";
+  if (t.size() == 1) return "must name a topic, not '/' alone";
   if (t.size() > BridgeSettings::kMaxTopic)
     return "is longer than " + std::to_string(BridgeSettings::kMaxTopic) + " bytes";
   if (t.size() > 1 && t.back() == '/') return "must not end with '/'";

@@ -39,10 +39,11 @@ class SceneLoader {
     if (root["scene"]) scene_.name = y_.String(root["scene"], "scene").value_or("");
     if (root["workspace"]) ReadWorkspace(root["workspace"]);
     // Things first, then what refers to them.
-    Each(root["bodies"], "bodies", 64, [&](const std::string& name, const YAML::Node& n) {
-      if (auto b = ReadBody(name, n)) scene_.bodies.push_back(std::move(*b));
-    });
-    Each(root["holdables"], "holdables", 16,
+    Each(root["bodies"], "bodies", sim::Scene::kMaxBodies,
+         [&](const std::string& name, const YAML::Node& n) {
+           if (auto b = ReadBody(name, n)) scene_.bodies.push_back(std::move(*b));
+         });
+    Each(root["holdables"], "holdables", sim::Scene::kMaxHoldables,
          [&](const std::string& name, const YAML::Node& n) { ReadHoldable(name, n); });
     Each(root["timers"], "timers", 16,
          [&](const std::string& name, const YAML::Node& n) { ReadTimer(name, n); });
@@ -50,7 +51,7 @@ class SceneLoader {
          [&](const std::string& name, const YAML::Node& n) { ReadFlag(name, n); });
     Each(root["choices"], "choices", 16,
          [&](const std::string& name, const YAML::Node& n) { ReadChoice(name, n); });
-    Each(root["people"], "people", 16,
+    Each(root["people"], "people", sim::Scene::kMaxPeople,
          [&](const std::string& name, const YAML::Node& n) { ReadPerson(name, n); });
     Each(root["targets"], "targets", 64,
          [&](const std::string& name, const YAML::Node& n) { ReadTarget(name, n); });
@@ -91,7 +92,8 @@ class SceneLoader {
     }
     for (const auto& kv : n) {
       const std::string name = y_.Key(kv.first);
-      if (name.empty() || name.size() > 64 || name.find('/') != std::string::npos) {
+      if (name.empty() || name.size() > static_cast<std::size_t>(sim::Scene::kMaxNameBytes) ||
+          name.find('/') != std::string::npos) {
         y_.Error(kv.first.Mark(), "a name has 1 to 64 characters and no '/'");
         continue;
       }
@@ -454,15 +456,16 @@ class SceneLoader {
       p.leaves_after =
           y_.Number(n["leaves_after"], "leaves_after", 0.0, 3600.0).value_or(p.leaves_after);
     const std::string scope = "people/" + name + "/bodies";
-    Each(n["bodies"], scope.c_str(), 8, [&](const std::string& part, const YAML::Node& b) {
-      if (auto body = ReadBody(part, b)) {
-        if (body->contact || body->wipeable) {
-          y_.Error(b.Mark(), "a person's body is not a contact surface");
-          return;
-        }
-        p.bodies.push_back(std::move(*body));
-      }
-    });
+    Each(n["bodies"], scope.c_str(), sim::Scene::kMaxPersonBodies,
+         [&](const std::string& part, const YAML::Node& b) {
+           if (auto body = ReadBody(part, b)) {
+             if (body->contact || body->wipeable) {
+               y_.Error(b.Mark(), "a person's body is not a contact surface");
+               return;
+             }
+             p.bodies.push_back(std::move(*body));
+           }
+         });
     if (p.bodies.empty()) y_.Error(n.Mark(), "person '" + name + "' needs at least one body");
     scene_.people.push_back(std::move(p));
   }

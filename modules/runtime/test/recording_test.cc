@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "rtlplan/testing/testing.h"
@@ -237,9 +238,10 @@ TEST(Recording, RefusesADamagedFileWithItsLineAndColumn) {
        edited(1,
               [&](Json& j) {
                 j["visuals"] = Json::array();
-                for (int i = 0; i < 33; ++i) j["visuals"].push_back(first["visuals"][0]);
+                for (int i = 0; i <= sim::kMaxVisuals; ++i)
+                  j["visuals"].push_back(first["visuals"][0]);
               }),
-       2, 0, "at most 32"},
+       2, 0, "at most " + std::to_string(sim::kMaxVisuals)},
       {"a shape that is none", edited(1, [](Json& j) { j["visuals"][0]["shape"] = "torus"; }), 2, 0,
        "shape must be box"},
       {"a first frame not whole", edited(1, [](Json& j) { j.erase("set"); }), 2, 0,
@@ -340,6 +342,74 @@ TEST(Recording, RefusesADamagedFileWithItsLineAndColumn) {
                 .at(0)
                 .message.find("cannot open"),
             std::string::npos);
+}
+
+}  // namespace
+}  // namespace rtlplan::runtime
+
+namespace rtlplan::runtime {
+namespace {
+
+// A scene the format accepts at its limits: a wipeable body whose name has 64 characters,
+// and 40 more bodies (more than the 32 visuals a frame once held). Every visual of every
+// frame names what it draws in full, as the scene does, so the page's pick (its set of
+// the scene's wipeable bodies' names, view3d.js) finds the long name; none is left out.
+TEST(Recording, AVisualNamesItsBodyInFullAndEveryBodyIsDrawn) {
+  const fs::path dir = TempDir() / "long_names";
+  fs::create_directories(dir);
+  const std::string long_name(64, 'b');
+  std::string scene = Slurp(testing::SourceDir() / "examples/whiteboard/scene.yaml");
+  for (std::size_t at = scene.find("board"); at != std::string::npos;
+       at = scene.find("board", at + long_name.size()))
+    scene.replace(at, 5, long_name);
+  std::string extra = "  # 40 more bodies\n";
+  for (int i = 0; i < 40; ++i)
+    extra += "  post_" + std::to_string(i) + ": {sphere: {center: [0.1, " +
+             std::to_string(-0.6 + 0.03 * i) + ", 0.5], radius: 0.005}}\n";
+  scene.replace(scene.find("holdables:"), 0, extra);
+  std::ofstream(dir / "scene.yaml") << scene;
+  const fs::path ex = testing::SourceDir() / "examples";
+  std::ofstream(dir / "scenario.yaml")
+      << "name: long names\nspec: " << (ex / "whiteboard/whiteboard.yaml").string()
+      << "\nscene: scene.yaml\nduration: 1\nmotions:\n"
+      << "  wipe_left: " << (ex / "models/wipe_left.json").string() << "\n"
+      << "  wipe_right: " << (ex / "models/wipe_right.json").string() << "\n"
+      << "  wipe_stain: {model: " << (ex / "models/wipe_stain.json").string() << ", at: stain}\n"
+      << "events:\n  - {t: 0.1, stain: [0.45, 0.25], radius: 0.03}\n";
+  auto sc = LoadScenarioFile((dir / "scenario.yaml").string());
+  ASSERT_TRUE(sc.ok()) << (sc.diagnostics().empty() ? "" : sc.diagnostics()[0].message);
+  ASSERT_EQ(sc.value().scene.bodies.size(), 41u);
+  auto runner = std::move(Runner::Create(sc.value())).value();
+  RunOptions o;
+  o.duration = 1.0;
+  const fs::path path = dir / "run.jsonl";
+  RecordRun(*runner, path.string(), o);
+  const auto read = ReadRecording(path.string());
+  ASSERT_TRUE(read.ok()) << (read.diagnostics().empty() ? "" : read.diagnostics()[0].message);
+  const Json page = Json::parse(read.value().json);
+  // The live page's pickable set: the scene's wipeable bodies' names, from the info the
+  // run wrote (the one /api/info serves; a replay drops the scene's controls).
+  const Json header = Json::parse(Lines(Slurp(path)).at(0));
+  std::set<std::string> pickable;
+  for (const Json& b : header["info"]["scene"]["bodies"])
+    if (b.value("wipeable", false)) pickable.insert(b["name"].get<std::string>());
+  ASSERT_EQ(pickable, std::set<std::string>{long_name});
+  Json visuals;
+  bool stain_seen = false;
+  for (const Json& f : page["frames"]) {
+    if (!f.contains("visuals")) continue;
+    visuals = f["visuals"];
+    for (const Json& v : visuals) stain_seen = stain_seen || v["role"] == "stain";
+  }
+  int bodies = 0, picked = 0;
+  for (const Json& v : visuals) {
+    if (v["role"] != "body") continue;
+    ++bodies;
+    picked += pickable.count(v["name"].get<std::string>()) ? 1 : 0;
+  }
+  EXPECT_EQ(bodies, 41);  // every body drawn, past the old 32
+  EXPECT_EQ(picked, 1);   // the long-named board is the one the page can pick
+  EXPECT_TRUE(stain_seen);
 }
 
 }  // namespace

@@ -172,11 +172,11 @@ Vec3 OutwardNormal(const Shape& s, const Vec3& x) noexcept {
 
 namespace {
 
-WorldVisual VisualOf(const Shape& s, const std::string& name, const std::array<float, 4>& rgba,
+WorldVisual VisualOf(const Shape& s, std::size_t index, const std::array<float, 4>& rgba,
                      WorldVisual::Role role) noexcept {
   WorldVisual v;
   v.role = role;
-  std::snprintf(v.name, sizeof(v.name), "%s", name.c_str());
+  v.index = static_cast<std::uint16_t>(index);
   v.position = s.center;
   for (int i = 0; i < 4; ++i) v.rgba[i] = rgba[static_cast<std::size_t>(i)];
   switch (s.kind) {
@@ -251,7 +251,7 @@ std::string Geom(const Shape& s, const std::string& name, const std::array<float
   return g.str();
 }
 
-constexpr int kMaxStains = 256;
+constexpr int kMaxStains = Scene::kMaxStains;
 constexpr int kMaxPushes = 256;
 constexpr int kMaxPending = 64;  // latency delay line per observation
 
@@ -787,7 +787,7 @@ class SceneWorld final : public World {
     };
     const Scene& s = scene_;
     for (std::size_t b = 0; b < s.bodies.size(); ++b) {
-      add(VisualOf(body_shape_[b], s.bodies[b].name, s.bodies[b].rgba, WorldVisual::Role::kBody));
+      add(VisualOf(body_shape_[b], b, s.bodies[b].rgba, WorldVisual::Role::kBody));
     }
     for (const Stain& st : stains_) {
       if (st.removed >= 0) continue;
@@ -795,8 +795,7 @@ class SceneWorld final : public World {
       WorldVisual v;
       v.shape = WorldVisual::Shape::kDisc;
       v.role = WorldVisual::Role::kStain;
-      std::snprintf(v.name, sizeof(v.name), "%s",
-                    s.bodies[static_cast<std::size_t>(st.body)].name.c_str());
+      v.index = static_cast<std::uint16_t>(st.body);
       v.position = Vec3(st.centre.x(), st.centre.y(),
                         TopOf(body_shape_[static_cast<std::size_t>(st.body)]) + 0.001);
       v.size = Vec3(st.radius, 0, 0);
@@ -812,15 +811,14 @@ class SceneWorld final : public World {
       box.kind = Shape::Kind::kBox;
       box.center = holdables_[h].position;
       box.half = s.holdables[h].half;
-      WorldVisual v =
-          VisualOf(box, s.holdables[h].name, s.holdables[h].rgba, WorldVisual::Role::kHoldable);
+      WorldVisual v = VisualOf(box, h, s.holdables[h].rgba, WorldVisual::Role::kHoldable);
       v.held = holdables_[h].held;
       add(v);
     }
     for (std::size_t p = 0; p < s.people.size(); ++p) {
       if (!people_[p].present) continue;
       for (std::size_t k = 0; k < s.people[p].bodies.size(); ++k) {
-        add(VisualOf(people_[p].shape[k], s.people[p].name, s.people[p].bodies[k].rgba,
+        add(VisualOf(people_[p].shape[k], p, s.people[p].bodies[k].rgba,
                      WorldVisual::Role::kPerson));
       }
     }
@@ -1127,6 +1125,21 @@ class SceneWorld final : public World {
 
 std::unique_ptr<World> MakeSceneWorld(const Scene& scene) {
   return std::make_unique<SceneWorld>(scene);
+}
+
+const std::string& VisualName(const Scene& scene, const WorldVisual& v) noexcept {
+  static const std::string kNone;
+  const std::size_t i = v.index;
+  switch (v.role) {
+    case WorldVisual::Role::kBody:
+    case WorldVisual::Role::kStain:
+      return i < scene.bodies.size() ? scene.bodies[i].name : kNone;
+    case WorldVisual::Role::kHoldable:
+      return i < scene.holdables.size() ? scene.holdables[i].name : kNone;
+    case WorldVisual::Role::kPerson:
+      return i < scene.people.size() ? scene.people[i].name : kNone;
+  }
+  return kNone;
 }
 
 }  // namespace rtlplan::sim

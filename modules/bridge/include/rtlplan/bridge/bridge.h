@@ -93,9 +93,11 @@ struct BridgeStats {
   long observations = 0, events = 0, events_refused = 0;
   /// From the state's source timestamp (its writer's clock) to the command's write.
   Latency state_to_command;
-  bool state_lost = false;
-  double lost_at = 0;                ///< s of the run, when the last state came
-  std::string lost;                  ///< the located message when the state was lost
+  bool state_lost = false;   ///< the state stopped, or nothing read the commands any more
+  bool interrupted = false;  ///< BridgeOptions::stop ended the run
+  std::string lost_why;      ///< why, in a sentence ("nothing on 'rt/…' for 50 ms after …")
+  double lost_at = 0;        ///< s of the run, when the last state came
+  std::string lost;          ///< the located message when the state was lost
   std::vector<std::string> refused;  ///< why events were refused (the first 16)
 };
 

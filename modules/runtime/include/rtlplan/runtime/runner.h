@@ -169,6 +169,7 @@ struct RobotLink {
   double longest_at = 0;   ///< s of the run, when that wait ended
   bool lost = false;       ///< a gap reached the timeout: the run ended there
   double lost_at = 0;      ///< s of the run
+  std::string lost_why;    ///< what went: no state, a stamp that stayed, no command reader
 };
 
 struct RunResult {
@@ -262,7 +263,8 @@ struct Snapshot {
   std::uint64_t sigma_u = 0, override_mask = 0;
   double barrier = 0, stl_barrier = 0, lyapunov = 0, eta = 0, speed = 0, contact_force = 0;
   double person_distance = 1e300;  ///< m, tool to the nearest present person's body (1e300: none)
-  std::array<sim::WorldVisual, 32> visual{};  ///< the scene's bodies, holdables, stains, people
+  /// The scene's bodies, stains, holdables and people's bodies (room for any scene).
+  std::array<sim::WorldVisual, sim::kMaxVisuals> visual{};
   int visuals = 0;
   /// The tool's orientation (base frame), and the controller's Cartesian force at the
   /// tool, N (sim::PlantState::command_force).

@@ -97,8 +97,9 @@ struct BridgeSettings {
   std::string status = "/rtlplan";         ///< <ns>/behaviour, decision, verdicts: JSON
   bool state_reliable = false;             ///< Franka's broadcasters publish best effort
   bool command_reliable = true;
-  std::string frame_id = "panda_link0";      ///< the commands' frame
-  std::string joint_prefix = "panda_joint";  ///< joint i is <prefix>i (FR3: fr3_joint)
+  /// franka_ros2 2.x (the FR3) names; a Panda on franka_ros2 0.1.x: panda_link0, panda_joint.
+  std::string frame_id = "fr3_link0";      ///< the commands' frame (the robot's base)
+  std::string joint_prefix = "fr3_joint";  ///< joint i is <prefix>i
   SourceLocation where;                      ///< the `bridge:` section
 };
 

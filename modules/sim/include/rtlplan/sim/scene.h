@@ -174,6 +174,9 @@ struct RandomKinds {
 };
 
 struct Scene {
+  /// What the scene format accepts (docs/scene-format.md), and the stains a world keeps.
+  static constexpr int kMaxBodies = 64, kMaxHoldables = 16, kMaxPeople = 16, kMaxPersonBodies = 8,
+                       kMaxStains = 256, kMaxNameBytes = 64;
   std::string source{};  ///< the scene file
   std::string name{};
   Vec3 workspace_min = Vec3(0.15, -0.7, -0.8), workspace_max = Vec3(0.8, 0.7, 0.8);  ///< m

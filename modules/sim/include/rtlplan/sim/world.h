@@ -72,7 +72,9 @@ struct WorldVisual {
   enum class Role : std::uint8_t { kBody, kStain, kHoldable, kPerson };
   Shape shape = Shape::kBox;
   Role role = Role::kBody;
-  char name[24] = {};            ///< the body, holdable or person it draws
+  /// What it draws, by its index in the scene: a body's (a stain: the body it is on), a
+  /// holdable's or a person's, by `role` (the scene holds the name, whatever its length).
+  std::uint16_t index = 0;
   Vec3 position = Vec3::Zero();  ///< centre, m
   Vec3 size = Vec3::Zero();      ///< box/patch: half-extents; disc/sphere: radius in x;
                                  ///< cylinder/capsule: radius, half-length
@@ -80,6 +82,14 @@ struct WorldVisual {
   float rgba[4] = {0.8f, 0.8f, 0.8f, 1.0f};
   bool held = false;  ///< a holdable in the gripper
 };
+
+/// The most visuals a world of any scene the format accepts draws at once: every body, a
+/// stain on them for each the world keeps, every holdable, every person's every body.
+inline constexpr int kMaxVisuals = Scene::kMaxBodies + Scene::kMaxStains + Scene::kMaxHoldables +
+                                   Scene::kMaxPeople * Scene::kMaxPersonBodies;
+
+/// A visual's name: the scene's name of what it draws ("" if the index is not the scene's).
+const std::string& VisualName(const Scene& scene, const WorldVisual& v) noexcept;
 
 struct WorldStats {
   double contact_time = 0.0;  ///< s in contact with a surface
