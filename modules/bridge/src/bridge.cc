@@ -188,6 +188,9 @@ class RemotePlant final : public sim::Plant {
     }
     Accept();
     const double between = FromStamp(stamp_) - t_old;
+    // The loop counts 1 ms a state: the robot's clock against it (states skipped, or a
+    // robot at another rate).
+    robot_time_ += between;
     state_.x_dot = between > 0 ? Vec3((state_.x - x_old) / between) : Vec3::Zero();
     TakeJoints();
     TakeWrench();
@@ -225,6 +228,8 @@ class RemotePlant final : public sim::Plant {
   double last_state_time() const noexcept { return FromStamp(stamp_); }
   Latency latency() { return Summarise(latency_); }
   double longest_gap() const noexcept { return longest_gap_; }
+  // s of robot time from the first state to the last, by their stamps.
+  double robot_time() const noexcept { return robot_time_; }
   double longest_at() const noexcept { return longest_at_; }
 
  private:
@@ -377,7 +382,7 @@ class RemotePlant final : public sim::Plant {
   Mat3 reference_r_ = Mat3::Identity();
   std::int64_t source_ns_ = 0, received_ns_ = 0;
   LatencyRecorder latency_;
-  double longest_gap_ = 0, longest_at_ = 0;
+  double longest_gap_ = 0, longest_at_ = 0, robot_time_ = 0;
   long states_ = 0, repeats_ = 0, commands_ = 0, invalid_ = 0;
   long wrench_at_ = 0;  // states_ when the last wrench came
   bool have_joints_ = false, lost_ = false, stopped_ = false, stuck_stamp_ = false;
@@ -705,6 +710,8 @@ Result<BridgeRun> RunBridge(const runtime::Scenario& sc, const BridgeOptions& op
   link.lost = st.state_lost;
   link.lost_at = st.lost_at;
   link.lost_why = st.lost_why;
+  link.robot_time = plant->robot_time();
+  link.loop_time = static_cast<double>(std::max(0L, plant->states() - 1)) * runtime::kLoopPeriod;
   if (link.lost) link.longest_gap = std::max(link.longest_gap, link.timeout);
   out.result.robot = link;
   st.states = plant->states();

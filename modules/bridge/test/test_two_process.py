@@ -203,6 +203,20 @@ def test_a_pose_in_another_frame_is_refused(tmp_path):
     assert "is in frame 'world', the bridge's commands in 'fr3_link0'" in err, err
 
 
+def test_a_robot_at_another_rate_fails_robot_state(tmp_path):
+    """A robot at 500 Hz: each state is 2 ms of its time and 1 ms of the loop's, so the
+    run's deadlines would be judged on a clock not the robot's. The verdict says so."""
+    dom = domain()
+    robot = start(["sim-robot", WHITEBOARD, "--dds", "--rate", "500", *settings(dom)])
+    bridge = start(["bridge", WHITEBOARD, "--duration", "3", "--report", tmp_path / "b",
+                    *settings(dom, state_timeout=1)])
+    rc, out, err = finish(bridge, 300)
+    finish(robot, 60)
+    assert rc == 3, out + err
+    assert "FAILS robot state: the loop's clock" in out, out
+    assert "the robot runs slower than 1 kHz" in out
+
+
 def test_killing_the_robot_stops_the_commands(tmp_path):
     dom = domain()
     capture = tmp_path / "twist.jsonl"

@@ -320,7 +320,10 @@ std::vector<Verdict> RunResult::Verdicts() const {
   if (robot) {
     // The robot on the wire: every state within the timeout of the one before.
     const RobotLink& l = *robot;
-    Verdict v{"robot state", !l.lost, "", l.timeout - l.longest_gap, "s"};
+    const double apart = l.robot_time - l.loop_time;  // > 0: the loop fell behind
+    const bool clocks_agree = std::abs(apart) <= l.timeout;
+    Verdict v{"robot state", !l.lost && clocks_agree, "",
+              std::min(l.timeout - l.longest_gap, l.timeout - std::abs(apart)), "s"};
     if (l.lost) {
       v.detail =
           "lost: " +
@@ -329,10 +332,22 @@ std::vector<Verdict> RunResult::Verdicts() const {
                               : l.lost_why) +
           "; the run ended there";
       v.margin = std::min(*v.margin, -1e-6);
+    } else if (!clocks_agree) {
+      v.detail = "the loop's clock (1 ms a state: " + Fixed(l.loop_time, 3) +
+                 " s) and the robot's (its stamps: " + Fixed(l.robot_time, 3) + " s) parted by " +
+                 Fixed(std::abs(apart) * 1e3, 0) + " ms, more than the " +
+                 Fixed(l.timeout * 1e3, 0) + " ms timeout: " +
+                 (apart > 0 ? "states were skipped, or the robot runs slower than 1 kHz"
+                            : "the robot runs faster than 1 kHz") +
+                 "; the deadlines were judged on a clock not the robot's";
+      v.margin = std::min(*v.margin, -1e-6);
     } else {
       v.detail = "every state within " + Fixed(l.timeout * 1e3, 0) +
                  " ms of the command before it: the longest wait " + Fixed(l.longest_gap * 1e3, 2) +
                  " ms (at " + Fixed(l.longest_at, 3) + " s)";
+      if (std::abs(apart) >= 1e-3)
+        v.detail += "; the robot's clock " + Fixed(apart * 1e3, 0) +
+                    " ms ahead of the loop's (states skipped)";
     }
     out.push_back(std::move(v));
   }

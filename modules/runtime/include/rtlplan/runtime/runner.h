@@ -170,6 +170,10 @@ struct RobotLink {
   bool lost = false;       ///< a gap reached the timeout: the run ended there
   double lost_at = 0;      ///< s of the run
   std::string lost_why;    ///< what went: no state, a stamp that stayed, no command reader
+  /// The robot's time over the run (its stamps) and the loop's (1 ms a state): they part when
+  /// states are skipped or the robot runs at another rate. Apart by more than `timeout`, the
+  /// run's deadlines were judged on a clock not the robot's, and the verdict fails.
+  double robot_time = 0, loop_time = 0;
 };
 
 struct RunResult {
