@@ -218,7 +218,8 @@ void AddBridgeCommands(CLI::App& app, Runner& runner) {
       ->check(FiniteIn(0.01, 3600))
       ->capture_default_str();
   sr->add_option("--duration", r->duration,
-                 "s of robot time (default: the scenario's, plus --idle)")
+                 "the scenario's duration, s, as the bridge is given it (the robot runs until "
+                 "the bridge stops, at most twice that)")
       ->check(FiniteIn(1e-3, runtime::Scenario::kMaxDuration));
   sr->callback([r, &runner] { runner = [r](Streams& s) { return SimRobot(*r, s); }; });
 }

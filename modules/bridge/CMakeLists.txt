@@ -48,10 +48,11 @@ if(RTLPLAN_BUILD_TESTS)
     add_dependencies(rtlplan-dds-peer bridge_wire_packages)
     # Two processes on loopback DDS: rtlplan bridge and rtlplan sim-robot (test/test_two_process.py).
     rtlplan_optimised_label(integration label)
+    set(two_process_env "RTLPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR};RTLPLAN_CLI=$<$<TARGET_EXISTS:rtlplan>:$<TARGET_FILE:rtlplan>>;RTLPLAN_DDS_PEER=$<TARGET_FILE:rtlplan-dds-peer>;RTLPLAN_NODE=${NODE_EXECUTABLE};RTLPLAN_WIRE_DIR=${wire_dir};RTLPLAN_BUILD_TYPE=${CMAKE_BUILD_TYPE};PYTHONDONTWRITEBYTECODE=1")
     add_test(NAME bridge.two_process
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      ${CMAKE_CURRENT_SOURCE_DIR}/test/test_two_process.py)
     set_tests_properties(bridge.two_process PROPERTIES LABELS ${label} TIMEOUT 900
-      ENVIRONMENT "RTLPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR};RTLPLAN_CLI=$<$<TARGET_EXISTS:rtlplan>:$<TARGET_FILE:rtlplan>>;RTLPLAN_DDS_PEER=$<TARGET_FILE:rtlplan-dds-peer>;RTLPLAN_NODE=${NODE_EXECUTABLE};RTLPLAN_WIRE_DIR=${wire_dir};RTLPLAN_BUILD_TYPE=${CMAKE_BUILD_TYPE};PYTHONDONTWRITEBYTECODE=1")
+      ENVIRONMENT "${two_process_env}")
   endif()
 endif()

@@ -682,7 +682,7 @@ idle : float
 wait : float
     s to wait for the first command.
 duration : float, optional
-    s of robot time; the scenario's + 2 idle + 1 s when None.
+    s of robot time; twice the scenario's + 2 idle + 1 s when None.
 overrides : dict of str to object, optional
     As for :func:`run`, e.g. ``{"bridge.domain": 7}``.
 

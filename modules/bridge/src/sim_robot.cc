@@ -99,7 +99,8 @@ class Robot {
   }
 
   SimRobotStats Run() {
-    const double duration = o_.duration > 0 ? o_.duration : sc_.duration + 2.0 * o_.idle + 1.0;
+    const double duration =
+        o_.duration > 0 ? o_.duration : 2.0 * sc_.duration + 2.0 * o_.idle + 1.0;
     const double dt = o_.lockstep ? runtime::kLoopPeriod : 1.0 / o_.rate;
     const long steps = std::lround(duration / dt);
     SimRobotStats st;

@@ -119,7 +119,8 @@ struct SimRobotOptions {
   double rate = 1000.0;           ///< Hz of the free-running plant, in [10, 5000]
   double wait_for_bridge = 30.0;  ///< s for the first command, then give up
   double idle = 2.0;              ///< s without a command after the first: stop
-  /// s of robot time, counted from the first command; 0: the scenario's + 2 idle + 1 s.
+  /// s of robot time, counted from the first command; 0: twice the scenario's + 2 idle +
+  /// 1 s (a bridge that falls behind is judged by its "robot state" verdict, not cut off).
   double duration = 0;
   /// A command older than this (robot time since the state it answers) is not obeyed:
   /// the robot holds still (free-running only), s.
