@@ -33,6 +33,9 @@ if(RTLPLAN_BUILD_TESTS)
   # The independent decoder's packages (npm's @foxglove), from the lockfile.
   find_program(NPM_EXECUTABLE npm)
   find_program(NODE_EXECUTABLE node)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)  # Debian's, whose pytest we install
+  endif()
   find_package(Python3 COMPONENTS Interpreter)
   set(wire_dir ${CMAKE_CURRENT_SOURCE_DIR}/test/wire)
   if(NPM_EXECUTABLE AND NODE_EXECUTABLE AND Python3_Interpreter_FOUND)
