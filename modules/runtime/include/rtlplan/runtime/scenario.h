@@ -100,7 +100,7 @@ struct BridgeSettings {
   /// franka_ros2 2.x (the FR3) names; a Panda on franka_ros2 0.1.x: panda_link0, panda_joint.
   std::string frame_id = "fr3_link0";      ///< the commands' frame (the robot's base)
   std::string joint_prefix = "fr3_joint";  ///< joint i is <prefix>i
-  SourceLocation where;                      ///< the `bridge:` section
+  SourceLocation where;                    ///< the `bridge:` section
 };
 
 /// Bounds (each checked with a located error): duration in (0, 3600] s, at most
