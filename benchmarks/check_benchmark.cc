@@ -1,4 +1,4 @@
-// The static deadlock analysis behind `rtlplan check` (issue 12: at most 1 s for 16
+// The static deadlock analysis behind `rtlplan check` (its budget: at most 1 s for 16
 // observations on automata of up to 60 states), from a built planner: the valuation
 // classes are part of the planner's construction, timed separately.
 #include "bench_util.h"
@@ -36,7 +36,8 @@ void BM_AnalyzeDeadlocks(benchmark::State& state, const std::string& file, doubl
   const task::Planner p(task::PlannerConfigFromSpec(s));
   const task::Assumptions assume(s);
   task::DeadlockReport r;
-  TimePerCall(state, [&] { r = task::AnalyzeDeadlocks(p, assume); }, budget_us);
+  TimePerCall(
+      state, [&] { r = task::AnalyzeDeadlocks(p, assume); }, budget_us);
   state.counters["states"] = p.num_states();
   state.counters["run_states"] = static_cast<double>(r.configurations);
   state.counters["holds"] = r.deadlock_free() ? 1 : 0;
@@ -51,8 +52,8 @@ BENCHMARK_CAPTURE(BM_PlannerConstruction, sixteen_observations,
 BENCHMARK_CAPTURE(BM_AnalyzeDeadlocks, sixteen_observations,
                   std::string("benchmarks/specs/sixteen_observations.yaml"), 1e6)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_AnalyzeDeadlocks, whiteboard, std::string("examples/whiteboard/whiteboard.yaml"),
-                  1e6)
+BENCHMARK_CAPTURE(BM_AnalyzeDeadlocks, whiteboard,
+                  std::string("examples/whiteboard/whiteboard.yaml"), 1e6)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_AnalyzeDeadlocks, mannequin, std::string("examples/mannequin/mannequin.yaml"),
                   1e6)

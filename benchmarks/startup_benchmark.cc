@@ -1,4 +1,4 @@
-// Start-up of the `rtlplan` command (issue 13: the verbs that need neither libtorch
+// Start-up of the `rtlplan` command (its budget: the verbs that need neither libtorch
 // nor MuJoCo start in at most 20 ms): wall time of whole processes, spawned and
 // waited for, per command line.
 #include <fcntl.h>
@@ -37,25 +37,33 @@ int Spawn(const std::vector<std::string>& args) {
 
 void BM_Start(benchmark::State& state, std::vector<std::string> args, double budget_us) {
   int status = 0;
-  TimePerCall(state, [&] { status = Spawn(args); }, budget_us);
+  TimePerCall(
+      state, [&] { status = Spawn(args); }, budget_us);
   state.counters["exit"] = status;
 }
 
 BENCHMARK_CAPTURE(BM_Start, ltl_print, std::vector<std::string>{"ltl", "print", "a U b"}, 20e3)
-    ->Unit(benchmark::kMillisecond)->Iterations(30);
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(30);
 BENCHMARK_CAPTURE(BM_Start, translate_hot_pan,
-                  std::vector<std::string>{"translate", "--stats", "G(hot -> stir) & G(!hot -> F press)"},
+                  std::vector<std::string>{"translate", "--stats",
+                                           "G(hot -> stir) & G(!hot -> F press)"},
                   20e3)
-    ->Unit(benchmark::kMillisecond)->Iterations(30);
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(30);
 BENCHMARK_CAPTURE(BM_Start, check_hot_pan,
-                  std::vector<std::string>{"check", RTLPLAN_SOURCE_DIR "/examples/hot_pan/hot_pan.yaml"},
+                  std::vector<std::string>{"check",
+                                           RTLPLAN_SOURCE_DIR "/examples/hot_pan/hot_pan.yaml"},
                   20e3)
-    ->Unit(benchmark::kMillisecond)->Iterations(30);
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(30);
 // The heavy verbs, for comparison: their helpers load MuJoCo and libtorch.
 BENCHMARK_CAPTURE(BM_Start, run_help, std::vector<std::string>{"run", "--help"}, 0)
-    ->Unit(benchmark::kMillisecond)->Iterations(5);
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
 BENCHMARK_CAPTURE(BM_Start, learn_help, std::vector<std::string>{"learn", "--help"}, 0)
-    ->Unit(benchmark::kMillisecond)->Iterations(5);
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
 
 }  // namespace
 }  // namespace rtlplan::bench

@@ -1,4 +1,4 @@
-// LTL -> Büchi translation (docs/architecture.md §8: paper specs <= 50 ms). Issue 18's budgets:
+// LTL -> Büchi translation (docs/architecture.md §8: paper specs <= 50 ms). Its budgets:
 // each set faster than Spot 2.12's recorded total (dac55 0.1 s, rand300 0.23 s, rand500 1.5 s), no
 // formula over 1 s, and on rand500 every formula within 2x Spot's recorded time + 5 ms.
 //

@@ -39,6 +39,20 @@ add_test(NAME docs.references_resolve
     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.cmake)
 set_tests_properties(docs.references_resolve PROPERTIES LABELS unit TIMEOUT 60)
 
+# The code's structure follows docs/architecture.md's module map: no module includes one
+# it does not link, nor an application; no include cycle between files. The check is run
+# first on a made-up tree whose two faults it must find.
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME structure.includes_follow_the_module_map
+    COMMAND ${CMAKE_COMMAND} -E env
+      sh -c "\"$1\" \"$2\" --self-test && \"$1\" \"$2\" \"$3\"" check
+      ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/structure/check_structure.py
+      ${PROJECT_SOURCE_DIR})
+  set_tests_properties(structure.includes_follow_the_module_map PROPERTIES LABELS unit
+    TIMEOUT 60)
+endif()
+
 # Command-line transcripts, compared with golden files.
 if(RTLPLAN_BUILD_APPS)
   file(GLOB cli_cases CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cmd)

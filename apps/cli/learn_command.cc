@@ -452,7 +452,7 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
   AddFitLimits(learn, o->max_rmse_mm, o->max_period_percent);
   learn
       ->add_option("--iterations", o->iterations,
-                   "node: total iterations, 1 to 1000000 (default: the recipe's 1500)")
+                   "node: total iterations, 1 to 1000000 (default: the recipe's 8500)")
       ->check(WholeIn(1, 1000000));
   learn
       ->add_option("--max-seconds", o->max_seconds,

@@ -14,7 +14,7 @@
 #include "rtlplan/runtime/report.h"
 #include "rtlplan/runtime/runner.h"
 #include "rtlplan/runtime/scenario.h"
-#include "rtlplan/spec/yaml.h"
+#include "rtlplan/yaml/yaml.h"
 
 namespace rtlplan::cli {
 

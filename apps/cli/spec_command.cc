@@ -13,9 +13,9 @@
 #include "inputs.h"
 #include "rtlplan/core/file.h"
 #include "rtlplan/logic/printer.h"
-#include "rtlplan/spec/yaml.h"
 #include "rtlplan/task/analysis.h"
 #include "rtlplan/task/replay.h"
+#include "rtlplan/yaml/yaml.h"
 
 namespace rtlplan::cli {
 namespace {
@@ -33,7 +33,7 @@ struct SpecCliOptions {
 std::optional<spec::Spec> Load(const std::string& path, Streams& s) {
   std::string text;
   std::vector<Diagnostic> diags;
-  if (!spec::ReadTextFile(path, text, diags)) {
+  if (!yaml::ReadTextFile(path, text, diags)) {
     s.err << Render(diags, "");
     return std::nullopt;
   }
@@ -202,7 +202,7 @@ int RunPlan(const SpecCliOptions& o, Streams& s) {
   if (!sp) return 2;
   std::string text;
   std::vector<Diagnostic> diags;
-  if (!spec::ReadTextFile(o.events, text, diags)) {
+  if (!yaml::ReadTextFile(o.events, text, diags)) {
     s.err << Render(diags, "");
     return 2;
   }

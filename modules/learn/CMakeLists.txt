@@ -18,7 +18,7 @@ endif()
 rtlplan_add_module(NAME learn
   SOURCES src/synthetic.cc src/demo_recipe.cc src/evaluate.cc src/rollout_rmse.cc src/learn.cc
           ${node_source}
-  DEPS rtlplan::core rtlplan::ds rtlplan::spec rtlplan::plot
+  DEPS rtlplan::core rtlplan::ds rtlplan::yaml rtlplan::plot
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
 if(Torch_FOUND)

@@ -5,7 +5,7 @@ rtlplan_add_module(NAME runtime
   SOURCES src/scenario.cc src/scene_file.cc src/events.cc src/runner.cc src/recorder.cc src/report.cc
           src/tick_timer.cc
           src/recording.cc
-  DEPS rtlplan::core rtlplan::plot rtlplan::spec rtlplan::task rtlplan::motion rtlplan::ds rtlplan::control
+  DEPS rtlplan::core rtlplan::plot rtlplan::yaml rtlplan::spec rtlplan::task rtlplan::motion rtlplan::ds rtlplan::control
        rtlplan::sim
   PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json)
 

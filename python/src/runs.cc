@@ -212,14 +212,14 @@ struct PyScenario {
 RTLPLAN_PY_HINT(OverridesArg, "dict[str, typing.Any] | None");
 RTLPLAN_PY_HINT(ObservationValue, "bool | None");
 
-std::vector<spec::YamlOverride> Overrides(const py::object& given) {
-  std::vector<spec::YamlOverride> out;
+std::vector<yaml::YamlOverride> Overrides(const py::object& given) {
+  std::vector<yaml::YamlOverride> out;
   if (given.is_none()) return out;
   if (!py::isinstance<py::dict>(given))
     RaiseMessage("overrides must be a dict {'random.push': 3, 'scene:...': value}");
   const py::dict d = given.cast<py::dict>();
-  if (d.size() > spec::YamlOverride::kMaxCount)
-    RaiseMessage("at most " + std::to_string(spec::YamlOverride::kMaxCount) + " overrides");
+  if (d.size() > yaml::YamlOverride::kMaxCount)
+    RaiseMessage("at most " + std::to_string(yaml::YamlOverride::kMaxCount) + " overrides");
   const py::object dumps = py::module_::import("json").attr("dumps");
   std::vector<Diagnostic> bad;
   for (const auto& [k, v] : d) {
@@ -238,14 +238,14 @@ std::vector<spec::YamlOverride> Overrides(const py::object& given) {
       }
       value = Utf8(text, "an override");
     }
-    if (auto o = spec::ParseOverride(key + "=" + value, bad)) out.push_back(std::move(*o));
+    if (auto o = yaml::ParseOverride(key + "=" + value, bad)) out.push_back(std::move(*o));
   }
   if (!bad.empty()) Raise(bad, "", true);
   return out;
 }
 
 Result<runtime::Scenario> LoadScenarioArg(const PathLike& path, const OverridesArg& overrides) {
-  const std::vector<spec::YamlOverride> o = Overrides(overrides.value);
+  const std::vector<yaml::YamlOverride> o = Overrides(overrides.value);
   return runtime::LoadScenarioFile(PathArg(path.value), o);
 }
 

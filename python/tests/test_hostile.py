@@ -166,7 +166,7 @@ def test_formulas_compare_with_anything_and_spec_formulas_know_their_proposition
     assert isinstance(spec.formula.evaluate(f"cycle{{{letters}}}"), bool)
 
 
-# Issue 32, the second round: each of these crashed the interpreter, blocked, took minutes,
+# Each of these crashed the interpreter, blocked, took minutes,
 # or was accepted though wrong.
 DATA = ROOT / "tests/cli/data/hostile"
 

@@ -72,7 +72,7 @@ TEST(Dashboard, ChecksEveryCommand) {
       {R"({"type": "speed", "value": 1e999})", 400, "number overflow"},
       {R"({"type": "speed", "value": "fast"})", 422, "must be a number"},
       {R"({"type": "speed"})", 422, "is required"},
-      // Issue 32 (S20): nlohmann keeps the last of two keys: this one would have reset.
+      // nlohmann keeps the last of two keys: this one would have reset.
       {R"({"type":"pause","type":"reset"})", 400, "the key 'type' is given twice"},
       {R"({"type": "pause", "\u0074ype": "reset"})", 400, "the key 'type' is given twice"},
       {R"({"type": "event", "event": {"push": [1, 0, 0], "push": [0, 0, 9]}})", 400,
@@ -316,7 +316,7 @@ TEST(Dashboard, ServesEveryTaskFromItsFiles) {
 }
 
 TEST(Dashboard, RefusesServeOptionsThatWouldFreezeOrMislead) {
-  // Issue 13: --speed 0, negative or NaN froze the loop; --port 99999 printed 99999
+  // --speed 0, negative or NaN froze the loop; --port 99999 printed 99999
   // and listened elsewhere.
   struct Case {
     ServeOptions options;

@@ -1,4 +1,4 @@
-// The dashboard against hostile clients (issue 13), on loopback only: another site's
+// The dashboard against hostile clients, on loopback only: another site's
 // page in the operator's browser (cross-origin commands, DNS rebinding, text/plain
 // bodies, no token), and clients that hold or starve the server (held event
 // streams, slow and idle connections, oversized and malformed bodies, odd paths).

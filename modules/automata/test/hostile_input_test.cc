@@ -1,4 +1,4 @@
-// Issue 32: translations and HOA files whose work the state budget did not bound, and
+// Translations and HOA files whose work the state budget did not bound, and
 // HOA text the reader accepted though the format forbids it.
 #include <gtest/gtest.h>
 

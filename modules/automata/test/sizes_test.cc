@@ -86,7 +86,7 @@ TEST(TranslatorSizes, WithinTargetsAndNoRegression) {
     EXPECT_LE(ours[f].states, spot.at(f).states) << f;
     EXPECT_LE(ours[f].edges, spot.at(f).edges) << f;
   }
-  // Issue 18: total states no more than Spot's on every set, total edges within 1.10x
+  // Total states no more than Spot's on every set, total edges within 1.10x
   // Spot's, and no formula of rand500 above 1.5x Spot's states.
   for (const char* f : {"dac55.ltl", "rand300.ltl", "rand500.ltl"}) {
     EXPECT_LE(ours[f].states, spot.at(f).states) << f;

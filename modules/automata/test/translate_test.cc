@@ -68,7 +68,7 @@ TEST(Translate, LabelsPrintInSpotSyntax) {
   EXPECT_EQ(LabelToString(a.out(a.initial()).at(0).label, a.aps()), "a");
 }
 
-// Issue 18: an eventuality implied only through a delay must stay in the automaton's
+// An eventuality implied only through a delay must stay in the automaton's
 // states. With F b dropped from "F b & G F(a & F b)" (G F(a & F b) implies F b, but only
 // in the long run), a run could postpone F b forever and accept (a !b)^w.
 TEST(Translate, Issue18ImpliedEventualitiesStayInStates) {
@@ -83,7 +83,7 @@ TEST(Translate, Issue18ImpliedEventualitiesStayInStates) {
   }
 }
 
-// Issue 18: edges between SCCs carry no mark, so that simulation prunes the edge into
+// Edges between SCCs carry no mark, so that simulation prunes the edge into
 // the part where G e started before !a in favour of the self-loop that waits.
 TEST(Translate, Issue18EdgesBetweenSccsArePrunedInFavourOfSiblings) {
   const Automaton a = T("F !a & F G e");
@@ -93,7 +93,7 @@ TEST(Translate, Issue18EdgesBetweenSccsArePrunedInFavourOfSiblings) {
   EXPECT_FALSE(Acc(a, "!a; cycle{e; !e}"));
 }
 
-// Issue 18: a transient initial state with the language of a state on a cycle is
+// A transient initial state with the language of a state on a cycle is
 // replaced by it (G(c & X(...)) whose successor is equivalent to G c & G F a).
 TEST(Translate, Issue18StartsInAnEquivalentStateOfACycle) {
   const Automaton a = T("G(c & X(c | FG(a W e) -> G((1 <-> d) & (!e <-> b)) R a M c))");
@@ -103,7 +103,7 @@ TEST(Translate, Issue18StartsInAnEquivalentStateOfACycle) {
   EXPECT_FALSE(Acc(a, "cycle{a & c; a}"));
 }
 
-// Issue 18: a transient initial state whose edges a state on a cycle can take over goes
+// A transient initial state whose edges a state on a cycle can take over goes
 // (the language only grows, and the translator checks it stays within the formula's);
 // then states merge wherever the language allows: 5 states before either step, 3 after.
 TEST(Translate, Issue18ATransientInitialStateIsAbsorbedAndStatesMerge) {
@@ -134,7 +134,7 @@ void ExpectSameLanguage(const Automaton& a, std::string_view text) {
   EXPECT_TRUE(IsEmpty(Product(a, Translate(logic::Formula::Not(f), plain, a.aps())))) << text;
 }
 
-// Issue 18: X a | X b kept apart or merged into X(a | b), whichever translates smaller.
+// X a | X b kept apart or merged into X(a | b), whichever translates smaller.
 TEST(Translate, Issue18NextStepsUnderOrAreMergedWhenThatIsSmaller) {
   // Kept apart: 10 states; merged, G(X(G p1 & XX p2 | F !p1 & XX !p2)): 8.
   const char* merged = "!p1 W !F(XXXp2 xor XGp1)";
@@ -147,7 +147,7 @@ TEST(Translate, Issue18NextStepsUnderOrAreMergedWhenThatIsSmaller) {
   ExpectSameLanguage(T("GF b | FG !d"), "GF b | FG !d");
 }
 
-// Issue 18: exact state merges (each kept only when the automaton still has no word of the
+// Exact state merges (each kept only when the automaton still has no word of the
 // negation). Dwyer et al.'s response chain pattern: 16 states with simulation alone, 9.
 TEST(Translate, Issue18StatesMergeWhereTheLanguageAllows) {
   const char* chain =

@@ -1,4 +1,4 @@
-// The allocation counter itself (issue 12): it used to hook only operator new, so
+// The allocation counter itself: it once hooked only operator new, so
 // an Eigen temporary or a malloc counted 0 and an alloc test could pass anyway.
 #include <gtest/gtest.h>
 

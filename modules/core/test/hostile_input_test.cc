@@ -1,4 +1,4 @@
-// Issue 32, the second round of hostile input: files that are not files, writes that
+// Hostile input: files that are not files, writes that
 // fail, JSON keys given twice, work and stack budgets, long lines in diagnostics.
 #include <fcntl.h>
 #include <pthread.h>

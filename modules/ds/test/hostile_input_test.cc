@@ -1,4 +1,4 @@
-// Issue 32: demonstration and model files that were accepted though wrong, or read for
+// Demonstration and model files that were accepted though wrong, or read for
 // ever: .npy headers NumPy reads otherwise, values out of range, too many demos, sidecars
 // whose keys repeat or disagree, files that are not files.
 #include <sys/stat.h>

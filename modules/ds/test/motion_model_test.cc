@@ -103,8 +103,9 @@ TEST(MotionModel, BrokenModelFilesGiveDiagnostics) {
     t.replace(t.find("\"duration\": 5"), 13, "\"duration\": -5");
     const auto r = load_with(t);
     ASSERT_FALSE(r.ok());
-    EXPECT_NE(r.diagnostics()[0].message.find("'duration' must be a finite number in [0.001, 3600]"),
-              std::string::npos)
+    EXPECT_NE(
+        r.diagnostics()[0].message.find("'duration' must be a finite number in [0.001, 3600]"),
+        std::string::npos)
         << r.diagnostics()[0].message;
     EXPECT_GT(r.diagnostics()[0].location.line, 1);
   }
@@ -125,7 +126,7 @@ TEST(MotionModel, BrokenModelFilesGiveDiagnostics) {
   EXPECT_FALSE(LoadMotionModel((dir / "absent.json").string()).ok());
 }
 
-// Issue 13: 100,000 nested '[' crashed the JSON library's recursion; values of the
+// 100,000 nested '[' crashed the JSON library's recursion; values of the
 // wrong type came back as the library's own message; out-of-range values got in.
 TEST(MotionModel, HostileSidecarsGiveLocatedMessages) {
   const auto dir = test::ScratchDir();

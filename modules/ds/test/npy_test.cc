@@ -118,7 +118,7 @@ std::string Record(const std::string& shape, std::size_t data_bytes) {
                          data_bytes);
 }
 
-// Issue 13: a declared shape whose element count overflows wrapped to 0 and the reader
+// A declared shape whose element count overflows wrapped to 0 and the reader
 // read past the end (SIGSEGV); a huge shape died in vector::resize with no file name.
 TEST(Npy, DeclaredShapesAreCheckedAgainstTheBytesWithoutOverflow) {
   for (const std::string& shape :

@@ -7,7 +7,7 @@
 #include <sstream>
 #include <type_traits>
 
-#include "rtlplan/spec/yaml.h"
+#include "rtlplan/yaml/yaml.h"
 
 namespace rtlplan::learn {
 namespace {
@@ -459,7 +459,7 @@ class RecipeLoader {
     return w;
   }
 
-  spec::YamlReader y_;
+  yaml::YamlReader y_;
   std::vector<MotionPattern> patterns_;
 };
 
@@ -472,7 +472,7 @@ Result<std::vector<MotionPattern>> LoadDemoRecipes(std::string_view yaml, const 
 Result<std::vector<MotionPattern>> LoadDemoRecipesFile(const std::string& path) {
   std::string text;
   std::vector<Diagnostic> diags;
-  if (!spec::ReadTextFile(path, text, diags)) {
+  if (!yaml::ReadTextFile(path, text, diags)) {
     return Result<std::vector<MotionPattern>>::Failure(std::move(diags));
   }
   return LoadDemoRecipes(text, path);

@@ -546,9 +546,11 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
       n.stop = o.stop;
       n.judged = judged;  // checkpoints judged as the report judges: against the recordings
       if (o.iterations > 0) {
-        // Scale the two phases of the recipe to the requested total.
-        const int first = std::max(1, o.iterations * 2 / 3);
-        n.phases = {{8, first, 3e-3}, {30, std::max(1, o.iterations - first), 2e-3}};
+        // The recipe's two phases scaled to the requested total (16:1, at least one
+        // shooting iteration).
+        const int shooting = std::max(1, o.iterations / 17);
+        n.field_iterations = o.iterations - shooting;
+        n.phases = {{n.phases.back().window, shooting, n.phases.back().learning_rate}};
       }
       // The network learns from the Fourier curve through the demos (fitted as Learn's
       // Fourier method fits it: the order chosen, the starts held): a closed period, without
@@ -579,10 +581,12 @@ Result<LearnedModel> Learn(const std::vector<ds::Demonstration>& given, const Le
       training["seed"] = o.seed;
       training["batch"] = o.batch;
       training["push_sigma_m"] = o.push_sigma;
+      training["field_iterations"] = n.field_iterations;
       training["recipe"] =
-          "from the Fourier curve through the demos; RK4 windows K=8 then K=30, pushes lambda "
-          "20, Adam; the best checkpoint against the recordings, with its time scale (the "
-          "period within 0.4 %)";
+          "from the Fourier curve through the demos; the field regressed onto it (on it and "
+          "pushed off it, pulled back at lambda 20, errors relative to the speed), then RK4 "
+          "windows K=30; Adam; the best checkpoint against the recordings, with its time "
+          "scale (the period within 0.4 %)";
     }
   } catch (const std::invalid_argument& e) {
     return Result<LearnedModel>::Failure({Problem(e.what())});

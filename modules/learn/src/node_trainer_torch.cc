@@ -170,6 +170,52 @@ double FitTimeScale(const ds::Mlp& mlp, const std::vector<ds::Demonstration>& de
   return best;
 }
 
+// The closed curve through one demo's period: its trigonometric interpolant (the m
+// samples of a period, the last sample, equal to the first, dropped), exact for a
+// band-limited curve such as the Fourier curve Learn teaches from (at most 200
+// harmonics); of more samples, the first kMaxHarmonics harmonics. Positions and their
+// derivatives in normalised time at any phases, as tensors.
+struct ClosedCurve {
+  static constexpr int kMaxHarmonics = 256;
+  torch::Tensor freq;      // [K], 2πk
+  torch::Tensor cos_part;  // [K, 3]
+  torch::Tensor sin_part;  // [K, 3]
+
+  ClosedCurve(const ds::Demonstration& d, int m) {
+    const int k_max = std::min(m / 2, kMaxHarmonics);
+    freq = torch::empty({k_max + 1}, torch::kFloat64);
+    cos_part = torch::zeros({k_max + 1, 3}, torch::kFloat64);
+    sin_part = torch::zeros({k_max + 1, 3}, torch::kFloat64);
+    auto f = freq.accessor<double, 1>();
+    auto a = cos_part.accessor<double, 2>();
+    auto b = sin_part.accessor<double, 2>();
+    for (int k = 0; k <= k_max; ++k) {
+      f[k] = 2 * M_PI * k;
+      // The Nyquist term of an even m is shared by ±m/2: half of it each way.
+      const double w = (k == 0 || (2 * k == m)) ? 1.0 / m : 2.0 / m;
+      for (int i = 0; i < m; ++i) {
+        const double angle = 2 * M_PI * k * i / m;
+        for (int c = 0; c < 3; ++c) {
+          a[k][c] += w * demo_at(d, i, c) * std::cos(angle);
+          if (2 * k != m) b[k][c] += w * demo_at(d, i, c) * std::sin(angle);
+        }
+      }
+    }
+  }
+  static double demo_at(const ds::Demonstration& d, int i, int c) {
+    return d.position[static_cast<std::size_t>(i)][c];
+  }
+  // Positions and velocities (d/ds) at phases s ∈ [0, 1), float32.
+  std::pair<torch::Tensor, torch::Tensor> At(const torch::Tensor& s) const {
+    const torch::Tensor angle = s.to(torch::kFloat64).unsqueeze(1) * freq.unsqueeze(0);
+    const torch::Tensor c = torch::cos(angle), sn = torch::sin(angle);
+    const torch::Tensor x = torch::matmul(c, cos_part) + torch::matmul(sn, sin_part);
+    const torch::Tensor v = torch::matmul(c, sin_part * freq.unsqueeze(1)) -
+                            torch::matmul(sn, cos_part * freq.unsqueeze(1));
+    return {x.to(torch::kFloat32), v.to(torch::kFloat32)};
+  }
+};
+
 }  // namespace
 
 bool NodeTrainerAvailable() noexcept { return true; }
@@ -186,8 +232,9 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
     return Result<NodeTrainResult>::Failure({d});
   };
   if (demos.empty()) return fail("no demonstrations");
-  if (options.phases.empty() || options.batch < 1 || options.width < 1 || options.hidden_layers < 1)
-    return fail("bad training options (phases, batch, width and layers must be positive)");
+  if ((options.phases.empty() && options.field_iterations < 1) || options.batch < 1 ||
+      options.field_batch < 1 || options.width < 1 || options.hidden_layers < 1)
+    return fail("bad training options (iterations, batches, width and layers must be positive)");
   const int m = static_cast<int>(demos[0].position.size()) - 1;  // samples of one period
   for (const auto& d : demos) {
     if (static_cast<int>(d.position.size()) - 1 != m || m < 8)
@@ -246,12 +293,15 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
     const torch::Tensor k4 = field(x + h * k3);
     return x + (h / 6.0) * (k1 + 2 * k2 + 2 * k3 + k4);
   };
-  torch::optim::Adam optimiser(net->parameters(),
-                               torch::optim::AdamOptions(options.phases[0].learning_rate));
+  torch::optim::Adam optimiser(
+      net->parameters(),
+      torch::optim::AdamOptions(options.phases.empty() ? 1e-3 : options.phases[0].learning_rate));
   int total = 0;
   for (const NodePhase& p : options.phases) total += p.iterations;
+  total += std::max(0, options.field_iterations);
   std::optional<ds::Mlp> best;
   double best_rmse = 1e300;
+  bool best_round = false;
   int best_iteration = 0, iteration = 0;
   double best_scale = 1.0;
   double first_loss = 0, last_loss = 0;
@@ -271,14 +321,125 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
     } else {
       rmse = FitTimeScale(candidate, judged, 0.95, 1.05, c);
     }
-    if (rmse < best_rmse) {
+    // A checkpoint whose cycle comes round in about the demos' period beats one whose
+    // rollout stalls (at a slow stretch, where a small error is a rest point) or runs
+    // round twice, however close its first period.
+    const bool round = period > 0.8 && period < 1.25;
+    if ((round && !best_round) || (round == best_round && rmse < best_rmse)) {
+      best_round = round;
       best_rmse = rmse;
       best_iteration = iteration;
       best_scale = c;
       best = TimeScaled(candidate, c);
     }
   };
+  // Phase 0, the field regressed onto the demos' closed curves (derivative matching): at
+  // points of the curve, and pushed off it normally by δ within a tube that keeps clear
+  // of the curve's other branches and inside its bends, f(x) = dc/ds − λδ (the pushes'
+  // decay). Each error is weighed relative to the speed there: a field of position alone
+  // sets its phase by its speed, so where the demo is slow an error of the same size lags
+  // it more. No rollouts: thousands of cheap steps put the field near its cycle, which
+  // the shooting windows then refine.
   bool out_of_time = false;
+  if (options.field_iterations > 0) {
+    std::vector<ClosedCurve> curves;
+    std::vector<torch::Tensor> tubes;
+    double mean_speed = 0;
+    for (std::size_t d = 0; d < demos.size(); ++d) {
+      curves.emplace_back(demos[d], m);
+      const torch::Tensor s = torch::arange(m, torch::kFloat64) / m;
+      const auto [x, v] = curves.back().At(s);
+      auto xa = x.accessor<float, 2>();
+      auto va = v.accessor<float, 2>();
+      std::vector<double> arc(static_cast<std::size_t>(m) + 1, 0.0);
+      for (int i = 0; i < m; ++i) {
+        double step = 0;
+        for (int c = 0; c < 3; ++c) step += std::pow(xa[(i + 1) % m][c] - xa[i][c], 2);
+        arc[static_cast<std::size_t>(i) + 1] = arc[static_cast<std::size_t>(i)] + std::sqrt(step);
+      }
+      const double length = arc.back();
+      torch::Tensor tube = torch::empty({m}, torch::kFloat32);
+      auto ta = tube.accessor<float, 1>();
+      for (int i = 0; i < m; ++i) {
+        double speed = 0;
+        for (int c = 0; c < 3; ++c) speed += double(va[i][c]) * va[i][c];
+        mean_speed += std::sqrt(speed) / (m * static_cast<double>(demos.size()));
+        double clear = options.push_sigma * 4;
+        for (int j = 0; j < m; ++j) {
+          double dist = 0;
+          for (int c = 0; c < 3; ++c) dist += std::pow(xa[j][c] - xa[i][c], 2);
+          dist = std::sqrt(dist);
+          const double along =
+              std::abs(arc[static_cast<std::size_t>(i)] - arc[static_cast<std::size_t>(j)]);
+          const double apart = std::min(along, length - along);
+          if (apart > 2 * dist + 1e-6) clear = std::min(clear, dist);
+        }
+        // Inside a bend: the radius through the samples either side.
+        const int a = (i + m - 1) % m, b = (i + 1) % m;
+        double ab = 0, ai = 0, ib = 0;
+        for (int c = 0; c < 3; ++c) {
+          ab += std::pow(xa[b][c] - xa[a][c], 2);
+          ai += std::pow(xa[i][c] - xa[a][c], 2);
+          ib += std::pow(xa[b][c] - xa[i][c], 2);
+        }
+        double cross = 0;
+        {
+          const double u0 = xa[i][0] - xa[a][0], u1 = xa[i][1] - xa[a][1], u2 = xa[i][2] - xa[a][2];
+          const double w0 = xa[b][0] - xa[a][0], w1 = xa[b][1] - xa[a][1], w2 = xa[b][2] - xa[a][2];
+          cross = std::sqrt(std::pow(u1 * w2 - u2 * w1, 2) + std::pow(u2 * w0 - u0 * w2, 2) +
+                            std::pow(u0 * w1 - u1 * w0, 2));
+        }
+        const double radius =
+            cross > 1e-12 ? std::sqrt(ab * ai * ib) / (2 * cross) : options.push_sigma * 4;
+        ta[i] = static_cast<float>(std::min({options.push_sigma, clear / 4, radius / 2}));
+      }
+      tubes.push_back(tube);
+    }
+    torch::optim::Adam field_optimiser(net->parameters(),
+                                       torch::optim::AdamOptions(options.field_learning_rate));
+    const double floor2 = std::pow(0.1 * mean_speed, 2);
+    const int per_demo = std::max(1, options.field_batch / static_cast<int>(demos.size()));
+    for (int it = 0; it < options.field_iterations; ++it, ++iteration) {
+      const double lr =
+          options.field_learning_rate *
+          (0.01 + 0.495 * (1 + std::cos(M_PI * it / std::max(1, options.field_iterations - 1))));
+      for (auto& group : field_optimiser.param_groups())
+        static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+      std::vector<torch::Tensor> xs, targets, weights;
+      for (std::size_t d = 0; d < curves.size(); ++d) {
+        const torch::Tensor s = torch::rand({per_demo}, torch::kFloat64);
+        const auto [x, v] = curves[d].At(s);
+        const torch::Tensor speed2 = (v * v).sum(1, true);
+        const torch::Tensor t = v / speed2.sqrt().clamp_min(1e-9);
+        const torch::Tensor index = (s * m).floor().to(torch::kLong).clamp(0, m - 1);
+        const torch::Tensor sigma = tubes[d].index_select(0, index).unsqueeze(1);
+        torch::Tensor push = torch::randn({per_demo, 3}) * sigma;
+        push = push - (push * t).sum(1, true) * t;
+        // Half the points on the curve itself.
+        push.slice(0, 0, per_demo / 2).zero_();
+        xs.push_back(x + push);
+        targets.push_back(v - options.push_decay * push);
+        weights.push_back(1.0 / (speed2 + floor2));
+      }
+      const torch::Tensor x = torch::cat(xs), target = torch::cat(targets), w = torch::cat(weights);
+      const torch::Tensor loss = (w * (field(x) - target).pow(2)).sum(1).mean();
+      field_optimiser.zero_grad();
+      loss.backward();
+      torch::nn::utils::clip_grad_norm_(net->parameters(), options.gradient_clip);
+      field_optimiser.step();
+      const double value = loss.item<double>();
+      if (!std::isfinite(value))
+        return fail("training diverged (loss is not finite) at iteration " +
+                    std::to_string(iteration));
+      if ((iteration + 1) % options.check_every == 0 && it + 1 >= options.field_iterations / 2)
+        checkpoint();
+      if (progress) progress({iteration + 1, total, value, best ? best_rmse : 0.0, seconds()});
+      if (options.max_seconds > 0 && seconds() > options.max_seconds) out_of_time = true;
+      if (options.stop && options.stop()) out_of_time = true;
+      if (out_of_time) break;
+    }
+    checkpoint();
+  }
   for (const NodePhase& phase : options.phases) {
     for (int it = 0; it < phase.iterations && !out_of_time; ++it, ++iteration) {
       // Cosine decay from lr to 0.1 lr over the phase.

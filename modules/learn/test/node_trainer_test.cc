@@ -21,10 +21,11 @@ namespace {
 TEST(NodeTrainer, ShortTrainingLowersTheLossAndTracksTheDemo) {
   const auto demos = GenerateDemonstrations(test::ExamplePattern("wipe_left"), 1, 3);
   NodeTrainOptions o;
+  o.field_iterations = 0;  // shooting alone
   o.phases = {{8, 150, 3e-3}};
   o.check_every = 25;
   o.period_tolerance = 0;  // the fit alone (150 iterations seldom come round the loop)
-  o.max_seconds = 0.0;     // bounded by the 150 iterations, never by the clock (issue 12)
+  o.max_seconds = 0.0;     // bounded by the 150 iterations, never by the clock
   int calls = 0;
   const auto r = TrainNode(demos, o, [&](const NodeProgress& p) {
     ++calls;
@@ -59,6 +60,7 @@ TEST(NodeTrainer, CheckpointsAreJudgedAgainstTheJudgedDemosWithTheirTimeScale) {
   for (std::size_t i = 0; i < n; ++i)
     taught[0].position[i] = curve.Position(2 * std::numbers::pi * static_cast<double>(i) / (n - 1));
   NodeTrainOptions o;
+  o.field_iterations = 0;  // shooting alone
   o.phases = {{8, 400, 3e-3}};
   o.judged = recorded;
   const auto r = TrainNode(taught, o);
@@ -91,6 +93,34 @@ TEST(NodeTrainer, CheckpointsAreJudgedAgainstTheJudgedDemosWithTheirTimeScale) {
   EXPECT_FALSE(TrainNode(taught, o).ok());
   o.judged = {ds::Resample(recorded[0], 150)};
   EXPECT_FALSE(TrainNode(taught, o).ok());
+}
+
+// The field regressed onto the demo's curve alone, without a single rollout in training
+// (600 iterations), comes round the loop and stays near it: its cycle's period is the
+// demo's within 2 %, and its one-period rollout is within 2 cm of the 1.9 m loop (an
+// untrained field's wanders off by tens of centimetres).
+TEST(NodeTrainer, TheFieldRegressedOntoTheCurveComesRoundTheLoop) {
+  if (!NodeTrainerAvailable()) GTEST_SKIP() << "built without libtorch";
+  const auto demos = GenerateDemonstrations(test::ExamplePattern("wipe_left"), 1, 3);
+  NodeTrainOptions o;
+  o.field_iterations = 600;
+  o.phases.clear();
+  o.period_tolerance = 0;
+  int calls = 0;
+  const auto r = TrainNode(demos, o, [&](const NodeProgress& p) {
+    ++calls;
+    EXPECT_EQ(p.total, 600);
+  });
+  ASSERT_TRUE(r.ok()) << r.diagnostics()[0].message;
+  EXPECT_EQ(calls, 600);
+  EXPECT_EQ(r.value().iterations, 600);
+  EXPECT_LT(r.value().best_rmse, 0.02);  // 6.3 mm measured (release build)
+  EXPECT_NEAR(RolloutRmse(r.value().mlp, demos[0]), r.value().best_rmse, 1e-9);
+  const double period = RolloutPeriod(r.value().mlp, demos[0]);
+  EXPECT_NEAR(period, 1.0, 0.02);
+  // Neither phase can be empty when the other is.
+  o.field_iterations = 0;
+  EXPECT_FALSE(TrainNode(demos, o).ok());
 }
 
 TEST(NodeTrainer, FullRecipeMeetsTheTargets) {

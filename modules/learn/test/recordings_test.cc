@@ -62,7 +62,8 @@ const std::vector<Recorded>& Recordings() {
 
 bool Open(const Recorded& r) { return r.pattern.recording && r.pattern.recording->open(); }
 
-// The recordings have the properties of the table of issue 27 (docs/learning.md §9).
+// The recordings have the lab recordings' properties (docs/learning.md §9): gaps of
+// 0.5-3 cm, 14x speed variation, repeated samples, strokes of 11-81 cm, turns of 1.2 rad.
 TEST(Recordings, HaveTheLabRecordingsProperties) {
   const auto& all = Recordings();
   ASSERT_EQ(all.size(), 11u);

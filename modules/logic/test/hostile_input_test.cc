@@ -1,4 +1,4 @@
-// Issue 32: formulas nested as deep as the parser allows on a small stack, CRLF files,
+// Formulas nested as deep as the parser allows on a small stack, CRLF files,
 // text that would be exponentially long, words with a diagnostic per letter.
 #include <pthread.h>
 

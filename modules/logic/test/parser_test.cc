@@ -66,7 +66,7 @@ TEST(Parser, GluedTemporalLettersAreOperators) {
   EXPECT_EQ(P("aUb"), F::Ap("aUb"));  // only whole words are binary operators
 }
 
-// Issue 12: as in Spot, F, G or X followed by a digit starts a proposition ("X0" is
+// As in Spot, F, G or X followed by a digit starts a proposition ("X0" is
 // not X false), and the printer never writes such a glued constant.
 TEST(Parser, OperatorLetterAndDigitIsAPropositionAsInSpot) {
   EXPECT_EQ(P("X1"), F::Ap("X1"));
@@ -172,10 +172,11 @@ TEST(Parser, LongConjunctionChainsAreLinear) {
 }
 
 TEST(Parser, BadNamesAndCharacters) {
-  EXPECT_EQ(Parse("2a U b").diagnostics.at(0).message,
-            "'2a' is not a valid atomic proposition (a name starts with a letter, '_' or '.'); quote "
-            "it "
-            "as \"2a\"");
+  EXPECT_EQ(
+      Parse("2a U b").diagnostics.at(0).message,
+      "'2a' is not a valid atomic proposition (a name starts with a letter, '_' or '.'); quote "
+      "it "
+      "as \"2a\"");
   EXPECT_EQ(Parse("a = b").diagnostics.at(0).message,
             "unexpected '='; did you mean '->' or '<->'?");
   EXPECT_EQ(Parse("\"open").diagnostics.at(0).message,
@@ -210,7 +211,7 @@ TEST(Parser, ParsesThePapersSpecs) {
 namespace rtlplan::logic {
 namespace {
 
-// Issue 13: long chains of right-associative operators are refused before they
+// Long chains of right-associative operators are refused before they
 // recurse (they used to overflow the stack), and long n-ary chains parse in
 // linear time.
 TEST(Parser, LongOperatorChainsAreBoundedOrLinear) {
@@ -229,7 +230,8 @@ TEST(Parser, LongOperatorChainsAreBoundedOrLinear) {
     ASSERT_TRUE(r.ok()) << op;
     EXPECT_EQ(r.formula.num_children(), 100000u);
     EXPECT_EQ(r.aps.size(), 100000u);
-    EXPECT_EQ(r.aps.back().location.column, static_cast<int>(text.size() - std::string("p99999").size()) + 1);
+    EXPECT_EQ(r.aps.back().location.column,
+              static_cast<int>(text.size() - std::string("p99999").size()) + 1);
   }
 }
 

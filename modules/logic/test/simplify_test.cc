@@ -83,7 +83,7 @@ TEST(Simplify, SyntacticImplication) {
   EXPECT_EQ(S("G(a & b) & G a"), "G(a & b)");
 }
 
-// Issue 18's rewrites (Spot's basic rules, eventual/universal/suspendable operands).
+// The simplifier's rewrites (Spot's basic rules, eventual/universal/suspendable operands).
 TEST(Simplify, SuspendableParts) {
   EXPECT_EQ(S("F(a & GFb)"), "Fa & GFb");
   EXPECT_EQ(S("G(a | FGb)"), "Ga | FGb");

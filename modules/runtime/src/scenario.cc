@@ -16,7 +16,7 @@
 #include "rtlplan/runtime/events.h"
 #include "rtlplan/runtime/scene_file.h"
 #include "rtlplan/sim/scene_world.h"
-#include "rtlplan/spec/yaml.h"
+#include "rtlplan/yaml/yaml.h"
 
 namespace rtlplan::runtime {
 
@@ -33,7 +33,7 @@ std::string Resolve(const std::string& scenario_path, const std::string& relativ
 // An event's fields in a YAML mapping, with errors placed at their keys.
 class YamlEventFields final : public EventFields {
  public:
-  YamlEventFields(spec::YamlReader& y, const YAML::Node& map) : y_(y), map_(map) {}
+  YamlEventFields(yaml::YamlReader& y, const YAML::Node& map) : y_(y), map_(map) {}
   std::vector<std::string> Keys() const override {
     std::vector<std::string> out;
     for (const auto& kv : map_) out.push_back(y_.Key(kv.first));
@@ -62,7 +62,7 @@ class YamlEventFields final : public EventFields {
   }
 
  private:
-  spec::YamlReader& y_;
+  yaml::YamlReader& y_;
   const YAML::Node& map_;
 };
 
@@ -211,7 +211,7 @@ std::string FormatNumber(double v) {
 
 // A number with an optional unit after it ("2/s", "0.2 s", "200 ms"): the unit's factor
 // applied, within [lo, hi] in the first unit's terms.
-std::optional<double> WithUnit(spec::YamlReader& y, const YAML::Node& n, const char* what,
+std::optional<double> WithUnit(yaml::YamlReader& y, const YAML::Node& n, const char* what,
                                std::initializer_list<std::pair<std::string_view, double>> units,
                                double lo, double hi) {
   if (!n.IsScalar()) {
@@ -248,7 +248,7 @@ std::optional<double> WithUnit(spec::YamlReader& y, const YAML::Node& n, const c
 }
 
 // limits: {switch_rate: 6/s, dwell: 0.1 s, pushed_barriers: report | judge}
-void ReadLimits(spec::YamlReader& y, const YAML::Node& n, RunLimits& limits) {
+void ReadLimits(yaml::YamlReader& y, const YAML::Node& n, RunLimits& limits) {
   if (!n.IsMap()) {
     y.Error(n.Mark(),
             "'limits' is a mapping: {switch_rate: N/s, dwell: S s, pushed_barriers: report | "
@@ -310,7 +310,7 @@ std::string TopicProblem(const std::string& t) {
 }
 
 // bridge: {domain: 0, discovery: localhost, state_timeout: 50 ms, command: twist, topics: {...}}
-void ReadBridge(spec::YamlReader& y, const YAML::Node& n, BridgeSettings& b) {
+void ReadBridge(yaml::YamlReader& y, const YAML::Node& n, BridgeSettings& b) {
   b.where = y.Where(n.Mark());
   if (!n.IsMap()) {
     y.Error(n.Mark(),
@@ -436,15 +436,15 @@ namespace {
 constexpr int kMaxBaseDepth = 4;
 
 Result<Scenario> LoadScenarioAt(std::string_view yaml, const std::string& path,
-                                const std::vector<spec::YamlOverride>& overrides, int depth);
+                                const std::vector<yaml::YamlOverride>& overrides, int depth);
 
 // A scenario written as another one with values set: `base: FILE` and `set: {KEY.PATH:
 // VALUE}`, the overrides `rtlplan run --set` takes (those from outside applied after).
-Result<Scenario> LoadDerived(spec::YamlReader& y, const YAML::Node& root, const std::string& path,
-                             const std::vector<spec::YamlOverride>& outside, int depth) {
+Result<Scenario> LoadDerived(yaml::YamlReader& y, const YAML::Node& root, const std::string& path,
+                             const std::vector<yaml::YamlOverride>& outside, int depth) {
   y.CheckKeys(root, {"name", "base", "set"}, "a scenario with 'base' (name and set go with it)");
   const std::optional<std::string> base = y.String(root["base"], "base");
-  std::vector<spec::YamlOverride> all;
+  std::vector<yaml::YamlOverride> all;
   if (const YAML::Node set = root["set"]; set && !set.IsNull()) {
     if (!set.IsMap()) {
       y.Error(set.Mark(), "'set' maps KEY.PATH to a value (random.seed: 3, scene:...: 0.1)");
@@ -454,7 +454,7 @@ Result<Scenario> LoadDerived(spec::YamlReader& y, const YAML::Node& root, const 
         YAML::Emitter e;
         e << YAML::Flow << kv.second;
         std::vector<Diagnostic> bad;
-        if (auto o = spec::ParseOverride(key + "=" + e.c_str(), bad)) {
+        if (auto o = yaml::ParseOverride(key + "=" + e.c_str(), bad)) {
           all.push_back(std::move(*o));
         } else if (!bad.empty()) {
           y.Error(kv.first.Mark(), bad.front().message);
@@ -462,10 +462,10 @@ Result<Scenario> LoadDerived(spec::YamlReader& y, const YAML::Node& root, const 
       }
     }
   }
-  for (const spec::YamlOverride& o : outside) all.push_back(o);
-  if (all.size() > spec::YamlOverride::kMaxCount)
+  for (const yaml::YamlOverride& o : outside) all.push_back(o);
+  if (all.size() > yaml::YamlOverride::kMaxCount)
     y.Error(root.Mark(), std::to_string(all.size()) + " overrides; at most " +
-                             std::to_string(spec::YamlOverride::kMaxCount) + " are taken");
+                             std::to_string(yaml::YamlOverride::kMaxCount) + " are taken");
   if (depth >= kMaxBaseDepth)
     y.Error(root["base"].Mark(), "a base names a base more than " + std::to_string(kMaxBaseDepth) +
                                      " times (a loop of files?)");
@@ -478,7 +478,7 @@ Result<Scenario> LoadDerived(spec::YamlReader& y, const YAML::Node& root, const 
   if (!base || y.has_errors()) return Result<Scenario>::Failure(y.TakeDiagnostics());
   std::string text;
   std::vector<Diagnostic> diags = y.TakeDiagnostics();
-  if (!spec::ReadTextFile(file, text, diags)) return Result<Scenario>::Failure(std::move(diags));
+  if (!yaml::ReadTextFile(file, text, diags)) return Result<Scenario>::Failure(std::move(diags));
   Result<Scenario> r = LoadScenarioAt(text, file, all, depth + 1);
   for (const Diagnostic& d : r.diagnostics()) diags.push_back(d);
   if (!r.ok()) return Result<Scenario>::Failure(std::move(diags));
@@ -491,32 +491,32 @@ Result<Scenario> LoadDerived(spec::YamlReader& y, const YAML::Node& root, const 
 }  // namespace
 
 Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path,
-                              const std::vector<spec::YamlOverride>& overrides) {
+                              const std::vector<yaml::YamlOverride>& overrides) {
   return LoadScenarioAt(yaml, path, overrides, 0);
 }
 
 namespace {
 
 Result<Scenario> LoadScenarioAt(std::string_view yaml, const std::string& path,
-                                const std::vector<spec::YamlOverride>& overrides, int depth) {
+                                const std::vector<yaml::YamlOverride>& overrides, int depth) {
   {
     // A scenario made of another (base: FILE): the overrides are passed on, not applied here.
-    spec::YamlReader probe(yaml, path);
+    yaml::YamlReader probe(yaml, path);
     const std::optional<YAML::Node> doc = probe.Load();
     if (doc && doc->IsMap() && (*doc)["base"])
       return LoadDerived(probe, *doc, path, overrides, depth);
   }
-  spec::YamlReader y(yaml, path);
+  yaml::YamlReader y(yaml, path);
   Scenario sc;
   sc.source = path;
-  if (overrides.size() > spec::YamlOverride::kMaxCount) {
+  if (overrides.size() > yaml::YamlOverride::kMaxCount) {
     y.Add(SourceLocation{}, Severity::kError,
           std::to_string(overrides.size()) + " overrides; at most " +
-              std::to_string(spec::YamlOverride::kMaxCount) + " are taken");
+              std::to_string(yaml::YamlOverride::kMaxCount) + " are taken");
     return Result<Scenario>::Failure(y.TakeDiagnostics());
   }
   sc.overrides = overrides;
-  y.SetOverrides(overrides, spec::YamlOverride::File::kScenario);
+  y.SetOverrides(overrides, yaml::YamlOverride::File::kScenario);
   const std::optional<YAML::Node> loaded = y.Load();
   if (!loaded) return Result<Scenario>::Failure(y.TakeDiagnostics());
   const YAML::Node& root = *loaded;
@@ -718,18 +718,18 @@ Result<Scenario> LoadScenarioAt(std::string_view yaml, const std::string& path,
 }  // namespace
 
 Result<Scenario> LoadScenarioFile(const std::string& path,
-                                  const std::vector<spec::YamlOverride>& overrides) {
+                                  const std::vector<yaml::YamlOverride>& overrides) {
   std::string text;
   std::vector<Diagnostic> diags;
-  if (!spec::ReadTextFile(path, text, diags)) return Result<Scenario>::Failure(std::move(diags));
+  if (!yaml::ReadTextFile(path, text, diags)) return Result<Scenario>::Failure(std::move(diags));
   return LoadScenario(text, path, overrides);
 }
 
 Result<Scenario> LoadScenarioSetting(const std::string& path, const std::vector<std::string>& set) {
-  std::vector<spec::YamlOverride> overrides;
+  std::vector<yaml::YamlOverride> overrides;
   std::vector<Diagnostic> bad;
   for (const std::string& text : set) {
-    if (auto parsed = spec::ParseOverride(text, bad)) overrides.push_back(std::move(*parsed));
+    if (auto parsed = yaml::ParseOverride(text, bad)) overrides.push_back(std::move(*parsed));
   }
   if (!bad.empty()) return Result<Scenario>::Failure(std::move(bad));
   return LoadScenarioFile(path, overrides);

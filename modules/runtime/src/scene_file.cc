@@ -5,7 +5,7 @@
 #include <set>
 
 #include "rtlplan/motion/motion_planner.h"
-#include "rtlplan/spec/yaml.h"
+#include "rtlplan/yaml/yaml.h"
 
 namespace rtlplan::runtime {
 namespace {
@@ -17,10 +17,10 @@ constexpr std::size_t kMaxCells = 4000000;
 class SceneLoader {
  public:
   SceneLoader(std::string_view text, const std::string& path,
-              const std::vector<spec::YamlOverride>& overrides)
+              const std::vector<yaml::YamlOverride>& overrides)
       : y_(text, path) {
     scene_.source = path;
-    y_.SetOverrides(overrides, spec::YamlOverride::File::kScene);
+    y_.SetOverrides(overrides, yaml::YamlOverride::File::kScene);
   }
 
   Result<sim::Scene> Run() {
@@ -808,7 +808,7 @@ class SceneLoader {
     std::string a, b;
     YAML::Mark mark;
   };
-  spec::YamlReader y_;
+  yaml::YamlReader y_;
   sim::Scene scene_;
   std::map<std::string, std::set<std::string>> names_;
   std::map<std::string, YAML::Mark> where_;
@@ -820,15 +820,15 @@ class SceneLoader {
 }  // namespace
 
 Result<sim::Scene> LoadScene(std::string_view yaml, const std::string& path,
-                             const std::vector<spec::YamlOverride>& overrides) {
+                             const std::vector<yaml::YamlOverride>& overrides) {
   return SceneLoader(yaml, path, overrides).Run();
 }
 
 Result<sim::Scene> LoadSceneFile(const std::string& path,
-                                 const std::vector<spec::YamlOverride>& overrides) {
+                                 const std::vector<yaml::YamlOverride>& overrides) {
   std::string text;
   std::vector<Diagnostic> diags;
-  if (!spec::ReadTextFile(path, text, diags)) return Result<sim::Scene>::Failure(std::move(diags));
+  if (!yaml::ReadTextFile(path, text, diags)) return Result<sim::Scene>::Failure(std::move(diags));
   return LoadScene(text, path, overrides);
 }
 

@@ -54,8 +54,8 @@ void ExpectClean(const RunResult& r, const std::string& what) {
     EXPECT_TRUE(v.holds) << what << ": " << v.name << ": " << v.detail;
 }
 
-// The report's verdict figures agree with its own tables (issue 12: "STL deadlines
-// met: 1 of 1" printed above a table that said "interrupted").
+// The report's verdict figures agree with its own tables (never "STL deadlines met:
+// 1 of 1" printed above a table that says "interrupted").
 void ExpectReportConsistent(const RunResult& r, const std::string& what) {
   const auto dir = Scratch("rtlplan_report_check");
   const std::string md = testing::ReadFile(WriteReport(r, dir.string()));

@@ -160,7 +160,7 @@ std::string Nested(int depth) {
          std::string(static_cast<std::size_t>(depth), ']');
 }
 
-// Issue 32 (H14): 200,001 frames (258 MB) were parsed for 21 s before the refusal; the
+// 200,001 frames (258 MB) were parsed for 21 s before the refusal; the
 // lines are counted first.
 TEST(Recording, TooManyFramesAreRefusedBeforeAnyIsParsed) {
   std::string text = Lines(Whiteboard().text)[0] + "\n";
@@ -260,7 +260,7 @@ TEST(Recording, RefusesADamagedFileWithItsLineAndColumn) {
       {"a switch to nothing", edited(2, [](Json& j) { j["switches"][0]["to"] = "fly"; }), 3, 0,
        "a switch to 'fly'"},
       {"the header only", lines[0] + "\n", 1, 0, "no frames"},
-      // Issue 32 (S16): an edge label that is no formula, a key given twice, no scene.
+      // An edge label that is no formula, a key given twice, no scene.
       {"an edge label that is not a formula",
        edited(0, [](Json& j) { j["info"]["automaton"]["edges"][0]["label"] = "G ("; }), 1, 0,
        "an edge's label 'G (' is not a formula"},
@@ -274,7 +274,7 @@ TEST(Recording, RefusesADamagedFileWithItsLineAndColumn) {
        "has no 'scene'"},
       {"a key given twice", with(3, "{\"t\":0.0," + lines[3].substr(1)), 4, 0,
        "the key 't' is given twice in one object"},
-      // The barriers' volumes and the tool's orientation (issue 30's 3-D view).
+      // The barriers' volumes and the tool's orientation (what the page's 3-D view draws).
       {"a barrier of no known kind", edited(1, [](Json& j) { j["barriers"][0]["kind"] = "cone"; }),
        2, 0, "a barrier's kind must be half_space, sphere or capsule, got 'cone'"},
       {"a half-space without its offset", edited(1, [](Json& j) { j["barriers"][0].erase("d"); }),

@@ -28,11 +28,11 @@ TEST(Scenario, TheExamplesLoad) {
   }
 }
 
-std::vector<spec::YamlOverride> Overrides(std::initializer_list<const char*> texts) {
-  std::vector<spec::YamlOverride> out;
+std::vector<yaml::YamlOverride> Overrides(std::initializer_list<const char*> texts) {
+  std::vector<yaml::YamlOverride> out;
   std::vector<Diagnostic> bad;
   for (const char* t : texts) {
-    auto o = spec::ParseOverride(t, bad);
+    auto o = yaml::ParseOverride(t, bad);
     EXPECT_TRUE(o.has_value()) << t << ": " << Render(bad, "");
     if (o) out.push_back(std::move(*o));
   }
@@ -117,12 +117,12 @@ TEST(Scenario, AMistakeInAnOverrideIsPlacedInTheOverride) {
   for (const char* text :
        {"random.push", "=3", "random..push=3", "random.push=", "a b=1", "random.push=1\n2"}) {
     std::vector<Diagnostic> bad;
-    EXPECT_FALSE(spec::ParseOverride(text, bad).has_value()) << text;
+    EXPECT_FALSE(yaml::ParseOverride(text, bad).has_value()) << text;
     ASSERT_EQ(bad.size(), 1u) << text;
     EXPECT_EQ(bad[0].source.rfind("--set ", 0), 0u);
   }
   std::vector<Diagnostic> bad;
-  EXPECT_FALSE(spec::ParseOverride(std::string(5000, 'a') + "=1", bad).has_value());
+  EXPECT_FALSE(yaml::ParseOverride(std::string(5000, 'a') + "=1", bad).has_value());
 }
 
 // A scenario made of another: base: FILE and set: (a falsification's worst case).
@@ -202,7 +202,7 @@ TEST(Scenario, MistakesComeWithLineAndColumn) {
       {head + "name: a\nname: b\n", 4, 1, "key 'name' is given twice"},
       {head + "---\nname: b\n", 4, 1, "a second YAML document"},
       {"spec: /dev/zero\n", 1, 7, "is a device, not a regular file"},
-      // Issue 32 (S19, M3): a motion bound to the model's plot loaded the .json beside it;
+      // A motion bound to the model's plot loaded the .json beside it;
       // a FIFO or a device named as a model "does not exist".
       {head + "motions: {wipe_left: models/wipe_left.svg}\n", 3, 22,
        "'" + (testing::SourceDir() / "examples/models/wipe_left.svg").string() +
@@ -233,7 +233,7 @@ TEST(Scenario, MistakesComeWithLineAndColumn) {
   }
 }
 
-// Issue 32 (M3): a model that is a FIFO or a link to /dev/urandom exists; it is said what
+// A model that is a FIFO or a link to /dev/urandom exists; it is said what
 // it is (and never opened).
 TEST(Scenario, AModelThatIsNotARegularFileIsNamedAsSuch) {
   const std::filesystem::path dir =
@@ -375,7 +375,7 @@ TEST(Scenario, RandomSetsStaysAndMovesFollowTheScene) {
 namespace rtlplan::runtime {
 namespace {
 
-// Issue 13: problems found when a scenario meets its spec and world used to name the
+// Problems found when a scenario meets its spec and world used to name the
 // scenario file with no line; an unused motion binding went unnoticed.
 TEST(Runner, ProblemsBetweenTheScenarioAndItsSpecArePlaced) {
   const auto dir = std::filesystem::temp_directory_path() /

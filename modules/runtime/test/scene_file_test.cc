@@ -155,7 +155,7 @@ TEST(SceneFile, MoreObstaclesThanTheMotionPlannerTakesAreRefused) {
   EXPECT_NE(Render(r.diagnostics(), "").find("the motion planner takes at most 8"),
             std::string::npos)
       << Render(r.diagnostics(), "");
-  // Issue 32 (M4): placed on the ninth obstacle, not on the scene's first line.
+  // Placed on the ninth obstacle, not on the scene's first line.
   EXPECT_EQ(r.diagnostics()[0].location, (SourceLocation{10, 60})) << Render(r.diagnostics(), "");
 }
 

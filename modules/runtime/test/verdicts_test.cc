@@ -1,4 +1,4 @@
-// Verdicts a robot's owner would sign (issue 26), each on the run that showed the
+// Verdicts a robot's owner would sign, each on the run that showed the
 // problem: a whiteboard that chattered, a reach a keep-out blocked, a push that pinned
 // the tool against a keep-out, mannequin visits nobody finished, events after the end of
 // a run cut short, and the built-in hold.
@@ -47,7 +47,7 @@ const Verdict* Find(const std::vector<Verdict>& verdicts, const std::string& nam
 
 // The whiteboard with a stain where wiping carries the pad across at_stain's 5 cm and
 // back: without hysteresis the planner switched sp -> wstain -> sp ... 20 times in half a
-// second (issue 26; its stain at (0.4477, -0.0019) at 3.71 s; since reaches get at least
+// second (its stain at (0.4477, -0.0019) at 3.71 s; since reaches get at least
 // the switch's blend as their t*, these three do it, hundreds of times), which the
 // switching verdict fails; with the scene's default hysteresis (off beyond 2 x within)
 // none of them chatters, and every verdict holds.
@@ -245,7 +245,7 @@ TEST(Verdicts, AViolationAPushDroveIsBlamedOnThePushAndTheHoldReturns) {
   EXPECT_FALSE(Find(judged, "safety barriers")->holds);
 }
 
-// Issue 26's mannequin seeds: a visit that began while the robot still waited at the bowl
+// The mannequin's seeds: a visit that began while the robot still waited at the bowl
 // (chosen again, already met) was never served, and an entry while present cancelled the
 // leaving of one being served. A person who comes while the tool waits at the bowl is
 // served there now, and an entry while present changes nothing (and says so: the world's

@@ -243,7 +243,8 @@ TEST(SceneWorld, ContactSurfacesFromTheShapes) {
 
 // Hysteresis: a near observation turns on within `within` and off only beyond `leave`
 // (default twice `within`), so that a motion run on arrival that carries the tool across
-// one radius and back does not make it flicker (issue 26's chattering whiteboard).
+// one radius and back does not make it flicker (the whiteboard that chattered 20 times in
+// half a second).
 TEST(SceneWorld, ANearObservationTurnsOffOnlyBeyondItsLeaveDistance) {
   Scene scene = test::BodyScene();
   scene.observations.push_back(
@@ -315,8 +316,8 @@ TEST(SceneWorld, ADebouncedObservationIgnoresFlickersShorterThanItsTime) {
 }
 
 // Events that find nothing to change say why and change nothing: an entry while present
-// starts no visit and does not cancel the one being served (issue 26: mannequin seed
-// 20028 re-entered while leaving, stayed for ever and was never counted served).
+// starts no visit and does not cancel the one being served (the mannequin's seed 20028:
+// a person re-entered while leaving, stayed for ever and was never counted served).
 TEST(SceneWorld, AnEventThatChangesNothingSaysWhyAndAVisitBeingServedGoesOn) {
   Scene scene = test::BodyScene();
   scene.people[0].served_by = "bowl";

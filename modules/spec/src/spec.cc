@@ -10,17 +10,18 @@
 
 #include "rtlplan/logic/parser.h"
 #include "rtlplan/logic/printer.h"
-#include "rtlplan/spec/yaml.h"
+#include "rtlplan/yaml/yaml.h"
 
 namespace rtlplan::spec {
 namespace {
 
 class Loader {
  public:
-  Loader(std::string_view text, std::string_view source, const std::vector<YamlOverride>& overrides)
+  Loader(std::string_view text, std::string_view source,
+         const std::vector<yaml::YamlOverride>& overrides)
       : y_(text, source) {
     spec_.source = std::string(source);
-    y_.SetOverrides(overrides, YamlOverride::File::kSpec);
+    y_.SetOverrides(overrides, yaml::YamlOverride::File::kSpec);
   }
 
   Result<Spec> Run() {
@@ -249,7 +250,7 @@ class Loader {
       y_.Error(n.Mark(), std::string("'") + what + "' must be LTL text");
       return std::nullopt;
     }
-    const YamlReader::LocatedText located = y_.Located(n);
+    const yaml::YamlReader::LocatedText located = y_.Located(n);
     logic::ParseOptions o;
     o.source_name = y_.source();
     o.source_map = &located.map;
@@ -394,7 +395,7 @@ class Loader {
     return true;
   }
 
-  YamlReader y_;
+  yaml::YamlReader y_;
   Spec spec_;
   std::set<std::string> declared_;
 };
@@ -464,14 +465,15 @@ int Spec::ObservationIndex(std::string_view name) const noexcept {
 }
 
 Result<Spec> LoadSpec(std::string_view yaml, std::string_view source_name,
-                      const std::vector<YamlOverride>& overrides) {
+                      const std::vector<yaml::YamlOverride>& overrides) {
   return Loader(yaml, source_name, overrides).Run();
 }
 
-Result<Spec> LoadSpecFile(const std::string& path, const std::vector<YamlOverride>& overrides) {
+Result<Spec> LoadSpecFile(const std::string& path,
+                          const std::vector<yaml::YamlOverride>& overrides) {
   std::string text;
   std::vector<Diagnostic> diags;
-  if (!ReadTextFile(path, text, diags)) return Result<Spec>::Failure(std::move(diags));
+  if (!yaml::ReadTextFile(path, text, diags)) return Result<Spec>::Failure(std::move(diags));
   return LoadSpec(text, path, overrides);
 }
 

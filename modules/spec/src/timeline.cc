@@ -5,12 +5,12 @@
 #include <vector>
 
 #include "rtlplan/spec/spec.h"
-#include "rtlplan/spec/yaml.h"
+#include "rtlplan/yaml/yaml.h"
 
 namespace rtlplan::spec {
 
 Result<Timeline> LoadTimeline(std::string_view yaml, const Spec& spec, std::string_view source) {
-  YamlReader y(yaml, source);
+  yaml::YamlReader y(yaml, source);
   Timeline tl;
   tl.reach_time.assign(spec.behaviours.size(), 1.0);
   const std::optional<YAML::Node> loaded = y.Load();

@@ -186,7 +186,7 @@ TEST(Spec, AReachMayNameAnOrientation) {
 namespace rtlplan::spec {
 namespace {
 
-// Issue 13: errors inside formulas written as multi-line plain or quoted YAML
+// Errors inside formulas written as multi-line plain or quoted YAML
 // scalars, with escapes, tags or CRLF line ends, were placed on the wrong line or
 // column. `undeclared` is the name to find; its place is given as (line, column).
 TEST(Spec, FormulaErrorsArePlacedInEveryScalarStyle) {
@@ -236,9 +236,9 @@ TEST(Spec, FormulaErrorsArePlacedInEveryScalarStyle) {
   }
 }
 
-// Issue 13: a key given twice (the last one won), a second document, NaN and
+// A key given twice (the last one won), a second document, NaN and
 // out-of-range numbers were accepted without a word.
-// Issue 32 (S11): `fallback: ''` was taken as hold, `reach: ''` as an empty target.
+// `fallback: ''` was taken as hold, `reach: ''` as an empty target.
 TEST(Spec, AnEmptyNameIsRefusedAtItsLine) {
   const std::string good =
       "uncontrollable: {hot: ''}\n"
@@ -260,7 +260,7 @@ TEST(Spec, AnEmptyNameIsRefusedAtItsLine) {
   }
 }
 
-// Issue 32 (S9, S10): an event listed after a later one was sorted before it, one after
+// An event listed after a later one was sorted before it, one after
 // the end was dropped: both are mistakes at their 't'.
 TEST(Spec, TimelineEventsOutOfOrderOrAfterTheEndAreRefused) {
   const Result<Spec> spec =

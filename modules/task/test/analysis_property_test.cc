@@ -1,4 +1,4 @@
-// The deadlock analysis against exhaustive replays on random specs (issue 12), both
+// The deadlock analysis against exhaustive replays on random specs, both
 // ways: a witness replays to a deadlock at its last tick and not before (through the
 // planner's Tick and through the `plan` replay), and when the analysis says "holds"
 // no schedule of observations — of every short length, and random long ones with
@@ -19,8 +19,8 @@ namespace {
 // invariant assumption.
 std::string RandomSpecYaml(std::mt19937_64& rng, bool& with_assumption) {
   const char* obs[] = {"o0", "!o0", "o1", "!o1", "o0 & o1", "o0 | o1", "o0 & !o1"};
-  const char* beh[] = {"b0", "b1", "b2", "F b0", "F b1", "X b2", "b0 U b1", "G F b2", "F G b0",
-                       "b1 W b0", "X X b1"};
+  const char* beh[] = {"b0",      "b1",     "b2",     "F b0",    "F b1",  "X b2",
+                       "b0 U b1", "G F b2", "F G b0", "b1 W b0", "X X b1"};
   std::string formula;
   const int n = 1 + static_cast<int>(rng() % 3);
   for (int i = 0; i < n; ++i) {
@@ -37,8 +37,8 @@ std::string RandomSpecYaml(std::mt19937_64& rng, bool& with_assumption) {
          "  b0: {motion: m0}\n"
          "  b1: {motion: m1}\n"
          "  b2: {reach: [0.4, 0, 0.1], deadline: 1}\n"
-         "formula: " + formula + "\n" +
-         (with_assumption ? "assume: G !(o0 & o1)\n" : "");
+         "formula: " +
+         formula + "\n" + (with_assumption ? "assume: G !(o0 & o1)\n" : "");
 }
 
 // Ticks σu sequence `sigmas` from the start (reaches complete when `complete` says);

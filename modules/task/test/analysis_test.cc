@@ -63,7 +63,7 @@ TEST(Analysis, FindsADeadlockWithAShortestWitness) {
   EXPECT_EQ(p.last_decision().behaviour, s.BehaviourIndex("wait"));
 }
 
-// Issue 12: the analysis followed one committed state on nondeterministic automata
+// The analysis followed one committed state on nondeterministic automata
 // and reported deadlocks the planner's state set avoids ("FAILS", while replaying the
 // witness never deadlocked). Now its verdict is the planner's: the witness, if any,
 // replays to a deadlock, and "holds" survives every short schedule.
@@ -98,7 +98,7 @@ TEST(Analysis, SaysWhenTheSpecIsUnsatisfiable) {
   EXPECT_EQ(AnalyzeDeadlocks(p).verdict, DeadlockReport::Verdict::kUnsatisfiable);
 }
 
-// Issue 12: the authors' whiteboard spec fails on valuations that cannot occur
+// The authors' whiteboard spec fails on valuations that cannot occur
 // (left and right at once); an invariant says so.
 TEST(Analysis, AnInvariantRemovesImpossibleValuations) {
   const std::string base =
@@ -145,8 +145,8 @@ TEST(Analysis, ATransitionConstraintRestrictsTheNextObservations) {
   EXPECT_NE(r.verdict, DeadlockReport::Verdict::kTooLarge);
   // Whatever the verdict, a witness obeys the assumption step by step.
   for (std::size_t i = 0; i + 1 < r.witness.size(); ++i) {
-    EXPECT_TRUE(assume.Allows(i, r.witness[i].sigma_u, r.witness[i].behaviour,
-                              r.witness[i + 1].sigma_u));
+    EXPECT_TRUE(
+        assume.Allows(i, r.witness[i].sigma_u, r.witness[i].behaviour, r.witness[i + 1].sigma_u));
   }
 }
 
@@ -159,12 +159,11 @@ TEST(Analysis, RefusesAssumptionsOutsideTheSafetyFragment) {
     const char* assume;
     const char* says;
   };
-  for (const Case& c : std::vector<Case>{
-           {"G F o", "'F' is not supported"},
-           {"G(o -> X X o)", "X inside X"},
-           {"G(o -> X a)", "reads the robot's next behaviour"},
-           {"G(a -> b)", "reads no observation"},
-           {"G(o -> a)", "constrain the robot's behaviour"}}) {
+  for (const Case& c : std::vector<Case>{{"G F o", "'F' is not supported"},
+                                         {"G(o -> X X o)", "X inside X"},
+                                         {"G(o -> X a)", "reads the robot's next behaviour"},
+                                         {"G(a -> b)", "reads no observation"},
+                                         {"G(o -> a)", "constrain the robot's behaviour"}}) {
     const std::string yaml = base + "assume: " + c.assume + "\n";
     const Result<spec::Spec> r = spec::LoadSpec(yaml, "t.yaml");
     ASSERT_FALSE(r.ok()) << c.assume;
@@ -175,7 +174,7 @@ TEST(Analysis, RefusesAssumptionsOutsideTheSafetyFragment) {
   }
 }
 
-// Issue 12: 13 observations were "skipped" with exit 0; now up to 16 that matter are
+// 13 observations were "skipped" with exit 0; now up to 16 that matter are
 // analysed, observations that never occur on an edge cost nothing, and beyond the
 // limit the report says so.
 TEST(Analysis, ManyObservationsAreAnalysedOrRefusedWithAReason) {
@@ -208,7 +207,7 @@ TEST(Analysis, ManyObservationsAreAnalysedOrRefusedWithAReason) {
   }
 }
 
-// Issue 12: X over reach behaviours. The planner counts a held reach as one letter;
+// X over reach behaviours. The planner counts a held reach as one letter;
 // the run's word must too, so the replay finds no violation where the spec is met.
 TEST(Replay, AHeldReachIsOneLetter) {
   const spec::Spec s = Load(
@@ -223,9 +222,8 @@ TEST(Replay, AHeldReachIsOneLetter) {
   tl.duration = 5;
   tl.reach_time = {0.5, 0.75};
   std::vector<int> order;
-  const ReplayResult r = Replay(p, tl, Assumptions(s), [&](const ReplayEvent& e) {
-    order.push_back(e.decision.behaviour);
-  });
+  const ReplayResult r = Replay(
+      p, tl, Assumptions(s), [&](const ReplayEvent& e) { order.push_back(e.decision.behaviour); });
   EXPECT_FALSE(r.word.violated);
   EXPECT_TRUE(r.word.continuation);
   EXPECT_TRUE(r.all_hold());
@@ -236,7 +234,7 @@ TEST(Replay, AHeldReachIsOneLetter) {
   for (std::size_t i = 1; i < order.size(); ++i) EXPECT_NE(order[i - 1], order[i]);
 }
 
-// Issue 12: a reach chosen again right after it completed is a new instance: it
+// A reach chosen again right after it completed is a new instance: it
 // takes its reach time again (it used to finish in one tick).
 TEST(Replay, AReachChosenAgainTakesItsTimeAgain) {
   const spec::Spec s = Load(
@@ -257,7 +255,7 @@ TEST(Replay, AReachChosenAgainTakesItsTimeAgain) {
   (void)new_instances;
 }
 
-// Issue 12: a reach that the planner keeps across a change of observations is the
+// A reach that the planner keeps across a change of observations is the
 // same instance (same start), not a new one.
 TEST(Planner, AReachKeptAcrossAChangeOfObservationsIsTheSameInstance) {
   const spec::Spec s = Load(
@@ -310,7 +308,7 @@ TEST(WordJudge, JudgesTheWordAndThePlannedContinuation) {
   EXPECT_EQ(w.letters, 5u);
 }
 
-// Issue 12: Explain's plan follows the planner's own choices (it used to take the
+// Explain's plan follows the planner's own choices (it used to take the
 // first edge of equal cost, contradicting the decision), and the reason names the
 // cube that matched, not the whole label.
 TEST(Planner, ExplainsWithThePlanItFollows) {

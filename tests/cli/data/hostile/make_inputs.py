@@ -1,4 +1,4 @@
-"""Inputs of the hostile CLI cases too large to keep in the repository (issue 32).
+"""Inputs of the hostile CLI cases too large to keep in the repository.
 
     python3 make_inputs.py implicit20 OUT.hoa   # 2^20 implicitly labelled edges, 2 MB
     python3 make_inputs.py drawing100k OUT.txt  # 100,000 drawn trajectories

@@ -65,7 +65,7 @@ inline constexpr std::size_t kMaxRecipeMotions = 64;
 
 /// The motions of a recipe file, in the file's order.
 Result<std::vector<MotionPattern>> LoadDemoRecipes(std::string_view yaml, const std::string& path);
-/// The same, reading the file (refused over spec::YamlReader::kMaxBytes).
+/// The same, reading the file (refused over yaml::YamlReader::kMaxBytes).
 Result<std::vector<MotionPattern>> LoadDemoRecipesFile(const std::string& path);
 
 }  // namespace rtlplan::learn

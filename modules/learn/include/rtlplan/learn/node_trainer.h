@@ -10,13 +10,22 @@
 /// - time normalised, dx/ds = f(x), one RK4 step per demo sample (h = 1/M, M the
 ///   samples of one closed period: the last demo sample, equal to the first, is
 ///   dropped and the window wraps around);
-/// - loss: multiple shooting over windows of K steps from a minibatch of start
-///   samples of all demos, plus as many windows started off the path by a normal
-///   push δ⊥ ~ N(0, σ²) (σ = 1 cm) whose targets decay back as e^{−λkh} δ⊥ (an attracting
-///   cycle, not just a fit);
-/// - Adam with per-phase cosine decay to 0.1·lr and gradient-norm clipping; phases
-///   K = 8 for 1500 iterations at 3e-3, then K = 30 for 750 at 2e-3; the best
-///   checkpoint by one-period rollout RMSE (checked every 25 iterations) is kept;
+/// - first, the field regressed onto the demos' closed curves (derivative matching, no
+///   rollouts): at random phases of each demo's trigonometric interpolant (exact for the
+///   Fourier curve Learn teaches from), on the curve and pushed off it by δ⊥ ~ N(0, σ²)
+///   (σ = 1 cm, at most a quarter of the way to another branch and half the bend's
+///   radius), f(x) = dc/ds − λδ⊥ (λ = 20 per normalised time: an attracting cycle, not
+///   just a fit), each error relative to the speed there (a field of position alone sets
+///   its phase by its speed: where the demo is slow, the same error lags it more);
+///   Adam, 8000 iterations of 1024 points, cosine decay from 1e-2 to 1e-4;
+/// - then multiple shooting over windows of K = 30 RK4 steps from a minibatch of start
+///   samples of all demos, plus as many windows started off the path by a push whose
+///   targets decay back as e^{−λkh} δ⊥, 500 iterations at 2e-3 (Adam, per-phase cosine
+///   decay to 0.1·lr, gradient-norm clipping); the best checkpoint by one-period rollout
+///   RMSE (checked every 25 iterations, from halfway through the regression on) is kept.
+///   The recipe was once shooting alone, K = 8 for 1500
+///   iterations then K = 30 for 750: on the regression suite's loops 10–17 mm in
+///   400–500 s; the regression first reaches 1.4–8 mm in 60–80 s (docs/learning.md §2);
 /// - each checkpoint with its time scale: the field times the c that keeps the cycle's
 ///   period within `period_tolerance` (0.4 %) of the demos' with the least one-period
 ///   rollout RMSE. A field of position alone sets its phase by its speed, which the
@@ -51,7 +60,13 @@ struct NodePhase {
 struct NodeTrainOptions {
   int width = 64;         ///< hidden units per layer
   int hidden_layers = 3;  ///< tanh layers
-  std::vector<NodePhase> phases = {{8, 1500, 3e-3}, {30, 750, 2e-3}};
+  /// The shooting phases, after the field regression (empty: none).
+  std::vector<NodePhase> phases = {{30, 500, 2e-3}};
+  /// Phase 0, field regression (derivative matching) onto the demos' closed curves before
+  /// the shooting phases: iterations (0: none), points per iteration, peak learning rate.
+  int field_iterations = 8000;
+  int field_batch = 1024;
+  double field_learning_rate = 1e-2;
   int batch = 200;           ///< start samples per iteration (plus as many pushed)
   double push_sigma = 0.01;  ///< σ, m (2 cm on one demo in docs/learning.md §2; 1 cm fits 3 closer)
   double push_decay = 20.0;  ///< λ, per normalised time

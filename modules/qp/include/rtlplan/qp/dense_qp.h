@@ -130,4 +130,4 @@ class DenseQp {
 
 }  // namespace rtlplan::qp
 
-#include "rtlplan/qp/dense_qp_impl.h"
+#include "rtlplan/qp/dense_qp_impl.inc"  // IWYU pragma: export

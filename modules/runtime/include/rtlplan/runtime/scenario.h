@@ -35,7 +35,7 @@
 #include "rtlplan/control/panda.h"
 #include "rtlplan/core/result.h"
 #include "rtlplan/sim/world.h"
-#include "rtlplan/spec/yaml.h"
+#include "rtlplan/yaml/yaml.h"
 
 namespace rtlplan::runtime {
 
@@ -128,15 +128,15 @@ struct Scenario {
   BridgeSettings bridge;
   /// Values set from outside the files (`rtlplan run --set`, a sweep), for the scenario,
   /// its scene and its spec (the spec's are applied when the runner loads it).
-  std::vector<spec::YamlOverride> overrides;
+  std::vector<yaml::YamlOverride> overrides;
 };
 
 /// A scenario from YAML text (or a file), with `overrides` applied to it, its scene and
-/// (through Runner::Create) its spec; at most YamlOverride::kMaxCount of them.
+/// (through Runner::Create) its spec; at most yaml::YamlOverride::kMaxCount of them.
 Result<Scenario> LoadScenario(std::string_view yaml, const std::string& path,
-                              const std::vector<spec::YamlOverride>& overrides = {});
+                              const std::vector<yaml::YamlOverride>& overrides = {});
 Result<Scenario> LoadScenarioFile(const std::string& path,
-                                  const std::vector<spec::YamlOverride>& overrides = {});
+                                  const std::vector<yaml::YamlOverride>& overrides = {});
 
 /// A scenario file with overrides given as text ("[scene:|spec:]KEY.PATH=VALUE", as
 /// `rtlplan run --set` takes them): a malformed one is an error placed in its own text.

@@ -41,14 +41,14 @@
 
 #include "rtlplan/core/result.h"
 #include "rtlplan/sim/scene.h"
-#include "rtlplan/spec/yaml.h"
+#include "rtlplan/yaml/yaml.h"
 
 namespace rtlplan::runtime {
 
 /// A scene from YAML text (or a file), with the `scene:` overrides among `overrides`.
 Result<sim::Scene> LoadScene(std::string_view yaml, const std::string& path,
-                             const std::vector<spec::YamlOverride>& overrides = {});
+                             const std::vector<yaml::YamlOverride>& overrides = {});
 Result<sim::Scene> LoadSceneFile(const std::string& path,
-                                 const std::vector<spec::YamlOverride>& overrides = {});
+                                 const std::vector<yaml::YamlOverride>& overrides = {});
 
 }  // namespace rtlplan::runtime

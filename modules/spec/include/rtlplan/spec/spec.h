@@ -49,7 +49,7 @@
 #include "rtlplan/core/math.h"
 #include "rtlplan/core/result.h"
 #include "rtlplan/logic/formula.h"
-#include "rtlplan/spec/yaml.h"
+#include "rtlplan/yaml/yaml.h"
 
 namespace rtlplan::spec {
 
@@ -121,10 +121,11 @@ struct Spec {
 
 /// Loads a spec from YAML text, with the `spec:` overrides among `overrides` applied.
 Result<Spec> LoadSpec(std::string_view yaml, std::string_view source_name = "<spec>",
-                      const std::vector<YamlOverride>& overrides = {});
+                      const std::vector<yaml::YamlOverride>& overrides = {});
 
 /// Reads and loads a spec file (a missing file is a diagnostic too).
-Result<Spec> LoadSpecFile(const std::string& path, const std::vector<YamlOverride>& overrides = {});
+Result<Spec> LoadSpecFile(const std::string& path,
+                          const std::vector<yaml::YamlOverride>& overrides = {});
 
 /// Whether each top-level conjunct lies in the paper's grammar (6):
 /// Ψ ::= ψ | G(φ ⇒ Ψ) | G(ψ ⇒ Ψ) | Ψ ∧ Ψ, with ψ over behaviours only and φ over

@@ -1,9 +1,7 @@
-#pragma once
-// Implementation of DenseQp (included from dense_qp.h; templates live in headers).
+// Implementation of DenseQp: a part of dense_qp.h, included at its end (templates live in
+// headers), not a header of its own.
 #include <algorithm>
 #include <cmath>
-
-#include "rtlplan/qp/dense_qp.h"
 
 namespace rtlplan::qp {
 

@@ -1,4 +1,4 @@
-#include "rtlplan/spec/yaml.h"
+#include "rtlplan/yaml/yaml.h"
 
 #include <yaml-cpp/eventhandler.h>
 
@@ -14,7 +14,7 @@
 #include <map>
 #include <sstream>
 
-namespace rtlplan::spec {
+namespace rtlplan::yaml {
 namespace {
 
 bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
@@ -821,4 +821,4 @@ std::optional<YamlOverride> ParseOverride(std::string_view text,
   return o;
 }
 
-}  // namespace rtlplan::spec
+}  // namespace rtlplan::yaml

@@ -28,7 +28,7 @@
 
 #include "rtlplan/core/diagnostic.h"
 
-namespace rtlplan::spec {
+namespace rtlplan::yaml {
 
 /// A value set from outside the file it lands in (`rtlplan run --set`, a sweep's axis):
 /// `[scene:|spec:]KEY.KEY.INDEX...=VALUE`, the value in YAML's flow form (30, 0.1,
@@ -140,4 +140,4 @@ class YamlReader {
 bool ReadTextFile(const std::string& path, std::string& text, std::vector<Diagnostic>& diagnostics,
                   std::size_t max_bytes = YamlReader::kMaxBytes);
 
-}  // namespace rtlplan::spec
+}  // namespace rtlplan::yaml
