@@ -13,7 +13,8 @@ if(NOT Python3_FOUND OR NOT pybind11_FOUND)
   return()
 endif()
 
-pybind11_add_module(_rtlplan MODULE src/bindings.cc src/runs.cc src/learning.cc)
+pybind11_add_module(_rtlplan MODULE src/module.cc src/helpers.cc src/bindings.cc src/runs.cc
+                    src/learning.cc)
 target_compile_definitions(_rtlplan PRIVATE RTLPLAN_VERSION="${PROJECT_VERSION}")
 target_link_libraries(_rtlplan PRIVATE rtlplan::runtime rtlplan::learn rtlplan::sim rtlplan::ds
                                        rtlplan::task rtlplan::spec rtlplan::automata

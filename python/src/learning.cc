@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "module.h"
+#include "helpers.h"
 #include "rtlplan/ds/demonstration.h"
 #include "rtlplan/ds/motion_model.h"
 #include "rtlplan/learn/evaluate.h"

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "module.h"
+#include "helpers.h"
 #include "rtlplan/runtime/events.h"
 #include "rtlplan/runtime/recording.h"
 #include "rtlplan/runtime/report.h"

@@ -6,23 +6,6 @@
 
 namespace rtlplan::runtime {
 
-// Distance from x to a solid (a person's body), m.
-double SolidDistance(const sim::Shape& s, const Vec3& x) noexcept {
-  switch (s.kind) {
-    case sim::Shape::Kind::kSphere:
-      return (x - s.center).norm() - s.radius;
-    case sim::Shape::Kind::kCylinder:
-    case sim::Shape::Kind::kCapsule: {
-      const double along = std::clamp((x - s.center).dot(s.axis), -s.half_length, s.half_length);
-      return (x - (s.center + along * s.axis)).norm() - s.radius;
-    }
-    case sim::Shape::Kind::kBox:
-      return ((x - s.center).cwiseAbs() - s.half).cwiseMax(0.0).norm();
-    default:
-      return sim::SignedDistance(s, x);
-  }
-}
-
 double BarrierClearance(const sim::Shape& s, double margin, const Vec3& x) noexcept {
   switch (s.kind) {
     case sim::Shape::Kind::kPlane:
@@ -595,7 +578,7 @@ void Recorder::Record(const TickRecord& rec) noexcept {
     if (!obstacles_[i].person) continue;
     const sim::Shape shape = world_.ObstacleShape(static_cast<int>(i));
     if (shape.center.z() > 50.0) continue;  // not present
-    const double d = SolidDistance(shape, rec.x_after);
+    const double d = sim::SolidDistance(shape, rec.x_after);
     r.min_person_distance = std::min(r.min_person_distance, d);
     r.min_person_clearance = std::min(r.min_person_clearance, d - obstacles_[i].margin);
   }

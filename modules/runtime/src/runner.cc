@@ -856,7 +856,7 @@ Snapshot Session::Look() const noexcept {
     if (!st.m.obstacles[i].person) continue;
     const sim::Shape shape = st.m.world->ObstacleShape(static_cast<int>(i));
     if (shape.center.z() > 50.0) continue;  // not present
-    snap.person_distance = std::min(snap.person_distance, SolidDistance(shape, s.x));
+    snap.person_distance = std::min(snap.person_distance, sim::SolidDistance(shape, s.x));
   }
   return snap;
 }

@@ -145,6 +145,22 @@ double SignedDistance(const Shape& s, const Vec3& x) noexcept {
   return 1.0;
 }
 
+double SolidDistance(const Shape& s, const Vec3& x) noexcept {
+  switch (s.kind) {
+    case Shape::Kind::kSphere:
+      return (x - s.center).norm() - s.radius;
+    case Shape::Kind::kCylinder:
+    case Shape::Kind::kCapsule: {
+      double along = 0;
+      return (x - OnAxis(s, x, along)).norm() - s.radius;
+    }
+    case Shape::Kind::kBox:
+      return ((x - s.center).cwiseAbs() - s.half).cwiseMax(0.0).norm();
+    default:
+      return SignedDistance(s, x);
+  }
+}
+
 Vec3 OutwardNormal(const Shape& s, const Vec3& x) noexcept {
   switch (s.kind) {
     case Shape::Kind::kBox:
@@ -901,25 +917,6 @@ class SceneWorld final : public World {
     for (std::size_t i = 0; i < v.size(); ++i)
       s += (i ? (i + 1 == v.size() ? " or " : ", ") : "") + v[i];
     return s;
-  }
-
-  // Distance from x to a solid (for people): sphere, capsule/cylinder, box.
-  static double SolidDistance(const Shape& s, const Vec3& x) noexcept {
-    switch (s.kind) {
-      case Shape::Kind::kSphere:
-        return (x - s.center).norm() - s.radius;
-      case Shape::Kind::kCylinder:
-      case Shape::Kind::kCapsule: {
-        double along = 0;
-        return (x - OnAxis(s, x, along)).norm() - s.radius;
-      }
-      case Shape::Kind::kBox: {
-        const Vec3 d = ((x - s.center).cwiseAbs() - s.half).cwiseMax(0.0);
-        return d.norm();
-      }
-      default:
-        return SignedDistance(s, x);
-    }
   }
 
   static void Advance(Move& m, Shape& shape, double t) noexcept {

@@ -74,10 +74,6 @@ struct TickRecord {
   TickTimer::Tick compute;  ///< planner + motion + output stage: µs, and a slow tick's cause
 };
 
-/// Distance from `x` to a solid (a person's body: sphere, cylinder, capsule, box), m;
-/// other shapes by their signed distance. Allocates: no.  Throws: no.
-double SolidDistance(const sim::Shape& s, const Vec3& x) noexcept;
-
 /// How far `x` is on the allowed side of the barrier the motion planner keeps around an
 /// obstacle of shape `s` with `margin` (runner.cc): above the plane of a box's, patch's
 /// or plane's top (a plane along its normal), outside a sphere, outside a cylinder's or

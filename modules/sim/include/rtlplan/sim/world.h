@@ -152,5 +152,9 @@ class World {
 /// normal there (for contact surfaces; patches and planes included).
 double SignedDistance(const Shape& s, const Vec3& x) noexcept;
 Vec3 OutwardNormal(const Shape& s, const Vec3& x) noexcept;
+/// The distance from x to a solid (a person's body: a sphere, a capsule or cylinder, a
+/// box), 0 inside a box; other kinds as SignedDistance. The world's people checks, the
+/// recorder's verdicts and the frames use this one.
+double SolidDistance(const Shape& s, const Vec3& x) noexcept;
 
 }  // namespace rtlplan::sim

@@ -52,6 +52,10 @@ struct PySpec {
   const task::PlannerConfig& Config();
 };
 
+/// Makes rtlplan.Error and turns every other C++ exception into it (or MemoryError).
+void InstallErrors(py::module_& m);
+/// The parts of the module, each in its file: bindings.cc, runs.cc, learning.cc.
+void BindCore(py::module_& m);
 void BindRuns(py::module_& m);
 void BindLearning(py::module_& m);
 
