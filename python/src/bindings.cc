@@ -142,20 +142,6 @@ py::dict ObservationDict(const spec::Spec& s, task::Valuation v) {
   return d;
 }
 
-const char* StatusName(task::PlanStatus s) {
-  switch (s) {
-    case task::PlanStatus::kOk:
-      return "ok";
-    case task::PlanStatus::kHolding:
-      return "holding";
-    case task::PlanStatus::kDeadlock:
-      return "deadlock";
-    case task::PlanStatus::kRejected:
-      return "rejected";
-  }
-  return "?";
-}
-
 struct PyDecision {
   std::optional<std::string> behaviour;
   std::string status;
@@ -172,7 +158,7 @@ class PyPlanner {
     PyDecision out;
     if (d.behaviour >= 0)
       out.behaviour = spec_.spec->behaviours[static_cast<std::size_t>(d.behaviour)].name;
-    out.status = StatusName(d.status);
+    out.status = task::PlanStatusName(d.status);
     out.state = d.state;
     out.next_state = d.next_state;
     out.new_instance = d.new_instance;

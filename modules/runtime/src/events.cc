@@ -13,8 +13,23 @@
 namespace rtlplan::runtime {
 namespace {
 
-constexpr const char* kKinds[] = {"choose", "set", "stain", "drop", "push",
-                                  "move",   "dry", "enter", "leave"};
+// Every kind's name, in the world's order (sim::EventKindName).
+const std::vector<const char*>& Kinds() {
+  static const std::vector<const char*> names = [] {
+    std::vector<const char*> out;
+    for (int i = 0; i < sim::kEventKindCount; ++i)
+      out.push_back(sim::EventKindName(static_cast<sim::WorldEvent::Kind>(i)));
+    return out;
+  }();
+  return names;
+}
+
+std::string KindList() {
+  std::string out;
+  const std::vector<const char*>& k = Kinds();
+  for (std::size_t i = 0; i < k.size(); ++i) out += std::string(i == 0 ? "" : ", ") + k[i];
+  return out;
+}
 
 // The parameters each kind may carry besides its own key.
 std::vector<std::string> ParametersOf(const std::string& kind) {
@@ -144,7 +159,7 @@ bool DecodeEvent(EventFields& f, const sim::World& world, sim::WorldEvent& e,
   const sim::Scene& scene = world.scene();
   // Exactly one kind.
   std::string kind;
-  for (const char* k : kKinds) {
+  for (const char* k : Kinds()) {
     if (!f.Has(k)) continue;
     if (!kind.empty()) {
       f.Error(k, "an event does one thing: it has '" + kind + "' already, and '" + k +
@@ -158,18 +173,16 @@ bool DecodeEvent(EventFields& f, const sim::World& world, sim::WorldEvent& e,
     for (const std::string& k : f.Keys()) {
       if (std::find(extra.begin(), extra.end(), k) != extra.end()) continue;
       bool parameter = false;
-      for (const char* other : kKinds) {
+      for (const char* other : Kinds()) {
         const std::vector<std::string> p = ParametersOf(other);
         parameter = parameter || std::find(p.begin(), p.end(), k) != p.end();
       }
       if (!parameter) {
-        std::vector<std::string> words(std::begin(kKinds), std::end(kKinds));
-        for (const char* other : kKinds) {
+        std::vector<std::string> words(Kinds().begin(), Kinds().end());
+        for (const char* other : Kinds()) {
           for (const std::string& p : ParametersOf(other)) words.push_back(p);
         }
-        f.Error(k, "unknown event key '" + k +
-                       "' (an event is one of choose, set, stain, drop, push, move, dry, enter, "
-                       "leave)" +
+        f.Error(k, "unknown event key '" + k + "' (an event is one of " + KindList() + ")" +
                        DidYouMean(k, words));
         return false;
       }

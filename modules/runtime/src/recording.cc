@@ -1,4 +1,5 @@
 #include "rtlplan/runtime/recording.h"
+#include "rtlplan/task/planner.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -68,7 +69,6 @@ const char* RoleName(sim::WorldVisual::Role r) {
 
 constexpr const char* kShapes[] = {"box", "disc", "cylinder", "capsule", "patch", "sphere"};
 constexpr const char* kRoles[] = {"body", "stain", "holdable", "person"};
-constexpr const char* kStatuses[] = {"ok", "holding", "deadlock", "rejected"};
 
 std::string BehaviourName(const spec::Spec& sp, int b) {
   return b < 0 ? "hold" : sp.behaviours[static_cast<std::size_t>(b)].name;
@@ -531,13 +531,17 @@ struct Header {
 };
 
 const std::set<std::string>& Statuses() {
-  static const std::set<std::string> s(std::begin(kStatuses), std::end(kStatuses));
+  static const std::set<std::string> s = [] {
+    std::set<std::string> names;
+    for (const task::PlanStatus p : task::kPlanStatuses) names.insert(task::PlanStatusName(p));
+    return names;
+  }();
   return s;
 }
 const std::set<std::string>& EventKinds() {
   static const std::set<std::string> s = [] {
     std::set<std::string> k;
-    for (int i = 0; i <= static_cast<int>(sim::WorldEvent::Kind::kLeave); ++i)
+    for (int i = 0; i < sim::kEventKindCount; ++i)
       k.insert(sim::EventKindName(static_cast<sim::WorldEvent::Kind>(i)));
     return k;
   }();
@@ -686,8 +690,8 @@ Json CheckFrame(const Json& f, int line, std::string_view text, const Header& h,
   out["distance"] = c.Number(c.Field(f, "distance", "a frame"), "'distance'", 0, 4294967295.0);
   out["state_set"] = c.Number(c.Field(f, "state_set", "a frame"), "'state_set'", 0, h.states);
   const std::string status = c.Name(c.Field(f, "status", "a frame"), "'status'", 16);
-  if (std::find(std::begin(kStatuses), std::end(kStatuses), status) == std::end(kStatuses))
-    c.Fail("'status' must be ok, holding, deadlock or rejected, got '" + status + "'");
+  if (!task::ParsePlanStatus(status))
+    c.Fail("'status' must be " + task::PlanStatusNames() + ", got '" + status + "'");
   out["status"] = status;
   const Json& sigma = c.Field(f, "sigma", "a frame");
   if (!sigma.is_object() || sigma.size() != h.observations.size())

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
 #include <unordered_map>
@@ -28,6 +29,21 @@ const char* PlanStatusName(PlanStatus status) noexcept {
       return "rejected";
   }
   return "?";
+}
+
+std::optional<PlanStatus> ParsePlanStatus(std::string_view name) noexcept {
+  for (const PlanStatus s : kPlanStatuses)
+    if (name == PlanStatusName(s)) return s;
+  return std::nullopt;
+}
+
+std::string PlanStatusNames() {
+  std::string out;
+  const std::size_t n = std::size(kPlanStatuses);
+  for (std::size_t i = 0; i < n; ++i)
+    out +=
+        std::string(i == 0 ? "" : (i + 1 == n ? " or " : ", ")) + PlanStatusName(kPlanStatuses[i]);
+  return out;
 }
 
 // Per-class tables, sized once; Compute() fills them without allocating.

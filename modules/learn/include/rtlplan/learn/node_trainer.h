@@ -25,7 +25,7 @@
 ///   RMSE (checked every 25 iterations, from halfway through the regression on) is kept.
 ///   The recipe was once shooting alone, K = 8 for 1500
 ///   iterations then K = 30 for 750: on the regression suite's loops 10–17 mm in
-///   400–500 s; the regression first reaches 1.4–8 mm in 60–80 s (docs/learning.md §2);
+///   400–500 s; the regression first reaches 1.4–8 mm in 63–66 s (docs/learning.md §9);
 /// - each checkpoint with its time scale: the field times the c that keeps the cycle's
 ///   period within `period_tolerance` (0.4 %) of the demos' with the least one-period
 ///   rollout RMSE. A field of position alone sets its phase by its speed, which the

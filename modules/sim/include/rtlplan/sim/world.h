@@ -52,7 +52,11 @@ struct WorldEvent {
   double duration = 0.3;         ///< kPush: how long, s; kMove: how long the move takes, s
 };
 
-/// "choose", "set", "stain", "drop", "push", "move", "dry", "enter", "leave".
+/// How many kinds there are (kChoose = 0 to kLeave).
+inline constexpr int kEventKindCount = static_cast<int>(WorldEvent::Kind::kLeave) + 1;
+
+/// "choose", "set", "stain", "drop", "push", "move", "dry", "enter", "leave": the one
+/// spelling the scenario files, the event codec, the recordings and the page use.
 const char* EventKindName(WorldEvent::Kind kind) noexcept;
 
 /// An obstacle the motion planner keeps a barrier around: its shape now (moving

@@ -47,7 +47,9 @@
 /// never allocate after warm-up and never throw.
 
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "rtlplan/automata/automaton.h"
@@ -76,8 +78,16 @@ enum class PlanStatus : std::uint8_t {
   kRejected,  ///< the observed letters left every automaton state: fallback
 };
 
+/// Every status, in order: the one list the logs, the recordings and Python read.
+inline constexpr PlanStatus kPlanStatuses[] = {PlanStatus::kOk, PlanStatus::kHolding,
+                                               PlanStatus::kDeadlock, PlanStatus::kRejected};
+
 /// "ok", "holding", "deadlock" or "rejected".
 const char* PlanStatusName(PlanStatus status) noexcept;
+/// The status of that name, if any.
+std::optional<PlanStatus> ParsePlanStatus(std::string_view name) noexcept;
+/// "ok, holding, deadlock or rejected", for messages.
+std::string PlanStatusNames();
 
 /// What the planner decided this tick, and why.
 struct Decision {
