@@ -199,8 +199,7 @@ int RunLearn(const LearnOptions& o, Streams& s) {
   }
   if (const int status = SaveModel(o.output, *motion, model.training_json, s); status != 0)
     return status;
-  fs::path stem(o.output);
-  if (stem.extension() == ".json" || stem.extension() == ".npy") stem.replace_extension();
+  const fs::path stem(ds::ModelStem(o.output));
   if (!o.quiet)
     s.err << "trained " << model.method << " model in " << std::fixed << std::setprecision(1)
           << seconds << " s\n";
@@ -274,8 +273,7 @@ int RunModelImport(const ModelOptions& o, Streams& s) {
   }
   if (const int status = SaveModel(o.output, *m.motion, m.training_json, s); status != 0)
     return status;
-  fs::path stem(o.output);
-  if (stem.extension() == ".json" || stem.extension() == ".npy") stem.replace_extension();
+  const fs::path stem(ds::ModelStem(o.output));
   s.out << "wrote " << stem.string() << ".json and " << stem.string() << ".npy";
   if (!o.no_plot) {
     const std::string svg =

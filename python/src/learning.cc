@@ -490,11 +490,10 @@ numpy.ndarray
             const std::string where = PathArg(path.value);
             // The files are MODEL.json (and MODEL.npy) beside each other: a folder, or a
             // name that is something other than a file, is not a model's name.
-            std::filesystem::path stem(where);
-            if (where.back() == '/' || std::filesystem::is_directory(stem))
+            if (where.back() == '/' || std::filesystem::is_directory(where))
               RaiseMessage(where + ": a folder; give the model's name, e.g. " +
-                           (stem / "model").string());
-            if (stem.extension() == ".json" || stem.extension() == ".npy") stem.replace_extension();
+                           (std::filesystem::path(where) / "model").string());
+            const std::filesystem::path stem(ds::ModelStem(where));
             for (const char* ext : {".json", ".npy"}) {
               std::filesystem::path f = stem;
               f += ext;

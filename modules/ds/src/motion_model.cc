@@ -522,10 +522,15 @@ Result<MotionModel> LoadMotionModel(const std::string& path) {
   }
 }
 
-void SaveMotionModel(const std::string& path, const NominalMotion& motion,
-                     const std::string& training_json) {
+std::string ModelStem(const std::string& path) {
   fs::path stem(path);
   if (stem.extension() == ".json" || stem.extension() == ".npy") stem.replace_extension();
+  return stem.string();
+}
+
+void SaveMotionModel(const std::string& path, const NominalMotion& motion,
+                     const std::string& training_json) {
+  const fs::path stem(ModelStem(path));
   Json j;
   j["format"] = "rtlplan-motion";
   j["version"] = 1;

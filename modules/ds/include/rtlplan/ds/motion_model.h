@@ -124,6 +124,11 @@ std::string ModelSidecarPath(const std::string& path, std::string& problem);
 /// ModelSidecarPath). The sidecar is refused, with the place, when its JSON repeats a key.
 Result<MotionModel> LoadMotionModel(const std::string& path);
 
+/// The stem a model is written under: `path` less a `.json` or `.npy` extension (the
+/// model is `<stem>.json`, and `<stem>.npy` for a Neural ODE). SaveMotionModel, the
+/// command line and Python name the files they write with it.
+std::string ModelStem(const std::string& path);
+
 /// Writes `<stem>.json` and, for a LearnedMotion, `<stem>.npy`, where `path` is
 /// either name or the bare stem. `training_json` must be a JSON object (or empty).
 /// @throws std::runtime_error when a file cannot be written, std::invalid_argument on
