@@ -1,7 +1,7 @@
 // libFuzzer target for the LTL parser: any input must parse or fail with
 // diagnostics, never crash or hang; whatever parses must print and parse back
 // to the same formula, and simplify to an equivalent one on a few lasso words;
-// and it translates within a small work budget (issue 32: the state budget did not
+// and it translates within a small work budget (the state budget once did not
 // bound the work) to an automaton that agrees with the formula on those words.
 #include <cstddef>
 #include <cstdint>
@@ -29,7 +29,7 @@ namespace {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace rtlplan::logic;
-  if (size > (1 << 18)) return 0;  // room for the long-chain regressions (issue 13)
+  if (size > (1 << 18)) return 0;  // room for the long-chain regressions
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   const ParseResult r = Parse(text);
   (void)rtlplan::Render(r.diagnostics, r.input);

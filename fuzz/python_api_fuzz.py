@@ -1,4 +1,4 @@
-"""A fuzz target for the Python package's entry points (issue 32): seeded, mutation-based
+"""A fuzz target for the Python package's entry points: seeded, mutation-based
 (atheris is not packaged by Debian), so a run is reproduced by its seed.
 
 Each input is a seed from fuzz/corpus/python_api (or the other targets' corpora) mutated

@@ -41,7 +41,7 @@ set_tests_properties(docs.references_resolve PROPERTIES LABELS unit TIMEOUT 60)
 
 # The code's structure follows docs/architecture.md's module map: no module includes one
 # it does not link, nor an application; no include cycle between files. The check is run
-# first on a made-up tree whose two faults it must find.
+# first on a made-up tree whose four faults it must find.
 find_package(Python3 COMPONENTS Interpreter QUIET)
 if(Python3_Interpreter_FOUND)
   add_test(NAME structure.includes_follow_the_module_map

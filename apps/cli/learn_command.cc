@@ -425,7 +425,7 @@ void AddLearnCommands(CLI::App& app, Runner& runner) {
       ->add_option("--stroke", o->stroke,
                    "an open stroke (end far from start): there-and-back (learn the cycle "
                    "there and back, lifted), once (run it once and rest at its end), loop "
-                   "(close it as it is); auto is there-and-back")
+                   "(close it as it is); auto is once")
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "there-and-back", "once", "loop"}));
   learn

@@ -71,7 +71,8 @@ if(RTLPLAN_BUILD_TESTS)
   else()
     message(STATUS "rtlplan: chromium or node missing, the dashboard's end-to-end test is not registered")
   endif()
-  # `rtlplan serve` refuses options that would freeze the loop or mislead (issue 13).
+  # `rtlplan serve` refuses options that would freeze the loop or mislead (a speed of 0,
+  # a port out of range).
   # Each case: name|argument|the message expected (a regular expression).
   set(serve_rejects
       "speed_zero|--speed=0|speed must lie in \\[0.05, 20\\], got 0"

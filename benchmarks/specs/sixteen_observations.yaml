@@ -1,4 +1,4 @@
-# Check benchmark (issue 12): 16 observations that matter, 59 automaton states. Each
+# Check benchmark: 16 observations that matter, 59 automaton states. Each
 # observation owes a behaviour while it holds; two conjuncts give the automaton structure.
 task: sixteen observations
 uncontrollable:

@@ -86,6 +86,7 @@ def resolve(root, path, inc):
 
 
 def check(root):
+    root = os.path.abspath(root)  # the graph's keys and the resolved includes alike
     problems = []
     arch = os.path.join(root, "docs", "architecture.md")
     links = module_map(arch)
@@ -118,11 +119,13 @@ def check(root):
                 problems.append(f"{rel}:{line}: module '{name}' includes '{tname}' ({inc}), "
                                 f"which it does not link in docs/architecture.md's map")
         graph[path] = edges
-    for top in ("modules", "apps", "python", "tests", "benchmarks"):
+    for top in ("modules", "apps", "python", "tests", "benchmarks", "fuzz", "examples",
+                "scripts"):
         for dirpath, dirnames, filenames in os.walk(os.path.join(root, top)):
             dirnames[:] = [d for d in dirnames if d not in ("node_modules", "dist")]
             for f in filenames:
-                if not f.endswith((".h", ".cc", ".inc", ".py", ".js", ".mjs", ".pyi")):
+                if not (f.endswith((".h", ".cc", ".inc", ".py", ".js", ".mjs", ".pyi", ".cmake",
+                                    ".yaml", ".cmd", ".sh")) or f == "CMakeLists.txt"):
                     continue
                 p = os.path.join(dirpath, f)
                 if os.path.abspath(p) == os.path.abspath(__file__):
@@ -178,13 +181,19 @@ def self_test():
         write("modules/low/include/rtlplan/low/b.h", '#include "rtlplan/high/c.h"\n')
         write("modules/high/include/rtlplan/high/c.h", '#include "rtlplan/low/b.h"\n')
         write("modules/high/src/d.cc", '#include "rtlplan/core/a.h"\n#include "e.h"\n')
-        write("modules/high/src/e.h", '#include "rtlplan/low/b.h"\n')
+        write("modules/high/src/e.h", '#include "rtlplan/low/b.h"\n#include "f.h"\n')
+        write("modules/high/src/f.h", '#include "e.h"\n')
         write("modules/high/test/t.cc", "// The behaviour of issue 12.\n")
-        found = check(root)
+        here = os.getcwd()
+        os.chdir(root)
+        try:
+            found = check(".")
+        finally:
+            os.chdir(here)
         upward = [p for p in found if "module 'low' includes 'high'" in p]
         cycles = [p for p in found if p.startswith("include cycle")]
         cited = [p for p in found if "cites an issue number" in p]
-        ok = len(upward) == 1 and len(cycles) == 1 and len(cited) == 1 and len(found) == 3
+        ok = len(upward) == 1 and len(cycles) == 2 and len(cited) == 1 and len(found) == 4
         print("\n".join(found))
         return ok
 
@@ -192,7 +201,7 @@ def self_test():
 def main():
     if sys.argv[1:] == ["--self-test"]:
         ok = self_test()
-        print("self-test: " + ("the three problems found" if ok else "FAILED"))
+        print("self-test: " + ("the four problems found" if ok else "FAILED"))
         return 0 if ok else 1
     if len(sys.argv) != 2:
         print(__doc__)

@@ -1,4 +1,4 @@
-# `rtlplan serve` refuses an option that would freeze the loop or mislead (issue 13):
+# `rtlplan serve` refuses an option that would freeze the loop or mislead:
 # it must exit non-zero, at once, with a message matching EXPECT.
 #   cmake -DRTLPLAN=... -DSCENARIO=... "-DARGS=--speed=0" "-DEXPECT=regex" -P serve_rejects.cmake
 execute_process(COMMAND ${RTLPLAN} serve ${SCENARIO} ${ARGS}

@@ -235,6 +235,7 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
   if ((options.phases.empty() && options.field_iterations < 1) || options.batch < 1 ||
       options.field_batch < 1 || options.width < 1 || options.hidden_layers < 1)
     return fail("bad training options (iterations, batches, width and layers must be positive)");
+  if (options.check_every < 1) return fail("bad training options (check_every must be positive)");
   const int m = static_cast<int>(demos[0].position.size()) - 1;  // samples of one period
   for (const auto& d : demos) {
     if (static_cast<int>(d.position.size()) - 1 != m || m < 8)
@@ -307,7 +308,11 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
   double first_loss = 0, last_loss = 0;
   int first_n = 0;
   std::vector<double> recent;
+  int steps = 0;        // optimiser steps taken
+  int checked_at = -1;  // steps at the last checkpoint (the same weights are judged once)
   auto checkpoint = [&] {
+    if (checked_at == steps) return;
+    checked_at = steps;
     const ds::Mlp candidate = Export(net, mu, s_in, s_out);
     // The time scale: the one with the least RMSE among those that keep the cycle's period
     // within period_tolerance of the demos' (a field c times as fast runs its cycle in 1/c
@@ -325,7 +330,7 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
     // rollout stalls (at a slow stretch, where a small error is a rest point) or runs
     // round twice, however close its first period.
     const bool round = period > 0.8 && period < 1.25;
-    if ((round && !best_round) || (round == best_round && rmse < best_rmse)) {
+    if (!best || (round && !best_round) || (round == best_round && rmse < best_rmse)) {
       best_round = round;
       best_rmse = rmse;
       best_iteration = iteration;
@@ -346,6 +351,8 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
     std::vector<torch::Tensor> tubes;
     double mean_speed = 0;
     for (std::size_t d = 0; d < demos.size(); ++d) {
+      // The set-up is m² a demo: a stop asked for meanwhile is heard between demos.
+      if (options.stop && options.stop()) return fail("stopped before training began");
       curves.emplace_back(demos[d], m);
       const torch::Tensor s = torch::arange(m, torch::kFloat64) / m;
       const auto [x, v] = curves.back().At(s);
@@ -395,11 +402,13 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
       }
       tubes.push_back(tube);
     }
+    if (!(mean_speed > 1e-9))
+      return fail("the demonstrations do not move: there is no motion to learn");
     torch::optim::Adam field_optimiser(net->parameters(),
                                        torch::optim::AdamOptions(options.field_learning_rate));
     const double floor2 = std::pow(0.1 * mean_speed, 2);
-    const int per_demo = std::max(1, options.field_batch / static_cast<int>(demos.size()));
-    for (int it = 0; it < options.field_iterations; ++it, ++iteration) {
+    const int per_demo = std::max(2, options.field_batch / static_cast<int>(demos.size()));
+    for (int it = 0; it < options.field_iterations && !out_of_time; ++it, ++iteration) {
       const double lr =
           options.field_learning_rate *
           (0.01 + 0.495 * (1 + std::cos(M_PI * it / std::max(1, options.field_iterations - 1))));
@@ -427,6 +436,7 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
       loss.backward();
       torch::nn::utils::clip_grad_norm_(net->parameters(), options.gradient_clip);
       field_optimiser.step();
+      ++steps;
       const double value = loss.item<double>();
       if (!std::isfinite(value))
         return fail("training diverged (loss is not finite) at iteration " +
@@ -436,7 +446,6 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
       if (progress) progress({iteration + 1, total, value, best ? best_rmse : 0.0, seconds()});
       if (options.max_seconds > 0 && seconds() > options.max_seconds) out_of_time = true;
       if (options.stop && options.stop()) out_of_time = true;
-      if (out_of_time) break;
     }
     checkpoint();
   }
@@ -468,6 +477,7 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
       loss.backward();
       torch::nn::utils::clip_grad_norm_(net->parameters(), options.gradient_clip);
       optimiser.step();
+      ++steps;
       const double value = loss.item<double>();
       if (!std::isfinite(value))
         return fail("training diverged (loss is not finite) at iteration " +

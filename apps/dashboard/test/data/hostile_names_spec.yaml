@@ -1,4 +1,4 @@
-# The whiteboard spec with a behaviour named like markup (issue 13): the page must
+# The whiteboard spec with a behaviour named like markup: the page must
 # show the name as text, never parse it (it reaches the automaton's edge labels).
 task: whiteboard
 uncontrollable:

@@ -1,4 +1,4 @@
-# The whiteboard scene with names like markup (issue 13), for the dashboard's
+# The whiteboard scene with names like markup, for the dashboard's
 # end-to-end test: the page must show them as text, never parse them.
 # Otherwise examples/whiteboard/scene.yaml.
 scene: whiteboard

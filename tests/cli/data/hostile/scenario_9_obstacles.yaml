@@ -1,4 +1,4 @@
-# Issue 32 (M4): a scene with 9 obstacles; the error belongs on the ninth.
+# A scene with 9 obstacles; the error belongs on the ninth.
 name: whiteboard with nine obstacles
 spec: ../../../../examples/whiteboard/whiteboard.yaml
 scene: scene_9_obstacles.yaml

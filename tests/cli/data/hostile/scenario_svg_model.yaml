@@ -1,4 +1,4 @@
-# Issue 32 (S19): a motion bound to the model's plot (.svg) loaded the .json beside it.
+# A motion bound to the model's plot (.svg) loaded the .json beside it.
 name: whiteboard with a plot for a model
 spec: ../../../../examples/whiteboard/whiteboard.yaml
 scene: ../../../../examples/whiteboard/scene.yaml

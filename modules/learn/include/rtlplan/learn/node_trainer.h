@@ -92,7 +92,9 @@ struct NodeTrainOptions {
 
 struct NodeProgress {
   int iteration = 0, total = 0;
-  double loss = 0;       ///< m² per coordinate, this iteration
+  /// This iteration's: m² per coordinate in the shooting windows; in the regression, the
+  /// squared velocity error relative to the speed (dimensionless).
+  double loss = 0;
   double best_rmse = 0;  ///< m, best checkpoint so far
   double elapsed = 0;    ///< s
 };
@@ -101,10 +103,11 @@ struct NodeTrainResult {
   ds::Mlp mlp;           ///< best checkpoint, normalisation and time scale folded in
   double best_rmse = 0;  ///< m, mean over the judged demos of the one-period rollout RMSE
   int best_iteration = 0;
-  double time_scale = 1;                 ///< c of the best checkpoint (in `mlp`'s last layer)
-  int iterations = 0;                    ///< run (fewer than planned after max_seconds)
-  double seconds = 0;                    ///< wall time of training
-  double first_loss = 0, last_loss = 0;  ///< mean loss of the first and last 25 iterations
+  double time_scale = 1;  ///< c of the best checkpoint (in `mlp`'s last layer)
+  int iterations = 0;     ///< run (fewer than planned after max_seconds)
+  double seconds = 0;     ///< wall time of training
+  /// Mean loss of the first and last 25 shooting iterations (0 without shooting).
+  double first_loss = 0, last_loss = 0;
 };
 
 /// True when this build has libtorch.
