@@ -308,7 +308,16 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
   double first_loss = 0, last_loss = 0;
   int first_n = 0;
   std::vector<double> recent;
-  int steps = 0;        // optimiser steps taken
+  int steps = 0;  // optimiser steps taken
+  // One step of `opt` down `loss`, the gradient clipped; the loss's value.
+  auto descend = [&](torch::optim::Optimizer& opt, const torch::Tensor& loss) {
+    opt.zero_grad();
+    loss.backward();
+    torch::nn::utils::clip_grad_norm_(net->parameters(), options.gradient_clip);
+    opt.step();
+    ++steps;
+    return loss.item<double>();
+  };
   int checked_at = -1;  // steps at the last checkpoint (the same weights are judged once)
   auto checkpoint = [&] {
     if (checked_at == steps) return;
@@ -432,12 +441,7 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
       }
       const torch::Tensor x = torch::cat(xs), target = torch::cat(targets), w = torch::cat(weights);
       const torch::Tensor loss = (w * (field(x) - target).pow(2)).sum(1).mean();
-      field_optimiser.zero_grad();
-      loss.backward();
-      torch::nn::utils::clip_grad_norm_(net->parameters(), options.gradient_clip);
-      field_optimiser.step();
-      ++steps;
-      const double value = loss.item<double>();
+      const double value = descend(field_optimiser, loss);
       if (!std::isfinite(value))
         return fail("training diverged (loss is not finite) at iteration " +
                     std::to_string(iteration));
@@ -473,12 +477,7 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
         loss = loss + (x - torch::cat({target, pushed_target})).pow(2).mean();
       }
       loss = loss / phase.window;
-      optimiser.zero_grad();
-      loss.backward();
-      torch::nn::utils::clip_grad_norm_(net->parameters(), options.gradient_clip);
-      optimiser.step();
-      ++steps;
-      const double value = loss.item<double>();
+      const double value = descend(optimiser, loss);
       if (!std::isfinite(value))
         return fail("training diverged (loss is not finite) at iteration " +
                     std::to_string(iteration));
