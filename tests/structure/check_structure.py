@@ -47,12 +47,12 @@ def module_map(architecture):
 def closure(links):
     out = {}
     for name in links:
-        seen, todo = set(), list(links[name])
-        while todo:
-            n = todo.pop()
+        seen, pending = set(), list(links[name])
+        while pending:
+            n = pending.pop()
             if n not in seen:
                 seen.add(n)
-                todo.extend(links.get(n, ()))
+                pending.extend(links.get(n, ()))
         out[name] = seen
     return out
 

@@ -216,6 +216,17 @@ struct ClosedCurve {
   }
 };
 
+// Iteration `it` of `n` on a cosine from `peak` down to `floor`·peak: peak·(floor +
+// half·(1 + cos(π it/(n − 1)))), half = (1 − floor)/2 written out.
+double CosineRate(double peak, double floor, double half, int it, int n) {
+  return peak * (floor + half * (1 + std::cos(M_PI * it / std::max(1, n - 1))));
+}
+
+void SetRate(torch::optim::Adam& optimiser, double lr) {
+  for (auto& group : optimiser.param_groups())
+    static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+}
+
 }  // namespace
 
 bool NodeTrainerAvailable() noexcept { return true; }
@@ -418,11 +429,9 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
     const double floor2 = std::pow(0.1 * mean_speed, 2);
     const int per_demo = std::max(2, options.field_batch / static_cast<int>(demos.size()));
     for (int it = 0; it < options.field_iterations && !out_of_time; ++it, ++iteration) {
-      const double lr =
-          options.field_learning_rate *
-          (0.01 + 0.495 * (1 + std::cos(M_PI * it / std::max(1, options.field_iterations - 1))));
-      for (auto& group : field_optimiser.param_groups())
-        static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+      // Cosine decay from lr to 0.01 lr over the phase.
+      SetRate(field_optimiser,
+              CosineRate(options.field_learning_rate, 0.01, 0.495, it, options.field_iterations));
       std::vector<torch::Tensor> xs, targets, weights;
       for (std::size_t d = 0; d < curves.size(); ++d) {
         const torch::Tensor s = torch::rand({per_demo}, torch::kFloat64);
@@ -456,11 +465,7 @@ Result<NodeTrainResult> Train(const std::vector<ds::Demonstration>& demos,
   for (const NodePhase& phase : options.phases) {
     for (int it = 0; it < phase.iterations && !out_of_time; ++it, ++iteration) {
       // Cosine decay from lr to 0.1 lr over the phase.
-      const double lr =
-          phase.learning_rate *
-          (0.1 + 0.45 * (1 + std::cos(M_PI * it / std::max(1, phase.iterations - 1))));
-      for (auto& group : optimiser.param_groups())
-        static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+      SetRate(optimiser, CosineRate(phase.learning_rate, 0.1, 0.45, it, phase.iterations));
       // A minibatch of starts, clean and pushed off the path.
       const int b = std::min(options.batch, count);
       const torch::Tensor starts = torch::randint(count, {b}, torch::kLong);
